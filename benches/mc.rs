@@ -4,9 +4,11 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use escooter::comfort::{Weighting, WeightingFilter};
 use escooter::model::{presets, CompiledModel, Contact};
+use escooter::road::chirp::ChirpPlan;
 use escooter::road::fast_eval::{GridSpec, SampledGrid};
 use escooter::road::iso8608::Iso8608Spec;
-use escooter::sweep::monte_carlo::{McSettings, PointRunner};
+use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
+use nalgebra::Complex;
 
 fn settings() -> McSettings {
     let mut road = Iso8608Spec::new(2e-6);
@@ -19,7 +21,8 @@ fn settings() -> McSettings {
         weighting: Weighting::Wk,
         integration_time_s: 1.0,
         channels: vec![2],
-        allow_linear_path: true,
+        linear_path: LinearPath::Harmonic,
+        road_holding: true,
         settle_s: 0.0,
     }
 }
@@ -34,6 +37,21 @@ fn bench_mc(c: &mut Criterion) {
     let grid = GridSpec { start_x_m: 0.0, dx_m: v * 1e-3 / 2.0, count: 2 * n + 1 };
     group.throughput(Throughput::Elements(grid.count as u64));
     group.bench_function("road_grid_per_realisation", |b| b.iter(|| SampledGrid::new(&real, grid)));
+    // One chirp-z evaluation of a run's n + 1 step points, by FFT size.
+    let coef: Vec<Complex<f64>> = real.amplitude_m.iter().zip(&real.phase_rad).map(|(&a, &p)| Complex::from_polar(a, -p)).collect();
+    group.throughput(Throughput::Elements(n as u64 + 1));
+    for fft_len in [512, 1024, 2048, 4096] {
+        let plan = ChirpPlan::with_fft_len(
+            coef.len(),
+            real.omega_min_rad_per_m * 2.0 * grid.dx_m,
+            real.delta_omega_rad_per_m * 2.0 * grid.dx_m,
+            n + 1,
+            fft_len,
+        );
+        let mut scratch = plan.scratch();
+        let mut out = vec![0.0; n + 1];
+        group.bench_function(format!("chirp_eval_run_steps/fft{fft_len}"), |b| b.iter(|| plan.eval_im(&coef, &mut out, &mut scratch)));
+    }
     if let Ok(mut f) = WeightingFilter::new(Weighting::Wk, 1000.0) {
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         group.throughput(Throughput::Elements(n as u64));

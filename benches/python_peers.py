@@ -277,13 +277,18 @@ def main(argv=None) -> int:
     sys_ = Linear2Dof(model)
     phases = lambda n: np.array([_core.iso8608_phases(road.spec_json(), SEED, i) for i in range(n)])  # noqa: E731
 
-    def package(n):
-        r = es.monte_carlo(model, road, speeds_kmh=[SPEED_KMH], n_realisations=n, seed=SEED, length_m=LENGTH_M, dt_s=DT_S, channels=["deck_az"], n_threads=args.threads, progress=False)
+    def package(n, road_holding=False):
+        # The peers compute the deck's a_w only; so does the package here
+        # (road_holding=False). The row below adds the tire-force figures.
+        r = es.monte_carlo(model, road, speeds_kmh=[SPEED_KMH], n_realisations=n, seed=SEED, length_m=LENGTH_M, dt_s=DT_S, channels=["deck_az"],
+                           n_threads=args.threads, progress=False, road_holding=road_holding)
         return r.comfort["deck_az"]["a_w_ms2"][0, 0]
 
     package(16)  # warm-up (thread pool, page faults)
     pkg, t_pkg = timed(package, args.realisations)
     rows = [("escooter_rs (Rust, rayon)", args.realisations, t_pkg, pkg)]
+    pkg_h, t_pkg_h = timed(package, args.realisations, True)
+    rows.append(("escooter_rs + road-holding figures", args.realisations, t_pkg_h, pkg_h))
     npy, t_np = timed(numpy_peer, sys_, omega, amp, phases(args.numpy_realisations), n_steps, v)
     rows.append(("numpy (vectorised over realisations)", args.numpy_realisations, t_np, npy))
     nb = make_numba_peer()
@@ -307,7 +312,7 @@ def main(argv=None) -> int:
         print(f"{name:44s} {n:6d} {t:8.2f} {rate:10.1f} {rate_pkg / rate:10.1f}  {err:.2e}")
         figures[name] = {"realisations": n, "time_s": t, "realisations_per_s": rate, "package_ratio": rate_pkg / rate, "max_rel_diff_a_w": err}
     # Agreement: same RK4 → round-off; solve_ivp (a different integrator) → RK4's own O(dt⁴) error.
-    tol = {"numpy": 1e-9, "numba": 1e-9, "scipy": 1e-5}
+    tol = {"escooter_rs": 0.0, "numpy": 1e-9, "numba": 1e-9, "scipy": 1e-5}
     bad = [n for n, _, _, aw in rows[1:] if np.max(np.abs(aw - pkg[: len(aw)]) / pkg[: len(aw)]) > tol[n.split()[0]]]
     rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"deck a_w mean over the package's {args.realisations}: {float(np.mean(pkg)):.4f} m/s²; peak RSS {rss_mb:.0f} MB")

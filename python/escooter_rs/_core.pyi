@@ -113,4 +113,5 @@ def monte_carlo(
     progress: Any = None,
     realisation_offset: int = 0,
     settle_s: float = 0.0,
+    road_holding: bool = True,
 ) -> dict[str, Any]: ...

@@ -176,6 +176,7 @@ def monte_carlo(
     chunk: int = 64,
     realisation_offset: int = 0,
     settle_s: float = 0.0,
+    road_holding: bool = True,
 ) -> MonteCarloResult:
     """Run a Monte-Carlo study in the Rust core.
 
@@ -203,6 +204,10 @@ def monte_carlo(
     settle_s : float
         Leave the first seconds of each run out of the figures (the start from static
         equilibrium is not the stationary response); 0 keeps the whole record.
+    road_holding : bool
+        Compute the road-holding figures (tire-force statistics). ``False`` leaves
+        them NaN and saves a linear bilateral run its force sequences (about half
+        its time); comfort figures are the same bits either way.
     progress : bool or callable, optional
         A tqdm bar (default when stderr is a terminal), or ``f(done, total)``.
     """
@@ -217,7 +222,7 @@ def monte_carlo(
     if isinstance(n_realisations, bool) or not isinstance(n_realisations, (int, np.integer)) or n_realisations < 1:
         raise ParameterError(f"invalid parameter `n_realisations` = {n_realisations!r}: must be an integer >= 1", "n_realisations", repr(n_realisations), ">= 1")
     chans = tuple(channels)
-    settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s)}
+    settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s), "road_holding": bool(road_holding)}
     if method == "spectral":
         return _spectral(models, road, speeds, chans, weighting, seed, settings)
     if method != "mc":
@@ -240,6 +245,7 @@ def monte_carlo(
             progress=cb,
             realisation_offset=int(realisation_offset),
             settle_s=float(settle_s),
+            road_holding=bool(road_holding),
         )
     finally:
         if bar is not None:

@@ -24,6 +24,25 @@ impl SosFilter {
         Self { sections, state }
     }
 
+    /// A filter in a given state (one `[s0, s1]` per section; missing sections at rest).
+    #[must_use]
+    pub fn with_state(sections: Vec<Biquad>, mut state: Vec<[f64; 2]>) -> Self {
+        state.resize(sections.len(), [0.0; 2]);
+        Self { sections, state }
+    }
+
+    /// The state, one `[s0, s1]` per section.
+    #[must_use]
+    pub fn state(&self) -> &[[f64; 2]] {
+        &self.state
+    }
+
+    /// Largest |state| (0 at rest).
+    #[must_use]
+    pub fn state_amax(&self) -> f64 {
+        self.state.iter().flatten().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
     /// Filter one sample.
     #[inline]
     pub fn step(&mut self, x: f64) -> f64 {

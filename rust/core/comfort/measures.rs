@@ -48,10 +48,23 @@ impl RunningRms {
     /// Push one weighted sample; return the running RMS including it.
     #[inline]
     pub fn push(&mut self, a_w: f64) -> f64 {
+        self.push_sum_sq(a_w);
+        self.rms()
+    }
+
+    /// Push one weighted sample; return the window's sum of squares
+    /// (the running RMS is `sqrt(sum / window)`, monotone in the sum, so a
+    /// maximum can be taken on sums and rooted once).
+    #[inline]
+    pub fn push_sum_sq(&mut self, a_w: f64) -> f64 {
         let n = self.ring.len();
         let sq = a_w * a_w;
-        let old = std::mem::replace(&mut self.ring[self.head % n], sq);
-        self.head = (self.head + 1) % n;
+        // head < n always: a compare instead of a division per sample.
+        let old = std::mem::replace(&mut self.ring[self.head], sq);
+        self.head += 1;
+        if self.head == n {
+            self.head = 0;
+        }
         self.since_resum += 1;
         if self.since_resum >= n {
             // Re-sum once per window so add/subtract round-off cannot drift.
@@ -60,7 +73,21 @@ impl RunningRms {
         } else {
             self.sum_sq += sq - old;
         }
-        (self.sum_sq.max(0.0) / n as f64).sqrt()
+        self.sum_sq
+    }
+
+    /// The running RMS of the current window.
+    #[inline]
+    #[must_use]
+    pub fn rms(&self) -> f64 {
+        (self.sum_sq.max(0.0) / self.ring.len() as f64).sqrt()
+    }
+
+    /// The RMS a window sum of squares stands for.
+    #[inline]
+    #[must_use]
+    pub fn rms_of(&self, sum_sq: f64) -> f64 {
+        (sum_sq.max(0.0) / self.ring.len() as f64).sqrt()
     }
 }
 
@@ -97,14 +124,23 @@ pub struct ComfortAccumulator {
     sum_sq: f64,
     sum_4: f64,
     peak: f64,
-    mtvv: f64,
+    /// Largest window sum of squares so far (MTVV = its running RMS).
+    max_window_sum_sq: f64,
     running: RunningRms,
 }
 
 impl ComfortAccumulator {
     /// Reducer at `fs_hz` with running-RMS integration time `integration_time_s` (1 s in the standard).
     pub fn new(fs_hz: f64, integration_time_s: f64) -> Result<Self> {
-        Ok(Self { fs_hz, n: 0, sum_sq: 0.0, sum_4: 0.0, peak: 0.0, mtvv: 0.0, running: RunningRms::new(fs_hz, integration_time_s)? })
+        Ok(Self {
+            fs_hz,
+            n: 0,
+            sum_sq: 0.0,
+            sum_4: 0.0,
+            peak: 0.0,
+            max_window_sum_sq: 0.0,
+            running: RunningRms::new(fs_hz, integration_time_s)?,
+        })
     }
 
     /// Add one weighted sample; returns the running RMS at it.
@@ -115,15 +151,27 @@ impl ComfortAccumulator {
         self.sum_sq += sq;
         self.sum_4 += sq * sq;
         self.peak = self.peak.max(a_w.abs());
-        let r = self.running.push(a_w);
-        self.mtvv = self.mtvv.max(r);
-        r
+        let w = self.running.push_sum_sq(a_w);
+        self.max_window_sum_sq = self.max_window_sum_sq.max(w);
+        self.running.rms_of(w)
+    }
+
+    /// Add one weighted sample (as [`Self::push`], without the running RMS).
+    #[inline]
+    pub fn push_quiet(&mut self, a_w: f64) {
+        let sq = a_w * a_w;
+        self.n += 1;
+        self.sum_sq += sq;
+        self.sum_4 += sq * sq;
+        self.peak = self.peak.max(a_w.abs());
+        let w = self.running.push_sum_sq(a_w);
+        self.max_window_sum_sq = self.max_window_sum_sq.max(w);
     }
 
     /// Add a chunk of weighted samples.
     pub fn push_chunk(&mut self, chunk: &[f64]) {
         for &a in chunk {
-            self.push(a);
+            self.push_quiet(a);
         }
     }
 
@@ -138,11 +186,12 @@ impl ComfortAccumulator {
         let vdv = (self.sum_4 * dt).powf(0.25);
         let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
         let crest = ratio(self.peak, a_w);
-        let mtvv_ratio = ratio(self.mtvv, a_w);
+        let mtvv = self.running.rms_of(self.max_window_sum_sq);
+        let mtvv_ratio = ratio(mtvv, a_w);
         let vdv_ratio = ratio(vdv, a_w * duration_s.powf(0.25));
         Ok(ComfortFigures {
             a_w_ms2: a_w,
-            mtvv_ms2: self.mtvv,
+            mtvv_ms2: mtvv,
             vdv_ms175: vdv,
             peak_ms2: self.peak,
             crest_factor: crest,

@@ -10,9 +10,8 @@
 //! h_k = Im G_k,   (dh/dx)_k = Re G'_k  with c'_j = Ω_j c_j
 //! ```
 //!
-//! The convolution is done by FFT, block by block (B outputs per block of
-//! FFT size L ≥ N + B − 1), so the chirp phases stay small (θk² with k < B)
-//! and the kernel's FFT is computed once. No approximation is made: the
+//! The convolution is done by FFT, block by block ([`ChirpPlan`]), so the
+//! chirp phases stay small and the kernel's FFT is computed once. No approximation is made: the
 //! result equals direct evaluation up to round-off (tests: < 1e-9 of
 //! Σ|A_i|, measured ~1e-13). Cost: O(log L) per point instead of N sin/cos.
 //!
@@ -24,7 +23,7 @@
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
 
-use crate::road::fft::Fft;
+use crate::road::chirp::ChirpPlan;
 use crate::road::iso8608::Realisation;
 
 /// A uniform grid `start_x_m + k dx_m`, k < count.
@@ -47,71 +46,33 @@ impl GridSpec {
     }
 }
 
-fn cis(phase: f64) -> Complex<f64> {
-    let (s, c) = phase.sin_cos();
-    Complex::new(c, s)
-}
-
-/// Height and slope of `real` on `grid` by the block chirp-z transform.
+/// Height and slope of `real` on `grid` by the block chirp-z transform
+/// ([`ChirpPlan`]): `h_k = Im Σ c_j e^{iΩ_j x_k}` and
+/// `(dh/dx)_k = Im Σ (iΩ_j c_j) e^{iΩ_j x_k}`, `c_j = A_j e^{−iφ_j}`.
 #[must_use]
 pub fn sample_fast(real: &Realisation, grid: &GridSpec) -> (Vec<f64>, Vec<f64>) {
     let n = real.omega_rad_per_m.len();
     let count = grid.count;
+    let mut h = vec![0.0; count];
+    let mut s = vec![0.0; count];
     if n == 0 || count == 0 {
-        return (vec![0.0; count], vec![0.0; count]);
+        return (h, s);
     }
-    // FFT size ≥ 4N keeps ≥ 3/4 of each transform as output; capped by need.
-    let l = (n + count - 1).min(4 * n).next_power_of_two().max(2);
-    let block = l + 1 - n;
-    let fft = Fft::new(l);
-    let theta = real.delta_omega_rad_per_m * grid.dx_m;
-    // Kernel v_m = e^{−iθm²/2}, m ∈ [−(N−1), B−1], stored circularly; its FFT once.
-    let mut kernel = vec![Complex::new(0.0, 0.0); l];
-    for m in -(n as i64 - 1)..(block as i64) {
-        let mf = m as f64;
-        kernel[m.rem_euclid(l as i64) as usize] = cis(-0.5 * theta * mf * mf);
-    }
-    fft.process(&mut kernel, false);
-    let chirp_j: Vec<Complex<f64>> = (0..n).map(|j| cis(0.5 * theta * (j * j) as f64)).collect();
-    let post_k: Vec<Complex<f64>> = (0..block)
-        .map(|k| {
-            let kf = k as f64;
-            cis(real.omega_min_rad_per_m * kf * grid.dx_m + 0.5 * theta * kf * kf)
+    let plan = ChirpPlan::new(n, real.omega_min_rad_per_m * grid.dx_m, real.delta_omega_rad_per_m * grid.dx_m, count);
+    let coef: Vec<Complex<f64>> = real
+        .amplitude_m
+        .iter()
+        .zip(&real.phase_rad)
+        .zip(&real.omega_rad_per_m)
+        .map(|((&a, &p), &w)| {
+            let (si, co) = (w * grid.start_x_m - p).sin_cos();
+            Complex::new(co, si) * a
         })
         .collect();
-    let coef: Vec<Complex<f64>> = real.amplitude_m.iter().zip(&real.phase_rad).map(|(&a, &p)| cis(-p) * a).collect();
-
-    let mut h = Vec::with_capacity(count);
-    let mut s = Vec::with_capacity(count);
-    let mut u_h = vec![Complex::new(0.0, 0.0); l];
-    let mut u_s = vec![Complex::new(0.0, 0.0); l];
-    let scale = 1.0 / l as f64;
-    let mut done = 0;
-    while done < count {
-        let x_b = grid.node_m(done);
-        u_h.iter_mut().for_each(|z| *z = Complex::new(0.0, 0.0));
-        u_s.iter_mut().for_each(|z| *z = Complex::new(0.0, 0.0));
-        for j in 0..n {
-            let w = real.omega_rad_per_m[j];
-            let a = coef[j] * cis(w * x_b) * chirp_j[j];
-            u_h[j] = a;
-            u_s[j] = a * w;
-        }
-        fft.process(&mut u_h, false);
-        fft.process(&mut u_s, false);
-        for ((zh, zs), kv) in u_h.iter_mut().zip(u_s.iter_mut()).zip(&kernel) {
-            *zh *= kv;
-            *zs *= kv;
-        }
-        fft.process(&mut u_h, true);
-        fft.process(&mut u_s, true);
-        let take = block.min(count - done);
-        for k in 0..take {
-            h.push((u_h[k] * post_k[k]).im * scale);
-            s.push((u_s[k] * post_k[k]).re * scale);
-        }
-        done += take;
-    }
+    let coef_slope: Vec<Complex<f64>> = coef.iter().zip(&real.omega_rad_per_m).map(|(c, &w)| c * Complex::new(0.0, w)).collect();
+    let mut scratch = plan.scratch();
+    plan.eval_im(&coef, &mut h, &mut scratch);
+    plan.eval_im(&coef_slope, &mut s, &mut scratch);
     (h, s)
 }
 

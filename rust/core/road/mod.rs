@@ -6,9 +6,9 @@
 //! one wheelbase behind the front one (see [`crate::simulate`]).
 
 pub mod batch;
+pub mod chirp;
 pub mod envelope;
 pub mod fast_eval;
-mod fft;
 pub mod iso8608;
 pub mod iso_item;
 pub mod obstacle;

@@ -3,6 +3,7 @@
 //! count or chunking.
 
 pub mod engine;
+pub mod harmonic;
 pub mod monte_carlo;
 pub mod stats;
 

@@ -24,6 +24,21 @@ use crate::road::iso8608::{Iso8608Spec, Realisation};
 use crate::road::Road;
 use crate::road_holding::{HoldingAccumulator, WheelHolding};
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
+use crate::sweep::harmonic::HarmonicPlan;
+
+/// How a linear model's run is computed. Every choice gives the same RK4
+/// result up to round-off; under unilateral contact a run that would lift a
+/// wheel is always redone by the general loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinearPath {
+    /// The general nonlinear loop for every model (reference).
+    Off,
+    /// RK4 as an exact linear map, stepped ([`LinearStep`]).
+    Stepping,
+    /// The same map evaluated in closed form: steady state by line gains and
+    /// chirp-z, plus the stepped start transient ([`HarmonicPlan`]). Fastest.
+    Harmonic,
+}
 
 /// Settings shared by every run of a study.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,8 +57,12 @@ pub struct McSettings {
     pub integration_time_s: f64,
     /// Vertical sensor indices to reduce (0 front hub, 1 rear hub, 2 deck, 3 handlebar).
     pub channels: Vec<usize>,
-    /// Allow the exact linear-map path (results are the same; off for checks).
-    pub allow_linear_path: bool,
+    /// Which exact path linear models take (results are the same up to
+    /// round-off; the others are kept for checks).
+    pub linear_path: LinearPath,
+    /// Compute the road-holding figures (tire force statistics); without
+    /// them they are NaN and a bilateral linear run skips its force sequences.
+    pub road_holding: bool,
     /// Time at the start of each run left out of the figures, s (>= 0): the
     /// start from static equilibrium is not the stationary response. The
     /// filters still run through it. 0 = the whole record (the standard's a_w).
@@ -111,6 +130,7 @@ struct Reducer {
     meters: Vec<ComfortAccumulator>,
     holding: [HoldingAccumulator; 2],
     static_load_n: [f64; 2],
+    road_holding: bool,
 }
 
 impl Reducer {
@@ -123,7 +143,16 @@ impl Reducer {
             meters.push(ComfortAccumulator::new(fs, settings.integration_time_s)?);
         }
         let skip = (settings.settle_s / settings.dt_s).round() as usize;
-        Ok(Self { skip, seen: 0, channels: settings.channels.clone(), filters, meters, holding: Default::default(), static_load_n })
+        Ok(Self {
+            skip,
+            seen: 0,
+            channels: settings.channels.clone(),
+            filters,
+            meters,
+            holding: Default::default(),
+            static_load_n,
+            road_holding: settings.road_holding,
+        })
     }
 
     #[inline]
@@ -133,7 +162,7 @@ impl Reducer {
         for ((&c, f), m) in self.channels.iter().zip(self.filters.iter_mut()).zip(self.meters.iter_mut()) {
             let a_w = f.step(sensors[c]);
             if keep {
-                m.push(a_w);
+                m.push_quiet(a_w);
             }
         }
         if !keep {
@@ -144,10 +173,38 @@ impl Reducer {
         }
     }
 
+    /// Whole weighted sequences and forces of a run (step points 0..=n).
+    fn push_sequences(&mut self, weighted_ms2: &[Vec<f64>], forces_n: Option<&[Vec<f64>; 2]>) {
+        let count = weighted_ms2.first().map_or(0, Vec::len);
+        let skip = self.skip.saturating_sub(self.seen).min(count);
+        self.seen += count;
+        for (m, w) in self.meters.iter_mut().zip(weighted_ms2) {
+            w[skip..].iter().for_each(|&a| {
+                m.push_quiet(a);
+            });
+        }
+        for (h, (f, &s)) in self.holding.iter_mut().zip(forces_n.into_iter().flatten().zip(self.static_load_n.iter())) {
+            f[skip..].iter().for_each(|&v| h.push(v, s));
+        }
+    }
+
     fn finish(&self, linear_path: bool) -> Result<RunFigures> {
         Ok(RunFigures {
             comfort: self.meters.iter().map(ComfortAccumulator::figures).collect::<Result<_>>()?,
-            holding: [self.holding[0].finish(self.static_load_n[0]), self.holding[1].finish(self.static_load_n[1])],
+            holding: std::array::from_fn(|t| {
+                let h = self.holding[t].finish(self.static_load_n[t]);
+                if self.road_holding {
+                    h
+                } else {
+                    WheelHolding {
+                        mean_force_n: f64::NAN,
+                        dynamic_load_coefficient: f64::NAN,
+                        contact_loss_share: f64::NAN,
+                        min_force_n: f64::NAN,
+                        ..h
+                    }
+                }
+            }),
             linear_path,
         })
     }
@@ -200,6 +257,7 @@ pub struct PointRunner<'a> {
     speed_m_per_s: f64,
     n_steps: usize,
     linear: Option<LinearStep<4>>,
+    harmonic: Option<HarmonicPlan<4>>,
 }
 
 impl<'a> PointRunner<'a> {
@@ -221,28 +279,69 @@ impl<'a> PointRunner<'a> {
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
-        let linear = if settings.allow_linear_path { LinearStep::<4>::new(model, settings.dt_s) } else { None };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear })
+        let linear = if settings.linear_path == LinearPath::Off { None } else { LinearStep::<4>::new(model, settings.dt_s) };
+        let harmonic = match (&linear, settings.linear_path) {
+            (Some(lin), LinearPath::Harmonic) => {
+                let weighting = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
+                let wb = model.spec.wheelbase_m();
+                HarmonicPlan::new(
+                    lin,
+                    &weighting.design().sections,
+                    &settings.channels,
+                    &settings.road.omegas_rad_per_m(),
+                    speed_m_per_s,
+                    settings.dt_s,
+                    wb,
+                    wb,
+                    n + 1,
+                    settings.road_holding || lin.unilateral,
+                )
+            }
+            _ => None,
+        };
+        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, harmonic })
     }
 
     /// Run realisation `realisation` and reduce it.
     pub fn run(&self, realisation: u64) -> Result<RunFigures> {
-        let wb = self.model.spec.wheelbase_m();
-        let dx = self.speed_m_per_s * self.settings.dt_s / 2.0;
-        let count = 2 * self.n_steps + 1;
         let real = self.settings.road.realise(self.settings.seed, realisation)?;
-        let road = RunRoad {
-            front: SampledGrid::new(&real, GridSpec { start_x_m: wb, dx_m: dx, count }),
-            rear: SampledGrid::new(&real, GridSpec { start_x_m: 0.0, dx_m: dx, count }),
-            real,
-        };
         let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
+        if let (Some(plan), Some(lin)) = (&self.harmonic, &self.linear) {
+            let wb = self.model.spec.wheelbase_m();
+            // Rest on the road under the contacts (front at wb, rear at 0), as the loops start.
+            let rest = static_state(self.model, [real.direct(wb).0, real.direct(0.0).0])?;
+            if let Some(seq) = plan.run(&real, &lin.state_at_rest(&rest), lin.unilateral, &mut plan.scratch()) {
+                let mut reducer = Reducer::new(self.settings, static_load)?;
+                reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
+                return reducer.finish(true);
+            }
+            return self.run_general_on(&self.run_road(real));
+        }
+        let road = self.run_road(real);
         if let Some(lin) = &self.linear {
             let mut reducer = Reducer::new(self.settings, static_load)?;
             if run_linear(self.model, lin, &road, self.n_steps, self.speed_m_per_s, &mut reducer)?.is_some() {
                 return reducer.finish(true);
             }
         }
+        self.run_general_on(&road)
+    }
+
+    /// The realisation tabulated on the two grids the RK4 stages visit.
+    fn run_road(&self, real: Realisation) -> RunRoad {
+        let wb = self.model.spec.wheelbase_m();
+        let dx = self.speed_m_per_s * self.settings.dt_s / 2.0;
+        let count = 2 * self.n_steps + 1;
+        RunRoad {
+            front: SampledGrid::new(&real, GridSpec { start_x_m: wb, dx_m: dx, count }),
+            rear: SampledGrid::new(&real, GridSpec { start_x_m: 0.0, dx_m: dx, count }),
+            real,
+        }
+    }
+
+    fn run_general_on(&self, road: &RunRoad) -> Result<RunFigures> {
+        let wb = self.model.spec.wheelbase_m();
+        let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
         let mut reducer = Reducer::new(self.settings, static_load)?;
         let spec = RunSpec {
             dt_s: self.settings.dt_s,
@@ -253,7 +352,7 @@ impl<'a> PointRunner<'a> {
             initial_displacement: None,
             initial_velocity: None,
         };
-        run(self.model, &road, &spec, &mut reducer)?;
+        run(self.model, road, &spec, &mut reducer)?;
         reducer.finish(false)
     }
 }

@@ -1,13 +1,13 @@
 use escooter::comfort::Weighting;
 use escooter::model::{presets, CompiledModel, Contact};
 use escooter::road::iso8608::Iso8608Spec;
-use escooter::sweep::monte_carlo::{McSettings, PointRunner};
+use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
 
-fn settings(allow_linear_path: bool) -> McSettings {
-    settings_on(allow_linear_path, 2e-6)
+fn settings(linear_path: LinearPath) -> McSettings {
+    settings_on(linear_path, 2e-6)
 }
 
-fn settings_on(allow_linear_path: bool, phi0_m3: f64) -> McSettings {
+fn settings_on(linear_path: LinearPath, phi0_m3: f64) -> McSettings {
     let mut road = Iso8608Spec::new(phi0_m3);
     road.n_sines = 200;
     McSettings {
@@ -18,35 +18,72 @@ fn settings_on(allow_linear_path: bool, phi0_m3: f64) -> McSettings {
         weighting: Weighting::Wk,
         integration_time_s: 1.0,
         channels: vec![0, 1, 2, 3],
-        allow_linear_path,
+        linear_path,
+        road_holding: true,
         settle_s: 0.0,
     }
 }
 
-/// The exact linear-map path and the general RK4 loop give the same figures;
-/// under unilateral contact a run whose wheel lifts off falls back to the
-/// general loop (on the rough road, where seed 001's lightly damped scooter
-/// loses contact) and still agrees.
+fn close(a: f64, b: f64, what: &str) {
+    assert!((a - b).abs() <= 1e-9 * b.abs().max(1e-12), "{what}: {a} vs {b}");
+}
+
+/// Both exact linear paths (the stepped linear map and its closed-form
+/// harmonic evaluation) and the general RK4 loop give the same figures, with
+/// and without a settling time left out; under unilateral contact a run whose
+/// wheel lifts off falls back to the general loop (on the rough road, where
+/// seed 001's lightly damped scooter loses contact) and still agrees.
 #[test]
-fn linear_path_matches_general_loop() {
-    for (contact, phi0, expect_linear) in
-        [(Contact::Bilateral, 2e-6, true), (Contact::Unilateral, 5e-8, true), (Contact::Unilateral, 2e-6, false)]
-    {
+fn linear_paths_match_general_loop() {
+    for (contact, phi0, settle_s, expect_linear) in [
+        (Contact::Bilateral, 2e-6, 0.0, true),
+        (Contact::Bilateral, 2e-6, 2.5, true),
+        (Contact::Unilateral, 5e-8, 0.0, true),
+        (Contact::Unilateral, 2e-6, 0.0, false),
+    ] {
         let model = CompiledModel::new(&presets::cano2024(contact).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"));
-        let (fast, slow) = (settings_on(true, phi0), settings_on(false, phi0));
-        let a = PointRunner::new(&model, &fast, 20.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+        let with = |path| McSettings { settle_s, ..settings_on(path, phi0) };
+        let slow = with(LinearPath::Off);
         let b = PointRunner::new(&model, &slow, 20.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
-        for r in 0..3 {
-            let fa = a.run(r).unwrap_or_else(|e| panic!("{e}"));
-            let fb = b.run(r).unwrap_or_else(|e| panic!("{e}"));
-            assert_eq!(fa.linear_path, expect_linear, "{contact:?} {phi0}: {:?}", fb.holding);
-            assert!(!fb.linear_path);
-            for (x, y) in fa.comfort.iter().zip(&fb.comfort) {
-                assert!((x.a_w_ms2 - y.a_w_ms2).abs() < 1e-9 * y.a_w_ms2, "{} vs {}", x.a_w_ms2, y.a_w_ms2);
-                assert!((x.vdv_ms175 - y.vdv_ms175).abs() < 1e-9 * y.vdv_ms175);
+        for path in [LinearPath::Stepping, LinearPath::Harmonic] {
+            let fast = with(path);
+            let a = PointRunner::new(&model, &fast, 20.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+            for r in 0..3 {
+                let fa = a.run(r).unwrap_or_else(|e| panic!("{e}"));
+                let fb = b.run(r).unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(fa.linear_path, expect_linear, "{contact:?} {phi0} {path:?}: {:?}", fb.holding);
+                assert!(!fb.linear_path);
+                for (x, y) in fa.comfort.iter().zip(&fb.comfort) {
+                    close(x.a_w_ms2, y.a_w_ms2, "a_w");
+                    close(x.vdv_ms175, y.vdv_ms175, "vdv");
+                    close(x.mtvv_ms2, y.mtvv_ms2, "mtvv");
+                    close(x.crest_factor, y.crest_factor, "crest");
+                }
+                for (ha, hb) in fa.holding.iter().zip(&fb.holding) {
+                    close(ha.dynamic_load_coefficient, hb.dynamic_load_coefficient, "dlc");
+                    close(ha.min_force_n, hb.min_force_n, "min force");
+                    assert_eq!(ha.contact_loss_share, hb.contact_loss_share);
+                }
             }
-            let (ha, hb) = (fa.holding[0], fb.holding[0]);
-            assert!((ha.dynamic_load_coefficient - hb.dynamic_load_coefficient).abs() < 1e-9);
+        }
+    }
+}
+
+/// Without road holding the comfort figures are the same bits and the
+/// holding figures NaN, on every path.
+#[test]
+fn road_holding_can_be_left_out() {
+    for contact in [Contact::Bilateral, Contact::Unilateral] {
+        let model = CompiledModel::new(&presets::cano2024(contact).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"));
+        for path in [LinearPath::Off, LinearPath::Stepping, LinearPath::Harmonic] {
+            let with = settings_on(path, 5e-8);
+            let without = McSettings { road_holding: false, ..with.clone() };
+            let a = PointRunner::new(&model, &with, 15.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).run(4).unwrap_or_else(|e| panic!("{e}"));
+            let b =
+                PointRunner::new(&model, &without, 15.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).run(4).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(a.comfort, b.comfort, "{contact:?} {path:?}");
+            assert!(a.holding.iter().all(|h| h.dynamic_load_coefficient.is_finite()));
+            assert!(b.holding.iter().all(|h| h.dynamic_load_coefficient.is_nan() && h.min_force_n.is_nan()));
         }
     }
 }
@@ -56,7 +93,7 @@ fn linear_path_matches_general_loop() {
 fn runs_are_reproducible() {
     let model =
         CompiledModel::new(&presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"));
-    let s = settings(true);
+    let s = settings(LinearPath::Harmonic);
     let p = PointRunner::new(&model, &s, 5.0).unwrap_or_else(|e| panic!("{e}"));
     let x = p.run(11).unwrap_or_else(|e| panic!("{e}"));
     let y = p.run(11).unwrap_or_else(|e| panic!("{e}"));

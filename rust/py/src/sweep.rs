@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use escooter::comfort::Weighting;
 use escooter::model::{CompiledModel, ScooterModel};
 use escooter::road::iso8608::Iso8608Spec;
-use escooter::sweep::monte_carlo::{McSettings, PointRunner, RunFigures};
+use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner, RunFigures};
 use escooter::sweep::{run_tasks, task_grid, BatchControl};
 
 use crate::convert::from_json;
@@ -52,7 +52,8 @@ fn channel_index(name: &str) -> PyResult<usize> {
 #[pyfunction(name = "monte_carlo")]
 #[pyo3(signature = (models_json, road_json, *, seed, speeds_m_per_s, n_realisations, length_m, dt_s,
                     weighting = "Wk", channels = None, integration_time_s = 1.0, n_threads = None,
-                    chunk = 64, allow_linear_path = true, progress = None, realisation_offset = 0, settle_s = 0.0))]
+                    chunk = 64, allow_linear_path = true, progress = None, realisation_offset = 0, settle_s = 0.0,
+                    road_holding = true))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo_py<'py>(
     py: Python<'py>,
@@ -72,6 +73,7 @@ fn monte_carlo_py<'py>(
     progress: Option<Py<PyAny>>,
     realisation_offset: u64,
     settle_s: f64,
+    road_holding: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let road: Iso8608Spec = from_json("road", road_json)?;
     let channel_names: Vec<String> = channels.unwrap_or_else(|| SENSORS.iter().map(|s| (*s).to_string()).collect());
@@ -83,7 +85,8 @@ fn monte_carlo_py<'py>(
         weighting: Weighting::parse(weighting).map_err(BindingError)?,
         integration_time_s,
         channels: channel_names.iter().map(|c| channel_index(c)).collect::<PyResult<_>>()?,
-        allow_linear_path,
+        linear_path: if allow_linear_path { LinearPath::Harmonic } else { LinearPath::Off },
+        road_holding,
         settle_s,
     };
     settings.validate().map_err(BindingError)?;
