@@ -250,6 +250,25 @@ fn run_linear(
     Ok(Some(()))
 }
 
+/// The linear-tire model under unilateral contact, stepped with clamped
+/// tire forces ([`LinearStep::advance_clamped`]): the general loop's RK4 on
+/// this model, for runs in which a wheel lifts off.
+fn run_clamped(model: &CompiledModel, lin: &LinearStep<4>, road: &RunRoad, n: usize, speed: f64, dt_s: f64, reducer: &mut Reducer) -> Result<()> {
+    let (fh, fs) = (&road.front.h_m, &road.front.slope);
+    let (rh, rs) = (&road.rear.h_m, &road.rear.slope);
+    let u = |k: usize| SVector::<f64, 4>::new(fh[k], fs[k] * speed, rh[k], rs[k] * speed);
+    let mut u0 = u(0);
+    let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
+    for step in 0..=n {
+        let (uh, u1) = if step < n { (u(2 * step + 1), u(2 * step + 2)) } else { (u0, u0) };
+        let (next, sensors, forces) = lin.advance_clamped(&y, &u0, &uh, &u1, dt_s);
+        reducer.push(&sensors, forces);
+        y = next;
+        u0 = u1;
+    }
+    Ok(())
+}
+
 /// Everything fixed for one (model, speed) pair.
 pub struct PointRunner<'a> {
     model: &'a CompiledModel,
@@ -315,7 +334,7 @@ impl<'a> PointRunner<'a> {
                 reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
                 return reducer.finish(true);
             }
-            return self.run_general_on(&self.run_road(real));
+            return self.run_lifting(lin, &self.run_road(real));
         }
         let road = self.run_road(real);
         if let Some(lin) = &self.linear {
@@ -323,8 +342,17 @@ impl<'a> PointRunner<'a> {
             if run_linear(self.model, lin, &road, self.n_steps, self.speed_m_per_s, &mut reducer)?.is_some() {
                 return reducer.finish(true);
             }
+            return self.run_lifting(lin, &road);
         }
         self.run_general_on(&road)
+    }
+
+    /// A linear-tire run in which a wheel lifts off: the clamped stepping.
+    fn run_lifting(&self, lin: &LinearStep<4>, road: &RunRoad) -> Result<RunFigures> {
+        let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
+        let mut reducer = Reducer::new(self.settings, static_load)?;
+        run_clamped(self.model, lin, road, self.n_steps, self.speed_m_per_s, self.settings.dt_s, &mut reducer)?;
+        reducer.finish(false)
     }
 
     /// The realisation tabulated on the two grids the RK4 stages visit.
