@@ -63,6 +63,12 @@ fn bench_mc(c: &mut Criterion) {
         let Ok(runner) = PointRunner::new(&model, &s, v) else { continue };
         group.throughput(Throughput::Elements(1));
         group.bench_function(format!("realisation_300m_25kmh/{contact:?}"), |b| b.iter(|| runner.run(3)));
+        if contact == Contact::Bilateral {
+            // The peers' work (benches/python_peers.py): the deck's a_w only.
+            let deck_only = McSettings { road_holding: false, ..s.clone() };
+            let Ok(runner) = PointRunner::new(&model, &deck_only, v) else { continue };
+            group.bench_function("realisation_300m_25kmh/Bilateral_deck_a_w_only", |b| b.iter(|| runner.run(3)));
+        }
     }
     group.finish();
 }

@@ -168,6 +168,72 @@ impl ComfortAccumulator {
         self.max_window_sum_sq = self.max_window_sum_sq.max(w);
     }
 
+    /// Add a whole weighted record to a fresh accumulator, faster than
+    /// sample by sample: four partial sums (so the figures may differ from
+    /// [`Self::push`]'s by round-off, ~1e-16 relative), and the running window's
+    /// outgoing samples read from the record instead of a ring; the window sum
+    /// is re-summed once per window as the ring does, so it cannot drift.
+    /// An accumulator that already holds samples takes the record sample by sample.
+    pub fn push_record(&mut self, a: &[f64]) {
+        if self.n != 0 {
+            self.push_chunk(a);
+            return;
+        }
+        let mut sq = [0.0_f64; 4];
+        let mut q4 = [0.0_f64; 4];
+        let mut peak = [0.0_f64; 4];
+        let mut lanes = a.chunks_exact(4);
+        for c in &mut lanes {
+            for l in 0..4 {
+                let s2 = c[l] * c[l];
+                sq[l] += s2;
+                q4[l] += s2 * s2;
+                let m = c[l].abs();
+                peak[l] = if m > peak[l] { m } else { peak[l] };
+            }
+        }
+        let mut sum_sq = (sq[0] + sq[1]) + (sq[2] + sq[3]);
+        let mut sum_4 = (q4[0] + q4[1]) + (q4[2] + q4[3]);
+        let mut pk = peak[0].max(peak[1]).max(peak[2].max(peak[3]));
+        for &x in lanes.remainder() {
+            let s2 = x * x;
+            sum_sq += s2;
+            sum_4 += s2 * s2;
+            pk = pk.max(x.abs());
+        }
+        // Running window: the sum of the last w squares (zeros before the start),
+        // re-summed at the same samples as the ring re-sums.
+        let w = self.running.ring.len();
+        let mut window = 0.0_f64;
+        let mut max_window = 0.0_f64;
+        let mut in_window = 0;
+        for (i, &x) in a.iter().enumerate() {
+            in_window += 1;
+            if in_window == w {
+                window = a[i + 1 - w..=i].iter().map(|v| v * v).sum();
+                in_window = 0;
+            } else {
+                let old = if i >= w { a[i - w] } else { 0.0 };
+                window += x * x - old * old;
+            }
+            max_window = if window > max_window { window } else { max_window };
+        }
+        self.n = a.len();
+        self.sum_sq = sum_sq;
+        self.sum_4 = sum_4;
+        self.peak = pk;
+        self.max_window_sum_sq = max_window;
+        // The ring as streaming leaves it, so later pushes continue the window.
+        let r = &mut self.running;
+        r.ring.fill(0.0);
+        for i in a.len().saturating_sub(w)..a.len() {
+            r.ring[i % w] = a[i] * a[i];
+        }
+        r.head = a.len() % w;
+        r.since_resum = in_window;
+        r.sum_sq = window;
+    }
+
     /// Add a chunk of weighted samples.
     pub fn push_chunk(&mut self, chunk: &[f64]) {
         for &a in chunk {
@@ -201,6 +267,31 @@ impl ComfortAccumulator {
             duration_s,
             n_samples: self.n,
         })
+    }
+}
+
+#[cfg(test)]
+mod record_tests {
+    use super::*;
+
+    /// The whole-record fast path gives the streaming figures (to round-off)
+    /// and leaves the window so that later pushes continue it.
+    #[test]
+    fn push_record_matches_streaming() {
+        let a: Vec<f64> = (0..5003).map(|i| ((i as f64) * 0.013).sin() * (1.0 + 0.3 * ((i as f64) * 0.0007).cos())).collect();
+        let tail: Vec<f64> = (0..777).map(|i| 2.0 * ((i as f64) * 0.05).cos()).collect();
+        let mut stream = ComfortAccumulator::new(100.0, 1.0).unwrap_or_else(|e| panic!("{e}"));
+        let mut record = stream.clone();
+        a.iter().chain(&tail).for_each(|&x| {
+            stream.push(x);
+        });
+        record.push_record(&a);
+        record.push_chunk(&tail);
+        let (x, y) = (stream.figures().unwrap_or_else(|e| panic!("{e}")), record.figures().unwrap_or_else(|e| panic!("{e}")));
+        for (u, v) in [(x.a_w_ms2, y.a_w_ms2), (x.vdv_ms175, y.vdv_ms175), (x.mtvv_ms2, y.mtvv_ms2), (x.peak_ms2, y.peak_ms2)] {
+            assert!((u - v).abs() <= 1e-13 * u, "{u} vs {v}");
+        }
+        assert_eq!(x.n_samples, y.n_samples);
     }
 }
 

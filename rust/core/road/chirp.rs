@@ -115,7 +115,11 @@ impl ChirpPlan {
     /// Working memory for [`Self::eval_im`] (one per thread, reusable).
     #[must_use]
     pub fn scratch(&self) -> ChirpScratch {
-        ChirpScratch { buf: vec![C64::new(0.0, 0.0); self.kernel_hat.len()], fft: vec![C64::new(0.0, 0.0); self.scratch_len] }
+        ChirpScratch {
+            buf: vec![C64::new(0.0, 0.0); self.kernel_hat.len()],
+            fft: vec![C64::new(0.0, 0.0); self.scratch_len],
+            pre: vec![C64::new(0.0, 0.0); self.n_lines],
+        }
     }
 
     /// `out[k] = Im Σ_j coef[j] e^{iω_j k}` for `k < min(count, out.len())`.
@@ -127,7 +131,11 @@ impl ChirpPlan {
             out[..count].iter_mut().for_each(|v| *v = 0.0);
             return;
         }
-        let ChirpScratch { buf, fft } = scratch;
+        let ChirpScratch { buf, fft, pre } = scratch;
+        pre.resize(n, C64::new(0.0, 0.0));
+        for ((p, c), cj) in pre.iter_mut().zip(coef).zip(&self.chirp_j) {
+            *p = c * cj;
+        }
         let mut k0 = 0;
         while k0 < count {
             // a_j = c_j e^{iω_j k0} e^{iθj²/2}; e^{iθ j k0} by recurrence in j,
@@ -135,8 +143,8 @@ impl ChirpPlan {
             let lead = cis(self.omega0 * k0 as f64);
             let step = cis(self.theta * k0 as f64);
             let mut rot = lead;
-            for ((b, c), cj) in buf[..n].iter_mut().zip(coef).zip(&self.chirp_j) {
-                *b = c * rot * cj;
+            for (b, p) in buf[..n].iter_mut().zip(pre.iter()) {
+                *b = p * rot;
                 rot *= step;
             }
             buf[n..].fill(C64::new(0.0, 0.0));
@@ -160,6 +168,8 @@ impl ChirpPlan {
 pub struct ChirpScratch {
     buf: Vec<C64>,
     fft: Vec<C64>,
+    /// c_j e^{iθj²/2}.
+    pre: Vec<C64>,
 }
 
 #[cfg(test)]

@@ -179,9 +179,7 @@ impl Reducer {
         let skip = self.skip.saturating_sub(self.seen).min(count);
         self.seen += count;
         for (m, w) in self.meters.iter_mut().zip(weighted_ms2) {
-            w[skip..].iter().for_each(|&a| {
-                m.push_quiet(a);
-            });
+            m.push_record(&w[skip..]);
         }
         for (h, (f, &s)) in self.holding.iter_mut().zip(forces_n.into_iter().flatten().zip(self.static_load_n.iter())) {
             f[skip..].iter().for_each(|&v| h.push(v, s));
@@ -253,7 +251,15 @@ fn run_linear(
 /// The linear-tire model under unilateral contact, stepped with clamped
 /// tire forces ([`LinearStep::advance_clamped`]): the general loop's RK4 on
 /// this model, for runs in which a wheel lifts off.
-fn run_clamped(model: &CompiledModel, lin: &LinearStep<4>, road: &RunRoad, n: usize, speed: f64, dt_s: f64, reducer: &mut Reducer) -> Result<()> {
+fn run_clamped(
+    model: &CompiledModel,
+    lin: &LinearStep<4>,
+    road: &RunRoad,
+    n: usize,
+    speed: f64,
+    dt_s: f64,
+    reducer: &mut Reducer,
+) -> Result<()> {
     let (fh, fs) = (&road.front.h_m, &road.front.slope);
     let (rh, rs) = (&road.rear.h_m, &road.rear.slope);
     let u = |k: usize| SVector::<f64, 4>::new(fh[k], fs[k] * speed, rh[k], rs[k] * speed);
