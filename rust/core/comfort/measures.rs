@@ -226,8 +226,9 @@ impl ComfortAccumulator {
         // The ring as streaming leaves it, so later pushes continue the window.
         let r = &mut self.running;
         r.ring.fill(0.0);
-        for i in a.len().saturating_sub(w)..a.len() {
-            r.ring[i % w] = a[i] * a[i];
+        let start = a.len().saturating_sub(w);
+        for (i, x) in a.iter().enumerate().skip(start) {
+            r.ring[i % w] = x * x;
         }
         r.head = a.len() % w;
         r.since_resum = in_window;
