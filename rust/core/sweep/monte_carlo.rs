@@ -12,19 +12,16 @@
 //! ([`crate::model::linear_rk4`]); under unilateral contact a run that would
 //! lift a wheel is redone by the general loop, so the semantics never change.
 
-use nalgebra::SVector;
+mod linear;
 
 use crate::comfort::{ComfortAccumulator, ComfortFigures, Weighting, WeightingFilter};
 use crate::error::{require_positive, Error, Result};
-use crate::model::equilibrium::static_state;
-use crate::model::linear_rk4::LinearStep;
 use crate::model::CompiledModel;
 use crate::road::fast_eval::{GridSpec, SampledGrid};
 use crate::road::iso8608::{Iso8608Spec, Realisation};
 use crate::road::Road;
 use crate::road_holding::{HoldingAccumulator, WheelHolding};
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
-use crate::sweep::harmonic::HarmonicPlan;
 
 /// How a linear model's run is computed. Every choice gives the same RK4
 /// result up to round-off; under unilateral contact a run that would lift a
@@ -215,74 +212,14 @@ impl StepSink for Reducer {
     }
 }
 
-/// The linear-map loop; `None` if a wheel would lift off (unilateral contact).
-fn run_linear(
-    model: &CompiledModel,
-    lin: &LinearStep<4>,
-    road: &RunRoad,
-    n: usize,
-    speed: f64,
-    reducer: &mut Reducer,
-) -> Result<Option<()>> {
-    let (fh, fs) = (&road.front.h_m, &road.front.slope);
-    let (rh, rs) = (&road.rear.h_m, &road.rear.slope);
-    let u = |k: usize| SVector::<f64, 4>::new(fh[k], fs[k] * speed, rh[k], rs[k] * speed);
-    let mut u0 = u(0);
-    // Start at rest in static equilibrium on the road under the contacts, as
-    // the general loop does (same Newton solve; exact for a linear model).
-    let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
-    for step in 0..=n {
-        let forces = lin.tire_forces_n(&y, &u0);
-        if lin.unilateral && (forces[0] <= 0.0 || forces[1] <= 0.0) {
-            return Ok(None);
-        }
-        reducer.push(&lin.sensors(&y, &u0), forces);
-        if step == n {
-            break;
-        }
-        let uh = u(2 * step + 1);
-        let u1 = u(2 * step + 2);
-        y = lin.advance(&y, &u0, &uh, &u1);
-        u0 = u1;
-    }
-    Ok(Some(()))
-}
-
-/// The linear-tire model under unilateral contact, stepped with clamped
-/// tire forces ([`LinearStep::advance_clamped`]): the general loop's RK4 on
-/// this model, for runs in which a wheel lifts off.
-fn run_clamped(
-    model: &CompiledModel,
-    lin: &LinearStep<4>,
-    road: &RunRoad,
-    n: usize,
-    speed: f64,
-    dt_s: f64,
-    reducer: &mut Reducer,
-) -> Result<()> {
-    let (fh, fs) = (&road.front.h_m, &road.front.slope);
-    let (rh, rs) = (&road.rear.h_m, &road.rear.slope);
-    let u = |k: usize| SVector::<f64, 4>::new(fh[k], fs[k] * speed, rh[k], rs[k] * speed);
-    let mut u0 = u(0);
-    let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
-    for step in 0..=n {
-        let (uh, u1) = if step < n { (u(2 * step + 1), u(2 * step + 2)) } else { (u0, u0) };
-        let (next, sensors, forces) = lin.advance_clamped(&y, &u0, &uh, &u1, dt_s);
-        reducer.push(&sensors, forces);
-        y = next;
-        u0 = u1;
-    }
-    Ok(())
-}
-
 /// Everything fixed for one (model, speed) pair.
 pub struct PointRunner<'a> {
     model: &'a CompiledModel,
     settings: &'a McSettings,
     speed_m_per_s: f64,
     n_steps: usize,
-    linear: Option<LinearStep<4>>,
-    harmonic: Option<HarmonicPlan<4>>,
+    /// The exact paths of a linear-tire model (any state size), if allowed.
+    linear: Option<Box<dyn linear::LinearRunner>>,
 }
 
 impl<'a> PointRunner<'a> {
@@ -304,61 +241,17 @@ impl<'a> PointRunner<'a> {
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
-        let linear = if settings.linear_path == LinearPath::Off { None } else { LinearStep::<4>::new(model, settings.dt_s) };
-        let harmonic = match (&linear, settings.linear_path) {
-            (Some(lin), LinearPath::Harmonic) => {
-                let weighting = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
-                let wb = model.spec.wheelbase_m();
-                HarmonicPlan::new(
-                    lin,
-                    &weighting.design().sections,
-                    &settings.channels,
-                    &settings.road.omegas_rad_per_m(),
-                    speed_m_per_s,
-                    settings.dt_s,
-                    wb,
-                    wb,
-                    n + 1,
-                    settings.road_holding || lin.unilateral,
-                )
-            }
-            _ => None,
-        };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, harmonic })
+        let linear = if settings.linear_path == LinearPath::Off { None } else { linear::build(model, settings, speed_m_per_s, n)? };
+        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear })
     }
 
     /// Run realisation `realisation` and reduce it.
     pub fn run(&self, realisation: u64) -> Result<RunFigures> {
         let real = self.settings.road.realise(self.settings.seed, realisation)?;
-        let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
-        if let (Some(plan), Some(lin)) = (&self.harmonic, &self.linear) {
-            let wb = self.model.spec.wheelbase_m();
-            // Rest on the road under the contacts (front at wb, rear at 0), as the loops start.
-            let rest = static_state(self.model, [real.direct(wb).0, real.direct(0.0).0])?;
-            if let Some(seq) = plan.run(&real, &lin.state_at_rest(&rest), lin.unilateral, &mut plan.scratch()) {
-                let mut reducer = Reducer::new(self.settings, static_load)?;
-                reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
-                return reducer.finish(true);
-            }
-            return self.run_lifting(lin, &self.run_road(real));
+        match &self.linear {
+            Some(paths) => paths.run(self, real),
+            None => self.run_general_on(&self.run_road(real)),
         }
-        let road = self.run_road(real);
-        if let Some(lin) = &self.linear {
-            let mut reducer = Reducer::new(self.settings, static_load)?;
-            if run_linear(self.model, lin, &road, self.n_steps, self.speed_m_per_s, &mut reducer)?.is_some() {
-                return reducer.finish(true);
-            }
-            return self.run_lifting(lin, &road);
-        }
-        self.run_general_on(&road)
-    }
-
-    /// A linear-tire run in which a wheel lifts off: the clamped stepping.
-    fn run_lifting(&self, lin: &LinearStep<4>, road: &RunRoad) -> Result<RunFigures> {
-        let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
-        let mut reducer = Reducer::new(self.settings, static_load)?;
-        run_clamped(self.model, lin, road, self.n_steps, self.speed_m_per_s, self.settings.dt_s, &mut reducer)?;
-        reducer.finish(false)
     }
 
     /// The realisation tabulated on the two grids the RK4 stages visit.

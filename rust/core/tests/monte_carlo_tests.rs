@@ -1,5 +1,5 @@
 use escooter::comfort::Weighting;
-use escooter::model::{presets, CompiledModel, Contact};
+use escooter::model::{presets, CompiledModel, Contact, ScooterModel, TireLaw};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
 
@@ -33,15 +33,29 @@ fn close(a: f64, b: f64, what: &str) {
 /// and without a settling time left out; under unilateral contact a run whose
 /// wheel lifts off falls back to the general loop (on the rough road, where
 /// seed 001's lightly damped scooter loses contact) and still agrees.
+/// seed 000's biodynamic rider (10 states) on linear tires.
+fn seed000_linear(contact: Contact) -> ScooterModel {
+    let mut m = presets::seed000(75.0, 2.5, contact).unwrap_or_else(|e| panic!("{e}"));
+    for t in [&mut m.tire_front, &mut m.tire_rear] {
+        t.law = TireLaw::Linear { k_n_per_m: 1.2e5 };
+    }
+    m
+}
+
 #[test]
 fn linear_paths_match_general_loop() {
-    for (contact, phi0, settle_s, expect_linear) in [
-        (Contact::Bilateral, 2e-6, 0.0, true),
-        (Contact::Bilateral, 2e-6, 2.5, true),
-        (Contact::Unilateral, 5e-8, 0.0, true),
-        (Contact::Unilateral, 2e-6, 0.0, false),
+    for (preset, contact, phi0, settle_s, expect_linear) in [
+        ("cano2024", Contact::Bilateral, 2e-6, 0.0, true),
+        ("cano2024", Contact::Bilateral, 2e-6, 2.5, true),
+        ("cano2024", Contact::Unilateral, 5e-8, 0.0, true),
+        ("cano2024", Contact::Unilateral, 2e-6, 0.0, false),
+        ("seed000", Contact::Bilateral, 2e-6, 0.0, true),
+        ("seed000", Contact::Unilateral, 5e-8, 0.0, true),
+        ("seed000", Contact::Unilateral, 1e-4, 0.0, false),
     ] {
-        let model = CompiledModel::new(&presets::cano2024(contact).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"));
+        let spec =
+            if preset == "cano2024" { presets::cano2024(contact).unwrap_or_else(|e| panic!("{e}")) } else { seed000_linear(contact) };
+        let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
         let with = |path| McSettings { settle_s, ..settings_on(path, phi0) };
         let slow = with(LinearPath::Off);
         let b = PointRunner::new(&model, &slow, 20.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
@@ -51,7 +65,7 @@ fn linear_paths_match_general_loop() {
             for r in 0..3 {
                 let fa = a.run(r).unwrap_or_else(|e| panic!("{e}"));
                 let fb = b.run(r).unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(fa.linear_path, expect_linear, "{contact:?} {phi0} {path:?}: {:?}", fb.holding);
+                assert_eq!(fa.linear_path, expect_linear, "{preset} {contact:?} {phi0} {path:?}: {:?}", fb.holding);
                 assert!(!fb.linear_path);
                 for (x, y) in fa.comfort.iter().zip(&fb.comfort) {
                     close(x.a_w_ms2, y.a_w_ms2, "a_w");
