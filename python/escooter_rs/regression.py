@@ -23,7 +23,19 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["ResponseSurface", "fit_response_surface", "surface_terms", "adjusted_r2", "eq13_seed001", "TABLE9_REFERENCE"]
+__all__ = [
+    "ResponseSurface",
+    "fit_response_surface",
+    "surface_terms",
+    "adjusted_r2",
+    "eq13_seed001",
+    "eq13_terms",
+    "fit_eq13_form",
+    "Eq13Fit",
+    "r2_of_prediction",
+    "EQ13_COEFFICIENTS",
+    "TABLE9_REFERENCE",
+]
 
 #: Seed 001 Table 9: the reference scooter at 25 km/h (a_v = 3.26 m/s² from one simulation).
 #: Iyy, CoG z and CoG x are the frame + driver solid's (Table 5); the mass is the frame's.
@@ -52,6 +64,69 @@ def eq13_seed001(speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any
         - 0.303662 * np.exp(I**0.5 / m**2)
     )
     return float(out) if out.ndim == 0 else out
+
+
+#: Eq. 13's printed coefficients, in the order of :func:`eq13_terms` (intercept first).
+EQ13_COEFFICIENTS = (13.4577, -373.537, 215.027, -5078550000.0, 3377.8, -0.494219, -0.000147025, -0.303662)
+EQ13_TERM_NAMES = ("1", "1/V", "1/m_s^6", "Iyy^0.1/V^9", "CoG_z^0.01/V^2", "CoG_z+CoG_x", "(V+m_s^5)^0.5", "exp(Iyy^0.5/m_s^2)")
+
+
+def eq13_terms(speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any, cog_x_m: Any) -> np.ndarray:
+    """The regressors of eq. 13 as columns (intercept first): eq. 13 is linear in its coefficients,
+    ``eq13_terms(...) @ EQ13_COEFFICIENTS == eq13_seed001(...)``."""
+    V = np.atleast_1d(np.asarray(speed_kmh, dtype=float))
+    m = np.atleast_1d(np.asarray(frame_mass_kg, dtype=float))
+    I = np.atleast_1d(np.asarray(iyy_kgm2, dtype=float))
+    z = np.atleast_1d(np.asarray(cog_z_m, dtype=float))
+    x = np.atleast_1d(np.asarray(cog_x_m, dtype=float))
+    V, m, I, z, x = np.broadcast_arrays(V, m, I, z, x)
+    return np.column_stack([np.ones_like(V), 1 / V, 1 / m**6, I**0.1 / V**9, z**0.01 / V**2, z + x, (V + m**5) ** 0.5, np.exp(I**0.5 / m**2)])
+
+
+@dataclass(frozen=True)
+class Eq13Fit:
+    """Eq. 13's functional form refitted by least squares: coefficients (order of
+    :data:`EQ13_TERM_NAMES`), R², adjusted R² (p = 7 regressors), n, and the rank of the
+    design matrix (terms nearly collinear on few speeds make single coefficients ill-determined)."""
+
+    coefficients: np.ndarray
+    r2: float
+    adjusted_r2: float
+    n: int
+    rank: int
+    condition: float
+
+
+def fit_eq13_form(y: Any, speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any, cog_x_m: Any) -> Eq13Fit:
+    """Refit eq. 13's eight terms to responses ``y`` (non-finite rows left out)."""
+    yv = np.asarray(y, dtype=float).ravel()
+    X = eq13_terms(speed_kmh, frame_mass_kg, iyy_kgm2, cog_z_m, cog_x_m)
+    if X.shape[0] != yv.size:
+        raise ParameterError(f"y has {yv.size} rows but the variables have {X.shape[0]}", "y", str(yv.size), f"{X.shape[0]} rows")
+    ok = np.isfinite(yv) & np.all(np.isfinite(X), axis=1)
+    X, yv = X[ok], yv[ok]
+    n, k = X.shape
+    if n <= k:
+        raise ParameterError(f"{n} usable rows cannot fit eq. 13's {k} terms", "y", str(n), f"> {k} rows")
+    scale = np.sqrt(np.mean(X**2, axis=0))
+    scale[scale == 0] = 1.0
+    Xs = X / scale
+    beta_s, _, rank, sv = np.linalg.lstsq(Xs, yv, rcond=None)
+    beta = beta_s / scale
+    resid = yv - X @ beta
+    ss_tot = float(np.sum((yv - yv.mean()) ** 2))
+    r2 = 1.0 - float(resid @ resid) / ss_tot if ss_tot > 0 else math.nan
+    return Eq13Fit(beta, r2, adjusted_r2(r2, n, k - 1), n, int(rank), float(sv[0] / sv[-1]) if sv[-1] > 0 else math.inf)
+
+
+def r2_of_prediction(y: Any, y_pred: Any) -> float:
+    """1 − Σ(y − ŷ)² / Σ(y − ȳ)² of a fixed prediction (no refit; negative when worse than the mean)."""
+    yv = np.asarray(y, dtype=float).ravel()
+    pv = np.asarray(y_pred, dtype=float).ravel()
+    ok = np.isfinite(yv) & np.isfinite(pv)
+    yv, pv = yv[ok], pv[ok]
+    ss_tot = float(np.sum((yv - yv.mean()) ** 2))
+    return 1.0 - float(np.sum((yv - pv) ** 2)) / ss_tot if ss_tot > 0 else math.nan
 
 
 def adjusted_r2(r2: float, n: int, p: int) -> float:
