@@ -11,6 +11,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--realisations", type=int, default=300)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--n-sines", type=int, default=2048)
+    p.add_argument("--table8-realisations", type=int, default=4, help="realisations per Table 8 point and speed (default 4)")
+    p.add_argument("--table8-dir", help="where the Table 8 sweep is kept and resumed from (default out/reproduce/)")
+    p.add_argument("--only", help="recompute only these comma-separated sections (tables, tendencies, table8, obstacles, road_holding, speed_limits)")
     p.add_argument("--out", help="output folder (default: the checkout's docs/)")
     p.set_defaults(func=run)
 
@@ -19,6 +22,8 @@ def run(args: argparse.Namespace) -> int:
     from .reproduce import main
 
     argv = ["--realisations", str(args.realisations), "--seed", str(args.seed), "--n-sines", str(args.n_sines)]
-    if args.out:
-        argv += ["--out", args.out]
+    argv += ["--table8-realisations", str(args.table8_realisations)]
+    for flag, value in (("--table8-dir", args.table8_dir), ("--only", args.only), ("--out", args.out)):
+        if value:
+            argv += [flag, value]
     return main(argv)

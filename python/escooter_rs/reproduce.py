@@ -13,15 +13,16 @@ import argparse
 import dataclasses
 import json
 import math
+import time
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
+from . import reproduce_seed000, reproduce_table8
+from .errors import ParameterError
 from .model import RigidPart, ScooterModel, preset
 from .random_road import Iso8608Road
-from .road import obstacle
-from .simulate import simulate
 from .sweep import monte_carlo, summarise
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,15 +42,31 @@ SECTION43 = {"mass+100, cogx-50, iyy+50": 7.32, "mass-50, cogx+50, cogz+50, iyy+
 REFERENCE_A_W_25 = 3.26
 
 
-def frame_variant(changes: dict[str, float]) -> RigidPart:
-    """Seed 001's frame (Table 4) with relative changes of mass, origin Iyy, CoG z and CoG x.
-    Iyy is varied about the deck-centre origin, as Tables 4, 5 and 8 list it."""
+def frame_values(changes: dict[str, float]) -> tuple[float, float, float, float]:
+    """(mass kg, CoG x m, CoG z m, origin Iyy kg·m²) of seed 001's frame (Table 4) with relative
+    changes of mass, origin Iyy, CoG z and CoG x."""
     m, x, z, i_o = 6.961, 0.077, 0.172, 1.354
     m *= 1 + changes.get("mass", 0.0)
     i_o *= 1 + changes.get("iyy", 0.0)
     z *= 1 + changes.get("cogz", 0.0)
     x *= 1 + changes.get("cogx", 0.0)
-    return RigidPart.from_origin_inertia(m, x, z, i_o)
+    return m, x, z, i_o
+
+
+def frame_variant(changes: dict[str, float]) -> RigidPart:
+    """Seed 001's frame (Table 4) with relative changes of mass, origin Iyy, CoG z and CoG x.
+    Iyy is varied about the deck-centre origin, as Tables 4, 5 and 8 list it."""
+    return RigidPart.from_origin_inertia(*frame_values(changes))
+
+
+def eq13_improvements_pct(speed_kmh: float = 25.0) -> dict[str, float]:
+    """What seed 001's own eq. 13 predicts for the Table 10/11 and §4.3 cases: (a_ref − a_case)/a_ref, %."""
+    def a(changes: dict[str, float]) -> float:
+        m, x, z, i_o = frame_values(changes)
+        return float(reproduce_table8.eq13_of_frame(speed_kmh, m, z, x, i_o))
+
+    ref = a({})
+    return {name: 100 * (ref - a(c)) / ref for name, c in _cases().items() if name != "reference"}
 
 
 SIGN = {"mass": -0.5, "iyy": 0.5, "cogz": -0.5, "cogx": 0.5}
@@ -130,21 +147,6 @@ def seed001_tendencies(n_realisations: int, seed: int, n_sines: int) -> dict[str
     return out
 
 
-def seed000_obstacles() -> dict[str, Any]:
-    """Passes over A, B, C: impact times and peak accelerations, rigid vs biodynamic rider."""
-    out: dict[str, Any] = {}
-    for name, kmh, bar in (("A", 19.0, 2.5), ("A", 17.0, 2.0), ("B", 19.0, 2.5), ("C", 19.0, 2.5)):
-        for rider in ("biodynamic", "rigid"):
-            model = preset("seed000", pressure_bar=bar, rider=None if rider == "biodynamic" else "rigid")
-            run = simulate(model, obstacle(name), speed_kmh=kmh, duration_s=1.6, dt_s=1e-4, output_dt_s=2e-4)
-            t = run.t_s
-            t_front = float(t[np.argmax(run["front_road_h_m"] > 0)])
-            t_rear = float(t[np.argmax(run["rear_road_h_m"] > 0)])
-            peaks = {c: float(np.abs(run[c]).max()) for c in ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")}
-            out[f"{name} {kmh:g} km/h {bar:g} bar {rider}"] = {"t_front_s": t_front, "t_rear_s": t_rear, "peak_ms2": peaks, "front_contact_loss": run.road_holding["front"].contact_loss_share}
-    return out
-
-
 def seed000_speed_limits(classes: Sequence[str], speeds_kmh: Sequence[float], n_realisations: int, seed: int) -> dict[str, Any]:
     """Road holding at increasing speed per ISO class; the first speed at which a wheel loses contact."""
     model = preset("seed000", pressure_bar=2.0)
@@ -164,6 +166,69 @@ def _fmt(ci: Sequence[float], digits: int = 2) -> str:
     return f"{ci[0]:.{digits}f} [{ci[1]:.{digits}f}, {ci[2]:.{digits}f}]"
 
 
+def _summary_lines(data: dict[str, Any]) -> list[str]:
+    """The headline numbers, paper vs ours, in one table (details in the sections below)."""
+    t = data["seed001"]
+    ref = t["cases"]["reference"]["a_w_ms2"]
+    iso = t["reference_iso"]
+    lines = [
+        "## Summary: paper, ours, ratio",
+        "",
+        "| quantity | paper | ours (mean [95 % CI]) | ours / paper | why they differ |",
+        "|---|---|---|---|---|",
+        f"| Table 9: a_w at 25 km/h, printed road convention (m/s²) | 3.26 | {_fmt(ref, 3)} | {ref[0] / REFERENCE_A_W_25:.3f} | one realisation in the paper; single realisations span [{t['reference_single_realisation_range'][0]:.2f}, {t['reference_single_realisation_range'][1]:.2f}] |",
+        f"| Table 9: a_w at 25 km/h, ISO-consistent road (m/s²) | 3.26 | {_fmt(iso, 3)} | {iso[0] / REFERENCE_A_W_25:.3f} | 2π more road variance than the paper printed and used |",
+    ]
+    t8 = data.get("seed001_table8")
+    if t8:
+        r25 = next(r for r in t8["reference"] if r["speed_kmh"] == 25)
+        lines.append(f"| eq. 13 at the Table 9 point vs Table 9 (m/s²) | 3.26 | eq. 13: {r25['eq13']:.3f} | {r25['eq13'] / REFERENCE_A_W_25:.3f} | the paper's own fit vs its own simulation |")
+        for r in t8["reference"]:
+            m, lo, hi = r["mc"]
+            lines.append(f"| a_w trend, reference point at {r['speed_kmh']:g} km/h, vs eq. 13 (m/s²) | {r['eq13']:.3f} (eq. 13) | {m:.3f} [{lo:.3f}, {hi:.3f}] ({t8['n_realisations']} real.) | {m / r['eq13']:.3f} | eq. 13's speed terms interpolate the paper's 4 speed means; see the Table 8 section |")
+        f = t8["fits"]
+        lines.append(f"| Table 8 / eq. 13: adjusted R² of eq. 13's form | 0.984 | {f['mc']['eq13_form']['adjusted_r2']:.4f} (refitted to our 3408 runs) | {f['mc']['eq13_form']['adjusted_r2'] / 0.984:.3f} | same form fits both; coefficients differ |")
+        lines.append(f"| Table 8: eq. 13 as printed, R² on our design | — | {t8['eq13_vs']['mc']['r2_of_eq13']:.3f} | — | low-speed level and the mass effect differ |")
+    mass = t["cases"]["mass"]["improvement_pct"]
+    e13 = data.get("eq13_improvements_pct", {})
+    lines.append(f"| Table 10: −50 % frame mass, improvement at 25 km/h (%) | 9.37 | {_fmt(mass)} | {mass[0] / 9.37:.3f} | the paper's eq. 13 itself predicts {e13.get('mass', float('nan')):.2f} %; single realisations span [{t['cases']['mass']['single_realisation_range_pct'][0]:.1f}, {t['cases']['mass']['single_realisation_range_pct'][1]:.1f}] % |")
+    ob = data.get("seed000_obstacles", {})
+    a19 = ob.get("A 19 km/h 2.5 bar biodynamic point")
+    a17 = ob.get("A 17 km/h 2 bar biodynamic point")
+    if a19 and a17:
+        lines.append(f"| seed 000: front / rear impact at 19 km/h (s) | 0.81 / 0.96 | {a19['t_front_s']:.3f} / {a19['t_rear_s']:.3f} (deterministic) | {a19['t_front_s'] / 0.81:.3f} / {a19['t_rear_s'] / 0.96:.3f} | obstacle placed for 0.81 s; the rear follows from the wheelbase |")
+        lines.append(f"| seed 000: front / rear impact at 17 km/h (s) | 0.90 / 1.07 | {a17['t_front_s']:.3f} / {a17['t_rear_s']:.3f} (same position) | {a17['t_front_s'] / 0.90:.3f} / {a17['t_rear_s'] / 1.07:.3f} | none: one position gives both pairs |")
+        lines.append("| seed 000: peak hub / deck / handlebar accelerations | figures only | see the seed 000 section | — | the text has no values |")
+    lines.append("")
+    return lines
+
+
+def _budget_lines(data: dict[str, Any]) -> list[str]:
+    tim = data.get("timings_s", {})
+    t8 = data.get("seed001_table8")
+    lines = [
+        "## Compute budget",
+        "",
+        f"Measured before choosing the sizes (`escooter montecarlo --preset cano2024 --road iso8608:phi0=2e-6,w=2,n=2048,convention=paper",
+        "--length-m 300 --speed-kmh 10 --speed-kmh 15 --speed-kmh 20 --speed-kmh 25 --realisations 100`, the shared 2-core VM):",
+        f"{reproduce_table8.MEASURED_RUNS_PER_S:g} runs/s over the four speeds (25 runs/s with the ISO convention, which lifts the wheels",
+        "more often and leaves the linear-map path). Table 8 at R realisations is 3408 R runs (23 failed points",
+        "need none): about 72 s per realisation at that rate, so the default R = 4 keeps the whole command",
+        "near 12 minutes; `--table8-realisations R` runs more (an hour is about R = 40), and the sweep resumes",
+        "from `--table8-dir` (default `out/reproduce/`) after an interruption, reusing every finished chunk.",
+        "",
+        "| section | seconds (this run) |",
+        "|---|---|",
+    ]
+    for k, v in tim.items():
+        lines.append(f"| {k} | {v:.0f} |")
+    if t8:
+        rate = f"{t8['runs_per_s']:.1f} runs/s" if t8.get("runs_per_s") else "all chunks reused"
+        lines += ["", f"Table 8 sweep: {t8['chunks_computed']} chunks computed, {t8['chunks_reused']} reused ({rate})."]
+    lines.append("")
+    return lines
+
+
 def write_markdown(data: dict[str, Any], path: Path) -> None:
     t = data["seed001"]
     lines = [
@@ -171,8 +236,13 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "",
         "Generated by `python -m escooter_rs.reproduce` (do not edit by hand). Monte-Carlo figures are means",
         f"over {t['n_realisations']} realisations (seed {t['seed']}, N = {t['n_sines']} sines, 300 m) with 95 % confidence",
-        "intervals; the papers show single simulations.",
+        "intervals unless a section says otherwise; the papers show single simulations. Nothing is tuned to",
+        "match: every parameter is the papers' (or a documented choice in docs/model.md), and where our",
+        "numbers differ the sections say why.",
         "",
+    ]
+    lines += _summary_lines(data)
+    lines += [
         "## Seed 001 Table 9: reference scooter at 25 km/h",
         "",
         "| quantity | paper | ours (mean [95 % CI]) | ratio |",
@@ -197,17 +267,22 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "Column A is our model (Iyy about the deck-centre origin, Steiner); column B is the reading in which",
         "the paper's total Iyy (Table 5 / Table 8 'Total', 50.964 kg·m² for the reference) is the pitch inertia",
         "about the CoG, as a Simscape body would take it if the origin values were entered unconverted.",
+        "`eq. 13 %` is what the paper's own regression (eq. 13, its 3500 runs) predicts for the case.",
         "",
-        "| case | paper % | A: ours % (mean [95 % CI]) | A: single-realisation range % | B: ours % (mean [95 % CI]) |",
-        "|---|---|---|---|---|",
+        "| case | paper % | eq. 13 % | A: ours % (mean [95 % CI]) | A / paper | A: single-realisation range % | B: ours % (mean [95 % CI]) |",
+        "|---|---|---|---|---|---|---|",
     ]
     tb = data["seed001_total_as_cog"]
+    e13 = data.get("eq13_improvements_pct", {})
     paper = {" + ".join(k): v for k, v in {**TABLE10, **TABLE11}.items()} | SECTION43
     for name, v in t["cases"].items():
         if name == "reference":
             continue
         r0, r1 = v["single_realisation_range_pct"]
-        lines.append(f"| {name} | {paper.get(name, float('nan')):.2f} | {_fmt(v['improvement_pct'])} | [{r0:.1f}, {r1:.1f}] | {_fmt(tb['cases'][name]['improvement_pct'])} |")
+        pv = paper.get(name, float("nan"))
+        lines.append(
+            f"| {name} | {pv:.2f} | {e13.get(name, float('nan')):.2f} | {_fmt(v['improvement_pct'])} | {v['improvement_pct'][0] / pv:.2f} | [{r0:.1f}, {r1:.1f}] | {_fmt(tb['cases'][name]['improvement_pct'])} |"
+        )
     refb = tb["cases"]["reference"]["a_w_ms2"]
     mass = t["cases"]["mass"]
     m0, m1 = mass["single_realisation_range_pct"]
@@ -217,11 +292,14 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "",
         "**What this says.** The paper's improvements come from one simulation per case. Halving the frame mass",
         f"moves a_w by {_fmt(mass['improvement_pct'])} % on average over the realisations, while a single",
-        f"realisation's improvement lands anywhere in [{m0:.1f}, {m1:.1f}] %: the paper's 9.37 % is inside",
-        "that single-realisation range, so it is consistent with road noise, and neither reading of the inertia",
-        "reproduces it as a mean effect. With 4 % of the total mass, the frame mass hardly moves the body's",
+        f"realisation's improvement lands anywhere in [{m0:.1f}, {m1:.1f}] %: the paper's 9.37 % is "
+        + ("inside that single-realisation range, so it is consistent with road noise," if m0 <= 9.37 <= m1 else "outside even that single-realisation range,"),
+        "and neither reading of the inertia reproduces it as a mean effect. With 4 % of the total mass, the frame mass hardly moves the body's",
         "bounce and pitch frequencies (7.3 and 8.8 Hz), which is what the deck a_w follows. The sign of the",
         "small Iyy and CoG x effects agrees with the paper (comfort improves slightly).",
+        f"The paper is inconsistent with itself here: its eq. 13, fitted to all 3500 of its runs, predicts",
+        f"{e13.get('mass', float('nan')):.2f} % for −50 % mass and at most {max(e13.values()) if e13 else float('nan'):.2f} % for any case of Tables 10–11,",
+        "against the 7–9.5 % its single simulations gave.",
     ]
     td = data["seed001_tendencies"]
     lines += [
@@ -243,7 +321,8 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "",
         "Point 1 (a maximum of a_w near 8.4 kg, minimum at 3.48 kg), point 2 (higher Iyy, lower a_w) and point 3",
         "(higher CoG x, slightly lower a_w at 25 km/h) can be read off the rows above: a tendency holds where",
-        "its confidence interval excludes zero with the paper's sign.",
+        "its confidence interval excludes zero with the paper's sign. The Table 8 section below gives the same",
+        "factors averaged over the other three (main effects), ours and eq. 13's.",
     ]
     lines += [
         "",
@@ -251,35 +330,24 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "about the deck-centre origin as Tables 4, 5 and 8 list it, CoG x from Table 4's 0.077 m (eq. 3); Table 11's",
         "garbled third row (printed like the first) is read as mass + Iyy + CoG z.",
         "",
-        "## Seed 000: obstacle passes (biodynamic rider vs rigid rider)",
-        "",
-        "| pass | rider | front impact s | rear impact s | peak front hub | rear hub | deck | handlebar (m/s²) |",
-        "|---|---|---|---|---|---|---|---|",
     ]
-    for name, v in data["seed000_obstacles"].items():
-        p = v["peak_ms2"]
-        label, rider = name.rsplit(" ", 1)
-        lines.append(f"| {label} | {rider} | {v['t_front_s']:.3f} | {v['t_rear_s']:.3f} | {p['front_hub_az']:.0f} | {p['rear_hub_az']:.0f} | {p['deck_az']:.0f} | {p['handlebar_az']:.0f} |")
+    if "seed001_table8" in data:
+        lines += reproduce_table8.markdown(data["seed001_table8"])
+    if "seed000_obstacles" in data and "seed000_road_holding" in data:
+        lines += reproduce_seed000.markdown(data["seed000_obstacles"], data["seed000_road_holding"])
     lines += [
-        "",
-        "Seed 000: the front wheel meets the obstacle at about 0.81 s and the rear at about 0.96 s at 19 km/h",
-        "(0.90 / 1.07 s at 17 km/h in its Figure 12, with a different start position). The obstacle is placed",
-        "so the front impact is at 0.81 s at 19 km/h; the rear follows one wheelbase (0.79 m) later.",
-        "Peaks are those of point contact over sharp edges (no enveloping), so they are far above the",
-        "paper's measured ones; the enveloped inputs of docs/roads.md are what a comparison with",
-        "measurements needs.",
-        "",
         "## Seed 000: the speed limitation on bad roads",
         "",
         "seed000 preset (biodynamic 71 kg rider, 2.0 bar), 100 m, ΩN = 20π rad/m; a run counts as losing",
         "contact when either wheel has F = 0 at any step.",
         "",
-        "| ISO class | first speed with contact loss in ≥ 50 % of runs (km/h) |",
-        "|---|---|",
+        "| ISO class | paper | first speed with contact loss in ≥ 50 % of runs (km/h) |",
+        "|---|---|---|",
     ]
     for c, v in data["seed000_speed_limits"].items():
-        lines.append(f"| {c} | {v['first_speed_half_of_runs_lose_contact_kmh']} |")
+        lines.append(f"| {c} | not reported | {v['first_speed_half_of_runs_lose_contact_kmh']} |")
     lines += ["", "![speed limits](img/reproduction_speed_limits.png)", ""]
+    lines += _budget_lines(data)
     path.write_text("\n".join(lines))
 
 
@@ -301,24 +369,73 @@ def plot_speed_limits(data: dict[str, Any], path: Path) -> None:
     fig.savefig(path, dpi=110)
 
 
+SECTIONS = ("tables", "tendencies", "table8", "obstacles", "road_holding", "speed_limits")
+
+
+def _positive_int(name: str, v: int) -> int:
+    if v < 1:
+        raise ParameterError(f"invalid parameter `{name}` = {v}: must be an integer >= 1", name, repr(v), ">= 1")
+    return v
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m escooter_rs.reproduce", description=__doc__)
-    p.add_argument("--realisations", type=int, default=300)
+    p.add_argument("--realisations", type=int, default=300, help="realisations for Tables 9-11 (default 300)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--n-sines", type=int, default=2048)
+    p.add_argument("--table8-realisations", type=int, default=4, help="realisations per Table 8 point and speed (default 4, about 5 min; each adds ~72 s)")
+    p.add_argument("--table8-dir", default=str(ROOT / "out" / "reproduce"), help="where the Table 8 sweep's parquet chunks are kept and resumed from")
+    p.add_argument("--only", help=f"recompute only these comma-separated sections ({', '.join(SECTIONS)}); the others are read from the existing reproduction.json")
     p.add_argument("--out", default=str(ROOT / "docs"))
     args = p.parse_args(argv)
+    _positive_int("realisations", args.realisations)
+    _positive_int("table8_realisations", args.table8_realisations)
+    _positive_int("n_sines", args.n_sines)
     out = Path(args.out)
     (out / "img").mkdir(parents=True, exist_ok=True)
-    data = {
-        "seed001": seed001_tables(args.realisations, args.seed, args.n_sines),
-        "seed001_total_as_cog": seed001_tables(args.realisations, args.seed, args.n_sines, reading="total_as_cog"),
-        "seed001_tendencies": seed001_tendencies(max(20, args.realisations // 3), args.seed, args.n_sines),
-        "seed000_obstacles": seed000_obstacles(),
-        "seed000_speed_limits": seed000_speed_limits("ABCDE", [5.0, 10.0, 15.0, 20.0, 25.0, 30.0], 20, args.seed),
-    }
+    wanted = set(SECTIONS)
+    data: dict[str, Any] = {}
+    if args.only:
+        wanted = {x.strip() for x in args.only.split(",") if x.strip()}
+        bad = wanted - set(SECTIONS)
+        if bad:
+            raise ParameterError(f"invalid parameter `only`: unknown section(s) {sorted(bad)} (known: {', '.join(SECTIONS)})", "only", args.only, " | ".join(SECTIONS))
+        old = out / "reproduction.json"
+        if not old.exists():
+            raise ParameterError(f"--only needs an existing {old} for the sections it does not recompute", "only", args.only, "a full run first")
+        data = json.loads(old.read_text())
+    timings: dict[str, float] = dict(data.get("timings_s", {}))
+
+    def timed(name: str, f: Any, *a: Any, **k: Any) -> Any:
+        t0 = time.perf_counter()
+        r = f(*a, **k)
+        timings[name] = time.perf_counter() - t0
+        print(f"  {name}: {timings[name]:.0f} s", flush=True)
+        return r
+
+    if "tables" in wanted:
+        data["seed001"] = timed("Tables 9-11, reading A", seed001_tables, args.realisations, args.seed, args.n_sines)
+        data["seed001_total_as_cog"] = timed("Tables 9-11, reading B", seed001_tables, args.realisations, args.seed, args.n_sines, reading="total_as_cog")
+    data["eq13_improvements_pct"] = eq13_improvements_pct()
+    if "tendencies" in wanted:
+        data["seed001_tendencies"] = timed("§4.1 tendencies", seed001_tendencies, max(20, args.realisations // 8), args.seed, args.n_sines)
+    if "table8" in wanted:
+        t8 = timed("Table 8 sweep + fits", reproduce_table8.run_table8, args.table8_realisations, args.seed, args.n_sines, sweep_dir=args.table8_dir)
+        reproduce_table8.write_rows_csv(t8, out / "reproduction_table8.csv")
+        reproduce_table8.plot_table8(t8, out / "img" / "reproduction_table8.png")
+        data["seed001_table8"] = {k: v for k, v in t8.items() if k != "rows"}
+    if "obstacles" in wanted:
+        data["seed000_obstacles"] = timed("seed 000 obstacle passes", reproduce_seed000.obstacle_passes)
+        cases = [c for c in reproduce_seed000.PAPER_PASSES if c != ("A", 19.0, 2.5)]
+        reproduce_seed000.plot_traces(reproduce_seed000.traces(cases), cases, out / "img" / "reproduction_seed000_passes.png")
+    if "road_holding" in wanted:
+        data["seed000_road_holding"] = timed("seed 000 road holding", reproduce_seed000.road_holding, seed=args.seed)
+        reproduce_seed000.plot_road_holding(data["seed000_road_holding"], out / "img" / "reproduction_seed000_road_holding.png")
+    if "speed_limits" in wanted:
+        data["seed000_speed_limits"] = timed("seed 000 speed limits", seed000_speed_limits, "ABCDE", [5.0, 10.0, 15.0, 20.0, 25.0, 30.0], 20, args.seed)
+        plot_speed_limits(data["seed000_speed_limits"], out / "img" / "reproduction_speed_limits.png")
+    data["timings_s"] = timings
     (out / "reproduction.json").write_text(json.dumps(data, indent=1))
-    plot_speed_limits(data["seed000_speed_limits"], out / "img" / "reproduction_speed_limits.png")
     write_markdown(data, out / "reproduction.md")
     print(f"wrote {out / 'reproduction.md'}")
     return 0
