@@ -13,6 +13,7 @@ import argparse
 import dataclasses
 import json
 import math
+import os
 import time
 from pathlib import Path
 from typing import Any, Sequence
@@ -209,24 +210,41 @@ def _budget_lines(data: dict[str, Any]) -> list[str]:
     lines = [
         "## Compute budget",
         "",
-        f"Measured before choosing the sizes (`escooter montecarlo --preset cano2024 --road iso8608:phi0=2e-6,w=2,n=2048,convention=paper",
+        "Measured before choosing the sizes (`escooter montecarlo --preset cano2024 --road iso8608:phi0=2e-6,w=2,n=2048,convention=paper",
         "--length-m 300 --speed-kmh 10 --speed-kmh 15 --speed-kmh 20 --speed-kmh 25 --realisations 100`, the shared 2-core VM):",
         f"{reproduce_table8.MEASURED_RUNS_PER_S:g} runs/s over the four speeds (25 runs/s with the ISO convention, which lifts the wheels",
-        "more often and leaves the linear-map path). Table 8 at R realisations is 3408 R runs (23 failed points",
-        "need none): about 72 s per realisation at that rate, so the default R = 4 keeps the whole command",
-        "near 12 minutes; `--table8-realisations R` runs more (an hour is about R = 40), and the sweep resumes",
-        "from `--table8-dir` (default `out/reproduce/`) after an interruption, reusing every finished chunk.",
+        "more often and leaves the linear-map path). Table 8 at R realisations is 3408 R runs (the 23 failed points",
+        "need none), about 72 s per realisation at that rate; the default R = 4 keeps the whole command near 10",
+        "minutes on two free cores. `--table8-realisations R` runs more (an hour is about R = 40); the sweep is kept",
+        "in `--table8-dir` (default `out/reproduce/`, one directory per R, seed and design) and an interrupted or",
+        "repeated reproduce reuses every finished chunk. Tables 9–11 use `--realisations` (300), the §4.1",
+        "tendencies an eighth of it.",
         "",
-        "| section | seconds (this run) |",
-        "|---|---|",
+        "| section | wall s (this run) | CPU s |",
+        "|---|---|---|",
     ]
+    wall = cpu = 0.0
     for k, v in tim.items():
-        lines.append(f"| {k} | {v:.0f} |")
+        w, c = (v["wall_s"], v["cpu_s"]) if isinstance(v, dict) else (float(v), math.nan)
+        wall += w
+        cpu += c
+        lines.append(f"| {k} | {w:.0f} | {c:.0f} |")
+    lines.append(f"| total | {wall:.0f} | {cpu:.0f} |")
+    lines += [
+        "",
+        f"CPU s / 2 = {cpu / 2 / 60:.1f} min is the wall time on two free cores; this run's wall time is longer when the",
+        f"VM is shared (1-minute load average at the end of this run: {_load(data)}).",
+    ]
     if t8:
         rate = f"{t8['runs_per_s']:.1f} runs/s" if t8.get("runs_per_s") else "all chunks reused"
         lines += ["", f"Table 8 sweep: {t8['chunks_computed']} chunks computed, {t8['chunks_reused']} reused ({rate})."]
     lines.append("")
     return lines
+
+
+def _load(data: dict[str, Any]) -> str:
+    v = data.get("load_average_1min_at_end")
+    return "not recorded" if v is None else f"{v:.1f}"
 
 
 def write_markdown(data: dict[str, Any], path: Path) -> None:
@@ -404,13 +422,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not old.exists():
             raise ParameterError(f"--only needs an existing {old} for the sections it does not recompute", "only", args.only, "a full run first")
         data = json.loads(old.read_text())
-    timings: dict[str, float] = dict(data.get("timings_s", {}))
+    timings: dict[str, Any] = dict(data.get("timings_s", {}))
 
     def timed(name: str, f: Any, *a: Any, **k: Any) -> Any:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         r = f(*a, **k)
-        timings[name] = time.perf_counter() - t0
-        print(f"  {name}: {timings[name]:.0f} s", flush=True)
+        timings[name] = {"wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
+        print(f"  {name}: {timings[name]['wall_s']:.0f} s wall, {timings[name]['cpu_s']:.0f} s CPU", flush=True)
         return r
 
     if "tables" in wanted:
@@ -435,6 +453,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         data["seed000_speed_limits"] = timed("seed 000 speed limits", seed000_speed_limits, "ABCDE", [5.0, 10.0, 15.0, 20.0, 25.0, 30.0], 20, args.seed)
         plot_speed_limits(data["seed000_speed_limits"], out / "img" / "reproduction_speed_limits.png")
     data["timings_s"] = timings
+    data["load_average_1min_at_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     (out / "reproduction.json").write_text(json.dumps(data, indent=1))
     write_markdown(data, out / "reproduction.md")
     print(f"wrote {out / 'reproduction.md'}")

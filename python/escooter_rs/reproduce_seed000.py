@@ -190,6 +190,13 @@ def plot_road_holding(rh: dict[str, Any], path: Path) -> None:
 
 
 def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
+    lead = []
+    for (name, kmh, bar) in PAPER_PASSES:
+        p = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic point"]
+        e = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic enveloped"]
+        dt = p["t_front_s"] - e["t_front_s"]
+        lead.append(f"{name} at {kmh:g} km/h {1000 * dt * kmh / 3.6:.0f} mm ({1000 * dt:.1f} ms)")
+    leads = ", ".join(lead)
     lines = [
         "## Seed 000: obstacle passes, point contact and tire enveloping",
         "",
@@ -216,8 +223,9 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         "",
         "One obstacle position (4.275 m from the front contact at t = 0) reproduces both of seed 000's time pairs:",
         "4.275 m / (19 km/h) = 0.810 s and 4.275 m / (17 km/h) = 0.905 s, the rear one wheelbase (0.79 m) later",
-        "(0.150 and 0.167 s; seed 000: 0.15 and 0.17 s). With enveloping the tire meets the block half a",
-        "footprint (34–37 mm, 6–8 ms) before the edge reaches the contact point.",
+        "(0.150 and 0.167 s; seed 000: 0.15 and 0.17 s). With enveloping the tire meets the block earlier, when",
+        "the block's top corner touches the undeformed tire outline, sqrt(2 R (δ0 + h) − (δ0 + h)²) ahead of the",
+        f"contact point: {leads} before the edge reaches it.",
         "",
         "### Peak vertical accelerations, |a| max over the pass (m/s²)",
         "",
@@ -258,6 +266,12 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         f"{rh['n_realisations']} realisations (seed {rh['seed']}), point contact (the Monte-Carlo engine has no enveloping,",
         "so waves shorter than the footprint reach the tire unfiltered and contact loss is an upper estimate).",
         "Seed 000 promises this analysis but reports no numbers; mean [95 % CI] per wheel.",
+        "",
+        "The rigid rider is far worse for road holding at every speed: bolted to the deck, scooter and rider",
+        "bounce and pitch on the tires at 5.9 and 7.1 Hz with 2–3 % damping (modes the road's 20π rad/m band",
+        "reaches from 2 km/h on), while the biodynamic rider's own dampers (c_A, c_B) isolate the 11.6 kg frame,",
+        "whose modes are 9.6–36 Hz with 13–25 % damping. The rider model, not the tires, decides how early a",
+        "wheel leaves the ground.",
         "",
     ]
     for c, per in rh["classes"].items():
