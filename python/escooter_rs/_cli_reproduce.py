@@ -13,7 +13,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--n-sines", type=int, default=2048)
     p.add_argument("--table8-realisations", type=int, default=4, help="realisations per Table 8 point and speed (default 4)")
     p.add_argument("--table8-dir", help="where the Table 8 sweep is kept and resumed from (default out/reproduce/)")
-    p.add_argument("--only", help="recompute only these comma-separated sections (tables, tendencies, table8, obstacles, road_holding, speed_limits)")
+    p.add_argument("--only", help="recompute only these comma-separated sections (tables, tendencies, table8, obstacles, road_holding, speed_limits; markdown: rewrite the page only)")
     p.add_argument("--out", help="output folder (default: the checkout's docs/)")
     p.set_defaults(func=run)
 

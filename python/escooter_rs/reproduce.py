@@ -388,6 +388,8 @@ def plot_speed_limits(data: dict[str, Any], path: Path) -> None:
 
 
 SECTIONS = ("tables", "tendencies", "table8", "obstacles", "road_holding", "speed_limits")
+#: ``--only markdown``: recompute nothing, rewrite reproduction.md from reproduction.json.
+PSEUDO_SECTIONS = ("markdown",)
 
 
 def _positive_int(name: str, v: int) -> int:
@@ -403,7 +405,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--n-sines", type=int, default=2048)
     p.add_argument("--table8-realisations", type=int, default=4, help="realisations per Table 8 point and speed (default 4, about 5 min; each adds ~72 s)")
     p.add_argument("--table8-dir", default=str(ROOT / "out" / "reproduce"), help="where the Table 8 sweep's parquet chunks are kept and resumed from")
-    p.add_argument("--only", help=f"recompute only these comma-separated sections ({', '.join(SECTIONS)}); the others are read from the existing reproduction.json")
+    p.add_argument("--only", help=f"recompute only these comma-separated sections ({', '.join(SECTIONS)}; 'markdown' recomputes nothing); the others are read from the existing reproduction.json")
     p.add_argument("--out", default=str(ROOT / "docs"))
     args = p.parse_args(argv)
     _positive_int("realisations", args.realisations)
@@ -415,9 +417,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     data: dict[str, Any] = {}
     if args.only:
         wanted = {x.strip() for x in args.only.split(",") if x.strip()}
-        bad = wanted - set(SECTIONS)
+        bad = wanted - set(SECTIONS) - set(PSEUDO_SECTIONS)
         if bad:
-            raise ParameterError(f"invalid parameter `only`: unknown section(s) {sorted(bad)} (known: {', '.join(SECTIONS)})", "only", args.only, " | ".join(SECTIONS))
+            known = (*SECTIONS, *PSEUDO_SECTIONS)
+            raise ParameterError(f"invalid parameter `only`: unknown section(s) {sorted(bad)} (known: {', '.join(known)})", "only", args.only, " | ".join(known))
         old = out / "reproduction.json"
         if not old.exists():
             raise ParameterError(f"--only needs an existing {old} for the sections it does not recompute", "only", args.only, "a full run first")
@@ -434,7 +437,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if "tables" in wanted:
         data["seed001"] = timed("Tables 9-11, reading A", seed001_tables, args.realisations, args.seed, args.n_sines)
         data["seed001_total_as_cog"] = timed("Tables 9-11, reading B", seed001_tables, args.realisations, args.seed, args.n_sines, reading="total_as_cog")
-    data["eq13_improvements_pct"] = eq13_improvements_pct()
+    if "tables" in wanted or "eq13_improvements_pct" not in data:
+        data["eq13_improvements_pct"] = eq13_improvements_pct()
     if "tendencies" in wanted:
         data["seed001_tendencies"] = timed("§4.1 tendencies", seed001_tendencies, max(20, args.realisations // 8), args.seed, args.n_sines)
     if "table8" in wanted:
@@ -453,7 +457,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         data["seed000_speed_limits"] = timed("seed 000 speed limits", seed000_speed_limits, "ABCDE", [5.0, 10.0, 15.0, 20.0, 25.0, 30.0], 20, args.seed)
         plot_speed_limits(data["seed000_speed_limits"], out / "img" / "reproduction_speed_limits.png")
     data["timings_s"] = timings
-    data["load_average_1min_at_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
+    if wanted - set(PSEUDO_SECTIONS):
+        data["load_average_1min_at_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     (out / "reproduction.json").write_text(json.dumps(data, indent=1))
     write_markdown(data, out / "reproduction.md")
     print(f"wrote {out / 'reproduction.md'}")

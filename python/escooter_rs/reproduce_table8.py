@@ -490,6 +490,7 @@ def discussion(data: dict[str, Any]) -> list[str]:
     e = data["main_effects"]["frame_mass_kg"]
     j25 = sp.index(25.0) if 25.0 in sp else len(sp) - 1
     lowest = e["levels"][int(np.argmin(e["mc"][j25]))]
+    lowest_spectral = e["levels"][int(np.argmin(e["spectral"][j25]))]
     highest_eq = e["levels"][int(np.argmax(e["eq13"][j25]))]
     spread_eq = [float(np.ptp(e["eq13"][j])) for j in range(len(sp))]
     nb = data["n_failed_points"]
@@ -510,7 +511,8 @@ def discussion(data: dict[str, Any]) -> list[str]:
         "  filter implementation, so the gap stays unexplained; it is a property of the paper's runs that",
         "  eq. 13 inherits, since its four speed terms interpolate the four speed means exactly.",
         f"* **The effect of the frame mass.** Ours: a_w falls with the mass at 15 km/h and rises at 10 and 20 km/h",
-        f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} kg.",
+        f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} kg",
+        f"  ({lowest_spectral:.4g} kg by the noise-free spectral oracle, which has no lift-off).",
         f"  Eq. 13's mass terms (1/m_s⁶, (V + m_s⁵)^0.5, exp(√Iyy / m_s²)) put a maximum at {highest_eq:.4g} kg and the minimum",
         f"  at 3.48 kg at every speed (the §4.1 point 1 the paper states), with a spread of only {min(spread_eq):.2f}–{max(spread_eq):.2f} m/s².",
         "* **The form fits, the numbers do not.** Refitted to our runs, eq. 13's eight terms reach an adjusted R²",
