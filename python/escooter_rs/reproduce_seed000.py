@@ -239,7 +239,7 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         for road_kind in ("point", "enveloped"):
             b = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic {road_kind}"]
             r = passes[f"{name} {kmh:g} km/h {bar:g} bar rigid {road_kind}"]
-            paper = "figure only" if (name, kmh, bar) in PAPER_PASSES else "not run"
+            paper = "figure only" if (name, kmh, bar) in PAPER_PASSES else "not in the paper"
             for label, v in (("biodynamic", b), ("rigid", r)):
                 pk = v["peak_ms2"]
                 lines.append(f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} | {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | {100 * v['front_contact_loss_share']:.1f} |")
