@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the Monte-Carlo path: road generation per
-//! realisation, filter per sample, one whole realisation, side by side.
+//! realisation, one chirp-z evaluation by FFT size, filter per run, one
+//! whole realisation per path, and a batch on all cores, side by side.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use escooter::comfort::{Weighting, WeightingFilter};
@@ -8,6 +9,7 @@ use escooter::road::chirp::ChirpPlan;
 use escooter::road::fast_eval::{GridSpec, SampledGrid};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
+use escooter::sweep::{run_tasks, task_grid};
 use nalgebra::Complex;
 
 fn settings() -> McSettings {
@@ -68,6 +70,27 @@ fn bench_mc(c: &mut Criterion) {
             let deck_only = McSettings { road_holding: false, ..s.clone() };
             let Ok(runner) = PointRunner::new(&model, &deck_only, v) else { continue };
             group.bench_function("realisation_300m_25kmh/Bilateral_deck_a_w_only", |b| b.iter(|| runner.run(3)));
+            // A batch through the engine on all cores (rayon), as monte_carlo runs it.
+            let tasks = task_grid(1, 1, 256);
+            group.throughput(Throughput::Elements(tasks.len() as u64));
+            group.bench_function("batch_256_realisations_all_cores/Bilateral_deck_a_w_only", |b| {
+                b.iter(|| {
+                    let mut sum = 0.0;
+                    let _ = run_tasks(
+                        &tasks,
+                        64,
+                        None,
+                        |t| runner.run(t.realisation),
+                        |_, results| {
+                            sum += results.iter().flatten().map(|f| f.comfort[0].a_w_ms2).sum::<f64>();
+                            Ok(())
+                        },
+                        &mut (),
+                    );
+                    sum
+                })
+            });
+            group.throughput(Throughput::Elements(1));
         }
     }
     group.finish();
