@@ -28,6 +28,14 @@ def simulate(
     speed_profile_t_s: npt.NDArray[np.float64] | None = None,
     speed_profile_m_per_s: npt.NDArray[np.float64] | None = None,
 ) -> dict[str, Any]: ...
+def acquire_batch(
+    models_json: list[str],
+    roads: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+    jobs: list[tuple[int, int, float, float, float, float, int, int]],
+    *,
+    n_threads: int | None = None,
+    allow_linear_path: bool = True,
+) -> dict[str, Any]: ...
 def frequency_response(model_json: str, speed_m_per_s: float, frequency_hz: npt.NDArray[np.float64]) -> dict[str, tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]: ...
 def apparent_mass(rider_json: str, frequency_hz: npt.NDArray[np.float64]) -> dict[str, npt.NDArray[np.float64]]: ...
 

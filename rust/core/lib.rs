@@ -18,6 +18,7 @@
 //! # Ok::<(), escooter::Error>(())
 //! ```
 
+pub mod acquire;
 pub mod comfort;
 pub mod error;
 pub mod integrate;

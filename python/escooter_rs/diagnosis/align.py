@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
+from .. import _core
 from ..model import ScooterModel
 from ..road import Profile
 from ..simulate import SENSOR_CHANNELS, simulate
@@ -72,21 +73,65 @@ def dt_for(fs_hz: float) -> float:
     return half / math.ceil(half / DT_S - 1e-9)
 
 
-def simulate_run(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndarray]:
-    """Acquired sensor channels of ``run`` under ``variant``, sample k at the recording's row k."""
+def _job(variant: Variant, run: Run, al: Alignment) -> tuple[float, float, int, int]:
+    """(dt, front start abscissa, acquisition start step, n samples) of one run's simulation.
+
+    The simulation starts with the rear contact on the first road row, ``m`` whole steps before
+    the recording's t = 0; sample k's window is centred on step ``m + k * 2h``.
+    """
     v = al.speed_mps
-    fs = run.sample_rate_hz
-    dt = dt_for(fs)
-    road = patch_road(run, variant.patch_m)
+    dt = dt_for(run.sample_rate_hz)
     wb = variant.model.wheelbase_m
-    # Start with the rear contact on the first road row; m whole steps before the recording's t = 0.
     t_off = (run.front_wheel_start_x_m + v * al.tau_s - run.road.x_m[0] - wb) / v
     m = max(0, int(math.floor(t_off / dt)))
     x0 = run.front_wheel_start_x_m + v * al.tau_s - m * dt * v
-    n = run.n_samples
+    return dt, x0, m, run.n_samples
+
+
+def simulate_many(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[dict[str, np.ndarray]]:
+    """Acquired sensor channels of every (variant, run, time base), sample k at the recording's row k.
+
+    One call of the Rust core's ``acquire_batch``: the runs are simulated in parallel (rayon, GIL
+    released); identical models and roads are sent once. A failed job raises its core error
+    (``ParameterError`` / ``IntegrationError``).
+    """
+    if not items:
+        return []
+    models: dict[str, int] = {}
+    roads: dict[int, int] = {}
+    road_arrays: list[tuple[np.ndarray, np.ndarray]] = []
+    jobs = []
+    for variant, run, al in items:
+        js = variant.model.to_json()
+        mi = models.setdefault(js, len(models))
+        road = patch_road(run, variant.patch_m)
+        if id(road) not in roads:
+            roads[id(road)] = len(road_arrays)
+            road_arrays.append((np.ascontiguousarray(road.x_m, dtype=float), np.ascontiguousarray(road.h_m, dtype=float)))
+        dt, x0, m, n = _job(variant, run, al)
+        jobs.append((mi, roads[id(road)], dt, al.speed_mps, x0, run.sample_rate_hz, m, n))
+    out = _core.acquire_batch(list(models), road_arrays, jobs)
+    res = []
+    for (variant, run, _), a in zip(items, out["channels"]):
+        ch = {c: a[i] for i, c in enumerate(SENSOR_CHANNELS)}
+        if variant.post_fn is not None:
+            ch = variant.post_fn(ch, run.sample_rate_hz)
+        res.append(ch)
+    return res
+
+
+def simulate_run(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndarray]:
+    """Acquired sensor channels of ``run`` under ``variant``, sample k at the recording's row k."""
+    return simulate_many([(variant, run, al)])[0]
+
+
+def simulate_run_reference(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndarray]:
+    """The same through the general one-run :func:`escooter_rs.simulate` (every step, no batching): the check of the batch path."""
+    dt, x0, m, n = _job(variant, run, al)
+    fs = run.sample_rate_hz
     res = simulate(
-        variant.model, road, speed_kmh=v * 3.6, duration_s=m * dt + n / fs + 0.01, dt_s=dt, output_dt_s=None,
-        front_start_x_m=x0, acquisition_rate_hz=fs, acquisition_start_s=m * dt,
+        variant.model, patch_road(run, variant.patch_m), speed_kmh=al.speed_mps * 3.6, duration_s=m * dt + n / fs + 0.01, dt_s=dt,
+        output_dt_s=None, front_start_x_m=x0, acquisition_rate_hz=fs, acquisition_start_s=m * dt,
     )
     out = {c: np.asarray(res.acquired[c][:n], dtype=float) for c in SENSOR_CHANNELS}
     if variant.post_fn is not None:
@@ -118,37 +163,51 @@ def rest_bias(run: Run, n: int = 50) -> dict[str, float]:
 
 
 def coarse_align(variant: Variant, run: Run, bias: dict[str, float], around: Alignment | None = None) -> Alignment:
+    """One run's coarse time base (see :func:`coarse_align_many`)."""
+    return coarse_align_many([(variant, run, bias, around)])[0]
+
+
+def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]]) -> list[Alignment]:
     """Grid on speed, offset by cross-correlation at each speed; the lowest residual wins.
 
     Without ``around``: 13 speeds over +-4 % of nominal; with it: 7 speeds over +-1.2 % of its speed.
-    One simulation per speed: the residual is scored on the integer-lag shift, the winner keeps
-    the sub-sample (parabolic) lag.
+    One simulation per speed (all items' grids in one batch): the residual is scored on the
+    integer-lag shift, the winner keeps the sub-sample (parabolic) lag.
     """
-    v0 = run.speed_kmh / 3.6
-    fs = run.sample_rate_hz
-    chans = list(run.channels)
-    rec = np.column_stack([run.channels[c] - bias[c] for c in chans])
-    n = len(rec)
-    max_lag = int(0.2 * fs)
-    lags = np.arange(-max_lag, max_lag + 1)
-    speeds = v0 * np.linspace(0.96, 1.04, 13) if around is None else around.speed_mps * np.linspace(0.988, 1.012, 7)
-    best: tuple[float, Alignment] | None = None
-    for v in speeds:
-        s = np.column_stack([simulate_run(variant, run, Alignment(float(v), 0.0))[c] for c in chans])
-        # rec(t) ~ sim(t + tau): correlate rec[k] with sim[k + L], via FFT over all channels.
+    grids = []
+    for variant, run, _, around in items:
+        v0 = run.speed_kmh / 3.6
+        speeds = v0 * np.linspace(0.96, 1.04, 13) if around is None else around.speed_mps * np.linspace(0.988, 1.012, 7)
+        grids.append(speeds)
+    sims = simulate_many([(it[0], it[1], Alignment(float(v), 0.0)) for it, sp in zip(items, grids) for v in sp])
+    out = []
+    k = 0
+    for (variant, run, bias, _), speeds in zip(items, grids):
+        fs = run.sample_rate_hz
+        chans = list(run.channels)
+        rec = np.column_stack([run.channels[c] - bias[c] for c in chans])
+        n = len(rec)
+        max_lag = int(0.2 * fs)
+        lags = np.arange(-max_lag, max_lag + 1)
         m = 1 << int(np.ceil(np.log2(2 * n)))
-        spec = np.sum(np.conj(np.fft.rfft(rec, m, axis=0)) * np.fft.rfft(s, m, axis=0), axis=1)
-        full = np.fft.irfft(spec, m)
-        cc = np.array([full[L % m] for L in lags])
-        i = int(np.argmax(cc))
-        frac = 0.0
-        if 0 < i < len(cc) - 1:
-            den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
-            frac = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
-        L = int(lags[i])
-        a, b = max(0, -L), n - max(0, L)
-        err = float(np.mean((rec[a:b] - s[a + L: b + L]) ** 2))
-        if best is None or err < best[0]:
-            best = (err, Alignment(float(v), float((L + frac) / fs)))
-    assert best is not None
-    return best[1]
+        rec_f = np.conj(np.fft.rfft(rec, m, axis=0))
+        best: tuple[float, Alignment] | None = None
+        for v in speeds:
+            s = np.column_stack([sims[k][c] for c in chans])
+            k += 1
+            # rec(t) ~ sim(t + tau): correlate rec[k] with sim[k + L], via FFT over all channels.
+            full = np.fft.irfft(np.sum(rec_f * np.fft.rfft(s, m, axis=0), axis=1), m)
+            cc = full[lags % m]
+            i = int(np.argmax(cc))
+            frac = 0.0
+            if 0 < i < len(cc) - 1:
+                den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
+                frac = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
+            L = int(lags[i])
+            a, b = max(0, -L), n - max(0, L)
+            err = float(np.mean((rec[a:b] - s[a + L: b + L]) ** 2))
+            if best is None or err < best[0]:
+                best = (err, Alignment(float(v), float((L + frac) / fs)))
+        assert best is not None
+        out.append(best[1])
+    return out

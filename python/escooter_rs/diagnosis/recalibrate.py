@@ -8,14 +8,12 @@ linear, so it is solved exactly inside the residual (variable projection).
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 import numpy as np
 
-from .align import Alignment, Variant, reference_x_m, simulate_run
+from .align import Alignment, Variant, reference_x_m, simulate_many
 from .case import Case, Run
 from .params import Param
 
@@ -57,7 +55,6 @@ def _require_scipy():
     return scipy.optimize
 
 
-_POOL = ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1)))
 _LP: dict[tuple[float, float], tuple] = {}
 
 
@@ -76,8 +73,22 @@ def _smooth(y: np.ndarray, fs: float, lowpass_hz: float | None) -> np.ndarray:
 
 def evaluate(case: Case, runs: Sequence[Run], variant: Variant, align: dict[str, Alignment], bias: dict[str, float] | None = None, lowpass_hz: float | None = None):
     """Simulate ``runs``; return (bias, nrmse per run/channel, sims, stacked weighted residual)."""
-    # The core releases the GIL while it integrates: two runs at a time on two cores.
-    sims = dict(zip([r.id for r in runs], _POOL.map(lambda r: simulate_run(variant, r, align[r.id]), runs)))
+    sims = dict(zip([r.id for r in runs], simulate_many([(variant, r, align[r.id]) for r in runs])))
+    return residuals(runs, sims, bias, lowpass_hz)
+
+
+def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Variant, dict[str, Alignment]]], bias: dict[str, float] | None = None):
+    """:func:`evaluate` for many (variant, time bases) at once: one batch of simulations."""
+    sims = simulate_many([(v, r, al[r.id]) for v, al in trials for r in runs])
+    out = []
+    for i in range(len(trials)):
+        part = sims[i * len(runs): (i + 1) * len(runs)]
+        out.append(residuals(runs, dict(zip([r.id for r in runs], part)), bias))
+    return out
+
+
+def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias: dict[str, float] | None = None, lowpass_hz: float | None = None):
+    """(bias, nrmse per run/channel, sims, stacked weighted residual) of simulated channels against the recordings."""
     if lowpass_hz:
         sims = {r.id: {c: _smooth(y, r.sample_rate_hz, lowpass_hz) for c, y in sims[r.id].items()} for r in runs}
         recs = {r.id: {c: _smooth(y, r.sample_rate_hz, lowpass_hz) for c, y in r.channels.items()} for r in runs}
@@ -153,28 +164,58 @@ def fit(
         return p, al
 
     count = [0]
+    last: dict[str, object] = {}
 
     def fun(x):
-        count[0] += 1
-        p, al = unpack(x)
-        return evaluate(case, runs, build(p), al, lowpass_hz=lowpass_hz)[3]
+        key = x.tobytes()
+        if last.get("key") != key:
+            count[0] += 1
+            p, al = unpack(x)
+            b, nr, sims, res = evaluate(case, runs, build(p), al, lowpass_hz=lowpass_hz)
+            last.update(key=key, sims=sims, res=res)
+        return last["res"]
 
-    sparsity = None
-    if fit_align and runs:
-        # Each run's speed and offset touch only that run's rows: finite differences group them.
-        sizes = [len(r.channels) * r.n_samples for r in runs]
-        m = sum(sizes)
-        sp = np.zeros((m, len(x0)), dtype=bool)
-        sp[:, :ng] = True
-        row = 0
-        for j, s in enumerate(sizes):
-            sp[row: row + s, ng + 2 * j: ng + 2 * j + 2] = True
-            row += s
-        sparsity = sp
+    def jac(x):
+        """Forward differences, every column's simulations in one batch (a time-base column re-simulates only its run)."""
+        f0 = fun(x)
+        base_sims = last["sims"]
+        assert isinstance(base_sims, dict)
+        steps, items, owners = [], [], []
+        for i in range(len(x)):
+            h = DIFF_STEP * max(1.0, abs(float(x[i])))
+            if x[i] + h > hi_a[i]:
+                h = -h
+            xi = x.copy()
+            xi[i] += h
+            steps.append(h)
+            p, al = unpack(xi)
+            v = build(p)
+            if i < ng:
+                owners.append(None)
+                items += [(v, r, al[r.id]) for r in runs]
+            else:
+                r = runs[(i - ng) // 2]
+                owners.append(r)
+                items.append((v, r, al[r.id]))
+        sims = simulate_many(items)
+        count[0] += len(x)
+        J = np.empty((len(f0), len(x)))
+        k = 0
+        for i, r in enumerate(owners):
+            if r is None:
+                col = {q.id: sims[k + j] for j, q in enumerate(runs)}
+                k += len(runs)
+            else:
+                col = dict(base_sims, **{r.id: sims[k]})
+                k += 1
+            J[:, i] = (residuals(runs, col, lowpass_hz=lowpass_hz)[3] - f0) / steps[i]
+        return J
+
+    hi_a = np.array(hi, dtype=float)
     if len(x0):
-        sol = opt.least_squares(fun, x0, bounds=(lo, hi), diff_step=DIFF_STEP, x_scale=1.0, max_nfev=max_nfev, jac_sparsity=sparsity, method="trf")
+        sol = opt.least_squares(fun, x0, jac=jac, bounds=(lo, hi), x_scale=1.0, max_nfev=max_nfev, method="trf")
         x = sol.x
-        J = sol.jac.toarray() if hasattr(sol.jac, "toarray") else np.asarray(sol.jac)
+        J = np.asarray(sol.jac)
         res = sol.fun
     else:
         x = x0

@@ -17,12 +17,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import EscooterError
-from .align import Alignment, coarse_align, rest_bias
+from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_many
 from .case import Case, Run
 from .effects import LIBRARY, Effect, build_with
 from .locate import locate
 from .params import Param, baseline_params
-from .recalibrate import FitResult, evaluate, fit
+from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
 
 ACCEPT_GAIN = 0.20
 VALIDATION_SLACK = 1.02
@@ -94,19 +94,30 @@ def noise_floor(runs: list[Run]) -> dict[str, dict[str, float]]:
 def recalibrate(case: Case, build, params: list[Param]) -> tuple[FitResult, FitResult]:
     """(baseline at its own parameters, recalibrated): stiffness grid, then alternate time-base and parameter fits."""
     p0 = {q.name: q.x0 for q in params}
-    align0 = {r.id: coarse_align(build(p0), r, rest_bias(r)) for r in case.runs}
-    b, nr, sims, res = evaluate(case, case.runs, build(p0), align0)
-    base = FitResult(dict(p0), {}, align0, b, nr, sims, float(0.5 * np.sum(res**2)))
-    best = (float(np.sum(res**2)), p0, align0)
-    # The tyre stiffness sets the hop frequency, which the cross-correlation needs roughly right.
-    for ks in (0.9, 1.1, 1.2):
-        p = dict(p0, tire_front_k=ks, tire_rear_k=ks)
-        al = {r.id: coarse_align(build(p), r, rest_bias(r)) for r in case.runs}
-        c = float(np.sum(evaluate(case, case.runs, build(p), al)[3] ** 2))
-        if c < best[0]:
-            best = (c, p, al)
-    _, p, al = best
-    return base, refine(case, build, params, p, al)
+    # The tyre stiffness sets the hop frequency, which the cross-correlation needs roughly right:
+    # coarse time bases at nominal and three stiffness factors, all in one batch.
+    trials = [p0] + [dict(p0, tire_front_k=ks, tire_rear_k=ks) for ks in (0.9, 1.1, 1.2)]
+    variants = [build(p) for p in trials]
+    coarse = coarse_align_many([(v, r, rest_bias(r), None) for v in variants for r in case.runs])
+    n = len(case.runs)
+    aligns = [{r.id: coarse[i * n + j] for j, r in enumerate(case.runs)} for i in range(len(trials))]
+    evals = evaluate_many(case, case.runs, list(zip(variants, aligns)))
+    b, nr, sims, res = evals[0]
+    base = FitResult(dict(p0), {}, aligns[0], b, nr, sims, float(0.5 * np.sum(res**2)))
+    i_best = int(np.argmin([float(np.sum(e[3] ** 2)) for e in evals]))
+    return base, refine(case, build, params, trials[i_best], aligns[i_best])
+
+
+def realign(case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment]) -> dict[str, Alignment]:
+    """Re-estimate each run's coarse time base around the current one; keep the old one where it fits better."""
+    al = dict(al)
+    new = coarse_align_many([(v, r, rest_bias(r), al[r.id]) for r in runs])
+    sims = simulate_many([(v, r, a) for r, n in zip(runs, new) for a in (n, al[r.id])])
+    for j, (r, n) in enumerate(zip(runs, new)):
+        c_new, c_old = (float(np.sum(residuals([r], {r.id: sims[2 * j + k]})[3] ** 2)) for k in (0, 1))
+        if c_new < c_old:
+            al[r.id] = n
+    return al
 
 
 def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment]) -> FitResult:
@@ -114,12 +125,7 @@ def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict
     for _ in range(2):
         f = fit(case, case.runs, params, build, al, start=p, fit_align=False, max_nfev=10)
         p = f.params
-        v = build(p)
-        al = dict(al)
-        for r in case.runs:
-            new = coarse_align(v, r, rest_bias(r), around=al[r.id])
-            if float(np.sum(evaluate(case, [r], v, {r.id: new})[3] ** 2)) < float(np.sum(evaluate(case, [r], v, {r.id: al[r.id]})[3] ** 2)):
-                al[r.id] = new
+        al = realign(case, build(p), case.runs, al)
     return fit(case, case.runs, params, build, al, start=p, max_nfev=15)
 
 
@@ -131,7 +137,7 @@ class _Hopeless(Exception):
 HOPELESS_COST_RATIO = 10.0
 
 
-def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign: bool = True, hopeless: float | None = None):
+def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign_runs: bool = True, hopeless: float | None = None):
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
     best = None
@@ -141,26 +147,18 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
     # Start from the recalibrated factors and from the nominal ones: when the baseline lacks the
     # physics, recalibration may have bent its factors to mimic it.
     nominal = {q.name: q.x0 for q in base_params}
-    for s in starts:
-        for base in (start, nominal):
-            p = dict(base, **s)
-            c = float(np.sum(evaluate(case, fit_runs, build(p), align)[3] ** 2))
-            if best is None or c < best[0]:
-                best = (c, p)
+    trials = [dict(base, **st) for st in starts for base in (start, nominal)]
+    costs = [float(np.sum(e[3] ** 2)) for e in evaluate_many(case, fit_runs, [(build(p), align) for p in trials])]
+    i_best = int(np.argmin(costs))
+    best = (costs[i_best], trials[i_best])
     if hopeless is not None and best[0] > hopeless:
         # Even its best start is far worse than the reference: it cannot reach the acceptance gain,
         # so spare the fit (e.g. a 2-DOF rider on a case whose rider is rigid).
         raise _Hopeless(best[0])
-    if realign:
+    if realign_runs:
         # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
         # base, but keep the recalibrated one where it still fits better.
-        align = dict(align)
-        v = build(best[1])
-        for r in list(fit_runs) + list(held):
-            new = coarse_align(v, r, rest_bias(r), around=align[r.id])
-            old_c, new_c = (float(np.sum(evaluate(case, [r], v, {r.id: a})[3] ** 2)) for a in (align[r.id], new))
-            if new_c < old_c:
-                align[r.id] = new
+        align = realign(case, build(best[1]), list(fit_runs) + list(held), align)
     f = fit(case, fit_runs, params, build, align, start=best[1], fit_align=False, max_nfev=8)
     val = evaluate(case, held, build(f.params), align, bias=f.bias)[1] if held else f.nrmse
     vals = [v for ch in val.values() for v in ch.values()]
@@ -189,7 +187,7 @@ def run_diagnosis(case: Case) -> Diagnosis:
     held = runs[-1:] if len(runs) > 1 else []
     fit_runs = runs[:-1] if len(runs) > 1 else runs
     align = recal.align
-    ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, realign=False)
+    ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, realign_runs=False)
     ref_fit_rms = ref_fit.mean_nrmse()
     applicable = [e for e in LIBRARY if e.applies(case.model)]
     cands: list[Candidate] = []

@@ -1,5 +1,6 @@
 //! Integration tests of the pure core (no Python).
 
+mod acquire_tests;
 mod comfort_tests;
 mod linear_tests;
 mod model_tests;

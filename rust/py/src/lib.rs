@@ -4,6 +4,7 @@
 
 use pyo3::prelude::*;
 
+mod acquire;
 mod comfort;
 mod convert;
 mod enter;
@@ -17,6 +18,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("build_profile", if cfg!(debug_assertions) { "debug" } else { "release" })?;
     simulate::register(m)?;
+    acquire::register(m)?;
     road::register(m)?;
     comfort::register(m)?;
     sweep::register(m)?;
