@@ -285,6 +285,7 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
     truth_obj = Truth(truth, eff)
     bias = rng.normal(0, 0.05, 4)
     runs = []
+    truth_runs: list[dict] = []
     obstacles = ["A", "B", "C", "A"] if effect != "tire_liftoff" else ["A", "A", "C", "A"]
     for i in range(n_runs):
         speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
@@ -305,6 +306,10 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
         np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
         runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
                      "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": f"block {obstacles[i]}"})
+        truth_runs.append({"id": rid, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
     (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case", "baseline": base, "runs": runs}, indent=1))
     answer = [] if effect == "none" else (["unexplained"] if effect == "rear_suspension" else [effect])
+    # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
+    (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff,
+                                                "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
     return {"effects": answer}

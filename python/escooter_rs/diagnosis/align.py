@@ -191,6 +191,7 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
         lags = np.arange(-max_lag, max_lag + 1)
         m = 1 << int(np.ceil(np.log2(2 * n)))
         rec_f = np.conj(np.fft.rfft(rec, m, axis=0))
+        t_rec = onset_s(rec, fs)
         best: tuple[float, Alignment] | None = None
         for v in speeds:
             s = np.column_stack([sims[k][c] for c in chans])
@@ -198,9 +199,16 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
             # rec(t) ~ sim(t + tau): correlate rec[k] with sim[k + L], via FFT over all channels.
             full = np.fft.irfft(np.sum(rec_f * np.fft.rfft(s, m, axis=0), axis=1), m)
             cc = full[lags % m]
+            t_sim = onset_s(s, fs)
+            if t_rec is not None and t_sim is not None:
+                # A first impact after a quiet approach, in both: the lag must put the two onsets
+                # together (within ONSET_WINDOW_S). The cross-correlation alone can lock the front
+                # impact of one onto the rear impact of the other when the model is far off.
+                near = np.abs(lags / fs - (t_sim - t_rec)) <= ONSET_WINDOW_S
+                cc = np.where(near, cc, -np.inf)
             i = int(np.argmax(cc))
             frac = 0.0
-            if 0 < i < len(cc) - 1:
+            if 0 < i < len(cc) - 1 and np.isfinite(cc[i - 1]) and np.isfinite(cc[i + 1]):
                 den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
                 frac = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
             L = int(lags[i])
@@ -211,3 +219,24 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
         assert best is not None
         out.append(best[1])
     return out
+
+
+#: Half-width of the lag window around the onset-implied lag, s.
+ONSET_WINDOW_S = 0.012
+
+
+def onset_s(y: np.ndarray, fs: float, quiet_s: float = 0.1) -> float | None:
+    """Time of the first impact: where the channels' summed normalised magnitude first crosses 20 % of its peak.
+
+    ``y`` is (samples, channels) with the bias removed. Linear interpolation between samples
+    gives a sub-sample time. ``None`` unless at least ``quiet_s`` of quiet approach comes first
+    (a random road excites from the start: no onset).
+    """
+    mag = np.sum(np.abs(y) / (np.max(np.abs(y), axis=0) + 1e-12), axis=1)
+    thr = 0.2 * float(np.max(mag))
+    idx = np.flatnonzero(mag >= thr)
+    if len(idx) == 0 or idx[0] < quiet_s * fs:
+        return None
+    i = int(idx[0])
+    frac = (thr - mag[i - 1]) / (mag[i] - mag[i - 1]) if mag[i] > mag[i - 1] else 0.0
+    return float((i - 1 + frac) / fs)

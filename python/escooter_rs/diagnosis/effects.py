@@ -35,13 +35,23 @@ def _liftoff(m: ScooterModel, p: dict[str, float]) -> Variant:
 
 
 def _quadratic(m: ScooterModel, p: dict[str, float]) -> Variant:
-    # F = a1 d + a2 d^2 with a2 = q a1 / d0: q is the relative hardening at the static deflection d0.
+    """F = a1 d + a2 d^2 with the same static tangent stiffness as the (recalibrated) linear tyre.
+
+    ``hardening`` h is the quadratic term's share of that tangent stiffness k at the static
+    deflection d0: a1 = (1 - h) k and 2 a2 d0 = h k, so F(d0) = static load gives
+    d0 = load / (k (1 - h/2)). h = 0 is the linear tyre, h -> 1 a purely quadratic one. Keeping
+    the tangent (what a bench test of the baseline's tyre measures, and what the recalibration
+    already fitted through the hop frequency) makes h a direction of its own in the fit: a
+    curvature parameter on top of the linear a1 = k instead would have to be traded against
+    the stiffness factor, whose bounds then block the fit.
+    """
     loads = m.info().static_load_n
+    h = p["hardening"]
     tires = []
     for t, load in ((m.tire_front, loads[0]), (m.tire_rear, loads[1])):
         k = float(t.k_n_per_m)
-        d0 = load / k
-        tires.append(Tire("quadratic", t.c_ns_per_m, t.contact, a1_n_per_m=k, a2_n_per_m2=p["hardening"] * k / d0))
+        d0 = load / (k * (1 - 0.5 * h))
+        tires.append(Tire("quadratic", t.c_ns_per_m, t.contact, a1_n_per_m=(1 - h) * k, a2_n_per_m2=h * k / (2 * d0)))
     return Variant(m.replace(tire_front=tires[0], tire_rear=tires[1]))
 
 
@@ -94,7 +104,7 @@ LIBRARY: list[Effect] = [
     Effect("tire_liftoff", [], [{}], lambda m: "bilateral" in (m.tire_front.contact, m.tire_rear.contact), _liftoff,
            "unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
            "hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off"),
-    Effect("tire_nonlinear_stiffness", [Param("hardening", 0.5, 0.0, 4.0)], [{"hardening": 0.0}, {"hardening": 0.5}, {"hardening": 2.0}], lambda m: True, _quadratic,
+    Effect("tire_nonlinear_stiffness", [Param("hardening", 0.3, 0.0, 0.95)], [{"hardening": 0.0}, {"hardening": 0.3}, {"hardening": 0.6}, {"hardening": 0.85}], lambda m: True, _quadratic,
            "a hardening (quadratic) radial tyre law", "impact peaks grow faster than the obstacle height"),
     Effect("tire_enveloping", [Param("patch_length_m", 0.01, 0.001, 0.12, "m")], [{"patch_length_m": 0.001}, {"patch_length_m": 0.01}, {"patch_length_m": 0.03}, {"patch_length_m": 0.06}], lambda m: True, _enveloping,
            "a finite contact patch that filters short obstacles", "impact peaks on short obstacles are smaller and smoother than modelled"),
