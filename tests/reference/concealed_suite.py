@@ -1,54 +1,142 @@
-"""Concealed-effect suite: generate truth cases, diagnose them, print the confusion matrix.
+"""Concealed-effect suite: random truth cases per effect, diagnosed; confusion matrix, fit gain, weakest strength.
 
-    python tests/reference/concealed_suite.py OUT_DIR [--seeds 2] [--effects none,tire_liftoff,...]
+    .venv/bin/python -m tests.reference.concealed_suite --variants 4 [--out DIR] [--effects a,b] [--write-docs]
 
-Not a pytest test (minutes of CPU); docs/diagnosis.md reports its output.
+Each variant of an effect is its own random case (tests/reference/truth_sim.py ``make_case``:
+rider mass, parameter errors, obstacles, speeds, offsets, noise, bias) at a strength from a
+geometric ladder 1 -> ``MIN_STRENGTH`` (what the strength scales: ``truth_sim.STRENGTH``).
+``--write-docs`` writes ``docs/diagnosis_suite.md`` (included by docs/diagnosis.md) and
+``docs/diagnosis_suite.json``. Not a pytest test (minutes of CPU); tests/test_diagnose_concealed.py
+runs a seeded subset through :func:`run_case`.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import make_case  # noqa: E402
+import numpy as np
 
-EFFECTS = ["none", "tire_liftoff", "frame_flex", "rider_biodynamics", "sensor_lowpass", "tire_enveloping", "rear_suspension", "tire_nonlinear_stiffness"]
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from reference.truth_sim import STRENGTH, make_case  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+EFFECTS = ["none", "tire_liftoff", "tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling",
+           "frame_flex", "sensor_lowpass", "rear_suspension"]
+#: Effects whose strength the ladder varies; the weakest rung is this.
+MIN_STRENGTH = 0.3
+VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
+
+
+def truth_label(effect: str) -> str:
+    return "unexplained" if effect == "rear_suspension" else effect
+
+
+def strengths(effect: str, n: int) -> list[float]:
+    if effect not in VARIES or n == 1:
+        return [1.0] * n
+    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH, n)]
+
+
+def _rms(d: dict) -> float | None:
+    vals = [v for ch in d.values() for v in ch.values()]
+    return round(float(np.sqrt(np.mean(np.square(vals)))), 4) if vals else None
+
+
+def run_case(root: Path, effect: str, variant: int, strength: float) -> dict:
+    """Generate and diagnose one case; its row of the suite."""
+    from escooter_rs.diagnosis import diagnose
+
+    case = root / f"{effect}_{variant}"
+    make_case(case, effect, seed=1000 * EFFECTS.index(effect) + variant, strength=strength)
+    t = time.perf_counter()
+    j = diagnose(case).to_json()
+    held = j["fit"]["validation"]["held_out_runs"]
+    truth = json.loads((case / "truth.json").read_text())
+    return {
+        "case": case.name, "effect": effect, "truth": truth_label(effect), "strength": strength,
+        "diagnosed": "+".join(j["effects"]) or "none",
+        "runs": [f"{r['obstacle']}@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
+        "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
+        "held_out_nrmse": {"baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
+                           "recalibrated": j["fit"]["validation"]["recalibrated_nrmse"], "final": j["fit"]["validation"]["final_nrmse"]},
+        "noise_floor": j["fit"]["validation"]["noise_floor_rms_nrmse"],
+        "top_candidate": max(j["candidates"], key=lambda c: c["score"])["effect"] if j["candidates"] else None,
+        "time_s": round(time.perf_counter() - t, 1),
+    }
+
+
+def matrix_md(rows: list[dict]) -> str:
+    truths = [truth_label(e) for e in EFFECTS if any(r["effect"] == e for r in rows)]
+    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows}) if d not in ("none", "unexplained")] + ["unexplained"]
+    out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
+    for t in truths:
+        cells = []
+        for g in diag:
+            n = sum(1 for r in rows if r["truth"] == t and r["diagnosed"] == g)
+            cells.append(f"**{n}**" if g == t else str(n))
+        label = "rear_suspension (out of library)" if t == "unexplained" else t
+        out.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def summary_md(rows: list[dict]) -> str:
+    out = ["| true effect | right | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |", "|---|---|---|---|"]
+    for e in EFFECTS:
+        rs = [r for r in rows if r["effect"] == e]
+        if not rs:
+            continue
+        ok = [r for r in rs if r["diagnosed"] == r["truth"]]
+        weakest = min((r["strength"] for r in ok), default=None)
+        med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
+        ws = STRENGTH[e] if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
+        out.append(f"| {truth_label(e) if e != 'rear_suspension' else 'rear_suspension → unexplained'} | {len(ok)}/{len(rs)} | {ws} | "
+                   f"{med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
+    return "\n".join(out)
+
+
+def cases_md(rows: list[dict]) -> str:
+    out = ["| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        mark = "" if r["diagnosed"] == r["truth"] else " ✗"
+        n, h = r["rms_nrmse"], r["held_out_nrmse"]
+        out.append(f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
+                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} |")
+    return "\n".join(out)
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("out")
-    ap.add_argument("--seeds", type=int, default=2)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--variants", type=int, default=3)
+    ap.add_argument("--out", help="case folder (default: a temporary one)")
     ap.add_argument("--effects", default=",".join(EFFECTS))
+    ap.add_argument("--write-docs", action="store_true")
     a = ap.parse_args()
-    from escooter_rs.diagnosis import diagnose
-
-    out = Path(a.out)
+    root = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="concealed_"))
     rows = []
-    for eff in a.effects.split(","):
-        for s in range(a.seeds):
-            case = out / f"{eff}_{s}"
-            ans = make_case(case, eff, seed=1000 * EFFECTS.index(eff) + s)
-            t = time.perf_counter()
-            d = diagnose(case)
-            j = d.to_json()
-            truth = "unexplained" if eff == "rear_suspension" else eff
-            got = "+".join(j["effects"]) or "none"
-            rows.append({"case": case.name, "truth": truth, "diagnosed": got, "answer": ans["effects"], "baseline": j["fit"]["baseline"]["rms_nrmse"],
-                         "recalibrated": j["fit"]["recalibrated"]["rms_nrmse"], "final": j["fit"]["final"]["rms_nrmse"],
-                         "validation": j["fit"]["validation"], "time_s": round(time.perf_counter() - t, 1)})
+    t0 = time.perf_counter()
+    for e in a.effects.split(","):
+        if e not in EFFECTS:
+            raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
+        for v, s in enumerate(strengths(e, a.variants)):
+            rows.append(run_case(root, e, v, s))
             print(json.dumps(rows[-1]), flush=True)
-    (out / "suite.json").write_text(json.dumps(rows, indent=1))
-    truths = sorted({r["truth"] for r in rows})
-    diag = sorted({r["diagnosed"] for r in rows})
-    print("| true \\ diagnosed | " + " | ".join(diag) + " |")
-    print("|---" * (len(diag) + 1) + "|")
-    for t in truths:
-        print(f"| {t} | " + " | ".join(str(sum(1 for r in rows if r["truth"] == t and r["diagnosed"] == g)) for g in diag) + " |")
+    right = sum(r["diagnosed"] == r["truth"] for r in rows)
+    head = (f"{len(rows)} cases ({a.variants} per effect), {right} diagnosed right; "
+            f"{time.perf_counter() - t0:.0f} s on {os.cpu_count()} CPUs (load average {os.getloadavg()[0]:.1f} at the end).")
+    text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])
+    print(text)
+    (root / "suite.json").write_text(json.dumps(rows, indent=1))
+    if a.write_docs:
+        (ROOT / "docs" / "diagnosis_suite.md").write_text(
+            "<!-- generated by: python -m tests.reference.concealed_suite --variants "
+            f"{a.variants} --write-docs; do not edit -->\n\n{text}\n")
+        (ROOT / "docs" / "diagnosis_suite.json").write_text(json.dumps(rows, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@ baseline leaves out, formulated here in its own way:
 * ``tire_liftoff``: tyre force max(0, k d + c d') while d > 0, else 0;
 * ``frame_flex``: a handlebar point mass *added* on a stem spring-damper at the handlebar point;
 * ``rider_biodynamics``: the 2-DOF chain in place of the rigid rider;
+* ``hand_arm_coupling``: a spring-damper from the handlebar point to the rider's upper mass
+  (on a biodynamic baseline), no preload;
 * ``tire_nonlinear_stiffness``: F = k d + (k / d_ref) d |d| (hardening);
 * ``tire_enveloping``: the road seen through a raised-cosine (Hann) contact-patch window;
 * ``sensor_lowpass``: a first-order analog sensor pole acting on the acceleration before the integrate-and-dump;
@@ -88,6 +90,7 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
     eff = t.effects
     bio = eff.get("rider_biodynamics")
     flex = eff.get("frame_flex")
+    hand = eff.get("hand_arm_coupling")
     susp = eff.get("rear_suspension")
     lp = eff.get("sensor_lowpass")
     unilateral = "tire_liftoff" in eff or b["tire_front"]["contact"] == "unilateral"
@@ -184,6 +187,19 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
             a[idx["zb"]] = (Fb - mb * G) / mb
             Fz -= Fa
             My += (xa - xg) * (-Fa)
+        if hand:
+            # Hands: handlebar (frame point, or the stem mass) to the upper body, no preload.
+            if flex:
+                wh, whd = q[idx["zh"]], v[idx["zh"]]
+            else:
+                wh, whd = z + (xh - xg) * th_, zd + (xh - xg) * thd
+            Fc = hand["k_n_per_m"] * (wh - q[idx["zb"]]) + hand["c_ns_per_m"] * (whd - v[idx["zb"]])
+            a[idx["zb"]] += Fc / mb
+            if flex:
+                a[idx["zh"]] -= Fc / mh
+            else:
+                Fz -= Fc
+                My += (xh - xg) * (-Fc)
         if flex:
             zh, zhd = q[idx["zh"]], v[idx["zh"]]
             wh = z + (xh - xg) * th_
@@ -245,49 +261,106 @@ def biodynamic_block(M: float) -> dict:
     return {"m_a_kg": 39.334 * s, "m_b_kg": 32.376 * s, "k_a_n_per_m": 311690.0 * s, "k_b_n_per_m": 39263.0 * s, "c_a_ns_per_m": 283.29 * s, "c_b_ns_per_m": 310.27 * s}
 
 
+#: Per effect: what ``strength`` scales (1 = the nominal concealed effect; smaller = weaker).
+STRENGTH = {
+    "frame_flex": "moving handlebar mass 0.45 kg x s (stem mode 22-40 Hz, zeta 0.02)",
+    "sensor_lowpass": "first-order sensor pole at 40 Hz / s",
+    "tire_enveloping": "raised-cosine patch of 60 mm x s",
+    "tire_nonlinear_stiffness": "stiffness doubles over d_ref = 10 mm / s of extra deflection (static tangent kept)",
+    "rider_biodynamics": "rider spring stiffnesses x 1/s^2, dampings x 1/s (s -> 0: rigid)",
+    "hand_arm_coupling": "hands' spring 8 kN/m x s, damper 80 N s/m x s",
+    "tire_liftoff": "(none: present or not; speeds and obstacles vary)",
+    "rear_suspension": "(fixed: 25 kN/m, 300 N s/m)",
+    "none": "(parameter errors only)",
+}
+
+
+def _hardening_a1(k_tangent: float, d_ref: float, load: float) -> float:
+    """a1 of F = a1 d + (a1 / d_ref) d^2 whose tangent at the static deflection is k_tangent (bisection)."""
+    lo, hi = 1e-3 * k_tangent, k_tangent
+    for _ in range(80):
+        a1 = 0.5 * (lo + hi)
+        a2 = a1 / d_ref
+        d0 = (-a1 + np.sqrt(a1 * a1 + 4 * a2 * load)) / (2 * a2)
+        if a1 + 2 * a2 * d0 > k_tangent:
+            hi = a1
+        else:
+            lo = a1
+    return 0.5 * (lo + hi)
+
+
 def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3) -> dict:
-    """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer."""
+    """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
+
+    Random per case: rider 65-90 kg, tyre k (-8..+10 %) and c (+-10 %), rider mass (-4..+5 %) and
+    inertia (+-5 %), per-channel bias (sigma 0.05 m/s^2), and per run: obstacle (A/B/C), nominal
+    speed 16-24 km/h (actual +-2.5 %), tau +-40 ms, white noise 0.02-0.06 m/s^2.
+    """
     rng = np.random.default_rng(seed)
     out.mkdir(parents=True, exist_ok=True)
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
     if effect == "tire_liftoff":
         base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
+    if effect == "hand_arm_coupling":
+        # The hands only make sense on a biodynamic baseline (FORMAT.md).
+        base["rider_model"] = "biodynamic"
+        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
     truth = json.loads(json.dumps(base))
-    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral" if effect != "none" or rng.random() < 2 else "bilateral"
-    if effect == "none" and base["tire_front"]["contact"] == "bilateral":
-        truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "bilateral"
+    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
     for t in ("tire_front", "tire_rear"):
         truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
         truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
-    truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
-    truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
+    if base["rider_model"] == "rigid":
+        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
+        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
+    else:
+        f = rng.uniform(0.96, 1.05)
+        for k in ("m_a_kg", "m_b_kg"):
+            truth["rider"][k] *= f
+        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
+            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
+    s = float(strength)
     eff: dict = {}
     if effect == "tire_liftoff":
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":
-        f, mh = rng.uniform(22, 40), 0.45
-        eff["frame_flex"] = {"mass_kg": mh, "k_n_per_m": mh * (2 * np.pi * f) ** 2, "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f / strength}
+        f, mh = rng.uniform(22, 40), 0.45 * s
+        eff["frame_flex"] = {"mass_kg": mh, "k_n_per_m": mh * (2 * np.pi * f) ** 2, "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f}
     elif effect == "rider_biodynamics":
-        eff["rider_biodynamics"] = biodynamic_block(truth["rider"]["mass_kg"])
+        blk = biodynamic_block(truth["rider"]["mass_kg"])
+        for k in ("k_a_n_per_m", "k_b_n_per_m"):
+            blk[k] /= s * s
+        for k in ("c_a_ns_per_m", "c_b_ns_per_m"):
+            blk[k] /= s
+        eff["rider_biodynamics"] = blk
+    elif effect == "hand_arm_coupling":
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+        eff["hand_arm_coupling"] = {"k_n_per_m": 8000.0 * s, "c_ns_per_m": 80.0 * s}
     elif effect == "tire_enveloping":
-        eff["tire_enveloping"] = {"patch_length_m": 0.06 * strength}
+        eff["tire_enveloping"] = {"patch_length_m": 0.06 * s}
     elif effect == "sensor_lowpass":
-        eff["sensor_lowpass"] = {"cutoff_hz": 40.0 / strength}
+        eff["sensor_lowpass"] = {"cutoff_hz": 40.0 / s}
     elif effect == "tire_nonlinear_stiffness":
-        # The stiffness doubles over d_ref of extra deflection; the linear part is softened so the
-        # static tangent stiffness stays near nominal (what a bench test would have measured).
-        eff["tire_nonlinear_stiffness"] = {"d_ref_m": 0.010 / strength}
-        for t in ("tire_front", "tire_rear"):
-            truth[t]["k_n_per_m"] *= 0.6
+        # The stiffness doubles over d_ref of extra deflection; the linear part is chosen so that the
+        # static tangent stiffness is the tyre's (what a bench test would have measured).
+        d_ref = 0.010 / s
+        eff["tire_nonlinear_stiffness"] = {"d_ref_m": d_ref}
+        m_all, xg_all, _ = _body(truth, True)
+        wb = truth["front_wheel"]["x_m"] - truth["rear_wheel"]["x_m"]
+        Fr = G * m_all * (truth["front_wheel"]["x_m"] - xg_all) / wb
+        for t, load in (("tire_front", G * m_all - Fr), ("tire_rear", Fr)):
+            truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
     elif effect == "rear_suspension":
         eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
+    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
     truth_obj = Truth(truth, eff)
     bias = rng.normal(0, 0.05, 4)
     runs = []
     truth_runs: list[dict] = []
-    obstacles = ["A", "B", "C", "A"] if effect != "tire_liftoff" else ["A", "A", "C", "A"]
     for i in range(n_runs):
+        obstacle = str(rng.choice(["A", "A", "B", "C"] if effect == "tire_liftoff" else ["A", "B", "C"]))
         speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
         v = speed_kmh / 3.6 * rng.uniform(0.975, 1.025)
         tau = float(rng.uniform(-0.04, 0.04))
@@ -296,17 +369,17 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
         x_obs = x0 + v * 0.6 + 0.5
         dur = 2.0
         nrow = int(dur * fs)
-        H, L = BLOCKS[obstacles[i]]
+        H, L = BLOCKS[obstacle]
         x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (dur + 0.3) + 1.0, H, L)
         rec = simulate_truth(truth_obj, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow)
-        noise = rng.uniform(0.02, 0.05)
+        noise = rng.uniform(0.02, 0.06)
         cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
         rid = f"run{i + 1}"
         np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt="%.7g")
         np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
         runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
-                     "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": f"block {obstacles[i]}"})
-        truth_runs.append({"id": rid, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
+                     "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": f"block {obstacle}"})
+        truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
     (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case", "baseline": base, "runs": runs}, indent=1))
     answer = [] if effect == "none" else (["unexplained"] if effect == "rear_suspension" else [effect])
     # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).

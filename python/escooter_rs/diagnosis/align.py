@@ -34,6 +34,7 @@ PostFn = Callable[[dict[str, np.ndarray], float], dict[str, np.ndarray]]
 #: point-contact truth at 500 Hz; 1 mm costs ~1.4 % (tests/reference/truth_sim.py).
 SMOOTH_M = 0.001
 _GRID_M = 0.0005
+PAD_M = 3.0
 _ROADS: dict[tuple[int, float], Profile] = {}
 
 
@@ -42,7 +43,15 @@ def patch_road(run: Run, length_m: float) -> Profile:
     key = (id(run), round(max(length_m, SMOOTH_M), 5))
     if key not in _ROADS:
         p = run.road
-        x = np.arange(p.x_m[0], p.x_m[-1], _GRID_M)
+        # Extended by PAD_M of level ground at both ends (np.interp holds the end heights): the file
+        # starts and ends on flat ground, and a trial time base far off (tau of tenths of a second
+        # during a fit) must not leave the road.
+        # The nodes over the file are those of the unpadded grid (bit for bit: the residual jitters with
+        # the nodes' sub-micrometre position against the obstacle edges).
+        n_pad = int(round(PAD_M / _GRID_M))
+        core = np.arange(p.x_m[0], p.x_m[-1], _GRID_M)
+        pad = np.arange(1, n_pad + 1) * _GRID_M
+        x = np.concatenate([p.x_m[0] - pad[::-1], core, core[-1] + pad])
         h = np.interp(x, p.x_m, p.h_m)
         n = max(1, int(round(key[1] / _GRID_M)))
         c = np.concatenate([[0.0], np.cumsum(np.pad(h, (n // 2, n - 1 - n // 2), mode="edge"))])
@@ -205,7 +214,8 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
                 # together (within ONSET_WINDOW_S). The cross-correlation alone can lock the front
                 # impact of one onto the rear impact of the other when the model is far off.
                 near = np.abs(lags / fs - (t_sim - t_rec)) <= ONSET_WINDOW_S
-                cc = np.where(near, cc, -np.inf)
+                if near.any():
+                    cc = np.where(near, cc, -np.inf)
             i = int(np.argmax(cc))
             frac = 0.0
             if 0 < i < len(cc) - 1 and np.isfinite(cc[i - 1]) and np.isfinite(cc[i + 1]):

@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..model import HandlebarFlex, RigidPart, ScooterModel, Tire, biodynamic_rider
+from ..model import BiodynamicRider, HandArm, HandlebarFlex, RigidPart, ScooterModel, Tire, biodynamic_rider
 from .align import Variant
 from .params import Param, apply_baseline
 
@@ -67,6 +67,16 @@ def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
     return Variant(m.replace(rider=r))
 
 
+def _hand_arm(m: ScooterModel, p: dict[str, float]) -> Variant:
+    """The hands as a vertical spring-damper between the handlebar point and the rider's upper mass.
+
+    Only the vertical element (the baseline's 2-DOF rider has no pitch for a longitudinal arm).
+    """
+    assert isinstance(m.rider, BiodynamicRider)
+    ha = HandArm(p["hand_k_n_per_m"], p["hand_c_ns_per_m"], 0.0, 0.0, 1.4)
+    return Variant(m.replace(rider=dataclasses.replace(m.rider, hand_arm=ha)))
+
+
 def _frame_flex(m: ScooterModel, p: dict[str, float]) -> Variant:
     w = 2 * math.pi * p["flex_hz"]
     mh = p["handlebar_mass_kg"]
@@ -111,6 +121,11 @@ LIBRARY: list[Effect] = [
     Effect("rider_biodynamics", [Param("rider_k_scale", 1.0, 0.4, 2.5), Param("rider_c_scale", 1.0, 0.3, 3.0)], [{"rider_k_scale": 1.0, "rider_c_scale": 1.0}, {"rider_k_scale": 0.6, "rider_c_scale": 1.0}],
            lambda m: isinstance(m.rider, RigidPart), _biodynamic,
            "a 2-DOF standing rider (legs and trunk) instead of a rigid one", "low-frequency (2-15 Hz) residual on deck and hubs after impacts"),
+    Effect("hand_arm_coupling", [Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m")],
+           [{"hand_k_n_per_m": k, "hand_c_ns_per_m": c} for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0)],
+           lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, _hand_arm,
+           "the hands' spring-damper between handlebar and the rider's upper body",
+           "handlebar and deck residual at the rider's upper-body mode (4-12 Hz), growing with the rider's motion"),
     Effect("frame_flex", [Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
            [{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}], lambda m: True, _frame_flex,
            "a compliant stem: the handlebar as a mass on a spring", "a lightly damped tens-of-Hz ringing on handlebar_az"),

@@ -16,8 +16,8 @@ def explain(d: Any, library: dict) -> str:
     if d.effects == []:
         parts.append("No library effect improves the fit enough: the recordings are explained by parameter values alone (no missing physics).")
     elif d.effects == ["unexplained"]:
-        parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing "
-                     "(e.g. a suspension element, a different rider posture, a road unlike its profile).")
+        parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing.")
+        parts.extend(describe_unexplained(d.located[:3]))
     else:
         for name in d.effects:
             e = library[name]
@@ -42,3 +42,29 @@ def _airborne(d: Any) -> str:
         return ""
     return ("Evidence: " + "; ".join(out) + " - the wheel was airborne (free fall reads -9.81 m/s^2), "
             "while the bilateral baseline's tyre pulled it back down.")
+
+
+#: What kind of physics leaves a residual in each band (first match on the band's lower edge, Hz).
+_BAND_PHYSICS = [
+    (40.0, "a structural resonance above the stem mode, sensor mounting compliance, or impact harshness the point-contact tyre misses"),
+    (12.0, "a sprung element at tens of Hz: a suspension fork or swing arm (an unsprung wheel on a spring), a frame or deck mode"),
+    (4.0, "a body mode: a suspension element under the frame, rider biomechanics beyond the 2-DOF model, or a tyre far off its law"),
+    (0.0, "slow motion: a speed that varied along the run, rider posture changes, or a road profile unlike the file"),
+]
+_CHANNEL_PHYSICS = {
+    "front_hub_az": "at the front wheel (fork suspension, front tyre)",
+    "rear_hub_az": "at the rear wheel (rear suspension, rear tyre)",
+    "deck_az": "at the deck (rider, frame)",
+    "handlebar_az": "at the handlebar (stem, hands, sensor mount)",
+}
+
+
+def describe_unexplained(regions: list[dict]) -> list[str]:
+    """One sentence per located region: where the unexplained residual is, and what could produce it."""
+    out = []
+    for g in regions:
+        lo, hi = g["band_hz"]
+        physics = next(text for edge, text in _BAND_PHYSICS if lo >= edge)
+        out.append(f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, {lo:g}-{hi:g} Hz (peak {g['peak_hz']:g} Hz), "
+                   f"{g['share_of_residual']:.0%} of the residual energy: {_CHANNEL_PHYSICS.get(g['channel'], '')} - consistent with {physics}.")
+    return out

@@ -66,11 +66,17 @@ def locate(runs: list[Run], align: dict[str, Alignment], bias: dict[str, float],
                 lo, hi = BANDS_HZ[j]
                 inband = (f >= lo) & (f < hi)
                 peak = float(f[inband][int(np.argmax(spec[inband]))]) if band_e[j] > 0 else 0.0
+                # Transfer-function-ratio view: |recording| / |model| in this window and band (1 = the
+                # model has the right gain there; > 1 the recording has energy the model lacks).
+                rec_s = np.abs(np.fft.rfft(r.channels[c][i0:i1] - bias[c])) ** 2
+                sim_s = np.abs(np.fft.rfft(sims[r.id][c][i0:i1])) ** 2
+                ratio = float(np.sqrt(rec_s[inband].sum() / max(sim_s[inband].sum(), 1e-30)))
                 regions.append({
                     "run": r.id, "channel": c, "event": name, "t_start_s": round(t0, 4), "t_end_s": round(t1, 4),
                     "band_hz": [lo, min(hi, fs / 2)], "peak_hz": round(peak, 2),
                     "share_of_residual": round(energy / total * band_e[j] / max(sum(band_e), 1e-30), 4),
                     "window_share": round(energy / total, 4),
+                    "tf_ratio": round(ratio, 3),
                 })
     regions.sort(key=lambda d: -d["share_of_residual"])
     return regions[:top]

@@ -25,6 +25,21 @@ from .params import Param, baseline_params
 from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
 
 ACCEPT_GAIN = 0.20
+#: Samples per independent residual sample in the information criterion: the residual of an
+#: impact response is correlated over ~10 samples at 500 Hz (tens of ms), so n samples carry
+#: about n / 10 independent pieces of evidence. (With every sample counted, any parameter that
+#: trims the noise fit would pass.)
+BIC_SAMPLES_PER_DOF = 10
+
+
+def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int) -> float:
+    """Schwarz criterion of a candidate minus the reference's, on the fit runs (negative = candidate preferred).
+
+    Gaussian residuals with one variance: n_eff ln(RSS_c / RSS_ref) + k ln(n_eff), RSS the fit's
+    sum of squared weighted residuals and n_eff the samples over ``BIC_SAMPLES_PER_DOF``.
+    """
+    n_eff = max(2.0, sum(len(r.channels) * r.n_samples for r in runs) / BIC_SAMPLES_PER_DOF)
+    return float(n_eff * np.log(max(f.cost, 1e-300) / max(ref.cost, 1e-300)) + extra_params * np.log(n_eff))
 VALIDATION_SLACK = 1.02
 UNEXPLAINED_RATIO = 3.0
 #: ... and above this RMS NRMSE: numerics and the 1 mm road smoothing alone leave a few per cent.
@@ -40,6 +55,10 @@ class Candidate:
     score: float
     accepted: bool = False
     detail: dict = field(default_factory=dict)
+    delta_bic: float = float("nan")
+    """Information criterion against the recalibrated baseline on the fit runs (negative favours the candidate)."""
+    prior_rank: int = 0
+    """Rank by the located signature, before any fit (1 = the signature points to it first)."""
     """Held-out NRMSE per run and channel."""
 
 
@@ -73,12 +92,43 @@ class Diagnosis:
             "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
             "candidates": [{"effect": c.effect, "score": round(c.score, 4), "params": {k: round(v, 5) for k, v in c.params.items()},
                             "fit_nrmse": round(c.fit_nrmse, 4), "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
-                            "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse)} for c in self.candidates],
+                            "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse),
+                            "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank} for c in self.candidates],
             "noise_floor_nrmse": self.noise_floor,
             "explanation": self.explanation,
             "warnings": self.case.warnings,
             "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
         }
+
+
+#: Where each effect's residual should sit: (channels, events, band lower edge >= Hz, band upper edge <= Hz);
+#: None = any. The located regions' shares that match add up to the effect's signature score.
+SIGNATURES: dict[str, tuple[set | None, set | None, float, float]] = {
+    "tire_liftoff": ({"front_hub_az", "rear_hub_az"}, {"rear impact", "free decay", "random road"}, 0.0, 40.0),
+    "tire_nonlinear_stiffness": ({"front_hub_az", "rear_hub_az", "deck_az"}, {"front impact", "rear impact", "random road"}, 4.0, 100.0),
+    "tire_enveloping": ({"front_hub_az", "rear_hub_az"}, {"front impact", "rear impact", "random road"}, 12.0, 1e9),
+    "rider_biodynamics": ({"deck_az", "handlebar_az", "front_hub_az", "rear_hub_az"}, None, 0.0, 12.0),
+    "hand_arm_coupling": ({"handlebar_az", "deck_az"}, None, 0.0, 12.0),
+    "frame_flex": ({"handlebar_az"}, None, 12.0, 100.0),
+    "sensor_lowpass": (None, {"front impact", "rear impact", "random road"}, 40.0, 1e9),
+}
+
+
+def signature_score(name: str, regions: list[dict], case: Case) -> float:
+    """Share of the recalibrated residual where the effect's signature says it should be (0-1).
+
+    For lift-off, recorded free fall (a hub below -8.5 m/s^2 for 10 ms or more) counts in full:
+    a wheel in the air reads -g, which nothing else in the library produces.
+    """
+    if name == "tire_liftoff":
+        for r in case.runs:
+            for c in ("front_hub_az", "rear_hub_az"):
+                y = r.channels.get(c)
+                if y is not None and float((y < -8.5).sum()) / r.sample_rate_hz >= 0.010:
+                    return 1.0
+    chans, events, lo, hi = SIGNATURES.get(name, (None, None, 0.0, 1e9))
+    return float(sum(g["share_of_residual"] for g in regions if (chans is None or g["channel"] in chans) and (events is None or g["event"] in events)
+                     and g["band_hz"][0] >= lo and g["band_hz"][1] <= hi))
 
 
 def noise_floor(runs: list[Run]) -> dict[str, dict[str, float]]:
@@ -189,20 +239,25 @@ def run_diagnosis(case: Case) -> Diagnosis:
     align = recal.align
     ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, realign_runs=False)
     ref_fit_rms = ref_fit.mean_nrmse()
+    regions = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m, top=10_000)
     applicable = [e for e in LIBRARY if e.applies(case.model)]
+    sig = {e.name: signature_score(e.name, regions, case) for e in applicable}
+    applicable.sort(key=lambda e: -sig[e.name])
+    prior = {e.name: i + 1 for i, e in enumerate(applicable)}
     cands: list[Candidate] = []
     fits: dict[str, FitResult] = {}
     for e in applicable:
         try:
             f, val, detail = _fit_candidate(case, fit_runs, held, [e], base_params, recal.params, align, hopeless=HOPELESS_COST_RATIO * 2 * ref_fit.cost)
         except _Hopeless as h:
-            cands.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0))
+            cands.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0, prior_rank=prior[e.name]))
             continue
         except (EscooterError, ArithmeticError):
             # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
             continue
         gain = 1 - f.mean_nrmse() / ref_fit_rms
-        cands.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in {q.name for q in e.params}}, f.mean_nrmse(), val, gain, detail=detail))
+        cands.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in {q.name for q in e.params}}, f.mean_nrmse(), val, gain, detail=detail,
+                               delta_bic=delta_bic(f, ref_fit, fit_runs, len(e.params)), prior_rank=prior[e.name]))
         fits[e.name] = f
     cands.sort(key=lambda c: -c.score)
     chosen: list[Effect] = []
@@ -212,7 +267,7 @@ def run_diagnosis(case: Case) -> Diagnosis:
     # Nothing to explain: the recalibrated baseline is already within the noise/numerics floor. Without
     # this, a one-run case (no held-out run) would accept any extra parameter that trims the noise fit.
     residual_left = recal.mean_nrmse() > max(UNEXPLAINED_RATIO * floor_rms, UNEXPLAINED_ABS_NRMSE)
-    if residual_left and cands and cands[0].score >= ACCEPT_GAIN and cands[0].validation_nrmse <= VALIDATION_SLACK * ref_val:
+    if residual_left and cands and cands[0].score >= ACCEPT_GAIN and cands[0].validation_nrmse <= VALIDATION_SLACK * ref_val and not cands[0].delta_bic > 0:
         cands[0].accepted = True
         chosen = [by_name[cands[0].effect]]
         best_rms, best_val = cands[0].fit_nrmse, cands[0].validation_nrmse
@@ -239,14 +294,14 @@ def run_diagnosis(case: Case) -> Diagnosis:
     else:
         final = recal
         effects = ["unexplained"] if residual_left else []
-    located = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m)
+    located = regions[:6]
     last = next((c for c in cands if c.accepted and c.effect == effects[-1]), None) if effects and effects != ["unexplained"] else None
     validation = {
         "held_out_runs": [r.id for r in held],
         "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(next((c.validation_nrmse for c in cands if c.accepted and c.effect == effects[-1]), ref_val), 4) if effects and effects != ["unexplained"] else round(ref_val, 4),
-        "rule": f"accept if fit-run RMS NRMSE falls >= {ACCEPT_GAIN:.0%} and held-out NRMSE <= {VALIDATION_SLACK} x recalibrated",
+        "rule": f"accept if fit-run RMS NRMSE falls >= {ACCEPT_GAIN:.0%}, held-out NRMSE <= {VALIDATION_SLACK} x recalibrated and delta BIC <= 0",
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     from .explain import explain
