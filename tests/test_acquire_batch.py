@@ -74,3 +74,20 @@ def test_unstable_step_is_refused_not_a_panic() -> None:
     stiff = stiff.replace(tire_front=es.Tire("linear", 100.0, "unilateral", k_n_per_m=1e13))
     with pytest.raises(ParameterError, match="dt_s"):
         _core.acquire_batch([stiff.to_json()], _args()["roads"], _args()["jobs"])
+
+
+def test_patch_road_cache_is_per_road_not_per_id() -> None:
+    """A later case's run must not get an earlier run's cached road (ids are reused after garbage collection)."""
+    import gc
+
+    from escooter_rs.diagnosis.align import patch_road
+
+    ids = set()
+    for height in np.linspace(0.002, 0.012, 12):
+        x, h = block_road(10.0, 15.0, 30.0, float(height), 0.080)
+        road = es.Profile(x, h)
+        run = Run("r", Path("r.csv"), road, 18.0, 500.0, 12.0, {})
+        ids.add(id(run))
+        assert abs(float(np.max(patch_road(run, 0.001).h_m)) - height) < 1e-9
+        del run, road
+        gc.collect()

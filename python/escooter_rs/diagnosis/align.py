@@ -35,13 +35,16 @@ PostFn = Callable[[dict[str, np.ndarray], float], dict[str, np.ndarray]]
 SMOOTH_M = 0.001
 _GRID_M = 0.0005
 PAD_M = 3.0
-_ROADS: dict[tuple[int, float], Profile] = {}
+#: (id of the run's road, box length) -> (that road, its patch profile). The road itself is kept and
+#: checked: an id alone can be reused by a later case's road once the first is garbage-collected.
+_ROADS: dict[tuple[int, float], tuple[Profile, Profile]] = {}
 
 
 def patch_road(run: Run, length_m: float) -> Profile:
     """The run's road averaged over a sliding box of ``length_m`` (a contact-patch filter), cached."""
-    key = (id(run), round(max(length_m, SMOOTH_M), 5))
-    if key not in _ROADS:
+    key = (id(run.road), round(max(length_m, SMOOTH_M), 5))
+    hit = _ROADS.get(key)
+    if hit is None or hit[0] is not run.road:
         p = run.road
         # Extended by PAD_M of level ground at both ends (np.interp holds the end heights): the file
         # starts and ends on flat ground, and a trial time base far off (tau of tenths of a second
@@ -57,8 +60,8 @@ def patch_road(run: Run, length_m: float) -> Profile:
         c = np.concatenate([[0.0], np.cumsum(np.pad(h, (n // 2, n - 1 - n // 2), mode="edge"))])
         if len(_ROADS) > 64:
             _ROADS.clear()
-        _ROADS[key] = Profile(x, (c[n:] - c[:-n]) / n, source=f"{p.source} (box {key[1] * 1e3:.1f} mm)")
-    return _ROADS[key]
+        _ROADS[key] = (p, Profile(x, (c[n:] - c[:-n]) / n, source=f"{p.source} (box {key[1] * 1e3:.1f} mm)"))
+    return _ROADS[key][1]
 
 
 @dataclass(frozen=True)

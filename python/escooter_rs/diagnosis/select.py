@@ -24,7 +24,7 @@ from .locate import locate
 from .params import Param, baseline_params
 from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
 
-ACCEPT_GAIN = 0.20
+ACCEPT_GAIN = 0.35
 #: Samples per independent residual sample in the information criterion: the residual of an
 #: impact response is correlated over ~10 samples at 500 Hz (tens of ms), so n samples carry
 #: about n / 10 independent pieces of evidence. (With every sample counted, any parameter that
@@ -266,14 +266,17 @@ def run_diagnosis(case: Case) -> Diagnosis:
     floor_rms = _rms(floor, runs)
     # Nothing to explain: the recalibrated baseline is already within the noise/numerics floor. Without
     # this, a one-run case (no held-out run) would accept any extra parameter that trims the noise fit.
-    residual_left = recal.mean_nrmse() > max(UNEXPLAINED_RATIO * floor_rms, UNEXPLAINED_ABS_NRMSE)
+    floor_level = max(UNEXPLAINED_RATIO * floor_rms, UNEXPLAINED_ABS_NRMSE)
+    residual_left = recal.mean_nrmse() > floor_level
     if residual_left and cands and cands[0].score >= ACCEPT_GAIN and cands[0].validation_nrmse <= VALIDATION_SLACK * ref_val and not cands[0].delta_bic > 0:
         cands[0].accepted = True
         chosen = [by_name[cands[0].effect]]
         best_rms, best_val = cands[0].fit_nrmse, cands[0].validation_nrmse
         # A second effect: only among those that helped on their own.
         for c in cands[1:3]:
-            if c.score < 0.5 * ACCEPT_GAIN:
+            # Only while the first effect leaves residual above the same floor: a second one fitted
+            # into the noise (e.g. a hardening law on top of a right lift-off) is no discovery.
+            if c.score < 0.5 * ACCEPT_GAIN or best_rms <= floor_level:
                 continue
             pair = chosen + [by_name[c.effect]]
             start = dict(recal.params, **fits[chosen[0].name].params)
