@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..model import HandlebarFlex, RigidPart, ScooterModel, Tire, biodynamic_rider
+from ..model import BiodynamicRider, HandArm, HandlebarFlex, RigidPart, ScooterModel, Tire, biodynamic_rider
 from .align import Variant
 from .params import Param, apply_baseline
 
@@ -35,13 +35,23 @@ def _liftoff(m: ScooterModel, p: dict[str, float]) -> Variant:
 
 
 def _quadratic(m: ScooterModel, p: dict[str, float]) -> Variant:
-    # F = a1 d + a2 d^2 with a2 = q a1 / d0: q is the relative hardening at the static deflection d0.
+    """F = a1 d + a2 d^2 with the same static tangent stiffness as the (recalibrated) linear tyre.
+
+    ``hardening`` h is the quadratic term's share of that tangent stiffness k at the static
+    deflection d0: a1 = (1 - h) k and 2 a2 d0 = h k, so F(d0) = static load gives
+    d0 = load / (k (1 - h/2)). h = 0 is the linear tyre, h -> 1 a purely quadratic one. Keeping
+    the tangent (what a bench test of the baseline's tyre measures, and what the recalibration
+    already fitted through the hop frequency) makes h a direction of its own in the fit: a
+    curvature parameter on top of the linear a1 = k instead would have to be traded against
+    the stiffness factor, whose bounds then block the fit.
+    """
     loads = m.info().static_load_n
+    h = p["hardening"]
     tires = []
     for t, load in ((m.tire_front, loads[0]), (m.tire_rear, loads[1])):
         k = float(t.k_n_per_m)
-        d0 = load / k
-        tires.append(Tire("quadratic", t.c_ns_per_m, t.contact, a1_n_per_m=k, a2_n_per_m2=p["hardening"] * k / d0))
+        d0 = load / (k * (1 - 0.5 * h))
+        tires.append(Tire("quadratic", t.c_ns_per_m, t.contact, a1_n_per_m=(1 - h) * k, a2_n_per_m2=h * k / (2 * d0)))
     return Variant(m.replace(tire_front=tires[0], tire_rear=tires[1]))
 
 
@@ -55,6 +65,16 @@ def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
     r = dataclasses.replace(r, k_a_n_per_m=r.k_a_n_per_m * p["rider_k_scale"], k_b_n_per_m=r.k_b_n_per_m * p["rider_k_scale"],
                             c_a_ns_per_m=r.c_a_ns_per_m * p["rider_c_scale"], c_b_ns_per_m=r.c_b_ns_per_m * p["rider_c_scale"])
     return Variant(m.replace(rider=r))
+
+
+def _hand_arm(m: ScooterModel, p: dict[str, float]) -> Variant:
+    """The hands as a vertical spring-damper between the handlebar point and the rider's upper mass.
+
+    Only the vertical element (the baseline's 2-DOF rider has no pitch for a longitudinal arm).
+    """
+    assert isinstance(m.rider, BiodynamicRider)
+    ha = HandArm(p["hand_k_n_per_m"], p["hand_c_ns_per_m"], 0.0, 0.0, 1.4)
+    return Variant(m.replace(rider=dataclasses.replace(m.rider, hand_arm=ha)))
 
 
 def _frame_flex(m: ScooterModel, p: dict[str, float]) -> Variant:
@@ -94,13 +114,18 @@ LIBRARY: list[Effect] = [
     Effect("tire_liftoff", [], [{}], lambda m: "bilateral" in (m.tire_front.contact, m.tire_rear.contact), _liftoff,
            "unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
            "hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off"),
-    Effect("tire_nonlinear_stiffness", [Param("hardening", 0.5, 0.0, 4.0)], [{"hardening": 0.0}, {"hardening": 0.5}, {"hardening": 2.0}], lambda m: True, _quadratic,
+    Effect("tire_nonlinear_stiffness", [Param("hardening", 0.3, 0.0, 0.95)], [{"hardening": 0.0}, {"hardening": 0.3}, {"hardening": 0.6}, {"hardening": 0.85}], lambda m: True, _quadratic,
            "a hardening (quadratic) radial tyre law", "impact peaks grow faster than the obstacle height"),
     Effect("tire_enveloping", [Param("patch_length_m", 0.01, 0.001, 0.12, "m")], [{"patch_length_m": 0.001}, {"patch_length_m": 0.01}, {"patch_length_m": 0.03}, {"patch_length_m": 0.06}], lambda m: True, _enveloping,
            "a finite contact patch that filters short obstacles", "impact peaks on short obstacles are smaller and smoother than modelled"),
     Effect("rider_biodynamics", [Param("rider_k_scale", 1.0, 0.4, 2.5), Param("rider_c_scale", 1.0, 0.3, 3.0)], [{"rider_k_scale": 1.0, "rider_c_scale": 1.0}, {"rider_k_scale": 0.6, "rider_c_scale": 1.0}],
            lambda m: isinstance(m.rider, RigidPart), _biodynamic,
            "a 2-DOF standing rider (legs and trunk) instead of a rigid one", "low-frequency (2-15 Hz) residual on deck and hubs after impacts"),
+    Effect("hand_arm_coupling", [Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m")],
+           [{"hand_k_n_per_m": k, "hand_c_ns_per_m": c} for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0)],
+           lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, _hand_arm,
+           "the hands' spring-damper between handlebar and the rider's upper body",
+           "handlebar and deck residual at the rider's upper-body mode (4-12 Hz), growing with the rider's motion"),
     Effect("frame_flex", [Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
            [{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}], lambda m: True, _frame_flex,
            "a compliant stem: the handlebar as a mass on a spring", "a lightly damped tens-of-Hz ringing on handlebar_az"),

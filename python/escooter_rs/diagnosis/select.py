@@ -17,14 +17,29 @@ from typing import Any
 import numpy as np
 
 from ..errors import EscooterError
-from .align import Alignment, coarse_align, rest_bias
+from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_many
 from .case import Case, Run
 from .effects import LIBRARY, Effect, build_with
 from .locate import locate
 from .params import Param, baseline_params
-from .recalibrate import FitResult, evaluate, fit
+from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
 
-ACCEPT_GAIN = 0.20
+ACCEPT_GAIN = 0.35
+#: Samples per independent residual sample in the information criterion: the residual of an
+#: impact response is correlated over ~10 samples at 500 Hz (tens of ms), so n samples carry
+#: about n / 10 independent pieces of evidence. (With every sample counted, any parameter that
+#: trims the noise fit would pass.)
+BIC_SAMPLES_PER_DOF = 10
+
+
+def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int) -> float:
+    """Schwarz criterion of a candidate minus the reference's, on the fit runs (negative = candidate preferred).
+
+    Gaussian residuals with one variance: n_eff ln(RSS_c / RSS_ref) + k ln(n_eff), RSS the fit's
+    sum of squared weighted residuals and n_eff the samples over ``BIC_SAMPLES_PER_DOF``.
+    """
+    n_eff = max(2.0, sum(len(r.channels) * r.n_samples for r in runs) / BIC_SAMPLES_PER_DOF)
+    return float(n_eff * np.log(max(f.cost, 1e-300) / max(ref.cost, 1e-300)) + extra_params * np.log(n_eff))
 VALIDATION_SLACK = 1.02
 UNEXPLAINED_RATIO = 3.0
 #: ... and above this RMS NRMSE: numerics and the 1 mm road smoothing alone leave a few per cent.
@@ -40,6 +55,10 @@ class Candidate:
     score: float
     accepted: bool = False
     detail: dict = field(default_factory=dict)
+    delta_bic: float = float("nan")
+    """Information criterion against the recalibrated baseline on the fit runs (negative favours the candidate)."""
+    prior_rank: int = 0
+    """Rank by the located signature, before any fit (1 = the signature points to it first)."""
     """Held-out NRMSE per run and channel."""
 
 
@@ -73,12 +92,43 @@ class Diagnosis:
             "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
             "candidates": [{"effect": c.effect, "score": round(c.score, 4), "params": {k: round(v, 5) for k, v in c.params.items()},
                             "fit_nrmse": round(c.fit_nrmse, 4), "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
-                            "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse)} for c in self.candidates],
+                            "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse),
+                            "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank} for c in self.candidates],
             "noise_floor_nrmse": self.noise_floor,
             "explanation": self.explanation,
             "warnings": self.case.warnings,
             "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
         }
+
+
+#: Where each effect's residual should sit: (channels, events, band lower edge >= Hz, band upper edge <= Hz);
+#: None = any. The located regions' shares that match add up to the effect's signature score.
+SIGNATURES: dict[str, tuple[set | None, set | None, float, float]] = {
+    "tire_liftoff": ({"front_hub_az", "rear_hub_az"}, {"rear impact", "free decay", "random road"}, 0.0, 40.0),
+    "tire_nonlinear_stiffness": ({"front_hub_az", "rear_hub_az", "deck_az"}, {"front impact", "rear impact", "random road"}, 4.0, 100.0),
+    "tire_enveloping": ({"front_hub_az", "rear_hub_az"}, {"front impact", "rear impact", "random road"}, 12.0, 1e9),
+    "rider_biodynamics": ({"deck_az", "handlebar_az", "front_hub_az", "rear_hub_az"}, None, 0.0, 12.0),
+    "hand_arm_coupling": ({"handlebar_az", "deck_az"}, None, 0.0, 12.0),
+    "frame_flex": ({"handlebar_az"}, None, 12.0, 100.0),
+    "sensor_lowpass": (None, {"front impact", "rear impact", "random road"}, 40.0, 1e9),
+}
+
+
+def signature_score(name: str, regions: list[dict], case: Case) -> float:
+    """Share of the recalibrated residual where the effect's signature says it should be (0-1).
+
+    For lift-off, recorded free fall (a hub below -8.5 m/s^2 for 10 ms or more) counts in full:
+    a wheel in the air reads -g, which nothing else in the library produces.
+    """
+    if name == "tire_liftoff":
+        for r in case.runs:
+            for c in ("front_hub_az", "rear_hub_az"):
+                y = r.channels.get(c)
+                if y is not None and float((y < -8.5).sum()) / r.sample_rate_hz >= 0.010:
+                    return 1.0
+    chans, events, lo, hi = SIGNATURES.get(name, (None, None, 0.0, 1e9))
+    return float(sum(g["share_of_residual"] for g in regions if (chans is None or g["channel"] in chans) and (events is None or g["event"] in events)
+                     and g["band_hz"][0] >= lo and g["band_hz"][1] <= hi))
 
 
 def noise_floor(runs: list[Run]) -> dict[str, dict[str, float]]:
@@ -94,19 +144,30 @@ def noise_floor(runs: list[Run]) -> dict[str, dict[str, float]]:
 def recalibrate(case: Case, build, params: list[Param]) -> tuple[FitResult, FitResult]:
     """(baseline at its own parameters, recalibrated): stiffness grid, then alternate time-base and parameter fits."""
     p0 = {q.name: q.x0 for q in params}
-    align0 = {r.id: coarse_align(build(p0), r, rest_bias(r)) for r in case.runs}
-    b, nr, sims, res = evaluate(case, case.runs, build(p0), align0)
-    base = FitResult(dict(p0), {}, align0, b, nr, sims, float(0.5 * np.sum(res**2)))
-    best = (float(np.sum(res**2)), p0, align0)
-    # The tyre stiffness sets the hop frequency, which the cross-correlation needs roughly right.
-    for ks in (0.9, 1.1, 1.2):
-        p = dict(p0, tire_front_k=ks, tire_rear_k=ks)
-        al = {r.id: coarse_align(build(p), r, rest_bias(r)) for r in case.runs}
-        c = float(np.sum(evaluate(case, case.runs, build(p), al)[3] ** 2))
-        if c < best[0]:
-            best = (c, p, al)
-    _, p, al = best
-    return base, refine(case, build, params, p, al)
+    # The tyre stiffness sets the hop frequency, which the cross-correlation needs roughly right:
+    # coarse time bases at nominal and three stiffness factors, all in one batch.
+    trials = [p0] + [dict(p0, tire_front_k=ks, tire_rear_k=ks) for ks in (0.9, 1.1, 1.2)]
+    variants = [build(p) for p in trials]
+    coarse = coarse_align_many([(v, r, rest_bias(r), None) for v in variants for r in case.runs])
+    n = len(case.runs)
+    aligns = [{r.id: coarse[i * n + j] for j, r in enumerate(case.runs)} for i in range(len(trials))]
+    evals = evaluate_many(case, case.runs, list(zip(variants, aligns)))
+    b, nr, sims, res = evals[0]
+    base = FitResult(dict(p0), {}, aligns[0], b, nr, sims, float(0.5 * np.sum(res**2)))
+    i_best = int(np.argmin([float(np.sum(e[3] ** 2)) for e in evals]))
+    return base, refine(case, build, params, trials[i_best], aligns[i_best])
+
+
+def realign(case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment]) -> dict[str, Alignment]:
+    """Re-estimate each run's coarse time base around the current one; keep the old one where it fits better."""
+    al = dict(al)
+    new = coarse_align_many([(v, r, rest_bias(r), al[r.id]) for r in runs])
+    sims = simulate_many([(v, r, a) for r, n in zip(runs, new) for a in (n, al[r.id])])
+    for j, (r, n) in enumerate(zip(runs, new)):
+        c_new, c_old = (float(np.sum(residuals([r], {r.id: sims[2 * j + k]})[3] ** 2)) for k in (0, 1))
+        if c_new < c_old:
+            al[r.id] = n
+    return al
 
 
 def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment]) -> FitResult:
@@ -114,12 +175,7 @@ def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict
     for _ in range(2):
         f = fit(case, case.runs, params, build, al, start=p, fit_align=False, max_nfev=10)
         p = f.params
-        v = build(p)
-        al = dict(al)
-        for r in case.runs:
-            new = coarse_align(v, r, rest_bias(r), around=al[r.id])
-            if float(np.sum(evaluate(case, [r], v, {r.id: new})[3] ** 2)) < float(np.sum(evaluate(case, [r], v, {r.id: al[r.id]})[3] ** 2)):
-                al[r.id] = new
+        al = realign(case, build(p), case.runs, al)
     return fit(case, case.runs, params, build, al, start=p, max_nfev=15)
 
 
@@ -131,7 +187,7 @@ class _Hopeless(Exception):
 HOPELESS_COST_RATIO = 10.0
 
 
-def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign: bool = True, hopeless: float | None = None):
+def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign_runs: bool = True, hopeless: float | None = None):
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
     best = None
@@ -141,26 +197,18 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
     # Start from the recalibrated factors and from the nominal ones: when the baseline lacks the
     # physics, recalibration may have bent its factors to mimic it.
     nominal = {q.name: q.x0 for q in base_params}
-    for s in starts:
-        for base in (start, nominal):
-            p = dict(base, **s)
-            c = float(np.sum(evaluate(case, fit_runs, build(p), align)[3] ** 2))
-            if best is None or c < best[0]:
-                best = (c, p)
+    trials = [dict(base, **st) for st in starts for base in (start, nominal)]
+    costs = [float(np.sum(e[3] ** 2)) for e in evaluate_many(case, fit_runs, [(build(p), align) for p in trials])]
+    i_best = int(np.argmin(costs))
+    best = (costs[i_best], trials[i_best])
     if hopeless is not None and best[0] > hopeless:
         # Even its best start is far worse than the reference: it cannot reach the acceptance gain,
         # so spare the fit (e.g. a 2-DOF rider on a case whose rider is rigid).
         raise _Hopeless(best[0])
-    if realign:
+    if realign_runs:
         # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
         # base, but keep the recalibrated one where it still fits better.
-        align = dict(align)
-        v = build(best[1])
-        for r in list(fit_runs) + list(held):
-            new = coarse_align(v, r, rest_bias(r), around=align[r.id])
-            old_c, new_c = (float(np.sum(evaluate(case, [r], v, {r.id: a})[3] ** 2)) for a in (align[r.id], new))
-            if new_c < old_c:
-                align[r.id] = new
+        align = realign(case, build(best[1]), list(fit_runs) + list(held), align)
     f = fit(case, fit_runs, params, build, align, start=best[1], fit_align=False, max_nfev=8)
     val = evaluate(case, held, build(f.params), align, bias=f.bias)[1] if held else f.nrmse
     vals = [v for ch in val.values() for v in ch.values()]
@@ -189,22 +237,27 @@ def run_diagnosis(case: Case) -> Diagnosis:
     held = runs[-1:] if len(runs) > 1 else []
     fit_runs = runs[:-1] if len(runs) > 1 else runs
     align = recal.align
-    ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, realign=False)
+    ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, realign_runs=False)
     ref_fit_rms = ref_fit.mean_nrmse()
+    regions = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m, top=10_000)
     applicable = [e for e in LIBRARY if e.applies(case.model)]
+    sig = {e.name: signature_score(e.name, regions, case) for e in applicable}
+    applicable.sort(key=lambda e: -sig[e.name])
+    prior = {e.name: i + 1 for i, e in enumerate(applicable)}
     cands: list[Candidate] = []
     fits: dict[str, FitResult] = {}
     for e in applicable:
         try:
             f, val, detail = _fit_candidate(case, fit_runs, held, [e], base_params, recal.params, align, hopeless=HOPELESS_COST_RATIO * 2 * ref_fit.cost)
         except _Hopeless as h:
-            cands.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0))
+            cands.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0, prior_rank=prior[e.name]))
             continue
         except (EscooterError, ArithmeticError):
             # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
             continue
         gain = 1 - f.mean_nrmse() / ref_fit_rms
-        cands.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in {q.name for q in e.params}}, f.mean_nrmse(), val, gain, detail=detail))
+        cands.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in {q.name for q in e.params}}, f.mean_nrmse(), val, gain, detail=detail,
+                               delta_bic=delta_bic(f, ref_fit, fit_runs, len(e.params)), prior_rank=prior[e.name]))
         fits[e.name] = f
     cands.sort(key=lambda c: -c.score)
     chosen: list[Effect] = []
@@ -213,14 +266,17 @@ def run_diagnosis(case: Case) -> Diagnosis:
     floor_rms = _rms(floor, runs)
     # Nothing to explain: the recalibrated baseline is already within the noise/numerics floor. Without
     # this, a one-run case (no held-out run) would accept any extra parameter that trims the noise fit.
-    residual_left = recal.mean_nrmse() > max(UNEXPLAINED_RATIO * floor_rms, UNEXPLAINED_ABS_NRMSE)
-    if residual_left and cands and cands[0].score >= ACCEPT_GAIN and cands[0].validation_nrmse <= VALIDATION_SLACK * ref_val:
+    floor_level = max(UNEXPLAINED_RATIO * floor_rms, UNEXPLAINED_ABS_NRMSE)
+    residual_left = recal.mean_nrmse() > floor_level
+    if residual_left and cands and cands[0].score >= ACCEPT_GAIN and cands[0].validation_nrmse <= VALIDATION_SLACK * ref_val and not cands[0].delta_bic > 0:
         cands[0].accepted = True
         chosen = [by_name[cands[0].effect]]
         best_rms, best_val = cands[0].fit_nrmse, cands[0].validation_nrmse
         # A second effect: only among those that helped on their own.
         for c in cands[1:3]:
-            if c.score < 0.5 * ACCEPT_GAIN:
+            # Only while the first effect leaves residual above the same floor: a second one fitted
+            # into the noise (e.g. a hardening law on top of a right lift-off) is no discovery.
+            if c.score < 0.5 * ACCEPT_GAIN or best_rms <= floor_level:
                 continue
             pair = chosen + [by_name[c.effect]]
             start = dict(recal.params, **fits[chosen[0].name].params)
@@ -241,14 +297,14 @@ def run_diagnosis(case: Case) -> Diagnosis:
     else:
         final = recal
         effects = ["unexplained"] if residual_left else []
-    located = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m)
+    located = regions[:6]
     last = next((c for c in cands if c.accepted and c.effect == effects[-1]), None) if effects and effects != ["unexplained"] else None
     validation = {
         "held_out_runs": [r.id for r in held],
         "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(next((c.validation_nrmse for c in cands if c.accepted and c.effect == effects[-1]), ref_val), 4) if effects and effects != ["unexplained"] else round(ref_val, 4),
-        "rule": f"accept if fit-run RMS NRMSE falls >= {ACCEPT_GAIN:.0%} and held-out NRMSE <= {VALIDATION_SLACK} x recalibrated",
+        "rule": f"accept if fit-run RMS NRMSE falls >= {ACCEPT_GAIN:.0%}, held-out NRMSE <= {VALIDATION_SLACK} x recalibrated and delta BIC <= 0",
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     from .explain import explain
