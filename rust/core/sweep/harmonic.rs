@@ -163,7 +163,8 @@ impl<const N: usize> HarmonicPlan<N> {
         let omega0 = omega_line_rad_per_m.first().map_or(0.0, |w| w * step_m);
         // The lines are uniformly spaced; the spacing from the ends (round-off
         // of one line over N − 1 gaps, not of one gap times N).
-        let theta = if n_lines > 1 { (omega_line_rad_per_m[n_lines - 1] - omega_line_rad_per_m[0]) / (n_lines - 1) as f64 * step_m } else { 0.0 };
+        let theta =
+            if n_lines > 1 { (omega_line_rad_per_m[n_lines - 1] - omega_line_rad_per_m[0]) / (n_lines - 1) as f64 * step_m } else { 0.0 };
         let to_c = |m: &SMatrix<f64, N, N_INPUTS>| m.map(|v| C64::new(v, 0.0));
         let g: [SMatrix<C64, N, N_INPUTS>; 3] = [to_c(&lin.g[0]), to_c(&lin.g[1]), to_c(&lin.g[2])];
         let p_c = lin.p.map(|v| C64::new(v, 0.0));
