@@ -8,9 +8,11 @@
 //! tabulated by the exact fast path on the two grids the RK4 stages visit
 //! (front and rear, spacing v dt / 2), so each stage reads its input by index.
 //!
-//! Linear models take the exact linear-map form of RK4
-//! ([`crate::model::linear_rk4`]); under unilateral contact a run that would
-//! lift a wheel is redone by the general loop, so the semantics never change.
+//! Linear-tire models take exact shortcuts of the same RK4 (child module
+//! `linear`): the closed-form harmonic evaluation of the linear map
+//! ([`crate::sweep::harmonic`]), and, under unilateral contact when a wheel
+//! lifts, the linear map stepped with clamped tire forces. The figures never
+//! depend on the path beyond round-off.
 
 mod linear;
 
@@ -23,17 +25,19 @@ use crate::road::Road;
 use crate::road_holding::{HoldingAccumulator, WheelHolding};
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
 
-/// How a linear model's run is computed. Every choice gives the same RK4
-/// result up to round-off; under unilateral contact a run that would lift a
-/// wheel is always redone by the general loop.
+/// How a linear-tire model's run is computed. Every choice gives the same
+/// RK4 result up to round-off; under unilateral contact a run that lifts a
+/// wheel is redone by the clamped linear-map stepping (`Stepping`,
+/// `Harmonic`) or runs the general loop (`Off`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LinearPath {
     /// The general nonlinear loop for every model (reference).
     Off,
-    /// RK4 as an exact linear map, stepped ([`LinearStep`]).
+    /// RK4 as an exact linear map, stepped ([`crate::model::linear_rk4::LinearStep`]).
     Stepping,
     /// The same map evaluated in closed form: steady state by line gains and
-    /// chirp-z, plus the stepped start transient ([`HarmonicPlan`]). Fastest.
+    /// chirp-z, plus the start transient as a blocked free response
+    /// ([`crate::sweep::harmonic::HarmonicPlan`]). Fastest.
     Harmonic,
 }
 
