@@ -9,6 +9,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -16,7 +17,7 @@ from reference.concealed_suite import run_case  # noqa: E402
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("effect", ["none", "rear_suspension", "tire_nonlinear_stiffness", "hand_arm_coupling"])
+@pytest.mark.parametrize("effect", ["none", "rear_suspension", "tire_nonlinear_stiffness", "hand_arm_coupling", "frame_flex"])
 def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
     row = run_case(tmp_path, effect, 0, 1.0)
     assert row["diagnosed"] == row["truth"], row
@@ -24,3 +25,36 @@ def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
         # The named effect must carry over to the held-out run, and fit clearly better than the baseline.
         assert row["held_out_nrmse"]["final"] < 0.7 * row["held_out_nrmse"]["recalibrated"], row
         assert row["rms_nrmse"]["final"] < 3 * max(row["noise_floor"], 0.05), row
+
+
+class _Run:
+    def __init__(self, rid: str, y: np.ndarray, fs: float) -> None:
+        self.id, self.channels, self.sample_rate_hz = rid, {"handlebar_az": y}, fs
+
+
+@pytest.mark.parametrize("f_true", [23.3, 28.4, 36.7, 61.0])
+def test_residual_peak_finds_a_lightly_damped_mode(f_true: float) -> None:
+    """The frame_flex start: the handlebar residual's peak must land within a fraction of the mode's
+    +-zeta f basin (zeta 0.02), from two noisy 2 s runs at 500 Hz whose model lacks the mode."""
+    from escooter_rs.diagnosis.effects import residual_peak_hz
+
+    fs, zeta = 500.0, 0.02
+    rng = np.random.default_rng(7)
+    runs, sims = [], {}
+    for i, t0 in enumerate((0.7, 0.8)):
+        t = np.arange(1000) / fs
+        rigid = np.where(t > t0, 3.0 * np.exp(-8 * (t - t0)) * np.sin(2 * np.pi * 7.0 * (t - t0)), 0.0)
+        w = 2 * np.pi * f_true
+        ring = np.where(t > t0, 5.0 * np.exp(-zeta * w * (t - t0)) * np.sin(w * np.sqrt(1 - zeta**2) * (t - t0)), 0.0)
+        runs.append(_Run(f"run{i}", rigid + ring + 0.3 + rng.normal(0, 0.05, t.size), fs))
+        sims[f"run{i}"] = {"handlebar_az": rigid}
+    f = residual_peak_hz(runs, sims, {"handlebar_az": 0.3}, "handlebar_az", 10.0, 90.0)
+    assert f is not None and abs(f - f_true) < 0.25 * zeta * f_true, f
+
+
+def test_residual_peak_none_without_the_channel() -> None:
+    from escooter_rs.diagnosis.effects import residual_peak_hz
+
+    r = _Run("run1", np.zeros(100), 500.0)
+    r.channels = {"deck_az": np.ones(100)}
+    assert residual_peak_hz([r], {"run1": {"deck_az": np.ones(100)}}, {}, "handlebar_az", 10.0, 90.0) is None

@@ -28,6 +28,8 @@ class Effect:
     extend: Callable[[ScooterModel, dict[str, float]], Variant]
     physics: str = ""
     signature: str = ""
+    data_starts: Callable[[list, dict, dict], list[dict[str, float]]] | None = None
+    """Extra starting points read off the recalibrated residual: (runs, sims, bias) -> starts."""
 
 
 def _liftoff(m: ScooterModel, p: dict[str, float]) -> Variant:
@@ -83,6 +85,45 @@ def _frame_flex(m: ScooterModel, p: dict[str, float]) -> Variant:
     return Variant(m.replace(handlebar_flex=HandlebarFlex(mh, mh * w * w, 2 * p["flex_zeta"] * mh * w)))
 
 
+#: Relative spread of the frequency starts around the residual's spectral peak; the basin of a mode
+#: with damping ratio zeta is about +-zeta * f wide (its half-power bandwidth), a few per cent.
+FLEX_START_SPREAD = (0.98, 1.0, 1.02)
+
+
+def residual_peak_hz(runs, sims: dict, bias: dict, channel: str, lo_hz: float, hi_hz: float) -> float | None:
+    """Frequency of the largest peak in [lo_hz, hi_hz] of ``channel``'s residual power, summed over runs.
+
+    Each run's residual (recording - simulation - bias, weighted as in the fit) is Hann-windowed
+    and zero-padded 16 x, so the peak is located to a small fraction of the 1 / T resolution.
+    """
+    total = None
+    grid = np.linspace(lo_hz, hi_hz, int(20 * (hi_hz - lo_hz)) + 1)
+    for r in runs:
+        y = r.channels.get(channel)
+        if y is None or r.id not in sims:
+            continue
+        e = (y - sims[r.id][channel] - bias.get(channel, 0.0)) / (np.sqrt(np.mean(y**2)) * np.sqrt(len(y)))
+        e = (e - e.mean()) * np.hanning(len(e))
+        n = 16 * len(e)
+        spec = np.abs(np.fft.rfft(e, n)) ** 2
+        f = np.fft.rfftfreq(n, 1 / r.sample_rate_hz)
+        if f[-1] < lo_hz:
+            continue
+        part = np.interp(grid, f, spec, right=0.0)
+        total = part if total is None else total + part
+    if total is None or not np.any(total > 0):
+        return None
+    return float(grid[int(np.argmax(total))])
+
+
+def _flex_starts(runs, sims: dict, bias: dict) -> list[dict[str, float]]:
+    """Starts at the handlebar residual's spectral peak: a lightly damped mode's basin is too narrow for a fixed grid."""
+    f = residual_peak_hz(runs, sims, bias, "handlebar_az", 10.0, 90.0)
+    if f is None:
+        return []
+    return [{"flex_hz": min(90.0, max(10.0, f * s)), "flex_zeta": 0.03, "handlebar_mass_kg": m} for s in FLEX_START_SPREAD for m in (0.2, 0.5)]
+
+
 def _lowpass_post(fc_hz: float, zeta: float):
     """H(s) = w^2 / (s^2 + 2 zeta w s + w^2), made digital at fs by the bilinear transform (prewarped).
 
@@ -128,7 +169,7 @@ LIBRARY: list[Effect] = [
            "handlebar and deck residual at the rider's upper-body mode (4-12 Hz), growing with the rider's motion"),
     Effect("frame_flex", [Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
            [{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}], lambda m: True, _frame_flex,
-           "a compliant stem: the handlebar as a mass on a spring", "a lightly damped tens-of-Hz ringing on handlebar_az"),
+           "a compliant stem: the handlebar as a mass on a spring", "a lightly damped tens-of-Hz ringing on handlebar_az", _flex_starts),
     Effect("sensor_lowpass", [Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz"), Param("lowpass_zeta", 0.7, 0.3, 4.0)],
            [{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 80.0, 200.0) for z in (0.7, 2.5)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}], lambda m: True, _lowpass,
            "accelerometer/DAQ low-pass on every channel", "every channel's impact peaks delayed and rounded alike"),

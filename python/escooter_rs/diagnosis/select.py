@@ -187,13 +187,14 @@ class _Hopeless(Exception):
 HOPELESS_COST_RATIO = 10.0
 
 
-def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign_runs: bool = True, hopeless: float | None = None):
+def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign_runs: bool = True, hopeless: float | None = None,
+                   extra_starts: dict[str, list[dict[str, float]]] | None = None):
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
     best = None
     starts = [{}]
     for e in effects:
-        starts = [dict(s, **t) for s in starts for t in e.starts]
+        starts = [dict(s, **t) for s in starts for t in list(e.starts) + list((extra_starts or {}).get(e.name, []))]
     # Start from the recalibrated factors and from the nominal ones: when the baseline lacks the
     # physics, recalibration may have bent its factors to mimic it.
     nominal = {q.name: q.x0 for q in base_params}
@@ -244,11 +245,14 @@ def run_diagnosis(case: Case) -> Diagnosis:
     sig = {e.name: signature_score(e.name, regions, case) for e in applicable}
     applicable.sort(key=lambda e: -sig[e.name])
     prior = {e.name: i + 1 for i, e in enumerate(applicable)}
+    # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the recalibrated
+    # fit on the fit runs only (the held-out run stays unseen by the candidate).
+    extra = {e.name: e.data_starts(list(fit_runs), recal.sims, recal.bias) for e in applicable if e.data_starts is not None}
     cands: list[Candidate] = []
     fits: dict[str, FitResult] = {}
     for e in applicable:
         try:
-            f, val, detail = _fit_candidate(case, fit_runs, held, [e], base_params, recal.params, align, hopeless=HOPELESS_COST_RATIO * 2 * ref_fit.cost)
+            f, val, detail = _fit_candidate(case, fit_runs, held, [e], base_params, recal.params, align, hopeless=HOPELESS_COST_RATIO * 2 * ref_fit.cost, extra_starts=extra)
         except _Hopeless as h:
             cands.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0, prior_rank=prior[e.name]))
             continue
