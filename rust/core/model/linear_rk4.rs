@@ -9,8 +9,10 @@
 //!
 //! u = [h_f, ḣ_f, h_r, ḣ_r]. Valid for linear tires while both tires are in
 //! contact (always under bilateral contact; under unilateral contact the
-//! caller checks each step's tire force and falls back to the general loop
-//! if a wheel would lift off).
+//! caller checks each step's tire force). For runs in which a wheel lifts
+//! off, [`LinearStep::advance_clamped`] steps the same model with each RK4
+//! stage's tire forces clamped by the unilateral law: the general loop's
+//! RK4 specialised to linear tires.
 
 use nalgebra::{SMatrix, SVector};
 
