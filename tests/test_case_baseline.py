@@ -13,23 +13,9 @@ import escooter_rs as es
 
 sys.path.insert(0, str(Path(__file__).parent))
 from conftest import SHARED  # noqa: E402
+from reference.truth_sim import format_mass_geometry  # noqa: E402
 
 EXAMPLES = sorted((SHARED / "recordings" / "examples").glob("ex*/case.json"))
-
-
-def format_mass_geometry(b: dict) -> tuple[float, float, float, float]:
-    """FORMAT.md's definition, item 1: one rigid body of frame, wheels (point masses) and rigid rider."""
-    parts = [(b["frame"]["mass_kg"], b["frame"]["cog_x_m"], b["frame"]["cog_z_m"], b["frame"]["iyy_cog_kgm2"])]
-    for w in ("front_wheel", "rear_wheel"):
-        parts.append((b[w]["mass_kg"], b[w]["x_m"], b[w]["z_m"], 0.0))
-    if b["rider_model"] == "rigid":
-        r = b["rider"]
-        parts.append((r["mass_kg"], r["cog_x_m"], r["cog_z_m"], r["iyy_cog_kgm2"]))
-    m = sum(p[0] for p in parts)
-    xg = sum(p[0] * p[1] for p in parts) / m
-    zg = sum(p[0] * p[2] for p in parts) / m
-    J = sum(p[3] + p[0] * ((p[1] - xg) ** 2 + (p[2] - zg) ** 2) for p in parts)
-    return m, xg, zg, J
 
 
 @pytest.mark.skipif(not EXAMPLES, reason="shared examples not present")
@@ -38,7 +24,7 @@ def test_baseline_block_builds_the_format_model(case: Path) -> None:
     b = json.loads(case.read_text())["baseline"]
     model = es.ScooterModel.from_case_baseline(b)
     info = model.info()
-    m, xg, zg, J = format_mass_geometry(b)
+    m, xg, zg, J = format_mass_geometry(b, b["rider_model"] == "rigid")
     assert (info.body_mass_kg, info.body_cog_x_m, info.body_cog_z_m, info.body_iyy_cog_kgm2) == pytest.approx((m, xg, zg, J), rel=1e-12)
     assert model.tire_front.contact == b["tire_front"]["contact"]
     assert model.tire_rear.k_n_per_m == b["tire_rear"]["k_n_per_m"]
@@ -63,7 +49,7 @@ def test_biodynamic_baseline_block() -> None:
     info = model.info()
     # FORMAT: two vertical point masses, no ankle, no hands, no rider pitch.
     assert info.dof_names == ["z_m", "theta_rad", "z_a_m", "z_b_m"]
-    m, xg, _, _ = format_mass_geometry(b)
+    m, xg, _, _ = format_mass_geometry(b, b["rider_model"] == "rigid")
     total = m + 43.2 + 35.6
     xc = (m * xg + (43.2 + 35.6) * 0.0) / total
     assert sum(info.static_load_n) == pytest.approx(total * 9.81)

@@ -70,7 +70,9 @@ class Truth:
     effects: dict = field(default_factory=dict)  # name -> parameters
 
 
-def _body(b: dict, rider_rigid: bool):
+def format_mass_geometry(b: dict, rider_rigid: bool) -> tuple[float, float, float, float]:
+    """FORMAT.md's definition, item 1: one rigid body of frame, wheels (point masses) and, if
+    `rider_rigid`, the rider: mass, CoG x and z, pitch inertia about the CoG (Steiner)."""
     parts = [(b["frame"]["mass_kg"], b["frame"]["cog_x_m"], b["frame"]["cog_z_m"], b["frame"]["iyy_cog_kgm2"])]
     for w in ("front_wheel", "rear_wheel"):
         parts.append((b[w]["mass_kg"], b[w]["x_m"], b[w]["z_m"], 0.0))
@@ -81,6 +83,11 @@ def _body(b: dict, rider_rigid: bool):
     xg = sum(p[0] * p[1] for p in parts) / m
     zg = sum(p[0] * p[2] for p in parts) / m
     J = sum(p[3] + p[0] * ((p[1] - xg) ** 2 + (p[2] - zg) ** 2) for p in parts)
+    return m, xg, zg, J
+
+
+def _body(b: dict, rider_rigid: bool):
+    m, xg, _, J = format_mass_geometry(b, rider_rigid)
     return m, xg, J
 
 

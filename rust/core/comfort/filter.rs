@@ -37,12 +37,6 @@ impl SosFilter {
         &self.state
     }
 
-    /// Largest |state| (0 at rest).
-    #[must_use]
-    pub fn state_amax(&self) -> f64 {
-        self.state.iter().flatten().fold(0.0, |m, v| m.max(v.abs()))
-    }
-
     /// Filter one sample.
     #[inline]
     pub fn step(&mut self, x: f64) -> f64 {

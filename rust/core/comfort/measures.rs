@@ -80,7 +80,7 @@ impl RunningRms {
     #[inline]
     #[must_use]
     pub fn rms(&self) -> f64 {
-        (self.sum_sq.max(0.0) / self.ring.len() as f64).sqrt()
+        self.rms_of(self.sum_sq)
     }
 
     /// The RMS a window sum of squares stands for.
@@ -146,14 +146,8 @@ impl ComfortAccumulator {
     /// Add one weighted sample; returns the running RMS at it.
     #[inline]
     pub fn push(&mut self, a_w: f64) -> f64 {
-        let sq = a_w * a_w;
-        self.n += 1;
-        self.sum_sq += sq;
-        self.sum_4 += sq * sq;
-        self.peak = self.peak.max(a_w.abs());
-        let w = self.running.push_sum_sq(a_w);
-        self.max_window_sum_sq = self.max_window_sum_sq.max(w);
-        self.running.rms_of(w)
+        self.push_quiet(a_w);
+        self.running.rms()
     }
 
     /// Add one weighted sample (as [`Self::push`], without the running RMS).

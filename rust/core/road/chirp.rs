@@ -106,12 +106,6 @@ impl ChirpPlan {
         self.count
     }
 
-    /// Number of lines.
-    #[must_use]
-    pub fn n_lines(&self) -> usize {
-        self.n_lines
-    }
-
     /// Working memory for [`Self::eval_im`] (one per thread, reusable).
     #[must_use]
     pub fn scratch(&self) -> ChirpScratch {
