@@ -21,6 +21,15 @@
 //!
 //! The results agree with [`crate::simulate::simulate`]'s `acquired` channels up
 //! to rounding (tests in `rust/core/tests/acquire_tests.rs`).
+//!
+//! A job may carry sensor dynamics ([`SensorLowpass`]): an analog low-pass on
+//! the acceleration ahead of the dump, stepped with the RK4 step on the sensor
+//! velocities (module [`sensor`]).
+
+mod sensor;
+
+use sensor::SensorFilterBank;
+pub use sensor::SensorLowpass;
 
 use nalgebra::SVector;
 use rayon::prelude::*;
@@ -56,6 +65,8 @@ pub struct AcquireJob {
     pub start_step: usize,
     /// Number of samples.
     pub n_samples: usize,
+    /// Sensor dynamics ahead of the integrate-and-dump (`None`: an ideal sensor).
+    pub sensor: Option<SensorLowpass>,
 }
 
 /// What one job gives.
@@ -143,6 +154,9 @@ fn check(model: &CompiledModel, road: &Profile, job: &AcquireJob, path: &str) ->
         return Err(Error::parameter(format!("{path}.n_samples"), job.n_samples, "a run of at most 1e9 steps"));
     }
     check_step(model, job.dt_s)?;
+    if let Some(sensor) = &job.sensor {
+        sensor.validate(&format!("{path}.sensor"))?;
+    }
     let wb = model.spec.wheelbase_m();
     let (lo, hi) = (road.x_m[0], road.x_m[road.x_m.len() - 1]);
     let x_first = job.front_start_x_m - wb;
@@ -166,6 +180,27 @@ fn edge_step(job: &AcquireJob, h: usize, k: usize) -> i64 {
     job.start_step as i64 - h as i64 + (2 * h * k) as i64
 }
 
+/// What the sensors read at each step: the velocities themselves, or through the sensor filter.
+struct Sensed {
+    filter: Option<SensorFilterBank>,
+}
+
+impl Sensed {
+    fn new(job: &AcquireJob, v0: [f64; 4]) -> Result<Self> {
+        Ok(Self { filter: job.sensor.as_ref().map(|s| SensorFilterBank::new(s, job.dt_s, v0)).transpose()? })
+    }
+
+    /// The sensed velocities at step `index` (`v` = the velocities there), advancing the filter from the step before.
+    #[inline]
+    fn at(&mut self, index: usize, v: impl Fn() -> [f64; 4]) -> Option<[f64; 4]> {
+        match &mut self.filter {
+            None => None,
+            Some(f) if index == 0 => Some(f.output()),
+            Some(f) => Some(f.step(v())),
+        }
+    }
+}
+
 /// The general loop (any tire law, any contact).
 fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usize, n: usize) -> Result<Acquired> {
     let dt = job.dt_s;
@@ -180,6 +215,8 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
         model.state_derivative(y, &inputs.at(j.min(2 * n)))
     };
     let rows = &model.sensors.vertical;
+    let velocities = |qd: &DofVector| -> [f64; 4] { std::array::from_fn(|c| rows[c].1.dot(qd)) };
+    let mut sensed = Sensed::new(job, velocities(&y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned()))?;
     let mut edges: Vec<[f64; 4]> = Vec::with_capacity(job.n_samples + 1);
     let mut next_edge = 0usize;
     for index in 0..=n {
@@ -188,10 +225,11 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
         if !(q.iter().all(|a| a.is_finite()) && qd.iter().all(|a| a.is_finite())) {
             return Err(Error::Integration { t_s: index as f64 * dt, reason: "non-finite state".into() });
         }
+        let filtered = sensed.at(index, || velocities(&qd));
         while next_edge <= job.n_samples && edge_step(job, h, next_edge) <= index as i64 {
             // Edges at or before this step (before step 0: at rest) take this step's velocities.
             if edge_step(job, h, next_edge) == index as i64 || index == 0 {
-                edges.push(std::array::from_fn(|c| rows[c].1.dot(&qd)));
+                edges.push(filtered.unwrap_or_else(|| velocities(&qd)));
             }
             next_edge += 1;
         }
@@ -272,13 +310,16 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
     };
     let mut u0 = u(0);
     let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
+    let velocities = |y: &SVector<f64, N>| -> [f64; 4] { std::array::from_fn(|c| vel_rows[c].dot(y)) };
+    let mut sensed = Sensed::new(job, velocities(&y))?;
     let mut edges: Vec<[f64; 4]> = Vec::with_capacity(job.n_samples + 1);
     let mut next_edge = 0usize;
     let mut linear_steps = 0usize;
     for index in 0..=n {
+        let filtered = sensed.at(index, || velocities(&y));
         while next_edge <= job.n_samples && edge_step(job, h, next_edge) <= index as i64 {
             if edge_step(job, h, next_edge) == index as i64 || index == 0 {
-                edges.push(std::array::from_fn(|c| vel_rows[c].dot(&y)));
+                edges.push(filtered.unwrap_or_else(|| velocities(&y)));
             }
             next_edge += 1;
         }

@@ -23,7 +23,17 @@ fn compiled(spec: &ScooterModel) -> CompiledModel {
 }
 
 fn job(fs: f64, n_samples: usize) -> AcquireJob {
-    AcquireJob { model: 0, road: 0, dt_s: 1e-4, speed_m_per_s: 5.3, front_start_x_m: 1.0, sample_rate_hz: fs, start_step: 7000, n_samples }
+    AcquireJob {
+        model: 0,
+        road: 0,
+        dt_s: 1e-4,
+        speed_m_per_s: 5.3,
+        front_start_x_m: 1.0,
+        sample_rate_hz: fs,
+        start_step: 7000,
+        n_samples,
+        sensor: None,
+    }
 }
 
 /// `simulate`'s acquired channels for the same run.
@@ -119,4 +129,41 @@ fn batch_keeps_job_order_and_reports_errors_per_job() {
     assert!(matches!(&out[6], Err(Error::Parameter { parameter, .. }) if parameter == "jobs[6].dt_s"), "{}", msg(6));
     assert!(matches!(&out[7], Err(Error::RoadCoverage { .. })), "{}", msg(7));
     assert!(acquire_many(&compiled, &[road], &jobs[..1], Some(0), true).is_err());
+}
+
+/// Sensor dynamics: a filter far above every mode changes nothing, the linear
+/// path and the general loop filter alike, and bad fields are named.
+#[test]
+fn sensor_lowpass_paths_and_limits() {
+    use escooter::acquire::SensorLowpass;
+    let road = block_profile(0.01);
+    let spec = presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"));
+    let model = compiled(&spec);
+    let plain = job(500.0, 800);
+    let ideal = acquire(&model, &road, &plain, true).unwrap_or_else(|e| panic!("{e}"));
+    let far = AcquireJob { sensor: Some(SensorLowpass { natural_hz: 1.0e5, zeta: 0.7 }), ..plain };
+    let got = acquire(&model, &road, &far, true).unwrap_or_else(|e| panic!("{e}"));
+    let d = max_rel_diff(got.channels.as_ref(), ideal.channels.as_ref());
+    assert!(d < 2e-3, "a 100 kHz sensor must read as an ideal one: {d}");
+
+    let slow = AcquireJob { sensor: Some(SensorLowpass { natural_hz: 60.0, zeta: 0.7 }), ..plain };
+    let lin = acquire(&model, &road, &slow, true).unwrap_or_else(|e| panic!("{e}"));
+    let gen = acquire(&model, &road, &slow, false).unwrap_or_else(|e| panic!("{e}"));
+    assert!(lin.linear_steps > 0 && gen.linear_steps == 0);
+    let d = max_rel_diff(lin.channels.as_ref(), gen.channels.as_ref());
+    assert!(d < 1e-8, "linear path and general loop must filter alike: {d}");
+    // A 60 Hz sensor rounds the impact peaks off.
+    let peak = |a: &[Vec<f64>]| a[0].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(peak(&lin.channels) < 0.9 * peak(&ideal.channels), "{} vs {}", peak(&lin.channels), peak(&ideal.channels));
+
+    for (field, s) in
+        [("natural_hz", SensorLowpass { natural_hz: -1.0, zeta: 0.7 }), ("zeta", SensorLowpass { natural_hz: 60.0, zeta: f64::NAN })]
+    {
+        let bad = AcquireJob { sensor: Some(s), ..plain };
+        let out = acquire_many(std::slice::from_ref(&model), std::slice::from_ref(&road), &[plain, bad], Some(1), true)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(out[0].is_ok());
+        let msg = out[1].as_ref().err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(msg.contains(&format!("jobs[1].sensor.{field}")), "{msg}");
+    }
 }

@@ -6,7 +6,7 @@ use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use escooter::acquire::{acquire_many, AcquireJob};
+use escooter::acquire::{acquire_many, AcquireJob, SensorLowpass};
 use escooter::model::{CompiledModel, ScooterModel};
 use escooter::road::Profile;
 
@@ -20,9 +20,12 @@ type JobTuple = (usize, usize, f64, f64, f64, f64, usize, usize);
 
 /// Simulate every job; returns `channels` (one (4, n_samples) array per job:
 /// front hub, rear hub, deck, handlebar), `linear_steps` and `n_steps`.
+/// `sensors`, if given, holds one entry per job: `None` (an ideal sensor) or
+/// `(natural_hz, zeta)` of a second-order low-pass on the acceleration ahead
+/// of the integrate-and-dump.
 /// The first failed job raises, its message naming `jobs[i]`.
 #[pyfunction(name = "acquire_batch")]
-#[pyo3(signature = (models_json, roads, jobs, *, n_threads = None, allow_linear_path = true))]
+#[pyo3(signature = (models_json, roads, jobs, *, n_threads = None, allow_linear_path = true, sensors = None))]
 fn acquire_batch_py<'py>(
     py: Python<'py>,
     models_json: Vec<String>,
@@ -30,7 +33,18 @@ fn acquire_batch_py<'py>(
     jobs: Vec<JobTuple>,
     n_threads: Option<usize>,
     allow_linear_path: bool,
+    sensors: Option<Vec<Option<(f64, f64)>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(s) = &sensors {
+        if s.len() != jobs.len() {
+            return Err(ParameterError::new_err((
+                format!("invalid parameter `sensors`: {} entries for {} jobs (one per job)", s.len(), jobs.len()),
+                "sensors".to_string(),
+                s.len().to_string(),
+                format!("{} entries", jobs.len()),
+            )));
+        }
+    }
     let mut models = Vec::with_capacity(models_json.len());
     for (i, js) in models_json.iter().enumerate() {
         let spec: ScooterModel = from_json(&format!("models_json[{i}]"), js)?;
@@ -44,7 +58,9 @@ fn acquire_batch_py<'py>(
     }
     let jobs: Vec<AcquireJob> = jobs
         .into_iter()
-        .map(|(model, road, dt_s, speed_m_per_s, front_start_x_m, sample_rate_hz, start_step, n_samples)| AcquireJob {
+        .enumerate()
+        .map(|(i, (model, road, dt_s, speed_m_per_s, front_start_x_m, sample_rate_hz, start_step, n_samples))| AcquireJob {
+            sensor: sensors.as_ref().and_then(|s| s[i]).map(|(natural_hz, zeta)| SensorLowpass { natural_hz, zeta }),
             model,
             road,
             dt_s,
