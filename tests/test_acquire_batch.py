@@ -39,6 +39,25 @@ def test_batch_equals_one_run_path() -> None:
             assert np.max(np.abs(want[c])) > 1.0
 
 
+def test_many_roads_in_one_call_each_on_its_own() -> None:
+    """More (run, patch length) roads in one call than the patch-road cache holds (64): each job must
+    still be simulated on its own road. The cache used to be cleared part-way through such a call,
+    a freed road's id reused by a new one, and jobs sent to the wrong road (a concealed-suite case
+    then failed with a road-coverage error)."""
+    b = nominal_baseline(75.0)
+    model = es.ScooterModel.from_case_baseline(b)
+    runs = []
+    for i in range(3):
+        x, h = block_road(10.0 + i, 15.0 + i, 30.0 + i, 0.004 + 0.003 * i, 0.040)
+        runs.append(Run(f"r{i}", Path("r.csv"), es.Profile(x, h), 18.0, 500.0, 12.0 + i, {c: np.zeros(400) for c in es.SENSOR_CHANNELS}))
+    items = [(Variant(model, patch_m=0.001 + 0.001 * k), r, Alignment(5.0, 0.6)) for k in range(30) for r in runs]
+    got = simulate_many(items)
+    for (variant, run, al), g in list(zip(items, got))[::7]:
+        want = simulate_many([(variant, run, al)])[0]
+        for c in es.SENSOR_CHANNELS:
+            assert np.array_equal(g[c], want[c]), (run.id, variant.patch_m, c)
+
+
 def _args(**change):
     b = nominal_baseline(75.0)
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)

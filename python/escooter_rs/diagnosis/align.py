@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -23,9 +23,6 @@ from .case import Run
 
 #: RK4 step: resolves the 0.5 mm chamfers at scooter speeds and divides 1/(2 fs) for fs = 200, 500, 1000 Hz.
 DT_S = 1e-4
-
-#: Post-processing of the simulated acquired channels (an effect such as a sensor low-pass).
-PostFn = Callable[[dict[str, np.ndarray], float], dict[str, np.ndarray]]
 
 
 #: Box length that every simulated road is smoothed with, m. Far below any tyre physics (a patch is
@@ -66,11 +63,16 @@ def patch_road(run: Run, length_m: float) -> Profile:
 
 @dataclass(frozen=True)
 class Variant:
-    """What one parameter vector turns into: a model, the tyres' patch length, and sensor post-processing."""
+    """What one parameter vector turns into: a model, the tyres' patch length, and the sensors' dynamics."""
 
     model: ScooterModel
     patch_m: float = 0.0
-    post_fn: PostFn | None = None
+    sensor: tuple[float, float] | None = None
+    """(natural_hz, zeta) of a second-order low-pass on every channel's acceleration ahead of the
+    integrate-and-dump (the core's ``SensorLowpass``); None = ideal sensors."""
+    advance_s: float = 0.0
+    """Time by which the simulated run is advanced against the time base (tau + advance_s): a
+    sensor's delay the run's fitted offset already absorbed."""
 
 
 @dataclass(frozen=True)
@@ -92,11 +94,12 @@ def _job(variant: Variant, run: Run, al: Alignment) -> tuple[float, float, int, 
     the recording's t = 0; sample k's window is centred on step ``m + k * 2h``.
     """
     v = al.speed_mps
+    tau = al.tau_s + variant.advance_s
     dt = dt_for(run.sample_rate_hz)
     wb = variant.model.wheelbase_m
-    t_off = (run.front_wheel_start_x_m + v * al.tau_s - run.road.x_m[0] - wb) / v
+    t_off = (run.front_wheel_start_x_m + v * tau - run.road.x_m[0] - wb) / v
     m = max(0, int(math.floor(t_off / dt)))
-    x0 = run.front_wheel_start_x_m + v * al.tau_s - m * dt * v
+    x0 = run.front_wheel_start_x_m + v * tau - m * dt * v
     return dt, x0, m, run.n_samples
 
 
@@ -111,25 +114,25 @@ def simulate_many(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[dict[
         return []
     models: dict[str, int] = {}
     roads: dict[int, int] = {}
+    # The patched roads stay referenced for the whole call: `roads` is keyed by their id, and the
+    # cache may be cleared part-way (patch_road), after which a freed road's id can be reused by a
+    # new one, which would then be simulated on the wrong road.
+    kept: list[Profile] = []
     road_arrays: list[tuple[np.ndarray, np.ndarray]] = []
     jobs = []
     for variant, run, al in items:
         js = variant.model.to_json()
         mi = models.setdefault(js, len(models))
         road = patch_road(run, variant.patch_m)
+        kept.append(road)
         if id(road) not in roads:
             roads[id(road)] = len(road_arrays)
             road_arrays.append((np.ascontiguousarray(road.x_m, dtype=float), np.ascontiguousarray(road.h_m, dtype=float)))
         dt, x0, m, n = _job(variant, run, al)
         jobs.append((mi, roads[id(road)], dt, al.speed_mps, x0, run.sample_rate_hz, m, n))
-    out = _core.acquire_batch(list(models), road_arrays, jobs)
-    res = []
-    for (variant, run, _), a in zip(items, out["channels"]):
-        ch = {c: a[i] for i, c in enumerate(SENSOR_CHANNELS)}
-        if variant.post_fn is not None:
-            ch = variant.post_fn(ch, run.sample_rate_hz)
-        res.append(ch)
-    return res
+    sensors = [variant.sensor for variant, _, _ in items]
+    out = _core.acquire_batch(list(models), road_arrays, jobs, sensors=sensors if any(s is not None for s in sensors) else None)
+    return [{c: a[i] for i, c in enumerate(SENSOR_CHANNELS)} for a in out["channels"]]
 
 
 def simulate_run(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndarray]:
@@ -138,17 +141,19 @@ def simulate_run(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndar
 
 
 def simulate_run_reference(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndarray]:
-    """The same through the general one-run :func:`escooter_rs.simulate` (every step, no batching): the check of the batch path."""
+    """The same through the general one-run :func:`escooter_rs.simulate` (every step, no batching): the check of the batch path.
+
+    Ideal sensors only: the sensor dynamics exist in the batch path alone (checked in the core's tests).
+    """
+    if variant.sensor is not None:
+        raise ValueError("simulate_run_reference: sensor dynamics are only in the batch path")
     dt, x0, m, n = _job(variant, run, al)
     fs = run.sample_rate_hz
     res = simulate(
         variant.model, patch_road(run, variant.patch_m), speed_kmh=al.speed_mps * 3.6, duration_s=m * dt + n / fs + 0.01, dt_s=dt,
         output_dt_s=None, front_start_x_m=x0, acquisition_rate_hz=fs, acquisition_start_s=m * dt,
     )
-    out = {c: np.asarray(res.acquired[c][:n], dtype=float) for c in SENSOR_CHANNELS}
-    if variant.post_fn is not None:
-        out = variant.post_fn(out, fs)
-    return out
+    return {c: np.asarray(res.acquired[c][:n], dtype=float) for c in SENSOR_CHANNELS}
 
 
 def reference_x_m(run: Run) -> float:
