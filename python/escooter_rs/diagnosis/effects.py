@@ -62,10 +62,17 @@ def _enveloping(m: ScooterModel, p: dict[str, float]) -> Variant:
 
 
 def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
+    """Seed 000's 2-DOF rider (Table 4 x mass) with its modes scaled in frequency and damping ratio.
+
+    ``rider_freq_scale`` f scales both springs by f^2 (every mode's frequency by f) and
+    ``rider_zeta_scale`` z the dampers by f z (every damping ratio by z). The two act on different
+    features of the response, where (k scale, c scale) both moved the damping ratio.
+    """
     assert isinstance(m.rider, RigidPart)
     r = biodynamic_rider(m.rider.mass_kg, ankle=False, hands=False)
-    r = dataclasses.replace(r, k_a_n_per_m=r.k_a_n_per_m * p["rider_k_scale"], k_b_n_per_m=r.k_b_n_per_m * p["rider_k_scale"],
-                            c_a_ns_per_m=r.c_a_ns_per_m * p["rider_c_scale"], c_b_ns_per_m=r.c_b_ns_per_m * p["rider_c_scale"])
+    f, z = p["rider_freq_scale"], p["rider_zeta_scale"]
+    r = dataclasses.replace(r, k_a_n_per_m=r.k_a_n_per_m * f * f, k_b_n_per_m=r.k_b_n_per_m * f * f,
+                            c_a_ns_per_m=r.c_a_ns_per_m * f * z, c_b_ns_per_m=r.c_b_ns_per_m * f * z)
     return Variant(m.replace(rider=r))
 
 
@@ -124,31 +131,33 @@ def _flex_starts(runs, sims: dict, bias: dict) -> list[dict[str, float]]:
     return [{"flex_hz": min(90.0, max(10.0, f * s)), "flex_zeta": 0.03, "handlebar_mass_kg": m} for s in FLEX_START_SPREAD for m in (0.2, 0.5)]
 
 
-def _lowpass_post(fc_hz: float, zeta: float):
-    """H(s) = w^2 / (s^2 + 2 zeta w s + w^2), made digital at fs by the bilinear transform (prewarped).
+def lowpass_natural_hz(cutoff_hz: float, zeta: float) -> float:
+    """Natural frequency f_n of w_n^2 / (s^2 + 2 zeta w_n s + w_n^2) whose -3 dB point is ``cutoff_hz``.
 
-    zeta ~ 0.7 is a Butterworth; a large zeta splits it into a pole near fc / (2 zeta) and a far
-    one, i.e. close to a first-order sensor: one family covers both kinds of sensor dynamics.
+    |H(j w)|^2 = 1/2 at w / w_n = sqrt(1 - 2 zeta^2 + sqrt((1 - 2 zeta^2)^2 + 1)).
     """
-
-    def post(ch: dict[str, np.ndarray], fs: float) -> dict[str, np.ndarray]:
-        from scipy.signal import bilinear, lfilter
-
-        f = min(fc_hz, 0.45 * fs)
-        w = 2 * fs * math.tan(math.pi * f / fs)  # prewarped so the corner lands on fc
-        b, a = bilinear([w * w], [1.0, 2 * zeta * w, w * w], fs)
-        # A pure delay is indistinguishable from the run's time offset tau, which was fitted without
-        # the filter: advance the output by the filter's low-frequency group delay 2 zeta / w, so the
-        # candidate is judged on the filter's shape, not on a delay the offset already absorbed.
-        delay = 2 * zeta / (2 * math.pi * fc_hz) * fs
-        k = np.arange(len(next(iter(ch.values()))))
-        return {c: np.interp(k + delay, k, lfilter(b, a, y)) for c, y in ch.items()}
-
-    return post
+    a = 1.0 - 2.0 * zeta * zeta
+    return cutoff_hz / math.sqrt(a + math.sqrt(a * a + 1.0))
 
 
 def _lowpass(m: ScooterModel, p: dict[str, float]) -> Variant:
-    return Variant(m, post_fn=_lowpass_post(p["cutoff_hz"], p["lowpass_zeta"]))
+    """An analog sensor low-pass w_n^2 / (s^2 + 2 zeta w_n s + w_n^2) on every channel's acceleration.
+
+    ``cutoff_hz`` is the -3 dB frequency and ``lowpass_zeta`` the shape: 0.71 is a Butterworth, 1
+    two equal real poles, and a large zeta one pole near ``cutoff_hz`` and the other far above it,
+    i.e. a first-order sensor (zeta = 4: the second pole 62 x higher). Parameterised by the -3 dB
+    point so that a first-order pole of any frequency stays inside the bounds (by w_n, a first-order
+    100 Hz pole needs w_n ~ 800 Hz).
+
+    The core applies it to the continuous signal ahead of the integrate-and-dump (stepped with
+    the RK4 step), as a real sensor does; a digital filter on the dumped samples would depend on how
+    well 2-5 samples resolve an impact. A pure delay is indistinguishable from the run's time offset
+    tau, which was fitted without the filter: the run is advanced by the filter's low-frequency
+    group delay 2 zeta / w_n, so the candidate is judged on the filter's shape, not on a delay the
+    offset already absorbed.
+    """
+    fn = lowpass_natural_hz(p["cutoff_hz"], p["lowpass_zeta"])
+    return Variant(m, sensor=(fn, p["lowpass_zeta"]), advance_s=2 * p["lowpass_zeta"] / (2 * math.pi * fn))
 
 
 LIBRARY: list[Effect] = [
@@ -159,7 +168,13 @@ LIBRARY: list[Effect] = [
            "a hardening (quadratic) radial tyre law", "impact peaks grow faster than the obstacle height"),
     Effect("tire_enveloping", [Param("patch_length_m", 0.01, 0.001, 0.12, "m")], [{"patch_length_m": 0.001}, {"patch_length_m": 0.01}, {"patch_length_m": 0.03}, {"patch_length_m": 0.06}], lambda m: True, _enveloping,
            "a finite contact patch that filters short obstacles", "impact peaks on short obstacles are smaller and smoother than modelled"),
-    Effect("rider_biodynamics", [Param("rider_k_scale", 1.0, 0.4, 2.5), Param("rider_c_scale", 1.0, 0.3, 3.0)], [{"rider_k_scale": 1.0, "rider_c_scale": 1.0}, {"rider_k_scale": 0.6, "rider_c_scale": 1.0}],
+    # Frequency scale 0.6-4: from a rider softer than Table 4 (upper-body mode ~3.3 Hz) up to one
+    # whose modes lie above the scooter's bounce and pitch (x 4: ~22 and ~56 Hz), where a 2-DOF rider
+    # moves with the deck and only its missing pitch inertia still tells it from the rigid one: the
+    # family reaches the rigid limit instead of stopping short of it (the earlier k scale <= 2.5,
+    # i.e. f <= 1.58, left stiff riders unexplained). Starts log-spaced: the modes make the cost multimodal.
+    Effect("rider_biodynamics", [Param("rider_freq_scale", 1.0, 0.6, 4.0), Param("rider_zeta_scale", 1.0, 0.3, 3.0)],
+           [{"rider_freq_scale": f, "rider_zeta_scale": 1.0} for f in (0.8, 1.0, 1.4, 2.0, 2.8, 3.6)],
            lambda m: isinstance(m.rider, RigidPart), _biodynamic,
            "a 2-DOF standing rider (legs and trunk) instead of a rigid one", "low-frequency (2-15 Hz) residual on deck and hubs after impacts"),
     Effect("hand_arm_coupling", [Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m")],
@@ -171,7 +186,7 @@ LIBRARY: list[Effect] = [
            [{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}], lambda m: True, _frame_flex,
            "a compliant stem: the handlebar as a mass on a spring", "a lightly damped tens-of-Hz ringing on handlebar_az", _flex_starts),
     Effect("sensor_lowpass", [Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz"), Param("lowpass_zeta", 0.7, 0.3, 4.0)],
-           [{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 80.0, 200.0) for z in (0.7, 2.5)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}], lambda m: True, _lowpass,
+           [{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}], lambda m: True, _lowpass,
            "accelerometer/DAQ low-pass on every channel", "every channel's impact peaks delayed and rounded alike"),
 ]
 
@@ -184,7 +199,7 @@ def build_with(base: ScooterModel, effects: list[Effect]):
         v = Variant(m)
         for e in effects:
             ev = e.extend(v.model, p)
-            v = Variant(ev.model, max(v.patch_m, ev.patch_m), ev.post_fn or v.post_fn)
+            v = Variant(ev.model, max(v.patch_m, ev.patch_m), ev.sensor or v.sensor, ev.advance_s or v.advance_s)
         return v
 
     return build
