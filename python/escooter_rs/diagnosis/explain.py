@@ -6,6 +6,8 @@ from typing import Any
 
 
 def explain(d: Any, library: dict) -> str:
+    from .select import UNEXPLAINED_ABS_NRMSE, UNEXPLAINED_RATIO
+
     rec, fin = d.recalibrated.mean_nrmse(), d.final.mean_nrmse()
     parts = [f"Baseline RMS NRMSE {d.baseline.mean_nrmse():.3f}; recalibrating tyre stiffness/damping, rider mass and pitch inertia (and each run's speed and time offset) brings it to {rec:.3f}."]
     if d.located:
@@ -15,6 +17,12 @@ def explain(d: Any, library: dict) -> str:
                      f"{top['share_of_residual']:.0%} of the case's residual energy.")
     if d.effects == []:
         parts.append("No library effect improves the fit enough: the recordings are explained by parameter values alone (no missing physics).")
+        top = max(d.candidates, key=lambda c: c.score, default=None)
+        noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
+        if top is not None and top.score > 0.1 and rec > UNEXPLAINED_RATIO * noise:
+            parts.append(f"The residual left ({rec:.3f}) is above the sensor noise ({noise:.3f}) but at the level the model's numerics can leave "
+                         f"(below {UNEXPLAINED_ABS_NRMSE:g}); the best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} "
+                         "without the held-out evidence to be named: if more runs are available, a weak effect of that kind may be worth testing.")
     elif d.effects == ["unexplained"]:
         parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing.")
         parts.extend(describe_unexplained(d.located[:3]))

@@ -125,8 +125,13 @@ def fit(
     start: dict[str, float] | None = None,
     max_nfev: int = 30,
     lowpass_hz: float | None = None,
+    bias: dict[str, float] | None = None,
 ) -> FitResult:
-    """Least squares over ``params`` (and, if ``fit_align``, each run's speed and offset)."""
+    """Least squares over ``params`` (and, if ``fit_align``, each run's speed and offset).
+
+    ``bias``: the per-channel bias held fixed (e.g. a validation run judged with the fit's bias);
+    None solves it inside the residual.
+    """
     opt = _require_scipy()
     names = [p.name for p in params]
     # Factors are fitted in log space (scale-free), additive parameters linearly scaled to their range.
@@ -171,7 +176,7 @@ def fit(
         if last.get("key") != key:
             count[0] += 1
             p, al = unpack(x)
-            b, nr, sims, res = evaluate(case, runs, build(p), al, lowpass_hz=lowpass_hz)
+            b, nr, sims, res = evaluate(case, runs, build(p), al, bias=bias, lowpass_hz=lowpass_hz)
             last.update(key=key, sims=sims, res=res)
         return last["res"]
 
@@ -208,7 +213,7 @@ def fit(
             else:
                 col = dict(base_sims, **{r.id: sims[k]})
                 k += 1
-            J[:, i] = (residuals(runs, col, lowpass_hz=lowpass_hz)[3] - f0) / steps[i]
+            J[:, i] = (residuals(runs, col, bias, lowpass_hz=lowpass_hz)[3] - f0) / steps[i]
         return J
 
     hi_a = np.array(hi, dtype=float)
@@ -222,7 +227,7 @@ def fit(
         J = np.zeros((0, 0))
         res = fun(x)
     p, al = unpack(x)
-    bias, nrmse, sims, res = evaluate(case, runs, build(p), al)
+    bias, nrmse, sims, res = evaluate(case, runs, build(p), al, bias=bias)
     sigma = _sigma(J, res, ng, names, params, logp, p)
     return FitResult(p, sigma, al, bias, nrmse, sims, float(0.5 * np.sum(res**2)), count[0])
 
