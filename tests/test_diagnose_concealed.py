@@ -27,6 +27,22 @@ def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
         assert row["rms_nrmse"]["final"] < 3 * max(row["noise_floor"], 0.05), row
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize(("effect", "variant", "strength"), [
+    # Each was missed before this stop's changes (sections 4 and 5 of docs/diagnosis.md):
+    ("sensor_lowpass", 3, 0.486),  # 82 Hz first-order pole: unreachable under the old cap, then absorbed
+    ("rider_biodynamics", 5, 0.3),  # rider modes x 3.3: beyond the old k-scale bound
+    ("hand_arm_coupling", 3, 0.486),  # 3.9 kN/m hands: below the old absolute floor
+    # ... and the control the lower floor must keep at []: parameter errors on a biodynamic baseline.
+    ("none_biodynamic", 0, 1.0),
+])
+def test_weak_concealed_effect_named(effect: str, variant: int, strength: float, tmp_path: Path) -> None:
+    row = run_case(tmp_path, effect, variant, strength)
+    assert row["diagnosed"] == row["truth"], row
+    if row["truth"] != "none":
+        assert row["held_out_nrmse"]["final"] < row["held_out_nrmse"]["recalibrated"], row
+
+
 class _Run:
     def __init__(self, rid: str, y: np.ndarray, fs: float) -> None:
         self.id, self.channels, self.sample_rate_hz = rid, {"handlebar_az": y}, fs

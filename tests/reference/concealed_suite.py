@@ -26,15 +26,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from reference.truth_sim import STRENGTH, make_case  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
+#: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
 EFFECTS = ["none", "tire_liftoff", "tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling",
-           "frame_flex", "sensor_lowpass", "rear_suspension"]
+           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic"]
 #: Effects whose strength the ladder varies; the weakest rung is this.
 MIN_STRENGTH = 0.3
 VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
 
 
 def truth_label(effect: str) -> str:
-    return "unexplained" if effect == "rear_suspension" else effect
+    return {"rear_suspension": "unexplained", "none_biodynamic": "none"}.get(effect, effect)
+
+
+def effect_label(effect: str) -> str:
+    return {"rear_suspension": "rear_suspension → unexplained", "none_biodynamic": "none (biodynamic baseline)"}.get(effect, effect)
 
 
 def strengths(effect: str, n: int) -> list[float]:
@@ -48,18 +53,18 @@ def _rms(d: dict) -> float | None:
     return round(float(np.sqrt(np.mean(np.square(vals)))), 4) if vals else None
 
 
-def run_case(root: Path, effect: str, variant: int, strength: float) -> dict:
+def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: int = 0) -> dict:
     """Generate and diagnose one case; its row of the suite."""
     from escooter_rs.diagnosis import diagnose
 
     case = root / f"{effect}_{variant}"
-    make_case(case, effect, seed=1000 * EFFECTS.index(effect) + variant, strength=strength)
+    make_case(case, effect, seed=seed_base + 1000 * EFFECTS.index(effect) + variant, strength=strength)
     t = time.perf_counter()
     j = diagnose(case).to_json()
     held = j["fit"]["validation"]["held_out_runs"]
     truth = json.loads((case / "truth.json").read_text())
     return {
-        "case": case.name, "effect": effect, "truth": truth_label(effect), "strength": strength,
+        "case": case.name, "seed": seed_base + 1000 * EFFECTS.index(effect) + variant, "effect": effect, "truth": truth_label(effect), "strength": strength,
         "diagnosed": "+".join(j["effects"]) or "none",
         "runs": [f"{r['obstacle']}@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
@@ -72,7 +77,7 @@ def run_case(root: Path, effect: str, variant: int, strength: float) -> dict:
 
 
 def matrix_md(rows: list[dict]) -> str:
-    truths = [truth_label(e) for e in EFFECTS if any(r["effect"] == e for r in rows)]
+    truths = list(dict.fromkeys(truth_label(e) for e in EFFECTS if any(r["effect"] == e for r in rows)))
     diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows}) if d not in ("none", "unexplained")] + ["unexplained"]
     out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
     for t in truths:
@@ -95,7 +100,7 @@ def summary_md(rows: list[dict]) -> str:
         weakest = min((r["strength"] for r in ok), default=None)
         med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
         ws = STRENGTH[e] if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
-        out.append(f"| {truth_label(e) if e != 'rear_suspension' else 'rear_suspension → unexplained'} | {len(ok)}/{len(rs)} | {ws} | "
+        out.append(f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | "
                    f"{med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
     return "\n".join(out)
 
@@ -115,41 +120,56 @@ def main() -> None:
     ap.add_argument("--variants", type=int, default=3)
     ap.add_argument("--out", help="case folder (default: a temporary one)")
     ap.add_argument("--effects", default=",".join(EFFECTS))
+    ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
     ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running")
     a = ap.parse_args()
-    root = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="concealed_"))
-    rows = []
-    t0 = time.perf_counter()
-    for e in a.effects.split(","):
-        if e not in EFFECTS:
-            raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
-        for v, s in enumerate(strengths(e, a.variants)):
-            rows.append(run_case(root, e, v, s))
-            print(json.dumps(rows[-1]), flush=True)
+    if a.from_json:
+        saved = json.loads(Path(a.from_json).read_text())
+        rows, elapsed, load = saved["rows"], saved["elapsed_s"], saved["load_average"]
+    else:
+        root = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="concealed_"))
+        rows = []
+        t0 = time.perf_counter()
+        for e in a.effects.split(","):
+            if e not in EFFECTS:
+                raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
+            for v, s in enumerate(strengths(e, a.variants)):
+                rows.append(run_case(root, e, v, s, a.seed_base))
+                print(json.dumps(rows[-1]), flush=True)
+        elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
+        (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
     right = sum(r["diagnosed"] == r["truth"] for r in rows)
-    head = (f"{len(rows)} cases ({a.variants} per effect), {right} diagnosed right; "
-            f"{time.perf_counter() - t0:.0f} s on {os.cpu_count()} CPUs (load average {os.getloadavg()[0]:.1f} at the end).")
+    head = (f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}), {right} diagnosed right; "
+            f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
     text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])
     print(text)
-    (root / "suite.json").write_text(json.dumps(rows, indent=1))
     if a.write_docs:
-        write_docs(text, rows, a.variants)
+        write_docs(text, rows, a.variants, a.seed_base)
 
 
 BEGIN, END = "<!-- concealed-suite:begin -->", "<!-- concealed-suite:end -->"
+HELD_BEGIN, HELD_END = "<!-- concealed-heldout:begin -->", "<!-- concealed-heldout:end -->"
 
 
-def write_docs(text: str, rows: list[dict], variants: int) -> None:
-    """Replace the generated block of docs/diagnosis.md; the rows go to docs/diagnosis_suite.json."""
+def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0) -> None:
+    """Replace a generated block of docs/diagnosis.md and write its rows as JSON.
+
+    Seed base 0 (the suite the rules were developed on): the ``concealed-suite`` block and
+    docs/diagnosis_suite.json; any other base (held-out seeds): the ``concealed-heldout`` block and
+    docs/diagnosis_suite_heldout.json.
+    """
     doc = ROOT / "docs" / "diagnosis.md"
+    begin, end, name = (BEGIN, END, "diagnosis_suite.json") if seed_base == 0 else (HELD_BEGIN, HELD_END, "diagnosis_suite_heldout.json")
     body = doc.read_text()
-    if BEGIN not in body or END not in body:
-        raise SystemExit(f"{doc}: markers {BEGIN} / {END} not found")
-    head, rest = body.split(BEGIN, 1)
-    tail = rest.split(END, 1)[1]
-    block = f"{BEGIN}\n<!-- generated by: python -m tests.reference.concealed_suite --variants {variants} --write-docs -->\n\n{text}\n\n{END}"
+    if begin not in body or end not in body:
+        raise SystemExit(f"{doc}: markers {begin} / {end} not found")
+    head, rest = body.split(begin, 1)
+    tail = rest.split(end, 1)[1]
+    cmd = f"python -m tests.reference.concealed_suite --variants {variants}" + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs"
+    block = f"{begin}\n<!-- generated by: {cmd} -->\n\n{text}\n\n{end}"
     doc.write_text(head + block + tail)
-    (ROOT / "docs" / "diagnosis_suite.json").write_text(json.dumps(rows, indent=1) + "\n")
+    (ROOT / "docs" / name).write_text(json.dumps(rows, indent=1) + "\n")
 
 
 if __name__ == "__main__":

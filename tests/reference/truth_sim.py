@@ -279,6 +279,7 @@ STRENGTH = {
     "tire_liftoff": "(none: present or not; speeds and obstacles vary)",
     "rear_suspension": "(fixed: 25 kN/m, 300 N s/m)",
     "none": "(parameter errors only)",
+    "none_biodynamic": "(parameter errors only, biodynamic baseline)",
 }
 
 
@@ -309,8 +310,9 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
     base = nominal_baseline(rider)
     if effect == "tire_liftoff":
         base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if effect == "hand_arm_coupling":
-        # The hands only make sense on a biodynamic baseline (FORMAT.md).
+    if effect in ("hand_arm_coupling", "none_biodynamic"):
+        # The hands only make sense on a biodynamic baseline (FORMAT.md); "none_biodynamic" is the
+        # parameter-errors-only control on the same kind of baseline.
         base["rider_model"] = "biodynamic"
         base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
     truth = json.loads(json.dumps(base))
@@ -388,7 +390,7 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
                      "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": f"block {obstacle}"})
         truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
     (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case", "baseline": base, "runs": runs}, indent=1))
-    answer = [] if effect == "none" else (["unexplained"] if effect == "rear_suspension" else [effect])
+    answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
     # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
     (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff,
                                                 "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
