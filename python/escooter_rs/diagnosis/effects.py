@@ -57,6 +57,10 @@ def _quadratic(m: ScooterModel, p: dict[str, float]) -> Variant:
     return Variant(m.replace(tire_front=tires[0], tire_rear=tires[1]))
 
 
+#: Shortest contact patch the enveloping effect may fit, m.
+MIN_PATCH_M = 0.005
+
+
 def _enveloping(m: ScooterModel, p: dict[str, float]) -> Variant:
     return Variant(m, patch_m=p["patch_length_m"])
 
@@ -166,7 +170,12 @@ LIBRARY: list[Effect] = [
            "hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off"),
     Effect("tire_nonlinear_stiffness", [Param("hardening", 0.3, 0.0, 0.95)], [{"hardening": 0.0}, {"hardening": 0.3}, {"hardening": 0.6}, {"hardening": 0.85}], lambda m: True, _quadratic,
            "a hardening (quadratic) radial tyre law", "impact peaks grow faster than the obstacle height"),
-    Effect("tire_enveloping", [Param("patch_length_m", 0.01, 0.001, 0.12, "m")], [{"patch_length_m": 0.001}, {"patch_length_m": 0.01}, {"patch_length_m": 0.03}, {"patch_length_m": 0.06}], lambda m: True, _enveloping,
+    # A patch of at least 5 mm: a scooter tyre's geometric contact patch 2 sqrt(2 R d) is ~28 mm even
+    # for R = 0.1 m at 1 mm deflection, while a box of a few mm is numerics-level smoothing (every
+    # road is already smoothed by 1 mm, and the truth simulator's discretisation differs from the
+    # core's at that scale): a fitted 2.5 mm patch on a held-out hand-arm case cut the fit runs'
+    # NRMSE by 59 % by fitting exactly that, and was accepted as the wrong effect.
+    Effect("tire_enveloping", [Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m")], [{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)], lambda m: True, _enveloping,
            "a finite contact patch that filters short obstacles", "impact peaks on short obstacles are smaller and smoother than modelled"),
     # Frequency scale 0.6-4: from a rider softer than Table 4 (upper-body mode ~3.3 Hz) up to one
     # whose modes lie above the scooter's bounce and pitch (x 4: ~22 and ~56 Hz), where a 2-DOF rider
