@@ -198,11 +198,10 @@ class _Hopeless(Exception):
 HOPELESS_COST_RATIO = 10.0
 
 
-def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], realign_runs: bool = True, hopeless: float | None = None,
+def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment], hopeless: float | None = None,
                    extra_starts: dict[str, list[dict[str, float]]] | None = None):
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
-    best = None
     starts = [{}]
     for e in effects:
         starts = [dict(s, **t) for s in starts for t in list(e.starts) + list((extra_starts or {}).get(e.name, []))]
@@ -217,17 +216,16 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
         # Even its best start is far worse than the reference: it cannot reach the acceptance gain,
         # so spare the fit (e.g. a 2-DOF rider on a case whose rider is rigid).
         raise _Hopeless(best[0])
-    if realign_runs:
-        # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
-        # base, but keep the recalibrated one where it still fits better.
-        align = realign(case, build(best[1]), list(fit_runs) + list(held), align)
+    # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
+    # base, but keep the recalibrated one where it still fits better.
+    align = realign(case, build(best[1]), list(fit_runs) + list(held), align)
     f = fit(case, fit_runs, params, build, align, start=best[1], fit_align=False, max_nfev=8)
-    if JOINT_NFEV:
-        # Then jointly with the fit runs' time bases: when the baseline is far off (a rigid rider for a
-        # 2-DOF one: recalibrated RMS NRMSE ~1) its time bases are too, and the effect's fit at fixed
-        # time bases stalls well short of what the effect explains.
-        f = fit(case, fit_runs, params, build, dict(align, **f.align), start=f.params, max_nfev=JOINT_NFEV)
-        align = dict(align, **f.align)
+    # Then jointly with the fit runs' time bases: when the baseline is far off (a rigid rider for a
+    # 2-DOF one: recalibrated RMS NRMSE ~1) its time bases are too, and the effect's fit at fixed
+    # time bases stalls well short of what the effect explains. (A fit's align holds every run's
+    # time base, the held-out run's unchanged.)
+    f = fit(case, fit_runs, params, build, align, start=f.params, max_nfev=JOINT_NFEV)
+    align = f.align
     if held:
         # Validation: the model's parameters (and bias) frozen, the held-out run's own time base fitted
         # (speed and offset are unknown for every run); a coarse one would penalise the sharper model.
