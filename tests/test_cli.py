@@ -12,7 +12,7 @@ import escooter_rs as es
 
 
 def escooter(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "escooter_rs.cli", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run([sys.executable, "-m", "escooter_rs", *args], capture_output=True, text=True, timeout=300)
 
 
 def test_simulate_writes_case_format_columns_and_prints_road_holding(tmp_path) -> None:

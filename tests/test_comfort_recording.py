@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import escooter_rs as es
-from escooter_rs.cli import main
+from escooter_rs.cli.main import main
 
 EXAMPLE = Path(__file__).resolve().parent.parent.parent / "shared" / "recordings" / "examples" / "ex01" / "run1.csv"
 HEADER = "t_s,front_hub_az,rear_hub_az,deck_az,handlebar_az"

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import escooter_rs as es
-from escooter_rs.design import Design, Factor, design_from_dict, design_from_toml, design_sweep, frame_driver_geometry, seed001_road, table8_design
+from escooter_rs.sweep import Design, Factor, design_from_dict, design_from_toml, design_sweep, frame_driver_geometry, seed001_road, table8_design
 from escooter_rs.errors import ParameterError
 from escooter_rs.sweep import monte_carlo, summarise
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from escooter_rs.cli import main
+from escooter_rs.cli.main import main
 
 pytest.importorskip("pyarrow")
 pd = pytest.importorskip("pandas")

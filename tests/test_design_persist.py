@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from escooter_rs.design import Design, Factor, design_sweep, seed001_road
+from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 from escooter_rs.errors import ParameterError
 
 sys.path.insert(0, str(Path(__file__).parent))
 from reference.tables import assert_identical  # noqa: E402
-from escooter_rs.persist import read_results
+from escooter_rs.sweep.persist import read_results
 
 pytest.importorskip("pyarrow")
 

@@ -114,7 +114,7 @@ def test_absent_channel_is_a_partial_case(case: Path) -> None:
 
 
 def test_cli_reports_bad_case(tmp_path: Path, capsys) -> None:
-    from escooter_rs.cli import main
+    from escooter_rs.cli.main import main
 
     assert main(["diagnose", str(tmp_path / "nope"), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
@@ -122,7 +122,7 @@ def test_cli_reports_bad_case(tmp_path: Path, capsys) -> None:
 
 
 def test_cli_registered() -> None:
-    from escooter_rs.cli import build_parser
+    from escooter_rs.cli.main import build_parser
 
     args = build_parser().parse_args(["diagnose", "CASE", "--out", "OUT"])
     assert args.case_dir == "CASE" and args.out == "OUT"

@@ -23,7 +23,7 @@ def normal(effects: list[str]) -> set[str]:
 @pytest.mark.skipif(not ANSWERS, reason="shared examples not present")
 @pytest.mark.parametrize("name", sorted(ANSWERS))
 def test_example_diagnosed(name: str, tmp_path: Path) -> None:
-    from escooter_rs._cli_diagnose import run
+    from escooter_rs.cli.diagnose import run
     import argparse
 
     out = tmp_path / "out"

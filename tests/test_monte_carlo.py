@@ -11,7 +11,7 @@ import pytest
 import escooter_rs as es
 from escooter_rs.sweep import monte_carlo, spectral_a_w, summarise
 
-ROAD = es.random_road.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=200, seed=11)
+ROAD = es.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=200, seed=11)
 
 
 def linear_seed000() -> es.ScooterModel:
@@ -115,7 +115,7 @@ def test_montecarlo_command_writes_the_results_document(tmp_path) -> None:
     import sys
 
     out = tmp_path / "mc.json"
-    cmd = [sys.executable, "-m", "escooter_rs.cli", "montecarlo", "--preset", "cano2024", "--road", "iso8608:phi0=2e-6,w=2,n=256", "--length-m", "40",
+    cmd = [sys.executable, "-m", "escooter_rs", "montecarlo", "--preset", "cano2024", "--road", "iso8608:phi0=2e-6,w=2,n=256", "--length-m", "40",
            "--speed-kmh", "25", "--speed-kmh", "10", "--realisations", "6", "--seed", "3", "--json", str(out)]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
@@ -128,7 +128,7 @@ def test_montecarlo_command_writes_the_results_document(tmp_path) -> None:
     assert set(doc["results"][0]["channels"]) == set(es.SENSOR_CHANNELS)
     assert {"dlc", "contact_loss_share"} == set(doc["results"][0]["road_holding"]["rear"])
     # Same numbers as the API with the same seed.
-    road = es.random_road.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=256, seed=3)
+    road = es.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=256, seed=3)
     api = monte_carlo(es.preset("cano2024"), road, speeds_kmh=[25.0], n_realisations=6, length_m=40.0, progress=False)
     assert deck["a_w_ms2"]["mean"] == pytest.approx(float(api.comfort["deck_az"]["a_w_ms2"][0, 0].mean()), rel=1e-12)
     bad = subprocess.run([*cmd[:7], "obstacle:A", *cmd[8:-2]], capture_output=True, text=True, timeout=300)
@@ -140,7 +140,7 @@ def test_study_command_prints_both_conventions(tmp_path) -> None:
     import subprocess
     import sys
 
-    r = subprocess.run([sys.executable, "-m", "escooter_rs.cli", "study", "--realisations", "3", "--length-m", "30", "--n-sines", "256", "--out-dir", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    r = subprocess.run([sys.executable, "-m", "escooter_rs", "study", "--realisations", "3", "--length-m", "30", "--n-sines", "256", "--out-dir", str(tmp_path)], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     assert "convention 'iso'" in r.stdout and "convention 'paper'" in r.stdout
     doc = json.loads((tmp_path / "study.json").read_text())

@@ -1,5 +1,5 @@
 """Pins of the reproduced figures (docs/reproduction.json, made by
-``python -m escooter_rs.reproduce``): a short seeded rerun must fall inside the
+``escooter reproduce --out docs``): a short seeded rerun must fall inside the
 confidence interval its own sample size allows around the committed mean, so
 a change of the physics shows up here."""
 
@@ -16,8 +16,9 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 from conftest import ROOT  # noqa: E402
 
-from escooter_rs import reproduce, reproduce_seed000  # noqa: E402
-from escooter_rs.random_road import envelope_footprint  # noqa: E402
+from escooter_rs.studies import reproduce
+from escooter_rs.studies import seed000 as reproduce_seed000  # noqa: E402
+from escooter_rs.road import envelope_footprint  # noqa: E402
 
 PINS = ROOT / "docs" / "reproduction.json"
 
@@ -49,9 +50,9 @@ def test_table9_reference_and_improvements_stay_inside_their_intervals(pinned: d
 
 
 def reproduce_t(dof: int) -> float:
-    from escooter_rs.sweep import _t975
+    from escooter_rs.sweep.stats import t_quantile_975
 
-    return _t975(dof)
+    return t_quantile_975(dof)
 
 
 def test_seed000_impact_times(pinned: dict) -> None:

@@ -1,5 +1,5 @@
 """Pins of the Table 8 / eq. 13 reproduction (docs/reproduction.json and
-docs/reproduction_table8.csv, made by ``python -m escooter_rs.reproduce``).
+docs/reproduction_table8.csv, made by ``escooter reproduce --out docs``).
 
 Oracles: seed 001's eq. 13 and eqs. 2, 3, 5 written out again here from the paper (not
 imported), the paper's printed Table 5 / Table 9 values, and short seeded reruns of a few
@@ -19,9 +19,10 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 from conftest import ROOT  # noqa: E402
 
-from escooter_rs import reproduce, reproduce_table8  # noqa: E402
+from escooter_rs.studies import reproduce
+from escooter_rs.studies import table8 as reproduce_table8  # noqa: E402
 from escooter_rs.errors import ParameterError  # noqa: E402
-from escooter_rs.regression import EQ13_COEFFICIENTS, eq13_seed001, eq13_terms, fit_eq13_form  # noqa: E402
+from escooter_rs.sweep.regression import EQ13_COEFFICIENTS, eq13_seed001, eq13_terms, fit_eq13_form  # noqa: E402
 from escooter_rs.sweep import monte_carlo  # noqa: E402
 
 PINS = ROOT / "docs" / "reproduction.json"
@@ -162,10 +163,10 @@ def test_sweep_directory_is_named_by_its_design(tmp_path: Path) -> None:
 
 def test_bad_reproduce_options_are_refused(tmp_path: Path) -> None:
     with pytest.raises(ParameterError, match="table8_realisations"):
-        reproduce.main(["--table8-realisations", "0", "--out", str(tmp_path)])
+        reproduce.run_reproduction(table8_realisations=0, out=tmp_path)
     with pytest.raises(ParameterError, match="table8_realisations"):
         reproduce_table8.table8_study(0)
     with pytest.raises(ParameterError, match="unknown section"):
-        reproduce.main(["--only", "tabels", "--out", str(tmp_path)])
+        reproduce.run_reproduction(only="tabels", out=tmp_path)
     with pytest.raises(ParameterError, match="existing"):
-        reproduce.main(["--only", "tables", "--out", str(tmp_path)])
+        reproduce.run_reproduction(only="tables", out=tmp_path)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import escooter_rs as es
-from escooter_rs.cli import main
+from escooter_rs.cli.main import main
 
 
 def read(path):

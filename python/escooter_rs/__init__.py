@@ -4,12 +4,35 @@
 >>> run = es.simulate(es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.0)
 >>> float(abs(run["deck_az"]).max()) > 1.0
 True
+
+The package's floor plan (docs/architecture.md): :mod:`.model`, :mod:`.simulate` and
+:mod:`.iso2631` (weighting and comfort) at the top; :mod:`.road` (one module per road
+kind), :mod:`.recording` (users' recordings), :mod:`.sweep` (Monte Carlo, spectral path,
+design sweeps), :mod:`.diagnosis` (mismatch diagnosis), :mod:`.studies` (the papers'
+reproduction and the main job) and :mod:`.cli` (the ``escooter`` command line).
 """
 
 from __future__ import annotations
 
 from . import _core
+from .diagnosis import diagnose
 from .errors import EscooterError, IntegrationError, ParameterError, RecordingFormatError
+from .iso2631 import (
+    TABLE3_FACTORS,
+    WEIGHTINGS,
+    ComfortMeter,
+    ComfortResult,
+    WeightingFilter,
+    combined_value,
+    comfort,
+    comfort_classes,
+    comfort_colour,
+    frequency_weighted,
+    health_zone,
+    health_zone_bounds,
+    weighting_magnitude,
+    weighting_sos,
+)
 from .model import (
     PRESETS,
     BiodynamicRider,
@@ -27,25 +50,48 @@ from .model import (
     preset,
     rigid_rider,
 )
-from .road import Obstacle, Profile, Road, obstacle, parse_road, read_profile_csv
-from .simulate import SENSOR_CHANNELS, SimulationResult, WheelHolding, simulate
-from .sweep import MonteCarloResult, monte_carlo, spectral_a_w
-from .diagnosis import diagnose
-from .design import Design, Factor, SweepResult, design_from_toml, design_sweep, table8_design
-
-# Areas that export through their own __all__ (kept in their own modules).
-from . import comfort, random_road
-from .comfort import *  # noqa: F401,F403
-from .random_road import *  # noqa: F401,F403
+from .recording import Recording, read_recording
+from .road import (
+    ISO8608_CLASSES,
+    Iso8608Road,
+    Obstacle,
+    Profile,
+    Road,
+    bench_wheel_load_n,
+    classify,
+    envelope,
+    envelope_footprint,
+    measured_envelope,
+    obstacle,
+    parse_road,
+    read_profile_csv,
+    run_grids,
+    sample_road,
+    welch_psd,
+)
+from .simulation import SENSOR_CHANNELS, SimulationResult, WheelHolding, simulate
+from .sweep import (
+    Design,
+    Factor,
+    MonteCarloResult,
+    SweepResult,
+    design_from_toml,
+    design_sweep,
+    monte_carlo,
+    spectral_a_w,
+    table8_design,
+)
 
 __version__: str = _core.__version__
 
 __all__ = [
     "__version__",
+    # errors
     "EscooterError",
     "IntegrationError",
     "ParameterError",
     "RecordingFormatError",
+    # model
     "PRESETS",
     "BiodynamicRider",
     "HandArm",
@@ -61,26 +107,56 @@ __all__ = [
     "biodynamic_rider",
     "preset",
     "rigid_rider",
+    # roads
+    "ISO8608_CLASSES",
+    "Iso8608Road",
     "Obstacle",
     "Profile",
     "Road",
+    "bench_wheel_load_n",
+    "classify",
+    "envelope",
+    "envelope_footprint",
+    "measured_envelope",
     "obstacle",
     "parse_road",
     "read_profile_csv",
+    "run_grids",
+    "sample_road",
+    "welch_psd",
+    # one run
     "SENSOR_CHANNELS",
     "SimulationResult",
     "WheelHolding",
     "simulate",
+    # comfort (ISO 2631-1)
+    "TABLE3_FACTORS",
+    "WEIGHTINGS",
+    "ComfortMeter",
+    "ComfortResult",
+    "WeightingFilter",
+    "combined_value",
+    "comfort",
+    "comfort_classes",
+    "comfort_colour",
+    "frequency_weighted",
+    "health_zone",
+    "health_zone_bounds",
+    "weighting_magnitude",
+    "weighting_sos",
+    # recordings
+    "Recording",
+    "read_recording",
+    # many runs
     "MonteCarloResult",
     "monte_carlo",
     "spectral_a_w",
-    "diagnose",
     "Design",
     "Factor",
     "SweepResult",
     "design_from_toml",
     "design_sweep",
     "table8_design",
-    *comfort.__all__,
-    *random_road.__all__,
+    # diagnosis
+    "diagnose",
 ]

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal, Mapping
 
 from . import _core
+from . import _validate as check
 from .errors import ParameterError
 
 __all__ = [
@@ -193,11 +194,6 @@ class ModelInfo:
     rk4_dt_suggest_s: float
 
 
-def _check_finite(name: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ParameterError(f"invalid parameter `{name}` = {value!r}: must be a finite number", name, repr(value), "a finite number")
-
-
 @dataclass(frozen=True)
 class ScooterModel:
     """The whole planar model. Build one with :func:`preset` and adjust it with :meth:`replace`."""
@@ -325,11 +321,11 @@ class ScooterModel:
         """
         import numpy as np
 
-        _check_finite("speed_kmh", speed_kmh)
+        speed_ms = check.kmh_to_ms(check.finite("speed_kmh", speed_kmh))
         f = np.ascontiguousarray(frequency_hz, dtype=float)
         if f.ndim != 1:
             raise ParameterError("`frequency_hz` must be 1-D", "frequency_hz", f"ndim {f.ndim}", "1-D")
-        out = _core.frequency_response(self.to_json(), float(speed_kmh) / 3.6, f)
+        out = _core.frequency_response(self.to_json(), speed_ms, f)
         return {k: re + 1j * im for k, (re, im) in out.items()}
 
     @property
@@ -345,18 +341,18 @@ def _check_numbers(prefix: str, d: Mapping[str, Any]) -> None:
         elif k in ("law", "contact", "model") or v is None:
             continue
         else:
-            _check_finite(name, v)
+            check.finite(name, v)
 
 
 def rigid_rider(mass_kg: float = 71.0, cog_x_m: float = 0.0, cog_z_m: float = 0.7181, iyy_cog_kgm2: float | None = None) -> RigidPart:
     """Seed 001's rigid rider (Table 2), pitch inertia scaled with mass unless given."""
-    _check_finite("mass_kg", mass_kg)
+    check.finite("mass_kg", mass_kg)
     return RigidPart(mass_kg, cog_x_m, cog_z_m, 13.0 * mass_kg / 71.0 if iyy_cog_kgm2 is None else iyy_cog_kgm2)
 
 
 def biodynamic_rider(mass_kg: float = 71.0, *, ankle: bool = True, hands: bool = True) -> BiodynamicRider:
     """Seed 000's 2-DOF rider (Table 4 × mass) with the preset's ankle and hand-arm elements."""
-    _check_finite("mass_kg", mass_kg)
+    check.finite("mass_kg", mass_kg)
     r = preset("seed000", rider_mass_kg=mass_kg).rider
     assert isinstance(r, BiodynamicRider)
     return dataclasses.replace(r, pitch=r.pitch if ankle else None, hand_arm=r.hand_arm if hands else None)
@@ -389,8 +385,8 @@ def preset(
     """
     if name not in PRESETS:
         raise ParameterError(f"invalid parameter `preset` = {name!r}: must be one of {', '.join(PRESETS)}", "preset", repr(name), " | ".join(PRESETS))
-    _check_finite("rider_mass_kg", rider_mass_kg)
-    _check_finite("pressure_bar", pressure_bar)
+    check.finite("rider_mass_kg", rider_mass_kg)
+    check.finite("pressure_bar", pressure_bar)
     model = ScooterModel.from_dict(json.loads(_core.preset_json(name, contact=contact, rider_mass_kg=rider_mass_kg, pressure_bar=pressure_bar)))
     if rider is None:
         return model

@@ -18,7 +18,7 @@ import numpy as np
 from .. import _core
 from ..model import ScooterModel
 from ..road import Profile
-from ..simulate import SENSOR_CHANNELS, simulate
+from ..simulation import SENSOR_CHANNELS, simulate
 from .case import Run
 
 #: RK4 step: resolves the 0.5 mm chamfers at scooter speeds and divides 1/(2 fs) for fs = 200, 500, 1000 Hz.

@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import RecordingFormatError
 from ..model import ScooterModel
 from ..road import Profile, read_profile_csv
-from ..simulate import SENSOR_CHANNELS
+from ..simulation import SENSOR_CHANNELS
 
 SCHEMA = "escooter-case/1"
 
