@@ -133,3 +133,34 @@ def test_errors_are_value_errors_too() -> None:
     assert issubclass(es.ParameterError, ValueError) and issubclass(es.ParameterError, es.EscooterError)
     assert issubclass(es.IntegrationError, ArithmeticError)
     assert math.isfinite(base().info().rk4_dt_limit_s)
+
+
+def test_failing_progress_callback_surfaces_as_its_own_exception() -> None:
+    """A Python callback's error is raised as itself after the core stops (not an EscooterError wrapping text)."""
+
+    class Boom(RuntimeError):
+        pass
+
+    calls = []
+
+    def progress(done: int, total: int) -> None:
+        calls.append(done)
+        raise Boom(f"stop at {done} of {total}")
+
+    road = es.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=64, seed=1)
+    with pytest.raises(Boom, match="stop at"):
+        es.monte_carlo(es.preset("cano2024"), road, speeds_kmh=[10], n_realisations=8, length_m=5, chunk=2, progress=progress, n_threads=1)
+    assert len(calls) == 1, "the engine went on after the callback failed"
+
+
+def test_names_that_cross_the_boundary_come_from_the_core() -> None:
+    from escooter_rs import _core
+    from escooter_rs.sweep.result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS
+
+    assert es.SENSOR_CHANNELS == tuple(_core.SENSOR_CHANNELS) == ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")
+    assert COMFORT_FIGURES == tuple(_core.COMFORT_FIGURES) and "a_w_ms2" in COMFORT_FIGURES
+    assert HOLDING_FIGURES == tuple(_core.HOLDING_FIGURES) and WHEELS == ("front", "rear")
+    assert es.WEIGHTINGS == tuple(_core.WEIGHTINGS) and "Wk" in es.WEIGHTINGS
+    # What a run reports uses the same names.
+    run = es.simulate(es.preset("cano2024"), None, speed_kmh=10, duration_s=0.01)
+    assert set(es.SENSOR_CHANNELS) <= set(run.channels)

@@ -406,7 +406,10 @@ pub fn acquire_many(
     match threads {
         Some(0) => Err(Error::parameter("n_threads", 0, ">= 1")),
         Some(t) => {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| Error::Spec(format!("thread pool: {e}")))?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map_err(|e| Error::Resource { what: format!("thread pool of {t} threads: {e}") })?;
             Ok(pool.install(compute))
         }
         None => Ok(compute()),

@@ -58,15 +58,42 @@ pub enum Error {
         /// Why.
         reason: String,
     },
-    /// A model or road specification could not be parsed.
+    /// A model or road specification (JSON) could not be parsed.
     #[error("invalid specification: {0}")]
     Spec(String),
+    /// A numerical operation the model needs failed: a singular or indefinite
+    /// matrix, a dynamic stiffness that cannot be inverted at a frequency.
+    #[error("numerical failure: {what}")]
+    Numerical {
+        /// What failed, in words.
+        what: String,
+    },
+    /// The caller asked the computation to stop (Ctrl-C between chunks).
+    #[error("interrupted")]
+    Interrupted,
+    /// A caller-supplied callback (progress reporting) failed; the computation stopped.
+    #[error("callback failed: {reason}")]
+    Callback {
+        /// The callback's own error, as text.
+        reason: String,
+    },
+    /// A system resource could not be had (a thread pool of the requested size).
+    #[error("resource unavailable: {what}")]
+    Resource {
+        /// What could not be had, and why.
+        what: String,
+    },
 }
 
 /// Result alias of the core.
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// Shorthand for [`Error::Numerical`].
+    pub fn numerical(what: impl Into<String>) -> Self {
+        Error::Numerical { what: what.into() }
+    }
+
     /// Shorthand for [`Error::Parameter`].
     pub fn parameter(parameter: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
         Error::Parameter { parameter: parameter.into(), value: value.to_string(), allowed: allowed.into() }

@@ -1,5 +1,13 @@
 //! Road-holding figures of a wheel, accumulated step by step.
 
+/// The road-holding figures a Monte-Carlo run reports per wheel, in order
+/// (dimensionless DLC σ(F)/F_static, share of time without contact, minimum force in N).
+/// The one list; the binding exports it as `escooter_rs._core.HOLDING_FIGURES`.
+pub const HOLDING_FIGURES: [&str; 3] = ["dlc", "contact_loss_share", "min_force_n"];
+
+/// The wheels, in the order the figures are reported.
+pub const WHEELS: [&str; 2] = ["front", "rear"];
+
 /// Road-holding figures of one wheel over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelHolding {

@@ -37,37 +37,12 @@ use std::sync::{Mutex, OnceLock, PoisonError};
 
 use nalgebra::Complex;
 
+use crate::comfort::biquad::Biquad;
 use crate::comfort::magfit::magnitude_fit;
 use crate::comfort::weighting::{AnalogSection, SectionKind, Weighting};
 use crate::error::{Error, Result};
 
 const TAU: f64 = 2.0 * std::f64::consts::PI;
-
-/// One digital second-order section `b(q)/a(q)`, q = z⁻¹, `a[0] = 1`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Biquad {
-    /// Numerator b0, b1, b2.
-    pub b: [f64; 3],
-    /// Denominator 1, a1, a2.
-    pub a: [f64; 3],
-}
-
-impl Biquad {
-    /// Complex response at normalised angular frequency `omega` (rad/sample).
-    #[must_use]
-    pub fn response(&self, omega: f64) -> Complex<f64> {
-        let q = Complex::from_polar(1.0, -omega);
-        let poly = |c: &[f64; 3]| (q * c[2] + c[1]) * q + c[0];
-        poly(&self.b) / poly(&self.a)
-    }
-
-    /// Stable: both poles strictly inside the unit circle (stability triangle).
-    #[must_use]
-    pub fn is_stable(&self) -> bool {
-        let (a1, a2) = (self.a[1], self.a[2]);
-        a2.abs() < 1.0 && a1.abs() < 1.0 + a2 && self.b.iter().chain(self.a.iter()).all(|c| c.is_finite())
-    }
-}
 
 /// How a digital weighting was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

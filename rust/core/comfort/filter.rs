@@ -5,7 +5,8 @@
 //! record in chunks performs exactly the same floating-point operations in the
 //! same order as processing it whole: results are bit-identical.
 
-use crate::comfort::design::{design, Biquad, DigitalWeighting};
+use crate::comfort::biquad::Biquad;
+use crate::comfort::design::{design, DigitalWeighting};
 use crate::comfort::weighting::Weighting;
 use crate::error::Result;
 

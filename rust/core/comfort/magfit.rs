@@ -9,7 +9,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use crate::comfort::design::Biquad;
+use crate::comfort::biquad::Biquad;
 use crate::comfort::weighting::AnalogSection;
 
 const TAU: f64 = 2.0 * std::f64::consts::PI;

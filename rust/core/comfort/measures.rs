@@ -91,6 +91,10 @@ impl RunningRms {
     }
 }
 
+/// The comfort figures a Monte-Carlo run reports per channel, in order. The one list;
+/// the binding exports it as `escooter_rs._core.COMFORT_FIGURES`.
+pub const COMFORT_FIGURES: [&str; 4] = ["a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor"];
+
 /// The figures of one weighted record.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ComfortFigures {

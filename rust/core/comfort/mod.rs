@@ -11,6 +11,7 @@
 //! * [`meter`]: filter + measures as one streaming reducer;
 //! * [`classes`]: comfort classes, the seed 001 colour, the health caution zone.
 
+pub mod biquad;
 pub mod classes;
 pub mod design;
 pub mod filter;
@@ -20,9 +21,10 @@ pub mod meter;
 pub mod refine;
 pub mod weighting;
 
+pub use biquad::Biquad;
 pub use classes::{comfort_classes, comfort_colour, health_zone, HealthZone};
 pub use design::{design, DigitalWeighting, Discretisation};
 pub use filter::{SosFilter, WeightingFilter};
-pub use measures::{combined_ms2, ComfortAccumulator, ComfortFigures, RunningRms};
+pub use measures::{combined_ms2, ComfortAccumulator, ComfortFigures, RunningRms, COMFORT_FIGURES};
 pub use meter::{evaluate, evaluate_batch, frequency_weighted, frequency_weighted_batch, ComfortMeter};
 pub use weighting::{Weighting, ALL_WEIGHTINGS};

@@ -16,7 +16,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use crate::comfort::design::Biquad;
+use crate::comfort::biquad::Biquad;
 use crate::comfort::weighting::Weighting;
 
 const TAU: f64 = 2.0 * std::f64::consts::PI;

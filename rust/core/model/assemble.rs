@@ -259,7 +259,7 @@ impl CompiledModel {
         }
         let total_cog_x_m = total_moment / total_mass_kg;
 
-        let mass_inv = mass.try_inverse().ok_or_else(|| Error::Spec("singular mass matrix".into()))?;
+        let mass_inv = mass.try_inverse().ok_or_else(|| Error::numerical("singular mass matrix"))?;
         let minv_k = mass_inv * stiffness;
         let minv_c = mass_inv * damping;
 
@@ -282,11 +282,12 @@ impl CompiledModel {
         };
         let tires = [make_tire(&spec.tire_front, xf, front_load, "tire_front")?, make_tire(&spec.tire_rear, xr, rear_load, "tire_rear")?];
         let sensors = SensorRows {
+            // In the order of SENSOR_CHANNELS: front hub, rear hub, deck centre, handlebar.
             vertical: [
-                ("front_hub_az", vertical_row(xf)),
-                ("rear_hub_az", vertical_row(xr)),
-                ("deck_az", vertical_row(0.0)),
-                ("handlebar_az", handlebar_row),
+                (super::SENSOR_CHANNELS[0], vertical_row(xf)),
+                (super::SENSOR_CHANNELS[1], vertical_row(xr)),
+                (super::SENSOR_CHANNELS[2], vertical_row(0.0)),
+                (super::SENSOR_CHANNELS[3], handlebar_row),
             ],
             longitudinal: [("front_hub_ax", horizontal_row(spec.front_wheel.z_m)), ("handlebar_ax", horizontal_row(spec.handlebar.z_m))],
         };

@@ -61,7 +61,7 @@ pub fn road_response(model: &CompiledModel, speed_m_per_s: f64, frequency_hz: &[
             drive[t] = (-iw * delays[t]).exp();
             rhs += restrict(&tire.hub_row) * (z * drive[t]);
         }
-        let q = dynamic.lu().solve(&rhs).ok_or_else(|| Error::Spec(format!("singular dynamic stiffness at {f} Hz")))?;
+        let q = dynamic.lu().solve(&rhs).ok_or_else(|| Error::numerical(format!("singular dynamic stiffness at {f} Hz")))?;
         let mut values = Vec::new();
         for (_, row) in model.sensors.vertical.iter().chain(model.sensors.longitudinal.iter()) {
             values.push(restrict(row).dot(&q) * Complex::new(-w * w, 0.0));

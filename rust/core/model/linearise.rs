@@ -32,7 +32,7 @@ pub fn state_matrix(model: &CompiledModel) -> Result<DMatrix<f64>> {
     let k = active_block(model, &k);
     let c = active_block(model, &c);
     let n = m.nrows();
-    let m_inv = m.try_inverse().ok_or_else(|| Error::Spec("singular mass matrix".into()))?;
+    let m_inv = m.try_inverse().ok_or_else(|| Error::numerical("singular mass matrix"))?;
     let mut a = DMatrix::zeros(2 * n, 2 * n);
     a.view_mut((0, n), (n, n)).copy_from(&DMatrix::identity(n, n));
     a.view_mut((n, 0), (n, n)).copy_from(&(-(&m_inv * k)));
@@ -47,15 +47,15 @@ pub fn undamped_frequencies_hz(model: &CompiledModel) -> Result<Vec<f64>> {
     let (k, _) = model.linearised_matrices();
     let m = active_block(model, &model.mass);
     let k = active_block(model, &k);
-    let chol = m.cholesky().ok_or_else(|| Error::Spec("mass matrix not positive definite".into()))?;
-    let l_inv = chol.l().try_inverse().ok_or_else(|| Error::Spec("singular mass matrix".into()))?;
+    let chol = m.cholesky().ok_or_else(|| Error::numerical("mass matrix not positive definite"))?;
+    let l_inv = chol.l().try_inverse().ok_or_else(|| Error::numerical("singular mass matrix"))?;
     let a = &l_inv * k * l_inv.transpose();
     let a = (&a + a.transpose()) * 0.5;
     let eig = a.symmetric_eigen();
     let mut out = Vec::with_capacity(eig.eigenvalues.len());
     for &w2 in eig.eigenvalues.iter() {
         if w2 < 0.0 {
-            return Err(Error::Spec(format!(
+            return Err(Error::numerical(format!(
                 "the model is statically unstable (a mode has ω² = {w2:.3e} 1/s²): \
                  raise the ankle or hand-arm stiffness so the rider does not topple"
             )));
@@ -134,7 +134,7 @@ pub fn rk4_stability_limit(model: &CompiledModel) -> Result<(f64, f64)> {
     let mut best = (f64::INFINITY, 0.0);
     for l in eig.iter() {
         if l.re > 1e-9 * l.norm().max(1.0) {
-            return Err(Error::Spec(format!(
+            return Err(Error::numerical(format!(
                 "the linearised model is unstable (eigenvalue {:.3e} + {:.3e}i): check the rider's ankle/hand stiffness",
                 l.re, l.im
             )));

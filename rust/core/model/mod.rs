@@ -12,4 +12,9 @@ pub mod presets;
 pub mod tire;
 
 pub use assemble::{dof, CompiledModel, DofMatrix, DofVector, State, MAX_DOF};
+
+/// The sensor channels every run reports, in the case format's column order
+/// (FORMAT.md): vertical accelerations, m/s², gravity removed. The one list;
+/// the binding exports it as `escooter_rs._core.SENSOR_CHANNELS`.
+pub const SENSOR_CHANNELS: [&str; 4] = ["front_hub_az", "rear_hub_az", "deck_az", "handlebar_az"];
 pub use params::*;

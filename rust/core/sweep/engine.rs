@@ -72,7 +72,12 @@ where
     }
     let pool = match threads {
         Some(0) => return Err(Error::parameter("n_threads", 0, ">= 1")),
-        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| Error::Spec(format!("thread pool: {e}")))?),
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Error::Resource { what: format!("thread pool of {n} threads: {e}") })?,
+        ),
         None => None,
     };
     let mut done = 0;

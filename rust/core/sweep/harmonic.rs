@@ -34,7 +34,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector, SMatrix, SVector};
 
-use crate::comfort::design::Biquad;
+use crate::comfort::biquad::Biquad;
 use crate::comfort::SosFilter;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::road::chirp::{ChirpPlan, ChirpScratch};

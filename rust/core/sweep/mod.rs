@@ -5,6 +5,5 @@
 pub mod engine;
 pub mod harmonic;
 pub mod monte_carlo;
-pub mod stats;
 
 pub use engine::{run_tasks, task_grid, BatchControl, Task};

@@ -28,6 +28,7 @@ impl From<BindingError> for PyErr {
                 ParameterError::new_err((message, "road".to_string(), x_m.to_string(), format!("covered x in [{x_min_m}, {x_max_m}] m")))
             }
             escooter::Error::Integration { t_s, .. } => IntegrationError::new_err((message, t_s)),
+            escooter::Error::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),
             _ => EscooterError::new_err(message),
         }
     }

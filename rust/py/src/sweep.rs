@@ -12,24 +12,34 @@ use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner, RunFigures};
 use escooter::sweep::{run_tasks, task_grid, BatchControl};
 
+use escooter::comfort::COMFORT_FIGURES as COMFORT;
+use escooter::model::SENSOR_CHANNELS as SENSORS;
+use escooter::road_holding::HOLDING_FIGURES as HOLDING;
+
 use crate::convert::from_json;
-use crate::errors::{BindingError, EscooterError, ParameterError};
+use crate::enter::{run_detached_with, PendingPyErr};
+use crate::errors::{BindingError, ParameterError};
 
-const SENSORS: [&str; 4] = ["front_hub_az", "rear_hub_az", "deck_az", "handlebar_az"];
-const COMFORT: [&str; 4] = ["a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor"];
-const HOLDING: [&str; 3] = ["dlc", "contact_loss_share", "min_force_n"];
-
-/// Retakes the GIL between chunks: Ctrl-C and the progress callback.
-struct PyControl {
+/// Retakes the GIL between chunks: Ctrl-C and the progress callback. A Python
+/// error is kept in `pending` (raised as itself afterwards); the core is told to stop.
+struct PyControl<'a> {
     progress: Option<Py<PyAny>>,
+    pending: &'a PendingPyErr,
 }
 
-impl BatchControl for PyControl {
+impl BatchControl for PyControl<'_> {
     fn after_chunk(&mut self, done: usize, total: usize) -> escooter::Result<()> {
         Python::attach(|py| {
-            py.check_signals().map_err(|e| escooter::Error::Spec(format!("interrupted: {e}")))?;
+            if let Err(e) = py.check_signals() {
+                self.pending.keep(e);
+                return Err(escooter::Error::Interrupted);
+            }
             if let Some(cb) = &self.progress {
-                cb.call1(py, (done, total)).map_err(|e| escooter::Error::Spec(format!("progress callback failed: {e}")))?;
+                if let Err(e) = cb.call1(py, (done, total)) {
+                    let reason = e.to_string();
+                    self.pending.keep(e);
+                    return Err(escooter::Error::Callback { reason });
+                }
             }
             Ok(())
         })
@@ -118,7 +128,8 @@ fn monte_carlo_py<'py>(
     let mut holding = vec![f64::NAN; n * 2 * HOLDING.len()];
     let mut linear = vec![false; n];
     let mut errors: Vec<Option<String>> = vec![None; n];
-    let mut control = PyControl { progress };
+    let pending = PendingPyErr::default();
+    let mut control = PyControl { progress, pending: &pending };
     let work = |t: &escooter::sweep::Task| runners[t.point * n_speeds + t.speed].run(t.realisation + realisation_offset);
     let store = |part: &[escooter::sweep::Task], results: Vec<escooter::Result<RunFigures>>| -> escooter::Result<()> {
         for (t, r) in part.iter().zip(results) {
@@ -140,17 +151,7 @@ fn monte_carlo_py<'py>(
         }
         Ok(())
     };
-    let outcome = py.detach(|| {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_tasks(&tasks, chunk.max(1), n_threads, work, store, &mut control)))
-    });
-    match outcome {
-        Ok(Ok(())) => {}
-        Ok(Err(escooter::Error::Spec(msg))) if msg.starts_with("interrupted") => {
-            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(msg));
-        }
-        Ok(Err(e)) => return Err(BindingError(e).into()),
-        Err(_) => return Err(EscooterError::new_err("internal error in the Rust core's Monte-Carlo engine; please report it")),
-    }
+    run_detached_with(py, &pending, || run_tasks(&tasks, chunk.max(1), n_threads, work, store, &mut control))?;
     let d = PyDict::new(py);
     d.set_item("shape", (models.len(), n_speeds, n_realisations as usize))?;
     d.set_item("channels", channel_names)?;
