@@ -12,4 +12,5 @@ settings.register_profile("dev", deadline=None, max_examples=30)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 ROOT = Path(__file__).resolve().parent.parent
-SHARED = ROOT.parent / "shared"
+# The shared folder (recordings/examples): beside the checkout, or where ESCOOTER_SHARED says (a worktree elsewhere).
+SHARED = Path(os.environ.get("ESCOOTER_SHARED", ROOT.parent / "shared"))

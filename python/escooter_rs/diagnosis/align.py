@@ -20,6 +20,7 @@ from ..model import ScooterModel
 from ..road import Profile
 from ..simulate import SENSOR_CHANNELS, simulate
 from .case import Run
+from .rules import DEFAULT_RULES, Rules
 
 #: RK4 step: resolves the 0.5 mm chamfers at scooter speeds and divides 1/(2 fs) for fs = 200, 500, 1000 Hz.
 DT_S = 1e-4
@@ -174,27 +175,27 @@ def reference_x_m(run: Run) -> float:
     return float(xs[1:][np.searchsorted(w, 0.5 * w[-1])])
 
 
-def rest_bias(run: Run, n: int = 50) -> dict[str, float]:
+def rest_bias(run: Run, n: int = DEFAULT_RULES.rest_bias_samples) -> dict[str, float]:
     """Per-channel bias from the first samples, where the scooter stands on flat ground at rest."""
     return {c: float(np.mean(y[:n])) for c, y in run.channels.items()}
 
 
-def coarse_align(variant: Variant, run: Run, bias: dict[str, float], around: Alignment | None = None) -> Alignment:
-    """One run's coarse time base (see :func:`coarse_align_many`)."""
-    return coarse_align_many([(variant, run, bias, around)])[0]
-
-
-def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]]) -> list[Alignment]:
+def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]], rules: Rules = DEFAULT_RULES) -> list[Alignment]:
     """Grid on speed, offset by cross-correlation at each speed; the lowest residual wins.
 
-    Without ``around``: 13 speeds over +-4 % of nominal; with it: 7 speeds over +-1.2 % of its speed.
+    Without ``around``: ``rules.coarse_speed_count`` speeds over +-``rules.coarse_speed_span`` of
+    nominal (13 over +-4 %); with it: ``rules.realign_speed_count`` over +-``rules.realign_speed_span``
+    of its speed (7 over +-1.2 %).
     One simulation per speed (all items' grids in one batch): the residual is scored on the
     integer-lag shift, the winner keeps the sub-sample (parabolic) lag.
     """
     grids = []
     for variant, run, _, around in items:
         v0 = run.speed_kmh / 3.6
-        speeds = v0 * np.linspace(0.96, 1.04, 13) if around is None else around.speed_mps * np.linspace(0.988, 1.012, 7)
+        if around is None:
+            speeds = v0 * np.linspace(1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count)
+        else:
+            speeds = around.speed_mps * np.linspace(1 - rules.realign_speed_span, 1 + rules.realign_speed_span, rules.realign_speed_count)
         grids.append(speeds)
     sims = simulate_many([(it[0], it[1], Alignment(float(v), 0.0)) for it, sp in zip(items, grids) for v in sp])
     out = []
@@ -204,11 +205,11 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
         chans = list(run.channels)
         rec = np.column_stack([run.channels[c] - bias[c] for c in chans])
         n = len(rec)
-        max_lag = int(0.2 * fs)
+        max_lag = int(rules.max_lag_s * fs)
         lags = np.arange(-max_lag, max_lag + 1)
         m = 1 << int(np.ceil(np.log2(2 * n)))
         rec_f = np.conj(np.fft.rfft(rec, m, axis=0))
-        t_rec = onset_s(rec, fs)
+        t_rec = onset_s(rec, fs, rules.onset_quiet_s, rules.onset_fraction)
         best: tuple[float, Alignment] | None = None
         for v in speeds:
             s = np.column_stack([sims[k][c] for c in chans])
@@ -216,12 +217,12 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
             # rec(t) ~ sim(t + tau): correlate rec[k] with sim[k + L], via FFT over all channels.
             full = np.fft.irfft(np.sum(rec_f * np.fft.rfft(s, m, axis=0), axis=1), m)
             cc = full[lags % m]
-            t_sim = onset_s(s, fs)
+            t_sim = onset_s(s, fs, rules.onset_quiet_s, rules.onset_fraction)
             if t_rec is not None and t_sim is not None:
                 # A first impact after a quiet approach, in both: the lag must put the two onsets
-                # together (within ONSET_WINDOW_S). The cross-correlation alone can lock the front
+                # together (within rules.onset_window_s). The cross-correlation alone can lock the front
                 # impact of one onto the rear impact of the other when the model is far off.
-                near = np.abs(lags / fs - (t_sim - t_rec)) <= ONSET_WINDOW_S
+                near = np.abs(lags / fs - (t_sim - t_rec)) <= rules.onset_window_s
                 if near.any():
                     cc = np.where(near, cc, -np.inf)
             i = int(np.argmax(cc))
@@ -239,19 +240,15 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
     return out
 
 
-#: Half-width of the lag window around the onset-implied lag, s.
-ONSET_WINDOW_S = 0.012
-
-
-def onset_s(y: np.ndarray, fs: float, quiet_s: float = 0.1) -> float | None:
-    """Time of the first impact: where the channels' summed normalised magnitude first crosses 20 % of its peak.
+def onset_s(y: np.ndarray, fs: float, quiet_s: float = DEFAULT_RULES.onset_quiet_s, fraction: float = DEFAULT_RULES.onset_fraction) -> float | None:
+    """Time of the first impact: where the channels' summed normalised magnitude first crosses ``fraction`` of its peak.
 
     ``y`` is (samples, channels) with the bias removed. Linear interpolation between samples
     gives a sub-sample time. ``None`` unless at least ``quiet_s`` of quiet approach comes first
     (a random road excites from the start: no onset).
     """
     mag = np.sum(np.abs(y) / (np.max(np.abs(y), axis=0) + 1e-12), axis=1)
-    thr = 0.2 * float(np.max(mag))
+    thr = fraction * float(np.max(mag))
     idx = np.flatnonzero(mag >= thr)
     if len(idx) == 0 or idx[0] < quiet_s * fs:
         return None

@@ -2,7 +2,10 @@
 
 Each effect turns (baseline model, recalibrated factors, its own parameters) into a
 :class:`Variant`. ``starts`` is a small grid of starting points: the fit begins from
-the best of them, because mode frequencies make the residual multimodal.
+the best of them, because mode frequencies make the residual multimodal. Each effect also
+carries its :class:`Signature` (where in the located residual it should show) and, where the
+recordings can prove it directly, its evidence test. Adding an effect is one entry in
+:data:`LIBRARY`; an entry without a signature is refused when it is built.
 """
 
 from __future__ import annotations
@@ -15,21 +18,103 @@ from typing import Callable
 import numpy as np
 
 from ..model import BiodynamicRider, HandArm, HandlebarFlex, RigidPart, ScooterModel, Tire, biodynamic_rider
+from ..simulate import SENSOR_CHANNELS
 from .align import Variant
+from .case import Case
+from .locate import WINDOWS
 from .params import Param, apply_baseline
+from .rules import Rules
+
+HUBS = ("front_hub_az", "rear_hub_az")
 
 
 @dataclass(frozen=True)
+class Signature:
+    """Where an effect's residual should sit among the located regions (docs/diagnosis.md section 5).
+
+    ``channels`` / ``windows``: the sensor channels and event windows (``locate.WINDOWS``) it shows
+    in, ``None`` meaning every one (said explicitly, never a default); ``band_hz``: the frequency
+    range a region's dominant band must lie inside.
+    """
+
+    channels: frozenset[str] | None
+    windows: frozenset[str] | None
+    band_hz: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        if self.channels is not None and not set(self.channels) <= set(SENSOR_CHANNELS):
+            raise ValueError(f"Signature.channels: unknown channel(s) {sorted(set(self.channels) - set(SENSOR_CHANNELS))} (known: {', '.join(SENSOR_CHANNELS)})")
+        if self.windows is not None and not set(self.windows) <= set(WINDOWS):
+            raise ValueError(f"Signature.windows: unknown window(s) {sorted(set(self.windows) - set(WINDOWS))} (known: {', '.join(WINDOWS)})")
+        lo, hi = self.band_hz
+        if not 0 <= lo < hi:
+            raise ValueError(f"Signature.band_hz = {self.band_hz!r}: need 0 <= low < high")
+
+    def matches(self, region: dict) -> bool:
+        return ((self.channels is None or region["channel"] in self.channels) and (self.windows is None or region["event"] in self.windows)
+                and region["band_hz"][0] >= self.band_hz[0] and region["band_hz"][1] <= self.band_hz[1])
+
+
+@dataclass(frozen=True)
+class Evidence:
+    """What an effect's evidence test found in the recordings themselves (not in a fit)."""
+
+    decisive: bool
+    """The recordings show the effect unmistakably: its signature score counts in full."""
+    findings: tuple[str, ...]
+    """One phrase per finding, for the explanation."""
+    summary: str = ""
+    """What the findings mean, appended after them."""
+
+
+@dataclass(frozen=True, kw_only=True)
 class Effect:
     name: str
     params: list[Param]
     starts: list[dict[str, float]]
     applies: Callable[[ScooterModel], bool]
     extend: Callable[[ScooterModel, dict[str, float]], Variant]
-    physics: str = ""
-    signature: str = ""
+    physics: str
+    """What the effect is, in a phrase."""
+    shows: str
+    """How it shows in the recordings, in a phrase."""
+    signature: Signature
+    """Where it should show among the located regions (required: a forgotten signature is an error, not match-everything)."""
+    evidence: Callable[[Case, dict[str, float], Rules], Evidence] | None
+    """Its test on the recordings themselves, (case, per-channel bias, rules) -> :class:`Evidence`; None: the signature is the only prior evidence."""
     data_starts: Callable[[list, dict, dict], list[dict[str, float]]] | None = None
     """Extra starting points read off the recalibrated residual: (runs, sims, bias) -> starts."""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.signature, Signature):
+            raise TypeError(f"effect {self.name!r}: signature must be a Signature (channels, windows, band), got {self.signature!r}")
+        names = [p.name for p in self.params]
+        for s in self.starts:
+            if set(s) != set(names):
+                raise ValueError(f"effect {self.name!r}: start {s!r} must set exactly its parameters {names}")
+
+    def signature_score(self, regions: list[dict], case: Case, bias: dict[str, float], rules: Rules) -> float:
+        """Share of the recalibrated residual where the signature says the effect should be (0-1); 1 with decisive evidence."""
+        if self.evidence is not None and self.evidence(case, bias, rules).decisive:
+            return 1.0
+        return float(sum(g["share_of_residual"] for g in regions if self.signature.matches(g)))
+
+
+def free_fall_s(y: np.ndarray, fs: float, rules: Rules) -> float:
+    """Time a (bias-removed) hub channel reads below the free-fall threshold, s."""
+    return float((y < rules.free_fall_ms2).sum()) / fs
+
+
+def _airborne(case: Case, bias: dict[str, float], rules: Rules) -> Evidence:
+    """Lift-off's evidence: a hub reading free fall (-g, gravity removed) for ``rules.free_fall_min_s`` or longer."""
+    found = []
+    for r in case.runs:
+        for c in HUBS:
+            if c in r.channels:
+                s = free_fall_s(r.channels[c] - bias.get(c, 0.0), r.sample_rate_hz, rules)
+                if s >= rules.free_fall_min_s:
+                    found.append(f"{r.id} {c.split('_')[0]} hub about {1000 * s:.0f} ms below {rules.free_fall_ms2:g} m/s^2")
+    return Evidence(bool(found), tuple(found), "the wheel was airborne (free fall reads -9.81 m/s^2), while the bilateral baseline's tyre pulled it back down")
 
 
 def _liftoff(m: ScooterModel, p: dict[str, float]) -> Variant:
@@ -164,40 +249,53 @@ def _lowpass(m: ScooterModel, p: dict[str, float]) -> Variant:
     return Variant(m, sensor=(fn, p["lowpass_zeta"]), advance_s=2 * p["lowpass_zeta"] / (2 * math.pi * fn))
 
 
+IMPACTS = frozenset({"front impact", "rear impact", "random road"})
 LIBRARY: list[Effect] = [
-    Effect("tire_liftoff", [], [{}], lambda m: "bilateral" in (m.tire_front.contact, m.tire_rear.contact), _liftoff,
-           "unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
-           "hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off"),
-    Effect("tire_nonlinear_stiffness", [Param("hardening", 0.3, 0.0, 0.95)], [{"hardening": 0.0}, {"hardening": 0.3}, {"hardening": 0.6}, {"hardening": 0.85}], lambda m: True, _quadratic,
-           "a hardening (quadratic) radial tyre law", "impact peaks grow faster than the obstacle height"),
+    Effect(name="tire_liftoff", params=[], starts=[{}], applies=lambda m: "bilateral" in (m.tire_front.contact, m.tire_rear.contact), extend=_liftoff,
+           physics="unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
+           shows="hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off",
+           signature=Signature(frozenset(HUBS), frozenset({"rear impact", "free decay", "random road"}), (0.0, 40.0)), evidence=_airborne),
+    Effect(name="tire_nonlinear_stiffness", params=[Param("hardening", 0.3, 0.0, 0.95)], starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
+           applies=lambda m: True, extend=_quadratic,
+           physics="a hardening (quadratic) radial tyre law", shows="impact peaks grow faster than the obstacle height",
+           signature=Signature(frozenset({*HUBS, "deck_az"}), IMPACTS, (4.0, 100.0)), evidence=None),
     # A patch of at least 5 mm: a scooter tyre's geometric contact patch 2 sqrt(2 R d) is ~28 mm even
     # for R = 0.1 m at 1 mm deflection, while a box of a few mm is numerics-level smoothing (every
     # road is already smoothed by 1 mm, and the truth simulator's discretisation differs from the
     # core's at that scale): a fitted 2.5 mm patch on a held-out hand-arm case cut the fit runs'
     # NRMSE by 59 % by fitting exactly that, and was accepted as the wrong effect.
-    Effect("tire_enveloping", [Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m")], [{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)], lambda m: True, _enveloping,
-           "a finite contact patch that filters short obstacles", "impact peaks on short obstacles are smaller and smoother than modelled"),
+    Effect(name="tire_enveloping", params=[Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m")], starts=[{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)],
+           applies=lambda m: True, extend=_enveloping,
+           physics="a finite contact patch that filters short obstacles", shows="impact peaks on short obstacles are smaller and smoother than modelled",
+           signature=Signature(frozenset(HUBS), IMPACTS, (12.0, 1e9)), evidence=None),
     # Frequency scale 0.6-4: from a rider softer than Table 4 (upper-body mode ~3.3 Hz) up to one
     # whose modes lie above the scooter's bounce and pitch (x 4: ~22 and ~56 Hz), where a 2-DOF rider
     # moves with the deck and only its missing pitch inertia still tells it from the rigid one: the
     # family reaches the rigid limit instead of stopping short of it (the earlier k scale <= 2.5,
     # i.e. f <= 1.58, left stiff riders unexplained). Starts log-spaced: the modes make the cost multimodal.
-    Effect("rider_biodynamics", [Param("rider_freq_scale", 1.0, 0.6, 4.0), Param("rider_zeta_scale", 1.0, 0.3, 3.0)],
-           [{"rider_freq_scale": f, "rider_zeta_scale": 1.0} for f in (0.8, 1.0, 1.4, 2.0, 2.8, 3.6)],
-           lambda m: isinstance(m.rider, RigidPart), _biodynamic,
-           "a 2-DOF standing rider (legs and trunk) instead of a rigid one", "low-frequency (2-15 Hz) residual on deck and hubs after impacts"),
-    Effect("hand_arm_coupling", [Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m")],
-           [{"hand_k_n_per_m": k, "hand_c_ns_per_m": c} for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0)],
-           lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, _hand_arm,
-           "the hands' spring-damper between handlebar and the rider's upper body",
-           "handlebar and deck residual at the rider's upper-body mode (4-12 Hz), growing with the rider's motion"),
-    Effect("frame_flex", [Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
-           [{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}], lambda m: True, _frame_flex,
-           "a compliant stem: the handlebar as a mass on a spring", "a lightly damped tens-of-Hz ringing on handlebar_az", _flex_starts),
-    Effect("sensor_lowpass", [Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz"), Param("lowpass_zeta", 0.7, 0.3, 4.0)],
-           [{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}], lambda m: True, _lowpass,
-           "accelerometer/DAQ low-pass on every channel", "every channel's impact peaks delayed and rounded alike"),
+    Effect(name="rider_biodynamics", params=[Param("rider_freq_scale", 1.0, 0.6, 4.0), Param("rider_zeta_scale", 1.0, 0.3, 3.0)],
+           starts=[{"rider_freq_scale": f, "rider_zeta_scale": 1.0} for f in (0.8, 1.0, 1.4, 2.0, 2.8, 3.6)],
+           applies=lambda m: isinstance(m.rider, RigidPart), extend=_biodynamic,
+           physics="a 2-DOF standing rider (legs and trunk) instead of a rigid one", shows="low-frequency (2-15 Hz) residual on deck and hubs after impacts",
+           signature=Signature(frozenset({"deck_az", "handlebar_az", *HUBS}), None, (0.0, 12.0)), evidence=None),
+    Effect(name="hand_arm_coupling", params=[Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m")],
+           starts=[{"hand_k_n_per_m": k, "hand_c_ns_per_m": c} for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0)],
+           applies=lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, extend=_hand_arm,
+           physics="the hands' spring-damper between handlebar and the rider's upper body",
+           shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), growing with the rider's motion",
+           signature=Signature(frozenset({"handlebar_az", "deck_az"}), None, (0.0, 12.0)), evidence=None),
+    Effect(name="frame_flex", params=[Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
+           starts=[{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}],
+           applies=lambda m: True, extend=_frame_flex,
+           physics="a compliant stem: the handlebar as a mass on a spring", shows="a lightly damped tens-of-Hz ringing on handlebar_az",
+           signature=Signature(frozenset({"handlebar_az"}), None, (12.0, 100.0)), evidence=None, data_starts=_flex_starts),
+    Effect(name="sensor_lowpass", params=[Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz"), Param("lowpass_zeta", 0.7, 0.3, 4.0)],
+           starts=[{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}],
+           applies=lambda m: True, extend=_lowpass,
+           physics="accelerometer/DAQ low-pass on every channel", shows="every channel's impact peaks delayed and rounded alike",
+           signature=Signature(None, IMPACTS, (40.0, 1e9)), evidence=None),
 ]
+BY_NAME: dict[str, Effect] = {e.name: e for e in LIBRARY}
 
 
 def build_with(base: ScooterModel, effects: list[Effect]):

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
+from .result import Diagnosis
 
 
-def explain(d: Any, library: dict) -> str:
-    from .select import UNEXPLAINED_ABS_NRMSE, UNEXPLAINED_RATIO
-
+def explain(d: Diagnosis, library: dict) -> str:
+    """The explanation of a diagnosis in plain language (``library``: effect name -> :class:`Effect`)."""
+    rules = d.rules
     rec, fin = d.recalibrated.mean_nrmse(), d.final.mean_nrmse()
     parts = [f"Baseline RMS NRMSE {d.baseline.mean_nrmse():.3f}; recalibrating tyre stiffness/damping, rider mass and pitch inertia (and each run's speed and time offset) brings it to {rec:.3f}."]
     if d.located:
@@ -19,9 +19,9 @@ def explain(d: Any, library: dict) -> str:
         parts.append("No library effect improves the fit enough: the recordings are explained by parameter values alone (no missing physics).")
         top = max(d.candidates, key=lambda c: c.score, default=None)
         noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
-        if top is not None and top.score > 0.1 and rec > UNEXPLAINED_RATIO * noise:
+        if top is not None and top.score > rules.weak_candidate_score and rec > rules.noise_ratio * noise:
             parts.append(f"The residual left ({rec:.3f}) is above the sensor noise ({noise:.3f}) but at the level the model's numerics can leave "
-                         f"(below {UNEXPLAINED_ABS_NRMSE:g}); the best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} "
+                         f"(below {rules.numerics_floor_nrmse:g}); the best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} "
                          "without the held-out evidence to be named: if more runs are available, a weak effect of that kind may be worth testing.")
     elif d.effects == ["unexplained"]:
         parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing.")
@@ -29,27 +29,12 @@ def explain(d: Any, library: dict) -> str:
     else:
         for name in d.effects:
             e = library[name]
-            parts.append(f"Adding {name} ({e.physics}; signature: {e.signature}) brings it to {fin:.3f}.")
-            if name == "tire_liftoff":
-                parts.append(_airborne(d))
+            parts.append(f"Adding {name} ({e.physics}; signature: {e.shows}) brings it to {fin:.3f}.")
+            if e.evidence is not None:
+                ev = e.evidence(d.case, d.final.bias, rules)
+                if ev.findings:
+                    parts.append("Evidence: " + "; ".join(ev.findings) + (f" - {ev.summary}." if ev.summary else "."))
     return " ".join(parts)
-
-
-def _airborne(d: Any) -> str:
-    """Evidence for lift-off: how long each hub reads near free fall (-g, gravity removed)."""
-    out = []
-    for r in d.case.runs:
-        fs = r.sample_rate_hz
-        for c in ("front_hub_az", "rear_hub_az"):
-            if c in r.channels:
-                y = r.channels[c] - d.final.bias.get(c, 0.0)
-                ms = 1000.0 * float((y < -8.5).sum()) / fs
-                if ms >= 5:
-                    out.append(f"{r.id} {c.split('_')[0]} hub about {ms:.0f} ms below -8.5 m/s^2")
-    if not out:
-        return ""
-    return ("Evidence: " + "; ".join(out) + " - the wheel was airborne (free fall reads -9.81 m/s^2), "
-            "while the bilateral baseline's tyre pulled it back down.")
 
 
 #: What kind of physics leaves a residual in each band (first match on the band's lower edge, Hz).

@@ -14,6 +14,8 @@ from .align import Alignment
 from .case import Run
 
 BANDS_HZ = [(0.0, 4.0), (4.0, 12.0), (12.0, 40.0), (40.0, 100.0), (100.0, 1e9)]
+#: Names of the event windows a region can lie in (an obstacle run has the first four, a random road the last).
+WINDOWS = ("approach", "front impact", "rear impact", "free decay", "random road")
 
 
 def event_windows(run: Run, al: Alignment, wheelbase_m: float) -> list[tuple[str, float, float]]:

@@ -16,9 +16,9 @@ import numpy as np
 from .align import Alignment, Variant, reference_x_m, simulate_many
 from .case import Case, Run
 from .params import Param
+from .rules import DEFAULT_RULES, Rules
 
-#: Speed may move +-6 % and the offset +-0.2 s from the coarse alignment.
-SPEED_BOUNDS = (0.94, 1.06)
+#: Encoded unit of the event-time shift (its bounds: ``Rules.fit_tref_half_range_s``; the speed's: ``Rules.fit_speed_span``).
 TAU_SCALE_S = 0.01
 #: Encoded units: factors as log(f) / LOG_UNIT, offsets in TAU_SCALE_S. With DIFF_STEP the finite
 #: differences move a factor by 0.5 % and an offset by 0.5 ms. The offset step must span several RK4
@@ -26,7 +26,6 @@ TAU_SCALE_S = 0.01
 #: edges (period = one step), and a smaller step would differentiate that jitter.
 LOG_UNIT = 0.1
 DIFF_STEP = 0.05
-TAU_HALF_RANGE_S = 0.2
 
 
 @dataclass
@@ -55,26 +54,10 @@ def _require_scipy():
     return scipy.optimize
 
 
-_LP: dict[tuple[float, float], tuple] = {}
-
-
-def _smooth(y: np.ndarray, fs: float, lowpass_hz: float | None) -> np.ndarray:
-    """Zero-phase low-pass used by the coarse fitting stage: it widens the basin of the time base."""
-    if not lowpass_hz:
-        return y
-    from scipy.signal import butter, filtfilt
-
-    key = (fs, lowpass_hz)
-    if key not in _LP:
-        _LP[key] = butter(2, lowpass_hz / (0.5 * fs))
-    b, a = _LP[key]
-    return filtfilt(b, a, y)
-
-
-def evaluate(case: Case, runs: Sequence[Run], variant: Variant, align: dict[str, Alignment], bias: dict[str, float] | None = None, lowpass_hz: float | None = None):
+def evaluate(case: Case, runs: Sequence[Run], variant: Variant, align: dict[str, Alignment], bias: dict[str, float] | None = None):
     """Simulate ``runs``; return (bias, nrmse per run/channel, sims, stacked weighted residual)."""
     sims = dict(zip([r.id for r in runs], simulate_many([(variant, r, align[r.id]) for r in runs])))
-    return residuals(runs, sims, bias, lowpass_hz)
+    return residuals(runs, sims, bias)
 
 
 def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Variant, dict[str, Alignment]]], bias: dict[str, float] | None = None):
@@ -87,13 +70,9 @@ def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Varian
     return out
 
 
-def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias: dict[str, float] | None = None, lowpass_hz: float | None = None):
+def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias: dict[str, float] | None = None):
     """(bias, nrmse per run/channel, sims, stacked weighted residual) of simulated channels against the recordings."""
-    if lowpass_hz:
-        sims = {r.id: {c: _smooth(y, r.sample_rate_hz, lowpass_hz) for c, y in sims[r.id].items()} for r in runs}
-        recs = {r.id: {c: _smooth(y, r.sample_rate_hz, lowpass_hz) for c, y in r.channels.items()} for r in runs}
-    else:
-        recs = {r.id: r.channels for r in runs}
+    recs = {r.id: r.channels for r in runs}
     if bias is None:
         num: dict[str, float] = {}
         den: dict[str, float] = {}
@@ -124,8 +103,8 @@ def fit(
     fit_align: bool = True,
     start: dict[str, float] | None = None,
     max_nfev: int = 30,
-    lowpass_hz: float | None = None,
     bias: dict[str, float] | None = None,
+    rules: Rules = DEFAULT_RULES,
 ) -> FitResult:
     """Least squares over ``params`` (and, if ``fit_align``, each run's speed and offset).
 
@@ -154,8 +133,8 @@ def fit(
     if fit_align:
         for r in runs:
             x0 += [0.0, 0.0]
-            lo += [np.log(SPEED_BOUNDS[0]) / LOG_UNIT, -TAU_HALF_RANGE_S / TAU_SCALE_S]
-            hi += [np.log(SPEED_BOUNDS[1]) / LOG_UNIT, TAU_HALF_RANGE_S / TAU_SCALE_S]
+            lo += [np.log(1 - rules.fit_speed_span) / LOG_UNIT, -rules.fit_tref_half_range_s / TAU_SCALE_S]
+            hi += [np.log(1 + rules.fit_speed_span) / LOG_UNIT, rules.fit_tref_half_range_s / TAU_SCALE_S]
     x0 = np.clip(np.array(x0), np.array(lo) + 1e-9, np.array(hi) - 1e-9)
 
     def unpack(x):
@@ -176,7 +155,7 @@ def fit(
         if last.get("key") != key:
             count[0] += 1
             p, al = unpack(x)
-            b, nr, sims, res = evaluate(case, runs, build(p), al, bias=bias, lowpass_hz=lowpass_hz)
+            b, nr, sims, res = evaluate(case, runs, build(p), al, bias=bias)
             last.update(key=key, sims=sims, res=res)
         return last["res"]
 
@@ -213,7 +192,7 @@ def fit(
             else:
                 col = dict(base_sims, **{r.id: sims[k]})
                 k += 1
-            J[:, i] = (residuals(runs, col, bias, lowpass_hz=lowpass_hz)[3] - f0) / steps[i]
+            J[:, i] = (residuals(runs, col, bias)[3] - f0) / steps[i]
         return J
 
     hi_a = np.array(hi, dtype=float)

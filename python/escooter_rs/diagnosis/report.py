@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .select import Diagnosis
+from .result import Diagnosis
 
 
 def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:

@@ -1,0 +1,73 @@
+"""The diagnosis' result types: a :class:`Candidate` per effect tried, the :class:`Diagnosis` of a case.
+
+Plain data (no pipeline code), so that the explanation and the report read them without importing
+the selection.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from .case import Case
+from .recalibrate import FitResult
+
+
+@dataclass
+class Candidate:
+    effect: str
+    params: dict[str, float]
+    fit_nrmse: float
+    validation_nrmse: float
+    score: float
+    accepted: bool = False
+    detail: dict = field(default_factory=dict)
+    """Held-out NRMSE per run and channel."""
+    delta_bic: float = float("nan")
+    """Information criterion against the recalibrated baseline on the fit runs (negative favours the candidate)."""
+    prior_rank: int = 0
+    """Rank by the located signature, before any fit (1 = the signature points to it first)."""
+
+
+@dataclass
+class Diagnosis:
+    """Typed result of :func:`diagnose`; ``to_json()`` gives the diagnosis.json contract."""
+
+    case: Case
+    effects: list[str]
+    located: list[dict]
+    baseline: FitResult
+    recalibrated: FitResult
+    final: FitResult
+    validation: dict[str, Any]
+    candidates: list[Candidate]
+    noise_floor: dict[str, dict[str, float]]
+    explanation: str
+    timings_s: dict[str, float] = field(default_factory=dict)
+    rules: Any = None
+    """The :class:`~escooter_rs.diagnosis.rules.Rules` the diagnosis ran with."""
+
+    def to_json(self) -> dict[str, Any]:
+        def nr(f: FitResult) -> dict:
+            return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(), 4),
+                    "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
+                    "bias": {k: round(v, 5) for k, v in f.bias.items()},
+                    "time_base": {r: {"speed_kmh": round(a.speed_mps * 3.6, 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()}}
+
+        return {
+            "case": self.case.name,
+            "effects": self.effects,
+            "located": self.located,
+            "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
+            "candidates": [{"effect": c.effect, "score": round(c.score, 4), "params": {k: round(v, 5) for k, v in c.params.items()},
+                            "fit_nrmse": round(c.fit_nrmse, 4), "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
+                            "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse),
+                            "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank} for c in self.candidates],
+            "noise_floor_nrmse": self.noise_floor,
+            "explanation": self.explanation,
+            "warnings": self.case.warnings,
+            "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
+        }
+
+

@@ -1,0 +1,99 @@
+"""Every threshold and tunable of the diagnosis, in one frozen, documented dataclass.
+
+``run_diagnosis(case, rules=Rules(...))`` (and ``diagnose(case_dir, rules=...)``) takes them;
+nothing in the pipeline hides a literal of its own. Each field carries its unit and the reason
+for its default in the field's metadata (``Rules.describe()`` lists them; docs/diagnosis.md
+explains the choices with the cases that led to them). Numerics that are properties of the
+simulation rather than choices of the selection (the RK4 step, the 1 mm road smoothing, the
+finite-difference encoding) stay documented constants of ``align.py`` and ``recalibrate.py``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+
+def _rule(default: Any, unit: str, reason: str) -> Any:
+    return field(default=default, metadata={"unit": unit, "reason": reason})
+
+
+#: The rules that may be negative (a threshold on a signed acceleration).
+_SIGNED = frozenset({"free_fall_ms2"})
+
+
+@dataclass(frozen=True)
+class Rules:
+    """Thresholds and budgets of the diagnosis (defaults: the values the suite was developed with)."""
+
+    # --- acceptance of a candidate effect (docs/diagnosis.md section 5) ---
+    accept_gain: float = _rule(0.35, "fraction", "relative fall of the fit runs' RMS NRMSE a candidate must bring against the refitted reference; "
+                               "at 0.20 the out-of-library rear suspension was named sensor_lowpass (0.74 -> 0.54); true effects remove 55-80 %")
+    validation_slack: float = _rule(1.02, "ratio", "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse")
+    held_out_fit_gain: float = _rule(0.175, "fraction", "the smaller fit-run gain accepted when the held-out run shows the effect strongly (held_out_val_ratio): "
+                                     "numerics cap the fit runs' gain of weak hand-arm springs near 27 % while the unseen run improves by 40 %")
+    held_out_val_ratio: float = _rule(0.65, "ratio", "held-out NRMSE (candidate / reference) at or below which held_out_fit_gain suffices")
+    bic_samples_per_dof: float = _rule(10.0, "samples", "samples per independent residual sample in the Schwarz criterion: an impact response's residual is correlated over ~10 samples at 500 Hz")
+    hopeless_cost_ratio: float = _rule(10.0, "ratio", "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)")
+    # --- a second effect on top of the first ---
+    second_effect_pool: int = _rule(2, "candidates", "how many of the next-ranked candidates are tried as a second effect")
+    second_effect_min_score: float = _rule(0.175, "fraction", "a candidate tried as a second effect must have cut the fit runs' NRMSE by this much on its own")
+    second_effect_gain: float = _rule(0.35, "fraction", "further relative fall of the fit runs' RMS NRMSE the pair must bring against the first effect alone")
+    # --- floors: when there is something to explain ---
+    noise_ratio: float = _rule(3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor")
+    numerics_floor_nrmse: float = _rule(0.10, "NRMSE", "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: 0.034-0.050); "
+                                        "below it a candidate needs held-out evidence and a residual left is never unexplained")
+    low_residual_held_out_gain: float = _rule(0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share")
+    weak_candidate_score: float = _rule(0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this")
+    # --- noise floor ---
+    noise_window_samples: int = _rule(50, "samples", "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)")
+    noise_window_stride: int = _rule(10, "samples", "step between those stretches")
+    # --- evidence: free fall (tire_liftoff) ---
+    free_fall_ms2: float = _rule(-8.5, "m/s^2", "a hub reading below this is in free fall (an airborne wheel reads -9.81 m/s^2 with gravity removed); nothing else in the library reads it")
+    free_fall_min_s: float = _rule(0.010, "s", "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter")
+    # --- location ---
+    located_top: int = _rule(6, "regions", "located regions reported (all of them feed the signature scores)")
+    # --- recalibration and candidate fits: evaluation budgets ---
+    recal_stiffness_trials: tuple[float, ...] = _rule((0.9, 1.1, 1.2), "factor", "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation")
+    refine_rounds: int = _rule(2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit")
+    refine_fixed_nfev: int = _rule(10, "evaluations", "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit")
+    refine_joint_nfev: int = _rule(15, "evaluations", "evaluations of the joint (parameters + time bases) fit closing the recalibration and the final refit")
+    candidate_fixed_nfev: int = _rule(8, "evaluations", "evaluations of a candidate's parameter fit at fixed time bases")
+    candidate_joint_nfev: int = _rule(6, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)")
+    held_out_nfev: int = _rule(6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters")
+    # --- time base ---
+    coarse_speed_span: float = _rule(0.04, "fraction", "first coarse time base: speeds within this of nominal (FORMAT.md: the actual speed is within about 3 %)")
+    coarse_speed_count: int = _rule(13, "speeds", "grid points of the first coarse speed search")
+    realign_speed_span: float = _rule(0.012, "fraction", "re-estimates search speeds within this of the current one")
+    realign_speed_count: int = _rule(7, "speeds", "grid points of a re-estimate")
+    max_lag_s: float = _rule(0.2, "s", "largest time offset the cross-correlation searches")
+    onset_window_s: float = _rule(0.012, "s", "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets together "
+                                  "(without it a far-off model's front impact locked onto the rear one: tau -0.199 s, true -0.021 s)")
+    onset_quiet_s: float = _rule(0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)")
+    onset_fraction: float = _rule(0.2, "fraction", "the onset is where the channels' summed normalised magnitude first crosses this share of its peak")
+    rest_bias_samples: int = _rule(50, "samples", "first samples (at rest on flat ground) whose mean is the initial per-channel bias of the coarse alignment")
+    fit_speed_span: float = _rule(0.06, "fraction", "a fitted speed may move this far from its coarse estimate")
+    fit_tref_half_range_s: float = _rule(0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate")
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            vals = v if isinstance(v, tuple) else (v,)
+            for x in vals:
+                if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+                    raise ValueError(f"Rules.{f.name} = {v!r}: must be a finite number ({f.metadata['unit']})")
+                if x < 0 and f.name not in _SIGNED:
+                    raise ValueError(f"Rules.{f.name} = {v!r}: must not be negative ({f.metadata['unit']})")
+        for name in ("coarse_speed_count", "realign_speed_count", "noise_window_samples", "refine_fixed_nfev", "refine_joint_nfev"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"Rules.{name} = {getattr(self, name)!r}: must be at least 1")
+
+    @classmethod
+    def describe(cls) -> list[dict[str, Any]]:
+        """Every rule with its default, unit and reason (for docs and reports)."""
+        return [{"name": f.name, "default": f.default, "unit": f.metadata["unit"], "reason": f.metadata["reason"]} for f in dataclasses.fields(cls)]
+
+
+DEFAULT_RULES = Rules()
