@@ -6,6 +6,11 @@ import numpy.typing as npt
 
 __version__: str
 build_profile: str
+SENSOR_CHANNELS: list[str]
+COMFORT_FIGURES: list[str]
+HOLDING_FIGURES: list[str]
+WHEELS: list[str]
+WEIGHTINGS: list[str]
 
 def preset_json(name: str, *, contact: str = "unilateral", rider_mass_kg: float = 71.0, pressure_bar: float = 2.5) -> str: ...
 def model_info(model_json: str) -> dict[str, Any]: ...

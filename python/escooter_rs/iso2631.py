@@ -40,7 +40,7 @@ __all__ = [
 ]
 
 #: Weightings the core knows (ISO 2631-1 Annex A, and BS 6841 Wb).
-WEIGHTINGS = ("Wk", "Wd", "Wc", "We", "Wj", "Wf", "Wb")
+WEIGHTINGS: tuple[str, ...] = tuple(_core.WEIGHTINGS)
 
 #: Streaming meter (chunks in, figures out; memory does not grow).
 ComfortMeter = _core.ComfortMeter

@@ -16,8 +16,8 @@ from .road import Obstacle, Profile, Road, as_road
 
 __all__ = ["simulate", "SimulationResult", "WheelHolding", "SENSOR_CHANNELS"]
 
-#: The case format's sensor channels, in its column order.
-SENSOR_CHANNELS = ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")
+#: The case format's sensor channels, in its column order (defined in the core).
+SENSOR_CHANNELS: tuple[str, ...] = tuple(_core.SENSOR_CHANNELS)
 
 
 @dataclass(frozen=True)

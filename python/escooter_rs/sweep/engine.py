@@ -19,7 +19,7 @@ from .._progress import progress_callback
 from ..errors import ParameterError
 from ..model import ScooterModel
 from ..simulation import SENSOR_CHANNELS
-from .result import COMFORT_FIGURES, HOLDING_FIGURES, MonteCarloResult
+from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 from .spectral import spectral_study
 
 __all__ = ["monte_carlo"]
@@ -119,5 +119,5 @@ def monte_carlo(
     comfort_arr = np.asarray(out["comfort"]).reshape(*shape, len(chans), len(COMFORT_FIGURES))
     holding_arr = np.asarray(out["holding"]).reshape(*shape, 2, len(HOLDING_FIGURES))
     comfort = {c: {f: comfort_arr[..., i, j] for j, f in enumerate(COMFORT_FIGURES)} for i, c in enumerate(chans)}
-    holding = {w: {f: holding_arr[..., i, j] for j, f in enumerate(HOLDING_FIGURES)} for i, w in enumerate(("front", "rear"))}
+    holding = {w: {f: holding_arr[..., i, j] for j, f in enumerate(HOLDING_FIGURES)} for i, w in enumerate(WHEELS)}
     return MonteCarloResult("mc", seed, speeds, len(models), int(n_realisations), chans, comfort, holding, np.asarray(out["linear_path"]).reshape(shape), list(out["errors"]), settings)

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from ..errors import ParameterError
-from .result import COMFORT_FIGURES, HOLDING_FIGURES
+from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS
 
 __all__ = ["ChunkStore", "chunk_schema", "read_results", "FORMAT"]
 
@@ -58,7 +58,7 @@ def _pa() -> Any:
 def figure_columns(channels: Sequence[str]) -> list[str]:
     """Names of the figure columns: ``<channel>_<figure>_<stat>`` and ``<wheel>_<figure>_<stat>``."""
     cols = [f"{c}_{f}_{s}" for c in channels for f in COMFORT_FIGURES for s in STATS]
-    cols += [f"{w}_{f}_{s}" for w in ("front", "rear") for f in HOLDING_FIGURES for s in STATS]
+    cols += [f"{w}_{f}_{s}" for w in WHEELS for f in HOLDING_FIGURES for s in STATS]
     return cols
 
 

@@ -8,12 +8,15 @@ from typing import Any
 
 import numpy as np
 
+from .. import _core
 from .stats import summarise
 
-__all__ = ["MonteCarloResult", "COMFORT_FIGURES", "HOLDING_FIGURES", "FIGURE_UNITS"]
+__all__ = ["MonteCarloResult", "COMFORT_FIGURES", "HOLDING_FIGURES", "WHEELS", "FIGURE_UNITS"]
 
-COMFORT_FIGURES = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor")
-HOLDING_FIGURES = ("dlc", "contact_loss_share", "min_force_n")
+#: Figures per channel and per wheel, and the wheels, as the core reports them.
+COMFORT_FIGURES: tuple[str, ...] = tuple(_core.COMFORT_FIGURES)
+HOLDING_FIGURES: tuple[str, ...] = tuple(_core.HOLDING_FIGURES)
+WHEELS: tuple[str, ...] = tuple(_core.WHEELS)
 FIGURE_UNITS = {"a_w_ms2": "m/s²", "mtvv_ms2": "m/s²", "vdv_ms175": "m/s^1.75", "crest_factor": "1", "dlc": "1", "contact_loss_share": "1", "min_force_n": "N"}
 
 
@@ -56,14 +59,14 @@ class MonteCarloResult:
                 data[f"{fig}_{k}"] = (dims[:-1], s[k], {"units": FIGURE_UNITS[fig]})
         wdims = ("wheel", "point", "speed_kmh", "realisation")
         for fig in HOLDING_FIGURES:
-            arr = np.stack([self.holding[w][fig] for w in ("front", "rear")])
+            arr = np.stack([self.holding[w][fig] for w in WHEELS])
             data[fig] = (wdims, arr, {"units": FIGURE_UNITS[fig]})
             s = summarise(arr, axis=-1)
             for k in ("mean", "std", "ci95_lo", "ci95_hi"):
                 data[f"{fig}_{k}"] = (wdims[:-1], s[k], {"units": FIGURE_UNITS[fig]})
         coords = {
             "channel": list(self.channels),
-            "wheel": ["front", "rear"],
+            "wheel": list(WHEELS),
             "point": np.arange(self.n_points),
             "speed_kmh": list(self.speeds_kmh),
             "realisation": np.arange(self.n_realisations),
@@ -87,6 +90,6 @@ class MonteCarloResult:
         results = []
         for j, v in enumerate(self.speeds_kmh):
             channels = {c: {f: block(self.comfort[c][f][point, j]) for f in COMFORT_FIGURES if not np.all(np.isnan(self.comfort[c][f][point, j]))} for c in self.channels}
-            holding = {w: {"dlc": block(self.holding[w]["dlc"][point, j]), "contact_loss_share": block(self.holding[w]["contact_loss_share"][point, j])} for w in ("front", "rear")}
+            holding = {w: {"dlc": block(self.holding[w]["dlc"][point, j]), "contact_loss_share": block(self.holding[w]["contact_loss_share"][point, j])} for w in WHEELS}
             results.append({"speed_kmh": float(v), "channels": channels, "road_holding": holding})
         return {"method": self.method, "seed": self.seed, "settings": self.settings, "results": results}

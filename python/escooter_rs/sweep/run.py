@@ -17,7 +17,8 @@ from ..errors import ParameterError
 from . import dask
 from .design import Design
 from .engine import monte_carlo
-from .persist import COMFORT_FIGURES, GEOMETRY, HOLDING_FIGURES, STATS, ChunkStore, _pa, chunk_schema
+from .persist import GEOMETRY, STATS, ChunkStore, _pa, chunk_schema
+from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS
 from .stats import summarise
 
 __all__ = ["run_batch", "design_sweep", "SweepResult"]
@@ -57,7 +58,7 @@ def run_batch(design: Design, k: int, n_threads: int | None = None) -> Any:
         for c in design.channels:
             for f in COMFORT_FIGURES:
                 summ[f"{c}_{f}"] = summarise(result.comfort[c][f], axis=-1)
-        for w in ("front", "rear"):
+        for w in WHEELS:
             for f in HOLDING_FIGURES:
                 summ[f"{w}_{f}"] = summarise(result.holding[w][f], axis=-1)
         errors = np.array([e is not None for e in result.errors]).reshape(len(valid), S, R)
@@ -105,7 +106,7 @@ def run_batch(design: Design, k: int, n_threads: int | None = None) -> Any:
 
 
 def _figure_keys(design: Design) -> list[str]:
-    return [f"{c}_{f}" for c in design.channels for f in COMFORT_FIGURES] + [f"{w}_{f}" for w in ("front", "rear") for f in HOLDING_FIGURES]
+    return [f"{c}_{f}" for c in design.channels for f in COMFORT_FIGURES] + [f"{w}_{f}" for w in WHEELS for f in HOLDING_FIGURES]
 
 
 @dataclass

@@ -10,7 +10,7 @@ from .. import _core
 from .. import _validate as check
 from ..model import ScooterModel
 from ..simulation import SENSOR_CHANNELS
-from .result import COMFORT_FIGURES, HOLDING_FIGURES, MonteCarloResult
+from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 
 __all__ = ["spectral_a_w", "spectral_study"]
 
@@ -35,5 +35,5 @@ def spectral_study(models: list[ScooterModel], road: Any, speeds: tuple[float, .
         for j, v in enumerate(speeds):
             for c, a in spectral_a_w(m, road, v, weighting=weighting, channels=chans).items():
                 comfort[c]["a_w_ms2"][p, j, 0] = a
-    holding = {w: {f: nan.copy() for f in HOLDING_FIGURES} for w in ("front", "rear")}
+    holding = {w: {f: nan.copy() for f in HOLDING_FIGURES} for w in WHEELS}
     return MonteCarloResult("spectral", seed, speeds, len(models), 1, chans, comfort, holding, np.ones(nan.shape, bool), [None], settings)
