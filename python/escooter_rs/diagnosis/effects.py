@@ -18,7 +18,7 @@ from typing import Callable
 import numpy as np
 
 from ..model import BiodynamicRider, HandArm, HandlebarFlex, RigidPart, ScooterModel, Tire, biodynamic_rider
-from ..simulate import SENSOR_CHANNELS
+from ..simulation import SENSOR_CHANNELS
 from .align import Variant
 from .case import Case
 from .locate import WINDOWS
