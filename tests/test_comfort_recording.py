@@ -108,7 +108,8 @@ def test_cli_errors_exit_2_with_a_message(tmp_path: Path, capsys: pytest.Capture
     assert main(["comfort", str(p), "--column", "nope"]) == 2
     assert "nope" in capsys.readouterr().err
     assert main(["comfort", str(p), "--fs-hz", "150"]) == 2
-    assert "fs_hz" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--fs-hz" in err and "fs_hz" not in err, "the CLI names its option, not the Python parameter"
     assert main(["comfort", str(p), "--weighting", "Wz"]) == 2
 
 

@@ -184,13 +184,22 @@ def test_toml_spec_matches_the_python_design(tmp_path) -> None:
         ("[factors]\nframe_mass_kg = {levels = [1, 2], percent = [3]}\n", "levels"),
         ("[study]\nspeed = [10]\n[factors]\nframe_mass_kg = [1, 2]\n", "unknown key"),
         ("[roads]\n", "unknown section"),
-        ("[factors\n", "not valid TOML"),
     ],
 )
 def test_bad_toml_specs(tmp_path, text, match) -> None:
     p = tmp_path / "bad.toml"
     p.write_text(text)
     with pytest.raises(ParameterError, match=match):
+        design_from_toml(p)
+
+
+def test_malformed_toml_spec_names_the_file_and_place(tmp_path) -> None:
+    p = tmp_path / "bad.toml"
+    p.write_text("[factors\n")
+    with pytest.raises(es.RecordingFormatError, match=r"bad.toml: not valid TOML.*line 1"):
+        design_from_toml(p)
+    p.write_bytes(b"[study]\nseed = 1 # caf\xe9\n")
+    with pytest.raises(es.RecordingFormatError, match=r"byte 22 \(line 2, column 15\) is 0xe9"):
         design_from_toml(p)
 
 

@@ -114,3 +114,60 @@ def test_keep_runs_stores_each_realisation(tmp_path) -> None:
     ok = r[r.status == "ok"].iloc[0]
     runs = np.asarray(ok.deck_az_a_w_ms2_runs)
     assert runs.shape == (3,) and float(np.sum(runs) / 3) == ok.deck_az_a_w_ms2_mean
+
+
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "empty"])
+def test_a_damaged_chunk_is_named_moved_aside_and_recomputed(tmp_path, caplog, damage: str) -> None:
+    """A truncated chunk (full disk, a crash after an unsynced rename) must not end --resume in a pyarrow traceback."""
+    d = design()
+    full = design_sweep(d, progress=False)
+    out = tmp_path / "sweep.parquet"
+    design_sweep(d, out=out, progress=False)
+    victim = out / "chunk-000002.parquet"
+    raw = victim.read_bytes()
+    victim.write_bytes({"truncate": raw[: len(raw) // 2], "garbage": b"PAR1" + bytes(range(256)) * 4, "empty": b""}[damage])
+    with caplog.at_level("WARNING", logger="escooter_rs.sweep.persist"):
+        r = design_sweep(d, out=out, resume=True, progress=False)
+    assert r.complete and r.chunks_computed == 1 and r.chunks_reused == 3
+    assert "chunk-000002.parquet is damaged" in caplog.text
+    assert (out / ".chunk-000002.parquet.damaged").exists(), "the damaged file is kept aside, not deleted"
+    assert_identical(r.table, full.table)
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")], "no temporary file is left behind"
+
+
+def test_a_damaged_manifest_is_refused_with_what_to_do(tmp_path) -> None:
+    d = design()
+    out = tmp_path / "sweep.parquet"
+    design_sweep(d, out=out, progress=False, max_chunks=1)
+    (out / "_manifest.json").write_text('{"format": "escooter-sw')
+    with pytest.raises(ParameterError, match="manifest .* is damaged"):
+        design_sweep(d, out=out, resume=True, progress=False)
+
+
+def test_the_cli_says_how_many_chunks_an_interrupted_sweep_kept(tmp_path, monkeypatch, capsys) -> None:
+    import escooter_rs.cli.sweep as cli_sweep
+    from escooter_rs.cli.main import main
+    from escooter_rs.sweep import run as sweep_run
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(
+        "[study]\nn_realisations = 2\nspeeds_kmh = [10.0]\nlength_m = 20.0\nbatch_points = 1\n[road]\nn_sines = 96\n[factors]\nframe_mass_kg = [5.0, 6.0, 7.0, 8.0]\n"
+    )
+    real = sweep_run.run_batch
+    calls = []
+
+    def interrupted_third(design, k, n_threads=None):
+        calls.append(k)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(design, k, n_threads)
+
+    monkeypatch.setattr(sweep_run, "run_batch", interrupted_third)
+    out = tmp_path / "o.parquet"
+    assert main(["sweep", str(spec), "--out", str(out), "--no-fit"]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted: 2 of 4 chunks are kept" in err and "--resume" in err
+    monkeypatch.setattr(sweep_run, "run_batch", real)
+    assert main(["sweep", str(spec), "--out", str(out), "--no-fit", "--resume"]) == 0
+    assert "2 chunk(s) computed, 2 reused" in capsys.readouterr().out
+    assert cli_sweep is not None

@@ -109,10 +109,17 @@ def test_profile_errors_name_file_and_row(tmp_path) -> None:
 
 
 def test_road_that_does_not_cover_the_run_is_refused() -> None:
+    """The error names what to change and the value that would do (the rear wheel is one wheelbase behind)."""
     p = es.Profile(np.array([0.0, 1.0, 2.0]), np.zeros(3))
+    wb = base().wheelbase_m
     with pytest.raises(es.ParameterError) as e:
         es.simulate(base(), p, speed_kmh=10, duration_s=1.0)
-    assert e.value.parameter == "road"
+    assert e.value.parameter == "front_start_x_m" and f"{wb:.4f}" in str(e.value)
+    with pytest.raises(es.ParameterError) as e:
+        es.simulate(base(), p, speed_kmh=10, duration_s=1.0, front_start_x_m=wb)
+    assert e.value.parameter == "duration_s" and f"{(2.0 - wb) / (10 / 3.6):.4g}" in str(e.value)
+    # The suggested values do run.
+    es.simulate(base(), p, speed_kmh=10, duration_s=(2.0 - wb) / (10 / 3.6) * 0.999, front_start_x_m=wb)
 
 
 finite = st.floats(allow_nan=True, allow_infinity=True, width=64)

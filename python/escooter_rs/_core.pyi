@@ -11,8 +11,9 @@ COMFORT_FIGURES: list[str]
 HOLDING_FIGURES: list[str]
 WHEELS: list[str]
 WEIGHTINGS: list[str]
+PRESET_NAMES: list[str]
 
-def preset_json(name: str, *, contact: str = "unilateral", rider_mass_kg: float = 71.0, pressure_bar: float = 2.5) -> str: ...
+def preset_json(name: str, *, contact: str = "unilateral", rider_mass_kg: float | None = None, pressure_bar: float | None = None, rider: str | None = None) -> str: ...
 def model_info(model_json: str) -> dict[str, Any]: ...
 def simulate(
     model_json: str,

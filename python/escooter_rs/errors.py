@@ -7,7 +7,7 @@ subclasses also derive from the standard type a caller would catch
 
 from __future__ import annotations
 
-__all__ = ["EscooterError", "ParameterError", "IntegrationError", "RecordingFormatError"]
+__all__ = ["EscooterError", "ParameterError", "IntegrationError", "RecordingFormatError", "MissingDependencyError"]
 
 
 class EscooterError(Exception):
@@ -50,3 +50,20 @@ class RecordingFormatError(EscooterError, ValueError):
         self.file = file
         self.column = column
         self.row = row
+
+
+class MissingDependencyError(EscooterError, ImportError):
+    """An optional package a feature needs is not installed; the message names the extra to install.
+
+    Attributes
+    ----------
+    package : str
+        The missing import name (``pyarrow``).
+    extra : str
+        The ``escooter_rs[...]`` extra that installs it.
+    """
+
+    def __init__(self, message: str, package: str, extra: str):
+        super().__init__(message)
+        self.package = package
+        self.extra = extra

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import typing
 from dataclasses import dataclass, field
 from typing import Any, Literal, Mapping
 
@@ -35,7 +36,7 @@ __all__ = [
     "apparent_mass",
 ]
 
-PRESETS = ("cano2024", "seed000")
+PRESETS: tuple[str, ...] = tuple(_core.PRESET_NAMES)
 
 Contact = Literal["unilateral", "bilateral"]
 
@@ -237,28 +238,112 @@ class ScooterModel:
         return json.dumps(self.to_dict())
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "ScooterModel":
-        r = dict(d["rider"])
-        kind = r.pop("model")
+    def from_dict(cls, d: Mapping[str, Any], *, source: str = "model") -> "ScooterModel":
+        """The model a plain dict describes (the format :meth:`to_dict` writes; a model file's).
+
+        Strict: an unknown or missing key, or a value of the wrong type, is a
+        :class:`ParameterError` naming its key path (``tire_front.k_n_per_m``)
+        and ``source`` (a file name); the values' ranges are checked by the core.
+        """
+        if not isinstance(d, Mapping):
+            raise _key_error(source, "", "the model must be a table/object of sections", type(d).__name__)
+        d = {k: v for k, v in d.items() if k != "schema"}
+        rider_d = d.get("rider")
+        if not isinstance(rider_d, Mapping):
+            raise _key_error(source, "rider", "missing section (a table with `model = \"rigid\"` or `\"biodynamic\"`)", rider_d)
+        kind = rider_d.get("model")
+        rider_plain = {k: v for k, v in rider_d.items() if k != "model"}
+        rider: RigidPart | BiodynamicRider
         if kind == "rigid":
-            rider: RigidPart | BiodynamicRider = RigidPart(**r)
+            rider = _build(RigidPart, rider_plain, "rider", source)
+        elif kind == "biodynamic":
+            rider = _build(BiodynamicRider, rider_plain, "rider", source)
         else:
-            pitch = RiderPitch(**r.pop("pitch")) if r.get("pitch") else None
-            hands = HandArm(**r.pop("hand_arm")) if r.get("hand_arm") else None
-            r.pop("pitch", None)
-            r.pop("hand_arm", None)
-            rider = BiodynamicRider(**r, pitch=pitch, hand_arm=hands)
+            raise _key_error(source, "rider.model", "must be \"rigid\" or \"biodynamic\"", kind)
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise _key_error(source, unknown[0], f"unknown key (known: {', '.join(sorted(known))})", d[unknown[0]])
         flex = d.get("handlebar_flex")
         return cls(
-            frame=RigidPart(**d["frame"]),
-            front_wheel=Wheel(**d["front_wheel"]),
-            rear_wheel=Wheel(**d["rear_wheel"]),
-            tire_front=Tire.from_dict(d["tire_front"]),
-            tire_rear=Tire.from_dict(d["tire_rear"]),
+            frame=_build(RigidPart, _section(d, "frame", source), "frame", source),
+            front_wheel=_build(Wheel, _section(d, "front_wheel", source), "front_wheel", source),
+            rear_wheel=_build(Wheel, _section(d, "rear_wheel", source), "rear_wheel", source),
+            tire_front=_build(Tire, _section(d, "tire_front", source), "tire_front", source),
+            tire_rear=_build(Tire, _section(d, "tire_rear", source), "tire_rear", source),
             rider=rider,
-            handlebar=Point(**d["handlebar"]),
-            handlebar_flex=HandlebarFlex(**flex) if flex else None,
-            gravity_m_per_s2=d.get("gravity_m_per_s2", 9.81),
+            handlebar=_build(Point, _section(d, "handlebar", source), "handlebar", source) if "handlebar" in d else Point(0.45, 1.0),
+            handlebar_flex=None if flex is None else _build(HandlebarFlex, _section(d, "handlebar_flex", source), "handlebar_flex", source),
+            gravity_m_per_s2=_number(d.get("gravity_m_per_s2", 9.81), "gravity_m_per_s2", source),
+        )
+
+    # --- key paths -----------------------------------------------------------------------
+    def get(self, path: str) -> Any:
+        """The value at a key path of :meth:`to_dict` (``tire_front.k_n_per_m``, ``rider.mass_kg``)."""
+        node: Any = self.to_dict()
+        for i, key in enumerate(path.split(".")):
+            if not isinstance(node, Mapping) or key not in node:
+                where = ".".join(path.split(".")[:i]) or "the model"
+                known = ", ".join(sorted(node)) if isinstance(node, Mapping) else "none (not a section)"
+                raise ParameterError(f"invalid key path `{path}`: {where} has no key {key!r} (keys: {known})", path, repr(path), f"a key path of the model ({known})")
+            node = node[key]
+        return node
+
+    def with_values(self, values: Mapping[str, Any]) -> "ScooterModel":
+        """A copy with values set by key path (``{"tire_front.k_n_per_m": 1.5e5}``).
+
+        Every key must exist already (a typo is refused, never added); the new model is
+        checked as a model file is. ``rider_mass_kg`` is accepted as a derived key: the
+        rider rescaled by :meth:`with_rider_mass`.
+        """
+        model = self
+        plain: dict[str, Any] = {}
+        for path, value in values.items():
+            if path == "rider_mass_kg":
+                model = model.with_rider_mass(value)
+            else:
+                plain[path] = value
+        if not plain:
+            return model
+        d = model.to_dict()
+        for path, value in plain.items():
+            model.get(path)  # names a bad path
+            keys = path.split(".")
+            node = d
+            for key in keys[:-1]:
+                node = node[key]
+            if isinstance(node[keys[-1]], Mapping):
+                raise ParameterError(f"invalid key path `{path}`: it names a section, not a value", path, repr(path), "a key path to a value")
+            node[keys[-1]] = value
+        return ScooterModel.from_dict(d, source="with_values")
+
+    def with_rider_mass(self, mass_kg: float) -> "ScooterModel":
+        """The same model with the rider scaled to ``mass_kg`` (the rider then weighs mass_kg · g).
+
+        Rigid rider: mass and pitch inertia scale by the mass ratio (same shape and stature),
+        CoG unchanged. Biodynamic rider: every Table 4 quantity (m_A, m_B, k_A, k_B, c_A, c_B)
+        is per kg of rider mass, so all scale by the ratio; so do the pitch inertia and the
+        ankle's stiffness and damping; the hand-arm elements (Table 3, absolute) do not.
+        """
+        m = check.positive("rider_mass_kg", mass_kg)
+        r = self.rider
+        ratio = m / r.mass_kg
+        if isinstance(r, RigidPart):
+            return self.replace(rider=dataclasses.replace(r, mass_kg=m, iyy_cog_kgm2=r.iyy_cog_kgm2 * ratio))
+        pitch = r.pitch
+        if pitch is not None:
+            pitch = dataclasses.replace(pitch, iyy_cog_kgm2=pitch.iyy_cog_kgm2 * ratio, ankle_k_nm_per_rad=pitch.ankle_k_nm_per_rad * ratio, ankle_c_nms_per_rad=pitch.ankle_c_nms_per_rad * ratio)
+        return self.replace(
+            rider=dataclasses.replace(
+                r,
+                m_a_kg=r.m_a_kg * ratio,
+                m_b_kg=r.m_b_kg * ratio,
+                k_a_n_per_m=r.k_a_n_per_m * ratio,
+                k_b_n_per_m=r.k_b_n_per_m * ratio,
+                c_a_ns_per_m=r.c_a_ns_per_m * ratio,
+                c_b_ns_per_m=r.c_b_ns_per_m * ratio,
+                pitch=pitch,
+            )
         )
 
     @classmethod
@@ -333,6 +418,62 @@ class ScooterModel:
         return self.front_wheel.x_m - self.rear_wheel.x_m
 
 
+def _key_error(source: str, path: str, what: str, value: Any) -> ParameterError:
+    where = f"{source}: " if source else ""
+    return ParameterError(f"{where}`{path}` {what} (got {check.show(value)})", path, check.show(value), what)
+
+
+def _section(d: Mapping[str, Any], key: str, source: str) -> Mapping[str, Any]:
+    v = d.get(key)
+    if not isinstance(v, Mapping):
+        raise _key_error(source, key, "missing section" if v is None else "must be a section (a table/object)", v)
+    return v
+
+
+def _number(v: Any, path: str, source: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise _key_error(source, path, "must be a finite number", v)
+    return float(v)
+
+
+def _build(cls: Any, d: Mapping[str, Any], path: str, source: str) -> Any:
+    """Instantiate dataclass ``cls`` from plain data, strictly, naming key paths in errors."""
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(d) - set(fields))
+    if unknown:
+        raise _key_error(source, f"{path}.{unknown[0]}", f"unknown key (known: {', '.join(fields)})", d[unknown[0]])
+    kwargs: dict[str, Any] = {}
+    for name, f in fields.items():
+        key = f"{path}.{name}"
+        required = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        if name not in d:
+            if required:
+                raise _key_error(source, key, "missing key", None)
+            continue
+        v = d[name]
+        hint = hints[name]
+        args = typing.get_args(hint)
+        nested = [a for a in args if dataclasses.is_dataclass(a)] or ([hint] if dataclasses.is_dataclass(hint) else [])
+        if nested:
+            if v is None and type(None) in args:
+                kwargs[name] = None
+            elif isinstance(v, Mapping):
+                kwargs[name] = _build(nested[0], v, key, source)
+            else:
+                raise _key_error(source, key, "must be a section (a table/object)", v)
+        elif literals := [hint] if typing.get_origin(hint) is Literal else [a for a in args if typing.get_origin(a) is Literal]:
+            choices = [c for lit in literals for c in typing.get_args(lit)]
+            if v not in choices:
+                raise _key_error(source, key, f"must be one of {', '.join(map(str, choices))}", v)
+            kwargs[name] = v
+        elif v is None and type(None) in args:
+            kwargs[name] = None
+        else:
+            kwargs[name] = _number(v, key, source)
+    return cls(**kwargs)
+
+
 def _check_numbers(prefix: str, d: Mapping[str, Any]) -> None:
     for k, v in d.items():
         name = f"{prefix}{k}"
@@ -345,59 +486,58 @@ def _check_numbers(prefix: str, d: Mapping[str, Any]) -> None:
 
 
 def rigid_rider(mass_kg: float = 71.0, cog_x_m: float = 0.0, cog_z_m: float = 0.7181, iyy_cog_kgm2: float | None = None) -> RigidPart:
-    """Seed 001's rigid rider (Table 2), pitch inertia scaled with mass unless given."""
-    check.finite("mass_kg", mass_kg)
-    return RigidPart(mass_kg, cog_x_m, cog_z_m, 13.0 * mass_kg / 71.0 if iyy_cog_kgm2 is None else iyy_cog_kgm2)
+    """Seed 001's rigid rider (Table 2) of ``mass_kg``; pitch inertia 13 kg·m² × mass / 71 kg unless given."""
+    m = check.positive("mass_kg", mass_kg)
+    return RigidPart(m, cog_x_m, cog_z_m, 13.0 * m / 71.0 if iyy_cog_kgm2 is None else iyy_cog_kgm2)
 
 
 def biodynamic_rider(mass_kg: float = 71.0, *, ankle: bool = True, hands: bool = True) -> BiodynamicRider:
-    """Seed 000's 2-DOF rider (Table 4 × mass) with the preset's ankle and hand-arm elements."""
-    check.finite("mass_kg", mass_kg)
+    """Seed 000's 2-DOF rider of ``mass_kg`` (Table 4, masses normalised to sum to ``mass_kg``)
+    with the preset's ankle and hand-arm elements."""
     r = preset("seed000", rider_mass_kg=mass_kg).rider
     assert isinstance(r, BiodynamicRider)
     return dataclasses.replace(r, pitch=r.pitch if ankle else None, hand_arm=r.hand_arm if hands else None)
 
 
+Preset = Literal["cano2024", "seed000"]
+RiderModel = Literal["rigid", "biodynamic"]
+
+
 def preset(
-    name: str = "cano2024",
+    name: Preset = "cano2024",
     *,
     contact: Contact = "unilateral",
-    rider_mass_kg: float = 71.0,
-    pressure_bar: float = 2.5,
-    rider: Literal["rigid", "biodynamic"] | None = None,
+    rider_mass_kg: float | None = None,
+    pressure_bar: float | None = None,
+    rider: RiderModel | None = None,
 ) -> ScooterModel:
-    """A preset model.
+    """A preset model with options; every option changes the model as documented or is refused.
 
     Parameters
     ----------
     name : {"cano2024", "seed000"}
         ``cano2024``: seed 001's reference scooter, 71 kg rigid rider, linear tires.
-        ``seed000``: same frame, biodynamic rider of ``rider_mass_kg`` (Table 4), ankle and
-        hand-arm elements, quadratic tires at ``pressure_bar`` (1.5, 2.0 or 2.5 bar).
+        ``seed000``: same frame and wheels, seed 000's biodynamic rider (Table 4) with ankle
+        and hand-arm elements, quadratic tires at ``pressure_bar``.
     contact : {"unilateral", "bilateral"}
         Tire contact; unilateral (the wheel may lift off) is the physical default.
-    rider_mass_kg : float
-        Rider mass for ``seed000`` (and for a swapped rider), kg.
-    pressure_bar : float
-        Tire inflation pressure for ``seed000``, bar.
+    rider_mass_kg : float, optional
+        Rider mass, kg (default 71). The rider weighs this much whatever its model: the
+        rigid rider's pitch inertia scales with it, the biodynamic rider's Table 4 values
+        are per kg (see docs/model.md).
+    pressure_bar : float, optional
+        Inflation pressure of seed 000's quadratic tires: 1.5, 2.0 or 2.5 bar (default 2.5).
+        Refused for ``cano2024``, whose linear tires have no pressure law.
     rider : {"rigid", "biodynamic"}, optional
-        Swap the preset's rider for the other kind.
+        Build the preset with this rider model instead of its own.
     """
-    if name not in PRESETS:
-        raise ParameterError(f"invalid parameter `preset` = {name!r}: must be one of {', '.join(PRESETS)}", "preset", repr(name), " | ".join(PRESETS))
-    check.finite("rider_mass_kg", rider_mass_kg)
-    check.finite("pressure_bar", pressure_bar)
-    model = ScooterModel.from_dict(json.loads(_core.preset_json(name, contact=contact, rider_mass_kg=rider_mass_kg, pressure_bar=pressure_bar)))
-    if rider is None:
-        return model
-    if rider == "rigid":
-        mass = model.rider.mass_kg if isinstance(model.rider, RigidPart) else rider_mass_kg
-        return model.replace(rider=rigid_rider(mass))
-    if rider == "biodynamic":
-        if isinstance(model.rider, BiodynamicRider):
-            return model
-        return model.replace(rider=biodynamic_rider(model.rider.mass_kg if name == "cano2024" else rider_mass_kg))
-    raise ParameterError(f"invalid parameter `rider` = {rider!r}: must be 'rigid' or 'biodynamic'", "rider", repr(rider), "rigid | biodynamic")
+    check.one_of("preset", name, PRESETS)
+    check.one_of("contact", contact, ("unilateral", "bilateral"))
+    if rider is not None:
+        check.one_of("rider", rider, ("rigid", "biodynamic"))
+    mass = None if rider_mass_kg is None else check.positive("rider_mass_kg", rider_mass_kg)
+    bar = None if pressure_bar is None else check.positive("pressure_bar", pressure_bar)
+    return ScooterModel.from_dict(json.loads(_core.preset_json(name, contact=contact, rider_mass_kg=mass, pressure_bar=bar, rider=rider)))
 
 
 def apparent_mass(rider: BiodynamicRider, frequency_hz: Any) -> Any:

@@ -69,6 +69,32 @@ class SimulationResult:
         np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
 
 
+def _check_profile_coverage(road: Road, wheelbase_m: float, front_start_x_m: float, speed_ms: float, duration_s: float) -> None:
+    """A tabulated profile must lie under both wheels for the whole run: say which start and duration would do."""
+    if not road.profiles:
+        return
+    lo = max(float(p.x_m[0]) for p in road.profiles)
+    hi = min(float(p.x_m[-1]) for p in road.profiles)
+    rear0, front1 = front_start_x_m - wheelbase_m, front_start_x_m + speed_ms * duration_s
+    if rear0 < lo - 1e-12:
+        raise ParameterError(
+            f"invalid parameter `front_start_x_m` = {check.show(front_start_x_m)}: the profile starts at x = {lo:g} m and the rear wheel, "
+            f"one wheelbase ({wheelbase_m:.3f} m) behind the front one, would start at {rear0:g} m; use front_start_x_m >= {lo + wheelbase_m:.4f}",
+            "front_start_x_m",
+            check.show(front_start_x_m),
+            f">= {lo + wheelbase_m:.4f} (profile start + wheelbase)",
+        )
+    if front1 > hi + 1e-12:
+        longest = (hi - front_start_x_m) / speed_ms
+        raise ParameterError(
+            f"invalid parameter `duration_s` = {check.show(duration_s)}: the front wheel would reach x = {front1:g} m but the profile "
+            f"ends at {hi:g} m; starting at x = {front_start_x_m:g} m at this speed use duration_s <= {longest:.4g} (or a longer profile)",
+            "duration_s",
+            check.show(duration_s),
+            f"<= {longest:.4g} s",
+        )
+
+
 def simulate(
     model: ScooterModel,
     road: Road | Obstacle | Profile | None = None,
@@ -159,7 +185,10 @@ def simulate(
             repr(acquisition_start_s),
             f"k × {dt_s}, k >= 0",
         )
-    road_json, px, ph = as_road(road).to_core()
+    road_ = as_road(road)
+    if speed_profile is None:
+        _check_profile_coverage(road_, model.wheelbase_m, front_start_x_m, check.kmh_to_ms(speed_kmh), duration_s)
+    road_json, px, ph = road_.to_core()
     out = _core.simulate(
         model.to_json(),
         road_json,

@@ -9,6 +9,7 @@ from typing import Any
 
 from ..iso2631 import WEIGHTINGS, comfort
 from ..recording import read_recording
+from .options import add_command
 
 #: The keys of ``--json``, in order (issue 4).
 JSON_KEYS = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classes", "colour", "weighting", "fs_hz")
@@ -16,7 +17,8 @@ JSON_KEYS = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classe
 
 def add_parser(sub: Any) -> None:
     """Register ``comfort``."""
-    p = sub.add_parser("comfort", help="ISO 2631-1 comfort figures of a recording", description=__doc__)
+    p = add_command(sub, "comfort", help="ISO 2631-1 comfort figures of a recording", description=__doc__,
+                    examples=["escooter comfort recording.csv --column deck_az --json", "escooter comfort ride.csv --weighting Wd --plot ride.png"])
     p.add_argument("recording", help="CSV file with a header line (e.g. a case's runN.csv)")
     p.add_argument("--column", default="deck_az", help="acceleration column, m/s^2 (default deck_az)")
     p.add_argument("--fs-hz", type=float, help="sample rate (Hz); default: from the time column")

@@ -1,23 +1,160 @@
-"""Options shared by several commands, defined once: the model options."""
+"""Options and conventions shared by the commands, defined once.
+
+- the model options (``--preset``, ``--model FILE``, ``--rider``, ``--rider-mass-kg``,
+  ``--pressure-bar``, ``--contact``) and the one function that turns them into a model;
+- ``--json [FILE|-]``: the results document to standard output (``--json`` or
+  ``--json -``) or to a file, the same in every command; with the document on
+  standard output the human-readable text goes nowhere (logs still go to stderr);
+- a help formatter that shows every option's default, and the examples of a command.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
+import sys
+from pathlib import Path
 from typing import Any
 
-from ..model import PRESETS, preset
+from ..errors import ParameterError
+from ..model import PRESETS, ScooterModel, preset
+from ..model_file import load_model
 
-__all__ = ["add_model_arguments", "model_from_args"]
+__all__ = [
+    "HelpFormatter",
+    "add_command",
+    "add_model_arguments",
+    "model_from_args",
+    "add_json_argument",
+    "json_to_stdout",
+    "emit_json",
+    "say",
+]
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Shows each option's default (unless its help already says it) and keeps the examples' layout."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if "%(default)" in text or "default" in text.lower() or action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return text + " (default: %(default)s)"
+
+
+def add_command(sub: Any, name: str, *, help: str, description: str, examples: list[str]) -> argparse.ArgumentParser:
+    """A subcommand with its description and examples (shown by ``escooter NAME --help``)."""
+    epilog = "examples:\n" + "\n".join(f"  {e}" for e in examples)
+    return sub.add_parser(name, help=help, description=description, epilog=epilog, formatter_class=HelpFormatter)
+
+
+# --- the model ---------------------------------------------------------------------------
 
 
 def add_model_arguments(p: argparse.ArgumentParser) -> None:
     """Model options shared by the commands that simulate."""
-    p.add_argument("--preset", default="cano2024", choices=PRESETS, help="model preset (default cano2024)")
-    p.add_argument("--rider", choices=("rigid", "biodynamic"), help="swap the preset's rider model")
-    p.add_argument("--rider-mass-kg", type=float, default=71.0, help="rider mass for seed000 / a swapped rider (kg)")
-    p.add_argument("--pressure-bar", type=float, default=2.5, help="seed000 tire pressure: 1.5, 2.0 or 2.5 bar")
-    p.add_argument("--contact", choices=("unilateral", "bilateral"), default="unilateral", help="tire contact (default unilateral)")
+    g = p.add_argument_group("model")
+    g.add_argument("--preset", choices=PRESETS, help="model preset (default cano2024: seed 001's reference scooter, 71 kg rigid rider, linear tires)")
+    g.add_argument("--model", metavar="FILE", help="your own scooter: a model file (.json or .toml; 'escooter model cano2024 --out my.toml' writes a starting one); replaces --preset")
+    g.add_argument("--rider", choices=("rigid", "biodynamic"), help="rider model instead of the preset's own (default: the preset's)")
+    g.add_argument("--rider-mass-kg", type=float, metavar="KG", help="rider mass, kg (default 71 for a preset, the file's with --model); rescales the rider: rigid inertia ∝ mass, biodynamic Table 4 per kg")
+    g.add_argument("--pressure-bar", type=float, metavar="BAR", help="inflation pressure of seed000's quadratic tires, bar: 1.5, 2.0 or 2.5 (default 2.5); refused for linear tires")
+    g.add_argument("--contact", choices=("unilateral", "bilateral"), help="tire contact of both wheels (default unilateral: a wheel may leave the road; with --model: the file's)")
 
 
-def model_from_args(args: argparse.Namespace) -> Any:
-    return preset(args.preset, contact=args.contact, rider_mass_kg=args.rider_mass_kg, pressure_bar=args.pressure_bar, rider=args.rider)
+def model_from_args(args: argparse.Namespace) -> ScooterModel:
+    """The model the options describe; an option that cannot apply is refused, never ignored."""
+    if args.model is None:
+        return preset(args.preset or "cano2024", contact=args.contact or "unilateral", rider_mass_kg=args.rider_mass_kg, pressure_bar=args.pressure_bar, rider=args.rider)
+    for option, value in (("--preset", args.preset), ("--rider", args.rider), ("--pressure-bar", args.pressure_bar)):
+        if value is not None:
+            raise ParameterError(
+                f"{option} cannot be combined with --model: the model file describes the whole scooter (edit it, or drop --model)",
+                "model",
+                f"{option} with --model",
+                "--model FILE alone, or with --rider-mass-kg / --contact",
+            )
+    model = load_model(args.model)
+    if args.rider_mass_kg is not None:
+        model = model.with_rider_mass(args.rider_mass_kg)
+    if args.contact is not None:
+        model = model.with_contact(args.contact)
+    return model
+
+
+def model_label(args: argparse.Namespace) -> str:
+    """How to name the model in a report: the file or the preset with its options."""
+    if args.model is not None:
+        return str(args.model)
+    extra = [f"{k}={v}" for k, v in (("rider", args.rider), ("rider_mass_kg", args.rider_mass_kg), ("pressure_bar", args.pressure_bar), ("contact", args.contact)) if v is not None]
+    return (args.preset or "cano2024") + (f" ({', '.join(extra)})" if extra else "")
+
+
+# --- --json ------------------------------------------------------------------------------
+
+
+def add_json_argument(p: argparse.ArgumentParser, what: str) -> None:
+    """``--json [FILE|-]``, the same in every command."""
+    p.add_argument("--json", nargs="?", const="-", metavar="FILE", help=f"write {what} as JSON: to standard output with --json or --json -, else to FILE")
+
+
+def json_to_stdout(args: argparse.Namespace) -> bool:
+    """The JSON document (or a data file, ``--out -``) goes to standard output, so nothing else may."""
+    return getattr(args, "json", None) == "-" or getattr(args, "out", None) == "-"
+
+
+def emit_json(args: argparse.Namespace, doc: Any) -> None:
+    """Write ``doc`` where ``--json`` says (nothing without ``--json``)."""
+    target = getattr(args, "json", None)
+    if target is None:
+        return
+    text = json.dumps(_finite(doc), indent=1, allow_nan=False, default=_plain)
+    if target == "-":
+        sys.stdout.write(text + "\n")
+        sys.stdout.flush()
+    else:
+        Path(target).write_text(text + "\n")
+
+
+def check_json_target(args: argparse.Namespace) -> None:
+    """Refuse ``--json FILE`` unless FILE ends in .json: ``--json data.csv`` would overwrite an input."""
+    target = getattr(args, "json", None)
+    if isinstance(target, str) and target != "-" and not target.lower().endswith(".json"):
+        raise ParameterError(
+            f"invalid --json {target!r}: the document goes to a .json file, or to standard output with --json - (did you mean --json - {target}?)",
+            "json",
+            repr(target),
+            "- | FILE.json",
+        )
+
+
+def _finite(v: Any) -> Any:
+    """NaN and infinities (failed runs, undefined figures) as JSON null; numpy values as plain ones."""
+    if hasattr(v, "tolist") and not isinstance(v, (str, bytes)):
+        v = v.tolist()
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _finite(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_finite(x) for x in v]
+    return v
+
+
+def _plain(v: Any) -> Any:
+    import numpy as np
+
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, Path):
+        return str(v)
+    raise TypeError(f"not JSON-serialisable: {type(v).__name__}")
+
+
+def say(args: argparse.Namespace, text: str = "") -> None:
+    """Human-readable results on standard output, unless the JSON document goes there."""
+    if not json_to_stdout(args):
+        print(text)

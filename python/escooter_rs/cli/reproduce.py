@@ -6,10 +6,12 @@ import argparse
 from typing import Any
 
 from ..studies.reproduce import PSEUDO_SECTIONS, SECTIONS, run_reproduction
+from .options import add_command
 
 
 def add_parser(sub: Any) -> None:
-    p = sub.add_parser("reproduce", help="reproduce the papers' numbers into reproduction.md", description=__doc__)
+    p = add_command(sub, "reproduce", help="reproduce the papers' numbers into reproduction.md", description=__doc__,
+                    examples=["escooter reproduce --out repro", "escooter reproduce --out docs --only obstacles,speed_limits", "escooter reproduce --out docs --only markdown"])
     p.add_argument("--realisations", type=int, default=300, help="realisations for Tables 9-11 (default 300)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--n-sines", type=int, default=2048)

@@ -7,12 +7,15 @@ from typing import Any
 
 import numpy as np
 
+from .. import _validate as check
 from ..road import Road, classify, envelope, parse_road, sample_road
 from ..studies.road_figures import write_doc_plots
+from .options import add_command
 
 
 def add_parser(sub: Any) -> None:
-    p = sub.add_parser("road", help="sample a road profile to a CSV (x_m,h_m)", description=__doc__)
+    p = add_command(sub, "road", help="sample a road profile to a CSV (x_m,h_m)", description=__doc__,
+                    examples=["escooter road --road iso8608:B --length-m 300 --dx-m 0.005 --seed 1 --out road.csv", "escooter road --road obstacle:B --length-m 10 --dx-m 0.0005 --envelope-deck-kg 90 --out b.csv"])
     p.add_argument("--road", default="iso8608:B", help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv (join with +)")
     p.add_argument("--length-m", type=float, default=300.0, help="length to sample (m), default 300")
     p.add_argument("--dx-m", type=float, default=0.005, help="spacing (m), default 0.005")
@@ -28,6 +31,10 @@ def add_parser(sub: Any) -> None:
 
 
 def _override(road: Road, args: argparse.Namespace) -> Road:
+    if args.seed is not None:
+        check.integer("seed", args.seed, minimum=0, maximum=2**64 - 1)
+    if args.realisation is not None:
+        check.integer("realisation", args.realisation, minimum=0, maximum=2**64 - 1)
     items = []
     for it in road.extra_items:
         if it.get("kind") == "iso8608":

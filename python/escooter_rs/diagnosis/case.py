@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from .._text import load_json, read_text
 from ..errors import RecordingFormatError
 from ..model import ScooterModel
 from ..road import Profile, read_profile_csv
@@ -105,10 +106,7 @@ def _check_baseline(file: Path, b: Any) -> None:
 
 def read_recording(path: Path, sample_rate_hz: float) -> tuple[dict[str, np.ndarray], list[str]]:
     """Channels of a run CSV. Absent channels are allowed (partial case); unknown or NaN cells are errors."""
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise _err(path, f"cannot read recording ({e.strerror})") from None
+    text = read_text(path, "recording")
     rows = list(csv.reader(text.splitlines()))
     if not rows:
         raise _err(path, "empty file (expected header t_s,front_hub_az,rear_hub_az,deck_az,handlebar_az)", row=1)
@@ -156,12 +154,7 @@ def load_case(case_dir: str | Path) -> Case:
     cj = root / "case.json"
     if not root.is_dir():
         raise RecordingFormatError(f"{root}: case folder not found", file=str(root))
-    try:
-        meta = json.loads(cj.read_text())
-    except OSError as e:
-        raise _err(cj, f"cannot read case file ({e.strerror})") from None
-    except json.JSONDecodeError as e:
-        raise _err(cj, f"invalid JSON at line {e.lineno}: {e.msg}", row=e.lineno) from None
+    meta = load_json(cj, "case file")
     if not isinstance(meta, dict):
         raise _err(cj, "top level must be an object")
     if meta.get("schema") != SCHEMA:

@@ -77,6 +77,20 @@ class Iso8608Road:
     seed: int = 0
     realisation: int = 0
 
+    def __post_init__(self) -> None:
+        # Refused at construction, not at first use: a road that cannot be realised is never made.
+        if self.road_class is not None and self.phi0_m3 is None and self.gd_n0_m3 is None:
+            if not isinstance(self.road_class, str) or self.road_class.upper() not in ISO8608_CLASSES:
+                raise ParameterError(
+                    f"invalid parameter `road_class` = {check.show(self.road_class)}: must be one of {', '.join(ISO8608_CLASSES)}",
+                    "road_class",
+                    check.show(self.road_class),
+                    " | ".join(ISO8608_CLASSES),
+                )
+        self.spec()
+        _check_index("seed", self.seed)
+        _check_index("realisation", self.realisation)
+
     # --- specification -------------------------------------------------
     @property
     def phi0(self) -> float:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._text import read_text
 from ..errors import ParameterError, RecordingFormatError
 
 __all__ = ["Profile", "read_profile_csv"]
@@ -39,10 +40,7 @@ class Profile:
 def read_profile_csv(path: str | Path) -> Profile:
     """Read a ``x_m,h_m`` CSV; errors name the file, column and row."""
     p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as e:
-        raise RecordingFormatError(f"{p}: cannot read profile ({e.strerror})", file=str(p)) from None
+    text = read_text(p, "road profile")
     rows = list(csv.reader(text.splitlines()))
     if not rows or [c.strip() for c in rows[0][:2]] != ["x_m", "h_m"]:
         raise RecordingFormatError(f"{p}: header must be 'x_m,h_m' (got {','.join(rows[0]) if rows else 'an empty file'})", file=str(p), row=1)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._extras import require
 from ..road.enveloping import envelope
 from ..road.iso8608 import Iso8608Road
 from ..road.obstacles import Obstacle, obstacle
@@ -15,8 +16,7 @@ __all__ = ["write_doc_plots"]
 
 def write_doc_plots(out_dir: str) -> list[str]:
     """The figures of docs/roads.md: PSD check, example profiles, enveloping of A, B, C."""
-    import matplotlib
-
+    matplotlib = require("matplotlib", "the docs' road figures")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import scipy.signal

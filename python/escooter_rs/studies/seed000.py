@@ -2,7 +2,7 @@
 2.0 and 2.5 bar tires, point contact and tire enveloping, biodynamic and rigid rider side by
 side; road holding on rough ISO 8608 roads at increasing speed.
 
-Part of ``python -m escooter_rs.reproduce``. Seed 000's text gives the impact times (front
+Part of ``escooter reproduce``. Seed 000's text gives the impact times (front
 wheel at about 0.81 s, rear at about 0.96 s at 19 km/h; 0.90 / 1.07 s at 17 km/h) but no
 acceleration values: those are in its Figures 11–13, which the text conversion lacks. The
 peaks below are therefore ours only, with the paper column saying so.

@@ -16,7 +16,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..iso2631 import comfort_classes, comfort_colour
-from ..model import preset
+from ..model import ScooterModel, preset
 from ..road.iso8608 import Iso8608Road
 from ..sweep.engine import monte_carlo
 from ..sweep.stats import summarise
@@ -47,6 +47,7 @@ class StudyRow:
 
 
 def comfort_study(
+    model: ScooterModel | None = None,
     *,
     realisations: int = 1000,
     seed: int = 1,
@@ -55,8 +56,8 @@ def comfort_study(
     n_threads: int | None = None,
     progress: bool | Callable[[int, int], None] | None = None,
 ) -> dict[str, list[StudyRow]]:
-    """Run the study; rows per convention (``"iso"``, ``"paper"``), one per speed."""
-    model = preset("cano2024")
+    """Run the study (on ``model``, default the cano2024 preset); rows per convention (``"iso"``, ``"paper"``), one per speed."""
+    model = preset("cano2024") if model is None else model
     table: dict[str, list[StudyRow]] = {}
     for convention in CONVENTIONS:
         road = Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=n_sines, convention=convention, seed=seed)

@@ -2,7 +2,7 @@
 points × 4 speeds) with R road realisations per point (common random numbers), a response
 surface fitted to it, and eq. 13's predictions on the same points.
 
-Part of ``python -m escooter_rs.reproduce``; the sweep is persisted as parquet chunks under
+Part of ``escooter reproduce``; the sweep is persisted as parquet chunks under
 ``--table8-dir`` (default ``out/reproduce/``) and resumed from there, so an interrupted
 reproduce continues where it stopped. The directory name carries R, the seed and the design's
 fingerprint: another R or seed is another sweep, never a mix.

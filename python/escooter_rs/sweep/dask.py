@@ -13,17 +13,14 @@ from __future__ import annotations
 
 from typing import Any, Callable, Iterator, Sequence
 
+from .._extras import require
 from ..errors import ParameterError
 
 __all__ = ["connect", "run_batches"]
 
 
 def _distributed() -> Any:
-    try:
-        import distributed
-    except ImportError:
-        raise ParameterError("Dask scale-out needs dask.distributed (pip install 'escooter_rs[sweep]')", "scheduler", "distributed not installed", "dask[distributed]") from None
-    return distributed
+    return require("distributed", "Dask scale-out (--scheduler)")
 
 
 def connect(scheduler: str, *, timeout_s: float = 5.0) -> Any:

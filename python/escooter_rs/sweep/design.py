@@ -32,6 +32,8 @@ from typing import Any, Mapping, Sequence
 from .. import _validate as check
 from ..errors import ParameterError
 from ..model import RigidPart, ScooterModel, preset
+from .._text import load_toml
+from ..model_file import load_model
 from ..road.iso8608 import Iso8608Road
 from ..simulation import SENSOR_CHANNELS
 
@@ -48,10 +50,44 @@ __all__ = [
     "seed001_road",
 ]
 
-#: Factors a design may vary (all about the frame; units in the names).
+#: The frame's mass-geometry factors (seed 001 §2.6; units in the names).
 #: ``frame_iyy_origin_kgm2`` is the pitch inertia about the deck-centre origin
 #: (seed 001 Tables 4 and 8); ``frame_iyy_cog_kgm2`` about the frame's own CoG.
 FACTOR_NAMES = ("frame_mass_kg", "frame_cog_x_m", "frame_cog_z_m", "frame_iyy_origin_kgm2", "frame_iyy_cog_kgm2")
+#: Derived factors: ``rider_mass_kg`` rescales the rider (ScooterModel.with_rider_mass);
+#: ``pressure_bar`` sets both quadratic tyres to seed 000 Table 2's law at that pressure.
+DERIVED_FACTORS = ("rider_mass_kg", "pressure_bar")
+
+
+def is_key_path(name: str) -> bool:
+    """A factor named by a model key path (``tire_front.k_n_per_m``) rather than a named factor."""
+    return "." in name and name not in FACTOR_NAMES and name not in DERIVED_FACTORS
+
+
+def apply_factors(base: ScooterModel, values: Mapping[str, float]) -> ScooterModel:
+    """``base`` with a design point's factor values: frame mass geometry, derived factors, key paths.
+
+    The one place a factor value becomes a model (design sweeps and sensitivity studies).
+    Raises :class:`ParameterError` for an impossible model (e.g. a negative inertia).
+    """
+    f0 = base.frame
+    model = base
+    if any(n in values for n in FACTOR_NAMES):
+        mass = values.get("frame_mass_kg", f0.mass_kg)
+        x = values.get("frame_cog_x_m", f0.cog_x_m)
+        z = values.get("frame_cog_z_m", f0.cog_z_m)
+        if "frame_iyy_origin_kgm2" in values:
+            frame = RigidPart.from_origin_inertia(mass, x, z, values["frame_iyy_origin_kgm2"])
+        else:
+            frame = RigidPart(mass, x, z, values.get("frame_iyy_cog_kgm2", f0.iyy_cog_kgm2))
+        model = model.replace(frame=frame)
+    if "rider_mass_kg" in values:
+        model = model.with_rider_mass(values["rider_mass_kg"])
+    if "pressure_bar" in values:
+        law = preset("seed000", pressure_bar=values["pressure_bar"]).tire_front
+        model = model.with_values({f"{t}.{k}": getattr(law, k) for t in ("tire_front", "tire_rear") for k in ("a1_n_per_m", "a2_n_per_m2")})
+    paths = {k: v for k, v in values.items() if is_key_path(k)}
+    return model.with_values(paths) if paths else model
 
 #: Seed 001 Table 8: percentages of the reference (0 %) per factor.
 TABLE8_PERCENT = {
@@ -75,7 +111,11 @@ def seed001_road(**changes: Any) -> Iso8608Road:
 
 @dataclass(frozen=True)
 class Factor:
-    """One factor: its name (one of :data:`FACTOR_NAMES`) and levels in the name's unit."""
+    """One factor: its name and levels in the name's unit.
+
+    The name is a frame factor (:data:`FACTOR_NAMES`), a derived one (:data:`DERIVED_FACTORS`)
+    or any numeric key path of the model (``tire_front.k_n_per_m``, ``front_wheel.x_m``,
+    ``rider.cog_z_m``; see :meth:`ScooterModel.get`)."""
 
     name: str
     levels: tuple[float, ...]
@@ -85,9 +125,17 @@ class Factor:
         """Levels as percentages of a reference value (Table 8's form)."""
         return cls(name, tuple(float(reference) * (1.0 + float(p) / 100.0) for p in percents))
 
-    def check(self) -> None:
-        if self.name not in FACTOR_NAMES:
-            raise ParameterError(f"unknown factor {self.name!r} (known: {', '.join(FACTOR_NAMES)})", "factors", repr(self.name), " | ".join(FACTOR_NAMES))
+    def check(self, base: ScooterModel | None = None) -> None:
+        if self.name in ("speed_kmh", "speeds_kmh"):
+            raise ParameterError("speed is not a factor: give the speeds as speeds_kmh in [study]", "factors", repr(self.name), "[study] speeds_kmh = [...]")
+        if self.name not in FACTOR_NAMES and self.name not in DERIVED_FACTORS:
+            if not is_key_path(self.name):
+                known = ", ".join((*FACTOR_NAMES, *DERIVED_FACTORS))
+                raise ParameterError(f"unknown factor {self.name!r} (known: {known}, or a model key path such as tire_front.k_n_per_m)", "factors", repr(self.name), known + " | a key path")
+            if base is not None:
+                current = base.get(self.name)
+                if isinstance(current, bool) or not isinstance(current, (int, float)):
+                    raise ParameterError(f"factor {self.name!r}: the model's value there is {current!r}, not a number", f"factors.{self.name}", repr(current), "a numeric key path")
         if not self.levels:
             raise ParameterError(f"factor {self.name!r} has no levels", f"factors.{self.name}", "[]", "one or more levels")
         for v in self.levels:
@@ -159,7 +207,7 @@ class Design:
             raise ParameterError("the design is empty: give at least one factor", "factors", "[]", "one or more factors")
         names = [f.name for f in self.factors]
         for f in self.factors:
-            f.check()
+            f.check(self.base)
         if len(set(names)) != len(names):
             raise ParameterError(f"a factor is given twice: {names}", "factors", repr(names), "distinct factors")
         if "frame_iyy_origin_kgm2" in names and "frame_iyy_cog_kgm2" in names:
@@ -233,11 +281,8 @@ class Design:
         x = values.get("frame_cog_x_m", f0.cog_x_m)
         z = values.get("frame_cog_z_m", f0.cog_z_m)
         try:
-            if "frame_iyy_origin_kgm2" in values:
-                frame = RigidPart.from_origin_inertia(mass, x, z, values["frame_iyy_origin_kgm2"])
-            else:
-                frame = RigidPart(mass, x, z, values.get("frame_iyy_cog_kgm2", f0.iyy_cog_kgm2))
-            model = self.base.replace(frame=frame)
+            model = apply_factors(self.base, values)
+            frame = model.frame
             info = model.info()
         except ParameterError as e:
             geo = {k: math.nan for k in ("body_mass_kg", "body_cog_x_m", "body_cog_z_m", "body_iyy_cog_kgm2", "rk4_dt_limit_s")}
@@ -250,7 +295,7 @@ class Design:
             "body_iyy_cog_kgm2": info.body_iyy_cog_kgm2,
             "rk4_dt_limit_s": info.rk4_dt_limit_s,
         }
-        geo.update(frame_driver_geometry(frame, self.base.rider))
+        geo.update(frame_driver_geometry(frame, model.rider))
         return PointPlan(index, values, model, None, geo)
 
     def plans(self, indices: Sequence[int] | range | None = None) -> list[PointPlan]:
@@ -311,22 +356,43 @@ def table8_design(*, cog_x_reference_m: float = TABLE4_REFERENCE["frame_cog_x_m"
 _STUDY_KEYS = {f.name for f in dataclasses.fields(Design)} - {"factors", "road", "base"}
 
 
-def design_from_dict(spec: Mapping[str, Any]) -> Design:
+_FACTOR_DEFINITION_KEYS = ({"levels"}, {"reference", "percent"})
+
+
+def _flatten_factors(factors: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """TOML's dotted keys (``tire_front.k_n_per_m = [...]``) arrive nested: flatten them to key paths."""
+    out: dict[str, Any] = {}
+    for k, v in factors.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, Mapping) and set(v) not in _FACTOR_DEFINITION_KEYS:
+            out.update(_flatten_factors(v, name + "."))
+        else:
+            out[name] = v
+    return out
+
+
+#: [study] keys that choose the base model (the rest are Design fields).
+MODEL_KEYS = ("preset", "model", "contact", "rider", "rider_mass_kg", "pressure_bar")
+
+
+def design_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = None) -> Design:
     """A design from plain data (a parsed TOML spec); see ``examples/seed001_table8.toml``.
 
-    Sections: ``[study]`` (Design settings + ``preset``), ``[road]`` (Iso8608Road fields),
-    ``[factors]`` (``name = [levels]`` or ``name = {reference = R, percent = [...]}``),
-    or ``[table8]`` (``cog_x_reference_m``) instead of ``[factors]``.
+    Sections: ``[study]`` (Design settings; the base model as ``preset`` with ``contact``,
+    ``rider``, ``rider_mass_kg``, ``pressure_bar``, or as ``model = "FILE"``, a model file
+    relative to ``base_dir``), ``[road]`` (Iso8608Road fields), ``[factors]`` (``name =
+    [levels]`` or ``name = {reference = R, percent = [...]}``, the name a frame factor,
+    ``rider_mass_kg``, ``pressure_bar`` or any model key path such as
+    ``tire_front.k_n_per_m``), or ``[table8]`` (``cog_x_reference_m``) instead of ``[factors]``.
     """
     unknown = set(spec) - {"study", "road", "factors", "table8"}
     if unknown:
         raise ParameterError(f"unknown section(s) {sorted(unknown)} in the spec (known: study, road, factors, table8)", "spec", repr(sorted(unknown)), "study | road | factors | table8")
     study = dict(spec.get("study", {}))
-    name = study.pop("preset", "cano2024")
-    contact = study.pop("contact", "unilateral")
+    choice = {k: study.pop(k) for k in MODEL_KEYS if k in study}
     bad = set(study) - _STUDY_KEYS
     if bad:
-        raise ParameterError(f"unknown key(s) {sorted(bad)} in [study] (known: preset, contact, {', '.join(sorted(_STUDY_KEYS))})", "study", repr(sorted(bad)), ", ".join(sorted(_STUDY_KEYS)))
+        raise ParameterError(f"unknown key(s) {sorted(bad)} in [study] (known: {', '.join((*MODEL_KEYS, *sorted(_STUDY_KEYS)))})", "study", repr(sorted(bad)), ", ".join(sorted(_STUDY_KEYS)))
     for k in ("speeds_kmh", "channels"):
         if k in study:
             study[k] = tuple(study[k])
@@ -338,7 +404,7 @@ def design_from_dict(spec: Mapping[str, Any]) -> Design:
     if road_spec and "road_class" not in road_spec and ("phi0_m3" in road_spec or "gd_n0_m3" in road_spec):
         road_spec["road_class"] = None
     road = seed001_road(**road_spec) if road_spec else seed001_road()
-    base = preset(name, contact=contact)
+    base = base_model(choice, base_dir)
     if "table8" in spec and "factors" in spec:
         raise ParameterError("contradictory spec: give [factors] or [table8], not both", "factors", "factors + table8", "one of them")
     if "table8" in spec:
@@ -348,9 +414,7 @@ def design_from_dict(spec: Mapping[str, Any]) -> Design:
             raise ParameterError(f"unknown key(s) {sorted(bad)} in [table8] (known: cog_x_reference_m)", "table8", repr(sorted(bad)), "cog_x_reference_m")
         return table8_design(**t8, road=road, base=base, **study)
     factors = []
-    for fname, fdef in dict(spec.get("factors", {})).items():
-        if fname not in FACTOR_NAMES:
-            raise ParameterError(f"unknown factor {fname!r} (known: {', '.join(FACTOR_NAMES)})", "factors", repr(fname), " | ".join(FACTOR_NAMES))
+    for fname, fdef in _flatten_factors(dict(spec.get("factors", {}))).items():
         if isinstance(fdef, Mapping):
             keys = set(fdef)
             if keys == {"levels"}:
@@ -366,19 +430,32 @@ def design_from_dict(spec: Mapping[str, Any]) -> Design:
     return d
 
 
+def base_model(choice: Mapping[str, Any], base_dir: str | Path | None = None) -> ScooterModel:
+    """The base model a spec's [study] keys choose: a model file, or a preset with its options."""
+    if "model" in choice:
+        others = sorted(set(choice) - {"model", "rider_mass_kg", "contact"})
+        if others:
+            raise ParameterError(f"[study] model = {choice['model']!r} describes the whole scooter: drop {', '.join(others)}", "study.model", repr(choice["model"]), "model alone, or with rider_mass_kg / contact")
+        path = Path(choice["model"])
+        model = load_model(path if path.is_absolute() or base_dir is None else Path(base_dir) / path)
+        if "rider_mass_kg" in choice:
+            model = model.with_rider_mass(choice["rider_mass_kg"])
+        return model.with_contact(choice["contact"]) if "contact" in choice else model
+    return preset(
+        choice.get("preset", "cano2024"),
+        contact=choice.get("contact", "unilateral"),
+        rider_mass_kg=choice.get("rider_mass_kg"),
+        pressure_bar=choice.get("pressure_bar"),
+        rider=choice.get("rider"),
+    )
+
+
 def design_from_toml(path: str | Path) -> Design:
-    """Read a TOML design spec (``tomllib``)."""
-    try:
-        import tomllib
-    except ImportError:  # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
+    """Read a TOML design spec; errors name the file (and the line for a syntax error or a bad byte)."""
     p = Path(path)
-    try:
-        spec = tomllib.loads(p.read_text())
-    except FileNotFoundError:
-        raise ParameterError(f"spec file {str(p)!r} not found", "spec", str(p), "an existing TOML file") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ParameterError(f"spec file {str(p)!r} is not valid TOML: {e}", "spec", str(p), "TOML") from None
+    if not p.exists():
+        raise ParameterError(f"spec file {str(p)!r} not found", "spec", str(p), "an existing TOML file")
+    spec = load_toml(p, "design spec")
     if not spec:
         raise ParameterError(f"spec file {str(p)!r} is empty", "spec", str(p), "a design")
-    return design_from_dict(spec)
+    return design_from_dict(spec, base_dir=p.parent)

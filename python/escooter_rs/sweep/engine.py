@@ -22,7 +22,11 @@ from ..simulation import SENSOR_CHANNELS
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 from .spectral import spectral_study
 
-__all__ = ["monte_carlo"]
+__all__ = ["monte_carlo", "METHODS"]
+
+#: ``mc``: realisations of the model itself; ``spectral``: the exact expectation of a linear
+#: model (refused for a non-linear one); ``linearised``: the expectation of the linearised model.
+METHODS = ("mc", "spectral", "linearised")
 
 
 def monte_carlo(
@@ -62,9 +66,13 @@ def monte_carlo(
         ISO 2631-1 weighting of the vertical channels (Wk for standing riders).
     channels : sequence of str
         Sensor channels to reduce.
-    method : {"mc", "spectral"}
-        ``mc``: realisations; ``spectral``: the linearised model's expected a_w from the
-        road's line spectrum (milliseconds; exact in expectation for linear, bilateral models).
+    method : {"mc", "spectral", "linearised"}
+        ``mc``: realisations of the model itself. ``spectral``: the expected a_w from the
+        road's line spectrum (milliseconds), exact for a linear model (linear tyres,
+        bilateral contact) and refused for any other. ``linearised``: the same expectation
+        of the model linearised about equilibrium, for any model, with each wheel's Gaussian
+        probability of leaving the road; a :class:`~escooter_rs.sweep.spectral.LinearisationWarning`
+        says when that probability is not negligible. Expectations have no CI.
     n_threads : int, optional
         Threads (default all cores). Results do not depend on it.
     settle_s : float
@@ -88,10 +96,9 @@ def monte_carlo(
     n_realisations = check.integer("n_realisations", n_realisations, minimum=1)
     chans = tuple(channels)
     settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s), "road_holding": bool(road_holding)}
-    if method == "spectral":
-        return spectral_study(models, road, speeds, chans, weighting, seed, settings)
-    if method != "mc":
-        raise ParameterError(f"invalid parameter `method` = {method!r}: must be 'mc' or 'spectral'", "method", repr(method), "mc | spectral")
+    check.one_of("method", method, METHODS)
+    if method in ("spectral", "linearised"):
+        return spectral_study(models, road, speeds, chans, weighting, seed, settings, linearised=method == "linearised")
     total = len(models) * len(speeds) * int(n_realisations)
     cb, bar = progress_callback(progress, total)
     try:

@@ -19,15 +19,19 @@ are ignored by parquet readers).
 from __future__ import annotations
 
 import json
+import logging
 import os
 import re
 from pathlib import Path
 from typing import Any, Sequence
 
+from .._extras import require
 from ..errors import ParameterError
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS
 
 __all__ = ["ChunkStore", "chunk_schema", "read_results", "FORMAT"]
+
+log = logging.getLogger(__name__)
 
 FORMAT = "escooter-sweep/1"
 MANIFEST = "_manifest.json"
@@ -48,11 +52,7 @@ GEOMETRY = (
 
 
 def _pa() -> Any:
-    try:
-        import pyarrow as pa
-    except ImportError:
-        raise ParameterError("design sweeps need pyarrow (pip install 'escooter_rs[sweep]')", "pyarrow", "not installed", "pyarrow>=14") from None
-    return pa
+    return require("pyarrow", "design sweeps (parquet results)")
 
 
 def figure_columns(channels: Sequence[str]) -> list[str]:
@@ -76,16 +76,43 @@ def chunk_schema(factor_names: Sequence[str], channels: Sequence[str], keep_runs
     return pa.schema(fields)
 
 
+def _durable_replace(tmp: Path, final: Path) -> None:
+    """Rename ``tmp`` (already written and fsynced) over ``final`` and sync the directory,
+    so that after a crash the name points at complete data or at nothing."""
+    os.replace(tmp, final)
+    try:
+        fd = os.open(final.parent, os.O_RDONLY)
+    except OSError:  # pragma: no cover - platforms without directory handles
+        return
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync(path: Path) -> None:
+    with open(path, "rb+") as fh:
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
 class ChunkStore:
     """The chunk directory of one sweep.
 
     Opening checks the manifest: a directory holding another design is refused,
-    and so is an existing non-empty one unless ``resume`` is true.
+    and so is an existing non-empty one unless ``resume`` is true. Every chunk and the
+    manifest are written to a temporary name, fsynced, then renamed (and the directory
+    synced): a crash or a full disk leaves either the whole file or none. A chunk that
+    is damaged all the same (a truncated file from an unsynced rename on another tool's
+    watch) is found when the sweep resumes: it is named, moved aside as
+    ``.chunk-NNNNNN.parquet.damaged`` (nothing is deleted) and recomputed.
     """
 
-    def __init__(self, path: str | Path, design_dict: dict[str, Any], fingerprint: str, n_chunks: int, *, resume: bool) -> None:
+    def __init__(self, path: str | Path, design_dict: dict[str, Any], fingerprint: str, n_chunks: int, *, resume: bool, schema: Any = None) -> None:
         self.path = Path(path)
         self.n_chunks = n_chunks
+        self.schema = schema
+        self.damaged: list[str] = []
         manifest = {"format": FORMAT, "fingerprint": fingerprint, "n_chunks": n_chunks, "design": design_dict}
         mpath = self.path / MANIFEST
         if self.path.exists() and not self.path.is_dir():
@@ -93,27 +120,56 @@ class ChunkStore:
         if self.path.is_dir() and any(self.path.iterdir()):
             if not mpath.exists():
                 raise ParameterError(f"output {str(self.path)!r} is a non-empty directory that is not a sweep", "out", str(self.path), "a new or sweep directory")
-            old = json.loads(mpath.read_text())
+            try:
+                old = json.loads(mpath.read_text())
+            except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+                raise ParameterError(
+                    f"the sweep's manifest {str(mpath)!r} is damaged ({type(e).__name__}: {e}); its chunks cannot be matched to a design: "
+                    "move the directory aside and start the sweep again",
+                    "out",
+                    str(self.path),
+                    "a sweep directory with a readable manifest",
+                ) from None
             if old.get("fingerprint") != fingerprint:
-                raise ParameterError(f"output {str(self.path)!r} holds a different design (fingerprint {old.get('fingerprint', '?')[:12]}…); use another --out", "out", str(self.path), "the same design to resume")
+                raise ParameterError(f"output {str(self.path)!r} holds a different design (fingerprint {old.get('fingerprint', '?')[:12]}…); use another `out`", "out", str(self.path), "the same design to resume")
             if not resume:
-                raise ParameterError(f"output {str(self.path)!r} already holds this sweep; pass resume=True (--resume) to continue it", "out", str(self.path), "resume=True or a new directory")
+                raise ParameterError(f"output {str(self.path)!r} already holds this sweep; continue it with `resume`", "out", str(self.path), "resume, or a new directory")
         else:
             self.path.mkdir(parents=True, exist_ok=True)
-            tmp = mpath.with_name(MANIFEST + ".tmp")
+            tmp = mpath.with_name(f".{MANIFEST}.{os.getpid()}.tmp")
             tmp.write_text(json.dumps(manifest, indent=1, sort_keys=True))
-            os.replace(tmp, mpath)
+            _fsync(tmp)
+            _durable_replace(tmp, mpath)
 
     def chunk_path(self, k: int) -> Path:
         return self.path / f"chunk-{k:06d}.parquet"
 
+    def _readable(self, p: Path) -> str | None:
+        """None if the chunk reads whole (with the sweep's schema), else why not."""
+        import pyarrow.parquet as pq
+
+        try:
+            pq.read_table(p, schema=self.schema)
+        except Exception as e:  # noqa: BLE001 - any failure to read means damaged (ArrowInvalid, OSError, ...)
+            return f"{type(e).__name__}: {e}"
+        return None
+
     def done(self) -> set[int]:
-        """Indices of the chunks on disk (partial writes have a temporary name and do not count)."""
+        """Indices of the complete chunks on disk. Partial writes have a temporary name and do not
+        count; a damaged chunk is moved aside (logged, listed in ``damaged``) and so does not count."""
         out = set()
-        for p in self.path.iterdir():
+        for p in sorted(self.path.iterdir()):
             m = _CHUNK.match(p.name)
-            if m and int(m.group(1)) < self.n_chunks:
+            if not m or int(m.group(1)) >= self.n_chunks:
+                continue
+            why = self._readable(p)
+            if why is None:
                 out.add(int(m.group(1)))
+                continue
+            aside = p.with_name(f".{p.name}.damaged")
+            os.replace(p, aside)
+            self.damaged.append(p.name)
+            log.warning("sweep chunk %s is damaged (%s): moved aside as %s, recomputing it", p, why, aside.name)
         return out
 
     def write(self, k: int, table: Any) -> None:
@@ -123,7 +179,8 @@ class ChunkStore:
         # A dot prefix keeps a half-written file out of parquet readers; rename is atomic.
         tmp = final.with_name(f".{final.name}.{os.getpid()}.tmp")
         pq.write_table(table, tmp)
-        os.replace(tmp, final)
+        _fsync(tmp)
+        _durable_replace(tmp, final)
 
     def read(self, schema: Any = None) -> Any:
         return read_results(self.path, schema=schema)

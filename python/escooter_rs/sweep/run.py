@@ -210,7 +210,7 @@ def design_sweep(
     if scheduler is not None:
         client = dask.connect(scheduler, timeout_s=connect_timeout_s)
     schema = chunk_schema(design.factor_names, design.channels, design.keep_runs)
-    store = ChunkStore(out, design.to_dict(), design.fingerprint(), design.n_batches, resume=resume) if out is not None else None
+    store = ChunkStore(out, design.to_dict(), design.fingerprint(), design.n_batches, resume=resume, schema=schema) if out is not None else None
     done = store.done() if store is not None else set()
     todo = [k for k in range(design.n_batches) if k not in done]
     if max_chunks is not None:

@@ -196,14 +196,24 @@ pub struct BiodynamicRider {
     pub hand_arm: Option<HandArm>,
 }
 
+/// Seed 000 Table 4: m_A per kg of rider mass, as printed.
+pub const TABLE4_M_A_PER_KG: f64 = 0.554;
+/// Seed 000 Table 4: m_B per kg of rider mass, as printed (m_A + m_B = 1.01 M there).
+pub const TABLE4_M_B_PER_KG: f64 = 0.456;
+
 impl BiodynamicRider {
     /// Seed 000 Table 4, scaled by rider mass `mass_kg`.
     #[must_use]
     pub fn seed000_table4(mass_kg: f64, attach_x_m: f64) -> Self {
+        // Table 4 prints m_A = 0.554 M and m_B = 0.456 M, which sum to 1.01 M: a
+        // rounding of the paper's. READING: keep the printed 0.554 : 0.456 split
+        // and normalise it so the rider weighs M (a rider of `mass_kg` puts
+        // mass_kg · g on the deck); springs and dampers are per kg as printed.
+        let total = TABLE4_M_A_PER_KG + TABLE4_M_B_PER_KG;
         Self {
             attach_x_m,
-            m_a_kg: 0.554 * mass_kg,
-            m_b_kg: 0.456 * mass_kg,
+            m_a_kg: TABLE4_M_A_PER_KG / total * mass_kg,
+            m_b_kg: TABLE4_M_B_PER_KG / total * mass_kg,
             k_a_n_per_m: 4.39e3 * mass_kg,
             k_b_n_per_m: 5.53e2 * mass_kg,
             c_a_ns_per_m: 3.99 * mass_kg,

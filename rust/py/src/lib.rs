@@ -22,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("COMFORT_FIGURES", escooter::comfort::COMFORT_FIGURES.to_vec())?;
     m.add("HOLDING_FIGURES", escooter::road_holding::HOLDING_FIGURES.to_vec())?;
     m.add("WHEELS", escooter::road_holding::WHEELS.to_vec())?;
+    m.add("PRESET_NAMES", escooter::model::presets::PRESET_NAMES.to_vec())?;
     m.add("WEIGHTINGS", escooter::comfort::ALL_WEIGHTINGS.iter().map(|w| w.name()).collect::<Vec<_>>())?;
     simulate::register(m)?;
     acquire::register(m)?;

@@ -7,6 +7,7 @@ use pyo3::types::PyDict;
 use escooter::model::apparent_mass::apparent_mass_kg;
 use escooter::model::frequency_response::{output_names, road_response};
 use escooter::model::linearise::{modes, nice_floor, rk4_stability_limit, undamped_frequencies_hz};
+use escooter::model::presets::{PresetOptions, RiderKind};
 use escooter::model::{presets, BiodynamicRider, CompiledModel, Contact, DofVector, ScooterModel, MAX_DOF};
 use escooter::road::SpeedProfile;
 use escooter::simulate::{simulate, Acquisition, RunConfig};
@@ -28,25 +29,25 @@ fn parse_contact(contact: &str) -> PyResult<Contact> {
     }
 }
 
-/// JSON of a preset model.
+/// JSON of a preset model with the user's options (`None` keeps the preset's value).
 #[pyfunction(name = "preset_json")]
-#[pyo3(signature = (name, *, contact = "unilateral", rider_mass_kg = 71.0, pressure_bar = 2.5))]
-fn preset_json_py(name: &str, contact: &str, rider_mass_kg: f64, pressure_bar: f64) -> PyResult<String> {
-    let contact = parse_contact(contact)?;
-    let spec = match name {
-        "cano2024" => presets::cano2024(contact),
-        "seed000" => presets::seed000(rider_mass_kg, pressure_bar, contact),
-        other => {
+#[pyo3(signature = (name, *, contact = "unilateral", rider_mass_kg = None, pressure_bar = None, rider = None))]
+fn preset_json_py(name: &str, contact: &str, rider_mass_kg: Option<f64>, pressure_bar: Option<f64>, rider: Option<&str>) -> PyResult<String> {
+    let rider = match rider {
+        None => None,
+        Some("rigid") => Some(RiderKind::Rigid),
+        Some("biodynamic") => Some(RiderKind::Biodynamic),
+        Some(other) => {
             return Err(ParameterError::new_err((
-                format!("invalid parameter `preset` = {other:?}: must be one of \"cano2024\", \"seed000\""),
-                "preset".to_string(),
+                format!("invalid parameter `rider` = {other:?}: must be \"rigid\" or \"biodynamic\""),
+                "rider".to_string(),
                 other.to_string(),
-                "cano2024 | seed000".to_string(),
+                "rigid | biodynamic".to_string(),
             )))
         }
-    }
-    .map_err(BindingError)?;
-    to_json(&spec)
+    };
+    let options = PresetOptions { contact: parse_contact(contact)?, rider_mass_kg, pressure_bar, rider };
+    to_json(&presets::preset(name, &options).map_err(BindingError)?)
 }
 
 fn compile(model_json: &str) -> PyResult<CompiledModel> {
