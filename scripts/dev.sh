@@ -30,6 +30,9 @@ main_job() {
 }
 
 tests() {
+  # Habits first (fast, and a failure here is cheap to fix): formatting and lints.
+  cargo fmt --all --check
+  cargo clippy --locked --workspace --all-targets -q -- -D warnings
   cargo test --locked --all-targets -q
   cargo test --locked --doc -q
   (cd "$ROOT" && "$VENV/bin/python" -m pytest -q tests)
