@@ -24,7 +24,7 @@ def _write_case_csv(path: Path, fs_hz: float, deck: np.ndarray) -> Path:
 
 def test_read_case_csv_derives_fs_from_time_column(tmp_path: Path) -> None:
     deck = np.sin(np.arange(2000) * 0.1)
-    rec = es.read_recording(_write_case_csv(tmp_path / "run.csv", 500.0, deck), "deck_az")
+    rec = es.read_recording(_write_case_csv(tmp_path / "run.csv", 500.0, deck), "deck_az", keep_dc=True)
     assert rec.fs_hz == pytest.approx(500.0, rel=1e-9)
     np.testing.assert_allclose(rec.a_ms2, deck, atol=1e-6)
 
@@ -49,7 +49,7 @@ def test_non_increasing_time_names_the_row(tmp_path: Path) -> None:
     p.write_text(f"{HEADER}\n0.000,0,0,0.1,0\n0.002,0,0,0.1,0\n0.002,0,0,0.1,0\n0.006,0,0,0.1,0\n")
     with pytest.raises(es.RecordingFormatError) as e:
         es.read_recording(p, "deck_az")
-    assert e.value.row == 4 and e.value.column == "t_s" and "not increasing" in str(e.value)
+    assert e.value.row == 4 and e.value.column == "t_s" and "duplicate time stamp" in str(e.value)
 
 
 def test_non_uniform_time_is_refused(tmp_path: Path) -> None:
@@ -107,7 +107,10 @@ def test_cli_errors_exit_2_with_a_message(tmp_path: Path, capsys: pytest.Capture
     p = _write_case_csv(tmp_path / "r.csv", 500.0, np.zeros(100))
     assert main(["comfort", str(p), "--column", "nope"]) == 2
     assert "nope" in capsys.readouterr().err
-    assert main(["comfort", str(p), "--fs-hz", "150"]) == 2
+    # Below the 200 Hz Wk needs: a band-limited figure, marked (tests/test_recording_formats.py).
+    assert main(["comfort", str(p), "--fs-hz", "150"]) == 0
+    assert "NOT ISO 2631-1" in capsys.readouterr().out
+    assert main(["comfort", str(p), "--fs-hz", "-1"]) == 2
     assert "fs_hz" in capsys.readouterr().err
     assert main(["comfort", str(p), "--weighting", "Wz"]) == 2
 

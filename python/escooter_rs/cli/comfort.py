@@ -1,70 +1,284 @@
-"""``escooter comfort``: ISO 2631-1 figures of one recorded channel."""
+"""``escooter comfort``: ISO 2631-1 figures of recorded channels (phone apps, loggers, case runs).
+
+What the reader assumed (separator, decimal mark, preamble, time unit, units, gravity
+removed, resampling) is printed with the figures; see docs/recordings.md.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
+from pathlib import Path
 from typing import Any
 
-from ..iso2631 import WEIGHTINGS, comfort
-from ..recording import read_recording
+import numpy as np
 
-#: The keys of ``--json``, in order (issue 4).
+from ..errors import ParameterError
+from ..iso2631 import WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
+from ..recording import Recording, read_recordings
+from ..recording.lowrate import band_limited_comfort
+
+log = logging.getLogger(__name__)
+
+#: The keys of ``--json`` for one channel with its full ISO 2631-1 value, in order (issue 4).
 JSON_KEYS = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classes", "colour", "weighting", "fs_hz")
+#: Weightings for which ISO 2631-1 Annex C's comfort reactions (and seed 001's colours) hold.
+#: Wf is the motion-sickness weighting (its dose, MSDV, has no comfort scale).
+COMFORT_SCALE_WEIGHTINGS = ("Wk", "Wd", "Wc", "We", "Wj", "Wb")
+#: ISO 2631-1 §8.2 multiplying factors (x, y, z) of the vector sum.
+K_FACTORS = {"comfort": (1.0, 1.0, 1.0), "health": (1.4, 1.4, 1.0)}
+#: Weighting per axis for a standing or seated person's feet/seat (ISO 2631-1 Table 1).
+AXIS_WEIGHTING = {"x": "Wd", "y": "Wd", "z": "Wk"}
+#: The sample rate below which a weighting's digital filter is unavailable: 2·f2.
+_F2_HZ = {"Wf": 0.63}
 
 
 def add_parser(sub: Any) -> None:
     """Register ``comfort``."""
-    p = sub.add_parser("comfort", help="ISO 2631-1 comfort figures of a recording", description=__doc__)
-    p.add_argument("recording", help="CSV file with a header line (e.g. a case's runN.csv)")
-    p.add_argument("--column", default="deck_az", help="acceleration column, m/s^2 (default deck_az)")
-    p.add_argument("--fs-hz", type=float, help="sample rate (Hz); default: from the time column")
-    p.add_argument("--time-column", default="t_s", help="time column in s, used when --fs-hz is not given (default t_s)")
-    p.add_argument("--weighting", default="Wk", help=f"frequency weighting: {', '.join(WEIGHTINGS)} (default Wk)")
-    p.add_argument("--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)")
-    p.add_argument("--json", action="store_true", help="print the figures as JSON")
-    p.add_argument("--plot", metavar="OUT.png", help="draw raw and weighted signals and the running RMS")
+    p = sub.add_parser("comfort", help="ISO 2631-1 comfort figures of recordings (CSV from phones, loggers, cases)", description=__doc__,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input")
+    g = p.add_argument_group("channels")
+    g.add_argument("--column", help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)")
+    g.add_argument("--axes", metavar="x=COL,y=COL,z=COL", help="several axes: x and y weighted Wd, z Wk, combined to the vector sum a_v")
+    g.add_argument("--k-factors", choices=tuple(K_FACTORS), default="comfort", help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)")
+    g.add_argument("--weighting", default="Wk", help=f"frequency weighting of --column: {', '.join(WEIGHTINGS)} (default Wk)")
+    g.add_argument("--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)")
+    t = p.add_argument_group("time base and units")
+    t.add_argument("--fs-hz", type=float, help="sample rate (Hz); default: from the time column")
+    t.add_argument("--time-column", default="auto", help="time column (default: found by name: t_s, time, timestamp, ...)")
+    t.add_argument("--time-unit", choices=("s", "ms", "us", "ns"), help="unit of a numeric time column (default: the header's, else from the step size)")
+    t.add_argument("--units", choices=("m/s2", "g"), help="unit of the acceleration values (default: the header's, else m/s2)")
+    t.add_argument("--keep-dc", action="store_true", help="keep the mean (gravity, offsets) instead of removing it before weighting")
+    t.add_argument("--resample-hz", type=float, metavar="F", help="put irregular time stamps on a uniform F Hz grid (cubic spline; docs/recordings.md)")
+    t.add_argument("--max-gap-s", type=float, help="longest gap --resample-hz may bridge (default 4 median steps)")
+    f = p.add_argument_group("file layout (detected unless given)")
+    f.add_argument("--sep", help="field separator: ',', ';', tab, '|' or space")
+    f.add_argument("--decimal", choices=(".", ","), help="decimal mark")
+    f.add_argument("--skip-rows", type=int, help="lines before the header line")
+    r = p.add_argument_group("whole ride")
+    r.add_argument("--window-s", type=float, help="a_w per window of this many seconds along the recording")
+    r.add_argument("--window-m", type=float, help="a_w per window of this many metres (needs --speed-kmh)")
+    r.add_argument("--speed-kmh", type=float, help="constant speed for --window-m (km/h)")
+    r.add_argument("--ride-csv", metavar="OUT.csv", help="write the window table")
+    r.add_argument("--ride-plot", metavar="OUT.png", help="plot a_w per window, coloured by seed 001 Table 12")
+    p.add_argument("--json", nargs="?", const="-", metavar="FILE", help="write the figures as JSON to FILE (default: standard output)")
+    p.add_argument("--plot", metavar="OUT.png", help="draw raw and weighted signals and the running RMS (one channel)")
     p.set_defaults(func=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    rec = read_recording(args.recording, args.column, time_column=args.time_column, fs_hz=args.fs_hz)
-    r = comfort(rec.a_ms2, rec.fs_hz, args.weighting, integration_time_s=args.integration_time_s)
-    if args.plot:
-        _plot(rec, r.weighting, args.integration_time_s, args.plot)
-    if args.json:
+def _parse_axes(spec: str) -> list[tuple[str, str]]:
+    out = []
+    for part in [s.strip() for s in spec.split(",") if s.strip()]:
+        ax, eq, col = part.partition("=")
+        ax = ax.strip().lower()
+        if not eq or ax not in AXIS_WEIGHTING or not col.strip():
+            raise ParameterError(f"invalid option --axes {spec!r}: each part must be x=COLUMN, y=COLUMN or z=COLUMN", "--axes", spec, "x=COL,y=COL,z=COL")
+        out.append((ax, col.strip()))
+    if len({a for a, _ in out}) != len(out):
+        raise ParameterError(f"invalid option --axes {spec!r}: an axis is given twice", "--axes", spec, "each of x, y, z at most once")
+    return out
+
+
+def _min_fs(weighting: str) -> float:
+    return 2.0 * _F2_HZ.get(weighting, 100.0)
+
+
+def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[str, Any]:
+    """Figures of one channel: the ISO 2631-1 value, or a band-limited one marked as such."""
+    w = weighting
+    scale = w in COMFORT_SCALE_WEIGHTINGS
+    if rec.fs_hz >= _min_fs(w):
+        r = comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s)
         d = r.to_dict()
-        json.dump({k: d[k] for k in JSON_KEYS}, sys.stdout, indent=1)
-        print()
-        return 0
-    print(f"{rec.file} [{rec.column}], {r.weighting} at {r.fs_hz:g} Hz, {float(r.duration_s):.3f} s")
-    print(f"a_w   {float(r.a_w_ms2):9.4f} m/s^2")
-    print(f"MTVV  {float(r.mtvv_ms2):9.4f} m/s^2  (ratio {float(r.mtvv_ratio):.2f}, limit 1.5)")
-    print(f"VDV   {float(r.vdv_ms175):9.4f} m/s^1.75  (ratio {float(r.vdv_ratio):.2f}, limit 1.75)")
-    print(f"crest {float(r.crest_factor):9.2f}" + ("  > 9: report MTVV/VDV with a_w" if float(r.crest_factor) > 9 else ""))
-    print(f"comfort: {' / '.join(r.comfort_classes)}  colour: {r.colour}")
-    if r.additional_measures_required:
-        print("note: the basic method may underestimate here (ISO 2631-1 6.3.3): quote MTVV and VDV as well")
+        out = {k: d[k] for k in JSON_KEYS}
+        out["weighting"] = r.weighting
+        if not scale:
+            out["comfort_classes"], out["colour"] = None, None
+        out["_extra"] = {"duration_s": float(r.duration_s), "mtvv_ratio": float(r.mtvv_ratio), "vdv_ratio": float(r.vdv_ratio),
+                         "additional": bool(r.additional_measures_required), "full": True}
+        return out
+    b = band_limited_comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s)
+    return {"a_w_band_limited_ms2": b.a_w_ms2, "mtvv_band_limited_ms2": b.mtvv_ms2, "vdv_band_limited_ms175": b.vdv_ms175,
+            "crest_factor_band_limited": b.crest_factor, "band_hz": list(b.band_hz), "iso2631_value": False,
+            "comfort_classes": None, "colour": None, "weighting": w, "fs_hz": rec.fs_hz,
+            "note": (f"NOT the full ISO 2631-1 value: {rec.fs_hz:g} Hz is below the {_min_fs(w):g} Hz {w} needs; "
+                     f"{w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)"),
+            "_extra": {"duration_s": b.duration_s, "full": False, "band": b}}
+
+
+def _print_channel(label: str, f: dict[str, Any]) -> None:
+    ex = f["_extra"]
+    if ex["full"]:
+        print(f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s")
+        print(f"  a_w   {f['a_w_ms2']:9.4f} m/s^2")
+        print(f"  MTVV  {f['mtvv_ms2']:9.4f} m/s^2  (ratio {ex['mtvv_ratio']:.2f}, limit 1.5)")
+        print(f"  VDV   {f['vdv_ms175']:9.4f} m/s^1.75  (ratio {ex['vdv_ratio']:.2f}, limit 1.75)")
+        print(f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""))
+        if f["comfort_classes"] is None:
+            print(f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)")
+        else:
+            print(f"  comfort: {' / '.join(f['comfort_classes'])}  colour: {f['colour']}")
+        if ex["additional"]:
+            print("  note: the basic method may underestimate here (ISO 2631-1 6.3.3): quote MTVV and VDV as well")
+    else:
+        lo, hi = f["band_hz"]
+        print(f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz")
+        print(f"  a_w (band-limited, NOT ISO 2631-1)  {f['a_w_band_limited_ms2']:9.4f} m/s^2   (a lower bound)")
+        print(f"  MTVV (band-limited)                 {f['mtvv_band_limited_ms2']:9.4f} m/s^2")
+        print(f"  VDV (band-limited)                  {f['vdv_band_limited_ms175']:9.4f} m/s^1.75")
+        print(f"  {f['note']}; no comfort class or colour is given for it")
+
+
+def _public(f: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in f.items() if not k.startswith("_")}
+
+
+def _one_file(path: str, args: argparse.Namespace) -> dict[str, Any]:
+    axes = _parse_axes(args.axes) if args.axes else None
+    columns = [c for _, c in axes] if axes else (None if args.column is None else [args.column])
+    recs = read_recordings(path, columns, time_column=None if args.time_column in ("none", "") else args.time_column, fs_hz=args.fs_hz,
+                           time_unit=args.time_unit, units=args.units, keep_dc=args.keep_dc, resample_hz=args.resample_hz,
+                           max_gap_s=args.max_gap_s, sep=args.sep, decimal=args.decimal, skip_rows=args.skip_rows)
+    notes = list(dict.fromkeys(n for r in recs for n in r.notes))
+    warns = list(dict.fromkeys(w for r in recs for w in r.warnings))
+    result: dict[str, Any] = {"file": recs[0].file, "notes": notes, "warnings": warns}
+    if axes:
+        chans = {}
+        for (ax, _), rec in zip(axes, recs):
+            chans[ax] = _figures(rec, AXIS_WEIGHTING[ax], args.integration_time_s) | {"column": rec.column}
+        result["axes"] = chans
+        full = all(c["_extra"]["full"] for c in chans.values())
+        k = dict(zip("xyz", K_FACTORS[args.k_factors]))
+        key = "a_w_ms2" if full else "a_w_band_limited_ms2"
+        a_v = combined_value([c[key] for c in chans.values()], [k[a] for a in chans])
+        result["vector_sum"] = {"a_v_ms2" if full else "a_v_band_limited_ms2": a_v, "k_factors": {a: k[a] for a in chans},
+                                "k_set": args.k_factors, "comfort_classes": list(comfort_classes(a_v)) if full else None,
+                                "colour": comfort_colour(a_v) if full else None}
+    else:
+        result["channel"] = _figures(recs[0], args.weighting, args.integration_time_s) | {"column": recs[0].column}
+    result["_recs"] = recs
+    return result
+
+
+def run(args: argparse.Namespace) -> int:
+    if sum(p == "-" for p in args.recordings) > 1:
+        raise ParameterError("standard input ('-') can be read once", "recordings", "-", "at most one '-'")
+    if (args.ride_csv or args.ride_plot) and not (args.window_s or args.window_m):
+        raise ParameterError("--ride-csv/--ride-plot need --window-s or --window-m", "--window-s", "None", "a window length")
+    results = [_one_file(p, args) for p in args.recordings]
+    for res in results:
+        _ride(res, args)
+    if args.plot:
+        if len(results) != 1 or "channel" not in results[0]:
+            raise ParameterError("--plot draws one channel of one file", "--plot", args.plot, "one file, --column")
+        _plot(results[0]["_recs"][0], results[0]["channel"], args.integration_time_s, args.plot)
+    if args.json is not None:
+        docs = []
+        for res in results:
+            if "channel" in res and len(results) == 1 and res["channel"]["_extra"]["full"]:
+                d = {k: res["channel"][k] for k in JSON_KEYS}
+            else:
+                d = {"file": res["file"], "notes": res["notes"], "warnings": res["warnings"]}
+                if "channel" in res:
+                    d["channel"] = _public(res["channel"])
+                else:
+                    d["axes"] = {a: _public(c) for a, c in res["axes"].items()}
+                    d["vector_sum"] = res["vector_sum"]
+                if res.get("ride") is not None:
+                    d["ride"] = res["ride"]
+            docs.append(d)
+        text = json.dumps(docs[0] if len(docs) == 1 else docs, indent=1, default=float)
+        if args.json == "-":
+            print(text)
+        else:
+            Path(args.json).write_text(text + "\n")
+        for res in results:
+            for n in res["notes"]:
+                print(f"{res['file']}: {n}", file=sys.stderr)
+            for w in res["warnings"]:
+                print(f"{res['file']}: WARNING: {w}", file=sys.stderr)
+        if args.json == "-":
+            return 0
+    for res in results:
+        for w in res["warnings"]:
+            print(f"WARNING: {w}")
+        print(f"{res['file']}")
+        for n in res["notes"]:
+            print(f"  assumed: {n}")
+        if "channel" in res:
+            _print_channel(f"[{res['channel']['column']}]", res["channel"])
+        else:
+            for ax, c in res["axes"].items():
+                _print_channel(f"{ax} [{c['column']}]", c)
+            v = res["vector_sum"]
+            k = ", ".join(f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
+            if "a_v_ms2" in v:
+                print(f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}")
+            else:
+                print(f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
+        if res.get("ride"):
+            _print_ride(res)
     if args.plot:
         print(f"wrote {args.plot}")
     return 0
 
 
-def _plot(rec: Any, weighting: str, integration_time_s: float, out: str) -> None:
+def _weighted(rec: Recording, fig: dict[str, Any], integration_time_s: float) -> tuple[np.ndarray, np.ndarray]:
+    if fig["_extra"]["full"]:
+        from .. import _core
+
+        w, r = _core.comfort_trace(np.ascontiguousarray(rec.a_ms2), rec.fs_hz, fig["weighting"], integration_time_s=integration_time_s)
+        return np.asarray(w), np.asarray(r)
+    b = fig["_extra"]["band"]
+    return b.weighted, b.running_rms
+
+
+def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:
+    res["ride"] = None
+    if not (args.window_s or args.window_m):
+        return
+    from ..recording.ride import plot_ride, ride_windows, write_ride_csv
+
+    if "channel" not in res:
+        raise ParameterError("the whole-ride table is for one channel (--column), not --axes", "--window-s", "with --axes", "--column")
+    rec, fig = res["_recs"][0], res["channel"]
+    y, running = _weighted(rec, fig, args.integration_time_s)
+    speed = None if args.speed_kmh is None else args.speed_kmh / 3.6
+    colours = fig["_extra"]["full"] and fig["weighting"] in COMFORT_SCALE_WEIGHTINGS
+    wins = ride_windows(y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_m_per_s=speed, colours=colours)
+    res["ride"] = [w.__dict__ for w in wins]
+    res["_wins"] = wins
+    if args.ride_csv:
+        write_ride_csv(args.ride_csv, wins)
+    if args.ride_plot:
+        note = "" if fig["_extra"]["full"] else fig["note"]
+        plot_ride(args.ride_plot, wins, running_rms=running, fs_hz=rec.fs_hz, title=f"{rec.file} [{rec.column}], {fig['weighting']}", note=note)
+
+
+def _print_ride(res: dict[str, Any]) -> None:
+    wins = res["_wins"]
+    by_m = wins and wins[0].start_m is not None
+    print(f"  whole ride: {len(wins)} windows")
+    print(f"  {'from':>9} {'to':>9}  {'a_w m/s^2':>10}  colour")
+    for w in wins:
+        lo, hi, u = (w.start_m, w.end_m, "m") if by_m else (w.start_s, w.end_s, "s")
+        print(f"  {lo:8.2f}{u} {hi:8.2f}{u}  {w.a_w_ms2:10.4f}  {w.colour or '-'}")
+
+
+def _plot(rec: Recording, fig: dict[str, Any], integration_time_s: float, out: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
-    from .. import _core
-
-    weighted, running = _core.comfort_trace(np.ascontiguousarray(rec.a_ms2), rec.fs_hz, weighting, integration_time_s=integration_time_s)
+    weighted, running = _weighted(rec, fig, integration_time_s)
     t = np.arange(rec.a_ms2.size) / rec.fs_hz
-    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5))
-    ax[0].plot(t, rec.a_ms2, lw=0.6, color="0.5", label=f"raw {rec.column}")
-    ax[0].plot(t, weighted, lw=0.8, color="C0", label=f"{weighting}-weighted")
+    f, ax = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5))
+    ax[0].plot(t, rec.a_ms2, lw=0.6, color="0.5", label=f"raw {rec.column}" + (" (mean removed)" if rec.dc_removed_ms2 is not None else ""))
+    ax[0].plot(t, weighted, lw=0.8, color="C0", label=f"{fig['weighting']}-weighted" + ("" if fig["_extra"]["full"] else " (band-limited)"))
     ax[0].set_ylabel("acceleration (m/s²)")
     ax[0].legend(loc="upper right")
     ax[1].plot(t, running, color="C1", label=f"running RMS, τ = {integration_time_s:g} s")
@@ -72,7 +286,8 @@ def _plot(rec: Any, weighting: str, integration_time_s: float, out: str) -> None
     ax[1].set_xlabel("t (s)")
     ax[1].set_ylabel("m/s²")
     ax[1].legend(loc="upper right")
-    fig.suptitle(f"{rec.file}")
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    f.suptitle(f"{rec.file}" + ("" if fig["_extra"]["full"] else " — band-limited, not ISO 2631-1"))
+    f.tight_layout()
+    f.savefig(out, dpi=120)
+    plt.close(f)
+

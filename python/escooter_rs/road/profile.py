@@ -40,9 +40,12 @@ def read_profile_csv(path: str | Path) -> Profile:
     """Read a ``x_m,h_m`` CSV; errors name the file, column and row."""
     p = Path(path)
     try:
-        text = p.read_text()
+        data = p.read_bytes()
     except OSError as e:
         raise RecordingFormatError(f"{p}: cannot read profile ({e.strerror})", file=str(p)) from None
+    from ..recording.layout import decode_text  # BOM, NUL bytes and non-UTF-8 text, one rule for every reader
+
+    text, _notes = decode_text(data, str(p))
     rows = list(csv.reader(text.splitlines()))
     if not rows or [c.strip() for c in rows[0][:2]] != ["x_m", "h_m"]:
         raise RecordingFormatError(f"{p}: header must be 'x_m,h_m' (got {','.join(rows[0]) if rows else 'an empty file'})", file=str(p), row=1)
