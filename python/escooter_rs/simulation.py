@@ -13,6 +13,7 @@ from . import _validate as check
 from .errors import ParameterError
 from .model import ScooterModel
 from .road import Obstacle, Profile, Road, as_road
+from .road.enveloping import Enveloping, as_enveloping
 
 __all__ = ["simulate", "SimulationResult", "WheelHolding", "SENSOR_CHANNELS"]
 
@@ -84,6 +85,7 @@ def simulate(
     acquisition_rate_hz: float | None = None,
     acquisition_start_s: float = 0.0,
     speed_profile: tuple[Sequence[float], Sequence[float]] | None = None,
+    envelope: "bool | Enveloping | None" = None,
 ) -> SimulationResult:
     """Simulate one run from static equilibrium.
 
@@ -119,6 +121,11 @@ def simulate(
         Speed varying along the run: piecewise linear in time from t = 0, held after the last
         point; positions are its exact integral from ``front_start_x_m``, and the rear wheel
         meets the road one wheelbase later in distance.
+    envelope : bool or Enveloping, optional
+        Tyre enveloping of the whole road (any kind), per wheel, with the model's static wheel
+        loads and tyre laws (docs/roads.md): ``True`` for the defaults (radius 0.1 m), an
+        :class:`~escooter_rs.road.Enveloping` to set the radii. The ``front_road_h_m`` and
+        ``rear_road_h_m`` channels then hold each tyre's effective road. Default: point contact.
     """
     if not isinstance(model, ScooterModel):
         raise ParameterError(f"invalid parameter `model`: {type(model).__name__} is not a ScooterModel", "model", type(model).__name__, "ScooterModel")
@@ -177,6 +184,7 @@ def simulate(
         acquisition_start_step=start_step,
         speed_profile_t_s=profile_t,
         speed_profile_m_per_s=profile_v,
+        envelope_json=None if (env := as_enveloping(envelope)) is None else env.to_json(),
     )
     holding = {k: WheelHolding(**v) for k, v in out["road_holding"].items()}
     acquired = dict(out["acquired"]) if acquisition_rate_hz is not None else None

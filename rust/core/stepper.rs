@@ -74,8 +74,8 @@ pub trait StepSink {
 #[inline]
 #[must_use]
 pub fn road_inputs(road: &dyn Road, x_front_m: f64, wheelbase_m: f64, speed: f64) -> [(f64, f64); 2] {
-    let (hf, sf) = road.height_slope(x_front_m);
-    let (hr, sr) = road.height_slope(x_front_m - wheelbase_m);
+    let (hf, sf) = road.wheel_height_slope(0, x_front_m);
+    let (hr, sr) = road.wheel_height_slope(1, x_front_m - wheelbase_m);
     [(hf, sf * speed), (hr, sr * speed)]
 }
 

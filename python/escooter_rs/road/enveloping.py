@@ -1,10 +1,14 @@
-"""Quasi-static tire enveloping of short obstacles (seed 000 §2.1–2.3; docs/roads.md).
+"""Quasi-static tyre enveloping (seed 000 §2.1–2.3; docs/roads.md): of short obstacles
+(:func:`envelope`), and of any road a run rolls over (:class:`Enveloping`, used by
+``simulate(..., envelope=...)``, ``monte_carlo(..., envelope=...)`` and ``--envelope``).
 
-The filter itself is in Rust (``rust/core/road/envelope.rs``).
+The filter itself is in Rust (``rust/core/road/envelope.rs``, ``enveloped.rs``).
 """
 
 from __future__ import annotations
 
+import json
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -16,7 +20,56 @@ from .composite import Road, as_road
 from .obstacles import Obstacle
 from .profile import Profile
 
-__all__ = ["bench_wheel_load_n", "envelope", "envelope_footprint", "measured_envelope"]
+__all__ = ["bench_wheel_load_n", "envelope", "envelope_footprint", "measured_envelope", "Enveloping", "as_enveloping",
+           "enveloped_road", "DEFAULT_WHEEL_RADIUS_M"]
+
+#: CHOICE: tyre radius when none is given, m (an 8-inch scooter tyre; FORMAT.md's wheels have
+#: ``radius_m`` 0.127 front and 0.1 rear: pass a case's values as ``Enveloping(radius_m=(f, r))``).
+DEFAULT_WHEEL_RADIUS_M = 0.1
+
+
+@dataclass(frozen=True)
+class Enveloping:
+    """Tyre enveloping of a run's whole road, per wheel (docs/roads.md, "Enveloping on any road").
+
+    The wheel load is the model's static load on that wheel and the tyre law the model's, so
+    the footprint is the model's own; ``radius_m`` is (front, rear). The ground is sampled every
+    ``tread_step_m`` and the hub height solved every ``hub_every`` samples.
+    """
+
+    radius_m: tuple[float, float] = (DEFAULT_WHEEL_RADIUS_M, DEFAULT_WHEEL_RADIUS_M)
+    tread_step_m: float = 1e-3
+    hub_every: int = 2
+
+    def to_json(self) -> str:
+        r = tuple(self.radius_m) if not isinstance(self.radius_m, (int, float)) else (self.radius_m, self.radius_m)
+        if len(r) != 2:
+            raise ParameterError(f"invalid parameter `envelope.radius_m` = {self.radius_m!r}: must be (front, rear)", "envelope.radius_m", repr(self.radius_m), "(front, rear) in m")
+        return json.dumps({"radius_m": [check.positive("envelope.radius_m", float(r[0])), check.positive("envelope.radius_m", float(r[1]))],
+                           "tread_step_m": check.positive("envelope.tread_step_m", float(self.tread_step_m)),
+                           "hub_every": check.integer("envelope.hub_every", self.hub_every, minimum=1)})
+
+
+def as_enveloping(envelope: "bool | Enveloping | None") -> Enveloping | None:
+    """``None``/``False``: point contact; ``True``: :class:`Enveloping` defaults; an :class:`Enveloping` as given."""
+    if envelope is None or envelope is False:
+        return None
+    if envelope is True:
+        return Enveloping()
+    if isinstance(envelope, Enveloping):
+        return envelope
+    raise ParameterError(f"invalid parameter `envelope` = {envelope!r}: must be True, False or an Enveloping", "envelope", repr(envelope), "bool | Enveloping")
+
+
+def enveloped_road(model: Any, road: Road | Obstacle | Profile, x_lo_m: float, x_hi_m: float,
+                   envelope: "bool | Enveloping" = True) -> dict[str, Profile]:
+    """Each wheel's effective road (``{"front": Profile, "rear": Profile}``) for hub positions
+    in ``[x_lo_m, x_hi_m]``: what ``simulate(model, road, envelope=...)`` feeds the tyres."""
+    env = as_enveloping(envelope) or Enveloping()
+    road_json, px, ph = as_road(road).to_core()
+    out = _core.envelope_road(model.to_json(), road_json, px, ph, x_lo_m=check.finite("x_lo_m", x_lo_m), x_hi_m=check.finite("x_hi_m", x_hi_m),
+                              envelope_json=env.to_json())
+    return {w: Profile(np.asarray(out[w]["x_m"]), np.asarray(out[w]["h_m"]), source=f"enveloped ({w} tyre)") for w in ("front", "rear")}
 
 
 def bench_wheel_load_n(deck_load_kg: float) -> float:
@@ -43,6 +96,7 @@ def envelope(
     deck_load_kg: float | None = None,
     pressure_bar: float = 2.5,
     radius_m: float = 0.1,
+    tread_step_m: float | None = None,
 ) -> Profile:
     """Effective road (hub rise at constant load) over ``road`` at hub positions ``x_m``.
 
@@ -50,11 +104,13 @@ def envelope(
     circle of radius ``radius_m`` pressed into the ground by a bed calibrated
     so the flat footprint carries the load at the static deflection of seed
     000's quadratic law at ``pressure_bar`` (1.5, 2.0, 2.5). Give the wheel
-    load ``load_n`` or the bench's ``deck_load_kg``. Returns a :class:`Profile`.
+    load ``load_n`` or the bench's ``deck_load_kg``. The tread is resolved to R/2000 (the
+    blocks' 0.5 mm chamfers) unless ``tread_step_m`` is given. Returns a :class:`Profile`.
     """
     x = np.ascontiguousarray(x_m, dtype=float)
     road_json, px, ph = as_road(road).to_core()
-    h = _core.envelope(road_json, px, ph, x, radius_m=float(radius_m), load_n=_load(load_n, deck_load_kg), pressure_bar=float(pressure_bar))
+    h = _core.envelope(road_json, px, ph, x, radius_m=float(radius_m), load_n=_load(load_n, deck_load_kg), pressure_bar=float(pressure_bar),
+                       tread_step_m=None if tread_step_m is None else check.positive("tread_step_m", tread_step_m))
     return Profile(x, h, source="envelope")
 
 

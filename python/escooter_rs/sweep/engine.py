@@ -9,6 +9,7 @@ Results are bit-identical whatever the thread count or chunking.
 from __future__ import annotations
 
 import json
+import logging
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -18,11 +19,14 @@ from .. import _validate as check
 from .._progress import progress_callback
 from ..errors import ParameterError
 from ..model import ScooterModel
+from ..road.enveloping import Enveloping, as_enveloping
 from ..simulation import SENSOR_CHANNELS
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, MonteCarloResult
 from .spectral import spectral_study
 
 __all__ = ["monte_carlo"]
+
+log = logging.getLogger(__name__)
 
 
 def monte_carlo(
@@ -43,6 +47,7 @@ def monte_carlo(
     realisation_offset: int = 0,
     settle_s: float = 0.0,
     road_holding: bool = True,
+    envelope: "bool | Enveloping | None" = None,
 ) -> MonteCarloResult:
     """Run a Monte-Carlo study in the Rust core.
 
@@ -74,6 +79,10 @@ def monte_carlo(
         Compute the road-holding figures (tire-force statistics). ``False`` leaves
         them NaN and saves a linear bilateral run its force sequences (about half
         its time); comfort figures are the same bits either way.
+    envelope : bool or Enveloping, optional
+        Tyre enveloping of every realisation, per wheel (docs/roads.md). The enveloped road
+        is no sum of sines: linear models then take the stepped linear map, not the harmonic
+        path (logged at INFO; ``method="spectral"`` refuses it).
     progress : bool or callable, optional
         A tqdm bar (default when stderr is a terminal), or ``f(done, total)``.
     """
@@ -88,6 +97,12 @@ def monte_carlo(
     n_realisations = check.integer("n_realisations", n_realisations, minimum=1)
     chans = tuple(channels)
     settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s), "road_holding": bool(road_holding)}
+    env = as_enveloping(envelope)
+    if env is not None:
+        settings["envelope"] = json.loads(env.to_json())
+        if method == "spectral":
+            raise ParameterError("invalid parameter `envelope`: the spectral method is linear in the road and cannot envelope it; use method='mc'",
+                                 "envelope", "True", "method='mc' with envelope")
     if method == "spectral":
         return spectral_study(models, road, speeds, chans, weighting, seed, settings)
     if method != "mc":
@@ -111,10 +126,13 @@ def monte_carlo(
             realisation_offset=int(realisation_offset),
             settle_s=float(settle_s),
             road_holding=bool(road_holding),
+            envelope_json=None if env is None else env.to_json(),
         )
     finally:
         if bar is not None:
             bar.close()
+    if env is not None and not out["harmonic_path"]:
+        log.info("tyre enveloping: the harmonic (closed-form) path cannot take an enveloped road; linear models ran the stepped linear map")
     shape = tuple(out["shape"])
     comfort_arr = np.asarray(out["comfort"]).reshape(*shape, len(chans), len(COMFORT_FIGURES))
     holding_arr = np.asarray(out["holding"]).reshape(*shape, 2, len(HOLDING_FIGURES))

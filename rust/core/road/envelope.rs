@@ -65,7 +65,7 @@ pub struct EnvelopeTire {
 const TREAD_STEPS_PER_RADIUS: usize = 2000;
 
 impl EnvelopeTire {
-    fn validate(&self) -> Result<f64> {
+    pub(crate) fn validate(&self) -> Result<f64> {
         require_positive("radius_m", self.radius_m)?;
         require_positive("load_n", self.load_n)?;
         let d0 = static_deflection_m(&self.law, self.load_n, "load_n")?;
@@ -92,56 +92,131 @@ pub fn envelope(road: &dyn Road, tire: &EnvelopeTire, x_m: &[f64]) -> Result<Pro
     Profile::new(x_m.to_vec(), envelope_heights(road, tire, x_m)?)
 }
 
-/// Effective road heights h_eff, m, at hub positions `x_m` (any order).
-pub fn envelope_heights(road: &dyn Road, tire: &EnvelopeTire, x_m: &[f64]) -> Result<Vec<f64>> {
-    if let Some((i, x)) = x_m.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(Error::parameter(format!("x_m[{i}]"), x, "finite"));
-    }
-    let d0 = tire.validate()?;
-    let r = tire.radius_m;
-    let dxi = r / TREAD_STEPS_PER_RADIUS as f64;
-    // Undeformed outline height above the hub's lowest point, per tread offset.
-    let offsets: Vec<(f64, f64)> = (0..=2 * TREAD_STEPS_PER_RADIUS)
-        .map(|j| {
-            let u = (j as f64 - TREAD_STEPS_PER_RADIUS as f64) * dxi;
-            (u, r - (r * r - u * u).max(0.0).sqrt())
-        })
-        .collect();
-    // Force per unit k' at bottom height `b` (hub at b + R) over ground g.
-    let area =
-        |ground: &[f64], b: f64| -> f64 { ground.iter().zip(&offsets).map(|(g, (_, lift))| (g - b - lift).max(0.0)).sum::<f64>() * dxi };
-    let flat = vec![0.0; offsets.len()];
-    let k_prime = tire.load_n / area(&flat, -d0);
-    let target = tire.load_n / k_prime;
-    let mut h_eff = Vec::with_capacity(x_m.len());
-    let mut ground = vec![0.0; offsets.len()];
-    for &x in x_m {
-        for (g, (u, _)) in ground.iter_mut().zip(&offsets) {
-            *g = road.height_slope(x + u).0;
+/// The discretised tread of an [`EnvelopeTire`]: the undeformed outline's lift above its
+/// lowest point at tread offsets `u_j = j dξ`, |j| <= `half`, and the bed constant.
+///
+/// The hub height carrying the load solves `A(b) = dξ Σ_j max(0, g_j − lift_j − b) = W / k'`
+/// for the outline's bottom height b over ground heights g_j. A(b) is convex, piecewise
+/// linear and decreasing in b, so Newton's method is exact once the contact set stops
+/// changing, and from any start its first step lands on the side A ≥ W/k', after which it
+/// increases monotonically to the root (the tangent of a convex function lies below it).
+#[derive(Debug, Clone)]
+pub struct Tread {
+    /// Tread step dξ, m.
+    pub step_m: f64,
+    /// Points each side of the hub.
+    pub half: usize,
+    lift: Vec<f64>,
+    /// Static deflection δ0 on flat ground, m.
+    pub d0_m: f64,
+    /// W / k', m² (the penetrated area that carries the load).
+    target_m2: f64,
+}
+
+impl Tread {
+    /// The tread of `tire` at step `step_m` (<= δ0-resolving: at most the footprint half-length / 4).
+    pub fn new(tire: &EnvelopeTire, step_m: f64) -> Result<Self> {
+        let d0 = tire.validate()?;
+        require_positive("tread_step_m", step_m)?;
+        let r = tire.radius_m;
+        let a = (2.0 * r * d0 - d0 * d0).sqrt();
+        if step_m > 0.25 * a {
+            return Err(Error::parameter(
+                "tread_step_m",
+                step_m,
+                format!("<= a quarter of the footprint half-length ({:.4} m) so the footprint is resolved", 0.25 * a),
+            ));
         }
-        let lo_g = ground.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi_g = ground.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let half = (r / step_m).floor() as usize;
+        let lift: Vec<f64> = (0..=2 * half)
+            .map(|j| {
+                let u = (j as f64 - half as f64) * step_m;
+                r - (r * r - u * u).max(0.0).sqrt()
+            })
+            .collect();
+        // k' = W / A_flat(δ0): the flat footprint carries W exactly at δ0 (same discretisation).
+        let flat_area: f64 = lift.iter().map(|l| (d0 - l).max(0.0)).sum::<f64>() * step_m;
+        Ok(Self { step_m, half, lift, d0_m: d0, target_m2: flat_area })
+    }
+
+    /// Number of ground points under the tread (2 half + 1).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.lift.len()
+    }
+
+    /// Whether the tread is empty (never: at least one point).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.lift.is_empty()
+    }
+
+    /// Effective road height h_eff = b + δ0 over the ground heights `g` under the tread
+    /// (`g.len() == self.len()`, centred on the hub); `e` is scratch of the same length.
+    pub fn effective_height(&self, g: &[f64], e: &mut [f64]) -> f64 {
+        let mut hi = f64::NEG_INFINITY;
+        let mut lo_g = f64::INFINITY;
+        let mut hi_g = f64::NEG_INFINITY;
+        for ((ej, &gj), &lj) in e.iter_mut().zip(g).zip(&self.lift) {
+            *ej = gj - lj;
+            hi = hi.max(*ej);
+            lo_g = lo_g.min(gj);
+            hi_g = hi_g.max(gj);
+        }
         if hi_g == lo_g {
             // Level ground under the whole outline: the flat solution, shifted (exact).
-            h_eff.push(lo_g);
-            continue;
+            return lo_g;
         }
-        // Bottom at lo_g − δ0 carries ≥ W; at hi_g it carries nothing.
-        let (mut lo, mut hi) = (lo_g - d0, hi_g);
-        for _ in 0..80 {
-            let mid = 0.5 * (lo + hi);
-            if area(&ground, mid) > target {
-                lo = mid;
-            } else {
-                hi = mid;
+        let target = self.target_m2;
+        let mut b = hi - self.d0_m;
+        for _ in 0..200 {
+            let (mut area, mut n) = (0.0, 0usize);
+            for &ej in e.iter() {
+                if ej > b {
+                    area += ej - b;
+                    n += 1;
+                }
             }
-            if hi - lo < 1e-12 {
+            area *= self.step_m;
+            let f = area - target;
+            if n == 0 {
+                b -= self.d0_m;
+                continue;
+            }
+            let step = f / (n as f64 * self.step_m);
+            b += step;
+            if step.abs() <= 1e-15 * (1.0 + b.abs()) || f.abs() <= 1e-14 * target {
                 break;
             }
         }
-        h_eff.push(0.5 * (lo + hi) + d0);
+        b + self.d0_m
     }
-    Ok(h_eff)
+}
+
+/// Effective road heights h_eff, m, at hub positions `x_m` (any order), the tread resolved
+/// to R / 2000 (0.05 mm at R = 0.1 m: the 0.5 mm block chamfers get 10 points).
+pub fn envelope_heights(road: &dyn Road, tire: &EnvelopeTire, x_m: &[f64]) -> Result<Vec<f64>> {
+    envelope_heights_at_step(road, tire, x_m, tire.radius_m / TREAD_STEPS_PER_RADIUS as f64)
+}
+
+/// [`envelope_heights`] with the tread resolved to `tread_step_m`.
+pub fn envelope_heights_at_step(road: &dyn Road, tire: &EnvelopeTire, x_m: &[f64], tread_step_m: f64) -> Result<Vec<f64>> {
+    if let Some((i, x)) = x_m.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(Error::parameter(format!("x_m[{i}]"), x, "finite"));
+    }
+    let tread = Tread::new(tire, tread_step_m)?;
+    let mut ground = vec![0.0; tread.len()];
+    let mut scratch = vec![0.0; tread.len()];
+    let h = tread.half as f64;
+    Ok(x_m
+        .iter()
+        .map(|&x| {
+            for (j, g) in ground.iter_mut().enumerate() {
+                *g = road.height_slope(x + (j as f64 - h) * tread.step_m).0;
+            }
+            tread.effective_height(&ground, &mut scratch)
+        })
+        .collect())
 }
 
 /// A measured quasi-static envelope `(x, hub rise)` as a road: PCHIP

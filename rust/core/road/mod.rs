@@ -8,6 +8,7 @@
 pub mod batch;
 pub mod chirp;
 pub mod envelope;
+pub mod enveloped;
 pub mod fast_eval;
 pub mod iso8608;
 pub mod iso_item;
@@ -31,6 +32,12 @@ use crate::error::Result;
 pub trait Road: Sync {
     /// Height (m, up positive) and slope dh/dx at `x_m`.
     fn height_slope(&self, x_m: f64) -> (f64, f64);
+    /// Height and slope under wheel `wheel` (0 front, 1 rear) at `x_m`: the geometric road
+    /// unless the road depends on the tyre that rolls over it (enveloping, see [`enveloped`]).
+    fn wheel_height_slope(&self, wheel: usize, x_m: f64) -> (f64, f64) {
+        let _ = wheel;
+        self.height_slope(x_m)
+    }
     /// Interval of x the road is defined on (m).
     fn coverage_m(&self) -> (f64, f64) {
         (f64::NEG_INFINITY, f64::INFINITY)

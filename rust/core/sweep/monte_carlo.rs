@@ -19,6 +19,8 @@ mod linear;
 use crate::comfort::{ComfortAccumulator, ComfortFigures, Weighting, WeightingFilter};
 use crate::error::{require_positive, Error, Result};
 use crate::model::CompiledModel;
+use crate::road::envelope::Tread;
+use crate::road::enveloped::{envelope_stage_grid, EnvelopeSpec};
 use crate::road::fast_eval::{GridSpec, SampledGrid};
 use crate::road::iso8608::{Iso8608Spec, Realisation};
 use crate::road::Road;
@@ -109,6 +111,13 @@ struct RunRoad {
 impl Road for RunRoad {
     fn height_slope(&self, x_m: f64) -> (f64, f64) {
         self.front.lookup(x_m).or_else(|| self.rear.lookup(x_m)).unwrap_or_else(|| self.real.direct(x_m))
+    }
+
+    // h14 (issue 14): each contact reads its own wheel's grid, which differ once the road is
+    // enveloped per tyre. Off the grids (never at constant speed) the geometric road.
+    fn wheel_height_slope(&self, wheel: usize, x_m: f64) -> (f64, f64) {
+        let grid = if wheel == 0 { &self.front } else { &self.rear };
+        grid.lookup(x_m).unwrap_or_else(|| self.height_slope(x_m))
     }
 }
 
@@ -224,6 +233,8 @@ pub struct PointRunner<'a> {
     n_steps: usize,
     /// The exact paths of a linear-tire model (any state size), if allowed.
     linear: Option<Box<dyn linear::LinearRunner>>,
+    /// h14 (issue 14): tyre enveloping of each run's road, per wheel ([`PointRunner::with_envelope`]).
+    envelope: Option<([Tread; 2], usize)>,
 }
 
 impl<'a> PointRunner<'a> {
@@ -246,7 +257,26 @@ impl<'a> PointRunner<'a> {
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
         let linear = if settings.linear_path == LinearPath::Off { None } else { linear::build(model, settings, speed_m_per_s, n)? };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear })
+        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, envelope: None })
+    }
+
+    /// h14 (issue 14): envelope every run's road through the model's tyres (static wheel
+    /// loads, tyre laws, `spec`'s radii; `crate::road::enveloped`). The enveloped road is no
+    /// sum of sines, so the harmonic path cannot take it: a linear model is stepped instead
+    /// ([`Self::uses_harmonic_path`] says which).
+    pub fn with_envelope(mut self, spec: &EnvelopeSpec) -> Result<Self> {
+        self.envelope = Some((spec.treads(self.model)?, spec.hub_every));
+        if self.settings.linear_path == LinearPath::Harmonic {
+            let stepped = McSettings { linear_path: LinearPath::Stepping, ..self.settings.clone() };
+            self.linear = linear::build(self.model, &stepped, self.speed_m_per_s, self.n_steps)?;
+        }
+        Ok(self)
+    }
+
+    /// Whether runs may take the harmonic (closed-form) path: a linear model, no enveloping.
+    #[must_use]
+    pub fn uses_harmonic_path(&self) -> bool {
+        self.linear.is_some() && self.envelope.is_none() && self.settings.linear_path == LinearPath::Harmonic
     }
 
     /// Run realisation `realisation` and reduce it.
@@ -254,20 +284,25 @@ impl<'a> PointRunner<'a> {
         let real = self.settings.road.realise(self.settings.seed, realisation)?;
         match &self.linear {
             Some(paths) => paths.run(self, real),
-            None => self.run_general_on(&self.run_road(real)),
+            None => self.run_general_on(&self.run_road(real)?),
         }
     }
 
     /// The realisation tabulated on the two grids the RK4 stages visit.
-    fn run_road(&self, real: Realisation) -> RunRoad {
+    fn run_road(&self, real: Realisation) -> Result<RunRoad> {
         let wb = self.model.spec.wheelbase_m();
         let dx = self.speed_m_per_s * self.settings.dt_s / 2.0;
         let count = 2 * self.n_steps + 1;
-        RunRoad {
+        let mut road = RunRoad {
             front: SampledGrid::new(&real, GridSpec { start_x_m: wb, dx_m: dx, count }),
             rear: SampledGrid::new(&real, GridSpec { start_x_m: 0.0, dx_m: dx, count }),
             real,
+        };
+        if let Some(([front, rear], every)) = &self.envelope {
+            envelope_stage_grid(&road.real, &mut road.front, front, *every)?;
+            envelope_stage_grid(&road.real, &mut road.rear, rear, *every)?;
         }
+        Ok(road)
     }
 
     fn run_general_on(&self, road: &RunRoad) -> Result<RunFigures> {

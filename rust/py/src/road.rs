@@ -4,11 +4,14 @@
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use escooter::model::params::TireLaw;
 use escooter::model::presets::seed000_tire_law;
+use escooter::model::{CompiledModel, ScooterModel};
 use escooter::road::batch::{height_slope_many, map_chunks, sample_many};
-use escooter::road::envelope::{envelope_heights, measured_envelope, seed000_bench_wheel_load_n, EnvelopeTire};
+use escooter::road::envelope::{envelope_heights, envelope_heights_at_step, measured_envelope, seed000_bench_wheel_load_n, EnvelopeTire};
+use escooter::road::enveloped::{EnvelopeSpec, EnvelopedRoad};
 use escooter::road::fast_eval::GridSpec;
 use escooter::road::iso8608::{class_gd_n0_m3, classify_gd_n0, gd_n0_from_phi0, phi0_from_gd_n0, ClassValue};
 use escooter::road::Iso8608Spec;
@@ -203,7 +206,7 @@ fn footprint_py(radius_m: f64, load_n: f64, pressure_bar: Option<f64>, law_json:
 
 /// Effective (enveloped) road heights at hub positions `x_m` over a composite road.
 #[pyfunction(name = "envelope")]
-#[pyo3(signature = (road_json, profile_x_m, profile_h_m, x_m, *, radius_m, load_n, pressure_bar = None, law_json = None))]
+#[pyo3(signature = (road_json, profile_x_m, profile_h_m, x_m, *, radius_m, load_n, pressure_bar = None, law_json = None, tread_step_m = None))]
 #[allow(clippy::too_many_arguments)]
 fn envelope_py<'py>(
     py: Python<'py>,
@@ -215,13 +218,54 @@ fn envelope_py<'py>(
     load_n: f64,
     pressure_bar: Option<f64>,
     law_json: Option<&str>,
+    tread_step_m: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let road = composite_road(road_json, profile_x_m, profile_h_m)?;
     let tire = envelope_tire(radius_m, load_n, pressure_bar, law_json)?;
     let x = finite_vec("x_m", &x_m)?;
     // Chunks in parallel; each point is independent, so the result is thread-count free.
-    let h: Vec<f64> = run_detached(py, || map_chunks(&x, 64, |c| envelope_heights(&road, &tire, c)))?;
+    let h: Vec<f64> = run_detached(py, || {
+        map_chunks(&x, 64, |c| match tread_step_m {
+            None => envelope_heights(&road, &tire, c),
+            Some(step) => envelope_heights_at_step(&road, &tire, c, step),
+        })
+    })?;
     Ok(h.into_pyarray(py))
+}
+
+/// Each wheel's effective road over a composite road for hub positions `[x_lo_m, x_hi_m]`:
+/// the model's static wheel loads and tyre laws, the envelope spec's radii and steps (issue 14).
+#[pyfunction(name = "envelope_road")]
+#[pyo3(signature = (model_json, road_json, profile_x_m, profile_h_m, *, x_lo_m, x_hi_m, envelope_json = "{}"))]
+#[allow(clippy::too_many_arguments)]
+fn envelope_road_py<'py>(
+    py: Python<'py>,
+    model_json: &str,
+    road_json: &str,
+    profile_x_m: Option<PyReadonlyArray1<'py, f64>>,
+    profile_h_m: Option<PyReadonlyArray1<'py, f64>>,
+    x_lo_m: f64,
+    x_hi_m: f64,
+    envelope_json: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec_model: ScooterModel = from_json("model", model_json)?;
+    let model = CompiledModel::new(&spec_model).map_err(BindingError)?;
+    let road = composite_road(road_json, profile_x_m, profile_h_m)?;
+    let spec: EnvelopeSpec = from_json("envelope", envelope_json)?;
+    let treads = spec.treads(&model).map_err(BindingError)?;
+    if !(x_lo_m.is_finite() && x_hi_m.is_finite() && x_hi_m > x_lo_m) {
+        return Err(bad("x_hi_m", format!("[{x_lo_m}, {x_hi_m}]"), "finite with x_hi_m > x_lo_m"));
+    }
+    let env = run_detached(py, || EnvelopedRoad::new(&road, &treads, spec.hub_every, x_lo_m, x_hi_m))?;
+    let d = PyDict::new(py);
+    for (name, p, t) in [("front", &env.front, &treads[0]), ("rear", &env.rear, &treads[1])] {
+        let w = PyDict::new(py);
+        w.set_item("x_m", p.x_m.clone().into_pyarray(py))?;
+        w.set_item("h_m", p.h_m.clone().into_pyarray(py))?;
+        w.set_item("static_deflection_m", t.d0_m)?;
+        d.set_item(name, w)?;
+    }
+    Ok(d)
 }
 
 /// PCHIP through a measured envelope `(points_x_m, points_rise_m)`, sampled on `x_m`.
@@ -257,6 +301,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bench_load_py, m)?)?;
     m.add_function(wrap_pyfunction!(footprint_py, m)?)?;
     m.add_function(wrap_pyfunction!(envelope_py, m)?)?;
+    m.add_function(wrap_pyfunction!(envelope_road_py, m)?)?;
     m.add_function(wrap_pyfunction!(measured_py, m)?)?;
     Ok(())
 }

@@ -8,6 +8,7 @@ use escooter::model::apparent_mass::apparent_mass_kg;
 use escooter::model::frequency_response::{output_names, road_response};
 use escooter::model::linearise::{modes, nice_floor, rk4_stability_limit, undamped_frequencies_hz};
 use escooter::model::{presets, BiodynamicRider, CompiledModel, Contact, DofVector, ScooterModel, MAX_DOF};
+use escooter::road::enveloped::{EnvelopeSpec, EnvelopedRoad};
 use escooter::road::SpeedProfile;
 use escooter::simulate::{simulate, Acquisition, RunConfig};
 
@@ -117,7 +118,7 @@ fn dof_vector(name: &str, values: Option<Vec<f64>>, model: &CompiledModel) -> Py
                     front_start_x_m = 0.0, output_every = 1, record_states = false,
                     initial_displacement = None, initial_velocity = None,
                     acquisition_rate_hz = None, acquisition_start_step = 0,
-                    speed_profile_t_s = None, speed_profile_m_per_s = None))]
+                    speed_profile_t_s = None, speed_profile_m_per_s = None, envelope_json = None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_py<'py>(
     py: Python<'py>,
@@ -137,6 +138,7 @@ fn simulate_py<'py>(
     acquisition_start_step: usize,
     speed_profile_t_s: Option<PyReadonlyArray1<'py, f64>>,
     speed_profile_m_per_s: Option<PyReadonlyArray1<'py, f64>>,
+    envelope_json: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = compile(model_json)?;
     let road = composite_road(road_json, profile_x_m, profile_h_m)?;
@@ -176,7 +178,23 @@ fn simulate_py<'py>(
         initial_velocity: dof_vector("initial_velocity", initial_velocity, &model)?,
         acquisition: acquisition_rate_hz.map(|sample_rate_hz| Acquisition { sample_rate_hz, start_step: acquisition_start_step }),
     };
-    let out = run_detached(py, || simulate(&model, &road, &cfg))?;
+    let out = match envelope_json {
+        None => run_detached(py, || simulate(&model, &road, &cfg))?,
+        Some(env) => {
+            // Tyre enveloping on any road (issue 14): each wheel's effective road over the run's span.
+            let spec: EnvelopeSpec = from_json("envelope", env)?;
+            let treads = spec.treads(&model).map_err(BindingError)?;
+            let x_end = match &cfg.speed_profile {
+                Some(p) => p.position_m(duration_s),
+                None => front_start_x_m + speed_m_per_s * duration_s,
+            };
+            let x_lo = front_start_x_m - model.spec.wheelbase_m();
+            run_detached(py, || {
+                let enveloped = EnvelopedRoad::new(&road, &treads, spec.hub_every, x_lo, x_end.max(front_start_x_m))?;
+                simulate(&model, &enveloped, &cfg)
+            })?
+        }
+    };
     let acquired_names: Vec<String> = out.channel_names.iter().take(out.acquired.len()).cloned().collect();
     let d = PyDict::new(py);
     d.set_item("t_s", out.t_s.into_pyarray(py))?;

@@ -8,6 +8,7 @@ use pyo3::types::PyDict;
 
 use escooter::comfort::Weighting;
 use escooter::model::{CompiledModel, ScooterModel};
+use escooter::road::enveloped::EnvelopeSpec;
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner, RunFigures};
 use escooter::sweep::{run_tasks, task_grid, BatchControl};
@@ -53,7 +54,7 @@ fn channel_index(name: &str) -> PyResult<usize> {
 #[pyo3(signature = (models_json, road_json, *, seed, speeds_m_per_s, n_realisations, length_m, dt_s,
                     weighting = "Wk", channels = None, integration_time_s = 1.0, n_threads = None,
                     chunk = 64, allow_linear_path = true, progress = None, realisation_offset = 0, settle_s = 0.0,
-                    road_holding = true))]
+                    road_holding = true, envelope_json = None))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo_py<'py>(
     py: Python<'py>,
@@ -74,6 +75,7 @@ fn monte_carlo_py<'py>(
     realisation_offset: u64,
     settle_s: f64,
     road_holding: bool,
+    envelope_json: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let road: Iso8608Spec = from_json("road", road_json)?;
     let channel_names: Vec<String> = channels.unwrap_or_else(|| SENSORS.iter().map(|s| (*s).to_string()).collect());
@@ -98,6 +100,7 @@ fn monte_carlo_py<'py>(
             ">= 1".to_string(),
         )));
     }
+    let envelope: Option<EnvelopeSpec> = envelope_json.map(|e| from_json("envelope", e)).transpose()?;
     let mut models = Vec::with_capacity(models_json.len());
     for (i, m) in models_json.iter().enumerate() {
         let spec: ScooterModel = from_json(&format!("models[{i}]"), m)?;
@@ -107,9 +110,16 @@ fn monte_carlo_py<'py>(
     let mut runners = Vec::with_capacity(models.len() * speeds_m_per_s.len());
     for (i, model) in models.iter().enumerate() {
         for &v in &speeds_m_per_s {
-            runners.push(PointRunner::new(model, &settings, v).map_err(|e| BindingError(prefix_point(e, i)))?);
+            let runner = PointRunner::new(model, &settings, v).map_err(|e| BindingError(prefix_point(e, i)))?;
+            // Tyre enveloping (issue 14): a road-side transformation; the harmonic path cannot take it.
+            let runner = match &envelope {
+                Some(spec) => runner.with_envelope(spec).map_err(|e| BindingError(prefix_point(e, i)))?,
+                None => runner,
+            };
+            runners.push(runner);
         }
     }
+    let harmonic_path = runners.iter().any(PointRunner::uses_harmonic_path);
     let n_speeds = speeds_m_per_s.len();
     let tasks = task_grid(models.len(), n_speeds, n_realisations);
     let n = tasks.len();
@@ -160,6 +170,7 @@ fn monte_carlo_py<'py>(
     d.set_item("holding", holding.into_pyarray(py))?;
     d.set_item("linear_path", linear.into_pyarray(py))?;
     d.set_item("errors", errors)?;
+    d.set_item("harmonic_path", harmonic_path)?;
     Ok(d)
 }
 

@@ -84,9 +84,9 @@ impl<const N: usize> LinearRunner for LinearPaths<N> {
                 reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
                 return reducer.finish(true);
             }
-            return self.run_clamped(point, &point.run_road(real));
+            return self.run_clamped(point, &point.run_road(real)?);
         }
-        let road = point.run_road(real);
+        let road = point.run_road(real)?;
         let mut reducer = Reducer::new(point.settings, static_load)?;
         if self.run_stepped(point, &road, &mut reducer)? {
             return reducer.finish(true);
