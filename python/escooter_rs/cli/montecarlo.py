@@ -15,7 +15,7 @@ from ..iso2631 import comfort_colour
 from ..errors import ParameterError
 from ..road.iso8608 import Iso8608Road, iso8608_from_spec
 from ..sweep.engine import monte_carlo
-from .options import add_model_arguments, model_from_args
+from .options import add_envelope_arguments, add_model_arguments, envelope_from_args, model_from_args
 
 
 def road_from_arg(spec: str, convention: str | None, n_sines: int | None) -> Iso8608Road:
@@ -45,13 +45,14 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--weighting", default="Wk")
     p.add_argument("--threads", type=int, help="threads (default all cores)")
     p.add_argument("--json", metavar="OUT.json", help="write the results document")
+    add_envelope_arguments(p)
     p.set_defaults(func=run_montecarlo)
 
 
 def run_montecarlo(args: argparse.Namespace) -> int:
     model = model_from_args(args)
     road = road_from_arg(args.road, args.convention, args.n_sines)
-    r = monte_carlo(model, road, speeds_kmh=args.speed_kmh, n_realisations=args.realisations, seed=args.seed, length_m=args.length_m, dt_s=args.dt_s, weighting=args.weighting, method=args.method, n_threads=args.threads)
+    r = monte_carlo(model, road, speeds_kmh=args.speed_kmh, n_realisations=args.realisations, seed=args.seed, length_m=args.length_m, dt_s=args.dt_s, weighting=args.weighting, method=args.method, n_threads=args.threads, envelope=envelope_from_args(args))
     doc = r.to_json()
     doc["preset"] = args.preset
     doc["road"] = args.road
@@ -60,6 +61,8 @@ def run_montecarlo(args: argparse.Namespace) -> int:
     for res in doc["results"]:
         a = res["channels"]["deck_az"]["a_w_ms2"]
         print(f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['mean']:.3f} m/s²  CI95 [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]  {comfort_colour(a['mean'])}")
+    if args.envelope:
+        print("tyre enveloping on: linear models ran the stepped linear map (the harmonic path cannot take an enveloped road)")
     failed = sum(e is not None for e in r.errors)
     if failed:
         print(f"{failed} run(s) failed: {next(e for e in r.errors if e)}", file=sys.stderr)

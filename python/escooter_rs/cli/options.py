@@ -7,7 +7,7 @@ from typing import Any
 
 from ..model import PRESETS, preset
 
-__all__ = ["add_model_arguments", "model_from_args"]
+__all__ = ["add_model_arguments", "model_from_args", "add_envelope_arguments", "envelope_from_args"]
 
 
 def add_model_arguments(p: argparse.ArgumentParser) -> None:
@@ -21,3 +21,31 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
 
 def model_from_args(args: argparse.Namespace) -> Any:
     return preset(args.preset, contact=args.contact, rider_mass_kg=args.rider_mass_kg, pressure_bar=args.pressure_bar, rider=args.rider)
+
+
+def add_envelope_arguments(p: argparse.ArgumentParser) -> None:
+    """Tyre enveloping of the whole road (issue 14; docs/roads.md)."""
+    p.add_argument("--envelope", action="store_true",
+                   help="tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: point contact)")
+    p.add_argument("--wheel-radius-m", metavar="R[,R_REAR]", help="tyre radius for --envelope, m, one for both wheels or front,rear (default 0.1)")
+
+
+def envelope_from_args(args: argparse.Namespace) -> Any:
+    from ..errors import ParameterError
+    from ..road.enveloping import Enveloping
+
+    if not getattr(args, "envelope", False):
+        if getattr(args, "wheel_radius_m", None):
+            raise ParameterError("--wheel-radius-m needs --envelope", "--wheel-radius-m", args.wheel_radius_m, "with --envelope")
+        return None
+    if not args.wheel_radius_m:
+        return Enveloping()
+    try:
+        r = [float(v) for v in args.wheel_radius_m.split(",")]
+    except ValueError:
+        raise ParameterError(f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m", "--wheel-radius-m",
+                             args.wheel_radius_m, "R or FRONT,REAR (m)") from None
+    if len(r) not in (1, 2):
+        raise ParameterError(f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m", "--wheel-radius-m",
+                             args.wheel_radius_m, "R or FRONT,REAR (m)")
+    return Enveloping(radius_m=(r[0], r[-1]))

@@ -9,7 +9,7 @@ from typing import Any
 
 from ..road import parse_road
 from ..simulation import simulate
-from .options import add_model_arguments, model_from_args
+from .options import add_envelope_arguments, add_model_arguments, envelope_from_args, model_from_args
 
 
 def add_parser(sub: Any) -> None:
@@ -23,6 +23,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--start-x-m", type=float, default=0.0, help="front contact abscissa at t = 0 (m)")
     p.add_argument("--out", help="CSV to write (t_s, sensor channels, tire forces, ...)")
     p.add_argument("--json", action="store_true", help="print the road-holding figures as JSON")
+    add_envelope_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -37,15 +38,17 @@ def run(args: argparse.Namespace) -> int:
         dt_s=args.dt_s,
         output_dt_s=args.output_dt_s,
         front_start_x_m=args.start_x_m,
+        envelope=envelope_from_args(args),
     )
     if args.out:
         result.to_csv(args.out)
     holding = {k: vars(v) for k, v in result.road_holding.items()}
     if args.json:
-        json.dump({"preset": args.preset, "speed_kmh": args.speed_kmh, "road": args.road, "road_holding": holding, "out": args.out}, sys.stdout, indent=1)
+        json.dump({"preset": args.preset, "speed_kmh": args.speed_kmh, "road": args.road, "envelope": bool(args.envelope), "road_holding": holding, "out": args.out}, sys.stdout, indent=1)
         print()
     else:
-        print(f"{args.preset} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s")
+        contact = "tyre enveloping" if args.envelope else "point contact"
+        print(f"{args.preset} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s, {contact}")
         print(f"{'wheel':6} {'static N':>9} {'DLC':>7} {'no-contact':>11} {'min F N':>9}")
         for k, h in result.road_holding.items():
             print(f"{k:6} {h.static_load_n:9.1f} {h.dynamic_load_coefficient:7.3f} {h.contact_loss_share:10.1%} {h.min_force_n:9.1f}")

@@ -13,7 +13,7 @@ from .profile import read_profile_csv
 __all__ = ["parse_road", "ROAD_KINDS"]
 
 #: The kinds ``--road`` accepts, in help order.
-ROAD_KINDS = ("flat", "obstacle", "profile", "iso8608")
+ROAD_KINDS = ("flat", "obstacle", "profile", "iso8608", "crg")
 
 
 def _kv(parts: Sequence[str], spec: str) -> dict[str, float]:
@@ -35,7 +35,8 @@ def parse_road(spec: str) -> Road:
     ``flat``; ``obstacle:A`` (also B, C; ``obstacle:A,x=5.0`` places it at
     5 m); ``profile:FILE.csv`` (``x_m,h_m``); ``iso8608:B[,seed=S,...]`` or
     ``iso8608:phi0=2e-6,w=2`` (see :func:`escooter_rs.road.iso8608.iso8608_from_spec`);
-    several joined by ``+``.
+    ``crg:FILE.crg[,v=M]`` (an OpenCRG surface's longitudinal section at lateral offset v,
+    :func:`escooter_rs.road.crg.read_crg_section`); several joined by ``+``.
     """
     road = Road()
     for term in spec.split("+"):
@@ -56,6 +57,10 @@ def parse_road(spec: str) -> Road:
             road = road + read_profile_csv(rest)
         elif kind == "iso8608":
             road = road + iso8608_from_spec(rest, spec).to_road()
+        elif kind == "crg":
+            from .crg import crg_from_spec  # the OpenCRG reader is an optional extra
+
+            road = road + crg_from_spec(rest, spec).profile
         else:
             raise ParameterError(f"invalid road {spec!r}: unknown kind {kind!r} (known: {', '.join(ROAD_KINDS)})", "road", spec, " | ".join(ROAD_KINDS))
     return road
