@@ -35,7 +35,8 @@ def add_parser(sub: Any) -> None:
     add_envelope_arguments(p)
     p.add_argument("--out", help="CSV to write (x_m,h_m; with --envelope also each tyre's effective road)")
     p.add_argument("--json", nargs="?", const="-", metavar="FILE", help="write the classification as JSON to FILE (default standard output)")
-    p.add_argument("--doc-plots", metavar="DIR", help="write the docs/roads.md figures (road_*.png) to DIR and exit (needs matplotlib)")
+    p.add_argument("--doc-plots", metavar="DIR", help="write the docs/roads.md and docs/recordings.md figures to DIR and exit (needs matplotlib)")
+    p.add_argument("--crg-sample", metavar="FILE.crg", help="with --doc-plots: ASAM's belgian_block.crg for the measured-surface figure (not shipped)")
     p.set_defaults(func=run)
 
 
@@ -85,7 +86,9 @@ def _measured_length(road: Road) -> tuple[float, float, float] | None:
 
 def run(args: argparse.Namespace) -> int:
     if args.doc_plots:
-        for path in write_doc_plots(args.doc_plots):
+        from ..studies.real_data_figures import write_real_data_plots
+
+        for path in write_doc_plots(args.doc_plots) + write_real_data_plots(args.doc_plots, args.crg_sample):
             print(f"wrote {path}")
         return 0
     if args.classify:

@@ -69,6 +69,10 @@ class TimeBase:
     """How the unit was found, in words."""
     decimals: int
     """Printed decimals of the time values, in seconds (for the rounding tolerance)."""
+    raw_span: float | None = None
+    """Last minus first time in the column's own unit (for an exactly representable rate)."""
+    per_second: float = 1.0
+    """Column units per second (1000 for ms)."""
 
 
 def _clock_seconds(cell: str) -> tuple[int | None, float, int]:
@@ -178,8 +182,10 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
             raise RecordingFormatError(f"{file}: time column {name!r}: a median step of {med:g} is no plausible sample rate in s, ms, µs or ns; "
                                        f"give --time-unit or --fs-hz", file, name, lines[0])
     scale = TIME_UNITS[stated]
-    d_s = max(0, digits - {"s": 0, "ms": 3, "us": 6, "ns": 9}[stated])
-    return TimeBase(rel * scale, epoch + stated, how, d_s if digits else 9)
+    # The printed resolution, in decimals of a second: an integer count of ms resolves 1e-3 s.
+    offset = {"s": 0, "ms": 3, "us": 6, "ns": 9}[stated]
+    per_second = {"s": 1.0, "ms": 1e3, "us": 1e6, "ns": 1e9}[stated]
+    return TimeBase(rel * scale, epoch + stated, how, digits + offset, float(rel[-1]), per_second)
 
 
 def _where(lines: Sequence[int], i: int) -> int:
@@ -214,6 +220,8 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
         what = (f"a gap of {step:.6g} s ({step / typical - 1:.3g} samples missing)" if step > 1.5 * typical
                 else f"an irregular step of {step:.6g} s ({off.size} of {dt.size} steps off the median {typical:.6g} s by more than {tol:.3g} s: jitter)")
         raise RecordingFormatError(f"{file}: line {_where(lines, i)}, time column {name!r}: {what}; {fix}", file, name, _where(lines, i))
+    if tb.raw_span:
+        return (t.size - 1) / tb.raw_span * tb.per_second
     return (t.size - 1) / (t[-1] - t[0])
 
 
