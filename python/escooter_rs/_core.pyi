@@ -27,6 +27,7 @@ def simulate(
     acquisition_start_step: int = 0,
     speed_profile_t_s: npt.NDArray[np.float64] | None = None,
     speed_profile_m_per_s: npt.NDArray[np.float64] | None = None,
+    envelope_json: str | None = None,
 ) -> dict[str, Any]: ...
 def acquire_batch(
     models_json: list[str],
@@ -74,7 +75,18 @@ def envelope(
     load_n: float,
     pressure_bar: float | None = None,
     law_json: str | None = None,
+    tread_step_m: float | None = None,
 ) -> _F64: ...
+def envelope_road(
+    model_json: str,
+    road_json: str,
+    profile_x_m: _F64 | None,
+    profile_h_m: _F64 | None,
+    *,
+    x_lo_m: float,
+    x_hi_m: float,
+    envelope_json: str = "{}",
+) -> dict[str, Any]: ...
 def measured_envelope(points_x_m: _F64, points_rise_m: _F64, x_m: _F64) -> _F64: ...
 
 # --- comfort (ISO 2631-1) ---
@@ -123,4 +135,5 @@ def monte_carlo(
     realisation_offset: int = 0,
     settle_s: float = 0.0,
     road_holding: bool = True,
+    envelope_json: str | None = None,
 ) -> dict[str, Any]: ...
