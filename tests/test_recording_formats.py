@@ -191,6 +191,9 @@ def test_g_without_a_unit_warns_loudly_and_units_g_fixes_it(tmp_path: Path, cano
     assert any("LOOKS LIKE g" in r.message for r in caplog.records)
     fixed = read_recording(p, "az", units="g")
     assert not fixed.warnings and _aw(fixed) == pytest.approx(canonical, rel=1e-5)
+    # --units m/s2 confirms the values and silences the warning (and the a_w is then 9.81 x lower).
+    confirmed = read_recording(p, "az", units="m/s2")
+    assert not confirmed.warnings and _aw(confirmed) == pytest.approx(canonical / G, rel=1e-5)
 
 
 def test_g_without_gravity_and_without_a_unit_warns(tmp_path: Path) -> None:

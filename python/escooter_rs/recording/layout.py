@@ -12,6 +12,7 @@ assumed (``Layout.notes``); every guess can be overridden (``sep``,
 
 from __future__ import annotations
 
+import csv
 import re
 from dataclasses import dataclass, field
 
@@ -85,28 +86,15 @@ def split_lines(text: str) -> list[str]:
 
 
 def split_fields(line: str, sep: str) -> list[str]:
-    """Fields of one line: whitespace runs for ``" "``; otherwise ``sep``, honouring double quotes."""
+    """Fields of one line: whitespace runs for ``" "``; otherwise ``sep``, honouring double quotes (csv module)."""
     if sep == " ":
         return line.split()
     if '"' not in line:
         return [c.strip() for c in line.split(sep)]
-    out, cur, quoted, i = [], [], False, 0
-    while i < len(line):
-        ch = line[i]
-        if ch == '"':
-            if quoted and i + 1 < len(line) and line[i + 1] == '"':
-                cur.append('"')
-                i += 1
-            else:
-                quoted = not quoted
-        elif ch == sep and not quoted:
-            out.append("".join(cur).strip())
-            cur = []
-        else:
-            cur.append(ch)
-        i += 1
-    out.append("".join(cur).strip())
-    return out
+    try:
+        return [c.strip() for c in next(csv.reader([line], delimiter=sep, skipinitialspace=True))]
+    except (csv.Error, StopIteration):
+        return [c.strip() for c in line.split(sep)]
 
 
 def parse_number(cell: str, decimal: str) -> float | None:

@@ -167,11 +167,22 @@ impl Tread {
             // Level ground under the whole outline: the flat solution, shifted (exact).
             return lo_g;
         }
+        // The root lies above lo_g − δ0 (there A ≥ A_flat = W/k'), so points with e_j at or below
+        // it never touch: keep the others only (in place), which shortens every iteration.
+        let floor = lo_g - self.d0_m;
+        let mut m = 0;
+        for j in 0..e.len() {
+            if e[j] > floor {
+                e[m] = e[j];
+                m += 1;
+            }
+        }
+        let e = &e[..m];
         let target = self.target_m2;
         let mut b = hi - self.d0_m;
         for _ in 0..200 {
             let (mut area, mut n) = (0.0, 0usize);
-            for &ej in e.iter() {
+            for &ej in e {
                 if ej > b {
                     area += ej - b;
                     n += 1;
