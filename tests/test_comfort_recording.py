@@ -111,7 +111,8 @@ def test_cli_errors_exit_2_with_a_message(tmp_path: Path, capsys: pytest.Capture
     assert main(["comfort", str(p), "--fs-hz", "150"]) == 0
     assert "NOT ISO 2631-1" in capsys.readouterr().out
     assert main(["comfort", str(p), "--fs-hz", "-1"]) == 2
-    assert "fs_hz" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--fs-hz" in err and "fs_hz" not in err, "the CLI names its option, not the Python parameter"
     assert main(["comfort", str(p), "--weighting", "Wz"]) == 2
 
 

@@ -7,10 +7,8 @@ removed, resampling) is printed with the figures; see docs/recordings.md.
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,6 +17,7 @@ from ..errors import ParameterError
 from ..iso2631 import WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
 from ..recording import Recording, read_recordings
 from ..recording.lowrate import band_limited_comfort
+from .options import add_command, check_json_target, emit_json, json_to_stdout, say
 
 log = logging.getLogger(__name__)
 
@@ -37,8 +36,12 @@ _F2_HZ = {"Wf": 0.63}
 
 def add_parser(sub: Any) -> None:
     """Register ``comfort``."""
-    p = sub.add_parser("comfort", help="ISO 2631-1 comfort figures of recordings (CSV from phones, loggers, cases)", description=__doc__,
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = add_command(sub, "comfort", help="ISO 2631-1 comfort figures of recordings (CSV from phones, loggers, cases)", description=__doc__,
+                    examples=["escooter comfort recording.csv --column deck_az --json",
+                              "escooter comfort phone.csv --column az --units g --resample-hz 200",
+                              "escooter comfort ride.csv --axes x=ax,y=ay,z=az --k-factors health",
+                              "escooter comfort a.csv b.csv - < c.csv",
+                              "escooter comfort ride.csv --window-m 20 --speed-kmh 18 --ride-csv windows.csv --ride-plot ride.png"])
     p.add_argument("recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input")
     g = p.add_argument_group("channels")
     g.add_argument("--column", help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)")
@@ -109,27 +112,27 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
             "_extra": {"duration_s": b.duration_s, "full": False, "band": b}}
 
 
-def _print_channel(label: str, f: dict[str, Any]) -> None:
+def _print_channel(args: argparse.Namespace, label: str, f: dict[str, Any]) -> None:
     ex = f["_extra"]
     if ex["full"]:
-        print(f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s")
-        print(f"  a_w   {f['a_w_ms2']:9.4f} m/s^2")
-        print(f"  MTVV  {f['mtvv_ms2']:9.4f} m/s^2  (ratio {ex['mtvv_ratio']:.2f}, limit 1.5)")
-        print(f"  VDV   {f['vdv_ms175']:9.4f} m/s^1.75  (ratio {ex['vdv_ratio']:.2f}, limit 1.75)")
-        print(f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""))
+        say(args, f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s")
+        say(args, f"  a_w   {f['a_w_ms2']:9.4f} m/s^2")
+        say(args, f"  MTVV  {f['mtvv_ms2']:9.4f} m/s^2  (ratio {ex['mtvv_ratio']:.2f}, limit 1.5)")
+        say(args, f"  VDV   {f['vdv_ms175']:9.4f} m/s^1.75  (ratio {ex['vdv_ratio']:.2f}, limit 1.75)")
+        say(args, f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""))
         if f["comfort_classes"] is None:
-            print(f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)")
+            say(args, f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)")
         else:
-            print(f"  comfort: {' / '.join(f['comfort_classes'])}  colour: {f['colour']}")
+            say(args, f"  comfort: {' / '.join(f['comfort_classes'])}  colour: {f['colour']}")
         if ex["additional"]:
-            print("  note: the basic method may underestimate here (ISO 2631-1 6.3.3): quote MTVV and VDV as well")
+            say(args, "  note: the basic method may underestimate here (ISO 2631-1 6.3.3): quote MTVV and VDV as well")
     else:
         lo, hi = f["band_hz"]
-        print(f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz")
-        print(f"  a_w (band-limited, NOT ISO 2631-1)  {f['a_w_band_limited_ms2']:9.4f} m/s^2   (a lower bound)")
-        print(f"  MTVV (band-limited)                 {f['mtvv_band_limited_ms2']:9.4f} m/s^2")
-        print(f"  VDV (band-limited)                  {f['vdv_band_limited_ms175']:9.4f} m/s^1.75")
-        print(f"  {f['note']}; no comfort class or colour is given for it")
+        say(args, f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz")
+        say(args, f"  a_w (band-limited, NOT ISO 2631-1)  {f['a_w_band_limited_ms2']:9.4f} m/s^2   (a lower bound)")
+        say(args, f"  MTVV (band-limited)                 {f['mtvv_band_limited_ms2']:9.4f} m/s^2")
+        say(args, f"  VDV (band-limited)                  {f['vdv_band_limited_ms175']:9.4f} m/s^1.75")
+        say(args, f"  {f['note']}; no comfort class or colour is given for it")
 
 
 def _public(f: dict[str, Any]) -> dict[str, Any]:
@@ -164,6 +167,7 @@ def _one_file(path: str, args: argparse.Namespace) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_json_target(args)
     if sum(p == "-" for p in args.recordings) > 1:
         raise ParameterError("standard input ('-') can be read once", "recordings", "-", "at most one '-'")
     if (args.ride_csv or args.ride_plot) and not (args.window_s or args.window_m):
@@ -190,39 +194,36 @@ def run(args: argparse.Namespace) -> int:
                 if res.get("ride") is not None:
                     d["ride"] = res["ride"]
             docs.append(d)
-        text = json.dumps(docs[0] if len(docs) == 1 else docs, indent=1, default=float)
-        if args.json == "-":
-            print(text)
-        else:
-            Path(args.json).write_text(text + "\n")
-        for res in results:
-            for n in res["notes"]:
-                print(f"{res['file']}: {n}", file=sys.stderr)
-            for w in res["warnings"]:
-                print(f"{res['file']}: WARNING: {w}", file=sys.stderr)
-        if args.json == "-":
+        emit_json(args, docs[0] if len(docs) == 1 else docs)
+        if json_to_stdout(args):
+            # What was assumed goes to standard error: standard output is the document.
+            for res in results:
+                for n in res["notes"]:
+                    print(f"{res['file']}: {n}", file=sys.stderr)
+                for w in res["warnings"]:
+                    print(f"{res['file']}: WARNING: {w}", file=sys.stderr)
             return 0
     for res in results:
         for w in res["warnings"]:
-            print(f"WARNING: {w}")
-        print(f"{res['file']}")
+            say(args, f"WARNING: {w}")
+        say(args, f"{res['file']}")
         for n in res["notes"]:
-            print(f"  assumed: {n}")
+            say(args, f"  assumed: {n}")
         if "channel" in res:
-            _print_channel(f"[{res['channel']['column']}]", res["channel"])
+            _print_channel(args, f"[{res['channel']['column']}]", res["channel"])
         else:
             for ax, c in res["axes"].items():
-                _print_channel(f"{ax} [{c['column']}]", c)
+                _print_channel(args, f"{ax} [{c['column']}]", c)
             v = res["vector_sum"]
             k = ", ".join(f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
             if "a_v_ms2" in v:
-                print(f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}")
+                say(args, f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}")
             else:
-                print(f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
+                say(args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
         if res.get("ride"):
-            _print_ride(res)
+            _print_ride(args, res)
     if args.plot:
-        print(f"wrote {args.plot}")
+        say(args, f"wrote {args.plot}")
     return 0
 
 
@@ -258,14 +259,14 @@ def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:
         plot_ride(args.ride_plot, wins, running_rms=running, fs_hz=rec.fs_hz, title=f"{rec.file} [{rec.column}], {fig['weighting']}", note=note)
 
 
-def _print_ride(res: dict[str, Any]) -> None:
+def _print_ride(args: argparse.Namespace, res: dict[str, Any]) -> None:
     wins = res["_wins"]
     by_m = wins and wins[0].start_m is not None
-    print(f"  whole ride: {len(wins)} windows")
-    print(f"  {'from':>9} {'to':>9}  {'a_w m/s^2':>10}  colour")
+    say(args, f"  whole ride: {len(wins)} windows")
+    say(args, f"  {'from':>9} {'to':>9}  {'a_w m/s^2':>10}  colour")
     for w in wins:
         lo, hi, u = (w.start_m, w.end_m, "m") if by_m else (w.start_s, w.end_s, "s")
-        print(f"  {lo:8.2f}{u} {hi:8.2f}{u}  {w.a_w_ms2:10.4f}  {w.colour or '-'}")
+        say(args, f"  {lo:8.2f}{u} {hi:8.2f}{u}  {w.a_w_ms2:10.4f}  {w.colour or '-'}")
 
 
 def _plot(rec: Recording, fig: dict[str, Any], integration_time_s: float, out: str) -> None:

@@ -4,22 +4,26 @@ classify a measured profile (ISO 8608 class, fitted Gd(n0) and waviness, IRI); e
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from typing import Any
 
 import numpy as np
 
+from .. import _validate as check
 from ..errors import ParameterError
 from ..road import Road, classify, envelope, parse_road, read_profile_csv, sample_road
 from ..road.analysis import classify_profile
 from ..road.enveloping import enveloped_road
 from ..studies.road_figures import write_doc_plots
-from .options import add_envelope_arguments, add_model_arguments, envelope_from_args, model_from_args
+from .options import add_command, add_envelope_arguments, add_json_argument, add_model_arguments, check_json_target, emit_json, envelope_from_args, model_from_args, model_label, say
 
 
 def add_parser(sub: Any) -> None:
-    p = sub.add_parser("road", help="sample a road profile to a CSV (x_m,h_m); classify a measured one", description=__doc__)
+    p = add_command(sub, "road", help="sample a road profile to a CSV (x_m,h_m); classify a measured one", description=__doc__,
+                    examples=["escooter road --road iso8608:B --length-m 300 --dx-m 0.005 --seed 1 --out road.csv",
+                              "escooter road --road obstacle:B --length-m 10 --dx-m 0.0005 --envelope-deck-kg 90 --out b.csv",
+                              "escooter road --road crg:belgian_block.crg,v=0.5 --out section.csv --classify",
+                              "escooter road --classify profile.csv --json classification.json",
+                              "escooter road --road crg:belgian_block.crg --envelope --out enveloped.csv"])
     p.add_argument("--road", default="iso8608:B",
                    help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] (join with +)")
     p.add_argument("--length-m", type=float, help="length to sample (m); default 300, or a measured road's own length")
@@ -34,13 +38,17 @@ def add_parser(sub: Any) -> None:
     add_model_arguments(p)
     add_envelope_arguments(p)
     p.add_argument("--out", help="CSV to write (x_m,h_m; with --envelope also each tyre's effective road)")
-    p.add_argument("--json", nargs="?", const="-", metavar="FILE", help="write the classification as JSON to FILE (default standard output)")
+    add_json_argument(p, "the classification (with --classify)")
     p.add_argument("--doc-plots", metavar="DIR", help="write the docs/roads.md and docs/recordings.md figures to DIR and exit (needs matplotlib)")
     p.add_argument("--crg-sample", metavar="FILE.crg", help="with --doc-plots: ASAM's belgian_block.crg for the measured-surface figure (not shipped)")
     p.set_defaults(func=run)
 
 
 def _override(road: Road, args: argparse.Namespace) -> Road:
+    if args.seed is not None:
+        check.integer("seed", args.seed, minimum=0, maximum=2**64 - 1)
+    if args.realisation is not None:
+        check.integer("realisation", args.realisation, minimum=0, maximum=2**64 - 1)
     items = []
     for it in road.extra_items:
         if it.get("kind") == "iso8608":
@@ -52,28 +60,22 @@ def _override(road: Road, args: argparse.Namespace) -> Road:
     return Road(road.obstacles, road.profiles, tuple(items))
 
 
-def _print_classification(label: str, x: np.ndarray, h: np.ndarray, json_to: str | None) -> None:
+def _print_classification(args: argparse.Namespace, label: str, x: np.ndarray, h: np.ndarray) -> None:
     c = classify_profile(x, h)
     doc = {"profile": label, "length_m": float(x[-1] - x[0]), "dx_m": float(x[1] - x[0]), "iso8608_class": c.road_class,
            "gd_n0_m3_w2": c.gd_n0_m3, "gd_n0_fit_m3": c.gd_n0_fit_m3, "waviness_fit": c.waviness_fit,
            "band_cycle_per_m": list(c.band_cycle_per_m), "octave_centres_cycle_per_m": list(c.octave_centres_cycle_per_m),
            "octave_gd_m3": list(c.octave_gd_m3), "iri_m_per_km": c.iri_m_per_km}
-    if json_to is not None:
-        text = json.dumps(doc, indent=1)
-        if json_to == "-":
-            print(text)
-            return
-        with open(json_to, "w") as fh:
-            fh.write(text + "\n")
-    print(f"{label}: {doc['length_m']:g} m at {doc['dx_m']:g} m")
-    print(f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves {c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)")
-    print(f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} ({len(c.octave_gd_m3)} octave bands)")
+    emit_json(args, doc)
+    say(args, f"{label}: {doc['length_m']:g} m at {doc['dx_m']:g} m")
+    say(args, f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves {c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)")
+    say(args, f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} ({len(c.octave_gd_m3)} octave bands)")
     if len(c.octave_gd_m3) < 3:
-        print("  note: fewer than 3 octave bands: the fit is weak (a longer profile resolves longer waves)")
+        say(args, "  note: fewer than 3 octave bands: the fit is weak (a longer profile resolves longer waves)")
     if c.iri_m_per_km is None:
-        print("  IRI: profile shorter than 11.25 m (ASTM E1926 initialisation), not computed")
+        say(args, "  IRI: profile shorter than 11.25 m (ASTM E1926 initialisation), not computed")
     else:
-        print(f"  IRI = {c.iri_m_per_km:.2f} m/km (Golden Car at 80 km/h, ASTM E1926)")
+        say(args, f"  IRI = {c.iri_m_per_km:.2f} m/km (Golden Car at 80 km/h, ASTM E1926)")
 
 
 def _measured_length(road: Road) -> tuple[float, float, float] | None:
@@ -85,6 +87,7 @@ def _measured_length(road: Road) -> tuple[float, float, float] | None:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_json_target(args)
     if args.doc_plots:
         from ..studies.real_data_figures import write_real_data_plots
 
@@ -93,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.classify:
         prof = read_profile_csv(args.classify)
-        _print_classification(args.classify, prof.x_m, prof.h_m, args.json)
+        _print_classification(args, args.classify, prof.x_m, prof.h_m)
         return 0
     road = _override(parse_road(args.road), args)
     for prof in road.profiles:
@@ -103,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
             for term in args.road.split("+"):
                 if term.strip().startswith("crg:"):
                     for n in crg_from_spec(term.strip()[4:], args.road).notes:
-                        print(f"  assumed: {n}")
+                        say(args, f"  assumed: {n}")
     measured = _measured_length(road)
     start = args.start_x_m if measured is None or args.start_x_m else measured[0]
     length = args.length_m if args.length_m is not None else (measured[1] if measured else 300.0)
@@ -127,20 +130,20 @@ def run(args: argparse.Namespace) -> int:
         for w in ("front", "rear"):
             cols.append(wheels[w].height_m(x))
             names.append(f"h_{w}_enveloped_m")
-        print(f"enveloped through {args.preset}'s tyres (static loads {', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii {env.radius_m[0]:g}/{env.radius_m[1]:g} m); "
+        say(args, f"enveloped through {model_label(args)}'s tyres (static loads {', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii {env.radius_m[0]:g}/{env.radius_m[1]:g} m); "
               f"the first and last {r:.3f} m are dropped (the tyre reaches beyond them)")
     if args.out:
         np.savetxt(args.out, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-    print(f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm")
+    say(args, f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm")
     for name, col in zip(names[2:], cols[2:]):
-        print(f"  {name}: std {np.std(col) * 1e3:.3f} mm")
+        say(args, f"  {name}: std {np.std(col) * 1e3:.3f} mm")
     if args.classify == "":
-        _print_classification(args.road, x, h, args.json)
+        _print_classification(args, args.road, x, h)
     elif road.extra_items and not road.obstacles and not road.profiles and x[-1] - x[0] >= 100:
         cls, gd = classify(x, h)
-        print(f"ISO 8608 class from the profile: {cls} (Gd(n0) = {gd:.3g} m^3)")
+        say(args, f"ISO 8608 class from the profile: {cls} (Gd(n0) = {gd:.3g} m^3)")
     if args.out:
-        print(f"wrote {args.out}")
+        say(args, f"wrote {args.out}")
     if args.json and args.classify is None:
-        print("note: --json writes the classification; add --classify", file=sys.stderr)
+        raise ParameterError("--json writes the classification: add --classify", "--json", args.json, "with --classify")
     return 0
