@@ -33,7 +33,13 @@ fn parse_contact(contact: &str) -> PyResult<Contact> {
 /// JSON of a preset model with the user's options (`None` keeps the preset's value).
 #[pyfunction(name = "preset_json")]
 #[pyo3(signature = (name, *, contact = "unilateral", rider_mass_kg = None, pressure_bar = None, rider = None))]
-fn preset_json_py(name: &str, contact: &str, rider_mass_kg: Option<f64>, pressure_bar: Option<f64>, rider: Option<&str>) -> PyResult<String> {
+fn preset_json_py(
+    name: &str,
+    contact: &str,
+    rider_mass_kg: Option<f64>,
+    pressure_bar: Option<f64>,
+    rider: Option<&str>,
+) -> PyResult<String> {
     let rider = match rider {
         None => None,
         Some("rigid") => Some(RiderKind::Rigid),
