@@ -111,7 +111,7 @@ def simulate(
     acquisition_rate_hz: float | None = None,
     acquisition_start_s: float = 0.0,
     speed_profile: tuple[Sequence[float], Sequence[float]] | None = None,
-    envelope: "bool | Enveloping | None" = None,
+    envelope: bool | Enveloping | None = None,
 ) -> SimulationResult:
     """Simulate one run from static equilibrium.
 

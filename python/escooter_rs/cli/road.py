@@ -14,7 +14,18 @@ from ..road import Road, classify, envelope, parse_road, read_profile_csv, sampl
 from ..road.analysis import classify_profile
 from ..road.enveloping import enveloped_road
 from ..studies.road_figures import write_doc_plots
-from .options import add_command, add_envelope_arguments, add_json_argument, add_model_arguments, check_json_target, emit_json, envelope_from_args, model_from_args, model_label, say
+from .options import (
+    add_command,
+    add_envelope_arguments,
+    add_json_argument,
+    add_model_arguments,
+    check_json_target,
+    emit_json,
+    envelope_from_args,
+    model_from_args,
+    model_label,
+    say,
+)
 
 
 def add_parser(sub: Any) -> None:

@@ -15,8 +15,9 @@ Table 12 colour, so a plot shows where on the ride comfort was lost.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt

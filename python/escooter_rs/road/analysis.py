@@ -3,7 +3,6 @@ and waviness, and the International Roughness Index (IRI)."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 

@@ -74,7 +74,7 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     except Exception as e:  # the reader's own errors: CrgCheckError, ValueError, OSError, ...
         reason = " ".join(str(e).split())
         raise RecordingFormatError(f"{file}: not a readable OpenCRG file: {reason}", file, None, None) from None
-    notes = [f"OpenCRG file read by pyopencrg (modifiers applied, as OpenCRG evaluates z)"]
+    notes = ["OpenCRG file read by pyopencrg (modifiers applied, as OpenCRG evaluates z)"]
     notes += [f"reader warning: {' '.join(str(w.message).split())}" for w in caught]
     v_lo, v_hi = float(road.v_min), float(road.v_max)
     if not (v_lo - 1e-9 <= v_m <= v_hi + 1e-9):

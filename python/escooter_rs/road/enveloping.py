@@ -50,7 +50,7 @@ class Enveloping:
                            "hub_every": check.integer("envelope.hub_every", self.hub_every, minimum=1)})
 
 
-def as_enveloping(envelope: "bool | Enveloping | None") -> Enveloping | None:
+def as_enveloping(envelope: bool | Enveloping | None) -> Enveloping | None:
     """``None``/``False``: point contact; ``True``: :class:`Enveloping` defaults; an :class:`Enveloping` as given."""
     if envelope is None or envelope is False:
         return None
@@ -62,7 +62,7 @@ def as_enveloping(envelope: "bool | Enveloping | None") -> Enveloping | None:
 
 
 def enveloped_road(model: Any, road: Road | Obstacle | Profile, x_lo_m: float, x_hi_m: float,
-                   envelope: "bool | Enveloping" = True) -> dict[str, Profile]:
+                   envelope: bool | Enveloping = True) -> dict[str, Profile]:
     """Each wheel's effective road (``{"front": Profile, "rear": Profile}``) for hub positions
     in ``[x_lo_m, x_hi_m]``: what ``simulate(model, road, envelope=...)`` feeds the tyres."""
     env = as_enveloping(envelope) or Enveloping()

@@ -51,7 +51,7 @@ def monte_carlo(
     realisation_offset: int = 0,
     settle_s: float = 0.0,
     road_holding: bool = True,
-    envelope: "bool | Enveloping | None" = None,
+    envelope: bool | Enveloping | None = None,
 ) -> MonteCarloResult:
     """Run a Monte-Carlo study in the Rust core.
 
