@@ -105,6 +105,13 @@ def test_monte_carlo_envelopes_and_says_it_left_the_harmonic_path(caplog: pytest
                     output_dt_s=None, front_start_x_m=wb, envelope=True)
     a_sim = es.comfort(r["deck_az"], 1 / 5e-4).a_w_ms2
     assert a_env[0] == pytest.approx(a_sim, rel=2e-3)
+    # Per model: enveloping for the first design point only, the second keeps point contact.
+    both = es.monte_carlo([m, m], road, envelope=[True, None], **kw)
+    a_both = both.comfort["deck_az"]["a_w_ms2"]
+    np.testing.assert_allclose(a_both[0].ravel(), a_env, rtol=1e-12)
+    np.testing.assert_allclose(a_both[1].ravel(), pc.comfort["deck_az"]["a_w_ms2"].ravel(), rtol=1e-9)
+    with pytest.raises(es.ParameterError, match="one per model"):
+        es.monte_carlo([m, m], road, envelope=[True], **kw)
     with pytest.raises(es.ParameterError, match="spectral"):
         es.monte_carlo(m, road, envelope=True, method="spectral", **kw)
 

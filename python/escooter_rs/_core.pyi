@@ -142,4 +142,5 @@ def monte_carlo(
     settle_s: float = 0.0,
     road_holding: bool = True,
     envelope_json: str | None = None,
+    envelopes_json: list[str | None] | None = None,
 ) -> dict[str, Any]: ...

@@ -51,7 +51,7 @@ def monte_carlo(
     realisation_offset: int = 0,
     settle_s: float = 0.0,
     road_holding: bool = True,
-    envelope: bool | Enveloping | None = None,
+    envelope: bool | Enveloping | None | Sequence[bool | Enveloping | None] = None,
 ) -> MonteCarloResult:
     """Run a Monte-Carlo study in the Rust core.
 
@@ -87,8 +87,10 @@ def monte_carlo(
         Compute the road-holding figures (tire-force statistics). ``False`` leaves
         them NaN and saves a linear bilateral run its force sequences (about half
         its time); comfort figures are the same bits either way.
-    envelope : bool or Enveloping, optional
-        Tyre enveloping of every realisation, per wheel (docs/roads.md). The enveloped road
+    envelope : bool or Enveloping, or one per model, optional
+        Tyre enveloping of every realisation, per wheel (docs/roads.md), with each model's own
+        static loads and tyre laws; a sequence selects it per model (``None``/``False`` = point
+        contact for that model). The enveloped road
         is no sum of sines: linear models then take the stepped linear map, not the harmonic
         path (logged at INFO; ``method="spectral"`` refuses it).
     progress : bool or callable, optional
@@ -106,9 +108,13 @@ def monte_carlo(
     chans = tuple(channels)
     settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s), "road_holding": bool(road_holding)}
     check.one_of("method", method, METHODS)
-    env = as_enveloping(envelope)
+    per_model = isinstance(envelope, (list, tuple))
+    envs = [as_enveloping(e) for e in envelope] if per_model else [as_enveloping(envelope)] * len(models)  # type: ignore[union-attr]
+    if len(envs) != len(models):
+        raise ParameterError(f"invalid parameter `envelope`: {len(envs)} entries for {len(models)} models (give one per model)", "envelope", f"{len(envs)} entries", "one per model")
+    env = next((e for e in envs if e is not None), None)
     if env is not None:
-        settings["envelope"] = json.loads(env.to_json())
+        settings["envelope"] = [None if e is None else json.loads(e.to_json()) for e in envs] if per_model else json.loads(env.to_json())
         if method != "mc":
             raise ParameterError(f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; use method='mc'",
                                  "envelope", "True", "method='mc' with envelope")
@@ -133,7 +139,8 @@ def monte_carlo(
             realisation_offset=int(realisation_offset),
             settle_s=float(settle_s),
             road_holding=bool(road_holding),
-            envelope_json=None if env is None else env.to_json(),
+            envelope_json=None if (per_model or env is None) else env.to_json(),
+            envelopes_json=[None if e is None else e.to_json() for e in envs] if per_model else None,
         )
     finally:
         if bar is not None:

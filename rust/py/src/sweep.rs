@@ -64,7 +64,7 @@ fn channel_index(name: &str) -> PyResult<usize> {
 #[pyo3(signature = (models_json, road_json, *, seed, speeds_m_per_s, n_realisations, length_m, dt_s,
                     weighting = "Wk", channels = None, integration_time_s = 1.0, n_threads = None,
                     chunk = 64, allow_linear_path = true, progress = None, realisation_offset = 0, settle_s = 0.0,
-                    road_holding = true, envelope_json = None))]
+                    road_holding = true, envelope_json = None, envelopes_json = None))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo_py<'py>(
     py: Python<'py>,
@@ -86,6 +86,7 @@ fn monte_carlo_py<'py>(
     settle_s: f64,
     road_holding: bool,
     envelope_json: Option<&str>,
+    envelopes_json: Option<Vec<Option<String>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let road: Iso8608Spec = from_json("road", road_json)?;
     let channel_names: Vec<String> = channels.unwrap_or_else(|| SENSORS.iter().map(|s| (*s).to_string()).collect());
@@ -110,7 +111,35 @@ fn monte_carlo_py<'py>(
             ">= 1".to_string(),
         )));
     }
-    let envelope: Option<EnvelopeSpec> = envelope_json.map(|e| from_json("envelope", e)).transpose()?;
+    // One enveloping for every model (`envelope_json`), or one per model (`envelopes_json`, None = point contact).
+    let envelopes: Vec<Option<EnvelopeSpec>> = match (envelope_json, envelopes_json) {
+        (Some(_), Some(_)) => {
+            return Err(ParameterError::new_err((
+                "give envelope_json or envelopes_json, not both".to_string(),
+                "envelope".to_string(),
+                "both".to_string(),
+                "one of them".to_string(),
+            )))
+        }
+        (None, Some(list)) => {
+            if list.len() != models_json.len() {
+                return Err(ParameterError::new_err((
+                    format!("invalid parameter `envelope`: {} entries for {} models", list.len(), models_json.len()),
+                    "envelope".to_string(),
+                    format!("{} entries", list.len()),
+                    format!("one per model ({})", models_json.len()),
+                )));
+            }
+            list.iter()
+                .enumerate()
+                .map(|(i, e)| e.as_deref().map(|j| from_json(&format!("envelope[{i}]"), j)).transpose())
+                .collect::<PyResult<_>>()?
+        }
+        (one, None) => {
+            let spec: Option<EnvelopeSpec> = one.map(|e| from_json("envelope", e)).transpose()?;
+            vec![spec; models_json.len()]
+        }
+    };
     let mut models = Vec::with_capacity(models_json.len());
     for (i, m) in models_json.iter().enumerate() {
         let spec: ScooterModel = from_json(&format!("models[{i}]"), m)?;
@@ -122,7 +151,7 @@ fn monte_carlo_py<'py>(
         for &v in &speeds_m_per_s {
             let runner = PointRunner::new(model, &settings, v).map_err(|e| BindingError(prefix_point(e, i)))?;
             // Tyre enveloping (issue 14): a road-side transformation; the harmonic path cannot take it.
-            let runner = match &envelope {
+            let runner = match &envelopes[i] {
                 Some(spec) => runner.with_envelope(spec).map_err(|e| BindingError(prefix_point(e, i)))?,
                 None => runner,
             };
