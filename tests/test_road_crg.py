@@ -110,7 +110,9 @@ def test_refusals_name_the_file_and_the_fix(tmp_path: Path, monkeypatch: pytest.
     assert read_crg_section(holes, 0.0).profile.h_m.size == U.size
     # Without the optional reader: a one-line message with the install command.
     monkeypatch.setitem(sys.modules, "pyopencrg", None)
-    with pytest.raises(es.ParameterError, match=r"pip install 'escooter_rs\[crg\]'"):
+    from escooter_rs.errors import MissingDependencyError
+
+    with pytest.raises(MissingDependencyError, match=r"pip install 'escooter_rs\[crg\]'"):
         read_crg_section(p)
 
 

@@ -235,11 +235,8 @@ def resample_uniform(t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], f
     at the mean input rate and, if ``fs_hz`` is lower, decimated to it by
     ``scipy.signal.resample_poly`` (its Kaiser-window FIR, the anti-aliasing low pass).
     """
-    try:
-        from scipy.interpolate import make_interp_spline
-        from scipy.signal import resample_poly
-    except ImportError:
-        raise RecordingFormatError("resampling needs scipy: pip install 'escooter_rs[recording]'", file, name, None) from None
+    from scipy.interpolate import make_interp_spline
+    from scipy.signal import resample_poly
     notes: list[str] = []
     dt = np.diff(t_s)
     back = np.flatnonzero(dt < 0)

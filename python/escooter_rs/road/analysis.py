@@ -185,10 +185,7 @@ def iri(x_m: Any, h_m: Any) -> float:
     (matrix exponential, scipy), and the IRI is the mean rectified suspension rate over the
     length, |ż_s − ż_u| / v, in m/km.
     """
-    try:
-        from scipy.linalg import expm
-    except ImportError:
-        raise ParameterError("the IRI needs scipy: pip install 'escooter_rs[crg]'", "iri", "scipy missing", "scipy installed") from None
+    from scipy.linalg import expm
     x = np.asarray(x_m, dtype=float)
     h = np.asarray(h_m, dtype=float)
     if x.size < 3 or not np.all(np.diff(x) > 0):

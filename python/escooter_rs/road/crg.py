@@ -30,8 +30,6 @@ __all__ = ["CrgSection", "read_crg_section", "crg_from_spec"]
 
 log = logging.getLogger(__name__)
 
-_MISSING = "reading OpenCRG files needs the optional reader pyopencrg: pip install 'escooter_rs[crg]'"
-
 
 @dataclass(frozen=True)
 class CrgSection:
@@ -47,11 +45,9 @@ class CrgSection:
 
 
 def _reader():  # type: ignore[no-untyped-def]
-    try:
-        import pyopencrg
-    except ImportError:
-        raise ParameterError(_MISSING, "road", "crg:...", "pip install 'escooter_rs[crg]'") from None
-    return pyopencrg
+    from .._extras import require
+
+    return require("pyopencrg", "reading OpenCRG files (crg:FILE.crg)")
 
 
 def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
