@@ -23,29 +23,42 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import STRENGTH, make_case  # noqa: E402
+from reference.truth_sim import answer_of, components, make_case, strength_text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
+#: Two effects at once, across the library (issue 15 class 1; ex05 and ex06 are the first two).
+PAIRS = ["frame_flex+sensor_lowpass", "rider_biodynamics+tire_nonlinear_stiffness", "frame_flex+tire_liftoff", "sensor_lowpass+tire_enveloping",
+         "frame_flex+tire_nonlinear_stiffness", "rider_biodynamics+tire_enveloping", "rider_biodynamics+tire_liftoff", "frame_flex+hand_arm_coupling",
+         "frame_flex+tire_enveloping", "hand_arm_coupling+sensor_lowpass"]
 EFFECTS = ["none", "tire_liftoff", "tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling",
-           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic"]
-#: Effects whose strength the ladder varies; the weakest rung is this.
+           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic",
+           # issue 15: the hand-arm's fore-aft element, 200 Hz sensors (and their control), a time-local change
+           "hand_arm_foreaft", "sensor_lowpass_200", "none_200", "posture_change", *PAIRS]
+#: Effects whose strength the ladder varies, and the weakest rung of each ladder.
 MIN_STRENGTH = 0.3
-VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
+VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass", "hand_arm_foreaft", "sensor_lowpass_200", *PAIRS}
+#: Ladders that stop higher: a 2nd-order sensor far above 100 Hz is invisible at 200 Hz sampling; a pair's
+#: weaker effect must stay findable next to the stronger one.
+MIN_STRENGTH_OF = {"sensor_lowpass_200": 0.6, **{p: 0.6 for p in PAIRS}}
+#: What an out-of-library or control class is called in the tables.
+LABELS = {"rear_suspension": "rear_suspension → unexplained", "none_biodynamic": "none (biodynamic baseline)", "none_200": "none (200 Hz)",
+          "posture_change": "posture_change (time-local) → unexplained", "hand_arm_foreaft": "hand_arm_coupling with its fore-aft element",
+          "sensor_lowpass_200": "sensor_lowpass, 2nd order at 200 Hz"}
 
 
 def truth_label(effect: str) -> str:
-    return {"rear_suspension": "unexplained", "none_biodynamic": "none"}.get(effect, effect)
+    return "+".join(answer_of(effect)) or "none"
 
 
 def effect_label(effect: str) -> str:
-    return {"rear_suspension": "rear_suspension → unexplained", "none_biodynamic": "none (biodynamic baseline)"}.get(effect, effect)
+    return LABELS.get(effect, effect)
 
 
 def strengths(effect: str, n: int) -> list[float]:
     if effect not in VARIES or n == 1:
         return [1.0] * n
-    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH, n)]
+    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH_OF.get(effect, MIN_STRENGTH), n)]
 
 
 def _rms(d: dict) -> float | None:
@@ -65,7 +78,7 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
     truth = json.loads((case / "truth.json").read_text())
     return {
         "case": case.name, "seed": seed_base + 1000 * EFFECTS.index(effect) + variant, "effect": effect, "truth": truth_label(effect), "strength": strength,
-        "diagnosed": "+".join(j["effects"]) or "none",
+        "diagnosed": "+".join(sorted(e for e in j["effects"] if e != "none")) or "none",
         "runs": [f"{r['obstacle']}@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
         "held_out_nrmse": {"baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
@@ -77,16 +90,41 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
 
 
 def matrix_md(rows: list[dict]) -> str:
-    truths = list(dict.fromkeys(truth_label(e) for e in EFFECTS if any(r["effect"] == e for r in rows)))
-    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows}) if d not in ("none", "unexplained")] + ["unexplained"]
+    """Confusion matrix of the one-effect classes (rows: the class concealed; bold: the right answer)."""
+    singles = [e for e in EFFECTS if len(components(e)) == 1 and any(r["effect"] == e for r in rows)]
+    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows if r["effect"] in singles}) if d not in ("none", "unexplained")] + ["unexplained"]
     out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
-    for t in truths:
+    for e in singles:
         cells = []
         for g in diag:
-            n = sum(1 for r in rows if r["truth"] == t and r["diagnosed"] == g)
-            cells.append(f"**{n}**" if g == t else str(n))
-        label = "rear_suspension (out of library)" if t == "unexplained" else t
-        out.append(f"| {label} | " + " | ".join(cells) + " |")
+            n = sum(1 for r in rows if r["effect"] == e and r["diagnosed"] == g)
+            cells.append(f"**{n}**" if g == truth_label(e) else str(n))
+        out.append(f"| {effect_label(e)} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def jaccard(a: str, b: str) -> float:
+    """The scorer's partial credit |A n B| / |A u B| ("none" is the empty set; two empty sets score 1)."""
+    sa, sb = (set(x.split("+")) - {"none"} for x in (a, b))
+    return 1.0 if not sa and not sb else len(sa & sb) / len(sa | sb)
+
+
+def pairs_md(rows: list[dict]) -> str:
+    """Two-effect classes: how many exactly right, one of the two, a wrong name; mean partial credit."""
+    pairs = [e for e in EFFECTS if len(components(e)) > 1 and any(r["effect"] == e for r in rows)]
+    if not pairs:
+        return ""
+    out = ["| two effects concealed | both (exact) | one of the two only | a wrong name | none / unexplained | mean partial credit | diagnosed |", "|---|---|---|---|---|---|---|"]
+    for e in pairs:
+        rs = [r for r in rows if r["effect"] == e]
+        truth = set(answer_of(e))
+        got = [set(r["diagnosed"].split("+")) - {"none"} for r in rs]
+        exact = sum(g == truth for g in got)
+        one = sum(bool(g) and g < truth for g in got)
+        wrong = sum(bool(g - truth - {"unexplained"}) for g in got)
+        empty = sum(not g or g == {"unexplained"} for g in got)
+        credit = float(np.mean([jaccard(r["diagnosed"], r["truth"]) for r in rs]))
+        out.append(f"| {e} | {exact}/{len(rs)} | {one} | {wrong} | {empty} | {credit:.2f} | {', '.join(r['diagnosed'] for r in rs)} |")
     return "\n".join(out)
 
 
@@ -99,7 +137,7 @@ def summary_md(rows: list[dict]) -> str:
         ok = [r for r in rs if r["diagnosed"] == r["truth"]]
         weakest = min((r["strength"] for r in ok), default=None)
         med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
-        ws = STRENGTH[e] if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
+        ws = strength_text(e) if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
         out.append(f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | "
                    f"{med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
     return "\n".join(out)
@@ -142,7 +180,7 @@ def main() -> None:
     right = sum(r["diagnosed"] == r["truth"] for r in rows)
     head = (f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}), {right} diagnosed right; "
             f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
-    text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])
+    text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), summary_md(rows), cases_md(rows)] if t)
     print(text)
     if a.write_docs:
         write_docs(text, rows, a.variants, a.seed_base)

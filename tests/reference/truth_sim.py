@@ -7,11 +7,18 @@ baseline leaves out, formulated here in its own way:
 * ``frame_flex``: a handlebar point mass *added* on a stem spring-damper at the handlebar point;
 * ``rider_biodynamics``: the 2-DOF chain in place of the rigid rider;
 * ``hand_arm_coupling``: a spring-damper from the handlebar point to the rider's upper mass
-  (on a biodynamic baseline), no preload;
+  (on a biodynamic baseline), no preload; optionally (``hand_arm_foreaft``) seed 000 Table 3's
+  fore-aft spring-damper between the handlebar and a rider-side point, acting on the pitch;
 * ``tire_nonlinear_stiffness``: F = k d + (k / d_ref) d |d| (hardening);
 * ``tire_enveloping``: the road seen through a raised-cosine (Hann) contact-patch window;
-* ``sensor_lowpass``: a first-order analog sensor pole acting on the acceleration before the integrate-and-dump;
-* ``rear_suspension`` (outside the library): the rear wheel as an unsprung mass on a spring-damper.
+* ``sensor_lowpass``: a first-order analog sensor pole (or a second-order Butterworth, integrated
+  by its own RK4) acting on the acceleration before the integrate-and-dump;
+* ``rear_suspension`` (outside the library): the rear wheel as an unsprung mass on a spring-damper;
+* ``posture_change`` (outside the library, local in time): from a time in the middle of the run
+  on, the 2-DOF rider's springs x f^2 and dampers x f (the rider bends the knees).
+
+Cases are on the block roads of seed 000 Table 1, or (posture change) on ISO 8608 random roads
+written here as a sum of sines; at 500 Hz, or 200 Hz for the ``_200`` cases.
 
 Equations are written in absolute coordinates with gravity and tyre preload (the static
 state is solved first), integrated by classical RK4 on a fixed grid aligned with the samples.
@@ -113,6 +120,7 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
     if bio:
         ma, mb, ka, kb, ca, cb = (bio[k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"))
         mr = ma + mb
+    posture = eff.get("posture_change")
     mh = flex["mass_kg"] if flex else 0.0
     xh = b["handlebar"]["x_m"]
     mw = susp["wheel_mass_kg"] if susp else 0.0
@@ -135,6 +143,13 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
         return F / k if k2 == 0 else (-k + np.sqrt(k * k + 4 * k2 * F)) / (2 * k2)
 
     d0f, d0r = static_d(kf, k2f, Ff0), static_d(kr, k2r, Fr0)
+    # Fore-aft hand element: the handlebar's fore-aft displacement -(z_h - z_p) theta relative to a
+    # rider-side point at height z_p (between the feet, z = 0, and the body's centre of gravity).
+    zg = format_mass_geometry(b, bio is None)[2]
+    z_bar = b["handlebar"]["z_m"]
+    z_piv = hand.get("pivot_fraction", 0.0) * zg if hand else 0.0
+    kx = hand.get("kx_n_per_m", 0.0) if hand else 0.0
+    cx = hand.get("cx_ns_per_m", 0.0) if hand else 0.0
     # Time grid aligned with the samples (t = 0 is the first sample), starting with the rear contact on the first row.
     t0 = (x_road[0] + wb - front_start_x_m) / speed_mps - tau_s
     k0 = int(np.floor(t0 / dt))
@@ -160,6 +175,11 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
         if unilateral:
             F = max(F, 0.0) if d > 0 else 0.0
         return F
+
+    # Rider mode frequencies x f_after (springs x f^2, dampers x f) from the posture change on.
+    if posture:
+        fa = posture["freq_after"]
+        late = th >= posture["t_s"]
 
     def accel(q, v, j):
         z, th_, zd, thd = q[0], q[1], v[0], v[1]
@@ -188,8 +208,9 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
             za, zb, zad, zbd = q[idx["za"]], q[idx["zb"]], v[idx["za"]], v[idx["zb"]]
             wa = z + (xa - xg) * th_
             wad = zd + (xa - xg) * thd
-            Fa = ka * (wa - za) + ca * (wad - zad) + mr * G  # legs push the rider up (preloaded)
-            Fb = kb * (za - zb) + cb * (zad - zbd) + mb * G
+            sk, sc = (fa * fa, fa) if posture and late[j] else (1.0, 1.0)
+            Fa = sk * ka * (wa - za) + sc * ca * (wad - zad) + mr * G  # legs push the rider up (preloaded)
+            Fb = sk * kb * (za - zb) + sc * cb * (zad - zbd) + mb * G
             a[idx["za"]] = (Fa - Fb - ma * G) / ma
             a[idx["zb"]] = (Fb - mb * G) / mb
             Fz -= Fa
@@ -207,6 +228,10 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
             else:
                 Fz -= Fc
                 My += (xh - xg) * (-Fc)
+            if kx or cx:
+                u, ud = -(z_bar - z_piv) * th_, -(z_bar - z_piv) * thd
+                Fx = -(kx * u + cx * ud)  # on the handlebar, forward positive
+                My += Fx * (-(z_bar - z_piv))
         if flex:
             zh, zhd = q[idx["zh"]], v[idx["zh"]]
             wh = z + (xh - xg) * th_
@@ -245,7 +270,7 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
         v = v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
         vel[i + 1] = sensor_vel(q, v)
     t_grid = (k0 + np.arange(steps + 1)) * dt
-    if lp:
+    if lp and lp.get("order", 1) == 1:
         # First-order sensor pole on the acceleration = the same pole on the velocity (linear, zero initial state).
         wc = 2 * np.pi * lp["cutoff_hz"]
         alpha = 1 - np.exp(-wc * dt)
@@ -253,6 +278,30 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
         y[0] = vel[0]
         for i in range(1, len(vel)):
             y[i] = y[i - 1] + alpha * (vel[i] - y[i - 1])
+        vel = y
+    elif lp:
+        # Second-order Butterworth (zeta = 1/sqrt 2, -3 dB at cutoff_hz) on the velocity, by RK4 on the
+        # step grid with the input linear between steps: y'' = w^2 (u - y) - 2 zeta w y'.
+        if lp["order"] != 2:
+            raise ValueError("sensor_lowpass order must be 1 or 2")
+        w = 2 * np.pi * lp["cutoff_hz"]
+        zt = 1 / np.sqrt(2.0)
+
+        def f(yy, u):
+            return np.stack([yy[1], w * w * (u - yy[0]) - 2 * zt * w * yy[1]])
+
+        yy = np.stack([vel[0], np.zeros(4)])
+        y = np.empty_like(vel)
+        y[0] = vel[0]
+        for i in range(1, len(vel)):
+            u0, u1 = vel[i - 1], vel[i]
+            um = 0.5 * (u0 + u1)
+            k1 = f(yy, u0)
+            k2 = f(yy + 0.5 * dt * k1, um)
+            k3 = f(yy + 0.5 * dt * k2, um)
+            k4 = f(yy + dt * k3, u1)
+            yy = yy + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            y[i] = yy[0]
         vel = y
     tk = np.arange(n) / fs
     half = 0.5 / fs
@@ -280,7 +329,19 @@ STRENGTH = {
     "rear_suspension": "(fixed: 25 kN/m, 300 N s/m)",
     "none": "(parameter errors only)",
     "none_biodynamic": "(parameter errors only, biodynamic baseline)",
+    "none_200": "(parameter errors only, 200 Hz sampling)",
+    "hand_arm_foreaft": "hands' spring 8 kN/m x s, damper 80 N s/m x s; fore-aft k_D, c_D = 2.5, 3.1 x those x 0.5-2",
+    "sensor_lowpass_200": "2nd-order Butterworth sensor at 40-50 Hz / s, sampled at 200 Hz",
+    "posture_change": "(fixed: rider modes x 0.55-0.75 from 35-65 % of each 5 s random-road run on)",
 }
+
+
+def strength_text(effect: str) -> str:
+    """What ``strength`` scales for a case class (a pair: each of its two effects, as above)."""
+    parts = components(effect)
+    if len(parts) == 1:
+        return STRENGTH[effect]
+    return "; ".join(f"{p}: {STRENGTH[p]}" for p in parts)
 
 
 def _hardening_a1(k_tangent: float, d_ref: float, load: float) -> float:
@@ -297,20 +358,69 @@ def _hardening_a1(k_tangent: float, d_ref: float, load: float) -> float:
     return 0.5 * (lo + hi)
 
 
+#: Cases that are not one library effect: name -> (the answer, what the truth contains).
+SPECIAL = {
+    "none": [],
+    "none_biodynamic": [],
+    "none_200": [],
+    "rear_suspension": ["unexplained"],
+    "posture_change": ["unexplained"],
+    "hand_arm_foreaft": ["hand_arm_coupling"],
+    "sensor_lowpass_200": ["sensor_lowpass"],
+}
+#: Cases run on a biodynamic baseline (the hands only make sense there, FORMAT.md).
+BIODYNAMIC_BASELINE = {"hand_arm_coupling", "hand_arm_foreaft", "none_biodynamic", "posture_change"}
+#: Cases sampled at 200 Hz (the integrate-and-dump is itself a strong low-pass there).
+AT_200_HZ = {"sensor_lowpass_200", "none_200"}
+
+
+def components(effect: str) -> list[str]:
+    """The parts of a case name: "frame_flex+sensor_lowpass" -> both; a single name -> itself."""
+    return effect.split("+")
+
+
+def answer_of(effect: str) -> list[str]:
+    """The right diagnosis of a case (sorted effect names, [] or ["unexplained"])."""
+    out: set[str] = set()
+    for c in components(effect):
+        out.update(SPECIAL.get(c, [c]))
+    return sorted(out)
+
+
+def iso8608_road(rng: np.random.Generator, x_first: float, x_end: float, gd_n0: float, *, flat_m: float = 1.0, ramp_m: float = 1.0,
+                 band: tuple[float, float] = (0.05, 3.0), n_waves: int = 400) -> tuple[np.ndarray, np.ndarray]:
+    """ISO 8608 road as a sum of sines, Gd(n) = gd_n0 (n / 0.1)^-2 over ``band`` cycles/m, random phases,
+    after ``flat_m`` of level ground and a raised-cosine ramp of ``ramp_m`` (FORMAT.md: every road file starts flat)."""
+    n = np.geomspace(band[0], band[1], n_waves + 1)
+    nc = np.sqrt(n[1:] * n[:-1])
+    amp = np.sqrt(2.0 * gd_n0 * (nc / 0.1) ** -2.0 * np.diff(n))
+    phase = rng.uniform(0, 2 * np.pi, n_waves)
+    x = np.arange(x_first, x_end, 0.001)
+    h = np.zeros_like(x)
+    for a, f, ph in zip(amp, nc, phase):
+        h += a * np.sin(2 * np.pi * f * (x - x_first) + ph)
+    u = np.clip((x - x_first - flat_m) / ramp_m, 0.0, 1.0)
+    h = (h - h[np.searchsorted(x, x_first + flat_m)]) * 0.5 * (1 - np.cos(np.pi * u))
+    return x, h
+
+
 def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3) -> dict:
     """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
 
-    Random per case: rider 65-90 kg, tyre k (-8..+10 %) and c (+-10 %), rider mass (-4..+5 %) and
-    inertia (+-5 %), per-channel bias (sigma 0.05 m/s^2), and per run: obstacle (A/B/C), nominal
-    speed 16-24 km/h (actual +-2.5 %), tau +-40 ms, white noise 0.02-0.06 m/s^2.
+    ``effect`` is a library effect, one of :data:`SPECIAL`, or two of them joined by "+" (both
+    concealed at once, each at ``strength``). Random per case: rider 65-90 kg, tyre k (-8..+10 %)
+    and c (+-10 %), rider mass (-4..+5 %) and inertia (+-5 %), per-channel bias (sigma 0.05 m/s^2),
+    and per run: obstacle (A/B/C), nominal speed 16-24 km/h (actual +-2.5 %), tau +-40 ms, white
+    noise 0.02-0.06 m/s^2. ``posture_change`` runs are 5 s of ISO 8608 class B-C road instead.
     """
+    parts = components(effect)
     rng = np.random.default_rng(seed)
     out.mkdir(parents=True, exist_ok=True)
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
-    if effect == "tire_liftoff":
+    if "tire_liftoff" in parts:
         base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if effect in ("hand_arm_coupling", "none_biodynamic"):
+    if BIODYNAMIC_BASELINE & set(parts):
         # The hands only make sense on a biodynamic baseline (FORMAT.md); "none_biodynamic" is the
         # parameter-errors-only control on the same kind of baseline.
         base["rider_model"] = "biodynamic"
@@ -331,6 +441,73 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
             truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
     s = float(strength)
     eff: dict = {}
+    for part in parts:
+        _conceal(part, s, truth, eff, rng)
+    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+    bias = rng.normal(0, 0.05, 4)
+    changing = "posture_change" in parts
+    fs = 200.0 if AT_200_HZ & set(parts) else 500.0
+    runs = []
+    truth_runs: list[dict] = []
+    for i in range(n_runs):
+        run_eff = dict(eff)
+        if changing:
+            # 5 s on an ISO 8608 class B-C road, or over two blocks 2.5 s apart; at a random time in the
+            # middle of the run the rider bends the knees (every rider mode's frequency x f_after, the
+            # same damping ratios) and stays so.
+            kind = str(rng.choice(["B", "C", "blocks"]))
+            speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
+            v = speed_kmh / 3.6 * rng.uniform(0.975, 1.025)
+            tau = float(rng.uniform(-0.04, 0.04))
+            x0 = float(rng.uniform(15, 20))
+            dur = 5.0
+            x_end = x0 + v * 1.1 * (dur + 0.3) + 1.0
+            if kind == "blocks":
+                (o1, o2), t1 = rng.choice(["A", "B", "C"], 2), float(rng.uniform(0.6, 0.9))
+                x, h = block_road(x0 - 3.0, x0 + v * t1, x_end, *BLOCKS[str(o1)])
+                x2, h2 = block_road(x0 - 3.0, x0 + v * (t1 + 2.5), x_end, *BLOCKS[str(o2)])
+                x = np.unique(np.concatenate([x, x2]))
+                h = np.interp(x, *block_road(x0 - 3.0, x0 + v * t1, x_end, *BLOCKS[str(o1)])) + np.interp(x, x2, h2)
+                t_change = float(rng.uniform(t1 + 0.6, t1 + 2.2))
+                desc, obstacle = f"blocks {o1} then {o2}, 2.5 s apart", f"{o1}{o2}"
+            else:
+                x, h = iso8608_road(rng, x0 - 3.0, x_end, {"B": 64e-6, "C": 256e-6}[kind], flat_m=1.0, ramp_m=1.5)
+                t_change = float(rng.uniform(0.35, 0.65) * dur)
+                desc, obstacle = f"ISO 8608 class {kind} random road", f"ISO{kind}"
+            run_eff["posture_change"] = {"t_s": t_change, "freq_after": eff["posture_change"]["freq_after"]}
+        else:
+            obstacle = str(rng.choice(["A", "A", "B", "C"] if "tire_liftoff" in parts else ["A", "B", "C"]))
+            speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
+            v = speed_kmh / 3.6 * rng.uniform(0.975, 1.025)
+            tau = float(rng.uniform(-0.04, 0.04))
+            x0 = float(rng.uniform(15, 20))
+            x_obs = x0 + v * 0.6 + 0.5
+            dur = 2.0
+            H, L = BLOCKS[obstacle]
+            x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (dur + 0.3) + 1.0, H, L)
+            desc = f"block {obstacle}"
+        nrow = int(dur * fs)
+        rec = simulate_truth(Truth(truth, run_eff), x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow)
+        noise = rng.uniform(0.02, 0.06)
+        cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
+        rid = f"run{i + 1}"
+        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt="%.7g")
+        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
+        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
+                     "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": desc})
+        truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise,
+                           **({"t_change_s": run_eff["posture_change"]["t_s"]} if changing else {})})
+    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case", "baseline": base, "runs": runs}, indent=1))
+    answer = answer_of(effect)
+    # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
+    (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff,
+                                                "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
+    return {"effects": answer}
+
+
+def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
+    """Add one concealed effect at strength ``s`` to the truth (``eff``; the tyres of ``truth`` for the hardening law)."""
     if effect == "tire_liftoff":
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":
@@ -343,13 +520,22 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
         for k in ("c_a_ns_per_m", "c_b_ns_per_m"):
             blk[k] /= s
         eff["rider_biodynamics"] = blk
-    elif effect == "hand_arm_coupling":
+    elif effect in ("hand_arm_coupling", "hand_arm_foreaft"):
         eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
         eff["hand_arm_coupling"] = {"k_n_per_m": 8000.0 * s, "c_ns_per_m": 80.0 * s}
+        if effect == "hand_arm_foreaft":
+            # Seed 000 Table 3's fore-aft element too, k_D / k_C = 2.5 and c_D / c_C = 3.1 there, each
+            # ratio x 0.5-2 here; the rider side of the element is a point that moves fore and aft with the
+            # deck at a random height between the deck (the feet) and the body's centre of gravity (a
+            # point fixed in the frame moving at the run's speed): where the hidden truth puts it is not known.
+            eff["hand_arm_coupling"].update(kx_n_per_m=8000.0 * s * 2.5 * rng.uniform(0.5, 2.0), cx_ns_per_m=80.0 * s * 3.1 * rng.uniform(0.5, 2.0),
+                                            pivot_fraction=float(rng.uniform(0.0, 1.0)))
     elif effect == "tire_enveloping":
         eff["tire_enveloping"] = {"patch_length_m": 0.06 * s}
     elif effect == "sensor_lowpass":
         eff["sensor_lowpass"] = {"cutoff_hz": 40.0 / s}
+    elif effect == "sensor_lowpass_200":
+        eff["sensor_lowpass"] = {"cutoff_hz": float(rng.uniform(40.0, 50.0)) / s, "order": 2}
     elif effect == "tire_nonlinear_stiffness":
         # The stiffness doubles over d_ref of extra deflection; the linear part is chosen so that the
         # static tangent stiffness is the tyre's (what a bench test would have measured).
@@ -362,36 +548,9 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
             truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
     elif effect == "rear_suspension":
         eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
-    truth_obj = Truth(truth, eff)
-    bias = rng.normal(0, 0.05, 4)
-    runs = []
-    truth_runs: list[dict] = []
-    for i in range(n_runs):
-        obstacle = str(rng.choice(["A", "A", "B", "C"] if effect == "tire_liftoff" else ["A", "B", "C"]))
-        speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
-        v = speed_kmh / 3.6 * rng.uniform(0.975, 1.025)
-        tau = float(rng.uniform(-0.04, 0.04))
-        fs = 500.0
-        x0 = float(rng.uniform(15, 20))
-        x_obs = x0 + v * 0.6 + 0.5
-        dur = 2.0
-        nrow = int(dur * fs)
-        H, L = BLOCKS[obstacle]
-        x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (dur + 0.3) + 1.0, H, L)
-        rec = simulate_truth(truth_obj, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow)
-        noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
-        rid = f"run{i + 1}"
-        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt="%.7g")
-        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
-        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
-                     "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": f"block {obstacle}"})
-        truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
-    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case", "baseline": base, "runs": runs}, indent=1))
-    answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
-    # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
-    (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff,
-                                                "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
-    return {"effects": answer}
+    elif effect == "posture_change":
+        eff["posture_change"] = {"freq_after": float(rng.uniform(0.55, 0.75))}
+    elif effect in ("none", "none_biodynamic", "none_200"):
+        pass
+    else:
+        raise ValueError(f"unknown concealed effect {effect!r}")

@@ -166,13 +166,26 @@ def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
 
 
 def _hand_arm(m: ScooterModel, p: dict[str, float]) -> Variant:
-    """The hands as a vertical spring-damper between the handlebar point and the rider's upper mass.
+    """Seed 000 Table 3's hands: a vertical spring-damper (k_C, c_C) between the handlebar point and
+    the rider's upper mass, and a fore-aft one (k_D, c_D) resisting the handlebar's fore-aft motion.
 
-    Only the vertical element (the baseline's 2-DOF rider has no pitch for a longitudinal arm).
+    The baseline's 2-DOF rider has no pitch: it stays upright and moves fore and aft with its feet,
+    so the fore-aft element acts on the handlebar's fore-aft displacement relative to the deck,
+    ``z_h theta`` (the core's ``HandArm`` without a rider pitch DOF): a pitch spring-damper
+    ``k_D z_h^2``, ``c_D z_h^2`` on the scooter. Its damping is what shows: c_D = 125 N s/m of
+    Table 3 at z_h = 1 m more than doubles the tyres' pitch damping of a biodynamic baseline's
+    light frame.
     """
     assert isinstance(m.rider, BiodynamicRider)
-    ha = HandArm(p["hand_k_n_per_m"], p["hand_c_ns_per_m"], 0.0, 0.0, 1.4)
+    ha = HandArm(p["hand_k_n_per_m"], p["hand_c_ns_per_m"], p["hand_kx_n_per_m"], p["hand_cx_ns_per_m"], HAND_SHOULDER_M)
     return Variant(m.replace(rider=dataclasses.replace(m.rider, hand_arm=ha)))
+
+
+#: Shoulder height the core's HandArm requires (> 0); without a rider pitch DOF it does not enter the model.
+HAND_SHOULDER_M = 1.4
+#: Seed 000 Table 3: k_D / k_C = 2000 / 800 and c_D / c_C = 125 / 40, the fore-aft starts' ratios.
+TABLE3_KX_PER_K = 2.5
+TABLE3_CX_PER_C = 3.125
 
 
 def _frame_flex(m: ScooterModel, p: dict[str, float]) -> Variant:
@@ -278,12 +291,17 @@ LIBRARY: list[Effect] = [
            applies=lambda m: isinstance(m.rider, RigidPart), extend=_biodynamic,
            physics="a 2-DOF standing rider (legs and trunk) instead of a rigid one", shows="low-frequency (2-15 Hz) residual on deck and hubs after impacts",
            signature=Signature(frozenset({"deck_az", "handlebar_az", *HUBS}), None, (0.0, 12.0)), evidence=None),
-    Effect(name="hand_arm_coupling", params=[Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m")],
-           starts=[{"hand_k_n_per_m": k, "hand_c_ns_per_m": c} for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0)],
+    # The fore-aft element's bounds start at a negligible 20 N/m and 1 N s/m (against ~30 kN m/rad and
+    # ~30 N m s/rad of tyre pitch stiffness and damping at a 1 m lever) so that it is log-scaled like
+    # the vertical one; starts without it and at Table 3's ratios to the vertical element.
+    Effect(name="hand_arm_coupling", params=[Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m"),
+                                             Param("hand_kx_n_per_m", 20.0, 20.0, 100000.0, "N/m"), Param("hand_cx_ns_per_m", 1.0, 1.0, 2000.0, "N s/m")],
+           starts=[{"hand_k_n_per_m": k, "hand_c_ns_per_m": c, "hand_kx_n_per_m": max(20.0, a * TABLE3_KX_PER_K * k), "hand_cx_ns_per_m": max(1.0, a * TABLE3_CX_PER_C * c)}
+                   for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0) for a in (0.0, 1.0)],
            applies=lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, extend=_hand_arm,
-           physics="the hands' spring-damper between handlebar and the rider's upper body",
-           shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), growing with the rider's motion",
-           signature=Signature(frozenset({"handlebar_az", "deck_az"}), None, (0.0, 12.0)), evidence=None),
+           physics="the hands' spring-dampers: vertical between handlebar and the rider's upper body, fore-aft resisting the handlebar's fore-aft motion (the scooter's pitch)",
+           shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), and a better-damped pitch (hub channels in opposition)",
+           signature=Signature(None, None, (0.0, 40.0)), evidence=None),
     Effect(name="frame_flex", params=[Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
            starts=[{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}],
            applies=lambda m: True, extend=_frame_flex,

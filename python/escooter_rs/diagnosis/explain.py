@@ -23,6 +23,8 @@ def explain(d: Diagnosis, library: dict) -> str:
             parts.append(f"The residual left ({rec:.3f}) is above the sensor noise ({noise:.3f}) but at the level the model's numerics can leave "
                          f"(below {rules.numerics_floor_nrmse:g}); the best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} "
                          "without the held-out evidence to be named: if more runs are available, a weak effect of that kind may be worth testing.")
+    elif d.effects == ["unexplained"] and d.time_local is not None and d.time_local.changed:
+        parts.extend(describe_time_local(d))
     elif d.effects == ["unexplained"]:
         parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing.")
         parts.extend(describe_unexplained(d.located[:3]))
@@ -60,4 +62,21 @@ def describe_unexplained(regions: list[dict]) -> list[str]:
         physics = next(text for edge, text in _BAND_PHYSICS if lo >= edge)
         out.append(f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, {lo:g}-{hi:g} Hz (peak {g['peak_hz']:g} Hz), "
                    f"{g['share_of_residual']:.0%} of the residual energy: {_CHANNEL_PHYSICS.get(g['channel'], '')} - consistent with {physics}.")
+    return out
+
+
+def describe_time_local(d: Diagnosis) -> list[str]:
+    """The explanation of a residual local in time: which runs, where each part fits, when the change starts."""
+    tl = d.time_local
+    out = ["The residual is local in time: part of a run is fitted by the model and another part is not, so something changed during the run."]
+    for rid in tl.changed:
+        r = tl.runs[rid]
+        fits, other = (f"before {r['before_s']:.2f} s", f"after {r['after_s']:.2f} s") if r["fitting_part"] == "before" else (f"after {r['after_s']:.2f} s", f"before {r['before_s']:.2f} s")
+        out.append(f"In {rid}, recalibrated on the part {fits} alone, the model fits it (local NRMSE {r['fitting_part_nrmse']:.3f}) "
+                   f"but leaves the part {other} at {r['other_part_nrmse']:.3f}; the residual departs from the fit at about {r['change_s']:.2f} s "
+                   "(on an obstacle run, the change may have happened earlier, in the quiet stretch before the next obstacle shows it).")
+    accepted = [c.effect for c in d.candidates if c.accepted]
+    tail = f" (the fit improvement of {', '.join(accepted)} does not remove it)" if accepted else ""
+    out.append("No effect of the library, all of them constant in time, nor a recalibration of the whole run, which only finds a compromise between the parts, "
+               f"explains a change during a run{tail}: for example the rider's posture, a loosening part, or a change of the road surface unlike its file.")
     return out

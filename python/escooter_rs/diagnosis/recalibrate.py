@@ -54,10 +54,11 @@ def _require_scipy():
     return scipy.optimize
 
 
-def evaluate(case: Case, runs: Sequence[Run], variant: Variant, align: dict[str, Alignment], bias: dict[str, float] | None = None):
+def evaluate(case: Case, runs: Sequence[Run], variant: Variant, align: dict[str, Alignment], bias: dict[str, float] | None = None,
+             mask: dict[str, np.ndarray] | None = None):
     """Simulate ``runs``; return (bias, nrmse per run/channel, sims, stacked weighted residual)."""
     sims = dict(zip([r.id for r in runs], simulate_many([(variant, r, align[r.id]) for r in runs])))
-    return residuals(runs, sims, bias)
+    return residuals(runs, sims, bias, mask)
 
 
 def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Variant, dict[str, Alignment]]], bias: dict[str, float] | None = None):
@@ -70,8 +71,12 @@ def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Varian
     return out
 
 
-def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias: dict[str, float] | None = None):
-    """(bias, nrmse per run/channel, sims, stacked weighted residual) of simulated channels against the recordings."""
+def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias: dict[str, float] | None = None, mask: dict[str, np.ndarray] | None = None):
+    """(bias, nrmse per run/channel, sims, stacked weighted residual) of simulated channels against the recordings.
+
+    ``mask``: per run, the samples (boolean) the residual is restricted to (the weights and the
+    NRMSE's denominator stay those of the whole run, so a masked cost is part of the unmasked one).
+    """
     recs = {r.id: r.channels for r in runs}
     if bias is None:
         num: dict[str, float] = {}
@@ -88,7 +93,11 @@ def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias:
         for c, y in recs[r.id].items():
             e = y - sims[r.id][c] - bias[c]
             rms = np.sqrt(np.mean(y**2))
-            nrmse[r.id][c] = float(np.sqrt(np.mean(e**2)) / rms)
+            if mask is not None and r.id in mask:
+                e = e[mask[r.id]]
+                nrmse[r.id][c] = float(np.sqrt(np.mean(e**2)) / rms) if len(e) else 0.0
+            else:
+                nrmse[r.id][c] = float(np.sqrt(np.mean(e**2)) / rms)
             parts.append(e / (rms * np.sqrt(len(y))))
     return bias, nrmse, sims, np.concatenate(parts)
 
@@ -105,6 +114,7 @@ def fit(
     max_nfev: int = 30,
     bias: dict[str, float] | None = None,
     rules: Rules = DEFAULT_RULES,
+    mask: dict[str, np.ndarray] | None = None,
 ) -> FitResult:
     """Least squares over ``params`` (and, if ``fit_align``, each run's speed and offset).
 
@@ -155,7 +165,7 @@ def fit(
         if last.get("key") != key:
             count[0] += 1
             p, al = unpack(x)
-            b, nr, sims, res = evaluate(case, runs, build(p), al, bias=bias)
+            b, nr, sims, res = evaluate(case, runs, build(p), al, bias=bias, mask=mask)
             last.update(key=key, sims=sims, res=res)
         return last["res"]
 
@@ -192,7 +202,7 @@ def fit(
             else:
                 col = dict(base_sims, **{r.id: sims[k]})
                 k += 1
-            J[:, i] = (residuals(runs, col, bias)[3] - f0) / steps[i]
+            J[:, i] = (residuals(runs, col, bias, mask)[3] - f0) / steps[i]
         return J
 
     hi_a = np.array(hi, dtype=float)
@@ -206,7 +216,7 @@ def fit(
         J = np.zeros((0, 0))
         res = fun(x)
     p, al = unpack(x)
-    bias, nrmse, sims, res = evaluate(case, runs, build(p), al, bias=bias)
+    bias, nrmse, sims, res = evaluate(case, runs, build(p), al, bias=bias, mask=mask)
     sigma = _sigma(J, res, ng, names, params, logp, p)
     return FitResult(p, sigma, al, bias, nrmse, sims, float(0.5 * np.sum(res**2)), count[0])
 

@@ -28,6 +28,10 @@ class Candidate:
     """Information criterion against the recalibrated baseline on the fit runs (negative favours the candidate)."""
     prior_rank: int = 0
     """Rank by the located signature, before any fit (1 = the signature points to it first)."""
+    round: int = 1
+    """Forward-selection round: 1 = fitted on top of the recalibrated baseline, 2 = on top of the first accepted effect, ..."""
+    on_top_of: list[str] = field(default_factory=list)
+    """The effects accepted before this round, fitted together with this one."""
 
 
 @dataclass
@@ -47,6 +51,8 @@ class Diagnosis:
     timings_s: dict[str, float] = field(default_factory=dict)
     rules: Any = None
     """The :class:`~escooter_rs.diagnosis.rules.Rules` the diagnosis ran with."""
+    time_local: Any = None
+    """The :class:`~escooter_rs.diagnosis.timelocal.TimeLocal` verdict (a change during a run)."""
 
     def to_json(self) -> dict[str, Any]:
         def nr(f: FitResult) -> dict:
@@ -63,8 +69,10 @@ class Diagnosis:
             "candidates": [{"effect": c.effect, "score": round(c.score, 4), "params": {k: round(v, 5) for k, v in c.params.items()},
                             "fit_nrmse": round(c.fit_nrmse, 4), "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
                             "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse),
-                            "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank} for c in self.candidates],
+                            "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank,
+                            "round": c.round, "on_top_of": c.on_top_of} for c in self.candidates],
             "noise_floor_nrmse": self.noise_floor,
+            "time_local": self.time_local.to_json() if self.time_local is not None else None,
             "explanation": self.explanation,
             "warnings": self.case.warnings,
             "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},

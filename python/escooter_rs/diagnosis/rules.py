@@ -37,16 +37,26 @@ class Rules:
     held_out_val_ratio: float = _rule(0.65, "ratio", "held-out NRMSE (candidate / reference) at or below which held_out_fit_gain suffices")
     bic_samples_per_dof: float = _rule(10.0, "samples", "samples per independent residual sample in the Schwarz criterion: an impact response's residual is correlated over ~10 samples at 500 Hz")
     hopeless_cost_ratio: float = _rule(10.0, "ratio", "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)")
-    # --- a second effect on top of the first ---
-    second_effect_pool: int = _rule(2, "candidates", "how many of the next-ranked candidates are tried as a second effect")
-    second_effect_min_score: float = _rule(0.175, "fraction", "a candidate tried as a second effect must have cut the fit runs' NRMSE by this much on its own")
-    second_effect_gain: float = _rule(0.35, "fraction", "further relative fall of the fit runs' RMS NRMSE the pair must bring against the first effect alone")
+    # --- forward selection: further effects on top of the accepted ones ---
+    max_effects: int = _rule(3, "effects", "forward selection stops after this many accepted effects: each round refits every remaining candidate on top of the accepted model "
+                             "and accepts the best by the same rule; two at once are in the examples, a third only where the data supports it")
     # --- floors: when there is something to explain ---
     noise_ratio: float = _rule(3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor")
     numerics_floor_nrmse: float = _rule(0.10, "NRMSE", "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: 0.034-0.050); "
                                         "below it a candidate needs held-out evidence and a residual left is never unexplained")
     low_residual_held_out_gain: float = _rule(0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share")
     weak_candidate_score: float = _rule(0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this")
+    # --- changes within a run (timelocal.py) ---
+    time_local_settle_s: float = _rule(0.3, "s", "the part after a run's split is judged from this long after it: the transient of a state reached under the other part's parameters "
+                                       "(the slowest body modes decay by e^-1 in ~0.1-0.2 s)")
+    time_local_part: float = _rule(0.4, "fraction", "each part of a run's time-local test holds this share of its road excitation (|dh| under both wheels), the middle 20 % between them left out")
+    time_local_min_share: float = _rule(0.2, "fraction", "a run is tested only if both parts hold at least this share of each wheel's road excitation: "
+                                        "one obstacle (the two impacts 0.1-0.2 s apart) cannot be split into parts excited alike")
+    time_local_fit_nfev: int = _rule(8, "evaluations", "evaluations of each part's own recalibration")
+    time_local_ratio: float = _rule(3.0, "ratio", "the other part, under the fitting part's parameters, must be left this many times worse (local NRMSE)")
+    time_local_min_excess: float = _rule(0.2, "NRMSE", "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could not have hidden by chance")
+    time_local_window_s: float = _rule(0.1, "s", "windows of the local NRMSE whose change point dates the change (a few periods of the body modes)")
+    time_local_min_run_excess: float = _rule(0.05, "NRMSE", "a run is tested only if the final model leaves it more than this (noise-corrected): a run fitted at the numerics level has nothing local to find")
     # --- noise floor ---
     noise_window_samples: int = _rule(50, "samples", "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)")
     noise_window_stride: int = _rule(10, "samples", "step between those stretches")

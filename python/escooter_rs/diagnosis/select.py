@@ -8,13 +8,16 @@ recalibrated baseline refitted on the same runs, and it does not make the held-o
 ``validation_slack``; below ``numerics_floor_nrmse`` (what numerics can leave) it must instead cut
 the held-out run's NRMSE by ``low_residual_held_out_gain``, and a one-run case accepts nothing.
 ``held_out_fit_gain`` suffices when the held-out run's NRMSE falls to ``held_out_val_ratio``.
-A second effect must bring a further ``second_effect_gain``. With no accepted effect, a residual
-above both floors is ``unexplained``; otherwise the answer is ``[]``.
+Forward selection: while the accepted model still leaves residual above both floors, every
+remaining candidate is refitted on top of it and the best is accepted by the same rule against
+it (up to ``max_effects``). With no accepted effect, a residual above both floors is
+``unexplained``; otherwise the answer is ``[]``.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -28,6 +31,7 @@ from .params import Param, baseline_params
 from .recalibrate import FitResult, evaluate_many, fit, residuals
 from .result import Candidate, Diagnosis
 from .rules import DEFAULT_RULES, Rules
+from .timelocal import time_local_test
 
 
 def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int, rules: Rules = DEFAULT_RULES) -> float:
@@ -41,14 +45,28 @@ def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int, 
 
 
 
-def noise_floor(runs: list[Run], rules: Rules = DEFAULT_RULES) -> dict[str, dict[str, float]]:
-    """NRMSE a perfect model would still show: the noise of the quietest stretch over the channel's RMS."""
+def noise_floor(runs: list[Run], rules: Rules = DEFAULT_RULES, sims: dict[str, dict[str, np.ndarray]] | None = None,
+                bias: dict[str, float] | None = None) -> dict[str, dict[str, float]]:
+    """NRMSE a perfect model would still show: the noise of the quietest stretch over the channel's RMS.
+
+    The quietest stretch of the recording (at rest before an obstacle), or, with ``sims``, of the
+    residual against them where that is quieter: a run on a random road is never at rest, and its
+    recording's quietest stretch is road response (ex02's, and the posture-change cases': floors of
+    0.2 that hid a residual of 0.5); where the model fits, its residual is the noise.
+    """
     def sigma(y: np.ndarray) -> float:
-        # The quietest stretch: at rest at the start of an obstacle run, and a safe upper bound elsewhere.
         w = np.lib.stride_tricks.sliding_window_view(y, min(len(y), rules.noise_window_samples))[:: max(1, rules.noise_window_stride)]
         return float(np.min(np.std(w, axis=1)))
 
-    return {r.id: {c: sigma(y) / float(np.sqrt(np.mean(y**2))) for c, y in r.channels.items()} for r in runs}
+    out = {}
+    for r in runs:
+        out[r.id] = {}
+        for c, y in r.channels.items():
+            s = sigma(y)
+            if sims is not None and r.id in sims:
+                s = min(s, sigma(y - sims[r.id][c] - (bias or {}).get(c, 0.0)))
+            out[r.id][c] = s / float(np.sqrt(np.mean(y**2)))
+    return out
 
 
 def recalibrate(case: Case, build, params: list[Param], rules: Rules = DEFAULT_RULES) -> tuple[FitResult, FitResult]:
@@ -94,16 +112,21 @@ class _Hopeless(Exception):
 
 
 def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment],
-                   rules: Rules, hopeless: float | None = None, extra_starts: dict[str, list[dict[str, float]]] | None = None):
+                   rules: Rules, hopeless: float | None = None, extra_starts: dict[str, list[dict[str, float]]] | None = None, n_prior: int = 0):
+    """Fit baseline factors + ``effects`` on the fit runs; validate on the held-out runs.
+
+    The first ``n_prior`` effects are the model accepted so far: they start from their values in
+    ``start`` only; the others from their starting grids (and ``extra_starts``).
+    """
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
     starts = [{}]
-    for e in effects:
+    for e in effects[n_prior:]:
         starts = [dict(s, **t) for s in starts for t in list(e.starts) + list((extra_starts or {}).get(e.name, []))]
-    # Start from the recalibrated factors and from the nominal ones: when the baseline lacks the
-    # physics, recalibration may have bent its factors to mimic it.
-    nominal = {q.name: q.x0 for q in base_params}
-    trials = [dict(base, **st) for st in starts for base in (start, nominal)]
+    # Start from the recalibrated (or accepted model's) factors and from the nominal ones: when the
+    # baseline lacks the physics, recalibration may have bent its factors to mimic it.
+    nominal = dict(start, **{q.name: q.x0 for q in base_params})
+    trials = [dict(base, **st) for st in starts for base in ((start, nominal) if start != nominal else (start,))]
     costs = [float(np.sum(e[3] ** 2)) for e in evaluate_many(case, fit_runs, [(build(p), align) for p in trials])]
     i_best = int(np.argmin(costs))
     best = (costs[i_best], trials[i_best])
@@ -127,10 +150,80 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
         fixed = build(f.params)
         hv = fit(case, held, [], lambda _p: fixed, align, max_nfev=rules.held_out_nfev, bias=f.bias, rules=rules)
         val = hv.nrmse
+        f.align.update({r.id: hv.align[r.id] for r in held})
     else:
         val = f.nrmse
     vals = [v for ch in val.values() for v in ch.values()]
     return f, float(np.sqrt(np.mean(np.square(vals)))), val
+
+
+@dataclass
+class _Model:
+    """The model accepted so far in the forward selection, fitted on the fit runs."""
+
+    effects: list[Effect]
+    fit: FitResult
+    val: float
+    val_detail: dict[str, dict[str, float]]
+
+
+def _round(case: Case, fit_runs: list[Run], held: list[Run], base_params: list[Param], now: _Model, ref: _Model, rules: Rules, regions: list[dict], bias: dict[str, float],
+           round_no: int) -> tuple[list[Candidate], dict[str, tuple[FitResult, dict]]]:
+    """Fit every remaining applicable effect on top of the accepted model ``now`` (from its parameters);
+    score them against ``ref``, the accepted model refitted from the same start with the same budget;
+    candidates best first."""
+    model_now = build_with(case.model, now.effects)(now.fit.params).model
+    taken = {e.name for e in now.effects}
+    pool = [e for e in LIBRARY if e.name not in taken and e.applies(model_now)]
+    sig = {e.name: e.signature_score(regions, case, bias, rules) for e in pool}
+    pool.sort(key=lambda e: -sig[e.name])
+    prior = {e.name: i + 1 for i, e in enumerate(pool)}
+    # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the accepted
+    # model's fit on the fit runs only (the held-out run stays unseen by the candidate).
+    extra = {e.name: e.data_starts(list(fit_runs), now.fit.sims, now.fit.bias) for e in pool if e.data_starts is not None}
+    ref_rms = ref.fit.mean_nrmse()
+    out: list[Candidate] = []
+    fits: dict[str, tuple[FitResult, dict]] = {}
+    on_top = [e.name for e in now.effects]
+    for e in pool:
+        own = {q.name for q in e.params}
+        try:
+            f, val, detail = _fit_candidate(case, fit_runs, held, now.effects + [e], base_params, now.fit.params, now.fit.align, rules,
+                                            hopeless=rules.hopeless_cost_ratio * 2 * ref.fit.cost, extra_starts=extra, n_prior=len(now.effects))
+        except _Hopeless as h:
+            out.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0,
+                                 prior_rank=prior[e.name], round=round_no, on_top_of=on_top))
+            continue
+        except (EscooterError, ArithmeticError):
+            # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
+            continue
+        out.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in own}, f.mean_nrmse(), val, 1 - f.mean_nrmse() / ref_rms, detail=detail,
+                             delta_bic=delta_bic(f, ref.fit, fit_runs, len(e.params), rules), prior_rank=prior[e.name], round=round_no, on_top_of=on_top))
+        fits[e.name] = (f, detail)
+    out.sort(key=lambda c: -c.score)
+    return out, fits
+
+
+def excess_nrmse(nrmse: dict[str, dict[str, float]], floor: dict[str, dict[str, float]], runs: list[Run]) -> float:
+    """RMS over runs and channels of the residual beyond the noise, sqrt(max(0, NRMSE^2 - floor^2))."""
+    vals = [max(0.0, v * v - floor[r.id].get(c, 0.0) ** 2) for r in runs for c, v in nrmse.get(r.id, {}).items()]
+    return float(np.sqrt(np.mean(vals))) if vals else 0.0
+
+
+def _accepts(c: Candidate, now: _Model, rules: Rules, held: bool, low_residual: bool) -> bool:
+    """The acceptance rule (module docstring) of candidate ``c`` against the accepted model ``now``.
+
+    On top of an accepted effect (``now.effects``) the held-out run must also improve by
+    ``low_residual_held_out_gain``: a further effect has to generalise, not only trim what the first left.
+    """
+    tighter = low_residual or bool(now.effects)
+    val_limit = (1 - rules.low_residual_held_out_gain) * now.val if tighter else rules.validation_slack * now.val
+    # Accepted on the fit runs' gain (held-out not worse), or on a smaller gain when the unseen run
+    # improves strongly: evidence from a run the fit never saw weighs more (hand-arm springs of
+    # 4 kN/m cut the held-out NRMSE by 40 % while numerics cap the fit runs' gain near 27 %).
+    strong = c.score >= rules.accept_gain and c.validation_nrmse <= val_limit
+    held_out_evidence = held and c.score >= rules.held_out_fit_gain and c.validation_nrmse <= rules.held_out_val_ratio * now.val
+    return (strong or held_out_evidence) and not c.delta_bic > 0
 
 
 def _rms(nrmse: dict[str, dict[str, float]], runs: list[Run]) -> float:
@@ -138,7 +231,7 @@ def _rms(nrmse: dict[str, dict[str, float]], runs: list[Run]) -> float:
     return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
 
 
-def _round(d: dict) -> dict:
+def _round_nrmse(d: dict) -> dict:
     return {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in d.items()}
 
 
@@ -159,34 +252,8 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     # The reference is refitted exactly as every candidate is (time bases re-estimated, then the
     # factors): a candidate's score must measure its physics, not a realignment the reference lacked.
     ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, rules)
-    ref_fit_rms = ref_fit.mean_nrmse()
     regions = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m, top=10_000)
-    applicable = [e for e in LIBRARY if e.applies(case.model)]
-    sig = {e.name: e.signature_score(regions, case, recal.bias, rules) for e in applicable}
-    applicable.sort(key=lambda e: -sig[e.name])
-    prior = {e.name: i + 1 for i, e in enumerate(applicable)}
-    # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the recalibrated
-    # fit on the fit runs only (the held-out run stays unseen by the candidate).
-    extra = {e.name: e.data_starts(list(fit_runs), recal.sims, recal.bias) for e in applicable if e.data_starts is not None}
-    cands: list[Candidate] = []
-    fits: dict[str, FitResult] = {}
-    for e in applicable:
-        try:
-            f, val, detail = _fit_candidate(case, fit_runs, held, [e], base_params, recal.params, align, rules,
-                                            hopeless=rules.hopeless_cost_ratio * 2 * ref_fit.cost, extra_starts=extra)
-        except _Hopeless as h:
-            cands.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0, prior_rank=prior[e.name]))
-            continue
-        except (EscooterError, ArithmeticError):
-            # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
-            continue
-        gain = 1 - f.mean_nrmse() / ref_fit_rms
-        cands.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in {q.name for q in e.params}}, f.mean_nrmse(), val, gain, detail=detail,
-                               delta_bic=delta_bic(f, ref_fit, fit_runs, len(e.params), rules), prior_rank=prior[e.name]))
-        fits[e.name] = f
-    cands.sort(key=lambda c: -c.score)
-    chosen: list[Effect] = []
-    floor = noise_floor(runs, rules)
+    floor = noise_floor(runs, rules, recal.sims, recal.bias)
     floor_rms = _rms(floor, runs)
     # Two floors. Below noise_ratio x the noise floor there is nothing to explain. Below
     # numerics_floor_nrmse the residual is at the level numerics (and the truth simulator's own, on the
@@ -200,56 +267,71 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     floor_level = max(noise_level, rules.numerics_floor_nrmse)
     residual_left = recal.mean_nrmse() > floor_level
     low_residual = not residual_left and bool(held) and recal.mean_nrmse() > noise_level
-    val_limit = (1 - rules.low_residual_held_out_gain) * ref_val if low_residual else rules.validation_slack * ref_val
-    top = cands[0] if cands else None
-    # Accepted on the fit runs' gain (held-out not worse), or on a smaller gain when the unseen run
-    # improves strongly: evidence from a run the fit never saw weighs more (hand-arm springs of
-    # 4 kN/m cut the held-out NRMSE by 40 % while numerics cap the fit runs' gain near 27 %).
-    strong = top is not None and top.score >= rules.accept_gain and top.validation_nrmse <= val_limit
-    held_out_evidence = top is not None and bool(held) and top.score >= rules.held_out_fit_gain and top.validation_nrmse <= rules.held_out_val_ratio * ref_val
-    if (residual_left or low_residual) and top is not None and (strong or held_out_evidence) and not top.delta_bic > 0:
-        cands[0].accepted = True
-        chosen = [BY_NAME[cands[0].effect]]
-        best_rms, best_val = cands[0].fit_nrmse, cands[0].validation_nrmse
-        # A second effect: only among those that helped on their own.
-        for c in cands[1: 1 + rules.second_effect_pool]:
-            # Only while the first effect leaves residual above the floor with the numerics allowance:
-            # a second one fitted into what is left (e.g. a hardening law on top of a right lift-off,
-            # in 2 of 3 lift-off cases of the first suite run) is no discovery.
-            if c.score < rules.second_effect_min_score or best_rms <= floor_level:
-                continue
-            pair = chosen + [BY_NAME[c.effect]]
-            start = dict(recal.params, **fits[chosen[0].name].params)
-            f, val, detail = _fit_candidate(case, fit_runs, held, pair, base_params, start, align, rules)
-            if 1 - f.mean_nrmse() / best_rms >= rules.second_effect_gain and val <= rules.validation_slack * best_val:
-                c.accepted = True
-                chosen = pair
+    # Forward selection: each round refits every remaining candidate on top of the accepted model
+    # (the first round on top of the refitted reference) and accepts the best by the same rule.
+    now = _Model([], ref_fit, ref_val, ref_detail)
+    cands: list[Candidate] = []
+    round_no = 1
+    while len(now.effects) < rules.max_effects:
+        if round_no == 1:
+            if not (residual_left or low_residual):
                 break
+            ref = now
+        else:
+            # The reference of a later round is the accepted model refitted from the same start with the
+            # same budget as every candidate of the round, as in the first round: otherwise a candidate's
+            # gain includes the further convergence of the accepted effect's own fit (on ex02 a hand-arm
+            # element at its lower bounds "cut" 47 % on top of a 2-DOF rider whose fit had stopped short).
+            f, val, detail = _fit_candidate(case, fit_runs, held, now.effects, base_params, now.fit.params, now.fit.align, rules, n_prior=len(now.effects))
+            ref = _Model(now.effects, f, val, detail)
+            if excess_nrmse(ref.fit.nrmse, floor, fit_runs) <= rules.numerics_floor_nrmse:
+                # What the accepted model leaves, less the noise, is at the level numerics leave: a further
+                # effect fitted into it (e.g. a hardening law on top of a right lift-off, in 2 of 3 lift-off
+                # cases of the first suite run) is no discovery. (Per channel and noise-corrected: ex05's
+                # frame_flex leaves 0.20 on the fit runs, under 3 x its noise floor of 0.071 but with
+                # channels whose noise floor is 0.02: most of what is left is not noise.)
+                now = ref if ref.fit.cost < now.fit.cost else now
+                break
+        regs = regions if round_no == 1 else locate(fit_runs, ref.fit.align, ref.fit.bias, ref.fit.sims, case.model.wheelbase_m, top=10_000)
+        found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
+        cands += found
+        top = found[0] if found else None
+        if top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1):
+            if round_no > 1 and ref.fit.cost < now.fit.cost:
+                now = ref
+            break
+        top.accepted = True
+        f, detail = fits[top.effect]
+        now = _Model(now.effects + [BY_NAME[top.effect]], f, top.validation_nrmse, detail)
+        round_no += 1
+    chosen = now.effects
     t2 = time.perf_counter()
     if chosen:
         build = build_with(case.model, chosen)
         params = list(base_params) + [q for e in chosen for q in e.params]
-        start = dict(recal.params)
-        for e in chosen:
-            start.update(fits[e.name].params if e.name in fits else {})
-        final = refine(case, build, params, start, fits[chosen[0].name].align, rules)
+        final = refine(case, build, params, dict(now.fit.params), now.fit.align, rules)
         effects = [e.name for e in chosen]
     else:
-        final = recal
+        build, final = build0, recal
         effects = ["unexplained"] if residual_left else []
+    t3 = time.perf_counter()
+    # A change during a run: no time-invariant effect (nor a recalibration of the whole run) explains it.
+    tl = time_local_test(case, build, base_params, final, floor, rules)
+    if tl.changed:
+        effects = ["unexplained"]
     located = regions[: rules.located_top]
-    last = next((c for c in cands if c.accepted and c.effect == effects[-1]), None) if effects and effects != ["unexplained"] else None
     validation = {
         "held_out_runs": [r.id for r in held],
-        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
+        "nrmse": {"recalibrated": _round_nrmse(ref_detail), "final": _round_nrmse(now.val_detail)},
         "recalibrated_nrmse": round(ref_val, 4),
-        "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
+        "final_nrmse": round(now.val, 4),
         "rule": f"accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated "
                 f"(<= {1 - rules.low_residual_held_out_gain:g} x when the recalibrated RMS NRMSE is below {rules.numerics_floor_nrmse}), or fit-run RMS NRMSE falls "
-                f">= {rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated",
+                f">= {rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated; further effects the same way against the accepted model",
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     d = Diagnosis(case, effects, located, baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()}, "",
-                  {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0}, rules)
+                  {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": t3 - t2, "time_local": time.perf_counter() - t3, "total": time.perf_counter() - t0}, rules,
+                  time_local=tl)
     d.explanation = explain(d, BY_NAME)
     return d

@@ -245,11 +245,13 @@ impl CompiledModel {
             }
             if let Some(h) = &b.hand_arm {
                 add_element(unit(dof::RIDER_UPPER) - handlebar_row, h.k_vertical_n_per_m, h.c_vertical_ns_per_m);
-                if b.pitch.is_some() {
-                    let shoulder = ankle_horizontal - unit(dof::RIDER_PITCH) * h.shoulder_height_m;
-                    let bar = horizontal_row(spec.handlebar.z_m);
-                    add_element(bar - shoulder, h.k_longitudinal_n_per_m, h.c_longitudinal_ns_per_m);
-                }
+                // Fore-aft element between the handlebar and the shoulder. Without a rider pitch DOF
+                // the rider stays upright and moves fore and aft with its feet on the deck (φ ≡ 0),
+                // so the element resists the handlebar's motion relative to the deck, z_h θ: it acts
+                // on the scooter's pitch alone.
+                let shoulder = if b.pitch.is_some() { ankle_horizontal - unit(dof::RIDER_PITCH) * h.shoulder_height_m } else { ankle_horizontal };
+                let bar = horizontal_row(spec.handlebar.z_m);
+                add_element(bar - shoulder, h.k_longitudinal_n_per_m, h.c_longitudinal_ns_per_m);
             }
         }
         for (i, is_active) in active.iter().enumerate() {

@@ -162,7 +162,9 @@ pub struct HandArm {
     pub k_vertical_n_per_m: f64,
     /// Vertical damping c_C, N·s/m (>= 0).
     pub c_vertical_ns_per_m: f64,
-    /// Longitudinal stiffness k_D between handlebar and the rider's shoulder, N/m (>= 0).
+    /// Longitudinal stiffness k_D between handlebar and the rider's shoulder, N/m (>= 0). Without a
+    /// rider pitch DOF the shoulder moves fore and aft with the feet (the rider stays upright), so the
+    /// element resists the handlebar's fore-aft motion relative to the deck and acts on the scooter's pitch.
     pub k_longitudinal_n_per_m: f64,
     /// Longitudinal damping c_D, N·s/m (>= 0).
     pub c_longitudinal_ns_per_m: f64,
@@ -239,14 +241,6 @@ impl BiodynamicRider {
             require_non_negative(&format!("{path}.hand_arm.k_longitudinal_n_per_m"), h.k_longitudinal_n_per_m)?;
             require_non_negative(&format!("{path}.hand_arm.c_longitudinal_ns_per_m"), h.c_longitudinal_ns_per_m)?;
             require_positive(&format!("{path}.hand_arm.shoulder_height_m"), h.shoulder_height_m)?;
-            let longitudinal = h.k_longitudinal_n_per_m > 0.0 || h.c_longitudinal_ns_per_m > 0.0;
-            if longitudinal && self.pitch.is_none() {
-                return Err(Error::parameter(
-                    format!("{path}.hand_arm.k_longitudinal_n_per_m"),
-                    h.k_longitudinal_n_per_m,
-                    "0 unless the rider has a pitch DOF (`pitch`): the longitudinal arm element acts on the rider's pitch",
-                ));
-            }
         }
         Ok(())
     }

@@ -85,3 +85,28 @@ fn obstacle_pass_excites_front_then_rear() {
     let tr = first("rear_tire_force_n", 2.5 * rear_static);
     assert!((tr - tf - 0.79 / v).abs() < 0.005, "rear impact {tr} vs front {tf}");
 }
+
+#[test]
+fn fore_aft_hand_element_without_rider_pitch_is_a_pitch_spring_about_the_deck() {
+    // seed 000 with the rider's pitch DOF removed: the rider stays upright and moves fore and aft
+    // with its feet, so k_D, c_D act on the relative fore-aft displacement z_h θ of the handlebar:
+    // the pitch row gains k_D z_h² and c_D z_h², and nothing else changes.
+    let mut spec = presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"));
+    let escooter::model::Rider::Biodynamic(rider) = &mut spec.rider else { panic!("seed000 has a biodynamic rider") };
+    rider.pitch = None;
+    let (kd, cd) = rider.hand_arm.as_ref().map(|h| (h.k_longitudinal_n_per_m, h.c_longitudinal_ns_per_m)).unwrap_or_else(|| panic!("seed000 has hands"));
+    let with = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+    let escooter::model::Rider::Biodynamic(rider) = &mut spec.rider else { unreachable!() };
+    if let Some(h) = rider.hand_arm.as_mut() {
+        h.k_longitudinal_n_per_m = 0.0;
+        h.c_longitudinal_ns_per_m = 0.0;
+    }
+    let without = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+    let zh = spec.handlebar.z_m;
+    let dk = with.stiffness - without.stiffness;
+    let dc = with.damping - without.damping;
+    assert!((dk[(1, 1)] - kd * zh * zh).abs() < 1e-9 * kd, "{dk}");
+    assert!((dc[(1, 1)] - cd * zh * zh).abs() < 1e-9 * cd, "{dc}");
+    assert!(dk.iter().map(|v| v.abs()).sum::<f64>() - dk[(1, 1)].abs() < 1e-9, "{dk}");
+    assert!(dc.iter().map(|v| v.abs()).sum::<f64>() - dc[(1, 1)].abs() < 1e-9, "{dc}");
+}
