@@ -237,7 +237,7 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
             wh = z + (xh - xg) * th_
             whd = zd + (xh - xg) * thd
             Fh = flex["k_n_per_m"] * (wh - zh) + flex["c_ns_per_m"] * (whd - zhd) + mh * G
-            a[idx["zh"]] = (Fh - mh * G) / mh
+            a[idx["zh"]] += (Fh - mh * G) / mh  # += : the hands' force on the stem mass is already there
             Fz -= Fh
             My += (xh - xg) * (-Fh)
         a[0] = Fz / m

@@ -233,6 +233,85 @@ def _flex_starts(runs, sims: dict, bias: dict) -> list[dict[str, float]]:
     return [{"flex_hz": min(90.0, max(10.0, f * s)), "flex_zeta": 0.03, "handlebar_mass_kg": m} for s in FLEX_START_SPREAD for m in (0.2, 0.5)]
 
 
+def _quiet_sigma(e: np.ndarray, n: int = 50) -> float:
+    """Standard deviation of the quietest ``n``-sample stretch (the noise, where the model fits)."""
+    w = np.lib.stride_tricks.sliding_window_view(e, min(len(e), n))[::10]
+    return float(np.min(np.std(w, axis=1)))
+
+
+def sensor_gain_estimate(runs, sims: dict, bias: dict, lo_hz: float = 5.0) -> tuple[np.ndarray, np.ndarray] | None:
+    """(frequencies, |recording| / |model| power ratio) summed over runs and channels, the noise's power removed.
+
+    The model's channels already include the nominal acquisition (the integrate-and-dump), so the ratio
+    is what the sensors add beyond it: 1 where they are ideal, |H(f)|^2 under a sensor low-pass. Bins
+    where the model's power is under 10 x the noise's are left out (their ratio is noise).
+    """
+    acc: dict[float, list[np.ndarray]] = {}
+    for r in runs:
+        if r.id not in sims:
+            continue
+        fs = r.sample_rate_hz
+        grid = np.geomspace(lo_hz, 0.45 * fs, 40)
+        pr = np.zeros(len(grid) - 1)
+        ps = np.zeros(len(grid) - 1)
+        pn = np.zeros(len(grid) - 1)
+        for c, y in r.channels.items():
+            yy = y - bias.get(c, 0.0)
+            sim = sims[r.id][c]
+            w = np.hanning(len(y))
+            f = np.fft.rfftfreq(len(y), 1 / fs)
+            X = np.abs(np.fft.rfft(w * yy)) ** 2
+            S = np.abs(np.fft.rfft(w * sim)) ** 2
+            N = _quiet_sigma(yy - sim) ** 2 * float(np.sum(w**2))
+            idx = np.digitize(f, grid) - 1
+            ok = (idx >= 0) & (idx < len(grid) - 1)
+            pr += np.bincount(idx[ok], X[ok], len(grid) - 1)
+            ps += np.bincount(idx[ok], S[ok], len(grid) - 1)
+            pn += np.bincount(idx[ok], np.full(ok.sum(), N), len(grid) - 1)
+        key = fs
+        acc.setdefault(key, [np.sqrt(grid[1:] * grid[:-1]), np.zeros(len(grid) - 1), np.zeros(len(grid) - 1), np.zeros(len(grid) - 1)])
+        acc[key][1] += pr
+        acc[key][2] += ps
+        acc[key][3] += pn
+    if not acc:
+        return None
+    fs = max(acc)
+    fc, pr, ps, pn = acc[fs]
+    ok = (ps > 10 * pn) & (pr > pn)
+    if ok.sum() < 4:
+        return None
+    return fc[ok], (pr[ok] - pn[ok]) / ps[ok]
+
+
+def _lowpass_starts(runs, sims: dict, bias: dict) -> list[dict[str, float]]:
+    """Starts at the low-pass that best matches the recording-to-model power ratio (a gain free).
+
+    A first-order or a high-frequency sensor sits in a narrow basin of the time-domain cost once
+    the offset has absorbed its delay (at 200 Hz sampling the grid's starts missed a 54 Hz filter
+    whose fit from the truth cut the residual by 38 %); the spectra's ratio points at it directly.
+    """
+    est = sensor_gain_estimate(runs, sims, bias)
+    if est is None:
+        return []
+    f, g2 = est
+    per_zeta = []
+    for z in (0.5, 0.71, 1.0, 2.0, 4.0):
+        best = None
+        for fc in np.geomspace(10.0, 440.0, 60):
+            w = f / lowpass_natural_hz(fc, z)
+            h2 = 1.0 / ((1 - w**2) ** 2 + (2 * z * w) ** 2)
+            d = np.log(g2) - np.log(h2)
+            err = float(np.sum((d - d.mean()) ** 2))
+            if best is None or err < best[0]:
+                best = (err, float(fc), z)
+        per_zeta.append(best)
+    # The best cut-off for each shape (the shape is poorly resolved near the Nyquist frequency), and
+    # around the best of all.
+    _, fc, z = min(per_zeta)
+    out = [{"cutoff_hz": float(np.clip(f_ * k, 5.0, 450.0)), "lowpass_zeta": z} for k in (0.85, 1.15) for f_ in (fc,)]
+    return out + [{"cutoff_hz": float(np.clip(f_, 5.0, 450.0)), "lowpass_zeta": z_} for _, f_, z_ in per_zeta]
+
+
 def lowpass_natural_hz(cutoff_hz: float, zeta: float) -> float:
     """Natural frequency f_n of w_n^2 / (s^2 + 2 zeta w_n s + w_n^2) whose -3 dB point is ``cutoff_hz``.
 
@@ -268,7 +347,7 @@ LIBRARY: list[Effect] = [
            physics="unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
            shows="hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off",
            signature=Signature(frozenset(HUBS), frozenset({"rear impact", "free decay", "random road"}), (0.0, 40.0)), evidence=_airborne),
-    Effect(name="tire_nonlinear_stiffness", params=[Param("hardening", 0.3, 0.0, 0.95)], starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
+    Effect(name="tire_nonlinear_stiffness", params=[Param("hardening", 0.3, 0.0, 0.95, "", "quadratic share h of the tangent stiffness at the static deflection")], starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
            applies=lambda m: True, extend=_quadratic,
            physics="a hardening (quadratic) radial tyre law", shows="impact peaks grow faster than the obstacle height",
            signature=Signature(frozenset({*HUBS, "deck_az"}), IMPACTS, (4.0, 100.0)), evidence=None),
@@ -277,7 +356,7 @@ LIBRARY: list[Effect] = [
     # road is already smoothed by 1 mm, and the truth simulator's discretisation differs from the
     # core's at that scale): a fitted 2.5 mm patch on a held-out hand-arm case cut the fit runs'
     # NRMSE by 59 % by fitting exactly that, and was accepted as the wrong effect.
-    Effect(name="tire_enveloping", params=[Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m")], starts=[{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)],
+    Effect(name="tire_enveloping", params=[Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m", "contact-patch length")], starts=[{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)],
            applies=lambda m: True, extend=_enveloping,
            physics="a finite contact patch that filters short obstacles", shows="impact peaks on short obstacles are smaller and smoother than modelled",
            signature=Signature(frozenset(HUBS), IMPACTS, (12.0, 1e9)), evidence=None),
@@ -286,7 +365,7 @@ LIBRARY: list[Effect] = [
     # moves with the deck and only its missing pitch inertia still tells it from the rigid one: the
     # family reaches the rigid limit instead of stopping short of it (the earlier k scale <= 2.5,
     # i.e. f <= 1.58, left stiff riders unexplained). Starts log-spaced: the modes make the cost multimodal.
-    Effect(name="rider_biodynamics", params=[Param("rider_freq_scale", 1.0, 0.6, 4.0), Param("rider_zeta_scale", 1.0, 0.3, 3.0)],
+    Effect(name="rider_biodynamics", params=[Param("rider_freq_scale", 1.0, 0.6, 4.0, "", "2-DOF rider: mode frequencies x (Table 4 x rider mass)"), Param("rider_zeta_scale", 1.0, 0.3, 3.0, "", "2-DOF rider: damping ratios x")],
            starts=[{"rider_freq_scale": f, "rider_zeta_scale": 1.0} for f in (0.8, 1.0, 1.4, 2.0, 2.8, 3.6)],
            applies=lambda m: isinstance(m.rider, RigidPart), extend=_biodynamic,
            physics="a 2-DOF standing rider (legs and trunk) instead of a rigid one", shows="low-frequency (2-15 Hz) residual on deck and hubs after impacts",
@@ -294,24 +373,24 @@ LIBRARY: list[Effect] = [
     # The fore-aft element's bounds start at a negligible 20 N/m and 1 N s/m (against ~30 kN m/rad and
     # ~30 N m s/rad of tyre pitch stiffness and damping at a 1 m lever) so that it is log-scaled like
     # the vertical one; starts without it and at Table 3's ratios to the vertical element.
-    Effect(name="hand_arm_coupling", params=[Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m"),
-                                             Param("hand_kx_n_per_m", 20.0, 20.0, 100000.0, "N/m"), Param("hand_cx_ns_per_m", 1.0, 1.0, 2000.0, "N s/m")],
+    Effect(name="hand_arm_coupling", params=[Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m", "hands, vertical stiffness k_C"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m", "hands, vertical damping c_C"),
+                                             Param("hand_kx_n_per_m", 20.0, 20.0, 100000.0, "N/m", "hands, fore-aft stiffness k_D (relative to the deck, lever z_h)"), Param("hand_cx_ns_per_m", 1.0, 1.0, 2000.0, "N s/m", "hands, fore-aft damping c_D")],
            starts=[{"hand_k_n_per_m": k, "hand_c_ns_per_m": c, "hand_kx_n_per_m": max(20.0, a * TABLE3_KX_PER_K * k), "hand_cx_ns_per_m": max(1.0, a * TABLE3_CX_PER_C * c)}
                    for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0) for a in (0.0, 1.0)],
            applies=lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, extend=_hand_arm,
            physics="the hands' spring-dampers: vertical between handlebar and the rider's upper body, fore-aft resisting the handlebar's fore-aft motion (the scooter's pitch)",
            shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), and a better-damped pitch (hub channels in opposition)",
            signature=Signature(None, None, (0.0, 40.0)), evidence=None),
-    Effect(name="frame_flex", params=[Param("flex_hz", 30.0, 10.0, 90.0, "Hz"), Param("flex_zeta", 0.03, 0.003, 0.3), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg")],
+    Effect(name="frame_flex", params=[Param("flex_hz", 30.0, 10.0, 90.0, "Hz", "stem mode frequency (uncoupled)"), Param("flex_zeta", 0.03, 0.003, 0.3, "", "stem mode damping ratio"), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg", "moving handlebar mass (not identified by these recordings)")],
            starts=[{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}],
            applies=lambda m: True, extend=_frame_flex,
            physics="a compliant stem: the handlebar as a mass on a spring", shows="a lightly damped tens-of-Hz ringing on handlebar_az",
            signature=Signature(frozenset({"handlebar_az"}), None, (12.0, 100.0)), evidence=None, data_starts=_flex_starts),
-    Effect(name="sensor_lowpass", params=[Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz"), Param("lowpass_zeta", 0.7, 0.3, 4.0)],
+    Effect(name="sensor_lowpass", params=[Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz", "sensor -3 dB cut-off"), Param("lowpass_zeta", 0.7, 0.3, 4.0, "", "sensor low-pass shape zeta (0.71 Butterworth, large: first order)")],
            starts=[{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}],
            applies=lambda m: True, extend=_lowpass,
            physics="accelerometer/DAQ low-pass on every channel", shows="every channel's impact peaks delayed and rounded alike",
-           signature=Signature(None, IMPACTS, (40.0, 1e9)), evidence=None),
+           signature=Signature(None, IMPACTS, (40.0, 1e9)), evidence=None, data_starts=_lowpass_starts),
 ]
 BY_NAME: dict[str, Effect] = {e.name: e for e in LIBRARY}
 

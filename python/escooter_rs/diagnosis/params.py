@@ -20,6 +20,8 @@ class Param:
     lo: float
     hi: float
     unit: str = ""
+    label: str = ""
+    """What it is, for reports."""
 
 
 #: name -> (lower, upper) factor on the baseline value.
@@ -39,6 +41,39 @@ def baseline_params(model: ScooterModel) -> list[Param]:
         # No rider pitch inertia in the biodynamic baseline: the frame's is the pitch inertia left.
         ps.append(Param("rider_k", 1.0, 0.7, 1.4, "factor"))
     return ps
+
+
+def physical(model: ScooterModel, name: str) -> tuple[str, str, float, float]:
+    """(label, display unit, display scale, baseline value in SI) of the quantity a baseline factor scales.
+
+    The fitted value is the baseline value times the factor (for the biodynamic rider's mass and
+    stiffness, as :func:`apply_baseline` applies them).
+    """
+    r = model.rider
+    rigid = isinstance(r, RigidPart)
+    table = {
+        "tire_front_k": ("front tyre stiffness", "kN/m", 1e-3, model.tire_front.k_n_per_m),
+        "tire_rear_k": ("rear tyre stiffness", "kN/m", 1e-3, model.tire_rear.k_n_per_m),
+        "tire_front_c": ("front tyre damping", "N s/m", 1.0, model.tire_front.c_ns_per_m),
+        "tire_rear_c": ("rear tyre damping", "N s/m", 1.0, model.tire_rear.c_ns_per_m),
+        "rider_mass": ("rider mass", "kg", 1.0, r.mass_kg),
+        "pitch_inertia": ("rider pitch inertia about its CoG" if rigid else "frame pitch inertia about its CoG", "kg m²", 1.0,
+                          r.iyy_cog_kgm2 if rigid else model.frame.iyy_cog_kgm2),
+    }
+    if not rigid:
+        table["rider_k"] = ("rider lower spring k_A (k_B alike)", "kN/m", 1e-3, r.k_a_n_per_m)
+    return table[name]
+
+
+def physical_value(model: ScooterModel, name: str, p: dict[str, float]) -> float:
+    """The SI value of the quantity factor ``name`` scales under the factors ``p`` (see :func:`apply_baseline`)."""
+    base = physical(model, name)[3]
+    f = p[name]
+    if name == "pitch_inertia" and isinstance(model.rider, RigidPart):
+        return base * f * p.get("rider_mass", 1.0)
+    if name == "rider_k":
+        return base * f * p.get("rider_mass", 1.0)
+    return base * f
 
 
 def apply_baseline(model: ScooterModel, p: dict[str, float]) -> ScooterModel:

@@ -38,6 +38,8 @@ class FitResult:
     sims: dict[str, dict[str, np.ndarray]] = field(repr=False, default_factory=dict)
     cost: float = 0.0
     n_eval: int = 0
+    corr: dict[str, dict[str, float]] = field(default_factory=dict)
+    """Correlation of the fitted parameters (Gauss-Newton), name -> name -> rho."""
 
     def mean_nrmse(self, runs: Sequence[str] | None = None) -> float:
         vals = [v for r, ch in self.nrmse.items() if runs is None or r in runs for v in ch.values()]
@@ -217,22 +219,31 @@ def fit(
         res = fun(x)
     p, al = unpack(x)
     bias, nrmse, sims, res = evaluate(case, runs, build(p), al, bias=bias, mask=mask)
-    sigma = _sigma(J, res, ng, names, params, logp, p)
-    return FitResult(p, sigma, al, bias, nrmse, sims, float(0.5 * np.sum(res**2)), count[0])
+    sigma, corr = _sigma(J, res, ng, names, params, logp, p)
+    return FitResult(p, sigma, al, bias, nrmse, sims, float(0.5 * np.sum(res**2)), count[0], corr)
 
 
-def _sigma(J, res, ng, names, params, logp, p) -> dict[str, float]:
-    """1-sigma from the Gauss-Newton covariance; optimistic (residual samples are correlated)."""
-    out = {}
+def _sigma(J, res, ng, names, params, logp, p) -> tuple[dict[str, float], dict[str, dict[str, float]]]:
+    """1-sigma and the correlation of the model parameters from the Gauss-Newton covariance.
+
+    Optimistic: the residual samples are correlated over ~10 samples (an impact response), while the
+    covariance treats them as independent, so the true uncertainty is about sqrt(10) x larger. The
+    correlations are what the data cannot tell apart (e.g. a tyre's stiffness against the rider's mass).
+    """
+    out: dict[str, float] = {}
+    corr: dict[str, dict[str, float]] = {}
     if J.size == 0 or ng == 0:
-        return out
+        return out, corr
     dof = max(1, len(res) - J.shape[1])
     s2 = float(np.sum(res**2)) / dof
     try:
         cov = np.linalg.pinv(J.T @ J) * s2
     except np.linalg.LinAlgError:  # pragma: no cover
-        return out
+        return out, corr
     for i, (n, pp, lg) in enumerate(zip(names, params, logp)):
         su = float(np.sqrt(max(cov[i, i], 0.0)))
         out[n] = p[n] * su * LOG_UNIT if lg else su * (pp.hi - pp.lo)
-    return out
+    d = np.sqrt(np.maximum(np.diag(cov)[:ng], 1e-300))
+    for i, a in enumerate(names):
+        corr[a] = {b: float(np.clip(cov[i, j] / (d[i] * d[j]), -1.0, 1.0)) for j, b in enumerate(names)}
+    return out, corr

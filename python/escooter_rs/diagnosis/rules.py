@@ -44,6 +44,8 @@ class Rules:
     noise_ratio: float = _rule(3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor")
     numerics_floor_nrmse: float = _rule(0.10, "NRMSE", "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: 0.034-0.050); "
                                         "below it a candidate needs held-out evidence and a residual left is never unexplained")
+    explain_min_excess: float = _rule(0.03, "NRMSE", "below both floors candidates are still tried (on held-out evidence only) when the recalibrated residual beyond the noise "
+                                      "(per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz sampling leaves ~0.05")
     low_residual_held_out_gain: float = _rule(0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share")
     weak_candidate_score: float = _rule(0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this")
     # --- changes within a run (timelocal.py) ---
@@ -70,6 +72,8 @@ class Rules:
     refine_rounds: int = _rule(2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit")
     refine_fixed_nfev: int = _rule(10, "evaluations", "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit")
     refine_joint_nfev: int = _rule(15, "evaluations", "evaluations of the joint (parameters + time bases) fit closing the recalibration and the final refit")
+    candidate_starts_fitted: int = _rule(1, "starts", "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, the best one continued; "
+                                         "with the best start read off the data (Effect.data_starts) besides")
     candidate_fixed_nfev: int = _rule(8, "evaluations", "evaluations of a candidate's parameter fit at fixed time bases")
     candidate_joint_nfev: int = _rule(6, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)")
     held_out_nfev: int = _rule(6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters")

@@ -120,24 +120,43 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
     """
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
-    starts = [{}]
+    starts: list[tuple[dict[str, float], bool]] = [({}, False)]
     for e in effects[n_prior:]:
-        starts = [dict(s, **t) for s in starts for t in list(e.starts) + list((extra_starts or {}).get(e.name, []))]
+        grid = [(t, False) for t in e.starts] + [(t, True) for t in (extra_starts or {}).get(e.name, [])]
+        starts = [(dict(s, **t), a or b) for s, a in starts for t, b in grid]
     # Start from the recalibrated (or accepted model's) factors and from the nominal ones: when the
     # baseline lacks the physics, recalibration may have bent its factors to mimic it.
     nominal = dict(start, **{q.name: q.x0 for q in base_params})
-    trials = [dict(base, **st) for st in starts for base in ((start, nominal) if start != nominal else (start,))]
-    costs = [float(np.sum(e[3] ** 2)) for e in evaluate_many(case, fit_runs, [(build(p), align) for p in trials])]
-    i_best = int(np.argmin(costs))
-    best = (costs[i_best], trials[i_best])
-    if hopeless is not None and best[0] > hopeless:
+    trials = [(dict(base, **st), from_data) for st, from_data in starts for base in ((start, nominal) if start != nominal else (start,))]
+    costs = [float(np.sum(e[3] ** 2)) for e in evaluate_many(case, fit_runs, [(build(p), align) for p, _ in trials])]
+    order = [int(i) for i in np.argsort(costs)]
+    if hopeless is not None and costs[order[0]] > hopeless:
         # Even its best start is far worse than the reference: it cannot reach the acceptance gain,
         # so spare the fit (e.g. a 2-DOF rider on a case whose rider is rigid).
-        raise _Hopeless(best[0])
-    # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
-    # base, but keep the recalibrated one where it still fits better.
-    align = realign(case, build(best[1]), list(fit_runs) + list(held), align, rules)
-    f = fit(case, fit_runs, params, build, align, start=best[1], fit_align=False, max_nfev=rules.candidate_fixed_nfev, rules=rules)
+        raise _Hopeless(costs[order[0]])
+    # The best start, and the best of those read off the data when it is not that one: at the
+    # recalibrated factors (bent to mimic the missing physics) a start at the right place can cost
+    # more than a start that changes little (at 200 Hz a 54 Hz sensor's start lost to 115 Hz ones).
+    own = [q.name for e in effects[n_prior:] for q in e.params]
+    distinct: list[int] = []
+    for i in order:
+        key = tuple(round(float(np.log(max(trials[i][0][k], 1e-9))), 1) for k in own)
+        if all(key != tuple(round(float(np.log(max(trials[j][0][k], 1e-9))), 1) for k in own) for j in distinct):
+            distinct.append(i)
+        if len(distinct) >= rules.candidate_starts_fitted:
+            break
+    picks = distinct + [i for i in order if trials[i][1]][:1]
+    best_f: FitResult | None = None
+    best_al = align
+    for i in dict.fromkeys(picks):
+        # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
+        # base, but keep the recalibrated one where it still fits better.
+        al_i = realign(case, build(trials[i][0]), list(fit_runs) + list(held), align, rules)
+        f_i = fit(case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=rules.candidate_fixed_nfev, rules=rules)
+        if best_f is None or f_i.cost < best_f.cost:
+            best_f, best_al = f_i, al_i
+    assert best_f is not None
+    f, align = best_f, best_al
     # Then jointly with the fit runs' time bases: when the baseline is far off (a rigid rider for a
     # 2-DOF one: recalibrated RMS NRMSE ~1) its time bases are too, and the effect's fit at fixed
     # time bases stalls well short of what the effect explains. (A fit's align holds every run's
@@ -266,7 +285,11 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     noise_level = rules.noise_ratio * floor_rms
     floor_level = max(noise_level, rules.numerics_floor_nrmse)
     residual_left = recal.mean_nrmse() > floor_level
-    low_residual = not residual_left and bool(held) and recal.mean_nrmse() > noise_level
+    # Below both floors candidates are still tried when the residual beyond the noise exceeds
+    # rules.explain_min_excess (noise-corrected per channel: at 200 Hz a 54 Hz sensor low-pass leaves
+    # 0.065 against a noise floor of 0.030, under 3 x it but twice the noise), and accepted only on
+    # held-out evidence (low_residual_held_out_gain).
+    low_residual = not residual_left and bool(held) and (recal.mean_nrmse() > noise_level or excess_nrmse(recal.nrmse, floor, runs) > rules.explain_min_excess)
     # Forward selection: each round refits every remaining candidate on top of the accepted model
     # (the first round on top of the refitted reference) and accepts the best by the same rule.
     now = _Model([], ref_fit, ref_val, ref_detail)
