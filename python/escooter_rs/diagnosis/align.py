@@ -18,7 +18,7 @@ import numpy as np
 from .. import _core
 from ..model import ScooterModel
 from ..road import Profile
-from ..simulate import SENSOR_CHANNELS, simulate
+from ..simulation import SENSOR_CHANNELS, simulate
 from .case import Run
 from .rules import DEFAULT_RULES, Rules
 
