@@ -25,6 +25,11 @@ def normal(effects: list[str]) -> set[str]:
 def test_example_diagnosed(name: str, tmp_path: Path) -> None:
     from escooter_rs.cli.diagnose import run
     import argparse
+    import importlib.util
+
+    runs_meta = json.loads((EXAMPLES / name / "case.json").read_text())["runs"]
+    if any("road" not in r for r in runs_meta) and importlib.util.find_spec("escooter_rs.diagnosis.spectral") is None:
+        pytest.skip("unmeasured-road case (no road file): h17's spectral diagnosis (issue 17), not on this branch")
 
     out = tmp_path / "out"
     assert run(argparse.Namespace(case_dir=str(EXAMPLES / name), out=str(out))) == 0

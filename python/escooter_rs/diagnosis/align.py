@@ -16,6 +16,7 @@ from typing import Sequence
 import numpy as np
 
 from .. import _core
+from .._validate import kmh_to_ms, ms_to_kmh
 from ..model import ScooterModel
 from ..road import Profile
 from ..simulation import SENSOR_CHANNELS, simulate
@@ -151,7 +152,7 @@ def simulate_run_reference(variant: Variant, run: Run, al: Alignment) -> dict[st
     dt, x0, m, n = _job(variant, run, al)
     fs = run.sample_rate_hz
     res = simulate(
-        variant.model, patch_road(run, variant.patch_m), speed_kmh=al.speed_mps * 3.6, duration_s=m * dt + n / fs + 0.01, dt_s=dt,
+        variant.model, patch_road(run, variant.patch_m), speed_kmh=ms_to_kmh(al.speed_mps), duration_s=m * dt + n / fs + 0.01, dt_s=dt,
         output_dt_s=None, front_start_x_m=x0, acquisition_rate_hz=fs, acquisition_start_s=m * dt,
     )
     return {c: np.asarray(res.acquired[c][:n], dtype=float) for c in SENSOR_CHANNELS}
@@ -163,7 +164,7 @@ def reference_x_m(run: Run) -> float:
     The time base is fitted as (speed, time the front contact passes here): unlike (speed, tau),
     these two barely correlate, because a speed change then pivots about the event.
     """
-    v = run.speed_kmh / 3.6
+    v = kmh_to_ms(run.speed_kmh)
     x = run.road.x_m
     sel = (x >= run.front_wheel_start_x_m) & (x <= run.front_wheel_start_x_m + v * run.n_samples / run.sample_rate_hz)
     xs, hs = x[sel], run.road.h_m[sel]
@@ -191,7 +192,7 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
     """
     grids = []
     for variant, run, _, around in items:
-        v0 = run.speed_kmh / 3.6
+        v0 = kmh_to_ms(run.speed_kmh)
         if around is None:
             speeds = v0 * np.linspace(1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count)
         else:

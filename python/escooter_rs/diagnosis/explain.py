@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from . import summary
 from .result import Diagnosis
 
 
@@ -10,7 +11,12 @@ def explain(d: Diagnosis, library: dict) -> str:
     rules = d.rules
     rec, fin = d.recalibrated.mean_nrmse(), d.final.mean_nrmse()
     parts = [f"Baseline RMS NRMSE {d.baseline.mean_nrmse():.3f}; recalibrating tyre stiffness/damping, rider mass and pitch inertia (and each run's speed and time offset) brings it to {rec:.3f}."]
-    if d.located:
+    if d.located and "explained_share" in d.located[0]:
+        top = d.located[0]
+        parts.append(f"The accepted physics acts most on {top['run']} {top['channel']} during the {top['event']} ({top['t_start_s']:.2f}-{top['t_end_s']:.2f} s, "
+                     f"dominant band {top['band_hz'][0]:g}-{top['band_hz'][1]:g} Hz, peak {top['peak_hz']:g} Hz): without it the final model would leave "
+                     f"{top['window_share']:.0%} of its residual energy there.")
+    elif d.located:
         top = d.located[0]
         parts.append(f"The largest remaining residual is on {top['run']} {top['channel']} during the {top['event']} "
                      f"({top['t_start_s']:.2f}-{top['t_end_s']:.2f} s), {top['band_hz'][0]:g}-{top['band_hz'][1]:g} Hz (peak {top['peak_hz']:g} Hz), "
@@ -29,13 +35,18 @@ def explain(d: Diagnosis, library: dict) -> str:
         parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing.")
         parts.extend(describe_unexplained(d.located[:3]))
     else:
+        names = " + ".join(d.effects)
+        parts.append(f"Adding {names} brings it to {fin:.3f}" + (f" (held-out run {d.validation['recalibrated_nrmse']:.3f} -> {d.validation['final_nrmse']:.3f})." if d.validation.get("held_out_runs") else "."))
         for name in d.effects:
             e = library[name]
-            parts.append(f"Adding {name} ({e.physics}; signature: {e.shows}) brings it to {fin:.3f}.")
+            parts.append(f"{name}: {e.physics} (signature: {e.shows}).")
             if e.evidence is not None:
                 ev = e.evidence(d.case, d.final.bias, rules)
                 if ev.findings:
                     parts.append("Evidence: " + "; ".join(ev.findings) + (f" - {ev.summary}." if ev.summary else "."))
+        check = summary.residual_check(d)
+        if check["verdict"] == "above":
+            parts.append(check["text"])
     return " ".join(parts)
 
 

@@ -79,6 +79,24 @@ def locate(runs: list[Run], align: dict[str, Alignment], bias: dict[str, float],
                     "share_of_residual": round(energy / total * band_e[j] / max(sum(band_e), 1e-30), 4),
                     "window_share": round(energy / total, 4),
                     "tf_ratio": round(ratio, 3),
+                    "energy": energy,
                 })
     regions.sort(key=lambda d: -d["share_of_residual"])
     return regions[:top]
+
+
+def explained(regions: list[dict], after: list[dict]) -> list[dict]:
+    """``regions`` (of a model without the accepted effects) with what the final model leaves and removes in each window.
+
+    ``after``: the final model's regions (same windows). Adds ``final_window_share`` (the final
+    model's residual in the window, as a share of the total in ``regions``) and ``explained_share``
+    (the share the final model removed there): the windows where the accepted effects act, i.e.
+    where the evidence for them is.
+    """
+    ref = next((g for g in regions if g["window_share"] > 0), None)
+    if ref is None:
+        return [dict(g, final_window_share=0.0, explained_share=0.0) for g in regions]
+    total = ref["energy"] / ref["window_share"]
+    left = {(g["run"], g["channel"], g["event"]): g["energy"] for g in after}
+    return [dict(g, final_window_share=round(left.get((g["run"], g["channel"], g["event"]), 0.0) / total, 4),
+                 explained_share=round((g["energy"] - left.get((g["run"], g["channel"], g["event"]), 0.0)) / total, 4)) for g in regions]

@@ -10,8 +10,14 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from .._validate import ms_to_kmh
 from .case import Case
+from . import summary
 from .recalibrate import FitResult
+
+
+def _num(v: float, digits: int = 4) -> float | None:
+    return round(float(v), digits) if math.isfinite(v) else None
 
 
 @dataclass
@@ -32,6 +38,10 @@ class Candidate:
     """Forward-selection round: 1 = fitted on top of the recalibrated baseline, 2 = on top of the first accepted effect, ..."""
     on_top_of: list[str] = field(default_factory=list)
     """The effects accepted before this round, fitted together with this one."""
+    ref_fit_nrmse: float = float("nan")
+    """Fit runs' RMS NRMSE of the round's reference (the accepted model refitted the same way), against which ``score`` is the relative fall."""
+    ref_validation_nrmse: float = float("nan")
+    """The reference's held-out RMS NRMSE."""
 
 
 @dataclass
@@ -51,6 +61,9 @@ class Diagnosis:
     timings_s: dict[str, float] = field(default_factory=dict)
     rules: Any = None
     """The :class:`~escooter_rs.diagnosis.rules.Rules` the diagnosis ran with."""
+    located_recalibrated: list[dict] = field(default_factory=list)
+    """The regions holding most of the recalibrated baseline's residual (``located`` is this when no effect is accepted; with
+    accepted effects ``located`` lists the windows where the accepted physics acts)."""
     time_local: Any = None
     """The :class:`~escooter_rs.diagnosis.timelocal.TimeLocal` verdict (a change during a run)."""
 
@@ -59,23 +72,30 @@ class Diagnosis:
             return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(), 4),
                     "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
                     "bias": {k: round(v, 5) for k, v in f.bias.items()},
-                    "time_base": {r: {"speed_kmh": round(a.speed_mps * 3.6, 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()}}
+                    "time_base": {r: {"speed_kmh": round(ms_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()}}
 
         return {
             "case": self.case.name,
             "effects": self.effects,
-            "located": self.located,
+            "located": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located],
+            "located_recalibrated": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located_recalibrated],
             "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
             "candidates": [{"effect": c.effect, "score": round(c.score, 4), "params": {k: round(v, 5) for k, v in c.params.items()},
                             "fit_nrmse": round(c.fit_nrmse, 4), "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
                             "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse),
                             "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank,
-                            "round": c.round, "on_top_of": c.on_top_of} for c in self.candidates],
+                            "round": c.round, "on_top_of": c.on_top_of, "reference_fit_nrmse": _num(c.ref_fit_nrmse),
+                            "reference_validation_nrmse": _num(c.ref_validation_nrmse)} for c in self.candidates],
             "noise_floor_nrmse": self.noise_floor,
             "time_local": self.time_local.to_json() if self.time_local is not None else None,
             "explanation": self.explanation,
             "warnings": self.case.warnings,
             "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
+            "nrmse_definition": summary.NRMSE_DEFINITION,
+            "parameters": summary.parameters(self),
+            "correlations": summary.correlations(self, self.rules.report_min_correlation),
+            "time_bases": summary.time_bases(self),
+            "residual_check": summary.residual_check(self),
         }
 
 

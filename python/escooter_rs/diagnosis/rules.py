@@ -67,6 +67,7 @@ class Rules:
     free_fall_min_s: float = _rule(0.010, "s", "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter")
     # --- location ---
     located_top: int = _rule(6, "regions", "located regions reported (all of them feed the signature scores)")
+    report_min_correlation: float = _rule(0.7, "|rho|", "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in magnitude)")
     # --- recalibration and candidate fits: evaluation budgets ---
     recal_stiffness_trials: tuple[float, ...] = _rule((0.9, 1.1, 1.2), "factor", "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation")
     refine_rounds: int = _rule(2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit")

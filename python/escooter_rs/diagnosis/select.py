@@ -16,6 +16,7 @@ it (up to ``max_effects``). With no accepted effect, a residual above both floor
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 
@@ -26,12 +27,14 @@ from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_ma
 from .case import Case, Run
 from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .explain import explain
-from .locate import locate
+from .locate import explained, locate
 from .params import Param, baseline_params
 from .recalibrate import FitResult, evaluate_many, fit, residuals
 from .result import Candidate, Diagnosis
 from .rules import DEFAULT_RULES, Rules
 from .timelocal import time_local_test
+
+log = logging.getLogger(__name__)
 
 
 def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int, rules: Rules = DEFAULT_RULES) -> float:
@@ -211,13 +214,14 @@ def _round(case: Case, fit_runs: list[Run], held: list[Run], base_params: list[P
                                             hopeless=rules.hopeless_cost_ratio * 2 * ref.fit.cost, extra_starts=extra, n_prior=len(now.effects))
         except _Hopeless as h:
             out.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0,
-                                 prior_rank=prior[e.name], round=round_no, on_top_of=on_top))
+                                 prior_rank=prior[e.name], round=round_no, on_top_of=on_top, ref_fit_nrmse=ref_rms, ref_validation_nrmse=ref.val))
             continue
         except (EscooterError, ArithmeticError):
             # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
             continue
         out.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in own}, f.mean_nrmse(), val, 1 - f.mean_nrmse() / ref_rms, detail=detail,
-                             delta_bic=delta_bic(f, ref.fit, fit_runs, len(e.params), rules), prior_rank=prior[e.name], round=round_no, on_top_of=on_top))
+                             delta_bic=delta_bic(f, ref.fit, fit_runs, len(e.params), rules), prior_rank=prior[e.name], round=round_no, on_top_of=on_top,
+                             ref_fit_nrmse=ref_rms, ref_validation_nrmse=ref.val))
         fits[e.name] = (f, detail)
     out.sort(key=lambda c: -c.score)
     return out, fits
@@ -261,8 +265,10 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     t0 = time.perf_counter()
     base_params = baseline_params(case.model)
     build0 = build_with(case.model, [])
+    log.info("%s: %d runs, %d channels; recalibrating the baseline", case.name, len(case.runs), len(case.channels))
     baseline, recal = recalibrate(case, build0, base_params, rules)
     t1 = time.perf_counter()
+    log.info("recalibrated: RMS NRMSE %.3f -> %.3f (%.1f s)", baseline.mean_nrmse(), recal.mean_nrmse(), t1 - t0)
     runs = case.runs
     # Hold out the last run (the fit runs must keep at least one run).
     held = runs[-1:] if len(runs) > 1 else []
@@ -319,6 +325,8 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
         cands += found
         top = found[0] if found else None
+        log.info("round %d%s: best %s", round_no, f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
+                 f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out {top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})" if top else "none")
         if top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1):
             if round_no > 1 and ref.fit.cost < now.fit.cost:
                 now = ref
@@ -329,20 +337,38 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         round_no += 1
     chosen = now.effects
     t2 = time.perf_counter()
+    n_rounds = len({c.round for c in cands})
+    log.info("candidates: %d fitted in %d round%s, accepted %s (%.1f s)", len(cands), n_rounds, "" if n_rounds == 1 else "s", [e.name for e in chosen] or "none", t2 - t1)
     if chosen:
         build = build_with(case.model, chosen)
         params = list(base_params) + [q for e in chosen for q in e.params]
         final = refine(case, build, params, dict(now.fit.params), now.fit.align, rules)
         effects = [e.name for e in chosen]
+        log.info("final refit on all runs: RMS NRMSE %.3f (%.1f s)", final.mean_nrmse(), time.perf_counter() - t2)
     else:
         build, final = build0, recal
         effects = ["unexplained"] if residual_left else []
     t3 = time.perf_counter()
     # A change during a run: no time-invariant effect (nor a recalibration of the whole run) explains it.
     tl = time_local_test(case, build, base_params, final, floor, rules)
+    t4 = time.perf_counter()
+    if tl.tested_runs:
+        log.info("time-local test: %s tested, %s (%.1f s)", ", ".join(tl.tested_runs),
+                 "residual local in time in " + ", ".join(tl.changed) if tl.changed else "no change within a run", t4 - t3)
     if tl.changed:
         effects = ["unexplained"]
-    located = regions[: rules.located_top]
+    located_recal = regions[: rules.located_top]
+    if chosen and effects != ["unexplained"]:
+        # "Where" consistent with "why": the windows where the accepted physics acts, i.e. where the
+        # final model without it (its factors kept) is furthest from the final model's fit. Not the
+        # recalibrated residual's largest share: on ex01 that is the run without lift-off, off only
+        # because the recalibration bent the factors to mimic the other runs' lift-off.
+        without = dict(zip([r.id for r in runs], simulate_many([(build0(final.params), r, final.align[r.id]) for r in runs])))
+        before = locate(runs, final.align, final.bias, without, case.model.wheelbase_m, top=10_000)
+        after = locate(runs, final.align, final.bias, final.sims, case.model.wheelbase_m, top=10_000)
+        located = sorted(explained(before, after), key=lambda g: -g["explained_share"])[: rules.located_top]
+    else:
+        located = located_recal
     validation = {
         "held_out_runs": [r.id for r in held],
         "nrmse": {"recalibrated": _round_nrmse(ref_detail), "final": _round_nrmse(now.val_detail)},
@@ -354,7 +380,9 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     d = Diagnosis(case, effects, located, baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()}, "",
-                  {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": t3 - t2, "time_local": time.perf_counter() - t3, "total": time.perf_counter() - t0}, rules,
-                  time_local=tl)
+                  {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": t3 - t2, "time_local": t4 - t3, "total": time.perf_counter() - t0}, rules,
+                  time_local=tl, located_recalibrated=located_recal)
     d.explanation = explain(d, BY_NAME)
+    log.info("%s: effects %s; RMS NRMSE %.3f -> %.3f -> %.3f (baseline, recalibrated, final); %.1f s in all",
+             case.name, effects or "[] (recalibration only)", baseline.mean_nrmse(), recal.mean_nrmse(), final.mean_nrmse(), d.timings_s["total"])
     return d
