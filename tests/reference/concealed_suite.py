@@ -86,7 +86,12 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
         "noise_floor": j["fit"]["validation"]["noise_floor_rms_nrmse"],
         "top_candidate": max(j["candidates"], key=lambda c: c["score"])["effect"] if j["candidates"] else None,
         "time_s": round(time.perf_counter() - t, 1),
+        "load_average": round(os.getloadavg()[0], 1),
     }
+
+
+def _run_case_args(args: tuple) -> dict:
+    return run_case(*args)
 
 
 def matrix_md(rows: list[dict]) -> str:
@@ -144,18 +149,20 @@ def summary_md(rows: list[dict]) -> str:
 
 
 def cases_md(rows: list[dict]) -> str:
-    out = ["| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s |", "|---|---|---|---|---|---|---|---|"]
+    out = ["| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s (load) |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         mark = "" if r["diagnosed"] == r["truth"] else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         out.append(f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
-                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} |")
+                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} ({r.get('load_average', float('nan')):.1f}) |")
     return "\n".join(out)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", type=int, default=3)
+    ap.add_argument("--pair-variants", type=int, default=None, help="variants of each two-effect class (default: --variants)")
+    ap.add_argument("--jobs", type=int, default=1, help="cases diagnosed at once (each in its own process)")
     ap.add_argument("--out", help="case folder (default: a temporary one)")
     ap.add_argument("--effects", default=",".join(EFFECTS))
     ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
@@ -169,28 +176,40 @@ def main() -> None:
         root = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="concealed_"))
         rows = []
         t0 = time.perf_counter()
+        todo = []
         for e in a.effects.split(","):
             if e not in EFFECTS:
                 raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
-            for v, s in enumerate(strengths(e, a.variants)):
-                rows.append(run_case(root, e, v, s, a.seed_base))
+            n = a.pair_variants if a.pair_variants is not None and len(components(e)) > 1 else a.variants
+            todo += [(root, e, v, s, a.seed_base) for v, s in enumerate(strengths(e, n))]
+        if a.jobs > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            with ProcessPoolExecutor(a.jobs) as ex:
+                for row in ex.map(_run_case_args, todo):
+                    rows.append(row)
+                    print(json.dumps(row), flush=True)
+        else:
+            for args in todo:
+                rows.append(run_case(*args))
                 print(json.dumps(rows[-1]), flush=True)
         elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
         (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
     right = sum(r["diagnosed"] == r["truth"] for r in rows)
-    head = (f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}), {right} diagnosed right; "
+    pv = a.pair_variants if a.pair_variants is not None else a.variants
+    head = (f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
             f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
     text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), summary_md(rows), cases_md(rows)] if t)
     print(text)
     if a.write_docs:
-        write_docs(text, rows, a.variants, a.seed_base)
+        write_docs(text, rows, a.variants, a.seed_base, a.pair_variants)
 
 
 BEGIN, END = "<!-- concealed-suite:begin -->", "<!-- concealed-suite:end -->"
 HELD_BEGIN, HELD_END = "<!-- concealed-heldout:begin -->", "<!-- concealed-heldout:end -->"
 
 
-def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0) -> None:
+def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0, pair_variants: int | None = None) -> None:
     """Replace a generated block of docs/diagnosis.md and write its rows as JSON.
 
     Seed base 0 (the suite the rules were developed on): the ``concealed-suite`` block and
@@ -204,7 +223,8 @@ def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0) -
         raise SystemExit(f"{doc}: markers {begin} / {end} not found")
     head, rest = body.split(begin, 1)
     tail = rest.split(end, 1)[1]
-    cmd = f"python -m tests.reference.concealed_suite --variants {variants}" + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs"
+    cmd = (f"python -m tests.reference.concealed_suite --variants {variants}" + (f" --pair-variants {pair_variants}" if pair_variants is not None else "")
+           + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs")
     block = f"{begin}\n<!-- generated by: {cmd} -->\n\n{text}\n\n{end}"
     doc.write_text(head + block + tail)
     (ROOT / "docs" / name).write_text(json.dumps(rows, indent=1) + "\n")

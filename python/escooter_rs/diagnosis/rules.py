@@ -71,6 +71,8 @@ class Rules:
     # --- recalibration and candidate fits: evaluation budgets ---
     recal_stiffness_trials: tuple[float, ...] = _rule((0.9, 1.1, 1.2), "factor", "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation")
     refine_rounds: int = _rule(2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit")
+    final_refine_rounds: int = _rule(1, "rounds", "alternations of the final refit on all runs: it starts from the accepted model's fit on the fit runs (every time base already fitted), "
+                                     "so one round before the joint fit suffices")
     refine_fixed_nfev: int = _rule(10, "evaluations", "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit")
     refine_joint_nfev: int = _rule(15, "evaluations", "evaluations of the joint (parameters + time bases) fit closing the recalibration and the final refit")
     candidate_starts_fitted: int = _rule(1, "starts", "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, the best one continued; "

@@ -101,9 +101,9 @@ def realign(case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment], r
     return al
 
 
-def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES) -> FitResult:
+def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES, rounds: int | None = None) -> FitResult:
     """Alternate time-base re-estimation and parameter fits, then a joint fit (as recalibration does)."""
-    for _ in range(rules.refine_rounds):
+    for _ in range(rules.refine_rounds if rounds is None else rounds):
         f = fit(case, case.runs, params, build, al, start=p, fit_align=False, max_nfev=rules.refine_fixed_nfev, rules=rules)
         p = f.params
         al = realign(case, build(p), case.runs, al, rules)
@@ -115,12 +115,15 @@ class _Hopeless(Exception):
 
 
 def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment],
-                   rules: Rules, hopeless: float | None = None, extra_starts: dict[str, list[dict[str, float]]] | None = None, n_prior: int = 0):
+                   rules: Rules, hopeless: float | None = None, extra_starts: dict[str, list[dict[str, float]]] | None = None, n_prior: int = 0,
+                   budget: tuple[int, int] | None = None):
     """Fit baseline factors + ``effects`` on the fit runs; validate on the held-out runs.
 
     The first ``n_prior`` effects are the model accepted so far: they start from their values in
-    ``start`` only; the others from their starting grids (and ``extra_starts``).
+    ``start`` only; the others from their starting grids (and ``extra_starts``). ``budget``: the
+    evaluations of the fixed-time-base and the joint stage (default: the candidates').
     """
+    fixed_nfev, joint_nfev = budget or (rules.candidate_fixed_nfev, rules.candidate_joint_nfev)
     build = build_with(case.model, effects)
     params = list(base_params) + [q for e in effects for q in e.params]
     starts: list[tuple[dict[str, float], bool]] = [({}, False)]
@@ -155,7 +158,7 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
         # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
         # base, but keep the recalibrated one where it still fits better.
         al_i = realign(case, build(trials[i][0]), list(fit_runs) + list(held), align, rules)
-        f_i = fit(case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=rules.candidate_fixed_nfev, rules=rules)
+        f_i = fit(case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=fixed_nfev, rules=rules)
         if best_f is None or f_i.cost < best_f.cost:
             best_f, best_al = f_i, al_i
     assert best_f is not None
@@ -164,7 +167,7 @@ def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: li
     # 2-DOF one: recalibrated RMS NRMSE ~1) its time bases are too, and the effect's fit at fixed
     # time bases stalls well short of what the effect explains. (A fit's align holds every run's
     # time base, the held-out run's unchanged.)
-    f = fit(case, fit_runs, params, build, align, start=f.params, max_nfev=rules.candidate_joint_nfev, rules=rules)
+    f = fit(case, fit_runs, params, build, align, start=f.params, max_nfev=joint_nfev, rules=rules)
     align = f.align
     if held:
         # Validation: the model's parameters (and bias) frozen, the held-out run's own time base fitted
@@ -307,10 +310,18 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
                 break
             ref = now
         else:
-            # The reference of a later round is the accepted model refitted from the same start with the
-            # same budget as every candidate of the round, as in the first round: otherwise a candidate's
-            # gain includes the further convergence of the accepted effect's own fit (on ex02 a hand-arm
-            # element at its lower bounds "cut" 47 % on top of a 2-DOF rider whose fit had stopped short).
+            # A later round starts from the accepted model fitted on until it has converged (the
+            # recalibration's budget): otherwise a candidate's gain includes the further convergence of
+            # the accepted effect's own fit (on ex02 a hand-arm element at its lower bounds "cut" 47 % on
+            # top of a 2-DOF rider whose fit had stopped short), and a round is spent on what the first
+            # effect, converged, already explains ...
+            f, val, detail = _fit_candidate(case, fit_runs, held, now.effects, base_params, now.fit.params, now.fit.align, rules, n_prior=len(now.effects),
+                                            budget=(rules.refine_fixed_nfev, rules.refine_joint_nfev))
+            if f.cost < now.fit.cost:
+                now = _Model(now.effects, f, val, detail)
+            # ... and, as in the first round, the reference the candidates are scored against is that model
+            # refitted from the same start with the same budget as each of them (on ex02 a hardening law at
+            # h = 0, i.e. nothing, still "cut" 35 % on top of the converged 2-DOF rider by fitting on).
             f, val, detail = _fit_candidate(case, fit_runs, held, now.effects, base_params, now.fit.params, now.fit.align, rules, n_prior=len(now.effects))
             ref = _Model(now.effects, f, val, detail)
             if excess_nrmse(ref.fit.nrmse, floor, fit_runs) <= rules.numerics_floor_nrmse:
@@ -319,7 +330,6 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
                 # cases of the first suite run) is no discovery. (Per channel and noise-corrected: ex05's
                 # frame_flex leaves 0.20 on the fit runs, under 3 x its noise floor of 0.071 but with
                 # channels whose noise floor is 0.02: most of what is left is not noise.)
-                now = ref if ref.fit.cost < now.fit.cost else now
                 break
         regs = regions if round_no == 1 else locate(fit_runs, ref.fit.align, ref.fit.bias, ref.fit.sims, case.model.wheelbase_m, top=10_000)
         found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
@@ -328,8 +338,6 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         log.info("round %d%s: best %s", round_no, f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
                  f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out {top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})" if top else "none")
         if top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1):
-            if round_no > 1 and ref.fit.cost < now.fit.cost:
-                now = ref
             break
         top.accepted = True
         f, detail = fits[top.effect]
@@ -342,7 +350,7 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     if chosen:
         build = build_with(case.model, chosen)
         params = list(base_params) + [q for e in chosen for q in e.params]
-        final = refine(case, build, params, dict(now.fit.params), now.fit.align, rules)
+        final = refine(case, build, params, dict(now.fit.params), now.fit.align, rules, rounds=rules.final_refine_rounds)
         effects = [e.name for e in chosen]
         log.info("final refit on all runs: RMS NRMSE %.3f (%.1f s)", final.mean_nrmse(), time.perf_counter() - t2)
     else:
