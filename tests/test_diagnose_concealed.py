@@ -1,7 +1,7 @@
 """A seeded subset of the concealed-effect suite (tests/reference/concealed_suite.py): the truth
 simulator writes a case with one effect concealed, the diagnosis must name it; parameter-only
 errors must give [] and an effect outside the library (an unsprung rear wheel) "unexplained".
-About 20 s a case on the 2-core machine.
+About 20-60 s a case on the 2-core machine (the posture-change case, 5 s runs: ~90 s).
 """
 
 from __future__ import annotations
@@ -74,3 +74,39 @@ def test_residual_peak_none_without_the_channel() -> None:
     r = _Run("run1", np.zeros(100), 500.0)
     r.channels = {"deck_az": np.ones(100)}
     assert residual_peak_hz([r], {"run1": {"deck_az": np.ones(100)}}, {}, "handlebar_az", 10.0, 90.0) is None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("effect", "variant"), [
+    # issue 15's classes: the hands' fore-aft element, a 2nd-order sensor at 200 Hz, two effects at once
+    ("hand_arm_foreaft", 0),
+    ("sensor_lowpass_200", 0),
+    ("frame_flex+sensor_lowpass", 0),
+])
+def test_issue15_class_named(effect: str, variant: int, tmp_path: Path) -> None:
+    row = run_case(tmp_path, effect, variant, 1.0)
+    assert row["diagnosed"] == row["truth"], row
+    assert row["held_out_nrmse"]["final"] < 0.7 * row["held_out_nrmse"]["recalibrated"], row
+
+
+@pytest.mark.slow
+def test_change_within_a_run_is_unexplained_with_its_time(tmp_path: Path) -> None:
+    """The rider's posture changes mid-run (out of the library): ``unexplained``, by the time-local test,
+    and each run it flags dates the change within 0.3 s on a random road (the truth's time, truth.json)."""
+    import json
+
+    from escooter_rs.diagnosis import diagnose
+    from reference.concealed_suite import EFFECTS
+    from reference.truth_sim import make_case
+
+    case = tmp_path / "posture"
+    make_case(case, "posture_change", seed=1000 * EFFECTS.index("posture_change") + 2)
+    j = diagnose(case).to_json()
+    assert j["effects"] == ["unexplained"], j["effects"]
+    tl = j["time_local"]
+    assert tl["changed_runs"], tl
+    truth = {r["id"]: r for r in json.loads((case / "truth.json").read_text())["runs"]}
+    for rid in tl["changed_runs"]:
+        if truth[rid]["obstacle"].startswith("ISO"):
+            assert abs(tl["runs"][rid]["change_s"] - truth[rid]["t_change_s"]) < 0.3, (rid, tl["runs"][rid], truth[rid])
+    assert "local in time" in j["explanation"]
