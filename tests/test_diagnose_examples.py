@@ -1,4 +1,9 @@
-"""The shared examples are diagnosed correctly, with the contract's keys (slow: about a minute per case)."""
+"""The examples are diagnosed correctly, with the contract's keys (slow: 10-60 s per case).
+
+Two sets: the shared examples (../shared/recordings/examples, when present) and the cases shipped
+with the package (python/escooter_rs/examples/cases, written by tests/reference/make_example_cases.py
+and, for runs on unmeasured roads, by h17's generator), each with its answers.json.
+"""
 
 from __future__ import annotations
 
@@ -13,38 +18,67 @@ from conftest import SHARED  # noqa: E402
 
 EXAMPLES = SHARED / "recordings" / "examples"
 ANSWERS = json.loads((EXAMPLES / "answers.json").read_text()) if (EXAMPLES / "answers.json").exists() else {}
+PACKAGED = Path(__file__).resolve().parent.parent / "python" / "escooter_rs" / "examples" / "cases"
+PACKAGED_ANSWERS = json.loads((PACKAGED / "answers.json").read_text()) if (PACKAGED / "answers.json").exists() else {}
 
 
 def normal(effects: list[str]) -> set[str]:
     return {e for e in effects if e != "none"}
 
 
-@pytest.mark.slow
-@pytest.mark.skipif(not ANSWERS, reason="shared examples not present")
-@pytest.mark.parametrize("name", sorted(ANSWERS))
-def test_example_diagnosed(name: str, tmp_path: Path) -> None:
+def _check(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
     from escooter_rs.cli.diagnose import run
     import argparse
     import importlib.util
 
-    runs_meta = json.loads((EXAMPLES / name / "case.json").read_text())["runs"]
-    if any("road" not in r for r in runs_meta) and importlib.util.find_spec("escooter_rs.diagnosis.spectral") is None:
+    name = case_dir.name
+    runs_meta = json.loads((case_dir / "case.json").read_text())["runs"]
+    measured = all("road" in r for r in runs_meta)
+    if not measured and importlib.util.find_spec("escooter_rs.diagnosis.spectral") is None:
         pytest.skip("unmeasured-road case (no road file): h17's spectral diagnosis (issue 17), not on this branch")
+    EXAMPLES_DIR = case_dir.parent
 
     out = tmp_path / "out"
-    assert run(argparse.Namespace(case_dir=str(EXAMPLES / name), out=str(out))) == 0
+    assert run(argparse.Namespace(case_dir=str(case_dir), out=str(out))) == 0
     j = json.loads((out / "diagnosis.json").read_text())
-    assert normal(j["effects"]) == normal(ANSWERS[name]["effects"])
+    assert normal(j["effects"]) == normal(answer), (j["effects"], answer)
     assert {"case", "effects", "located", "fit", "candidates", "explanation"} <= set(j)
     assert {"baseline", "recalibrated", "final", "validation"} <= set(j["fit"])
-    runs = {r["id"] for r in json.loads((EXAMPLES / name / "case.json").read_text())["runs"]}
+    runs = {r["id"] for r in json.loads((EXAMPLES_DIR / name / "case.json").read_text())["runs"]}
     assert set(j["fit"]["final"]["nrmse"]) == runs
     # The model must fit at least as well after the diagnosis as the recalibrated baseline.
     assert j["fit"]["final"]["rms_nrmse"] <= j["fit"]["recalibrated"]["rms_nrmse"] + 1e-9
     assert (out / "report.html").read_text().count("data:image/png;base64") >= 2
-    if name == "ex04":
+    if not normal(answer):
         # Parameter-only case: recalibration brings the residual down to near the noise level.
         assert j["fit"]["recalibrated"]["rms_nrmse"] < 0.1
+    if measured:
+        # The report's items an engineer acts on are there (issue 15; the measured-road pipeline's).
+        assert {"parameters", "correlations", "time_bases", "residual_check", "nrmse_definition"} <= set(j)
+        assert {t["run"] for t in j["time_bases"]} == runs
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not ANSWERS, reason="shared examples not present")
+@pytest.mark.parametrize("name", sorted(ANSWERS))
+def test_example_diagnosed(name: str, tmp_path: Path) -> None:
+    _check(EXAMPLES / name, ANSWERS[name]["effects"], tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(PACKAGED_ANSWERS))
+def test_packaged_example_diagnosed(name: str, tmp_path: Path) -> None:
+    _check(PACKAGED / name, PACKAGED_ANSWERS[name]["effects"], tmp_path)
+
+
+def test_packaged_examples_listed() -> None:
+    """Every shipped case has its answer, and every measured-road class of the generator is shipped."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from reference.make_example_cases import CASES
+
+    assert set(CASES) <= set(PACKAGED_ANSWERS), sorted(set(CASES) - set(PACKAGED_ANSWERS))
+    for name in PACKAGED_ANSWERS:
+        assert (PACKAGED / name / "case.json").exists(), name
 
 
 @pytest.mark.slow

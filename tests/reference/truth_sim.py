@@ -404,7 +404,7 @@ def iso8608_road(rng: np.random.Generator, x_first: float, x_end: float, gd_n0: 
     return x, h
 
 
-def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3) -> dict:
+def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, compact: bool = False, description: str = "concealed-effect case") -> dict:
     """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
 
     ``effect`` is a library effect, one of :data:`SPECIAL`, or two of them joined by "+" (both
@@ -412,6 +412,9 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
     and c (+-10 %), rider mass (-4..+5 %) and inertia (+-5 %), per-channel bias (sigma 0.05 m/s^2),
     and per run: obstacle (A/B/C), nominal speed 16-24 km/h (actual +-2.5 %), tau +-40 ms, white
     noise 0.02-0.06 m/s^2. ``posture_change`` runs are 5 s of ISO 8608 class B-C road instead.
+    ``compact``: small files for shipped examples (the road at FORMAT.md's 2 mm spacing plus the
+    obstacles' edges, from just before the rear contact's start to just past the front contact's end;
+    5 significant digits of acceleration): the same truth, simulated on the full road.
     """
     parts = components(effect)
     rng = np.random.default_rng(seed)
@@ -492,13 +495,22 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
         noise = rng.uniform(0.02, 0.06)
         cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
         rid = f"run{i + 1}"
-        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt="%.7g")
-        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
+        if compact:
+            wb = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
+            lo, hi = x0 - wb - 0.25 * v - 0.3, x0 + 1.05 * v * (dur + 0.2) + 0.5
+            grid = np.arange(lo, hi, 0.002)
+            edges = x[(x > lo) & (x < hi) & (np.abs(np.gradient(h, x)) > 0)]
+            xs = np.unique(np.round(np.concatenate([grid, edges]), 5))
+            road_rows, fmt_data, fmt_road = np.column_stack([xs, np.interp(xs, x, h)]), "%.5g", ["%.5f", "%.6g"]
+        else:
+            road_rows, fmt_data, fmt_road = np.column_stack([x, h]), "%.7g", "%.7f"
+        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt_data)
+        np.savetxt(out / f"{rid}_road.csv", road_rows, delimiter=",", header="x_m,h_m", comments="", fmt=fmt_road)
         runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
                      "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": desc})
         truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise,
                            **({"t_change_s": run_eff["posture_change"]["t_s"]} if changing else {})})
-    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case", "baseline": base, "runs": runs}, indent=1))
+    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": description, "baseline": base, "runs": runs}, indent=1))
     answer = answer_of(effect)
     # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
     (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff,
