@@ -249,7 +249,8 @@ impl CompiledModel {
                 // the rider stays upright and moves fore and aft with its feet on the deck (φ ≡ 0),
                 // so the element resists the handlebar's motion relative to the deck, z_h θ: it acts
                 // on the scooter's pitch alone.
-                let shoulder = if b.pitch.is_some() { ankle_horizontal - unit(dof::RIDER_PITCH) * h.shoulder_height_m } else { ankle_horizontal };
+                let shoulder =
+                    if b.pitch.is_some() { ankle_horizontal - unit(dof::RIDER_PITCH) * h.shoulder_height_m } else { ankle_horizontal };
                 let bar = horizontal_row(spec.handlebar.z_m);
                 add_element(bar - shoulder, h.k_longitudinal_n_per_m, h.c_longitudinal_ns_per_m);
             }

@@ -94,7 +94,11 @@ fn fore_aft_hand_element_without_rider_pitch_is_a_pitch_spring_about_the_deck() 
     let mut spec = presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"));
     let escooter::model::Rider::Biodynamic(rider) = &mut spec.rider else { panic!("seed000 has a biodynamic rider") };
     rider.pitch = None;
-    let (kd, cd) = rider.hand_arm.as_ref().map(|h| (h.k_longitudinal_n_per_m, h.c_longitudinal_ns_per_m)).unwrap_or_else(|| panic!("seed000 has hands"));
+    let (kd, cd) = rider
+        .hand_arm
+        .as_ref()
+        .map(|h| (h.k_longitudinal_n_per_m, h.c_longitudinal_ns_per_m))
+        .unwrap_or_else(|| panic!("seed000 has hands"));
     let with = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
     let escooter::model::Rider::Biodynamic(rider) = &mut spec.rider else { unreachable!() };
     if let Some(h) = rider.hand_arm.as_mut() {
