@@ -23,29 +23,42 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import STRENGTH, make_case  # noqa: E402
+from reference.truth_sim import answer_of, components, make_case, strength_text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
+#: Two effects at once, across the library (issue 15 class 1; ex05 and ex06 are the first two).
+PAIRS = ["frame_flex+sensor_lowpass", "rider_biodynamics+tire_nonlinear_stiffness", "frame_flex+tire_liftoff", "sensor_lowpass+tire_enveloping",
+         "frame_flex+tire_nonlinear_stiffness", "rider_biodynamics+tire_enveloping", "rider_biodynamics+tire_liftoff", "frame_flex+hand_arm_coupling",
+         "frame_flex+tire_enveloping", "hand_arm_coupling+sensor_lowpass"]
 EFFECTS = ["none", "tire_liftoff", "tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling",
-           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic"]
-#: Effects whose strength the ladder varies; the weakest rung is this.
+           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic",
+           # issue 15: the hand-arm's fore-aft element, 200 Hz sensors (and their control), a time-local change
+           "hand_arm_foreaft", "sensor_lowpass_200", "none_200", "posture_change", *PAIRS]
+#: Effects whose strength the ladder varies, and the weakest rung of each ladder.
 MIN_STRENGTH = 0.3
-VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
+VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass", "hand_arm_foreaft", "sensor_lowpass_200", *PAIRS}
+#: Ladders that stop higher: a 2nd-order sensor far above 100 Hz is invisible at 200 Hz sampling; a pair's
+#: weaker effect must stay findable next to the stronger one.
+MIN_STRENGTH_OF = {"sensor_lowpass_200": 0.6, **{p: 0.6 for p in PAIRS}}
+#: What an out-of-library or control class is called in the tables.
+LABELS = {"rear_suspension": "rear_suspension → unexplained", "none_biodynamic": "none (biodynamic baseline)", "none_200": "none (200 Hz)",
+          "posture_change": "posture_change (time-local) → unexplained", "hand_arm_foreaft": "hand_arm_coupling with its fore-aft element",
+          "sensor_lowpass_200": "sensor_lowpass, 2nd order at 200 Hz"}
 
 
 def truth_label(effect: str) -> str:
-    return {"rear_suspension": "unexplained", "none_biodynamic": "none"}.get(effect, effect)
+    return "+".join(answer_of(effect)) or "none"
 
 
 def effect_label(effect: str) -> str:
-    return {"rear_suspension": "rear_suspension → unexplained", "none_biodynamic": "none (biodynamic baseline)"}.get(effect, effect)
+    return LABELS.get(effect, effect)
 
 
 def strengths(effect: str, n: int) -> list[float]:
     if effect not in VARIES or n == 1:
         return [1.0] * n
-    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH, n)]
+    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH_OF.get(effect, MIN_STRENGTH), n)]
 
 
 def _rms(d: dict) -> float | None:
@@ -65,7 +78,7 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
     truth = json.loads((case / "truth.json").read_text())
     return {
         "case": case.name, "seed": seed_base + 1000 * EFFECTS.index(effect) + variant, "effect": effect, "truth": truth_label(effect), "strength": strength,
-        "diagnosed": "+".join(j["effects"]) or "none",
+        "diagnosed": "+".join(sorted(e for e in j["effects"] if e != "none")) or "none",
         "runs": [f"{r['obstacle']}@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
         "held_out_nrmse": {"baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
@@ -73,20 +86,50 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
         "noise_floor": j["fit"]["validation"]["noise_floor_rms_nrmse"],
         "top_candidate": max(j["candidates"], key=lambda c: c["score"])["effect"] if j["candidates"] else None,
         "time_s": round(time.perf_counter() - t, 1),
+        "load_average": round(os.getloadavg()[0], 1),
     }
 
 
+def _run_case_args(args: tuple) -> dict:
+    return run_case(*args)
+
+
 def matrix_md(rows: list[dict]) -> str:
-    truths = list(dict.fromkeys(truth_label(e) for e in EFFECTS if any(r["effect"] == e for r in rows)))
-    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows}) if d not in ("none", "unexplained")] + ["unexplained"]
+    """Confusion matrix of the one-effect classes (rows: the class concealed; bold: the right answer)."""
+    singles = [e for e in EFFECTS if len(components(e)) == 1 and any(r["effect"] == e for r in rows)]
+    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows if r["effect"] in singles}) if d not in ("none", "unexplained")] + ["unexplained"]
     out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
-    for t in truths:
+    for e in singles:
         cells = []
         for g in diag:
-            n = sum(1 for r in rows if r["truth"] == t and r["diagnosed"] == g)
-            cells.append(f"**{n}**" if g == t else str(n))
-        label = "rear_suspension (out of library)" if t == "unexplained" else t
-        out.append(f"| {label} | " + " | ".join(cells) + " |")
+            n = sum(1 for r in rows if r["effect"] == e and r["diagnosed"] == g)
+            cells.append(f"**{n}**" if g == truth_label(e) else str(n))
+        out.append(f"| {effect_label(e)} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def jaccard(a: str, b: str) -> float:
+    """The scorer's partial credit |A n B| / |A u B| ("none" is the empty set; two empty sets score 1)."""
+    sa, sb = (set(x.split("+")) - {"none"} for x in (a, b))
+    return 1.0 if not sa and not sb else len(sa & sb) / len(sa | sb)
+
+
+def pairs_md(rows: list[dict]) -> str:
+    """Two-effect classes: how many exactly right, one of the two, a wrong name; mean partial credit."""
+    pairs = [e for e in EFFECTS if len(components(e)) > 1 and any(r["effect"] == e for r in rows)]
+    if not pairs:
+        return ""
+    out = ["| two effects concealed | both (exact) | one of the two only | a wrong name | none / unexplained | mean partial credit | diagnosed |", "|---|---|---|---|---|---|---|"]
+    for e in pairs:
+        rs = [r for r in rows if r["effect"] == e]
+        truth = set(answer_of(e))
+        got = [set(r["diagnosed"].split("+")) - {"none"} for r in rs]
+        exact = sum(g == truth for g in got)
+        one = sum(bool(g) and g < truth for g in got)
+        wrong = sum(bool(g - truth - {"unexplained"}) for g in got)
+        empty = sum(not g or g == {"unexplained"} for g in got)
+        credit = float(np.mean([jaccard(r["diagnosed"], r["truth"]) for r in rs]))
+        out.append(f"| {e} | {exact}/{len(rs)} | {one} | {wrong} | {empty} | {credit:.2f} | {', '.join(r['diagnosed'] for r in rs)} |")
     return "\n".join(out)
 
 
@@ -99,25 +142,27 @@ def summary_md(rows: list[dict]) -> str:
         ok = [r for r in rs if r["diagnosed"] == r["truth"]]
         weakest = min((r["strength"] for r in ok), default=None)
         med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
-        ws = STRENGTH[e] if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
+        ws = strength_text(e) if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
         out.append(f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | "
                    f"{med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
     return "\n".join(out)
 
 
 def cases_md(rows: list[dict]) -> str:
-    out = ["| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s |", "|---|---|---|---|---|---|---|---|"]
+    out = ["| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s (load) |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         mark = "" if r["diagnosed"] == r["truth"] else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         out.append(f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
-                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} |")
+                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} ({r.get('load_average', float('nan')):.1f}) |")
     return "\n".join(out)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", type=int, default=3)
+    ap.add_argument("--pair-variants", type=int, default=None, help="variants of each two-effect class (default: --variants)")
+    ap.add_argument("--jobs", type=int, default=1, help="cases diagnosed at once (each in its own process)")
     ap.add_argument("--out", help="case folder (default: a temporary one)")
     ap.add_argument("--effects", default=",".join(EFFECTS))
     ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
@@ -131,28 +176,40 @@ def main() -> None:
         root = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="concealed_"))
         rows = []
         t0 = time.perf_counter()
+        todo = []
         for e in a.effects.split(","):
             if e not in EFFECTS:
                 raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
-            for v, s in enumerate(strengths(e, a.variants)):
-                rows.append(run_case(root, e, v, s, a.seed_base))
+            n = a.pair_variants if a.pair_variants is not None and len(components(e)) > 1 else a.variants
+            todo += [(root, e, v, s, a.seed_base) for v, s in enumerate(strengths(e, n))]
+        if a.jobs > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            with ProcessPoolExecutor(a.jobs) as ex:
+                for row in ex.map(_run_case_args, todo):
+                    rows.append(row)
+                    print(json.dumps(row), flush=True)
+        else:
+            for args in todo:
+                rows.append(run_case(*args))
                 print(json.dumps(rows[-1]), flush=True)
         elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
         (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
     right = sum(r["diagnosed"] == r["truth"] for r in rows)
-    head = (f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}), {right} diagnosed right; "
+    pv = a.pair_variants if a.pair_variants is not None else a.variants
+    head = (f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
             f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
-    text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])
+    text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), summary_md(rows), cases_md(rows)] if t)
     print(text)
     if a.write_docs:
-        write_docs(text, rows, a.variants, a.seed_base)
+        write_docs(text, rows, a.variants, a.seed_base, a.pair_variants)
 
 
 BEGIN, END = "<!-- concealed-suite:begin -->", "<!-- concealed-suite:end -->"
 HELD_BEGIN, HELD_END = "<!-- concealed-heldout:begin -->", "<!-- concealed-heldout:end -->"
 
 
-def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0) -> None:
+def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0, pair_variants: int | None = None) -> None:
     """Replace a generated block of docs/diagnosis.md and write its rows as JSON.
 
     Seed base 0 (the suite the rules were developed on): the ``concealed-suite`` block and
@@ -166,7 +223,8 @@ def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0) -
         raise SystemExit(f"{doc}: markers {begin} / {end} not found")
     head, rest = body.split(begin, 1)
     tail = rest.split(end, 1)[1]
-    cmd = f"python -m tests.reference.concealed_suite --variants {variants}" + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs"
+    cmd = (f"python -m tests.reference.concealed_suite --variants {variants}" + (f" --pair-variants {pair_variants}" if pair_variants is not None else "")
+           + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs")
     block = f"{begin}\n<!-- generated by: {cmd} -->\n\n{text}\n\n{end}"
     doc.write_text(head + block + tail)
     (ROOT / "docs" / name).write_text(json.dumps(rows, indent=1) + "\n")
