@@ -23,18 +23,41 @@ from ..simulate import SENSOR_CHANNELS
 SCHEMA = "escooter-case/1"
 
 
+#: ISO 8608 class letters a run on a road that was not measured may name.
+ISO8608_CLASSES = "ABCDEFGH"
+
+
+@dataclass(frozen=True)
+class RoadStatistics:
+    """What is roughly known about a road nobody measured (FORMAT.md, "Runs on a road that was not measured")."""
+
+    iso8608_class: str
+    waviness: float
+    band_cycle_per_m: tuple[float, float]
+
+
 @dataclass(frozen=True)
 class Run:
-    """One run: recorded channels (only those present), its road and the nominal time base."""
+    """One run: recorded channels (only those present), its road and the nominal time base.
+
+    A run on a measured road has ``road`` and ``front_wheel_start_x_m``; a run on a road nobody
+    measured has neither and carries ``road_statistics`` instead (``measured`` tells which).
+    """
 
     id: str
     data_path: Path
-    road: Profile
+    road: Profile | None
     speed_kmh: float
     sample_rate_hz: float
-    front_wheel_start_x_m: float
+    front_wheel_start_x_m: float | None
     channels: dict[str, np.ndarray]
     road_description: str = ""
+    road_statistics: RoadStatistics | None = None
+
+    @property
+    def measured(self) -> bool:
+        """True when the run's road profile is known (a road file under the track)."""
+        return self.road is not None
 
     @property
     def n_samples(self) -> int:
@@ -103,6 +126,24 @@ def _check_baseline(file: Path, b: Any) -> None:
             raise _err(file, f"field `baseline.{t}.contact` = {contact!r} must be 'bilateral' or 'unilateral'", column=f"baseline.{t}.contact")
 
 
+def _road_statistics(file: Path, rm: dict[str, Any], where: str) -> RoadStatistics:
+    """Validate a run's ``road_statistics`` block (class letter, waviness, spatial band)."""
+    st = rm.get("road_statistics")
+    key = f"{where}road_statistics"
+    if not isinstance(st, dict):
+        raise _err(file, f"field `{where}road` is absent, so `{key}` must be an object "
+                   "{iso8608_class, waviness, band_cycle_per_m} (a run needs a road file or the statistics of a road nobody measured)", column=key)
+    cls = st.get("iso8608_class")
+    if not isinstance(cls, str) or len(cls) != 1 or cls.upper() not in ISO8608_CLASSES:
+        raise _err(file, f"field `{key}.iso8608_class` = {cls!r} must be one ISO 8608 class letter A-H", column=f"{key}.iso8608_class")
+    w = _number(file, st, "waviness", f"{key}.", positive=True)
+    band = st.get("band_cycle_per_m")
+    ok = isinstance(band, list) and len(band) == 2 and all(not isinstance(b, bool) and isinstance(b, (int, float)) and math.isfinite(b) for b in band)
+    if not ok or not 0 < band[0] < band[1]:
+        raise _err(file, f"field `{key}.band_cycle_per_m` = {band!r} must be two numbers 0 < low < high (cycles per metre)", column=f"{key}.band_cycle_per_m")
+    return RoadStatistics(cls.upper(), w, (float(band[0]), float(band[1])))
+
+
 def read_recording(path: Path, sample_rate_hz: float) -> tuple[dict[str, np.ndarray], list[str]]:
     """Channels of a run CSV. Absent channels are allowed (partial case); unknown or NaN cells are errors."""
     try:
@@ -151,7 +192,10 @@ def read_recording(path: Path, sample_rate_hz: float) -> tuple[dict[str, np.ndar
 
 
 def load_case(case_dir: str | Path) -> Case:
-    """Read ``case_dir/case.json`` and every run's recording and road; validate everything FORMAT.md fixes."""
+    """Read ``case_dir/case.json`` and every run's recording and road; validate everything FORMAT.md fixes.
+
+    A run without a ``road`` field is a run on a road nobody measured and must carry ``road_statistics``.
+    """
     root = Path(case_dir)
     cj = root / "case.json"
     if not root.is_dir():
@@ -177,11 +221,19 @@ def load_case(case_dir: str | Path) -> Case:
         where = f"runs[{i}]."
         if not isinstance(rm, dict):
             raise _err(cj, f"field `runs[{i}]` must be an object", column=f"runs[{i}]")
-        for key in ("id", "data", "road"):
+        measured = "road" in rm
+        for key in ("id", "data") + (("road",) if measured else ()):
             if not isinstance(rm.get(key), str) or not rm[key]:
                 raise _err(cj, f"missing field `{where}{key}` (a string)", column=f"{where}{key}")
         speed = _number(cj, rm, "speed_kmh", where, positive=True)
         fs = _number(cj, rm, "sample_rate_hz", where, positive=True)
+        if not measured:
+            # A road nobody measured (FORMAT.md): no road file, no start position, its statistics instead.
+            stats = _road_statistics(cj, rm, where)
+            channels, w = read_recording(root / rm["data"], fs)
+            warnings += w
+            runs.append(Run(rm["id"], root / rm["data"], None, speed, fs, None, channels, str(rm.get("road_description", "")), stats))
+            continue
         x0 = _number(cj, rm, "front_wheel_start_x_m", where)
         channels, w = read_recording(root / rm["data"], fs)
         warnings += w

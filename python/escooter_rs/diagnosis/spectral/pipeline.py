@@ -1,0 +1,305 @@
+"""The diagnosis of runs on roads nobody measured: recalibrate, locate, hypothesise, select.
+
+Everything is done on the profile-independent descriptor (:mod:`.descriptors`): the
+leave-one-channel-out NRMSE of each run and channel replaces the time-domain NRMSE, and the
+selection rule is the time-domain one (docs/diagnosis.md, section 5) with its thresholds in
+:class:`.rules.SpectralRules`. Effects the descriptor cannot see are reported as such
+(:mod:`.identifiability`) instead of being guessed; lift-off is tested on the tyre forces the
+recordings imply (:mod:`.nonlinear`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ...errors import EscooterError
+from ..case import Case
+from ..effects import LIBRARY, Effect
+from ..params import baseline_params
+from .descriptors import RunSpectra, prepare
+from .fit import Problem, SpectralFit, fit_from_starts, validate
+from .identifiability import EVIDENCE, FITTED, Identifiability, identifiability
+from .locate import locate_spectral
+from .nonlinear import TyreForces, implied_tyre_forces
+from .road_level import RoadLevel, road_level
+from .rules import RULES, SpectralRules
+
+METHOD = "spectral: leave-one-channel-out transmissibility residual (roads not measured)"
+
+
+@dataclass
+class SpectralCandidate:
+    effect: str
+    params: dict[str, float]
+    fit_nrmse: float
+    validation_nrmse: float
+    score: float
+    accepted: bool = False
+    detail: dict = field(default_factory=dict)
+    """Held-out NRMSE per run and channel."""
+    delta_bic: float = float("nan")
+    prior_rank: int = 0
+    status: str = FITTED
+    reason: str = ""
+    evidence: dict = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        fitted = self.status == FITTED and math.isfinite(self.validation_nrmse)
+        return {"effect": self.effect, "score": round(self.score, 4), "params": {k: round(v, 5) for k, v in self.params.items()},
+                "fit_nrmse": round(self.fit_nrmse, 4) if math.isfinite(self.fit_nrmse) else None,
+                "validation_nrmse": round(self.validation_nrmse, 4) if math.isfinite(self.validation_nrmse) else None,
+                "accepted": self.accepted, "fitted": fitted, "delta_bic": round(self.delta_bic, 1) if math.isfinite(self.delta_bic) else None,
+                "signature_rank": self.prior_rank, "status": self.status, **({"reason": self.reason} if self.reason else {}),
+                **({"evidence": self.evidence} if self.evidence else {})}
+
+
+@dataclass
+class SpectralDiagnosis:
+    """Typed result for a case whose runs are all unmeasured; ``to_json()`` gives the diagnosis.json contract."""
+
+    case: Case
+    effects: list[str]
+    located: list[dict]
+    baseline: SpectralFit
+    recalibrated: SpectralFit
+    final: SpectralFit
+    validation: dict[str, Any]
+    candidates: list[SpectralCandidate]
+    noise_floor: dict[str, dict[str, float]]
+    explanation: str
+    identifiability: list[Identifiability]
+    tyre_forces: dict[str, TyreForces]
+    road_levels: dict[str, RoadLevel]
+    spectra: dict[str, RunSpectra] = field(repr=False, default_factory=dict)
+    final_effects: list[Effect] = field(repr=False, default_factory=list)
+    timings_s: dict[str, float] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+    method: str = METHOD
+
+    def to_json(self) -> dict[str, Any]:
+        bias = {}
+        for S in self.spectra.values():
+            for c, b in zip(S.channels, S.bias):
+                bias.setdefault(c, []).append(float(b))
+
+        def nr(f: SpectralFit) -> dict:
+            return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(), 4),
+                    "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
+                    "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
+                    "time_base": {r: {"speed_kmh": round(v * 3.6, 4), "tau_s": None} for r, v in f.speeds.items()}}
+
+        return {
+            "case": self.case.name,
+            "effects": self.effects,
+            "located": self.located,
+            "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation,
+                    "descriptor": "leave-one-channel-out NRMSE: each channel predicted from the others through the model's transfer-function "
+                                  "ratios, band-limited to the road's band; independent of the road profile"},
+            "candidates": [c.to_json() for c in self.candidates],
+            "noise_floor_nrmse": self.noise_floor,
+            "explanation": self.explanation,
+            "warnings": list(self.case.warnings) + self.warnings,
+            "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
+            "method": self.method,
+            "not_identifiable": [{"effect": i.effect, "reason": i.reason} for i in self.identifiability if i.status not in (FITTED, EVIDENCE)],
+            "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
+            "tyre_forces": {r: {"min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
+                                "unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()}} for r, t in self.tyre_forces.items()},
+        }
+
+
+def _rms(d: dict[str, dict[str, float]], runs: list[str] | None = None) -> float:
+    vals = [v for r, ch in d.items() if runs is None or r in runs for v in ch.values()]
+    return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
+
+
+def _n_eff(spectra: dict[str, RunSpectra], runs: list[str], rules: SpectralRules) -> float:
+    """Independent residual samples of the fit runs: 2 x bandwidth x kept time per channel."""
+    n = 0.0
+    for r in runs:
+        S = spectra[r]
+        t0, t1 = S.kept_s
+        n += len(S.channels) * 2 * (S.band_hz[1] - S.band_hz[0]) * (t1 - t0) * rules.bic_bandwidth_share
+    return max(2.0, n)
+
+
+def _delta_bic(f: SpectralFit, ref: SpectralFit, n_eff: float, k: int) -> float:
+    return float(n_eff * math.log(max(f.cost, 1e-300) / max(ref.cost, 1e-300)) + k * math.log(n_eff))
+
+
+def _starts(effect: Effect, *bases: dict[str, float]) -> list[dict[str, float]]:
+    return [dict(b, **s) for s in (list(effect.starts) or [{}]) for b in bases]
+
+
+def _liftoff_evidence(forces: dict[str, TyreForces], rules: SpectralRules) -> dict[str, Any]:
+    """Per run: seconds each tyre's implied force spends below ``tension_share_of_load`` x its static load."""
+    out = {}
+    for r, t in forces.items():
+        out[r] = {k: round(v, 3) for k, v in t.unloaded_s(rules.tension_share_of_load).items()}
+    return out
+
+
+def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> SpectralDiagnosis:
+    """Diagnose a case whose runs are all on roads nobody measured (FORMAT.md)."""
+    t0 = time.perf_counter()
+    runs = [r for r in case.runs]
+    if any(r.measured for r in runs):
+        raise ValueError("run_spectral_diagnosis: every run must be unmeasured (use diagnose() for a mixed case)")
+    spectra = {r.id: prepare(r, rules) for r in runs}
+    ids = [r.id for r in runs]
+    base_params = baseline_params(case.model)
+    p0 = {q.name: q.x0 for q in base_params}
+    nominal = {r: spectra[r].nominal_speed_mps for r in ids}
+    P0 = Problem(case.model, [], base_params, spectra, rules)
+    sp_b = P0.scan_speeds(p0, nominal, ids)
+    nr_b, cost_b = P0.evaluate(p0, sp_b, ids)
+    baseline = SpectralFit(p0, {}, sp_b, nr_b, cost_b)
+    # The tyre stiffness sets the body modes' frequencies: start from nominal and two stiffness factors.
+    starts = [p0] + [dict(p0, tire_front_k=k, tire_rear_k=k) for k in (0.85, 1.2)]
+    recal = fit_from_starts(P0, starts, nominal, ids)
+    t1 = time.perf_counter()
+    held = ids[-1:] if len(ids) > 1 else []
+    fit_runs = ids[:-1] if len(ids) > 1 else ids
+    # The reference: the recalibrated baseline refitted on the fit runs exactly as every candidate is.
+    ref = fit_from_starts(P0, [recal.params, p0], recal.speeds, fit_runs)
+    ref_detail = validate(P0, ref.params, recal.speeds, held) if held else ref.nrmse
+    ref_val = _rms(ref_detail)
+    recal_variant = P0.variant(recal.params)
+    G_recal = {r: P0.response(recal_variant, spectra[r], recal.speeds[r])[0] for r in ids}
+    floor = {r: spectra[r].noise_floor(G_recal[r]) for r in ids}
+    floor_rms = _rms(floor)
+    regions = locate_spectral(runs, spectra, G_recal, top=10_000)
+    applicable = [e for e in LIBRARY if e.applies(case.model)]
+    ident = {e.name: identifiability(case.model, e) for e in applicable}
+    prior = _prior_ranks(applicable, regions, case)
+    forces = {r.id: implied_tyre_forces(r, spectra[r.id], recal_variant, recal.speeds[r.id], rules) for r in runs}
+    n_eff = _n_eff(spectra, fit_runs, rules)
+    cands: list[SpectralCandidate] = []
+    fits: dict[str, SpectralFit] = {}
+    for e in applicable:
+        idf = ident[e.name]
+        if idf.status == EVIDENCE:
+            ev = _liftoff_evidence(forces, rules)
+            worst = max((max(v.values()) for v in ev.values()), default=0.0)
+            cands.append(SpectralCandidate(e.name, {}, recal.mean_nrmse(), math.nan, 1.0 if worst >= rules.tension_min_s else 0.0,
+                                           prior_rank=prior[e.name], status=EVIDENCE, reason=idf.reason,
+                                           evidence={"unloaded_s": ev, "threshold": f"a tyre below {rules.tension_share_of_load:g} x its static load for "
+                                                                                      f">= {rules.tension_min_s * 1000:.0f} ms in a run"}))
+            continue
+        if idf.status != FITTED:
+            cands.append(SpectralCandidate(e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason))
+            continue
+        Pe = Problem(case.model, [e], base_params, spectra, rules)
+        try:
+            f = fit_from_starts(Pe, _starts(e, recal.params, p0), recal.speeds, fit_runs)
+            val = validate(Pe, f.params, dict(recal.speeds, **f.speeds), held) if held else f.nrmse
+        except (EscooterError, ArithmeticError, ValueError):
+            continue
+        own = {q.name for q in e.params}
+        cands.append(SpectralCandidate(e.name, {k: v for k, v in f.params.items() if k in own}, f.mean_nrmse(), _rms(val),
+                                       1 - f.mean_nrmse() / ref.mean_nrmse(), detail=val, delta_bic=_delta_bic(f, ref, n_eff, len(e.params)),
+                                       prior_rank=prior[e.name]))
+        fits[e.name] = f
+    # --- selection (docs/diagnosis.md, "Roads nobody measured": the time-domain rule on the descriptor) ---
+    noise_level = rules.floor_ratio * floor_rms
+    floor_level = max(noise_level, rules.abs_floor_nrmse)
+    residual_left = recal.mean_nrmse() > floor_level
+    low_residual = not residual_left and bool(held) and recal.mean_nrmse() > noise_level
+    val_limit = (1 - 0.1) * ref_val if low_residual else rules.validation_slack * ref_val
+    fitted = sorted([c for c in cands if c.status == FITTED], key=lambda c: -c.score)
+    by_name = {e.name: e for e in LIBRARY}
+    chosen: list[Effect] = []
+    liftoff = next((c for c in cands if c.status == EVIDENCE and c.score >= 1.0), None)
+    if liftoff is not None:
+        liftoff.accepted = True
+    top = fitted[0] if fitted else None
+    if top is not None and (residual_left or low_residual):
+        strong = top.score >= rules.accept_gain and top.validation_nrmse <= val_limit
+        held_ev = bool(held) and top.score >= 0.5 * rules.accept_gain and top.validation_nrmse <= (1 - rules.held_out_gain) * ref_val
+        if (strong or held_ev) and not top.delta_bic > 0:
+            top.accepted = True
+            chosen = [by_name[top.effect]]
+            best_rms, best_val = top.fit_nrmse, top.validation_nrmse
+            for c in fitted[1:3]:
+                if c.score < 0.5 * rules.accept_gain or best_rms <= floor_level:
+                    continue
+                pair = chosen + [by_name[c.effect]]
+                Pp = Problem(case.model, pair, base_params, spectra, rules)
+                start = dict(recal.params, **fits[chosen[0].name].params, **fits[c.effect].params)
+                try:
+                    f = fit_from_starts(Pp, [start, dict(recal.params, **fits[chosen[0].name].params)], fits[chosen[0].name].speeds, fit_runs)
+                    val = validate(Pp, f.params, dict(recal.speeds, **f.speeds), held) if held else f.nrmse
+                except (EscooterError, ArithmeticError, ValueError):
+                    continue
+                if 1 - f.mean_nrmse() / best_rms >= rules.accept_gain and _rms(val) <= rules.validation_slack * best_val:
+                    c.accepted = True
+                    c.detail = val
+                    c.validation_nrmse = _rms(val)
+                    chosen = pair
+                    fits["+".join(e.name for e in pair)] = f
+                    break
+    t2 = time.perf_counter()
+    if chosen:
+        Pf = Problem(case.model, chosen, base_params, spectra, rules)
+        start = dict(recal.params)
+        for e in chosen:
+            start.update({k: v for k, v in fits[e.name].params.items() if k in {q.name for q in e.params}})
+        final = fit_from_starts(Pf, [start], recal.speeds, ids)
+        if final.cost > recal.cost:
+            # The refit on all runs must not end worse than the recalibrated baseline it extends.
+            final = fit_from_starts(Pf, [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})], recal.speeds, ids)
+        final_variant = Pf.variant(final.params)
+    else:
+        final = recal
+        final_variant = recal_variant
+    effects = [e.name for e in chosen]
+    if liftoff is not None:
+        effects = ["tire_liftoff"] + effects
+    if not effects and residual_left:
+        effects = ["unexplained"]
+    last = next((c for c in reversed(fitted) if c.accepted), None)
+    validation = {
+        "held_out_runs": held,
+        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
+        "recalibrated_nrmse": round(ref_val, 4),
+        "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
+        "rule": f"on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} "
+                f"with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= {rules.accept_gain / 2:.1%} with held-out NRMSE "
+                f"<= {1 - rules.held_out_gain:g} x recalibrated; nothing unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise "
+                f"floor and {rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by 10 %); tire_liftoff on the implied tyre "
+                f"forces (a tyre below {rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)",
+        "noise_floor_rms_nrmse": round(floor_rms, 4),
+    }
+    levels = {}
+    for r in runs:
+        S = spectra[r.id]
+        G_f, _ = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])
+        levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
+    warns = [w for S in spectra.values() for w in S.warnings] + [lv.warning for lv in levels.values() if lv.warning]
+    d = SpectralDiagnosis(case, effects, regions[:6], baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
+                          "", list(ident.values()), forces, levels, spectra, chosen,
+                          {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0}, warns)
+    from .explain import explain_spectral
+
+    d.explanation = explain_spectral(d, by_name, rules, floor_level, residual_left)
+    return d
+
+
+def _round(d: dict) -> dict:
+    return {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in d.items()}
+
+
+def _prior_ranks(applicable: list[Effect], regions: list[dict], case: Case) -> dict[str, int]:
+    """Rank of each effect by the located residual matching where its signature says it should sit."""
+    try:
+        from ..select import signature_score
+    except ImportError:  # pragma: no cover - the time-domain module moved
+        return {e.name: i + 1 for i, e in enumerate(applicable)}
+    sig = {e.name: signature_score(e.name, regions, case) if e.name != "tire_liftoff" else 0.0 for e in applicable}
+    order = sorted(applicable, key=lambda e: -sig[e.name])
+    return {e.name: i + 1 for i, e in enumerate(order)}

@@ -1,0 +1,65 @@
+"""Every threshold and setting of the unmeasured-road (spectral) diagnosis, in one frozen place.
+
+docs/diagnosis.md, section "Roads nobody measured", gives the reason for each value. The values
+were chosen on the examples ex07-ex09 and the development seeds of the unmeasured-road suite
+(seed base 0); the held-out seeds were run once, on the final values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SpectralRules:
+    # --- the analysed band and the descriptor -------------------------------------------------
+    f_low_hz: float = 1.0
+    """Lower edge of the analysed band: below ~1 Hz a road's acceleration is buried in noise."""
+    band_top_share: float = 0.97
+    """Upper edge = this x nominal speed x the road band's top (cycles/m): the actual speed may be 3 % lower."""
+    max_band_hz: float = 120.0
+    """Never above this (or 0.4 x the sample rate): the linear model's validity, and aliasing."""
+    taper_hz: float = 1.0
+    """Raised-cosine taper at each band edge: the band filter's impulse response is ~1 / taper long."""
+    trim_s: float = 1.5
+    """Time dropped at each end of a run's residual: the band filter and the channel-to-channel
+    filters (wheelbase delay, modal decay) reach this far; inside, the residual is exact."""
+    min_kept_s: float = 4.0
+    """A run must keep at least this much after trimming."""
+    noise_gap_hz: float = 2.0
+    """The white-noise level is the median PSD from 1.3 x the band top + this, to 0.45 x the sample rate."""
+    welch_segment_s: float = 2.0
+    """Segment of the Welch estimate of the noise level."""
+    coherence_segment_s: float = 5.0
+    """Segment of the coherence reported with each located region: a lightly damped body mode rings for
+    ~1 / (zeta w) ~ 1 s, and a segment not much longer than that biases the coherence low (leakage)."""
+    # --- the fit ---------------------------------------------------------------------------------
+    speed_half_range: float = 0.06
+    """Each run's actual speed within +-6 % of nominal (FORMAT: about +-3 %)."""
+    speed_scan_points: int = 25
+    """Coarse scan of each run's speed (the wheelbase delay) before a local fit."""
+    max_iter: int = 15
+    """Levenberg-Marquardt iterations of a local fit (each one Jacobian)."""
+    # --- selection (as the time-domain rule, on the profile-independent descriptor) -------------
+    accept_gain: float = 0.35
+    """A candidate must cut the fit runs' RMS NRMSE by this share against the refitted reference."""
+    validation_slack: float = 1.02
+    """... and not make the held-out run worse than this x the reference's."""
+    held_out_gain: float = 0.35
+    """Alternative: half the fit-run gain, when the held-out run improves by this share."""
+    floor_ratio: float = 2.0
+    """Nothing is explained unless the recalibrated RMS NRMSE exceeds this x the expected NRMSE of a
+    perfect model (the noise floor, computed from each channel's noise level)."""
+    abs_floor_nrmse: float = 0.04
+    """... and this: what a right model leaves against the truth simulator (its RK4 and road
+    discretisation, occasional tyre unloading on a unilateral baseline)."""
+    bic_bandwidth_share: float = 1.0
+    """Independent residual samples: 2 x bandwidth x kept time per channel, times this share."""
+    # --- lift-off evidence (a non-linearity the linear descriptor cannot fit) --------------------
+    tension_share_of_load: float = 0.15
+    """A reconstructed tyre force below -this x static load counts as tension (a tyre cannot pull)."""
+    tension_min_s: float = 0.05
+    """... for this long in total in one run: a bilateral baseline needs a pulling tyre, the wheel left the road."""
+
+
+RULES = SpectralRules()

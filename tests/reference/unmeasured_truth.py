@@ -1,0 +1,180 @@
+"""Concealed-effect cases on roads nobody measured (FORMAT.md, "Runs on a road that was not measured").
+
+The truth is :func:`truth_sim.simulate_truth` (the independent numpy simulator of the measured-road
+suite, each effect in its own formulation) driven over an ISO 8608 random road written here: a sum of
+sines with the standard deterministic amplitudes ``A_i = sqrt(2 Gd(n_i) dn)`` and uniform random
+phases over the stated band, its level ``Gd(n0)`` drawn log-uniformly *inside* the stated class (the
+case only says the class letter). The case folder has no road files and no start positions: each run
+carries ``road_statistics`` and a nominal speed, as FORMAT.md prescribes; what was concealed goes to
+``truth.json`` (which the diagnosis never reads), together with the truth's road level and the
+time each tyre spent unloaded.
+
+    make_unmeasured_case(Path("case"), "frame_flex", seed=7)
+
+The scooter and rider (baseline values, parameter errors, the effect and what its strength scales)
+are drawn as in :func:`truth_sim.make_case`; the runs differ: 20 s at 500 Hz on a random road, each
+with its own class level, a nominal speed of 14-24 km/h (actual +-3 %), and 3 s of settling on the
+same road before the recording starts (the run "starts and ends on that road", so no flat lead-in
+is recorded). Roads: class A for every effect, except lift-off cases, which need a road rough enough to
+unload a tyre (Gd(n0) from the top of class A to the middle of B, 16-24 km/h); their truth is also simulated with bilateral tyres, and
+``truth.json`` records how much lift-off changed each run (``liftoff_nrmse``: 0 = it never happened).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .road_ref import sum_of_sines
+from .truth_sim import CHANNELS, G, Truth, _body, _hardening_a1, biodynamic_block, nominal_baseline, simulate_truth
+
+#: Where Gd(n0 = 0.1 cycle/m), m^3, is drawn (log-uniformly) for each class letter. ISO 8608: class A is
+#: Gd(n0) < 32e-6, each further class x 4. Class A is drawn in 1e-6-16e-6, the smooth roads the shared
+#: examples ride (their levels, estimated from the recordings: 0.6e-6-1.2e-5): near the top of class A
+#: a rigid rider on undamped tyres (bounce damping ratio ~0.02) already leaves the ground.
+CLASS_DRAW = {"A": (1e-6, 16e-6), **{c: (32e-6 * 4.0 ** (i - 1), 32e-6 * 4.0**i) for i, c in enumerate("ABCDEFGH") if i}}
+N0 = 0.1
+#: Spatial band of every road (cycles/m) and the PSD exponent; the case states both.
+BAND = (0.05, 3.0)
+WAVINESS = 2.0
+#: Frequency spacing of the sum of sines (cycles/m): 200 m before the profile repeats.
+DN = 0.005
+SETTLE_S = 3.0
+DURATION_S = 20.0
+FS = 500.0
+#: RK4 step of the truth: five steps per integrate-and-dump half window at 500 Hz; the fastest
+#: mode in any case (the stiffest rider leg, a 1 kg rear wheel on its tyre) is below 60 Hz.
+DT = 2e-4
+
+
+#: Lift-off cases draw their level here (top of class A to the middle of B): rough enough to unload a
+#: tyre for tens of ms to a second or more in 20 s, not the violent jumping of a class C road.
+LIFTOFF_DRAW = (12e-6, 64e-6)
+
+
+def iso_class_of(gd0: float) -> str:
+    """The ISO 8608 class letter whose range holds Gd(n0) (class A: below 32e-6 m^3)."""
+    return "ABCDEFGH"[min(7, max(0, int(np.floor(np.log(gd0 / 32e-6) / np.log(4.0))) + 1))]
+
+
+def iso8608_road(rng: np.random.Generator, level_range: tuple[float, float], x_first: float, x_end: float, *, dx: float = 0.002,
+                 band: tuple[float, float] = BAND, waviness: float = WAVINESS) -> tuple[np.ndarray, np.ndarray, float]:
+    """(x, h, Gd(n0)) of a random road, Gd(n0) log-uniform in ``level_range``; the first 1.5 m ramp in from h = 0.
+
+    The ramp lets the simulation start at rest on level ground; it lies in the settling time, before the recording.
+    """
+    lo, hi = level_range
+    gd0 = float(np.exp(rng.uniform(np.log(lo), np.log(hi))))
+    n = np.arange(band[0], band[1] + 0.5 * DN, DN)
+    amp = np.sqrt(2.0 * gd0 * (n / N0) ** (-waviness) * DN)
+    phase = rng.uniform(0.0, 2 * np.pi, n.size)
+    x = np.arange(x_first, x_end, dx)
+    h, _ = sum_of_sines(x, 2 * np.pi * n, amp, phase)
+    u = np.clip((x - x_first) / 1.5, 0.0, 1.0)
+    return x, h * (0.5 - 0.5 * np.cos(np.pi * u)), gd0
+
+
+def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
+    """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths."""
+    rider = float(rng.uniform(65, 90))
+    base = nominal_baseline(rider)
+    if effect == "tire_liftoff":
+        base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
+    if effect in ("hand_arm_coupling", "none_biodynamic"):
+        base["rider_model"] = "biodynamic"
+        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
+    truth = json.loads(json.dumps(base))
+    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
+    for t in ("tire_front", "tire_rear"):
+        truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
+        truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
+    if base["rider_model"] == "rigid":
+        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
+        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
+    else:
+        f = rng.uniform(0.96, 1.05)
+        for k in ("m_a_kg", "m_b_kg"):
+            truth["rider"][k] *= f
+        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
+            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
+    s = float(strength)
+    eff: dict = {}
+    if effect == "tire_liftoff":
+        eff["tire_liftoff"] = {}
+    elif effect == "frame_flex":
+        f, mh = rng.uniform(22, 40), 0.45 * s
+        eff["frame_flex"] = {"mass_kg": mh, "k_n_per_m": mh * (2 * np.pi * f) ** 2, "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f, "f_hz": f}
+    elif effect == "rider_biodynamics":
+        blk = biodynamic_block(truth["rider"]["mass_kg"])
+        for k in ("k_a_n_per_m", "k_b_n_per_m"):
+            blk[k] /= s * s
+        for k in ("c_a_ns_per_m", "c_b_ns_per_m"):
+            blk[k] /= s
+        eff["rider_biodynamics"] = blk
+    elif effect == "hand_arm_coupling":
+        eff["hand_arm_coupling"] = {"k_n_per_m": 8000.0 * s, "c_ns_per_m": 80.0 * s}
+    elif effect == "tire_enveloping":
+        eff["tire_enveloping"] = {"patch_length_m": 0.06 * s}
+    elif effect == "sensor_lowpass":
+        eff["sensor_lowpass"] = {"cutoff_hz": 40.0 / s}
+    elif effect == "tire_nonlinear_stiffness":
+        d_ref = 0.010 / s
+        eff["tire_nonlinear_stiffness"] = {"d_ref_m": d_ref}
+        m_all, xg_all, _ = _body(truth, True)
+        wb = truth["front_wheel"]["x_m"] - truth["rear_wheel"]["x_m"]
+        fr = G * m_all * (truth["front_wheel"]["x_m"] - xg_all) / wb
+        for t, load in (("tire_front", G * m_all - fr), ("tire_rear", fr)):
+            truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
+    elif effect == "rear_suspension":
+        eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
+    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+    return base, Truth(truth, eff)
+
+
+def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, fs: float = FS,
+                         duration_s: float = DURATION_S, classes: tuple[str, ...] | None = None) -> dict:
+    """Write an unmeasured-road case for ``effect`` ("none" = parameter errors only); returns its answer."""
+    rng = np.random.default_rng(seed)
+    out.mkdir(parents=True, exist_ok=True)
+    base, truth = draw_truth(effect, rng, strength)
+    wb = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
+    liftoff = effect == "tire_liftoff"
+    pool = classes or ("A",)
+    speeds = (16.0, 18.0, 20.0, 22.0, 24.0) if liftoff else (14.0, 16.0, 18.0, 20.0, 22.0, 24.0)
+    bias = rng.normal(0, 0.05, 4)
+    runs, truth_runs = [], []
+    nrow = int(round(duration_s * fs))
+    for i in range(n_runs):
+        level = LIFTOFF_DRAW if liftoff and classes is None else CLASS_DRAW[str(rng.choice(pool))]
+        speed_kmh = float(rng.choice(speeds))
+        v = speed_kmh / 3.6 * rng.uniform(0.97, 1.03)
+        tau = float(rng.uniform(-0.04, 0.04))
+        x0 = float(rng.uniform(20, 40))
+        x_first = x0 - wb - v * SETTLE_S
+        x, h, gd0 = iso8608_road(rng, level, x_first, x0 + v * (duration_s + 0.5) + 1.0)
+        cls = iso_class_of(gd0)
+        rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow, dt=DT)
+        extra = {}
+        if liftoff:
+            glued = Truth(json.loads(json.dumps(truth.base)), {k: p for k, p in truth.effects.items() if k != "tire_liftoff"})
+            glued.base["tire_front"]["contact"] = glued.base["tire_rear"]["contact"] = "bilateral"
+            ref = simulate_truth(glued, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow, dt=DT)
+            extra["liftoff_nrmse"] = float(np.sqrt(np.mean([np.mean((rec[c] - ref[c]) ** 2) / np.mean(ref[c] ** 2) for c in CHANNELS])))
+        noise = rng.uniform(0.02, 0.06)
+        cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
+        rid = f"run{i + 1}"
+        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt="%.7g")
+        runs.append({"id": rid, "data": f"{rid}.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs, "duration_s": duration_s,
+                     "road_statistics": {"iso8608_class": cls, "waviness": WAVINESS, "band_cycle_per_m": list(BAND)},
+                     "road_description": f"ISO 8608 class {cls} road (not measured), wavelengths {1 / BAND[1]:.2f}-{1 / BAND[0]:.0f} m"})
+        truth_runs.append({"id": rid, "iso8608_class": cls, "gd_n0_m3": gd0, "speed_mps": v, "tau_s": tau, "noise_ms2": noise,
+                           "airborne_s": float(np.sum(np.all([rec[c] < -9.0 for c in CHANNELS], axis=0)) / fs), **extra})
+    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case on roads nobody measured",
+                                               "baseline": base, "runs": runs}, indent=1))
+    answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
+    (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth.base, "effect_params": truth.effects,
+                                                "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
+    return {"effects": answer}
