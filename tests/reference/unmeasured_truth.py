@@ -13,7 +13,7 @@ time each tyre spent unloaded.
 
 The scooter and rider (baseline values, parameter errors, the effect and what its strength scales)
 are drawn as in :func:`truth_sim.make_case`; the runs differ: 20 s at 500 Hz on a random road, each
-with its own class level, a nominal speed of 14-24 km/h (actual +-3 %), and 3 s of settling on the
+with its own class level, a nominal speed of 14-24 km/h (actual +-3 %), and 6 s of settling on the
 same road before the recording starts (the run "starts and ends on that road", so no flat lead-in
 is recorded). Roads: class A for every effect, except lift-off cases, which need a road rough enough to
 unload a tyre (Gd(n0) from the top of class A to the middle of B, 16-24 km/h); their truth is also simulated with bilateral tyres, and
@@ -41,7 +41,11 @@ BAND = (0.05, 3.0)
 WAVINESS = 2.0
 #: Frequency spacing of the sum of sines (cycles/m): 200 m before the profile repeats.
 DN = 0.005
-SETTLE_S = 3.0
+#: The truth starts at rest; the recording begins this long after, on the same road. The rigid rider on
+#: its tyres bounces with a damping ratio ~0.02 (decay rate zeta w ~ 1.1 / s): after 6 s the start-up
+#: transient is ~1e-3 of the resonant response. (After 3 s it was ~4 %, which no road-driven model
+#: reproduces: the exact model then left 6 % NRMSE on the rear hub.)
+SETTLE_S = 6.0
 DURATION_S = 20.0
 FS = 500.0
 #: RK4 step of the truth: five steps per integrate-and-dump half window at 500 Hz; the fastest

@@ -64,6 +64,9 @@ def _table(rows: list[list[Any]], head: list[str]) -> str:
 
 
 def write_report(d: Diagnosis, out_dir: str | Path) -> dict[str, Path]:
+    if not isinstance(d, Diagnosis) and hasattr(d, "write_report"):
+        # A diagnosis of runs on roads nobody measured writes its own report (spectral/report.py).
+        return d.write_report(out_dir)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     j = d.to_json()

@@ -1,20 +1,27 @@
 """The profile-independent descriptor of a run on a road nobody measured.
 
 For one road track and a linear model every recorded channel is the same unknown road input x
-through its own transfer function (the wheelbase delay included): ``Y_c(f) = G_c(f) X(f) + N_c(f)``.
-The descriptor of channel c is how well the model predicts it *from the other channels*, with no
-road at all: the input is estimated from the others by weighted least squares,
+through its own transfer function (the wheelbase delay included): ``Y_c = G_c X + N_c``. So for any
+two channels the **cross-relation** ``G_d Y_c - G_c Y_d = G_d N_c - G_c N_d`` holds whatever the
+road: it is noise alone for the right model and carries the model's error otherwise.
 
-    X_{-c} = sum_{d != c} conj(G_d) Y_d / s_d^2  /  sum_{d != c} |G_d|^2 / s_d^2,
+**Exact on a finite record.** Applied as filters in the time domain, ``g_d * y_c - g_c * y_d``
+is exact wherever both filters see the whole of their support inside the record. The transfer
+functions ring with the body's lightly damped modes (damping ratios ~0.02 for a rigid rider on
+its tyres: ~1 s), but every channel shares the same poles, so both filters are first multiplied by
+the common factor ``R(s) = prod_k (s^2 + 2 z_k w_k s + w_k^2) / (s^2 + 2 z0 w_k s + w_k^2)`` over the
+linearised model's modes with ``z_k < z0`` (``z0 = rules.pole_damping``): it cancels the light poles
+and puts well-damped ones in their place, so ``h_c = g_c * r`` lasts a fraction of a second plus
+the wheelbase delay. The cross-relation residuals are computed on the whole record (low-passed
+and resampled, the same for every channel), and ``trim_s`` is dropped at both ends.
 
-(s_d^2 the white-noise level of channel d), and the leave-one-channel-out residual
-``E_c = Y_c - G_c X_{-c}`` depends on the model only through the channel ratios G_c / G_d: the
-road's level and spectrum, and anything that acts on every channel alike, cancel. Back in the time
-domain, the residual is band-limited to the road's band and its ends are trimmed (the channel
-filters and the band filter reach ``trim_s``): inside, it is exactly the channels' noise filtered
-by the model, so a right linear model leaves the noise floor :meth:`RunSpectra.noise_floor`
-and nothing else. ``NRMSE_c = ||e_c|| / ||y_c||`` over the kept window plays the part of the
-time-domain NRMSE (docs/diagnosis.md, "Roads nobody measured").
+**Per channel.** Channel c's residual is the combination that predicts it from the others: in the
+frequency domain of the kept window (Hann), ``E_c = sum_{d != c} b_cd C_cd / R`` with
+``b_cd = conj(G_d) / s_d^2 / sum_{d' != c} |G_d'|^2 / s_d'^2`` (s_d^2 channel d's white-noise level),
+which is ``Y_c - G_c X_{-c}``, X_{-c} the weighted least-squares road input from the other
+channels. ``NRMSE_c = ||E_c|| / ||Y_c||`` over the road's band plays the part of the time-domain
+NRMSE; for a right model it is the noise floor :meth:`RunSpectra.noise_floor`, whatever the road.
+(docs/diagnosis.md, "Roads nobody measured".)
 """
 
 from __future__ import annotations
@@ -31,7 +38,7 @@ from .rules import RULES, SpectralRules
 
 @dataclass
 class RunSpectra:
-    """One unmeasured run, prepared once: band, FFT of the channels, noise levels, kept window."""
+    """One unmeasured run, prepared once: band, spectra of the channels, noise levels, kept window."""
 
     run_id: str
     channels: list[str]
@@ -41,20 +48,24 @@ class RunSpectra:
     band_hz: tuple[float, float]
     npad: int
     n_dec: int
-    bins: np.ndarray
-    """Indices (on the padded FFT grid) of the bins inside the tapered band."""
-    f_hz: np.ndarray
-    taper: np.ndarray
-    Y: np.ndarray
-    """FFT of each mean-removed channel (rows in ``channels`` order) at ``bins``."""
+    f_all: np.ndarray
+    """Frequencies of the resampled record's bins (0 .. its Nyquist frequency), where the filters act."""
+    F_all: np.ndarray
+    """Low-passed FFT of each mean-removed channel (rows in ``channels`` order) on ``f_all``."""
+    kept: tuple[int, int]
+    """Kept window, in resampled samples."""
+    window: np.ndarray
+    band: np.ndarray
+    """Indices of the road band's bins in the kept window's DFT."""
+    f_band: np.ndarray
+    Yk: np.ndarray
+    """Hann-windowed DFT of each channel over the kept window, at the band's bins."""
     sigma2: np.ndarray
     """White-noise variance per sample of each channel, m^2/s^4."""
     bias: np.ndarray
     """Each channel's mean (the sensor bias: a road response has zero mean)."""
-    kept: tuple[int, int]
-    """Kept window in decimated samples."""
     den: np.ndarray
-    """Energy of each band-limited channel in the kept window (the NRMSE's denominator)."""
+    """Band energy of each channel in the kept window (the NRMSE's denominator)."""
     noise_band_hz: tuple[float, float] = (0.0, 0.0)
     warnings: list[str] = field(default_factory=list)
 
@@ -66,57 +77,107 @@ class RunSpectra:
     def kept_s(self) -> tuple[float, float]:
         return self.kept[0] / self.fs_dec, self.kept[1] / self.fs_dec
 
-    def estimate_input(self, G: np.ndarray, exclude: int | None = None) -> np.ndarray:
-        """Weighted least-squares estimate of the road input X(f) from the channels (all, or all but ``exclude``)."""
+    @property
+    def f_hz(self) -> np.ndarray:
+        """Every frequency a model response is needed at: the filter grid, then the band's bins."""
+        return np.concatenate([np.maximum(self.f_all, 1e-3), self.f_band])
+
+    @property
+    def w2(self) -> float:
+        return float(np.sum(self.window**2))
+
+    def split(self, G: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(responses on the filter grid, on the band's bins) of an array over :attr:`f_hz`."""
+        k = self.f_all.size
+        return G[..., :k], G[..., k:]
+
+    def _dft(self, x: np.ndarray) -> np.ndarray:
+        return np.fft.rfft(x * self.window, axis=-1)[..., self.band]
+
+    def cross_relations(self, H_all: np.ndarray) -> dict[tuple[int, int], np.ndarray]:
+        """Kept-window DFT (band bins) of ``h_d * y_c - h_c * y_d`` for every pair c < d."""
+        out = {}
+        k0, k1 = self.kept
+        nc = len(self.channels)
+        for c in range(nc):
+            for d in range(c + 1, nc):
+                x = np.fft.irfft(self.F_all[c] * H_all[d] - self.F_all[d] * H_all[c], self.n_dec)[k0:k1]
+                out[(c, d)] = self._dft(x)
+        return out
+
+    def weights(self, G_band: np.ndarray) -> np.ndarray:
+        """b[c, d, f]: the weight of channel d in the road input estimated from all channels but c."""
         w = 1.0 / self.sigma2
-        gw = np.conj(G) * w[:, None]
-        num, den = np.sum(gw * self.Y, axis=0), np.sum((gw * G).real, axis=0)
-        if exclude is not None:
-            num = num - gw[exclude] * self.Y[exclude]
-            den = den - (gw[exclude] * G[exclude]).real
-        return num / np.maximum(den, 1e-300)
+        p = (w[:, None] * np.abs(G_band) ** 2)
+        tot = p.sum(axis=0)
+        nc = len(self.channels)
+        b = np.zeros((nc, nc, G_band.shape[1]), dtype=complex)
+        for c in range(nc):
+            den = np.maximum(tot - p[c], 1e-300)
+            for d in range(nc):
+                if d != c:
+                    b[c, d] = np.conj(G_band[d]) * w[d] / den
+        return b
 
-    def loo_spectrum(self, G: np.ndarray) -> np.ndarray:
-        """Leave-one-channel-out residual spectra E_c = Y_c - G_c X_{-c} (rows: channels)."""
-        w = 1.0 / self.sigma2
-        gw = np.conj(G) * w[:, None]
-        num_all = np.sum(gw * self.Y, axis=0)
-        den_all = np.sum((gw * G).real, axis=0)
-        num = num_all[None, :] - gw * self.Y
-        den = den_all[None, :] - (gw * G).real
-        return self.Y - G * num / np.maximum(den, 1e-300)
+    def loo_spectrum(self, G: np.ndarray, R: np.ndarray) -> np.ndarray:
+        """Leave-one-channel-out residual spectra E_c (rows: channels) at the band's bins.
 
-    def to_time(self, S: np.ndarray) -> np.ndarray:
-        """Band-limited, decimated time signals of spectra ``S`` (rows) over the kept window."""
-        full = np.zeros((S.shape[0], self.n_dec // 2 + 1), dtype=complex)
-        full[:, self.bins] = S * self.taper
-        return np.fft.irfft(full, self.n_dec, axis=1)[:, self.kept[0]:self.kept[1]]
+        ``G`` and ``R`` (the common pole-replacing factor) over :attr:`f_hz`.
+        """
+        G_all, G_band = self.split(G)
+        R_all, R_band = self.split(R)
+        C = self.cross_relations(G_all * R_all[None, :])
+        b = self.weights(G_band)
+        nc = len(self.channels)
+        E = np.zeros((nc, self.f_band.size), dtype=complex)
+        for c in range(nc):
+            for d in range(nc):
+                if d != c:
+                    E[c] += b[c, d] * (C[(c, d)] if c < d else -C[(d, c)])
+        return E / R_band[None, :]
 
-    def residual(self, G: np.ndarray) -> np.ndarray:
-        """Weighted residual (rows: channels): the sum of its squares over a row is that channel's NRMSE^2."""
-        return self.to_time(self.loo_spectrum(G)) / np.sqrt(self.den)[:, None]
+    def residual(self, G: np.ndarray, R: np.ndarray) -> np.ndarray:
+        """Weighted residual (rows: channels; real and imaginary parts): a row's sum of squares is its NRMSE^2."""
+        E = self.loo_spectrum(G, R) / np.sqrt(self.den)[:, None]
+        return np.concatenate([E.real, E.imag], axis=1)
 
-    def nrmse(self, G: np.ndarray) -> dict[str, float]:
-        e = self.residual(G)
+    def nrmse(self, G: np.ndarray, R: np.ndarray) -> dict[str, float]:
+        e = self.residual(G, R)
         return {c: float(np.sqrt(np.sum(e[i] ** 2))) for i, c in enumerate(self.channels)}
+
+    def estimate_input(self, G_band: np.ndarray, exclude: int | None = None) -> np.ndarray:
+        """Weighted least-squares road input X (kept window's DFT, band bins) from the channels (all, or all but one)."""
+        w = 1.0 / self.sigma2
+        gw = np.conj(G_band) * w[:, None]
+        num, den = np.sum(gw * self.Yk, axis=0), np.sum((gw * G_band).real, axis=0)
+        if exclude is not None:
+            num = num - gw[exclude] * self.Yk[exclude]
+            den = den - (gw[exclude] * G_band[exclude]).real
+        return num / np.maximum(den, 1e-300)
 
     def noise_floor(self, G: np.ndarray) -> dict[str, float]:
         """Expected NRMSE of each channel if the model were exact: its noise and the others', propagated.
 
-        E_c = N_c - G_c sum_d a_cd N_d with white N: E|E_c|^2 = n (s_c^2 + sum_d |a_cd|^2 s_d^2) per bin,
-        through the same band taper, decimation and trim as the residual.
+        E_c = N_c - G_c sum_d b_cd N_d with white N: E|E_c|^2 = (s_c^2 + |G_c|^2 sum_d |b_cd|^2 s_d^2) sum w^2
+        per bin of the kept window's (Hann) DFT.
         """
-        w = 1.0 / self.sigma2
+        _, G_band = self.split(G)
+        b = self.weights(G_band)
         out = {}
         for i, c in enumerate(self.channels):
-            others = [j for j in range(len(self.channels)) if j != i]
-            den = np.sum([(w[j] * np.abs(G[j]) ** 2) for j in others], axis=0)
-            prop = np.sum([np.abs(G[i] * np.conj(G[j]) * w[j] / np.maximum(den, 1e-300)) ** 2 * self.sigma2[j] for j in others], axis=0)
-            power = self.n * (self.sigma2[i] + prop) * self.taper**2
-            # Parseval through irfft(., n_dec): mean square over the data span = 2 sum / n_dec^2 x npad / n.
-            ms = 2.0 * np.sum(power) / self.n_dec**2 * self.npad / self.n
-            out[c] = float(math.sqrt(ms * (self.kept[1] - self.kept[0]) / self.den[i]))
+            prop = np.sum(np.abs(b[i]) ** 2 * self.sigma2[:, None], axis=0)
+            ms = np.sum(self.sigma2[i] + np.abs(G_band[i]) ** 2 * prop) * self.w2
+            out[c] = float(math.sqrt(ms / self.den[i]))
         return out
+
+    def band_time(self, S: np.ndarray) -> np.ndarray:
+        """Band-limited time signals (m/s^2, kept window) of band spectra ``S`` of the windowed kept record."""
+        n = self.kept[1] - self.kept[0]
+        full = np.zeros((S.shape[0], n // 2 + 1), dtype=complex)
+        full[:, self.band] = S
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = np.fft.irfft(full, n, axis=1) / np.where(self.window > 1e-3, self.window, np.nan)
+        return x
 
 
 def analysed_band(run: Run, rules: SpectralRules = RULES) -> tuple[float, float]:
@@ -129,8 +190,24 @@ def analysed_band(run: Run, rules: SpectralRules = RULES) -> tuple[float, float]
     return low, top
 
 
+def mode_factor(modes: list[tuple[float, float]], f_hz: np.ndarray, z0: float) -> np.ndarray:
+    """R(i 2 pi f) = prod (s^2 + 2 z w s + w^2) / (s^2 + 2 z0 w s + w^2) over the modes (f_n Hz, z) lighter than z0.
+
+    A real pole (z = 1, from an overdamped pair) is slow only below ~1 Hz; those get (s + a) / (s + a0), a0 = 2 pi.
+    """
+    s = 2j * math.pi * np.asarray(f_hz, dtype=float)
+    R = np.ones_like(s)
+    for fn, z in modes:
+        w = 2 * math.pi * fn
+        if z < z0:
+            R = R * (s * s + 2 * z * w * s + w * w) / (s * s + 2 * z0 * w * s + w * w)
+        elif z >= 1.0 - 1e-9 and w < 2 * math.pi:
+            R = R * (s + w) / (s + 2 * math.pi)
+    return R
+
+
 def prepare(run: Run, rules: SpectralRules = RULES) -> RunSpectra:
-    """FFT, band, noise levels and kept window of one unmeasured run; errors name the run's file."""
+    """Spectra, band, noise levels and kept window of one unmeasured run; errors name the run's file."""
     from scipy import signal
 
     chans = list(run.channels)
@@ -139,7 +216,7 @@ def prepare(run: Run, rules: SpectralRules = RULES) -> RunSpectra:
                                    f"(the diagnosis compares channels with each other); it has {', '.join(chans)}", file=str(run.data_path))
     fs, n = run.sample_rate_hz, run.n_samples
     lo, hi = analysed_band(run, rules)
-    if hi - lo < 2 * rules.taper_hz:
+    if hi - lo < 2.0:
         raise RecordingFormatError(f"{run.data_path}: the analysed band {lo:.2f}-{hi:.2f} Hz (road band x nominal speed, within 0.4 x sample rate) "
                                    "is too narrow for a spectral diagnosis", file=str(run.data_path))
     L = int(round(rules.trim_s * fs))
@@ -151,36 +228,41 @@ def prepare(run: Run, rules: SpectralRules = RULES) -> RunSpectra:
     bias = y.mean(axis=1)
     y = y - bias[:, None]
     npad = 1 << int(math.ceil(math.log2(n + 2 * L)))
-    # Resample the band-limited signals at ~2.5 x the tapered band's top: the least squares then
-    # carries no more residual samples than the band holds independent ones (x 1.25).
-    n_dec = min(npad, 16 * int(math.ceil(2.5 * (hi + rules.taper_hz) * npad / fs / 16)))
-    F = np.fft.rfft(y, npad, axis=1)
-    f = np.fft.rfftfreq(npad, 1 / fs)[: n_dec // 2 + 1]
-    B = np.zeros_like(f)
-    B[(f >= lo) & (f <= hi)] = 1.0
-    t = rules.taper_hz
-    m = (f > lo - t) & (f < lo)
-    B[m] = 0.5 - 0.5 * np.cos(np.pi * (f[m] - (lo - t)) / t)
-    m = (f > hi) & (f < hi + t)
-    B[m] = 0.5 + 0.5 * np.cos(np.pi * (f[m] - hi) / t)
-    bins = np.flatnonzero(B > 0)
+    # Resample at fs_dec >= 3 (band top + 1 Hz) + 8 Hz, after a raised-cosine low-pass (the same for every channel,
+    # so the cross-relations still hold) from the band top + 1 Hz to 0.9 x the new Nyquist frequency: several Hz
+    # wide, so the low-pass lasts a small fraction of the trim.
+    n_dec = min(npad, 16 * int(math.ceil((3.0 * (hi + 1.0) + 8.0) * npad / fs / 16)))
+    F = np.fft.rfft(y, npad, axis=1)[:, : n_dec // 2 + 1]
+    f_all = np.fft.rfftfreq(npad, 1 / fs)[: n_dec // 2 + 1]
+    fp, fstop = hi + 1.0, 0.9 * 0.5 * fs * n_dec / npad
+    P = np.ones_like(f_all)
+    m = f_all > fp
+    P[m] = 0.5 + 0.5 * np.cos(np.pi * np.clip((f_all[m] - fp) / max(fstop - fp, 1e-9), 0.0, 1.0))
+    F = F * P[None, :]
+    q = npad / n_dec
+    k0 = int(math.ceil(L / q))
+    k1 = int(math.floor((n - L) / q))
+    nk = k1 - k0
+    window = np.hanning(nk)
+    fk = np.fft.rfftfreq(nk, q / fs)
+    band = np.flatnonzero((fk >= lo) & (fk <= hi))
     # White-noise level of each channel out of the road's band (only noise there for a linear model).
     nper = int(min(n, round(rules.welch_segment_s * fs)))
-    fw, P = signal.welch(y, fs=fs, nperseg=nper, axis=1)
+    fw, Pw = signal.welch(y, fs=fs, nperseg=nper, axis=1)
     warnings = []
-    nb_lo, nb_hi = 1.3 * (hi + rules.taper_hz) + rules.noise_gap_hz, 0.45 * fs
+    nb_lo, nb_hi = 1.3 * (hi + 1.0) + rules.noise_gap_hz, 0.45 * fs
     sel = (fw >= nb_lo) & (fw <= nb_hi)
     if sel.sum() < 10:
         sel = fw >= 0.8 * fw[-1]
         nb_lo, nb_hi = float(fw[sel][0]), float(fw[-1])
         warnings.append(f"{run.id}: no noise-only band above the road's band; noise level taken from {nb_lo:.0f}-{nb_hi:.0f} Hz")
     # The median is robust to the odd harmonic of a non-linearity; for Welch's >= 10 segments its bias is a few per cent.
-    sigma2 = np.median(P[:, sel], axis=1) * fs / 2.0
-    sigma2 = np.maximum(sigma2, 1e-12)
-    q = npad / n_dec
-    k0 = int(math.ceil(L / q))
-    k1 = int(math.floor((n - L) / q))
-    S = RunSpectra(run.id, chans, fs, n, run.speed_kmh / 3.6, (lo, hi), npad, n_dec, bins, f[bins], B[bins], F[:, bins], sigma2, bias,
-                   (k0, k1), np.ones(len(chans)), (nb_lo, nb_hi), warnings)
-    S.den = np.sum(S.to_time(S.Y) ** 2, axis=1)
-    return S
+    sigma2 = np.maximum(np.median(Pw[:, sel], axis=1) * fs / 2.0, 1e-12)
+    ydec = np.fft.irfft(F, n_dec, axis=1)[:, k0:k1] / q
+    Yk = np.fft.rfft(ydec * window, axis=1)[:, band]
+    # sigma2 is per original sample; the resampled kept-window DFT's noise per bin is sigma2 x sum(w^2) / q
+    # (the resampled signal keeps the noise below its Nyquist frequency: variance sigma2 / q per sample).
+    sigma2_dec = sigma2 / q
+    den = np.sum(np.abs(Yk) ** 2, axis=1)
+    return RunSpectra(run.id, chans, fs, n, run.speed_kmh / 3.6, (lo, hi), npad, n_dec, f_all, F / q, (k0, k1), window, band, fk[band],
+                      Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings)

@@ -21,7 +21,8 @@ from ...errors import EscooterError
 from ..align import Variant
 from ..effects import Effect, build_with
 from ..params import Param
-from .descriptors import RunSpectra
+from ... import _core
+from .descriptors import RunSpectra, mode_factor
 from .rules import RULES, SpectralRules
 from .transfer import AxleResponses, axle_responses
 
@@ -51,10 +52,10 @@ class SpectralFit:
 class Problem:
     """A model family (baseline + effects) against a set of prepared runs.
 
-    Each model's front-only and rear-only responses are computed once per frequency grid (runs of
-    the same sample rate and length share one) and kept for the last few models: a run's speed is
-    then a phase factor (:class:`AxleResponses`), so speed scans and speed columns of the Jacobian
-    cost no core call.
+    Each model's front-only and rear-only responses are computed once per run (two core calls)
+    and kept for the last few models, with its modes (the pole-replacing factor of the
+    cross-relations): a run's speed is then a phase factor (:class:`AxleResponses`), so speed
+    scans and the speed columns of the Jacobian cost no core call.
     """
 
     CACHE = 8
@@ -66,48 +67,39 @@ class Problem:
         self.rules = rules
         self.n_eval = 0
         self.n_core = 0
-        groups: dict[tuple[float, int], list[str]] = {}
-        for rid, S in spectra.items():
-            groups.setdefault((S.fs, S.npad), []).append(rid)
-        self._grids = []
-        self._where: dict[str, tuple[int, np.ndarray]] = {}
-        for (fs, npad), rids in groups.items():
-            bins = np.unique(np.concatenate([spectra[r].bins for r in rids]))
-            for r in rids:
-                self._where[r] = (len(self._grids), np.searchsorted(bins, spectra[r].bins))
-            self._grids.append((fs, bins * fs / npad, list(spectra[rids[0]].channels), rids))
-        self._cache: dict[tuple, list[tuple[list[str], AxleResponses]]] = {}
+        self._cache: dict[tuple, tuple[dict[str, AxleResponses], dict[str, np.ndarray]]] = {}
 
     def variant(self, p: dict[str, float]) -> Variant:
         return self.build(p)
 
-    def axles(self, variant: Variant, model_json: str | None = None) -> list[tuple[list[str], AxleResponses]]:
+    def _model(self, variant: Variant, model_json: str | None = None) -> tuple[dict[str, AxleResponses], dict[str, np.ndarray]]:
         js = model_json or variant.model.to_json()
         key = (js, variant.sensor, variant.advance_s)
         if key not in self._cache:
             if len(self._cache) >= self.CACHE:
                 self._cache.pop(next(iter(self._cache)))
-            out = []
-            for fs, f, chans, rids in self._grids:
-                # Channels may differ between runs of a grid: ask for all of them, pick per run.
-                allc = list(dict.fromkeys(c for r in rids for c in self.spectra[r].channels))
-                out.append((allc, axle_responses(variant, f, allc, fs, js)))
+            info = _core.model_info(js)
+            modes = list(zip(info["mode_frequencies_hz"], info["mode_damping_ratios"]))
+            axles, factors = {}, {}
+            for rid, S in self.spectra.items():
+                f = S.f_hz
+                axles[rid] = axle_responses(variant, f, S.channels, S.fs, js)
+                factors[rid] = mode_factor(modes, f, self.rules.pole_damping)
                 self.n_core += 2
-            self._cache[key] = out
+            self._cache[key] = (axles, factors)
         return self._cache[key]
 
-    def response(self, variant: Variant, S: RunSpectra, speed: float, model_json: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-        g, idx = self._where[S.run_id]
-        allc, A = self.axles(variant, model_json)[g]
-        G, F = A.at(speed, idx)
-        rows = [allc.index(c) for c in S.channels]
-        return G[rows], F
+    def response(self, variant: Variant, S: RunSpectra, speed: float, model_json: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(G: channels, F: tyre forces, R: the pole-replacing factor), all over ``S.f_hz``."""
+        axles, factors = self._model(variant, model_json)
+        G, F = axles[S.run_id].at(speed)
+        return G, F, factors[S.run_id]
 
     def run_residual(self, variant: Variant, model_json: str, rid: str, speed: float) -> np.ndarray:
         self.n_eval += 1
         S = self.spectra[rid]
-        G, _ = self.response(variant, S, speed, model_json)
-        return S.residual(G).ravel()
+        G, _, R = self.response(variant, S, speed, model_json)
+        return S.residual(G, R).ravel()
 
     def evaluate(self, p: dict[str, float], speeds: dict[str, float], runs: Sequence[str]) -> tuple[dict[str, dict[str, float]], float]:
         """(NRMSE per run and channel, cost = half the sum of squared NRMSEs)."""
@@ -116,8 +108,8 @@ class Problem:
         out = {}
         for rid in runs:
             S = self.spectra[rid]
-            G, _ = self.response(v, S, speeds[rid], js)
-            out[rid] = S.nrmse(G)
+            G, _, R = self.response(v, S, speeds[rid], js)
+            out[rid] = S.nrmse(G, R)
         return out, 0.5 * float(sum(x * x for ch in out.values() for x in ch.values()))
 
     def safe_cost(self, p: dict[str, float], speeds: dict[str, float], runs: Sequence[str]) -> float:
@@ -325,3 +317,12 @@ def validate(problem: Problem, p: dict[str, float], speeds: dict[str, float], he
         sp = problem.scan_speeds(p, speeds, [r])
         out.update(fit(problem, [r], p, sp, fit_params=False).nrmse)
     return out
+
+
+def model_terms(variant: Variant, S: RunSpectra, speed_mps: float, rules: SpectralRules = RULES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(G, F, R) of one variant for one run, without a :class:`Problem` (one-off evaluations, tests)."""
+    js = variant.model.to_json()
+    info = _core.model_info(js)
+    R = mode_factor(list(zip(info["mode_frequencies_hz"], info["mode_damping_ratios"])), S.f_hz, rules.pole_damping)
+    G, F = axle_responses(variant, S.f_hz, S.channels, S.fs, js).at(speed_mps)
+    return G, F, R

@@ -23,27 +23,31 @@ from .nonlinear import coherence_in_band
 EVENT = "random road"
 
 
-def locate_spectral(runs: list[Run], spectra: dict[str, RunSpectra], G: dict[str, np.ndarray], top: int = 6) -> list[dict]:
-    """Regions (run, channel, band) holding most of the case's residual energy, largest first."""
+def locate_spectral(runs: list[Run], spectra: dict[str, RunSpectra], terms: dict[str, tuple[np.ndarray, np.ndarray]], top: int = 6) -> list[dict]:
+    """Regions (run, channel, band) holding most of the case's residual energy, largest first.
+
+    ``terms``: per run, the model's (G, R) over the run's frequencies (:meth:`RunSpectra.f_hz`).
+    """
     parts = []
     total = 0.0
     for r in runs:
         S = spectra[r.id]
-        E = S.loo_spectrum(G[r.id])
-        w = (S.taper**2)[None, :] * np.abs(E) ** 2 / S.den[:, None]
+        G, R = terms[r.id]
+        E = S.loo_spectrum(G, R)
+        w = np.abs(E) ** 2 / S.den[:, None]
         total += float(w.sum())
-        parts.append((r, S, E, w))
+        parts.append((r, S, S.split(G)[1], w))
     if total <= 0:
         return []
     regions = []
-    for r, S, E, w in parts:
-        Gr = G[r.id]
+    for r, S, Gb, w in parts:
         wt = 1.0 / S.sigma2
         for i, c in enumerate(S.channels):
-            pred = np.abs(Gr[i] * np.conj(Gr) * wt[:, None])
+            pred = np.abs(Gb[i] * np.conj(Gb) * wt[:, None])
             pred[i] = 0.0
+            X = S.estimate_input(Gb, exclude=i)
             for lo, hi in BANDS_HZ:
-                m = (S.f_hz >= lo) & (S.f_hz < hi)
+                m = (S.f_band >= lo) & (S.f_band < hi)
                 if not m.any():
                     continue
                 e = float(w[i, m].sum())
@@ -52,12 +56,11 @@ def locate_spectral(runs: list[Run], spectra: dict[str, RunSpectra], G: dict[str
                 band = (max(lo, S.band_hz[0]), min(hi, S.band_hz[1]))
                 k = int(np.argmax(w[i, m]))
                 d = int(np.argmax(pred[:, m].sum(axis=1)))
-                X = S.estimate_input(Gr, exclude=i)[m]
-                ratio = float(np.sqrt(np.sum(np.abs(S.Y[i, m]) ** 2) / max(np.sum(np.abs(Gr[i, m] * X) ** 2), 1e-300)))
+                ratio = float(np.sqrt(np.sum(np.abs(S.Yk[i, m]) ** 2) / max(np.sum(np.abs(Gb[i, m] * X[m]) ** 2), 1e-300)))
                 t0, t1 = S.kept_s
                 regions.append({"run": r.id, "channel": c, "channel_pair": [c, S.channels[d]], "event": EVENT,
                                 "road": "not measured", "t_start_s": round(t0, 3), "t_end_s": round(t1, 3), "band_hz": [round(band[0], 2), round(band[1], 2)],
-                                "peak_hz": round(float(S.f_hz[m][k]), 2), "share_of_residual": round(e / total, 4), "tf_ratio": round(ratio, 3),
+                                "peak_hz": round(float(S.f_band[m][k]), 2), "share_of_residual": round(e / total, 4), "tf_ratio": round(ratio, 3),
                                 "_coh": (r, S, c, S.channels[d], band)})
     regions.sort(key=lambda g: -g["share_of_residual"])
     for j, g in enumerate(regions):

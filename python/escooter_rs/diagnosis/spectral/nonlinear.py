@@ -28,8 +28,10 @@ from .descriptors import RunSpectra
 from .rules import RULES, SpectralRules
 from .transfer import responses
 
-#: Below this the accelerations carry too little of the displacement to estimate forces (a^2 ~ w^4 d^2).
+#: Below this the accelerations carry too little of the displacement to estimate forces (a^2 ~ w^4 d^2);
+#: a raised-cosine taper of FORCE_TAPER_HZ centred on it.
 FORCE_LOW_HZ = 0.5
+FORCE_TAPER_HZ = 1.0
 
 
 @dataclass
@@ -56,11 +58,11 @@ def implied_tyre_forces(run: Run, S: RunSpectra, variant: Variant, speed_mps: fl
     F = np.fft.rfft(y, S.npad, axis=1)
     f = np.fft.rfftfreq(S.npad, 1 / fs)
     top = 0.45 * fs
-    sel = np.flatnonzero((f > FORCE_LOW_HZ - rules.taper_hz / 2) & (f < top))
+    sel = np.flatnonzero((f > FORCE_LOW_HZ - FORCE_TAPER_HZ / 2) & (f < top))
     w = np.ones(sel.size)
     fl = f[sel]
-    m = fl < FORCE_LOW_HZ + rules.taper_hz / 2
-    w[m] = 0.5 - 0.5 * np.cos(np.pi * (fl[m] - (FORCE_LOW_HZ - rules.taper_hz / 2)) / rules.taper_hz)
+    m = fl < FORCE_LOW_HZ + FORCE_TAPER_HZ / 2
+    w[m] = 0.5 - 0.5 * np.cos(np.pi * (fl[m] - (FORCE_LOW_HZ - FORCE_TAPER_HZ / 2)) / FORCE_TAPER_HZ)
     G, HF = responses(variant, speed_mps, fl, S.channels, fs)
     wt = 1.0 / S.sigma2
     gw = np.conj(G) * wt[:, None]

@@ -81,6 +81,12 @@ class SpectralDiagnosis:
     warnings: list[str] = field(default_factory=list)
     method: str = METHOD
 
+    def write_report(self, out_dir) -> dict:
+        """diagnosis.json, report.html and the PNG plots (:mod:`.report`)."""
+        from .report import write_spectral_report
+
+        return write_spectral_report(self, out_dir)
+
     def to_json(self) -> dict[str, Any]:
         bias = {}
         for S in self.spectra.values():
@@ -170,10 +176,10 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     ref_detail = validate(P0, ref.params, recal.speeds, held) if held else ref.nrmse
     ref_val = _rms(ref_detail)
     recal_variant = P0.variant(recal.params)
-    G_recal = {r: P0.response(recal_variant, spectra[r], recal.speeds[r])[0] for r in ids}
-    floor = {r: spectra[r].noise_floor(G_recal[r]) for r in ids}
+    terms = {r: P0.response(recal_variant, spectra[r], recal.speeds[r]) for r in ids}
+    floor = {r: spectra[r].noise_floor(terms[r][0]) for r in ids}
     floor_rms = _rms(floor)
-    regions = locate_spectral(runs, spectra, G_recal, top=10_000)
+    regions = locate_spectral(runs, spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000)
     applicable = [e for e in LIBRARY if e.applies(case.model)]
     ident = {e.name: identifiability(case.model, e) for e in applicable}
     prior = _prior_ranks(applicable, regions, case)
@@ -278,7 +284,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     levels = {}
     for r in runs:
         S = spectra[r.id]
-        G_f, _ = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])
+        G_f = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])[0]
         levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
     warns = [w for S in spectra.values() for w in S.warnings] + [lv.warning for lv in levels.values() if lv.warning]
     d = SpectralDiagnosis(case, effects, regions[:6], baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},

@@ -53,14 +53,16 @@ class RoadLevel:
 
 
 def road_level(run: Run, S: RunSpectra, G: np.ndarray, speed_mps: float) -> RoadLevel:
+    """``G`` over the run's frequencies (:attr:`RunSpectra.f_hz`)."""
     st = run.road_statistics
     assert st is not None
-    X = S.estimate_input(G)
-    noise = S.n / np.maximum(np.sum(np.abs(G) ** 2 / S.sigma2[:, None], axis=0), 1e-300)
-    Sx = 2.0 * np.maximum(np.abs(X) ** 2 - noise, 0.0) / (S.n * S.fs)
-    unit = (S.f_hz / (speed_mps * N0)) ** (-st.waviness) / speed_mps
-    m = S.taper > 0.99
-    gd0 = float(np.median(Sx[m] / unit[m])) if m.any() else math.nan
+    _, Gb = S.split(G)
+    X = S.estimate_input(Gb)
+    # Kept window's Hann DFT at the resampled rate: E|X|^2 = S_two-sided fs_dec sum w^2 (and its noise part).
+    noise = S.w2 / np.maximum(np.sum(np.abs(Gb) ** 2 / S.sigma2[:, None], axis=0), 1e-300)
+    Sx = 2.0 * np.maximum(np.abs(X) ** 2 - noise, 0.0) / (S.fs_dec * S.w2)
+    unit = (S.f_band / (speed_mps * N0)) ** (-st.waviness) / speed_mps
+    gd0 = float(np.median(Sx / unit)) if S.f_band.size else math.nan
     est = class_of(gd0)
     lo, hi = class_range(st.iso8608_class)
     ok = lo / MARGIN <= gd0 <= hi * MARGIN

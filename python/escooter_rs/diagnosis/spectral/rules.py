@@ -19,11 +19,12 @@ class SpectralRules:
     """Upper edge = this x nominal speed x the road band's top (cycles/m): the actual speed may be 3 % lower."""
     max_band_hz: float = 120.0
     """Never above this (or 0.4 x the sample rate): the linear model's validity, and aliasing."""
-    taper_hz: float = 1.0
-    """Raised-cosine taper at each band edge: the band filter's impulse response is ~1 / taper long."""
-    trim_s: float = 1.5
-    """Time dropped at each end of a run's residual: the band filter and the channel-to-channel
-    filters (wheelbase delay, modal decay) reach this far; inside, the residual is exact."""
+    trim_s: float = 1.0
+    """Time dropped at each end of a run's cross-relation residuals: the channel filters (the wheelbase
+    delay, poles of damping ratio >= pole_damping) and the resampling low-pass reach this far; inside,
+    the residual is exact."""
+    pole_damping: float = 0.7
+    """The cross-relations' filters replace every mode lighter than this by one of this damping ratio."""
     min_kept_s: float = 4.0
     """A run must keep at least this much after trimming."""
     noise_gap_hz: float = 2.0
