@@ -12,4 +12,7 @@ settings.register_profile("dev", deadline=None, max_examples=30)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 ROOT = Path(__file__).resolve().parent.parent
-SHARED = ROOT.parent / "shared"
+# The shared folder sits next to the main checkout (/work/shared beside /work/main); a worktree at
+# /work/wt/<name> finds it one level further up. ESCOOTER_SHARED names it explicitly.
+_CANDIDATES = [Path(os.environ["ESCOOTER_SHARED"])] if os.environ.get("ESCOOTER_SHARED") else []
+SHARED = next((p for p in _CANDIDATES + [ROOT.parent / "shared", ROOT.parent.parent / "shared"] if p.is_dir()), ROOT.parent / "shared")

@@ -5,7 +5,7 @@
 Each variant is its own random case (tests/reference/unmeasured_truth.py ``make_unmeasured_case``),
 at a strength from the geometric ladder 1 -> ``MIN_STRENGTH`` for the effects that have one. A
 case already generated in ``--out`` with the same seed and strength is reused (generation is the
-slow part: the numpy truth integrates 23 s per run). Effects the descriptor cannot identify
+slow part: the numpy truth integrates 26 s per run) by the same generator version. Effects the descriptor cannot identify
 (``NOT_IDENTIFIABLE``) are in the suite too: the honest answer for them is ``[]`` with the
 effect listed as not testable, and their rows are counted as such. ``--write-docs`` replaces the
 generated block of docs/diagnosis.md (``unmeasured-suite`` markers for seed base 0, the
@@ -26,7 +26,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from reference.truth_sim import STRENGTH  # noqa: E402
-from reference.unmeasured_truth import make_unmeasured_case  # noqa: E402
+from reference.unmeasured_truth import GENERATOR, make_unmeasured_case  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
@@ -66,10 +66,10 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
     seed = seed_base + 1000 * EFFECTS.index(effect) + variant
     tj = case / "truth.json"
     old = json.loads(tj.read_text()) if tj.exists() and (case / "case.json").exists() else None
-    if not old or old.get("seed") != seed or old.get("strength") != strength:
+    if not old or old.get("seed") != seed or old.get("strength") != strength or old.get("generator") != GENERATOR:
         make_unmeasured_case(case, effect, seed, strength=strength)
         t = json.loads(tj.read_text())
-        t["seed"] = seed
+        t["seed"], t["generator"] = seed, GENERATOR
         tj.write_text(json.dumps(t, indent=1))
     truth = json.loads(tj.read_text())
     t0 = time.perf_counter()

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from .road_ref import sum_of_sines
-from .truth_sim import CHANNELS, G, Truth, _body, _hardening_a1, biodynamic_block, nominal_baseline, simulate_truth
+from .truth_sim import BLOCKS, CHANNELS, G, Truth, _body, _hardening_a1, biodynamic_block, block_road, nominal_baseline, simulate_truth
 
 #: Where Gd(n0 = 0.1 cycle/m), m^3, is drawn (log-uniformly) for each class letter. ISO 8608: class A is
 #: Gd(n0) < 32e-6, each further class x 4. Class A is drawn in 1e-6-16e-6, the smooth roads the shared
@@ -46,6 +46,8 @@ DN = 0.005
 #: transient is ~1e-3 of the resonant response. (After 3 s it was ~4 %, which no road-driven model
 #: reproduces: the exact model then left 6 % NRMSE on the rear hub.)
 SETTLE_S = 6.0
+#: Bumped whenever the generated cases change (the suite reuses cases of the same version only).
+GENERATOR = 2
 DURATION_S = 20.0
 FS = 500.0
 #: RK4 step of the truth: five steps per integrate-and-dump half window at 500 Hz; the fastest
@@ -139,8 +141,14 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
 
 
 def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, fs: float = FS,
-                         duration_s: float = DURATION_S, classes: tuple[str, ...] | None = None) -> dict:
-    """Write an unmeasured-road case for ``effect`` ("none" = parameter errors only); returns its answer."""
+                         duration_s: float = DURATION_S, classes: tuple[str, ...] | None = None, measured_runs: int = 0,
+                         fmt: str = "%.7g") -> dict:
+    """Write an unmeasured-road case for ``effect`` ("none" = parameter errors only); returns its answer.
+
+    ``measured_runs`` > 0 appends runs over measured block obstacles (road files, start positions; 2 s,
+    as truth_sim.make_case draws them) by the same scooter and rider: a mixed case. They come after
+    the unmeasured runs in the random stream, so the unmeasured runs of a seed do not change.
+    """
     rng = np.random.default_rng(seed)
     out.mkdir(parents=True, exist_ok=True)
     base, truth = draw_truth(effect, rng, strength)
@@ -170,12 +178,31 @@ def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float =
         noise = rng.uniform(0.02, 0.06)
         cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
         rid = f"run{i + 1}"
-        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt="%.7g")
+        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
         runs.append({"id": rid, "data": f"{rid}.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs, "duration_s": duration_s,
                      "road_statistics": {"iso8608_class": cls, "waviness": WAVINESS, "band_cycle_per_m": list(BAND)},
                      "road_description": f"ISO 8608 class {cls} road (not measured), wavelengths {1 / BAND[1]:.2f}-{1 / BAND[0]:.0f} m"})
         truth_runs.append({"id": rid, "iso8608_class": cls, "gd_n0_m3": gd0, "speed_mps": v, "tau_s": tau, "noise_ms2": noise,
                            "airborne_s": float(np.sum(np.all([rec[c] < -9.0 for c in CHANNELS], axis=0)) / fs), **extra})
+    for i in range(n_runs, n_runs + measured_runs):
+        obstacle = str(rng.choice(["A", "A", "B", "C"] if liftoff else ["A", "B", "C"]))
+        speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
+        v = speed_kmh / 3.6 * rng.uniform(0.975, 1.025)
+        tau = float(rng.uniform(-0.04, 0.04))
+        x0 = float(rng.uniform(15, 20))
+        x_obs = x0 + v * 0.6 + 0.5
+        nrow_m = int(2.0 * fs)
+        H, Lb = BLOCKS[obstacle]
+        x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (2.0 + 0.3) + 1.0, H, Lb)
+        rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow_m)
+        noise = rng.uniform(0.02, 0.06)
+        cols = [np.arange(nrow_m) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)]
+        rid = f"run{i + 1}"
+        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
+        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
+        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
+                     "front_wheel_start_x_m": x0, "duration_s": 2.0, "road_description": f"block {obstacle}"})
+        truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
     (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case on roads nobody measured",
                                                "baseline": base, "runs": runs}, indent=1))
     answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])

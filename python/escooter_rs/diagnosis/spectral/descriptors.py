@@ -68,6 +68,8 @@ class RunSpectra:
     """Band energy of each channel in the kept window (the NRMSE's denominator)."""
     noise_band_hz: tuple[float, float] = (0.0, 0.0)
     warnings: list[str] = field(default_factory=list)
+    excluded_s: float = 0.0
+    """Time of the kept window left out of the comparison (tyre unloading)."""
 
     @property
     def fs_dec(self) -> float:
@@ -206,8 +208,14 @@ def mode_factor(modes: list[tuple[float, float]], f_hz: np.ndarray, z0: float) -
     return R
 
 
-def prepare(run: Run, rules: SpectralRules = RULES) -> RunSpectra:
-    """Spectra, band, noise levels and kept window of one unmeasured run; errors name the run's file."""
+def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None = None) -> RunSpectra:
+    """Spectra, band, noise levels and kept window of one unmeasured run; errors name the run's file.
+
+    ``exclude`` (one flag per recorded sample) takes stretches out of the descriptor: where a tyre
+    unloaded, the response is not the linear one the descriptor tests (pipeline: unloading mask).
+    The cross-relations are still filtered over the whole record; only their comparison skips those
+    stretches (the kept window's Hann window is zero there, with 0.1 s raised-cosine edges).
+    """
     from scipy import signal
 
     chans = list(run.channels)
@@ -244,6 +252,15 @@ def prepare(run: Run, rules: SpectralRules = RULES) -> RunSpectra:
     k1 = int(math.floor((n - L) / q))
     nk = k1 - k0
     window = np.hanning(nk)
+    excluded_s = 0.0
+    if exclude is not None and np.any(exclude):
+        idx = np.clip(np.round((k0 + np.arange(nk)) * q).astype(int), 0, n - 1)
+        keep = (~np.asarray(exclude, dtype=bool)[idx]).astype(float)
+        edge = max(1, int(round(0.1 * fs / q)))
+        ramp = np.hanning(2 * edge + 1)
+        keep = np.minimum(keep, np.convolve(keep, ramp / ramp.sum(), mode="same"))
+        window = window * keep
+        excluded_s = float(np.sum(keep < 0.5) * q / fs)
     fk = np.fft.rfftfreq(nk, q / fs)
     band = np.flatnonzero((fk >= lo) & (fk <= hi))
     # White-noise level of each channel out of the road's band (only noise there for a linear model).
@@ -265,4 +282,4 @@ def prepare(run: Run, rules: SpectralRules = RULES) -> RunSpectra:
     sigma2_dec = sigma2 / q
     den = np.sum(np.abs(Yk) ** 2, axis=1)
     return RunSpectra(run.id, chans, fs, n, run.speed_kmh / 3.6, (lo, hi), npad, n_dec, f_all, F / q, (k0, k1), window, band, fk[band],
-                      Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings)
+                      Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings, excluded_s)

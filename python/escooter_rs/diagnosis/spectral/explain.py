@@ -17,13 +17,18 @@ _WHAT = {
 
 
 def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: float, residual_left: bool) -> str:
-    rec, fin = d.recalibrated.mean_nrmse(), d.final.mean_nrmse()
+    used = d.used or None
+    rec, fin = d.recalibrated.mean_nrmse(used), d.final.mean_nrmse(used)
     noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
     parts = [f"The runs are on roads nobody measured, so the recordings are compared where the profile does not matter: each channel is "
              f"predicted from the other channels through the model's transfer-function ratios (the road's level and spectrum cancel), "
-             f"and the leave-one-channel-out NRMSE replaces the time-domain one. Baseline RMS NRMSE {d.baseline.mean_nrmse():.3f}; recalibrating "
+             f"and the leave-one-channel-out NRMSE replaces the time-domain one. Baseline RMS NRMSE {d.baseline.mean_nrmse(used):.3f}; recalibrating "
              f"tyre stiffness/damping, rider mass and pitch inertia (and each run's speed, which the wheelbase delay between the wheels reveals) "
              f"brings it to {rec:.3f} (noise floor {noise:.3f})."]
+    skipped = [r.id for r in d.case.runs if d.used and r.id not in d.used]
+    if skipped:
+        parts.append(f"Not compared: {', '.join(skipped)} - a tyre unloads there so often that the linear descriptor cannot judge the run "
+                     "(whatever contact the baseline assumes); it is reported but takes no part in the fits.")
     if d.located:
         g = d.located[0]
         coh = f", coherence {g['coherence']:.2f}" if "coherence" in g else ""

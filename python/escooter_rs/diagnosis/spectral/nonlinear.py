@@ -77,6 +77,22 @@ def implied_tyre_forces(run: Run, S: RunSpectra, variant: Variant, speed_mps: fl
                       {"front": float(static[0]), "rear": float(static[1])})
 
 
+def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules = RULES) -> np.ndarray:
+    """One flag per recorded sample: within ``unload_guard_s`` of a tyre's implied force below ``unload_share`` x static."""
+    low = np.zeros(n, dtype=bool)
+    i0 = int(round(forces.t_s[0] * fs)) if len(forces.t_s) else 0
+    for k, f in forces.force_n.items():
+        low[i0:i0 + len(f)] |= f < rules.unload_share * forces.static_n[k]
+    if not low.any():
+        return low
+    g = int(round(rules.unload_guard_s * fs))
+    idx = np.flatnonzero(low)
+    out = np.zeros(n + 1, dtype=int)
+    np.add.at(out, np.clip(idx - g, 0, n), 1)
+    np.add.at(out, np.clip(idx + g + 1, 0, n), -1)
+    return np.cumsum(out)[:n] > 0
+
+
 def coherence_in_band(run: Run, S: RunSpectra, c: str, d: str, band: tuple[float, float], rules: SpectralRules = RULES) -> float:
     """Mean magnitude-squared coherence of channels c and d over ``band`` (Welch, the rules' segment)."""
     from scipy import signal

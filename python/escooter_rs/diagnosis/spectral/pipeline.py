@@ -25,7 +25,7 @@ from .descriptors import RunSpectra, prepare
 from .fit import Problem, SpectralFit, fit_from_starts, validate
 from .identifiability import EVIDENCE, FITTED, Identifiability, identifiability
 from .locate import locate_spectral
-from .nonlinear import TyreForces, implied_tyre_forces
+from .nonlinear import TyreForces, implied_tyre_forces, unloading_mask
 from .road_level import RoadLevel, road_level
 from .rules import RULES, SpectralRules
 
@@ -79,6 +79,8 @@ class SpectralDiagnosis:
     final_effects: list[Effect] = field(repr=False, default_factory=list)
     timings_s: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    used: list[str] = field(default_factory=list)
+    """Runs the descriptor can judge (the others' tyres unload too often); fits, floors and selection use these."""
     method: str = METHOD
 
     def write_report(self, out_dir) -> dict:
@@ -94,7 +96,8 @@ class SpectralDiagnosis:
                 bias.setdefault(c, []).append(float(b))
 
         def nr(f: SpectralFit) -> dict:
-            return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(), 4),
+            return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(self.used or None), 4),
+                    "runs_compared": list(self.used or f.nrmse),
                     "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
                     "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
                     "time_base": {r: {"speed_kmh": round(v * 3.6, 4), "tau_s": None} for r, v in f.speeds.items()}}
@@ -115,7 +118,9 @@ class SpectralDiagnosis:
             "not_identifiable": [{"effect": i.effect, "reason": i.reason} for i in self.identifiability if i.status not in (FITTED, EVIDENCE)],
             "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
             "tyre_forces": {r: {"min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
-                                "unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()}} for r, t in self.tyre_forces.items()},
+                                "unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
+                                "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2) if r in self.spectra else 0.0}
+                            for r, t in self.tyre_forces.items()},
         }
 
 
@@ -156,10 +161,13 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     runs = [r for r in case.runs]
     if any(r.measured for r in runs):
         raise ValueError("run_spectral_diagnosis: every run must be unmeasured (use diagnose() for a mixed case)")
-    spectra = {r.id: prepare(r, rules) for r in runs}
     ids = [r.id for r in runs]
     base_params = baseline_params(case.model)
     p0 = {q.name: q.x0 for q in base_params}
+    spectra, mask_warnings, usable = _prepare_masked(runs, case, p0, rules)
+    # Runs whose tyres unload too often for the linear descriptor are reported, not used.
+    linear_ok = any(usable.values())
+    used = [r for r in ids if usable[r]] if linear_ok else ids
     nominal = {r: spectra[r].nominal_speed_mps for r in ids}
     P0 = Problem(case.model, [], base_params, spectra, rules)
     sp_b = P0.scan_speeds(p0, nominal, ids)
@@ -167,10 +175,10 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     baseline = SpectralFit(p0, {}, sp_b, nr_b, cost_b)
     # The tyre stiffness sets the body modes' frequencies: start from nominal and two stiffness factors.
     starts = [p0] + [dict(p0, tire_front_k=k, tire_rear_k=k) for k in (0.85, 1.2)]
-    recal = fit_from_starts(P0, starts, nominal, ids)
+    recal = _complete(P0, fit_from_starts(P0, starts, nominal, used), ids)
     t1 = time.perf_counter()
-    held = ids[-1:] if len(ids) > 1 else []
-    fit_runs = ids[:-1] if len(ids) > 1 else ids
+    held = used[-1:] if len(used) > 1 else []
+    fit_runs = used[:-1] if len(used) > 1 else used
     # The reference: the recalibrated baseline refitted on the fit runs exactly as every candidate is.
     ref = fit_from_starts(P0, [recal.params, p0], recal.speeds, fit_runs)
     ref_detail = validate(P0, ref.params, recal.speeds, held) if held else ref.nrmse
@@ -178,8 +186,8 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     recal_variant = P0.variant(recal.params)
     terms = {r: P0.response(recal_variant, spectra[r], recal.speeds[r]) for r in ids}
     floor = {r: spectra[r].noise_floor(terms[r][0]) for r in ids}
-    floor_rms = _rms(floor)
-    regions = locate_spectral(runs, spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000)
+    floor_rms = _rms(floor, used)
+    regions = locate_spectral([r for r in runs if r.id in used], spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000)
     applicable = [e for e in LIBRARY if e.applies(case.model)]
     ident = {e.name: identifiability(case.model, e) for e in applicable}
     prior = _prior_ranks(applicable, regions, case)
@@ -192,7 +200,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         if idf.status == EVIDENCE:
             ev = _liftoff_evidence(forces, rules)
             worst = max((max(v.values()) for v in ev.values()), default=0.0)
-            cands.append(SpectralCandidate(e.name, {}, recal.mean_nrmse(), math.nan, 1.0 if worst >= rules.tension_min_s else 0.0,
+            cands.append(SpectralCandidate(e.name, {}, recal.mean_nrmse(used), math.nan, 1.0 if worst >= rules.tension_min_s else 0.0,
                                            prior_rank=prior[e.name], status=EVIDENCE, reason=idf.reason,
                                            evidence={"unloaded_s": ev, "threshold": f"a tyre below {rules.tension_share_of_load:g} x its static load for "
                                                                                       f">= {rules.tension_min_s * 1000:.0f} ms in a run"}))
@@ -214,8 +222,9 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     # --- selection (docs/diagnosis.md, "Roads nobody measured": the time-domain rule on the descriptor) ---
     noise_level = rules.floor_ratio * floor_rms
     floor_level = max(noise_level, rules.abs_floor_nrmse)
-    residual_left = recal.mean_nrmse() > floor_level
-    low_residual = not residual_left and bool(held) and recal.mean_nrmse() > noise_level
+    # A residual is evidence only where the linear descriptor holds: never "unexplained" from runs it cannot judge.
+    residual_left = linear_ok and recal.mean_nrmse(used) > floor_level
+    low_residual = linear_ok and not residual_left and bool(held) and recal.mean_nrmse(used) > noise_level
     val_limit = (1 - 0.1) * ref_val if low_residual else rules.validation_slack * ref_val
     fitted = sorted([c for c in cands if c.status == FITTED], key=lambda c: -c.score)
     by_name = {e.name: e for e in LIBRARY}
@@ -255,10 +264,11 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         start = dict(recal.params)
         for e in chosen:
             start.update({k: v for k, v in fits[e.name].params.items() if k in {q.name for q in e.params}})
-        final = fit_from_starts(Pf, [start], recal.speeds, ids)
-        if final.cost > recal.cost:
+        final = fit_from_starts(Pf, [start], recal.speeds, used)
+        if final.mean_nrmse(used) > recal.mean_nrmse(used):
             # The refit on all runs must not end worse than the recalibrated baseline it extends.
-            final = fit_from_starts(Pf, [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})], recal.speeds, ids)
+            final = fit_from_starts(Pf, [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})], recal.speeds, used)
+        final = _complete(Pf, final, ids)
         final_variant = Pf.variant(final.params)
     else:
         final = recal
@@ -286,14 +296,58 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         S = spectra[r.id]
         G_f = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])[0]
         levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
-    warns = [w for S in spectra.values() for w in S.warnings] + [lv.warning for lv in levels.values() if lv.warning]
+    warns = [w for S in spectra.values() for w in S.warnings] + mask_warnings + [lv.warning for lv in levels.values() if lv.warning]
     d = SpectralDiagnosis(case, effects, regions[:6], baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
                           "", list(ident.values()), forces, levels, spectra, chosen,
-                          {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0}, warns)
+                          {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0}, warns, used)
     from .explain import explain_spectral
 
     d.explanation = explain_spectral(d, by_name, rules, floor_level, residual_left)
     return d
+
+
+def _complete(P: Problem, f: SpectralFit, ids: list[str]) -> SpectralFit:
+    """``f`` with the runs it was not fitted on added to its NRMSE and speeds (each run's speed scanned), for the report."""
+    rest = [r for r in ids if r not in f.nrmse]
+    if not rest:
+        return f
+    sp = P.scan_speeds(f.params, dict(f.speeds, **{r: P.spectra[r].nominal_speed_mps for r in rest}), rest)
+    nr, _ = P.evaluate(f.params, sp, rest)
+    speeds, nrmse = {**f.speeds, **{r: sp[r] for r in rest}}, {**f.nrmse, **nr}
+    return SpectralFit(f.params, f.sigma, {r: speeds[r] for r in ids}, {r: nrmse[r] for r in ids}, f.cost, f.n_eval, f.fitted)
+
+
+def _prepare_masked(runs, case: Case, p0: dict[str, float], rules: SpectralRules) -> tuple[dict[str, RunSpectra], list[str], dict[str, bool]]:
+    """Each run's spectra, with the stretches where a tyre unloads left out of the descriptor.
+
+    The implied tyre forces (Newton's law on the recordings through the nominal baseline) mark where
+    a tyre's force fell below ``unload_share`` of its static load: there the contact is not the linear
+    one, whichever contact the baseline assumes (a unilateral baseline's own lift-off included). A run
+    that would keep less than ``min_kept_s`` is not used (``usable`` False), with a warning.
+    """
+    from ..effects import build_with
+
+    variant = build_with(case.model, [])(p0)
+    spectra, warns, usable = {}, [], {}
+    for r in runs:
+        S = prepare(r, rules)
+        forces = implied_tyre_forces(r, S, variant, S.nominal_speed_mps, rules)
+        mask = unloading_mask(forces, S.n, S.fs, rules)
+        usable[r.id] = True
+        if mask.any():
+            Sm = prepare(r, rules, exclude=mask)
+            t0, t1 = Sm.kept_s
+            if (t1 - t0) - Sm.excluded_s >= rules.min_kept_s:
+                warns.append(f"{r.id}: {Sm.excluded_s:.1f} s left out of the comparison where a tyre's implied force fell below "
+                             f"{rules.unload_share:g} x its static load (the contact is not linear there)")
+                S = Sm
+            else:
+                warns.append(f"{r.id}: a tyre unloads so often ({Sm.excluded_s:.1f} s of {t1 - t0:.1f} s with a tyre below "
+                             f"{rules.unload_share:g} x its static load, +-{rules.unload_guard_s:g} s) that the linear descriptor cannot judge "
+                             "this run: it is reported but takes no part in the fits and the selection")
+                usable[r.id] = False
+        spectra[r.id] = S
+    return spectra, warns, usable
 
 
 def _round(d: dict) -> dict:

@@ -56,6 +56,12 @@ class SpectralRules:
     discretisation, occasional tyre unloading on a unilateral baseline)."""
     bic_bandwidth_share: float = 1.0
     """Independent residual samples: 2 x bandwidth x kept time per channel, times this share."""
+    # --- where the linear descriptor does not hold -------------------------------------------
+    unload_share: float = 0.1
+    """Stretches where a tyre's implied force falls below this x its static load are left out of the
+    descriptor (the contact is then not the linear one, whatever the baseline says) ..."""
+    unload_guard_s: float = 0.3
+    """... with this much either side: the cross-relation filters reach that far."""
     # --- lift-off evidence (a non-linearity the linear descriptor cannot fit) --------------------
     tension_share_of_load: float = 0.15
     """A reconstructed tyre force below -this x static load counts as tension (a tyre cannot pull)."""
