@@ -50,6 +50,11 @@ class RunSpectra:
     n_dec: int
     f_all: np.ndarray
     """Frequencies of the resampled record's bins (0 .. its Nyquist frequency), where the filters act."""
+    f_coarse: np.ndarray
+    """A coarse grid over ``f_all`` where the model's filters are evaluated: they are smooth once the light
+    poles are replaced (damping ratio >= pole_damping), and a 4-point cubic takes them to ``f_all``."""
+    interp_idx: np.ndarray
+    interp_w: np.ndarray
     F_all: np.ndarray
     """Low-passed FFT of each mean-removed channel (rows in ``channels`` order) on ``f_all``."""
     kept: tuple[int, int]
@@ -81,17 +86,21 @@ class RunSpectra:
 
     @property
     def f_hz(self) -> np.ndarray:
-        """Every frequency a model response is needed at: the filter grid, then the band's bins."""
-        return np.concatenate([np.maximum(self.f_all, 1e-3), self.f_band])
+        """Every frequency a model response is needed at: the coarse filter grid, then the band's bins."""
+        return np.concatenate([self.f_coarse, self.f_band])
 
     @property
     def w2(self) -> float:
         return float(np.sum(self.window**2))
 
     def split(self, G: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(responses on the filter grid, on the band's bins) of an array over :attr:`f_hz`."""
-        k = self.f_all.size
+        """(responses on the coarse filter grid, on the band's bins) of an array over :attr:`f_hz`."""
+        k = self.f_coarse.size
         return G[..., :k], G[..., k:]
+
+    def fine(self, Hc: np.ndarray) -> np.ndarray:
+        """A smooth function on the coarse grid, interpolated (cubic) onto ``f_all``."""
+        return np.sum(Hc[..., self.interp_idx] * self.interp_w, axis=-1)
 
     def _dft(self, x: np.ndarray) -> np.ndarray:
         return np.fft.rfft(x * self.window, axis=-1)[..., self.band]
@@ -126,9 +135,9 @@ class RunSpectra:
 
         ``G`` and ``R`` (the common pole-replacing factor) over :attr:`f_hz`.
         """
-        G_all, G_band = self.split(G)
-        R_all, R_band = self.split(R)
-        C = self.cross_relations(G_all * R_all[None, :])
+        G_c, G_band = self.split(G)
+        R_c, R_band = self.split(R)
+        C = self.cross_relations(self.fine(G_c * R_c[None, :]))
         b = self.weights(G_band)
         nc = len(self.channels)
         E = np.zeros((nc, self.f_band.size), dtype=complex)
@@ -247,6 +256,21 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     m = f_all > fp
     P[m] = 0.5 + 0.5 * np.cos(np.pi * np.clip((f_all[m] - fp) / max(fstop - fp, 1e-9), 0.0, 1.0))
     F = F * P[None, :]
+    # The coarse grid of the filters (0.1 Hz: a delay of 0.2 s turns 0.13 rad a step; poles of damping
+    # ratio 0.7 are Hz wide) and the 4-point Lagrange weights onto f_all.
+    dfc = 0.1
+    f_coarse = np.arange(0, int(math.ceil(f_all[-1] / dfc)) + 3) * dfc
+    f_coarse[0] = 1e-3  # the core needs f > 0; below the band, one-sided stencils are good enough
+    u = f_all / dfc
+    i0 = np.clip(np.floor(u).astype(int) - 1, 0, f_coarse.size - 4)
+    t = u - i0
+    interp_idx = i0[:, None] + np.arange(4)[None, :]
+    nodes = np.arange(4.0)
+    interp_w = np.ones((f_all.size, 4))
+    for j in range(4):
+        for k in range(4):
+            if k != j:
+                interp_w[:, j] *= (t - nodes[k]) / (nodes[j] - nodes[k])
     q = npad / n_dec
     k0 = int(math.ceil(L / q))
     k1 = int(math.floor((n - L) / q))
@@ -281,5 +305,5 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     # (the resampled signal keeps the noise below its Nyquist frequency: variance sigma2 / q per sample).
     sigma2_dec = sigma2 / q
     den = np.sum(np.abs(Yk) ** 2, axis=1)
-    return RunSpectra(run.id, chans, fs, n, run.speed_kmh / 3.6, (lo, hi), npad, n_dec, f_all, F / q, (k0, k1), window, band, fk[band],
+    return RunSpectra(run.id, chans, fs, n, run.speed_kmh / 3.6, (lo, hi), npad, n_dec, f_all, f_coarse, interp_idx, interp_w, F / q, (k0, k1), window, band, fk[band],
                       Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings, excluded_s)
