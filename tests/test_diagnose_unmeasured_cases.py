@@ -31,7 +31,7 @@ def normal(effects: list[str]) -> set[str]:
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ANSWERS))
 def test_project_example_diagnosed(name: str, tmp_path: Path) -> None:
-    from escooter_rs._cli_diagnose import run
+    from escooter_rs.cli.diagnose import run
 
     out = tmp_path / "out"
     assert run(argparse.Namespace(case_dir=str(CASES / name), out=str(out))) == 0

@@ -9,22 +9,25 @@ from __future__ import annotations
 from pathlib import Path
 
 from .case import Case, Run, load_case
-from .select import Candidate, Diagnosis, run_diagnosis
+from .result import Candidate, Diagnosis
+from .rules import DEFAULT_RULES, Rules
+from .select import run_diagnosis
 
-__all__ = ["diagnose", "load_case", "Case", "Run", "Diagnosis", "Candidate"]
+__all__ = ["diagnose", "run_diagnosis", "load_case", "Case", "Run", "Diagnosis", "Candidate", "Rules", "DEFAULT_RULES"]
 
 
-def diagnose(case_dir: str | Path) -> Diagnosis:
+def diagnose(case_dir: str | Path, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     """Diagnose a case folder (FORMAT.md): returns a :class:`Diagnosis` (``.effects``, ``.to_json()``).
 
+    ``rules``: the selection's thresholds and budgets (:class:`Rules`; the defaults are documented there).
     Runs on roads nobody measured (no road file) are diagnosed on what does not depend on the
-    profile (:mod:`.spectral`, docs/diagnosis.md "Roads nobody measured"); a case mixing both kinds
-    combines the two methods' evidence. Either result has ``.effects`` and ``.to_json()`` with the
-    same keys, and ``.write_report(out_dir)``.
+    profile (:mod:`.spectral`, its thresholds in ``spectral.rules``; docs/diagnosis.md "Roads nobody
+    measured"); a case mixing both kinds combines the two methods' evidence. Either result has
+    ``.effects``, ``.to_json()`` with the same keys, and a report writer.
     """
     case = load_case(case_dir)
     if all(r.measured for r in case.runs):
-        return run_diagnosis(case)
+        return run_diagnosis(case, rules=rules)
     from .spectral.mixed import diagnose_with_unmeasured
 
-    return diagnose_with_unmeasured(case)  # type: ignore[return-value]
+    return diagnose_with_unmeasured(case, rules)  # type: ignore[return-value]

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..._validate import kmh_to_ms
 from ...errors import RecordingFormatError
 from ..case import Run
 from .rules import RULES, SpectralRules
@@ -195,7 +196,7 @@ def analysed_band(run: Run, rules: SpectralRules = RULES) -> tuple[float, float]
     """(low, high) Hz of a run's analysed band: the road's spatial band at the nominal speed, within the sensor's."""
     st = run.road_statistics
     assert st is not None
-    v = run.speed_kmh / 3.6
+    v = kmh_to_ms(run.speed_kmh)
     top = min(rules.band_top_share * v * st.band_cycle_per_m[1], rules.max_band_hz, 0.4 * run.sample_rate_hz)
     low = max(rules.f_low_hz, 1.03 * v * st.band_cycle_per_m[0])
     return low, top
@@ -305,5 +306,5 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     # (the resampled signal keeps the noise below its Nyquist frequency: variance sigma2 / q per sample).
     sigma2_dec = sigma2 / q
     den = np.sum(np.abs(Yk) ** 2, axis=1)
-    return RunSpectra(run.id, chans, fs, n, run.speed_kmh / 3.6, (lo, hi), npad, n_dec, f_all, f_coarse, interp_idx, interp_w, F / q, (k0, k1), window, band, fk[band],
+    return RunSpectra(run.id, chans, fs, n, kmh_to_ms(run.speed_kmh), (lo, hi), npad, n_dec, f_all, f_coarse, interp_idx, interp_w, F / q, (k0, k1), window, band, fk[band],
                       Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings, excluded_s)

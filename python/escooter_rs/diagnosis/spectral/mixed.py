@@ -31,15 +31,20 @@ from .pipeline import SpectralDiagnosis, run_spectral_diagnosis
 from .rules import RULES
 
 
-def diagnose_with_unmeasured(case: Case):
-    """The diagnosis of a case with at least one unmeasured run: spectral alone, or mixed."""
+def diagnose_with_unmeasured(case: Case, rules=None):
+    """The diagnosis of a case with at least one unmeasured run: spectral alone, or mixed.
+
+    ``rules``: the time-domain selection's (diagnosis/rules.py) for the measured runs of a mixed case;
+    the spectral side's are :data:`.rules.RULES`.
+    """
     if not any(r.measured for r in case.runs):
         return run_spectral_diagnosis(case)
     from ..select import run_diagnosis
 
     measured = dataclasses.replace(case, runs=[r for r in case.runs if r.measured])
     unmeasured = dataclasses.replace(case, runs=[r for r in case.runs if not r.measured], warnings=[])
-    return MixedDiagnosis(case, run_diagnosis(measured), run_spectral_diagnosis(unmeasured))
+    td = run_diagnosis(measured) if rules is None else run_diagnosis(measured, rules=rules)
+    return MixedDiagnosis(case, td, run_spectral_diagnosis(unmeasured))
 
 
 def _contradicted(effect: str, other: dict[str, Any]) -> bool:

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from ..._validate import ms_to_kmh
 from ...errors import EscooterError
 from ..case import Case
 from ..effects import LIBRARY, Effect
@@ -100,7 +101,7 @@ class SpectralDiagnosis:
                     "runs_compared": list(self.used or f.nrmse),
                     "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
                     "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
-                    "time_base": {r: {"speed_kmh": round(v * 3.6, 4), "tau_s": None} for r, v in f.speeds.items()}}
+                    "time_base": {r: {"speed_kmh": round(ms_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()}}
 
         return {
             "case": self.case.name,
@@ -356,10 +357,6 @@ def _round(d: dict) -> dict:
 
 def _prior_ranks(applicable: list[Effect], regions: list[dict], case: Case) -> dict[str, int]:
     """Rank of each effect by the located residual matching where its signature says it should sit."""
-    try:
-        from ..select import signature_score
-    except ImportError:  # pragma: no cover - the time-domain module moved
-        return {e.name: i + 1 for i, e in enumerate(applicable)}
-    sig = {e.name: signature_score(e.name, regions, case) if e.name != "tire_liftoff" else 0.0 for e in applicable}
+    sig = {e.name: float(sum(g["share_of_residual"] for g in regions if e.signature.matches(g))) for e in applicable}
     order = sorted(applicable, key=lambda e: -sig[e.name])
     return {e.name: i + 1 for i, e in enumerate(order)}

@@ -16,7 +16,9 @@ from typing import Any
 import numpy as np
 
 from .fit import Problem
-from .pipeline import SpectralDiagnosis
+
+#: A :class:`.pipeline.SpectralDiagnosis` (not imported: the pipeline's ``write_report`` imports this module).
+SpectralDiagnosis = Any
 
 
 def _models(d: SpectralDiagnosis):
