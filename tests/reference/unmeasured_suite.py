@@ -42,9 +42,20 @@ def truth_label(effect: str) -> str:
     return {"rear_suspension": "unexplained", "none_biodynamic": "none"}.get(effect, effect)
 
 
+def honest_labels(effect: str) -> set[str]:
+    """What an honest diagnosis answers: the effect where the descriptor can see it; else nothing, or, for a
+    non-linearity (the hardening tyre) whose coherence loss leaves residual above the floors, ``unexplained``."""
+    if effect == "tire_nonlinear_stiffness":
+        return {"none", "unexplained"}
+    return {"none"} if effect in NOT_IDENTIFIABLE else {truth_label(effect)}
+
+
 def honest_label(effect: str) -> str:
-    """What a diagnosis that cannot see the effect should answer: nothing."""
-    return "none" if effect in NOT_IDENTIFIABLE else truth_label(effect)
+    return "|".join(sorted(honest_labels(effect)))
+
+
+def is_honest(row: dict) -> bool:
+    return row["diagnosed"] in honest_labels(row["effect"])
 
 
 def strengths(effect: str, n: int) -> list[float]:
@@ -58,10 +69,8 @@ def _rms(d: dict) -> float | None:
     return round(float(np.sqrt(np.mean(np.square(vals)))), 4) if vals else None
 
 
-def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: int = 0) -> dict:
-    """Generate (or reuse) and diagnose one case; its row of the suite."""
-    from escooter_rs.diagnosis import diagnose
-
+def generate(root: Path, effect: str, variant: int, strength: float, seed_base: int = 0) -> Path:
+    """Write one case unless the folder already holds it (same seed, strength and generator version)."""
     case = root / f"{effect}_{variant}"
     seed = seed_base + 1000 * EFFECTS.index(effect) + variant
     tj = case / "truth.json"
@@ -71,7 +80,16 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
         t = json.loads(tj.read_text())
         t["seed"], t["generator"] = seed, GENERATOR
         tj.write_text(json.dumps(t, indent=1))
-    truth = json.loads(tj.read_text())
+    return case
+
+
+def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: int = 0) -> dict:
+    """Generate (or reuse) and diagnose one case; its row of the suite."""
+    from escooter_rs.diagnosis import diagnose
+
+    case = generate(root, effect, variant, strength, seed_base)
+    seed = seed_base + 1000 * EFFECTS.index(effect) + variant
+    truth = json.loads((case / "truth.json").read_text())
     t0 = time.perf_counter()
     j = diagnose(case).to_json()
     elapsed = time.perf_counter() - t0
@@ -99,13 +117,13 @@ def matrix_md(rows: list[dict]) -> str:
     out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
     for e in truths:
         cells = []
-        want = honest_label(e)
+        want = honest_labels(e)
         for g in diag:
             n = sum(1 for r in rows if r["effect"] == e and r["diagnosed"] == g)
-            cells.append(f"**{n}**" if g == want else str(n))
+            cells.append(f"**{n}**" if g in want else str(n))
         label = {"rear_suspension": "rear_suspension (out of library)", "none_biodynamic": "none (biodynamic baseline)"}.get(e, e)
         if e in NOT_IDENTIFIABLE:
-            label += " (not identifiable: honest answer [])"
+            label += " (not identifiable: honest answer " + " or ".join("[]" if h == "none" else h for h in sorted(honest_labels(e))) + ")"
         out.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(out)
 
@@ -116,7 +134,7 @@ def summary_md(rows: list[dict]) -> str:
         rs = [r for r in rows if r["effect"] == e]
         if not rs:
             continue
-        ok = [r for r in rs if r["diagnosed"] == r["honest"]]
+        ok = [r for r in rs if is_honest(r)]
         weakest = min((r["strength"] for r in ok), default=None)
         med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
         if e in NOT_IDENTIFIABLE:
@@ -133,7 +151,7 @@ def cases_md(rows: list[dict]) -> str:
     out = ["| case | strength | runs: class (Gd(n0), m³) @ speed | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | top candidate (score) | s |",
            "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        mark = "" if r["diagnosed"] == r["honest"] else " ✗"
+        mark = "" if is_honest(r) else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         top = f"{r['top_candidate']} ({r['top_score']:.2f})" if r["top_candidate"] else "–"
         out.append(f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
@@ -166,9 +184,15 @@ def main() -> None:
     ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
     ap.add_argument("--write-docs", action="store_true")
     ap.add_argument("--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running")
+    ap.add_argument("--generate-only", action="store_true", help="write the cases and stop (held-out seeds: generate early, diagnose once at the end)")
     a = ap.parse_args()
     root = Path(a.out)
     root.mkdir(parents=True, exist_ok=True)
+    if a.generate_only:
+        for e in a.effects.split(","):
+            for v, s in enumerate(strengths(e, a.variants)):
+                print(generate(root, e, v, s, a.seed_base), flush=True)
+        return
     if a.from_json:
         saved = json.loads(Path(a.from_json).read_text())
         rows, elapsed, load = saved["rows"], saved["elapsed_s"], saved["load_average"]
@@ -183,13 +207,13 @@ def main() -> None:
                 print(json.dumps(rows[-1]), flush=True)
         elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
         (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
-    right = sum(r["diagnosed"] == r["honest"] for r in rows)
+    right = sum(is_honest(r) for r in rows)
     ident = [r for r in rows if r["effect"] not in NOT_IDENTIFIABLE]
     right_ident = sum(r["diagnosed"] == r["truth"] for r in ident)
     wrong_name = sum(1 for r in rows if r["diagnosed"] not in ("none", "unexplained", r["truth"]))
     diag_s = sum(r["time_s"] for r in rows)
     head = (f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}): {right_ident}/{len(ident)} identifiable cases right, "
-            f"{right}/{len(rows)} honest answers in all (non-identifiable effects answered []), {wrong_name} wrong names; "
+            f"{right}/{len(rows)} honest answers in all (an effect the descriptor cannot see answered [] - or, for the hardening tyre, unexplained), {wrong_name} wrong names; "
             f"diagnosis {diag_s:.0f} s in all ({diag_s / max(1, len(rows)):.1f} s a case), suite {elapsed:.0f} s with case generation, "
             f"on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
     text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])

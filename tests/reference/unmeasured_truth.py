@@ -142,12 +142,14 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
 
 def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, fs: float = FS,
                          duration_s: float = DURATION_S, classes: tuple[str, ...] | None = None, measured_runs: int = 0,
-                         fmt: str = "%.7g") -> dict:
+                         fmt: str = "%.7g", measured_fs: float = FS) -> dict:
     """Write an unmeasured-road case for ``effect`` ("none" = parameter errors only); returns its answer.
 
     ``measured_runs`` > 0 appends runs over measured block obstacles (road files, start positions; 2 s,
-    as truth_sim.make_case draws them) by the same scooter and rider: a mixed case. They come after
-    the unmeasured runs in the random stream, so the unmeasured runs of a seed do not change.
+    as truth_sim.make_case draws them, at ``measured_fs``) by the same scooter and rider: a mixed case.
+    They come after the unmeasured runs in the random stream, so the unmeasured runs of a seed do not
+    change. Their road files keep every other 1 mm row and every break point (2 mm spacing, exact
+    under linear interpolation, as FORMAT.md allows).
     """
     rng = np.random.default_rng(seed)
     out.mkdir(parents=True, exist_ok=True)
@@ -191,16 +193,21 @@ def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float =
         tau = float(rng.uniform(-0.04, 0.04))
         x0 = float(rng.uniform(15, 20))
         x_obs = x0 + v * 0.6 + 0.5
-        nrow_m = int(2.0 * fs)
+        nrow_m = int(2.0 * measured_fs)
         H, Lb = BLOCKS[obstacle]
         x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (2.0 + 0.3) + 1.0, H, Lb)
-        rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow_m)
+        rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=measured_fs, n=nrow_m)
         noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow_m) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)]
+        cols = [np.arange(nrow_m) / measured_fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)]
         rid = f"run{i + 1}"
         np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
-        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x, h]), delimiter=",", header="x_m,h_m", comments="", fmt="%.7f")
-        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
+        d2h = np.diff(h, 2)
+        keep = np.zeros(x.size, dtype=bool)
+        keep[::2] = True
+        keep[[0, -1]] = True
+        keep[1:-1] |= np.abs(d2h) > 1e-12  # every break point of the piecewise-linear profile
+        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x[keep], h[keep]]), delimiter=",", header="x_m,h_m", comments="", fmt=["%.5f", "%.6g"])
+        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": measured_fs,
                      "front_wheel_start_x_m": x0, "duration_s": 2.0, "road_description": f"block {obstacle}"})
         truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
     (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case on roads nobody measured",

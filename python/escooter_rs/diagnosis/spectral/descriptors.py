@@ -76,6 +76,9 @@ class RunSpectra:
     warnings: list[str] = field(default_factory=list)
     excluded_s: float = 0.0
     """Time of the kept window left out of the comparison (tyre unloading)."""
+    harmonic_ratio: np.ndarray | None = None
+    """Per channel: mean PSD from 1.1 x the band's top + 1 Hz to twice that, over the white-noise level. A linear
+    response has nothing there (~1: noise alone); a non-linearity's harmonics raise it."""
 
     @property
     def fs_dec(self) -> float:
@@ -300,6 +303,9 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
         warnings.append(f"{run.id}: no noise-only band above the road's band; noise level taken from {nb_lo:.0f}-{nb_hi:.0f} Hz")
     # The median is robust to the odd harmonic of a non-linearity; for Welch's >= 10 segments its bias is a few per cent.
     sigma2 = np.maximum(np.median(Pw[:, sel], axis=1) * fs / 2.0, 1e-12)
+    # From beyond the road's band at the fastest actual speed (+6 % over the band top's 0.97 x nominal) to twice that.
+    hb = (fw >= 1.1 * hi + 1.0) & (fw <= min(2.0 * (1.1 * hi + 1.0), 0.45 * fs))
+    harmonic = np.mean(Pw[:, hb], axis=1) / (sigma2 * 2.0 / fs) if hb.any() else np.full(len(chans), np.nan)
     ydec = np.fft.irfft(F, n_dec, axis=1)[:, k0:k1] / q
     Yk = np.fft.rfft(ydec * window, axis=1)[:, band]
     # sigma2 is per original sample; the resampled kept-window DFT's noise per bin is sigma2 x sum(w^2) / q
@@ -307,4 +313,4 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     sigma2_dec = sigma2 / q
     den = np.sum(np.abs(Yk) ** 2, axis=1)
     return RunSpectra(run.id, chans, fs, n, kmh_to_ms(run.speed_kmh), (lo, hi), npad, n_dec, f_all, f_coarse, interp_idx, interp_w, F / q, (k0, k1), window, band, fk[band],
-                      Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings, excluded_s)
+                      Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings, excluded_s, harmonic)

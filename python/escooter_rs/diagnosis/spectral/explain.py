@@ -8,6 +8,9 @@ from ..explain import describe_unexplained
 from .identifiability import EVIDENCE, FITTED
 from .rules import SpectralRules
 
+#: Above the road's band, a power this many times the noise level is called harmonics (linear runs: 1-2).
+HARMONIC_SIGN = 5.0
+
 _WHAT = {
     "frame_flex": lambda p: f"stem mode {p.get('flex_hz', 0):.1f} Hz (its damping and mass are not identified: the mode lies above the road's band, "
                             "whose top shows only its quasi-static rise)",
@@ -49,6 +52,10 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
         elif name == "unexplained":
             parts.append("No effect of the library that these runs can test explains it, yet it stays well above the noise floor: some other "
                          "physics is missing, or something non-linear the linear descriptor cannot fit.")
+            harm = max(((float(x), S.run_id) for S in d.spectra.values() if S.harmonic_ratio is not None for x in S.harmonic_ratio), default=(0.0, ""))
+            if harm[0] >= HARMONIC_SIGN:
+                parts.append(f"The recordings carry energy above the road's band ({harm[1]}: {harm[0]:.0f} x the noise level there), where a linear "
+                             "response has none: harmonics, the mark of a non-linearity (a tyre that hardens or leaves the road, play, friction).")
             parts.extend(describe_unexplained(d.located[:3]))
     if not d.effects:
         parts.append("No effect the descriptor can test improves the fit enough: the channel ratios are explained by parameter values alone.")

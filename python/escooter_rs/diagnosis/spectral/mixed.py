@@ -121,7 +121,7 @@ class MixedDiagnosis:
             "contradicted": self.contradicted,
             "not_identifiable": ju["not_identifiable"],
             "road_level": ju["road_level"],
-            "tyre_forces": ju["tyre_forces"],
+            "nonlinearity": ju["nonlinearity"],
             "by_method": {"time_domain": {"effects": jm["effects"], "runs": [r.id for r in self.measured.case.runs]},
                           "spectral": {"effects": ju["effects"], "runs": [r.id for r in self.unmeasured.case.runs]}},
         }

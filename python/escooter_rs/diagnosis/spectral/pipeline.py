@@ -118,10 +118,12 @@ class SpectralDiagnosis:
             "method": self.method,
             "not_identifiable": [{"effect": i.effect, "reason": i.reason} for i in self.identifiability if i.status not in (FITTED, EVIDENCE)],
             "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
-            "tyre_forces": {r: {"min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
-                                "unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
-                                "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2) if r in self.spectra else 0.0}
-                            for r, t in self.tyre_forces.items()},
+            "nonlinearity": {r: {"tyre_force_min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
+                                 "tyre_unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
+                                 "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2),
+                                 "compared": r in (self.used or [r]),
+                                 "harmonic_power_ratio": {c: round(float(x), 2) for c, x in zip(self.spectra[r].channels, self.spectra[r].harmonic_ratio)}}
+                             for r, t in self.tyre_forces.items()},
         }
 
 
