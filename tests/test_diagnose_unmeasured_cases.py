@@ -3,7 +3,8 @@ concealed cases of the unmeasured-road suite, and a mixed case.
 
 The examples (examples/cases/, answers in answers.json) run on a clean clone; the seeded cases are
 written by the independent truth simulator (tests/reference/unmeasured_truth.py) at the suite's
-development seeds (seed base 0), shortened to 12 s runs to keep the test near a minute a case.
+development seeds (seed base 0), shortened to 10 s runs at 200 Hz (a phone's rate) to keep the
+test near half a minute a case.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ def test_concealed_unmeasured_case(effect: str, variant: int, tmp_path: Path) ->
     from escooter_rs.diagnosis import diagnose
 
     case = tmp_path / f"{effect}_{variant}"
-    make_unmeasured_case(case, effect, 1000 * EFFECTS.index(effect) + variant, duration_s=12.0)
+    make_unmeasured_case(case, effect, 1000 * EFFECTS.index(effect) + variant, duration_s=10.0, fs=200.0)
     d = diagnose(case)
     j = d.to_json()
     want = {"none": set(), "rear_suspension": {"unexplained"}, "sensor_lowpass": set()}.get(effect, {effect})
@@ -74,7 +75,7 @@ def test_mixed_case_combines_both_methods(tmp_path: Path) -> None:
     from escooter_rs.diagnosis.report import write_report
 
     case = tmp_path / "mixed"
-    make_unmeasured_case(case, "sensor_lowpass", 1000 * EFFECTS.index("sensor_lowpass") + 1, n_runs=2, measured_runs=2, duration_s=12.0)
+    make_unmeasured_case(case, "sensor_lowpass", 1000 * EFFECTS.index("sensor_lowpass") + 1, n_runs=2, measured_runs=2, duration_s=10.0, fs=200.0)
     d = diagnose(case)
     j = d.to_json()
     assert normal(j["effects"]) == {"sensor_lowpass"}, j["explanation"]
