@@ -48,12 +48,15 @@ class SpectralRules:
     """... and not make the held-out run worse than this x the reference's."""
     held_out_gain: float = 0.35
     """Alternative: half the fit-run gain, when the held-out run improves by this share."""
-    floor_ratio: float = 2.0
-    """Nothing is explained unless the recalibrated RMS NRMSE exceeds this x the expected NRMSE of a
-    perfect model (the noise floor, computed from each channel's noise level)."""
-    abs_floor_nrmse: float = 0.04
-    """... and this: what a right model leaves against the truth simulator (its RK4 and road
-    discretisation, occasional tyre unloading on a unilateral baseline)."""
+    floor_ratio: float = 1.5
+    """Nothing is explained (and nothing is ``unexplained``) unless the recalibrated RMS NRMSE exceeds this x
+    the expected NRMSE of a perfect model (the noise floor, computed from each channel's noise level).
+    The parameter-only cases of the development seeds sit at 0.95-1.07 x their floor; the acceptance
+    gain alone already needs > 1 / (1 - accept_gain) = 1.54 x (a model cannot remove noise). 2.0 hid
+    the hands at 3.6 and 2.4 kN/m (1.6 x their floor, candidates cutting 44 % of the fit runs' NRMSE)."""
+    abs_floor_nrmse: float = 0.01
+    """... and this: what a right model leaves against the truth simulator (1e-4 in the exactness
+    tests; its RK4 step and integrate-and-dump interpolation at 200 Hz leave more), with margin."""
     bic_bandwidth_share: float = 1.0
     """Independent residual samples: 2 x bandwidth x kept time per channel, times this share."""
     # --- where the linear descriptor does not hold -------------------------------------------
