@@ -114,14 +114,15 @@ def _models() -> dict[str, tuple[ScooterModel, dict, dict]]:
     flex = (mh, mh * w * w, 2 * 0.02 * mh * w)
     rigid, bio = ScooterModel.from_case_baseline(b), ScooterModel.from_case_baseline(bb)
 
-    def hands(m: ScooterModel, k: float, c: float) -> ScooterModel:
-        return m.replace(rider=dataclasses.replace(m.rider, hand_arm=HandArm(k, c, 0.0, 0.0, 1.4)))
+    def hands(m: ScooterModel, k: float, c: float, kx: float = 0.0, cx: float = 0.0) -> ScooterModel:
+        return m.replace(rider=dataclasses.replace(m.rider, hand_arm=HandArm(k, c, kx, cx, 1.4)))
 
     return {
         "rigid": (rigid, b, {}),
         "rigid+flex": (rigid.replace(handlebar_flex=HandlebarFlex(*flex)), b, {"flex": flex}),
         "biodynamic": (bio, bb, {"bio": bb["rider"]}),
         "biodynamic+hands": (hands(bio, 8000.0, 80.0), bb, {"bio": bb["rider"], "hands": (8000.0, 80.0)}),
+        "biodynamic+hands fore-aft": (hands(bio, 800.0, 40.0, 2000.0, 125.0), bb, {"bio": bb["rider"], "hands": (800.0, 40.0, 2000.0, 125.0)}),
         "biodynamic+hands+flex": (hands(bio, 4000.0, 40.0).replace(handlebar_flex=HandlebarFlex(*flex)), bb,
                                   {"bio": bb["rider"], "hands": (4000.0, 40.0), "flex": flex}),
     }

@@ -8,7 +8,9 @@ e^{i w (t - wheelbase / v)}. Outputs: the four sensors' vertical accelerations a
 force deviations (k + i w c)(u - r . q), per metre of road.
 
 Effects: the 2-DOF rider (FORMAT.md item 2, its masses standing at ``attach_x_m``), the hands'
-vertical spring-damper between the handlebar point and the rider's upper mass, and the compliant
+vertical spring-damper between the handlebar point and the rider's upper mass and their fore-aft one
+(seed 000 Table 3's k_D, c_D: the upright 2-DOF rider moves fore and aft with its feet, so the element
+stretches by the handlebar's fore-aft motion relative to the deck, -z_h theta), and the compliant
 stem: a handlebar mass on a vertical spring-damper at the handlebar point, the mass taken out of
 the frame (Steiner), and moving fore-aft with the frame's pitch (kinetic energy of its horizontal
 velocity -(z_h0 - z_G) theta').
@@ -35,12 +37,12 @@ def _frame_without(b: dict, mh: float) -> dict:
     return out
 
 
-def frequency_response(b: dict, speed_mps: float, f_hz: np.ndarray, *, bio: dict | None = None, hands: tuple[float, float] | None = None,
+def frequency_response(b: dict, speed_mps: float, f_hz: np.ndarray, *, bio: dict | None = None, hands: tuple[float, ...] | None = None,
                        flex: tuple[float, float, float] | None = None) -> dict[str, np.ndarray]:
     """Complex responses per metre of road: sensors (m/s^2) and tyre force deviations (N).
 
     ``bio``: the 2-DOF rider block (m_a_kg, m_b_kg, k_a/b_n_per_m, c_a/b_ns_per_m, attach_x_m) replacing
-    a rigid rider; ``hands`` = (k, c) to the upper mass; ``flex`` = (mass, k, c) of the stem.
+    a rigid rider; ``hands`` = (k, c[, k_fore_aft, c_fore_aft]); ``flex`` = (mass, k, c) of the stem.
     """
     rigid_rider = bio is None
     if flex is not None:
@@ -81,6 +83,10 @@ def frequency_response(b: dict, speed_mps: float, f_hz: np.ndarray, *, bio: dict
         springs.append((unit("zb") - unit("za"), bio["k_b_n_per_m"], bio["c_b_ns_per_m"]))
         if hands is not None:
             springs.append((unit("zb") - bar, hands[0], hands[1]))
+            if len(hands) == 4:
+                fore_aft = np.zeros(n)
+                fore_aft[1] = -hz  # the handlebar's fore-aft displacement relative to the deck (z = 0)
+                springs.append((fore_aft, hands[2], hands[3]))
     K = sum(k * np.outer(r, r) for r, k, _ in springs + tyres)
     C = sum(c * np.outer(r, r) for r, _, c in springs + tyres)
     sensors = {"front_hub_az": point(xf), "rear_hub_az": point(xr), "deck_az": point(0.0), "handlebar_az": bar}
