@@ -10,6 +10,8 @@ from .rules import SpectralRules
 
 #: Above the road's band, a power this many times the noise level is called harmonics (linear runs: 1-2).
 HARMONIC_SIGN = 5.0
+#: A located pair this coherent (Welch, 5 s segments) is linearly related.
+LINEAR_COHERENCE = 0.95
 
 _WHAT = {
     "frame_flex": lambda p: f"stem mode {p.get('flex_hz', 0):.1f} Hz (its damping and mass are not identified: the mode lies above the road's band, "
@@ -56,6 +58,9 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
             if harm[0] >= HARMONIC_SIGN:
                 parts.append(f"The recordings carry energy above the road's band ({harm[1]}: {harm[0]:.0f} x the noise level there), where a linear "
                              "response has none: harmonics, the mark of a non-linearity (a tyre that hardens or leaves the road, play, friction).")
+            elif d.located and d.located[0].get("coherence", 0.0) >= LINEAR_COHERENCE:
+                parts.append(f"The channels stay coherent ({d.located[0]['coherence']:.2f} in the top region) and carry no harmonics above the road's "
+                             "band: the missing physics is linear - a transfer path or element the model lacks - not a non-linearity.")
             parts.extend(describe_unexplained(d.located[:3]))
     if not d.effects:
         parts.append("No effect the descriptor can test improves the fit enough: the channel ratios are explained by parameter values alone.")
