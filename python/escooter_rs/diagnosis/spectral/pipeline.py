@@ -228,7 +228,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     # A residual is evidence only where the linear descriptor holds: never "unexplained" from runs it cannot judge.
     residual_left = linear_ok and recal.mean_nrmse(used) > floor_level
     low_residual = linear_ok and not residual_left and bool(held) and recal.mean_nrmse(used) > noise_level
-    val_limit = (1 - 0.1) * ref_val if low_residual else rules.validation_slack * ref_val
+    val_limit = (1 - rules.low_residual_held_out_gain) * ref_val if low_residual else rules.validation_slack * ref_val
     fitted = sorted([c for c in cands if c.status == FITTED], key=lambda c: -c.score)
     by_name = {e.name: e for e in LIBRARY}
     chosen: list[Effect] = []
@@ -290,7 +290,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         "rule": f"on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} "
                 f"with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= {rules.accept_gain / 2:.1%} with held-out NRMSE "
                 f"<= {1 - rules.held_out_gain:g} x recalibrated; nothing unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise "
-                f"floor and {rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by 10 %); tire_liftoff on the implied tyre "
+                f"floor and {rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by {rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre "
                 f"forces (a tyre below {rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)",
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }

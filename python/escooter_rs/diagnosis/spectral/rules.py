@@ -57,6 +57,9 @@ class SpectralRules:
     abs_floor_nrmse: float = 0.01
     """... and this: what a right model leaves against the truth simulator (1e-4 in the exactness
     tests; its RK4 step and integrate-and-dump interpolation at 200 Hz leave more), with margin."""
+    low_residual_held_out_gain: float = 0.10
+    """Between the noise floor x floor_ratio and abs_floor_nrmse, a candidate must also cut the held-out run's
+    NRMSE by this share (as the time-domain rule; with abs_floor_nrmse below the noise floor it rarely applies)."""
     bic_bandwidth_share: float = 1.0
     """Independent residual samples: 2 x bandwidth x kept time per channel, times this share."""
     # --- where the linear descriptor does not hold -------------------------------------------
