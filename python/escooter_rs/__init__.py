@@ -81,6 +81,8 @@ from .sweep import (
     spectral_a_w,
     table8_design,
 )
+from . import sensitivity  # callable: escooter_rs.sensitivity(spec, ...) (issue 18)
+from .sensitivity import optimise_design, sensitivity_analysis
 
 __version__: str = _core.__version__
 
@@ -157,6 +159,10 @@ __all__ = [
     "design_from_toml",
     "design_sweep",
     "table8_design",
+    # sensitivity and optimisation
+    "sensitivity",
+    "sensitivity_analysis",
+    "optimise_design",
     # diagnosis
     "diagnose",
 ]

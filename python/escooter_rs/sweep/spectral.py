@@ -14,7 +14,7 @@ from ..model import ScooterModel
 from ..simulation import SENSOR_CHANNELS
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 
-__all__ = ["spectral_a_w", "spectral_tyre_forces", "spectral_study", "nonlinearities", "LinearisationWarning", "LIFTOFF_WARNING_PROBABILITY", "SPECTRAL_ASSUMPTIONS"]
+__all__ = ["spectral_a_w", "spectral_tyre_forces", "spectral_lines", "spectral_study", "nonlinearities", "LinearisationWarning", "LIFTOFF_WARNING_PROBABILITY", "SPECTRAL_ASSUMPTIONS"]
 
 
 #: A Gaussian probability of a tyre force below zero above this share of the time is not
@@ -33,29 +33,32 @@ class LinearisationWarning(UserWarning):
     """A linearised (spectral) result on a model whose non-linearity matters here (wheels lift off)."""
 
 
-def _lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+def spectral_lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """The road's line frequencies (Hz) and amplitudes at ``speed_kmh`` and the model's frequency
+    response there: compute once, pass as ``lines=`` to :func:`spectral_a_w` and
+    :func:`spectral_tyre_forces` (sensitivity studies need both at every point)."""
     omega, amp = road.lines()
     f = np.asarray(omega) * check.kmh_to_ms(speed_kmh) / (2 * np.pi)
     return f, np.asarray(amp), model.frequency_response(speed_kmh, f)
 
 
-def spectral_a_w(model: ScooterModel, road: Any, speed_kmh: float, *, weighting: str = "Wk", channels: Sequence[str] = SENSOR_CHANNELS) -> dict[str, float]:
+def spectral_a_w(model: ScooterModel, road: Any, speed_kmh: float, *, weighting: str = "Wk", channels: Sequence[str] = SENSOR_CHANNELS, lines: Any = None) -> dict[str, float]:
     """Expected a_w per channel of the model linearised about equilibrium:
     ``E[a_w²] = Σ_i (A_i²/2) |W(f_i)|² |H(f_i)|²`` over the road's sine lines
     (f_i = Ω_i v / 2π), exact in expectation over the random phases for the
     steady-state response of a linear model (H includes the wheelbase delay)."""
-    f, amp, H = _lines(model, road, speed_kmh)
+    f, amp, H = spectral_lines(model, road, speed_kmh) if lines is None else lines
     w = np.asarray(_core.weighting_magnitude(np.ascontiguousarray(f), weighting))
     return {c: float(np.sqrt(np.sum(0.5 * amp**2 * w**2 * np.abs(H[c]) ** 2))) for c in channels}
 
 
-def spectral_tyre_forces(model: ScooterModel, road: Any, speed_kmh: float) -> dict[str, dict[str, float]]:
+def spectral_tyre_forces(model: ScooterModel, road: Any, speed_kmh: float, *, lines: Any = None) -> dict[str, dict[str, float]]:
     """Per wheel: static load, the spectral std of the dynamic tyre force ``σ_F² = Σ (A_i²/2)|H_F(f_i)|²``,
     the dynamic load coefficient σ_F / F_static, and the Gaussian probability that the total
     force falls below zero, ``P = Φ(−F_static / σ_F)`` (the share of time a wheel would leave the road)."""
     from scipy.stats import norm
 
-    _f, amp, H = _lines(model, road, speed_kmh)
+    _f, amp, H = spectral_lines(model, road, speed_kmh) if lines is None else lines
     loads = model.info().static_load_n
     out = {}
     for w, load in zip(WHEELS, loads):
