@@ -82,7 +82,7 @@ class _Cache:
         return self.evaluator.labels.index(t.speed), self.evaluator.outputs.index(t.output)
 
     def rows(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        values = np.atleast_2d(values)
+        values = np.asarray(values, dtype=float).reshape(-1, self.space.dimension)
         keys = [np.ascontiguousarray(r).tobytes() for r in values]
         todo = [i for i, k in enumerate(keys) if k not in self.store]
         todo = list(dict.fromkeys(todo))
@@ -106,15 +106,16 @@ class _Cache:
                 self.store[k] = (tv, qv, valid)
                 self.order.append(np.asarray(row, dtype=float))
         out = [self.store[k] for k in keys]
-        return np.array([o[0] for o in out]), np.array([o[1] for o in out]).reshape(len(out), len(self.quantities)), np.array([o[2] for o in out])
+        tv = np.array([o[0] for o in out]).reshape(len(out), len(self.targets))
+        qv = np.array([o[1] for o in out]).reshape(len(out), len(self.quantities))
+        return tv, qv, np.array([o[2] for o in out], dtype=bool)
 
     def target(self, t: Target, tv: np.ndarray) -> np.ndarray:
         return tv[:, self.targets.index(t)]
 
     def history(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         X = np.array(self.order).reshape(len(self.order), self.space.dimension)
-        tv, qv, valid = self.rows(X) if len(X) else (np.zeros((0, len(self.targets))), np.zeros((0, len(self.quantities))), np.zeros(0, bool))
-        return X, tv, qv, valid
+        return (X, *self.rows(X))
 
 
 @dataclass

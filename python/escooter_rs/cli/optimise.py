@@ -1,0 +1,103 @@
+"""``escooter optimise SPEC.toml --out DIR``: the best design within bounds and constraints.
+
+The spec is a sensitivity spec ([study], [road], [parameters]) plus [objective] (an output at a
+speed or over the speed distribution, e.g. the speed-weighted deck a_w), [[constraints]] (outputs
+such as the contact-loss share, or static quantities: static_load_front_share, wheelbase_m, or
+any key path such as frame.mass_kg), optionally [pareto] (two objectives: comfort against road
+holding), [optimiser] (differential evolution) and [reevaluate] (the Monte-Carlo check of the
+optimum against the reference design on fresh roads, common random numbers, with 95 % CIs).
+Results: DIR/optimum.json, DIR/reevaluation.parquet, history, response and pareto tables, plots.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import logging
+import os
+import time
+from typing import Any
+
+from ..sensitivity.optimise import optimise
+from ..sensitivity.problem import problem_from_dict
+from ..sensitivity.report import write_optimisation
+from ..sensitivity.spec import study_from_toml
+from ..sweep.dask import connect
+from ..sweep.engine import METHODS
+from .options import add_command, add_json_argument, emit_json, say
+from .sensitivity import _load
+
+log = logging.getLogger(__name__)
+
+
+def add_parser(sub: Any) -> None:
+    p = add_command(
+        sub,
+        "optimise",
+        help="constrained design optimisation (comfort under road-holding and geometry limits), Pareto front, CRN re-evaluation",
+        description=__doc__,
+        examples=[
+            "escooter optimise examples/seed001_optimise.toml --out opt",
+            "escooter optimise my_problem.toml --out opt --reevaluate-realisations 128",
+            "escooter optimise my_problem.toml --out opt --scheduler tcp://HOST:8786",
+        ],
+    )
+    p.add_argument("spec", help="TOML problem spec")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (optimum.json, tables, plots)")
+    p.add_argument("--method", choices=METHODS, help="evaluation method of the optimisation instead of the spec's (the re-evaluation is always mc)")
+    p.add_argument("--realisations", type=int, metavar="N", help="road realisations per point with method mc (default: the spec's n_realisations)")
+    p.add_argument("--reevaluate-realisations", type=int, metavar="N", help="roads of the Monte-Carlo re-evaluation (default: the spec's [reevaluate] n_realisations)")
+    p.add_argument("--maxiter", type=int, metavar="N", help="differential-evolution generations (default: the spec's [optimiser] maxiter)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="evaluate each generation on this Dask scheduler")
+    p.add_argument("--connect-timeout-s", type=float, default=5.0, metavar="S", help="give up on an unanswering scheduler after this long, s")
+    p.add_argument("--threads", type=int, metavar="N", help="threads of the Monte-Carlo engine (default all cores)")
+    p.add_argument("--no-plots", action="store_true", help="write no plots")
+    add_json_argument(p, "the optimum, its re-evaluation and the Pareto front")
+    p.set_defaults(func=run_optimise)
+
+
+def run_optimise(args: argparse.Namespace) -> int:
+    study, rest = study_from_toml(args.spec)
+    changes: dict[str, Any] = {}
+    if args.method is not None:
+        changes["method"] = args.method
+    if args.realisations is not None:
+        changes["n_realisations"] = args.realisations
+    if changes:
+        study = dataclasses.replace(study, **changes)
+        study.validate()
+    problem = problem_from_dict(rest, study)
+    if args.reevaluate_realisations is not None:
+        problem = dataclasses.replace(problem, reevaluate=dataclasses.replace(problem.reevaluate, n_realisations=args.reevaluate_realisations))
+        problem.reevaluate.check("reevaluate-realisations")
+    if args.maxiter is not None:
+        problem = dataclasses.replace(problem, optimiser=dataclasses.replace(problem.optimiser, maxiter=args.maxiter))
+        problem.optimiser.check("maxiter")
+    client = connect(args.scheduler, timeout_s=args.connect_timeout_s) if args.scheduler else None
+    load0 = _load()
+    t0 = time.perf_counter()
+    try:
+        r = optimise(study, problem, client=client, n_threads=args.threads, progress=lambda m: log.info("%s", m))
+    finally:
+        if client is not None:
+            client.close()
+    elapsed = time.perf_counter() - t0
+    runtime = {"elapsed_s": elapsed, "load_average_1min_before": load0, "load_average_1min_after": _load(), "cpus": os.cpu_count()}
+    doc = write_optimisation(r, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)})
+    say(args, f"objective: {problem.objective.label} (method {study.method}); {r.optimiser['nfev']} designs evaluated")
+    say(args, "optimum:   " + ", ".join(f"{k} = {v:.5g}" for k, v in r.optimum.items()) + ("" if r.feasible else "   (NOT feasible: least infeasible design)"))
+    say(args, "reference: " + ", ".join(f"{k} = {v:.5g}" for k, v in r.reference.items()))
+    for label, v in r.constraint_values.items():
+        say(args, f"  constraint {label}: {v:.4g}")
+    imp = r.improvement()
+    say(args, f"re-evaluated ({r.notes['reevaluation']}):")
+    df = r.reevaluation
+    for _, row in df[df.design.isin(["reference", "optimum"])].iterrows():
+        say(args, f"  {row.design:<9} {row.output} at {row.speed}: {row['mean']:.4g} [{row.ci95_lo:.4g}, {row.ci95_hi:.4g}]"
+            + (f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, {row.improvement_ci95_hi:.2f}]" if row.design == "optimum" else ""))
+    say(args, f"improvement of {problem.objective.label}: {imp['improvement_pct']:.2f} % [95 % CI {imp['improvement_ci95_lo']:.2f}, {imp['improvement_ci95_hi']:.2f}] (common random numbers)")
+    if r.pareto is not None:
+        say(args, f"Pareto front ({r.pareto.attrs['f1']} against {r.pareto.attrs['f2']}): {len(r.pareto)} points, {len(r.explored_front)} non-dominated explored designs")
+    say(args, f"{elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)")
+    emit_json(args, doc)
+    return 0
