@@ -132,8 +132,9 @@ class ModelEvaluator:
             point = dict(zip(self.names, map(float, row)))
             try:
                 m = apply_factors(s.base, point)
+                info = m.info()  # the core checks the assembled model (positive masses, stiffnesses, ...)
                 if s.method == "mc":
-                    limit = m.info().rk4_dt_limit_s
+                    limit = info.rk4_dt_limit_s
                     if not s.dt_s < limit:
                         raise ParameterError(f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)", "study.dt_s", repr(s.dt_s), f"< {limit:.4g} s")
                 if s.method == "spectral" and nonlinearities(m):

@@ -247,21 +247,22 @@ def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[T
     best = np.asarray(res.x, dtype=float)
     if s.polish and not integ.all():
         free = ~integ
-
-        def sub(z: np.ndarray) -> np.ndarray:
-            x = best.copy()
-            x[free] = z
-            return x
-
         lo = np.array([b[0] for b in bounds])[free]
         hi = np.array([b[1] for b in bounds])[free]
+
+        def sub(z: np.ndarray) -> np.ndarray:
+            # COBYLA may step outside the bounds; the design never does.
+            x = best.copy()
+            x[free] = np.clip(z, lo, hi)
+            return x
+
         cob_cons = [{"type": "ineq", "fun": (lambda z, k=k: highs[k] - constraint_values(sub(z))[k])} for k in range(len(highs)) if np.isfinite(highs[k])]
         cob_cons += [{"type": "ineq", "fun": (lambda z, k=k: constraint_values(sub(z))[k] - lows[k])} for k in range(len(lows)) if np.isfinite(lows[k])]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            pol = minimize(lambda z: float(f(sub(np.clip(z, lo, hi)))), best[free], method="COBYLA", constraints=cob_cons,
+            pol = minimize(lambda z: float(f(sub(z))), best[free], method="COBYLA", constraints=cob_cons,
                            bounds=list(zip(lo, hi)), options={"maxiter": 40 * int(free.sum()), "rhobeg": 0.05 * float(np.min(hi - lo))})
-        cand = sub(np.clip(pol.x, lo, hi))
+        cand = sub(pol.x)
         cv = constraint_values(cand)
         if np.all(cv >= lows - 1e-12) and np.all(cv <= highs + 1e-12) and f(cand) < f(best):
             best = cand

@@ -52,17 +52,17 @@ class Parameter:
             if model:
                 Factor(self.name, tuple(self.levels)).check(base)
             elif len(set(self.levels)) != len(self.levels):
-                raise ParameterError(f"parameter {self.name!r} repeats a level: {list(self.levels)}", key, repr(list(self.levels)), "distinct levels")
+                raise ParameterError(f"`{key}` repeats a level: {list(self.levels)}", key, repr(list(self.levels)), "distinct levels")
             if len(self.levels) < 2:
-                raise ParameterError(f"parameter {self.name!r}: give two or more levels (one level is a constant, not a parameter)", key, repr(list(self.levels)), "two or more distinct levels")
+                raise ParameterError(f"`{key}`: give two or more levels (one level is a constant, not a parameter)", key, repr(list(self.levels)), "two or more distinct levels")
             return
         for label, v in (("low", self.low), ("high", self.high)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ParameterError(f"parameter {self.name!r}: `{label}` = {v!r} is not a finite number", f"{key}.{label}", repr(v), "a finite number")
+                raise ParameterError(f"`{key}.{label}` = {v!r} is not a finite number", f"{key}.{label}", repr(v), "a finite number")
         if model:
             Factor(self.name, (float(self.low), float(self.high))).check(base)
         if not self.high > self.low:
-            raise ParameterError(f"parameter {self.name!r}: low = {self.low:g} must be below high = {self.high:g}", key, f"[{self.low:g}, {self.high:g}]", "low < high")
+            raise ParameterError(f"`{key}`: low = {self.low:g} must be below high = {self.high:g}", key, f"[{self.low:g}, {self.high:g}]", "low < high")
 
     def value(self, u: float) -> float:
         """The value at unit-cube coordinate ``u`` in [0, 1]."""
@@ -89,19 +89,19 @@ class Parameter:
             if keys == {"levels"}:
                 levels = spec["levels"]
                 if not isinstance(levels, Sequence) or isinstance(levels, str):
-                    raise ParameterError(f"parameter {name!r}: `levels` must be a list of numbers", f"{key}.levels", repr(levels), "a list of numbers")
+                    raise ParameterError(f"`{key}.levels` must be a list of numbers", f"{key}.levels", repr(levels), "a list of numbers")
                 return cls(name, levels=tuple(_num(v, f"{key}.levels") for v in levels))
             if keys == {"reference", "percent"}:
                 ref = _num(spec["reference"], f"{key}.reference")
                 pct = spec["percent"]
                 if not isinstance(pct, Sequence) or isinstance(pct, str) or len(pct) != 2:
-                    raise ParameterError(f"parameter {name!r}: `percent` must be [p_low, p_high]", f"{key}.percent", repr(pct), "[p_low, p_high]")
+                    raise ParameterError(f"`{key}.percent` must be [p_low, p_high]", f"{key}.percent", repr(pct), "[p_low, p_high]")
                 lo, hi = (ref * (1 + _num(p, f"{key}.percent") / 100.0) for p in pct)
                 return cls(name, min(lo, hi), max(lo, hi))
-            raise ParameterError(f"parameter {name!r}: unknown form {sorted(keys)} (give {allowed})", key, repr(sorted(keys)), allowed)
+            raise ParameterError(f"`{key}`: unknown form {sorted(keys)} (give {allowed})", key, repr(sorted(keys)), allowed)
         if isinstance(spec, Sequence) and not isinstance(spec, str) and len(spec) == 2:
             return cls(name, _num(spec[0], f"{key}[0]"), _num(spec[1], f"{key}[1]"))
-        raise ParameterError(f"parameter {name!r}: give a range or levels, got {spec!r}", key, repr(spec), allowed)
+        raise ParameterError(f"`{key}`: give a range or levels, got {spec!r}", key, repr(spec), allowed)
 
 
 def _num(v: Any, key: str) -> float:

@@ -213,7 +213,8 @@ def flatten_keys(d: Mapping[str, Any], is_leaf: Any, prefix: str = "") -> dict[s
 
 
 def _is_parameter_leaf(v: Mapping[str, Any]) -> bool:
-    return set(v) in ({"low", "high"}, {"levels"}, {"reference", "percent"})
+    # A table naming any of a range's keys is one parameter's range (checked whole by Parameter.from_spec).
+    return bool(set(v) & {"low", "high", "levels", "reference", "percent"})
 
 
 def _settings(cls: Any, section: Any, where: str) -> Any:
@@ -242,7 +243,7 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     bad = sorted(set(study) - _STUDY_KEYS)
     if bad:
         known = ", ".join((*MODEL_KEYS, *sorted(_STUDY_KEYS)))
-        raise ParameterError(f"unknown key(s) {bad} in [study] (known: {known})", f"study.{bad[0]}", repr(bad), known)
+        raise ParameterError(f"unknown key(s) {bad} in [study]: `study.{bad[0]}` (known: {known})", f"study.{bad[0]}", repr(bad), known)
     evaluator = study.get("evaluator", "model")
     outputs = study.pop("outputs", ["deck_az.a_w_ms2"])
     if isinstance(outputs, str) or not isinstance(outputs, Sequence):
@@ -261,7 +262,7 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     road_fields = {f.name for f in dataclasses.fields(Iso8608Road)}
     bad = sorted(set(road_spec) - road_fields)
     if bad:
-        raise ParameterError(f"unknown key(s) {bad} in [road] (known: {', '.join(sorted(road_fields))})", f"road.{bad[0]}", repr(bad), ", ".join(sorted(road_fields)))
+        raise ParameterError(f"unknown key(s) {bad} in [road]: `road.{bad[0]}` (known: {', '.join(sorted(road_fields))})", f"road.{bad[0]}", repr(bad), ", ".join(sorted(road_fields)))
     if road_spec and "road_class" not in road_spec and ("phi0_m3" in road_spec or "gd_n0_m3" in road_spec):
         road_spec["road_class"] = None
     road = seed001_road(**road_spec) if road_spec else seed001_road()
