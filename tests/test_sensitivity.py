@@ -250,3 +250,16 @@ def test_discrete_pressure_levels_are_a_parameter_like_any_other() -> None:
         r = es.sensitivity(st, settings=SobolSettings(n_base=16, bootstrap=20))
     assert set(np.unique(r.samples[:, 0])) == {1.5, 2.0, 2.5}
     assert np.all(np.isfinite(r.ST)) and r.ST[0, 0].sum() > 0.5
+
+
+def test_eq13_evaluator_is_seed001s_regression_on_the_frame_driver_solid() -> None:
+    """At Table 9's reference frame eq. 13 gives 3.194 m/s² at 25 km/h (docs/sweeps.md); the
+    evaluator reaches it from the frame's own parameters through eqs. 2-5."""
+    spec = {"study": {"evaluator": "eq13", "speeds_kmh": [25]},
+            "parameters": {"frame_mass_kg": [3.48, 13.92], "frame_cog_x_m": [0.0385, 0.1155], "frame_cog_z_m": [0.086, 0.258], "frame_iyy_origin_kgm2": [0.677, 2.031]}}
+    st, _ = study_from_dict(spec)
+    ev = es.sensitivity.make_evaluator(st).evaluate(np.array([[6.961, 0.077, 0.172, 1.354], [13.92, 0.1155, 0.258, 0.677]]))
+    assert ev.values[0, 0, 0] == pytest.approx(3.194, abs=5e-4)
+    assert ev.errors[0] is None and "negative" in ev.errors[1]  # an impossible frame fails, as in the model
+    with pytest.raises(ParameterError, match="frame's mass geometry only"):
+        study_from_dict({"study": {"evaluator": "eq13"}, "parameters": {"rider_mass_kg": [50, 100]}})

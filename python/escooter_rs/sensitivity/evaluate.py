@@ -40,7 +40,7 @@ from ..sweep.design import apply_factors
 from ..sweep.engine import monte_carlo
 from ..sweep.spectral import LIFTOFF_WARNING_PROBABILITY, SPECTRAL_ASSUMPTIONS, LinearisationWarning, nonlinearities, spectral_a_w, spectral_lines, spectral_tyre_forces
 from ..sweep.result import WHEELS
-from .functions import ishigami
+from .functions import eq13, ishigami
 from .outputs import combine_over_speeds
 from .spec import Study
 
@@ -245,7 +245,31 @@ def make_evaluator(study: Study) -> Any:
     if study.evaluator == "ishigami":
         study.validate()
         return FunctionEvaluator(ishigami, study.space.names, ("ishigami.f",), key="ishigami")
+    if study.evaluator == "eq13":
+        study.validate()
+        return Eq13Evaluator(study)
     return ModelEvaluator(study)
+
+
+class Eq13Evaluator(FunctionEvaluator):
+    """Seed 001's eq. 13 at the study's speeds (and over its speed distribution, combined as a_w)."""
+
+    def __init__(self, study: Study):
+        self.study = study
+        super().__init__(self._f, study.space.names, ("eq13.f",), labels=study.labels, key=f"eq13|{study.fingerprint()}")
+
+    def _f(self, values: np.ndarray, names: Sequence[str]) -> np.ndarray:
+        return eq13(values, names, self.study.speeds_kmh, self.study.base)
+
+    def evaluate(self, values: np.ndarray, n_threads: int | None = None) -> Evaluation:
+        values = np.atleast_2d(np.asarray(values, dtype=float))
+        per_speed = self._f(values, self.names)  # (n, speeds)
+        runs = per_speed[:, :, None, None]
+        if self.study.weights is not None:
+            agg = combine_over_speeds("a_w_ms2", per_speed, self.study.weights, [1.0] * per_speed.shape[1])
+            runs = np.concatenate([runs, agg[:, None, None, None]], axis=1)
+        errors: list[str | None] = [None if np.all(np.isfinite(per_speed[i])) else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative" for i in range(len(values))]
+        return Evaluation(self.outputs, self.labels, runs, True, errors)
 
 
 @dataclass(frozen=True)
@@ -328,9 +352,11 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
     result on a model that is not linear gets a :class:`LinearisationWarning` when a wheel would
     leave the road more than ``LIFTOFF_WARNING_PROBABILITY`` of the time somewhere in the sample.
     Monte Carlo: realisations, seed, common random numbers and the points' MC noise."""
-    study = getattr(evaluator, "study", None)
-    if study is None:
+    if isinstance(evaluator, Eq13Evaluator):
+        return {"evaluator": "eq13", "method": "exact", "assumptions": "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver solid of eqs. 2-5"}
+    if not isinstance(evaluator, ModelEvaluator):
         return {"evaluator": "function", "method": "exact" if evaluation.is_expectation else "mc", "assumptions": "a test function with known indices", "n_realisations": evaluation.n_realisations}
+    study = evaluator.study
     doc: dict[str, Any] = {"evaluator": "model", "method": study.method, "nonlinearities": nonlinearities(study.base)}
     if study.method == "mc":
         doc["assumptions"] = (

@@ -28,9 +28,10 @@ from .space import Parameter, ParameterSpace
 
 __all__ = ["Study", "SobolSettings", "MorrisSettings", "study_from_dict", "study_from_toml", "load_spec", "EVALUATORS", "flatten_keys"]
 
-#: ``model``: the scooter model (the default); the others are test functions with known answers
-#: run through the same code path (:mod:`.functions`).
-EVALUATORS = ("model", "ishigami")
+#: ``model``: the scooter model (the default); ``ishigami``: the test function with known indices;
+#: ``eq13``: seed 001's fitted eq. 13 of the frame's mass geometry (:mod:`.functions`) — both run
+#: through the same code path as the model.
+EVALUATORS = ("model", "ishigami", "eq13")
 
 
 @dataclass(frozen=True)
@@ -108,15 +109,14 @@ class Study:
     def validate(self) -> None:
         """Everything checkable without running: ParameterError naming the spec key."""
         check.one_of("study.evaluator", self.evaluator, EVALUATORS)
-        self.space.check(self.base, model=self.evaluator == "model")
+        self.space.check(self.base, model=self.evaluator != "ishigami")
         if not self.outputs:
             raise ParameterError("no outputs: give e.g. outputs = [\"deck_az.a_w_ms2\"] in [study]", "study.outputs", "[]", "one or more outputs")
         names = [o.name for o in self.outputs]
         if len(set(names)) != len(names):
             raise ParameterError(f"an output is given twice: {names}", "study.outputs", repr(names), "distinct outputs")
-        if self.evaluator != "model":
+        if self.evaluator == "ishigami":
             return
-        check.one_of("study.method", self.method, METHODS)
         speeds = check.speeds_kmh("study.speeds_kmh", self.speeds_kmh)
         if len(set(speeds)) != len(speeds):
             raise ParameterError(f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds")
@@ -127,6 +127,14 @@ class Study:
                 check.non_negative("study.speed_weights", w)
             if not sum(self.speed_weights) > 0:
                 raise ParameterError("speed_weights are all zero", "study.speed_weights", repr(list(self.speed_weights)), "time shares >= 0 with a positive sum")
+        if self.evaluator == "eq13":
+            from .functions import EQ13_PARAMETERS
+
+            bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
+            if bad:
+                raise ParameterError(f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables", "parameters", repr(bad), ", ".join(EQ13_PARAMETERS))
+            return
+        check.one_of("study.method", self.method, METHODS)
         if self.method in ("spectral", "linearised"):
             for o in self.outputs:
                 if o.figure not in SPECTRAL_FIGURES:
@@ -162,7 +170,7 @@ class Study:
     @property
     def labels(self) -> tuple[str, ...]:
         """The conditions every output is given for: each speed (``"25"``), then ``"weighted"``."""
-        if self.evaluator != "model":
+        if self.evaluator == "ishigami":
             return ("all",)
         out = tuple(f"{v:g}" for v in self.speeds_kmh)
         return out + ((WEIGHTED,) if self.speed_weights is not None else ())
@@ -266,7 +274,7 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     if road_spec and "road_class" not in road_spec and ("phi0_m3" in road_spec or "gd_n0_m3" in road_spec):
         road_spec["road_class"] = None
     road = seed001_road(**road_spec) if road_spec else seed001_road()
-    base = base_model(choice, base_dir) if evaluator == "model" else preset("cano2024")
+    base = base_model(choice, base_dir) if evaluator != "ishigami" else preset("cano2024")
     params_spec = spec.get("parameters", {})
     if not isinstance(params_spec, Mapping):
         raise ParameterError("[parameters] must be a table of name = range", "parameters", repr(params_spec), "a table")
