@@ -100,7 +100,7 @@ def _print(args: argparse.Namespace, r: Any) -> None:
     sobol = hasattr(r, "ST")
     for o, out in enumerate(r.outputs):
         for c, lab in enumerate(r.labels):
-            where = lab if lab in ("weighted", "all") else f"{lab} km/h"
+            where = {"weighted": "the speed distribution", "all": "all"}.get(lab, f"{lab} km/h")
             say(args, f"\n{out} at {where} (mean {r.mean[o, c]:.4g}, variance {r.variance[o, c]:.3g})" if sobol else f"\n{out} at {where}")
             if sobol:
                 say(args, f"  {'parameter':<28} {'S1 [95 % CI]':>26} {'ST [95 % CI]':>26}")

@@ -118,12 +118,12 @@ def morris_screening(
     values = space.values(unit)
     ev = evaluate_points(evaluator, values, batch_points=batch_points, client=client, n_threads=n_threads, progress=progress)
     notes = describe(evaluator, ev)
-    O, L, D = len(ev.outputs), len(ev.labels), space.dimension
+    n_out, L, D = len(ev.outputs), len(ev.labels), space.dimension
 
     def effects(Y: np.ndarray, resamples: int) -> np.ndarray:
-        out = np.zeros((4, L, O, D))
+        out = np.zeros((4, L, n_out, D))
         for c in range(L):
-            for o in range(O):
+            for o in range(n_out):
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
                     si = analyze.analyze(problem, unit, Y[:, c, o], num_resamples=resamples, conf_level=0.95, num_levels=int(settings.levels), seed=int(settings.seed))
@@ -131,7 +131,7 @@ def morris_screening(
         return out
 
     est = effects(ev.values, int(settings.bootstrap))
-    mc = np.full((O, L, D), np.nan)
+    mc = np.full((n_out, L, D), np.nan)
     if not ev.is_expectation:
         reps = bootstrap_realisations(ev.runs, lambda v: effects(v, 2)[0], settings.mc_bootstrap, settings.seed + 1)
         mc = np.moveaxis(Z95 * reps.std(axis=0, ddof=1), 0, 1)

@@ -159,13 +159,13 @@ def sobol_indices(
     ev = evaluate_points(evaluator, values, batch_points=batch_points, client=client, n_threads=n_threads, progress=progress)
     notes = describe(evaluator, ev)
     Y = ev.values  # (n, conditions, outputs)
-    O, L, D = len(ev.outputs), len(ev.labels), space.dimension
-    shape = (O, L, D)
+    n_out, L, D = len(ev.outputs), len(ev.labels), space.dimension
+    shape = (n_out, L, D)
     res = {k: np.full(shape, np.nan) for k in ("S1", "ST", "S1_sampling", "ST_sampling", "S1_mc", "ST_mc")}
-    S2 = np.full((O, L, D, D), np.nan) if settings.second_order else None
-    S2c = np.full((O, L, D, D), np.nan) if settings.second_order else None
+    S2 = np.full((n_out, L, D, D), np.nan) if settings.second_order else None
+    S2c = np.full((n_out, L, D, D), np.nan) if settings.second_order else None
     constant = []
-    for o in range(O):
+    for o in range(n_out):
         for c in range(L):
             y = Y[:, c, o]
             if np.ptp(y) <= np.finfo(float).eps * max(1.0, float(np.max(np.abs(y)))):
@@ -180,23 +180,23 @@ def sobol_indices(
                 S2[o, c], S2c[o, c] = si["S2"], si["S2_conf"]
     if not ev.is_expectation:
         reps = bootstrap_realisations(ev.runs, lambda v: _point_estimates(analyze, v, D, int(settings.n_base), bool(settings.second_order)), settings.mc_bootstrap, settings.seed + 1)
-        half = Z95 * np.nanstd(reps, axis=0, ddof=1)  # (L, O, 2, D)
+        half = Z95 * np.nanstd(reps, axis=0, ddof=1)  # (L, n_out, 2, D)
         res["S1_mc"] = np.moveaxis(half[:, :, 0, :], 0, 1)
         res["ST_mc"] = np.moveaxis(half[:, :, 1, :], 0, 1)
         noise = point_noise(ev.runs)
-        notes["point_relative_se_median"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["relative_se"][c, o]) for o in range(O) for c in range(L)}
-        notes["noise_to_variance"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["noise_to_variance"][c, o]) for o in range(O) for c in range(L)}
+        notes["point_relative_se_median"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["relative_se"][c, o]) for o in range(n_out) for c in range(L)}
+        notes["noise_to_variance"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["noise_to_variance"][c, o]) for o in range(n_out) for c in range(L)}
     return SobolResult(space.names, ev.outputs, ev.labels, **res, mean=np.moveaxis(Y.mean(axis=0), 0, 1), variance=np.moveaxis(Y.var(axis=0), 0, 1),
                        unit_samples=unit, samples=values, evaluation=ev, settings=settings, notes=notes, elapsed_s=time.perf_counter() - t0,
                        S2=S2, S2_sampling=S2c, constant=constant)
 
 
 def _point_estimates(analyze: Any, values: np.ndarray, D: int, N: int, second_order: bool) -> np.ndarray:
-    """SALib's S1 and ST estimators (no bootstrap) for every condition and output: (L, O, 2, D)."""
-    n, L, O = values.shape
-    out = np.full((L, O, 2, D), np.nan)
+    """SALib's S1 and ST estimators (no bootstrap) for every condition and output: (L, n_out, 2, D)."""
+    n, L, n_out = values.shape
+    out = np.full((L, n_out, 2, D), np.nan)
     for c in range(L):
-        for o in range(O):
+        for o in range(n_out):
             y = values[:, c, o]
             if np.ptp(y) <= np.finfo(float).eps * max(1.0, float(np.max(np.abs(y)))):
                 out[c, o] = 0.0
