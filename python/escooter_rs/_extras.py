@@ -22,6 +22,7 @@ EXTRA_OF = {
     "dask": "dask",
     "distributed": "dask",
     "numba": "bench",
+    "SALib": "sensitivity",
 }
 
 

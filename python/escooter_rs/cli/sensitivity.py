@@ -102,6 +102,9 @@ def _print(args: argparse.Namespace, r: Any) -> None:
         for c, lab in enumerate(r.labels):
             where = {"weighted": "the speed distribution", "all": "all"}.get(lab, f"{lab} km/h")
             say(args, f"\n{out} at {where} (mean {r.mean[o, c]:.4g}, variance {r.variance[o, c]:.3g})" if sobol else f"\n{out} at {where}")
+            if sobol and f"{out} at {lab}" in r.constant:
+                say(args, "  constant over the sample: no variance to apportion (indices set to 0)")
+                continue
             if sobol:
                 say(args, f"  {'parameter':<28} {'S1 [95 % CI]':>26} {'ST [95 % CI]':>26}")
                 h1, ht = r.half_width("S1")[o, c], r.half_width("ST")[o, c]
