@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import sys
 import types
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any
 
 from ..errors import ParameterError
 from .evaluate import Evaluation, FunctionEvaluator, ModelEvaluator, PointFailure, evaluate_points, make_evaluator

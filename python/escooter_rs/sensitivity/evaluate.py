@@ -28,8 +28,9 @@ from __future__ import annotations
 import hashlib
 import logging
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -38,8 +39,16 @@ from ..errors import ParameterError
 from ..sweep import dask
 from ..sweep.design import apply_factors
 from ..sweep.engine import monte_carlo
-from ..sweep.spectral import LIFTOFF_WARNING_PROBABILITY, SPECTRAL_ASSUMPTIONS, LinearisationWarning, nonlinearities, spectral_a_w, spectral_lines, spectral_tyre_forces
 from ..sweep.result import WHEELS
+from ..sweep.spectral import (
+    LIFTOFF_WARNING_PROBABILITY,
+    SPECTRAL_ASSUMPTIONS,
+    LinearisationWarning,
+    nonlinearities,
+    spectral_a_w,
+    spectral_lines,
+    spectral_tyre_forces,
+)
 from .functions import eq13, ishigami
 from .outputs import combine_over_speeds
 from .spec import Study
@@ -80,7 +89,7 @@ class Evaluation:
         return int(self.runs.shape[-1])
 
     @staticmethod
-    def concat(parts: Sequence["Evaluation"]) -> "Evaluation":
+    def concat(parts: Sequence[Evaluation]) -> Evaluation:
         first = parts[0]
         lift = None if first.liftoff is None else np.concatenate([p.liftoff for p in parts if p.liftoff is not None])
         return Evaluation(first.outputs, first.labels, np.concatenate([p.runs for p in parts]), first.is_expectation, [e for p in parts for e in p.errors], lift)

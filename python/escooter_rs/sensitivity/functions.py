@@ -22,7 +22,8 @@ what seed 001's own regression says about the parameters.
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 

@@ -11,7 +11,7 @@ stated next to (and combined with) the sampling error of the analysis itself.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

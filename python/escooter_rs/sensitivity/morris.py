@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -102,7 +103,7 @@ class MorrisResult:
 def morris_screening(
     evaluator: Any,
     space: ParameterSpace,
-    settings: MorrisSettings = MorrisSettings(),
+    settings: MorrisSettings | None = None,
     *,
     batch_points: int = 256,
     client: Any = None,
@@ -111,6 +112,7 @@ def morris_screening(
 ) -> MorrisResult:
     """Morris screening of every output of ``evaluator`` over ``space`` (see the module docstring)."""
     t0 = time.perf_counter()
+    settings = settings or MorrisSettings()
     settings.check()
     sample, analyze = _salib()
     problem = space.salib_problem()

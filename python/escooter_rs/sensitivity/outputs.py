@@ -23,8 +23,8 @@ other figures need the time history (method ``mc``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 

@@ -21,8 +21,9 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -142,7 +143,7 @@ class SobolResult:
 def sobol_indices(
     evaluator: Any,
     space: ParameterSpace,
-    settings: SobolSettings = SobolSettings(),
+    settings: SobolSettings | None = None,
     *,
     batch_points: int = 256,
     client: Any = None,
@@ -151,6 +152,7 @@ def sobol_indices(
 ) -> SobolResult:
     """Sobol' indices of every output of ``evaluator`` over ``space`` (see the module docstring)."""
     t0 = time.perf_counter()
+    settings = settings or SobolSettings()
     settings.check()
     sample, analyze = _salib()
     problem = space.salib_problem()

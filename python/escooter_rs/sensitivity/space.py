@@ -12,8 +12,9 @@ variable, so Sobol and Morris treat a discrete factor like any other input).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -77,7 +78,7 @@ class Parameter:
         return {"name": self.name, "low": float(self.low), "high": float(self.high)}
 
     @classmethod
-    def from_spec(cls, name: str, spec: Any, where: str = "parameters") -> "Parameter":
+    def from_spec(cls, name: str, spec: Any, where: str = "parameters") -> Parameter:
         """From a TOML value: ``[low, high]``, ``{low = L, high = H}``, ``{levels = [...]}`` or
         ``{reference = R, percent = [p_low, p_high]}`` (a range as percentages of R)."""
         key = f"{where}.{name}"
