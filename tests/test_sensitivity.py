@@ -263,3 +263,60 @@ def test_eq13_evaluator_is_seed001s_regression_on_the_frame_driver_solid() -> No
     assert ev.errors[0] is None and "negative" in ev.errors[1]  # an impossible frame fails, as in the model
     with pytest.raises(ParameterError, match="frame's mass geometry only"):
         study_from_dict({"study": {"evaluator": "eq13"}, "parameters": {"rider_mass_kg": [50, 100]}})
+
+
+def test_time_history_figures_by_monte_carlo_and_their_ride_combination() -> None:
+    """VDV and MTVV need method mc; over a speed distribution VDV adds as a fourth-power dose
+    (T = Σ w_s T_s) and MTVV takes the worst speed, per realisation."""
+    outs = (parse_output("deck_az.vdv_ms175"), parse_output("handlebar_az.mtvv_ms2"), parse_output("rear.contact_loss_share"))
+    st = Study(ParameterSpace((Parameter("frame_mass_kg", 4.0, 12.0),)), base=es.preset("cano2024"), road=small_road(), speeds_kmh=(10.0, 25.0), speed_weights=(1.0, 1.0),
+               method="mc", n_realisations=3, length_m=30.0, outputs=outs)
+    ev = es.sensitivity.make_evaluator(st).evaluate(np.array([[6.0]]))
+    runs = ev.runs[0]  # (conditions, outputs, R)
+    t = np.array([30.0 / (10 / 3.6), 30.0 / (25 / 3.6)])
+    T = 0.5 * t.sum()
+    vdv = (0.5 * runs[0, 0] ** 4 * T / t[0] + 0.5 * runs[1, 0] ** 4 * T / t[1]) ** 0.25
+    np.testing.assert_allclose(runs[2, 0], vdv, rtol=1e-12)
+    np.testing.assert_array_equal(runs[2, 1], np.maximum(runs[0, 1], runs[1, 1]))
+    np.testing.assert_allclose(runs[2, 2], 0.5 * (runs[0, 2] + runs[1, 2]), rtol=1e-12)
+    # The per-speed figures are the engine's own for that model and those roads.
+    mc = es.monte_carlo(es.preset("cano2024").replace(frame=dataclass_replace_mass(6.0)), st.road, speeds_kmh=[10.0, 25.0], n_realisations=3, seed=1, length_m=30.0, progress=False)
+    np.testing.assert_array_equal(runs[:2, 0], mc.comfort["deck_az"]["vdv_ms175"][0])
+
+
+def test_report_writes_tables_plots_and_falls_back_to_csv(tmp_path, monkeypatch) -> None:
+    pytest.importorskip("matplotlib")
+    from escooter_rs.sensitivity import report
+
+    r = es.sensitivity(ishigami_study(dummy=False), settings=SobolSettings(n_base=64, bootstrap=20))
+    doc = report.write_sensitivity(r, tmp_path / "a")
+    assert (tmp_path / "a" / "indices_ishigami.f.png").exists() and (tmp_path / "a" / "response_ishigami.f.png").exists()
+    import pandas as pd
+
+    if doc["tables_format"] == "parquet":
+        back = pd.read_parquet(tmp_path / "a" / "indices.parquet")
+        np.testing.assert_array_equal(back.ST.to_numpy(), r.ST[0, 0])
+    monkeypatch.setattr(report, "table_format", lambda: "csv")
+    doc = report.write_sensitivity(r, tmp_path / "b", plots=False)
+    assert doc["tables_format"] == "csv" and (tmp_path / "b" / "indices.csv").exists() and (tmp_path / "b" / "samples.csv").exists()
+    np.testing.assert_allclose(pd.read_csv(tmp_path / "b" / "indices.csv").ST.to_numpy(), r.ST[0, 0], rtol=1e-12)
+
+
+def test_no_matplotlib_means_no_plots_and_a_message(tmp_path, monkeypatch, caplog) -> None:
+    from escooter_rs import _extras
+    from escooter_rs.errors import MissingDependencyError
+    from escooter_rs.sensitivity import report
+
+    real = _extras.require
+
+    def fake(module, what):
+        if module == "matplotlib":
+            raise MissingDependencyError(f"{what}: needs the optional package matplotlib; install it with: pip install 'escooter_rs[plot]'", "matplotlib", "plot")
+        return real(module, what)
+
+    monkeypatch.setattr(_extras, "require", fake)
+    r = es.sensitivity(ishigami_study(dummy=False), settings=SobolSettings(n_base=16, bootstrap=10))
+    with caplog.at_level("WARNING"):
+        report.write_sensitivity(r, tmp_path)
+    assert "no plots" in caplog.text and "escooter_rs[plot]" in caplog.text
+    assert not list(tmp_path.glob("*.png")) and (tmp_path / "summary.json").exists()
