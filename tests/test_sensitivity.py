@@ -320,3 +320,17 @@ def test_no_matplotlib_means_no_plots_and_a_message(tmp_path, monkeypatch, caplo
         report.write_sensitivity(r, tmp_path)
     assert "no plots" in caplog.text and "escooter_rs[plot]" in caplog.text
     assert not list(tmp_path.glob("*.png")) and (tmp_path / "summary.json").exists()
+
+
+def test_command_line_options_are_named_in_errors(capsys) -> None:
+    from pathlib import Path
+
+    from escooter_rs.cli.main import main
+
+    ex = Path(__file__).resolve().parents[1] / "python" / "escooter_rs" / "examples"
+    assert main(["sensitivity", str(ex / "seed001_sensitivity.toml"), "--out", "never", "--samples", "100"]) == 2
+    assert "invalid --samples = 100" in capsys.readouterr().err
+    assert main(["sensitivity", str(ex / "seed001_sensitivity.toml"), "--out", "never", "--realisations", "1"]) == 2
+    assert "invalid --realisations = 1" in capsys.readouterr().err
+    assert main(["optimise", str(ex / "seed001_optimise.toml"), "--out", "never", "--reevaluate-realisations", "1"]) == 2
+    assert "invalid --reevaluate-realisations = 1" in capsys.readouterr().err

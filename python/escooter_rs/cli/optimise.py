@@ -18,6 +18,7 @@ import os
 import time
 from typing import Any
 
+from .. import _validate as check
 from ..sensitivity.optimise import optimise
 from ..sensitivity.problem import problem_from_dict
 from ..sensitivity.report import write_optimisation
@@ -57,6 +58,11 @@ def add_parser(sub: Any) -> None:
 
 
 def run_optimise(args: argparse.Namespace) -> int:
+    for name in ("realisations", "reevaluate_realisations"):
+        if getattr(args, name) is not None:
+            check.integer(name, getattr(args, name), minimum=2)
+    if args.maxiter is not None:
+        check.integer("maxiter", args.maxiter, minimum=1)
     study, rest = study_from_toml(args.spec)
     changes: dict[str, Any] = {}
     if args.method is not None:
@@ -69,10 +75,8 @@ def run_optimise(args: argparse.Namespace) -> int:
     problem = problem_from_dict(rest, study)
     if args.reevaluate_realisations is not None:
         problem = dataclasses.replace(problem, reevaluate=dataclasses.replace(problem.reevaluate, n_realisations=args.reevaluate_realisations))
-        problem.reevaluate.check("reevaluate-realisations")
     if args.maxiter is not None:
         problem = dataclasses.replace(problem, optimiser=dataclasses.replace(problem.optimiser, maxiter=args.maxiter))
-        problem.optimiser.check("maxiter")
     client = connect(args.scheduler, timeout_s=args.connect_timeout_s) if args.scheduler else None
     load0 = _load()
     t0 = time.perf_counter()

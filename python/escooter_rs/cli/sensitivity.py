@@ -17,6 +17,8 @@ import os
 import time
 from typing import Any
 
+from .. import _validate as check
+from ..errors import ParameterError
 from ..sensitivity import sensitivity_analysis
 from ..sensitivity.report import write_sensitivity
 from ..sensitivity.spec import study_from_toml
@@ -53,6 +55,13 @@ def add_parser(sub: Any) -> None:
 
 
 def run_sensitivity(args: argparse.Namespace) -> int:
+    # Options are checked under their own names (the message then says --samples, not sobol.n_base).
+    if args.samples is not None:
+        n = check.integer("samples", args.samples, minimum=2)
+        if args.analysis != "morris" and n & (n - 1):
+            raise ParameterError(f"invalid parameter `samples` = {n}: the Sobol' base sample must be a power of 2 (e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()})", "samples", str(n), "a power of 2")
+    if args.realisations is not None:
+        check.integer("realisations", args.realisations, minimum=2)
     study, rest = study_from_toml(args.spec)
     changes: dict[str, Any] = {}
     if args.method is not None:
