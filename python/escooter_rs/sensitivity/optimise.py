@@ -286,6 +286,11 @@ def optimise(
     space = study.space
     cache = _Cache(evaluator, study, problem, space, batch_points=study.batch_points, client=client, n_threads=n_threads)
     say = progress or (lambda _msg: None)
+    # The reference design (the base model's own values) is re-evaluated at the end: check it first.
+    reference = space.reference(study.base)
+    bad_ref = [n for n, v in reference.items() if not np.isfinite(v)]
+    if bad_ref:
+        raise ParameterError(f"the base model has no value for parameter(s) {bad_ref}: the reference design is undefined", "parameters", repr(bad_ref), "parameters the base model has")
     say(f"optimising {problem.objective.label} over {space.dimension} parameters (method {study.method})")
     x_opt, res = _minimise(cache, problem, problem.objective, None, init="latinhypercube", seed=problem.optimiser.seed)
     timings["optimise_s"] = time.perf_counter() - t0
@@ -303,10 +308,6 @@ def optimise(
     if not feasible:
         log.warning("the optimiser found no design that satisfies every constraint; the result is the least infeasible one")
     optimum = space.point(opt_values)
-    reference = space.reference(study.base)
-    bad_ref = [n for n, v in reference.items() if not np.isfinite(v)]
-    if bad_ref:
-        raise ParameterError(f"the base model has no value for parameter(s) {bad_ref}: the reference design is undefined", "parameters", repr(bad_ref), "parameters the base model has")
 
     pareto_df = None
     front_rows: list[np.ndarray] = []
