@@ -20,7 +20,7 @@ from ..errors import ParameterError
 from ..iso2631 import WEIGHTINGS, comfort_colour
 from ..road.iso8608 import Iso8608Road, iso8608_from_spec
 from ..sweep.engine import METHODS, monte_carlo
-from .options import add_command, add_json_argument, add_model_arguments, emit_json, model_from_args, model_label, say
+from .options import add_command, add_envelope_arguments, add_json_argument, add_model_arguments, emit_json, envelope_from_args, model_from_args, model_label, say
 
 log = logging.getLogger(__name__)
 
@@ -63,6 +63,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--weighting", choices=WEIGHTINGS, default="Wk", help="ISO 2631-1 frequency weighting of the vertical channels")
     p.add_argument("--threads", type=int, metavar="N", help="threads (default all cores; results do not depend on it)")
     add_json_argument(p, "the results document")
+    add_envelope_arguments(p)
     p.set_defaults(func=run_montecarlo)
 
 
@@ -82,6 +83,7 @@ def run_montecarlo(args: argparse.Namespace) -> int:
             weighting=args.weighting,
             method=args.method,
             n_threads=args.threads,
+            envelope=envelope_from_args(args),
         )
     for w in caught:
         log.warning("warning: %s", w.message)
@@ -89,6 +91,8 @@ def run_montecarlo(args: argparse.Namespace) -> int:
     doc["model"] = model_label(args)
     doc["road"] = args.road
     emit_json(args, doc)
+    if args.envelope:
+        say(args, "tyre enveloping on: linear models ran the stepped linear map (the harmonic path cannot take an enveloped road)")
     if r.is_expectation:
         say(args, f"{args.method}: expectation of the linearised model, no sampling error (so no confidence interval)")
     for res in doc["results"]:
