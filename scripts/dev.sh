@@ -20,6 +20,12 @@ setup() {
   fi
   # Pinned tools and test dependencies; quiet unless something changes.
   "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r requirements-dev.txt
+  # The diagnosis report is checked as a person sees it, in headless Chromium (Debian's package);
+  # without it that one test skips and says so.
+  if ! command -v chromium >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+    (apt-get install -y -q chromium >/dev/null 2>&1 || { apt-get update -q >/dev/null 2>&1 && apt-get install -y -q chromium >/dev/null 2>&1; }) ||
+      echo "note: could not install chromium; tests/test_diagnose_report_browser.py will skip" >&2
+  fi
   # Release build of the extension, installed editable into the venv.
   VIRTUAL_ENV="$VENV" PATH="$VENV/bin:$PATH" "$VENV/bin/maturin" develop --release --locked -q
 }

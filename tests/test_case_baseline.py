@@ -12,13 +12,13 @@ import pytest
 import escooter_rs as es
 
 sys.path.insert(0, str(Path(__file__).parent))
-from conftest import SHARED  # noqa: E402
+from conftest import PACKAGED_CASES, SHARED  # noqa: E402
 from reference.truth_sim import format_mass_geometry  # noqa: E402
 
-EXAMPLES = sorted((SHARED / "recordings" / "examples").glob("ex*/case.json"))
+# Every case the tests can see: the shared examples when present and the packaged ones always.
+EXAMPLES = sorted((SHARED / "recordings" / "examples").glob("ex*/case.json")) + sorted(PACKAGED_CASES.glob("*/case.json"))
 
 
-@pytest.mark.skipif(not EXAMPLES, reason="shared examples not present")
 @pytest.mark.parametrize("case", EXAMPLES, ids=lambda p: p.parent.name)
 def test_baseline_block_builds_the_format_model(case: Path) -> None:
     b = json.loads(case.read_text())["baseline"]
@@ -41,9 +41,7 @@ def test_baseline_block_builds_the_format_model(case: Path) -> None:
 
 
 def test_biodynamic_baseline_block() -> None:
-    b = json.loads(EXAMPLES[0].read_text())["baseline"] if EXAMPLES else None
-    if b is None:
-        pytest.skip("shared examples not present")
+    b = json.loads(EXAMPLES[0].read_text())["baseline"]
     b = dict(b, rider_model="biodynamic", rider={"mass_kg": 78.0, "attach_x_m": 0.0, "m_a_kg": 43.2, "m_b_kg": 35.6, "k_a_n_per_m": 3.4e5, "k_b_n_per_m": 4.3e4, "c_a_ns_per_m": 311.0, "c_b_ns_per_m": 341.0})
     model = es.ScooterModel.from_case_baseline(b)
     info = model.info()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,10 @@ import pytest
 import escooter_rs as es
 from escooter_rs.cli.main import main
 
-EXAMPLE = Path(__file__).resolve().parent.parent.parent / "shared" / "recordings" / "examples" / "ex01" / "run1.csv"
+sys.path.insert(0, str(Path(__file__).parent))
+from conftest import shared_or_packaged  # noqa: E402
+
+EXAMPLE = shared_or_packaged("ex01", "m01") / "run1.csv"
 HEADER = "t_s,front_hub_az,rear_hub_az,deck_az,handlebar_az"
 
 
@@ -29,7 +33,6 @@ def test_read_case_csv_derives_fs_from_time_column(tmp_path: Path) -> None:
     np.testing.assert_allclose(rec.a_ms2, deck, atol=1e-6)
 
 
-@pytest.mark.skipif(not EXAMPLE.exists(), reason="shared example recordings not present")
 def test_example_recording_reads_at_its_case_sample_rate() -> None:
     case = json.loads((EXAMPLE.parent / "case.json").read_text())
     fs_case = next(r["sample_rate_hz"] for r in case["runs"] if r["data"] == EXAMPLE.name)

@@ -13,10 +13,9 @@ from escooter_rs import RecordingFormatError
 from escooter_rs.diagnosis import load_case
 
 sys.path.insert(0, str(Path(__file__).parent))
-from conftest import SHARED  # noqa: E402
+from conftest import shared_or_packaged  # noqa: E402
 
-EX = SHARED / "recordings" / "examples" / "ex04"
-pytestmark = pytest.mark.skipif(not EX.exists(), reason="shared examples not present")
+EX = shared_or_packaged("ex04", "m08")
 
 
 @pytest.fixture

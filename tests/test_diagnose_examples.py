@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from conftest import SHARED  # noqa: E402
+from conftest import SHARED, shared_or_packaged  # noqa: E402
 
 EXAMPLES = SHARED / "recordings" / "examples"
 ANSWERS = json.loads((EXAMPLES / "answers.json").read_text()) if (EXAMPLES / "answers.json").exists() else {}
@@ -29,13 +29,10 @@ def normal(effects: list[str]) -> set[str]:
 def _check(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
     from escooter_rs.cli.diagnose import run
     import argparse
-    import importlib.util
 
     name = case_dir.name
     runs_meta = json.loads((case_dir / "case.json").read_text())["runs"]
     measured = all("road" in r for r in runs_meta)
-    if not measured and importlib.util.find_spec("escooter_rs.diagnosis.spectral") is None:
-        pytest.skip("unmeasured-road case (no road file): h17's spectral diagnosis (issue 17), not on this branch")
     EXAMPLES_DIR = case_dir.parent
 
     out = tmp_path / "out"
@@ -58,17 +55,15 @@ def _check(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
         assert {t["run"] for t in j["time_bases"]} == runs
 
 
-@pytest.mark.slow
-@pytest.mark.skipif(not ANSWERS, reason="shared examples not present")
-@pytest.mark.parametrize("name", sorted(ANSWERS))
-def test_example_diagnosed(name: str, tmp_path: Path) -> None:
-    _check(EXAMPLES / name, ANSWERS[name]["effects"], tmp_path)
+#: Every example the tests can see: the shared ones when present (ex01-ex09) and the packaged ones
+#: always, so that a clean clone without ../shared skips nothing.
+CASES = [(EXAMPLES / n, ANSWERS[n]["effects"]) for n in sorted(ANSWERS)] + [(PACKAGED / n, PACKAGED_ANSWERS[n]["effects"]) for n in sorted(PACKAGED_ANSWERS)]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(PACKAGED_ANSWERS))
-def test_packaged_example_diagnosed(name: str, tmp_path: Path) -> None:
-    _check(PACKAGED / name, PACKAGED_ANSWERS[name]["effects"], tmp_path)
+@pytest.mark.parametrize(("case_dir", "answer"), CASES, ids=[c.name for c, _ in CASES])
+def test_example_diagnosed(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
+    _check(case_dir, answer, tmp_path)
 
 
 def test_packaged_examples_listed() -> None:
@@ -82,15 +77,14 @@ def test_packaged_examples_listed() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not ANSWERS, reason="shared examples not present")
 def test_partial_case_still_diagnosed(tmp_path: Path) -> None:
     """A run without handlebar_az (and a one-run case) is diagnosed with what is there."""
     import shutil
 
     from escooter_rs.diagnosis import diagnose
 
-    case = tmp_path / "ex04_partial"
-    shutil.copytree(EXAMPLES / "ex04", case)
+    case = tmp_path / "partial"
+    shutil.copytree(shared_or_packaged("ex04", "m08"), case)
     for p in case.iterdir():
         p.chmod(0o644)
     meta = json.loads((case / "case.json").read_text())

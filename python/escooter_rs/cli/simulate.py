@@ -32,7 +32,7 @@ def add_parser(sub: Any) -> None:
         examples=[
             "escooter simulate --speed-kmh 19 --road obstacle:A --duration-s 3 --out run.csv",
             "escooter simulate --preset seed000 --pressure-bar 2.0 --rider-mass-kg 75 --speed-kmh 17 --road profile:road.csv --json",
-            "escooter simulate --case ex01/case.json --run run1 --out run1_sim.csv",
+            "escooter simulate --case examples/cases/m01/case.json --run run1 --out run1_sim.csv",
         ],
     )
     add_model_arguments(p)
