@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from .._validate import kmh_to_ms
+
 __all__ = ["write_real_data_plots", "compare_enveloping", "crg_tracks_comparison"]
 
 #: Lateral offsets (m) of the tracks compared on ASAM's Belgian-block sample (its complete long sections).
@@ -47,7 +49,7 @@ def crg_tracks_comparison(crg_file: str, *, speed_kmh: float = 8.0, tracks_v_m: 
     for v in tracks_v_m:
         prof = read_crg_section(crg_file, float(v)).profile
         start = wb + 0.3
-        duration = (float(prof.x_m[-1]) - 0.3 - start) / (speed_kmh / 3.6)
+        duration = (float(prof.x_m[-1]) - 0.3 - start) / kmh_to_ms(speed_kmh)
         rows.append({"v_m": float(v), **compare_enveloping(model, prof, speed_kmh=speed_kmh, duration_s=duration, front_start_x_m=start)})
     return rows
 
@@ -143,7 +145,7 @@ def write_real_data_plots(out_dir: str, crg_sample: str | None = None) -> list[s
     level = np.interp(t, [0, 15, 20, 35, 40, 60], [0.6, 0.6, 7.0, 7.0, 2.0, 2.0])
     a_raw = level * rng.normal(size=t.size)
     y = frequency_weighted(a_raw, fs)
-    wins = ride_windows(y, fs, window_m=10.0, speed_m_per_s=18 / 3.6)
+    wins = ride_windows(y, fs, window_m=10.0, speed_m_per_s=kmh_to_ms(18))
     path = out / "recording_ride.png"
     plot_ride(path, wins, title="a_w per 10 m window at 18 km/h (generated ride)")
     written.append(str(path))
