@@ -14,7 +14,6 @@ import argparse
 import json
 import subprocess
 import sys
-import time
 
 CHILD = r"""
 import json, resource, sys, time
@@ -42,8 +41,11 @@ def main(argv=None) -> int:
         out = subprocess.run([sys.executable, "-c", CHILD, str(n)], check=True, capture_output=True, text=True).stdout
         rows.append(json.loads(out.strip().splitlines()[-1]))
         r = rows[-1]
-        print(f"R = {n:7d}: peak RSS {r['peak_rss_mb']:6.1f} MB (after import {r['rss_after_import_mb']:.1f} MB), "
-              f"{r['time_s']:.1f} s, {n / r['time_s']:.0f} realisations/s", flush=True)
+        print(
+            f"R = {n:7d}: peak RSS {r['peak_rss_mb']:6.1f} MB (after import {r['rss_after_import_mb']:.1f} MB), "
+            f"{r['time_s']:.1f} s, {n / r['time_s']:.0f} realisations/s",
+            flush=True,
+        )
     worst = max(r["peak_rss_mb"] for r in rows)
     print(f"peak RSS at most {worst:.1f} MB over R = {args.realisations} (limit {args.limit_mb:g} MB)")
     return 0 if worst <= args.limit_mb else 1

@@ -65,14 +65,16 @@ def read_estimates(criterion_dir: Path, baseline: str | None) -> list[dict[str, 
         ch = bench_dir / "change" / "estimates.json"
         if baseline and ch.exists():
             change = 100.0 * json.loads(ch.read_text())["mean"]["point_estimate"]
-        rows.append({
-            "benchmark": name,
-            "mean_ns": e["point_estimate"],
-            "ci95_lo_ns": e["confidence_interval"]["lower_bound"],
-            "ci95_hi_ns": e["confidence_interval"]["upper_bound"],
-            "change_mean_pct": change,
-            "mtime": est.stat().st_mtime,
-        })
+        rows.append(
+            {
+                "benchmark": name,
+                "mean_ns": e["point_estimate"],
+                "ci95_lo_ns": e["confidence_interval"]["lower_bound"],
+                "ci95_hi_ns": e["confidence_interval"]["upper_bound"],
+                "change_mean_pct": change,
+                "mtime": est.stat().st_mtime,
+            }
+        )
     return rows
 
 
@@ -116,11 +118,19 @@ def main(argv: list[str] | None = None) -> int:
             w.writeheader()
         stamp, commit, mach = started.strftime("%Y-%m-%dT%H:%M:%SZ"), commit_id(), machine()
         for r in rows:
-            w.writerow({
-                "utc": stamp, "commit": commit, "machine": mach, "benchmark": r["benchmark"],
-                "mean_ns": f"{r['mean_ns']:.6g}", "ci95_lo_ns": f"{r['ci95_lo_ns']:.6g}", "ci95_hi_ns": f"{r['ci95_hi_ns']:.6g}",
-                "baseline": args.baseline or "", "change_mean_pct": "" if r["change_mean_pct"] is None else f"{r['change_mean_pct']:+.2f}",
-            })
+            w.writerow(
+                {
+                    "utc": stamp,
+                    "commit": commit,
+                    "machine": mach,
+                    "benchmark": r["benchmark"],
+                    "mean_ns": f"{r['mean_ns']:.6g}",
+                    "ci95_lo_ns": f"{r['ci95_lo_ns']:.6g}",
+                    "ci95_hi_ns": f"{r['ci95_hi_ns']:.6g}",
+                    "baseline": args.baseline or "",
+                    "change_mean_pct": "" if r["change_mean_pct"] is None else f"{r['change_mean_pct']:+.2f}",
+                }
+            )
             change = "" if r["change_mean_pct"] is None else f"  ({r['change_mean_pct']:+.1f} % vs {args.baseline})"
             print(f"{r['benchmark']:48s} {r['mean_ns'] / 1e3:12.3f} µs{change}")
     print(f"appended {len(rows)} line(s) to {args.history}")

@@ -61,8 +61,7 @@ def test_many_roads_in_one_call_each_on_its_own() -> None:
 def _args(**change):
     b = nominal_baseline(75.0)
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
-    args = {"models_json": [es.ScooterModel.from_case_baseline(b).to_json()], "roads": [(x, h)],
-            "jobs": [(0, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500)]}
+    args = {"models_json": [es.ScooterModel.from_case_baseline(b).to_json()], "roads": [(x, h)], "jobs": [(0, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500)]}
     args.update(change)
     return args
 

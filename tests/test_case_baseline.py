@@ -42,7 +42,20 @@ def test_baseline_block_builds_the_format_model(case: Path) -> None:
 
 def test_biodynamic_baseline_block() -> None:
     b = json.loads(EXAMPLES[0].read_text())["baseline"]
-    b = dict(b, rider_model="biodynamic", rider={"mass_kg": 78.0, "attach_x_m": 0.0, "m_a_kg": 43.2, "m_b_kg": 35.6, "k_a_n_per_m": 3.4e5, "k_b_n_per_m": 4.3e4, "c_a_ns_per_m": 311.0, "c_b_ns_per_m": 341.0})
+    b = dict(
+        b,
+        rider_model="biodynamic",
+        rider={
+            "mass_kg": 78.0,
+            "attach_x_m": 0.0,
+            "m_a_kg": 43.2,
+            "m_b_kg": 35.6,
+            "k_a_n_per_m": 3.4e5,
+            "k_b_n_per_m": 4.3e4,
+            "c_a_ns_per_m": 311.0,
+            "c_b_ns_per_m": 341.0,
+        },
+    )
     model = es.ScooterModel.from_case_baseline(b)
     info = model.info()
     # FORMAT: two vertical point masses, no ankle, no hands, no rider pitch.

@@ -38,7 +38,27 @@ def test_simulate_options_profile_biodynamic_bilateral(tmp_path) -> None:
     x = np.linspace(-2, 20, 2201)
     np.savetxt(prof, np.column_stack([x, 0.005 * np.sin(2 * np.pi * x / 1.5)]), delimiter=",", header="x_m,h_m", comments="")
     out = tmp_path / "r.csv"
-    r = escooter("simulate", "--preset", "cano2024", "--rider", "biodynamic", "--contact", "bilateral", "--speed-kmh", "12", "--road", f"profile:{prof}", "--duration-s", "1", "--dt-s", "2e-4", "--start-x-m", "1.0", "--out", str(out))
+    r = escooter(
+        "simulate",
+        "--preset",
+        "cano2024",
+        "--rider",
+        "biodynamic",
+        "--contact",
+        "bilateral",
+        "--speed-kmh",
+        "12",
+        "--road",
+        f"profile:{prof}",
+        "--duration-s",
+        "1",
+        "--dt-s",
+        "2e-4",
+        "--start-x-m",
+        "1.0",
+        "--out",
+        str(out),
+    )
     assert r.returncode == 0, r.stderr
     assert "front" in r.stdout and "DLC" in r.stdout
     assert "rider_upper_az" in out.read_text().splitlines()[0]

@@ -23,7 +23,7 @@ def _sine(f_hz: float, fs_hz: float, duration_s: float, amplitude: float = 1.0) 
 
 def _steady_rms(a: np.ndarray, fs_hz: float, name: str, settle_s: float = 10.0) -> float:
     y = es.frequency_weighted(a, fs_hz, name)
-    return float(np.sqrt(np.mean(y[int(settle_s * fs_hz):] ** 2)))
+    return float(np.sqrt(np.mean(y[int(settle_s * fs_hz) :] ** 2)))
 
 
 @pytest.mark.parametrize("fs_hz", [200.0, 1000.0])
@@ -99,7 +99,7 @@ def test_a_w_agrees_with_ideal_fft_weighting(fs_hz: float) -> None:
     # periodic band-limited record); compare after the core's start transient.
     a = _band_limited_noise(fs_hz, 64.0, seed=5, f_max_hz=0.45 * fs_hz)
     ideal = ref.ideal_weighted(a, fs_hz, "Wk")
-    core = es.frequency_weighted(np.tile(a, 2), fs_hz, "Wk")[a.size:]
+    core = es.frequency_weighted(np.tile(a, 2), fs_hz, "Wk")[a.size :]
     rms = lambda v: float(np.sqrt(np.mean(v**2)))  # noqa: E731
     assert rms(core) == pytest.approx(rms(ideal), rel=0.01)
 
@@ -142,8 +142,7 @@ def test_property_superposition_of_orthogonal_frequencies(i: int, j: int, amp: f
 
 
 @settings(max_examples=30, deadline=None)
-@given(a=st.lists(st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False), min_size=1, max_size=400),
-       name=st.sampled_from(es.WEIGHTINGS))
+@given(a=st.lists(st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False), min_size=1, max_size=400), name=st.sampled_from(es.WEIGHTINGS))
 def test_property_finite_in_finite_out(a: list[float], name: str) -> None:
     r = es.comfort(np.array(a), 250.0, name)
     for key in ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "peak_ms2"):

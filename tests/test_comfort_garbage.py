@@ -11,7 +11,7 @@ import escooter_rs as es
 junk = st.one_of(
     st.none(),
     st.booleans(),
-    st.integers(-10**6, 10**6),
+    st.integers(-(10**6), 10**6),
     st.floats(allow_nan=True, allow_infinity=True),
     st.text(max_size=5),
     st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=5),

@@ -8,11 +8,10 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 from escooter_rs.errors import ParameterError
+from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 
 sys.path.insert(0, str(Path(__file__).parent))
 from reference.tables import assert_identical  # noqa: E402
@@ -38,7 +37,6 @@ def design() -> Design:
         batch_points=2,
         seed=3,
     )
-
 
 
 @pytest.fixture(scope="module")

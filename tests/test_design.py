@@ -12,9 +12,18 @@ import numpy as np
 import pytest
 
 import escooter_rs as es
-from escooter_rs.sweep import Design, Factor, design_from_dict, design_from_toml, design_sweep, frame_driver_geometry, seed001_road, table8_design
 from escooter_rs.errors import ParameterError
-from escooter_rs.sweep import monte_carlo, summarise
+from escooter_rs.sweep import (
+    Design,
+    Factor,
+    design_from_toml,
+    design_sweep,
+    frame_driver_geometry,
+    monte_carlo,
+    seed001_road,
+    summarise,
+    table8_design,
+)
 
 sys.path.insert(0, str(Path(__file__).parent))
 from reference.tables import assert_identical  # noqa: E402
@@ -24,7 +33,6 @@ pytest.importorskip("pyarrow")
 ROOT = Path(__file__).resolve().parent.parent
 
 ROAD = seed001_road(n_sines=128)
-
 
 
 def tiny(**changes) -> Design:
@@ -72,7 +80,9 @@ def test_frame_driver_geometry_reproduces_table5_and_table8_totals() -> None:
     assert g["frame_driver_iyy_origin_kgm2"] == pytest.approx(50.964, abs=5e-3)
     # Table 8's "Total" row: frame Iyy (about the origin) + 49.61.
     d = table8_design()
-    totals = sorted({round(p.geometry["frame_driver_iyy_origin_kgm2"] - p.values["frame_iyy_origin_kgm2"], 6) for p in d.plans(range(0, 875, 37)) if p.model is not None})
+    totals = sorted(
+        {round(p.geometry["frame_driver_iyy_origin_kgm2"] - p.values["frame_iyy_origin_kgm2"], 6) for p in d.plans(range(0, 875, 37)) if p.model is not None}
+    )
     assert totals == [pytest.approx(13 + 71 * 0.7181**2, abs=1e-6)]
     assert 13 + 71 * 0.7181**2 == pytest.approx(49.61, abs=5e-3)
 
@@ -81,7 +91,9 @@ def test_impossible_inertia_is_a_failed_point_not_fatal_not_dropped() -> None:
     d = table8_design()
     plans = d.plans()
     # Independent oracle: inertia about the CoG = I_O − m (x² + z²) < 0.
-    expected = {i for i, v in enumerate(d.points()) if v["frame_iyy_origin_kgm2"] - v["frame_mass_kg"] * (v["frame_cog_x_m"] ** 2 + v["frame_cog_z_m"] ** 2) < 0}
+    expected = {
+        i for i, v in enumerate(d.points()) if v["frame_iyy_origin_kgm2"] - v["frame_mass_kg"] * (v["frame_cog_x_m"] ** 2 + v["frame_cog_z_m"] ** 2) < 0
+    }
     assert expected and {p.index for p in plans if p.model is None} == expected
     assert all("iyy_origin_kgm2" in p.error for p in plans if p.model is None)
     # A small sweep with such a point: all rows present, the bad point failed with its error.

@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 from escooter_rs.errors import ParameterError
+from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 
 sys.path.insert(0, str(Path(__file__).parent))
-from reference.tables import assert_identical  # noqa: E402
 from escooter_rs.sweep.persist import read_results
+from reference.tables import assert_identical  # noqa: E402
 
 pytest.importorskip("pyarrow")
 
@@ -32,7 +32,6 @@ def design(**changes) -> Design:
     )
     base.update(changes)
     return Design(**base)
-
 
 
 class Stop(Exception):
@@ -89,7 +88,17 @@ def test_chunks_hold_seed_factors_figures_and_status(tmp_path) -> None:
     df = pd.read_parquet(tmp_path / "r.parquet")  # the directory is a parquet dataset
     assert len(df) == d.n_points * 2
     assert set(df.seed) == {5} and set(df.n_realisations) == {3}
-    for col in ("frame_mass_kg", "frame_cog_z_m", "frame_iyy_origin_kgm2", "deck_az_a_w_ms2_mean", "deck_az_a_w_ms2_ci95_hi", "front_dlc_mean", "rear_contact_loss_share_mean", "status", "error"):
+    for col in (
+        "frame_mass_kg",
+        "frame_cog_z_m",
+        "frame_iyy_origin_kgm2",
+        "deck_az_a_w_ms2_mean",
+        "deck_az_a_w_ms2_ci95_hi",
+        "front_dlc_mean",
+        "rear_contact_loss_share_mean",
+        "status",
+        "error",
+    ):
         assert col in df.columns
     failed = df[df.status == "failed"]
     assert len(failed) == 2 and failed.error.notna().all()

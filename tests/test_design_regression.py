@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 from escooter_rs.errors import ParameterError
+from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
 from escooter_rs.sweep.regression import TABLE9_REFERENCE, adjusted_r2, eq13_seed001, fit_response_surface, surface_terms
 
 pytest.importorskip("pyarrow")

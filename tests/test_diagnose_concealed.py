@@ -28,14 +28,17 @@ def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("effect", "variant", "strength"), [
-    # Each was missed before this stop's changes (sections 4 and 5 of docs/diagnosis.md):
-    ("sensor_lowpass", 3, 0.486),  # 82 Hz first-order pole: unreachable under the old cap, then absorbed
-    ("rider_biodynamics", 5, 0.3),  # rider modes x 3.3: beyond the old k-scale bound
-    ("hand_arm_coupling", 3, 0.486),  # 3.9 kN/m hands: below the old absolute floor
-    # ... and the control the lower floor must keep at []: parameter errors on a biodynamic baseline.
-    ("none_biodynamic", 0, 1.0),
-])
+@pytest.mark.parametrize(
+    ("effect", "variant", "strength"),
+    [
+        # Each was missed before this stop's changes (sections 4 and 5 of docs/diagnosis.md):
+        ("sensor_lowpass", 3, 0.486),  # 82 Hz first-order pole: unreachable under the old cap, then absorbed
+        ("rider_biodynamics", 5, 0.3),  # rider modes x 3.3: beyond the old k-scale bound
+        ("hand_arm_coupling", 3, 0.486),  # 3.9 kN/m hands: below the old absolute floor
+        # ... and the control the lower floor must keep at []: parameter errors on a biodynamic baseline.
+        ("none_biodynamic", 0, 1.0),
+    ],
+)
 def test_weak_concealed_effect_named(effect: str, variant: int, strength: float, tmp_path: Path) -> None:
     row = run_case(tmp_path, effect, variant, strength)
     assert row["diagnosed"] == row["truth"], row
@@ -77,12 +80,15 @@ def test_residual_peak_none_without_the_channel() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("effect", "variant"), [
-    # issue 15's classes: the hands' fore-aft element, a 2nd-order sensor at 200 Hz, two effects at once
-    ("hand_arm_foreaft", 0),
-    ("sensor_lowpass_200", 0),
-    ("frame_flex+sensor_lowpass", 0),
-])
+@pytest.mark.parametrize(
+    ("effect", "variant"),
+    [
+        # issue 15's classes: the hands' fore-aft element, a 2nd-order sensor at 200 Hz, two effects at once
+        ("hand_arm_foreaft", 0),
+        ("sensor_lowpass_200", 0),
+        ("frame_flex+sensor_lowpass", 0),
+    ],
+)
 def test_issue15_class_named(effect: str, variant: int, tmp_path: Path) -> None:
     row = run_case(tmp_path, effect, variant, 1.0)
     assert row["diagnosed"] == row["truth"], row

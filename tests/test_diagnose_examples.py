@@ -27,8 +27,9 @@ def normal(effects: list[str]) -> set[str]:
 
 
 def _check(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
-    from escooter_rs.cli.diagnose import run
     import argparse
+
+    from escooter_rs.cli.diagnose import run
 
     name = case_dir.name
     runs_meta = json.loads((case_dir / "case.json").read_text())["runs"]

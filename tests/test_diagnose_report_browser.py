@@ -21,7 +21,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 from reference.truth_sim import make_case  # noqa: E402
 
 CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered report check needs it")
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None, reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered report check needs it"
+)
 LAPTOP = (1366, 900)
 PROBE = """<script>
 const imgs = Array.from(document.images);
@@ -32,8 +34,17 @@ document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWid
 
 
 def _chromium(*args: str, profile: Path) -> subprocess.CompletedProcess:
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--no-first-run", f"--user-data-dir={profile}", f"--window-size={LAPTOP[0]},{LAPTOP[1]}"]
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        f"--user-data-dir={profile}",
+        f"--window-size={LAPTOP[0]},{LAPTOP[1]}",
+    ]
     return subprocess.run([CHROMIUM, *flags, *args], capture_output=True, text=True, timeout=120)
 
 
@@ -61,8 +72,15 @@ def test_report_reads_at_laptop_width(report: Path, tmp_path: Path) -> None:
     assert int(scroll_w) <= int(inner_w), (scroll_w, inner_w)
     assert int(n_img) >= 2 and int(n_fit) == int(n_img), (n_img, n_fit)
     assert int(n_tables) >= 6
-    for section in ("What is left", "Candidates", "Validation on the held-out run", "Fitted parameters of the final model", "Time base of each run",
-                    "NRMSE per run and channel", "Stages and their times"):
+    for section in (
+        "What is left",
+        "Candidates",
+        "Validation on the held-out run",
+        "Fitted parameters of the final model",
+        "Time base of each run",
+        "NRMSE per run and channel",
+        "Stages and their times",
+    ):
         assert section in heads, (section, heads)
 
 

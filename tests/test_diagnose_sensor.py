@@ -42,8 +42,9 @@ def test_core_sensor_matches_truth_first_order_pole(cutoff_hz: float, obstacle: 
     b = nominal_baseline(75.0)
     x, h = block_road(10.0, 15.0, 30.0, *obstacle)
     v, tau = 5.5, 0.02
-    rec = simulate_truth(Truth(json.loads(json.dumps(b)), {"sensor_lowpass": {"cutoff_hz": cutoff_hz}}), x, h, front_start_x_m=12.0, speed_mps=v, tau_s=tau,
-                         fs=500.0, n=900)
+    rec = simulate_truth(
+        Truth(json.loads(json.dumps(b)), {"sensor_lowpass": {"cutoff_hz": cutoff_hz}}), x, h, front_start_x_m=12.0, speed_mps=v, tau_s=tau, fs=500.0, n=900
+    )
     run = Run("r", Path("r.csv"), es.Profile(x, h), v * 3.6, 500.0, 12.0, rec)
     model = es.ScooterModel.from_case_baseline(b)
     # The recording lags by the pole's group delay 1 / wc; the effect advances by its own, so the

@@ -60,7 +60,9 @@ def test_every_rule_documented() -> None:
     assert {r["name"] for r in Rules.describe()} == {f.name for f in dataclasses.fields(Rules)}
 
 
-@pytest.mark.parametrize(("field", "value"), [("accept_gain", -0.1), ("held_out_nfev", float("nan")), ("recal_stiffness_trials", (0.9, "x")), ("coarse_speed_count", 0)])
+@pytest.mark.parametrize(
+    ("field", "value"), [("accept_gain", -0.1), ("held_out_nfev", float("nan")), ("recal_stiffness_trials", (0.9, "x")), ("coarse_speed_count", 0)]
+)
 def test_bad_rule_refused_by_name(field: str, value) -> None:
     with pytest.raises(ValueError, match=f"Rules.{field}"):
         Rules(**{field: value})

@@ -71,8 +71,16 @@ def test_fore_aft_hand_element_matches_truth(pivot_fraction: float) -> None:
     b["rider"] = {"mass_kg": 75.0, "attach_x_m": 0.0, **blk}
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
     hand = {"k_n_per_m": 3000.0, "c_ns_per_m": 60.0, "kx_n_per_m": 20000.0, "cx_ns_per_m": 300.0, "pivot_fraction": pivot_fraction}
-    rec = simulate_truth(Truth(json.loads(json.dumps(b)), {"rider_biodynamics": blk, "hand_arm_coupling": hand}), x, h,
-                         front_start_x_m=12.0, speed_mps=5.0, tau_s=0.02, fs=500.0, n=900)
+    rec = simulate_truth(
+        Truth(json.loads(json.dumps(b)), {"rider_biodynamics": blk, "hand_arm_coupling": hand}),
+        x,
+        h,
+        front_start_x_m=12.0,
+        speed_mps=5.0,
+        tau_s=0.02,
+        fs=500.0,
+        n=900,
+    )
     run = Run("r", Path("r.csv"), es.Profile(x, h), 18.0, 500.0, 12.0, rec)
     model = es.ScooterModel.from_case_baseline(b)
     zh = b["handlebar"]["z_m"]
@@ -80,7 +88,9 @@ def test_fore_aft_hand_element_matches_truth(pivot_fraction: float) -> None:
     scale = (lever / zh) ** 2
     rider = dataclasses.replace(model.rider, hand_arm=es.HandArm(3000.0, 60.0, 20000.0 * scale, 300.0 * scale, 1.4))
     sim = simulate_run(Variant(model.replace(rider=rider)), run, Alignment(5.0, 0.02))
-    no_fore_aft = simulate_run(Variant(model.replace(rider=dataclasses.replace(rider, hand_arm=es.HandArm(3000.0, 60.0, 0.0, 0.0, 1.4)))), run, Alignment(5.0, 0.02))
+    no_fore_aft = simulate_run(
+        Variant(model.replace(rider=dataclasses.replace(rider, hand_arm=es.HandArm(3000.0, 60.0, 0.0, 0.0, 1.4)))), run, Alignment(5.0, 0.02)
+    )
     err, err_without = nrmse(rec, sim), nrmse(rec, no_fore_aft)
     assert max(err.values()) < 0.03, err
     # ... and the element matters: leaving it out is far off on the pitch-sensitive channels.

@@ -76,12 +76,15 @@ def test_unmeasured_run_reads(tmp_path: Path) -> None:
     assert r.road_statistics.iso8608_class == "A" and r.road_statistics.band_cycle_per_m == (0.05, 3.0)
 
 
-@pytest.mark.parametrize(("edit", "field"), [
-    (lambda run: run.pop("road_statistics"), r"runs\[0\]\.road_statistics"),
-    (lambda run: run["road_statistics"].update(iso8608_class="Z"), r"runs\[0\]\.road_statistics\.iso8608_class"),
-    (lambda run: run["road_statistics"].update(band_cycle_per_m=[3.0, 0.05]), r"runs\[0\]\.road_statistics\.band_cycle_per_m"),
-    (lambda run: run["road_statistics"].update(waviness="two"), r"runs\[0\]\.road_statistics\.waviness"),
-])
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (lambda run: run.pop("road_statistics"), r"runs\[0\]\.road_statistics"),
+        (lambda run: run["road_statistics"].update(iso8608_class="Z"), r"runs\[0\]\.road_statistics\.iso8608_class"),
+        (lambda run: run["road_statistics"].update(band_cycle_per_m=[3.0, 0.05]), r"runs\[0\]\.road_statistics\.band_cycle_per_m"),
+        (lambda run: run["road_statistics"].update(waviness="two"), r"runs\[0\]\.road_statistics\.waviness"),
+    ],
+)
 def test_bad_road_statistics_named(tmp_path: Path, edit, field: str) -> None:
     root = write_case(tmp_path / "c", nominal_baseline(), [(np.zeros((4, 3000)), 18.0, 500.0)])
     meta = json.loads((root / "case.json").read_text())
@@ -123,8 +126,11 @@ def _models() -> dict[str, tuple[ScooterModel, dict, dict]]:
         "biodynamic": (bio, bb, {"bio": bb["rider"]}),
         "biodynamic+hands": (hands(bio, 8000.0, 80.0), bb, {"bio": bb["rider"], "hands": (8000.0, 80.0)}),
         "biodynamic+hands fore-aft": (hands(bio, 800.0, 40.0, 2000.0, 125.0), bb, {"bio": bb["rider"], "hands": (800.0, 40.0, 2000.0, 125.0)}),
-        "biodynamic+hands+flex": (hands(bio, 4000.0, 40.0).replace(handlebar_flex=HandlebarFlex(*flex)), bb,
-                                  {"bio": bb["rider"], "hands": (4000.0, 40.0), "flex": flex}),
+        "biodynamic+hands+flex": (
+            hands(bio, 4000.0, 40.0).replace(handlebar_flex=HandlebarFlex(*flex)),
+            bb,
+            {"bio": bb["rider"], "hands": (4000.0, 40.0), "flex": flex},
+        ),
     }
 
 
@@ -166,8 +172,10 @@ def _linear_truth(kind: str) -> tuple[Truth, ScooterModel]:
         return Truth(b, {}), ScooterModel.from_case_baseline(b)
     if kind == "biodynamic+hands":
         bb = dict(b, rider_model="biodynamic", rider={"mass_kg": 80.0, "attach_x_m": 0.0, **biodynamic_block(80.0)})
-        eff = {"rider_biodynamics": {k: bb["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")},
-               "hand_arm_coupling": {"k_n_per_m": 6000.0, "c_ns_per_m": 60.0}}
+        eff = {
+            "rider_biodynamics": {k: bb["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")},
+            "hand_arm_coupling": {"k_n_per_m": 6000.0, "c_ns_per_m": 60.0},
+        }
         model = ScooterModel.from_case_baseline(bb)
         return Truth(bb, eff), model.replace(rider=dataclasses.replace(model.rider, hand_arm=HandArm(6000.0, 60.0, 0.0, 0.0, 1.4)))
     from reference.truth_sim import format_mass_geometry
@@ -275,8 +283,9 @@ def test_implied_tyre_forces_follow_newton(tmp_path: Path) -> None:
     model = ScooterModel.from_case_baseline(b)
     x, h = iso_road(21, -2.0, 80.0, gd0=8e-6)
     fs, T, v = 500.0, 12.0, 5.0
-    run = es.simulate(model, es.Profile(x, h), speed_kmh=v * 3.6, duration_s=T + 3.0, dt_s=1e-4, output_dt_s=1 / fs, acquisition_rate_hz=fs,
-                      front_start_x_m=0.79 + 0.5)
+    run = es.simulate(
+        model, es.Profile(x, h), speed_kmh=v * 3.6, duration_s=T + 3.0, dt_s=1e-4, output_dt_s=1 / fs, acquisition_rate_hz=fs, front_start_x_m=0.79 + 0.5
+    )
     t = run.acquired_t_s
     keep = t >= 3.0
     y = np.array([run.acquired[c][keep] for c in CHANNELS]) + np.random.default_rng(2).normal(0, 0.02, (4, int(keep.sum())))
@@ -306,8 +315,15 @@ def test_identifiability_matches_the_docs_table() -> None:
         for e in LIBRARY:
             if e.applies(m):
                 status[e.name] = identifiability(m, e).status
-    assert status == {"tire_liftoff": "evidence", "tire_nonlinear_stiffness": "not identifiable", "tire_enveloping": "not identifiable",
-                      "rider_biodynamics": "fitted", "hand_arm_coupling": "fitted", "frame_flex": "fitted", "sensor_lowpass": "not identifiable"}
+    assert status == {
+        "tire_liftoff": "evidence",
+        "tire_nonlinear_stiffness": "not identifiable",
+        "tire_enveloping": "not identifiable",
+        "rider_biodynamics": "fitted",
+        "hand_arm_coupling": "fitted",
+        "frame_flex": "fitted",
+        "sensor_lowpass": "not identifiable",
+    }
     doc = (ROOT / "docs" / "diagnosis.md").read_text()
     table = doc.split("<!-- identifiability:begin -->")[1].split("<!-- identifiability:end -->")[0]
     for name, st in status.items():

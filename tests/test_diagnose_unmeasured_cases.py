@@ -47,8 +47,10 @@ def test_project_example_diagnosed(name: str, tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("effect", "variant"), [("frame_flex", 0), ("rider_biodynamics", 0), ("hand_arm_coupling", 1), ("none", 0),
-                                                 ("rear_suspension", 0), ("tire_liftoff", 0), ("sensor_lowpass", 0)])
+@pytest.mark.parametrize(
+    ("effect", "variant"),
+    [("frame_flex", 0), ("rider_biodynamics", 0), ("hand_arm_coupling", 1), ("none", 0), ("rear_suspension", 0), ("tire_liftoff", 0), ("sensor_lowpass", 0)],
+)
 def test_concealed_unmeasured_case(effect: str, variant: int, tmp_path: Path) -> None:
     """Named when the descriptor can see it; [] (and listed as not testable) when it cannot; out-of-library unexplained."""
     from escooter_rs.diagnosis import diagnose

@@ -65,7 +65,9 @@ def test_the_wheel_installed_as_the_readme_says_runs_every_readme_command(tmp_pa
     path = f"{venv / 'bin'}:/usr/local/bin:/usr/bin:/bin"
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH", "CARGO_HOME", "RUSTUP_HOME")}
     env["PATH"] = path
-    pip = subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", f"{wheel}{readme_install_extras()}"], env=env, capture_output=True, text=True, timeout=1800)
+    pip = subprocess.run(
+        [str(venv / "bin" / "python"), "-m", "pip", "install", "-q", f"{wheel}{readme_install_extras()}"], env=env, capture_output=True, text=True, timeout=1800
+    )
     assert pip.returncode == 0, pip.stderr[-2000:]
     marker = tmp_path / "installed.mark"
     marker.write_text("")

@@ -113,7 +113,9 @@ def _free_vibration(model: es.ScooterModel, dt_s: float, duration_s: float = 0.4
     n = len(model.info().dof_names)
     disp = [0.002, 0.004] + [0.0] * (n - 2)
     vel = [0.05, -0.1] + [0.0] * (n - 2)
-    return es.simulate(model, None, speed_kmh=10, duration_s=duration_s, dt_s=dt_s, output_dt_s=duration_s, record_states=True, initial_displacement=disp, initial_velocity=vel)
+    return es.simulate(
+        model, None, speed_kmh=10, duration_s=duration_s, dt_s=dt_s, output_dt_s=duration_s, record_states=True, initial_displacement=disp, initial_velocity=vel
+    )
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -158,9 +160,9 @@ def _energy(ref: RefModel, model: es.ScooterModel, states: dict[str, np.ndarray]
     for row, (t, d0, Fs) in zip(rows, tires):
         d = d0 - row @ q
         if t["law"] == "linear":
-            P = lambda s: 0.5 * t["k_n_per_m"] * s**2  # noqa: E731
+            P = lambda s, t=t: 0.5 * t["k_n_per_m"] * s**2  # noqa: E731
         else:
-            P = lambda s: 0.5 * t["a1_n_per_m"] * s**2 + t["a2_n_per_m2"] * s**3 / 3  # noqa: E731
+            P = lambda s, t=t: 0.5 * t["a1_n_per_m"] * s**2 + t["a2_n_per_m2"] * s**3 / 3  # noqa: E731
         tire_pot += P(d) - P(d0) - Fs * (d - d0)
     return kinetic + internal + tire_pot
 
@@ -185,8 +187,11 @@ def test_energy_is_conserved_without_damping(name: str) -> None:
     n = ref.n
     disp = [0.002, 0.004] + [0.0] * (n - 2)
     vel = [0.05, -0.1] + [0.0] * (n - 2)
+
     def drift(dt: float) -> float:
-        run = es.simulate(model, None, speed_kmh=10, duration_s=3.0, dt_s=dt, output_dt_s=2e-3, record_states=True, initial_displacement=disp, initial_velocity=vel)
+        run = es.simulate(
+            model, None, speed_kmh=10, duration_s=3.0, dt_s=dt, output_dt_s=2e-3, record_states=True, initial_displacement=disp, initial_velocity=vel
+        )
         E = _energy(ref, model, run.states)
         assert E[0] > 0
         return float(np.abs(E - E[0]).max() / E[0])
@@ -198,7 +203,9 @@ def test_energy_is_conserved_without_damping(name: str) -> None:
     assert d1 / d2 > 20, (d1, d2)
     # Control: the damped model loses energy, so the check above can fail.
     damped = PRESETS[name]().with_contact("bilateral")
-    run_d = es.simulate(damped, None, speed_kmh=10, duration_s=3.0, dt_s=2e-4, output_dt_s=2e-3, record_states=True, initial_displacement=disp, initial_velocity=vel)
+    run_d = es.simulate(
+        damped, None, speed_kmh=10, duration_s=3.0, dt_s=2e-4, output_dt_s=2e-3, record_states=True, initial_displacement=disp, initial_velocity=vel
+    )
     E_d = _energy(RefModel(damped.to_dict()), damped, run_d.states)
     assert E_d[-1] < 0.5 * E_d[0]
 
@@ -258,12 +265,13 @@ def test_rear_input_is_front_input_delayed_by_wheelbase() -> None:
 def test_integrate_and_dump_is_the_window_mean_of_the_acceleration(fs_hz: float, start_s: float) -> None:
     # Fine steps: the trapezoid oracle must resolve the 0.1 ms edge impulses.
     dt = 2.5e-5
-    run = es.simulate(es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.3, dt_s=dt, output_dt_s=dt, acquisition_rate_hz=fs_hz, acquisition_start_s=start_s)
+    run = es.simulate(
+        es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.3, dt_s=dt, output_dt_s=dt, acquisition_rate_hz=fs_hz, acquisition_start_s=start_s
+    )
     assert run.acquired is not None and run.acquired_t_s is not None
     np.testing.assert_allclose(np.diff(run.acquired_t_s), 1 / fs_hz, rtol=1e-9)
     assert run.acquired_t_s[0] == pytest.approx(start_s)
     half = int(round(0.5 / fs_hz / dt))
-    t = run.t_s
     for ch in es.SENSOR_CHANNELS:
         a = run[ch]
         # Trapezoid integral of the point-sampled acceleration over each window

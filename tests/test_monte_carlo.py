@@ -29,7 +29,17 @@ def test_monte_carlo_mean_converges_to_the_spectral_oracle(name: str) -> None:
     # 3.3 standard errors (99.9 %), fixed seeds.
     model = es.preset("cano2024", contact="bilateral") if name == "cano2024" else linear_seed000()
     speeds = [10.0, 18.0, 25.0]
-    r = monte_carlo(model, ROAD, speeds_kmh=speeds, n_realisations=120, length_m=150.0, dt_s=1e-3, settle_s=3.0, progress=False, channels=["deck_az", "front_hub_az", "handlebar_az"])
+    r = monte_carlo(
+        model,
+        ROAD,
+        speeds_kmh=speeds,
+        n_realisations=120,
+        length_m=150.0,
+        dt_s=1e-3,
+        settle_s=3.0,
+        progress=False,
+        channels=["deck_az", "front_hub_az", "handlebar_az"],
+    )
     assert not any(r.errors)
     for j, v in enumerate(speeds):
         want = spectral_a_w(model, ROAD, v, channels=r.channels)
@@ -117,8 +127,28 @@ def test_montecarlo_command_writes_the_results_document(tmp_path) -> None:
     import sys
 
     out = tmp_path / "mc.json"
-    cmd = [sys.executable, "-m", "escooter_rs", "montecarlo", "--preset", "cano2024", "--road", "iso8608:phi0=2e-6,w=2,n=256", "--length-m", "40",
-           "--speed-kmh", "25", "--speed-kmh", "10", "--realisations", "6", "--seed", "3", "--json", str(out)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "escooter_rs",
+        "montecarlo",
+        "--preset",
+        "cano2024",
+        "--road",
+        "iso8608:phi0=2e-6,w=2,n=256",
+        "--length-m",
+        "40",
+        "--speed-kmh",
+        "25",
+        "--speed-kmh",
+        "10",
+        "--realisations",
+        "6",
+        "--seed",
+        "3",
+        "--json",
+        str(out),
+    ]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     doc = json.loads(out.read_text())
@@ -142,7 +172,12 @@ def test_study_command_prints_both_conventions(tmp_path) -> None:
     import subprocess
     import sys
 
-    r = subprocess.run([sys.executable, "-m", "escooter_rs", "study", "--realisations", "3", "--length-m", "30", "--n-sines", "256", "--out-dir", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "escooter_rs", "study", "--realisations", "3", "--length-m", "30", "--n-sines", "256", "--out-dir", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     assert "convention 'iso'" in r.stdout and "convention 'paper'" in r.stdout
     doc = json.loads((tmp_path / "study.json").read_text())

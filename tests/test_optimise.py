@@ -22,15 +22,26 @@ pytest.importorskip("scipy")
 
 def study(**kw) -> Study:
     space = ParameterSpace((Parameter("tire_front.k_n_per_m", 6e4, 2e5), Parameter("tire_front.c_ns_per_m", 100.0, 1500.0)))
-    d = dict(base=es.preset("cano2024", contact="bilateral"), road=seed001_road(n_sines=256, convention="paper"), speeds_kmh=(25.0,), method="spectral",
-             outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.dlc")), length_m=60.0, batch_points=512)
+    d = dict(
+        base=es.preset("cano2024", contact="bilateral"),
+        road=seed001_road(n_sines=256, convention="paper"),
+        speeds_kmh=(25.0,),
+        method="spectral",
+        outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.dlc")),
+        length_m=60.0,
+        batch_points=512,
+    )
     d.update(kw)
     return Study(space, **d)
 
 
 def problem(st: Study, dlc_max: float, **rest):
-    spec = {"objective": {"output": "deck_az.a_w_ms2", "speed": 25}, "constraints": [{"output": "front.dlc", "speed": 25, "max": dlc_max}],
-            "optimiser": {"maxiter": 25, "popsize": 10, "seed": 3}, "reevaluate": {"n_realisations": 6}}
+    spec = {
+        "objective": {"output": "deck_az.a_w_ms2", "speed": 25},
+        "constraints": [{"output": "front.dlc", "speed": 25, "max": dlc_max}],
+        "optimiser": {"maxiter": 25, "popsize": 10, "seed": 3},
+        "reevaluate": {"n_realisations": 6},
+    }
     spec.update(rest)
     return problem_from_dict(spec, st)
 
@@ -56,12 +67,29 @@ def test_constrained_optimum_matches_a_brute_force_grid() -> None:
 
 def test_reevaluation_is_a_paired_monte_carlo_of_the_two_designs_on_fresh_roads() -> None:
     st = study(method="mc", n_realisations=4, length_m=40.0, outputs=(parse_output("deck_az.a_w_ms2"),))
-    pr = problem_from_dict({"objective": {"output": "deck_az.a_w_ms2"}, "optimiser": {"maxiter": 3, "popsize": 5, "seed": 1, "polish": False}, "reevaluate": {"n_realisations": 10}}, st)
+    pr = problem_from_dict(
+        {
+            "objective": {"output": "deck_az.a_w_ms2"},
+            "optimiser": {"maxiter": 3, "popsize": 5, "seed": 1, "polish": False},
+            "reevaluate": {"n_realisations": 10},
+        },
+        st,
+    )
     r = optimise(st, pr)
     ref_model = apply_factors(st.base, r.reference)
     opt_model = apply_factors(st.base, r.optimum)
     # Independently: both designs on realisations 4..13 (the optimisation used 0..3) of the same seed.
-    mc = es.monte_carlo([ref_model, opt_model], st.road, speeds_kmh=[25.0], n_realisations=10, seed=st.seed, realisation_offset=4, length_m=40.0, channels=["deck_az"], progress=False)
+    mc = es.monte_carlo(
+        [ref_model, opt_model],
+        st.road,
+        speeds_kmh=[25.0],
+        n_realisations=10,
+        seed=st.seed,
+        realisation_offset=4,
+        length_m=40.0,
+        channels=["deck_az"],
+        progress=False,
+    )
     a = mc.comfort["deck_az"]["a_w_ms2"][:, 0, :]
     imp = 100 * (a[0] - a[1]) / a[0]
     got = r.improvement()
@@ -79,7 +107,12 @@ def test_static_load_split_constraint_is_the_lever_rule() -> None:
     base = es.preset("cano2024")
     for x in (0.35, 0.45, 0.5):
         m = apply_factors(base, {"front_wheel.x_m": x})
-        parts = [(base.frame.mass_kg, base.frame.cog_x_m), (base.rider.mass_kg, base.rider.cog_x_m), (base.front_wheel.mass_kg, x), (base.rear_wheel.mass_kg, base.rear_wheel.x_m)]
+        parts = [
+            (base.frame.mass_kg, base.frame.cog_x_m),
+            (base.rider.mass_kg, base.rider.cog_x_m),
+            (base.front_wheel.mass_kg, x),
+            (base.rear_wheel.mass_kg, base.rear_wheel.x_m),
+        ]
         mass = sum(p[0] for p in parts)
         x_g = sum(p[0] * p[1] for p in parts) / mass
         lever = (x_g - base.rear_wheel.x_m) / (x - base.rear_wheel.x_m)
@@ -92,7 +125,12 @@ def test_infeasible_geometry_is_avoided_not_fatal() -> None:
     space = ParameterSpace((Parameter("frame_mass_kg", 3.5, 14.0), Parameter("frame_iyy_origin_kgm2", 0.2, 2.0)))
     st = study()
     st = dataclasses.replace(st, space=space)
-    r = optimise(st, problem_from_dict({"objective": {"output": "deck_az.a_w_ms2"}, "optimiser": {"maxiter": 5, "popsize": 6, "seed": 2}, "reevaluate": {"n_realisations": 3}}, st))
+    r = optimise(
+        st,
+        problem_from_dict(
+            {"objective": {"output": "deck_az.a_w_ms2"}, "optimiser": {"maxiter": 5, "popsize": 6, "seed": 2}, "reevaluate": {"n_realisations": 3}}, st
+        ),
+    )
     assert r.feasible
     f = base_frame = st.base.frame
     del base_frame
@@ -115,8 +153,12 @@ def test_pareto_mask_is_the_definition() -> None:
 
 def test_pareto_front_trades_comfort_against_road_holding() -> None:
     st = study()
-    pr = problem(st, 10.0, pareto={"objectives": [{"output": "deck_az.a_w_ms2", "speed": 25}, {"output": "front.dlc", "speed": 25}], "points": 4},
-                 optimiser={"maxiter": 12, "popsize": 8, "seed": 1})
+    pr = problem(
+        st,
+        10.0,
+        pareto={"objectives": [{"output": "deck_az.a_w_ms2", "speed": 25}, {"output": "front.dlc", "speed": 25}], "points": 4},
+        optimiser={"maxiter": 12, "popsize": 8, "seed": 1},
+    )
     r = optimise(st, pr)
     pf = r.pareto
     assert len(pf) == 4

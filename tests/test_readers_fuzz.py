@@ -53,7 +53,17 @@ def write_case(root: Path) -> Path:
         "name": "fuzz",
         "description": "flat ground",
         "baseline": BASELINE,
-        "runs": [{"id": "run1", "data": "run1.csv", "road": "run1_road.csv", "speed_kmh": 10.0, "sample_rate_hz": 500.0, "front_wheel_start_x_m": 2.0, "duration_s": 0.4}],
+        "runs": [
+            {
+                "id": "run1",
+                "data": "run1.csv",
+                "road": "run1_road.csv",
+                "speed_kmh": 10.0,
+                "sample_rate_hz": 500.0,
+                "front_wheel_start_x_m": 2.0,
+                "duration_s": 0.4,
+            }
+        ],
     }
     (root / "case.json").write_text(json.dumps(meta, indent=1))
     t = np.arange(200) / 500.0

@@ -73,16 +73,24 @@ def test_canonical_a_w_matches_the_multisine_closed_form(canonical: float) -> No
 
 
 LAYOUTS = {
-    "semicolon_decimal_comma": dict(header="t_s;deck_az", rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","), notes=["semicolon", "comma"]),
+    "semicolon_decimal_comma": dict(
+        header="t_s;deck_az", rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","), notes=["semicolon", "comma"]
+    ),
     "tab_decimal_comma": dict(header="t_s\tdeck_az", rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep="\t", dec=","), notes=["tab", "comma"]),
     "tab_decimal_point": dict(header="t_s\tdeck_az", rows=lambda: _rows(_t(), sep="\t"), notes=["tab"]),
     "bom": dict(header="t_s,deck_az", rows=lambda: _rows(_t()), bom=True, notes=["byte-order mark"]),
     "crlf_quoted_units": dict(header='"t_s","deck_az (m/s^2)"', rows=lambda: _rows(_t()), eol="\r\n", notes=["m/s2 (from the header)"]),
-    "preamble": dict(header="t_s,deck_az", rows=lambda: _rows(_t()), pre="Device: Pixel 7\nApp: SensorLog 3.1\nSample rate: 500 Hz\n\n",
-                     notes=["3 preamble line(s)"]),
+    "preamble": dict(
+        header="t_s,deck_az", rows=lambda: _rows(_t()), pre="Device: Pixel 7\nApp: SensorLog 3.1\nSample rate: 500 Hz\n\n", notes=["3 preamble line(s)"]
+    ),
     "comments": dict(header="t_s,deck_az", rows=lambda: _rows(_t()), pre="# phyphox export\n# 2026-05-01\n", notes=["2 comment line(s)"]),
-    "latin1_header": dict(header="Zeit [s];Beschl. z [m/s²]", rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","),
-                          enc="latin-1", notes=["Latin-1"], column="Beschl. z"),
+    "latin1_header": dict(
+        header="Zeit [s];Beschl. z [m/s²]",
+        rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","),
+        enc="latin-1",
+        notes=["Latin-1"],
+        column="Beschl. z",
+    ),
     "trailing_separator": dict(header="t_s,deck_az,", rows=lambda: [r + "," for r in _rows(_t())], notes=[]),
 }
 
@@ -90,8 +98,15 @@ LAYOUTS = {
 @pytest.mark.parametrize("name", list(LAYOUTS))
 def test_layouts_give_the_canonical_a_w_and_say_what_was_assumed(tmp_path: Path, canonical: float, name: str) -> None:
     spec = LAYOUTS[name]
-    p = _write(tmp_path / f"{name}.csv", spec["header"], spec["rows"](), pre=spec.get("pre", ""), enc=spec.get("enc", "utf-8"),
-               bom=spec.get("bom", False), eol=spec.get("eol", "\n"))
+    p = _write(
+        tmp_path / f"{name}.csv",
+        spec["header"],
+        spec["rows"](),
+        pre=spec.get("pre", ""),
+        enc=spec.get("enc", "utf-8"),
+        bom=spec.get("bom", False),
+        eol=spec.get("eol", "\n"),
+    )
     rec = read_recording(p, spec.get("column", "deck_az"))
     assert rec.fs_hz == pytest.approx(FS, rel=1e-9)
     assert _aw(rec) == pytest.approx(canonical, rel=1e-6)

@@ -15,10 +15,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 from conftest import ROOT  # noqa: E402
-
+from escooter_rs.road import envelope_footprint  # noqa: E402
 from escooter_rs.studies import reproduce
 from escooter_rs.studies import seed000 as reproduce_seed000  # noqa: E402
-from escooter_rs.road import envelope_footprint  # noqa: E402
 
 PINS = ROOT / "docs" / "reproduction.json"
 

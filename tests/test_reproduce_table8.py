@@ -18,12 +18,11 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 from conftest import ROOT  # noqa: E402
-
+from escooter_rs.errors import ParameterError  # noqa: E402
 from escooter_rs.studies import reproduce
 from escooter_rs.studies import table8 as reproduce_table8  # noqa: E402
-from escooter_rs.errors import ParameterError  # noqa: E402
-from escooter_rs.sweep.regression import EQ13_COEFFICIENTS, eq13_seed001, eq13_terms, fit_eq13_form  # noqa: E402
 from escooter_rs.sweep import monte_carlo  # noqa: E402
+from escooter_rs.sweep.regression import EQ13_COEFFICIENTS, eq13_seed001, eq13_terms, fit_eq13_form  # noqa: E402
 
 PINS = ROOT / "docs" / "reproduction.json"
 ROWS = ROOT / "docs" / "reproduction_table8.csv"
@@ -137,12 +136,16 @@ def test_design_points_rerun_inside_their_pinned_intervals(pinned: dict, rows: d
     want = []
     for p in range(design.n_points):
         v = design.point_values(p)
-        others_ref = all(math.isclose(v[k], reproduce_table8.TABLE4_REFERENCE[k], rel_tol=1e-12) for k in ("frame_cog_z_m", "frame_cog_x_m", "frame_iyy_origin_kgm2"))
+        others_ref = all(
+            math.isclose(v[k], reproduce_table8.TABLE4_REFERENCE[k], rel_tol=1e-12) for k in ("frame_cog_z_m", "frame_cog_x_m", "frame_iyy_origin_kgm2")
+        )
         if others_ref and any(math.isclose(v["frame_mass_kg"], m, rel_tol=1e-12) for m in (3.4805, 6.961, 13.922)):
             want.append(p)
     assert len(want) == 3 and set(want) <= points
     plans = design.plans(want)
-    r = monte_carlo([p.model for p in plans], design.road, speeds_kmh=design.speeds_kmh, n_realisations=R, seed=design.seed, channels=["deck_az"], progress=False)
+    r = monte_carlo(
+        [p.model for p in plans], design.road, speeds_kmh=design.speeds_kmh, n_realisations=R, seed=design.seed, channels=["deck_az"], progress=False
+    )
     got = r.comfort["deck_az"]["a_w_ms2"].mean(axis=-1)
     idx = {(int(p), s): i for i, (p, s) in enumerate(zip(rows["point"], rows["speed_kmh"]))}
     for a, p in enumerate(want):

@@ -70,7 +70,9 @@ def test_bad_random_road_specs_name_the_parameter(spec, parameter):
     assert main(["road", "--road", spec, "--length-m", "1"]) == 2
 
 
-@pytest.mark.parametrize("kw, parameter", [({"length_m": 0.0}, "length_m"), ({"length_m": -1.0}, "length_m"), ({"dx_m": 0.0}, "dx_m"), ({"dx_m": float("nan")}, "dx_m")])
+@pytest.mark.parametrize(
+    "kw, parameter", [({"length_m": 0.0}, "length_m"), ({"length_m": -1.0}, "length_m"), ({"dx_m": 0.0}, "dx_m"), ({"dx_m": float("nan")}, "dx_m")]
+)
 def test_bad_lengths_and_spacings(kw, parameter):
     args = {"length_m": 10.0, "dx_m": 0.1, **kw}
     with pytest.raises(es.ParameterError) as e:

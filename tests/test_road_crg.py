@@ -52,7 +52,9 @@ def test_the_official_c_library_reads_the_same_section(tmp_path: Path) -> None:
         z = road.uv_to_z_many(U, np.full_like(U, 0.35))
     np.testing.assert_allclose(sec.profile.h_m, z, atol=1e-12)
     # The reference line's 2 % slope is part of the heights, and said so.
-    assert sec.profile.h_m[-1] - sec.profile.h_m[0] == pytest.approx(0.02 * (U[-1] - U[0]) + (surface(U, np.array([0.35]))[-1, 0] - surface(U, np.array([0.35]))[0, 0]), abs=1e-9)
+    assert sec.profile.h_m[-1] - sec.profile.h_m[0] == pytest.approx(
+        0.02 * (U[-1] - U[0]) + (surface(U, np.array([0.35]))[-1, 0] - surface(U, np.array([0.35]))[0, 0]), abs=1e-9
+    )
     assert any("slope" in n for n in sec.notes)
 
 

@@ -91,7 +91,9 @@ def test_ishigami_through_the_toml_spec_and_the_command_line(tmp_path) -> None:
 
 
 def test_morris_ranks_the_ishigami_inputs_and_gives_the_dummy_nothing() -> None:
-    r = morris_screening(FunctionEvaluator(es.sensitivity.ishigami, ("x1", "x2", "x3", "x4")), ishigami_study().space, MorrisSettings(trajectories=40, levels=4))
+    r = morris_screening(
+        FunctionEvaluator(es.sensitivity.ishigami, ("x1", "x2", "x3", "x4")), ishigami_study().space, MorrisSettings(trajectories=40, levels=4)
+    )
     mu = r.mu_star[0, 0]
     assert mu[3] == 0.0 and r.sigma[0, 0, 3] == 0.0
     assert min(mu[:3]) > 1.0  # every real input moves f by order 1 per unit of its range
@@ -106,8 +108,16 @@ def small_road(**kw):
 
 def model_study(method: str, contact: str = "bilateral", **kw) -> Study:
     space = ParameterSpace((Parameter("tire_front.k_n_per_m", 8e4, 2e5), Parameter("frame_mass_kg", 3.5, 14.0), Parameter("handlebar.x_m", 0.3, 0.6)))
-    defaults = dict(base=es.preset("cano2024", contact=contact), road=small_road(), speeds_kmh=(25.0,), method=method, outputs=(parse_output("deck_az.a_w_ms2"),),
-                    n_realisations=6, length_m=60.0, batch_points=64)
+    defaults = dict(
+        base=es.preset("cano2024", contact=contact),
+        road=small_road(),
+        speeds_kmh=(25.0,),
+        method=method,
+        outputs=(parse_output("deck_az.a_w_ms2"),),
+        n_realisations=6,
+        length_m=60.0,
+        batch_points=64,
+    )
     defaults.update(kw)
     return Study(space, **defaults)
 
@@ -159,7 +169,11 @@ def test_the_stated_mc_error_matches_the_spread_over_independent_realisation_set
         def f(x, names, eps=eps):
             return (x[:, 0][:, None] + x[:, 1][:, None] * (1 + s_ * eps[None, :]))[:, None, :]
 
-        r = sobol_indices(FunctionEvaluator(f, space.names, is_expectation=False, key=f"mc{seed}"), space, SobolSettings(n_base=512, bootstrap=20, mc_bootstrap=60, seed=seed + 1))
+        r = sobol_indices(
+            FunctionEvaluator(f, space.names, is_expectation=False, key=f"mc{seed}"),
+            space,
+            SobolSettings(n_base=512, bootstrap=20, mc_bootstrap=60, seed=seed + 1),
+        )
         estimates.append(r.ST[0, 0, 1])
         stated.append(r.ST_mc[0, 0, 1] / 1.96)
     actual = float(np.std(estimates, ddof=1))
@@ -182,8 +196,15 @@ def test_spectral_and_monte_carlo_paths_agree_on_a_linear_model() -> None:
 
 
 def test_speed_distribution_combines_a_w_as_the_rides_rms() -> None:
-    st = Study(ParameterSpace((Parameter("frame_mass_kg", 4.0, 12.0),)), base=es.preset("cano2024", contact="bilateral"), road=small_road(),
-               speeds_kmh=(10.0, 25.0), speed_weights=(3.0, 1.0), method="spectral", outputs=(parse_output("deck_az.a_w_ms2"),))
+    st = Study(
+        ParameterSpace((Parameter("frame_mass_kg", 4.0, 12.0),)),
+        base=es.preset("cano2024", contact="bilateral"),
+        road=small_road(),
+        speeds_kmh=(10.0, 25.0),
+        speed_weights=(3.0, 1.0),
+        method="spectral",
+        outputs=(parse_output("deck_az.a_w_ms2"),),
+    )
     ev = es.sensitivity.make_evaluator(st).evaluate(np.array([[5.0]]))
     m = es.preset("cano2024", contact="bilateral").replace(frame=dataclass_replace_mass(5.0))
     a10 = spectral_a_w(m, st.road, 10.0, channels=["deck_az"])["deck_az"]
@@ -203,7 +224,9 @@ def test_linearised_study_of_a_nonlinear_model_says_what_it_assumes_and_spectral
     st = model_study("spectral", contact="unilateral")
     with pytest.raises(ParameterError, match="study.method.*linearised"):
         es.sensitivity(st, settings=SobolSettings(n_base=8, bootstrap=10))
-    rough = model_study("linearised", contact="unilateral", road=small_road(phi0_m3=3e-5), outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.contact_loss_share")))
+    rough = model_study(
+        "linearised", contact="unilateral", road=small_road(phi0_m3=3e-5), outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.contact_loss_share"))
+    )
     with pytest.warns(LinearisationWarning, match="leaves the road"):
         r = es.sensitivity(rough, settings=SobolSettings(n_base=8, bootstrap=10))
     assert r.notes["method"] == "linearised" and "unilateral" in r.notes["assumptions"]
@@ -244,7 +267,9 @@ def test_an_impossible_point_in_the_box_is_refused_with_its_values() -> None:
 
 def test_discrete_pressure_levels_are_a_parameter_like_any_other() -> None:
     space = ParameterSpace((Parameter("pressure_bar", levels=(1.5, 2.0, 2.5)), Parameter("rider_mass_kg", 50.0, 110.0)))
-    st = Study(space, base=es.preset("seed000", contact="bilateral"), road=small_road(), speeds_kmh=(20.0,), method="linearised", outputs=(parse_output("front.dlc"),))
+    st = Study(
+        space, base=es.preset("seed000", contact="bilateral"), road=small_road(), speeds_kmh=(20.0,), method="linearised", outputs=(parse_output("front.dlc"),)
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         r = es.sensitivity(st, settings=SobolSettings(n_base=16, bootstrap=20))
@@ -255,8 +280,15 @@ def test_discrete_pressure_levels_are_a_parameter_like_any_other() -> None:
 def test_eq13_evaluator_is_seed001s_regression_on_the_frame_driver_solid() -> None:
     """At Table 9's reference frame eq. 13 gives 3.194 m/s² at 25 km/h (docs/sweeps.md); the
     evaluator reaches it from the frame's own parameters through eqs. 2-5."""
-    spec = {"study": {"evaluator": "eq13", "speeds_kmh": [25]},
-            "parameters": {"frame_mass_kg": [3.48, 13.92], "frame_cog_x_m": [0.0385, 0.1155], "frame_cog_z_m": [0.086, 0.258], "frame_iyy_origin_kgm2": [0.677, 2.031]}}
+    spec = {
+        "study": {"evaluator": "eq13", "speeds_kmh": [25]},
+        "parameters": {
+            "frame_mass_kg": [3.48, 13.92],
+            "frame_cog_x_m": [0.0385, 0.1155],
+            "frame_cog_z_m": [0.086, 0.258],
+            "frame_iyy_origin_kgm2": [0.677, 2.031],
+        },
+    }
     st, _ = study_from_dict(spec)
     ev = es.sensitivity.make_evaluator(st).evaluate(np.array([[6.961, 0.077, 0.172, 1.354], [13.92, 0.1155, 0.258, 0.677]]))
     assert ev.values[0, 0, 0] == pytest.approx(3.194, abs=5e-4)
@@ -269,8 +301,17 @@ def test_time_history_figures_by_monte_carlo_and_their_ride_combination() -> Non
     """VDV and MTVV need method mc; over a speed distribution VDV adds as a fourth-power dose
     (T = Σ w_s T_s) and MTVV takes the worst speed, per realisation."""
     outs = (parse_output("deck_az.vdv_ms175"), parse_output("handlebar_az.mtvv_ms2"), parse_output("rear.contact_loss_share"))
-    st = Study(ParameterSpace((Parameter("frame_mass_kg", 4.0, 12.0),)), base=es.preset("cano2024"), road=small_road(), speeds_kmh=(10.0, 25.0), speed_weights=(1.0, 1.0),
-               method="mc", n_realisations=3, length_m=30.0, outputs=outs)
+    st = Study(
+        ParameterSpace((Parameter("frame_mass_kg", 4.0, 12.0),)),
+        base=es.preset("cano2024"),
+        road=small_road(),
+        speeds_kmh=(10.0, 25.0),
+        speed_weights=(1.0, 1.0),
+        method="mc",
+        n_realisations=3,
+        length_m=30.0,
+        outputs=outs,
+    )
     ev = es.sensitivity.make_evaluator(st).evaluate(np.array([[6.0]]))
     runs = ev.runs[0]  # (conditions, outputs, R)
     t = np.array([30.0 / (10 / 3.6), 30.0 / (25 / 3.6)])
@@ -280,7 +321,15 @@ def test_time_history_figures_by_monte_carlo_and_their_ride_combination() -> Non
     np.testing.assert_array_equal(runs[2, 1], np.maximum(runs[0, 1], runs[1, 1]))
     np.testing.assert_allclose(runs[2, 2], 0.5 * (runs[0, 2] + runs[1, 2]), rtol=1e-12)
     # The per-speed figures are the engine's own for that model and those roads.
-    mc = es.monte_carlo(es.preset("cano2024").replace(frame=dataclass_replace_mass(6.0)), st.road, speeds_kmh=[10.0, 25.0], n_realisations=3, seed=1, length_m=30.0, progress=False)
+    mc = es.monte_carlo(
+        es.preset("cano2024").replace(frame=dataclass_replace_mass(6.0)),
+        st.road,
+        speeds_kmh=[10.0, 25.0],
+        n_realisations=3,
+        seed=1,
+        length_m=30.0,
+        progress=False,
+    )
     np.testing.assert_array_equal(runs[:2, 0], mc.comfort["deck_az"]["vdv_ms175"][0])
 
 
@@ -311,7 +360,9 @@ def test_no_matplotlib_means_no_plots_and_a_message(tmp_path, monkeypatch, caplo
 
     def fake(module, what):
         if module == "matplotlib":
-            raise MissingDependencyError(f"{what}: needs the optional package matplotlib; install it with: pip install 'escooter_rs[plot]'", "matplotlib", "plot")
+            raise MissingDependencyError(
+                f"{what}: needs the optional package matplotlib; install it with: pip install 'escooter_rs[plot]'", "matplotlib", "plot"
+            )
         return real(module, what)
 
     monkeypatch.setattr(_extras, "require", fake)

@@ -23,8 +23,18 @@ pytestmark = [
 
 def study(method: str) -> Study:
     space = ParameterSpace((Parameter("frame_mass_kg", 3.5, 14.0), Parameter("tire_rear.k_n_per_m", 8e4, 1.6e5)))
-    return Study(space, base=es.preset("cano2024", contact="bilateral"), road=seed001_road(n_sines=96), speeds_kmh=(15.0, 25.0), speed_weights=(1.0, 1.0),
-                 method=method, n_realisations=3, length_m=20.0, batch_points=7, outputs=(parse_output("deck_az.a_w_ms2"), parse_output("rear.dlc")))
+    return Study(
+        space,
+        base=es.preset("cano2024", contact="bilateral"),
+        road=seed001_road(n_sines=96),
+        speeds_kmh=(15.0, 25.0),
+        speed_weights=(1.0, 1.0),
+        method=method,
+        n_realisations=3,
+        length_m=20.0,
+        batch_points=7,
+        outputs=(parse_output("deck_az.a_w_ms2"), parse_output("rear.dlc")),
+    )
 
 
 @pytest.fixture(scope="module")
@@ -55,8 +65,15 @@ def test_optimisation_on_a_local_cluster_finds_the_same_optimum(cluster) -> None
     from escooter_rs.sensitivity import optimise, problem_from_dict
 
     st = study("spectral")
-    pr = problem_from_dict({"objective": {"output": "deck_az.a_w_ms2"}, "constraints": [{"output": "rear.dlc", "max": 0.5}],
-                            "optimiser": {"maxiter": 3, "popsize": 5, "seed": 1, "polish": False}, "reevaluate": {"n_realisations": 3}}, st)
+    pr = problem_from_dict(
+        {
+            "objective": {"output": "deck_az.a_w_ms2"},
+            "constraints": [{"output": "rear.dlc", "max": 0.5}],
+            "optimiser": {"maxiter": 3, "popsize": 5, "seed": 1, "polish": False},
+            "reevaluate": {"n_realisations": 3},
+        },
+        st,
+    )
     local = optimise(st, pr)
     with distributed.Client(cluster, set_as_default=False) as client:
         remote = optimise(st, pr, client=client)

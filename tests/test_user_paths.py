@@ -21,8 +21,8 @@ import pytest
 
 import escooter_rs as es
 from escooter_rs.cli.main import main
-from escooter_rs.model_file import load_model, save_model
-from escooter_rs.sweep import Design, Factor, design_sweep
+from escooter_rs.model_file import load_model
+from escooter_rs.sweep import design_sweep
 from escooter_rs.sweep.design import design_from_dict
 
 G = 9.81
@@ -214,7 +214,10 @@ def test_version_and_module_entry_point() -> None:
 
 
 def test_json_means_the_same_in_every_command(tmp_path: Path) -> None:
-    for args in (["simulate", "--speed-kmh", "10", "--duration-s", "0.05"], ["montecarlo", "--speed-kmh", "10", "--realisations", "2", "--length-m", "10", "--n-sines", "64"]):
+    for args in (
+        ["simulate", "--speed-kmh", "10", "--duration-s", "0.05"],
+        ["montecarlo", "--speed-kmh", "10", "--realisations", "2", "--length-m", "10", "--n-sines", "64"],
+    ):
         out = escooter(*args, "--json")
         assert out.returncode == 0, out.stderr
         json.loads(out.stdout)  # the document alone on stdout

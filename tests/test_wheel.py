@@ -38,5 +38,12 @@ def test_release_wheel_installs_and_imports_in_a_fresh_venv(tmp_path: Path) -> N
     stubs = list((env_dir / "lib").glob("python3*/site-packages/escooter_rs/_core.pyi"))
     typed = list((env_dir / "lib").glob("python3*/site-packages/escooter_rs/py.typed"))
     assert stubs and typed
-    cli = subprocess.run([str(env_dir / "bin" / "escooter"), "simulate", "--speed-kmh", "19", "--road", "obstacle:A", "--duration-s", "1", "--json"], cwd=tmp_path, capture_output=True, text=True, env=env, timeout=300)
+    cli = subprocess.run(
+        [str(env_dir / "bin" / "escooter"), "simulate", "--speed-kmh", "19", "--road", "obstacle:A", "--duration-s", "1", "--json"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
     assert cli.returncode == 0, cli.stderr

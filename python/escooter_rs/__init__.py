@@ -14,7 +14,10 @@ reproduction and the main job) and :mod:`.cli` (the ``escooter`` command line).
 
 from __future__ import annotations
 
-from . import _core
+from . import (
+    _core,
+    sensitivity,  # callable: escooter_rs.sensitivity(spec, ...) (issue 18)
+)
 from .diagnosis import diagnose
 from .errors import EscooterError, IntegrationError, ParameterError, RecordingFormatError
 from .iso2631 import (
@@ -69,6 +72,7 @@ from .road import (
     sample_road,
     welch_psd,
 )
+from .sensitivity import optimise_design, sensitivity_analysis
 from .simulation import SENSOR_CHANNELS, SimulationResult, WheelHolding, simulate
 from .sweep import (
     Design,
@@ -81,8 +85,6 @@ from .sweep import (
     spectral_a_w,
     table8_design,
 )
-from . import sensitivity  # callable: escooter_rs.sensitivity(spec, ...) (issue 18)
-from .sensitivity import optimise_design, sensitivity_analysis
 
 __version__: str = _core.__version__
 

@@ -10,7 +10,8 @@ parameter names to its option names (``escooter_rs.cli.errors``).
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable, Sequence, TypeVar
+from collections.abc import Iterable, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
 

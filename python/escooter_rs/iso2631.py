@@ -14,7 +14,7 @@ sample rate given (>= 2·f2, i.e. 200 Hz for Wk/Wd/...); see ``docs/comfort.md``
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any, Union
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -47,15 +47,126 @@ ComfortMeter = _core.ComfortMeter
 #: Streaming weighting filter with carried state.
 WeightingFilter = _core.WeightingFilter
 
-_F_NOMINAL_HZ = (0.1, 0.125, 0.16, 0.2, 0.25, 0.315, 0.4, 0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0,
-                 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0, 315.0, 400.0)
-_WK_X1000 = (31.2, 48.6, 79.0, 121, 182, 263, 352, 418, 459, 477, 482, 484, 494, 531, 631, 804, 967, 1039, 1054, 1036,
-             988, 902, 768, 636, 513, 405, 314, 246, 186, 132, 88.7, 54.0, 28.5, 15.2, 7.90, 3.98, 1.95)
+_F_NOMINAL_HZ = (
+    0.1,
+    0.125,
+    0.16,
+    0.2,
+    0.25,
+    0.315,
+    0.4,
+    0.5,
+    0.63,
+    0.8,
+    1.0,
+    1.25,
+    1.6,
+    2.0,
+    2.5,
+    3.15,
+    4.0,
+    5.0,
+    6.3,
+    8.0,
+    10.0,
+    12.5,
+    16.0,
+    20.0,
+    25.0,
+    31.5,
+    40.0,
+    50.0,
+    63.0,
+    80.0,
+    100.0,
+    125.0,
+    160.0,
+    200.0,
+    250.0,
+    315.0,
+    400.0,
+)
+_WK_X1000 = (
+    31.2,
+    48.6,
+    79.0,
+    121,
+    182,
+    263,
+    352,
+    418,
+    459,
+    477,
+    482,
+    484,
+    494,
+    531,
+    631,
+    804,
+    967,
+    1039,
+    1054,
+    1036,
+    988,
+    902,
+    768,
+    636,
+    513,
+    405,
+    314,
+    246,
+    186,
+    132,
+    88.7,
+    54.0,
+    28.5,
+    15.2,
+    7.90,
+    3.98,
+    1.95,
+)
 # Wd at 10 Hz is 202: the widely copied 212 is a transcription error (the
 # Annex A formula gives 0.2017 there, and every other entry agrees with the
 # formula at the nominal band frequency to rounding).
-_WD_X1000 = (62.4, 97.3, 158, 243, 365, 530, 713, 853, 944, 992, 1011, 1008, 968, 890, 776, 642, 512, 409, 323, 253,
-             202, 161, 125, 100, 80.0, 63.2, 49.4, 38.8, 29.5, 21.1, 14.1, 8.63, 4.55, 2.43, 1.26, 0.64, 0.31)
+_WD_X1000 = (
+    62.4,
+    97.3,
+    158,
+    243,
+    365,
+    530,
+    713,
+    853,
+    944,
+    992,
+    1011,
+    1008,
+    968,
+    890,
+    776,
+    642,
+    512,
+    409,
+    323,
+    253,
+    202,
+    161,
+    125,
+    100,
+    80.0,
+    63.2,
+    49.4,
+    38.8,
+    29.5,
+    21.1,
+    14.1,
+    8.63,
+    4.55,
+    2.43,
+    1.26,
+    0.64,
+    0.31,
+)
 
 #: ISO 2631-1 Table 3 weighting factors (dimensionless) at the nominal
 #: one-third-octave frequencies 0.1–400 Hz: ``{"Wk": ((f_hz, factor), ...), "Wd": ...}``.
@@ -66,7 +177,7 @@ TABLE3_FACTORS: dict[str, tuple[tuple[float, float], ...]] = {
     "Wd": tuple((f, v / 1000.0) for f, v in zip(_F_NOMINAL_HZ, _WD_X1000)),
 }
 
-FloatOrArray = Union[float, npt.NDArray[np.float64]]
+FloatOrArray = float | npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -95,15 +206,15 @@ class ComfortResult:
     crest_factor: FloatOrArray
     mtvv_ratio: FloatOrArray
     vdv_ratio: FloatOrArray
-    additional_measures_required: Union[bool, npt.NDArray[np.bool_]]
-    comfort_classes: Union[tuple[str, ...], tuple[tuple[str, ...], ...]]
-    colour: Union[str, tuple[str, ...]]
-    health_zone: Union[str, None, tuple[str, ...]]
+    additional_measures_required: bool | npt.NDArray[np.bool_]
+    comfort_classes: tuple[str, ...] | tuple[tuple[str, ...], ...]
+    colour: str | tuple[str, ...]
+    health_zone: str | None | tuple[str, ...]
     duration_s: FloatOrArray
     weighting: str
     fs_hz: float
     integration_time_s: float
-    exposure_s: Union[float, None]
+    exposure_s: float | None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (arrays become lists)."""
@@ -112,13 +223,15 @@ class ComfortResult:
 
 def _weighting_name(weighting: str) -> str:
     if not isinstance(weighting, str):
-        raise ParameterError(f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}",
-                             "weighting", repr(weighting), " | ".join(WEIGHTINGS))
+        raise ParameterError(
+            f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}", "weighting", repr(weighting), " | ".join(WEIGHTINGS)
+        )
     for w in WEIGHTINGS:
         if w.lower() == weighting.strip().lower():
             return w
-    raise ParameterError(f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}",
-                         "weighting", weighting, " | ".join(WEIGHTINGS))
+    raise ParameterError(
+        f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}", "weighting", weighting, " | ".join(WEIGHTINGS)
+    )
 
 
 def _as_2d(a: npt.ArrayLike, name: str = "a") -> tuple[npt.NDArray[np.float64], bool]:
@@ -127,8 +240,9 @@ def _as_2d(a: npt.ArrayLike, name: str = "a") -> tuple[npt.NDArray[np.float64], 
     except (TypeError, ValueError) as e:
         raise ParameterError(f"`{name}` must be a 1-D or 2-D array of numbers: {e}", name, type(a).__name__, "1-D or 2-D float array") from e
     if arr.ndim not in (1, 2) or arr.shape[-1] == 0 or arr.size == 0:
-        raise ParameterError(f"`{name}` must be a non-empty 1-D or 2-D array (signals × samples), got shape {arr.shape}",
-                             name, str(arr.shape), "non-empty 1-D or 2-D")
+        raise ParameterError(
+            f"`{name}` must be a non-empty 1-D or 2-D array (signals × samples), got shape {arr.shape}", name, str(arr.shape), "non-empty 1-D or 2-D"
+        )
     one = arr.ndim == 1
     return np.ascontiguousarray(arr.reshape(1, -1) if one else arr), one
 
@@ -199,8 +313,7 @@ def combined_value(a_w_ms2: npt.ArrayLike, k: npt.ArrayLike = (1.0, 1.0, 1.0)) -
     return float(_core.combined_value([float(x) for x in np.ravel(a_w_ms2)], [float(x) for x in np.ravel(k)]))
 
 
-def comfort(a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integration_time_s: float = 1.0,
-            exposure_s: float | None = None) -> ComfortResult:
+def comfort(a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integration_time_s: float = 1.0, exposure_s: float | None = None) -> ComfortResult:
     """Comfort figures of acceleration ``a`` (m/s², 1-D, or 2-D with one signal per row) sampled at ``fs_hz``.
 
     Parameters

@@ -11,8 +11,9 @@ import dataclasses
 import json
 import math
 import typing
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
 
 from . import _core
 from . import _validate as check
@@ -51,7 +52,7 @@ class RigidPart:
     iyy_cog_kgm2: float
 
     @classmethod
-    def from_origin_inertia(cls, mass_kg: float, cog_x_m: float, cog_z_m: float, iyy_origin_kgm2: float) -> "RigidPart":
+    def from_origin_inertia(cls, mass_kg: float, cog_x_m: float, cog_z_m: float, iyy_origin_kgm2: float) -> RigidPart:
         """Part whose inertia is given about the deck-centre origin (Steiner: I_G = I_O − m(x² + z²))."""
         iyy = iyy_origin_kgm2 - mass_kg * (cog_x_m**2 + cog_z_m**2)
         if not iyy >= 0:
@@ -108,7 +109,7 @@ class Tire:
         return d
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "Tire":
+    def from_dict(cls, d: Mapping[str, Any]) -> Tire:
         return cls(
             law=d["law"],
             c_ns_per_m=d["c_ns_per_m"],
@@ -238,7 +239,7 @@ class ScooterModel:
         return json.dumps(self.to_dict())
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any], *, source: str = "model") -> "ScooterModel":
+    def from_dict(cls, d: Mapping[str, Any], *, source: str = "model") -> ScooterModel:
         """The model a plain dict describes (the format :meth:`to_dict` writes; a model file's).
 
         Strict: an unknown or missing key, or a value of the wrong type, is a
@@ -250,7 +251,7 @@ class ScooterModel:
         d = {k: v for k, v in d.items() if k != "schema"}
         rider_d = d.get("rider")
         if not isinstance(rider_d, Mapping):
-            raise _key_error(source, "rider", "missing section (a table with `model = \"rigid\"` or `\"biodynamic\"`)", rider_d)
+            raise _key_error(source, "rider", 'missing section (a table with `model = "rigid"` or `"biodynamic"`)', rider_d)
         kind = rider_d.get("model")
         rider_plain = {k: v for k, v in rider_d.items() if k != "model"}
         rider: RigidPart | BiodynamicRider
@@ -259,7 +260,7 @@ class ScooterModel:
         elif kind == "biodynamic":
             rider = _build(BiodynamicRider, rider_plain, "rider", source)
         else:
-            raise _key_error(source, "rider.model", "must be \"rigid\" or \"biodynamic\"", kind)
+            raise _key_error(source, "rider.model", 'must be "rigid" or "biodynamic"', kind)
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(d) - known)
         if unknown:
@@ -285,11 +286,13 @@ class ScooterModel:
             if not isinstance(node, Mapping) or key not in node:
                 where = ".".join(path.split(".")[:i]) or "the model"
                 known = ", ".join(sorted(node)) if isinstance(node, Mapping) else "none (not a section)"
-                raise ParameterError(f"invalid key path `{path}`: {where} has no key {key!r} (keys: {known})", path, repr(path), f"a key path of the model ({known})")
+                raise ParameterError(
+                    f"invalid key path `{path}`: {where} has no key {key!r} (keys: {known})", path, repr(path), f"a key path of the model ({known})"
+                )
             node = node[key]
         return node
 
-    def with_values(self, values: Mapping[str, Any]) -> "ScooterModel":
+    def with_values(self, values: Mapping[str, Any]) -> ScooterModel:
         """A copy with values set by key path (``{"tire_front.k_n_per_m": 1.5e5}``).
 
         Every key must exist already (a typo is refused, never added); the new model is
@@ -317,7 +320,7 @@ class ScooterModel:
             node[keys[-1]] = value
         return ScooterModel.from_dict(d, source="with_values")
 
-    def with_rider_mass(self, mass_kg: float) -> "ScooterModel":
+    def with_rider_mass(self, mass_kg: float) -> ScooterModel:
         """The same model with the rider scaled to ``mass_kg`` (the rider then weighs mass_kg · g).
 
         Rigid rider: mass and pitch inertia scale by the mass ratio (same shape and stature),
@@ -332,7 +335,12 @@ class ScooterModel:
             return self.replace(rider=dataclasses.replace(r, mass_kg=m, iyy_cog_kgm2=r.iyy_cog_kgm2 * ratio))
         pitch = r.pitch
         if pitch is not None:
-            pitch = dataclasses.replace(pitch, iyy_cog_kgm2=pitch.iyy_cog_kgm2 * ratio, ankle_k_nm_per_rad=pitch.ankle_k_nm_per_rad * ratio, ankle_c_nms_per_rad=pitch.ankle_c_nms_per_rad * ratio)
+            pitch = dataclasses.replace(
+                pitch,
+                iyy_cog_kgm2=pitch.iyy_cog_kgm2 * ratio,
+                ankle_k_nm_per_rad=pitch.ankle_k_nm_per_rad * ratio,
+                ankle_c_nms_per_rad=pitch.ankle_c_nms_per_rad * ratio,
+            )
         return self.replace(
             rider=dataclasses.replace(
                 r,
@@ -347,7 +355,7 @@ class ScooterModel:
         )
 
     @classmethod
-    def from_case_baseline(cls, baseline: Mapping[str, Any]) -> "ScooterModel":
+    def from_case_baseline(cls, baseline: Mapping[str, Any]) -> ScooterModel:
         """Build the model a case file's ``baseline`` block describes (FORMAT.md, escooter-case/1)."""
         b = dict(baseline)
 
@@ -380,14 +388,16 @@ class ScooterModel:
             handlebar=Point(hb["x_m"], hb["z_m"]),
         )
 
-    def replace(self, **changes: Any) -> "ScooterModel":
+    def replace(self, **changes: Any) -> ScooterModel:
         """A copy with some fields replaced (dataclasses.replace)."""
         return dataclasses.replace(self, **changes)
 
-    def with_contact(self, contact: Contact) -> "ScooterModel":
+    def with_contact(self, contact: Contact) -> ScooterModel:
         """Both tires with the given contact condition."""
         if contact not in ("unilateral", "bilateral"):
-            raise ParameterError(f"invalid parameter `contact` = {contact!r}: must be 'unilateral' or 'bilateral'", "contact", repr(contact), "unilateral | bilateral")
+            raise ParameterError(
+                f"invalid parameter `contact` = {contact!r}: must be 'unilateral' or 'bilateral'", "contact", repr(contact), "unilateral | bilateral"
+            )
         return self.replace(
             tire_front=dataclasses.replace(self.tire_front, contact=contact),
             tire_rear=dataclasses.replace(self.tire_rear, contact=contact),

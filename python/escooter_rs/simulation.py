@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -160,7 +161,12 @@ def simulate(
         try:
             t_arr, v_arr = speed_profile
         except (TypeError, ValueError):
-            raise ParameterError("invalid parameter `speed_profile`: must be a pair (t_s, speed_kmh) of arrays", "speed_profile", type(speed_profile).__name__, "(t_s, speed_kmh)") from None
+            raise ParameterError(
+                "invalid parameter `speed_profile`: must be a pair (t_s, speed_kmh) of arrays",
+                "speed_profile",
+                type(speed_profile).__name__,
+                "(t_s, speed_kmh)",
+            ) from None
         profile_t = np.ascontiguousarray(t_arr, dtype=float)
         profile_v = np.ascontiguousarray(v_arr, dtype=float) / check.KMH_PER_MS
         if speed_kmh is None:

@@ -37,17 +37,26 @@ _F2_HZ = {"Wf": 0.63}
 
 def add_parser(sub: Any) -> None:
     """Register ``comfort``."""
-    p = add_command(sub, "comfort", help="ISO 2631-1 comfort figures of recordings (CSV from phones, loggers, cases)", description=__doc__,
-                    examples=["escooter comfort recording.csv --column deck_az --json",
-                              "escooter comfort phone.csv --column az --units g --resample-hz 200",
-                              "escooter comfort ride.csv --axes x=ax,y=ay,z=az --k-factors health",
-                              "escooter comfort a.csv b.csv - < c.csv",
-                              "escooter comfort ride.csv --window-m 20 --speed-kmh 18 --ride-csv windows.csv --ride-plot ride.png"])
+    p = add_command(
+        sub,
+        "comfort",
+        help="ISO 2631-1 comfort figures of recordings (CSV from phones, loggers, cases)",
+        description=__doc__,
+        examples=[
+            "escooter comfort recording.csv --column deck_az --json",
+            "escooter comfort phone.csv --column az --units g --resample-hz 200",
+            "escooter comfort ride.csv --axes x=ax,y=ay,z=az --k-factors health",
+            "escooter comfort a.csv b.csv - < c.csv",
+            "escooter comfort ride.csv --window-m 20 --speed-kmh 18 --ride-csv windows.csv --ride-plot ride.png",
+        ],
+    )
     p.add_argument("recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input")
     g = p.add_argument_group("channels")
     g.add_argument("--column", help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)")
     g.add_argument("--axes", metavar="x=COL,y=COL,z=COL", help="several axes: x and y weighted Wd, z Wk, combined to the vector sum a_v")
-    g.add_argument("--k-factors", choices=tuple(K_FACTORS), default="comfort", help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)")
+    g.add_argument(
+        "--k-factors", choices=tuple(K_FACTORS), default="comfort", help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)"
+    )
     g.add_argument("--weighting", default="Wk", help=f"frequency weighting of --column: {', '.join(WEIGHTINGS)} (default Wk)")
     g.add_argument("--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)")
     t = p.add_argument_group("time base and units")
@@ -101,16 +110,32 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
         out["weighting"] = r.weighting
         if not scale:
             out["comfort_classes"], out["colour"] = None, None
-        out["_extra"] = {"duration_s": float(r.duration_s), "mtvv_ratio": float(r.mtvv_ratio), "vdv_ratio": float(r.vdv_ratio),
-                         "additional": bool(r.additional_measures_required), "full": True}
+        out["_extra"] = {
+            "duration_s": float(r.duration_s),
+            "mtvv_ratio": float(r.mtvv_ratio),
+            "vdv_ratio": float(r.vdv_ratio),
+            "additional": bool(r.additional_measures_required),
+            "full": True,
+        }
         return out
     b = band_limited_comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s)
-    return {"a_w_band_limited_ms2": b.a_w_ms2, "mtvv_band_limited_ms2": b.mtvv_ms2, "vdv_band_limited_ms175": b.vdv_ms175,
-            "crest_factor_band_limited": b.crest_factor, "band_hz": list(b.band_hz), "iso2631_value": False,
-            "comfort_classes": None, "colour": None, "weighting": w, "fs_hz": rec.fs_hz,
-            "note": (f"NOT the full ISO 2631-1 value: {rec.fs_hz:g} Hz is below the {_min_fs(w):g} Hz {w} needs; "
-                     f"{w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)"),
-            "_extra": {"duration_s": b.duration_s, "full": False, "band": b}}
+    return {
+        "a_w_band_limited_ms2": b.a_w_ms2,
+        "mtvv_band_limited_ms2": b.mtvv_ms2,
+        "vdv_band_limited_ms175": b.vdv_ms175,
+        "crest_factor_band_limited": b.crest_factor,
+        "band_hz": list(b.band_hz),
+        "iso2631_value": False,
+        "comfort_classes": None,
+        "colour": None,
+        "weighting": w,
+        "fs_hz": rec.fs_hz,
+        "note": (
+            f"NOT the full ISO 2631-1 value: {rec.fs_hz:g} Hz is below the {_min_fs(w):g} Hz {w} needs; "
+            f"{w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)"
+        ),
+        "_extra": {"duration_s": b.duration_s, "full": False, "band": b},
+    }
 
 
 def _print_channel(args: argparse.Namespace, label: str, f: dict[str, Any]) -> None:
@@ -143,9 +168,20 @@ def _public(f: dict[str, Any]) -> dict[str, Any]:
 def _one_file(path: str, args: argparse.Namespace) -> dict[str, Any]:
     axes = _parse_axes(args.axes) if args.axes else None
     columns = [c for _, c in axes] if axes else (None if args.column is None else [args.column])
-    recs = read_recordings(path, columns, time_column=None if args.time_column in ("none", "") else args.time_column, fs_hz=args.fs_hz,
-                           time_unit=args.time_unit, units=args.units, keep_dc=args.keep_dc, resample_hz=args.resample_hz,
-                           max_gap_s=args.max_gap_s, sep=args.sep, decimal=args.decimal, skip_rows=args.skip_rows)
+    recs = read_recordings(
+        path,
+        columns,
+        time_column=None if args.time_column in ("none", "") else args.time_column,
+        fs_hz=args.fs_hz,
+        time_unit=args.time_unit,
+        units=args.units,
+        keep_dc=args.keep_dc,
+        resample_hz=args.resample_hz,
+        max_gap_s=args.max_gap_s,
+        sep=args.sep,
+        decimal=args.decimal,
+        skip_rows=args.skip_rows,
+    )
     notes = list(dict.fromkeys(n for r in recs for n in r.notes))
     warns = list(dict.fromkeys(w for r in recs for w in r.warnings))
     result: dict[str, Any] = {"file": recs[0].file, "notes": notes, "warnings": warns}
@@ -158,9 +194,13 @@ def _one_file(path: str, args: argparse.Namespace) -> dict[str, Any]:
         k = dict(zip("xyz", K_FACTORS[args.k_factors]))
         key = "a_w_ms2" if full else "a_w_band_limited_ms2"
         a_v = combined_value([c[key] for c in chans.values()], [k[a] for a in chans])
-        result["vector_sum"] = {"a_v_ms2" if full else "a_v_band_limited_ms2": a_v, "k_factors": {a: k[a] for a in chans},
-                                "k_set": args.k_factors, "comfort_classes": list(comfort_classes(a_v)) if full else None,
-                                "colour": comfort_colour(a_v) if full else None}
+        result["vector_sum"] = {
+            "a_v_ms2" if full else "a_v_band_limited_ms2": a_v,
+            "k_factors": {a: k[a] for a in chans},
+            "k_set": args.k_factors,
+            "comfort_classes": list(comfort_classes(a_v)) if full else None,
+            "colour": comfort_colour(a_v) if full else None,
+        }
     else:
         result["channel"] = _figures(recs[0], args.weighting, args.integration_time_s) | {"column": recs[0].column}
     result["_recs"] = recs
@@ -292,4 +332,3 @@ def _plot(rec: Recording, fig: dict[str, Any], integration_time_s: float, out: s
     f.tight_layout()
     f.savefig(out, dpi=120)
     plt.close(f)
-

@@ -8,8 +8,13 @@ from .options import add_command
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = add_command(sub, "diagnose", help="locate and name the physics a case's baseline leaves out", description=__doc__,
-                    examples=["escooter diagnose examples/cases/m01 --out report_m01", "escooter diagnose my_case/ --out out/ -v"])
+    p = add_command(
+        sub,
+        "diagnose",
+        help="locate and name the physics a case's baseline leaves out",
+        description=__doc__,
+        examples=["escooter diagnose examples/cases/m01 --out report_m01", "escooter diagnose my_case/ --out out/ -v"],
+    )
     p.add_argument("case_dir", metavar="CASE_DIR", help="case folder (case.json, runN.csv, runN_road.csv)")
     p.add_argument("--out", required=True, metavar="OUT_DIR", help="folder for diagnosis.json, report.html and the PNG plots")
     p.set_defaults(func=run)

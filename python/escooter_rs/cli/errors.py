@@ -30,7 +30,7 @@ _NUMPY_REPR = re.compile(r"np\.(?:float|int|uint|bool_?)\d*\(([^()]*)\)")
 
 
 def _options_of(parser: argparse.ArgumentParser, command: str | None) -> dict[str, str]:
-    """dest -> the option string a user types (the longest, e.g. ``--realisations``)."""
+    """Dest -> the option string a user types (the longest, e.g. ``--realisations``)."""
     out: dict[str, str] = {}
     parsers = [parser]
     for action in parser._actions:  # noqa: SLF001 - argparse has no public accessor

@@ -20,7 +20,7 @@ import logging
 import os
 import sys
 import traceback
-from typing import Sequence
+from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import EscooterError, IntegrationError, MissingDependencyError

@@ -47,7 +47,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (optimum.json, tables, plots)")
     p.add_argument("--method", choices=METHODS, help="evaluation method of the optimisation instead of the spec's (the re-evaluation is always mc)")
     p.add_argument("--realisations", type=int, metavar="N", help="road realisations per point with method mc (default: the spec's n_realisations)")
-    p.add_argument("--reevaluate-realisations", type=int, metavar="N", help="roads of the Monte-Carlo re-evaluation (default: the spec's [reevaluate] n_realisations)")
+    p.add_argument(
+        "--reevaluate-realisations", type=int, metavar="N", help="roads of the Monte-Carlo re-evaluation (default: the spec's [reevaluate] n_realisations)"
+    )
     p.add_argument("--maxiter", type=int, metavar="N", help="differential-evolution generations (default: the spec's [optimiser] maxiter)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="evaluate each generation on this Dask scheduler")
     p.add_argument("--connect-timeout-s", type=float, default=5.0, metavar="S", help="give up on an unanswering scheduler after this long, s")
@@ -97,11 +99,20 @@ def run_optimise(args: argparse.Namespace) -> int:
     say(args, f"re-evaluated ({r.notes['reevaluation']}):")
     df = r.reevaluation
     for _, row in df[df.design.isin(["reference", "optimum"])].iterrows():
-        say(args, f"  {row.design:<9} {row.output} at {row.speed}: {row['mean']:.4g} [{row.ci95_lo:.4g}, {row.ci95_hi:.4g}]"
-            + (f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, {row.improvement_ci95_hi:.2f}]" if row.design == "optimum" else ""))
-    say(args, f"improvement of {problem.objective.label}: {imp['improvement_pct']:.2f} % [95 % CI {imp['improvement_ci95_lo']:.2f}, {imp['improvement_ci95_hi']:.2f}] (common random numbers)")
+        say(
+            args,
+            f"  {row.design:<9} {row.output} at {row.speed}: {row['mean']:.4g} [{row.ci95_lo:.4g}, {row.ci95_hi:.4g}]"
+            + (f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, {row.improvement_ci95_hi:.2f}]" if row.design == "optimum" else ""),
+        )
+    say(
+        args,
+        f"improvement of {problem.objective.label}: {imp['improvement_pct']:.2f} % [95 % CI {imp['improvement_ci95_lo']:.2f}, {imp['improvement_ci95_hi']:.2f}] (common random numbers)",
+    )
     if r.pareto is not None:
-        say(args, f"Pareto front ({r.pareto.attrs['f1']} against {r.pareto.attrs['f2']}): {len(r.pareto)} points, {len(r.explored_front)} non-dominated explored designs")
+        say(
+            args,
+            f"Pareto front ({r.pareto.attrs['f1']} against {r.pareto.attrs['f2']}): {len(r.pareto)} points, {len(r.explored_front)} non-dominated explored designs",
+        )
     say(args, f"{elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)")
     emit_json(args, doc)
     return 0

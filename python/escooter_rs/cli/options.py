@@ -58,17 +58,37 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
     """Model options shared by the commands that simulate."""
     g = p.add_argument_group("model")
     g.add_argument("--preset", choices=PRESETS, help="model preset (default cano2024: seed 001's reference scooter, 71 kg rigid rider, linear tires)")
-    g.add_argument("--model", metavar="FILE", help="your own scooter: a model file (.json or .toml; 'escooter model cano2024 --out my.toml' writes a starting one); replaces --preset")
+    g.add_argument(
+        "--model",
+        metavar="FILE",
+        help="your own scooter: a model file (.json or .toml; 'escooter model cano2024 --out my.toml' writes a starting one); replaces --preset",
+    )
     g.add_argument("--rider", choices=("rigid", "biodynamic"), help="rider model instead of the preset's own (default: the preset's)")
-    g.add_argument("--rider-mass-kg", type=float, metavar="KG", help="rider mass, kg (default 71 for a preset, the file's with --model); rescales the rider: rigid inertia ∝ mass, biodynamic Table 4 per kg")
-    g.add_argument("--pressure-bar", type=float, metavar="BAR", help="inflation pressure of seed000's quadratic tires, bar: 1.5, 2.0 or 2.5 (default 2.5); refused for linear tires")
-    g.add_argument("--contact", choices=("unilateral", "bilateral"), help="tire contact of both wheels (default unilateral: a wheel may leave the road; with --model: the file's)")
+    g.add_argument(
+        "--rider-mass-kg",
+        type=float,
+        metavar="KG",
+        help="rider mass, kg (default 71 for a preset, the file's with --model); rescales the rider: rigid inertia ∝ mass, biodynamic Table 4 per kg",
+    )
+    g.add_argument(
+        "--pressure-bar",
+        type=float,
+        metavar="BAR",
+        help="inflation pressure of seed000's quadratic tires, bar: 1.5, 2.0 or 2.5 (default 2.5); refused for linear tires",
+    )
+    g.add_argument(
+        "--contact",
+        choices=("unilateral", "bilateral"),
+        help="tire contact of both wheels (default unilateral: a wheel may leave the road; with --model: the file's)",
+    )
 
 
 def model_from_args(args: argparse.Namespace) -> ScooterModel:
     """The model the options describe; an option that cannot apply is refused, never ignored."""
     if args.model is None:
-        return preset(args.preset or "cano2024", contact=args.contact or "unilateral", rider_mass_kg=args.rider_mass_kg, pressure_bar=args.pressure_bar, rider=args.rider)
+        return preset(
+            args.preset or "cano2024", contact=args.contact or "unilateral", rider_mass_kg=args.rider_mass_kg, pressure_bar=args.pressure_bar, rider=args.rider
+        )
     for option, value in (("--preset", args.preset), ("--rider", args.rider), ("--pressure-bar", args.pressure_bar)):
         if value is not None:
             raise ParameterError(
@@ -89,7 +109,11 @@ def model_label(args: argparse.Namespace) -> str:
     """How to name the model in a report: the file or the preset with its options."""
     if args.model is not None:
         return str(args.model)
-    extra = [f"{k}={v}" for k, v in (("rider", args.rider), ("rider_mass_kg", args.rider_mass_kg), ("pressure_bar", args.pressure_bar), ("contact", args.contact)) if v is not None]
+    extra = [
+        f"{k}={v}"
+        for k, v in (("rider", args.rider), ("rider_mass_kg", args.rider_mass_kg), ("pressure_bar", args.pressure_bar), ("contact", args.contact))
+        if v is not None
+    ]
     return (args.preset or "cano2024") + (f" ({', '.join(extra)})" if extra else "")
 
 
@@ -164,8 +188,11 @@ def say(args: argparse.Namespace, text: str = "") -> None:
 
 def add_envelope_arguments(p: argparse.ArgumentParser) -> None:
     """Tyre enveloping of the whole road (issue 14; docs/roads.md)."""
-    p.add_argument("--envelope", action="store_true",
-                   help="tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: point contact)")
+    p.add_argument(
+        "--envelope",
+        action="store_true",
+        help="tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: point contact)",
+    )
     p.add_argument("--wheel-radius-m", metavar="R[,R_REAR]", help="tyre radius for --envelope, m, one for both wheels or front,rear (default 0.1)")
 
 
@@ -182,9 +209,17 @@ def envelope_from_args(args: argparse.Namespace) -> Any:
     try:
         r = [float(v) for v in args.wheel_radius_m.split(",")]
     except ValueError:
-        raise ParameterError(f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m", "--wheel-radius-m",
-                             args.wheel_radius_m, "R or FRONT,REAR (m)") from None
+        raise ParameterError(
+            f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m",
+            "--wheel-radius-m",
+            args.wheel_radius_m,
+            "R or FRONT,REAR (m)",
+        ) from None
     if len(r) not in (1, 2):
-        raise ParameterError(f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m", "--wheel-radius-m",
-                             args.wheel_radius_m, "R or FRONT,REAR (m)")
+        raise ParameterError(
+            f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m",
+            "--wheel-radius-m",
+            args.wheel_radius_m,
+            "R or FRONT,REAR (m)",
+        )
     return Enveloping(radius_m=(r[0], r[-1]))

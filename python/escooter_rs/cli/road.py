@@ -29,14 +29,22 @@ from .options import (
 
 
 def add_parser(sub: Any) -> None:
-    p = add_command(sub, "road", help="sample a road profile to a CSV (x_m,h_m); classify a measured one", description=__doc__,
-                    examples=["escooter road --road iso8608:B --length-m 300 --dx-m 0.005 --seed 1 --out road.csv",
-                              "escooter road --road obstacle:B --length-m 10 --dx-m 0.0005 --envelope-deck-kg 90 --out b.csv",
-                              "escooter road --road crg:belgian_block.crg,v=0.5 --out section.csv --classify",
-                              "escooter road --classify profile.csv --json classification.json",
-                              "escooter road --road crg:belgian_block.crg --envelope --out enveloped.csv"])
-    p.add_argument("--road", default="iso8608:B",
-                   help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] (join with +)")
+    p = add_command(
+        sub,
+        "road",
+        help="sample a road profile to a CSV (x_m,h_m); classify a measured one",
+        description=__doc__,
+        examples=[
+            "escooter road --road iso8608:B --length-m 300 --dx-m 0.005 --seed 1 --out road.csv",
+            "escooter road --road obstacle:B --length-m 10 --dx-m 0.0005 --envelope-deck-kg 90 --out b.csv",
+            "escooter road --road crg:belgian_block.crg,v=0.5 --out section.csv --classify",
+            "escooter road --classify profile.csv --json classification.json",
+            "escooter road --road crg:belgian_block.crg --envelope --out enveloped.csv",
+        ],
+    )
+    p.add_argument(
+        "--road", default="iso8608:B", help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] (join with +)"
+    )
     p.add_argument("--length-m", type=float, help="length to sample (m); default 300, or a measured road's own length")
     p.add_argument("--dx-m", type=float, help="spacing (m); default 0.005, or a measured road's own spacing")
     p.add_argument("--start-x-m", type=float, default=0.0, help="first abscissa (m)")
@@ -44,8 +52,13 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--realisation", type=int, help="realisation index of ISO 8608 components")
     p.add_argument("--convention", choices=("iso", "paper"), help="amplitude convention of ISO 8608 components (default iso)")
     p.add_argument("--envelope-deck-kg", type=float, help="also apply the tire enveloping filter for this bench deck load (kg)")
-    p.add_argument("--classify", metavar="PROFILE.csv", nargs="?", const="", help="ISO 8608 class, fitted Gd(n0) and waviness, and IRI "
-                   "of PROFILE.csv (x_m,h_m), or of --road when no file is given")
+    p.add_argument(
+        "--classify",
+        metavar="PROFILE.csv",
+        nargs="?",
+        const="",
+        help="ISO 8608 class, fitted Gd(n0) and waviness, and IRI of PROFILE.csv (x_m,h_m), or of --road when no file is given",
+    )
     add_model_arguments(p)
     add_envelope_arguments(p)
     p.add_argument("--out", help="CSV to write (x_m,h_m; with --envelope also each tyre's effective road)")
@@ -73,13 +86,25 @@ def _override(road: Road, args: argparse.Namespace) -> Road:
 
 def _print_classification(args: argparse.Namespace, label: str, x: np.ndarray, h: np.ndarray) -> None:
     c = classify_profile(x, h)
-    doc = {"profile": label, "length_m": float(x[-1] - x[0]), "dx_m": float(x[1] - x[0]), "iso8608_class": c.road_class,
-           "gd_n0_m3_w2": c.gd_n0_m3, "gd_n0_fit_m3": c.gd_n0_fit_m3, "waviness_fit": c.waviness_fit,
-           "band_cycle_per_m": list(c.band_cycle_per_m), "octave_centres_cycle_per_m": list(c.octave_centres_cycle_per_m),
-           "octave_gd_m3": list(c.octave_gd_m3), "iri_m_per_km": c.iri_m_per_km}
+    doc = {
+        "profile": label,
+        "length_m": float(x[-1] - x[0]),
+        "dx_m": float(x[1] - x[0]),
+        "iso8608_class": c.road_class,
+        "gd_n0_m3_w2": c.gd_n0_m3,
+        "gd_n0_fit_m3": c.gd_n0_fit_m3,
+        "waviness_fit": c.waviness_fit,
+        "band_cycle_per_m": list(c.band_cycle_per_m),
+        "octave_centres_cycle_per_m": list(c.octave_centres_cycle_per_m),
+        "octave_gd_m3": list(c.octave_gd_m3),
+        "iri_m_per_km": c.iri_m_per_km,
+    }
     emit_json(args, doc)
     say(args, f"{label}: {doc['length_m']:g} m at {doc['dx_m']:g} m")
-    say(args, f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves {c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)")
+    say(
+        args,
+        f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves {c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)",
+    )
     say(args, f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} ({len(c.octave_gd_m3)} octave bands)")
     if len(c.octave_gd_m3) < 3:
         say(args, "  note: fewer than 3 octave bands: the fit is weak (a longer profile resolves longer waves)")
@@ -129,7 +154,12 @@ def run(args: argparse.Namespace) -> int:
     env = envelope_from_args(args)
     if env is not None:
         if args.envelope_deck_kg is not None:
-            raise ParameterError("give --envelope (the model's tyres) or --envelope-deck-kg (the seed 000 bench), not both", "--envelope", "with --envelope-deck-kg", "one of them")
+            raise ParameterError(
+                "give --envelope (the model's tyres) or --envelope-deck-kg (the seed 000 bench), not both",
+                "--envelope",
+                "with --envelope-deck-kg",
+                "one of them",
+            )
         model = model_from_args(args)
         r = max(env.radius_m) + 3 * env.tread_step_m * env.hub_every
         if x[-1] - x[0] <= 2 * r:
@@ -141,11 +171,16 @@ def run(args: argparse.Namespace) -> int:
         for w in ("front", "rear"):
             cols.append(wheels[w].height_m(x))
             names.append(f"h_{w}_enveloped_m")
-        say(args, f"enveloped through {model_label(args)}'s tyres (static loads {', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii {env.radius_m[0]:g}/{env.radius_m[1]:g} m); "
-              f"the first and last {r:.3f} m are dropped (the tyre reaches beyond them)")
+        say(
+            args,
+            f"enveloped through {model_label(args)}'s tyres (static loads {', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii {env.radius_m[0]:g}/{env.radius_m[1]:g} m); "
+            f"the first and last {r:.3f} m are dropped (the tyre reaches beyond them)",
+        )
     if args.out:
         np.savetxt(args.out, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-    say(args, f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm")
+    say(
+        args, f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm"
+    )
     for name, col in zip(names[2:], cols[2:]):
         say(args, f"  {name}: std {np.std(col) * 1e3:.3f} mm")
     if args.classify == "":

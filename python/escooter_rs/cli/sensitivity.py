@@ -42,8 +42,12 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument("spec", help="TOML study spec")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (tables, summary.json, plots)")
-    p.add_argument("--analysis", choices=("sobol", "morris"), help="Sobol' indices or Morris screening (default: the spec's [sobol] or [morris] section, else sobol)")
-    p.add_argument("--samples", type=int, metavar="N", help="Sobol' base sample N (a power of 2; N (d + 2) evaluations) or Morris trajectories (default: the spec's)")
+    p.add_argument(
+        "--analysis", choices=("sobol", "morris"), help="Sobol' indices or Morris screening (default: the spec's [sobol] or [morris] section, else sobol)"
+    )
+    p.add_argument(
+        "--samples", type=int, metavar="N", help="Sobol' base sample N (a power of 2; N (d + 2) evaluations) or Morris trajectories (default: the spec's)"
+    )
     p.add_argument("--method", choices=METHODS, help="evaluation method instead of the spec's: spectral (linear models only), linearised, or mc")
     p.add_argument("--realisations", type=int, metavar="N", help="road realisations per point and speed with method mc (default: the spec's n_realisations)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="evaluate the sample's batches on this Dask scheduler")
@@ -59,7 +63,12 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     if args.samples is not None:
         n = check.integer("samples", args.samples, minimum=2)
         if args.analysis != "morris" and n & (n - 1):
-            raise ParameterError(f"invalid parameter `samples` = {n}: the Sobol' base sample must be a power of 2 (e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()})", "samples", str(n), "a power of 2")
+            raise ParameterError(
+                f"invalid parameter `samples` = {n}: the Sobol' base sample must be a power of 2 (e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()})",
+                "samples",
+                str(n),
+                "a power of 2",
+            )
     if args.realisations is not None:
         check.integer("realisations", args.realisations, minimum=2)
     study, rest = study_from_toml(args.spec)
@@ -80,16 +89,34 @@ def run_sensitivity(args: argparse.Namespace) -> int:
         settings.check(analysis)
     d = study.space.dimension
     n = settings.n_base * ((2 * d + 2) if getattr(settings, "second_order", False) else (d + 2)) if analysis == "sobol" else settings.trajectories * (d + 1)
-    log.info("%s: %d parameters, %d sample points × %d speed(s), method %s%s", analysis, d, n, len(study.speeds_kmh) if study.evaluator == "model" else 1, study.method if study.evaluator == "model" else study.evaluator,
-             f", {study.n_realisations} realisations each" if study.evaluator == "model" and study.method == "mc" else "")
+    log.info(
+        "%s: %d parameters, %d sample points × %d speed(s), method %s%s",
+        analysis,
+        d,
+        n,
+        len(study.speeds_kmh) if study.evaluator == "model" else 1,
+        study.method if study.evaluator == "model" else study.evaluator,
+        f", {study.n_realisations} realisations each" if study.evaluator == "model" and study.method == "mc" else "",
+    )
     load0 = _load()
     t0 = time.perf_counter()
-    result = sensitivity_analysis(study, analysis=analysis, settings=settings, scheduler=args.scheduler, connect_timeout_s=args.connect_timeout_s, n_threads=args.threads)
+    result = sensitivity_analysis(
+        study, analysis=analysis, settings=settings, scheduler=args.scheduler, connect_timeout_s=args.connect_timeout_s, n_threads=args.threads
+    )
     elapsed = time.perf_counter() - t0
-    runtime = {"elapsed_s": elapsed, "load_average_1min_before": load0, "load_average_1min_after": _load(), "cpus": os.cpu_count(), "evaluations": result.n_evaluations}
+    runtime = {
+        "elapsed_s": elapsed,
+        "load_average_1min_before": load0,
+        "load_average_1min_after": _load(),
+        "cpus": os.cpu_count(),
+        "evaluations": result.n_evaluations,
+    }
     doc = write_sensitivity(result, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)})
     _print(args, result)
-    say(args, f"{result.n_evaluations} evaluations in {elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)")
+    say(
+        args,
+        f"{result.n_evaluations} evaluations in {elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)",
+    )
     emit_json(args, doc)
     return 0
 
@@ -127,5 +154,8 @@ def _print(args: argparse.Namespace, r: Any) -> None:
                     m = r.mu_star[o, c, p]
                     say(args, f"  {name:<28} {m:10.4g} [{m - h[p]:9.4g}, {m + h[p]:9.4g}] {r.sigma[o, c, p]:10.4g}")
     if sobol and not r.evaluation.is_expectation:
-        say(args, "\nMC error (bootstrap over realisations) is included in the intervals; points' median relative standard error: "
-            + ", ".join(f"{k} {100 * v:.2g} %" for k, v in notes.get("point_relative_se_median", {}).items()))
+        say(
+            args,
+            "\nMC error (bootstrap over realisations) is included in the intervals; points' median relative standard error: "
+            + ", ".join(f"{k} {100 * v:.2g} %" for k, v in notes.get("point_relative_se_median", {}).items()),
+        )

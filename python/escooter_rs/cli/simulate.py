@@ -20,7 +20,17 @@ from ..errors import ParameterError
 from ..road import parse_road
 from ..road.composite import as_road
 from ..simulation import SENSOR_CHANNELS, simulate
-from .options import add_command, add_envelope_arguments, add_json_argument, add_model_arguments, emit_json, envelope_from_args, model_from_args, model_label, say
+from .options import (
+    add_command,
+    add_envelope_arguments,
+    add_json_argument,
+    add_model_arguments,
+    emit_json,
+    envelope_from_args,
+    model_from_args,
+    model_label,
+    say,
+)
 
 
 def add_parser(sub: Any) -> None:
@@ -37,7 +47,9 @@ def add_parser(sub: Any) -> None:
     )
     add_model_arguments(p)
     p.add_argument("--speed-kmh", type=float, metavar="KMH", help="forward speed, km/h (required unless --case gives it)")
-    p.add_argument("--road", default="flat", help="road: flat | obstacle:A|B|C[,x=M] | profile:FILE.csv | iso8608:B[,seed=S] | iso8608:phi0=2e-6,w=2 (join with +)")
+    p.add_argument(
+        "--road", default="flat", help="road: flat | obstacle:A|B|C[,x=M] | profile:FILE.csv | iso8608:B[,seed=S] | iso8608:phi0=2e-6,w=2 (join with +)"
+    )
     p.add_argument("--duration-s", type=float, default=3.0, metavar="S", help="duration, s")
     p.add_argument("--dt-s", type=float, default=1e-4, metavar="S", help="RK4 step, s")
     p.add_argument("--output-dt-s", type=float, default=1e-3, metavar="S", help="output interval, s (a multiple of --dt-s)")
@@ -83,8 +95,18 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         result.to_csv(sys.stdout if args.out == "-" else args.out)
     holding = {k: vars(v) for k, v in result.road_holding.items()}
-    emit_json(args, {"model": model_label(args), "speed_kmh": args.speed_kmh, "road": args.road, "front_start_x_m": start, "envelope": envelope is not None,
-                     "road_holding": holding, "out": args.out})
+    emit_json(
+        args,
+        {
+            "model": model_label(args),
+            "speed_kmh": args.speed_kmh,
+            "road": args.road,
+            "front_start_x_m": start,
+            "envelope": envelope is not None,
+            "road_holding": holding,
+            "out": args.out,
+        },
+    )
     contact = "tyre enveloping" if envelope is not None else "point contact"
     say(args, f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} m, {contact}")
     say(args, f"{'wheel':6} {'static N':>9} {'DLC':>7} {'no-contact':>11} {'min F N':>9}")
@@ -100,10 +122,17 @@ def _run_case(args: argparse.Namespace) -> int:
     from ..diagnosis.case import load_case
 
     if args.case is None or args.run is None:
-        raise ParameterError("--case and --run go together: the case file and the id of one of its runs", "case", "one of --case / --run", "--case CASE.json --run RUN")
+        raise ParameterError(
+            "--case and --run go together: the case file and the id of one of its runs", "case", "one of --case / --run", "--case CASE.json --run RUN"
+        )
     for option, value in (("--speed-kmh", args.speed_kmh), ("--start-x-m", args.start_x_m), ("--model", args.model), ("--preset", args.preset)):
         if value is not None:
-            raise ParameterError(f"{option} cannot be combined with --case: the case gives the model, the speed and the start", "case", option, "--case CASE.json --run RUN alone")
+            raise ParameterError(
+                f"{option} cannot be combined with --case: the case gives the model, the speed and the start",
+                "case",
+                option,
+                "--case CASE.json --run RUN alone",
+            )
     path = Path(args.case)
     case = load_case(path.parent if path.is_file() else path)
     runs = {r.id: r for r in case.runs}
@@ -111,14 +140,30 @@ def _run_case(args: argparse.Namespace) -> int:
         raise ParameterError(f"--run {args.run!r}: the case has runs {', '.join(runs)}", "run", repr(args.run), " | ".join(runs))
     r = runs[args.run]
     if getattr(r, "road", None) is None:
-        raise ParameterError(f"--run {args.run!r} is on a road that was not measured (no road file): it cannot be simulated sample by sample", "run", repr(args.run), "a run with a road file")
+        raise ParameterError(
+            f"--run {args.run!r} is on a road that was not measured (no road file): it cannot be simulated sample by sample",
+            "run",
+            repr(args.run),
+            "a run with a road file",
+        )
     channels = simulate_run_reference(Variant(case.model), r, Alignment(check.kmh_to_ms(r.speed_kmh), 0.0))
     t = np.arange(r.n_samples) / r.sample_rate_hz
     if args.out:
         cols = ["t_s", *SENSOR_CHANNELS]
         np.savetxt(args.out, np.column_stack([t] + [channels[c] for c in SENSOR_CHANNELS]), delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
     rms = {c: float(np.sqrt(np.mean(channels[c] ** 2))) for c in SENSOR_CHANNELS}
-    emit_json(args, {"case": case.name, "run": r.id, "speed_kmh": r.speed_kmh, "sample_rate_hz": r.sample_rate_hz, "n_samples": r.n_samples, "rms_ms2": rms, "out": args.out})
+    emit_json(
+        args,
+        {
+            "case": case.name,
+            "run": r.id,
+            "speed_kmh": r.speed_kmh,
+            "sample_rate_hz": r.sample_rate_hz,
+            "n_samples": r.n_samples,
+            "rms_ms2": rms,
+            "out": args.out,
+        },
+    )
     say(args, f"{case.name} {r.id}: baseline at {r.speed_kmh:g} km/h (nominal, tau = 0), {r.n_samples} samples at {r.sample_rate_hz:g} Hz")
     for c in SENSOR_CHANNELS:
         say(args, f"  {c:13} RMS {rms[c]:8.3f} m/s²")

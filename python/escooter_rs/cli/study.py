@@ -40,7 +40,13 @@ def add_parser(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     model = model_from_args(args)
     label = model_label(args)
-    log.info("Seed 001 comfort study: %s, ISO 8608 road Φ(Ω0) = 2e-6 m³, w = 2, %g m, %d realisations per speed, seed %d, deck a_w (Wk)", label, args.length_m, args.realisations, args.seed)
+    log.info(
+        "Seed 001 comfort study: %s, ISO 8608 road Φ(Ω0) = 2e-6 m³, w = 2, %g m, %d realisations per speed, seed %d, deck a_w (Wk)",
+        label,
+        args.length_m,
+        args.realisations,
+        args.seed,
+    )
     table = comfort_study(model, realisations=args.realisations, seed=args.seed, length_m=args.length_m, n_sines=args.n_sines, n_threads=args.threads)
     for convention, rows in table.items():
         say(args, f"\nconvention {convention!r} ({CONVENTIONS[convention]})")

@@ -19,8 +19,8 @@ import numpy as np
 from .._extras import require
 from ..errors import ParameterError
 from ..sweep.design import FACTOR_NAMES, design_from_toml
-from ..sweep.regression import eq13_seed001, fit_response_surface
 from ..sweep.persist import _CHUNK
+from ..sweep.regression import eq13_seed001, fit_response_surface
 from ..sweep.run import design_sweep
 from .options import add_command, add_json_argument, emit_json, say
 
@@ -65,18 +65,48 @@ def run_sweep(args: argparse.Namespace) -> int:
     if args.realisations is not None:
         d = dataclasses.replace(d, n_realisations=args.realisations)
         d.validate()
-    log.info("design: %d points × %d speeds × %d realisations = %d runs, %d chunks of %d points, seed %d", d.n_points, len(d.speeds_kmh), d.n_realisations, d.n_runs, d.n_batches, d.batch_points, d.seed)
+    log.info(
+        "design: %d points × %d speeds × %d realisations = %d runs, %d chunks of %d points, seed %d",
+        d.n_points,
+        len(d.speeds_kmh),
+        d.n_realisations,
+        d.n_runs,
+        d.n_batches,
+        d.batch_points,
+        d.seed,
+    )
     try:
-        r = design_sweep(d, out=args.out, resume=args.resume, scheduler=args.scheduler, n_threads=args.threads, max_chunks=args.max_chunks, connect_timeout_s=args.connect_timeout_s)
+        r = design_sweep(
+            d,
+            out=args.out,
+            resume=args.resume,
+            scheduler=args.scheduler,
+            n_threads=args.threads,
+            max_chunks=args.max_chunks,
+            connect_timeout_s=args.connect_timeout_s,
+        )
     except KeyboardInterrupt:
         kept = _chunks_on_disk(args.out)
-        print(f"escooter sweep: interrupted: {kept} of {d.n_batches} chunks are kept in {args.out}; run the same command with --resume to finish", file=sys.stderr)
+        print(
+            f"escooter sweep: interrupted: {kept} of {d.n_batches} chunks are kept in {args.out}; run the same command with --resume to finish", file=sys.stderr
+        )
         return 130
     rate = f" ({r.runs_computed / r.elapsed_s:.0f} runs/s)" if r.chunks_computed and r.elapsed_s > 0 else ""
     say(args, f"{r.chunks_computed} chunk(s) computed, {r.chunks_reused} reused, {r.elapsed_s:.1f} s{rate}")
     say(args, f"{r.n_failed_points} failed point(s) (recorded with their error); results in {args.out}")
-    emit_json(args, {"out": args.out, "n_points": d.n_points, "n_chunks": d.n_batches, "chunks_computed": r.chunks_computed, "chunks_reused": r.chunks_reused,
-                     "complete": r.complete, "failed_points": r.n_failed_points, "elapsed_s": r.elapsed_s})
+    emit_json(
+        args,
+        {
+            "out": args.out,
+            "n_points": d.n_points,
+            "n_chunks": d.n_batches,
+            "chunks_computed": r.chunks_computed,
+            "chunks_reused": r.chunks_reused,
+            "complete": r.complete,
+            "failed_points": r.n_failed_points,
+            "elapsed_s": r.elapsed_s,
+        },
+    )
     if not r.complete:
         log.warning("sweep incomplete: run again with --resume to finish it")
         return 0
@@ -100,7 +130,12 @@ def _report_fit(r: Any, args: argparse.Namespace) -> None:
         return  # eq. 13 is about the frame's mass geometry with a rigid driver only
     # Eq. 13's m_s is the frame's mass; Iyy and the CoG are the frame + driver solid's (Table 9).
     m_s = ok["frame_mass_kg"].to_numpy() if "frame_mass_kg" in ok else np.full(len(ok), r.design.base.frame.mass_kg)
-    pred = eq13_seed001(ok.speed_kmh.to_numpy(), m_s, ok.frame_driver_iyy_origin_kgm2.to_numpy(), ok.frame_driver_cog_z_m.to_numpy(), ok.frame_driver_cog_x_m.to_numpy())
+    pred = eq13_seed001(
+        ok.speed_kmh.to_numpy(), m_s, ok.frame_driver_iyy_origin_kgm2.to_numpy(), ok.frame_driver_cog_z_m.to_numpy(), ok.frame_driver_cog_x_m.to_numpy()
+    )
     y = ok[col].to_numpy()
-    say(args, f"seed 001 eq. 13 on the same points: mean {np.mean(pred):.3f} m/s² vs simulated {np.mean(y):.3f} m/s², "
-          f"RMS difference {np.sqrt(np.mean((pred - y) ** 2)):.3f} m/s² (information: different road amplitude reading and model)")
+    say(
+        args,
+        f"seed 001 eq. 13 on the same points: mean {np.mean(pred):.3f} m/s² vs simulated {np.mean(y):.3f} m/s², "
+        f"RMS difference {np.sqrt(np.mean((pred - y) ** 2)):.3f} m/s² (information: different road amplitude reading and model)",
+    )

@@ -67,8 +67,8 @@ def decode_text(data: bytes, file: str) -> tuple[str, list[str]]:
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
         raise RecordingFormatError(
-            f"{file}: line {line} (byte {nul}): a NUL byte: this is not a text CSV file (binary data, or UTF-16 without a byte-order mark)",
-            file, None, line)
+            f"{file}: line {line} (byte {nul}): a NUL byte: this is not a text CSV file (binary data, or UTF-16 without a byte-order mark)", file, None, line
+        )
     try:
         return data.decode("utf-8"), notes
     except UnicodeDecodeError as e:
@@ -148,8 +148,9 @@ def _choose_decimal(rows: list[list[str]], sep: str) -> tuple[str, bool]:
     return ("," if has_comma else "."), False
 
 
-def sniff_layout(lines: list[str], file: str, *, sep: str | None = None, decimal: str | None = None,
-                 skip_rows: int | None = None, has_header: bool | None = None) -> Layout:
+def sniff_layout(
+    lines: list[str], file: str, *, sep: str | None = None, decimal: str | None = None, skip_rows: int | None = None, has_header: bool | None = None
+) -> Layout:
     """Find the separator, decimal mark, header line and first data row of ``lines``.
 
     Detection: the separator is the first of tab, semicolon, comma, bar, whitespace that
@@ -184,14 +185,19 @@ def sniff_layout(lines: list[str], file: str, *, sep: str | None = None, decimal
             else:
                 raise RecordingFormatError(
                     f"{file}: cannot tell the separator: the last lines do not split into the same number of fields on tab, "
-                    f"semicolon, comma, bar or whitespace; give --sep", file, None, tail[0][0])
+                    f"semicolon, comma, bar or whitespace; give --sep",
+                    file,
+                    None,
+                    tail[0][0],
+                )
         notes.append(f"separator: {sep_name(sep)} (detected; --sep to override)")
     rows = [(n, _trim_trailing_empty(split_fields(ln, sep))) for n, ln in body]
     if decimal is None:
         decimal, ambiguous = _choose_decimal([r for _, r in rows[-200:]], sep)
         if ambiguous:
-            raise RecordingFormatError(f"{file}: the data use both '.' and ',' between digits: cannot tell the decimal mark; give --decimal",
-                                       file, None, rows[-1][0])
+            raise RecordingFormatError(
+                f"{file}: the data use both '.' and ',' between digits: cannot tell the decimal mark; give --decimal", file, None, rows[-1][0]
+            )
         if decimal == ",":
             notes.append("decimal mark: comma (detected; --decimal to override)")
     elif decimal not in (".", ","):
@@ -213,8 +219,9 @@ def sniff_layout(lines: list[str], file: str, *, sep: str | None = None, decimal
             break
     if start == len(rows):
         n, r = rows[-1]
-        raise RecordingFormatError(f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal {decimal!r})",
-                                   file, None, n)
+        raise RecordingFormatError(
+            f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal {decimal!r})", file, None, n
+        )
     width = max(len(r) for _, r in rows[start:])
     header_line: int | None = None
     header: tuple[str, ...] = ()

@@ -32,8 +32,25 @@ __all__ = ["Recording", "Table", "read_table", "read_recording", "read_recording
 log = logging.getLogger(__name__)
 
 #: Column names taken as the time column when none is given (case-insensitive, unit stripped).
-TIME_COLUMN_NAMES = ("t_s", "t", "time", "timestamp", "time_s", "seconds_elapsed", "elapsed", "zeit", "temps", "tiempo",
-                     "loggingtime", "sensortime", "time_ms", "time_us", "time_ns", "datetime", "date_time")
+TIME_COLUMN_NAMES = (
+    "t_s",
+    "t",
+    "time",
+    "timestamp",
+    "time_s",
+    "seconds_elapsed",
+    "elapsed",
+    "zeit",
+    "temps",
+    "tiempo",
+    "loggingtime",
+    "sensortime",
+    "time_ms",
+    "time_us",
+    "time_ns",
+    "datetime",
+    "date_time",
+)
 
 
 @dataclass(frozen=True)
@@ -108,8 +125,7 @@ def _read_bytes(path: str | Path) -> tuple[bytes, str]:
         raise RecordingFormatError(f"{file}: cannot read: {e.strerror or e}", file, None, None) from None
 
 
-def read_table(path: str | Path, *, sep: str | None = None, decimal: str | None = None, skip_rows: int | None = None,
-               data: bytes | None = None) -> Table:
+def read_table(path: str | Path, *, sep: str | None = None, decimal: str | None = None, skip_rows: int | None = None, data: bytes | None = None) -> Table:
     """Parse a delimited text recording (``"-"``: standard input; ``data``: these bytes instead of the file).
 
     The separator, decimal mark, preamble and header are detected (:func:`~.layout.sniff_layout`)
@@ -140,9 +156,14 @@ def read_table(path: str | Path, *, sep: str | None = None, decimal: str | None 
         while len(cells) > width and cells[-1] == "":
             cells.pop()
         if len(cells) != width:
-            raise RecordingFormatError(f"{file}: line {i + 1} has {len(cells)} fields, the header (line {layout.header_line}) has {width}"
-                                       if layout.header_line else f"{file}: line {i + 1} has {len(cells)} fields, the data rows have {width}",
-                                       file, None, i + 1)
+            raise RecordingFormatError(
+                f"{file}: line {i + 1} has {len(cells)} fields, the header (line {layout.header_line}) has {width}"
+                if layout.header_line
+                else f"{file}: line {i + 1} has {len(cells)} fields, the data rows have {width}",
+                file,
+                None,
+                i + 1,
+            )
         for j, c in enumerate(cells):
             cols[j].append(c.strip().strip('"').strip())
         nums.append(i + 1)
@@ -194,10 +215,22 @@ def _default_columns(table: Table, time_j: int | None) -> list[int]:
     raise RecordingFormatError(f"{table.file}: which column? give --column (columns: {', '.join(names)})", table.file, None, table.layout.header_line)
 
 
-def read_recordings(path: str | Path, columns: Sequence[str | int] | None = None, *, time_column: str | int | None = "auto",
-                    fs_hz: float | None = None, time_unit: str | None = None, units: str | None = None, keep_dc: bool = False,
-                    resample_hz: float | None = None, max_gap_s: float | None = None, sep: str | None = None,
-                    decimal: str | None = None, skip_rows: int | None = None, data: bytes | None = None) -> list[Recording]:
+def read_recordings(
+    path: str | Path,
+    columns: Sequence[str | int] | None = None,
+    *,
+    time_column: str | int | None = "auto",
+    fs_hz: float | None = None,
+    time_unit: str | None = None,
+    units: str | None = None,
+    keep_dc: bool = False,
+    resample_hz: float | None = None,
+    max_gap_s: float | None = None,
+    sep: str | None = None,
+    decimal: str | None = None,
+    skip_rows: int | None = None,
+    data: bytes | None = None,
+) -> list[Recording]:
     """Read several acceleration columns sharing one time base (see :func:`read_recording`)."""
     table = read_table(path, sep=sep, decimal=decimal, skip_rows=skip_rows, data=data)
     file = table.file
@@ -211,8 +244,9 @@ def read_recordings(path: str | Path, columns: Sequence[str | int] | None = None
     if time_column == "auto":
         time_j = _find_time_column(table)
         if time_j is None and fs_hz is None:
-            raise RecordingFormatError(f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F",
-                                       file, None, table.layout.header_line)
+            raise RecordingFormatError(
+                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F", file, None, table.layout.header_line
+            )
     elif time_column is not None:
         time_j = table.column_index(time_column)
     if fs_hz is None and time_j is None:
@@ -258,27 +292,52 @@ def read_recordings(path: str | Path, columns: Sequence[str | int] | None = None
             unit = "m/s2"
             why = un.looks_like_g(a)
             if why:
-                warns.append(f"{name!r} LOOKS LIKE g, NOT m/s²: {why}. The values are taken as m/s² (no unit in the header): "
-                             f"if they are in g, give --units g (a_w would be 9.81 times higher); --units m/s2 silences this")
+                warns.append(
+                    f"{name!r} LOOKS LIKE g, NOT m/s²: {why}. The values are taken as m/s² (no unit in the header): "
+                    f"if they are in g, give --units g (a_w would be 9.81 times higher); --units m/s2 silences this"
+                )
             cnotes.append(f"{name!r}: values taken as m/s² (no unit in the header; --units to set)")
         a = un.to_ms2(a, unit)
         dc = None
         if not keep_dc:
             a, dc = un.remove_dc(a)
             cnotes.append(f"{name!r}: mean {dc:.4g} m/s² (gravity and offset) removed before weighting (--keep-dc to keep it)")
-        for n in cnotes[len(notes):]:
+        for n in cnotes[len(notes) :]:
             log.info("%s: %s", file, n)
         for w in warns:
             log.warning("%s: %s", file, w)
-        out.append(Recording(a_ms2=np.ascontiguousarray(a), fs_hz=float(fs), file=file, column=name, t_s=t_rel, unit=unit,
-                             dc_removed_ms2=dc, notes=tuple(cnotes), warnings=tuple(warns)))
+        out.append(
+            Recording(
+                a_ms2=np.ascontiguousarray(a),
+                fs_hz=float(fs),
+                file=file,
+                column=name,
+                t_s=t_rel,
+                unit=unit,
+                dc_removed_ms2=dc,
+                notes=tuple(cnotes),
+                warnings=tuple(warns),
+            )
+        )
     return out
 
 
-def read_recording(path: str | Path, column: str | int | None = "deck_az", *, time_column: str | int | None = "auto",
-                   fs_hz: float | None = None, time_unit: str | None = None, units: str | None = None, keep_dc: bool = False,
-                   resample_hz: float | None = None, max_gap_s: float | None = None, sep: str | None = None,
-                   decimal: str | None = None, skip_rows: int | None = None, data: bytes | None = None) -> Recording:
+def read_recording(
+    path: str | Path,
+    column: str | int | None = "deck_az",
+    *,
+    time_column: str | int | None = "auto",
+    fs_hz: float | None = None,
+    time_unit: str | None = None,
+    units: str | None = None,
+    keep_dc: bool = False,
+    resample_hz: float | None = None,
+    max_gap_s: float | None = None,
+    sep: str | None = None,
+    decimal: str | None = None,
+    skip_rows: int | None = None,
+    data: bytes | None = None,
+) -> Recording:
     """Read one acceleration column of a recording (``"-"``: standard input).
 
     Layout: separator, decimal mark, BOM, preamble and header detected (``sep``, ``decimal``,
@@ -290,6 +349,18 @@ def read_recording(path: str | Path, column: str | int | None = "deck_az", *, ti
     else m/s² with a warning if the values look like g. The mean (gravity, offsets) is
     removed unless ``keep_dc``. ``column=None`` takes ``deck_az`` or the only non-time column.
     """
-    return read_recordings(path, None if column is None else [column], time_column=time_column, fs_hz=fs_hz, time_unit=time_unit,
-                           units=units, keep_dc=keep_dc, resample_hz=resample_hz, max_gap_s=max_gap_s, sep=sep, decimal=decimal,
-                           skip_rows=skip_rows, data=data)[0]
+    return read_recordings(
+        path,
+        None if column is None else [column],
+        time_column=time_column,
+        fs_hz=fs_hz,
+        time_unit=time_unit,
+        units=units,
+        keep_dc=keep_dc,
+        resample_hz=resample_hz,
+        max_gap_s=max_gap_s,
+        sep=sep,
+        decimal=decimal,
+        skip_rows=skip_rows,
+        data=data,
+    )[0]

@@ -38,8 +38,15 @@ class RideWindow:
     colour: str | None
 
 
-def ride_windows(weighted: npt.ArrayLike, fs_hz: float, *, window_s: float | None = None, window_m: float | None = None,
-                 speed_m_per_s: float | npt.ArrayLike | None = None, colours: bool = True) -> list[RideWindow]:
+def ride_windows(
+    weighted: npt.ArrayLike,
+    fs_hz: float,
+    *,
+    window_s: float | None = None,
+    window_m: float | None = None,
+    speed_m_per_s: float | npt.ArrayLike | None = None,
+    colours: bool = True,
+) -> list[RideWindow]:
     """Windows of ``window_s`` s or ``window_m`` m along a weighted record (see the module doc)."""
     y = np.asarray(weighted, dtype=float)
     n = y.size
@@ -78,8 +85,16 @@ def ride_windows(weighted: npt.ArrayLike, fs_hz: float, *, window_s: float | Non
             continue
         idx = np.flatnonzero(sel)
         a = float(np.sqrt(np.mean(y[idx] ** 2)))
-        out.append(RideWindow(float(t[idx[0]]), float(t[idx[-1]] + 1 / fs_hz), None if x is None else float(x[idx[0]]),
-                              None if x is None else float(x[idx[-1]]), a, comfort_colour(a) if colours else None))
+        out.append(
+            RideWindow(
+                float(t[idx[0]]),
+                float(t[idx[-1]] + 1 / fs_hz),
+                None if x is None else float(x[idx[0]]),
+                None if x is None else float(x[idx[-1]]),
+                a,
+                comfort_colour(a) if colours else None,
+            )
+        )
     return out
 
 
@@ -97,8 +112,9 @@ def write_ride_csv(path: Any, windows: Sequence[RideWindow]) -> None:
 _COLOURS = {"green": "#2e7d32", "orange": "#ef6c00", "red": "#c62828", None: "#607d8b"}
 
 
-def plot_ride(path: Any, windows: Sequence[RideWindow], *, running_rms: npt.ArrayLike | None = None, fs_hz: float | None = None,
-              title: str = "", note: str = "") -> None:
+def plot_ride(
+    path: Any, windows: Sequence[RideWindow], *, running_rms: npt.ArrayLike | None = None, fs_hz: float | None = None, title: str = "", note: str = ""
+) -> None:
     """Bars of a_w per window, coloured by seed 001 Table 12 (over distance if known, else time)."""
     import matplotlib
 

@@ -28,9 +28,27 @@ __all__ = ["TIME_UNITS", "unit_from_header", "parse_time_column", "check_uniform
 
 #: Seconds per unit.
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
-_UNIT_ALIASES = {"s": "s", "sec": "s", "secs": "s", "seconds": "s", "second": "s", "ms": "ms", "msec": "ms", "millis": "ms",
-                 "milliseconds": "ms", "us": "us", "µs": "us", "μs": "us", "usec": "us", "micros": "us", "microseconds": "us",
-                 "ns": "ns", "nsec": "ns", "nanos": "ns", "nanoseconds": "ns"}
+_UNIT_ALIASES = {
+    "s": "s",
+    "sec": "s",
+    "secs": "s",
+    "seconds": "s",
+    "second": "s",
+    "ms": "ms",
+    "msec": "ms",
+    "millis": "ms",
+    "milliseconds": "ms",
+    "us": "us",
+    "µs": "us",
+    "μs": "us",
+    "usec": "us",
+    "micros": "us",
+    "microseconds": "us",
+    "ns": "ns",
+    "nsec": "ns",
+    "nanos": "ns",
+    "nanoseconds": "ns",
+}
 #: Sample-rate window used to infer a time unit from the step size, Hz.
 FS_WINDOW_HZ = (5.0, 5000.0)
 _CLOCK = re.compile(r"^(?:(\d{4}-\d{2}-\d{2})[T ])?(\d{1,2}):(\d{2}):(\d{2})(?:([.,:])(\d+))?(Z|[+-]\d{2}:?\d{2})?$")
@@ -105,8 +123,7 @@ def _clock_seconds(cell: str) -> tuple[int | None, float, int]:
     return whole, part, digits
 
 
-def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, file: str, *, decimal: str = ".",
-                      unit: str | None = None) -> TimeBase:
+def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, file: str, *, decimal: str = ".", unit: str | None = None) -> TimeBase:
     """Seconds from the first sample for one column of time cells; ``lines`` are their 1-based line numbers."""
     if not cells:
         raise RecordingFormatError(f"{file}: time column {name!r} is empty", file, name, None)
@@ -118,8 +135,12 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
         for k, c in enumerate(cells):
             w, f, d = _clock_seconds(c)
             if w is None:
-                raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a clock time like "
-                                           f"12:34:56.789, 12:34:56:789 or 2024-05-01T12:34:56.789Z", file, name, lines[k])
+                raise RecordingFormatError(
+                    f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a clock time like 12:34:56.789, 12:34:56:789 or 2024-05-01T12:34:56.789Z",
+                    file,
+                    name,
+                    lines[k],
+                )
             whole[k], part[k] = w, f
             digits = max(digits, d)
         kind = "ISO 8601 date-time" if re.match(r"^\d{4}-", first) else "clock time (hh:mm:ss)"
@@ -128,7 +149,7 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
             # Past midnight a clock time restarts at 0.
             back = np.flatnonzero(np.diff(t) < -43200.0)
             for b in back:
-                t[b + 1:] += 86400.0
+                t[b + 1 :] += 86400.0
             how = f"{kind}, made relative to the first sample" + (" (midnight roll-over handled)" if back.size else "")
         else:
             how = f"{kind}, made relative to the first sample"
@@ -174,13 +195,18 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
             fs = 1.0 / (med * scale)
             if FS_WINDOW_HZ[0] <= fs < FS_WINDOW_HZ[1]:
                 stated = u
-                how = (f"{u} (no unit in the header; a median step of {med:g} gives {fs:g} Hz in {u}, the only unit putting the rate "
-                       f"in {FS_WINDOW_HZ[0]:g} Hz-{FS_WINDOW_HZ[1]:g} kHz; name the unit in the header, e.g. 't_ms', or give --time-unit)").replace(
-                    f"{FS_WINDOW_HZ[1]:g} kHz", f"{FS_WINDOW_HZ[1] / 1000:g} kHz")
+                how = (
+                    f"{u} (no unit in the header; a median step of {med:g} gives {fs:g} Hz in {u}, the only unit putting the rate "
+                    f"in {FS_WINDOW_HZ[0]:g} Hz-{FS_WINDOW_HZ[1]:g} kHz; name the unit in the header, e.g. 't_ms', or give --time-unit)"
+                ).replace(f"{FS_WINDOW_HZ[1]:g} kHz", f"{FS_WINDOW_HZ[1] / 1000:g} kHz")
                 break
         if stated is None:
-            raise RecordingFormatError(f"{file}: time column {name!r}: a median step of {med:g} is no plausible sample rate in s, ms, µs or ns; "
-                                       f"give --time-unit or --fs-hz", file, name, lines[0])
+            raise RecordingFormatError(
+                f"{file}: time column {name!r}: a median step of {med:g} is no plausible sample rate in s, ms, µs or ns; give --time-unit or --fs-hz",
+                file,
+                name,
+                lines[0],
+            )
     scale = TIME_UNITS[stated]
     # The printed resolution, in decimals of a second: an integer count of ms resolves 1e-3 s.
     offset = {"s": 0, "ms": 3, "us": 6, "ns": 9}[stated]
@@ -203,12 +229,21 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
     back = np.flatnonzero(dt < 0)
     if back.size and (not dup.size or back[0] < dup[0]):
         i = int(back[0]) + 1
-        raise RecordingFormatError(f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back ({t[i - 1]:.9g} s then {t[i]:.9g} s "
-                                   f"from the first sample); the file may be two recordings joined; split it", file, name, _where(lines, i))
+        raise RecordingFormatError(
+            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back ({t[i - 1]:.9g} s then {t[i]:.9g} s "
+            f"from the first sample); the file may be two recordings joined; split it",
+            file,
+            name,
+            _where(lines, i),
+        )
     if dup.size:
         i = int(dup[0]) + 1
-        raise RecordingFormatError(f"{file}: line {_where(lines, i)}, time column {name!r}: duplicate time stamp ({dup.size} in all); "
-                                   f"{fix} (duplicates are averaged)", file, name, _where(lines, i))
+        raise RecordingFormatError(
+            f"{file}: line {_where(lines, i)}, time column {name!r}: duplicate time stamp ({dup.size} in all); {fix} (duplicates are averaged)",
+            file,
+            name,
+            _where(lines, i),
+        )
     typical = float(np.median(dt))
     # 1 % of the median step plus the rounding of the printed times (one unit of the last
     # digit: both ends of a step may be rounded), never half a step: a dropped sample is caught.
@@ -217,16 +252,20 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
     if off.size:
         i = int(off[0]) + 1
         step = dt[i - 1]
-        what = (f"a gap of {step:.6g} s ({step / typical - 1:.3g} samples missing)" if step > 1.5 * typical
-                else f"an irregular step of {step:.6g} s ({off.size} of {dt.size} steps off the median {typical:.6g} s by more than {tol:.3g} s: jitter)")
+        what = (
+            f"a gap of {step:.6g} s ({step / typical - 1:.3g} samples missing)"
+            if step > 1.5 * typical
+            else f"an irregular step of {step:.6g} s ({off.size} of {dt.size} steps off the median {typical:.6g} s by more than {tol:.3g} s: jitter)"
+        )
         raise RecordingFormatError(f"{file}: line {_where(lines, i)}, time column {name!r}: {what}; {fix}", file, name, _where(lines, i))
     if tb.raw_span:
         return (t.size - 1) / tb.raw_span * tb.per_second
     return (t.size - 1) / (t[-1] - t[0])
 
 
-def resample_uniform(t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], fs_hz: float, *, max_gap_s: float | None,
-                     lines: Sequence[int], name: str, file: str) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[str]]:
+def resample_uniform(
+    t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], fs_hz: float, *, max_gap_s: float | None, lines: Sequence[int], name: str, file: str
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[str]]:
     """Samples ``a`` (rows: time) at irregular ``t_s`` put on the grid ``k / fs_hz`` from the first sample.
 
     Method (docs/recordings.md): samples at duplicate time stamps are averaged; steps back are
@@ -237,13 +276,15 @@ def resample_uniform(t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], f
     """
     from scipy.interpolate import make_interp_spline
     from scipy.signal import resample_poly
+
     notes: list[str] = []
     dt = np.diff(t_s)
     back = np.flatnonzero(dt < 0)
     if back.size:
         i = int(back[0]) + 1
-        raise RecordingFormatError(f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back; resampling cannot order it: split the file",
-                                   file, name, _where(lines, i))
+        raise RecordingFormatError(
+            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back; resampling cannot order it: split the file", file, name, _where(lines, i)
+        )
     uniq, inverse, counts = np.unique(t_s, return_inverse=True, return_counts=True)
     if uniq.size < t_s.size:
         sums = np.zeros((uniq.size,) + a.shape[1:])
@@ -262,15 +303,20 @@ def resample_uniform(t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], f
         raise RecordingFormatError(
             f"{file}: line {_where(lines, i)}, time column {name!r}: a gap of {dt[i - 1]:.6g} s is longer than the {bound:.6g} s that resampling "
             f"may bridge ({'4 median steps' if max_gap_s is None else '--max-gap-s'}); split the recording there or raise --max-gap-s",
-            file, name, _where(lines, i))
+            file,
+            name,
+            _where(lines, i),
+        )
     fs_in = (t_s.size - 1) / (t_s[-1] - t_s[0])
     spline = make_interp_spline(t_s, a, k=3)
     if fs_hz >= fs_in * (1 - 1e-9):
         n = int(math.floor((t_s[-1] - t_s[0]) * fs_hz + 1e-9)) + 1
         grid = t_s[0] + np.arange(n) / fs_hz
         out = spline(grid)
-        notes.append(f"resampled to {fs_hz:g} Hz by a cubic spline (scipy make_interp_spline, k=3) through {t_s.size} samples "
-                     f"(mean rate {fs_in:.6g} Hz, largest step {dt.max():.6g} s)")
+        notes.append(
+            f"resampled to {fs_hz:g} Hz by a cubic spline (scipy make_interp_spline, k=3) through {t_s.size} samples "
+            f"(mean rate {fs_in:.6g} Hz, largest step {dt.max():.6g} s)"
+        )
     else:
         from fractions import Fraction
 
@@ -282,6 +328,8 @@ def resample_uniform(t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], f
         frac = Fraction(1, up)
         out = resample_poly(spline(grid), frac.numerator, frac.denominator, axis=0)
         grid = t_s[0] + np.arange(out.shape[0]) / fs_hz
-        notes.append(f"resampled to {fs_hz:g} Hz: cubic spline at {fine:g} Hz through {t_s.size} samples (mean rate {fs_in:.6g} Hz), "
-                     f"then decimated by {up} with scipy resample_poly (anti-aliasing FIR)")
+        notes.append(
+            f"resampled to {fs_hz:g} Hz: cubic spline at {fine:g} Hz through {t_s.size} samples (mean rate {fs_in:.6g} Hz), "
+            f"then decimated by {up} with scipy resample_poly (anti-aliasing FIR)"
+        )
     return grid - grid[0], np.asarray(out, dtype=float), notes

@@ -28,8 +28,19 @@ __all__ = ["STANDARD_GRAVITY_MS2", "ACCEL_UNITS", "unit_from_header", "to_ms2", 
 STANDARD_GRAVITY_MS2 = 9.80665
 #: Metres per second squared per unit.
 ACCEL_UNITS = {"m/s2": 1.0, "g": STANDARD_GRAVITY_MS2, "mg": STANDARD_GRAVITY_MS2 * 1e-3}
-_ALIASES = {"m/s2": "m/s2", "m/s^2": "m/s2", "m/s²": "m/s2", "ms2": "m/s2", "ms^-2": "m/s2", "m s^-2": "m/s2", "ms-2": "m/s2",
-            "mps2": "m/s2", "g": "g", "gs": "g", "mg": "mg"}
+_ALIASES = {
+    "m/s2": "m/s2",
+    "m/s^2": "m/s2",
+    "m/s²": "m/s2",
+    "ms2": "m/s2",
+    "ms^-2": "m/s2",
+    "m s^-2": "m/s2",
+    "ms-2": "m/s2",
+    "mps2": "m/s2",
+    "g": "g",
+    "gs": "g",
+    "mg": "mg",
+}
 
 
 def unit_from_header(name: str) -> str | None:

@@ -168,10 +168,7 @@ IRI_INIT_M = 11.0
 def golden_car_matrices() -> tuple[np.ndarray, np.ndarray]:
     """(A, B) of the Golden Car, state [z_s, ż_s, z_u, ż_u], input the profile height."""
     k1, k2, c, mu = GOLDEN_CAR["k1"], GOLDEN_CAR["k2"], GOLDEN_CAR["c"], GOLDEN_CAR["mu"]
-    a = np.array([[0.0, 1.0, 0.0, 0.0],
-                  [-k2, -c, k2, c],
-                  [0.0, 0.0, 0.0, 1.0],
-                  [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu]])
+    a = np.array([[0.0, 1.0, 0.0, 0.0], [-k2, -c, k2, c], [0.0, 0.0, 0.0, 1.0], [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu]])
     b = np.array([0.0, 0.0, 0.0, k1 / mu])
     return a, b
 
@@ -186,6 +183,7 @@ def iri(x_m: Any, h_m: Any) -> float:
     length, |ż_s − ż_u| / v, in m/km.
     """
     from scipy.linalg import expm
+
     x = np.asarray(x_m, dtype=float)
     h = np.asarray(h_m, dtype=float)
     if x.size < 3 or not np.all(np.diff(x) > 0):
@@ -195,7 +193,9 @@ def iri(x_m: Any, h_m: Any) -> float:
         raise ParameterError("the IRI needs a uniformly sampled profile", "x_m", "non-uniform", "uniform spacing")
     length = x[-1] - x[0]
     if length < IRI_INIT_M + IRI_BASE_M:
-        raise ParameterError(f"the IRI needs a profile longer than {IRI_INIT_M + IRI_BASE_M:g} m (got {length:g} m)", "x_m", f"{length:g} m", f"> {IRI_INIT_M + IRI_BASE_M:g} m")
+        raise ParameterError(
+            f"the IRI needs a profile longer than {IRI_INIT_M + IRI_BASE_M:g} m (got {length:g} m)", "x_m", f"{length:g} m", f"> {IRI_INIT_M + IRI_BASE_M:g} m"
+        )
     # 250 mm moving average (only for spacing under 250 mm).
     k = max(1, int(round(IRI_BASE_M / dx)))
     if k > 1:

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -32,7 +33,7 @@ class Road:
     profiles: tuple[Profile, ...] = ()
     extra_items: tuple[dict[str, Any], ...] = field(default=())
 
-    def __add__(self, other: "Road | Obstacle | Profile") -> "Road":
+    def __add__(self, other: Road | Obstacle | Profile) -> Road:
         o = as_road(other)
         return Road(self.obstacles + o.obstacles, self.profiles + o.profiles, self.extra_items + o.extra_items)
 
@@ -61,7 +62,7 @@ class Road:
         return np.asarray(h).reshape(x.shape)
 
 
-def as_road(road: "Road | Obstacle | Profile | None") -> Road:
+def as_road(road: Road | Obstacle | Profile | None) -> Road:
     if road is None:
         return Road()
     if isinstance(road, Road):
@@ -75,7 +76,9 @@ def as_road(road: "Road | Obstacle | Profile | None") -> Road:
         r = to_road()
         if isinstance(r, Road):
             return r
-    raise ParameterError(f"invalid parameter `road`: {type(road).__name__} is not a road", "road", type(road).__name__, "Road | Obstacle | Profile | Iso8608Road")
+    raise ParameterError(
+        f"invalid parameter `road`: {type(road).__name__} is not a road", "road", type(road).__name__, "Road | Obstacle | Profile | Iso8608Road"
+    )
 
 
 def sample_road(road: Any, length_m: float, dx_m: float, *, start_x_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -97,4 +100,3 @@ def sample_road(road: Any, length_m: float, dx_m: float, *, start_x_m: float = 0
         hi, _ = _core.iso8608_sample(json.dumps(spec), int(it["seed"]), [int(it.get("realisation", 0))], start_x_m=start_x_m, dx_m=dx_m, count=count)
         h += hi[0]
     return x, h
-

@@ -74,14 +74,16 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     notes += [f"reader warning: {' '.join(str(w.message).split())}" for w in caught]
     v_lo, v_hi = float(road.v_min), float(road.v_max)
     if not (v_lo - 1e-9 <= v_m <= v_hi + 1e-9):
-        raise RecordingFormatError(f"{file}: lateral offset v = {v_m:g} m is outside the surface (v from {v_lo:g} to {v_hi:g} m); give v= inside it",
-                                   file, "v", None)
+        raise RecordingFormatError(
+            f"{file}: lateral offset v = {v_m:g} m is outside the surface (v from {v_lo:g} to {v_hi:g} m); give v= inside it", file, "v", None
+        )
     u = np.asarray(road.u, dtype=float)
     z = np.asarray(road.uv_to_z(u, np.full_like(u, float(v_m))), dtype=float)
     bad = np.flatnonzero(~np.isfinite(z))
     if bad.size:
-        raise RecordingFormatError(f"{file}: the section at v = {v_m:g} m has {bad.size} missing heights (first at u = {u[bad[0]]:g} m); "
-                                   f"choose another v", file, "v", None)
+        raise RecordingFormatError(
+            f"{file}: the section at v = {v_m:g} m has {bad.size} missing heights (first at u = {u[bad[0]]:g} m); choose another v", file, "v", None
+        )
     if np.max(np.abs(z)) > 1e3:
         raise RecordingFormatError(f"{file}: heights up to {np.max(np.abs(z)):.3g} m at v = {v_m:g} m: not a road surface (corrupt data?)", file, "v", None)
     z_raw = np.asarray(raw.uv_to_z(u, np.full_like(u, float(v_m)), grid_only=True), dtype=float) if hasattr(raw, "uv_to_z") else z
@@ -91,9 +93,16 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
         # not a measurement, so it is refused (never silently a fabricated road).
         grid = np.asarray(raw.z, dtype=float)
         complete = np.asarray(raw.v, dtype=float)[~np.isnan(grid).any(axis=0)]
-        where = f"long sections with no missing heights lie at v = {complete.min():g} to {complete.max():g} m" if complete.size else "no long section is complete"
-        raise RecordingFormatError(f"{file}: {filled} of {u.size} heights of the section at v = {v_m:g} m are missing in the file "
-                                   f"(OpenCRG would fill them by its default rule); {where}: choose v there", file, "v", None)
+        where = (
+            f"long sections with no missing heights lie at v = {complete.min():g} to {complete.max():g} m" if complete.size else "no long section is complete"
+        )
+        raise RecordingFormatError(
+            f"{file}: {filled} of {u.size} heights of the section at v = {v_m:g} m are missing in the file "
+            f"(OpenCRG would fill them by its default rule); {where}: choose v there",
+            file,
+            "v",
+            None,
+        )
     straight = bool(road.is_straight()) if callable(getattr(road, "is_straight", None)) else True
     if not straight:
         notes.append("the reference line is curved: the planar model takes the section along its arc length u")

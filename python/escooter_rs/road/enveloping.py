@@ -20,8 +20,16 @@ from .composite import Road, as_road
 from .obstacles import Obstacle
 from .profile import Profile
 
-__all__ = ["bench_wheel_load_n", "envelope", "envelope_footprint", "measured_envelope", "Enveloping", "as_enveloping",
-           "enveloped_road", "DEFAULT_WHEEL_RADIUS_M"]
+__all__ = [
+    "bench_wheel_load_n",
+    "envelope",
+    "envelope_footprint",
+    "measured_envelope",
+    "Enveloping",
+    "as_enveloping",
+    "enveloped_road",
+    "DEFAULT_WHEEL_RADIUS_M",
+]
 
 #: CHOICE: tyre radius when none is given, m (an 8-inch scooter tyre; FORMAT.md's wheels have
 #: ``radius_m`` 0.127 front and 0.1 rear: pass a case's values as ``Enveloping(radius_m=(f, r))``).
@@ -44,10 +52,19 @@ class Enveloping:
     def to_json(self) -> str:
         r = tuple(self.radius_m) if not isinstance(self.radius_m, (int, float)) else (self.radius_m, self.radius_m)
         if len(r) != 2:
-            raise ParameterError(f"invalid parameter `envelope.radius_m` = {self.radius_m!r}: must be (front, rear)", "envelope.radius_m", repr(self.radius_m), "(front, rear) in m")
-        return json.dumps({"radius_m": [check.positive("envelope.radius_m", float(r[0])), check.positive("envelope.radius_m", float(r[1]))],
-                           "tread_step_m": check.positive("envelope.tread_step_m", float(self.tread_step_m)),
-                           "hub_every": check.integer("envelope.hub_every", self.hub_every, minimum=1)})
+            raise ParameterError(
+                f"invalid parameter `envelope.radius_m` = {self.radius_m!r}: must be (front, rear)",
+                "envelope.radius_m",
+                repr(self.radius_m),
+                "(front, rear) in m",
+            )
+        return json.dumps(
+            {
+                "radius_m": [check.positive("envelope.radius_m", float(r[0])), check.positive("envelope.radius_m", float(r[1]))],
+                "tread_step_m": check.positive("envelope.tread_step_m", float(self.tread_step_m)),
+                "hub_every": check.integer("envelope.hub_every", self.hub_every, minimum=1),
+            }
+        )
 
 
 def as_enveloping(envelope: bool | Enveloping | None) -> Enveloping | None:
@@ -61,14 +78,14 @@ def as_enveloping(envelope: bool | Enveloping | None) -> Enveloping | None:
     raise ParameterError(f"invalid parameter `envelope` = {envelope!r}: must be True, False or an Enveloping", "envelope", repr(envelope), "bool | Enveloping")
 
 
-def enveloped_road(model: Any, road: Road | Obstacle | Profile, x_lo_m: float, x_hi_m: float,
-                   envelope: bool | Enveloping = True) -> dict[str, Profile]:
+def enveloped_road(model: Any, road: Road | Obstacle | Profile, x_lo_m: float, x_hi_m: float, envelope: bool | Enveloping = True) -> dict[str, Profile]:
     """Each wheel's effective road (``{"front": Profile, "rear": Profile}``) for hub positions
     in ``[x_lo_m, x_hi_m]``: what ``simulate(model, road, envelope=...)`` feeds the tyres."""
     env = as_enveloping(envelope) or Enveloping()
     road_json, px, ph = as_road(road).to_core()
-    out = _core.envelope_road(model.to_json(), road_json, px, ph, x_lo_m=check.finite("x_lo_m", x_lo_m), x_hi_m=check.finite("x_hi_m", x_hi_m),
-                              envelope_json=env.to_json())
+    out = _core.envelope_road(
+        model.to_json(), road_json, px, ph, x_lo_m=check.finite("x_lo_m", x_lo_m), x_hi_m=check.finite("x_hi_m", x_hi_m), envelope_json=env.to_json()
+    )
     return {w: Profile(np.asarray(out[w]["x_m"]), np.asarray(out[w]["h_m"]), source=f"enveloped ({w} tyre)") for w in ("front", "rear")}
 
 
@@ -83,7 +100,9 @@ def _load(load_n: float | None, deck_load_kg: float | None) -> float:
     return float(load_n) if load_n is not None else bench_wheel_load_n(float(deck_load_kg))  # type: ignore[arg-type]
 
 
-def envelope_footprint(*, load_n: float | None = None, deck_load_kg: float | None = None, pressure_bar: float = 2.5, radius_m: float = 0.1) -> tuple[float, float]:
+def envelope_footprint(
+    *, load_n: float | None = None, deck_load_kg: float | None = None, pressure_bar: float = 2.5, radius_m: float = 0.1
+) -> tuple[float, float]:
     """(static deflection δ0, footprint half-length a), m, of the enveloping tire (seed 000 Table 2 law)."""
     return _core.envelope_footprint(radius_m=float(radius_m), load_n=_load(load_n, deck_load_kg), pressure_bar=float(pressure_bar))
 
@@ -109,8 +128,16 @@ def envelope(
     """
     x = np.ascontiguousarray(x_m, dtype=float)
     road_json, px, ph = as_road(road).to_core()
-    h = _core.envelope(road_json, px, ph, x, radius_m=float(radius_m), load_n=_load(load_n, deck_load_kg), pressure_bar=float(pressure_bar),
-                       tread_step_m=None if tread_step_m is None else check.positive("tread_step_m", tread_step_m))
+    h = _core.envelope(
+        road_json,
+        px,
+        ph,
+        x,
+        radius_m=float(radius_m),
+        load_n=_load(load_n, deck_load_kg),
+        pressure_bar=float(pressure_bar),
+        tread_step_m=None if tread_step_m is None else check.positive("tread_step_m", tread_step_m),
+    )
     return Profile(x, h, source="envelope")
 
 

@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -113,13 +114,17 @@ class Iso8608Road:
     def spec(self) -> dict[str, Any]:
         """The core's JSON spec (without seed)."""
         if self.convention not in _CONVENTIONS:
-            raise ParameterError(f"invalid parameter `convention` = {self.convention!r}: must be iso or paper", "convention", repr(self.convention), "iso | paper")
+            raise ParameterError(
+                f"invalid parameter `convention` = {self.convention!r}: must be iso or paper", "convention", repr(self.convention), "iso | paper"
+            )
         if isinstance(self.n_sines, bool) or not isinstance(self.n_sines, (int, np.integer)) or self.n_sines < 1:
             raise ParameterError(f"invalid parameter `n_sines` = {self.n_sines!r}: must be an integer >= 1", "n_sines", repr(self.n_sines), "integer >= 1")
         w1 = check.positive("omega_min_rad_per_m", self.omega_min_rad_per_m)
         wn = float(self.omega_max_rad_per_m)
         if not (math.isfinite(wn) and wn > w1):
-            raise ParameterError(f"invalid parameter `omega_max_rad_per_m` = {wn!r}: must be > omega_min_rad_per_m = {w1}", "omega_max_rad_per_m", repr(wn), f"> {w1}")
+            raise ParameterError(
+                f"invalid parameter `omega_max_rad_per_m` = {wn!r}: must be > omega_min_rad_per_m = {w1}", "omega_max_rad_per_m", repr(wn), f"> {w1}"
+            )
         return {
             "phi0_m3": self.phi0,
             "waviness": float(self.waviness),
@@ -232,7 +237,7 @@ class Iso8608Road:
     def __add__(self, other: Any) -> Road:
         return self.to_road() + other
 
-    def with_(self, **changes: Any) -> "Iso8608Road":
+    def with_(self, **changes: Any) -> Iso8608Road:
         """A copy with fields changed."""
         return replace(self, **changes)
 
@@ -264,7 +269,7 @@ _KEYS = {
 }
 
 
-def iso8608_from_spec(rest: str, spec: str) -> "Iso8608Road":
+def iso8608_from_spec(rest: str, spec: str) -> Iso8608Road:
     """The :class:`Iso8608Road` an ``iso8608:...`` road string describes.
 
     ``rest`` is what follows ``iso8608:``: a class letter (``B``) and/or ``key=value`` options,
@@ -300,4 +305,3 @@ def iso8608_from_spec(rest: str, spec: str) -> "Iso8608Road":
     road = Iso8608Road(**fields)
     road.spec()  # validate now, naming the parameter
     return road
-

@@ -38,7 +38,9 @@ class Obstacle:
 
     def to_item(self) -> dict[str, Any]:
         if self.shape not in OBSTACLE_SHAPES:
-            raise ParameterError(f"invalid obstacle shape {self.shape!r}: must be one of {', '.join(OBSTACLE_SHAPES)}", "shape", repr(self.shape), " | ".join(OBSTACLE_SHAPES))
+            raise ParameterError(
+                f"invalid obstacle shape {self.shape!r}: must be one of {', '.join(OBSTACLE_SHAPES)}", "shape", repr(self.shape), " | ".join(OBSTACLE_SHAPES)
+            )
         for k, v in self.params.items():
             if not (isinstance(v, (int, float)) and math.isfinite(v)):
                 raise ParameterError(f"invalid parameter `{k}` = {v!r}: must be finite", k, repr(v), "finite")
@@ -58,4 +60,3 @@ def obstacle(name: str, at_x_m: float = OBSTACLE_DEFAULT_X_M) -> Obstacle:
         raise ParameterError(f"invalid parameter `obstacle` = {name!r}: must be one of A, B, C (seed 000 Table 1)", "obstacle", repr(name), "A | B | C")
     h, L = SEED000_BLOCKS[key]
     return Obstacle("block", {"start_x_m": float(at_x_m), "length_m": L, "height_m": h, "chamfer_m": BLOCK_CHAMFER_M})
-

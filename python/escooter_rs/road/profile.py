@@ -59,8 +59,9 @@ def read_profile_csv(path: str | Path) -> Profile:
                 raise RecordingFormatError(f"{p}: row {i}, column {col}: value {cell!r} is not finite", file=str(p), column=col, row=i)
             out.append(v)
         if len(xs) > 1 and not xs[-1] > xs[-2]:
-            raise RecordingFormatError(f"{p}: row {i}, column x_m: {xs[-1]} is not greater than the previous {xs[-2]} (x must increase strictly)", file=str(p), column="x_m", row=i)
+            raise RecordingFormatError(
+                f"{p}: row {i}, column x_m: {xs[-1]} is not greater than the previous {xs[-2]} (x must increase strictly)", file=str(p), column="x_m", row=i
+            )
     if len(xs) < 2:
         raise RecordingFormatError(f"{p}: a profile needs at least 2 data rows", file=str(p))
     return Profile(np.array(xs), np.array(hs), source=str(p))
-

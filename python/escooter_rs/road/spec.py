@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from ..errors import ParameterError
 from .composite import Road
@@ -64,4 +64,3 @@ def parse_road(spec: str) -> Road:
         else:
             raise ParameterError(f"invalid road {spec!r}: unknown kind {kind!r} (known: {', '.join(ROAD_KINDS)})", "road", spec, " | ".join(ROAD_KINDS))
     return road
-

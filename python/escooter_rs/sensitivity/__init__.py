@@ -71,7 +71,9 @@ ANALYSES = ("sobol", "morris")
 def sensitivity_settings(analysis: str = "sobol", **settings: Any) -> SobolSettings | MorrisSettings:
     """Settings of an analysis: ``sensitivity_settings("sobol", n_base=1024)``."""
     if analysis not in ANALYSES:
-        raise ParameterError(f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}", "analysis", repr(analysis), " | ".join(ANALYSES))
+        raise ParameterError(
+            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}", "analysis", repr(analysis), " | ".join(ANALYSES)
+        )
     s = SobolSettings(**settings) if analysis == "sobol" else MorrisSettings(**settings)
     s.check(analysis)
     return s
@@ -85,7 +87,9 @@ def _study(spec: Study | str | Path | Mapping[str, Any]) -> tuple[Study, dict[st
         return study_from_toml(spec)
     if isinstance(spec, Mapping):
         return study_from_dict(spec)
-    raise ParameterError(f"invalid parameter `spec`: {type(spec).__name__} (give a Study, a TOML spec path or a parsed spec)", "spec", type(spec).__name__, "Study | path | dict")
+    raise ParameterError(
+        f"invalid parameter `spec`: {type(spec).__name__} (give a Study, a TOML spec path or a parsed spec)", "spec", type(spec).__name__, "Study | path | dict"
+    )
 
 
 def _client(client: Any, scheduler: str | None, timeout_s: float) -> tuple[Any, bool]:
@@ -135,12 +139,16 @@ def sensitivity_analysis(
         else:
             analysis = "morris" if rest.get("morris") is not None and rest.get("sobol") is None else "sobol"
     if analysis not in ANALYSES:
-        raise ParameterError(f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}", "analysis", repr(analysis), " | ".join(ANALYSES))
+        raise ParameterError(
+            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}", "analysis", repr(analysis), " | ".join(ANALYSES)
+        )
     if settings is None:
         settings = rest.get(analysis) or (SobolSettings() if analysis == "sobol" else MorrisSettings())
     expected = SobolSettings if analysis == "sobol" else MorrisSettings
     if not isinstance(settings, expected):
-        raise ParameterError(f"invalid parameter `settings`: {type(settings).__name__} for analysis {analysis!r}", "settings", type(settings).__name__, expected.__name__)
+        raise ParameterError(
+            f"invalid parameter `settings`: {type(settings).__name__} for analysis {analysis!r}", "settings", type(settings).__name__, expected.__name__
+        )
     evaluator = make_evaluator(study)
     c, own = _client(client, scheduler, connect_timeout_s)
     try:
@@ -169,7 +177,9 @@ def optimise_design(
     elif isinstance(spec, Mapping):
         study, rest = study_from_dict(spec)
     else:
-        raise ParameterError(f"invalid parameter `spec`: {type(spec).__name__} (give a TOML spec path or a parsed spec)", "spec", type(spec).__name__, "path | dict")
+        raise ParameterError(
+            f"invalid parameter `spec`: {type(spec).__name__} (give a TOML spec path or a parsed spec)", "spec", type(spec).__name__, "path | dict"
+        )
     problem = problem_from_dict(rest, study)
     c, own = _client(client, scheduler, connect_timeout_s)
     try:

@@ -92,7 +92,9 @@ class Evaluation:
     def concat(parts: Sequence[Evaluation]) -> Evaluation:
         first = parts[0]
         lift = None if first.liftoff is None else np.concatenate([p.liftoff for p in parts if p.liftoff is not None])
-        return Evaluation(first.outputs, first.labels, np.concatenate([p.runs for p in parts]), first.is_expectation, [e for p in parts for e in p.errors], lift)
+        return Evaluation(
+            first.outputs, first.labels, np.concatenate([p.runs for p in parts]), first.is_expectation, [e for p in parts for e in p.errors], lift
+        )
 
     def first_failure(self) -> tuple[int, str] | None:
         for i, e in enumerate(self.errors):
@@ -145,7 +147,9 @@ class ModelEvaluator:
                 if s.method == "mc":
                     limit = info.rk4_dt_limit_s
                     if not s.dt_s < limit:
-                        raise ParameterError(f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)", "study.dt_s", repr(s.dt_s), f"< {limit:.4g} s")
+                        raise ParameterError(
+                            f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)", "study.dt_s", repr(s.dt_s), f"< {limit:.4g} s"
+                        )
                 if s.method == "spectral" and nonlinearities(m):
                     raise ParameterError(f"the model is not linear ({'; '.join(nonlinearities(m))})", "study.method", "'spectral'", "a linear model")
             except ParameterError as e:
@@ -195,7 +199,9 @@ class ModelEvaluator:
         runs = per_speed
         if s.weights is not None:
             durations = [s.length_m / check.kmh_to_ms(v) for v in s.speeds_kmh]
-            agg = np.stack([combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations) for k, o in enumerate(s.outputs)], axis=1)
+            agg = np.stack(
+                [combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations) for k, o in enumerate(s.outputs)], axis=1
+            )
             runs = np.concatenate([per_speed, agg[:, None, :, :]], axis=1)
         return Evaluation(self.outputs, self.labels, runs, self.is_expectation, errors, liftoff)
 
@@ -223,7 +229,16 @@ class FunctionEvaluator:
     ``fn(values (n, d), names) -> (n,)``, ``(n, outputs)`` or ``(n, outputs, realisations)``; with
     realisations the result is a Monte-Carlo estimate (mean over them) and gets an MC error."""
 
-    def __init__(self, fn: Callable[[np.ndarray, Sequence[str]], np.ndarray], names: Sequence[str], outputs: Sequence[str] = ("f",), *, labels: Sequence[str] = ("all",), is_expectation: bool = True, key: str = ""):
+    def __init__(
+        self,
+        fn: Callable[[np.ndarray, Sequence[str]], np.ndarray],
+        names: Sequence[str],
+        outputs: Sequence[str] = ("f",),
+        *,
+        labels: Sequence[str] = ("all",),
+        is_expectation: bool = True,
+        key: str = "",
+    ):
         self.fn = fn
         self.names = tuple(names)
         self.outputs = tuple(outputs)
@@ -243,7 +258,9 @@ class FunctionEvaluator:
         elif y.ndim == 2:
             y = y[:, :, None]
         if y.shape[:2] != (n, len(self.outputs)):
-            raise ParameterError(f"the function returned shape {y.shape} for {n} points and {len(self.outputs)} outputs", "fn", str(y.shape), f"({n}, {len(self.outputs)}[, R])")
+            raise ParameterError(
+                f"the function returned shape {y.shape} for {n} points and {len(self.outputs)} outputs", "fn", str(y.shape), f"({n}, {len(self.outputs)}[, R])"
+            )
         runs = np.repeat(y[:, None, :, :], len(self.labels), axis=1)
         errors: list[str | None] = [None if np.all(np.isfinite(y[i])) else f"{_show(dict(zip(self.names, values[i])))}: non-finite value" for i in range(n)]
         return Evaluation(self.outputs, self.labels, runs, self.is_expectation and y.shape[-1] == 1, errors)
@@ -277,7 +294,10 @@ class Eq13Evaluator(FunctionEvaluator):
         if self.study.weights is not None:
             agg = combine_over_speeds("a_w_ms2", per_speed, self.study.weights, [1.0] * per_speed.shape[1])
             runs = np.concatenate([runs, agg[:, None, None, None]], axis=1)
-        errors: list[str | None] = [None if np.all(np.isfinite(per_speed[i])) else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative" for i in range(len(values))]
+        errors: list[str | None] = [
+            None if np.all(np.isfinite(per_speed[i])) else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative"
+            for i in range(len(values))
+        ]
         return Evaluation(self.outputs, self.labels, runs, True, errors)
 
 
@@ -362,9 +382,18 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
     leave the road more than ``LIFTOFF_WARNING_PROBABILITY`` of the time somewhere in the sample.
     Monte Carlo: realisations, seed, common random numbers and the points' MC noise."""
     if isinstance(evaluator, Eq13Evaluator):
-        return {"evaluator": "eq13", "method": "exact", "assumptions": "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver solid of eqs. 2-5"}
+        return {
+            "evaluator": "eq13",
+            "method": "exact",
+            "assumptions": "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver solid of eqs. 2-5",
+        }
     if not isinstance(evaluator, ModelEvaluator):
-        return {"evaluator": "function", "method": "exact" if evaluation.is_expectation else "mc", "assumptions": "a test function with known indices", "n_realisations": evaluation.n_realisations}
+        return {
+            "evaluator": "function",
+            "method": "exact" if evaluation.is_expectation else "mc",
+            "assumptions": "a test function with known indices",
+            "n_realisations": evaluation.n_realisations,
+        }
     study = evaluator.study
     doc: dict[str, Any] = {"evaluator": "model", "method": study.method, "nonlinearities": nonlinearities(study.base)}
     if study.method == "mc":

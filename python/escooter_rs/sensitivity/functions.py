@@ -43,7 +43,9 @@ def ishigami(x: np.ndarray, names: Sequence[str], a: float = ISHIGAMI_A, b: floa
     cols = list(names)
     missing = [n for n in ("x1", "x2", "x3") if n not in cols]
     if missing:
-        raise ParameterError(f"the Ishigami function needs parameters x1, x2, x3 (missing {', '.join(missing)})", "parameters", repr(cols), "x1, x2, x3 (and any dummies)")
+        raise ParameterError(
+            f"the Ishigami function needs parameters x1, x2, x3 (missing {', '.join(missing)})", "parameters", repr(cols), "x1, x2, x3 (and any dummies)"
+        )
     x = np.atleast_2d(np.asarray(x, dtype=float))
     x1, x2, x3 = (x[:, cols.index(n)] for n in ("x1", "x2", "x3"))
     return np.sin(x1) + a * np.sin(x2) ** 2 + b * x3**4 * np.sin(x1)

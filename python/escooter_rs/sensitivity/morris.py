@@ -75,9 +75,20 @@ class MorrisResult:
             for c, lab in enumerate(self.labels):
                 for p, name in enumerate(self.names):
                     m = float(self.mu_star[o, c, p])
-                    rows.append({"output": out, "speed": lab, "parameter": name, "mu_star": m, "mu_star_ci95_lo": m - float(h[o, c, p]), "mu_star_ci95_hi": m + float(h[o, c, p]),
-                                 "mu": float(self.mu[o, c, p]), "sigma": float(self.sigma[o, c, p]),
-                                 "mu_star_sampling_half_width": float(self.mu_star_sampling[o, c, p]), "mu_star_mc_half_width": float(self.mu_star_mc[o, c, p])})
+                    rows.append(
+                        {
+                            "output": out,
+                            "speed": lab,
+                            "parameter": name,
+                            "mu_star": m,
+                            "mu_star_ci95_lo": m - float(h[o, c, p]),
+                            "mu_star_ci95_hi": m + float(h[o, c, p]),
+                            "mu": float(self.mu[o, c, p]),
+                            "sigma": float(self.sigma[o, c, p]),
+                            "mu_star_sampling_half_width": float(self.mu_star_sampling[o, c, p]),
+                            "mu_star_mc_half_width": float(self.mu_star_mc[o, c, p]),
+                        }
+                    )
         df = pd.DataFrame(rows)
         df.attrs.update({"analysis": "morris", "n_evaluations": self.n_evaluations})
         return df
@@ -86,17 +97,41 @@ class MorrisResult:
         xr = require("xarray", "MorrisResult.dataset()")
         dims = ("output", "speed", "parameter")
         data = {k: (dims, getattr(self, k)) for k in ("mu_star", "mu", "sigma", "mu_star_sampling", "mu_star_mc")}
-        return xr.Dataset(data, coords={"output": list(self.outputs), "speed": list(self.labels), "parameter": list(self.names)}, attrs={"analysis": "morris", "n_evaluations": self.n_evaluations})
+        return xr.Dataset(
+            data,
+            coords={"output": list(self.outputs), "speed": list(self.labels), "parameter": list(self.names)},
+            attrs={"analysis": "morris", "n_evaluations": self.n_evaluations},
+        )
 
     def to_json(self) -> dict[str, Any]:
         h = self.half_width()
-        doc: dict[str, Any] = {"analysis": "morris", "trajectories": self.settings.trajectories, "levels": self.settings.levels, "n_evaluations": self.n_evaluations,
-                               "parameters": list(self.names), "elapsed_s": self.elapsed_s, "notes": self.notes, "effects": []}
+        doc: dict[str, Any] = {
+            "analysis": "morris",
+            "trajectories": self.settings.trajectories,
+            "levels": self.settings.levels,
+            "n_evaluations": self.n_evaluations,
+            "parameters": list(self.names),
+            "elapsed_s": self.elapsed_s,
+            "notes": self.notes,
+            "effects": [],
+        }
         for o, out in enumerate(self.outputs):
             for c, lab in enumerate(self.labels):
-                doc["effects"].append({"output": out, "speed": lab, "parameters": {
-                    name: {"mu_star": float(self.mu_star[o, c, p]), "mu_star_ci95": [float(self.mu_star[o, c, p] - h[o, c, p]), float(self.mu_star[o, c, p] + h[o, c, p])],
-                           "mu": float(self.mu[o, c, p]), "sigma": float(self.sigma[o, c, p])} for p, name in enumerate(self.names)}})
+                doc["effects"].append(
+                    {
+                        "output": out,
+                        "speed": lab,
+                        "parameters": {
+                            name: {
+                                "mu_star": float(self.mu_star[o, c, p]),
+                                "mu_star_ci95": [float(self.mu_star[o, c, p] - h[o, c, p]), float(self.mu_star[o, c, p] + h[o, c, p])],
+                                "mu": float(self.mu[o, c, p]),
+                                "sigma": float(self.sigma[o, c, p]),
+                            }
+                            for p, name in enumerate(self.names)
+                        },
+                    }
+                )
         return doc
 
 
@@ -128,7 +163,9 @@ def morris_screening(
             for o in range(n_out):
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
-                    si = analyze.analyze(problem, unit, Y[:, c, o], num_resamples=resamples, conf_level=0.95, num_levels=int(settings.levels), seed=int(settings.seed))
+                    si = analyze.analyze(
+                        problem, unit, Y[:, c, o], num_resamples=resamples, conf_level=0.95, num_levels=int(settings.levels), seed=int(settings.seed)
+                    )
                 out[:, c, o] = [si["mu_star"], si["mu"], si["sigma"], si["mu_star_conf"]]
         return out
 
@@ -141,4 +178,6 @@ def morris_screening(
     def ocd(a: np.ndarray) -> np.ndarray:
         return np.moveaxis(a, 0, 1)
 
-    return MorrisResult(space.names, ev.outputs, ev.labels, ocd(est[0]), ocd(est[1]), ocd(est[2]), ocd(est[3]), mc, unit, values, ev, settings, notes, time.perf_counter() - t0)
+    return MorrisResult(
+        space.names, ev.outputs, ev.labels, ocd(est[0]), ocd(est[1]), ocd(est[2]), ocd(est[3]), mc, unit, values, ev, settings, notes, time.perf_counter() - t0
+    )

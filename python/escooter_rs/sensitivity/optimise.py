@@ -145,7 +145,20 @@ class OptimiseResult:
         t = target or self.problem.objective
         df = self.reevaluation
         row = df[(df.design == "optimum") & (df.output == t.output) & (df.speed == t.speed)].iloc[0]
-        return {k: float(row[k]) for k in ("mean", "ci95_lo", "ci95_hi", "reference_mean", "reference_ci95_lo", "reference_ci95_hi", "improvement_pct", "improvement_ci95_lo", "improvement_ci95_hi")}
+        return {
+            k: float(row[k])
+            for k in (
+                "mean",
+                "ci95_lo",
+                "ci95_hi",
+                "reference_mean",
+                "reference_ci95_lo",
+                "reference_ci95_hi",
+                "improvement_pct",
+                "improvement_ci95_lo",
+                "improvement_ci95_hi",
+            )
+        }
 
     def to_json(self) -> dict[str, Any]:
         doc: dict[str, Any] = {
@@ -243,8 +256,20 @@ def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[T
     with warnings.catch_warnings():
         # DE warns when no feasible point is found yet; feasibility is reported in the result.
         warnings.simplefilter("ignore", UserWarning)
-        res = differential_evolution(f, bounds, constraints=[nlc], integrality=integ if integ.any() else None, vectorized=True, updating="deferred",
-                                     popsize=int(s.popsize), maxiter=int(s.maxiter), tol=float(s.tol), rng=int(seed), polish=False, init=init)
+        res = differential_evolution(
+            f,
+            bounds,
+            constraints=[nlc],
+            integrality=integ if integ.any() else None,
+            vectorized=True,
+            updating="deferred",
+            popsize=int(s.popsize),
+            maxiter=int(s.maxiter),
+            tol=float(s.tol),
+            rng=int(seed),
+            polish=False,
+            init=init,
+        )
     best = np.asarray(res.x, dtype=float)
     if s.polish and not integ.all():
         free = ~integ
@@ -261,8 +286,14 @@ def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[T
         cob_cons += [{"type": "ineq", "fun": (lambda z, k=k: constraint_values(sub(z))[k] - lows[k])} for k in range(len(lows)) if np.isfinite(lows[k])]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            pol = minimize(lambda z: float(f(sub(z))), best[free], method="COBYLA", constraints=cob_cons,
-                           bounds=list(zip(lo, hi)), options={"maxiter": 40 * int(free.sum()), "rhobeg": 0.05 * float(np.min(hi - lo))})
+            pol = minimize(
+                lambda z: float(f(sub(z))),
+                best[free],
+                method="COBYLA",
+                constraints=cob_cons,
+                bounds=list(zip(lo, hi)),
+                options={"maxiter": 40 * int(free.sum()), "rhobeg": 0.05 * float(np.min(hi - lo))},
+            )
         cand = sub(pol.x)
         cv = constraint_values(cand)
         if np.all(cv >= lows - 1e-12) and np.all(cv <= highs + 1e-12) and f(cand) < f(best):
@@ -290,7 +321,12 @@ def optimise(
     reference = space.reference(study.base)
     bad_ref = [n for n, v in reference.items() if not np.isfinite(v)]
     if bad_ref:
-        raise ParameterError(f"the base model has no value for parameter(s) {bad_ref}: the reference design is undefined", "parameters", repr(bad_ref), "parameters the base model has")
+        raise ParameterError(
+            f"the base model has no value for parameter(s) {bad_ref}: the reference design is undefined",
+            "parameters",
+            repr(bad_ref),
+            "parameters the base model has",
+        )
     say(f"optimising {problem.objective.label} over {space.dimension} parameters (method {study.method})")
     x_opt, res = _minimise(cache, problem, problem.objective, None, init="latinhypercube", seed=problem.optimiser.seed)
     timings["optimise_s"] = time.perf_counter() - t0
@@ -335,7 +371,9 @@ def optimise(
     mc_study = dataclasses.replace(study, method="mc", n_realisations=int(problem.reevaluate.n_realisations), realisation_offset=int(offset))
     mc_eval = ModelEvaluator(mc_study)
     designs = [("reference", np.array([reference[n] for n in space.names])), ("optimum", opt_values)] + [(f"pareto_{i}", r) for i, r in enumerate(front_rows)]
-    say(f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices {offset}..{offset + mc_study.n_realisations - 1}, common to all)")
+    say(
+        f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices {offset}..{offset + mc_study.n_realisations - 1}, common to all)"
+    )
     ev = evaluate_points(mc_eval, np.array([d[1] for d in designs]), batch_points=len(designs), client=client, n_threads=n_threads, fail_fast=False)
     rows = []
     import pandas as pd
@@ -350,11 +388,28 @@ def optimise(
             with np.errstate(invalid="ignore", divide="ignore"):
                 imp = summarise(100.0 * (ref - runs) / ref)
                 diff = summarise(runs - ref)
-            rows.append({"design": name, "output": t.output, "speed": t.speed, "mean": float(s["mean"]), "ci95_lo": float(s["ci95_lo"]), "ci95_hi": float(s["ci95_hi"]),
-                         "reference_mean": float(sr["mean"]), "reference_ci95_lo": float(sr["ci95_lo"]), "reference_ci95_hi": float(sr["ci95_hi"]),
-                         "difference": float(diff["mean"]), "difference_ci95_lo": float(diff["ci95_lo"]), "difference_ci95_hi": float(diff["ci95_hi"]),
-                         "improvement_pct": float(imp["mean"]), "improvement_ci95_lo": float(imp["ci95_lo"]), "improvement_ci95_hi": float(imp["ci95_hi"]),
-                         "n_realisations": int(s["n"]), "error": ev.errors[i], **{n: float(v) for n, v in zip(space.names, vals)}})
+            rows.append(
+                {
+                    "design": name,
+                    "output": t.output,
+                    "speed": t.speed,
+                    "mean": float(s["mean"]),
+                    "ci95_lo": float(s["ci95_lo"]),
+                    "ci95_hi": float(s["ci95_hi"]),
+                    "reference_mean": float(sr["mean"]),
+                    "reference_ci95_lo": float(sr["ci95_lo"]),
+                    "reference_ci95_hi": float(sr["ci95_hi"]),
+                    "difference": float(diff["mean"]),
+                    "difference_ci95_lo": float(diff["ci95_lo"]),
+                    "difference_ci95_hi": float(diff["ci95_hi"]),
+                    "improvement_pct": float(imp["mean"]),
+                    "improvement_ci95_lo": float(imp["ci95_lo"]),
+                    "improvement_ci95_hi": float(imp["ci95_hi"]),
+                    "n_realisations": int(s["n"]),
+                    "error": ev.errors[i],
+                    **{n: float(v) for n, v in zip(space.names, vals)},
+                }
+            )
     reeval = pd.DataFrame(rows)
     timings["reevaluate_s"] = time.perf_counter() - t2
 
@@ -365,10 +420,20 @@ def optimise(
         for i, r in enumerate(front_rows):
             mc1 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)].iloc[0]
             mc2 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)].iloc[0]
-            prow.append({"point": i, "f1": float(cache.target(f1, tvf)[i]), "f2": float(cache.target(f2, tvf)[i]),
-                         "f1_mc_mean": float(mc1["mean"]), "f1_mc_ci95_lo": float(mc1.ci95_lo), "f1_mc_ci95_hi": float(mc1.ci95_hi),
-                         "f2_mc_mean": float(mc2["mean"]), "f2_mc_ci95_lo": float(mc2.ci95_lo), "f2_mc_ci95_hi": float(mc2.ci95_hi),
-                         **{n: float(v) for n, v in zip(space.names, r)}})
+            prow.append(
+                {
+                    "point": i,
+                    "f1": float(cache.target(f1, tvf)[i]),
+                    "f2": float(cache.target(f2, tvf)[i]),
+                    "f1_mc_mean": float(mc1["mean"]),
+                    "f1_mc_ci95_lo": float(mc1.ci95_lo),
+                    "f1_mc_ci95_hi": float(mc1.ci95_hi),
+                    "f2_mc_mean": float(mc2["mean"]),
+                    "f2_mc_ci95_lo": float(mc2.ci95_lo),
+                    "f2_mc_ci95_hi": float(mc2.ci95_hi),
+                    **{n: float(v) for n, v in zip(space.names, r)},
+                }
+            )
         pareto_df = pd.DataFrame(prow)
         pareto_df.attrs.update({"f1": f1.label, "f2": f2.label})
 
@@ -383,7 +448,12 @@ def optimise(
             cut_rows.append(r)
             cut_meta.append((p.name, float(g)))
     tvc, _, validc = cache.rows(np.array(cut_rows))
-    response = pd.DataFrame([{"parameter": n, "value": g, "valid": bool(validc[i]), **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)}} for i, (n, g) in enumerate(cut_meta)])
+    response = pd.DataFrame(
+        [
+            {"parameter": n, "value": g, "valid": bool(validc[i]), **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)}}
+            for i, (n, g) in enumerate(cut_meta)
+        ]
+    )
     timings["response_s"] = time.perf_counter() - t3
 
     X, tvh, qvh, validh = cache.history()
@@ -402,7 +472,9 @@ def optimise(
             v = tvh[:, cache.targets.index(c.target)] if c.target is not None else qvh[:, qi]
             if c.target is None:
                 qi += 1
-            feas &= (np.nan_to_num(v, nan=np.inf) >= (-np.inf if c.low is None else c.low)) & (np.nan_to_num(v, nan=np.inf) <= (np.inf if c.high is None else c.high))
+            feas &= (np.nan_to_num(v, nan=np.inf) >= (-np.inf if c.low is None else c.low)) & (
+                np.nan_to_num(v, nan=np.inf) <= (np.inf if c.high is None else c.high)
+            )
         fpair = np.column_stack([tvh[:, cache.targets.index(f1)], tvh[:, cache.targets.index(f2)]])
         fpair[~feas] = np.nan
         explored = hist[pareto_mask(fpair)].sort_values(f1.label).reset_index(drop=True)
@@ -410,11 +482,36 @@ def optimise(
     notes = dict(cache.notes)
     if study.method != "mc":
         notes["liftoff_probability_max_explored"] = cache.liftoff_max
-    notes["reevaluation"] = f"Monte Carlo of the model itself, {mc_study.n_realisations} roads (seed {study.seed}, indices {offset}..{offset + mc_study.n_realisations - 1}), the same for every design"
-    info = {"method": "scipy.optimize.differential_evolution + COBYLA polish", "nfev": int(cache_len(cache)), "nit": int(res.nit), "message": str(res.message),
-            "maxiter": problem.optimiser.maxiter, "popsize": problem.optimiser.popsize, "seed": problem.optimiser.seed}
-    return OptimiseResult(space.names, problem, optimum, reference, float(cache.target(problem.objective, tv)[0]), feasible, cons_values, info, reeval, hist, response, notes,
-                          time.perf_counter() - t0, pareto_df, explored, timings)
+    notes["reevaluation"] = (
+        f"Monte Carlo of the model itself, {mc_study.n_realisations} roads (seed {study.seed}, indices {offset}..{offset + mc_study.n_realisations - 1}), the same for every design"
+    )
+    info = {
+        "method": "scipy.optimize.differential_evolution + COBYLA polish",
+        "nfev": int(cache_len(cache)),
+        "nit": int(res.nit),
+        "message": str(res.message),
+        "maxiter": problem.optimiser.maxiter,
+        "popsize": problem.optimiser.popsize,
+        "seed": problem.optimiser.seed,
+    }
+    return OptimiseResult(
+        space.names,
+        problem,
+        optimum,
+        reference,
+        float(cache.target(problem.objective, tv)[0]),
+        feasible,
+        cons_values,
+        info,
+        reeval,
+        hist,
+        response,
+        notes,
+        time.perf_counter() - t0,
+        pareto_df,
+        explored,
+        timings,
+    )
 
 
 def cache_len(cache: _Cache) -> int:

@@ -49,17 +49,19 @@ def quantity(model: ScooterModel, name: str) -> float:
     if name in QUANTITIES:
         info = model.info()
         loads = info.static_load_n
-        return float({
-            "static_load_front_share": loads[0] / (loads[0] + loads[1]),
-            "static_load_front_n": loads[0],
-            "static_load_rear_n": loads[1],
-            "wheelbase_m": info.wheelbase_m,
-            "total_mass_kg": info.total_mass_kg,
-            "body_mass_kg": info.body_mass_kg,
-            "body_cog_x_m": info.body_cog_x_m,
-            "body_cog_z_m": info.body_cog_z_m,
-            "body_iyy_cog_kgm2": info.body_iyy_cog_kgm2,
-        }[name])
+        return float(
+            {
+                "static_load_front_share": loads[0] / (loads[0] + loads[1]),
+                "static_load_front_n": loads[0],
+                "static_load_rear_n": loads[1],
+                "wheelbase_m": info.wheelbase_m,
+                "total_mass_kg": info.total_mass_kg,
+                "body_mass_kg": info.body_mass_kg,
+                "body_cog_x_m": info.body_cog_x_m,
+                "body_cog_z_m": info.body_cog_z_m,
+                "body_iyy_cog_kgm2": info.body_iyy_cog_kgm2,
+            }[name]
+        )
     return float(model.get(name))
 
 
@@ -151,12 +153,19 @@ def _target(d: Any, study: Study, where: str) -> Target:
         raise ParameterError(f"`{where}` needs `output` (one of the study's outputs)", f"{where}.output", "missing", ", ".join(o.name for o in study.outputs))
     names = [o.name for o in study.outputs]
     if d["output"] not in names:
-        raise ParameterError(f"`{where}.output` = {d['output']!r} is not one of the study's outputs ({', '.join(names)}; add it to [study] outputs)", f"{where}.output", repr(d["output"]), ", ".join(names))
+        raise ParameterError(
+            f"`{where}.output` = {d['output']!r} is not one of the study's outputs ({', '.join(names)}; add it to [study] outputs)",
+            f"{where}.output",
+            repr(d["output"]),
+            ", ".join(names),
+        )
     default = WEIGHTED if WEIGHTED in study.labels else study.labels[-1]
     speed = d.get("speed", default)
     label = speed if isinstance(speed, str) else f"{float(speed):g}"
     if label not in study.labels:
-        raise ParameterError(f"`{where}.speed` = {speed!r} is not a speed of the study ({', '.join(study.labels)})", f"{where}.speed", repr(speed), ", ".join(study.labels))
+        raise ParameterError(
+            f"`{where}.speed` = {speed!r} is not a speed of the study ({', '.join(study.labels)})", f"{where}.speed", repr(speed), ", ".join(study.labels)
+        )
     return Target(str(d["output"]), label)
 
 
@@ -186,9 +195,11 @@ def _settings(cls: Any, d: Any, where: str) -> Any:
 def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
     """The problem of a spec's [objective], [[constraints]], [pareto], [optimiser], [reevaluate]."""
     if study.evaluator != "model":
-        raise ParameterError("an optimisation needs the scooter model (`study.evaluator` = \"model\")", "study.evaluator", repr(study.evaluator), "model")
+        raise ParameterError('an optimisation needs the scooter model (`study.evaluator` = "model")', "study.evaluator", repr(study.evaluator), "model")
     if "objective" not in rest:
-        raise ParameterError("the spec has no [objective] (e.g. output = \"deck_az.a_w_ms2\", speed = \"weighted\")", "objective", "missing", "[objective] output = ...")
+        raise ParameterError(
+            'the spec has no [objective] (e.g. output = "deck_az.a_w_ms2", speed = "weighted")', "objective", "missing", "[objective] output = ..."
+        )
     objective = _target(rest["objective"], study, "objective")
     cons = []
     raw = rest.get("constraints", [])
@@ -200,7 +211,12 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
             raise ParameterError(f"`{where}` must be a table", where, repr(c), "a table")
         bad = sorted(set(c) - {"output", "speed", "quantity", "min", "max"})
         if bad:
-            raise ParameterError(f"unknown key(s) {bad} in `{where}` (known: output, speed, quantity, min, max)", f"{where}.{bad[0]}", repr(bad), "output, speed, quantity, min, max")
+            raise ParameterError(
+                f"unknown key(s) {bad} in `{where}` (known: output, speed, quantity, min, max)",
+                f"{where}.{bad[0]}",
+                repr(bad),
+                "output, speed, quantity, min, max",
+            )
         lo, hi = _bound(c, "min", where), _bound(c, "max", where)
         if lo is None and hi is None:
             raise ParameterError(f"`{where}` bounds nothing: give `min`, `max` or both", where, repr(dict(c)), "min and/or max")
@@ -219,10 +235,15 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
                     v = study.base.get(q)
                 except ParameterError:
                     raise ParameterError(
-                        f"`{where}.quantity` = {q!r} is neither a static quantity ({', '.join(QUANTITIES)}) nor a key path of the model", f"{where}.quantity", repr(q), ", ".join(QUANTITIES) + " | a key path"
+                        f"`{where}.quantity` = {q!r} is neither a static quantity ({', '.join(QUANTITIES)}) nor a key path of the model",
+                        f"{where}.quantity",
+                        repr(q),
+                        ", ".join(QUANTITIES) + " | a key path",
                     ) from None
                 if isinstance(v, bool) or not isinstance(v, (int, float)):
-                    raise ParameterError(f"`{where}.quantity` = {q!r}: the model's value there is {v!r}, not a number", f"{where}.quantity", repr(q), "a numeric key path")
+                    raise ParameterError(
+                        f"`{where}.quantity` = {q!r}: the model's value there is {v!r}, not a number", f"{where}.quantity", repr(q), "a numeric key path"
+                    )
             cons.append(Constraint(lo, hi, quantity=q))
     pareto = None
     points = 7
@@ -235,9 +256,21 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
             raise ParameterError(f"unknown key(s) {bad} in [pareto] (known: objectives, points)", f"pareto.{bad[0]}", repr(bad), "objectives, points")
         objs = p.get("objectives")
         if not isinstance(objs, Sequence) or isinstance(objs, str) or len(objs) != 2:
-            raise ParameterError("`pareto.objectives` must be two targets, e.g. [{output = \"deck_az.a_w_ms2\"}, {output = \"front.dlc\"}]", "pareto.objectives", repr(objs), "two {output, speed} tables")
+            raise ParameterError(
+                '`pareto.objectives` must be two targets, e.g. [{output = "deck_az.a_w_ms2"}, {output = "front.dlc"}]',
+                "pareto.objectives",
+                repr(objs),
+                "two {output, speed} tables",
+            )
         pareto = (_target(objs[0], study, "pareto.objectives[0]"), _target(objs[1], study, "pareto.objectives[1]"))
         if pareto[0] == pareto[1]:
             raise ParameterError("`pareto.objectives` names the same target twice", "pareto.objectives", repr(objs), "two different targets")
         points = check.integer("pareto.points", p.get("points", 7), minimum=3, maximum=50)
-    return Problem(objective, tuple(cons), pareto, points, _settings(OptimiserSettings, rest.get("optimiser"), "optimiser"), _settings(ReevaluateSettings, rest.get("reevaluate"), "reevaluate"))
+    return Problem(
+        objective,
+        tuple(cons),
+        pareto,
+        points,
+        _settings(OptimiserSettings, rest.get("optimiser"), "optimiser"),
+        _settings(ReevaluateSettings, rest.get("reevaluate"), "reevaluate"),
+    )

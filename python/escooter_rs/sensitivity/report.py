@@ -237,8 +237,16 @@ def _plot_optimisation(plt: Any, result: Any, out: Path) -> dict[str, str]:
         ax.plot(e[f1.label], e[f2.label], ".", ms=4, color="C0", label="non-dominated (explored)")
         pf = result.pareto
         ax.plot(pf.f1, pf.f2, "-o", color="C3", label="ε-constraint front")
-        ax.errorbar(pf.f1_mc_mean, pf.f2_mc_mean, xerr=[pf.f1_mc_mean - pf.f1_mc_ci95_lo, pf.f1_mc_ci95_hi - pf.f1_mc_mean],
-                    yerr=[pf.f2_mc_mean - pf.f2_mc_ci95_lo, pf.f2_mc_ci95_hi - pf.f2_mc_mean], fmt="s", ms=3, color="C2", label="front re-evaluated (MC, 95 % CI)")
+        ax.errorbar(
+            pf.f1_mc_mean,
+            pf.f2_mc_mean,
+            xerr=[pf.f1_mc_mean - pf.f1_mc_ci95_lo, pf.f1_mc_ci95_hi - pf.f1_mc_mean],
+            yerr=[pf.f2_mc_mean - pf.f2_mc_ci95_lo, pf.f2_mc_ci95_hi - pf.f2_mc_mean],
+            fmt="s",
+            ms=3,
+            color="C2",
+            label="front re-evaluated (MC, 95 % CI)",
+        )
         ax.set_xlabel(f1.label, fontsize=8)
         ax.set_ylabel(f2.label, fontsize=8)
         ax.legend(fontsize=6)

@@ -101,9 +101,15 @@ class SobolResult:
                     for which in ("S1", "ST"):
                         est = float(getattr(self, which)[o, c, p])
                         h = float(self.half_width(which)[o, c, p])
-                        row.update({which: est, f"{which}_ci95_lo": est - h, f"{which}_ci95_hi": est + h,
-                                    f"{which}_sampling_half_width": float(getattr(self, f"{which}_sampling")[o, c, p]),
-                                    f"{which}_mc_half_width": float(getattr(self, f"{which}_mc")[o, c, p])})
+                        row.update(
+                            {
+                                which: est,
+                                f"{which}_ci95_lo": est - h,
+                                f"{which}_ci95_hi": est + h,
+                                f"{which}_sampling_half_width": float(getattr(self, f"{which}_sampling")[o, c, p]),
+                                f"{which}_mc_half_width": float(getattr(self, f"{which}_mc")[o, c, p]),
+                            }
+                        )
                     row["output_mean"] = float(self.mean[o, c])
                     row["output_variance"] = float(self.variance[o, c])
                     rows.append(row)
@@ -118,20 +124,38 @@ class SobolResult:
         data = {k: (dims, getattr(self, k)) for k in ("S1", "ST", "S1_sampling", "ST_sampling", "S1_mc", "ST_mc")}
         data["output_mean"] = (dims[:2], self.mean)
         data["output_variance"] = (dims[:2], self.variance)
-        return xr.Dataset(data, coords={"output": list(self.outputs), "speed": list(self.labels), "parameter": list(self.names)},
-                          attrs={"analysis": "sobol", "n_evaluations": self.n_evaluations, "n_base": self.settings.n_base, "method": str(self.notes.get("method"))})
+        return xr.Dataset(
+            data,
+            coords={"output": list(self.outputs), "speed": list(self.labels), "parameter": list(self.names)},
+            attrs={"analysis": "sobol", "n_evaluations": self.n_evaluations, "n_base": self.settings.n_base, "method": str(self.notes.get("method"))},
+        )
 
     def to_json(self) -> dict[str, Any]:
-        doc: dict[str, Any] = {"analysis": "sobol", "n_base": self.settings.n_base, "n_evaluations": self.n_evaluations, "second_order": self.settings.second_order,
-                               "parameters": list(self.names), "elapsed_s": self.elapsed_s, "notes": self.notes, "constant_outputs": self.constant, "indices": []}
+        doc: dict[str, Any] = {
+            "analysis": "sobol",
+            "n_base": self.settings.n_base,
+            "n_evaluations": self.n_evaluations,
+            "second_order": self.settings.second_order,
+            "parameters": list(self.names),
+            "elapsed_s": self.elapsed_s,
+            "notes": self.notes,
+            "constant_outputs": self.constant,
+            "indices": [],
+        }
         for o, out in enumerate(self.outputs):
             for c, lab in enumerate(self.labels):
                 entry: dict[str, Any] = {"output": out, "speed": lab, "mean": float(self.mean[o, c]), "variance": float(self.variance[o, c]), "parameters": {}}
                 for p, name in enumerate(self.names):
                     entry["parameters"][name] = {
-                        which: {"estimate": float(getattr(self, which)[o, c, p]), "ci95": [float(getattr(self, which)[o, c, p] - self.half_width(which)[o, c, p]),
-                                                                                           float(getattr(self, which)[o, c, p] + self.half_width(which)[o, c, p])],
-                                "sampling_half_width": float(getattr(self, f"{which}_sampling")[o, c, p]), "mc_half_width": float(getattr(self, f"{which}_mc")[o, c, p])}
+                        which: {
+                            "estimate": float(getattr(self, which)[o, c, p]),
+                            "ci95": [
+                                float(getattr(self, which)[o, c, p] - self.half_width(which)[o, c, p]),
+                                float(getattr(self, which)[o, c, p] + self.half_width(which)[o, c, p]),
+                            ],
+                            "sampling_half_width": float(getattr(self, f"{which}_sampling")[o, c, p]),
+                            "mc_half_width": float(getattr(self, f"{which}_mc")[o, c, p]),
+                        }
                         for which in ("S1", "ST")
                     }
                 if self.S2 is not None:
@@ -175,22 +199,40 @@ def sobol_indices(
                 res["S1"][o, c] = res["ST"][o, c] = 0.0
                 res["S1_sampling"][o, c] = res["ST_sampling"][o, c] = 0.0
                 continue
-            si = analyze.analyze(problem, y, calc_second_order=bool(settings.second_order), num_resamples=int(settings.bootstrap), conf_level=0.95, seed=int(settings.seed))
+            si = analyze.analyze(
+                problem, y, calc_second_order=bool(settings.second_order), num_resamples=int(settings.bootstrap), conf_level=0.95, seed=int(settings.seed)
+            )
             res["S1"][o, c], res["ST"][o, c] = si["S1"], si["ST"]
             res["S1_sampling"][o, c], res["ST_sampling"][o, c] = si["S1_conf"], si["ST_conf"]
             if S2 is not None and S2c is not None:
                 S2[o, c], S2c[o, c] = si["S2"], si["S2_conf"]
     if not ev.is_expectation:
-        reps = bootstrap_realisations(ev.runs, lambda v: _point_estimates(analyze, v, D, int(settings.n_base), bool(settings.second_order)), settings.mc_bootstrap, settings.seed + 1)
+        reps = bootstrap_realisations(
+            ev.runs, lambda v: _point_estimates(analyze, v, D, int(settings.n_base), bool(settings.second_order)), settings.mc_bootstrap, settings.seed + 1
+        )
         half = Z95 * np.nanstd(reps, axis=0, ddof=1)  # (L, n_out, 2, D)
         res["S1_mc"] = np.moveaxis(half[:, :, 0, :], 0, 1)
         res["ST_mc"] = np.moveaxis(half[:, :, 1, :], 0, 1)
         noise = point_noise(ev.runs)
         notes["point_relative_se_median"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["relative_se"][c, o]) for o in range(n_out) for c in range(L)}
         notes["noise_to_variance"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["noise_to_variance"][c, o]) for o in range(n_out) for c in range(L)}
-    return SobolResult(space.names, ev.outputs, ev.labels, **res, mean=np.moveaxis(Y.mean(axis=0), 0, 1), variance=np.moveaxis(Y.var(axis=0), 0, 1),
-                       unit_samples=unit, samples=values, evaluation=ev, settings=settings, notes=notes, elapsed_s=time.perf_counter() - t0,
-                       S2=S2, S2_sampling=S2c, constant=constant)
+    return SobolResult(
+        space.names,
+        ev.outputs,
+        ev.labels,
+        **res,
+        mean=np.moveaxis(Y.mean(axis=0), 0, 1),
+        variance=np.moveaxis(Y.var(axis=0), 0, 1),
+        unit_samples=unit,
+        samples=values,
+        evaluation=ev,
+        settings=settings,
+        notes=notes,
+        elapsed_s=time.perf_counter() - t0,
+        S2=S2,
+        S2_sampling=S2c,
+        constant=constant,
+    )
 
 
 def _point_estimates(analyze: Any, values: np.ndarray, D: int, N: int, second_order: bool) -> np.ndarray:

@@ -55,7 +55,9 @@ class Parameter:
             elif len(set(self.levels)) != len(self.levels):
                 raise ParameterError(f"`{key}` repeats a level: {list(self.levels)}", key, repr(list(self.levels)), "distinct levels")
             if len(self.levels) < 2:
-                raise ParameterError(f"`{key}`: give two or more levels (one level is a constant, not a parameter)", key, repr(list(self.levels)), "two or more distinct levels")
+                raise ParameterError(
+                    f"`{key}`: give two or more levels (one level is a constant, not a parameter)", key, repr(list(self.levels)), "two or more distinct levels"
+                )
             return
         for label, v in (("low", self.low), ("high", self.high)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -133,7 +135,12 @@ class ParameterSpace:
         if len(set(names)) != len(names):
             raise ParameterError(f"a parameter is given twice: {list(names)}", where, repr(list(names)), "distinct parameters")
         if "frame_iyy_origin_kgm2" in names and "frame_iyy_cog_kgm2" in names:
-            raise ParameterError("contradictory parameters: the frame inertia about the origin and about the CoG", where, "frame_iyy_origin_kgm2 + frame_iyy_cog_kgm2", "one of them")
+            raise ParameterError(
+                "contradictory parameters: the frame inertia about the origin and about the CoG",
+                where,
+                "frame_iyy_origin_kgm2 + frame_iyy_cog_kgm2",
+                "one of them",
+            )
         for p in self.parameters:
             p.check(base, where, model=model)
 

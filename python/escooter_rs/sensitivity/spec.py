@@ -52,7 +52,12 @@ class SobolSettings:
     def check(self, where: str = "sobol") -> None:
         n = check.integer(f"{where}.n_base", self.n_base, minimum=2)
         if n & (n - 1):
-            raise ParameterError(f"invalid parameter `{where}.n_base` = {n}: must be a power of 2 (Sobol' sequences lose their balance otherwise)", f"{where}.n_base", str(n), "a power of 2")
+            raise ParameterError(
+                f"invalid parameter `{where}.n_base` = {n}: must be a power of 2 (Sobol' sequences lose their balance otherwise)",
+                f"{where}.n_base",
+                str(n),
+                "a power of 2",
+            )
         check.integer(f"{where}.seed", self.seed, minimum=0, maximum=2**32 - 1)
         check.integer(f"{where}.bootstrap", self.bootstrap, minimum=10)
         check.integer(f"{where}.mc_bootstrap", self.mc_bootstrap, minimum=10)
@@ -72,7 +77,12 @@ class MorrisSettings:
         check.integer(f"{where}.trajectories", self.trajectories, minimum=2)
         lv = check.integer(f"{where}.levels", self.levels, minimum=2)
         if lv % 2:
-            raise ParameterError(f"invalid parameter `{where}.levels` = {lv}: must be even (Morris' step Δ = p / (2 (p − 1)))", f"{where}.levels", str(lv), "an even integer >= 2")
+            raise ParameterError(
+                f"invalid parameter `{where}.levels` = {lv}: must be even (Morris' step Δ = p / (2 (p − 1)))",
+                f"{where}.levels",
+                str(lv),
+                "an even integer >= 2",
+            )
         check.integer(f"{where}.seed", self.seed, minimum=0, maximum=2**32 - 1)
         check.integer(f"{where}.bootstrap", self.bootstrap, minimum=10)
         check.integer(f"{where}.mc_bootstrap", self.mc_bootstrap, minimum=10)
@@ -112,7 +122,7 @@ class Study:
         check.one_of("study.evaluator", self.evaluator, EVALUATORS)
         self.space.check(self.base, model=self.evaluator != "ishigami")
         if not self.outputs:
-            raise ParameterError("no outputs: give e.g. outputs = [\"deck_az.a_w_ms2\"] in [study]", "study.outputs", "[]", "one or more outputs")
+            raise ParameterError('no outputs: give e.g. outputs = ["deck_az.a_w_ms2"] in [study]', "study.outputs", "[]", "one or more outputs")
         names = [o.name for o in self.outputs]
         if len(set(names)) != len(names):
             raise ParameterError(f"an output is given twice: {names}", "study.outputs", repr(names), "distinct outputs")
@@ -123,17 +133,26 @@ class Study:
             raise ParameterError(f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds")
         if self.speed_weights is not None:
             if len(self.speed_weights) != len(speeds):
-                raise ParameterError(f"{len(self.speed_weights)} speed_weights for {len(speeds)} speeds", "study.speed_weights", repr(list(self.speed_weights)), f"{len(speeds)} time shares")
+                raise ParameterError(
+                    f"{len(self.speed_weights)} speed_weights for {len(speeds)} speeds",
+                    "study.speed_weights",
+                    repr(list(self.speed_weights)),
+                    f"{len(speeds)} time shares",
+                )
             for w in self.speed_weights:
                 check.non_negative("study.speed_weights", w)
             if not sum(self.speed_weights) > 0:
-                raise ParameterError("speed_weights are all zero", "study.speed_weights", repr(list(self.speed_weights)), "time shares >= 0 with a positive sum")
+                raise ParameterError(
+                    "speed_weights are all zero", "study.speed_weights", repr(list(self.speed_weights)), "time shares >= 0 with a positive sum"
+                )
         if self.evaluator == "eq13":
             from .functions import EQ13_PARAMETERS
 
             bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
             if bad:
-                raise ParameterError(f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables", "parameters", repr(bad), ", ".join(EQ13_PARAMETERS))
+                raise ParameterError(
+                    f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables", "parameters", repr(bad), ", ".join(EQ13_PARAMETERS)
+                )
             return
         check.one_of("study.method", self.method, METHODS)
         if self.method in ("spectral", "linearised"):
@@ -156,9 +175,19 @@ class Study:
         for v in speeds:
             steps = round(self.length_m / check.kmh_to_ms(v) / self.dt_s)
             if not 1 <= steps <= 1e9:
-                raise ParameterError(f"invalid parameter `study.dt_s` = {self.dt_s}: {steps} steps at {v:g} km/h (1 to 1e9 allowed)", "study.dt_s", repr(self.dt_s), "1 to 1e9 steps per run")
+                raise ParameterError(
+                    f"invalid parameter `study.dt_s` = {self.dt_s}: {steps} steps at {v:g} km/h (1 to 1e9 allowed)",
+                    "study.dt_s",
+                    repr(self.dt_s),
+                    "1 to 1e9 steps per run",
+                )
             if not self.settle_s < self.length_m / check.kmh_to_ms(v):
-                raise ParameterError(f"invalid parameter `study.settle_s` = {self.settle_s}: longer than a run at {v:g} km/h", "study.settle_s", repr(self.settle_s), "shorter than every run")
+                raise ParameterError(
+                    f"invalid parameter `study.settle_s` = {self.settle_s}: longer than a run at {v:g} km/h",
+                    "study.settle_s",
+                    repr(self.settle_s),
+                    "shorter than every run",
+                )
 
     @property
     def weights(self) -> tuple[float, ...] | None:
@@ -256,7 +285,7 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     evaluator = study.get("evaluator", "model")
     outputs = study.pop("outputs", ["deck_az.a_w_ms2"])
     if isinstance(outputs, str) or not isinstance(outputs, Sequence):
-        raise ParameterError("`study.outputs` must be a list of outputs such as [\"deck_az.a_w_ms2\"]", "study.outputs", repr(outputs), "a list")
+        raise ParameterError('`study.outputs` must be a list of outputs such as ["deck_az.a_w_ms2"]', "study.outputs", repr(outputs), "a list")
     if evaluator == "model":
         parsed = tuple(parse_output(o, f"study.outputs[{i}]") for i, o in enumerate(outputs))
     else:
@@ -271,7 +300,12 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     road_fields = {f.name for f in dataclasses.fields(Iso8608Road)}
     bad = sorted(set(road_spec) - road_fields)
     if bad:
-        raise ParameterError(f"unknown key(s) {bad} in [road]: `road.{bad[0]}` (known: {', '.join(sorted(road_fields))})", f"road.{bad[0]}", repr(bad), ", ".join(sorted(road_fields)))
+        raise ParameterError(
+            f"unknown key(s) {bad} in [road]: `road.{bad[0]}` (known: {', '.join(sorted(road_fields))})",
+            f"road.{bad[0]}",
+            repr(bad),
+            ", ".join(sorted(road_fields)),
+        )
     if road_spec and "road_class" not in road_spec and ("phi0_m3" in road_spec or "gd_n0_m3" in road_spec):
         road_spec["road_class"] = None
     road = seed001_road(**road_spec) if road_spec else seed001_road()

@@ -22,7 +22,9 @@ __all__ = ["write_real_data_plots", "compare_enveloping", "crg_tracks_comparison
 TRACKS_V_M = tuple(np.round(np.arange(-1.25, 1.51, 0.25), 2))
 
 
-def compare_enveloping(model: Any, road: Any, *, speed_kmh: float, duration_s: float, front_start_x_m: float, dt_s: float = 1e-4) -> dict[str, dict[str, float]]:
+def compare_enveloping(
+    model: Any, road: Any, *, speed_kmh: float, duration_s: float, front_start_x_m: float, dt_s: float = 1e-4
+) -> dict[str, dict[str, float]]:
     """Contact loss per wheel and deck a_w (Wk, DC removed) with point contact and with enveloping."""
     from ..iso2631 import comfort
     from ..simulation import simulate
@@ -31,8 +33,11 @@ def compare_enveloping(model: Any, road: Any, *, speed_kmh: float, duration_s: f
     for label, env in (("point contact", None), ("enveloping", True)):
         r = simulate(model, road, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s, output_dt_s=1e-3, front_start_x_m=front_start_x_m, envelope=env)
         deck = r["deck_az"] - np.mean(r["deck_az"])
-        out[label] = {"front_contact_loss": r.road_holding["front"].contact_loss_share, "rear_contact_loss": r.road_holding["rear"].contact_loss_share,
-                      "deck_a_w_ms2": float(comfort(deck, 1000.0).a_w_ms2)}
+        out[label] = {
+            "front_contact_loss": r.road_holding["front"].contact_loss_share,
+            "rear_contact_loss": r.road_holding["rear"].contact_loss_share,
+            "deck_a_w_ms2": float(comfort(deck, 1000.0).a_w_ms2),
+        }
     return out
 
 
@@ -128,7 +133,9 @@ def write_real_data_plots(out_dir: str, crg_sample: str | None = None) -> list[s
             ax[1].bar(xs + 0.38 * k, vals.mean(axis=0), yerr=vals.std(axis=0, ddof=1) / np.sqrt(len(rows)), width=0.36, label=name, capsize=3)
         ax[1].set_xticks(xs + 0.19, labels)
         ax[1].legend(fontsize=8, loc="lower right")
-        ax[1].set_title(f"cano2024, unilateral tyres, 8 km/h: mean ± s.e. over {len(rows)} tracks (v = {rows[0]['v_m']:g} to {rows[-1]['v_m']:g} m)", fontsize=9)
+        ax[1].set_title(
+            f"cano2024, unilateral tyres, 8 km/h: mean ± s.e. over {len(rows)} tracks (v = {rows[0]['v_m']:g} to {rows[-1]['v_m']:g} m)", fontsize=9
+        )
         fig.tight_layout()
         path = out / "road_crg_enveloping.png"
         fig.savefig(path, dpi=110)

@@ -14,8 +14,9 @@ import logging
 import math
 import os
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -33,13 +34,23 @@ log = logging.getLogger(__name__)
 
 #: Seed 001 Table 10 (single parameters on the diagonal, pairs below) and Table 11, improvement in %.
 TABLE10 = {
-    ("mass",): 9.37, ("iyy",): 0.8, ("cogz",): 0.67, ("cogx",): 0.01,
-    ("mass", "iyy"): 7.72, ("mass", "cogz"): 9.28, ("mass", "cogx"): 9.16,
-    ("iyy", "cogz"): 0.14, ("iyy", "cogx"): 0.47, ("cogz", "cogx"): 0.69,
+    ("mass",): 9.37,
+    ("iyy",): 0.8,
+    ("cogz",): 0.67,
+    ("cogx",): 0.01,
+    ("mass", "iyy"): 7.72,
+    ("mass", "cogz"): 9.28,
+    ("mass", "cogx"): 9.16,
+    ("iyy", "cogz"): 0.14,
+    ("iyy", "cogx"): 0.47,
+    ("cogz", "cogx"): 0.69,
 }
 TABLE11 = {
-    ("mass", "cogz", "cogx"): 9.34, ("mass", "iyy", "cogx"): 8.94, ("mass", "iyy", "cogz"): 9.44,
-    ("iyy", "cogz", "cogx"): 0.17, ("mass", "iyy", "cogz", "cogx"): 9.53,
+    ("mass", "cogz", "cogx"): 9.34,
+    ("mass", "iyy", "cogx"): 8.94,
+    ("mass", "iyy", "cogz"): 9.44,
+    ("iyy", "cogz", "cogx"): 0.17,
+    ("mass", "iyy", "cogz", "cogx"): 9.53,
 }
 #: §4.3: +100 % mass with −50 % CoG x and +50 % Iyy; −50 % mass with +50 % CoG x, CoG z and Iyy.
 SECTION43 = {"mass+100, cogx-50, iyy+50": 7.32, "mass-50, cogx+50, cogz+50, iyy+50": 8.83}
@@ -65,6 +76,7 @@ def frame_variant(changes: dict[str, float]) -> RigidPart:
 
 def eq13_improvements_pct(speed_kmh: float = 25.0) -> dict[str, float]:
     """What seed 001's own eq. 13 predicts for the Table 10/11 and §4.3 cases: (a_ref − a_case)/a_ref, %."""
+
     def a(changes: dict[str, float]) -> float:
         m, x, z, i_o = frame_values(changes)
         return float(reproduce_table8.eq13_of_frame(speed_kmh, m, z, x, i_o))
@@ -120,7 +132,9 @@ def seed001_tables(n_realisations: int, seed: int, n_sines: int, reading: str = 
             "improvement_pct": [float(imp["mean"]), float(imp["ci95_lo"]), float(imp["ci95_hi"])],
             "single_realisation_range_pct": [float(np.min(100 * (ref - a[k]) / ref)), float(np.max(100 * (ref - a[k]) / ref))],
         }
-    iso = monte_carlo(models[0], dataclasses.replace(road, convention="iso"), speeds_kmh=[25.0], n_realisations=n_realisations, channels=["deck_az"], progress=False)
+    iso = monte_carlo(
+        models[0], dataclasses.replace(road, convention="iso"), speeds_kmh=[25.0], n_realisations=n_realisations, channels=["deck_az"], progress=False
+    )
     s = summarise(iso.comfort["deck_az"]["a_w_ms2"][0, 0])
     out["reference_iso"] = [float(s["mean"]), float(s["ci95_lo"]), float(s["ci95_hi"])]
     out["reference_single_realisation_range"] = [float(ref.min()), float(ref.max())]
@@ -146,7 +160,10 @@ def seed001_tendencies(n_realisations: int, seed: int, n_sines: int) -> dict[str
             "levels_pct": [100 * lv for lv in levels],
             "a_w_mean": a.mean(axis=-1).tolist(),
             # Change against the reference level, per realisation (common random numbers).
-            "change_pct": [[[float(x) for x in (summarise(100 * (a[i, j] - ref[j]) / ref[j])[k] for k in ("mean", "ci95_lo", "ci95_hi"))] for j in range(len(speeds))] for i in range(len(levels))],
+            "change_pct": [
+                [[float(x) for x in (summarise(100 * (a[i, j] - ref[j]) / ref[j])[k] for k in ("mean", "ci95_lo", "ci95_hi"))] for j in range(len(speeds))]
+                for i in range(len(levels))
+            ],
         }
     return out
 
@@ -162,7 +179,12 @@ def seed000_speed_limits(classes: Sequence[str], speeds_kmh: Sequence[float], n_
         share_runs = (loss > 0).mean(axis=1)
         dlc = np.maximum(r.holding["front"]["dlc"][0], r.holding["rear"]["dlc"][0]).mean(axis=1)
         first = next((float(v) for v, s in zip(speeds_kmh, share_runs) if s >= 0.5), None)
-        out[c] = {"speeds_kmh": list(map(float, speeds_kmh)), "share_of_runs_with_contact_loss": share_runs.tolist(), "max_dlc_mean": dlc.tolist(), "first_speed_half_of_runs_lose_contact_kmh": first}
+        out[c] = {
+            "speeds_kmh": list(map(float, speeds_kmh)),
+            "share_of_runs_with_contact_loss": share_runs.tolist(),
+            "max_dlc_mean": dlc.tolist(),
+            "first_speed_half_of_runs_lose_contact_kmh": first,
+        }
     return out
 
 
@@ -186,22 +208,36 @@ def _summary_lines(data: dict[str, Any]) -> list[str]:
     t8 = data.get("seed001_table8")
     if t8:
         r25 = next(r for r in t8["reference"] if r["speed_kmh"] == 25)
-        lines.append(f"| eq. 13 at the Table 9 point vs Table 9 (m/s²) | 3.26 | eq. 13: {r25['eq13']:.3f} | {r25['eq13'] / REFERENCE_A_W_25:.3f} | the paper's own fit vs its own simulation |")
+        lines.append(
+            f"| eq. 13 at the Table 9 point vs Table 9 (m/s²) | 3.26 | eq. 13: {r25['eq13']:.3f} | {r25['eq13'] / REFERENCE_A_W_25:.3f} | the paper's own fit vs its own simulation |"
+        )
         for r in t8["reference"]:
             m, lo, hi = r["mc"]
-            lines.append(f"| a_w trend, reference point at {r['speed_kmh']:g} km/h, vs eq. 13 (m/s²) | {r['eq13']:.3f} (eq. 13) | {m:.3f} [{lo:.3f}, {hi:.3f}] ({t8['n_realisations']} real.) | {m / r['eq13']:.3f} | eq. 13's speed terms interpolate the paper's 4 speed means; see the Table 8 section |")
+            lines.append(
+                f"| a_w trend, reference point at {r['speed_kmh']:g} km/h, vs eq. 13 (m/s²) | {r['eq13']:.3f} (eq. 13) | {m:.3f} [{lo:.3f}, {hi:.3f}] ({t8['n_realisations']} real.) | {m / r['eq13']:.3f} | eq. 13's speed terms interpolate the paper's 4 speed means; see the Table 8 section |"
+            )
         f = t8["fits"]
-        lines.append(f"| Table 8 / eq. 13: adjusted R² of eq. 13's form | 0.984 | {f['mc']['eq13_form']['adjusted_r2']:.4f} (refitted to our 3408 runs) | {f['mc']['eq13_form']['adjusted_r2'] / 0.984:.3f} | same form fits both; coefficients differ |")
-        lines.append(f"| Table 8: eq. 13 as printed, R² on our design | — | {t8['eq13_vs']['mc']['r2_of_eq13']:.3f} | — | low-speed level and the mass effect differ |")
+        lines.append(
+            f"| Table 8 / eq. 13: adjusted R² of eq. 13's form | 0.984 | {f['mc']['eq13_form']['adjusted_r2']:.4f} (refitted to our 3408 runs) | {f['mc']['eq13_form']['adjusted_r2'] / 0.984:.3f} | same form fits both; coefficients differ |"
+        )
+        lines.append(
+            f"| Table 8: eq. 13 as printed, R² on our design | — | {t8['eq13_vs']['mc']['r2_of_eq13']:.3f} | — | low-speed level and the mass effect differ |"
+        )
     mass = t["cases"]["mass"]["improvement_pct"]
     e13 = data.get("eq13_improvements_pct", {})
-    lines.append(f"| Table 10: −50 % frame mass, improvement at 25 km/h (%) | 9.37 | {_fmt(mass)} | {mass[0] / 9.37:.3f} | the paper's eq. 13 itself predicts {e13.get('mass', float('nan')):.2f} %; single realisations span [{t['cases']['mass']['single_realisation_range_pct'][0]:.1f}, {t['cases']['mass']['single_realisation_range_pct'][1]:.1f}] % |")
+    lines.append(
+        f"| Table 10: −50 % frame mass, improvement at 25 km/h (%) | 9.37 | {_fmt(mass)} | {mass[0] / 9.37:.3f} | the paper's eq. 13 itself predicts {e13.get('mass', float('nan')):.2f} %; single realisations span [{t['cases']['mass']['single_realisation_range_pct'][0]:.1f}, {t['cases']['mass']['single_realisation_range_pct'][1]:.1f}] % |"
+    )
     ob = data.get("seed000_obstacles", {})
     a19 = ob.get("A 19 km/h 2.5 bar biodynamic point")
     a17 = ob.get("A 17 km/h 2 bar biodynamic point")
     if a19 and a17:
-        lines.append(f"| seed 000: front / rear impact at 19 km/h (s) | 0.81 / 0.96 | {a19['t_front_s']:.3f} / {a19['t_rear_s']:.3f} (deterministic) | {a19['t_front_s'] / 0.81:.3f} / {a19['t_rear_s'] / 0.96:.3f} | obstacle placed for 0.81 s; the rear follows from the wheelbase |")
-        lines.append(f"| seed 000: front / rear impact at 17 km/h (s) | 0.90 / 1.07 | {a17['t_front_s']:.3f} / {a17['t_rear_s']:.3f} (same position) | {a17['t_front_s'] / 0.90:.3f} / {a17['t_rear_s'] / 1.07:.3f} | none: one position gives both pairs |")
+        lines.append(
+            f"| seed 000: front / rear impact at 19 km/h (s) | 0.81 / 0.96 | {a19['t_front_s']:.3f} / {a19['t_rear_s']:.3f} (deterministic) | {a19['t_front_s'] / 0.81:.3f} / {a19['t_rear_s'] / 0.96:.3f} | obstacle placed for 0.81 s; the rear follows from the wheelbase |"
+        )
+        lines.append(
+            f"| seed 000: front / rear impact at 17 km/h (s) | 0.90 / 1.07 | {a17['t_front_s']:.3f} / {a17['t_rear_s']:.3f} (same position) | {a17['t_front_s'] / 0.90:.3f} / {a17['t_rear_s'] / 1.07:.3f} | none: one position gives both pairs |"
+        )
         lines.append("| seed 000: peak hub / deck / handlebar accelerations | figures only | see the seed 000 section | — | the text has no values |")
     lines.append("")
     return lines
@@ -318,7 +354,7 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "and neither reading of the inertia reproduces it as a mean effect. With 4 % of the total mass, the frame mass hardly moves the body's",
         "bounce and pitch frequencies (7.3 and 8.8 Hz), which is what the deck a_w follows. The sign of the",
         "small Iyy and CoG x effects agrees with the paper (comfort improves slightly).",
-        f"The paper is inconsistent with itself here: its eq. 13, fitted to all 3500 of its runs, predicts",
+        "The paper is inconsistent with itself here: its eq. 13, fitted to all 3500 of its runs, predicts",
         f"{e13.get('mass', float('nan')):.2f} % for −50 % mass and at most {max(e13.values()) if e13 else float('nan'):.2f} % for any case of Tables 10–11,",
         "against the 7–9.5 % its single simulations gave.",
     ]
@@ -428,7 +464,9 @@ def run_reproduction(
             raise ParameterError(f"invalid parameter `only`: unknown section(s) {sorted(bad)} (known: {', '.join(known)})", "only", only, " | ".join(known))
         old = out / "reproduction.json"
         if not old.exists():
-            raise ParameterError(f"`only` needs an existing {old} for the sections it does not recompute (run everything once first)", "only", only, "a full run first")
+            raise ParameterError(
+                f"`only` needs an existing {old} for the sections it does not recompute (run everything once first)", "only", only, "a full run first"
+            )
         data = json.loads(old.read_text())
     timings: dict[str, Any] = dict(data.get("timings_s", {}))
 

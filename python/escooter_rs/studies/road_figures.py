@@ -68,7 +68,11 @@ def write_doc_plots(out_dir: str) -> list[str]:
             for bar, color in ((1.5, "C3"), (2.5, "C0")):
                 he = envelope(o, x, deck_load_kg=deck, pressure_bar=bar).h_m
                 ax.plot(x * 1e3, he * 1e3, color=color, ls=ls, lw=1.1, label=f"{deck} kg, {bar} bar")
-        ax.set(xlabel="hub position relative to the obstacle start (mm)", ylabel="effective height (mm)", title=f"obstacle {name}: quasi-static enveloping (rear wheel, R = 0.1 m)")
+        ax.set(
+            xlabel="hub position relative to the obstacle start (mm)",
+            ylabel="effective height (mm)",
+            title=f"obstacle {name}: quasi-static enveloping (rear wheel, R = 0.1 m)",
+        )
         ax.legend(fontsize=7, ncol=2)
         fig.tight_layout()
         written.append(str(out / f"road_envelope_{name}.png"))

@@ -11,9 +11,10 @@ peaks below are therefore ours only, with the paper column saying so.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from collections.abc import Sequence
+from functools import cache
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -50,7 +51,7 @@ def wheel_load_n(model: ScooterModel) -> float:
     return float(np.mean(model.info().static_load_n))
 
 
-@lru_cache(maxsize=None)
+@cache
 def enveloped_obstacle(name: str, pressure_bar: float, load_n: float, at_x_m: float = OBSTACLE_DEFAULT_X_M) -> Profile:
     """The obstacle as the point-contact tire sees it after seed 000's quasi-static enveloping
     (docs/roads.md): a profile, fine (0.25 mm) around the block, flat elsewhere, over the
@@ -83,7 +84,11 @@ def obstacle_passes(passes: Sequence[tuple[str, float, float]] = PASSES, rider_m
                 run = simulate(model, road, speed_kmh=kmh, duration_s=DURATION_S, dt_s=DT_S, output_dt_s=OUTPUT_DT_S)
                 t = run.t_s
                 out[f"{name} {kmh:g} km/h {bar:g} bar {rider} {road_kind}"] = {
-                    "obstacle": name, "speed_kmh": kmh, "pressure_bar": bar, "rider": rider, "road": road_kind,
+                    "obstacle": name,
+                    "speed_kmh": kmh,
+                    "pressure_bar": bar,
+                    "rider": rider,
+                    "road": road_kind,
                     "envelope_load_n": load,
                     "t_front_s": _impact_time(t, run["front_road_h_m"]),
                     "t_rear_s": _impact_time(t, run["rear_road_h_m"]),
@@ -106,7 +111,9 @@ def traces(cases: Sequence[tuple[str, float, float]], rider_mass_kg: float = 71.
     return out
 
 
-def road_holding(classes: Sequence[str] = ("C", "D"), speeds_kmh: Sequence[float] = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0), n_realisations: int = 20, seed: int = 1) -> dict[str, Any]:
+def road_holding(
+    classes: Sequence[str] = ("C", "D"), speeds_kmh: Sequence[float] = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0), n_realisations: int = 20, seed: int = 1
+) -> dict[str, Any]:
     """Dynamic load coefficient and contact loss per wheel at increasing speed on rough roads,
     for the biodynamic rider at 2.0 and 2.5 bar and the rigid rider at 2.0 bar (mean [95 % CI])."""
     riders = {
@@ -195,7 +202,7 @@ def plot_road_holding(rh: dict[str, Any], path: Path) -> None:
 
 def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
     lead = []
-    for (name, kmh, bar) in PAPER_PASSES:
+    for name, kmh, bar in PAPER_PASSES:
         p = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic point"]
         e = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic enveloped"]
         dt = p["t_front_s"] - e["t_front_s"]
@@ -221,7 +228,9 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         p = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic point"]
         e = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic enveloped"]
         pf, pr = PAPER_IMPACT_S[kmh]
-        lines.append(f"| {name} {kmh:g} km/h {bar:g} bar ({where}) | {pf:.2f} / {pr:.2f} | {p['t_front_s']:.3f} / {p['t_rear_s']:.3f} | {e['t_front_s']:.3f} / {e['t_rear_s']:.3f} | {p['t_front_s'] / pf:.3f} |")
+        lines.append(
+            f"| {name} {kmh:g} km/h {bar:g} bar ({where}) | {pf:.2f} / {pr:.2f} | {p['t_front_s']:.3f} / {p['t_rear_s']:.3f} | {e['t_front_s']:.3f} / {e['t_rear_s']:.3f} | {p['t_front_s'] / pf:.3f} |"
+        )
         seen.add((name, kmh, bar))
     lines += [
         "",
@@ -246,14 +255,18 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
             paper = "figure only" if (name, kmh, bar) in PAPER_PASSES else "not in the paper"
             for label, v in (("biodynamic", b), ("rigid", r)):
                 pk = v["peak_ms2"]
-                lines.append(f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} | {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | {100 * v['front_contact_loss_share']:.1f} |")
+                lines.append(
+                    f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} | {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | {100 * v['front_contact_loss_share']:.1f} |"
+                )
             ratio = {c: b["peak_ms2"][c] / r["peak_ms2"][c] for c in SENSOR_CHANNELS}
-            lines.append(f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | | bio / rigid | {ratio['front_hub_az']:.2f} | {ratio['rear_hub_az']:.2f} | {ratio['deck_az']:.2f} | {ratio['handlebar_az']:.2f} | |")
+            lines.append(
+                f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | | bio / rigid | {ratio['front_hub_az']:.2f} | {ratio['rear_hub_az']:.2f} | {ratio['deck_az']:.2f} | {ratio['handlebar_az']:.2f} | |"
+            )
     env_a = passes["A 19 km/h 2.5 bar biodynamic enveloped"]["peak_ms2"]["front_hub_az"]
     pt_a = passes["A 19 km/h 2.5 bar biodynamic point"]["peak_ms2"]["front_hub_az"]
     lines += [
         "",
-        f"**What this says.** Enveloping is what makes the passes physical: over A at 19 km/h and 2.5 bar the",
+        "**What this says.** Enveloping is what makes the passes physical: over A at 19 km/h and 2.5 bar the",
         f"front-hub peak drops from {pt_a:.0f} to {env_a:.0f} m/s² (the sharp 0.5 mm chamfer is a 20:1 ramp for a point contact,",
         "crossed in about one RK4 step, so point-contact peaks depend on the step and are not physical figures).",
         "B and C are shorter than the footprint, so the enveloped tire rises only 3.0–3.5 mm (B) and 2.4–2.7 mm (C)",
@@ -279,7 +292,12 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         "",
     ]
     for c, per in rh["classes"].items():
-        lines += [f"**Class {c}**", "", "| speed km/h | rider, tires | DLC front | DLC rear | contact lost front % | contact lost rear % | runs losing contact (front/rear) | deck a_w m/s² |", "|---|---|---|---|---|---|---|---|"]
+        lines += [
+            f"**Class {c}**",
+            "",
+            "| speed km/h | rider, tires | DLC front | DLC rear | contact lost front % | contact lost rear % | runs losing contact (front/rear) | deck a_w m/s² |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
         for j, v in enumerate(rh["speeds_kmh"]):
             for label, e in per.items():
                 f, r = e["front"], e["rear"]

@@ -9,9 +9,10 @@ the realisations.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -61,12 +62,23 @@ def comfort_study(
     table: dict[str, list[StudyRow]] = {}
     for convention in CONVENTIONS:
         road = Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=n_sines, convention=convention, seed=seed)
-        r = monte_carlo(model, road, speeds_kmh=STUDY_SPEEDS_KMH, n_realisations=realisations, length_m=length_m, n_threads=n_threads, channels=["deck_az"], progress=progress)
+        r = monte_carlo(
+            model,
+            road,
+            speeds_kmh=STUDY_SPEEDS_KMH,
+            n_realisations=realisations,
+            length_m=length_m,
+            n_threads=n_threads,
+            channels=["deck_az"],
+            progress=progress,
+        )
         rows = []
         for j, v in enumerate(STUDY_SPEEDS_KMH):
             s = summarise(r.comfort["deck_az"]["a_w_ms2"][0, j])
             mean = float(s["mean"])
-            rows.append(StudyRow(v, mean, (float(s["ci95_lo"]), float(s["ci95_hi"])), float(s["std"]), int(s["n"]), comfort_classes(mean), comfort_colour(mean)))
+            rows.append(
+                StudyRow(v, mean, (float(s["ci95_lo"]), float(s["ci95_hi"])), float(s["std"]), int(s["n"]), comfort_classes(mean), comfort_colour(mean))
+            )
         table[convention] = rows
     return table
 

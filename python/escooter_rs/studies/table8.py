@@ -23,8 +23,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -55,7 +56,9 @@ def table8_study(n_realisations: int, seed: int = 1, n_sines: int = 2048) -> Des
     """Table 8's design (docs/sweeps.md readings) on seed 001's road in the printed amplitude
     convention (the one Table 9's 3.26 m/s² supports), R realisations per point and speed."""
     if isinstance(n_realisations, bool) or not isinstance(n_realisations, int) or n_realisations < 1:
-        raise ParameterError(f"invalid parameter `table8_realisations` = {n_realisations!r}: must be an integer >= 1", "table8_realisations", repr(n_realisations), ">= 1")
+        raise ParameterError(
+            f"invalid parameter `table8_realisations` = {n_realisations!r}: must be an integer >= 1", "table8_realisations", repr(n_realisations), ">= 1"
+        )
     return table8_design(n_realisations=n_realisations, seed=seed, road=seed001_road(convention="paper", n_sines=n_sines))
 
 
@@ -150,14 +153,20 @@ def sensitivities(design: Design) -> dict[str, Any]:
     the road's upper cut-off (ΩN = 20π instead of 6π rad/m) and the ISO amplitude convention, by the
     spectral oracle; a run started from undeflected tires instead of static equilibrium, by one
     simulation of realisation 0 (``simulate``; the equilibrium start reproduces the engine's run)."""
-
     model = design.base
     ref = next(p for p in design.plans() if all(math.isclose(p.values[k], TABLE4_REFERENCE[k], rel_tol=1e-12) for k in FACTORS))
     assert ref.model is not None
     model = ref.model
     info = model.info()
     drop_m = float(np.mean(info.static_deflection_m))
-    out: dict[str, Any] = {"speeds_kmh": list(map(float, design.speeds_kmh)), "omega_max_20pi": [], "iso_convention": [], "equilibrium_start_r0": [], "undeflected_start_r0": [], "drop_m": drop_m}
+    out: dict[str, Any] = {
+        "speeds_kmh": list(map(float, design.speeds_kmh)),
+        "omega_max_20pi": [],
+        "iso_convention": [],
+        "equilibrium_start_r0": [],
+        "undeflected_start_r0": [],
+        "drop_m": drop_m,
+    }
     road20 = dataclasses.replace(design.road, omega_max_rad_per_m=20 * math.pi, n_sines=4096)
     road_iso = dataclasses.replace(design.road, convention="iso")
     for v in design.speeds_kmh:
@@ -167,7 +176,9 @@ def sensitivities(design: Design) -> dict[str, Any]:
         grids = run_grids(speed_kmh=v, dt_s=design.dt_s, duration_s=dur, wheelbase_m=info.wheelbase_m, front_start_x_m=info.wheelbase_m)
         road = design.road.to_road(seed=design.seed, realisation=0, run_grids=grids)
         for key, init in (("equilibrium_start_r0", None), ("undeflected_start_r0", [drop_m] + [0.0] * (len(info.dof_names) - 1))):
-            run = simulate(model, road, speed_kmh=v, duration_s=dur, dt_s=design.dt_s, output_dt_s=None, front_start_x_m=info.wheelbase_m, initial_displacement=init)
+            run = simulate(
+                model, road, speed_kmh=v, duration_s=dur, dt_s=design.dt_s, output_dt_s=None, front_start_x_m=info.wheelbase_m, initial_displacement=init
+            )
             out[key].append(float(comfort(run["deck_az"], 1.0 / design.dt_s).a_w_ms2))
     return out
 
@@ -251,14 +262,21 @@ def run_table8(
     per_speed = []
     for v in speeds:
         sel = m_ok & (speed == v)
-        per_speed.append({
-            "speed_kmh": v,
-            "mc_mean": float(mc[sel].mean()), "mc_min": float(mc[sel].min()), "mc_max": float(mc[sel].max()),
-            "spectral_mean": float(spec_a[sel].mean()), "spectral_b_mean": float(np.nanmean(spec_b[speed == v])),
-            "eq13_mean": float(eq13[sel].mean()), "eq13_min": float(eq13[sel].min()), "eq13_max": float(eq13[sel].max()),
-            "corr_mc_eq13": float(np.corrcoef(mc[sel], eq13[sel])[0, 1]),
-            "corr_mc_spectral": float(np.corrcoef(mc[sel], spec_a[sel])[0, 1]),
-        })
+        per_speed.append(
+            {
+                "speed_kmh": v,
+                "mc_mean": float(mc[sel].mean()),
+                "mc_min": float(mc[sel].min()),
+                "mc_max": float(mc[sel].max()),
+                "spectral_mean": float(spec_a[sel].mean()),
+                "spectral_b_mean": float(np.nanmean(spec_b[speed == v])),
+                "eq13_mean": float(eq13[sel].mean()),
+                "eq13_min": float(eq13[sel].min()),
+                "eq13_max": float(eq13[sel].max()),
+                "corr_mc_eq13": float(np.corrcoef(mc[sel], eq13[sel])[0, 1]),
+                "corr_mc_spectral": float(np.corrcoef(mc[sel], spec_a[sel])[0, 1]),
+            }
+        )
     data["per_speed"] = per_speed
     # --- the reference point (every factor at 0 %) ----------------------------------------------
     ref_vals = {k: TABLE4_REFERENCE[k] for k in FACTORS}
@@ -266,8 +284,13 @@ def run_table8(
     for k in FACTORS:
         ref &= np.isclose(cols[k], ref_vals[k], rtol=1e-12)
     data["reference"] = [
-        {"speed_kmh": v, "mc": [float(mc[ref & (speed == v)][0]), float(lo[ref & (speed == v)][0]), float(hi[ref & (speed == v)][0])],
-         "spectral": float(spec_a[ref & (speed == v)][0]), "spectral_b": float(spec_b[ref & (speed == v)][0]), "eq13": float(eq13[ref & (speed == v)][0])}
+        {
+            "speed_kmh": v,
+            "mc": [float(mc[ref & (speed == v)][0]), float(lo[ref & (speed == v)][0]), float(hi[ref & (speed == v)][0])],
+            "spectral": float(spec_a[ref & (speed == v)][0]),
+            "spectral_b": float(spec_b[ref & (speed == v)][0]),
+            "eq13": float(eq13[ref & (speed == v)][0]),
+        }
         for v in speeds
     ]
     # --- main effects: level means over the other factors (ok points, same subset for eq. 13) -------
@@ -345,7 +368,11 @@ def plot_table8(data: dict[str, Any], path: Path) -> None:
         axes[1].scatter(sur[s], mc[s], s=5, alpha=0.5, color=colour, label=f"{v:g} km/h")
     for ax, xl, title in (
         (axes[0], "eq. 13 as printed [m/s²]", "ours vs seed 001 eq. 13"),
-        (axes[1], "our response surface [m/s²]", f"ours vs our per-speed quadratic surface (adj. R² {data['fits']['mc']['surface_per_speed']['adjusted_r2']:.3f})"),
+        (
+            axes[1],
+            "our response surface [m/s²]",
+            f"ours vs our per-speed quadratic surface (adj. R² {data['fits']['mc']['surface_per_speed']['adjusted_r2']:.3f})",
+        ),
     ):
         ax.plot([0, hi], [0, hi], "k--", lw=0.8)
         ax.set_xlim(0, hi)
@@ -369,7 +396,6 @@ def plot_table8(data: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
-
 def markdown(data: dict[str, Any]) -> list[str]:
     """The Table 8 / eq. 13 section of docs/reproduction.md."""
     R = data["n_realisations"]
@@ -382,12 +408,16 @@ def markdown(data: dict[str, Any]) -> list[str]:
         f"readings: CoG x from Table 4's 0.077 m, Iyy about the origin) × {len(data['speeds_kmh'])} speeds = {data['n_rows']} runs",
         f"of 300 m, each point and speed with the same {R} road realisations (common random numbers, seed",
         f"{data['seed']}, printed amplitude convention, N = {data['n_sines']}); {R * (data['n_rows'] - 4 * data['n_failed_points'])} simulations.",
-        (f"The mean 95 % CI half-width of a point's mean is {data['mean_ci_half_width_ms2']:.3f} m/s² (Student's t, {R - 1} dof);" if R > 1 else "With one realisation per point there is no confidence interval;"),
+        (
+            f"The mean 95 % CI half-width of a point's mean is {data['mean_ci_half_width_ms2']:.3f} m/s² (Student's t, {R - 1} dof);"
+            if R > 1
+            else "With one realisation per point there is no confidence interval;"
+        ),
         "differences between points are far more precise (same roads). `spectral` is the expected a_w of the",
         "linearised model with bilateral contact (exact in expectation, no Monte-Carlo noise); `reading B` takes",
-        "Table 8's \"Total\" Iyy as the pitch inertia about the CoG (spectral). Eq. 13 is evaluated as printed",
+        'Table 8\'s "Total" Iyy as the pitch inertia about the CoG (spectral). Eq. 13 is evaluated as printed',
         "(decimal commas read as 373.537 and 215.027) on each point's frame mass and frame + driver CoG and",
-        "Iyy (eqs. 2, 3, 5; Table 8's \"Total\" row).",
+        'Iyy (eqs. 2, 3, 5; Table 8\'s "Total" row).',
         "",
         f"{data['n_failed_points']} points are impossible in our reading (frame inertia about its CoG below zero,",
         "I_O < m (x² + z²): heavy, high-CoG frames with small Iyy); they are kept as failed rows and left out",
@@ -402,7 +432,9 @@ def markdown(data: dict[str, Any]) -> list[str]:
     for r in data["reference"]:
         paper = "3.26" if r["speed_kmh"] == 25 else "—"
         m, lo, hi = r["mc"]
-        lines.append(f"| {r['speed_kmh']:g} | {paper} | {m:.3f} [{lo:.3f}, {hi:.3f}] | {r['spectral']:.3f} | {r['spectral_b']:.3f} | {r['eq13']:.3f} | {m / r['eq13']:.3f} |")
+        lines.append(
+            f"| {r['speed_kmh']:g} | {paper} | {m:.3f} [{lo:.3f}, {hi:.3f}] | {r['spectral']:.3f} | {r['spectral_b']:.3f} | {r['eq13']:.3f} | {m / r['eq13']:.3f} |"
+        )
     lines += [
         "",
         "### Fit quality",
@@ -448,7 +480,13 @@ def markdown(data: dict[str, Any]) -> list[str]:
     ]
     for i, lv in enumerate(e["levels"]):
         lines.append(f"| {lv:.4g} | " + " | ".join(f"{e['mc'][j][i]:.3f} | {e['eq13'][j][i]:.3f}" for j in range(len(data["speeds_kmh"]))) + " |")
-    lines += ["", "Spread of the level means (max − min) per factor, ours MC / eq. 13, m/s²:", "", "| factor | " + " | ".join(f"{v:g} km/h" for v in data["speeds_kmh"]) + " |", "|---|" + "---|" * len(data["speeds_kmh"])]
+    lines += [
+        "",
+        "Spread of the level means (max − min) per factor, ours MC / eq. 13, m/s²:",
+        "",
+        "| factor | " + " | ".join(f"{v:g} km/h" for v in data["speeds_kmh"]) + " |",
+        "|---|" + "---|" * len(data["speeds_kmh"]),
+    ]
     for k in FACTORS:
         e = data["main_effects"][k]
         cells = []
@@ -467,8 +505,8 @@ def markdown(data: dict[str, Any]) -> list[str]:
         lines.append(f"| {name} | {p:.6g} | {c:.6g} |")
     lines += [
         "",
-        f"With 4 speeds, 1, 1/V, 1/V² and 1/V⁹ span every function of V on them, and Iyy^0.1 and CoG_z^0.01 vary by",
-        f"less than 0.2 % over the design: eq. 13's speed terms interpolate the 4 speed means exactly and their",
+        "With 4 speeds, 1, 1/V, 1/V² and 1/V⁹ span every function of V on them, and Iyy^0.1 and CoG_z^0.01 vary by",
+        "less than 0.2 % over the design: eq. 13's speed terms interpolate the 4 speed means exactly and their",
         f"single coefficients are not identifiable (condition number {fits['mc']['eq13_form']['condition']:.3g} of the scaled basis).",
         "",
         "![Table 8 parity](img/reproduction_table8.png)",
@@ -509,7 +547,7 @@ def discussion(data: dict[str, Any]) -> list[str]:
         "  Seed 001 ran one realisation per speed and says nothing about its solver, step, start-up or",
         "  filter implementation, so the gap stays unexplained; it is a property of the paper's runs that",
         "  eq. 13 inherits, since its four speed terms interpolate the four speed means exactly.",
-        f"* **The effect of the frame mass.** Ours: a_w falls with the mass at 15 km/h and rises at 10 and 20 km/h",
+        "* **The effect of the frame mass.** Ours: a_w falls with the mass at 15 km/h and rises at 10 and 20 km/h",
         f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} kg",
         f"  ({lowest_spectral:.4g} kg by the noise-free spectral oracle, which has no lift-off).",
         f"  Eq. 13's mass terms (1/m_s⁶, (V + m_s⁵)^0.5, exp(√Iyy / m_s²)) put a maximum at {highest_eq:.4g} kg and the minimum",

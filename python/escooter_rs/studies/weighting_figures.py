@@ -29,8 +29,10 @@ def deviations(weighting: str, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
 
 def markdown_table() -> str:
     """Worst |deviation| from Table 3 (0.1–80 Hz, at 100 Hz, 125–400 Hz below fs/2) and the worst phase error vs the analog chain over f1/4 … min(f2, 0.45 fs)."""
-    lines = ["| weighting | fs (Hz) | design | sections | max dev. 0.1–80 Hz | at 100 Hz | max dev. 125–400 Hz (< fs/2) | max dev. from formula in band | max phase error in band |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| weighting | fs (Hz) | design | sections | max dev. 0.1–80 Hz | at 100 Hz | max dev. 125–400 Hz (< fs/2) | max dev. from formula in band | max phase error in band |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for w in TABLE3_FACTORS:
         for fs in FS_TABLED_HZ:
             f, d = deviations(w, fs)

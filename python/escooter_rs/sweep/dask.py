@@ -11,7 +11,8 @@ Dask is optional: nothing here is imported unless a client or scheduler is given
 
 from __future__ import annotations
 
-from typing import Any, Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
 
 from .._extras import require
 from ..errors import ParameterError
@@ -32,14 +33,21 @@ def connect(scheduler: str, *, timeout_s: float = 5.0) -> Any:
     try:
         return distributed.Client(scheduler, timeout=f"{float(timeout_s)}s", set_as_default=False)
     except (OSError, TimeoutError) as e:
-        raise ParameterError(f"the Dask scheduler at {scheduler} did not answer within {timeout_s:g} s ({type(e).__name__}: {e})", "scheduler", scheduler, "a running dask scheduler") from None
+        raise ParameterError(
+            f"the Dask scheduler at {scheduler} did not answer within {timeout_s:g} s ({type(e).__name__}: {e})",
+            "scheduler",
+            scheduler,
+            "a running dask scheduler",
+        ) from None
 
 
 def _indexed(work: Callable[[Any, int, int | None], Any], design: Any, k: int, n_threads: int | None) -> tuple[int, Any]:
     return k, work(design, k, n_threads)
 
 
-def run_batches(client: Any, work: Callable[[Any, int, int | None], Any], design: Any, batches: Sequence[int], *, n_threads: int | None = None) -> Iterator[tuple[int, Any]]:
+def run_batches(
+    client: Any, work: Callable[[Any, int, int | None], Any], design: Any, batches: Sequence[int], *, n_threads: int | None = None
+) -> Iterator[tuple[int, Any]]:
     """Run ``work(design, k, n_threads)`` for each ``k`` in ``batches`` on the cluster;
     yields (batch index, result) as they complete."""
     distributed = _distributed()
@@ -49,7 +57,9 @@ def run_batches(client: Any, work: Callable[[Any, int, int | None], Any], design
     design_future = client.scatter(design, broadcast=True)
     # pure=False: a batch is cheap to describe but must not be deduplicated across sweeps
     # that differ only in objects Dask would hash the same way.
-    futures = [client.submit(_indexed, work, design_future, int(k), n_threads, pure=False, key=f"escooter-batch-{design.fingerprint()[:16]}-{k}") for k in batches]
+    futures = [
+        client.submit(_indexed, work, design_future, int(k), n_threads, pure=False, key=f"escooter-batch-{design.fingerprint()[:16]}-{k}") for k in batches
+    ]
     try:
         for fut in distributed.as_completed(futures, loop=client.loop):
             yield fut.result()

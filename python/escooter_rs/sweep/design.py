@@ -25,14 +25,15 @@ import hashlib
 import itertools
 import json
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from .. import _validate as check
+from .._text import load_toml
 from ..errors import ParameterError
 from ..model import RigidPart, ScooterModel, preset
-from .._text import load_toml
 from ..model_file import load_model
 from ..road.iso8608 import Iso8608Road
 from ..simulation import SENSOR_CHANNELS
@@ -89,6 +90,7 @@ def apply_factors(base: ScooterModel, values: Mapping[str, float]) -> ScooterMod
     paths = {k: v for k, v in values.items() if is_key_path(k)}
     return model.with_values(paths) if paths else model
 
+
 #: Seed 001 Table 8: percentages of the reference (0 %) per factor.
 TABLE8_PERCENT = {
     "frame_mass_kg": (-50.0, -25.0, 0.0, 25.0, 50.0, 75.0, 100.0),
@@ -121,7 +123,7 @@ class Factor:
     levels: tuple[float, ...]
 
     @classmethod
-    def percent(cls, name: str, reference: float, percents: Sequence[float]) -> "Factor":
+    def percent(cls, name: str, reference: float, percents: Sequence[float]) -> Factor:
         """Levels as percentages of a reference value (Table 8's form)."""
         return cls(name, tuple(float(reference) * (1.0 + float(p) / 100.0) for p in percents))
 
@@ -131,18 +133,30 @@ class Factor:
         if self.name not in FACTOR_NAMES and self.name not in DERIVED_FACTORS:
             if not is_key_path(self.name):
                 known = ", ".join((*FACTOR_NAMES, *DERIVED_FACTORS))
-                raise ParameterError(f"unknown factor {self.name!r} (known: {known}, or a model key path such as tire_front.k_n_per_m)", "factors", repr(self.name), known + " | a key path")
+                raise ParameterError(
+                    f"unknown factor {self.name!r} (known: {known}, or a model key path such as tire_front.k_n_per_m)",
+                    "factors",
+                    repr(self.name),
+                    known + " | a key path",
+                )
             if base is not None:
                 current = base.get(self.name)
                 if isinstance(current, bool) or not isinstance(current, (int, float)):
-                    raise ParameterError(f"factor {self.name!r}: the model's value there is {current!r}, not a number", f"factors.{self.name}", repr(current), "a numeric key path")
+                    raise ParameterError(
+                        f"factor {self.name!r}: the model's value there is {current!r}, not a number",
+                        f"factors.{self.name}",
+                        repr(current),
+                        "a numeric key path",
+                    )
         if not self.levels:
             raise ParameterError(f"factor {self.name!r} has no levels", f"factors.{self.name}", "[]", "one or more levels")
         for v in self.levels:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise ParameterError(f"factor {self.name!r}: level {v!r} is not a finite number", f"factors.{self.name}", repr(v), "finite numbers")
         if len(set(self.levels)) != len(self.levels):
-            raise ParameterError(f"factor {self.name!r} repeats a level: {list(self.levels)}", f"factors.{self.name}", repr(list(self.levels)), "distinct levels")
+            raise ParameterError(
+                f"factor {self.name!r} repeats a level: {list(self.levels)}", f"factors.{self.name}", repr(list(self.levels)), "distinct levels"
+            )
 
 
 @dataclass(frozen=True)
@@ -211,7 +225,12 @@ class Design:
         if len(set(names)) != len(names):
             raise ParameterError(f"a factor is given twice: {names}", "factors", repr(names), "distinct factors")
         if "frame_iyy_origin_kgm2" in names and "frame_iyy_cog_kgm2" in names:
-            raise ParameterError("contradictory factors: the frame inertia is given both about the origin and about the CoG", "factors", "frame_iyy_origin_kgm2 + frame_iyy_cog_kgm2", "one of them")
+            raise ParameterError(
+                "contradictory factors: the frame inertia is given both about the origin and about the CoG",
+                "factors",
+                "frame_iyy_origin_kgm2 + frame_iyy_cog_kgm2",
+                "one of them",
+            )
         if not self.speeds_kmh:
             raise ParameterError("the design has no speeds", "speeds_kmh", "[]", "one or more speeds > 0")
         for v in self.speeds_kmh:
@@ -234,9 +253,16 @@ class Design:
             duration_s = self.length_m / check.kmh_to_ms(v)
             steps = round(duration_s / self.dt_s)
             if not 1 <= steps <= 1e9:
-                raise ParameterError(f"invalid parameter `dt_s` = {self.dt_s}: {steps} steps at {v} km/h (1 to 1e9 allowed)", "dt_s", repr(self.dt_s), "1 to 1e9 steps per run")
+                raise ParameterError(
+                    f"invalid parameter `dt_s` = {self.dt_s}: {steps} steps at {v} km/h (1 to 1e9 allowed)", "dt_s", repr(self.dt_s), "1 to 1e9 steps per run"
+                )
             if not 0 <= self.settle_s < steps * self.dt_s:
-                raise ParameterError(f"invalid parameter `settle_s` = {self.settle_s}: must be in [0, {duration_s:.3f} s) at {v} km/h", "settle_s", repr(self.settle_s), "[0, run duration)")
+                raise ParameterError(
+                    f"invalid parameter `settle_s` = {self.settle_s}: must be in [0, {duration_s:.3f} s) at {v} km/h",
+                    "settle_s",
+                    repr(self.settle_s),
+                    "[0, run duration)",
+                )
 
     # --- sizes --------------------------------------------------------------
     @property
@@ -387,12 +413,22 @@ def design_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = N
     """
     unknown = set(spec) - {"study", "road", "factors", "table8"}
     if unknown:
-        raise ParameterError(f"unknown section(s) {sorted(unknown)} in the spec (known: study, road, factors, table8)", "spec", repr(sorted(unknown)), "study | road | factors | table8")
+        raise ParameterError(
+            f"unknown section(s) {sorted(unknown)} in the spec (known: study, road, factors, table8)",
+            "spec",
+            repr(sorted(unknown)),
+            "study | road | factors | table8",
+        )
     study = dict(spec.get("study", {}))
     choice = {k: study.pop(k) for k in MODEL_KEYS if k in study}
     bad = set(study) - _STUDY_KEYS
     if bad:
-        raise ParameterError(f"unknown key(s) {sorted(bad)} in [study] (known: {', '.join((*MODEL_KEYS, *sorted(_STUDY_KEYS)))})", "study", repr(sorted(bad)), ", ".join(sorted(_STUDY_KEYS)))
+        raise ParameterError(
+            f"unknown key(s) {sorted(bad)} in [study] (known: {', '.join((*MODEL_KEYS, *sorted(_STUDY_KEYS)))})",
+            "study",
+            repr(sorted(bad)),
+            ", ".join(sorted(_STUDY_KEYS)),
+        )
     for k in ("speeds_kmh", "channels"):
         if k in study:
             study[k] = tuple(study[k])
@@ -400,7 +436,9 @@ def design_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = N
     road_fields = {f.name for f in dataclasses.fields(Iso8608Road)}
     bad = set(road_spec) - road_fields
     if bad:
-        raise ParameterError(f"unknown key(s) {sorted(bad)} in [road] (known: {', '.join(sorted(road_fields))})", "road", repr(sorted(bad)), ", ".join(sorted(road_fields)))
+        raise ParameterError(
+            f"unknown key(s) {sorted(bad)} in [road] (known: {', '.join(sorted(road_fields))})", "road", repr(sorted(bad)), ", ".join(sorted(road_fields))
+        )
     if road_spec and "road_class" not in road_spec and ("phi0_m3" in road_spec or "gd_n0_m3" in road_spec):
         road_spec["road_class"] = None
     road = seed001_road(**road_spec) if road_spec else seed001_road()
@@ -422,7 +460,12 @@ def design_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = N
             elif keys == {"reference", "percent"}:
                 factors.append(Factor.percent(fname, fdef["reference"], fdef["percent"]))
             else:
-                raise ParameterError(f"factor {fname!r}: give `levels` or `reference` + `percent`, got {sorted(keys)}", f"factors.{fname}", repr(sorted(keys)), "levels | reference + percent")
+                raise ParameterError(
+                    f"factor {fname!r}: give `levels` or `reference` + `percent`, got {sorted(keys)}",
+                    f"factors.{fname}",
+                    repr(sorted(keys)),
+                    "levels | reference + percent",
+                )
         else:
             factors.append(Factor(fname, tuple(fdef)))
     d = Design(factors=tuple(factors), road=road, base=base, **study)
@@ -435,7 +478,12 @@ def base_model(choice: Mapping[str, Any], base_dir: str | Path | None = None) ->
     if "model" in choice:
         others = sorted(set(choice) - {"model", "rider_mass_kg", "contact"})
         if others:
-            raise ParameterError(f"[study] model = {choice['model']!r} describes the whole scooter: drop {', '.join(others)}", "study.model", repr(choice["model"]), "model alone, or with rider_mass_kg / contact")
+            raise ParameterError(
+                f"[study] model = {choice['model']!r} describes the whole scooter: drop {', '.join(others)}",
+                "study.model",
+                repr(choice["model"]),
+                "model alone, or with rider_mass_kg / contact",
+            )
         path = Path(choice["model"])
         model = load_model(path if path.is_absolute() or base_dir is None else Path(base_dir) / path)
         if "rider_mass_kg" in choice:

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import json
 import logging
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -106,18 +107,34 @@ def monte_carlo(
     seed = int(getattr(road, "seed", 0) if seed is None else seed)
     n_realisations = check.integer("n_realisations", n_realisations, minimum=1)
     chans = tuple(channels)
-    settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s), "road_holding": bool(road_holding)}
+    settings = {
+        "road": json.loads(road.spec_json()),
+        "length_m": float(length_m),
+        "dt_s": float(dt_s),
+        "weighting": weighting,
+        "settle_s": float(settle_s),
+        "road_holding": bool(road_holding),
+    }
     check.one_of("method", method, METHODS)
     per_model = isinstance(envelope, (list, tuple))
     envs = [as_enveloping(e) for e in envelope] if per_model else [as_enveloping(envelope)] * len(models)  # type: ignore[union-attr]
     if len(envs) != len(models):
-        raise ParameterError(f"invalid parameter `envelope`: {len(envs)} entries for {len(models)} models (give one per model)", "envelope", f"{len(envs)} entries", "one per model")
+        raise ParameterError(
+            f"invalid parameter `envelope`: {len(envs)} entries for {len(models)} models (give one per model)",
+            "envelope",
+            f"{len(envs)} entries",
+            "one per model",
+        )
     env = next((e for e in envs if e is not None), None)
     if env is not None:
         settings["envelope"] = [None if e is None else json.loads(e.to_json()) for e in envs] if per_model else json.loads(env.to_json())
         if method != "mc":
-            raise ParameterError(f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; use method='mc'",
-                                 "envelope", "True", "method='mc' with envelope")
+            raise ParameterError(
+                f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; use method='mc'",
+                "envelope",
+                "True",
+                "method='mc' with envelope",
+            )
     if method in ("spectral", "linearised"):
         return spectral_study(models, road, speeds, chans, weighting, seed, settings, linearised=method == "linearised")
     total = len(models) * len(speeds) * int(n_realisations)
@@ -152,4 +169,16 @@ def monte_carlo(
     holding_arr = np.asarray(out["holding"]).reshape(*shape, 2, len(HOLDING_FIGURES))
     comfort = {c: {f: comfort_arr[..., i, j] for j, f in enumerate(COMFORT_FIGURES)} for i, c in enumerate(chans)}
     holding = {w: {f: holding_arr[..., i, j] for j, f in enumerate(HOLDING_FIGURES)} for i, w in enumerate(WHEELS)}
-    return MonteCarloResult("mc", seed, speeds, len(models), int(n_realisations), chans, comfort, holding, np.asarray(out["linear_path"]).reshape(shape), list(out["errors"]), settings)
+    return MonteCarloResult(
+        "mc",
+        seed,
+        speeds,
+        len(models),
+        int(n_realisations),
+        chans,
+        comfort,
+        holding,
+        np.asarray(out["linear_path"]).reshape(shape),
+        list(out["errors"]),
+        settings,
+    )

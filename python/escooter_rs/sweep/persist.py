@@ -22,8 +22,9 @@ import json
 import logging
 import os
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from .._extras import require
 from ..errors import ParameterError
@@ -119,7 +120,9 @@ class ChunkStore:
             raise ParameterError(f"output {str(self.path)!r} exists and is not a directory", "out", str(self.path), "a new or sweep directory")
         if self.path.is_dir() and any(self.path.iterdir()):
             if not mpath.exists():
-                raise ParameterError(f"output {str(self.path)!r} is a non-empty directory that is not a sweep", "out", str(self.path), "a new or sweep directory")
+                raise ParameterError(
+                    f"output {str(self.path)!r} is a non-empty directory that is not a sweep", "out", str(self.path), "a new or sweep directory"
+                )
             try:
                 old = json.loads(mpath.read_text())
             except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
@@ -131,9 +134,16 @@ class ChunkStore:
                     "a sweep directory with a readable manifest",
                 ) from None
             if old.get("fingerprint") != fingerprint:
-                raise ParameterError(f"output {str(self.path)!r} holds a different design (fingerprint {old.get('fingerprint', '?')[:12]}…); use another `out`", "out", str(self.path), "the same design to resume")
+                raise ParameterError(
+                    f"output {str(self.path)!r} holds a different design (fingerprint {old.get('fingerprint', '?')[:12]}…); use another `out`",
+                    "out",
+                    str(self.path),
+                    "the same design to resume",
+                )
             if not resume:
-                raise ParameterError(f"output {str(self.path)!r} already holds this sweep; continue it with `resume`", "out", str(self.path), "resume, or a new directory")
+                raise ParameterError(
+                    f"output {str(self.path)!r} already holds this sweep; continue it with `resume`", "out", str(self.path), "resume, or a new directory"
+                )
         else:
             self.path.mkdir(parents=True, exist_ok=True)
             tmp = mpath.with_name(f".{MANIFEST}.{os.getpid()}.tmp")

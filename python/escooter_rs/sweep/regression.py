@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -136,7 +137,15 @@ def adjusted_r2(r2: float, n: int, p: int) -> float:
     return 1.0 - (1.0 - r2) * (n - 1) / (n - p - 1)
 
 
-def surface_terms(data: Mapping[str, Any], factors: Sequence[str], speed: str | None = "speed_kmh", *, quadratic: bool = True, interactions: bool = True, inverse_speed: bool = True) -> tuple[list[str], np.ndarray]:
+def surface_terms(
+    data: Mapping[str, Any],
+    factors: Sequence[str],
+    speed: str | None = "speed_kmh",
+    *,
+    quadratic: bool = True,
+    interactions: bool = True,
+    inverse_speed: bool = True,
+) -> tuple[list[str], np.ndarray]:
     """Term names and the design matrix (first column the intercept).
 
     Terms: each factor, its square, the products of pairs; then the speed as 1/V and

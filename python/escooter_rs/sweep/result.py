@@ -69,11 +69,18 @@ class MonteCarloResult:
     def _values(self, channel: str, figure: str) -> np.ndarray:
         if figure in COMFORT_FIGURES:
             if channel not in self.comfort:
-                raise ParameterError(f"invalid parameter `channel` = {channel!r}: must be one of {', '.join(self.channels)}", "channel", repr(channel), " | ".join(self.channels))
+                raise ParameterError(
+                    f"invalid parameter `channel` = {channel!r}: must be one of {', '.join(self.channels)}", "channel", repr(channel), " | ".join(self.channels)
+                )
             return self.comfort[channel][figure]
         if figure in HOLDING_FIGURES:
             if channel not in self.holding:
-                raise ParameterError(f"invalid parameter `channel` = {channel!r}: a road-holding figure needs a wheel ({', '.join(WHEELS)})", "channel", repr(channel), " | ".join(WHEELS))
+                raise ParameterError(
+                    f"invalid parameter `channel` = {channel!r}: a road-holding figure needs a wheel ({', '.join(WHEELS)})",
+                    "channel",
+                    repr(channel),
+                    " | ".join(WHEELS),
+                )
             return self.holding[channel][figure]
         known = (*COMFORT_FIGURES, *HOLDING_FIGURES)
         raise ParameterError(f"invalid parameter `figure` = {figure!r}: must be one of {', '.join(known)}", "figure", repr(figure), " | ".join(known))
@@ -86,7 +93,9 @@ class MonteCarloResult:
         import pandas as pd
 
         s = summarise(self._values(channel, figure)[point], axis=-1)
-        df = pd.DataFrame({k: np.asarray(s[k], dtype=float) for k in ("mean", "std", "ci95_lo", "ci95_hi", "n")}, index=pd.Index(list(self.speeds_kmh), name="speed_kmh"))
+        df = pd.DataFrame(
+            {k: np.asarray(s[k], dtype=float) for k in ("mean", "std", "ci95_lo", "ci95_hi", "n")}, index=pd.Index(list(self.speeds_kmh), name="speed_kmh")
+        )
         df.attrs.update({"channel": channel, "figure": figure, "unit": FIGURE_UNITS[figure], "method": self.method})
         if self.is_expectation:
             df[["std", "ci95_lo", "ci95_hi", "n"]] = np.nan
@@ -98,7 +107,9 @@ class MonteCarloResult:
         columns ``<channel>_<figure>`` and ``<wheel>_<figure>`` (units in the names), ``error``."""
         import pandas as pd
 
-        index = pd.MultiIndex.from_product([range(self.n_points), list(self.speeds_kmh), range(self.n_realisations)], names=["point", "speed_kmh", "realisation"])
+        index = pd.MultiIndex.from_product(
+            [range(self.n_points), list(self.speeds_kmh), range(self.n_realisations)], names=["point", "speed_kmh", "realisation"]
+        )
         cols: dict[str, np.ndarray] = {}
         for c in self.channels:
             for f in COMFORT_FIGURES:
@@ -159,10 +170,15 @@ class MonteCarloResult:
 
         results = []
         for j, v in enumerate(self.speeds_kmh):
-            channels = {c: {f: block(self.comfort[c][f][point, j]) for f in COMFORT_FIGURES if not np.all(np.isnan(self.comfort[c][f][point, j]))} for c in self.channels}
+            channels = {
+                c: {f: block(self.comfort[c][f][point, j]) for f in COMFORT_FIGURES if not np.all(np.isnan(self.comfort[c][f][point, j]))}
+                for c in self.channels
+            }
             holding: dict[str, Any] = {}
             for w in WHEELS:
-                holding[w] = {f: block(self.holding[w][f][point, j]) for f in ("dlc", "contact_loss_share") if not np.all(np.isnan(self.holding[w][f][point, j]))}
+                holding[w] = {
+                    f: block(self.holding[w][f][point, j]) for f in ("dlc", "contact_loss_share") if not np.all(np.isnan(self.holding[w][f][point, j]))
+                }
                 if self.liftoff_probability is not None:
                     holding[w]["liftoff_probability_gaussian"] = _num(self.liftoff_probability[w][point, j])
             results.append({"speed_kmh": float(v), "channels": channels, "road_holding": holding})

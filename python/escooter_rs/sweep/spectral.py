@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import warnings
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -14,7 +15,16 @@ from ..model import ScooterModel
 from ..simulation import SENSOR_CHANNELS
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 
-__all__ = ["spectral_a_w", "spectral_tyre_forces", "spectral_lines", "spectral_study", "nonlinearities", "LinearisationWarning", "LIFTOFF_WARNING_PROBABILITY", "SPECTRAL_ASSUMPTIONS"]
+__all__ = [
+    "spectral_a_w",
+    "spectral_tyre_forces",
+    "spectral_lines",
+    "spectral_study",
+    "nonlinearities",
+    "LinearisationWarning",
+    "LIFTOFF_WARNING_PROBABILITY",
+    "SPECTRAL_ASSUMPTIONS",
+]
 
 
 #: A Gaussian probability of a tyre force below zero above this share of the time is not
@@ -42,7 +52,9 @@ def spectral_lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np
     return f, np.asarray(amp), model.frequency_response(speed_kmh, f)
 
 
-def spectral_a_w(model: ScooterModel, road: Any, speed_kmh: float, *, weighting: str = "Wk", channels: Sequence[str] = SENSOR_CHANNELS, lines: Any = None) -> dict[str, float]:
+def spectral_a_w(
+    model: ScooterModel, road: Any, speed_kmh: float, *, weighting: str = "Wk", channels: Sequence[str] = SENSOR_CHANNELS, lines: Any = None
+) -> dict[str, float]:
     """Expected a_w per channel of the model linearised about equilibrium:
     ``E[a_w²] = Σ_i (A_i²/2) |W(f_i)|² |H(f_i)|²`` over the road's sine lines
     (f_i = Ω_i v / 2π), exact in expectation over the random phases for the
@@ -80,7 +92,15 @@ def nonlinearities(model: ScooterModel) -> list[str]:
 
 
 def spectral_study(
-    models: list[ScooterModel], road: Any, speeds: tuple[float, ...], chans: tuple[str, ...], weighting: str, seed: int, settings: dict[str, Any], *, linearised: bool
+    models: list[ScooterModel],
+    road: Any,
+    speeds: tuple[float, ...],
+    chans: tuple[str, ...],
+    weighting: str,
+    seed: int,
+    settings: dict[str, Any],
+    *,
+    linearised: bool,
 ) -> MonteCarloResult:
     """The spectral path over models × speeds. ``linearised=False`` refuses a non-linear model
     (the result would silently be that of another model); ``True`` gives the linearised
@@ -119,4 +139,6 @@ def spectral_study(
                     )
     method = "linearised" if linearised else "spectral"
     settings = {**settings, "assumptions": SPECTRAL_ASSUMPTIONS, "liftoff_warning_probability": LIFTOFF_WARNING_PROBABILITY}
-    return MonteCarloResult(method, seed, speeds, len(models), 1, chans, comfort, holding, np.ones(nan.shape, bool), [None], settings, liftoff_probability=liftoff)
+    return MonteCarloResult(
+        method, seed, speeds, len(models), 1, chans, comfort, holding, np.ones(nan.shape, bool), [None], settings, liftoff_probability=liftoff
+    )
