@@ -22,11 +22,10 @@ from .. import _validate as check
 from ..sensitivity.optimise import optimise
 from ..sensitivity.problem import problem_from_dict
 from ..sensitivity.report import write_optimisation
-from ..sensitivity.spec import study_from_toml
 from ..sweep.dask import connect
 from ..sweep.engine import METHODS
 from .options import add_command, add_json_argument, emit_json, say
-from .sensitivity import _load
+from .sensitivity import _load, study_from_args
 
 log = logging.getLogger(__name__)
 
@@ -65,15 +64,7 @@ def run_optimise(args: argparse.Namespace) -> int:
             check.integer(name, getattr(args, name), minimum=2)
     if args.maxiter is not None:
         check.integer("maxiter", args.maxiter, minimum=1)
-    study, rest = study_from_toml(args.spec)
-    changes: dict[str, Any] = {}
-    if args.method is not None:
-        changes["method"] = args.method
-    if args.realisations is not None:
-        changes["n_realisations"] = args.realisations
-    if changes:
-        study = dataclasses.replace(study, **changes)
-        study.validate()
+    study, rest = study_from_args(args)
     problem = problem_from_dict(rest, study)
     if args.reevaluate_realisations is not None:
         problem = dataclasses.replace(problem, reevaluate=dataclasses.replace(problem.reevaluate, n_realisations=args.reevaluate_realisations))

@@ -58,6 +58,20 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(func=run_sensitivity)
 
 
+def study_from_args(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
+    """The spec's study with ``--method`` and ``--realisations`` applied (shared with ``escooter optimise``)."""
+    study, rest = study_from_toml(args.spec)
+    changes: dict[str, Any] = {}
+    if args.method is not None:
+        changes["method"] = args.method
+    if args.realisations is not None:
+        changes["n_realisations"] = args.realisations
+    if changes:
+        study = dataclasses.replace(study, **changes)
+        study.validate()
+    return study, rest
+
+
 def run_sensitivity(args: argparse.Namespace) -> int:
     # Options are checked under their own names (the message then says --samples, not sobol.n_base).
     if args.samples is not None:
@@ -71,15 +85,7 @@ def run_sensitivity(args: argparse.Namespace) -> int:
             )
     if args.realisations is not None:
         check.integer("realisations", args.realisations, minimum=2)
-    study, rest = study_from_toml(args.spec)
-    changes: dict[str, Any] = {}
-    if args.method is not None:
-        changes["method"] = args.method
-    if args.realisations is not None:
-        changes["n_realisations"] = args.realisations
-    if changes:
-        study = dataclasses.replace(study, **changes)
-        study.validate()
+    study, rest = study_from_args(args)
     analysis = args.analysis or ("morris" if rest.get("morris") is not None and rest.get("sobol") is None else "sobol")
     from ..sensitivity.spec import MorrisSettings, SobolSettings
 
