@@ -39,6 +39,9 @@ tests() {
   # Habits first (fast, and a failure here is cheap to fix): formatting and lints.
   cargo fmt --all --check
   cargo clippy --locked --workspace --all-targets -q -- -D warnings
+  # Python: ruff's formatter and linter (rules in pyproject.toml, numpy docstring convention).
+  "$VENV/bin/ruff" format --check -q python tests benches scripts
+  "$VENV/bin/ruff" check -q python tests benches scripts
   cargo test --locked --all-targets -q
   cargo test --locked --doc -q
   (cd "$ROOT" && "$VENV/bin/python" -m pytest -q tests)

@@ -28,23 +28,61 @@ from reference.truth_sim import answer_of, components, make_case, strength_text 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
 #: Two effects at once, across the library (issue 15 class 1; ex05 and ex06 are the first two).
-PAIRS = ["frame_flex+sensor_lowpass", "rider_biodynamics+tire_nonlinear_stiffness", "frame_flex+tire_liftoff", "sensor_lowpass+tire_enveloping",
-         "frame_flex+tire_nonlinear_stiffness", "rider_biodynamics+tire_enveloping", "rider_biodynamics+tire_liftoff", "frame_flex+hand_arm_coupling",
-         "frame_flex+tire_enveloping", "hand_arm_coupling+sensor_lowpass"]
-EFFECTS = ["none", "tire_liftoff", "tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling",
-           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic",
-           # issue 15: the hand-arm's fore-aft element, 200 Hz sensors (and their control), a time-local change
-           "hand_arm_foreaft", "sensor_lowpass_200", "none_200", "posture_change", *PAIRS]
+PAIRS = [
+    "frame_flex+sensor_lowpass",
+    "rider_biodynamics+tire_nonlinear_stiffness",
+    "frame_flex+tire_liftoff",
+    "sensor_lowpass+tire_enveloping",
+    "frame_flex+tire_nonlinear_stiffness",
+    "rider_biodynamics+tire_enveloping",
+    "rider_biodynamics+tire_liftoff",
+    "frame_flex+hand_arm_coupling",
+    "frame_flex+tire_enveloping",
+    "hand_arm_coupling+sensor_lowpass",
+]
+EFFECTS = [
+    "none",
+    "tire_liftoff",
+    "tire_nonlinear_stiffness",
+    "tire_enveloping",
+    "rider_biodynamics",
+    "hand_arm_coupling",
+    "frame_flex",
+    "sensor_lowpass",
+    "rear_suspension",
+    "none_biodynamic",
+    # issue 15: the hand-arm's fore-aft element, 200 Hz sensors (and their control), a time-local change
+    "hand_arm_foreaft",
+    "sensor_lowpass_200",
+    "none_200",
+    "posture_change",
+    *PAIRS,
+]
 #: Effects whose strength the ladder varies, and the weakest rung of each ladder.
 MIN_STRENGTH = 0.3
-VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass", "hand_arm_foreaft", "sensor_lowpass_200", *PAIRS}
+VARIES = {
+    "tire_nonlinear_stiffness",
+    "tire_enveloping",
+    "rider_biodynamics",
+    "hand_arm_coupling",
+    "frame_flex",
+    "sensor_lowpass",
+    "hand_arm_foreaft",
+    "sensor_lowpass_200",
+    *PAIRS,
+}
 #: Ladders that stop higher: a 2nd-order sensor far above 100 Hz is invisible at 200 Hz sampling; a pair's
 #: weaker effect must stay findable next to the stronger one.
 MIN_STRENGTH_OF = {"sensor_lowpass_200": 0.6, **{p: 0.6 for p in PAIRS}}
 #: What an out-of-library or control class is called in the tables.
-LABELS = {"rear_suspension": "rear_suspension → unexplained", "none_biodynamic": "none (biodynamic baseline)", "none_200": "none (200 Hz)",
-          "posture_change": "posture_change (time-local) → unexplained", "hand_arm_foreaft": "hand_arm_coupling with its fore-aft element",
-          "sensor_lowpass_200": "sensor_lowpass, 2nd order at 200 Hz"}
+LABELS = {
+    "rear_suspension": "rear_suspension → unexplained",
+    "none_biodynamic": "none (biodynamic baseline)",
+    "none_200": "none (200 Hz)",
+    "posture_change": "posture_change (time-local) → unexplained",
+    "hand_arm_foreaft": "hand_arm_coupling with its fore-aft element",
+    "sensor_lowpass_200": "sensor_lowpass, 2nd order at 200 Hz",
+}
 
 
 def truth_label(effect: str) -> str:
@@ -77,12 +115,19 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
     held = j["fit"]["validation"]["held_out_runs"]
     truth = json.loads((case / "truth.json").read_text())
     return {
-        "case": case.name, "seed": seed_base + 1000 * EFFECTS.index(effect) + variant, "effect": effect, "truth": truth_label(effect), "strength": strength,
+        "case": case.name,
+        "seed": seed_base + 1000 * EFFECTS.index(effect) + variant,
+        "effect": effect,
+        "truth": truth_label(effect),
+        "strength": strength,
         "diagnosed": "+".join(sorted(e for e in j["effects"] if e != "none")) or "none",
         "runs": [f"{r['obstacle']}@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
-        "held_out_nrmse": {"baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
-                           "recalibrated": j["fit"]["validation"]["recalibrated_nrmse"], "final": j["fit"]["validation"]["final_nrmse"]},
+        "held_out_nrmse": {
+            "baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
+            "recalibrated": j["fit"]["validation"]["recalibrated_nrmse"],
+            "final": j["fit"]["validation"]["final_nrmse"],
+        },
         "noise_floor": j["fit"]["validation"]["noise_floor_rms_nrmse"],
         "top_candidate": max(j["candidates"], key=lambda c: c["score"])["effect"] if j["candidates"] else None,
         "time_s": round(time.perf_counter() - t, 1),
@@ -119,7 +164,10 @@ def pairs_md(rows: list[dict]) -> str:
     pairs = [e for e in EFFECTS if len(components(e)) > 1 and any(r["effect"] == e for r in rows)]
     if not pairs:
         return ""
-    out = ["| two effects concealed | both (exact) | one of the two only | a wrong name | none / unexplained | mean partial credit | diagnosed |", "|---|---|---|---|---|---|---|"]
+    out = [
+        "| two effects concealed | both (exact) | one of the two only | a wrong name | none / unexplained | mean partial credit | diagnosed |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for e in pairs:
         rs = [r for r in rows if r["effect"] == e]
         truth = set(answer_of(e))
@@ -134,7 +182,10 @@ def pairs_md(rows: list[dict]) -> str:
 
 
 def summary_md(rows: list[dict]) -> str:
-    out = ["| true effect | right | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |", "|---|---|---|---|"]
+    out = [
+        "| true effect | right | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |",
+        "|---|---|---|---|",
+    ]
     for e in EFFECTS:
         rs = [r for r in rows if r["effect"] == e]
         if not rs:
@@ -143,18 +194,22 @@ def summary_md(rows: list[dict]) -> str:
         weakest = min((r["strength"] for r in ok), default=None)
         med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
         ws = strength_text(e) if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
-        out.append(f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | "
-                   f"{med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
+        out.append(f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
     return "\n".join(out)
 
 
 def cases_md(rows: list[dict]) -> str:
-    out = ["| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s (load) |", "|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s (load) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         mark = "" if r["diagnosed"] == r["truth"] else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
-        out.append(f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
-                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} ({r.get('load_average', float('nan')):.1f}) |")
+        out.append(
+            f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
+            f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} ({r.get('load_average', float('nan')):.1f}) |"
+        )
     return "\n".join(out)
 
 
@@ -197,8 +252,10 @@ def main() -> None:
         (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
     right = sum(r["diagnosed"] == r["truth"] for r in rows)
     pv = a.pair_variants if a.pair_variants is not None else a.variants
-    head = (f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
-            f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
+    head = (
+        f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
+        f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end)."
+    )
     text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), summary_md(rows), cases_md(rows)] if t)
     print(text)
     if a.write_docs:
@@ -223,8 +280,12 @@ def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0, p
         raise SystemExit(f"{doc}: markers {begin} / {end} not found")
     head, rest = body.split(begin, 1)
     tail = rest.split(end, 1)[1]
-    cmd = (f"python -m tests.reference.concealed_suite --variants {variants}" + (f" --pair-variants {pair_variants}" if pair_variants is not None else "")
-           + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs")
+    cmd = (
+        f"python -m tests.reference.concealed_suite --variants {variants}"
+        + (f" --pair-variants {pair_variants}" if pair_variants is not None else "")
+        + (f" --seed-base {seed_base}" if seed_base else "")
+        + " --write-docs"
+    )
     block = f"{begin}\n<!-- generated by: {cmd} -->\n\n{text}\n\n{end}"
     doc.write_text(head + block + tail)
     (ROOT / "docs" / name).write_text(json.dumps(rows, indent=1) + "\n")

@@ -52,8 +52,10 @@ def main() -> None:
     for name, (effect, seed, strength, _) in CASES.items():
         if a.only and name not in a.only.split(","):
             continue
-        desc = ("Reference e-scooter (no suspension), one standing rider, 3 passes over lumped obstacles at 500 Hz; "
-                "made by the project's independent truth simulator (tests/reference/make_example_cases.py).")
+        desc = (
+            "Reference e-scooter (no suspension), one standing rider, 3 passes over lumped obstacles at 500 Hz; "
+            "made by the project's independent truth simulator (tests/reference/make_example_cases.py)."
+        )
         answers[name] = make_case(out / name, effect, seed=seed, strength=strength, compact=True, description=desc)
         print(name, effect, answers[name], flush=True)
     answers_path.write_text(json.dumps(dict(sorted(answers.items())), indent=1) + "\n")

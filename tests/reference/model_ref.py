@@ -9,8 +9,9 @@ two can be compared on identical inputs.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -48,7 +49,11 @@ class RefModel:
         rider = p["rider"]
         self.bio = rider["model"] == "biodynamic"
         # Rigid-body parts: (m, x, z, I_own).
-        parts = [(fr["mass_kg"], fr["cog_x_m"], fr["cog_z_m"], fr["iyy_cog_kgm2"]), (fw["mass_kg"], fw["x_m"], fw["z_m"], 0.0), (rw["mass_kg"], rw["x_m"], rw["z_m"], 0.0)]
+        parts = [
+            (fr["mass_kg"], fr["cog_x_m"], fr["cog_z_m"], fr["iyy_cog_kgm2"]),
+            (fw["mass_kg"], fw["x_m"], fw["z_m"], 0.0),
+            (rw["mass_kg"], rw["x_m"], rw["z_m"], 0.0),
+        ]
         if not self.bio:
             parts.append((rider["mass_kg"], rider["cog_x_m"], rider["cog_z_m"], rider["iyy_cog_kgm2"]))
         m = sum(q[0] for q in parts)
@@ -177,7 +182,15 @@ class RefModel:
         return r
 
 
-def solve(ref: RefModel, road: Callable[[float], tuple[float, float]], t_eval: np.ndarray, v: float, x0: float = 0.0, y0: np.ndarray | None = None, max_step: float = 2e-5) -> Any:
+def solve(
+    ref: RefModel,
+    road: Callable[[float], tuple[float, float]],
+    t_eval: np.ndarray,
+    v: float,
+    x0: float = 0.0,
+    y0: np.ndarray | None = None,
+    max_step: float = 2e-5,
+) -> Any:
     y0 = np.zeros(2 * ref.n) if y0 is None else y0
     rhs = ref.rhs_factory(road, x0, v)
     return solve_ivp(rhs, (t_eval[0], t_eval[-1]), y0, method="DOP853", t_eval=t_eval, rtol=1e-10, atol=1e-12, max_step=max_step)

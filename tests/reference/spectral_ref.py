@@ -37,8 +37,15 @@ def _frame_without(b: dict, mh: float) -> dict:
     return out
 
 
-def frequency_response(b: dict, speed_mps: float, f_hz: np.ndarray, *, bio: dict | None = None, hands: tuple[float, ...] | None = None,
-                       flex: tuple[float, float, float] | None = None) -> dict[str, np.ndarray]:
+def frequency_response(
+    b: dict,
+    speed_mps: float,
+    f_hz: np.ndarray,
+    *,
+    bio: dict | None = None,
+    hands: tuple[float, ...] | None = None,
+    flex: tuple[float, float, float] | None = None,
+) -> dict[str, np.ndarray]:
     """Complex responses per metre of road: sensors (m/s^2) and tyre force deviations (N).
 
     ``bio``: the 2-DOF rider block (m_a_kg, m_b_kg, k_a/b_n_per_m, c_a/b_ns_per_m, attach_x_m) replacing
@@ -66,8 +73,7 @@ def frequency_response(b: dict, speed_mps: float, f_hz: np.ndarray, *, bio: dict
 
     springs = []  # (row, k, c)
     xf, xr = b["front_wheel"]["x_m"], b["rear_wheel"]["x_m"]
-    tyres = [(point(xf), b["tire_front"]["k_n_per_m"], b["tire_front"]["c_ns_per_m"]),
-             (point(xr), b["tire_rear"]["k_n_per_m"], b["tire_rear"]["c_ns_per_m"])]
+    tyres = [(point(xf), b["tire_front"]["k_n_per_m"], b["tire_front"]["c_ns_per_m"]), (point(xr), b["tire_rear"]["k_n_per_m"], b["tire_rear"]["c_ns_per_m"])]
     hx, hz = b["handlebar"]["x_m"], b["handlebar"]["z_m"]
     bar = point(hx)
     if flex is not None:

@@ -98,7 +98,9 @@ def _body(b: dict, rider_rigid: bool):
     return m, xg, J
 
 
-def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_start_x_m: float, speed_mps: float, tau_s: float, fs: float, n: int, dt: float = 5e-5) -> dict[str, np.ndarray]:
+def simulate_truth(
+    t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_start_x_m: float, speed_mps: float, tau_s: float, fs: float, n: int, dt: float = 5e-5
+) -> dict[str, np.ndarray]:
     """Integrate-and-dump recording (no noise, no bias) of one run."""
     b = t.base
     eff = t.effects
@@ -126,7 +128,7 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
     mw = susp["wheel_mass_kg"] if susp else 0.0
     if susp:
         m -= mw  # the wheel leaves the rigid body
-        m2, xg2, J2 = m, (m + mw) * xg / m - mw * xr / m, 0.0
+        xg2 = (m + mw) * xg / m - mw * xr / m
         J = J - mw * (xr - xg) ** 2 - m * (xg2 - xg) ** 2
         xg = xg2
     # Static loads: everything's weight over the two contacts (moment balance about the front contact).
@@ -154,7 +156,6 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
     t0 = (x_road[0] + wb - front_start_x_m) / speed_mps - tau_s
     k0 = int(np.floor(t0 / dt))
     steps = int(np.ceil((n / fs + 0.001) / dt)) - k0 + 2
-    tt = (k0 + np.arange(steps + 1) * 0.5 * 2) * dt
     th = (k0 + np.arange(2 * steps + 1) * 0.5) * dt  # half-step grid for RK4 stages
     xfc = front_start_x_m + speed_mps * (th + tau_s)
     hf = np.interp(xfc, x_road, h_road)
@@ -245,7 +246,7 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
         return a
 
     def sensor_vel(q, v):
-        z, th_, zd, thd = q[0], q[1], v[0], v[1]
+        zd, thd = v[0], v[1]
         out = [zd + (x - xg) * thd for x in (xf, xr, 0.0, xh)]
         if flex:
             out[3] = v[idx["zh"]]
@@ -314,7 +315,14 @@ def simulate_truth(t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_st
 def biodynamic_block(M: float) -> dict:
     """Seed 000 Table 4 per kg (71 kg reference), written out here independently."""
     s = M / 71.0
-    return {"m_a_kg": 39.334 * s, "m_b_kg": 32.376 * s, "k_a_n_per_m": 311690.0 * s, "k_b_n_per_m": 39263.0 * s, "c_a_ns_per_m": 283.29 * s, "c_b_ns_per_m": 310.27 * s}
+    return {
+        "m_a_kg": 39.334 * s,
+        "m_b_kg": 32.376 * s,
+        "k_a_n_per_m": 311690.0 * s,
+        "k_b_n_per_m": 39263.0 * s,
+        "c_a_ns_per_m": 283.29 * s,
+        "c_b_ns_per_m": 310.27 * s,
+    }
 
 
 #: Per effect: what ``strength`` scales (1 = the nominal concealed effect; smaller = weaker).
@@ -387,8 +395,17 @@ def answer_of(effect: str) -> list[str]:
     return sorted(out)
 
 
-def iso8608_road(rng: np.random.Generator, x_first: float, x_end: float, gd_n0: float, *, flat_m: float = 1.0, ramp_m: float = 1.0,
-                 band: tuple[float, float] = (0.05, 3.0), n_waves: int = 400) -> tuple[np.ndarray, np.ndarray]:
+def iso8608_road(
+    rng: np.random.Generator,
+    x_first: float,
+    x_end: float,
+    gd_n0: float,
+    *,
+    flat_m: float = 1.0,
+    ramp_m: float = 1.0,
+    band: tuple[float, float] = (0.05, 3.0),
+    n_waves: int = 400,
+) -> tuple[np.ndarray, np.ndarray]:
     """ISO 8608 road as a sum of sines, Gd(n) = gd_n0 (n / 0.1)^-2 over ``band`` cycles/m, random phases,
     after ``flat_m`` of level ground and a raised-cosine ramp of ``ramp_m`` (FORMAT.md: every road file starts flat)."""
     n = np.geomspace(band[0], band[1], n_waves + 1)
@@ -404,7 +421,9 @@ def iso8608_road(rng: np.random.Generator, x_first: float, x_end: float, gd_n0: 
     return x, h
 
 
-def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, compact: bool = False, description: str = "concealed-effect case") -> dict:
+def make_case(
+    out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, compact: bool = False, description: str = "concealed-effect case"
+) -> dict:
     """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
 
     ``effect`` is a library effect, one of :data:`SPECIAL`, or two of them joined by "+" (both
@@ -506,15 +525,40 @@ def make_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_run
             road_rows, fmt_data, fmt_road = np.column_stack([x, h]), "%.7g", "%.7f"
         np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt_data)
         np.savetxt(out / f"{rid}_road.csv", road_rows, delimiter=",", header="x_m,h_m", comments="", fmt=fmt_road)
-        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs,
-                     "front_wheel_start_x_m": x0, "duration_s": dur, "road_description": desc})
-        truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise,
-                           **({"t_change_s": run_eff["posture_change"]["t_s"]} if changing else {})})
-    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": description, "baseline": base, "runs": runs}, indent=1))
+        runs.append(
+            {
+                "id": rid,
+                "data": f"{rid}.csv",
+                "road": f"{rid}_road.csv",
+                "speed_kmh": speed_kmh,
+                "sample_rate_hz": fs,
+                "front_wheel_start_x_m": x0,
+                "duration_s": dur,
+                "road_description": desc,
+            }
+        )
+        truth_runs.append(
+            {
+                "id": rid,
+                "obstacle": obstacle,
+                "speed_mps": v,
+                "tau_s": tau,
+                "noise_ms2": noise,
+                **({"t_change_s": run_eff["posture_change"]["t_s"]} if changing else {}),
+            }
+        )
+    (out / "case.json").write_text(
+        json.dumps({"schema": "escooter-case/1", "name": out.name, "description": description, "baseline": base, "runs": runs}, indent=1)
+    )
     answer = answer_of(effect)
     # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
-    (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff,
-                                                "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
+    (out / "truth.json").write_text(
+        json.dumps(
+            {"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff, "bias": list(bias), "runs": truth_runs},
+            indent=1,
+            default=float,
+        )
+    )
     return {"effects": answer}
 
 
@@ -540,8 +584,11 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
             # ratio x 0.5-2 here; the rider side of the element is a point that moves fore and aft with the
             # deck at a random height between the deck (the feet) and the body's centre of gravity (a
             # point fixed in the frame moving at the run's speed): where the hidden truth puts it is not known.
-            eff["hand_arm_coupling"].update(kx_n_per_m=8000.0 * s * 2.5 * rng.uniform(0.5, 2.0), cx_ns_per_m=80.0 * s * 3.1 * rng.uniform(0.5, 2.0),
-                                            pivot_fraction=float(rng.uniform(0.0, 1.0)))
+            eff["hand_arm_coupling"].update(
+                kx_n_per_m=8000.0 * s * 2.5 * rng.uniform(0.5, 2.0),
+                cx_ns_per_m=80.0 * s * 3.1 * rng.uniform(0.5, 2.0),
+                pivot_fraction=float(rng.uniform(0.0, 1.0)),
+            )
     elif effect == "tire_enveloping":
         eff["tire_enveloping"] = {"patch_length_m": 0.06 * s}
     elif effect == "sensor_lowpass":

@@ -30,8 +30,18 @@ from reference.unmeasured_truth import GENERATOR, make_unmeasured_case  # noqa: 
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
-EFFECTS = ["none", "tire_liftoff", "tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling",
-           "frame_flex", "sensor_lowpass", "rear_suspension", "none_biodynamic"]
+EFFECTS = [
+    "none",
+    "tire_liftoff",
+    "tire_nonlinear_stiffness",
+    "tire_enveloping",
+    "rider_biodynamics",
+    "hand_arm_coupling",
+    "frame_flex",
+    "sensor_lowpass",
+    "rear_suspension",
+    "none_biodynamic",
+]
 MIN_STRENGTH = 0.3
 VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
 #: What the descriptor cannot see (spectral/identifiability.py): the honest answer is [] with the effect named as not testable.
@@ -96,13 +106,21 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
     held = j["fit"]["validation"]["held_out_runs"]
     fitted = [c for c in j["candidates"] if c.get("fitted")]
     return {
-        "case": case.name, "seed": seed, "effect": effect, "truth": truth_label(effect), "honest": honest_label(effect), "strength": strength,
+        "case": case.name,
+        "seed": seed,
+        "effect": effect,
+        "truth": truth_label(effect),
+        "honest": honest_label(effect),
+        "strength": strength,
         "diagnosed": "+".join(j["effects"]) or "none",
         "runs": [f"{r['iso8608_class']}({r['gd_n0_m3']:.1e})@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "liftoff_nrmse": [round(r["liftoff_nrmse"], 3) for r in truth["runs"] if "liftoff_nrmse" in r],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
-        "held_out_nrmse": {"baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
-                           "recalibrated": j["fit"]["validation"]["recalibrated_nrmse"], "final": j["fit"]["validation"]["final_nrmse"]},
+        "held_out_nrmse": {
+            "baseline": _rms({r: j["fit"]["baseline"]["nrmse"][r] for r in held}),
+            "recalibrated": j["fit"]["validation"]["recalibrated_nrmse"],
+            "final": j["fit"]["validation"]["final_nrmse"],
+        },
         "noise_floor": j["fit"]["validation"]["noise_floor_rms_nrmse"],
         "top_candidate": max(fitted, key=lambda c: c["score"])["effect"] if fitted else None,
         "top_score": round(max(fitted, key=lambda c: c["score"])["score"], 3) if fitted else None,
@@ -129,7 +147,10 @@ def matrix_md(rows: list[dict]) -> str:
 
 
 def summary_md(rows: list[dict]) -> str:
-    out = ["| true effect | honest answers | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |", "|---|---|---|---|"]
+    out = [
+        "| true effect | honest answers | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |",
+        "|---|---|---|---|",
+    ]
     for e in EFFECTS:
         rs = [r for r in rows if r["effect"] == e]
         if not rs:
@@ -148,14 +169,18 @@ def summary_md(rows: list[dict]) -> str:
 
 
 def cases_md(rows: list[dict]) -> str:
-    out = ["| case | strength | runs: class (Gd(n0), m³) @ speed | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | top candidate (score) | s |",
-           "|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| case | strength | runs: class (Gd(n0), m³) @ speed | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | top candidate (score) | s |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         mark = "" if is_honest(r) else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         top = f"{r['top_candidate']} ({r['top_score']:.2f})" if r["top_candidate"] else "–"
-        out.append(f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
-                   f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {top} | {r['time_s']:.1f} |")
+        out.append(
+            f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
+            f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {top} | {r['time_s']:.1f} |"
+        )
     return "\n".join(out)
 
 
@@ -212,10 +237,12 @@ def main() -> None:
     right_ident = sum(r["diagnosed"] == r["truth"] for r in ident)
     wrong_name = sum(1 for r in rows if r["diagnosed"] not in ("none", "unexplained", r["truth"]))
     diag_s = sum(r["time_s"] for r in rows)
-    head = (f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}): {right_ident}/{len(ident)} identifiable cases right, "
-            f"{right}/{len(rows)} honest answers in all (an effect the descriptor cannot see answered [] - or, for the hardening tyre, unexplained), {wrong_name} wrong names; "
-            f"diagnosis {diag_s:.0f} s in all ({diag_s / max(1, len(rows)):.1f} s a case), suite {elapsed:.0f} s with case generation, "
-            f"on {os.cpu_count()} CPUs (load average {load:.1f} at the end).")
+    head = (
+        f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}): {right_ident}/{len(ident)} identifiable cases right, "
+        f"{right}/{len(rows)} honest answers in all (an effect the descriptor cannot see answered [] - or, for the hardening tyre, unexplained), {wrong_name} wrong names; "
+        f"diagnosis {diag_s:.0f} s in all ({diag_s / max(1, len(rows)):.1f} s a case), suite {elapsed:.0f} s with case generation, "
+        f"on {os.cpu_count()} CPUs (load average {load:.1f} at the end)."
+    )
     text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])
     print(text)
     if a.write_docs:

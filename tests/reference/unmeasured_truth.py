@@ -65,8 +65,16 @@ def iso_class_of(gd0: float) -> str:
     return "ABCDEFGH"[min(7, max(0, int(np.floor(np.log(gd0 / 32e-6) / np.log(4.0))) + 1))]
 
 
-def iso8608_road(rng: np.random.Generator, level_range: tuple[float, float], x_first: float, x_end: float, *, dx: float = 0.002,
-                 band: tuple[float, float] = BAND, waviness: float = WAVINESS) -> tuple[np.ndarray, np.ndarray, float]:
+def iso8608_road(
+    rng: np.random.Generator,
+    level_range: tuple[float, float],
+    x_first: float,
+    x_end: float,
+    *,
+    dx: float = 0.002,
+    band: tuple[float, float] = BAND,
+    waviness: float = WAVINESS,
+) -> tuple[np.ndarray, np.ndarray, float]:
     """(x, h, Gd(n0)) of a random road, Gd(n0) log-uniform in ``level_range``; the first 1.5 m ramp in from h = 0.
 
     The ramp lets the simulation start at rest on level ground; it lies in the settling time, before the recording.
@@ -140,9 +148,20 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
     return base, Truth(truth, eff)
 
 
-def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, fs: float = FS,
-                         duration_s: float = DURATION_S, classes: tuple[str, ...] | None = None, measured_runs: int = 0,
-                         fmt: str = "%.7g", measured_fs: float = FS) -> dict:
+def make_unmeasured_case(
+    out: Path,
+    effect: str,
+    seed: int,
+    *,
+    strength: float = 1.0,
+    n_runs: int = 3,
+    fs: float = FS,
+    duration_s: float = DURATION_S,
+    classes: tuple[str, ...] | None = None,
+    measured_runs: int = 0,
+    fmt: str = "%.7g",
+    measured_fs: float = FS,
+) -> dict:
     """Write an unmeasured-road case for ``effect`` ("none" = parameter errors only); returns its answer.
 
     ``measured_runs`` > 0 appends runs over measured block obstacles (road files, start positions; 2 s,
@@ -181,11 +200,29 @@ def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float =
         cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
         rid = f"run{i + 1}"
         np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
-        runs.append({"id": rid, "data": f"{rid}.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs, "duration_s": duration_s,
-                     "road_statistics": {"iso8608_class": cls, "waviness": WAVINESS, "band_cycle_per_m": list(BAND)},
-                     "road_description": f"ISO 8608 class {cls} road (not measured), wavelengths {1 / BAND[1]:.2f}-{1 / BAND[0]:.0f} m"})
-        truth_runs.append({"id": rid, "iso8608_class": cls, "gd_n0_m3": gd0, "speed_mps": v, "tau_s": tau, "noise_ms2": noise,
-                           "airborne_s": float(np.sum(np.all([rec[c] < -9.0 for c in CHANNELS], axis=0)) / fs), **extra})
+        runs.append(
+            {
+                "id": rid,
+                "data": f"{rid}.csv",
+                "speed_kmh": speed_kmh,
+                "sample_rate_hz": fs,
+                "duration_s": duration_s,
+                "road_statistics": {"iso8608_class": cls, "waviness": WAVINESS, "band_cycle_per_m": list(BAND)},
+                "road_description": f"ISO 8608 class {cls} road (not measured), wavelengths {1 / BAND[1]:.2f}-{1 / BAND[0]:.0f} m",
+            }
+        )
+        truth_runs.append(
+            {
+                "id": rid,
+                "iso8608_class": cls,
+                "gd_n0_m3": gd0,
+                "speed_mps": v,
+                "tau_s": tau,
+                "noise_ms2": noise,
+                "airborne_s": float(np.sum(np.all([rec[c] < -9.0 for c in CHANNELS], axis=0)) / fs),
+                **extra,
+            }
+        )
     for i in range(n_runs, n_runs + measured_runs):
         obstacle = str(rng.choice(["A", "A", "B", "C"] if liftoff else ["A", "B", "C"]))
         speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
@@ -207,12 +244,39 @@ def make_unmeasured_case(out: Path, effect: str, seed: int, *, strength: float =
         keep[[0, -1]] = True
         keep[1:-1] |= np.abs(d2h) > 1e-12  # every break point of the piecewise-linear profile
         np.savetxt(out / f"{rid}_road.csv", np.column_stack([x[keep], h[keep]]), delimiter=",", header="x_m,h_m", comments="", fmt=["%.5f", "%.6g"])
-        runs.append({"id": rid, "data": f"{rid}.csv", "road": f"{rid}_road.csv", "speed_kmh": speed_kmh, "sample_rate_hz": measured_fs,
-                     "front_wheel_start_x_m": x0, "duration_s": 2.0, "road_description": f"block {obstacle}"})
+        runs.append(
+            {
+                "id": rid,
+                "data": f"{rid}.csv",
+                "road": f"{rid}_road.csv",
+                "speed_kmh": speed_kmh,
+                "sample_rate_hz": measured_fs,
+                "front_wheel_start_x_m": x0,
+                "duration_s": 2.0,
+                "road_description": f"block {obstacle}",
+            }
+        )
         truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
-    (out / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case on roads nobody measured",
-                                               "baseline": base, "runs": runs}, indent=1))
+    (out / "case.json").write_text(
+        json.dumps(
+            {"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case on roads nobody measured", "baseline": base, "runs": runs},
+            indent=1,
+        )
+    )
     answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
-    (out / "truth.json").write_text(json.dumps({"effects": answer, "effect": effect, "strength": strength, "truth": truth.base, "effect_params": truth.effects,
-                                                "bias": list(bias), "runs": truth_runs}, indent=1, default=float))
+    (out / "truth.json").write_text(
+        json.dumps(
+            {
+                "effects": answer,
+                "effect": effect,
+                "strength": strength,
+                "truth": truth.base,
+                "effect_params": truth.effects,
+                "bias": list(bias),
+                "runs": truth_runs,
+            },
+            indent=1,
+            default=float,
+        )
+    )
     return {"effects": answer}

@@ -10,8 +10,8 @@ against the recording's rows.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -152,8 +152,15 @@ def simulate_run_reference(variant: Variant, run: Run, al: Alignment) -> dict[st
     dt, x0, m, n = _job(variant, run, al)
     fs = run.sample_rate_hz
     res = simulate(
-        variant.model, patch_road(run, variant.patch_m), speed_kmh=ms_to_kmh(al.speed_mps), duration_s=m * dt + n / fs + 0.01, dt_s=dt,
-        output_dt_s=None, front_start_x_m=x0, acquisition_rate_hz=fs, acquisition_start_s=m * dt,
+        variant.model,
+        patch_road(run, variant.patch_m),
+        speed_kmh=ms_to_kmh(al.speed_mps),
+        duration_s=m * dt + n / fs + 0.01,
+        dt_s=dt,
+        output_dt_s=None,
+        front_start_x_m=x0,
+        acquisition_rate_hz=fs,
+        acquisition_start_s=m * dt,
     )
     return {c: np.asarray(res.acquired[c][:n], dtype=float) for c in SENSOR_CHANNELS}
 
@@ -191,7 +198,7 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
     integer-lag shift, the winner keeps the sub-sample (parabolic) lag.
     """
     grids = []
-    for variant, run, _, around in items:
+    for _variant, run, _, around in items:
         v0 = kmh_to_ms(run.speed_kmh)
         if around is None:
             speeds = v0 * np.linspace(1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count)
@@ -201,7 +208,7 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
     sims = simulate_many([(it[0], it[1], Alignment(float(v), 0.0)) for it, sp in zip(items, grids) for v in sp])
     out = []
     k = 0
-    for (variant, run, bias, _), speeds in zip(items, grids):
+    for (_variant, run, bias, _), speeds in zip(items, grids):
         fs = run.sample_rate_hz
         chans = list(run.channels)
         rec = np.column_stack([run.channels[c] - bias[c] for c in chans])
@@ -233,7 +240,7 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
                 frac = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
             L = int(lags[i])
             a, b = max(0, -L), n - max(0, L)
-            err = float(np.mean((rec[a:b] - s[a + L: b + L]) ** 2))
+            err = float(np.mean((rec[a:b] - s[a + L : b + L]) ** 2))
             if best is None or err < best[0]:
                 best = (err, Alignment(float(v), float((L + frac) / fs)))
         assert best is not None

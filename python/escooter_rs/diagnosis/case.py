@@ -7,7 +7,6 @@ Every error is a :class:`RecordingFormatError` naming the file and the field
 from __future__ import annotations
 
 import csv
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -104,7 +103,9 @@ def _check_baseline(file: Path, b: Any) -> None:
     kind = b.get("rider_model", "rigid")
     if kind not in ("rigid", "biodynamic"):
         raise _err(file, f"field `baseline.rider_model` = {kind!r} must be 'rigid' or 'biodynamic'", column="baseline.rider_model")
-    rider_keys = ("mass_kg", "cog_z_m", "iyy_cog_kgm2") if kind == "rigid" else ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+    rider_keys = (
+        ("mass_kg", "cog_z_m", "iyy_cog_kgm2") if kind == "rigid" else ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+    )
     need = {
         "frame": ("mass_kg", "cog_x_m", "cog_z_m", "iyy_cog_kgm2"),
         "front_wheel": ("x_m", "z_m", "mass_kg"),
@@ -133,8 +134,12 @@ def _road_statistics(file: Path, rm: dict[str, Any], where: str) -> RoadStatisti
     st = rm.get("road_statistics")
     key = f"{where}road_statistics"
     if not isinstance(st, dict):
-        raise _err(file, f"field `{where}road` is absent, so `{key}` must be an object "
-                   "{iso8608_class, waviness, band_cycle_per_m} (a run needs a road file or the statistics of a road nobody measured)", column=key)
+        raise _err(
+            file,
+            f"field `{where}road` is absent, so `{key}` must be an object "
+            "{iso8608_class, waviness, band_cycle_per_m} (a run needs a road file or the statistics of a road nobody measured)",
+            column=key,
+        )
     cls = st.get("iso8608_class")
     if not isinstance(cls, str) or len(cls) != 1 or cls.upper() not in ISO8608_CLASSES:
         raise _err(file, f"field `{key}.iso8608_class` = {cls!r} must be one ISO 8608 class letter A-H", column=f"{key}.iso8608_class")
@@ -240,9 +245,19 @@ def load_case(case_dir: str | Path) -> Case:
         x_start = x0 - wb - 0.2 * v
         rp = root / rm["road"]
         if road.x_m[0] > x_start:
-            raise _err(rp, f"column x_m: the road starts at {road.x_m[0]:.3f} m, after the rear contact's start ({x_start:.3f} m = front_wheel_start_x_m − wheelbase − margin)", column="x_m", row=2)
+            raise _err(
+                rp,
+                f"column x_m: the road starts at {road.x_m[0]:.3f} m, after the rear contact's start ({x_start:.3f} m = front_wheel_start_x_m − wheelbase − margin)",
+                column="x_m",
+                row=2,
+            )
         if road.x_m[-1] < x_end:
-            raise _err(rp, f"column x_m: the road ends at {road.x_m[-1]:.3f} m, before the front contact's end ({x_end:.3f} m at the run's duration + margin)", column="x_m", row=len(road.x_m) + 1)
+            raise _err(
+                rp,
+                f"column x_m: the road ends at {road.x_m[-1]:.3f} m, before the front contact's end ({x_end:.3f} m at the run's duration + margin)",
+                column="x_m",
+                row=len(road.x_m) + 1,
+            )
         runs.append(Run(rm["id"], root / rm["data"], road, speed, fs, x0, channels, str(rm.get("road_description", ""))))
     ids = [r.id for r in runs]
     if len(set(ids)) != len(ids):

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -43,7 +43,9 @@ class Signature:
 
     def __post_init__(self) -> None:
         if self.channels is not None and not set(self.channels) <= set(SENSOR_CHANNELS):
-            raise ValueError(f"Signature.channels: unknown channel(s) {sorted(set(self.channels) - set(SENSOR_CHANNELS))} (known: {', '.join(SENSOR_CHANNELS)})")
+            raise ValueError(
+                f"Signature.channels: unknown channel(s) {sorted(set(self.channels) - set(SENSOR_CHANNELS))} (known: {', '.join(SENSOR_CHANNELS)})"
+            )
         if self.windows is not None and not set(self.windows) <= set(WINDOWS):
             raise ValueError(f"Signature.windows: unknown window(s) {sorted(set(self.windows) - set(WINDOWS))} (known: {', '.join(WINDOWS)})")
         lo, hi = self.band_hz
@@ -51,8 +53,12 @@ class Signature:
             raise ValueError(f"Signature.band_hz = {self.band_hz!r}: need 0 <= low < high")
 
     def matches(self, region: dict) -> bool:
-        return ((self.channels is None or region["channel"] in self.channels) and (self.windows is None or region["event"] in self.windows)
-                and region["band_hz"][0] >= self.band_hz[0] and region["band_hz"][1] <= self.band_hz[1])
+        return (
+            (self.channels is None or region["channel"] in self.channels)
+            and (self.windows is None or region["event"] in self.windows)
+            and region["band_hz"][0] >= self.band_hz[0]
+            and region["band_hz"][1] <= self.band_hz[1]
+        )
 
 
 @dataclass(frozen=True)
@@ -160,8 +166,9 @@ def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
     assert isinstance(m.rider, RigidPart)
     r = biodynamic_rider(m.rider.mass_kg, ankle=False, hands=False)
     f, z = p["rider_freq_scale"], p["rider_zeta_scale"]
-    r = dataclasses.replace(r, k_a_n_per_m=r.k_a_n_per_m * f * f, k_b_n_per_m=r.k_b_n_per_m * f * f,
-                            c_a_ns_per_m=r.c_a_ns_per_m * f * z, c_b_ns_per_m=r.c_b_ns_per_m * f * z)
+    r = dataclasses.replace(
+        r, k_a_n_per_m=r.k_a_n_per_m * f * f, k_b_n_per_m=r.k_b_n_per_m * f * f, c_a_ns_per_m=r.c_a_ns_per_m * f * z, c_b_ns_per_m=r.c_b_ns_per_m * f * z
+    )
     return Variant(m.replace(rider=r))
 
 
@@ -343,54 +350,124 @@ def _lowpass(m: ScooterModel, p: dict[str, float]) -> Variant:
 
 IMPACTS = frozenset({"front impact", "rear impact", "random road"})
 LIBRARY: list[Effect] = [
-    Effect(name="tire_liftoff", params=[], starts=[{}], applies=lambda m: "bilateral" in (m.tire_front.contact, m.tire_rear.contact), extend=_liftoff,
-           physics="unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
-           shows="hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off",
-           signature=Signature(frozenset(HUBS), frozenset({"rear impact", "free decay", "random road"}), (0.0, 40.0)), evidence=_airborne),
-    Effect(name="tire_nonlinear_stiffness", params=[Param("hardening", 0.3, 0.0, 0.95, "", "quadratic share h of the tangent stiffness at the static deflection")], starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
-           applies=lambda m: True, extend=_quadratic,
-           physics="a hardening (quadratic) radial tyre law", shows="impact peaks grow faster than the obstacle height",
-           signature=Signature(frozenset({*HUBS, "deck_az"}), IMPACTS, (4.0, 100.0)), evidence=None),
+    Effect(
+        name="tire_liftoff",
+        params=[],
+        starts=[{}],
+        applies=lambda m: "bilateral" in (m.tire_front.contact, m.tire_rear.contact),
+        extend=_liftoff,
+        physics="unilateral tyre contact: the wheel leaves the ground and the tyre cannot pull it down",
+        shows="hub channels sit near -9.8 m/s^2 (free fall) after an impact or drop-off",
+        signature=Signature(frozenset(HUBS), frozenset({"rear impact", "free decay", "random road"}), (0.0, 40.0)),
+        evidence=_airborne,
+    ),
+    Effect(
+        name="tire_nonlinear_stiffness",
+        params=[Param("hardening", 0.3, 0.0, 0.95, "", "quadratic share h of the tangent stiffness at the static deflection")],
+        starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
+        applies=lambda m: True,
+        extend=_quadratic,
+        physics="a hardening (quadratic) radial tyre law",
+        shows="impact peaks grow faster than the obstacle height",
+        signature=Signature(frozenset({*HUBS, "deck_az"}), IMPACTS, (4.0, 100.0)),
+        evidence=None,
+    ),
     # A patch of at least 5 mm: a scooter tyre's geometric contact patch 2 sqrt(2 R d) is ~28 mm even
     # for R = 0.1 m at 1 mm deflection, while a box of a few mm is numerics-level smoothing (every
     # road is already smoothed by 1 mm, and the truth simulator's discretisation differs from the
     # core's at that scale): a fitted 2.5 mm patch on a held-out hand-arm case cut the fit runs'
     # NRMSE by 59 % by fitting exactly that, and was accepted as the wrong effect.
-    Effect(name="tire_enveloping", params=[Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m", "contact-patch length")], starts=[{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)],
-           applies=lambda m: True, extend=_enveloping,
-           physics="a finite contact patch that filters short obstacles", shows="impact peaks on short obstacles are smaller and smoother than modelled",
-           signature=Signature(frozenset(HUBS), IMPACTS, (12.0, 1e9)), evidence=None),
+    Effect(
+        name="tire_enveloping",
+        params=[Param("patch_length_m", 0.015, MIN_PATCH_M, 0.12, "m", "contact-patch length")],
+        starts=[{"patch_length_m": x} for x in (0.008, 0.015, 0.03, 0.06)],
+        applies=lambda m: True,
+        extend=_enveloping,
+        physics="a finite contact patch that filters short obstacles",
+        shows="impact peaks on short obstacles are smaller and smoother than modelled",
+        signature=Signature(frozenset(HUBS), IMPACTS, (12.0, 1e9)),
+        evidence=None,
+    ),
     # Frequency scale 0.6-4: from a rider softer than Table 4 (upper-body mode ~3.3 Hz) up to one
     # whose modes lie above the scooter's bounce and pitch (x 4: ~22 and ~56 Hz), where a 2-DOF rider
     # moves with the deck and only its missing pitch inertia still tells it from the rigid one: the
     # family reaches the rigid limit instead of stopping short of it (the earlier k scale <= 2.5,
     # i.e. f <= 1.58, left stiff riders unexplained). Starts log-spaced: the modes make the cost multimodal.
-    Effect(name="rider_biodynamics", params=[Param("rider_freq_scale", 1.0, 0.6, 4.0, "", "2-DOF rider: mode frequencies x (Table 4 x rider mass)"), Param("rider_zeta_scale", 1.0, 0.3, 3.0, "", "2-DOF rider: damping ratios x")],
-           starts=[{"rider_freq_scale": f, "rider_zeta_scale": 1.0} for f in (0.8, 1.0, 1.4, 2.0, 2.8, 3.6)],
-           applies=lambda m: isinstance(m.rider, RigidPart), extend=_biodynamic,
-           physics="a 2-DOF standing rider (legs and trunk) instead of a rigid one", shows="low-frequency (2-15 Hz) residual on deck and hubs after impacts",
-           signature=Signature(frozenset({"deck_az", "handlebar_az", *HUBS}), None, (0.0, 12.0)), evidence=None),
+    Effect(
+        name="rider_biodynamics",
+        params=[
+            Param("rider_freq_scale", 1.0, 0.6, 4.0, "", "2-DOF rider: mode frequencies x (Table 4 x rider mass)"),
+            Param("rider_zeta_scale", 1.0, 0.3, 3.0, "", "2-DOF rider: damping ratios x"),
+        ],
+        starts=[{"rider_freq_scale": f, "rider_zeta_scale": 1.0} for f in (0.8, 1.0, 1.4, 2.0, 2.8, 3.6)],
+        applies=lambda m: isinstance(m.rider, RigidPart),
+        extend=_biodynamic,
+        physics="a 2-DOF standing rider (legs and trunk) instead of a rigid one",
+        shows="low-frequency (2-15 Hz) residual on deck and hubs after impacts",
+        signature=Signature(frozenset({"deck_az", "handlebar_az", *HUBS}), None, (0.0, 12.0)),
+        evidence=None,
+    ),
     # The fore-aft element's bounds start at a negligible 20 N/m and 1 N s/m (against ~30 kN m/rad and
     # ~30 N m s/rad of tyre pitch stiffness and damping at a 1 m lever) so that it is log-scaled like
     # the vertical one; starts without it and at Table 3's ratios to the vertical element.
-    Effect(name="hand_arm_coupling", params=[Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m", "hands, vertical stiffness k_C"), Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m", "hands, vertical damping c_C"),
-                                             Param("hand_kx_n_per_m", 20.0, 20.0, 100000.0, "N/m", "hands, fore-aft stiffness k_D (relative to the deck, lever z_h)"), Param("hand_cx_ns_per_m", 1.0, 1.0, 2000.0, "N s/m", "hands, fore-aft damping c_D")],
-           starts=[{"hand_k_n_per_m": k, "hand_c_ns_per_m": c, "hand_kx_n_per_m": max(20.0, a * TABLE3_KX_PER_K * k), "hand_cx_ns_per_m": max(1.0, a * TABLE3_CX_PER_C * c)}
-                   for k in (1500.0, 6000.0, 20000.0) for c in (30.0, 150.0) for a in (0.0, 1.0)],
-           applies=lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None, extend=_hand_arm,
-           physics="the hands' spring-dampers: vertical between handlebar and the rider's upper body, fore-aft resisting the handlebar's fore-aft motion (the scooter's pitch)",
-           shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), and a better-damped pitch (hub channels in opposition)",
-           signature=Signature(None, None, (0.0, 40.0)), evidence=None),
-    Effect(name="frame_flex", params=[Param("flex_hz", 30.0, 10.0, 90.0, "Hz", "stem mode frequency (uncoupled)"), Param("flex_zeta", 0.03, 0.003, 0.3, "", "stem mode damping ratio"), Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg", "moving handlebar mass (not identified by these recordings)")],
-           starts=[{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)] + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}],
-           applies=lambda m: True, extend=_frame_flex,
-           physics="a compliant stem: the handlebar as a mass on a spring", shows="a lightly damped tens-of-Hz ringing on handlebar_az",
-           signature=Signature(frozenset({"handlebar_az"}), None, (12.0, 100.0)), evidence=None, data_starts=_flex_starts),
-    Effect(name="sensor_lowpass", params=[Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz", "sensor -3 dB cut-off"), Param("lowpass_zeta", 0.7, 0.3, 4.0, "", "sensor low-pass shape zeta (0.71 Butterworth, large: first order)")],
-           starts=[{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}],
-           applies=lambda m: True, extend=_lowpass,
-           physics="accelerometer/DAQ low-pass on every channel", shows="every channel's impact peaks delayed and rounded alike",
-           signature=Signature(None, IMPACTS, (40.0, 1e9)), evidence=None, data_starts=_lowpass_starts),
+    Effect(
+        name="hand_arm_coupling",
+        params=[
+            Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m", "hands, vertical stiffness k_C"),
+            Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m", "hands, vertical damping c_C"),
+            Param("hand_kx_n_per_m", 20.0, 20.0, 100000.0, "N/m", "hands, fore-aft stiffness k_D (relative to the deck, lever z_h)"),
+            Param("hand_cx_ns_per_m", 1.0, 1.0, 2000.0, "N s/m", "hands, fore-aft damping c_D"),
+        ],
+        starts=[
+            {
+                "hand_k_n_per_m": k,
+                "hand_c_ns_per_m": c,
+                "hand_kx_n_per_m": max(20.0, a * TABLE3_KX_PER_K * k),
+                "hand_cx_ns_per_m": max(1.0, a * TABLE3_CX_PER_C * c),
+            }
+            for k in (1500.0, 6000.0, 20000.0)
+            for c in (30.0, 150.0)
+            for a in (0.0, 1.0)
+        ],
+        applies=lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None,
+        extend=_hand_arm,
+        physics="the hands' spring-dampers: vertical between handlebar and the rider's upper body, fore-aft resisting the handlebar's fore-aft motion (the scooter's pitch)",
+        shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), and a better-damped pitch (hub channels in opposition)",
+        signature=Signature(None, None, (0.0, 40.0)),
+        evidence=None,
+    ),
+    Effect(
+        name="frame_flex",
+        params=[
+            Param("flex_hz", 30.0, 10.0, 90.0, "Hz", "stem mode frequency (uncoupled)"),
+            Param("flex_zeta", 0.03, 0.003, 0.3, "", "stem mode damping ratio"),
+            Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg", "moving handlebar mass (not identified by these recordings)"),
+        ],
+        starts=[{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)]
+        + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}],
+        applies=lambda m: True,
+        extend=_frame_flex,
+        physics="a compliant stem: the handlebar as a mass on a spring",
+        shows="a lightly damped tens-of-Hz ringing on handlebar_az",
+        signature=Signature(frozenset({"handlebar_az"}), None, (12.0, 100.0)),
+        evidence=None,
+        data_starts=_flex_starts,
+    ),
+    Effect(
+        name="sensor_lowpass",
+        params=[
+            Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz", "sensor -3 dB cut-off"),
+            Param("lowpass_zeta", 0.7, 0.3, 4.0, "", "sensor low-pass shape zeta (0.71 Butterworth, large: first order)"),
+        ],
+        starts=[{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}],
+        applies=lambda m: True,
+        extend=_lowpass,
+        physics="accelerometer/DAQ low-pass on every channel",
+        shows="every channel's impact peaks delayed and rounded alike",
+        signature=Signature(None, IMPACTS, (40.0, 1e9)),
+        evidence=None,
+        data_starts=_lowpass_starts,
+    ),
 ]
 BY_NAME: dict[str, Effect] = {e.name: e for e in LIBRARY}
 

@@ -10,25 +10,33 @@ def explain(d: Diagnosis, library: dict) -> str:
     """The explanation of a diagnosis in plain language (``library``: effect name -> :class:`Effect`)."""
     rules = d.rules
     rec, fin = d.recalibrated.mean_nrmse(), d.final.mean_nrmse()
-    parts = [f"Baseline RMS NRMSE {d.baseline.mean_nrmse():.3f}; recalibrating tyre stiffness/damping, rider mass and pitch inertia (and each run's speed and time offset) brings it to {rec:.3f}."]
+    parts = [
+        f"Baseline RMS NRMSE {d.baseline.mean_nrmse():.3f}; recalibrating tyre stiffness/damping, rider mass and pitch inertia (and each run's speed and time offset) brings it to {rec:.3f}."
+    ]
     if d.located and "explained_share" in d.located[0]:
         top = d.located[0]
-        parts.append(f"The accepted physics acts most on {top['run']} {top['channel']} during the {top['event']} ({top['t_start_s']:.2f}-{top['t_end_s']:.2f} s, "
-                     f"dominant band {top['band_hz'][0]:g}-{top['band_hz'][1]:g} Hz, peak {top['peak_hz']:g} Hz): without it the final model would leave "
-                     f"{top['window_share']:.0%} of its residual energy there.")
+        parts.append(
+            f"The accepted physics acts most on {top['run']} {top['channel']} during the {top['event']} ({top['t_start_s']:.2f}-{top['t_end_s']:.2f} s, "
+            f"dominant band {top['band_hz'][0]:g}-{top['band_hz'][1]:g} Hz, peak {top['peak_hz']:g} Hz): without it the final model would leave "
+            f"{top['window_share']:.0%} of its residual energy there."
+        )
     elif d.located:
         top = d.located[0]
-        parts.append(f"The largest remaining residual is on {top['run']} {top['channel']} during the {top['event']} "
-                     f"({top['t_start_s']:.2f}-{top['t_end_s']:.2f} s), {top['band_hz'][0]:g}-{top['band_hz'][1]:g} Hz (peak {top['peak_hz']:g} Hz), "
-                     f"{top['share_of_residual']:.0%} of the case's residual energy.")
+        parts.append(
+            f"The largest remaining residual is on {top['run']} {top['channel']} during the {top['event']} "
+            f"({top['t_start_s']:.2f}-{top['t_end_s']:.2f} s), {top['band_hz'][0]:g}-{top['band_hz'][1]:g} Hz (peak {top['peak_hz']:g} Hz), "
+            f"{top['share_of_residual']:.0%} of the case's residual energy."
+        )
     if d.effects == []:
         parts.append("No library effect improves the fit enough: the recordings are explained by parameter values alone (no missing physics).")
         top = max(d.candidates, key=lambda c: c.score, default=None)
         noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
         if top is not None and top.score > rules.weak_candidate_score and rec > rules.noise_ratio * noise:
-            parts.append(f"The residual left ({rec:.3f}) is above the sensor noise ({noise:.3f}) but at the level the model's numerics can leave "
-                         f"(below {rules.numerics_floor_nrmse:g}); the best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} "
-                         "without the held-out evidence to be named: if more runs are available, a weak effect of that kind may be worth testing.")
+            parts.append(
+                f"The residual left ({rec:.3f}) is above the sensor noise ({noise:.3f}) but at the level the model's numerics can leave "
+                f"(below {rules.numerics_floor_nrmse:g}); the best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} "
+                "without the held-out evidence to be named: if more runs are available, a weak effect of that kind may be worth testing."
+            )
     elif d.effects == ["unexplained"] and d.time_local is not None and d.time_local.changed:
         parts.extend(describe_time_local(d))
     elif d.effects == ["unexplained"]:
@@ -36,7 +44,10 @@ def explain(d: Diagnosis, library: dict) -> str:
         parts.extend(describe_unexplained(d.located[:3]))
     else:
         names = " + ".join(d.effects)
-        parts.append(f"Adding {names} brings it to {fin:.3f}" + (f" (held-out run {d.validation['recalibrated_nrmse']:.3f} -> {d.validation['final_nrmse']:.3f})." if d.validation.get("held_out_runs") else "."))
+        parts.append(
+            f"Adding {names} brings it to {fin:.3f}"
+            + (f" (held-out run {d.validation['recalibrated_nrmse']:.3f} -> {d.validation['final_nrmse']:.3f})." if d.validation.get("held_out_runs") else ".")
+        )
         for name in d.effects:
             e = library[name]
             parts.append(f"{name}: {e.physics} (signature: {e.shows}).")
@@ -71,8 +82,10 @@ def describe_unexplained(regions: list[dict]) -> list[str]:
     for g in regions:
         lo, hi = g["band_hz"]
         physics = next(text for edge, text in _BAND_PHYSICS if lo >= edge)
-        out.append(f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, {lo:g}-{hi:g} Hz (peak {g['peak_hz']:g} Hz), "
-                   f"{g['share_of_residual']:.0%} of the residual energy: {_CHANNEL_PHYSICS.get(g['channel'], '')} - consistent with {physics}.")
+        out.append(
+            f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, {lo:g}-{hi:g} Hz (peak {g['peak_hz']:g} Hz), "
+            f"{g['share_of_residual']:.0%} of the residual energy: {_CHANNEL_PHYSICS.get(g['channel'], '')} - consistent with {physics}."
+        )
     return out
 
 
@@ -82,12 +95,20 @@ def describe_time_local(d: Diagnosis) -> list[str]:
     out = ["The residual is local in time: part of a run is fitted by the model and another part is not, so something changed during the run."]
     for rid in tl.changed:
         r = tl.runs[rid]
-        fits, other = (f"before {r['before_s']:.2f} s", f"after {r['after_s']:.2f} s") if r["fitting_part"] == "before" else (f"after {r['after_s']:.2f} s", f"before {r['before_s']:.2f} s")
-        out.append(f"In {rid}, recalibrated on the part {fits} alone, the model fits it (local NRMSE {r['fitting_part_nrmse']:.3f}) "
-                   f"but leaves the part {other} at {r['other_part_nrmse']:.3f}; the residual departs from the fit at about {r['change_s']:.2f} s "
-                   "(on an obstacle run, the change may have happened earlier, in the quiet stretch before the next obstacle shows it).")
+        fits, other = (
+            (f"before {r['before_s']:.2f} s", f"after {r['after_s']:.2f} s")
+            if r["fitting_part"] == "before"
+            else (f"after {r['after_s']:.2f} s", f"before {r['before_s']:.2f} s")
+        )
+        out.append(
+            f"In {rid}, recalibrated on the part {fits} alone, the model fits it (local NRMSE {r['fitting_part_nrmse']:.3f}) "
+            f"but leaves the part {other} at {r['other_part_nrmse']:.3f}; the residual departs from the fit at about {r['change_s']:.2f} s "
+            "(on an obstacle run, the change may have happened earlier, in the quiet stretch before the next obstacle shows it)."
+        )
     accepted = [c.effect for c in d.candidates if c.accepted]
     tail = f" (the fit improvement of {', '.join(accepted)} does not remove it)" if accepted else ""
-    out.append("No effect of the library, all of them constant in time, nor a recalibration of the whole run, which only finds a compromise between the parts, "
-               f"explains a change during a run{tail}: for example the rider's posture, a loosening part, or a change of the road surface unlike its file.")
+    out.append(
+        "No effect of the library, all of them constant in time, nor a recalibration of the whole run, which only finds a compromise between the parts, "
+        f"explains a change during a run{tail}: for example the rider's posture, a loosening part, or a change of the road surface unlike its file."
+    )
     return out

@@ -33,12 +33,18 @@ def event_windows(run: Run, al: Alignment, wheelbase_m: float) -> list[tuple[str
         tf = (x_in - x_start) / al.speed_mps
         tr = tf + wheelbase_m / al.speed_mps
         tr_end = (x_out + wheelbase_m - x_start) / al.speed_mps
-        return [("approach", 0.0, max(0.0, tf - 0.02)), ("front impact", max(0.0, tf - 0.02), tr - 0.02),
-                ("rear impact", tr - 0.02, min(T, tr_end + 0.12)), ("free decay", min(T, tr_end + 0.12), T)]
+        return [
+            ("approach", 0.0, max(0.0, tf - 0.02)),
+            ("front impact", max(0.0, tf - 0.02), tr - 0.02),
+            ("rear impact", tr - 0.02, min(T, tr_end + 0.12)),
+            ("free decay", min(T, tr_end + 0.12), T),
+        ]
     return [("random road", 0.0, T)]
 
 
-def locate(runs: list[Run], align: dict[str, Alignment], bias: dict[str, float], sims: dict[str, dict[str, np.ndarray]], wheelbase_m: float, top: int = 6) -> list[dict]:
+def locate(
+    runs: list[Run], align: dict[str, Alignment], bias: dict[str, float], sims: dict[str, dict[str, np.ndarray]], wheelbase_m: float, top: int = 6
+) -> list[dict]:
     """The regions (run, channel, event window, dominant band) holding most of the case's residual energy.
 
     Residuals are weighted as in the fit (each run/channel by 1 / (RMS(rec) sqrt(n))), so the shares
@@ -73,14 +79,21 @@ def locate(runs: list[Run], align: dict[str, Alignment], bias: dict[str, float],
                 rec_s = np.abs(np.fft.rfft(r.channels[c][i0:i1] - bias[c])) ** 2
                 sim_s = np.abs(np.fft.rfft(sims[r.id][c][i0:i1])) ** 2
                 ratio = float(np.sqrt(rec_s[inband].sum() / max(sim_s[inband].sum(), 1e-30)))
-                regions.append({
-                    "run": r.id, "channel": c, "event": name, "t_start_s": round(t0, 4), "t_end_s": round(t1, 4),
-                    "band_hz": [lo, min(hi, fs / 2)], "peak_hz": round(peak, 2),
-                    "share_of_residual": round(energy / total * band_e[j] / max(sum(band_e), 1e-30), 4),
-                    "window_share": round(energy / total, 4),
-                    "tf_ratio": round(ratio, 3),
-                    "energy": energy,
-                })
+                regions.append(
+                    {
+                        "run": r.id,
+                        "channel": c,
+                        "event": name,
+                        "t_start_s": round(t0, 4),
+                        "t_end_s": round(t1, 4),
+                        "band_hz": [lo, min(hi, fs / 2)],
+                        "peak_hz": round(peak, 2),
+                        "share_of_residual": round(energy / total * band_e[j] / max(sum(band_e), 1e-30), 4),
+                        "window_share": round(energy / total, 4),
+                        "tf_ratio": round(ratio, 3),
+                        "energy": energy,
+                    }
+                )
     regions.sort(key=lambda d: -d["share_of_residual"])
     return regions[:top]
 
@@ -98,5 +111,11 @@ def explained(regions: list[dict], after: list[dict]) -> list[dict]:
         return [dict(g, final_window_share=0.0, explained_share=0.0) for g in regions]
     total = ref["energy"] / ref["window_share"]
     left = {(g["run"], g["channel"], g["event"]): g["energy"] for g in after}
-    return [dict(g, final_window_share=round(left.get((g["run"], g["channel"], g["event"]), 0.0) / total, 4),
-                 explained_share=round((g["energy"] - left.get((g["run"], g["channel"], g["event"]), 0.0)) / total, 4)) for g in regions]
+    return [
+        dict(
+            g,
+            final_window_share=round(left.get((g["run"], g["channel"], g["event"]), 0.0) / total, 4),
+            explained_share=round((g["energy"] - left.get((g["run"], g["channel"], g["event"]), 0.0)) / total, 4),
+        )
+        for g in regions
+    ]

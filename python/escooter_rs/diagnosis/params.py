@@ -57,8 +57,12 @@ def physical(model: ScooterModel, name: str) -> tuple[str, str, float, float]:
         "tire_front_c": ("front tyre damping", "N s/m", 1.0, model.tire_front.c_ns_per_m),
         "tire_rear_c": ("rear tyre damping", "N s/m", 1.0, model.tire_rear.c_ns_per_m),
         "rider_mass": ("rider mass", "kg", 1.0, r.mass_kg),
-        "pitch_inertia": ("rider pitch inertia about its CoG" if rigid else "frame pitch inertia about its CoG", "kg m²", 1.0,
-                          r.iyy_cog_kgm2 if rigid else model.frame.iyy_cog_kgm2),
+        "pitch_inertia": (
+            "rider pitch inertia about its CoG" if rigid else "frame pitch inertia about its CoG",
+            "kg m²",
+            1.0,
+            r.iyy_cog_kgm2 if rigid else model.frame.iyy_cog_kgm2,
+        ),
     }
     if not rigid:
         table["rider_k"] = ("rider lower spring k_A (k_B alike)", "kN/m", 1e-3, r.k_a_n_per_m)
@@ -77,7 +81,9 @@ def physical_value(model: ScooterModel, name: str, p: dict[str, float]) -> float
 
 
 def apply_baseline(model: ScooterModel, p: dict[str, float]) -> ScooterModel:
-    tf = dataclasses.replace(model.tire_front, k_n_per_m=model.tire_front.k_n_per_m * p["tire_front_k"], c_ns_per_m=model.tire_front.c_ns_per_m * p["tire_front_c"])
+    tf = dataclasses.replace(
+        model.tire_front, k_n_per_m=model.tire_front.k_n_per_m * p["tire_front_k"], c_ns_per_m=model.tire_front.c_ns_per_m * p["tire_front_c"]
+    )
     tr = dataclasses.replace(model.tire_rear, k_n_per_m=model.tire_rear.k_n_per_m * p["tire_rear_k"], c_ns_per_m=model.tire_rear.c_ns_per_m * p["tire_rear_c"])
     r = model.rider
     frame = model.frame
@@ -87,7 +93,14 @@ def apply_baseline(model: ScooterModel, p: dict[str, float]) -> ScooterModel:
     else:
         f = p["rider_mass"]
         kf = p.get("rider_k", 1.0)
-        r = dataclasses.replace(r, m_a_kg=r.m_a_kg * f, m_b_kg=r.m_b_kg * f, k_a_n_per_m=r.k_a_n_per_m * f * kf, k_b_n_per_m=r.k_b_n_per_m * f * kf,
-                                c_a_ns_per_m=r.c_a_ns_per_m * f, c_b_ns_per_m=r.c_b_ns_per_m * f)
+        r = dataclasses.replace(
+            r,
+            m_a_kg=r.m_a_kg * f,
+            m_b_kg=r.m_b_kg * f,
+            k_a_n_per_m=r.k_a_n_per_m * f * kf,
+            k_b_n_per_m=r.k_b_n_per_m * f * kf,
+            c_a_ns_per_m=r.c_a_ns_per_m * f,
+            c_b_ns_per_m=r.c_b_ns_per_m * f,
+        )
         frame = dataclasses.replace(frame, iyy_cog_kgm2=frame.iyy_cog_kgm2 * p["pitch_inertia"])
     return model.replace(tire_front=tf, tire_rear=tr, rider=r, frame=frame)

@@ -8,8 +8,8 @@ linear, so it is solved exactly inside the residual (variable projection).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -56,8 +56,14 @@ def _require_scipy():
     return scipy.optimize
 
 
-def evaluate(case: Case, runs: Sequence[Run], variant: Variant, align: dict[str, Alignment], bias: dict[str, float] | None = None,
-             mask: dict[str, np.ndarray] | None = None):
+def evaluate(
+    case: Case,
+    runs: Sequence[Run],
+    variant: Variant,
+    align: dict[str, Alignment],
+    bias: dict[str, float] | None = None,
+    mask: dict[str, np.ndarray] | None = None,
+):
     """Simulate ``runs``; return (bias, nrmse per run/channel, sims, stacked weighted residual)."""
     sims = dict(zip([r.id for r in runs], simulate_many([(variant, r, align[r.id]) for r in runs])))
     return residuals(runs, sims, bias, mask)
@@ -68,7 +74,7 @@ def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Varian
     sims = simulate_many([(v, r, al[r.id]) for v, al in trials for r in runs])
     out = []
     for i in range(len(trials)):
-        part = sims[i * len(runs): (i + 1) * len(runs)]
+        part = sims[i * len(runs) : (i + 1) * len(runs)]
         out.append(residuals(runs, dict(zip([r.id for r in runs], part)), bias))
     return out
 
@@ -143,7 +149,7 @@ def fit(
     xref = {r.id: reference_x_m(r) for r in runs}
     tref0 = {r.id: (xref[r.id] - r.front_wheel_start_x_m) / align0[r.id].speed_mps - align0[r.id].tau_s for r in runs}
     if fit_align:
-        for r in runs:
+        for _ in runs:
             x0 += [0.0, 0.0]
             lo += [np.log(1 - rules.fit_speed_span) / LOG_UNIT, -rules.fit_tref_half_range_s / TAU_SCALE_S]
             hi += [np.log(1 + rules.fit_speed_span) / LOG_UNIT, rules.fit_tref_half_range_s / TAU_SCALE_S]

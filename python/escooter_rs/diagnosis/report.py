@@ -97,86 +97,293 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
     out.append(("What is left", f"<p class='verdict {rc['verdict']}'>{html.escape(rc['text'])}</p>"))
     tl = j.get("time_local")
     if tl and tl["tested_runs"]:
-        rows = [[rid, r["fitting_part"], r["before_s"], r["after_s"], r["fitting_part_nrmse"], r["other_part_nrmse"], r["other_part_own_fit_nrmse"],
-                 "yes" if r["time_local"] else "no", r["change_s"]] for rid, r in tl["runs"].items()]
-        out.append(("Does the residual change within a run?", _table(rows, ["run", "part that fits", "before part ends, s", "after part starts, s", "its local NRMSE",
-                                                                              "other part under its parameters", "other part, own parameters", "local in time",
-                                                                              "departs at, s"], [
-            ("part that fits", "the part of the run (before or after its middle) that the baseline's factors, recalibrated on that part alone, fit best"),
-            ("local NRMSE", "NRMSE of the part against its own signal, the noise removed"),
-            ("other part under its parameters", "the other part simulated with those parameters: much worse while the part that fits is at the numerics level means a change during the run"),
-            ("departs at", "where the residual under the fitting part's parameters leaves that part's level (on an obstacle run, the change may be earlier: it shows at the next obstacle)"),
-        ])))
+        rows = [
+            [
+                rid,
+                r["fitting_part"],
+                r["before_s"],
+                r["after_s"],
+                r["fitting_part_nrmse"],
+                r["other_part_nrmse"],
+                r["other_part_own_fit_nrmse"],
+                "yes" if r["time_local"] else "no",
+                r["change_s"],
+            ]
+            for rid, r in tl["runs"].items()
+        ]
+        out.append(
+            (
+                "Does the residual change within a run?",
+                _table(
+                    rows,
+                    [
+                        "run",
+                        "part that fits",
+                        "before part ends, s",
+                        "after part starts, s",
+                        "its local NRMSE",
+                        "other part under its parameters",
+                        "other part, own parameters",
+                        "local in time",
+                        "departs at, s",
+                    ],
+                    [
+                        (
+                            "part that fits",
+                            "the part of the run (before or after its middle) that the baseline's factors, recalibrated on that part alone, fit best",
+                        ),
+                        ("local NRMSE", "NRMSE of the part against its own signal, the noise removed"),
+                        (
+                            "other part under its parameters",
+                            "the other part simulated with those parameters: much worse while the part that fits is at the numerics level means a change during the run",
+                        ),
+                        (
+                            "departs at",
+                            "where the residual under the fitting part's parameters leaves that part's level (on an obstacle run, the change may be earlier: it shows at the next obstacle)",
+                        ),
+                    ],
+                ),
+            )
+        )
     loc = j["located"]
     if loc and "explained_share" in loc[0]:
-        rows = [[x["run"], x["channel"], x["event"], f'{x["t_start_s"]:.2f}–{x["t_end_s"]:.2f}', f'{x["band_hz"][0]:g}–{x["band_hz"][1]:g}', x["peak_hz"],
-                 f'{x["window_share"]:.1%}', f'{x["final_window_share"]:.1%}'] for x in loc]
-        out.append(("Where the accepted physics acts", _table(rows, ["run", "channel", "window", "t, s", "dominant band, Hz", "peak, Hz", "without it", "final model"], [
-            ("window", "event window of the run: approach, front impact, rear impact, free decay (obstacle runs) or the whole random road"),
-            ("without it", "residual energy of the final model with the accepted effects removed (its factors kept), as a share of that model's whole residual"),
-            ("final model", "what the final model leaves in the same window, on the same scale"),
-            ("dominant band, peak", "the frequency band holding most of the window's residual, and its peak"),
-        ])))
-    rows = [[x["run"], x["channel"], x["event"], f'{x["t_start_s"]:.2f}–{x["t_end_s"]:.2f}', f'{x["band_hz"][0]:g}–{x["band_hz"][1]:g}', x["peak_hz"],
-             f'{x["share_of_residual"]:.1%}', x["tf_ratio"]] for x in j["located_recalibrated"]]
-    out.append(("Where the recalibrated baseline is off", _table(rows, ["run", "channel", "window", "t, s", "band, Hz", "peak, Hz", "share of residual", "|rec|/|model|"], [
-        ("share of residual", "this region's part of the whole case's residual energy (weighted as in the fit, so all regions add to 100 %)"),
-        ("|rec|/|model|", "recording's over the model's spectral amplitude in the window and band: > 1 the recording has energy the model lacks, < 1 the model rings where the recording does not"),
-    ])))
+        rows = [
+            [
+                x["run"],
+                x["channel"],
+                x["event"],
+                f"{x['t_start_s']:.2f}–{x['t_end_s']:.2f}",
+                f"{x['band_hz'][0]:g}–{x['band_hz'][1]:g}",
+                x["peak_hz"],
+                f"{x['window_share']:.1%}",
+                f"{x['final_window_share']:.1%}",
+            ]
+            for x in loc
+        ]
+        out.append(
+            (
+                "Where the accepted physics acts",
+                _table(
+                    rows,
+                    ["run", "channel", "window", "t, s", "dominant band, Hz", "peak, Hz", "without it", "final model"],
+                    [
+                        ("window", "event window of the run: approach, front impact, rear impact, free decay (obstacle runs) or the whole random road"),
+                        (
+                            "without it",
+                            "residual energy of the final model with the accepted effects removed (its factors kept), as a share of that model's whole residual",
+                        ),
+                        ("final model", "what the final model leaves in the same window, on the same scale"),
+                        ("dominant band, peak", "the frequency band holding most of the window's residual, and its peak"),
+                    ],
+                ),
+            )
+        )
+    rows = [
+        [
+            x["run"],
+            x["channel"],
+            x["event"],
+            f"{x['t_start_s']:.2f}–{x['t_end_s']:.2f}",
+            f"{x['band_hz'][0]:g}–{x['band_hz'][1]:g}",
+            x["peak_hz"],
+            f"{x['share_of_residual']:.1%}",
+            x["tf_ratio"],
+        ]
+        for x in j["located_recalibrated"]
+    ]
+    out.append(
+        (
+            "Where the recalibrated baseline is off",
+            _table(
+                rows,
+                ["run", "channel", "window", "t, s", "band, Hz", "peak, Hz", "share of residual", "|rec|/|model|"],
+                [
+                    ("share of residual", "this region's part of the whole case's residual energy (weighted as in the fit, so all regions add to 100 %)"),
+                    (
+                        "|rec|/|model|",
+                        "recording's over the model's spectral amplitude in the window and band: > 1 the recording has energy the model lacks, < 1 the model rings where the recording does not",
+                    ),
+                ],
+            ),
+        )
+    )
     rows = []
     for c in j["candidates"]:
         fitted = c["fitted"]
-        rows.append([c["round"], c["effect"], ", ".join(c["on_top_of"]) or "–", c["signature_rank"], c["reference_fit_nrmse"], c["fit_nrmse"] if fitted else None,
-                     f'{c["score"]:+.1%}' if fitted else "not fitted", c["reference_validation_nrmse"], c["validation_nrmse"], c["delta_bic"],
-                     "yes" if c["accepted"] else "", _params_text(c["params"])])
-    out.append(("Candidates", _table(rows, ["round", "effect", "on top of", "signature rank", "reference, fit runs", "fit runs", "score", "reference, held out", "held out",
-                                            "ΔBIC", "accepted", "fitted parameters"], [
-        ("round", "forward selection: round 1 fits every applicable effect on top of the recalibrated baseline; each later round every remaining one on top of the effects accepted so far"),
-        ("signature rank", "order by where the effect should show (channels, windows, band) in the residual, before any fit (1 = the signature points to it first)"),
-        ("reference, fit runs", "RMS NRMSE on the fit runs of the round's reference: the model accepted so far, refitted the same way as every candidate"),
-        ("fit runs", "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters fitted together)"),
-        ("score", "relative fall of the fit runs' RMS NRMSE against the reference; 'not fitted': its best starting point already costs more than "
-                  f"{d.rules.hopeless_cost_ratio:g} x the reference"),
-        ("reference, held out / held out", "RMS NRMSE of the held-out run (never fitted) under the reference / the candidate, with its parameters frozen and only the run's own speed and offset fitted"),
-        ("ΔBIC", "Schwarz criterion of the candidate minus the reference's on the fit runs; negative favours the candidate"),
-        ("accepted", "the rule: " + fit["validation"]["rule"]),
-    ])))
+        rows.append(
+            [
+                c["round"],
+                c["effect"],
+                ", ".join(c["on_top_of"]) or "–",
+                c["signature_rank"],
+                c["reference_fit_nrmse"],
+                c["fit_nrmse"] if fitted else None,
+                f"{c['score']:+.1%}" if fitted else "not fitted",
+                c["reference_validation_nrmse"],
+                c["validation_nrmse"],
+                c["delta_bic"],
+                "yes" if c["accepted"] else "",
+                _params_text(c["params"]),
+            ]
+        )
+    out.append(
+        (
+            "Candidates",
+            _table(
+                rows,
+                [
+                    "round",
+                    "effect",
+                    "on top of",
+                    "signature rank",
+                    "reference, fit runs",
+                    "fit runs",
+                    "score",
+                    "reference, held out",
+                    "held out",
+                    "ΔBIC",
+                    "accepted",
+                    "fitted parameters",
+                ],
+                [
+                    (
+                        "round",
+                        "forward selection: round 1 fits every applicable effect on top of the recalibrated baseline; each later round every remaining one on top of the effects accepted so far",
+                    ),
+                    (
+                        "signature rank",
+                        "order by where the effect should show (channels, windows, band) in the residual, before any fit (1 = the signature points to it first)",
+                    ),
+                    (
+                        "reference, fit runs",
+                        "RMS NRMSE on the fit runs of the round's reference: the model accepted so far, refitted the same way as every candidate",
+                    ),
+                    ("fit runs", "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters fitted together)"),
+                    (
+                        "score",
+                        "relative fall of the fit runs' RMS NRMSE against the reference; 'not fitted': its best starting point already costs more than "
+                        f"{d.rules.hopeless_cost_ratio:g} x the reference",
+                    ),
+                    (
+                        "reference, held out / held out",
+                        "RMS NRMSE of the held-out run (never fitted) under the reference / the candidate, with its parameters frozen and only the run's own speed and offset fitted",
+                    ),
+                    ("ΔBIC", "Schwarz criterion of the candidate minus the reference's on the fit runs; negative favours the candidate"),
+                    ("accepted", "the rule: " + fit["validation"]["rule"]),
+                ],
+            ),
+        )
+    )
     val = fit["validation"]
-    rows = [[r, c, val["nrmse"]["recalibrated"][r][c], val["nrmse"]["final"].get(r, {}).get(c)] for r in val["held_out_runs"] for c in val["nrmse"]["recalibrated"].get(r, {})]
+    rows = [
+        [r, c, val["nrmse"]["recalibrated"][r][c], val["nrmse"]["final"].get(r, {}).get(c)]
+        for r in val["held_out_runs"]
+        for c in val["nrmse"]["recalibrated"].get(r, {})
+    ]
     if rows:
         rows.append(["RMS", "all", val["recalibrated_nrmse"], val["final_nrmse"]])
-        out.append(("Validation on the held-out run", _table(rows, ["held-out run", "channel", "NRMSE, recalibrated baseline", "NRMSE, final model"], [
-            ("held-out run", "the last run, never used to fit any model: its speed and time offset are fitted, nothing else"),
-        ])))
+        out.append(
+            (
+                "Validation on the held-out run",
+                _table(
+                    rows,
+                    ["held-out run", "channel", "NRMSE, recalibrated baseline", "NRMSE, final model"],
+                    [
+                        ("held-out run", "the last run, never used to fit any model: its speed and time offset are fitted, nothing else"),
+                    ],
+                ),
+            )
+        )
     else:
         out.append(("Validation on the held-out run", "<p>One run only: nothing could be held out, so no effect is accepted below the numerics level.</p>"))
-    rows = [[p["what"], p["unit"], p["baseline"], p["fitted"], (f'{p["change_pct"]:+.1f} %' if p["change_pct"] is not None else "new physics"), p["sigma"], p["effect"] or "baseline"]
-            for p in j["parameters"]]
-    out.append(("Fitted parameters of the final model", _table(rows, ["quantity", "unit", "baseline", "fitted", "change", "σ (optimistic)", "from"], [
-        ("σ (optimistic)", "1-sigma from the Gauss-Newton covariance; it treats the residual's samples as independent while an impact response's are correlated over ~10 samples, "
-                           "so the true uncertainty is larger (about 3 x)"),
-        ("change", "fitted against the baseline's value; 'new physics': a parameter of an accepted effect, absent from the baseline"),
-    ])))
+    rows = [
+        [
+            p["what"],
+            p["unit"],
+            p["baseline"],
+            p["fitted"],
+            (f"{p['change_pct']:+.1f} %" if p["change_pct"] is not None else "new physics"),
+            p["sigma"],
+            p["effect"] or "baseline",
+        ]
+        for p in j["parameters"]
+    ]
+    out.append(
+        (
+            "Fitted parameters of the final model",
+            _table(
+                rows,
+                ["quantity", "unit", "baseline", "fitted", "change", "σ (optimistic)", "from"],
+                [
+                    (
+                        "σ (optimistic)",
+                        "1-sigma from the Gauss-Newton covariance; it treats the residual's samples as independent while an impact response's are correlated over ~10 samples, "
+                        "so the true uncertainty is larger (about 3 x)",
+                    ),
+                    ("change", "fitted against the baseline's value; 'new physics': a parameter of an accepted effect, absent from the baseline"),
+                ],
+            ),
+        )
+    )
     if j["correlations"]:
         names = {p["name"]: p["what"] for p in j["parameters"]}
         rows = [[names.get(c["a"], c["a"]), names.get(c["b"], c["b"]), c["rho"]] for c in j["correlations"]]
-        out.append(("Which parameters trade off", _table(rows, ["parameter", "with", "correlation ρ"], [
-            ("correlation ρ", f"of the two estimates (Gauss-Newton); |ρ| near 1: the recordings constrain a combination of the two, not each (listed from |ρ| >= {d.rules.report_min_correlation:g})"),
-        ])))
-    rows = [[t["run"], t["role"], t["nominal_kmh"], t["fitted_kmh"], f'{t["speed_change_pct"]:+.2f} %', t["tau_ms"]] for t in j["time_bases"]]
-    out.append(("Time base of each run", _table(rows, ["run", "role", "nominal speed, km/h", "fitted speed, km/h", "change", "start offset τ, ms"], [
-        ("start offset τ", "FORMAT.md's time base: the front contact is at x0 + v (t + τ); both v and τ are fitted per run"),
-    ])))
+        out.append(
+            (
+                "Which parameters trade off",
+                _table(
+                    rows,
+                    ["parameter", "with", "correlation ρ"],
+                    [
+                        (
+                            "correlation ρ",
+                            f"of the two estimates (Gauss-Newton); |ρ| near 1: the recordings constrain a combination of the two, not each (listed from |ρ| >= {d.rules.report_min_correlation:g})",
+                        ),
+                    ],
+                ),
+            )
+        )
+    rows = [[t["run"], t["role"], t["nominal_kmh"], t["fitted_kmh"], f"{t['speed_change_pct']:+.2f} %", t["tau_ms"]] for t in j["time_bases"]]
+    out.append(
+        (
+            "Time base of each run",
+            _table(
+                rows,
+                ["run", "role", "nominal speed, km/h", "fitted speed, km/h", "change", "start offset τ, ms"],
+                [
+                    ("start offset τ", "FORMAT.md's time base: the front contact is at x0 + v (t + τ); both v and τ are fitted per run"),
+                ],
+            ),
+        )
+    )
     rows = []
     for r in d.case.runs:
         for c in r.channels:
-            rows.append([r.id, c, fit["baseline"]["nrmse"][r.id][c], fit["recalibrated"]["nrmse"][r.id][c], fit["final"]["nrmse"][r.id][c], j["noise_floor_nrmse"][r.id][c]])
+            rows.append(
+                [
+                    r.id,
+                    c,
+                    fit["baseline"]["nrmse"][r.id][c],
+                    fit["recalibrated"]["nrmse"][r.id][c],
+                    fit["final"]["nrmse"][r.id][c],
+                    j["noise_floor_nrmse"][r.id][c],
+                ]
+            )
     rows.append(["RMS", "all", fit["baseline"]["rms_nrmse"], fit["recalibrated"]["rms_nrmse"], fit["final"]["rms_nrmse"], val["noise_floor_rms_nrmse"]])
-    out.append(("NRMSE per run and channel", _table(rows, ["run", "channel", "baseline as given", "recalibrated", "final", "noise floor"], [
-        ("baseline as given", "the baseline's own parameters on its coarse time base"),
-        ("recalibrated", "the baseline with its uncertain factors (tyres, rider mass, pitch inertia) and every run's time base fitted on all runs"),
-        ("final", "the final model (accepted effects, or the recalibrated baseline) refitted on all runs"),
-    ])))
+    out.append(
+        (
+            "NRMSE per run and channel",
+            _table(
+                rows,
+                ["run", "channel", "baseline as given", "recalibrated", "final", "noise floor"],
+                [
+                    ("baseline as given", "the baseline's own parameters on its coarse time base"),
+                    ("recalibrated", "the baseline with its uncertain factors (tyres, rider mass, pitch inertia) and every run's time base fitted on all runs"),
+                    ("final", "the final model (accepted effects, or the recalibrated baseline) refitted on all runs"),
+                ],
+            ),
+        )
+    )
     rows = [[k, v] for k, v in j["timings_s"].items()]
     out.append(("Stages and their times", _table(rows, ["stage", "s"])))
     return out
@@ -194,10 +401,13 @@ def write_report(d: Diagnosis, out_dir: str | Path) -> dict[str, Path]:
         plots = _plots(d, out)
     except ImportError:
         plots = []
-    imgs = "".join(
-        f'<figure><img alt="{html.escape(cap)}" src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}"><figcaption>{html.escape(cap)}</figcaption></figure>'
-        for n, cap in plots
-    ) or "<p>No plots: matplotlib is not installed (pip install 'escooter_rs[plot]').</p>"
+    imgs = (
+        "".join(
+            f'<figure><img alt="{html.escape(cap)}" src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}"><figcaption>{html.escape(cap)}</figcaption></figure>'
+            for n, cap in plots
+        )
+        or "<p>No plots: matplotlib is not installed (pip install 'escooter_rs[plot]').</p>"
+    )
     effects = ", ".join(d.effects) if d.effects else "none (recalibration explains the recordings)"
     body = "".join(f"<section><h2>{html.escape(t)}</h2>{c}</section>" for t, c in _sections(d, j))
     page = f"""<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">

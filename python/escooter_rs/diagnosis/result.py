@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .._validate import ms_to_kmh
-from .case import Case
 from . import summary
+from .case import Case
 from .recalibrate import FitResult
 
 
@@ -69,10 +69,14 @@ class Diagnosis:
 
     def to_json(self) -> dict[str, Any]:
         def nr(f: FitResult) -> dict:
-            return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(), 4),
-                    "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
-                    "bias": {k: round(v, 5) for k, v in f.bias.items()},
-                    "time_base": {r: {"speed_kmh": round(ms_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()}}
+            return {
+                "nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()},
+                "rms_nrmse": round(f.mean_nrmse(), 4),
+                "params": {k: round(v, 5) for k, v in f.params.items()},
+                "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
+                "bias": {k: round(v, 5) for k, v in f.bias.items()},
+                "time_base": {r: {"speed_kmh": round(ms_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()},
+            }
 
         return {
             "case": self.case.name,
@@ -80,12 +84,24 @@ class Diagnosis:
             "located": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located],
             "located_recalibrated": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located_recalibrated],
             "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
-            "candidates": [{"effect": c.effect, "score": round(c.score, 4), "params": {k: round(v, 5) for k, v in c.params.items()},
-                            "fit_nrmse": round(c.fit_nrmse, 4), "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
-                            "accepted": c.accepted, "fitted": math.isfinite(c.validation_nrmse),
-                            "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None, "signature_rank": c.prior_rank,
-                            "round": c.round, "on_top_of": c.on_top_of, "reference_fit_nrmse": _num(c.ref_fit_nrmse),
-                            "reference_validation_nrmse": _num(c.ref_validation_nrmse)} for c in self.candidates],
+            "candidates": [
+                {
+                    "effect": c.effect,
+                    "score": round(c.score, 4),
+                    "params": {k: round(v, 5) for k, v in c.params.items()},
+                    "fit_nrmse": round(c.fit_nrmse, 4),
+                    "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
+                    "accepted": c.accepted,
+                    "fitted": math.isfinite(c.validation_nrmse),
+                    "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None,
+                    "signature_rank": c.prior_rank,
+                    "round": c.round,
+                    "on_top_of": c.on_top_of,
+                    "reference_fit_nrmse": _num(c.ref_fit_nrmse),
+                    "reference_validation_nrmse": _num(c.ref_validation_nrmse),
+                }
+                for c in self.candidates
+            ],
             "noise_floor_nrmse": self.noise_floor,
             "time_local": self.time_local.to_json() if self.time_local is not None else None,
             "explanation": self.explanation,
@@ -97,5 +113,3 @@ class Diagnosis:
             "time_bases": summary.time_bases(self),
             "residual_check": summary.residual_check(self),
         }
-
-

@@ -29,65 +29,145 @@ class Rules:
     """Thresholds and budgets of the diagnosis (defaults: the values the suite was developed with)."""
 
     # --- acceptance of a candidate effect (docs/diagnosis.md section 5) ---
-    accept_gain: float = _rule(0.35, "fraction", "relative fall of the fit runs' RMS NRMSE a candidate must bring against the refitted reference; "
-                               "at 0.20 the out-of-library rear suspension was named sensor_lowpass (0.74 -> 0.54); true effects remove 55-80 %")
-    validation_slack: float = _rule(1.02, "ratio", "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse")
-    held_out_fit_gain: float = _rule(0.175, "fraction", "the smaller fit-run gain accepted when the held-out run shows the effect strongly (held_out_val_ratio): "
-                                     "numerics cap the fit runs' gain of weak hand-arm springs near 27 % while the unseen run improves by 40 %")
+    accept_gain: float = _rule(
+        0.35,
+        "fraction",
+        "relative fall of the fit runs' RMS NRMSE a candidate must bring against the refitted reference; "
+        "at 0.20 the out-of-library rear suspension was named sensor_lowpass (0.74 -> 0.54); true effects remove 55-80 %",
+    )
+    validation_slack: float = _rule(
+        1.02, "ratio", "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse"
+    )
+    held_out_fit_gain: float = _rule(
+        0.175,
+        "fraction",
+        "the smaller fit-run gain accepted when the held-out run shows the effect strongly (held_out_val_ratio): "
+        "numerics cap the fit runs' gain of weak hand-arm springs near 27 % while the unseen run improves by 40 %",
+    )
     held_out_val_ratio: float = _rule(0.65, "ratio", "held-out NRMSE (candidate / reference) at or below which held_out_fit_gain suffices")
-    bic_samples_per_dof: float = _rule(10.0, "samples", "samples per independent residual sample in the Schwarz criterion: an impact response's residual is correlated over ~10 samples at 500 Hz")
-    hopeless_cost_ratio: float = _rule(10.0, "ratio", "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)")
+    bic_samples_per_dof: float = _rule(
+        10.0,
+        "samples",
+        "samples per independent residual sample in the Schwarz criterion: an impact response's residual is correlated over ~10 samples at 500 Hz",
+    )
+    hopeless_cost_ratio: float = _rule(
+        10.0, "ratio", "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)"
+    )
     # --- forward selection: further effects on top of the accepted ones ---
-    max_effects: int = _rule(3, "effects", "forward selection stops after this many accepted effects: each round refits every remaining candidate on top of the accepted model "
-                             "and accepts the best by the same rule; two at once are in the examples, a third only where the data supports it")
+    max_effects: int = _rule(
+        3,
+        "effects",
+        "forward selection stops after this many accepted effects: each round refits every remaining candidate on top of the accepted model "
+        "and accepts the best by the same rule; two at once are in the examples, a third only where the data supports it",
+    )
     # --- floors: when there is something to explain ---
-    noise_ratio: float = _rule(3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor")
-    numerics_floor_nrmse: float = _rule(0.10, "NRMSE", "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: 0.034-0.050); "
-                                        "below it a candidate needs held-out evidence and a residual left is never unexplained")
-    explain_min_excess: float = _rule(0.03, "NRMSE", "below both floors candidates are still tried (on held-out evidence only) when the recalibrated residual beyond the noise "
-                                      "(per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz sampling leaves ~0.05")
+    noise_ratio: float = _rule(
+        3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor"
+    )
+    numerics_floor_nrmse: float = _rule(
+        0.10,
+        "NRMSE",
+        "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: 0.034-0.050); "
+        "below it a candidate needs held-out evidence and a residual left is never unexplained",
+    )
+    explain_min_excess: float = _rule(
+        0.03,
+        "NRMSE",
+        "below both floors candidates are still tried (on held-out evidence only) when the recalibrated residual beyond the noise "
+        "(per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz sampling leaves ~0.05",
+    )
     low_residual_held_out_gain: float = _rule(0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share")
     weak_candidate_score: float = _rule(0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this")
     # --- changes within a run (timelocal.py) ---
-    time_local_settle_s: float = _rule(0.3, "s", "the part after a run's split is judged from this long after it: the transient of a state reached under the other part's parameters "
-                                       "(the slowest body modes decay by e^-1 in ~0.1-0.2 s)")
-    time_local_part: float = _rule(0.4, "fraction", "each part of a run's time-local test holds this share of its road excitation (|dh| under both wheels), the middle 20 % between them left out")
-    time_local_min_share: float = _rule(0.2, "fraction", "a run is tested only if both parts hold at least this share of each wheel's road excitation: "
-                                        "one obstacle (the two impacts 0.1-0.2 s apart) cannot be split into parts excited alike")
+    time_local_settle_s: float = _rule(
+        0.3,
+        "s",
+        "the part after a run's split is judged from this long after it: the transient of a state reached under the other part's parameters "
+        "(the slowest body modes decay by e^-1 in ~0.1-0.2 s)",
+    )
+    time_local_part: float = _rule(
+        0.4,
+        "fraction",
+        "each part of a run's time-local test holds this share of its road excitation (|dh| under both wheels), the middle 20 % between them left out",
+    )
+    time_local_min_share: float = _rule(
+        0.2,
+        "fraction",
+        "a run is tested only if both parts hold at least this share of each wheel's road excitation: "
+        "one obstacle (the two impacts 0.1-0.2 s apart) cannot be split into parts excited alike",
+    )
     time_local_fit_nfev: int = _rule(8, "evaluations", "evaluations of each part's own recalibration")
     time_local_ratio: float = _rule(3.0, "ratio", "the other part, under the fitting part's parameters, must be left this many times worse (local NRMSE)")
-    time_local_min_excess: float = _rule(0.2, "NRMSE", "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could not have hidden by chance")
+    time_local_min_excess: float = _rule(
+        0.2, "NRMSE", "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could not have hidden by chance"
+    )
     time_local_window_s: float = _rule(0.1, "s", "windows of the local NRMSE whose change point dates the change (a few periods of the body modes)")
-    time_local_min_run_excess: float = _rule(0.05, "NRMSE", "a run is tested only if the final model leaves it more than this (noise-corrected): a run fitted at the numerics level has nothing local to find")
+    time_local_min_run_excess: float = _rule(
+        0.05,
+        "NRMSE",
+        "a run is tested only if the final model leaves it more than this (noise-corrected): a run fitted at the numerics level has nothing local to find",
+    )
     # --- noise floor ---
-    noise_window_samples: int = _rule(50, "samples", "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)")
+    noise_window_samples: int = _rule(
+        50, "samples", "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)"
+    )
     noise_window_stride: int = _rule(10, "samples", "step between those stretches")
     # --- evidence: free fall (tire_liftoff) ---
-    free_fall_ms2: float = _rule(-8.5, "m/s^2", "a hub reading below this is in free fall (an airborne wheel reads -9.81 m/s^2 with gravity removed); nothing else in the library reads it")
-    free_fall_min_s: float = _rule(0.010, "s", "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter")
+    free_fall_ms2: float = _rule(
+        -8.5,
+        "m/s^2",
+        "a hub reading below this is in free fall (an airborne wheel reads -9.81 m/s^2 with gravity removed); nothing else in the library reads it",
+    )
+    free_fall_min_s: float = _rule(
+        0.010, "s", "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter"
+    )
     # --- location ---
     located_top: int = _rule(6, "regions", "located regions reported (all of them feed the signature scores)")
-    report_min_correlation: float = _rule(0.7, "|rho|", "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in magnitude)")
+    report_min_correlation: float = _rule(
+        0.7, "|rho|", "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in magnitude)"
+    )
     # --- recalibration and candidate fits: evaluation budgets ---
-    recal_stiffness_trials: tuple[float, ...] = _rule((0.9, 1.1, 1.2), "factor", "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation")
+    recal_stiffness_trials: tuple[float, ...] = _rule(
+        (0.9, 1.1, 1.2),
+        "factor",
+        "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation",
+    )
     refine_rounds: int = _rule(2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit")
-    final_refine_rounds: int = _rule(1, "rounds", "alternations of the final refit on all runs: it starts from the accepted model's fit on the fit runs (every time base already fitted), "
-                                     "so one round before the joint fit suffices")
-    refine_fixed_nfev: int = _rule(10, "evaluations", "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit")
+    final_refine_rounds: int = _rule(
+        1,
+        "rounds",
+        "alternations of the final refit on all runs: it starts from the accepted model's fit on the fit runs (every time base already fitted), "
+        "so one round before the joint fit suffices",
+    )
+    refine_fixed_nfev: int = _rule(
+        10, "evaluations", "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit"
+    )
     refine_joint_nfev: int = _rule(15, "evaluations", "evaluations of the joint (parameters + time bases) fit closing the recalibration and the final refit")
-    candidate_starts_fitted: int = _rule(1, "starts", "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, the best one continued; "
-                                         "with the best start read off the data (Effect.data_starts) besides")
+    candidate_starts_fitted: int = _rule(
+        1,
+        "starts",
+        "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, the best one continued; "
+        "with the best start read off the data (Effect.data_starts) besides",
+    )
     candidate_fixed_nfev: int = _rule(8, "evaluations", "evaluations of a candidate's parameter fit at fixed time bases")
-    candidate_joint_nfev: int = _rule(6, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)")
+    candidate_joint_nfev: int = _rule(
+        6, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)"
+    )
     held_out_nfev: int = _rule(6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters")
     # --- time base ---
-    coarse_speed_span: float = _rule(0.04, "fraction", "first coarse time base: speeds within this of nominal (FORMAT.md: the actual speed is within about 3 %)")
+    coarse_speed_span: float = _rule(
+        0.04, "fraction", "first coarse time base: speeds within this of nominal (FORMAT.md: the actual speed is within about 3 %)"
+    )
     coarse_speed_count: int = _rule(13, "speeds", "grid points of the first coarse speed search")
     realign_speed_span: float = _rule(0.012, "fraction", "re-estimates search speeds within this of the current one")
     realign_speed_count: int = _rule(7, "speeds", "grid points of a re-estimate")
     max_lag_s: float = _rule(0.2, "s", "largest time offset the cross-correlation searches")
-    onset_window_s: float = _rule(0.012, "s", "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets together "
-                                  "(without it a far-off model's front impact locked onto the rear one: tau -0.199 s, true -0.021 s)")
+    onset_window_s: float = _rule(
+        0.012,
+        "s",
+        "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets together "
+        "(without it a far-off model's front impact locked onto the rear one: tau -0.199 s, true -0.021 s)",
+    )
     onset_quiet_s: float = _rule(0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)")
     onset_fraction: float = _rule(0.2, "fraction", "the onset is where the channels' summed normalised magnitude first crosses this share of its peak")
     rest_bias_samples: int = _rule(50, "samples", "first samples (at rest on flat ground) whose mean is the initial per-channel bias of the coarse alignment")

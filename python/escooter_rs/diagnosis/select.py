@@ -47,9 +47,9 @@ def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int, 
     return float(n_eff * np.log(max(f.cost, 1e-300) / max(ref.cost, 1e-300)) + extra_params * np.log(n_eff))
 
 
-
-def noise_floor(runs: list[Run], rules: Rules = DEFAULT_RULES, sims: dict[str, dict[str, np.ndarray]] | None = None,
-                bias: dict[str, float] | None = None) -> dict[str, dict[str, float]]:
+def noise_floor(
+    runs: list[Run], rules: Rules = DEFAULT_RULES, sims: dict[str, dict[str, np.ndarray]] | None = None, bias: dict[str, float] | None = None
+) -> dict[str, dict[str, float]]:
     """NRMSE a perfect model would still show: the noise of the quietest stretch over the channel's RMS.
 
     The quietest stretch of the recording (at rest before an obstacle), or, with ``sims``, of the
@@ -57,6 +57,7 @@ def noise_floor(runs: list[Run], rules: Rules = DEFAULT_RULES, sims: dict[str, d
     recording's quietest stretch is road response (ex02's, and the posture-change cases': floors of
     0.2 that hid a residual of 0.5); where the model fits, its residual is the noise.
     """
+
     def sigma(y: np.ndarray) -> float:
         w = np.lib.stride_tricks.sliding_window_view(y, min(len(y), rules.noise_window_samples))[:: max(1, rules.noise_window_stride)]
         return float(np.min(np.std(w, axis=1)))
@@ -101,7 +102,9 @@ def realign(case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment], r
     return al
 
 
-def refine(case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES, rounds: int | None = None) -> FitResult:
+def refine(
+    case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES, rounds: int | None = None
+) -> FitResult:
     """Alternate time-base re-estimation and parameter fits, then a joint fit (as recalibration does)."""
     for _ in range(rules.refine_rounds if rounds is None else rounds):
         f = fit(case, case.runs, params, build, al, start=p, fit_align=False, max_nfev=rules.refine_fixed_nfev, rules=rules)
@@ -114,9 +117,20 @@ class _Hopeless(Exception):
     pass
 
 
-def _fit_candidate(case: Case, fit_runs: list[Run], held: list[Run], effects: list[Effect], base_params: list[Param], start: dict[str, float], align: dict[str, Alignment],
-                   rules: Rules, hopeless: float | None = None, extra_starts: dict[str, list[dict[str, float]]] | None = None, n_prior: int = 0,
-                   budget: tuple[int, int] | None = None):
+def _fit_candidate(
+    case: Case,
+    fit_runs: list[Run],
+    held: list[Run],
+    effects: list[Effect],
+    base_params: list[Param],
+    start: dict[str, float],
+    align: dict[str, Alignment],
+    rules: Rules,
+    hopeless: float | None = None,
+    extra_starts: dict[str, list[dict[str, float]]] | None = None,
+    n_prior: int = 0,
+    budget: tuple[int, int] | None = None,
+):
     """Fit baseline factors + ``effects`` on the fit runs; validate on the held-out runs.
 
     The first ``n_prior`` effects are the model accepted so far: they start from their values in
@@ -192,8 +206,18 @@ class _Model:
     val_detail: dict[str, dict[str, float]]
 
 
-def _round(case: Case, fit_runs: list[Run], held: list[Run], base_params: list[Param], now: _Model, ref: _Model, rules: Rules, regions: list[dict], bias: dict[str, float],
-           round_no: int) -> tuple[list[Candidate], dict[str, tuple[FitResult, dict]]]:
+def _round(
+    case: Case,
+    fit_runs: list[Run],
+    held: list[Run],
+    base_params: list[Param],
+    now: _Model,
+    ref: _Model,
+    rules: Rules,
+    regions: list[dict],
+    bias: dict[str, float],
+    round_no: int,
+) -> tuple[list[Candidate], dict[str, tuple[FitResult, dict]]]:
     """Fit every remaining applicable effect on top of the accepted model ``now`` (from its parameters);
     score them against ``ref``, the accepted model refitted from the same start with the same budget;
     candidates best first."""
@@ -213,18 +237,54 @@ def _round(case: Case, fit_runs: list[Run], held: list[Run], base_params: list[P
     for e in pool:
         own = {q.name for q in e.params}
         try:
-            f, val, detail = _fit_candidate(case, fit_runs, held, now.effects + [e], base_params, now.fit.params, now.fit.align, rules,
-                                            hopeless=rules.hopeless_cost_ratio * 2 * ref.fit.cost, extra_starts=extra, n_prior=len(now.effects))
+            f, val, detail = _fit_candidate(
+                case,
+                fit_runs,
+                held,
+                now.effects + [e],
+                base_params,
+                now.fit.params,
+                now.fit.align,
+                rules,
+                hopeless=rules.hopeless_cost_ratio * 2 * ref.fit.cost,
+                extra_starts=extra,
+                n_prior=len(now.effects),
+            )
         except _Hopeless as h:
-            out.append(Candidate(e.name, {}, float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))), float("nan"), -1.0,
-                                 prior_rank=prior[e.name], round=round_no, on_top_of=on_top, ref_fit_nrmse=ref_rms, ref_validation_nrmse=ref.val))
+            out.append(
+                Candidate(
+                    e.name,
+                    {},
+                    float(np.sqrt(float(h.args[0]) / max(1, sum(len(r.channels) for r in fit_runs)))),
+                    float("nan"),
+                    -1.0,
+                    prior_rank=prior[e.name],
+                    round=round_no,
+                    on_top_of=on_top,
+                    ref_fit_nrmse=ref_rms,
+                    ref_validation_nrmse=ref.val,
+                )
+            )
             continue
         except (EscooterError, ArithmeticError):
             # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
             continue
-        out.append(Candidate(e.name, {k: v for k, v in f.params.items() if k in own}, f.mean_nrmse(), val, 1 - f.mean_nrmse() / ref_rms, detail=detail,
-                             delta_bic=delta_bic(f, ref.fit, fit_runs, len(e.params), rules), prior_rank=prior[e.name], round=round_no, on_top_of=on_top,
-                             ref_fit_nrmse=ref_rms, ref_validation_nrmse=ref.val))
+        out.append(
+            Candidate(
+                e.name,
+                {k: v for k, v in f.params.items() if k in own},
+                f.mean_nrmse(),
+                val,
+                1 - f.mean_nrmse() / ref_rms,
+                detail=detail,
+                delta_bic=delta_bic(f, ref.fit, fit_runs, len(e.params), rules),
+                prior_rank=prior[e.name],
+                round=round_no,
+                on_top_of=on_top,
+                ref_fit_nrmse=ref_rms,
+                ref_validation_nrmse=ref.val,
+            )
+        )
         fits[e.name] = (f, detail)
     out.sort(key=lambda c: -c.score)
     return out, fits
@@ -315,8 +375,18 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
             # the accepted effect's own fit (on ex02 a hand-arm element at its lower bounds "cut" 47 % on
             # top of a 2-DOF rider whose fit had stopped short), and a round is spent on what the first
             # effect, converged, already explains ...
-            f, val, detail = _fit_candidate(case, fit_runs, held, now.effects, base_params, now.fit.params, now.fit.align, rules, n_prior=len(now.effects),
-                                            budget=(rules.refine_fixed_nfev, rules.refine_joint_nfev))
+            f, val, detail = _fit_candidate(
+                case,
+                fit_runs,
+                held,
+                now.effects,
+                base_params,
+                now.fit.params,
+                now.fit.align,
+                rules,
+                n_prior=len(now.effects),
+                budget=(rules.refine_fixed_nfev, rules.refine_joint_nfev),
+            )
             if f.cost < now.fit.cost:
                 now = _Model(now.effects, f, val, detail)
             # ... and, as in the first round, the reference the candidates are scored against is that model
@@ -335,8 +405,14 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
         cands += found
         top = found[0] if found else None
-        log.info("round %d%s: best %s", round_no, f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
-                 f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out {top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})" if top else "none")
+        log.info(
+            "round %d%s: best %s",
+            round_no,
+            f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
+            f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out {top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})"
+            if top
+            else "none",
+        )
         if top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1):
             break
         top.accepted = True
@@ -346,7 +422,14 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     chosen = now.effects
     t2 = time.perf_counter()
     n_rounds = len({c.round for c in cands})
-    log.info("candidates: %d fitted in %d round%s, accepted %s (%.1f s)", len(cands), n_rounds, "" if n_rounds == 1 else "s", [e.name for e in chosen] or "none", t2 - t1)
+    log.info(
+        "candidates: %d fitted in %d round%s, accepted %s (%.1f s)",
+        len(cands),
+        n_rounds,
+        "" if n_rounds == 1 else "s",
+        [e.name for e in chosen] or "none",
+        t2 - t1,
+    )
     if chosen:
         build = build_with(case.model, chosen)
         params = list(base_params) + [q for e in chosen for q in e.params]
@@ -361,8 +444,12 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     tl = time_local_test(case, build, base_params, final, floor, rules)
     t4 = time.perf_counter()
     if tl.tested_runs:
-        log.info("time-local test: %s tested, %s (%.1f s)", ", ".join(tl.tested_runs),
-                 "residual local in time in " + ", ".join(tl.changed) if tl.changed else "no change within a run", t4 - t3)
+        log.info(
+            "time-local test: %s tested, %s (%.1f s)",
+            ", ".join(tl.tested_runs),
+            "residual local in time in " + ", ".join(tl.changed) if tl.changed else "no change within a run",
+            t4 - t3,
+        )
     if tl.changed:
         effects = ["unexplained"]
     located_recal = regions[: rules.located_top]
@@ -383,14 +470,34 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(now.val, 4),
         "rule": f"accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated "
-                f"(<= {1 - rules.low_residual_held_out_gain:g} x when the recalibrated RMS NRMSE is below {rules.numerics_floor_nrmse}), or fit-run RMS NRMSE falls "
-                f">= {rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated; further effects the same way against the accepted model",
+        f"(<= {1 - rules.low_residual_held_out_gain:g} x when the recalibrated RMS NRMSE is below {rules.numerics_floor_nrmse}), or fit-run RMS NRMSE falls "
+        f">= {rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated; further effects the same way against the accepted model",
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
-    d = Diagnosis(case, effects, located, baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()}, "",
-                  {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": t3 - t2, "time_local": t4 - t3, "total": time.perf_counter() - t0}, rules,
-                  time_local=tl, located_recalibrated=located_recal)
+    d = Diagnosis(
+        case,
+        effects,
+        located,
+        baseline,
+        recal,
+        final,
+        validation,
+        cands,
+        {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
+        "",
+        {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": t3 - t2, "time_local": t4 - t3, "total": time.perf_counter() - t0},
+        rules,
+        time_local=tl,
+        located_recalibrated=located_recal,
+    )
     d.explanation = explain(d, BY_NAME)
-    log.info("%s: effects %s; RMS NRMSE %.3f -> %.3f -> %.3f (baseline, recalibrated, final); %.1f s in all",
-             case.name, effects or "[] (recalibration only)", baseline.mean_nrmse(), recal.mean_nrmse(), final.mean_nrmse(), d.timings_s["total"])
+    log.info(
+        "%s: effects %s; RMS NRMSE %.3f -> %.3f -> %.3f (baseline, recalibrated, final); %.1f s in all",
+        case.name,
+        effects or "[] (recalibration only)",
+        baseline.mean_nrmse(),
+        recal.mean_nrmse(),
+        final.mean_nrmse(),
+        d.timings_s["total"],
+    )
     return d

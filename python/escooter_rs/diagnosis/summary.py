@@ -17,10 +17,12 @@ from .effects import BY_NAME
 from .params import BASELINE_FACTORS, physical, physical_value
 
 #: The definition of the figure every table uses, said once.
-NRMSE_DEFINITION = ("NRMSE (normalised root-mean-square error) of a run and channel: RMS of (recording - model - the channel's bias) over the RMS of the "
-                    "recording. 0 is a perfect fit; 1 is an error as large as the signal. An RMS NRMSE is the root mean square over runs and channels. "
-                    "The noise floor is the NRMSE a perfect model would still show: the noise (the quietest 0.1 s of the recording or of the residual) "
-                    "over the channel's RMS.")
+NRMSE_DEFINITION = (
+    "NRMSE (normalised root-mean-square error) of a run and channel: RMS of (recording - model - the channel's bias) over the RMS of the "
+    "recording. 0 is a perfect fit; 1 is an error as large as the signal. An RMS NRMSE is the root mean square over runs and channels. "
+    "The noise floor is the NRMSE a perfect model would still show: the noise (the quietest 0.1 s of the recording or of the residual) "
+    "over the channel's RMS."
+)
 
 
 def _num(v: float, digits: int = 4) -> float | None:
@@ -44,9 +46,18 @@ def parameters(d: Any) -> list[dict[str, Any]]:
             val = physical_value(model, name, f.params)
             sig = f.sigma.get(name)
             sig_phys = val * sig / f.params[name] if sig is not None and f.params[name] else None
-            rows.append({"name": name, "what": label, "unit": unit, "baseline": _num(base * scale), "fitted": _num(val * scale),
-                         "change_pct": _num(100 * (f.params[name] - 1), 2), "sigma": _num(sig_phys * scale) if sig_phys is not None else None,
-                         "effect": None})
+            rows.append(
+                {
+                    "name": name,
+                    "what": label,
+                    "unit": unit,
+                    "baseline": _num(base * scale),
+                    "fitted": _num(val * scale),
+                    "change_pct": _num(100 * (f.params[name] - 1), 2),
+                    "sigma": _num(sig_phys * scale) if sig_phys is not None else None,
+                    "effect": None,
+                }
+            )
     for e in d.effects:
         eff = BY_NAME.get(e)
         if eff is None:
@@ -56,8 +67,18 @@ def parameters(d: Any) -> list[dict[str, Any]]:
                 continue
             scale = 1e3 if q.unit == "m" else 1.0
             unit = "mm" if q.unit == "m" else (q.unit or "-")
-            rows.append({"name": q.name, "what": q.label or q.name, "unit": unit, "baseline": None, "fitted": _num(f.params[q.name] * scale),
-                         "change_pct": None, "sigma": _num(f.sigma[q.name] * scale) if q.name in f.sigma else None, "effect": e})
+            rows.append(
+                {
+                    "name": q.name,
+                    "what": q.label or q.name,
+                    "unit": unit,
+                    "baseline": None,
+                    "fitted": _num(f.params[q.name] * scale),
+                    "change_pct": None,
+                    "sigma": _num(f.sigma[q.name] * scale) if q.name in f.sigma else None,
+                    "effect": e,
+                }
+            )
     return rows
 
 
@@ -67,7 +88,7 @@ def correlations(d: Any, min_abs: float) -> list[dict[str, Any]]:
     out = []
     names = list(c)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             rho = c[a].get(b)
             if rho is not None and abs(rho) >= min_abs:
                 out.append({"a": a, "b": b, "rho": round(rho, 3)})
@@ -81,8 +102,16 @@ def time_bases(d: Any) -> list[dict[str, Any]]:
     for r in d.case.runs:
         a = d.final.align[r.id]
         v = ms_to_kmh(a.speed_mps)
-        out.append({"run": r.id, "role": "held out" if r.id in held else "fit", "nominal_kmh": round(r.speed_kmh, 3), "fitted_kmh": round(v, 3),
-                    "speed_change_pct": round(100 * (v / r.speed_kmh - 1), 2), "tau_ms": round(1e3 * a.tau_s, 2)})
+        out.append(
+            {
+                "run": r.id,
+                "role": "held out" if r.id in held else "fit",
+                "nominal_kmh": round(r.speed_kmh, 3),
+                "fitted_kmh": round(v, 3),
+                "speed_change_pct": round(100 * (v / r.speed_kmh - 1), 2),
+                "tau_ms": round(1e3 * a.tau_s, 2),
+            }
+        )
     return out
 
 
@@ -113,15 +142,26 @@ def residual_check(d: Any) -> dict[str, Any]:
         text = f"What is left (RMS NRMSE {final_rms:.3f}) is at the noise floor ({noise:.3f}): the model explains the recordings."
     elif excess <= rules.numerics_floor_nrmse:
         verdict = "numerics"
-        text = (f"What is left (RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f}) is at the level the simulation's numerics "
-                f"can leave against an exact truth (up to {rules.numerics_floor_nrmse:g}).")
+        text = (
+            f"What is left (RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f}) is at the level the simulation's numerics "
+            f"can leave against an exact truth (up to {rules.numerics_floor_nrmse:g})."
+        )
     else:
         verdict = "above"
         worst = sorted(rows, key=lambda x: -x["excess"])[:3]
         where = "; ".join(f"{w['run']} {w['channel']} {w['final_nrmse']:.3f} (floor {w['noise_floor']:.3f})" for w in worst)
         accepted = [e for e in d.effects if e != "unexplained"]
         lead = f"The accepted effect{'s' if len(accepted) > 1 else ''} ({', '.join(accepted)}) still leave" if accepted else "The model still leaves"
-        text = (f"{lead} RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f} and above the numerics level "
-                f"({rules.numerics_floor_nrmse:g}): part of the mismatch is not explained. Largest: {where}.")
-    return {"verdict": verdict, "final_rms_nrmse": round(final_rms, 4), "noise_floor_rms_nrmse": round(noise, 4), "excess_rms_nrmse": round(excess, 4),
-            "numerics_level_nrmse": rules.numerics_floor_nrmse, "text": text, "per_channel": rows}
+        text = (
+            f"{lead} RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f} and above the numerics level "
+            f"({rules.numerics_floor_nrmse:g}): part of the mismatch is not explained. Largest: {where}."
+        )
+    return {
+        "verdict": verdict,
+        "final_rms_nrmse": round(final_rms, 4),
+        "noise_floor_rms_nrmse": round(noise, 4),
+        "excess_rms_nrmse": round(excess, 4),
+        "numerics_level_nrmse": rules.numerics_floor_nrmse,
+        "text": text,
+        "per_channel": rows,
+    }

@@ -82,7 +82,7 @@ def split_parts(run: Run, al: Alignment, wheelbase_m: float, rules: Rules) -> di
     idx = np.flatnonzero(active)
     gaps = np.diff(t[idx])
     g = int(np.argmax(gaps)) if len(gaps) else -1
-    if g >= 0 and gaps[g] >= 2 * rules.time_local_settle_s and float(np.mean(active[idx[0]: idx[-1] + 1])) < 0.5:
+    if g >= 0 and gaps[g] >= 2 * rules.time_local_settle_s and float(np.mean(active[idx[0] : idx[-1] + 1])) < 0.5:
         mid = 0.5 * (t[idx[g]] + t[idx[g + 1]])
         parts = {"before": t < mid, "after": t >= mid}
     else:
@@ -167,8 +167,18 @@ def time_local_test(case: Case, build, params: list[Param], final: FitResult, fl
         own: dict[str, tuple[FitResult, float]] = {}
         for name, sel in parts.items():
             # The run's time base too: the whole-run compromise may have shifted it.
-            f = fit(case, [run], params, build_part, {run.id: al}, start=final.params, max_nfev=rules.time_local_fit_nfev,
-                    bias=final.bias, rules=rules, mask={run.id: sel})
+            f = fit(
+                case,
+                [run],
+                params,
+                build_part,
+                {run.id: al},
+                start=final.params,
+                max_nfev=rules.time_local_fit_nfev,
+                bias=final.bias,
+                rules=rules,
+                mask={run.id: sel},
+            )
             # The fit evaluates only the masked samples' residual, but simulates the whole run.
             own[name] = (f, _local_nrmse(run, f.sims[run.id], final.bias, fl, sel))
         good = min(own, key=lambda k: own[k][1])
@@ -177,9 +187,16 @@ def time_local_test(case: Case, build, params: list[Param], final: FitResult, fl
         eps_other = _local_nrmse(run, f_good.sims[run.id], final.bias, fl, parts[other])
         local = eps_good <= rules.numerics_floor_nrmse and eps_other >= max(rules.time_local_ratio * eps_good, rules.time_local_min_excess)
         tl.runs[run.id] = {
-            "before_s": round(float(run.t_s[parts["before"]][-1]), 3), "after_s": round(float(run.t_s[parts["after"]][0]), 3), "fitting_part": good, "fitting_part_nrmse": round(eps_good, 4), "other_part_nrmse": round(eps_other, 4),
-            "other_part_own_fit_nrmse": round(own[other][1], 4), "time_local": bool(local),
-            "change_s": round(_change_time(run, f_good.sims[run.id], final.bias, good == "before", rules.time_local_window_s, parts[good]), 3) if local else None,
+            "before_s": round(float(run.t_s[parts["before"]][-1]), 3),
+            "after_s": round(float(run.t_s[parts["after"]][0]), 3),
+            "fitting_part": good,
+            "fitting_part_nrmse": round(eps_good, 4),
+            "other_part_nrmse": round(eps_other, 4),
+            "other_part_own_fit_nrmse": round(own[other][1], 4),
+            "time_local": bool(local),
+            "change_s": round(_change_time(run, f_good.sims[run.id], final.bias, good == "before", rules.time_local_window_s, parts[good]), 3)
+            if local
+            else None,
             "factors": {k: {p: round(v, 4) for p, v in own[k][0].params.items() if p in names} for k in own},
         }
     return tl

@@ -123,7 +123,7 @@ class RunSpectra:
     def weights(self, G_band: np.ndarray) -> np.ndarray:
         """b[c, d, f]: the weight of channel d in the road input estimated from all channels but c."""
         w = 1.0 / self.sigma2
-        p = (w[:, None] * np.abs(G_band) ** 2)
+        p = w[:, None] * np.abs(G_band) ** 2
         tot = p.sum(axis=0)
         nc = len(self.channels)
         b = np.zeros((nc, nc, G_band.shape[1]), dtype=complex)
@@ -233,18 +233,26 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
 
     chans = list(run.channels)
     if len(chans) < 2:
-        raise RecordingFormatError(f"{run.data_path}: a run on a road that was not measured needs at least two channels "
-                                   f"(the diagnosis compares channels with each other); it has {', '.join(chans)}", file=str(run.data_path))
+        raise RecordingFormatError(
+            f"{run.data_path}: a run on a road that was not measured needs at least two channels "
+            f"(the diagnosis compares channels with each other); it has {', '.join(chans)}",
+            file=str(run.data_path),
+        )
     fs, n = run.sample_rate_hz, run.n_samples
     lo, hi = analysed_band(run, rules)
     if hi - lo < 2.0:
-        raise RecordingFormatError(f"{run.data_path}: the analysed band {lo:.2f}-{hi:.2f} Hz (road band x nominal speed, within 0.4 x sample rate) "
-                                   "is too narrow for a spectral diagnosis", file=str(run.data_path))
+        raise RecordingFormatError(
+            f"{run.data_path}: the analysed band {lo:.2f}-{hi:.2f} Hz (road band x nominal speed, within 0.4 x sample rate) "
+            "is too narrow for a spectral diagnosis",
+            file=str(run.data_path),
+        )
     L = int(round(rules.trim_s * fs))
     if n - 2 * L < rules.min_kept_s * fs:
-        raise RecordingFormatError(f"{run.data_path}: {n / fs:.1f} s is too short for a run on a road that was not measured "
-                                   f"(needs {rules.min_kept_s + 2 * rules.trim_s:.0f} s: {rules.trim_s:g} s at each end feed the channel filters)",
-                                   file=str(run.data_path))
+        raise RecordingFormatError(
+            f"{run.data_path}: {n / fs:.1f} s is too short for a run on a road that was not measured "
+            f"(needs {rules.min_kept_s + 2 * rules.trim_s:.0f} s: {rules.trim_s:g} s at each end feed the channel filters)",
+            file=str(run.data_path),
+        )
     y = np.array([run.channels[c] for c in chans])
     bias = y.mean(axis=1)
     y = y - bias[:, None]
@@ -312,5 +320,30 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     # (the resampled signal keeps the noise below its Nyquist frequency: variance sigma2 / q per sample).
     sigma2_dec = sigma2 / q
     den = np.sum(np.abs(Yk) ** 2, axis=1)
-    return RunSpectra(run.id, chans, fs, n, kmh_to_ms(run.speed_kmh), (lo, hi), npad, n_dec, f_all, f_coarse, interp_idx, interp_w, F / q, (k0, k1), window, band, fk[band],
-                      Yk, sigma2_dec, bias, den, (nb_lo, nb_hi), warnings, excluded_s, harmonic)
+    return RunSpectra(
+        run.id,
+        chans,
+        fs,
+        n,
+        kmh_to_ms(run.speed_kmh),
+        (lo, hi),
+        npad,
+        n_dec,
+        f_all,
+        f_coarse,
+        interp_idx,
+        interp_w,
+        F / q,
+        (k0, k1),
+        window,
+        band,
+        fk[band],
+        Yk,
+        sigma2_dec,
+        bias,
+        den,
+        (nb_lo, nb_hi),
+        warnings,
+        excluded_s,
+        harmonic,
+    )

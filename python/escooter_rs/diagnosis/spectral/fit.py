@@ -12,16 +12,16 @@ is one core frequency response per run (~1 ms for ~600 bins) and a few FFTs.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Sequence
 
 import numpy as np
 
+from ... import _core
 from ...errors import EscooterError
 from ..align import Variant
 from ..effects import Effect, build_with
 from ..params import Param
-from ... import _core
 from .descriptors import RunSpectra, mode_factor
 from .rules import RULES, SpectralRules
 from .transfer import AxleResponses, axle_responses
@@ -143,8 +143,9 @@ def _bounds(q: Param) -> tuple[float, float]:
     return math.log(q.lo / q.x0) / LOG_UNIT, math.log(q.hi / q.x0) / LOG_UNIT
 
 
-def fit(problem: Problem, runs: Sequence[str], start: dict[str, float], speeds: dict[str, float], *, fit_params: bool = True,
-        max_nfev: int | None = None) -> SpectralFit:
+def fit(
+    problem: Problem, runs: Sequence[str], start: dict[str, float], speeds: dict[str, float], *, fit_params: bool = True, max_nfev: int | None = None
+) -> SpectralFit:
     """Bounded least squares (scipy trf) of the parameters and the runs' speeds, from ``start``.
 
     ``fit_params=False`` fits only the speeds (the held-out validation: a model frozen, its run's
@@ -164,11 +165,13 @@ def fit(problem: Problem, runs: Sequence[str], start: dict[str, float], speeds: 
         p = dict(fixed)
         for q, x in zip(params, u):
             p[q.name] = q.x0 * math.exp(LOG_UNIT * x)
-        sp = {r: nominal[r] * (1 + SPEED_UNIT * x) for r, x in zip(runs, u[len(params):])}
+        sp = {r: nominal[r] * (1 + SPEED_UNIT * x) for r, x in zip(runs, u[len(params) :])}
         return p, sp
 
-    u0 = np.array([math.log(max(min(start.get(q.name, q.x0), q.hi), q.lo) / q.x0) / LOG_UNIT for q in params]
-                  + [(speeds[r] / nominal[r] - 1) / SPEED_UNIT for r in runs], dtype=float)
+    u0 = np.array(
+        [math.log(max(min(start.get(q.name, q.x0), q.hi), q.lo) / q.x0) / LOG_UNIT for q in params] + [(speeds[r] / nominal[r] - 1) / SPEED_UNIT for r in runs],
+        dtype=float,
+    )
     u0 = np.clip(u0, np.array(lo) + 1e-9, np.array(hi) - 1e-9)
     sizes = {}
     bad = None
@@ -209,7 +212,7 @@ def fit(problem: Problem, runs: Sequence[str], start: dict[str, float], speeds: 
                     part = per_run(p, sp, [runs[k]])[runs[k]]
                 except (EscooterError, ArithmeticError, ValueError):
                     continue
-                J[offs[k]:offs[k + 1], j] = (part - f0[offs[k]:offs[k + 1]]) / du
+                J[offs[k] : offs[k + 1], j] = (part - f0[offs[k] : offs[k + 1]]) / du
         return J
 
     u, r, J = levenberg_marquardt(fun, jac, u0, np.array(lo), np.array(hi), max_iter=max_nfev or rules.max_iter)
@@ -219,8 +222,9 @@ def fit(problem: Problem, runs: Sequence[str], start: dict[str, float], speeds: 
     return SpectralFit(p, sigma, sp, nrmse, cost, problem.n_eval, names)
 
 
-def levenberg_marquardt(fun, jac, u0: np.ndarray, lo: np.ndarray, hi: np.ndarray, *, max_iter: int = 15,
-                        tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def levenberg_marquardt(
+    fun, jac, u0: np.ndarray, lo: np.ndarray, hi: np.ndarray, *, max_iter: int = 15, tol: float = 1e-6
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Bounded Levenberg-Marquardt on the normal equations: (u, residual, Jacobian at u).
 
     A few parameters and thousands of residual samples: J^T J is tiny, where scipy's trust-region

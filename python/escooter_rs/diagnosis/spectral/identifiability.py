@@ -38,18 +38,26 @@ _CHECK_SPEED_MPS = 5.0
 _CHANNELS = ["front_hub_az", "rear_hub_az", "deck_az", "handlebar_az"]
 
 REASONS = {
-    "input": ("it changes only the road input the tyres see (the profile filtered by the contact patch, the same for both "
-              "tyres): a factor common to every channel, which cancels from every channel ratio; it would show only in the "
-              "absolute spectra, confounded with the unknown road spectrum (and at wavelengths of 1/band top and longer a "
-              "patch of tens of mm passes the profile almost unchanged)"),
-    "acquisition": ("it acts on every channel alike (a sensor or DAQ low-pass): it cancels from every channel ratio and "
-                    "changes only the absolute spectra, where the unknown road level and spectrum confound it"),
-    "liftoff": ("the linearised model is the baseline's (both tyres loaded at equilibrium), so the linear descriptor cannot "
-                "fit it; instead the tyre forces the recordings imply (Newton's law on the measured accelerations through "
-                "the model) are tested for reaching zero, which a bilateral tyre never needs"),
-    "nonlinear": ("the linearised model is the baseline's (the hardening law keeps the static tangent stiffness): on a random "
-                  "road it shows only as harmonics and coherence loss the linear descriptor cannot fit, indistinguishable "
-                  "from other non-linearity; it is reported as residual, never named"),
+    "input": (
+        "it changes only the road input the tyres see (the profile filtered by the contact patch, the same for both "
+        "tyres): a factor common to every channel, which cancels from every channel ratio; it would show only in the "
+        "absolute spectra, confounded with the unknown road spectrum (and at wavelengths of 1/band top and longer a "
+        "patch of tens of mm passes the profile almost unchanged)"
+    ),
+    "acquisition": (
+        "it acts on every channel alike (a sensor or DAQ low-pass): it cancels from every channel ratio and "
+        "changes only the absolute spectra, where the unknown road level and spectrum confound it"
+    ),
+    "liftoff": (
+        "the linearised model is the baseline's (both tyres loaded at equilibrium), so the linear descriptor cannot "
+        "fit it; instead the tyre forces the recordings imply (Newton's law on the measured accelerations through "
+        "the model) are tested for reaching zero, which a bilateral tyre never needs"
+    ),
+    "nonlinear": (
+        "the linearised model is the baseline's (the hardening law keeps the static tangent stiffness): on a random "
+        "road it shows only as harmonics and coherence loss the linear descriptor cannot fit, indistinguishable "
+        "from other non-linearity; it is reported as residual, never named"
+    ),
     "dynamics": "it changes the channels' transfer-function ratios: fitted on the descriptor",
 }
 

@@ -58,10 +58,22 @@ def locate_spectral(runs: list[Run], spectra: dict[str, RunSpectra], terms: dict
                 d = int(np.argmax(pred[:, m].sum(axis=1)))
                 ratio = float(np.sqrt(np.sum(np.abs(S.Yk[i, m]) ** 2) / max(np.sum(np.abs(Gb[i, m] * X[m]) ** 2), 1e-300)))
                 t0, t1 = S.kept_s
-                regions.append({"run": r.id, "channel": c, "channel_pair": [c, S.channels[d]], "event": EVENT,
-                                "road": "not measured", "t_start_s": round(t0, 3), "t_end_s": round(t1, 3), "band_hz": [round(band[0], 2), round(band[1], 2)],
-                                "peak_hz": round(float(S.f_band[m][k]), 2), "share_of_residual": round(e / total, 4), "tf_ratio": round(ratio, 3),
-                                "_coh": (r, S, c, S.channels[d], band)})
+                regions.append(
+                    {
+                        "run": r.id,
+                        "channel": c,
+                        "channel_pair": [c, S.channels[d]],
+                        "event": EVENT,
+                        "road": "not measured",
+                        "t_start_s": round(t0, 3),
+                        "t_end_s": round(t1, 3),
+                        "band_hz": [round(band[0], 2), round(band[1], 2)],
+                        "peak_hz": round(float(S.f_band[m][k]), 2),
+                        "share_of_residual": round(e / total, 4),
+                        "tf_ratio": round(ratio, 3),
+                        "_coh": (r, S, c, S.channels[d], band),
+                    }
+                )
     regions.sort(key=lambda g: -g["share_of_residual"])
     for j, g in enumerate(regions):
         r, S, c, d, band = g.pop("_coh")

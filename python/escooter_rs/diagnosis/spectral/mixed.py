@@ -76,8 +76,10 @@ class MixedDiagnosis:
             names = ["unexplained"]
         self.effects = names
         self._jm, self._ju = jm, ju
-        parts = [f"This case mixes {len(self.measured.case.runs)} run(s) on measured roads, compared in the time domain, and "
-                 f"{len(self.unmeasured.case.runs)} on roads nobody measured, compared on what does not depend on the profile."]
+        parts = [
+            f"This case mixes {len(self.measured.case.runs)} run(s) on measured roads, compared in the time domain, and "
+            f"{len(self.unmeasured.case.runs)} on roads nobody measured, compared on what does not depend on the profile."
+        ]
         parts.append(f"Measured runs: {', '.join(jm['effects']) or '[]'}. {jm['explanation']}")
         parts.append(f"Unmeasured runs: {', '.join(ju['effects']) or '[]'}. {ju['explanation']}")
         if self.contradicted:
@@ -90,9 +92,17 @@ class MixedDiagnosis:
         def merged(stage: str) -> dict:
             a, b = jm["fit"][stage], ju["fit"][stage]
             nr = {**a["nrmse"], **b["nrmse"]}
-            return {"nrmse": nr, "rms_nrmse": round(_rms([v for ch in nr.values() for v in ch.values()]), 4),
-                    "params": a["params"], "sigma": a["sigma"], "params_unmeasured": b["params"], "sigma_unmeasured": b["sigma"],
-                    "bias": a["bias"], "bias_unmeasured": b["bias"], "time_base": {**a["time_base"], **b["time_base"]}}
+            return {
+                "nrmse": nr,
+                "rms_nrmse": round(_rms([v for ch in nr.values() for v in ch.values()]), 4),
+                "params": a["params"],
+                "sigma": a["sigma"],
+                "params_unmeasured": b["params"],
+                "sigma_unmeasured": b["sigma"],
+                "bias": a["bias"],
+                "bias_unmeasured": b["bias"],
+                "time_base": {**a["time_base"], **b["time_base"]},
+            }
 
         va, vb = jm["fit"]["validation"], ju["fit"]["validation"]
         held = va["held_out_runs"] + vb["held_out_runs"]
@@ -102,9 +112,10 @@ class MixedDiagnosis:
             "recalibrated_nrmse": round(_rms([v for ch in {**va["nrmse"]["recalibrated"], **vb["nrmse"]["recalibrated"]}.values() for v in ch.values()]), 4),
             "final_nrmse": round(_rms([v for ch in {**va["nrmse"]["final"], **vb["nrmse"]["final"]}.values() for v in ch.values()]), 4),
             "rule": "measured runs in the time domain, unmeasured runs on the leave-one-channel-out descriptor; the answer is the union of the "
-                    "effects either side names, less any the other side fitted and found to make its held-out run worse "
-                    f"(> {RULES.validation_slack} x its recalibrated baseline)",
-            "measured": va, "unmeasured": vb,
+            "effects either side names, less any the other side fitted and found to make its held-out run worse "
+            f"(> {RULES.validation_slack} x its recalibrated baseline)",
+            "measured": va,
+            "unmeasured": vb,
             "noise_floor_rms_nrmse": round(_rms([va["noise_floor_rms_nrmse"], vb["noise_floor_rms_nrmse"]]), 4),
         }
         return {
@@ -122,8 +133,10 @@ class MixedDiagnosis:
             "not_identifiable": ju["not_identifiable"],
             "road_level": ju["road_level"],
             "nonlinearity": ju["nonlinearity"],
-            "by_method": {"time_domain": {"effects": jm["effects"], "runs": [r.id for r in self.measured.case.runs]},
-                          "spectral": {"effects": ju["effects"], "runs": [r.id for r in self.unmeasured.case.runs]}},
+            "by_method": {
+                "time_domain": {"effects": jm["effects"], "runs": [r.id for r in self.measured.case.runs]},
+                "spectral": {"effects": ju["effects"], "runs": [r.id for r in self.unmeasured.case.runs]},
+            },
         }
 
     def write_report(self, out_dir) -> dict:
@@ -138,9 +151,15 @@ class MixedDiagnosis:
         (out / "diagnosis.json").write_text(json.dumps(j, indent=1, default=float))
         imgs = "".join(
             f'<figure><img alt="{html.escape(p.name)}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}"><figcaption>{html.escape(sub)}/{html.escape(p.name)}</figcaption></figure>'
-            for sub, paths in (("measured", pm), ("unmeasured", pu)) for k, p in paths.items() if str(p).endswith(".png"))
-        rows = "".join(f"<tr><td>{html.escape(r)}</td><td>{html.escape(c)}</td><td>{v}</td><td>{j['fit']['final']['nrmse'][r][c]}</td></tr>"
-                       for r, ch in j["fit"]["recalibrated"]["nrmse"].items() for c, v in ch.items())
+            for sub, paths in (("measured", pm), ("unmeasured", pu))
+            for k, p in paths.items()
+            if str(p).endswith(".png")
+        )
+        rows = "".join(
+            f"<tr><td>{html.escape(r)}</td><td>{html.escape(c)}</td><td>{v}</td><td>{j['fit']['final']['nrmse'][r][c]}</td></tr>"
+            for r, ch in j["fit"]["recalibrated"]["nrmse"].items()
+            for c, v in ch.items()
+        )
         page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Diagnosis {html.escape(self.case.name)}</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #bbb;padding:2px 6px}}img{{max-width:100%}}</style></head><body>
 <h1>Diagnosis of case {html.escape(self.case.name)} (measured and unmeasured runs)</h1>

@@ -73,8 +73,9 @@ def implied_tyre_forces(run: Run, S: RunSpectra, variant: Variant, speed_mps: fl
     L = int(round(rules.trim_s * fs))
     static = variant.model.info().static_load_n
     t = np.arange(L, n - L) / fs
-    return TyreForces(run.id, t, {"front": static[0] + dF[0, L:n - L], "rear": static[1] + dF[1, L:n - L]},
-                      {"front": float(static[0]), "rear": float(static[1])})
+    return TyreForces(
+        run.id, t, {"front": static[0] + dF[0, L : n - L], "rear": static[1] + dF[1, L : n - L]}, {"front": float(static[0]), "rear": float(static[1])}
+    )
 
 
 def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules = RULES) -> np.ndarray:
@@ -82,7 +83,7 @@ def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules =
     low = np.zeros(n, dtype=bool)
     i0 = int(round(forces.t_s[0] * fs)) if len(forces.t_s) else 0
     for k, f in forces.force_n.items():
-        low[i0:i0 + len(f)] |= f < rules.unload_share * forces.static_n[k]
+        low[i0 : i0 + len(f)] |= f < rules.unload_share * forces.static_n[k]
     if not low.any():
         return low
     g = int(round(rules.unload_guard_s * fs))

@@ -51,12 +51,20 @@ class SpectralCandidate:
 
     def to_json(self) -> dict[str, Any]:
         fitted = self.status == FITTED and math.isfinite(self.validation_nrmse)
-        return {"effect": self.effect, "score": round(self.score, 4), "params": {k: round(v, 5) for k, v in self.params.items()},
-                "fit_nrmse": round(self.fit_nrmse, 4) if math.isfinite(self.fit_nrmse) else None,
-                "validation_nrmse": round(self.validation_nrmse, 4) if math.isfinite(self.validation_nrmse) else None,
-                "accepted": self.accepted, "fitted": fitted, "delta_bic": round(self.delta_bic, 1) if math.isfinite(self.delta_bic) else None,
-                "signature_rank": self.prior_rank, "status": self.status, **({"reason": self.reason} if self.reason else {}),
-                **({"evidence": self.evidence} if self.evidence else {})}
+        return {
+            "effect": self.effect,
+            "score": round(self.score, 4),
+            "params": {k: round(v, 5) for k, v in self.params.items()},
+            "fit_nrmse": round(self.fit_nrmse, 4) if math.isfinite(self.fit_nrmse) else None,
+            "validation_nrmse": round(self.validation_nrmse, 4) if math.isfinite(self.validation_nrmse) else None,
+            "accepted": self.accepted,
+            "fitted": fitted,
+            "delta_bic": round(self.delta_bic, 1) if math.isfinite(self.delta_bic) else None,
+            "signature_rank": self.prior_rank,
+            "status": self.status,
+            **({"reason": self.reason} if self.reason else {}),
+            **({"evidence": self.evidence} if self.evidence else {}),
+        }
 
 
 @dataclass
@@ -97,19 +105,28 @@ class SpectralDiagnosis:
                 bias.setdefault(c, []).append(float(b))
 
         def nr(f: SpectralFit) -> dict:
-            return {"nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()}, "rms_nrmse": round(f.mean_nrmse(self.used or None), 4),
-                    "runs_compared": list(self.used or f.nrmse),
-                    "params": {k: round(v, 5) for k, v in f.params.items()}, "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
-                    "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
-                    "time_base": {r: {"speed_kmh": round(ms_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()}}
+            return {
+                "nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()},
+                "rms_nrmse": round(f.mean_nrmse(self.used or None), 4),
+                "runs_compared": list(self.used or f.nrmse),
+                "params": {k: round(v, 5) for k, v in f.params.items()},
+                "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
+                "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
+                "time_base": {r: {"speed_kmh": round(ms_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()},
+            }
 
         return {
             "case": self.case.name,
             "effects": self.effects,
             "located": self.located,
-            "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation,
-                    "descriptor": "leave-one-channel-out NRMSE: each channel predicted from the others through the model's transfer-function "
-                                  "ratios, band-limited to the road's band; independent of the road profile"},
+            "fit": {
+                "baseline": nr(self.baseline),
+                "recalibrated": nr(self.recalibrated),
+                "final": nr(self.final),
+                "validation": self.validation,
+                "descriptor": "leave-one-channel-out NRMSE: each channel predicted from the others through the model's transfer-function "
+                "ratios, band-limited to the road's band; independent of the road profile",
+            },
             "candidates": [c.to_json() for c in self.candidates],
             "noise_floor_nrmse": self.noise_floor,
             "explanation": self.explanation,
@@ -118,12 +135,16 @@ class SpectralDiagnosis:
             "method": self.method,
             "not_identifiable": [{"effect": i.effect, "reason": i.reason} for i in self.identifiability if i.status not in (FITTED, EVIDENCE)],
             "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
-            "nonlinearity": {r: {"tyre_force_min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
-                                 "tyre_unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
-                                 "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2),
-                                 "compared": r in (self.used or [r]),
-                                 "harmonic_power_ratio": {c: round(float(x), 2) for c, x in zip(self.spectra[r].channels, self.spectra[r].harmonic_ratio)}}
-                             for r, t in self.tyre_forces.items()},
+            "nonlinearity": {
+                r: {
+                    "tyre_force_min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
+                    "tyre_unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
+                    "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2),
+                    "compared": r in (self.used or [r]),
+                    "harmonic_power_ratio": {c: round(float(x), 2) for c, x in zip(self.spectra[r].channels, self.spectra[r].harmonic_ratio)},
+                }
+                for r, t in self.tyre_forces.items()
+            },
         }
 
 
@@ -203,10 +224,22 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         if idf.status == EVIDENCE:
             ev = _liftoff_evidence(forces, rules)
             worst = max((max(v.values()) for v in ev.values()), default=0.0)
-            cands.append(SpectralCandidate(e.name, {}, recal.mean_nrmse(used), math.nan, 1.0 if worst >= rules.tension_min_s else 0.0,
-                                           prior_rank=prior[e.name], status=EVIDENCE, reason=idf.reason,
-                                           evidence={"unloaded_s": ev, "threshold": f"a tyre below {rules.tension_share_of_load:g} x its static load for "
-                                                                                      f">= {rules.tension_min_s * 1000:.0f} ms in a run"}))
+            cands.append(
+                SpectralCandidate(
+                    e.name,
+                    {},
+                    recal.mean_nrmse(used),
+                    math.nan,
+                    1.0 if worst >= rules.tension_min_s else 0.0,
+                    prior_rank=prior[e.name],
+                    status=EVIDENCE,
+                    reason=idf.reason,
+                    evidence={
+                        "unloaded_s": ev,
+                        "threshold": f"a tyre below {rules.tension_share_of_load:g} x its static load for >= {rules.tension_min_s * 1000:.0f} ms in a run",
+                    },
+                )
+            )
             continue
         if idf.status != FITTED:
             cands.append(SpectralCandidate(e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason))
@@ -218,9 +251,18 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         except (EscooterError, ArithmeticError, ValueError):
             continue
         own = {q.name for q in e.params}
-        cands.append(SpectralCandidate(e.name, {k: v for k, v in f.params.items() if k in own}, f.mean_nrmse(), _rms(val),
-                                       1 - f.mean_nrmse() / ref.mean_nrmse(), detail=val, delta_bic=_delta_bic(f, ref, n_eff, len(e.params)),
-                                       prior_rank=prior[e.name]))
+        cands.append(
+            SpectralCandidate(
+                e.name,
+                {k: v for k, v in f.params.items() if k in own},
+                f.mean_nrmse(),
+                _rms(val),
+                1 - f.mean_nrmse() / ref.mean_nrmse(),
+                detail=val,
+                delta_bic=_delta_bic(f, ref, n_eff, len(e.params)),
+                prior_rank=prior[e.name],
+            )
+        )
         fits[e.name] = f
     # --- selection (docs/diagnosis.md, "Roads nobody measured": the time-domain rule on the descriptor) ---
     noise_level = rules.floor_ratio * floor_rms
@@ -288,10 +330,10 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
         "rule": f"on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} "
-                f"with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= {rules.accept_gain / 2:.1%} with held-out NRMSE "
-                f"<= {1 - rules.held_out_gain:g} x recalibrated; nothing unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise "
-                f"floor and {rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by {rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre "
-                f"forces (a tyre below {rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)",
+        f"with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= {rules.accept_gain / 2:.1%} with held-out NRMSE "
+        f"<= {1 - rules.held_out_gain:g} x recalibrated; nothing unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise "
+        f"floor and {rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by {rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre "
+        f"forces (a tyre below {rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)",
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     levels = {}
@@ -300,9 +342,26 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         G_f = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])[0]
         levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
     warns = [w for S in spectra.values() for w in S.warnings] + mask_warnings + [lv.warning for lv in levels.values() if lv.warning]
-    d = SpectralDiagnosis(case, effects, regions[:6], baseline, recal, final, validation, cands, {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
-                          "", list(ident.values()), forces, levels, spectra, chosen,
-                          {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0}, warns, used)
+    d = SpectralDiagnosis(
+        case,
+        effects,
+        regions[:6],
+        baseline,
+        recal,
+        final,
+        validation,
+        cands,
+        {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
+        "",
+        list(ident.values()),
+        forces,
+        levels,
+        spectra,
+        chosen,
+        {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0},
+        warns,
+        used,
+    )
     from .explain import explain_spectral
 
     d.explanation = explain_spectral(d, by_name, rules, floor_level, residual_left)
@@ -341,13 +400,17 @@ def _prepare_masked(runs, case: Case, p0: dict[str, float], rules: SpectralRules
             Sm = prepare(r, rules, exclude=mask)
             t0, t1 = Sm.kept_s
             if (t1 - t0) - Sm.excluded_s >= rules.min_kept_s:
-                warns.append(f"{r.id}: {Sm.excluded_s:.1f} s left out of the comparison where a tyre's implied force fell below "
-                             f"{rules.unload_share:g} x its static load (the contact is not linear there)")
+                warns.append(
+                    f"{r.id}: {Sm.excluded_s:.1f} s left out of the comparison where a tyre's implied force fell below "
+                    f"{rules.unload_share:g} x its static load (the contact is not linear there)"
+                )
                 S = Sm
             else:
-                warns.append(f"{r.id}: a tyre unloads so often ({Sm.excluded_s:.1f} s of {t1 - t0:.1f} s with a tyre below "
-                             f"{rules.unload_share:g} x its static load, +-{rules.unload_guard_s:g} s) that the linear descriptor cannot judge "
-                             "this run: it is reported but takes no part in the fits and the selection")
+                warns.append(
+                    f"{r.id}: a tyre unloads so often ({Sm.excluded_s:.1f} s of {t1 - t0:.1f} s with a tyre below "
+                    f"{rules.unload_share:g} x its static load, +-{rules.unload_guard_s:g} s) that the linear descriptor cannot judge "
+                    "this run: it is reported but takes no part in the fits and the selection"
+                )
                 usable[r.id] = False
         spectra[r.id] = S
     return spectra, warns, usable

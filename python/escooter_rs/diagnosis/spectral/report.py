@@ -110,15 +110,40 @@ def _table(rows: list[list[Any]], head: list[str]) -> str:
 def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: Path) -> str:
     """The report's sections (shared with the mixed-case report)."""
     fit = j["fit"]
-    nr_rows = [[r, c, fit["baseline"]["nrmse"][r][c], fit["recalibrated"]["nrmse"][r][c], fit["final"]["nrmse"][r][c], j["noise_floor_nrmse"][r][c]]
-               for r in fit["final"]["nrmse"] for c in fit["final"]["nrmse"][r]]
-    cand_rows = [[c["effect"], c["status"], c["score"], c["fit_nrmse"], c["validation_nrmse"], "yes" if c["accepted"] else "",
-                  json.dumps(c["params"]) if c["params"] else json.dumps(c.get("evidence", {}).get("unloaded_s", ""))] for c in j["candidates"]]
-    loc_rows = [[x["run"], " vs ".join(x["channel_pair"]), f'{x["band_hz"][0]}–{x["band_hz"][1]}', x["peak_hz"], x["share_of_residual"], x["tf_ratio"], x.get("coherence", "")]
-                for x in j["located"]]
+    nr_rows = [
+        [r, c, fit["baseline"]["nrmse"][r][c], fit["recalibrated"]["nrmse"][r][c], fit["final"]["nrmse"][r][c], j["noise_floor_nrmse"][r][c]]
+        for r in fit["final"]["nrmse"]
+        for c in fit["final"]["nrmse"][r]
+    ]
+    cand_rows = [
+        [
+            c["effect"],
+            c["status"],
+            c["score"],
+            c["fit_nrmse"],
+            c["validation_nrmse"],
+            "yes" if c["accepted"] else "",
+            json.dumps(c["params"]) if c["params"] else json.dumps(c.get("evidence", {}).get("unloaded_s", "")),
+        ]
+        for c in j["candidates"]
+    ]
+    loc_rows = [
+        [
+            x["run"],
+            " vs ".join(x["channel_pair"]),
+            f"{x['band_hz'][0]}–{x['band_hz'][1]}",
+            x["peak_hz"],
+            x["share_of_residual"],
+            x["tf_ratio"],
+            x.get("coherence", ""),
+        ]
+        for x in j["located"]
+    ]
     par_rows = [[k, v, fit["final"]["sigma"].get(k, "")] for k, v in fit["final"]["params"].items()]
     ni_rows = [[x["effect"], x["reason"]] for x in j["not_identifiable"]]
-    lvl_rows = [[r, x["stated_class"], x["gd_n0_m3"], x["estimated_class"], "yes" if x["consistent_with_stated_class"] else "NO"] for r, x in j["road_level"].items()]
+    lvl_rows = [
+        [r, x["stated_class"], x["gd_n0_m3"], x["estimated_class"], "yes" if x["consistent_with_stated_class"] else "NO"] for r, x in j["road_level"].items()
+    ]
     tb_rows = [[r, x["speed_kmh"]] for r, x in fit["final"]["time_base"].items()]
     imgs = "".join(
         f'<figure><img alt="{html.escape(cap)}" src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}"><figcaption>{html.escape(cap)}</figcaption></figure>'

@@ -48,8 +48,12 @@ class RoadLevel:
     warning: str = ""
 
     def to_json(self) -> dict:
-        return {"stated_class": self.stated_class, "gd_n0_m3": float(f"{self.gd_n0_m3:.3g}"), "estimated_class": self.estimated_class,
-                "consistent_with_stated_class": self.consistent}
+        return {
+            "stated_class": self.stated_class,
+            "gd_n0_m3": float(f"{self.gd_n0_m3:.3g}"),
+            "estimated_class": self.estimated_class,
+            "consistent_with_stated_class": self.consistent,
+        }
 
 
 def road_level(run: Run, S: RunSpectra, G: np.ndarray, speed_mps: float) -> RoadLevel:
@@ -66,7 +70,13 @@ def road_level(run: Run, S: RunSpectra, G: np.ndarray, speed_mps: float) -> Road
     est = class_of(gd0)
     lo, hi = class_range(st.iso8608_class)
     ok = lo / MARGIN <= gd0 <= hi * MARGIN
-    warn = "" if ok else (f"{run.id}: the road level the recordings imply through the final model, Gd(n0) = {gd0:.2e} m^3 (class {est}), "
-                          f"is outside the stated class {st.iso8608_class}: the class, the channels' absolute gain or the road's spectral "
-                          "shape differs from what the case says (the diagnosis compares channels with each other and does not use it)")
+    warn = (
+        ""
+        if ok
+        else (
+            f"{run.id}: the road level the recordings imply through the final model, Gd(n0) = {gd0:.2e} m^3 (class {est}), "
+            f"is outside the stated class {st.iso8608_class}: the class, the channels' absolute gain or the road's spectral "
+            "shape differs from what the case says (the diagnosis compares channels with each other and does not use it)"
+        )
+    )
     return RoadLevel(run.id, st.iso8608_class, gd0, est, ok, warn)

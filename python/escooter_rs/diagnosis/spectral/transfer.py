@@ -13,8 +13,8 @@ forces). Tested against an independent numpy reference (tests/reference/spectral
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -59,7 +59,7 @@ class AxleResponses:
         """(G: acquired channels, m/s^2 per m of road; F: tyre force deviations, N per m) at ``speed_mps``."""
         f = self.f_hz[index]
         H = self.front[:, index] + self.rear[:, index] * np.exp(-2j * math.pi * f * self.wheelbase_m / speed_mps)
-        return H[: self.n_channels] * self.common[index], H[self.n_channels:]
+        return H[: self.n_channels] * self.common[index], H[self.n_channels :]
 
 
 def axle_responses(variant: Variant, f_hz: np.ndarray, channels: Sequence[str], fs: float, model_json: str | None = None) -> AxleResponses:
@@ -83,7 +83,9 @@ def axle_responses(variant: Variant, f_hz: np.ndarray, channels: Sequence[str], 
     return AxleResponses(f, front, rear, common_factor(variant, f, fs), wb, len(channels))
 
 
-def responses(variant: Variant, speed_mps: float, f_hz: np.ndarray, channels: Sequence[str], fs: float, model_json: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+def responses(
+    variant: Variant, speed_mps: float, f_hz: np.ndarray, channels: Sequence[str], fs: float, model_json: str | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(G: acquired channels x frequencies, m/s^2 per m of road; F: the two tyre force deviations, N/m), one core call."""
     H = _outputs(model_json or variant.model.to_json(), speed_mps, f_hz, list(channels) + list(TIRE_FORCES))
-    return H[: len(channels)] * common_factor(variant, np.asarray(f_hz, dtype=float), fs), H[len(channels):]
+    return H[: len(channels)] * common_factor(variant, np.asarray(f_hz, dtype=float), fs), H[len(channels) :]
