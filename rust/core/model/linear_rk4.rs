@@ -9,10 +9,9 @@
 //!
 //! u = [h_f, ḣ_f, h_r, ḣ_r]. Valid for linear tires while both tires are in
 //! contact (always under bilateral contact; under unilateral contact the
-//! caller checks each step's tire force). For runs in which a wheel lifts
-//! off, [`LinearStep::advance_clamped`] steps the same model with each RK4
-//! stage's tire forces clamped by the unilateral law: the general loop's
-//! RK4 specialised to linear tires.
+//! caller checks the tire forces). Runs in which a wheel lifts off are
+//! stepped with the unilateral law at every stage by
+//! [`crate::sweep::stepped`].
 
 use nalgebra::{SMatrix, SVector};
 
@@ -41,17 +40,6 @@ pub struct LinearStep<const N: usize> {
     pub static_load_n: [f64; 2],
     /// Whether a lift-off check is needed (unilateral contact).
     pub unilateral: bool,
-    /// The continuous system without its tires: `ẏ = A0 y + Σ_t g_t ΔF_t`.
-    a0: SMatrix<f64, N, N>,
-    /// Direction g_t in which tire t's force deviation moves ẏ.
-    tire_dir: [SVector<f64, N>; 2],
-    /// Spring part of the tire force deviation, `k (h − w)`: `cs_t y + ds_t u`.
-    cs: [SVector<f64, N>; 2],
-    ds: [SVector<f64, N_INPUTS>; 2],
-    /// Vertical sensor rows acting on ẏ (its acceleration half).
-    sensor_on_rate: [SVector<f64, N>; 4],
-    /// Which tires are unilateral.
-    unilateral_tire: [bool; 2],
     /// Active coordinate indices, in state order.
     active: Vec<usize>,
 }
@@ -142,32 +130,14 @@ impl<const N: usize> LinearStep<N> {
         }
         let mut cf = [SVector::<f64, N>::zeros(); 2];
         let mut df = [SVector::<f64, N_INPUTS>::zeros(); 2];
-        let mut cs = [SVector::<f64, N>::zeros(); 2];
-        let mut ds = [SVector::<f64, N_INPUTS>::zeros(); 2];
-        let mut tire_dir = [SVector::<f64, N>::zeros(); 2];
         for (t, tire) in model.tires.iter().enumerate() {
             let rq = restrict(&tire.hub_row);
             for r in 0..n {
                 cf[t][r] = -tire.static_stiffness_n_per_m * rq[r];
                 cf[t][n + r] = -tire.tire.c_ns_per_m * rq[r];
-                cs[t][r] = cf[t][r];
             }
             df[t][2 * t] = tire.static_stiffness_n_per_m;
             df[t][2 * t + 1] = tire.tire.c_ns_per_m;
-            ds[t][2 * t] = tire.static_stiffness_n_per_m;
-            let g = m_inv * tire.hub_row;
-            for r in 0..n {
-                tire_dir[t][n + r] = g[idx[r]];
-            }
-        }
-        // A = A0 + Σ g_t cf_tᵀ (the tires' share of the linear system).
-        let a0 = a - tire_dir[0] * cf[0].transpose() - tire_dir[1] * cf[1].transpose();
-        let mut sensor_on_rate = [SVector::<f64, N>::zeros(); 4];
-        for (s, (_, row)) in model.sensors.vertical.iter().enumerate() {
-            let rq = restrict(row);
-            for r in 0..n {
-                sensor_on_rate[s][n + r] = rq[r];
-            }
         }
         Some(Self {
             p,
@@ -178,12 +148,6 @@ impl<const N: usize> LinearStep<N> {
             df,
             static_load_n: [model.tires[0].static_load_n, model.tires[1].static_load_n],
             unilateral: model.tires.iter().any(|t| t.tire.contact == Contact::Unilateral),
-            a0,
-            tire_dir,
-            cs,
-            ds,
-            sensor_on_rate,
-            unilateral_tire: [0, 1].map(|t| model.tires[t].tire.contact == Contact::Unilateral),
             active: idx,
         })
     }
@@ -209,52 +173,6 @@ impl<const N: usize> LinearStep<N> {
         u1: &SVector<f64, N_INPUTS>,
     ) -> SVector<f64, N> {
         self.p * y + self.g[0] * u0 + self.g[1] * uh + self.g[2] * u1
-    }
-
-    /// ẏ with unilateral tires (the law of [`crate::model::tire::tire_force_n`]:
-    /// no force unless the spring is compressed, and never a pull), and the
-    /// tire forces, N.
-    #[inline]
-    fn rate_clamped(&self, y: &SVector<f64, N>, u: &SVector<f64, N_INPUTS>) -> (SVector<f64, N>, [f64; 2]) {
-        let mut rate = self.a0 * y;
-        let mut forces = [0.0; 2];
-        for (t, force_t) in forces.iter_mut().enumerate() {
-            let s = self.static_load_n[t];
-            let total = s + self.cf[t].dot(y) + self.df[t].dot(u);
-            let force = if !self.unilateral_tire[t] {
-                total
-            } else if s + self.cs[t].dot(y) + self.ds[t].dot(u) > 0.0 {
-                total.max(0.0)
-            } else {
-                0.0
-            };
-            *force_t = force;
-            rate += self.tire_dir[t] * (force - s);
-        }
-        (rate, forces)
-    }
-
-    /// One RK4 step of the linear-tire model under unilateral contact: the
-    /// general loop's RK4 specialised to this model (same stages, same
-    /// clamped forces), for runs in which a wheel lifts off. Returns the next
-    /// state, and at the step's first stage the vertical sensor
-    /// accelerations and the tire forces (what the general loop records).
-    #[inline]
-    #[must_use]
-    pub fn advance_clamped(
-        &self,
-        y: &SVector<f64, N>,
-        u0: &SVector<f64, N_INPUTS>,
-        uh: &SVector<f64, N_INPUTS>,
-        u1: &SVector<f64, N_INPUTS>,
-        h: f64,
-    ) -> (SVector<f64, N>, [f64; 4], [f64; 2]) {
-        let (k1, forces) = self.rate_clamped(y, u0);
-        let (k2, _) = self.rate_clamped(&(y + k1 * (h / 2.0)), uh);
-        let (k3, _) = self.rate_clamped(&(y + k2 * (h / 2.0)), uh);
-        let (k4, _) = self.rate_clamped(&(y + k3 * h), u1);
-        let sensors = std::array::from_fn(|s| self.sensor_on_rate[s].dot(&k1));
-        (y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0), sensors, forces)
     }
 
     /// Vertical sensor accelerations at a step.

@@ -59,7 +59,7 @@ pub fn run_tasks<T, F, C>(
     chunk: usize,
     threads: Option<usize>,
     work: F,
-    mut on_chunk: C,
+    on_chunk: C,
     control: &mut dyn BatchControl,
 ) -> Result<()>
 where
@@ -67,9 +67,32 @@ where
     F: Fn(&Task) -> Result<T> + Sync,
     C: FnMut(&[Task], Vec<Result<T>>) -> Result<()>,
 {
+    run_task_groups(tasks, chunk, threads, 1, |group| group.iter().map(&work).collect(), on_chunk, control)
+}
+
+/// As [`run_tasks`], handing `work` groups of up to `group` consecutive tasks
+/// of the same design point and speed (the stepped runs advance several
+/// realisations at once); `work` returns one result per task, in order. A
+/// task's result must not depend on its group (the runners guarantee it), so
+/// the output is still the same for any thread count, chunk or group size.
+pub fn run_task_groups<T, F, C>(
+    tasks: &[Task],
+    chunk: usize,
+    threads: Option<usize>,
+    group: usize,
+    work: F,
+    mut on_chunk: C,
+    control: &mut dyn BatchControl,
+) -> Result<()>
+where
+    T: Send,
+    F: Fn(&[Task]) -> Vec<Result<T>> + Sync,
+    C: FnMut(&[Task], Vec<Result<T>>) -> Result<()>,
+{
     if chunk == 0 {
         return Err(Error::parameter("chunk", 0, ">= 1"));
     }
+    let group = group.max(1);
     let pool = match threads {
         Some(0) => return Err(Error::parameter("n_threads", 0, ">= 1")),
         Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| Error::Spec(format!("thread pool: {e}")))?),
@@ -77,7 +100,27 @@ where
     };
     let mut done = 0;
     for part in tasks.chunks(chunk) {
-        let compute = || part.par_iter().map(&work).collect::<Vec<Result<T>>>();
+        // Groups: runs of at most `group` tasks sharing point and speed.
+        let mut groups = Vec::new();
+        let mut start = 0;
+        for i in 1..=part.len() {
+            let split = i == part.len() || i - start == group || (part[i].point, part[i].speed) != (part[start].point, part[start].speed);
+            if split {
+                groups.push(&part[start..i]);
+                start = i;
+            }
+        }
+        let compute = || {
+            groups
+                .par_iter()
+                .flat_map_iter(|g| {
+                    let mut r = work(g);
+                    // A result per task, whatever `work` returned.
+                    r.resize_with(g.len(), || Err(Error::Spec("task left without a result".into())));
+                    r
+                })
+                .collect::<Vec<Result<T>>>()
+        };
         let results = match &pool {
             Some(p) => p.install(compute),
             None => compute(),
@@ -118,6 +161,32 @@ mod tests {
         );
         assert!(r.is_ok());
         out
+    }
+
+    /// Groups hold consecutive tasks of one point and speed, every task once, in order.
+    #[test]
+    fn groups_keep_point_and_speed_and_order() {
+        let tasks = task_grid(2, 3, 5);
+        for group in [1, 2, 4, 7] {
+            let mut seen = Vec::new();
+            let r = run_task_groups(
+                &tasks,
+                9,
+                Some(2),
+                group,
+                |g: &[Task]| {
+                    assert!(g.len() <= group && g.iter().all(|t| (t.point, t.speed) == (g[0].point, g[0].speed)));
+                    g.iter().map(|t| Ok(*t)).collect()
+                },
+                |_, res| {
+                    seen.extend(res.into_iter().flatten());
+                    Ok(())
+                },
+                &mut (),
+            );
+            assert!(r.is_ok());
+            assert_eq!(seen, tasks);
+        }
     }
 
     #[test]

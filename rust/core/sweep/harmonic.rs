@@ -243,6 +243,32 @@ impl<const N: usize> HarmonicPlan<N> {
         })
     }
 
+    /// Expected number of times a tire's steady-state force deviation falls
+    /// to minus its static load (where a unilateral wheel lifts) over a run of
+    /// `duration_s`, for the road's line amplitudes `amplitude_m` at
+    /// `speed_m_per_s`, by Rice's formula for a Gaussian process:
+    /// `ν = T/(2π) · σ_Ḟ/σ_F · exp(−F_s²/(2σ_F²))` with `σ_F² = Σ A_j²|g_j|²/2`,
+    /// `σ_Ḟ² = Σ A_j²|g_j|² (Ω_j v)²/2` (g_j the line's force gain). The larger of
+    /// the two tires; 0 without force gains. Independent of the phases, so a
+    /// choice made on it is the same for every realisation.
+    #[must_use]
+    pub fn expected_lift_offs(&self, amplitude_m: &[f64], speed_m_per_s: f64, duration_s: f64) -> f64 {
+        let mut worst = 0.0_f64;
+        for (gains, &load) in self.force_gain.iter().zip(&self.static_load_n) {
+            let (mut var, mut var_rate) = (0.0, 0.0);
+            for ((g, &a), &w) in gains.iter().zip(amplitude_m).zip(&self.omega_line_rad_per_m) {
+                let p = 0.5 * a * a * g.norm_sqr();
+                var += p;
+                var_rate += p * (w * speed_m_per_s).powi(2);
+            }
+            if var > 0.0 {
+                let rate = (var_rate / var).sqrt() / (2.0 * std::f64::consts::PI);
+                worst = worst.max(duration_s * rate * (-load * load / (2.0 * var)).exp());
+            }
+        }
+        worst
+    }
+
     /// Working memory (one per thread).
     #[must_use]
     pub fn scratch(&self) -> ChirpScratch {

@@ -4,7 +4,10 @@
 
 pub mod engine;
 pub mod harmonic;
+pub mod lanes;
 pub mod monte_carlo;
+pub mod stage_road;
 pub mod stats;
+pub mod stepped;
 
-pub use engine::{run_tasks, task_grid, BatchControl, Task};
+pub use engine::{run_task_groups, run_tasks, task_grid, BatchControl, Task};

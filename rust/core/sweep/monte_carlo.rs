@@ -10,28 +10,34 @@
 //!
 //! Linear-tire models take exact shortcuts of the same RK4 (child module
 //! `linear`): the closed-form harmonic evaluation of the linear map
-//! ([`crate::sweep::harmonic`]), and, under unilateral contact when a wheel
-//! lifts, the linear map stepped with clamped tire forces. The figures never
-//! depend on the path beyond round-off.
+//! ([`crate::sweep::harmonic`]) while both tires stay loaded. Every other run
+//! (nonlinear tires; a wheel lifting off) is stepped by the lane-wise kernel
+//! ([`crate::sweep::stepped`]), several realisations at a time on the road's
+//! stage nodes ([`crate::sweep::stage_road`]). The figures never depend on the
+//! path beyond round-off, nor on which realisations share a lane group.
 
 mod linear;
 
+use crate::comfort::design::Biquad;
 use crate::comfort::{ComfortAccumulator, ComfortFigures, Weighting, WeightingFilter};
 use crate::error::{require_positive, Error, Result};
+use crate::model::equilibrium::static_state;
 use crate::model::CompiledModel;
 use crate::road::fast_eval::{GridSpec, SampledGrid};
 use crate::road::iso8608::{Iso8608Spec, Realisation};
 use crate::road::Road;
 use crate::road_holding::{HoldingAccumulator, WheelHolding};
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
+use crate::sweep::stage_road::StageRoadPlan;
+use crate::sweep::stepped::{run_group, LaneRecord, RunSetup, StepModel, LANES};
 
-/// How a linear-tire model's run is computed. Every choice gives the same
-/// RK4 result up to round-off; under unilateral contact a run that lifts a
-/// wheel is redone by the clamped linear-map stepping (`Stepping`,
-/// `Harmonic`) or runs the general loop (`Off`).
+/// How a run is computed. Every choice gives the same RK4 result up to
+/// round-off. `Stepping` and `Harmonic` run nonlinear models, and linear ones
+/// whose wheel may lift off, by the stepped kernel; `Off` runs everything by
+/// the general loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LinearPath {
-    /// The general nonlinear loop for every model (reference).
+    /// The general loop ([`crate::stepper::run`]) for every model (reference).
     Off,
     /// RK4 as an exact linear map, stepped ([`crate::model::linear_rk4::LinearStep`]).
     Stepping,
@@ -112,6 +118,24 @@ impl Road for RunRoad {
     }
 }
 
+/// The weighting filter at rest for `weighting` at `fs_hz`, designed once per
+/// process: the design (a least-squares refinement) costs more than hundreds
+/// of runs, and is a pure function of its two arguments.
+fn weighting_filter(weighting: Weighting, fs_hz: f64) -> Result<WeightingFilter> {
+    type Designs = Vec<((Weighting, u64), WeightingFilter)>;
+    static DESIGNS: std::sync::OnceLock<std::sync::Mutex<Designs>> = std::sync::OnceLock::new();
+    let key = (weighting, fs_hz.to_bits());
+    let designs = DESIGNS.get_or_init(Default::default);
+    if let Some((_, f)) = designs.lock().ok().and_then(|d| d.iter().find(|(k, _)| *k == key).cloned()) {
+        return Ok(f);
+    }
+    let filter = WeightingFilter::new(weighting, fs_hz)?;
+    if let Ok(mut d) = designs.lock() {
+        d.push((key, filter.clone()));
+    }
+    Ok(filter)
+}
+
 /// Number of steps of a run at `speed_m_per_s`.
 pub fn n_steps(settings: &McSettings, speed_m_per_s: f64) -> Result<usize> {
     require_positive("speed_m_per_s", speed_m_per_s)?;
@@ -135,12 +159,14 @@ struct Reducer {
 }
 
 impl Reducer {
-    fn new(settings: &McSettings, static_load_n: [f64; 2]) -> Result<Self> {
+    /// A reducer whose channels run copies of `filter` (the weighting designed
+    /// once per point: the design is far dearer than a run's filtering).
+    fn new(settings: &McSettings, static_load_n: [f64; 2], filter: &WeightingFilter) -> Result<Self> {
         let fs = 1.0 / settings.dt_s;
         let mut filters = Vec::new();
         let mut meters = Vec::new();
         for _ in &settings.channels {
-            filters.push(WeightingFilter::new(settings.weighting, fs)?);
+            filters.push(filter.clone());
             meters.push(ComfortAccumulator::new(fs, settings.integration_time_s)?);
         }
         let skip = (settings.settle_s / settings.dt_s).round() as usize;
@@ -216,6 +242,98 @@ impl StepSink for Reducer {
     }
 }
 
+/// The stepped kernel of a model, its coordinate count erased.
+trait SteppedRunner: Send + Sync {
+    /// Run the realisations `reals` of `point` (at most [`LANES`]) as one lane group.
+    fn run_group(&self, point: &PointRunner<'_>, reals: &[&Realisation]) -> Vec<Result<RunFigures>>;
+}
+
+struct Stepped<const N: usize> {
+    model: StepModel<N>,
+    road: StageRoadPlan,
+    sections: Vec<Biquad>,
+}
+
+fn stepped_runner(
+    model: &CompiledModel,
+    settings: &McSettings,
+    speed_m_per_s: f64,
+    n_steps: usize,
+    filter: &WeightingFilter,
+) -> Option<Box<dyn SteppedRunner>> {
+    fn with<const N: usize>(model: &CompiledModel, road: StageRoadPlan, sections: Vec<Biquad>) -> Option<Box<dyn SteppedRunner>> {
+        StepModel::<N>::new(model).map(|m| Box::new(Stepped { model: m, road, sections }) as Box<dyn SteppedRunner>)
+    }
+    let wb = model.spec.wheelbase_m();
+    let road = StageRoadPlan::with_interpolation(
+        &settings.road.omegas_rad_per_m(),
+        &settings.road.amplitudes_m(),
+        speed_m_per_s * settings.dt_s / 2.0,
+        2 * n_steps + 1,
+        [wb, 0.0],
+        speed_m_per_s,
+        std::env::var_os("H16_EXACT").is_none(),
+    );
+    let sections = filter.design().sections.clone();
+    match model.n_active() {
+        2 => with::<2>(model, road, sections),
+        3 => with::<3>(model, road, sections),
+        4 => with::<4>(model, road, sections),
+        5 => with::<5>(model, road, sections),
+        6 => with::<6>(model, road, sections),
+        _ => None,
+    }
+}
+
+impl<const N: usize> SteppedRunner for Stepped<N> {
+    fn run_group(&self, point: &PointRunner<'_>, reals: &[&Realisation]) -> Vec<Result<RunFigures>> {
+        let mut coarse = self.road.coarse_buffer::<LANES>();
+        let mut scratch = self.road.scratch::<LANES>();
+        let mut q0 = [[0.0; N]; LANES];
+        let wb = point.model.spec.wheelbase_m();
+        let used = reals.len().min(LANES);
+        let mut starts: Vec<Result<()>> = Vec::with_capacity(used);
+        for (lane, real) in reals.iter().enumerate().take(LANES) {
+            self.road.evaluate_lane(real, lane, &mut coarse, &mut scratch);
+            // Rest on the road under the contacts (front at wb, rear at 0), as the loops start.
+            starts.push(static_state(point.model, [real.direct(wb).0, real.direct(0.0).0]).map(|q| {
+                for (i, &a) in self.model.active().iter().enumerate() {
+                    q0[lane][i] = q[a];
+                }
+            }));
+        }
+        // Padding lanes repeat lane 0 (their results are dropped).
+        coarse.pad_lanes(used);
+        for lane in used..LANES {
+            q0[lane] = q0[0];
+        }
+        let setup = RunSetup {
+            n_steps: point.n_steps,
+            dt_s: point.settings.dt_s,
+            channels: &point.settings.channels,
+            sections: &self.sections,
+            forces: point.settings.road_holding,
+        };
+        let mut records = vec![LaneRecord::default(); used];
+        run_group::<N, LANES>(&self.model, &self.road, &coarse, &mut scratch, &q0, &setup, &mut records);
+        let static_load = [point.model.tires[0].static_load_n, point.model.tires[1].static_load_n];
+        starts
+            .into_iter()
+            .zip(records)
+            .map(|(start, rec)| {
+                start?;
+                if let Some(step) = rec.first_non_finite_step {
+                    return Err(Error::Integration { t_s: step as f64 * point.settings.dt_s, reason: "non-finite state".into() });
+                }
+                let mut reducer = point.reducer(static_load)?;
+                let forces = point.settings.road_holding.then_some(&rec.forces_n);
+                reducer.push_sequences(&rec.weighted_ms2, forces);
+                reducer.finish(false)
+            })
+            .collect()
+    }
+}
+
 /// Everything fixed for one (model, speed) pair.
 pub struct PointRunner<'a> {
     model: &'a CompiledModel,
@@ -224,6 +342,10 @@ pub struct PointRunner<'a> {
     n_steps: usize,
     /// The exact paths of a linear-tire model (any state size), if allowed.
     linear: Option<Box<dyn linear::LinearRunner>>,
+    /// The stepped kernel (unless the general loop is asked for).
+    stepped: Option<Box<dyn SteppedRunner>>,
+    /// The weighting filter at rest.
+    filter: WeightingFilter,
 }
 
 impl<'a> PointRunner<'a> {
@@ -245,17 +367,67 @@ impl<'a> PointRunner<'a> {
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
-        let linear = if settings.linear_path == LinearPath::Off { None } else { linear::build(model, settings, speed_m_per_s, n)? };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear })
+        let filter = weighting_filter(settings.weighting, 1.0 / settings.dt_s)?;
+        let (linear, stepped) = if settings.linear_path == LinearPath::Off {
+            (None, None)
+        } else {
+            (linear::build(model, settings, speed_m_per_s, n, &filter)?, stepped_runner(model, settings, speed_m_per_s, n, &filter))
+        };
+        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, stepped, filter })
+    }
+
+    /// A fresh reducer of one run.
+    fn reducer(&self, static_load_n: [f64; 2]) -> Result<Reducer> {
+        Reducer::new(self.settings, static_load_n, &self.filter)
     }
 
     /// Run realisation `realisation` and reduce it.
     pub fn run(&self, realisation: u64) -> Result<RunFigures> {
-        let real = self.settings.road.realise(self.settings.seed, realisation)?;
-        match &self.linear {
-            Some(paths) => paths.run(self, real),
-            None => self.run_general_on(&self.run_road(real)),
+        self.run_batch(&[realisation]).pop().unwrap_or_else(|| Err(Error::Spec("no result".into())))
+    }
+
+    /// Run several realisations, in order: those the stepped kernel takes go
+    /// through it [`LANES`] at a time. Each result is the same whatever the
+    /// batch it came in.
+    pub fn run_batch(&self, realisations: &[u64]) -> Vec<Result<RunFigures>> {
+        let mut out: Vec<Option<Result<RunFigures>>> = (0..realisations.len()).map(|_| None).collect();
+        let mut queue: Vec<(usize, Realisation)> = Vec::new();
+        for (i, &r) in realisations.iter().enumerate() {
+            let real = match self.settings.road.realise(self.settings.seed, r) {
+                Ok(real) => real,
+                Err(e) => {
+                    out[i] = Some(Err(e));
+                    continue;
+                }
+            };
+            if let Some(paths) = &self.linear {
+                match paths.run(self, &real) {
+                    Ok(Some(figures)) => {
+                        out[i] = Some(Ok(figures));
+                        continue;
+                    }
+                    Ok(None) => {}
+                    Err(e) => {
+                        out[i] = Some(Err(e));
+                        continue;
+                    }
+                }
+            }
+            if self.stepped.is_some() {
+                queue.push((i, real));
+            } else {
+                out[i] = Some(self.run_general_on(&self.run_road(real)));
+            }
         }
+        if let Some(stepped) = &self.stepped {
+            for group in queue.chunks(LANES) {
+                let reals: Vec<&Realisation> = group.iter().map(|(_, r)| r).collect();
+                for ((i, _), res) in group.iter().zip(stepped.run_group(self, &reals)) {
+                    out[*i] = Some(res);
+                }
+            }
+        }
+        out.into_iter().map(|r| r.unwrap_or_else(|| Err(Error::Spec("run left without a result".into())))).collect()
     }
 
     /// The realisation tabulated on the two grids the RK4 stages visit.
@@ -273,7 +445,7 @@ impl<'a> PointRunner<'a> {
     fn run_general_on(&self, road: &RunRoad) -> Result<RunFigures> {
         let wb = self.model.spec.wheelbase_m();
         let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
-        let mut reducer = Reducer::new(self.settings, static_load)?;
+        let mut reducer = self.reducer(static_load)?;
         let spec = RunSpec {
             dt_s: self.settings.dt_s,
             n_steps: self.n_steps,

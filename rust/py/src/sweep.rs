@@ -10,7 +10,8 @@ use escooter::comfort::Weighting;
 use escooter::model::{CompiledModel, ScooterModel};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner, RunFigures};
-use escooter::sweep::{run_tasks, task_grid, BatchControl};
+use escooter::sweep::stepped::LANES;
+use escooter::sweep::{run_task_groups, task_grid, BatchControl};
 
 use crate::convert::from_json;
 use crate::errors::{BindingError, EscooterError, ParameterError};
@@ -119,7 +120,11 @@ fn monte_carlo_py<'py>(
     let mut linear = vec![false; n];
     let mut errors: Vec<Option<String>> = vec![None; n];
     let mut control = PyControl { progress };
-    let work = |t: &escooter::sweep::Task| runners[t.point * n_speeds + t.speed].run(t.realisation + realisation_offset);
+    // Groups of consecutive realisations of one (point, speed): the stepped runs advance them together.
+    let work = |g: &[escooter::sweep::Task]| {
+        let realisations: Vec<u64> = g.iter().map(|t| t.realisation + realisation_offset).collect();
+        g.first().map_or_else(Vec::new, |t| runners[t.point * n_speeds + t.speed].run_batch(&realisations))
+    };
     let store = |part: &[escooter::sweep::Task], results: Vec<escooter::Result<RunFigures>>| -> escooter::Result<()> {
         for (t, r) in part.iter().zip(results) {
             let k = (t.point * n_speeds + t.speed) * n_realisations as usize + t.realisation as usize;
@@ -141,7 +146,9 @@ fn monte_carlo_py<'py>(
         Ok(())
     };
     let outcome = py.detach(|| {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_tasks(&tasks, chunk.max(1), n_threads, work, store, &mut control)))
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_task_groups(&tasks, chunk.max(1), n_threads, LANES, work, store, &mut control)
+        }))
     });
     match outcome {
         Ok(Ok(())) => {}

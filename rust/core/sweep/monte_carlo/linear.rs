@@ -1,8 +1,9 @@
 //! The exact paths of a linear-tire model, for any state size: the
-//! harmonic evaluation, the stepped linear map, and the clamped stepping for
-//! runs in which a wheel lifts off (see the parent module and
-//! [`crate::sweep::harmonic`]). Every path gives the general loop's RK4
-//! result up to round-off; which one runs depends only on the realisation.
+//! harmonic evaluation and the stepped linear map (see the parent module and
+//! [`crate::sweep::harmonic`]). Both give the general loop's RK4 result up to
+//! round-off while both tires stay loaded; a run in which a wheel may lift
+//! off is handed back (`None`) to the stepped kernel
+//! ([`crate::sweep::stepped`]). Which path runs depends only on the realisation.
 
 use nalgebra::SVector;
 
@@ -17,14 +18,22 @@ use crate::sweep::harmonic::HarmonicPlan;
 
 /// A linear model's runner, its state size erased.
 pub(super) trait LinearRunner: Send + Sync {
-    /// Run realisation `real` of `point`.
-    fn run(&self, point: &PointRunner<'_>, real: Realisation) -> Result<RunFigures>;
+    /// Run realisation `real` of `point`; `None` if a wheel may lift off
+    /// (the linear model does not hold: the caller steps the run).
+    fn run(&self, point: &PointRunner<'_>, real: &Realisation) -> Result<Option<RunFigures>>;
 }
 
 struct LinearPaths<const N: usize> {
     lin: LinearStep<N>,
     harmonic: Option<HarmonicPlan<N>>,
+    /// Under unilateral contact, a wheel is expected to lift at least once a
+    /// run ([`HarmonicPlan::expected_lift_offs`] > 1): every run goes to the
+    /// stepped kernel without first evaluating the forces in vain.
+    lifts: bool,
 }
+
+/// Expected lift-offs per run above which runs are stepped straight away.
+const LIFT_OFFS_TO_STEP: f64 = 1.0;
 
 /// The linear paths of `model` (`None` for nonlinear tires).
 pub(super) fn build(
@@ -32,16 +41,17 @@ pub(super) fn build(
     settings: &McSettings,
     speed_m_per_s: f64,
     n_steps: usize,
+    weighting: &WeightingFilter,
 ) -> Result<Option<Box<dyn LinearRunner>>> {
     fn with<const N: usize>(
         model: &CompiledModel,
         settings: &McSettings,
         speed_m_per_s: f64,
         n_steps: usize,
+        weighting: &WeightingFilter,
     ) -> Result<Option<Box<dyn LinearRunner>>> {
         let Some(lin) = LinearStep::<N>::new(model, settings.dt_s) else { return Ok(None) };
         let harmonic = if settings.linear_path == LinearPath::Harmonic {
-            let weighting = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
             let wb = model.spec.wheelbase_m();
             HarmonicPlan::new(
                 &lin,
@@ -58,40 +68,48 @@ pub(super) fn build(
         } else {
             None
         };
-        Ok(Some(Box::new(LinearPaths { lin, harmonic })))
+        let duration_s = n_steps as f64 * settings.dt_s;
+        let lifts = lin.unilateral
+            && harmonic
+                .as_ref()
+                .is_some_and(|p| p.expected_lift_offs(&settings.road.amplitudes_m(), speed_m_per_s, duration_s) > LIFT_OFFS_TO_STEP);
+        Ok(Some(Box::new(LinearPaths { lin, harmonic, lifts })))
     }
     // 2 × active coordinates: rigid rider 4, biodynamic 10, with a compliant stem 12.
     match 2 * model.active.iter().filter(|&&a| a).count() {
-        2 => with::<2>(model, settings, speed_m_per_s, n_steps),
-        4 => with::<4>(model, settings, speed_m_per_s, n_steps),
-        6 => with::<6>(model, settings, speed_m_per_s, n_steps),
-        8 => with::<8>(model, settings, speed_m_per_s, n_steps),
-        10 => with::<10>(model, settings, speed_m_per_s, n_steps),
-        12 => with::<12>(model, settings, speed_m_per_s, n_steps),
+        2 => with::<2>(model, settings, speed_m_per_s, n_steps, weighting),
+        4 => with::<4>(model, settings, speed_m_per_s, n_steps, weighting),
+        6 => with::<6>(model, settings, speed_m_per_s, n_steps, weighting),
+        8 => with::<8>(model, settings, speed_m_per_s, n_steps, weighting),
+        10 => with::<10>(model, settings, speed_m_per_s, n_steps, weighting),
+        12 => with::<12>(model, settings, speed_m_per_s, n_steps, weighting),
         _ => Ok(None),
     }
 }
 
 impl<const N: usize> LinearRunner for LinearPaths<N> {
-    fn run(&self, point: &PointRunner<'_>, real: Realisation) -> Result<RunFigures> {
+    fn run(&self, point: &PointRunner<'_>, real: &Realisation) -> Result<Option<RunFigures>> {
+        if self.lifts {
+            return Ok(None);
+        }
         let static_load = self.lin.static_load_n;
         if let Some(plan) = &self.harmonic {
             let wb = point.model.spec.wheelbase_m();
             // Rest on the road under the contacts (front at wb, rear at 0), as the loops start.
             let rest = static_state(point.model, [real.direct(wb).0, real.direct(0.0).0])?;
-            if let Some(seq) = plan.run(&real, &self.lin.state_at_rest(&rest), self.lin.unilateral, &mut plan.scratch()) {
-                let mut reducer = Reducer::new(point.settings, static_load)?;
-                reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
-                return reducer.finish(true);
-            }
-            return self.run_clamped(point, &point.run_road(real));
+            let Some(seq) = plan.run(real, &self.lin.state_at_rest(&rest), self.lin.unilateral, &mut plan.scratch()) else {
+                return Ok(None);
+            };
+            let mut reducer = point.reducer(static_load)?;
+            reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
+            return reducer.finish(true).map(Some);
         }
-        let road = point.run_road(real);
-        let mut reducer = Reducer::new(point.settings, static_load)?;
+        let road = point.run_road(real.clone());
+        let mut reducer = point.reducer(static_load)?;
         if self.run_stepped(point, &road, &mut reducer)? {
-            return reducer.finish(true);
+            return reducer.finish(true).map(Some);
         }
-        self.run_clamped(point, &road)
+        Ok(None)
     }
 }
 
@@ -123,22 +141,5 @@ impl<const N: usize> LinearPaths<N> {
             u0 = u1;
         }
         Ok(true)
-    }
-
-    /// The clamped stepping ([`LinearStep::advance_clamped`]): the general
-    /// loop's RK4 on this model, for runs in which a wheel lifts off.
-    fn run_clamped(&self, point: &PointRunner<'_>, road: &RunRoad) -> Result<RunFigures> {
-        let (lin, n, speed) = (&self.lin, point.n_steps, point.speed_m_per_s);
-        let mut reducer = Reducer::new(point.settings, lin.static_load_n)?;
-        let mut u0 = input(road, speed, 0);
-        let mut y = lin.state_at_rest(&static_state(point.model, [u0[0], u0[2]])?);
-        for step in 0..=n {
-            let (uh, u1) = if step < n { (input(road, speed, 2 * step + 1), input(road, speed, 2 * step + 2)) } else { (u0, u0) };
-            let (next, sensors, forces) = lin.advance_clamped(&y, &u0, &uh, &u1, point.settings.dt_s);
-            reducer.push(&sensors, forces);
-            y = next;
-            u0 = u1;
-        }
-        reducer.finish(false)
     }
 }

@@ -1,0 +1,609 @@
+//! The road of a Monte-Carlo run at the nodes its RK4 stages visit, for
+//! several realisations at once (lanes), at a fraction of the cost of
+//! evaluating every node.
+//!
+//! A run at constant speed v and step dt reads the front and rear contacts'
+//! height and rate at the half-step nodes `x = x_s + k δ`, `δ = v dt / 2`,
+//! k ≤ 2n, the front contact a wheelbase b ahead of the rear one. The ISO
+//! 8608 road is a sum of sines up to Ω_N, and δ is tiny beside its shortest
+//! wavelength (25 km/h, 1 ms, Ω_N = 6π: 96 nodes per wavelength), so the
+//! nodes oversample it heavily. The plan therefore
+//!
+//! 1. evaluates the road exactly (block chirp-z, [`ChirpPlan`]) only on every
+//!    D-th node (D = 2^L) of the rear contact's grid, extended to cover the front;
+//! 2. fills the nodes between by L halvings of the spacing: each halving keeps
+//!    the nodes it has and puts a K_l-point Lagrange midpoint between them,
+//!    ```text
+//!    y_{2m+1} = Σ_{t<K} w_t y_{m − K/2 + 1 + t},   w_t = Π_{u≠t} (½ − s_u) / (s_t − s_u),   s_t = t − K/2 + 1
+//!    ```
+//!    (the finest halving at the node spacing δ, where the road is smoothest,
+//!    needs the fewest taps; each node is computed once, in a window that
+//!    slides with the run);
+//! 3. reads the front contact, `b/δ = s + f` nodes ahead (s whole, 0 ≤ f < 1),
+//!    as a K_f-point Lagrange fractional delay f of that fine grid (a copy when
+//!    f = 0).
+//!
+//! Interpolation is exact for polynomials of degree < K; for a line
+//! `e^{iωs}` (ω its phase advance per grid spacing) the interpolation
+//! remainder bounds the error by `e_K(ω) = √2 ω^K / K! · max_τ Π_t |τ − s_t|`
+//! (√2: real and imaginary parts), so for the road `Σ A_j sin(Ω_j x − φ_j)`,
+//! whatever the phases, with `S = Σ A_j` (heights) or `Σ A_j Ω_j` (slopes):
+//!
+//! ```text
+//! ε_l = Λ_l ε_{l+1} + Σ_j A_j e_{K_l}(Ω_j 2^{l+1} δ) / S,   ε_L = 0     (halving l; Λ_l = Σ_t |w_t|)
+//! ε   = max(ε_0, Λ_f ε_0 + Σ_j A_j e_{K_f}(Ω_j δ) / S)                   (front)
+//! ```
+//!
+//! The plan takes the cheapest (D, K_l, K_f) with ε at most
+//! [`INTERPOLATION_TOL`], a tenth of the chirp-z's own round-off, so the
+//! interpolated road is as exact as the evaluated one; where none achieves it
+//! (sparse sampling of a very rough road) every node of both contacts is
+//! evaluated. Every lane performs the operations a lone realisation would, so
+//! a realisation's road does not depend on its lane-mates.
+
+// Lane loops index several arrays in step (q[i][l], qd[i][l], …): plainer than zips.
+#![allow(clippy::needless_range_loop)]
+use nalgebra::Complex;
+
+use crate::road::chirp::{ChirpPlan, ChirpScratch};
+use crate::road::iso8608::Realisation;
+use crate::sweep::lanes::MulAdd;
+
+type C64 = Complex<f64>;
+
+/// Largest interpolation error accepted, relative to `Σ A_j` (heights) and
+/// `Σ A_j Ω_j` (slopes).
+pub const INTERPOLATION_TOL: f64 = 1e-14;
+
+/// Road quantities per node: front height, front rate, rear height, rear rate.
+pub const N_QUANTITIES: usize = 4;
+
+/// One node of `L` realisations: `[quantity][lane]`, quantities as [`N_QUANTITIES`]
+/// (heights in m, rates `v dh/dx` in m/s).
+pub type NodeInputs<const L: usize> = [[f64; L]; N_QUANTITIES];
+
+/// One grid point of one contact for `L` lanes: `[height, rate][lane]`.
+pub type GridPoint<const L: usize> = [[f64; L]; 2];
+
+/// Candidate halvings (D = 2^L), tap counts, and the cost of one exact value of
+/// one realisation in interpolation taps of one lane (measured: a chirp-z
+/// output costs as much as ~200 taps).
+const MAX_HALVINGS: usize = 4;
+const TAPS: [usize; 19] = [4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32, 36, 40, 44, 48];
+const COARSE_COST_IN_TAPS: f64 = 200.0;
+
+/// Interpolation of the fine grid and of the front contact.
+#[derive(Debug, Clone)]
+struct Interpolation {
+    /// Midpoint weights of halving l = 0 (finest) .. L − 1 (from the coarse grid).
+    halvings: Vec<Vec<f64>>,
+    /// Whole nodes s the front contact leads by.
+    front_shift: usize,
+    /// Fractional delay weights (empty when the lead is whole), and K_f/2 − 1.
+    front_weights: Vec<f64>,
+    front_pad: usize,
+    /// Fine-grid index of rear node 0 (a margin so that no halving reaches
+    /// below coarse node 0).
+    fine_offset: usize,
+    /// Fine nodes needed (rear grid, extended over the front's lead).
+    fine_len: usize,
+}
+
+impl Interpolation {
+    /// D, fine nodes per coarse node.
+    fn spacing(&self) -> usize {
+        1 << self.halvings.len()
+    }
+}
+
+/// Everything fixed for one (road lines, node spacing, node count, contact starts).
+#[derive(Debug, Clone)]
+pub struct StageRoadPlan {
+    chirp: ChirpPlan,
+    /// `None`: every node of both contacts evaluated.
+    interp: Option<Interpolation>,
+    /// Nodes per contact (2n + 1).
+    count: usize,
+    coarse_count: usize,
+    dx_m: f64,
+    /// First node of the front and rear contact, m.
+    start_x_m: [f64; 2],
+    speed_m_per_s: f64,
+    bound: f64,
+}
+
+/// Lagrange weights at fractional position `tau` for nodes `s_t = t − pad`.
+fn lagrange(taps: usize, pad: usize, tau: f64) -> Vec<f64> {
+    let s = |t: usize| t as f64 - pad as f64;
+    (0..taps).map(|t| (0..taps).filter(|&u| u != t).map(|u| (tau - s(u)) / (s(t) - s(u))).product()).collect()
+}
+
+/// `√2 / K! · max_τ Π_t |τ − s_t|` over the positions `taus`: the remainder bound's constant.
+fn remainder_constant(taps: usize, pad: usize, taus: impl Iterator<Item = f64>) -> f64 {
+    let factorial: f64 = (1..=taps).map(|i| i as f64).product();
+    let worst = taus.map(|tau| (0..taps).map(|t| (tau - (t as f64 - pad as f64)).abs()).product::<f64>()).fold(0.0, f64::max);
+    std::f64::consts::SQRT_2 * worst / factorial
+}
+
+/// The relative bound of K-tap interpolation at positions `taus` on a grid of
+/// spacing `step_m`, for heights and for slopes (the larger).
+fn relative_bound(omega: &[f64], amp: &[f64], step_m: f64, taps: usize, taus: impl Iterator<Item = f64>) -> f64 {
+    let c = remainder_constant(taps, taps / 2 - 1, taus);
+    let sum_a: f64 = amp.iter().sum();
+    let sum_aw: f64 = amp.iter().zip(omega).map(|(a, w)| a * w).sum();
+    let (mut bh, mut bs) = (0.0, 0.0);
+    for (&a, &w) in amp.iter().zip(omega) {
+        let e = c * (w * step_m).powi(taps as i32);
+        bh += a * e;
+        bs += a * w * e;
+    }
+    (bh / sum_a.max(f64::MIN_POSITIVE)).max(bs / sum_aw.max(f64::MIN_POSITIVE))
+}
+
+/// Working memory of one lane group (reused across groups): the chirp-z's,
+/// and the sliding window of fine-grid values with the index of its first.
+#[derive(Debug, Clone)]
+pub struct StageRoadScratch<const L: usize> {
+    chirp: ChirpScratch,
+    coef: Vec<C64>,
+    line: Vec<f64>,
+    window: Vec<GridPoint<L>>,
+    window_lo: usize,
+    window_hi: usize,
+    levels: Vec<Vec<GridPoint<L>>>,
+}
+
+/// The exactly evaluated road of a lane group: the coarse rear-aligned grid
+/// (interpolating plan), or every node of the front and rear contact.
+#[derive(Debug, Clone)]
+pub struct CoarseRoad<const L: usize> {
+    grids: Vec<Vec<GridPoint<L>>>,
+}
+
+impl<const L: usize> CoarseRoad<L> {
+    /// Make lanes `from..L` copies of lane 0 (padding of a partial group).
+    pub fn pad_lanes(&mut self, from: usize) {
+        for grid in &mut self.grids {
+            for point in grid.iter_mut() {
+                for q in point.iter_mut() {
+                    for l in from..L {
+                        q[l] = q[0];
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl StageRoadPlan {
+    /// Plan for realisations with lines `omega_rad_per_m` (uniformly spaced) and
+    /// amplitudes `amplitude_m` on `count` nodes `start_x_m[c] + k dx_m` per
+    /// contact (front, rear), rates at `speed_m_per_s`.
+    #[must_use]
+    pub fn new(omega_rad_per_m: &[f64], amplitude_m: &[f64], dx_m: f64, count: usize, start_x_m: [f64; 2], speed_m_per_s: f64) -> Self {
+        Self::with_interpolation(omega_rad_per_m, amplitude_m, dx_m, count, start_x_m, speed_m_per_s, true)
+    }
+
+    /// As [`Self::new`]; `interpolate = false` evaluates every node (reference).
+    #[must_use]
+    pub fn with_interpolation(
+        omega_rad_per_m: &[f64],
+        amplitude_m: &[f64],
+        dx_m: f64,
+        count: usize,
+        start_x_m: [f64; 2],
+        speed_m_per_s: f64,
+        interpolate: bool,
+    ) -> Self {
+        let lead = (start_x_m[0] - start_x_m[1]) / dx_m;
+        let interp = if interpolate && lead >= 0.0 && lead.is_finite() {
+            Self::choose(omega_rad_per_m, amplitude_m, dx_m, count, lead)
+        } else {
+            None
+        };
+        let (coarse_count, step, bound) = match &interp {
+            Some((i, b)) => {
+                let taps_sum: usize = i.halvings.iter().map(Vec::len).sum();
+                ((i.fine_len - 1) / i.spacing() + taps_sum + 2, dx_m * i.spacing() as f64, *b)
+            }
+            None => (count, dx_m, 0.0),
+        };
+        let (omega0, theta) = match omega_rad_per_m {
+            [] => (0.0, 0.0),
+            [w] => (w * step, 0.0),
+            [first, .., last] => (first * step, (last - first) / (omega_rad_per_m.len() - 1) as f64 * step),
+        };
+        Self {
+            chirp: ChirpPlan::new(omega_rad_per_m.len(), omega0, theta, coarse_count),
+            interp: interp.map(|(i, _)| i),
+            count,
+            coarse_count,
+            dx_m,
+            start_x_m,
+            speed_m_per_s,
+            bound,
+        }
+    }
+
+    /// The cheapest interpolation within the tolerance, and its bound.
+    fn choose(omega: &[f64], amp: &[f64], dx_m: f64, count: usize, lead: f64) -> Option<(Interpolation, f64)> {
+        let front_shift = lead.floor() as usize;
+        let frac = lead - lead.floor();
+        let lebesgue = |w: &[f64]| w.iter().map(|x| x.abs()).sum::<f64>();
+        let pad = |k: usize| k / 2 - 1;
+        // Front: the fewest taps whose own bound leaves room for the grid's.
+        let (front_weights, front_bound) = if frac == 0.0 {
+            (Vec::new(), 0.0)
+        } else {
+            TAPS.iter().find_map(|&kf| {
+                let b = relative_bound(omega, amp, dx_m, kf, std::iter::once(frac));
+                (b <= 0.5 * INTERPOLATION_TOL).then(|| (lagrange(kf, pad(kf), frac), b))
+            })?
+        };
+        let lambda_f = if front_weights.is_empty() { 1.0 } else { lebesgue(&front_weights) };
+        let grid_tol = (INTERPOLATION_TOL - front_bound) / lambda_f;
+        let mut best: Option<(f64, Vec<Vec<f64>>, f64)> = None;
+        for levels in 1..=MAX_HALVINGS {
+            let spacing = 1 << levels;
+            if 4 * spacing > count {
+                continue;
+            }
+            // From the coarsest halving down, each the fewest taps that keep the
+            // error budget; the budget shares the tolerance equally between halvings.
+            let mut halvings = vec![Vec::new(); levels];
+            let mut err = 0.0;
+            let mut cost = COARSE_COST_IN_TAPS / spacing as f64;
+            let mut ok = true;
+            for l in (0..levels).rev() {
+                let step = dx_m * (2 << l) as f64;
+                let budget = grid_tol * (levels - l) as f64 / levels as f64;
+                let Some((w, e)) = TAPS.iter().find_map(|&k| {
+                    let w = lagrange(k, pad(k), 0.5);
+                    let e = lebesgue(&w) * err + relative_bound(omega, amp, step, k, std::iter::once(0.5));
+                    (e <= budget).then_some((w, e))
+                }) else {
+                    ok = false;
+                    break;
+                };
+                cost += w.len() as f64 / (2 << l) as f64;
+                err = e;
+                halvings[l] = w;
+            }
+            if ok && best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, halvings, err));
+            }
+        }
+        let (_, halvings, err) = best?;
+        let front_pad = if front_weights.is_empty() { 0 } else { pad(front_weights.len()) };
+        // Margin: halving l reaches K_l/2 − 1 nodes of its source below a node,
+        // so Σ K_l coarse nodes below rear node 0 (and the front's pad) suffice.
+        let spacing = 1usize << halvings.len();
+        let taps_sum: usize = halvings.iter().map(Vec::len).sum();
+        let fine_offset = spacing * (taps_sum + 1) + front_pad;
+        let fine_len = fine_offset + count + front_shift + front_weights.len() + 1;
+        let bound = err.max(lambda_f * err + front_bound);
+        Some((Interpolation { halvings, front_shift, front_weights, front_pad, fine_offset, fine_len }, bound))
+    }
+
+    /// Nodes per contact.
+    #[must_use]
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// (D, taps of each halving from the finest, front delay taps): ((1, [], 0)
+    /// when every node is evaluated).
+    #[must_use]
+    pub fn layout(&self) -> (usize, Vec<usize>, usize) {
+        self.interp.as_ref().map_or((1, Vec::new(), 0), |i| (i.spacing(), i.halvings.iter().map(Vec::len).collect(), i.front_weights.len()))
+    }
+
+    /// The interpolation's error bound relative to `Σ A_j` (heights) or
+    /// `Σ A_j Ω_j` (slopes); 0 when every node is evaluated.
+    #[must_use]
+    pub fn error_bound(&self) -> f64 {
+        self.bound
+    }
+
+    /// Working memory.
+    #[must_use]
+    pub fn scratch<const L: usize>(&self) -> StageRoadScratch<L> {
+        StageRoadScratch {
+            chirp: self.chirp.scratch(),
+            coef: Vec::new(),
+            line: vec![0.0; self.coarse_count],
+            window: Vec::new(),
+            window_lo: 0,
+            window_hi: 0,
+            levels: Vec::new(),
+        }
+    }
+
+    /// Storage for the exactly evaluated road of `L` lanes.
+    #[must_use]
+    pub fn coarse_buffer<const L: usize>(&self) -> CoarseRoad<L> {
+        let n_grids = if self.interp.is_some() { 1 } else { 2 };
+        CoarseRoad { grids: vec![vec![[[0.0; L]; 2]; self.coarse_count]; n_grids] }
+    }
+
+    /// Evaluate realisation `real` exactly where the plan needs it, into lane `lane` of `coarse`.
+    pub fn evaluate_lane<const L: usize>(
+        &self,
+        real: &Realisation,
+        lane: usize,
+        coarse: &mut CoarseRoad<L>,
+        scratch: &mut StageRoadScratch<L>,
+    ) {
+        let StageRoadScratch { chirp, coef, line, .. } = scratch;
+        let starts: Vec<f64> = match &self.interp {
+            // Coarse node c sits at fine index D c, rear node 0 at fine index `fine_offset`.
+            Some(i) => vec![self.start_x_m[1] - i.fine_offset as f64 * self.dx_m],
+            None => self.start_x_m.to_vec(),
+        };
+        for (grid, x0) in coarse.grids.iter_mut().zip(starts) {
+            coef.clear();
+            coef.extend(
+                real.amplitude_m
+                    .iter()
+                    .zip(&real.phase_rad)
+                    .zip(&real.omega_rad_per_m)
+                    .map(|((&a, &p), &w)| C64::from_polar(a, w * x0 - p)),
+            );
+            self.chirp.eval_im(coef, line, chirp);
+            for (point, &h) in grid.iter_mut().zip(line.iter()) {
+                point[0][lane] = h;
+            }
+            // Rate v dh/dx: coefficients i Ω_j c_j.
+            for (c, &w) in coef.iter_mut().zip(&real.omega_rad_per_m) {
+                *c *= C64::new(0.0, w);
+            }
+            self.chirp.eval_im(coef, line, chirp);
+            for (point, &s) in grid.iter_mut().zip(line.iter()) {
+                point[1][lane] = s * self.speed_m_per_s;
+            }
+        }
+    }
+
+    /// Start a run: the sliding window forgets the previous group.
+    pub fn reset<const L: usize>(&self, scratch: &mut StageRoadScratch<L>) {
+        scratch.window.clear();
+        scratch.window_lo = 0;
+        scratch.window_hi = 0;
+    }
+
+    /// Nodes `first ..= first + out.len() − 1` of all lanes, for a run that
+    /// asks for its nodes in increasing order (after [`Self::reset`]).
+    #[inline(always)]
+    pub fn fill_body<M: MulAdd, const L: usize>(
+        &self,
+        coarse: &CoarseRoad<L>,
+        first: usize,
+        out: &mut [NodeInputs<L>],
+        scratch: &mut StageRoadScratch<L>,
+    ) {
+        let Some(ip) = &self.interp else {
+            let (front, rear) = (&coarse.grids[0], &coarse.grids[1]);
+            for (i, node) in out.iter_mut().enumerate() {
+                let k = first + i;
+                *node = [front[k][0], front[k][1], rear[k][0], rear[k][1]];
+            }
+            return;
+        };
+        let last = first + out.len() - 1;
+        // Fine indices this block reads: rear nodes at k + offset, front ones
+        // from k + s + offset − pad_f.
+        let front_lo = ip.front_shift + ip.fine_offset - ip.front_pad;
+        let lo = first + ip.fine_offset.min(front_lo);
+        let hi = last + ip.fine_offset.max(front_lo + ip.front_weights.len().max(1) - 1);
+        let StageRoadScratch { window, window_lo, window_hi, levels, .. } = scratch;
+        // Slide: keep what the window already holds from `lo` on, compute the rest.
+        let kept = if window.is_empty() || lo > *window_hi { 0 } else { *window_hi + 1 - lo.max(*window_lo) };
+        if kept > 0 {
+            let start = lo.max(*window_lo) - *window_lo;
+            window.copy_within(start..start + kept, 0);
+        }
+        window.truncate(kept);
+        let base = if kept > 0 { lo.max(*window_lo) } else { lo };
+        if base + kept <= hi {
+            window.resize(hi + 1 - base, [[0.0; L]; 2]);
+            self.cascade::<M, L>(ip, &coarse.grids[0], base + kept, &mut window[kept..], levels);
+        }
+        *window_lo = base;
+        *window_hi = base + window.len() - 1;
+        for (i, node) in out.iter_mut().enumerate() {
+            let rear = window[first + i + ip.fine_offset - base];
+            node[2] = rear[0];
+            node[3] = rear[1];
+        }
+        if ip.front_weights.is_empty() {
+            for (i, node) in out.iter_mut().enumerate() {
+                let front = window[first + i + front_lo - base];
+                node[0] = front[0];
+                node[1] = front[1];
+            }
+        } else {
+            let from = first + front_lo - base;
+            fir::<M, L, _>(&window[from..], &ip.front_weights, out.len(), |i, v| {
+                out[i][0] = v[0];
+                out[i][1] = v[1];
+            });
+        }
+    }
+
+    /// Fine nodes `from .. from + dst.len()` by the halvings from the coarse grid.
+    #[inline(always)]
+    fn cascade<M: MulAdd, const L: usize>(
+        &self,
+        ip: &Interpolation,
+        coarse: &[GridPoint<L>],
+        from: usize,
+        dst: &mut [GridPoint<L>],
+        levels: &mut Vec<Vec<GridPoint<L>>>,
+    ) {
+        let n_levels = ip.halvings.len();
+        // Index range of each level: level 0 is the fine grid, level L the coarse one.
+        let mut ranges = vec![(from, from + dst.len() - 1)];
+        for w in &ip.halvings {
+            let (a, b) = ranges[ranges.len() - 1];
+            let pad = w.len() / 2 - 1;
+            ranges.push((a / 2 - pad, b / 2 + w.len() / 2));
+        }
+        levels.resize(n_levels, Vec::new());
+        for l in (0..n_levels).rev() {
+            // Level l (index range ranges[l]) from level l + 1: into `dst` for
+            // the fine grid, else into its own buffer (taken out meanwhile).
+            let (a, b) = ranges[l];
+            let mut own = std::mem::take(&mut levels[l]);
+            let (src_lo, src): (usize, &[GridPoint<L>]) = if l + 1 == n_levels { (0, coarse) } else { (ranges[l + 1].0, &levels[l + 1]) };
+            let target: &mut [GridPoint<L>] = if l == 0 {
+                &mut *dst
+            } else {
+                own.resize(b + 1 - a, [[0.0; L]; 2]);
+                &mut own[..]
+            };
+            // Even nodes 2m: the source's node m; odd ones 2m + 1: the midpoint
+            // FIR over source nodes m − pad .. m + K/2.
+            for e in (a + a % 2..=b).step_by(2) {
+                target[e - a] = src[e / 2 - src_lo];
+            }
+            let w = &ip.halvings[l];
+            let pad = w.len() / 2 - 1;
+            let first_odd = a + 1 - a % 2;
+            if first_odd <= b {
+                let n_odd = (b - first_odd) / 2 + 1;
+                let m0 = (first_odd - 1) / 2;
+                fir::<M, L, _>(&src[m0 - pad - src_lo..], w, n_odd, |j, v| target[first_odd + 2 * j - a] = v);
+            }
+            levels[l] = own;
+        }
+    }
+}
+
+/// `emit(j, Σ_t w_t src[j + t])` for `j < count`, four outputs at a time
+/// (independent chains of multiply-adds).
+#[inline(always)]
+fn fir<M: MulAdd, const L: usize, F: FnMut(usize, GridPoint<L>)>(src: &[GridPoint<L>], w: &[f64], count: usize, mut emit: F) {
+    let mut j = 0;
+    while j + 4 <= count {
+        let mut acc = [[[0.0; L]; 2]; 4];
+        for (t, &wt) in w.iter().enumerate() {
+            let Ok(p4) = <&[GridPoint<L>; 4]>::try_from(&src[j + t..j + t + 4]) else { break };
+            for (a, p) in acc.iter_mut().zip(p4) {
+                for (aq, sq) in a.iter_mut().zip(p) {
+                    for l in 0..L {
+                        aq[l] = M::mul_add(wt, sq[l], aq[l]);
+                    }
+                }
+            }
+        }
+        for (g, a) in acc.into_iter().enumerate() {
+            emit(j + g, a);
+        }
+        j += 4;
+    }
+    while j < count {
+        let mut a = [[0.0; L]; 2];
+        for (p, &wt) in src[j..].iter().zip(w) {
+            for (aq, sq) in a.iter_mut().zip(p) {
+                for l in 0..L {
+                    aq[l] = M::mul_add(wt, sq[l], aq[l]);
+                }
+            }
+        }
+        emit(j, a);
+        j += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::iso8608::Iso8608Spec;
+    use crate::sweep::lanes::{Fused, Plain};
+
+    fn fill_all<M: MulAdd, const L: usize>(plan: &StageRoadPlan, coarse: &CoarseRoad<L>, block: usize) -> Vec<NodeInputs<L>> {
+        let mut scratch = plan.scratch::<L>();
+        plan.reset(&mut scratch);
+        let mut out = vec![[[0.0; L]; N_QUANTITIES]; plan.count()];
+        // Blocks overlap by one node, as the stepper asks for them.
+        let mut first = 0;
+        while first + 1 < plan.count() {
+            let last = (first + block).min(plan.count() - 1);
+            plan.fill_body::<M, L>(coarse, first, &mut out[first..=last], &mut scratch);
+            first = last;
+        }
+        out
+    }
+
+    /// Interpolated nodes equal direct summation to the bound, for every lane, on
+    /// both contacts, whatever the block size; a lane's road does not depend on
+    /// the lane or group it sits in.
+    #[test]
+    fn interpolated_nodes_match_direct_summation() {
+        let mut spec = Iso8608Spec::new(2e-6);
+        spec.n_sines = 200;
+        let (v, dt) = (25.0 / 3.6, 1e-3);
+        let dx = v * dt / 2.0;
+        let count = 2 * 3000 + 1;
+        let start = [0.79, 0.0];
+        let reals: Vec<Realisation> = (0..3).map(|i| spec.realise(3, i).unwrap_or_else(|e| panic!("{e}"))).collect();
+        let plan = StageRoadPlan::new(&reals[0].omega_rad_per_m, &reals[0].amplitude_m, dx, count, start, v);
+        let (d, taps, kf) = plan.layout();
+        assert!(d > 1 && !taps.is_empty() && kf > 0, "this road should be interpolated: {d} {taps:?} {kf}");
+        assert!(plan.error_bound() <= INTERPOLATION_TOL);
+        let mut coarse = plan.coarse_buffer::<3>();
+        let mut scratch = plan.scratch::<3>();
+        for (lane, r) in reals.iter().enumerate() {
+            plan.evaluate_lane(r, lane, &mut coarse, &mut scratch);
+        }
+        let fine = fill_all::<Fused, 3>(&plan, &coarse, 512);
+        let mut single = plan.coarse_buffer::<1>();
+        let mut scratch1 = plan.scratch::<1>();
+        plan.evaluate_lane(&reals[2], 0, &mut single, &mut scratch1);
+        for (block, fine1) in [(512, fill_all::<Fused, 1>(&plan, &single, 512)), (37, fill_all::<Fused, 1>(&plan, &single, 37))] {
+            for (a, b) in fine.iter().zip(&fine1) {
+                for q in 0..N_QUANTITIES {
+                    assert_eq!(a[q][2].to_bits(), b[q][0].to_bits(), "block {block}");
+                }
+            }
+        }
+        let plain = fill_all::<Plain, 3>(&plan, &coarse, 512);
+        for (lane, r) in reals.iter().enumerate() {
+            let scale_h = r.amplitude_sum_m();
+            let scale_s: f64 = r.amplitude_m.iter().zip(&r.omega_rad_per_m).map(|(a, w)| a * w).sum();
+            for k in (0..count).step_by(7).chain([count - 1]) {
+                for (c, &x0) in start.iter().enumerate() {
+                    let (h, s) = r.direct(x0 + k as f64 * dx);
+                    for f in [&fine, &plain] {
+                        let eh = (f[k][2 * c][lane] - h).abs() / scale_h;
+                        let es = (f[k][2 * c + 1][lane] / v - s).abs() / scale_s;
+                        assert!(eh < 1e-12 && es < 1e-12, "lane {lane} node {k} contact {c}: {eh:e} {es:e}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// A road the nodes sample too sparsely for the tolerance is evaluated at every node.
+    #[test]
+    fn sparse_sampling_evaluates_every_node() {
+        let mut spec = Iso8608Spec::new(2e-6);
+        spec.n_sines = 50;
+        spec.omega_max_rad_per_m = 400.0 * std::f64::consts::PI;
+        let real = spec.realise(1, 0).unwrap_or_else(|e| panic!("{e}"));
+        let (v, dt) = (10.0, 1e-3);
+        let count = 501;
+        let plan = StageRoadPlan::new(&real.omega_rad_per_m, &real.amplitude_m, v * dt / 2.0, count, [0.5, 0.0], v);
+        assert_eq!(plan.layout(), (1, Vec::new(), 0));
+        let mut coarse = plan.coarse_buffer::<1>();
+        plan.evaluate_lane(&real, 0, &mut coarse, &mut plan.scratch::<1>());
+        let fine = fill_all::<Plain, 1>(&plan, &coarse, 64);
+        let scale = real.amplitude_sum_m();
+        for k in (0..count).step_by(11) {
+            for (c, x0) in [0.5, 0.0].into_iter().enumerate() {
+                let (h, _) = real.direct(x0 + k as f64 * v * dt / 2.0);
+                assert!((fine[k][2 * c][0] - h).abs() < 1e-12 * scale);
+            }
+        }
+    }
+}
