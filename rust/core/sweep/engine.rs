@@ -95,7 +95,12 @@ where
     let group = group.max(1);
     let pool = match threads {
         Some(0) => return Err(Error::parameter("n_threads", 0, ">= 1")),
-        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| Error::Spec(format!("thread pool: {e}")))?),
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Error::Resource { what: format!("thread pool of {n} threads: {e}") })?,
+        ),
         None => None,
     };
     let mut done = 0;
@@ -116,7 +121,9 @@ where
                 .flat_map_iter(|g| {
                     let mut r = work(g);
                     // A result per task, whatever `work` returned.
-                    r.resize_with(g.len(), || Err(Error::Spec("task left without a result".into())));
+                    r.resize_with(g.len(), || {
+                        Err(Error::Numerical { what: "internal: the runner returned no result for this task".into() })
+                    });
                     r
                 })
                 .collect::<Vec<Result<T>>>()

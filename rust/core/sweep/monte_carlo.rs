@@ -18,7 +18,7 @@
 
 mod linear;
 
-use crate::comfort::design::Biquad;
+use crate::comfort::biquad::Biquad;
 use crate::comfort::{ComfortAccumulator, ComfortFigures, Weighting, WeightingFilter};
 use crate::error::{require_positive, Error, Result};
 use crate::model::equilibrium::static_state;
@@ -383,7 +383,9 @@ impl<'a> PointRunner<'a> {
 
     /// Run realisation `realisation` and reduce it.
     pub fn run(&self, realisation: u64) -> Result<RunFigures> {
-        self.run_batch(&[realisation]).pop().unwrap_or_else(|| Err(Error::Spec("no result".into())))
+        self.run_batch(&[realisation])
+            .pop()
+            .unwrap_or_else(|| Err(Error::Numerical { what: "internal: the runner returned no result".into() }))
     }
 
     /// Run several realisations, in order: those the stepped kernel takes go
@@ -427,7 +429,9 @@ impl<'a> PointRunner<'a> {
                 }
             }
         }
-        out.into_iter().map(|r| r.unwrap_or_else(|| Err(Error::Spec("run left without a result".into())))).collect()
+        out.into_iter()
+            .map(|r| r.unwrap_or_else(|| Err(Error::Numerical { what: "internal: a run was left without a result".into() })))
+            .collect()
     }
 
     /// The realisation tabulated on the two grids the RK4 stages visit.

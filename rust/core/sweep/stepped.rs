@@ -27,7 +27,7 @@
 
 // Lane loops index several arrays in step (q[i][l], qd[i][l], …): plainer than zips.
 #![allow(clippy::needless_range_loop)]
-use crate::comfort::design::Biquad;
+use crate::comfort::biquad::Biquad;
 use crate::model::assemble::CompiledModel;
 use crate::model::params::{Contact, TireLaw};
 use crate::sweep::lanes::{fused_available, Fused, MulAdd, Plain};
