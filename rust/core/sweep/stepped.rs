@@ -60,6 +60,10 @@ pub struct StepModel<const N: usize> {
     tire: [TireCoeffs; 2],
     sensor: [[f64; N]; 4],
     active: [usize; N],
+    /// The hubs move with bounce and pitch only (their rows vanish beyond the first two).
+    hubs_on_body: bool,
+    /// Springs or dampers besides the tires (a rigid rider has none).
+    frame: bool,
 }
 
 impl<const N: usize> StepModel<N> {
@@ -87,14 +91,22 @@ impl<const N: usize> StepModel<N> {
                 unilateral: el.tire.contact == Contact::Unilateral,
             }
         };
+        let stiffness: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|l| model.minv_k[(active[i], active[l])]));
+        let damping: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|l| model.minv_c[(active[i], active[l])]));
+        let hub = [row(&model.tires[0].hub_row), row(&model.tires[1].hub_row)];
+        // Skipping exact zeros changes no bit (x + 0·y = x for finite y).
+        let hubs_on_body = N >= 2 && active[0] == 0 && active[1] == 1 && hub.iter().all(|h| h[2..].iter().all(|&v| v == 0.0));
+        let frame = stiffness.iter().chain(&damping).any(|r| r.iter().any(|&v| v != 0.0));
         Some(Self {
-            stiffness: std::array::from_fn(|i| std::array::from_fn(|l| model.minv_k[(active[i], active[l])])),
-            damping: std::array::from_fn(|i| std::array::from_fn(|l| model.minv_c[(active[i], active[l])])),
+            stiffness,
+            damping,
             tire_accel: [row(&model.tires[0].accel_per_newton), row(&model.tires[1].accel_per_newton)],
-            hub: [row(&model.tires[0].hub_row), row(&model.tires[1].hub_row)],
+            hub,
             tire: [tire(0), tire(1)],
             sensor: std::array::from_fn(|s| row(&model.sensors.vertical[s].1)),
             active,
+            hubs_on_body,
+            frame,
         })
     }
 
@@ -118,10 +130,20 @@ impl<const N: usize> StepModel<N> {
         for (t, (tc, hub)) in self.tire.iter().zip(&self.hub).enumerate() {
             let mut w = [0.0; L];
             let mut wd = [0.0; L];
-            for i in 0..N {
-                for l in 0..L {
-                    w[l] = M::mul_add(hub[i], q[i][l], w[l]);
-                    wd[l] = M::mul_add(hub[i], qd[i][l], wd[l]);
+            // Constant trip counts either way, so the arrays stay in registers.
+            if self.hubs_on_body {
+                for i in 0..2 {
+                    for l in 0..L {
+                        w[l] = M::mul_add(hub[i], q[i][l], w[l]);
+                        wd[l] = M::mul_add(hub[i], qd[i][l], wd[l]);
+                    }
+                }
+            } else {
+                for i in 0..N {
+                    for l in 0..L {
+                        w[l] = M::mul_add(hub[i], q[i][l], w[l]);
+                        wd[l] = M::mul_add(hub[i], qd[i][l], wd[l]);
+                    }
                 }
             }
             for l in 0..L {
@@ -141,10 +163,12 @@ impl<const N: usize> StepModel<N> {
         }
         for i in 0..N {
             let mut kq = [0.0; L];
-            for j in 0..N {
-                for l in 0..L {
-                    kq[l] = M::mul_add(self.stiffness[i][j], q[j][l], kq[l]);
-                    kq[l] = M::mul_add(self.damping[i][j], qd[j][l], kq[l]);
+            if self.frame {
+                for j in 0..N {
+                    for l in 0..L {
+                        kq[l] = M::mul_add(self.stiffness[i][j], q[j][l], kq[l]);
+                        kq[l] = M::mul_add(self.damping[i][j], qd[j][l], kq[l]);
+                    }
                 }
             }
             for l in 0..L {
@@ -235,6 +259,7 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
     let mut qdd1 = [[0.0; L]; N];
     let mut forces = [[0.0; L]; 2];
     let mut scratch_f = [[0.0; L]; 2];
+    let mut first_bad = [f64::INFINITY; L];
     let mut step = 0;
     loop {
         // This block advances `block` steps over nodes 2·step ..= 2·(step + block).
@@ -250,20 +275,17 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
             }
             let u0 = &buf[2 * j];
             model.rate::<M, L>(&q, &qd, u0, &mut qdd1, &mut forces);
-            // Records at the step point (the first stage). A non-finite state
-            // has a non-finite sum (checked lane-wise, branched on once).
+            // Records at the step point (the first stage). A non-finite state has
+            // a non-finite sum; the first such step is kept lane-wise (a select).
             let mut sum = [0.0; L];
             for i in 0..N {
                 for l in 0..L {
                     sum[l] += q[i][l] + qdd1[i][l];
                 }
             }
-            if !sum.iter().fold(0.0, |a, &b| a + b * 0.0).is_finite() {
-                for (l, rec) in records.iter_mut().enumerate().take(lanes_used) {
-                    if !sum[l].is_finite() && rec.first_non_finite_step.is_none() {
-                        rec.first_non_finite_step = Some(at);
-                    }
-                }
+            for l in 0..L {
+                let fresh = !sum[l].is_finite() && first_bad[l] == f64::INFINITY;
+                first_bad[l] = if fresh { at as f64 } else { first_bad[l] };
             }
             for (ch, &sensor) in setup.channels.iter().enumerate() {
                 let row = &model.sensor[sensor];
@@ -291,23 +313,30 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
                 break;
             }
             let (uh, u1) = (&buf[2 * j + 1], &buf[2 * j + 2]);
-            // RK4 as `rk4_step_from_k1`: k = (q̇ of the stage, q̈ of the stage).
-            let q2 = axpy::<M, N, L>(&q, &qd, half);
-            let qd2 = axpy::<M, N, L>(&qd, &qdd1, half);
-            let mut qdd2 = [[0.0; L]; N];
-            model.rate::<M, L>(&q2, &qd2, uh, &mut qdd2, &mut scratch_f);
-            let q3 = axpy::<M, N, L>(&q, &qd2, half);
-            let qd3 = axpy::<M, N, L>(&qd, &qdd2, half);
-            let mut qdd3 = [[0.0; L]; N];
-            model.rate::<M, L>(&q3, &qd3, uh, &mut qdd3, &mut scratch_f);
-            let q4 = axpy::<M, N, L>(&q, &qd3, dt);
-            let qd4 = axpy::<M, N, L>(&qd, &qdd3, dt);
-            let mut qdd4 = [[0.0; L]; N];
-            model.rate::<M, L>(&q4, &qd4, u1, &mut qdd4, &mut scratch_f);
+            // RK4 as `rk4_step_from_k1`, k = (q̇ of the stage, q̈ of the stage),
+            // with the weighted sum k1 + (k2 + k3)·2 + k4 built as the stages go.
+            let mut stage_q = axpy::<M, N, L>(&q, &qd, half);
+            let mut stage_qd = axpy::<M, N, L>(&qd, &qdd1, half);
+            let mut stage_qdd = [[0.0; L]; N];
+            model.rate::<M, L>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
+            let mut mid_q = stage_qd; // k2 + k3, position part
+            let mut mid_qd = stage_qdd;
+            stage_q = axpy::<M, N, L>(&q, &stage_qd, half);
+            stage_qd = axpy::<M, N, L>(&qd, &stage_qdd, half);
+            model.rate::<M, L>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
             for i in 0..N {
                 for l in 0..L {
-                    q[i][l] = M::mul_add(qd[i][l] + (qd2[i][l] + qd3[i][l]) * 2.0 + qd4[i][l], sixth, q[i][l]);
-                    qd[i][l] = M::mul_add(qdd1[i][l] + (qdd2[i][l] + qdd3[i][l]) * 2.0 + qdd4[i][l], sixth, qd[i][l]);
+                    mid_q[i][l] += stage_qd[i][l];
+                    mid_qd[i][l] += stage_qdd[i][l];
+                }
+            }
+            stage_q = axpy::<M, N, L>(&q, &stage_qd, dt);
+            stage_qd = axpy::<M, N, L>(&qd, &stage_qdd, dt);
+            model.rate::<M, L>(&stage_q, &stage_qd, u1, &mut stage_qdd, &mut scratch_f);
+            for i in 0..N {
+                for l in 0..L {
+                    q[i][l] = M::mul_add(qd[i][l] + mid_q[i][l] * 2.0 + stage_qd[i][l], sixth, q[i][l]);
+                    qd[i][l] = M::mul_add(qdd1[i][l] + mid_qd[i][l] * 2.0 + stage_qdd[i][l], sixth, qd[i][l]);
                 }
             }
         }
@@ -325,6 +354,9 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
         if step >= n {
             break;
         }
+    }
+    for (rec, &bad) in records.iter_mut().zip(&first_bad) {
+        rec.first_non_finite_step = bad.is_finite().then_some(bad as usize);
     }
 }
 

@@ -115,3 +115,40 @@ fn runs_are_reproducible() {
     let z = p.run(12).unwrap_or_else(|e| panic!("{e}"));
     assert_ne!(x.comfort[2].a_w_ms2, z.comfort[2].a_w_ms2);
 }
+
+/// The lane-wise stepped kernel against the general loop where no linear
+/// shortcut applies: seed 000's quadratic unilateral tires (10 states) on a
+/// road rough enough to lift a wheel, and cano 2024 unilateral; a
+/// realisation's figures do not depend on the lane group it ran in.
+#[test]
+fn stepped_kernel_matches_general_loop_on_nonlinear_and_lifting_runs() {
+    for (name, spec, phi0) in [
+        ("seed000 quadratic", presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 1e-4),
+        ("cano2024 unilateral", presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 2e-6),
+    ] {
+        let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+        let (slow, fast) = (settings_on(LinearPath::Off, phi0), settings_on(LinearPath::Harmonic, phi0));
+        let b = PointRunner::new(&model, &slow, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+        let a = PointRunner::new(&model, &fast, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+        let batch = a.run_batch(&[0, 1, 2, 3, 4]);
+        let mut lifted = false;
+        for (r, fa) in batch.into_iter().enumerate() {
+            let fa = fa.unwrap_or_else(|e| panic!("{e}"));
+            let fb = b.run(r as u64).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!fa.linear_path, "{name}: no linear shortcut applies");
+            // Alone (lane group of one) it is the same bits as in the batch of five.
+            assert_eq!(a.run(r as u64).unwrap_or_else(|e| panic!("{e}")), fa, "{name} {r}: lane group changed the bits");
+            for (x, y) in fa.comfort.iter().zip(&fb.comfort) {
+                close(x.a_w_ms2, y.a_w_ms2, "a_w");
+                close(x.vdv_ms175, y.vdv_ms175, "vdv");
+                close(x.mtvv_ms2, y.mtvv_ms2, "mtvv");
+            }
+            for (ha, hb) in fa.holding.iter().zip(&fb.holding) {
+                close(ha.dynamic_load_coefficient, hb.dynamic_load_coefficient, "dlc");
+                assert_eq!(ha.contact_loss_share, hb.contact_loss_share, "{name} {r}");
+                lifted |= ha.contact_loss_share > 0.0;
+            }
+        }
+        assert!(lifted, "{name}: the road should lift a wheel");
+    }
+}
