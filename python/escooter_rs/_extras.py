@@ -23,6 +23,7 @@ EXTRA_OF = {
     "distributed": "dask",
     "numba": "bench",
     "pyopencrg": "crg",
+    "SALib": "sensitivity",
 }
 
 

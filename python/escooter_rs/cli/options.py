@@ -30,6 +30,8 @@ __all__ = [
     "json_to_stdout",
     "emit_json",
     "say",
+    "add_envelope_arguments",
+    "envelope_from_args",
 ]
 
 
@@ -158,3 +160,31 @@ def say(args: argparse.Namespace, text: str = "") -> None:
     """Human-readable results on standard output, unless the JSON document goes there."""
     if not json_to_stdout(args):
         print(text)
+
+
+def add_envelope_arguments(p: argparse.ArgumentParser) -> None:
+    """Tyre enveloping of the whole road (issue 14; docs/roads.md)."""
+    p.add_argument("--envelope", action="store_true",
+                   help="tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: point contact)")
+    p.add_argument("--wheel-radius-m", metavar="R[,R_REAR]", help="tyre radius for --envelope, m, one for both wheels or front,rear (default 0.1)")
+
+
+def envelope_from_args(args: argparse.Namespace) -> Any:
+    from ..errors import ParameterError
+    from ..road.enveloping import Enveloping
+
+    if not getattr(args, "envelope", False):
+        if getattr(args, "wheel_radius_m", None):
+            raise ParameterError("--wheel-radius-m needs --envelope", "--wheel-radius-m", args.wheel_radius_m, "with --envelope")
+        return None
+    if not args.wheel_radius_m:
+        return Enveloping()
+    try:
+        r = [float(v) for v in args.wheel_radius_m.split(",")]
+    except ValueError:
+        raise ParameterError(f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m", "--wheel-radius-m",
+                             args.wheel_radius_m, "R or FRONT,REAR (m)") from None
+    if len(r) not in (1, 2):
+        raise ParameterError(f"invalid option --wheel-radius-m {args.wheel_radius_m!r}: give R or FRONT,REAR in m", "--wheel-radius-m",
+                             args.wheel_radius_m, "R or FRONT,REAR (m)")
+    return Enveloping(radius_m=(r[0], r[-1]))

@@ -20,7 +20,7 @@ from ..errors import ParameterError
 from ..road import parse_road
 from ..road.composite import as_road
 from ..simulation import SENSOR_CHANNELS, simulate
-from .options import add_command, add_json_argument, add_model_arguments, emit_json, model_from_args, model_label, say
+from .options import add_command, add_envelope_arguments, add_json_argument, add_model_arguments, emit_json, envelope_from_args, model_from_args, model_label, say
 
 
 def add_parser(sub: Any) -> None:
@@ -51,6 +51,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--run", metavar="RUN", help="the run of --case (its id, e.g. run1)")
     p.add_argument("--out", metavar="FILE.csv", help="CSV to write (t_s, sensor channels, tire forces, ...); - for standard output")
     add_json_argument(p, "the road-holding figures")
+    add_envelope_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -61,11 +62,14 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("invalid parameter `speed_kmh`: required (km/h)", "speed_kmh", "missing", "a speed in km/h")
     model = model_from_args(args)
     road = parse_road(args.road)
+    envelope = envelope_from_args(args)
     start = args.start_x_m
     if start is None:
         profiles = as_road(road).profiles
-        # FORMAT.md's convention: the rear contact starts on the profile's first row.
-        start = max(float(p.x_m[0]) for p in profiles) + model.wheelbase_m if profiles else 0.0
+        # FORMAT.md's convention: the rear contact starts on the profile's first row; an enveloping
+        # tyre reaches a radius further (plus 1 cm), so it starts that much later.
+        reach = max(envelope.radius_m) + 0.01 if envelope is not None else 0.0
+        start = max(float(p.x_m[0]) for p in profiles) + model.wheelbase_m + reach if profiles else 0.0
     result = simulate(
         model,
         road,
@@ -74,12 +78,15 @@ def run(args: argparse.Namespace) -> int:
         dt_s=args.dt_s,
         output_dt_s=args.output_dt_s,
         front_start_x_m=start,
+        envelope=envelope,
     )
     if args.out:
         result.to_csv(sys.stdout if args.out == "-" else args.out)
     holding = {k: vars(v) for k, v in result.road_holding.items()}
-    emit_json(args, {"model": model_label(args), "speed_kmh": args.speed_kmh, "road": args.road, "front_start_x_m": start, "road_holding": holding, "out": args.out})
-    say(args, f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} m")
+    emit_json(args, {"model": model_label(args), "speed_kmh": args.speed_kmh, "road": args.road, "front_start_x_m": start, "envelope": envelope is not None,
+                     "road_holding": holding, "out": args.out})
+    contact = "tyre enveloping" if envelope is not None else "point contact"
+    say(args, f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} m, {contact}")
     say(args, f"{'wheel':6} {'static N':>9} {'DLC':>7} {'no-contact':>11} {'min F N':>9}")
     for k, h in result.road_holding.items():
         say(args, f"{k:6} {h.static_load_n:9.1f} {h.dynamic_load_coefficient:7.3f} {h.contact_loss_share:10.1%} {h.min_force_n:9.1f}")

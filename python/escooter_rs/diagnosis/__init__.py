@@ -20,5 +20,14 @@ def diagnose(case_dir: str | Path, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     """Diagnose a case folder (FORMAT.md): returns a :class:`Diagnosis` (``.effects``, ``.to_json()``).
 
     ``rules``: the selection's thresholds and budgets (:class:`Rules`; the defaults are documented there).
+    Runs on roads nobody measured (no road file) are diagnosed on what does not depend on the
+    profile (:mod:`.spectral`, its thresholds in ``spectral.rules``; docs/diagnosis.md "Roads nobody
+    measured"); a case mixing both kinds combines the two methods' evidence. Either result has
+    ``.effects``, ``.to_json()`` with the same keys, and a report writer.
     """
-    return run_diagnosis(load_case(case_dir), rules=rules)
+    case = load_case(case_dir)
+    if all(r.measured for r in case.runs):
+        return run_diagnosis(case, rules=rules)
+    from .spectral.mixed import diagnose_with_unmeasured
+
+    return diagnose_with_unmeasured(case, rules)  # type: ignore[return-value]

@@ -9,6 +9,7 @@ Results are bit-identical whatever the thread count or chunking.
 from __future__ import annotations
 
 import json
+import logging
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -18,6 +19,7 @@ from .. import _validate as check
 from .._progress import progress_callback
 from ..errors import ParameterError
 from ..model import ScooterModel
+from ..road.enveloping import Enveloping, as_enveloping
 from ..simulation import SENSOR_CHANNELS
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 from .spectral import spectral_study
@@ -27,6 +29,8 @@ __all__ = ["monte_carlo", "METHODS"]
 #: ``mc``: realisations of the model itself; ``spectral``: the exact expectation of a linear
 #: model (refused for a non-linear one); ``linearised``: the expectation of the linearised model.
 METHODS = ("mc", "spectral", "linearised")
+
+log = logging.getLogger(__name__)
 
 
 def monte_carlo(
@@ -47,6 +51,7 @@ def monte_carlo(
     realisation_offset: int = 0,
     settle_s: float = 0.0,
     road_holding: bool = True,
+    envelope: bool | Enveloping | None | Sequence[bool | Enveloping | None] = None,
 ) -> MonteCarloResult:
     """Run a Monte-Carlo study in the Rust core.
 
@@ -82,6 +87,12 @@ def monte_carlo(
         Compute the road-holding figures (tire-force statistics). ``False`` leaves
         them NaN and saves a linear bilateral run its force sequences (about half
         its time); comfort figures are the same bits either way.
+    envelope : bool or Enveloping, or one per model, optional
+        Tyre enveloping of every realisation, per wheel (docs/roads.md), with each model's own
+        static loads and tyre laws; a sequence selects it per model (``None``/``False`` = point
+        contact for that model). The enveloped road
+        is no sum of sines: linear models then take the stepped linear map, not the harmonic
+        path (logged at INFO; ``method="spectral"`` refuses it).
     progress : bool or callable, optional
         A tqdm bar (default when stderr is a terminal), or ``f(done, total)``.
     """
@@ -97,6 +108,16 @@ def monte_carlo(
     chans = tuple(channels)
     settings = {"road": json.loads(road.spec_json()), "length_m": float(length_m), "dt_s": float(dt_s), "weighting": weighting, "settle_s": float(settle_s), "road_holding": bool(road_holding)}
     check.one_of("method", method, METHODS)
+    per_model = isinstance(envelope, (list, tuple))
+    envs = [as_enveloping(e) for e in envelope] if per_model else [as_enveloping(envelope)] * len(models)  # type: ignore[union-attr]
+    if len(envs) != len(models):
+        raise ParameterError(f"invalid parameter `envelope`: {len(envs)} entries for {len(models)} models (give one per model)", "envelope", f"{len(envs)} entries", "one per model")
+    env = next((e for e in envs if e is not None), None)
+    if env is not None:
+        settings["envelope"] = [None if e is None else json.loads(e.to_json()) for e in envs] if per_model else json.loads(env.to_json())
+        if method != "mc":
+            raise ParameterError(f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; use method='mc'",
+                                 "envelope", "True", "method='mc' with envelope")
     if method in ("spectral", "linearised"):
         return spectral_study(models, road, speeds, chans, weighting, seed, settings, linearised=method == "linearised")
     total = len(models) * len(speeds) * int(n_realisations)
@@ -118,10 +139,14 @@ def monte_carlo(
             realisation_offset=int(realisation_offset),
             settle_s=float(settle_s),
             road_holding=bool(road_holding),
+            envelope_json=None if (per_model or env is None) else env.to_json(),
+            envelopes_json=[None if e is None else e.to_json() for e in envs] if per_model else None,
         )
     finally:
         if bar is not None:
             bar.close()
+    if env is not None and not out["harmonic_path"]:
+        log.info("tyre enveloping: the harmonic (closed-form) path cannot take an enveloped road; linear models ran the stepped linear map")
     shape = tuple(out["shape"])
     comfort_arr = np.asarray(out["comfort"]).reshape(*shape, len(chans), len(COMFORT_FIGURES))
     holding_arr = np.asarray(out["holding"]).reshape(*shape, 2, len(HOLDING_FIGURES))

@@ -15,6 +15,8 @@
 //! ([`crate::sweep::stepped`]), several realisations at a time on the road's
 //! stage nodes ([`crate::sweep::stage_road`]). The figures never depend on the
 //! path beyond round-off, nor on which realisations share a lane group.
+//! An enveloped road (h14, issue 14) is no sum of sines: its runs take the
+//! stepped linear map or the general loop on the enveloped grids.
 
 mod linear;
 
@@ -23,6 +25,8 @@ use crate::comfort::{ComfortAccumulator, ComfortFigures, Weighting, WeightingFil
 use crate::error::{require_positive, Error, Result};
 use crate::model::equilibrium::static_state;
 use crate::model::CompiledModel;
+use crate::road::envelope::Tread;
+use crate::road::enveloped::{envelope_stage_grid, EnvelopeSpec};
 use crate::road::fast_eval::{GridSpec, SampledGrid};
 use crate::road::iso8608::{Iso8608Spec, Realisation};
 use crate::road::Road;
@@ -115,6 +119,13 @@ struct RunRoad {
 impl Road for RunRoad {
     fn height_slope(&self, x_m: f64) -> (f64, f64) {
         self.front.lookup(x_m).or_else(|| self.rear.lookup(x_m)).unwrap_or_else(|| self.real.direct(x_m))
+    }
+
+    // h14 (issue 14): each contact reads its own wheel's grid, which differ once the road is
+    // enveloped per tyre. Off the grids (never at constant speed) the geometric road.
+    fn wheel_height_slope(&self, wheel: usize, x_m: f64) -> (f64, f64) {
+        let grid = if wheel == 0 { &self.front } else { &self.rear };
+        grid.lookup(x_m).unwrap_or_else(|| self.height_slope(x_m))
     }
 }
 
@@ -265,14 +276,13 @@ fn stepped_runner(
         StepModel::<N>::new(model).map(|m| Box::new(Stepped { model: m, road, sections }) as Box<dyn SteppedRunner>)
     }
     let wb = model.spec.wheelbase_m();
-    let road = StageRoadPlan::with_interpolation(
+    let road = StageRoadPlan::new(
         &settings.road.omegas_rad_per_m(),
         &settings.road.amplitudes_m(),
         speed_m_per_s * settings.dt_s / 2.0,
         2 * n_steps + 1,
         [wb, 0.0],
         speed_m_per_s,
-        std::env::var_os("H16_EXACT").is_none(),
     );
     let sections = filter.design().sections.clone();
     match model.n_active() {
@@ -346,6 +356,8 @@ pub struct PointRunner<'a> {
     stepped: Option<Box<dyn SteppedRunner>>,
     /// The weighting filter at rest.
     filter: WeightingFilter,
+    /// h14 (issue 14): tyre enveloping of each run's road, per wheel ([`PointRunner::with_envelope`]).
+    envelope: Option<([Tread; 2], usize)>,
 }
 
 impl<'a> PointRunner<'a> {
@@ -373,12 +385,34 @@ impl<'a> PointRunner<'a> {
         } else {
             (linear::build(model, settings, speed_m_per_s, n, &filter)?, stepped_runner(model, settings, speed_m_per_s, n, &filter))
         };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, stepped, filter })
+        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, stepped, filter, envelope: None })
     }
 
     /// A fresh reducer of one run.
     fn reducer(&self, static_load_n: [f64; 2]) -> Result<Reducer> {
         Reducer::new(self.settings, static_load_n, &self.filter)
+    }
+
+    /// h14 (issue 14): envelope every run's road through the model's tyres (static wheel
+    /// loads, tyre laws, `spec`'s radii; `crate::road::enveloped`). The enveloped road is no
+    /// sum of sines, so neither the harmonic path nor the lane-wise kernel (whose stage road
+    /// is the sum of sines, [`StageRoadPlan`]) can take it: a linear model is stepped
+    /// instead, and every other run goes through the general loop on the enveloped grids
+    /// ([`Self::uses_harmonic_path`] says which).
+    pub fn with_envelope(mut self, spec: &EnvelopeSpec) -> Result<Self> {
+        self.envelope = Some((spec.treads(self.model)?, spec.hub_every));
+        self.stepped = None;
+        if self.settings.linear_path == LinearPath::Harmonic {
+            let stepped = McSettings { linear_path: LinearPath::Stepping, ..self.settings.clone() };
+            self.linear = linear::build(self.model, &stepped, self.speed_m_per_s, self.n_steps, &self.filter)?;
+        }
+        Ok(self)
+    }
+
+    /// Whether runs may take the harmonic (closed-form) path: a linear model, no enveloping.
+    #[must_use]
+    pub fn uses_harmonic_path(&self) -> bool {
+        self.linear.is_some() && self.envelope.is_none() && self.settings.linear_path == LinearPath::Harmonic
     }
 
     /// Run realisation `realisation` and reduce it.
@@ -418,7 +452,7 @@ impl<'a> PointRunner<'a> {
             if self.stepped.is_some() {
                 queue.push((i, real));
             } else {
-                out[i] = Some(self.run_general_on(&self.run_road(real)));
+                out[i] = Some(self.run_road(real).and_then(|road| self.run_general_on(&road)));
             }
         }
         if let Some(stepped) = &self.stepped {
@@ -435,15 +469,20 @@ impl<'a> PointRunner<'a> {
     }
 
     /// The realisation tabulated on the two grids the RK4 stages visit.
-    fn run_road(&self, real: Realisation) -> RunRoad {
+    fn run_road(&self, real: Realisation) -> Result<RunRoad> {
         let wb = self.model.spec.wheelbase_m();
         let dx = self.speed_m_per_s * self.settings.dt_s / 2.0;
         let count = 2 * self.n_steps + 1;
-        RunRoad {
+        let mut road = RunRoad {
             front: SampledGrid::new(&real, GridSpec { start_x_m: wb, dx_m: dx, count }),
             rear: SampledGrid::new(&real, GridSpec { start_x_m: 0.0, dx_m: dx, count }),
             real,
+        };
+        if let Some(([front, rear], every)) = &self.envelope {
+            envelope_stage_grid(&road.real, &mut road.front, front, *every)?;
+            envelope_stage_grid(&road.real, &mut road.rear, rear, *every)?;
         }
+        Ok(road)
     }
 
     fn run_general_on(&self, road: &RunRoad) -> Result<RunFigures> {

@@ -104,7 +104,7 @@ impl<const N: usize> LinearRunner for LinearPaths<N> {
             reducer.push_sequences(&seq.weighted_ms2, seq.forces_n.as_ref());
             return reducer.finish(true).map(Some);
         }
-        let road = point.run_road(real.clone());
+        let road = point.run_road(real.clone())?;
         let mut reducer = point.reducer(static_load)?;
         if self.run_stepped(point, &road, &mut reducer)? {
             return reducer.finish(true).map(Some);
