@@ -96,5 +96,31 @@ fn bench_mc(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_mc);
+/// The stepped paths (issue 16): the lane-wise kernel on a lane group of
+/// four realisations (the unit it runs in) for the works where no linear
+/// shortcut applies, against the general loop on the same runs. ISO
+/// amplitudes, Φ(Ω0) = 2e-6 m³, N = 200, 300 m at 25 km/h, deck a_w only.
+fn bench_stepped(c: &mut Criterion) {
+    let mut s = settings();
+    s.road_holding = false;
+    let v = 25.0 / 3.6;
+    let mut group = c.benchmark_group("stepped");
+    group.sample_size(10);
+    let models = [
+        ("cano2024_unilateral", presets::cano2024(Contact::Unilateral)),
+        ("seed000_2bar_quadratic", presets::seed000(75.0, 2.0, Contact::Unilateral)),
+    ];
+    for (name, spec) in models {
+        let Ok(spec) = spec else { continue };
+        let Ok(model) = CompiledModel::new(&spec) else { continue };
+        let general = McSettings { linear_path: LinearPath::Off, ..s.clone() };
+        let (Ok(fast), Ok(slow)) = (PointRunner::new(&model, &s, v), PointRunner::new(&model, &general, v)) else { continue };
+        group.throughput(Throughput::Elements(4));
+        group.bench_function(format!("lane_group_of_4/{name}"), |b| b.iter(|| fast.run_batch(&[0, 1, 2, 3])));
+        group.bench_function(format!("general_loop_4_runs/{name}"), |b| b.iter(|| slow.run_batch(&[0, 1, 2, 3])));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_mc, bench_stepped);
 criterion_main!(benches);
