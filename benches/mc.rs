@@ -9,6 +9,7 @@ use escooter::road::chirp::ChirpPlan;
 use escooter::road::fast_eval::{GridSpec, SampledGrid};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
+use escooter::sweep::stepped::LANES;
 use escooter::sweep::{run_tasks, task_grid};
 use nalgebra::Complex;
 
@@ -96,8 +97,8 @@ fn bench_mc(c: &mut Criterion) {
     group.finish();
 }
 
-/// The stepped paths (issue 16): the lane-wise kernel on a lane group of
-/// four realisations (the unit it runs in) for the works where no linear
+/// The stepped paths (issue 16): the lane-wise kernel on one lane group of
+/// [`LANES`] realisations (the unit it runs in) for the works where no linear
 /// shortcut applies, against the general loop on the same runs. ISO
 /// amplitudes, Φ(Ω0) = 2e-6 m³, N = 200, 300 m at 25 km/h, deck a_w only.
 fn bench_stepped(c: &mut Criterion) {
@@ -115,9 +116,11 @@ fn bench_stepped(c: &mut Criterion) {
         let Ok(model) = CompiledModel::new(&spec) else { continue };
         let general = McSettings { linear_path: LinearPath::Off, ..s.clone() };
         let (Ok(fast), Ok(slow)) = (PointRunner::new(&model, &s, v), PointRunner::new(&model, &general, v)) else { continue };
-        group.throughput(Throughput::Elements(4));
-        group.bench_function(format!("lane_group_of_4/{name}"), |b| b.iter(|| fast.run_batch(&[0, 1, 2, 3])));
-        group.bench_function(format!("general_loop_4_runs/{name}"), |b| b.iter(|| slow.run_batch(&[0, 1, 2, 3])));
+        // One lane group (LANES realisations) against the general loop on the same runs.
+        let reals: Vec<u64> = (0..LANES as u64).collect();
+        group.throughput(Throughput::Elements(LANES as u64));
+        group.bench_function(format!("lane_group/{name}"), |b| b.iter(|| fast.run_batch(&reals)));
+        group.bench_function(format!("general_loop_same_runs/{name}"), |b| b.iter(|| slow.run_batch(&reals)));
     }
     group.finish();
 }
