@@ -60,8 +60,10 @@ def main(argv: list[str] | None = None) -> int:
 
     # Warm-up (weighting design, thread pool) on a short call.
     es.monte_carlo(model, road, **{**common, "n_realisations": 2})
-    print(f"work: CLI default montecarlo, cano2024 unilateral, {road.n_sines} sines, {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S:g} s, "
-          f"{args.realisations} realisations a call, {args.threads} threads")
+    print(
+        f"work: CLI default montecarlo, cano2024 unilateral, {road.n_sines} sines, {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S:g} s, "
+        f"{args.realisations} realisations a call, {args.threads} threads"
+    )
     print("  round  load  default /s  deck-only /s  ratio" + ("  CLI command s" if args.cli else ""))
     rows = []
     for k in range(args.rounds):
@@ -78,8 +80,20 @@ def main(argv: list[str] | None = None) -> int:
         if args.cli:
             with tempfile.TemporaryDirectory() as d:
                 t = time.perf_counter()
-                subprocess.run([str(Path(sys.executable).parent / "escooter"), "montecarlo", "--speed-kmh", str(SPEED_KMH), "--realisations", str(args.realisations),
-                                "--json", str(Path(d) / "mc.json")], check=True, capture_output=True)
+                subprocess.run(
+                    [
+                        str(Path(sys.executable).parent / "escooter"),
+                        "montecarlo",
+                        "--speed-kmh",
+                        str(SPEED_KMH),
+                        "--realisations",
+                        str(args.realisations),
+                        "--json",
+                        str(Path(d) / "mc.json"),
+                    ],
+                    check=True,
+                    capture_output=True,
+                )
                 row["cli_s"] = time.perf_counter() - t
             line += f"  {row['cli_s']:13.2f}"
         print(line)

@@ -97,8 +97,15 @@ def snapped_road(convention: str, n_steps: int) -> es.Iso8608Road:
     _, delta = fft_grid(n_steps)
     p = max(1, round(0.02 * math.pi / delta))
     q = max(1, round((6 * math.pi - 0.02 * math.pi) / (N_SINES - 1) / delta))
-    return es.Iso8608Road(road_class=None, phi0_m3=PHI0_M3, n_sines=N_SINES, seed=SEED, convention=convention,
-                          omega_min_rad_per_m=p * delta, omega_max_rad_per_m=(p + (N_SINES - 1) * q) * delta)
+    return es.Iso8608Road(
+        road_class=None,
+        phi0_m3=PHI0_M3,
+        n_sines=N_SINES,
+        seed=SEED,
+        convention=convention,
+        omega_min_rad_per_m=p * delta,
+        omega_max_rad_per_m=(p + (N_SINES - 1) * q) * delta,
+    )
 
 
 # --- the peer ---------------------------------------------------------------------------
@@ -359,8 +366,9 @@ def make_peer(work: Work, road: es.Iso8608Road, n_steps: int, threads: int, bloc
         raise ValueError("the scalar kernel needs a 2-DOF model with linear tires")
     if kernel == "scalar" or (kernel == "best" and scalar_fits):
         run = make_numba_kernel_2dof()
-        p = np.array([*pm.minv_k.ravel(), *pm.minv_c.ravel(), *pm.g.ravel(), pm.r[0, 1], pm.r[1, 1], *pm.k1, *pm.c, *pm.static_load,
-                      *pm.delta0, float(pm.unilateral)])
+        p = np.array(
+            [*pm.minv_k.ravel(), *pm.minv_c.ravel(), *pm.g.ravel(), pm.r[0, 1], pm.r[1, 1], *pm.k1, *pm.c, *pm.static_load, *pm.delta0, float(pm.unilateral)]
+        )
 
         def call(rd, q0, steps):
             return run(rd, steps, q0, DT_S, p, pm.deck[0], pm.deck[1], sos)
@@ -369,8 +377,7 @@ def make_peer(work: Work, road: es.Iso8608Road, n_steps: int, threads: int, bloc
         w = np.hstack([pm.minv_k, pm.minv_c])
 
         def call(rd, q0, steps):
-            return run(rd, steps, q0, DT_S, w, pm.g, pm.r[:, 1].copy(), pm.deck, pm.law, pm.k1, pm.k2, pm.c, pm.unilateral,
-                       pm.static_load, pm.delta0, sos)
+            return run(rd, steps, q0, DT_S, w, pm.g, pm.r[:, 1].copy(), pm.deck, pm.law, pm.k1, pm.k2, pm.c, pm.unilateral, pm.static_load, pm.delta0, sos)
 
     def peer(count: int, steps: int = n_steps) -> np.ndarray:
         out = np.empty(count)
@@ -406,17 +413,30 @@ def main(argv=None) -> int:
     v = SPEED_KMH / 3.6
     n_steps = int(round(LENGTH_M / v / DT_S))
     m, _ = fft_grid(n_steps)
-    print(f"work: {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S * 1e3:g} ms ({n_steps} steps), N = {N_SINES} sines, Wk a_w of the deck; "
-          f"{args.threads} threads; {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs; peer FFT length {m}")
+    print(
+        f"work: {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S * 1e3:g} ms ({n_steps} steps), N = {N_SINES} sines, Wk a_w of the deck; "
+        f"{args.threads} threads; {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs; peer FFT length {m}"
+    )
     all_figures = {}
     bad = []
     for key in args.works:
         work = works(args.scale)[key]
         road = snapped_road(work.convention, n_steps)
 
-        def package(count: int, length_m: float = LENGTH_M) -> np.ndarray:
-            r = es.monte_carlo(work.model, road, speeds_kmh=[SPEED_KMH], n_realisations=count, seed=SEED, length_m=length_m, dt_s=DT_S,
-                               channels=["deck_az"], n_threads=args.threads, progress=False, road_holding=False)
+        def package(count: int, length_m: float = LENGTH_M, work: Work = work, road: es.Iso8608Road = road) -> np.ndarray:
+            r = es.monte_carlo(
+                work.model,
+                road,
+                speeds_kmh=[SPEED_KMH],
+                n_realisations=count,
+                seed=SEED,
+                length_m=length_m,
+                dt_s=DT_S,
+                channels=["deck_az"],
+                n_threads=args.threads,
+                progress=False,
+                road_holding=False,
+            )
             return r.comfort["deck_az"]["a_w_ms2"][0, 0]
 
         peer = make_peer(work, road, n_steps, args.threads, args.block)
@@ -445,11 +465,20 @@ def main(argv=None) -> int:
         for i, (a, b, load) in enumerate(rates):
             print(f"  {i:5d} {load:5.1f} {a:11.1f} {b:9.1f} {a / b:6.2f}")
         print(f"  ratio median {np.median(ratios):.2f} (range {min(ratios):.2f}–{max(ratios):.2f})")
-        print(f"  a_w: mean over {n} package {pkg[:n].mean():.4f}, peer {nb[:n].mean():.4f} m/s² (paired t {t_stat:+.2f}); "
-              f"max |Δa_w|/a_w {rel.max():.1e} over {LENGTH_M:g} m, {short_rel:.1e} over {args.check_length_m:g} m")
-        all_figures[key] = {"work": work.name, "rounds": [{"package_per_s": a, "numba_per_s": b, "load_1min": load} for a, b, load in rates],
-                            "ratio_median": float(np.median(ratios)), "max_rel_diff_a_w": float(rel.max()), "max_rel_diff_a_w_short": short_rel,
-                            "paired_t": t_stat, "a_w_mean_package": float(pkg[:n].mean()), "a_w_mean_peer": float(nb[:n].mean())}
+        print(
+            f"  a_w: mean over {n} package {pkg[:n].mean():.4f}, peer {nb[:n].mean():.4f} m/s² (paired t {t_stat:+.2f}); "
+            f"max |Δa_w|/a_w {rel.max():.1e} over {LENGTH_M:g} m, {short_rel:.1e} over {args.check_length_m:g} m"
+        )
+        all_figures[key] = {
+            "work": work.name,
+            "rounds": [{"package_per_s": a, "numba_per_s": b, "load_1min": load} for a, b, load in rates],
+            "ratio_median": float(np.median(ratios)),
+            "max_rel_diff_a_w": float(rel.max()),
+            "max_rel_diff_a_w_short": short_rel,
+            "paired_t": t_stat,
+            "a_w_mean_package": float(pkg[:n].mean()),
+            "a_w_mean_peer": float(nb[:n].mean()),
+        }
         exact = rel.max() <= 1e-9
         if not (short_rel <= 1e-9 and (exact or abs(t_stat) < 4.0)):
             bad.append(key)
