@@ -11,7 +11,8 @@ use escooter::model::{CompiledModel, ScooterModel};
 use escooter::road::enveloped::EnvelopeSpec;
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner, RunFigures};
-use escooter::sweep::{run_tasks, task_grid, BatchControl};
+use escooter::sweep::stepped::LANES;
+use escooter::sweep::{run_task_groups, task_grid, BatchControl};
 
 use escooter::comfort::COMFORT_FIGURES as COMFORT;
 use escooter::model::SENSOR_CHANNELS as SENSORS;
@@ -169,7 +170,11 @@ fn monte_carlo_py<'py>(
     let mut errors: Vec<Option<String>> = vec![None; n];
     let pending = PendingPyErr::default();
     let mut control = PyControl { progress, pending: &pending };
-    let work = |t: &escooter::sweep::Task| runners[t.point * n_speeds + t.speed].run(t.realisation + realisation_offset);
+    // Groups of consecutive realisations of one (point, speed): the stepped runs advance them together.
+    let work = |g: &[escooter::sweep::Task]| {
+        let realisations: Vec<u64> = g.iter().map(|t| t.realisation + realisation_offset).collect();
+        g.first().map_or_else(Vec::new, |t| runners[t.point * n_speeds + t.speed].run_batch(&realisations))
+    };
     let store = |part: &[escooter::sweep::Task], results: Vec<escooter::Result<RunFigures>>| -> escooter::Result<()> {
         for (t, r) in part.iter().zip(results) {
             let k = (t.point * n_speeds + t.speed) * n_realisations as usize + t.realisation as usize;
@@ -190,7 +195,7 @@ fn monte_carlo_py<'py>(
         }
         Ok(())
     };
-    run_detached_with(py, &pending, || run_tasks(&tasks, chunk.max(1), n_threads, work, store, &mut control))?;
+    run_detached_with(py, &pending, || run_task_groups(&tasks, chunk.max(1), n_threads, LANES, work, store, &mut control))?;
     let d = PyDict::new(py);
     d.set_item("shape", (models.len(), n_speeds, n_realisations as usize))?;
     d.set_item("channels", channel_names)?;
