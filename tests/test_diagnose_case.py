@@ -38,7 +38,10 @@ def test_example_loads() -> None:
     c = load_case(EX)
     assert [r.id for r in c.runs] == ["run1", "run2", "run3"]
     assert c.channels == ["front_hub_az", "rear_hub_az", "deck_az", "handlebar_az"]
-    assert c.runs[0].sample_rate_hz == 200.0 and c.runs[0].n_samples == 508
+    # Against the files themselves: the rate case.json declares and the data rows of run1's CSV.
+    meta = json.loads((EX / "case.json").read_text())["runs"][0]
+    rows = [line for line in (EX / meta["data"]).read_text().splitlines()[1:] if line.strip()]
+    assert c.runs[0].sample_rate_hz == meta["sample_rate_hz"] and c.runs[0].n_samples == len(rows)
 
 
 def test_missing_case_json(case: Path) -> None:
