@@ -14,12 +14,12 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from conftest import SHARED, shared_or_packaged  # noqa: E402
+from conftest import PACKAGED_CASES, SHARED, shared_or_packaged  # noqa: E402
 
 EXAMPLES = SHARED / "recordings" / "examples"
 ANSWERS = json.loads((EXAMPLES / "answers.json").read_text()) if (EXAMPLES / "answers.json").exists() else {}
-PACKAGED = Path(__file__).resolve().parent.parent / "python" / "escooter_rs" / "examples" / "cases"
-PACKAGED_ANSWERS = json.loads((PACKAGED / "answers.json").read_text()) if (PACKAGED / "answers.json").exists() else {}
+# Shipped with the package: a missing answers.json is an error here, not zero tests.
+PACKAGED_ANSWERS = json.loads((PACKAGED_CASES / "answers.json").read_text())
 
 
 def normal(effects: list[str]) -> set[str]:
@@ -58,7 +58,9 @@ def _check(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
 
 #: Every example the tests can see: the shared ones when present (ex01-ex09) and the packaged ones
 #: always, so that a clean clone without ../shared skips nothing.
-CASES = [(EXAMPLES / n, ANSWERS[n]["effects"]) for n in sorted(ANSWERS)] + [(PACKAGED / n, PACKAGED_ANSWERS[n]["effects"]) for n in sorted(PACKAGED_ANSWERS)]
+CASES = [(EXAMPLES / n, ANSWERS[n]["effects"]) for n in sorted(ANSWERS)] + [
+    (PACKAGED_CASES / n, PACKAGED_ANSWERS[n]["effects"]) for n in sorted(PACKAGED_ANSWERS)
+]
 
 
 @pytest.mark.slow
@@ -74,7 +76,7 @@ def test_packaged_examples_listed() -> None:
 
     assert set(CASES) <= set(PACKAGED_ANSWERS), sorted(set(CASES) - set(PACKAGED_ANSWERS))
     for name in PACKAGED_ANSWERS:
-        assert (PACKAGED / name / "case.json").exists(), name
+        assert (PACKAGED_CASES / name / "case.json").exists(), name
 
 
 @pytest.mark.slow
