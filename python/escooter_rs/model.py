@@ -8,6 +8,7 @@ defined once, in the Rust core, and read back from there.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
 import typing
@@ -236,7 +237,13 @@ class ScooterModel:
 
     def to_json(self) -> str:
         """The JSON the Rust core reads."""
-        return json.dumps(self.to_dict())
+        # Kept on the instance: the model is frozen (its parts too), and the diagnosis sends the same
+        # model to the core once per run and Jacobian column (thousands of calls a case).
+        cached = self.__dict__.get("_json")
+        if cached is None:
+            cached = json.dumps(self.to_dict())
+            object.__setattr__(self, "_json", cached)
+        return cached
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], *, source: str = "model") -> ScooterModel:
@@ -446,9 +453,15 @@ def _number(v: Any, path: str, source: str) -> float:
     return float(v)
 
 
+@functools.cache
+def _type_hints(cls: type) -> dict[str, Any]:
+    """The resolved field annotations of one of this module's dataclasses (resolved once: they are strings here)."""
+    return typing.get_type_hints(cls)
+
+
 def _build(cls: Any, d: Mapping[str, Any], path: str, source: str) -> Any:
     """Instantiate dataclass ``cls`` from plain data, strictly, naming key paths in errors."""
-    hints = typing.get_type_hints(cls)
+    hints = _type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(d) - set(fields))
     if unknown:

@@ -39,7 +39,7 @@ use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
-use crate::model::linearise::check_step;
+use crate::model::linearise::{check_step_against, rk4_stability_limit};
 use crate::road::Profile;
 
 /// The linear path is left for the general loop when a tire's force (or its
@@ -137,8 +137,8 @@ fn half_window_steps(job: &AcquireJob, path: &str) -> Result<usize> {
     Ok(steps as usize)
 }
 
-/// Check a job against its model and road; returns (half window steps, number of steps).
-fn check(model: &CompiledModel, road: &Profile, job: &AcquireJob, path: &str) -> Result<(usize, usize)> {
+/// Check a job against its model (and the model's RK4 stability limit) and road; returns (half window steps, number of steps).
+fn check(model: &CompiledModel, stability: &Result<(f64, f64)>, road: &Profile, job: &AcquireJob, path: &str) -> Result<(usize, usize)> {
     if !(job.dt_s.is_finite() && job.dt_s > 0.0) {
         return Err(Error::parameter(format!("{path}.dt_s"), job.dt_s, "finite and > 0"));
     }
@@ -153,7 +153,7 @@ fn check(model: &CompiledModel, road: &Profile, job: &AcquireJob, path: &str) ->
     if last_edge as f64 > 1e9 {
         return Err(Error::parameter(format!("{path}.n_samples"), job.n_samples, "a run of at most 1e9 steps"));
     }
-    check_step(model, job.dt_s)?;
+    check_step_against(stability, job.dt_s)?;
     if let Some(sensor) = &job.sensor {
         sensor.validate(&format!("{path}.sensor"))?;
     }
@@ -295,9 +295,17 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
     });
     let k_tire = [model.tires[0].static_stiffness_n_per_m, model.tires[1].static_stiffness_n_per_m];
     let margin = [LIFTOFF_MARGIN * lin.static_load_n[0], LIFTOFF_MARGIN * lin.static_load_n[1]];
-    let loaded = |y: &SVector<f64, N>, u: &SVector<f64, N_INPUTS>| {
-        let f = lin.tire_forces_n(y, u);
-        (0..2).all(|t| f[t] > margin[t] && lin.static_load_n[t] + spring_rows[t].dot(y) + k_tire[t] * u[2 * t] > margin[t])
+    // The state's share of each tyre's total and spring force, computed once per state: the check
+    // below asks for them under three road inputs at both ends of every step, and as dot products
+    // per (state, input) pair they cost more than the step itself.
+    let state_parts =
+        |y: &SVector<f64, N>| -> [f64; 4] { [lin.cf[0].dot(y), lin.cf[1].dot(y), spring_rows[0].dot(y), spring_rows[1].dot(y)] };
+    // The same sums as LinearStep::tire_forces_n (static + state part + input part), in the same order.
+    let loaded = |parts: &[f64; 4], u: &SVector<f64, N_INPUTS>| {
+        (0..2).all(|t| {
+            lin.static_load_n[t] + parts[t] + lin.df[t].dot(u) > margin[t]
+                && lin.static_load_n[t] + parts[2 + t] + k_tire[t] * u[2 * t] > margin[t]
+        })
     };
     let u = |j: usize| {
         let [(hf, sf), (hr, sr)] = inputs.at(j);
@@ -310,6 +318,7 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
     };
     let mut u0 = u(0);
     let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
+    let mut parts = state_parts(&y);
     let velocities = |y: &SVector<f64, N>| -> [f64; 4] { std::array::from_fn(|c| vel_rows[c].dot(y)) };
     let mut sensed = Sensed::new(job, velocities(&y))?;
     let mut edges: Vec<[f64; 4]> = Vec::with_capacity(job.n_samples + 1);
@@ -329,7 +338,12 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
         let uh = u(2 * index + 1);
         let u1 = u(2 * index + 2);
         let next = lin.advance(&y, &u0, &uh, &u1);
-        let linear_ok = !lin.unilateral || [&u0, &uh, &u1].iter().all(|u| loaded(&y, u) && loaded(&next, u));
+        let linear_ok = !lin.unilateral || {
+            let next_parts = state_parts(&next);
+            let ok = [&u0, &uh, &u1].iter().all(|u| loaded(&parts, u) && loaded(&next_parts, u));
+            parts = next_parts;
+            ok
+        };
         if linear_ok {
             y = next;
             linear_steps += 1;
@@ -343,6 +357,9 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
             k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
             k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
             y = contract(&rk4_step_from_k1(t, &full, dt, &k1, derivative), &active);
+            if lin.unilateral {
+                parts = state_parts(&y);
+            }
         }
         if !y.iter().all(|a| a.is_finite()) {
             return Err(Error::Integration { t_s: (index + 1) as f64 * dt, reason: "non-finite state".into() });
@@ -354,11 +371,18 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
 
 /// Simulate one job; `allow_linear_path` = false forces the general loop (checks).
 pub fn acquire(model: &CompiledModel, road: &Profile, job: &AcquireJob, allow_linear_path: bool) -> Result<Acquired> {
-    acquire_checked(model, road, job, allow_linear_path, "job")
+    acquire_checked(model, &rk4_stability_limit(model), road, job, allow_linear_path, "job")
 }
 
-fn acquire_checked(model: &CompiledModel, road: &Profile, job: &AcquireJob, allow_linear_path: bool, path: &str) -> Result<Acquired> {
-    let (h, n) = check(model, road, job, path)?;
+fn acquire_checked(
+    model: &CompiledModel,
+    stability: &Result<(f64, f64)>,
+    road: &Profile,
+    job: &AcquireJob,
+    allow_linear_path: bool,
+    path: &str,
+) -> Result<Acquired> {
+    let (h, n) = check(model, stability, road, job, path)?;
     let wb = model.spec.wheelbase_m();
     let x = |j: usize| job.front_start_x_m + job.speed_m_per_s * half_step_time(j, job.dt_s);
     let inputs = Inputs {
@@ -392,7 +416,7 @@ pub fn acquire_many(
     threads: Option<usize>,
     allow_linear_path: bool,
 ) -> Result<Vec<Result<Acquired>>> {
-    let work = |(i, job): (usize, &AcquireJob)| -> Result<Acquired> {
+    let work = |stability: &[Result<(f64, f64)>], (i, job): (usize, &AcquireJob)| -> Result<Acquired> {
         let path = format!("jobs[{i}]");
         let model = models
             .get(job.model)
@@ -400,9 +424,14 @@ pub fn acquire_many(
         let road = roads
             .get(job.road)
             .ok_or_else(|| Error::parameter(format!("{path}.road"), job.road, format!("< {} (number of roads)", roads.len())))?;
-        acquire_checked(model, road, job, allow_linear_path, &path)
+        acquire_checked(model, &stability[job.model], road, job, allow_linear_path, &path)
     };
-    let compute = || jobs.par_iter().enumerate().map(work).collect::<Vec<_>>();
+    let compute = || {
+        // Each model's stability limit once (its eigenvalues), not once per job: a Jacobian's
+        // time-base columns run one model over several time bases.
+        let stability: Vec<Result<(f64, f64)>> = models.par_iter().map(rk4_stability_limit).collect();
+        jobs.par_iter().enumerate().map(|ij| work(&stability, ij)).collect::<Vec<_>>()
+    };
     match threads {
         Some(0) => Err(Error::parameter("n_threads", 0, ">= 1")),
         Some(t) => {

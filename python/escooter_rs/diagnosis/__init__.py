@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .._blas import single_threaded_blas
 from .case import Case, Run, load_case
 from .result import Candidate, Diagnosis
 from .rules import DEFAULT_RULES, Rules
@@ -26,8 +27,9 @@ def diagnose(case_dir: str | Path, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     ``.effects``, ``.to_json()`` with the same keys, and a report writer.
     """
     case = load_case(case_dir)
-    if all(r.measured for r in case.runs):
-        return run_diagnosis(case, rules=rules)
-    from .spectral.mixed import diagnose_with_unmeasured
+    with single_threaded_blas():
+        if all(r.measured for r in case.runs):
+            return run_diagnosis(case, rules=rules)
+        from .spectral.mixed import diagnose_with_unmeasured
 
-    return diagnose_with_unmeasured(case, rules)  # type: ignore[return-value]
+        return diagnose_with_unmeasured(case, rules)  # type: ignore[return-value]

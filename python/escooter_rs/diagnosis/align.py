@@ -10,6 +10,7 @@ against the recording's rows.
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -114,6 +115,49 @@ def simulate_many(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[dict[
     """
     if not items:
         return []
+    keys = [_sim_key(variant, run, al) for variant, run, al in items]
+    out: list[dict[str, np.ndarray] | None] = [_cached(k, run) for k, (_, run, _) in zip(keys, items)]
+    todo = [i for i, o in enumerate(out) if o is None]
+    if todo:
+        fresh = _simulate_uncached([items[i] for i in todo])
+        for i, sim in zip(todo, fresh):
+            out[i] = _remember(keys[i], items[i][1], sim)
+    return out  # type: ignore[return-value]
+
+
+#: The most recent simulations, key -> (the run, its channels). A fit asks the core for the same
+#: model on the same time base more than once (the solver's final point again, a time base that
+#: realign keeps, a Jacobian column whose step does not change the model): ~10 % of a case's
+#: simulations. The channels are returned read-only, so a caller that writes into them fails
+#: instead of corrupting the cache.
+_SIMS: OrderedDict[tuple, tuple[Run, dict[str, np.ndarray]]] = OrderedDict()
+SIM_CACHE_ENTRIES = 96
+
+
+def _sim_key(variant: Variant, run: Run, al: Alignment) -> tuple:
+    # The run by identity (checked on a hit: a freed run's id may be reused) and the core job itself.
+    return (variant.model.to_json(), variant.patch_m, variant.sensor, id(run), _job(variant, run, al))
+
+
+def _cached(key: tuple, run: Run) -> dict[str, np.ndarray] | None:
+    hit = _SIMS.get(key)
+    if hit is None or hit[0] is not run:
+        return None
+    _SIMS.move_to_end(key)
+    return hit[1]
+
+
+def _remember(key: tuple, run: Run, sim: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    for a in sim.values():
+        a.setflags(write=False)
+    _SIMS[key] = (run, sim)
+    while len(_SIMS) > SIM_CACHE_ENTRIES:
+        _SIMS.popitem(last=False)
+    return sim
+
+
+def _simulate_uncached(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[dict[str, np.ndarray]]:
+    """One ``acquire_batch`` call for ``items`` (every one simulated)."""
     models: dict[str, int] = {}
     roads: dict[int, int] = {}
     # The patched roads stay referenced for the whole call: `roads` is keyed by their id, and the

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._blas import single_threaded_blas
 from ..errors import EscooterError
 from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_many
 from .case import Case, Run
@@ -325,6 +326,12 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     """The whole pipeline on a loaded case: recalibrate, locate, fit the candidates, select, refit, explain."""
     if not isinstance(rules, Rules):
         raise TypeError(f"run_diagnosis: rules must be a diagnosis.Rules, got {type(rules).__name__}")
+    # The simulations run on the core's threads; a threaded BLAS between them only competes for the cores.
+    with single_threaded_blas():
+        return _run_diagnosis(case, rules)
+
+
+def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     t0 = time.perf_counter()
     base_params = baseline_params(case.model)
     build0 = build_with(case.model, [])

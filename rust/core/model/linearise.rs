@@ -168,10 +168,16 @@ pub fn nice_floor(x: f64) -> f64 {
 
 /// Refuse a step outside the stability region before any work is done.
 pub fn check_step(model: &CompiledModel, dt_s: f64) -> Result<()> {
+    check_step_against(&rk4_stability_limit(model), dt_s)
+}
+
+/// [`check_step`] with the model's [`rk4_stability_limit`] already computed (an eigenvalue
+/// problem: a batch of many runs of one model computes it once).
+pub fn check_step_against(stability: &Result<(f64, f64)>, dt_s: f64) -> Result<()> {
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(Error::parameter("dt_s", dt_s, "finite and > 0"));
     }
-    let (limit, mode_hz) = rk4_stability_limit(model)?;
+    let (limit, mode_hz) = stability.clone()?;
     if dt_s >= limit {
         return Err(Error::UnstableStep { dt_s, dt_max_s: limit, mode_hz, dt_suggest_s: nice_floor(0.5 * limit) });
     }
