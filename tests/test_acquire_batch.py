@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -11,7 +12,8 @@ import pytest
 
 import escooter_rs as es
 from escooter_rs import _core
-from escooter_rs.diagnosis.align import Alignment, Variant, simulate_many, simulate_run_reference
+from escooter_rs.diagnosis import align
+from escooter_rs.diagnosis.align import Alignment, Variant, clear_simulation_cache, simulate_many, simulate_run_reference
 from escooter_rs.diagnosis.case import Run
 from escooter_rs.errors import ParameterError
 
@@ -53,6 +55,7 @@ def test_many_roads_in_one_call_each_on_its_own() -> None:
     items = [(Variant(model, patch_m=0.001 + 0.001 * k), r, Alignment(5.0, 0.6)) for k in range(30) for r in runs]
     got = simulate_many(items)
     for (variant, run, al), g in list(zip(items, got))[::7]:
+        clear_simulation_cache()  # simulated again, alone, not served from the cache
         want = simulate_many([(variant, run, al)])[0]
         for c in es.SENSOR_CHANNELS:
             assert np.array_equal(g[c], want[c]), (run.id, variant.patch_m, c)
@@ -109,3 +112,52 @@ def test_patch_road_cache_is_per_road_not_per_id() -> None:
         assert abs(float(np.max(patch_road(run, 0.001).h_m)) - height) < 1e-9
         del run, road
         gc.collect()
+
+
+def test_repeated_simulations_come_from_the_cache_and_only_identical_ones(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The diagnosis asks for the same (model, run, time base) more than once; the repeat is served
+    without the core, read-only; a changed model, time base or run is simulated afresh."""
+    model = es.ScooterModel.from_case_baseline(nominal_baseline(75.0))
+    run_a, run_b = _run(18.0), _run(18.0)  # equal contents, distinct runs
+    al = Alignment(5.0, 0.01)
+    calls: list[int] = []
+    original = _core.acquire_batch
+
+    def counting(models, roads, jobs, **kw):
+        calls.append(len(jobs))
+        return original(models, roads, jobs, **kw)
+
+    monkeypatch.setattr(align._core, "acquire_batch", counting)
+    clear_simulation_cache()
+    first = simulate_many([(Variant(model), run_a, al)])[0]
+    again = simulate_many([(Variant(model), run_a, al)])[0]
+    assert calls == [1]
+    for c in es.SENSOR_CHANNELS:
+        assert np.array_equal(first[c], again[c])
+        with pytest.raises(ValueError):
+            again[c][0] = 0.0  # read-only: a caller cannot corrupt the cache
+    heavier = model.replace(rider=dataclasses.replace(model.rider, mass_kg=model.rider.mass_kg + 20.0))
+    later = Alignment(5.0, 0.05)
+    got = simulate_many(
+        [(Variant(heavier), run_a, al), (Variant(model), run_a, later), (Variant(model), run_b, al), (Variant(model, patch_m=0.004), run_a, al)]
+    )
+    assert calls == [1, 4]
+    # What differs is simulated: the heavier rider loads the hubs more (its deck reading differs), the
+    # later time base shifts the obstacle, and the distinct run on the same road gives the same answer.
+    assert not np.array_equal(got[0]["deck_az"], first["deck_az"])
+    assert not np.array_equal(got[1]["deck_az"], first["deck_az"])
+    assert np.array_equal(got[2]["deck_az"], first["deck_az"])
+
+
+def test_single_threaded_blas_is_restored() -> None:
+    """The diagnosis runs numpy's BLAS on one thread (its threads spin and take the cores from the
+    core's simulation threads); the limit lasts only for the block."""
+    import threadpoolctl
+    from escooter_rs._blas import single_threaded_blas
+
+    before = {i["filepath"]: i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"}
+    with single_threaded_blas():
+        inside = [i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"]
+    after = {i["filepath"]: i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"}
+    assert inside and all(n == 1 for n in inside)
+    assert after == before

@@ -134,6 +134,11 @@ _SIMS: OrderedDict[tuple, tuple[Run, dict[str, np.ndarray]]] = OrderedDict()
 SIM_CACHE_ENTRIES = 96
 
 
+def clear_simulation_cache() -> None:
+    """Forget the cached simulations (tests that must see the core simulate again)."""
+    _SIMS.clear()
+
+
 def _sim_key(variant: Variant, run: Run, al: Alignment) -> tuple:
     # The run by identity (checked on a hit: a freed run's id may be reused) and the core job itself.
     return (variant.model.to_json(), variant.patch_m, variant.sensor, id(run), _job(variant, run, al))

@@ -11,6 +11,7 @@ recordings can prove it directly, its evidence test. Adding an effect is one ent
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -156,6 +157,13 @@ def _enveloping(m: ScooterModel, p: dict[str, float]) -> Variant:
     return Variant(m, patch_m=p["patch_length_m"])
 
 
+@functools.lru_cache(maxsize=64)
+def _table4_rider(mass_kg: float) -> BiodynamicRider:
+    """Seed 000's 2-DOF rider of ``mass_kg`` without ankle and hands, built once per mass (the
+    diagnosis builds a model per Jacobian column; the rider is frozen, so one instance serves all)."""
+    return biodynamic_rider(mass_kg, ankle=False, hands=False)
+
+
 def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
     """Seed 000's 2-DOF rider (Table 4 x mass) with its modes scaled in frequency and damping ratio.
 
@@ -164,7 +172,7 @@ def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
     features of the response, where (k scale, c scale) both moved the damping ratio.
     """
     assert isinstance(m.rider, RigidPart)
-    r = biodynamic_rider(m.rider.mass_kg, ankle=False, hands=False)
+    r = _table4_rider(m.rider.mass_kg)
     f, z = p["rider_freq_scale"], p["rider_zeta_scale"]
     r = dataclasses.replace(
         r, k_a_n_per_m=r.k_a_n_per_m * f * f, k_b_n_per_m=r.k_b_n_per_m * f * f, c_a_ns_per_m=r.c_a_ns_per_m * f * z, c_b_ns_per_m=r.c_b_ns_per_m * f * z
