@@ -153,6 +153,7 @@ def test_single_threaded_blas_is_restored() -> None:
     """The diagnosis runs numpy's BLAS on one thread (its threads spin and take the cores from the
     core's simulation threads); the limit lasts only for the block."""
     import threadpoolctl
+
     from escooter_rs._blas import single_threaded_blas
 
     before = {i["filepath"]: i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"}
