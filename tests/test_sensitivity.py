@@ -380,7 +380,8 @@ def test_command_line_options_are_named_in_errors(capsys) -> None:
 
     ex = Path(__file__).resolve().parents[1] / "python" / "escooter_rs" / "examples"
     assert main(["sensitivity", str(ex / "seed001_sensitivity.toml"), "--out", "never", "--samples", "100"]) == 2
-    assert "invalid --samples = 100" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "invalid --samples = 100" in err and "64 or 128" in err  # the nearest powers of 2
     assert main(["sensitivity", str(ex / "seed001_sensitivity.toml"), "--out", "never", "--realisations", "1"]) == 2
     assert "invalid --realisations = 1" in capsys.readouterr().err
     assert main(["optimise", str(ex / "seed001_optimise.toml"), "--out", "never", "--reevaluate-realisations", "1"]) == 2

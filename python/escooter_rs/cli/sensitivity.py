@@ -18,7 +18,6 @@ import time
 from typing import Any
 
 from .. import _validate as check
-from ..errors import ParameterError
 from ..sensitivity import sensitivity_analysis
 from ..sensitivity.report import write_sensitivity
 from ..sensitivity.spec import study_from_toml
@@ -75,14 +74,12 @@ def study_from_args(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
 def run_sensitivity(args: argparse.Namespace) -> int:
     # Options are checked under their own names (the message then says --samples, not sobol.n_base).
     if args.samples is not None:
-        n = check.integer("samples", args.samples, minimum=2)
-        if args.analysis != "morris" and n & (n - 1):
-            raise ParameterError(
-                f"invalid parameter `samples` = {n}: the Sobol' base sample must be a power of 2 (e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()})",
-                "samples",
-                str(n),
-                "a power of 2",
-            )
+        if args.analysis != "morris":
+            from ..sensitivity.spec import sobol_base_sample
+
+            sobol_base_sample("samples", args.samples)
+        else:
+            check.integer("samples", args.samples, minimum=2)
     if args.realisations is not None:
         check.integer("realisations", args.realisations, minimum=2)
     study, rest = study_from_args(args)

@@ -35,6 +35,20 @@ __all__ = ["Study", "SobolSettings", "MorrisSettings", "study_from_dict", "study
 EVALUATORS = ("model", "ishigami", "eq13")
 
 
+def sobol_base_sample(name: str, n: Any) -> int:
+    """``n`` checked as a Sobol' base sample (an integer >= 2 and a power of 2), the error naming ``name``."""
+    n = check.integer(name, n, minimum=2)
+    if n & (n - 1):
+        raise ParameterError(
+            f"invalid parameter `{name}` = {n}: the Sobol' base sample must be a power of 2, e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()} "
+            "(Sobol' sequences lose their balance otherwise)",
+            name,
+            str(n),
+            "a power of 2",
+        )
+    return n
+
+
 @dataclass(frozen=True)
 class SobolSettings:
     """Saltelli sampling (SALib ``sample.sobol``) and SALib's Sobol estimators.
@@ -50,14 +64,7 @@ class SobolSettings:
     mc_bootstrap: int = 100
 
     def check(self, where: str = "sobol") -> None:
-        n = check.integer(f"{where}.n_base", self.n_base, minimum=2)
-        if n & (n - 1):
-            raise ParameterError(
-                f"invalid parameter `{where}.n_base` = {n}: must be a power of 2 (Sobol' sequences lose their balance otherwise)",
-                f"{where}.n_base",
-                str(n),
-                "a power of 2",
-            )
+        sobol_base_sample(f"{where}.n_base", self.n_base)
         check.integer(f"{where}.seed", self.seed, minimum=0, maximum=2**32 - 1)
         check.integer(f"{where}.bootstrap", self.bootstrap, minimum=10)
         check.integer(f"{where}.mc_bootstrap", self.mc_bootstrap, minimum=10)
