@@ -218,6 +218,7 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 c["signature_rank"],
                 c["reference_fit_nrmse"],
                 c["fit_nrmse"] if fitted else None,
+                c.get("without_effect_fit_nrmse") if fitted else None,
                 f"{c['score']:+.1%}" if fitted else "not fitted",
                 c["reference_validation_nrmse"],
                 c["validation_nrmse"],
@@ -238,6 +239,7 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     "signature rank",
                     "reference, fit runs",
                     "fit runs",
+                    "without the effect",
                     "score",
                     "reference, held out",
                     "held out",
@@ -260,8 +262,14 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     ),
                     ("fit runs", "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters fitted together)"),
                     (
+                        "without the effect",
+                        "RMS NRMSE on the fit runs of the candidate's own fit with its effect taken out (the fitted factors and time bases kept): "
+                        "below the reference, part of the fall is a better fit of the factors, not the effect",
+                    ),
+                    (
                         "score",
-                        "relative fall of the fit runs' RMS NRMSE against the reference; 'not fitted': its best starting point already costs more than "
+                        "relative fall of the fit runs' RMS NRMSE against the reference or, where lower, the fit without the effect (the effect's own part of the gain); "
+                        "'not fitted': its best starting point already costs more than "
                         f"{d.rules.hopeless_cost_ratio:g} x the reference",
                     ),
                     (

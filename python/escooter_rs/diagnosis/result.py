@@ -42,6 +42,9 @@ class Candidate:
     """Fit runs' RMS NRMSE of the round's reference (the accepted model refitted the same way), against which ``score`` is the relative fall."""
     ref_validation_nrmse: float = float("nan")
     """The reference's held-out RMS NRMSE."""
+    without_effect_fit_nrmse: float = float("nan")
+    """Fit runs' RMS NRMSE of the candidate's own fit with its effect taken out (factors and time bases
+    kept): where that is below the reference, the gain is the factors' better optimum, not the effect's."""
 
 
 @dataclass
@@ -99,6 +102,7 @@ class Diagnosis:
                     "on_top_of": c.on_top_of,
                     "reference_fit_nrmse": _num(c.ref_fit_nrmse),
                     "reference_validation_nrmse": _num(c.ref_validation_nrmse),
+                    "without_effect_fit_nrmse": _num(c.without_effect_fit_nrmse),
                 }
                 for c in self.candidates
             ],

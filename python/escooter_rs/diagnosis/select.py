@@ -30,7 +30,7 @@ from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .explain import explain
 from .locate import explained, locate
 from .params import Param, baseline_params
-from .recalibrate import FitResult, evaluate_many, fit, residuals
+from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
 from .result import Candidate, Diagnosis
 from .rules import DEFAULT_RULES, Rules
 from .timelocal import time_local_test
@@ -38,14 +38,14 @@ from .timelocal import time_local_test
 log = logging.getLogger(__name__)
 
 
-def delta_bic(f: FitResult, ref: FitResult, runs: list[Run], extra_params: int, rules: Rules = DEFAULT_RULES) -> float:
+def delta_bic(cost: float, ref_cost: float, runs: list[Run], extra_params: int, rules: Rules = DEFAULT_RULES) -> float:
     """Schwarz criterion of a candidate minus the reference's, on the fit runs (negative = candidate preferred).
 
-    Gaussian residuals with one variance: n_eff ln(RSS_c / RSS_ref) + k ln(n_eff), RSS the fit's
-    sum of squared weighted residuals and n_eff the samples over ``rules.bic_samples_per_dof``.
+    Gaussian residuals with one variance: n_eff ln(RSS_c / RSS_ref) + k ln(n_eff), RSS (``cost``) the
+    fit's sum of squared weighted residuals and n_eff the samples over ``rules.bic_samples_per_dof``.
     """
     n_eff = max(2.0, sum(len(r.channels) * r.n_samples for r in runs) / rules.bic_samples_per_dof)
-    return float(n_eff * np.log(max(f.cost, 1e-300) / max(ref.cost, 1e-300)) + extra_params * np.log(n_eff))
+    return float(n_eff * np.log(max(cost, 1e-300) / max(ref_cost, 1e-300)) + extra_params * np.log(n_eff))
 
 
 def noise_floor(
@@ -270,20 +270,29 @@ def _round(
         except (EscooterError, ArithmeticError):
             # A parameter combination the core refuses (e.g. an RK4 step limit): the candidate drops out.
             continue
+        # The effect's own part of the gain: the candidate's fit with the effect taken out (its factors
+        # and time bases kept). A candidate is fitted from more starts than the reference and can land
+        # in a better optimum of the factors alone; that gain is not the effect's (on a parameter-only
+        # case a hardening law fitted to h = 0.007, i.e. nothing, "cut" 45 % that way). Scored, and
+        # its information criterion taken, against the better of the two.
+        _, nr_without, _, res_without = evaluate(case, fit_runs, build_with(case.model, now.effects)(f.params), f.align)
+        without_rms = _rms(nr_without, fit_runs)
+        ref_cost = min(ref.fit.cost, float(0.5 * np.sum(res_without**2)))
         out.append(
             Candidate(
                 e.name,
                 {k: v for k, v in f.params.items() if k in own},
                 f.mean_nrmse(),
                 val,
-                1 - f.mean_nrmse() / ref_rms,
+                1 - f.mean_nrmse() / min(ref_rms, without_rms),
                 detail=detail,
-                delta_bic=delta_bic(f, ref.fit, fit_runs, len(e.params), rules),
+                delta_bic=delta_bic(f.cost, ref_cost, fit_runs, len(e.params), rules),
                 prior_rank=prior[e.name],
                 round=round_no,
                 on_top_of=on_top,
                 ref_fit_nrmse=ref_rms,
                 ref_validation_nrmse=ref.val,
+                without_effect_fit_nrmse=without_rms,
             )
         )
         fits[e.name] = (f, detail)
