@@ -64,6 +64,8 @@ pub struct StepModel<const N: usize> {
     hubs_on_body: bool,
     /// Springs or dampers besides the tires (a rigid rider has none).
     frame: bool,
+    /// A tire has a quadratic term (a2 ≠ 0).
+    quadratic: bool,
 }
 
 impl<const N: usize> StepModel<N> {
@@ -107,6 +109,7 @@ impl<const N: usize> StepModel<N> {
             active,
             hubs_on_body,
             frame,
+            quadratic: [tire(0), tire(1)].iter().any(|t| t.a2 != 0.0),
         })
     }
 
@@ -119,7 +122,7 @@ impl<const N: usize> StepModel<N> {
     /// q̈ and the tire forces at state (q, q̇) and road inputs `u`. Every loop
     /// runs over the lanes innermost, so each line is one vector operation.
     #[inline(always)]
-    fn rate<M: MulAdd, const L: usize>(
+    fn rate<M: MulAdd, const L: usize, const QUAD: bool>(
         &self,
         q: &[[f64; L]; N],
         qd: &[[f64; L]; N],
@@ -128,28 +131,18 @@ impl<const N: usize> StepModel<N> {
         forces: &mut [[f64; L]; 2],
     ) {
         for (t, (tc, hub)) in self.tire.iter().zip(&self.hub).enumerate() {
-            let mut w = [0.0; L];
-            let mut wd = [0.0; L];
-            // Constant trip counts either way, so the arrays stay in registers.
-            if self.hubs_on_body {
-                for i in 0..2 {
-                    for l in 0..L {
-                        w[l] = M::mul_add(hub[i], q[i][l], w[l]);
-                        wd[l] = M::mul_add(hub[i], qd[i][l], wd[l]);
-                    }
-                }
-            } else {
-                for i in 0..N {
-                    for l in 0..L {
-                        w[l] = M::mul_add(hub[i], q[i][l], w[l]);
-                        wd[l] = M::mul_add(hub[i], qd[i][l], wd[l]);
-                    }
-                }
-            }
+            // The hub's displacement and rate as two half sums each, so the
+            // dependency chain from the stage state is two products deep.
+            let (w, wd) = if self.hubs_on_body { hub_dot::<M, 2, N, L>(hub, q, qd) } else { hub_dot::<M, N, N, L>(hub, q, qd) };
             for l in 0..L {
                 let d = tc.delta0 + u[2 * t][l] - w[l];
                 let dd = u[2 * t + 1][l] - wd[l];
-                let f = M::mul_add(tc.c, dd, M::mul_add(tc.a2 * d, d.abs(), tc.a1 * d));
+                // Linear tires (`QUAD` false, a2 = 0 exactly): a2·d·|d| + a1·d
+                // = a1·d, so skipping the term changes no bit. A compile-time
+                // choice: a run-time one inside the lane loop stops the
+                // vectorisation (measured 25 % slower).
+                let spring = if QUAD { M::mul_add(tc.a2 * d, d.abs(), tc.a1 * d) } else { tc.a1 * d };
+                let f = M::mul_add(tc.c, dd, spring);
                 // The clamp as a select: no force unless compressed, never a pull.
                 let clamped = if d > 0.0 { f.max(0.0) } else { 0.0 };
                 forces[t][l] = if tc.unilateral { clamped } else { f };
@@ -162,20 +155,48 @@ impl<const N: usize> StepModel<N> {
             }
         }
         for i in 0..N {
-            let mut kq = [0.0; L];
-            if self.frame {
-                for j in 0..N {
-                    for l in 0..L {
-                        kq[l] = M::mul_add(self.stiffness[i][j], q[j][l], kq[l]);
-                        kq[l] = M::mul_add(self.damping[i][j], qd[j][l], kq[l]);
-                    }
-                }
-            }
+            let kq = if self.frame { self.frame_row::<M, L>(i, q, qd) } else { [0.0; L] };
             for l in 0..L {
                 qdd[i][l] = M::mul_add(self.tire_accel[1][i], df[1][l], M::mul_add(self.tire_accel[0][i], df[0][l], -kq[l]));
             }
         }
     }
+
+    /// Row i of M⁻¹K q + M⁻¹C q̇ as four partial sums (K over the first and the
+    /// second half of q, C likewise) added at the end: four short dependency
+    /// chains instead of one 2N products long, which the stage would wait on.
+    #[inline(always)]
+    fn frame_row<M: MulAdd, const L: usize>(&self, i: usize, q: &[[f64; L]; N], qd: &[[f64; L]; N]) -> [f64; L] {
+        let h = N / 2;
+        let mut acc = [[0.0; L]; 4];
+        for j in 0..N {
+            let (k, c) = if j < h { (0, 2) } else { (1, 3) };
+            for l in 0..L {
+                acc[k][l] = M::mul_add(self.stiffness[i][j], q[j][l], acc[k][l]);
+                acc[c][l] = M::mul_add(self.damping[i][j], qd[j][l], acc[c][l]);
+            }
+        }
+        std::array::from_fn(|l| (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]))
+    }
+}
+
+/// The hub rows' products with (q, q̇) over the first `K` coordinates, each as
+/// the sum of two interleaved partial sums (two chains of half the length).
+#[inline(always)]
+fn hub_dot<M: MulAdd, const K: usize, const N: usize, const L: usize>(
+    hub: &[f64; N],
+    q: &[[f64; L]; N],
+    qd: &[[f64; L]; N],
+) -> ([f64; L], [f64; L]) {
+    let mut w = [[0.0; L]; 2];
+    let mut wd = [[0.0; L]; 2];
+    for i in 0..K {
+        for l in 0..L {
+            w[i % 2][l] = M::mul_add(hub[i], q[i][l], w[i % 2][l]);
+            wd[i % 2][l] = M::mul_add(hub[i], qd[i][l], wd[i % 2][l]);
+        }
+    }
+    (std::array::from_fn(|l| w[0][l] + w[1][l]), std::array::from_fn(|l| wd[0][l] + wd[1][l]))
 }
 
 /// What a group's run records, per lane: the weighted channels and (if asked) the tire forces
@@ -215,7 +236,7 @@ fn axpy<M: MulAdd, const N: usize, const L: usize>(y: &[[f64; L]; N], x: &[[f64;
 /// `records[l]`. Lanes beyond `records.len()` are padding.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn run_body<M: MulAdd, const N: usize, const L: usize>(
+fn run_body<M: MulAdd, const N: usize, const L: usize, const QUAD: bool>(
     model: &StepModel<N>,
     road: &StageRoadPlan,
     coarse: &CoarseRoad<L>,
@@ -274,7 +295,7 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
                 break;
             }
             let u0 = &buf[2 * j];
-            model.rate::<M, L>(&q, &qd, u0, &mut qdd1, &mut forces);
+            model.rate::<M, L, QUAD>(&q, &qd, u0, &mut qdd1, &mut forces);
             // Records at the step point (the first stage). A non-finite state has
             // a non-finite sum; the first such step is kept lane-wise (a select).
             let mut sum = [0.0; L];
@@ -318,12 +339,12 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
             let mut stage_q = axpy::<M, N, L>(&q, &qd, half);
             let mut stage_qd = axpy::<M, N, L>(&qd, &qdd1, half);
             let mut stage_qdd = [[0.0; L]; N];
-            model.rate::<M, L>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
+            model.rate::<M, L, QUAD>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
             let mut mid_q = stage_qd; // k2 + k3, position part
             let mut mid_qd = stage_qdd;
             stage_q = axpy::<M, N, L>(&q, &stage_qd, half);
             stage_qd = axpy::<M, N, L>(&qd, &stage_qdd, half);
-            model.rate::<M, L>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
+            model.rate::<M, L, QUAD>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
             for i in 0..N {
                 for l in 0..L {
                     mid_q[i][l] += stage_qd[i][l];
@@ -332,7 +353,7 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
             }
             stage_q = axpy::<M, N, L>(&q, &stage_qd, dt);
             stage_qd = axpy::<M, N, L>(&qd, &stage_qdd, dt);
-            model.rate::<M, L>(&stage_q, &stage_qd, u1, &mut stage_qdd, &mut scratch_f);
+            model.rate::<M, L, QUAD>(&stage_q, &stage_qd, u1, &mut stage_qdd, &mut scratch_f);
             for i in 0..N {
                 for l in 0..L {
                     q[i][l] = M::mul_add(qd[i][l] + mid_q[i][l] * 2.0 + stage_qd[i][l], sixth, q[i][l]);
@@ -363,7 +384,7 @@ fn run_body<M: MulAdd, const N: usize, const L: usize>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
 #[allow(clippy::too_many_arguments)]
-fn run_fused<const N: usize, const L: usize>(
+fn run_fused<const N: usize, const L: usize, const QUAD: bool>(
     model: &StepModel<N>,
     road: &StageRoadPlan,
     coarse: &CoarseRoad<L>,
@@ -372,7 +393,7 @@ fn run_fused<const N: usize, const L: usize>(
     setup: &RunSetup<'_>,
     records: &mut [LaneRecord],
 ) {
-    run_body::<Fused, N, L>(model, road, coarse, scratch, q0, setup, records);
+    run_body::<Fused, N, L, QUAD>(model, road, coarse, scratch, q0, setup, records);
 }
 
 /// Run a lane group (lane l from coordinates `q0[l]` on the road `coarse`
@@ -391,8 +412,18 @@ pub fn run_group<const N: usize, const L: usize>(
     if fused_available() {
         // SAFETY: the CPU has AVX and FMA (checked just above), the only
         // requirement `run_fused`'s target features add.
-        unsafe { run_fused(model, road, coarse, scratch, q0, setup, records) };
+        unsafe {
+            if model.quadratic {
+                run_fused::<N, L, true>(model, road, coarse, scratch, q0, setup, records);
+            } else {
+                run_fused::<N, L, false>(model, road, coarse, scratch, q0, setup, records);
+            }
+        }
         return;
     }
-    run_body::<Plain, N, L>(model, road, coarse, scratch, q0, setup, records);
+    if model.quadratic {
+        run_body::<Plain, N, L, true>(model, road, coarse, scratch, q0, setup, records);
+    } else {
+        run_body::<Plain, N, L, false>(model, road, coarse, scratch, q0, setup, records);
+    }
 }
