@@ -275,9 +275,13 @@ def _round(
         # in a better optimum of the factors alone; that gain is not the effect's (on a parameter-only
         # case a hardening law fitted to h = 0.007, i.e. nothing, "cut" 45 % that way). Scored, and
         # its information criterion taken, against the better of the two.
-        _, nr_without, _, res_without = evaluate(case, fit_runs, build_with(case.model, now.effects)(f.params), f.align)
-        without_rms = _rms(nr_without, fit_runs)
-        ref_cost = min(ref.fit.cost, float(0.5 * np.sum(res_without**2)))
+        try:
+            _, nr_without, _, res_without = evaluate(case, fit_runs, build_with(case.model, now.effects)(f.params), f.align)
+            without_rms, without_cost = _rms(nr_without, fit_runs), float(0.5 * np.sum(res_without**2))
+        except (EscooterError, ArithmeticError):
+            # The factors alone refused by the core (e.g. an RK4 step limit without the effect): no comparison.
+            without_rms = without_cost = float("inf")
+        ref_cost = min(ref.fit.cost, without_cost)
         out.append(
             Candidate(
                 e.name,
