@@ -187,3 +187,12 @@ def test_study_command_prints_both_conventions(tmp_path) -> None:
     # The printed convention has 2π less variance: at low speed (no lift-off) a_w is √(2π) lower.
     assert iso[0]["a_w_ms2"] / paper[0]["a_w_ms2"] == pytest.approx((2 * np.pi) ** 0.5, rel=0.02)
     assert (tmp_path / "study.png").stat().st_size > 10_000
+
+
+def test_t_quantile_matches_the_printed_table() -> None:
+    """The CI's Student-t quantile against a printed t table (two-sided 95 %): 12.706, 4.303, 2.262, 2.042, 1.984."""
+    from escooter_rs.sweep.stats import t_quantile_975
+
+    for dof, table in ((1, 12.706), (2, 4.303), (9, 2.262), (30, 2.042), (100, 1.984)):
+        assert abs(t_quantile_975(dof) - table) < 5e-4, dof
+    assert np.isnan(t_quantile_975(0))

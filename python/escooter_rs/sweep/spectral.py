@@ -68,14 +68,14 @@ def spectral_tyre_forces(model: ScooterModel, road: Any, speed_kmh: float, *, li
     """Per wheel: static load, the spectral std of the dynamic tyre force ``σ_F² = Σ (A_i²/2)|H_F(f_i)|²``,
     the dynamic load coefficient σ_F / F_static, and the Gaussian probability that the total
     force falls below zero, ``P = Φ(−F_static / σ_F)`` (the share of time a wheel would leave the road)."""
-    from scipy.stats import norm
+    from scipy.special import ndtr  # the normal distribution function (scipy.stats.norm.cdf's own), without importing scipy.stats
 
     _f, amp, H = spectral_lines(model, road, speed_kmh) if lines is None else lines
     loads = model.info().static_load_n
     out = {}
     for w, load in zip(WHEELS, loads):
         sigma = float(np.sqrt(np.sum(0.5 * amp**2 * np.abs(H[f"{w}_tire_force_n"]) ** 2)))
-        p = float(norm.cdf(-load / sigma)) if sigma > 0 else 0.0
+        p = float(ndtr(-load / sigma)) if sigma > 0 else 0.0
         out[w] = {"static_load_n": float(load), "sigma_n": sigma, "dlc": sigma / float(load), "liftoff_probability": p}
     return out
 

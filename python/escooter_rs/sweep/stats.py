@@ -11,9 +11,11 @@ def t_quantile_975(dof: int) -> float:
     """97.5 % quantile of Student's t with ``dof`` degrees of freedom (NaN below 1)."""
     if dof < 1:
         return float("nan")
-    from scipy.stats import t
+    # scipy.special's inverse of Student's t distribution function: the same function that
+    # scipy.stats.t.ppf calls, without importing scipy.stats (~1 s of a CLI call's start-up).
+    from scipy.special import stdtrit
 
-    return float(t.ppf(0.975, dof))
+    return float(stdtrit(dof, 0.975))
 
 
 def summarise(x: np.ndarray, axis: int = -1) -> dict[str, np.ndarray]:
