@@ -149,9 +149,14 @@ class Rules:
         "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, the best one continued; "
         "with the best start read off the data (Effect.data_starts) besides",
     )
-    candidate_fixed_nfev: int = _rule(8, "evaluations", "evaluations of a candidate's parameter fit at fixed time bases")
+    candidate_fixed_nfev: int = _rule(
+        12,
+        "evaluations",
+        "evaluations of a candidate's parameter fit at fixed time bases (8 until the diagnosis got 2-3x faster: on seed base 600 a hardening "
+        "tyre's fit stopped at h = 0.12 and the case was called unexplained)",
+    )
     candidate_joint_nfev: int = _rule(
-        6, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)"
+        10, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too; 6 before)"
     )
     held_out_nfev: int = _rule(6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters")
     # --- time base ---
