@@ -20,7 +20,7 @@ from typing import Any
 from .. import _validate as check
 from ..sensitivity import sensitivity_analysis
 from ..sensitivity.report import write_sensitivity
-from ..sensitivity.spec import study_from_toml
+from ..sensitivity.spec import sobol_base_sample, study_from_toml
 from ..sweep.engine import METHODS
 from .options import add_command, add_json_argument, emit_json, say
 
@@ -75,8 +75,6 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     # Options are checked under their own names (the message then says --samples, not sobol.n_base).
     if args.samples is not None:
         if args.analysis != "morris":
-            from ..sensitivity.spec import sobol_base_sample
-
             sobol_base_sample("samples", args.samples)
         else:
             check.integer("samples", args.samples, minimum=2)

@@ -27,9 +27,10 @@ def diagnose(case_dir: str | Path, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     ``.effects``, ``.to_json()`` with the same keys, and a report writer.
     """
     case = load_case(case_dir)
-    with single_threaded_blas():
-        if all(r.measured for r in case.runs):
-            return run_diagnosis(case, rules=rules)
-        from .spectral.mixed import diagnose_with_unmeasured
+    if all(r.measured for r in case.runs):
+        return run_diagnosis(case, rules=rules)  # keeps numpy's BLAS to one thread itself
+    from .spectral.mixed import diagnose_with_unmeasured
 
+    # The spectral fits as well (a mixed case's measured runs go through run_diagnosis, which sets the same limit).
+    with single_threaded_blas():
         return diagnose_with_unmeasured(case, rules)  # type: ignore[return-value]

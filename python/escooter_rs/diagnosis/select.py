@@ -222,7 +222,8 @@ def _round(
     """Fit every remaining applicable effect on top of the accepted model ``now`` (from its parameters);
     score them against ``ref``, the accepted model refitted from the same start with the same budget;
     candidates best first."""
-    model_now = build_with(case.model, now.effects)(now.fit.params).model
+    build_now = build_with(case.model, now.effects)
+    model_now = build_now(now.fit.params).model
     taken = {e.name for e in now.effects}
     pool = [e for e in LIBRARY if e.name not in taken and e.applies(model_now)]
     sig = {e.name: e.signature_score(regions, case, bias, rules) for e in pool}
@@ -276,7 +277,7 @@ def _round(
         # case a hardening law fitted to h = 0.007, i.e. nothing, "cut" 45 % that way). Scored, and
         # its information criterion taken, against the better of the two.
         try:
-            _, nr_without, _, res_without = evaluate(case, fit_runs, build_with(case.model, now.effects)(f.params), f.align)
+            _, nr_without, _, res_without = evaluate(case, fit_runs, build_now(f.params), f.align)
             without_rms, without_cost = _rms(nr_without, fit_runs), float(0.5 * np.sum(res_without**2))
         except (EscooterError, ArithmeticError):
             # The factors alone refused by the core (e.g. an RK4 step limit without the effect): no comparison.
