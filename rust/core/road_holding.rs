@@ -34,6 +34,15 @@ pub struct HoldingAccumulator {
 }
 
 impl HoldingAccumulator {
+    /// An accumulator that has taken `n` samples with these sums (deviations
+    /// from the static load), `lost` of them without contact and the least
+    /// force `min_n`, for reducers that sum elsewhere
+    /// ([`crate::sweep::lane_reduce`]).
+    #[must_use]
+    pub fn from_parts(n: usize, sum: f64, sum_sq: f64, lost: usize, min_n: f64) -> Self {
+        Self { n, sum, sum_sq, lost, min: min_n }
+    }
+
     /// Add one sample of tire force `force_n`.
     #[inline]
     pub fn push(&mut self, force_n: f64, static_load_n: f64) {

@@ -147,6 +147,28 @@ impl ComfortAccumulator {
         })
     }
 
+    /// An accumulator that has taken `n` samples with these sums (as
+    /// [`Self::push_quiet`] keeps them), for reducers that sum elsewhere (the
+    /// lane-wise kernel, [`crate::sweep::lane_reduce`]); it reports the same
+    /// figures and takes no further samples' windows from before.
+    pub fn from_parts(
+        fs_hz: f64,
+        integration_time_s: f64,
+        n: usize,
+        sum_sq: f64,
+        sum_4: f64,
+        peak: f64,
+        max_window_sum_sq: f64,
+    ) -> Result<Self> {
+        Ok(Self { fs_hz, n, sum_sq, sum_4, peak, max_window_sum_sq, running: RunningRms::new(fs_hz, integration_time_s)? })
+    }
+
+    /// Samples in the running window.
+    #[must_use]
+    pub fn window_len(&self) -> usize {
+        self.running.ring.len()
+    }
+
     /// Add one weighted sample; returns the running RMS at it.
     #[inline]
     pub fn push(&mut self, a_w: f64) -> f64 {

@@ -33,7 +33,7 @@ use crate::road::Road;
 use crate::road_holding::{HoldingAccumulator, WheelHolding};
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
 use crate::sweep::stage_road::StageRoadPlan;
-use crate::sweep::stepped::{run_group, LaneRecord, RunSetup, StepModel, LANES};
+use crate::sweep::stepped::{run_group_on, Backend, RunSetup, StepModel, LANES};
 
 /// How a run is computed. Every choice gives the same RK4 result up to
 /// round-off. `Stepping` and `Harmonic` run nonlinear models, and linear ones
@@ -157,6 +157,11 @@ pub fn n_steps(settings: &McSettings, speed_m_per_s: f64) -> Result<usize> {
     Ok(steps as usize)
 }
 
+/// Step points left out of a run's figures at its start (the settling time).
+fn settle_steps(settings: &McSettings) -> usize {
+    (settings.settle_s / settings.dt_s).round() as usize
+}
+
 struct Reducer {
     /// Steps left out of the figures at the start.
     skip: usize,
@@ -180,7 +185,7 @@ impl Reducer {
             filters.push(filter.clone());
             meters.push(ComfortAccumulator::new(fs, settings.integration_time_s)?);
         }
-        let skip = (settings.settle_s / settings.dt_s).round() as usize;
+        let skip = settle_steps(settings);
         Ok(Self {
             skip,
             seen: 0,
@@ -257,12 +262,15 @@ impl StepSink for Reducer {
 trait SteppedRunner: Send + Sync {
     /// Run the realisations `reals` of `point` (at most [`LANES`]) as one lane group.
     fn run_group(&self, point: &PointRunner<'_>, reals: &[&Realisation]) -> Vec<Result<RunFigures>>;
+    /// Run on `backend` from now on.
+    fn set_backend(&mut self, backend: Backend);
 }
 
 struct Stepped<const N: usize> {
     model: StepModel<N>,
     road: StageRoadPlan,
     sections: Vec<Biquad>,
+    backend: Backend,
 }
 
 fn stepped_runner(
@@ -273,7 +281,7 @@ fn stepped_runner(
     filter: &WeightingFilter,
 ) -> Option<Box<dyn SteppedRunner>> {
     fn with<const N: usize>(model: &CompiledModel, road: StageRoadPlan, sections: Vec<Biquad>) -> Option<Box<dyn SteppedRunner>> {
-        StepModel::<N>::new(model).map(|m| Box::new(Stepped { model: m, road, sections }) as Box<dyn SteppedRunner>)
+        StepModel::<N>::new(model).map(|m| Box::new(Stepped { model: m, road, sections, backend: Backend::Best }) as Box<dyn SteppedRunner>)
     }
     let wb = model.spec.wheelbase_m();
     let road = StageRoadPlan::new(
@@ -296,6 +304,10 @@ fn stepped_runner(
 }
 
 impl<const N: usize> SteppedRunner for Stepped<N> {
+    fn set_backend(&mut self, backend: Backend) {
+        self.backend = backend;
+    }
+
     fn run_group(&self, point: &PointRunner<'_>, reals: &[&Realisation]) -> Vec<Result<RunFigures>> {
         let mut coarse = self.road.coarse_buffer::<LANES>();
         let mut scratch = self.road.scratch::<LANES>();
@@ -322,22 +334,26 @@ impl<const N: usize> SteppedRunner for Stepped<N> {
             dt_s: point.settings.dt_s,
             channels: &point.settings.channels,
             sections: &self.sections,
+            integration_time_s: point.settings.integration_time_s,
+            skip: settle_steps(point.settings),
             forces: point.settings.road_holding,
         };
-        let mut records = vec![LaneRecord::default(); used];
-        run_group::<N, LANES>(&self.model, &self.road, &coarse, &mut scratch, &q0, &setup, &mut records);
         let static_load = [point.model.tires[0].static_load_n, point.model.tires[1].static_load_n];
+        let lanes = match run_group_on::<N>(self.backend, &self.model, &self.road, &coarse, &mut scratch, &q0, &setup, used) {
+            Ok(lanes) => lanes,
+            Err(e) => return reals.iter().map(|_| Err(e.clone())).collect(),
+        };
         starts
             .into_iter()
-            .zip(records)
-            .map(|(start, rec)| {
+            .zip(lanes)
+            .map(|(start, lane)| {
                 start?;
-                if let Some(step) = rec.first_non_finite_step {
+                if let Some(step) = lane.first_non_finite_step {
                     return Err(Error::Integration { t_s: step as f64 * point.settings.dt_s, reason: "non-finite state".into() });
                 }
                 let mut reducer = point.reducer(static_load)?;
-                let forces = point.settings.road_holding.then_some(&rec.forces_n);
-                reducer.push_sequences(&rec.weighted_ms2, forces);
+                reducer.meters = lane.comfort;
+                reducer.holding = lane.holding;
                 reducer.finish(false)
             })
             .collect()
@@ -407,6 +423,16 @@ impl<'a> PointRunner<'a> {
             self.linear = linear::build(self.model, &stepped, self.speed_m_per_s, self.n_steps, &self.filter)?;
         }
         Ok(self)
+    }
+
+    /// Run the stepped kernel on `backend` (tests compare the backends; runs
+    /// take [`Backend::Best`]).
+    #[must_use]
+    pub fn with_stepped_backend(mut self, backend: Backend) -> Self {
+        if let Some(s) = &mut self.stepped {
+            s.set_backend(backend);
+        }
+        self
     }
 
     /// Whether runs may take the harmonic (closed-form) path: a linear model, no enveloping.

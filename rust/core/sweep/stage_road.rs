@@ -479,16 +479,33 @@ impl StageRoadPlan {
     }
 }
 
-/// `emit(j, Σ_t w_t src[j + t])` for `j < count`, four outputs at a time
-/// (independent chains of multiply-adds).
+/// `emit(j, Σ_t w_t src[j + t])` for `j < count`, several outputs at a time
+/// (independent chains of multiply-adds): as many as keep the accumulators in
+/// the 16 vector registers of AVX (four outputs of four lanes, two of eight;
+/// four of eight spilled two accumulators to the stack).
 #[inline(always)]
-fn fir<M: MulAdd, const L: usize, F: FnMut(usize, GridPoint<L>)>(src: &[GridPoint<L>], w: &[f64], count: usize, mut emit: F) {
+fn fir<M: MulAdd, const L: usize, F: FnMut(usize, GridPoint<L>)>(src: &[GridPoint<L>], w: &[f64], count: usize, emit: F) {
+    if L > 4 {
+        fir_by::<M, L, 2, F>(src, w, count, emit);
+    } else {
+        fir_by::<M, L, 4, F>(src, w, count, emit);
+    }
+}
+
+/// [`fir`], `G` outputs at a time.
+#[inline(always)]
+fn fir_by<M: MulAdd, const L: usize, const G: usize, F: FnMut(usize, GridPoint<L>)>(
+    src: &[GridPoint<L>],
+    w: &[f64],
+    count: usize,
+    mut emit: F,
+) {
     let mut j = 0;
-    while j + 4 <= count {
-        let mut acc = [[[0.0; L]; 2]; 4];
+    while j + G <= count {
+        let mut acc = [[[0.0; L]; 2]; G];
         for (t, &wt) in w.iter().enumerate() {
-            let Ok(p4) = <&[GridPoint<L>; 4]>::try_from(&src[j + t..j + t + 4]) else { break };
-            for (a, p) in acc.iter_mut().zip(p4) {
+            let Ok(pg) = <&[GridPoint<L>; G]>::try_from(&src[j + t..j + t + G]) else { break };
+            for (a, p) in acc.iter_mut().zip(pg) {
                 for (aq, sq) in a.iter_mut().zip(p) {
                     for l in 0..L {
                         aq[l] = M::mul_add(wt, sq[l], aq[l]);
@@ -499,7 +516,7 @@ fn fir<M: MulAdd, const L: usize, F: FnMut(usize, GridPoint<L>)>(src: &[GridPoin
         for (g, a) in acc.into_iter().enumerate() {
             emit(j + g, a);
         }
-        j += 4;
+        j += G;
     }
     while j < count {
         let mut a = [[0.0; L]; 2];

@@ -12,29 +12,38 @@
 //! q̈ = −M⁻¹K q − M⁻¹C q̇ + Σ_t M⁻¹J_tᵀ (F_t − F_t,static)
 //! δ_t = δ_t,0 + h_t − J_t q,   δ̇_t = ḣ_t − J_t q̇
 //! F_t = a1 δ + a2 δ|δ| + c δ̇      (linear tires: a2 = 0)
-//! unilateral: F_t = max(F_t, 0) if δ_t > 0, else 0        (at every RK4 stage)
+//! unilateral: F_t if δ_t > 0 and F_t > 0, else 0        (at every RK4 stage)
 //! ```
 //!
 //! with the same stages, the same operation order per coordinate and the same
-//! records (sensor accelerations and tire forces at each step's first stage).
+//! samples (sensor accelerations and tire forces at each step's first stage),
+//! reduced to the run's figures as it steps ([`crate::sweep::lane_reduce`]).
 //!
-//! Lanes: `L` realisations advance together, each quantity held as `[f64; L]`,
-//! so the stage arithmetic, the tire law (the clamp is a lane-wise select) and
-//! the filter cascades run lane-wise on the CPU's vector units
-//! ([`crate::sweep::lanes`]). Each lane performs exactly the operations a lone
-//! realisation performs and no value crosses lanes, so a realisation's figures
-//! are the same bits whatever lane or group it runs in (tests compare).
+//! Lanes: `L` realisations advance together in a lane vector
+//! ([`crate::sweep::lanes`]), so the stage arithmetic, the tire law (the clamp
+//! is a lane-wise select) and the filter cascades run on the CPU's vector
+//! units. Each lane performs exactly the operations a lone realisation
+//! performs and no value crosses lanes, so a realisation's figures are the
+//! same bits whatever lane or group it runs in (tests compare).
 
 // Lane loops index several arrays in step (q[i][l], qd[i][l], …): plainer than zips.
 #![allow(clippy::needless_range_loop)]
 use crate::comfort::biquad::Biquad;
+use crate::comfort::ComfortAccumulator;
+use crate::error::Result;
 use crate::model::assemble::CompiledModel;
 use crate::model::params::{Contact, TireLaw};
-use crate::sweep::lanes::{fused_available, Fused, MulAdd, Plain};
+use crate::road_holding::HoldingAccumulator;
+use crate::sweep::lane_reduce::{LaneComfort, LaneHolding};
+#[cfg(target_arch = "x86_64")]
+use crate::sweep::lanes::Avx8;
+use crate::sweep::lanes::{fused_available, Arr, Fused, Lanes, Plain};
 use crate::sweep::stage_road::{CoarseRoad, NodeInputs, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
 
-/// Realisations per lane group (four f64 per 256-bit vector).
-pub const LANES: usize = 4;
+/// Realisations per lane group: two 256-bit vectors of four f64 ([`Avx8`]);
+/// one vector's chain left the core idle between its dependent operations
+/// (issue 16's notes give the measurements).
+pub const LANES: usize = 8;
 
 /// Steps per block of road nodes filled at once.
 const BLOCK_STEPS: usize = 256;
@@ -98,18 +107,20 @@ impl<const N: usize> StepModel<N> {
         let hub = [row(&model.tires[0].hub_row), row(&model.tires[1].hub_row)];
         // Skipping exact zeros changes no bit (x + 0·y = x for finite y).
         let hubs_on_body = N >= 2 && active[0] == 0 && active[1] == 1 && hub.iter().all(|h| h[2..].iter().all(|&v| v == 0.0));
+        let tire_accel = [row(&model.tires[0].accel_per_newton), row(&model.tires[1].accel_per_newton)];
+        let tires = [tire(0), tire(1)];
         let frame = stiffness.iter().chain(&damping).any(|r| r.iter().any(|&v| v != 0.0));
         Some(Self {
             stiffness,
             damping,
-            tire_accel: [row(&model.tires[0].accel_per_newton), row(&model.tires[1].accel_per_newton)],
+            tire_accel,
             hub,
-            tire: [tire(0), tire(1)],
+            tire: tires,
             sensor: std::array::from_fn(|s| row(&model.sensors.vertical[s].1)),
             active,
             hubs_on_body,
             frame,
-            quadratic: [tire(0), tire(1)].iter().any(|t| t.a2 != 0.0),
+            quadratic: tires.iter().any(|t| t.a2 != 0.0),
         })
     }
 
@@ -119,46 +130,39 @@ impl<const N: usize> StepModel<N> {
         &self.active
     }
 
-    /// q̈ and the tire forces at state (q, q̇) and road inputs `u`. Every loop
-    /// runs over the lanes innermost, so each line is one vector operation.
+    /// q̈ and the tire forces at state (q, q̇) and road inputs `u` (heights and
+    /// rates of the front and rear contact), lane-wise.
     #[inline(always)]
-    fn rate<M: MulAdd, const L: usize, const QUAD: bool>(
+    fn rate<V: Lanes<L>, const L: usize, const QUAD: bool>(
         &self,
-        q: &[[f64; L]; N],
-        qd: &[[f64; L]; N],
-        u: &NodeInputs<L>,
-        qdd: &mut [[f64; L]; N],
-        forces: &mut [[f64; L]; 2],
+        q: &[V; N],
+        qd: &[V; N],
+        u: &[V; N_QUANTITIES],
+        qdd: &mut [V; N],
+        forces: &mut [V; 2],
     ) {
         for (t, (tc, hub)) in self.tire.iter().zip(&self.hub).enumerate() {
             // The hub's displacement and rate as two half sums each, so the
             // dependency chain from the stage state is two products deep.
-            let (w, wd) = if self.hubs_on_body { hub_dot::<M, 2, N, L>(hub, q, qd) } else { hub_dot::<M, N, N, L>(hub, q, qd) };
-            for l in 0..L {
-                let d = tc.delta0 + u[2 * t][l] - w[l];
-                let dd = u[2 * t + 1][l] - wd[l];
-                // Linear tires (`QUAD` false, a2 = 0 exactly): a2·d·|d| + a1·d
-                // = a1·d, so skipping the term changes no bit. A compile-time
-                // choice: a run-time one inside the lane loop stops the
-                // vectorisation (measured 25 % slower).
-                let spring = if QUAD { M::mul_add(tc.a2 * d, d.abs(), tc.a1 * d) } else { tc.a1 * d };
-                let f = M::mul_add(tc.c, dd, spring);
-                // The clamp as a select: no force unless compressed, never a pull.
-                let clamped = if d > 0.0 { f.max(0.0) } else { 0.0 };
-                forces[t][l] = if tc.unilateral { clamped } else { f };
-            }
+            let (w, wd) = if self.hubs_on_body { hub_dot::<V, 2, N, L>(hub, q, qd) } else { hub_dot::<V, N, N, L>(hub, q, qd) };
+            let d = V::splat(tc.delta0).add(u[2 * t]).sub(w);
+            let dd = u[2 * t + 1].sub(wd);
+            // Linear tires (`QUAD` false, a2 = 0 exactly): a2·d·|d| + a1·d =
+            // a1·d, so skipping the term changes no bit; a compile-time choice,
+            // so the step has no branch on it.
+            let a1d = V::splat(tc.a1).mul(d);
+            let spring = if QUAD { V::splat(tc.a2).mul(d).mul_add(d.abs(), a1d) } else { a1d };
+            let f = V::splat(tc.c).mul_add(dd, spring);
+            // Unilateral: no force unless compressed, never a pull (a select).
+            forces[t] = if tc.unilateral { V::push_only(f, d) } else { f };
         }
-        let mut df = [[0.0; L]; 2];
-        for t in 0..2 {
-            for l in 0..L {
-                df[t][l] = forces[t][l] - self.tire[t].static_load;
-            }
-        }
+        // Deviations from the static loads (exact where a force is within a
+        // factor two of its static load), so q̈'s dynamic part is not rounded
+        // beside the static loads' large, cancelling share.
+        let df = [forces[0].sub(V::splat(self.tire[0].static_load)), forces[1].sub(V::splat(self.tire[1].static_load))];
         for i in 0..N {
-            let kq = if self.frame { self.frame_row::<M, L>(i, q, qd) } else { [0.0; L] };
-            for l in 0..L {
-                qdd[i][l] = M::mul_add(self.tire_accel[1][i], df[1][l], M::mul_add(self.tire_accel[0][i], df[0][l], -kq[l]));
-            }
+            let kq = if self.frame { self.frame_row::<V, L>(i, q, qd) } else { V::splat(0.0) };
+            qdd[i] = V::splat(self.tire_accel[1][i]).mul_add(df[1], V::splat(self.tire_accel[0][i]).mul_add(df[0], V::splat(0.0).sub(kq)));
         }
     }
 
@@ -166,47 +170,40 @@ impl<const N: usize> StepModel<N> {
     /// second half of q, C likewise) added at the end: four short dependency
     /// chains instead of one 2N products long, which the stage would wait on.
     #[inline(always)]
-    fn frame_row<M: MulAdd, const L: usize>(&self, i: usize, q: &[[f64; L]; N], qd: &[[f64; L]; N]) -> [f64; L] {
+    fn frame_row<V: Lanes<L>, const L: usize>(&self, i: usize, q: &[V; N], qd: &[V; N]) -> V {
         let h = N / 2;
-        let mut acc = [[0.0; L]; 4];
+        let mut acc = [V::splat(0.0); 4];
         for j in 0..N {
             let (k, c) = if j < h { (0, 2) } else { (1, 3) };
-            for l in 0..L {
-                acc[k][l] = M::mul_add(self.stiffness[i][j], q[j][l], acc[k][l]);
-                acc[c][l] = M::mul_add(self.damping[i][j], qd[j][l], acc[c][l]);
-            }
+            acc[k] = V::splat(self.stiffness[i][j]).mul_add(q[j], acc[k]);
+            acc[c] = V::splat(self.damping[i][j]).mul_add(qd[j], acc[c]);
         }
-        std::array::from_fn(|l| (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]))
+        acc[0].add(acc[1]).add(acc[2].add(acc[3]))
     }
 }
 
 /// The hub rows' products with (q, q̇) over the first `K` coordinates, each as
 /// the sum of two interleaved partial sums (two chains of half the length).
 #[inline(always)]
-fn hub_dot<M: MulAdd, const K: usize, const N: usize, const L: usize>(
-    hub: &[f64; N],
-    q: &[[f64; L]; N],
-    qd: &[[f64; L]; N],
-) -> ([f64; L], [f64; L]) {
-    let mut w = [[0.0; L]; 2];
-    let mut wd = [[0.0; L]; 2];
+fn hub_dot<V: Lanes<L>, const K: usize, const N: usize, const L: usize>(hub: &[f64; N], q: &[V; N], qd: &[V; N]) -> (V, V) {
+    let mut w = [V::splat(0.0); 2];
+    let mut wd = [V::splat(0.0); 2];
     for i in 0..K {
-        for l in 0..L {
-            w[i % 2][l] = M::mul_add(hub[i], q[i][l], w[i % 2][l]);
-            wd[i % 2][l] = M::mul_add(hub[i], qd[i][l], wd[i % 2][l]);
-        }
+        let h = V::splat(hub[i]);
+        w[i % 2] = h.mul_add(q[i], w[i % 2]);
+        wd[i % 2] = h.mul_add(qd[i], wd[i % 2]);
     }
-    (std::array::from_fn(|l| w[0][l] + w[1][l]), std::array::from_fn(|l| wd[0][l] + wd[1][l]))
+    (w[0].add(w[1]), wd[0].add(wd[1]))
 }
 
-/// What a group's run records, per lane: the weighted channels and (if asked) the tire forces
-/// at step points 0..=n.
-#[derive(Debug, Clone, Default)]
-pub struct LaneRecord {
-    /// Weighted acceleration per requested channel, m/s².
-    pub weighted_ms2: Vec<Vec<f64>>,
-    /// Tire forces front and rear, N (empty unless asked).
-    pub forces_n: [Vec<f64>; 2],
+/// What a group's run gives per lane: the reduced figures of its step points
+/// `skip..=n` (no history is kept).
+#[derive(Debug, Clone)]
+pub struct LaneFigures {
+    /// One accumulator per requested channel (Wk-weighted acceleration, m/s²).
+    pub comfort: Vec<ComfortAccumulator>,
+    /// The tire forces front and rear (empty accumulators unless asked).
+    pub holding: [HoldingAccumulator; 2],
     /// First step with a non-finite state, if any.
     pub first_non_finite_step: Option<usize>,
 }
@@ -218,157 +215,149 @@ pub struct RunSetup<'a> {
     pub n_steps: usize,
     /// RK4 step, s.
     pub dt_s: f64,
-    /// Vertical sensor indices to record.
+    /// Vertical sensor indices to reduce.
     pub channels: &'a [usize],
     /// The weighting's biquads (the same cascade for every channel).
     pub sections: &'a [Biquad],
-    /// Record the tire forces.
+    /// Running-RMS integration time (MTVV), s.
+    pub integration_time_s: f64,
+    /// Step points left out of the figures at the start (the settling time).
+    pub skip: usize,
+    /// Reduce the tire forces (road holding).
     pub forces: bool,
 }
 
 #[inline(always)]
-fn axpy<M: MulAdd, const N: usize, const L: usize>(y: &[[f64; L]; N], x: &[[f64; L]; N], a: f64) -> [[f64; L]; N] {
-    std::array::from_fn(|i| std::array::from_fn(|l| M::mul_add(x[i][l], a, y[i][l])))
+fn axpy<V: Lanes<L>, const N: usize, const L: usize>(y: &[V; N], x: &[V; N], a: f64) -> [V; N] {
+    let mut out = *y;
+    for i in 0..N {
+        out[i] = x[i].mul_add(V::splat(a), y[i]);
+    }
+    out
+}
+
+/// The road inputs of one node as lane vectors.
+#[inline(always)]
+fn node<V: Lanes<L>, const L: usize>(u: &NodeInputs<L>) -> [V; N_QUANTITIES] {
+    [V::load(&u[0]), V::load(&u[1]), V::load(&u[2]), V::load(&u[3])]
 }
 
 /// Run the lanes of a group: lane l starts at rest at coordinates `q0[l]`
-/// (active ones) on the road `coarse` holds (lane l), and its record goes to
-/// `records[l]`. Lanes beyond `records.len()` are padding.
+/// (active ones) on the road `coarse` holds (lane l); the figures of the
+/// first `used` lanes come back (the rest are padding).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn run_body<M: MulAdd, const N: usize, const L: usize, const QUAD: bool>(
+fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
     model: &StepModel<N>,
     road: &StageRoadPlan,
     coarse: &CoarseRoad<L>,
     scratch: &mut StageRoadScratch<L>,
     q0: &[[f64; N]; L],
     setup: &RunSetup<'_>,
-    records: &mut [LaneRecord],
-) {
+    used: usize,
+) -> Result<Vec<LaneFigures>> {
     let n = setup.n_steps;
     let dt = setup.dt_s;
     let half = 0.5 * dt;
-    let sixth = dt / 6.0;
-    let mut q: [[f64; L]; N] = std::array::from_fn(|i| std::array::from_fn(|l| q0[l][i]));
-    let mut qd = [[0.0; L]; N];
+    let sixth = V::splat(dt / 6.0);
+    let two = V::splat(2.0);
+    let mut q: [V; N] = std::array::from_fn(|i| V::load(&std::array::from_fn(|l| q0[l][i])));
+    let mut qd = [V::splat(0.0); N];
     let n_ch = setup.channels.len();
     let n_sec = setup.sections.len();
     // Filter state per channel and section: [s0, s1] lane-wise.
-    let mut filt = vec![[[0.0; L]; 2]; n_ch * n_sec];
-    for rec in records.iter_mut() {
-        rec.weighted_ms2.resize(n_ch, Vec::new());
-        for w in &mut rec.weighted_ms2 {
-            w.clear();
-            w.reserve(n + 1);
-        }
-        for f in &mut rec.forces_n {
-            f.clear();
-            if setup.forces {
-                f.reserve(n + 1);
-            }
-        }
-        rec.first_non_finite_step = None;
-    }
-    let lanes_used = records.len().min(L);
+    let mut filt = vec![[V::splat(0.0); 2]; n_ch * n_sec];
+    let fs_hz = 1.0 / dt;
+    let window = ComfortAccumulator::new(fs_hz, setup.integration_time_s)?.window_len();
+    let mut comfort: Vec<LaneComfort<V>> = (0..n_ch).map(|_| LaneComfort::new::<L>(window)).collect();
+    let mut holding = [LaneHolding::<V>::new::<L>(); 2];
+    let static_load = [model.tire[0].static_load, model.tire[1].static_load];
     road.reset(scratch);
     // On the heap: 2 × 256 + 1 nodes of L lanes.
     #[allow(clippy::useless_vec)]
     let mut nodes = vec![[[0.0; L]; N_QUANTITIES]; 2 * BLOCK_STEPS + 1];
-    // The block's records, lane-wise, appended to the lanes' records at its end.
-    let mut out_w = vec![[0.0; L]; n_ch * (BLOCK_STEPS + 1)];
-    let mut out_f = vec![[[0.0; L]; 2]; if setup.forces { BLOCK_STEPS + 1 } else { 0 }];
-    let mut qdd1 = [[0.0; L]; N];
-    let mut forces = [[0.0; L]; 2];
-    let mut scratch_f = [[0.0; L]; 2];
-    let mut first_bad = [f64::INFINITY; L];
+    let mut qdd1 = [V::splat(0.0); N];
+    let mut forces = [V::splat(0.0); 2];
+    let mut scratch_f = [V::splat(0.0); 2];
+    let mut first_bad: [Option<usize>; L] = [None; L];
     let mut step = 0;
     loop {
         // This block advances `block` steps over nodes 2·step ..= 2·(step + block).
         let block = BLOCK_STEPS.min(n - step);
         let buf = &mut nodes[..2 * block + 1];
-        road.fill_body::<M, L>(coarse, 2 * step, buf, scratch);
-        let mut recorded = 0;
+        road.fill_body::<V::Round, L>(coarse, 2 * step, buf, scratch);
         for j in 0..=block {
             let at = step + j;
             if j == block && at < n {
                 // The block's last node starts the next block.
                 break;
             }
-            let u0 = &buf[2 * j];
-            model.rate::<M, L, QUAD>(&q, &qd, u0, &mut qdd1, &mut forces);
+            let u0 = node::<V, L>(&buf[2 * j]);
+            model.rate::<V, L, QUAD>(&q, &qd, &u0, &mut qdd1, &mut forces);
             // Records at the step point (the first stage). A non-finite state has
-            // a non-finite sum; the first such step is kept lane-wise (a select).
-            let mut sum = [0.0; L];
+            // a non-finite sum; the first such step is kept lane by lane.
+            let mut sum = V::splat(0.0);
             for i in 0..N {
-                for l in 0..L {
-                    sum[l] += q[i][l] + qdd1[i][l];
-                }
+                sum = sum.add(q[i].add(qdd1[i]));
             }
-            for l in 0..L {
-                let fresh = !sum[l].is_finite() && first_bad[l] == f64::INFINITY;
-                first_bad[l] = if fresh { at as f64 } else { first_bad[l] };
-            }
-            for (ch, &sensor) in setup.channels.iter().enumerate() {
-                let row = &model.sensor[sensor];
-                let mut x = [0.0; L];
-                for i in 0..N {
-                    for l in 0..L {
-                        x[l] = M::mul_add(row[i], qdd1[i][l], x[l]);
+            if sum.any_non_finite() {
+                let mut lanes = [0.0; L];
+                sum.store(&mut lanes);
+                for (bad, x) in first_bad.iter_mut().zip(lanes) {
+                    if bad.is_none() && !x.is_finite() {
+                        *bad = Some(at);
                     }
                 }
+            }
+            let keep = at >= setup.skip;
+            for (ch, &sensor) in setup.channels.iter().enumerate() {
+                let row = &model.sensor[sensor];
+                let mut x = V::splat(0.0);
+                for i in 0..N {
+                    x = V::splat(row[i]).mul_add(qdd1[i], x);
+                }
                 for (sec, z) in setup.sections.iter().zip(&mut filt[ch * n_sec..(ch + 1) * n_sec]) {
-                    // Transposed direct form II, as `SosFilter::step`, a lane-wise line each.
-                    let y: [f64; L] = std::array::from_fn(|l| M::mul_add(sec.b[0], x[l], z[0][l]));
-                    let z0: [f64; L] = std::array::from_fn(|l| M::mul_add(sec.b[1], x[l], M::mul_add(-sec.a[1], y[l], z[1][l])));
-                    let z1: [f64; L] = std::array::from_fn(|l| M::mul_add(sec.b[2], x[l], -sec.a[2] * y[l]));
+                    // Transposed direct form II, as `SosFilter::step`.
+                    let y = V::splat(sec.b[0]).mul_add(x, z[0]);
+                    let z0 = V::splat(sec.b[1]).mul_add(x, V::splat(-sec.a[1]).mul_add(y, z[1]));
+                    let z1 = V::splat(sec.b[2]).mul_add(x, V::splat(-sec.a[2]).mul(y));
                     *z = [z0, z1];
                     x = y;
                 }
-                out_w[ch * (BLOCK_STEPS + 1) + j] = x;
+                if keep {
+                    comfort[ch].push::<L>(x);
+                }
             }
-            if setup.forces {
-                out_f[j] = forces;
+            if setup.forces && keep {
+                for t in 0..2 {
+                    holding[t].push::<L>(forces[t], static_load[t]);
+                }
             }
-            recorded = j + 1;
             if at == n {
                 break;
             }
-            let (uh, u1) = (&buf[2 * j + 1], &buf[2 * j + 2]);
+            let (uh, u1) = (node::<V, L>(&buf[2 * j + 1]), node::<V, L>(&buf[2 * j + 2]));
             // RK4 as `rk4_step_from_k1`, k = (q̇ of the stage, q̈ of the stage),
             // with the weighted sum k1 + (k2 + k3)·2 + k4 built as the stages go.
-            let mut stage_q = axpy::<M, N, L>(&q, &qd, half);
-            let mut stage_qd = axpy::<M, N, L>(&qd, &qdd1, half);
-            let mut stage_qdd = [[0.0; L]; N];
-            model.rate::<M, L, QUAD>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
+            let mut stage_q = axpy::<V, N, L>(&q, &qd, half);
+            let mut stage_qd = axpy::<V, N, L>(&qd, &qdd1, half);
+            let mut stage_qdd = [V::splat(0.0); N];
+            model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &uh, &mut stage_qdd, &mut scratch_f);
             let mut mid_q = stage_qd; // k2 + k3, position part
             let mut mid_qd = stage_qdd;
-            stage_q = axpy::<M, N, L>(&q, &stage_qd, half);
-            stage_qd = axpy::<M, N, L>(&qd, &stage_qdd, half);
-            model.rate::<M, L, QUAD>(&stage_q, &stage_qd, uh, &mut stage_qdd, &mut scratch_f);
+            stage_q = axpy::<V, N, L>(&q, &stage_qd, half);
+            stage_qd = axpy::<V, N, L>(&qd, &stage_qdd, half);
+            model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &uh, &mut stage_qdd, &mut scratch_f);
             for i in 0..N {
-                for l in 0..L {
-                    mid_q[i][l] += stage_qd[i][l];
-                    mid_qd[i][l] += stage_qdd[i][l];
-                }
+                mid_q[i] = mid_q[i].add(stage_qd[i]);
+                mid_qd[i] = mid_qd[i].add(stage_qdd[i]);
             }
-            stage_q = axpy::<M, N, L>(&q, &stage_qd, dt);
-            stage_qd = axpy::<M, N, L>(&qd, &stage_qdd, dt);
-            model.rate::<M, L, QUAD>(&stage_q, &stage_qd, u1, &mut stage_qdd, &mut scratch_f);
+            stage_q = axpy::<V, N, L>(&q, &stage_qd, dt);
+            stage_qd = axpy::<V, N, L>(&qd, &stage_qdd, dt);
+            model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &u1, &mut stage_qdd, &mut scratch_f);
             for i in 0..N {
-                for l in 0..L {
-                    q[i][l] = M::mul_add(qd[i][l] + mid_q[i][l] * 2.0 + stage_qd[i][l], sixth, q[i][l]);
-                    qd[i][l] = M::mul_add(qdd1[i][l] + mid_qd[i][l] * 2.0 + stage_qdd[i][l], sixth, qd[i][l]);
-                }
-            }
-        }
-        for (l, rec) in records.iter_mut().enumerate().take(lanes_used) {
-            for (ch, w) in rec.weighted_ms2.iter_mut().enumerate() {
-                w.extend(out_w[ch * (BLOCK_STEPS + 1)..ch * (BLOCK_STEPS + 1) + recorded].iter().map(|x| x[l]));
-            }
-            if setup.forces {
-                for (t, f) in rec.forces_n.iter_mut().enumerate() {
-                    f.extend(out_f[..recorded].iter().map(|x| x[t][l]));
-                }
+                q[i] = qd[i].add(mid_q[i].mul(two)).add(stage_qd[i]).mul_add(sixth, q[i]);
+                qd[i] = qdd1[i].add(mid_qd[i].mul(two)).add(stage_qdd[i]).mul_add(sixth, qd[i]);
             }
         }
         step += block;
@@ -376,54 +365,96 @@ fn run_body<M: MulAdd, const N: usize, const L: usize, const QUAD: bool>(
             break;
         }
     }
-    for (rec, &bad) in records.iter_mut().zip(&first_bad) {
-        rec.first_non_finite_step = bad.is_finite().then_some(bad as usize);
-    }
+    (0..used.min(L))
+        .map(|l| {
+            Ok(LaneFigures {
+                comfort: comfort.iter().map(|c| c.lane::<L>(l, fs_hz, setup.integration_time_s)).collect::<Result<_>>()?,
+                holding: [holding[0].lane::<L>(l), holding[1].lane::<L>(l)],
+                first_non_finite_step: first_bad[l],
+            })
+        })
+        .collect()
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
 #[allow(clippy::too_many_arguments)]
-fn run_fused<const N: usize, const L: usize, const QUAD: bool>(
+fn run_fused<const N: usize, const QUAD: bool>(
     model: &StepModel<N>,
     road: &StageRoadPlan,
-    coarse: &CoarseRoad<L>,
-    scratch: &mut StageRoadScratch<L>,
-    q0: &[[f64; N]; L],
+    coarse: &CoarseRoad<LANES>,
+    scratch: &mut StageRoadScratch<LANES>,
+    q0: &[[f64; N]; LANES],
     setup: &RunSetup<'_>,
-    records: &mut [LaneRecord],
-) {
-    run_body::<Fused, N, L, QUAD>(model, road, coarse, scratch, q0, setup, records);
+    used: usize,
+) -> Result<Vec<LaneFigures>> {
+    run_body::<Avx8, N, LANES, QUAD>(model, road, coarse, scratch, q0, setup, used)
+}
+
+/// Which lane vector runs a group: the CPU's 256-bit FMA vectors where it has
+/// them, else lane loops rounding twice ([`crate::sweep::lanes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backend {
+    /// [`Avx8`] if the CPU has AVX + FMA, else [`Backend::Plain`].
+    Best,
+    /// `[f64; LANES]` lane loops, fused multiply-add (the same bits as [`Avx8`]; for tests).
+    ArrayFused,
+    /// `[f64; LANES]` lane loops, multiply then add.
+    Plain,
 }
 
 /// Run a lane group (lane l from coordinates `q0[l]` on the road `coarse`
-/// holds, recording into `records[l]`), compiled for AVX + FMA where the CPU
-/// has them ([`crate::sweep::lanes`]).
-pub fn run_group<const N: usize, const L: usize>(
+/// holds; the figures of its first `used` lanes) on the best backend.
+pub fn run_group<const N: usize>(
     model: &StepModel<N>,
     road: &StageRoadPlan,
-    coarse: &CoarseRoad<L>,
-    scratch: &mut StageRoadScratch<L>,
-    q0: &[[f64; N]; L],
+    coarse: &CoarseRoad<LANES>,
+    scratch: &mut StageRoadScratch<LANES>,
+    q0: &[[f64; N]; LANES],
     setup: &RunSetup<'_>,
-    records: &mut [LaneRecord],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if fused_available() {
-        // SAFETY: the CPU has AVX and FMA (checked just above), the only
-        // requirement `run_fused`'s target features add.
-        unsafe {
+    used: usize,
+) -> Result<Vec<LaneFigures>> {
+    run_group_on(Backend::Best, model, road, coarse, scratch, q0, setup, used)
+}
+
+/// [`run_group`] on a chosen backend.
+#[allow(clippy::too_many_arguments)]
+pub fn run_group_on<const N: usize>(
+    backend: Backend,
+    model: &StepModel<N>,
+    road: &StageRoadPlan,
+    coarse: &CoarseRoad<LANES>,
+    scratch: &mut StageRoadScratch<LANES>,
+    q0: &[[f64; N]; LANES],
+    setup: &RunSetup<'_>,
+    used: usize,
+) -> Result<Vec<LaneFigures>> {
+    macro_rules! on {
+        ($f:ident :: <$v:ty>) => {
             if model.quadratic {
-                run_fused::<N, L, true>(model, road, coarse, scratch, q0, setup, records);
+                $f::<$v, N, LANES, true>(model, road, coarse, scratch, q0, setup, used)
             } else {
-                run_fused::<N, L, false>(model, road, coarse, scratch, q0, setup, records);
+                $f::<$v, N, LANES, false>(model, road, coarse, scratch, q0, setup, used)
             }
-        }
-        return;
+        };
     }
-    if model.quadratic {
-        run_body::<Plain, N, L, true>(model, road, coarse, scratch, q0, setup, records);
-    } else {
-        run_body::<Plain, N, L, false>(model, road, coarse, scratch, q0, setup, records);
+    match backend {
+        Backend::Best => {
+            #[cfg(target_arch = "x86_64")]
+            if fused_available() {
+                // SAFETY: the CPU has AVX and FMA (checked just above), the only
+                // requirement `run_fused`'s target features (and `Avx8`) add.
+                return unsafe {
+                    if model.quadratic {
+                        run_fused::<N, true>(model, road, coarse, scratch, q0, setup, used)
+                    } else {
+                        run_fused::<N, false>(model, road, coarse, scratch, q0, setup, used)
+                    }
+                };
+            }
+            on!(run_body::<Arr<Plain, LANES>>)
+        }
+        Backend::ArrayFused => on!(run_body::<Arr<Fused, LANES>>),
+        Backend::Plain => on!(run_body::<Arr<Plain, LANES>>),
     }
 }

@@ -2,6 +2,7 @@ use escooter::comfort::Weighting;
 use escooter::model::{presets, CompiledModel, Contact, ScooterModel, TireLaw};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
+use escooter::sweep::stepped::Backend;
 
 fn settings(linear_path: LinearPath) -> McSettings {
     settings_on(linear_path, 2e-6)
@@ -116,6 +117,34 @@ fn runs_are_reproducible() {
     assert_ne!(x.comfort[2].a_w_ms2, z.comfort[2].a_w_ms2);
 }
 
+/// The stepped kernel's lane vectors: the CPU's 256-bit FMA registers give the
+/// same bits as the lane loops with fused multiply-add (the same operations in
+/// the same order), and the lane loops rounding twice agree to round-off, on
+/// lifting and non-linear runs (with road holding and every channel).
+#[test]
+fn stepped_backends_agree() {
+    for (name, spec, phi0) in [
+        ("seed000 quadratic", presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 1e-4),
+        ("cano2024 unilateral", presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 2e-6),
+    ] {
+        let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+        let s = settings_on(LinearPath::Harmonic, phi0);
+        let run = |b: Backend| {
+            let p = PointRunner::new(&model, &s, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).with_stepped_backend(b);
+            p.run_batch(&(0..11).collect::<Vec<u64>>()).into_iter().map(|r| r.unwrap_or_else(|e| panic!("{e}"))).collect::<Vec<_>>()
+        };
+        let (best, fused, plain) = (run(Backend::Best), run(Backend::ArrayFused), run(Backend::Plain));
+        if escooter::sweep::lanes::fused_available() {
+            assert_eq!(best, fused, "{name}: the vector registers changed the bits");
+        }
+        for (x, y) in fused.iter().zip(&plain) {
+            for (a, b) in x.comfort.iter().zip(&y.comfort) {
+                close(a.a_w_ms2, b.a_w_ms2, "a_w (rounding once vs twice)");
+            }
+        }
+    }
+}
+
 /// The lane-wise stepped kernel against the general loop where no linear
 /// shortcut applies: seed 000's quadratic unilateral tires (10 states) on a
 /// road rough enough to lift a wheel, and cano 2024 unilateral; a
@@ -127,26 +156,34 @@ fn stepped_kernel_matches_general_loop_on_nonlinear_and_lifting_runs() {
         ("cano2024 unilateral", presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 2e-6),
     ] {
         let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
-        let (slow, fast) = (settings_on(LinearPath::Off, phi0), settings_on(LinearPath::Harmonic, phi0));
-        let b = PointRunner::new(&model, &slow, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
-        let a = PointRunner::new(&model, &fast, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
-        let batch = a.run_batch(&[0, 1, 2, 3, 4]);
         let mut lifted = false;
-        for (r, fa) in batch.into_iter().enumerate() {
-            let fa = fa.unwrap_or_else(|e| panic!("{e}"));
-            let fb = b.run(r as u64).unwrap_or_else(|e| panic!("{e}"));
-            assert!(!fa.linear_path, "{name}: no linear shortcut applies");
-            // Alone (lane group of one) it is the same bits as in the batch of five.
-            assert_eq!(a.run(r as u64).unwrap_or_else(|e| panic!("{e}")), fa, "{name} {r}: lane group changed the bits");
-            for (x, y) in fa.comfort.iter().zip(&fb.comfort) {
-                close(x.a_w_ms2, y.a_w_ms2, "a_w");
-                close(x.vdv_ms175, y.vdv_ms175, "vdv");
-                close(x.mtvv_ms2, y.mtvv_ms2, "mtvv");
-            }
-            for (ha, hb) in fa.holding.iter().zip(&fb.holding) {
-                close(ha.dynamic_load_coefficient, hb.dynamic_load_coefficient, "dlc");
-                assert_eq!(ha.contact_loss_share, hb.contact_loss_share, "{name} {r}");
-                lifted |= ha.contact_loss_share > 0.0;
+        // With and without a settling time left out of the figures (the kernel reduces as it steps).
+        for settle_s in [0.0, 0.75] {
+            let (slow, fast) = (
+                McSettings { settle_s, ..settings_on(LinearPath::Off, phi0) },
+                McSettings { settle_s, ..settings_on(LinearPath::Harmonic, phi0) },
+            );
+            let b = PointRunner::new(&model, &slow, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+            let a = PointRunner::new(&model, &fast, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+            let batch = a.run_batch(&[0, 1, 2, 3, 4]);
+            for (r, fa) in batch.into_iter().enumerate() {
+                let fa = fa.unwrap_or_else(|e| panic!("{e}"));
+                let fb = b.run(r as u64).unwrap_or_else(|e| panic!("{e}"));
+                assert!(!fa.linear_path, "{name}: no linear shortcut applies");
+                // Alone (lane group of one) it is the same bits as in the batch of five.
+                assert_eq!(a.run(r as u64).unwrap_or_else(|e| panic!("{e}")), fa, "{name} {r}: lane group changed the bits");
+                for (x, y) in fa.comfort.iter().zip(&fb.comfort) {
+                    close(x.a_w_ms2, y.a_w_ms2, "a_w");
+                    close(x.vdv_ms175, y.vdv_ms175, "vdv");
+                    close(x.mtvv_ms2, y.mtvv_ms2, "mtvv");
+                }
+                for (ha, hb) in fa.holding.iter().zip(&fb.holding) {
+                    close(ha.dynamic_load_coefficient, hb.dynamic_load_coefficient, "dlc");
+                    assert_eq!(ha.contact_loss_share, hb.contact_loss_share, "{name} {r}");
+                    lifted |= ha.contact_loss_share > 0.0;
+                    close(ha.min_force_n, hb.min_force_n, "min force");
+                }
+                assert_eq!(fa.comfort[0].n_samples, fb.comfort[0].n_samples, "{name}: samples after the settling time");
             }
         }
         assert!(lifted, "{name}: the road should lift a wheel");
