@@ -36,14 +36,19 @@ use crate::model::params::{Contact, TireLaw};
 use crate::road_holding::HoldingAccumulator;
 use crate::sweep::lane_reduce::{LaneComfort, LaneHolding};
 #[cfg(target_arch = "x86_64")]
-use crate::sweep::lanes::Avx8;
-use crate::sweep::lanes::{fused_available, Arr, Fused, Lanes, Plain};
+use crate::sweep::lanes::{fused_available, Avx8};
+use crate::sweep::lanes::{Arr, Fused, Lanes, Plain};
 use crate::sweep::stage_road::{CoarseRoad, NodeInputs, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
 
-/// Realisations per lane group: two 256-bit vectors of four f64 ([`Avx8`]);
-/// one vector's chain left the core idle between its dependent operations
-/// (issue 16's notes give the measurements).
+/// Realisations per lane group. On x86-64, two 256-bit vectors of four f64
+/// ([`Avx8`]): one vector's chain left the core idle between its dependent
+/// operations (issue 16's notes give the measurements). Elsewhere four, the
+/// lane loops' width that the compiler keeps in registers.
+#[cfg(target_arch = "x86_64")]
 pub const LANES: usize = 8;
+/// Realisations per lane group (lane loops of four, see the x86-64 value).
+#[cfg(not(target_arch = "x86_64"))]
+pub const LANES: usize = 4;
 
 /// Steps per block of road nodes filled at once.
 const BLOCK_STEPS: usize = 256;
