@@ -36,13 +36,19 @@ pub struct RunningRms {
 impl RunningRms {
     /// Window of `integration_time_s` at `fs_hz` (at least one sample).
     pub fn new(fs_hz: f64, integration_time_s: f64) -> Result<Self> {
+        Ok(Self { ring: vec![0.0; Self::window_samples(fs_hz, integration_time_s)?], head: 0, sum_sq: 0.0, since_resum: 0 })
+    }
+
+    /// Samples in the window of integration time `integration_time_s` at
+    /// `fs_hz` (the one rule, also for lane-wise windows).
+    pub fn window_samples(fs_hz: f64, integration_time_s: f64) -> Result<usize> {
         require_positive("fs_hz", fs_hz)?;
         require_positive("integration_time_s", integration_time_s)?;
         let n = (integration_time_s * fs_hz).round();
         if !(1.0..=1e9).contains(&n) {
             return Err(Error::parameter("integration_time_s", integration_time_s, "at least one sample and at most 1e9 samples long"));
         }
-        Ok(Self { ring: vec![0.0; n as usize], head: 0, sum_sq: 0.0, since_resum: 0 })
+        Ok(n as usize)
     }
 
     /// Push one weighted sample; return the running RMS including it.
@@ -161,12 +167,6 @@ impl ComfortAccumulator {
         max_window_sum_sq: f64,
     ) -> Result<Self> {
         Ok(Self { fs_hz, n, sum_sq, sum_4, peak, max_window_sum_sq, running: RunningRms::new(fs_hz, integration_time_s)? })
-    }
-
-    /// Samples in the running window.
-    #[must_use]
-    pub fn window_len(&self) -> usize {
-        self.running.ring.len()
     }
 
     /// Add one weighted sample; returns the running RMS at it.

@@ -33,7 +33,7 @@ use crate::road::Road;
 use crate::road_holding::{HoldingAccumulator, WheelHolding};
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
 use crate::sweep::stage_road::StageRoadPlan;
-use crate::sweep::stepped::{run_group_on, Backend, RunSetup, StepModel, LANES};
+use crate::sweep::stepped::{run_group, Backend, RunSetup, StepModel, LANES};
 
 /// How a run is computed. Every choice gives the same RK4 result up to
 /// round-off. `Stepping` and `Harmonic` run nonlinear models, and linear ones
@@ -230,25 +230,37 @@ impl Reducer {
     }
 
     fn finish(&self, linear_path: bool) -> Result<RunFigures> {
-        Ok(RunFigures {
-            comfort: self.meters.iter().map(ComfortAccumulator::figures).collect::<Result<_>>()?,
-            holding: std::array::from_fn(|t| {
-                let h = self.holding[t].finish(self.static_load_n[t]);
-                if self.road_holding {
-                    h
-                } else {
-                    WheelHolding {
-                        mean_force_n: f64::NAN,
-                        dynamic_load_coefficient: f64::NAN,
-                        contact_loss_share: f64::NAN,
-                        min_force_n: f64::NAN,
-                        ..h
-                    }
-                }
-            }),
-            linear_path,
-        })
+        run_figures(&self.meters, &self.holding, self.static_load_n, self.road_holding, linear_path)
     }
+}
+
+/// A run's figures from its reduced channels and wheels (road-holding figures
+/// NaN unless asked for).
+fn run_figures(
+    meters: &[ComfortAccumulator],
+    holding: &[HoldingAccumulator; 2],
+    static_load_n: [f64; 2],
+    road_holding: bool,
+    linear_path: bool,
+) -> Result<RunFigures> {
+    Ok(RunFigures {
+        comfort: meters.iter().map(ComfortAccumulator::figures).collect::<Result<_>>()?,
+        holding: std::array::from_fn(|t| {
+            let h = holding[t].finish(static_load_n[t]);
+            if road_holding {
+                h
+            } else {
+                WheelHolding {
+                    mean_force_n: f64::NAN,
+                    dynamic_load_coefficient: f64::NAN,
+                    contact_loss_share: f64::NAN,
+                    min_force_n: f64::NAN,
+                    ..h
+                }
+            }
+        }),
+        linear_path,
+    })
 }
 
 impl StepSink for Reducer {
@@ -339,7 +351,7 @@ impl<const N: usize> SteppedRunner for Stepped<N> {
             forces: point.settings.road_holding,
         };
         let static_load = [point.model.tires[0].static_load_n, point.model.tires[1].static_load_n];
-        let lanes = match run_group_on::<N>(self.backend, &self.model, &self.road, &coarse, &mut scratch, &q0, &setup, used) {
+        let lanes = match run_group::<N>(self.backend, &self.model, &self.road, &coarse, &mut scratch, &q0, &setup, used) {
             Ok(lanes) => lanes,
             Err(e) => return reals.iter().map(|_| Err(e.clone())).collect(),
         };
@@ -351,10 +363,7 @@ impl<const N: usize> SteppedRunner for Stepped<N> {
                 if let Some(step) = lane.first_non_finite_step {
                     return Err(Error::Integration { t_s: step as f64 * point.settings.dt_s, reason: "non-finite state".into() });
                 }
-                let mut reducer = point.reducer(static_load)?;
-                reducer.meters = lane.comfort;
-                reducer.holding = lane.holding;
-                reducer.finish(false)
+                run_figures(&lane.comfort, &lane.holding, static_load, point.settings.road_holding, false)
             })
             .collect()
     }

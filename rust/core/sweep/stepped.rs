@@ -29,7 +29,7 @@
 // Lane loops index several arrays in step (q[i][l], qd[i][l], …): plainer than zips.
 #![allow(clippy::needless_range_loop)]
 use crate::comfort::biquad::Biquad;
-use crate::comfort::ComfortAccumulator;
+use crate::comfort::{ComfortAccumulator, RunningRms};
 use crate::error::Result;
 use crate::model::assemble::CompiledModel;
 use crate::model::params::{Contact, TireLaw};
@@ -273,7 +273,7 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
     // Filter state per channel and section: [s0, s1] lane-wise.
     let mut filt = vec![[V::splat(0.0); 2]; n_ch * n_sec];
     let fs_hz = 1.0 / dt;
-    let window = ComfortAccumulator::new(fs_hz, setup.integration_time_s)?.window_len();
+    let window = RunningRms::window_samples(fs_hz, setup.integration_time_s)?;
     let mut comfort: Vec<LaneComfort<V>> = (0..n_ch).map(|_| LaneComfort::new::<L>(window)).collect();
     let mut holding = [LaneHolding::<V>::new::<L>(); 2];
     let static_load = [model.tire[0].static_load, model.tire[1].static_load];
@@ -409,22 +409,9 @@ pub enum Backend {
 }
 
 /// Run a lane group (lane l from coordinates `q0[l]` on the road `coarse`
-/// holds; the figures of its first `used` lanes) on the best backend.
-pub fn run_group<const N: usize>(
-    model: &StepModel<N>,
-    road: &StageRoadPlan,
-    coarse: &CoarseRoad<LANES>,
-    scratch: &mut StageRoadScratch<LANES>,
-    q0: &[[f64; N]; LANES],
-    setup: &RunSetup<'_>,
-    used: usize,
-) -> Result<Vec<LaneFigures>> {
-    run_group_on(Backend::Best, model, road, coarse, scratch, q0, setup, used)
-}
-
-/// [`run_group`] on a chosen backend.
+/// holds) on `backend`: the figures of its first `used` lanes.
 #[allow(clippy::too_many_arguments)]
-pub fn run_group_on<const N: usize>(
+pub fn run_group<const N: usize>(
     backend: Backend,
     model: &StepModel<N>,
     road: &StageRoadPlan,
