@@ -117,17 +117,24 @@ fn runs_are_reproducible() {
     assert_ne!(x.comfort[2].a_w_ms2, z.comfort[2].a_w_ms2);
 }
 
+/// The works no linear shortcut takes: seed 000's quadratic unilateral tires
+/// (10 states) on a road rough enough to lift a wheel, and cano 2024
+/// unilateral; each with its road's Φ(Ω0), m³.
+fn stepped_works() -> [(&'static str, CompiledModel, f64); 2] {
+    let compiled = |spec| CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+    [
+        ("seed000 quadratic", compiled(presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"))), 1e-4),
+        ("cano2024 unilateral", compiled(presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"))), 2e-6),
+    ]
+}
+
 /// The stepped kernel's lane vectors: the CPU's 256-bit FMA registers give the
 /// same bits as the lane loops with fused multiply-add (the same operations in
 /// the same order), and the lane loops rounding twice agree to round-off, on
 /// lifting and non-linear runs (with road holding and every channel).
 #[test]
 fn stepped_backends_agree() {
-    for (name, spec, phi0) in [
-        ("seed000 quadratic", presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 1e-4),
-        ("cano2024 unilateral", presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 2e-6),
-    ] {
-        let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+    for (name, model, phi0) in stepped_works() {
         let s = settings_on(LinearPath::Harmonic, phi0);
         let run = |b: Backend| {
             let p = PointRunner::new(&model, &s, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).with_stepped_backend(b);
@@ -151,11 +158,7 @@ fn stepped_backends_agree() {
 /// realisation's figures do not depend on the lane group it ran in.
 #[test]
 fn stepped_kernel_matches_general_loop_on_nonlinear_and_lifting_runs() {
-    for (name, spec, phi0) in [
-        ("seed000 quadratic", presets::seed000(75.0, 2.0, Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 1e-4),
-        ("cano2024 unilateral", presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}")), 2e-6),
-    ] {
-        let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+    for (name, model, phi0) in stepped_works() {
         let mut lifted = false;
         // With and without a settling time left out of the figures (the kernel reduces as it steps).
         for settle_s in [0.0, 0.75] {
