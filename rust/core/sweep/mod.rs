@@ -4,6 +4,7 @@
 
 pub mod engine;
 pub mod harmonic;
+pub mod interp_filters;
 pub mod lane_reduce;
 pub mod lanes;
 pub mod monte_carlo;

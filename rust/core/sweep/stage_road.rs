@@ -12,7 +12,7 @@
 //! 1. evaluates the road exactly (block chirp-z, [`ChirpPlan`]) only on every
 //!    D-th node (D = 2^L) of the rear contact's grid, extended to cover the front;
 //! 2. fills the nodes between by L halvings of the spacing: each halving keeps
-//!    the nodes it has and puts a K_l-point Lagrange midpoint between them,
+//!    the nodes it has and puts a K_l-point midpoint between them,
 //!    ```text
 //!    y_{2m+1} = Σ_{t<K} w_t y_{m − K/2 + 1 + t},   w_t = Π_{u≠t} (½ − s_u) / (s_t − s_u),   s_t = t − K/2 + 1
 //!    ```
@@ -23,16 +23,20 @@
 //!    as a K_f-point Lagrange fractional delay f of that fine grid (a copy when
 //!    f = 0).
 //!
-//! Interpolation is exact for polynomials of degree < K; for a line
-//! `e^{iωs}` (ω its phase advance per grid spacing) the interpolation
-//! remainder bounds the error by `e_K(ω) = √2 ω^K / K! · max_τ Π_t |τ − s_t|`
-//! (√2: real and imaginary parts), so for the road `Σ A_j sin(Ω_j x − φ_j)`,
-//! whatever the phases, with `S = Σ A_j` (heights) or `Σ A_j Ω_j` (slopes):
+//! Each filter is Lagrange's or, on roads of up to [`DESIGN_MAX_LINES`]
+//! lines, the weighted least-squares fit over the road's own lines, whichever
+//! errs less ([`crate::sweep::interp_filters`]); its error on the road,
+//! `e_l = Σ_j A_j |E(Ω_j h_l)| / S` (exact per line, double-double; on roads
+//! of more lines Lagrange's remainder bound), whatever the phases, with
+//! `S = Σ A_j` (heights) or `Σ A_j Ω_j` (slopes), composes as
 //!
 //! ```text
-//! ε_l = Λ_l ε_{l+1} + Σ_j A_j e_{K_l}(Ω_j 2^{l+1} δ) / S,   ε_L = 0     (halving l; Λ_l = Σ_t |w_t|)
-//! ε   = max(ε_0, Λ_f ε_0 + Σ_j A_j e_{K_f}(Ω_j δ) / S)                   (front)
+//! ε_l = Λ_l ε_{l+1} + e_l,   ε_L = 0     (halving l; Λ_l = Σ_t |w_t|)
+//! ε   = max(ε_0, Λ_f ε_0 + e_f)          (front)
 //! ```
+//!
+//! so from the finest halving up each gets the fewest taps with
+//! `e_l ≤ tol_grid / (L Π_{m<l} Λ_m)`.
 //!
 //! The plan takes the cheapest (D, K_l, K_f) with ε at most
 //! [`INTERPOLATION_TOL`], a tenth of the chirp-z's own round-off, so the
@@ -47,6 +51,7 @@ use nalgebra::Complex;
 
 use crate::road::chirp::{ChirpPlan, ChirpScratch};
 use crate::road::iso8608::Realisation;
+use crate::sweep::interp_filters::{lagrange, Lines};
 use crate::sweep::lanes::MulAdd;
 
 type C64 = Complex<f64>;
@@ -58,12 +63,18 @@ pub const INTERPOLATION_TOL: f64 = 1e-14;
 /// Road quantities per node: front height, front rate, rear height, rear rate.
 pub const N_QUANTITIES: usize = 4;
 
-/// One node of `L` realisations: `[quantity][lane]`, quantities as [`N_QUANTITIES`]
+/// One grid point of one contact for `L` lanes: `[height, rate][lane]`
 /// (heights in m, rates `v dh/dx` in m/s).
-pub type NodeInputs<const L: usize> = [[f64; L]; N_QUANTITIES];
-
-/// One grid point of one contact for `L` lanes: `[height, rate][lane]`.
 pub type GridPoint<const L: usize> = [[f64; L]; 2];
+
+/// The road of a block of consecutive nodes: grid point k of each contact.
+#[derive(Debug, Clone, Copy)]
+pub struct RoadBlock<'a, const L: usize> {
+    /// Front contact.
+    pub front: &'a [GridPoint<L>],
+    /// Rear contact.
+    pub rear: &'a [GridPoint<L>],
+}
 
 /// Candidate halvings (D = 2^L), tap counts, and the cost of one exact value of
 /// one realisation in interpolation taps of one lane (measured: a chirp-z
@@ -71,6 +82,32 @@ pub type GridPoint<const L: usize> = [[f64; L]; 2];
 const MAX_HALVINGS: usize = 4;
 const TAPS: [usize; 19] = [4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32, 36, 40, 44, 48];
 const COARSE_COST_IN_TAPS: f64 = 200.0;
+/// Roads of up to this many lines get least-squares filters (their design and
+/// exact error cost O(N K) per filter: ~25 ms a plan at N = 200, ~0.5 s at 4096).
+const DESIGN_MAX_LINES: usize = 512;
+
+/// `√2 / K! · max_τ Π_t |τ − s_t|` over the positions `taus`: the Lagrange
+/// remainder bound's constant (for a line `e^{iωs}`, `|E| ≤ c ω^K`).
+fn remainder_constant(taps: usize, pad: usize, taus: impl Iterator<Item = f64>) -> f64 {
+    let factorial: f64 = (1..=taps).map(|i| i as f64).product();
+    let worst = taus.map(|tau| (0..taps).map(|t| (tau - (t as f64 - pad as f64)).abs()).product::<f64>()).fold(0.0, f64::max);
+    std::f64::consts::SQRT_2 * worst / factorial
+}
+
+/// The remainder bound of K-tap Lagrange interpolation at positions `taus` on
+/// a grid of spacing `step_m`, relative, for heights and for slopes (the larger).
+fn relative_bound(omega: &[f64], amp: &[f64], step_m: f64, taps: usize, taus: impl Iterator<Item = f64>) -> f64 {
+    let c = remainder_constant(taps, taps / 2 - 1, taus);
+    let sum_a: f64 = amp.iter().sum();
+    let sum_aw: f64 = amp.iter().zip(omega).map(|(a, w)| a * w).sum();
+    let (mut bh, mut bs) = (0.0, 0.0);
+    for (&a, &w) in amp.iter().zip(omega) {
+        let e = c * (w * step_m).powi(taps as i32);
+        bh += a * e;
+        bs += a * w * e;
+    }
+    (bh / sum_a.max(f64::MIN_POSITIVE)).max(bs / sum_aw.max(f64::MIN_POSITIVE))
+}
 
 /// Interpolation of the fine grid and of the front contact.
 #[derive(Debug, Clone)]
@@ -112,32 +149,33 @@ pub struct StageRoadPlan {
     bound: f64,
 }
 
-/// Lagrange weights at fractional position `tau` for nodes `s_t = t − pad`.
-fn lagrange(taps: usize, pad: usize, tau: f64) -> Vec<f64> {
-    let s = |t: usize| t as f64 - pad as f64;
-    (0..taps).map(|t| (0..taps).filter(|&u| u != t).map(|u| (tau - s(u)) / (s(t) - s(u))).product()).collect()
-}
+/// A filter's weights and its error on the road.
+type Filter = (Vec<f64>, f64);
 
-/// `√2 / K! · max_τ Π_t |τ − s_t|` over the positions `taus`: the remainder bound's constant.
-fn remainder_constant(taps: usize, pad: usize, taus: impl Iterator<Item = f64>) -> f64 {
-    let factorial: f64 = (1..=taps).map(|i| i as f64).product();
-    let worst = taus.map(|tau| (0..taps).map(|t| (tau - (t as f64 - pad as f64)).abs()).product::<f64>()).fold(0.0, f64::max);
-    std::f64::consts::SQRT_2 * worst / factorial
-}
-
-/// The relative bound of K-tap interpolation at positions `taus` on a grid of
-/// spacing `step_m`, for heights and for slopes (the larger).
-fn relative_bound(omega: &[f64], amp: &[f64], step_m: f64, taps: usize, taus: impl Iterator<Item = f64>) -> f64 {
-    let c = remainder_constant(taps, taps / 2 - 1, taus);
-    let sum_a: f64 = amp.iter().sum();
-    let sum_aw: f64 = amp.iter().zip(omega).map(|(a, w)| a * w).sum();
-    let (mut bh, mut bs) = (0.0, 0.0);
-    for (&a, &w) in amp.iter().zip(omega) {
-        let e = c * (w * step_m).powi(taps as i32);
-        bh += a * e;
-        bs += a * w * e;
+/// Index into [`TAPS`] of the fewest taps whose filter (`make(K)`) errs at
+/// most `budget`, the filters made once into `memo`; `None` if even the
+/// most taps do not reach it. The error falls with the taps, so a doubling
+/// search from the fewest, then bisection: few filters made, mostly short ones.
+fn fewest_taps(make: &impl Fn(usize) -> Filter, memo: &mut [Option<Filter>], budget: f64) -> Option<usize> {
+    let mut fits = |i: usize| memo[i].get_or_insert_with(|| make(TAPS[i])).1 <= budget;
+    let last = TAPS.len() - 1;
+    let (mut lo, mut hi) = (0, 0);
+    while !fits(hi) {
+        if hi == last {
+            return None;
+        }
+        lo = hi + 1;
+        hi = (2 * hi + 1).min(last);
     }
-    (bh / sum_a.max(f64::MIN_POSITIVE)).max(bs / sum_aw.max(f64::MIN_POSITIVE))
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if fits(mid) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    Some(hi)
 }
 
 /// Working memory of one lane group (reused across groups): the chirp-z's,
@@ -231,45 +269,65 @@ impl StageRoadPlan {
         let frac = lead - lead.floor();
         let lebesgue = |w: &[f64]| w.iter().map(|x| x.abs()).sum::<f64>();
         let pad = |k: usize| k / 2 - 1;
-        // Front: the fewest taps whose own bound leaves room for the grid's.
+        // A K-tap filter at τ on a grid of spacing `step_m`: on roads of few
+        // lines the better of Lagrange's and the least-squares one, by their
+        // exact errors (O(N K) double-double work per filter); on roads of
+        // many lines Lagrange's, by the remainder bound (O(N)).
+        let designed = omega.len() <= DESIGN_MAX_LINES;
+        let lines_at = |step_m: f64| designed.then(|| Lines::new(omega, amp, step_m));
+        let filter_for = |lines: &Option<Lines>, step_m: f64, k: usize, tau: f64| -> Filter {
+            match lines {
+                Some(lines) => lines.best_filter(k, tau),
+                None => (lagrange(k, k / 2 - 1, tau), relative_bound(omega, amp, step_m, k, std::iter::once(tau))),
+            }
+        };
+        // Front: the fewest taps whose own error leaves room for the grid's.
         let (front_weights, front_bound) = if frac == 0.0 {
             (Vec::new(), 0.0)
         } else {
-            TAPS.iter().find_map(|&kf| {
-                let b = relative_bound(omega, amp, dx_m, kf, std::iter::once(frac));
-                (b <= 0.5 * INTERPOLATION_TOL).then(|| (lagrange(kf, pad(kf), frac), b))
-            })?
+            let lines = lines_at(dx_m);
+            let mut memo = vec![None; TAPS.len()];
+            let i = fewest_taps(&|k| filter_for(&lines, dx_m, k, frac), &mut memo, 0.5 * INTERPOLATION_TOL)?;
+            memo[i].take()?
         };
         let lambda_f = if front_weights.is_empty() { 1.0 } else { lebesgue(&front_weights) };
         let grid_tol = (INTERPOLATION_TOL - front_bound) / lambda_f;
+        let halving_lines: Vec<Option<Lines>> = (0..MAX_HALVINGS).map(|l| lines_at(dx_m * (2 << l) as f64)).collect();
+        // Filters of halving l with TAPS[i] taps and their own errors, made when first asked for.
+        let mut memo: Vec<Vec<Option<Filter>>> = vec![vec![None; TAPS.len()]; MAX_HALVINGS];
         let mut best: Option<(f64, Vec<Vec<f64>>, f64)> = None;
         for levels in 1..=MAX_HALVINGS {
             let spacing = 1 << levels;
             if 4 * spacing > count {
                 continue;
             }
-            // From the coarsest halving down, each the fewest taps that keep the
-            // error budget; the budget shares the tolerance equally between halvings.
+            // The fine grid's error is ε_0 = Σ_l (Π_{m<l} Λ_m) e_l (e_l: halving
+            // l's own error, Λ_m: halving m's Lebesgue constant), so from the
+            // finest halving up each gets the fewest taps with
+            // e_l ≤ tol / (levels · Π_{m<l} Λ_m): ε_0 ≤ tol.
             let mut halvings = vec![Vec::new(); levels];
-            let mut err = 0.0;
+            let mut own = vec![0.0; levels];
+            let mut gain = 1.0;
             let mut cost = COARSE_COST_IN_TAPS / spacing as f64;
             let mut ok = true;
-            for l in (0..levels).rev() {
-                let step = dx_m * (2 << l) as f64;
-                let budget = grid_tol * (levels - l) as f64 / levels as f64;
-                let Some((w, e)) = TAPS.iter().find_map(|&k| {
-                    let w = lagrange(k, pad(k), 0.5);
-                    let e = lebesgue(&w) * err + relative_bound(omega, amp, step, k, std::iter::once(0.5));
-                    (e <= budget).then_some((w, e))
-                }) else {
+            for l in 0..levels {
+                let make = |k| filter_for(&halving_lines[l], dx_m * (2 << l) as f64, k, 0.5);
+                let Some(i) = fewest_taps(&make, &mut memo[l], grid_tol / (levels as f64 * gain)) else {
+                    ok = false;
+                    break;
+                };
+                let Some((w, e)) = memo[l][i].clone() else {
                     ok = false;
                     break;
                 };
                 cost += w.len() as f64 / (2 << l) as f64;
-                err = e;
+                gain *= lebesgue(&w);
+                own[l] = e;
                 halvings[l] = w;
             }
-            if ok && best.as_ref().is_none_or(|b| cost < b.0) {
+            // The composed error, from the coarse grid (exact) down.
+            let err = (0..levels).rev().fold(0.0, |err, l| if ok { lebesgue(&halvings[l]) * err + own[l] } else { err });
+            if ok && err <= grid_tol && best.as_ref().is_none_or(|b| cost < b.0) {
                 best = Some((cost, halvings, err));
             }
         }
@@ -371,25 +429,25 @@ impl StageRoadPlan {
         scratch.window_hi = 0;
     }
 
-    /// Nodes `first ..= first + out.len() − 1` of all lanes, for a run that
-    /// asks for its nodes in increasing order (after [`Self::reset`]).
+    /// Nodes `first ..= first + front_buf.len() − 1` of all lanes, for a run
+    /// that asks for its nodes in increasing order (after [`Self::reset`]):
+    /// the front contact's and the rear contact's, each a slice of that many
+    /// grid points. The rear ones are read where the plan holds them (no copy);
+    /// the front ones too where the lead is whole, else they are interpolated
+    /// into `front_buf`.
     #[inline(always)]
-    pub fn fill_body<M: MulAdd, const L: usize>(
+    pub fn fill_body<'a, M: MulAdd, const L: usize>(
         &self,
-        coarse: &CoarseRoad<L>,
+        coarse: &'a CoarseRoad<L>,
         first: usize,
-        out: &mut [NodeInputs<L>],
-        scratch: &mut StageRoadScratch<L>,
-    ) {
+        front_buf: &'a mut [GridPoint<L>],
+        scratch: &'a mut StageRoadScratch<L>,
+    ) -> RoadBlock<'a, L> {
+        let len = front_buf.len();
         let Some(ip) = &self.interp else {
-            let (front, rear) = (&coarse.grids[0], &coarse.grids[1]);
-            for (i, node) in out.iter_mut().enumerate() {
-                let k = first + i;
-                *node = [front[k][0], front[k][1], rear[k][0], rear[k][1]];
-            }
-            return;
+            return RoadBlock { front: &coarse.grids[0][first..first + len], rear: &coarse.grids[1][first..first + len] };
         };
-        let last = first + out.len() - 1;
+        let last = first + len - 1;
         // Fine indices this block reads: rear nodes at k + offset, front ones
         // from k + s + offset − pad_f.
         let front_lo = ip.front_shift + ip.fine_offset - ip.front_pad;
@@ -410,24 +468,15 @@ impl StageRoadPlan {
         }
         *window_lo = base;
         *window_hi = base + window.len() - 1;
-        for (i, node) in out.iter_mut().enumerate() {
-            let rear = window[first + i + ip.fine_offset - base];
-            node[2] = rear[0];
-            node[3] = rear[1];
-        }
+        let window: &'a [GridPoint<L>] = window;
+        let rear_from = first + ip.fine_offset - base;
+        let rear = &window[rear_from..rear_from + len];
+        let from = first + front_lo - base;
         if ip.front_weights.is_empty() {
-            for (i, node) in out.iter_mut().enumerate() {
-                let front = window[first + i + front_lo - base];
-                node[0] = front[0];
-                node[1] = front[1];
-            }
-        } else {
-            let from = first + front_lo - base;
-            fir::<M, L, _>(&window[from..], &ip.front_weights, out.len(), |i, v| {
-                out[i][0] = v[0];
-                out[i][1] = v[1];
-            });
+            return RoadBlock { front: &window[from..from + len], rear };
         }
+        fir::<M, L, _>(&window[from..], &ip.front_weights, len, |i, v| front_buf[i] = v);
+        RoadBlock { front: front_buf, rear }
     }
 
     /// Fine nodes `from .. from + dst.len()` by the halvings from the coarse grid.
@@ -538,15 +587,20 @@ mod tests {
     use crate::road::iso8608::Iso8608Spec;
     use crate::sweep::lanes::{Fused, Plain};
 
-    fn fill_all<M: MulAdd, const L: usize>(plan: &StageRoadPlan, coarse: &CoarseRoad<L>, block: usize) -> Vec<NodeInputs<L>> {
+    /// Every node: `[front height, front rate, rear height, rear rate][lane]`.
+    fn fill_all<M: MulAdd, const L: usize>(plan: &StageRoadPlan, coarse: &CoarseRoad<L>, block: usize) -> Vec<[[f64; L]; N_QUANTITIES]> {
         let mut scratch = plan.scratch::<L>();
         plan.reset(&mut scratch);
         let mut out = vec![[[0.0; L]; N_QUANTITIES]; plan.count()];
+        let mut front_buf = vec![[[0.0; L]; 2]; block + 1];
         // Blocks overlap by one node, as the stepper asks for them.
         let mut first = 0;
         while first + 1 < plan.count() {
             let last = (first + block).min(plan.count() - 1);
-            plan.fill_body::<M, L>(coarse, first, &mut out[first..=last], &mut scratch);
+            let got = plan.fill_body::<M, L>(coarse, first, &mut front_buf[..=last - first], &mut scratch);
+            for (k, (f, r)) in got.front.iter().zip(got.rear).enumerate() {
+                out[first + k] = [f[0], f[1], r[0], r[1]];
+            }
             first = last;
         }
         out

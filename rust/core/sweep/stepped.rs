@@ -38,7 +38,7 @@ use crate::sweep::lane_reduce::{LaneComfort, LaneHolding};
 #[cfg(target_arch = "x86_64")]
 use crate::sweep::lanes::{fused_available, Avx8};
 use crate::sweep::lanes::{Arr, Fused, Lanes, Plain};
-use crate::sweep::stage_road::{CoarseRoad, NodeInputs, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
+use crate::sweep::stage_road::{CoarseRoad, GridPoint, RoadBlock, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
 
 /// Realisations per lane group. On x86-64, two 256-bit vectors of four f64
 /// ([`Avx8`]): one vector's chain left the core idle between its dependent
@@ -76,6 +76,8 @@ pub struct StepModel<const N: usize> {
     active: [usize; N],
     /// The hubs move with bounce and pitch only (their rows vanish beyond the first two).
     hubs_on_body: bool,
+    /// And with bounce at unit gain (rows `(1, x_t − x_G, 0, …)`, the frame's).
+    unit_hubs: bool,
     /// Springs or dampers besides the tires (a rigid rider has none).
     frame: bool,
     /// A tire has a quadratic term (a2 ≠ 0).
@@ -112,6 +114,7 @@ impl<const N: usize> StepModel<N> {
         let hub = [row(&model.tires[0].hub_row), row(&model.tires[1].hub_row)];
         // Skipping exact zeros changes no bit (x + 0·y = x for finite y).
         let hubs_on_body = N >= 2 && active[0] == 0 && active[1] == 1 && hub.iter().all(|h| h[2..].iter().all(|&v| v == 0.0));
+        let unit_hubs = hubs_on_body && hub.iter().all(|h| h[0] == 1.0);
         let tire_accel = [row(&model.tires[0].accel_per_newton), row(&model.tires[1].accel_per_newton)];
         let tires = [tire(0), tire(1)];
         let frame = stiffness.iter().chain(&damping).any(|r| r.iter().any(|&v| v != 0.0));
@@ -124,6 +127,7 @@ impl<const N: usize> StepModel<N> {
             sensor: std::array::from_fn(|s| row(&model.sensors.vertical[s].1)),
             active,
             hubs_on_body,
+            unit_hubs,
             frame,
             quadratic: tires.iter().any(|t| t.a2 != 0.0),
         })
@@ -148,8 +152,16 @@ impl<const N: usize> StepModel<N> {
     ) {
         for (t, (tc, hub)) in self.tire.iter().zip(&self.hub).enumerate() {
             // The hub's displacement and rate as two half sums each, so the
-            // dependency chain from the stage state is two products deep.
-            let (w, wd) = if self.hubs_on_body { hub_dot::<V, 2, N, L>(hub, q, qd) } else { hub_dot::<V, N, N, L>(hub, q, qd) };
+            // dependency chain from the stage state is two products deep. On
+            // the frame's rows, 1·q₀ + 0 is q₀: the same sums in fewer operations.
+            let (w, wd) = if self.unit_hubs {
+                let lever = V::splat(hub[1]);
+                (q[0].add(lever.mul(q[1])), qd[0].add(lever.mul(qd[1])))
+            } else if self.hubs_on_body {
+                hub_dot::<V, 2, N, L>(hub, q, qd)
+            } else {
+                hub_dot::<V, N, N, L>(hub, q, qd)
+            };
             let d = V::splat(tc.delta0).add(u[2 * t]).sub(w);
             let dd = u[2 * t + 1].sub(wd);
             // Linear tires (`QUAD` false, a2 = 0 exactly): a2·d·|d| + a1·d =
@@ -241,10 +253,12 @@ fn axpy<V: Lanes<L>, const N: usize, const L: usize>(y: &[V; N], x: &[V; N], a: 
     out
 }
 
-/// The road inputs of one node as lane vectors.
+/// The road inputs of node k of a block as lane vectors (front height and
+/// rate, rear height and rate).
 #[inline(always)]
-fn node<V: Lanes<L>, const L: usize>(u: &NodeInputs<L>) -> [V; N_QUANTITIES] {
-    [V::load(&u[0]), V::load(&u[1]), V::load(&u[2]), V::load(&u[3])]
+fn node<V: Lanes<L>, const L: usize>(road: &RoadBlock<'_, L>, k: usize) -> [V; N_QUANTITIES] {
+    let (f, r) = (&road.front[k], &road.rear[k]);
+    [V::load(&f[0]), V::load(&f[1]), V::load(&r[0]), V::load(&r[1])]
 }
 
 /// Run the lanes of a group: lane l starts at rest at coordinates `q0[l]`
@@ -278,9 +292,9 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
     let mut holding = [LaneHolding::<V>::new::<L>(); 2];
     let static_load = [model.tire[0].static_load, model.tire[1].static_load];
     road.reset(scratch);
-    // On the heap: 2 × 256 + 1 nodes of L lanes.
+    // The front contact's interpolated nodes, on the heap: 2 × 256 + 1 of L lanes.
     #[allow(clippy::useless_vec)]
-    let mut nodes = vec![[[0.0; L]; N_QUANTITIES]; 2 * BLOCK_STEPS + 1];
+    let mut front_buf: Vec<GridPoint<L>> = vec![[[0.0; L]; 2]; 2 * BLOCK_STEPS + 1];
     let mut qdd1 = [V::splat(0.0); N];
     let mut forces = [V::splat(0.0); 2];
     let mut scratch_f = [V::splat(0.0); 2];
@@ -289,15 +303,14 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
     loop {
         // This block advances `block` steps over nodes 2·step ..= 2·(step + block).
         let block = BLOCK_STEPS.min(n - step);
-        let buf = &mut nodes[..2 * block + 1];
-        road.fill_body::<V::Round, L>(coarse, 2 * step, buf, scratch);
+        let buf = road.fill_body::<V::Round, L>(coarse, 2 * step, &mut front_buf[..2 * block + 1], scratch);
         for j in 0..=block {
             let at = step + j;
             if j == block && at < n {
                 // The block's last node starts the next block.
                 break;
             }
-            let u0 = node::<V, L>(&buf[2 * j]);
+            let u0 = node::<V, L>(&buf, 2 * j);
             model.rate::<V, L, QUAD>(&q, &qd, &u0, &mut qdd1, &mut forces);
             // Records at the step point (the first stage). A non-finite state has
             // a non-finite sum; the first such step is kept lane by lane.
@@ -341,7 +354,7 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
             if at == n {
                 break;
             }
-            let (uh, u1) = (node::<V, L>(&buf[2 * j + 1]), node::<V, L>(&buf[2 * j + 2]));
+            let (uh, u1) = (node::<V, L>(&buf, 2 * j + 1), node::<V, L>(&buf, 2 * j + 2));
             // RK4 as `rk4_step_from_k1`, k = (q̇ of the stage, q̈ of the stage),
             // with the weighted sum k1 + (k2 + k3)·2 + k4 built as the stages go.
             let mut stage_q = axpy::<V, N, L>(&q, &qd, half);
