@@ -11,6 +11,9 @@
 //! arithmetic (the weights as stored, in f64), so the choice and the plan's
 //! tolerance rest on the filter that actually runs.
 
+/// Most taps a filter may have (nodes −(K/2 − 1) ..= K/2).
+pub const MAX_TAPS: usize = 64;
+
 /// Lagrange weights at fractional position `tau` for nodes `s_t = t − pad`,
 /// `w_t = Π_{u≠t} (τ − s_u) / (s_t − s_u)`, the products in double-double and
 /// rounded once (in f64 their K − 1 roundings leave the filter ~1e-15 from
@@ -36,8 +39,8 @@ pub fn lagrange(taps: usize, pad: usize, tau: f64) -> Vec<f64> {
 #[derive(Debug, Clone)]
 pub struct Lines {
     omega: Vec<f64>,
-    /// `e^{iω_j}`, double-double.
-    advance: Vec<Cdd>,
+    /// `e^{iω_j s}` for s = −(MAX_TAPS/2 − 1) ..= MAX_TAPS/2, line by line, double-double.
+    powers: Vec<[Cdd; MAX_TAPS]>,
     height_weight: Vec<f64>,
     slope_weight: Vec<f64>,
 }
@@ -49,8 +52,20 @@ impl Lines {
         let sum_a: f64 = amplitude_m.iter().sum::<f64>().max(f64::MIN_POSITIVE);
         let sum_aw: f64 = amplitude_m.iter().zip(omega_rad_per_m).map(|(a, w)| a * w).sum::<f64>().max(f64::MIN_POSITIVE);
         let omega: Vec<f64> = omega_rad_per_m.iter().map(|w| w * step_m).collect();
+        let powers = omega
+            .iter()
+            .map(|&w| {
+                let z = Cdd::expi(Dd::from(w));
+                let mut zs = z.conj().powu(MAX_TAPS / 2 - 1);
+                std::array::from_fn(|_| {
+                    let here = zs;
+                    zs = zs.mul(z);
+                    here
+                })
+            })
+            .collect();
         Self {
-            advance: omega.iter().map(|&w| Cdd::expi(Dd::from(w))).collect(),
+            powers,
             omega,
             height_weight: amplitude_m.iter().map(|a| a / sum_a).collect(),
             slope_weight: amplitude_m.iter().zip(omega_rad_per_m).map(|(a, w)| a * w / sum_aw).collect(),
@@ -72,8 +87,12 @@ impl Lines {
         self.omega.iter().map(|&om| Cdd::expi(Dd::prod(om, tau))).collect()
     }
 
-    /// [`Self::error`] with the lines' `e^{iω_j τ}` given.
+    /// [`Self::error`] with the lines' `e^{iω_j τ}` given; infinite for nodes
+    /// outside −(MAX_TAPS/2 − 1) ..= MAX_TAPS/2 (never chosen).
     fn error_at(&self, w: &[f64], pad: usize, targets: &[Cdd]) -> f64 {
+        if !within_table(w.len(), pad) {
+            return f64::INFINITY;
+        }
         let (mut eh, mut es) = (0.0, 0.0);
         for (j, (&wh, &ws)) in self.height_weight.iter().zip(&self.slope_weight).enumerate() {
             let e = self.response(j, w, pad, targets[j]);
@@ -86,14 +105,9 @@ impl Lines {
 
     /// Line j's `e^{iωτ} − Σ_t w_t e^{iω(t − pad)}` in double-double.
     fn response(&self, j: usize, w: &[f64], pad: usize, target: Cdd) -> Cdd {
-        let z = self.advance[j];
-        let mut zs = z.conj().powu(pad);
-        let mut e = target;
-        for &wt in w {
-            e = e.sub(zs.scale(wt));
-            zs = zs.mul(z);
-        }
-        e
+        // Node s_t = t − pad sits at index s_t + MAX_TAPS/2 − 1 of the table.
+        let from = MAX_TAPS / 2 - 1 - pad;
+        w.iter().zip(&self.powers[j][from..]).fold(target, |e, (&wt, zs)| e.sub(zs.scale(wt)))
     }
 
     /// The K-tap filter closest to `e^{iωτ}` on these lines in weighted least
@@ -106,7 +120,7 @@ impl Lines {
 
     fn least_squares_at(&self, taps: usize, pad: usize, tau: f64, targets: &[Cdd]) -> Option<Vec<f64>> {
         let rows = 2 * self.omega.len();
-        if rows < taps {
+        if rows < taps || !within_table(taps, pad) {
             return None;
         }
         let scale: Vec<f64> = self.height_weight.iter().zip(&self.slope_weight).map(|(h, s)| (h + s).sqrt()).collect();
@@ -137,6 +151,7 @@ impl Lines {
     /// with the smaller error, and that error.
     #[must_use]
     pub fn best_filter(&self, taps: usize, tau: f64) -> (Vec<f64>, f64) {
+        assert!((2..=MAX_TAPS).contains(&taps) && taps % 2 == 0, "an even tap count up to {MAX_TAPS}: {taps}");
         let pad = taps / 2 - 1;
         let targets = self.targets(tau);
         let lag = lagrange(taps, pad, tau);
@@ -149,6 +164,11 @@ impl Lines {
         }
         (lag, e_lag)
     }
+}
+
+/// Nodes `t − pad`, t < taps, lie in the power table.
+fn within_table(taps: usize, pad: usize) -> bool {
+    pad < MAX_TAPS / 2 && taps <= MAX_TAPS / 2 + 1 + pad
 }
 
 /// A double-double number `hi + lo`, |lo| ≤ ulp(hi)/2 (about 32 digits).

@@ -149,6 +149,23 @@ pub struct StageRoadPlan {
     bound: f64,
 }
 
+/// The inputs of a plan's choice, exactly (bit patterns).
+#[derive(Debug, PartialEq, Eq)]
+struct ChoiceKey {
+    omega: Vec<u64>,
+    amp: Vec<u64>,
+    dx: u64,
+    count: usize,
+    lead: u64,
+}
+
+/// A plan's choice: its interpolation and error bound (`None`: every node evaluated).
+type Choice = Option<(Interpolation, f64)>;
+
+/// Choices made so far (the latest [`CHOSEN_KEPT`]).
+static CHOSEN: std::sync::Mutex<Vec<(ChoiceKey, Choice)>> = std::sync::Mutex::new(Vec::new());
+const CHOSEN_KEPT: usize = 32;
+
 /// A filter's weights and its error on the road.
 type Filter = (Vec<f64>, f64);
 
@@ -235,7 +252,7 @@ impl StageRoadPlan {
     ) -> Self {
         let lead = (start_x_m[0] - start_x_m[1]) / dx_m;
         let interp = if interpolate && lead >= 0.0 && lead.is_finite() {
-            Self::choose(omega_rad_per_m, amplitude_m, dx_m, count, lead)
+            Self::choose_once(omega_rad_per_m, amplitude_m, dx_m, count, lead)
         } else {
             None
         };
@@ -263,8 +280,27 @@ impl StageRoadPlan {
         }
     }
 
+    /// [`Self::choose`], remembered for the process by its exact inputs:
+    /// choosing designs filters (tens of ms on a road of a few hundred lines)
+    /// and studies ask again and again for the same road, speed and step.
+    fn choose_once(omega: &[f64], amp: &[f64], dx_m: f64, count: usize, lead: f64) -> Choice {
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
+        let key = ChoiceKey { omega: bits(omega), amp: bits(amp), dx: dx_m.to_bits(), count, lead: lead.to_bits() };
+        let lock = || CHOSEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, chosen)) = lock().iter().find(|(k, _)| *k == key) {
+            return chosen.clone();
+        }
+        let chosen = Self::choose(omega, amp, dx_m, count, lead);
+        let mut kept = lock();
+        if kept.len() >= CHOSEN_KEPT {
+            kept.remove(0);
+        }
+        kept.push((key, chosen.clone()));
+        chosen
+    }
+
     /// The cheapest interpolation within the tolerance, and its bound.
-    fn choose(omega: &[f64], amp: &[f64], dx_m: f64, count: usize, lead: f64) -> Option<(Interpolation, f64)> {
+    fn choose(omega: &[f64], amp: &[f64], dx_m: f64, count: usize, lead: f64) -> Choice {
         let front_shift = lead.floor() as usize;
         let frac = lead - lead.floor();
         let lebesgue = |w: &[f64]| w.iter().map(|x| x.abs()).sum::<f64>();
@@ -648,7 +684,7 @@ mod tests {
                     for f in [&fine, &plain] {
                         let eh = (f[k][2 * c][lane] - h).abs() / scale_h;
                         let es = (f[k][2 * c + 1][lane] / v - s).abs() / scale_s;
-                        assert!(eh < 1e-12 && es < 1e-12, "lane {lane} node {k} contact {c}: {eh:e} {es:e}");
+                        assert!(eh < 1e-13 && es < 1e-13, "lane {lane} node {k} contact {c}: {eh:e} {es:e}");
                     }
                 }
             }
