@@ -14,14 +14,14 @@
 //! 2. fills the nodes between by L halvings of the spacing: each halving keeps
 //!    the nodes it has and puts a K_l-point midpoint between them,
 //!    ```text
-//!    y_{2m+1} = Σ_{t<K} w_t y_{m − K/2 + 1 + t},   w_t = Π_{u≠t} (½ − s_u) / (s_t − s_u),   s_t = t − K/2 + 1
+//!    y_{2m+1} = Σ_{t<K} w_t y_{m − K/2 + 1 + t},   s_t = t − K/2 + 1
 //!    ```
+//!    (Lagrange's `w_t = Π_{u≠t} (½ − s_u) / (s_t − s_u)` or fitted, below)
 //!    (the finest halving at the node spacing δ, where the road is smoothest,
 //!    needs the fewest taps; each node is computed once, in a window that
 //!    slides with the run);
 //! 3. reads the front contact, `b/δ = s + f` nodes ahead (s whole, 0 ≤ f < 1),
-//!    as a K_f-point Lagrange fractional delay f of that fine grid (a copy when
-//!    f = 0).
+//!    as a K_f-point fractional delay f of that fine grid (a copy when f = 0).
 //!
 //! Each filter is Lagrange's or, on roads of up to [`DESIGN_MAX_LINES`]
 //! lines, the weighted least-squares fit over the road's own lines, whichever
