@@ -33,6 +33,27 @@ pub fn lagrange(taps: usize, pad: usize, tau: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The remainder bound of K-tap Lagrange interpolation at `tau` (nodes
+/// `t − (K/2 − 1)`) on a grid of spacing `step_m`, relative, for heights and
+/// for slopes (the larger): for a line, `|E(ω)| ≤ √2 ω^K / K! · Π_t |τ − s_t|`.
+/// O(N), for roads too many-lined for [`Lines::error`]; it ignores the
+/// weights' own rounding.
+#[must_use]
+pub fn lagrange_remainder_bound(omega_rad_per_m: &[f64], amplitude_m: &[f64], step_m: f64, taps: usize, tau: f64) -> f64 {
+    let pad = taps / 2 - 1;
+    let factorial: f64 = (1..=taps).map(|i| i as f64).product();
+    let c = std::f64::consts::SQRT_2 * (0..taps).map(|t| (tau - (t as f64 - pad as f64)).abs()).product::<f64>() / factorial;
+    let sum_a: f64 = amplitude_m.iter().sum();
+    let sum_aw: f64 = amplitude_m.iter().zip(omega_rad_per_m).map(|(a, w)| a * w).sum();
+    let (mut bh, mut bs) = (0.0, 0.0);
+    for (&a, &w) in amplitude_m.iter().zip(omega_rad_per_m) {
+        let e = c * (w * step_m).powi(taps as i32);
+        bh += a * e;
+        bs += a * w * e;
+    }
+    (bh / sum_a.max(f64::MIN_POSITIVE)).max(bs / sum_aw.max(f64::MIN_POSITIVE))
+}
+
 /// The road's lines as a filter sees them on a grid of spacing `step_m`: the
 /// phase advance per spacing ω_j = Ω_j step and the two weightings of the
 /// relative error (heights `A_j / Σ A`, slopes `A_j Ω_j / Σ A Ω`).

@@ -51,7 +51,7 @@ use nalgebra::Complex;
 
 use crate::road::chirp::{ChirpPlan, ChirpScratch};
 use crate::road::iso8608::Realisation;
-use crate::sweep::interp_filters::{lagrange, Lines};
+use crate::sweep::interp_filters::{lagrange, lagrange_remainder_bound, Lines};
 use crate::sweep::lanes::MulAdd;
 
 type C64 = Complex<f64>;
@@ -85,29 +85,6 @@ const COARSE_COST_IN_TAPS: f64 = 200.0;
 /// Roads of up to this many lines get least-squares filters (their design and
 /// exact error cost O(N K) per filter: ~25 ms a plan at N = 200, ~0.5 s at 4096).
 const DESIGN_MAX_LINES: usize = 512;
-
-/// `√2 / K! · max_τ Π_t |τ − s_t|` over the positions `taus`: the Lagrange
-/// remainder bound's constant (for a line `e^{iωs}`, `|E| ≤ c ω^K`).
-fn remainder_constant(taps: usize, pad: usize, taus: impl Iterator<Item = f64>) -> f64 {
-    let factorial: f64 = (1..=taps).map(|i| i as f64).product();
-    let worst = taus.map(|tau| (0..taps).map(|t| (tau - (t as f64 - pad as f64)).abs()).product::<f64>()).fold(0.0, f64::max);
-    std::f64::consts::SQRT_2 * worst / factorial
-}
-
-/// The remainder bound of K-tap Lagrange interpolation at positions `taus` on
-/// a grid of spacing `step_m`, relative, for heights and for slopes (the larger).
-fn relative_bound(omega: &[f64], amp: &[f64], step_m: f64, taps: usize, taus: impl Iterator<Item = f64>) -> f64 {
-    let c = remainder_constant(taps, taps / 2 - 1, taus);
-    let sum_a: f64 = amp.iter().sum();
-    let sum_aw: f64 = amp.iter().zip(omega).map(|(a, w)| a * w).sum();
-    let (mut bh, mut bs) = (0.0, 0.0);
-    for (&a, &w) in amp.iter().zip(omega) {
-        let e = c * (w * step_m).powi(taps as i32);
-        bh += a * e;
-        bs += a * w * e;
-    }
-    (bh / sum_a.max(f64::MIN_POSITIVE)).max(bs / sum_aw.max(f64::MIN_POSITIVE))
-}
 
 /// Interpolation of the fine grid and of the front contact.
 #[derive(Debug, Clone)]
@@ -314,7 +291,7 @@ impl StageRoadPlan {
         let filter_for = |lines: &Option<Lines>, step_m: f64, k: usize, tau: f64| -> Filter {
             match lines {
                 Some(lines) => lines.best_filter(k, tau),
-                None => (lagrange(k, k / 2 - 1, tau), relative_bound(omega, amp, step_m, k, std::iter::once(tau))),
+                None => (lagrange(k, pad(k), tau), lagrange_remainder_bound(omega, amp, step_m, k, tau)),
             }
         };
         // Front: the fewest taps whose own error leaves room for the grid's.
@@ -348,11 +325,8 @@ impl StageRoadPlan {
             let mut ok = true;
             for l in 0..levels {
                 let make = |k| filter_for(&halving_lines[l], dx_m * (2 << l) as f64, k, 0.5);
-                let Some(i) = fewest_taps(&make, &mut memo[l], grid_tol / (levels as f64 * gain)) else {
-                    ok = false;
-                    break;
-                };
-                let Some((w, e)) = memo[l][i].clone() else {
+                let Some((w, e)) = fewest_taps(&make, &mut memo[l], grid_tol / (levels as f64 * gain)).and_then(|i| memo[l][i].clone())
+                else {
                     ok = false;
                     break;
                 };
@@ -361,9 +335,12 @@ impl StageRoadPlan {
                 own[l] = e;
                 halvings[l] = w;
             }
+            if !ok {
+                continue;
+            }
             // The composed error, from the coarse grid (exact) down.
-            let err = (0..levels).rev().fold(0.0, |err, l| if ok { lebesgue(&halvings[l]) * err + own[l] } else { err });
-            if ok && err <= grid_tol && best.as_ref().is_none_or(|b| cost < b.0) {
+            let err = (0..levels).rev().fold(0.0, |err, l| lebesgue(&halvings[l]) * err + own[l]);
+            if err <= grid_tol && best.as_ref().is_none_or(|b| cost < b.0) {
                 best = Some((cost, halvings, err));
             }
         }
