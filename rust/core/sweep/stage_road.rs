@@ -193,6 +193,12 @@ pub struct CoarseRoad<const L: usize> {
 }
 
 impl<const L: usize> CoarseRoad<L> {
+    /// The coarse grid `g` (0 the rear's, or its only one), to alter in tests.
+    #[cfg(test)]
+    pub(crate) fn grid_mut(&mut self, g: usize) -> &mut [GridPoint<L>] {
+        &mut self.grids[g]
+    }
+
     /// Make lanes `from..L` copies of lane 0 (padding of a partial group).
     pub fn pad_lanes(&mut self, from: usize) {
         for grid in &mut self.grids {

@@ -178,8 +178,12 @@ impl<const N: usize> StepModel<N> {
         // beside the static loads' large, cancelling share.
         let df = [forces[0].sub(V::splat(self.tire[0].static_load)), forces[1].sub(V::splat(self.tire[1].static_load))];
         for i in 0..N {
-            let kq = if self.frame { self.frame_row::<V, L>(i, q, qd) } else { V::splat(0.0) };
-            qdd[i] = V::splat(self.tire_accel[1][i]).mul_add(df[1], V::splat(self.tire_accel[0][i]).mul_add(df[0], V::splat(0.0).sub(kq)));
+            let (a0, a1) = (V::splat(self.tire_accel[0][i]), V::splat(self.tire_accel[1][i]));
+            // Without frame elements `a0·df0 + (0 − 0)` is the product `a0·df0`
+            // up to the sign of a zero, which no later sum or comparison sees:
+            // one dependent operation less in the stage's chain.
+            let first = if self.frame { a0.mul_add(df[0], V::splat(0.0).sub(self.frame_row::<V, L>(i, q, qd))) } else { a0.mul(df[0]) };
+            qdd[i] = a1.mul_add(df[1], first);
         }
     }
 
@@ -244,6 +248,97 @@ pub struct RunSetup<'a> {
     pub forces: bool,
 }
 
+/// One RK4 step over nodes 2j ..= 2j + 2 of the block from (q, q̇), whose
+/// q̈ at the step point is `qdd1`: as `rk4_step_from_k1`, k = (q̇ of the
+/// stage, q̈ of the stage), with k1 + (k2 + k3)·2 + k4 built as the stages go.
+#[inline(always)]
+fn rk4_advance<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
+    model: &StepModel<N>,
+    q: &mut [V; N],
+    qd: &mut [V; N],
+    qdd1: &[V; N],
+    buf: &RoadBlock<'_, L>,
+    j: usize,
+    dt: f64,
+) {
+    let half = 0.5 * dt;
+    let (sixth, two) = (V::splat(dt / 6.0), V::splat(2.0));
+    let (uh, u1) = (node::<V, L>(buf, 2 * j + 1), node::<V, L>(buf, 2 * j + 2));
+    let mut forces = [V::splat(0.0); 2];
+    let mut stage_q = axpy::<V, N, L>(q, qd, half);
+    let mut stage_qd = axpy::<V, N, L>(qd, qdd1, half);
+    let mut stage_qdd = [V::splat(0.0); N];
+    model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &uh, &mut stage_qdd, &mut forces);
+    let mut mid_q = stage_qd; // k2 + k3, position part
+    let mut mid_qd = stage_qdd;
+    stage_q = axpy::<V, N, L>(q, &stage_qd, half);
+    stage_qd = axpy::<V, N, L>(qd, &stage_qdd, half);
+    model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &uh, &mut stage_qdd, &mut forces);
+    for i in 0..N {
+        mid_q[i] = mid_q[i].add(stage_qd[i]);
+        mid_qd[i] = mid_qd[i].add(stage_qdd[i]);
+    }
+    stage_q = axpy::<V, N, L>(q, &stage_qd, dt);
+    stage_qd = axpy::<V, N, L>(qd, &stage_qdd, dt);
+    model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &u1, &mut stage_qdd, &mut forces);
+    for i in 0..N {
+        // 2·(k2 + k3) is exact, so `y + 2·m` in one rounding is the sum the
+        // product then the addition give.
+        q[i] = mid_q[i].mul_add(two, qd[i]).add(stage_qd[i]).mul_add(sixth, q[i]);
+        qd[i] = mid_qd[i].mul_add(two, qdd1[i]).add(stage_qdd[i]).mul_add(sixth, qd[i]);
+    }
+}
+
+/// NaN where `x` is infinite or NaN, else 0 (x·0), so a sum of such values
+/// tells whether any is not finite and cannot overflow.
+#[inline(always)]
+fn nan_unless_finite<V: Lanes<L>, const L: usize>(x: V) -> V {
+    x.mul(V::splat(0.0))
+}
+
+/// Step the block that starts at `step` (state `q`, `qd`) again and record,
+/// for each lane without one yet, the first step point whose state or q̈ is
+/// not finite (the steps of [`run_body`], without the records).
+#[cold]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn first_non_finite<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
+    model: &StepModel<N>,
+    buf: &RoadBlock<'_, L>,
+    step: usize,
+    block: usize,
+    n: usize,
+    mut q: [V; N],
+    mut qd: [V; N],
+    dt: f64,
+    first_bad: &mut [Option<usize>; L],
+) {
+    let mut qdd1 = [V::splat(0.0); N];
+    let mut forces = [V::splat(0.0); 2];
+    for j in 0..=block {
+        let at = step + j;
+        if j == block && at < n {
+            break;
+        }
+        model.rate::<V, L, QUAD>(&q, &qd, &node::<V, L>(buf, 2 * j), &mut qdd1, &mut forces);
+        let mut probe = V::splat(0.0);
+        for i in 0..N {
+            probe = probe.add(nan_unless_finite(q[i]).add(nan_unless_finite(qdd1[i])));
+        }
+        let mut lanes = [0.0; L];
+        probe.store(&mut lanes);
+        for (bad, x) in first_bad.iter_mut().zip(lanes) {
+            if bad.is_none() && !x.is_finite() {
+                *bad = Some(at);
+            }
+        }
+        if at == n {
+            break;
+        }
+        rk4_advance::<V, N, L, QUAD>(model, &mut q, &mut qd, &qdd1, buf, j, dt);
+    }
+}
+
 #[inline(always)]
 fn axpy<V: Lanes<L>, const N: usize, const L: usize>(y: &[V; N], x: &[V; N], a: f64) -> [V; N] {
     let mut out = *y;
@@ -277,9 +372,6 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
 ) -> Result<Vec<LaneFigures>> {
     let n = setup.n_steps;
     let dt = setup.dt_s;
-    let half = 0.5 * dt;
-    let sixth = V::splat(dt / 6.0);
-    let two = V::splat(2.0);
     let mut q: [V; N] = std::array::from_fn(|i| V::load(&std::array::from_fn(|l| q0[l][i])));
     let mut qd = [V::splat(0.0); N];
     let n_ch = setup.channels.len();
@@ -297,13 +389,13 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
     let mut front_buf: Vec<GridPoint<L>> = vec![[[0.0; L]; 2]; 2 * BLOCK_STEPS + 1];
     let mut qdd1 = [V::splat(0.0); N];
     let mut forces = [V::splat(0.0); 2];
-    let mut scratch_f = [V::splat(0.0); 2];
     let mut first_bad: [Option<usize>; L] = [None; L];
     let mut step = 0;
     loop {
         // This block advances `block` steps over nodes 2·step ..= 2·(step + block).
         let block = BLOCK_STEPS.min(n - step);
         let buf = road.fill_body::<V::Round, L>(coarse, 2 * step, &mut front_buf[..2 * block + 1], scratch);
+        let (q_start, qd_start) = (q, qd);
         for j in 0..=block {
             let at = step + j;
             if j == block && at < n {
@@ -312,21 +404,6 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
             }
             let u0 = node::<V, L>(&buf, 2 * j);
             model.rate::<V, L, QUAD>(&q, &qd, &u0, &mut qdd1, &mut forces);
-            // Records at the step point (the first stage). A non-finite state has
-            // a non-finite sum; the first such step is kept lane by lane.
-            let mut sum = V::splat(0.0);
-            for i in 0..N {
-                sum = sum.add(q[i].add(qdd1[i]));
-            }
-            if sum.any_non_finite() {
-                let mut lanes = [0.0; L];
-                sum.store(&mut lanes);
-                for (bad, x) in first_bad.iter_mut().zip(lanes) {
-                    if bad.is_none() && !x.is_finite() {
-                        *bad = Some(at);
-                    }
-                }
-            }
             let keep = at >= setup.skip;
             for (ch, &sensor) in setup.channels.iter().enumerate() {
                 let row = &model.sensor[sensor];
@@ -354,28 +431,24 @@ fn run_body<V: Lanes<L>, const N: usize, const L: usize, const QUAD: bool>(
             if at == n {
                 break;
             }
-            let (uh, u1) = (node::<V, L>(&buf, 2 * j + 1), node::<V, L>(&buf, 2 * j + 2));
-            // RK4 as `rk4_step_from_k1`, k = (q̇ of the stage, q̈ of the stage),
-            // with the weighted sum k1 + (k2 + k3)·2 + k4 built as the stages go.
-            let mut stage_q = axpy::<V, N, L>(&q, &qd, half);
-            let mut stage_qd = axpy::<V, N, L>(&qd, &qdd1, half);
-            let mut stage_qdd = [V::splat(0.0); N];
-            model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &uh, &mut stage_qdd, &mut scratch_f);
-            let mut mid_q = stage_qd; // k2 + k3, position part
-            let mut mid_qd = stage_qdd;
-            stage_q = axpy::<V, N, L>(&q, &stage_qd, half);
-            stage_qd = axpy::<V, N, L>(&qd, &stage_qdd, half);
-            model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &uh, &mut stage_qdd, &mut scratch_f);
-            for i in 0..N {
-                mid_q[i] = mid_q[i].add(stage_qd[i]);
-                mid_qd[i] = mid_qd[i].add(stage_qdd[i]);
+            rk4_advance::<V, N, L, QUAD>(model, &mut q, &mut qd, &qdd1, &buf, j, dt);
+        }
+        // A non-finite value stays non-finite (every later state is a sum with
+        // it), so a block whose end state is finite had none; otherwise the
+        // block is stepped again from its start to find the first one.
+        let mut probe = V::splat(0.0);
+        for i in 0..N {
+            probe = probe.add(nan_unless_finite(q[i]).add(nan_unless_finite(qd[i])));
+            if step + block == n {
+                probe = probe.add(nan_unless_finite(qdd1[i]));
             }
-            stage_q = axpy::<V, N, L>(&q, &stage_qd, dt);
-            stage_qd = axpy::<V, N, L>(&qd, &stage_qdd, dt);
-            model.rate::<V, L, QUAD>(&stage_q, &stage_qd, &u1, &mut stage_qdd, &mut scratch_f);
-            for i in 0..N {
-                q[i] = qd[i].add(mid_q[i].mul(two)).add(stage_qd[i]).mul_add(sixth, q[i]);
-                qd[i] = qdd1[i].add(mid_qd[i].mul(two)).add(stage_qdd[i]).mul_add(sixth, qd[i]);
+        }
+        if probe.any_non_finite() {
+            let mut lanes = [0.0; L];
+            probe.store(&mut lanes);
+            // Only for a lane not yet marked (a marked lane stays non-finite).
+            if first_bad.iter().zip(lanes).any(|(bad, x)| bad.is_none() && !x.is_finite()) {
+                first_non_finite::<V, N, L, QUAD>(model, &buf, step, block, n, q_start, qd_start, dt, &mut first_bad);
             }
         }
         step += block;
@@ -461,5 +534,82 @@ pub fn run_group<const N: usize>(
         }
         Backend::ArrayFused => on!(run_body::<Arr<Fused, LANES>>),
         Backend::Plain => on!(run_body::<Arr<Plain, LANES>>),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::comfort::{Weighting, WeightingFilter};
+    use crate::model::presets;
+    use crate::road::iso8608::Iso8608Spec;
+
+    /// The first step that reads a NaN road node is the one named, lane by
+    /// lane, in whichever block it falls (the kernel checks once a block and
+    /// steps that block again): a step point j reads nodes 2j .. 2j + 2, so a
+    /// first NaN at node k makes step point ⌈k/2⌉ the first non-finite one (at
+    /// node 2j + 1 through the state after the step). Bilateral tires, whose
+    /// force passes a NaN on; a lane started from a NaN state is named at 0.
+    #[test]
+    fn the_first_non_finite_step_is_named_per_lane() {
+        let spec = presets::cano2024(Contact::Bilateral).unwrap_or_else(|e| panic!("{e}"));
+        let compiled = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
+        let model = StepModel::<2>::new(&compiled).unwrap_or_else(|| panic!("cano 2024 has two active coordinates"));
+        let (v, dt, n_steps) = (25.0 / 3.6, 1e-3, 1100);
+        let mut road_spec = Iso8608Spec::new(2e-6);
+        road_spec.n_sines = 200;
+        let reals: Vec<_> = (0..LANES as u64).map(|i| road_spec.realise(9, i).unwrap_or_else(|e| panic!("{e}"))).collect();
+        let plan = StageRoadPlan::new(
+            &reals[0].omega_rad_per_m,
+            &reals[0].amplitude_m,
+            v * dt / 2.0,
+            2 * n_steps + 1,
+            [spec.wheelbase_m(), 0.0],
+            v,
+        );
+        assert!(plan.layout().0 > 1, "the road should be interpolated");
+        let mut coarse = plan.coarse_buffer::<LANES>();
+        let mut scratch = plan.scratch::<LANES>();
+        for (lane, r) in reals.iter().enumerate() {
+            plan.evaluate_lane(r, lane, &mut coarse, &mut scratch);
+        }
+        // NaN at one coarse node of lanes 1.., spread over the grid (the
+        // grid reaches beyond the nodes read on both sides, so some may be
+        // read by no step).
+        let grid = coarse.grid_mut(0);
+        let n_coarse = grid.len();
+        for lane in 1..LANES {
+            grid[n_coarse * (30 + 7 * lane) / 100][0][lane] = f64::NAN;
+        }
+        // The oracle: scan the nodes the kernel reads for each lane's first NaN.
+        let mut first_nan = [None::<usize>; LANES];
+        plan.reset(&mut scratch);
+        let mut front = vec![[[0.0; LANES]; 2]; 2 * BLOCK_STEPS + 1];
+        let mut first = 0;
+        while first + 1 < plan.count() {
+            let last = (first + 2 * BLOCK_STEPS).min(plan.count() - 1);
+            let got = plan.fill_body::<Fused, LANES>(&coarse, first, &mut front[..=last - first], &mut scratch);
+            for (k, (f, r)) in got.front.iter().zip(got.rear).enumerate() {
+                for (lane, slot) in first_nan.iter_mut().enumerate() {
+                    if slot.is_none() && [f[0][lane], f[1][lane], r[0][lane], r[1][lane]].iter().any(|x| x.is_nan()) {
+                        *slot = Some(first + k);
+                    }
+                }
+            }
+            first = last;
+        }
+        let mut want: Vec<Option<usize>> = first_nan.iter().map(|k| k.map(|k| k.div_ceil(2))).collect();
+        let mut q0 = [[0.0; 2]; LANES];
+        q0[0][1] = f64::NAN;
+        want[0] = Some(0);
+        let blocks: Vec<usize> = want.iter().flatten().map(|s| s / BLOCK_STEPS).collect();
+        assert!((0..4).all(|b| blocks.contains(&b)), "NaN steps {want:?} should fall in every block");
+        let sections = WeightingFilter::new(Weighting::Wk, 1.0 / dt).unwrap_or_else(|e| panic!("{e}")).design().sections.clone();
+        let setup = RunSetup { n_steps, dt_s: dt, channels: &[0], sections: &sections, integration_time_s: 1.0, skip: 0, forces: false };
+        for backend in [Backend::Best, Backend::Plain] {
+            let lanes = run_group::<2>(backend, &model, &plan, &coarse, &mut scratch, &q0, &setup, LANES).unwrap_or_else(|e| panic!("{e}"));
+            let got: Vec<Option<usize>> = lanes.iter().map(|l| l.first_non_finite_step).collect();
+            assert_eq!(got, want, "{backend:?}");
+        }
     }
 }
