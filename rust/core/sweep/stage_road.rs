@@ -19,7 +19,8 @@
 //!    (Lagrange's `w_t = Π_{u≠t} (½ − s_u) / (s_t − s_u)` or fitted, below)
 //!    (the finest halving at the node spacing δ, where the road is smoothest,
 //!    needs the fewest taps; each node is computed once, in a window that
-//!    slides with the run);
+//!    slides with the run and holds every level in place, level l's nodes at
+//!    the fine indices that are multiples of 2^l, so no level is copied);
 //! 3. reads the front contact, `b/δ = s + f` nodes ahead (s whole, 0 ≤ f < 1),
 //!    as a K_f-point fractional delay f of that fine grid (a copy when f = 0).
 //!
@@ -179,10 +180,12 @@ pub struct StageRoadScratch<const L: usize> {
     chirp: ChirpScratch,
     coef: Vec<C64>,
     line: Vec<f64>,
+    /// Fine-grid values from fine index `window_lo` on, every level in
+    /// place: level l's nodes are the fine indices that are multiples of 2^l.
     window: Vec<GridPoint<L>>,
     window_lo: usize,
-    window_hi: usize,
-    levels: Vec<Vec<GridPoint<L>>>,
+    /// Per level, the last level index filled (all from the run's first on).
+    filled: Vec<Option<usize>>,
 }
 
 /// The exactly evaluated road of a lane group: the coarse rear-aligned grid
@@ -391,8 +394,7 @@ impl StageRoadPlan {
             line: vec![0.0; self.coarse_count],
             window: Vec::new(),
             window_lo: 0,
-            window_hi: 0,
-            levels: Vec::new(),
+            filled: Vec::new(),
         }
     }
 
@@ -445,7 +447,7 @@ impl StageRoadPlan {
     pub fn reset<const L: usize>(&self, scratch: &mut StageRoadScratch<L>) {
         scratch.window.clear();
         scratch.window_lo = 0;
-        scratch.window_hi = 0;
+        scratch.filled.clear();
     }
 
     /// Nodes `first ..= first + front_buf.len() − 1` of all lanes, for a run
@@ -472,21 +474,9 @@ impl StageRoadPlan {
         let front_lo = ip.front_shift + ip.fine_offset - ip.front_pad;
         let lo = first + ip.fine_offset.min(front_lo);
         let hi = last + ip.fine_offset.max(front_lo + ip.front_weights.len().max(1) - 1);
-        let StageRoadScratch { window, window_lo, window_hi, levels, .. } = scratch;
-        // Slide: keep what the window already holds from `lo` on, compute the rest.
-        let kept = if window.is_empty() || lo > *window_hi { 0 } else { *window_hi + 1 - lo.max(*window_lo) };
-        if kept > 0 {
-            let start = lo.max(*window_lo) - *window_lo;
-            window.copy_within(start..start + kept, 0);
-        }
-        window.truncate(kept);
-        let base = if kept > 0 { lo.max(*window_lo) } else { lo };
-        if base + kept <= hi {
-            window.resize(hi + 1 - base, [[0.0; L]; 2]);
-            self.cascade::<M, L>(ip, &coarse.grids[0], base + kept, &mut window[kept..], levels);
-        }
-        *window_lo = base;
-        *window_hi = base + window.len() - 1;
+        let StageRoadScratch { window, window_lo, filled, .. } = scratch;
+        self.cascade::<M, L>(ip, &coarse.grids[0], lo, hi, len, window, window_lo, filled);
+        let base = *window_lo;
         let window: &'a [GridPoint<L>] = window;
         let rear_from = first + ip.fine_offset - base;
         let rear = &window[rear_from..rear_from + len];
@@ -498,52 +488,139 @@ impl StageRoadPlan {
         RoadBlock { front: front_buf, rear }
     }
 
-    /// Fine nodes `from .. from + dst.len()` by the halvings from the coarse grid.
+    /// Make the window hold the fine nodes `lo ..= hi`, by the halvings from
+    /// the coarse grid. Every level lives in the window itself (level l's
+    /// node i at fine index i·2^l), so a halving writes its odd nodes between
+    /// the even ones it reads, and a node computed for one block serves the
+    /// next: nothing is copied between levels and each node is computed once.
+    /// The window slides (its tail copied to its front) once every few blocks.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn cascade<M: MulAdd, const L: usize>(
         &self,
         ip: &Interpolation,
         coarse: &[GridPoint<L>],
-        from: usize,
-        dst: &mut [GridPoint<L>],
-        levels: &mut Vec<Vec<GridPoint<L>>>,
+        lo: usize,
+        hi: usize,
+        advance: usize,
+        window: &mut Vec<GridPoint<L>>,
+        window_lo: &mut usize,
+        filled: &mut Vec<Option<usize>>,
     ) {
         let n_levels = ip.halvings.len();
-        // Index range of each level: level 0 is the fine grid, level L the coarse one.
-        let mut ranges = vec![(from, from + dst.len() - 1)];
-        for w in &ip.halvings {
-            let (a, b) = ranges[ranges.len() - 1];
-            let pad = w.len() / 2 - 1;
-            ranges.push((a / 2 - pad, b / 2 + w.len() / 2));
-        }
-        levels.resize(n_levels, Vec::new());
-        for l in (0..n_levels).rev() {
-            // Level l (index range ranges[l]) from level l + 1: into `dst` for
-            // the fine grid, else into its own buffer (taken out meanwhile).
+        // Level-index range each level needs (level 0 the fine grid, level
+        // n_levels the coarse one): the midpoints of level l over its range read
+        // level l + 1 from m − K/2 + 1 to m + K/2.
+        let mut ranges = [(0, 0); MAX_HALVINGS + 1];
+        ranges[0] = (lo, hi);
+        for (l, w) in ip.halvings.iter().enumerate() {
             let (a, b) = ranges[l];
-            let mut own = std::mem::take(&mut levels[l]);
-            let (src_lo, src): (usize, &[GridPoint<L>]) = if l + 1 == n_levels { (0, coarse) } else { (ranges[l + 1].0, &levels[l + 1]) };
-            let target: &mut [GridPoint<L>] = if l == 0 {
-                &mut *dst
-            } else {
-                own.resize(b + 1 - a, [[0.0; L]; 2]);
-                &mut own[..]
-            };
-            // Even nodes 2m: the source's node m; odd ones 2m + 1: the midpoint
-            // FIR over source nodes m − pad .. m + K/2.
-            for e in (a + a % 2..=b).step_by(2) {
-                target[e - a] = src[e / 2 - src_lo];
-            }
-            let w = &ip.halvings[l];
-            let pad = w.len() / 2 - 1;
-            let first_odd = a + 1 - a % 2;
-            if first_odd <= b {
-                let n_odd = (b - first_odd) / 2 + 1;
-                let m0 = (first_odd - 1) / 2;
-                fir::<M, L, _>(&src[m0 - pad - src_lo..], w, n_odd, |j, v| target[first_odd + 2 * j - a] = v);
-            }
-            levels[l] = own;
+            ranges[l + 1] = (a / 2 - (w.len() / 2 - 1), b / 2 + w.len() / 2);
         }
+        filled.resize(n_levels + 1, None);
+        // Level indices each level computes now: after what it holds (a block
+        // overlaps the previous one), up to what this block needs.
+        let todo: [(usize, usize); MAX_HALVINGS + 1] = std::array::from_fn(|l| {
+            if l > n_levels {
+                (1, 0)
+            } else {
+                (filled[l].map_or(ranges[l].0, |f| (f + 1).max(ranges[l].0)), ranges[l].1)
+            }
+        });
+        // The lowest fine index this or a later block reads or writes (the
+        // next computation of every level starts at todo.0), and the highest.
+        let mut need_lo = lo.min(todo[n_levels].0 << n_levels);
+        for (l, w) in ip.halvings.iter().enumerate() {
+            let first_odd = todo[l].0 | 1;
+            need_lo = need_lo.min(((first_odd - 1) / 2 - (w.len() / 2 - 1)) << (l + 1));
+        }
+        let need_hi = ranges[n_levels].1 << n_levels;
+        // Room for this block's span and two more blocks' advance, so that the
+        // window slides every other block or less.
+        let room = need_hi + 1 - need_lo + 2 * advance;
+        if window.is_empty() {
+            *window_lo = need_lo;
+            window.resize(room, [[0.0; L]; 2]);
+        } else if need_hi - *window_lo >= window.len() {
+            // Slide: keep what is filled from `need_lo` on (the coarse level's
+            // last node is the highest filled).
+            debug_assert!(need_lo >= *window_lo, "blocks go forward");
+            let end = filled[n_levels].map_or(need_lo, |f| (f << n_levels) + 1).max(need_lo);
+            window.copy_within(need_lo - *window_lo..end - *window_lo, 0);
+            *window_lo = need_lo;
+            if need_hi - need_lo >= window.len() {
+                window.resize(room, [[0.0; L]; 2]);
+            }
+        }
+        let base = *window_lo;
+        let (a, b) = todo[n_levels];
+        for c in a..=b {
+            window[(c << n_levels) - base] = coarse[c];
+        }
+        for l in (0..n_levels).rev() {
+            // Odd level-l nodes 2m + 1 (fine index (2m + 1)·2^l): the midpoint
+            // FIR over level-(l + 1) nodes m − K/2 + 1 ..= m + K/2.
+            let (a, b) = todo[l];
+            let first_odd = a | 1;
+            if first_odd <= b {
+                let w = &ip.halvings[l];
+                let m0 = (first_odd - 1) / 2 - (w.len() / 2 - 1);
+                let stride = 2 << l;
+                let n_odd = (b - first_odd) / 2 + 1;
+                fir_in_place::<M, L>(window, (m0 << (l + 1)) - base, (first_odd << l) - base, stride, w, n_odd);
+            }
+        }
+        for (f, &(a, b)) in filled.iter_mut().zip(&todo) {
+            if a <= b {
+                *f = Some(b);
+            }
+        }
+    }
+}
+
+/// In `buf`, `buf[out + j·stride] = Σ_t w_t buf[src + (j + t)·stride]` for
+/// `j < count` (a halving: outputs and inputs at different residues of the
+/// stride, so no output is read), several outputs at a time as [`fir`].
+#[inline(always)]
+fn fir_in_place<M: MulAdd, const L: usize>(buf: &mut [GridPoint<L>], src: usize, out: usize, stride: usize, w: &[f64], count: usize) {
+    if L > 4 {
+        fir_in_place_by::<M, L, 2>(buf, src, out, stride, w, count);
+    } else {
+        fir_in_place_by::<M, L, 4>(buf, src, out, stride, w, count);
+    }
+}
+
+/// [`fir_in_place`], `G` outputs at a time.
+#[inline(always)]
+fn fir_in_place_by<M: MulAdd, const L: usize, const G: usize>(
+    buf: &mut [GridPoint<L>],
+    src: usize,
+    out: usize,
+    stride: usize,
+    w: &[f64],
+    count: usize,
+) {
+    let taps = |buf: &[GridPoint<L>], from: usize, outputs: usize| {
+        let mut acc = [[[0.0; L]; 2]; G];
+        for (t, &wt) in w.iter().enumerate() {
+            for (g, a) in acc.iter_mut().enumerate().take(outputs) {
+                for (aq, sq) in a.iter_mut().zip(&buf[from + (g + t) * stride]) {
+                    for l in 0..L {
+                        aq[l] = M::mul_add(wt, sq[l], aq[l]);
+                    }
+                }
+            }
+        }
+        acc
+    };
+    let mut j = 0;
+    while j < count {
+        let outputs = G.min(count - j);
+        let acc = if outputs == G { taps(buf, src + j * stride, G) } else { taps(buf, src + j * stride, outputs) };
+        for (g, a) in acc.into_iter().enumerate().take(outputs) {
+            buf[out + (j + g) * stride] = a;
+        }
+        j += G;
     }
 }
 
