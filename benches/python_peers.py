@@ -27,9 +27,11 @@ the bins of the peer's FFT (Ω1 = p δ, ΔΩ = q δ, δ = 2π / (M v dt/2); 0.01
 of seed 001's 0.02π–6π). The package runs the same road spec; then both compute the same RK4
 solution and the script checks a_w agrees realisation by realisation, and prints the difference.
 
-Timing: the package and the peer alternate in rounds on the same realisations; each round gives
-a ratio of rates measured back to back, and the load average is printed with them (the machine
-is shared). numba's compilation is done before timing. Run:
+Timing: the package and the peer alternate in rounds on the same realisations; each round times
+them in the order package, peer, peer, package and gives each its rate over its two calls, so a
+machine that drifts or changes speed within a round weighs on both alike (this shared machine
+flips between a fast and a slow state); the load average is printed with them. numba's
+compilation is done before timing. Run:
 
     .venv/bin/python benches/python_peers.py [--works linear unilateral seed000] [--rounds 3]
 """
@@ -402,7 +404,7 @@ def timed(f, *a):
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--works", nargs="+", default=["linear", "unilateral", "seed000"], choices=["linear", "unilateral", "seed000"])
-    p.add_argument("--rounds", type=int, default=3, help="alternating package/peer rounds per work")
+    p.add_argument("--rounds", type=int, default=3, help="package, peer, peer, package rounds per work")
     p.add_argument("--scale", type=float, default=1.0, help="scale the realisations per timed call")
     p.add_argument("--threads", type=int, default=os.cpu_count())
     p.add_argument("--block", type=int, default=32, help="peer realisations per FFT block")
@@ -445,9 +447,12 @@ def main(argv=None) -> int:
         rates = []
         for _ in range(args.rounds):
             load = os.getloadavg()[0]
+            # ABBA: the two calls of each bracket the other's two.
             pkg, t_pkg = timed(package, work.n_package)
             nb, t_nb = timed(peer, work.n_peer)
-            rates.append((work.n_package / t_pkg, work.n_peer / t_nb, load))
+            _, t_nb2 = timed(peer, work.n_peer)
+            _, t_pkg2 = timed(package, work.n_package)
+            rates.append((2 * work.n_package / (t_pkg + t_pkg2), 2 * work.n_peer / (t_nb + t_nb2), load))
         n = min(len(nb), len(pkg))
         rel = np.abs(nb[:n] - pkg[:n]) / pkg[:n]
         ratios = [a / b for a, b, _ in rates]
