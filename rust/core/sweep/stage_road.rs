@@ -493,7 +493,7 @@ impl StageRoadPlan {
     /// node i at fine index i·2^l), so a halving writes its odd nodes between
     /// the even ones it reads, and a node computed for one block serves the
     /// next: nothing is copied between levels and each node is computed once.
-    /// The window slides (its tail copied to its front) once every few blocks.
+    /// The window slides (its tail copied to its front) about every other block.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn cascade<M: MulAdd, const L: usize>(

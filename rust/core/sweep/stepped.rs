@@ -52,13 +52,14 @@ pub const LANES: usize = 4;
 
 /// The exact zeros ([`StepModel::zero_mask`]) every model with the 2-DOF
 /// standing rider has (coordinates z, θ, z_a, z_b, φ): the hand-arm angle φ
-/// acts on the frame's bounce row and the rider's rows through neither a
-/// spring nor a damper (M⁻¹K and M⁻¹C rows 0, 2, 3 vanish in column 4), and
-/// the tires drive the frame only, whose mass couples to φ alone (the rows
-/// of z_a and z_b get no tire force). Skipping a product with an exact zero
-/// changes no value (at most a zero's sign); the kernel compiled with this mask skips these ten
-/// multiply-adds a stage (of about 70 on this model): +4 % runs/s on the
-/// seed000 lane group (criterion, median of 10 alternated pairs).
+/// enters the rows of the frame's bounce z and the rider's z_a, z_b through
+/// neither a spring nor a damper (M⁻¹K and M⁻¹C rows 0, 2, 3 vanish in
+/// column 4), and the tires act on the frame only, whose mass couples to φ
+/// alone (the rows of z_a and z_b get no tire force). Skipping a product with
+/// an exact zero changes no value (at most a zero's sign); the kernel compiled
+/// with this mask skips these ten multiply-adds a stage (of about 70 on this
+/// model): +4 % runs/s on the seed000 lane group (criterion, median of 10
+/// alternated pairs).
 const STANDING_RIDER_ZEROS: u128 = (1 << 4) | (1 << 14) | (1 << 19) | (1 << 40) | (1 << 50) | (1 << 55) | (1 << 74) | (1 << 75);
 
 /// Steps per block of road nodes filled at once.
@@ -148,6 +149,8 @@ impl<const N: usize> StepModel<N> {
     /// a row no tire drives.
     #[must_use]
     pub fn zero_mask(&self) -> u128 {
+        // 36 bits a matrix hold the kernel's largest N, 6 (`monte_carlo::stepped_runner`).
+        debug_assert!(N <= 6, "the mask holds up to 6 coordinates");
         let mut z = 0u128;
         for i in 0..N {
             for j in 0..N {
@@ -204,15 +207,15 @@ impl<const N: usize> StepModel<N> {
         // beside the static loads' large, cancelling share.
         let df = [forces[0].sub(V::splat(self.tire[0].static_load)), forces[1].sub(V::splat(self.tire[1].static_load))];
         for i in 0..N {
-            let (a0, a1) = (V::splat(self.tire_accel[0][i]), V::splat(self.tire_accel[1][i]));
-            // Without frame elements `a0·df0 + (0 − 0)` is the product `a0·df0`
-            // up to the sign of a zero, which no later sum or comparison sees:
-            // one dependent operation less in the stage's chain.
             // A row no tire drives, known at compile time (Z, as [`STANDING_RIDER_ZEROS`]).
             if self.frame && Z & (1 << (72 + i)) != 0 {
                 qdd[i] = V::splat(0.0).sub(self.frame_row::<V, L, Z>(i, q, qd));
                 continue;
             }
+            let (a0, a1) = (V::splat(self.tire_accel[0][i]), V::splat(self.tire_accel[1][i]));
+            // Without frame elements `a0·df0 + (0 − 0)` is the product `a0·df0`
+            // up to the sign of a zero, which no later sum or comparison sees:
+            // one dependent operation less in the stage's chain.
             let first = if self.frame { a0.mul_add(df[0], V::splat(0.0).sub(self.frame_row::<V, L, Z>(i, q, qd))) } else { a0.mul(df[0]) };
             qdd[i] = a1.mul_add(df[1], first);
         }
