@@ -590,7 +590,10 @@ fn fir_in_place<M: MulAdd, const L: usize>(buf: &mut [GridPoint<L>], src: usize,
     }
 }
 
-/// [`fir_in_place`], `G` outputs at a time.
+/// [`fir_in_place`], `G` outputs at a time. The same sums in the same order
+/// as [`fir_by`], whose loop it does not share: `fir_by` reads each tap's G
+/// inputs as one contiguous slice, and the front delay through this indexed
+/// form measured 9 % slower a cano2024 lane group (criterion, 8 pairs).
 #[inline(always)]
 fn fir_in_place_by<M: MulAdd, const L: usize, const G: usize>(
     buf: &mut [GridPoint<L>],
