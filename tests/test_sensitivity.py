@@ -52,7 +52,7 @@ def ishigami_study(dummy: bool = True) -> Study:
 
 def test_ishigami_indices_match_the_analytic_values_through_the_model_code_path() -> None:
     exact = ishigami_indices()
-    r = es.sensitivity(ishigami_study(), settings=SobolSettings(n_base=4096, bootstrap=100))
+    r = es.sensitivity_analysis(ishigami_study(), settings=SobolSettings(n_base=4096, bootstrap=100))
     assert r.outputs == ("ishigami.f",) and r.n_evaluations == 4096 * 6
     for which in ("S1", "ST"):
         est = getattr(r, which)[0, 0]
@@ -126,7 +126,7 @@ def test_a_parameter_that_cannot_move_the_output_gets_zero_indices_on_both_paths
     """The handlebar sensor's position does not change the deck's a_w (no handlebar flex): its
     indices are 0 exactly, on the spectral path and, thanks to common random numbers, by Monte Carlo."""
     for method in ("spectral", "mc"):
-        r = es.sensitivity(model_study(method), settings=SobolSettings(n_base=16, bootstrap=20, mc_bootstrap=20))
+        r = es.sensitivity_analysis(model_study(method), settings=SobolSettings(n_base=16, bootstrap=20, mc_bootstrap=20))
         assert r.S1[0, 0, 2] == 0.0 and r.ST[0, 0, 2] == 0.0, method
         assert r.half_width("ST")[0, 0, 2] == 0.0, method
         # ... while the tyre stiffness does matter.
@@ -182,8 +182,8 @@ def test_the_stated_mc_error_matches_the_spread_over_independent_realisation_set
 
 def test_spectral_and_monte_carlo_paths_agree_on_a_linear_model() -> None:
     settings = SobolSettings(n_base=32, bootstrap=50, mc_bootstrap=30)
-    spec = es.sensitivity(model_study("spectral"), settings=settings)
-    mc = es.sensitivity(model_study("mc", n_realisations=8, length_m=150.0, settle_s=1.0), settings=settings)
+    spec = es.sensitivity_analysis(model_study("spectral"), settings=settings)
+    mc = es.sensitivity_analysis(model_study("mc", n_realisations=8, length_m=150.0, settle_s=1.0), settings=settings)
     # Same sample (same Sobol' seed), so the outputs compare point by point ...
     a_spec, a_mc = spec.evaluation.values[:, 0, 0], mc.evaluation.values[:, 0, 0]
     assert np.max(np.abs(a_mc / a_spec - 1)) < 0.08
@@ -223,12 +223,12 @@ def dataclass_replace_mass(mass: float):
 def test_linearised_study_of_a_nonlinear_model_says_what_it_assumes_and_spectral_is_refused() -> None:
     st = model_study("spectral", contact="unilateral")
     with pytest.raises(ParameterError, match="study.method.*linearised"):
-        es.sensitivity(st, settings=SobolSettings(n_base=8, bootstrap=10))
+        es.sensitivity_analysis(st, settings=SobolSettings(n_base=8, bootstrap=10))
     rough = model_study(
         "linearised", contact="unilateral", road=small_road(phi0_m3=3e-5), outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.contact_loss_share"))
     )
     with pytest.warns(LinearisationWarning, match="leaves the road"):
-        r = es.sensitivity(rough, settings=SobolSettings(n_base=8, bootstrap=10))
+        r = es.sensitivity_analysis(rough, settings=SobolSettings(n_base=8, bootstrap=10))
     assert r.notes["method"] == "linearised" and "unilateral" in r.notes["assumptions"]
     lo, hi = r.notes["liftoff_probability_range"]["25 km/h front"]
     assert 0 < lo <= hi < 1 and r.notes["liftoff_probability_max"] >= hi
@@ -262,7 +262,7 @@ def test_an_impossible_point_in_the_box_is_refused_with_its_values() -> None:
     space = ParameterSpace((Parameter("frame_mass_kg", 3.5, 14.0), Parameter("frame_cog_z_m", 0.086, 0.258), Parameter("frame_iyy_origin_kgm2", 0.2, 2.0)))
     st = Study(space, base=es.preset("cano2024", contact="bilateral"), road=small_road(), speeds_kmh=(25.0,), method="spectral")
     with pytest.raises(PointFailure, match=r"frame_iyy_origin_kgm2 = .*must be >= m \(x² \+ z²\).*frame_iyy_cog_kgm2"):
-        es.sensitivity(st, settings=SobolSettings(n_base=8, bootstrap=10))
+        es.sensitivity_analysis(st, settings=SobolSettings(n_base=8, bootstrap=10))
 
 
 def test_discrete_pressure_levels_are_a_parameter_like_any_other() -> None:
@@ -272,7 +272,7 @@ def test_discrete_pressure_levels_are_a_parameter_like_any_other() -> None:
     )
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        r = es.sensitivity(st, settings=SobolSettings(n_base=16, bootstrap=20))
+        r = es.sensitivity_analysis(st, settings=SobolSettings(n_base=16, bootstrap=20))
     assert set(np.unique(r.samples[:, 0])) == {1.5, 2.0, 2.5}
     assert np.all(np.isfinite(r.ST)) and r.ST[0, 0].sum() > 0.5
 
@@ -337,7 +337,7 @@ def test_report_writes_tables_plots_and_falls_back_to_csv(tmp_path, monkeypatch)
     pytest.importorskip("matplotlib")
     from escooter_rs.sensitivity import report
 
-    r = es.sensitivity(ishigami_study(dummy=False), settings=SobolSettings(n_base=64, bootstrap=20))
+    r = es.sensitivity_analysis(ishigami_study(dummy=False), settings=SobolSettings(n_base=64, bootstrap=20))
     doc = report.write_sensitivity(r, tmp_path / "a")
     assert (tmp_path / "a" / "indices_ishigami.f.png").exists() and (tmp_path / "a" / "response_ishigami.f.png").exists()
     import pandas as pd
@@ -366,7 +366,7 @@ def test_no_matplotlib_means_no_plots_and_a_message(tmp_path, monkeypatch, caplo
         return real(module, what)
 
     monkeypatch.setattr(_extras, "require", fake)
-    r = es.sensitivity(ishigami_study(dummy=False), settings=SobolSettings(n_base=16, bootstrap=10))
+    r = es.sensitivity_analysis(ishigami_study(dummy=False), settings=SobolSettings(n_base=16, bootstrap=10))
     with caplog.at_level("WARNING"):
         report.write_sensitivity(r, tmp_path)
     assert "no plots" in caplog.text and "escooter_rs[plot]" in caplog.text

@@ -46,9 +46,9 @@ def cluster():
 @pytest.mark.parametrize("method", ["spectral", "mc"])
 def test_sobol_on_a_local_cluster_equals_the_local_run_bit_for_bit(cluster, method) -> None:
     settings = SobolSettings(n_base=8, bootstrap=20, mc_bootstrap=20)
-    local = es.sensitivity(study(method), settings=settings)
+    local = es.sensitivity_analysis(study(method), settings=settings)
     with distributed.Client(cluster, set_as_default=False) as client:
-        remote = es.sensitivity(study(method), settings=settings, client=client)
+        remote = es.sensitivity_analysis(study(method), settings=settings, client=client)
         assert len(client.scheduler_info()["workers"]) == 2
     np.testing.assert_array_equal(remote.evaluation.runs, local.evaluation.runs)
     for k in ("S1", "ST", "S1_sampling", "ST_sampling", "S1_mc", "ST_mc"):
@@ -57,8 +57,8 @@ def test_sobol_on_a_local_cluster_equals_the_local_run_bit_for_bit(cluster, meth
 
 def test_sensitivity_through_a_scheduler_address(cluster) -> None:
     settings = SobolSettings(n_base=8, bootstrap=20)
-    r = es.sensitivity(study("spectral"), settings=settings, scheduler=cluster.scheduler_address)
-    np.testing.assert_array_equal(r.ST, es.sensitivity(study("spectral"), settings=settings).ST)
+    r = es.sensitivity_analysis(study("spectral"), settings=settings, scheduler=cluster.scheduler_address)
+    np.testing.assert_array_equal(r.ST, es.sensitivity_analysis(study("spectral"), settings=settings).ST)
 
 
 def test_optimisation_on_a_local_cluster_finds_the_same_optimum(cluster) -> None:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from . import (
     _core,
-    sensitivity,  # callable: escooter_rs.sensitivity(spec, ...) (issue 18)
+    sensitivity,  # the subpackage; its entry points are sensitivity_analysis and optimise_design
 )
 from .diagnosis import diagnose
 from .errors import EscooterError, IntegrationError, ParameterError, RecordingFormatError

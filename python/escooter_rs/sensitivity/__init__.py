@@ -11,13 +11,11 @@ seed 001's reference scooter.
 >>> import escooter_rs as es
 >>> from escooter_rs.sensitivity import Parameter, ParameterSpace, Study
 >>> study = Study(ParameterSpace((Parameter("frame_mass_kg", 3.5, 14.0),)), speeds_kmh=(25.0,), method="linearised")
->>> r = es.sensitivity(study, settings=es.sensitivity_settings("sobol", n_base=64))   # doctest: +SKIP
+>>> r = es.sensitivity_analysis(study, settings=es.sensitivity_settings("sobol", n_base=64))   # doctest: +SKIP
 """
 
 from __future__ import annotations
 
-import sys
-import types
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -187,14 +185,3 @@ def optimise_design(
     finally:
         if own:
             c.close()
-
-
-class _CallableModule(types.ModuleType):
-    """``escooter_rs.sensitivity(spec, ...)`` calls :func:`sensitivity_analysis`: the Python entry point
-    the command mirrors, while ``escooter_rs.sensitivity`` stays the subpackage (no function shares its name)."""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> SobolResult | MorrisResult:
-        return sensitivity_analysis(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule
