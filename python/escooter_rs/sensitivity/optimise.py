@@ -206,14 +206,6 @@ def _to_values(space: ParameterSpace, x: np.ndarray) -> np.ndarray:
     return x
 
 
-def _from_values(space: ParameterSpace, values: np.ndarray) -> np.ndarray:
-    x = np.atleast_1d(np.asarray(values, dtype=float)).copy()
-    for j, p in enumerate(space.parameters):
-        if p.levels is not None:
-            x[j] = float(list(p.levels).index(float(x[j])))
-    return x
-
-
 def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[Target, float] | None, *, init: Any, seed: int) -> tuple[np.ndarray, Any]:
     """One constrained DE run (+ COBYLA polish): the best design's values and scipy's result."""
     from scipy.optimize import NonlinearConstraint, differential_evolution, minimize
