@@ -1,4 +1,4 @@
-"""Mismatch diagnosis (issue 7): align, recalibrate, locate, hypothesise, select, report.
+"""Mismatch diagnosis (docs/diagnosis.md): align, recalibrate, locate, hypothesise, select, report.
 
 >>> d = diagnose("case_dir")          # doctest: +SKIP
 >>> d.effects, d.to_json()["fit"]["final"]["rms_nrmse"]   # doctest: +SKIP

@@ -399,8 +399,8 @@ LIBRARY: list[Effect] = [
     # Frequency scale 0.6-4: from a rider softer than Table 4 (upper-body mode ~3.3 Hz) up to one
     # whose modes lie above the scooter's bounce and pitch (x 4: ~22 and ~56 Hz), where a 2-DOF rider
     # moves with the deck and only its missing pitch inertia still tells it from the rigid one: the
-    # family reaches the rigid limit instead of stopping short of it (the earlier k scale <= 2.5,
-    # i.e. f <= 1.58, left stiff riders unexplained). Starts log-spaced: the modes make the cost multimodal.
+    # family reaches the rigid limit instead of stopping short of it (a k scale <= 2.5, i.e.
+    # f <= 1.58, leaves stiff riders unexplained). Starts log-spaced: the modes make the cost multimodal.
     Effect(
         name="rider_biodynamics",
         params=[

@@ -33,7 +33,7 @@ class Rules:
         0.35,
         "fraction",
         "relative fall of the fit runs' RMS NRMSE a candidate must bring against the refitted reference; "
-        "at 0.20 the out-of-library rear suspension was named sensor_lowpass (0.74 -> 0.54); true effects remove 55-80 %",
+        "at 0.20 an out-of-library rear suspension is named sensor_lowpass (it cuts 0.74 -> 0.54); true effects remove 55-80 %",
     )
     validation_slack: float = _rule(
         1.02, "ratio", "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse"
@@ -152,11 +152,11 @@ class Rules:
     candidate_fixed_nfev: int = _rule(
         12,
         "evaluations",
-        "evaluations of a candidate's parameter fit at fixed time bases (8 until the diagnosis got 2-3x faster: on seed base 600 a hardening "
-        "tyre's fit stopped at h = 0.12 and the case was called unexplained)",
+        "evaluations of a candidate's parameter fit at fixed time bases: with 8 a hardening tyre's fit can stop short "
+        "(h = 0.12 on a held-out case, which is then called unexplained)",
     )
     candidate_joint_nfev: int = _rule(
-        10, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too; 6 before)"
+        10, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)"
     )
     held_out_nfev: int = _rule(6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters")
     # --- time base ---
@@ -171,7 +171,7 @@ class Rules:
         0.012,
         "s",
         "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets together "
-        "(without it a far-off model's front impact locked onto the rear one: tau -0.199 s, true -0.021 s)",
+        "(without it a far-off model's front impact can lock onto the rear one: tau -0.199 s, true -0.021 s)",
     )
     onset_quiet_s: float = _rule(0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)")
     onset_fraction: float = _rule(0.2, "fraction", "the onset is where the channels' summed normalised magnitude first crosses this share of its peak")

@@ -1,4 +1,4 @@
-"""Diagnosis of runs on roads nobody measured (issue 17): compare what does not depend on the profile.
+"""Diagnosis of runs on roads nobody measured: compare what does not depend on the profile.
 
 For one road track and a linear model every channel is the same unknown road input through its
 own transfer function, so each channel can be predicted from the others through the model's

@@ -228,8 +228,8 @@ def levenberg_marquardt(
     """Bounded Levenberg-Marquardt on the normal equations: (u, residual, Jacobian at u).
 
     A few parameters and thousands of residual samples: J^T J is tiny, where scipy's trust-region
-    solvers factor the whole tall Jacobian every iteration (an SVD that a shared, loaded machine's
-    threaded BLAS makes ~100 x slower). Variables at a bound whose gradient pushes outwards are
+    solvers factor the whole tall Jacobian every iteration (an SVD that threaded BLAS on a shared,
+    loaded machine makes far slower). Variables at a bound whose gradient pushes outwards are
     held there for the step; the step is clipped into the box.
     """
     u = np.clip(np.asarray(u0, dtype=float), lo, hi)

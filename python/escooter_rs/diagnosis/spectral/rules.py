@@ -1,8 +1,8 @@
 """Every threshold and setting of the unmeasured-road (spectral) diagnosis, in one frozen place.
 
 docs/diagnosis.md, section "Roads nobody measured", gives the reason for each value. The values
-were chosen on the examples ex07-ex09 and the development seeds of the unmeasured-road suite
-(seed base 0); the held-out seeds were run once, on the final values.
+are chosen on the examples ex07-ex09 and the development seeds of the unmeasured-road suite
+(seed base 0); the held-out seeds test them (docs/diagnosis.md section 10.8).
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ class SpectralRules:
     """Nothing is explained (and nothing is ``unexplained``) unless the recalibrated RMS NRMSE exceeds this x
     the expected NRMSE of a perfect model (the noise floor, computed from each channel's noise level).
     The parameter-only cases of the development seeds sit at 0.95-1.07 x their floor; the acceptance
-    gain alone already needs > 1 / (1 - accept_gain) = 1.54 x (a model cannot remove noise). 2.0 hid
+    gain alone already needs > 1 / (1 - accept_gain) = 1.54 x (a model cannot remove noise). 2.0 hides
     the hands at 3.6 and 2.4 kN/m (1.6 x their floor, candidates cutting 44 % of the fit runs' NRMSE)."""
     abs_floor_nrmse: float = 0.01
     """... and this: what a right model leaves against the truth simulator (1e-4 in the exactness
