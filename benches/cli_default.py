@@ -1,11 +1,11 @@
-"""The CLI's default Monte Carlo against the deck-only engine figure on the same runs (issue 16).
+"""The CLI's default Monte Carlo against the deck-only engine figure on the same runs.
 
 ``escooter montecarlo --speed-kmh 25`` runs, by default, cano2024 with unilateral tires on
 ``iso8608:phi0=2e-6,w=2`` (ISO amplitudes, the road's own 4096 sines), 300 m, dt = 1 ms, all
 four vertical channels with their comfort figures and both wheels' road-holding figures. The
 deck-only figure is the same call with ``channels=["deck_az"], road_holding=False``: the same
-realisations, the same RK4, one weighting cascade and no force statistics. Issue 16 asks the
-default to stay within 2x of the deck-only figure.
+realisations, the same RK4, one weighting cascade and no force statistics. The target: the
+default stays within 2x of the deck-only figure.
 
 Both are timed through ``escooter_rs.monte_carlo`` with exactly the arguments the CLI passes
 (the road from the CLI's own parser), alternating in rounds on the same realisations; each

@@ -1,4 +1,4 @@
-"""Wall time of `diagnose()` per shared example case (issue 15: <= 30 s per case on 2 cores at load <= 2).
+"""Wall time of `diagnose()` per shared example case (target: <= 30 s per case on 2 cores at load <= 2).
 
     .venv/bin/python benches/diagnose_bench.py [ex01 ex02 ...] [--profile OUT.prof]
 

@@ -97,7 +97,7 @@ fn bench_mc(c: &mut Criterion) {
     group.finish();
 }
 
-/// The stepped paths (issue 16): the lane-wise kernel on one lane group of
+/// The stepped paths: the lane-wise kernel on one lane group of
 /// [`LANES`] realisations (the unit it runs in) for the works where no linear
 /// shortcut applies, against the general loop on the same runs. ISO
 /// amplitudes, Φ(Ω0) = 2e-6 m³, N = 200, 300 m at 25 km/h, deck a_w only.

@@ -1,6 +1,6 @@
 """Peak memory of a Monte-Carlo study against its number of realisations.
 
-Issue 5's target: peak memory flat in R (100 000 realisations within 200 MB
+The target: peak memory flat in R (100 000 realisations within 200 MB
 RSS). Each R runs in a fresh child process (peak RSS is a high-water mark), on
 the peer benchmark's work (cano2024 bilateral, 300 m at 25 km/h, dt 1 ms,
 N = 200 sines, deck a_w, road holding included); ``--contact unilateral`` measures the

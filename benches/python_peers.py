@@ -1,6 +1,6 @@
 """The package against the numba loop a careful user would write, side by side in one process.
 
-The work (issue 16): 300 m of an ISO 8608 road (Φ(Ω0) = 2e-6 m³, w = 2, N = 200 sines) at
+The work: 300 m of an ISO 8608 road (Φ(Ω0) = 2e-6 m³, w = 2, N = 200 sines) at
 25 km/h, RK4 with dt = 1 ms (43 200 steps), Wk-weighted a_w of the deck vertical acceleration
 over the whole record, on three models:
 

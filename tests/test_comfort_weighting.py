@@ -56,8 +56,8 @@ def test_digital_filter_within_iso8041_tolerance_of_table3(name: str, fs_hz: flo
 @pytest.mark.parametrize("fs_hz", [200.0, 250.0, 500.0, 1000.0, 5000.0])
 @pytest.mark.parametrize("name", ["Wk", "Wd", "Wb"])
 def test_band_edge_near_100_hz_is_kept(name: str, fs_hz: float) -> None:
-    # The failure the issue measured for plain pre-warped bilinear (26 % at
-    # 250 Hz, 5.7 % at 500 Hz): ours stay within 1 % up to 0.45 fs.
+    # Plain pre-warped bilinear loses the band edge near 100 Hz (26 % at
+    # 250 Hz, 5.7 % at 500 Hz); ours stay within 1 % up to 0.45 fs.
     f = np.array([50.0, 63.0, 80.0, 90.0, 100.0])
     f = f[f <= 0.45 * fs_hz]
     rel = es.weighting_magnitude(f, name, fs_hz=fs_hz) / np.abs(ref.analog_response(f, name)) - 1

@@ -31,18 +31,17 @@ def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("effect", "variant", "strength"),
     [
-        # Each was missed before this stop's changes (sections 4 and 5 of docs/diagnosis.md):
-        ("sensor_lowpass", 3, 0.486),  # 82 Hz first-order pole: unreachable under the old cap, then absorbed
-        ("rider_biodynamics", 5, 0.3),  # rider modes x 3.3: beyond the old k-scale bound
-        # 3.9 kN/m hands: below the old absolute floor. Found by the previous stop's selection; lost since
-        # issue 15's forward selection and residual-based floors (recalibrated 0.075 under the numerics floor
-        # 0.10, and the hands not the best candidate): a known regression, the same class is the weakest on the
-        # held-out seeds (docs/diagnosis.md section 8). Strict: it fails loudly once it is found again.
+        # Each needs a choice of sections 4 and 5 of docs/diagnosis.md:
+        ("sensor_lowpass", 3, 0.486),  # 82 Hz first-order pole: the -3 dB parametrisation, no cap
+        ("rider_biodynamics", 5, 0.3),  # rider modes x 3.3: the 2-DOF rider's wide range
+        # 3.9 kN/m hands: the forward selection and residual-based floors miss them (recalibrated 0.075 under
+        # the numerics floor 0.10, and the hands not the best candidate): a known weakness, the same class is the
+        # weakest on the held-out seeds (docs/diagnosis.md section 8). Strict: it fails loudly once it is found.
         pytest.param(
             "hand_arm_coupling",
             3,
             0.486,
-            marks=pytest.mark.xfail(strict=True, reason="weak vertical hands lost by issue 15's selection (docs/diagnosis.md section 8)"),
+            marks=pytest.mark.xfail(strict=True, reason="weak vertical hands: under the numerics floor (docs/diagnosis.md section 8)"),
         ),
         # ... and the control the lower floor must keep at []: parameter errors on a biodynamic baseline.
         ("none_biodynamic", 0, 1.0),
@@ -92,7 +91,7 @@ def test_residual_peak_none_without_the_channel() -> None:
 @pytest.mark.parametrize(
     ("effect", "variant"),
     [
-        # issue 15's classes: the hands' fore-aft element, a 2nd-order sensor at 200 Hz, two effects at once
+        # The hands' fore-aft element, a 2nd-order sensor at 200 Hz, two effects at once
         ("hand_arm_foreaft", 0),
         ("sensor_lowpass_200", 0),
         ("frame_flex+sensor_lowpass", 0),

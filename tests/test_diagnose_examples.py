@@ -2,7 +2,7 @@
 
 Two sets: the shared examples (../shared/recordings/examples, when present) and the cases shipped
 with the package (python/escooter_rs/examples/cases, written by tests/reference/make_example_cases.py
-and, for runs on unmeasured roads, by h17's generator), each with its answers.json.
+and, for runs on unmeasured roads, by tests/reference/unmeasured_examples.py), each with its answers.json.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def _check(case_dir: Path, answer: list[str], tmp_path: Path) -> None:
         # Parameter-only case: recalibration brings the residual down to near the noise level.
         assert j["fit"]["recalibrated"]["rms_nrmse"] < 0.1
     if measured:
-        # The report's items an engineer acts on are there (issue 15; the measured-road pipeline's).
+        # The report's items an engineer acts on are there (the measured-road pipeline's).
         assert {"parameters", "correlations", "time_bases", "residual_check", "nrmse_definition"} <= set(j)
         assert {t["run"] for t in j["time_bases"]} == runs
 

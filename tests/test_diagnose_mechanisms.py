@@ -1,4 +1,4 @@
-"""The issue-15 mechanisms one by one, against oracles that do not run the whole pipeline:
+"""The diagnosis's mechanisms one by one, against oracles that do not run the whole pipeline:
 the sensor's power-ratio estimate, the time-local test's split, the report's physical units."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The diagnosis package's floor plan (issue 13): no import cycle, one documented place for each rule,
+"""The diagnosis package's floor plan: no import cycle, one documented place for each rule,
 an effect cannot be added without its signature, and the rules reach the tests they govern."""
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """What a new user meets: the built wheel in a fresh virtual environment, installed the way the
 README says (no Rust toolchain on PATH), every README command run from an empty folder outside
-the checkout. Nothing may fail, print a traceback, or write into the environment (issue 12).
+the checkout. Nothing may fail, print a traceback, or write into the environment.
 """
 
 from __future__ import annotations

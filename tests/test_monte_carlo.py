@@ -95,7 +95,7 @@ def test_labelled_dataset_and_json_document() -> None:
     assert set(res["road_holding"]["front"]) == {"dlc", "contact_loss_share"}
     spectral = monte_carlo(es.preset("cano2024", contact="bilateral"), ROAD, speeds_kmh=[25.0], method="spectral").to_json()
     sb = spectral["results"][0]["channels"]["deck_az"]["a_w_ms2"]
-    # An expectation has no sampling CI: no zero-width interval pretending certainty (issue 12).
+    # An expectation has no sampling CI: no zero-width interval pretending certainty.
     assert sb["std"] is None and sb["ci95"] is None and sb["n"] is None and sb["expected"] > 0
     assert "no confidence interval" in spectral["note"]
 

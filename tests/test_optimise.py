@@ -1,4 +1,4 @@
-"""Constrained optimisation (issue 18) against independent answers: a brute-force grid of the same
+"""Constrained optimisation against independent answers: a brute-force grid of the same
 objective and constraint, the static load split against the lever rule, the re-evaluation's
 improvement against a direct Monte Carlo of the two designs on the same roads, the Pareto filter
 against a quadratic-time definition, and the command line on a small spec."""

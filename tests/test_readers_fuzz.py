@@ -1,4 +1,4 @@
-"""Every reader of a user's file refuses damage cleanly (issue 12): seeded byte-level mutations of a
+"""Every reader of a user's file refuses damage cleanly: seeded byte-level mutations of a
 model file, a road profile, a design spec and a case (its case.json, recording and road) give
 either a result or an EscooterError naming the file, never another exception or a traceback.
 """

@@ -1,4 +1,4 @@
-"""One recording (500 Hz, a_w ≈ 5.46 m/s²) written the ways phone apps and loggers write it (issue 14).
+"""One recording (500 Hz, a_w ≈ 5.46 m/s²) written the ways phone apps and loggers write it.
 
 Each variant is generated here and must give the canonical a_w (read from the plain
 ``t_s,deck_az`` file), or be refused with a message naming the problem and the fix. The

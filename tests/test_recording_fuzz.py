@@ -1,4 +1,4 @@
-"""Fuzzing the recording readers (issues 12 and 14): random byte-level mutations of valid files
+"""Fuzzing the recording readers: random byte-level mutations of valid files
 must give a Recording or a clean RecordingFormatError naming the file (and a line or byte),
 never another exception."""
 

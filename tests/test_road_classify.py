@@ -1,4 +1,4 @@
-"""ISO 8608 classification with fitted Gd(n0) and waviness, and the IRI (issue 14)."""
+"""ISO 8608 classification with fitted Gd(n0) and waviness, and the IRI."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""OpenCRG roads (issue 14): sections of generated CRG files in every data format, refusals,
+"""OpenCRG roads: sections of generated CRG files in every data format, refusals,
 and a cross-check against ASAM's C library (pycrg) where it is installed."""
 
 from __future__ import annotations

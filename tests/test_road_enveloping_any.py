@@ -1,4 +1,4 @@
-"""Tyre enveloping on any road (issue 14): the spectrum the model predicts, invariants, and
+"""Tyre enveloping on any road: the spectrum the model predicts, invariants, and
 simulate / Monte Carlo using it (never silently ignored)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Global sensitivity (issue 18) checked against known answers.
+"""Global sensitivity checked against known answers.
 
 * the Ishigami function's analytic Sobol' indices, through the same code path as the model
   (a Study with ``evaluator = "ishigami"``: spec -> sampling -> evaluate_points -> SALib -> report);

@@ -1,4 +1,4 @@
-"""Every path a user takes gives right numbers or a clear refusal (issue 12).
+"""Every path a user takes gives right numbers or a clear refusal.
 
 Model options are checked against physics, not against the code's own output: the static
 wheel loads of a planar body on two supports sum to the total weight, so a rider of mass m

@@ -27,7 +27,7 @@ from reference.truth_sim import answer_of, components, make_case, strength_text 
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
-#: Two effects at once, across the library (issue 15 class 1; ex05 and ex06 are the first two).
+#: Two effects at once, across the library (ex05 and ex06 are the first two).
 PAIRS = [
     "frame_flex+sensor_lowpass",
     "rider_biodynamics+tire_nonlinear_stiffness",
@@ -51,7 +51,7 @@ EFFECTS = [
     "sensor_lowpass",
     "rear_suspension",
     "none_biodynamic",
-    # issue 15: the hand-arm's fore-aft element, 200 Hz sensors (and their control), a time-local change
+    # The hand-arm's fore-aft element, 200 Hz sensors (and their control), a time-local change
     "hand_arm_foreaft",
     "sensor_lowpass_200",
     "none_200",

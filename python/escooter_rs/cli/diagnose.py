@@ -1,4 +1,4 @@
-"""``escooter diagnose CASE_DIR --out OUT_DIR``: mismatch diagnosis of a recorded case (issue 7)."""
+"""``escooter diagnose CASE_DIR --out OUT_DIR``: mismatch diagnosis of a recorded case (docs/diagnosis.md)."""
 
 from __future__ import annotations
 

@@ -187,7 +187,7 @@ def say(args: argparse.Namespace, text: str = "") -> None:
 
 
 def add_envelope_arguments(p: argparse.ArgumentParser) -> None:
-    """Tyre enveloping of the whole road (issue 14; docs/roads.md)."""
+    """Tyre enveloping of the whole road (docs/roads.md)."""
     p.add_argument(
         "--envelope",
         action="store_true",
