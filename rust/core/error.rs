@@ -58,9 +58,6 @@ pub enum Error {
         /// Why.
         reason: String,
     },
-    /// A model or road specification (JSON) could not be parsed.
-    #[error("invalid specification: {0}")]
-    Spec(String),
     /// A numerical operation the model needs failed: a singular or indefinite
     /// matrix, a dynamic stiffness that cannot be inverted at a frequency.
     #[error("numerical failure: {what}")]

@@ -4,18 +4,6 @@
 /// Standard gravity, m/s².
 pub const STANDARD_GRAVITY_M_PER_S2: f64 = 9.81;
 
-/// km/h → m/s.
-#[must_use]
-pub fn kmh_to_ms(speed_kmh: f64) -> f64 {
-    speed_kmh / 3.6
-}
-
-/// m/s → km/h.
-#[must_use]
-pub fn ms_to_kmh(speed_ms: f64) -> f64 {
-    speed_ms * 3.6
-}
-
 /// N/mm → N/m (seed 000 Table 2 gives a1 in N/mm).
 #[must_use]
 pub fn n_per_mm_to_n_per_m(value: f64) -> f64 {

@@ -75,13 +75,6 @@ impl SpeedProfile {
         let accel = if i + 1 < self.t_s.len() { (self.v_m_per_s[i + 1] - v0) / (self.t_s[i + 1] - self.t_s[i]) } else { 0.0 };
         self.start_x_m + self.x_at_m[i] + v0 * tau + 0.5 * accel * tau * tau
     }
-
-    /// Front and rear contact positions at `t_s`, m.
-    #[must_use]
-    pub fn contacts_m(&self, t_s: f64, wheelbase_m: f64) -> (f64, f64) {
-        let x = self.position_m(t_s);
-        (x, x - wheelbase_m)
-    }
 }
 
 #[cfg(test)]
