@@ -238,7 +238,7 @@ mod tests {
 
     #[test]
     fn wd_at_10_hz_is_0_2017_not_0_212() {
-        // The transcription error the issue warns about: the formula gives 0.2017.
+        // A widely copied table has 0.212 (docs/comfort.md); the formula gives 0.2017.
         assert!((Weighting::Wd.magnitude(10.0) - 0.2017).abs() < 5e-4);
     }
 

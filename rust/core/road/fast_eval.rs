@@ -13,7 +13,7 @@
 //! The convolution is done by FFT, block by block ([`ChirpPlan`]), so the
 //! chirp phases stay small and the kernel's FFT is computed once. No approximation is made: the
 //! result equals direct evaluation up to round-off (tests: < 1e-9 of
-//! Σ|A_i|, measured ~1e-13). Cost: O(log L) per point instead of N sin/cos.
+//! Σ|A_i|, about 1e-13 in practice). Cost: O(log L) per point instead of N sin/cos.
 //!
 //! A simulation at step dt and constant speed v queries the front contact at
 //! `x0 + m v dt/2` (RK4 stages t, t + dt/2, t + dt) and the rear one at the
