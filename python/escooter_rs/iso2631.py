@@ -25,6 +25,7 @@ from .errors import ParameterError
 __all__ = [
     "WEIGHTINGS",
     "TABLE3_FACTORS",
+    "K_FACTORS",
     "ComfortResult",
     "ComfortMeter",
     "WeightingFilter",
@@ -41,6 +42,10 @@ __all__ = [
 
 #: Weightings the core knows (ISO 2631-1 Annex A, and BS 6841 Wb).
 WEIGHTINGS: tuple[str, ...] = tuple(_core.WEIGHTINGS)
+
+#: ISO 2631-1 multiplying factors (x, y, z) of the vector sum a_v: comfort (§8.2.3, seat
+#: surface, and standing) and seated health (§7.2.3); the Rust core's K_COMFORT, K_HEALTH_SEATED.
+K_FACTORS: dict[str, tuple[float, float, float]] = {"comfort": (1.0, 1.0, 1.0), "health": (1.4, 1.4, 1.0)}
 
 #: Streaming meter (chunks in, figures out; memory does not grow).
 ComfortMeter = _core.ComfortMeter

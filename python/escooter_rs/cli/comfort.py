@@ -15,7 +15,7 @@ import numpy as np
 
 from .._validate import kmh_to_ms
 from ..errors import ParameterError
-from ..iso2631 import WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
+from ..iso2631 import K_FACTORS, WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
 from ..recording import Recording, read_recordings
 from ..recording.lowrate import band_limited_comfort
 from .options import add_command, check_json_target, emit_json, json_to_stdout, say
@@ -27,8 +27,6 @@ JSON_KEYS = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classe
 #: Weightings for which ISO 2631-1 Annex C's comfort reactions (and seed 001's colours) hold.
 #: Wf is the motion-sickness weighting (its dose, MSDV, has no comfort scale).
 COMFORT_SCALE_WEIGHTINGS = ("Wk", "Wd", "Wc", "We", "Wj", "Wb")
-#: ISO 2631-1 §8.2 multiplying factors (x, y, z) of the vector sum.
-K_FACTORS = {"comfort": (1.0, 1.0, 1.0), "health": (1.4, 1.4, 1.0)}
 #: Weighting per axis for a standing or seated person's feet/seat (ISO 2631-1 Table 1).
 AXIS_WEIGHTING = {"x": "Wd", "y": "Wd", "z": "Wk"}
 #: The sample rate below which a weighting's digital filter is unavailable: 2·f2.

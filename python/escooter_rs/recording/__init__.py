@@ -1,11 +1,14 @@
-"""Users' accelerometer recordings: layouts, time bases, units, whole-ride comfort."""
+"""Users' accelerometer recordings: layouts, time bases, units, three axes and gravity, whole-ride comfort."""
 
 from __future__ import annotations
 
+from .figures import AxisFigures, TriaxialComfort, axis_figures, is_full_band, triaxial_comfort
+from .gravity import GravityAligned, gravity_align
 from .layout import Layout
 from .lowrate import BandLimited, band_limited_comfort
 from .read import Recording, Table, read_recording, read_recordings, read_table
 from .ride import RideWindow, ride_windows
+from .triaxial import TriaxialRecording, read_triaxial
 
 __all__ = [
     "Recording",
@@ -18,4 +21,13 @@ __all__ = [
     "band_limited_comfort",
     "RideWindow",
     "ride_windows",
+    "TriaxialRecording",
+    "read_triaxial",
+    "GravityAligned",
+    "gravity_align",
+    "AxisFigures",
+    "TriaxialComfort",
+    "axis_figures",
+    "is_full_band",
+    "triaxial_comfort",
 ]

@@ -22,10 +22,17 @@ import numpy.typing as npt
 
 from ..iso2631 import weighting_magnitude
 
-__all__ = ["BandLimited", "band_edge_hz", "band_limited_comfort"]
+__all__ = ["BandLimited", "band_edge_hz", "band_limited_comfort", "full_band_rate_hz"]
 
 #: One-third-octave band half width, as a frequency ratio (base-10 bands, ISO 266).
 _HALF_BAND = 10 ** (1 / 20)
+#: Upper band limit f2 of the weightings (ISO 2631-1 Table A.1): 100 Hz except Wf.
+_F2_HZ = {"Wf": 0.63}
+
+
+def full_band_rate_hz(weighting: str) -> float:
+    """The sample rate a weighting's full ISO 2631-1 band needs: 2·f2 (200 Hz; Wf: 1.26 Hz)."""
+    return 2.0 * _F2_HZ.get(weighting, 100.0)
 
 
 def band_edge_hz(fs_hz: float) -> tuple[float, float]:
@@ -51,11 +58,17 @@ class BandLimited:
     running_rms: npt.NDArray[np.float64]
 
 
-def band_limited_comfort(a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integration_time_s: float = 1.0) -> BandLimited:
-    """Figures of ``a`` weighted by |W(f)| up to the band edge under fs/2 (see the module doc)."""
+def band_limited_comfort(
+    a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integration_time_s: float = 1.0, source_rate_hz: float | None = None
+) -> BandLimited:
+    """Figures of ``a`` weighted by |W(f)| up to the band edge under fs/2 (see the module doc).
+
+    ``source_rate_hz``: the rate the signal was recorded at, when it was resampled since
+    (up-sampling adds no bandwidth): the band edge is that of the lower of the two rates.
+    """
     x = np.asarray(a, dtype=float)
     n = x.size
-    _, edge = band_edge_hz(fs_hz)
+    _, edge = band_edge_hz(fs_hz if source_rate_hz is None else min(fs_hz, source_rate_hz))
     f = np.fft.rfftfreq(n, 1.0 / fs_hz)
     gain = np.where(f <= edge, weighting_magnitude(np.maximum(f, 1e-6), weighting), 0.0)
     gain[0] = 0.0

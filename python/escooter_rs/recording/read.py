@@ -25,9 +25,9 @@ from .. import _validate as check
 from ..errors import ParameterError, RecordingFormatError
 from . import timebase as tb
 from . import units as un
-from .layout import Layout, decode_text, parse_number, sniff_layout, split_fields, split_lines
+from .layout import Layout, decode_text, is_clock_time, parse_number, sniff_layout, split_fields, split_lines
 
-__all__ = ["Recording", "Table", "read_table", "read_recording", "read_recordings", "TIME_COLUMN_NAMES"]
+__all__ = ["Recording", "Table", "read_table", "read_recording", "read_recordings", "find_time_column", "TIME_COLUMN_NAMES"]
 
 log = logging.getLogger(__name__)
 
@@ -194,13 +194,31 @@ class Recording:
     """What may make the figures wrong (e.g. values that look like g)."""
 
 
-def _find_time_column(table: Table) -> int | None:
+def find_time_column(table: Table) -> int | None:
+    """Index of the time column, found by name, then by unit, then by its cells; ``None`` if none.
+
+    In order: a name of :data:`TIME_COLUMN_NAMES` (unit stripped); a name that is ``t``,
+    ``time``, ``timestamp``, ``zeit`` or ``elapsed`` followed by a separator or a unit; a name
+    starting with ``time`` or ``timestamp`` (``TimestampAcc [ns]``); a column whose header
+    states a time unit (``[ns]``, ``(ms)``, ``_us``); the first column of clock times
+    (``12:31:05.123``).
+    """
     bare = [_bare(n).replace(" ", "_") for n in table.header]
     for want in TIME_COLUMN_NAMES:
         if want in bare:
             return bare.index(want)
     for j, n in enumerate(bare):
         if re.match(r"^(t|time|timestamp|zeit|elapsed)([_ (\[]|$)", n):
+            return j
+    for j, n in enumerate(bare):
+        if re.match(r"^time(stamp)?", n):
+            return j
+    for j, n in enumerate(table.header):
+        if tb.unit_from_header(n) is not None:
+            return j
+    for j in range(len(table.header)):
+        cells = table.cells[j]
+        if cells and is_clock_time(cells[0]):
             return j
     return None
 
@@ -242,7 +260,7 @@ def read_recordings(
         fs_hz = check.positive("fs_hz", fs_hz)
     time_j: int | None = None
     if time_column == "auto":
-        time_j = _find_time_column(table)
+        time_j = find_time_column(table)
         if time_j is None and fs_hz is None:
             raise RecordingFormatError(
                 f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F", file, None, table.layout.header_line
