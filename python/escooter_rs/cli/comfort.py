@@ -1,7 +1,10 @@
 """``escooter comfort``: ISO 2631-1 figures of recorded channels (phone apps, loggers, case runs).
 
 What the reader assumed (separator, decimal mark, preamble, time unit, units, gravity
-removed, resampling) is printed with the figures; see docs/recordings.md.
+removed, resampling) is printed with the figures; see docs/recordings.md. A file with x, y
+and z acceleration columns and neither --column nor --axes is read as three axes: the
+vertical is found from gravity (the tilt is printed), Wk on it, Wd on the two horizontals,
+and their vector sum.
 """
 
 from __future__ import annotations
@@ -17,7 +20,11 @@ from .._validate import kmh_to_ms
 from ..errors import ParameterError
 from ..iso2631 import K_FACTORS, WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
 from ..recording import Recording, read_recordings
-from ..recording.lowrate import band_limited_comfort
+from ..recording.figures import is_full_band
+from ..recording.gravity import gravity_align
+from ..recording.lowrate import band_limited_comfort, full_band_rate_hz
+from ..recording.read import _read_bytes
+from ..recording.triaxial import DEFAULT_MAX_JITTER_FRAC, NoAxesError, read_triaxial
 from .options import add_command, check_json_target, emit_json, json_to_stdout, say
 
 log = logging.getLogger(__name__)
@@ -29,8 +36,6 @@ JSON_KEYS = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classe
 COMFORT_SCALE_WEIGHTINGS = ("Wk", "Wd", "Wc", "We", "Wj", "Wb")
 #: Weighting per axis for a standing or seated person's feet/seat (ISO 2631-1 Table 1).
 AXIS_WEIGHTING = {"x": "Wd", "y": "Wd", "z": "Wk"}
-#: The sample rate below which a weighting's digital filter is unavailable: 2·f2.
-_F2_HZ = {"Wf": 0.63}
 
 
 def add_parser(sub: Any) -> None:
@@ -43,6 +48,7 @@ def add_parser(sub: Any) -> None:
         examples=[
             "escooter comfort recording.csv --column deck_az --json",
             "escooter comfort phone.csv --column az --units g --resample-hz 200",
+            "escooter comfort phone_Acc.csv                # three axes: the vertical from gravity",
             "escooter comfort ride.csv --axes x=ax,y=ay,z=az --k-factors health",
             "escooter comfort a.csv b.csv - < c.csv",
             "escooter comfort ride.csv --window-m 20 --speed-kmh 18 --ride-csv windows.csv --ride-plot ride.png",
@@ -64,7 +70,13 @@ def add_parser(sub: Any) -> None:
     t.add_argument("--units", choices=("m/s2", "g"), help="unit of the acceleration values (default: the header's, else m/s2)")
     t.add_argument("--keep-dc", action="store_true", help="keep the mean (gravity, offsets) instead of removing it before weighting")
     t.add_argument("--resample-hz", type=float, metavar="F", help="put irregular time stamps on a uniform F Hz grid (cubic spline; docs/recordings.md)")
-    t.add_argument("--max-gap-s", type=float, help="longest gap --resample-hz may bridge (default 4 median steps)")
+    t.add_argument("--max-gap-s", type=float, help="longest gap resampling may bridge (default 4 median steps)")
+    t.add_argument(
+        "--max-jitter-frac",
+        type=float,
+        default=DEFAULT_MAX_JITTER_FRAC,
+        help=f"three axes: largest RMS jitter of the time steps, as a fraction of the median step, put on a uniform grid without asking (default {DEFAULT_MAX_JITTER_FRAC:g})",
+    )
     f = p.add_argument_group("file layout (detected unless given)")
     f.add_argument("--sep", help="field separator: ',', ';', tab, '|' or space")
     f.add_argument("--decimal", choices=(".", ","), help="decimal mark")
@@ -93,15 +105,15 @@ def _parse_axes(spec: str) -> list[tuple[str, str]]:
     return out
 
 
-def _min_fs(weighting: str) -> float:
-    return 2.0 * _F2_HZ.get(weighting, 100.0)
-
-
 def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[str, Any]:
-    """Figures of one channel: the ISO 2631-1 value, or a band-limited one marked as such."""
+    """Figures of one channel: the ISO 2631-1 value, or a band-limited one marked as such.
+
+    The label follows the rate the channel was recorded at, not the one it was resampled to
+    (:func:`~escooter_rs.recording.figures.is_full_band`)."""
     w = weighting
     scale = w in COMFORT_SCALE_WEIGHTINGS
-    if rec.fs_hz >= _min_fs(w):
+    src = rec.source_fs_hz
+    if is_full_band(rec.fs_hz, w, src):
         r = comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s)
         d = r.to_dict()
         out = {k: d[k] for k in JSON_KEYS}
@@ -116,8 +128,13 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
             "full": True,
         }
         return out
-    b = band_limited_comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s)
-    return {
+    b = band_limited_comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s, source_rate_hz=src)
+    need = full_band_rate_hz(w)
+    if src is not None and src < rec.fs_hz:
+        why = f"recorded at {src:.6g} Hz (resampled to {rec.fs_hz:g} Hz, which adds no bandwidth), below the {need:g} Hz {w} needs"
+    else:
+        why = f"{rec.fs_hz:.6g} Hz is below the {need:g} Hz {w} needs"
+    out = {
         "a_w_band_limited_ms2": b.a_w_ms2,
         "mtvv_band_limited_ms2": b.mtvv_ms2,
         "vdv_band_limited_ms175": b.vdv_ms175,
@@ -128,12 +145,12 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
         "colour": None,
         "weighting": w,
         "fs_hz": rec.fs_hz,
-        "note": (
-            f"NOT the full ISO 2631-1 value: {rec.fs_hz:g} Hz is below the {_min_fs(w):g} Hz {w} needs; "
-            f"{w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)"
-        ),
+        "note": f"NOT the full ISO 2631-1 value: {why}; {w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)",
         "_extra": {"duration_s": b.duration_s, "full": False, "band": b},
     }
+    if src is not None:
+        out["source_rate_hz"] = src
+    return out
 
 
 def _print_channel(args: argparse.Namespace, label: str, f: dict[str, Any]) -> None:
@@ -163,9 +180,87 @@ def _public(f: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in f.items() if not k.startswith("_")}
 
 
+def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, Any] | None:
+    """Figures of a file read as three axes with the vertical from gravity; ``None`` if it has no x, y, z columns."""
+    tc = args.time_column
+    try:
+        tri = read_triaxial(
+            path,
+            data=data,
+            time_column=None if tc in ("auto", "none", "") else tc,
+            fs_hz=args.fs_hz,
+            time_unit=args.time_unit,
+            units=args.units,
+            resample_hz=args.resample_hz,
+            max_jitter_frac=args.max_jitter_frac,
+            max_gap_s=args.max_gap_s,
+            sep=args.sep,
+            decimal=args.decimal,
+            skip_rows=args.skip_rows,
+        )
+    except NoAxesError:
+        return None
+    g = gravity_align(tri.acc_ms2, fs_hz=tri.rate_hz)
+    notes = list(tri.notes)
+    notes.append(
+        f"vertical: the mean acceleration vector ({g.gravity_ms2:.4g} m/s^2, gravity) is up; it is the sensor's {g.up_axis} axis "
+        f"tilted by {g.tilt_deg:.1f} deg; gravity removed; horizontals in the plane normal to it, turned from the sensor's "
+        f"{g.horizontal_axes[0]} and {g.horizontal_axes[1]} axes (docs/recordings.md)"
+    )
+    if g.orientation_spread_deg is not None:
+        notes.append(
+            f"orientation assumed fixed: the mean up of 10 s blocks is within {g.orientation_spread_deg:.1f} deg of the whole record's "
+            f"(braking and accelerating tilt it too)"
+        )
+    src = tri.source_rate_hz
+
+    def rec(a: np.ndarray, name: str) -> Recording:
+        return Recording(a_ms2=np.ascontiguousarray(a), fs_hz=tri.rate_hz, file=tri.file, column=name, t_s=tri.t_s, source_fs_hz=src)
+
+    h_names = tuple(f"horizontal ({ax})" for ax in g.horizontal_axes)
+    recs = [rec(g.vertical_ms2, "vertical"), rec(g.horizontal_ms2[:, 0], h_names[0]), rec(g.horizontal_ms2[:, 1], h_names[1])]
+    chans = {
+        "vertical": _figures(recs[0], "Wk", args.integration_time_s) | {"column": "vertical"},
+        h_names[0]: _figures(recs[1], "Wd", args.integration_time_s) | {"column": h_names[0]},
+        h_names[1]: _figures(recs[2], "Wd", args.integration_time_s) | {"column": h_names[1]},
+    }
+    kx, ky, kz = K_FACTORS[args.k_factors]
+    full = all(c["_extra"]["full"] for c in chans.values())
+    key = "a_w_ms2" if full else "a_w_band_limited_ms2"
+    a_v = combined_value([chans[h_names[0]][key], chans[h_names[1]][key], chans["vertical"][key]], [kx, ky, kz])
+    return {
+        "file": tri.file,
+        "notes": notes,
+        "warnings": list(tri.warnings),
+        "gravity": {
+            "gravity_ms2": g.gravity_ms2,
+            "up_axis": g.up_axis,
+            "tilt_deg": g.tilt_deg,
+            "horizontal_axes": list(g.horizontal_axes),
+            "orientation_spread_deg": g.orientation_spread_deg,
+        },
+        "axes": chans,
+        "vector_sum": {
+            "a_v_ms2" if full else "a_v_band_limited_ms2": a_v,
+            "k_factors": {h_names[0]: kx, h_names[1]: ky, "vertical": kz},
+            "k_set": args.k_factors,
+            "comfort_classes": list(comfort_classes(a_v)) if full else None,
+            "colour": comfort_colour(a_v) if full else None,
+        },
+        "_recs": recs,
+        "_three_axes": True,
+    }
+
+
 def _one_file(path: str, args: argparse.Namespace) -> dict[str, Any]:
     axes = _parse_axes(args.axes) if args.axes else None
     columns = [c for _, c in axes] if axes else (None if args.column is None else [args.column])
+    data: bytes | None = None
+    if columns is None:
+        data, path = _read_bytes(path)
+        three = _three_axes(path, data, args)
+        if three is not None:
+            return three
     recs = read_recordings(
         path,
         columns,
@@ -179,6 +274,7 @@ def _one_file(path: str, args: argparse.Namespace) -> dict[str, Any]:
         sep=args.sep,
         decimal=args.decimal,
         skip_rows=args.skip_rows,
+        data=data,
     )
     notes = list(dict.fromkeys(n for r in recs for n in r.notes))
     warns = list(dict.fromkeys(w for r in recs for w in r.warnings))
@@ -228,6 +324,8 @@ def run(args: argparse.Namespace) -> int:
                 if "channel" in res:
                     d["channel"] = _public(res["channel"])
                 else:
+                    if "gravity" in res:
+                        d["gravity"] = res["gravity"]
                     d["axes"] = {a: _public(c) for a, c in res["axes"].items()}
                     d["vector_sum"] = res["vector_sum"]
                 if res.get("ride") is not None:
@@ -251,10 +349,11 @@ def run(args: argparse.Namespace) -> int:
         if "channel" in res:
             _print_channel(args, f"[{res['channel']['column']}]", res["channel"])
         else:
+            three = res.get("_three_axes", False)
             for ax, c in res["axes"].items():
-                _print_channel(args, f"{ax} [{c['column']}]", c)
+                _print_channel(args, ax if three else f"{ax} [{c['column']}]", c)
             v = res["vector_sum"]
-            k = ", ".join(f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
+            k = ", ".join(f"k {a} = {kk:g}" if three else f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
             if "a_v_ms2" in v:
                 say(args, f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}")
             else:
@@ -282,9 +381,12 @@ def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:
         return
     from ..recording.ride import plot_ride, ride_windows, write_ride_csv
 
-    if "channel" not in res:
+    if res.get("_three_axes"):
+        rec, fig = res["_recs"][0], res["axes"]["vertical"]
+    elif "channel" not in res:
         raise ParameterError("the whole-ride table is for one channel (--column), not --axes", "--window-s", "with --axes", "--column")
-    rec, fig = res["_recs"][0], res["channel"]
+    else:
+        rec, fig = res["_recs"][0], res["channel"]
     y, running = _weighted(rec, fig, args.integration_time_s)
     speed = None if args.speed_kmh is None else kmh_to_ms(args.speed_kmh)
     colours = fig["_extra"]["full"] and fig["weighting"] in COMFORT_SCALE_WEIGHTINGS

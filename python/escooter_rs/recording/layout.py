@@ -148,6 +148,20 @@ def _choose_decimal(rows: list[list[str]], sep: str) -> tuple[str, bool]:
     return ("," if has_comma else "."), False
 
 
+def _refuse_if_no_samples(body: list[tuple[int, str]], file: str) -> None:
+    """Refuse a file none of whose lines is a row of numbers on any separator: a header (and
+    perhaps a preamble) with no samples, said in those words."""
+    for _, ln in body:
+        for cand in SEPARATORS:
+            cells = _trim_trailing_empty(split_fields(ln, cand))
+            if any(parse_number(c, d) is not None for c in cells for d in ".,") and (_data_cells(cells, ".") or _data_cells(cells, ",")):
+                return
+    n, ln = body[-1]
+    raise RecordingFormatError(
+        f"{file}: no samples: the file has a header (line {n}: {ln.strip()[:80]!r}) but no rows of numbers after it (an empty recording?)", file, None, n
+    )
+
+
 def sniff_layout(
     lines: list[str], file: str, *, sep: str | None = None, decimal: str | None = None, skip_rows: int | None = None, has_header: bool | None = None
 ) -> Layout:
@@ -180,6 +194,7 @@ def sniff_layout(
                 sep = cand
                 break
         if sep is None:
+            _refuse_if_no_samples(body, file)
             if all(len(split_fields(ln, ",")) == 1 for _, ln in tail):
                 sep = ","  # one column
             else:
@@ -218,6 +233,7 @@ def sniff_layout(
             start = k
             break
     if start == len(rows):
+        _refuse_if_no_samples(body, file)
         n, r = rows[-1]
         raise RecordingFormatError(
             f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal {decimal!r})", file, None, n

@@ -192,6 +192,9 @@ class Recording:
     """What was assumed or done (layout, time unit, units, DC, resampling)."""
     warnings: tuple[str, ...] = field(default=())
     """What may make the figures wrong (e.g. values that look like g)."""
+    source_fs_hz: float | None = None
+    """The mean rate of the time column (the rate recorded), when resampled to ``fs_hz``; the
+    recorded bandwidth is under half of it, whatever ``fs_hz`` (``None``: as ``fs_hz``)."""
 
 
 def find_time_column(table: Table) -> int | None:
@@ -273,6 +276,7 @@ def read_recordings(
     values = np.column_stack([table.numbers_at(j) for j in col_js])
     lines = table.lines
     t_rel: npt.NDArray[np.float64] | None = None
+    source_fs: float | None = None
     if fs_hz is not None:
         fs = fs_hz
         notes.append(f"sample rate {fs:g} Hz (--fs-hz; the time column is not used)")
@@ -283,6 +287,8 @@ def read_recordings(
         notes.append(f"time column {tname!r}: {tbase.how}")
         if resample_hz is not None:
             resample_hz = check.positive("resample_hz", resample_hz)
+            if tbase.t_s.size >= 2 and tbase.t_s[-1] > tbase.t_s[0]:
+                source_fs = (tbase.t_s.size - 1) / float(tbase.t_s[-1] - tbase.t_s[0])
             t_rel, values, rs_notes = tb.resample_uniform(tbase.t_s, values, resample_hz, max_gap_s=max_gap_s, lines=lines, name=tname, file=file)
             notes += rs_notes
             fs = resample_hz
@@ -335,6 +341,7 @@ def read_recordings(
                 dc_removed_ms2=dc,
                 notes=tuple(cnotes),
                 warnings=tuple(warns),
+                source_fs_hz=source_fs,
             )
         )
     return out

@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from ..errors import RecordingFormatError
 
-__all__ = ["TIME_UNITS", "unit_from_header", "parse_time_column", "check_uniform", "resample_uniform", "TimeBase"]
+__all__ = ["TIME_UNITS", "unit_from_header", "parse_time_column", "numeric_time_base", "check_uniform", "resample_uniform", "TimeBase"]
 
 #: Seconds per unit.
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
@@ -173,7 +173,14 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
         dec[k] = d
     d0 = dec[0]
     rel = np.array([float(d - d0) for d in dec])
-    first_val = float(d0)
+    return numeric_time_base(rel, float(d0), digits, lines, name, file, unit=unit)
+
+
+def numeric_time_base(
+    rel: npt.NDArray[np.float64], first_val: float, digits: int, lines: Sequence[int], name: str, file: str, *, unit: str | None = None
+) -> TimeBase:
+    """The time base of a numeric time column given as ``rel`` (each value minus the first, in the
+    column's unit), ``first_val`` and the printed ``digits`` after the decimal mark (see the module doc)."""
     stated = unit or unit_from_header(name)
     epoch = ""
     if stated is None:

@@ -35,9 +35,10 @@ from .. import _validate as check
 from ..errors import ParameterError, RecordingFormatError
 from . import timebase as tb
 from . import units as un
-from .read import Table, _bare, find_time_column, read_table
+from .fastread import fast_columns, read_head
+from .read import Table, _bare, _read_bytes, find_time_column, read_table
 
-__all__ = ["TriaxialRecording", "read_triaxial", "find_axes", "DEFAULT_MAX_JITTER_FRAC"]
+__all__ = ["TriaxialRecording", "NoAxesError", "read_triaxial", "find_axes", "DEFAULT_MAX_JITTER_FRAC"]
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +49,10 @@ DEFAULT_MAX_JITTER_FRAC = 0.05
 _GRAVITY_RANGE_MS2 = (6.9, 12.7)
 _GRAVITY_RANGE_G = (0.7, 1.3)
 _AXIS_NAME = re.compile(r"^(?:accelerometer|acceleration|accel|acc|a)?([xyz])(?:axis)?(?:accelerometer|acceleration|accel|acc)?$")
+
+
+class NoAxesError(RecordingFormatError):
+    """The file has no x, y and z acceleration columns that can be told by their names."""
 
 
 @dataclass(frozen=True)
@@ -158,6 +163,42 @@ def _axis_units(table: Table, cols: list[int], values: npt.NDArray[np.float64], 
     return unit, notes, warns
 
 
+def _columns(table: Table, axes: Sequence[str | int] | None, time_column: str | int | None, fs_hz: float | None) -> tuple[int | None, list[int]]:
+    """The time column's index (``None`` with ``fs_hz``) and the x, y, z columns' indices.
+
+    The axes are looked for first: a file without them is :class:`NoAxesError`, whatever its time base.
+    """
+    file = table.file
+    time_j: int | None = None
+    if time_column is not None:
+        time_j = table.column_index(time_column)
+    elif fs_hz is None:
+        time_j = find_time_column(table)
+    if axes is not None:
+        if len(axes) != 3:
+            raise ParameterError(f"invalid parameter `axes`: give three columns (x, y, z), got {len(axes)}", "axes", repr(axes), "x, y, z columns")
+        cols = [table.column_index(c) for c in axes]
+    else:
+        found = find_axes(table, time_j)
+        if found is None:
+            raise NoAxesError(
+                f"{file}: no x, y and z acceleration columns found by name (columns: {', '.join(table.header)}); "
+                f"give --axes x=COL,y=COL,z=COL, or --column COL for one channel",
+                file,
+                None,
+                table.layout.header_line,
+            )
+        cols = found
+    if time_j is None and fs_hz is None:
+        raise RecordingFormatError(
+            f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F",
+            file,
+            None,
+            table.layout.header_line,
+        )
+    return time_j, cols
+
+
 def _jitter_rms(dt: npt.NDArray[np.float64]) -> tuple[float, float]:
     med = float(np.median(dt))
     return float(np.sqrt(np.mean((dt / med - 1.0) ** 2))), med
@@ -188,9 +229,10 @@ def read_triaxial(
     ``max_jitter_frac``: the largest RMS step deviation (fraction of the median step) resampled
     (``None``: no limit). ``max_gap_s``: the longest step bridged (default 4 median steps).
     """
-    table = read_table(path, sep=sep, decimal=decimal, skip_rows=skip_rows, data=data)
-    file = table.file
-    notes = list(table.layout.notes)
+    if data is None:
+        data, file = _read_bytes(path)
+    else:
+        file = str(path)
     if time_unit is not None and time_unit not in tb.TIME_UNITS:
         raise ParameterError(f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns", "time_unit", repr(time_unit), "s | ms | us | ns")
     if fs_hz is not None:
@@ -199,44 +241,40 @@ def read_triaxial(
         resample_hz = check.positive("resample_hz", resample_hz)
     if max_jitter_frac is not None and not max_jitter_frac >= 0:
         raise ParameterError(f"invalid parameter `max_jitter_frac` = {max_jitter_frac!r}: must be >= 0", "max_jitter_frac", repr(max_jitter_frac), ">= 0")
-    time_j: int | None = None
-    if time_column is not None:
-        time_j = table.column_index(time_column)
-    elif fs_hz is None:
-        time_j = find_time_column(table)
-        if time_j is None:
-            raise RecordingFormatError(
-                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F",
-                file,
-                None,
-                table.layout.header_line,
-            )
-    if axes is not None:
-        if len(axes) != 3:
-            raise ParameterError(f"invalid parameter `axes`: give three columns (x, y, z), got {len(axes)}", "axes", repr(axes), "x, y, z columns")
-        cols = [table.column_index(c) for c in axes]
+    # A long regular file is parsed at once (fastread); anything else, or anything the fast
+    # path cannot read exactly, cell by cell, whose errors name the line.
+    fast = None
+    got = read_head(file, data, sep=sep, decimal=decimal, skip_rows=skip_rows)
+    if got is not None:
+        head, text = got
+        time_j, cols = _columns(head, axes, time_column, fs_hz)
+        fast = fast_columns(head, text, cols, time_j, time_unit=time_unit)
+    if fast is not None:
+        table = fast.head
+        values = np.column_stack([fast.values[j] for j in cols])
+        tbase = fast.time
+        lines = fast.lines
+        tcells0 = None if time_j is None else head.cells[time_j][0]
     else:
-        found = find_axes(table, time_j)
-        if found is None:
-            raise RecordingFormatError(
-                f"{file}: no x, y and z acceleration columns found by name (columns: {', '.join(table.header)}); "
-                f"give --axes x=COL,y=COL,z=COL, or --column COL for one channel",
-                file,
-                None,
-                table.layout.header_line,
-            )
-        cols = found
+        table = read_table(file, sep=sep, decimal=decimal, skip_rows=skip_rows, data=data)
+        time_j, cols = _columns(table, axes, time_column, fs_hz)
+        values = np.column_stack([table.numbers_at(j) for j in cols])
+        lines = table.lines
+        tbase = None
+        tcells0 = None
+        if time_j is not None:
+            tbase = tb.parse_time_column(table.cells[time_j], lines, table.header[time_j], file, decimal=table.layout.decimal, unit=time_unit)
+            tcells0 = table.cells[time_j][0]
+    notes = list(table.layout.notes)
     names = tuple(table.header[j] for j in cols)
     notes.append(f"axes x, y, z: {', '.join(repr(n) for n in names)}" + (" (found by name; --axes to set)" if axes is None else ""))
-    values = np.column_stack([table.numbers_at(j) for j in cols])
     unit, unit_notes, warns = _axis_units(table, cols, values, units)
     notes += unit_notes
     values = un.to_ms2(values, unit)
-    lines = table.lines
     clock_start: float | None = None
     resampled = False
     tname: str | None = None
-    if time_j is None:
+    if time_j is None or tbase is None:
         assert fs_hz is not None
         rate = source_rate = float(fs_hz)
         notes.append(f"sample rate {rate:g} Hz (--fs-hz; no time column used)")
@@ -244,9 +282,8 @@ def read_triaxial(
             raise ParameterError("--resample-hz needs the time column (it resamples irregular time stamps)", "resample_hz", repr(resample_hz), "a time column")
     else:
         tname = table.header[time_j]
-        tbase = tb.parse_time_column(table.cells[time_j], lines, tname, file, decimal=table.layout.decimal, unit=time_unit)
         notes.append(f"time column {tname!r}: {tbase.how}")
-        clock_start = _clock_start_s(table.cells[time_j][0], tbase.unit, table.layout.decimal)
+        clock_start = None if tcells0 is None else _clock_start_s(tcells0, tbase.unit, table.layout.decimal)
         t = tbase.t_s
         if t.size < 4:
             raise RecordingFormatError(f"{file}: {t.size} samples: too few for a recording (time column {tname!r})", file, tname, None)
@@ -288,7 +325,7 @@ def read_triaxial(
                 )
             notes += rs_notes
     n = values.shape[0]
-    for msg in notes:
+    for msg in notes[len(table.layout.notes) :]:  # read_table logged the layout's
         log.info("%s: %s", file, msg)
     for w in warns:
         log.warning("%s: %s", file, w)
