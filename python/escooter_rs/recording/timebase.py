@@ -167,6 +167,9 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
             raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a number", file, name, lines[k]) from None
         if not d.is_finite():
             raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not finite", file, name, lines[k])
+        if d and not -30 <= d.adjusted() <= 25:
+            # Beyond 1e25 (3e8 years in ns) or under 1e-30: no clock writes it; a damaged cell.
+            raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c[:40]!r} is no time stamp (out of range)", file, name, lines[k])
         exp = d.as_tuple().exponent
         if isinstance(exp, int) and exp < 0:
             digits = max(digits, -exp)

@@ -45,6 +45,8 @@ log = logging.getLogger(__name__)
 #: Largest RMS of the time steps' deviation from their median, as a fraction of it, that is
 #: resampled without asking (``--max-jitter-frac``).
 DEFAULT_MAX_JITTER_FRAC = 0.05
+#: Largest |value| read as an acceleration (m/s² or g): 10⁵ is beyond any accelerometer's range.
+MAX_ABS_VALUE = 1e5
 #: |mean| (m/s² or g) ranges read as gravity: the unit of axes whose header states none.
 _GRAVITY_RANGE_MS2 = (6.9, 12.7)
 _GRAVITY_RANGE_G = (0.7, 1.3)
@@ -102,8 +104,8 @@ def find_axes(table: Table, time_j: int | None) -> list[int] | None:
         letter = _axis_letter(name)
         if letter is None:
             continue
-        units_stated = tb.unit_tokens(name)
-        if units_stated and un.unit_from_header(name) is None:
+        bracketed = re.findall(r"[(\[{]([^)\]}]*)[)\]}]", name)
+        if bracketed and un.unit_from_header(name) is None:
             continue
         by_axis[letter].append(j)
     out = []
@@ -200,8 +202,12 @@ def _columns(table: Table, axes: Sequence[str | int] | None, time_column: str | 
 
 
 def _jitter_rms(dt: npt.NDArray[np.float64]) -> tuple[float, float]:
+    """RMS of the steps' deviation from the median step, as a fraction of it, and the median.
+
+    Steps over 1.5 median steps are missing samples (gaps, bounded by ``max_gap_s``), not jitter."""
     med = float(np.median(dt))
-    return float(np.sqrt(np.mean((dt / med - 1.0) ** 2))), med
+    near = dt[dt <= 1.5 * med]
+    return float(np.sqrt(np.mean((near / med - 1.0) ** 2))), med
 
 
 def read_triaxial(
@@ -268,6 +274,16 @@ def read_triaxial(
     notes = list(table.layout.notes)
     names = tuple(table.header[j] for j in cols)
     notes.append(f"axes x, y, z: {', '.join(repr(n) for n in names)}" + (" (found by name; --axes to set)" if axes is None else ""))
+    big = np.abs(values) > MAX_ABS_VALUE
+    if big.any():
+        i, k = np.argwhere(big)[0]
+        line, name = int(lines[i]), table.header[cols[k]]
+        raise RecordingFormatError(
+            f"{file}: line {line}, column {name!r}: {values[i, k]:.6g} is no acceleration an accelerometer reads (|value| > {MAX_ABS_VALUE:g}); a damaged row?",
+            file,
+            name,
+            line,
+        )
     unit, unit_notes, warns = _axis_units(table, cols, values, units)
     notes += unit_notes
     values = un.to_ms2(values, unit)
