@@ -102,10 +102,10 @@ def triaxial_comfort(rec: TriaxialRecording, *, k_factors: str = "comfort", inte
             f"invalid parameter `k_factors` = {k_factors!r}: must be one of {', '.join(K_FACTORS)}", "k_factors", repr(k_factors), " | ".join(K_FACTORS)
         )
     g = gravity_align(rec.acc_ms2, fs_hz=rec.rate_hz)
-    kw = {"source_rate_hz": rec.source_rate_hz, "integration_time_s": integration_time_s}
-    v = axis_figures(g.vertical_ms2, rec.rate_hz, "Wk", axis="vertical", **kw)  # type: ignore[arg-type]
+    src, it = rec.source_rate_hz, integration_time_s
+    v = axis_figures(g.vertical_ms2, rec.rate_hz, "Wk", axis="vertical", source_rate_hz=src, integration_time_s=it)
     h = tuple(
-        axis_figures(g.horizontal_ms2[:, i], rec.rate_hz, "Wd", axis=f"horizontal ({g.horizontal_axes[i]})", **kw)  # type: ignore[arg-type]
+        axis_figures(g.horizontal_ms2[:, i], rec.rate_hz, "Wd", axis=f"horizontal ({g.horizontal_axes[i]})", source_rate_hz=src, integration_time_s=it)
         for i in range(2)
     )
     kx, ky, kz = K_FACTORS[k_factors]

@@ -138,7 +138,7 @@ def _axis_units(table: Table, cols: list[int], values: npt.NDArray[np.float64], 
     warns: list[str] = []
     names = [table.header[j] for j in cols]
     given = un.parse_units(units)
-    stated = {un.unit_from_header(n) for n in names} - {None}
+    stated = {u for n in names if (u := un.unit_from_header(n)) is not None}
     g = float(np.linalg.norm(values.mean(axis=0)))
     if given:
         unit = given
