@@ -183,6 +183,8 @@ def _public(f: dict[str, Any]) -> dict[str, Any]:
 def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, Any] | None:
     """Figures of a file read as three axes with the vertical from gravity; ``None`` if it has no x, y, z columns."""
     tc = args.time_column
+    if tc in ("none", "") and args.fs_hz is None:
+        raise ParameterError("--time-column none needs --fs-hz F (the sample rate)", "--fs-hz", "None", "a sample rate in Hz")
     try:
         tri = read_triaxial(
             path,

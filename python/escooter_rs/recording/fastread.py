@@ -17,19 +17,20 @@ from __future__ import annotations
 import io
 import re
 from dataclasses import dataclass
+from decimal import Decimal
 
 import numpy as np
 import numpy.typing as npt
 
 from . import timebase as tb
-from .layout import decode_text
+from .layout import Layout, decode_text
 from .read import Table, read_table
 
 __all__ = ["FastColumns", "fast_columns", "HEAD_LINES"]
 
 #: Lines read cell by cell to find the layout, the header and the columns.
 HEAD_LINES = 300
-_PLAIN_DECIMAL = re.compile(r"^[+-]?\d*[.,]?\d*$")
+_PLAIN_DECIMAL = re.compile(r"^[+-]?\d+[.,]?\d*$|^[+-]?[.,]\d+$")
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,7 @@ _ODD_LINE = re.compile(r"(?m)^[ \t]*(?:$|#|%|//)")
 def read_head(path: str, data: bytes, *, sep: str | None, decimal: str | None, skip_rows: int | None) -> tuple[Table, str] | None:
     """The cell-by-cell table of the first :data:`HEAD_LINES` lines and the whole text; ``None``
     for a short file or one with lone CR line ends (those go cell by cell)."""
-    text, _ = decode_text(data, path)
+    text, decode_notes = decode_text(data, path)
     if "\r" in text:
         text = text.replace("\r\n", "\n")
         if "\r" in text:
@@ -61,6 +62,10 @@ def read_head(path: str, data: bytes, *, sep: str | None, decimal: str | None, s
         if end < 0:
             return None
     head = read_table(path, sep=sep, decimal=decimal, skip_rows=skip_rows, data=text[: end + 1].encode("utf-8"))
+    if decode_notes:  # what decoding the whole file assumed (a byte-order mark, Latin-1)
+        lay = head.layout
+        layout = Layout(lay.sep, lay.decimal, lay.header_line, lay.first_data_line, lay.header, tuple(decode_notes) + lay.notes)
+        head = Table(head.file, layout, head.header, head.cells, head.lines)
     return head, text
 
 
@@ -137,12 +142,27 @@ def _time_base(col: object, row_lines: npt.NDArray[np.int64], head: Table, time_
     first = s.iloc[0]
     if ":" in first:
         return tb.parse_time_column(s.tolist(), row_lines.tolist(), name, head.file, decimal=head.layout.decimal, unit=unit)
-    if not s.str.fullmatch(_PLAIN_DECIMAL.pattern).all():
-        return None
     dec = head.layout.decimal
-    frac = s.str.partition(dec)[2]
-    digits = int(frac.str.len().max())
-    vals = pd.to_numeric(s.str.replace(",", ".", regex=False) if dec == "," else s, errors="coerce").to_numpy(dtype=float)
-    if not np.all(np.isfinite(vals)):
+    if not s.str.fullmatch(_PLAIN_DECIMAL.pattern.replace("[.,]", re.escape(dec))).all():
         return None
-    return tb.numeric_time_base(vals - vals[0], float(vals[0]), digits, row_lines, name, head.file, unit=unit)
+    # Exact as the cell-by-cell reader's decimals: each stamp as an integer count of its last
+    # printed digit, the differences rounded to float once.
+    negative = s.str.startswith("-").to_numpy()
+    whole_text, _, frac_text = (s.str.lstrip("+-").str.partition(dec)[k] for k in range(3))
+    digits = int(frac_text.str.len().max())
+    if digits > 18:
+        return None
+    whole = pd.to_numeric(whole_text.replace("", "0"), errors="coerce")
+    frac = pd.to_numeric(frac_text.str.ljust(digits, "0").replace("", "0"), errors="coerce")
+    if whole.isna().any() or frac.isna().any() or whole.dtype.kind != "i" or frac.dtype.kind != "i":
+        return None
+    w = whole.to_numpy(dtype=np.int64)
+    if np.abs(w).max() >= 9e18 / 10**digits:
+        return None
+    counts = w * 10**digits + frac.to_numpy(dtype=np.int64)
+    counts = np.where(negative, -counts, counts)
+    diff = counts - counts[0]
+    if np.abs(diff).max() >= 2**53:
+        return None
+    first_val = float(Decimal(first.replace(",", ".") if dec == "," else first))
+    return tb.numeric_time_base(diff.astype(float) / 10**digits, first_val, digits, row_lines, name, head.file, unit=unit)

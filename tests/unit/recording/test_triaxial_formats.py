@@ -83,10 +83,18 @@ def test_a_header_without_samples_is_called_that(tmp_path: Path) -> None:
         assert e.value.row == 3
 
 
-def test_the_fast_path_reads_exactly_what_cell_by_cell_reading_does(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize("variant", ["phone", "bom_crlf", "tab_decimal_comma", "epoch_s"])
+def test_the_fast_path_reads_exactly_what_cell_by_cell_reading_does(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, variant: str) -> None:
     ride = phone_ride(10.0, 198.0, jitter_frac=0.003, seed=10)
-    p = write_phone_acc(tmp_path / "r.csv", ride)
+    p = write_phone_acc(tmp_path / "r.csv", ride, **({"sep": "\t", "trailing": False} if variant == "tab_decimal_comma" else {}))
+    if variant == "epoch_s":
+        p = write_phone_acc(tmp_path / "r.csv", ride, time="epoch_s", sep=",", trailing=False)
+    if variant == "bom_crlf":
+        p.write_bytes(b"\xef\xbb\xbf" + p.read_bytes().replace(b"\n", b"\r\n"))
+    if variant == "tab_decimal_comma":
+        p.write_text(p.read_text().replace(".", ","))
     fast = read_triaxial(p)
+    assert variant != "bom_crlf" or "UTF-8 byte-order mark removed" in fast.notes
     monkeypatch.setattr(fastread, "HEAD_LINES", 10**9)  # every file is "short": cell by cell
     slow = read_triaxial(p)
     assert np.array_equal(fast.acc_ms2, slow.acc_ms2) and fast.notes == slow.notes and fast.rate_hz == slow.rate_hz
