@@ -20,7 +20,7 @@ from .._validate import kmh_to_ms
 from ..errors import ParameterError
 from ..iso2631 import K_FACTORS, WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
 from ..recording import Recording, read_recordings
-from ..recording.figures import is_full_band
+from ..recording.figures import is_full_band, weighted_signal
 from ..recording.gravity import gravity_align
 from ..recording.lowrate import band_limited_comfort, full_band_rate_hz
 from ..recording.read import _read_bytes
@@ -368,13 +368,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _weighted(rec: Recording, fig: dict[str, Any], integration_time_s: float) -> tuple[np.ndarray, np.ndarray]:
-    if fig["_extra"]["full"]:
-        from .. import _core
-
-        w, r = _core.comfort_trace(np.ascontiguousarray(rec.a_ms2), rec.fs_hz, fig["weighting"], integration_time_s=integration_time_s)
-        return np.asarray(w), np.asarray(r)
-    b = fig["_extra"]["band"]
-    return b.weighted, b.running_rms
+    if not fig["_extra"]["full"]:
+        b = fig["_extra"]["band"]
+        return b.weighted, b.running_rms
+    ws = weighted_signal(rec.a_ms2, rec.fs_hz, fig["weighting"], source_rate_hz=rec.source_fs_hz, integration_time_s=integration_time_s)
+    return ws.weighted_ms2, ws.running_rms_ms2
 
 
 def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:

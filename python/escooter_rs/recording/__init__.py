@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .figures import AxisFigures, TriaxialComfort, axis_figures, is_full_band, triaxial_comfort
+from .figures import AxisFigures, TriaxialComfort, WeightedSignal, axis_figures, is_full_band, triaxial_comfort, weighted_signal
 from .gravity import GravityAligned, gravity_align
 from .layout import Layout
 from .lowrate import BandLimited, band_limited_comfort
@@ -30,4 +30,6 @@ __all__ = [
     "axis_figures",
     "is_full_band",
     "triaxial_comfort",
+    "WeightedSignal",
+    "weighted_signal",
 ]

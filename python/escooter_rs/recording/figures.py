@@ -25,7 +25,7 @@ from .gravity import GravityAligned, gravity_align
 from .lowrate import band_limited_comfort, full_band_rate_hz
 from .triaxial import TriaxialRecording
 
-__all__ = ["AxisFigures", "TriaxialComfort", "axis_figures", "is_full_band", "triaxial_comfort"]
+__all__ = ["AxisFigures", "TriaxialComfort", "WeightedSignal", "axis_figures", "is_full_band", "triaxial_comfort", "weighted_signal"]
 
 
 def is_full_band(fs_hz: float, weighting: str, source_rate_hz: float | None = None) -> bool:
@@ -78,6 +78,38 @@ def axis_figures(
         )
     b = band_limited_comfort(a, fs_hz, weighting, integration_time_s=integration_time_s, source_rate_hz=src)
     return AxisFigures(axis, weighting, b.a_w_ms2, b.mtvv_ms2, b.vdv_ms175, b.crest_factor, False, b.band_hz, float(fs_hz), src, b.duration_s)
+
+
+@dataclass(frozen=True)
+class WeightedSignal:
+    """A channel's frequency-weighted signal and running RMS, labelled like :class:`AxisFigures`."""
+
+    weighted_ms2: npt.NDArray[np.float64]
+    running_rms_ms2: npt.NDArray[np.float64]
+    iso2631_value: bool
+    """True: the core's causal digital filter. False: the zero-phase band-limited weighting."""
+    band_hz: tuple[float, float]
+    weighting: str
+    fs_hz: float
+
+
+def weighted_signal(
+    a_ms2: npt.ArrayLike, fs_hz: float, weighting: str, *, source_rate_hz: float | None = None, integration_time_s: float = 1.0
+) -> WeightedSignal:
+    """The weighted signal of one channel (gravity removed) by the same rule as :func:`axis_figures`:
+    windows or segments of a long record take their a_w from it (the filter runs through them)."""
+    from .. import _core
+    from ..iso2631 import _weighting_name
+
+    a = np.ascontiguousarray(np.asarray(a_ms2, dtype=float))
+    src = float(fs_hz if source_rate_hz is None else source_rate_hz)
+    if is_full_band(fs_hz, weighting, src):
+        w = _weighting_name(weighting)
+        y, r = _core.comfort_trace(a, float(fs_hz), w, integration_time_s=float(integration_time_s))
+        band = (0.08, 0.63) if w == "Wf" else (0.4, 100.0)
+        return WeightedSignal(np.asarray(y), np.asarray(r), True, band, w, float(fs_hz))
+    b = band_limited_comfort(a, fs_hz, weighting, integration_time_s=integration_time_s, source_rate_hz=src)
+    return WeightedSignal(b.weighted, b.running_rms, False, b.band_hz, weighting, float(fs_hz))
 
 
 @dataclass(frozen=True)

@@ -102,3 +102,25 @@ def test_band_edge_of_the_198_hz_source_is_the_one_reported(tmp_path: Path) -> N
     ride = phone_ride(30.0, 198.0, seed=4)
     res = triaxial_comfort(read_triaxial(write_phone_acc(tmp_path / "r.csv", ride)))
     assert not res.iso2631_value and res.vertical.band_hz[1] == pytest.approx(band_edge_hz(198.0)[1])
+
+
+def test_weighted_signal_of_the_vertical_gives_the_exact_a_w_on_both_paths(tmp_path: Path) -> None:
+    from escooter_rs.recording import weighted_signal
+
+    for rate, seed in ((400.0, 14), (198.0, 15)):
+        ride = phone_ride(40.0, rate, f_max_hz=40.0, seed=seed)
+        rec = read_triaxial(write_phone_acc(tmp_path / f"r{seed}.csv", ride, digits=5))
+        g = gravity_align(rec.acc_ms2)
+        ws = weighted_signal(g.vertical_ms2, rec.rate_hz, "Wk", source_rate_hz=rec.source_rate_hz)
+        assert ws.iso2631_value is (rate >= 200.0)
+        assert float(np.sqrt(np.mean(ws.weighted_ms2**2))) == pytest.approx(exact_a_w(ride.sines[2], "Wk"), rel=0.02)
+
+
+def test_windows_along_a_three_axis_ride_weight_the_vertical(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    ride = phone_ride(40.0, 400.0, f_max_hz=40.0, seed=16)
+    p = write_phone_acc(tmp_path / "r.csv", ride, digits=5)
+    doc = _cli_json(p, capsys, "--window-s", "10")
+    assert len(doc["ride"]) == 4
+    a = np.array([w["a_w_ms2"] for w in doc["ride"]])
+    # Equal windows: the mean square of the windows' a_w is the whole record's a_w squared.
+    assert math.sqrt(float(np.mean(a**2))) == pytest.approx(exact_a_w(ride.sines[2], "Wk"), rel=0.02)
