@@ -25,9 +25,9 @@ from .. import _validate as check
 from ..errors import ParameterError, RecordingFormatError
 from . import timebase as tb
 from . import units as un
-from .layout import Layout, decode_text, parse_number, sniff_layout, split_fields, split_lines
+from .layout import Layout, decode_text, is_clock_time, parse_number, sniff_layout, split_fields, split_lines
 
-__all__ = ["Recording", "Table", "read_table", "read_recording", "read_recordings", "TIME_COLUMN_NAMES"]
+__all__ = ["Recording", "Table", "read_table", "read_recording", "read_recordings", "find_time_column", "TIME_COLUMN_NAMES"]
 
 log = logging.getLogger(__name__)
 
@@ -192,15 +192,36 @@ class Recording:
     """What was assumed or done (layout, time unit, units, DC, resampling)."""
     warnings: tuple[str, ...] = field(default=())
     """What may make the figures wrong (e.g. values that look like g)."""
+    source_fs_hz: float | None = None
+    """The mean rate of the time column (the rate recorded), when resampled to ``fs_hz``; the
+    recorded bandwidth is under half of it, whatever ``fs_hz`` (``None``: as ``fs_hz``)."""
 
 
-def _find_time_column(table: Table) -> int | None:
+def find_time_column(table: Table) -> int | None:
+    """Index of the time column, found by name, then by unit, then by its cells; ``None`` if none.
+
+    In order: a name of :data:`TIME_COLUMN_NAMES` (unit stripped); a name that is ``t``,
+    ``time``, ``timestamp``, ``zeit`` or ``elapsed`` followed by a separator or a unit; a name
+    starting with ``time`` or ``timestamp`` (``TimestampAcc [ns]``); a column whose header
+    states a time unit (``[ns]``, ``(ms)``, ``_us``); the first column of clock times
+    (``12:31:05.123``).
+    """
     bare = [_bare(n).replace(" ", "_") for n in table.header]
     for want in TIME_COLUMN_NAMES:
         if want in bare:
             return bare.index(want)
     for j, n in enumerate(bare):
         if re.match(r"^(t|time|timestamp|zeit|elapsed)([_ (\[]|$)", n):
+            return j
+    for j, n in enumerate(bare):
+        if re.match(r"^time(stamp)?", n):
+            return j
+    for j, n in enumerate(table.header):
+        if tb.unit_from_header(n) is not None:
+            return j
+    for j in range(len(table.header)):
+        cells = table.cells[j]
+        if cells and is_clock_time(cells[0]):
             return j
     return None
 
@@ -242,7 +263,7 @@ def read_recordings(
         fs_hz = check.positive("fs_hz", fs_hz)
     time_j: int | None = None
     if time_column == "auto":
-        time_j = _find_time_column(table)
+        time_j = find_time_column(table)
         if time_j is None and fs_hz is None:
             raise RecordingFormatError(
                 f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F", file, None, table.layout.header_line
@@ -255,6 +276,7 @@ def read_recordings(
     values = np.column_stack([table.numbers_at(j) for j in col_js])
     lines = table.lines
     t_rel: npt.NDArray[np.float64] | None = None
+    source_fs: float | None = None
     if fs_hz is not None:
         fs = fs_hz
         notes.append(f"sample rate {fs:g} Hz (--fs-hz; the time column is not used)")
@@ -265,6 +287,8 @@ def read_recordings(
         notes.append(f"time column {tname!r}: {tbase.how}")
         if resample_hz is not None:
             resample_hz = check.positive("resample_hz", resample_hz)
+            if tbase.t_s.size >= 2 and tbase.t_s[-1] > tbase.t_s[0]:
+                source_fs = (tbase.t_s.size - 1) / float(tbase.t_s[-1] - tbase.t_s[0])
             t_rel, values, rs_notes = tb.resample_uniform(tbase.t_s, values, resample_hz, max_gap_s=max_gap_s, lines=lines, name=tname, file=file)
             notes += rs_notes
             fs = resample_hz
@@ -317,6 +341,7 @@ def read_recordings(
                 dc_removed_ms2=dc,
                 notes=tuple(cnotes),
                 warnings=tuple(warns),
+                source_fs_hz=source_fs,
             )
         )
     return out
