@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -67,14 +67,16 @@ def analyse_ride(
     ride: str | Path | Sequence[str | Path] | RideFiles,
     *,
     segmentation: Segmentation | None = None,
-    curve: ResponseCurve | None = None,
+    curve: ResponseCurve | Callable[[float | None], ResponseCurve] | None = None,
     distance_from: str = "auto",
     min_speed_kmh: float = 3.0,
     resample_hz: float | None = None,
     max_jitter_frac: float | None = None,
 ) -> RideResult:
     """Segments of ``ride`` (a folder, its files or :class:`RideFiles`) with their figures, and
-    with ``curve`` (:func:`~escooter_rs.ride.roughness.response_curve`) their roughness."""
+    with ``curve`` (:func:`~escooter_rs.ride.roughness.response_curve`) their roughness; a callable
+    ``curve`` is given the recording's band edge (Hz, None for the full band) and returns the
+    curve over that band, so a band-limited recording is compared with the model over its band."""
     files = ride if isinstance(ride, RideFiles) else ride_files(ride)
     segmentation = segmentation or Segmentation()
     kw: dict[str, Any] = {}
@@ -98,6 +100,8 @@ def analyse_ride(
         )
     table, _ranges, seg_notes = segment_ride(weighted, t_shared, track, segmentation)
     notes += seg_notes
+    if callable(curve):
+        curve = curve(weighted.band_edge_hz)
     if curve is not None:
         table = pd.concat([table, estimate_roughness(table, curve, min_speed_kmh=min_speed_kmh)], axis=1)
     table.insert(0, "ride", files.name)
@@ -112,5 +116,5 @@ def analyse_ride(
         weighted.band_limited,
         weighted.band_edge_hz,
         tuple(notes),
-        {"segment": segmentation.label(), "distance_from": track.distance_from, "min_speed_kmh": min_speed_kmh},
+        {"segment": segmentation.label(), "distance_from": track.distance_from, "min_speed_kmh": min_speed_kmh, "clock_start_s": float(t_shared[0])},
     )
