@@ -24,12 +24,12 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import EscooterError, IntegrationError, MissingDependencyError
-from . import comfort, diagnose, examples, model, montecarlo, optimise, reproduce, ride, road, sensitivity, simulate, study, sweep
+from . import comfort, diagnose, examples, model, montecarlo, optimise, reproduce, ride, rides, road, sensitivity, simulate, study, sweep
 from .errors import user_message
 from .options import HelpFormatter, check_json_target
 
 #: Subcommand modules, in help order.
-COMMANDS = (simulate, road, comfort, ride, montecarlo, study, reproduce, sweep, sensitivity, optimise, diagnose, model, examples)
+COMMANDS = (simulate, road, comfort, ride, rides, montecarlo, study, reproduce, sweep, sensitivity, optimise, diagnose, model, examples)
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1

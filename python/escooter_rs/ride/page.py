@@ -48,7 +48,7 @@ function drawMap(){const s=svg('map',760,560);const pts=[];for(const f of D.map)
  const P=p=>[ox+(E(p)-e0)*sc, oy+(n1-N(p))*sc];
  el('rect',{x:0,y:0,width:760,height:560,fill:'#fafafa'},s);
  for(const f of D.map){const d=f.xy.map((p,i)=>(i?'L':'M')+P(p).map(v=>v.toFixed(1)).join(',')).join('')+(f.closed?'Z':'');
-  el('path',f.closed?{d:d,fill:f.hex,'fill-opacity':0.85,stroke:'#fff','stroke-width':0.5}:{d:d,fill:'none',stroke:f.hex,'stroke-width':5,'stroke-linecap':'round'},s,f.tip);}
+  el('path',f.closed?{d:d,fill:f.hex,'fill-opacity':0.9,stroke:f.hex,'stroke-width':2,'stroke-linejoin':'round'}:{d:d,fill:'none',stroke:f.hex,'stroke-width':5,'stroke-linecap':'round'},s,f.tip);}
  let m=Math.pow(10,Math.floor(Math.log10((e1-e0||100)/4)));const bar=m*sc;el('line',{x1:20,x2:20+bar,y1:548,y2:548,stroke:'#222','stroke-width':3},s);
  const t=el('text',{x:24+bar,y:552,'font-size':12},s);t.textContent=`${m} m`;const n=el('text',{x:740,y:24,'font-size':14,'text-anchor':'end'},s);n.textContent='N ↑';}
 function drawScatter(){const s=svg('scatter',760,420);const P=D.scatter;if(!P.length)return;const xs=P.map(p=>p[0]),ys=P.map(p=>p[1]);
@@ -61,6 +61,10 @@ function drawBars(){const s=svg('bars',760,420);const B=D.bars;if(!B.length)retu
 drawMap();drawScatter();drawBars();
 document.body.setAttribute('data-drawn',[D.map.length,D.scatter.length,D.bars.length].join(','));
 """
+
+
+#: Seed 001's comfort thresholds drawn across a_w plots, m/s².
+_LEVELS = [[0.315, "0.315 not uncomfortable"], [0.63, "0.63 green / orange"], [1.6, "1.6 orange / red"]]
 
 
 def _finite(v: Any) -> Any:
@@ -90,6 +94,7 @@ def write_page(
     map_title: str = "The track, coloured by comfort",
     fit: list[list[float]] | None = None,
     fit_label: str = "",
+    levels: list[list[Any]] | None = None,
 ) -> Path:
     """Write the page. ``map_items``: dicts with ``xy`` ((lon, lat) pairs), ``hex``, ``tip`` and
     ``closed`` (a cell) or not (a segment); ``scatter``: [x, y, hex, tip]; ``bars``: [x0, x1, y, hex, tip]."""
@@ -103,7 +108,7 @@ def write_page(
         "bars_y": bars_axes[1],
         "fit": fit or [],
         "fit_label": fit_label,
-        "levels": [[0.315, "0.315 not uncomfortable"], [0.63, "0.63 green / orange"], [1.6, "1.6 orange / red"]],
+        "levels": _LEVELS if levels is None else levels,
     }
     payload = json.dumps(_finite(data), allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
     legend = "".join(f'<span style="background:{COLOUR_HEX[c]}"></span>{c}' for c in ("green", "orange", "red"))
