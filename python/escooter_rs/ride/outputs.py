@@ -18,7 +18,7 @@ import pandas as pd
 
 from .._extras import require
 
-__all__ = ["write_table", "write_parquet", "geojson_features", "write_geojson", "COLOUR_HEX"]
+__all__ = ["finite", "write_table", "write_parquet", "geojson_features", "write_geojson", "COLOUR_HEX"]
 
 #: Seed 001 Table 12 colours as drawn (the same as the whole-ride plot's); grey: no figure.
 COLOUR_HEX = {"green": "#2e7d32", "orange": "#ef6c00", "red": "#c62828", "": "#607d8b"}
@@ -35,6 +35,19 @@ def write_parquet(table: pd.DataFrame, path: Path, what: str = "the ride's parqu
     require("pyarrow", what)
     table.to_parquet(path, index=False)
     return path
+
+
+def finite(v: Any) -> Any:
+    """``v`` with NaN and infinities as None (JSON null) and numpy numbers as plain ones, recursively."""
+    if hasattr(v, "item") and not isinstance(v, (list, tuple, dict)):
+        v = v.item()
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: finite(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [finite(x) for x in v]
+    return v
 
 
 def _plain(v: Any) -> Any:
@@ -60,5 +73,5 @@ def write_geojson(path: Path, features: list[dict[str, Any]], metadata: dict[str
     doc: dict[str, Any] = {"type": "FeatureCollection", "features": features}
     if metadata:
         doc["metadata"] = metadata
-    path.write_text(json.dumps(doc, allow_nan=False, default=_plain, separators=(",", ":")) + "\n")
+    path.write_text(json.dumps(finite(doc), allow_nan=False, default=_plain, separators=(",", ":")) + "\n")
     return path

@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import html
 import json
-import math
 from pathlib import Path
 from typing import Any
 
-from .outputs import COLOUR_HEX
+from .outputs import COLOUR_HEX, finite
 
 __all__ = ["write_page"]
 
@@ -67,16 +66,6 @@ document.body.setAttribute('data-drawn',[D.map.length,D.scatter.length,D.bars.le
 _LEVELS = [[0.315, "0.315 not uncomfortable"], [0.63, "0.63 green / orange"], [1.6, "1.6 orange / red"]]
 
 
-def _finite(v: Any) -> Any:
-    if isinstance(v, float):
-        return v if math.isfinite(v) else None
-    if isinstance(v, dict):
-        return {k: _finite(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_finite(x) for x in v]
-    return v
-
-
 def write_page(
     path: Path,
     *,
@@ -110,7 +99,7 @@ def write_page(
         "fit_label": fit_label,
         "levels": _LEVELS if levels is None else levels,
     }
-    payload = json.dumps(_finite(data), allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
+    payload = json.dumps(finite(data), allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
     legend = "".join(f'<span style="background:{COLOUR_HEX[c]}"></span>{c}' for c in ("green", "orange", "red"))
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in summary)
     note_items = "".join(f"<li>{html.escape(n)}</li>" for n in notes)
