@@ -61,7 +61,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run the rides on this Dask scheduler instead of local processes (the 'dask' extra)")
     p.add_argument("--resume", action="store_true", help="keep the rides already done in --out whose files and settings are unchanged")
     p.add_argument("--cell-m", type=float, default=10.0, metavar="M", help="side of the road cells, m")
-    p.add_argument("--ref-speed-kmh", type=float, default=15.0, metavar="KMH", help="speed the cells' a_w is normalised to, km/h")
+    p.add_argument("--ref-speed-kmh", type=float, metavar="KMH", help="speed the cells' a_w is normalised to, km/h (default: the segments' median speed)")
     p.add_argument("--no-parquet", action="store_true", help="do not write cells.parquet (it needs pyarrow, the 'sweep' extra)")
     add_ride_arguments(p)
     add_json_argument(p, "the summary, the speed fit and each ride's status")
@@ -95,7 +95,7 @@ def _tables(out: Path, names: list[str]) -> Iterator[pd.DataFrame]:
 
 def run(args: argparse.Namespace) -> int:
     for option, value, low in (("--cell-m", args.cell_m, 0.0), ("--ref-speed-kmh", args.ref_speed_kmh, 0.0)):
-        if not value > low:
+        if value is not None and not value > low:
             raise ParameterError(f"invalid {option} {value}: must be > 0", option.lstrip("-").replace("-", "_"), str(value), "> 0")
     if args.jobs is not None and args.jobs < 1:
         raise ParameterError(f"invalid --jobs {args.jobs}: must be >= 1", "jobs", str(args.jobs), ">= 1")
@@ -162,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
     paths = write_city(cmap, table, out, notes=notes, model_label=label, parquet=not args.no_parquet)
     fit = cmap.fit
     say(args, f"mapped {len(ok_names)} rides ({cmap.n_segments} segments) onto {len(cmap.cells)} cells of {args.cell_m:g} m; {len(failed)} skipped")
-    say(args, f"  a_w ∝ v^n: n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}; {fit.method}); a_w normalised to {args.ref_speed_kmh:g} km/h")
+    say(args, f"  a_w ∝ v^n: n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}; {fit.method}); a_w normalised to {cmap.ref_speed_kmh:g} km/h")
     say(args, "  wrote " + ", ".join(str(p) for p in paths.values()))
     emit_json(
         args,
@@ -175,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
             "segments": cmap.n_segments,
             "cells": len(cmap.cells),
             "speed_exponent": fit.to_dict(),
-            "ref_speed_kmh": args.ref_speed_kmh,
+            "ref_speed_kmh": cmap.ref_speed_kmh,
             "model": label,
             "outputs": {k: str(v) for k, v in paths.items()},
         },

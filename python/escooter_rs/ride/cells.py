@@ -7,7 +7,7 @@ every cell its straight line from start to end crosses (sampled every cell_m / 4
 
 Comfort is speed-normalised: a_w at the reference speed v_ref through the fitted
 a_w ∝ v^n (:mod:`.speedfit`), a_w,ref = a_w (v_ref / v)^n, for segments at or above the
-minimum speed. Per cell, over its k segments, the geometric mean and its 95 % interval
+minimum speed (n = 0, no normalisation, where the rides' speeds do not spread enough to fit n). Per cell, over its k segments, the geometric mean and its 95 % interval
 
 ```text
 exp( mean(log a) ± t_{0.975, k−1} sd(log a) / √k )       (none for k = 1)
@@ -113,9 +113,15 @@ def _log_mean_ci(values: np.ndarray, groups: np.ndarray, n_groups: int) -> tuple
 
 
 def aggregate_cells(
-    tables: Iterable[pd.DataFrame], *, cell_m: float = 10.0, ref_speed_kmh: float = 15.0, min_speed_kmh: float = 3.0, lat_ref_deg: float | None = None
+    tables: Iterable[pd.DataFrame],
+    *,
+    cell_m: float = 10.0,
+    ref_speed_kmh: float | None = None,
+    min_speed_kmh: float = 3.0,
+    lat_ref_deg: float | None = None,
 ) -> CellMap:
-    """The cell map of every ride's segment table (see the module doc)."""
+    """The cell map of every ride's segment table (see the module doc); ``ref_speed_kmh``
+    defaults to the moving segments' median speed, to the nearest 0.5 km/h (no extrapolation)."""
     cols: dict[str, list[np.ndarray]] = {c: [] for c in [*_NEEDED, "gd_n0_m3", "ride"]}
     for r, t in enumerate(tables):
         if t is None or len(t) == 0:
@@ -132,6 +138,8 @@ def aggregate_cells(
         lat_ref_deg = float(np.round(np.median(d["start_lat_deg"])))
     grid = CellGrid(float(cell_m), lat_ref_deg)
     moving = d["speed_kmh"] >= min_speed_kmh
+    if ref_speed_kmh is None:
+        ref_speed_kmh = float(np.round(2 * np.median(d["speed_kmh"][moving])) / 2) if np.any(moving) else 15.0
     # Points along each segment's straight line, every cell_m / 4 (at least both ends).
     x0, y0 = grid.xy(d["start_lat_deg"], d["start_lon_deg"])
     x1, y1 = grid.xy(d["end_lat_deg"], d["end_lon_deg"])
@@ -144,8 +152,10 @@ def aggregate_cells(
     pairs = np.unique(np.stack([seg_idx, keys], axis=1), axis=0)
     mid_key = _key(np.floor((x0 + x1) / 2 / cell_m).astype(np.int64), np.floor((y0 + y1) / 2 / cell_m).astype(np.int64))
     fit = fit_speed_exponent(np.where(moving, d["a_w_ms2"], np.nan), d["speed_kmh"], mid_key)
+    # Without a fitted exponent (no spread of speeds) the cells keep the a_w as measured (n = 0).
+    n_exp = fit.exponent if np.isfinite(fit.exponent) else 0.0
     with np.errstate(invalid="ignore", divide="ignore"):
-        a_ref = np.where(moving & np.isfinite(fit.exponent), d["a_w_ms2"] * (ref_speed_kmh / d["speed_kmh"]) ** fit.exponent, np.nan)
+        a_ref = np.where(moving, d["a_w_ms2"] * (ref_speed_kmh / d["speed_kmh"]) ** n_exp, np.nan)
     seg, key = pairs[:, 0], pairs[:, 1]
     ukeys, g = np.unique(key, return_inverse=True)
     m = ukeys.size

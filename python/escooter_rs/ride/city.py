@@ -62,7 +62,11 @@ def write_city(cmap: CellMap, rides: pd.DataFrame, out: Path, *, notes: list[str
     a = a[np.isfinite(a)]
     bars = []
     if a.size:
-        edges = np.arange(0.0, float(np.max(a)) + 0.1, 0.1)
+        # About 25 bins of a round width (0.05, 0.1, 0.2, 0.5, ... m/s²).
+        raw = float(np.max(a)) / 25
+        mag = 10 ** np.floor(np.log10(raw)) if raw > 0 else 0.1
+        width = next(m * mag for m in (1, 2, 5, 10) if m * mag >= raw)
+        edges = np.arange(0.0, float(np.max(a)) + width, width)
         counts, _ = np.histogram(a, edges)
         for lo, hi, c in zip(edges[:-1], edges[1:], counts):
             col = COLOUR_HEX[comfort_colour(float((lo + hi) / 2))]

@@ -8,7 +8,7 @@ log a_w,ij − mean_j(log a_w) = n (log v_ij − mean_j(log v)) + ε_ij
 n̂ = Σ x̃ ỹ / Σ x̃²,   se(n̂) = [ s² / Σ x̃² ]^½,   s² = Σ (ỹ − n̂ x̃)² / (N − J − 1)
 ```
 
-over the N segments in the J cells passed at least twice; the 95 % interval is
+over the N segments in the J cells passed at speeds at least 20 % apart; the 95 % interval is
 n̂ ± t_{0.975, N−J−1} se. With fewer than 3 degrees of freedom that way (cells passed once),
 the pooled regression over all segments is used instead, which mixes speed with where the
 rides go fast, and says so.
@@ -59,8 +59,14 @@ def fit_speed_exponent(a_w_ms2: npt.ArrayLike, speed_kmh: npt.ArrayLike, cell: n
         nan = float("nan")
         return SpeedFit(nan, nan, nan, int(y.size), 0, "too few segments", nan)
     _, inv, counts = np.unique(c, return_inverse=True, return_counts=True)
-    rep = counts[inv] >= 2
-    n_cells = int(np.sum(counts >= 2))
+    # A cell tells about speed only if it was passed at speeds at least 20 % apart.
+    lo = np.full(counts.size, np.inf)
+    hi = np.full(counts.size, -np.inf)
+    np.minimum.at(lo, inv, x)
+    np.maximum.at(hi, inv, x)
+    spread = (hi - lo) >= np.log(1.2)
+    rep = spread[inv]
+    n_cells = int(np.sum(spread))
     dof = int(rep.sum()) - n_cells - 1
     if dof >= 3:
         yr, xr, ir = y[rep], x[rep], inv[rep]

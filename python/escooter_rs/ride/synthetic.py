@@ -90,7 +90,12 @@ def write_simulated_ride(
     n = t.size
     world = np.stack([0.15 * rng.standard_normal(n), 0.15 * rng.standard_normal(n), GRAVITY_MS2 + az], axis=1)
     phone = world @ _rotation(tilt_deg, 25.0).T
-    t_ns = _BOOT_NS + np.round((t + jitter / rate_hz * rng.standard_normal(n)) * 1e9).astype(np.int64)
+    # Jitter with the first and last stamps on the nominal grid, whose rate is a hair above
+    # rate_hz (2 ppm): the file's mean rate is then not under rate_hz by round-off, so a 200 Hz
+    # ride reads as holding ISO 2631-1's full band.
+    noise = jitter / rate_hz * rng.standard_normal(n)
+    noise[[0, -1]] = 0.0
+    t_ns = _BOOT_NS + np.round((t / (1 + 2e-6) + noise) * 1e9).astype(np.int64)
     t_ns = np.maximum.accumulate(t_ns)
     acc_path = folder / f"{name}_Acc.csv"
     with open(acc_path, "w") as fh:
