@@ -73,7 +73,7 @@ def curve_maker(args: argparse.Namespace) -> Any:
         return None
     model = model_from_args(args)
     channel = f"{args.sensor}_az"
-    return lambda band_edge_hz: response_curve(model, channel, band_edge_hz=band_edge_hz)
+    return lambda band_edge_hz, speeds_kmh: response_curve(model, channel, speeds_kmh=speeds_kmh, band_edge_hz=band_edge_hz)
 
 
 def add_parser(sub: Any) -> None:

@@ -13,7 +13,7 @@ import pandas as pd
 from ..recording import gravity_align, read_triaxial
 from .files import RideFiles, ride_files
 from .gnss import read_gnss
-from .roughness import ResponseCurve, estimate_roughness
+from .roughness import ResponseCurve, estimate_roughness, speeds_needed
 from .segments import Segmentation, segment_ride
 from .track import Track, track_of
 from .weighting import weight_ride
@@ -67,7 +67,7 @@ def analyse_ride(
     ride: str | Path | Sequence[str | Path] | RideFiles,
     *,
     segmentation: Segmentation | None = None,
-    curve: ResponseCurve | Callable[[float | None], ResponseCurve] | None = None,
+    curve: ResponseCurve | Callable[[float | None, tuple[float, ...]], ResponseCurve] | None = None,
     distance_from: str = "auto",
     min_speed_kmh: float = 3.0,
     resample_hz: float | None = None,
@@ -75,8 +75,9 @@ def analyse_ride(
 ) -> RideResult:
     """Segments of ``ride`` (a folder, its files or :class:`RideFiles`) with their figures, and
     with ``curve`` (:func:`~escooter_rs.ride.roughness.response_curve`) their roughness; a callable
-    ``curve`` is given the recording's band edge (Hz, None for the full band) and returns the
-    curve over that band, so a band-limited recording is compared with the model over its band."""
+    ``curve`` is given the recording's band edge (Hz, None for the full band) and the grid speeds
+    the segments need (:func:`~escooter_rs.ride.roughness.speeds_needed`), and returns the curve
+    over that band, so a band-limited recording is compared with the model over its band."""
     files = ride if isinstance(ride, RideFiles) else ride_files(ride)
     segmentation = segmentation or Segmentation()
     kw: dict[str, Any] = {}
@@ -101,7 +102,7 @@ def analyse_ride(
     table, _ranges, seg_notes = segment_ride(weighted, t_shared, track, segmentation)
     notes += seg_notes
     if callable(curve):
-        curve = curve(weighted.band_edge_hz)
+        curve = curve(weighted.band_edge_hz, speeds_needed(table["speed_kmh"].to_numpy(), min_speed_kmh))
     if curve is not None:
         table = pd.concat([table, estimate_roughness(table, curve, min_speed_kmh=min_speed_kmh)], axis=1)
     table.insert(0, "ride", files.name)

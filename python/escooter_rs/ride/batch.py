@@ -119,10 +119,11 @@ def run_ride_task(task: RideTask) -> dict[str, Any]:
     # The reader's notes go to the record, not to the log of a run over hundreds of rides.
     logging.getLogger("escooter_rs.recording").setLevel(logging.WARNING)
     try:
-        curve: Callable[[float | None], Any] | None = None
+        curve: Callable[[float | None, tuple[float, ...]], Any] | None = None
         if s.get("model_json"):
             model_json, channel = s["model_json"], s["sensor_channel"]
-            curve = lambda edge: _curve(model_json, channel, edge)  # noqa: E731
+            # The whole speed grid, computed once per worker and band, serves every ride.
+            curve = lambda edge, _speeds: _curve(model_json, channel, edge)  # noqa: E731
         result = analyse_ride(
             task.path,
             segmentation=Segmentation(segment_m=s.get("segment_m"), segment_s=s.get("segment_s")),

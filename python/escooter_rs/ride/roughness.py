@@ -46,7 +46,7 @@ from ..road import Iso8608Road
 from ..simulation import SENSOR_CHANNELS
 from ..sweep.spectral import LIFTOFF_WARNING_PROBABILITY, nonlinearities, spectral_lines, spectral_tyre_forces
 
-__all__ = ["ResponseCurve", "response_curve", "estimate_roughness", "ROUGHNESS_COLUMNS", "GD_REF_M3", "DEFAULT_SPEEDS_KMH"]
+__all__ = ["ResponseCurve", "response_curve", "speeds_needed", "estimate_roughness", "ROUGHNESS_COLUMNS", "GD_REF_M3", "DEFAULT_SPEEDS_KMH"]
 
 _F64 = npt.NDArray[np.float64]
 
@@ -141,6 +141,22 @@ def response_curve(
         {"waviness": float(base.waviness), "omega_min_rad_per_m": float(base.omega_min_rad_per_m), "omega_max_rad_per_m": float(base.omega_max_rad_per_m)},
         band_edge_hz,
     )
+
+
+def speeds_needed(speed_kmh: npt.ArrayLike, min_speed_kmh: float = 0.0, grid: tuple[float, ...] = DEFAULT_SPEEDS_KMH) -> tuple[float, ...]:
+    """The points of ``grid`` that bracket the speeds at or above ``min_speed_kmh`` (the whole
+    grid's first two when there are none): a curve over these alone serves the segments."""
+    v = np.asarray(speed_kmh, dtype=float)
+    v = v[np.isfinite(v) & (v >= min_speed_kmh)]
+    g = np.asarray(grid)
+    if v.size == 0:
+        return tuple(float(x) for x in g[:2])
+    lo = max(0, int(np.searchsorted(g, v.min(), side="right")) - 1)
+    hi = min(g.size, int(np.searchsorted(g, v.max(), side="left")) + 1)
+    pick = g[lo:hi]
+    if pick.size < 2:
+        pick = g[max(0, lo - 1) : lo + 2]
+    return tuple(float(x) for x in pick)
 
 
 def _classify(gd: float) -> str:
