@@ -28,6 +28,7 @@ from typing import Any
 
 from .. import __version__
 from ..errors import EscooterError, ParameterError
+from .outputs import finite
 
 __all__ = ["RideTask", "find_rides", "fingerprint", "run_ride_task", "run_local", "run_dask", "load_record", "RECORD_FORMAT"]
 
@@ -117,7 +118,9 @@ def run_ride_task(task: RideTask) -> dict[str, Any]:
     out.mkdir(parents=True, exist_ok=True)
     record: dict[str, Any] = {"format": RECORD_FORMAT, "ride": task.name, "path": task.path, "fingerprint": task.fingerprint}
     # The reader's notes go to the record, not to the log of a run over hundreds of rides.
-    logging.getLogger("escooter_rs.recording").setLevel(logging.WARNING)
+    reader_log = logging.getLogger("escooter_rs.recording")
+    level = reader_log.level
+    reader_log.setLevel(logging.WARNING)
     try:
         curve: Callable[[float | None, tuple[float, ...]], Any] | None = None
         if s.get("model_json"):
@@ -142,7 +145,9 @@ def run_ride_task(task: RideTask) -> dict[str, Any]:
         record.update(status="failed", error=f"{type(e).__name__}: {e}", summary=None, table=None)
     except Exception as e:  # noqa: BLE001 - a bug met on one ride fails that ride, not the others; the record says it is one
         record.update(status="failed", error=f"internal error (please report it): {type(e).__name__}: {e}", summary=None, table=None)
-    _atomic_write(out / f"{task.name}.json", json.dumps(record, allow_nan=True, default=str))
+    finally:
+        reader_log.setLevel(level)
+    _atomic_write(out / f"{task.name}.json", json.dumps(finite(record), allow_nan=False, default=str))
     return {"ride": task.name, "status": record["status"], "error": record["error"]}
 
 

@@ -100,3 +100,12 @@ def test_band_limited_curve_leaves_out_the_lines_above_the_band(model):
 def test_unknown_sensor_is_refused_naming_the_choices(model):
     with pytest.raises(es.ParameterError, match="handlebar"):
         response_curve(model, "seat_az")
+
+
+def test_speeds_needed_bracket_the_segments_speeds():
+    from escooter_rs.ride.roughness import speeds_needed
+
+    grid = tuple(float(v) for v in np.arange(3.0, 40.01, 0.5))
+    assert speeds_needed([12.2, 15.0, 17.9, 1.0], 3.0, grid) == tuple(float(v) for v in np.arange(12.0, 18.01, 0.5))
+    assert speeds_needed([12.0], 3.0, grid) == (11.5, 12.0, 12.5)
+    assert speeds_needed([1.0], 3.0, grid) == (3.0, 3.5)
