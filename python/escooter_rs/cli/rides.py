@@ -150,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
             }
         )
     table = pd.DataFrame(records)
-    ok_names = [r["ride"] for r in records if r["status"] == "ok" and r["segments"]]
+    ok_names = [str(r["ride"]) for r in records if r["status"] == "ok" and r["segments"]]
     failed = [r for r in records if r["status"] != "ok"]
     for r in failed:
         say(args, f"  skipped {r['ride']}: {r['error']}")

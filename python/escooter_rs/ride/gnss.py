@@ -75,6 +75,8 @@ def read_gnss(path: str | Path) -> GnssTrack:
     i_lat = _find(names, (r"lat(itude)?\b",))
     i_lon = _find(names, (r"lon(gitude)?\b", r"lng\b"))
     i_v = _find(names, (r"speed\b",))
+    if i_lat is None or i_lon is None:
+        raise RecordingFormatError(f"GNSS file {path}: no latitude and longitude columns (Lat..., Lon...) in its header", str(path), "Lat/Lon")
     if i_t is None:
         raise RecordingFormatError(f"GNSS file {path}: no time column (a column named Timestamp... or time...)", str(path), "time")
     unit = _unit_of(names[i_t]) or "ns"

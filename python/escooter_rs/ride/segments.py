@@ -20,6 +20,7 @@ Only the part of the recording the GNSS fixes span is cut (the rest has no posit
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -104,7 +105,7 @@ def segment_ride(
     t_shared_s: _F64,
     track: Track,
     segmentation: Segmentation,
-) -> tuple[pd.DataFrame, dict[str, _F64], list[str]]:
+) -> tuple[pd.DataFrame, dict[str, npt.NDArray[np.int64]], list[str]]:
     """The segment table of a ride (columns :data:`SEGMENT_COLUMNS`), the per-segment sample
     ranges, and notes. ``t_shared_s`` are the samples' times on the GNSS clock; the table's times
     count from the first sample."""
@@ -138,7 +139,7 @@ def segment_ride(
     edges = segment_edges(key, width)
     bounds = np.searchsorted(key, edges, side="left")
     bounds[-1] = key.size
-    rows = []
+    rows: list[dict[str, Any]] = []
     starts, stops = [], []
     dt = 1.0 / fs_hz
     for a, b in zip(bounds[:-1], bounds[1:]):

@@ -17,6 +17,7 @@ rides go fast, and says so.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -36,7 +37,7 @@ class SpeedFit:
     log_intercept: float
     """Mean of log a_w − n log v (for drawing the fit), log(m/s²)."""
 
-    def to_dict(self) -> dict[str, float | int | str]:
+    def to_dict(self) -> dict[str, Any]:
         return {
             "exponent": self.exponent,
             "ci95": [self.lo, self.hi],

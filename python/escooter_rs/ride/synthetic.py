@@ -73,14 +73,22 @@ def write_simulated_ride(
     pieces_t, pieces_a, pieces_v = [], [], []
     x0, t0 = 0.0, 0.0
     for v in speeds_kmh:
-        v_ms = float(v) / 3.6
-        leg_s = leg_m / v_ms
-        run = simulate(model, road, speed_kmh=float(v), duration_s=settle_s + leg_s, dt_s=dt_s, output_dt_s=out_dt, front_start_x_m=x0 - settle_s * v_ms)
+        leg_v_ms = float(v) / 3.6
+        leg_s = leg_m / leg_v_ms
+        run = simulate(
+            model,
+            road,  # type: ignore[arg-type]  # an ISO 8608 road is one of simulate's roads
+            speed_kmh=float(v),
+            duration_s=settle_s + leg_s,
+            dt_s=dt_s,
+            output_dt_s=out_dt,
+            front_start_x_m=x0 - settle_s * leg_v_ms,
+        )
         tt = np.asarray(run.t_s)
         keep = tt >= settle_s - 1e-12
         pieces_t.append(t0 + tt[keep] - settle_s)
         pieces_a.append(np.asarray(run[channel])[keep])
-        pieces_v.append(np.full(int(keep.sum()), v_ms))
+        pieces_v.append(np.full(int(keep.sum()), leg_v_ms))
         x0 += leg_m
         t0 = float(pieces_t[-1][-1]) + out_dt
     t, az, v_ms = np.concatenate(pieces_t), np.concatenate(pieces_a), np.concatenate(pieces_v)
