@@ -8,10 +8,10 @@ and write segments.csv/.parquet/.geojson and ride.html. The Rust core and BLAS a
 thread (the target is one core); run under ``taskset -c 0`` to pin it as well. Each round is
 printed with the load average (the machine may be shared); the figure is the best round.
 
-``rides`` runs the whole command in this process over N short rides with --jobs 2 (spawned
-workers: their start is in the time), then over 2N, and prints the time per ride and the peak
-memory of the parent and of the largest worker: flat memory means the 2N run's peaks are the
-N run's.
+``rides`` runs the whole command in a fresh process over N short rides with --jobs 2 (spawned
+workers: their start is in the time; the process's own start is not), then over 2N, and prints
+the time per ride and the peak memory of the parent and of the largest worker: flat memory means
+the 2N run's peaks are the N run's.
 
     .venv/bin/python benches/ride_bench.py [--rounds 3] [--rides 16] [--skip-rides]
 """
@@ -25,13 +25,13 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
-import resource  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import escooter_rs as es  # noqa: E402
-from escooter_rs.cli.main import main as cli  # noqa: E402
 from escooter_rs.ride import analyse_ride, response_curve  # noqa: E402
 from escooter_rs.ride.report import write_ride  # noqa: E402
 from escooter_rs.ride.synthetic import write_simulated_ride  # noqa: E402
@@ -73,14 +73,18 @@ def main(argv: list[str] | None = None) -> int:
             city = root / f"city{n}"
             for i in range(n):
                 write_simulated_ride(city / f"r{i:03d}", road_class="ABC"[i % 3], speeds_kmh=(8.0 + i % 5,), leg_m=100.0, seed=i, gyro=False)
-            t0 = time.perf_counter()
-            rc = cli(["-qq", "rides", str(city), "--out", str(root / f"map{n}"), "--jobs", "2"])
-            dt = time.perf_counter() - t0
-            me = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-            kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+            # In a fresh process, so that its peak memory is the command's own (workers counted apart).
+            code = (
+                "import resource, sys, time; from escooter_rs.cli.main import main; t0 = time.perf_counter(); "
+                f"rc = main(['-qq', 'rides', {str(city)!r}, '--out', {str(root / f'map{n}')!r}, '--jobs', '2']); "
+                "print(rc, time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "
+                "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)"
+            )
+            res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+            rc, dt, me, kids = res.stdout.split()[-4:]
             print(
-                f"rides_{n}_jobs2: {dt:.2f} s, {dt / n:.3f} s per ride (rc {rc}); peak RSS parent {me:.0f} MiB, largest worker {kids:.0f} MiB; "
-                f"load {os.getloadavg()[0]:.1f}"
+                f"rides_{n}_jobs2: {float(dt):.2f} s, {float(dt) / n:.3f} s per ride (rc {rc}); peak RSS parent {int(me) / 1024:.0f} MiB, "
+                f"largest worker {int(kids) / 1024:.0f} MiB; load {os.getloadavg()[0]:.1f}"
             )
     return 0
 
