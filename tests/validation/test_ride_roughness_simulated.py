@@ -47,7 +47,7 @@ def test_the_class_comes_back(rides, road_class):
     assert (moving["iso8608_class"] == road_class).mean() >= 0.7
     inside = (moving["gd_n0_lo_m3"] <= true_gd) & (true_gd <= moving["gd_n0_hi_m3"])
     assert inside.mean() >= 0.75
-    # A caveat exactly where the linearised model's wheels would leave the road (class C at 8 km/h, 0.2 %).
+    # A caveat exactly where the linearised model's wheels would leave the road more than the spectral path allows.
     assert ((moving["caveat"] != "") == (moving["liftoff_probability"] > 1e-3)).all()
     if road_class == "A":
         assert (moving["caveat"] == "").all()
