@@ -6,7 +6,7 @@ Each variant of an effect is its own random case (tests/reference/truth_sim.py `
 rider mass, parameter errors, obstacles, speeds, offsets, noise, bias) at a strength from a
 geometric ladder 1 -> ``MIN_STRENGTH`` (what the strength scales: ``truth_sim.STRENGTH``).
 ``--write-docs`` replaces the generated block of ``docs/diagnosis.md`` (between the
-``concealed-suite`` markers) and writes ``docs/diagnosis_suite.json``. Not a pytest test (minutes of CPU); tests/test_diagnose_concealed.py
+``concealed-suite`` markers) and writes ``docs/diagnosis_suite.json``. Not a pytest test (minutes of CPU); tests/validation/test_diagnose_concealed.py
 runs a seeded subset through :func:`run_case`.
 """
 
@@ -15,15 +15,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import answer_of, components, make_case, strength_text  # noqa: E402
+from .truth_sim import answer_of, components, make_case, strength_text
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.

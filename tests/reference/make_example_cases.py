@@ -8,7 +8,7 @@ each (A/B/C of seed 000 Table 1), the road at 2 mm. One case per effect family o
 with parameter errors only, and one with two effects at once. Their answers go into the merged
 ``answers.json`` beside them (other entries, e.g. the unmeasured-road cases, are kept), and
 ``truth.json`` in each case says what was concealed (the diagnosis never reads it).
-tests/test_diagnose_examples.py diagnoses every case listed there.
+tests/validation/test_diagnose_examples.py diagnoses every case listed there.
 
 The seeds are outside every concealed-suite seed (suite seeds are below 100 000). They were drawn
 once; the cases are examples to read, not an evaluation: the suite (docs/diagnosis.md section 8)
@@ -19,11 +19,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import make_case  # noqa: E402
+from .truth_sim import make_case
 
 ROOT = Path(__file__).resolve().parents[2]
 #: name -> (concealed class, seed, strength, what the case shows, for the README and case.json)

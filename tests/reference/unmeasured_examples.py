@@ -13,11 +13,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.unmeasured_truth import make_unmeasured_case  # noqa: E402
+from .unmeasured_truth import make_unmeasured_case
 
 ROOT = Path(__file__).resolve().parents[2]
 #: name -> (effect, seed, unmeasured runs, measured runs); seeds outside every suite's range.

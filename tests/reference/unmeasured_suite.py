@@ -18,15 +18,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import STRENGTH  # noqa: E402
-from reference.unmeasured_truth import GENERATOR, make_unmeasured_case  # noqa: E402
+from .truth_sim import STRENGTH
+from .unmeasured_truth import GENERATOR, make_unmeasured_case
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.

@@ -12,10 +12,8 @@ from __future__ import annotations
 import os
 import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from conftest import SHARED  # noqa: E402
+from .paths import SHARED
 
 
 def main() -> None:
