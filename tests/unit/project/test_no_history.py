@@ -14,11 +14,11 @@ import io
 import re
 import tokenize
 import warnings
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from reference.paths import ROOT
+
 SOURCES = ("rust", "python", "tests", "benches", "scripts")
 
 #: What a comment must not say, each with what to write instead.
