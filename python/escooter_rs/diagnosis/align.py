@@ -76,6 +76,10 @@ class Variant:
     advance_s: float = 0.0
     """Time by which the simulated run is advanced against the time base (tau + advance_s): a
     sensor's delay the run's fitted offset already absorbed."""
+    readings: tuple = ()
+    """Measurement terms on the simulated channels: ``(channel, reading, value, geometry)`` each, the
+    channel reading ``families.READINGS[reading](sim, channel, value, geometry)`` on top of its
+    simulated acceleration (applied after the core's simulation, so they cost no simulation)."""
 
 
 @dataclass(frozen=True)
@@ -122,7 +126,17 @@ def simulate_many(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[dict[
         fresh = _simulate_uncached([items[i] for i in todo])
         for i, sim in zip(todo, fresh):
             out[i] = _remember(keys[i], items[i][1], sim)
-    return out  # type: ignore[return-value]
+    return [_read(variant, sim) if variant.readings else sim for (variant, _, _), sim in zip(items, out)]  # type: ignore[arg-type]
+
+
+def _read(variant: Variant, sim: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The channels as the variant's sensors read them: each measurement term added to its channel (a new dict and arrays)."""
+    from .families import READINGS
+
+    out = dict(sim)
+    for channel, reading, value, geometry in variant.readings:
+        out[channel] = out[channel] + READINGS[reading](sim, channel, value, geometry)
+    return out
 
 
 #: The most recent simulations, key -> (the run, its channels). A fit asks the core for the same

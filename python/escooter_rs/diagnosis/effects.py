@@ -488,7 +488,7 @@ def build_with(base: ScooterModel, effects: list[Effect]):
         v = Variant(m)
         for e in effects:
             ev = e.extend(v.model, p)
-            v = Variant(ev.model, max(v.patch_m, ev.patch_m), ev.sensor or v.sensor, ev.advance_s or v.advance_s)
+            v = Variant(ev.model, max(v.patch_m, ev.patch_m), ev.sensor or v.sensor, ev.advance_s or v.advance_s, v.readings + ev.readings)
         return v
 
     return build

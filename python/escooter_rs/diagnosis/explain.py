@@ -39,8 +39,18 @@ def explain(d: Diagnosis, library: dict) -> str:
             )
     elif d.effects == ["unexplained"] and d.time_local is not None and d.time_local.changed:
         parts.extend(describe_time_local(d))
+    elif d.effects == ["unexplained"] and d.found:
+        lib = f" (the model also holds the library's {', '.join(d.library_in_model)}, which explains part of it)" if d.library_in_model else ""
+        parts.append(f"No effect of the library explains the whole residual{lib}; outside the library the search found, modelled and fitted:")
+        parts.extend(describe_found(d.found))
+        check = summary.residual_check(d)
+        if check["verdict"] == "above":
+            parts.append(check["text"])
     elif d.effects == ["unexplained"]:
-        parts.append("No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing.")
+        parts.append(
+            "No effect of the library explains it, yet it stays well above the sensor noise: some other physics is missing, "
+            "and no term of the dictionary the search tried explained it either."
+        )
         parts.extend(describe_unexplained(d.located[:3]))
     else:
         names = " + ".join(d.effects)
@@ -74,6 +84,20 @@ _CHANNEL_PHYSICS = {
     "deck_az": "at the deck (rider, frame)",
     "handlebar_az": "at the handlebar (stem, hands, sensor mount)",
 }
+
+
+def describe_found(found: list[dict]) -> list[str]:
+    """One sentence per found term: what, where, its law and its reading, and the fit without and with it."""
+    out = []
+    for f in found:
+        reading = ", ".join(f"{k} {v}" for k, v in f["reading"].items())
+        fit = f["fit"]
+        out.append(
+            f"{f['name'] or f['family']} at {f['where']} (depends on the {f['depends_on'].replace('_', ' ')}): {f['meaning']}; "
+            f"law {f['law']}; {reading}; fit runs' RMS NRMSE {fit['fit_nrmse'][0]:.3f} -> {fit['fit_nrmse'][1]:.3f}, "
+            f"held-out {fit['held_out_nrmse'][0]:.3f} -> {fit['held_out_nrmse'][1]:.3f}."
+        )
+    return out
 
 
 def describe_unexplained(regions: list[dict]) -> list[str]:

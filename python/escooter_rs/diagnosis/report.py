@@ -61,7 +61,76 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         fig.savefig(out / name, dpi=90)
         plt.close(fig)
         written.append((name, f"{r.id}: residual power spectrum (recording − model) of the recalibrated baseline and of the final model"))
+    written += _found_plots(d, out, plt)
     return written
+
+
+def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
+    """Per found term: the term against its variable, and the fit with and without it where it matters most."""
+    from .families import BY_FAMILY
+    from .found import term_curve
+
+    written = []
+    for i, f in enumerate(d.found):
+        x, y, xl, yl = term_curve(BY_FAMILY[f["family"]], {k: v for k, v in f["parameters"].items() if v is not None})
+        fig, ax = plt.subplots(figsize=(6, 3))
+        ax.plot(x, y, color="tab:purple")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.set_title(f"found: {f['name'] or f['family']} at {f['where']}", fontsize=9)
+        fig.tight_layout()
+        name = f"diagnosis_found{i + 1}_law.png"
+        fig.savefig(out / name, dpi=90)
+        plt.close(fig)
+        written.append((name, f"found term {i + 1} ({f['name']} at {f['where']}): {f['law']}, at the fitted parameters"))
+    if d.found and d.found_without:
+        # The run and channel the found terms improve most.
+        best = None
+        for r in d.case.runs:
+            for c, y in r.channels.items():
+                b = d.final.bias.get(c, 0.0)
+                gain = float(np.sum((y - d.found_without[r.id][c] - b) ** 2) - np.sum((y - d.final.sims[r.id][c] - b) ** 2)) / float(np.sum(y**2))
+                if best is None or gain > best[0]:
+                    best = (gain, r, c)
+        assert best is not None
+        _, r, c = best
+        fig, ax = plt.subplots(figsize=(10, 3))
+        ax.plot(r.t_s, d.found_without[r.id][c], color="tab:red", lw=0.8, label="final model without the found terms")
+        ax.plot(r.t_s, d.final.sims[r.id][c], color="tab:blue", lw=1.0, label="final model with them")
+        ax.plot(r.t_s, r.channels[c] - d.final.bias.get(c, 0.0), color="k", lw=0.6, label="recording − bias")
+        ax.set_xlabel("t, s")
+        ax.set_ylabel(f"{c}, m/s²", fontsize=8)
+        ax.legend(fontsize=7, loc="upper right", ncol=3)
+        fig.tight_layout()
+        name = "diagnosis_found_fit.png"
+        fig.savefig(out / name, dpi=90)
+        plt.close(fig)
+        written.append(
+            (name, f"{r.id} {c}, where the found terms matter most: the recording (black) against the final model with them (blue) and without them (red)")
+        )
+    return written
+
+
+def headline(d: Diagnosis, verdict: str) -> str:
+    """The report's answer line: the names, what was found outside the library, and a residual still above the floors.
+
+    It never names less than the page shows is missing: the library effects in the model, every found
+    term, and, where the residual check says ``above``, that part of the mismatch is still unexplained.
+    """
+    if not d.effects:
+        text = "none (recalibration explains the recordings)"
+    elif d.effects == ["unexplained"] and d.found:
+        terms = "; ".join(f"{f['name'] or f['family']} at {f['where']} ({f['depends_on'].replace('_', ' ')})" for f in d.found)
+        lib = f", with the library's {', '.join(d.library_in_model)}" if d.library_in_model else ""
+        text = f"outside the library (unexplained by it{lib}): found {terms}"
+    else:
+        text = ", ".join(d.effects)
+    if verdict == "above" and d.effects != ["unexplained"]:
+        text += "; and more: the residual left is above the floors, part of the mismatch is not explained"
+    elif verdict == "above" and d.found:
+        text += "; the residual left is still above the floors"
+    return text
 
 
 def _fmt(x: Any) -> str:
@@ -86,6 +155,12 @@ def _table(rows: list[list[Any]], head: list[str], notes: list[tuple[str, str]] 
     return f"<div class='tw'><table><thead><tr>{h}</tr></thead><tbody>{b}</tbody></table></div>{legend}"
 
 
+def _library_names() -> set[str]:
+    from .effects import BY_NAME
+
+    return set(BY_NAME)
+
+
 def _params_text(p: dict[str, float]) -> str:
     return "; ".join(f"{k} = {v:.4g}" for k, v in p.items()) or "–"
 
@@ -95,6 +170,44 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
     out: list[tuple[str, str]] = []
     rc = j["residual_check"]
     out.append(("What is left", f"<p class='verdict {rc['verdict']}'>{html.escape(rc['text'])}</p>"))
+    for i, f in enumerate(j["found"]):
+        rows = [[k, v, f["sigma"].get(k)] for k, v in f["parameters"].items()]
+        body = (
+            f"<p><b>{html.escape(f['name'] or f['family'])}</b> at <b>{html.escape(f['where'])}</b>, depending on the "
+            f"{html.escape(f['depends_on'].replace('_', ' '))}: {html.escape(f['meaning'])}.</p>"
+            f"<p>Law: <code>{html.escape(f['law'])}</code></p>"
+            + _table(
+                rows,
+                ["parameter (SI)", "fitted", "sigma"],
+                [("sigma", "1-sigma from the Gauss-Newton covariance of the final fit (optimistic, see Parameters)")],
+            )
+            + "<p>Reading: "
+            + html.escape("; ".join(f"{k}: {v}" for k, v in f["reading"].items()))
+            + "</p>"
+            + _table(
+                [["fit runs", *f["fit"]["fit_nrmse"]], ["held-out runs", *f["fit"]["held_out_nrmse"]]],
+                ["runs", "RMS NRMSE without the term", "with it"],
+                [
+                    ("without", "the model the term was fitted on top of, refitted the same way"),
+                    ("with", "the term fitted jointly with the recalibrated parameters"),
+                ],
+            )
+        )
+        out.append((f"Found outside the library ({i + 1}): {f['name'] or f['family']} at {f['where']}", body))
+    if j["effects"] == ["unexplained"] and not j["found"]:
+        tried = [c for c in d.candidates if c.effect not in _library_names()]
+        where = "; ".join(
+            f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, {g['band_hz'][0]:g}-{g['band_hz'][1]:g} Hz, "
+            f"{g['share_of_residual']:.0%} of the residual energy"
+            for g in d.located[:5]
+        )
+        out.append(
+            (
+                "Nothing found explains the residual",
+                f"<p>No library effect and no term of the dictionary ({len(tried)} tried: {html.escape(', '.join(c.effect for c in tried) or 'none passed the screen')}) "
+                f"explains what is left. It lives in: {html.escape(where)}.</p>",
+            )
+        )
     tl = j.get("time_local")
     if tl and tl["tested_runs"]:
         rows = [
@@ -416,7 +529,7 @@ def write_report(d: Diagnosis, out_dir: str | Path) -> dict[str, Path]:
         )
         or "<p>No plots: matplotlib is not installed (pip install 'escooter_rs[plot]').</p>"
     )
-    effects = ", ".join(d.effects) if d.effects else "none (recalibration explains the recordings)"
+    effects = headline(d, j["residual_check"]["verdict"])
     body = "".join(f"<section><h2>{html.escape(t)}</h2>{c}</section>" for t, c in _sections(d, j))
     page = f"""<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
 <title>Diagnosis {html.escape(d.case.name)}</title>

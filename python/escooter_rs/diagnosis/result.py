@@ -45,6 +45,8 @@ class Candidate:
     without_effect_fit_nrmse: float = float("nan")
     """Fit runs' RMS NRMSE of the candidate's own fit with its effect taken out (factors and time bases
     kept): where that is below the reference, the gain is the factors' better optimum, not the effect's."""
+    screen: float = float("nan")
+    """A dictionary term's screen: the share of the residual energy it could explain before any fit (NaN: a library effect)."""
 
 
 @dataclass
@@ -69,6 +71,12 @@ class Diagnosis:
     accepted effects ``located`` lists the windows where the accepted physics acts)."""
     time_local: Any = None
     """The :class:`~escooter_rs.diagnosis.timelocal.TimeLocal` verdict (a change during a run)."""
+    found: list[dict] = field(default_factory=list)
+    """FORMAT.md's ``found`` entries: terms outside the library, found, modelled and fitted (``found.found_entries``)."""
+    found_without: dict[str, dict] = field(default_factory=dict)
+    """Per run, the final model's channels with the found terms taken out (its factors and time bases kept): the report's "without"."""
+    library_in_model: list[str] = field(default_factory=list)
+    """Library effects accepted into the final model (with ``effects == ["unexplained"]`` they explain part of the residual)."""
 
     def to_json(self) -> dict[str, Any]:
         def nr(f: FitResult) -> dict:
@@ -84,6 +92,8 @@ class Diagnosis:
         return {
             "case": self.case.name,
             "effects": self.effects,
+            "found": self.found,
+            "library_effects_in_model": self.library_in_model,
             "located": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located],
             "located_recalibrated": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located_recalibrated],
             "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
@@ -103,6 +113,7 @@ class Diagnosis:
                     "reference_fit_nrmse": _num(c.ref_fit_nrmse),
                     "reference_validation_nrmse": _num(c.ref_validation_nrmse),
                     "without_effect_fit_nrmse": _num(c.without_effect_fit_nrmse),
+                    **({"screen": round(c.screen, 4)} if math.isfinite(c.screen) else {}),
                 }
                 for c in self.candidates
             ],

@@ -77,6 +77,17 @@ class Rules:
         "(per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz sampling leaves ~0.05",
     )
     low_residual_held_out_gain: float = _rule(0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share")
+    # --- terms outside the library (families.py, found.py) ---
+    found_entry_excess_nrmse: float = _rule(
+        0.10,
+        "NRMSE",
+        "the dictionary's terms are tried only when the reference of a round (no library effect accepted in it) leaves more than this beyond "
+        "the noise (RMS over runs and channels of sqrt(NRMSE^2 - floor^2)) on the fit runs: below it the library's answer stands",
+    )
+    found_min_screen: float = _rule(
+        0.05, "fraction", "a term is fitted only if its screen (found.screen) can explain at least this share of the residual energy"
+    )
+    found_max_candidates: int = _rule(3, "terms", "the best-screened terms fitted in a round (each costs as much as a library candidate)")
     weak_candidate_score: float = _rule(0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this")
     # --- changes within a run (timelocal.py) ---
     time_local_settle_s: float = _rule(

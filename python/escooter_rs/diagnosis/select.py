@@ -28,6 +28,8 @@ from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_ma
 from .case import Case, Run
 from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .explain import explain
+from .found import Term, found_entries, screen
+from .found import terms as found_terms
 from .locate import explained, locate
 from .params import Param, baseline_params
 from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
@@ -218,20 +220,29 @@ def _round(
     regions: list[dict],
     bias: dict[str, float],
     round_no: int,
+    terms: list[tuple[Effect, dict[str, float]]] | None = None,
 ) -> tuple[list[Candidate], dict[str, tuple[FitResult, dict]]]:
     """Fit every remaining applicable effect on top of the accepted model ``now`` (from its parameters);
     score them against ``ref``, the accepted model refitted from the same start with the same budget;
-    candidates best first."""
+    candidates best first.
+
+    ``terms``: instead of the library, these terms of the dictionary (screened, in their screen's
+    order), each with the start its screen read off the residual (``found.screen``).
+    """
     build_now = build_with(case.model, now.effects)
     model_now = build_now(now.fit.params).model
     taken = {e.name for e in now.effects}
-    pool = [e for e in LIBRARY if e.name not in taken and e.applies(model_now)]
-    sig = {e.name: e.signature_score(regions, case, bias, rules) for e in pool}
-    pool.sort(key=lambda e: -sig[e.name])
+    if terms is None:
+        pool = [e for e in LIBRARY if e.name not in taken and e.applies(model_now)]
+        sig = {e.name: e.signature_score(regions, case, bias, rules) for e in pool}
+        pool.sort(key=lambda e: -sig[e.name])
+        # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the accepted
+        # model's fit on the fit runs only (the held-out run stays unseen by the candidate).
+        extra = {e.name: e.data_starts(list(fit_runs), now.fit.sims, now.fit.bias) for e in pool if e.data_starts is not None}
+    else:
+        pool = [e for e, _ in terms if e.name not in taken]
+        extra = {e.name: [st] for e, st in terms if st}
     prior = {e.name: i + 1 for i, e in enumerate(pool)}
-    # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the accepted
-    # model's fit on the fit runs only (the held-out run stays unseen by the candidate).
-    extra = {e.name: e.data_starts(list(fit_runs), now.fit.sims, now.fit.bias) for e in pool if e.data_starts is not None}
     ref_rms = ref.fit.mean_nrmse()
     out: list[Candidate] = []
     fits: dict[str, tuple[FitResult, dict]] = {}
@@ -303,6 +314,24 @@ def _round(
         fits[e.name] = (f, detail)
     out.sort(key=lambda c: -c.score)
     return out, fits
+
+
+def _screened_terms(case: Case, fit_runs: list[Run], ref: _Model, now: _Model, pool: dict[str, Term], regions: list[dict], rules: Rules):
+    """The dictionary's terms worth fitting: (term, screen score, start), best first, at most ``rules.found_max_candidates``.
+
+    Screened on the reference's residual on the fit runs (the held-out run stays unseen): a term
+    whose screen explains under ``rules.found_min_screen`` of the residual energy is not fitted.
+    """
+    taken = {e.name for e in now.effects}
+    out = []
+    for t in pool.values():
+        if t.name in taken:
+            continue
+        sc, st = screen(t, case, fit_runs, ref.fit.sims, ref.fit.bias, ref.fit.align, regions)
+        if sc >= rules.found_min_screen:
+            out.append((t, sc, st))
+    out.sort(key=lambda x: -x[1])
+    return out[: rules.found_max_candidates]
 
 
 def excess_nrmse(nrmse: dict[str, dict[str, float]], floor: dict[str, dict[str, float]], runs: list[Run]) -> float:
@@ -384,6 +413,8 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     # (the first round on top of the refitted reference) and accepts the best by the same rule.
     now = _Model([], ref_fit, ref_val, ref_detail)
     cands: list[Candidate] = []
+    term_pool = {t.name: t for t in found_terms(case)}
+    accepted_terms: list[tuple[Term, Candidate]] = []
     round_no = 1
     while len(now.effects) < rules.max_effects:
         if round_no == 1:
@@ -426,6 +457,27 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
         cands += found
         top = found[0] if found else None
+        if (top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1)) and residual_left and held:
+            # No library effect is accepted, yet the residual is above the floors: the dictionary's terms,
+            # screened by where the residual lives, compete under the same rule (tighter: held-out evidence).
+            excess = excess_nrmse(ref.fit.nrmse, floor, fit_runs)
+            if excess > rules.found_entry_excess_nrmse:
+                screened = _screened_terms(case, fit_runs, ref, now, term_pool, regs, rules)
+                log.info(
+                    "round %d: no library effect accepted, residual beyond the noise %.3f; trying %s",
+                    round_no,
+                    excess,
+                    [t.name for t, _, _ in screened] or "no term",
+                )
+                tf, tfits = _round(
+                    case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias, round_no, terms=[(t.effect, st) for t, _, st in screened]
+                )
+                for c in tf:
+                    c.screen = next(sc for t, sc, _ in screened if t.name == c.effect)
+                cands += tf
+                tf = [c for c in tf if _accepts(c, ref, rules, bool(held), True)]
+                if tf:
+                    top, fits = tf[0], tfits
         log.info(
             "round %d%s: best %s",
             round_no,
@@ -438,7 +490,9 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             break
         top.accepted = True
         f, detail = fits[top.effect]
-        now = _Model(now.effects + [BY_NAME[top.effect]], f, top.validation_nrmse, detail)
+        now = _Model(now.effects + [BY_NAME[top.effect] if top.effect in BY_NAME else term_pool[top.effect].effect], f, top.validation_nrmse, detail)
+        if top.effect in term_pool:
+            accepted_terms.append((term_pool[top.effect], top))
         round_no += 1
     chosen = now.effects
     t2 = time.perf_counter()
@@ -460,6 +514,23 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     else:
         build, final = build0, recal
         effects = ["unexplained"] if residual_left else []
+    found: list[dict] = []
+    found_without: dict[str, dict] = {}
+    if accepted_terms:
+        # Physics outside the library was found: the answer is unexplained (FORMAT.md), with the terms.
+        effects = ["unexplained"]
+        for t, c in accepted_terms:
+            fit_numbers = {
+                "fit_nrmse": [round(c.ref_fit_nrmse, 4), round(c.fit_nrmse, 4)],
+                "held_out_nrmse": [round(c.ref_validation_nrmse, 4), round(c.validation_nrmse, 4)],
+            }
+            own = {q.name for q in t.effect.params}
+            found += found_entries(
+                t, {k: v for k, v in final.params.items() if k in own}, {k: v for k, v in final.sigma.items() if k in own}, fit_numbers, case
+            )
+        # The final model without its found terms (factors and time bases kept): the report's "without".
+        build_lib = build_with(case.model, [e for e in chosen if e.name in BY_NAME])
+        found_without = dict(zip([r.id for r in runs], simulate_many([(build_lib(final.params), r, final.align[r.id]) for r in runs])))
     t3 = time.perf_counter()
     # A change during a run: no time-invariant effect (nor a recalibration of the whole run) explains it.
     tl = time_local_test(case, build, base_params, final, floor, rules)
@@ -474,7 +545,7 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     if tl.changed:
         effects = ["unexplained"]
     located_recal = regions[: rules.located_top]
-    if chosen and effects != ["unexplained"]:
+    if chosen and (effects != ["unexplained"] or found):
         # "Where" consistent with "why": the windows where the accepted physics acts, i.e. where the
         # final model without it (its factors kept) is furthest from the final model's fit. Not the
         # recalibrated residual's largest share: on ex01 that is the run without lift-off, off only
@@ -510,6 +581,9 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         rules,
         time_local=tl,
         located_recalibrated=located_recal,
+        found=found,
+        found_without=found_without,
+        library_in_model=[e.name for e in chosen if e.name in BY_NAME],
     )
     d.explanation = explain(d, BY_NAME)
     log.info(

@@ -1,0 +1,339 @@
+"""Terms outside the library: the dictionary's families made fit candidates, screened, and reported.
+
+:func:`terms` turns every family of :data:`~escooter_rs.diagnosis.families.FAMILIES` at every
+place of the case into a :class:`Term`, whose ``effect`` is an ordinary library-style
+:class:`~escooter_rs.diagnosis.effects.Effect` (so the selection fits it jointly with the
+recalibrated parameters exactly as it fits a library effect). :func:`screen` ranks the terms by
+where the residual lives, before any fit, so that only the few that can explain it are fitted;
+:func:`found_entries` writes an accepted term as FORMAT.md's ``found`` entries.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import ScooterModel
+from .align import Alignment, Variant
+from .case import Case, Run
+from .effects import Effect, Signature
+from .families import FAMILIES, READINGS, TYRE_PREFIX, WHEEL_OF, Family
+from .params import Param
+
+#: The channels a force at a tyre shows in (hubs and deck; the handlebar rides on the stem).
+FORCE_CHANNELS = ("front_hub_az", "rear_hub_az", "deck_az")
+#: Reading step of the regression screen: the reading's slope is taken at this small parameter value.
+_SCREEN_STEP = 1e-3
+
+
+@dataclass(frozen=True)
+class Term:
+    """A family at one place: its fit candidate (``effect``) and what the report needs."""
+
+    family: Family
+    place: str
+    effect: Effect
+    tyres: tuple[str, ...]
+    """The tyres (``front_tyre``, ``rear_tyre``) a force term acts on; () for a measurement term."""
+    channel: str = ""
+    """The sensor channel a measurement term acts on."""
+
+    @property
+    def name(self) -> str:
+        return self.effect.name
+
+
+def wheel_radius_m(case: Case, tyre: str) -> float | None:
+    """The wheel's radius from the case's baseline (FORMAT.md ``front_wheel.radius_m``), None where the case has none."""
+    section = case.baseline.get("front_wheel" if tyre == "front_tyre" else "rear_wheel", {})
+    r = section.get("radius_m") if isinstance(section, dict) else None
+    return float(r) if isinstance(r, (int, float)) and r > 0 else None
+
+
+def geometry(case: Case, channel: str) -> tuple[float, float, float]:
+    """(front hub x, rear hub x, the channel's point height), m: what the measurement readings need.
+
+    From the case's ``baseline.sensors`` (where the engineer thinks the sensors are), else the
+    model's points (hubs at the wheels, deck at the origin, handlebar at its point).
+    """
+    m = case.model
+    points = {"front_hub_az": (m.front_wheel.x_m, m.front_wheel.z_m), "rear_hub_az": (m.rear_wheel.x_m, m.rear_wheel.z_m), "deck_az": (0.0, 0.0)}
+    points["handlebar_az"] = (m.handlebar.x_m, m.handlebar.z_m)
+    sensors = case.baseline.get("sensors")
+    if isinstance(sensors, dict):
+        for c, pt in sensors.items():
+            if isinstance(pt, dict) and all(isinstance(pt.get(k), (int, float)) for k in ("x_m", "z_m")):
+                points[c] = (float(pt["x_m"]), float(pt["z_m"]))
+    return (points["front_hub_az"][0], points["rear_hub_az"][0], points.get(channel, (0.0, 0.0))[1])
+
+
+def model_values(family: Family, tyre: str, p: dict[str, float]) -> dict[str, float]:
+    """The core's keys (docs/model.md, "Outside-physics terms") a force family's parameters ``p`` set on ``tyre``."""
+    prefix = TYRE_PREFIX[tyre]
+    if family.depends_on == "wheel_rotation":
+        # a sin(x/R + phi) = a cos(phi) sin(x/R) + a sin(phi) cos(x/R): fitted as the (sine, cosine)
+        # parts, which enter linearly and have no wrap-around, reported as amplitude and phase.
+        out = {}
+        for n in (1, 2):
+            s, c = p.get(f"runout{n}_sin_m", 0.0), p.get(f"runout{n}_cos_m", 0.0)
+            out[f"{prefix}runout{n}_m"] = math.hypot(s, c)
+            out[f"{prefix}runout{n}_phase_rad"] = math.atan2(c, s)
+        return out
+    out = {prefix + family.keys[k]: v for k, v in p.items()}
+    out.update({prefix + k: v for k, v in family.fixed.items()})
+    return out
+
+
+def _param_name(term_name: str, fp_name: str, tyre: str | None) -> str:
+    return f"{term_name}.{fp_name}" + (f".{tyre.split('_')[0]}" if tyre else "")
+
+
+def _force_term(family: Family, place: str) -> Term:
+    tyres = ("front_tyre", "rear_tyre") if place == "tyres" else (WHEEL_OF.get(place, place),)
+    name = f"{family.name}@{place}"
+    params: list[Param] = []
+    keyed: list[tuple[str, str, str | None]] = []  # (fitted name, family parameter, tyre or None for shared)
+    for fp in family.params:
+        for t in tyres if (fp.per_tyre and len(tyres) > 1) else (None,):
+            n = _param_name(name, fp.name, t)
+            params.append(Param(n, fp.starts[0], fp.lo, fp.hi, fp.unit, fp.label))
+            keyed.append((n, fp.name, t))
+    grids = [[(n, s) for s in next(fp.starts for fp in family.params if fp.name == f)] for n, f, _ in keyed]
+    # Per-tyre parameters start alike on both tyres (the grid over one tyre's starts, not their product).
+    by_family: dict[str, list[list[tuple[str, float]]]] = {}
+    for (_n, f, _), g in zip(keyed, grids):
+        by_family.setdefault(f, []).append(g)
+    axes = [[dict(pair) for pair in zip(*gs)] for gs in by_family.values()]
+    starts = [{k: v for d in combo for k, v in d.items()} for combo in itertools.product(*axes)]
+
+    def extend(m: ScooterModel, p: dict[str, float]) -> Variant:
+        values: dict[str, float] = {}
+        for t in tyres:
+            own = {f: p[n] for n, f, tt in keyed if tt in (t, None)}
+            values.update(model_values(family, t, own))
+        return Variant(m.with_values(values))
+
+    effect = Effect(
+        name=name,
+        params=params,
+        starts=starts,
+        applies=lambda m: True,
+        extend=extend,
+        physics=family.meaning,
+        shows=f"depends on the {family.depends_on.replace('_', ' ')} at {place.replace('_', ' ')}",
+        signature=Signature(frozenset(FORCE_CHANNELS), None, (0.0, 1e9)),
+        evidence=None,
+    )
+    return Term(family, place, effect, tyres)
+
+
+def _measurement_term(family: Family, channel: str, geom: tuple[float, float, float]) -> Term:
+    name = f"{family.name}@sensor:{channel}"
+    fp = family.params[0]
+    pname = _param_name(name, fp.name, None)
+
+    def extend(m: ScooterModel, p: dict[str, float]) -> Variant:
+        return Variant(m, readings=((channel, family.measurement, p[pname], geom),))
+
+    effect = Effect(
+        name=name,
+        params=[Param(pname, fp.starts[0], fp.lo, fp.hi, fp.unit, fp.label)],
+        starts=[{pname: s} for s in fp.starts],
+        applies=lambda m: True,
+        extend=extend,
+        physics=family.meaning,
+        shows=f"one sensor, {channel}: its reading depends on the {family.depends_on.replace('_', ' ')}",
+        signature=Signature(frozenset({channel}), None, (0.0, 1e9)),
+        evidence=None,
+    )
+    return Term(family, f"sensor:{channel}", effect, (), channel)
+
+
+def terms(case: Case, families: tuple[Family, ...] = FAMILIES) -> list[Term]:
+    """Every family at every place the case has (a runout needs the wheel's radius; a sensor term, its channel)."""
+    out = []
+    for fam in families:
+        for place in fam.places:
+            if place == "sensor:*":
+                out += [_measurement_term(fam, c, geometry(case, c)) for c in case.channels]
+            elif fam.depends_on == "wheel_rotation" and wheel_radius_m(case, WHEEL_OF[place]) is None:
+                continue
+            else:
+                out.append(_force_term(fam, place))
+    return out
+
+
+def _weighted_residuals(runs: list[Run], sims: dict, bias: dict) -> dict[tuple[str, str], np.ndarray]:
+    """Per (run, channel) the residual weighted as in the fit (its squares sum to the cost's share)."""
+    out = {}
+    for r in runs:
+        for c, y in r.channels.items():
+            w = 1.0 / (float(np.sqrt(np.mean(y**2))) * math.sqrt(len(y)))
+            out[(r.id, c)] = (y - sims[r.id][c] - bias.get(c, 0.0)) * w
+    return out
+
+
+def wheel_positions_m(run: Run, al: Alignment, tyre: str, wheelbase_m: float) -> np.ndarray:
+    """Distance the wheel has rolled at each sample (FORMAT.md time base; the rear wheel one wheelbase behind), m."""
+    t = np.arange(run.n_samples) / run.sample_rate_hz
+    x = run.front_wheel_start_x_m + al.speed_mps * (t + al.tau_s)
+    return x if tyre == "front_tyre" else x - wheelbase_m
+
+
+def screen(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], regions: list[dict]) -> tuple[float, dict[str, float]]:
+    """(share of the fit runs' residual energy the term can explain before any fit, a start read off it).
+
+    ``wheel_rotation``: the residual's least-squares projection, per run and channel, on the first two
+    harmonics of the wheel's rotation (a runout drives the scooter at the wheel's revolution frequency
+    and twice it); ``regression``: the channel residual's regression on the term's reading (exact for
+    a measurement term: it is linear in its parameter), whose coefficient is the start; ``impacts``: the
+    located residual's share on the hub and deck channels in the impact windows (a force at a tyre acts
+    where the tyres are loaded and unloaded), halved, since it does not tell the force families apart.
+    """
+    e = _weighted_residuals(runs, sims, bias)
+    total = sum(float(np.sum(v**2)) for v in e.values()) or 1.0
+    fam = term.family
+    if fam.screen == "regression":
+        num = den = 0.0
+        for r in runs:
+            if term.channel not in r.channels:
+                continue
+            w = 1.0 / (float(np.sqrt(np.mean(r.channels[term.channel] ** 2))) * math.sqrt(r.n_samples))
+            geom = geometry(case, term.channel)
+            g = READINGS[fam.measurement](sims[r.id], term.channel, _SCREEN_STEP, geom) / _SCREEN_STEP * w
+            num += float(np.dot(e[(r.id, term.channel)], g))
+            den += float(np.dot(g, g))
+        if den <= 0:
+            return 0.0, {}
+        fp = fam.params[0]
+        beta = float(np.clip(num / den, fp.lo, fp.hi))
+        return num * num / den / total, {term.effect.params[0].name: beta}
+    if fam.screen == "wheel_rotation":
+        tyre = term.tyres[0]
+        radius = wheel_radius_m(case, tyre)
+        assert radius is not None
+        explained = 0.0
+        for r in runs:
+            x = wheel_positions_m(r, align[r.id], tyre, case.model.wheelbase_m)
+            basis = np.column_stack([f(n * x / radius) for n in (1, 2) for f in (np.sin, np.cos)])
+            for c in r.channels:
+                y = e[(r.id, c)]
+                coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+                explained += float(np.sum((basis @ coef) ** 2))
+        return explained / total, {}
+    share = sum(g["share_of_residual"] for g in regions if g["channel"] in FORCE_CHANNELS and g["event"] in ("front impact", "rear impact", "random road"))
+    return 0.5 * float(share), {}
+
+
+def readings_of(term: Term, params: dict[str, float]) -> dict[str, dict[str, float]]:
+    """Per place (each tyre of a force term, or the sensor), the family's parameters in SI from the fitted ones."""
+    out: dict[str, dict[str, float]] = {}
+    places = [t if term.family.depends_on != "wheel_rotation" else term.place for t in term.tyres] or [term.place]
+    for place, tyre in zip(places, term.tyres or (None,)):
+        own: dict[str, float] = {}
+        for q in term.effect.params:
+            fam_name = q.name[len(term.name) + 1 :].split(".")[0]
+            suffix = q.name.rsplit(".", 1)[-1]
+            if tyre is None or suffix == fam_name or suffix == tyre.split("_")[0]:
+                own[fam_name] = params[q.name]
+        out[place] = own
+    return out
+
+
+def si_parameters(term: Term, own: dict[str, float], sigma: dict[str, float], tyre: str | None, case: Case) -> tuple[dict[str, float], dict[str, float]]:
+    """The law's parameters in SI units (a runout as amplitude and phase, with the wheel's radius) and their sigma."""
+    fam = term.family
+    if fam.depends_on == "wheel_rotation":
+        vals: dict[str, float] = {}
+        sig: dict[str, float] = {}
+        for n in (1, 2):
+            s, c = own.get(f"runout{n}_sin_m", 0.0), own.get(f"runout{n}_cos_m", 0.0)
+            ss, sc = sigma.get(f"runout{n}_sin_m", float("nan")), sigma.get(f"runout{n}_cos_m", float("nan"))
+            a = math.hypot(s, c)
+            vals[f"runout{n}_m"] = a
+            vals[f"runout{n}_phase_rad"] = math.atan2(c, s)
+            sig[f"runout{n}_m"] = math.sqrt((s * ss) ** 2 + (c * sc) ** 2) / a if a > 0 else max(ss, sc)
+            sig[f"runout{n}_phase_rad"] = math.sqrt((c * ss) ** 2 + (s * sc) ** 2) / (a * a) if a > 0 else float("nan")
+        radius = wheel_radius_m(case, tyre or term.tyres[0])
+        if radius is not None:
+            vals["R_m"] = radius
+        return vals, sig
+    return dict(own) | {k: v for k, v in fam.fixed.items()}, {k: sigma[k] for k in own if k in sigma}
+
+
+def term_curve(fam: Family, si: dict[str, float]) -> tuple[np.ndarray, np.ndarray, str, str]:
+    """(x, y, x label, y label): a found term (its family, its SI parameters) against its variable, for the report's plot."""
+    if fam.depends_on == "wheel_rotation":
+        phi = np.linspace(0.0, 2 * math.pi, 361)
+        h = si.get("runout1_m", 0.0) * np.sin(phi + si.get("runout1_phase_rad", 0.0)) + si.get("runout2_m", 0.0) * np.sin(
+            2 * phi + si.get("runout2_phase_rad", 0.0)
+        )
+        return np.degrees(phi), 1e3 * h, "wheel angle x/R (deg)", "extra road height (mm)"
+    if fam.depends_on == "deflection_rate":
+        v = np.linspace(-0.2, 0.2, 401)
+        return v, si.get("friction_n", 0.0) * np.tanh(v / fam.fixed.get("friction_v0_m_per_s", 0.01)), "deflection rate d' (m/s)", "force (N)"
+    if fam.depends_on == "deflection":
+        d = np.linspace(0.0, 0.03, 301)
+        if "cubic_n_per_m3" in si:
+            return 1e3 * d, si["cubic_n_per_m3"] * d**3, "tyre deflection d (mm)", "extra force (N)"
+        return 1e3 * d, si.get("bump_stop_n_per_m", 0.0) * np.maximum(0.0, d - si.get("bump_stop_gap_m", 0.0)), "tyre deflection d (mm)", "extra force (N)"
+    if fam.depends_on == "time":
+        t = np.linspace(0.0, 10.0, 101)
+        return t, 1 + si.get("stiffness_drift_per_s", 0.0) * t, "time from the run's start (s)", "stiffness factor"
+    a = np.linspace(-200.0, 200.0, 401)
+    k = next(iter(si.values()), 0.0)
+    if fam.measurement == "pitch_offset":
+        return a, k * a, "pitch acceleration (rad/s^2)", "extra reading (m/s^2)"
+    if fam.measurement == "tilt":
+        return a, math.sin(k) * a, "fore-aft acceleration (m/s^2)", "extra reading (m/s^2)"
+    return a, k * a, "vertical acceleration (m/s^2)", "extra reading (m/s^2)"
+
+
+def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float], fit: dict[str, list[float]], case: Case) -> list[dict]:
+    """FORMAT.md ``found`` entries of an accepted term: one per place it is resolved at.
+
+    A force term on both tyres gives an entry for each tyre whose force parameter is at least twice its
+    sigma (and the larger one always): a friction fitted on both tyres and found on one is reported there.
+    """
+    fam = term.family
+    per_place = readings_of(term, params)
+    sig_place = readings_of(term, {k: sigma.get(k, float("nan")) for k in params})
+    main = fam.params[0].name
+    entries = []
+    for i, (place, own) in enumerate(per_place.items()):
+        tyre = term.tyres[i] if term.tyres else None
+        si, si_sigma = si_parameters(term, own, sig_place[place], tyre, case)
+        entries.append((place, si, si_sigma, abs(own.get(main, 0.0)), sig_place[place].get(main, float("nan"))))
+    biggest = max(e[3] for e in entries) if entries else 0.0
+    out = []
+    for place, si, si_sigma, size, s in entries:
+        if size < biggest and not (math.isfinite(s) and size >= 2 * s):
+            continue
+        reading = {
+            rd.label: f"{si[rd.param] * rd.scale:.4g} {rd.unit}"
+            + (f" +- {si_sigma[rd.param] * rd.scale:.2g}" if math.isfinite(si_sigma.get(rd.param, float("nan"))) else "")
+            for rd in fam.readings
+            if rd.param in si
+        }
+        out.append(
+            {
+                "where": place,
+                "depends_on": fam.depends_on,
+                "family": fam.name,
+                "name": fam.physical_name,
+                "law": fam.law,
+                "parameters": {k: _round(v) for k, v in si.items()},
+                "sigma": {k: _round(v) for k, v in si_sigma.items()},
+                "reading": reading,
+                "meaning": fam.meaning,
+                "fit": fit,
+            }
+        )
+    return out
+
+
+def _round(v: float) -> float | None:
+    return float(f"{v:.5g}") if math.isfinite(v) else None
