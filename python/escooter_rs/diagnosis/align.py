@@ -80,6 +80,8 @@ class Variant:
     """Measurement terms on the simulated channels: ``(channel, reading, value, geometry)`` each, the
     channel reading ``families.READINGS[reading](sim, channel, value, geometry)`` on top of its
     simulated acceleration (applied after the core's simulation, so they cost no simulation)."""
+    step_divisor: int = 1
+    """The RK4 step is ``dt_for(fs) / step_divisor``: 2 is the same simulation at half the step (the numerics floor's check)."""
 
 
 @dataclass(frozen=True)
@@ -102,7 +104,7 @@ def _job(variant: Variant, run: Run, al: Alignment) -> tuple[float, float, int, 
     """
     v = al.speed_mps
     tau = al.tau_s + variant.advance_s
-    dt = dt_for(run.sample_rate_hz)
+    dt = dt_for(run.sample_rate_hz) / variant.step_divisor
     wb = variant.model.wheelbase_m
     t_off = (run.front_wheel_start_x_m + v * tau - run.road.x_m[0] - wb) / v
     m = max(0, int(math.floor(t_off / dt)))

@@ -75,6 +75,8 @@ class Diagnosis:
     """FORMAT.md's ``found`` entries: terms outside the library, found, modelled and fitted (``found.found_entries``)."""
     found_without: dict[str, dict] = field(default_factory=dict)
     """Per run, the final model's channels with the found terms taken out (its factors and time bases kept): the report's "without"."""
+    numerics_floor: dict[str, dict[str, float]] = field(default_factory=dict)
+    """Per run and channel, the NRMSE the simulator's time step leaves (numerics.numerics_floor, at the recalibrated model)."""
     library_in_model: list[str] = field(default_factory=list)
     """Library effects accepted into the final model (with ``effects == ["unexplained"]`` they explain part of the residual)."""
 
@@ -118,6 +120,7 @@ class Diagnosis:
                 for c in self.candidates
             ],
             "noise_floor_nrmse": self.noise_floor,
+            "numerics_floor_nrmse": {r: {c: round(v, 5) for c, v in ch.items()} for r, ch in self.numerics_floor.items()},
             "time_local": self.time_local.to_json() if self.time_local is not None else None,
             "explanation": self.explanation,
             "warnings": self.case.warnings,

@@ -31,6 +31,7 @@ from .explain import explain
 from .found import Term, found_entries, screen
 from .found import terms as found_terms
 from .locate import explained, locate
+from .numerics import numerics_floor
 from .params import Param, baseline_params
 from .recalibrate import FitResult, evaluate, evaluate_many, fit, residuals
 from .result import Candidate, Diagnosis
@@ -392,6 +393,8 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, rules)
     regions = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m, top=10_000)
     floor = noise_floor(runs, rules, recal.sims, recal.bias)
+    # The simulator's own convergence at the recalibrated model: reported per run and channel.
+    numerics = numerics_floor(runs, build0(recal.params), recal.align)
     floor_rms = _rms(floor, runs)
     # Two floors. Below noise_ratio x the noise floor there is nothing to explain. Below
     # numerics_floor_nrmse the residual is at the level numerics (and the truth simulator's own, on the
@@ -583,6 +586,7 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         located_recalibrated=located_recal,
         found=found,
         found_without=found_without,
+        numerics_floor=numerics,
         library_in_model=[e.name for e in chosen if e.name in BY_NAME],
     )
     d.explanation = explain(d, BY_NAME)

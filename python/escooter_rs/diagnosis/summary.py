@@ -115,6 +115,11 @@ def time_bases(d: Any) -> list[dict[str, Any]]:
     return out
 
 
+def _rms_of(table: dict[str, dict[str, float]]) -> float | None:
+    vals = [v for ch in table.values() for v in ch.values()]
+    return round(float(np.sqrt(np.mean(np.square(vals)))), 4) if vals else None
+
+
 def residual_check(d: Any) -> dict[str, Any]:
     """The final residual against the noise floor and the numerics level, with a verdict.
 
@@ -133,7 +138,11 @@ def residual_check(d: Any) -> dict[str, Any]:
             fl = floor.get(r.id, {}).get(c, 0.0)
             ex = math.sqrt(max(0.0, v * v - fl * fl))
             sq.append(ex * ex)
-            rows.append({"run": r.id, "channel": c, "final_nrmse": round(v, 4), "noise_floor": round(fl, 4), "excess": round(ex, 4)})
+            row = {"run": r.id, "channel": c, "final_nrmse": round(v, 4), "noise_floor": round(fl, 4), "excess": round(ex, 4)}
+            measured = getattr(d, "numerics_floor", {}).get(r.id, {}).get(c)
+            if measured is not None:
+                row["numerics_floor"] = round(measured, 4)
+            rows.append(row)
     excess = math.sqrt(float(np.mean(sq))) if sq else 0.0
     noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
     final_rms = fin.mean_nrmse()
@@ -162,6 +171,7 @@ def residual_check(d: Any) -> dict[str, Any]:
         "noise_floor_rms_nrmse": round(noise, 4),
         "excess_rms_nrmse": round(excess, 4),
         "numerics_level_nrmse": rules.numerics_floor_nrmse,
+        "numerics_floor_measured_rms_nrmse": _rms_of(getattr(d, "numerics_floor", {})),
         "text": text,
         "per_channel": rows,
     }
