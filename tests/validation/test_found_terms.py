@@ -1,0 +1,101 @@
+"""Physics outside the library, end to end: a case whose answer is a term of the dictionary.
+
+* A parameter-only truth case (tests/reference/truth_sim.py) whose deck sensor sits ``DX_M`` forward of
+  where its baseline says: the recording of a sensor at x + dx reads z'' + (x + dx) theta'', i.e. the
+  recorded deck channel plus dx times the recorded pitch acceleration (the hubs' difference over the
+  wheelbase: the truth's wheels are fixed to its frame). The oracle is that offset.
+* Its report.html rendered by headless Chromium: the found term's section, its plots, a headline that
+  names it.
+* The shared examples ex10 and ex11 against their accepted answers (examples/answers.json).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import SHARED
+from reference.truth_sim import make_case
+
+pytestmark = pytest.mark.slow
+DX_M = 0.18
+CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
+
+
+@pytest.fixture(scope="module")
+def misplaced(tmp_path_factory) -> tuple[dict, Path]:
+    from escooter_rs.diagnosis import diagnose
+    from escooter_rs.diagnosis.report import write_report
+
+    root = tmp_path_factory.mktemp("found")
+    case = root / "case"
+    make_case(case, "none", seed=8123, n_runs=3)
+    spec = json.loads((case / "case.json").read_text())
+    base = spec["baseline"]
+    wheelbase = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
+    for f in sorted(case.glob("run?.csv")):
+        d = pd.read_csv(f)
+        d["deck_az"] = d["deck_az"] + DX_M * (d["front_hub_az"] - d["rear_hub_az"]) / wheelbase
+        d.to_csv(f, index=False, float_format="%.6g")
+    diag = diagnose(case)
+    paths = write_report(diag, root / "out")
+    return json.loads(paths["json"].read_text()), paths["html"]
+
+
+def test_misplaced_sensor_is_found_at_its_sensor(misplaced) -> None:
+    j, _ = misplaced
+    assert j["effects"] == ["unexplained"], (j["effects"], j["explanation"])
+    hits = [f for f in j["found"] if f["where"] == "sensor:deck_az" and f["depends_on"] in ("pitch_acceleration", "fore_aft_acceleration")]
+    assert hits, j["found"]
+    f = hits[0]
+    assert f["name"] == "misplaced_sensor"
+    assert f["parameters"]["offset_m"] == pytest.approx(DX_M, rel=0.15)
+    without, with_ = f["fit"]["held_out_nrmse"]
+    assert with_ < 0.5 * without
+    assert set(f) >= {"where", "depends_on", "law", "parameters", "sigma", "fit", "name"}
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (Debian: apt-get install -y chromium)")
+def test_found_term_report_renders(misplaced, tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    _, html_path = misplaced
+    probe = tmp_path / "probe.html"
+    script = """<script>
+const imgs = Array.from(document.images);
+const ok = imgs.filter(i => i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().right <= window.innerWidth + 1).length;
+const heads = Array.from(document.querySelectorAll('h2')).map(h => h.textContent).join('|');
+document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, ok, document.querySelector('.answer').textContent, heads].join(';');
+</script>"""
+    probe.write_text(html_path.read_text().replace("</body>", script + "</body>"))
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1366,900"]
+    res = subprocess.run([CHROMIUM, *flags, "--dump-dom", probe.as_uri()], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr[-2000:]
+    title = res.stdout.split("<title>", 1)[1].split("</title>", 1)[0]
+    _, scroll_w, inner_w, n_img, n_ok, answer, heads = title.split(";", 6)
+    assert int(scroll_w) <= int(inner_w)
+    assert int(n_img) == int(n_ok) and int(n_img) >= 8  # per run time and spectrum, the term's law, the fit with and without
+    assert "misplaced_sensor" in answer and "sensor:deck_az" in answer, answer
+    assert "Found outside the library (1): misplaced_sensor at sensor:deck_az" in heads, heads
+
+
+EXAMPLES = SHARED / "recordings" / "examples"
+
+
+@pytest.mark.parametrize("name", ["ex10", "ex11"])
+def test_shared_outside_physics_examples(name: str, tmp_path: Path) -> None:
+    if not (EXAMPLES / name).is_dir():
+        pytest.skip(f"shared example {name} not present ({EXAMPLES})")
+    from escooter_rs.diagnosis import diagnose
+
+    answer = json.loads((EXAMPLES / "answers.json").read_text())[name]
+    j = diagnose(EXAMPLES / name).to_json()
+    assert j["effects"] == answer["effects"], (j["effects"], j["explanation"])
+    ok = [f for f in j["found"] if f["where"] in answer["found"]["where"] and f["depends_on"] in answer["found"]["depends_on"]]
+    assert ok, (j["found"], answer["found"])
+    assert all(np.isfinite(v) for f in ok for v in f["fit"]["held_out_nrmse"])
