@@ -82,7 +82,8 @@ class Rules:
         0.10,
         "NRMSE",
         "the dictionary's terms are tried only when the reference of a round (no library effect accepted in it) leaves more than this beyond "
-        "the noise (RMS over runs and channels of sqrt(NRMSE^2 - floor^2)) on the fit runs: below it the library's answer stands",
+        "the noise on the fit runs (RMS over runs and channels of sqrt(NRMSE^2 - floor^2)), or in one channel beyond the noise and the "
+        "measured numerics floor (a sensor's own error lives in one channel): below it the library's answer stands",
     )
     found_min_screen: float = _rule(
         0.05, "fraction", "a term is fitted only if its screen (found.screen) can explain at least this share of the residual energy"

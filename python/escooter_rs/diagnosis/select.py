@@ -335,6 +335,17 @@ def _screened_terms(case: Case, fit_runs: list[Run], ref: _Model, now: _Model, p
     return out[: rules.found_max_candidates]
 
 
+def channel_excess(
+    nrmse: dict[str, dict[str, float]], noise: dict[str, dict[str, float]], numerics: dict[str, dict[str, float]], runs: list[Run]
+) -> dict[str, float]:
+    """Per channel, the RMS over runs of the residual beyond both measured floors, sqrt(max(0, NRMSE^2 - noise^2 - numerics^2))."""
+    acc: dict[str, list[float]] = {}
+    for r in runs:
+        for c, v in nrmse.get(r.id, {}).items():
+            acc.setdefault(c, []).append(max(0.0, v * v - noise[r.id].get(c, 0.0) ** 2 - numerics.get(r.id, {}).get(c, 0.0) ** 2))
+    return {c: float(np.sqrt(np.mean(v))) for c, v in acc.items()}
+
+
 def excess_nrmse(nrmse: dict[str, dict[str, float]], floor: dict[str, dict[str, float]], runs: list[Run]) -> float:
     """RMS over runs and channels of the residual beyond the noise, sqrt(max(0, NRMSE^2 - floor^2))."""
     vals = [max(0.0, v * v - floor[r.id].get(c, 0.0) ** 2) for r in runs for c, v in nrmse.get(r.id, {}).items()]
@@ -460,10 +471,12 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
         cands += found
         top = found[0] if found else None
-        if (top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1)) and residual_left and held:
-            # No library effect is accepted, yet the residual is above the floors: the dictionary's terms,
-            # screened by where the residual lives, compete under the same rule (tighter: held-out evidence).
-            excess = excess_nrmse(ref.fit.nrmse, floor, fit_runs)
+        if (top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1)) and held:
+            # No library effect is accepted, yet the residual is above the floors, over the case or in one
+            # channel (a sensor's own error lives in one channel; averaged over all it can sit under the
+            # case's floors): the dictionary's terms, screened by where the residual lives, compete under
+            # the same rule (tighter: held-out evidence).
+            excess = max(excess_nrmse(ref.fit.nrmse, floor, fit_runs), max(channel_excess(ref.fit.nrmse, floor, numerics, fit_runs).values(), default=0.0))
             if excess > rules.found_entry_excess_nrmse:
                 screened = _screened_terms(case, fit_runs, ref, now, term_pool, regs, rules)
                 log.info(
