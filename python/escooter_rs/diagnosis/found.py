@@ -318,6 +318,12 @@ def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float],
             for rd in fam.readings
             if rd.param in si
         }
+        if fam.measurement == "pitch_offset" and term.channel:
+            # At constant speed a tilt reads the same regressor (dx = -h sin(alpha)): give its reading too.
+            h = geometry(case, term.channel)[2]
+            dx = si.get(fam.params[0].name, 0.0)
+            if h != 0 and abs(dx / h) <= 1:
+                reading["or a tilt in the pitch plane (the same reading at constant speed)"] = f"{math.degrees(math.asin(-dx / h)):.3g} deg"
         out.append(
             {
                 "where": place,

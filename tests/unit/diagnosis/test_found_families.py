@@ -202,3 +202,14 @@ def test_a_family_is_data() -> None:
     assert [t.channel for t in made] == ["front_hub_az", "rear_hub_az", "deck_az", "handlebar_az"]
     with pytest.raises(ValueError, match="measurement"):
         Family(**{**fam.__dict__, "measurement": "no_such_reading"})
+
+
+def test_offset_entry_gives_the_equivalent_tilt() -> None:
+    """At the handlebar (h = 1 m) an offset of -h sin(8 deg) is also read as an 8 degree tilt."""
+    _, _, _, sim = _rigid_frame()
+    case = _case(sim)
+    t = next(t for t in terms(case) if t.name == "sensor_pitch_offset@sensor:handlebar_az")
+    dx = -math.sin(math.radians(8.0))
+    (e,) = found_entries(t, {t.effect.params[0].name: dx}, {}, {"fit_nrmse": [0.1, 0.03], "held_out_nrmse": [0.1, 0.03]}, case)
+    assert e["where"] == "sensor:handlebar_az" and e["name"] == "misplaced_sensor"
+    assert e["reading"]["or a tilt in the pitch plane (the same reading at constant speed)"] == "8 deg"
