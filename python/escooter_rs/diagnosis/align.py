@@ -80,6 +80,12 @@ class Variant:
     """Measurement terms on the simulated channels: ``(channel, reading, value, geometry)`` each, the
     channel reading ``families.READINGS[reading](sim, channel, value, geometry)`` on top of its
     simulated acceleration (applied after the core's simulation, so they cost no simulation)."""
+    road_phase: tuple = ()
+    """Out-of-round wheels whose runout phases in ``model`` are referred to the road abscissa:
+    ``(tyre prefix, wheel radius R in m, wheel's offset behind the front contact in m)`` each. The core
+    counts the runout angle from the distance the wheel has rolled since the simulation's start; a
+    wheel's angle is a property of the wheel on the road, the same in every run of a case (as a
+    road position is), so each job gets the phases shifted by its start abscissa (:func:`road_phased`)."""
     step_divisor: int = 1
     """The RK4 step is ``dt_for(fs) / step_divisor``: 2 is the same simulation at half the step (the numerics floor's check)."""
 
@@ -155,9 +161,27 @@ def clear_simulation_cache() -> None:
     _SIMS.clear()
 
 
+def road_phased(variant: Variant, run: Run, al: Alignment) -> ScooterModel:
+    """The variant's model for one job: each road-referred runout phase shifted by the wheel's start abscissa.
+
+    h = a sin(x_road / R + phi) with x_road = x_start + rolled is a sin(rolled / R + phi + x_start / R)
+    (and 2 x_start / R for the twice-per-revolution harmonic), rolled being what the core counts.
+    """
+    if not variant.road_phase:
+        return variant.model
+    _, x0, _, _ = _job(variant, run, al)
+    values = {}
+    for prefix, radius_m, behind_m in variant.road_phase:
+        x_start = x0 - behind_m
+        for n in (1, 2):
+            key = f"{prefix}runout{n}_phase_rad"
+            values[key] = math.remainder(float(variant.model.get(key)) + n * x_start / radius_m, 2 * math.pi)
+    return variant.model.with_values(values)
+
+
 def _sim_key(variant: Variant, run: Run, al: Alignment) -> tuple:
     # The run by identity (checked on a hit: a freed run's id may be reused) and the core job itself.
-    return (variant.model.to_json(), variant.patch_m, variant.sensor, id(run), _job(variant, run, al))
+    return (variant.model.to_json(), variant.road_phase, variant.patch_m, variant.sensor, id(run), _job(variant, run, al))
 
 
 def _cached(key: tuple, run: Run) -> dict[str, np.ndarray] | None:
@@ -188,7 +212,7 @@ def _simulate_uncached(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[
     road_arrays: list[tuple[np.ndarray, np.ndarray]] = []
     jobs = []
     for variant, run, al in items:
-        js = variant.model.to_json()
+        js = road_phased(variant, run, al).to_json()
         mi = models.setdefault(js, len(models))
         road = patch_road(run, variant.patch_m)
         kept.append(road)

@@ -91,8 +91,9 @@ def _param_name(term_name: str, fp_name: str, tyre: str | None) -> str:
     return f"{term_name}.{fp_name}" + (f".{tyre.split('_')[0]}" if tyre else "")
 
 
-def _force_term(family: Family, place: str) -> Term:
+def _force_term(family: Family, place: str, case: Case) -> Term:
     tyres = ("front_tyre", "rear_tyre") if place == "tyres" else (WHEEL_OF.get(place, place),)
+    radius = {t: wheel_radius_m(case, t) or 0.1 for t in tyres}
     name = f"{family.name}@{place}"
     params: list[Param] = []
     keyed: list[tuple[str, str, str | None]] = []  # (fitted name, family parameter, tyre or None for shared)
@@ -114,7 +115,9 @@ def _force_term(family: Family, place: str) -> Term:
         for t in tyres:
             own = {f: p[n] for n, f, tt in keyed if tt in (t, None)}
             values.update(model_values(family, t, own))
-        return Variant(m.with_values(values))
+        # A wheel's runout phase is referred to the road abscissa (the same wheel on the same road in every run).
+        phase = tuple((TYRE_PREFIX[t], radius[t], 0.0 if t == "front_tyre" else m.wheelbase_m) for t in tyres) if family.depends_on == "wheel_rotation" else ()
+        return Variant(m.with_values(values), road_phase=phase)
 
     effect = Effect(
         name=name,
@@ -162,7 +165,7 @@ def terms(case: Case, families: tuple[Family, ...] = FAMILIES) -> list[Term]:
             elif fam.depends_on == "wheel_rotation" and wheel_radius_m(case, WHEEL_OF[place]) is None:
                 continue
             else:
-                out.append(_force_term(fam, place))
+                out.append(_force_term(fam, place, case))
     return out
 
 
