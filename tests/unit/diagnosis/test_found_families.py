@@ -213,3 +213,23 @@ def test_offset_entry_gives_the_equivalent_tilt() -> None:
     (e,) = found_entries(t, {t.effect.params[0].name: dx}, {}, {"fit_nrmse": [0.1, 0.03], "held_out_nrmse": [0.1, 0.03]}, case)
     assert e["where"] == "sensor:handlebar_az" and e["name"] == "misplaced_sensor"
     assert e["reading"]["or a tilt in the pitch plane (the same reading at constant speed)"] == "8 deg"
+
+
+def test_runout_phase_is_referred_to_the_road() -> None:
+    """Each core job's phase is the road-referred phase plus the wheel's start abscissa over R (2x for the second harmonic)."""
+    from escooter_rs.diagnosis.align import _job, road_phased
+
+    _, _, _, sim = _rigid_frame()
+    case = _case(sim)
+    try:
+        model = case.model.with_values({"tire_front.runout1_m": 3e-4, "tire_front.runout1_phase_rad": 0.4, "tire_front.runout2_phase_rad": -0.2})
+    except Exception as e:  # the core's outside-physics terms are not in this build
+        pytest.skip(f"model has no runout keys: {e}")
+    v = Variant(model, road_phase=(("tire_front.", 0.127, 0.0),))
+    run, al = case.runs[0], Alignment(5.0, 0.02)
+    x0 = _job(v, run, al)[1]
+    m = road_phased(v, run, al)
+    for n, phi in ((1, 0.4), (2, -0.2)):
+        got = m.get(f"tire_front.runout{n}_phase_rad")
+        assert math.isclose(math.remainder(got - phi - n * x0 / 0.127, 2 * math.pi), 0.0, abs_tol=1e-9)
+    assert m.get("tire_front.runout1_m") == 3e-4
