@@ -346,6 +346,19 @@ def channel_excess(
     return {c: float(np.sqrt(np.mean(v))) for c, v in acc.items()}
 
 
+def _channel_well_above(
+    nrmse: dict[str, dict[str, float]], noise: dict[str, dict[str, float]], numerics: dict[str, dict[str, float]], runs: list[Run], rules: Rules
+) -> bool:
+    """Whether one channel's residual beyond both measured floors is well above them: over ``rules.noise_ratio`` x their
+    combined level sqrt(noise^2 + numerics^2) (RMS over runs) and over ``rules.explain_min_excess`` (the case-level rules, per channel)."""
+    excess = channel_excess(nrmse, noise, numerics, runs)
+    for c, e in excess.items():
+        level = float(np.sqrt(np.mean([noise[r.id].get(c, 0.0) ** 2 + numerics.get(r.id, {}).get(c, 0.0) ** 2 for r in runs if c in nrmse.get(r.id, {})])))
+        if e > max(rules.explain_min_excess, rules.noise_ratio * level):
+            return True
+    return False
+
+
 def excess_nrmse(nrmse: dict[str, dict[str, float]], floor: dict[str, dict[str, float]], runs: list[Run]) -> float:
     """RMS over runs and channels of the residual beyond the noise, sqrt(max(0, NRMSE^2 - floor^2))."""
     vals = [max(0.0, v * v - floor[r.id].get(c, 0.0) ** 2) for r in runs for c, v in nrmse.get(r.id, {}).items()]
@@ -477,7 +490,7 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             # case's floors): the dictionary's terms, screened by where the residual lives, compete under
             # the same rule (tighter: held-out evidence).
             excess = max(excess_nrmse(ref.fit.nrmse, floor, fit_runs), max(channel_excess(ref.fit.nrmse, floor, numerics, fit_runs).values(), default=0.0))
-            if excess > rules.found_entry_excess_nrmse:
+            if excess > rules.found_entry_excess_nrmse or _channel_well_above(ref.fit.nrmse, floor, numerics, fit_runs, rules):
                 screened = _screened_terms(case, fit_runs, ref, now, term_pool, regs, rules)
                 log.info(
                     "round %d: no library effect accepted, residual beyond the noise %.3f; trying %s",

@@ -36,3 +36,15 @@ def test_headline_says_more_is_missing_when_the_residual_is_above_the_floors() -
     assert "more" in headline(_d(["frame_flex"]), "above")
     assert headline(_d(["frame_flex"]), "numerics") == "frame_flex"
     assert "recalibration" in headline(_d([]), "noise")
+
+
+def test_one_channel_well_above_its_floors_opens_the_dictionary() -> None:
+    from escooter_rs.diagnosis.rules import DEFAULT_RULES
+    from escooter_rs.diagnosis.select import _channel_well_above
+
+    noise = {r.id: {"deck_az": 0.005, "handlebar_az": 0.005} for r in RUNS}
+    numerics = {r.id: {"deck_az": 0.01, "handlebar_az": 0.01} for r in RUNS}
+    quiet = {r.id: {"deck_az": 0.02, "handlebar_az": 0.02} for r in RUNS}
+    assert not _channel_well_above(quiet, noise, numerics, RUNS, DEFAULT_RULES)
+    one = {r.id: {"deck_az": 0.02, "handlebar_az": 0.09} for r in RUNS}
+    assert _channel_well_above(one, noise, numerics, RUNS, DEFAULT_RULES)
