@@ -16,7 +16,7 @@ fn bench_rk4(c: &mut Criterion) {
         let y = State::from_element(1e-4);
         group.throughput(Throughput::Elements(1));
         group.bench_function(format!("step/{name}"), |b| {
-            b.iter(|| escooter::integrate::rk4_step(0.0, &y, 1e-3, |_, y| model.state_derivative(y, &road)))
+            b.iter(|| escooter::integrate::rk4_step(0.0, &y, 1e-3, |_, y| model.state_derivative(0.0, y, &road)))
         });
         let road = CompositeRoad {
             items: vec![RoadItem::Obstacle(Obstacle::Block { start_x_m: 4.0, length_m: 0.08, height_m: 0.01, chamfer_m: 0.0005 })],
@@ -36,7 +36,7 @@ fn bench_rk4(c: &mut Criterion) {
                 let y8 = State::from_element(1e-4);
                 let road = [(0.001, 0.01), (0.0, 0.0)];
                 group.bench_function("step/cano2024_general", |b| {
-                    b.iter(|| escooter::integrate::rk4_step(0.0, &y8, 1e-3, |_, y| model.state_derivative(y, &road)))
+                    b.iter(|| escooter::integrate::rk4_step(0.0, &y8, 1e-3, |_, y| model.state_derivative(0.0, y, &road)))
                 });
             }
         }

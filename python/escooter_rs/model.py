@@ -40,6 +40,30 @@ __all__ = [
 
 PRESETS: tuple[str, ...] = tuple(_core.PRESET_NAMES)
 
+#: Outside-physics keys of a tyre (docs/model.md, "Outside-physics terms"); each defaults to 0,
+#: the baseline tyre, and is written to a model's dict only where it is not 0.
+TIRE_TERM_KEYS: tuple[str, ...] = (
+    "runout1_m",
+    "runout1_phase_rad",
+    "runout2_m",
+    "runout2_phase_rad",
+    "friction_n",
+    "friction_v0_m_per_s",
+    "cubic_n_per_m3",
+    "bump_stop_n_per_m",
+    "bump_stop_gap_m",
+    "stiffness_drift_per_s",
+)
+#: Outside-physics keys of a linear element (``handlebar_flex``, ``rider.hand_arm``'s vertical element,
+#: ``rider``'s legs: the biodynamic rider's lower element).
+ELEMENT_TERM_KEYS: tuple[str, ...] = ("friction_n", "friction_v0_m_per_s", "cubic_n_per_m3")
+
+
+def _without_zero_terms(d: dict[str, Any], keys: tuple[str, ...]) -> dict[str, Any]:
+    """``d`` less the outside-physics keys that hold their default 0 (so a baseline model's dict is unchanged)."""
+    return {k: v for k, v in d.items() if not (k in keys and v == 0.0)}
+
+
 Contact = Literal["unilateral", "bilateral"]
 
 
@@ -68,11 +92,22 @@ class RigidPart:
 
 @dataclass(frozen=True)
 class Wheel:
-    """A wheel: point mass (kg) at its hub (m); the contact point is below the hub."""
+    """A wheel: point mass (kg) at its hub (m); the contact point is below the hub.
+
+    ``radius_m`` (rolling radius) is used only by an out-of-round tyre's runout; absent, the core
+    takes 0.1 m.
+    """
 
     mass_kg: float
     x_m: float
     z_m: float
+    radius_m: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        if self.radius_m is None:
+            del d["radius_m"]
+        return d
 
 
 @dataclass(frozen=True)
@@ -89,6 +124,7 @@ class Tire:
 
     ``law="linear"`` uses ``k_n_per_m``; ``law="quadratic"`` uses
     ``a1_n_per_m`` and ``a2_n_per_m2`` (F = a1 δ + a2 δ², seed 000 eq. 5).
+    The outside-physics terms (:data:`TIRE_TERM_KEYS`, docs/model.md) default to 0.
     """
 
     law: Literal["linear", "quadratic"]
@@ -97,6 +133,16 @@ class Tire:
     k_n_per_m: float | None = None
     a1_n_per_m: float | None = None
     a2_n_per_m2: float | None = None
+    runout1_m: float = 0.0
+    runout1_phase_rad: float = 0.0
+    runout2_m: float = 0.0
+    runout2_phase_rad: float = 0.0
+    friction_n: float = 0.0
+    friction_v0_m_per_s: float = 0.0
+    cubic_n_per_m3: float = 0.0
+    bump_stop_n_per_m: float = 0.0
+    bump_stop_gap_m: float = 0.0
+    stiffness_drift_per_s: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {"law": self.law, "c_ns_per_m": self.c_ns_per_m, "contact": self.contact}
@@ -107,6 +153,7 @@ class Tire:
             d["a2_n_per_m2"] = self.a2_n_per_m2
         else:
             raise ParameterError(f"invalid parameter `law` = {self.law!r}: must be 'linear' or 'quadratic'", "law", str(self.law), "linear | quadratic")
+        d.update(_without_zero_terms({k: getattr(self, k) for k in TIRE_TERM_KEYS}, TIRE_TERM_KEYS))
         return d
 
     @classmethod
@@ -118,6 +165,7 @@ class Tire:
             k_n_per_m=d.get("k_n_per_m"),
             a1_n_per_m=d.get("a1_n_per_m"),
             a2_n_per_m2=d.get("a2_n_per_m2"),
+            **{k: d[k] for k in TIRE_TERM_KEYS if k in d},
         )
 
 
@@ -140,6 +188,9 @@ class HandArm:
     k_longitudinal_n_per_m: float
     c_longitudinal_ns_per_m: float
     shoulder_height_m: float
+    friction_n: float = 0.0
+    friction_v0_m_per_s: float = 0.0
+    cubic_n_per_m3: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -155,6 +206,10 @@ class BiodynamicRider:
     c_b_ns_per_m: float
     pitch: RiderPitch | None = None
     hand_arm: HandArm | None = None
+    #: Outside-physics terms of the legs, the lower element (:data:`ELEMENT_TERM_KEYS`, docs/model.md; default 0).
+    friction_n: float = 0.0
+    friction_v0_m_per_s: float = 0.0
+    cubic_n_per_m3: float = 0.0
 
     @property
     def mass_kg(self) -> float:
@@ -164,11 +219,17 @@ class BiodynamicRider:
 
 @dataclass(frozen=True)
 class HandlebarFlex:
-    """Compliant stem: handlebar mass (kg) on a vertical spring-damper to the frame."""
+    """Compliant stem: handlebar mass (kg) on a vertical spring-damper to the frame.
+
+    The outside-physics terms (:data:`ELEMENT_TERM_KEYS`, docs/model.md) default to 0.
+    """
 
     mass_kg: float
     k_n_per_m: float
     c_ns_per_m: float
+    friction_n: float = 0.0
+    friction_v0_m_per_s: float = 0.0
+    cubic_n_per_m3: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -218,18 +279,20 @@ class ScooterModel:
         if isinstance(self.rider, RigidPart):
             rider = {"model": "rigid", **dataclasses.asdict(self.rider)}
         elif isinstance(self.rider, BiodynamicRider):
-            rider = {"model": "biodynamic", **dataclasses.asdict(self.rider)}
+            rider = {"model": "biodynamic", **_without_zero_terms(dataclasses.asdict(self.rider), ELEMENT_TERM_KEYS)}
+            if rider["hand_arm"] is not None:
+                rider["hand_arm"] = _without_zero_terms(rider["hand_arm"], ELEMENT_TERM_KEYS)
         else:
             raise ParameterError(f"invalid parameter `rider`: {type(self.rider).__name__}", "rider", type(self.rider).__name__, "RigidPart | BiodynamicRider")
         d = {
             "frame": plain(self.frame),
-            "front_wheel": plain(self.front_wheel),
-            "rear_wheel": plain(self.rear_wheel),
+            "front_wheel": self.front_wheel.to_dict(),
+            "rear_wheel": self.rear_wheel.to_dict(),
             "tire_front": self.tire_front.to_dict(),
             "tire_rear": self.tire_rear.to_dict(),
             "rider": rider,
             "handlebar": plain(self.handlebar),
-            "handlebar_flex": plain(self.handlebar_flex),
+            "handlebar_flex": None if self.handlebar_flex is None else _without_zero_terms(plain(self.handlebar_flex), ELEMENT_TERM_KEYS),
             "gravity_m_per_s2": self.gravity_m_per_s2,
         }
         _check_numbers("", d)
@@ -287,9 +350,18 @@ class ScooterModel:
 
     # --- key paths -----------------------------------------------------------------------
     def get(self, path: str) -> Any:
-        """The value at a key path of :meth:`to_dict` (``tire_front.k_n_per_m``, ``rider.mass_kg``)."""
+        """The value at a key path of :meth:`to_dict` (``tire_front.k_n_per_m``, ``rider.mass_kg``).
+
+        A key :meth:`to_dict` leaves out at its default (an outside-physics term at 0, a wheel
+        without ``radius_m``) reads as that default.
+        """
         node: Any = self.to_dict()
-        for i, key in enumerate(path.split(".")):
+        part: Any = self  # the dataclass at the same path, for keys to_dict leaves out
+        keys = path.split(".")
+        for i, key in enumerate(keys):
+            if isinstance(node, Mapping) and key not in node and i == len(keys) - 1 and _left_out_at_default(part, key):
+                return getattr(part, key)
+            part = getattr(part, key, None) if dataclasses.is_dataclass(part) else None
             if not isinstance(node, Mapping) or key not in node:
                 where = ".".join(path.split(".")[:i]) or "the model"
                 known = ", ".join(sorted(node)) if isinstance(node, Mapping) else "none (not a section)"
@@ -322,7 +394,7 @@ class ScooterModel:
             node = d
             for key in keys[:-1]:
                 node = node[key]
-            if isinstance(node[keys[-1]], Mapping):
+            if isinstance(node.get(keys[-1]), Mapping):
                 raise ParameterError(f"invalid key path `{path}`: it names a section, not a value", path, repr(path), "a key path to a value")
             node[keys[-1]] = value
         return ScooterModel.from_dict(d, source="with_values")
@@ -387,8 +459,8 @@ class ScooterModel:
         hb = b.get("handlebar", {"x_m": 0.45, "z_m": 1.0})
         return cls(
             frame=RigidPart(**{k: b["frame"][k] for k in ("mass_kg", "cog_x_m", "cog_z_m", "iyy_cog_kgm2")}),
-            front_wheel=Wheel(fw["mass_kg"], fw["x_m"], fw["z_m"]),
-            rear_wheel=Wheel(rw["mass_kg"], rw["x_m"], rw["z_m"]),
+            front_wheel=Wheel(fw["mass_kg"], fw["x_m"], fw["z_m"], fw.get("radius_m")),
+            rear_wheel=Wheel(rw["mass_kg"], rw["x_m"], rw["z_m"], rw.get("radius_m")),
             tire_front=tire(b["tire_front"]),
             tire_rear=tire(b["tire_rear"]),
             rider=rider,
@@ -433,6 +505,15 @@ class ScooterModel:
     @property
     def wheelbase_m(self) -> float:
         return self.front_wheel.x_m - self.rear_wheel.x_m
+
+
+def _left_out_at_default(part: Any, key: str) -> bool:
+    """Whether ``key`` is a field of dataclass ``part`` that :meth:`ScooterModel.to_dict` leaves out at its default."""
+    if isinstance(part, Tire):
+        return key in TIRE_TERM_KEYS
+    if isinstance(part, (HandArm, HandlebarFlex, BiodynamicRider)):
+        return key in ELEMENT_TERM_KEYS
+    return isinstance(part, Wheel) and key == "radius_m"
 
 
 def _key_error(source: str, path: str, what: str, value: Any) -> ParameterError:

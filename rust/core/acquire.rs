@@ -38,6 +38,7 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
+use crate::model::extra_terms::add_runout;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::model::linearise::{check_step_against, rk4_stability_limit};
 use crate::road::Profile;
@@ -90,6 +91,18 @@ impl Inputs {
     #[inline]
     fn at(&self, j: usize) -> [(f64, f64); 2] {
         [self.front[j], self.rear[j]]
+    }
+
+    /// Out-of-round wheels' runout on the tabulated inputs (nothing for round wheels).
+    fn add_runout(&mut self, model: &CompiledModel, job: &AcquireJob) {
+        if !model.tires.iter().any(|t| t.tire.terms.has_runout()) {
+            return;
+        }
+        for (j, (front, rear)) in self.front.iter_mut().zip(self.rear.iter_mut()).enumerate() {
+            let mut pair = [*front, *rear];
+            add_runout(model, &mut pair, job.speed_m_per_s * half_step_time(j, job.dt_s), job.speed_m_per_s);
+            [*front, *rear] = pair;
+        }
     }
 }
 
@@ -212,7 +225,7 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
     let derivative = |t: f64, y: &State| -> State {
         // t is i dt, i dt + dt/2 or i dt + dt: the nearest half-step node.
         let j = (t * two_over_dt).round() as usize;
-        model.state_derivative(y, &inputs.at(j.min(2 * n)))
+        model.state_derivative(t, y, &inputs.at(j.min(2 * n)))
     };
     let rows = &model.sensors.vertical;
     let velocities = |qd: &DofVector| -> [f64; 4] { std::array::from_fn(|c| rows[c].1.dot(qd)) };
@@ -236,7 +249,7 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
         if index == n {
             break;
         }
-        let (qdd, _) = model.accelerations(&q, &qd, &inputs.at(2 * index));
+        let (qdd, _) = model.accelerations(index as f64 * dt, &q, &qd, &inputs.at(2 * index));
         let mut k1 = State::zeros();
         k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
         k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
@@ -314,7 +327,7 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
     let two_over_dt = 2.0 / dt;
     let derivative = |t: f64, y: &State| -> State {
         let j = (t * two_over_dt).round() as usize;
-        model.state_derivative(y, &inputs.at(j.min(2 * n)))
+        model.state_derivative(t, y, &inputs.at(j.min(2 * n)))
     };
     let mut u0 = u(0);
     let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
@@ -352,7 +365,7 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
             let t = index as f64 * dt;
             let q: DofVector = full.fixed_rows::<MAX_DOF>(0).into_owned();
             let qd: DofVector = full.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
-            let (qdd, _) = model.accelerations(&q, &qd, &inputs.at(2 * index));
+            let (qdd, _) = model.accelerations(index as f64 * dt, &q, &qd, &inputs.at(2 * index));
             let mut k1 = State::zeros();
             k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
             k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
@@ -385,10 +398,11 @@ fn acquire_checked(
     let (h, n) = check(model, stability, road, job, path)?;
     let wb = model.spec.wheelbase_m();
     let x = |j: usize| job.front_start_x_m + job.speed_m_per_s * half_step_time(j, job.dt_s);
-    let inputs = Inputs {
+    let mut inputs = Inputs {
         front: walk(road, (0..=2 * n).map(x), job.speed_m_per_s),
         rear: walk(road, (0..=2 * n).map(|j| x(j) - wb), job.speed_m_per_s),
     };
+    inputs.add_runout(model, job);
     if allow_linear_path {
         let n_states = 2 * model.active.iter().filter(|a| **a).count();
         let lin = match n_states {

@@ -11,6 +11,7 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
+use crate::model::extra_terms::add_runout;
 use crate::model::linearise::check_step;
 use crate::road::{Road, SpeedProfile};
 
@@ -98,9 +99,12 @@ pub fn check_run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec) -> Resu
 pub fn run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec, sink: &mut dyn StepSink) -> Result<()> {
     let wheelbase = model.spec.wheelbase_m();
     let dt = spec.dt_s;
+    let x_start = spec.front_position_speed(0.0).0;
     let inputs_at = |t: f64| {
         let (x, v) = spec.front_position_speed(t);
-        road_inputs(road, x, wheelbase, v)
+        let mut inputs = road_inputs(road, x, wheelbase, v);
+        add_runout(model, &mut inputs, x - x_start, v);
+        inputs
     };
 
     let start = inputs_at(0.0);
@@ -113,14 +117,14 @@ pub fn run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec, sink: &mut dy
     if let Some(vel) = spec.initial_velocity {
         y.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&vel);
     }
-    let derivative = |t: f64, y: &State| -> State { model.state_derivative(y, &inputs_at(t)) };
+    let derivative = |t: f64, y: &State| -> State { model.state_derivative(t, y, &inputs_at(t)) };
 
     for index in 0..=spec.n_steps {
         let t = index as f64 * dt;
         let inputs = inputs_at(t);
         let q: DofVector = y.fixed_rows::<MAX_DOF>(0).into_owned();
         let qd: DofVector = y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
-        let (qdd, forces) = model.accelerations(&q, &qd, &inputs);
+        let (qdd, forces) = model.accelerations(t, &q, &qd, &inputs);
         if !(qdd.iter().all(|a| a.is_finite()) && q.iter().all(|a| a.is_finite())) {
             return Err(Error::Integration { t_s: t, reason: "non-finite state".into() });
         }

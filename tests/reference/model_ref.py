@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 G_DEFAULT = 9.81
 
@@ -32,10 +33,56 @@ def tire_tangent(t: dict[str, Any], d: float) -> float:
 
 
 def static_deflection(t: dict[str, Any], load: float) -> float:
+    if t.get("cubic_n_per_m3", 0.0) or t.get("bump_stop_n_per_m", 0.0):
+        # Hardening terms: the root of the whole static law, bracketed by the bare law's root.
+        return float(brentq(lambda d: tire_static_force(t, d) - load, 0.0, static_deflection({"law": t["law"], **_law_keys(t)}, load), xtol=1e-15))
     if t["law"] == "linear":
         return load / t["k_n_per_m"]
     a1, a2 = t["a1_n_per_m"], t["a2_n_per_m2"]
+    if a2 == 0:
+        return load / a1
     return (-a1 + np.sqrt(a1 * a1 + 4 * a2 * load)) / (2 * a2)
+
+
+def _law_keys(t: dict[str, Any]) -> dict[str, Any]:
+    return {k: t[k] for k in ("k_n_per_m", "a1_n_per_m", "a2_n_per_m2") if k in t}
+
+
+# Outside-physics terms, written from docs/model.md ("Outside-physics terms"), each absent = 0.
+def tire_static_force(t: dict[str, Any], d: float) -> float:
+    """Spring law plus the cubic hardening and the one-sided stop (rate-free, at the run's start)."""
+    extra = t.get("cubic_n_per_m3", 0.0) * d**3
+    gap = t.get("bump_stop_gap_m", 0.0)
+    if d > gap:
+        extra += t.get("bump_stop_n_per_m", 0.0) * (d - gap)
+    return tire_spring(t, d) + extra
+
+
+def tire_total_force(t: dict[str, Any], d: float, dd: float, time_s: float) -> float:
+    """Radial force before the contact law: drifting spring, damper, friction, cubic, stop."""
+    f = tire_spring(t, d) * (1.0 + t.get("stiffness_drift_per_s", 0.0) * time_s) + t["c_ns_per_m"] * dd
+    if t.get("friction_n", 0.0):
+        f += t["friction_n"] * np.tanh(dd / t["friction_v0_m_per_s"])
+    return f + tire_static_force(t, d) - tire_spring(t, d)
+
+
+def runout(t: dict[str, Any], radius_m: float, distance_m: float, speed_m_per_s: float) -> tuple[float, float]:
+    """Extra road height (m) and its rate (m/s) of an out-of-round wheel after rolling ``distance_m``."""
+    h, hd = 0.0, 0.0
+    for k in (1, 2):
+        a, phase = t.get(f"runout{k}_m", 0.0), t.get(f"runout{k}_phase_rad", 0.0)
+        u = k * distance_m / radius_m + phase
+        h += a * np.sin(u)
+        hd += a * k * speed_m_per_s / radius_m * np.cos(u)
+    return h, hd
+
+
+def element_extra_force(e: dict[str, Any], x: float, xd: float) -> float:
+    """Friction and cubic terms of a linear element (the rider's legs, the hands' vertical element), resisting its deflection."""
+    f = e.get("cubic_n_per_m3", 0.0) * x**3
+    if e.get("friction_n", 0.0):
+        f += e["friction_n"] * np.tanh(xd / e["friction_v0_m_per_s"])
+    return f
 
 
 @dataclass
@@ -62,6 +109,7 @@ class RefModel:
         J = sum(q[3] + q[0] * ((q[1] - xg) ** 2 + (q[2] - zg) ** 2) for q in parts)
         self.m, self.xg, self.zg, self.J = m, xg, zg, J
         self.xf, self.xr = fw["x_m"], rw["x_m"]
+        self.radius = (fw.get("radius_m") or 0.1, rw.get("radius_m") or 0.1)
         self.xh, self.zh = p["handlebar"]["x_m"], p["handlebar"]["z_m"]
         self.wheelbase = self.xf - self.xr
         # Static loads from the whole system's centre of gravity.
@@ -97,8 +145,8 @@ class RefModel:
         self.M = M
         self.Minv = np.linalg.inv(M)
 
-    def forces(self, q: np.ndarray, qd: np.ndarray, road: tuple[float, float, float, float]) -> tuple[np.ndarray, float, float]:
-        """Generalised forces Q (deviations) and the two tire forces."""
+    def forces(self, q: np.ndarray, qd: np.ndarray, road: tuple[float, float, float, float], time_s: float = 0.0) -> tuple[np.ndarray, float, float]:
+        """Generalised forces Q (deviations) and the two tire forces at ``time_s`` of the run."""
         hf, hfd, hr, hrd = road
         z, th = q[0], q[1]
         zd, thd = qd[0], qd[1]
@@ -109,7 +157,7 @@ class RefModel:
             wd = zd + (x - self.xg) * thd
             d = d0 + h - w
             dd = hd - wd
-            F = tire_spring(t, d) + t["c_ns_per_m"] * dd
+            F = tire_total_force(t, d, dd, time_s)
             if t.get("contact", "unilateral") == "unilateral":
                 F = max(F, 0.0) if d > 0 else 0.0
             Q[0] += F - Fs
@@ -123,7 +171,7 @@ class RefModel:
             xa = r["attach_x_m"]
             zA, zB, zAd, zBd = q[2], q[3], qd[2], qd[3]
             zdeck, zdeckd = z + (xa - self.xg) * th, zd + (xa - self.xg) * thd
-            FA = r["k_a_n_per_m"] * (zA - zdeck) + r["c_a_ns_per_m"] * (zAd - zdeckd)
+            FA = r["k_a_n_per_m"] * (zA - zdeck) + r["c_a_ns_per_m"] * (zAd - zdeckd) + element_extra_force(r, zA - zdeck, zAd - zdeckd)
             Q[0] += FA
             Q[1] += (xa - self.xg) * FA
             Q[2] -= FA
@@ -140,7 +188,7 @@ class RefModel:
             if self.hands:
                 ha = r["hand_arm"]
                 zbar, zbard = z + (self.xh - self.xg) * th, zd + (self.xh - self.xg) * thd
-                FC = ha["k_vertical_n_per_m"] * (zB - zbar) + ha["c_vertical_ns_per_m"] * (zBd - zbard)
+                FC = ha["k_vertical_n_per_m"] * (zB - zbar) + ha["c_vertical_ns_per_m"] * (zBd - zbard) + element_extra_force(ha, zB - zbar, zBd - zbard)
                 Q[3] -= FC
                 Q[0] += FC
                 Q[1] += (self.xh - self.xg) * FC
@@ -159,16 +207,21 @@ class RefModel:
         n = self.n
 
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
-            xfront = x0 + v * t
-            hf, sf = road(xfront)
-            hr, sr = road(xfront - self.wheelbase)
-            Q, _, _ = self.forces(y[:n], y[n:], (hf, sf * v, hr, sr * v))
+            Q, _, _ = self.forces(y[:n], y[n:], self.road_inputs(road, x0, v, t), t)
             return np.concatenate([y[n:], self.Minv @ Q])
 
         return rhs
 
-    def accelerations(self, y: np.ndarray, road: tuple[float, float, float, float]) -> np.ndarray:
-        Q, _, _ = self.forces(y[: self.n], y[self.n :], road)
+    def road_inputs(self, road: Callable[[float], tuple[float, float]], x0: float, v: float, t: float) -> tuple[float, float, float, float]:
+        """(h, ḣ) front and rear at time ``t``: the road under each contact plus each wheel's runout."""
+        xfront = x0 + v * t
+        hf, sf = road(xfront)
+        hr, sr = road(xfront - self.wheelbase)
+        (rf, rfd), (rr, rrd) = runout(self.tf, self.radius[0], v * t, v), runout(self.tr, self.radius[1], v * t, v)
+        return hf + rf, sf * v + rfd, hr + rr, sr * v + rrd
+
+    def accelerations(self, y: np.ndarray, road: tuple[float, float, float, float], time_s: float = 0.0) -> np.ndarray:
+        Q, _, _ = self.forces(y[: self.n], y[self.n :], road, time_s)
         return self.Minv @ Q
 
     def deck_row(self) -> np.ndarray:

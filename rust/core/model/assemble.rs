@@ -31,8 +31,9 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::{Error, Result};
+use crate::model::extra_terms::{static_deflection_with_terms_m, static_tangent_n_per_m, tire_force_with_terms_n, ElementTerms};
 use crate::model::params::{Rider, ScooterModel, Tire};
-use crate::model::tire::{static_deflection_m, tangent_stiffness_n_per_m, tire_force_n};
+use crate::model::tire::static_deflection_m;
 
 /// Largest number of generalised coordinates.
 pub const MAX_DOF: usize = 6;
@@ -80,14 +81,25 @@ pub struct TireElement {
 
 impl TireElement {
     /// Tire force (N) and contact flag for road height `h_m`, its rate
-    /// `h_rate_m_per_s`, and the state.
+    /// `h_rate_m_per_s`, and the state, at time `t_s` of the run.
     #[inline]
     #[must_use]
-    pub fn force_n(&self, h_m: f64, h_rate_m_per_s: f64, q: &DofVector, qd: &DofVector) -> (f64, bool) {
+    pub fn force_n(&self, t_s: f64, h_m: f64, h_rate_m_per_s: f64, q: &DofVector, qd: &DofVector) -> (f64, bool) {
         let delta = self.static_deflection_m + h_m - self.hub_row.dot(q);
         let delta_rate = h_rate_m_per_s - self.hub_row.dot(qd);
-        tire_force_n(&self.tire, delta, delta_rate)
+        tire_force_with_terms_n(&self.tire, &self.tire.terms, delta, delta_rate, t_s)
     }
+}
+
+/// Outside-physics terms of a linear element (stem, hands), compiled.
+#[derive(Debug, Clone)]
+pub struct ElementTermsCompiled {
+    /// The element's deflection row: e = row · q.
+    pub row: DofVector,
+    /// `M⁻¹ row`: acceleration per newton in the element.
+    pub accel_per_newton: DofVector,
+    /// The terms (at least one non-zero).
+    pub terms: ElementTerms,
 }
 
 /// Named sensor rows (vertical and, where the model has it, longitudinal).
@@ -132,6 +144,10 @@ pub struct CompiledModel {
     pub total_cog_x_m: f64,
     /// Sensor rows.
     pub sensors: SensorRows,
+    /// Rolling radius of the front and rear wheel, m (the runout's R).
+    pub wheel_radius_m: [f64; 2],
+    /// Linear elements carrying non-zero outside-physics terms (empty for a baseline model).
+    pub element_terms: Vec<ElementTermsCompiled>,
 }
 
 fn unit(i: usize) -> DofVector {
@@ -200,6 +216,7 @@ impl CompiledModel {
         let mut damping = DofMatrix::zeros();
         mass[(dof::BOUNCE, dof::BOUNCE)] = body_mass_kg;
         mass[(dof::PITCH, dof::PITCH)] = body_iyy;
+        let mut element_rows: Vec<(DofVector, ElementTerms)> = Vec::new();
         let mut add_element = |row: DofVector, k: f64, c: f64| {
             stiffness += row * row.transpose() * k;
             damping += row * row.transpose() * c;
@@ -212,6 +229,9 @@ impl CompiledModel {
             let hx = horizontal_row(spec.handlebar.z_m);
             mass += hx * hx.transpose() * flex.mass_kg;
             add_element(unit(dof::HANDLEBAR) - handlebar_frame_row, flex.k_n_per_m, flex.c_ns_per_m);
+            if flex.terms.any() {
+                element_rows.push((unit(dof::HANDLEBAR) - handlebar_frame_row, flex.terms));
+            }
             unit(dof::HANDLEBAR)
         } else {
             handlebar_frame_row
@@ -227,6 +247,9 @@ impl CompiledModel {
             mass[(dof::RIDER_UPPER, dof::RIDER_UPPER)] = b.m_b_kg;
             let deck = vertical_row(b.attach_x_m);
             add_element(unit(dof::RIDER_LOWER) - deck, b.k_a_n_per_m, b.c_a_ns_per_m);
+            if b.terms.any() {
+                element_rows.push((unit(dof::RIDER_LOWER) - deck, b.terms));
+            }
             add_element(unit(dof::RIDER_UPPER) - unit(dof::RIDER_LOWER), b.k_b_n_per_m, b.c_b_ns_per_m);
             let m_r = b.total_mass_kg();
             total_mass_kg += m_r;
@@ -245,6 +268,9 @@ impl CompiledModel {
             }
             if let Some(h) = &b.hand_arm {
                 add_element(unit(dof::RIDER_UPPER) - handlebar_row, h.k_vertical_n_per_m, h.c_vertical_ns_per_m);
+                if h.terms.any() {
+                    element_rows.push((unit(dof::RIDER_UPPER) - handlebar_row, h.terms));
+                }
                 // Fore-aft element between the handlebar and the shoulder. Without a rider pitch DOF
                 // the rider stays upright and moves fore and aft with its feet on the deck (φ ≡ 0),
                 // so the element resists the handlebar's motion relative to the deck, z_h θ: it acts
@@ -273,6 +299,7 @@ impl CompiledModel {
         let rear_load = weight - front_load;
         let make_tire = |tire: &Tire, x: f64, load: f64, name: &str| -> Result<TireElement> {
             let d0 = static_deflection_m(&tire.law, load, &format!("{name}.static_load_n"))?;
+            let d0 = static_deflection_with_terms_m(&tire.law, &tire.terms, load, d0, name)?;
             let hub_row = vertical_row(x);
             Ok(TireElement {
                 tire: tire.clone(),
@@ -280,7 +307,7 @@ impl CompiledModel {
                 accel_per_newton: mass_inv * hub_row,
                 static_deflection_m: d0,
                 static_load_n: load,
-                static_stiffness_n_per_m: tangent_stiffness_n_per_m(&tire.law, d0),
+                static_stiffness_n_per_m: static_tangent_n_per_m(&tire.law, &tire.terms, d0),
             })
         };
         let tires = [make_tire(&spec.tire_front, xf, front_load, "tire_front")?, make_tire(&spec.tire_rear, xr, rear_load, "tire_rear")?];
@@ -310,7 +337,18 @@ impl CompiledModel {
             total_mass_kg,
             total_cog_x_m,
             sensors,
+            wheel_radius_m: [spec.front_wheel.rolling_radius_m(), spec.rear_wheel.rolling_radius_m()],
+            element_terms: element_rows
+                .into_iter()
+                .map(|(row, terms)| ElementTermsCompiled { row, accel_per_newton: mass_inv * row, terms })
+                .collect(),
         })
+    }
+
+    /// Whether any outside-physics term is non-zero (the fast linear and lane-wise paths decline such a model).
+    #[must_use]
+    pub fn has_extra_terms(&self) -> bool {
+        !self.element_terms.is_empty() || self.tires.iter().any(|t| t.tire.terms.any())
     }
 
     /// Number of active coordinates.
@@ -319,28 +357,31 @@ impl CompiledModel {
         self.active.iter().filter(|a| **a).count()
     }
 
-    /// Generalised accelerations and tire forces for road inputs
+    /// Generalised accelerations and tire forces at time `t_s` of the run for road inputs
     /// `road = [(h, ḣ) front, (h, ḣ) rear]`.
     #[inline]
     #[must_use]
-    pub fn accelerations(&self, q: &DofVector, qd: &DofVector, road: &[(f64, f64); 2]) -> (DofVector, [(f64, bool); 2]) {
+    pub fn accelerations(&self, t_s: f64, q: &DofVector, qd: &DofVector, road: &[(f64, f64); 2]) -> (DofVector, [(f64, bool); 2]) {
         let mut qdd = -(self.minv_k * q) - self.minv_c * qd;
         let mut forces = [(0.0, true); 2];
         for (i, tire) in self.tires.iter().enumerate() {
-            let (f, contact) = tire.force_n(road[i].0, road[i].1, q, qd);
+            let (f, contact) = tire.force_n(t_s, road[i].0, road[i].1, q, qd);
             qdd += tire.accel_per_newton * (f - tire.static_load_n);
             forces[i] = (f, contact);
+        }
+        for el in &self.element_terms {
+            qdd -= el.accel_per_newton * el.terms.force_n(el.row.dot(q), el.row.dot(qd));
         }
         (qdd, forces)
     }
 
-    /// State derivative `[q̇; q̈]`.
+    /// State derivative `[q̇; q̈]` at time `t_s`.
     #[inline]
     #[must_use]
-    pub fn state_derivative(&self, y: &State, road: &[(f64, f64); 2]) -> State {
+    pub fn state_derivative(&self, t_s: f64, y: &State, road: &[(f64, f64); 2]) -> State {
         let q: DofVector = y.fixed_rows::<MAX_DOF>(0).into_owned();
         let qd: DofVector = y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
-        let (qdd, _) = self.accelerations(&q, &qd, road);
+        let (qdd, _) = self.accelerations(t_s, &q, &qd, road);
         let mut dy = State::zeros();
         dy.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
         dy.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
@@ -356,6 +397,14 @@ impl CompiledModel {
         for t in &self.tires {
             k += t.hub_row * t.hub_row.transpose() * t.static_stiffness_n_per_m;
             c += t.hub_row * t.hub_row.transpose() * t.tire.c_ns_per_m;
+            let friction = t.tire.terms;
+            if friction.friction_n != 0.0 {
+                // Dry friction F tanh(δ'/v0) is a damper F / v0 for small motion.
+                c += t.hub_row * t.hub_row.transpose() * (friction.friction_n / friction.friction_v0_m_per_s);
+            }
+        }
+        for el in &self.element_terms {
+            c += el.row * el.row.transpose() * el.terms.linear_damping_ns_per_m();
         }
         (k, c)
     }

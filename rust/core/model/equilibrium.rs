@@ -10,7 +10,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::assemble::{CompiledModel, DofMatrix, DofVector, MAX_DOF};
-use crate::model::tire::{spring_force_n, tangent_stiffness_n_per_m};
+use crate::model::extra_terms::{static_force_n, static_tangent_n_per_m};
 
 /// Static deviations q for road heights `h_m = [front, rear]` under the
 /// contacts.
@@ -25,8 +25,8 @@ pub fn static_state(model: &CompiledModel, h_m: [f64; 2]) -> Result<DofVector> {
         let mut jacobian = -model.stiffness;
         for (tire, &h) in model.tires.iter().zip(h_m.iter()) {
             let delta = tire.static_deflection_m + h - tire.hub_row.dot(&q);
-            residual += tire.hub_row * (spring_force_n(&tire.tire.law, delta) - tire.static_load_n);
-            jacobian -= tire.hub_row * tire.hub_row.transpose() * tangent_stiffness_n_per_m(&tire.tire.law, delta);
+            residual += tire.hub_row * (static_force_n(&tire.tire.law, &tire.tire.terms, delta) - tire.static_load_n);
+            jacobian -= tire.hub_row * tire.hub_row.transpose() * static_tangent_n_per_m(&tire.tire.law, &tire.tire.terms, delta);
         }
         for i in 0..MAX_DOF {
             if !model.active[i] {

@@ -47,7 +47,7 @@ pub struct LinearStep<const N: usize> {
 /// Whether the model is linear in the road (linear tires).
 #[must_use]
 pub fn is_linear(model: &CompiledModel) -> bool {
-    model.tires.iter().all(|t| matches!(t.tire.law, TireLaw::Linear { .. }))
+    !model.has_extra_terms() && model.tires.iter().all(|t| matches!(t.tire.law, TireLaw::Linear { .. }))
 }
 
 impl<const N: usize> LinearStep<N> {

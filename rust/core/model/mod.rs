@@ -4,6 +4,7 @@
 pub mod apparent_mass;
 pub mod assemble;
 pub mod equilibrium;
+pub mod extra_terms;
 pub mod frequency_response;
 pub mod linear_rk4;
 pub mod linearise;

@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_finite, require_non_negative, require_positive, Error, Result};
+use crate::model::extra_terms::{ElementTerms, TireTerms};
 
 /// A rigid part with its own pitch inertia about its centre of gravity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,13 +64,31 @@ pub struct Wheel {
     pub x_m: f64,
     /// Hub height, m.
     pub z_m: f64,
+    /// Rolling radius, m (> 0); only an out-of-round tyre's runout uses it
+    /// ([`Wheel::rolling_radius_m`] when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
 }
+
+/// CHOICE: rolling radius of a wheel that gives none, m (an 8-inch scooter tyre, as the
+/// tyre enveloping's default).
+pub const DEFAULT_WHEEL_RADIUS_M: f64 = 0.1;
 
 impl Wheel {
     fn validate(&self, path: &str) -> Result<()> {
         require_positive(&format!("{path}.mass_kg"), self.mass_kg)?;
         require_finite(&format!("{path}.x_m"), self.x_m)?;
-        require_finite(&format!("{path}.z_m"), self.z_m)
+        require_finite(&format!("{path}.z_m"), self.z_m)?;
+        if let Some(r) = self.radius_m {
+            require_positive(&format!("{path}.radius_m"), r)?;
+        }
+        Ok(())
+    }
+
+    /// The rolling radius, m: `radius_m`, else [`DEFAULT_WHEEL_RADIUS_M`].
+    #[must_use]
+    pub fn rolling_radius_m(&self) -> f64 {
+        self.radius_m.unwrap_or(DEFAULT_WHEEL_RADIUS_M)
     }
 }
 
@@ -124,6 +143,9 @@ pub struct Tire {
     /// Contact: bilateral or unilateral (default, physical).
     #[serde(default)]
     pub contact: Contact,
+    /// Outside-physics terms (all zero by default).
+    #[serde(flatten, default)]
+    pub terms: TireTerms,
 }
 
 impl Tire {
@@ -135,7 +157,8 @@ impl Tire {
                 require_non_negative(&format!("{path}.a2_n_per_m2"), a2_n_per_m2)?;
             }
         }
-        require_non_negative(&format!("{path}.c_ns_per_m"), self.c_ns_per_m)
+        require_non_negative(&format!("{path}.c_ns_per_m"), self.c_ns_per_m)?;
+        self.terms.validate(path)
     }
 }
 
@@ -170,6 +193,9 @@ pub struct HandArm {
     pub c_longitudinal_ns_per_m: f64,
     /// Height of the shoulder above the deck (where the arms act on the body), m (> 0).
     pub shoulder_height_m: f64,
+    /// Outside-physics terms of the vertical element (all zero by default).
+    #[serde(flatten, default)]
+    pub terms: ElementTerms,
 }
 
 /// The standing 2-DOF rider (Matsumoto & Griffin 2003, as tuned in seed 000
@@ -196,6 +222,9 @@ pub struct BiodynamicRider {
     /// Optional hand-arm elements.
     #[serde(default)]
     pub hand_arm: Option<HandArm>,
+    /// Outside-physics terms of the legs (the lower element, deck to m_A; all zero by default).
+    #[serde(flatten, default)]
+    pub terms: ElementTerms,
 }
 
 /// Seed 000 Table 4: m_A per kg of rider mass, as printed.
@@ -222,6 +251,7 @@ impl BiodynamicRider {
             c_b_ns_per_m: 4.37 * mass_kg,
             pitch: None,
             hand_arm: None,
+            terms: ElementTerms::default(),
         }
     }
 
@@ -239,6 +269,7 @@ impl BiodynamicRider {
         require_positive(&format!("{path}.k_b_n_per_m"), self.k_b_n_per_m)?;
         require_non_negative(&format!("{path}.c_a_ns_per_m"), self.c_a_ns_per_m)?;
         require_non_negative(&format!("{path}.c_b_ns_per_m"), self.c_b_ns_per_m)?;
+        self.terms.validate(path)?;
         if let Some(p) = &self.pitch {
             require_positive(&format!("{path}.pitch.cog_height_m"), p.cog_height_m)?;
             require_positive(&format!("{path}.pitch.iyy_cog_kgm2"), p.iyy_cog_kgm2)?;
@@ -251,6 +282,7 @@ impl BiodynamicRider {
             require_non_negative(&format!("{path}.hand_arm.k_longitudinal_n_per_m"), h.k_longitudinal_n_per_m)?;
             require_non_negative(&format!("{path}.hand_arm.c_longitudinal_ns_per_m"), h.c_longitudinal_ns_per_m)?;
             require_positive(&format!("{path}.hand_arm.shoulder_height_m"), h.shoulder_height_m)?;
+            h.terms.validate(&format!("{path}.hand_arm"))?;
         }
         Ok(())
     }
@@ -276,6 +308,9 @@ pub struct HandlebarFlex {
     pub k_n_per_m: f64,
     /// Damping, N·s/m (>= 0).
     pub c_ns_per_m: f64,
+    /// Outside-physics terms of the stem (all zero by default).
+    #[serde(flatten, default)]
+    pub terms: ElementTerms,
 }
 
 /// The whole planar scooter–rider model.
@@ -332,6 +367,7 @@ impl ScooterModel {
             require_positive("handlebar_flex.mass_kg", f.mass_kg)?;
             require_positive("handlebar_flex.k_n_per_m", f.k_n_per_m)?;
             require_non_negative("handlebar_flex.c_ns_per_m", f.c_ns_per_m)?;
+            f.terms.validate("handlebar_flex")?;
             if !(f.mass_kg < self.frame.mass_kg) {
                 return Err(Error::parameter("handlebar_flex.mass_kg", f.mass_kg, "< frame.mass_kg"));
             }

@@ -4,6 +4,7 @@
 //! the papers do not give are marked `CHOICE` and discussed in `docs/model.md`.
 
 use crate::error::{Error, Result};
+use crate::model::extra_terms::{ElementTerms, TireTerms};
 use crate::model::params::{BiodynamicRider, Contact, HandArm, Point, Rider, RiderPitch, RigidPart, ScooterModel, Tire, TireLaw, Wheel};
 
 /// Rider mass of seed 001 Table 2, kg.
@@ -29,7 +30,7 @@ pub fn cano2024_frame() -> Result<RigidPart> {
 /// Wheels of seed 001 Table 6 (rear x "-3.91" read as -0.391 m).
 #[must_use]
 pub fn cano2024_wheels() -> (Wheel, Wheel) {
-    (Wheel { mass_kg: 3.63, x_m: 0.399, z_m: 0.06 }, Wheel { mass_kg: 1.002, x_m: -0.391, z_m: -0.06 })
+    (Wheel { mass_kg: 3.63, x_m: 0.399, z_m: 0.06, radius_m: None }, Wheel { mass_kg: 1.002, x_m: -0.391, z_m: -0.06, radius_m: None })
 }
 
 /// CHOICE: handlebar centre (not given by either paper; FORMAT.md's example).
@@ -67,6 +68,7 @@ pub fn biodynamic_rider(mass_kg: f64) -> BiodynamicRider {
         k_longitudinal_n_per_m: 2000.0,
         c_longitudinal_ns_per_m: 125.0,
         shoulder_height_m: SHOULDER_HEIGHT_M,
+        terms: ElementTerms::default(),
     });
     rider
 }
@@ -144,8 +146,8 @@ pub fn cano2024(contact: Contact) -> Result<ScooterModel> {
         frame: cano2024_frame()?,
         front_wheel,
         rear_wheel,
-        tire_front: Tire { law: TireLaw::Linear { k_n_per_m: 1.3e5 }, c_ns_per_m: 100.0, contact },
-        tire_rear: Tire { law: TireLaw::Linear { k_n_per_m: 1.2e5 }, c_ns_per_m: 100.0, contact },
+        tire_front: Tire { law: TireLaw::Linear { k_n_per_m: 1.3e5 }, c_ns_per_m: 100.0, contact, terms: TireTerms::default() },
+        tire_rear: Tire { law: TireLaw::Linear { k_n_per_m: 1.2e5 }, c_ns_per_m: 100.0, contact, terms: TireTerms::default() },
         rider: Rider::Rigid(rigid_rider(CANO2024_RIDER_MASS_KG)),
         handlebar: HANDLEBAR,
         handlebar_flex: None,
@@ -182,8 +184,8 @@ pub fn seed000(rider_mass_kg: f64, pressure_bar: f64, contact: Contact) -> Resul
         frame: cano2024_frame()?,
         front_wheel,
         rear_wheel,
-        tire_front: Tire { law: law.clone(), c_ns_per_m: SEED000_TIRE_C_NS_PER_M, contact },
-        tire_rear: Tire { law, c_ns_per_m: SEED000_TIRE_C_NS_PER_M, contact },
+        tire_front: Tire { law: law.clone(), c_ns_per_m: SEED000_TIRE_C_NS_PER_M, contact, terms: TireTerms::default() },
+        tire_rear: Tire { law, c_ns_per_m: SEED000_TIRE_C_NS_PER_M, contact, terms: TireTerms::default() },
         rider: Rider::Biodynamic(rider),
         handlebar: HANDLEBAR,
         handlebar_flex: None,

@@ -77,7 +77,8 @@ mod tests {
 
     #[test]
     fn unilateral_tire_cannot_pull() {
-        let tire = Tire { law: TireLaw::Linear { k_n_per_m: 1e5 }, c_ns_per_m: 100.0, contact: Contact::Unilateral };
+        let tire =
+            Tire { law: TireLaw::Linear { k_n_per_m: 1e5 }, c_ns_per_m: 100.0, contact: Contact::Unilateral, terms: Default::default() };
         assert_eq!(tire_force_n(&tire, -1e-3, 0.0), (0.0, false));
         // In contact but separating fast: the damper would pull, the tire does not.
         assert_eq!(tire_force_n(&tire, 1e-4, -10.0), (0.0, true));

@@ -101,7 +101,7 @@ impl<const N: usize> StepModel<N> {
     #[must_use]
     pub fn new(model: &CompiledModel) -> Option<Self> {
         let idx: Vec<usize> = (0..model.active.len()).filter(|&i| model.active[i]).collect();
-        if idx.len() != N {
+        if idx.len() != N || model.has_extra_terms() {
             return None;
         }
         let active: [usize; N] = std::array::from_fn(|i| idx[i]);

@@ -56,8 +56,12 @@ fn max_rel_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 fn models() -> Vec<(&'static str, ScooterModel)> {
     let rigid = presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"));
     let mut flex = rigid.clone();
-    flex.handlebar_flex =
-        Some(HandlebarFlex { mass_kg: 0.45, k_n_per_m: 0.45 * (2.0 * std::f64::consts::PI * 29.0f64).powi(2), c_ns_per_m: 3.3 });
+    flex.handlebar_flex = Some(HandlebarFlex {
+        mass_kg: 0.45,
+        k_n_per_m: 0.45 * (2.0 * std::f64::consts::PI * 29.0f64).powi(2),
+        c_ns_per_m: 3.3,
+        terms: Default::default(),
+    });
     let mut bio = rigid.clone();
     bio.rider = Rider::Biodynamic(BiodynamicRider::seed000_table4(75.0, 0.0));
     let mut bilateral = rigid.clone();
