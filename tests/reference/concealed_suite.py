@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import answer_of, components, make_case, strength_text  # noqa: E402
+from reference.truth_sim import answer_of, components, found_of, make_case, strength_text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
@@ -40,6 +40,18 @@ PAIRS = [
     "frame_flex+tire_enveloping",
     "hand_arm_coupling+sensor_lowpass",
 ]
+#: More pairs (issue 26): a sensor low-pass, tyre enveloping and a flexible stem next to the others.
+PAIRS_2 = [
+    "frame_flex+rider_biodynamics",
+    "tire_enveloping+tire_liftoff",
+    "hand_arm_coupling+tire_enveloping",
+    "tire_enveloping+tire_nonlinear_stiffness",
+    "rider_biodynamics+sensor_lowpass",
+    "sensor_lowpass+tire_nonlinear_stiffness",
+]
+#: Physics outside the library (truth_sim.FOUND: the right answer is unexplained with a found term),
+#: and the parameter-errors-only control of the 5 s two-block runs.
+OUTSIDE = ["rear_runout2", "front_bump_stop", "rider_knee_friction", "bar_sensor_tilt", "deck_sensor_offset", "rear_tire_softening", "none_long"]
 EFFECTS = [
     "none",
     "tire_liftoff",
@@ -57,6 +69,8 @@ EFFECTS = [
     "none_200",
     "posture_change",
     *PAIRS,
+    *OUTSIDE,
+    *PAIRS_2,
 ]
 #: Effects whose strength the ladder varies, and the weakest rung of each ladder.
 MIN_STRENGTH = 0.3
@@ -70,10 +84,11 @@ VARIES = {
     "hand_arm_foreaft",
     "sensor_lowpass_200",
     *PAIRS,
+    *PAIRS_2,
 }
 #: Ladders that stop higher: a 2nd-order sensor far above 100 Hz is invisible at 200 Hz sampling; a pair's
 #: weaker effect must stay findable next to the stronger one.
-MIN_STRENGTH_OF = {"sensor_lowpass_200": 0.6, **{p: 0.6 for p in PAIRS}}
+MIN_STRENGTH_OF = {"sensor_lowpass_200": 0.6, **{p: 0.6 for p in PAIRS + PAIRS_2}}
 #: What an out-of-library or control class is called in the tables.
 LABELS = {
     "rear_suspension": "rear_suspension → unexplained",
@@ -83,6 +98,18 @@ LABELS = {
     "hand_arm_foreaft": "hand_arm_coupling with its fore-aft element",
     "sensor_lowpass_200": "sensor_lowpass, 2nd order at 200 Hz",
 }
+
+
+def found_matches(expected: dict | None, found: list[dict]) -> bool:
+    """FORMAT.md's rule: one ``found`` entry with an accepted ``where`` and ``depends_on`` (True where none is asked for)."""
+    if not expected:
+        return True
+    return any(f.get("where") in expected["where"] and f.get("depends_on") in expected["depends_on"] for f in found)
+
+
+def is_right(row: dict) -> bool:
+    """The exact effect set, and for physics outside the library an accepted found term."""
+    return row["diagnosed"] == row["truth"] and row.get("found_ok", True)
 
 
 def truth_label(effect: str) -> str:
@@ -121,6 +148,8 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
         "truth": truth_label(effect),
         "strength": strength,
         "diagnosed": "+".join(sorted(e for e in j["effects"] if e != "none")) or "none",
+        "found": [{k: f.get(k) for k in ("where", "depends_on", "name")} for f in j.get("found", [])],
+        "found_ok": found_matches(found_of(effect), j.get("found", [])),
         "runs": [f"{r['obstacle']}@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
         "held_out_nrmse": {
@@ -181,6 +210,20 @@ def pairs_md(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
+def outside_md(rows: list[dict]) -> str:
+    """Physics outside the library: the answer, the found terms and whether one has an accepted place and dependence."""
+    rs = [r for r in rows if found_of(r["effect"])]
+    if not rs:
+        return ""
+    out = ["| case | concealed | diagnosed | found (where / depends_on) | accepted |", "|---|---|---|---|---|"]
+    for r in rs:
+        exp = found_of(r["effect"]) or {}
+        got = ", ".join(f"{f['where']} / {f['depends_on']}" for f in r.get("found", [])) or "-"
+        want = f"{'|'.join(exp['where'])} / {'|'.join(exp['depends_on'])}"
+        out.append(f"| {r['case']} | {r['effect']} ({want}) | {r['diagnosed']} | {got} | {'yes' if is_right(r) else 'no'} |")
+    return "\n".join(out)
+
+
 def summary_md(rows: list[dict]) -> str:
     out = [
         "| true effect | right | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |",
@@ -190,7 +233,7 @@ def summary_md(rows: list[dict]) -> str:
         rs = [r for r in rows if r["effect"] == e]
         if not rs:
             continue
-        ok = [r for r in rs if r["diagnosed"] == r["truth"]]
+        ok = [r for r in rs if is_right(r)]
         weakest = min((r["strength"] for r in ok), default=None)
         med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
         ws = strength_text(e) if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
@@ -204,7 +247,7 @@ def cases_md(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        mark = "" if r["diagnosed"] == r["truth"] else " ✗"
+        mark = "" if is_right(r) else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         out.append(
             f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
@@ -250,13 +293,13 @@ def main() -> None:
                 print(json.dumps(rows[-1]), flush=True)
         elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
         (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
-    right = sum(r["diagnosed"] == r["truth"] for r in rows)
+    right = sum(is_right(r) for r in rows)
     pv = a.pair_variants if a.pair_variants is not None else a.variants
     head = (
         f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
         f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end)."
     )
-    text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), summary_md(rows), cases_md(rows)] if t)
+    text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), outside_md(rows), summary_md(rows), cases_md(rows)] if t)
     print(text)
     if a.write_docs:
         write_docs(text, rows, a.variants, a.seed_base, a.pair_variants)

@@ -5,7 +5,8 @@
 Each is a case of the independent truth simulator (tests/reference/truth_sim.py ``make_case``, its
 own physics, never the package's) with fixed seeds, small: 3 runs of 2 s at 500 Hz over one block
 each (A/B/C of seed 000 Table 1), the road at 2 mm. One case per effect family of the library, one
-with parameter errors only, and one with two effects at once. Their answers go into the merged
+with parameter errors only, two with two effects at once, and two with physics outside the library
+(their answers carry the accepted ``found`` place and dependence, FORMAT.md). Their answers go into the merged
 ``answers.json`` beside them (other entries, e.g. the unmeasured-road cases, are kept), and
 ``truth.json`` in each case says what was concealed (the diagnosis never reads it).
 tests/test_diagnose_examples.py diagnoses every case listed there.
@@ -37,6 +38,9 @@ CASES = {
     "m07": ("sensor_lowpass", 900_107, 1.0, "the accelerometers low-pass every channel"),
     "m08": ("none", 900_108, 1.0, "parameter errors only: recalibration explains it"),
     "m09": ("frame_flex+sensor_lowpass", 900_109, 1.0, "two effects at once: a compliant stem and low-pass sensors"),
+    "m10": ("rear_runout2", 900_110, 1.0, "outside the library: the rear wheel is out of round, twice per revolution"),
+    "m11": ("bar_sensor_tilt", 900_111, 1.0, "outside the library: the handlebar sensor is tilted and reads part of the fore-aft acceleration"),
+    "m12": ("frame_flex+rider_biodynamics", 900_112, 1.0, "two effects at once: a compliant stem and a 2-DOF standing rider"),
 }
 
 

@@ -17,6 +17,23 @@ baseline leaves out, formulated here in its own way:
 * ``posture_change`` (outside the library, local in time): from a time in the middle of the run
   on, the 2-DOF rider's springs x f^2 and dampers x f (the rider bends the knees).
 
+Outside the library too, each with the ``found`` place and dependence a right answer names
+(:data:`FOUND`), written here in their own way:
+
+* ``rear_runout2``: the rear wheel out of round twice per revolution, extra road height
+  a sin(2 s / R + phi) under the rear contact, s the distance rolled, R the case's rear ``radius_m``;
+* ``front_bump_stop``: a stop in the front tyre, k_s max(0, d - gap), k_s 1.5-3 k, the gap 2-4 mm beyond the
+  static deflection;
+* ``rider_knee_friction``: dry friction F_c tanh(e' / v0) in the standing rider's legs (the lower
+  element, deck to m_A) of a biodynamic baseline;
+* ``bar_sensor_tilt``: the handlebar accelerometer tilted fore and aft by 10-20 degrees (along a raked stem): it reads
+  sin(alpha) of the handlebar's fore-aft acceleration besides its vertical one;
+* ``deck_sensor_offset``: the deck accelerometer 8-15 cm fore or aft of where the baseline puts it:
+  it reads the vertical acceleration there, dx theta'' more;
+* ``rear_tire_softening``: the rear tyre's stiffness k (1 + r t), r = -(4-7) % per second, t from the
+  start of the simulated run, on 5 s runs over two blocks 2.5 s apart (``none_long``: the same runs,
+  parameter errors only).
+
 Cases are on the block roads of seed 000 Table 1, or (posture change) on ISO 8608 random roads
 written here as a sum of sines; at 500 Hz, or 200 Hz for the ``_200`` cases.
 
@@ -109,6 +126,12 @@ def simulate_truth(
     hand = eff.get("hand_arm_coupling")
     susp = eff.get("rear_suspension")
     lp = eff.get("sensor_lowpass")
+    runout = eff.get("rear_runout2")
+    stop = eff.get("front_bump_stop")
+    knee = eff.get("rider_knee_friction")
+    tilt = eff.get("bar_sensor_tilt")
+    offset = eff.get("deck_sensor_offset")
+    soften = eff.get("rear_tire_softening")
     unilateral = "tire_liftoff" in eff or b["tire_front"]["contact"] == "unilateral"
     if "tire_enveloping" in eff:
         x_road, h_road = hann_patch(x_road, h_road, eff["tire_enveloping"]["patch_length_m"])
@@ -145,6 +168,8 @@ def simulate_truth(
         return F / k if k2 == 0 else (-k + np.sqrt(k * k + 4 * k2 * F)) / (2 * k2)
 
     d0f, d0r = static_d(kf, k2f, Ff0), static_d(kr, k2r, Fr0)
+    # The front stop engages a drawn distance beyond the static deflection (so it carries nothing at rest).
+    stop_front = {"k_n_per_m": stop["k_n_per_m"], "gap_m": d0f + stop["extra_gap_m"]} if stop else None
     # Fore-aft hand element: the handlebar's fore-aft displacement -(z_h - z_p) theta relative to a
     # rider-side point at height z_p (between the feet, z = 0, and the body's centre of gravity).
     zg = format_mass_geometry(b, bio is None)[2]
@@ -160,8 +185,14 @@ def simulate_truth(
     xfc = front_start_x_m + speed_mps * (th + tau_s)
     hf = np.interp(xfc, x_road, h_road)
     hr = np.interp(xfc - wb, x_road, h_road)
+    if runout:
+        # Distance rolled since the grid's start; the phase is drawn, so the origin does not matter.
+        u = 2.0 * (xfc - xfc[0]) / b["rear_wheel"]["radius_m"] + runout["phase_rad"]
+        hr = hr + runout["amplitude_m"] * np.sin(u)
     hfd = np.gradient(hf, 0.5 * dt)
     hrd = np.gradient(hr, 0.5 * dt)
+    # Rear tyre stiffness along the run (the half-step grid), 1 without softening.
+    k_scale_r = 1.0 + soften["rate_per_s"] * (th - th[0]) if soften else np.ones_like(th)
 
     # State: z, th, (za, zb), (zh), (zw), then velocities; (y_lp per sensor) handled separately.
     names = ["z", "t"] + (["za", "zb"] if bio else []) + (["zh"] if flex else []) + (["zw"] if susp else [])
@@ -170,9 +201,11 @@ def simulate_truth(
     ks_s = susp["k_n_per_m"] if susp else 0.0
     cs_s = susp["c_ns_per_m"] if susp else 0.0
 
-    def tire(k, c, d0, h, hd, w, wd, k2=0.0):
+    def tire(k, c, d0, h, hd, w, wd, k2=0.0, stop_=None):
         d = d0 + h - w
         F = k * d + k2 * d * abs(d) + c * (hd - wd)
+        if stop_ is not None and d > stop_["gap_m"]:
+            F += stop_["k_n_per_m"] * (d - stop_["gap_m"])
         if unilateral:
             F = max(F, 0.0) if d > 0 else 0.0
         return F
@@ -190,8 +223,9 @@ def simulate_truth(
             wr, wrd = q[idx["zw"]], v[idx["zw"]]
         else:
             wr, wrd = z + (xr - xg) * th_, zd + (xr - xg) * thd
-        Ff = tire(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f)
-        Fr = tire(kr, cr, d0r, hr[j], hrd[j], wr, wrd, k2r)
+        Ff = tire(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f, stop_front)
+        # A softening rear tyre: F = k(t) d + c d' with the static deflection of t = 0 (the hub sinks).
+        Fr = tire(kr * k_scale_r[j], cr, d0r, hr[j], hrd[j], wr, wrd, k2r)
         Fz = Ff - m * G
         My = (xf - xg) * Ff
         a = np.zeros(nq)
@@ -211,6 +245,8 @@ def simulate_truth(
             wad = zd + (xa - xg) * thd
             sk, sc = (fa * fa, fa) if posture and late[j] else (1.0, 1.0)
             Fa = sk * ka * (wa - za) + sc * ca * (wad - zad) + mr * G  # legs push the rider up (preloaded)
+            if knee:
+                Fa += knee["friction_n"] * np.tanh((wad - zad) / knee["v0_m_per_s"])
             Fb = sk * kb * (za - zb) + sc * cb * (zad - zbd) + mb * G
             a[idx["za"]] = (Fa - Fb - ma * G) / ma
             a[idx["zb"]] = (Fb - mb * G) / mb
@@ -248,6 +284,11 @@ def simulate_truth(
     def sensor_vel(q, v):
         zd, thd = v[0], v[1]
         out = [zd + (x - xg) * thd for x in (xf, xr, 0.0, xh)]
+        if offset:
+            out[2] += offset["dx_m"] * thd
+        if tilt:
+            # Tilted fore and aft: sin(alpha) of the handlebar's fore-aft velocity, -(z_h - z_G) theta'.
+            out[3] += np.sin(np.radians(tilt["angle_deg"])) * (-(z_bar - zg) * thd)
         if flex:
             out[3] = v[idx["zh"]]
         if susp:
@@ -341,6 +382,13 @@ STRENGTH = {
     "hand_arm_foreaft": "hands' spring 8 kN/m x s, damper 80 N s/m x s; fore-aft k_D, c_D = 2.5, 3.1 x those x 0.5-2",
     "sensor_lowpass_200": "2nd-order Butterworth sensor at 40-50 Hz / s, sampled at 200 Hz",
     "posture_change": "(fixed: rider modes x 0.55-0.75 from 35-65 % of each 5 s random-road run on)",
+    "rear_runout2": "rear wheel runout 0.2-0.4 mm x s, twice per revolution",
+    "front_bump_stop": "front tyre stop 1.5-3 x k, gap 2-4 mm / s beyond the static deflection",
+    "rider_knee_friction": "dry friction 25-45 N x s in the rider's legs, v0 0.01-0.02 m/s",
+    "bar_sensor_tilt": "handlebar sensor tilted 10-20 degrees x s fore and aft (as along a raked stem)",
+    "deck_sensor_offset": "deck sensor 8-15 cm x s fore or aft of its nominal point",
+    "rear_tire_softening": "rear tyre stiffness -(4-7) % per second x s, 5 s runs over two blocks",
+    "none_long": "(parameter errors only, 5 s runs over two blocks)",
 }
 
 
@@ -375,9 +423,31 @@ SPECIAL = {
     "posture_change": ["unexplained"],
     "hand_arm_foreaft": ["hand_arm_coupling"],
     "sensor_lowpass_200": ["sensor_lowpass"],
+    "rear_runout2": ["unexplained"],
+    "front_bump_stop": ["unexplained"],
+    "rider_knee_friction": ["unexplained"],
+    "bar_sensor_tilt": ["unexplained"],
+    "deck_sensor_offset": ["unexplained"],
+    "rear_tire_softening": ["unexplained"],
+    "none_long": [],
 }
+#: Physics outside the library: the ``found`` entry a right answer carries (FORMAT.md), the accepted
+#: ``where`` and ``depends_on`` values (a fore-aft acceleration at the handlebar is a pitch
+#: acceleration times the handlebar's height above the CoG, so both readings are right).
+FOUND = {
+    "rear_runout2": {"where": ["rear_wheel", "rear_tyre"], "depends_on": ["wheel_rotation"]},
+    "front_bump_stop": {"where": ["front_tyre"], "depends_on": ["deflection"]},
+    "rider_knee_friction": {"where": ["rider"], "depends_on": ["deflection_rate"]},
+    "bar_sensor_tilt": {"where": ["sensor:handlebar_az"], "depends_on": ["fore_aft_acceleration", "pitch_acceleration"]},
+    "deck_sensor_offset": {"where": ["sensor:deck_az"], "depends_on": ["pitch_acceleration"]},
+    "rear_tire_softening": {"where": ["rear_tyre"], "depends_on": ["time"]},
+    "rear_suspension": None,
+    "posture_change": None,
+}
+#: Cases on 5 s runs over two blocks 2.5 s apart (a change during a run shows between the blocks).
+LONG_RUNS = {"rear_tire_softening", "none_long"}
 #: Cases run on a biodynamic baseline (the hands only make sense there, FORMAT.md).
-BIODYNAMIC_BASELINE = {"hand_arm_coupling", "hand_arm_foreaft", "none_biodynamic", "posture_change"}
+BIODYNAMIC_BASELINE = {"hand_arm_coupling", "hand_arm_foreaft", "none_biodynamic", "posture_change", "rider_knee_friction"}
 #: Cases sampled at 200 Hz (the integrate-and-dump is itself a strong low-pass there).
 AT_200_HZ = {"sensor_lowpass_200", "none_200"}
 
@@ -393,6 +463,18 @@ def answer_of(effect: str) -> list[str]:
     for c in components(effect):
         out.update(SPECIAL.get(c, [c]))
     return sorted(out)
+
+
+def found_of(effect: str) -> dict | None:
+    """The accepted ``found`` place and dependence of a case's outside physics (None: none is asked for)."""
+    specs = [FOUND[c] for c in components(effect) if FOUND.get(c)]
+    return specs[0] if specs else None
+
+
+def answer_record(effect: str) -> dict:
+    """A case's answer in FORMAT.md's answers form: ``effects``, and ``found`` for physics outside the library."""
+    found = found_of(effect)
+    return {"effects": answer_of(effect), **({"found": found} if found else {})}
 
 
 def iso8608_road(
@@ -469,6 +551,7 @@ def make_case(
         eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
     bias = rng.normal(0, 0.05, 4)
     changing = "posture_change" in parts
+    long_blocks = bool(LONG_RUNS & set(parts))
     fs = 200.0 if AT_200_HZ & set(parts) else 500.0
     runs = []
     truth_runs: list[dict] = []
@@ -498,6 +581,20 @@ def make_case(
                 t_change = float(rng.uniform(0.35, 0.65) * dur)
                 desc, obstacle = f"ISO 8608 class {kind} random road", f"ISO{kind}"
             run_eff["posture_change"] = {"t_s": t_change, "freq_after": eff["posture_change"]["freq_after"]}
+        elif long_blocks:
+            # 5 s over two blocks 2.5 s apart: whatever changes during a run differs between the blocks.
+            speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
+            v = speed_kmh / 3.6 * rng.uniform(0.975, 1.025)
+            tau = float(rng.uniform(-0.04, 0.04))
+            x0 = float(rng.uniform(15, 20))
+            dur = 5.0
+            x_end = x0 + v * 1.1 * (dur + 0.3) + 1.0
+            (o1, o2), t1 = rng.choice(["A", "B", "C"], 2), float(rng.uniform(0.6, 0.9))
+            x1, h1 = block_road(x0 - 3.0, x0 + v * t1, x_end, *BLOCKS[str(o1)])
+            x2, h2 = block_road(x0 - 3.0, x0 + v * (t1 + 2.5), x_end, *BLOCKS[str(o2)])
+            x = np.unique(np.concatenate([x1, x2]))
+            h = np.interp(x, x1, h1) + np.interp(x, x2, h2)
+            desc, obstacle = f"blocks {o1} then {o2}, 2.5 s apart", f"{o1}{o2}"
         else:
             obstacle = str(rng.choice(["A", "A", "B", "C"] if "tire_liftoff" in parts else ["A", "B", "C"]))
             speed_kmh = float(rng.choice([16.0, 18.0, 20.0, 22.0, 24.0]))
@@ -550,16 +647,16 @@ def make_case(
     (out / "case.json").write_text(
         json.dumps({"schema": "escooter-case/1", "name": out.name, "description": description, "baseline": base, "runs": runs}, indent=1)
     )
-    answer = answer_of(effect)
+    record = answer_record(effect)
     # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
     (out / "truth.json").write_text(
         json.dumps(
-            {"effects": answer, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff, "bias": list(bias), "runs": truth_runs},
+            {**record, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff, "bias": list(bias), "runs": truth_runs},
             indent=1,
             default=float,
         )
     )
-    return {"effects": answer}
+    return record
 
 
 def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
@@ -609,7 +706,22 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
         eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
     elif effect == "posture_change":
         eff["posture_change"] = {"freq_after": float(rng.uniform(0.55, 0.75))}
-    elif effect in ("none", "none_biodynamic", "none_200"):
+    elif effect == "rear_runout2":
+        eff["rear_runout2"] = {"amplitude_m": float(rng.uniform(0.2e-3, 0.4e-3)) * s, "phase_rad": float(rng.uniform(0, 2 * np.pi))}
+    elif effect == "front_bump_stop":
+        eff["front_bump_stop"] = {
+            "k_n_per_m": float(rng.uniform(1.5, 3.0)) * truth["tire_front"]["k_n_per_m"],
+            "extra_gap_m": float(rng.uniform(2e-3, 4e-3)) / s,
+        }
+    elif effect == "rider_knee_friction":
+        eff["rider_knee_friction"] = {"friction_n": float(rng.uniform(25.0, 45.0)) * s, "v0_m_per_s": float(rng.uniform(0.01, 0.02))}
+    elif effect == "bar_sensor_tilt":
+        eff["bar_sensor_tilt"] = {"angle_deg": float(rng.uniform(10.0, 20.0)) * s * float(rng.choice([-1.0, 1.0]))}
+    elif effect == "deck_sensor_offset":
+        eff["deck_sensor_offset"] = {"dx_m": float(rng.uniform(0.08, 0.15)) * s * float(rng.choice([-1.0, 1.0]))}
+    elif effect == "rear_tire_softening":
+        eff["rear_tire_softening"] = {"rate_per_s": -float(rng.uniform(0.04, 0.07)) * s}
+    elif effect in ("none", "none_biodynamic", "none_200", "none_long"):
         pass
     else:
         raise ValueError(f"unknown concealed effect {effect!r}")

@@ -25,7 +25,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import STRENGTH  # noqa: E402
+from itertools import combinations  # noqa: E402
+
+from reference.concealed_suite import found_matches  # noqa: E402
+from reference.truth_sim import STRENGTH, answer_of, components, found_of, strength_text  # noqa: E402
 from reference.unmeasured_truth import GENERATOR, make_unmeasured_case  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,6 +44,16 @@ EFFECTS = [
     "sensor_lowpass",
     "rear_suspension",
     "none_biodynamic",
+    # issue 26: pairs on roads nobody measured, physics outside the library (truth_sim.FOUND)
+    "frame_flex+rider_biodynamics",
+    "frame_flex+hand_arm_coupling",
+    "frame_flex+sensor_lowpass",
+    "rider_biodynamics+tire_enveloping",
+    "hand_arm_coupling+tire_liftoff",
+    "rear_runout2",
+    "rider_knee_friction",
+    "bar_sensor_tilt",
+    "deck_sensor_offset",
 ]
 MIN_STRENGTH = 0.3
 VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
@@ -49,12 +62,20 @@ NOT_IDENTIFIABLE = {"tire_nonlinear_stiffness", "tire_enveloping", "sensor_lowpa
 
 
 def truth_label(effect: str) -> str:
+    if len(components(effect)) > 1 or found_of(effect):
+        return "+".join(answer_of(effect))
     return {"rear_suspension": "unexplained", "none_biodynamic": "none"}.get(effect, effect)
 
 
 def honest_labels(effect: str) -> set[str]:
     """What an honest diagnosis answers: the effect where the descriptor can see it; else nothing, or, for a
-    non-linearity (the hardening tyre) whose coherence loss leaves residual above the floors, ``unexplained``."""
+    non-linearity (the hardening tyre) whose coherence loss leaves residual above the floors, ``unexplained``.
+    A pair: every identifiable member, with or without the others."""
+    parts = components(effect)
+    if len(parts) > 1:
+        must = [p for p in parts if p not in NOT_IDENTIFIABLE]
+        may = [p for p in parts if p in NOT_IDENTIFIABLE]
+        return {"+".join(sorted(must + list(extra))) or "none" for n in range(len(may) + 1) for extra in combinations(may, n)}
     if effect == "tire_nonlinear_stiffness":
         return {"none", "unexplained"}
     return {"none"} if effect in NOT_IDENTIFIABLE else {truth_label(effect)}
@@ -65,7 +86,8 @@ def honest_label(effect: str) -> str:
 
 
 def is_honest(row: dict) -> bool:
-    return row["diagnosed"] in honest_labels(row["effect"])
+    """An honest answer, and for physics outside the library an accepted found term (FORMAT.md)."""
+    return row["diagnosed"] in honest_labels(row["effect"]) and row.get("found_ok", True)
 
 
 def strengths(effect: str, n: int) -> list[float]:
@@ -112,7 +134,9 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
         "truth": truth_label(effect),
         "honest": honest_label(effect),
         "strength": strength,
-        "diagnosed": "+".join(j["effects"]) or "none",
+        "diagnosed": "+".join(sorted(j["effects"])) or "none",
+        "found": [{k: f.get(k) for k in ("where", "depends_on", "name")} for f in j.get("found", [])],
+        "found_ok": found_matches(found_of(effect), j.get("found", [])),
         "runs": [f"{r['iso8608_class']}({r['gd_n0_m3']:.1e})@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "liftoff_nrmse": [round(r["liftoff_nrmse"], 3) for r in truth["runs"] if "liftoff_nrmse" in r],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
@@ -163,7 +187,7 @@ def summary_md(rows: list[dict]) -> str:
         elif e in VARIES:
             ws = (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
         else:
-            ws = STRENGTH.get(e, "")
+            ws = strength_text(e)
         out.append(f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
     return "\n".join(out)
 
@@ -234,7 +258,7 @@ def main() -> None:
         (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
     right = sum(is_honest(r) for r in rows)
     ident = [r for r in rows if r["effect"] not in NOT_IDENTIFIABLE]
-    right_ident = sum(r["diagnosed"] == r["truth"] for r in ident)
+    right_ident = sum(r["diagnosed"] == r["truth"] and r.get("found_ok", True) for r in ident)
     wrong_name = sum(1 for r in rows if r["diagnosed"] not in ("none", "unexplained", r["truth"]))
     diag_s = sum(r["time_s"] for r in rows)
     head = (

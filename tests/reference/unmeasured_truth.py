@@ -28,7 +28,22 @@ from pathlib import Path
 import numpy as np
 
 from .road_ref import sum_of_sines
-from .truth_sim import BLOCKS, CHANNELS, G, Truth, _body, _hardening_a1, biodynamic_block, block_road, nominal_baseline, simulate_truth
+from .truth_sim import (
+    BIODYNAMIC_BASELINE,
+    BLOCKS,
+    CHANNELS,
+    G,
+    Truth,
+    _body,
+    _conceal,
+    _hardening_a1,
+    answer_record,
+    biodynamic_block,
+    block_road,
+    components,
+    nominal_baseline,
+    simulate_truth,
+)
 
 #: Where Gd(n0 = 0.1 cycle/m), m^3, is drawn (log-uniformly) for each class letter. ISO 8608: class A is
 #: Gd(n0) < 32e-6, each further class x 4. Class A is drawn in 1e-6-16e-6, the smooth roads the shared
@@ -90,8 +105,58 @@ def iso8608_road(
     return x, h * (0.5 - 0.5 * np.cos(np.pi * u)), gd0
 
 
+#: The one-effect classes drawn below in their own order (kept, so their cases stay as they were);
+#: pairs and physics outside the library are drawn by truth_sim's own concealment (:func:`_draw_composite`).
+OWN_DRAWS = {
+    "none",
+    "none_biodynamic",
+    "tire_liftoff",
+    "frame_flex",
+    "rider_biodynamics",
+    "hand_arm_coupling",
+    "tire_enveloping",
+    "sensor_lowpass",
+    "tire_nonlinear_stiffness",
+    "rear_suspension",
+}
+
+
+def _draw_composite(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
+    """(baseline block, truth) of a pair or an outside-physics case: the same parameter errors, each part by truth_sim._conceal."""
+    parts = components(effect)
+    rider = float(rng.uniform(65, 90))
+    base = nominal_baseline(rider)
+    if "tire_liftoff" in parts:
+        base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
+    if BIODYNAMIC_BASELINE & set(parts):
+        base["rider_model"] = "biodynamic"
+        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
+    truth = json.loads(json.dumps(base))
+    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
+    for t in ("tire_front", "tire_rear"):
+        truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
+        truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
+    if base["rider_model"] == "rigid":
+        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
+        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
+    else:
+        f = rng.uniform(0.96, 1.05)
+        for k in ("m_a_kg", "m_b_kg"):
+            truth["rider"][k] *= f
+        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
+            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
+    eff: dict = {}
+    for part in parts:
+        _conceal(part, float(strength), truth, eff, rng)
+    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+    return base, Truth(truth, eff)
+
+
 def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
     """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths."""
+    if effect not in OWN_DRAWS:
+        return _draw_composite(effect, rng, strength)
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
     if effect == "tire_liftoff":
@@ -174,7 +239,7 @@ def make_unmeasured_case(
     out.mkdir(parents=True, exist_ok=True)
     base, truth = draw_truth(effect, rng, strength)
     wb = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
-    liftoff = effect == "tire_liftoff"
+    liftoff = "tire_liftoff" in components(effect)
     pool = classes or ("A",)
     speeds = (16.0, 18.0, 20.0, 22.0, 24.0) if liftoff else (14.0, 16.0, 18.0, 20.0, 22.0, 24.0)
     bias = rng.normal(0, 0.05, 4)
@@ -263,11 +328,15 @@ def make_unmeasured_case(
             indent=1,
         )
     )
-    answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
+    if effect in OWN_DRAWS:
+        answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
+        record: dict = {"effects": answer}
+    else:
+        record = answer_record(effect)
     (out / "truth.json").write_text(
         json.dumps(
             {
-                "effects": answer,
+                **record,
                 "effect": effect,
                 "strength": strength,
                 "truth": truth.base,
@@ -279,4 +348,4 @@ def make_unmeasured_case(
             default=float,
         )
     )
-    return {"effects": answer}
+    return record
