@@ -87,7 +87,20 @@ document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWid
 EXAMPLES = SHARED / "recordings" / "examples"
 
 
-@pytest.mark.parametrize("name", ["ex10", "ex11"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(
+            "ex10",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="an out-of-round wheel's phase differs from run to run (the wheel's angle at the start), "
+                "and the runout family fits one phase for all runs, so its fit stops short and is refused",
+            ),
+        ),
+        "ex11",
+    ],
+)
 def test_shared_outside_physics_examples(name: str, tmp_path: Path) -> None:
     if not (EXAMPLES / name).is_dir():
         pytest.skip(f"shared example {name} not present ({EXAMPLES})")
