@@ -8,8 +8,8 @@ use escooter::model::{presets, CompiledModel, Contact};
 use escooter::road::chirp::ChirpPlan;
 use escooter::road::fast_eval::{GridSpec, SampledGrid};
 use escooter::road::iso8608::Iso8608Spec;
+use escooter::sweep::lane::kernel::LANES;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
-use escooter::sweep::stepped::LANES;
 use escooter::sweep::{run_tasks, task_grid};
 use nalgebra::Complex;
 

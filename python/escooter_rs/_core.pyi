@@ -7,6 +7,8 @@ import numpy.typing as npt
 __version__: str
 build_profile: str
 SENSOR_CHANNELS: list[str]
+#: The figure table: one dict per Monte-Carlo figure (name, unit, source, over_speeds, spectral).
+FIGURES: list[dict[str, Any]]
 COMFORT_FIGURES: list[str]
 HOLDING_FIGURES: list[str]
 WHEELS: list[str]

@@ -1,10 +1,5 @@
 //! Road-holding figures of a wheel, accumulated step by step.
 
-/// The road-holding figures a Monte-Carlo run reports per wheel, in order
-/// (dimensionless DLC σ(F)/F_static, share of time without contact, minimum force in N).
-/// The one list; the binding exports it as `escooter_rs._core.HOLDING_FIGURES`.
-pub const HOLDING_FIGURES: [&str; 3] = ["dlc", "contact_loss_share", "min_force_n"];
-
 /// The wheels, in the order the figures are reported.
 pub const WHEELS: [&str; 2] = ["front", "rear"];
 
@@ -37,7 +32,7 @@ impl HoldingAccumulator {
     /// An accumulator that has taken `n` samples with these sums (deviations
     /// from the static load), `lost` of them without contact and the least
     /// force `min_n`, for reducers that sum elsewhere
-    /// ([`crate::sweep::lane_reduce`]).
+    /// ([`crate::sweep::lane::reduce`]).
     #[must_use]
     pub fn from_parts(n: usize, sum: f64, sum_sq: f64, lost: usize, min_n: f64) -> Self {
         Self { n, sum, sum_sq, lost, min: min_n }

@@ -18,12 +18,14 @@ from ..errors import ParameterError
 from ..iso2631 import WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
 from ..recording import Recording, read_recordings
 from ..recording.lowrate import band_limited_comfort
+from ..sweep.result import COMFORT_FIGURES
 from .options import add_command, check_json_target, emit_json, json_to_stdout, say
 
 log = logging.getLogger(__name__)
 
-#: The keys of ``--json`` for one channel with its full ISO 2631-1 value, in order (issue 4).
-JSON_KEYS = ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classes", "colour", "weighting", "fs_hz")
+#: The keys of ``--json`` for one channel with its full ISO 2631-1 value, in order: the core's
+#: comfort figures, then the classification and the record's settings.
+JSON_KEYS = (*COMFORT_FIGURES, "comfort_classes", "colour", "weighting", "fs_hz")
 #: Weightings for which ISO 2631-1 Annex C's comfort reactions (and seed 001's colours) hold.
 #: Wf is the motion-sickness weighting (its dose, MSDV, has no comfort scale).
 COMFORT_SCALE_WEIGHTINGS = ("Wk", "Wd", "Wc", "We", "Wj", "Wb")

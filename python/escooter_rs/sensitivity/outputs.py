@@ -5,18 +5,19 @@ An output is ``<channel>.<figure>`` for a comfort figure of a sensor channel (a_
 factor) or ``<wheel>.<figure>`` for a road-holding figure (DLC, contact-loss share, minimum force).
 
 **Over a speed distribution.** With time shares w_s (Σ w_s = 1) of riding at speed s, one
-realisation's figures at the speeds combine into the figure of the whole ride:
+realisation's figures at the speeds combine into the figure of the whole ride, by the rule the
+core's figure table gives each figure (``over_speeds``, :data:`escooter_rs.sweep.result.FIGURES`):
 
-* a_w and DLC: ``sqrt(Σ w_s x_s²)`` — both are RMS values of a stationary signal, and a mean
+* ``rms`` (a_w and DLC): ``sqrt(Σ w_s x_s²)`` — both are RMS values of a stationary signal, and a mean
   square over the ride is the time-weighted mean of the mean squares (ISO 2631-1's
   energy-equivalent a_w; the DLC's static load does not depend on the speed);
-* contact-loss share: ``Σ w_s x_s`` (a share of time);
-* VDV: ``(Σ w_s x_s⁴ T_ride / T_s)^(1/4)`` — the fourth-power dose adds over time; ``T_s`` is one
+* ``mean`` (contact-loss share): ``Σ w_s x_s`` (a share of time);
+* ``dose4`` (VDV): ``(Σ w_s x_s⁴ T_ride / T_s)^(1/4)`` — the fourth-power dose adds over time; ``T_s`` is one
   run's duration at speed s and the ride lasts ``T_ride = Σ w_s T_s`` (the time-weighted run);
-* MTVV and crest factor: the maximum over the speeds (a ride that spends time at every speed
-  meets the worst one); minimum force: the minimum.
+* ``max`` (MTVV and crest factor): the maximum over the speeds (a ride that spends time at
+  every speed meets the worst one); ``min`` (minimum force): the minimum.
 
-The spectral path gives only a_w, DLC and, as contact-loss share, the Gaussian probability that
+The spectral path gives only the table's ``spectral`` figures, a_w, DLC and, as contact-loss share, the Gaussian probability that
 the tyre force falls below zero (:func:`escooter_rs.sweep.spectral.spectral_tyre_forces`); the
 other figures need the time history (method ``mc``).
 """
@@ -30,12 +31,9 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..simulation import SENSOR_CHANNELS
-from ..sweep.result import COMFORT_FIGURES, FIGURE_UNITS, HOLDING_FIGURES, WHEELS
+from ..sweep.result import COMFORT_FIGURES, FIGURE_UNITS, HOLDING_FIGURES, OVER_SPEEDS, SPECTRAL_FIGURES, WHEELS
 
 __all__ = ["Output", "parse_output", "function_output", "combine_over_speeds", "SPECTRAL_FIGURES", "WEIGHTED"]
-
-#: Figures the spectral / linearised path gives.
-SPECTRAL_FIGURES = ("a_w_ms2", "dlc", "contact_loss_share")
 
 #: The label of the speed-distribution aggregate in tables (in place of a speed).
 WEIGHTED = "weighted"
@@ -83,17 +81,18 @@ def combine_over_speeds(figure: str, x: np.ndarray, weights: Sequence[float], du
     """Combine per-speed values ``x[..., s]`` into the ride's figure (module docstring's rules)."""
     w = np.asarray(weights, dtype=float)
     x = np.asarray(x, dtype=float)
-    if figure in ("a_w_ms2", "dlc"):
+    rule = OVER_SPEEDS.get(figure)
+    if rule == "rms":
         return np.sqrt(np.sum(w * x**2, axis=-1))
-    if figure == "contact_loss_share":
+    if rule == "mean":
         return np.sum(w * x, axis=-1)
-    if figure == "vdv_ms175":
+    if rule == "dose4":
         t = np.asarray(durations_s, dtype=float)
         t_ride = float(np.sum(w * t))
         return np.sum(w * x**4 * t_ride / t, axis=-1) ** 0.25
     on = w > 0
-    if figure in ("mtvv_ms2", "crest_factor"):
+    if rule == "max":
         return np.max(x[..., on], axis=-1)
-    if figure == "min_force_n":
+    if rule == "min":
         return np.min(x[..., on], axis=-1)
     raise ParameterError(f"no rule to combine figure {figure!r} over speeds", "figure", repr(figure), ", ".join((*COMFORT_FIGURES, *HOLDING_FIGURES)))

@@ -13,13 +13,31 @@ from .._extras import require
 from ..errors import ParameterError
 from .stats import summarise
 
-__all__ = ["MonteCarloResult", "COMFORT_FIGURES", "HOLDING_FIGURES", "WHEELS", "FIGURE_UNITS", "EXPECTATION_METHODS", "NO_CI_NOTE"]
+__all__ = [
+    "MonteCarloResult",
+    "FIGURES",
+    "COMFORT_FIGURES",
+    "HOLDING_FIGURES",
+    "SPECTRAL_FIGURES",
+    "WHEELS",
+    "FIGURE_UNITS",
+    "OVER_SPEEDS",
+    "EXPECTATION_METHODS",
+    "NO_CI_NOTE",
+]
 
-#: Figures per channel and per wheel, and the wheels, as the core reports them.
-COMFORT_FIGURES: tuple[str, ...] = tuple(_core.COMFORT_FIGURES)
-HOLDING_FIGURES: tuple[str, ...] = tuple(_core.HOLDING_FIGURES)
+#: The core's figure table, one row per Monte-Carlo figure in the order the core reports them:
+#: ``name``, ``unit``, ``source`` ("channel": per sensor channel, "wheel": per wheel),
+#: ``over_speeds`` (how a ride over several speeds combines it, see
+#: :func:`escooter_rs.sensitivity.outputs.combine_over_speeds`) and ``spectral`` (whether the
+#: spectral / linearised path gives it). Every list of figures below is read from it.
+FIGURES: tuple[dict[str, Any], ...] = tuple(dict(row) for row in _core.FIGURES)
+COMFORT_FIGURES: tuple[str, ...] = tuple(f["name"] for f in FIGURES if f["source"] == "channel")
+HOLDING_FIGURES: tuple[str, ...] = tuple(f["name"] for f in FIGURES if f["source"] == "wheel")
+SPECTRAL_FIGURES: tuple[str, ...] = tuple(f["name"] for f in FIGURES if f["spectral"])
+FIGURE_UNITS: dict[str, str] = {f["name"]: f["unit"] for f in FIGURES}
+OVER_SPEEDS: dict[str, str] = {f["name"]: f["over_speeds"] for f in FIGURES}
 WHEELS: tuple[str, ...] = tuple(_core.WHEELS)
-FIGURE_UNITS = {"a_w_ms2": "m/s²", "mtvv_ms2": "m/s²", "vdv_ms175": "m/s^1.75", "crest_factor": "1", "dlc": "1", "contact_loss_share": "1", "min_force_n": "N"}
 
 
 #: Methods whose figures are expectations (no realisations, no sampling error).

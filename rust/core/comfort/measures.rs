@@ -97,10 +97,6 @@ impl RunningRms {
     }
 }
 
-/// The comfort figures a Monte-Carlo run reports per channel, in order. The one list;
-/// the binding exports it as `escooter_rs._core.COMFORT_FIGURES`.
-pub const COMFORT_FIGURES: [&str; 4] = ["a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor"];
-
 /// The figures of one weighted record.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ComfortFigures {
@@ -155,7 +151,7 @@ impl ComfortAccumulator {
 
     /// An accumulator that has taken `n` samples with these sums (as
     /// [`Self::push_quiet`] keeps them), for reducers that sum elsewhere (the
-    /// lane-wise kernel, [`crate::sweep::lane_reduce`]); it reports the same
+    /// lane-wise kernel, [`crate::sweep::lane::reduce`]); it reports the same
     /// figures and takes no further samples' windows from before.
     pub fn from_parts(
         fs_hz: f64,

@@ -25,6 +25,6 @@ pub use biquad::Biquad;
 pub use classes::{comfort_classes, comfort_colour, health_zone, HealthZone};
 pub use design::{design, DigitalWeighting, Discretisation};
 pub use filter::{SosFilter, WeightingFilter};
-pub use measures::{combined_ms2, ComfortAccumulator, ComfortFigures, RunningRms, COMFORT_FIGURES};
+pub use measures::{combined_ms2, ComfortAccumulator, ComfortFigures, RunningRms};
 pub use meter::{evaluate, evaluate_batch, frequency_weighted, frequency_weighted_batch, ComfortMeter};
 pub use weighting::{Weighting, ALL_WEIGHTINGS};

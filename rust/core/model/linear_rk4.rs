@@ -11,7 +11,7 @@
 //! contact (always under bilateral contact; under unilateral contact the
 //! caller checks the tire forces). Runs in which a wheel lifts off are
 //! stepped with the unilateral law at every stage by
-//! [`crate::sweep::stepped`].
+//! [`crate::sweep::lane::kernel`].
 
 use nalgebra::{SMatrix, SVector};
 

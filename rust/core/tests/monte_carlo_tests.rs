@@ -1,8 +1,8 @@
 use escooter::comfort::Weighting;
 use escooter::model::{presets, CompiledModel, Contact, ScooterModel, TireLaw};
 use escooter::road::iso8608::Iso8608Spec;
+use escooter::sweep::lane::kernel::Backend;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
-use escooter::sweep::stepped::Backend;
 
 fn settings(linear_path: LinearPath) -> McSettings {
     settings_on(linear_path, 2e-6)
@@ -141,7 +141,7 @@ fn stepped_backends_agree() {
             p.run_batch(&(0..11).collect::<Vec<u64>>()).into_iter().map(|r| r.unwrap_or_else(|e| panic!("{e}"))).collect::<Vec<_>>()
         };
         let (best, fused, plain) = (run(Backend::Best), run(Backend::ArrayFused), run(Backend::Plain));
-        if escooter::sweep::lanes::fused_available() {
+        if escooter::sweep::lane::vector::fused_available() {
             assert_eq!(best, fused, "{name}: the vector registers changed the bits");
         }
         for (x, y) in fused.iter().zip(&plain) {

@@ -19,8 +19,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("build_profile", if cfg!(debug_assertions) { "debug" } else { "release" })?;
     // Names that cross the boundary, defined once in the core.
     m.add("SENSOR_CHANNELS", escooter::model::SENSOR_CHANNELS.to_vec())?;
-    m.add("COMFORT_FIGURES", escooter::comfort::COMFORT_FIGURES.to_vec())?;
-    m.add("HOLDING_FIGURES", escooter::road_holding::HOLDING_FIGURES.to_vec())?;
+    m.add("COMFORT_FIGURES", escooter::sweep::figures::channel_figures().map(|f| f.name).collect::<Vec<_>>())?;
+    m.add("HOLDING_FIGURES", escooter::sweep::figures::wheel_figures().map(|f| f.name).collect::<Vec<_>>())?;
     m.add("WHEELS", escooter::road_holding::WHEELS.to_vec())?;
     m.add("PRESET_NAMES", escooter::model::presets::PRESET_NAMES.to_vec())?;
     m.add("WEIGHTINGS", escooter::comfort::ALL_WEIGHTINGS.iter().map(|w| w.name()).collect::<Vec<_>>())?;

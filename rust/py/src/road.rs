@@ -234,7 +234,7 @@ fn envelope_py<'py>(
 }
 
 /// Each wheel's effective road over a composite road for hub positions `[x_lo_m, x_hi_m]`:
-/// the model's static wheel loads and tyre laws, the envelope spec's radii and steps (issue 14).
+/// the model's static wheel loads and tyre laws, the envelope spec's radii and steps.
 #[pyfunction(name = "envelope_road")]
 #[pyo3(signature = (model_json, road_json, profile_x_m, profile_h_m, *, x_lo_m, x_hi_m, envelope_json = "{}"))]
 #[allow(clippy::too_many_arguments)]

@@ -1,20 +1,21 @@
 //! The exact paths of a linear-tire model, for any state size: the
 //! harmonic evaluation and the stepped linear map (see the parent module and
-//! [`crate::sweep::harmonic`]). Both give the general loop's RK4 result up to
+//! [`crate::sweep::exact::harmonic`]). Both give the general loop's RK4 result up to
 //! round-off while both tires stay loaded; a run in which a wheel may lift
 //! off is handed back (`None`) to the stepped kernel
-//! ([`crate::sweep::stepped`]). Which path runs depends only on the realisation.
+//! ([`crate::sweep::lane::kernel`]). Which path runs depends only on the realisation.
 
 use nalgebra::SVector;
 
-use super::{LinearPath, McSettings, PointRunner, Reducer, RunFigures, RunRoad};
+use super::reduce::Reducer;
+use super::{LinearPath, McSettings, PointRunner, RunFigures, RunRoad};
 use crate::comfort::WeightingFilter;
 use crate::error::Result;
 use crate::model::equilibrium::static_state;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::model::CompiledModel;
 use crate::road::iso8608::Realisation;
-use crate::sweep::harmonic::HarmonicPlan;
+use crate::sweep::exact::harmonic::HarmonicPlan;
 
 /// A linear model's runner, its state size erased.
 pub(super) trait LinearRunner: Send + Sync {

@@ -26,7 +26,7 @@
 //!
 //! Each filter is Lagrange's or, on roads of up to [`DESIGN_MAX_LINES`]
 //! lines, the weighted least-squares fit over the road's own lines, whichever
-//! errs less ([`crate::sweep::interp_filters`]); its error on the road,
+//! errs less ([`crate::sweep::lane::stage_road::interp_filters`]); its error on the road,
 //! `e_l = Σ_j A_j |E(Ω_j h_l)| / S` (exact per line, double-double; on roads
 //! of more lines Lagrange's remainder bound), whatever the phases, with
 //! `S = Σ A_j` (heights) or `Σ A_j Ω_j` (slopes), composes as
@@ -48,12 +48,14 @@
 
 // Lane loops index several arrays in step (q[i][l], qd[i][l], …): plainer than zips.
 #![allow(clippy::needless_range_loop)]
+pub mod interp_filters;
+
 use nalgebra::Complex;
 
 use crate::road::chirp::{ChirpPlan, ChirpScratch};
 use crate::road::iso8608::Realisation;
-use crate::sweep::interp_filters::{lagrange, lagrange_remainder_bound, Lines};
-use crate::sweep::lanes::MulAdd;
+use crate::sweep::lane::vector::MulAdd;
+use interp_filters::{lagrange, lagrange_remainder_bound, Lines};
 
 type C64 = Complex<f64>;
 
@@ -78,8 +80,8 @@ pub struct RoadBlock<'a, const L: usize> {
 }
 
 /// Candidate halvings (D = 2^L), tap counts, and the cost of one exact value of
-/// one realisation in interpolation taps of one lane (measured: a chirp-z
-/// output costs as much as ~200 taps).
+/// one realisation in interpolation taps of one lane (a chirp-z output costs
+/// about as much as 200 taps).
 const MAX_HALVINGS: usize = 4;
 const TAPS: [usize; 19] = [4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32, 36, 40, 44, 48];
 const COARSE_COST_IN_TAPS: f64 = 200.0;
@@ -592,8 +594,8 @@ fn fir_in_place<M: MulAdd, const L: usize>(buf: &mut [GridPoint<L>], src: usize,
 
 /// [`fir_in_place`], `G` outputs at a time. The same sums in the same order
 /// as [`fir_by`], whose loop it does not share: `fir_by` reads each tap's G
-/// inputs as one contiguous slice, and the front delay through this indexed
-/// form measured 9 % slower a cano2024 lane group (criterion, 8 pairs).
+/// inputs as one contiguous slice, which keeps the front delay's loads
+/// contiguous; through this indexed form the lane group runs slower.
 #[inline(always)]
 fn fir_in_place_by<M: MulAdd, const L: usize, const G: usize>(
     buf: &mut [GridPoint<L>],
@@ -684,7 +686,7 @@ fn fir_by<M: MulAdd, const L: usize, const G: usize, F: FnMut(usize, GridPoint<L
 mod tests {
     use super::*;
     use crate::road::iso8608::Iso8608Spec;
-    use crate::sweep::lanes::{Fused, Plain};
+    use crate::sweep::lane::vector::{Fused, Plain};
 
     /// Every node: `[front height, front rate, rear height, rear rate][lane]`.
     fn fill_all<M: MulAdd, const L: usize>(plan: &StageRoadPlan, coarse: &CoarseRoad<L>, block: usize) -> Vec<[[f64; L]; N_QUANTITIES]> {

@@ -1,4 +1,4 @@
-//! Interpolation filters of the stage road ([`crate::sweep::stage_road`]):
+//! Interpolation filters of the stage road ([`crate::sweep::lane::stage_road`]):
 //! K-tap filters `y(τ) ≈ Σ_t w_t y(s_t)`, nodes `s_t = t − (K/2 − 1)`, for a
 //! road that is a sum of known lines, and their exact error on that road.
 //!

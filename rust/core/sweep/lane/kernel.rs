@@ -17,10 +17,10 @@
 //!
 //! with the same stages, the same operation order per coordinate and the same
 //! samples (sensor accelerations and tire forces at each step's first stage),
-//! reduced to the run's figures as it steps ([`crate::sweep::lane_reduce`]).
+//! reduced to the run's figures as it steps ([`crate::sweep::lane::reduce`]).
 //!
 //! Lanes: `L` realisations advance together in a lane vector
-//! ([`crate::sweep::lanes`]), so the stage arithmetic, the tire law (the clamp
+//! ([`crate::sweep::lane::vector`]), so the stage arithmetic, the tire law (the clamp
 //! is a lane-wise select) and the filter cascades run on the CPU's vector
 //! units. Each lane performs exactly the operations a lone realisation
 //! performs and no value crosses lanes, so a realisation's figures are the
@@ -34,15 +34,15 @@ use crate::error::Result;
 use crate::model::assemble::CompiledModel;
 use crate::model::params::{Contact, TireLaw};
 use crate::road_holding::HoldingAccumulator;
-use crate::sweep::lane_reduce::{LaneComfort, LaneHolding};
+use crate::sweep::lane::reduce::{LaneComfort, LaneHolding};
+use crate::sweep::lane::stage_road::{CoarseRoad, GridPoint, RoadBlock, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
 #[cfg(target_arch = "x86_64")]
-use crate::sweep::lanes::{fused_available, Avx8};
-use crate::sweep::lanes::{Arr, Fused, Lanes, Plain};
-use crate::sweep::stage_road::{CoarseRoad, GridPoint, RoadBlock, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
+use crate::sweep::lane::vector::{fused_available, Avx8};
+use crate::sweep::lane::vector::{Arr, Fused, Lanes, Plain};
 
 /// Realisations per lane group. On x86-64, two 256-bit vectors of four f64
 /// ([`Avx8`]): one vector's chain left the core idle between its dependent
-/// operations (issue 16's notes give the measurements). Elsewhere four, the
+/// operations. Elsewhere four, the
 /// lane loops' width that the compiler keeps in registers.
 #[cfg(target_arch = "x86_64")]
 pub const LANES: usize = 8;
@@ -58,8 +58,7 @@ pub const LANES: usize = 4;
 /// alone (the rows of z_a and z_b get no tire force). Skipping a product with
 /// an exact zero changes no value (at most a zero's sign); the kernel compiled
 /// with this mask skips these ten multiply-adds a stage (of about 70 on this
-/// model): +4 % runs/s on the seed000 lane group (criterion, median of 10
-/// alternated pairs).
+/// model).
 const STANDING_RIDER_ZEROS: u128 = (1 << 4) | (1 << 14) | (1 << 19) | (1 << 40) | (1 << 50) | (1 << 55) | (1 << 74) | (1 << 75);
 
 /// Steps per block of road nodes filled at once.
@@ -522,7 +521,7 @@ fn run_fused<const N: usize, const QUAD: bool, const Z: u128>(
 }
 
 /// Which lane vector runs a group: the CPU's 256-bit FMA vectors where it has
-/// them, else lane loops rounding twice ([`crate::sweep::lanes`]).
+/// them, else lane loops rounding twice ([`crate::sweep::lane::vector`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Backend {
     /// [`Avx8`] if the CPU has AVX + FMA, else [`Backend::Plain`].

@@ -12,7 +12,7 @@
 use crate::comfort::ComfortAccumulator;
 use crate::error::Result;
 use crate::road_holding::HoldingAccumulator;
-use crate::sweep::lanes::Lanes;
+use crate::sweep::lane::vector::Lanes;
 
 /// One weighted channel of `L` lanes: the sums of [`ComfortAccumulator`] and
 /// the running window of [`crate::comfort::RunningRms`].

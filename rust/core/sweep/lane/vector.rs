@@ -1,14 +1,14 @@
 //! Lane-wise arithmetic and the CPU dispatch of the stepped paths.
 //!
-//! The stepped kernel ([`crate::sweep::stepped`]) and the stage road
-//! ([`crate::sweep::stage_road`]) advance `L` realisations together. The
+//! The stepped kernel ([`crate::sweep::lane::kernel`]) and the stage road
+//! ([`crate::sweep::lane::stage_road`]) advance `L` realisations together. The
 //! stage road holds every quantity as `[f64; L]` with the lanes innermost, so
 //! each line compiles to one vector instruction; the kernel's step holds its
 //! state in a lane vector ([`Lanes`]): [`Arr`] (`[f64; L]`, lane loops the
 //! compiler vectorises) or, on x86-64 with AVX + FMA, [`Avx8`] (eight lanes in
 //! two 256-bit registers, written with the CPU's instructions: two independent
 //! chains per operation; the compiler's own vectorisation of eight-lane arrays
-//! spilled and shuffled, measured 3× slower on the 10-state model). Both
+//! spills and shuffles registers, several times slower). Both
 //! perform the same operations in the same order, so they give the same bits
 //! (a test compares).
 //!

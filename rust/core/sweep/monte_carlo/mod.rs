@@ -10,30 +10,34 @@
 //!
 //! Linear-tire models take exact shortcuts of the same RK4 (child module
 //! `linear`): the closed-form harmonic evaluation of the linear map
-//! ([`crate::sweep::harmonic`]) while both tires stay loaded. Every other run
+//! ([`crate::sweep::exact::harmonic`]) while both tires stay loaded. Every other run
 //! (nonlinear tires; a wheel lifting off) is stepped by the lane-wise kernel
-//! ([`crate::sweep::stepped`]), several realisations at a time on the road's
-//! stage nodes ([`crate::sweep::stage_road`]). The figures never depend on the
-//! path beyond round-off, nor on which realisations share a lane group.
-//! An enveloped road (h14, issue 14) is no sum of sines: its runs take the
+//! ([`crate::sweep::lane::kernel`], handed over by the child module `stepped`),
+//! several realisations at a time on the road's stage nodes
+//! ([`crate::sweep::lane::stage_road`]). The general loop's runs, and the
+//! stepped linear map's, are reduced by the child module `reduce`. The figures
+//! never depend on the path beyond round-off, nor on which realisations share
+//! a lane group. An enveloped road is no sum of sines: its runs take the
 //! stepped linear map or the general loop on the enveloped grids.
 
 mod linear;
+mod reduce;
+mod stepped;
 
-use crate::comfort::biquad::Biquad;
-use crate::comfort::{ComfortAccumulator, ComfortFigures, Weighting, WeightingFilter};
+use reduce::Reducer;
+use stepped::{stepped_runner, SteppedRunner};
+
+use crate::comfort::{ComfortFigures, Weighting, WeightingFilter};
 use crate::error::{require_positive, Error, Result};
-use crate::model::equilibrium::static_state;
 use crate::model::CompiledModel;
 use crate::road::envelope::Tread;
 use crate::road::enveloped::{envelope_stage_grid, EnvelopeSpec};
 use crate::road::fast_eval::{GridSpec, SampledGrid};
 use crate::road::iso8608::{Iso8608Spec, Realisation};
 use crate::road::Road;
-use crate::road_holding::{HoldingAccumulator, WheelHolding};
-use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
-use crate::sweep::stage_road::StageRoadPlan;
-use crate::sweep::stepped::{run_group, Backend, RunSetup, StepModel, LANES};
+use crate::road_holding::WheelHolding;
+use crate::stepper::{check_run, run, RunSpec};
+use crate::sweep::lane::kernel::{Backend, LANES};
 
 /// How a run is computed. Every choice gives the same RK4 result up to
 /// round-off. `Stepping` and `Harmonic` run nonlinear models, and linear ones
@@ -47,7 +51,7 @@ pub enum LinearPath {
     Stepping,
     /// The same map evaluated in closed form: steady state by line gains and
     /// chirp-z, plus the start transient as a blocked free response
-    /// ([`crate::sweep::harmonic::HarmonicPlan`]). Fastest.
+    /// ([`crate::sweep::exact::harmonic::HarmonicPlan`]). Fastest.
     Harmonic,
 }
 
@@ -121,7 +125,7 @@ impl Road for RunRoad {
         self.front.lookup(x_m).or_else(|| self.rear.lookup(x_m)).unwrap_or_else(|| self.real.direct(x_m))
     }
 
-    // h14 (issue 14): each contact reads its own wheel's grid, which differ once the road is
+    // Each contact reads its own wheel's grid, which differ once the road is
     // enveloped per tyre. Off the grids (never at constant speed) the geometric road.
     fn wheel_height_slope(&self, wheel: usize, x_m: f64) -> (f64, f64) {
         let grid = if wheel == 0 { &self.front } else { &self.rear };
@@ -162,213 +166,6 @@ fn settle_steps(settings: &McSettings) -> usize {
     (settings.settle_s / settings.dt_s).round() as usize
 }
 
-struct Reducer {
-    /// Steps left out of the figures at the start.
-    skip: usize,
-    seen: usize,
-    channels: Vec<usize>,
-    filters: Vec<WeightingFilter>,
-    meters: Vec<ComfortAccumulator>,
-    holding: [HoldingAccumulator; 2],
-    static_load_n: [f64; 2],
-    road_holding: bool,
-}
-
-impl Reducer {
-    /// A reducer whose channels run copies of `filter` (the weighting designed
-    /// once per point: the design is far dearer than a run's filtering).
-    fn new(settings: &McSettings, static_load_n: [f64; 2], filter: &WeightingFilter) -> Result<Self> {
-        let fs = 1.0 / settings.dt_s;
-        let mut filters = Vec::new();
-        let mut meters = Vec::new();
-        for _ in &settings.channels {
-            filters.push(filter.clone());
-            meters.push(ComfortAccumulator::new(fs, settings.integration_time_s)?);
-        }
-        let skip = settle_steps(settings);
-        Ok(Self {
-            skip,
-            seen: 0,
-            channels: settings.channels.clone(),
-            filters,
-            meters,
-            holding: Default::default(),
-            static_load_n,
-            road_holding: settings.road_holding,
-        })
-    }
-
-    #[inline]
-    fn push(&mut self, sensors: &[f64; 4], forces: [f64; 2]) {
-        let keep = self.seen >= self.skip;
-        self.seen += 1;
-        for ((&c, f), m) in self.channels.iter().zip(self.filters.iter_mut()).zip(self.meters.iter_mut()) {
-            let a_w = f.step(sensors[c]);
-            if keep {
-                m.push_quiet(a_w);
-            }
-        }
-        if !keep {
-            return;
-        }
-        for (h, (&f, &s)) in self.holding.iter_mut().zip(forces.iter().zip(self.static_load_n.iter())) {
-            h.push(f, s);
-        }
-    }
-
-    /// Whole weighted sequences and forces of a run (step points 0..=n).
-    fn push_sequences(&mut self, weighted_ms2: &[Vec<f64>], forces_n: Option<&[Vec<f64>; 2]>) {
-        let count = weighted_ms2.first().map_or(0, Vec::len);
-        let skip = self.skip.saturating_sub(self.seen).min(count);
-        self.seen += count;
-        for (m, w) in self.meters.iter_mut().zip(weighted_ms2) {
-            m.push_record(&w[skip..]);
-        }
-        for (h, (f, &s)) in self.holding.iter_mut().zip(forces_n.into_iter().flatten().zip(self.static_load_n.iter())) {
-            f[skip..].iter().for_each(|&v| h.push(v, s));
-        }
-    }
-
-    fn finish(&self, linear_path: bool) -> Result<RunFigures> {
-        run_figures(&self.meters, &self.holding, self.static_load_n, self.road_holding, linear_path)
-    }
-}
-
-/// A run's figures from its reduced channels and wheels (road-holding figures
-/// NaN unless asked for).
-fn run_figures(
-    meters: &[ComfortAccumulator],
-    holding: &[HoldingAccumulator; 2],
-    static_load_n: [f64; 2],
-    road_holding: bool,
-    linear_path: bool,
-) -> Result<RunFigures> {
-    Ok(RunFigures {
-        comfort: meters.iter().map(ComfortAccumulator::figures).collect::<Result<_>>()?,
-        holding: std::array::from_fn(|t| {
-            let h = holding[t].finish(static_load_n[t]);
-            if road_holding {
-                h
-            } else {
-                WheelHolding {
-                    mean_force_n: f64::NAN,
-                    dynamic_load_coefficient: f64::NAN,
-                    contact_loss_share: f64::NAN,
-                    min_force_n: f64::NAN,
-                    ..h
-                }
-            }
-        }),
-        linear_path,
-    })
-}
-
-impl StepSink for Reducer {
-    fn on_step(&mut self, model: &CompiledModel, s: &Step<'_>) {
-        let sensors: [f64; 4] = std::array::from_fn(|i| model.sensors.vertical[i].1.dot(s.qdd));
-        self.push(&sensors, [s.forces[0].0, s.forces[1].0]);
-    }
-}
-
-/// The stepped kernel of a model, its coordinate count erased.
-trait SteppedRunner: Send + Sync {
-    /// Run the realisations `reals` of `point` (at most [`LANES`]) as one lane group.
-    fn run_group(&self, point: &PointRunner<'_>, reals: &[&Realisation]) -> Vec<Result<RunFigures>>;
-    /// Run on `backend` from now on.
-    fn set_backend(&mut self, backend: Backend);
-}
-
-struct Stepped<const N: usize> {
-    model: StepModel<N>,
-    road: StageRoadPlan,
-    sections: Vec<Biquad>,
-    backend: Backend,
-}
-
-fn stepped_runner(
-    model: &CompiledModel,
-    settings: &McSettings,
-    speed_m_per_s: f64,
-    n_steps: usize,
-    filter: &WeightingFilter,
-) -> Option<Box<dyn SteppedRunner>> {
-    fn with<const N: usize>(model: &CompiledModel, road: StageRoadPlan, sections: Vec<Biquad>) -> Option<Box<dyn SteppedRunner>> {
-        StepModel::<N>::new(model).map(|m| Box::new(Stepped { model: m, road, sections, backend: Backend::Best }) as Box<dyn SteppedRunner>)
-    }
-    let wb = model.spec.wheelbase_m();
-    let road = StageRoadPlan::new(
-        &settings.road.omegas_rad_per_m(),
-        &settings.road.amplitudes_m(),
-        speed_m_per_s * settings.dt_s / 2.0,
-        2 * n_steps + 1,
-        [wb, 0.0],
-        speed_m_per_s,
-    );
-    let sections = filter.design().sections.clone();
-    match model.n_active() {
-        2 => with::<2>(model, road, sections),
-        3 => with::<3>(model, road, sections),
-        4 => with::<4>(model, road, sections),
-        5 => with::<5>(model, road, sections),
-        6 => with::<6>(model, road, sections),
-        _ => None,
-    }
-}
-
-impl<const N: usize> SteppedRunner for Stepped<N> {
-    fn set_backend(&mut self, backend: Backend) {
-        self.backend = backend;
-    }
-
-    fn run_group(&self, point: &PointRunner<'_>, reals: &[&Realisation]) -> Vec<Result<RunFigures>> {
-        let mut coarse = self.road.coarse_buffer::<LANES>();
-        let mut scratch = self.road.scratch::<LANES>();
-        let mut q0 = [[0.0; N]; LANES];
-        let wb = point.model.spec.wheelbase_m();
-        let used = reals.len().min(LANES);
-        let mut starts: Vec<Result<()>> = Vec::with_capacity(used);
-        for (lane, real) in reals.iter().enumerate().take(LANES) {
-            self.road.evaluate_lane(real, lane, &mut coarse, &mut scratch);
-            // Rest on the road under the contacts (front at wb, rear at 0), as the loops start.
-            starts.push(static_state(point.model, [real.direct(wb).0, real.direct(0.0).0]).map(|q| {
-                for (i, &a) in self.model.active().iter().enumerate() {
-                    q0[lane][i] = q[a];
-                }
-            }));
-        }
-        // Padding lanes repeat lane 0 (their results are dropped).
-        coarse.pad_lanes(used);
-        for lane in used..LANES {
-            q0[lane] = q0[0];
-        }
-        let setup = RunSetup {
-            n_steps: point.n_steps,
-            dt_s: point.settings.dt_s,
-            channels: &point.settings.channels,
-            sections: &self.sections,
-            integration_time_s: point.settings.integration_time_s,
-            skip: settle_steps(point.settings),
-            forces: point.settings.road_holding,
-        };
-        let static_load = [point.model.tires[0].static_load_n, point.model.tires[1].static_load_n];
-        let lanes = match run_group::<N>(self.backend, &self.model, &self.road, &coarse, &mut scratch, &q0, &setup, used) {
-            Ok(lanes) => lanes,
-            Err(e) => return reals.iter().map(|_| Err(e.clone())).collect(),
-        };
-        starts
-            .into_iter()
-            .zip(lanes)
-            .map(|(start, lane)| {
-                start?;
-                if let Some(step) = lane.first_non_finite_step {
-                    return Err(Error::Integration { t_s: step as f64 * point.settings.dt_s, reason: "non-finite state".into() });
-                }
-                run_figures(&lane.comfort, &lane.holding, static_load, point.settings.road_holding, false)
-            })
-            .collect()
-    }
-}
-
 /// Everything fixed for one (model, speed) pair.
 pub struct PointRunner<'a> {
     model: &'a CompiledModel,
@@ -381,7 +178,7 @@ pub struct PointRunner<'a> {
     stepped: Option<Box<dyn SteppedRunner>>,
     /// The weighting filter at rest.
     filter: WeightingFilter,
-    /// h14 (issue 14): tyre enveloping of each run's road, per wheel ([`PointRunner::with_envelope`]).
+    /// Tyre enveloping of each run's road, per wheel ([`PointRunner::with_envelope`]).
     envelope: Option<([Tread; 2], usize)>,
 }
 
@@ -418,10 +215,10 @@ impl<'a> PointRunner<'a> {
         Reducer::new(self.settings, static_load_n, &self.filter)
     }
 
-    /// h14 (issue 14): envelope every run's road through the model's tyres (static wheel
+    /// Envelope every run's road through the model's tyres (static wheel
     /// loads, tyre laws, `spec`'s radii; `crate::road::enveloped`). The enveloped road is no
     /// sum of sines, so neither the harmonic path nor the lane-wise kernel (whose stage road
-    /// is the sum of sines, [`StageRoadPlan`]) can take it: a linear model is stepped
+    /// is the sum of sines, [`crate::sweep::lane::stage_road::StageRoadPlan`]) can take it: a linear model is stepped
     /// instead, and every other run goes through the general loop on the enveloped grids
     /// ([`Self::uses_harmonic_path`] says which).
     pub fn with_envelope(mut self, spec: &EnvelopeSpec) -> Result<Self> {
