@@ -28,22 +28,104 @@ pub fn tangent_stiffness_n_per_m(law: &TireLaw, delta_m: f64) -> f64 {
     }
 }
 
+/// The arithmetic the radial force law is written in: one value (`f64`, the
+/// general loop) or several realisations at once (the lane kernel's vectors,
+/// `crate::sweep::lane::vector`), so both paths run the one law.
+pub trait TyreArith: Copy {
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// `self · b`.
+    fn mul(self, b: Self) -> Self;
+    /// `self · b + c`, rounded as the type defines (`f64`: twice).
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `|self|`.
+    fn abs(self) -> Self;
+    /// The unilateral tyre's force: `f` where the deflection `d > 0` and
+    /// `f > 0`, else 0.
+    fn push_only(f: Self, d: Self) -> Self;
+}
+
+impl TyreArith for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        self * b
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        self * b + c
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn push_only(f: Self, d: Self) -> Self {
+        if d > 0.0 {
+            f.max(0.0)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A tyre's force law as coefficients: `F = a1 δ + a2 δ|δ| + c δ̇` (linear
+/// tyres: a2 = 0), unilateral or not.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreCoeffs {
+    /// Linear spring coefficient, N/m.
+    pub a1: f64,
+    /// Quadratic spring coefficient, N/m² (0 for a linear tyre).
+    pub a2: f64,
+    /// Damping, N·s/m.
+    pub c: f64,
+    /// No force unless compressed, never a pull.
+    pub unilateral: bool,
+}
+
+impl TyreCoeffs {
+    /// The coefficients of `tire`.
+    #[must_use]
+    pub fn of(tire: &Tire) -> Self {
+        let (a1, a2) = match tire.law {
+            TireLaw::Linear { k_n_per_m } => (k_n_per_m, 0.0),
+            TireLaw::Quadratic { a1_n_per_m, a2_n_per_m2 } => (a1_n_per_m, a2_n_per_m2),
+        };
+        Self { a1, a2, c: tire.c_ns_per_m, unilateral: tire.contact == Contact::Unilateral }
+    }
+
+    /// The radial force (up positive) at deflection `d` and deflection rate
+    /// `dd`. `QUAD` false leaves out the quadratic term (exact when a2 = 0:
+    /// `a2·d·|d| + a1·d` is `a1·d`), a compile-time choice so a step has no
+    /// branch on it.
+    #[inline(always)]
+    #[must_use]
+    pub fn force<V: TyreArith, const QUAD: bool>(&self, d: V, dd: V) -> V {
+        let a1d = V::splat(self.a1).mul(d);
+        let spring = if QUAD { V::splat(self.a2).mul(d).mul_add(d.abs(), a1d) } else { a1d };
+        let f = V::splat(self.c).mul_add(dd, spring);
+        if self.unilateral {
+            V::push_only(f, d)
+        } else {
+            f
+        }
+    }
+}
+
 /// Total radial force on the wheel (up positive), N, and whether the tire
 /// touches the road.
 #[must_use]
 #[inline]
 pub fn tire_force_n(tire: &Tire, delta_m: f64, delta_rate_m_per_s: f64) -> (f64, bool) {
-    let f = spring_force_n(&tire.law, delta_m) + tire.c_ns_per_m * delta_rate_m_per_s;
-    match tire.contact {
-        Contact::Bilateral => (f, true),
-        Contact::Unilateral => {
-            if delta_m > 0.0 {
-                (f.max(0.0), true)
-            } else {
-                (0.0, false)
-            }
-        }
-    }
+    let coeffs = TyreCoeffs::of(tire);
+    let f = match tire.law {
+        TireLaw::Linear { .. } => coeffs.force::<f64, false>(delta_m, delta_rate_m_per_s),
+        TireLaw::Quadratic { .. } => coeffs.force::<f64, true>(delta_m, delta_rate_m_per_s),
+    };
+    (f, !coeffs.unilateral || delta_m > 0.0)
 }
 
 /// Static deflection δ0 carrying `load_n`: solves `F(δ0) = load_n`.

@@ -15,6 +15,9 @@
 //! unilateral: F_t if δ_t > 0 and F_t > 0, else 0        (at every RK4 stage)
 //! ```
 //!
+//! The tyre force is the general loop's own law
+//! ([`crate::model::tire::TyreCoeffs::force`]), run on lane vectors.
+//!
 //! with the same stages, the same operation order per coordinate and the same
 //! samples (sensor accelerations and tire forces at each step's first stage),
 //! reduced to the run's figures as it steps ([`crate::sweep::lane::reduce`]).
@@ -32,7 +35,7 @@ use crate::comfort::biquad::Biquad;
 use crate::comfort::{ComfortAccumulator, RunningRms};
 use crate::error::Result;
 use crate::model::assemble::CompiledModel;
-use crate::model::params::{Contact, TireLaw};
+use crate::model::tire::TyreCoeffs;
 use crate::road_holding::HoldingAccumulator;
 use crate::sweep::lane::reduce::{LaneComfort, LaneHolding};
 use crate::sweep::lane::stage_road::{CoarseRoad, GridPoint, RoadBlock, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
@@ -64,15 +67,12 @@ const STANDING_RIDER_ZEROS: u128 = (1 << 4) | (1 << 14) | (1 << 19) | (1 << 40) 
 /// Steps per block of road nodes filled at once.
 const BLOCK_STEPS: usize = 256;
 
-/// One tire's law and statics.
+/// One tire's law ([`TyreCoeffs`], the general loop's) and statics.
 #[derive(Debug, Clone, Copy)]
-struct TireCoeffs {
-    a1: f64,
-    a2: f64,
-    c: f64,
+struct TireAtRest {
+    law: TyreCoeffs,
     delta0: f64,
     static_load: f64,
-    unilateral: bool,
 }
 
 /// The model over its `N` active coordinates.
@@ -82,7 +82,7 @@ pub struct StepModel<const N: usize> {
     damping: [[f64; N]; N],
     tire_accel: [[f64; N]; 2],
     hub: [[f64; N]; 2],
-    tire: [TireCoeffs; 2],
+    tire: [TireAtRest; 2],
     sensor: [[f64; N]; 4],
     active: [usize; N],
     /// The hubs move with bounce and pitch only (their rows vanish beyond the first two).
@@ -107,18 +107,7 @@ impl<const N: usize> StepModel<N> {
         let row = |v: &crate::model::DofVector| -> [f64; N] { std::array::from_fn(|i| v[active[i]]) };
         let tire = |t: usize| {
             let el = &model.tires[t];
-            let (a1, a2) = match el.tire.law {
-                TireLaw::Linear { k_n_per_m } => (k_n_per_m, 0.0),
-                TireLaw::Quadratic { a1_n_per_m, a2_n_per_m2 } => (a1_n_per_m, a2_n_per_m2),
-            };
-            TireCoeffs {
-                a1,
-                a2,
-                c: el.tire.c_ns_per_m,
-                delta0: el.static_deflection_m,
-                static_load: el.static_load_n,
-                unilateral: el.tire.contact == Contact::Unilateral,
-            }
+            TireAtRest { law: TyreCoeffs::of(&el.tire), delta0: el.static_deflection_m, static_load: el.static_load_n }
         };
         let stiffness: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|l| model.minv_k[(active[i], active[l])]));
         let damping: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|l| model.minv_c[(active[i], active[l])]));
@@ -140,7 +129,7 @@ impl<const N: usize> StepModel<N> {
             hubs_on_body,
             unit_hubs,
             frame,
-            quadratic: tires.iter().any(|t| t.a2 != 0.0),
+            quadratic: tires.iter().any(|t| t.law.a2 != 0.0),
         })
     }
 
@@ -192,14 +181,9 @@ impl<const N: usize> StepModel<N> {
             };
             let d = V::splat(tc.delta0).add(u[2 * t]).sub(w);
             let dd = u[2 * t + 1].sub(wd);
-            // Linear tires (`QUAD` false, a2 = 0 exactly): a2·d·|d| + a1·d =
-            // a1·d, so skipping the term changes no bit; a compile-time choice,
-            // so the step has no branch on it.
-            let a1d = V::splat(tc.a1).mul(d);
-            let spring = if QUAD { V::splat(tc.a2).mul(d).mul_add(d.abs(), a1d) } else { a1d };
-            let f = V::splat(tc.c).mul_add(dd, spring);
-            // Unilateral: no force unless compressed, never a pull (a select).
-            forces[t] = if tc.unilateral { V::push_only(f, d) } else { f };
+            // The general loop's law; linear tires (`QUAD` false, a2 = 0
+            // exactly) leave out the quadratic term, which changes no bit.
+            forces[t] = tc.law.force::<V, QUAD>(d, dd);
         }
         // Deviations from the static loads (exact where a force is within a
         // factor two of its static load), so q̈'s dynamic part is not rounded

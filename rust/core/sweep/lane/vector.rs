@@ -19,6 +19,11 @@
 //! exactly the operations a lone realisation would, so on a given CPU a
 //! realisation's figures do not depend on its lane, its group or the thread
 //! count; across CPUs with and without FMA they differ by round-off.
+//!
+//! The tyre law is written once over [`TyreArith`] (the general loop runs it on
+//! `f64`); the lane vectors implement it, and [`Lanes`] extends it.
+
+pub use crate::model::tire::TyreArith;
 
 /// How a product and a sum combine.
 pub trait MulAdd: Copy {
@@ -64,11 +69,9 @@ pub fn fused_available() -> bool {
 /// `L` lanes of f64 and the operations the stepped kernel's step uses. The
 /// semantics are lane-wise and exact as named (one rounding per operation,
 /// [`Lanes::mul_add`] rounding as [`Lanes::Round`]).
-pub trait Lanes<const L: usize>: Copy {
+pub trait Lanes<const L: usize>: TyreArith {
     /// How [`Lanes::mul_add`] rounds (and the stage road with it).
     type Round: MulAdd;
-    /// Every lane `x`.
-    fn splat(x: f64) -> Self;
     /// The lanes of `a`.
     fn load(a: &[f64; L]) -> Self;
     /// Write the lanes to `a`.
@@ -77,15 +80,6 @@ pub trait Lanes<const L: usize>: Copy {
     fn add(self, b: Self) -> Self;
     /// `self − b`.
     fn sub(self, b: Self) -> Self;
-    /// `self · b`.
-    fn mul(self, b: Self) -> Self;
-    /// `self · b + c`.
-    fn mul_add(self, b: Self, c: Self) -> Self;
-    /// `|self|`.
-    fn abs(self) -> Self;
-    /// The unilateral tire's force: `f` where the deflection `d > 0` and
-    /// `f > 0`, else 0 (NaN in either gives 0).
-    fn push_only(f: Self, d: Self) -> Self;
     /// Whether some lane is infinite or NaN.
     fn any_non_finite(self) -> bool;
     /// The larger of `self` and `b` (as `f64::max` where neither is NaN).
@@ -110,10 +104,6 @@ impl<M: MulAdd, const L: usize> Arr<M, L> {
 impl<M: MulAdd, const L: usize> Lanes<L> for Arr<M, L> {
     type Round = M;
     #[inline(always)]
-    fn splat(x: f64) -> Self {
-        Self([x; L], std::marker::PhantomData)
-    }
-    #[inline(always)]
     fn load(a: &[f64; L]) -> Self {
         Self(*a, std::marker::PhantomData)
     }
@@ -130,22 +120,6 @@ impl<M: MulAdd, const L: usize> Lanes<L> for Arr<M, L> {
         Self::map(|l| self.0[l] - b.0[l])
     }
     #[inline(always)]
-    fn mul(self, b: Self) -> Self {
-        Self::map(|l| self.0[l] * b.0[l])
-    }
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        Self::map(|l| M::mul_add(self.0[l], b.0[l], c.0[l]))
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        Self::map(|l| self.0[l].abs())
-    }
-    #[inline(always)]
-    fn push_only(f: Self, d: Self) -> Self {
-        Self::map(|l| if d.0[l] > 0.0 && f.0[l] > 0.0 { f.0[l] } else { 0.0 })
-    }
-    #[inline(always)]
     fn any_non_finite(self) -> bool {
         self.0.iter().any(|x| !x.is_finite())
     }
@@ -160,6 +134,29 @@ impl<M: MulAdd, const L: usize> Lanes<L> for Arr<M, L> {
     #[inline(always)]
     fn ones_where_nonpositive(self) -> Self {
         Self::map(|l| if self.0[l] <= 0.0 { 1.0 } else { 0.0 })
+    }
+}
+
+impl<M: MulAdd, const L: usize> TyreArith for Arr<M, L> {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Self([x; L], std::marker::PhantomData)
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        Self::map(|l| self.0[l] * b.0[l])
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self::map(|l| M::mul_add(self.0[l], b.0[l], c.0[l]))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Self::map(|l| self.0[l].abs())
+    }
+    #[inline(always)]
+    fn push_only(f: Self, d: Self) -> Self {
+        Self::map(|l| if d.0[l] > 0.0 && f.0[l] > 0.0 { f.0[l] } else { 0.0 })
     }
 }
 
@@ -186,14 +183,6 @@ macro_rules! both {
 impl Lanes<8> for Avx8 {
     type Round = Fused;
     #[inline(always)]
-    fn splat(x: f64) -> Self {
-        // SAFETY: AVX and FMA are present whenever an Avx8 exists (the type's contract).
-        unsafe {
-            let v = std::arch::x86_64::_mm256_set1_pd(x);
-            Self(v, v)
-        }
-    }
-    #[inline(always)]
     fn load(a: &[f64; 8]) -> Self {
         // SAFETY: the type's contract; unaligned accesses to lanes 0..4 and 4..8 of eight.
         unsafe { Self(std::arch::x86_64::_mm256_loadu_pd(a.as_ptr()), std::arch::x86_64::_mm256_loadu_pd(a.as_ptr().add(4))) }
@@ -213,31 +202,6 @@ impl Lanes<8> for Avx8 {
     #[inline(always)]
     fn sub(self, b: Self) -> Self {
         both!(_mm256_sub_pd, self, b)
-    }
-    #[inline(always)]
-    fn mul(self, b: Self) -> Self {
-        both!(_mm256_mul_pd, self, b)
-    }
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        both!(_mm256_fmadd_pd, self, b, c)
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        let m = Self::splat(-0.0);
-        both!(_mm256_andnot_pd, m, self)
-    }
-    #[inline(always)]
-    fn push_only(f: Self, d: Self) -> Self {
-        use std::arch::x86_64::{_mm256_and_pd, _mm256_cmp_pd, _mm256_max_pd, _mm256_setzero_pd, _CMP_GT_OQ};
-        // SAFETY: AVX and FMA are present whenever an Avx8 exists (the type's contract).
-        unsafe {
-            let zero = _mm256_setzero_pd();
-            Self(
-                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d.0, zero), _mm256_max_pd(f.0, zero)),
-                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d.1, zero), _mm256_max_pd(f.1, zero)),
-            )
-        }
     }
     #[inline(always)]
     fn any_non_finite(self) -> bool {
@@ -266,6 +230,43 @@ impl Lanes<8> for Avx8 {
             Self(
                 _mm256_and_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(self.0, zero), one),
                 _mm256_and_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(self.1, zero), one),
+            )
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl TyreArith for Avx8 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        // SAFETY: AVX and FMA are present whenever an Avx8 exists (the type's contract).
+        unsafe {
+            let v = std::arch::x86_64::_mm256_set1_pd(x);
+            Self(v, v)
+        }
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        both!(_mm256_mul_pd, self, b)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        both!(_mm256_fmadd_pd, self, b, c)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        let m = Self::splat(-0.0);
+        both!(_mm256_andnot_pd, m, self)
+    }
+    #[inline(always)]
+    fn push_only(f: Self, d: Self) -> Self {
+        use std::arch::x86_64::{_mm256_and_pd, _mm256_cmp_pd, _mm256_max_pd, _mm256_setzero_pd, _CMP_GT_OQ};
+        // SAFETY: AVX and FMA are present whenever an Avx8 exists (the type's contract).
+        unsafe {
+            let zero = _mm256_setzero_pd();
+            Self(
+                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d.0, zero), _mm256_max_pd(f.0, zero)),
+                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d.1, zero), _mm256_max_pd(f.1, zero)),
             )
         }
     }
