@@ -5,7 +5,8 @@
 use crate::error::{Error, Result};
 use crate::model::assemble::{dof, CompiledModel, DofVector, MAX_DOF};
 use crate::model::params::Rider;
-use crate::road::{Road, SpeedProfile};
+use crate::road::enveloped::{EnvelopeSpec, EnvelopedRoad};
+use crate::road::{CompositeRoad, Road, SpeedProfile};
 use crate::road_holding::HoldingAccumulator;
 pub use crate::road_holding::WheelHolding;
 use crate::stepper::{check_run, run, RunSpec, Step, StepSink};
@@ -207,6 +208,37 @@ fn channel_names(model: &CompiledModel) -> Vec<String> {
         names.push("rider_upper_az".into());
     }
     names
+}
+
+/// Plan and simulate one run on `road`: tabulate its random components on the
+/// positions the RK4 stages visit (the exact fast path; otherwise every stage
+/// would sum all the sines), and, with `envelope`, envelope each wheel's road
+/// over the run's span. With a speed profile the stages do not fall on a
+/// uniform grid: the road is evaluated directly.
+pub fn simulate_on(
+    model: &CompiledModel,
+    road: &CompositeRoad,
+    cfg: &RunConfig,
+    envelope: Option<&EnvelopeSpec>,
+) -> Result<SimulationOutput> {
+    let (dt_s, speed) = (cfg.dt_s, cfg.speed_m_per_s);
+    let steps = (cfg.duration_s / dt_s).ceil();
+    let tabulated;
+    let road = if cfg.speed_profile.is_none() && dt_s > 0.0 && speed > 0.0 && steps.is_finite() && steps < 1e8 {
+        tabulated = road.prepare_run_grids(cfg.front_start_x_m, model.spec.wheelbase_m(), speed * dt_s / 2.0, 2 * steps as usize + 2);
+        &tabulated
+    } else {
+        road
+    };
+    let Some(spec) = envelope else { return simulate(model, road, cfg) };
+    let treads = spec.treads(model)?;
+    let x_end = match &cfg.speed_profile {
+        Some(p) => p.position_m(cfg.duration_s),
+        None => cfg.front_start_x_m + speed * cfg.duration_s,
+    };
+    let x_lo = cfg.front_start_x_m - model.spec.wheelbase_m();
+    let enveloped = EnvelopedRoad::new(road, &treads, spec.hub_every, x_lo, x_end.max(cfg.front_start_x_m))?;
+    simulate(model, &enveloped, cfg)
 }
 
 /// Simulate one run and record its outputs.

@@ -9,9 +9,9 @@ use escooter::model::frequency_response::{output_names, road_response};
 use escooter::model::linearise::{modes, nice_floor, rk4_stability_limit, undamped_frequencies_hz};
 use escooter::model::presets::{PresetOptions, RiderKind};
 use escooter::model::{presets, BiodynamicRider, CompiledModel, Contact, DofVector, ScooterModel, MAX_DOF};
-use escooter::road::enveloped::{EnvelopeSpec, EnvelopedRoad};
+use escooter::road::enveloped::EnvelopeSpec;
 use escooter::road::SpeedProfile;
-use escooter::simulate::{simulate, Acquisition, RunConfig};
+use escooter::simulate::{simulate_on, Acquisition, RunConfig};
 
 use crate::convert::{composite_road, dict_of_arrays, from_json, to_json, vec_from_array};
 use crate::enter::run_detached;
@@ -164,15 +164,6 @@ fn simulate_py<'py>(
             )))
         }
     };
-    // Tabulate random-road components on the positions the RK4 stages visit
-    // (exact fast path; otherwise every stage would sum all the sines). With a
-    // varying speed the stages do not fall on a uniform grid: direct evaluation.
-    let steps = (duration_s / dt_s).ceil();
-    let road = if speed_profile.is_none() && dt_s > 0.0 && speed_m_per_s > 0.0 && steps.is_finite() && steps < 1e8 {
-        road.prepare_run_grids(front_start_x_m, model.spec.wheelbase_m(), speed_m_per_s * dt_s / 2.0, 2 * steps as usize + 2)
-    } else {
-        road
-    };
     let cfg = RunConfig {
         dt_s,
         duration_s,
@@ -185,23 +176,8 @@ fn simulate_py<'py>(
         initial_velocity: dof_vector("initial_velocity", initial_velocity, &model)?,
         acquisition: acquisition_rate_hz.map(|sample_rate_hz| Acquisition { sample_rate_hz, start_step: acquisition_start_step }),
     };
-    let out = match envelope_json {
-        None => run_detached(py, || simulate(&model, &road, &cfg))?,
-        Some(env) => {
-            // Tyre enveloping on any road (issue 14): each wheel's effective road over the run's span.
-            let spec: EnvelopeSpec = from_json("envelope", env)?;
-            let treads = spec.treads(&model).map_err(BindingError)?;
-            let x_end = match &cfg.speed_profile {
-                Some(p) => p.position_m(duration_s),
-                None => front_start_x_m + speed_m_per_s * duration_s,
-            };
-            let x_lo = front_start_x_m - model.spec.wheelbase_m();
-            run_detached(py, || {
-                let enveloped = EnvelopedRoad::new(&road, &treads, spec.hub_every, x_lo, x_end.max(front_start_x_m))?;
-                simulate(&model, &enveloped, &cfg)
-            })?
-        }
-    };
+    let envelope: Option<EnvelopeSpec> = envelope_json.map(|e| from_json("envelope", e)).transpose()?;
+    let out = run_detached(py, || simulate_on(&model, &road, &cfg, envelope.as_ref()))?;
     let acquired_names: Vec<String> = out.channel_names.iter().take(out.acquired.len()).cloned().collect();
     let d = PyDict::new(py);
     d.set_item("t_s", out.t_s.into_pyarray(py))?;
