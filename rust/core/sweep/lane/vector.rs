@@ -68,9 +68,9 @@ pub fn fused_available() -> bool {
 
 /// `L` lanes of f64 and the operations the stepped kernel's step uses. The
 /// semantics are lane-wise and exact as named (one rounding per operation,
-/// [`Lanes::mul_add`] rounding as [`Lanes::Round`]).
+/// [`TyreArith::mul_add`] rounding as [`Lanes::Round`]).
 pub trait Lanes<const L: usize>: TyreArith {
-    /// How [`Lanes::mul_add`] rounds (and the stage road with it).
+    /// How [`TyreArith::mul_add`] rounds (and the stage road with it).
     type Round: MulAdd;
     /// The lanes of `a`.
     fn load(a: &[f64; L]) -> Self;
