@@ -565,7 +565,7 @@ pub fn run_group<const N: usize>(
 mod tests {
     use super::*;
     use crate::comfort::{Weighting, WeightingFilter};
-    use crate::model::presets;
+    use crate::model::{presets, Contact};
     use crate::road::iso8608::Iso8608Spec;
 
     /// The seed000 preset (2-DOF standing rider) has the zeros the kernel's
