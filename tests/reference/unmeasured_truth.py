@@ -91,12 +91,17 @@ def iso8608_road(
 
 
 def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
-    """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths."""
+    """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths.
+
+    ``effect`` is one effect or two joined by "+" (both concealed, each at ``strength``, drawn in the
+    order of the name; a single effect draws exactly as before).
+    """
+    parts = effect.split("+")
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
-    if effect == "tire_liftoff":
+    if "tire_liftoff" in parts:
         base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if effect in ("hand_arm_coupling", "none_biodynamic"):
+    if {"hand_arm_coupling", "none_biodynamic"} & set(parts):
         base["rider_model"] = "biodynamic"
         base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
     truth = json.loads(json.dumps(base))
@@ -115,6 +120,15 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
             truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
     s = float(strength)
     eff: dict = {}
+    for part in parts:
+        _conceal(part, s, truth, eff, rng)
+    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+    return base, Truth(truth, eff)
+
+
+def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
+    """Add one effect at strength ``s`` to ``eff`` (and, for the hardening tyre, to ``truth``'s tyres)."""
     if effect == "tire_liftoff":
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":
@@ -143,9 +157,6 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
             truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
     elif effect == "rear_suspension":
         eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
-    return base, Truth(truth, eff)
 
 
 def make_unmeasured_case(
@@ -174,7 +185,7 @@ def make_unmeasured_case(
     out.mkdir(parents=True, exist_ok=True)
     base, truth = draw_truth(effect, rng, strength)
     wb = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
-    liftoff = effect == "tire_liftoff"
+    liftoff = "tire_liftoff" in effect.split("+")
     pool = classes or ("A",)
     speeds = (16.0, 18.0, 20.0, 22.0, 24.0) if liftoff else (14.0, 16.0, 18.0, 20.0, 22.0, 24.0)
     bias = rng.normal(0, 0.05, 4)
@@ -263,7 +274,7 @@ def make_unmeasured_case(
             indent=1,
         )
     )
-    answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
+    answer = sorted({a for part in effect.split("+") for a in {"none": [], "none_biodynamic": [], "rear_suspension": ["unexplained"]}.get(part, [part])})
     (out / "truth.json").write_text(
         json.dumps(
             {

@@ -60,6 +60,12 @@ class Rules:
         "forward selection stops after this many accepted effects: each round refits every remaining candidate on top of the accepted model "
         "and accepts the best by the same rule; two at once are in the examples, a third only where the data supports it",
     )
+    pair_members: int = _rule(
+        3,
+        "candidates",
+        "when no single candidate is accepted, the best this many are fitted in pairs (jointly, from their single fits): "
+        "two effects on the same channels (a stem mode damped by the hands) each explain too little alone",
+    )
     # --- floors: when there is something to explain ---
     noise_ratio: float = _rule(
         3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor"

@@ -305,6 +305,98 @@ def _round(
     return out, fits
 
 
+def _joint_pairs(
+    case: Case,
+    fit_runs: list[Run],
+    held: list[Run],
+    base_params: list[Param],
+    ref: _Model,
+    singles: list[Candidate],
+    fits: dict[str, tuple[FitResult, dict]],
+    rules: Rules,
+    low_residual: bool,
+    round_no: int,
+) -> tuple[list[Candidate], tuple[list[Effect], FitResult, float, dict] | None]:
+    """Two effects fitted at once, for when no single candidate is accepted on its own.
+
+    Where two effects shape the same channels (a stem mode damped by the hands, a patch and a sensor
+    both rounding the impacts), each fitted alone explains only part of the residual while its
+    parameters bend to mimic the other's (the stem's damping at its bound): no single one passes the
+    rule although the two together explain the residual, and forward selection never gets to a second
+    round. So the best ``rules.pair_members`` single candidates are fitted in pairs, jointly with the
+    baseline factors, from both singles' fitted parameters. A pair is accepted when, as a whole, it
+    passes the rule against ``ref`` (its information criterion counting both effects' parameters)
+    and each member passes the rule for a further effect on top of its partner's own single fit: each
+    must earn its place, so a real effect cannot carry a passenger. Returns one candidate per member
+    of each pair fitted (``on_top_of`` the partner, scored against the partner's single fit) and the
+    best accepted pair's (effects, fit, held-out NRMSE, held-out detail), or None.
+    """
+    members = [c for c in singles if c.effect in fits and c.score > 0][: rules.pair_members]
+    out: list[Candidate] = []
+    best: tuple[list[Effect], FitResult, float, dict] | None = None
+    ref_rms = ref.fit.mean_nrmse()
+    for i, a in enumerate(members):
+        for b in members[i + 1 :]:
+            fa, fb = fits[a.effect][0], fits[b.effect][0]
+            pair = [BY_NAME[a.effect], BY_NAME[b.effect]]
+            start = dict(fa.params, **{q.name: fb.params[q.name] for q in pair[1].params})
+            try:
+                f, val, detail = _fit_candidate(case, fit_runs, held, pair, base_params, start, fa.align, rules, n_prior=2)
+                _, nr0, _, res0 = evaluate(case, fit_runs, build_with(case.model, [])(f.params), f.align)
+                without_rms, without_cost = _rms(nr0, fit_runs), float(0.5 * np.sum(res0**2))
+            except (EscooterError, ArithmeticError):
+                continue
+            k_pair = len(pair[0].params) + len(pair[1].params)
+            whole = Candidate(
+                "+".join(e.name for e in pair),
+                {},
+                f.mean_nrmse(),
+                val,
+                1 - f.mean_nrmse() / min(ref_rms, without_rms),
+                delta_bic=delta_bic(f.cost, min(ref.fit.cost, without_cost), fit_runs, k_pair, rules),
+            )
+            ok = _accepts(whole, ref, rules, bool(held), low_residual)
+            rows = []
+            for me, partner, single in ((pair[1], pair[0], a), (pair[0], pair[1], b)):
+                fp = fits[partner.name][0]
+                c = Candidate(
+                    me.name,
+                    {q.name: f.params[q.name] for q in me.params},
+                    f.mean_nrmse(),
+                    val,
+                    1 - f.mean_nrmse() / fp.mean_nrmse(),
+                    detail=detail,
+                    delta_bic=delta_bic(f.cost, fp.cost, fit_runs, len(me.params), rules),
+                    prior_rank=next((s.prior_rank for s in singles if s.effect == me.name), 0),
+                    round=round_no,
+                    on_top_of=[partner.name],
+                    ref_fit_nrmse=fp.mean_nrmse(),
+                    ref_validation_nrmse=single.validation_nrmse,
+                    without_effect_fit_nrmse=without_rms,
+                )
+                ok = ok and _accepts(c, _Model([partner], fp, single.validation_nrmse, {}), rules, bool(held), False)
+                rows.append(c)
+            log.info(
+                "joint pair %s: fit runs %.3f -> %.3f, held-out %.3f -> %.3f; members' scores on top of each other %.2f, %.2f; %s",
+                whole.effect,
+                ref_rms,
+                f.mean_nrmse(),
+                ref.val,
+                val,
+                rows[0].score,
+                rows[1].score,
+                "passes" if ok else "refused",
+            )
+            out += rows
+            if ok and (best is None or f.cost < best[1].cost):
+                for c in out:
+                    c.accepted = False
+                for c in rows:
+                    c.accepted = True
+                best = (pair, f, val, detail)
+    return out, best
+
+
 def excess_nrmse(nrmse: dict[str, dict[str, float]], floor: dict[str, dict[str, float]], runs: list[Run]) -> float:
     """RMS over runs and channels of the residual beyond the noise, sqrt(max(0, NRMSE^2 - floor^2))."""
     vals = [max(0.0, v * v - floor[r.id].get(c, 0.0) ** 2) for r in runs for c, v in nrmse.get(r.id, {}).items()]
@@ -435,6 +527,15 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             else "none",
         )
         if top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1):
+            if round_no == 1 and top is not None:
+                # No single effect passes: two that share the residual may pass together.
+                paired, best_pair = _joint_pairs(case, fit_runs, held, base_params, ref, found, fits, rules, low_residual, round_no + 1)
+                cands += paired
+                if best_pair is not None:
+                    pair, f, val, detail = best_pair
+                    now = _Model(pair, f, val, detail)
+                    round_no += 2
+                    continue
             break
         top.accepted = True
         f, detail = fits[top.effect]

@@ -27,6 +27,7 @@ from .fit import Problem, SpectralFit, fit_from_starts, validate
 from .identifiability import EVIDENCE, FITTED, Identifiability, identifiability
 from .locate import locate_spectral
 from .nonlinear import TyreForces, implied_tyre_forces, unloading_mask
+from .pairs import Joint, best_pair, fit_joint, on_top, passes
 from .road_level import RoadLevel, road_level
 from .rules import RULES, SpectralRules
 
@@ -284,25 +285,38 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         if (strong or held_ev) and not top.delta_bic > 0:
             top.accepted = True
             chosen = [by_name[top.effect]]
-            best_rms, best_val = top.fit_nrmse, top.validation_nrmse
-            for c in fitted[1:3]:
-                if c.score < 0.5 * rules.accept_gain or best_rms <= floor_level:
-                    continue
-                pair = chosen + [by_name[c.effect]]
-                Pp = Problem(case.model, pair, base_params, spectra, rules)
-                start = dict(recal.params, **fits[chosen[0].name].params, **fits[c.effect].params)
-                try:
-                    f = fit_from_starts(Pp, [start, dict(recal.params, **fits[chosen[0].name].params)], fits[chosen[0].name].speeds, fit_runs)
-                    val = validate(Pp, f.params, dict(recal.speeds, **f.speeds), held) if held else f.nrmse
-                except (EscooterError, ArithmeticError, ValueError):
-                    continue
-                if 1 - f.mean_nrmse() / best_rms >= rules.accept_gain and _rms(val) <= rules.validation_slack * best_val:
+        else:
+            top = None
+        # A second effect is judged jointly with the first, on the residual beyond the noise
+        # (spectral/pairs.py); with no single effect accepted, two may pass together.
+        floor_fit = _rms(floor, fit_runs)
+        floor_held = _rms(floor, held) if held else floor_fit
+
+        def joint(effects: list[Effect], starts: list[dict[str, float]], speeds: dict[str, float]) -> Joint | None:
+            return fit_joint(case.model, effects, base_params, spectra, rules, starts, dict(recal.speeds, **speeds), fit_runs, held, _rms)
+
+        def accept(cand: Joint, against: Joint, k: int) -> bool:
+            return passes(cand, against, floor_fit, floor_held, _delta_bic(cand.fit, against.fit, n_eff, k), rules, bool(held))
+
+        singles = {c.effect: Joint([by_name[c.effect]], fits[c.effect], c.validation_nrmse, c.detail) for c in fitted}
+        extra: Joint | None = None
+        if top is not None:
+            if top.fit_nrmse > floor_level:
+                extra = on_top(
+                    singles[top.effect], [by_name[c.effect] for c in fitted if c.effect != top.effect], {k: v.fit for k, v in singles.items()}, joint, accept
+                )
+                if extra is not None:
+                    chosen = extra.effects
+        else:
+            extra = best_pair([by_name[c.effect] for c in fitted if c.score > 0][:3], singles, Joint([], ref, ref_val, ref_detail), joint, accept)
+            if extra is not None:
+                chosen = extra.effects
+        if len(chosen) > 1 and extra is not None:
+            for c in fitted:
+                if c.effect in {e.name for e in chosen}:
                     c.accepted = True
-                    c.detail = val
-                    c.validation_nrmse = _rms(val)
-                    chosen = pair
-                    fits["+".join(e.name for e in pair)] = f
-                    break
+                    c.detail, c.validation_nrmse = extra.detail, extra.validation_nrmse
+                    fits[c.effect] = extra.fit
     t2 = time.perf_counter()
     if chosen:
         Pf = Problem(case.model, chosen, base_params, spectra, rules)
