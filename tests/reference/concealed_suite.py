@@ -39,6 +39,7 @@ PAIRS = [
     "frame_flex+hand_arm_coupling",
     "frame_flex+tire_enveloping",
     "hand_arm_coupling+sensor_lowpass",
+    "frame_flex+rider_biodynamics",
 ]
 EFFECTS = [
     "none",
@@ -223,6 +224,10 @@ def main() -> None:
     ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
     ap.add_argument("--write-docs", action="store_true")
     ap.add_argument("--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running")
+    ap.add_argument(
+        "--cases",
+        help="only these cases, as effect:variant,... (each at its ladder's strength for --variants / --pair-variants); replaces --effects",
+    )
     a = ap.parse_args()
     if a.from_json:
         saved = json.loads(Path(a.from_json).read_text())
@@ -232,11 +237,17 @@ def main() -> None:
         rows = []
         t0 = time.perf_counter()
         todo = []
-        for e in a.effects.split(","):
+        picked = [c.rsplit(":", 1) for c in a.cases.split(",")] if a.cases else [(e, None) for e in a.effects.split(",")]
+        for e, only in picked:
             if e not in EFFECTS:
                 raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
             n = a.pair_variants if a.pair_variants is not None and len(components(e)) > 1 else a.variants
-            todo += [(root, e, v, s, a.seed_base) for v, s in enumerate(strengths(e, n))]
+            ladder = list(enumerate(strengths(e, n)))
+            if only is not None:
+                if not only.isdigit() or int(only) >= n:
+                    raise SystemExit(f"--cases {e}:{only}: the variant must be a whole number below the class's {n} variants")
+                ladder = [ladder[int(only)]]
+            todo += [(root, e, v, s, a.seed_base) for v, s in ladder]
         if a.jobs > 1:
             from concurrent.futures import ProcessPoolExecutor
 

@@ -25,10 +25,19 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from reference.truth_sim import STRENGTH  # noqa: E402
+from reference.truth_sim import STRENGTH, strength_text  # noqa: E402
 from reference.unmeasured_truth import GENERATOR, make_unmeasured_case  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
+#: Two effects at once, concealed together (each at the case's strength), among those the descriptor can see
+#: (and one with a sensor it cannot: the honest answer is the hands alone).
+PAIRS = [
+    "frame_flex+rider_biodynamics",
+    "frame_flex+hand_arm_coupling",
+    "rider_biodynamics+tire_liftoff",
+    "frame_flex+tire_liftoff",
+    "hand_arm_coupling+sensor_lowpass",
+]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
 EFFECTS = [
     "none",
@@ -41,20 +50,29 @@ EFFECTS = [
     "sensor_lowpass",
     "rear_suspension",
     "none_biodynamic",
+    *PAIRS,
 ]
 MIN_STRENGTH = 0.3
-VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
+VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass", *PAIRS}
+#: A pair's ladder stops higher: the weaker effect must stay findable next to the stronger one.
+MIN_STRENGTH_OF = {p: 0.6 for p in PAIRS}
 #: What the descriptor cannot see (spectral/identifiability.py): the honest answer is [] with the effect named as not testable.
 NOT_IDENTIFIABLE = {"tire_nonlinear_stiffness", "tire_enveloping", "sensor_lowpass"}
 
 
 def truth_label(effect: str) -> str:
+    if "+" in effect:
+        return "+".join(sorted(effect.split("+")))
     return {"rear_suspension": "unexplained", "none_biodynamic": "none"}.get(effect, effect)
 
 
 def honest_labels(effect: str) -> set[str]:
     """What an honest diagnosis answers: the effect where the descriptor can see it; else nothing, or, for a
-    non-linearity (the hardening tyre) whose coherence loss leaves residual above the floors, ``unexplained``."""
+    non-linearity (the hardening tyre) whose coherence loss leaves residual above the floors, ``unexplained``.
+    A pair: the effects of it the descriptor can see (sorted, joined by "+")."""
+    if "+" in effect:
+        seen = sorted(p for p in effect.split("+") if p not in NOT_IDENTIFIABLE)
+        return {"+".join(seen) or "none"}
     if effect == "tire_nonlinear_stiffness":
         return {"none", "unexplained"}
     return {"none"} if effect in NOT_IDENTIFIABLE else {truth_label(effect)}
@@ -71,7 +89,7 @@ def is_honest(row: dict) -> bool:
 def strengths(effect: str, n: int) -> list[float]:
     if effect not in VARIES or n == 1:
         return [1.0] * n
-    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH, n)]
+    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH_OF.get(effect, MIN_STRENGTH), n)]
 
 
 def _rms(d: dict) -> float | None:
@@ -112,7 +130,7 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
         "truth": truth_label(effect),
         "honest": honest_label(effect),
         "strength": strength,
-        "diagnosed": "+".join(j["effects"]) or "none",
+        "diagnosed": "+".join(sorted(j["effects"])) or "none",
         "runs": [f"{r['iso8608_class']}({r['gd_n0_m3']:.1e})@{r['speed_mps'] * 3.6:.1f}km/h" for r in truth["runs"]],
         "liftoff_nrmse": [round(r["liftoff_nrmse"], 3) for r in truth["runs"] if "liftoff_nrmse" in r],
         "rms_nrmse": {k: j["fit"][k]["rms_nrmse"] for k in ("baseline", "recalibrated", "final")},
@@ -161,7 +179,7 @@ def summary_md(rows: list[dict]) -> str:
         if e in NOT_IDENTIFIABLE:
             ws = f"(not identifiable; {STRENGTH[e]})"
         elif e in VARIES:
-            ws = (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
+            ws = (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e) if '+' in e else STRENGTH[e]})"
         else:
             ws = STRENGTH.get(e, "")
         out.append(f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
