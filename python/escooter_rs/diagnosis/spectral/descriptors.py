@@ -303,7 +303,11 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     nper = int(min(n, round(rules.welch_segment_s * fs)))
     fw, Pw = signal.welch(y, fs=fs, nperseg=nper, axis=1)
     warnings = []
-    nb_lo, nb_hi = 1.3 * (hi + 1.0) + rules.noise_gap_hz, 0.45 * fs
+    # The noise band is the stretch nearest the analysed band, one octave wide: a sensor's noise is white
+    # only up to its own bandwidth (an accelerometer's internal low-pass, an anti-alias filter), and a level
+    # taken up to 0.45 x the sample rate would then be that of the roll-off, under the noise in the band.
+    nb_lo = 1.3 * (hi + 1.0) + rules.noise_gap_hz
+    nb_hi = min(rules.noise_band_octaves_factor * nb_lo, 0.45 * fs)
     sel = (fw >= nb_lo) & (fw <= nb_hi)
     if sel.sum() < 10:
         sel = fw >= 0.8 * fw[-1]
