@@ -248,6 +248,33 @@ def test_noise_leaves_the_predicted_floor(truth_runs, tmp_path: Path) -> None:
         assert 0.8 * floor[c] < nr[c] < 1.25 * floor[c], (c, nr[c], floor[c])
 
 
+def test_noise_white_only_to_the_sensor_bandwidth_leaves_the_predicted_floor(truth_runs, tmp_path: Path) -> None:
+    """Sensor noise through a first-order 40 Hz pole (white up to the sensor's bandwidth, then rolling off).
+
+    The exact model's residual is that noise in the band. Its level, read up to 0.45 x the sample rate,
+    is ~3 x too low in amplitude (1 / (1 + (f / 40 Hz)^2) falls to ~0.1 at a median ~125 Hz against ~0.95
+    in the 1-15 Hz band), and a parameter-only case would be "unexplained"; read off the octave just
+    above the band (23-47 Hz: ~0.55) it is ~1.3 x low, under the selection's floor ratio.
+    """
+    from scipy import signal
+
+    from escooter_rs.diagnosis.spectral.descriptors import prepare
+    from escooter_rs.diagnosis.spectral.fit import model_terms
+    from escooter_rs.diagnosis.spectral.rules import RULES
+
+    model, y, base = truth_runs["rigid"]
+    rng = np.random.default_rng(6)
+    b, a = signal.butter(1, 40.0 / 250.0)
+    noise = signal.lfilter(b, a, 0.05 * rng.normal(size=y.shape), axis=1)
+    case = load_case(write_case(tmp_path / "coloured", base, [(y + noise, 5.3 * 3.6, 500.0)]))
+    S = prepare(case.runs[0])
+    G, _, R = model_terms(Variant(model), S, 5.3)
+    nr, floor = S.nrmse(G, R), S.noise_floor(G)
+    for c in S.channels:
+        # Never above the floor by the ratio that makes a residual something to explain (nor far below it).
+        assert 0.8 * floor[c] < nr[c] < RULES.floor_ratio * floor[c], (c, nr[c], floor[c])
+
+
 def test_fit_recovers_speed_and_stiffness(truth_runs, tmp_path: Path) -> None:
     from escooter_rs.diagnosis.params import baseline_params
     from escooter_rs.diagnosis.spectral.descriptors import prepare

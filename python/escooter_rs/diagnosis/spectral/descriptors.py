@@ -303,18 +303,22 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     nper = int(min(n, round(rules.welch_segment_s * fs)))
     fw, Pw = signal.welch(y, fs=fs, nperseg=nper, axis=1)
     warnings = []
-    # The noise band is the stretch nearest the analysed band, one octave wide: a sensor's noise is white
-    # only up to its own bandwidth (an accelerometer's internal low-pass, an anti-alias filter), and a level
-    # taken up to 0.45 x the sample rate would then be that of the roll-off, under the noise in the band.
-    nb_lo = 1.3 * (hi + 1.0) + rules.noise_gap_hz
-    nb_hi = min(rules.noise_band_octaves_factor * nb_lo, 0.45 * fs)
+    nb_lo, nb_hi = 1.3 * (hi + 1.0) + rules.noise_gap_hz, 0.45 * fs
     sel = (fw >= nb_lo) & (fw <= nb_hi)
     if sel.sum() < 10:
         sel = fw >= 0.8 * fw[-1]
         nb_lo, nb_hi = float(fw[sel][0]), float(fw[-1])
         warnings.append(f"{run.id}: no noise-only band above the road's band; noise level taken from {nb_lo:.0f}-{nb_hi:.0f} Hz")
     # The median is robust to the odd harmonic of a non-linearity; for Welch's >= 10 segments its bias is a few per cent.
-    sigma2 = np.maximum(np.median(Pw[:, sel], axis=1) * fs / 2.0, 1e-12)
+    level = np.median(Pw[:, sel], axis=1)
+    # A sensor's noise is white only up to its own bandwidth (an accelerometer's internal low-pass, an
+    # anti-alias filter): beyond it the level up to 0.45 x the sample rate is that of the roll-off, under the
+    # noise in the band. The octave nearest the band keeps the in-band level better; its median has the
+    # larger spread (fewer bins), so the larger of the two is taken.
+    near = (fw >= nb_lo) & (fw <= min(rules.noise_near_factor * nb_lo, nb_hi))
+    if near.sum() >= 10:
+        level = np.maximum(level, np.median(Pw[:, near], axis=1))
+    sigma2 = np.maximum(level * fs / 2.0, 1e-12)
     # From beyond the road's band at the fastest actual speed (+6 % over the band top's 0.97 x nominal) to twice that.
     hb = (fw >= 1.1 * hi + 1.0) & (fw <= min(2.0 * (1.1 * hi + 1.0), 0.45 * fs))
     harmonic = np.mean(Pw[:, hb], axis=1) / (sigma2 * 2.0 / fs) if hb.any() else np.full(len(chans), np.nan)

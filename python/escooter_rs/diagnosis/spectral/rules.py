@@ -28,12 +28,11 @@ class SpectralRules:
     min_kept_s: float = 4.0
     """A run must keep at least this much after trimming."""
     noise_gap_hz: float = 2.0
-    """The white-noise level is the median PSD from 1.3 x the band top + this ..."""
-    noise_band_octaves_factor: float = 2.0
-    """... to this x that (and at most 0.45 x the sample rate): the stretch nearest the band, where a noise that
-    is white only up to the sensor's own bandwidth still has its in-band level. Up to 0.45 x the sample rate, a
-    noise through a first-order 40 Hz pole was taken at a fraction of its in-band level, and a parameter-only
-    case whose recalibrated residual is that noise came out ``unexplained``."""
+    """The white-noise level is the median PSD from 1.3 x the band top + this, to 0.45 x the sample rate ..."""
+    noise_near_factor: float = 2.0
+    """... or, where larger, the median over the nearest stretch, up to this x its start: a noise white only up to
+    the sensor's own bandwidth keeps its in-band level there. Through a first-order 40 Hz pole the whole stretch
+    gave ~1/3 of the in-band noise, and a parameter-only case whose residual is that noise came out ``unexplained``."""
     welch_segment_s: float = 2.0
     """Segment of the Welch estimate of the noise level."""
     coherence_segment_s: float = 5.0
