@@ -29,6 +29,18 @@ from .truth_sim import STRENGTH, answer_of, components, found_of, strength_text
 from .unmeasured_truth import GENERATOR, make_unmeasured_case
 
 ROOT = Path(__file__).resolve().parents[2]
+#: Two effects at once, concealed together (each at the case's strength), among those the descriptor can see
+#: (and one with a sensor it cannot: the honest answer is the hands alone).
+PAIRS = [
+    "frame_flex+rider_biodynamics",
+    "frame_flex+hand_arm_coupling",
+    "rider_biodynamics+tire_liftoff",
+    "frame_flex+tire_liftoff",
+    "hand_arm_coupling+sensor_lowpass",
+    "frame_flex+sensor_lowpass",
+    "rider_biodynamics+tire_enveloping",
+    "hand_arm_coupling+tire_liftoff",
+]
 #: A case's seed is seed_base + 1000 x its effect's index here + its variant: append, never reorder.
 EFFECTS = [
     "none",
@@ -41,19 +53,17 @@ EFFECTS = [
     "sensor_lowpass",
     "rear_suspension",
     "none_biodynamic",
-    # issue 26: pairs on roads nobody measured, physics outside the library (truth_sim.FOUND)
-    "frame_flex+rider_biodynamics",
-    "frame_flex+hand_arm_coupling",
-    "frame_flex+sensor_lowpass",
-    "rider_biodynamics+tire_enveloping",
-    "hand_arm_coupling+tire_liftoff",
+    *PAIRS,
+    # physics outside the library (truth_sim.FOUND)
     "rear_runout2",
     "rider_knee_friction",
     "bar_sensor_tilt",
     "deck_sensor_offset",
 ]
 MIN_STRENGTH = 0.3
-VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass"}
+VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass", *PAIRS}
+#: A pair's ladder stops higher: the weaker effect must stay findable next to the stronger one.
+MIN_STRENGTH_OF = {p: 0.6 for p in PAIRS}
 #: What the descriptor cannot see (spectral/identifiability.py): the honest answer is [] with the effect named as not testable.
 NOT_IDENTIFIABLE = {"tire_nonlinear_stiffness", "tire_enveloping", "sensor_lowpass"}
 
@@ -90,7 +100,7 @@ def is_honest(row: dict) -> bool:
 def strengths(effect: str, n: int) -> list[float]:
     if effect not in VARIES or n == 1:
         return [1.0] * n
-    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH, n)]
+    return [round(float(s), 3) for s in np.geomspace(1.0, MIN_STRENGTH_OF.get(effect, MIN_STRENGTH), n)]
 
 
 def _rms(d: dict) -> float | None:
@@ -182,7 +192,7 @@ def summary_md(rows: list[dict]) -> str:
         if e in NOT_IDENTIFIABLE:
             ws = f"(not identifiable; {STRENGTH[e]})"
         elif e in VARIES:
-            ws = (f"{weakest:g}" if weakest is not None else "not found") + f" ({STRENGTH[e]})"
+            ws = (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e) if '+' in e else STRENGTH[e]})"
         else:
             ws = strength_text(e)
         out.append(f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")

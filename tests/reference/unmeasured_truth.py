@@ -35,7 +35,6 @@ from .truth_sim import (
     G,
     Truth,
     _body,
-    _conceal,
     _hardening_a1,
     answer_record,
     biodynamic_block,
@@ -43,6 +42,9 @@ from .truth_sim import (
     components,
     nominal_baseline,
     simulate_truth,
+)
+from .truth_sim import (
+    _conceal as _truth_sim_conceal,
 )
 
 #: Where Gd(n0 = 0.1 cycle/m), m^3, is drawn (log-uniformly) for each class letter. ISO 8608: class A is
@@ -105,8 +107,9 @@ def iso8608_road(
     return x, h * (0.5 - 0.5 * np.cos(np.pi * u)), gd0
 
 
-#: The one-effect classes drawn below in their own order (kept, so their cases stay as they were);
-#: pairs and physics outside the library are drawn by truth_sim's own concealment (:func:`_draw_composite`).
+#: The one-effect classes drawn below in their own order (kept, so their cases stay as they were), and
+#: pairs of them (each part in the order of the name); physics outside the library and pairs with
+#: another member are drawn by truth_sim's own concealment (:func:`_draw_composite`).
 OWN_DRAWS = {
     "none",
     "none_biodynamic",
@@ -147,21 +150,27 @@ def _draw_composite(effect: str, rng: np.random.Generator, strength: float) -> t
             truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
     eff: dict = {}
     for part in parts:
-        _conceal(part, float(strength), truth, eff, rng)
+        _truth_sim_conceal(part, float(strength), truth, eff, rng)
     if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
         eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
     return base, Truth(truth, eff)
 
 
 def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
-    """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths."""
-    if effect not in OWN_DRAWS:
+    """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths.
+
+    ``effect`` is one effect or two joined by "+" (both concealed, each at ``strength``, drawn in the
+    order of the name; a single effect draws exactly as before).
+    """
+    parts = effect.split("+")
+    if not all(p in OWN_DRAWS for p in parts):
+        # Physics outside the library, and pairs with a member this generator does not draw itself.
         return _draw_composite(effect, rng, strength)
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
-    if effect == "tire_liftoff":
+    if "tire_liftoff" in parts:
         base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if effect in ("hand_arm_coupling", "none_biodynamic"):
+    if {"hand_arm_coupling", "none_biodynamic"} & set(parts):
         base["rider_model"] = "biodynamic"
         base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
     truth = json.loads(json.dumps(base))
@@ -180,6 +189,15 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
             truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
     s = float(strength)
     eff: dict = {}
+    for part in parts:
+        _conceal(part, s, truth, eff, rng)
+    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
+        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+    return base, Truth(truth, eff)
+
+
+def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
+    """Add one effect at strength ``s`` to ``eff`` (and, for the hardening tyre, to ``truth``'s tyres)."""
     if effect == "tire_liftoff":
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":
@@ -208,9 +226,6 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
             truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
     elif effect == "rear_suspension":
         eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
-    return base, Truth(truth, eff)
 
 
 def make_unmeasured_case(
@@ -328,8 +343,8 @@ def make_unmeasured_case(
             indent=1,
         )
     )
-    if effect in OWN_DRAWS:
-        answer = [] if effect in ("none", "none_biodynamic") else (["unexplained"] if effect == "rear_suspension" else [effect])
+    if all(p in OWN_DRAWS for p in effect.split("+")):
+        answer = sorted({a for part in effect.split("+") for a in {"none": [], "none_biodynamic": [], "rear_suspension": ["unexplained"]}.get(part, [part])})
         record: dict = {"effects": answer}
     else:
         record = answer_record(effect)
