@@ -106,9 +106,21 @@ impl DigitalWeighting {
     }
 }
 
-/// Check the sample rate for a weighting: finite and >= 2·f2.
+/// Highest sample rate a weighting is designed at. Far above any accelerometer's; beyond it the
+/// corner frequencies are a vanishing fraction of fs and the fitted design's iterations lose their
+/// footing (at 1e100 Hz they do not end), so such a rate is refused rather than attempted.
+pub const MAX_FS_HZ: f64 = 1e9;
+
+/// Check the sample rate for a weighting: finite, >= 2·f2 and <= [`MAX_FS_HZ`].
 pub fn check_fs(weighting: Weighting, fs_hz: f64) -> Result<()> {
     let min = weighting.min_fs_hz();
+    if fs_hz > MAX_FS_HZ && fs_hz.is_finite() {
+        return Err(Error::parameter(
+            "fs_hz",
+            fs_hz,
+            format!("<= {MAX_FS_HZ:e} Hz (decimate a record sampled faster before weighting it)"),
+        ));
+    }
     if fs_hz.is_finite() && fs_hz >= min {
         Ok(())
     } else {
@@ -263,6 +275,15 @@ mod tests {
         let e = design(Weighting::Wk, 150.0);
         assert!(matches!(e, Err(Error::Parameter { ref parameter, .. }) if parameter == "fs_hz"));
         assert!(design(Weighting::Wk, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn design_refuses_rates_above_the_maximum_instead_of_iterating() {
+        for fs in [MAX_FS_HZ * 1.0001, 1e100, f64::MAX] {
+            let e = design(Weighting::Wk, fs);
+            assert!(matches!(e, Err(Error::Parameter { ref parameter, .. }) if parameter == "fs_hz"), "{fs}: {e:?}");
+        }
+        assert!(design(Weighting::Wd, MAX_FS_HZ).is_ok());
     }
 
     #[test]
