@@ -39,7 +39,7 @@ PAIRS = [
     "hand_arm_coupling+sensor_lowpass",
     "frame_flex+rider_biodynamics",
 ]
-#: More pairs (issue 26): a sensor low-pass, tyre enveloping and a flexible stem next to the others.
+#: More pairs: a sensor low-pass, tyre enveloping and a flexible stem next to the others.
 PAIRS_2 = [
     "frame_flex+rider_biodynamics",
     "tire_enveloping+tire_liftoff",

@@ -37,20 +37,7 @@ FORBIDDEN = {
 #: Comments that may keep a match, as (path, a snippet of the line). Keep it short. These lines are
 #: in files another change is rewriting at the same time (the Monte-Carlo core and its binding, the
 #: comfort command); delete each entry once its line is gone (the test warns about stale ones).
-ALLOWED: set[tuple[str, str]] = {
-    ("rust/core/sweep/lanes.rs", "measured 3× slower on the 10-state model"),
-    ("rust/core/sweep/monte_carlo.rs", "An enveloped road (h14, issue 14)"),
-    ("rust/core/sweep/monte_carlo.rs", "// h14 (issue 14): each contact reads"),
-    ("rust/core/sweep/monte_carlo.rs", "/// h14 (issue 14): tyre enveloping of each run's road"),
-    ("rust/core/sweep/monte_carlo.rs", "/// h14 (issue 14): envelope every run's road"),
-    ("rust/core/sweep/stage_road.rs", "form measured 9 % slower a cano2024 lane group"),
-    ("rust/core/sweep/stepped.rs", "(issue 16's notes give the measurements)"),
-    ("rust/core/sweep/stepped.rs", "+4 % runs/s on the seed000 lane group"),
-    ("rust/py/src/road.rs", "the envelope spec's radii and steps (issue 14)"),
-    ("rust/py/src/simulate.rs", "// Tyre enveloping on any road (issue 14)"),
-    ("rust/py/src/sweep.rs", "// Tyre enveloping (issue 14): a road-side transformation"),
-    ("python/escooter_rs/cli/comfort.py", "full ISO 2631-1 value, in order (issue 4)"),
-}
+ALLOWED: set[tuple[str, str]] = set()
 
 
 def _python_comments(text: str) -> list[tuple[int, str]]:
