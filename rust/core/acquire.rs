@@ -38,7 +38,6 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
-use crate::model::extra_terms::add_runout;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::model::linearise::{check_step_against, rk4_stability_limit};
 use crate::road::Profile;
@@ -100,7 +99,7 @@ impl Inputs {
         }
         for (j, (front, rear)) in self.front.iter_mut().zip(self.rear.iter_mut()).enumerate() {
             let mut pair = [*front, *rear];
-            add_runout(model, &mut pair, job.speed_m_per_s * half_step_time(j, job.dt_s), job.speed_m_per_s);
+            model.add_runout(&mut pair, job.speed_m_per_s * half_step_time(j, job.dt_s), job.speed_m_per_s);
             [*front, *rear] = pair;
         }
     }

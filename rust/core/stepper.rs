@@ -11,7 +11,6 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
-use crate::model::extra_terms::add_runout;
 use crate::model::linearise::check_step;
 use crate::road::{Road, SpeedProfile};
 
@@ -103,7 +102,7 @@ pub fn run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec, sink: &mut dy
     let inputs_at = |t: f64| {
         let (x, v) = spec.front_position_speed(t);
         let mut inputs = road_inputs(road, x, wheelbase, v);
-        add_runout(model, &mut inputs, x - x_start, v);
+        model.add_runout(&mut inputs, x - x_start, v);
         inputs
     };
 

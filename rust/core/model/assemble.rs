@@ -31,8 +31,9 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::{Error, Result};
-use crate::model::extra_terms::{static_deflection_with_terms_m, static_tangent_n_per_m, tire_force_with_terms_n, ElementTerms};
+use crate::model::extra_terms::{static_deflection_with_terms_m, static_tangent_n_per_m, tire_force_with_terms_n};
 use crate::model::params::{Rider, ScooterModel, Tire};
+use crate::model::terms::ElementTerms;
 use crate::model::tire::static_deflection_m;
 
 /// Largest number of generalised coordinates.
@@ -343,6 +344,18 @@ impl CompiledModel {
                 .map(|(row, terms)| ElementTermsCompiled { row, accel_per_newton: mass_inv * row, terms })
                 .collect(),
         })
+    }
+    /// Add each out-of-round wheel's runout to the road inputs `[(h, ḣ) front, (h, ḣ) rear]`
+    /// after the wheels have rolled `distance_m` (both roll the same distance) at `speed_m_per_s`.
+    #[inline]
+    pub fn add_runout(&self, inputs: &mut [(f64, f64); 2], distance_m: f64, speed_m_per_s: f64) {
+        for (w, tire) in self.tires.iter().enumerate() {
+            if tire.tire.terms.has_runout() {
+                let (h, rate) = tire.tire.terms.runout_m(self.wheel_radius_m[w], distance_m, speed_m_per_s);
+                inputs[w].0 += h;
+                inputs[w].1 += rate;
+            }
+        }
     }
 
     /// Whether any outside-physics term is non-zero (the fast linear and lane-wise paths decline such a model).

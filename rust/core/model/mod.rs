@@ -10,6 +10,7 @@ pub mod linear_rk4;
 pub mod linearise;
 pub mod params;
 pub mod presets;
+pub mod terms;
 pub mod tire;
 
 pub use assemble::{dof, CompiledModel, DofMatrix, DofVector, State, MAX_DOF};

@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_finite, require_non_negative, require_positive, Error, Result};
-use crate::model::extra_terms::{ElementTerms, TireTerms};
+use crate::model::terms::{ElementTerms, TireTerms};
 
 /// A rigid part with its own pitch inertia about its centre of gravity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

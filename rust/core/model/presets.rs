@@ -4,8 +4,8 @@
 //! the papers do not give are marked `CHOICE` and discussed in `docs/model.md`.
 
 use crate::error::{Error, Result};
-use crate::model::extra_terms::{ElementTerms, TireTerms};
 use crate::model::params::{BiodynamicRider, Contact, HandArm, Point, Rider, RiderPitch, RigidPart, ScooterModel, Tire, TireLaw, Wheel};
+use crate::model::terms::{ElementTerms, TireTerms};
 
 /// Rider mass of seed 001 Table 2, kg.
 pub const CANO2024_RIDER_MASS_KG: f64 = 71.0;

@@ -13,8 +13,6 @@ import ast
 import re
 from pathlib import Path
 
-import pytest
-
 from reference.paths import ROOT
 
 PKG = ROOT / "python" / "escooter_rs"
@@ -198,11 +196,6 @@ def rust_module_graph() -> dict[str, set[str]]:
     return graph
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the outside-physics terms (model::extra_terms) and the parameter, preset, assembly and tyre modules "
-    "use each other; to be untangled by moving the terms' data types below them",
-)
 def test_rust_core_has_no_module_cycle() -> None:
     graph = rust_module_graph()
     assert "comfort::design" in graph and "comfort::biquad" in graph
