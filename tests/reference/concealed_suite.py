@@ -50,7 +50,16 @@ PAIRS_2 = [
 ]
 #: Physics outside the library (truth_sim.FOUND: the right answer is unexplained with a found term),
 #: and the parameter-errors-only control of the 5 s two-block runs.
-OUTSIDE = ["rear_runout2", "front_bump_stop", "rider_knee_friction", "bar_sensor_tilt", "deck_sensor_offset", "rear_tire_softening", "none_long"]
+OUTSIDE = [
+    "rear_runout2",
+    "front_runout1",
+    "front_bump_stop",
+    "rider_knee_friction",
+    "bar_sensor_tilt",
+    "deck_sensor_offset",
+    "rear_tire_softening",
+    "none_long",
+]
 EFFECTS = [
     "none",
     "tire_liftoff",

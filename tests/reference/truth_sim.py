@@ -22,6 +22,8 @@ Outside the library too, each with the ``found`` place and dependence a right an
 
 * ``rear_runout2``: the rear wheel out of round twice per revolution, extra road height
   a sin(2 s / R + phi) under the rear contact, s the distance rolled, R the case's rear ``radius_m``;
+* ``front_runout1``: the front wheel out of round once per revolution, a sin(s / R + phi + turn_run), the
+  wheel's angle at each run's start (``turn_run``) its own, as on real passes;
 * ``front_bump_stop``: a stop in the front tyre, k_s max(0, d - gap), k_s 1.5-3 k, the gap 2-4 mm beyond the
   static deflection;
 * ``rider_knee_friction``: dry friction F_c tanh(e' / v0) in the standing rider's legs (the lower
@@ -127,6 +129,7 @@ def simulate_truth(
     susp = eff.get("rear_suspension")
     lp = eff.get("sensor_lowpass")
     runout = eff.get("rear_runout2")
+    runout_front = eff.get("front_runout1")
     stop = eff.get("front_bump_stop")
     knee = eff.get("rider_knee_friction")
     tilt = eff.get("bar_sensor_tilt")
@@ -189,6 +192,12 @@ def simulate_truth(
         # Distance rolled since the grid's start; the phase is drawn, so the origin does not matter.
         u = 2.0 * (xfc - xfc[0]) / b["rear_wheel"]["radius_m"] + runout["phase_rad"]
         hr = hr + runout["amplitude_m"] * np.sin(u)
+    if runout_front:
+        # Once per revolution, the wheel's angle at each run's start its own: a fraction of a turn read
+        # off the run's start abscissa (drawn per run), as arbitrary as where a rider starts a pass.
+        turn = 2 * np.pi * ((front_start_x_m * 7919.0) % 1.0)
+        u = (xfc - xfc[0]) / b["front_wheel"]["radius_m"] + runout_front["phase_rad"] + turn
+        hf = hf + runout_front["amplitude_m"] * np.sin(u)
     hfd = np.gradient(hf, 0.5 * dt)
     hrd = np.gradient(hr, 0.5 * dt)
     # Rear tyre stiffness along the run (the half-step grid), 1 without softening.
@@ -383,6 +392,7 @@ STRENGTH = {
     "sensor_lowpass_200": "2nd-order Butterworth sensor at 40-50 Hz / s, sampled at 200 Hz",
     "posture_change": "(fixed: rider modes x 0.55-0.75 from 35-65 % of each 5 s random-road run on)",
     "rear_runout2": "rear wheel runout 0.2-0.4 mm x s, twice per revolution",
+    "front_runout1": "front wheel runout 0.25-0.45 mm x s, once per revolution, the wheel's angle at each run's start its own",
     "front_bump_stop": "front tyre stop 1.5-3 x k, gap 2-4 mm / s beyond the static deflection",
     "rider_knee_friction": "dry friction 25-45 N x s in the rider's legs, v0 0.01-0.02 m/s",
     "bar_sensor_tilt": "handlebar sensor tilted 10-20 degrees x s fore and aft (as along a raked stem)",
@@ -424,6 +434,7 @@ SPECIAL = {
     "hand_arm_foreaft": ["hand_arm_coupling"],
     "sensor_lowpass_200": ["sensor_lowpass"],
     "rear_runout2": ["unexplained"],
+    "front_runout1": ["unexplained"],
     "front_bump_stop": ["unexplained"],
     "rider_knee_friction": ["unexplained"],
     "bar_sensor_tilt": ["unexplained"],
@@ -436,6 +447,7 @@ SPECIAL = {
 #: acceleration times the handlebar's height above the CoG, so both readings are right).
 FOUND = {
     "rear_runout2": {"where": ["rear_wheel", "rear_tyre"], "depends_on": ["wheel_rotation"]},
+    "front_runout1": {"where": ["front_wheel", "front_tyre"], "depends_on": ["wheel_rotation"]},
     "front_bump_stop": {"where": ["front_tyre"], "depends_on": ["deflection"]},
     "rider_knee_friction": {"where": ["rider"], "depends_on": ["deflection_rate"]},
     "bar_sensor_tilt": {"where": ["sensor:handlebar_az"], "depends_on": ["fore_aft_acceleration", "pitch_acceleration"]},
@@ -708,6 +720,8 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
         eff["posture_change"] = {"freq_after": float(rng.uniform(0.55, 0.75))}
     elif effect == "rear_runout2":
         eff["rear_runout2"] = {"amplitude_m": float(rng.uniform(0.2e-3, 0.4e-3)) * s, "phase_rad": float(rng.uniform(0, 2 * np.pi))}
+    elif effect == "front_runout1":
+        eff["front_runout1"] = {"amplitude_m": float(rng.uniform(0.25e-3, 0.45e-3)) * s, "phase_rad": float(rng.uniform(0, 2 * np.pi))}
     elif effect == "front_bump_stop":
         eff["front_bump_stop"] = {
             "k_n_per_m": float(rng.uniform(1.5, 3.0)) * truth["tire_front"]["k_n_per_m"],

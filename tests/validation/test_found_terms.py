@@ -6,6 +6,8 @@
   wheelbase: the truth's wheels are fixed to its frame). The oracle is that offset.
 * Its report.html rendered by headless Chromium: the found term's section, its plots, a headline that
   names it.
+* A front wheel out of round whose angle at each run's start is its own (truth_sim ``front_runout1``,
+  a fresh seed): found at the front wheel with the truth's amplitude.
 * The shared examples ex10 and ex11 against their accepted answers (examples/answers.json).
 """
 
@@ -87,20 +89,7 @@ document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWid
 EXAMPLES = SHARED / "recordings" / "examples"
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(
-            "ex10",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="an out-of-round wheel's phase differs from run to run (the wheel's angle at the start), "
-                "and the runout family fits one phase for all runs, so its fit stops short and is refused",
-            ),
-        ),
-        "ex11",
-    ],
-)
+@pytest.mark.parametrize("name", ["ex10", "ex11"])
 def test_shared_outside_physics_examples(name: str, tmp_path: Path) -> None:
     if not (EXAMPLES / name).is_dir():
         pytest.skip(f"shared example {name} not present ({EXAMPLES})")
@@ -112,3 +101,20 @@ def test_shared_outside_physics_examples(name: str, tmp_path: Path) -> None:
     ok = [f for f in j["found"] if f["where"] in answer["found"]["where"] and f["depends_on"] in answer["found"]["depends_on"]]
     assert ok, (j["found"], answer["found"])
     assert all(np.isfinite(v) for f in ok for v in f["fit"]["held_out_nrmse"])
+
+
+def test_a_runout_whose_wheel_angle_differs_per_run_is_found(tmp_path: Path) -> None:
+    """The wheel's angle at each run's start is drawn per run: one phase for all runs cannot fit it, a per-run angle can."""
+    from escooter_rs.diagnosis import diagnose
+
+    case = tmp_path / "case"
+    make_case(case, "front_runout1", seed=41_771, n_runs=3)
+    truth = json.loads((case / "truth.json").read_text())["effect_params"]["front_runout1"]
+    j = diagnose(case).to_json()
+    assert j["effects"] == ["unexplained"], (j["effects"], j["explanation"])
+    hits = [f for f in j["found"] if f["where"] in ("front_wheel", "front_tyre") and f["depends_on"] == "wheel_rotation"]
+    assert hits, j["found"]
+    assert hits[0]["parameters"]["runout1_m"] == pytest.approx(truth["amplitude_m"], rel=0.2)
+    assert set(hits[0]["wheel_angle_per_run_rad"]) == {"run1", "run2", "run3"}
+    without, with_ = hits[0]["fit"]["held_out_nrmse"]
+    assert with_ < 0.7 * without

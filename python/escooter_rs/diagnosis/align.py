@@ -82,10 +82,12 @@ class Variant:
     simulated acceleration (applied after the core's simulation, so they cost no simulation)."""
     road_phase: tuple = ()
     """Out-of-round wheels whose runout phases in ``model`` are referred to the road abscissa:
-    ``(tyre prefix, wheel radius R in m, wheel's offset behind the front contact in m)`` each. The core
-    counts the runout angle from the distance the wheel has rolled since the simulation's start; a
-    wheel's angle is a property of the wheel on the road, the same in every run of a case (as a
-    road position is), so each job gets the phases shifted by its start abscissa (:func:`road_phased`)."""
+    ``(tyre prefix, wheel radius R in m, wheel's offset behind the front contact in m, ((run id,
+    wheel angle in rad), ...))`` each. The core counts the runout angle from the distance the wheel
+    has rolled since the simulation's start, so each job gets the phases shifted by its start
+    abscissa (:func:`road_phased`) and by the wheel's angle in that run: a wheel that rolled to the
+    start of a pass (or was lifted, or pushed back) meets the road at an angle of its own each run,
+    as unknown as the run's time offset."""
     step_divisor: int = 1
     """The RK4 step is ``dt_for(fs) / step_divisor``: 2 is the same simulation at half the step (the numerics floor's check)."""
 
@@ -162,20 +164,22 @@ def clear_simulation_cache() -> None:
 
 
 def road_phased(variant: Variant, run: Run, al: Alignment) -> ScooterModel:
-    """The variant's model for one job: each road-referred runout phase shifted by the wheel's start abscissa.
+    """The variant's model for one job: each road-referred runout phase shifted by the wheel's start abscissa and its angle in the run.
 
-    h = a sin(x_road / R + phi) with x_road = x_start + rolled is a sin(rolled / R + phi + x_start / R)
-    (and 2 x_start / R for the twice-per-revolution harmonic), rolled being what the core counts.
+    h = a sin((x_road / R + delta) + phi) with x_road = x_start + rolled is
+    a sin(rolled / R + phi + x_start / R + delta) (and n (x_start / R + delta) for the n-th harmonic),
+    rolled being what the core counts and delta the wheel's angle in this run.
     """
     if not variant.road_phase:
         return variant.model
     _, x0, _, _ = _job(variant, run, al)
     values = {}
-    for prefix, radius_m, behind_m in variant.road_phase:
+    for prefix, radius_m, behind_m, angles in variant.road_phase:
         x_start = x0 - behind_m
+        delta = dict(angles).get(run.id, 0.0)
         for n in (1, 2):
             key = f"{prefix}runout{n}_phase_rad"
-            values[key] = math.remainder(float(variant.model.get(key)) + n * x_start / radius_m, 2 * math.pi)
+            values[key] = math.remainder(float(variant.model.get(key)) + n * (x_start / radius_m + delta), 2 * math.pi)
     return variant.model.with_values(values)
 
 
@@ -306,7 +310,10 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
         lags = np.arange(-max_lag, max_lag + 1)
         m = 1 << int(np.ceil(np.log2(2 * n)))
         rec_f = np.conj(np.fft.rfft(rec, m, axis=0))
-        t_rec = onset_s(rec, fs, rules.onset_quiet_s, rules.onset_fraction)
+        # A recording whose approach is not quiet (a wheel's runout, a motor) has its onset read higher up
+        # the first impact's rise, and the simulation's at the same share of its peak.
+        fraction = onset_fraction(rec, fs, rules)
+        t_rec = onset_s(rec, fs, rules.onset_quiet_s, fraction) if fraction is not None else None
         best: tuple[float, Alignment] | None = None
         for v in speeds:
             s = np.column_stack([sims[k][c] for c in chans])
@@ -314,7 +321,7 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
             # rec(t) ~ sim(t + tau): correlate rec[k] with sim[k + L], via FFT over all channels.
             full = np.fft.irfft(np.sum(rec_f * np.fft.rfft(s, m, axis=0), axis=1), m)
             cc = full[lags % m]
-            t_sim = onset_s(s, fs, rules.onset_quiet_s, rules.onset_fraction)
+            t_sim = onset_s(s, fs, rules.onset_quiet_s, fraction) if t_rec is not None else None
             if t_rec is not None and t_sim is not None:
                 # A first impact after a quiet approach, in both: the lag must put the two onsets
                 # together (within rules.onset_window_s). The cross-correlation alone can lock the front
@@ -337,6 +344,28 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
     return out
 
 
+def _magnitude(y: np.ndarray) -> np.ndarray:
+    """The channels' summed normalised magnitude of ``y`` (samples, channels), bias removed: 1 where every channel peaks."""
+    return np.sum(np.abs(y) / (np.max(np.abs(y), axis=0) + 1e-12), axis=1)
+
+
+def onset_fraction(y: np.ndarray, fs: float, rules: Rules = DEFAULT_RULES) -> float | None:
+    """The share of the peak at which ``y``'s first impact is read: ``rules.onset_fraction``, or
+    ``rules.onset_background_factor`` times the approach's own level where that is higher (the approach
+    being the first ``rules.onset_quiet_s``), None where that leaves no clear impact above the approach.
+
+    A periodic vibration during the approach (an out-of-round wheel) crosses a fixed share of the
+    peak before the impact does, and an onset read there pulls the time base a vibration period away.
+    """
+    mag = _magnitude(y)
+    peak = float(np.max(mag))
+    n_quiet = int(rules.onset_quiet_s * fs)
+    if peak <= 0 or n_quiet < 1 or len(mag) <= n_quiet:
+        return rules.onset_fraction
+    fraction = max(rules.onset_fraction, rules.onset_background_factor * float(np.max(mag[:n_quiet])) / peak)
+    return fraction if fraction <= rules.onset_max_fraction else None
+
+
 def onset_s(y: np.ndarray, fs: float, quiet_s: float = DEFAULT_RULES.onset_quiet_s, fraction: float = DEFAULT_RULES.onset_fraction) -> float | None:
     """Time of the first impact: where the channels' summed normalised magnitude first crosses ``fraction`` of its peak.
 
@@ -344,7 +373,7 @@ def onset_s(y: np.ndarray, fs: float, quiet_s: float = DEFAULT_RULES.onset_quiet
     gives a sub-sample time. ``None`` unless at least ``quiet_s`` of quiet approach comes first
     (a random road excites from the start: no onset).
     """
-    mag = np.sum(np.abs(y) / (np.max(np.abs(y), axis=0) + 1e-12), axis=1)
+    mag = _magnitude(y)
     thr = fraction * float(np.max(mag))
     idx = np.flatnonzero(mag >= thr)
     if len(idx) == 0 or idx[0] < quiet_s * fs:

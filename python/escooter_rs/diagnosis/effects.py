@@ -488,7 +488,15 @@ def build_with(base: ScooterModel, effects: list[Effect]):
         v = Variant(m)
         for e in effects:
             ev = e.extend(v.model, p)
-            v = Variant(ev.model, max(v.patch_m, ev.patch_m), ev.sensor or v.sensor, ev.advance_s or v.advance_s, v.readings + ev.readings)
+            v = Variant(
+                ev.model,
+                max(v.patch_m, ev.patch_m),
+                ev.sensor or v.sensor,
+                ev.advance_s or v.advance_s,
+                v.readings + ev.readings,
+                v.road_phase + ev.road_phase,
+                max(v.step_divisor, ev.step_divisor),
+            )
         return v
 
     return build

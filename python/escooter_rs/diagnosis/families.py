@@ -135,7 +135,8 @@ FAMILIES: tuple[Family, ...] = (
         acts="model",
         # The (sine, cosine) parts of each harmonic set its amplitude and phase keys (found.model_values).
         keys={"runout1_sin_m": "runout1_m", "runout1_cos_m": "runout1_phase_rad", "runout2_sin_m": "runout2_m", "runout2_cos_m": "runout2_phase_rad"},
-        law="h_extra(x) = a1 sin(x/R + phi1) + a2 sin(2x/R + phi2), x the road abscissa of the wheel's contact (the distance it has rolled from the road's origin), R its radius",
+        law="h_extra(x) = a1 sin(u + phi1) + a2 sin(2u + phi2), u = x/R + delta_run, x the road abscissa of the wheel's contact, R its radius, "
+        "delta_run the wheel's angle in each run (fitted per run, as its time offset is)",
         physical_name="wheel_out_of_round",
         meaning="the wheel is not round: the tyre sees an extra road height once (and twice) per revolution",
         readings=(Reading("runout1_m", 1e3, "mm", "runout, once per revolution"), Reading("runout2_m", 1e3, "mm", "runout, twice per revolution")),

@@ -25,6 +25,8 @@ from .params import Param
 
 #: The channels a force at a tyre shows in (hubs and deck; the handlebar rides on the stem).
 FORCE_CHANNELS = ("front_hub_az", "rear_hub_az", "deck_az")
+#: Name part of a wheel's per-run angle parameter (``<term>.wheel_angle_rad.<run id>``).
+WHEEL_ANGLE = "wheel_angle_rad"
 #: Reading step of the regression screen: the reading's slope is taken at this small parameter value.
 _SCREEN_STEP = 1e-3
 
@@ -102,6 +104,15 @@ def _force_term(family: Family, place: str, case: Case) -> Term:
             n = _param_name(name, fp.name, t)
             params.append(Param(n, fp.starts[0], fp.lo, fp.hi, fp.unit, fp.label))
             keyed.append((n, fp.name, t))
+    # A wheel's angle where each run starts is that run's own (as its time offset is): one per run and
+    # wheel, fitted on that run only; the harmonics' amplitudes and phases are the wheel's, shared.
+    angles: dict[str, list[tuple[str, str]]] = {t: [] for t in tyres}
+    if family.depends_on == "wheel_rotation":
+        for t in tyres:
+            for r in case.runs:
+                n = _param_name(name, f"{WHEEL_ANGLE}.{r.id}", t if len(tyres) > 1 else None)
+                params.append(Param(n, 0.0, -2 * math.pi, 2 * math.pi, "rad", f"the wheel's angle in run {r.id}", run=r.id, scale=1.0))
+                angles[t].append((r.id, n))
     grids = [[(n, s) for s in next(fp.starts for fp in family.params if fp.name == f)] for n, f, _ in keyed]
     # Per-tyre parameters start alike on both tyres (the grid over one tyre's starts, not their product).
     by_family: dict[str, list[list[tuple[str, float]]]] = {}
@@ -109,14 +120,20 @@ def _force_term(family: Family, place: str, case: Case) -> Term:
         by_family.setdefault(f, []).append(g)
     axes = [[dict(pair) for pair in zip(*gs)] for gs in by_family.values()]
     starts = [{k: v for d in combo for k, v in d.items()} for combo in itertools.product(*axes)]
+    at_rest = {n: 0.0 for t in tyres for _, n in angles[t]}
+    starts = [dict(st, **at_rest) for st in starts]
 
     def extend(m: ScooterModel, p: dict[str, float]) -> Variant:
         values: dict[str, float] = {}
         for t in tyres:
             own = {f: p[n] for n, f, tt in keyed if tt in (t, None)}
             values.update(model_values(family, t, own))
-        # A wheel's runout phase is referred to the road abscissa (the same wheel on the same road in every run).
-        phase = tuple((TYRE_PREFIX[t], radius[t], 0.0 if t == "front_tyre" else m.wheelbase_m) for t in tyres) if family.depends_on == "wheel_rotation" else ()
+        # A wheel's runout phase is referred to the road abscissa, turned by the wheel's angle in each run.
+        phase = (
+            tuple((TYRE_PREFIX[t], radius[t], 0.0 if t == "front_tyre" else m.wheelbase_m, tuple((rid, p[n]) for rid, n in angles[t])) for t in tyres)
+            if family.depends_on == "wheel_rotation"
+            else ()
+        )
         return Variant(m.with_values(values), road_phase=phase)
 
     effect = Effect(
@@ -231,6 +248,56 @@ def screen(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, alig
     return 0.5 * float(share), {}
 
 
+#: Runout of the unit responses that :func:`runout_start` regresses on, m (small: the response stays linear).
+_UNIT_RUNOUT_M = 1e-4
+
+
+def runout_start(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], reference) -> dict[str, float]:
+    """A wheel-rotation term's start read off the residual: each run's best runout, by linear least squares.
+
+    ``reference`` is the model the residual is of: ``(effects, parameters)``. The response to a small
+    runout is linear in its (sine, cosine) parts, so four simulations per run (each part of each
+    harmonic at :data:`_UNIT_RUNOUT_M`) and a regression of that run's weighted residual on them give
+    the run's amplitudes A_n and phases psi_n. The wheel's angle in run r is read off the larger
+    harmonic (delta_r = psi_n / n), the shared amplitude is the mean of the runs', and the other
+    harmonic's shared part the mean of its runs' parts turned back by n delta_r.
+    """
+    from .align import simulate_many
+    from .effects import build_with
+
+    effects, p_ref = reference
+    build = build_with(case.model, list(effects) + [term.effect])
+    base = dict(p_ref, **{q.name: q.x0 for q in term.effect.params})
+    parts = [_param_name(term.name, f"runout{n}_{f}_m", None) for n in (1, 2) for f in ("sin", "cos")]
+    items = [(build(dict(base, **{nm: _UNIT_RUNOUT_M})), r, align[r.id]) for nm in parts for r in runs]
+    out = simulate_many(items)
+    e = _weighted_residuals(runs, sims, bias)
+    coef: dict[str, np.ndarray] = {}
+    for j, r in enumerate(runs):
+        cols = []
+        for i in range(len(parts)):
+            unit = out[i * len(runs) + j]
+            w = {c: 1.0 / (float(np.sqrt(np.mean(y**2))) * math.sqrt(len(y))) for c, y in r.channels.items()}
+            cols.append(np.concatenate([(unit[c] - sims[r.id][c]) * w[c] / _UNIT_RUNOUT_M for c in r.channels]))
+        y = np.concatenate([e[(r.id, c)] for c in r.channels])
+        coef[r.id] = np.linalg.lstsq(np.column_stack(cols), y, rcond=None)[0]
+    z = {r.id: (complex(coef[r.id][0], coef[r.id][1]), complex(coef[r.id][2], coef[r.id][3])) for r in runs}
+    lead = 0 if sum(abs(v[0]) ** 2 for v in z.values()) >= sum(abs(v[1]) ** 2 for v in z.values()) else 1
+    delta = {rid: float(np.angle(v[lead])) / (lead + 1) for rid, v in z.items()}
+    start: dict[str, float] = {}
+    by_name = {q.name: q for q in term.effect.params}
+    for n in (0, 1):
+        shared = np.mean([v[n] * np.exp(-1j * (n + 1) * delta[rid]) for rid, v in z.items()]) if n != lead else np.mean([abs(v[n]) for v in z.values()])
+        for k, part in enumerate((complex(shared).real, complex(shared).imag)):
+            q = by_name[parts[2 * n + k]]
+            start[q.name] = float(np.clip(part, q.lo, q.hi))
+    for q in term.effect.params:
+        if q.run is not None:
+            # A run outside ``runs`` (the held-out one) keeps its angle's start: its validation scans it.
+            start[q.name] = delta.get(q.run, q.x0)
+    return start
+
+
 def readings_of(term: Term, params: dict[str, float]) -> dict[str, dict[str, float]]:
     """Per place (each tyre of a force term, or the sensor), the family's parameters in SI from the fitted ones."""
     out: dict[str, dict[str, float]] = {}
@@ -341,6 +408,8 @@ def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float],
                 "fit": fit,
             }
         )
+        if fam.depends_on == "wheel_rotation":
+            out[-1]["wheel_angle_per_run_rad"] = {q.run: _round(params[q.name]) for q in term.effect.params if q.run is not None and q.name in params}
     return out
 
 

@@ -22,6 +22,13 @@ class Param:
     unit: str = ""
     label: str = ""
     """What it is, for reports."""
+    run: str | None = None
+    """The run a per-run parameter belongs to (e.g. a wheel's angle at that run's start), None for
+    one shared by every run. A fit moves it only on that run's data, and a held-out run's own
+    parameters are fitted in its validation (as its time base is)."""
+    scale: float = 0.0
+    """Encoded unit of an additive parameter whose finite-difference step must be absolute (an angle:
+    the residual is periodic in it); 0 scales it to its range instead."""
 
 
 #: name -> (lower, upper) factor on the baseline value.

@@ -26,6 +26,8 @@ TAU_SCALE_S = 0.01
 #: edges (period = one step), and a smaller step would differentiate that jitter.
 LOG_UNIT = 0.1
 DIFF_STEP = 0.05
+#: Owner of a Jacobian column whose parameter belongs to a run outside the fit.
+_ABSENT = object()
 
 
 @dataclass
@@ -135,10 +137,14 @@ def fit(
     logp = [p.lo > 0 for p in params]
 
     def enc(p: Param, v: float, lg: bool) -> float:
-        return float(np.log(v)) / LOG_UNIT if lg else (v - p.lo) / (p.hi - p.lo)
+        if lg:
+            return float(np.log(v)) / LOG_UNIT
+        return v / p.scale if p.scale > 0 else (v - p.lo) / (p.hi - p.lo)
 
     def dec(p: Param, u: float, lg: bool) -> float:
-        return float(np.exp(u * LOG_UNIT)) if lg else p.lo + u * (p.hi - p.lo)
+        if lg:
+            return float(np.exp(u * LOG_UNIT))
+        return u * p.scale if p.scale > 0 else p.lo + u * (p.hi - p.lo)
 
     x0 = [enc(p, (start or {}).get(p.name, p.x0), lg) for p, lg in zip(params, logp)]
     lo = [enc(p, p.lo, lg) for p, lg in zip(params, logp)]
@@ -183,8 +189,10 @@ def fit(
         base_sims = last["sims"]
         assert isinstance(base_sims, dict)
         steps, items, owners = [], [], []
+        J = np.zeros((len(f0), len(x)))
         for i in range(len(x)):
-            h = DIFF_STEP * max(1.0, abs(float(x[i])))
+            # An angle's step is absolute (the residual is periodic in it); the others' relative.
+            h = DIFF_STEP if i < ng and params[i].scale > 0 else DIFF_STEP * max(1.0, abs(float(x[i])))
             if x[i] + h > hi_a[i]:
                 h = -h
             xi = x.copy()
@@ -192,18 +200,21 @@ def fit(
             steps.append(h)
             p, al = unpack(xi)
             v = build(p)
-            if i < ng:
+            owner = owner_of[i]
+            if owner is None:
                 owners.append(None)
                 items += [(v, r, al[r.id]) for r in runs]
+            elif owner is not _ABSENT:
+                owners.append(owner)
+                items.append((v, owner, al[owner.id]))
             else:
-                r = runs[(i - ng) // 2]
-                owners.append(r)
-                items.append((v, r, al[r.id]))
+                owners.append(_ABSENT)  # a parameter of a run this fit does not see: a zero column
         sims = simulate_many(items)
         count[0] += len(x)
-        J = np.empty((len(f0), len(x)))
         k = 0
         for i, r in enumerate(owners):
+            if r is _ABSENT:
+                continue
             if r is None:
                 col = {q.id: sims[k + j] for j, q in enumerate(runs)}
                 k += len(runs)
@@ -214,6 +225,11 @@ def fit(
         return J
 
     hi_a = np.array(hi, dtype=float)
+    # Which runs a column moves: a shared parameter all, a run's own parameter or time base that run.
+    by_id = {r.id: r for r in runs}
+    owner_of: list = [None if p.run is None else by_id.get(p.run, _ABSENT) for p in params]
+    if fit_align:
+        owner_of += [r for r in runs for _ in range(2)]
     if len(x0):
         sol = opt.least_squares(fun, x0, jac=jac, bounds=(lo, hi), x_scale=1.0, max_nfev=max_nfev, method="trf")
         x = sol.x
@@ -248,7 +264,7 @@ def _sigma(J, res, ng, names, params, logp, p) -> tuple[dict[str, float], dict[s
         return out, corr
     for i, (n, pp, lg) in enumerate(zip(names, params, logp)):
         su = float(np.sqrt(max(cov[i, i], 0.0)))
-        out[n] = p[n] * su * LOG_UNIT if lg else su * (pp.hi - pp.lo)
+        out[n] = p[n] * su * LOG_UNIT if lg else su * (pp.scale if pp.scale > 0 else pp.hi - pp.lo)
     d = np.sqrt(np.maximum(np.diag(cov)[:ng], 1e-300))
     for i, a in enumerate(names):
         corr[a] = {b: float(np.clip(cov[i, j] / (d[i] * d[j]), -1.0, 1.0)) for j, b in enumerate(names)}

@@ -193,6 +193,12 @@ class Rules:
     )
     onset_quiet_s: float = _rule(0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)")
     onset_fraction: float = _rule(0.2, "fraction", "the onset is where the channels' summed normalised magnitude first crosses this share of its peak")
+    onset_background_factor: float = _rule(
+        2.0, "x", "the onset is read at least this many times the approach's own level up the first impact (a vibration before it is not the impact)"
+    )
+    onset_max_fraction: float = _rule(
+        0.4, "fraction", "no onset where the impact would be read above this share of its peak (an approach louder than a fifth of the impact is not quiet)"
+    )
     rest_bias_samples: int = _rule(50, "samples", "first samples (at rest on flat ground) whose mean is the initial per-channel bias of the coarse alignment")
     fit_speed_span: float = _rule(0.06, "fraction", "a fitted speed may move this far from its coarse estimate")
     fit_tref_half_range_s: float = _rule(0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate")

@@ -17,6 +17,7 @@ it (up to ``max_effects``). With no accepted effect, a residual above both floor
 from __future__ import annotations
 
 import logging
+import math
 import time
 from dataclasses import dataclass
 
@@ -28,7 +29,7 @@ from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_ma
 from .case import Case, Run
 from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .explain import explain
-from .found import Term, found_entries, screen
+from .found import Term, found_entries, runout_start, screen
 from .found import terms as found_terms
 from .locate import explained, locate
 from .numerics import numerics_floor
@@ -172,10 +173,14 @@ def _fit_candidate(
     picks = distinct + [i for i in order if trials[i][1]][:1]
     best_f: FitResult | None = None
     best_al = align
+    # A held-out run with parameters of its own (a wheel's angle) is not realigned here: with its own
+    # parameters still at their starts, a periodic term would pull its time base a period away.
+    with_own = {q.run for q in params if q.run is not None}
+    realigned = list(fit_runs) + [r for r in held if r.id not in with_own]
     for i in dict.fromkeys(picks):
         # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
         # base, but keep the recalibrated one where it still fits better.
-        al_i = realign(case, build(trials[i][0]), list(fit_runs) + list(held), align, rules)
+        al_i = realign(case, build(trials[i][0]), realigned, align, rules)
         f_i = fit(case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=fixed_nfev, rules=rules)
         if best_f is None or f_i.cost < best_f.cost:
             best_f, best_al = f_i, al_i
@@ -190,14 +195,47 @@ def _fit_candidate(
     if held:
         # Validation: the model's parameters (and bias) frozen, the held-out run's own time base fitted
         # (speed and offset are unknown for every run); a coarse one would penalise the sharper model.
+        # So are the held-out run's own parameters (a wheel's angle in that run), from their best on a grid.
+        held_ids = {r.id for r in held}
+        own_held = [q for q in params if q.run in held_ids]
+        start_h = _scan_periodic(case, held, own_held, build, f.params, align, f.bias)
         fixed = build(f.params)
-        hv = fit(case, held, [], lambda _p: fixed, align, max_nfev=rules.held_out_nfev, bias=f.bias, rules=rules)
+        build_h = (lambda p: build(dict(f.params, **p))) if own_held else (lambda _p: fixed)
+        hv = fit(case, held, own_held, build_h, align, start=start_h, max_nfev=rules.held_out_nfev, bias=f.bias, rules=rules)
         val = hv.nrmse
         f.align.update({r.id: hv.align[r.id] for r in held})
+        f.params.update(hv.params)
     else:
         val = f.nrmse
     vals = [v for ch in val.values() for v in ch.values()]
     return f, float(np.sqrt(np.mean(np.square(vals)))), val
+
+
+#: Grid of a periodic parameter's starts (an angle) before a held-out run's validation fit.
+PERIODIC_SCAN_POINTS = 12
+
+
+def _scan_periodic(case: Case, runs: list[Run], params: list[Param], build, p: dict[str, float], align: dict[str, Alignment], bias) -> dict[str, float]:
+    """Start of each periodic parameter of ``params`` (an angle, ``Param.scale`` > 0): the best of a grid over one period.
+
+    A fit from one start can stop at the wrong one of a twice-per-revolution term's two minima, or
+    crawl from the far side of the circle; the grid costs one simulation per point and parameter.
+    """
+    start = {q.name: p.get(q.name, q.x0) for q in params}
+    for q in params:
+        if q.scale <= 0:
+            continue
+        grid = np.linspace(-math.pi, math.pi, PERIODIC_SCAN_POINTS, endpoint=False)
+        trials = [(build({**p, **start, q.name: float(g)}), align) for g in grid]
+        costs = [float(np.sum(r[3] ** 2)) for r in evaluate_many(case, runs, trials, bias)]
+        start[q.name] = float(grid[int(np.argmin(costs))])
+    return start
+
+
+def fitted_param_count(e: Effect, fit_runs: list[Run]) -> int:
+    """An effect's parameters that a fit on ``fit_runs`` moves (a held-out run's own ones excluded)."""
+    ids = {r.id for r in fit_runs}
+    return sum(1 for q in e.params if q.run is None or q.run in ids)
 
 
 @dataclass
@@ -303,7 +341,7 @@ def _round(
                 val,
                 1 - f.mean_nrmse() / min(ref_rms, without_rms),
                 detail=detail,
-                delta_bic=delta_bic(f.cost, ref_cost, fit_runs, len(e.params), rules),
+                delta_bic=delta_bic(f.cost, ref_cost, fit_runs, fitted_param_count(e, fit_runs), rules),
                 prior_rank=prior[e.name],
                 round=round_no,
                 on_top_of=on_top,
@@ -330,6 +368,8 @@ def _screened_terms(case: Case, fit_runs: list[Run], ref: _Model, now: _Model, p
             continue
         sc, st = screen(t, case, fit_runs, ref.fit.sims, ref.fit.bias, ref.fit.align, regions)
         if sc >= rules.found_min_screen:
+            if t.family.depends_on == "wheel_rotation":
+                st = runout_start(t, case, fit_runs, ref.fit.sims, ref.fit.bias, ref.fit.align, (ref.effects, ref.fit.params))
             out.append((t, sc, st))
     out.sort(key=lambda x: -x[1])
     return out[: rules.found_max_candidates]
@@ -676,6 +716,13 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         )
     if tl.changed:
         effects = ["unexplained"]
+    if chosen:
+        # The floor the answer is judged against, read again against the final model: a physics the
+        # recalibrated model lacked everywhere (a runout's vibration) raised the quietest residual the
+        # floor was read from, and would hide what is left.
+        again = noise_floor(runs, rules, final.sims, final.bias)
+        floor = {r: {c: min(v, again[r][c]) for c, v in ch.items()} for r, ch in floor.items()}
+        floor_rms = _rms(floor, runs)
     located_recal = regions[: rules.located_top]
     if chosen and (effects != ["unexplained"] or found):
         # "Where" consistent with "why": the windows where the accepted physics acts, i.e. where the

@@ -14,6 +14,7 @@ from escooter_rs.diagnosis.align import Alignment, Variant, simulate_many
 from escooter_rs.diagnosis.case import Case, Run
 from escooter_rs.diagnosis.families import BY_FAMILY, FAMILIES, READINGS, Family, FamilyParam, Reading, pitch_acceleration
 from escooter_rs.diagnosis.found import found_entries, geometry, model_values, screen, term_curve, terms, wheel_positions_m
+from escooter_rs.diagnosis.params import baseline_params
 from escooter_rs.model import ScooterModel
 from escooter_rs.road import Profile
 
@@ -215,21 +216,78 @@ def test_offset_entry_gives_the_equivalent_tilt() -> None:
     assert e["reading"]["or a tilt in the pitch plane (the same reading at constant speed)"] == "8 deg"
 
 
-def test_runout_phase_is_referred_to_the_road() -> None:
-    """Each core job's phase is the road-referred phase plus the wheel's start abscissa over R (2x for the second harmonic)."""
+def test_runout_phase_is_referred_to_the_road_and_turned_by_the_runs_wheel_angle() -> None:
+    """Each core job's phase is the road-referred phase plus n (the wheel's start abscissa / R + its angle in that run)."""
     from escooter_rs.diagnosis.align import _job, road_phased
 
     _, _, _, sim = _rigid_frame()
     case = _case(sim)
-    try:
-        model = case.model.with_values({"tire_front.runout1_m": 3e-4, "tire_front.runout1_phase_rad": 0.4, "tire_front.runout2_phase_rad": -0.2})
-    except Exception as e:  # the core's outside-physics terms are not in this build
-        pytest.skip(f"model has no runout keys: {e}")
-    v = Variant(model, road_phase=(("tire_front.", 0.127, 0.0),))
+    model = case.model.with_values({"tire_front.runout1_m": 3e-4, "tire_front.runout1_phase_rad": 0.4, "tire_front.runout2_phase_rad": -0.2})
+    v = Variant(model, road_phase=(("tire_front.", 0.127, 0.0, (("run1", 0.7), ("run9", -1.0))),))
     run, al = case.runs[0], Alignment(5.0, 0.02)
     x0 = _job(v, run, al)[1]
     m = road_phased(v, run, al)
     for n, phi in ((1, 0.4), (2, -0.2)):
         got = m.get(f"tire_front.runout{n}_phase_rad")
-        assert math.isclose(math.remainder(got - phi - n * x0 / 0.127, 2 * math.pi), 0.0, abs_tol=1e-9)
+        assert math.isclose(math.remainder(got - phi - n * (x0 / 0.127 + 0.7), 2 * math.pi), 0.0, abs_tol=1e-9)
     assert m.get("tire_front.runout1_m") == 3e-4
+
+
+#: The baseline's factors at 1 (the model as the case gives it).
+UNIT_FACTORS = {q.name: 1.0 for q in baseline_params(_case({}).model)}
+
+
+def _two_flat_runs(n: int = 1500) -> Case:
+    case = _case({c: np.zeros(n) for c in ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")})
+    road = Profile(np.array([0.0, 100.0]), np.array([0.0, 0.0]))
+    runs = [Run(rid, Path(f"{rid}.csv"), road, 18.0, 500.0, x0, case.runs[0].channels) for rid, x0 in (("run1", 5.0), ("run2", 11.3))]
+    return Case(case.name, case.path, case.baseline, case.model, runs)
+
+
+def test_a_runout_term_keeps_its_road_phase_in_a_built_model() -> None:
+    """The selection builds every candidate through build_with: the term's per-run phases must reach the core's jobs."""
+    from escooter_rs.diagnosis.effects import build_with
+
+    case = _two_flat_runs()
+    t = next(t for t in terms(case) if t.name == "wheel_runout@front_wheel")
+    p = (
+        UNIT_FACTORS
+        | {q.name: 0.0 for q in t.effect.params}
+        | {"wheel_runout@front_wheel.runout1_sin_m": 3e-4, "wheel_runout@front_wheel.wheel_angle_rad.run2": 1.1}
+    )
+    v = build_with(case.model, [t.effect])(p)
+    assert v.road_phase and dict(v.road_phase[0][3]) == {"run1": 0.0, "run2": 1.1}
+
+
+def test_runout_start_reads_each_runs_wheel_angle_and_the_shared_amplitude() -> None:
+    """Recordings simulated with a 0.3 mm runout whose wheel sits at its own angle in each run: the
+    linear start recovers the amplitude and each run's angle (one revolution's phase at the road's origin)."""
+    from escooter_rs.diagnosis.effects import build_with
+    from escooter_rs.diagnosis.found import runout_start
+
+    case = _two_flat_runs()
+    t = next(t for t in terms(case) if t.name == "wheel_runout@front_wheel")
+    build = build_with(case.model, [t.effect])
+    truth = (
+        UNIT_FACTORS
+        | {q.name: 0.0 for q in t.effect.params}
+        | {
+            "wheel_runout@front_wheel.runout1_sin_m": 3e-4,
+            "wheel_runout@front_wheel.wheel_angle_rad.run1": 0.7,
+            "wheel_runout@front_wheel.wheel_angle_rad.run2": -2.0,
+        }
+    )
+    al = {r.id: Alignment(5.0, 0.0) for r in case.runs}
+    recs = simulate_many([(build(truth), r, al[r.id]) for r in case.runs])
+    plain = simulate_many([(Variant(case.model), r, al[r.id]) for r in case.runs])
+    assert np.abs(recs[0]["front_hub_az"]).max() > 0.1
+    runs = [Run(r.id, r.data_path, r.road, r.speed_kmh, r.sample_rate_hz, r.front_wheel_start_x_m, dict(rec)) for r, rec in zip(case.runs, recs)]
+    case = Case(case.name, case.path, case.baseline, case.model, runs)
+    start = runout_start(t, case, runs, {r.id: s for r, s in zip(runs, plain)}, {}, al, ([], UNIT_FACTORS))
+    amp = math.hypot(start["wheel_runout@front_wheel.runout1_sin_m"], start["wheel_runout@front_wheel.runout1_cos_m"])
+    assert amp == pytest.approx(3e-4, rel=0.03)
+    for rid, angle in (("run1", 0.7), ("run2", -2.0)):
+        got = start[f"wheel_runout@front_wheel.wheel_angle_rad.{rid}"] + math.atan2(
+            start["wheel_runout@front_wheel.runout1_cos_m"], start["wheel_runout@front_wheel.runout1_sin_m"]
+        )
+        assert math.remainder(got - angle, 2 * math.pi) == pytest.approx(0.0, abs=0.05)

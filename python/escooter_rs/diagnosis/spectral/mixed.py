@@ -131,6 +131,7 @@ class MixedDiagnosis:
             "method": "mixed: measured runs in the time domain, unmeasured runs on the profile-independent descriptor",
             "contradicted": self.contradicted,
             "not_identifiable": ju["not_identifiable"],
+            "found": jm.get("found", []),
             "road_level": ju["road_level"],
             "nonlinearity": ju["nonlinearity"],
             "by_method": {

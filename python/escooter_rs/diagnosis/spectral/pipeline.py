@@ -34,6 +34,13 @@ from .rules import RULES, SpectralRules
 METHOD = "spectral: leave-one-channel-out transmissibility residual (roads not measured)"
 
 
+#: What the report says of the outside-physics search on roads nobody measured.
+FOUND_SEARCH_NOT_RUN = (
+    "not run: the dictionary of outside-physics terms is searched on measured roads only (its terms are "
+    "fitted against the recorded time histories); an unexplained residual here is located by channel and band"
+)
+
+
 @dataclass
 class SpectralCandidate:
     effect: str
@@ -135,6 +142,9 @@ class SpectralDiagnosis:
             "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
             "method": self.method,
             "not_identifiable": [{"effect": i.effect, "reason": i.reason} for i in self.identifiability if i.status not in (FITTED, EVIDENCE)],
+            # FORMAT.md's key for physics outside the library: the dictionary's search needs the road.
+            "found": [],
+            "found_search": FOUND_SEARCH_NOT_RUN,
             "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
             "nonlinearity": {
                 r: {
