@@ -23,3 +23,18 @@ def test_stem_and_hands_named_together(tmp_path: Path) -> None:
     assert row["diagnosed"] == row["truth"] == "frame_flex+hand_arm_coupling", row
     # Both carry over to the run the fit never saw.
     assert row["held_out_nrmse"]["final"] < 0.5 * row["held_out_nrmse"]["recalibrated"], row
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("pair", ["rider_biodynamics+tire_liftoff", "frame_flex+tire_liftoff"])
+def test_a_pair_with_a_lift_off_is_named_whole(pair: str, tmp_path: Path) -> None:
+    """A lift-off next to another missing effect (fresh seeds, strength 0.6).
+
+    Two mechanisms lost one of the pair: the lift-off gains nothing alone while the rider's modes
+    are missing, so it was never among the pair stage's members (now the best single is paired with
+    every other effect); and a lift-off run the model could not fit drifted to 17.5 km/h for a
+    nominal 22 over the fits, so its held-out score judged nothing (now every fit stays within
+    ``Rules.speed_nominal_span`` of the nominal speed).
+    """
+    row = run_case(tmp_path, pair, 1, 0.6, seed_base=5100)
+    assert row["diagnosed"] == row["truth"] == pair, row

@@ -297,6 +297,8 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
             speeds = v0 * np.linspace(1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count)
         else:
             speeds = around.speed_mps * np.linspace(1 - rules.realign_speed_span, 1 + rules.realign_speed_span, rules.realign_speed_count)
+            # Never further from the nominal speed than a fit may go (recalibrate.speed_bounds).
+            speeds = np.clip(speeds, v0 * (1 - rules.speed_nominal_span), v0 * (1 + rules.speed_nominal_span))
         grids.append(speeds)
     sims = simulate_many([(it[0], it[1], Alignment(float(v), 0.0)) for it, sp in zip(items, grids) for v in sp])
     out = []

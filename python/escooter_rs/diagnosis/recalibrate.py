@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._validate import kmh_to_ms
 from .align import Alignment, Variant, reference_x_m, simulate_many
 from .case import Case, Run
 from .params import Param
@@ -112,6 +113,22 @@ def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias:
     return bias, nrmse, sims, np.concatenate(parts)
 
 
+def speed_bounds(run: Run, speed_mps: float, rules: Rules = DEFAULT_RULES) -> tuple[float, float]:
+    """(lowest, highest) speed a fit may give ``run``, m/s: within ``rules.fit_speed_span`` of its current
+    ``speed_mps`` and within ``rules.speed_nominal_span`` of its nominal speed (FORMAT.md: the actual speed is
+    within about 3 % of nominal).
+
+    Without the nominal bound, a run the model cannot fit (an impact it gets wrong) drifts from fit to
+    fit, each allowed its span: the residual falls by pulling the mismatched impacts apart (a lift-off
+    run fitted at 17.5 km/h for a nominal 22). Where the current speed is already outside, the nominal
+    range alone bounds the fit, so the run is pulled back into it.
+    """
+    v_nom = kmh_to_ms(run.speed_kmh)
+    lo_n, hi_n = v_nom * (1 - rules.speed_nominal_span), v_nom * (1 + rules.speed_nominal_span)
+    lo, hi = max(lo_n, speed_mps * (1 - rules.fit_speed_span)), min(hi_n, speed_mps * (1 + rules.fit_speed_span))
+    return (lo, hi) if hi - lo > 1e-6 * v_nom else (lo_n, hi_n)
+
+
 def fit(
     case: Case,
     runs: Sequence[Run],
@@ -155,10 +172,11 @@ def fit(
     xref = {r.id: reference_x_m(r) for r in runs}
     tref0 = {r.id: (xref[r.id] - r.front_wheel_start_x_m) / align0[r.id].speed_mps - align0[r.id].tau_s for r in runs}
     if fit_align:
-        for _ in runs:
+        for r in runs:
+            lo_v, hi_v = speed_bounds(r, align0[r.id].speed_mps, rules)
             x0 += [0.0, 0.0]
-            lo += [np.log(1 - rules.fit_speed_span) / LOG_UNIT, -rules.fit_tref_half_range_s / TAU_SCALE_S]
-            hi += [np.log(1 + rules.fit_speed_span) / LOG_UNIT, rules.fit_tref_half_range_s / TAU_SCALE_S]
+            lo += [np.log(lo_v / align0[r.id].speed_mps) / LOG_UNIT, -rules.fit_tref_half_range_s / TAU_SCALE_S]
+            hi += [np.log(hi_v / align0[r.id].speed_mps) / LOG_UNIT, rules.fit_tref_half_range_s / TAU_SCALE_S]
     x0 = np.clip(np.array(x0), np.array(lo) + 1e-9, np.array(hi) - 1e-9)
 
     def unpack(x):

@@ -201,6 +201,9 @@ class Rules:
     )
     rest_bias_samples: int = _rule(50, "samples", "first samples (at rest on flat ground) whose mean is the initial per-channel bias of the coarse alignment")
     fit_speed_span: float = _rule(0.06, "fraction", "a fitted speed may move this far from its coarse estimate")
+    speed_nominal_span: float = _rule(
+        0.06, "fraction", "no fit or re-estimate moves a run's speed further than this from its nominal one (FORMAT.md: within about 3 %)"
+    )
     fit_tref_half_range_s: float = _rule(0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate")
 
     def __post_init__(self) -> None:

@@ -426,68 +426,73 @@ def _joint_pairs(
     best accepted pair's (effects, fit, held-out NRMSE, held-out detail), or None.
     """
     members = [c for c in singles if c.effect in fits and c.score > 0][: rules.pair_members]
+    pairs = [(a, b) for i, a in enumerate(members) for b in members[i + 1 :]]
+    if members:
+        # The best single is also paired with every other effect fitted alone, whatever its own score:
+        # where one missing effect dominates the fit runs (a lift-off the baseline's contact cannot
+        # follow), the other (the rider's modes) gains nothing alone, so its score alone says nothing.
+        pairs += [(members[0], c) for c in singles if c.effect in fits and c.effect not in {m.effect for m in members}]
     out: list[Candidate] = []
     best: tuple[list[Effect], FitResult, float, dict] | None = None
     ref_rms = ref.fit.mean_nrmse()
-    for i, a in enumerate(members):
-        for b in members[i + 1 :]:
-            fa, fb = fits[a.effect][0], fits[b.effect][0]
-            pair = [BY_NAME[a.effect], BY_NAME[b.effect]]
-            start = dict(fa.params, **{q.name: fb.params[q.name] for q in pair[1].params})
-            try:
-                f, val, detail = _fit_candidate(case, fit_runs, held, pair, base_params, start, fa.align, rules, n_prior=2)
-                _, nr0, _, res0 = evaluate(case, fit_runs, build_with(case.model, [])(f.params), f.align)
-                without_rms, without_cost = _rms(nr0, fit_runs), float(0.5 * np.sum(res0**2))
-            except (EscooterError, ArithmeticError):
-                continue
-            k_pair = len(pair[0].params) + len(pair[1].params)
-            whole = Candidate(
-                "+".join(e.name for e in pair),
-                {},
+    for a, b in pairs:
+        fa, fb = fits[a.effect][0], fits[b.effect][0]
+        pair = [BY_NAME[a.effect], BY_NAME[b.effect]]
+        start = dict(fa.params, **{q.name: fb.params[q.name] for q in pair[1].params})
+        try:
+            f, val, detail = _fit_candidate(case, fit_runs, held, pair, base_params, start, fa.align, rules, n_prior=2)
+            _, nr0, _, res0 = evaluate(case, fit_runs, build_with(case.model, [])(f.params), f.align)
+            without_rms, without_cost = _rms(nr0, fit_runs), float(0.5 * np.sum(res0**2))
+        except (EscooterError, ArithmeticError):
+            continue
+        k_pair = len(pair[0].params) + len(pair[1].params)
+        whole = Candidate(
+            "+".join(e.name for e in pair),
+            {},
+            f.mean_nrmse(),
+            val,
+            1 - f.mean_nrmse() / min(ref_rms, without_rms),
+            delta_bic=delta_bic(f.cost, min(ref.fit.cost, without_cost), fit_runs, k_pair, rules),
+        )
+        ok = _accepts(whole, ref, rules, bool(held), low_residual)
+        rows = []
+        for me, partner, single in ((pair[1], pair[0], a), (pair[0], pair[1], b)):
+            fp = fits[partner.name][0]
+            c = Candidate(
+                me.name,
+                {q.name: f.params[q.name] for q in me.params},
                 f.mean_nrmse(),
                 val,
-                1 - f.mean_nrmse() / min(ref_rms, without_rms),
-                delta_bic=delta_bic(f.cost, min(ref.fit.cost, without_cost), fit_runs, k_pair, rules),
+                1 - f.mean_nrmse() / fp.mean_nrmse(),
+                detail=detail,
+                delta_bic=delta_bic(f.cost, fp.cost, fit_runs, len(me.params), rules),
+                prior_rank=next((s.prior_rank for s in singles if s.effect == me.name), 0),
+                round=round_no,
+                on_top_of=[partner.name],
+                ref_fit_nrmse=fp.mean_nrmse(),
+                ref_validation_nrmse=single.validation_nrmse,
+                without_effect_fit_nrmse=without_rms,
             )
-            ok = _accepts(whole, ref, rules, bool(held), low_residual)
-            rows = []
-            for me, partner, single in ((pair[1], pair[0], a), (pair[0], pair[1], b)):
-                fp = fits[partner.name][0]
-                c = Candidate(
-                    me.name,
-                    {q.name: f.params[q.name] for q in me.params},
-                    f.mean_nrmse(),
-                    val,
-                    1 - f.mean_nrmse() / fp.mean_nrmse(),
-                    detail=detail,
-                    delta_bic=delta_bic(f.cost, fp.cost, fit_runs, len(me.params), rules),
-                    prior_rank=next((s.prior_rank for s in singles if s.effect == me.name), 0),
-                    round=round_no,
-                    on_top_of=[partner.name],
-                    ref_fit_nrmse=fp.mean_nrmse(),
-                    ref_validation_nrmse=single.validation_nrmse,
-                    without_effect_fit_nrmse=without_rms,
-                )
-                ok = ok and _accepts(c, _Model([partner], fp, single.validation_nrmse, {}), rules, bool(held), False)
-                rows.append(c)
-            log.info(
-                "joint pair %s: fit runs %.3f -> %.3f, held-out %.3f -> %.3f; members' scores on top of each other %.2f, %.2f; %s",
-                whole.effect,
-                ref_rms,
-                f.mean_nrmse(),
-                ref.val,
-                val,
-                rows[0].score,
-                rows[1].score,
-                "passes" if ok else "refused",
-            )
-            out += rows
-            if ok and (best is None or f.cost < best[1].cost):
-                for c in out:
-                    c.accepted = False
-                for c in rows:
-                    c.accepted = True
-                best = (pair, f, val, detail)
+            ok = ok and _accepts(c, _Model([partner], fp, single.validation_nrmse, {}), rules, bool(held), False)
+            rows.append(c)
+        log.info(
+            "joint pair %s: fit runs %.3f -> %.3f, held-out %.3f -> %.3f; members' scores on top of each other %.2f, %.2f; %s",
+            whole.effect,
+            ref_rms,
+            f.mean_nrmse(),
+            ref.val,
+            val,
+            rows[0].score,
+            rows[1].score,
+            "passes" if ok else "refused",
+        )
+        out += rows
+        if ok and (best is None or f.cost < best[1].cost):
+            for c in out:
+                c.accepted = False
+            for c in rows:
+                c.accepted = True
+            best = (pair, f, val, detail)
     return out, best
 
 
