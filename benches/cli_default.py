@@ -45,7 +45,15 @@ def main(argv: list[str] | None = None) -> int:
 
     model = es.preset("cano2024", contact="unilateral")
     road = road_from_arg("iso8608:phi0=2e-6,w=2", None, None)
-    common = dict(speeds_kmh=[SPEED_KMH], n_realisations=args.realisations, seed=SEED, length_m=LENGTH_M, dt_s=DT_S, n_threads=args.threads, progress=False)
+    common = dict(
+        speeds_kmh=[SPEED_KMH],
+        n_realisations=args.realisations,
+        seed=SEED,
+        length_m=LENGTH_M,
+        dt_s=DT_S,
+        n_threads=args.threads,
+        progress=False,
+    )
 
     def default() -> object:
         return es.monte_carlo(model, road, **common)
@@ -75,8 +83,16 @@ def main(argv: list[str] | None = None) -> int:
         if not np.array_equal(a, b):
             print("deck a_w differs between the two calls", file=sys.stderr)
             return 1
-        row = {"round": k, "load": load, "default_per_s": args.realisations / t_full, "deck_only_per_s": args.realisations / t_deck, "ratio": t_full / t_deck}
-        line = f"  {k:5d}  {load:4.1f}  {row['default_per_s']:10.1f}  {row['deck_only_per_s']:12.1f}  {row['ratio']:5.2f}"
+        row = {
+            "round": k,
+            "load": load,
+            "default_per_s": args.realisations / t_full,
+            "deck_only_per_s": args.realisations / t_deck,
+            "ratio": t_full / t_deck,
+        }
+        line = (
+            f"  {k:5d}  {load:4.1f}  {row['default_per_s']:10.1f}  {row['deck_only_per_s']:12.1f}  {row['ratio']:5.2f}"
+        )
         if args.cli:
             with tempfile.TemporaryDirectory() as d:
                 t = time.perf_counter()
@@ -99,7 +115,9 @@ def main(argv: list[str] | None = None) -> int:
         print(line)
         rows.append(row)
     ratios = sorted(r["ratio"] for r in rows)
-    print(f"  default / deck-only time: median {ratios[len(ratios) // 2]:.2f} (range {ratios[0]:.2f}-{ratios[-1]:.2f}); target <= 2")
+    print(
+        f"  default / deck-only time: median {ratios[len(ratios) // 2]:.2f} (range {ratios[0]:.2f}-{ratios[-1]:.2f}); target <= 2"
+    )
     if args.json:
         Path(args.json).write_text(json.dumps({"rows": rows}, indent=1))
     return 0

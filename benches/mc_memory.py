@@ -40,7 +40,9 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     rows = []
     for n in args.realisations:
-        out = subprocess.run([sys.executable, "-c", CHILD, str(n), args.contact], check=True, capture_output=True, text=True).stdout
+        out = subprocess.run(
+            [sys.executable, "-c", CHILD, str(n), args.contact], check=True, capture_output=True, text=True
+        ).stdout
         rows.append(json.loads(out.strip().splitlines()[-1]))
         r = rows[-1]
         print(

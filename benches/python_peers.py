@@ -73,9 +73,27 @@ def works(scale: float) -> dict[str, Work]:
         return max(2, int(round(x * scale)))
 
     return {
-        "linear": Work("linear, bilateral (printed convention)", es.preset("cano2024", contact="bilateral"), "paper", n(2000), n(256)),
-        "unilateral": Work("unilateral, ISO convention (a wheel lifts in every run)", es.preset("cano2024", contact="unilateral"), "iso", n(512), n(256)),
-        "seed000": Work("seed000 at 2 bar (quadratic unilateral tires, 2-DOF rider), ISO", es.preset("seed000", pressure_bar=2.0), "iso", n(256), n(128)),
+        "linear": Work(
+            "linear, bilateral (printed convention)",
+            es.preset("cano2024", contact="bilateral"),
+            "paper",
+            n(2000),
+            n(256),
+        ),
+        "unilateral": Work(
+            "unilateral, ISO convention (a wheel lifts in every run)",
+            es.preset("cano2024", contact="unilateral"),
+            "iso",
+            n(512),
+            n(256),
+        ),
+        "seed000": Work(
+            "seed000 at 2 bar (quadratic unilateral tires, 2-DOF rider), ISO",
+            es.preset("seed000", pressure_bar=2.0),
+            "iso",
+            n(256),
+            n(128),
+        ),
     }
 
 
@@ -335,9 +353,31 @@ def make_numba_kernel_2dof():
                     break
                 i1 = i0 + 1
                 i2 = i0 + 2
-                b0, b1 = rate(q0 + h * v0, q1 + h * v1, v0 + h * a0, v1 + h * a1, rd[0, i1], rd[1, i1], rd[2, i1], rd[3, i1], p)
-                c0, c1 = rate(q0 + h * (v0 + h * a0), q1 + h * (v1 + h * a1), v0 + h * b0, v1 + h * b1, rd[0, i1], rd[1, i1], rd[2, i1], rd[3, i1], p)
-                d0, d1 = rate(q0 + dt * (v0 + h * b0), q1 + dt * (v1 + h * b1), v0 + dt * c0, v1 + dt * c1, rd[0, i2], rd[1, i2], rd[2, i2], rd[3, i2], p)
+                b0, b1 = rate(
+                    q0 + h * v0, q1 + h * v1, v0 + h * a0, v1 + h * a1, rd[0, i1], rd[1, i1], rd[2, i1], rd[3, i1], p
+                )
+                c0, c1 = rate(
+                    q0 + h * (v0 + h * a0),
+                    q1 + h * (v1 + h * a1),
+                    v0 + h * b0,
+                    v1 + h * b1,
+                    rd[0, i1],
+                    rd[1, i1],
+                    rd[2, i1],
+                    rd[3, i1],
+                    p,
+                )
+                d0, d1 = rate(
+                    q0 + dt * (v0 + h * b0),
+                    q1 + dt * (v1 + h * b1),
+                    v0 + dt * c0,
+                    v1 + dt * c1,
+                    rd[0, i2],
+                    rd[1, i2],
+                    rd[2, i2],
+                    rd[3, i2],
+                    p,
+                )
                 # position rates of the stages: v, v + h a, v + h b, v + dt c
                 q0 += dt / 6.0 * (v0 + 2.0 * (v0 + h * a0) + 2.0 * (v0 + h * b0) + (v0 + dt * c0))
                 q1 += dt / 6.0 * (v1 + 2.0 * (v1 + h * a1) + 2.0 * (v1 + h * b1) + (v1 + dt * c1))
@@ -369,7 +409,18 @@ def make_peer(work: Work, road: es.Iso8608Road, n_steps: int, threads: int, bloc
     if kernel == "scalar" or (kernel == "best" and scalar_fits):
         run = make_numba_kernel_2dof()
         p = np.array(
-            [*pm.minv_k.ravel(), *pm.minv_c.ravel(), *pm.g.ravel(), pm.r[0, 1], pm.r[1, 1], *pm.k1, *pm.c, *pm.static_load, *pm.delta0, float(pm.unilateral)]
+            [
+                *pm.minv_k.ravel(),
+                *pm.minv_c.ravel(),
+                *pm.g.ravel(),
+                pm.r[0, 1],
+                pm.r[1, 1],
+                *pm.k1,
+                *pm.c,
+                *pm.static_load,
+                *pm.delta0,
+                float(pm.unilateral),
+            ]
         )
 
         def call(rd, q0, steps):
@@ -379,7 +430,24 @@ def make_peer(work: Work, road: es.Iso8608Road, n_steps: int, threads: int, bloc
         w = np.hstack([pm.minv_k, pm.minv_c])
 
         def call(rd, q0, steps):
-            return run(rd, steps, q0, DT_S, w, pm.g, pm.r[:, 1].copy(), pm.deck, pm.law, pm.k1, pm.k2, pm.c, pm.unilateral, pm.static_load, pm.delta0, sos)
+            return run(
+                rd,
+                steps,
+                q0,
+                DT_S,
+                w,
+                pm.g,
+                pm.r[:, 1].copy(),
+                pm.deck,
+                pm.law,
+                pm.k1,
+                pm.k2,
+                pm.c,
+                pm.unilateral,
+                pm.static_load,
+                pm.delta0,
+                sos,
+            )
 
     def peer(count: int, steps: int = n_steps) -> np.ndarray:
         out = np.empty(count)
@@ -403,12 +471,16 @@ def timed(f, *a):
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--works", nargs="+", default=["linear", "unilateral", "seed000"], choices=["linear", "unilateral", "seed000"])
+    p.add_argument(
+        "--works", nargs="+", default=["linear", "unilateral", "seed000"], choices=["linear", "unilateral", "seed000"]
+    )
     p.add_argument("--rounds", type=int, default=3, help="package, peer, peer, package rounds per work")
     p.add_argument("--scale", type=float, default=1.0, help="scale the realisations per timed call")
     p.add_argument("--threads", type=int, default=os.cpu_count())
     p.add_argument("--block", type=int, default=32, help="peer realisations per FFT block")
-    p.add_argument("--check-length-m", type=float, default=20.0, help="run length of the realisation-by-realisation check")
+    p.add_argument(
+        "--check-length-m", type=float, default=20.0, help="run length of the realisation-by-realisation check"
+    )
     p.add_argument("--json", help="write the figures here")
     args = p.parse_args(argv)
 
@@ -425,7 +497,9 @@ def main(argv=None) -> int:
         work = works(args.scale)[key]
         road = snapped_road(work.convention, n_steps)
 
-        def package(count: int, length_m: float = LENGTH_M, work: Work = work, road: es.Iso8608Road = road) -> np.ndarray:
+        def package(
+            count: int, length_m: float = LENGTH_M, work: Work = work, road: es.Iso8608Road = road
+        ) -> np.ndarray:
             r = es.monte_carlo(
                 work.model,
                 road,
@@ -465,7 +539,9 @@ def main(argv=None) -> int:
         short_rel = float(np.max(np.abs(peer(args.block, short_steps) - short_pkg) / short_pkg))
         d = nb[:n] - pkg[:n]
         t_stat = float(d.mean() / (d.std(ddof=1) / math.sqrt(n))) if n > 1 and d.std() > 0 else 0.0
-        print(f"\n{work.name}: {work.model.tire_front.law} tires, {work.model.tire_front.contact}, {road.convention} amplitudes")
+        print(
+            f"\n{work.name}: {work.model.tire_front.law} tires, {work.model.tire_front.contact}, {road.convention} amplitudes"
+        )
         print(f"  {'round':>5} {'load':>5} {'package /s':>11} {'numba /s':>9} {'ratio':>6}")
         for i, (a, b, load) in enumerate(rates):
             print(f"  {i:5d} {load:5.1f} {a:11.1f} {b:9.1f} {a / b:6.2f}")

@@ -40,11 +40,19 @@ from escooter_rs.ride.synthetic import write_simulated_ride  # noqa: E402
 def _ride_once(folder: Path, out: Path) -> dict[str, float]:
     t0 = time.perf_counter()
     model = es.preset("cano2024")
-    result = analyse_ride(folder, curve=lambda edge, speeds: response_curve(model, "handlebar_az", speeds_kmh=speeds, band_edge_hz=edge))
+    result = analyse_ride(
+        folder, curve=lambda edge, speeds: response_curve(model, "handlebar_az", speeds_kmh=speeds, band_edge_hz=edge)
+    )
     t1 = time.perf_counter()
     write_ride(result, out)
     t2 = time.perf_counter()
-    return {"analyse_s": t1 - t0, "write_s": t2 - t1, "total_s": t2 - t0, "segments": len(result.segments), "samples": result.rate_hz}
+    return {
+        "analyse_s": t1 - t0,
+        "write_s": t2 - t1,
+        "total_s": t2 - t0,
+        "segments": len(result.segments),
+        "samples": result.rate_hz,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -64,7 +72,9 @@ def main(argv: list[str] | None = None) -> int:
         for k in range(args.rounds):
             r = _ride_once(folder, root / f"out{k}")
             load = os.getloadavg()[0]
-            print(f"  round {k}: {r['total_s']:.3f} s (analyse {r['analyse_s']:.3f}, write {r['write_s']:.3f}), {r['segments']} segments, load {load:.1f}")
+            print(
+                f"  round {k}: {r['total_s']:.3f} s (analyse {r['analyse_s']:.3f}, write {r['write_s']:.3f}), {r['segments']} segments, load {load:.1f}"
+            )
             best = r["total_s"] if best is None else min(best, r["total_s"])
         print(f"ride_400s_200hz: best {best:.3f} s (target < 1 s on one core)")
         if args.skip_rides:
@@ -72,7 +82,14 @@ def main(argv: list[str] | None = None) -> int:
         for n in (args.rides, 2 * args.rides):
             city = root / f"city{n}"
             for i in range(n):
-                write_simulated_ride(city / f"r{i:03d}", road_class="ABC"[i % 3], speeds_kmh=(8.0 + i % 5,), leg_m=100.0, seed=i, gyro=False)
+                write_simulated_ride(
+                    city / f"r{i:03d}",
+                    road_class="ABC"[i % 3],
+                    speeds_kmh=(8.0 + i % 5,),
+                    leg_m=100.0,
+                    seed=i,
+                    gyro=False,
+                )
             # In a fresh process, so that its peak memory is the command's own (workers counted apart).
             code = (
                 "import resource, sys, time; from escooter_rs.cli.main import main; t0 = time.perf_counter(); "

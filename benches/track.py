@@ -26,7 +26,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 HISTORY = ROOT / "benches" / "history.csv"
-COLUMNS = ["utc", "commit", "machine", "benchmark", "mean_ns", "ci95_lo_ns", "ci95_hi_ns", "baseline", "change_mean_pct"]
+COLUMNS = [
+    "utc",
+    "commit",
+    "machine",
+    "benchmark",
+    "mean_ns",
+    "ci95_lo_ns",
+    "ci95_hi_ns",
+    "baseline",
+    "change_mean_pct",
+]
 
 
 def git(*args: str) -> str:
@@ -59,7 +69,9 @@ def read_estimates(criterion_dir: Path, baseline: str | None) -> list[dict[str, 
     for est in sorted(criterion_dir.glob("**/new/estimates.json")):
         bench_dir = est.parent.parent
         meta = bench_dir / "new" / "benchmark.json"
-        name = json.loads(meta.read_text()).get("full_id") if meta.exists() else str(bench_dir.relative_to(criterion_dir))
+        name = (
+            json.loads(meta.read_text()).get("full_id") if meta.exists() else str(bench_dir.relative_to(criterion_dir))
+        )
         e = json.loads(est.read_text())["mean"]
         change = None
         ch = bench_dir / "change" / "estimates.json"

@@ -58,7 +58,9 @@ def main() -> int:
     ap.add_argument("--duration-s", type=float, default=400.0)
     ap.add_argument("--rate-hz", type=float, default=200.0)
     ap.add_argument("--repeat", type=int, default=7)
-    ap.add_argument("--record", action="store_true", help="append the mean wall time and its 95 %% interval to benches/history.csv")
+    ap.add_argument(
+        "--record", action="store_true", help="append the mean wall time and its 95 %% interval to benches/history.csv"
+    )
     args = ap.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
@@ -79,14 +81,22 @@ def main() -> int:
             cpu.append(time.process_time() - c0)
     label = "ISO 2631-1" if res.iso2631_value else "band-limited"
     how = "resampled" if rec.resampled else "uniform"
-    print(f"{rec.acc_ms2.shape[0]} rows, {args.duration_s:g} s at {args.rate_hz:g} Hz ({how}, {label}), vertical a_w {res.vertical.a_w_ms2:.4f} m/s^2")
-    print(f"wall: best {min(wall):.3f} s, median {statistics.median(wall):.3f} s; CPU: best {min(cpu):.3f} s, median {statistics.median(cpu):.3f} s")
+    print(
+        f"{rec.acc_ms2.shape[0]} rows, {args.duration_s:g} s at {args.rate_hz:g} Hz ({how}, {label}), vertical a_w {res.vertical.a_w_ms2:.4f} m/s^2"
+    )
+    print(
+        f"wall: best {min(wall):.3f} s, median {statistics.median(wall):.3f} s; CPU: best {min(cpu):.3f} s, median {statistics.median(cpu):.3f} s"
+    )
     if args.record:
         from scipy.stats import t as student
 
         # The mean wall time and its 95 % interval (Student t over the repeats).
         mean = statistics.fmean(wall)
-        half = float(student.ppf(0.975, len(wall) - 1)) * statistics.stdev(wall) / len(wall) ** 0.5 if len(wall) > 1 else 0.0
+        half = (
+            float(student.ppf(0.975, len(wall) - 1)) * statistics.stdev(wall) / len(wall) ** 0.5
+            if len(wall) > 1
+            else 0.0
+        )
         row = {c: "" for c in COLUMNS}
         row.update(
             utc=dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),

@@ -34,7 +34,10 @@ def apparent_mass() -> None:
 
 def obstacle_pass() -> None:
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
-    for label, model in (("cano2024 (rigid rider)", es.preset("cano2024")), ("seed000 (biodynamic, 2.5 bar)", es.preset("seed000", pressure_bar=2.5))):
+    for label, model in (
+        ("cano2024 (rigid rider)", es.preset("cano2024")),
+        ("seed000 (biodynamic, 2.5 bar)", es.preset("seed000", pressure_bar=2.5)),
+    ):
         r = es.simulate(model, es.obstacle("A"), speed_kmh=19, duration_s=1.6, dt_s=1e-4, output_dt_s=5e-4)
         for ax, ch in zip(axes, es.SENSOR_CHANNELS):
             ax.plot(r.t_s, r[ch], lw=0.8, label=label)
@@ -46,7 +49,9 @@ def obstacle_pass() -> None:
         ax.axvline(0.81 + 0.79 / (19 / 3.6), color="0.5", ls=":")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    axes[0].set_title("Obstacle A (10 × 80 mm) at 19 km/h, point contact, unilateral tires\n(edge impulses clipped)", fontsize=10)
+    axes[0].set_title(
+        "Obstacle A (10 × 80 mm) at 19 km/h, point contact, unilateral tires\n(edge impulses clipped)", fontsize=10
+    )
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()
     fig.savefig(IMG / "model_obstacle_A.png", dpi=110)

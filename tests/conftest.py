@@ -16,7 +16,9 @@ from hypothesis import HealthCheck, settings
 # Re-exported for tests that import them from here; their home is reference/paths.py.
 from reference.paths import PACKAGED_CASES, ROOT, SHARED, TESTS, TIERS, shared_or_packaged, tier_of  # noqa: F401
 
-settings.register_profile("ci", derandomize=True, deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile(
+    "ci", derandomize=True, deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow]
+)
 settings.register_profile("dev", deadline=None, max_examples=30)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 

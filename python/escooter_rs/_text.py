@@ -45,7 +45,9 @@ def load_json(path: str | Path, what: str) -> Any:
     try:
         return json.loads(text)
     except json.JSONDecodeError as e:
-        raise RecordingFormatError(f"{p}: not valid JSON at line {e.lineno}, column {e.colno}: {e.msg}", file=str(p), row=e.lineno) from None
+        raise RecordingFormatError(
+            f"{p}: not valid JSON at line {e.lineno}, column {e.colno}: {e.msg}", file=str(p), row=e.lineno
+        ) from None
     except RecursionError:
         raise RecordingFormatError(f"{p}: JSON nested too deeply", file=str(p)) from None
 

@@ -120,7 +120,9 @@ def speeds_kmh(name: str, value: Any) -> tuple[float, ...]:
         )
     out = tuple(positive(name, v) for v in np.asarray(value, dtype=object).ravel())
     if not out:
-        raise ParameterError(f"invalid parameter `{name}`: at least one speed is needed", name, "[]", "one or more speeds > 0")
+        raise ParameterError(
+            f"invalid parameter `{name}`: at least one speed is needed", name, "[]", "one or more speeds > 0"
+        )
     return out
 
 

@@ -27,7 +27,9 @@ class ParameterError(EscooterError, ValueError):
         The allowed range, in words.
     """
 
-    def __init__(self, message: str, parameter: str | None = None, value: str | None = None, allowed: str | None = None):
+    def __init__(
+        self, message: str, parameter: str | None = None, value: str | None = None, allowed: str | None = None
+    ):
         super().__init__(message)
         self.parameter = parameter
         self.value = value

@@ -229,13 +229,19 @@ class ComfortResult:
 def _weighting_name(weighting: str) -> str:
     if not isinstance(weighting, str):
         raise ParameterError(
-            f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}", "weighting", repr(weighting), " | ".join(WEIGHTINGS)
+            f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}",
+            "weighting",
+            repr(weighting),
+            " | ".join(WEIGHTINGS),
         )
     for w in WEIGHTINGS:
         if w.lower() == weighting.strip().lower():
             return w
     raise ParameterError(
-        f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}", "weighting", weighting, " | ".join(WEIGHTINGS)
+        f"invalid parameter `weighting` = {weighting!r}: must be one of {', '.join(WEIGHTINGS)}",
+        "weighting",
+        weighting,
+        " | ".join(WEIGHTINGS),
     )
 
 
@@ -243,10 +249,15 @@ def _as_2d(a: npt.ArrayLike, name: str = "a") -> tuple[npt.NDArray[np.float64], 
     try:
         arr = np.asarray(a, dtype=np.float64)
     except (TypeError, ValueError) as e:
-        raise ParameterError(f"`{name}` must be a 1-D or 2-D array of numbers: {e}", name, type(a).__name__, "1-D or 2-D float array") from e
+        raise ParameterError(
+            f"`{name}` must be a 1-D or 2-D array of numbers: {e}", name, type(a).__name__, "1-D or 2-D float array"
+        ) from e
     if arr.ndim not in (1, 2) or arr.shape[-1] == 0 or arr.size == 0:
         raise ParameterError(
-            f"`{name}` must be a non-empty 1-D or 2-D array (signals × samples), got shape {arr.shape}", name, str(arr.shape), "non-empty 1-D or 2-D"
+            f"`{name}` must be a non-empty 1-D or 2-D array (signals × samples), got shape {arr.shape}",
+            name,
+            str(arr.shape),
+            "non-empty 1-D or 2-D",
         )
     one = arr.ndim == 1
     return np.ascontiguousarray(arr.reshape(1, -1) if one else arr), one
@@ -256,11 +267,15 @@ def _check_fs(fs_hz: float) -> float:
     try:
         fs = float(fs_hz)
     except (TypeError, ValueError) as e:
-        raise ParameterError(f"invalid parameter `fs_hz` = {fs_hz!r}: must be a number", "fs_hz", repr(fs_hz), "a number") from e
+        raise ParameterError(
+            f"invalid parameter `fs_hz` = {fs_hz!r}: must be a number", "fs_hz", repr(fs_hz), "a number"
+        ) from e
     return fs
 
 
-def weighting_magnitude(f_hz: npt.ArrayLike, weighting: str = "Wk", *, fs_hz: float | None = None) -> npt.NDArray[np.float64]:
+def weighting_magnitude(
+    f_hz: npt.ArrayLike, weighting: str = "Wk", *, fs_hz: float | None = None
+) -> npt.NDArray[np.float64]:
     """|W(f)| (dimensionless) at ``f_hz``: the analog definition, or with ``fs_hz`` the digital filter used at that rate."""
     w = _weighting_name(weighting)
     f = np.asarray(f_hz, dtype=np.float64)
@@ -270,7 +285,12 @@ def weighting_magnitude(f_hz: npt.ArrayLike, weighting: str = "Wk", *, fs_hz: fl
         return np.asarray(_core.weighting_magnitude(flat, w)).reshape(shape)
     if not np.all(np.isfinite(flat) & (flat >= 0)):
         i = int(np.argmax(~(np.isfinite(flat) & (flat >= 0))))
-        raise ParameterError(f"invalid parameter `f_hz[{i}]` = {flat[i]}: must be finite and >= 0", f"f_hz[{i}]", str(flat[i]), "finite and >= 0")
+        raise ParameterError(
+            f"invalid parameter `f_hz[{i}]` = {flat[i]}: must be finite and >= 0",
+            f"f_hz[{i}]",
+            str(flat[i]),
+            "finite and >= 0",
+        )
     sos = weighting_sos(w, fs_hz)
     z = np.exp(-2j * np.pi * flat / float(fs_hz))
     h = np.ones_like(z)
@@ -318,7 +338,14 @@ def combined_value(a_w_ms2: npt.ArrayLike, k: npt.ArrayLike = (1.0, 1.0, 1.0)) -
     return float(_core.combined_value([float(x) for x in np.ravel(a_w_ms2)], [float(x) for x in np.ravel(k)]))
 
 
-def comfort(a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integration_time_s: float = 1.0, exposure_s: float | None = None) -> ComfortResult:
+def comfort(
+    a: npt.ArrayLike,
+    fs_hz: float,
+    weighting: str = "Wk",
+    *,
+    integration_time_s: float = 1.0,
+    exposure_s: float | None = None,
+) -> ComfortResult:
     """Comfort figures of acceleration ``a`` (m/s², 1-D, or 2-D with one signal per row) sampled at ``fs_hz``.
 
     Parameters
@@ -355,7 +382,9 @@ def comfort(a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integratio
         crest_factor=pick("crest_factor"),
         mtvv_ratio=pick("mtvv_ratio"),
         vdv_ratio=pick("vdv_ratio"),
-        additional_measures_required=bool(d["additional_measures_required"][0]) if one else np.asarray(d["additional_measures_required"], dtype=bool),
+        additional_measures_required=bool(d["additional_measures_required"][0])
+        if one
+        else np.asarray(d["additional_measures_required"], dtype=bool),
         comfort_classes=classes[0] if one else classes,
         colour=colours[0] if one else colours,
         health_zone=(zones[0] if one else zones) if zones is not None else None,

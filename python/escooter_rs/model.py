@@ -152,7 +152,12 @@ class Tire:
             d["a1_n_per_m"] = self.a1_n_per_m
             d["a2_n_per_m2"] = self.a2_n_per_m2
         else:
-            raise ParameterError(f"invalid parameter `law` = {self.law!r}: must be 'linear' or 'quadratic'", "law", str(self.law), "linear | quadratic")
+            raise ParameterError(
+                f"invalid parameter `law` = {self.law!r}: must be 'linear' or 'quadratic'",
+                "law",
+                str(self.law),
+                "linear | quadratic",
+            )
         d.update(_without_zero_terms({k: getattr(self, k) for k in TIRE_TERM_KEYS}, TIRE_TERM_KEYS))
         return d
 
@@ -283,7 +288,12 @@ class ScooterModel:
             if rider["hand_arm"] is not None:
                 rider["hand_arm"] = _without_zero_terms(rider["hand_arm"], ELEMENT_TERM_KEYS)
         else:
-            raise ParameterError(f"invalid parameter `rider`: {type(self.rider).__name__}", "rider", type(self.rider).__name__, "RigidPart | BiodynamicRider")
+            raise ParameterError(
+                f"invalid parameter `rider`: {type(self.rider).__name__}",
+                "rider",
+                type(self.rider).__name__,
+                "RigidPart | BiodynamicRider",
+            )
         d = {
             "frame": plain(self.frame),
             "front_wheel": self.front_wheel.to_dict(),
@@ -292,7 +302,9 @@ class ScooterModel:
             "tire_rear": self.tire_rear.to_dict(),
             "rider": rider,
             "handlebar": plain(self.handlebar),
-            "handlebar_flex": None if self.handlebar_flex is None else _without_zero_terms(plain(self.handlebar_flex), ELEMENT_TERM_KEYS),
+            "handlebar_flex": None
+            if self.handlebar_flex is None
+            else _without_zero_terms(plain(self.handlebar_flex), ELEMENT_TERM_KEYS),
             "gravity_m_per_s2": self.gravity_m_per_s2,
         }
         _check_numbers("", d)
@@ -321,7 +333,9 @@ class ScooterModel:
         d = {k: v for k, v in d.items() if k != "schema"}
         rider_d = d.get("rider")
         if not isinstance(rider_d, Mapping):
-            raise _key_error(source, "rider", 'missing section (a table with `model = "rigid"` or `"biodynamic"`)', rider_d)
+            raise _key_error(
+                source, "rider", 'missing section (a table with `model = "rigid"` or `"biodynamic"`)', rider_d
+            )
         kind = rider_d.get("model")
         rider_plain = {k: v for k, v in rider_d.items() if k != "model"}
         rider: RigidPart | BiodynamicRider
@@ -343,8 +357,12 @@ class ScooterModel:
             tire_front=_build(Tire, _section(d, "tire_front", source), "tire_front", source),
             tire_rear=_build(Tire, _section(d, "tire_rear", source), "tire_rear", source),
             rider=rider,
-            handlebar=_build(Point, _section(d, "handlebar", source), "handlebar", source) if "handlebar" in d else Point(0.45, 1.0),
-            handlebar_flex=None if flex is None else _build(HandlebarFlex, _section(d, "handlebar_flex", source), "handlebar_flex", source),
+            handlebar=_build(Point, _section(d, "handlebar", source), "handlebar", source)
+            if "handlebar" in d
+            else Point(0.45, 1.0),
+            handlebar_flex=None
+            if flex is None
+            else _build(HandlebarFlex, _section(d, "handlebar_flex", source), "handlebar_flex", source),
             gravity_m_per_s2=_number(d.get("gravity_m_per_s2", 9.81), "gravity_m_per_s2", source),
         )
 
@@ -366,7 +384,10 @@ class ScooterModel:
                 where = ".".join(path.split(".")[:i]) or "the model"
                 known = ", ".join(sorted(node)) if isinstance(node, Mapping) else "none (not a section)"
                 raise ParameterError(
-                    f"invalid key path `{path}`: {where} has no key {key!r} (keys: {known})", path, repr(path), f"a key path of the model ({known})"
+                    f"invalid key path `{path}`: {where} has no key {key!r} (keys: {known})",
+                    path,
+                    repr(path),
+                    f"a key path of the model ({known})",
                 )
             node = node[key]
         return node
@@ -395,7 +416,12 @@ class ScooterModel:
             for key in keys[:-1]:
                 node = node[key]
             if isinstance(node.get(keys[-1]), Mapping):
-                raise ParameterError(f"invalid key path `{path}`: it names a section, not a value", path, repr(path), "a key path to a value")
+                raise ParameterError(
+                    f"invalid key path `{path}`: it names a section, not a value",
+                    path,
+                    repr(path),
+                    "a key path to a value",
+                )
             node[keys[-1]] = value
         return ScooterModel.from_dict(d, source="with_values")
 
@@ -443,7 +469,9 @@ class ScooterModel:
 
         if b.get("rider_model", "rigid") == "rigid":
             r = b["rider"]
-            rider: RigidPart | BiodynamicRider = RigidPart(r["mass_kg"], r.get("cog_x_m", 0.0), r["cog_z_m"], r["iyy_cog_kgm2"])
+            rider: RigidPart | BiodynamicRider = RigidPart(
+                r["mass_kg"], r.get("cog_x_m", 0.0), r["cog_z_m"], r["iyy_cog_kgm2"]
+            )
         else:
             r = b["rider"]
             rider = BiodynamicRider(
@@ -475,7 +503,10 @@ class ScooterModel:
         """Both tires with the given contact condition."""
         if contact not in ("unilateral", "bilateral"):
             raise ParameterError(
-                f"invalid parameter `contact` = {contact!r}: must be 'unilateral' or 'bilateral'", "contact", repr(contact), "unilateral | bilateral"
+                f"invalid parameter `contact` = {contact!r}: must be 'unilateral' or 'bilateral'",
+                "contact",
+                repr(contact),
+                "unilateral | bilateral",
             )
         return self.replace(
             tire_front=dataclasses.replace(self.tire_front, contact=contact),
@@ -566,7 +597,11 @@ def _build(cls: Any, d: Mapping[str, Any], path: str, source: str) -> Any:
                 kwargs[name] = _build(nested[0], v, key, source)
             else:
                 raise _key_error(source, key, "must be a section (a table/object)", v)
-        elif literals := [hint] if typing.get_origin(hint) is Literal else [a for a in args if typing.get_origin(a) is Literal]:
+        elif (
+            literals := [hint]
+            if typing.get_origin(hint) is Literal
+            else [a for a in args if typing.get_origin(a) is Literal]
+        ):
             choices = [c for lit in literals for c in typing.get_args(lit)]
             if v not in choices:
                 raise _key_error(source, key, f"must be one of {', '.join(map(str, choices))}", v)
@@ -589,7 +624,9 @@ def _check_numbers(prefix: str, d: Mapping[str, Any]) -> None:
             check.finite(name, v)
 
 
-def rigid_rider(mass_kg: float = 71.0, cog_x_m: float = 0.0, cog_z_m: float = 0.7181, iyy_cog_kgm2: float | None = None) -> RigidPart:
+def rigid_rider(
+    mass_kg: float = 71.0, cog_x_m: float = 0.0, cog_z_m: float = 0.7181, iyy_cog_kgm2: float | None = None
+) -> RigidPart:
     """Seed 001's rigid rider (Table 2) of ``mass_kg``; pitch inertia 13 kg·m² × mass / 71 kg unless given."""
     m = check.positive("mass_kg", mass_kg)
     return RigidPart(m, cog_x_m, cog_z_m, 13.0 * m / 71.0 if iyy_cog_kgm2 is None else iyy_cog_kgm2)
@@ -641,7 +678,9 @@ def preset(
         check.one_of("rider", rider, ("rigid", "biodynamic"))
     mass = None if rider_mass_kg is None else check.positive("rider_mass_kg", rider_mass_kg)
     bar = None if pressure_bar is None else check.positive("pressure_bar", pressure_bar)
-    return ScooterModel.from_dict(json.loads(_core.preset_json(name, contact=contact, rider_mass_kg=mass, pressure_bar=bar, rider=rider)))
+    return ScooterModel.from_dict(
+        json.loads(_core.preset_json(name, contact=contact, rider_mass_kg=mass, pressure_bar=bar, rider=rider))
+    )
 
 
 def apparent_mass(rider: BiodynamicRider, frequency_hz: Any) -> Any:

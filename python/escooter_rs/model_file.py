@@ -35,7 +35,9 @@ def load_model(path: str | Path) -> ScooterModel:
     else:
         raise ParameterError(f"{p}: a model file must end in .json or .toml", "model", str(p), "FILE.json | FILE.toml")
     if isinstance(data, dict) and data.get("schema", MODEL_SCHEMA) != MODEL_SCHEMA:
-        raise ParameterError(f"{p}: `schema` = {data['schema']!r} is not {MODEL_SCHEMA!r}", "schema", repr(data["schema"]), MODEL_SCHEMA)
+        raise ParameterError(
+            f"{p}: `schema` = {data['schema']!r} is not {MODEL_SCHEMA!r}", "schema", repr(data["schema"]), MODEL_SCHEMA
+        )
     model = ScooterModel.from_dict(data, source=str(p))
     try:
         model.info()  # the core's range checks, with key paths

@@ -71,7 +71,9 @@ class SimulationResult:
         np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
 
 
-def _check_profile_coverage(road: Road, wheelbase_m: float, front_start_x_m: float, speed_ms: float, duration_s: float) -> None:
+def _check_profile_coverage(
+    road: Road, wheelbase_m: float, front_start_x_m: float, speed_ms: float, duration_s: float
+) -> None:
     """A tabulated profile must lie under both wheels for the whole run: say which start and duration would do."""
     if not road.profiles:
         return
@@ -155,7 +157,12 @@ def simulate(
         ``rear_road_h_m`` channels then hold each tyre's effective road. Default: point contact.
     """
     if not isinstance(model, ScooterModel):
-        raise ParameterError(f"invalid parameter `model`: {type(model).__name__} is not a ScooterModel", "model", type(model).__name__, "ScooterModel")
+        raise ParameterError(
+            f"invalid parameter `model`: {type(model).__name__} is not a ScooterModel",
+            "model",
+            type(model).__name__,
+            "ScooterModel",
+        )
     profile_t = profile_v = None
     if speed_profile is not None:
         try:

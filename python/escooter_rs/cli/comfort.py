@@ -56,22 +56,55 @@ def add_parser(sub: Any) -> None:
             "escooter comfort ride.csv --window-m 20 --speed-kmh 18 --ride-csv windows.csv --ride-plot ride.png",
         ],
     )
-    p.add_argument("recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input")
-    g = p.add_argument_group("channels")
-    g.add_argument("--column", help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)")
-    g.add_argument("--axes", metavar="x=COL,y=COL,z=COL", help="several axes: x and y weighted Wd, z Wk, combined to the vector sum a_v")
-    g.add_argument(
-        "--k-factors", choices=tuple(K_FACTORS), default="comfort", help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)"
+    p.add_argument(
+        "recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input"
     )
-    g.add_argument("--weighting", default="Wk", help=f"frequency weighting of --column: {', '.join(WEIGHTINGS)} (default Wk)")
-    g.add_argument("--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)")
+    g = p.add_argument_group("channels")
+    g.add_argument(
+        "--column",
+        help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)",
+    )
+    g.add_argument(
+        "--axes",
+        metavar="x=COL,y=COL,z=COL",
+        help="several axes: x and y weighted Wd, z Wk, combined to the vector sum a_v",
+    )
+    g.add_argument(
+        "--k-factors",
+        choices=tuple(K_FACTORS),
+        default="comfort",
+        help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)",
+    )
+    g.add_argument(
+        "--weighting", default="Wk", help=f"frequency weighting of --column: {', '.join(WEIGHTINGS)} (default Wk)"
+    )
+    g.add_argument(
+        "--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)"
+    )
     t = p.add_argument_group("time base and units")
     t.add_argument("--fs-hz", type=float, help="sample rate (Hz); default: from the time column")
-    t.add_argument("--time-column", default="auto", help="time column (default: found by name: t_s, time, timestamp, ...)")
-    t.add_argument("--time-unit", choices=("s", "ms", "us", "ns"), help="unit of a numeric time column (default: the header's, else from the step size)")
-    t.add_argument("--units", choices=("m/s2", "g"), help="unit of the acceleration values (default: the header's, else m/s2)")
-    t.add_argument("--keep-dc", action="store_true", help="keep the mean (gravity, offsets) instead of removing it before weighting")
-    t.add_argument("--resample-hz", type=float, metavar="F", help="put irregular time stamps on a uniform F Hz grid (cubic spline; docs/recordings.md)")
+    t.add_argument(
+        "--time-column", default="auto", help="time column (default: found by name: t_s, time, timestamp, ...)"
+    )
+    t.add_argument(
+        "--time-unit",
+        choices=("s", "ms", "us", "ns"),
+        help="unit of a numeric time column (default: the header's, else from the step size)",
+    )
+    t.add_argument(
+        "--units", choices=("m/s2", "g"), help="unit of the acceleration values (default: the header's, else m/s2)"
+    )
+    t.add_argument(
+        "--keep-dc",
+        action="store_true",
+        help="keep the mean (gravity, offsets) instead of removing it before weighting",
+    )
+    t.add_argument(
+        "--resample-hz",
+        type=float,
+        metavar="F",
+        help="put irregular time stamps on a uniform F Hz grid (cubic spline; docs/recordings.md)",
+    )
     t.add_argument("--max-gap-s", type=float, help="longest gap resampling may bridge (default 4 median steps)")
     t.add_argument(
         "--max-jitter-frac",
@@ -89,7 +122,13 @@ def add_parser(sub: Any) -> None:
     r.add_argument("--speed-kmh", type=float, help="constant speed for --window-m (km/h)")
     r.add_argument("--ride-csv", metavar="OUT.csv", help="write the window table")
     r.add_argument("--ride-plot", metavar="OUT.png", help="plot a_w per window, coloured by seed 001 Table 12")
-    p.add_argument("--json", nargs="?", const="-", metavar="FILE", help="write the figures as JSON to FILE (default: standard output)")
+    p.add_argument(
+        "--json",
+        nargs="?",
+        const="-",
+        metavar="FILE",
+        help="write the figures as JSON to FILE (default: standard output)",
+    )
     p.add_argument("--plot", metavar="OUT.png", help="draw raw and weighted signals and the running RMS (one channel)")
     p.set_defaults(func=run)
 
@@ -100,10 +139,17 @@ def _parse_axes(spec: str) -> list[tuple[str, str]]:
         ax, eq, col = part.partition("=")
         ax = ax.strip().lower()
         if not eq or ax not in AXIS_WEIGHTING or not col.strip():
-            raise ParameterError(f"invalid option --axes {spec!r}: each part must be x=COLUMN, y=COLUMN or z=COLUMN", "--axes", spec, "x=COL,y=COL,z=COL")
+            raise ParameterError(
+                f"invalid option --axes {spec!r}: each part must be x=COLUMN, y=COLUMN or z=COLUMN",
+                "--axes",
+                spec,
+                "x=COL,y=COL,z=COL",
+            )
         out.append((ax, col.strip()))
     if len({a for a, _ in out}) != len(out):
-        raise ParameterError(f"invalid option --axes {spec!r}: an axis is given twice", "--axes", spec, "each of x, y, z at most once")
+        raise ParameterError(
+            f"invalid option --axes {spec!r}: an axis is given twice", "--axes", spec, "each of x, y, z at most once"
+        )
     return out
 
 
@@ -162,16 +208,25 @@ def _print_channel(args: argparse.Namespace, label: str, f: dict[str, Any]) -> N
         say(args, f"  a_w   {f['a_w_ms2']:9.4f} m/s^2")
         say(args, f"  MTVV  {f['mtvv_ms2']:9.4f} m/s^2  (ratio {ex['mtvv_ratio']:.2f}, limit 1.5)")
         say(args, f"  VDV   {f['vdv_ms175']:9.4f} m/s^1.75  (ratio {ex['vdv_ratio']:.2f}, limit 1.75)")
-        say(args, f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""))
+        say(
+            args,
+            f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""),
+        )
         if f["comfort_classes"] is None:
-            say(args, f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)")
+            say(
+                args,
+                f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)",
+            )
         else:
             say(args, f"  comfort: {' / '.join(f['comfort_classes'])}  colour: {f['colour']}")
         if ex["additional"]:
             say(args, "  note: the basic method may underestimate here (ISO 2631-1 6.3.3): quote MTVV and VDV as well")
     else:
         lo, hi = f["band_hz"]
-        say(args, f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz")
+        say(
+            args,
+            f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz",
+        )
         say(args, f"  a_w (band-limited, NOT ISO 2631-1)  {f['a_w_band_limited_ms2']:9.4f} m/s^2   (a lower bound)")
         say(args, f"  MTVV (band-limited)                 {f['mtvv_band_limited_ms2']:9.4f} m/s^2")
         say(args, f"  VDV (band-limited)                  {f['vdv_band_limited_ms175']:9.4f} m/s^1.75")
@@ -186,7 +241,9 @@ def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, A
     """Figures of a file read as three axes with the vertical from gravity; ``None`` if it has no x, y, z columns."""
     tc = args.time_column
     if tc in ("none", "") and args.fs_hz is None:
-        raise ParameterError("--time-column none needs --fs-hz F (the sample rate)", "--fs-hz", "None", "a sample rate in Hz")
+        raise ParameterError(
+            "--time-column none needs --fs-hz F (the sample rate)", "--fs-hz", "None", "a sample rate in Hz"
+        )
     try:
         tri = read_triaxial(
             path,
@@ -219,10 +276,16 @@ def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, A
     src = tri.source_rate_hz
 
     def rec(a: np.ndarray, name: str) -> Recording:
-        return Recording(a_ms2=np.ascontiguousarray(a), fs_hz=tri.rate_hz, file=tri.file, column=name, t_s=tri.t_s, source_fs_hz=src)
+        return Recording(
+            a_ms2=np.ascontiguousarray(a), fs_hz=tri.rate_hz, file=tri.file, column=name, t_s=tri.t_s, source_fs_hz=src
+        )
 
     h_names = tuple(f"horizontal ({ax})" for ax in g.horizontal_axes)
-    recs = [rec(g.vertical_ms2, "vertical"), rec(g.horizontal_ms2[:, 0], h_names[0]), rec(g.horizontal_ms2[:, 1], h_names[1])]
+    recs = [
+        rec(g.vertical_ms2, "vertical"),
+        rec(g.horizontal_ms2[:, 0], h_names[0]),
+        rec(g.horizontal_ms2[:, 1], h_names[1]),
+    ]
     chans = {
         "vertical": _figures(recs[0], "Wk", args.integration_time_s) | {"column": "vertical"},
         h_names[0]: _figures(recs[1], "Wd", args.integration_time_s) | {"column": h_names[0]},
@@ -310,7 +373,9 @@ def run(args: argparse.Namespace) -> int:
     if sum(p == "-" for p in args.recordings) > 1:
         raise ParameterError("standard input ('-') can be read once", "recordings", "-", "at most one '-'")
     if (args.ride_csv or args.ride_plot) and not (args.window_s or args.window_m):
-        raise ParameterError("--ride-csv/--ride-plot need --window-s or --window-m", "--window-s", "None", "a window length")
+        raise ParameterError(
+            "--ride-csv/--ride-plot need --window-s or --window-m", "--window-s", "None", "a window length"
+        )
     results = [_one_file(p, args) for p in args.recordings]
     for res in results:
         _ride(res, args)
@@ -359,9 +424,14 @@ def run(args: argparse.Namespace) -> int:
             v = res["vector_sum"]
             k = ", ".join(f"k {a} = {kk:g}" if three else f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
             if "a_v_ms2" in v:
-                say(args, f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}")
+                say(
+                    args,
+                    f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}",
+                )
             else:
-                say(args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
+                say(
+                    args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})"
+                )
         if res.get("ride"):
             _print_ride(args, res)
     if args.plot:
@@ -373,7 +443,9 @@ def _weighted(rec: Recording, fig: dict[str, Any], integration_time_s: float) ->
     if not fig["_extra"]["full"]:
         b = fig["_extra"]["band"]
         return b.weighted, b.running_rms
-    ws = weighted_signal(rec.a_ms2, rec.fs_hz, fig["weighting"], source_rate_hz=rec.source_fs_hz, integration_time_s=integration_time_s)
+    ws = weighted_signal(
+        rec.a_ms2, rec.fs_hz, fig["weighting"], source_rate_hz=rec.source_fs_hz, integration_time_s=integration_time_s
+    )
     return ws.weighted_ms2, ws.running_rms_ms2
 
 
@@ -386,20 +458,31 @@ def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:
     if res.get("_three_axes"):
         rec, fig = res["_recs"][0], res["axes"]["vertical"]
     elif "channel" not in res:
-        raise ParameterError("the whole-ride table is for one channel (--column), not --axes", "--window-s", "with --axes", "--column")
+        raise ParameterError(
+            "the whole-ride table is for one channel (--column), not --axes", "--window-s", "with --axes", "--column"
+        )
     else:
         rec, fig = res["_recs"][0], res["channel"]
     y, running = _weighted(rec, fig, args.integration_time_s)
     speed = None if args.speed_kmh is None else kmh_to_ms(args.speed_kmh)
     colours = fig["_extra"]["full"] and fig["weighting"] in COMFORT_SCALE_WEIGHTINGS
-    wins = ride_windows(y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_m_per_s=speed, colours=colours)
+    wins = ride_windows(
+        y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_m_per_s=speed, colours=colours
+    )
     res["ride"] = [w.__dict__ for w in wins]
     res["_wins"] = wins
     if args.ride_csv:
         write_ride_csv(args.ride_csv, wins)
     if args.ride_plot:
         note = "" if fig["_extra"]["full"] else fig["note"]
-        plot_ride(args.ride_plot, wins, running_rms=running, fs_hz=rec.fs_hz, title=f"{rec.file} [{rec.column}], {fig['weighting']}", note=note)
+        plot_ride(
+            args.ride_plot,
+            wins,
+            running_rms=running,
+            fs_hz=rec.fs_hz,
+            title=f"{rec.file} [{rec.column}], {fig['weighting']}",
+            note=note,
+        )
 
 
 def _print_ride(args: argparse.Namespace, res: dict[str, Any]) -> None:
@@ -421,8 +504,20 @@ def _plot(rec: Recording, fig: dict[str, Any], integration_time_s: float, out: s
     weighted, running = _weighted(rec, fig, integration_time_s)
     t = np.arange(rec.a_ms2.size) / rec.fs_hz
     f, ax = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5))
-    ax[0].plot(t, rec.a_ms2, lw=0.6, color="0.5", label=f"raw {rec.column}" + (" (mean removed)" if rec.dc_removed_ms2 is not None else ""))
-    ax[0].plot(t, weighted, lw=0.8, color="C0", label=f"{fig['weighting']}-weighted" + ("" if fig["_extra"]["full"] else " (band-limited)"))
+    ax[0].plot(
+        t,
+        rec.a_ms2,
+        lw=0.6,
+        color="0.5",
+        label=f"raw {rec.column}" + (" (mean removed)" if rec.dc_removed_ms2 is not None else ""),
+    )
+    ax[0].plot(
+        t,
+        weighted,
+        lw=0.8,
+        color="C0",
+        label=f"{fig['weighting']}-weighted" + ("" if fig["_extra"]["full"] else " (band-limited)"),
+    )
     ax[0].set_ylabel("acceleration (m/s²)")
     ax[0].legend(loc="upper right")
     ax[1].plot(t, running, color="C1", label=f"running RMS, τ = {integration_time_s:g} s")

@@ -16,7 +16,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         examples=["escooter diagnose examples/cases/m01 --out report_m01", "escooter diagnose my_case/ --out out/ -v"],
     )
     p.add_argument("case_dir", metavar="CASE_DIR", help="case folder (case.json, runN.csv, runN_road.csv)")
-    p.add_argument("--out", required=True, metavar="OUT_DIR", help="folder for diagnosis.json, report.html and the PNG plots")
+    p.add_argument(
+        "--out", required=True, metavar="OUT_DIR", help="folder for diagnosis.json, report.html and the PNG plots"
+    )
     p.set_defaults(func=run)
 
 

@@ -24,7 +24,9 @@ def add_parser(sub: Any) -> None:
         description=__doc__,
         examples=["escooter examples --out examples", "escooter examples --list"],
     )
-    p.add_argument("--out", metavar="DIR", help="folder to copy them into (created; existing files are not overwritten)")
+    p.add_argument(
+        "--out", metavar="DIR", help="folder to copy them into (created; existing files are not overwritten)"
+    )
     p.add_argument("--list", action="store_true", help="list what is shipped and stop")
     p.set_defaults(func=run)
 
@@ -45,7 +47,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     clashes = [f for f in files if (out / f).exists()]
     if clashes:
-        raise ParameterError(f"{out / clashes[0]} exists: nothing you made is overwritten; choose another `out`", "out", str(out), "a new or empty folder")
+        raise ParameterError(
+            f"{out / clashes[0]} exists: nothing you made is overwritten; choose another `out`",
+            "out",
+            str(out),
+            "a new or empty folder",
+        )
     for f in files:
         (out / f).parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(src / f, out / f)

@@ -24,12 +24,42 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import EscooterError, IntegrationError, MissingDependencyError
-from . import comfort, diagnose, examples, model, montecarlo, optimise, reproduce, ride, rides, road, sensitivity, simulate, study, sweep
+from . import (
+    comfort,
+    diagnose,
+    examples,
+    model,
+    montecarlo,
+    optimise,
+    reproduce,
+    ride,
+    rides,
+    road,
+    sensitivity,
+    simulate,
+    study,
+    sweep,
+)
 from .errors import user_message
 from .options import HelpFormatter, check_json_target
 
 #: Subcommand modules, in help order.
-COMMANDS = (simulate, road, comfort, ride, rides, montecarlo, study, reproduce, sweep, sensitivity, optimise, diagnose, model, examples)
+COMMANDS = (
+    simulate,
+    road,
+    comfort,
+    ride,
+    rides,
+    montecarlo,
+    study,
+    reproduce,
+    sweep,
+    sensitivity,
+    optimise,
+    diagnose,
+    model,
+    examples,
+)
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -47,8 +77,16 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=HelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"escooter_rs {__version__}")
-    parser.add_argument("-q", "--quiet", action="count", default=0, help="less output (warnings and errors only; -qq errors only)")
-    parser.add_argument("-v", "--verbose", action="count", default=0, help="more output (-vv: debug, with tracebacks of internal errors)")
+    parser.add_argument(
+        "-q", "--quiet", action="count", default=0, help="less output (warnings and errors only; -qq errors only)"
+    )
+    parser.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0,
+        help="more output (-vv: debug, with tracebacks of internal errors)",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
         command.add_parser(sub)
@@ -58,7 +96,9 @@ def build_parser() -> argparse.ArgumentParser:
 def _setup_logging(verbosity: int) -> None:
     level = {-2: logging.ERROR, -1: logging.WARNING, 0: logging.INFO, 1: logging.DEBUG}[max(-2, min(1, verbosity))]
     handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter("%(message)s" if level > logging.DEBUG else "%(levelname)s %(name)s: %(message)s"))
+    handler.setFormatter(
+        logging.Formatter("%(message)s" if level > logging.DEBUG else "%(levelname)s %(name)s: %(message)s")
+    )
     log.handlers[:] = [handler]
     log.setLevel(level)
     log.propagate = False
@@ -101,7 +141,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             traceback.print_exc()
         return EXIT_INTERNAL
     except Exception as e:  # noqa: BLE001 - the last line of defence: one line, exit 1
-        print(f"{name}: internal error: {type(e).__name__}: {e} (please report it; -vv shows the traceback)", file=sys.stderr)
+        print(
+            f"{name}: internal error: {type(e).__name__}: {e} (please report it; -vv shows the traceback)",
+            file=sys.stderr,
+        )
         if args.verbose >= 2:
             traceback.print_exc()
         return EXIT_INTERNAL

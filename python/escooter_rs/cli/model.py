@@ -33,7 +33,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--check", metavar="FILE", help="read this model file instead and describe it")
     p.add_argument("--rider", choices=("rigid", "biodynamic"), help="rider model instead of the preset's own")
     p.add_argument("--rider-mass-kg", type=float, metavar="KG", help="rider mass, kg (default 71)")
-    p.add_argument("--pressure-bar", type=float, metavar="BAR", help="seed000's tyre pressure: 1.5, 2.0 or 2.5 bar (default 2.5)")
+    p.add_argument(
+        "--pressure-bar", type=float, metavar="BAR", help="seed000's tyre pressure: 1.5, 2.0 or 2.5 bar (default 2.5)"
+    )
     p.add_argument("--contact", choices=("unilateral", "bilateral"), help="tire contact (default unilateral)")
     p.add_argument("--out", metavar="FILE", help="model file to write (.toml or .json)")
     add_json_argument(p, "the model's properties (mass geometry, static loads, modes)")

@@ -39,7 +39,10 @@ def road_from_arg(spec: str, convention: str | None, n_sines: int | None) -> Iso
     kind, _, rest = spec.partition(":")
     if kind != "iso8608":
         raise ParameterError(
-            f"invalid road {spec!r}: Monte-Carlo studies need a random road (iso8608:...)", "road", spec, "iso8608:CLASS[,...] | iso8608:phi0=..."
+            f"invalid road {spec!r}: Monte-Carlo studies need a random road (iso8608:...)",
+            "road",
+            spec,
+            "iso8608:CLASS[,...] | iso8608:phi0=...",
         )
     road = iso8608_from_spec(rest, spec)
     if convention is not None:
@@ -69,19 +72,31 @@ def add_parser(sub: Any) -> None:
         help="random road, iso8608:CLASS[,seed=S,n=N,convention=paper] or iso8608:phi0=PHI0,w=W (default: seed 001's Φ(Ω0) = 2e-6 m³, w = 2)",
     )
     p.add_argument("--length-m", type=float, default=300.0, metavar="M", help="road length travelled per run, m")
-    p.add_argument("--speed-kmh", type=float, action="append", required=True, metavar="KMH", help="speed, km/h; repeat for several")
+    p.add_argument(
+        "--speed-kmh", type=float, action="append", required=True, metavar="KMH", help="speed, km/h; repeat for several"
+    )
     p.add_argument("--realisations", type=int, default=100, metavar="N", help="realisations per speed (method mc)")
     p.add_argument("--seed", type=int, default=1, help="seed of the road realisations (common to every speed)")
-    p.add_argument("--n-sines", type=int, metavar="N", help="number of sines of the road (default: the road's own, 4096)")
-    p.add_argument("--dt-s", type=float, default=1e-3, metavar="S", help="RK4 step, s (also the filters' sample interval)")
-    p.add_argument("--convention", choices=("iso", "paper"), help="amplitude convention of the road (default iso: A_i = sqrt(2 Φ ΔΩ))")
+    p.add_argument(
+        "--n-sines", type=int, metavar="N", help="number of sines of the road (default: the road's own, 4096)"
+    )
+    p.add_argument(
+        "--dt-s", type=float, default=1e-3, metavar="S", help="RK4 step, s (also the filters' sample interval)"
+    )
+    p.add_argument(
+        "--convention",
+        choices=("iso", "paper"),
+        help="amplitude convention of the road (default iso: A_i = sqrt(2 Φ ΔΩ))",
+    )
     p.add_argument(
         "--method",
         choices=METHODS,
         default="mc",
         help="mc: realisations of the model; spectral: exact expectation of a linear model; linearised: expectation of the linearised model",
     )
-    p.add_argument("--weighting", choices=WEIGHTINGS, default="Wk", help="ISO 2631-1 frequency weighting of the vertical channels")
+    p.add_argument(
+        "--weighting", choices=WEIGHTINGS, default="Wk", help="ISO 2631-1 frequency weighting of the vertical channels"
+    )
     p.add_argument("--threads", type=int, metavar="N", help="threads (default all cores; results do not depend on it)")
     add_json_argument(p, "the results document")
     add_envelope_arguments(p)
@@ -113,19 +128,28 @@ def run_montecarlo(args: argparse.Namespace) -> int:
     doc["road"] = args.road
     emit_json(args, doc)
     if args.envelope:
-        say(args, "tyre enveloping on: linear models ran the stepped linear map (the harmonic path cannot take an enveloped road)")
+        say(
+            args,
+            "tyre enveloping on: linear models ran the stepped linear map (the harmonic path cannot take an enveloped road)",
+        )
     if r.is_expectation:
         say(args, f"{args.method}: expectation of the linearised model, no sampling error (so no confidence interval)")
     for res in doc["results"]:
         a = res["channels"]["deck_az"]["a_w_ms2"]
         if r.is_expectation:
-            lift = ", ".join(f"{w} {100 * h['liftoff_probability_gaussian']:.2g} %" for w, h in res["road_holding"].items())
+            lift = ", ".join(
+                f"{w} {100 * h['liftoff_probability_gaussian']:.2g} %" for w, h in res["road_holding"].items()
+            )
             say(
                 args,
                 f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['expected']:.3f} m/s² (expected)  {comfort_colour(a['expected'])}  tyre force < 0 (Gaussian): {lift}",
             )
         else:
-            loss = ", ".join(f"{w} {100 * h['contact_loss_share']['mean']:.2g} %" for w, h in res["road_holding"].items() if "contact_loss_share" in h)
+            loss = ", ".join(
+                f"{w} {100 * h['contact_loss_share']['mean']:.2g} %"
+                for w, h in res["road_holding"].items()
+                if "contact_loss_share" in h
+            )
             say(
                 args,
                 f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['mean']:.3f} m/s²  CI95 [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]  {comfort_colour(a['mean'])}  no contact: {loss}",

@@ -44,14 +44,37 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument("spec", help="TOML problem spec")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (optimum.json, tables, plots)")
-    p.add_argument("--method", choices=METHODS, help="evaluation method of the optimisation instead of the spec's (the re-evaluation is always mc)")
-    p.add_argument("--realisations", type=int, metavar="N", help="road realisations per point with method mc (default: the spec's n_realisations)")
     p.add_argument(
-        "--reevaluate-realisations", type=int, metavar="N", help="roads of the Monte-Carlo re-evaluation (default: the spec's [reevaluate] n_realisations)"
+        "--method",
+        choices=METHODS,
+        help="evaluation method of the optimisation instead of the spec's (the re-evaluation is always mc)",
     )
-    p.add_argument("--maxiter", type=int, metavar="N", help="differential-evolution generations (default: the spec's [optimiser] maxiter)")
+    p.add_argument(
+        "--realisations",
+        type=int,
+        metavar="N",
+        help="road realisations per point with method mc (default: the spec's n_realisations)",
+    )
+    p.add_argument(
+        "--reevaluate-realisations",
+        type=int,
+        metavar="N",
+        help="roads of the Monte-Carlo re-evaluation (default: the spec's [reevaluate] n_realisations)",
+    )
+    p.add_argument(
+        "--maxiter",
+        type=int,
+        metavar="N",
+        help="differential-evolution generations (default: the spec's [optimiser] maxiter)",
+    )
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="evaluate each generation on this Dask scheduler")
-    p.add_argument("--connect-timeout-s", type=float, default=5.0, metavar="S", help="give up on an unanswering scheduler after this long, s")
+    p.add_argument(
+        "--connect-timeout-s",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="give up on an unanswering scheduler after this long, s",
+    )
     p.add_argument("--threads", type=int, metavar="N", help="threads of the Monte-Carlo engine (default all cores)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     add_json_argument(p, "the optimum, its re-evaluation and the Pareto front")
@@ -67,7 +90,9 @@ def run_optimise(args: argparse.Namespace) -> int:
     study, rest = study_from_args(args)
     problem = problem_from_dict(rest, study)
     if args.reevaluate_realisations is not None:
-        problem = dataclasses.replace(problem, reevaluate=dataclasses.replace(problem.reevaluate, n_realisations=args.reevaluate_realisations))
+        problem = dataclasses.replace(
+            problem, reevaluate=dataclasses.replace(problem.reevaluate, n_realisations=args.reevaluate_realisations)
+        )
     if args.maxiter is not None:
         problem = dataclasses.replace(problem, optimiser=dataclasses.replace(problem.optimiser, maxiter=args.maxiter))
     client = connect(args.scheduler, timeout_s=args.connect_timeout_s) if args.scheduler else None
@@ -79,10 +104,20 @@ def run_optimise(args: argparse.Namespace) -> int:
         if client is not None:
             client.close()
     elapsed = time.perf_counter() - t0
-    runtime = {"elapsed_s": elapsed, "load_average_1min_before": load0, "load_average_1min_after": _load(), "cpus": os.cpu_count()}
+    runtime = {
+        "elapsed_s": elapsed,
+        "load_average_1min_before": load0,
+        "load_average_1min_after": _load(),
+        "cpus": os.cpu_count(),
+    }
     doc = write_optimisation(r, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)})
     say(args, f"objective: {problem.objective.label} (method {study.method}); {r.optimiser['nfev']} designs evaluated")
-    say(args, "optimum:   " + ", ".join(f"{k} = {v:.5g}" for k, v in r.optimum.items()) + ("" if r.feasible else "   (NOT feasible: least infeasible design)"))
+    say(
+        args,
+        "optimum:   "
+        + ", ".join(f"{k} = {v:.5g}" for k, v in r.optimum.items())
+        + ("" if r.feasible else "   (NOT feasible: least infeasible design)"),
+    )
     say(args, "reference: " + ", ".join(f"{k} = {v:.5g}" for k, v in r.reference.items()))
     for label, v in r.constraint_values.items():
         say(args, f"  constraint {label}: {v:.4g}")
@@ -93,7 +128,11 @@ def run_optimise(args: argparse.Namespace) -> int:
         say(
             args,
             f"  {row.design:<9} {row.output} at {row.speed}: {row['mean']:.4g} [{row.ci95_lo:.4g}, {row.ci95_hi:.4g}]"
-            + (f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, {row.improvement_ci95_hi:.2f}]" if row.design == "optimum" else ""),
+            + (
+                f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, {row.improvement_ci95_hi:.2f}]"
+                if row.design == "optimum"
+                else ""
+            ),
         )
     say(
         args,
@@ -104,6 +143,9 @@ def run_optimise(args: argparse.Namespace) -> int:
             args,
             f"Pareto front ({r.pareto.attrs['f1']} against {r.pareto.attrs['f2']}): {len(r.pareto)} points, {len(r.explored_front)} non-dominated explored designs",
         )
-    say(args, f"{elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)")
+    say(
+        args,
+        f"{elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)",
+    )
     emit_json(args, doc)
     return 0

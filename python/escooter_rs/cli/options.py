@@ -40,7 +40,12 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
-        if "%(default)" in text or "default" in text.lower() or action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+        if (
+            "%(default)" in text
+            or "default" in text.lower()
+            or action.default in (None, False, argparse.SUPPRESS)
+            or not action.option_strings
+        ):
             return text
         return text + " (default: %(default)s)"
 
@@ -57,13 +62,21 @@ def add_command(sub: Any, name: str, *, help: str, description: str, examples: l
 def add_model_arguments(p: argparse.ArgumentParser) -> None:
     """Model options shared by the commands that simulate."""
     g = p.add_argument_group("model")
-    g.add_argument("--preset", choices=PRESETS, help="model preset (default cano2024: seed 001's reference scooter, 71 kg rigid rider, linear tires)")
+    g.add_argument(
+        "--preset",
+        choices=PRESETS,
+        help="model preset (default cano2024: seed 001's reference scooter, 71 kg rigid rider, linear tires)",
+    )
     g.add_argument(
         "--model",
         metavar="FILE",
         help="your own scooter: a model file (.json or .toml; 'escooter model cano2024 --out my.toml' writes a starting one); replaces --preset",
     )
-    g.add_argument("--rider", choices=("rigid", "biodynamic"), help="rider model instead of the preset's own (default: the preset's)")
+    g.add_argument(
+        "--rider",
+        choices=("rigid", "biodynamic"),
+        help="rider model instead of the preset's own (default: the preset's)",
+    )
     g.add_argument(
         "--rider-mass-kg",
         type=float,
@@ -87,7 +100,11 @@ def model_from_args(args: argparse.Namespace) -> ScooterModel:
     """The model the options describe; an option that cannot apply is refused, never ignored."""
     if args.model is None:
         return preset(
-            args.preset or "cano2024", contact=args.contact or "unilateral", rider_mass_kg=args.rider_mass_kg, pressure_bar=args.pressure_bar, rider=args.rider
+            args.preset or "cano2024",
+            contact=args.contact or "unilateral",
+            rider_mass_kg=args.rider_mass_kg,
+            pressure_bar=args.pressure_bar,
+            rider=args.rider,
         )
     for option, value in (("--preset", args.preset), ("--rider", args.rider), ("--pressure-bar", args.pressure_bar)):
         if value is not None:
@@ -111,7 +128,12 @@ def model_label(args: argparse.Namespace) -> str:
         return str(args.model)
     extra = [
         f"{k}={v}"
-        for k, v in (("rider", args.rider), ("rider_mass_kg", args.rider_mass_kg), ("pressure_bar", args.pressure_bar), ("contact", args.contact))
+        for k, v in (
+            ("rider", args.rider),
+            ("rider_mass_kg", args.rider_mass_kg),
+            ("pressure_bar", args.pressure_bar),
+            ("contact", args.contact),
+        )
         if v is not None
     ]
     return (args.preset or "cano2024") + (f" ({', '.join(extra)})" if extra else "")
@@ -122,7 +144,13 @@ def model_label(args: argparse.Namespace) -> str:
 
 def add_json_argument(p: argparse.ArgumentParser, what: str) -> None:
     """``--json [FILE|-]``, the same in every command."""
-    p.add_argument("--json", nargs="?", const="-", metavar="FILE", help=f"write {what} as JSON: to standard output with --json or --json -, else to FILE")
+    p.add_argument(
+        "--json",
+        nargs="?",
+        const="-",
+        metavar="FILE",
+        help=f"write {what} as JSON: to standard output with --json or --json -, else to FILE",
+    )
 
 
 def json_to_stdout(args: argparse.Namespace) -> bool:
@@ -193,7 +221,11 @@ def add_envelope_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: point contact)",
     )
-    p.add_argument("--wheel-radius-m", metavar="R[,R_REAR]", help="tyre radius for --envelope, m, one for both wheels or front,rear (default 0.1)")
+    p.add_argument(
+        "--wheel-radius-m",
+        metavar="R[,R_REAR]",
+        help="tyre radius for --envelope, m, one for both wheels or front,rear (default 0.1)",
+    )
 
 
 def envelope_from_args(args: argparse.Namespace) -> Any:
@@ -202,7 +234,9 @@ def envelope_from_args(args: argparse.Namespace) -> Any:
 
     if not getattr(args, "envelope", False):
         if getattr(args, "wheel_radius_m", None):
-            raise ParameterError("--wheel-radius-m needs --envelope", "--wheel-radius-m", args.wheel_radius_m, "with --envelope")
+            raise ParameterError(
+                "--wheel-radius-m needs --envelope", "--wheel-radius-m", args.wheel_radius_m, "with --envelope"
+            )
         return None
     if not args.wheel_radius_m:
         return Enveloping()

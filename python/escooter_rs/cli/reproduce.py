@@ -24,9 +24,18 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--realisations", type=int, default=300, help="realisations for Tables 9-11 (default 300)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--n-sines", type=int, default=2048)
-    p.add_argument("--table8-realisations", type=int, default=4, help="realisations per Table 8 point and speed (default 4)")
-    p.add_argument("--table8-dir", default="out/reproduce", help="where the Table 8 sweep is kept and resumed from (default out/reproduce)")
-    p.add_argument("--only", help=f"recompute only these comma-separated sections ({', '.join(SECTIONS)}; {', '.join(PSEUDO_SECTIONS)}: rewrite the page only)")
+    p.add_argument(
+        "--table8-realisations", type=int, default=4, help="realisations per Table 8 point and speed (default 4)"
+    )
+    p.add_argument(
+        "--table8-dir",
+        default="out/reproduce",
+        help="where the Table 8 sweep is kept and resumed from (default out/reproduce)",
+    )
+    p.add_argument(
+        "--only",
+        help=f"recompute only these comma-separated sections ({', '.join(SECTIONS)}; {', '.join(PSEUDO_SECTIONS)}: rewrite the page only)",
+    )
     p.add_argument(
         "--out",
         default=".",

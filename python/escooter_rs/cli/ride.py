@@ -43,9 +43,20 @@ def add_ride_arguments(p: argparse.ArgumentParser) -> None:
         default="auto",
         help="distance along the track from the GNSS speed column or from the positions (auto: the speed where the file has it)",
     )
-    g.add_argument("--min-speed-kmh", type=float, default=3.0, metavar="KMH", help="no roughness estimate for a segment slower than this, km/h")
+    g.add_argument(
+        "--min-speed-kmh",
+        type=float,
+        default=3.0,
+        metavar="KMH",
+        help="no roughness estimate for a segment slower than this, km/h",
+    )
     t = p.add_argument_group("accelerometer file")
-    t.add_argument("--resample-hz", type=float, metavar="F", help="put the accelerations on a uniform F Hz grid (default: their mean rate when jittered)")
+    t.add_argument(
+        "--resample-hz",
+        type=float,
+        metavar="F",
+        help="put the accelerations on a uniform F Hz grid (default: their mean rate when jittered)",
+    )
     t.add_argument(
         "--max-jitter-frac",
         type=float,
@@ -53,8 +64,15 @@ def add_ride_arguments(p: argparse.ArgumentParser) -> None:
         help="largest RMS jitter of the time steps (fraction of the median step) resampled without asking",
     )
     r = p.add_argument_group("roughness (ISO 8608, through the model's linearised response)")
-    r.add_argument("--sensor", choices=SENSORS, default="handlebar", help="where the phone was on the scooter: the model's sensor channel it is compared with")
-    r.add_argument("--no-roughness", action="store_true", help="comfort figures only, no roughness estimate (and no model)")
+    r.add_argument(
+        "--sensor",
+        choices=SENSORS,
+        default="handlebar",
+        help="where the phone was on the scooter: the model's sensor channel it is compared with",
+    )
+    r.add_argument(
+        "--no-roughness", action="store_true", help="comfort figures only, no roughness estimate (and no model)"
+    )
     add_model_arguments(p)
 
 
@@ -73,7 +91,9 @@ def curve_maker(args: argparse.Namespace) -> Any:
         return None
     model = model_from_args(args)
     channel = f"{args.sensor}_az"
-    return lambda band_edge_hz, speeds_kmh: response_curve(model, channel, speeds_kmh=speeds_kmh, band_edge_hz=band_edge_hz)
+    return lambda band_edge_hz, speeds_kmh: response_curve(
+        model, channel, speeds_kmh=speeds_kmh, band_edge_hz=band_edge_hz
+    )
 
 
 def add_parser(sub: Any) -> None:
@@ -89,12 +109,23 @@ def add_parser(sub: Any) -> None:
             "escooter ride ride_Acc.csv ride_GNSS.csv --segment-s 5 --no-roughness",
         ],
     )
-    p.add_argument("ride", nargs="*", metavar="RIDE", help="the ride's folder, or its files (*_Acc.csv, *_GNSS.csv, optional *_Gyro.csv)")
+    p.add_argument(
+        "ride",
+        nargs="*",
+        metavar="RIDE",
+        help="the ride's folder, or its files (*_Acc.csv, *_GNSS.csv, optional *_Gyro.csv)",
+    )
     p.add_argument("--out", metavar="DIR", help="folder for the outputs (default: ride-NAME in the current folder)")
-    p.add_argument("--no-parquet", action="store_true", help="do not write segments.parquet (it needs pyarrow, the 'sweep' extra)")
+    p.add_argument(
+        "--no-parquet", action="store_true", help="do not write segments.parquet (it needs pyarrow, the 'sweep' extra)"
+    )
     add_ride_arguments(p)
     gen = p.add_argument_group("a simulated ride (for trying the command)")
-    gen.add_argument("--generate", metavar="DIR", help="write a ride simulated over an ISO 8608 road into DIR in the logger's format, and stop")
+    gen.add_argument(
+        "--generate",
+        metavar="DIR",
+        help="write a ride simulated over an ISO 8608 road into DIR in the logger's format, and stop",
+    )
     gen.add_argument("--road-class", default="B", help="--generate: ISO 8608 class of the road (A-H)")
     gen.add_argument("--speeds-kmh", default="6,8", metavar="V,V,...", help="--generate: speeds of its legs, km/h")
     gen.add_argument("--leg-m", type=float, default=150.0, metavar="M", help="--generate: length of each leg, m")
@@ -108,7 +139,9 @@ def _speeds(text: str) -> list[float]:
     except ValueError:
         v = []
     if not v or any(not x > 0 for x in v):
-        raise ParameterError(f"invalid --speeds-kmh {text!r}: give positive speeds in km/h, e.g. 6,8", "speeds_kmh", text, "V,V,... > 0")
+        raise ParameterError(
+            f"invalid --speeds-kmh {text!r}: give positive speeds in km/h, e.g. 6,8", "speeds_kmh", text, "V,V,... > 0"
+        )
     return v
 
 
@@ -117,20 +150,42 @@ def _generate(args: argparse.Namespace) -> int:
 
     model = model_from_args(args)
     files = write_simulated_ride(
-        args.generate, road_class=args.road_class, speeds_kmh=_speeds(args.speeds_kmh), leg_m=args.leg_m, model=model, channel=f"{args.sensor}_az"
+        args.generate,
+        road_class=args.road_class,
+        speeds_kmh=_speeds(args.speeds_kmh),
+        leg_m=args.leg_m,
+        model=model,
+        channel=f"{args.sensor}_az",
     )
-    say(args, f"wrote a ride simulated over an ISO 8608 class {args.road_class} road: {', '.join(str(p) for p in files.all())}")
-    emit_json(args, {"generated": [str(p) for p in files.all()], "road_class": args.road_class, "speeds_kmh": _speeds(args.speeds_kmh)})
+    say(
+        args,
+        f"wrote a ride simulated over an ISO 8608 class {args.road_class} road: {', '.join(str(p) for p in files.all())}",
+    )
+    emit_json(
+        args,
+        {
+            "generated": [str(p) for p in files.all()],
+            "road_class": args.road_class,
+            "speeds_kmh": _speeds(args.speeds_kmh),
+        },
+    )
     return 0
 
 
 def run(args: argparse.Namespace) -> int:
     if args.generate:
         if args.ride:
-            raise ParameterError("--generate writes a ride and stops: give it without RIDE", "generate", args.generate, "--generate DIR alone")
+            raise ParameterError(
+                "--generate writes a ride and stops: give it without RIDE",
+                "generate",
+                args.generate,
+                "--generate DIR alone",
+            )
         return _generate(args)
     if not args.ride:
-        raise ParameterError("give the ride's folder or files (RIDE), or --generate DIR for a simulated one", "ride", "nothing", "RIDE")
+        raise ParameterError(
+            "give the ride's folder or files (RIDE), or --generate DIR for a simulated one", "ride", "nothing", "RIDE"
+        )
     seg = segmentation_from_args(args)
     result = analyse_ride(
         args.ride[0] if len(args.ride) == 1 else args.ride,
@@ -145,16 +200,35 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out or f"ride-{result.name}")
     paths = write_ride(result, out, model_label=label, parquet=not args.no_parquet)
     s = result.summary()
-    say(args, f"ride {result.name}: {s['segments']} segments of {seg.label()}, {s['distance_m']:.0f} m in {s['duration_s']:.0f} s")
-    say(args, f"  a_w over the ride {s['a_w_ms2']:.3f} m/s²{' (band-limited)' if result.band_limited else ''}; sensor tilted {result.tilt_deg:.1f}°")
+    say(
+        args,
+        f"ride {result.name}: {s['segments']} segments of {seg.label()}, {s['distance_m']:.0f} m in {s['duration_s']:.0f} s",
+    )
+    say(
+        args,
+        f"  a_w over the ride {s['a_w_ms2']:.3f} m/s²{' (band-limited)' if result.band_limited else ''}; sensor tilted {result.tilt_deg:.1f}°",
+    )
     say(args, "  share of time: " + ", ".join(f"{c} {100 * v:.0f} %" for c, v in s["share_of_time_by_colour"].items()))
     if s["iso8608_classes"]:
-        say(args, "  ISO 8608 classes of the segments: " + ", ".join(f"{k} {v}" for k, v in sorted(s["iso8608_classes"].items())) + f" ({label})")
+        say(
+            args,
+            "  ISO 8608 classes of the segments: "
+            + ", ".join(f"{k} {v}" for k, v in sorted(s["iso8608_classes"].items()))
+            + f" ({label})",
+        )
         n_cav = int((result.segments["caveat"] != "").sum())
         if n_cav:
             say(args, f"  {n_cav} segment(s) with a caveat (see the 'caveat' column)")
     for note in result.notes:
         log.debug("note: %s", note)
     say(args, "  wrote " + ", ".join(str(p) for p in paths.values()))
-    emit_json(args, {"summary": s, "model": label, "outputs": {k: str(v) for k, v in paths.items()}, "segments": result.segments.to_dict(orient="records")})
+    emit_json(
+        args,
+        {
+            "summary": s,
+            "model": label,
+            "outputs": {k: str(v) for k, v in paths.items()},
+            "segments": result.segments.to_dict(orient="records"),
+        },
+    )
     return 0

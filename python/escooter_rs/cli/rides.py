@@ -57,12 +57,32 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument("dirs", nargs="+", metavar="DIR", help="a ride's folder, or a folder of ride folders")
     p.add_argument("--out", metavar="DIR", default="rides-map", help="folder for the per-ride results and the map")
-    p.add_argument("--jobs", type=int, metavar="N", help=f"local processes (default: the CPUs this process may use, here {_cpus()})")
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run the rides on this Dask scheduler instead of local processes (the 'dask' extra)")
-    p.add_argument("--resume", action="store_true", help="keep the rides already done in --out whose files and settings are unchanged")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        metavar="N",
+        help=f"local processes (default: the CPUs this process may use, here {_cpus()})",
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="run the rides on this Dask scheduler instead of local processes (the 'dask' extra)",
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the rides already done in --out whose files and settings are unchanged",
+    )
     p.add_argument("--cell-m", type=float, default=10.0, metavar="M", help="side of the road cells, m")
-    p.add_argument("--ref-speed-kmh", type=float, metavar="KMH", help="speed the cells' a_w is normalised to, km/h (default: the segments' median speed)")
-    p.add_argument("--no-parquet", action="store_true", help="do not write cells.parquet (it needs pyarrow, the 'sweep' extra)")
+    p.add_argument(
+        "--ref-speed-kmh",
+        type=float,
+        metavar="KMH",
+        help="speed the cells' a_w is normalised to, km/h (default: the segments' median speed)",
+    )
+    p.add_argument(
+        "--no-parquet", action="store_true", help="do not write cells.parquet (it needs pyarrow, the 'sweep' extra)"
+    )
     add_ride_arguments(p)
     add_json_argument(p, "the summary, the speed fit and each ride's status")
     p.set_defaults(func=run)
@@ -96,11 +116,18 @@ def _tables(out: Path, names: list[str]) -> Iterator[pd.DataFrame]:
 def run(args: argparse.Namespace) -> int:
     for option, value, low in (("--cell-m", args.cell_m, 0.0), ("--ref-speed-kmh", args.ref_speed_kmh, 0.0)):
         if value is not None and not value > low:
-            raise ParameterError(f"invalid {option} {value}: must be > 0", option.lstrip("-").replace("-", "_"), str(value), "> 0")
+            raise ParameterError(
+                f"invalid {option} {value}: must be > 0", option.lstrip("-").replace("-", "_"), str(value), "> 0"
+            )
     if args.jobs is not None and args.jobs < 1:
         raise ParameterError(f"invalid --jobs {args.jobs}: must be >= 1", "jobs", str(args.jobs), ">= 1")
     if args.jobs is not None and args.scheduler:
-        raise ParameterError("--jobs is for local processes: with --scheduler the cluster's workers run the rides", "jobs", str(args.jobs), "one of them")
+        raise ParameterError(
+            "--jobs is for local processes: with --scheduler the cluster's workers run the rides",
+            "jobs",
+            str(args.jobs),
+            "one of them",
+        )
     out = Path(args.out)
     rides = find_rides(args.dirs)
     settings = _settings(args)
@@ -115,7 +142,11 @@ def run(args: argparse.Namespace) -> int:
     for ride in rides:
         fp = fingerprint(ride, settings)
         rec = load_record(out, ride.name) if args.resume else None
-        if rec is not None and rec.get("fingerprint") == fp and (rec.get("status") != "ok" or (out / "rides" / f"{ride.name}.csv").is_file()):
+        if (
+            rec is not None
+            and rec.get("fingerprint") == fp
+            and (rec.get("status") != "ok" or (out / "rides" / f"{ride.name}.csv").is_file())
+        ):
             reused += 1
             continue
         tasks.append(RideTask(ride.name, str(ride), str(out), settings, fp))
@@ -133,7 +164,11 @@ def run(args: argparse.Namespace) -> int:
             log.warning("[%d/%d] %s failed: %s", k, len(tasks), o["ride"], o["error"])
     records = []
     for ride in rides:
-        rec = load_record(out, ride.name) or {"ride": ride.name, "status": "failed", "error": "no result was written (the worker stopped)"}
+        rec = load_record(out, ride.name) or {
+            "ride": ride.name,
+            "status": "failed",
+            "error": "no result was written (the worker stopped)",
+        }
         s = rec.get("summary") or {}
         records.append(
             {
@@ -155,14 +190,27 @@ def run(args: argparse.Namespace) -> int:
     for r in failed:
         say(args, f"  skipped {r['ride']}: {r['error']}")
     if not ok_names:
-        raise ParameterError(f"none of the {len(rides)} rides could be read: nothing to map (see the reasons above)", "dirs", str(args.dirs[0]), "rides")
-    cmap = aggregate_cells(_tables(out, ok_names), cell_m=args.cell_m, ref_speed_kmh=args.ref_speed_kmh, min_speed_kmh=args.min_speed_kmh)
+        raise ParameterError(
+            f"none of the {len(rides)} rides could be read: nothing to map (see the reasons above)",
+            "dirs",
+            str(args.dirs[0]),
+            "rides",
+        )
+    cmap = aggregate_cells(
+        _tables(out, ok_names), cell_m=args.cell_m, ref_speed_kmh=args.ref_speed_kmh, min_speed_kmh=args.min_speed_kmh
+    )
     label = "" if args.no_roughness else model_label(args) + f", sensor {args.sensor}"
     notes = [f"{r['ride']}: {r['error']}" for r in failed]
     paths = write_city(cmap, table, out, notes=notes, model_label=label, parquet=not args.no_parquet)
     fit = cmap.fit
-    say(args, f"mapped {len(ok_names)} rides ({cmap.n_segments} segments) onto {len(cmap.cells)} cells of {args.cell_m:g} m; {len(failed)} skipped")
-    say(args, f"  a_w ∝ v^n: n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}; {fit.method}); a_w normalised to {cmap.ref_speed_kmh:g} km/h")
+    say(
+        args,
+        f"mapped {len(ok_names)} rides ({cmap.n_segments} segments) onto {len(cmap.cells)} cells of {args.cell_m:g} m; {len(failed)} skipped",
+    )
+    say(
+        args,
+        f"  a_w ∝ v^n: n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}; {fit.method}); a_w normalised to {cmap.ref_speed_kmh:g} km/h",
+    )
     say(args, "  wrote " + ", ".join(str(p) for p in paths.values()))
     emit_json(
         args,

@@ -43,15 +43,21 @@ def add_parser(sub: Any) -> None:
         ],
     )
     p.add_argument(
-        "--road", default="iso8608:B", help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] (join with +)"
+        "--road",
+        default="iso8608:B",
+        help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] (join with +)",
     )
     p.add_argument("--length-m", type=float, help="length to sample (m); default 300, or a measured road's own length")
     p.add_argument("--dx-m", type=float, help="spacing (m); default 0.005, or a measured road's own spacing")
     p.add_argument("--start-x-m", type=float, default=0.0, help="first abscissa (m)")
     p.add_argument("--seed", type=int, help="seed of ISO 8608 components (overrides seed= in --road)")
     p.add_argument("--realisation", type=int, help="realisation index of ISO 8608 components")
-    p.add_argument("--convention", choices=("iso", "paper"), help="amplitude convention of ISO 8608 components (default iso)")
-    p.add_argument("--envelope-deck-kg", type=float, help="also apply the tire enveloping filter for this bench deck load (kg)")
+    p.add_argument(
+        "--convention", choices=("iso", "paper"), help="amplitude convention of ISO 8608 components (default iso)"
+    )
+    p.add_argument(
+        "--envelope-deck-kg", type=float, help="also apply the tire enveloping filter for this bench deck load (kg)"
+    )
     p.add_argument(
         "--classify",
         metavar="PROFILE.csv",
@@ -63,8 +69,16 @@ def add_parser(sub: Any) -> None:
     add_envelope_arguments(p)
     p.add_argument("--out", help="CSV to write (x_m,h_m; with --envelope also each tyre's effective road)")
     add_json_argument(p, "the classification (with --classify)")
-    p.add_argument("--doc-plots", metavar="DIR", help="write the docs/roads.md and docs/recordings.md figures to DIR and exit (needs matplotlib)")
-    p.add_argument("--crg-sample", metavar="FILE.crg", help="with --doc-plots: ASAM's belgian_block.crg for the measured-surface figure (not shipped)")
+    p.add_argument(
+        "--doc-plots",
+        metavar="DIR",
+        help="write the docs/roads.md and docs/recordings.md figures to DIR and exit (needs matplotlib)",
+    )
+    p.add_argument(
+        "--crg-sample",
+        metavar="FILE.crg",
+        help="with --doc-plots: ASAM's belgian_block.crg for the measured-surface figure (not shipped)",
+    )
     p.set_defaults(func=run)
 
 
@@ -105,7 +119,10 @@ def _print_classification(args: argparse.Namespace, label: str, x: np.ndarray, h
         args,
         f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves {c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)",
     )
-    say(args, f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} ({len(c.octave_gd_m3)} octave bands)")
+    say(
+        args,
+        f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} ({len(c.octave_gd_m3)} octave bands)",
+    )
     if len(c.octave_gd_m3) < 3:
         say(args, "  note: fewer than 3 octave bands: the fit is weak (a longer profile resolves longer waves)")
     if c.iri_m_per_km is None:
@@ -163,7 +180,12 @@ def run(args: argparse.Namespace) -> int:
         model = model_from_args(args)
         r = max(env.radius_m) + 3 * env.tread_step_m * env.hub_every
         if x[-1] - x[0] <= 2 * r:
-            raise ParameterError(f"--envelope needs a road longer than two tyre radii ({2 * r:g} m)", "--length-m", f"{x[-1] - x[0]:g}", f"> {2 * r:g} m")
+            raise ParameterError(
+                f"--envelope needs a road longer than two tyre radii ({2 * r:g} m)",
+                "--length-m",
+                f"{x[-1] - x[0]:g}",
+                f"> {2 * r:g} m",
+            )
         sel = (x >= x[0] + r) & (x <= x[-1] - r)
         wheels = enveloped_road(model, road, float(x[sel][0]), float(x[sel][-1]), env)
         x, h = x[sel], h[sel]
@@ -179,7 +201,8 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         np.savetxt(args.out, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
     say(
-        args, f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm"
+        args,
+        f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm",
     )
     for name, col in zip(names[2:], cols[2:]):
         say(args, f"  {name}: std {np.std(col) * 1e3:.3f} mm")

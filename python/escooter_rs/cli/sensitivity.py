@@ -42,16 +42,43 @@ def add_parser(sub: Any) -> None:
     p.add_argument("spec", help="TOML study spec")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (tables, summary.json, plots)")
     p.add_argument(
-        "--analysis", choices=("sobol", "morris"), help="Sobol' indices or Morris screening (default: the spec's [sobol] or [morris] section, else sobol)"
+        "--analysis",
+        choices=("sobol", "morris"),
+        help="Sobol' indices or Morris screening (default: the spec's [sobol] or [morris] section, else sobol)",
     )
     p.add_argument(
-        "--samples", type=int, metavar="N", help="Sobol' base sample N (a power of 2; N (d + 2) evaluations) or Morris trajectories (default: the spec's)"
+        "--samples",
+        type=int,
+        metavar="N",
+        help="Sobol' base sample N (a power of 2; N (d + 2) evaluations) or Morris trajectories (default: the spec's)",
     )
-    p.add_argument("--method", choices=METHODS, help="evaluation method instead of the spec's: spectral (linear models only), linearised, or mc")
-    p.add_argument("--realisations", type=int, metavar="N", help="road realisations per point and speed with method mc (default: the spec's n_realisations)")
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="evaluate the sample's batches on this Dask scheduler")
-    p.add_argument("--connect-timeout-s", type=float, default=5.0, metavar="S", help="give up on an unanswering scheduler after this long, s")
-    p.add_argument("--threads", type=int, metavar="N", help="threads of the Monte-Carlo engine (default all cores; results do not depend on it)")
+    p.add_argument(
+        "--method",
+        choices=METHODS,
+        help="evaluation method instead of the spec's: spectral (linear models only), linearised, or mc",
+    )
+    p.add_argument(
+        "--realisations",
+        type=int,
+        metavar="N",
+        help="road realisations per point and speed with method mc (default: the spec's n_realisations)",
+    )
+    p.add_argument(
+        "--scheduler", metavar="tcp://HOST:PORT", help="evaluate the sample's batches on this Dask scheduler"
+    )
+    p.add_argument(
+        "--connect-timeout-s",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="give up on an unanswering scheduler after this long, s",
+    )
+    p.add_argument(
+        "--threads",
+        type=int,
+        metavar="N",
+        help="threads of the Monte-Carlo engine (default all cores; results do not depend on it)",
+    )
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     add_json_argument(p, "the summary (indices with confidence intervals, notes, runtime)")
     p.set_defaults(func=run_sensitivity)
@@ -86,10 +113,16 @@ def run_sensitivity(args: argparse.Namespace) -> int:
 
     settings = rest.get(analysis) or (SobolSettings() if analysis == "sobol" else MorrisSettings())
     if args.samples is not None:
-        settings = dataclasses.replace(settings, **({"n_base": args.samples} if analysis == "sobol" else {"trajectories": args.samples}))
+        settings = dataclasses.replace(
+            settings, **({"n_base": args.samples} if analysis == "sobol" else {"trajectories": args.samples})
+        )
         settings.check(analysis)
     d = study.space.dimension
-    n = settings.n_base * ((2 * d + 2) if getattr(settings, "second_order", False) else (d + 2)) if analysis == "sobol" else settings.trajectories * (d + 1)
+    n = (
+        settings.n_base * ((2 * d + 2) if getattr(settings, "second_order", False) else (d + 2))
+        if analysis == "sobol"
+        else settings.trajectories * (d + 1)
+    )
     log.info(
         "%s: %d parameters, %d sample points × %d speed(s), method %s%s",
         analysis,
@@ -102,7 +135,12 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     load0 = _load()
     t0 = time.perf_counter()
     result = sensitivity_analysis(
-        study, analysis=analysis, settings=settings, scheduler=args.scheduler, connect_timeout_s=args.connect_timeout_s, n_threads=args.threads
+        study,
+        analysis=analysis,
+        settings=settings,
+        scheduler=args.scheduler,
+        connect_timeout_s=args.connect_timeout_s,
+        n_threads=args.threads,
     )
     elapsed = time.perf_counter() - t0
     runtime = {
@@ -112,7 +150,9 @@ def run_sensitivity(args: argparse.Namespace) -> int:
         "cpus": os.cpu_count(),
         "evaluations": result.n_evaluations,
     }
-    doc = write_sensitivity(result, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)})
+    doc = write_sensitivity(
+        result, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)}
+    )
     _print(args, result)
     say(
         args,
@@ -133,12 +173,20 @@ def _print(args: argparse.Namespace, r: Any) -> None:
     notes = r.notes
     say(args, f"method: {notes.get('method')}; {notes.get('assumptions', '')}")
     if "liftoff_probability_max" in notes:
-        say(args, f"Gaussian lift-off probability over the sample: up to {100 * notes['liftoff_probability_max']:.3g} % of the time")
+        say(
+            args,
+            f"Gaussian lift-off probability over the sample: up to {100 * notes['liftoff_probability_max']:.3g} % of the time",
+        )
     sobol = hasattr(r, "ST")
     for o, out in enumerate(r.outputs):
         for c, lab in enumerate(r.labels):
             where = {"weighted": "the speed distribution", "all": "all"}.get(lab, f"{lab} km/h")
-            say(args, f"\n{out} at {where} (mean {r.mean[o, c]:.4g}, variance {r.variance[o, c]:.3g})" if sobol else f"\n{out} at {where}")
+            say(
+                args,
+                f"\n{out} at {where} (mean {r.mean[o, c]:.4g}, variance {r.variance[o, c]:.3g})"
+                if sobol
+                else f"\n{out} at {where}",
+            )
             if sobol and f"{out} at {lab}" in r.constant:
                 say(args, "  constant over the sample: no variance to apportion (indices set to 0)")
                 continue
@@ -147,7 +195,10 @@ def _print(args: argparse.Namespace, r: Any) -> None:
                 h1, ht = r.half_width("S1")[o, c], r.half_width("ST")[o, c]
                 for p, name in enumerate(r.names):
                     s1, st = r.S1[o, c, p], r.ST[o, c, p]
-                    say(args, f"  {name:<28} {s1:8.3f} [{s1 - h1[p]:7.3f}, {s1 + h1[p]:6.3f}] {st:8.3f} [{st - ht[p]:7.3f}, {st + ht[p]:6.3f}]")
+                    say(
+                        args,
+                        f"  {name:<28} {s1:8.3f} [{s1 - h1[p]:7.3f}, {s1 + h1[p]:6.3f}] {st:8.3f} [{st - ht[p]:7.3f}, {st + ht[p]:6.3f}]",
+                    )
             else:
                 h = r.half_width()[o, c]
                 say(args, f"  {'parameter':<28} {'mu* [95 % CI]':>30} {'sigma':>10}")

@@ -46,22 +46,34 @@ def add_parser(sub: Any) -> None:
         ],
     )
     add_model_arguments(p)
-    p.add_argument("--speed-kmh", type=float, metavar="KMH", help="forward speed, km/h (required unless --case gives it)")
     p.add_argument(
-        "--road", default="flat", help="road: flat | obstacle:A|B|C[,x=M] | profile:FILE.csv | iso8608:B[,seed=S] | iso8608:phi0=2e-6,w=2 (join with +)"
+        "--speed-kmh", type=float, metavar="KMH", help="forward speed, km/h (required unless --case gives it)"
+    )
+    p.add_argument(
+        "--road",
+        default="flat",
+        help="road: flat | obstacle:A|B|C[,x=M] | profile:FILE.csv | iso8608:B[,seed=S] | iso8608:phi0=2e-6,w=2 (join with +)",
     )
     p.add_argument("--duration-s", type=float, default=3.0, metavar="S", help="duration, s")
     p.add_argument("--dt-s", type=float, default=1e-4, metavar="S", help="RK4 step, s")
-    p.add_argument("--output-dt-s", type=float, default=1e-3, metavar="S", help="output interval, s (a multiple of --dt-s)")
+    p.add_argument(
+        "--output-dt-s", type=float, default=1e-3, metavar="S", help="output interval, s (a multiple of --dt-s)"
+    )
     p.add_argument(
         "--start-x-m",
         type=float,
         metavar="M",
         help="front contact abscissa at t = 0, m (default 0; on a profile, so that the rear wheel starts on its first row)",
     )
-    p.add_argument("--case", metavar="CASE.json", help="simulate this case's baseline model (case format escooter-case/1) on one of its runs")
+    p.add_argument(
+        "--case",
+        metavar="CASE.json",
+        help="simulate this case's baseline model (case format escooter-case/1) on one of its runs",
+    )
     p.add_argument("--run", metavar="RUN", help="the run of --case (its id, e.g. run1)")
-    p.add_argument("--out", metavar="FILE.csv", help="CSV to write (t_s, sensor channels, tire forces, ...); - for standard output")
+    p.add_argument(
+        "--out", metavar="FILE.csv", help="CSV to write (t_s, sensor channels, tire forces, ...); - for standard output"
+    )
     add_json_argument(p, "the road-holding figures")
     add_envelope_arguments(p)
     p.set_defaults(func=run)
@@ -71,7 +83,9 @@ def run(args: argparse.Namespace) -> int:
     if args.case is not None or args.run is not None:
         return _run_case(args)
     if args.speed_kmh is None:
-        raise ParameterError("invalid parameter `speed_kmh`: required (km/h)", "speed_kmh", "missing", "a speed in km/h")
+        raise ParameterError(
+            "invalid parameter `speed_kmh`: required (km/h)", "speed_kmh", "missing", "a speed in km/h"
+        )
     model = model_from_args(args)
     road = parse_road(args.road)
     envelope = envelope_from_args(args)
@@ -108,10 +122,16 @@ def run(args: argparse.Namespace) -> int:
         },
     )
     contact = "tyre enveloping" if envelope is not None else "point contact"
-    say(args, f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} m, {contact}")
+    say(
+        args,
+        f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} m, {contact}",
+    )
     say(args, f"{'wheel':6} {'static N':>9} {'DLC':>7} {'no-contact':>11} {'min F N':>9}")
     for k, h in result.road_holding.items():
-        say(args, f"{k:6} {h.static_load_n:9.1f} {h.dynamic_load_coefficient:7.3f} {h.contact_loss_share:10.1%} {h.min_force_n:9.1f}")
+        say(
+            args,
+            f"{k:6} {h.static_load_n:9.1f} {h.dynamic_load_coefficient:7.3f} {h.contact_loss_share:10.1%} {h.min_force_n:9.1f}",
+        )
     if args.out and args.out != "-":
         say(args, f"wrote {args.out}")
     return 0
@@ -123,9 +143,17 @@ def _run_case(args: argparse.Namespace) -> int:
 
     if args.case is None or args.run is None:
         raise ParameterError(
-            "--case and --run go together: the case file and the id of one of its runs", "case", "one of --case / --run", "--case CASE.json --run RUN"
+            "--case and --run go together: the case file and the id of one of its runs",
+            "case",
+            "one of --case / --run",
+            "--case CASE.json --run RUN",
         )
-    for option, value in (("--speed-kmh", args.speed_kmh), ("--start-x-m", args.start_x_m), ("--model", args.model), ("--preset", args.preset)):
+    for option, value in (
+        ("--speed-kmh", args.speed_kmh),
+        ("--start-x-m", args.start_x_m),
+        ("--model", args.model),
+        ("--preset", args.preset),
+    ):
         if value is not None:
             raise ParameterError(
                 f"{option} cannot be combined with --case: the case gives the model, the speed and the start",
@@ -137,7 +165,9 @@ def _run_case(args: argparse.Namespace) -> int:
     case = load_case(path.parent if path.is_file() else path)
     runs = {r.id: r for r in case.runs}
     if args.run not in runs:
-        raise ParameterError(f"--run {args.run!r}: the case has runs {', '.join(runs)}", "run", repr(args.run), " | ".join(runs))
+        raise ParameterError(
+            f"--run {args.run!r}: the case has runs {', '.join(runs)}", "run", repr(args.run), " | ".join(runs)
+        )
     r = runs[args.run]
     if getattr(r, "road", None) is None:
         raise ParameterError(
@@ -150,7 +180,14 @@ def _run_case(args: argparse.Namespace) -> int:
     t = np.arange(r.n_samples) / r.sample_rate_hz
     if args.out:
         cols = ["t_s", *SENSOR_CHANNELS]
-        np.savetxt(args.out, np.column_stack([t] + [channels[c] for c in SENSOR_CHANNELS]), delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
+        np.savetxt(
+            args.out,
+            np.column_stack([t] + [channels[c] for c in SENSOR_CHANNELS]),
+            delimiter=",",
+            header=",".join(cols),
+            comments="",
+            fmt="%.9g",
+        )
     rms = {c: float(np.sqrt(np.mean(channels[c] ** 2))) for c in SENSOR_CHANNELS}
     emit_json(
         args,
@@ -164,7 +201,10 @@ def _run_case(args: argparse.Namespace) -> int:
             "out": args.out,
         },
     )
-    say(args, f"{case.name} {r.id}: baseline at {r.speed_kmh:g} km/h (nominal, tau = 0), {r.n_samples} samples at {r.sample_rate_hz:g} Hz")
+    say(
+        args,
+        f"{case.name} {r.id}: baseline at {r.speed_kmh:g} km/h (nominal, tau = 0), {r.n_samples} samples at {r.sample_rate_hz:g} Hz",
+    )
     for c in SENSOR_CHANNELS:
         say(args, f"  {c:13} RMS {rms[c]:8.3f} m/s²")
     if args.out:

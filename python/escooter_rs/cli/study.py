@@ -24,13 +24,23 @@ def add_parser(sub: Any) -> None:
         "study",
         help="seed 001's comfort study of the reference scooter (the main job)",
         description=__doc__,
-        examples=["escooter study", "escooter study --realisations 200 --out-dir out", "escooter study --model my_scooter.toml --json -"],
+        examples=[
+            "escooter study",
+            "escooter study --realisations 200 --out-dir out",
+            "escooter study --model my_scooter.toml --json -",
+        ],
     )
     add_model_arguments(s)
     s.add_argument("--realisations", type=int, default=1000, metavar="N", help="realisations per speed")
     s.add_argument("--seed", type=int, default=1, help="seed of the road realisations")
     s.add_argument("--length-m", type=float, default=300.0, metavar="M", help="road length per run, m")
-    s.add_argument("--n-sines", type=int, default=2048, metavar="N", help="sines of the road (2048: repeat length 686 m > 2 × 300 m)")
+    s.add_argument(
+        "--n-sines",
+        type=int,
+        default=2048,
+        metavar="N",
+        help="sines of the road (2048: repeat length 686 m > 2 × 300 m)",
+    )
     s.add_argument("--out-dir", default="out", metavar="DIR", help="where study.json and study.png go")
     s.add_argument("--threads", type=int, metavar="N", help="threads (default all cores; results do not depend on it)")
     add_json_argument(s, "the study's table")
@@ -47,16 +57,39 @@ def run(args: argparse.Namespace) -> int:
         args.realisations,
         args.seed,
     )
-    table = comfort_study(model, realisations=args.realisations, seed=args.seed, length_m=args.length_m, n_sines=args.n_sines, n_threads=args.threads)
+    table = comfort_study(
+        model,
+        realisations=args.realisations,
+        seed=args.seed,
+        length_m=args.length_m,
+        n_sines=args.n_sines,
+        n_threads=args.threads,
+    )
     for convention, rows in table.items():
         say(args, f"\nconvention {convention!r} ({CONVENTIONS[convention]})")
         say(args, f"{'speed':>6}  {'a_w mean':>9}  {'95 % CI':>17}  {'std':>6}  comfort classes / colour")
         for r in rows:
-            say(args, f"{r.speed_kmh:6.1f}  {r.a_w_ms2:9.3f}  [{r.ci95[0]:7.3f}, {r.ci95[1]:7.3f}]  {r.std:6.3f}  {', '.join(r.comfort_classes)} / {r.colour}")
+            say(
+                args,
+                f"{r.speed_kmh:6.1f}  {r.a_w_ms2:9.3f}  [{r.ci95[0]:7.3f}, {r.ci95[1]:7.3f}]  {r.std:6.3f}  {', '.join(r.comfort_classes)} / {r.colour}",
+            )
     say(args, f"\nseed 001 Table 9: a_w = {SEED001_TABLE9_A_W_25} m/s² at 25 km/h (one simulation)")
-    settings = {"model": label, "seed": args.seed, "realisations": args.realisations, "length_m": args.length_m, "n_sines": args.n_sines}
+    settings = {
+        "model": label,
+        "seed": args.seed,
+        "realisations": args.realisations,
+        "length_m": args.length_m,
+        "n_sines": args.n_sines,
+    }
     paths = write_study(table, args.out_dir, settings)
-    emit_json(args, {**settings, "results": {c: [vars(r) for r in rows] for c, rows in table.items()}, "files": [str(p) for p in paths]})
+    emit_json(
+        args,
+        {
+            **settings,
+            "results": {c: [vars(r) for r in rows] for c, rows in table.items()},
+            "files": [str(p) for p in paths],
+        },
+    )
     if len(paths) < 2:
         log.warning("matplotlib is not installed: study.png skipped (pip install 'escooter_rs[plot]')")
     say(args, "wrote " + " and ".join(str(p) for p in paths))

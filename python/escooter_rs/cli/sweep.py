@@ -40,12 +40,34 @@ def add_parser(sub: Any) -> None:
         ],
     )
     p.add_argument("spec", help="TOML design spec")
-    p.add_argument("--out", required=True, metavar="RESULTS.parquet", help="chunk directory (a parquet dataset), written as the sweep goes")
-    p.add_argument("--resume", action="store_true", help="continue the sweep in --out (chunks on disk are kept; damaged ones are recomputed)")
+    p.add_argument(
+        "--out",
+        required=True,
+        metavar="RESULTS.parquet",
+        help="chunk directory (a parquet dataset), written as the sweep goes",
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the sweep in --out (chunks on disk are kept; damaged ones are recomputed)",
+    )
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run the chunks on this Dask scheduler")
-    p.add_argument("--connect-timeout-s", type=float, default=5.0, metavar="S", help="give up on an unanswering scheduler after this long, s")
-    p.add_argument("--threads", type=int, metavar="N", help="threads per chunk (default all cores; results do not depend on it)")
-    p.add_argument("--realisations", type=int, metavar="N", help="realisations per point and speed (default: the spec's n_realisations)")
+    p.add_argument(
+        "--connect-timeout-s",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="give up on an unanswering scheduler after this long, s",
+    )
+    p.add_argument(
+        "--threads", type=int, metavar="N", help="threads per chunk (default all cores; results do not depend on it)"
+    )
+    p.add_argument(
+        "--realisations",
+        type=int,
+        metavar="N",
+        help="realisations per point and speed (default: the spec's n_realisations)",
+    )
     p.add_argument("--max-chunks", type=int, metavar="N", help="stop after this many new chunks (resume later)")
     p.add_argument("--no-fit", action="store_true", help="skip the response-surface fit and eq. 13 comparison")
     add_json_argument(p, "a summary of the sweep")
@@ -88,7 +110,8 @@ def run_sweep(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         kept = _chunks_on_disk(args.out)
         print(
-            f"escooter sweep: interrupted: {kept} of {d.n_batches} chunks are kept in {args.out}; run the same command with --resume to finish", file=sys.stderr
+            f"escooter sweep: interrupted: {kept} of {d.n_batches} chunks are kept in {args.out}; run the same command with --resume to finish",
+            file=sys.stderr,
         )
         return 130
     rate = f" ({r.runs_computed / r.elapsed_s:.0f} runs/s)" if r.chunks_computed and r.elapsed_s > 0 else ""
@@ -124,14 +147,25 @@ def _report_fit(r: Any, args: argparse.Namespace) -> None:
     except ParameterError as e:
         say(args, f"no response surface: {e}")
         return
-    say(args, f"response surface of {col}: {len(fit.terms)} terms, n = {fit.n}, R² = {fit.r2:.4f}, adjusted R² = {fit.adjusted_r2:.4f}")
+    say(
+        args,
+        f"response surface of {col}: {len(fit.terms)} terms, n = {fit.n}, R² = {fit.r2:.4f}, adjusted R² = {fit.adjusted_r2:.4f}",
+    )
     ok = df[np.isfinite(df[col])]
-    if ok.empty or not set(r.design.factor_names) <= set(FACTOR_NAMES) or not np.isfinite(ok.frame_driver_iyy_origin_kgm2).all():
+    if (
+        ok.empty
+        or not set(r.design.factor_names) <= set(FACTOR_NAMES)
+        or not np.isfinite(ok.frame_driver_iyy_origin_kgm2).all()
+    ):
         return  # eq. 13 is about the frame's mass geometry with a rigid driver only
     # Eq. 13's m_s is the frame's mass; Iyy and the CoG are the frame + driver solid's (Table 9).
     m_s = ok["frame_mass_kg"].to_numpy() if "frame_mass_kg" in ok else np.full(len(ok), r.design.base.frame.mass_kg)
     pred = eq13_seed001(
-        ok.speed_kmh.to_numpy(), m_s, ok.frame_driver_iyy_origin_kgm2.to_numpy(), ok.frame_driver_cog_z_m.to_numpy(), ok.frame_driver_cog_x_m.to_numpy()
+        ok.speed_kmh.to_numpy(),
+        m_s,
+        ok.frame_driver_iyy_origin_kgm2.to_numpy(),
+        ok.frame_driver_cog_z_m.to_numpy(),
+        ok.frame_driver_cog_x_m.to_numpy(),
     )
     y = ok[col].to_numpy()
     say(

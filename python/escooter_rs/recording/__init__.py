@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
-from .figures import AxisFigures, TriaxialComfort, WeightedSignal, axis_figures, is_full_band, triaxial_comfort, weighted_signal
+from .figures import (
+    AxisFigures,
+    TriaxialComfort,
+    WeightedSignal,
+    axis_figures,
+    is_full_band,
+    triaxial_comfort,
+    weighted_signal,
+)
 from .gravity import GravityAligned, gravity_align
 from .layout import Layout
 from .lowrate import BandLimited, band_limited_comfort

@@ -48,7 +48,9 @@ class FastColumns:
 _ODD_LINE = re.compile(r"(?m)^[ \t]*(?:$|#|%|//)")
 
 
-def read_head(path: str, data: bytes, *, sep: str | None, decimal: str | None, skip_rows: int | None) -> tuple[Table, str] | None:
+def read_head(
+    path: str, data: bytes, *, sep: str | None, decimal: str | None, skip_rows: int | None
+) -> tuple[Table, str] | None:
     """The cell-by-cell table of the first :data:`HEAD_LINES` lines and the whole text; ``None``
     for a short file or one with lone CR line ends (those go cell by cell)."""
     text, decode_notes = decode_text(data, path)
@@ -64,12 +66,16 @@ def read_head(path: str, data: bytes, *, sep: str | None, decimal: str | None, s
     head = read_table(path, sep=sep, decimal=decimal, skip_rows=skip_rows, data=text[: end + 1].encode("utf-8"))
     if decode_notes:  # what decoding the whole file assumed (a byte-order mark, Latin-1)
         lay = head.layout
-        layout = Layout(lay.sep, lay.decimal, lay.header_line, lay.first_data_line, lay.header, tuple(decode_notes) + lay.notes)
+        layout = Layout(
+            lay.sep, lay.decimal, lay.header_line, lay.first_data_line, lay.header, tuple(decode_notes) + lay.notes
+        )
         head = Table(head.file, layout, head.header, head.cells, head.lines)
     return head, text
 
 
-def fast_columns(head: Table, text: str, value_columns: list[int], time_j: int | None, *, time_unit: str | None = None) -> FastColumns | None:
+def fast_columns(
+    head: Table, text: str, value_columns: list[int], time_j: int | None, *, time_unit: str | None = None
+) -> FastColumns | None:
     """The columns ``value_columns`` (and the time column ``time_j``) of the whole file, or ``None`` (see the module doc)."""
     import pandas as pd
 
@@ -121,11 +127,27 @@ def fast_columns(head: Table, text: str, value_columns: list[int], time_j: int |
         col = frame.iloc[:, time_j]
         if col.dtype.kind == "i":
             ints = col.to_numpy(dtype=np.int64)
-            time = tb.numeric_time_base((ints - ints[0]).astype(float), float(ints[0]), 0, row_lines, head.header[time_j], head.file, unit=time_unit)
+            time = tb.numeric_time_base(
+                (ints - ints[0]).astype(float),
+                float(ints[0]),
+                0,
+                row_lines,
+                head.header[time_j],
+                head.file,
+                unit=time_unit,
+            )
         else:
             # Decimals or clock times: the printed text decides the resolution, so read it as text.
             try:
-                text_col = pd.read_csv(io.StringIO(block), sep=lay.sep, header=None, usecols=[time_j], dtype=str, na_filter=False, engine="c").iloc[:, 0]
+                text_col = pd.read_csv(
+                    io.StringIO(block),
+                    sep=lay.sep,
+                    header=None,
+                    usecols=[time_j],
+                    dtype=str,
+                    na_filter=False,
+                    engine="c",
+                ).iloc[:, 0]
             except (ValueError, pd.errors.ParserError):
                 return None
             time = _time_base(text_col, row_lines, head, time_j, time_unit)
@@ -134,14 +156,18 @@ def fast_columns(head: Table, text: str, value_columns: list[int], time_j: int |
     return FastColumns(head, values, time, row_lines)
 
 
-def _time_base(col: object, row_lines: npt.NDArray[np.int64], head: Table, time_j: int, unit: str | None) -> tb.TimeBase | None:
+def _time_base(
+    col: object, row_lines: npt.NDArray[np.int64], head: Table, time_j: int, unit: str | None
+) -> tb.TimeBase | None:
     import pandas as pd
 
     s = pd.Series(col, dtype=str).str.strip()
     name = head.header[time_j]
     first = s.iloc[0]
     if ":" in first:
-        return tb.parse_time_column(s.tolist(), row_lines.tolist(), name, head.file, decimal=head.layout.decimal, unit=unit)
+        return tb.parse_time_column(
+            s.tolist(), row_lines.tolist(), name, head.file, decimal=head.layout.decimal, unit=unit
+        )
     dec = head.layout.decimal
     if not s.str.fullmatch(_PLAIN_DECIMAL.pattern.replace("[.,]", re.escape(dec))).all():
         return None
@@ -165,4 +191,6 @@ def _time_base(col: object, row_lines: npt.NDArray[np.int64], head: Table, time_
     if np.abs(diff).max() >= 2**53:
         return None
     first_val = float(Decimal(first.replace(",", ".") if dec == "," else first))
-    return tb.numeric_time_base(diff.astype(float) / 10**digits, first_val, digits, row_lines, name, head.file, unit=unit)
+    return tb.numeric_time_base(
+        diff.astype(float) / 10**digits, first_val, digits, row_lines, name, head.file, unit=unit
+    )

@@ -25,7 +25,15 @@ from .gravity import GravityAligned, gravity_align
 from .lowrate import band_limited_comfort, full_band_rate_hz
 from .triaxial import TriaxialRecording
 
-__all__ = ["AxisFigures", "TriaxialComfort", "WeightedSignal", "axis_figures", "is_full_band", "triaxial_comfort", "weighted_signal"]
+__all__ = [
+    "AxisFigures",
+    "TriaxialComfort",
+    "WeightedSignal",
+    "axis_figures",
+    "is_full_band",
+    "triaxial_comfort",
+    "weighted_signal",
+]
 
 
 def is_full_band(fs_hz: float, weighting: str, source_rate_hz: float | None = None) -> bool:
@@ -53,7 +61,13 @@ class AxisFigures:
 
 
 def axis_figures(
-    a_ms2: npt.ArrayLike, fs_hz: float, weighting: str, *, axis: str = "", source_rate_hz: float | None = None, integration_time_s: float = 1.0
+    a_ms2: npt.ArrayLike,
+    fs_hz: float,
+    weighting: str,
+    *,
+    axis: str = "",
+    source_rate_hz: float | None = None,
+    integration_time_s: float = 1.0,
 ) -> AxisFigures:
     """Figures of one channel (gravity removed): the core's digital filter where the band is
     recorded in full, else :func:`~.lowrate.band_limited_comfort` with the source's band."""
@@ -77,7 +91,19 @@ def axis_figures(
             float(r.duration_s),
         )
     b = band_limited_comfort(a, fs_hz, weighting, integration_time_s=integration_time_s, source_rate_hz=src)
-    return AxisFigures(axis, weighting, b.a_w_ms2, b.mtvv_ms2, b.vdv_ms175, b.crest_factor, False, b.band_hz, float(fs_hz), src, b.duration_s)
+    return AxisFigures(
+        axis,
+        weighting,
+        b.a_w_ms2,
+        b.mtvv_ms2,
+        b.vdv_ms175,
+        b.crest_factor,
+        False,
+        b.band_hz,
+        float(fs_hz),
+        src,
+        b.duration_s,
+    )
 
 
 @dataclass(frozen=True)
@@ -94,7 +120,12 @@ class WeightedSignal:
 
 
 def weighted_signal(
-    a_ms2: npt.ArrayLike, fs_hz: float, weighting: str, *, source_rate_hz: float | None = None, integration_time_s: float = 1.0
+    a_ms2: npt.ArrayLike,
+    fs_hz: float,
+    weighting: str,
+    *,
+    source_rate_hz: float | None = None,
+    integration_time_s: float = 1.0,
 ) -> WeightedSignal:
     """The weighted signal of one channel (gravity removed) by the same rule as :func:`axis_figures`:
     windows or segments of a long record take their a_w from it (the filter runs through them)."""
@@ -127,17 +158,29 @@ class TriaxialComfort:
     aligned: GravityAligned
 
 
-def triaxial_comfort(rec: TriaxialRecording, *, k_factors: str = "comfort", integration_time_s: float = 1.0) -> TriaxialComfort:
+def triaxial_comfort(
+    rec: TriaxialRecording, *, k_factors: str = "comfort", integration_time_s: float = 1.0
+) -> TriaxialComfort:
     """Wk on the vertical, Wd on the horizontals, and their vector sum (see the module doc)."""
     if k_factors not in K_FACTORS:
         raise ParameterError(
-            f"invalid parameter `k_factors` = {k_factors!r}: must be one of {', '.join(K_FACTORS)}", "k_factors", repr(k_factors), " | ".join(K_FACTORS)
+            f"invalid parameter `k_factors` = {k_factors!r}: must be one of {', '.join(K_FACTORS)}",
+            "k_factors",
+            repr(k_factors),
+            " | ".join(K_FACTORS),
         )
     g = gravity_align(rec.acc_ms2, fs_hz=rec.rate_hz)
     src, it = rec.source_rate_hz, integration_time_s
     v = axis_figures(g.vertical_ms2, rec.rate_hz, "Wk", axis="vertical", source_rate_hz=src, integration_time_s=it)
     h = tuple(
-        axis_figures(g.horizontal_ms2[:, i], rec.rate_hz, "Wd", axis=f"horizontal ({g.horizontal_axes[i]})", source_rate_hz=src, integration_time_s=it)
+        axis_figures(
+            g.horizontal_ms2[:, i],
+            rec.rate_hz,
+            "Wd",
+            axis=f"horizontal ({g.horizontal_axes[i]})",
+            source_rate_hz=src,
+            integration_time_s=it,
+        )
         for i in range(2)
     )
     kx, ky, kz = K_FACTORS[k_factors]

@@ -79,7 +79,12 @@ def gravity_align(acc_ms2: npt.ArrayLike, *, fs_hz: float | None = None, block_s
     """
     a = np.asarray(acc_ms2, dtype=float)
     if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] < 2:
-        raise ParameterError(f"invalid parameter `acc_ms2`: must be (n, 3) with n >= 2, got shape {a.shape}", "acc_ms2", str(a.shape), "(n, 3)")
+        raise ParameterError(
+            f"invalid parameter `acc_ms2`: must be (n, 3) with n >= 2, got shape {a.shape}",
+            "acc_ms2",
+            str(a.shape),
+            "(n, 3)",
+        )
     if not np.all(np.isfinite(a)):
         raise ParameterError("invalid parameter `acc_ms2`: holds NaN or inf", "acc_ms2", "non-finite", "finite values")
     g = a.mean(axis=0)

@@ -67,7 +67,10 @@ def decode_text(data: bytes, file: str) -> tuple[str, list[str]]:
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
         raise RecordingFormatError(
-            f"{file}: line {line} (byte {nul}): a NUL byte: this is not a text CSV file (binary data, or UTF-16 without a byte-order mark)", file, None, line
+            f"{file}: line {line} (byte {nul}): a NUL byte: this is not a text CSV file (binary data, or UTF-16 without a byte-order mark)",
+            file,
+            None,
+            line,
         )
     try:
         return data.decode("utf-8"), notes
@@ -154,16 +157,27 @@ def _refuse_if_no_samples(body: list[tuple[int, str]], file: str) -> None:
     for _, ln in body:
         for cand in SEPARATORS:
             cells = _trim_trailing_empty(split_fields(ln, cand))
-            if any(parse_number(c, d) is not None for c in cells for d in ".,") and (_data_cells(cells, ".") or _data_cells(cells, ",")):
+            if any(parse_number(c, d) is not None for c in cells for d in ".,") and (
+                _data_cells(cells, ".") or _data_cells(cells, ",")
+            ):
                 return
     n, ln = body[-1]
     raise RecordingFormatError(
-        f"{file}: no samples: the file has a header (line {n}: {ln.strip()[:80]!r}) but no rows of numbers after it (an empty recording?)", file, None, n
+        f"{file}: no samples: the file has a header (line {n}: {ln.strip()[:80]!r}) but no rows of numbers after it (an empty recording?)",
+        file,
+        None,
+        n,
     )
 
 
 def sniff_layout(
-    lines: list[str], file: str, *, sep: str | None = None, decimal: str | None = None, skip_rows: int | None = None, has_header: bool | None = None
+    lines: list[str],
+    file: str,
+    *,
+    sep: str | None = None,
+    decimal: str | None = None,
+    skip_rows: int | None = None,
+    has_header: bool | None = None,
 ) -> Layout:
     """Find the separator, decimal mark, header line and first data row of ``lines``.
 
@@ -211,14 +225,22 @@ def sniff_layout(
         decimal, ambiguous = _choose_decimal([r for _, r in rows[-200:]], sep)
         if ambiguous:
             raise RecordingFormatError(
-                f"{file}: the data use both '.' and ',' between digits: cannot tell the decimal mark; give --decimal", file, None, rows[-1][0]
+                f"{file}: the data use both '.' and ',' between digits: cannot tell the decimal mark; give --decimal",
+                file,
+                None,
+                rows[-1][0],
             )
         if decimal == ",":
             notes.append("decimal mark: comma (detected; --decimal to override)")
     elif decimal not in (".", ","):
         raise RecordingFormatError(f"{file}: --decimal must be '.' or ',' (got {decimal!r})", file, None, None)
     if sep == decimal:
-        raise RecordingFormatError(f"{file}: the separator and the decimal mark are both {decimal!r}; give --sep and --decimal", file, None, None)
+        raise RecordingFormatError(
+            f"{file}: the separator and the decimal mark are both {decimal!r}; give --sep and --decimal",
+            file,
+            None,
+            None,
+        )
     # First data row: the first line as wide as the data (the commonest width of the last
     # lines) that is a data row, with most of the (up to) seven after it data rows too. A bad
     # cell further down is then the reader's to report, naming its line.
@@ -236,7 +258,10 @@ def sniff_layout(
         _refuse_if_no_samples(body, file)
         n, r = rows[-1]
         raise RecordingFormatError(
-            f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal {decimal!r})", file, None, n
+            f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal {decimal!r})",
+            file,
+            None,
+            n,
         )
     width = max(len(r) for _, r in rows[start:])
     header_line: int | None = None
@@ -251,21 +276,39 @@ def sniff_layout(
             header = tuple(c.strip().strip('"').strip() for c in rows[idx][1])
             if skip_rows is not None and idx != start - 1:
                 bad = rows[idx + 1]
-                raise RecordingFormatError(f"{file}: line {bad[0]} after the header (line {header_line}) is not a row of numbers", file, None, bad[0])
+                raise RecordingFormatError(
+                    f"{file}: line {bad[0]} after the header (line {header_line}) is not a row of numbers",
+                    file,
+                    None,
+                    bad[0],
+                )
             pre = [n for n, _ in rows[:idx]]
             skipped = (skip_rows or 0) + len(pre)
             if skip_rows is not None and skip_rows:
                 notes.append(f"skipped lines 1-{skip_rows} (--skip-rows)")
             elif pre:
-                notes.append(f"skipped {len(pre)} preamble line(s) before the header (lines {pre[0]}-{pre[-1]}; --skip-rows to set)")
+                notes.append(
+                    f"skipped {len(pre)} preamble line(s) before the header (lines {pre[0]}-{pre[-1]}; --skip-rows to set)"
+                )
             del skipped
     if has_header and header_line is None:
-        raise RecordingFormatError(f"{file}: no header line above the first data row (line {rows[start][0]})", file, None, rows[start][0])
+        raise RecordingFormatError(
+            f"{file}: no header line above the first data row (line {rows[start][0]})", file, None, rows[start][0]
+        )
     if n_comments:
         notes.append(f"ignored {n_comments} comment line(s) starting with #, % or //")
     if header and len(header) < width:
         header = header + tuple(f"column {j + 1}" for j in range(len(header), width))
     if not header:
         header = tuple(f"column {j + 1}" for j in range(width))
-        notes.append(f"no header line: columns are named 'column 1' to 'column {width}' (select one by its 1-based index)")
-    return Layout(sep=sep, decimal=decimal, header_line=header_line, first_data_line=rows[start][0], header=header, notes=tuple(notes))
+        notes.append(
+            f"no header line: columns are named 'column 1' to 'column {width}' (select one by its 1-based index)"
+        )
+    return Layout(
+        sep=sep,
+        decimal=decimal,
+        header_line=header_line,
+        first_data_line=rows[start][0],
+        header=header,
+        notes=tuple(notes),
+    )

@@ -59,7 +59,12 @@ class BandLimited:
 
 
 def band_limited_comfort(
-    a: npt.ArrayLike, fs_hz: float, weighting: str = "Wk", *, integration_time_s: float = 1.0, source_rate_hz: float | None = None
+    a: npt.ArrayLike,
+    fs_hz: float,
+    weighting: str = "Wk",
+    *,
+    integration_time_s: float = 1.0,
+    source_rate_hz: float | None = None,
 ) -> BandLimited:
     """Figures of ``a`` weighted by |W(f)| up to the band edge under fs/2 (see the module doc).
 
@@ -81,4 +86,15 @@ def band_limited_comfort(
     running = np.sqrt((c[idx] - c[np.maximum(idx - m, 0)]) / m)
     vdv = float(np.sum(y**4) / fs_hz) ** 0.25
     crest = float(np.max(np.abs(y)) / a_w) if a_w > 0 else float("nan")
-    return BandLimited(a_w, float(running.max()), vdv, crest, (0.4 if weighting != "Wf" else 0.08, edge), weighting, float(fs_hz), n / fs_hz, y, running)
+    return BandLimited(
+        a_w,
+        float(running.max()),
+        vdv,
+        crest,
+        (0.4 if weighting != "Wf" else 0.08, edge),
+        weighting,
+        float(fs_hz),
+        n / fs_hz,
+        y,
+        running,
+    )

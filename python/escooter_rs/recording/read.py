@@ -27,7 +27,15 @@ from . import timebase as tb
 from . import units as un
 from .layout import Layout, decode_text, is_clock_time, parse_number, sniff_layout, split_fields, split_lines
 
-__all__ = ["Recording", "Table", "read_table", "read_recording", "read_recordings", "find_time_column", "TIME_COLUMN_NAMES"]
+__all__ = [
+    "Recording",
+    "Table",
+    "read_table",
+    "read_recording",
+    "read_recordings",
+    "find_time_column",
+    "TIME_COLUMN_NAMES",
+]
 
 log = logging.getLogger(__name__)
 
@@ -68,11 +76,18 @@ class Table:
     def column_index(self, column: str | int) -> int:
         """Index of ``column``: its name (exact, then case-insensitive, then without its unit) or a 1-based index."""
         names = list(self.header)
-        if isinstance(column, int) or (isinstance(column, str) and column.strip().isdigit() and column.strip() not in names):
+        if isinstance(column, int) or (
+            isinstance(column, str) and column.strip().isdigit() and column.strip() not in names
+        ):
             j = int(column) - 1
             if 0 <= j < len(names):
                 return j
-            raise RecordingFormatError(f"{self.file}: no column {column} (the file has {len(names)} columns)", self.file, str(column), self.layout.header_line)
+            raise RecordingFormatError(
+                f"{self.file}: no column {column} (the file has {len(names)} columns)",
+                self.file,
+                str(column),
+                self.layout.header_line,
+            )
         if column in names:
             return names.index(column)
         low = [n.lower() for n in names]
@@ -81,7 +96,12 @@ class Table:
         bare = [_bare(n) for n in names]
         if _bare(column) in bare and bare.count(_bare(column)) == 1:
             return bare.index(_bare(column))
-        raise RecordingFormatError(f"{self.file}: no column {column!r} (columns: {', '.join(names)})", self.file, column, self.layout.header_line)
+        raise RecordingFormatError(
+            f"{self.file}: no column {column!r} (columns: {', '.join(names)})",
+            self.file,
+            column,
+            self.layout.header_line,
+        )
 
     def numbers(self, column: str | int) -> npt.NDArray[np.float64]:
         """A column as finite floats; a non-number, an empty cell, NaN or inf is refused naming its line."""
@@ -105,7 +125,9 @@ class Table:
                 raise RecordingFormatError(f"{self.file}: line {line}, column {name!r}: {why}", self.file, name, line)
             if not math.isfinite(v):
                 line = int(self.lines[k])
-                raise RecordingFormatError(f"{self.file}: line {line}, column {name!r}: {cell!r} is not finite", self.file, name, line)
+                raise RecordingFormatError(
+                    f"{self.file}: line {line}, column {name!r}: {cell!r} is not finite", self.file, name, line
+                )
             out[k] = v
         return out
 
@@ -125,7 +147,14 @@ def _read_bytes(path: str | Path) -> tuple[bytes, str]:
         raise RecordingFormatError(f"{file}: cannot read: {e.strerror or e}", file, None, None) from None
 
 
-def read_table(path: str | Path, *, sep: str | None = None, decimal: str | None = None, skip_rows: int | None = None, data: bytes | None = None) -> Table:
+def read_table(
+    path: str | Path,
+    *,
+    sep: str | None = None,
+    decimal: str | None = None,
+    skip_rows: int | None = None,
+    data: bytes | None = None,
+) -> Table:
     """Parse a delimited text recording (``"-"``: standard input; ``data``: these bytes instead of the file).
 
     The separator, decimal mark, preamble and header are detected (:func:`~.layout.sniff_layout`)
@@ -140,10 +169,19 @@ def read_table(path: str | Path, *, sep: str | None = None, decimal: str | None 
     if sep is not None:
         sep = {"tab": "\t", "\\t": "\t", "semicolon": ";", "comma": ",", "space": " ", "whitespace": " "}.get(sep, sep)
         if len(sep) != 1:
-            raise RecordingFormatError(f"{file}: --sep must be one character, tab or whitespace (got {sep!r})", file, None, None)
+            raise RecordingFormatError(
+                f"{file}: --sep must be one character, tab or whitespace (got {sep!r})", file, None, None
+            )
     lines = split_lines(text)
     layout = sniff_layout(lines, file, sep=sep, decimal=decimal, skip_rows=skip_rows)
-    layout = Layout(layout.sep, layout.decimal, layout.header_line, layout.first_data_line, layout.header, tuple(notes) + layout.notes)
+    layout = Layout(
+        layout.sep,
+        layout.decimal,
+        layout.header_line,
+        layout.first_data_line,
+        layout.header,
+        tuple(notes) + layout.notes,
+    )
     width = len(layout.header)
     cols: list[list[str]] = [[] for _ in range(width)]
     nums: list[int] = []
@@ -233,7 +271,12 @@ def _default_columns(table: Table, time_j: int | None) -> list[int]:
     rest = [j for j in range(len(names)) if j != time_j]
     if len(rest) == 1:
         return rest
-    raise RecordingFormatError(f"{table.file}: which column? give --column (columns: {', '.join(names)})", table.file, None, table.layout.header_line)
+    raise RecordingFormatError(
+        f"{table.file}: which column? give --column (columns: {', '.join(names)})",
+        table.file,
+        None,
+        table.layout.header_line,
+    )
 
 
 def read_recordings(
@@ -258,7 +301,12 @@ def read_recordings(
     notes = list(table.layout.notes)
     unit_given = un.parse_units(units)
     if time_unit is not None and time_unit not in tb.TIME_UNITS:
-        raise ParameterError(f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns", "time_unit", repr(time_unit), "s | ms | us | ns")
+        raise ParameterError(
+            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
+            "time_unit",
+            repr(time_unit),
+            "s | ms | us | ns",
+        )
     if fs_hz is not None:
         fs_hz = check.positive("fs_hz", fs_hz)
     time_j: int | None = None
@@ -266,7 +314,10 @@ def read_recordings(
         time_j = find_time_column(table)
         if time_j is None and fs_hz is None:
             raise RecordingFormatError(
-                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F", file, None, table.layout.header_line
+                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F",
+                file,
+                None,
+                table.layout.header_line,
             )
     elif time_column is not None:
         time_j = table.column_index(time_column)
@@ -283,13 +334,17 @@ def read_recordings(
     else:
         assert time_j is not None
         tname = table.header[time_j]
-        tbase = tb.parse_time_column(table.cells[time_j], lines, tname, file, decimal=table.layout.decimal, unit=time_unit)
+        tbase = tb.parse_time_column(
+            table.cells[time_j], lines, tname, file, decimal=table.layout.decimal, unit=time_unit
+        )
         notes.append(f"time column {tname!r}: {tbase.how}")
         if resample_hz is not None:
             resample_hz = check.positive("resample_hz", resample_hz)
             if tbase.t_s.size >= 2 and tbase.t_s[-1] > tbase.t_s[0]:
                 source_fs = (tbase.t_s.size - 1) / float(tbase.t_s[-1] - tbase.t_s[0])
-            t_rel, values, rs_notes = tb.resample_uniform(tbase.t_s, values, resample_hz, max_gap_s=max_gap_s, lines=lines, name=tname, file=file)
+            t_rel, values, rs_notes = tb.resample_uniform(
+                tbase.t_s, values, resample_hz, max_gap_s=max_gap_s, lines=lines, name=tname, file=file
+            )
             notes += rs_notes
             fs = resample_hz
             lines = np.arange(len(t_rel))  # no longer file lines
@@ -325,7 +380,9 @@ def read_recordings(
         dc = None
         if not keep_dc:
             a, dc = un.remove_dc(a)
-            cnotes.append(f"{name!r}: mean {dc:.4g} m/s² (gravity and offset) removed before weighting (--keep-dc to keep it)")
+            cnotes.append(
+                f"{name!r}: mean {dc:.4g} m/s² (gravity and offset) removed before weighting (--keep-dc to keep it)"
+            )
         for n in cnotes[len(notes) :]:
             log.info("%s: %s", file, n)
         for w in warns:

@@ -55,21 +55,31 @@ def ride_windows(
     if speed_m_per_s is not None:
         v = np.broadcast_to(np.asarray(speed_m_per_s, dtype=float), (n,))
         if not np.all(np.isfinite(v)) or np.any(v < 0):
-            raise ParameterError("invalid parameter `speed`: must be finite and >= 0", "speed_kmh", "a negative or NaN speed", ">= 0")
+            raise ParameterError(
+                "invalid parameter `speed`: must be finite and >= 0", "speed_kmh", "a negative or NaN speed", ">= 0"
+            )
         x = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) / fs_hz)])
     if (window_s is None) == (window_m is None):
-        raise ParameterError("give exactly one of window_s or window_m", "window_s", repr(window_s), "one of --window-s / --window-m")
+        raise ParameterError(
+            "give exactly one of window_s or window_m", "window_s", repr(window_s), "one of --window-s / --window-m"
+        )
     if window_m is not None:
         if x is None:
-            raise ParameterError("windows in metres need the speed (--speed-kmh or --speed-column)", "speed_kmh", "None", "a speed")
+            raise ParameterError(
+                "windows in metres need the speed (--speed-kmh or --speed-column)", "speed_kmh", "None", "a speed"
+            )
         if not window_m > 0:
-            raise ParameterError(f"invalid parameter `window_m` = {window_m}: must be > 0", "window_m", repr(window_m), "> 0")
+            raise ParameterError(
+                f"invalid parameter `window_m` = {window_m}: must be > 0", "window_m", repr(window_m), "> 0"
+            )
         key = x
         width = float(window_m)
     else:
         assert window_s is not None
         if not window_s > 0:
-            raise ParameterError(f"invalid parameter `window_s` = {window_s}: must be > 0", "window_s", repr(window_s), "> 0")
+            raise ParameterError(
+                f"invalid parameter `window_s` = {window_s}: must be > 0", "window_s", repr(window_s), "> 0"
+            )
         key = t
         width = float(window_s)
     edges = list(np.arange(0.0, key[-1] + width * 1e-9, width))
@@ -113,7 +123,13 @@ _COLOURS = {"green": "#2e7d32", "orange": "#ef6c00", "red": "#c62828", None: "#6
 
 
 def plot_ride(
-    path: Any, windows: Sequence[RideWindow], *, running_rms: npt.ArrayLike | None = None, fs_hz: float | None = None, title: str = "", note: str = ""
+    path: Any,
+    windows: Sequence[RideWindow],
+    *,
+    running_rms: npt.ArrayLike | None = None,
+    fs_hz: float | None = None,
+    title: str = "",
+    note: str = "",
 ) -> None:
     """Bars of a_w per window, coloured by seed 001 Table 12 (over distance if known, else time)."""
     import matplotlib
@@ -125,7 +141,15 @@ def plot_ride(
     fig, ax = plt.subplots(figsize=(10, 4))
     for w in windows:
         lo, hi = (w.start_m, w.end_m) if by_m else (w.start_s, w.end_s)
-        ax.bar(lo, w.a_w_ms2, width=(hi - lo), align="edge", color=_COLOURS.get(w.colour, "#607d8b"), edgecolor="white", linewidth=0.5)
+        ax.bar(
+            lo,
+            w.a_w_ms2,
+            width=(hi - lo),
+            align="edge",
+            color=_COLOURS.get(w.colour, "#607d8b"),
+            edgecolor="white",
+            linewidth=0.5,
+        )
     if running_rms is not None and fs_hz and not by_m:
         r = np.asarray(running_rms)
         ax.plot(np.arange(r.size) / fs_hz, r, color="k", lw=0.7, label="running RMS (1 s)")

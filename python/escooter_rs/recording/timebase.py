@@ -24,7 +24,15 @@ import numpy.typing as npt
 
 from ..errors import RecordingFormatError
 
-__all__ = ["TIME_UNITS", "unit_from_header", "parse_time_column", "numeric_time_base", "check_uniform", "resample_uniform", "TimeBase"]
+__all__ = [
+    "TIME_UNITS",
+    "unit_from_header",
+    "parse_time_column",
+    "numeric_time_base",
+    "check_uniform",
+    "resample_uniform",
+    "TimeBase",
+]
 
 #: Seconds per unit.
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
@@ -123,7 +131,9 @@ def _clock_seconds(cell: str) -> tuple[int | None, float, int]:
     return whole, part, digits
 
 
-def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, file: str, *, decimal: str = ".", unit: str | None = None) -> TimeBase:
+def parse_time_column(
+    cells: Sequence[str], lines: Sequence[int], name: str, file: str, *, decimal: str = ".", unit: str | None = None
+) -> TimeBase:
     """Seconds from the first sample for one column of time cells; ``lines`` are their 1-based line numbers."""
     if not cells:
         raise RecordingFormatError(f"{file}: time column {name!r} is empty", file, name, None)
@@ -164,12 +174,21 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
         try:
             d = Decimal(s)
         except InvalidOperation:
-            raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a number", file, name, lines[k]) from None
+            raise RecordingFormatError(
+                f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a number", file, name, lines[k]
+            ) from None
         if not d.is_finite():
-            raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not finite", file, name, lines[k])
+            raise RecordingFormatError(
+                f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not finite", file, name, lines[k]
+            )
         if d and not -30 <= d.adjusted() <= 25:
             # Beyond 1e25 (3e8 years in ns) or under 1e-30: no clock writes it; a damaged cell.
-            raise RecordingFormatError(f"{file}: line {lines[k]}, time column {name!r}: {c[:40]!r} is no time stamp (out of range)", file, name, lines[k])
+            raise RecordingFormatError(
+                f"{file}: line {lines[k]}, time column {name!r}: {c[:40]!r} is no time stamp (out of range)",
+                file,
+                name,
+                lines[k],
+            )
         exp = d.as_tuple().exponent
         if isinstance(exp, int) and exp < 0:
             digits = max(digits, -exp)
@@ -180,7 +199,14 @@ def parse_time_column(cells: Sequence[str], lines: Sequence[int], name: str, fil
 
 
 def numeric_time_base(
-    rel: npt.NDArray[np.float64], first_val: float, digits: int, lines: Sequence[int], name: str, file: str, *, unit: str | None = None
+    rel: npt.NDArray[np.float64],
+    first_val: float,
+    digits: int,
+    lines: Sequence[int],
+    name: str,
+    file: str,
+    *,
+    unit: str | None = None,
 ) -> TimeBase:
     """The time base of a numeric time column given as ``rel`` (each value minus the first, in the
     column's unit), ``first_val`` and the printed ``digits`` after the decimal mark (see the module doc)."""
@@ -232,7 +258,9 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
     """The sample rate of a uniform time base; refuses duplicates, steps back, gaps and jitter, naming the line."""
     t = tb.t_s
     if t.size < 2:
-        raise RecordingFormatError(f"{file}: time column {name!r} needs at least two rows to give a sample rate", file, name, None)
+        raise RecordingFormatError(
+            f"{file}: time column {name!r} needs at least two rows to give a sample rate", file, name, None
+        )
     dt = np.diff(t)
     fix = "give --resample-hz F to put the samples on a uniform grid, or --fs-hz F to ignore the time column"
     dup = np.flatnonzero(dt == 0)
@@ -267,14 +295,23 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
             if step > 1.5 * typical
             else f"an irregular step of {step:.6g} s ({off.size} of {dt.size} steps off the median {typical:.6g} s by more than {tol:.3g} s: jitter)"
         )
-        raise RecordingFormatError(f"{file}: line {_where(lines, i)}, time column {name!r}: {what}; {fix}", file, name, _where(lines, i))
+        raise RecordingFormatError(
+            f"{file}: line {_where(lines, i)}, time column {name!r}: {what}; {fix}", file, name, _where(lines, i)
+        )
     if tb.raw_span:
         return (t.size - 1) / tb.raw_span * tb.per_second
     return (t.size - 1) / (t[-1] - t[0])
 
 
 def resample_uniform(
-    t_s: npt.NDArray[np.float64], a: npt.NDArray[np.float64], fs_hz: float, *, max_gap_s: float | None, lines: Sequence[int], name: str, file: str
+    t_s: npt.NDArray[np.float64],
+    a: npt.NDArray[np.float64],
+    fs_hz: float,
+    *,
+    max_gap_s: float | None,
+    lines: Sequence[int],
+    name: str,
+    file: str,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[str]]:
     """Samples ``a`` (rows: time) at irregular ``t_s`` put on the grid ``k / fs_hz`` from the first sample.
 
@@ -293,7 +330,10 @@ def resample_uniform(
     if back.size:
         i = int(back[0]) + 1
         raise RecordingFormatError(
-            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back; resampling cannot order it: split the file", file, name, _where(lines, i)
+            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back; resampling cannot order it: split the file",
+            file,
+            name,
+            _where(lines, i),
         )
     uniq, inverse, counts = np.unique(t_s, return_inverse=True, return_counts=True)
     if uniq.size < t_s.size:

@@ -50,7 +50,9 @@ MAX_ABS_VALUE = 1e5
 #: |mean| (m/s² or g) ranges read as gravity: the unit of axes whose header states none.
 _GRAVITY_RANGE_MS2 = (6.9, 12.7)
 _GRAVITY_RANGE_G = (0.7, 1.3)
-_AXIS_NAME = re.compile(r"^(?:accelerometer|acceleration|accel|acc|a)?([xyz])(?:axis)?(?:accelerometer|acceleration|accel|acc)?$")
+_AXIS_NAME = re.compile(
+    r"^(?:accelerometer|acceleration|accel|acc|a)?([xyz])(?:axis)?(?:accelerometer|acceleration|accel|acc)?$"
+)
 
 
 class NoAxesError(RecordingFormatError):
@@ -132,7 +134,9 @@ def _clock_start_s(cell: str, unit: str, decimal: str) -> float | None:
     return float(d) * tb.TIME_UNITS.get(unit.removeprefix("epoch "), 1.0)
 
 
-def _axis_units(table: Table, cols: list[int], values: npt.NDArray[np.float64], units: str | None) -> tuple[str, list[str], list[str]]:
+def _axis_units(
+    table: Table, cols: list[int], values: npt.NDArray[np.float64], units: str | None
+) -> tuple[str, list[str], list[str]]:
     """The unit of the three axes: ``units``, else the headers', else from the size of gravity."""
     notes: list[str] = []
     warns: list[str] = []
@@ -148,11 +152,16 @@ def _axis_units(table: Table, cols: list[int], values: npt.NDArray[np.float64], 
         notes.append(f"axes in {unit} (from the header)")
     elif len(stated) > 1:
         raise RecordingFormatError(
-            f"{table.file}: the axes' headers state different units ({', '.join(names)}); give --units", table.file, names[0], table.layout.header_line
+            f"{table.file}: the axes' headers state different units ({', '.join(names)}); give --units",
+            table.file,
+            names[0],
+            table.layout.header_line,
         )
     elif _GRAVITY_RANGE_G[0] <= g <= _GRAVITY_RANGE_G[1]:
         unit = "g"
-        notes.append(f"axes in g (no unit in the header; the mean vector's length {g:.3g} is gravity in g; --units m/s2 to override)")
+        notes.append(
+            f"axes in g (no unit in the header; the mean vector's length {g:.3g} is gravity in g; --units m/s2 to override)"
+        )
     else:
         unit = "m/s2"
         notes.append("axes taken as m/s² (no unit in the header; --units to set)")
@@ -165,7 +174,9 @@ def _axis_units(table: Table, cols: list[int], values: npt.NDArray[np.float64], 
     return unit, notes, warns
 
 
-def _columns(table: Table, axes: Sequence[str | int] | None, time_column: str | int | None, fs_hz: float | None) -> tuple[int | None, list[int]]:
+def _columns(
+    table: Table, axes: Sequence[str | int] | None, time_column: str | int | None, fs_hz: float | None
+) -> tuple[int | None, list[int]]:
     """The time column's index (``None`` with ``fs_hz``) and the x, y, z columns' indices.
 
     The axes are looked for first: a file without them is :class:`NoAxesError`, whatever its time base.
@@ -178,7 +189,12 @@ def _columns(table: Table, axes: Sequence[str | int] | None, time_column: str | 
         time_j = find_time_column(table)
     if axes is not None:
         if len(axes) != 3:
-            raise ParameterError(f"invalid parameter `axes`: give three columns (x, y, z), got {len(axes)}", "axes", repr(axes), "x, y, z columns")
+            raise ParameterError(
+                f"invalid parameter `axes`: give three columns (x, y, z), got {len(axes)}",
+                "axes",
+                repr(axes),
+                "x, y, z columns",
+            )
         cols = [table.column_index(c) for c in axes]
     else:
         found = find_axes(table, time_j)
@@ -240,13 +256,23 @@ def read_triaxial(
     else:
         file = str(path)
     if time_unit is not None and time_unit not in tb.TIME_UNITS:
-        raise ParameterError(f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns", "time_unit", repr(time_unit), "s | ms | us | ns")
+        raise ParameterError(
+            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
+            "time_unit",
+            repr(time_unit),
+            "s | ms | us | ns",
+        )
     if fs_hz is not None:
         fs_hz = check.positive("fs_hz", fs_hz)
     if resample_hz is not None:
         resample_hz = check.positive("resample_hz", resample_hz)
     if max_jitter_frac is not None and not max_jitter_frac >= 0:
-        raise ParameterError(f"invalid parameter `max_jitter_frac` = {max_jitter_frac!r}: must be >= 0", "max_jitter_frac", repr(max_jitter_frac), ">= 0")
+        raise ParameterError(
+            f"invalid parameter `max_jitter_frac` = {max_jitter_frac!r}: must be >= 0",
+            "max_jitter_frac",
+            repr(max_jitter_frac),
+            ">= 0",
+        )
     # A long regular file is parsed at once (fastread); anything else, or anything the fast
     # path cannot read exactly, cell by cell, whose errors name the line.
     fast = None
@@ -269,11 +295,16 @@ def read_triaxial(
         tbase = None
         tcells0 = None
         if time_j is not None:
-            tbase = tb.parse_time_column(table.cells[time_j], lines, table.header[time_j], file, decimal=table.layout.decimal, unit=time_unit)
+            tbase = tb.parse_time_column(
+                table.cells[time_j], lines, table.header[time_j], file, decimal=table.layout.decimal, unit=time_unit
+            )
             tcells0 = table.cells[time_j][0]
     notes = list(table.layout.notes)
     names = tuple(table.header[j] for j in cols)
-    notes.append(f"axes x, y, z: {', '.join(repr(n) for n in names)}" + (" (found by name; --axes to set)" if axes is None else ""))
+    notes.append(
+        f"axes x, y, z: {', '.join(repr(n) for n in names)}"
+        + (" (found by name; --axes to set)" if axes is None else "")
+    )
     big = np.abs(values) > MAX_ABS_VALUE
     if big.any():
         i, k = np.argwhere(big)[0]
@@ -295,14 +326,21 @@ def read_triaxial(
         rate = source_rate = float(fs_hz)
         notes.append(f"sample rate {rate:g} Hz (--fs-hz; no time column used)")
         if resample_hz is not None:
-            raise ParameterError("--resample-hz needs the time column (it resamples irregular time stamps)", "resample_hz", repr(resample_hz), "a time column")
+            raise ParameterError(
+                "--resample-hz needs the time column (it resamples irregular time stamps)",
+                "resample_hz",
+                repr(resample_hz),
+                "a time column",
+            )
     else:
         tname = table.header[time_j]
         notes.append(f"time column {tname!r}: {tbase.how}")
         clock_start = None if tcells0 is None else _clock_start_s(tcells0, tbase.unit, table.layout.decimal)
         t = tbase.t_s
         if t.size < 4:
-            raise RecordingFormatError(f"{file}: {t.size} samples: too few for a recording (time column {tname!r})", file, tname, None)
+            raise RecordingFormatError(
+                f"{file}: {t.size} samples: too few for a recording (time column {tname!r})", file, tname, None
+            )
         dt = np.diff(t)
         if dt.size and np.any(dt < 0):
             tb.check_uniform(tbase, lines, tname, file)  # names the line where time goes back
@@ -321,7 +359,13 @@ def read_triaxial(
             pos = dt[dt > 0]
             jit, med = _jitter_rms(pos) if pos.size else (0.0, 0.0)
             bound = 4.0 * med if max_gap_s is None else float(max_gap_s)
-            if not uniform and pos.size and max_jitter_frac is not None and np.max(pos) <= bound and jit > max_jitter_frac:
+            if (
+                not uniform
+                and pos.size
+                and max_jitter_frac is not None
+                and np.max(pos) <= bound
+                and jit > max_jitter_frac
+            ):
                 raise RecordingFormatError(
                     f"{file}: time column {tname!r}: the steps jitter by {100 * jit:.3g} % RMS of the median step {med:.6g} s, more than the "
                     f"{100 * max_jitter_frac:g} % resampled without asking; give --max-jitter-frac {math.ceil(jit * 100) / 100:g} to resample "
@@ -331,13 +375,20 @@ def read_triaxial(
                     None,
                 )
             target = resample_hz if resample_hz is not None else source_rate
-            t, values, rs_notes = tb.resample_uniform(t, values, target, max_gap_s=max_gap_s, lines=lines, name=tname, file=file)
+            t, values, rs_notes = tb.resample_uniform(
+                t, values, target, max_gap_s=max_gap_s, lines=lines, name=tname, file=file
+            )
             rate = float(target)
             resampled = True
             if not uniform:
                 notes.append(
                     f"time stamps irregular (steps jitter by {100 * jit:.3g} % RMS of the median {med:.6g} s, largest step {float(np.max(dt)):.6g} s): "
-                    f"resampled onto a uniform grid" + ("" if resample_hz is not None else f" at their mean rate {source_rate:.6g} Hz (--resample-hz to set)")
+                    f"resampled onto a uniform grid"
+                    + (
+                        ""
+                        if resample_hz is not None
+                        else f" at their mean rate {source_rate:.6g} Hz (--resample-hz to set)"
+                    )
                 )
             notes += rs_notes
     n = values.shape[0]

@@ -61,7 +61,9 @@ def parse_units(units: str | None) -> str | None:
         return None
     u = _ALIASES.get(units.strip().lower())
     if u is None:
-        raise ParameterError(f"invalid parameter `units` = {units!r}: must be 'm/s2' or 'g'", "units", repr(units), "m/s2 | g")
+        raise ParameterError(
+            f"invalid parameter `units` = {units!r}: must be 'm/s2' or 'g'", "units", repr(units), "m/s2 | g"
+        )
     return u
 
 
@@ -80,7 +82,9 @@ def looks_like_g(a: npt.NDArray[np.float64]) -> str | None:
     if 0.7 <= abs(mean) <= 1.3 and rms < 3.0:
         return f"its mean is {mean:.3g}: gravity left in reads 1 in g (9.81 in m/s²)"
     if abs(mean) < 0.3 and 0 < rms < 0.15 and peak < 2.0:
-        return f"its levels (RMS {rms:.3g}, peak {peak:.3g}) are those of a ride in g; in m/s² a ride is 0.3-10 m/s² RMS"
+        return (
+            f"its levels (RMS {rms:.3g}, peak {peak:.3g}) are those of a ride in g; in m/s² a ride is 0.3-10 m/s² RMS"
+        )
     return None
 
 

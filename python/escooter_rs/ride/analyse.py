@@ -43,7 +43,11 @@ class RideResult:
         dur = seg["duration_s"].to_numpy()
         a = seg["a_w_ms2"].to_numpy()
         a_all = float(np.sqrt(np.sum(a**2 * dur) / np.sum(dur))) if dur.size else float("nan")
-        colours = {c: float(dur[seg["colour"].to_numpy() == c].sum() / dur.sum()) for c in ("green", "orange", "red")} if dur.size else {}
+        colours = (
+            {c: float(dur[seg["colour"].to_numpy() == c].sum() / dur.sum()) for c in ("green", "orange", "red")}
+            if dur.size
+            else {}
+        )
         classes = seg["iso8608_class"].value_counts().to_dict() if "iso8608_class" in seg else {}
         return {
             "ride": self.name,
@@ -87,13 +91,20 @@ def analyse_ride(
     aligned = gravity_align(rec.acc_ms2, fs_hz=rec.rate_hz)
     gnss = read_gnss(files.gnss)
     track = track_of(gnss, distance_from)
-    notes = [*rec.notes, *rec.warnings, f"sensor tilted {aligned.tilt_deg:.1f}° from {aligned.up_axis} (gravity alignment)", *gnss.notes]
+    notes = [
+        *rec.notes,
+        *rec.warnings,
+        f"sensor tilted {aligned.tilt_deg:.1f}° from {aligned.up_axis} (gravity alignment)",
+        *gnss.notes,
+    ]
     if rec.clock_start_s is None:
         notes.append("the accelerations have no time column on the GNSS clock: assumed to start with the first fix")
         t_shared = gnss.t_s[0] + rec.t_s
     else:
         t_shared = rec.clock_start_s + rec.t_s
-    weighted = weight_ride(aligned.vertical_ms2, rec.rate_hz, horizontal_ms2=aligned.horizontal_ms2, source_rate_hz=rec.source_rate_hz)
+    weighted = weight_ride(
+        aligned.vertical_ms2, rec.rate_hz, horizontal_ms2=aligned.horizontal_ms2, source_rate_hz=rec.source_rate_hz
+    )
     if weighted.band_limited:
         notes.append(
             f"recorded at {rec.source_rate_hz:.4g} Hz, under the 200 Hz ISO 2631-1's band up to 100 Hz needs: figures are band-limited "
@@ -117,5 +128,10 @@ def analyse_ride(
         weighted.band_limited,
         weighted.band_edge_hz,
         tuple(notes),
-        {"segment": segmentation.label(), "distance_from": track.distance_from, "min_speed_kmh": min_speed_kmh, "clock_start_s": float(t_shared[0])},
+        {
+            "segment": segmentation.label(),
+            "distance_from": track.distance_from,
+            "min_speed_kmh": min_speed_kmh,
+            "clock_start_s": float(t_shared[0]),
+        },
     )

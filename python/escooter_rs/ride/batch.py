@@ -30,7 +30,16 @@ from .. import __version__
 from ..errors import EscooterError, ParameterError
 from .outputs import finite
 
-__all__ = ["RideTask", "find_rides", "fingerprint", "run_ride_task", "run_local", "run_dask", "load_record", "RECORD_FORMAT"]
+__all__ = [
+    "RideTask",
+    "find_rides",
+    "fingerprint",
+    "run_ride_task",
+    "run_local",
+    "run_dask",
+    "load_record",
+    "RECORD_FORMAT",
+]
 
 log = logging.getLogger(__name__)
 
@@ -60,19 +69,32 @@ def find_rides(dirs: Sequence[str | Path]) -> list[Path]:
     for d in dirs:
         p = Path(d)
         if not p.is_dir():
-            raise ParameterError(f"{p} is not a folder: give folders of rides (each ride a folder of *_Acc.csv, *_GNSS.csv)", "dirs", str(p), "folders")
+            raise ParameterError(
+                f"{p} is not a folder: give folders of rides (each ride a folder of *_Acc.csv, *_GNSS.csv)",
+                "dirs",
+                str(p),
+                "folders",
+            )
         if _is_ride_folder(p):
             out.append(p)
             continue
         subs = sorted(s for s in p.iterdir() if s.is_dir() and not s.name.startswith("."))
         if not subs:
-            raise ParameterError(f"{p} holds no ride: no *_Acc.csv in it and no ride folders under it", "dirs", str(p), "folders of rides")
+            raise ParameterError(
+                f"{p} holds no ride: no *_Acc.csv in it and no ride folders under it",
+                "dirs",
+                str(p),
+                "folders of rides",
+            )
         out.extend(subs)
     names = [p.name for p in out]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise ParameterError(
-            f"two rides have the same folder name ({', '.join(dup[:3])}): their results would overwrite each other", "dirs", dup[0], "unique names"
+            f"two rides have the same folder name ({', '.join(dup[:3])}): their results would overwrite each other",
+            "dirs",
+            dup[0],
+            "unique names",
         )
     return out
 
@@ -80,7 +102,11 @@ def find_rides(dirs: Sequence[str | Path]) -> list[Path]:
 def fingerprint(ride: Path, settings: dict[str, Any]) -> str:
     """SHA-256 of the ride's files (name, size, mtime) and the settings (see the module doc)."""
     files = sorted((f.name, f.stat().st_size, f.stat().st_mtime_ns) for f in ride.iterdir() if f.is_file())
-    doc = json.dumps({"format": RECORD_FORMAT, "version": __version__, "files": files, "settings": settings}, sort_keys=True, default=str)
+    doc = json.dumps(
+        {"format": RECORD_FORMAT, "version": __version__, "files": files, "settings": settings},
+        sort_keys=True,
+        default=str,
+    )
     return hashlib.sha256(doc.encode()).hexdigest()
 
 
@@ -116,7 +142,12 @@ def run_ride_task(task: RideTask) -> dict[str, Any]:
     s = task.settings
     out = Path(task.out_dir) / "rides"
     out.mkdir(parents=True, exist_ok=True)
-    record: dict[str, Any] = {"format": RECORD_FORMAT, "ride": task.name, "path": task.path, "fingerprint": task.fingerprint}
+    record: dict[str, Any] = {
+        "format": RECORD_FORMAT,
+        "ride": task.name,
+        "path": task.path,
+        "fingerprint": task.fingerprint,
+    }
     # The reader's notes go to the record, not to the log of a run over hundreds of rides.
     reader_log = logging.getLogger("escooter_rs.recording")
     level = reader_log.level
@@ -144,7 +175,12 @@ def run_ride_task(task: RideTask) -> dict[str, Any]:
     except (EscooterError, OSError, ValueError) as e:
         record.update(status="failed", error=f"{type(e).__name__}: {e}", summary=None, table=None)
     except Exception as e:  # noqa: BLE001 - a bug met on one ride fails that ride, not the others; the record says it is one
-        record.update(status="failed", error=f"internal error (please report it): {type(e).__name__}: {e}", summary=None, table=None)
+        record.update(
+            status="failed",
+            error=f"internal error (please report it): {type(e).__name__}: {e}",
+            summary=None,
+            table=None,
+        )
     finally:
         reader_log.setLevel(level)
     _atomic_write(out / f"{task.name}.json", json.dumps(finite(record), allow_nan=False, default=str))
@@ -178,11 +214,18 @@ def run_dask(tasks: Sequence[RideTask], scheduler: str) -> Iterator[dict[str, An
     distributed = _distributed()
     client = connect(scheduler)
     try:
-        futures = {client.submit(run_ride_task, t, pure=False, key=f"escooter-ride-{t.fingerprint[:16]}-{t.name}"): t for t in tasks}
+        futures = {
+            client.submit(run_ride_task, t, pure=False, key=f"escooter-ride-{t.fingerprint[:16]}-{t.name}"): t
+            for t in tasks
+        }
         for fut in distributed.as_completed(list(futures), loop=client.loop):
             try:
                 yield fut.result()
             except Exception as e:  # noqa: BLE001 - a task that died on its worker fails its ride only
-                yield {"ride": futures[fut].name, "status": "failed", "error": f"worker failed: {type(e).__name__}: {e}"}
+                yield {
+                    "ride": futures[fut].name,
+                    "status": "failed",
+                    "error": f"worker failed: {type(e).__name__}: {e}",
+                }
     finally:
         client.close()

@@ -98,7 +98,9 @@ def _unkey(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (k - j) >> 32, j
 
 
-def _log_mean_ci(values: np.ndarray, groups: np.ndarray, n_groups: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _log_mean_ci(
+    values: np.ndarray, groups: np.ndarray, n_groups: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     from scipy.special import stdtrit
 
     ok = np.isfinite(values) & (values > 0)
@@ -187,7 +189,9 @@ def aggregate_cells(
             "gd_n0_m3": gd_m,
             "gd_n0_lo_m3": gd_lo,
             "gd_n0_hi_m3": gd_hi,
-            "iso8608_class": [str(_core.iso8608_classify_gd_n0(float(x))) if np.isfinite(x) and x > 0 else "" for x in gd_m],
+            "iso8608_class": [
+                str(_core.iso8608_classify_gd_n0(float(x))) if np.isfinite(x) and x > 0 else "" for x in gd_m
+            ],
         },
         columns=list(CELL_COLUMNS),
     )

@@ -21,7 +21,9 @@ log = logging.getLogger(__name__)
 
 
 def _tip(r: dict[str, Any], ref: float) -> str:
-    text = f"cell {r['cell_x']},{r['cell_y']}: {r['n_segments']} passes in {r['n_rides']} rides, {r['speed_kmh']:.1f} km/h"
+    text = (
+        f"cell {r['cell_x']},{r['cell_y']}: {r['n_segments']} passes in {r['n_rides']} rides, {r['speed_kmh']:.1f} km/h"
+    )
     if np.isfinite(r["a_w_ref_ms2"]):
         text += f"; a_w at {ref:g} km/h {r['a_w_ref_ms2']:.2f} m/s²"
         if np.isfinite(r["a_w_ref_lo_ms2"]):
@@ -31,7 +33,9 @@ def _tip(r: dict[str, Any], ref: float) -> str:
     return text
 
 
-def write_city(cmap: CellMap, rides: pd.DataFrame, out: Path, *, notes: list[str], model_label: str = "", parquet: bool = True) -> dict[str, Path]:
+def write_city(
+    cmap: CellMap, rides: pd.DataFrame, out: Path, *, notes: list[str], model_label: str = "", parquet: bool = True
+) -> dict[str, Path]:
     """Write the cell map, the per-ride table and the page into ``out``."""
     cells = cmap.cells
     paths = {"cells_csv": write_table(cells, out / "cells.csv"), "rides_csv": write_table(rides, out / "rides.csv")}
@@ -50,7 +54,11 @@ def write_city(cmap: CellMap, rides: pd.DataFrame, out: Path, *, notes: list[str
         "speed_exponent": fit.to_dict(),
         "model": model_label,
     }
-    paths["cells_geojson"] = write_geojson(out / "cells.geojson", geojson_features(cells, [{"type": "Polygon", "coordinates": [ring]} for ring in rings]), meta)
+    paths["cells_geojson"] = write_geojson(
+        out / "cells.geojson",
+        geojson_features(cells, [{"type": "Polygon", "coordinates": [ring]} for ring in rings]),
+        meta,
+    )
     hexes = [COLOUR_HEX.get(r["colour"], COLOUR_HEX[""]) for r in rows]
     tips = [_tip(r, cmap.ref_speed_kmh) for r in rows]
     sc = [[float(v), float(a), "#37474f", f"{v:.1f} km/h, a_w {a:.2f} m/s²"] for v, a in cmap.scatter]
@@ -70,13 +78,24 @@ def write_city(cmap: CellMap, rides: pd.DataFrame, out: Path, *, notes: list[str
         counts, _ = np.histogram(a, edges)
         for lo, hi, c in zip(edges[:-1], edges[1:], counts):
             col = COLOUR_HEX[comfort_colour(float((lo + hi) / 2))]
-            bars.append([float(lo), float(hi), int(c), col, f"{c} cells with a_w at {cmap.ref_speed_kmh:g} km/h in {lo:.1f}-{hi:.1f} m/s²"])
+            bars.append(
+                [
+                    float(lo),
+                    float(hi),
+                    int(c),
+                    col,
+                    f"{c} cells with a_w at {cmap.ref_speed_kmh:g} km/h in {lo:.1f}-{hi:.1f} m/s²",
+                ]
+            )
     ok = int((rides["status"] == "ok").sum()) if len(rides) else 0
     summary = [
         ("rides", f"{ok} mapped, {len(rides) - ok} failed (see rides.csv)"),
         ("segments", str(cmap.n_segments)),
         ("cells", f"{len(cells)} of {cmap.grid.cell_m:g} m"),
-        ("a_w ∝ v^n", f"n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}), {fit.method}, {fit.n_segments} segments"),
+        (
+            "a_w ∝ v^n",
+            f"n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}), {fit.method}, {fit.n_segments} segments",
+        ),
         ("speed-normalised to", f"{cmap.ref_speed_kmh:g} km/h"),
     ]
     if model_label:

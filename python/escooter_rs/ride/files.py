@@ -47,7 +47,15 @@ def _kind(path: Path) -> str | None:
 
 
 def _ride_name(path: Path) -> str:
-    return re.sub(r"[_\-. ]?(acc|accel|accelerometer|accelerations?|gnss|gps|location|position|gyro|gyroscope)$", "", path.stem, flags=re.I) or path.stem
+    return (
+        re.sub(
+            r"[_\-. ]?(acc|accel|accelerometer|accelerations?|gnss|gps|location|position|gyro|gyroscope)$",
+            "",
+            path.stem,
+            flags=re.I,
+        )
+        or path.stem
+    )
 
 
 def ride_files(ride: str | Path | Sequence[str | Path]) -> RideFiles:
@@ -55,7 +63,9 @@ def ride_files(ride: str | Path | Sequence[str | Path]) -> RideFiles:
     optional), or those files given one by one."""
     items = [Path(ride)] if isinstance(ride, (str, Path)) else [Path(p) for p in ride]
     if not items:
-        raise ParameterError("a ride needs its folder or its files", "ride", "nothing", "a folder with *_Acc.csv and *_GNSS.csv")
+        raise ParameterError(
+            "a ride needs its folder or its files", "ride", "nothing", "a folder with *_Acc.csv and *_GNSS.csv"
+        )
     if len(items) == 1 and items[0].is_dir():
         folder = items[0]
         candidates = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in _SUFFIXES)
@@ -63,7 +73,12 @@ def ride_files(ride: str | Path | Sequence[str | Path]) -> RideFiles:
     else:
         for p in items:
             if not p.is_file():
-                raise ParameterError(f"ride file {p} does not exist (give the ride's folder or its files)", "ride", str(p), "existing files")
+                raise ParameterError(
+                    f"ride file {p} does not exist (give the ride's folder or its files)",
+                    "ride",
+                    str(p),
+                    "existing files",
+                )
         candidates = items
         name = _ride_name(items[0])
     found: dict[str, list[Path]] = {k: [] for k in _KINDS}
@@ -74,10 +89,18 @@ def ride_files(ride: str | Path | Sequence[str | Path]) -> RideFiles:
     where = f"in {items[0]}" if len(items) == 1 and items[0].is_dir() else f"among {', '.join(str(p) for p in items)}"
     for kind, label in (("acc", "accelerometer (*_Acc.csv)"), ("gnss", "GNSS (*_GNSS.csv)")):
         if not found[kind]:
-            raise ParameterError(f"no {label} file {where}: a ride needs its accelerations and its GNSS fixes", "ride", str(items[0]), f"a {label} file")
+            raise ParameterError(
+                f"no {label} file {where}: a ride needs its accelerations and its GNSS fixes",
+                "ride",
+                str(items[0]),
+                f"a {label} file",
+            )
     for kind in _KINDS:
         if len(found[kind]) > 1:
             raise ParameterError(
-                f"more than one {kind} file {where} ({', '.join(p.name for p in found[kind])}): give one ride's files", "ride", str(items[0]), "one ride"
+                f"more than one {kind} file {where} ({', '.join(p.name for p in found[kind])}): give one ride's files",
+                "ride",
+                str(items[0]),
+                "one ride",
             )
     return RideFiles(name, found["acc"][0], found["gnss"][0], found["gyro"][0] if found["gyro"] else None)

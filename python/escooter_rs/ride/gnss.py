@@ -64,10 +64,20 @@ def read_gnss(path: str | Path) -> GnssTrack:
         lines = path.read_text(errors="replace").splitlines()
     except OSError as e:
         raise RecordingFormatError(f"cannot read the GNSS file {path}: {e.strerror or e}", str(path)) from None
-    header_row = next((i for i, line in enumerate(lines[:20]) if re.search(r"\blat", line, re.I) and re.search(r"\blon", line, re.I)), None)
+    header_row = next(
+        (i for i, line in enumerate(lines[:20]) if re.search(r"\blat", line, re.I) and re.search(r"\blon", line, re.I)),
+        None,
+    )
     if header_row is None:
-        what = "is empty" if not any(line.strip() for line in lines) else "has no header with Lat and Lon columns in its first 20 lines"
-        raise RecordingFormatError(f"GNSS file {path} {what}: a ride needs its GNSS fixes (TimestampGNSS [ns]; ...; Lat [deg]; Lon [deg]; ...)", str(path))
+        what = (
+            "is empty"
+            if not any(line.strip() for line in lines)
+            else "has no header with Lat and Lon columns in its first 20 lines"
+        )
+        raise RecordingFormatError(
+            f"GNSS file {path} {what}: a ride needs its GNSS fixes (TimestampGNSS [ns]; ...; Lat [deg]; Lon [deg]; ...)",
+            str(path),
+        )
     header = lines[header_row]
     sep = ";" if ";" in header else ("\t" if "\t" in header else ",")
     names = [n.strip() for n in header.rstrip().rstrip(sep).split(sep)]
@@ -76,16 +86,28 @@ def read_gnss(path: str | Path) -> GnssTrack:
     i_lon = _find(names, (r"lon(gitude)?\b", r"lng\b"))
     i_v = _find(names, (r"speed\b",))
     if i_lat is None or i_lon is None:
-        raise RecordingFormatError(f"GNSS file {path}: no latitude and longitude columns (Lat..., Lon...) in its header", str(path), "Lat/Lon")
+        raise RecordingFormatError(
+            f"GNSS file {path}: no latitude and longitude columns (Lat..., Lon...) in its header", str(path), "Lat/Lon"
+        )
     if i_t is None:
-        raise RecordingFormatError(f"GNSS file {path}: no time column (a column named Timestamp... or time...)", str(path), "time")
+        raise RecordingFormatError(
+            f"GNSS file {path}: no time column (a column named Timestamp... or time...)", str(path), "time"
+        )
     unit = _unit_of(names[i_t]) or "ns"
     if unit not in _UNIT_S:
-        raise RecordingFormatError(f"GNSS file {path}: time column {names[i_t]!r} has unit {unit!r}; expected ns, us, ms or s", str(path), names[i_t])
+        raise RecordingFormatError(
+            f"GNSS file {path}: time column {names[i_t]!r} has unit {unit!r}; expected ns, us, ms or s",
+            str(path),
+            names[i_t],
+        )
     speed_unit = _unit_of(names[i_v]) if i_v is not None else None
     speed_scale = {None: 1.0, "m/s": 1.0, "km/h": 1 / 3.6, "kmh": 1 / 3.6}.get(speed_unit)
     if speed_scale is None:
-        raise RecordingFormatError(f"GNSS file {path}: speed column {names[i_v]!r} has unit {speed_unit!r}; expected m/s or km/h", str(path), names[i_v])  # type: ignore[index]
+        raise RecordingFormatError(
+            f"GNSS file {path}: speed column {names[i_v]!r} has unit {speed_unit!r}; expected m/s or km/h",
+            str(path),
+            names[i_v],
+        )  # type: ignore[index]
     rows = []
     bad_time = 0
     for line in lines[header_row + 1 :]:
@@ -96,9 +118,13 @@ def read_gnss(path: str | Path) -> GnssTrack:
         if not np.isfinite(t):
             bad_time += 1
             continue
-        rows.append((t, _number(cells, i_lat), _number(cells, i_lon), _number(cells, i_v) if i_v is not None else np.nan))
+        rows.append(
+            (t, _number(cells, i_lat), _number(cells, i_lon), _number(cells, i_v) if i_v is not None else np.nan)
+        )
     if not rows:
-        raise RecordingFormatError(f"GNSS file {path} has a header and no fixes: a ride needs its GNSS fixes", str(path))
+        raise RecordingFormatError(
+            f"GNSS file {path} has a header and no fixes: a ride needs its GNSS fixes", str(path)
+        )
     a = np.asarray(rows, dtype=float)
     t_s = a[:, 0] * _UNIT_S[unit]
     lat, lon, v = a[:, 1], a[:, 2], a[:, 3] * speed_scale
@@ -111,21 +137,26 @@ def read_gnss(path: str | Path) -> GnssTrack:
     notes = []
     n_dropped = int(np.sum(~ok)) + bad_time + n_repeat
     if np.sum(~ok):
-        notes.append(f"{int(np.sum(~ok))} of {len(rows)} GNSS fixes have no position (empty, not a number or 0, 0) and were dropped")
+        notes.append(
+            f"{int(np.sum(~ok))} of {len(rows)} GNSS fixes have no position (empty, not a number or 0, 0) and were dropped"
+        )
     if bad_time:
         notes.append(f"{bad_time} GNSS rows without a readable time were dropped")
     if n_repeat:
         notes.append(f"{n_repeat} GNSS fixes repeating an earlier time were dropped")
     if t_s.size < 2:
         raise RecordingFormatError(
-            f"GNSS file {path} has {t_s.size} fix{'es' if t_s.size != 1 else ''} with a position: a ride's track needs at least two", str(path)
+            f"GNSS file {path} has {t_s.size} fix{'es' if t_s.size != 1 else ''} with a position: a ride's track needs at least two",
+            str(path),
         )
     has_speed = i_v is not None and bool(np.any(np.isfinite(v)))
     if has_speed and not np.all(np.isfinite(v)):
         notes.append(f"{int(np.sum(~np.isfinite(v)))} fixes have no speed: interpolated from their neighbours")
         good = np.isfinite(v)
         v = np.interp(t_s, t_s[good], v[good])
-    return GnssTrack(path, t_s, lat, lon, v if has_speed else np.full_like(t_s, np.nan), has_speed, n_dropped, tuple(notes))
+    return GnssTrack(
+        path, t_s, lat, lon, v if has_speed else np.full_like(t_s, np.nan), has_speed, n_dropped, tuple(notes)
+    )
 
 
 def _number(cells: list[str], i: int) -> float:

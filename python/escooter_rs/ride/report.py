@@ -46,14 +46,20 @@ def ride_page(result: RideResult, path: Path, lines: list[list[tuple[float, floa
     ]
     if s["iso8608_classes"]:
         summary.append(
-            ("ISO 8608 classes", ", ".join(f"{k}: {v}" for k, v in sorted(s["iso8608_classes"].items())) + (f" ({model_label})" if model_label else ""))
+            (
+                "ISO 8608 classes",
+                ", ".join(f"{k}: {v}" for k, v in sorted(s["iso8608_classes"].items()))
+                + (f" ({model_label})" if model_label else ""),
+            )
         )
     return write_page(
         path,
         title=f"Ride {result.name}",
         subtitle="Comfort per segment (ISO 2631-1 Wk a_w of the vertical, gravity removed) along the GNSS track; hover a segment or a point for its figures.",
         map_items=[{"xy": xy, "hex": h, "tip": t, "closed": False} for xy, h, t in zip(lines, hexes, tips)],
-        scatter=[[r["speed_kmh"], r["a_w_ms2"], h, t] for r, h, t in zip(rows, hexes, tips) if np.isfinite(r["a_w_ms2"])],
+        scatter=[
+            [r["speed_kmh"], r["a_w_ms2"], h, t] for r, h, t in zip(rows, hexes, tips) if np.isfinite(r["a_w_ms2"])
+        ],
         bars=[[r["start_m"], r["end_m"], r["a_w_ms2"], h, t] for r, h, t in zip(rows, hexes, tips)],
         summary=summary,
         notes=list(result.notes),
@@ -69,10 +75,19 @@ def write_ride(result: RideResult, out: Path, *, model_label: str = "", parquet:
             paths["parquet"] = write_parquet(result.segments, out / "segments.parquet")
         except MissingDependencyError as e:
             log.warning("segments.parquet not written: %s", e)
-    clock = float(result.track.t_s[0]) if "clock_start_s" not in result.settings else float(result.settings["clock_start_s"])
+    clock = (
+        float(result.track.t_s[0])
+        if "clock_start_s" not in result.settings
+        else float(result.settings["clock_start_s"])
+    )
     lines = segment_lines(result.segments, result.track, clock)
     geoms = [{"type": "LineString", "coordinates": [list(p) for p in xy]} for xy in lines]
-    meta = {"ride": result.name, "segment": result.settings["segment"], "model": model_label, "notes": list(result.notes)}
+    meta = {
+        "ride": result.name,
+        "segment": result.settings["segment"],
+        "model": model_label,
+        "notes": list(result.notes),
+    }
     paths["geojson"] = write_geojson(out / "segments.geojson", geojson_features(result.segments, geoms), meta)
     paths["html"] = ride_page(result, out / "ride.html", lines, model_label)
     return paths

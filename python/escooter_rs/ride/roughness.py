@@ -46,7 +46,15 @@ from ..road import Iso8608Road
 from ..simulation import SENSOR_CHANNELS
 from ..sweep.spectral import LIFTOFF_WARNING_PROBABILITY, nonlinearities, spectral_lines, spectral_tyre_forces
 
-__all__ = ["ResponseCurve", "response_curve", "speeds_needed", "estimate_roughness", "ROUGHNESS_COLUMNS", "GD_REF_M3", "DEFAULT_SPEEDS_KMH"]
+__all__ = [
+    "ResponseCurve",
+    "response_curve",
+    "speeds_needed",
+    "estimate_roughness",
+    "ROUGHNESS_COLUMNS",
+    "GD_REF_M3",
+    "DEFAULT_SPEEDS_KMH",
+]
 
 _F64 = npt.NDArray[np.float64]
 
@@ -54,7 +62,17 @@ _F64 = npt.NDArray[np.float64]
 GD_REF_M3 = 64e-6
 #: Speeds at which the model's response is computed, km/h (interpolated between).
 DEFAULT_SPEEDS_KMH = tuple(float(v) for v in np.arange(3.0, 40.01, 0.5))
-ROUGHNESS_COLUMNS = ("gd_n0_m3", "gd_n0_lo_m3", "gd_n0_hi_m3", "iso8608_class", "class_lo", "class_hi", "bandwidth_hz", "liftoff_probability", "caveat")
+ROUGHNESS_COLUMNS = (
+    "gd_n0_m3",
+    "gd_n0_lo_m3",
+    "gd_n0_hi_m3",
+    "iso8608_class",
+    "class_lo",
+    "class_hi",
+    "bandwidth_hz",
+    "liftoff_probability",
+    "caveat",
+)
 
 
 @dataclass(frozen=True)
@@ -79,7 +97,9 @@ class ResponseCurve:
         vv = np.where(out, v, self.speeds_kmh[0])
         a = np.exp(np.interp(vv, self.speeds_kmh, np.log(self.a_w_ref_ms2)))
         b = np.interp(vv, self.speeds_kmh, self.bandwidth_hz)
-        s = np.stack([np.exp(np.interp(vv, self.speeds_kmh, np.log(self.sigma_f_ref_n[:, j]))) for j in range(2)], axis=-1)
+        s = np.stack(
+            [np.exp(np.interp(vv, self.speeds_kmh, np.log(self.sigma_f_ref_n[:, j]))) for j in range(2)], axis=-1
+        )
         nan = np.where(out, 1.0, np.nan)
         return a * nan, b * nan, s * nan[..., None]
 
@@ -138,12 +158,18 @@ def response_curve(
         GD_REF_M3,
         channel,
         tuple(nonlinearities(model)),
-        {"waviness": float(base.waviness), "omega_min_rad_per_m": float(base.omega_min_rad_per_m), "omega_max_rad_per_m": float(base.omega_max_rad_per_m)},
+        {
+            "waviness": float(base.waviness),
+            "omega_min_rad_per_m": float(base.omega_min_rad_per_m),
+            "omega_max_rad_per_m": float(base.omega_max_rad_per_m),
+        },
         band_edge_hz,
     )
 
 
-def speeds_needed(speed_kmh: npt.ArrayLike, min_speed_kmh: float = 0.0, grid: tuple[float, ...] = DEFAULT_SPEEDS_KMH) -> tuple[float, ...]:
+def speeds_needed(
+    speed_kmh: npt.ArrayLike, min_speed_kmh: float = 0.0, grid: tuple[float, ...] = DEFAULT_SPEEDS_KMH
+) -> tuple[float, ...]:
     """The points of ``grid`` that bracket the speeds at or above ``min_speed_kmh`` (the whole
     grid's first two when there are none): a curve over these alone serves the segments."""
     v = np.asarray(speed_kmh, dtype=float)
@@ -163,7 +189,9 @@ def _classify(gd: float) -> str:
     return str(_core.iso8608_classify_gd_n0(float(gd))) if np.isfinite(gd) and gd > 0 else ""
 
 
-def estimate_roughness(segments: pd.DataFrame, curve: ResponseCurve, *, min_speed_kmh: float = 3.0, confidence: float = 0.95) -> pd.DataFrame:
+def estimate_roughness(
+    segments: pd.DataFrame, curve: ResponseCurve, *, min_speed_kmh: float = 3.0, confidence: float = 0.95
+) -> pd.DataFrame:
     """Columns :data:`ROUGHNESS_COLUMNS` for each row of ``segments`` (needs ``a_w_ms2``,
     ``speed_kmh``, ``duration_s``); see the module doc. A segment slower than ``min_speed_kmh``
     or outside the curve's speeds gets no estimate, and its caveat says why."""
@@ -187,7 +215,9 @@ def estimate_roughness(segments: pd.DataFrame, curve: ResponseCurve, *, min_spee
         if v[i] < min_speed_kmh:
             caveats.append(f"slower than {min_speed_kmh:g} km/h: no estimate")
         elif not np.isfinite(a_ref[i]):
-            caveats.append(f"speed outside the model's computed {curve.speeds_kmh[0]:g}-{curve.speeds_kmh[-1]:g} km/h: no estimate")
+            caveats.append(
+                f"speed outside the model's computed {curve.speeds_kmh[0]:g}-{curve.speeds_kmh[-1]:g} km/h: no estimate"
+            )
         elif p_lift[i] > LIFTOFF_WARNING_PROBABILITY:
             caveats.append(
                 f"the model's wheels would leave the road {100 * p_lift[i]:.2g} % of the time on such a road: the linear response, "

@@ -71,7 +71,9 @@ class Segmentation:
 
     def __post_init__(self) -> None:
         if (self.segment_m is None) == (self.segment_s is None):
-            raise ParameterError("give one of segment_m or segment_s", "segment_m", f"{self.segment_m}, {self.segment_s}", "one of them")
+            raise ParameterError(
+                "give one of segment_m or segment_s", "segment_m", f"{self.segment_m}, {self.segment_s}", "one of them"
+            )
         for name in ("segment_m", "segment_s"):
             v = getattr(self, name)
             if v is not None and not (np.isfinite(v) and v > 0):
@@ -110,7 +112,12 @@ def segment_ride(
     ranges, and notes. ``t_shared_s`` are the samples' times on the GNSS clock; the table's times
     count from the first sample."""
     notes: list[str] = []
-    weighted, running, wh, fs_hz = weighted_ride.vertical, weighted_ride.running_rms, weighted_ride.horizontal, weighted_ride.fs_hz
+    weighted, running, wh, fs_hz = (
+        weighted_ride.vertical,
+        weighted_ride.running_rms,
+        weighted_ride.horizontal,
+        weighted_ride.fs_hz,
+    )
     inside = (t_shared_s >= track.t_s[0]) & (t_shared_s <= track.t_s[-1])
     if not np.any(inside):
         raise ParameterError(
@@ -124,7 +131,9 @@ def segment_ride(
     i_first, i_last = int(idx[0]), int(idx[-1]) + 1
     outside = t_shared_s.size - (i_last - i_first)
     if outside:
-        notes.append(f"{outside / fs_hz:.1f} s of accelerations outside the GNSS fixes' span (no position) are not in any segment")
+        notes.append(
+            f"{outside / fs_hz:.1f} s of accelerations outside the GNSS fixes' span (no position) are not in any segment"
+        )
     t = t_shared_s[i_first:i_last]
     s_m, v_ms, lat, lon = track.at(t)
     key = s_m if segmentation.segment_m is not None else t

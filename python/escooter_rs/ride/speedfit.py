@@ -78,7 +78,12 @@ def fit_speed_exponent(a_w_ms2: npt.ArrayLike, speed_kmh: npt.ArrayLike, cell: n
         method, n_used = "within cells", int(rep.sum())
     else:
         xt, yt = x - x.mean(), y - y.mean()
-        dof, n_cells, method, n_used = int(y.size) - 2, 0, "pooled (too few cells passed at speeds 20 % apart)", int(y.size)
+        dof, n_cells, method, n_used = (
+            int(y.size) - 2,
+            0,
+            "pooled (too few cells passed at speeds 20 % apart)",
+            int(y.size),
+        )
     sxx = float(np.sum(xt * xt))
     if sxx <= 0 or dof < 1:
         nan = float("nan")

@@ -72,7 +72,10 @@ def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
     dt = np.diff(gnss.t_s)
     if distance_from == "speed" and not gnss.has_speed:
         raise ParameterError(
-            f"invalid parameter `distance_from` = 'speed': {gnss.path} has no speed column; use positions", "distance_from", "'speed'", "positions"
+            f"invalid parameter `distance_from` = 'speed': {gnss.path} has no speed column; use positions",
+            "distance_from",
+            "'speed'",
+            "positions",
         )
     use_speed = gnss.has_speed and distance_from in ("auto", "speed")
     if use_speed:
@@ -82,4 +85,6 @@ def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
         s = np.concatenate([[0.0], np.cumsum(step_m)])
         # Speed at a fix: the central difference of the distance (one-sided at the ends).
         v = np.gradient(s, gnss.t_s) if s.size > 1 else np.zeros_like(s)
-    return Track(gnss.t_s, s, np.asarray(v, dtype=float), gnss.lat_deg, gnss.lon_deg, "speed" if use_speed else "positions")
+    return Track(
+        gnss.t_s, s, np.asarray(v, dtype=float), gnss.lat_deg, gnss.lon_deg, "speed" if use_speed else "positions"
+    )

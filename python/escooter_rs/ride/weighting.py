@@ -36,12 +36,18 @@ class WeightedRide:
     """The upper edge of the band kept when band-limited, Hz."""
 
 
-def weight_ride(vertical_ms2: _F64, fs_hz: float, *, horizontal_ms2: _F64 | None = None, source_rate_hz: float | None = None) -> WeightedRide:
+def weight_ride(
+    vertical_ms2: _F64, fs_hz: float, *, horizontal_ms2: _F64 | None = None, source_rate_hz: float | None = None
+) -> WeightedRide:
     """Weight the whole record (see the module doc)."""
     v = weighted_signal(vertical_ms2, fs_hz, "Wk", source_rate_hz=source_rate_hz)
     h = None
     if horizontal_ms2 is not None:
         hh = np.asarray(horizontal_ms2, dtype=float)
-        h = np.stack([weighted_signal(hh[:, j], fs_hz, "Wd", source_rate_hz=source_rate_hz).weighted_ms2 for j in range(2)])
+        h = np.stack(
+            [weighted_signal(hh[:, j], fs_hz, "Wd", source_rate_hz=source_rate_hz).weighted_ms2 for j in range(2)]
+        )
     limited = not v.iso2631_value
-    return WeightedRide(v.weighted_ms2, v.running_rms_ms2, h, float(fs_hz), limited, float(v.band_hz[1]) if limited else None)
+    return WeightedRide(
+        v.weighted_ms2, v.running_rms_ms2, h, float(fs_hz), limited, float(v.band_hz[1]) if limited else None
+    )

@@ -8,7 +8,15 @@ from __future__ import annotations
 
 from .analysis import classify, welch_psd
 from .composite import Road, as_road, sample_road
-from .enveloping import Enveloping, as_enveloping, bench_wheel_load_n, envelope, envelope_footprint, enveloped_road, measured_envelope
+from .enveloping import (
+    Enveloping,
+    as_enveloping,
+    bench_wheel_load_n,
+    envelope,
+    envelope_footprint,
+    enveloped_road,
+    measured_envelope,
+)
 from .iso8608 import ISO8608_CLASSES, Iso8608Road, iso8608_from_spec, run_grids
 from .obstacles import OBSTACLE_DEFAULT_X_M, SEED000_BLOCKS, Obstacle, obstacle
 from .profile import Profile, read_profile_csv

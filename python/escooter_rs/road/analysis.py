@@ -12,7 +12,16 @@ from .. import _core
 from .. import _validate as check
 from ..errors import ParameterError
 
-__all__ = ["welch_psd", "classify", "classify_profile", "RoadClassification", "octave_bins", "fit_gd_waviness", "iri", "GOLDEN_CAR"]
+__all__ = [
+    "welch_psd",
+    "classify",
+    "classify_profile",
+    "RoadClassification",
+    "octave_bins",
+    "fit_gd_waviness",
+    "iri",
+    "GOLDEN_CAR",
+]
 
 
 def welch_psd(h_m: Any, dx_m: float, *, segment_m: float = 50.0) -> tuple[np.ndarray, np.ndarray]:
@@ -36,7 +45,14 @@ def welch_psd(h_m: Any, dx_m: float, *, segment_m: float = 50.0) -> tuple[np.nda
     return np.fft.rfftfreq(nper, dx_m), p
 
 
-def classify(x_m: Any, h_m: Any, *, waviness: float = 2.0, band_cycle_per_m: tuple[float, float] = (0.011, 2.83), segment_m: float = 50.0) -> tuple[str, float]:
+def classify(
+    x_m: Any,
+    h_m: Any,
+    *,
+    waviness: float = 2.0,
+    band_cycle_per_m: tuple[float, float] = (0.011, 2.83),
+    segment_m: float = 50.0,
+) -> tuple[str, float]:
     """ISO 8608 class of a measured profile and its fitted Gd(n0), m³.
 
     Gd(n0) is fitted with the exponent fixed at ``waviness``: the mean of
@@ -46,7 +62,9 @@ def classify(x_m: Any, h_m: Any, *, waviness: float = 2.0, band_cycle_per_m: tup
     """
     x = np.asarray(x_m, dtype=float)
     if x.size < 16 or not np.all(np.diff(x) > 0):
-        raise ParameterError("classify needs >= 16 samples with increasing x_m", "x_m", str(x.size), "uniform increasing grid")
+        raise ParameterError(
+            "classify needs >= 16 samples with increasing x_m", "x_m", str(x.size), "uniform increasing grid"
+        )
     dx = float(np.mean(np.diff(x)))
     n, g = welch_psd(h_m, dx, segment_m=segment_m)
     lo = max(band_cycle_per_m[0], 2.0 / (segment_m if segment_m < x[-1] - x[0] else x[-1] - x[0]))
@@ -59,7 +77,12 @@ def classify(x_m: Any, h_m: Any, *, waviness: float = 2.0, band_cycle_per_m: tup
             vals.append(np.mean(g[sel] * (n[sel] / 0.1) ** waviness))
         f *= 2
     if not vals:
-        raise ParameterError("profile too short or too coarse to classify", "x_m", f"{x[-1] - x[0]} m at {dx} m", "a resolvable octave in the band")
+        raise ParameterError(
+            "profile too short or too coarse to classify",
+            "x_m",
+            f"{x[-1] - x[0]} m at {dx} m",
+            "a resolvable octave in the band",
+        )
     gd = float(np.exp(np.mean(np.log(vals))))
     return str(_core.iso8608_classify_gd_n0(gd)), gd
 
@@ -85,15 +108,21 @@ class RoadClassification:
     """International Roughness Index of the profile (None if shorter than 11 m + 1 wavelength)."""
 
 
-def octave_bins(x_m: Any, h_m: Any, *, band_cycle_per_m: tuple[float, float] = (0.011, 2.83), segment_m: float = 50.0) -> list[tuple[np.ndarray, np.ndarray]]:
+def octave_bins(
+    x_m: Any, h_m: Any, *, band_cycle_per_m: tuple[float, float] = (0.011, 2.83), segment_m: float = 50.0
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """Welch PSD bins (n, Gd) of each octave band the profile resolves inside the band."""
     x = np.asarray(x_m, dtype=float)
     h = np.asarray(h_m, dtype=float)
     if x.size < 16 or not np.all(np.diff(x) > 0) or x.shape != h.shape:
-        raise ParameterError("a profile needs >= 16 samples with increasing x_m", "x_m", str(x.size), "uniform increasing grid")
+        raise ParameterError(
+            "a profile needs >= 16 samples with increasing x_m", "x_m", str(x.size), "uniform increasing grid"
+        )
     dx = float(np.mean(np.diff(x)))
     if np.max(np.abs(np.diff(x) - dx)) > 1e-6 * dx + 1e-9:
-        raise ParameterError("the profile is not uniformly sampled in x (resample it first)", "x_m", "non-uniform", "a uniform grid")
+        raise ParameterError(
+            "the profile is not uniformly sampled in x (resample it first)", "x_m", "non-uniform", "a uniform grid"
+        )
     length = x[-1] - x[0]
     seg = min(segment_m, length)
     n, g = welch_psd(h, dx, segment_m=seg)
@@ -109,7 +138,12 @@ def octave_bins(x_m: Any, h_m: Any, *, band_cycle_per_m: tuple[float, float] = (
             out.append((n[sel], g[sel]))
         f *= 2
     if not out:
-        raise ParameterError("profile too short or too coarse to classify", "x_m", f"{length} m at {dx} m", "a resolvable octave in the band")
+        raise ParameterError(
+            "profile too short or too coarse to classify",
+            "x_m",
+            f"{length} m at {dx} m",
+            "a resolvable octave in the band",
+        )
     return out
 
 
@@ -135,7 +169,9 @@ def fit_gd_waviness(bins: list[tuple[np.ndarray, np.ndarray]]) -> tuple[float, f
     return float(np.exp(level_and_cost(w)[0])), w
 
 
-def classify_profile(x_m: Any, h_m: Any, *, band_cycle_per_m: tuple[float, float] = (0.011, 2.83), segment_m: float = 50.0) -> RoadClassification:
+def classify_profile(
+    x_m: Any, h_m: Any, *, band_cycle_per_m: tuple[float, float] = (0.011, 2.83), segment_m: float = 50.0
+) -> RoadClassification:
     """ISO 8608 class (w = 2 fit, as :func:`classify`), a two-parameter fit of Gd(n0) and w
     (:func:`fit_gd_waviness`, needs two octave bands), and the IRI (profiles over 11.25 m)."""
     x = np.asarray(x_m, dtype=float)
@@ -150,7 +186,9 @@ def classify_profile(x_m: Any, h_m: Any, *, band_cycle_per_m: tuple[float, float
     except ParameterError:
         iri_value = None
     centres = tuple(float(lo * 2 ** (i + 0.5)) for i in range(len(bins)))
-    return RoadClassification(cls, gd, gd_fit, w_fit, (lo, hi), centres, tuple(float(np.mean(g)) for _, g in bins), iri_value)
+    return RoadClassification(
+        cls, gd, gd_fit, w_fit, (lo, hi), centres, tuple(float(np.mean(g)) for _, g in bins), iri_value
+    )
 
 
 #: ISO 8608's reference spatial frequency, cycle/m.
@@ -168,7 +206,9 @@ IRI_INIT_M = 11.0
 def golden_car_matrices() -> tuple[np.ndarray, np.ndarray]:
     """(A, B) of the Golden Car, state [z_s, ż_s, z_u, ż_u], input the profile height."""
     k1, k2, c, mu = GOLDEN_CAR["k1"], GOLDEN_CAR["k2"], GOLDEN_CAR["c"], GOLDEN_CAR["mu"]
-    a = np.array([[0.0, 1.0, 0.0, 0.0], [-k2, -c, k2, c], [0.0, 0.0, 0.0, 1.0], [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu]])
+    a = np.array(
+        [[0.0, 1.0, 0.0, 0.0], [-k2, -c, k2, c], [0.0, 0.0, 0.0, 1.0], [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu]]
+    )
     b = np.array([0.0, 0.0, 0.0, k1 / mu])
     return a, b
 
@@ -194,7 +234,10 @@ def iri(x_m: Any, h_m: Any) -> float:
     length = x[-1] - x[0]
     if length < IRI_INIT_M + IRI_BASE_M:
         raise ParameterError(
-            f"the IRI needs a profile longer than {IRI_INIT_M + IRI_BASE_M:g} m (got {length:g} m)", "x_m", f"{length:g} m", f"> {IRI_INIT_M + IRI_BASE_M:g} m"
+            f"the IRI needs a profile longer than {IRI_INIT_M + IRI_BASE_M:g} m (got {length:g} m)",
+            "x_m",
+            f"{length:g} m",
+            f"> {IRI_INIT_M + IRI_BASE_M:g} m",
         )
     # 250 mm moving average (only for spacing under 250 mm).
     k = max(1, int(round(IRI_BASE_M / dx)))

@@ -77,7 +77,10 @@ def as_road(road: Road | Obstacle | Profile | None) -> Road:
         if isinstance(r, Road):
             return r
     raise ParameterError(
-        f"invalid parameter `road`: {type(road).__name__} is not a road", "road", type(road).__name__, "Road | Obstacle | Profile | Iso8608Road"
+        f"invalid parameter `road`: {type(road).__name__} is not a road",
+        "road",
+        type(road).__name__,
+        "Road | Obstacle | Profile | Iso8608Road",
     )
 
 
@@ -97,6 +100,13 @@ def sample_road(road: Any, length_m: float, dx_m: float, *, start_x_m: float = 0
     h = np.array(h)
     for it in iso:
         spec = {k: v for k, v in it.items() if k not in ("kind", "seed", "realisation", "grids")}
-        hi, _ = _core.iso8608_sample(json.dumps(spec), int(it["seed"]), [int(it.get("realisation", 0))], start_x_m=start_x_m, dx_m=dx_m, count=count)
+        hi, _ = _core.iso8608_sample(
+            json.dumps(spec),
+            int(it["seed"]),
+            [int(it.get("realisation", 0))],
+            start_x_m=start_x_m,
+            dx_m=dx_m,
+            count=count,
+        )
         h += hi[0]
     return x, h

@@ -59,7 +59,9 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     crg = _reader()
     file = str(path)
     if not (isinstance(v_m, (int, float)) and math.isfinite(v_m)):
-        raise ParameterError(f"invalid road option v = {v_m!r}: must be a finite lateral offset in m", "v", repr(v_m), "finite (m)")
+        raise ParameterError(
+            f"invalid road option v = {v_m!r}: must be a finite lateral offset in m", "v", repr(v_m), "finite (m)"
+        )
     if not Path(path).is_file():
         raise RecordingFormatError(f"{file}: no such CRG file", file, None, None)
     try:
@@ -75,18 +77,33 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     v_lo, v_hi = float(road.v_min), float(road.v_max)
     if not (v_lo - 1e-9 <= v_m <= v_hi + 1e-9):
         raise RecordingFormatError(
-            f"{file}: lateral offset v = {v_m:g} m is outside the surface (v from {v_lo:g} to {v_hi:g} m); give v= inside it", file, "v", None
+            f"{file}: lateral offset v = {v_m:g} m is outside the surface (v from {v_lo:g} to {v_hi:g} m); give v= inside it",
+            file,
+            "v",
+            None,
         )
     u = np.asarray(road.u, dtype=float)
     z = np.asarray(road.uv_to_z(u, np.full_like(u, float(v_m))), dtype=float)
     bad = np.flatnonzero(~np.isfinite(z))
     if bad.size:
         raise RecordingFormatError(
-            f"{file}: the section at v = {v_m:g} m has {bad.size} missing heights (first at u = {u[bad[0]]:g} m); choose another v", file, "v", None
+            f"{file}: the section at v = {v_m:g} m has {bad.size} missing heights (first at u = {u[bad[0]]:g} m); choose another v",
+            file,
+            "v",
+            None,
         )
     if np.max(np.abs(z)) > 1e3:
-        raise RecordingFormatError(f"{file}: heights up to {np.max(np.abs(z)):.3g} m at v = {v_m:g} m: not a road surface (corrupt data?)", file, "v", None)
-    z_raw = np.asarray(raw.uv_to_z(u, np.full_like(u, float(v_m)), grid_only=True), dtype=float) if hasattr(raw, "uv_to_z") else z
+        raise RecordingFormatError(
+            f"{file}: heights up to {np.max(np.abs(z)):.3g} m at v = {v_m:g} m: not a road surface (corrupt data?)",
+            file,
+            "v",
+            None,
+        )
+    z_raw = (
+        np.asarray(raw.uv_to_z(u, np.full_like(u, float(v_m)), grid_only=True), dtype=float)
+        if hasattr(raw, "uv_to_z")
+        else z
+    )
     filled = int(np.count_nonzero(~np.isfinite(z_raw)))
     if filled:
         # OpenCRG fills missing heights by its default rule; a section made of filled values is
@@ -94,7 +111,9 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
         grid = np.asarray(raw.z, dtype=float)
         complete = np.asarray(raw.v, dtype=float)[~np.isnan(grid).any(axis=0)]
         where = (
-            f"long sections with no missing heights lie at v = {complete.min():g} to {complete.max():g} m" if complete.size else "no long section is complete"
+            f"long sections with no missing heights lie at v = {complete.min():g} to {complete.max():g} m"
+            if complete.size
+            else "no long section is complete"
         )
         raise RecordingFormatError(
             f"{file}: {filled} of {u.size} heights of the section at v = {v_m:g} m are missing in the file "
@@ -108,12 +127,16 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
         notes.append("the reference line is curved: the planar model takes the section along its arc length u")
     slope = np.asarray(getattr(road, "slope", np.zeros(1)), dtype=float)
     if np.any(slope != 0):
-        notes.append(f"the reference line's slope ({np.min(slope) * 100:.2g} % to {np.max(slope) * 100:.2g} %) is part of the heights")
+        notes.append(
+            f"the reference line's slope ({np.min(slope) * 100:.2g} % to {np.max(slope) * 100:.2g} %) is part of the heights"
+        )
     notes.append(f"section v = {v_m:g} m, u {u[0]:g}-{u[-1]:g} m every {float(road.u_inc):g} m, as x_m = u - {u[0]:g}")
     for n in notes:
         log.info("%s: %s", file, n)
     prof = Profile(u - u[0], z, source=f"crg:{file},v={v_m:g}")
-    return CrgSection(prof, file, float(v_m), (float(u[0]), float(u[-1])), (v_lo, v_hi), float(road.u_inc), tuple(notes))
+    return CrgSection(
+        prof, file, float(v_m), (float(u[0]), float(u[-1])), (v_lo, v_hi), float(road.u_inc), tuple(notes)
+    )
 
 
 def crg_from_spec(rest: str, spec: str) -> CrgSection:
@@ -123,12 +146,21 @@ def crg_from_spec(rest: str, spec: str) -> CrgSection:
     if sep and "=" in tail:
         key, _, val = tail.partition("=")
         if key.strip() != "v":
-            raise ParameterError(f"invalid road {spec!r}: unknown option {key.strip()!r} (allowed: v)", "road", spec, "crg:FILE.crg[,v=M]")
+            raise ParameterError(
+                f"invalid road {spec!r}: unknown option {key.strip()!r} (allowed: v)",
+                "road",
+                spec,
+                "crg:FILE.crg[,v=M]",
+            )
         try:
             v = float(val)
         except ValueError:
-            raise ParameterError(f"invalid road {spec!r}: v={val!r} is not a number", "v", repr(val), "a lateral offset in m") from None
+            raise ParameterError(
+                f"invalid road {spec!r}: v={val!r} is not a number", "v", repr(val), "a lateral offset in m"
+            ) from None
         file = head
     if not file.strip():
-        raise ParameterError(f"invalid road {spec!r}: crg needs a file (crg:FILE.crg[,v=M])", "road", spec, "crg:FILE.crg[,v=M]")
+        raise ParameterError(
+            f"invalid road {spec!r}: crg needs a file (crg:FILE.crg[,v=M])", "road", spec, "crg:FILE.crg[,v=M]"
+        )
     return read_crg_section(file.strip(), v)

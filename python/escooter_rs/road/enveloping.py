@@ -60,7 +60,10 @@ class Enveloping:
             )
         return json.dumps(
             {
-                "radius_m": [check.positive("envelope.radius_m", float(r[0])), check.positive("envelope.radius_m", float(r[1]))],
+                "radius_m": [
+                    check.positive("envelope.radius_m", float(r[0])),
+                    check.positive("envelope.radius_m", float(r[1])),
+                ],
                 "tread_step_m": check.positive("envelope.tread_step_m", float(self.tread_step_m)),
                 "hub_every": check.integer("envelope.hub_every", self.hub_every, minimum=1),
             }
@@ -75,18 +78,34 @@ def as_enveloping(envelope: bool | Enveloping | None) -> Enveloping | None:
         return Enveloping()
     if isinstance(envelope, Enveloping):
         return envelope
-    raise ParameterError(f"invalid parameter `envelope` = {envelope!r}: must be True, False or an Enveloping", "envelope", repr(envelope), "bool | Enveloping")
+    raise ParameterError(
+        f"invalid parameter `envelope` = {envelope!r}: must be True, False or an Enveloping",
+        "envelope",
+        repr(envelope),
+        "bool | Enveloping",
+    )
 
 
-def enveloped_road(model: Any, road: Road | Obstacle | Profile, x_lo_m: float, x_hi_m: float, envelope: bool | Enveloping = True) -> dict[str, Profile]:
+def enveloped_road(
+    model: Any, road: Road | Obstacle | Profile, x_lo_m: float, x_hi_m: float, envelope: bool | Enveloping = True
+) -> dict[str, Profile]:
     """Each wheel's effective road (``{"front": Profile, "rear": Profile}``) for hub positions
     in ``[x_lo_m, x_hi_m]``: what ``simulate(model, road, envelope=...)`` feeds the tyres."""
     env = as_enveloping(envelope) or Enveloping()
     road_json, px, ph = as_road(road).to_core()
     out = _core.envelope_road(
-        model.to_json(), road_json, px, ph, x_lo_m=check.finite("x_lo_m", x_lo_m), x_hi_m=check.finite("x_hi_m", x_hi_m), envelope_json=env.to_json()
+        model.to_json(),
+        road_json,
+        px,
+        ph,
+        x_lo_m=check.finite("x_lo_m", x_lo_m),
+        x_hi_m=check.finite("x_hi_m", x_hi_m),
+        envelope_json=env.to_json(),
     )
-    return {w: Profile(np.asarray(out[w]["x_m"]), np.asarray(out[w]["h_m"]), source=f"enveloped ({w} tyre)") for w in ("front", "rear")}
+    return {
+        w: Profile(np.asarray(out[w]["x_m"]), np.asarray(out[w]["h_m"]), source=f"enveloped ({w} tyre)")
+        for w in ("front", "rear")
+    }
 
 
 def bench_wheel_load_n(deck_load_kg: float) -> float:
@@ -96,7 +115,9 @@ def bench_wheel_load_n(deck_load_kg: float) -> float:
 
 def _load(load_n: float | None, deck_load_kg: float | None) -> float:
     if (load_n is None) == (deck_load_kg is None):
-        raise ParameterError("give exactly one of load_n or deck_load_kg", "load_n", repr(load_n), "exactly one of load_n / deck_load_kg")
+        raise ParameterError(
+            "give exactly one of load_n or deck_load_kg", "load_n", repr(load_n), "exactly one of load_n / deck_load_kg"
+        )
     return float(load_n) if load_n is not None else bench_wheel_load_n(float(deck_load_kg))  # type: ignore[arg-type]
 
 
@@ -104,7 +125,9 @@ def envelope_footprint(
     *, load_n: float | None = None, deck_load_kg: float | None = None, pressure_bar: float = 2.5, radius_m: float = 0.1
 ) -> tuple[float, float]:
     """(static deflection δ0, footprint half-length a), m, of the enveloping tire (seed 000 Table 2 law)."""
-    return _core.envelope_footprint(radius_m=float(radius_m), load_n=_load(load_n, deck_load_kg), pressure_bar=float(pressure_bar))
+    return _core.envelope_footprint(
+        radius_m=float(radius_m), load_n=_load(load_n, deck_load_kg), pressure_bar=float(pressure_bar)
+    )
 
 
 def envelope(
@@ -148,7 +171,9 @@ def measured_envelope(points_x_m: Any, points_rise_m: Any, x_m: Any = None, *, d
     py = np.ascontiguousarray(points_rise_m, dtype=float)
     if x_m is None:
         if px.size < 2 or not np.all(np.isfinite(px)):
-            raise ParameterError("a measured envelope needs >= 2 finite points", "points_x_m", str(px.size), ">= 2 finite points")
+            raise ParameterError(
+                "a measured envelope needs >= 2 finite points", "points_x_m", str(px.size), ">= 2 finite points"
+            )
         x = np.arange(px[0], px[-1] + 0.5 * dx_m, check.positive("dx_m", dx_m))
     else:
         x = np.ascontiguousarray(x_m, dtype=float)

@@ -97,14 +97,25 @@ class Iso8608Road:
     def phi0(self) -> float:
         """Φ(Ω0 = 1 rad/m), m³, resolved from the class, Gd(n0) or Φ(Ω0)."""
         if not (isinstance(self.waviness, (int, float)) and math.isfinite(self.waviness)):
-            raise ParameterError(f"invalid parameter `waviness` = {self.waviness!r}: must be finite", "waviness", repr(self.waviness), "finite")
+            raise ParameterError(
+                f"invalid parameter `waviness` = {self.waviness!r}: must be finite",
+                "waviness",
+                repr(self.waviness),
+                "finite",
+            )
         if self.phi0_m3 is not None:
             return check.positive("phi0_m3", self.phi0_m3)
         if self.gd_n0_m3 is not None:
             return float(_core.iso8608_phi0_from_gd_n0(check.positive("gd_n0_m3", self.gd_n0_m3), float(self.waviness)))
         if not isinstance(self.road_class, str):
-            raise ParameterError("an Iso8608Road needs road_class, phi0_m3 or gd_n0_m3", "road_class", repr(self.road_class), "A–H")
-        return float(_core.iso8608_phi0_from_gd_n0(_core.iso8608_class_gd_n0(self.road_class, self.class_value), float(self.waviness)))
+            raise ParameterError(
+                "an Iso8608Road needs road_class, phi0_m3 or gd_n0_m3", "road_class", repr(self.road_class), "A–H"
+            )
+        return float(
+            _core.iso8608_phi0_from_gd_n0(
+                _core.iso8608_class_gd_n0(self.road_class, self.class_value), float(self.waviness)
+            )
+        )
 
     @property
     def gd_n0(self) -> float:
@@ -115,15 +126,26 @@ class Iso8608Road:
         """The core's JSON spec (without seed)."""
         if self.convention not in _CONVENTIONS:
             raise ParameterError(
-                f"invalid parameter `convention` = {self.convention!r}: must be iso or paper", "convention", repr(self.convention), "iso | paper"
+                f"invalid parameter `convention` = {self.convention!r}: must be iso or paper",
+                "convention",
+                repr(self.convention),
+                "iso | paper",
             )
         if isinstance(self.n_sines, bool) or not isinstance(self.n_sines, (int, np.integer)) or self.n_sines < 1:
-            raise ParameterError(f"invalid parameter `n_sines` = {self.n_sines!r}: must be an integer >= 1", "n_sines", repr(self.n_sines), "integer >= 1")
+            raise ParameterError(
+                f"invalid parameter `n_sines` = {self.n_sines!r}: must be an integer >= 1",
+                "n_sines",
+                repr(self.n_sines),
+                "integer >= 1",
+            )
         w1 = check.positive("omega_min_rad_per_m", self.omega_min_rad_per_m)
         wn = float(self.omega_max_rad_per_m)
         if not (math.isfinite(wn) and wn > w1):
             raise ParameterError(
-                f"invalid parameter `omega_max_rad_per_m` = {wn!r}: must be > omega_min_rad_per_m = {w1}", "omega_max_rad_per_m", repr(wn), f"> {w1}"
+                f"invalid parameter `omega_max_rad_per_m` = {wn!r}: must be > omega_min_rad_per_m = {w1}",
+                "omega_max_rad_per_m",
+                repr(wn),
+                f"> {w1}",
             )
         return {
             "phi0_m3": self.phi0,
@@ -198,26 +220,45 @@ class Iso8608Road:
         length_m = check.positive("length_m", length_m)
         dx_m = check.positive("dx_m", dx_m)
         if not (isinstance(start_x_m, (int, float)) and math.isfinite(start_x_m)):
-            raise ParameterError(f"invalid parameter `start_x_m` = {start_x_m!r}: must be finite", "start_x_m", repr(start_x_m), "finite")
+            raise ParameterError(
+                f"invalid parameter `start_x_m` = {start_x_m!r}: must be finite", "start_x_m", repr(start_x_m), "finite"
+            )
         count = int(math.floor(length_m / dx_m * (1 + 1e-12))) + 1
         seed_ = _check_index("seed", self.seed if seed is None else seed)
         single = realisation is None or np.isscalar(realisation)
-        reals = [self.realisation if realisation is None else realisation] if single else list(np.asarray(realisation).ravel())
+        reals = (
+            [self.realisation if realisation is None else realisation]
+            if single
+            else list(np.asarray(realisation).ravel())
+        )
         reals = [_check_index("realisation", r) for r in reals]
-        h, s = _core.iso8608_sample(self.spec_json(), seed_, reals, start_x_m=float(start_x_m), dx_m=dx_m, count=count, method=method, n_threads=n_threads)
+        h, s = _core.iso8608_sample(
+            self.spec_json(),
+            seed_,
+            reals,
+            start_x_m=float(start_x_m),
+            dx_m=dx_m,
+            count=count,
+            method=method,
+            n_threads=n_threads,
+        )
         x = float(start_x_m) + dx_m * np.arange(count)
         if single:
             h, s = h[0], s[0]
         return (x, h, s) if with_slope else (x, h)
 
-    def evaluate(self, x_m: Any, seed: int | None = None, realisation: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(
+        self, x_m: Any, seed: int | None = None, realisation: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(h_m, dh/dx) at arbitrary positions by direct summation."""
         x = np.ascontiguousarray(x_m, dtype=float).ravel()
         seed_ = _check_index("seed", self.seed if seed is None else seed)
         real = _check_index("realisation", self.realisation if realisation is None else realisation)
         return _core.iso8608_eval(self.spec_json(), seed_, real, x)
 
-    def to_item(self, seed: int | None = None, realisation: int | None = None, grids: Sequence[dict[str, float]] = ()) -> dict[str, Any]:
+    def to_item(
+        self, seed: int | None = None, realisation: int | None = None, grids: Sequence[dict[str, float]] = ()
+    ) -> dict[str, Any]:
         """The core's composite-road item ``{"kind": "iso8608", ...}``."""
         item: dict[str, Any] = {"kind": "iso8608", **self.spec()}
         item["seed"] = _check_index("seed", self.seed if seed is None else seed)
@@ -226,7 +267,9 @@ class Iso8608Road:
             item["grids"] = [dict(g) for g in grids]
         return item
 
-    def to_road(self, seed: int | None = None, realisation: int | None = None, *, run_grids: Sequence[dict[str, float]] = ()) -> Road:
+    def to_road(
+        self, seed: int | None = None, realisation: int | None = None, *, run_grids: Sequence[dict[str, float]] = ()
+    ) -> Road:
         """As a :class:`Road` (add obstacles with ``+``); usable in :func:`escooter_rs.simulate`.
 
         ``run_grids`` (see :func:`run_grids`) tabulates the road by the fast path at the
@@ -242,7 +285,9 @@ class Iso8608Road:
         return replace(self, **changes)
 
 
-def run_grids(*, speed_kmh: float, dt_s: float, duration_s: float, wheelbase_m: float, front_start_x_m: float = 0.0) -> list[dict[str, float]]:
+def run_grids(
+    *, speed_kmh: float, dt_s: float, duration_s: float, wheelbase_m: float, front_start_x_m: float = 0.0
+) -> list[dict[str, float]]:
     """The two grids (front, rear) of spacing v·dt/2 a constant-speed RK4 run queries."""
     v = check.kmh_to_ms(check.positive("speed_kmh", speed_kmh))
     dt = check.positive("dt_s", dt_s)
@@ -280,12 +325,22 @@ def iso8608_from_spec(rest: str, spec: str) -> Iso8608Road:
     for part in [p.strip() for p in rest.split(",") if p.strip()]:
         if "=" not in part:
             if part.upper() not in ISO8608_CLASSES:
-                raise ParameterError(f"invalid road {spec!r}: unknown ISO 8608 class {part!r} (A–H)", "road_class", repr(part), "A | B | C | D | E | F | G | H")
+                raise ParameterError(
+                    f"invalid road {spec!r}: unknown ISO 8608 class {part!r} (A–H)",
+                    "road_class",
+                    repr(part),
+                    "A | B | C | D | E | F | G | H",
+                )
             fields["road_class"] = part.upper()
             continue
         k, v = (t.strip() for t in part.split("=", 1))
         if k not in _KEYS:
-            raise ParameterError(f"invalid road {spec!r}: unknown option {k!r} (allowed: {', '.join(_KEYS)})", "road", spec, ", ".join(_KEYS))
+            raise ParameterError(
+                f"invalid road {spec!r}: unknown option {k!r} (allowed: {', '.join(_KEYS)})",
+                "road",
+                spec,
+                ", ".join(_KEYS),
+            )
         name = _KEYS[k]
         if name in ("convention", "class_value"):
             fields[name] = v
@@ -293,15 +348,24 @@ def iso8608_from_spec(rest: str, spec: str) -> Iso8608Road:
         try:
             num = float(v)
         except ValueError:
-            raise ParameterError(f"invalid road {spec!r}: {k}={v!r} is not a number", name, repr(v), "a number") from None
+            raise ParameterError(
+                f"invalid road {spec!r}: {k}={v!r} is not a number", name, repr(v), "a number"
+            ) from None
         if name in ("n_sines", "seed", "realisation"):
             if not num.is_integer():
-                raise ParameterError(f"invalid road {spec!r}: {k}={v!r} must be an integer", name, repr(v), "an integer")
+                raise ParameterError(
+                    f"invalid road {spec!r}: {k}={v!r} must be an integer", name, repr(v), "an integer"
+                )
             fields[name] = int(num)
         else:
             fields[name] = num
     if "road_class" not in fields and "phi0_m3" not in fields and "gd_n0_m3" not in fields:
-        raise ParameterError(f"invalid road {spec!r}: give a class (iso8608:B) or phi0=/gd=", "road", spec, "iso8608:CLASS | iso8608:phi0=... | iso8608:gd=...")
+        raise ParameterError(
+            f"invalid road {spec!r}: give a class (iso8608:B) or phi0=/gd=",
+            "road",
+            spec,
+            "iso8608:CLASS | iso8608:phi0=... | iso8608:gd=...",
+        )
     road = Iso8608Road(**fields)
     road.spec()  # validate now, naming the parameter
     return road

@@ -39,7 +39,10 @@ class Obstacle:
     def to_item(self) -> dict[str, Any]:
         if self.shape not in OBSTACLE_SHAPES:
             raise ParameterError(
-                f"invalid obstacle shape {self.shape!r}: must be one of {', '.join(OBSTACLE_SHAPES)}", "shape", repr(self.shape), " | ".join(OBSTACLE_SHAPES)
+                f"invalid obstacle shape {self.shape!r}: must be one of {', '.join(OBSTACLE_SHAPES)}",
+                "shape",
+                repr(self.shape),
+                " | ".join(OBSTACLE_SHAPES),
             )
         for k, v in self.params.items():
             if not (isinstance(v, (int, float)) and math.isfinite(v)):
@@ -49,7 +52,9 @@ class Obstacle:
     def height_m(self, x_m: np.ndarray) -> np.ndarray:
         """Geometric height (m) at ``x_m``, evaluated by the core (the one definition of the shapes)."""
         x = np.asarray(x_m, dtype=float)
-        h, _slope = _core.road_height_slope(json.dumps({"items": [self.to_item()]}), None, None, np.ascontiguousarray(x.ravel()))
+        h, _slope = _core.road_height_slope(
+            json.dumps({"items": [self.to_item()]}), None, None, np.ascontiguousarray(x.ravel())
+        )
         return np.asarray(h).reshape(x.shape)
 
 
@@ -57,6 +62,11 @@ def obstacle(name: str, at_x_m: float = OBSTACLE_DEFAULT_X_M) -> Obstacle:
     """Seed 000 Table 1 block A (10 × 80 mm), B (10 × 20 mm) or C (4 × 40 mm) starting at ``at_x_m``."""
     key = name.upper()
     if key not in SEED000_BLOCKS:
-        raise ParameterError(f"invalid parameter `obstacle` = {name!r}: must be one of A, B, C (seed 000 Table 1)", "obstacle", repr(name), "A | B | C")
+        raise ParameterError(
+            f"invalid parameter `obstacle` = {name!r}: must be one of A, B, C (seed 000 Table 1)",
+            "obstacle",
+            repr(name),
+            "A | B | C",
+        )
     h, L = SEED000_BLOCKS[key]
     return Obstacle("block", {"start_x_m": float(at_x_m), "length_m": L, "height_m": h, "chamfer_m": BLOCK_CHAMFER_M})

@@ -20,12 +20,16 @@ def _kv(parts: Sequence[str], spec: str) -> dict[str, float]:
     out: dict[str, float] = {}
     for part in parts:
         if "=" not in part:
-            raise ParameterError(f"invalid road {spec!r}: expected key=value, got {part!r}", "road", spec, "kind:NAME[,key=value...]")
+            raise ParameterError(
+                f"invalid road {spec!r}: expected key=value, got {part!r}", "road", spec, "kind:NAME[,key=value...]"
+            )
         k, v = part.split("=", 1)
         try:
             out[k.strip()] = float(v)
         except ValueError:
-            raise ParameterError(f"invalid road {spec!r}: {k}={v!r} is not a number", "road", spec, "numeric values") from None
+            raise ParameterError(
+                f"invalid road {spec!r}: {k}={v!r} is not a number", "road", spec, "numeric values"
+            ) from None
     return out
 
 
@@ -49,11 +53,18 @@ def parse_road(spec: str) -> Road:
             kv = _kv(opts, spec)
             unknown = set(kv) - {"x"}
             if unknown:
-                raise ParameterError(f"invalid road {spec!r}: unknown option(s) {sorted(unknown)} (allowed: x)", "road", spec, "obstacle:NAME[,x=M]")
+                raise ParameterError(
+                    f"invalid road {spec!r}: unknown option(s) {sorted(unknown)} (allowed: x)",
+                    "road",
+                    spec,
+                    "obstacle:NAME[,x=M]",
+                )
             road = road + obstacle(name, kv.get("x", OBSTACLE_DEFAULT_X_M))
         elif kind == "profile":
             if not rest:
-                raise ParameterError(f"invalid road {spec!r}: profile needs a file (profile:FILE.csv)", "road", spec, "profile:FILE.csv")
+                raise ParameterError(
+                    f"invalid road {spec!r}: profile needs a file (profile:FILE.csv)", "road", spec, "profile:FILE.csv"
+                )
             road = road + read_profile_csv(rest)
         elif kind == "iso8608":
             road = road + iso8608_from_spec(rest, spec).to_road()
@@ -62,5 +73,10 @@ def parse_road(spec: str) -> Road:
 
             road = road + crg_from_spec(rest, spec).profile
         else:
-            raise ParameterError(f"invalid road {spec!r}: unknown kind {kind!r} (known: {', '.join(ROAD_KINDS)})", "road", spec, " | ".join(ROAD_KINDS))
+            raise ParameterError(
+                f"invalid road {spec!r}: unknown kind {kind!r} (known: {', '.join(ROAD_KINDS)})",
+                "road",
+                spec,
+                " | ".join(ROAD_KINDS),
+            )
     return road

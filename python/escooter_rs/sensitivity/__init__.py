@@ -70,7 +70,10 @@ def sensitivity_settings(analysis: str = "sobol", **settings: Any) -> SobolSetti
     """Settings of an analysis: ``sensitivity_settings("sobol", n_base=1024)``."""
     if analysis not in ANALYSES:
         raise ParameterError(
-            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}", "analysis", repr(analysis), " | ".join(ANALYSES)
+            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}",
+            "analysis",
+            repr(analysis),
+            " | ".join(ANALYSES),
         )
     s = SobolSettings(**settings) if analysis == "sobol" else MorrisSettings(**settings)
     s.check(analysis)
@@ -86,13 +89,18 @@ def _study(spec: Study | str | Path | Mapping[str, Any]) -> tuple[Study, dict[st
     if isinstance(spec, Mapping):
         return study_from_dict(spec)
     raise ParameterError(
-        f"invalid parameter `spec`: {type(spec).__name__} (give a Study, a TOML spec path or a parsed spec)", "spec", type(spec).__name__, "Study | path | dict"
+        f"invalid parameter `spec`: {type(spec).__name__} (give a Study, a TOML spec path or a parsed spec)",
+        "spec",
+        type(spec).__name__,
+        "Study | path | dict",
     )
 
 
 def _client(client: Any, scheduler: str | None, timeout_s: float) -> tuple[Any, bool]:
     if client is not None and scheduler is not None:
-        raise ParameterError("give `client` or `scheduler`, not both", "scheduler", repr(scheduler), "one of client | scheduler")
+        raise ParameterError(
+            "give `client` or `scheduler`, not both", "scheduler", repr(scheduler), "one of client | scheduler"
+        )
     if scheduler is None:
         return client, False
     from ..sweep.dask import connect
@@ -138,14 +146,20 @@ def sensitivity_analysis(
             analysis = "morris" if rest.get("morris") is not None and rest.get("sobol") is None else "sobol"
     if analysis not in ANALYSES:
         raise ParameterError(
-            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}", "analysis", repr(analysis), " | ".join(ANALYSES)
+            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}",
+            "analysis",
+            repr(analysis),
+            " | ".join(ANALYSES),
         )
     if settings is None:
         settings = rest.get(analysis) or (SobolSettings() if analysis == "sobol" else MorrisSettings())
     expected = SobolSettings if analysis == "sobol" else MorrisSettings
     if not isinstance(settings, expected):
         raise ParameterError(
-            f"invalid parameter `settings`: {type(settings).__name__} for analysis {analysis!r}", "settings", type(settings).__name__, expected.__name__
+            f"invalid parameter `settings`: {type(settings).__name__} for analysis {analysis!r}",
+            "settings",
+            type(settings).__name__,
+            expected.__name__,
         )
     evaluator = make_evaluator(study)
     c, own = _client(client, scheduler, connect_timeout_s)
@@ -176,7 +190,10 @@ def optimise_design(
         study, rest = study_from_dict(spec)
     else:
         raise ParameterError(
-            f"invalid parameter `spec`: {type(spec).__name__} (give a TOML spec path or a parsed spec)", "spec", type(spec).__name__, "path | dict"
+            f"invalid parameter `spec`: {type(spec).__name__} (give a TOML spec path or a parsed spec)",
+            "spec",
+            type(spec).__name__,
+            "path | dict",
         )
     problem = problem_from_dict(rest, study)
     c, own = _client(client, scheduler, connect_timeout_s)

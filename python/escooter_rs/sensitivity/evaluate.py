@@ -53,7 +53,15 @@ from .functions import eq13, ishigami
 from .outputs import combine_over_speeds
 from .spec import Study
 
-__all__ = ["Evaluation", "ModelEvaluator", "FunctionEvaluator", "make_evaluator", "evaluate_points", "PointFailure", "describe"]
+__all__ = [
+    "Evaluation",
+    "ModelEvaluator",
+    "FunctionEvaluator",
+    "make_evaluator",
+    "evaluate_points",
+    "PointFailure",
+    "describe",
+]
 
 log = logging.getLogger(__name__)
 
@@ -93,7 +101,12 @@ class Evaluation:
         first = parts[0]
         lift = None if first.liftoff is None else np.concatenate([p.liftoff for p in parts if p.liftoff is not None])
         return Evaluation(
-            first.outputs, first.labels, np.concatenate([p.runs for p in parts]), first.is_expectation, [e for p in parts for e in p.errors], lift
+            first.outputs,
+            first.labels,
+            np.concatenate([p.runs for p in parts]),
+            first.is_expectation,
+            [e for p in parts for e in p.errors],
+            lift,
         )
 
     def first_failure(self) -> tuple[int, str] | None:
@@ -148,10 +161,18 @@ class ModelEvaluator:
                     limit = info.rk4_dt_limit_s
                     if not s.dt_s < limit:
                         raise ParameterError(
-                            f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)", "study.dt_s", repr(s.dt_s), f"< {limit:.4g} s"
+                            f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)",
+                            "study.dt_s",
+                            repr(s.dt_s),
+                            f"< {limit:.4g} s",
                         )
                 if s.method == "spectral" and nonlinearities(m):
-                    raise ParameterError(f"the model is not linear ({'; '.join(nonlinearities(m))})", "study.method", "'spectral'", "a linear model")
+                    raise ParameterError(
+                        f"the model is not linear ({'; '.join(nonlinearities(m))})",
+                        "study.method",
+                        "'spectral'",
+                        "a linear model",
+                    )
             except ParameterError as e:
                 models.append(None)
                 errors.append(f"{_show(point)}: {e}")
@@ -195,12 +216,18 @@ class ModelEvaluator:
             for j, i in enumerate(ok):
                 if run_errors[j].any():
                     first = next(e for e in r.errors[j * S * R : (j + 1) * S * R] if e is not None)
-                    errors[i] = f"{_show(dict(zip(self.names, map(float, values[i]))))}: {int(run_errors[j].sum())} of {S * R} runs failed; first: {first}"
+                    errors[i] = (
+                        f"{_show(dict(zip(self.names, map(float, values[i]))))}: {int(run_errors[j].sum())} of {S * R} runs failed; first: {first}"
+                    )
         runs = per_speed
         if s.weights is not None:
             durations = [s.length_m / check.kmh_to_ms(v) for v in s.speeds_kmh]
             agg = np.stack(
-                [combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations) for k, o in enumerate(s.outputs)], axis=1
+                [
+                    combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations)
+                    for k, o in enumerate(s.outputs)
+                ],
+                axis=1,
             )
             runs = np.concatenate([per_speed, agg[:, None, :, :]], axis=1)
         return Evaluation(self.outputs, self.labels, runs, self.is_expectation, errors, liftoff)
@@ -259,10 +286,16 @@ class FunctionEvaluator:
             y = y[:, :, None]
         if y.shape[:2] != (n, len(self.outputs)):
             raise ParameterError(
-                f"the function returned shape {y.shape} for {n} points and {len(self.outputs)} outputs", "fn", str(y.shape), f"({n}, {len(self.outputs)}[, R])"
+                f"the function returned shape {y.shape} for {n} points and {len(self.outputs)} outputs",
+                "fn",
+                str(y.shape),
+                f"({n}, {len(self.outputs)}[, R])",
             )
         runs = np.repeat(y[:, None, :, :], len(self.labels), axis=1)
-        errors: list[str | None] = [None if np.all(np.isfinite(y[i])) else f"{_show(dict(zip(self.names, values[i])))}: non-finite value" for i in range(n)]
+        errors: list[str | None] = [
+            None if np.all(np.isfinite(y[i])) else f"{_show(dict(zip(self.names, values[i])))}: non-finite value"
+            for i in range(n)
+        ]
         return Evaluation(self.outputs, self.labels, runs, self.is_expectation and y.shape[-1] == 1, errors)
 
 
@@ -282,7 +315,9 @@ class Eq13Evaluator(FunctionEvaluator):
 
     def __init__(self, study: Study):
         self.study = study
-        super().__init__(self._f, study.space.names, ("eq13.f",), labels=study.labels, key=f"eq13|{study.fingerprint()}")
+        super().__init__(
+            self._f, study.space.names, ("eq13.f",), labels=study.labels, key=f"eq13|{study.fingerprint()}"
+        )
 
     def _f(self, values: np.ndarray, names: Sequence[str]) -> np.ndarray:
         return eq13(values, names, self.study.speeds_kmh, self.study.base)
@@ -295,7 +330,9 @@ class Eq13Evaluator(FunctionEvaluator):
             agg = combine_over_speeds("a_w_ms2", per_speed, self.study.weights, [1.0] * per_speed.shape[1])
             runs = np.concatenate([runs, agg[:, None, None, None]], axis=1)
         errors: list[str | None] = [
-            None if np.all(np.isfinite(per_speed[i])) else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative"
+            None
+            if np.all(np.isfinite(per_speed[i]))
+            else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative"
             for i in range(len(values))
         ]
         return Evaluation(self.outputs, self.labels, runs, True, errors)

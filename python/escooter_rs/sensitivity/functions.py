@@ -44,7 +44,10 @@ def ishigami(x: np.ndarray, names: Sequence[str], a: float = ISHIGAMI_A, b: floa
     missing = [n for n in ("x1", "x2", "x3") if n not in cols]
     if missing:
         raise ParameterError(
-            f"the Ishigami function needs parameters x1, x2, x3 (missing {', '.join(missing)})", "parameters", repr(cols), "x1, x2, x3 (and any dummies)"
+            f"the Ishigami function needs parameters x1, x2, x3 (missing {', '.join(missing)})",
+            "parameters",
+            repr(cols),
+            "x1, x2, x3 (and any dummies)",
         )
     x = np.atleast_2d(np.asarray(x, dtype=float))
     x1, x2, x3 = (x[:, cols.index(n)] for n in ("x1", "x2", "x3"))
@@ -73,10 +76,21 @@ def eq13(x: np.ndarray, names: Sequence[str], speeds_kmh: Sequence[float], base:
     out = np.full((x.shape[0], len(speeds_kmh)), np.nan)
     for i, row in enumerate(x):
         v = dict(zip(names, row))
-        m, cx, cz = v.get("frame_mass_kg", f0.mass_kg), v.get("frame_cog_x_m", f0.cog_x_m), v.get("frame_cog_z_m", f0.cog_z_m)
-        i_cog = v["frame_iyy_origin_kgm2"] - m * (cx**2 + cz**2) if "frame_iyy_origin_kgm2" in v else v.get("frame_iyy_cog_kgm2", f0.iyy_cog_kgm2)
+        m, cx, cz = (
+            v.get("frame_mass_kg", f0.mass_kg),
+            v.get("frame_cog_x_m", f0.cog_x_m),
+            v.get("frame_cog_z_m", f0.cog_z_m),
+        )
+        i_cog = (
+            v["frame_iyy_origin_kgm2"] - m * (cx**2 + cz**2)
+            if "frame_iyy_origin_kgm2" in v
+            else v.get("frame_iyy_cog_kgm2", f0.iyy_cog_kgm2)
+        )
         if not i_cog >= 0:
             continue
         g = frame_driver_geometry(RigidPart(m, cx, cz, i_cog), base.rider)
-        out[i] = [eq13_seed001(s, m, g["frame_driver_iyy_origin_kgm2"], g["frame_driver_cog_z_m"], g["frame_driver_cog_x_m"]) for s in speeds_kmh]
+        out[i] = [
+            eq13_seed001(s, m, g["frame_driver_iyy_origin_kgm2"], g["frame_driver_cog_z_m"], g["frame_driver_cog_x_m"])
+            for s in speeds_kmh
+        ]
     return out

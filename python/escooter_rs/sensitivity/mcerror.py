@@ -18,7 +18,9 @@ import numpy as np
 __all__ = ["bootstrap_realisations", "point_noise"]
 
 
-def bootstrap_realisations(runs: np.ndarray, statistic: Callable[[np.ndarray], np.ndarray], n_boot: int, seed: int) -> np.ndarray:
+def bootstrap_realisations(
+    runs: np.ndarray, statistic: Callable[[np.ndarray], np.ndarray], n_boot: int, seed: int
+) -> np.ndarray:
     """Replicates of ``statistic(values)`` with the realisations (last axis of ``runs``) resampled.
 
     ``runs``: (..., R); ``statistic`` maps the means (...) to an array. Returns (n_boot, *shape)."""

@@ -124,7 +124,10 @@ class MorrisResult:
                         "parameters": {
                             name: {
                                 "mu_star": float(self.mu_star[o, c, p]),
-                                "mu_star_ci95": [float(self.mu_star[o, c, p] - h[o, c, p]), float(self.mu_star[o, c, p] + h[o, c, p])],
+                                "mu_star_ci95": [
+                                    float(self.mu_star[o, c, p] - h[o, c, p]),
+                                    float(self.mu_star[o, c, p] + h[o, c, p]),
+                                ],
                                 "mu": float(self.mu[o, c, p]),
                                 "sigma": float(self.sigma[o, c, p]),
                             }
@@ -153,7 +156,9 @@ def morris_screening(
     problem = space.salib_problem()
     unit = sample.sample(problem, int(settings.trajectories), num_levels=int(settings.levels), seed=int(settings.seed))
     values = space.values(unit)
-    ev = evaluate_points(evaluator, values, batch_points=batch_points, client=client, n_threads=n_threads, progress=progress)
+    ev = evaluate_points(
+        evaluator, values, batch_points=batch_points, client=client, n_threads=n_threads, progress=progress
+    )
     notes = describe(evaluator, ev)
     n_out, L, D = len(ev.outputs), len(ev.labels), space.dimension
 
@@ -164,7 +169,13 @@ def morris_screening(
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
                     si = analyze.analyze(
-                        problem, unit, Y[:, c, o], num_resamples=resamples, conf_level=0.95, num_levels=int(settings.levels), seed=int(settings.seed)
+                        problem,
+                        unit,
+                        Y[:, c, o],
+                        num_resamples=resamples,
+                        conf_level=0.95,
+                        num_levels=int(settings.levels),
+                        seed=int(settings.seed),
                     )
                 out[:, c, o] = [si["mu_star"], si["mu"], si["sigma"], si["mu_star_conf"]]
         return out
@@ -179,5 +190,18 @@ def morris_screening(
         return np.moveaxis(a, 0, 1)
 
     return MorrisResult(
-        space.names, ev.outputs, ev.labels, ocd(est[0]), ocd(est[1]), ocd(est[2]), ocd(est[3]), mc, unit, values, ev, settings, notes, time.perf_counter() - t0
+        space.names,
+        ev.outputs,
+        ev.labels,
+        ocd(est[0]),
+        ocd(est[1]),
+        ocd(est[2]),
+        ocd(est[3]),
+        mc,
+        unit,
+        values,
+        ev,
+        settings,
+        notes,
+        time.perf_counter() - t0,
     )

@@ -69,7 +69,17 @@ def pareto_mask(f: np.ndarray) -> np.ndarray:
 class _Cache:
     """Evaluates design points once each (in batches) and remembers target outputs, static quantities and validity."""
 
-    def __init__(self, evaluator: Any, study: Study, problem: Problem, space: ParameterSpace, *, batch_points: int, client: Any, n_threads: int | None):
+    def __init__(
+        self,
+        evaluator: Any,
+        study: Study,
+        problem: Problem,
+        space: ParameterSpace,
+        *,
+        batch_points: int,
+        client: Any,
+        n_threads: int | None,
+    ):
         self.evaluator, self.study, self.problem, self.space = evaluator, study, problem, space
         self.batch_points, self.client, self.n_threads = batch_points, client, n_threads
         self.targets = problem.targets
@@ -90,7 +100,14 @@ class _Cache:
         if todo:
             uniq = {keys[i]: i for i in todo}
             rows = values[list(uniq.values())]
-            ev = evaluate_points(self.evaluator, rows, batch_points=self.batch_points, client=self.client, n_threads=self.n_threads, fail_fast=False)
+            ev = evaluate_points(
+                self.evaluator,
+                rows,
+                batch_points=self.batch_points,
+                client=self.client,
+                n_threads=self.n_threads,
+                fail_fast=False,
+            )
             if ev.liftoff is not None and np.isfinite(ev.liftoff).any():
                 self.liftoff_max = max(self.liftoff_max, float(np.nanmax(ev.liftoff)))
             if not self.notes:
@@ -206,7 +223,9 @@ def _to_values(space: ParameterSpace, x: np.ndarray) -> np.ndarray:
     return x
 
 
-def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[Target, float] | None, *, init: Any, seed: int) -> tuple[np.ndarray, Any]:
+def _minimise(
+    cache: _Cache, problem: Problem, objective: Target, extra: tuple[Target, float] | None, *, init: Any, seed: int
+) -> tuple[np.ndarray, Any]:
     """One constrained DE run (+ COBYLA polish): the best design's values and scipy's result."""
     from scipy.optimize import NonlinearConstraint, differential_evolution, minimize
 
@@ -274,8 +293,16 @@ def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[T
             x[free] = np.clip(z, lo, hi)
             return x
 
-        cob_cons = [{"type": "ineq", "fun": (lambda z, k=k: highs[k] - constraint_values(sub(z))[k])} for k in range(len(highs)) if np.isfinite(highs[k])]
-        cob_cons += [{"type": "ineq", "fun": (lambda z, k=k: constraint_values(sub(z))[k] - lows[k])} for k in range(len(lows)) if np.isfinite(lows[k])]
+        cob_cons = [
+            {"type": "ineq", "fun": (lambda z, k=k: highs[k] - constraint_values(sub(z))[k])}
+            for k in range(len(highs))
+            if np.isfinite(highs[k])
+        ]
+        cob_cons += [
+            {"type": "ineq", "fun": (lambda z, k=k: constraint_values(sub(z))[k] - lows[k])}
+            for k in range(len(lows))
+            if np.isfinite(lows[k])
+        ]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             pol = minimize(
@@ -307,7 +334,9 @@ def optimise(
     timings: dict[str, float] = {}
     evaluator = ModelEvaluator(study)
     space = study.space
-    cache = _Cache(evaluator, study, problem, space, batch_points=study.batch_points, client=client, n_threads=n_threads)
+    cache = _Cache(
+        evaluator, study, problem, space, batch_points=study.batch_points, client=client, n_threads=n_threads
+    )
     say = progress or (lambda _msg: None)
     # The reference design (the base model's own values) is re-evaluated at the end: check it first.
     reference = space.reference(study.base)
@@ -334,7 +363,9 @@ def optimise(
         cons_values[c.label] = v
         feasible &= (c.low is None or v >= c.low - 1e-12) and (c.high is None or v <= c.high + 1e-12)
     if not feasible:
-        log.warning("the optimiser found no design that satisfies every constraint; the result is the least infeasible one")
+        log.warning(
+            "the optimiser found no design that satisfies every constraint; the result is the least infeasible one"
+        )
     optimum = space.point(opt_values)
 
     pareto_df = None
@@ -343,7 +374,11 @@ def optimise(
         t1 = time.perf_counter()
         f1, f2 = problem.pareto
         say(f"Pareto front of {f1.label} against {f2.label}: {problem.pareto_points} points")
-        a, res_a = (x_opt, res) if f1 == problem.objective else _minimise(cache, problem, f1, None, init="latinhypercube", seed=problem.optimiser.seed)
+        a, res_a = (
+            (x_opt, res)
+            if f1 == problem.objective
+            else _minimise(cache, problem, f1, None, init="latinhypercube", seed=problem.optimiser.seed)
+        )
         b, _res_b = _minimise(cache, problem, f2, None, init="latinhypercube", seed=problem.optimiser.seed + 1)
         ta, _, _ = cache.rows(_to_values(space, a))
         tb, _, _ = cache.rows(_to_values(space, b))
@@ -360,13 +395,24 @@ def optimise(
     # Re-evaluation: Monte Carlo of the model itself on roads the optimisation did not use.
     t2 = time.perf_counter()
     offset = study.realisation_offset + (study.n_realisations if study.method == "mc" else 0)
-    mc_study = dataclasses.replace(study, method="mc", n_realisations=int(problem.reevaluate.n_realisations), realisation_offset=int(offset))
+    mc_study = dataclasses.replace(
+        study, method="mc", n_realisations=int(problem.reevaluate.n_realisations), realisation_offset=int(offset)
+    )
     mc_eval = ModelEvaluator(mc_study)
-    designs = [("reference", np.array([reference[n] for n in space.names])), ("optimum", opt_values)] + [(f"pareto_{i}", r) for i, r in enumerate(front_rows)]
+    designs = [("reference", np.array([reference[n] for n in space.names])), ("optimum", opt_values)] + [
+        (f"pareto_{i}", r) for i, r in enumerate(front_rows)
+    ]
     say(
         f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices {offset}..{offset + mc_study.n_realisations - 1}, common to all)"
     )
-    ev = evaluate_points(mc_eval, np.array([d[1] for d in designs]), batch_points=len(designs), client=client, n_threads=n_threads, fail_fast=False)
+    ev = evaluate_points(
+        mc_eval,
+        np.array([d[1] for d in designs]),
+        batch_points=len(designs),
+        client=client,
+        n_threads=n_threads,
+        fail_fast=False,
+    )
     rows = []
     import pandas as pd
 
@@ -410,8 +456,12 @@ def optimise(
         tvf, _, _ = cache.rows(np.array(front_rows))
         prow = []
         for i, r in enumerate(front_rows):
-            mc1 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)].iloc[0]
-            mc2 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)].iloc[0]
+            mc1 = reeval[
+                (reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)
+            ].iloc[0]
+            mc2 = reeval[
+                (reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)
+            ].iloc[0]
             prow.append(
                 {
                     "point": i,
@@ -433,7 +483,11 @@ def optimise(
     t3 = time.perf_counter()
     cut_rows, cut_meta = [], []
     for j, p in enumerate(space.parameters):
-        grid = np.asarray(p.levels, dtype=float) if p.levels is not None else np.linspace(p.low, p.high, int(response_points))
+        grid = (
+            np.asarray(p.levels, dtype=float)
+            if p.levels is not None
+            else np.linspace(p.low, p.high, int(response_points))
+        )
         for g in grid:
             r = opt_values.copy()
             r[j] = g
@@ -442,7 +496,12 @@ def optimise(
     tvc, _, validc = cache.rows(np.array(cut_rows))
     response = pd.DataFrame(
         [
-            {"parameter": n, "value": g, "valid": bool(validc[i]), **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)}}
+            {
+                "parameter": n,
+                "value": g,
+                "valid": bool(validc[i]),
+                **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)},
+            }
             for i, (n, g) in enumerate(cut_meta)
         ]
     )

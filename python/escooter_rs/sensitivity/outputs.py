@@ -77,7 +77,9 @@ def function_output(name: str) -> Output:
     return Output(name, "f")
 
 
-def combine_over_speeds(figure: str, x: np.ndarray, weights: Sequence[float], durations_s: Sequence[float]) -> np.ndarray:
+def combine_over_speeds(
+    figure: str, x: np.ndarray, weights: Sequence[float], durations_s: Sequence[float]
+) -> np.ndarray:
     """Combine per-speed values ``x[..., s]`` into the ride's figure (module docstring's rules)."""
     w = np.asarray(weights, dtype=float)
     x = np.asarray(x, dtype=float)
@@ -95,4 +97,9 @@ def combine_over_speeds(figure: str, x: np.ndarray, weights: Sequence[float], du
         return np.max(x[..., on], axis=-1)
     if rule == "min":
         return np.min(x[..., on], axis=-1)
-    raise ParameterError(f"no rule to combine figure {figure!r} over speeds", "figure", repr(figure), ", ".join((*COMFORT_FIGURES, *HOLDING_FIGURES)))
+    raise ParameterError(
+        f"no rule to combine figure {figure!r} over speeds",
+        "figure",
+        repr(figure),
+        ", ".join((*COMFORT_FIGURES, *HOLDING_FIGURES)),
+    )

@@ -28,7 +28,16 @@ from ..model import ScooterModel
 from .outputs import WEIGHTED
 from .spec import Study
 
-__all__ = ["Target", "Constraint", "OptimiserSettings", "ReevaluateSettings", "Problem", "problem_from_dict", "QUANTITIES", "quantity"]
+__all__ = [
+    "Target",
+    "Constraint",
+    "OptimiserSettings",
+    "ReevaluateSettings",
+    "Problem",
+    "problem_from_dict",
+    "QUANTITIES",
+    "quantity",
+]
 
 #: Static quantities of a design point's model a constraint may bound (besides numeric key paths).
 QUANTITIES = {
@@ -110,7 +119,9 @@ class OptimiserSettings:
         check.integer(f"{where}.seed", self.seed, minimum=0, maximum=2**32 - 1)
         check.positive(f"{where}.tol", self.tol)
         if not isinstance(self.polish, bool):
-            raise ParameterError(f"`{where}.polish` must be true or false", f"{where}.polish", repr(self.polish), "true | false")
+            raise ParameterError(
+                f"`{where}.polish` must be true or false", f"{where}.polish", repr(self.polish), "true | false"
+            )
 
 
 @dataclass(frozen=True)
@@ -145,12 +156,21 @@ class Problem:
 
 def _target(d: Any, study: Study, where: str) -> Target:
     if not isinstance(d, Mapping):
-        raise ParameterError(f"`{where}` must be a table with `output` (and `speed`)", where, repr(d), "{output = ..., speed = ...}")
+        raise ParameterError(
+            f"`{where}` must be a table with `output` (and `speed`)", where, repr(d), "{output = ..., speed = ...}"
+        )
     bad = sorted(set(d) - {"output", "speed"})
     if bad:
-        raise ParameterError(f"unknown key(s) {bad} in `{where}` (known: output, speed)", f"{where}.{bad[0]}", repr(bad), "output, speed")
+        raise ParameterError(
+            f"unknown key(s) {bad} in `{where}` (known: output, speed)", f"{where}.{bad[0]}", repr(bad), "output, speed"
+        )
     if "output" not in d:
-        raise ParameterError(f"`{where}` needs `output` (one of the study's outputs)", f"{where}.output", "missing", ", ".join(o.name for o in study.outputs))
+        raise ParameterError(
+            f"`{where}` needs `output` (one of the study's outputs)",
+            f"{where}.output",
+            "missing",
+            ", ".join(o.name for o in study.outputs),
+        )
     names = [o.name for o in study.outputs]
     if d["output"] not in names:
         raise ParameterError(
@@ -164,7 +184,10 @@ def _target(d: Any, study: Study, where: str) -> Target:
     label = speed if isinstance(speed, str) else f"{float(speed):g}"
     if label not in study.labels:
         raise ParameterError(
-            f"`{where}.speed` = {speed!r} is not a speed of the study ({', '.join(study.labels)})", f"{where}.speed", repr(speed), ", ".join(study.labels)
+            f"`{where}.speed` = {speed!r} is not a speed of the study ({', '.join(study.labels)})",
+            f"{where}.speed",
+            repr(speed),
+            ", ".join(study.labels),
         )
     return Target(str(d["output"]), label)
 
@@ -174,7 +197,9 @@ def _bound(d: Mapping[str, Any], key: str, where: str) -> float | None:
         return None
     v = d[key]
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-        raise ParameterError(f"`{where}.{key}` = {v!r} is not a finite number", f"{where}.{key}", repr(v), "a finite number")
+        raise ParameterError(
+            f"`{where}.{key}` = {v!r} is not a finite number", f"{where}.{key}", repr(v), "a finite number"
+        )
     return float(v)
 
 
@@ -186,7 +211,12 @@ def _settings(cls: Any, d: Any, where: str) -> Any:
     known = {f.name for f in dataclasses.fields(cls)}
     bad = sorted(set(d) - known)
     if bad:
-        raise ParameterError(f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})", f"{where}.{bad[0]}", repr(bad), ", ".join(sorted(known)))
+        raise ParameterError(
+            f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})",
+            f"{where}.{bad[0]}",
+            repr(bad),
+            ", ".join(sorted(known)),
+        )
     s = cls(**dict(d))
     s.check(where)
     return s
@@ -195,16 +225,26 @@ def _settings(cls: Any, d: Any, where: str) -> Any:
 def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
     """The problem of a spec's [objective], [[constraints]], [pareto], [optimiser], [reevaluate]."""
     if study.evaluator != "model":
-        raise ParameterError('an optimisation needs the scooter model (`study.evaluator` = "model")', "study.evaluator", repr(study.evaluator), "model")
+        raise ParameterError(
+            'an optimisation needs the scooter model (`study.evaluator` = "model")',
+            "study.evaluator",
+            repr(study.evaluator),
+            "model",
+        )
     if "objective" not in rest:
         raise ParameterError(
-            'the spec has no [objective] (e.g. output = "deck_az.a_w_ms2", speed = "weighted")', "objective", "missing", "[objective] output = ..."
+            'the spec has no [objective] (e.g. output = "deck_az.a_w_ms2", speed = "weighted")',
+            "objective",
+            "missing",
+            "[objective] output = ...",
         )
     objective = _target(rest["objective"], study, "objective")
     cons = []
     raw = rest.get("constraints", [])
     if isinstance(raw, Mapping) or not isinstance(raw, Sequence):
-        raise ParameterError("constraints are an array of tables: [[constraints]]", "constraints", repr(raw), "[[constraints]] ...")
+        raise ParameterError(
+            "constraints are an array of tables: [[constraints]]", "constraints", repr(raw), "[[constraints]] ..."
+        )
     for i, c in enumerate(raw):
         where = f"constraints[{i}]"
         if not isinstance(c, Mapping):
@@ -219,17 +259,30 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
             )
         lo, hi = _bound(c, "min", where), _bound(c, "max", where)
         if lo is None and hi is None:
-            raise ParameterError(f"`{where}` bounds nothing: give `min`, `max` or both", where, repr(dict(c)), "min and/or max")
+            raise ParameterError(
+                f"`{where}` bounds nothing: give `min`, `max` or both", where, repr(dict(c)), "min and/or max"
+            )
         if lo is not None and hi is not None and not lo <= hi:
-            raise ParameterError(f"`{where}`: min = {lo:g} is above max = {hi:g}", f"{where}.min", repr(lo), "min <= max")
+            raise ParameterError(
+                f"`{where}`: min = {lo:g} is above max = {hi:g}", f"{where}.min", repr(lo), "min <= max"
+            )
         if ("output" in c) == ("quantity" in c):
-            raise ParameterError(f"`{where}` needs either `output` (with `speed`) or `quantity`", where, repr(dict(c)), "output | quantity")
+            raise ParameterError(
+                f"`{where}` needs either `output` (with `speed`) or `quantity`",
+                where,
+                repr(dict(c)),
+                "output | quantity",
+            )
         if "output" in c:
-            cons.append(Constraint(lo, hi, target=_target({k: c[k] for k in ("output", "speed") if k in c}, study, where)))
+            cons.append(
+                Constraint(lo, hi, target=_target({k: c[k] for k in ("output", "speed") if k in c}, study, where))
+            )
         else:
             q = c["quantity"]
             if not isinstance(q, str):
-                raise ParameterError(f"`{where}.quantity` must be a name", f"{where}.quantity", repr(q), ", ".join(QUANTITIES))
+                raise ParameterError(
+                    f"`{where}.quantity` must be a name", f"{where}.quantity", repr(q), ", ".join(QUANTITIES)
+                )
             if q not in QUANTITIES:
                 try:
                     v = study.base.get(q)
@@ -242,7 +295,10 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
                     ) from None
                 if isinstance(v, bool) or not isinstance(v, (int, float)):
                     raise ParameterError(
-                        f"`{where}.quantity` = {q!r}: the model's value there is {v!r}, not a number", f"{where}.quantity", repr(q), "a numeric key path"
+                        f"`{where}.quantity` = {q!r}: the model's value there is {v!r}, not a number",
+                        f"{where}.quantity",
+                        repr(q),
+                        "a numeric key path",
                     )
             cons.append(Constraint(lo, hi, quantity=q))
     pareto = None
@@ -253,7 +309,12 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
             raise ParameterError("[pareto] must be a table", "pareto", repr(p), "objectives = [..., ...], points = N")
         bad = sorted(set(p) - {"objectives", "points"})
         if bad:
-            raise ParameterError(f"unknown key(s) {bad} in [pareto] (known: objectives, points)", f"pareto.{bad[0]}", repr(bad), "objectives, points")
+            raise ParameterError(
+                f"unknown key(s) {bad} in [pareto] (known: objectives, points)",
+                f"pareto.{bad[0]}",
+                repr(bad),
+                "objectives, points",
+            )
         objs = p.get("objectives")
         if not isinstance(objs, Sequence) or isinstance(objs, str) or len(objs) != 2:
             raise ParameterError(
@@ -264,7 +325,12 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
             )
         pareto = (_target(objs[0], study, "pareto.objectives[0]"), _target(objs[1], study, "pareto.objectives[1]"))
         if pareto[0] == pareto[1]:
-            raise ParameterError("`pareto.objectives` names the same target twice", "pareto.objectives", repr(objs), "two different targets")
+            raise ParameterError(
+                "`pareto.objectives` names the same target twice",
+                "pareto.objectives",
+                repr(objs),
+                "two different targets",
+            )
         points = check.integer("pareto.points", p.get("points", 7), minimum=3, maximum=50)
     return Problem(
         objective,

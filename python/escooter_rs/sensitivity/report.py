@@ -106,10 +106,15 @@ def samples_table(result: Any) -> Any:
     return df
 
 
-def write_sensitivity(result: Any, out: str | Path, *, plots: bool = True, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+def write_sensitivity(
+    result: Any, out: str | Path, *, plots: bool = True, extra: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """Write a Sobol' or Morris result to ``out`` (module docstring); returns the summary document."""
     p = _prepare(out)
-    files = {"indices": str(write_table(result.to_pandas(), p, "indices")), "samples": str(write_table(samples_table(result), p, "samples"))}
+    files = {
+        "indices": str(write_table(result.to_pandas(), p, "indices")),
+        "samples": str(write_table(samples_table(result), p, "samples")),
+    }
     doc = result.to_json()
     doc["tables_format"] = table_format()
     doc.update(extra or {})
@@ -184,7 +189,9 @@ def _plot_response(plt: Any, result: Any, out: Path) -> dict[str, str]:
     return files
 
 
-def write_optimisation(result: Any, out: str | Path, *, plots: bool = True, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+def write_optimisation(
+    result: Any, out: str | Path, *, plots: bool = True, extra: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """Write an optimisation result to ``out`` (module docstring); returns the summary document."""
     p = _prepare(out)
     files = {

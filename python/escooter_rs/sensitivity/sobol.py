@@ -127,7 +127,12 @@ class SobolResult:
         return xr.Dataset(
             data,
             coords={"output": list(self.outputs), "speed": list(self.labels), "parameter": list(self.names)},
-            attrs={"analysis": "sobol", "n_evaluations": self.n_evaluations, "n_base": self.settings.n_base, "method": str(self.notes.get("method"))},
+            attrs={
+                "analysis": "sobol",
+                "n_evaluations": self.n_evaluations,
+                "n_base": self.settings.n_base,
+                "method": str(self.notes.get("method")),
+            },
         )
 
     def to_json(self) -> dict[str, Any]:
@@ -144,7 +149,13 @@ class SobolResult:
         }
         for o, out in enumerate(self.outputs):
             for c, lab in enumerate(self.labels):
-                entry: dict[str, Any] = {"output": out, "speed": lab, "mean": float(self.mean[o, c]), "variance": float(self.variance[o, c]), "parameters": {}}
+                entry: dict[str, Any] = {
+                    "output": out,
+                    "speed": lab,
+                    "mean": float(self.mean[o, c]),
+                    "variance": float(self.variance[o, c]),
+                    "parameters": {},
+                }
                 for p, name in enumerate(self.names):
                     entry["parameters"][name] = {
                         which: {
@@ -159,7 +170,12 @@ class SobolResult:
                         for which in ("S1", "ST")
                     }
                 if self.S2 is not None:
-                    entry["S2"] = {f"{a}×{b}": float(self.S2[o, c, i, j]) for i, a in enumerate(self.names) for j, b in enumerate(self.names) if j > i}
+                    entry["S2"] = {
+                        f"{a}×{b}": float(self.S2[o, c, i, j])
+                        for i, a in enumerate(self.names)
+                        for j, b in enumerate(self.names)
+                        if j > i
+                    }
                 doc["indices"].append(entry)
         return doc
 
@@ -180,9 +196,17 @@ def sobol_indices(
     settings.check()
     sample, analyze = _salib()
     problem = space.salib_problem()
-    unit = sample.sample(problem, int(settings.n_base), calc_second_order=bool(settings.second_order), scramble=True, seed=int(settings.seed))
+    unit = sample.sample(
+        problem,
+        int(settings.n_base),
+        calc_second_order=bool(settings.second_order),
+        scramble=True,
+        seed=int(settings.seed),
+    )
     values = space.values(unit)
-    ev = evaluate_points(evaluator, values, batch_points=batch_points, client=client, n_threads=n_threads, progress=progress)
+    ev = evaluate_points(
+        evaluator, values, batch_points=batch_points, client=client, n_threads=n_threads, progress=progress
+    )
     notes = describe(evaluator, ev)
     Y = ev.values  # (n, conditions, outputs)
     n_out, L, D = len(ev.outputs), len(ev.labels), space.dimension
@@ -200,7 +224,12 @@ def sobol_indices(
                 res["S1_sampling"][o, c] = res["ST_sampling"][o, c] = 0.0
                 continue
             si = analyze.analyze(
-                problem, y, calc_second_order=bool(settings.second_order), num_resamples=int(settings.bootstrap), conf_level=0.95, seed=int(settings.seed)
+                problem,
+                y,
+                calc_second_order=bool(settings.second_order),
+                num_resamples=int(settings.bootstrap),
+                conf_level=0.95,
+                seed=int(settings.seed),
             )
             res["S1"][o, c], res["ST"][o, c] = si["S1"], si["ST"]
             res["S1_sampling"][o, c], res["ST_sampling"][o, c] = si["S1_conf"], si["ST_conf"]
@@ -208,14 +237,25 @@ def sobol_indices(
                 S2[o, c], S2c[o, c] = si["S2"], si["S2_conf"]
     if not ev.is_expectation:
         reps = bootstrap_realisations(
-            ev.runs, lambda v: _point_estimates(analyze, v, D, int(settings.n_base), bool(settings.second_order)), settings.mc_bootstrap, settings.seed + 1
+            ev.runs,
+            lambda v: _point_estimates(analyze, v, D, int(settings.n_base), bool(settings.second_order)),
+            settings.mc_bootstrap,
+            settings.seed + 1,
         )
         half = Z95 * np.nanstd(reps, axis=0, ddof=1)  # (L, n_out, 2, D)
         res["S1_mc"] = np.moveaxis(half[:, :, 0, :], 0, 1)
         res["ST_mc"] = np.moveaxis(half[:, :, 1, :], 0, 1)
         noise = point_noise(ev.runs)
-        notes["point_relative_se_median"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["relative_se"][c, o]) for o in range(n_out) for c in range(L)}
-        notes["noise_to_variance"] = {f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["noise_to_variance"][c, o]) for o in range(n_out) for c in range(L)}
+        notes["point_relative_se_median"] = {
+            f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["relative_se"][c, o])
+            for o in range(n_out)
+            for c in range(L)
+        }
+        notes["noise_to_variance"] = {
+            f"{ev.outputs[o]} at {ev.labels[c]}": float(noise["noise_to_variance"][c, o])
+            for o in range(n_out)
+            for c in range(L)
+        }
     return SobolResult(
         space.names,
         ev.outputs,

@@ -53,19 +53,31 @@ class Parameter:
             if model:
                 Factor(self.name, tuple(self.levels)).check(base)
             elif len(set(self.levels)) != len(self.levels):
-                raise ParameterError(f"`{key}` repeats a level: {list(self.levels)}", key, repr(list(self.levels)), "distinct levels")
+                raise ParameterError(
+                    f"`{key}` repeats a level: {list(self.levels)}", key, repr(list(self.levels)), "distinct levels"
+                )
             if len(self.levels) < 2:
                 raise ParameterError(
-                    f"`{key}`: give two or more levels (one level is a constant, not a parameter)", key, repr(list(self.levels)), "two or more distinct levels"
+                    f"`{key}`: give two or more levels (one level is a constant, not a parameter)",
+                    key,
+                    repr(list(self.levels)),
+                    "two or more distinct levels",
                 )
             return
         for label, v in (("low", self.low), ("high", self.high)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ParameterError(f"`{key}.{label}` = {v!r} is not a finite number", f"{key}.{label}", repr(v), "a finite number")
+                raise ParameterError(
+                    f"`{key}.{label}` = {v!r} is not a finite number", f"{key}.{label}", repr(v), "a finite number"
+                )
         if model:
             Factor(self.name, (float(self.low), float(self.high))).check(base)
         if not self.high > self.low:
-            raise ParameterError(f"`{key}`: low = {self.low:g} must be below high = {self.high:g}", key, f"[{self.low:g}, {self.high:g}]", "low < high")
+            raise ParameterError(
+                f"`{key}`: low = {self.low:g} must be below high = {self.high:g}",
+                key,
+                f"[{self.low:g}, {self.high:g}]",
+                "low < high",
+            )
 
     def value(self, u: float) -> float:
         """The value at unit-cube coordinate ``u`` in [0, 1]."""
@@ -92,16 +104,22 @@ class Parameter:
             if keys == {"levels"}:
                 levels = spec["levels"]
                 if not isinstance(levels, Sequence) or isinstance(levels, str):
-                    raise ParameterError(f"`{key}.levels` must be a list of numbers", f"{key}.levels", repr(levels), "a list of numbers")
+                    raise ParameterError(
+                        f"`{key}.levels` must be a list of numbers", f"{key}.levels", repr(levels), "a list of numbers"
+                    )
                 return cls(name, levels=tuple(_num(v, f"{key}.levels") for v in levels))
             if keys == {"reference", "percent"}:
                 ref = _num(spec["reference"], f"{key}.reference")
                 pct = spec["percent"]
                 if not isinstance(pct, Sequence) or isinstance(pct, str) or len(pct) != 2:
-                    raise ParameterError(f"`{key}.percent` must be [p_low, p_high]", f"{key}.percent", repr(pct), "[p_low, p_high]")
+                    raise ParameterError(
+                        f"`{key}.percent` must be [p_low, p_high]", f"{key}.percent", repr(pct), "[p_low, p_high]"
+                    )
                 lo, hi = (ref * (1 + _num(p, f"{key}.percent") / 100.0) for p in pct)
                 return cls(name, min(lo, hi), max(lo, hi))
-            raise ParameterError(f"`{key}`: unknown form {sorted(keys)} (give {allowed})", key, repr(sorted(keys)), allowed)
+            raise ParameterError(
+                f"`{key}`: unknown form {sorted(keys)} (give {allowed})", key, repr(sorted(keys)), allowed
+            )
         if isinstance(spec, Sequence) and not isinstance(spec, str) and len(spec) == 2:
             return cls(name, _num(spec[0], f"{key}[0]"), _num(spec[1], f"{key}[1]"))
         raise ParameterError(f"`{key}`: give a range or levels, got {spec!r}", key, repr(spec), allowed)
@@ -130,10 +148,14 @@ class ParameterSpace:
     def check(self, base: ScooterModel | None = None, where: str = "parameters", *, model: bool = True) -> None:
         """Every parameter (:meth:`Parameter.check`) and their combination."""
         if not self.parameters:
-            raise ParameterError(f"no parameters: give at least one under [{where}]", where, "{}", "one or more parameters")
+            raise ParameterError(
+                f"no parameters: give at least one under [{where}]", where, "{}", "one or more parameters"
+            )
         names = self.names
         if len(set(names)) != len(names):
-            raise ParameterError(f"a parameter is given twice: {list(names)}", where, repr(list(names)), "distinct parameters")
+            raise ParameterError(
+                f"a parameter is given twice: {list(names)}", where, repr(list(names)), "distinct parameters"
+            )
         if "frame_iyy_origin_kgm2" in names and "frame_iyy_cog_kgm2" in names:
             raise ParameterError(
                 "contradictory parameters: the frame inertia about the origin and about the CoG",
@@ -193,7 +215,11 @@ def reference_value(base: ScooterModel, name: str) -> float:
 
         for bar in (1.5, 2.0, 2.5):
             law = preset("seed000", pressure_bar=bar).tire_front
-            if base.tire_front.law == "quadratic" and base.tire_front.a1_n_per_m == law.a1_n_per_m and base.tire_front.a2_n_per_m2 == law.a2_n_per_m2:
+            if (
+                base.tire_front.law == "quadratic"
+                and base.tire_front.a1_n_per_m == law.a1_n_per_m
+                and base.tire_front.a2_n_per_m2 == law.a2_n_per_m2
+            ):
                 return bar
         return math.nan
     return float(base.get(name))

@@ -27,7 +27,16 @@ from ..sweep.engine import METHODS
 from .outputs import SPECTRAL_FIGURES, WEIGHTED, Output, function_output, parse_output
 from .space import Parameter, ParameterSpace
 
-__all__ = ["Study", "SobolSettings", "MorrisSettings", "study_from_dict", "study_from_toml", "load_spec", "EVALUATORS", "flatten_keys"]
+__all__ = [
+    "Study",
+    "SobolSettings",
+    "MorrisSettings",
+    "study_from_dict",
+    "study_from_toml",
+    "load_spec",
+    "EVALUATORS",
+    "flatten_keys",
+]
 
 #: ``model``: the scooter model (the default); ``ishigami``: the test function with known indices;
 #: ``eq13``: seed 001's fitted eq. 13 of the frame's mass geometry (:mod:`.functions`) — both run
@@ -129,7 +138,12 @@ class Study:
         check.one_of("study.evaluator", self.evaluator, EVALUATORS)
         self.space.check(self.base, model=self.evaluator != "ishigami")
         if not self.outputs:
-            raise ParameterError('no outputs: give e.g. outputs = ["deck_az.a_w_ms2"] in [study]', "study.outputs", "[]", "one or more outputs")
+            raise ParameterError(
+                'no outputs: give e.g. outputs = ["deck_az.a_w_ms2"] in [study]',
+                "study.outputs",
+                "[]",
+                "one or more outputs",
+            )
         names = [o.name for o in self.outputs]
         if len(set(names)) != len(names):
             raise ParameterError(f"an output is given twice: {names}", "study.outputs", repr(names), "distinct outputs")
@@ -137,7 +151,9 @@ class Study:
             return
         speeds = check.speeds_kmh("study.speeds_kmh", self.speeds_kmh)
         if len(set(speeds)) != len(speeds):
-            raise ParameterError(f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds")
+            raise ParameterError(
+                f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds"
+            )
         if self.speed_weights is not None:
             if len(self.speed_weights) != len(speeds):
                 raise ParameterError(
@@ -150,7 +166,10 @@ class Study:
                 check.non_negative("study.speed_weights", w)
             if not sum(self.speed_weights) > 0:
                 raise ParameterError(
-                    "speed_weights are all zero", "study.speed_weights", repr(list(self.speed_weights)), "time shares >= 0 with a positive sum"
+                    "speed_weights are all zero",
+                    "study.speed_weights",
+                    repr(list(self.speed_weights)),
+                    "time shares >= 0 with a positive sum",
                 )
         if self.evaluator == "eq13":
             from .functions import EQ13_PARAMETERS
@@ -158,7 +177,10 @@ class Study:
             bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
             if bad:
                 raise ParameterError(
-                    f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables", "parameters", repr(bad), ", ".join(EQ13_PARAMETERS)
+                    f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables",
+                    "parameters",
+                    repr(bad),
+                    ", ".join(EQ13_PARAMETERS),
                 )
             return
         check.one_of("study.method", self.method, METHODS)
@@ -242,7 +264,18 @@ class Study:
 
 _STUDY_KEYS = {f.name for f in dataclasses.fields(Study)} - {"space", "outputs", "base", "road"} | {"outputs"}
 #: Sections a spec may have: the study's, the analyses' and the optimisation's (read by :mod:`.problem`).
-SECTIONS = ("study", "road", "parameters", "sobol", "morris", "objective", "constraints", "pareto", "optimiser", "reevaluate")
+SECTIONS = (
+    "study",
+    "road",
+    "parameters",
+    "sobol",
+    "morris",
+    "objective",
+    "constraints",
+    "pareto",
+    "optimiser",
+    "reevaluate",
+)
 
 
 def flatten_keys(d: Mapping[str, Any], is_leaf: Any, prefix: str = "") -> dict[str, Any]:
@@ -270,7 +303,12 @@ def _settings(cls: Any, section: Any, where: str) -> Any:
     known = {f.name for f in dataclasses.fields(cls)}
     bad = sorted(set(section) - known)
     if bad:
-        raise ParameterError(f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})", f"{where}.{bad[0]}", repr(bad), ", ".join(sorted(known)))
+        raise ParameterError(
+            f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})",
+            f"{where}.{bad[0]}",
+            repr(bad),
+            ", ".join(sorted(known)),
+        )
     s = cls(**dict(section))
     s.check(where)
     return s
@@ -282,17 +320,29 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     as :class:`SobolSettings` / :class:`MorrisSettings`."""
     unknown = sorted(set(spec) - set(SECTIONS))
     if unknown:
-        raise ParameterError(f"unknown section(s) {unknown} in the spec (known: {', '.join(SECTIONS)})", unknown[0], repr(unknown), " | ".join(SECTIONS))
+        raise ParameterError(
+            f"unknown section(s) {unknown} in the spec (known: {', '.join(SECTIONS)})",
+            unknown[0],
+            repr(unknown),
+            " | ".join(SECTIONS),
+        )
     study = dict(spec.get("study", {}))
     choice = {k: study.pop(k) for k in MODEL_KEYS if k in study}
     bad = sorted(set(study) - _STUDY_KEYS)
     if bad:
         known = ", ".join((*MODEL_KEYS, *sorted(_STUDY_KEYS)))
-        raise ParameterError(f"unknown key(s) {bad} in [study]: `study.{bad[0]}` (known: {known})", f"study.{bad[0]}", repr(bad), known)
+        raise ParameterError(
+            f"unknown key(s) {bad} in [study]: `study.{bad[0]}` (known: {known})", f"study.{bad[0]}", repr(bad), known
+        )
     evaluator = study.get("evaluator", "model")
     outputs = study.pop("outputs", ["deck_az.a_w_ms2"])
     if isinstance(outputs, str) or not isinstance(outputs, Sequence):
-        raise ParameterError('`study.outputs` must be a list of outputs such as ["deck_az.a_w_ms2"]', "study.outputs", repr(outputs), "a list")
+        raise ParameterError(
+            '`study.outputs` must be a list of outputs such as ["deck_az.a_w_ms2"]',
+            "study.outputs",
+            repr(outputs),
+            "a list",
+        )
     if evaluator == "model":
         parsed = tuple(parse_output(o, f"study.outputs[{i}]") for i, o in enumerate(outputs))
     else:
@@ -301,7 +351,9 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     for k in ("speeds_kmh", "speed_weights"):
         if k in study:
             if isinstance(study[k], str) or not isinstance(study[k], Sequence):
-                raise ParameterError(f"`study.{k}` must be a list of numbers", f"study.{k}", repr(study[k]), "a list of numbers")
+                raise ParameterError(
+                    f"`study.{k}` must be a list of numbers", f"study.{k}", repr(study[k]), "a list of numbers"
+                )
             study[k] = tuple(study[k])
     road_spec = dict(spec.get("road", {}))
     road_fields = {f.name for f in dataclasses.fields(Iso8608Road)}

@@ -31,7 +31,16 @@ def compare_enveloping(
 
     out = {}
     for label, env in (("point contact", None), ("enveloping", True)):
-        r = simulate(model, road, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s, output_dt_s=1e-3, front_start_x_m=front_start_x_m, envelope=env)
+        r = simulate(
+            model,
+            road,
+            speed_kmh=speed_kmh,
+            duration_s=duration_s,
+            dt_s=dt_s,
+            output_dt_s=1e-3,
+            front_start_x_m=front_start_x_m,
+            envelope=env,
+        )
         deck = r["deck_az"] - np.mean(r["deck_az"])
         out[label] = {
             "front_contact_loss": r.road_holding["front"].contact_loss_share,
@@ -41,7 +50,9 @@ def compare_enveloping(
     return out
 
 
-def crg_tracks_comparison(crg_file: str, *, speed_kmh: float = 8.0, tracks_v_m: tuple[float, ...] = TRACKS_V_M) -> list[dict[str, Any]]:
+def crg_tracks_comparison(
+    crg_file: str, *, speed_kmh: float = 8.0, tracks_v_m: tuple[float, ...] = TRACKS_V_M
+) -> list[dict[str, Any]]:
     """:func:`compare_enveloping` for the cano2024 scooter on several tracks (lateral offsets) of a CRG
     surface: the run starts with the front wheel 0.3 m past a wheelbase (room for the tyre) and ends 0.3 m
     before the end."""
@@ -55,7 +66,12 @@ def crg_tracks_comparison(crg_file: str, *, speed_kmh: float = 8.0, tracks_v_m: 
         prof = read_crg_section(crg_file, float(v)).profile
         start = wb + 0.3
         duration = (float(prof.x_m[-1]) - 0.3 - start) / kmh_to_ms(speed_kmh)
-        rows.append({"v_m": float(v), **compare_enveloping(model, prof, speed_kmh=speed_kmh, duration_s=duration, front_start_x_m=start)})
+        rows.append(
+            {
+                "v_m": float(v),
+                **compare_enveloping(model, prof, speed_kmh=speed_kmh, duration_s=duration, front_start_x_m=start),
+            }
+        )
     return rows
 
 
@@ -92,8 +108,16 @@ def write_real_data_plots(out_dir: str, crg_sample: str | None = None) -> list[s
     ax[0].set_ylim(1e-16, None)
     ax[0].legend()
     ax[0].set_title("ISO 8608 class C, ΩN = 60π rad/m, 60 m")
-    ax[1].semilogx(n[1:], e[1:] / np.where(g[1:] > 0, g[1:], np.nan), color="C0", lw=0.8, label="enveloped / road (Welch)")
-    ax[1].semilogx(n[1:], np.sinc(2 * a[1] * n[1:]) ** 2, "k--", lw=1, label=f"sinc²(2a n), 2a = {2e3 * a[1]:.0f} mm (linearised model)")
+    ax[1].semilogx(
+        n[1:], e[1:] / np.where(g[1:] > 0, g[1:], np.nan), color="C0", lw=0.8, label="enveloped / road (Welch)"
+    )
+    ax[1].semilogx(
+        n[1:],
+        np.sinc(2 * a[1] * n[1:]) ** 2,
+        "k--",
+        lw=1,
+        label=f"sinc²(2a n), 2a = {2e3 * a[1]:.0f} mm (linearised model)",
+    )
     ax[1].axvline(1 / (2 * a[1]), color="C3", ls=":", lw=0.8)
     ax[1].text(1 / (2 * a[1]), 1.05, " λ = 2a", color="C3", fontsize=8)
     ax[1].set_xlim(0.3, 30)
@@ -129,12 +153,25 @@ def write_real_data_plots(out_dir: str, crg_sample: str | None = None) -> list[s
         labels = ["front contact loss", "rear contact loss", "deck a_w (m/s²) / 20"]
         xs = np.arange(3)
         for k, name in enumerate(("point contact", "enveloping")):
-            vals = np.array([[r[name]["front_contact_loss"], r[name]["rear_contact_loss"], r[name]["deck_a_w_ms2"] / 20] for r in rows])
-            ax[1].bar(xs + 0.38 * k, vals.mean(axis=0), yerr=vals.std(axis=0, ddof=1) / np.sqrt(len(rows)), width=0.36, label=name, capsize=3)
+            vals = np.array(
+                [
+                    [r[name]["front_contact_loss"], r[name]["rear_contact_loss"], r[name]["deck_a_w_ms2"] / 20]
+                    for r in rows
+                ]
+            )
+            ax[1].bar(
+                xs + 0.38 * k,
+                vals.mean(axis=0),
+                yerr=vals.std(axis=0, ddof=1) / np.sqrt(len(rows)),
+                width=0.36,
+                label=name,
+                capsize=3,
+            )
         ax[1].set_xticks(xs + 0.19, labels)
         ax[1].legend(fontsize=8, loc="lower right")
         ax[1].set_title(
-            f"cano2024, unilateral tyres, 8 km/h: mean ± s.e. over {len(rows)} tracks (v = {rows[0]['v_m']:g} to {rows[-1]['v_m']:g} m)", fontsize=9
+            f"cano2024, unilateral tyres, 8 km/h: mean ± s.e. over {len(rows)} tracks (v = {rows[0]['v_m']:g} to {rows[-1]['v_m']:g} m)",
+            fontsize=9,
         )
         fig.tight_layout()
         path = out / "road_crg_enveloping.png"

@@ -119,9 +119,17 @@ def seed001_tables(n_realisations: int, seed: int, n_sines: int, reading: str = 
     if reading == "total_as_cog":
         models = [table5_inertia_reading(m, c) for m, c in zip(models, cases.values())]
     road = Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=n_sines, convention="paper", seed=seed)
-    r = monte_carlo(models, road, speeds_kmh=[25.0], n_realisations=n_realisations, channels=["deck_az"], progress=False)
+    r = monte_carlo(
+        models, road, speeds_kmh=[25.0], n_realisations=n_realisations, channels=["deck_az"], progress=False
+    )
     a = r.comfort["deck_az"]["a_w_ms2"][:, 0, :]  # (cases, realisations)
-    out: dict[str, Any] = {"n_realisations": n_realisations, "seed": seed, "n_sines": n_sines, "reading": reading, "cases": {}}
+    out: dict[str, Any] = {
+        "n_realisations": n_realisations,
+        "seed": seed,
+        "n_sines": n_sines,
+        "reading": reading,
+        "cases": {},
+    }
     ref = a[0]
     for k, name in enumerate(cases):
         s = summarise(a[k])
@@ -130,10 +138,18 @@ def seed001_tables(n_realisations: int, seed: int, n_sines: int, reading: str = 
         out["cases"][name] = {
             "a_w_ms2": [float(s["mean"]), float(s["ci95_lo"]), float(s["ci95_hi"])],
             "improvement_pct": [float(imp["mean"]), float(imp["ci95_lo"]), float(imp["ci95_hi"])],
-            "single_realisation_range_pct": [float(np.min(100 * (ref - a[k]) / ref)), float(np.max(100 * (ref - a[k]) / ref))],
+            "single_realisation_range_pct": [
+                float(np.min(100 * (ref - a[k]) / ref)),
+                float(np.max(100 * (ref - a[k]) / ref)),
+            ],
         }
     iso = monte_carlo(
-        models[0], dataclasses.replace(road, convention="iso"), speeds_kmh=[25.0], n_realisations=n_realisations, channels=["deck_az"], progress=False
+        models[0],
+        dataclasses.replace(road, convention="iso"),
+        speeds_kmh=[25.0],
+        n_realisations=n_realisations,
+        channels=["deck_az"],
+        progress=False,
     )
     s = summarise(iso.comfort["deck_az"]["a_w_ms2"][0, 0])
     out["reference_iso"] = [float(s["mean"]), float(s["ci95_lo"]), float(s["ci95_hi"])]
@@ -151,9 +167,15 @@ def seed001_tendencies(n_realisations: int, seed: int, n_sines: int) -> dict[str
     road = Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=n_sines, convention="paper", seed=seed)
     speeds = [10.0, 15.0, 20.0, 25.0]
     out: dict[str, Any] = {"speeds_kmh": speeds, "n_realisations": n_realisations}
-    for factor, levels in (("mass", MASS_LEVELS), ("iyy", (-0.5, -0.25, 0.0, 0.25, 0.5)), ("cogx", (-0.5, -0.25, 0.0, 0.25, 0.5))):
+    for factor, levels in (
+        ("mass", MASS_LEVELS),
+        ("iyy", (-0.5, -0.25, 0.0, 0.25, 0.5)),
+        ("cogx", (-0.5, -0.25, 0.0, 0.25, 0.5)),
+    ):
         models = [base.replace(frame=frame_variant({factor: lv})) for lv in levels]
-        r = monte_carlo(models, road, speeds_kmh=speeds, n_realisations=n_realisations, channels=["deck_az"], progress=False)
+        r = monte_carlo(
+            models, road, speeds_kmh=speeds, n_realisations=n_realisations, channels=["deck_az"], progress=False
+        )
         a = r.comfort["deck_az"]["a_w_ms2"]  # (levels, speeds, realisations)
         ref = a[levels.index(0.0)]
         out[factor] = {
@@ -161,21 +183,41 @@ def seed001_tendencies(n_realisations: int, seed: int, n_sines: int) -> dict[str
             "a_w_mean": a.mean(axis=-1).tolist(),
             # Change against the reference level, per realisation (common random numbers).
             "change_pct": [
-                [[float(x) for x in (summarise(100 * (a[i, j] - ref[j]) / ref[j])[k] for k in ("mean", "ci95_lo", "ci95_hi"))] for j in range(len(speeds))]
+                [
+                    [
+                        float(x)
+                        for x in (
+                            summarise(100 * (a[i, j] - ref[j]) / ref[j])[k] for k in ("mean", "ci95_lo", "ci95_hi")
+                        )
+                    ]
+                    for j in range(len(speeds))
+                ]
                 for i in range(len(levels))
             ],
         }
     return out
 
 
-def seed000_speed_limits(classes: Sequence[str], speeds_kmh: Sequence[float], n_realisations: int, seed: int) -> dict[str, Any]:
+def seed000_speed_limits(
+    classes: Sequence[str], speeds_kmh: Sequence[float], n_realisations: int, seed: int
+) -> dict[str, Any]:
     """Road holding at increasing speed per ISO class; the first speed at which a wheel loses contact."""
     model = preset("seed000", pressure_bar=2.0)
     out: dict[str, Any] = {}
     for c in classes:
         road = Iso8608Road(road_class=c, n_sines=1024, seed=seed, omega_max_rad_per_m=20 * math.pi)
-        r = monte_carlo(model, road, speeds_kmh=speeds_kmh, n_realisations=n_realisations, length_m=100.0, channels=["deck_az"], progress=False)
-        loss = np.maximum(r.holding["front"]["contact_loss_share"][0], r.holding["rear"]["contact_loss_share"][0])  # (speeds, realisations)
+        r = monte_carlo(
+            model,
+            road,
+            speeds_kmh=speeds_kmh,
+            n_realisations=n_realisations,
+            length_m=100.0,
+            channels=["deck_az"],
+            progress=False,
+        )
+        loss = np.maximum(
+            r.holding["front"]["contact_loss_share"][0], r.holding["rear"]["contact_loss_share"][0]
+        )  # (speeds, realisations)
         share_runs = (loss > 0).mean(axis=1)
         dlc = np.maximum(r.holding["front"]["dlc"][0], r.holding["rear"]["dlc"][0]).mean(axis=1)
         first = next((float(v) for v, s in zip(speeds_kmh, share_runs) if s >= 0.5), None)
@@ -238,7 +280,9 @@ def _summary_lines(data: dict[str, Any]) -> list[str]:
         lines.append(
             f"| seed 000: front / rear impact at 17 km/h (s) | 0.90 / 1.07 | {a17['t_front_s']:.3f} / {a17['t_rear_s']:.3f} (same position) | {a17['t_front_s'] / 0.90:.3f} / {a17['t_rear_s'] / 1.07:.3f} | none: one position gives both pairs |"
         )
-        lines.append("| seed 000: peak hub / deck / handlebar accelerations | figures only | see the seed 000 section | — | the text has no values |")
+        lines.append(
+            "| seed 000: peak hub / deck / handlebar accelerations | figures only | see the seed 000 section | — | the text has no values |"
+        )
     lines.append("")
     return lines
 
@@ -306,9 +350,13 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "|---|---|---|---|",
     ]
     ref = t["cases"]["reference"]["a_w_ms2"]
-    lines.append(f"| a_w, printed convention A = sqrt(Φ ΔΩ / π) | {REFERENCE_A_W_25} | {_fmt(ref, 3)} | {ref[0] / REFERENCE_A_W_25:.3f} |")
+    lines.append(
+        f"| a_w, printed convention A = sqrt(Φ ΔΩ / π) | {REFERENCE_A_W_25} | {_fmt(ref, 3)} | {ref[0] / REFERENCE_A_W_25:.3f} |"
+    )
     iso = t["reference_iso"]
-    lines.append(f"| a_w, ISO-consistent A = sqrt(2 Φ ΔΩ) | {REFERENCE_A_W_25} | {_fmt(iso, 3)} | {iso[0] / REFERENCE_A_W_25:.3f} |")
+    lines.append(
+        f"| a_w, ISO-consistent A = sqrt(2 Φ ΔΩ) | {REFERENCE_A_W_25} | {_fmt(iso, 3)} | {iso[0] / REFERENCE_A_W_25:.3f} |"
+    )
     lo, hi = t["reference_single_realisation_range"]
     lines += [
         "",
@@ -350,7 +398,11 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "**What this says.** The paper's improvements come from one simulation per case. Halving the frame mass",
         f"moves a_w by {_fmt(mass['improvement_pct'])} % on average over the realisations, while a single",
         f"realisation's improvement lands anywhere in [{m0:.1f}, {m1:.1f}] %: the paper's 9.37 % is "
-        + ("inside that single-realisation range, so it is consistent with road noise," if m0 <= 9.37 <= m1 else "outside even that single-realisation range,"),
+        + (
+            "inside that single-realisation range, so it is consistent with road noise,"
+            if m0 <= 9.37 <= m1
+            else "outside even that single-realisation range,"
+        ),
         "and neither reading of the inertia reproduces it as a mean effect. With 4 % of the total mass, the frame mass hardly moves the body's",
         "bounce and pitch frequencies (7.3 and 8.8 Hz), which is what the deck a_w follows. The sign of the",
         "small Iyy and CoG x effects agrees with the paper (comfort improves slightly).",
@@ -461,11 +513,19 @@ def run_reproduction(
         bad = wanted - set(SECTIONS) - set(PSEUDO_SECTIONS)
         if bad:
             known = (*SECTIONS, *PSEUDO_SECTIONS)
-            raise ParameterError(f"invalid parameter `only`: unknown section(s) {sorted(bad)} (known: {', '.join(known)})", "only", only, " | ".join(known))
+            raise ParameterError(
+                f"invalid parameter `only`: unknown section(s) {sorted(bad)} (known: {', '.join(known)})",
+                "only",
+                only,
+                " | ".join(known),
+            )
         old = out / "reproduction.json"
         if not old.exists():
             raise ParameterError(
-                f"`only` needs an existing {old} for the sections it does not recompute (run everything once first)", "only", only, "a full run first"
+                f"`only` needs an existing {old} for the sections it does not recompute (run everything once first)",
+                "only",
+                only,
+                "a full run first",
             )
         data = json.loads(old.read_text())
     timings: dict[str, Any] = dict(data.get("timings_s", {}))
@@ -480,25 +540,42 @@ def run_reproduction(
 
     if "tables" in wanted:
         data["seed001"] = timed("Tables 9-11, reading A", seed001_tables, realisations, seed, n_sines)
-        data["seed001_total_as_cog"] = timed("Tables 9-11, reading B", seed001_tables, realisations, seed, n_sines, reading="total_as_cog")
+        data["seed001_total_as_cog"] = timed(
+            "Tables 9-11, reading B", seed001_tables, realisations, seed, n_sines, reading="total_as_cog"
+        )
     if "tables" in wanted or "eq13_improvements_pct" not in data:
         data["eq13_improvements_pct"] = eq13_improvements_pct()
     if "tendencies" in wanted:
-        data["seed001_tendencies"] = timed("§4.1 tendencies", seed001_tendencies, max(20, realisations // 8), seed, n_sines)
+        data["seed001_tendencies"] = timed(
+            "§4.1 tendencies", seed001_tendencies, max(20, realisations // 8), seed, n_sines
+        )
     if "table8" in wanted:
-        t8 = timed("Table 8 sweep + fits", reproduce_table8.run_table8, table8_realisations, seed, n_sines, sweep_dir=table8_dir)
+        t8 = timed(
+            "Table 8 sweep + fits",
+            reproduce_table8.run_table8,
+            table8_realisations,
+            seed,
+            n_sines,
+            sweep_dir=table8_dir,
+        )
         reproduce_table8.write_rows_csv(t8, out / "reproduction_table8.csv")
         reproduce_table8.plot_table8(t8, out / "img" / "reproduction_table8.png")
         data["seed001_table8"] = {k: v for k, v in t8.items() if k != "rows"}
     if "obstacles" in wanted:
         data["seed000_obstacles"] = timed("seed 000 obstacle passes", reproduce_seed000.obstacle_passes)
         cases = [c for c in reproduce_seed000.PAPER_PASSES if c != ("A", 19.0, 2.5)]
-        reproduce_seed000.plot_traces(reproduce_seed000.traces(cases), cases, out / "img" / "reproduction_seed000_passes.png")
+        reproduce_seed000.plot_traces(
+            reproduce_seed000.traces(cases), cases, out / "img" / "reproduction_seed000_passes.png"
+        )
     if "road_holding" in wanted:
         data["seed000_road_holding"] = timed("seed 000 road holding", reproduce_seed000.road_holding, seed=seed)
-        reproduce_seed000.plot_road_holding(data["seed000_road_holding"], out / "img" / "reproduction_seed000_road_holding.png")
+        reproduce_seed000.plot_road_holding(
+            data["seed000_road_holding"], out / "img" / "reproduction_seed000_road_holding.png"
+        )
     if "speed_limits" in wanted:
-        data["seed000_speed_limits"] = timed("seed 000 speed limits", seed000_speed_limits, "ABCDE", [5.0, 10.0, 15.0, 20.0, 25.0, 30.0], 20, seed)
+        data["seed000_speed_limits"] = timed(
+            "seed 000 speed limits", seed000_speed_limits, "ABCDE", [5.0, 10.0, 15.0, 20.0, 25.0, 30.0], 20, seed
+        )
         plot_speed_limits(data["seed000_speed_limits"], out / "img" / "reproduction_speed_limits.png")
     data["timings_s"] = timings
     if wanted - set(PSEUDO_SECTIONS):

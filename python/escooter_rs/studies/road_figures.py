@@ -38,7 +38,13 @@ def write_doc_plots(out_dir: str) -> list[str]:
         ax.text(0.012, 32e-6 * 4**k * (0.012 / 0.1) ** -2 * 1.1, f"{c}|{'BCDE'[k]}", color="C3", fontsize=7)
     ax.axvline(road.omega_min_rad_per_m / (2 * 3.141592653589793), color="0.5", ls=":")
     ax.axvline(road.omega_max_rad_per_m / (2 * 3.141592653589793), color="0.5", ls=":")
-    ax.set(xlim=(0.005, 5), ylim=(1e-8, 1), xlabel="spatial frequency n (cycle/m)", ylabel="Gd(n) (m³)", title="ISO 8608 class B by sum of sines: PSD check")
+    ax.set(
+        xlim=(0.005, 5),
+        ylim=(1e-8, 1),
+        xlabel="spatial frequency n (cycle/m)",
+        ylabel="Gd(n) (m³)",
+        title="ISO 8608 class B by sum of sines: PSD check",
+    )
     ax.legend(fontsize=8)
     fig.tight_layout()
     written.append(str(out / "road_psd_check.png"))

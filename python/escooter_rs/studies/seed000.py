@@ -77,7 +77,12 @@ def obstacle_passes(passes: Sequence[tuple[str, float, float]] = PASSES, rider_m
     out: dict[str, Any] = {}
     for name, kmh, bar in passes:
         for rider in ("biodynamic", "rigid"):
-            model = preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg, rider=None if rider == "biodynamic" else "rigid")
+            model = preset(
+                "seed000",
+                pressure_bar=bar,
+                rider_mass_kg=rider_mass_kg,
+                rider=None if rider == "biodynamic" else "rigid",
+            )
             load = wheel_load_n(preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg))
             for road_kind in ("point", "enveloped"):
                 road = obstacle(name) if road_kind == "point" else enveloped_obstacle(name, bar, round(load, 3))
@@ -105,14 +110,29 @@ def traces(cases: Sequence[tuple[str, float, float]], rider_mass_kg: float = 71.
     for name, kmh, bar in cases:
         load = wheel_load_n(preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg))
         for rider in ("biodynamic", "rigid"):
-            model = preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg, rider=None if rider == "biodynamic" else "rigid")
-            run = simulate(model, enveloped_obstacle(name, bar, round(load, 3)), speed_kmh=kmh, duration_s=DURATION_S, dt_s=DT_S, output_dt_s=OUTPUT_DT_S)
+            model = preset(
+                "seed000",
+                pressure_bar=bar,
+                rider_mass_kg=rider_mass_kg,
+                rider=None if rider == "biodynamic" else "rigid",
+            )
+            run = simulate(
+                model,
+                enveloped_obstacle(name, bar, round(load, 3)),
+                speed_kmh=kmh,
+                duration_s=DURATION_S,
+                dt_s=DT_S,
+                output_dt_s=OUTPUT_DT_S,
+            )
             out[f"{name} {kmh:g} {bar:g} {rider}"] = {"t_s": run.t_s, **{c: run[c] for c in SENSOR_CHANNELS}}
     return out
 
 
 def road_holding(
-    classes: Sequence[str] = ("C", "D"), speeds_kmh: Sequence[float] = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0), n_realisations: int = 20, seed: int = 1
+    classes: Sequence[str] = ("C", "D"),
+    speeds_kmh: Sequence[float] = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0),
+    n_realisations: int = 20,
+    seed: int = 1,
 ) -> dict[str, Any]:
     """Dynamic load coefficient and contact loss per wheel at increasing speed on rough roads,
     for the biodynamic rider at 2.0 and 2.5 bar and the rigid rider at 2.0 bar (mean [95 % CI])."""
@@ -121,10 +141,24 @@ def road_holding(
         "biodynamic 2.5 bar": preset("seed000", pressure_bar=2.5),
         "rigid 2.0 bar": preset("seed000", pressure_bar=2.0, rider="rigid"),
     }
-    out: dict[str, Any] = {"speeds_kmh": list(map(float, speeds_kmh)), "n_realisations": n_realisations, "seed": seed, "length_m": 100.0, "classes": {}}
+    out: dict[str, Any] = {
+        "speeds_kmh": list(map(float, speeds_kmh)),
+        "n_realisations": n_realisations,
+        "seed": seed,
+        "length_m": 100.0,
+        "classes": {},
+    }
     for c in classes:
         road = Iso8608Road(road_class=c, n_sines=1024, seed=seed, omega_max_rad_per_m=20 * math.pi)
-        r = monte_carlo(list(riders.values()), road, speeds_kmh=speeds_kmh, n_realisations=n_realisations, length_m=100.0, channels=["deck_az"], progress=False)
+        r = monte_carlo(
+            list(riders.values()),
+            road,
+            speeds_kmh=speeds_kmh,
+            n_realisations=n_realisations,
+            length_m=100.0,
+            channels=["deck_az"],
+            progress=False,
+        )
         per: dict[str, Any] = {}
         for p, label in enumerate(riders):
             entry: dict[str, Any] = {}
@@ -133,11 +167,15 @@ def road_holding(
                 loss = summarise(100 * r.holding[w]["contact_loss_share"][p], axis=-1)
                 entry[w] = {
                     "dlc": [[float(dlc[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))],
-                    "contact_loss_pct": [[float(loss[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))],
+                    "contact_loss_pct": [
+                        [float(loss[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))
+                    ],
                     "share_of_runs_losing_contact": (r.holding[w]["contact_loss_share"][p] > 0).mean(axis=-1).tolist(),
                 }
             a = summarise(r.comfort["deck_az"]["a_w_ms2"][p], axis=-1)
-            entry["deck_a_w_ms2"] = [[float(a[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))]
+            entry["deck_a_w_ms2"] = [
+                [float(a[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))
+            ]
             per[label] = entry
         out["classes"][c] = per
     return out
@@ -167,7 +205,10 @@ def plot_traces(tr: dict[str, Any], cases: Sequence[tuple[str, float, float]], p
             if i == len(cases) - 1:
                 ax.set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle("seed000 preset (71 kg rider) over the enveloped obstacles; vertical lines: seed 000's impact times", fontsize=10)
+    fig.suptitle(
+        "seed000 preset (71 kg rider) over the enveloped obstacles; vertical lines: seed 000's impact times",
+        fontsize=10,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -186,9 +227,25 @@ def plot_road_holding(rh: dict[str, Any], path: Path) -> None:
         for label, e in rh["classes"][c].items():
             for w, style in (("front", "-o"), ("rear", "--s")):
                 d = np.asarray(e[w]["dlc"])
-                axes[2 * i].errorbar(v, d[:, 0], yerr=[d[:, 0] - d[:, 1], d[:, 2] - d[:, 0]], fmt=style, ms=3, capsize=2, label=f"{label}, {w}")
+                axes[2 * i].errorbar(
+                    v,
+                    d[:, 0],
+                    yerr=[d[:, 0] - d[:, 1], d[:, 2] - d[:, 0]],
+                    fmt=style,
+                    ms=3,
+                    capsize=2,
+                    label=f"{label}, {w}",
+                )
                 cl = np.asarray(e[w]["contact_loss_pct"])
-                axes[2 * i + 1].errorbar(v, cl[:, 0], yerr=[cl[:, 0] - cl[:, 1], cl[:, 2] - cl[:, 0]], fmt=style, ms=3, capsize=2, label=f"{label}, {w}")
+                axes[2 * i + 1].errorbar(
+                    v,
+                    cl[:, 0],
+                    yerr=[cl[:, 0] - cl[:, 1], cl[:, 2] - cl[:, 0]],
+                    fmt=style,
+                    ms=3,
+                    capsize=2,
+                    label=f"{label}, {w}",
+                )
         axes[2 * i].set_title(f"class {c}: dynamic load coefficient σ(F)/F_static", fontsize=9)
         axes[2 * i + 1].set_title(f"class {c}: time without contact [%]", fontsize=9)
         for ax in axes[2 * i : 2 * i + 2]:

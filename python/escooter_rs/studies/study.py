@@ -77,7 +77,15 @@ def comfort_study(
             s = summarise(r.comfort["deck_az"]["a_w_ms2"][0, j])
             mean = float(s["mean"])
             rows.append(
-                StudyRow(v, mean, (float(s["ci95_lo"]), float(s["ci95_hi"])), float(s["std"]), int(s["n"]), comfort_classes(mean), comfort_colour(mean))
+                StudyRow(
+                    v,
+                    mean,
+                    (float(s["ci95_lo"]), float(s["ci95_hi"])),
+                    float(s["std"]),
+                    int(s["n"]),
+                    comfort_classes(mean),
+                    comfort_colour(mean),
+                )
             )
         table[convention] = rows
     return table

@@ -36,7 +36,14 @@ from ..model import RigidPart, ScooterModel
 from ..road.iso8608 import run_grids
 from ..simulation import simulate
 from ..sweep.design import TABLE4_REFERENCE, TABLE8_PERCENT, Design, seed001_road, table8_design
-from ..sweep.regression import EQ13_COEFFICIENTS, EQ13_TERM_NAMES, eq13_seed001, fit_eq13_form, fit_response_surface, r2_of_prediction
+from ..sweep.regression import (
+    EQ13_COEFFICIENTS,
+    EQ13_TERM_NAMES,
+    eq13_seed001,
+    fit_eq13_form,
+    fit_response_surface,
+    r2_of_prediction,
+)
 from ..sweep.run import design_sweep
 from ..sweep.spectral import spectral_a_w
 
@@ -57,9 +64,14 @@ def table8_study(n_realisations: int, seed: int = 1, n_sines: int = 2048) -> Des
     convention (the one Table 9's 3.26 m/s² supports), R realisations per point and speed."""
     if isinstance(n_realisations, bool) or not isinstance(n_realisations, int) or n_realisations < 1:
         raise ParameterError(
-            f"invalid parameter `table8_realisations` = {n_realisations!r}: must be an integer >= 1", "table8_realisations", repr(n_realisations), ">= 1"
+            f"invalid parameter `table8_realisations` = {n_realisations!r}: must be an integer >= 1",
+            "table8_realisations",
+            repr(n_realisations),
+            ">= 1",
         )
-    return table8_design(n_realisations=n_realisations, seed=seed, road=seed001_road(convention="paper", n_sines=n_sines))
+    return table8_design(
+        n_realisations=n_realisations, seed=seed, road=seed001_road(convention="paper", n_sines=n_sines)
+    )
 
 
 def sweep_path(design: Design, sweep_dir: str | Path) -> Path:
@@ -67,7 +79,9 @@ def sweep_path(design: Design, sweep_dir: str | Path) -> Path:
     return Path(sweep_dir) / f"table8-R{design.n_realisations}-seed{design.seed}-{design.fingerprint()[:12]}.parquet"
 
 
-def eq13_variables(frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any) -> dict[str, np.ndarray]:
+def eq13_variables(
+    frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any
+) -> dict[str, np.ndarray]:
     """Eq. 13's variables of a frame (seed 001 eqs. 2, 3, 5): frame mass, and the frame + driver
     solid's CoG z, CoG x and pitch inertia about the origin (Table 8's "Total" row)."""
     m = np.asarray(frame_mass_kg, dtype=float)
@@ -83,7 +97,9 @@ def eq13_variables(frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, f
     }
 
 
-def eq13_of_frame(speed_kmh: Any, frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any) -> Any:
+def eq13_of_frame(
+    speed_kmh: Any, frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any
+) -> Any:
     """Eq. 13 at a frame design point and speed."""
     v = eq13_variables(frame_mass_kg, frame_cog_z_m, frame_cog_x_m, frame_iyy_origin_kgm2)
     return eq13_seed001(speed_kmh, v["frame_mass_kg"], v["iyy_kgm2"], v["cog_z_m"], v["cog_x_m"])
@@ -93,7 +109,12 @@ def reading_b_model(base: ScooterModel, values: dict[str, float]) -> ScooterMode
     """Reading B of a design point: the body's pitch inertia about its CoG is Table 8's "Total"
     Iyy (frame origin Iyy + 49.61 kg·m²), as if the origin values were entered as CoG values.
     The frame gets no own inertia; the rigid rider's is set so the assembled J_G hits the target."""
-    m, x, z, i_o = values["frame_mass_kg"], values["frame_cog_x_m"], values["frame_cog_z_m"], values["frame_iyy_origin_kgm2"]
+    m, x, z, i_o = (
+        values["frame_mass_kg"],
+        values["frame_cog_x_m"],
+        values["frame_cog_z_m"],
+        values["frame_iyy_origin_kgm2"],
+    )
     model = base.replace(frame=RigidPart(m, x, z, 0.0))
     rider = model.rider
     if not isinstance(rider, RigidPart):
@@ -140,12 +161,25 @@ def _surface_per_speed(y: np.ndarray, cols: dict[str, np.ndarray]) -> dict[str, 
     ok = np.isfinite(y)
     r2 = r2_of_prediction(y[ok], pred[ok])
     n = int(ok.sum())
-    return {"r2": r2, "adjusted_r2": 1.0 - (1.0 - r2) * (n - 1) / (n - p_total - 1), "n": n, "p": p_total, "prediction": pred}
+    return {
+        "r2": r2,
+        "adjusted_r2": 1.0 - (1.0 - r2) * (n - 1) / (n - p_total - 1),
+        "n": n,
+        "p": p_total,
+        "prediction": pred,
+    }
 
 
 def _eq13_refit(y: np.ndarray, ev: dict[str, np.ndarray], speed: np.ndarray) -> dict[str, Any]:
     f = fit_eq13_form(y, speed, ev["frame_mass_kg"], ev["iyy_kgm2"], ev["cog_z_m"], ev["cog_x_m"])
-    return {"r2": f.r2, "adjusted_r2": f.adjusted_r2, "n": f.n, "rank": f.rank, "condition": f.condition, "coefficients": [float(c) for c in f.coefficients]}
+    return {
+        "r2": f.r2,
+        "adjusted_r2": f.adjusted_r2,
+        "n": f.n,
+        "rank": f.rank,
+        "condition": f.condition,
+        "coefficients": [float(c) for c in f.coefficients],
+    }
 
 
 def sensitivities(design: Design) -> dict[str, Any]:
@@ -154,7 +188,9 @@ def sensitivities(design: Design) -> dict[str, Any]:
     spectral oracle; a run started from undeflected tires instead of static equilibrium, by one
     simulation of realisation 0 (``simulate``; the equilibrium start reproduces the engine's run)."""
     model = design.base
-    ref = next(p for p in design.plans() if all(math.isclose(p.values[k], TABLE4_REFERENCE[k], rel_tol=1e-12) for k in FACTORS))
+    ref = next(
+        p for p in design.plans() if all(math.isclose(p.values[k], TABLE4_REFERENCE[k], rel_tol=1e-12) for k in FACTORS)
+    )
     assert ref.model is not None
     model = ref.model
     info = model.info()
@@ -173,11 +209,27 @@ def sensitivities(design: Design) -> dict[str, Any]:
         out["omega_max_20pi"].append(spectral_a_w(model, road20, v, channels=["deck_az"])["deck_az"])
         out["iso_convention"].append(spectral_a_w(model, road_iso, v, channels=["deck_az"])["deck_az"])
         dur = design.length_m / check.kmh_to_ms(v)
-        grids = run_grids(speed_kmh=v, dt_s=design.dt_s, duration_s=dur, wheelbase_m=info.wheelbase_m, front_start_x_m=info.wheelbase_m)
+        grids = run_grids(
+            speed_kmh=v,
+            dt_s=design.dt_s,
+            duration_s=dur,
+            wheelbase_m=info.wheelbase_m,
+            front_start_x_m=info.wheelbase_m,
+        )
         road = design.road.to_road(seed=design.seed, realisation=0, run_grids=grids)
-        for key, init in (("equilibrium_start_r0", None), ("undeflected_start_r0", [drop_m] + [0.0] * (len(info.dof_names) - 1))):
+        for key, init in (
+            ("equilibrium_start_r0", None),
+            ("undeflected_start_r0", [drop_m] + [0.0] * (len(info.dof_names) - 1)),
+        ):
             run = simulate(
-                model, road, speed_kmh=v, duration_s=dur, dt_s=design.dt_s, output_dt_s=None, front_start_x_m=info.wheelbase_m, initial_displacement=init
+                model,
+                road,
+                speed_kmh=v,
+                duration_s=dur,
+                dt_s=design.dt_s,
+                output_dt_s=None,
+                front_start_x_m=info.wheelbase_m,
+                initial_displacement=init,
             )
             out[key].append(float(comfort(run["deck_az"], 1.0 / design.dt_s).a_w_ms2))
     return out
@@ -204,7 +256,9 @@ def run_table8(
     speed = df["speed_kmh"].to_numpy(float)
     cols = {k: df[k].to_numpy(float) for k in FACTORS} | {"speed_kmh": speed}
     ev = eq13_variables(*(cols[k] for k in FACTORS))
-    eq13 = np.asarray(eq13_seed001(speed, ev["frame_mass_kg"], ev["iyy_kgm2"], ev["cog_z_m"], ev["cog_x_m"]), dtype=float)
+    eq13 = np.asarray(
+        eq13_seed001(speed, ev["frame_mass_kg"], ev["iyy_kgm2"], ev["cog_z_m"], ev["cog_x_m"]), dtype=float
+    )
     mc = df["deck_az_a_w_ms2_mean"].to_numpy(float)
     lo = df["deck_az_a_w_ms2_ci95_lo"].to_numpy(float)
     hi = df["deck_az_a_w_ms2_ci95_hi"].to_numpy(float)
@@ -238,7 +292,12 @@ def run_table8(
     # --- fits -------------------------------------------------------------------------
     fits: dict[str, Any] = {}
     mc_fit = np.where(m_ok, mc, np.nan)
-    for name, y in (("mc", mc_fit), ("spectral", np.where(m_ok, spec_a, np.nan)), ("spectral_all", spec_a), ("spectral_b", spec_b)):
+    for name, y in (
+        ("mc", mc_fit),
+        ("spectral", np.where(m_ok, spec_a, np.nan)),
+        ("spectral_all", spec_a),
+        ("spectral_b", spec_b),
+    ):
         s = _surface(y, cols)
         sp = _surface_per_speed(y, cols)
         fits[name] = {
@@ -286,7 +345,11 @@ def run_table8(
     data["reference"] = [
         {
             "speed_kmh": v,
-            "mc": [float(mc[ref & (speed == v)][0]), float(lo[ref & (speed == v)][0]), float(hi[ref & (speed == v)][0])],
+            "mc": [
+                float(mc[ref & (speed == v)][0]),
+                float(lo[ref & (speed == v)][0]),
+                float(hi[ref & (speed == v)][0]),
+            ],
             "spectral": float(spec_a[ref & (speed == v)][0]),
             "spectral_b": float(spec_b[ref & (speed == v)][0]),
             "eq13": float(eq13[ref & (speed == v)][0]),
@@ -297,7 +360,14 @@ def run_table8(
     effects: dict[str, Any] = {}
     for k in FACTORS:
         levels = sorted(set(cols[k].tolist()))
-        e = {"levels": levels, "percent": list(TABLE8_PERCENT[k]), "mc": [], "eq13": [], "spectral": [], "spectral_b": []}
+        e = {
+            "levels": levels,
+            "percent": list(TABLE8_PERCENT[k]),
+            "mc": [],
+            "eq13": [],
+            "spectral": [],
+            "spectral_b": [],
+        }
         for v in speeds:
             row: dict[str, list[float]] = {"mc": [], "eq13": [], "spectral": [], "spectral_b": []}
             for lv in levels:
@@ -479,7 +549,11 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "|---|" + "---|---|" * len(data["speeds_kmh"]),
     ]
     for i, lv in enumerate(e["levels"]):
-        lines.append(f"| {lv:.4g} | " + " | ".join(f"{e['mc'][j][i]:.3f} | {e['eq13'][j][i]:.3f}" for j in range(len(data["speeds_kmh"]))) + " |")
+        lines.append(
+            f"| {lv:.4g} | "
+            + " | ".join(f"{e['mc'][j][i]:.3f} | {e['eq13'][j][i]:.3f}" for j in range(len(data["speeds_kmh"])))
+            + " |"
+        )
     lines += [
         "",
         "Spread of the level means (max − min) per factor, ours MC / eq. 13, m/s²:",

@@ -41,7 +41,9 @@ def markdown_table() -> str:
             at100 = f"{d[f == 100.0][0]:+.2%}" if np.any(f == 100.0) else "(Nyquist: not measurable)"
             hi = d[f > 100.0]
             above = f"{np.abs(hi).max():.2%}" if hi.size else "—"
-            lines.append(f"| {w} | {fs:g} | {method} | {len(flat) // 6} | {band:.2%} | {at100} | {above} | {formula_err:.3%} | {phase_deg:.2f}° |")
+            lines.append(
+                f"| {w} | {fs:g} | {method} | {len(flat) // 6} | {band:.2%} | {at100} | {above} | {formula_err:.3%} | {phase_deg:.2f}° |"
+            )
     return "\n".join(lines)
 
 
@@ -58,7 +60,9 @@ def plot(weighting: str, out: Path) -> None:
     ax.loglog(f, weighting_magnitude(f, weighting), color="k", lw=1, label="analog (Annex A)")
     for fs, c in zip(FS_PLOTTED_HZ, ("C3", "C0")):
         fd = f[f < 0.5 * fs]
-        ax.loglog(fd, weighting_magnitude(fd, weighting, fs_hz=fs), color=c, lw=1.2, ls="--", label=f"digital, fs = {fs:g} Hz")
+        ax.loglog(
+            fd, weighting_magnitude(fd, weighting, fs_hz=fs), color=c, lw=1.2, ls="--", label=f"digital, fs = {fs:g} Hz"
+        )
         fb, d = deviations(weighting, fs)
         ax_dev.semilogx(fb, 100 * d, "o-", color=c, ms=3, lw=0.8, label=f"fs = {fs:g} Hz")
     ax.loglog(f_tab, v_tab, "s", mfc="none", color="C2", ms=5, label="ISO 2631-1 Table 3")
@@ -68,7 +72,15 @@ def plot(weighting: str, out: Path) -> None:
     ax.legend(loc="lower center", fontsize=8)
     half_db = 100 * (10 ** (0.5 / 20) - 1)
     ax_dev.axhspan(-0.5, 0.5, color="0.92", label="table rounding (3 digits) ≈ ±0.5 %")
-    ax_dev.text(0.99, 0.95, f"ISO 8041 ±0.5 dB = ±{half_db:.1f} % is off this scale", transform=ax_dev.transAxes, ha="right", va="top", fontsize=8)
+    ax_dev.text(
+        0.99,
+        0.95,
+        f"ISO 8041 ±0.5 dB = ±{half_db:.1f} % is off this scale",
+        transform=ax_dev.transAxes,
+        ha="right",
+        va="top",
+        fontsize=8,
+    )
     ax_dev.set_ylabel("digital / table − 1 (%)")
     ax_dev.set_xlabel("frequency (Hz)")
     ax_dev.set_ylim(-2, 2)

@@ -8,7 +8,15 @@ runs them, persisted by :mod:`.persist` and optionally on Dask (:mod:`.dask`);
 
 from __future__ import annotations
 
-from .design import Design, Factor, design_from_dict, design_from_toml, frame_driver_geometry, seed001_road, table8_design
+from .design import (
+    Design,
+    Factor,
+    design_from_dict,
+    design_from_toml,
+    frame_driver_geometry,
+    seed001_road,
+    table8_design,
+)
 from .engine import monte_carlo
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, MonteCarloResult
 from .run import SweepResult, design_sweep, run_batch

@@ -29,7 +29,12 @@ def connect(scheduler: str, *, timeout_s: float = 5.0) -> Any:
     answer within ``timeout_s`` is a ParameterError (before any work starts)."""
     distributed = _distributed()
     if not isinstance(scheduler, str) or "://" not in scheduler:
-        raise ParameterError(f"invalid scheduler address {scheduler!r}: expected tcp://HOST:PORT", "scheduler", repr(scheduler), "tcp://HOST:PORT")
+        raise ParameterError(
+            f"invalid scheduler address {scheduler!r}: expected tcp://HOST:PORT",
+            "scheduler",
+            repr(scheduler),
+            "tcp://HOST:PORT",
+        )
     try:
         return distributed.Client(scheduler, timeout=f"{float(timeout_s)}s", set_as_default=False)
     except (OSError, TimeoutError) as e:
@@ -41,12 +46,19 @@ def connect(scheduler: str, *, timeout_s: float = 5.0) -> Any:
         ) from None
 
 
-def _indexed(work: Callable[[Any, int, int | None], Any], design: Any, k: int, n_threads: int | None) -> tuple[int, Any]:
+def _indexed(
+    work: Callable[[Any, int, int | None], Any], design: Any, k: int, n_threads: int | None
+) -> tuple[int, Any]:
     return k, work(design, k, n_threads)
 
 
 def run_batches(
-    client: Any, work: Callable[[Any, int, int | None], Any], design: Any, batches: Sequence[int], *, n_threads: int | None = None
+    client: Any,
+    work: Callable[[Any, int, int | None], Any],
+    design: Any,
+    batches: Sequence[int],
+    *,
+    n_threads: int | None = None,
 ) -> Iterator[tuple[int, Any]]:
     """Run ``work(design, k, n_threads)`` for each ``k`` in ``batches`` on the cluster;
     yields (batch index, result) as they complete."""
@@ -58,7 +70,16 @@ def run_batches(
     # pure=False: a batch is cheap to describe but must not be deduplicated across sweeps
     # that differ only in objects Dask would hash the same way.
     futures = [
-        client.submit(_indexed, work, design_future, int(k), n_threads, pure=False, key=f"escooter-batch-{design.fingerprint()[:16]}-{k}") for k in batches
+        client.submit(
+            _indexed,
+            work,
+            design_future,
+            int(k),
+            n_threads,
+            pure=False,
+            key=f"escooter-batch-{design.fingerprint()[:16]}-{k}",
+        )
+        for k in batches
     ]
     try:
         for fut in distributed.as_completed(futures, loop=client.loop):

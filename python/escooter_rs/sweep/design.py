@@ -86,7 +86,9 @@ def apply_factors(base: ScooterModel, values: Mapping[str, float]) -> ScooterMod
         model = model.with_rider_mass(values["rider_mass_kg"])
     if "pressure_bar" in values:
         law = preset("seed000", pressure_bar=values["pressure_bar"]).tire_front
-        model = model.with_values({f"{t}.{k}": getattr(law, k) for t in ("tire_front", "tire_rear") for k in ("a1_n_per_m", "a2_n_per_m2")})
+        model = model.with_values(
+            {f"{t}.{k}": getattr(law, k) for t in ("tire_front", "tire_rear") for k in ("a1_n_per_m", "a2_n_per_m2")}
+        )
     paths = {k: v for k, v in values.items() if is_key_path(k)}
     return model.with_values(paths) if paths else model
 
@@ -99,7 +101,12 @@ TABLE8_PERCENT = {
     "frame_iyy_origin_kgm2": (-50.0, -25.0, 0.0, 25.0, 50.0),
 }
 #: Seed 001 Table 4 references (frame about the deck-centre origin).
-TABLE4_REFERENCE = {"frame_mass_kg": 6.961, "frame_cog_z_m": 0.172, "frame_cog_x_m": 0.077, "frame_iyy_origin_kgm2": 1.354}
+TABLE4_REFERENCE = {
+    "frame_mass_kg": 6.961,
+    "frame_cog_z_m": 0.172,
+    "frame_cog_x_m": 0.077,
+    "frame_iyy_origin_kgm2": 1.354,
+}
 #: Table 8 prints CoG x = 0.0077 m (10× Table 4's 0.077, which eq. 3 confirms).
 TABLE8_PRINTED_COG_X_M = 0.0077
 
@@ -129,7 +136,12 @@ class Factor:
 
     def check(self, base: ScooterModel | None = None) -> None:
         if self.name in ("speed_kmh", "speeds_kmh"):
-            raise ParameterError("speed is not a factor: give the speeds as speeds_kmh in [study]", "factors", repr(self.name), "[study] speeds_kmh = [...]")
+            raise ParameterError(
+                "speed is not a factor: give the speeds as speeds_kmh in [study]",
+                "factors",
+                repr(self.name),
+                "[study] speeds_kmh = [...]",
+            )
         if self.name not in FACTOR_NAMES and self.name not in DERIVED_FACTORS:
             if not is_key_path(self.name):
                 known = ", ".join((*FACTOR_NAMES, *DERIVED_FACTORS))
@@ -149,13 +161,23 @@ class Factor:
                         "a numeric key path",
                     )
         if not self.levels:
-            raise ParameterError(f"factor {self.name!r} has no levels", f"factors.{self.name}", "[]", "one or more levels")
+            raise ParameterError(
+                f"factor {self.name!r} has no levels", f"factors.{self.name}", "[]", "one or more levels"
+            )
         for v in self.levels:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ParameterError(f"factor {self.name!r}: level {v!r} is not a finite number", f"factors.{self.name}", repr(v), "finite numbers")
+                raise ParameterError(
+                    f"factor {self.name!r}: level {v!r} is not a finite number",
+                    f"factors.{self.name}",
+                    repr(v),
+                    "finite numbers",
+                )
         if len(set(self.levels)) != len(self.levels):
             raise ParameterError(
-                f"factor {self.name!r} repeats a level: {list(self.levels)}", f"factors.{self.name}", repr(list(self.levels)), "distinct levels"
+                f"factor {self.name!r} repeats a level: {list(self.levels)}",
+                f"factors.{self.name}",
+                repr(list(self.levels)),
+                "distinct levels",
             )
 
 
@@ -180,14 +202,24 @@ def frame_driver_geometry(frame: RigidPart, rider: Any) -> dict[str, float]:
     """
     nan = math.nan
     if not isinstance(rider, RigidPart):
-        return {"frame_driver_mass_kg": nan, "frame_driver_cog_x_m": nan, "frame_driver_cog_z_m": nan, "frame_driver_iyy_origin_kgm2": nan}
+        return {
+            "frame_driver_mass_kg": nan,
+            "frame_driver_cog_x_m": nan,
+            "frame_driver_cog_z_m": nan,
+            "frame_driver_iyy_origin_kgm2": nan,
+        }
     m = frame.mass_kg + rider.mass_kg
     x = (frame.mass_kg * frame.cog_x_m + rider.mass_kg * rider.cog_x_m) / m
     z = (frame.mass_kg * frame.cog_z_m + rider.mass_kg * rider.cog_z_m) / m
     i_frame = frame.iyy_cog_kgm2 + frame.mass_kg * (frame.cog_x_m**2 + frame.cog_z_m**2)
     # Eq. 5 moves the driver's inertia to the origin (its CoG x is 0 in Table 2, so only z counts there).
     i_driver = rider.iyy_cog_kgm2 + rider.mass_kg * (rider.cog_x_m**2 + rider.cog_z_m**2)
-    return {"frame_driver_mass_kg": m, "frame_driver_cog_x_m": x, "frame_driver_cog_z_m": z, "frame_driver_iyy_origin_kgm2": i_frame + i_driver}
+    return {
+        "frame_driver_mass_kg": m,
+        "frame_driver_cog_x_m": x,
+        "frame_driver_cog_z_m": z,
+        "frame_driver_iyy_origin_kgm2": i_frame + i_driver,
+    }
 
 
 @dataclass(frozen=True)
@@ -218,7 +250,9 @@ class Design:
     def validate(self) -> None:
         """Everything checkable without the models: raises ParameterError."""
         if not self.factors:
-            raise ParameterError("the design is empty: give at least one factor", "factors", "[]", "one or more factors")
+            raise ParameterError(
+                "the design is empty: give at least one factor", "factors", "[]", "one or more factors"
+            )
         names = [f.name for f in self.factors]
         for f in self.factors:
             f.check(self.base)
@@ -236,7 +270,12 @@ class Design:
         for v in self.speeds_kmh:
             check.positive("speeds_kmh", v)
         if len(set(self.speeds_kmh)) != len(self.speeds_kmh):
-            raise ParameterError(f"a speed is given twice: {list(self.speeds_kmh)}", "speeds_kmh", repr(list(self.speeds_kmh)), "distinct speeds")
+            raise ParameterError(
+                f"a speed is given twice: {list(self.speeds_kmh)}",
+                "speeds_kmh",
+                repr(list(self.speeds_kmh)),
+                "distinct speeds",
+            )
         check.integer("n_realisations", self.n_realisations, minimum=1)
         check.integer("batch_points", self.batch_points, minimum=1)
         check.integer("seed", self.seed, minimum=0, maximum=2**63 - 1)
@@ -247,14 +286,22 @@ class Design:
             raise ParameterError("the design has no channels", "channels", "[]", " | ".join(SENSOR_CHANNELS))
         for c in self.channels:
             if c not in SENSOR_CHANNELS:
-                raise ParameterError(f"unknown channel {c!r} (known: {', '.join(SENSOR_CHANNELS)})", "channels", repr(c), " | ".join(SENSOR_CHANNELS))
+                raise ParameterError(
+                    f"unknown channel {c!r} (known: {', '.join(SENSOR_CHANNELS)})",
+                    "channels",
+                    repr(c),
+                    " | ".join(SENSOR_CHANNELS),
+                )
         self.road.spec()  # raises on a bad road
         for v in self.speeds_kmh:
             duration_s = self.length_m / check.kmh_to_ms(v)
             steps = round(duration_s / self.dt_s)
             if not 1 <= steps <= 1e9:
                 raise ParameterError(
-                    f"invalid parameter `dt_s` = {self.dt_s}: {steps} steps at {v} km/h (1 to 1e9 allowed)", "dt_s", repr(self.dt_s), "1 to 1e9 steps per run"
+                    f"invalid parameter `dt_s` = {self.dt_s}: {steps} steps at {v} km/h (1 to 1e9 allowed)",
+                    "dt_s",
+                    repr(self.dt_s),
+                    "1 to 1e9 steps per run",
                 )
             if not 0 <= self.settle_s < steps * self.dt_s:
                 raise ParameterError(
@@ -297,7 +344,10 @@ class Design:
         return {f.name: out[f.name] for f in self.factors}
 
     def points(self) -> list[dict[str, float]]:
-        return [dict(zip(self.factor_names, map(float, vals))) for vals in itertools.product(*(f.levels for f in self.factors))]
+        return [
+            dict(zip(self.factor_names, map(float, vals)))
+            for vals in itertools.product(*(f.levels for f in self.factors))
+        ]
 
     def plan(self, index: int) -> PointPlan:
         """Model of one point, or its error (an impossible geometry fails the point, not the sweep)."""
@@ -311,7 +361,10 @@ class Design:
             frame = model.frame
             info = model.info()
         except ParameterError as e:
-            geo = {k: math.nan for k in ("body_mass_kg", "body_cog_x_m", "body_cog_z_m", "body_iyy_cog_kgm2", "rk4_dt_limit_s")}
+            geo = {
+                k: math.nan
+                for k in ("body_mass_kg", "body_cog_x_m", "body_cog_z_m", "body_iyy_cog_kgm2", "rk4_dt_limit_s")
+            }
             geo.update(frame_driver_geometry(RigidPart(mass, x, z, math.nan), self.base.rider))
             return PointPlan(index, values, None, f"point {index}: {e}", geo)
         geo = {
@@ -437,19 +490,29 @@ def design_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = N
     bad = set(road_spec) - road_fields
     if bad:
         raise ParameterError(
-            f"unknown key(s) {sorted(bad)} in [road] (known: {', '.join(sorted(road_fields))})", "road", repr(sorted(bad)), ", ".join(sorted(road_fields))
+            f"unknown key(s) {sorted(bad)} in [road] (known: {', '.join(sorted(road_fields))})",
+            "road",
+            repr(sorted(bad)),
+            ", ".join(sorted(road_fields)),
         )
     if road_spec and "road_class" not in road_spec and ("phi0_m3" in road_spec or "gd_n0_m3" in road_spec):
         road_spec["road_class"] = None
     road = seed001_road(**road_spec) if road_spec else seed001_road()
     base = base_model(choice, base_dir)
     if "table8" in spec and "factors" in spec:
-        raise ParameterError("contradictory spec: give [factors] or [table8], not both", "factors", "factors + table8", "one of them")
+        raise ParameterError(
+            "contradictory spec: give [factors] or [table8], not both", "factors", "factors + table8", "one of them"
+        )
     if "table8" in spec:
         t8 = dict(spec["table8"])
         bad = set(t8) - {"cog_x_reference_m"}
         if bad:
-            raise ParameterError(f"unknown key(s) {sorted(bad)} in [table8] (known: cog_x_reference_m)", "table8", repr(sorted(bad)), "cog_x_reference_m")
+            raise ParameterError(
+                f"unknown key(s) {sorted(bad)} in [table8] (known: cog_x_reference_m)",
+                "table8",
+                repr(sorted(bad)),
+                "cog_x_reference_m",
+            )
         return table8_design(**t8, road=road, base=base, **study)
     factors = []
     for fname, fdef in _flatten_factors(dict(spec.get("factors", {}))).items():

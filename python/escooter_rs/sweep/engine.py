@@ -99,11 +99,18 @@ def monte_carlo(
     """
     models = [model] if isinstance(model, ScooterModel) else list(model)
     if not models or not all(isinstance(m, ScooterModel) for m in models):
-        raise ParameterError("invalid parameter `model`: one or more ScooterModel", "model", type(model).__name__, "ScooterModel")
+        raise ParameterError(
+            "invalid parameter `model`: one or more ScooterModel", "model", type(model).__name__, "ScooterModel"
+        )
     speeds = check.speeds_kmh("speeds_kmh", speeds_kmh)
     spec_json = getattr(road, "spec_json", None)
     if not callable(spec_json):
-        raise ParameterError(f"invalid parameter `road`: {type(road).__name__} is not an Iso8608Road", "road", type(road).__name__, "Iso8608Road")
+        raise ParameterError(
+            f"invalid parameter `road`: {type(road).__name__} is not an Iso8608Road",
+            "road",
+            type(road).__name__,
+            "Iso8608Road",
+        )
     seed = int(getattr(road, "seed", 0) if seed is None else seed)
     n_realisations = check.integer("n_realisations", n_realisations, minimum=1)
     chans = tuple(channels)
@@ -127,7 +134,9 @@ def monte_carlo(
         )
     env = next((e for e in envs if e is not None), None)
     if env is not None:
-        settings["envelope"] = [None if e is None else json.loads(e.to_json()) for e in envs] if per_model else json.loads(env.to_json())
+        settings["envelope"] = (
+            [None if e is None else json.loads(e.to_json()) for e in envs] if per_model else json.loads(env.to_json())
+        )
         if method != "mc":
             raise ParameterError(
                 f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; use method='mc'",
@@ -163,7 +172,9 @@ def monte_carlo(
         if bar is not None:
             bar.close()
     if env is not None and not out["harmonic_path"]:
-        log.info("tyre enveloping: the harmonic (closed-form) path cannot take an enveloped road; linear models ran the stepped linear map")
+        log.info(
+            "tyre enveloping: the harmonic (closed-form) path cannot take an enveloped road; linear models ran the stepped linear map"
+        )
     shape = tuple(out["shape"])
     comfort_arr = np.asarray(out["comfort"]).reshape(*shape, len(chans), len(COMFORT_FIGURES))
     holding_arr = np.asarray(out["holding"]).reshape(*shape, 2, len(HOLDING_FIGURES))

@@ -69,7 +69,12 @@ def chunk_schema(factor_names: Sequence[str], channels: Sequence[str], keep_runs
     fields = [pa.field("point", pa.int64()), pa.field("speed_kmh", pa.float64())]
     fields += [pa.field(n, pa.float64()) for n in factor_names]
     fields += [pa.field("seed", pa.int64()), pa.field("n_realisations", pa.int64())]
-    fields += [pa.field("status", pa.string()), pa.field("error", pa.string()), pa.field("n_failed_runs", pa.int64()), pa.field("n_ok_runs", pa.int64())]
+    fields += [
+        pa.field("status", pa.string()),
+        pa.field("error", pa.string()),
+        pa.field("n_failed_runs", pa.int64()),
+        pa.field("n_ok_runs", pa.int64()),
+    ]
     fields += [pa.field(n, pa.float64()) for n in GEOMETRY]
     fields += [pa.field(n, pa.float64()) for n in figure_columns(channels)]
     if keep_runs:
@@ -109,7 +114,16 @@ class ChunkStore:
     ``.chunk-NNNNNN.parquet.damaged`` (nothing is deleted) and recomputed.
     """
 
-    def __init__(self, path: str | Path, design_dict: dict[str, Any], fingerprint: str, n_chunks: int, *, resume: bool, schema: Any = None) -> None:
+    def __init__(
+        self,
+        path: str | Path,
+        design_dict: dict[str, Any],
+        fingerprint: str,
+        n_chunks: int,
+        *,
+        resume: bool,
+        schema: Any = None,
+    ) -> None:
         self.path = Path(path)
         self.n_chunks = n_chunks
         self.schema = schema
@@ -117,11 +131,19 @@ class ChunkStore:
         manifest = {"format": FORMAT, "fingerprint": fingerprint, "n_chunks": n_chunks, "design": design_dict}
         mpath = self.path / MANIFEST
         if self.path.exists() and not self.path.is_dir():
-            raise ParameterError(f"output {str(self.path)!r} exists and is not a directory", "out", str(self.path), "a new or sweep directory")
+            raise ParameterError(
+                f"output {str(self.path)!r} exists and is not a directory",
+                "out",
+                str(self.path),
+                "a new or sweep directory",
+            )
         if self.path.is_dir() and any(self.path.iterdir()):
             if not mpath.exists():
                 raise ParameterError(
-                    f"output {str(self.path)!r} is a non-empty directory that is not a sweep", "out", str(self.path), "a new or sweep directory"
+                    f"output {str(self.path)!r} is a non-empty directory that is not a sweep",
+                    "out",
+                    str(self.path),
+                    "a new or sweep directory",
                 )
             try:
                 old = json.loads(mpath.read_text())
@@ -142,7 +164,10 @@ class ChunkStore:
                 )
             if not resume:
                 raise ParameterError(
-                    f"output {str(self.path)!r} already holds this sweep; continue it with `resume`", "out", str(self.path), "resume, or a new directory"
+                    f"output {str(self.path)!r} already holds this sweep; continue it with `resume`",
+                    "out",
+                    str(self.path),
+                    "resume, or a new directory",
                 )
         else:
             self.path.mkdir(parents=True, exist_ok=True)

@@ -40,7 +40,14 @@ __all__ = [
 
 #: Seed 001 Table 9: the reference scooter at 25 km/h (a_v = 3.26 m/s² from one simulation).
 #: Iyy, CoG z and CoG x are the frame + driver solid's (Table 5); the mass is the frame's.
-TABLE9_REFERENCE = {"speed_kmh": 25.0, "frame_mass_kg": 6.961, "iyy_kgm2": 50.964, "cog_z_m": 0.6693, "cog_x_m": 0.0069, "a_v_ms2": 3.26}
+TABLE9_REFERENCE = {
+    "speed_kmh": 25.0,
+    "frame_mass_kg": 6.961,
+    "iyy_kgm2": 50.964,
+    "cog_z_m": 0.6693,
+    "cog_x_m": 0.0069,
+    "a_v_ms2": 3.26,
+}
 
 
 def eq13_seed001(speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any, cog_x_m: Any) -> Any:
@@ -69,7 +76,16 @@ def eq13_seed001(speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any
 
 #: Eq. 13's printed coefficients, in the order of :func:`eq13_terms` (intercept first).
 EQ13_COEFFICIENTS = (13.4577, -373.537, 215.027, -5078550000.0, 3377.8, -0.494219, -0.000147025, -0.303662)
-EQ13_TERM_NAMES = ("1", "1/V", "1/m_s^6", "Iyy^0.1/V^9", "CoG_z^0.01/V^2", "CoG_z+CoG_x", "(V+m_s^5)^0.5", "exp(Iyy^0.5/m_s^2)")
+EQ13_TERM_NAMES = (
+    "1",
+    "1/V",
+    "1/m_s^6",
+    "Iyy^0.1/V^9",
+    "CoG_z^0.01/V^2",
+    "CoG_z+CoG_x",
+    "(V+m_s^5)^0.5",
+    "exp(Iyy^0.5/m_s^2)",
+)
 
 
 def eq13_terms(speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any, cog_x_m: Any) -> np.ndarray:
@@ -81,7 +97,18 @@ def eq13_terms(speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog_z_m: Any, 
     z = np.atleast_1d(np.asarray(cog_z_m, dtype=float))
     x = np.atleast_1d(np.asarray(cog_x_m, dtype=float))
     V, m, I, z, x = np.broadcast_arrays(V, m, I, z, x)
-    return np.column_stack([np.ones_like(V), 1 / V, 1 / m**6, I**0.1 / V**9, z**0.01 / V**2, z + x, (V + m**5) ** 0.5, np.exp(I**0.5 / m**2)])
+    return np.column_stack(
+        [
+            np.ones_like(V),
+            1 / V,
+            1 / m**6,
+            I**0.1 / V**9,
+            z**0.01 / V**2,
+            z + x,
+            (V + m**5) ** 0.5,
+            np.exp(I**0.5 / m**2),
+        ]
+    )
 
 
 @dataclass(frozen=True)
@@ -103,7 +130,9 @@ def fit_eq13_form(y: Any, speed_kmh: Any, frame_mass_kg: Any, iyy_kgm2: Any, cog
     yv = np.asarray(y, dtype=float).ravel()
     X = eq13_terms(speed_kmh, frame_mass_kg, iyy_kgm2, cog_z_m, cog_x_m)
     if X.shape[0] != yv.size:
-        raise ParameterError(f"y has {yv.size} rows but the variables have {X.shape[0]}", "y", str(yv.size), f"{X.shape[0]} rows")
+        raise ParameterError(
+            f"y has {yv.size} rows but the variables have {X.shape[0]}", "y", str(yv.size), f"{X.shape[0]} rows"
+        )
     ok = np.isfinite(yv) & np.all(np.isfinite(X), axis=1)
     X, yv = X[ok], yv[ok]
     n, k = X.shape
@@ -227,7 +256,12 @@ def fit_response_surface(
     scale[scale == 0] = 1.0
     beta_s, _, rank, _ = np.linalg.lstsq(X / scale, y, rcond=None)
     if rank < k:
-        raise ParameterError(f"the {k} terms are collinear on these rows (rank {rank}): too few levels for the model", "data", f"rank {rank}", f"rank {k}")
+        raise ParameterError(
+            f"the {k} terms are collinear on these rows (rank {rank}): too few levels for the model",
+            "data",
+            f"rank {rank}",
+            f"rank {k}",
+        )
     beta = beta_s / scale
     resid = y - X @ beta
     ss_res = float(resid @ resid)

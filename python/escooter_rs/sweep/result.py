@@ -42,7 +42,9 @@ WHEELS: tuple[str, ...] = tuple(_core.WHEELS)
 
 #: Methods whose figures are expectations (no realisations, no sampling error).
 EXPECTATION_METHODS = ("spectral", "linearised")
-NO_CI_NOTE = "a spectral expectation over the random phases: no realisations, so no sampling error and no confidence interval"
+NO_CI_NOTE = (
+    "a spectral expectation over the random phases: no realisations, so no sampling error and no confidence interval"
+)
 
 
 @dataclass(frozen=True)
@@ -88,7 +90,10 @@ class MonteCarloResult:
         if figure in COMFORT_FIGURES:
             if channel not in self.comfort:
                 raise ParameterError(
-                    f"invalid parameter `channel` = {channel!r}: must be one of {', '.join(self.channels)}", "channel", repr(channel), " | ".join(self.channels)
+                    f"invalid parameter `channel` = {channel!r}: must be one of {', '.join(self.channels)}",
+                    "channel",
+                    repr(channel),
+                    " | ".join(self.channels),
                 )
             return self.comfort[channel][figure]
         if figure in HOLDING_FIGURES:
@@ -101,7 +106,12 @@ class MonteCarloResult:
                 )
             return self.holding[channel][figure]
         known = (*COMFORT_FIGURES, *HOLDING_FIGURES)
-        raise ParameterError(f"invalid parameter `figure` = {figure!r}: must be one of {', '.join(known)}", "figure", repr(figure), " | ".join(known))
+        raise ParameterError(
+            f"invalid parameter `figure` = {figure!r}: must be one of {', '.join(known)}",
+            "figure",
+            repr(figure),
+            " | ".join(known),
+        )
 
     def summary(self, channel: str = "deck_az", figure: str = "a_w_ms2", point: int = 0) -> Any:
         """Mean, std, 95 % CI of the mean and n over the realisations, per speed, as a
@@ -112,7 +122,8 @@ class MonteCarloResult:
 
         s = summarise(self._values(channel, figure)[point], axis=-1)
         df = pd.DataFrame(
-            {k: np.asarray(s[k], dtype=float) for k in ("mean", "std", "ci95_lo", "ci95_hi", "n")}, index=pd.Index(list(self.speeds_kmh), name="speed_kmh")
+            {k: np.asarray(s[k], dtype=float) for k in ("mean", "std", "ci95_lo", "ci95_hi", "n")},
+            index=pd.Index(list(self.speeds_kmh), name="speed_kmh"),
         )
         df.attrs.update({"channel": channel, "figure": figure, "unit": FIGURE_UNITS[figure], "method": self.method})
         if self.is_expectation:
@@ -126,7 +137,8 @@ class MonteCarloResult:
         import pandas as pd
 
         index = pd.MultiIndex.from_product(
-            [range(self.n_points), list(self.speeds_kmh), range(self.n_realisations)], names=["point", "speed_kmh", "realisation"]
+            [range(self.n_points), list(self.speeds_kmh), range(self.n_realisations)],
+            names=["point", "speed_kmh", "realisation"],
         )
         cols: dict[str, np.ndarray] = {}
         for c in self.channels:
@@ -161,15 +173,27 @@ class MonteCarloResult:
             for k in ("mean", "std", "ci95_lo", "ci95_hi"):
                 data[f"{fig}_{k}"] = (wdims[:-1], s[k], {"units": FIGURE_UNITS[fig]})
         if self.liftoff_probability is not None:
-            data["liftoff_probability"] = (wdims[:-1], np.stack([self.liftoff_probability[w] for w in WHEELS]), {"units": "1"})
+            data["liftoff_probability"] = (
+                wdims[:-1],
+                np.stack([self.liftoff_probability[w] for w in WHEELS]),
+                {"units": "1"},
+            )
         coords = {
             "channel": list(self.channels),
             "wheel": list(WHEELS),
             "point": np.arange(self.n_points),
             "speed_kmh": ("speed_kmh", list(self.speeds_kmh), {"units": "km/h"}),
-            "realisation": ("realisation", np.arange(self.n_realisations), {"units": "1", "long_name": "realisation index (road phases)"}),
+            "realisation": (
+                "realisation",
+                np.arange(self.n_realisations),
+                {"units": "1", "long_name": "realisation index (road phases)"},
+            ),
         }
-        attrs = {"method": self.method, "seed": self.seed, **{k: json.dumps(v) if isinstance(v, (dict, list)) else v for k, v in self.settings.items()}}
+        attrs = {
+            "method": self.method,
+            "seed": self.seed,
+            **{k: json.dumps(v) if isinstance(v, (dict, list)) else v for k, v in self.settings.items()},
+        }
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
     def to_json(self, point: int = 0) -> dict[str, Any]:
@@ -184,18 +208,29 @@ class MonteCarloResult:
             s = summarise(x)
             if self.is_expectation:
                 return {"expected": _num(s["mean"]), "std": None, "ci95": None, "n": None}
-            return {"mean": _num(s["mean"]), "std": _num(s["std"]), "ci95": [_num(s["ci95_lo"]), _num(s["ci95_hi"])], "n": int(s["n"])}
+            return {
+                "mean": _num(s["mean"]),
+                "std": _num(s["std"]),
+                "ci95": [_num(s["ci95_lo"]), _num(s["ci95_hi"])],
+                "n": int(s["n"]),
+            }
 
         results = []
         for j, v in enumerate(self.speeds_kmh):
             channels = {
-                c: {f: block(self.comfort[c][f][point, j]) for f in COMFORT_FIGURES if not np.all(np.isnan(self.comfort[c][f][point, j]))}
+                c: {
+                    f: block(self.comfort[c][f][point, j])
+                    for f in COMFORT_FIGURES
+                    if not np.all(np.isnan(self.comfort[c][f][point, j]))
+                }
                 for c in self.channels
             }
             holding: dict[str, Any] = {}
             for w in WHEELS:
                 holding[w] = {
-                    f: block(self.holding[w][f][point, j]) for f in ("dlc", "contact_loss_share") if not np.all(np.isnan(self.holding[w][f][point, j]))
+                    f: block(self.holding[w][f][point, j])
+                    for f in ("dlc", "contact_loss_share")
+                    if not np.all(np.isnan(self.holding[w][f][point, j]))
                 }
                 if self.liftoff_probability is not None:
                     holding[w]["liftoff_probability_gaussian"] = _num(self.liftoff_probability[w][point, j])

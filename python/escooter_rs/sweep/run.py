@@ -91,7 +91,9 @@ def run_batch(design: Design, k: int, n_threads: int | None = None) -> Any:
                 base = (vi * S + j) * R
                 first = next(e for e in result.errors[base : base + R] if e is not None)
             cols["status"].append("ok" if failed == 0 else ("failed" if failed == R else "runs_failed"))
-            cols["error"].append(None if first is None else f"point {p.index}, {v} km/h: {failed} of {R} runs failed; first: {first}")
+            cols["error"].append(
+                None if first is None else f"point {p.index}, {v} km/h: {failed} of {R} runs failed; first: {first}"
+            )
             cols["n_failed_runs"].append(failed)
             cols["n_ok_runs"].append(R - failed)
             for key, s_ in summ.items():
@@ -106,7 +108,9 @@ def run_batch(design: Design, k: int, n_threads: int | None = None) -> Any:
 
 
 def _figure_keys(design: Design) -> list[str]:
-    return [f"{c}_{f}" for c in design.channels for f in COMFORT_FIGURES] + [f"{w}_{f}" for w in WHEELS for f in HOLDING_FIGURES]
+    return [f"{c}_{f}" for c in design.channels for f in COMFORT_FIGURES] + [
+        f"{w}_{f}" for w in WHEELS for f in HOLDING_FIGURES
+    ]
 
 
 @dataclass
@@ -152,11 +156,26 @@ class SweepResult:
                 ds[name].attrs["units"] = unit
         for name in (*self.design.factor_names, "speed_kmh"):
             ds[name].attrs["units"] = _unit_of(name) or "km/h"
-        ds.attrs.update({"seed": int(self.design.seed), "n_realisations": int(self.design.n_realisations), "design": json.dumps(self.design.to_dict())})
+        ds.attrs.update(
+            {
+                "seed": int(self.design.seed),
+                "n_realisations": int(self.design.n_realisations),
+                "design": json.dumps(self.design.to_dict()),
+            }
+        )
         return ds
 
 
-_SUFFIX_UNITS = (("_kgm2", "kg·m²"), ("_kg", "kg"), ("_m", "m"), ("_s", "s"), ("_kmh", "km/h"), ("_ms2", "m/s²"), ("_ms175", "m/s^1.75"), ("_n", "N"))
+_SUFFIX_UNITS = (
+    ("_kgm2", "kg·m²"),
+    ("_kg", "kg"),
+    ("_m", "m"),
+    ("_s", "s"),
+    ("_kmh", "km/h"),
+    ("_ms2", "m/s²"),
+    ("_ms175", "m/s^1.75"),
+    ("_n", "N"),
+)
 
 
 def _unit_of(name: str) -> str | None:
@@ -204,13 +223,19 @@ def design_sweep(
     t0 = time.perf_counter()
     pa = _pa()
     if client is not None and scheduler is not None:
-        raise ParameterError("give `client` or `scheduler`, not both", "scheduler", repr(scheduler), "one of client | scheduler")
+        raise ParameterError(
+            "give `client` or `scheduler`, not both", "scheduler", repr(scheduler), "one of client | scheduler"
+        )
     # Every check (spec, geometry, RK4 step of every valid point) before any work.
     design.check_points()
     if scheduler is not None:
         client = dask.connect(scheduler, timeout_s=connect_timeout_s)
     schema = chunk_schema(design.factor_names, design.channels, design.keep_runs)
-    store = ChunkStore(out, design.to_dict(), design.fingerprint(), design.n_batches, resume=resume, schema=schema) if out is not None else None
+    store = (
+        ChunkStore(out, design.to_dict(), design.fingerprint(), design.n_batches, resume=resume, schema=schema)
+        if out is not None
+        else None
+    )
     done = store.done() if store is not None else set()
     todo = [k for k in range(design.n_batches) if k not in done]
     if max_chunks is not None:
@@ -250,7 +275,16 @@ def design_sweep(
         table = pa.concat_tables([memory[k] for k in sorted(memory)]) if memory else schema.empty_table()
         complete = len(memory) == design.n_batches
     computed = sum(len(design.batch_range(k)) for k in todo)
-    return SweepResult(design, table, complete, len(todo), len(done), time.perf_counter() - t0, Path(out) if out is not None else None, computed)
+    return SweepResult(
+        design,
+        table,
+        complete,
+        len(todo),
+        len(done),
+        time.perf_counter() - t0,
+        Path(out) if out is not None else None,
+        computed,
+    )
 
 
 def _progress(progress: Any, total: int) -> tuple[Any, Any]:

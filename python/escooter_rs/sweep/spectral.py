@@ -43,7 +43,9 @@ class LinearisationWarning(UserWarning):
     """A linearised (spectral) result on a model whose non-linearity matters here (wheels lift off)."""
 
 
-def spectral_lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+def spectral_lines(
+    model: ScooterModel, road: Any, speed_kmh: float
+) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """The road's line frequencies (Hz) and amplitudes at ``speed_kmh`` and the model's frequency
     response there: compute once, pass as ``lines=`` to :func:`spectral_a_w` and
     :func:`spectral_tyre_forces` (sensitivity studies need both at every point)."""
@@ -53,7 +55,13 @@ def spectral_lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np
 
 
 def spectral_a_w(
-    model: ScooterModel, road: Any, speed_kmh: float, *, weighting: str = "Wk", channels: Sequence[str] = SENSOR_CHANNELS, lines: Any = None
+    model: ScooterModel,
+    road: Any,
+    speed_kmh: float,
+    *,
+    weighting: str = "Wk",
+    channels: Sequence[str] = SENSOR_CHANNELS,
+    lines: Any = None,
 ) -> dict[str, float]:
     """Expected a_w per channel of the model linearised about equilibrium:
     ``E[a_w²] = Σ_i (A_i²/2) |W(f_i)|² |H(f_i)|²`` over the road's sine lines
@@ -64,11 +72,15 @@ def spectral_a_w(
     return {c: float(np.sqrt(np.sum(0.5 * amp**2 * w**2 * np.abs(H[c]) ** 2))) for c in channels}
 
 
-def spectral_tyre_forces(model: ScooterModel, road: Any, speed_kmh: float, *, lines: Any = None) -> dict[str, dict[str, float]]:
+def spectral_tyre_forces(
+    model: ScooterModel, road: Any, speed_kmh: float, *, lines: Any = None
+) -> dict[str, dict[str, float]]:
     """Per wheel: static load, the spectral std of the dynamic tyre force ``σ_F² = Σ (A_i²/2)|H_F(f_i)|²``,
     the dynamic load coefficient σ_F / F_static, and the Gaussian probability that the total
     force falls below zero, ``P = Φ(−F_static / σ_F)`` (the share of time a wheel would leave the road)."""
-    from scipy.special import ndtr  # the normal distribution function (scipy.stats.norm.cdf's own), without importing scipy.stats
+    from scipy.special import (
+        ndtr,
+    )  # the normal distribution function (scipy.stats.norm.cdf's own), without importing scipy.stats
 
     _f, amp, H = spectral_lines(model, road, speed_kmh) if lines is None else lines
     loads = model.info().static_load_n
@@ -138,7 +150,22 @@ def spectral_study(
                         stacklevel=3,
                     )
     method = "linearised" if linearised else "spectral"
-    settings = {**settings, "assumptions": SPECTRAL_ASSUMPTIONS, "liftoff_warning_probability": LIFTOFF_WARNING_PROBABILITY}
+    settings = {
+        **settings,
+        "assumptions": SPECTRAL_ASSUMPTIONS,
+        "liftoff_warning_probability": LIFTOFF_WARNING_PROBABILITY,
+    }
     return MonteCarloResult(
-        method, seed, speeds, len(models), 1, chans, comfort, holding, np.ones(nan.shape, bool), [None], settings, liftoff_probability=liftoff
+        method,
+        seed,
+        speeds,
+        len(models),
+        1,
+        chans,
+        comfort,
+        holding,
+        np.ones(nan.shape, bool),
+        [None],
+        settings,
+        liftoff_probability=liftoff,
     )

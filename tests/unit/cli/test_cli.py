@@ -17,14 +17,35 @@ def escooter(*args: str) -> subprocess.CompletedProcess[str]:
 
 def test_simulate_writes_case_format_columns_and_prints_road_holding(tmp_path) -> None:
     out = tmp_path / "run.csv"
-    r = escooter("simulate", "--preset", "cano2024", "--speed-kmh", "19", "--road", "obstacle:A", "--duration-s", "3", "--out", str(out), "--json")
+    r = escooter(
+        "simulate",
+        "--preset",
+        "cano2024",
+        "--speed-kmh",
+        "19",
+        "--road",
+        "obstacle:A",
+        "--duration-s",
+        "3",
+        "--out",
+        str(out),
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     report = json.loads(r.stdout)
     assert set(report["road_holding"]) == {"front", "rear"}
     for wheel in report["road_holding"].values():
         assert {"dynamic_load_coefficient", "contact_loss_share", "min_force_n", "static_load_n"} <= set(wheel)
     header = out.read_text().splitlines()[0].split(",")
-    assert header[:7] == ["t_s", "front_hub_az", "rear_hub_az", "deck_az", "handlebar_az", "front_tire_force_n", "rear_tire_force_n"]
+    assert header[:7] == [
+        "t_s",
+        "front_hub_az",
+        "rear_hub_az",
+        "deck_az",
+        "handlebar_az",
+        "front_tire_force_n",
+        "rear_tire_force_n",
+    ]
     data = np.loadtxt(out, delimiter=",", skiprows=1)
     assert data.shape[0] == 3001
     # Same numbers as the Python API.
@@ -36,7 +57,9 @@ def test_simulate_writes_case_format_columns_and_prints_road_holding(tmp_path) -
 def test_simulate_options_profile_biodynamic_bilateral(tmp_path) -> None:
     prof = tmp_path / "p.csv"
     x = np.linspace(-2, 20, 2201)
-    np.savetxt(prof, np.column_stack([x, 0.005 * np.sin(2 * np.pi * x / 1.5)]), delimiter=",", header="x_m,h_m", comments="")
+    np.savetxt(
+        prof, np.column_stack([x, 0.005 * np.sin(2 * np.pi * x / 1.5)]), delimiter=",", header="x_m,h_m", comments=""
+    )
     out = tmp_path / "r.csv"
     r = escooter(
         "simulate",

@@ -93,14 +93,20 @@ def mutate(data: bytes, edits: list[tuple[int, int, int]]) -> bytes:
 
 
 EDITS = st.lists(st.tuples(st.integers(0, 3), st.integers(0, 10**6), st.integers(0, 255)), min_size=1, max_size=6)
-FUZZ = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 
 
 def assert_clean(call, path: Path) -> None:
     try:
         call()
     except es.EscooterError as e:
-        assert path.name in str(e) or (getattr(e, "file", None) and Path(e.file).name == path.name) or getattr(e, "parameter", None), str(e)
+        assert (
+            path.name in str(e)
+            or (getattr(e, "file", None) and Path(e.file).name == path.name)
+            or getattr(e, "parameter", None)
+        ), str(e)
 
 
 @FUZZ

@@ -32,7 +32,9 @@ SCOOTER_KG = 6.961 + 3.63 + 1.002
 
 
 def escooter(*args: str, **kw) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "escooter_rs", *args], capture_output=True, text=True, timeout=300, **kw)
+    return subprocess.run(
+        [sys.executable, "-m", "escooter_rs", *args], capture_output=True, text=True, timeout=300, **kw
+    )
 
 
 # --- model options against physics ---------------------------------------------------------
@@ -68,7 +70,9 @@ def test_rider_models_scale_as_documented() -> None:
 def test_with_rider_mass_rescales_any_rider() -> None:
     for m in (es.preset("cano2024"), es.preset("seed000")):
         heavy = m.with_rider_mass(100.0)
-        assert sum(heavy.info().static_load_n) - sum(m.info().static_load_n) == pytest.approx((100.0 - 71.0) * G, rel=1e-9)
+        assert sum(heavy.info().static_load_n) - sum(m.info().static_load_n) == pytest.approx(
+            (100.0 - 71.0) * G, rel=1e-9
+        )
     with pytest.raises(es.ParameterError, match="rider_mass_kg"):
         es.preset("cano2024").with_rider_mass(-3)
 
@@ -94,7 +98,18 @@ def test_cli_model_options_change_the_model(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     loads = [w["static_load_n"] for w in json.loads(r.stdout)["road_holding"].values()]
     assert sum(loads) == pytest.approx((SCOOTER_KG + 120) * G, rel=1e-9)
-    r = escooter("simulate", "--rider", "biodynamic", "--rider-mass-kg", "120", "--speed-kmh", "10", "--duration-s", "0.05", "--json")
+    r = escooter(
+        "simulate",
+        "--rider",
+        "biodynamic",
+        "--rider-mass-kg",
+        "120",
+        "--speed-kmh",
+        "10",
+        "--duration-s",
+        "0.05",
+        "--json",
+    )
     loads = [w["static_load_n"] for w in json.loads(r.stdout)["road_holding"].values()]
     assert sum(loads) == pytest.approx((SCOOTER_KG + 120) * G, rel=1e-9)
     r = escooter("simulate", "--pressure-bar", "2", "--speed-kmh", "10")
@@ -116,7 +131,9 @@ def test_model_file_round_trip_and_cli(tmp_path: Path, suffix: str) -> None:
     loads = [w["static_load_n"] for w in json.loads(r.stdout)["road_holding"].values()]
     assert sum(loads) == pytest.approx((SCOOTER_KG + 90) * G, rel=1e-9)
     # --rider-mass-kg applies to a file's rider too; --pressure-bar with --model is refused.
-    r = escooter("simulate", "--model", str(path), "--rider-mass-kg", "60", "--speed-kmh", "10", "--duration-s", "0.05", "--json")
+    r = escooter(
+        "simulate", "--model", str(path), "--rider-mass-kg", "60", "--speed-kmh", "10", "--duration-s", "0.05", "--json"
+    )
     loads = [w["static_load_n"] for w in json.loads(r.stdout)["road_holding"].values()]
     assert sum(loads) == pytest.approx((SCOOTER_KG + 60) * G, rel=1e-9)
     r = escooter("simulate", "--model", str(path), "--pressure-bar", "2.5", "--speed-kmh", "10")
@@ -149,7 +166,11 @@ def test_sweep_spec_varies_any_parameter_by_key_path() -> None:
     spec = {
         "study": {"n_realisations": 2, "speeds_kmh": [15.0], "length_m": 20.0, "batch_points": 2},
         "road": {"n_sines": 64},
-        "factors": {"tire_front": {"k_n_per_m": [1.0e5, 2.0e5]}, "rider_mass_kg": [60.0, 100.0], "front_wheel.x_m": [0.38, 0.42]},
+        "factors": {
+            "tire_front": {"k_n_per_m": [1.0e5, 2.0e5]},
+            "rider_mass_kg": [60.0, 100.0],
+            "front_wheel.x_m": [0.38, 0.42],
+        },
     }
     d = design_from_dict(spec)
     assert d.n_points == 8
@@ -267,7 +288,9 @@ def test_every_option_shows_its_default_and_every_command_an_example() -> None:
 
 def test_a_missing_optional_package_is_one_line_naming_the_extra(tmp_path: Path) -> None:
     spec = tmp_path / "s.toml"
-    spec.write_text("[study]\nn_realisations = 1\nspeeds_kmh = [10.0]\nlength_m = 5.0\n[factors]\nframe_mass_kg = [6.0, 7.0]\n")
+    spec.write_text(
+        "[study]\nn_realisations = 1\nspeeds_kmh = [10.0]\nlength_m = 5.0\n[factors]\nframe_mass_kg = [6.0, 7.0]\n"
+    )
     blocker = tmp_path / "block"
     blocker.mkdir()
     (blocker / "sitecustomize.py").write_text("import sys\nsys.modules['pyarrow'] = None\n")
@@ -301,7 +324,11 @@ def test_monte_carlo_result_is_pleasant_in_python() -> None:
     r = es.monte_carlo(es.preset("cano2024"), road, speeds_kmh=15.0, n_realisations=3, length_m=10.0, progress=False)
     assert "3 realisations" in repr(r) and "15" in repr(r) and len(repr(r)) < 300
     s = r.summary("deck_az", "a_w_ms2")
-    assert list(s.index) == [15.0] and s.index.name == "speed_kmh" and set(s.columns) >= {"mean", "ci95_lo", "ci95_hi", "n"}
+    assert (
+        list(s.index) == [15.0]
+        and s.index.name == "speed_kmh"
+        and set(s.columns) >= {"mean", "ci95_lo", "ci95_hi", "n"}
+    )
     df = r.to_pandas()
     assert df.index.names == ["point", "speed_kmh", "realisation"] and len(df) == 3
     np.testing.assert_array_equal(df["deck_az_a_w_ms2"].to_numpy(), r.comfort["deck_az"]["a_w_ms2"].ravel())
@@ -319,11 +346,18 @@ def test_readme_snippet_passes_mypy_strict(tmp_path: Path) -> None:
     block = readme.split("```python\n", 1)[1].split("```", 1)[0]
     src = tmp_path / "snippet.py"
     src.write_text(block)
-    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--no-incremental", str(src)], capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "--no-incremental", str(src)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-def test_interrupted_cli_exits_130_with_one_line(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+def test_interrupted_cli_exits_130_with_one_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     import escooter_rs.cli.simulate as sim
 
     def interrupted(*a: object, **k: object) -> None:

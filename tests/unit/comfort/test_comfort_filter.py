@@ -137,7 +137,10 @@ def test_property_superposition_of_orthogonal_frequencies(i: int, j: int, amp: f
 
 
 @settings(max_examples=30, deadline=None)
-@given(a=st.lists(st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False), min_size=1, max_size=400), name=st.sampled_from(es.WEIGHTINGS))
+@given(
+    a=st.lists(st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False), min_size=1, max_size=400),
+    name=st.sampled_from(es.WEIGHTINGS),
+)
 def test_property_finite_in_finite_out(a: list[float], name: str) -> None:
     r = es.comfort(np.array(a), 250.0, name)
     for key in ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "peak_ms2"):
@@ -172,7 +175,11 @@ def test_bad_arguments_are_parameter_errors() -> None:
 
 
 @settings(max_examples=25, deadline=None)
-@given(cuts=st.lists(st.integers(0, 3000), max_size=8), seed=st.integers(0, 2**32 - 1), name=st.sampled_from(["Wk", "Wd", "Wb"]))
+@given(
+    cuts=st.lists(st.integers(0, 3000), max_size=8),
+    seed=st.integers(0, 2**32 - 1),
+    name=st.sampled_from(["Wk", "Wd", "Wb"]),
+)
 def test_property_any_chunking_is_bit_identical(cuts: list[int], seed: int, name: str) -> None:
     a = np.random.default_rng(seed).normal(size=3000)
     edges = sorted({0, 3000, *cuts})

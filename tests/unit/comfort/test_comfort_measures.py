@@ -61,7 +61,18 @@ def test_comfort_classes_overlap_as_in_table_3(a_w: float, classes: tuple[str, .
     assert es.comfort_classes(a_w) == classes
 
 
-@pytest.mark.parametrize("a_w, colour", [(0.1, "green"), (0.629, "green"), (0.63, "orange"), (1.25, "orange"), (1.4, "orange"), (1.6, "orange"), (1.61, "red")])
+@pytest.mark.parametrize(
+    "a_w, colour",
+    [
+        (0.1, "green"),
+        (0.629, "green"),
+        (0.63, "orange"),
+        (1.25, "orange"),
+        (1.4, "orange"),
+        (1.6, "orange"),
+        (1.61, "red"),
+    ],
+)
 def test_table_12_colour_with_the_gap_orange(a_w: float, colour: str) -> None:
     assert es.comfort_colour(a_w) == colour
 

@@ -87,7 +87,16 @@ def test_cli_json_has_exactly_the_issue_keys(tmp_path: Path, capsys: pytest.Capt
     p = _write_case_csv(tmp_path / "r.csv", fs, 0.8 * np.sin(2 * np.pi * 5 * t))
     assert main(["comfort", str(p), "--column", "deck_az", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert list(out) == ["a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "comfort_classes", "colour", "weighting", "fs_hz"]
+    assert list(out) == [
+        "a_w_ms2",
+        "mtvv_ms2",
+        "vdv_ms175",
+        "crest_factor",
+        "comfort_classes",
+        "colour",
+        "weighting",
+        "fs_hz",
+    ]
     direct = es.comfort(es.read_recording(p, "deck_az").a_ms2, fs)
     assert out["a_w_ms2"] == pytest.approx(direct.a_w_ms2) and out["fs_hz"] == pytest.approx(fs)
     assert out["comfort_classes"] == list(direct.comfort_classes) and out["weighting"] == "Wk"

@@ -32,7 +32,9 @@ def test_steiner_conversion_of_seed001_table5() -> None:
     zg = (6.961 * 0.172 + 71 * 0.7181) / m
     xg = 6.961 * 0.077 / m
     assert zg == pytest.approx(0.6693, abs=1e-4) and xg == pytest.approx(0.0069, abs=1e-4)
-    i_cog = frame.iyy_cog_kgm2 + 6.961 * ((0.077 - xg) ** 2 + (0.172 - zg) ** 2) + 13.0 + 71 * (xg**2 + (0.7181 - zg) ** 2)
+    i_cog = (
+        frame.iyy_cog_kgm2 + 6.961 * ((0.077 - xg) ** 2 + (0.172 - zg) ** 2) + 13.0 + 71 * (xg**2 + (0.7181 - zg) ** 2)
+    )
     assert i_cog == pytest.approx(50.964 - m * (zg**2 + xg**2), abs=0.01)
     with pytest.raises(es.ParameterError) as e:
         es.RigidPart.from_origin_inertia(6.961, 0.077, 0.172, 0.1)
@@ -83,7 +85,12 @@ def _nrmse(a: np.ndarray, b: np.ndarray) -> float:
 # The block's 0.5 mm chamfers are crossed in 0.09 ms and the wheels lift off,
 # so both integrators resolve non-smooth events: a looser but still tight bound.
 OBSTACLES = {
-    "sine_bump": (es.Obstacle("sine_bump", {"start_x_m": 0.5, "length_m": 0.3, "height_m": 0.01}), sine_bump_road(0.5, 0.3, 0.01), 1e-4, 2e-4),
+    "sine_bump": (
+        es.Obstacle("sine_bump", {"start_x_m": 0.5, "length_m": 0.3, "height_m": 0.01}),
+        sine_bump_road(0.5, 0.3, 0.01),
+        1e-4,
+        2e-4,
+    ),
     "block_A": (es.obstacle("A", 0.5), block_road(0.5, 0.08, 0.01, 0.0005), 1e-5, 1e-2),
 }
 
@@ -109,7 +116,15 @@ def _free_vibration(model: es.ScooterModel, dt_s: float, duration_s: float = 0.4
     disp = [0.002, 0.004] + [0.0] * (n - 2)
     vel = [0.05, -0.1] + [0.0] * (n - 2)
     return es.simulate(
-        model, None, speed_kmh=10, duration_s=duration_s, dt_s=dt_s, output_dt_s=duration_s, record_states=True, initial_displacement=disp, initial_velocity=vel
+        model,
+        None,
+        speed_kmh=10,
+        duration_s=duration_s,
+        dt_s=dt_s,
+        output_dt_s=duration_s,
+        record_states=True,
+        initial_displacement=disp,
+        initial_velocity=vel,
     )
 
 
@@ -185,7 +200,15 @@ def test_energy_is_conserved_without_damping(name: str) -> None:
 
     def drift(dt: float) -> float:
         run = es.simulate(
-            model, None, speed_kmh=10, duration_s=3.0, dt_s=dt, output_dt_s=2e-3, record_states=True, initial_displacement=disp, initial_velocity=vel
+            model,
+            None,
+            speed_kmh=10,
+            duration_s=3.0,
+            dt_s=dt,
+            output_dt_s=2e-3,
+            record_states=True,
+            initial_displacement=disp,
+            initial_velocity=vel,
         )
         E = _energy(ref, model, run.states)
         assert E[0] > 0
@@ -199,7 +222,15 @@ def test_energy_is_conserved_without_damping(name: str) -> None:
     # Control: the damped model loses energy, so the check above can fail.
     damped = PRESETS[name]().with_contact("bilateral")
     run_d = es.simulate(
-        damped, None, speed_kmh=10, duration_s=3.0, dt_s=2e-4, output_dt_s=2e-3, record_states=True, initial_displacement=disp, initial_velocity=vel
+        damped,
+        None,
+        speed_kmh=10,
+        duration_s=3.0,
+        dt_s=2e-4,
+        output_dt_s=2e-3,
+        record_states=True,
+        initial_displacement=disp,
+        initial_velocity=vel,
     )
     E_d = _energy(RefModel(damped.to_dict()), damped, run_d.states)
     assert E_d[-1] < 0.5 * E_d[0]
@@ -215,7 +246,16 @@ def test_free_decay_frequencies_match_eigenvalues() -> None:
     np.testing.assert_allclose(info.undamped_frequencies_hz, np.sqrt(w2) / (2 * np.pi), rtol=1e-6)
     for mode in range(2):
         shape = shapes[:, mode] / np.abs(shapes[:, mode]).max() * 1e-3
-        run = es.simulate(model, None, speed_kmh=10, duration_s=3.0, dt_s=1e-4, output_dt_s=1e-4, record_states=True, initial_displacement=list(shape))
+        run = es.simulate(
+            model,
+            None,
+            speed_kmh=10,
+            duration_s=3.0,
+            dt_s=1e-4,
+            output_dt_s=1e-4,
+            record_states=True,
+            initial_displacement=list(shape),
+        )
         # Modal coordinate of this mode (damping couples the modes slightly).
         z = (np.linalg.inv(shapes) @ np.array([run.states["z_m"], run.states["theta_rad"]]))[mode]
         t = run.t_s
@@ -247,10 +287,14 @@ def test_seed000_undamped_frequencies_match_reference() -> None:
 
 
 def test_rear_input_is_front_input_delayed_by_wheelbase() -> None:
-    run = es.simulate(es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.2, dt_s=1e-4, output_dt_s=1e-4)
+    run = es.simulate(
+        es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.2, dt_s=1e-4, output_dt_s=1e-4
+    )
     delay_s = 0.79 / V_MS
     k = int(round(delay_s / 1e-4))
-    np.testing.assert_allclose(run["rear_road_h_m"][k:], run["front_road_h_m"][:-k], atol=1e-3 * 0.01 + 1e-12 + 0.01 * 1e-4 * V_MS / 0.0005)
+    np.testing.assert_allclose(
+        run["rear_road_h_m"][k:], run["front_road_h_m"][:-k], atol=1e-3 * 0.01 + 1e-12 + 0.01 * 1e-4 * V_MS / 0.0005
+    )
     t_front = run.t_s[np.argmax(run["front_road_h_m"] > 0)]
     assert t_front == pytest.approx(es.road.OBSTACLE_DEFAULT_X_M / V_MS, abs=2e-4)
     assert t_front == pytest.approx(0.81, abs=0.005)  # seed 000: front wheel meets the obstacle at about 0.81 s
@@ -261,7 +305,14 @@ def test_integrate_and_dump_is_the_window_mean_of_the_acceleration(fs_hz: float,
     # Fine steps: the trapezoid oracle must resolve the 0.1 ms edge impulses.
     dt = 2.5e-5
     run = es.simulate(
-        es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.3, dt_s=dt, output_dt_s=dt, acquisition_rate_hz=fs_hz, acquisition_start_s=start_s
+        es.preset("cano2024"),
+        es.obstacle("A"),
+        speed_kmh=19,
+        duration_s=1.3,
+        dt_s=dt,
+        output_dt_s=dt,
+        acquisition_rate_hz=fs_hz,
+        acquisition_start_s=start_s,
     )
     assert run.acquired is not None and run.acquired_t_s is not None
     np.testing.assert_allclose(np.diff(run.acquired_t_s), 1 / fs_hz, rtol=1e-9)
@@ -278,7 +329,15 @@ def test_integrate_and_dump_is_the_window_mean_of_the_acceleration(fs_hz: float,
         rms = np.sqrt(np.mean(want**2))
         assert np.abs(run.acquired[ch] - want).max() < 0.02 * rms + 0.05, ch
     with pytest.raises(es.ParameterError) as e:
-        es.simulate(es.preset("cano2024"), None, speed_kmh=19, duration_s=0.1, dt_s=3e-4, acquisition_rate_hz=500.0, output_dt_s=None)
+        es.simulate(
+            es.preset("cano2024"),
+            None,
+            speed_kmh=19,
+            duration_s=0.1,
+            dt_s=3e-4,
+            acquisition_rate_hz=500.0,
+            output_dt_s=None,
+        )
     assert e.value.parameter == "dt_s"
 
 
@@ -319,7 +378,15 @@ def test_varying_speed_agrees_with_independent_reference() -> None:
     t_knots = np.array([0.0, 0.4, 1.2])
     v_knots = np.array([12.0, 12.0, 22.0]) / 3.6
     bump = es.Obstacle("sine_bump", {"start_x_m": 1.5, "length_m": 0.4, "height_m": 0.008})
-    run = es.simulate(model, bump, duration_s=1.5, dt_s=1e-4, output_dt_s=1e-3, speed_profile=(t_knots, v_knots * 3.6), record_states=True)
+    run = es.simulate(
+        model,
+        bump,
+        duration_s=1.5,
+        dt_s=1e-4,
+        output_dt_s=1e-3,
+        speed_profile=(t_knots, v_knots * 3.6),
+        record_states=True,
+    )
     ref = RefModel(model.to_dict())
     road = sine_bump_road(1.5, 0.4, 0.008)
 
@@ -340,7 +407,9 @@ def test_varying_speed_agrees_with_independent_reference() -> None:
 
     from scipy.integrate import solve_ivp
 
-    sol = solve_ivp(rhs, (0.0, 1.5), np.zeros(2 * n), method="DOP853", t_eval=run.t_s, rtol=1e-10, atol=1e-13, max_step=5e-4)
+    sol = solve_ivp(
+        rhs, (0.0, 1.5), np.zeros(2 * n), method="DOP853", t_eval=run.t_s, rtol=1e-10, atol=1e-13, max_step=5e-4
+    )
     assert sol.status == 0
     assert _nrmse(run.states["z_m"], sol.y[0]) < 1e-4
     assert _nrmse(run.states["theta_rad"], sol.y[1]) < 1e-4

@@ -38,20 +38,37 @@ def _rear_gap_m() -> float:
 
 # Each term on its own, large enough to move the run well beyond the comparison's tolerance.
 TERMS: dict[str, tuple[object, dict[str, float], object]] = {
-    "runout1_front": (_cano, {"front_wheel.radius_m": 0.127, "tire_front.runout1_m": 0.6e-3, "tire_front.runout1_phase_rad": 0.7}, None),
+    "runout1_front": (
+        _cano,
+        {"front_wheel.radius_m": 0.127, "tire_front.runout1_m": 0.6e-3, "tire_front.runout1_phase_rad": 0.7},
+        None,
+    ),
     "runout2_rear": (_cano, {"tire_rear.runout2_m": 0.5e-3, "tire_rear.runout2_phase_rad": -1.1}, None),
     "friction_both": (
         _cano,
-        {"tire_front.friction_n": 40.0, "tire_front.friction_v0_m_per_s": 0.01, "tire_rear.friction_n": 40.0, "tire_rear.friction_v0_m_per_s": 0.01},
+        {
+            "tire_front.friction_n": 40.0,
+            "tire_front.friction_v0_m_per_s": 0.01,
+            "tire_rear.friction_n": 40.0,
+            "tire_rear.friction_v0_m_per_s": 0.01,
+        },
         BUMP,
     ),
     "cubic_front": (_cano, {"tire_front.cubic_n_per_m3": 4e9}, BUMP),
     "bump_stop_rear": (_cano, {"tire_rear.bump_stop_n_per_m": 4e5}, BUMP),
     "drift_front": (_cano, {"tire_front.stiffness_drift_per_s": -0.6}, BUMP),
-    "legs_friction": (lambda: es.preset("seed000"), {"rider.friction_n": 30.0, "rider.friction_v0_m_per_s": 0.01}, BUMP),
+    "legs_friction": (
+        lambda: es.preset("seed000"),
+        {"rider.friction_n": 30.0, "rider.friction_v0_m_per_s": 0.01},
+        BUMP,
+    ),
     "hands_friction": (
         lambda: es.preset("seed000"),
-        {"rider.hand_arm.friction_n": 15.0, "rider.hand_arm.friction_v0_m_per_s": 0.02, "rider.hand_arm.cubic_n_per_m3": 2e7},
+        {
+            "rider.hand_arm.friction_n": 15.0,
+            "rider.hand_arm.friction_v0_m_per_s": 0.02,
+            "rider.hand_arm.cubic_n_per_m3": 2e7,
+        },
         BUMP,
     ),
 }
@@ -79,7 +96,9 @@ def test_each_term_agrees_with_the_independent_reference(name: str) -> None:
         q0 = root(lambda q: ref.forces(q, np.zeros(n), (hf, 0.0, hr, 0.0))[0], q0, method="lm", tol=1e-15).x
     sol = solve(ref, ref_road, run.t_s, V_MS, y0=np.concatenate([q0, np.zeros(n)]), max_step=5e-5)
     assert sol.status == 0
-    base = es.simulate(_baseline_of(model), road, speed_kmh=SPEED_KMH, duration_s=0.6, dt_s=5e-5, output_dt_s=1e-3, record_states=True)
+    base = es.simulate(
+        _baseline_of(model), road, speed_kmh=SPEED_KMH, duration_s=0.6, dt_s=5e-5, output_dt_s=1e-3, record_states=True
+    )
     for k, state in enumerate(("z_m", "theta_rad")):
         err = _nrmse(run.states[state], sol.y[k])
         moved = _nrmse(base.states[state], sol.y[k])
@@ -131,18 +150,27 @@ def test_batch_acquisition_sees_the_terms_as_the_one_run_loop_does() -> None:
     # difference on a baseline, their road sampling, cancels in the change).
     base = _cano()
     model = base.with_values(
-        {"tire_front.runout2_m": 0.4e-3, "tire_front.runout2_phase_rad": 0.3, "tire_rear.friction_n": 25.0, "tire_rear.friction_v0_m_per_s": 0.005}
+        {
+            "tire_front.runout2_m": 0.4e-3,
+            "tire_front.runout2_phase_rad": 0.3,
+            "tire_rear.friction_n": 25.0,
+            "tire_rear.friction_v0_m_per_s": 0.005,
+        }
     )
     x = np.linspace(-2.0, 10.0, 12001)
     h = np.array([REF_BUMP(xi)[0] for xi in x])
     fs, dt, n = 500.0, 1e-4, 200
 
     def one_run(m: es.ScooterModel) -> dict[str, np.ndarray]:
-        run = es.simulate(m, es.Profile(x, h), speed_kmh=SPEED_KMH, duration_s=0.45, dt_s=dt, acquisition_rate_hz=fs, output_dt_s=None)
+        run = es.simulate(
+            m, es.Profile(x, h), speed_kmh=SPEED_KMH, duration_s=0.45, dt_s=dt, acquisition_rate_hz=fs, output_dt_s=None
+        )
         assert run.acquired is not None
         return {c: run.acquired[c][:n] for c in _core.SENSOR_CHANNELS}
 
-    batch = _core.acquire_batch([base.to_json(), model.to_json()], [(x, h)], [(0, 0, dt, V_MS, 0.0, fs, 0, n), (1, 0, dt, V_MS, 0.0, fs, 0, n)])
+    batch = _core.acquire_batch(
+        [base.to_json(), model.to_json()], [(x, h)], [(0, 0, dt, V_MS, 0.0, fs, 0, n), (1, 0, dt, V_MS, 0.0, fs, 0, n)]
+    )
     want_base, want = one_run(base), one_run(model)
     for c, name in enumerate(_core.SENSOR_CHANNELS):
         change = want[name] - want_base[name]
@@ -176,7 +204,12 @@ def test_an_unknown_term_is_refused() -> None:
 
 def test_terms_survive_a_model_file(tmp_path) -> None:  # noqa: ANN001
     model = es.preset("seed000").with_values(
-        {"tire_front.runout1_m": 3e-4, "front_wheel.radius_m": 0.127, "rider.hand_arm.friction_n": 5.0, "rider.hand_arm.friction_v0_m_per_s": 0.01}
+        {
+            "tire_front.runout1_m": 3e-4,
+            "front_wheel.radius_m": 0.127,
+            "rider.hand_arm.friction_n": 5.0,
+            "rider.hand_arm.friction_v0_m_per_s": 0.01,
+        }
     )
     for suffix in (".toml", ".json"):
         back = load_model(save_model(model, tmp_path / f"m{suffix}"))

@@ -18,7 +18,9 @@ def _test_files() -> list:
 
 def test_every_test_file_is_in_a_tier_folder() -> None:
     outside = [str(p.relative_to(TESTS)) for p in _test_files() if tier_of(p) is None]
-    assert not outside, f"move these into tests/unit/<area>/ or tests/validation/ (tiers: {', '.join(TIERS)}): {outside}"
+    assert not outside, (
+        f"move these into tests/unit/<area>/ or tests/validation/ (tiers: {', '.join(TIERS)}): {outside}"
+    )
 
 
 def test_the_unit_and_validation_tiers_hold_tests() -> None:
@@ -28,9 +30,13 @@ def test_the_unit_and_validation_tiers_hold_tests() -> None:
 
 def test_no_test_or_oracle_edits_sys_path() -> None:
     offenders = [str(p.relative_to(TESTS)) for p in sorted(TESTS.rglob("*.py")) if SYS_PATH_EDIT.search(p.read_text())]
-    assert not offenders, f"import the oracles as `from reference.<module> import ...` (pyproject's pythonpath): {offenders}"
+    assert not offenders, (
+        f"import the oracles as `from reference.<module> import ...` (pyproject's pythonpath): {offenders}"
+    )
 
 
 def test_no_unit_test_is_marked_slow() -> None:
-    slow = [str(p.relative_to(TESTS)) for p in _test_files() if tier_of(p) == "unit" and SLOW_MARK.search(p.read_text())]
+    slow = [
+        str(p.relative_to(TESTS)) for p in _test_files() if tier_of(p) == "unit" and SLOW_MARK.search(p.read_text())
+    ]
     assert not slow, f"a slow test belongs in tests/validation/: {slow}"

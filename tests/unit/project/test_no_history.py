@@ -24,13 +24,17 @@ SOURCES = ("rust", "python", "tests", "benches", "scripts")
 #: What a comment must not say, each with what to write instead.
 FORBIDDEN = {
     "an issue number": re.compile(r"\bissues?[ -]#?[0-9]+|\bissue #[0-9]+", re.I),
-    "a branch or session name": re.compile(r"\b(session|branch|helper|stop) h[0-9]+[a-z]?\b|\(h[0-9]{2}[a-z]?[,;)]|\bh[0-9]{2}[a-z]?'s\b", re.I),
+    "a branch or session name": re.compile(
+        r"\b(session|branch|helper|stop) h[0-9]+[a-z]?\b|\(h[0-9]{2}[a-z]?[,;)]|\bh[0-9]{2}[a-z]?'s\b", re.I
+    ),
     "a date": re.compile(r"\b20[0-9]{2}-[01][0-9]-[0-3][0-9]\b"),
     "a measured speed-up": re.compile(
-        r"\bmeasured\s+[~0-9+-]|[0-9.]+\s*(%|x|×)\s+(faster|slower)|[+-][0-9.]+\s*%\s+(runs|on|in)\b|\bruns/s\b|(faster|slower)\s+by\s+[0-9]", re.I
+        r"\bmeasured\s+[~0-9+-]|[0-9.]+\s*(%|x|×)\s+(faster|slower)|[+-][0-9.]+\s*%\s+(runs|on|in)\b|\bruns/s\b|(faster|slower)\s+by\s+[0-9]",
+        re.I,
     ),
     "the work's history": re.compile(
-        r"\b(this|the previous|the last|an earlier) (stop|slice|session)\b|\bstop's\b|\bfirst slice\b|\bmoonshot\b|\bthe issue (measured|warns|asks)\b", re.I
+        r"\b(this|the previous|the last|an earlier) (stop|slice|session)\b|\bstop's\b|\bfirst slice\b|\bmoonshot\b|\bthe issue (measured|warns|asks)\b",
+        re.I,
     ),
 }
 
@@ -41,7 +45,11 @@ ALLOWED: set[tuple[str, str]] = set()
 
 
 def _python_comments(text: str) -> list[tuple[int, str]]:
-    out = [(t.start[0], t.string) for t in tokenize.generate_tokens(io.StringIO(text).readline) if t.type == tokenize.COMMENT]
+    out = [
+        (t.start[0], t.string)
+        for t in tokenize.generate_tokens(io.StringIO(text).readline)
+        if t.type == tokenize.COMMENT
+    ]
     for node in ast.walk(ast.parse(text)):
         # Docstrings: a string standing alone as a statement (module, class, function, attribute).
         if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
@@ -51,7 +59,9 @@ def _python_comments(text: str) -> list[tuple[int, str]]:
 
 def _rust_comments(text: str) -> list[tuple[int, str]]:
     # The part of a line from its first `//` not inside a URL; Rust string literals with `//` are rare here.
-    return [(n, m.group(0)) for n, line in enumerate(text.splitlines(), 1) if (m := re.search(r"(?<![:\"])//.*$", line))]
+    return [
+        (n, m.group(0)) for n, line in enumerate(text.splitlines(), 1) if (m := re.search(r"(?<![:\"])//.*$", line))
+    ]
 
 
 def _shell_comments(text: str) -> list[tuple[int, str]]:
@@ -92,7 +102,10 @@ def test_the_patterns_catch_what_they_are_for() -> None:
         "# Each was missed before this stop's changes",
     ]
     assert len(_offences([("x.py", 1, s) for s in samples])) >= len(samples)
-    clean = ["# a run-time switch in the lane loop stops vectorisation, so it is a const generic", "let h10 = s3 - 2.0 * s2 + s; // Hermite basis"]
+    clean = [
+        "# a run-time switch in the lane loop stops vectorisation, so it is a const generic",
+        "let h10 = s3 - 2.0 * s2 + s; // Hermite basis",
+    ]
     assert _offences([("x.rs", 1, s) for s in clean]) == []
 
 
@@ -102,7 +115,9 @@ def test_no_history_in_code_comments() -> None:
     if stale:
         warnings.warn("allow-list entries whose line is gone (delete them): " + "; ".join(stale), stacklevel=1)
     bad = _offences(comments)
-    assert not bad, "comments that narrate history (move measurements to docs/ or benches/history.csv):\n" + "\n".join(bad)
+    assert not bad, "comments that narrate history (move measurements to docs/ or benches/history.csv):\n" + "\n".join(
+        bad
+    )
 
 
 def test_the_rules_reasons_users_read_have_no_history() -> None:
@@ -112,6 +127,9 @@ def test_the_rules_reasons_users_read_have_no_history() -> None:
     reasons = [("Rules." + r["name"], 0, r["reason"]) for r in Rules.describe()]
     spectral = ROOT / "python" / "escooter_rs" / "diagnosis" / "spectral" / "rules.py"
     reasons += [(spectral.name, n, line) for n, line in _python_comments(spectral.read_text(encoding="utf-8"))]
-    history = re.compile(r"\b(until|before|since|used to|was|were|got)\b.*\b(faster|slower|changed|raised|lowered)\b|\b[0-9]+ before\b", re.I)
+    history = re.compile(
+        r"\b(until|before|since|used to|was|were|got)\b.*\b(faster|slower|changed|raised|lowered)\b|\b[0-9]+ before\b",
+        re.I,
+    )
     bad = _offences(reasons) + [f"{r}: {t}" for r, _, t in reasons if history.search(t)]
     assert not bad, "reasons shown to users that narrate history:\n" + "\n".join(bad)

@@ -39,7 +39,9 @@ def _signal() -> tuple[np.ndarray, np.ndarray, float]:
 T, A, AW_CLOSED = _signal()
 
 
-def _write(path: Path, header: str, rows: list[str], *, pre: str = "", enc: str = "utf-8", bom: bool = False, eol: str = "\n") -> Path:
+def _write(
+    path: Path, header: str, rows: list[str], *, pre: str = "", enc: str = "utf-8", bom: bool = False, eol: str = "\n"
+) -> Path:
     text = pre + header + eol + eol.join(rows) + eol
     data = text.encode(enc)
     path.write_bytes((b"\xef\xbb\xbf" if bom else b"") + data)
@@ -74,16 +76,32 @@ def test_canonical_a_w_matches_the_multisine_closed_form(canonical: float) -> No
 
 LAYOUTS = {
     "semicolon_decimal_comma": dict(
-        header="t_s;deck_az", rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","), notes=["semicolon", "comma"]
+        header="t_s;deck_az",
+        rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","),
+        notes=["semicolon", "comma"],
     ),
-    "tab_decimal_comma": dict(header="t_s\tdeck_az", rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep="\t", dec=","), notes=["tab", "comma"]),
+    "tab_decimal_comma": dict(
+        header="t_s\tdeck_az",
+        rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep="\t", dec=","),
+        notes=["tab", "comma"],
+    ),
     "tab_decimal_point": dict(header="t_s\tdeck_az", rows=lambda: _rows(_t(), sep="\t"), notes=["tab"]),
     "bom": dict(header="t_s,deck_az", rows=lambda: _rows(_t()), bom=True, notes=["byte-order mark"]),
-    "crlf_quoted_units": dict(header='"t_s","deck_az (m/s^2)"', rows=lambda: _rows(_t()), eol="\r\n", notes=["m/s2 (from the header)"]),
-    "preamble": dict(
-        header="t_s,deck_az", rows=lambda: _rows(_t()), pre="Device: Pixel 7\nApp: SensorLog 3.1\nSample rate: 500 Hz\n\n", notes=["3 preamble line(s)"]
+    "crlf_quoted_units": dict(
+        header='"t_s","deck_az (m/s^2)"', rows=lambda: _rows(_t()), eol="\r\n", notes=["m/s2 (from the header)"]
     ),
-    "comments": dict(header="t_s,deck_az", rows=lambda: _rows(_t()), pre="# phyphox export\n# 2026-05-01\n", notes=["2 comment line(s)"]),
+    "preamble": dict(
+        header="t_s,deck_az",
+        rows=lambda: _rows(_t()),
+        pre="Device: Pixel 7\nApp: SensorLog 3.1\nSample rate: 500 Hz\n\n",
+        notes=["3 preamble line(s)"],
+    ),
+    "comments": dict(
+        header="t_s,deck_az",
+        rows=lambda: _rows(_t()),
+        pre="# phyphox export\n# 2026-05-01\n",
+        notes=["2 comment line(s)"],
+    ),
     "latin1_header": dict(
         header="Zeit [s];Beschl. z [m/s²]",
         rows=lambda: _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","),
@@ -146,7 +164,11 @@ TIMES = {
     "s_by_step": ("time", _t("{:.4f}"), "s (no unit in the header"),
     "epoch_s": ("timestamp", _t("{:.4f}", 1.0, 1_767_225_600.0), "absolute Unix time in s"),
     "epoch_ms": ("timestamp", _t("{:.1f}", 1e3, 1_767_225_600_000.0), "absolute Unix time in ms"),
-    "epoch_ns": ("timestamp", [str(1_767_225_600_000_000_000 + round(ti * 1e9)) for ti in T], "absolute Unix time in ns"),
+    "epoch_ns": (
+        "timestamp",
+        [str(1_767_225_600_000_000_000 + round(ti * 1e9)) for ti in T],
+        "absolute Unix time in ns",
+    ),
 }
 
 
@@ -198,7 +220,9 @@ def test_g_from_the_header_is_honoured(tmp_path: Path, canonical: float, header:
     assert _aw(rec) == pytest.approx(canonical, rel=1e-5)
 
 
-def test_g_without_a_unit_warns_loudly_and_units_g_fixes_it(tmp_path: Path, canonical: float, caplog: pytest.LogCaptureFixture) -> None:
+def test_g_without_a_unit_warns_loudly_and_units_g_fixes_it(
+    tmp_path: Path, canonical: float, caplog: pytest.LogCaptureFixture
+) -> None:
     p = _write(tmp_path / "g.csv", "t_s,az", _rows(_t(), A / G + 1.0, fmt="{:.7f}"))
     with caplog.at_level(logging.WARNING):
         rec = read_recording(p, "az")
@@ -308,7 +332,12 @@ def test_several_columns_share_the_time_base(tmp_path: Path) -> None:
 
 
 def test_read_table_for_other_readers(tmp_path: Path) -> None:
-    p = _write(tmp_path / "t.csv", "t_s;deck_az", _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","), pre="Device: x\n")
+    p = _write(
+        tmp_path / "t.csv",
+        "t_s;deck_az",
+        _rows([c.replace(".", ",") for c in _t()], sep=";", dec=","),
+        pre="Device: x\n",
+    )
     tab = read_table(p)
     assert tab.header == ("t_s", "deck_az") and tab.layout.sep == ";" and tab.layout.decimal == ","
     assert tab.lines[0] == 3 and tab.numbers("deck_az")[0] == pytest.approx(A[0], abs=1e-6)
@@ -317,7 +346,9 @@ def test_read_table_for_other_readers(tmp_path: Path) -> None:
 # --- the command line -----------------------------------------------------------
 
 
-def test_cli_stdin_and_several_files(tmp_path: Path, canonical: float, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+def test_cli_stdin_and_several_files(
+    tmp_path: Path, canonical: float, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     import io
     import sys
 
@@ -332,7 +363,9 @@ def test_cli_stdin_and_several_files(tmp_path: Path, canonical: float, capsys: p
 
 
 def test_cli_text_says_what_was_assumed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    p = _write(tmp_path / "a.csv", "time;deck_az", _rows([f"{ti * 1e3:.0f}" for ti in T], sep=";", dec=","), pre="Device: x\n")
+    p = _write(
+        tmp_path / "a.csv", "time;deck_az", _rows([f"{ti * 1e3:.0f}" for ti in T], sep=";", dec=","), pre="Device: x\n"
+    )
     assert main(["comfort", str(p)]) == 0
     out = capsys.readouterr().out
     for word in ("semicolon", "comma", "preamble", "ms (no unit in the header", "removed before weighting", "a_w"):

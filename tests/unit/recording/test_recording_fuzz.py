@@ -19,8 +19,15 @@ _t = np.arange(60) / FS
 _a = np.sin(2 * np.pi * 7 * _t)
 SEEDS = {
     "comma": ("t_s,deck_az\n" + "".join(f"{t:.3f},{a:.5f}\n" for t, a in zip(_t, _a))).encode(),
-    "semicolon_comma": ("Device: phone\n\ntime (ms);az (g)\n" + "".join(f"{t * 1e3:.0f};{a / 9.81:.5f}\n".replace(".", ",") for t, a in zip(_t, _a))).encode(),
-    "clock_bom": b"\xef\xbb\xbf" + ("time\tdeck_az\n" + "".join(f"12:00:{int(t):02d}:{round((t % 1) * 1000):03d}\t{a:.5f}\n" for t, a in zip(_t, _a))).encode(),
+    "semicolon_comma": (
+        "Device: phone\n\ntime (ms);az (g)\n"
+        + "".join(f"{t * 1e3:.0f};{a / 9.81:.5f}\n".replace(".", ",") for t, a in zip(_t, _a))
+    ).encode(),
+    "clock_bom": b"\xef\xbb\xbf"
+    + (
+        "time\tdeck_az\n"
+        + "".join(f"12:00:{int(t):02d}:{round((t % 1) * 1000):03d}\t{a:.5f}\n" for t, a in zip(_t, _a))
+    ).encode(),
 }
 
 
@@ -53,7 +60,15 @@ def _check_error(e: RecordingFormatError, file: str) -> None:
     assert e.file == file
     msg = str(e)
     assert msg.startswith(file)
-    assert "line" in msg or "byte" in msg or e.row is not None or "column" in msg or "empty" in msg or "no data" in msg or "give" in msg
+    assert (
+        "line" in msg
+        or "byte" in msg
+        or e.row is not None
+        or "column" in msg
+        or "empty" in msg
+        or "no data" in msg
+        or "give" in msg
+    )
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -27,20 +27,29 @@ def test_time_column_units_epochs_and_clock_times_are_recognised(tmp_path: Path,
 
 
 @pytest.mark.parametrize(
-    ("sep", "trailing", "preamble"), [(";", True, True), (";", False, False), (",", False, True), ("\t", True, False), ("\t", False, True)]
+    ("sep", "trailing", "preamble"),
+    [(";", True, True), (";", False, False), (",", False, True), ("\t", True, False), ("\t", False, True)],
 )
-def test_separators_with_or_without_a_trailing_one_and_a_preamble(tmp_path: Path, sep: str, trailing: bool, preamble: bool) -> None:
+def test_separators_with_or_without_a_trailing_one_and_a_preamble(
+    tmp_path: Path, sep: str, trailing: bool, preamble: bool
+) -> None:
     ride = phone_ride(10.0, 200.0, jitter_frac=0.0, seed=6)
     rec = read_triaxial(write_phone_acc(tmp_path / "r.csv", ride, sep=sep, trailing=trailing, preamble=preamble))
     assert rec.axis_names == ("AccX [m/s^2]", "AccY [m/s^2]", "AccZ [m/s^2]") and rec.time_column == "TimestampAcc [ns]"
     np.testing.assert_allclose(rec.acc_ms2, ride.acc_sensor_ms2, atol=6e-5)
 
 
-@pytest.mark.parametrize("names", [("ax", "ay", "az"), ("accel_x", "accel_y", "accel_z"), ("x", "y", "z"), ("X-Axis", "Y-Axis", "Z-Axis")])
+@pytest.mark.parametrize(
+    "names", [("ax", "ay", "az"), ("accel_x", "accel_y", "accel_z"), ("x", "y", "z"), ("X-Axis", "Y-Axis", "Z-Axis")]
+)
 def test_axis_names_and_g_units(tmp_path: Path, names: tuple[str, str, str]) -> None:
     ride = phone_ride(10.0, 100.0, jitter_frac=0.0, seed=7)
     # No unit in the header: gravity's size (1 in g) says the unit, and a note says so.
-    rec = read_triaxial(write_phone_acc(tmp_path / "r.csv", ride, units="g", state_unit=False, names=names, time="ms", time_name="time", digits=6))
+    rec = read_triaxial(
+        write_phone_acc(
+            tmp_path / "r.csv", ride, units="g", state_unit=False, names=names, time="ms", time_name="time", digits=6
+        )
+    )
     assert any("in g" in n for n in rec.notes)
     np.testing.assert_allclose(rec.acc_ms2, ride.acc_sensor_ms2, atol=1e-5 * G_MS2)
 
@@ -76,7 +85,9 @@ def test_a_gap_is_refused_naming_max_gap_s_and_bridged_with_it(tmp_path: Path) -
 
 def test_a_header_without_samples_is_called_that(tmp_path: Path) -> None:
     p = tmp_path / "empty_Acc.csv"
-    p.write_text("Sensor: bmi160 Accelerometer Non-wakeup\nVendor: BOSCH\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; AccZ [m/s^2];\n")
+    p.write_text(
+        "Sensor: bmi160 Accelerometer Non-wakeup\nVendor: BOSCH\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; AccZ [m/s^2];\n"
+    )
     for reader in (read_triaxial, lambda f: read_recording(f, None)):
         with pytest.raises(RecordingFormatError, match="no samples") as e:
             reader(p)
@@ -84,9 +95,13 @@ def test_a_header_without_samples_is_called_that(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("variant", ["phone", "bom_crlf", "tab_decimal_comma", "epoch_s"])
-def test_the_fast_path_reads_exactly_what_cell_by_cell_reading_does(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, variant: str) -> None:
+def test_the_fast_path_reads_exactly_what_cell_by_cell_reading_does(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, variant: str
+) -> None:
     ride = phone_ride(10.0, 198.0, jitter_frac=0.003, seed=10)
-    p = write_phone_acc(tmp_path / "r.csv", ride, **({"sep": "\t", "trailing": False} if variant == "tab_decimal_comma" else {}))
+    p = write_phone_acc(
+        tmp_path / "r.csv", ride, **({"sep": "\t", "trailing": False} if variant == "tab_decimal_comma" else {})
+    )
     if variant == "epoch_s":
         p = write_phone_acc(tmp_path / "r.csv", ride, time="epoch_s", sep=",", trailing=False)
     if variant == "bom_crlf":
@@ -112,7 +127,9 @@ def test_a_bad_cell_deep_in_a_long_file_is_named_by_its_line(tmp_path: Path) -> 
     assert e.value.row == 1500 and "line 1500" in str(e.value)
 
 
-def test_band_honesty_a_116_hz_export_resampled_to_200_hz_stays_band_limited(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_band_honesty_a_116_hz_export_resampled_to_200_hz_stays_band_limited(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     ride = phone_ride(20.0, 116.0, jitter_frac=0.003, seed=12)
     p = write_phone_acc(tmp_path / "r.csv", ride)
     assert main(["-q", "comfort", str(p), "--resample-hz", "200", "--json"]) == 0

@@ -26,7 +26,9 @@ def _cli_json(path: Path, capsys: pytest.CaptureFixture[str], *extra: str) -> di
     return json.loads(capsys.readouterr().out)
 
 
-def test_phone_export_vertical_a_w_with_no_options_is_within_2_percent_of_the_exact_wk(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_phone_export_vertical_a_w_with_no_options_is_within_2_percent_of_the_exact_wk(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     ride = phone_ride(90.0, 198.0, jitter_frac=0.003, tilt_deg=16.0, f_max_hz=60.0, seed=1)
     p = write_phone_acc(tmp_path / "ride_Acc.csv", ride)
     doc = _cli_json(p, capsys)
@@ -43,7 +45,9 @@ def test_phone_export_vertical_a_w_with_no_options_is_within_2_percent_of_the_ex
     assert any("resampled" in n for n in doc["notes"]) and any("16.0 deg" in n for n in doc["notes"])
 
 
-def test_full_rate_export_gives_iso_values_on_all_axes_and_the_vector_sum(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_full_rate_export_gives_iso_values_on_all_axes_and_the_vector_sum(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     ride = phone_ride(60.0, 400.0, jitter_frac=0.002, tilt_deg=25.0, f_max_hz=40.0, seed=2)
     p = write_phone_acc(tmp_path / "fast_Acc.csv", ride, digits=5)
     doc = _cli_json(p, capsys, "--k-factors", "health")
@@ -116,7 +120,9 @@ def test_weighted_signal_of_the_vertical_gives_the_exact_a_w_on_both_paths(tmp_p
         assert float(np.sqrt(np.mean(ws.weighted_ms2**2))) == pytest.approx(exact_a_w(ride.sines[2], "Wk"), rel=0.02)
 
 
-def test_windows_along_a_three_axis_ride_weight_the_vertical(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_windows_along_a_three_axis_ride_weight_the_vertical(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     ride = phone_ride(40.0, 400.0, f_max_hz=40.0, seed=16)
     p = write_phone_acc(tmp_path / "r.csv", ride, digits=5)
     doc = _cli_json(p, capsys, "--window-s", "10")

@@ -70,7 +70,10 @@ def test_interval_of_a_cell_is_the_t_interval_of_its_passes_logs():
     cm = aggregate_cells(rides, cell_m=10.0, ref_speed_kmh=15.0, lat_ref_deg=40.0)
     assert np.isnan(cm.fit.exponent)
     assert cm.cells["a_w_ref_ms2"].iloc[0] == pytest.approx(np.exp(np.mean(np.log([1.0, 1.2, 0.9, 1.1]))), rel=1e-9)
-    rides = [_ride(40.0, 1, np.array([a]), v, seg_m=4.0) for a, v in ((1.0, 15.0), (1.2, 15.0), (0.9, 15.0), (1.1, 15.0), (0.5, 7.5))]
+    rides = [
+        _ride(40.0, 1, np.array([a]), v, seg_m=4.0)
+        for a, v in ((1.0, 15.0), (1.2, 15.0), (0.9, 15.0), (1.1, 15.0), (0.5, 7.5))
+    ]
     cm = aggregate_cells(rides, cell_m=10.0, ref_speed_kmh=15.0, lat_ref_deg=40.0)
     row = cm.cells.iloc[0]
     assert row["n_segments"] == 5

@@ -19,7 +19,18 @@ def test_ride_writes_table_geojson_and_page(small_ride, tmp_path, capsys):
     # 120 m in segments of 20 m (the GNSS fixes start 1.5 s in and end 0.5 s early: 5 or 6 segments).
     assert 5 <= len(table) <= 6 and len(doc["segments"]) == len(table)
     assert table["length_m"].iloc[:-1].between(19.5, 20.5).all()
-    for col in ("a_w_ms2", "mtvv_ms2", "vdv_ms175", "crest_factor", "speed_kmh", "start_lat_deg", "colour", "gd_n0_m3", "iso8608_class", "caveat"):
+    for col in (
+        "a_w_ms2",
+        "mtvv_ms2",
+        "vdv_ms175",
+        "crest_factor",
+        "speed_kmh",
+        "start_lat_deg",
+        "colour",
+        "gd_n0_m3",
+        "iso8608_class",
+        "caveat",
+    ):
         assert col in table
     geo = json.loads((out / "segments.geojson").read_text())
     assert geo["type"] == "FeatureCollection" and len(geo["features"]) == len(table)
@@ -27,7 +38,9 @@ def test_ride_writes_table_geojson_and_page(small_ride, tmp_path, capsys):
     assert f["geometry"]["type"] == "LineString" and len(f["geometry"]["coordinates"]) >= 2
     assert f["properties"]["colour"] in ("green", "orange", "red") and f["properties"]["stroke"].startswith("#")
     lon, lat = f["geometry"]["coordinates"][0]
-    assert lat == pytest.approx(table["start_lat_deg"].iloc[0], abs=1e-6) and lon == pytest.approx(table["start_lon_deg"].iloc[0], abs=1e-6)
+    assert lat == pytest.approx(table["start_lat_deg"].iloc[0], abs=1e-6) and lon == pytest.approx(
+        table["start_lon_deg"].iloc[0], abs=1e-6
+    )
     page = (out / "ride.html").read_text()
     # Offline: nothing fetched from elsewhere (the SVG namespace is a name, not a fetch).
     assert "<script src" not in page and "<link" not in page and "https://" not in page
@@ -38,7 +51,10 @@ def test_ride_writes_table_geojson_and_page(small_ride, tmp_path, capsys):
 
 def test_segments_by_time_and_no_roughness(small_ride, tmp_path, capsys):
     out = tmp_path / "t"
-    assert main(["-q", "ride", str(small_ride), "--out", str(out), "--segment-s", "5", "--no-roughness", "--no-parquet"]) == 0
+    assert (
+        main(["-q", "ride", str(small_ride), "--out", str(out), "--segment-s", "5", "--no-roughness", "--no-parquet"])
+        == 0
+    )
     table = pd.read_csv(out / "segments.csv")
     # Within one sample (5 ms) of 5 s: edges fall on samples.
     assert (table["duration_s"].iloc[:-1] - 5.0).abs().max() <= 0.0051

@@ -19,7 +19,9 @@ def _city(small_ride, tmp_path):
             shutil.copy(f, d / f.name.replace("small", f"r{k}"))
     broken = city / "broken"
     broken.mkdir()
-    (broken / "broken_Acc.csv").write_text("Sensor: x\nVendor: y\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; AccZ [m/s^2]\n")
+    (broken / "broken_Acc.csv").write_text(
+        "Sensor: x\nVendor: y\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; AccZ [m/s^2]\n"
+    )
     (broken / "broken_GNSS.csv").write_text("")
     return city
 
@@ -49,7 +51,10 @@ def test_rides_skip_the_broken_one_and_resume_recomputes_nothing(small_ride, tmp
     assert {p.name: p.stat().st_mtime_ns for p in sorted((out / "rides").glob("*"))} == stamps
     pd.testing.assert_frame_equal(pd.read_csv(out / "cells.csv"), cells)
     # A changed setting changes the fingerprint: every ride is computed again.
-    assert main(["rides", str(city), "--out", str(out), "--jobs", "1", "--resume", "--segment-m", "30", "--json", "-"]) == 0
+    assert (
+        main(["rides", str(city), "--out", str(out), "--jobs", "1", "--resume", "--segment-m", "30", "--json", "-"])
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["computed"] == 4
 
 

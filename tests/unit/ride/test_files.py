@@ -20,7 +20,12 @@ def test_folder_and_files_give_the_same_ride(tmp_path):
     d = tmp_path / "20210827_142100"
     _touch(d, "20210827_142100_Acc.csv", "20210827_142100_GNSS.csv", "20210827_142100_Gyro.csv", "notes.txt")
     f = ride_files(d)
-    assert f.name == "20210827_142100" and f.acc.name.endswith("_Acc.csv") and f.gnss.name.endswith("_GNSS.csv") and f.gyro is not None
+    assert (
+        f.name == "20210827_142100"
+        and f.acc.name.endswith("_Acc.csv")
+        and f.gnss.name.endswith("_GNSS.csv")
+        and f.gyro is not None
+    )
     g = ride_files([d / "20210827_142100_GNSS.csv", d / "20210827_142100_Acc.csv"])
     assert (g.acc, g.gnss, g.gyro) == (f.acc, f.gnss, None) and g.name == "20210827_142100"
 

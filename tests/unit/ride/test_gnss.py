@@ -8,7 +8,9 @@ import pytest
 from escooter_rs.errors import RecordingFormatError
 from escooter_rs.ride.gnss import read_gnss
 
-HEADER = "TimestampGNSS [ns]; UTC time [ms]; Lat [deg]; Lon [deg]; Height [m]; Speed [m/s]; Heading [deg]; Hor Acc [m]\n"
+HEADER = (
+    "TimestampGNSS [ns]; UTC time [ms]; Lat [deg]; Lon [deg]; Height [m]; Speed [m/s]; Heading [deg]; Hor Acc [m]\n"
+)
 
 
 def _row(t_ns: int, lat: str, lon: str, v: str) -> str:
@@ -45,7 +47,11 @@ def test_speed_in_kmh_is_converted(tmp_path):
 
 @pytest.mark.parametrize(
     ("text", "said"),
-    [("", "is empty"), (HEADER, "has a header and no fixes"), (HEADER + _row(1, "", "", "0") + _row(2, "0", "0", "0"), "0 fixes with a position")],
+    [
+        ("", "is empty"),
+        (HEADER, "has a header and no fixes"),
+        (HEADER + _row(1, "", "", "0") + _row(2, "0", "0", "0"), "0 fixes with a position"),
+    ],
 )
 def test_broken_files_are_refused_naming_the_file(tmp_path, text, said):
     p = tmp_path / "broken_GNSS.csv"

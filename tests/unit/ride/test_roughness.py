@@ -94,7 +94,9 @@ def test_band_limited_curve_leaves_out_the_lines_above_the_band(model):
     cut = response_curve(model, "handlebar_az", speeds_kmh=(20.0,), band_edge_hz=5.0)
     assert cut.a_w_ref_ms2[0] < full.a_w_ref_ms2[0]
     ref = es.Iso8608Road(road_class=None, gd_n0_m3=64e-6)
-    assert full.a_w_ref_ms2[0] == pytest.approx(spectral_a_w(model, ref, 20.0, channels=("handlebar_az",))["handlebar_az"], rel=1e-12)
+    assert full.a_w_ref_ms2[0] == pytest.approx(
+        spectral_a_w(model, ref, 20.0, channels=("handlebar_az",))["handlebar_az"], rel=1e-12
+    )
 
 
 def test_unknown_sensor_is_refused_naming_the_choices(model):

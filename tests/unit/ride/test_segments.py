@@ -69,7 +69,9 @@ def test_segments_by_time():
     fs = 200.0
     t = np.arange(0.0, 30.0, 1 / fs)
     w = weight_ride(np.sin(2 * np.pi * 3 * t), fs)
-    table, _, _ = segment_ride(w, 100.0 + t, _straight_track(99.0, 32.0, 4.0), Segmentation(segment_m=None, segment_s=5.0))
+    table, _, _ = segment_ride(
+        w, 100.0 + t, _straight_track(99.0, 32.0, 4.0), Segmentation(segment_m=None, segment_s=5.0)
+    )
     assert len(table) == 6
     np.testing.assert_allclose(table["duration_s"], 5.0, atol=1e-9)
     np.testing.assert_allclose(table["length_m"], 20.0, atol=0.03)

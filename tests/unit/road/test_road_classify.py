@@ -32,7 +32,16 @@ def test_iri_of_a_sine_equals_the_golden_car_steady_state(wavelength_m: float) -
     a = 0.002
     h = a * np.sin(2 * np.pi * x / wavelength_m)
     w = 2 * np.pi * IRI_SPEED_M_PER_S / wavelength_m
-    expect = 2 / np.pi * w * _golden_car_relative_gain(wavelength_m) * a * np.sinc(IRI_BASE_M / wavelength_m) / IRI_SPEED_M_PER_S * 1000
+    expect = (
+        2
+        / np.pi
+        * w
+        * _golden_car_relative_gain(wavelength_m)
+        * a
+        * np.sinc(IRI_BASE_M / wavelength_m)
+        / IRI_SPEED_M_PER_S
+        * 1000
+    )
     assert iri(x, h) == pytest.approx(expect, rel=0.015)
 
 

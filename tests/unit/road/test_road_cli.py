@@ -17,7 +17,10 @@ def read(path):
 
 def test_road_command_writes_the_realisation(tmp_path, capsys):
     out = tmp_path / "road.csv"
-    assert main(["road", "--road", "iso8608:B", "--length-m", "300", "--dx-m", "0.005", "--seed", "1", "--out", str(out)]) == 0
+    assert (
+        main(["road", "--road", "iso8608:B", "--length-m", "300", "--dx-m", "0.005", "--seed", "1", "--out", str(out)])
+        == 0
+    )
     data = read(out)
     x, h = es.Iso8608Road("B").sample(300.0, 0.005, seed=1)
     assert data.shape == (60001, 2)
@@ -48,7 +51,22 @@ def test_obstacle_and_combined_roads(tmp_path):
 
 def test_simulate_command_accepts_random_roads(tmp_path):
     out = tmp_path / "run.csv"
-    assert main(["simulate", "--speed-kmh", "15", "--road", "iso8608:A,n=256+obstacle:C,x=2", "--duration-s", "0.3", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--speed-kmh",
+                "15",
+                "--road",
+                "iso8608:A,n=256+obstacle:C,x=2",
+                "--duration-s",
+                "0.3",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert out.exists()
 
 
@@ -71,7 +89,13 @@ def test_bad_random_road_specs_name_the_parameter(spec, parameter):
 
 
 @pytest.mark.parametrize(
-    "kw, parameter", [({"length_m": 0.0}, "length_m"), ({"length_m": -1.0}, "length_m"), ({"dx_m": 0.0}, "dx_m"), ({"dx_m": float("nan")}, "dx_m")]
+    "kw, parameter",
+    [
+        ({"length_m": 0.0}, "length_m"),
+        ({"length_m": -1.0}, "length_m"),
+        ({"dx_m": 0.0}, "dx_m"),
+        ({"dx_m": float("nan")}, "dx_m"),
+    ],
 )
 def test_bad_lengths_and_spacings(kw, parameter):
     args = {"length_m": 10.0, "dx_m": 0.1, **kw}

@@ -87,7 +87,9 @@ def test_simulate_over_a_crg_road(tmp_path: Path) -> None:
     r = es.simulate(m, parse_road(f"crg:{p}"), speed_kmh=10, duration_s=2.0, front_start_x_m=1.0)
     # The front contact's road channel is the section under it.
     x_front = 1.0 + 10 / 3.6 * r.t_s
-    np.testing.assert_allclose(r["front_road_h_m"], np.interp(x_front, U - U[0], surface(U, np.array([0.0]))[:, 0]), atol=1e-8)
+    np.testing.assert_allclose(
+        r["front_road_h_m"], np.interp(x_front, U - U[0], surface(U, np.array([0.0]))[:, 0]), atol=1e-8
+    )
 
 
 def test_refusals_name_the_file_and_the_fix(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -27,7 +27,14 @@ def test_roads_doc_figures_exist():
         assert (ROOT / "docs" / "img" / name).stat().st_size > 10_000
 
 
-junk = st.one_of(st.none(), st.booleans(), st.integers(-(2**70), 2**70), st.floats(allow_nan=True), st.text(max_size=5), st.lists(st.floats(), max_size=3))
+junk = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(2**70), 2**70),
+    st.floats(allow_nan=True),
+    st.text(max_size=5),
+    st.lists(st.floats(), max_size=3),
+)
 
 
 @settings(max_examples=60, deadline=None)

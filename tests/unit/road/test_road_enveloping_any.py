@@ -102,7 +102,14 @@ def test_monte_carlo_envelopes_and_says_it_left_the_harmonic_path(caplog: pytest
     # The same run by simulate (rear contact at 0, front at the wheelbase, as the engine starts).
     wb = m.info().wheelbase_m
     r = es.simulate(
-        m, road.to_road(seed=4, realisation=0), speed_kmh=15.0, duration_s=30.0 / (15 / 3.6), dt_s=5e-4, output_dt_s=None, front_start_x_m=wb, envelope=True
+        m,
+        road.to_road(seed=4, realisation=0),
+        speed_kmh=15.0,
+        duration_s=30.0 / (15 / 3.6),
+        dt_s=5e-4,
+        output_dt_s=None,
+        front_start_x_m=wb,
+        envelope=True,
     )
     a_sim = es.comfort(r["deck_az"], 1 / 5e-4).a_w_ms2
     assert a_env[0] == pytest.approx(a_sim, rel=2e-3)
@@ -119,7 +126,21 @@ def test_monte_carlo_envelopes_and_says_it_left_the_harmonic_path(caplog: pytest
 
 def test_cli_envelope_options(capsys: pytest.CaptureFixture[str]) -> None:
     assert (
-        main(["simulate", "--speed-kmh", "12", "--road", "iso8608:C,omega_max=62.8", "--duration-s", "1", "--envelope", "--wheel-radius-m", "0.127,0.1"]) == 0
+        main(
+            [
+                "simulate",
+                "--speed-kmh",
+                "12",
+                "--road",
+                "iso8608:C,omega_max=62.8",
+                "--duration-s",
+                "1",
+                "--envelope",
+                "--wheel-radius-m",
+                "0.127,0.1",
+            ]
+        )
+        == 0
     )
     assert "tyre enveloping" in capsys.readouterr().out
     assert main(["simulate", "--speed-kmh", "12", "--duration-s", "1", "--wheel-radius-m", "0.1"]) == 2

@@ -162,11 +162,17 @@ def test_random_road_runs_in_the_simulation_fast_grids_equal_direct():
     wb = model.info().wheelbase_m
     direct = es.simulate(model, road.to_road(seed=2) + es.obstacle("A", 1.5), speed_kmh=15, duration_s=0.4)
     grids = es.run_grids(speed_kmh=15, dt_s=1e-4, duration_s=0.4, wheelbase_m=wb)
-    fast = es.simulate(model, road.to_road(seed=2, run_grids=grids) + es.obstacle("A", 1.5), speed_kmh=15, duration_s=0.4)
+    fast = es.simulate(
+        model, road.to_road(seed=2, run_grids=grids) + es.obstacle("A", 1.5), speed_kmh=15, duration_s=0.4
+    )
     scale = np.abs(direct["deck_az"]).max()
     assert scale > 0.5
     assert np.max(np.abs(fast["deck_az"] - direct["deck_az"])) < 1e-9 * scale
-    assert np.allclose(fast["front_road_h_m"], road.evaluate(15 / 3.6 * fast.t_s, seed=2)[0] + es.obstacle("A", 1.5).height_m(15 / 3.6 * fast.t_s), atol=1e-12)
+    assert np.allclose(
+        fast["front_road_h_m"],
+        road.evaluate(15 / 3.6 * fast.t_s, seed=2)[0] + es.obstacle("A", 1.5).height_m(15 / 3.6 * fast.t_s),
+        atol=1e-12,
+    )
 
 
 @settings(max_examples=20, deadline=None)
@@ -183,7 +189,9 @@ def test_run_grids_answer_rk4_stage_positions_like_direct_evaluation(speed_kmh, 
     v = speed_kmh / 3.6
     n_steps = 400
     road = es.Iso8608Road("B", n_sines=512, omega_max_rad_per_m=20 * np.pi)
-    grids = es.run_grids(speed_kmh=speed_kmh, dt_s=dt, duration_s=n_steps * dt, wheelbase_m=wheelbase, front_start_x_m=x0)
+    grids = es.run_grids(
+        speed_kmh=speed_kmh, dt_s=dt, duration_s=n_steps * dt, wheelbase_m=wheelbase, front_start_x_m=x0
+    )
     fast = road.to_road(seed=seed, run_grids=grids)
     t = (np.arange(n_steps)[:, None] * dt + np.array([0.0, 0.5 * dt, dt])[None, :]).ravel()
     x = np.concatenate([x0 + v * t, x0 + v * t - wheelbase])

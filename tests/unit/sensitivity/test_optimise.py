@@ -13,7 +13,17 @@ import pytest
 
 import escooter_rs as es
 from escooter_rs.errors import ParameterError
-from escooter_rs.sensitivity import ModelEvaluator, Parameter, ParameterSpace, Study, evaluate_points, optimise, pareto_mask, parse_output, problem_from_dict
+from escooter_rs.sensitivity import (
+    ModelEvaluator,
+    Parameter,
+    ParameterSpace,
+    Study,
+    evaluate_points,
+    optimise,
+    pareto_mask,
+    parse_output,
+    problem_from_dict,
+)
 from escooter_rs.sensitivity.problem import quantity
 from escooter_rs.sweep.design import apply_factors, seed001_road
 
@@ -21,7 +31,9 @@ pytest.importorskip("scipy")
 
 
 def study(**kw) -> Study:
-    space = ParameterSpace((Parameter("tire_front.k_n_per_m", 6e4, 2e5), Parameter("tire_front.c_ns_per_m", 100.0, 1500.0)))
+    space = ParameterSpace(
+        (Parameter("tire_front.k_n_per_m", 6e4, 2e5), Parameter("tire_front.c_ns_per_m", 100.0, 1500.0))
+    )
     d = dict(
         base=es.preset("cano2024", contact="bilateral"),
         road=seed001_road(n_sines=256, convention="paper"),
@@ -94,7 +106,9 @@ def test_reevaluation_is_a_paired_monte_carlo_of_the_two_designs_on_fresh_roads(
     imp = 100 * (a[0] - a[1]) / a[0]
     got = r.improvement()
     assert got["improvement_pct"] == pytest.approx(imp.mean(), rel=1e-9)
-    assert got["mean"] == pytest.approx(a[1].mean(), rel=1e-12) and got["reference_mean"] == pytest.approx(a[0].mean(), rel=1e-12)
+    assert got["mean"] == pytest.approx(a[1].mean(), rel=1e-12) and got["reference_mean"] == pytest.approx(
+        a[0].mean(), rel=1e-12
+    )
     # Common random numbers: the paired difference's interval is narrower than that of two independent means.
     row = r.reevaluation[(r.reevaluation.design == "optimum")].iloc[0]
     unpaired = np.hypot(row.ci95_hi - row.ci95_lo, row.reference_ci95_hi - row.reference_ci95_lo)
@@ -128,7 +142,12 @@ def test_infeasible_geometry_is_avoided_not_fatal() -> None:
     r = optimise(
         st,
         problem_from_dict(
-            {"objective": {"output": "deck_az.a_w_ms2"}, "optimiser": {"maxiter": 5, "popsize": 6, "seed": 2}, "reevaluate": {"n_realisations": 3}}, st
+            {
+                "objective": {"output": "deck_az.a_w_ms2"},
+                "optimiser": {"maxiter": 5, "popsize": 6, "seed": 2},
+                "reevaluate": {"n_realisations": 3},
+            },
+            st,
         ),
     )
     assert r.feasible
@@ -147,7 +166,9 @@ def test_pareto_mask_is_the_definition() -> None:
         if not np.all(np.isfinite(f[i])):
             assert not m[i]
             continue
-        dominated = any(np.all(f[j] <= f[i]) and np.any(f[j] < f[i]) for j in range(len(f)) if j != i and np.all(np.isfinite(f[j])))
+        dominated = any(
+            np.all(f[j] <= f[i]) and np.any(f[j] < f[i]) for j in range(len(f)) if j != i and np.all(np.isfinite(f[j]))
+        )
         assert m[i] == (not dominated)
 
 
@@ -156,7 +177,10 @@ def test_pareto_front_trades_comfort_against_road_holding() -> None:
     pr = problem(
         st,
         10.0,
-        pareto={"objectives": [{"output": "deck_az.a_w_ms2", "speed": 25}, {"output": "front.dlc", "speed": 25}], "points": 4},
+        pareto={
+            "objectives": [{"output": "deck_az.a_w_ms2", "speed": 25}, {"output": "front.dlc", "speed": 25}],
+            "points": 4,
+        },
         optimiser={"maxiter": 12, "popsize": 8, "seed": 1},
     )
     r = optimise(st, pr)
@@ -167,7 +191,11 @@ def test_pareto_front_trades_comfort_against_road_holding() -> None:
     # Its points are not dominated by anything the optimiser evaluated (to rounding).
     h = r.history
     for _, row in pf.iterrows():
-        better = (h["deck_az.a_w_ms2 at 25 km/h"] < row.f1 * (1 - 1e-3)) & (h["front.dlc at 25 km/h"] < row.f2 * (1 - 1e-3)) & h.valid
+        better = (
+            (h["deck_az.a_w_ms2 at 25 km/h"] < row.f1 * (1 - 1e-3))
+            & (h["front.dlc at 25 km/h"] < row.f2 * (1 - 1e-3))
+            & h.valid
+        )
         assert not better.any()
     # Re-evaluated by Monte Carlo (bilateral linear model: the spectral values are its expectation).
     assert np.all(np.abs(pf.f1_mc_mean / pf.f1 - 1) < 0.1)
@@ -179,11 +207,20 @@ def test_problem_errors_name_the_key_path() -> None:
         ({"constraints": []}, "no \\[objective\\]"),
         ({"objective": {"output": "rear.dlc"}}, "objective.output"),
         ({"objective": {"output": "front.dlc", "speed": 30}}, "objective.speed"),
-        ({"objective": {"output": "front.dlc"}, "constraints": [{"output": "front.dlc", "max": "x"}]}, r"constraints\[0\].max"),
-        ({"objective": {"output": "front.dlc"}, "constraints": [{"quantity": "colour", "max": 1}]}, r"constraints\[0\].quantity"),
+        (
+            {"objective": {"output": "front.dlc"}, "constraints": [{"output": "front.dlc", "max": "x"}]},
+            r"constraints\[0\].max",
+        ),
+        (
+            {"objective": {"output": "front.dlc"}, "constraints": [{"quantity": "colour", "max": 1}]},
+            r"constraints\[0\].quantity",
+        ),
         ({"objective": {"output": "front.dlc"}, "constraints": [{"quantity": "wheelbase_m"}]}, "bounds nothing"),
         ({"objective": {"output": "front.dlc"}, "optimiser": {"popsize": 2}}, "optimiser.popsize"),
-        ({"objective": {"output": "front.dlc"}, "pareto": {"objectives": [{"output": "front.dlc"}]}}, "pareto.objectives"),
+        (
+            {"objective": {"output": "front.dlc"}, "pareto": {"objectives": [{"output": "front.dlc"}]}},
+            "pareto.objectives",
+        ),
     ]
     for spec, match in bad:
         with pytest.raises(ParameterError, match=match):

@@ -48,7 +48,11 @@ PI = math.pi
 
 def ishigami_study(dummy: bool = True) -> Study:
     names = ["x1", "x2", "x3"] + (["x4"] if dummy else [])
-    return Study(ParameterSpace(tuple(Parameter(n, -PI, PI) for n in names)), outputs=(parse_output("deck_az.a_w_ms2"),), evaluator="ishigami")
+    return Study(
+        ParameterSpace(tuple(Parameter(n, -PI, PI) for n in names)),
+        outputs=(parse_output("deck_az.a_w_ms2"),),
+        evaluator="ishigami",
+    )
 
 
 def test_ishigami_indices_match_the_analytic_values_through_the_model_code_path() -> None:
@@ -60,7 +64,13 @@ def test_ishigami_indices_match_the_analytic_values_through_the_model_code_path(
         h = r.half_width(which)[0, 0]
         for p, name in enumerate(("x1", "x2", "x3")):
             # Within its stated interval (with a margin for the 5 % of misses) and close in absolute terms.
-            assert abs(est[p] - exact[which][name]) <= max(1.5 * h[p], 0.01), (which, name, est[p], exact[which][name], h[p])
+            assert abs(est[p] - exact[which][name]) <= max(1.5 * h[p], 0.01), (
+                which,
+                name,
+                est[p],
+                exact[which][name],
+                h[p],
+            )
             assert abs(est[p] - exact[which][name]) < 0.04
         # The dummy column: the function ignores it, so A and A_B^4 give identical outputs.
         assert est[3] == 0.0 and h[3] == 0.0
@@ -77,7 +87,9 @@ def test_ishigami_through_the_toml_spec_and_the_command_line(tmp_path) -> None:
     from escooter_rs.cli.main import main
 
     out = tmp_path / "out"
-    assert main(["-q", "sensitivity", str(spec), "--out", str(out), "--no-plots", "--json", str(tmp_path / "s.json")]) == 0
+    assert (
+        main(["-q", "sensitivity", str(spec), "--out", str(out), "--no-plots", "--json", str(tmp_path / "s.json")]) == 0
+    )
     import json
 
     doc = json.loads((tmp_path / "s.json").read_text())
@@ -93,7 +105,9 @@ def test_ishigami_through_the_toml_spec_and_the_command_line(tmp_path) -> None:
 
 def test_morris_ranks_the_ishigami_inputs_and_gives_the_dummy_nothing() -> None:
     r = morris_screening(
-        FunctionEvaluator(es.sensitivity.ishigami, ("x1", "x2", "x3", "x4")), ishigami_study().space, MorrisSettings(trajectories=40, levels=4)
+        FunctionEvaluator(es.sensitivity.ishigami, ("x1", "x2", "x3", "x4")),
+        ishigami_study().space,
+        MorrisSettings(trajectories=40, levels=4),
     )
     mu = r.mu_star[0, 0]
     assert mu[3] == 0.0 and r.sigma[0, 0, 3] == 0.0
@@ -108,7 +122,13 @@ def small_road(**kw):
 
 
 def model_study(method: str, contact: str = "bilateral", **kw) -> Study:
-    space = ParameterSpace((Parameter("tire_front.k_n_per_m", 8e4, 2e5), Parameter("frame_mass_kg", 3.5, 14.0), Parameter("handlebar.x_m", 0.3, 0.6)))
+    space = ParameterSpace(
+        (
+            Parameter("tire_front.k_n_per_m", 8e4, 2e5),
+            Parameter("frame_mass_kg", 3.5, 14.0),
+            Parameter("handlebar.x_m", 0.3, 0.6),
+        )
+    )
     defaults = dict(
         base=es.preset("cano2024", contact=contact),
         road=small_road(),
@@ -127,7 +147,9 @@ def test_a_parameter_that_cannot_move_the_output_gets_zero_indices_on_both_paths
     """The handlebar sensor's position does not change the deck's a_w (no handlebar flex): its
     indices are 0 exactly, on the spectral path and, thanks to common random numbers, by Monte Carlo."""
     for method in ("spectral", "mc"):
-        r = es.sensitivity_analysis(model_study(method), settings=SobolSettings(n_base=16, bootstrap=20, mc_bootstrap=20))
+        r = es.sensitivity_analysis(
+            model_study(method), settings=SobolSettings(n_base=16, bootstrap=20, mc_bootstrap=20)
+        )
         assert r.S1[0, 0, 2] == 0.0 and r.ST[0, 0, 2] == 0.0, method
         assert r.half_width("ST")[0, 0, 2] == 0.0, method
         # ... while the tyre stiffness does matter.
@@ -226,7 +248,10 @@ def test_linearised_study_of_a_nonlinear_model_says_what_it_assumes_and_spectral
     with pytest.raises(ParameterError, match="study.method.*linearised"):
         es.sensitivity_analysis(st, settings=SobolSettings(n_base=8, bootstrap=10))
     rough = model_study(
-        "linearised", contact="unilateral", road=small_road(phi0_m3=3e-5), outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.contact_loss_share"))
+        "linearised",
+        contact="unilateral",
+        road=small_road(phi0_m3=3e-5),
+        outputs=(parse_output("deck_az.a_w_ms2"), parse_output("front.contact_loss_share")),
     )
     with pytest.warns(LinearisationWarning, match="leaves the road"):
         r = es.sensitivity_analysis(rough, settings=SobolSettings(n_base=8, bootstrap=10))
@@ -260,8 +285,16 @@ def test_spec_errors_name_the_key_path() -> None:
 
 
 def test_an_impossible_point_in_the_box_is_refused_with_its_values() -> None:
-    space = ParameterSpace((Parameter("frame_mass_kg", 3.5, 14.0), Parameter("frame_cog_z_m", 0.086, 0.258), Parameter("frame_iyy_origin_kgm2", 0.2, 2.0)))
-    st = Study(space, base=es.preset("cano2024", contact="bilateral"), road=small_road(), speeds_kmh=(25.0,), method="spectral")
+    space = ParameterSpace(
+        (
+            Parameter("frame_mass_kg", 3.5, 14.0),
+            Parameter("frame_cog_z_m", 0.086, 0.258),
+            Parameter("frame_iyy_origin_kgm2", 0.2, 2.0),
+        )
+    )
+    st = Study(
+        space, base=es.preset("cano2024", contact="bilateral"), road=small_road(), speeds_kmh=(25.0,), method="spectral"
+    )
     with pytest.raises(PointFailure, match=r"frame_iyy_origin_kgm2 = .*must be >= m \(x² \+ z²\).*frame_iyy_cog_kgm2"):
         es.sensitivity_analysis(st, settings=SobolSettings(n_base=8, bootstrap=10))
 
@@ -269,7 +302,12 @@ def test_an_impossible_point_in_the_box_is_refused_with_its_values() -> None:
 def test_discrete_pressure_levels_are_a_parameter_like_any_other() -> None:
     space = ParameterSpace((Parameter("pressure_bar", levels=(1.5, 2.0, 2.5)), Parameter("rider_mass_kg", 50.0, 110.0)))
     st = Study(
-        space, base=es.preset("seed000", contact="bilateral"), road=small_road(), speeds_kmh=(20.0,), method="linearised", outputs=(parse_output("front.dlc"),)
+        space,
+        base=es.preset("seed000", contact="bilateral"),
+        road=small_road(),
+        speeds_kmh=(20.0,),
+        method="linearised",
+        outputs=(parse_output("front.dlc"),),
     )
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -291,7 +329,9 @@ def test_eq13_evaluator_is_seed001s_regression_on_the_frame_driver_solid() -> No
         },
     }
     st, _ = study_from_dict(spec)
-    ev = es.sensitivity.make_evaluator(st).evaluate(np.array([[6.961, 0.077, 0.172, 1.354], [13.92, 0.1155, 0.258, 0.677]]))
+    ev = es.sensitivity.make_evaluator(st).evaluate(
+        np.array([[6.961, 0.077, 0.172, 1.354], [13.92, 0.1155, 0.258, 0.677]])
+    )
     assert ev.values[0, 0, 0] == pytest.approx(3.194, abs=5e-4)
     assert ev.errors[0] is None and "negative" in ev.errors[1]  # an impossible frame fails, as in the model
     with pytest.raises(ParameterError, match="frame's mass geometry only"):
@@ -301,7 +341,11 @@ def test_eq13_evaluator_is_seed001s_regression_on_the_frame_driver_solid() -> No
 def test_time_history_figures_by_monte_carlo_and_their_ride_combination() -> None:
     """VDV and MTVV need method mc; over a speed distribution VDV adds as a fourth-power dose
     (T = Σ w_s T_s) and MTVV takes the worst speed, per realisation."""
-    outs = (parse_output("deck_az.vdv_ms175"), parse_output("handlebar_az.mtvv_ms2"), parse_output("rear.contact_loss_share"))
+    outs = (
+        parse_output("deck_az.vdv_ms175"),
+        parse_output("handlebar_az.mtvv_ms2"),
+        parse_output("rear.contact_loss_share"),
+    )
     st = Study(
         ParameterSpace((Parameter("frame_mass_kg", 4.0, 12.0),)),
         base=es.preset("cano2024"),
@@ -340,7 +384,9 @@ def test_report_writes_tables_plots_and_falls_back_to_csv(tmp_path, monkeypatch)
 
     r = es.sensitivity_analysis(ishigami_study(dummy=False), settings=SobolSettings(n_base=64, bootstrap=20))
     doc = report.write_sensitivity(r, tmp_path / "a")
-    assert (tmp_path / "a" / "indices_ishigami.f.png").exists() and (tmp_path / "a" / "response_ishigami.f.png").exists()
+    assert (tmp_path / "a" / "indices_ishigami.f.png").exists() and (
+        tmp_path / "a" / "response_ishigami.f.png"
+    ).exists()
     import pandas as pd
 
     if doc["tables_format"] == "parquet":
@@ -348,7 +394,11 @@ def test_report_writes_tables_plots_and_falls_back_to_csv(tmp_path, monkeypatch)
         np.testing.assert_array_equal(back.ST.to_numpy(), r.ST[0, 0])
     monkeypatch.setattr(report, "table_format", lambda: "csv")
     doc = report.write_sensitivity(r, tmp_path / "b", plots=False)
-    assert doc["tables_format"] == "csv" and (tmp_path / "b" / "indices.csv").exists() and (tmp_path / "b" / "samples.csv").exists()
+    assert (
+        doc["tables_format"] == "csv"
+        and (tmp_path / "b" / "indices.csv").exists()
+        and (tmp_path / "b" / "samples.csv").exists()
+    )
     np.testing.assert_allclose(pd.read_csv(tmp_path / "b" / "indices.csv").ST.to_numpy(), r.ST[0, 0], rtol=1e-12)
 
 
@@ -362,7 +412,9 @@ def test_no_matplotlib_means_no_plots_and_a_message(tmp_path, monkeypatch, caplo
     def fake(module, what):
         if module == "matplotlib":
             raise MissingDependencyError(
-                f"{what}: needs the optional package matplotlib; install it with: pip install 'escooter_rs[plot]'", "matplotlib", "plot"
+                f"{what}: needs the optional package matplotlib; install it with: pip install 'escooter_rs[plot]'",
+                "matplotlib",
+                "plot",
             )
         return real(module, what)
 
@@ -383,5 +435,7 @@ def test_command_line_options_are_named_in_errors(capsys) -> None:
     assert "invalid --samples = 100" in err and "64 or 128" in err  # the nearest powers of 2
     assert main(["sensitivity", str(ex / "seed001_sensitivity.toml"), "--out", "never", "--realisations", "1"]) == 2
     assert "invalid --realisations = 1" in capsys.readouterr().err
-    assert main(["optimise", str(ex / "seed001_optimise.toml"), "--out", "never", "--reevaluate-realisations", "1"]) == 2
+    assert (
+        main(["optimise", str(ex / "seed001_optimise.toml"), "--out", "never", "--reevaluate-realisations", "1"]) == 2
+    )
     assert "invalid --reevaluate-realisations = 1" in capsys.readouterr().err

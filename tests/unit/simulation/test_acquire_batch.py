@@ -12,7 +12,13 @@ import pytest
 import escooter_rs as es
 from escooter_rs import _core
 from escooter_rs.diagnosis import align
-from escooter_rs.diagnosis.align import Alignment, Variant, clear_simulation_cache, simulate_many, simulate_run_reference
+from escooter_rs.diagnosis.align import (
+    Alignment,
+    Variant,
+    clear_simulation_cache,
+    simulate_many,
+    simulate_run_reference,
+)
 from escooter_rs.diagnosis.case import Run
 from escooter_rs.errors import ParameterError
 from reference.truth_sim import biodynamic_block, block_road, nominal_baseline
@@ -20,7 +26,9 @@ from reference.truth_sim import biodynamic_block, block_road, nominal_baseline
 
 def _run(speed_kmh: float) -> Run:
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
-    return Run("r", Path("r.csv"), es.Profile(x, h), speed_kmh, 500.0, 12.0, {c: np.zeros(900) for c in es.SENSOR_CHANNELS})
+    return Run(
+        "r", Path("r.csv"), es.Profile(x, h), speed_kmh, 500.0, 12.0, {c: np.zeros(900) for c in es.SENSOR_CHANNELS}
+    )
 
 
 def test_batch_equals_one_run_path() -> None:
@@ -48,7 +56,17 @@ def test_many_roads_in_one_call_each_on_its_own() -> None:
     runs = []
     for i in range(3):
         x, h = block_road(10.0 + i, 15.0 + i, 30.0 + i, 0.004 + 0.003 * i, 0.040)
-        runs.append(Run(f"r{i}", Path("r.csv"), es.Profile(x, h), 18.0, 500.0, 12.0 + i, {c: np.zeros(400) for c in es.SENSOR_CHANNELS}))
+        runs.append(
+            Run(
+                f"r{i}",
+                Path("r.csv"),
+                es.Profile(x, h),
+                18.0,
+                500.0,
+                12.0 + i,
+                {c: np.zeros(400) for c in es.SENSOR_CHANNELS},
+            )
+        )
     items = [(Variant(model, patch_m=0.001 + 0.001 * k), r, Alignment(5.0, 0.6)) for k in range(30) for r in runs]
     got = simulate_many(items)
     for (variant, run, al), g in list(zip(items, got))[::7]:
@@ -61,7 +79,11 @@ def test_many_roads_in_one_call_each_on_its_own() -> None:
 def _args(**change):
     b = nominal_baseline(75.0)
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
-    args = {"models_json": [es.ScooterModel.from_case_baseline(b).to_json()], "roads": [(x, h)], "jobs": [(0, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500)]}
+    args = {
+        "models_json": [es.ScooterModel.from_case_baseline(b).to_json()],
+        "roads": [(x, h)],
+        "jobs": [(0, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500)],
+    }
     args.update(change)
     return args
 
@@ -70,7 +92,10 @@ def _args(**change):
     "change, field",
     [
         ({"jobs": [(1, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500)]}, "jobs[0].model"),
-        ({"jobs": [(0, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500), (0, 3, 1e-4, 5.0, 12.0, 500.0, 100, 500)]}, "jobs[1].road"),
+        (
+            {"jobs": [(0, 0, 1e-4, 5.0, 12.0, 500.0, 100, 500), (0, 3, 1e-4, 5.0, 12.0, 500.0, 100, 500)]},
+            "jobs[1].road",
+        ),
         ({"jobs": [(0, 0, 3e-4, 5.0, 12.0, 500.0, 100, 500)]}, "jobs[0].dt_s"),
         ({"jobs": [(0, 0, 1e-4, -5.0, 12.0, 500.0, 100, 500)]}, "jobs[0].speed_m_per_s"),
         ({"jobs": [(0, 0, 1e-4, 5.0, 29.0, 500.0, 100, 500)]}, "road"),
@@ -136,7 +161,12 @@ def test_repeated_simulations_come_from_the_cache_and_only_identical_ones(monkey
     heavier = model.replace(rider=dataclasses.replace(model.rider, mass_kg=model.rider.mass_kg + 20.0))
     later = Alignment(5.0, 0.05)
     got = simulate_many(
-        [(Variant(heavier), run_a, al), (Variant(model), run_a, later), (Variant(model), run_b, al), (Variant(model, patch_m=0.004), run_a, al)]
+        [
+            (Variant(heavier), run_a, al),
+            (Variant(model), run_a, later),
+            (Variant(model), run_b, al),
+            (Variant(model, patch_m=0.004), run_a, al),
+        ]
     )
     assert calls == [1, 4]
     # What differs is simulated: the heavier rider loads the hubs more (its deck reading differs), the

@@ -24,7 +24,10 @@ def base() -> es.ScooterModel:
         (lambda m: m.replace(frame=es.RigidPart(0.0, 0.0, 0.1, 1.0)), "frame.mass_kg"),
         (lambda m: m.replace(tire_front=es.Tire("linear", 100.0, k_n_per_m=-5.0)), "tire_front.k_n_per_m"),
         (lambda m: m.replace(tire_rear=es.Tire("linear", -1.0, k_n_per_m=1e5)), "tire_rear.c_ns_per_m"),
-        (lambda m: m.replace(tire_rear=es.Tire("quadratic", 100.0, a1_n_per_m=0.0, a2_n_per_m2=1e6)), "tire_rear.a1_n_per_m"),
+        (
+            lambda m: m.replace(tire_rear=es.Tire("quadratic", 100.0, a1_n_per_m=0.0, a2_n_per_m2=1e6)),
+            "tire_rear.a1_n_per_m",
+        ),
         (lambda m: m.replace(front_wheel=es.Wheel(3.6, -0.5, 0.06)), "front_wheel.x_m"),
         (lambda m: m.replace(rider=es.RigidPart(71.0, 0.0, 0.7, -2.0)), "rider.iyy_cog_kgm2"),
     ],
@@ -126,7 +129,9 @@ finite = st.floats(allow_nan=True, allow_infinity=True, width=64)
 
 
 @given(mass=finite, k=finite, c=finite, speed=finite, dt=finite, x=finite)
-def test_garbage_in_gives_only_clean_exceptions(mass: float, k: float, c: float, speed: float, dt: float, x: float) -> None:
+def test_garbage_in_gives_only_clean_exceptions(
+    mass: float, k: float, c: float, speed: float, dt: float, x: float
+) -> None:
     model = base().replace(frame=es.RigidPart(mass, 0.08, 0.17, 1.1), tire_front=es.Tire("linear", c, k_n_per_m=k))
     try:
         es.simulate(model, es.obstacle("B", x), speed_kmh=speed, duration_s=0.05, dt_s=dt, output_dt_s=None)
@@ -156,7 +161,16 @@ def test_failing_progress_callback_surfaces_as_its_own_exception() -> None:
 
     road = es.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=64, seed=1)
     with pytest.raises(Boom, match="stop at"):
-        es.monte_carlo(es.preset("cano2024"), road, speeds_kmh=[10], n_realisations=8, length_m=5, chunk=2, progress=progress, n_threads=1)
+        es.monte_carlo(
+            es.preset("cano2024"),
+            road,
+            speeds_kmh=[10],
+            n_realisations=8,
+            length_m=5,
+            chunk=2,
+            progress=progress,
+            n_threads=1,
+        )
     assert len(calls) == 1, "the engine went on after the callback failed"
 
 
@@ -164,7 +178,9 @@ def test_names_that_cross_the_boundary_come_from_the_core() -> None:
     from escooter_rs import _core
     from escooter_rs.sweep.result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS
 
-    assert es.SENSOR_CHANNELS == tuple(_core.SENSOR_CHANNELS) == ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")
+    assert (
+        es.SENSOR_CHANNELS == tuple(_core.SENSOR_CHANNELS) == ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")
+    )
     assert COMFORT_FIGURES == tuple(_core.COMFORT_FIGURES) and "a_w_ms2" in COMFORT_FIGURES
     assert HOLDING_FIGURES == tuple(_core.HOLDING_FIGURES) and WHEELS == ("front", "rear")
     assert es.WEIGHTINGS == tuple(_core.WEIGHTINGS) and "Wk" in es.WEIGHTINGS

@@ -25,7 +25,11 @@ pytestmark = [
 
 def design() -> Design:
     return Design(
-        factors=(Factor("frame_mass_kg", (3.4805, 6.961, 13.922)), Factor("frame_cog_z_m", (0.086, 0.258)), Factor("frame_iyy_origin_kgm2", (0.677, 1.354))),
+        factors=(
+            Factor("frame_mass_kg", (3.4805, 6.961, 13.922)),
+            Factor("frame_cog_z_m", (0.086, 0.258)),
+            Factor("frame_iyy_origin_kgm2", (0.677, 1.354)),
+        ),
         speeds_kmh=(15.0, 25.0),
         road=seed001_road(n_sines=96),
         n_realisations=3,
@@ -37,7 +41,9 @@ def design() -> Design:
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50) as c:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50
+    ) as c:
         yield c
 
 

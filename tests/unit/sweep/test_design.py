@@ -33,7 +33,11 @@ ROAD = seed001_road(n_sines=128)
 
 def tiny(**changes) -> Design:
     base = dict(
-        factors=(Factor("frame_mass_kg", (4.0, 6.961, 13.922)), Factor("frame_cog_z_m", (0.086, 0.258)), Factor("frame_iyy_origin_kgm2", (0.677, 1.354))),
+        factors=(
+            Factor("frame_mass_kg", (4.0, 6.961, 13.922)),
+            Factor("frame_cog_z_m", (0.086, 0.258)),
+            Factor("frame_iyy_origin_kgm2", (0.677, 1.354)),
+        ),
         speeds_kmh=(15.0, 25.0),
         road=ROAD,
         n_realisations=3,
@@ -51,7 +55,9 @@ def test_table8_design_counts_and_printed_levels() -> None:
     assert d.speeds_kmh == (10.0, 15.0, 20.0, 25.0)
     lv = {f.name: f.levels for f in d.factors}
     # Table 8 as printed (mass, CoG z), Table 4's 0.077 for CoG x, Iyy with −25 % read as 1.0155.
-    np.testing.assert_allclose(lv["frame_mass_kg"], [3.4805, 5.22075, 6.961, 8.70125, 10.4415, 12.18175, 13.922], rtol=1e-12)
+    np.testing.assert_allclose(
+        lv["frame_mass_kg"], [3.4805, 5.22075, 6.961, 8.70125, 10.4415, 12.18175, 13.922], rtol=1e-12
+    )
     np.testing.assert_allclose(lv["frame_cog_z_m"], [0.086, 0.129, 0.172, 0.215, 0.258], rtol=1e-12)
     np.testing.assert_allclose(lv["frame_cog_x_m"], [0.0385, 0.05775, 0.077, 0.09625, 0.1155], rtol=1e-12)
     np.testing.assert_allclose(lv["frame_iyy_origin_kgm2"], [0.677, 1.0155, 1.354, 1.6925, 2.031], rtol=1e-12)
@@ -77,7 +83,11 @@ def test_frame_driver_geometry_reproduces_table5_and_table8_totals() -> None:
     # Table 8's "Total" row: frame Iyy (about the origin) + 49.61.
     d = table8_design()
     totals = sorted(
-        {round(p.geometry["frame_driver_iyy_origin_kgm2"] - p.values["frame_iyy_origin_kgm2"], 6) for p in d.plans(range(0, 875, 37)) if p.model is not None}
+        {
+            round(p.geometry["frame_driver_iyy_origin_kgm2"] - p.values["frame_iyy_origin_kgm2"], 6)
+            for p in d.plans(range(0, 875, 37))
+            if p.model is not None
+        }
     )
     assert totals == [pytest.approx(13 + 71 * 0.7181**2, abs=1e-6)]
     assert 13 + 71 * 0.7181**2 == pytest.approx(49.61, abs=5e-3)
@@ -88,7 +98,9 @@ def test_impossible_inertia_is_a_failed_point_not_fatal_not_dropped() -> None:
     plans = d.plans()
     # Independent oracle: inertia about the CoG = I_O − m (x² + z²) < 0.
     expected = {
-        i for i, v in enumerate(d.points()) if v["frame_iyy_origin_kgm2"] - v["frame_mass_kg"] * (v["frame_cog_x_m"] ** 2 + v["frame_cog_z_m"] ** 2) < 0
+        i
+        for i, v in enumerate(d.points())
+        if v["frame_iyy_origin_kgm2"] - v["frame_mass_kg"] * (v["frame_cog_x_m"] ** 2 + v["frame_cog_z_m"] ** 2) < 0
     }
     assert expected and {p.index for p in plans if p.model is None} == expected
     assert all("iyy_origin_kgm2" in p.error for p in plans if p.model is None)
@@ -108,7 +120,9 @@ def test_rows_equal_a_direct_monte_carlo_call_bit_for_bit() -> None:
     d = tiny()
     r = design_sweep(d, progress=False).to_pandas()
     plan = d.plan(4)
-    direct = monte_carlo(plan.model, ROAD, speeds_kmh=d.speeds_kmh, n_realisations=3, seed=d.seed, length_m=25.0, channels=["deck_az"])
+    direct = monte_carlo(
+        plan.model, ROAD, speeds_kmh=d.speeds_kmh, n_realisations=3, seed=d.seed, length_m=25.0, channels=["deck_az"]
+    )
     a = direct.comfort["deck_az"]["a_w_ms2"][0]
     rows = r[r.point == 4].sort_values("speed_kmh")
     s = summarise(a, axis=-1)
@@ -216,4 +230,10 @@ def test_dataset_has_one_dimension_per_factor_and_speed() -> None:
     assert dict(ds.sizes) == {"frame_mass_kg": 3, "frame_cog_z_m": 2, "frame_iyy_origin_kgm2": 2, "speed_kmh": 2}
     assert ds["deck_az_a_w_ms2_mean"].attrs["units"] == "m/s²"
     assert ds.attrs["seed"] == 1
-    assert math.isnan(float(ds["deck_az_a_w_ms2_mean"].sel(frame_mass_kg=13.922, frame_cog_z_m=0.258, frame_iyy_origin_kgm2=0.677, speed_kmh=25.0)))
+    assert math.isnan(
+        float(
+            ds["deck_az_a_w_ms2_mean"].sel(
+                frame_mass_kg=13.922, frame_cog_z_m=0.258, frame_iyy_origin_kgm2=0.677, speed_kmh=25.0
+            )
+        )
+    )

@@ -49,6 +49,20 @@ def test_sweep_command_refuses_bad_specs_and_dead_schedulers(tmp_path, capsys) -
     assert "unknown factor" in capsys.readouterr().err
     spec = tmp_path / "s.toml"
     spec.write_text(SPEC)
-    assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout-s", "1"]) == 2
+    assert (
+        main(
+            [
+                "sweep",
+                str(spec),
+                "--out",
+                str(tmp_path / "o"),
+                "--scheduler",
+                "tcp://127.0.0.1:9",
+                "--connect-timeout-s",
+                "1",
+            ]
+        )
+        == 2
+    )
     assert "did not answer" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()

@@ -18,7 +18,11 @@ pytest.importorskip("pyarrow")
 
 def design(**changes) -> Design:
     base = dict(
-        factors=(Factor("frame_mass_kg", (3.4805, 6.961, 13.922)), Factor("frame_cog_z_m", (0.086, 0.258)), Factor("frame_iyy_origin_kgm2", (0.677, 2.031))),
+        factors=(
+            Factor("frame_mass_kg", (3.4805, 6.961, 13.922)),
+            Factor("frame_cog_z_m", (0.086, 0.258)),
+            Factor("frame_iyy_origin_kgm2", (0.677, 2.031)),
+        ),
         speeds_kmh=(10.0, 25.0),
         road=seed001_road(n_sines=96),
         n_realisations=3,
@@ -130,7 +134,9 @@ def test_a_damaged_chunk_is_named_moved_aside_and_recomputed(tmp_path, caplog, d
     design_sweep(d, out=out, progress=False)
     victim = out / "chunk-000002.parquet"
     raw = victim.read_bytes()
-    victim.write_bytes({"truncate": raw[: len(raw) // 2], "garbage": b"PAR1" + bytes(range(256)) * 4, "empty": b""}[damage])
+    victim.write_bytes(
+        {"truncate": raw[: len(raw) // 2], "garbage": b"PAR1" + bytes(range(256)) * 4, "empty": b""}[damage]
+    )
     with caplog.at_level("WARNING", logger="escooter_rs.sweep.persist"):
         r = design_sweep(d, out=out, resume=True, progress=False)
     assert r.complete and r.chunks_computed == 1 and r.chunks_reused == 3

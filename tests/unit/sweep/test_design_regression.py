@@ -9,7 +9,13 @@ import pytest
 
 from escooter_rs.errors import ParameterError
 from escooter_rs.sweep import Design, Factor, design_sweep, seed001_road
-from escooter_rs.sweep.regression import TABLE9_REFERENCE, adjusted_r2, eq13_seed001, fit_response_surface, surface_terms
+from escooter_rs.sweep.regression import (
+    TABLE9_REFERENCE,
+    adjusted_r2,
+    eq13_seed001,
+    fit_response_surface,
+    surface_terms,
+)
 
 pytest.importorskip("pyarrow")
 
@@ -89,7 +95,10 @@ def test_eq13_at_table9_reference_point() -> None:
 
 def test_fit_on_sweep_results() -> None:
     d = Design(
-        factors=(Factor("frame_mass_kg", (3.4805, 6.961, 10.4415, 13.922)), Factor("frame_cog_z_m", (0.086, 0.172, 0.258))),
+        factors=(
+            Factor("frame_mass_kg", (3.4805, 6.961, 10.4415, 13.922)),
+            Factor("frame_cog_z_m", (0.086, 0.172, 0.258)),
+        ),
         speeds_kmh=(10.0, 15.0, 20.0, 25.0),
         road=seed001_road(n_sines=64),
         n_realisations=2,

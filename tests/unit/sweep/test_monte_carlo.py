@@ -18,7 +18,10 @@ def linear_seed000() -> es.ScooterModel:
     """seed000's biodynamic rider with linear bilateral tires (its linear variant)."""
     m = es.preset("seed000", rider_mass_kg=75.0, contact="bilateral")
     k = m.info().static_stiffness_n_per_m
-    return m.replace(tire_front=es.Tire("linear", 100.0, "bilateral", k_n_per_m=k[0]), tire_rear=es.Tire("linear", 100.0, "bilateral", k_n_per_m=k[1]))
+    return m.replace(
+        tire_front=es.Tire("linear", 100.0, "bilateral", k_n_per_m=k[0]),
+        tire_rear=es.Tire("linear", 100.0, "bilateral", k_n_per_m=k[1]),
+    )
 
 
 @pytest.mark.parametrize("name", ["cano2024", "seed000_linear"])
@@ -49,7 +52,9 @@ def test_monte_carlo_mean_converges_to_the_spectral_oracle(name: str) -> None:
             se = float(np.std(a2, ddof=1) / math.sqrt(a2.size))
             assert abs(s["mean"] - want[c] ** 2) < 3.3 * se, (c, v, s["mean"], want[c] ** 2, se)
     # The oracle is sharp: a 2 % change of tire stiffness moves it by far more than the error bar.
-    stiffer = model.replace(tire_front=es.Tire("linear", 100.0, "bilateral", k_n_per_m=1.1 * (model.tire_front.k_n_per_m or 0)))
+    stiffer = model.replace(
+        tire_front=es.Tire("linear", 100.0, "bilateral", k_n_per_m=1.1 * (model.tire_front.k_n_per_m or 0))
+    )
     assert abs(spectral_a_w(stiffer, ROAD, 25.0)["deck_az"] / spectral_a_w(model, ROAD, 25.0)["deck_az"] - 1) > 0.01
 
 
@@ -67,12 +72,16 @@ def test_results_are_bit_identical_for_any_threads_and_chunks() -> None:
 def test_common_random_numbers_and_realisation_offsets() -> None:
     # Two design points see the same roads: identical models give identical runs.
     m = es.preset("cano2024")
-    r = monte_carlo([m, m, m.with_contact("bilateral")], ROAD, speeds_kmh=[20.0], n_realisations=6, length_m=40.0, progress=False)
+    r = monte_carlo(
+        [m, m, m.with_contact("bilateral")], ROAD, speeds_kmh=[20.0], n_realisations=6, length_m=40.0, progress=False
+    )
     deck = r.comfort["deck_az"]["a_w_ms2"]
     assert np.array_equal(deck[0], deck[1])
     assert not np.array_equal(deck[0], deck[2])
     # Realisation i is a pure function of (seed, i): a later batch continues the study.
-    part = monte_carlo(m, ROAD, speeds_kmh=[20.0], n_realisations=3, length_m=40.0, progress=False, realisation_offset=3)
+    part = monte_carlo(
+        m, ROAD, speeds_kmh=[20.0], n_realisations=3, length_m=40.0, progress=False, realisation_offset=3
+    )
     assert np.array_equal(part.comfort["deck_az"]["a_w_ms2"][0, 0], deck[0, 0, 3:])
     # A different seed is a different road.
     other = monte_carlo(m, ROAD, seed=12, speeds_kmh=[20.0], n_realisations=6, length_m=40.0, progress=False)
@@ -80,12 +89,17 @@ def test_common_random_numbers_and_realisation_offsets() -> None:
 
 
 def test_labelled_dataset_and_json_document() -> None:
-    r = monte_carlo(es.preset("cano2024"), ROAD, speeds_kmh=[10.0, 25.0], n_realisations=5, length_m=40.0, progress=False)
+    r = monte_carlo(
+        es.preset("cano2024"), ROAD, speeds_kmh=[10.0, 25.0], n_realisations=5, length_m=40.0, progress=False
+    )
     ds = r.dataset()
     assert ds["a_w_ms2"].dims == ("channel", "point", "speed_kmh", "realisation")
     assert ds["a_w_ms2"].attrs["units"] == "m/s²"
     assert ds.attrs["seed"] == 11
-    np.testing.assert_allclose(ds["a_w_ms2_mean"].sel(channel="deck_az", speed_kmh=25.0).values, r.comfort["deck_az"]["a_w_ms2"][:, 1].mean(axis=-1))
+    np.testing.assert_allclose(
+        ds["a_w_ms2_mean"].sel(channel="deck_az", speed_kmh=25.0).values,
+        r.comfort["deck_az"]["a_w_ms2"][:, 1].mean(axis=-1),
+    )
     doc = r.to_json()
     assert doc["method"] == "mc" and doc["seed"] == 11
     res = doc["results"][1]
@@ -93,7 +107,9 @@ def test_labelled_dataset_and_json_document() -> None:
     block = res["channels"]["deck_az"]["a_w_ms2"]
     assert block["n"] == 5 and block["ci95"][0] < block["mean"] < block["ci95"][1]
     assert set(res["road_holding"]["front"]) == {"dlc", "contact_loss_share"}
-    spectral = monte_carlo(es.preset("cano2024", contact="bilateral"), ROAD, speeds_kmh=[25.0], method="spectral").to_json()
+    spectral = monte_carlo(
+        es.preset("cano2024", contact="bilateral"), ROAD, speeds_kmh=[25.0], method="spectral"
+    ).to_json()
     sb = spectral["results"][0]["channels"]["deck_az"]["a_w_ms2"]
     # An expectation has no sampling CI: no zero-width interval pretending certainty.
     assert sb["std"] is None and sb["ci95"] is None and sb["n"] is None and sb["expected"] > 0
@@ -173,7 +189,20 @@ def test_study_command_prints_both_conventions(tmp_path) -> None:
     import sys
 
     r = subprocess.run(
-        [sys.executable, "-m", "escooter_rs", "study", "--realisations", "3", "--length-m", "30", "--n-sines", "256", "--out-dir", str(tmp_path)],
+        [
+            sys.executable,
+            "-m",
+            "escooter_rs",
+            "study",
+            "--realisations",
+            "3",
+            "--length-m",
+            "30",
+            "--n-sines",
+            "256",
+            "--out-dir",
+            str(tmp_path),
+        ],
         capture_output=True,
         text=True,
         timeout=600,
