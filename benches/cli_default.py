@@ -69,8 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     # Warm-up (weighting design, thread pool) on a short call.
     es.monte_carlo(model, road, **{**common, "n_realisations": 2})
     print(
-        f"work: CLI default montecarlo, cano2024 unilateral, {road.n_sines} sines, {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S:g} s, "
-        f"{args.realisations} realisations a call, {args.threads} threads"
+        f"work: CLI default montecarlo, cano2024 unilateral, {road.n_sines} sines, {LENGTH_M:g} m at {SPEED_KMH:g} "
+        f"km/h, dt {DT_S:g} s, {args.realisations} realisations a call, {args.threads} threads"
     )
     print("  round  load  default /s  deck-only /s  ratio" + ("  CLI command s" if args.cli else ""))
     rows = []
@@ -116,7 +116,8 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(row)
     ratios = sorted(r["ratio"] for r in rows)
     print(
-        f"  default / deck-only time: median {ratios[len(ratios) // 2]:.2f} (range {ratios[0]:.2f}-{ratios[-1]:.2f}); target <= 2"
+        f"  default / deck-only time: median {ratios[len(ratios) // 2]:.2f} (range "
+        f"{ratios[0]:.2f}-{ratios[-1]:.2f}); target <= 2"
     )
     if args.json:
         Path(args.json).write_text(json.dumps({"rows": rows}, indent=1))

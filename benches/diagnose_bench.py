@@ -60,9 +60,10 @@ def main() -> None:
         nr = " -> ".join(f"{j['fit'][k]['rms_nrmse']:.3f}" for k in ("baseline", "recalibrated", "final"))
         print(
             f"{path.name}: {wall:.1f} s wall, {cpu:.1f} s CPU (all threads)  ({stages})  effects={d.effects}  "
-            f"{calls['jobs']} simulations in {calls['batches']} batches  load {load0:.2f} -> {os.getloadavg()[0]:.2f}\n"
-            f"    RMS NRMSE baseline -> recalibrated -> final {nr}; held-out {val['held_out_runs']} {val['recalibrated_nrmse']:.3f} -> {val['final_nrmse']:.3f}; "
-            f"accepted params {[c['params'] for c in j['candidates'] if c['accepted']]}",
+            f"{calls['jobs']} simulations in {calls['batches']} batches  load {load0:.2f} -> "
+            f"{os.getloadavg()[0]:.2f}\n    RMS NRMSE baseline -> recalibrated -> final {nr}; held-out "
+            f"{val['held_out_runs']} {val['recalibrated_nrmse']:.3f} -> {val['final_nrmse']:.3f}; accepted params "
+            f"{[c['params'] for c in j['candidates'] if c['accepted']]}",
             flush=True,
         )
 

@@ -24,7 +24,8 @@ model = es.preset("cano2024", contact=sys.argv[2])
 road = es.Iso8608Road(road_class=None, phi0_m3=2e-6, n_sines=200, seed=11)
 base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 t0 = time.perf_counter()
-r = es.monte_carlo(model, road, speeds_kmh=[25.0], n_realisations=n, length_m=300.0, dt_s=1e-3, channels=["deck_az"], progress=False)
+r = es.monte_carlo(model, road, speeds_kmh=[25.0], n_realisations=n, length_m=300.0, dt_s=1e-3,
+                  channels=["deck_az"], progress=False)
 t = time.perf_counter() - t0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 print(json.dumps({"realisations": n, "time_s": t, "peak_rss_mb": peak, "rss_after_import_mb": base,

@@ -488,8 +488,9 @@ def main(argv=None) -> int:
     n_steps = int(round(LENGTH_M / v / DT_S))
     m, _ = fft_grid(n_steps)
     print(
-        f"work: {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S * 1e3:g} ms ({n_steps} steps), N = {N_SINES} sines, Wk a_w of the deck; "
-        f"{args.threads} threads; {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs; peer FFT length {m}"
+        f"work: {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S * 1e3:g} ms ({n_steps} steps), N = {N_SINES} sines, "
+        f"Wk a_w of the deck; {args.threads} threads; {platform.processor() or platform.machine()}, {os.cpu_count()} "
+        f"CPUs; peer FFT length {m}"
     )
     all_figures = {}
     bad = []
@@ -540,15 +541,17 @@ def main(argv=None) -> int:
         d = nb[:n] - pkg[:n]
         t_stat = float(d.mean() / (d.std(ddof=1) / math.sqrt(n))) if n > 1 and d.std() > 0 else 0.0
         print(
-            f"\n{work.name}: {work.model.tire_front.law} tires, {work.model.tire_front.contact}, {road.convention} amplitudes"
+            f"\n{work.name}: {work.model.tire_front.law} tires, {work.model.tire_front.contact}, {road.convention} "
+            "amplitudes"
         )
         print(f"  {'round':>5} {'load':>5} {'package /s':>11} {'numba /s':>9} {'ratio':>6}")
         for i, (a, b, load) in enumerate(rates):
             print(f"  {i:5d} {load:5.1f} {a:11.1f} {b:9.1f} {a / b:6.2f}")
         print(f"  ratio median {np.median(ratios):.2f} (range {min(ratios):.2f}–{max(ratios):.2f})")
         print(
-            f"  a_w: mean over {n} package {pkg[:n].mean():.4f}, peer {nb[:n].mean():.4f} m/s² (paired t {t_stat:+.2f}); "
-            f"max |Δa_w|/a_w {rel.max():.1e} over {LENGTH_M:g} m, {short_rel:.1e} over {args.check_length_m:g} m"
+            f"  a_w: mean over {n} package {pkg[:n].mean():.4f}, peer {nb[:n].mean():.4f} m/s² (paired t "
+            f"{t_stat:+.2f}); max |Δa_w|/a_w {rel.max():.1e} over {LENGTH_M:g} m, {short_rel:.1e} over "
+            f"{args.check_length_m:g} m"
         )
         all_figures[key] = {
             "work": work.name,

@@ -73,7 +73,8 @@ def main(argv: list[str] | None = None) -> int:
             r = _ride_once(folder, root / f"out{k}")
             load = os.getloadavg()[0]
             print(
-                f"  round {k}: {r['total_s']:.3f} s (analyse {r['analyse_s']:.3f}, write {r['write_s']:.3f}), {r['segments']} segments, load {load:.1f}"
+                f"  round {k}: {r['total_s']:.3f} s (analyse {r['analyse_s']:.3f}, write {r['write_s']:.3f}), "
+                f"{r['segments']} segments, load {load:.1f}"
             )
             best = r["total_s"] if best is None else min(best, r["total_s"])
         print(f"ride_400s_200hz: best {best:.3f} s (target < 1 s on one core)")
@@ -100,8 +101,8 @@ def main(argv: list[str] | None = None) -> int:
             res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
             rc, dt, me, kids = res.stdout.split()[-4:]
             print(
-                f"rides_{n}_jobs2: {float(dt):.2f} s, {float(dt) / n:.3f} s per ride (rc {rc}); peak RSS parent {int(me) / 1024:.0f} MiB, "
-                f"largest worker {int(kids) / 1024:.0f} MiB; load {os.getloadavg()[0]:.1f}"
+                f"rides_{n}_jobs2: {float(dt):.2f} s, {float(dt) / n:.3f} s per ride (rc {rc}); peak RSS parent "
+                f"{int(me) / 1024:.0f} MiB, largest worker {int(kids) / 1024:.0f} MiB; load {os.getloadavg()[0]:.1f}"
             )
     return 0
 

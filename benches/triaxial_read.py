@@ -6,7 +6,8 @@ time column, axes, the jittered stamps resampled) and
 :func:`escooter_rs.recording.triaxial_comfort` (gravity alignment, Wk and Wd, vector sum).
 The process is pinned to one CPU and the BLAS pools to one thread. The file is generated in
 the phone logger's layout (two preamble lines, ``;`` with a trailing ``;``, ns since boot)
-with 0.3 % RMS step jitter (some steps off by more than 1 %, as a phone's: resampled); ``--rate-hz 198`` times the band-limited path instead.
+with 0.3 % RMS step jitter (some steps off by more than 1 %, as a phone's: resampled); ``--rate-hz 198``
+times the band-limited path instead.
 
     python benches/triaxial_read.py                 # best and median of 7, wall and CPU seconds
     python benches/triaxial_read.py --record        # also append the mean wall time to benches/history.csv
@@ -82,10 +83,12 @@ def main() -> int:
     label = "ISO 2631-1" if res.iso2631_value else "band-limited"
     how = "resampled" if rec.resampled else "uniform"
     print(
-        f"{rec.acc_ms2.shape[0]} rows, {args.duration_s:g} s at {args.rate_hz:g} Hz ({how}, {label}), vertical a_w {res.vertical.a_w_ms2:.4f} m/s^2"
+        f"{rec.acc_ms2.shape[0]} rows, {args.duration_s:g} s at {args.rate_hz:g} Hz ({how}, {label}), vertical a_w "
+        f"{res.vertical.a_w_ms2:.4f} m/s^2"
     )
     print(
-        f"wall: best {min(wall):.3f} s, median {statistics.median(wall):.3f} s; CPU: best {min(cpu):.3f} s, median {statistics.median(cpu):.3f} s"
+        f"wall: best {min(wall):.3f} s, median {statistics.median(wall):.3f} s; CPU: best {min(cpu):.3f} s, median "
+        f"{statistics.median(cpu):.3f} s"
     )
     if args.record:
         from scipy.stats import t as student

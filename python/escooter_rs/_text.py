@@ -32,7 +32,8 @@ def read_text(path: str | Path, what: str) -> str:
         line = raw[: e.start].count(b"\n") + 1
         col = e.start - (raw.rfind(b"\n", 0, e.start) + 1) + 1
         raise RecordingFormatError(
-            f"{p}: byte {e.start} (line {line}, column {col}) is 0x{raw[e.start]:02x}, not UTF-8 text: the {what} must be saved as UTF-8",
+            f"{p}: byte {e.start} (line {line}, column {col}) is 0x{raw[e.start]:02x}, not UTF-8 text: the {what} "
+            "must be saved as UTF-8",
             file=str(p),
             row=line,
         ) from None

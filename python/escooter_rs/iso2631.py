@@ -276,7 +276,10 @@ def _check_fs(fs_hz: float) -> float:
 def weighting_magnitude(
     f_hz: npt.ArrayLike, weighting: str = "Wk", *, fs_hz: float | None = None
 ) -> npt.NDArray[np.float64]:
-    """|W(f)| (dimensionless) at ``f_hz``: the analog definition, or with ``fs_hz`` the digital filter used at that rate."""
+    """|W(f)| (dimensionless) at ``f_hz``.
+
+    The analog definition, or with ``fs_hz`` the digital filter used at that rate.
+    """
     w = _weighting_name(weighting)
     f = np.asarray(f_hz, dtype=np.float64)
     shape = f.shape
@@ -323,7 +326,10 @@ def comfort_colour(a_w_ms2: float) -> str:
 
 
 def health_zone(a_w_ms2: float, exposure_s: float) -> str:
-    """``"below"``, ``"inside"`` or ``"above"`` the ISO 2631-1 Annex B (eq. B.1) caution zone for a daily exposure (s, 600–86400)."""
+    """``"below"``, ``"inside"`` or ``"above"`` the ISO 2631-1 Annex B (eq. B.1) caution zone.
+
+    For a daily exposure ``exposure_s`` (s, 600–86400).
+    """
     return str(_core.health_zone(float(a_w_ms2), float(exposure_s)))
 
 

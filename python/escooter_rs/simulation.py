@@ -82,8 +82,9 @@ def _check_profile_coverage(
     rear0, front1 = front_start_x_m - wheelbase_m, front_start_x_m + speed_ms * duration_s
     if rear0 < lo - 1e-12:
         raise ParameterError(
-            f"invalid parameter `front_start_x_m` = {check.show(front_start_x_m)}: the profile starts at x = {lo:g} m and the rear wheel, "
-            f"one wheelbase ({wheelbase_m:.3f} m) behind the front one, would start at {rear0:g} m; use front_start_x_m >= {lo + wheelbase_m:.4f}",
+            f"invalid parameter `front_start_x_m` = {check.show(front_start_x_m)}: the profile starts at x = {lo:g} "
+            f"m and the rear wheel, one wheelbase ({wheelbase_m:.3f} m) behind the front one, would start at "
+            f"{rear0:g} m; use front_start_x_m >= {lo + wheelbase_m:.4f}",
             "front_start_x_m",
             check.show(front_start_x_m),
             f">= {lo + wheelbase_m:.4f} (profile start + wheelbase)",
@@ -91,8 +92,9 @@ def _check_profile_coverage(
     if front1 > hi + 1e-12:
         longest = (hi - front_start_x_m) / speed_ms
         raise ParameterError(
-            f"invalid parameter `duration_s` = {check.show(duration_s)}: the front wheel would reach x = {front1:g} m but the profile "
-            f"ends at {hi:g} m; starting at x = {front_start_x_m:g} m at this speed use duration_s <= {longest:.4g} (or a longer profile)",
+            f"invalid parameter `duration_s` = {check.show(duration_s)}: the front wheel would reach x = {front1:g} "
+            f"m but the profile ends at {hi:g} m; starting at x = {front_start_x_m:g} m at this speed use duration_s "
+            f"<= {longest:.4g} (or a longer profile)",
             "duration_s",
             check.show(duration_s),
             f"<= {longest:.4g} s",
@@ -200,7 +202,8 @@ def simulate(
     start_step = int(round(acquisition_start_s / dt_s)) if math.isfinite(acquisition_start_s) else -1
     if start_step < 0 or abs(start_step * dt_s - acquisition_start_s) > 1e-9 * max(1.0, acquisition_start_s):
         raise ParameterError(
-            f"invalid parameter `acquisition_start_s` = {acquisition_start_s}: must be a whole number of steps of {dt_s} s, >= 0",
+            f"invalid parameter `acquisition_start_s` = {acquisition_start_s}: must be a whole number of steps of "
+            f"{dt_s} s, >= 0",
             "acquisition_start_s",
             repr(acquisition_start_s),
             f"k × {dt_s}, k >= 0",

@@ -62,7 +62,10 @@ def add_parser(sub: Any) -> None:
     g = p.add_argument_group("channels")
     g.add_argument(
         "--column",
-        help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)",
+        help=(
+            "acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only "
+            "non-time column)"
+        ),
     )
     g.add_argument(
         "--axes",
@@ -110,7 +113,10 @@ def add_parser(sub: Any) -> None:
         "--max-jitter-frac",
         type=float,
         default=DEFAULT_MAX_JITTER_FRAC,
-        help=f"three axes: largest RMS jitter of the time steps, as a fraction of the median step, put on a uniform grid without asking (default {DEFAULT_MAX_JITTER_FRAC:g})",
+        help=(
+            "three axes: largest RMS jitter of the time steps, as a fraction of the median step, put on a uniform "
+            f"grid without asking (default {DEFAULT_MAX_JITTER_FRAC:g})"
+        ),
     )
     f = p.add_argument_group("file layout (detected unless given)")
     f.add_argument("--sep", help="field separator: ',', ';', tab, '|' or space")
@@ -179,7 +185,10 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
     b = band_limited_comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s, source_rate_hz=src)
     need = full_band_rate_hz(w)
     if src is not None and src < rec.fs_hz:
-        why = f"recorded at {src:.6g} Hz (resampled to {rec.fs_hz:g} Hz, which adds no bandwidth), below the {need:g} Hz {w} needs"
+        why = (
+            f"recorded at {src:.6g} Hz (resampled to {rec.fs_hz:g} Hz, which adds no bandwidth), below the {need:g} "
+            f"Hz {w} needs"
+        )
     else:
         why = f"{rec.fs_hz:.6g} Hz is below the {need:g} Hz {w} needs"
     out = {
@@ -193,7 +202,9 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
         "colour": None,
         "weighting": w,
         "fs_hz": rec.fs_hz,
-        "note": f"NOT the full ISO 2631-1 value: {why}; {w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)",
+        "note": (
+            f"NOT the full ISO 2631-1 value: {why}; {w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)"
+        ),
         "_extra": {"duration_s": b.duration_s, "full": False, "band": b},
     }
     if src is not None:
@@ -225,7 +236,8 @@ def _print_channel(args: argparse.Namespace, label: str, f: dict[str, Any]) -> N
         lo, hi = f["band_hz"]
         say(
             args,
-            f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz",
+            f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED "
+            f"{lo:g}-{hi:.1f} Hz",
         )
         say(args, f"  a_w (band-limited, NOT ISO 2631-1)  {f['a_w_band_limited_ms2']:9.4f} m/s^2   (a lower bound)")
         say(args, f"  MTVV (band-limited)                 {f['mtvv_band_limited_ms2']:9.4f} m/s^2")
@@ -264,14 +276,14 @@ def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, A
     g = gravity_align(tri.acc_ms2, fs_hz=tri.rate_hz)
     notes = list(tri.notes)
     notes.append(
-        f"vertical: the mean acceleration vector ({g.gravity_ms2:.4g} m/s^2, gravity) is up; it is the sensor's {g.up_axis} axis "
-        f"tilted by {g.tilt_deg:.1f} deg; gravity removed; horizontals in the plane normal to it, turned from the sensor's "
-        f"{g.horizontal_axes[0]} and {g.horizontal_axes[1]} axes (docs/recordings.md)"
+        f"vertical: the mean acceleration vector ({g.gravity_ms2:.4g} m/s^2, gravity) is up; it is the sensor's "
+        f"{g.up_axis} axis tilted by {g.tilt_deg:.1f} deg; gravity removed; horizontals in the plane normal to it, "
+        f"turned from the sensor's {g.horizontal_axes[0]} and {g.horizontal_axes[1]} axes (docs/recordings.md)"
     )
     if g.orientation_spread_deg is not None:
         notes.append(
-            f"orientation assumed fixed: the mean up of 10 s blocks is within {g.orientation_spread_deg:.1f} deg of the whole record's "
-            f"(braking and accelerating tilt it too)"
+            f"orientation assumed fixed: the mean up of 10 s blocks is within {g.orientation_spread_deg:.1f} deg of "
+            "the whole record's (braking and accelerating tilt it too)"
         )
     src = tri.source_rate_hz
 
@@ -426,7 +438,8 @@ def run(args: argparse.Namespace) -> int:
             if "a_v_ms2" in v:
                 say(
                     args,
-                    f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}",
+                    f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: "
+                    f"{' / '.join(v['comfort_classes'])}  colour: {v['colour']}",
                 )
             else:
                 say(

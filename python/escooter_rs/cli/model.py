@@ -61,12 +61,14 @@ def run(args: argparse.Namespace) -> int:
     emit_json(args, {"model": model_label(ns), "info": vars(info), "out": args.out})
     say(
         args,
-        f"{model_label(ns)}: total mass {info.total_mass_kg:.3f} kg, static loads front {info.static_load_n[0]:.1f} N / rear {info.static_load_n[1]:.1f} N "
-        f"(sum {sum(info.static_load_n):.1f} N = {sum(info.static_load_n) / model.gravity_m_per_s2:.3f} kg × g)",
+        f"{model_label(ns)}: total mass {info.total_mass_kg:.3f} kg, static loads front {info.static_load_n[0]:.1f} "
+        f"N / rear {info.static_load_n[1]:.1f} N (sum {sum(info.static_load_n):.1f} N = "
+        f"{sum(info.static_load_n) / model.gravity_m_per_s2:.3f} kg × g)",
     )
     say(
         args,
-        f"DOF {', '.join(info.dof_names)}; modes {', '.join(f'{f:.2f} Hz (ζ {z:.2f})' for f, z in zip(info.mode_frequencies_hz, info.mode_damping_ratios))}",
+        f"DOF {', '.join(info.dof_names)}; modes "
+        f"{', '.join(f'{f:.2f} Hz (ζ {z:.2f})' for f, z in zip(info.mode_frequencies_hz, info.mode_damping_ratios))}",
     )
     say(args, f"RK4 step limit {info.rk4_dt_limit_s:.3g} s (suggested {info.rk4_dt_suggest_s:.3g} s)")
     if args.out:

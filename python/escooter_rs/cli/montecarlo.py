@@ -60,7 +60,8 @@ def add_parser(sub: Any) -> None:
         help="Monte-Carlo comfort figures over random road realisations",
         description=__doc__,
         examples=[
-            "escooter montecarlo --road iso8608:phi0=2e-6,w=2 --length-m 300 --speed-kmh 25 --realisations 200 --seed 1 --json mc.json",
+            "escooter montecarlo --road iso8608:phi0=2e-6,w=2 --length-m 300 --speed-kmh 25 --realisations 200 "
+            "--seed 1 --json mc.json",
             "escooter montecarlo --road iso8608:B --speed-kmh 15 --speed-kmh 25 --contact bilateral --method spectral",
             "escooter montecarlo --road iso8608:B --speed-kmh 25 --method linearised --json -",
         ],
@@ -69,7 +70,10 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--road",
         default="iso8608:phi0=2e-6,w=2",
-        help="random road, iso8608:CLASS[,seed=S,n=N,convention=paper] or iso8608:phi0=PHI0,w=W (default: seed 001's Φ(Ω0) = 2e-6 m³, w = 2)",
+        help=(
+            "random road, iso8608:CLASS[,seed=S,n=N,convention=paper] or iso8608:phi0=PHI0,w=W (default: seed 001's "
+            "Φ(Ω0) = 2e-6 m³, w = 2)"
+        ),
     )
     p.add_argument("--length-m", type=float, default=300.0, metavar="M", help="road length travelled per run, m")
     p.add_argument(
@@ -92,7 +96,10 @@ def add_parser(sub: Any) -> None:
         "--method",
         choices=METHODS,
         default="mc",
-        help="mc: realisations of the model; spectral: exact expectation of a linear model; linearised: expectation of the linearised model",
+        help=(
+            "mc: realisations of the model; spectral: exact expectation of a linear model; linearised: expectation "
+            "of the linearised model"
+        ),
     )
     p.add_argument(
         "--weighting", choices=WEIGHTINGS, default="Wk", help="ISO 2631-1 frequency weighting of the vertical channels"
@@ -130,7 +137,8 @@ def run_montecarlo(args: argparse.Namespace) -> int:
     if args.envelope:
         say(
             args,
-            "tyre enveloping on: linear models ran the stepped linear map (the harmonic path cannot take an enveloped road)",
+            "tyre enveloping on: linear models ran the stepped linear map (the harmonic path cannot take an "
+            "enveloped road)",
         )
     if r.is_expectation:
         say(args, f"{args.method}: expectation of the linearised model, no sampling error (so no confidence interval)")
@@ -142,7 +150,8 @@ def run_montecarlo(args: argparse.Namespace) -> int:
             )
             say(
                 args,
-                f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['expected']:.3f} m/s² (expected)  {comfort_colour(a['expected'])}  tyre force < 0 (Gaussian): {lift}",
+                f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['expected']:.3f} m/s² (expected)  "
+                f"{comfort_colour(a['expected'])}  tyre force < 0 (Gaussian): {lift}",
             )
         else:
             loss = ", ".join(
@@ -152,7 +161,8 @@ def run_montecarlo(args: argparse.Namespace) -> int:
             )
             say(
                 args,
-                f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['mean']:.3f} m/s²  CI95 [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]  {comfort_colour(a['mean'])}  no contact: {loss}",
+                f"{res['speed_kmh']:6.1f} km/h  deck a_w = {a['mean']:.3f} m/s²  CI95 [{a['ci95'][0]:.3f}, "
+                f"{a['ci95'][1]:.3f}]  {comfort_colour(a['mean'])}  no contact: {loss}",
             )
     failed = sum(e is not None for e in r.errors)
     if failed:

@@ -34,7 +34,10 @@ def add_parser(sub: Any) -> None:
     p = add_command(
         sub,
         "optimise",
-        help="constrained design optimisation (comfort under road-holding and geometry limits), Pareto front, CRN re-evaluation",
+        help=(
+            "constrained design optimisation (comfort under road-holding and geometry limits), Pareto front, CRN "
+            "re-evaluation"
+        ),
         description=__doc__,
         examples=[
             "escooter optimise examples/seed001_optimise.toml --out opt",
@@ -129,23 +132,27 @@ def run_optimise(args: argparse.Namespace) -> int:
             args,
             f"  {row.design:<9} {row.output} at {row.speed}: {row['mean']:.4g} [{row.ci95_lo:.4g}, {row.ci95_hi:.4g}]"
             + (
-                f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, {row.improvement_ci95_hi:.2f}]"
+                f"   improvement {row.improvement_pct:.2f} % [{row.improvement_ci95_lo:.2f}, "
+                f"{row.improvement_ci95_hi:.2f}]"
                 if row.design == "optimum"
                 else ""
             ),
         )
     say(
         args,
-        f"improvement of {problem.objective.label}: {imp['improvement_pct']:.2f} % [95 % CI {imp['improvement_ci95_lo']:.2f}, {imp['improvement_ci95_hi']:.2f}] (common random numbers)",
+        f"improvement of {problem.objective.label}: {imp['improvement_pct']:.2f} % [95 % CI "
+        f"{imp['improvement_ci95_lo']:.2f}, {imp['improvement_ci95_hi']:.2f}] (common random numbers)",
     )
     if r.pareto is not None:
         say(
             args,
-            f"Pareto front ({r.pareto.attrs['f1']} against {r.pareto.attrs['f2']}): {len(r.pareto)} points, {len(r.explored_front)} non-dominated explored designs",
+            f"Pareto front ({r.pareto.attrs['f1']} against {r.pareto.attrs['f2']}): {len(r.pareto)} points, "
+            f"{len(r.explored_front)} non-dominated explored designs",
         )
     say(
         args,
-        f"{elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)",
+        f"{elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} "
+        f"({doc['tables_format']} tables)",
     )
     emit_json(args, doc)
     return 0

@@ -70,7 +70,10 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--model",
         metavar="FILE",
-        help="your own scooter: a model file (.json or .toml; 'escooter model cano2024 --out my.toml' writes a starting one); replaces --preset",
+        help=(
+            "your own scooter: a model file (.json or .toml; 'escooter model cano2024 --out my.toml' writes a "
+            "starting one); replaces --preset"
+        ),
     )
     g.add_argument(
         "--rider",
@@ -81,13 +84,19 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
         "--rider-mass-kg",
         type=float,
         metavar="KG",
-        help="rider mass, kg (default 71 for a preset, the file's with --model); rescales the rider: rigid inertia ∝ mass, biodynamic Table 4 per kg",
+        help=(
+            "rider mass, kg (default 71 for a preset, the file's with --model); rescales the rider: rigid inertia ∝ "
+            "mass, biodynamic Table 4 per kg"
+        ),
     )
     g.add_argument(
         "--pressure-bar",
         type=float,
         metavar="BAR",
-        help="inflation pressure of seed000's quadratic tires, bar: 1.5, 2.0 or 2.5 (default 2.5); refused for linear tires",
+        help=(
+            "inflation pressure of seed000's quadratic tires, bar: 1.5, 2.0 or 2.5 (default 2.5); refused for "
+            "linear tires"
+        ),
     )
     g.add_argument(
         "--contact",
@@ -109,7 +118,8 @@ def model_from_args(args: argparse.Namespace) -> ScooterModel:
     for option, value in (("--preset", args.preset), ("--rider", args.rider), ("--pressure-bar", args.pressure_bar)):
         if value is not None:
             raise ParameterError(
-                f"{option} cannot be combined with --model: the model file describes the whole scooter (edit it, or drop --model)",
+                f"{option} cannot be combined with --model: the model file describes the whole scooter (edit it, or "
+                "drop --model)",
                 "model",
                 f"{option} with --model",
                 "--model FILE alone, or with --rider-mass-kg / --contact",
@@ -176,7 +186,8 @@ def check_json_target(args: argparse.Namespace) -> None:
     target = getattr(args, "json", None)
     if isinstance(target, str) and target != "-" and not target.lower().endswith(".json"):
         raise ParameterError(
-            f"invalid --json {target!r}: the document goes to a .json file, or to standard output with --json - (did you mean --json - {target}?)",
+            f"invalid --json {target!r}: the document goes to a .json file, or to standard output with --json - (did "
+            f"you mean --json - {target}?)",
             "json",
             repr(target),
             "- | FILE.json",
@@ -219,7 +230,10 @@ def add_envelope_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--envelope",
         action="store_true",
-        help="tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: point contact)",
+        help=(
+            "tyre enveloping of the whole road, per wheel, with the model's static loads and tyre laws (default: "
+            "point contact)"
+        ),
     )
     p.add_argument(
         "--wheel-radius-m",

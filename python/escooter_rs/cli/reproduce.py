@@ -1,4 +1,7 @@
-"""``escooter reproduce``: reproduce the papers' numbers into reproduction.md (see :mod:`escooter_rs.studies.reproduce`)."""
+"""``escooter reproduce``: reproduce the papers' numbers into reproduction.md.
+
+See :mod:`escooter_rs.studies.reproduce`.
+"""
 
 from __future__ import annotations
 
@@ -34,12 +37,18 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument(
         "--only",
-        help=f"recompute only these comma-separated sections ({', '.join(SECTIONS)}; {', '.join(PSEUDO_SECTIONS)}: rewrite the page only)",
+        help=(
+            f"recompute only these comma-separated sections ({', '.join(SECTIONS)}; {', '.join(PSEUDO_SECTIONS)}: "
+            "rewrite the page only)"
+        ),
     )
     p.add_argument(
         "--out",
         default=".",
-        help="output folder for reproduction.md, .json, .csv and img/ (default: the current directory; the checkout's docs/ to regenerate the docs)",
+        help=(
+            "output folder for reproduction.md, .json, .csv and img/ (default: the current directory; the "
+            "checkout's docs/ to regenerate the docs)"
+        ),
     )
     p.set_defaults(func=run)
 

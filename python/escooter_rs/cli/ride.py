@@ -41,7 +41,10 @@ def add_ride_arguments(p: argparse.ArgumentParser) -> None:
         "--distance-from",
         choices=DISTANCE_SOURCES,
         default="auto",
-        help="distance along the track from the GNSS speed column or from the positions (auto: the speed where the file has it)",
+        help=(
+            "distance along the track from the GNSS speed column or from the positions (auto: the speed where the "
+            "file has it)"
+        ),
     )
     g.add_argument(
         "--min-speed-kmh",
@@ -159,7 +162,8 @@ def _generate(args: argparse.Namespace) -> int:
     )
     say(
         args,
-        f"wrote a ride simulated over an ISO 8608 class {args.road_class} road: {', '.join(str(p) for p in files.all())}",
+        f"wrote a ride simulated over an ISO 8608 class {args.road_class} road: "
+        f"{', '.join(str(p) for p in files.all())}",
     )
     emit_json(
         args,
@@ -202,11 +206,13 @@ def run(args: argparse.Namespace) -> int:
     s = result.summary()
     say(
         args,
-        f"ride {result.name}: {s['segments']} segments of {seg.label()}, {s['distance_m']:.0f} m in {s['duration_s']:.0f} s",
+        f"ride {result.name}: {s['segments']} segments of {seg.label()}, {s['distance_m']:.0f} m in "
+        f"{s['duration_s']:.0f} s",
     )
     say(
         args,
-        f"  a_w over the ride {s['a_w_ms2']:.3f} m/s²{' (band-limited)' if result.band_limited else ''}; sensor tilted {result.tilt_deg:.1f}°",
+        f"  a_w over the ride {s['a_w_ms2']:.3f} m/s²{' (band-limited)' if result.band_limited else ''}; sensor "
+        f"tilted {result.tilt_deg:.1f}°",
     )
     say(args, "  share of time: " + ", ".join(f"{c} {100 * v:.0f} %" for c, v in s["share_of_time_by_colour"].items()))
     if s["iso8608_classes"]:

@@ -46,7 +46,10 @@ def add_parser(sub: Any) -> None:
     p = add_command(
         sub,
         "rides",
-        help="many rides in parallel onto one map of road cells: comfort (speed-normalised) and roughness, with counts and intervals",
+        help=(
+            "many rides in parallel onto one map of road cells: comfort (speed-normalised) and roughness, with "
+            "counts and intervals"
+        ),
         description=__doc__,
         examples=[
             "escooter rides pavement_data/ --out city --jobs 2",
@@ -133,7 +136,8 @@ def run(args: argparse.Namespace) -> int:
     settings = _settings(args)
     if (out / "rides").is_dir() and any((out / "rides").glob("*.json")) and not args.resume:
         raise ParameterError(
-            f"{out} already holds ride results: add --resume to keep the unchanged ones and compute the rest, or choose another --out",
+            f"{out} already holds ride results: add --resume to keep the unchanged ones and compute the rest, or "
+            "choose another --out",
             "out",
             str(out),
             "--resume, or a new --out",
@@ -205,11 +209,13 @@ def run(args: argparse.Namespace) -> int:
     fit = cmap.fit
     say(
         args,
-        f"mapped {len(ok_names)} rides ({cmap.n_segments} segments) onto {len(cmap.cells)} cells of {args.cell_m:g} m; {len(failed)} skipped",
+        f"mapped {len(ok_names)} rides ({cmap.n_segments} segments) onto {len(cmap.cells)} cells of {args.cell_m:g} "
+        f"m; {len(failed)} skipped",
     )
     say(
         args,
-        f"  a_w ∝ v^n: n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}; {fit.method}); a_w normalised to {cmap.ref_speed_kmh:g} km/h",
+        f"  a_w ∝ v^n: n = {fit.exponent:.2f} (95 % {fit.lo:.2f} to {fit.hi:.2f}; {fit.method}); a_w normalised to "
+        f"{cmap.ref_speed_kmh:g} km/h",
     )
     say(args, "  wrote " + ", ".join(str(p) for p in paths.values()))
     emit_json(

@@ -45,7 +45,10 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--road",
         default="iso8608:B",
-        help="road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] (join with +)",
+        help=(
+            "road: iso8608:B | iso8608:phi0=2e-6,w=2 | obstacle:A[,x=M] | profile:FILE.csv | crg:FILE.crg[,v=M] "
+            "(join with +)"
+        ),
     )
     p.add_argument("--length-m", type=float, help="length to sample (m); default 300, or a measured road's own length")
     p.add_argument("--dx-m", type=float, help="spacing (m); default 0.005, or a measured road's own spacing")
@@ -63,7 +66,10 @@ def add_parser(sub: Any) -> None:
         metavar="PROFILE.csv",
         nargs="?",
         const="",
-        help="ISO 8608 class, fitted Gd(n0) and waviness, and IRI of PROFILE.csv (x_m,h_m), or of --road when no file is given",
+        help=(
+            "ISO 8608 class, fitted Gd(n0) and waviness, and IRI of PROFILE.csv (x_m,h_m), or of --road when no "
+            "file is given"
+        ),
     )
     add_model_arguments(p)
     add_envelope_arguments(p)
@@ -117,11 +123,13 @@ def _print_classification(args: argparse.Namespace, label: str, x: np.ndarray, h
     say(args, f"{label}: {doc['length_m']:g} m at {doc['dx_m']:g} m")
     say(
         args,
-        f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves {c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)",
+        f"  ISO 8608 class {c.road_class}: Gd(n0) = {c.gd_n0_m3:.3g} m^3 with w = 2 (octaves "
+        f"{c.band_cycle_per_m[0]:.3g}-{c.band_cycle_per_m[1]:.3g} cycle/m)",
     )
     say(
         args,
-        f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} ({len(c.octave_gd_m3)} octave bands)",
+        f"  two-parameter fit: Gd(n0) = {c.gd_n0_fit_m3:.3g} m^3, waviness w = {c.waviness_fit:.2f} "
+        f"({len(c.octave_gd_m3)} octave bands)",
     )
     if len(c.octave_gd_m3) < 3:
         say(args, "  note: fewer than 3 octave bands: the fit is weak (a longer profile resolves longer waves)")
@@ -195,14 +203,17 @@ def run(args: argparse.Namespace) -> int:
             names.append(f"h_{w}_enveloped_m")
         say(
             args,
-            f"enveloped through {model_label(args)}'s tyres (static loads {', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii {env.radius_m[0]:g}/{env.radius_m[1]:g} m); "
-            f"the first and last {r:.3f} m are dropped (the tyre reaches beyond them)",
+            f"enveloped through {model_label(args)}'s tyres (static loads "
+            f"{', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii "
+            f"{env.radius_m[0]:g}/{env.radius_m[1]:g} m); the first and last {r:.3f} m are dropped (the tyre reaches "
+            "beyond them)",
         )
     if args.out:
         np.savetxt(args.out, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
     say(
         args,
-        f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range [{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm",
+        f"{args.road}: {x.size} samples over [{x[0]:g}, {x[-1]:g}] m, h std {np.std(h) * 1e3:.3f} mm, range "
+        f"[{h.min() * 1e3:.3f}, {h.max() * 1e3:.3f}] mm",
     )
     for name, col in zip(names[2:], cols[2:]):
         say(args, f"  {name}: std {np.std(col) * 1e3:.3f} mm")

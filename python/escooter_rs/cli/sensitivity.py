@@ -156,7 +156,8 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     _print(args, result)
     say(
         args,
-        f"{result.n_evaluations} evaluations in {elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on {os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)",
+        f"{result.n_evaluations} evaluations in {elapsed:.1f} s (load average {load0:.1f} → {_load():.1f} on "
+        f"{os.cpu_count()} CPUs); results in {args.out} ({doc['tables_format']} tables)",
     )
     emit_json(args, doc)
     return 0
@@ -175,7 +176,8 @@ def _print(args: argparse.Namespace, r: Any) -> None:
     if "liftoff_probability_max" in notes:
         say(
             args,
-            f"Gaussian lift-off probability over the sample: up to {100 * notes['liftoff_probability_max']:.3g} % of the time",
+            f"Gaussian lift-off probability over the sample: up to {100 * notes['liftoff_probability_max']:.3g} % of "
+            "the time",
         )
     sobol = hasattr(r, "ST")
     for o, out in enumerate(r.outputs):
@@ -197,7 +199,8 @@ def _print(args: argparse.Namespace, r: Any) -> None:
                     s1, st = r.S1[o, c, p], r.ST[o, c, p]
                     say(
                         args,
-                        f"  {name:<28} {s1:8.3f} [{s1 - h1[p]:7.3f}, {s1 + h1[p]:6.3f}] {st:8.3f} [{st - ht[p]:7.3f}, {st + ht[p]:6.3f}]",
+                        f"  {name:<28} {s1:8.3f} [{s1 - h1[p]:7.3f}, {s1 + h1[p]:6.3f}] {st:8.3f} "
+                        f"[{st - ht[p]:7.3f}, {st + ht[p]:6.3f}]",
                     )
             else:
                 h = r.half_width()[o, c]
@@ -208,6 +211,7 @@ def _print(args: argparse.Namespace, r: Any) -> None:
     if sobol and not r.evaluation.is_expectation:
         say(
             args,
-            "\nMC error (bootstrap over realisations) is included in the intervals; points' median relative standard error: "
+            "\nMC error (bootstrap over realisations) is included in the intervals; points' median relative "
+            "standard error: "
             + ", ".join(f"{k} {100 * v:.2g} %" for k, v in notes.get("point_relative_se_median", {}).items()),
         )

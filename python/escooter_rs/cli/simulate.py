@@ -41,7 +41,8 @@ def add_parser(sub: Any) -> None:
         description=__doc__,
         examples=[
             "escooter simulate --speed-kmh 19 --road obstacle:A --duration-s 3 --out run.csv",
-            "escooter simulate --preset seed000 --pressure-bar 2.0 --rider-mass-kg 75 --speed-kmh 17 --road profile:road.csv --json",
+            "escooter simulate --preset seed000 --pressure-bar 2.0 --rider-mass-kg 75 --speed-kmh 17 --road "
+            "profile:road.csv --json",
             "escooter simulate --case examples/cases/m01/case.json --run run1 --out run1_sim.csv",
         ],
     )
@@ -52,7 +53,10 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--road",
         default="flat",
-        help="road: flat | obstacle:A|B|C[,x=M] | profile:FILE.csv | iso8608:B[,seed=S] | iso8608:phi0=2e-6,w=2 (join with +)",
+        help=(
+            "road: flat | obstacle:A|B|C[,x=M] | profile:FILE.csv | iso8608:B[,seed=S] | iso8608:phi0=2e-6,w=2 "
+            "(join with +)"
+        ),
     )
     p.add_argument("--duration-s", type=float, default=3.0, metavar="S", help="duration, s")
     p.add_argument("--dt-s", type=float, default=1e-4, metavar="S", help="RK4 step, s")
@@ -63,7 +67,10 @@ def add_parser(sub: Any) -> None:
         "--start-x-m",
         type=float,
         metavar="M",
-        help="front contact abscissa at t = 0, m (default 0; on a profile, so that the rear wheel starts on its first row)",
+        help=(
+            "front contact abscissa at t = 0, m (default 0; on a profile, so that the rear wheel starts on its "
+            "first row)"
+        ),
     )
     p.add_argument(
         "--case",
@@ -124,13 +131,15 @@ def run(args: argparse.Namespace) -> int:
     contact = "tyre enveloping" if envelope is not None else "point contact"
     say(
         args,
-        f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} m, {contact}",
+        f"{model_label(args)} at {args.speed_kmh:g} km/h over {args.road}, {args.duration_s:g} s from x = {start:g} "
+        f"m, {contact}",
     )
     say(args, f"{'wheel':6} {'static N':>9} {'DLC':>7} {'no-contact':>11} {'min F N':>9}")
     for k, h in result.road_holding.items():
         say(
             args,
-            f"{k:6} {h.static_load_n:9.1f} {h.dynamic_load_coefficient:7.3f} {h.contact_loss_share:10.1%} {h.min_force_n:9.1f}",
+            f"{k:6} {h.static_load_n:9.1f} {h.dynamic_load_coefficient:7.3f} {h.contact_loss_share:10.1%} "
+            f"{h.min_force_n:9.1f}",
         )
     if args.out and args.out != "-":
         say(args, f"wrote {args.out}")
@@ -171,7 +180,8 @@ def _run_case(args: argparse.Namespace) -> int:
     r = runs[args.run]
     if getattr(r, "road", None) is None:
         raise ParameterError(
-            f"--run {args.run!r} is on a road that was not measured (no road file): it cannot be simulated sample by sample",
+            f"--run {args.run!r} is on a road that was not measured (no road file): it cannot be simulated sample by "
+            "sample",
             "run",
             repr(args.run),
             "a run with a road file",
@@ -203,7 +213,8 @@ def _run_case(args: argparse.Namespace) -> int:
     )
     say(
         args,
-        f"{case.name} {r.id}: baseline at {r.speed_kmh:g} km/h (nominal, tau = 0), {r.n_samples} samples at {r.sample_rate_hz:g} Hz",
+        f"{case.name} {r.id}: baseline at {r.speed_kmh:g} km/h (nominal, tau = 0), {r.n_samples} samples at "
+        f"{r.sample_rate_hz:g} Hz",
     )
     for c in SENSOR_CHANNELS:
         say(args, f"  {c:13} RMS {rms[c]:8.3f} m/s²")

@@ -51,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     model = model_from_args(args)
     label = model_label(args)
     log.info(
-        "Seed 001 comfort study: %s, ISO 8608 road Φ(Ω0) = 2e-6 m³, w = 2, %g m, %d realisations per speed, seed %d, deck a_w (Wk)",
+        "Seed 001 comfort study: %s, ISO 8608 road Φ(Ω0) = 2e-6 m³, w = 2, %g m, %d realisations per speed, seed "
+        "%d, deck a_w (Wk)",
         label,
         args.length_m,
         args.realisations,
@@ -71,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
         for r in rows:
             say(
                 args,
-                f"{r.speed_kmh:6.1f}  {r.a_w_ms2:9.3f}  [{r.ci95[0]:7.3f}, {r.ci95[1]:7.3f}]  {r.std:6.3f}  {', '.join(r.comfort_classes)} / {r.colour}",
+                f"{r.speed_kmh:6.1f}  {r.a_w_ms2:9.3f}  [{r.ci95[0]:7.3f}, {r.ci95[1]:7.3f}]  {r.std:6.3f}  "
+                f"{', '.join(r.comfort_classes)} / {r.colour}",
             )
     say(args, f"\nseed 001 Table 9: a_w = {SEED001_TABLE9_A_W_25} m/s² at 25 km/h (one simulation)")
     settings = {

@@ -110,7 +110,8 @@ def run_sweep(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         kept = _chunks_on_disk(args.out)
         print(
-            f"escooter sweep: interrupted: {kept} of {d.n_batches} chunks are kept in {args.out}; run the same command with --resume to finish",
+            f"escooter sweep: interrupted: {kept} of {d.n_batches} chunks are kept in {args.out}; run the same "
+            "command with --resume to finish",
             file=sys.stderr,
         )
         return 130
@@ -149,7 +150,8 @@ def _report_fit(r: Any, args: argparse.Namespace) -> None:
         return
     say(
         args,
-        f"response surface of {col}: {len(fit.terms)} terms, n = {fit.n}, R² = {fit.r2:.4f}, adjusted R² = {fit.adjusted_r2:.4f}",
+        f"response surface of {col}: {len(fit.terms)} terms, n = {fit.n}, R² = {fit.r2:.4f}, adjusted R² = "
+        f"{fit.adjusted_r2:.4f}",
     )
     ok = df[np.isfinite(df[col])]
     if (
@@ -170,6 +172,7 @@ def _report_fit(r: Any, args: argparse.Namespace) -> None:
     y = ok[col].to_numpy()
     say(
         args,
-        f"seed 001 eq. 13 on the same points: mean {np.mean(pred):.3f} m/s² vs simulated {np.mean(y):.3f} m/s², "
-        f"RMS difference {np.sqrt(np.mean((pred - y) ** 2)):.3f} m/s² (information: different road amplitude reading and model)",
+        f"seed 001 eq. 13 on the same points: mean {np.mean(pred):.3f} m/s² vs simulated {np.mean(y):.3f} m/s², RMS "
+        f"difference {np.sqrt(np.mean((pred - y) ** 2)):.3f} m/s² (information: different road amplitude reading and "
+        "model)",
     )

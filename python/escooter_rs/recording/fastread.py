@@ -76,7 +76,10 @@ def read_head(
 def fast_columns(
     head: Table, text: str, value_columns: list[int], time_j: int | None, *, time_unit: str | None = None
 ) -> FastColumns | None:
-    """The columns ``value_columns`` (and the time column ``time_j``) of the whole file, or ``None`` (see the module doc)."""
+    """The columns ``value_columns`` (and the time column ``time_j``) of the whole file.
+
+    ``None`` where the fast path does not apply (see the module doc).
+    """
     import pandas as pd
 
     lay = head.layout

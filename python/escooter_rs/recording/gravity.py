@@ -91,8 +91,9 @@ def gravity_align(acc_ms2: npt.ArrayLike, *, fs_hz: float | None = None, block_s
     g_norm = float(np.linalg.norm(g))
     if g_norm < MIN_GRAVITY_MS2:
         raise ParameterError(
-            f"the mean acceleration is {g_norm:.3g} m/s^2: the record holds no gravity to find the vertical from "
-            f"(an export with gravity removed, or values in g read as m/s^2?); give --units g, or name the vertical column with --column",
+            f"the mean acceleration is {g_norm:.3g} m/s^2: the record holds no gravity to find the vertical from (an "
+            "export with gravity removed, or values in g read as m/s^2?); give --units g, or name the vertical "
+            "column with --column",
             "acc_ms2",
             f"|mean| = {g_norm:.3g} m/s^2",
             f">= {MIN_GRAVITY_MS2:g} m/s^2 (gravity in the signal)",

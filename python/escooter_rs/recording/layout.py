@@ -67,7 +67,8 @@ def decode_text(data: bytes, file: str) -> tuple[str, list[str]]:
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
         raise RecordingFormatError(
-            f"{file}: line {line} (byte {nul}): a NUL byte: this is not a text CSV file (binary data, or UTF-16 without a byte-order mark)",
+            f"{file}: line {line} (byte {nul}): a NUL byte: this is not a text CSV file (binary data, or UTF-16 "
+            "without a byte-order mark)",
             file,
             None,
             line,
@@ -163,7 +164,8 @@ def _refuse_if_no_samples(body: list[tuple[int, str]], file: str) -> None:
                 return
     n, ln = body[-1]
     raise RecordingFormatError(
-        f"{file}: no samples: the file has a header (line {n}: {ln.strip()[:80]!r}) but no rows of numbers after it (an empty recording?)",
+        f"{file}: no samples: the file has a header (line {n}: {ln.strip()[:80]!r}) but no rows of numbers after it "
+        "(an empty recording?)",
         file,
         None,
         n,
@@ -213,8 +215,8 @@ def sniff_layout(
                 sep = ","  # one column
             else:
                 raise RecordingFormatError(
-                    f"{file}: cannot tell the separator: the last lines do not split into the same number of fields on tab, "
-                    f"semicolon, comma, bar or whitespace; give --sep",
+                    f"{file}: cannot tell the separator: the last lines do not split into the same number of fields "
+                    "on tab, semicolon, comma, bar or whitespace; give --sep",
                     file,
                     None,
                     tail[0][0],
@@ -258,7 +260,8 @@ def sniff_layout(
         _refuse_if_no_samples(body, file)
         n, r = rows[-1]
         raise RecordingFormatError(
-            f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal {decimal!r})",
+            f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal "
+            f"{decimal!r})",
             file,
             None,
             n,
@@ -288,7 +291,8 @@ def sniff_layout(
                 notes.append(f"skipped lines 1-{skip_rows} (--skip-rows)")
             elif pre:
                 notes.append(
-                    f"skipped {len(pre)} preamble line(s) before the header (lines {pre[0]}-{pre[-1]}; --skip-rows to set)"
+                    f"skipped {len(pre)} preamble line(s) before the header (lines {pre[0]}-{pre[-1]}; --skip-rows "
+                    "to set)"
                 )
             del skipped
     if has_header and header_line is None:

@@ -314,7 +314,8 @@ def read_recordings(
         time_j = find_time_column(table)
         if time_j is None and fs_hz is None:
             raise RecordingFormatError(
-                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or --fs-hz F",
+                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or "
+                "--fs-hz F",
                 file,
                 None,
                 table.layout.header_line,

@@ -146,7 +146,8 @@ def parse_time_column(
             w, f, d = _clock_seconds(c)
             if w is None:
                 raise RecordingFormatError(
-                    f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a clock time like 12:34:56.789, 12:34:56:789 or 2024-05-01T12:34:56.789Z",
+                    f"{file}: line {lines[k]}, time column {name!r}: {c!r} is not a clock time like 12:34:56.789, "
+                    "12:34:56:789 or 2024-05-01T12:34:56.789Z",
                     file,
                     name,
                     lines[k],
@@ -232,13 +233,15 @@ def numeric_time_base(
             if FS_WINDOW_HZ[0] <= fs < FS_WINDOW_HZ[1]:
                 stated = u
                 how = (
-                    f"{u} (no unit in the header; a median step of {med:g} gives {fs:g} Hz in {u}, the only unit putting the rate "
-                    f"in {FS_WINDOW_HZ[0]:g} Hz-{FS_WINDOW_HZ[1]:g} kHz; name the unit in the header, e.g. 't_ms', or give --time-unit)"
+                    f"{u} (no unit in the header; a median step of {med:g} gives {fs:g} Hz in {u}, the only unit "
+                    f"putting the rate in {FS_WINDOW_HZ[0]:g} Hz-{FS_WINDOW_HZ[1]:g} kHz; name the unit in the "
+                    "header, e.g. 't_ms', or give --time-unit)"
                 ).replace(f"{FS_WINDOW_HZ[1]:g} kHz", f"{FS_WINDOW_HZ[1] / 1000:g} kHz")
                 break
         if stated is None:
             raise RecordingFormatError(
-                f"{file}: time column {name!r}: a median step of {med:g} is no plausible sample rate in s, ms, µs or ns; give --time-unit or --fs-hz",
+                f"{file}: time column {name!r}: a median step of {med:g} is no plausible sample rate in s, ms, µs or "
+                "ns; give --time-unit or --fs-hz",
                 file,
                 name,
                 lines[0],
@@ -268,8 +271,8 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
     if back.size and (not dup.size or back[0] < dup[0]):
         i = int(back[0]) + 1
         raise RecordingFormatError(
-            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back ({t[i - 1]:.9g} s then {t[i]:.9g} s "
-            f"from the first sample); the file may be two recordings joined; split it",
+            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back ({t[i - 1]:.9g} s then "
+            f"{t[i]:.9g} s from the first sample); the file may be two recordings joined; split it",
             file,
             name,
             _where(lines, i),
@@ -277,7 +280,8 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
     if dup.size:
         i = int(dup[0]) + 1
         raise RecordingFormatError(
-            f"{file}: line {_where(lines, i)}, time column {name!r}: duplicate time stamp ({dup.size} in all); {fix} (duplicates are averaged)",
+            f"{file}: line {_where(lines, i)}, time column {name!r}: duplicate time stamp ({dup.size} in all); {fix} "
+            "(duplicates are averaged)",
             file,
             name,
             _where(lines, i),
@@ -293,7 +297,10 @@ def check_uniform(tb: TimeBase, lines: Sequence[int], name: str, file: str) -> f
         what = (
             f"a gap of {step:.6g} s ({step / typical - 1:.3g} samples missing)"
             if step > 1.5 * typical
-            else f"an irregular step of {step:.6g} s ({off.size} of {dt.size} steps off the median {typical:.6g} s by more than {tol:.3g} s: jitter)"
+            else (
+                f"an irregular step of {step:.6g} s ({off.size} of {dt.size} steps off the median {typical:.6g} s by "
+                f"more than {tol:.3g} s: jitter)"
+            )
         )
         raise RecordingFormatError(
             f"{file}: line {_where(lines, i)}, time column {name!r}: {what}; {fix}", file, name, _where(lines, i)
@@ -330,7 +337,8 @@ def resample_uniform(
     if back.size:
         i = int(back[0]) + 1
         raise RecordingFormatError(
-            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back; resampling cannot order it: split the file",
+            f"{file}: line {_where(lines, i)}, time column {name!r}: time goes back; resampling cannot order it: "
+            "split the file",
             file,
             name,
             _where(lines, i),
@@ -351,8 +359,9 @@ def resample_uniform(
     if gaps.size:
         i = int(gaps[0]) + 1
         raise RecordingFormatError(
-            f"{file}: line {_where(lines, i)}, time column {name!r}: a gap of {dt[i - 1]:.6g} s is longer than the {bound:.6g} s that resampling "
-            f"may bridge ({'4 median steps' if max_gap_s is None else '--max-gap-s'}); split the recording there or raise --max-gap-s",
+            f"{file}: line {_where(lines, i)}, time column {name!r}: a gap of {dt[i - 1]:.6g} s is longer than the "
+            f"{bound:.6g} s that resampling may bridge ({'4 median steps' if max_gap_s is None else '--max-gap-s'}); "
+            "split the recording there or raise --max-gap-s",
             file,
             name,
             _where(lines, i),
@@ -379,7 +388,7 @@ def resample_uniform(
         out = resample_poly(spline(grid), frac.numerator, frac.denominator, axis=0)
         grid = t_s[0] + np.arange(out.shape[0]) / fs_hz
         notes.append(
-            f"resampled to {fs_hz:g} Hz: cubic spline at {fine:g} Hz through {t_s.size} samples (mean rate {fs_in:.6g} Hz), "
-            f"then decimated by {up} with scipy resample_poly (anti-aliasing FIR)"
+            f"resampled to {fs_hz:g} Hz: cubic spline at {fine:g} Hz through {t_s.size} samples (mean rate "
+            f"{fs_in:.6g} Hz), then decimated by {up} with scipy resample_poly (anti-aliasing FIR)"
         )
     return grid - grid[0], np.asarray(out, dtype=float), notes

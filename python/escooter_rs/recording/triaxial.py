@@ -160,7 +160,8 @@ def _axis_units(
     elif _GRAVITY_RANGE_G[0] <= g <= _GRAVITY_RANGE_G[1]:
         unit = "g"
         notes.append(
-            f"axes in g (no unit in the header; the mean vector's length {g:.3g} is gravity in g; --units m/s2 to override)"
+            f"axes in g (no unit in the header; the mean vector's length {g:.3g} is gravity in g; --units m/s2 to "
+            "override)"
         )
     else:
         unit = "m/s2"
@@ -168,8 +169,8 @@ def _axis_units(
     g_ms2 = g * un.ACCEL_UNITS[unit]
     if not (_GRAVITY_RANGE_MS2[0] <= g_ms2 <= _GRAVITY_RANGE_MS2[1]):
         warns.append(
-            f"the mean acceleration vector is {g_ms2:.3g} m/s², not gravity's 9.81: the unit ({unit}) may be wrong (--units), "
-            f"or the export has gravity removed (then no vertical can be found from it)"
+            f"the mean acceleration vector is {g_ms2:.3g} m/s², not gravity's 9.81: the unit ({unit}) may be wrong "
+            "(--units), or the export has gravity removed (then no vertical can be found from it)"
         )
     return unit, notes, warns
 
@@ -310,7 +311,8 @@ def read_triaxial(
         i, k = np.argwhere(big)[0]
         line, name = int(lines[i]), table.header[cols[k]]
         raise RecordingFormatError(
-            f"{file}: line {line}, column {name!r}: {values[i, k]:.6g} is no acceleration an accelerometer reads (|value| > {MAX_ABS_VALUE:g}); a damaged row?",
+            f"{file}: line {line}, column {name!r}: {values[i, k]:.6g} is no acceleration an accelerometer reads "
+            f"(|value| > {MAX_ABS_VALUE:g}); a damaged row?",
             file,
             name,
             line,
@@ -367,9 +369,9 @@ def read_triaxial(
                 and jit > max_jitter_frac
             ):
                 raise RecordingFormatError(
-                    f"{file}: time column {tname!r}: the steps jitter by {100 * jit:.3g} % RMS of the median step {med:.6g} s, more than the "
-                    f"{100 * max_jitter_frac:g} % resampled without asking; give --max-jitter-frac {math.ceil(jit * 100) / 100:g} to resample "
-                    f"them onto a uniform grid anyway",
+                    f"{file}: time column {tname!r}: the steps jitter by {100 * jit:.3g} % RMS of the median step "
+                    f"{med:.6g} s, more than the {100 * max_jitter_frac:g} % resampled without asking; give "
+                    f"--max-jitter-frac {math.ceil(jit * 100) / 100:g} to resample them onto a uniform grid anyway",
                     file,
                     tname,
                     None,
@@ -382,8 +384,8 @@ def read_triaxial(
             resampled = True
             if not uniform:
                 notes.append(
-                    f"time stamps irregular (steps jitter by {100 * jit:.3g} % RMS of the median {med:.6g} s, largest step {float(np.max(dt)):.6g} s): "
-                    f"resampled onto a uniform grid"
+                    f"time stamps irregular (steps jitter by {100 * jit:.3g} % RMS of the median {med:.6g} s, "
+                    f"largest step {float(np.max(dt)):.6g} s): resampled onto a uniform grid"
                     + (
                         ""
                         if resample_hz is not None

@@ -107,8 +107,9 @@ def analyse_ride(
     )
     if weighted.band_limited:
         notes.append(
-            f"recorded at {rec.source_rate_hz:.4g} Hz, under the 200 Hz ISO 2631-1's band up to 100 Hz needs: figures are band-limited "
-            f"to {weighted.band_edge_hz:.3g} Hz (lower bounds, not ISO 2631-1 values), and so is the model's response they are compared with"
+            f"recorded at {rec.source_rate_hz:.4g} Hz, under the 200 Hz ISO 2631-1's band up to 100 Hz needs: "
+            f"figures are band-limited to {weighted.band_edge_hz:.3g} Hz (lower bounds, not ISO 2631-1 values), and "
+            "so is the model's response they are compared with"
         )
     table, _ranges, seg_notes = segment_ride(weighted, t_shared, track, segmentation)
     notes += seg_notes

@@ -7,7 +7,8 @@ every cell its straight line from start to end crosses (sampled every cell_m / 4
 
 Comfort is speed-normalised: a_w at the reference speed v_ref through the fitted
 a_w ∝ v^n (:mod:`.speedfit`), a_w,ref = a_w (v_ref / v)^n, for segments at or above the
-minimum speed (n = 0, no normalisation, where the rides' speeds do not spread enough to fit n). Per cell, over its k segments, the geometric mean and its 95 % interval
+minimum speed (n = 0, no normalisation, where the rides' speeds do not spread enough to fit n).
+Per cell, over its k segments, the geometric mean and its 95 % interval
 
 ```text
 exp( mean(log a) ± t_{0.975, k−1} sd(log a) / √k )       (none for k = 1)

@@ -103,7 +103,10 @@ def write_city(
     paths["html"] = write_page(
         out / "city.html",
         title="Rides on the map",
-        subtitle=f"Every ride's segments on {cmap.grid.cell_m:g} m road cells, coloured by a_w at {cmap.ref_speed_kmh:g} km/h; hover a cell for its counts and intervals.",
+        subtitle=(
+            f"Every ride's segments on {cmap.grid.cell_m:g} m road cells, coloured by a_w at {cmap.ref_speed_kmh:g} "
+            "km/h; hover a cell for its counts and intervals."
+        ),
         map_items=[{"xy": ring, "hex": h, "tip": t, "closed": True} for ring, h, t in zip(rings, hexes, tips)],
         scatter=sc,
         bars=bars,

@@ -75,7 +75,8 @@ def read_gnss(path: str | Path) -> GnssTrack:
             else "has no header with Lat and Lon columns in its first 20 lines"
         )
         raise RecordingFormatError(
-            f"GNSS file {path} {what}: a ride needs its GNSS fixes (TimestampGNSS [ns]; ...; Lat [deg]; Lon [deg]; ...)",
+            f"GNSS file {path} {what}: a ride needs its GNSS fixes (TimestampGNSS [ns]; ...; Lat [deg]; Lon [deg]; "
+            "...)",
             str(path),
         )
     header = lines[header_row]
@@ -138,7 +139,8 @@ def read_gnss(path: str | Path) -> GnssTrack:
     n_dropped = int(np.sum(~ok)) + bad_time + n_repeat
     if np.sum(~ok):
         notes.append(
-            f"{int(np.sum(~ok))} of {len(rows)} GNSS fixes have no position (empty, not a number or 0, 0) and were dropped"
+            f"{int(np.sum(~ok))} of {len(rows)} GNSS fixes have no position (empty, not a number or 0, 0) and were "
+            "dropped"
         )
     if bad_time:
         notes.append(f"{bad_time} GNSS rows without a readable time were dropped")
@@ -146,7 +148,8 @@ def read_gnss(path: str | Path) -> GnssTrack:
         notes.append(f"{n_repeat} GNSS fixes repeating an earlier time were dropped")
     if t_s.size < 2:
         raise RecordingFormatError(
-            f"GNSS file {path} has {t_s.size} fix{'es' if t_s.size != 1 else ''} with a position: a ride's track needs at least two",
+            f"GNSS file {path} has {t_s.size} fix{'es' if t_s.size != 1 else ''} with a position: a ride's track "
+            "needs at least two",
             str(path),
         )
     has_speed = i_v is not None and bool(np.any(np.isfinite(v)))

@@ -21,11 +21,15 @@ log = logging.getLogger(__name__)
 
 def _tip(row: dict[str, Any]) -> str:
     text = (
-        f"segment {row['segment']}: {row['start_m']:.0f}-{row['end_m']:.0f} m, {row['speed_kmh']:.1f} km/h, "
-        f"a_w {row['a_w_ms2']:.2f} m/s² ({row['comfort_class']}), MTVV {row['mtvv_ms2']:.2f}, VDV {row['vdv_ms175']:.2f}, CF {row['crest_factor']:.1f}"
+        f"segment {row['segment']}: {row['start_m']:.0f}-{row['end_m']:.0f} m, {row['speed_kmh']:.1f} km/h, a_w "
+        f"{row['a_w_ms2']:.2f} m/s² ({row['comfort_class']}), MTVV {row['mtvv_ms2']:.2f}, VDV "
+        f"{row['vdv_ms175']:.2f}, CF {row['crest_factor']:.1f}"
     )
     if row.get("iso8608_class"):
-        text += f"; ISO 8608 class {row['iso8608_class']} (Gd {row['gd_n0_m3'] * 1e6:.3g}e-6 m³, 95 % {row['class_lo']}-{row['class_hi']})"
+        text += (
+            f"; ISO 8608 class {row['iso8608_class']} (Gd {row['gd_n0_m3'] * 1e6:.3g}e-6 m³, 95 % "
+            f"{row['class_lo']}-{row['class_hi']})"
+        )
     if row.get("caveat"):
         text += f"; {row['caveat']}"
     return text
@@ -55,7 +59,10 @@ def ride_page(result: RideResult, path: Path, lines: list[list[tuple[float, floa
     return write_page(
         path,
         title=f"Ride {result.name}",
-        subtitle="Comfort per segment (ISO 2631-1 Wk a_w of the vertical, gravity removed) along the GNSS track; hover a segment or a point for its figures.",
+        subtitle=(
+            "Comfort per segment (ISO 2631-1 Wk a_w of the vertical, gravity removed) along the GNSS track; hover a "
+            "segment or a point for its figures."
+        ),
         map_items=[{"xy": xy, "hex": h, "tip": t, "closed": False} for xy, h, t in zip(lines, hexes, tips)],
         scatter=[
             [r["speed_kmh"], r["a_w_ms2"], h, t] for r, h, t in zip(rows, hexes, tips) if np.isfinite(r["a_w_ms2"])

@@ -118,7 +118,8 @@ def response_curve(
     ``band_edge_hz`` (a band-limited recording's band; None: all)."""
     if channel not in SENSOR_CHANNELS:
         raise ParameterError(
-            f"invalid parameter `sensor` = {channel!r}: must be one of {', '.join(c.removesuffix('_az') for c in SENSOR_CHANNELS)}",
+            f"invalid parameter `sensor` = {channel!r}: must be one of "
+            f"{', '.join(c.removesuffix('_az') for c in SENSOR_CHANNELS)}",
             "sensor",
             repr(channel),
             " | ".join(c.removesuffix("_az") for c in SENSOR_CHANNELS),
@@ -195,7 +196,8 @@ def estimate_roughness(
     """Columns :data:`ROUGHNESS_COLUMNS` for each row of ``segments`` (needs ``a_w_ms2``,
     ``speed_kmh``, ``duration_s``); see the module doc. A segment slower than ``min_speed_kmh``
     or outside the curve's speeds gets no estimate, and its caveat says why."""
-    # χ²'s inverse survival function (scipy.stats.chi2.isf's own) and the normal distribution function, without importing scipy.stats.
+    # χ²'s inverse survival function (scipy.stats.chi2.isf's own) and the normal distribution function,
+    # without importing scipy.stats.
     from scipy.special import chdtri, ndtr
 
     a_w = segments["a_w_ms2"].to_numpy(dtype=float)
@@ -220,8 +222,8 @@ def estimate_roughness(
             )
         elif p_lift[i] > LIFTOFF_WARNING_PROBABILITY:
             caveats.append(
-                f"the model's wheels would leave the road {100 * p_lift[i]:.2g} % of the time on such a road: the linear response, "
-                "and so this estimate, is not reliable"
+                f"the model's wheels would leave the road {100 * p_lift[i]:.2g} % of the time on such a road: the "
+                "linear response, and so this estimate, is not reliable"
             )
         else:
             caveats.append("")

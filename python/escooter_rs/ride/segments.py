@@ -121,8 +121,9 @@ def segment_ride(
     inside = (t_shared_s >= track.t_s[0]) & (t_shared_s <= track.t_s[-1])
     if not np.any(inside):
         raise ParameterError(
-            f"the accelerations ({t_shared_s[0]:.1f} to {t_shared_s[-1]:.1f} s) and the GNSS fixes ({track.t_s[0]:.1f} to {track.t_s[-1]:.1f} s) "
-            "do not overlap on the shared clock: are they from the same ride?",
+            f"the accelerations ({t_shared_s[0]:.1f} to {t_shared_s[-1]:.1f} s) and the GNSS fixes "
+            f"({track.t_s[0]:.1f} to {track.t_s[-1]:.1f} s) do not overlap on the shared clock: are they from the "
+            "same ride?",
             "ride",
             "files of different rides",
             "one ride's files",
@@ -132,7 +133,8 @@ def segment_ride(
     outside = t_shared_s.size - (i_last - i_first)
     if outside:
         notes.append(
-            f"{outside / fs_hz:.1f} s of accelerations outside the GNSS fixes' span (no position) are not in any segment"
+            f"{outside / fs_hz:.1f} s of accelerations outside the GNSS fixes' span (no position) are not in any "
+            "segment"
         )
     t = t_shared_s[i_first:i_last]
     s_m, v_ms, lat, lon = track.at(t)
@@ -140,7 +142,8 @@ def segment_ride(
     width = float(segmentation.segment_m if segmentation.segment_m is not None else segmentation.segment_s)  # type: ignore[arg-type]
     if key[-1] - key[0] <= 0:
         raise ParameterError(
-            "the GNSS track does not move (distance 0): segments by distance need a ride that goes somewhere; use --segment-s",
+            "the GNSS track does not move (distance 0): segments by distance need a ride that goes somewhere; use "
+            "--segment-s",
             "segment_m",
             "a ride of 0 m",
             "--segment-s",

@@ -108,7 +108,8 @@ def write_simulated_ride(
     acc_path = folder / f"{name}_Acc.csv"
     with open(acc_path, "w") as fh:
         fh.write(
-            "Sensor: simulated Accelerometer Non-wakeup\nVendor: escooter_rs\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; AccZ [m/s^2]\n"
+            "Sensor: simulated Accelerometer Non-wakeup\nVendor: escooter_rs\nTimestampAcc [ns]; AccX [m/s^2]; AccY "
+            "[m/s^2]; AccZ [m/s^2]\n"
         )
         fh.write("".join(f"{a};{x:.4f};{y:.4f};{z:.4f};\n" for a, (x, y, z) in zip(t_ns.tolist(), phone.tolist())))
     # Track: distance is the speed's integral; the heading turns slowly (a curve of radius 400 m).
@@ -126,12 +127,13 @@ def write_simulated_ride(
     gnss_path = folder / f"{name}_GNSS.csv"
     with open(gnss_path, "w") as fh:
         fh.write(
-            "TimestampGNSS [ns]; UTC time [ms]; Lat [deg]; Lon [deg]; Height [m]; Speed [m/s]; Heading [deg]; Hor Acc [m]; Vert Acc [m]; "
-            "Speed Acc [m/s]; Heading Acc [deg]\n"
+            "TimestampGNSS [ns]; UTC time [ms]; Lat [deg]; Lon [deg]; Height [m]; Speed [m/s]; Heading [deg]; Hor "
+            "Acc [m]; Vert Acc [m]; Speed Acc [m/s]; Heading Acc [deg]\n"
         )
         for tf, la, lo, vf, hd in zip(t_fix, lat, lon, v_fix, head):
             fh.write(
-                f"{_BOOT_NS + int(round(tf * 1e9))};{1630095664000 + int(round(tf * 1e3))};{la:.9f};{lo:.9f};1400.0;{vf:.4f};{hd:.1f};3.0;4.0;0.5;10.0;\n"
+                f"{_BOOT_NS + int(round(tf * 1e9))};{1630095664000 + int(round(tf * 1e3))};"
+                f"{la:.9f};{lo:.9f};1400.0;{vf:.4f};{hd:.1f};3.0;4.0;0.5;10.0;\n"
             )
     gyro_path = None
     if gyro:
@@ -139,7 +141,8 @@ def write_simulated_ride(
         g = 0.01 * rng.standard_normal((n, 3))
         with open(gyro_path, "w") as fh:
             fh.write(
-                "Sensor: simulated Gyroscope Non-wakeup\nVendor: escooter_rs\nTimestampGyro [ns]; GyroX [rad/s]; GyroY [rad/s]; GyroZ [rad/s]\n"
+                "Sensor: simulated Gyroscope Non-wakeup\nVendor: escooter_rs\nTimestampGyro [ns]; GyroX [rad/s]; "
+                "GyroY [rad/s]; GyroZ [rad/s]\n"
             )
             fh.write("".join(f"{a};{x:.4f};{y:.4f};{z:.4f};\n" for a, (x, y, z) in zip(t_ns.tolist(), g.tolist())))
     return RideFiles(name, acc_path, gnss_path, gyro_path)

@@ -60,7 +60,10 @@ class Track:
 
 
 def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
-    """Distance and speed along ``gnss`` from its speed column or its positions (``auto``: the speed where there is one)."""
+    """Distance and speed along ``gnss`` from its speed column or its positions.
+
+    ``auto`` takes the speed column where there is one.
+    """
     if distance_from not in DISTANCE_SOURCES:
         raise ParameterError(
             f"invalid parameter `distance_from` = {distance_from!r}: must be one of {', '.join(DISTANCE_SOURCES)}",

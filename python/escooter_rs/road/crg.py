@@ -77,7 +77,8 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     v_lo, v_hi = float(road.v_min), float(road.v_max)
     if not (v_lo - 1e-9 <= v_m <= v_hi + 1e-9):
         raise RecordingFormatError(
-            f"{file}: lateral offset v = {v_m:g} m is outside the surface (v from {v_lo:g} to {v_hi:g} m); give v= inside it",
+            f"{file}: lateral offset v = {v_m:g} m is outside the surface (v from {v_lo:g} to {v_hi:g} m); give v= "
+            "inside it",
             file,
             "v",
             None,
@@ -87,7 +88,8 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     bad = np.flatnonzero(~np.isfinite(z))
     if bad.size:
         raise RecordingFormatError(
-            f"{file}: the section at v = {v_m:g} m has {bad.size} missing heights (first at u = {u[bad[0]]:g} m); choose another v",
+            f"{file}: the section at v = {v_m:g} m has {bad.size} missing heights (first at u = {u[bad[0]]:g} m); "
+            "choose another v",
             file,
             "v",
             None,
@@ -128,7 +130,8 @@ def read_crg_section(path: str | Path, v_m: float = 0.0) -> CrgSection:
     slope = np.asarray(getattr(road, "slope", np.zeros(1)), dtype=float)
     if np.any(slope != 0):
         notes.append(
-            f"the reference line's slope ({np.min(slope) * 100:.2g} % to {np.max(slope) * 100:.2g} %) is part of the heights"
+            f"the reference line's slope ({np.min(slope) * 100:.2g} % to {np.max(slope) * 100:.2g} %) is part of the "
+            "heights"
         )
     notes.append(f"section v = {v_m:g} m, u {u[0]:g}-{u[-1]:g} m every {float(road.u_inc):g} m, as x_m = u - {u[0]:g}")
     for n in notes:

@@ -83,7 +83,8 @@ class Iso8608Road:
         if self.road_class is not None and self.phi0_m3 is None and self.gd_n0_m3 is None:
             if not isinstance(self.road_class, str) or self.road_class.upper() not in ISO8608_CLASSES:
                 raise ParameterError(
-                    f"invalid parameter `road_class` = {check.show(self.road_class)}: must be one of {', '.join(ISO8608_CLASSES)}",
+                    f"invalid parameter `road_class` = {check.show(self.road_class)}: must be one of "
+                    f"{', '.join(ISO8608_CLASSES)}",
                     "road_class",
                     check.show(self.road_class),
                     " | ".join(ISO8608_CLASSES),

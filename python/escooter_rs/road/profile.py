@@ -71,7 +71,8 @@ def read_profile_csv(path: str | Path) -> Profile:
             out.append(v)
         if len(xs) > 1 and not xs[-1] > xs[-2]:
             raise RecordingFormatError(
-                f"{p}: row {i}, column x_m: {xs[-1]} is not greater than the previous {xs[-2]} (x must increase strictly)",
+                f"{p}: row {i}, column x_m: {xs[-1]} is not greater than the previous {xs[-2]} (x must increase "
+                "strictly)",
                 file=str(p),
                 column="x_m",
                 row=i,

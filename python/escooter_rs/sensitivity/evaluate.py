@@ -132,9 +132,10 @@ class ModelEvaluator:
             why = nonlinearities(study.base)
             if why:
                 raise ParameterError(
-                    f"invalid parameter `study.method` = 'spectral': the spectral path is exact only for a linear model, and the base model is not: {'; '.join(why)}. "
-                    "Use method 'linearised' to study the linearised model explicitly (the result then says what it assumes and how often a wheel "
-                    "would leave the road), 'mc' for the model itself, or contact = \"bilateral\" with linear tyres",
+                    "invalid parameter `study.method` = 'spectral': the spectral path is exact only for a linear "
+                    f"model, and the base model is not: {'; '.join(why)}. Use method 'linearised' to study the "
+                    "linearised model explicitly (the result then says what it assumes and how often a wheel would "
+                    "leave the road), 'mc' for the model itself, or contact = \"bilateral\" with linear tyres",
                     "study.method",
                     "'spectral'",
                     "'mc', or 'linearised' for a non-linear model",
@@ -217,7 +218,8 @@ class ModelEvaluator:
                 if run_errors[j].any():
                     first = next(e for e in r.errors[j * S * R : (j + 1) * S * R] if e is not None)
                     errors[i] = (
-                        f"{_show(dict(zip(self.names, map(float, values[i]))))}: {int(run_errors[j].sum())} of {S * R} runs failed; first: {first}"
+                        f"{_show(dict(zip(self.names, map(float, values[i]))))}: {int(run_errors[j].sum())} of "
+                        f"{S * R} runs failed; first: {first}"
                     )
         runs = per_speed
         if s.weights is not None:
@@ -386,8 +388,9 @@ def evaluate_points(
             bad = ev.first_failure()
             if bad is not None:
                 raise PointFailure(
-                    f"sample point {k * plan.batch_points + bad[0]} failed: {bad[1]}. Every point of the parameter box must give a valid model: "
-                    "narrow the ranges (for the frame inertia, frame_iyy_cog_kgm2 is valid for any mass and CoG; frame_iyy_origin_kgm2 is not)",
+                    f"sample point {k * plan.batch_points + bad[0]} failed: {bad[1]}. Every point of the parameter "
+                    "box must give a valid model: narrow the ranges (for the frame inertia, frame_iyy_cog_kgm2 is "
+                    "valid for any mass and CoG; frame_iyy_origin_kgm2 is not)",
                     "parameters",
                     bad[1],
                     "ranges whose every combination is a valid model",
@@ -422,7 +425,10 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
         return {
             "evaluator": "eq13",
             "method": "exact",
-            "assumptions": "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver solid of eqs. 2-5",
+            "assumptions": (
+                "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver "
+                "solid of eqs. 2-5"
+            ),
         }
     if not isinstance(evaluator, ModelEvaluator):
         return {
@@ -435,9 +441,10 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
     doc: dict[str, Any] = {"evaluator": "model", "method": study.method, "nonlinearities": nonlinearities(study.base)}
     if study.method == "mc":
         doc["assumptions"] = (
-            f"Monte Carlo of the model itself: {study.n_realisations} road realisations per point and speed (seed {study.seed}, "
-            f"indices {study.realisation_offset}..{study.realisation_offset + study.n_realisations - 1}), the same roads at every point "
-            "(common random numbers); the indices' MC error is a bootstrap over the realisations"
+            f"Monte Carlo of the model itself: {study.n_realisations} road realisations per point and speed (seed "
+            f"{study.seed}, indices "
+            f"{study.realisation_offset}..{study.realisation_offset + study.n_realisations - 1}), the same roads at "
+            "every point (common random numbers); the indices' MC error is a bootstrap over the realisations"
         )
         doc["n_realisations"] = int(study.n_realisations)
         return doc
@@ -457,14 +464,15 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
         doc["liftoff_probability_max"] = worst
         if study.method == "linearised" and doc["nonlinearities"]:
             doc["assumptions"] += (
-                f"; the model is not linear ({'; '.join(doc['nonlinearities'])}): these are the indices of its linearisation, whose tyres "
-                f"would pull on the road up to {100 * worst:.3g} % of the time in this sample (Gaussian estimate)"
+                f"; the model is not linear ({'; '.join(doc['nonlinearities'])}): these are the indices of its "
+                f"linearisation, whose tyres would pull on the road up to {100 * worst:.3g} % of the time in this "
+                "sample (Gaussian estimate)"
             )
             if worst > LIFTOFF_WARNING_PROBABILITY:
                 warnings.warn(
-                    f"linearised study: somewhere in the sample a tyre force falls below zero {100 * worst:.3g} % of the time (Gaussian estimate, "
-                    f"above {100 * LIFTOFF_WARNING_PROBABILITY:g} %): there the wheel leaves the road, which the linearisation ignores; "
-                    "check the result with method 'mc'",
+                    f"linearised study: somewhere in the sample a tyre force falls below zero {100 * worst:.3g} % of "
+                    f"the time (Gaussian estimate, above {100 * LIFTOFF_WARNING_PROBABILITY:g} %): there the wheel "
+                    "leaves the road, which the linearisation ignores; check the result with method 'mc'",
                     LinearisationWarning,
                     stacklevel=3,
                 )

@@ -403,7 +403,8 @@ def optimise(
         (f"pareto_{i}", r) for i, r in enumerate(front_rows)
     ]
     say(
-        f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices {offset}..{offset + mc_study.n_realisations - 1}, common to all)"
+        f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices "
+        f"{offset}..{offset + mc_study.n_realisations - 1}, common to all)"
     )
     ev = evaluate_points(
         mc_eval,
@@ -534,7 +535,8 @@ def optimise(
     if study.method != "mc":
         notes["liftoff_probability_max_explored"] = cache.liftoff_max
     notes["reevaluation"] = (
-        f"Monte Carlo of the model itself, {mc_study.n_realisations} roads (seed {study.seed}, indices {offset}..{offset + mc_study.n_realisations - 1}), the same for every design"
+        f"Monte Carlo of the model itself, {mc_study.n_realisations} roads (seed {study.seed}, indices "
+        f"{offset}..{offset + mc_study.n_realisations - 1}), the same for every design"
     )
     info = {
         "method": "scipy.optimize.differential_evolution + COBYLA polish",

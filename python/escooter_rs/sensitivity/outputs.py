@@ -17,9 +17,10 @@ core's figure table gives each figure (``over_speeds``, :data:`escooter_rs.sweep
 * ``max`` (MTVV and crest factor): the maximum over the speeds (a ride that spends time at
   every speed meets the worst one); ``min`` (minimum force): the minimum.
 
-The spectral path gives only the table's ``spectral`` figures, a_w, DLC and, as contact-loss share, the Gaussian probability that
-the tyre force falls below zero (:func:`escooter_rs.sweep.spectral.spectral_tyre_forces`); the
-other figures need the time history (method ``mc``).
+The spectral path gives only the table's ``spectral`` figures, a_w, DLC and, as contact-loss
+share, the Gaussian probability that the tyre force falls below zero
+(:func:`escooter_rs.sweep.spectral.spectral_tyre_forces`); the other figures need the time
+history (method ``mc``).
 """
 
 from __future__ import annotations
@@ -63,7 +64,10 @@ def parse_output(text: str, where: str = "outputs") -> Output:
     """``"deck_az.a_w_ms2"`` -> Output; an unknown channel, wheel or figure is a ParameterError naming ``where``."""
     comfort = [f"{c}.{f}" for c in SENSOR_CHANNELS for f in COMFORT_FIGURES]
     holding = [f"{w}.{f}" for w in WHEELS for f in HOLDING_FIGURES]
-    allowed = f"<channel>.<figure> (channels {', '.join(SENSOR_CHANNELS)}; figures {', '.join(COMFORT_FIGURES)}) or <wheel>.<figure> (wheels {', '.join(WHEELS)}; figures {', '.join(HOLDING_FIGURES)})"
+    allowed = (
+        f"<channel>.<figure> (channels {', '.join(SENSOR_CHANNELS)}; figures {', '.join(COMFORT_FIGURES)}) or "
+        f"<wheel>.<figure> (wheels {', '.join(WHEELS)}; figures {', '.join(HOLDING_FIGURES)})"
+    )
     if not isinstance(text, str) or text.count(".") != 1:
         raise ParameterError(f"invalid output {text!r} in `{where}`: give {allowed}", where, repr(text), allowed)
     if text not in comfort and text not in holding:

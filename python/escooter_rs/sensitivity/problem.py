@@ -174,7 +174,8 @@ def _target(d: Any, study: Study, where: str) -> Target:
     names = [o.name for o in study.outputs]
     if d["output"] not in names:
         raise ParameterError(
-            f"`{where}.output` = {d['output']!r} is not one of the study's outputs ({', '.join(names)}; add it to [study] outputs)",
+            f"`{where}.output` = {d['output']!r} is not one of the study's outputs ({', '.join(names)}; add it to "
+            "[study] outputs)",
             f"{where}.output",
             repr(d["output"]),
             ", ".join(names),
@@ -288,7 +289,8 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
                     v = study.base.get(q)
                 except ParameterError:
                     raise ParameterError(
-                        f"`{where}.quantity` = {q!r} is neither a static quantity ({', '.join(QUANTITIES)}) nor a key path of the model",
+                        f"`{where}.quantity` = {q!r} is neither a static quantity ({', '.join(QUANTITIES)}) nor a "
+                        "key path of the model",
                         f"{where}.quantity",
                         repr(q),
                         ", ".join(QUANTITIES) + " | a key path",

@@ -49,8 +49,8 @@ def sobol_base_sample(name: str, n: Any) -> int:
     n = check.integer(name, n, minimum=2)
     if n & (n - 1):
         raise ParameterError(
-            f"invalid parameter `{name}` = {n}: the Sobol' base sample must be a power of 2, e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()} "
-            "(Sobol' sequences lose their balance otherwise)",
+            f"invalid parameter `{name}` = {n}: the Sobol' base sample must be a power of 2, e.g. "
+            f"{1 << (n.bit_length() - 1)} or {1 << n.bit_length()} (Sobol' sequences lose their balance otherwise)",
             name,
             str(n),
             "a power of 2",
@@ -188,7 +188,8 @@ class Study:
             for o in self.outputs:
                 if o.figure not in SPECTRAL_FIGURES:
                     raise ParameterError(
-                        f"output {o.name!r} needs the time history: method {self.method!r} gives only {', '.join(SPECTRAL_FIGURES)} (use method 'mc')",
+                        f"output {o.name!r} needs the time history: method {self.method!r} gives only "
+                        f"{', '.join(SPECTRAL_FIGURES)} (use method 'mc')",
                         "study.outputs",
                         repr(o.name),
                         f"figures {', '.join(SPECTRAL_FIGURES)} with method {self.method!r}",

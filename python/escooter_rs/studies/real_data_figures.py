@@ -170,7 +170,8 @@ def write_real_data_plots(out_dir: str, crg_sample: str | None = None) -> list[s
         ax[1].set_xticks(xs + 0.19, labels)
         ax[1].legend(fontsize=8, loc="lower right")
         ax[1].set_title(
-            f"cano2024, unilateral tyres, 8 km/h: mean ± s.e. over {len(rows)} tracks (v = {rows[0]['v_m']:g} to {rows[-1]['v_m']:g} m)",
+            f"cano2024, unilateral tyres, 8 km/h: mean ± s.e. over {len(rows)} tracks (v = {rows[0]['v_m']:g} to "
+            f"{rows[-1]['v_m']:g} m)",
             fontsize=9,
         )
         fig.tight_layout()

@@ -244,44 +244,61 @@ def _summary_lines(data: dict[str, Any]) -> list[str]:
         "",
         "| quantity | paper | ours (mean [95 % CI]) | ours / paper | why they differ |",
         "|---|---|---|---|---|",
-        f"| Table 9: a_w at 25 km/h, printed road convention (m/s²) | 3.26 | {_fmt(ref, 3)} | {ref[0] / REFERENCE_A_W_25:.3f} | one realisation in the paper; single realisations span [{t['reference_single_realisation_range'][0]:.2f}, {t['reference_single_realisation_range'][1]:.2f}] |",
-        f"| Table 9: a_w at 25 km/h, ISO-consistent road (m/s²) | 3.26 | {_fmt(iso, 3)} | {iso[0] / REFERENCE_A_W_25:.3f} | 2π more road variance than the paper printed and used |",
+        f"| Table 9: a_w at 25 km/h, printed road convention (m/s²) | 3.26 | {_fmt(ref, 3)} | "
+        f"{ref[0] / REFERENCE_A_W_25:.3f} | one realisation in the paper; single realisations span "
+        f"[{t['reference_single_realisation_range'][0]:.2f}, {t['reference_single_realisation_range'][1]:.2f}] |",
+        f"| Table 9: a_w at 25 km/h, ISO-consistent road (m/s²) | 3.26 | {_fmt(iso, 3)} | "
+        f"{iso[0] / REFERENCE_A_W_25:.3f} | 2π more road variance than the paper printed and used |",
     ]
     t8 = data.get("seed001_table8")
     if t8:
         r25 = next(r for r in t8["reference"] if r["speed_kmh"] == 25)
         lines.append(
-            f"| eq. 13 at the Table 9 point vs Table 9 (m/s²) | 3.26 | eq. 13: {r25['eq13']:.3f} | {r25['eq13'] / REFERENCE_A_W_25:.3f} | the paper's own fit vs its own simulation |"
+            f"| eq. 13 at the Table 9 point vs Table 9 (m/s²) | 3.26 | eq. 13: {r25['eq13']:.3f} | "
+            f"{r25['eq13'] / REFERENCE_A_W_25:.3f} | the paper's own fit vs its own simulation |"
         )
         for r in t8["reference"]:
             m, lo, hi = r["mc"]
             lines.append(
-                f"| a_w trend, reference point at {r['speed_kmh']:g} km/h, vs eq. 13 (m/s²) | {r['eq13']:.3f} (eq. 13) | {m:.3f} [{lo:.3f}, {hi:.3f}] ({t8['n_realisations']} real.) | {m / r['eq13']:.3f} | eq. 13's speed terms interpolate the paper's 4 speed means; see the Table 8 section |"
+                f"| a_w trend, reference point at {r['speed_kmh']:g} km/h, vs eq. 13 (m/s²) | {r['eq13']:.3f} (eq. "
+                f"13) | {m:.3f} [{lo:.3f}, {hi:.3f}] ({t8['n_realisations']} real.) | {m / r['eq13']:.3f} | eq. 13's "
+                "speed terms interpolate the paper's 4 speed means; see the Table 8 section |"
             )
         f = t8["fits"]
         lines.append(
-            f"| Table 8 / eq. 13: adjusted R² of eq. 13's form | 0.984 | {f['mc']['eq13_form']['adjusted_r2']:.4f} (refitted to our 3408 runs) | {f['mc']['eq13_form']['adjusted_r2'] / 0.984:.3f} | same form fits both; coefficients differ |"
+            f"| Table 8 / eq. 13: adjusted R² of eq. 13's form | 0.984 | {f['mc']['eq13_form']['adjusted_r2']:.4f} "
+            f"(refitted to our 3408 runs) | {f['mc']['eq13_form']['adjusted_r2'] / 0.984:.3f} | same form fits both; "
+            "coefficients differ |"
         )
         lines.append(
-            f"| Table 8: eq. 13 as printed, R² on our design | — | {t8['eq13_vs']['mc']['r2_of_eq13']:.3f} | — | low-speed level and the mass effect differ |"
+            f"| Table 8: eq. 13 as printed, R² on our design | — | {t8['eq13_vs']['mc']['r2_of_eq13']:.3f} | — | "
+            "low-speed level and the mass effect differ |"
         )
     mass = t["cases"]["mass"]["improvement_pct"]
     e13 = data.get("eq13_improvements_pct", {})
     lines.append(
-        f"| Table 10: −50 % frame mass, improvement at 25 km/h (%) | 9.37 | {_fmt(mass)} | {mass[0] / 9.37:.3f} | the paper's eq. 13 itself predicts {e13.get('mass', float('nan')):.2f} %; single realisations span [{t['cases']['mass']['single_realisation_range_pct'][0]:.1f}, {t['cases']['mass']['single_realisation_range_pct'][1]:.1f}] % |"
+        f"| Table 10: −50 % frame mass, improvement at 25 km/h (%) | 9.37 | {_fmt(mass)} | {mass[0] / 9.37:.3f} | "
+        f"the paper's eq. 13 itself predicts {e13.get('mass', float('nan')):.2f} %; single realisations span "
+        f"[{t['cases']['mass']['single_realisation_range_pct'][0]:.1f}, "
+        f"{t['cases']['mass']['single_realisation_range_pct'][1]:.1f}] % |"
     )
     ob = data.get("seed000_obstacles", {})
     a19 = ob.get("A 19 km/h 2.5 bar biodynamic point")
     a17 = ob.get("A 17 km/h 2 bar biodynamic point")
     if a19 and a17:
         lines.append(
-            f"| seed 000: front / rear impact at 19 km/h (s) | 0.81 / 0.96 | {a19['t_front_s']:.3f} / {a19['t_rear_s']:.3f} (deterministic) | {a19['t_front_s'] / 0.81:.3f} / {a19['t_rear_s'] / 0.96:.3f} | obstacle placed for 0.81 s; the rear follows from the wheelbase |"
+            f"| seed 000: front / rear impact at 19 km/h (s) | 0.81 / 0.96 | {a19['t_front_s']:.3f} / "
+            f"{a19['t_rear_s']:.3f} (deterministic) | {a19['t_front_s'] / 0.81:.3f} / {a19['t_rear_s'] / 0.96:.3f} | "
+            "obstacle placed for 0.81 s; the rear follows from the wheelbase |"
         )
         lines.append(
-            f"| seed 000: front / rear impact at 17 km/h (s) | 0.90 / 1.07 | {a17['t_front_s']:.3f} / {a17['t_rear_s']:.3f} (same position) | {a17['t_front_s'] / 0.90:.3f} / {a17['t_rear_s'] / 1.07:.3f} | none: one position gives both pairs |"
+            f"| seed 000: front / rear impact at 17 km/h (s) | 0.90 / 1.07 | {a17['t_front_s']:.3f} / "
+            f"{a17['t_rear_s']:.3f} (same position) | {a17['t_front_s'] / 0.90:.3f} / {a17['t_rear_s'] / 1.07:.3f} | "
+            "none: one position gives both pairs |"
         )
         lines.append(
-            "| seed 000: peak hub / deck / handlebar accelerations | figures only | see the seed 000 section | — | the text has no values |"
+            "| seed 000: peak hub / deck / handlebar accelerations | figures only | see the seed 000 section | — | "
+            "the text has no values |"
         )
     lines.append("")
     return lines
@@ -293,9 +310,12 @@ def _budget_lines(data: dict[str, Any]) -> list[str]:
     lines = [
         "## Compute budget",
         "",
-        "Measured before choosing the sizes (`escooter montecarlo --preset cano2024 --road iso8608:phi0=2e-6,w=2,n=2048,convention=paper",
-        "--length-m 300 --speed-kmh 10 --speed-kmh 15 --speed-kmh 20 --speed-kmh 25 --realisations 100`, the shared 2-core VM):",
-        f"{reproduce_table8.MEASURED_RUNS_PER_S:g} runs/s over the four speeds (25 runs/s with the ISO convention, which lifts the wheels",
+        "Measured before choosing the sizes (`escooter montecarlo --preset cano2024 --road "
+        "iso8608:phi0=2e-6,w=2,n=2048,convention=paper",
+        "--length-m 300 --speed-kmh 10 --speed-kmh 15 --speed-kmh 20 --speed-kmh 25 --realisations 100`, the shared "
+        "2-core VM):",
+        f"{reproduce_table8.MEASURED_RUNS_PER_S:g} runs/s over the four speeds (25 runs/s with the ISO convention, "
+        "which lifts the wheels",
         "more often and leaves the linear-map path). Table 8 at R realisations is 3408 R runs (the 23 failed points",
         "need none), about 72 s per realisation at that rate; the default R = 4 keeps the whole command near 10",
         "minutes on two free cores. `--table8-realisations R` runs more (an hour is about R = 40); the sweep is kept",
@@ -315,7 +335,8 @@ def _budget_lines(data: dict[str, Any]) -> list[str]:
     lines.append(f"| total | {wall:.0f} | {cpu:.0f} |")
     lines += [
         "",
-        f"CPU s / 2 = {cpu / 2 / 60:.1f} min is the wall time on two free cores; this run's wall time is longer when the",
+        f"CPU s / 2 = {cpu / 2 / 60:.1f} min is the wall time on two free cores; this run's wall time is longer when "
+        "the",
         f"VM is shared (1-minute load average at the end of this run: {_load(data)}).",
     ]
     if t8:
@@ -336,7 +357,8 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "# Reproduction of the two papers",
         "",
         "Generated by `escooter reproduce --out docs` (do not edit by hand). Monte-Carlo figures are means",
-        f"over {t['n_realisations']} realisations (seed {t['seed']}, N = {t['n_sines']} sines, 300 m) with 95 % confidence",
+        f"over {t['n_realisations']} realisations (seed {t['seed']}, N = {t['n_sines']} sines, 300 m) with 95 % "
+        "confidence",
         "intervals unless a section says otherwise; the papers show single simulations. Nothing is tuned to",
         "match: every parameter is the papers' (or a documented choice in docs/model.md), and where our",
         "numbers differ the sections say why.",
@@ -351,11 +373,13 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
     ]
     ref = t["cases"]["reference"]["a_w_ms2"]
     lines.append(
-        f"| a_w, printed convention A = sqrt(Φ ΔΩ / π) | {REFERENCE_A_W_25} | {_fmt(ref, 3)} | {ref[0] / REFERENCE_A_W_25:.3f} |"
+        f"| a_w, printed convention A = sqrt(Φ ΔΩ / π) | {REFERENCE_A_W_25} | {_fmt(ref, 3)} | "
+        f"{ref[0] / REFERENCE_A_W_25:.3f} |"
     )
     iso = t["reference_iso"]
     lines.append(
-        f"| a_w, ISO-consistent A = sqrt(2 Φ ΔΩ) | {REFERENCE_A_W_25} | {_fmt(iso, 3)} | {iso[0] / REFERENCE_A_W_25:.3f} |"
+        f"| a_w, ISO-consistent A = sqrt(2 Φ ΔΩ) | {REFERENCE_A_W_25} | {_fmt(iso, 3)} | "
+        f"{iso[0] / REFERENCE_A_W_25:.3f} |"
     )
     lo, hi = t["reference_single_realisation_range"]
     lines += [
@@ -374,7 +398,8 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         "about the CoG, as a Simscape body would take it if the origin values were entered unconverted.",
         "`eq. 13 %` is what the paper's own regression (eq. 13, its 3500 runs) predicts for the case.",
         "",
-        "| case | paper % | eq. 13 % | A: ours % (mean [95 % CI]) | A / paper | A: single-realisation range % | B: ours % (mean [95 % CI]) |",
+        "| case | paper % | eq. 13 % | A: ours % (mean [95 % CI]) | A / paper | A: single-realisation range % | B: "
+        "ours % (mean [95 % CI]) |",
         "|---|---|---|---|---|---|---|",
     ]
     tb = data["seed001_total_as_cog"]
@@ -386,7 +411,9 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
         r0, r1 = v["single_realisation_range_pct"]
         pv = paper.get(name, float("nan"))
         lines.append(
-            f"| {name} | {pv:.2f} | {e13.get(name, float('nan')):.2f} | {_fmt(v['improvement_pct'])} | {v['improvement_pct'][0] / pv:.2f} | [{r0:.1f}, {r1:.1f}] | {_fmt(tb['cases'][name]['improvement_pct'])} |"
+            f"| {name} | {pv:.2f} | {e13.get(name, float('nan')):.2f} | {_fmt(v['improvement_pct'])} | "
+            f"{v['improvement_pct'][0] / pv:.2f} | [{r0:.1f}, {r1:.1f}] | "
+            f"{_fmt(tb['cases'][name]['improvement_pct'])} |"
         )
     refb = tb["cases"]["reference"]["a_w_ms2"]
     mass = t["cases"]["mass"]
@@ -403,11 +430,13 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
             if m0 <= 9.37 <= m1
             else "outside even that single-realisation range,"
         ),
-        "and neither reading of the inertia reproduces it as a mean effect. With 4 % of the total mass, the frame mass hardly moves the body's",
+        "and neither reading of the inertia reproduces it as a mean effect. With 4 % of the total mass, the frame "
+        "mass hardly moves the body's",
         "bounce and pitch frequencies (7.3 and 8.8 Hz), which is what the deck a_w follows. The sign of the",
         "small Iyy and CoG x effects agrees with the paper (comfort improves slightly).",
         "The paper is inconsistent with itself here: its eq. 13, fitted to all 3500 of its runs, predicts",
-        f"{e13.get('mass', float('nan')):.2f} % for −50 % mass and at most {max(e13.values()) if e13 else float('nan'):.2f} % for any case of Tables 10–11,",
+        f"{e13.get('mass', float('nan')):.2f} % for −50 % mass and at most "
+        f"{max(e13.values()) if e13 else float('nan'):.2f} % for any case of Tables 10–11,",
         "against the 7–9.5 % its single simulations gave.",
     ]
     td = data["seed001_tendencies"]

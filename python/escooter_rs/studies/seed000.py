@@ -277,7 +277,8 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         "",
         "### Impact times",
         "",
-        "| pass | paper front / rear s | ours, point contact: front / rear s | ours, enveloped: first contact front / rear s | ratio front (point) |",
+        "| pass | paper front / rear s | ours, point contact: front / rear s | ours, enveloped: first contact front "
+        "/ rear s | ratio front (point) |",
         "|---|---|---|---|---|",
     ]
     seen = set()
@@ -286,7 +287,8 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         e = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic enveloped"]
         pf, pr = PAPER_IMPACT_S[kmh]
         lines.append(
-            f"| {name} {kmh:g} km/h {bar:g} bar ({where}) | {pf:.2f} / {pr:.2f} | {p['t_front_s']:.3f} / {p['t_rear_s']:.3f} | {e['t_front_s']:.3f} / {e['t_rear_s']:.3f} | {p['t_front_s'] / pf:.3f} |"
+            f"| {name} {kmh:g} km/h {bar:g} bar ({where}) | {pf:.2f} / {pr:.2f} | {p['t_front_s']:.3f} / "
+            f"{p['t_rear_s']:.3f} | {e['t_front_s']:.3f} / {e['t_rear_s']:.3f} | {p['t_front_s'] / pf:.3f} |"
         )
         seen.add((name, kmh, bar))
     lines += [
@@ -313,18 +315,22 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
             for label, v in (("biodynamic", b), ("rigid", r)):
                 pk = v["peak_ms2"]
                 lines.append(
-                    f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} | {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | {100 * v['front_contact_loss_share']:.1f} |"
+                    f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} "
+                    f"| {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | "
+                    f"{100 * v['front_contact_loss_share']:.1f} |"
                 )
             ratio = {c: b["peak_ms2"][c] / r["peak_ms2"][c] for c in SENSOR_CHANNELS}
             lines.append(
-                f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | | bio / rigid | {ratio['front_hub_az']:.2f} | {ratio['rear_hub_az']:.2f} | {ratio['deck_az']:.2f} | {ratio['handlebar_az']:.2f} | |"
+                f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | | bio / rigid | {ratio['front_hub_az']:.2f} | "
+                f"{ratio['rear_hub_az']:.2f} | {ratio['deck_az']:.2f} | {ratio['handlebar_az']:.2f} | |"
             )
     env_a = passes["A 19 km/h 2.5 bar biodynamic enveloped"]["peak_ms2"]["front_hub_az"]
     pt_a = passes["A 19 km/h 2.5 bar biodynamic point"]["peak_ms2"]["front_hub_az"]
     lines += [
         "",
         "**What this says.** Enveloping is what makes the passes physical: over A at 19 km/h and 2.5 bar the",
-        f"front-hub peak drops from {pt_a:.0f} to {env_a:.0f} m/s² (the sharp 0.5 mm chamfer is a 20:1 ramp for a point contact,",
+        f"front-hub peak drops from {pt_a:.0f} to {env_a:.0f} m/s² (the sharp 0.5 mm chamfer is a 20:1 ramp for a "
+        "point contact,",
         "crossed in about one RK4 step, so point-contact peaks depend on the step and are not physical figures).",
         "B and C are shorter than the footprint, so the enveloped tire rises only 3.0–3.5 mm (B) and 2.4–2.7 mm (C)",
         "instead of 10 and 4 mm, and lower pressure (larger footprint) lowers it further. The biodynamic rider",
@@ -336,8 +342,10 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         "",
         "## Seed 000: road holding on rough roads at increasing speed",
         "",
-        f"ISO 8608 classes {', '.join(rh['classes'])} (geometric-mean Gd(n0)), 1024 sines, ΩN = 20π rad/m, {rh['length_m']:.0f} m,",
-        f"{rh['n_realisations']} realisations (seed {rh['seed']}), point contact (the Monte-Carlo engine has no enveloping,",
+        f"ISO 8608 classes {', '.join(rh['classes'])} (geometric-mean Gd(n0)), 1024 sines, ΩN = 20π rad/m, "
+        f"{rh['length_m']:.0f} m,",
+        f"{rh['n_realisations']} realisations (seed {rh['seed']}), point contact (the Monte-Carlo engine has no "
+        "enveloping,",
         "so waves shorter than the footprint reach the tire unfiltered and contact loss is an upper estimate).",
         "Seed 000 promises this analysis but reports no numbers; mean [95 % CI] per wheel.",
         "",
@@ -352,15 +360,18 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         lines += [
             f"**Class {c}**",
             "",
-            "| speed km/h | rider, tires | DLC front | DLC rear | contact lost front % | contact lost rear % | runs losing contact (front/rear) | deck a_w m/s² |",
+            "| speed km/h | rider, tires | DLC front | DLC rear | contact lost front % | contact lost rear % | runs "
+            "losing contact (front/rear) | deck a_w m/s² |",
             "|---|---|---|---|---|---|---|---|",
         ]
         for j, v in enumerate(rh["speeds_kmh"]):
             for label, e in per.items():
                 f, r = e["front"], e["rear"]
                 lines.append(
-                    f"| {v:g} | {label} | {_ci(f['dlc'][j], 3)} | {_ci(r['dlc'][j], 3)} | {_ci(f['contact_loss_pct'][j], 2)} | {_ci(r['contact_loss_pct'][j], 2)} | "
-                    f"{100 * f['share_of_runs_losing_contact'][j]:.0f} % / {100 * r['share_of_runs_losing_contact'][j]:.0f} % | {_ci(e['deck_a_w_ms2'][j], 2)} |"
+                    f"| {v:g} | {label} | {_ci(f['dlc'][j], 3)} | {_ci(r['dlc'][j], 3)} | "
+                    f"{_ci(f['contact_loss_pct'][j], 2)} | {_ci(r['contact_loss_pct'][j], 2)} | "
+                    f"{100 * f['share_of_runs_losing_contact'][j]:.0f} % / "
+                    f"{100 * r['share_of_runs_losing_contact'][j]:.0f} % | {_ci(e['deck_a_w_ms2'][j], 2)} |"
                 )
         lines.append("")
     lines += ["![road holding](img/reproduction_seed000_road_holding.png)", ""]

@@ -57,7 +57,10 @@ def comfort_study(
     n_threads: int | None = None,
     progress: bool | Callable[[int, int], None] | None = None,
 ) -> dict[str, list[StudyRow]]:
-    """Run the study (on ``model``, default the cano2024 preset); rows per convention (``"iso"``, ``"paper"``), one per speed."""
+    """Run the study (on ``model``, default the cano2024 preset).
+
+    Rows per convention (``"iso"``, ``"paper"``), one per speed.
+    """
     model = preset("cano2024") if model is None else model
     table: dict[str, list[StudyRow]] = {}
     for convention in CONVENTIONS:

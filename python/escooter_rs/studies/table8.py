@@ -441,7 +441,8 @@ def plot_table8(data: dict[str, Any], path: Path) -> None:
         (
             axes[1],
             "our response surface [m/s²]",
-            f"ours vs our per-speed quadratic surface (adj. R² {data['fits']['mc']['surface_per_speed']['adjusted_r2']:.3f})",
+            "ours vs our per-speed quadratic surface (adj. R² "
+            f"{data['fits']['mc']['surface_per_speed']['adjusted_r2']:.3f})",
         ),
     ):
         ax.plot([0, hi], [0, hi], "k--", lw=0.8)
@@ -475,11 +476,14 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "## Seed 001 Table 8 and eq. 13: the full 3500-run design",
         "",
         f"All {data['n_points']} points of Table 8 (7 frame masses × 5 CoG z × 5 CoG x × 5 Iyy, docs/sweeps.md's",
-        f"readings: CoG x from Table 4's 0.077 m, Iyy about the origin) × {len(data['speeds_kmh'])} speeds = {data['n_rows']} runs",
+        f"readings: CoG x from Table 4's 0.077 m, Iyy about the origin) × {len(data['speeds_kmh'])} speeds = "
+        f"{data['n_rows']} runs",
         f"of 300 m, each point and speed with the same {R} road realisations (common random numbers, seed",
-        f"{data['seed']}, printed amplitude convention, N = {data['n_sines']}); {R * (data['n_rows'] - 4 * data['n_failed_points'])} simulations.",
+        f"{data['seed']}, printed amplitude convention, N = {data['n_sines']}); "
+        f"{R * (data['n_rows'] - 4 * data['n_failed_points'])} simulations.",
         (
-            f"The mean 95 % CI half-width of a point's mean is {data['mean_ci_half_width_ms2']:.3f} m/s² (Student's t, {R - 1} dof);"
+            f"The mean 95 % CI half-width of a point's mean is {data['mean_ci_half_width_ms2']:.3f} m/s² (Student's "
+            f"t, {R - 1} dof);"
             if R > 1
             else "With one realisation per point there is no confidence interval;"
         ),
@@ -503,7 +507,8 @@ def markdown(data: dict[str, Any]) -> list[str]:
         paper = "3.26" if r["speed_kmh"] == 25 else "—"
         m, lo, hi = r["mc"]
         lines.append(
-            f"| {r['speed_kmh']:g} | {paper} | {m:.3f} [{lo:.3f}, {hi:.3f}] | {r['spectral']:.3f} | {r['spectral_b']:.3f} | {r['eq13']:.3f} | {m / r['eq13']:.3f} |"
+            f"| {r['speed_kmh']:g} | {paper} | {m:.3f} [{lo:.3f}, {hi:.3f}] | {r['spectral']:.3f} | "
+            f"{r['spectral_b']:.3f} | {r['eq13']:.3f} | {m / r['eq13']:.3f} |"
         )
     lines += [
         "",
@@ -511,32 +516,39 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "",
         "| model of a_w | fitted to | adjusted R² | paper |",
         "|---|---|---|---|",
-        f"| our response surface (quadratic in the 4 factors, 1/V, 1/V², factor/V; {fits['mc']['surface']['p']} regressors) | ours, MC means | {fits['mc']['surface']['adjusted_r2']:.4f} | — |",
+        f"| our response surface (quadratic in the 4 factors, 1/V, 1/V², factor/V; {fits['mc']['surface']['p']} "
+        f"regressors) | ours, MC means | {fits['mc']['surface']['adjusted_r2']:.4f} | — |",
         f"| the same | ours, spectral | {fits['spectral']['surface']['adjusted_r2']:.4f} | — |",
         f"| the same | reading B, spectral | {fits['spectral_b']['surface']['adjusted_r2']:.4f} | — |",
-        f"| a full quadratic in the 4 factors per speed ({fits['mc']['surface_per_speed']['p']} regressors) | ours, MC means | {fits['mc']['surface_per_speed']['adjusted_r2']:.4f} | — |",
+        f"| a full quadratic in the 4 factors per speed ({fits['mc']['surface_per_speed']['p']} regressors) | ours, "
+        f"MC means | {fits['mc']['surface_per_speed']['adjusted_r2']:.4f} | — |",
         f"| the same | ours, spectral | {fits['spectral']['surface_per_speed']['adjusted_r2']:.4f} | — |",
         f"| the same | reading B, spectral | {fits['spectral_b']['surface_per_speed']['adjusted_r2']:.4f} | — |",
-        f"| eq. 13's 8 terms, coefficients refitted | ours, MC means | {fits['mc']['eq13_form']['adjusted_r2']:.4f} | 0.984 (its own data) |",
+        f"| eq. 13's 8 terms, coefficients refitted | ours, MC means | {fits['mc']['eq13_form']['adjusted_r2']:.4f} "
+        "| 0.984 (its own data) |",
         f"| the same | ours, spectral | {fits['spectral']['eq13_form']['adjusted_r2']:.4f} | 0.984 |",
         f"| the same | reading B, spectral | {fits['spectral_b']['eq13_form']['adjusted_r2']:.4f} | 0.984 |",
         f"| eq. 13 as printed (no refit): R² = 1 − SS_res/SS_tot | ours, MC means | {ev['mc']['r2_of_eq13']:.4f} | — |",
         f"| the same | ours, spectral | {ev['spectral']['r2_of_eq13']:.4f} | — |",
         f"| the same | reading B, spectral | {ev['spectral_b']['r2_of_eq13']:.4f} | — |",
         "",
-        f"Eq. 13 as printed against our MC means: RMS difference {ev['mc']['rms_difference_ms2']:.3f} m/s², correlation",
+        f"Eq. 13 as printed against our MC means: RMS difference {ev['mc']['rms_difference_ms2']:.3f} m/s², "
+        "correlation",
         f"{ev['mc']['correlation']:.4f}. Refitting eq. 13's basis to eq. 13's own values gives back its coefficients",
         f"(R² = {fits['eq13_self']['r2']:.6f}), a check of the evaluator.",
         "",
         "### Per speed, over the design (ok points)",
         "",
-        "| speed km/h | ours MC mean (min–max) | spectral mean | reading B mean | eq. 13 mean (min–max) | ours / eq. 13 | corr(ours, eq. 13) | corr(ours, spectral) |",
+        "| speed km/h | ours MC mean (min–max) | spectral mean | reading B mean | eq. 13 mean (min–max) | ours / "
+        "eq. 13 | corr(ours, eq. 13) | corr(ours, spectral) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for s in data["per_speed"]:
         lines.append(
-            f"| {s['speed_kmh']:g} | {s['mc_mean']:.3f} ({s['mc_min']:.3f}–{s['mc_max']:.3f}) | {s['spectral_mean']:.3f} | {s['spectral_b_mean']:.3f} | "
-            f"{s['eq13_mean']:.3f} ({s['eq13_min']:.3f}–{s['eq13_max']:.3f}) | {s['mc_mean'] / s['eq13_mean']:.3f} | {s['corr_mc_eq13']:.3f} | {s['corr_mc_spectral']:.3f} |"
+            f"| {s['speed_kmh']:g} | {s['mc_mean']:.3f} ({s['mc_min']:.3f}–{s['mc_max']:.3f}) | "
+            f"{s['spectral_mean']:.3f} | {s['spectral_b_mean']:.3f} | {s['eq13_mean']:.3f} "
+            f"({s['eq13_min']:.3f}–{s['eq13_max']:.3f}) | {s['mc_mean'] / s['eq13_mean']:.3f} | "
+            f"{s['corr_mc_eq13']:.3f} | {s['corr_mc_spectral']:.3f} |"
         )
     e = data["main_effects"]["frame_mass_kg"]
     lines += [
@@ -581,7 +593,8 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "",
         "With 4 speeds, 1, 1/V, 1/V² and 1/V⁹ span every function of V on them, and Iyy^0.1 and CoG_z^0.01 vary by",
         "less than 0.2 % over the design: eq. 13's speed terms interpolate the 4 speed means exactly and their",
-        f"single coefficients are not identifiable (condition number {fits['mc']['eq13_form']['condition']:.3g} of the scaled basis).",
+        f"single coefficients are not identifiable (condition number {fits['mc']['eq13_form']['condition']:.3g} of "
+        "the scaled basis).",
         "",
         "![Table 8 parity](img/reproduction_table8.png)",
         "",
@@ -609,29 +622,38 @@ def discussion(data: dict[str, Any]) -> list[str]:
         "### Why ours and eq. 13 differ",
         "",
         f"* **The level at low speed.** Eq. 13 puts the reference at {row([r['eq13'] for r in ref])} m/s² for",
-        f"  {' / '.join(f'{v:g}' for v in sp)} km/h. Ours (printed convention, spectral, i.e. without noise): {row([r['spectral'] for r in ref])}:",
+        f"  {' / '.join(f'{v:g}' for v in sp)} km/h. Ours (printed convention, spectral, i.e. without noise): "
+        f"{row([r['spectral'] for r in ref])}:",
         "  they agree at 25 km/h (Table 9) and fall short by a factor 2–3 at 10 and 15 km/h. None of the",
         "  explanations we can test closes the gap (reference point; nothing here is used to tune):",
-        f"  * the road's upper cut-off: with ΩN = 20π instead of 6π rad/m, {row(sen['omega_max_20pi'])} (at 10 km/h the",
+        f"  * the road's upper cut-off: with ΩN = 20π instead of 6π rad/m, {row(sen['omega_max_20pi'])} (at 10 km/h "
+        "the",
         "    6π road stops at 8.3 Hz, below the 8.8 Hz pitch mode; above 10 km/h nothing changes);",
-        f"  * the ISO amplitude convention (2.5× the amplitude): {row(sen['iso_convention'])}, too high above 10 km/h (bilateral",
+        f"  * the ISO amplitude convention (2.5× the amplitude): {row(sen['iso_convention'])}, too high above 10 "
+        "km/h (bilateral",
         "    contact; the Monte Carlo with lift-off gives less at 20–25 km/h, Table 9, but still twice eq. 13);",
-        f"  * a start dropped from undeflected tires ({1000 * sen['drop_m']:.2f} mm above equilibrium) instead of static",
-        f"    equilibrium, realisation 0: {row(sen['undeflected_start_r0'])} against {row(sen['equilibrium_start_r0'])}.",
+        f"  * a start dropped from undeflected tires ({1000 * sen['drop_m']:.2f} mm above equilibrium) instead of "
+        "static",
+        f"    equilibrium, realisation 0: {row(sen['undeflected_start_r0'])} against "
+        f"{row(sen['equilibrium_start_r0'])}.",
         "  Seed 001 ran one realisation per speed and says nothing about its solver, step, start-up or",
         "  filter implementation, so the gap stays unexplained; it is a property of the paper's runs that",
         "  eq. 13 inherits, since its four speed terms interpolate the four speed means exactly.",
         "* **The effect of the frame mass.** Ours: a_w falls with the mass at 15 km/h and rises at 10 and 20 km/h",
-        f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} kg",
+        f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} "
+        "kg",
         f"  ({lowest_spectral:.4g} kg by the noise-free spectral oracle, which has no lift-off).",
-        f"  Eq. 13's mass terms (1/m_s⁶, (V + m_s⁵)^0.5, exp(√Iyy / m_s²)) put a maximum at {highest_eq:.4g} kg and the minimum",
-        f"  at 3.48 kg at every speed (the §4.1 point 1 the paper states), with a spread of only {min(spread_eq):.2f}–{max(spread_eq):.2f} m/s².",
+        f"  Eq. 13's mass terms (1/m_s⁶, (V + m_s⁵)^0.5, exp(√Iyy / m_s²)) put a maximum at {highest_eq:.4g} kg and "
+        "the minimum",
+        "  at 3.48 kg at every speed (the §4.1 point 1 the paper states), with a spread of only "
+        f"{min(spread_eq):.2f}–{max(spread_eq):.2f} m/s².",
         "* **The form fits, the numbers do not.** Refitted to our runs, eq. 13's eight terms reach an adjusted R²",
         "  close to the paper's 98.4 %, because speed explains almost all of the variance and its four speed",
         "  terms interpolate the four speed means exactly; the mass-geometry terms carry the rest. An adjusted R²",
         "  near 98 % therefore says little about the mass-geometry effects the design guide is about; our per-speed",
         "  quadratic surface fits better still, with more terms.",
-        f"* **Impossible points.** In our reading {nb} of the {data['n_points']} frames have a negative inertia about their own",
+        f"* **Impossible points.** In our reading {nb} of the {data['n_points']} frames have a negative inertia "
+        "about their own",
         "  CoG; the paper simulated all 3500 runs, which suggests its bodies took the origin Iyy as the CoG inertia",
         "  (reading B). Reading B moves the expected a_w by a few per cent at most (spectral columns), so the",
         "  Steiner question does not explain the differences above.",

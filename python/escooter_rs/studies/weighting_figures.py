@@ -28,9 +28,14 @@ def deviations(weighting: str, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def markdown_table() -> str:
-    """Worst |deviation| from Table 3 (0.1–80 Hz, at 100 Hz, 125–400 Hz below fs/2) and the worst phase error vs the analog chain over f1/4 … min(f2, 0.45 fs)."""
+    """Worst |deviation| from Table 3 and the worst phase error vs the analog chain.
+
+    The deviation over 0.1–80 Hz, at 100 Hz, and over 125–400 Hz below fs/2; the phase error over
+    f1/4 … min(f2, 0.45 fs).
+    """
     lines = [
-        "| weighting | fs (Hz) | design | sections | max dev. 0.1–80 Hz | at 100 Hz | max dev. 125–400 Hz (< fs/2) | max dev. from formula in band | max phase error in band |",
+        "| weighting | fs (Hz) | design | sections | max dev. 0.1–80 Hz | at 100 Hz | max dev. 125–400 Hz (< fs/2) "
+        "| max dev. from formula in band | max phase error in band |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for w in TABLE3_FACTORS:
@@ -42,7 +47,8 @@ def markdown_table() -> str:
             hi = d[f > 100.0]
             above = f"{np.abs(hi).max():.2%}" if hi.size else "—"
             lines.append(
-                f"| {w} | {fs:g} | {method} | {len(flat) // 6} | {band:.2%} | {at100} | {above} | {formula_err:.3%} | {phase_deg:.2f}° |"
+                f"| {w} | {fs:g} | {method} | {len(flat) // 6} | {band:.2%} | {at100} | {above} | {formula_err:.3%} "
+                f"| {phase_deg:.2f}° |"
             )
     return "\n".join(lines)
 

@@ -388,7 +388,8 @@ class Design:
             limit = p.geometry["rk4_dt_limit_s"]
             if p.model is not None and not self.dt_s < limit:
                 raise ParameterError(
-                    f"invalid parameter `dt_s` = {self.dt_s}: RK4 is unstable at design point {p.index} {p.values} (limit {limit:.4g} s)",
+                    f"invalid parameter `dt_s` = {self.dt_s}: RK4 is unstable at design point {p.index} {p.values} "
+                    f"(limit {limit:.4g} s)",
                     "dt_s",
                     repr(self.dt_s),
                     f"< {limit:.4g} s",

@@ -139,7 +139,8 @@ def monte_carlo(
         )
         if method != "mc":
             raise ParameterError(
-                f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; use method='mc'",
+                f"invalid parameter `envelope`: the {method} method is linear in the road and cannot envelope it; "
+                "use method='mc'",
                 "envelope",
                 "True",
                 "method='mc' with envelope",
@@ -173,7 +174,8 @@ def monte_carlo(
             bar.close()
     if env is not None and not out["harmonic_path"]:
         log.info(
-            "tyre enveloping: the harmonic (closed-form) path cannot take an enveloped road; linear models ran the stepped linear map"
+            "tyre enveloping: the harmonic (closed-form) path cannot take an enveloped road; linear models ran the "
+            "stepped linear map"
         )
     shape = tuple(out["shape"])
     comfort_arr = np.asarray(out["comfort"]).reshape(*shape, len(chans), len(COMFORT_FIGURES))

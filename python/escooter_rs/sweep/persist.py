@@ -149,15 +149,16 @@ class ChunkStore:
                 old = json.loads(mpath.read_text())
             except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
                 raise ParameterError(
-                    f"the sweep's manifest {str(mpath)!r} is damaged ({type(e).__name__}: {e}); its chunks cannot be matched to a design: "
-                    "move the directory aside and start the sweep again",
+                    f"the sweep's manifest {str(mpath)!r} is damaged ({type(e).__name__}: {e}); its chunks cannot be "
+                    "matched to a design: move the directory aside and start the sweep again",
                     "out",
                     str(self.path),
                     "a sweep directory with a readable manifest",
                 ) from None
             if old.get("fingerprint") != fingerprint:
                 raise ParameterError(
-                    f"output {str(self.path)!r} holds a different design (fingerprint {old.get('fingerprint', '?')[:12]}…); use another `out`",
+                    f"output {str(self.path)!r} holds a different design (fingerprint "
+                    f"{old.get('fingerprint', '?')[:12]}…); use another `out`",
                     "out",
                     str(self.path),
                     "the same design to resume",

@@ -99,7 +99,8 @@ class MonteCarloResult:
         if figure in HOLDING_FIGURES:
             if channel not in self.holding:
                 raise ParameterError(
-                    f"invalid parameter `channel` = {channel!r}: a road-holding figure needs a wheel ({', '.join(WHEELS)})",
+                    f"invalid parameter `channel` = {channel!r}: a road-holding figure needs a wheel "
+                    f"({', '.join(WHEELS)})",
                     "channel",
                     repr(channel),
                     " | ".join(WHEELS),

@@ -123,9 +123,10 @@ def spectral_study(
             if why:
                 where = f" (model {p})" if len(models) > 1 else ""
                 raise ParameterError(
-                    f"invalid parameter `method` = 'spectral': the spectral path is exact only for a linear model, and this one{where} is not: "
-                    f"{'; '.join(why)}. Use method 'linearised' to get the linearised estimate explicitly (it reports how often a wheel "
-                    "would leave the road), 'mc' for the model itself, or bilateral contact and linear tyres",
+                    "invalid parameter `method` = 'spectral': the spectral path is exact only for a linear model, "
+                    f"and this one{where} is not: {'; '.join(why)}. Use method 'linearised' to get the linearised "
+                    "estimate explicitly (it reports how often a wheel would leave the road), 'mc' for the model "
+                    "itself, or bilateral contact and linear tyres",
                     "method",
                     "'spectral'",
                     "'mc', or 'linearised' for a non-linear model",
@@ -143,9 +144,11 @@ def spectral_study(
                 liftoff[w][p, j] = t["liftoff_probability"]
                 if linearised and nonlinearities(m) and t["liftoff_probability"] > LIFTOFF_WARNING_PROBABILITY:
                     warnings.warn(
-                        f"linearised result at {v:g} km/h: the {w} tyre force falls below zero {100 * t['liftoff_probability']:.2g} % of the time "
-                        f"(Gaussian estimate, σ_F = {t['sigma_n']:.0f} N against a static load of {t['static_load_n']:.0f} N): the wheel leaves "
-                        "the road, which the linearisation ignores, so its a_w is not that of the model; use method 'mc'",
+                        f"linearised result at {v:g} km/h: the {w} tyre force falls below zero "
+                        f"{100 * t['liftoff_probability']:.2g} % of the time (Gaussian estimate, σ_F = "
+                        f"{t['sigma_n']:.0f} N against a static load of {t['static_load_n']:.0f} N): the wheel "
+                        "leaves the road, which the linearisation ignores, so its a_w is not that of the model; use "
+                        "method 'mc'",
                         LinearisationWarning,
                         stacklevel=3,
                     )

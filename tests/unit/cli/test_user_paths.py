@@ -268,7 +268,10 @@ def test_bad_input_is_one_line_exit_2_naming_the_option(tmp_path: Path) -> None:
 
 
 def test_closed_pipe_ends_quietly() -> None:
-    cmd = f"{sys.executable} -m escooter_rs simulate --speed-kmh 10 --duration-s 3 --output-dt-s 1e-4 --out - | head -c 50 > /dev/null"
+    cmd = (
+        f"{sys.executable} -m escooter_rs simulate --speed-kmh 10 --duration-s 3 --output-dt-s 1e-4 --out - | head "
+        "-c 50 > /dev/null"
+    )
     r = subprocess.run(["bash", "-o", "pipefail", "-c", cmd], capture_output=True, text=True, timeout=120)
     assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr
 

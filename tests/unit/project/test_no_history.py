@@ -33,7 +33,8 @@ FORBIDDEN = {
         re.I,
     ),
     "the work's history": re.compile(
-        r"\b(this|the previous|the last|an earlier) (stop|slice|session)\b|\bstop's\b|\bfirst slice\b|\bmoonshot\b|\bthe issue (measured|warns|asks)\b",
+        r"\b(this|the previous|the last|an earlier) (stop|slice|session)\b|\bstop's\b|\bfirst "
+        r"slice\b|\bmoonshot\b|\bthe issue (measured|warns|asks)\b",
         re.I,
     ),
 }

@@ -86,7 +86,8 @@ def test_a_gap_is_refused_naming_max_gap_s_and_bridged_with_it(tmp_path: Path) -
 def test_a_header_without_samples_is_called_that(tmp_path: Path) -> None:
     p = tmp_path / "empty_Acc.csv"
     p.write_text(
-        "Sensor: bmi160 Accelerometer Non-wakeup\nVendor: BOSCH\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; AccZ [m/s^2];\n"
+        "Sensor: bmi160 Accelerometer Non-wakeup\nVendor: BOSCH\nTimestampAcc [ns]; AccX [m/s^2]; AccY [m/s^2]; "
+        "AccZ [m/s^2];\n"
     )
     for reader in (read_triaxial, lambda f: read_recording(f, None)):
         with pytest.raises(RecordingFormatError, match="no samples") as e:

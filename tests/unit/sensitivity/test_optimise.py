@@ -230,11 +230,12 @@ def test_problem_errors_name_the_key_path() -> None:
 def test_optimise_command_on_a_small_spec(tmp_path) -> None:
     spec = tmp_path / "opt.toml"
     spec.write_text(
-        '[study]\npreset = "cano2024"\ncontact = "bilateral"\nmethod = "spectral"\nspeeds_kmh = [15, 25]\nspeed_weights = [1, 1]\nlength_m = 40.0\n'
-        'outputs = ["deck_az.a_w_ms2", "front.dlc"]\n[road]\nphi0_m3 = 2e-6\nn_sines = 128\nconvention = "paper"\n'
-        '[parameters]\n"tire_front.c_ns_per_m" = [100, 1000]\n"front_wheel.x_m" = [0.35, 0.5]\n'
-        '[objective]\noutput = "deck_az.a_w_ms2"\n[[constraints]]\nquantity = "static_load_front_share"\nmin = 0.5\n'
-        '[pareto]\nobjectives = [{output = "deck_az.a_w_ms2"}, {output = "front.dlc"}]\npoints = 3\n[optimiser]\nmaxiter = 4\npopsize = 5\n[reevaluate]\nn_realisations = 3\n'
+        '[study]\npreset = "cano2024"\ncontact = "bilateral"\nmethod = "spectral"\nspeeds_kmh = [15, '
+        '25]\nspeed_weights = [1, 1]\nlength_m = 40.0\noutputs = ["deck_az.a_w_ms2", "front.dlc"]\n[road]\nphi0_m3 '
+        '= 2e-6\nn_sines = 128\nconvention = "paper"\n[parameters]\n"tire_front.c_ns_per_m" = [100, '
+        '1000]\n"front_wheel.x_m" = [0.35, 0.5]\n[objective]\noutput = "deck_az.a_w_ms2"\n[[constraints]]\nquantity '
+        '= "static_load_front_share"\nmin = 0.5\n[pareto]\nobjectives = [{output = "deck_az.a_w_ms2"}, {output = '
+        '"front.dlc"}]\npoints = 3\n[optimiser]\nmaxiter = 4\npopsize = 5\n[reevaluate]\nn_realisations = 3\n'
     )
     from escooter_rs.cli.main import main
 

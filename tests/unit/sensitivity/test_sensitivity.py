@@ -81,7 +81,8 @@ def test_ishigami_indices_match_the_analytic_values_through_the_model_code_path(
 def test_ishigami_through_the_toml_spec_and_the_command_line(tmp_path) -> None:
     spec = tmp_path / "ishigami.toml"
     spec.write_text(
-        '[study]\nevaluator = "ishigami"\n[parameters]\nx1 = [-3.141592653589793, 3.141592653589793]\nx2 = [-3.141592653589793, 3.141592653589793]\n'
+        '[study]\nevaluator = "ishigami"\n[parameters]\nx1 = [-3.141592653589793, 3.141592653589793]\n'
+        "x2 = [-3.141592653589793, 3.141592653589793]\n"
         "x3 = [-3.141592653589793, 3.141592653589793]\ndummy = [0, 1]\n[sobol]\nn_base = 2048\nbootstrap = 50\n"
     )
     from escooter_rs.cli.main import main

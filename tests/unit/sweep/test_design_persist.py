@@ -162,7 +162,8 @@ def test_the_cli_says_how_many_chunks_an_interrupted_sweep_kept(tmp_path, monkey
 
     spec = tmp_path / "s.toml"
     spec.write_text(
-        "[study]\nn_realisations = 2\nspeeds_kmh = [10.0]\nlength_m = 20.0\nbatch_points = 1\n[road]\nn_sines = 96\n[factors]\nframe_mass_kg = [5.0, 6.0, 7.0, 8.0]\n"
+        "[study]\nn_realisations = 2\nspeeds_kmh = [10.0]\nlength_m = 20.0\nbatch_points = 1\n[road]\nn_sines = "
+        "96\n[factors]\nframe_mass_kg = [5.0, 6.0, 7.0, 8.0]\n"
     )
     real = sweep_run.run_batch
     calls = []
