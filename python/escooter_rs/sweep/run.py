@@ -15,7 +15,7 @@ import numpy as np
 from .._progress import progress_callback
 from ..errors import ParameterError
 from . import dask
-from .design import Design
+from .design import Design, PointPlan
 from .engine import monte_carlo
 from .persist import GEOMETRY, STATS, ChunkStore, _pa, chunk_schema
 from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS
@@ -32,79 +32,122 @@ def run_batch(design: Design, k: int, n_threads: int | None = None) -> Any:
     """
     plans = design.plans(design.batch_range(k))
     valid = [p for p in plans if p.model is not None]
-    S, R = len(design.speeds_kmh), int(design.n_realisations)
-    result = None
-    if valid:
-        result = monte_carlo(
-            [p.model for p in valid],  # type: ignore[misc]
-            design.road,
-            speeds_kmh=design.speeds_kmh,
-            n_realisations=R,
-            seed=int(design.seed),
-            length_m=design.length_m,
-            dt_s=design.dt_s,
-            weighting=design.weighting,
-            channels=design.channels,
-            n_threads=n_threads,
-            settle_s=design.settle_s,
-            progress=False,
-        )
+    result = _simulate_points(design, valid, n_threads)
     schema = chunk_schema(design.factor_names, design.channels, design.keep_runs)
     cols: dict[str, list[Any]] = {n: [] for n in schema.names}
-    nan = math.nan
-    # Summaries over realisations, per (valid point, speed).
     summ: dict[str, dict[str, Any]] = {}
+    errors = None
     if result is not None:
-        for c in design.channels:
-            for f in COMFORT_FIGURES:
-                summ[f"{c}_{f}"] = summarise(result.comfort[c][f], axis=-1)
-        for w in WHEELS:
-            for f in HOLDING_FIGURES:
-                summ[f"{w}_{f}"] = summarise(result.holding[w][f], axis=-1)
-        errors = np.array([e is not None for e in result.errors]).reshape(len(valid), S, R)
+        summ = _summaries(design, result)
+        errors = _failed_runs(design, result, len(valid))
     vi = 0
     for p in plans:
         for j, v in enumerate(design.speeds_kmh):
-            cols["point"].append(p.index)
-            cols["speed_kmh"].append(float(v))
-            for n in design.factor_names:
-                cols[n].append(p.values[n])
-            cols["seed"].append(int(design.seed))
-            cols["n_realisations"].append(R)
-            for n in GEOMETRY:
-                cols[n].append(float(p.geometry[n]))
+            _append_point(cols, design, p, v)
             if p.model is None or result is None:
-                cols["status"].append("failed")
-                cols["error"].append(p.error)
-                cols["n_failed_runs"].append(R)
-                cols["n_ok_runs"].append(0)
-                for key in summ or _figure_keys(design):
-                    for s in STATS:
-                        cols[f"{key}_{s}"].append(nan)
-                if design.keep_runs:
-                    for c in design.channels:
-                        cols[f"{c}_a_w_ms2_runs"].append([nan] * R)
-                continue
-            failed = int(errors[vi, j].sum())
-            first = None
-            if failed:
-                base = (vi * S + j) * R
-                first = next(e for e in result.errors[base : base + R] if e is not None)
-            cols["status"].append("ok" if failed == 0 else ("failed" if failed == R else "runs_failed"))
-            cols["error"].append(
-                None if first is None else f"point {p.index}, {v} km/h: {failed} of {R} runs failed; first: {first}"
-            )
-            cols["n_failed_runs"].append(failed)
-            cols["n_ok_runs"].append(R - failed)
-            for key, s_ in summ.items():
-                for s in STATS:
-                    cols[f"{key}_{s}"].append(float(s_[s][vi, j]))
-            if design.keep_runs:
-                for c in design.channels:
-                    cols[f"{c}_a_w_ms2_runs"].append([float(a) for a in result.comfort[c]["a_w_ms2"][vi, j]])
+                _append_failed_point(cols, design, p, summ)
+            else:
+                _append_runs(cols, design, p, v, result, summ, errors, vi, j)
         if p.model is not None:
             vi += 1
     return _pa().table(cols, schema=schema)
+
+
+def _simulate_points(design: Design, valid: list[PointPlan], n_threads: int | None) -> Any:
+    """The Monte-Carlo result of the batch's valid points, or None where none is valid."""
+    if not valid:
+        return None
+    return monte_carlo(
+        [p.model for p in valid],  # type: ignore[misc]
+        design.road,
+        speeds_kmh=design.speeds_kmh,
+        n_realisations=int(design.n_realisations),
+        seed=int(design.seed),
+        length_m=design.length_m,
+        dt_s=design.dt_s,
+        weighting=design.weighting,
+        channels=design.channels,
+        n_threads=n_threads,
+        settle_s=design.settle_s,
+        progress=False,
+    )
+
+
+def _summaries(design: Design, result: Any) -> dict[str, dict[str, Any]]:
+    """Summaries over realisations, per (valid point, speed), keyed ``<channel or wheel>_<figure>``."""
+    summ: dict[str, dict[str, Any]] = {}
+    for c in design.channels:
+        for f in COMFORT_FIGURES:
+            summ[f"{c}_{f}"] = summarise(result.comfort[c][f], axis=-1)
+    for w in WHEELS:
+        for f in HOLDING_FIGURES:
+            summ[f"{w}_{f}"] = summarise(result.holding[w][f], axis=-1)
+    return summ
+
+
+def _failed_runs(design: Design, result: Any, n_valid: int) -> np.ndarray:
+    """Whether each run failed, shaped (valid point, speed, realisation)."""
+    S, R = len(design.speeds_kmh), int(design.n_realisations)
+    return np.array([e is not None for e in result.errors]).reshape(n_valid, S, R)
+
+
+def _append_point(cols: dict[str, list[Any]], design: Design, p: PointPlan, v: float) -> None:
+    """The columns every row has: the point, its speed, factors, seed and geometry."""
+    cols["point"].append(p.index)
+    cols["speed_kmh"].append(float(v))
+    for n in design.factor_names:
+        cols[n].append(p.values[n])
+    cols["seed"].append(int(design.seed))
+    cols["n_realisations"].append(int(design.n_realisations))
+    for n in GEOMETRY:
+        cols[n].append(float(p.geometry[n]))
+
+
+def _append_failed_point(cols: dict[str, list[Any]], design: Design, p: PointPlan, summ: dict[str, Any]) -> None:
+    """A point with no model (or a batch with no result): failed, its figures NaN."""
+    R, nan = int(design.n_realisations), math.nan
+    cols["status"].append("failed")
+    cols["error"].append(p.error)
+    cols["n_failed_runs"].append(R)
+    cols["n_ok_runs"].append(0)
+    for key in summ or _figure_keys(design):
+        for s in STATS:
+            cols[f"{key}_{s}"].append(nan)
+    if design.keep_runs:
+        for c in design.channels:
+            cols[f"{c}_a_w_ms2_runs"].append([nan] * R)
+
+
+def _append_runs(
+    cols: dict[str, list[Any]],
+    design: Design,
+    p: PointPlan,
+    v: float,
+    result: Any,
+    summ: dict[str, dict[str, Any]],
+    errors: Any,
+    vi: int,
+    j: int,
+) -> None:
+    """A simulated (point, speed): its status, the first failed run's error, the summaries and runs."""
+    S, R = len(design.speeds_kmh), int(design.n_realisations)
+    failed = int(errors[vi, j].sum())
+    first = None
+    if failed:
+        base = (vi * S + j) * R
+        first = next(e for e in result.errors[base : base + R] if e is not None)
+    cols["status"].append("ok" if failed == 0 else ("failed" if failed == R else "runs_failed"))
+    cols["error"].append(
+        None if first is None else f"point {p.index}, {v} km/h: {failed} of {R} runs failed; first: {first}"
+    )
+    cols["n_failed_runs"].append(failed)
+    cols["n_ok_runs"].append(R - failed)
+    for key, s_ in summ.items():
+        for s in STATS:
+            cols[f"{key}_{s}"].append(float(s_[s][vi, j]))
+    if design.keep_runs:
+        for c in design.channels:
+            cols[f"{c}_a_w_ms2_runs"].append([float(a) for a in result.comfort[c]["a_w_ms2"][vi, j]])
 
 
 def _figure_keys(design: Design) -> list[str]:
