@@ -339,57 +339,23 @@ def optimise(
     )
     say = progress or (lambda _msg: None)
     # The reference design (the base model's own values) is re-evaluated at the end: check it first.
-    reference = space.reference(study.base)
-    bad_ref = [n for n, v in reference.items() if not np.isfinite(v)]
-    if bad_ref:
-        raise ParameterError(
-            f"the base model has no value for parameter(s) {bad_ref}: the reference design is undefined",
-            "parameters",
-            repr(bad_ref),
-            "parameters the base model has",
-        )
+    reference = _reference_design(study)
     say(f"optimising {problem.objective.label} over {space.dimension} parameters (method {study.method})")
     x_opt, res = _minimise(cache, problem, problem.objective, None, init="latinhypercube", seed=problem.optimiser.seed)
     timings["optimise_s"] = time.perf_counter() - t0
     opt_values = _to_values(space, x_opt)[0]
     tv, qv, valid = cache.rows(opt_values)
-    cons_values: dict[str, float] = {}
-    qi = 0
-    feasible = bool(valid[0])
-    for c in problem.constraints:
-        v = float(cache.target(c.target, tv)[0]) if c.target is not None else float(qv[0, qi])
-        if c.target is None:
-            qi += 1
-        cons_values[c.label] = v
-        feasible &= (c.low is None or v >= c.low - 1e-12) and (c.high is None or v <= c.high + 1e-12)
+    cons_values, feasible = _constraints_at(cache, problem, tv, qv, bool(valid[0]))
     if not feasible:
         log.warning(
             "the optimiser found no design that satisfies every constraint; the result is the least infeasible one"
         )
     optimum = space.point(opt_values)
 
-    pareto_df = None
     front_rows: list[np.ndarray] = []
     if problem.pareto is not None:
         t1 = time.perf_counter()
-        f1, f2 = problem.pareto
-        say(f"Pareto front of {f1.label} against {f2.label}: {problem.pareto_points} points")
-        a, res_a = (
-            (x_opt, res)
-            if f1 == problem.objective
-            else _minimise(cache, problem, f1, None, init="latinhypercube", seed=problem.optimiser.seed)
-        )
-        b, _res_b = _minimise(cache, problem, f2, None, init="latinhypercube", seed=problem.optimiser.seed + 1)
-        ta, _, _ = cache.rows(_to_values(space, a))
-        tb, _, _ = cache.rows(_to_values(space, b))
-        e_hi, e_lo = float(cache.target(f2, ta)[0]), float(cache.target(f2, tb)[0])
-        front_rows = [_to_values(space, a)[0]]
-        init: Any = getattr(res_a, "population", "latinhypercube")
-        for k, eps in enumerate(np.linspace(e_hi, e_lo, problem.pareto_points)[1:-1]):
-            xk, rk = _minimise(cache, problem, f1, (f2, float(eps)), init=init, seed=problem.optimiser.seed + 2 + k)
-            front_rows.append(_to_values(space, xk)[0])
-            init = getattr(rk, "population", "latinhypercube")
-        front_rows.append(_to_values(space, b)[0])
+        front_rows = _pareto_designs(cache, problem, problem.pareto, x_opt, res, say)
         timings["pareto_s"] = time.perf_counter() - t1
 
     # Re-evaluation: Monte Carlo of the model itself on roads the optimisation did not use.
@@ -406,130 +372,20 @@ def optimise(
         f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices "
         f"{offset}..{offset + mc_study.n_realisations - 1}, common to all)"
     )
-    ev = evaluate_points(
-        mc_eval,
-        np.array([d[1] for d in designs]),
-        batch_points=len(designs),
-        client=client,
-        n_threads=n_threads,
-        fail_fast=False,
-    )
-    rows = []
-    import pandas as pd
-
-    for i, (name, vals) in enumerate(designs):
-        for t in problem.targets:
-            c, o = mc_eval.labels.index(t.speed), mc_eval.outputs.index(t.output)
-            runs = ev.runs[i, c, o]
-            ref = ev.runs[0, c, o]
-            s = summarise(runs)
-            sr = summarise(ref)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                imp = summarise(100.0 * (ref - runs) / ref)
-                diff = summarise(runs - ref)
-            rows.append(
-                {
-                    "design": name,
-                    "output": t.output,
-                    "speed": t.speed,
-                    "mean": float(s["mean"]),
-                    "ci95_lo": float(s["ci95_lo"]),
-                    "ci95_hi": float(s["ci95_hi"]),
-                    "reference_mean": float(sr["mean"]),
-                    "reference_ci95_lo": float(sr["ci95_lo"]),
-                    "reference_ci95_hi": float(sr["ci95_hi"]),
-                    "difference": float(diff["mean"]),
-                    "difference_ci95_lo": float(diff["ci95_lo"]),
-                    "difference_ci95_hi": float(diff["ci95_hi"]),
-                    "improvement_pct": float(imp["mean"]),
-                    "improvement_ci95_lo": float(imp["ci95_lo"]),
-                    "improvement_ci95_hi": float(imp["ci95_hi"]),
-                    "n_realisations": int(s["n"]),
-                    "error": ev.errors[i],
-                    **{n: float(v) for n, v in zip(space.names, vals)},
-                }
-            )
-    reeval = pd.DataFrame(rows)
+    reeval = _reevaluate(mc_eval, problem, designs, client=client, n_threads=n_threads)
     timings["reevaluate_s"] = time.perf_counter() - t2
-
-    if problem.pareto is not None:
-        f1, f2 = problem.pareto
-        tvf, _, _ = cache.rows(np.array(front_rows))
-        prow = []
-        for i, r in enumerate(front_rows):
-            mc1 = reeval[
-                (reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)
-            ].iloc[0]
-            mc2 = reeval[
-                (reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)
-            ].iloc[0]
-            prow.append(
-                {
-                    "point": i,
-                    "f1": float(cache.target(f1, tvf)[i]),
-                    "f2": float(cache.target(f2, tvf)[i]),
-                    "f1_mc_mean": float(mc1["mean"]),
-                    "f1_mc_ci95_lo": float(mc1.ci95_lo),
-                    "f1_mc_ci95_hi": float(mc1.ci95_hi),
-                    "f2_mc_mean": float(mc2["mean"]),
-                    "f2_mc_ci95_lo": float(mc2.ci95_lo),
-                    "f2_mc_ci95_hi": float(mc2.ci95_hi),
-                    **{n: float(v) for n, v in zip(space.names, r)},
-                }
-            )
-        pareto_df = pd.DataFrame(prow)
-        pareto_df.attrs.update({"f1": f1.label, "f2": f2.label})
+    pareto_df = None if problem.pareto is None else _pareto_table(cache, problem.pareto, front_rows, reeval)
 
     # 1-D response through the optimum along each parameter.
     t3 = time.perf_counter()
-    cut_rows, cut_meta = [], []
-    for j, p in enumerate(space.parameters):
-        grid = (
-            np.asarray(p.levels, dtype=float)
-            if p.levels is not None
-            else np.linspace(p.low, p.high, int(response_points))
-        )
-        for g in grid:
-            r = opt_values.copy()
-            r[j] = g
-            cut_rows.append(r)
-            cut_meta.append((p.name, float(g)))
-    tvc, _, validc = cache.rows(np.array(cut_rows))
-    response = pd.DataFrame(
-        [
-            {
-                "parameter": n,
-                "value": g,
-                "valid": bool(validc[i]),
-                **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)},
-            }
-            for i, (n, g) in enumerate(cut_meta)
-        ]
-    )
+    response = _response(cache, opt_values, response_points)
     timings["response_s"] = time.perf_counter() - t3
 
     X, tvh, qvh, validh = cache.history()
-    hist = pd.DataFrame(X, columns=list(space.names))
-    for k, t in enumerate(cache.targets):
-        hist[t.label] = tvh[:, k]
-    for k, q in enumerate(cache.quantities):
-        hist[q] = qvh[:, k]
-    hist["valid"] = validh
+    hist = _history_table(cache, X, tvh, qvh, validh)
     explored = None
     if problem.pareto is not None:
-        f1, f2 = problem.pareto
-        feas = validh.copy()
-        qi = 0
-        for c in problem.constraints:
-            v = tvh[:, cache.targets.index(c.target)] if c.target is not None else qvh[:, qi]
-            if c.target is None:
-                qi += 1
-            feas &= (np.nan_to_num(v, nan=np.inf) >= (-np.inf if c.low is None else c.low)) & (
-                np.nan_to_num(v, nan=np.inf) <= (np.inf if c.high is None else c.high)
-            )
-        fpair = np.column_stack([tvh[:, cache.targets.index(f1)], tvh[:, cache.targets.index(f2)]])
-        fpair[~feas] = np.nan
-        explored = hist[pareto_mask(fpair)].sort_values(f1.label).reset_index(drop=True)
+        explored = _explored_front(cache, problem, problem.pareto, hist, tvh, qvh, validh)
 
     notes = dict(cache.notes)
     if study.method != "mc":
@@ -565,6 +421,225 @@ def optimise(
         explored,
         timings,
     )
+
+
+def _reference_design(study: Study) -> dict[str, float]:
+    """The base model's own parameter values; an error where it has none for a parameter."""
+    reference = study.space.reference(study.base)
+    bad_ref = [n for n, v in reference.items() if not np.isfinite(v)]
+    if bad_ref:
+        raise ParameterError(
+            f"the base model has no value for parameter(s) {bad_ref}: the reference design is undefined",
+            "parameters",
+            repr(bad_ref),
+            "parameters the base model has",
+        )
+    return reference
+
+
+def _constraints_at(
+    cache: _Cache, problem: Problem, tv: np.ndarray, qv: np.ndarray, valid: bool
+) -> tuple[dict[str, float], bool]:
+    """Each constraint's value at one design (rows ``tv``, ``qv``) and whether the design meets them all."""
+    cons_values: dict[str, float] = {}
+    qi = 0
+    feasible = valid
+    for c in problem.constraints:
+        v = float(cache.target(c.target, tv)[0]) if c.target is not None else float(qv[0, qi])
+        if c.target is None:
+            qi += 1
+        cons_values[c.label] = v
+        feasible &= (c.low is None or v >= c.low - 1e-12) and (c.high is None or v <= c.high + 1e-12)
+    return cons_values, feasible
+
+
+def _pareto_designs(
+    cache: _Cache,
+    problem: Problem,
+    pareto: tuple[Target, Target],
+    x_opt: np.ndarray,
+    res: Any,
+    say: Callable[[str], None],
+) -> list[np.ndarray]:
+    """The designs of the Pareto front: each objective's minimum and ε-constraint points between them."""
+    space = cache.space
+    f1, f2 = pareto
+    say(f"Pareto front of {f1.label} against {f2.label}: {problem.pareto_points} points")
+    a, res_a = (
+        (x_opt, res)
+        if f1 == problem.objective
+        else _minimise(cache, problem, f1, None, init="latinhypercube", seed=problem.optimiser.seed)
+    )
+    b, _res_b = _minimise(cache, problem, f2, None, init="latinhypercube", seed=problem.optimiser.seed + 1)
+    ta, _, _ = cache.rows(_to_values(space, a))
+    tb, _, _ = cache.rows(_to_values(space, b))
+    e_hi, e_lo = float(cache.target(f2, ta)[0]), float(cache.target(f2, tb)[0])
+    front_rows = [_to_values(space, a)[0]]
+    init: Any = getattr(res_a, "population", "latinhypercube")
+    for k, eps in enumerate(np.linspace(e_hi, e_lo, problem.pareto_points)[1:-1]):
+        xk, rk = _minimise(cache, problem, f1, (f2, float(eps)), init=init, seed=problem.optimiser.seed + 2 + k)
+        front_rows.append(_to_values(space, xk)[0])
+        init = getattr(rk, "population", "latinhypercube")
+    front_rows.append(_to_values(space, b)[0])
+    return front_rows
+
+
+def _reevaluate(
+    mc_eval: ModelEvaluator,
+    problem: Problem,
+    designs: list[tuple[str, np.ndarray]],
+    *,
+    client: Any,
+    n_threads: int | None,
+) -> Any:
+    """Monte Carlo of every design on ``mc_study``'s roads: a table of each target against the reference."""
+    import pandas as pd
+
+    ev = evaluate_points(
+        mc_eval,
+        np.array([d[1] for d in designs]),
+        batch_points=len(designs),
+        client=client,
+        n_threads=n_threads,
+        fail_fast=False,
+    )
+    names = mc_eval.study.space.names
+    rows = []
+    for i, (name, vals) in enumerate(designs):
+        for t in problem.targets:
+            c, o = mc_eval.labels.index(t.speed), mc_eval.outputs.index(t.output)
+            runs = ev.runs[i, c, o]
+            ref = ev.runs[0, c, o]
+            s = summarise(runs)
+            sr = summarise(ref)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                imp = summarise(100.0 * (ref - runs) / ref)
+                diff = summarise(runs - ref)
+            rows.append(
+                {
+                    "design": name,
+                    "output": t.output,
+                    "speed": t.speed,
+                    "mean": float(s["mean"]),
+                    "ci95_lo": float(s["ci95_lo"]),
+                    "ci95_hi": float(s["ci95_hi"]),
+                    "reference_mean": float(sr["mean"]),
+                    "reference_ci95_lo": float(sr["ci95_lo"]),
+                    "reference_ci95_hi": float(sr["ci95_hi"]),
+                    "difference": float(diff["mean"]),
+                    "difference_ci95_lo": float(diff["ci95_lo"]),
+                    "difference_ci95_hi": float(diff["ci95_hi"]),
+                    "improvement_pct": float(imp["mean"]),
+                    "improvement_ci95_lo": float(imp["ci95_lo"]),
+                    "improvement_ci95_hi": float(imp["ci95_hi"]),
+                    "n_realisations": int(s["n"]),
+                    "error": ev.errors[i],
+                    **{n: float(v) for n, v in zip(names, vals)},
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def _pareto_table(cache: _Cache, pareto: tuple[Target, Target], front_rows: list[np.ndarray], reeval: Any) -> Any:
+    """The Pareto front: each point's two objectives as optimised and by Monte Carlo, and its design."""
+    import pandas as pd
+
+    space = cache.space
+    f1, f2 = pareto
+    tvf, _, _ = cache.rows(np.array(front_rows))
+    prow = []
+    for i, r in enumerate(front_rows):
+        mc1 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)].iloc[
+            0
+        ]
+        mc2 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)].iloc[
+            0
+        ]
+        prow.append(
+            {
+                "point": i,
+                "f1": float(cache.target(f1, tvf)[i]),
+                "f2": float(cache.target(f2, tvf)[i]),
+                "f1_mc_mean": float(mc1["mean"]),
+                "f1_mc_ci95_lo": float(mc1.ci95_lo),
+                "f1_mc_ci95_hi": float(mc1.ci95_hi),
+                "f2_mc_mean": float(mc2["mean"]),
+                "f2_mc_ci95_lo": float(mc2.ci95_lo),
+                "f2_mc_ci95_hi": float(mc2.ci95_hi),
+                **{n: float(v) for n, v in zip(space.names, r)},
+            }
+        )
+    pareto_df = pd.DataFrame(prow)
+    pareto_df.attrs.update({"f1": f1.label, "f2": f2.label})
+    return pareto_df
+
+
+def _response(cache: _Cache, opt_values: np.ndarray, response_points: int) -> Any:
+    """The targets along each parameter through the optimum (its levels, or ``response_points`` between bounds)."""
+    import pandas as pd
+
+    cut_rows, cut_meta = [], []
+    for j, p in enumerate(cache.space.parameters):
+        grid = (
+            np.asarray(p.levels, dtype=float)
+            if p.levels is not None
+            else np.linspace(p.low, p.high, int(response_points))
+        )
+        for g in grid:
+            r = opt_values.copy()
+            r[j] = g
+            cut_rows.append(r)
+            cut_meta.append((p.name, float(g)))
+    tvc, _, validc = cache.rows(np.array(cut_rows))
+    return pd.DataFrame(
+        [
+            {
+                "parameter": n,
+                "value": g,
+                "valid": bool(validc[i]),
+                **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)},
+            }
+            for i, (n, g) in enumerate(cut_meta)
+        ]
+    )
+
+
+def _history_table(cache: _Cache, X: np.ndarray, tvh: np.ndarray, qvh: np.ndarray, validh: np.ndarray) -> Any:
+    """Every design evaluated, with its targets, quantities and validity."""
+    import pandas as pd
+
+    hist = pd.DataFrame(X, columns=list(cache.space.names))
+    for k, t in enumerate(cache.targets):
+        hist[t.label] = tvh[:, k]
+    for k, q in enumerate(cache.quantities):
+        hist[q] = qvh[:, k]
+    hist["valid"] = validh
+    return hist
+
+
+def _explored_front(
+    cache: _Cache,
+    problem: Problem,
+    pareto: tuple[Target, Target],
+    hist: Any,
+    tvh: np.ndarray,
+    qvh: np.ndarray,
+    validh: np.ndarray,
+) -> Any:
+    """The non-dominated feasible designs among all those evaluated, by the first Pareto objective."""
+    f1, f2 = pareto
+    feas = validh.copy()
+    qi = 0
+    for c in problem.constraints:
+        v = tvh[:, cache.targets.index(c.target)] if c.target is not None else qvh[:, qi]
+        if c.target is None:
+            qi += 1
+        feas &= (np.nan_to_num(v, nan=np.inf) >= (-np.inf if c.low is None else c.low)) & (
+            np.nan_to_num(v, nan=np.inf) <= (np.inf if c.high is None else c.high)
+        )
+    fpair = np.column_stack([tvh[:, cache.targets.index(f1)], tvh[:, cache.targets.index(f2)]])
+    fpair[~feas] = np.nan
+    return hist[pareto_mask(fpair)].sort_values(f1.label).reset_index(drop=True)
 
 
 def cache_len(cache: _Cache) -> int:

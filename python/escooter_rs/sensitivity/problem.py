@@ -240,100 +240,8 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
             "[objective] output = ...",
         )
     objective = _target(rest["objective"], study, "objective")
-    cons = []
-    raw = rest.get("constraints", [])
-    if isinstance(raw, Mapping) or not isinstance(raw, Sequence):
-        raise ParameterError(
-            "constraints are an array of tables: [[constraints]]", "constraints", repr(raw), "[[constraints]] ..."
-        )
-    for i, c in enumerate(raw):
-        where = f"constraints[{i}]"
-        if not isinstance(c, Mapping):
-            raise ParameterError(f"`{where}` must be a table", where, repr(c), "a table")
-        bad = sorted(set(c) - {"output", "speed", "quantity", "min", "max"})
-        if bad:
-            raise ParameterError(
-                f"unknown key(s) {bad} in `{where}` (known: output, speed, quantity, min, max)",
-                f"{where}.{bad[0]}",
-                repr(bad),
-                "output, speed, quantity, min, max",
-            )
-        lo, hi = _bound(c, "min", where), _bound(c, "max", where)
-        if lo is None and hi is None:
-            raise ParameterError(
-                f"`{where}` bounds nothing: give `min`, `max` or both", where, repr(dict(c)), "min and/or max"
-            )
-        if lo is not None and hi is not None and not lo <= hi:
-            raise ParameterError(
-                f"`{where}`: min = {lo:g} is above max = {hi:g}", f"{where}.min", repr(lo), "min <= max"
-            )
-        if ("output" in c) == ("quantity" in c):
-            raise ParameterError(
-                f"`{where}` needs either `output` (with `speed`) or `quantity`",
-                where,
-                repr(dict(c)),
-                "output | quantity",
-            )
-        if "output" in c:
-            cons.append(
-                Constraint(lo, hi, target=_target({k: c[k] for k in ("output", "speed") if k in c}, study, where))
-            )
-        else:
-            q = c["quantity"]
-            if not isinstance(q, str):
-                raise ParameterError(
-                    f"`{where}.quantity` must be a name", f"{where}.quantity", repr(q), ", ".join(QUANTITIES)
-                )
-            if q not in QUANTITIES:
-                try:
-                    v = study.base.get(q)
-                except ParameterError:
-                    raise ParameterError(
-                        f"`{where}.quantity` = {q!r} is neither a static quantity ({', '.join(QUANTITIES)}) nor a "
-                        "key path of the model",
-                        f"{where}.quantity",
-                        repr(q),
-                        ", ".join(QUANTITIES) + " | a key path",
-                    ) from None
-                if isinstance(v, bool) or not isinstance(v, (int, float)):
-                    raise ParameterError(
-                        f"`{where}.quantity` = {q!r}: the model's value there is {v!r}, not a number",
-                        f"{where}.quantity",
-                        repr(q),
-                        "a numeric key path",
-                    )
-            cons.append(Constraint(lo, hi, quantity=q))
-    pareto = None
-    points = 7
-    if "pareto" in rest:
-        p = rest["pareto"]
-        if not isinstance(p, Mapping):
-            raise ParameterError("[pareto] must be a table", "pareto", repr(p), "objectives = [..., ...], points = N")
-        bad = sorted(set(p) - {"objectives", "points"})
-        if bad:
-            raise ParameterError(
-                f"unknown key(s) {bad} in [pareto] (known: objectives, points)",
-                f"pareto.{bad[0]}",
-                repr(bad),
-                "objectives, points",
-            )
-        objs = p.get("objectives")
-        if not isinstance(objs, Sequence) or isinstance(objs, str) or len(objs) != 2:
-            raise ParameterError(
-                '`pareto.objectives` must be two targets, e.g. [{output = "deck_az.a_w_ms2"}, {output = "front.dlc"}]',
-                "pareto.objectives",
-                repr(objs),
-                "two {output, speed} tables",
-            )
-        pareto = (_target(objs[0], study, "pareto.objectives[0]"), _target(objs[1], study, "pareto.objectives[1]"))
-        if pareto[0] == pareto[1]:
-            raise ParameterError(
-                "`pareto.objectives` names the same target twice",
-                "pareto.objectives",
-                repr(objs),
-                "two different targets",
-            )
-        points = check.integer("pareto.points", p.get("points", 7), minimum=3, maximum=50)
+    cons = _constraints(rest.get("constraints", []), study)
+    pareto, points = _pareto(rest["pareto"], study) if "pareto" in rest else (None, 7)
     return Problem(
         objective,
         tuple(cons),
@@ -342,3 +250,100 @@ def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:
         _settings(OptimiserSettings, rest.get("optimiser"), "optimiser"),
         _settings(ReevaluateSettings, rest.get("reevaluate"), "reevaluate"),
     )
+
+
+def _constraints(raw: Any, study: Study) -> list[Constraint]:
+    """The spec's [[constraints]], each bounding an output at a speed or a static quantity."""
+    if isinstance(raw, Mapping) or not isinstance(raw, Sequence):
+        raise ParameterError(
+            "constraints are an array of tables: [[constraints]]", "constraints", repr(raw), "[[constraints]] ..."
+        )
+    return [_constraint(c, study, f"constraints[{i}]") for i, c in enumerate(raw)]
+
+
+def _constraint(c: Any, study: Study, where: str) -> Constraint:
+    """One [[constraints]] table: its bounds and either an output (with a speed) or a quantity."""
+    if not isinstance(c, Mapping):
+        raise ParameterError(f"`{where}` must be a table", where, repr(c), "a table")
+    bad = sorted(set(c) - {"output", "speed", "quantity", "min", "max"})
+    if bad:
+        raise ParameterError(
+            f"unknown key(s) {bad} in `{where}` (known: output, speed, quantity, min, max)",
+            f"{where}.{bad[0]}",
+            repr(bad),
+            "output, speed, quantity, min, max",
+        )
+    lo, hi = _bound(c, "min", where), _bound(c, "max", where)
+    if lo is None and hi is None:
+        raise ParameterError(
+            f"`{where}` bounds nothing: give `min`, `max` or both", where, repr(dict(c)), "min and/or max"
+        )
+    if lo is not None and hi is not None and not lo <= hi:
+        raise ParameterError(f"`{where}`: min = {lo:g} is above max = {hi:g}", f"{where}.min", repr(lo), "min <= max")
+    if ("output" in c) == ("quantity" in c):
+        raise ParameterError(
+            f"`{where}` needs either `output` (with `speed`) or `quantity`",
+            where,
+            repr(dict(c)),
+            "output | quantity",
+        )
+    if "output" in c:
+        return Constraint(lo, hi, target=_target({k: c[k] for k in ("output", "speed") if k in c}, study, where))
+    return Constraint(lo, hi, quantity=_quantity(c["quantity"], study, where))
+
+
+def _quantity(q: Any, study: Study, where: str) -> str:
+    """A constraint's quantity: a static quantity's name or a numeric key path of the model."""
+    if not isinstance(q, str):
+        raise ParameterError(f"`{where}.quantity` must be a name", f"{where}.quantity", repr(q), ", ".join(QUANTITIES))
+    if q not in QUANTITIES:
+        try:
+            v = study.base.get(q)
+        except ParameterError:
+            raise ParameterError(
+                f"`{where}.quantity` = {q!r} is neither a static quantity ({', '.join(QUANTITIES)}) nor a "
+                "key path of the model",
+                f"{where}.quantity",
+                repr(q),
+                ", ".join(QUANTITIES) + " | a key path",
+            ) from None
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ParameterError(
+                f"`{where}.quantity` = {q!r}: the model's value there is {v!r}, not a number",
+                f"{where}.quantity",
+                repr(q),
+                "a numeric key path",
+            )
+    return q
+
+
+def _pareto(p: Any, study: Study) -> tuple[tuple[Target, Target], int]:
+    """The spec's [pareto]: its two objectives and its number of points."""
+    if not isinstance(p, Mapping):
+        raise ParameterError("[pareto] must be a table", "pareto", repr(p), "objectives = [..., ...], points = N")
+    bad = sorted(set(p) - {"objectives", "points"})
+    if bad:
+        raise ParameterError(
+            f"unknown key(s) {bad} in [pareto] (known: objectives, points)",
+            f"pareto.{bad[0]}",
+            repr(bad),
+            "objectives, points",
+        )
+    objs = p.get("objectives")
+    if not isinstance(objs, Sequence) or isinstance(objs, str) or len(objs) != 2:
+        raise ParameterError(
+            '`pareto.objectives` must be two targets, e.g. [{output = "deck_az.a_w_ms2"}, {output = "front.dlc"}]',
+            "pareto.objectives",
+            repr(objs),
+            "two {output, speed} tables",
+        )
+    pareto = (_target(objs[0], study, "pareto.objectives[0]"), _target(objs[1], study, "pareto.objectives[1]"))
+    if pareto[0] == pareto[1]:
+        raise ParameterError(
+            "`pareto.objectives` names the same target twice",
+            "pareto.objectives",
+            repr(objs),
+            "two different targets",
+        )
+    points = check.integer("pareto.points", p.get("points", 7), minimum=3, maximum=50)
+    return pareto, points

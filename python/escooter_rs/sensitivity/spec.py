@@ -137,6 +137,24 @@ class Study:
         """Everything checkable without running: ParameterError naming the spec key."""
         check.one_of("study.evaluator", self.evaluator, EVALUATORS)
         self.space.check(self.base, model=self.evaluator != "ishigami")
+        self._check_outputs()
+        if self.evaluator == "ishigami":
+            return
+        speeds = check.speeds_kmh("study.speeds_kmh", self.speeds_kmh)
+        if len(set(speeds)) != len(speeds):
+            raise ParameterError(
+                f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds"
+            )
+        if self.speed_weights is not None:
+            self._check_speed_weights(len(speeds))
+        if self.evaluator == "eq13":
+            self._check_eq13_parameters()
+            return
+        self._check_method()
+        self._check_runs(speeds)
+
+    def _check_outputs(self) -> None:
+        """At least one output, none given twice."""
         if not self.outputs:
             raise ParameterError(
                 'no outputs: give e.g. outputs = ["deck_az.a_w_ms2"] in [study]',
@@ -147,42 +165,42 @@ class Study:
         names = [o.name for o in self.outputs]
         if len(set(names)) != len(names):
             raise ParameterError(f"an output is given twice: {names}", "study.outputs", repr(names), "distinct outputs")
-        if self.evaluator == "ishigami":
-            return
-        speeds = check.speeds_kmh("study.speeds_kmh", self.speeds_kmh)
-        if len(set(speeds)) != len(speeds):
-            raise ParameterError(
-                f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds"
-            )
-        if self.speed_weights is not None:
-            if len(self.speed_weights) != len(speeds):
-                raise ParameterError(
-                    f"{len(self.speed_weights)} speed_weights for {len(speeds)} speeds",
-                    "study.speed_weights",
-                    repr(list(self.speed_weights)),
-                    f"{len(speeds)} time shares",
-                )
-            for w in self.speed_weights:
-                check.non_negative("study.speed_weights", w)
-            if not sum(self.speed_weights) > 0:
-                raise ParameterError(
-                    "speed_weights are all zero",
-                    "study.speed_weights",
-                    repr(list(self.speed_weights)),
-                    "time shares >= 0 with a positive sum",
-                )
-        if self.evaluator == "eq13":
-            from .functions import EQ13_PARAMETERS
 
-            bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
-            if bad:
-                raise ParameterError(
-                    f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables",
-                    "parameters",
-                    repr(bad),
-                    ", ".join(EQ13_PARAMETERS),
-                )
-            return
+    def _check_speed_weights(self, n_speeds: int) -> None:
+        """One time share >= 0 per speed, with a positive sum."""
+        weights = self.speed_weights or ()
+        if len(weights) != n_speeds:
+            raise ParameterError(
+                f"{len(weights)} speed_weights for {n_speeds} speeds",
+                "study.speed_weights",
+                repr(list(weights)),
+                f"{n_speeds} time shares",
+            )
+        for w in weights:
+            check.non_negative("study.speed_weights", w)
+        if not sum(weights) > 0:
+            raise ParameterError(
+                "speed_weights are all zero",
+                "study.speed_weights",
+                repr(list(weights)),
+                "time shares >= 0 with a positive sum",
+            )
+
+    def _check_eq13_parameters(self) -> None:
+        """Eq. 13's parameters only: it is a function of the frame's mass geometry."""
+        from .functions import EQ13_PARAMETERS
+
+        bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
+        if bad:
+            raise ParameterError(
+                f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables",
+                "parameters",
+                repr(bad),
+                ", ".join(EQ13_PARAMETERS),
+            )
+
+    def _check_method(self) -> None:
+        """The method and the outputs it can give."""
         check.one_of("study.method", self.method, METHODS)
         if self.method in ("spectral", "linearised"):
             for o in self.outputs:
@@ -194,6 +212,9 @@ class Study:
                         repr(o.name),
                         f"figures {', '.join(SPECTRAL_FIGURES)} with method {self.method!r}",
                     )
+
+    def _check_runs(self, speeds: Sequence[float]) -> None:
+        """The run settings of the model evaluator: realisations, seed, batches, length, step, road."""
         check.integer("study.n_realisations", self.n_realisations, minimum=2 if self.method == "mc" else 1)
         check.integer("study.seed", self.seed, minimum=0, maximum=2**63 - 1)
         check.integer("study.realisation_offset", self.realisation_offset, minimum=0)
