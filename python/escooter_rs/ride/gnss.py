@@ -57,13 +57,8 @@ def _find(names: list[str], patterns: tuple[str, ...]) -> int | None:
     return None
 
 
-def read_gnss(path: str | Path) -> GnssTrack:
-    """The fixes of a GNSS export (see the module doc)."""
-    path = Path(path)
-    try:
-        lines = path.read_text(errors="replace").splitlines()
-    except OSError as e:
-        raise RecordingFormatError(f"cannot read the GNSS file {path}: {e.strerror or e}", str(path)) from None
+def _header_row(path: Path, lines: list[str]) -> int:
+    """The index of the header line: the first of the first 20 naming Lat and Lon columns."""
     header_row = next(
         (i for i, line in enumerate(lines[:20]) if re.search(r"\blat", line, re.I) and re.search(r"\blon", line, re.I)),
         None,
@@ -79,6 +74,37 @@ def read_gnss(path: str | Path) -> GnssTrack:
             "...)",
             str(path),
         )
+    return header_row
+
+
+def _fixes(
+    lines: list[str], sep: str, i_t: int, i_lat: int, i_lon: int, i_v: int | None
+) -> tuple[list[tuple[float, float, float, float]], int]:
+    """(time, latitude, longitude, speed) of each non-empty line with a readable time, and how many had none."""
+    rows = []
+    bad_time = 0
+    for line in lines:
+        cells = line.rstrip().rstrip(sep).split(sep)
+        if not line.strip():
+            continue
+        t = _number(cells, i_t)
+        if not np.isfinite(t):
+            bad_time += 1
+            continue
+        rows.append(
+            (t, _number(cells, i_lat), _number(cells, i_lon), _number(cells, i_v) if i_v is not None else np.nan)
+        )
+    return rows, bad_time
+
+
+def read_gnss(path: str | Path) -> GnssTrack:
+    """The fixes of a GNSS export (see the module doc)."""
+    path = Path(path)
+    try:
+        lines = path.read_text(errors="replace").splitlines()
+    except OSError as e:
+        raise RecordingFormatError(f"cannot read the GNSS file {path}: {e.strerror or e}", str(path)) from None
+    header_row = _header_row(path, lines)
     header = lines[header_row]
     sep = ";" if ";" in header else ("\t" if "\t" in header else ",")
     names = [n.strip() for n in header.rstrip().rstrip(sep).split(sep)]
@@ -109,19 +135,7 @@ def read_gnss(path: str | Path) -> GnssTrack:
             str(path),
             names[i_v],
         )  # type: ignore[index]
-    rows = []
-    bad_time = 0
-    for line in lines[header_row + 1 :]:
-        cells = line.rstrip().rstrip(sep).split(sep)
-        if not line.strip():
-            continue
-        t = _number(cells, i_t)
-        if not np.isfinite(t):
-            bad_time += 1
-            continue
-        rows.append(
-            (t, _number(cells, i_lat), _number(cells, i_lon), _number(cells, i_v) if i_v is not None else np.nan)
-        )
+    rows, bad_time = _fixes(lines[header_row + 1 :], sep, i_t, i_lat, i_lon, i_v)
     if not rows:
         raise RecordingFormatError(
             f"GNSS file {path} has a header and no fixes: a ride needs its GNSS fixes", str(path)
