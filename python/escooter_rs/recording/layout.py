@@ -172,26 +172,8 @@ def _refuse_if_no_samples(body: list[tuple[int, str]], file: str) -> None:
     )
 
 
-def sniff_layout(
-    lines: list[str],
-    file: str,
-    *,
-    sep: str | None = None,
-    decimal: str | None = None,
-    skip_rows: int | None = None,
-    has_header: bool | None = None,
-) -> Layout:
-    """Find the separator, decimal mark, header line and first data row of ``lines``.
-
-    Detection: the separator is the first of tab, semicolon, comma, bar, whitespace that
-    splits the last (up to 50) non-comment lines into the same number (>= 2) of fields; the
-    decimal mark is the comma if the data cells use one (and the separator is not the
-    comma); the first data row is the first line after which every line is a data row (numbers,
-    clock times); the header is the line just above it unless that line is itself data; the
-    lines above the header are a preamble (skipped, said in the notes). ``skip_rows`` skips that
-    many lines and takes the next one as the header.
-    """
-    notes: list[str] = []
+def _data_lines(lines: list[str], file: str, skip_rows: int | None) -> tuple[list[tuple[int, str]], int]:
+    """The non-empty, non-comment lines (1-based line number, text) after ``skip_rows``; the comments' count."""
     body = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not _is_comment(ln)]
     n_comments = sum(1 for ln in lines if ln.strip() and _is_comment(ln))
     if not body:
@@ -202,27 +184,30 @@ def sniff_layout(
         body = [(n, ln) for n, ln in body if n > skip_rows]
         if not body:
             raise RecordingFormatError(f"{file}: nothing left after skipping {skip_rows} lines", file, None, skip_rows)
+    return body, n_comments
+
+
+def _detect_separator(body: list[tuple[int, str]], file: str) -> str:
+    """The first separator that splits the last (up to 50) lines into one number (>= 2) of fields."""
     tail = body[-50:]
-    if sep is None:
-        for cand in SEPARATORS:
-            counts = {len(_trim_trailing_empty(split_fields(ln, cand))) for _, ln in tail}
-            if len(counts) == 1 and counts.pop() >= 2:
-                sep = cand
-                break
-        if sep is None:
-            _refuse_if_no_samples(body, file)
-            if all(len(split_fields(ln, ",")) == 1 for _, ln in tail):
-                sep = ","  # one column
-            else:
-                raise RecordingFormatError(
-                    f"{file}: cannot tell the separator: the last lines do not split into the same number of fields "
-                    "on tab, semicolon, comma, bar or whitespace; give --sep",
-                    file,
-                    None,
-                    tail[0][0],
-                )
-        notes.append(f"separator: {sep_name(sep)} (detected; --sep to override)")
-    rows = [(n, _trim_trailing_empty(split_fields(ln, sep))) for n, ln in body]
+    for cand in SEPARATORS:
+        counts = {len(_trim_trailing_empty(split_fields(ln, cand))) for _, ln in tail}
+        if len(counts) == 1 and counts.pop() >= 2:
+            return cand
+    _refuse_if_no_samples(body, file)
+    if all(len(split_fields(ln, ",")) == 1 for _, ln in tail):
+        return ","  # one column
+    raise RecordingFormatError(
+        f"{file}: cannot tell the separator: the last lines do not split into the same number of fields "
+        "on tab, semicolon, comma, bar or whitespace; give --sep",
+        file,
+        None,
+        tail[0][0],
+    )
+
+
+def _decimal_mark(rows: list[tuple[int, list[str]]], sep: str, decimal: str | None, file: str, notes: list[str]) -> str:
+    """The decimal mark: ``decimal`` checked, or detected from the last (up to 200) rows."""
     if decimal is None:
         decimal, ambiguous = _choose_decimal([r for _, r in rows[-200:]], sep)
         if ambiguous:
@@ -243,30 +228,44 @@ def sniff_layout(
             None,
             None,
         )
+    return decimal
+
+
+def _first_data_row(
+    rows: list[tuple[int, list[str]]], body: list[tuple[int, str]], sep: str, decimal: str, file: str
+) -> int:
+    """The index in ``rows`` of the first data row; an error naming the last line where there is none."""
     # First data row: the first line as wide as the data (the commonest width of the last
     # lines) that is a data row, with most of the (up to) seven after it data rows too. A bad
     # cell further down is then the reader's to report, naming its line.
     widths = [len(r) for _, r in rows[-50:]]
     data_width = max(set(widths), key=widths.count)
-    start = len(rows)
     for k in range(len(rows)):
         if len(rows[k][1]) != data_width or not _data_cells(rows[k][1], decimal):
             continue
         ahead = rows[k + 1 : k + 8]
         if 2 * sum(_data_cells(r, decimal) for _, r in ahead) >= len(ahead):
-            start = k
-            break
-    if start == len(rows):
-        _refuse_if_no_samples(body, file)
-        n, r = rows[-1]
-        raise RecordingFormatError(
-            f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal "
-            f"{decimal!r})",
-            file,
-            None,
-            n,
-        )
-    width = max(len(r) for _, r in rows[start:])
+            return k
+    _refuse_if_no_samples(body, file)
+    n, r = rows[-1]
+    raise RecordingFormatError(
+        f"{file}: line {n}: {sep.join(r)[:80]!r} is not a row of numbers (separator {sep_name(sep)}, decimal "
+        f"{decimal!r})",
+        file,
+        None,
+        n,
+    )
+
+
+def _header_above(
+    rows: list[tuple[int, list[str]]],
+    start: int,
+    file: str,
+    skip_rows: int | None,
+    has_header: bool | None,
+    notes: list[str],
+) -> tuple[int | None, tuple[str, ...]]:
+    """The header line's number and names (None, () where there is none); the skipped lines go to ``notes``."""
     header_line: int | None = None
     header: tuple[str, ...] = ()
     if has_header is not False and (skip_rows is not None or start > 0):
@@ -286,7 +285,6 @@ def sniff_layout(
                     bad[0],
                 )
             pre = [n for n, _ in rows[:idx]]
-            skipped = (skip_rows or 0) + len(pre)
             if skip_rows is not None and skip_rows:
                 notes.append(f"skipped lines 1-{skip_rows} (--skip-rows)")
             elif pre:
@@ -294,7 +292,38 @@ def sniff_layout(
                     f"skipped {len(pre)} preamble line(s) before the header (lines {pre[0]}-{pre[-1]}; --skip-rows "
                     "to set)"
                 )
-            del skipped
+    return header_line, header
+
+
+def sniff_layout(
+    lines: list[str],
+    file: str,
+    *,
+    sep: str | None = None,
+    decimal: str | None = None,
+    skip_rows: int | None = None,
+    has_header: bool | None = None,
+) -> Layout:
+    """Find the separator, decimal mark, header line and first data row of ``lines``.
+
+    Detection: the separator is the first of tab, semicolon, comma, bar, whitespace that
+    splits the last (up to 50) non-comment lines into the same number (>= 2) of fields; the
+    decimal mark is the comma if the data cells use one (and the separator is not the
+    comma); the first data row is the first line after which every line is a data row (numbers,
+    clock times); the header is the line just above it unless that line is itself data; the
+    lines above the header are a preamble (skipped, said in the notes). ``skip_rows`` skips that
+    many lines and takes the next one as the header.
+    """
+    notes: list[str] = []
+    body, n_comments = _data_lines(lines, file, skip_rows)
+    if sep is None:
+        sep = _detect_separator(body, file)
+        notes.append(f"separator: {sep_name(sep)} (detected; --sep to override)")
+    rows = [(n, _trim_trailing_empty(split_fields(ln, sep))) for n, ln in body]
+    decimal = _decimal_mark(rows, sep, decimal, file, notes)
+    start = _first_data_row(rows, body, sep, decimal, file)
+    width = max(len(r) for _, r in rows[start:])
+    header_line, header = _header_above(rows, start, file, skip_rows, has_header, notes)
     if has_header and header_line is None:
         raise RecordingFormatError(
             f"{file}: no header line above the first data row (line {rows[start][0]})", file, None, rows[start][0]

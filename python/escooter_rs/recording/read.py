@@ -279,6 +279,52 @@ def _default_columns(table: Table, time_j: int | None) -> list[int]:
     )
 
 
+def _time_column_index(table: Table, time_column: str | int | None, fs_hz: float | None) -> int | None:
+    """The time column's index (``"auto"``: found by name), or None where ``fs_hz`` replaces it."""
+    file = table.file
+    time_j: int | None = None
+    if time_column == "auto":
+        time_j = find_time_column(table)
+        if time_j is None and fs_hz is None:
+            raise RecordingFormatError(
+                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or "
+                "--fs-hz F",
+                file,
+                None,
+                table.layout.header_line,
+            )
+    elif time_column is not None:
+        time_j = table.column_index(time_column)
+    if fs_hz is None and time_j is None:
+        raise ParameterError("give fs_hz or a time column", "fs_hz", "None", "a sample rate in Hz or a time column")
+    return time_j
+
+
+def _column_unit(
+    name: str, a: npt.NDArray[np.float64], unit_given: str | None, cnotes: list[str], warns: list[str]
+) -> str:
+    """A column's unit: ``--units``, else its header's, else m/s² (with a warning where it looks like g)."""
+    hdr_unit = un.unit_from_header(name)
+    if unit_given:
+        unit = unit_given
+        cnotes.append(f"{name!r}: values in {unit} (--units)")
+        if hdr_unit and hdr_unit != unit:
+            warns.append(f"{name!r}: --units {unit} overrides the header's unit {hdr_unit}")
+    elif hdr_unit:
+        unit = hdr_unit
+        cnotes.append(f"{name!r}: values in {unit} (from the header)")
+    else:
+        unit = "m/s2"
+        why = un.looks_like_g(a)
+        if why:
+            warns.append(
+                f"{name!r} LOOKS LIKE g, NOT m/s²: {why}. The values are taken as m/s² (no unit in the header): "
+                f"if they are in g, give --units g (a_w would be 9.81 times higher); --units m/s2 silences this"
+            )
+        cnotes.append(f"{name!r}: values taken as m/s² (no unit in the header; --units to set)")
+    return unit
+
+
 def read_recordings(
     path: str | Path,
     columns: Sequence[str | int] | None = None,
@@ -309,21 +355,7 @@ def read_recordings(
         )
     if fs_hz is not None:
         fs_hz = check.positive("fs_hz", fs_hz)
-    time_j: int | None = None
-    if time_column == "auto":
-        time_j = find_time_column(table)
-        if time_j is None and fs_hz is None:
-            raise RecordingFormatError(
-                f"{file}: no time column found (columns: {', '.join(table.header)}); give --time-column NAME or "
-                "--fs-hz F",
-                file,
-                None,
-                table.layout.header_line,
-            )
-    elif time_column is not None:
-        time_j = table.column_index(time_column)
-    if fs_hz is None and time_j is None:
-        raise ParameterError("give fs_hz or a time column", "fs_hz", "None", "a sample rate in Hz or a time column")
+    time_j = _time_column_index(table, time_column, fs_hz)
     col_js = _default_columns(table, time_j) if columns is None else [table.column_index(c) for c in columns]
     values = np.column_stack([table.numbers_at(j) for j in col_js])
     lines = table.lines
@@ -359,24 +391,7 @@ def read_recordings(
         a = values[:, k]
         cnotes = list(notes)
         warns: list[str] = []
-        hdr_unit = un.unit_from_header(name)
-        if unit_given:
-            unit = unit_given
-            cnotes.append(f"{name!r}: values in {unit} (--units)")
-            if hdr_unit and hdr_unit != unit:
-                warns.append(f"{name!r}: --units {unit} overrides the header's unit {hdr_unit}")
-        elif hdr_unit:
-            unit = hdr_unit
-            cnotes.append(f"{name!r}: values in {unit} (from the header)")
-        else:
-            unit = "m/s2"
-            why = un.looks_like_g(a)
-            if why:
-                warns.append(
-                    f"{name!r} LOOKS LIKE g, NOT m/s²: {why}. The values are taken as m/s² (no unit in the header): "
-                    f"if they are in g, give --units g (a_w would be 9.81 times higher); --units m/s2 silences this"
-                )
-            cnotes.append(f"{name!r}: values taken as m/s² (no unit in the header; --units to set)")
+        unit = _column_unit(name, a, unit_given, cnotes, warns)
         a = un.to_ms2(a, unit)
         dc = None
         if not keep_dc:

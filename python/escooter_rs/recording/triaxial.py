@@ -27,6 +27,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -227,6 +228,157 @@ def _jitter_rms(dt: npt.NDArray[np.float64]) -> tuple[float, float]:
     return float(np.sqrt(np.mean((near / med - 1.0) ** 2))), med
 
 
+def _checked_options(
+    time_unit: str | None, fs_hz: float | None, resample_hz: float | None, max_jitter_frac: float | None
+) -> tuple[float | None, float | None]:
+    """The time options checked (before any reading): ``fs_hz`` and ``resample_hz`` as floats."""
+    if time_unit is not None and time_unit not in tb.TIME_UNITS:
+        raise ParameterError(
+            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
+            "time_unit",
+            repr(time_unit),
+            "s | ms | us | ns",
+        )
+    if fs_hz is not None:
+        fs_hz = check.positive("fs_hz", fs_hz)
+    if resample_hz is not None:
+        resample_hz = check.positive("resample_hz", resample_hz)
+    if max_jitter_frac is not None and not max_jitter_frac >= 0:
+        raise ParameterError(
+            f"invalid parameter `max_jitter_frac` = {max_jitter_frac!r}: must be >= 0",
+            "max_jitter_frac",
+            repr(max_jitter_frac),
+            ">= 0",
+        )
+    return fs_hz, resample_hz
+
+
+def _read_columns(
+    file: str,
+    data: bytes,
+    axes: Sequence[str | int] | None,
+    time_column: str | int | None,
+    fs_hz: float | None,
+    time_unit: str | None,
+    *,
+    sep: str | None,
+    decimal: str | None,
+    skip_rows: int | None,
+) -> tuple[Table, int | None, list[int], npt.NDArray[np.float64], tb.TimeBase | None, Any, str | None]:
+    """The table, time column, axis columns, their values, the time base, line numbers, first time cell."""
+    # A long regular file is parsed at once (fastread); anything else, or anything the fast
+    # path cannot read exactly, cell by cell, whose errors name the line.
+    fast = None
+    got = read_head(file, data, sep=sep, decimal=decimal, skip_rows=skip_rows)
+    if got is not None:
+        head, text = got
+        time_j, cols = _columns(head, axes, time_column, fs_hz)
+        fast = fast_columns(head, text, cols, time_j, time_unit=time_unit)
+    if fast is not None:
+        table = fast.head
+        values = np.column_stack([fast.values[j] for j in cols])
+        tbase = fast.time
+        lines = fast.lines
+        tcells0 = None if time_j is None else head.cells[time_j][0]
+    else:
+        table = read_table(file, sep=sep, decimal=decimal, skip_rows=skip_rows, data=data)
+        time_j, cols = _columns(table, axes, time_column, fs_hz)
+        values = np.column_stack([table.numbers_at(j) for j in cols])
+        lines = table.lines
+        tbase = None
+        tcells0 = None
+        if time_j is not None:
+            tbase = tb.parse_time_column(
+                table.cells[time_j], lines, table.header[time_j], file, decimal=table.layout.decimal, unit=time_unit
+            )
+            tcells0 = table.cells[time_j][0]
+    return table, time_j, cols, values, tbase, lines, tcells0
+
+
+def _check_magnitudes(file: str, table: Table, cols: list[int], values: npt.NDArray[np.float64], lines: Any) -> None:
+    """No value beyond what an accelerometer reads (a damaged row): the error names its line and column."""
+    big = np.abs(values) > MAX_ABS_VALUE
+    if big.any():
+        i, k = np.argwhere(big)[0]
+        line, name = int(lines[i]), table.header[cols[k]]
+        raise RecordingFormatError(
+            f"{file}: line {line}, column {name!r}: {values[i, k]:.6g} is no acceleration an accelerometer reads "
+            f"(|value| > {MAX_ABS_VALUE:g}); a damaged row?",
+            file,
+            name,
+            line,
+        )
+
+
+def _on_time_column(
+    file: str,
+    tname: str,
+    tbase: tb.TimeBase,
+    lines: Any,
+    values: npt.NDArray[np.float64],
+    notes: list[str],
+    resample_hz: float | None,
+    max_jitter_frac: float | None,
+    max_gap_s: float | None,
+) -> tuple[npt.NDArray[np.float64], float, float, bool]:
+    """The values on a uniform grid from the time column: (values, rate, source rate, resampled).
+
+    Uniform time stamps are kept; irregular ones (or any with ``resample_hz``) are resampled,
+    unless their jitter exceeds ``max_jitter_frac``. Notes on what was done go to ``notes``.
+    """
+    resampled = False
+    t = tbase.t_s
+    if t.size < 4:
+        raise RecordingFormatError(
+            f"{file}: {t.size} samples: too few for a recording (time column {tname!r})", file, tname, None
+        )
+    dt = np.diff(t)
+    if dt.size and np.any(dt < 0):
+        tb.check_uniform(tbase, lines, tname, file)  # names the line where time goes back
+    span = float(t[-1] - t[0])
+    if span <= 0:
+        raise RecordingFormatError(f"{file}: time column {tname!r} never increases", file, tname, int(lines[0]))
+    source_rate = (t.size - 1) / span
+    uniform = True
+    try:
+        rate = tb.check_uniform(tbase, lines, tname, file)
+    except RecordingFormatError:
+        uniform = False
+    if uniform and resample_hz is None:
+        notes.append(f"sample rate {rate:.6g} Hz from the time column (uniform)")
+    else:
+        pos = dt[dt > 0]
+        jit, med = _jitter_rms(pos) if pos.size else (0.0, 0.0)
+        bound = 4.0 * med if max_gap_s is None else float(max_gap_s)
+        if not uniform and pos.size and max_jitter_frac is not None and np.max(pos) <= bound and jit > max_jitter_frac:
+            raise RecordingFormatError(
+                f"{file}: time column {tname!r}: the steps jitter by {100 * jit:.3g} % RMS of the median step "
+                f"{med:.6g} s, more than the {100 * max_jitter_frac:g} % resampled without asking; give "
+                f"--max-jitter-frac {math.ceil(jit * 100) / 100:g} to resample them onto a uniform grid anyway",
+                file,
+                tname,
+                None,
+            )
+        target = resample_hz if resample_hz is not None else source_rate
+        t, values, rs_notes = tb.resample_uniform(
+            t, values, target, max_gap_s=max_gap_s, lines=lines, name=tname, file=file
+        )
+        rate = float(target)
+        resampled = True
+        if not uniform:
+            notes.append(
+                f"time stamps irregular (steps jitter by {100 * jit:.3g} % RMS of the median {med:.6g} s, "
+                f"largest step {float(np.max(dt)):.6g} s): resampled onto a uniform grid"
+                + (
+                    ""
+                    if resample_hz is not None
+                    else f" at their mean rate {source_rate:.6g} Hz (--resample-hz to set)"
+                )
+            )
+        notes += rs_notes
+    return values, rate, source_rate, resampled
+
+
 def read_triaxial(
     path: str | Path,
     *,
@@ -256,67 +408,17 @@ def read_triaxial(
         data, file = _read_bytes(path)
     else:
         file = str(path)
-    if time_unit is not None and time_unit not in tb.TIME_UNITS:
-        raise ParameterError(
-            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
-            "time_unit",
-            repr(time_unit),
-            "s | ms | us | ns",
-        )
-    if fs_hz is not None:
-        fs_hz = check.positive("fs_hz", fs_hz)
-    if resample_hz is not None:
-        resample_hz = check.positive("resample_hz", resample_hz)
-    if max_jitter_frac is not None and not max_jitter_frac >= 0:
-        raise ParameterError(
-            f"invalid parameter `max_jitter_frac` = {max_jitter_frac!r}: must be >= 0",
-            "max_jitter_frac",
-            repr(max_jitter_frac),
-            ">= 0",
-        )
-    # A long regular file is parsed at once (fastread); anything else, or anything the fast
-    # path cannot read exactly, cell by cell, whose errors name the line.
-    fast = None
-    got = read_head(file, data, sep=sep, decimal=decimal, skip_rows=skip_rows)
-    if got is not None:
-        head, text = got
-        time_j, cols = _columns(head, axes, time_column, fs_hz)
-        fast = fast_columns(head, text, cols, time_j, time_unit=time_unit)
-    if fast is not None:
-        table = fast.head
-        values = np.column_stack([fast.values[j] for j in cols])
-        tbase = fast.time
-        lines = fast.lines
-        tcells0 = None if time_j is None else head.cells[time_j][0]
-    else:
-        table = read_table(file, sep=sep, decimal=decimal, skip_rows=skip_rows, data=data)
-        time_j, cols = _columns(table, axes, time_column, fs_hz)
-        values = np.column_stack([table.numbers_at(j) for j in cols])
-        lines = table.lines
-        tbase = None
-        tcells0 = None
-        if time_j is not None:
-            tbase = tb.parse_time_column(
-                table.cells[time_j], lines, table.header[time_j], file, decimal=table.layout.decimal, unit=time_unit
-            )
-            tcells0 = table.cells[time_j][0]
+    fs_hz, resample_hz = _checked_options(time_unit, fs_hz, resample_hz, max_jitter_frac)
+    table, time_j, cols, values, tbase, lines, tcells0 = _read_columns(
+        file, data, axes, time_column, fs_hz, time_unit, sep=sep, decimal=decimal, skip_rows=skip_rows
+    )
     notes = list(table.layout.notes)
     names = tuple(table.header[j] for j in cols)
     notes.append(
         f"axes x, y, z: {', '.join(repr(n) for n in names)}"
         + (" (found by name; --axes to set)" if axes is None else "")
     )
-    big = np.abs(values) > MAX_ABS_VALUE
-    if big.any():
-        i, k = np.argwhere(big)[0]
-        line, name = int(lines[i]), table.header[cols[k]]
-        raise RecordingFormatError(
-            f"{file}: line {line}, column {name!r}: {values[i, k]:.6g} is no acceleration an accelerometer reads "
-            f"(|value| > {MAX_ABS_VALUE:g}); a damaged row?",
-            file,
-            name,
-            line,
-        )
+    _check_magnitudes(file, table, cols, values, lines)
     unit, unit_notes, warns = _axis_units(table, cols, values, units)
     notes += unit_notes
     values = un.to_ms2(values, unit)
@@ -338,61 +440,9 @@ def read_triaxial(
         tname = table.header[time_j]
         notes.append(f"time column {tname!r}: {tbase.how}")
         clock_start = None if tcells0 is None else _clock_start_s(tcells0, tbase.unit, table.layout.decimal)
-        t = tbase.t_s
-        if t.size < 4:
-            raise RecordingFormatError(
-                f"{file}: {t.size} samples: too few for a recording (time column {tname!r})", file, tname, None
-            )
-        dt = np.diff(t)
-        if dt.size and np.any(dt < 0):
-            tb.check_uniform(tbase, lines, tname, file)  # names the line where time goes back
-        span = float(t[-1] - t[0])
-        if span <= 0:
-            raise RecordingFormatError(f"{file}: time column {tname!r} never increases", file, tname, int(lines[0]))
-        source_rate = (t.size - 1) / span
-        uniform = True
-        try:
-            rate = tb.check_uniform(tbase, lines, tname, file)
-        except RecordingFormatError:
-            uniform = False
-        if uniform and resample_hz is None:
-            notes.append(f"sample rate {rate:.6g} Hz from the time column (uniform)")
-        else:
-            pos = dt[dt > 0]
-            jit, med = _jitter_rms(pos) if pos.size else (0.0, 0.0)
-            bound = 4.0 * med if max_gap_s is None else float(max_gap_s)
-            if (
-                not uniform
-                and pos.size
-                and max_jitter_frac is not None
-                and np.max(pos) <= bound
-                and jit > max_jitter_frac
-            ):
-                raise RecordingFormatError(
-                    f"{file}: time column {tname!r}: the steps jitter by {100 * jit:.3g} % RMS of the median step "
-                    f"{med:.6g} s, more than the {100 * max_jitter_frac:g} % resampled without asking; give "
-                    f"--max-jitter-frac {math.ceil(jit * 100) / 100:g} to resample them onto a uniform grid anyway",
-                    file,
-                    tname,
-                    None,
-                )
-            target = resample_hz if resample_hz is not None else source_rate
-            t, values, rs_notes = tb.resample_uniform(
-                t, values, target, max_gap_s=max_gap_s, lines=lines, name=tname, file=file
-            )
-            rate = float(target)
-            resampled = True
-            if not uniform:
-                notes.append(
-                    f"time stamps irregular (steps jitter by {100 * jit:.3g} % RMS of the median {med:.6g} s, "
-                    f"largest step {float(np.max(dt)):.6g} s): resampled onto a uniform grid"
-                    + (
-                        ""
-                        if resample_hz is not None
-                        else f" at their mean rate {source_rate:.6g} Hz (--resample-hz to set)"
-                    )
-                )
-            notes += rs_notes
+        values, rate, source_rate, resampled = _on_time_column(
+            file, tname, tbase, lines, values, notes, resample_hz, max_jitter_frac, max_gap_s
+        )
     n = values.shape[0]
     for msg in notes[len(table.layout.notes) :]:  # read_table logged the layout's
         log.info("%s: %s", file, msg)
