@@ -396,22 +396,7 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--plot draws one channel of one file", "--plot", args.plot, "one file, --column")
         _plot(results[0]["_recs"][0], results[0]["channel"], args.integration_time_s, args.plot)
     if args.json is not None:
-        docs = []
-        for res in results:
-            if "channel" in res and len(results) == 1 and res["channel"]["_extra"]["full"]:
-                d = {k: res["channel"][k] for k in JSON_KEYS}
-            else:
-                d = {"file": res["file"], "notes": res["notes"], "warnings": res["warnings"]}
-                if "channel" in res:
-                    d["channel"] = _public(res["channel"])
-                else:
-                    if "gravity" in res:
-                        d["gravity"] = res["gravity"]
-                    d["axes"] = {a: _public(c) for a, c in res["axes"].items()}
-                    d["vector_sum"] = res["vector_sum"]
-                if res.get("ride") is not None:
-                    d["ride"] = res["ride"]
-            docs.append(d)
+        docs = [_json_document(res, len(results) == 1) for res in results]
         emit_json(args, docs[0] if len(docs) == 1 else docs)
         if json_to_stdout(args):
             # What was assumed goes to standard error: standard output is the document.
@@ -422,34 +407,59 @@ def run(args: argparse.Namespace) -> int:
                     print(f"{res['file']}: WARNING: {w}", file=sys.stderr)
             return 0
     for res in results:
-        for w in res["warnings"]:
-            say(args, f"WARNING: {w}")
-        say(args, f"{res['file']}")
-        for n in res["notes"]:
-            say(args, f"  assumed: {n}")
-        if "channel" in res:
-            _print_channel(args, f"[{res['channel']['column']}]", res["channel"])
-        else:
-            three = res.get("_three_axes", False)
-            for ax, c in res["axes"].items():
-                _print_channel(args, ax if three else f"{ax} [{c['column']}]", c)
-            v = res["vector_sum"]
-            k = ", ".join(f"k {a} = {kk:g}" if three else f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
-            if "a_v_ms2" in v:
-                say(
-                    args,
-                    f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: "
-                    f"{' / '.join(v['comfort_classes'])}  colour: {v['colour']}",
-                )
-            else:
-                say(
-                    args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})"
-                )
-        if res.get("ride"):
-            _print_ride(args, res)
+        _print_result(args, res)
     if args.plot:
         say(args, f"wrote {args.plot}")
     return 0
+
+
+def _json_document(res: dict[str, Any], single: bool) -> dict[str, Any]:
+    """A file's JSON document: the figures alone for one full-band channel of one file, else all of it."""
+    if "channel" in res and single and res["channel"]["_extra"]["full"]:
+        return {k: res["channel"][k] for k in JSON_KEYS}
+    d = {"file": res["file"], "notes": res["notes"], "warnings": res["warnings"]}
+    if "channel" in res:
+        d["channel"] = _public(res["channel"])
+    else:
+        if "gravity" in res:
+            d["gravity"] = res["gravity"]
+        d["axes"] = {a: _public(c) for a, c in res["axes"].items()}
+        d["vector_sum"] = res["vector_sum"]
+    if res.get("ride") is not None:
+        d["ride"] = res["ride"]
+    return d
+
+
+def _print_result(args: argparse.Namespace, res: dict[str, Any]) -> None:
+    """A file's warnings, assumptions and figures as text."""
+    for w in res["warnings"]:
+        say(args, f"WARNING: {w}")
+    say(args, f"{res['file']}")
+    for n in res["notes"]:
+        say(args, f"  assumed: {n}")
+    if "channel" in res:
+        _print_channel(args, f"[{res['channel']['column']}]", res["channel"])
+    else:
+        _print_axes(args, res)
+    if res.get("ride"):
+        _print_ride(args, res)
+
+
+def _print_axes(args: argparse.Namespace, res: dict[str, Any]) -> None:
+    """Each axis's figures and their vector sum."""
+    three = res.get("_three_axes", False)
+    for ax, c in res["axes"].items():
+        _print_channel(args, ax if three else f"{ax} [{c['column']}]", c)
+    v = res["vector_sum"]
+    k = ", ".join(f"k {a} = {kk:g}" if three else f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
+    if "a_v_ms2" in v:
+        say(
+            args,
+            f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: "
+            f"{' / '.join(v['comfort_classes'])}  colour: {v['colour']}",
+        )
+    else:
+        say(args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
 
 
 def _weighted(rec: Recording, fig: dict[str, Any], integration_time_s: float) -> tuple[np.ndarray, np.ndarray]:

@@ -147,6 +147,64 @@ def _measured_length(road: Road) -> tuple[float, float, float] | None:
     return None
 
 
+def _say_crg_assumptions(args: argparse.Namespace, road: Road) -> None:
+    """Say what an OpenCRG road's reading assumed."""
+    for prof in road.profiles:
+        if prof.source.startswith("crg:"):
+            from ..road.crg import crg_from_spec
+
+            for term in args.road.split("+"):
+                if term.strip().startswith("crg:"):
+                    for n in crg_from_spec(term.strip()[4:], args.road).notes:
+                        say(args, f"  assumed: {n}")
+
+
+def _sampling(args: argparse.Namespace, road: Road) -> tuple[float, float, float]:
+    """Start, length and step of the sampling, m: the options, else a measured profile's, else 0, 300, 0.005."""
+    measured = _measured_length(road)
+    start = args.start_x_m if measured is None or args.start_x_m else measured[0]
+    length = args.length_m if args.length_m is not None else (measured[1] if measured else 300.0)
+    dx = args.dx_m if args.dx_m is not None else (measured[2] if measured else 0.005)
+    return start, length, dx
+
+
+def _with_enveloped_wheels(
+    args: argparse.Namespace, road: Road, x: np.ndarray, h: np.ndarray, env: Any
+) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], list[str]]:
+    """The road and each wheel's enveloped road through the model's tyres, a tyre's reach cut at both ends."""
+    if args.envelope_deck_kg is not None:
+        raise ParameterError(
+            "give --envelope (the model's tyres) or --envelope-deck-kg (the seed 000 bench), not both",
+            "--envelope",
+            "with --envelope-deck-kg",
+            "one of them",
+        )
+    model = model_from_args(args)
+    r = max(env.radius_m) + 3 * env.tread_step_m * env.hub_every
+    if x[-1] - x[0] <= 2 * r:
+        raise ParameterError(
+            f"--envelope needs a road longer than two tyre radii ({2 * r:g} m)",
+            "--length-m",
+            f"{x[-1] - x[0]:g}",
+            f"> {2 * r:g} m",
+        )
+    sel = (x >= x[0] + r) & (x <= x[-1] - r)
+    wheels = enveloped_road(model, road, float(x[sel][0]), float(x[sel][-1]), env)
+    x, h = x[sel], h[sel]
+    cols, names = [x, h], ["x_m", "h_m"]
+    for w in ("front", "rear"):
+        cols.append(wheels[w].height_m(x))
+        names.append(f"h_{w}_enveloped_m")
+    say(
+        args,
+        f"enveloped through {model_label(args)}'s tyres (static loads "
+        f"{', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii "
+        f"{env.radius_m[0]:g}/{env.radius_m[1]:g} m); the first and last {r:.3f} m are dropped (the tyre reaches "
+        "beyond them)",
+    )
+    return x, h, cols, names
+
+
 def run(args: argparse.Namespace) -> int:
     check_json_target(args)
     if args.doc_plots:
@@ -160,54 +218,15 @@ def run(args: argparse.Namespace) -> int:
         _print_classification(args, args.classify, prof.x_m, prof.h_m)
         return 0
     road = _override(parse_road(args.road), args)
-    for prof in road.profiles:
-        if prof.source.startswith("crg:"):
-            from ..road.crg import crg_from_spec
-
-            for term in args.road.split("+"):
-                if term.strip().startswith("crg:"):
-                    for n in crg_from_spec(term.strip()[4:], args.road).notes:
-                        say(args, f"  assumed: {n}")
-    measured = _measured_length(road)
-    start = args.start_x_m if measured is None or args.start_x_m else measured[0]
-    length = args.length_m if args.length_m is not None else (measured[1] if measured else 300.0)
-    dx = args.dx_m if args.dx_m is not None else (measured[2] if measured else 0.005)
+    _say_crg_assumptions(args, road)
+    start, length, dx = _sampling(args, road)
     x, h = sample_road(road, length, dx, start_x_m=start)
     if args.envelope_deck_kg is not None:
         h = envelope(road, x, deck_load_kg=args.envelope_deck_kg, pressure_bar=args.pressure_bar).h_m
     cols, names = [x, h], ["x_m", "h_m"]
     env = envelope_from_args(args)
     if env is not None:
-        if args.envelope_deck_kg is not None:
-            raise ParameterError(
-                "give --envelope (the model's tyres) or --envelope-deck-kg (the seed 000 bench), not both",
-                "--envelope",
-                "with --envelope-deck-kg",
-                "one of them",
-            )
-        model = model_from_args(args)
-        r = max(env.radius_m) + 3 * env.tread_step_m * env.hub_every
-        if x[-1] - x[0] <= 2 * r:
-            raise ParameterError(
-                f"--envelope needs a road longer than two tyre radii ({2 * r:g} m)",
-                "--length-m",
-                f"{x[-1] - x[0]:g}",
-                f"> {2 * r:g} m",
-            )
-        sel = (x >= x[0] + r) & (x <= x[-1] - r)
-        wheels = enveloped_road(model, road, float(x[sel][0]), float(x[sel][-1]), env)
-        x, h = x[sel], h[sel]
-        cols, names = [x, h], ["x_m", "h_m"]
-        for w in ("front", "rear"):
-            cols.append(wheels[w].height_m(x))
-            names.append(f"h_{w}_enveloped_m")
-        say(
-            args,
-            f"enveloped through {model_label(args)}'s tyres (static loads "
-            f"{', '.join(f'{v:.0f} N' for v in model.info().static_load_n)}, radii "
-            f"{env.radius_m[0]:g}/{env.radius_m[1]:g} m); the first and last {r:.3f} m are dropped (the tyre reaches "
-            "beyond them)",
-        )
+        x, h, cols, names = _with_enveloped_wheels(args, road, x, h, env)
     if args.out:
         np.savetxt(args.out, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
     say(
