@@ -223,8 +223,8 @@ def make_road(road: es.Iso8608Road, n_steps: int, wheelbase_m: float):
     return roads
 
 
-def make_numba_kernel():
-    """The loop for any number of coordinates and either tire law (seed000: 5 coordinates, 10 states)."""
+def _numba_rate():
+    """The state's rate for numba: the velocities, and the accelerations M⁻¹ (r f − K0 q − C0 v) of tyre forces f."""
     import numba
 
     @numba.njit(inline="always")
@@ -252,6 +252,15 @@ def make_numba_kernel():
                 a -= w[i, l] * ys[l]
             out[i] = ys[n + i]
             out[n + i] = a
+
+    return rate
+
+
+def make_numba_kernel():
+    """The loop for any number of coordinates and either tire law (seed000: 5 coordinates, 10 states)."""
+    import numba
+
+    rate = _numba_rate()
 
     @numba.njit(parallel=True, fastmath=False, cache=False)
     def run(road, n_steps, q0, dt, w, g, r1, deck, law, k1, k2, c, unilateral, static_load, delta0, sos):
