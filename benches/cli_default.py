@@ -45,7 +45,15 @@ def main(argv: list[str] | None = None) -> int:
 
     model = es.preset("cano2024", contact="unilateral")
     road = road_from_arg("iso8608:phi0=2e-6,w=2", None, None)
-    common = dict(speeds_kmh=[SPEED_KMH], n_realisations=args.realisations, seed=SEED, length_m=LENGTH_M, dt_s=DT_S, n_threads=args.threads, progress=False)
+    common = dict(
+        speeds_kmh=[SPEED_KMH],
+        n_realisations=args.realisations,
+        seed=SEED,
+        length_m=LENGTH_M,
+        dt_s=DT_S,
+        n_threads=args.threads,
+        progress=False,
+    )
 
     def default() -> object:
         return es.monte_carlo(model, road, **common)
@@ -61,8 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     # Warm-up (weighting design, thread pool) on a short call.
     es.monte_carlo(model, road, **{**common, "n_realisations": 2})
     print(
-        f"work: CLI default montecarlo, cano2024 unilateral, {road.n_sines} sines, {LENGTH_M:g} m at {SPEED_KMH:g} km/h, dt {DT_S:g} s, "
-        f"{args.realisations} realisations a call, {args.threads} threads"
+        f"work: CLI default montecarlo, cano2024 unilateral, {road.n_sines} sines, {LENGTH_M:g} m at {SPEED_KMH:g} "
+        f"km/h, dt {DT_S:g} s, {args.realisations} realisations a call, {args.threads} threads"
     )
     print("  round  load  default /s  deck-only /s  ratio" + ("  CLI command s" if args.cli else ""))
     rows = []
@@ -75,8 +83,16 @@ def main(argv: list[str] | None = None) -> int:
         if not np.array_equal(a, b):
             print("deck a_w differs between the two calls", file=sys.stderr)
             return 1
-        row = {"round": k, "load": load, "default_per_s": args.realisations / t_full, "deck_only_per_s": args.realisations / t_deck, "ratio": t_full / t_deck}
-        line = f"  {k:5d}  {load:4.1f}  {row['default_per_s']:10.1f}  {row['deck_only_per_s']:12.1f}  {row['ratio']:5.2f}"
+        row = {
+            "round": k,
+            "load": load,
+            "default_per_s": args.realisations / t_full,
+            "deck_only_per_s": args.realisations / t_deck,
+            "ratio": t_full / t_deck,
+        }
+        line = (
+            f"  {k:5d}  {load:4.1f}  {row['default_per_s']:10.1f}  {row['deck_only_per_s']:12.1f}  {row['ratio']:5.2f}"
+        )
         if args.cli:
             with tempfile.TemporaryDirectory() as d:
                 t = time.perf_counter()
@@ -99,7 +115,10 @@ def main(argv: list[str] | None = None) -> int:
         print(line)
         rows.append(row)
     ratios = sorted(r["ratio"] for r in rows)
-    print(f"  default / deck-only time: median {ratios[len(ratios) // 2]:.2f} (range {ratios[0]:.2f}-{ratios[-1]:.2f}); target <= 2")
+    print(
+        f"  default / deck-only time: median {ratios[len(ratios) // 2]:.2f} (range "
+        f"{ratios[0]:.2f}-{ratios[-1]:.2f}); target <= 2"
+    )
     if args.json:
         Path(args.json).write_text(json.dumps({"rows": rows}, indent=1))
     return 0

@@ -56,28 +56,67 @@ def add_parser(sub: Any) -> None:
             "escooter comfort ride.csv --window-m 20 --speed-kmh 18 --ride-csv windows.csv --ride-plot ride.png",
         ],
     )
-    p.add_argument("recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input")
-    g = p.add_argument_group("channels")
-    g.add_argument("--column", help="acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only non-time column)")
-    g.add_argument("--axes", metavar="x=COL,y=COL,z=COL", help="several axes: x and y weighted Wd, z Wk, combined to the vector sum a_v")
-    g.add_argument(
-        "--k-factors", choices=tuple(K_FACTORS), default="comfort", help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)"
+    p.add_argument(
+        "recordings", nargs="+", metavar="RECORDING", help="delimited text file(s); '-' reads standard input"
     )
-    g.add_argument("--weighting", default="Wk", help=f"frequency weighting of --column: {', '.join(WEIGHTINGS)} (default Wk)")
-    g.add_argument("--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)")
+    g = p.add_argument_group("channels")
+    g.add_argument(
+        "--column",
+        help=(
+            "acceleration column: name, name without its unit, or 1-based index (default deck_az, or the only "
+            "non-time column)"
+        ),
+    )
+    g.add_argument(
+        "--axes",
+        metavar="x=COL,y=COL,z=COL",
+        help="several axes: x and y weighted Wd, z Wk, combined to the vector sum a_v",
+    )
+    g.add_argument(
+        "--k-factors",
+        choices=tuple(K_FACTORS),
+        default="comfort",
+        help="ISO 2631-1 k factors of the vector sum: comfort (1,1,1) or health seated (1.4,1.4,1)",
+    )
+    g.add_argument(
+        "--weighting", default="Wk", help=f"frequency weighting of --column: {', '.join(WEIGHTINGS)} (default Wk)"
+    )
+    g.add_argument(
+        "--integration-time-s", type=float, default=1.0, help="running-RMS integration time for MTVV (default 1 s)"
+    )
     t = p.add_argument_group("time base and units")
     t.add_argument("--fs-hz", type=float, help="sample rate (Hz); default: from the time column")
-    t.add_argument("--time-column", default="auto", help="time column (default: found by name: t_s, time, timestamp, ...)")
-    t.add_argument("--time-unit", choices=("s", "ms", "us", "ns"), help="unit of a numeric time column (default: the header's, else from the step size)")
-    t.add_argument("--units", choices=("m/s2", "g"), help="unit of the acceleration values (default: the header's, else m/s2)")
-    t.add_argument("--keep-dc", action="store_true", help="keep the mean (gravity, offsets) instead of removing it before weighting")
-    t.add_argument("--resample-hz", type=float, metavar="F", help="put irregular time stamps on a uniform F Hz grid (cubic spline; docs/recordings.md)")
+    t.add_argument(
+        "--time-column", default="auto", help="time column (default: found by name: t_s, time, timestamp, ...)"
+    )
+    t.add_argument(
+        "--time-unit",
+        choices=("s", "ms", "us", "ns"),
+        help="unit of a numeric time column (default: the header's, else from the step size)",
+    )
+    t.add_argument(
+        "--units", choices=("m/s2", "g"), help="unit of the acceleration values (default: the header's, else m/s2)"
+    )
+    t.add_argument(
+        "--keep-dc",
+        action="store_true",
+        help="keep the mean (gravity, offsets) instead of removing it before weighting",
+    )
+    t.add_argument(
+        "--resample-hz",
+        type=float,
+        metavar="F",
+        help="put irregular time stamps on a uniform F Hz grid (cubic spline; docs/recordings.md)",
+    )
     t.add_argument("--max-gap-s", type=float, help="longest gap resampling may bridge (default 4 median steps)")
     t.add_argument(
         "--max-jitter-frac",
         type=float,
         default=DEFAULT_MAX_JITTER_FRAC,
-        help=f"three axes: largest RMS jitter of the time steps, as a fraction of the median step, put on a uniform grid without asking (default {DEFAULT_MAX_JITTER_FRAC:g})",
+        help=(
+            "three axes: largest RMS jitter of the time steps, as a fraction of the median step, put on a uniform "
+            f"grid without asking (default {DEFAULT_MAX_JITTER_FRAC:g})"
+        ),
     )
     f = p.add_argument_group("file layout (detected unless given)")
     f.add_argument("--sep", help="field separator: ',', ';', tab, '|' or space")
@@ -89,7 +128,13 @@ def add_parser(sub: Any) -> None:
     r.add_argument("--speed-kmh", type=float, help="constant speed for --window-m (km/h)")
     r.add_argument("--ride-csv", metavar="OUT.csv", help="write the window table")
     r.add_argument("--ride-plot", metavar="OUT.png", help="plot a_w per window, coloured by seed 001 Table 12")
-    p.add_argument("--json", nargs="?", const="-", metavar="FILE", help="write the figures as JSON to FILE (default: standard output)")
+    p.add_argument(
+        "--json",
+        nargs="?",
+        const="-",
+        metavar="FILE",
+        help="write the figures as JSON to FILE (default: standard output)",
+    )
     p.add_argument("--plot", metavar="OUT.png", help="draw raw and weighted signals and the running RMS (one channel)")
     p.set_defaults(func=run)
 
@@ -100,10 +145,17 @@ def _parse_axes(spec: str) -> list[tuple[str, str]]:
         ax, eq, col = part.partition("=")
         ax = ax.strip().lower()
         if not eq or ax not in AXIS_WEIGHTING or not col.strip():
-            raise ParameterError(f"invalid option --axes {spec!r}: each part must be x=COLUMN, y=COLUMN or z=COLUMN", "--axes", spec, "x=COL,y=COL,z=COL")
+            raise ParameterError(
+                f"invalid option --axes {spec!r}: each part must be x=COLUMN, y=COLUMN or z=COLUMN",
+                "--axes",
+                spec,
+                "x=COL,y=COL,z=COL",
+            )
         out.append((ax, col.strip()))
     if len({a for a, _ in out}) != len(out):
-        raise ParameterError(f"invalid option --axes {spec!r}: an axis is given twice", "--axes", spec, "each of x, y, z at most once")
+        raise ParameterError(
+            f"invalid option --axes {spec!r}: an axis is given twice", "--axes", spec, "each of x, y, z at most once"
+        )
     return out
 
 
@@ -133,7 +185,10 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
     b = band_limited_comfort(rec.a_ms2, rec.fs_hz, w, integration_time_s=integration_time_s, source_rate_hz=src)
     need = full_band_rate_hz(w)
     if src is not None and src < rec.fs_hz:
-        why = f"recorded at {src:.6g} Hz (resampled to {rec.fs_hz:g} Hz, which adds no bandwidth), below the {need:g} Hz {w} needs"
+        why = (
+            f"recorded at {src:.6g} Hz (resampled to {rec.fs_hz:g} Hz, which adds no bandwidth), below the {need:g} "
+            f"Hz {w} needs"
+        )
     else:
         why = f"{rec.fs_hz:.6g} Hz is below the {need:g} Hz {w} needs"
     out = {
@@ -147,7 +202,9 @@ def _figures(rec: Recording, weighting: str, integration_time_s: float) -> dict[
         "colour": None,
         "weighting": w,
         "fs_hz": rec.fs_hz,
-        "note": f"NOT the full ISO 2631-1 value: {why}; {w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)",
+        "note": (
+            f"NOT the full ISO 2631-1 value: {why}; {w} applied up to {b.band_hz[1]:.1f} Hz only (a lower bound of a_w)"
+        ),
         "_extra": {"duration_s": b.duration_s, "full": False, "band": b},
     }
     if src is not None:
@@ -162,16 +219,26 @@ def _print_channel(args: argparse.Namespace, label: str, f: dict[str, Any]) -> N
         say(args, f"  a_w   {f['a_w_ms2']:9.4f} m/s^2")
         say(args, f"  MTVV  {f['mtvv_ms2']:9.4f} m/s^2  (ratio {ex['mtvv_ratio']:.2f}, limit 1.5)")
         say(args, f"  VDV   {f['vdv_ms175']:9.4f} m/s^1.75  (ratio {ex['vdv_ratio']:.2f}, limit 1.75)")
-        say(args, f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""))
+        say(
+            args,
+            f"  crest {f['crest_factor']:9.2f}" + ("  > 9: report MTVV/VDV with a_w" if f["crest_factor"] > 9 else ""),
+        )
         if f["comfort_classes"] is None:
-            say(args, f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)")
+            say(
+                args,
+                f"  comfort: none ({f['weighting']} has no comfort scale in ISO 2631-1: Wf is for motion sickness)",
+            )
         else:
             say(args, f"  comfort: {' / '.join(f['comfort_classes'])}  colour: {f['colour']}")
         if ex["additional"]:
             say(args, "  note: the basic method may underestimate here (ISO 2631-1 6.3.3): quote MTVV and VDV as well")
     else:
         lo, hi = f["band_hz"]
-        say(args, f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED {lo:g}-{hi:.1f} Hz")
+        say(
+            args,
+            f"{label}: {f['weighting']} at {f['fs_hz']:g} Hz, {ex['duration_s']:.3f} s -- BAND-LIMITED "
+            f"{lo:g}-{hi:.1f} Hz",
+        )
         say(args, f"  a_w (band-limited, NOT ISO 2631-1)  {f['a_w_band_limited_ms2']:9.4f} m/s^2   (a lower bound)")
         say(args, f"  MTVV (band-limited)                 {f['mtvv_band_limited_ms2']:9.4f} m/s^2")
         say(args, f"  VDV (band-limited)                  {f['vdv_band_limited_ms175']:9.4f} m/s^1.75")
@@ -186,7 +253,9 @@ def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, A
     """Figures of a file read as three axes with the vertical from gravity; ``None`` if it has no x, y, z columns."""
     tc = args.time_column
     if tc in ("none", "") and args.fs_hz is None:
-        raise ParameterError("--time-column none needs --fs-hz F (the sample rate)", "--fs-hz", "None", "a sample rate in Hz")
+        raise ParameterError(
+            "--time-column none needs --fs-hz F (the sample rate)", "--fs-hz", "None", "a sample rate in Hz"
+        )
     try:
         tri = read_triaxial(
             path,
@@ -207,22 +276,28 @@ def _three_axes(path: str, data: bytes, args: argparse.Namespace) -> dict[str, A
     g = gravity_align(tri.acc_ms2, fs_hz=tri.rate_hz)
     notes = list(tri.notes)
     notes.append(
-        f"vertical: the mean acceleration vector ({g.gravity_ms2:.4g} m/s^2, gravity) is up; it is the sensor's {g.up_axis} axis "
-        f"tilted by {g.tilt_deg:.1f} deg; gravity removed; horizontals in the plane normal to it, turned from the sensor's "
-        f"{g.horizontal_axes[0]} and {g.horizontal_axes[1]} axes (docs/recordings.md)"
+        f"vertical: the mean acceleration vector ({g.gravity_ms2:.4g} m/s^2, gravity) is up; it is the sensor's "
+        f"{g.up_axis} axis tilted by {g.tilt_deg:.1f} deg; gravity removed; horizontals in the plane normal to it, "
+        f"turned from the sensor's {g.horizontal_axes[0]} and {g.horizontal_axes[1]} axes (docs/recordings.md)"
     )
     if g.orientation_spread_deg is not None:
         notes.append(
-            f"orientation assumed fixed: the mean up of 10 s blocks is within {g.orientation_spread_deg:.1f} deg of the whole record's "
-            f"(braking and accelerating tilt it too)"
+            f"orientation assumed fixed: the mean up of 10 s blocks is within {g.orientation_spread_deg:.1f} deg of "
+            "the whole record's (braking and accelerating tilt it too)"
         )
     src = tri.source_rate_hz
 
     def rec(a: np.ndarray, name: str) -> Recording:
-        return Recording(a_ms2=np.ascontiguousarray(a), fs_hz=tri.rate_hz, file=tri.file, column=name, t_s=tri.t_s, source_fs_hz=src)
+        return Recording(
+            a_ms2=np.ascontiguousarray(a), fs_hz=tri.rate_hz, file=tri.file, column=name, t_s=tri.t_s, source_fs_hz=src
+        )
 
     h_names = tuple(f"horizontal ({ax})" for ax in g.horizontal_axes)
-    recs = [rec(g.vertical_ms2, "vertical"), rec(g.horizontal_ms2[:, 0], h_names[0]), rec(g.horizontal_ms2[:, 1], h_names[1])]
+    recs = [
+        rec(g.vertical_ms2, "vertical"),
+        rec(g.horizontal_ms2[:, 0], h_names[0]),
+        rec(g.horizontal_ms2[:, 1], h_names[1]),
+    ]
     chans = {
         "vertical": _figures(recs[0], "Wk", args.integration_time_s) | {"column": "vertical"},
         h_names[0]: _figures(recs[1], "Wd", args.integration_time_s) | {"column": h_names[0]},
@@ -310,7 +385,9 @@ def run(args: argparse.Namespace) -> int:
     if sum(p == "-" for p in args.recordings) > 1:
         raise ParameterError("standard input ('-') can be read once", "recordings", "-", "at most one '-'")
     if (args.ride_csv or args.ride_plot) and not (args.window_s or args.window_m):
-        raise ParameterError("--ride-csv/--ride-plot need --window-s or --window-m", "--window-s", "None", "a window length")
+        raise ParameterError(
+            "--ride-csv/--ride-plot need --window-s or --window-m", "--window-s", "None", "a window length"
+        )
     results = [_one_file(p, args) for p in args.recordings]
     for res in results:
         _ride(res, args)
@@ -319,22 +396,7 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--plot draws one channel of one file", "--plot", args.plot, "one file, --column")
         _plot(results[0]["_recs"][0], results[0]["channel"], args.integration_time_s, args.plot)
     if args.json is not None:
-        docs = []
-        for res in results:
-            if "channel" in res and len(results) == 1 and res["channel"]["_extra"]["full"]:
-                d = {k: res["channel"][k] for k in JSON_KEYS}
-            else:
-                d = {"file": res["file"], "notes": res["notes"], "warnings": res["warnings"]}
-                if "channel" in res:
-                    d["channel"] = _public(res["channel"])
-                else:
-                    if "gravity" in res:
-                        d["gravity"] = res["gravity"]
-                    d["axes"] = {a: _public(c) for a, c in res["axes"].items()}
-                    d["vector_sum"] = res["vector_sum"]
-                if res.get("ride") is not None:
-                    d["ride"] = res["ride"]
-            docs.append(d)
+        docs = [_json_document(res, len(results) == 1) for res in results]
         emit_json(args, docs[0] if len(docs) == 1 else docs)
         if json_to_stdout(args):
             # What was assumed goes to standard error: standard output is the document.
@@ -345,35 +407,68 @@ def run(args: argparse.Namespace) -> int:
                     print(f"{res['file']}: WARNING: {w}", file=sys.stderr)
             return 0
     for res in results:
-        for w in res["warnings"]:
-            say(args, f"WARNING: {w}")
-        say(args, f"{res['file']}")
-        for n in res["notes"]:
-            say(args, f"  assumed: {n}")
-        if "channel" in res:
-            _print_channel(args, f"[{res['channel']['column']}]", res["channel"])
-        else:
-            three = res.get("_three_axes", False)
-            for ax, c in res["axes"].items():
-                _print_channel(args, ax if three else f"{ax} [{c['column']}]", c)
-            v = res["vector_sum"]
-            k = ", ".join(f"k {a} = {kk:g}" if three else f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
-            if "a_v_ms2" in v:
-                say(args, f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: {' / '.join(v['comfort_classes'])}  colour: {v['colour']}")
-            else:
-                say(args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
-        if res.get("ride"):
-            _print_ride(args, res)
+        _print_result(args, res)
     if args.plot:
         say(args, f"wrote {args.plot}")
     return 0
+
+
+def _json_document(res: dict[str, Any], single: bool) -> dict[str, Any]:
+    """A file's JSON document: the figures alone for one full-band channel of one file, else all of it."""
+    if "channel" in res and single and res["channel"]["_extra"]["full"]:
+        return {k: res["channel"][k] for k in JSON_KEYS}
+    d = {"file": res["file"], "notes": res["notes"], "warnings": res["warnings"]}
+    if "channel" in res:
+        d["channel"] = _public(res["channel"])
+    else:
+        if "gravity" in res:
+            d["gravity"] = res["gravity"]
+        d["axes"] = {a: _public(c) for a, c in res["axes"].items()}
+        d["vector_sum"] = res["vector_sum"]
+    if res.get("ride") is not None:
+        d["ride"] = res["ride"]
+    return d
+
+
+def _print_result(args: argparse.Namespace, res: dict[str, Any]) -> None:
+    """A file's warnings, assumptions and figures as text."""
+    for w in res["warnings"]:
+        say(args, f"WARNING: {w}")
+    say(args, f"{res['file']}")
+    for n in res["notes"]:
+        say(args, f"  assumed: {n}")
+    if "channel" in res:
+        _print_channel(args, f"[{res['channel']['column']}]", res["channel"])
+    else:
+        _print_axes(args, res)
+    if res.get("ride"):
+        _print_ride(args, res)
+
+
+def _print_axes(args: argparse.Namespace, res: dict[str, Any]) -> None:
+    """Each axis's figures and their vector sum."""
+    three = res.get("_three_axes", False)
+    for ax, c in res["axes"].items():
+        _print_channel(args, ax if three else f"{ax} [{c['column']}]", c)
+    v = res["vector_sum"]
+    k = ", ".join(f"k {a} = {kk:g}" if three else f"k{a} = {kk:g}" for a, kk in v["k_factors"].items())
+    if "a_v_ms2" in v:
+        say(
+            args,
+            f"vector sum a_v = {v['a_v_ms2']:.4f} m/s^2 ({v['k_set']}: {k})  comfort: "
+            f"{' / '.join(v['comfort_classes'])}  colour: {v['colour']}",
+        )
+    else:
+        say(args, f"vector sum a_v (band-limited, NOT ISO 2631-1) = {v['a_v_band_limited_ms2']:.4f} m/s^2 ({k})")
 
 
 def _weighted(rec: Recording, fig: dict[str, Any], integration_time_s: float) -> tuple[np.ndarray, np.ndarray]:
     if not fig["_extra"]["full"]:
         b = fig["_extra"]["band"]
         return b.weighted, b.running_rms
-    ws = weighted_signal(rec.a_ms2, rec.fs_hz, fig["weighting"], source_rate_hz=rec.source_fs_hz, integration_time_s=integration_time_s)
+    ws = weighted_signal(
+        rec.a_ms2, rec.fs_hz, fig["weighting"], source_rate_hz=rec.source_fs_hz, integration_time_s=integration_time_s
+    )
     return ws.weighted_ms2, ws.running_rms_ms2
 
 
@@ -386,20 +481,31 @@ def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:
     if res.get("_three_axes"):
         rec, fig = res["_recs"][0], res["axes"]["vertical"]
     elif "channel" not in res:
-        raise ParameterError("the whole-ride table is for one channel (--column), not --axes", "--window-s", "with --axes", "--column")
+        raise ParameterError(
+            "the whole-ride table is for one channel (--column), not --axes", "--window-s", "with --axes", "--column"
+        )
     else:
         rec, fig = res["_recs"][0], res["channel"]
     y, running = _weighted(rec, fig, args.integration_time_s)
     speed = None if args.speed_kmh is None else kmh_to_ms(args.speed_kmh)
     colours = fig["_extra"]["full"] and fig["weighting"] in COMFORT_SCALE_WEIGHTINGS
-    wins = ride_windows(y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_m_per_s=speed, colours=colours)
+    wins = ride_windows(
+        y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_m_per_s=speed, colours=colours
+    )
     res["ride"] = [w.__dict__ for w in wins]
     res["_wins"] = wins
     if args.ride_csv:
         write_ride_csv(args.ride_csv, wins)
     if args.ride_plot:
         note = "" if fig["_extra"]["full"] else fig["note"]
-        plot_ride(args.ride_plot, wins, running_rms=running, fs_hz=rec.fs_hz, title=f"{rec.file} [{rec.column}], {fig['weighting']}", note=note)
+        plot_ride(
+            args.ride_plot,
+            wins,
+            running_rms=running,
+            fs_hz=rec.fs_hz,
+            title=f"{rec.file} [{rec.column}], {fig['weighting']}",
+            note=note,
+        )
 
 
 def _print_ride(args: argparse.Namespace, res: dict[str, Any]) -> None:
@@ -421,8 +527,20 @@ def _plot(rec: Recording, fig: dict[str, Any], integration_time_s: float, out: s
     weighted, running = _weighted(rec, fig, integration_time_s)
     t = np.arange(rec.a_ms2.size) / rec.fs_hz
     f, ax = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5))
-    ax[0].plot(t, rec.a_ms2, lw=0.6, color="0.5", label=f"raw {rec.column}" + (" (mean removed)" if rec.dc_removed_ms2 is not None else ""))
-    ax[0].plot(t, weighted, lw=0.8, color="C0", label=f"{fig['weighting']}-weighted" + ("" if fig["_extra"]["full"] else " (band-limited)"))
+    ax[0].plot(
+        t,
+        rec.a_ms2,
+        lw=0.6,
+        color="0.5",
+        label=f"raw {rec.column}" + (" (mean removed)" if rec.dc_removed_ms2 is not None else ""),
+    )
+    ax[0].plot(
+        t,
+        weighted,
+        lw=0.8,
+        color="C0",
+        label=f"{fig['weighting']}-weighted" + ("" if fig["_extra"]["full"] else " (band-limited)"),
+    )
     ax[0].set_ylabel("acceleration (m/s²)")
     ax[0].legend(loc="upper right")
     ax[1].plot(t, running, color="C1", label=f"running RMS, τ = {integration_time_s:g} s")

@@ -33,7 +33,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--check", metavar="FILE", help="read this model file instead and describe it")
     p.add_argument("--rider", choices=("rigid", "biodynamic"), help="rider model instead of the preset's own")
     p.add_argument("--rider-mass-kg", type=float, metavar="KG", help="rider mass, kg (default 71)")
-    p.add_argument("--pressure-bar", type=float, metavar="BAR", help="seed000's tyre pressure: 1.5, 2.0 or 2.5 bar (default 2.5)")
+    p.add_argument(
+        "--pressure-bar", type=float, metavar="BAR", help="seed000's tyre pressure: 1.5, 2.0 or 2.5 bar (default 2.5)"
+    )
     p.add_argument("--contact", choices=("unilateral", "bilateral"), help="tire contact (default unilateral)")
     p.add_argument("--out", metavar="FILE", help="model file to write (.toml or .json)")
     add_json_argument(p, "the model's properties (mass geometry, static loads, modes)")
@@ -59,12 +61,14 @@ def run(args: argparse.Namespace) -> int:
     emit_json(args, {"model": model_label(ns), "info": vars(info), "out": args.out})
     say(
         args,
-        f"{model_label(ns)}: total mass {info.total_mass_kg:.3f} kg, static loads front {info.static_load_n[0]:.1f} N / rear {info.static_load_n[1]:.1f} N "
-        f"(sum {sum(info.static_load_n):.1f} N = {sum(info.static_load_n) / model.gravity_m_per_s2:.3f} kg × g)",
+        f"{model_label(ns)}: total mass {info.total_mass_kg:.3f} kg, static loads front {info.static_load_n[0]:.1f} "
+        f"N / rear {info.static_load_n[1]:.1f} N (sum {sum(info.static_load_n):.1f} N = "
+        f"{sum(info.static_load_n) / model.gravity_m_per_s2:.3f} kg × g)",
     )
     say(
         args,
-        f"DOF {', '.join(info.dof_names)}; modes {', '.join(f'{f:.2f} Hz (ζ {z:.2f})' for f, z in zip(info.mode_frequencies_hz, info.mode_damping_ratios))}",
+        f"DOF {', '.join(info.dof_names)}; modes "
+        f"{', '.join(f'{f:.2f} Hz (ζ {z:.2f})' for f, z in zip(info.mode_frequencies_hz, info.mode_damping_ratios))}",
     )
     say(args, f"RK4 step limit {info.rk4_dt_limit_s:.3g} s (suggested {info.rk4_dt_suggest_s:.3g} s)")
     if args.out:

@@ -79,15 +79,21 @@ def gravity_align(acc_ms2: npt.ArrayLike, *, fs_hz: float | None = None, block_s
     """
     a = np.asarray(acc_ms2, dtype=float)
     if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] < 2:
-        raise ParameterError(f"invalid parameter `acc_ms2`: must be (n, 3) with n >= 2, got shape {a.shape}", "acc_ms2", str(a.shape), "(n, 3)")
+        raise ParameterError(
+            f"invalid parameter `acc_ms2`: must be (n, 3) with n >= 2, got shape {a.shape}",
+            "acc_ms2",
+            str(a.shape),
+            "(n, 3)",
+        )
     if not np.all(np.isfinite(a)):
         raise ParameterError("invalid parameter `acc_ms2`: holds NaN or inf", "acc_ms2", "non-finite", "finite values")
     g = a.mean(axis=0)
     g_norm = float(np.linalg.norm(g))
     if g_norm < MIN_GRAVITY_MS2:
         raise ParameterError(
-            f"the mean acceleration is {g_norm:.3g} m/s^2: the record holds no gravity to find the vertical from "
-            f"(an export with gravity removed, or values in g read as m/s^2?); give --units g, or name the vertical column with --column",
+            f"the mean acceleration is {g_norm:.3g} m/s^2: the record holds no gravity to find the vertical from (an "
+            "export with gravity removed, or values in g read as m/s^2?); give --units g, or name the vertical "
+            "column with --column",
             "acc_ms2",
             f"|mean| = {g_norm:.3g} m/s^2",
             f">= {MIN_GRAVITY_MS2:g} m/s^2 (gravity in the signal)",

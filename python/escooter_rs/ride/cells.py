@@ -7,7 +7,8 @@ every cell its straight line from start to end crosses (sampled every cell_m / 4
 
 Comfort is speed-normalised: a_w at the reference speed v_ref through the fitted
 a_w ∝ v^n (:mod:`.speedfit`), a_w,ref = a_w (v_ref / v)^n, for segments at or above the
-minimum speed (n = 0, no normalisation, where the rides' speeds do not spread enough to fit n). Per cell, over its k segments, the geometric mean and its 95 % interval
+minimum speed (n = 0, no normalisation, where the rides' speeds do not spread enough to fit n).
+Per cell, over its k segments, the geometric mean and its 95 % interval
 
 ```text
 exp( mean(log a) ± t_{0.975, k−1} sd(log a) / √k )       (none for k = 1)
@@ -98,7 +99,9 @@ def _unkey(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (k - j) >> 32, j
 
 
-def _log_mean_ci(values: np.ndarray, groups: np.ndarray, n_groups: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _log_mean_ci(
+    values: np.ndarray, groups: np.ndarray, n_groups: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     from scipy.special import stdtrit
 
     ok = np.isfinite(values) & (values > 0)
@@ -187,7 +190,9 @@ def aggregate_cells(
             "gd_n0_m3": gd_m,
             "gd_n0_lo_m3": gd_lo,
             "gd_n0_hi_m3": gd_hi,
-            "iso8608_class": [str(_core.iso8608_classify_gd_n0(float(x))) if np.isfinite(x) and x > 0 else "" for x in gd_m],
+            "iso8608_class": [
+                str(_core.iso8608_classify_gd_n0(float(x))) if np.isfinite(x) and x > 0 else "" for x in gd_m
+            ],
         },
         columns=list(CELL_COLUMNS),
     )

@@ -71,7 +71,9 @@ class Segmentation:
 
     def __post_init__(self) -> None:
         if (self.segment_m is None) == (self.segment_s is None):
-            raise ParameterError("give one of segment_m or segment_s", "segment_m", f"{self.segment_m}, {self.segment_s}", "one of them")
+            raise ParameterError(
+                "give one of segment_m or segment_s", "segment_m", f"{self.segment_m}, {self.segment_s}", "one of them"
+            )
         for name in ("segment_m", "segment_s"):
             v = getattr(self, name)
             if v is not None and not (np.isfinite(v) and v > 0):
@@ -110,12 +112,18 @@ def segment_ride(
     ranges, and notes. ``t_shared_s`` are the samples' times on the GNSS clock; the table's times
     count from the first sample."""
     notes: list[str] = []
-    weighted, running, wh, fs_hz = weighted_ride.vertical, weighted_ride.running_rms, weighted_ride.horizontal, weighted_ride.fs_hz
+    weighted, running, wh, fs_hz = (
+        weighted_ride.vertical,
+        weighted_ride.running_rms,
+        weighted_ride.horizontal,
+        weighted_ride.fs_hz,
+    )
     inside = (t_shared_s >= track.t_s[0]) & (t_shared_s <= track.t_s[-1])
     if not np.any(inside):
         raise ParameterError(
-            f"the accelerations ({t_shared_s[0]:.1f} to {t_shared_s[-1]:.1f} s) and the GNSS fixes ({track.t_s[0]:.1f} to {track.t_s[-1]:.1f} s) "
-            "do not overlap on the shared clock: are they from the same ride?",
+            f"the accelerations ({t_shared_s[0]:.1f} to {t_shared_s[-1]:.1f} s) and the GNSS fixes "
+            f"({track.t_s[0]:.1f} to {track.t_s[-1]:.1f} s) do not overlap on the shared clock: are they from the "
+            "same ride?",
             "ride",
             "files of different rides",
             "one ride's files",
@@ -124,14 +132,18 @@ def segment_ride(
     i_first, i_last = int(idx[0]), int(idx[-1]) + 1
     outside = t_shared_s.size - (i_last - i_first)
     if outside:
-        notes.append(f"{outside / fs_hz:.1f} s of accelerations outside the GNSS fixes' span (no position) are not in any segment")
+        notes.append(
+            f"{outside / fs_hz:.1f} s of accelerations outside the GNSS fixes' span (no position) are not in any "
+            "segment"
+        )
     t = t_shared_s[i_first:i_last]
     s_m, v_ms, lat, lon = track.at(t)
     key = s_m if segmentation.segment_m is not None else t
     width = float(segmentation.segment_m if segmentation.segment_m is not None else segmentation.segment_s)  # type: ignore[arg-type]
     if key[-1] - key[0] <= 0:
         raise ParameterError(
-            "the GNSS track does not move (distance 0): segments by distance need a ride that goes somewhere; use --segment-s",
+            "the GNSS track does not move (distance 0): segments by distance need a ride that goes somewhere; use "
+            "--segment-s",
             "segment_m",
             "a ride of 0 m",
             "--segment-s",

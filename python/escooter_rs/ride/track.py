@@ -60,7 +60,10 @@ class Track:
 
 
 def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
-    """Distance and speed along ``gnss`` from its speed column or its positions (``auto``: the speed where there is one)."""
+    """Distance and speed along ``gnss`` from its speed column or its positions.
+
+    ``auto`` takes the speed column where there is one.
+    """
     if distance_from not in DISTANCE_SOURCES:
         raise ParameterError(
             f"invalid parameter `distance_from` = {distance_from!r}: must be one of {', '.join(DISTANCE_SOURCES)}",
@@ -72,7 +75,10 @@ def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
     dt = np.diff(gnss.t_s)
     if distance_from == "speed" and not gnss.has_speed:
         raise ParameterError(
-            f"invalid parameter `distance_from` = 'speed': {gnss.path} has no speed column; use positions", "distance_from", "'speed'", "positions"
+            f"invalid parameter `distance_from` = 'speed': {gnss.path} has no speed column; use positions",
+            "distance_from",
+            "'speed'",
+            "positions",
         )
     use_speed = gnss.has_speed and distance_from in ("auto", "speed")
     if use_speed:
@@ -82,4 +88,6 @@ def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
         s = np.concatenate([[0.0], np.cumsum(step_m)])
         # Speed at a fix: the central difference of the distance (one-sided at the ends).
         v = np.gradient(s, gnss.t_s) if s.size > 1 else np.zeros_like(s)
-    return Track(gnss.t_s, s, np.asarray(v, dtype=float), gnss.lat_deg, gnss.lon_deg, "speed" if use_speed else "positions")
+    return Track(
+        gnss.t_s, s, np.asarray(v, dtype=float), gnss.lat_deg, gnss.lon_deg, "speed" if use_speed else "positions"
+    )

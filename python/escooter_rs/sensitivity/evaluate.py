@@ -53,7 +53,15 @@ from .functions import eq13, ishigami
 from .outputs import combine_over_speeds
 from .spec import Study
 
-__all__ = ["Evaluation", "ModelEvaluator", "FunctionEvaluator", "make_evaluator", "evaluate_points", "PointFailure", "describe"]
+__all__ = [
+    "Evaluation",
+    "ModelEvaluator",
+    "FunctionEvaluator",
+    "make_evaluator",
+    "evaluate_points",
+    "PointFailure",
+    "describe",
+]
 
 log = logging.getLogger(__name__)
 
@@ -93,7 +101,12 @@ class Evaluation:
         first = parts[0]
         lift = None if first.liftoff is None else np.concatenate([p.liftoff for p in parts if p.liftoff is not None])
         return Evaluation(
-            first.outputs, first.labels, np.concatenate([p.runs for p in parts]), first.is_expectation, [e for p in parts for e in p.errors], lift
+            first.outputs,
+            first.labels,
+            np.concatenate([p.runs for p in parts]),
+            first.is_expectation,
+            [e for p in parts for e in p.errors],
+            lift,
         )
 
     def first_failure(self) -> tuple[int, str] | None:
@@ -119,9 +132,10 @@ class ModelEvaluator:
             why = nonlinearities(study.base)
             if why:
                 raise ParameterError(
-                    f"invalid parameter `study.method` = 'spectral': the spectral path is exact only for a linear model, and the base model is not: {'; '.join(why)}. "
-                    "Use method 'linearised' to study the linearised model explicitly (the result then says what it assumes and how often a wheel "
-                    "would leave the road), 'mc' for the model itself, or contact = \"bilateral\" with linear tyres",
+                    "invalid parameter `study.method` = 'spectral': the spectral path is exact only for a linear "
+                    f"model, and the base model is not: {'; '.join(why)}. Use method 'linearised' to study the "
+                    "linearised model explicitly (the result then says what it assumes and how often a wheel would "
+                    "leave the road), 'mc' for the model itself, or contact = \"bilateral\" with linear tyres",
                     "study.method",
                     "'spectral'",
                     "'mc', or 'linearised' for a non-linear model",
@@ -148,10 +162,18 @@ class ModelEvaluator:
                     limit = info.rk4_dt_limit_s
                     if not s.dt_s < limit:
                         raise ParameterError(
-                            f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)", "study.dt_s", repr(s.dt_s), f"< {limit:.4g} s"
+                            f"RK4 step dt_s = {s.dt_s:g} s is unstable for this model (limit {limit:.4g} s)",
+                            "study.dt_s",
+                            repr(s.dt_s),
+                            f"< {limit:.4g} s",
                         )
                 if s.method == "spectral" and nonlinearities(m):
-                    raise ParameterError(f"the model is not linear ({'; '.join(nonlinearities(m))})", "study.method", "'spectral'", "a linear model")
+                    raise ParameterError(
+                        f"the model is not linear ({'; '.join(nonlinearities(m))})",
+                        "study.method",
+                        "'spectral'",
+                        "a linear model",
+                    )
             except ParameterError as e:
                 models.append(None)
                 errors.append(f"{_show(point)}: {e}")
@@ -195,12 +217,19 @@ class ModelEvaluator:
             for j, i in enumerate(ok):
                 if run_errors[j].any():
                     first = next(e for e in r.errors[j * S * R : (j + 1) * S * R] if e is not None)
-                    errors[i] = f"{_show(dict(zip(self.names, map(float, values[i]))))}: {int(run_errors[j].sum())} of {S * R} runs failed; first: {first}"
+                    errors[i] = (
+                        f"{_show(dict(zip(self.names, map(float, values[i]))))}: {int(run_errors[j].sum())} of "
+                        f"{S * R} runs failed; first: {first}"
+                    )
         runs = per_speed
         if s.weights is not None:
             durations = [s.length_m / check.kmh_to_ms(v) for v in s.speeds_kmh]
             agg = np.stack(
-                [combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations) for k, o in enumerate(s.outputs)], axis=1
+                [
+                    combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations)
+                    for k, o in enumerate(s.outputs)
+                ],
+                axis=1,
             )
             runs = np.concatenate([per_speed, agg[:, None, :, :]], axis=1)
         return Evaluation(self.outputs, self.labels, runs, self.is_expectation, errors, liftoff)
@@ -259,10 +288,16 @@ class FunctionEvaluator:
             y = y[:, :, None]
         if y.shape[:2] != (n, len(self.outputs)):
             raise ParameterError(
-                f"the function returned shape {y.shape} for {n} points and {len(self.outputs)} outputs", "fn", str(y.shape), f"({n}, {len(self.outputs)}[, R])"
+                f"the function returned shape {y.shape} for {n} points and {len(self.outputs)} outputs",
+                "fn",
+                str(y.shape),
+                f"({n}, {len(self.outputs)}[, R])",
             )
         runs = np.repeat(y[:, None, :, :], len(self.labels), axis=1)
-        errors: list[str | None] = [None if np.all(np.isfinite(y[i])) else f"{_show(dict(zip(self.names, values[i])))}: non-finite value" for i in range(n)]
+        errors: list[str | None] = [
+            None if np.all(np.isfinite(y[i])) else f"{_show(dict(zip(self.names, values[i])))}: non-finite value"
+            for i in range(n)
+        ]
         return Evaluation(self.outputs, self.labels, runs, self.is_expectation and y.shape[-1] == 1, errors)
 
 
@@ -282,7 +317,9 @@ class Eq13Evaluator(FunctionEvaluator):
 
     def __init__(self, study: Study):
         self.study = study
-        super().__init__(self._f, study.space.names, ("eq13.f",), labels=study.labels, key=f"eq13|{study.fingerprint()}")
+        super().__init__(
+            self._f, study.space.names, ("eq13.f",), labels=study.labels, key=f"eq13|{study.fingerprint()}"
+        )
 
     def _f(self, values: np.ndarray, names: Sequence[str]) -> np.ndarray:
         return eq13(values, names, self.study.speeds_kmh, self.study.base)
@@ -295,7 +332,9 @@ class Eq13Evaluator(FunctionEvaluator):
             agg = combine_over_speeds("a_w_ms2", per_speed, self.study.weights, [1.0] * per_speed.shape[1])
             runs = np.concatenate([runs, agg[:, None, None, None]], axis=1)
         errors: list[str | None] = [
-            None if np.all(np.isfinite(per_speed[i])) else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative"
+            None
+            if np.all(np.isfinite(per_speed[i]))
+            else f"{_show(dict(zip(self.names, values[i])))}: the frame's inertia about its CoG is negative"
             for i in range(len(values))
         ]
         return Evaluation(self.outputs, self.labels, runs, True, errors)
@@ -349,8 +388,9 @@ def evaluate_points(
             bad = ev.first_failure()
             if bad is not None:
                 raise PointFailure(
-                    f"sample point {k * plan.batch_points + bad[0]} failed: {bad[1]}. Every point of the parameter box must give a valid model: "
-                    "narrow the ranges (for the frame inertia, frame_iyy_cog_kgm2 is valid for any mass and CoG; frame_iyy_origin_kgm2 is not)",
+                    f"sample point {k * plan.batch_points + bad[0]} failed: {bad[1]}. Every point of the parameter "
+                    "box must give a valid model: narrow the ranges (for the frame inertia, frame_iyy_cog_kgm2 is "
+                    "valid for any mass and CoG; frame_iyy_origin_kgm2 is not)",
                     "parameters",
                     bad[1],
                     "ranges whose every combination is a valid model",
@@ -385,7 +425,10 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
         return {
             "evaluator": "eq13",
             "method": "exact",
-            "assumptions": "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver solid of eqs. 2-5",
+            "assumptions": (
+                "seed 001's eq. 13 as printed (decimal commas read as 373.537 and 215.027) on the frame + driver "
+                "solid of eqs. 2-5"
+            ),
         }
     if not isinstance(evaluator, ModelEvaluator):
         return {
@@ -398,9 +441,10 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
     doc: dict[str, Any] = {"evaluator": "model", "method": study.method, "nonlinearities": nonlinearities(study.base)}
     if study.method == "mc":
         doc["assumptions"] = (
-            f"Monte Carlo of the model itself: {study.n_realisations} road realisations per point and speed (seed {study.seed}, "
-            f"indices {study.realisation_offset}..{study.realisation_offset + study.n_realisations - 1}), the same roads at every point "
-            "(common random numbers); the indices' MC error is a bootstrap over the realisations"
+            f"Monte Carlo of the model itself: {study.n_realisations} road realisations per point and speed (seed "
+            f"{study.seed}, indices "
+            f"{study.realisation_offset}..{study.realisation_offset + study.n_realisations - 1}), the same roads at "
+            "every point (common random numbers); the indices' MC error is a bootstrap over the realisations"
         )
         doc["n_realisations"] = int(study.n_realisations)
         return doc
@@ -420,14 +464,15 @@ def describe(evaluator: Any, evaluation: Evaluation) -> dict[str, Any]:
         doc["liftoff_probability_max"] = worst
         if study.method == "linearised" and doc["nonlinearities"]:
             doc["assumptions"] += (
-                f"; the model is not linear ({'; '.join(doc['nonlinearities'])}): these are the indices of its linearisation, whose tyres "
-                f"would pull on the road up to {100 * worst:.3g} % of the time in this sample (Gaussian estimate)"
+                f"; the model is not linear ({'; '.join(doc['nonlinearities'])}): these are the indices of its "
+                f"linearisation, whose tyres would pull on the road up to {100 * worst:.3g} % of the time in this "
+                "sample (Gaussian estimate)"
             )
             if worst > LIFTOFF_WARNING_PROBABILITY:
                 warnings.warn(
-                    f"linearised study: somewhere in the sample a tyre force falls below zero {100 * worst:.3g} % of the time (Gaussian estimate, "
-                    f"above {100 * LIFTOFF_WARNING_PROBABILITY:g} %): there the wheel leaves the road, which the linearisation ignores; "
-                    "check the result with method 'mc'",
+                    f"linearised study: somewhere in the sample a tyre force falls below zero {100 * worst:.3g} % of "
+                    f"the time (Gaussian estimate, above {100 * LIFTOFF_WARNING_PROBABILITY:g} %): there the wheel "
+                    "leaves the road, which the linearisation ignores; check the result with method 'mc'",
                     LinearisationWarning,
                     stacklevel=3,
                 )

@@ -69,7 +69,17 @@ def pareto_mask(f: np.ndarray) -> np.ndarray:
 class _Cache:
     """Evaluates design points once each (in batches) and remembers target outputs, static quantities and validity."""
 
-    def __init__(self, evaluator: Any, study: Study, problem: Problem, space: ParameterSpace, *, batch_points: int, client: Any, n_threads: int | None):
+    def __init__(
+        self,
+        evaluator: Any,
+        study: Study,
+        problem: Problem,
+        space: ParameterSpace,
+        *,
+        batch_points: int,
+        client: Any,
+        n_threads: int | None,
+    ):
         self.evaluator, self.study, self.problem, self.space = evaluator, study, problem, space
         self.batch_points, self.client, self.n_threads = batch_points, client, n_threads
         self.targets = problem.targets
@@ -90,7 +100,14 @@ class _Cache:
         if todo:
             uniq = {keys[i]: i for i in todo}
             rows = values[list(uniq.values())]
-            ev = evaluate_points(self.evaluator, rows, batch_points=self.batch_points, client=self.client, n_threads=self.n_threads, fail_fast=False)
+            ev = evaluate_points(
+                self.evaluator,
+                rows,
+                batch_points=self.batch_points,
+                client=self.client,
+                n_threads=self.n_threads,
+                fail_fast=False,
+            )
             if ev.liftoff is not None and np.isfinite(ev.liftoff).any():
                 self.liftoff_max = max(self.liftoff_max, float(np.nanmax(ev.liftoff)))
             if not self.notes:
@@ -206,7 +223,9 @@ def _to_values(space: ParameterSpace, x: np.ndarray) -> np.ndarray:
     return x
 
 
-def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[Target, float] | None, *, init: Any, seed: int) -> tuple[np.ndarray, Any]:
+def _minimise(
+    cache: _Cache, problem: Problem, objective: Target, extra: tuple[Target, float] | None, *, init: Any, seed: int
+) -> tuple[np.ndarray, Any]:
     """One constrained DE run (+ COBYLA polish): the best design's values and scipy's result."""
     from scipy.optimize import NonlinearConstraint, differential_evolution, minimize
 
@@ -274,8 +293,16 @@ def _minimise(cache: _Cache, problem: Problem, objective: Target, extra: tuple[T
             x[free] = np.clip(z, lo, hi)
             return x
 
-        cob_cons = [{"type": "ineq", "fun": (lambda z, k=k: highs[k] - constraint_values(sub(z))[k])} for k in range(len(highs)) if np.isfinite(highs[k])]
-        cob_cons += [{"type": "ineq", "fun": (lambda z, k=k: constraint_values(sub(z))[k] - lows[k])} for k in range(len(lows)) if np.isfinite(lows[k])]
+        cob_cons = [
+            {"type": "ineq", "fun": (lambda z, k=k: highs[k] - constraint_values(sub(z))[k])}
+            for k in range(len(highs))
+            if np.isfinite(highs[k])
+        ]
+        cob_cons += [
+            {"type": "ineq", "fun": (lambda z, k=k: constraint_values(sub(z))[k] - lows[k])}
+            for k in range(len(lows))
+            if np.isfinite(lows[k])
+        ]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             pol = minimize(
@@ -307,10 +334,98 @@ def optimise(
     timings: dict[str, float] = {}
     evaluator = ModelEvaluator(study)
     space = study.space
-    cache = _Cache(evaluator, study, problem, space, batch_points=study.batch_points, client=client, n_threads=n_threads)
+    cache = _Cache(
+        evaluator, study, problem, space, batch_points=study.batch_points, client=client, n_threads=n_threads
+    )
     say = progress or (lambda _msg: None)
     # The reference design (the base model's own values) is re-evaluated at the end: check it first.
-    reference = space.reference(study.base)
+    reference = _reference_design(study)
+    say(f"optimising {problem.objective.label} over {space.dimension} parameters (method {study.method})")
+    x_opt, res = _minimise(cache, problem, problem.objective, None, init="latinhypercube", seed=problem.optimiser.seed)
+    timings["optimise_s"] = time.perf_counter() - t0
+    opt_values = _to_values(space, x_opt)[0]
+    tv, qv, valid = cache.rows(opt_values)
+    cons_values, feasible = _constraints_at(cache, problem, tv, qv, bool(valid[0]))
+    if not feasible:
+        log.warning(
+            "the optimiser found no design that satisfies every constraint; the result is the least infeasible one"
+        )
+    optimum = space.point(opt_values)
+
+    front_rows: list[np.ndarray] = []
+    if problem.pareto is not None:
+        t1 = time.perf_counter()
+        front_rows = _pareto_designs(cache, problem, problem.pareto, x_opt, res, say)
+        timings["pareto_s"] = time.perf_counter() - t1
+
+    # Re-evaluation: Monte Carlo of the model itself on roads the optimisation did not use.
+    t2 = time.perf_counter()
+    offset = study.realisation_offset + (study.n_realisations if study.method == "mc" else 0)
+    mc_study = dataclasses.replace(
+        study, method="mc", n_realisations=int(problem.reevaluate.n_realisations), realisation_offset=int(offset)
+    )
+    mc_eval = ModelEvaluator(mc_study)
+    designs = [("reference", np.array([reference[n] for n in space.names])), ("optimum", opt_values)] + [
+        (f"pareto_{i}", r) for i, r in enumerate(front_rows)
+    ]
+    say(
+        f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices "
+        f"{offset}..{offset + mc_study.n_realisations - 1}, common to all)"
+    )
+    reeval = _reevaluate(mc_eval, problem, designs, client=client, n_threads=n_threads)
+    timings["reevaluate_s"] = time.perf_counter() - t2
+    pareto_df = None if problem.pareto is None else _pareto_table(cache, problem.pareto, front_rows, reeval)
+
+    # 1-D response through the optimum along each parameter.
+    t3 = time.perf_counter()
+    response = _response(cache, opt_values, response_points)
+    timings["response_s"] = time.perf_counter() - t3
+
+    X, tvh, qvh, validh = cache.history()
+    hist = _history_table(cache, X, tvh, qvh, validh)
+    explored = None
+    if problem.pareto is not None:
+        explored = _explored_front(cache, problem, problem.pareto, hist, tvh, qvh, validh)
+
+    notes = dict(cache.notes)
+    if study.method != "mc":
+        notes["liftoff_probability_max_explored"] = cache.liftoff_max
+    notes["reevaluation"] = (
+        f"Monte Carlo of the model itself, {mc_study.n_realisations} roads (seed {study.seed}, indices "
+        f"{offset}..{offset + mc_study.n_realisations - 1}), the same for every design"
+    )
+    info = {
+        "method": "scipy.optimize.differential_evolution + COBYLA polish",
+        "nfev": int(cache_len(cache)),
+        "nit": int(res.nit),
+        "message": str(res.message),
+        "maxiter": problem.optimiser.maxiter,
+        "popsize": problem.optimiser.popsize,
+        "seed": problem.optimiser.seed,
+    }
+    return OptimiseResult(
+        space.names,
+        problem,
+        optimum,
+        reference,
+        float(cache.target(problem.objective, tv)[0]),
+        feasible,
+        cons_values,
+        info,
+        reeval,
+        hist,
+        response,
+        notes,
+        time.perf_counter() - t0,
+        pareto_df,
+        explored,
+        timings,
+    )
+
+
+def _reference_design(study: Study) -> dict[str, float]:
+    """The base model's own parameter values; an error where it has none for a parameter."""
+    reference = study.space.reference(study.base)
     bad_ref = [n for n, v in reference.items() if not np.isfinite(v)]
     if bad_ref:
         raise ParameterError(
@@ -319,57 +434,77 @@ def optimise(
             repr(bad_ref),
             "parameters the base model has",
         )
-    say(f"optimising {problem.objective.label} over {space.dimension} parameters (method {study.method})")
-    x_opt, res = _minimise(cache, problem, problem.objective, None, init="latinhypercube", seed=problem.optimiser.seed)
-    timings["optimise_s"] = time.perf_counter() - t0
-    opt_values = _to_values(space, x_opt)[0]
-    tv, qv, valid = cache.rows(opt_values)
+    return reference
+
+
+def _constraints_at(
+    cache: _Cache, problem: Problem, tv: np.ndarray, qv: np.ndarray, valid: bool
+) -> tuple[dict[str, float], bool]:
+    """Each constraint's value at one design (rows ``tv``, ``qv``) and whether the design meets them all."""
     cons_values: dict[str, float] = {}
     qi = 0
-    feasible = bool(valid[0])
+    feasible = valid
     for c in problem.constraints:
         v = float(cache.target(c.target, tv)[0]) if c.target is not None else float(qv[0, qi])
         if c.target is None:
             qi += 1
         cons_values[c.label] = v
         feasible &= (c.low is None or v >= c.low - 1e-12) and (c.high is None or v <= c.high + 1e-12)
-    if not feasible:
-        log.warning("the optimiser found no design that satisfies every constraint; the result is the least infeasible one")
-    optimum = space.point(opt_values)
+    return cons_values, feasible
 
-    pareto_df = None
-    front_rows: list[np.ndarray] = []
-    if problem.pareto is not None:
-        t1 = time.perf_counter()
-        f1, f2 = problem.pareto
-        say(f"Pareto front of {f1.label} against {f2.label}: {problem.pareto_points} points")
-        a, res_a = (x_opt, res) if f1 == problem.objective else _minimise(cache, problem, f1, None, init="latinhypercube", seed=problem.optimiser.seed)
-        b, _res_b = _minimise(cache, problem, f2, None, init="latinhypercube", seed=problem.optimiser.seed + 1)
-        ta, _, _ = cache.rows(_to_values(space, a))
-        tb, _, _ = cache.rows(_to_values(space, b))
-        e_hi, e_lo = float(cache.target(f2, ta)[0]), float(cache.target(f2, tb)[0])
-        front_rows = [_to_values(space, a)[0]]
-        init: Any = getattr(res_a, "population", "latinhypercube")
-        for k, eps in enumerate(np.linspace(e_hi, e_lo, problem.pareto_points)[1:-1]):
-            xk, rk = _minimise(cache, problem, f1, (f2, float(eps)), init=init, seed=problem.optimiser.seed + 2 + k)
-            front_rows.append(_to_values(space, xk)[0])
-            init = getattr(rk, "population", "latinhypercube")
-        front_rows.append(_to_values(space, b)[0])
-        timings["pareto_s"] = time.perf_counter() - t1
 
-    # Re-evaluation: Monte Carlo of the model itself on roads the optimisation did not use.
-    t2 = time.perf_counter()
-    offset = study.realisation_offset + (study.n_realisations if study.method == "mc" else 0)
-    mc_study = dataclasses.replace(study, method="mc", n_realisations=int(problem.reevaluate.n_realisations), realisation_offset=int(offset))
-    mc_eval = ModelEvaluator(mc_study)
-    designs = [("reference", np.array([reference[n] for n in space.names])), ("optimum", opt_values)] + [(f"pareto_{i}", r) for i, r in enumerate(front_rows)]
-    say(
-        f"re-evaluating {len(designs)} designs by Monte Carlo ({mc_study.n_realisations} roads, indices {offset}..{offset + mc_study.n_realisations - 1}, common to all)"
+def _pareto_designs(
+    cache: _Cache,
+    problem: Problem,
+    pareto: tuple[Target, Target],
+    x_opt: np.ndarray,
+    res: Any,
+    say: Callable[[str], None],
+) -> list[np.ndarray]:
+    """The designs of the Pareto front: each objective's minimum and ε-constraint points between them."""
+    space = cache.space
+    f1, f2 = pareto
+    say(f"Pareto front of {f1.label} against {f2.label}: {problem.pareto_points} points")
+    a, res_a = (
+        (x_opt, res)
+        if f1 == problem.objective
+        else _minimise(cache, problem, f1, None, init="latinhypercube", seed=problem.optimiser.seed)
     )
-    ev = evaluate_points(mc_eval, np.array([d[1] for d in designs]), batch_points=len(designs), client=client, n_threads=n_threads, fail_fast=False)
-    rows = []
+    b, _res_b = _minimise(cache, problem, f2, None, init="latinhypercube", seed=problem.optimiser.seed + 1)
+    ta, _, _ = cache.rows(_to_values(space, a))
+    tb, _, _ = cache.rows(_to_values(space, b))
+    e_hi, e_lo = float(cache.target(f2, ta)[0]), float(cache.target(f2, tb)[0])
+    front_rows = [_to_values(space, a)[0]]
+    init: Any = getattr(res_a, "population", "latinhypercube")
+    for k, eps in enumerate(np.linspace(e_hi, e_lo, problem.pareto_points)[1:-1]):
+        xk, rk = _minimise(cache, problem, f1, (f2, float(eps)), init=init, seed=problem.optimiser.seed + 2 + k)
+        front_rows.append(_to_values(space, xk)[0])
+        init = getattr(rk, "population", "latinhypercube")
+    front_rows.append(_to_values(space, b)[0])
+    return front_rows
+
+
+def _reevaluate(
+    mc_eval: ModelEvaluator,
+    problem: Problem,
+    designs: list[tuple[str, np.ndarray]],
+    *,
+    client: Any,
+    n_threads: int | None,
+) -> Any:
+    """Monte Carlo of every design on ``mc_study``'s roads: a table of each target against the reference."""
     import pandas as pd
 
+    ev = evaluate_points(
+        mc_eval,
+        np.array([d[1] for d in designs]),
+        batch_points=len(designs),
+        client=client,
+        n_threads=n_threads,
+        fail_fast=False,
+    )
+    names = mc_eval.study.space.names
+    rows = []
     for i, (name, vals) in enumerate(designs):
         for t in problem.targets:
             c, o = mc_eval.labels.index(t.speed), mc_eval.outputs.index(t.output)
@@ -399,111 +534,112 @@ def optimise(
                     "improvement_ci95_hi": float(imp["ci95_hi"]),
                     "n_realisations": int(s["n"]),
                     "error": ev.errors[i],
-                    **{n: float(v) for n, v in zip(space.names, vals)},
+                    **{n: float(v) for n, v in zip(names, vals)},
                 }
             )
-    reeval = pd.DataFrame(rows)
-    timings["reevaluate_s"] = time.perf_counter() - t2
+    return pd.DataFrame(rows)
 
-    if problem.pareto is not None:
-        f1, f2 = problem.pareto
-        tvf, _, _ = cache.rows(np.array(front_rows))
-        prow = []
-        for i, r in enumerate(front_rows):
-            mc1 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)].iloc[0]
-            mc2 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)].iloc[0]
-            prow.append(
-                {
-                    "point": i,
-                    "f1": float(cache.target(f1, tvf)[i]),
-                    "f2": float(cache.target(f2, tvf)[i]),
-                    "f1_mc_mean": float(mc1["mean"]),
-                    "f1_mc_ci95_lo": float(mc1.ci95_lo),
-                    "f1_mc_ci95_hi": float(mc1.ci95_hi),
-                    "f2_mc_mean": float(mc2["mean"]),
-                    "f2_mc_ci95_lo": float(mc2.ci95_lo),
-                    "f2_mc_ci95_hi": float(mc2.ci95_hi),
-                    **{n: float(v) for n, v in zip(space.names, r)},
-                }
-            )
-        pareto_df = pd.DataFrame(prow)
-        pareto_df.attrs.update({"f1": f1.label, "f2": f2.label})
 
-    # 1-D response through the optimum along each parameter.
-    t3 = time.perf_counter()
+def _pareto_table(cache: _Cache, pareto: tuple[Target, Target], front_rows: list[np.ndarray], reeval: Any) -> Any:
+    """The Pareto front: each point's two objectives as optimised and by Monte Carlo, and its design."""
+    import pandas as pd
+
+    space = cache.space
+    f1, f2 = pareto
+    tvf, _, _ = cache.rows(np.array(front_rows))
+    prow = []
+    for i, r in enumerate(front_rows):
+        mc1 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f1.output) & (reeval.speed == f1.speed)].iloc[
+            0
+        ]
+        mc2 = reeval[(reeval.design == f"pareto_{i}") & (reeval.output == f2.output) & (reeval.speed == f2.speed)].iloc[
+            0
+        ]
+        prow.append(
+            {
+                "point": i,
+                "f1": float(cache.target(f1, tvf)[i]),
+                "f2": float(cache.target(f2, tvf)[i]),
+                "f1_mc_mean": float(mc1["mean"]),
+                "f1_mc_ci95_lo": float(mc1.ci95_lo),
+                "f1_mc_ci95_hi": float(mc1.ci95_hi),
+                "f2_mc_mean": float(mc2["mean"]),
+                "f2_mc_ci95_lo": float(mc2.ci95_lo),
+                "f2_mc_ci95_hi": float(mc2.ci95_hi),
+                **{n: float(v) for n, v in zip(space.names, r)},
+            }
+        )
+    pareto_df = pd.DataFrame(prow)
+    pareto_df.attrs.update({"f1": f1.label, "f2": f2.label})
+    return pareto_df
+
+
+def _response(cache: _Cache, opt_values: np.ndarray, response_points: int) -> Any:
+    """The targets along each parameter through the optimum (its levels, or ``response_points`` between bounds)."""
+    import pandas as pd
+
     cut_rows, cut_meta = [], []
-    for j, p in enumerate(space.parameters):
-        grid = np.asarray(p.levels, dtype=float) if p.levels is not None else np.linspace(p.low, p.high, int(response_points))
+    for j, p in enumerate(cache.space.parameters):
+        grid = (
+            np.asarray(p.levels, dtype=float)
+            if p.levels is not None
+            else np.linspace(p.low, p.high, int(response_points))
+        )
         for g in grid:
             r = opt_values.copy()
             r[j] = g
             cut_rows.append(r)
             cut_meta.append((p.name, float(g)))
     tvc, _, validc = cache.rows(np.array(cut_rows))
-    response = pd.DataFrame(
+    return pd.DataFrame(
         [
-            {"parameter": n, "value": g, "valid": bool(validc[i]), **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)}}
+            {
+                "parameter": n,
+                "value": g,
+                "valid": bool(validc[i]),
+                **{t.label: float(tvc[i, k]) for k, t in enumerate(cache.targets)},
+            }
             for i, (n, g) in enumerate(cut_meta)
         ]
     )
-    timings["response_s"] = time.perf_counter() - t3
 
-    X, tvh, qvh, validh = cache.history()
-    hist = pd.DataFrame(X, columns=list(space.names))
+
+def _history_table(cache: _Cache, X: np.ndarray, tvh: np.ndarray, qvh: np.ndarray, validh: np.ndarray) -> Any:
+    """Every design evaluated, with its targets, quantities and validity."""
+    import pandas as pd
+
+    hist = pd.DataFrame(X, columns=list(cache.space.names))
     for k, t in enumerate(cache.targets):
         hist[t.label] = tvh[:, k]
     for k, q in enumerate(cache.quantities):
         hist[q] = qvh[:, k]
     hist["valid"] = validh
-    explored = None
-    if problem.pareto is not None:
-        f1, f2 = problem.pareto
-        feas = validh.copy()
-        qi = 0
-        for c in problem.constraints:
-            v = tvh[:, cache.targets.index(c.target)] if c.target is not None else qvh[:, qi]
-            if c.target is None:
-                qi += 1
-            feas &= (np.nan_to_num(v, nan=np.inf) >= (-np.inf if c.low is None else c.low)) & (
-                np.nan_to_num(v, nan=np.inf) <= (np.inf if c.high is None else c.high)
-            )
-        fpair = np.column_stack([tvh[:, cache.targets.index(f1)], tvh[:, cache.targets.index(f2)]])
-        fpair[~feas] = np.nan
-        explored = hist[pareto_mask(fpair)].sort_values(f1.label).reset_index(drop=True)
+    return hist
 
-    notes = dict(cache.notes)
-    if study.method != "mc":
-        notes["liftoff_probability_max_explored"] = cache.liftoff_max
-    notes["reevaluation"] = (
-        f"Monte Carlo of the model itself, {mc_study.n_realisations} roads (seed {study.seed}, indices {offset}..{offset + mc_study.n_realisations - 1}), the same for every design"
-    )
-    info = {
-        "method": "scipy.optimize.differential_evolution + COBYLA polish",
-        "nfev": int(cache_len(cache)),
-        "nit": int(res.nit),
-        "message": str(res.message),
-        "maxiter": problem.optimiser.maxiter,
-        "popsize": problem.optimiser.popsize,
-        "seed": problem.optimiser.seed,
-    }
-    return OptimiseResult(
-        space.names,
-        problem,
-        optimum,
-        reference,
-        float(cache.target(problem.objective, tv)[0]),
-        feasible,
-        cons_values,
-        info,
-        reeval,
-        hist,
-        response,
-        notes,
-        time.perf_counter() - t0,
-        pareto_df,
-        explored,
-        timings,
-    )
+
+def _explored_front(
+    cache: _Cache,
+    problem: Problem,
+    pareto: tuple[Target, Target],
+    hist: Any,
+    tvh: np.ndarray,
+    qvh: np.ndarray,
+    validh: np.ndarray,
+) -> Any:
+    """The non-dominated feasible designs among all those evaluated, by the first Pareto objective."""
+    f1, f2 = pareto
+    feas = validh.copy()
+    qi = 0
+    for c in problem.constraints:
+        v = tvh[:, cache.targets.index(c.target)] if c.target is not None else qvh[:, qi]
+        if c.target is None:
+            qi += 1
+        feas &= (np.nan_to_num(v, nan=np.inf) >= (-np.inf if c.low is None else c.low)) & (
+            np.nan_to_num(v, nan=np.inf) <= (np.inf if c.high is None else c.high)
+        )
+    fpair = np.column_stack([tvh[:, cache.targets.index(f1)], tvh[:, cache.targets.index(f2)]])
+    fpair[~feas] = np.nan
+    return hist[pareto_mask(fpair)].sort_values(f1.label).reset_index(drop=True)
 
 
 def cache_len(cache: _Cache) -> int:

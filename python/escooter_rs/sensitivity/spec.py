@@ -27,7 +27,16 @@ from ..sweep.engine import METHODS
 from .outputs import SPECTRAL_FIGURES, WEIGHTED, Output, function_output, parse_output
 from .space import Parameter, ParameterSpace
 
-__all__ = ["Study", "SobolSettings", "MorrisSettings", "study_from_dict", "study_from_toml", "load_spec", "EVALUATORS", "flatten_keys"]
+__all__ = [
+    "Study",
+    "SobolSettings",
+    "MorrisSettings",
+    "study_from_dict",
+    "study_from_toml",
+    "load_spec",
+    "EVALUATORS",
+    "flatten_keys",
+]
 
 #: ``model``: the scooter model (the default); ``ishigami``: the test function with known indices;
 #: ``eq13``: seed 001's fitted eq. 13 of the frame's mass geometry (:mod:`.functions`) — both run
@@ -40,8 +49,8 @@ def sobol_base_sample(name: str, n: Any) -> int:
     n = check.integer(name, n, minimum=2)
     if n & (n - 1):
         raise ParameterError(
-            f"invalid parameter `{name}` = {n}: the Sobol' base sample must be a power of 2, e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()} "
-            "(Sobol' sequences lose their balance otherwise)",
+            f"invalid parameter `{name}` = {n}: the Sobol' base sample must be a power of 2, e.g. "
+            f"{1 << (n.bit_length() - 1)} or {1 << n.bit_length()} (Sobol' sequences lose their balance otherwise)",
             name,
             str(n),
             "a power of 2",
@@ -128,49 +137,84 @@ class Study:
         """Everything checkable without running: ParameterError naming the spec key."""
         check.one_of("study.evaluator", self.evaluator, EVALUATORS)
         self.space.check(self.base, model=self.evaluator != "ishigami")
-        if not self.outputs:
-            raise ParameterError('no outputs: give e.g. outputs = ["deck_az.a_w_ms2"] in [study]', "study.outputs", "[]", "one or more outputs")
-        names = [o.name for o in self.outputs]
-        if len(set(names)) != len(names):
-            raise ParameterError(f"an output is given twice: {names}", "study.outputs", repr(names), "distinct outputs")
+        self._check_outputs()
         if self.evaluator == "ishigami":
             return
         speeds = check.speeds_kmh("study.speeds_kmh", self.speeds_kmh)
         if len(set(speeds)) != len(speeds):
-            raise ParameterError(f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds")
+            raise ParameterError(
+                f"a speed is given twice: {list(speeds)}", "study.speeds_kmh", repr(list(speeds)), "distinct speeds"
+            )
         if self.speed_weights is not None:
-            if len(self.speed_weights) != len(speeds):
-                raise ParameterError(
-                    f"{len(self.speed_weights)} speed_weights for {len(speeds)} speeds",
-                    "study.speed_weights",
-                    repr(list(self.speed_weights)),
-                    f"{len(speeds)} time shares",
-                )
-            for w in self.speed_weights:
-                check.non_negative("study.speed_weights", w)
-            if not sum(self.speed_weights) > 0:
-                raise ParameterError(
-                    "speed_weights are all zero", "study.speed_weights", repr(list(self.speed_weights)), "time shares >= 0 with a positive sum"
-                )
+            self._check_speed_weights(len(speeds))
         if self.evaluator == "eq13":
-            from .functions import EQ13_PARAMETERS
-
-            bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
-            if bad:
-                raise ParameterError(
-                    f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables", "parameters", repr(bad), ", ".join(EQ13_PARAMETERS)
-                )
+            self._check_eq13_parameters()
             return
+        self._check_method()
+        self._check_runs(speeds)
+
+    def _check_outputs(self) -> None:
+        """At least one output, none given twice."""
+        if not self.outputs:
+            raise ParameterError(
+                'no outputs: give e.g. outputs = ["deck_az.a_w_ms2"] in [study]',
+                "study.outputs",
+                "[]",
+                "one or more outputs",
+            )
+        names = [o.name for o in self.outputs]
+        if len(set(names)) != len(names):
+            raise ParameterError(f"an output is given twice: {names}", "study.outputs", repr(names), "distinct outputs")
+
+    def _check_speed_weights(self, n_speeds: int) -> None:
+        """One time share >= 0 per speed, with a positive sum."""
+        weights = self.speed_weights or ()
+        if len(weights) != n_speeds:
+            raise ParameterError(
+                f"{len(weights)} speed_weights for {n_speeds} speeds",
+                "study.speed_weights",
+                repr(list(weights)),
+                f"{n_speeds} time shares",
+            )
+        for w in weights:
+            check.non_negative("study.speed_weights", w)
+        if not sum(weights) > 0:
+            raise ParameterError(
+                "speed_weights are all zero",
+                "study.speed_weights",
+                repr(list(weights)),
+                "time shares >= 0 with a positive sum",
+            )
+
+    def _check_eq13_parameters(self) -> None:
+        """Eq. 13's parameters only: it is a function of the frame's mass geometry."""
+        from .functions import EQ13_PARAMETERS
+
+        bad = [n for n in self.space.names if n not in EQ13_PARAMETERS]
+        if bad:
+            raise ParameterError(
+                f"eq. 13 is a function of the frame's mass geometry only: {bad} are not its variables",
+                "parameters",
+                repr(bad),
+                ", ".join(EQ13_PARAMETERS),
+            )
+
+    def _check_method(self) -> None:
+        """The method and the outputs it can give."""
         check.one_of("study.method", self.method, METHODS)
         if self.method in ("spectral", "linearised"):
             for o in self.outputs:
                 if o.figure not in SPECTRAL_FIGURES:
                     raise ParameterError(
-                        f"output {o.name!r} needs the time history: method {self.method!r} gives only {', '.join(SPECTRAL_FIGURES)} (use method 'mc')",
+                        f"output {o.name!r} needs the time history: method {self.method!r} gives only "
+                        f"{', '.join(SPECTRAL_FIGURES)} (use method 'mc')",
                         "study.outputs",
                         repr(o.name),
                         f"figures {', '.join(SPECTRAL_FIGURES)} with method {self.method!r}",
                     )
+
+    def _check_runs(self, speeds: Sequence[float]) -> None:
+        """The run settings of the model evaluator: realisations, seed, batches, length, step, road."""
         check.integer("study.n_realisations", self.n_realisations, minimum=2 if self.method == "mc" else 1)
         check.integer("study.seed", self.seed, minimum=0, maximum=2**63 - 1)
         check.integer("study.realisation_offset", self.realisation_offset, minimum=0)
@@ -242,7 +286,18 @@ class Study:
 
 _STUDY_KEYS = {f.name for f in dataclasses.fields(Study)} - {"space", "outputs", "base", "road"} | {"outputs"}
 #: Sections a spec may have: the study's, the analyses' and the optimisation's (read by :mod:`.problem`).
-SECTIONS = ("study", "road", "parameters", "sobol", "morris", "objective", "constraints", "pareto", "optimiser", "reevaluate")
+SECTIONS = (
+    "study",
+    "road",
+    "parameters",
+    "sobol",
+    "morris",
+    "objective",
+    "constraints",
+    "pareto",
+    "optimiser",
+    "reevaluate",
+)
 
 
 def flatten_keys(d: Mapping[str, Any], is_leaf: Any, prefix: str = "") -> dict[str, Any]:
@@ -270,7 +325,12 @@ def _settings(cls: Any, section: Any, where: str) -> Any:
     known = {f.name for f in dataclasses.fields(cls)}
     bad = sorted(set(section) - known)
     if bad:
-        raise ParameterError(f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})", f"{where}.{bad[0]}", repr(bad), ", ".join(sorted(known)))
+        raise ParameterError(
+            f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})",
+            f"{where}.{bad[0]}",
+            repr(bad),
+            ", ".join(sorted(known)),
+        )
     s = cls(**dict(section))
     s.check(where)
     return s
@@ -282,17 +342,29 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     as :class:`SobolSettings` / :class:`MorrisSettings`."""
     unknown = sorted(set(spec) - set(SECTIONS))
     if unknown:
-        raise ParameterError(f"unknown section(s) {unknown} in the spec (known: {', '.join(SECTIONS)})", unknown[0], repr(unknown), " | ".join(SECTIONS))
+        raise ParameterError(
+            f"unknown section(s) {unknown} in the spec (known: {', '.join(SECTIONS)})",
+            unknown[0],
+            repr(unknown),
+            " | ".join(SECTIONS),
+        )
     study = dict(spec.get("study", {}))
     choice = {k: study.pop(k) for k in MODEL_KEYS if k in study}
     bad = sorted(set(study) - _STUDY_KEYS)
     if bad:
         known = ", ".join((*MODEL_KEYS, *sorted(_STUDY_KEYS)))
-        raise ParameterError(f"unknown key(s) {bad} in [study]: `study.{bad[0]}` (known: {known})", f"study.{bad[0]}", repr(bad), known)
+        raise ParameterError(
+            f"unknown key(s) {bad} in [study]: `study.{bad[0]}` (known: {known})", f"study.{bad[0]}", repr(bad), known
+        )
     evaluator = study.get("evaluator", "model")
     outputs = study.pop("outputs", ["deck_az.a_w_ms2"])
     if isinstance(outputs, str) or not isinstance(outputs, Sequence):
-        raise ParameterError('`study.outputs` must be a list of outputs such as ["deck_az.a_w_ms2"]', "study.outputs", repr(outputs), "a list")
+        raise ParameterError(
+            '`study.outputs` must be a list of outputs such as ["deck_az.a_w_ms2"]',
+            "study.outputs",
+            repr(outputs),
+            "a list",
+        )
     if evaluator == "model":
         parsed = tuple(parse_output(o, f"study.outputs[{i}]") for i, o in enumerate(outputs))
     else:
@@ -301,7 +373,9 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     for k in ("speeds_kmh", "speed_weights"):
         if k in study:
             if isinstance(study[k], str) or not isinstance(study[k], Sequence):
-                raise ParameterError(f"`study.{k}` must be a list of numbers", f"study.{k}", repr(study[k]), "a list of numbers")
+                raise ParameterError(
+                    f"`study.{k}` must be a list of numbers", f"study.{k}", repr(study[k]), "a list of numbers"
+                )
             study[k] = tuple(study[k])
     road_spec = dict(spec.get("road", {}))
     road_fields = {f.name for f in dataclasses.fields(Iso8608Road)}

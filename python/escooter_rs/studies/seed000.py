@@ -77,7 +77,12 @@ def obstacle_passes(passes: Sequence[tuple[str, float, float]] = PASSES, rider_m
     out: dict[str, Any] = {}
     for name, kmh, bar in passes:
         for rider in ("biodynamic", "rigid"):
-            model = preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg, rider=None if rider == "biodynamic" else "rigid")
+            model = preset(
+                "seed000",
+                pressure_bar=bar,
+                rider_mass_kg=rider_mass_kg,
+                rider=None if rider == "biodynamic" else "rigid",
+            )
             load = wheel_load_n(preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg))
             for road_kind in ("point", "enveloped"):
                 road = obstacle(name) if road_kind == "point" else enveloped_obstacle(name, bar, round(load, 3))
@@ -105,14 +110,29 @@ def traces(cases: Sequence[tuple[str, float, float]], rider_mass_kg: float = 71.
     for name, kmh, bar in cases:
         load = wheel_load_n(preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg))
         for rider in ("biodynamic", "rigid"):
-            model = preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg, rider=None if rider == "biodynamic" else "rigid")
-            run = simulate(model, enveloped_obstacle(name, bar, round(load, 3)), speed_kmh=kmh, duration_s=DURATION_S, dt_s=DT_S, output_dt_s=OUTPUT_DT_S)
+            model = preset(
+                "seed000",
+                pressure_bar=bar,
+                rider_mass_kg=rider_mass_kg,
+                rider=None if rider == "biodynamic" else "rigid",
+            )
+            run = simulate(
+                model,
+                enveloped_obstacle(name, bar, round(load, 3)),
+                speed_kmh=kmh,
+                duration_s=DURATION_S,
+                dt_s=DT_S,
+                output_dt_s=OUTPUT_DT_S,
+            )
             out[f"{name} {kmh:g} {bar:g} {rider}"] = {"t_s": run.t_s, **{c: run[c] for c in SENSOR_CHANNELS}}
     return out
 
 
 def road_holding(
-    classes: Sequence[str] = ("C", "D"), speeds_kmh: Sequence[float] = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0), n_realisations: int = 20, seed: int = 1
+    classes: Sequence[str] = ("C", "D"),
+    speeds_kmh: Sequence[float] = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0),
+    n_realisations: int = 20,
+    seed: int = 1,
 ) -> dict[str, Any]:
     """Dynamic load coefficient and contact loss per wheel at increasing speed on rough roads,
     for the biodynamic rider at 2.0 and 2.5 bar and the rigid rider at 2.0 bar (mean [95 % CI])."""
@@ -121,10 +141,24 @@ def road_holding(
         "biodynamic 2.5 bar": preset("seed000", pressure_bar=2.5),
         "rigid 2.0 bar": preset("seed000", pressure_bar=2.0, rider="rigid"),
     }
-    out: dict[str, Any] = {"speeds_kmh": list(map(float, speeds_kmh)), "n_realisations": n_realisations, "seed": seed, "length_m": 100.0, "classes": {}}
+    out: dict[str, Any] = {
+        "speeds_kmh": list(map(float, speeds_kmh)),
+        "n_realisations": n_realisations,
+        "seed": seed,
+        "length_m": 100.0,
+        "classes": {},
+    }
     for c in classes:
         road = Iso8608Road(road_class=c, n_sines=1024, seed=seed, omega_max_rad_per_m=20 * math.pi)
-        r = monte_carlo(list(riders.values()), road, speeds_kmh=speeds_kmh, n_realisations=n_realisations, length_m=100.0, channels=["deck_az"], progress=False)
+        r = monte_carlo(
+            list(riders.values()),
+            road,
+            speeds_kmh=speeds_kmh,
+            n_realisations=n_realisations,
+            length_m=100.0,
+            channels=["deck_az"],
+            progress=False,
+        )
         per: dict[str, Any] = {}
         for p, label in enumerate(riders):
             entry: dict[str, Any] = {}
@@ -133,11 +167,15 @@ def road_holding(
                 loss = summarise(100 * r.holding[w]["contact_loss_share"][p], axis=-1)
                 entry[w] = {
                     "dlc": [[float(dlc[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))],
-                    "contact_loss_pct": [[float(loss[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))],
+                    "contact_loss_pct": [
+                        [float(loss[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))
+                    ],
                     "share_of_runs_losing_contact": (r.holding[w]["contact_loss_share"][p] > 0).mean(axis=-1).tolist(),
                 }
             a = summarise(r.comfort["deck_az"]["a_w_ms2"][p], axis=-1)
-            entry["deck_a_w_ms2"] = [[float(a[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))]
+            entry["deck_a_w_ms2"] = [
+                [float(a[k][j]) for k in ("mean", "ci95_lo", "ci95_hi")] for j in range(len(speeds_kmh))
+            ]
             per[label] = entry
         out["classes"][c] = per
     return out
@@ -167,7 +205,10 @@ def plot_traces(tr: dict[str, Any], cases: Sequence[tuple[str, float, float]], p
             if i == len(cases) - 1:
                 ax.set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle("seed000 preset (71 kg rider) over the enveloped obstacles; vertical lines: seed 000's impact times", fontsize=10)
+    fig.suptitle(
+        "seed000 preset (71 kg rider) over the enveloped obstacles; vertical lines: seed 000's impact times",
+        fontsize=10,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -186,9 +227,25 @@ def plot_road_holding(rh: dict[str, Any], path: Path) -> None:
         for label, e in rh["classes"][c].items():
             for w, style in (("front", "-o"), ("rear", "--s")):
                 d = np.asarray(e[w]["dlc"])
-                axes[2 * i].errorbar(v, d[:, 0], yerr=[d[:, 0] - d[:, 1], d[:, 2] - d[:, 0]], fmt=style, ms=3, capsize=2, label=f"{label}, {w}")
+                axes[2 * i].errorbar(
+                    v,
+                    d[:, 0],
+                    yerr=[d[:, 0] - d[:, 1], d[:, 2] - d[:, 0]],
+                    fmt=style,
+                    ms=3,
+                    capsize=2,
+                    label=f"{label}, {w}",
+                )
                 cl = np.asarray(e[w]["contact_loss_pct"])
-                axes[2 * i + 1].errorbar(v, cl[:, 0], yerr=[cl[:, 0] - cl[:, 1], cl[:, 2] - cl[:, 0]], fmt=style, ms=3, capsize=2, label=f"{label}, {w}")
+                axes[2 * i + 1].errorbar(
+                    v,
+                    cl[:, 0],
+                    yerr=[cl[:, 0] - cl[:, 1], cl[:, 2] - cl[:, 0]],
+                    fmt=style,
+                    ms=3,
+                    capsize=2,
+                    label=f"{label}, {w}",
+                )
         axes[2 * i].set_title(f"class {c}: dynamic load coefficient σ(F)/F_static", fontsize=9)
         axes[2 * i + 1].set_title(f"class {c}: time without contact [%]", fontsize=9)
         for ax in axes[2 * i : 2 * i + 2]:
@@ -220,7 +277,8 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         "",
         "### Impact times",
         "",
-        "| pass | paper front / rear s | ours, point contact: front / rear s | ours, enveloped: first contact front / rear s | ratio front (point) |",
+        "| pass | paper front / rear s | ours, point contact: front / rear s | ours, enveloped: first contact front "
+        "/ rear s | ratio front (point) |",
         "|---|---|---|---|---|",
     ]
     seen = set()
@@ -229,7 +287,8 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         e = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic enveloped"]
         pf, pr = PAPER_IMPACT_S[kmh]
         lines.append(
-            f"| {name} {kmh:g} km/h {bar:g} bar ({where}) | {pf:.2f} / {pr:.2f} | {p['t_front_s']:.3f} / {p['t_rear_s']:.3f} | {e['t_front_s']:.3f} / {e['t_rear_s']:.3f} | {p['t_front_s'] / pf:.3f} |"
+            f"| {name} {kmh:g} km/h {bar:g} bar ({where}) | {pf:.2f} / {pr:.2f} | {p['t_front_s']:.3f} / "
+            f"{p['t_rear_s']:.3f} | {e['t_front_s']:.3f} / {e['t_rear_s']:.3f} | {p['t_front_s'] / pf:.3f} |"
         )
         seen.add((name, kmh, bar))
     lines += [
@@ -256,18 +315,22 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
             for label, v in (("biodynamic", b), ("rigid", r)):
                 pk = v["peak_ms2"]
                 lines.append(
-                    f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} | {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | {100 * v['front_contact_loss_share']:.1f} |"
+                    f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | {paper} | {label} | {pk['front_hub_az']:.0f} "
+                    f"| {pk['rear_hub_az']:.0f} | {pk['deck_az']:.0f} | {pk['handlebar_az']:.0f} | "
+                    f"{100 * v['front_contact_loss_share']:.1f} |"
                 )
             ratio = {c: b["peak_ms2"][c] / r["peak_ms2"][c] for c in SENSOR_CHANNELS}
             lines.append(
-                f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | | bio / rigid | {ratio['front_hub_az']:.2f} | {ratio['rear_hub_az']:.2f} | {ratio['deck_az']:.2f} | {ratio['handlebar_az']:.2f} | |"
+                f"| {name} {kmh:g} km/h {bar:g} bar | {road_kind} | | bio / rigid | {ratio['front_hub_az']:.2f} | "
+                f"{ratio['rear_hub_az']:.2f} | {ratio['deck_az']:.2f} | {ratio['handlebar_az']:.2f} | |"
             )
     env_a = passes["A 19 km/h 2.5 bar biodynamic enveloped"]["peak_ms2"]["front_hub_az"]
     pt_a = passes["A 19 km/h 2.5 bar biodynamic point"]["peak_ms2"]["front_hub_az"]
     lines += [
         "",
         "**What this says.** Enveloping is what makes the passes physical: over A at 19 km/h and 2.5 bar the",
-        f"front-hub peak drops from {pt_a:.0f} to {env_a:.0f} m/s² (the sharp 0.5 mm chamfer is a 20:1 ramp for a point contact,",
+        f"front-hub peak drops from {pt_a:.0f} to {env_a:.0f} m/s² (the sharp 0.5 mm chamfer is a 20:1 ramp for a "
+        "point contact,",
         "crossed in about one RK4 step, so point-contact peaks depend on the step and are not physical figures).",
         "B and C are shorter than the footprint, so the enveloped tire rises only 3.0–3.5 mm (B) and 2.4–2.7 mm (C)",
         "instead of 10 and 4 mm, and lower pressure (larger footprint) lowers it further. The biodynamic rider",
@@ -279,8 +342,10 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         "",
         "## Seed 000: road holding on rough roads at increasing speed",
         "",
-        f"ISO 8608 classes {', '.join(rh['classes'])} (geometric-mean Gd(n0)), 1024 sines, ΩN = 20π rad/m, {rh['length_m']:.0f} m,",
-        f"{rh['n_realisations']} realisations (seed {rh['seed']}), point contact (the Monte-Carlo engine has no enveloping,",
+        f"ISO 8608 classes {', '.join(rh['classes'])} (geometric-mean Gd(n0)), 1024 sines, ΩN = 20π rad/m, "
+        f"{rh['length_m']:.0f} m,",
+        f"{rh['n_realisations']} realisations (seed {rh['seed']}), point contact (the Monte-Carlo engine has no "
+        "enveloping,",
         "so waves shorter than the footprint reach the tire unfiltered and contact loss is an upper estimate).",
         "Seed 000 promises this analysis but reports no numbers; mean [95 % CI] per wheel.",
         "",
@@ -295,15 +360,18 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         lines += [
             f"**Class {c}**",
             "",
-            "| speed km/h | rider, tires | DLC front | DLC rear | contact lost front % | contact lost rear % | runs losing contact (front/rear) | deck a_w m/s² |",
+            "| speed km/h | rider, tires | DLC front | DLC rear | contact lost front % | contact lost rear % | runs "
+            "losing contact (front/rear) | deck a_w m/s² |",
             "|---|---|---|---|---|---|---|---|",
         ]
         for j, v in enumerate(rh["speeds_kmh"]):
             for label, e in per.items():
                 f, r = e["front"], e["rear"]
                 lines.append(
-                    f"| {v:g} | {label} | {_ci(f['dlc'][j], 3)} | {_ci(r['dlc'][j], 3)} | {_ci(f['contact_loss_pct'][j], 2)} | {_ci(r['contact_loss_pct'][j], 2)} | "
-                    f"{100 * f['share_of_runs_losing_contact'][j]:.0f} % / {100 * r['share_of_runs_losing_contact'][j]:.0f} % | {_ci(e['deck_a_w_ms2'][j], 2)} |"
+                    f"| {v:g} | {label} | {_ci(f['dlc'][j], 3)} | {_ci(r['dlc'][j], 3)} | "
+                    f"{_ci(f['contact_loss_pct'][j], 2)} | {_ci(r['contact_loss_pct'][j], 2)} | "
+                    f"{100 * f['share_of_runs_losing_contact'][j]:.0f} % / "
+                    f"{100 * r['share_of_runs_losing_contact'][j]:.0f} % | {_ci(e['deck_a_w_ms2'][j], 2)} |"
                 )
         lines.append("")
     lines += ["![road holding](img/reproduction_seed000_road_holding.png)", ""]

@@ -36,7 +36,14 @@ from ..model import RigidPart, ScooterModel
 from ..road.iso8608 import run_grids
 from ..simulation import simulate
 from ..sweep.design import TABLE4_REFERENCE, TABLE8_PERCENT, Design, seed001_road, table8_design
-from ..sweep.regression import EQ13_COEFFICIENTS, EQ13_TERM_NAMES, eq13_seed001, fit_eq13_form, fit_response_surface, r2_of_prediction
+from ..sweep.regression import (
+    EQ13_COEFFICIENTS,
+    EQ13_TERM_NAMES,
+    eq13_seed001,
+    fit_eq13_form,
+    fit_response_surface,
+    r2_of_prediction,
+)
 from ..sweep.run import design_sweep
 from ..sweep.spectral import spectral_a_w
 
@@ -57,9 +64,14 @@ def table8_study(n_realisations: int, seed: int = 1, n_sines: int = 2048) -> Des
     convention (the one Table 9's 3.26 m/s² supports), R realisations per point and speed."""
     if isinstance(n_realisations, bool) or not isinstance(n_realisations, int) or n_realisations < 1:
         raise ParameterError(
-            f"invalid parameter `table8_realisations` = {n_realisations!r}: must be an integer >= 1", "table8_realisations", repr(n_realisations), ">= 1"
+            f"invalid parameter `table8_realisations` = {n_realisations!r}: must be an integer >= 1",
+            "table8_realisations",
+            repr(n_realisations),
+            ">= 1",
         )
-    return table8_design(n_realisations=n_realisations, seed=seed, road=seed001_road(convention="paper", n_sines=n_sines))
+    return table8_design(
+        n_realisations=n_realisations, seed=seed, road=seed001_road(convention="paper", n_sines=n_sines)
+    )
 
 
 def sweep_path(design: Design, sweep_dir: str | Path) -> Path:
@@ -67,7 +79,9 @@ def sweep_path(design: Design, sweep_dir: str | Path) -> Path:
     return Path(sweep_dir) / f"table8-R{design.n_realisations}-seed{design.seed}-{design.fingerprint()[:12]}.parquet"
 
 
-def eq13_variables(frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any) -> dict[str, np.ndarray]:
+def eq13_variables(
+    frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any
+) -> dict[str, np.ndarray]:
     """Eq. 13's variables of a frame (seed 001 eqs. 2, 3, 5): frame mass, and the frame + driver
     solid's CoG z, CoG x and pitch inertia about the origin (Table 8's "Total" row)."""
     m = np.asarray(frame_mass_kg, dtype=float)
@@ -83,7 +97,9 @@ def eq13_variables(frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, f
     }
 
 
-def eq13_of_frame(speed_kmh: Any, frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any) -> Any:
+def eq13_of_frame(
+    speed_kmh: Any, frame_mass_kg: Any, frame_cog_z_m: Any, frame_cog_x_m: Any, frame_iyy_origin_kgm2: Any
+) -> Any:
     """Eq. 13 at a frame design point and speed."""
     v = eq13_variables(frame_mass_kg, frame_cog_z_m, frame_cog_x_m, frame_iyy_origin_kgm2)
     return eq13_seed001(speed_kmh, v["frame_mass_kg"], v["iyy_kgm2"], v["cog_z_m"], v["cog_x_m"])
@@ -93,7 +109,12 @@ def reading_b_model(base: ScooterModel, values: dict[str, float]) -> ScooterMode
     """Reading B of a design point: the body's pitch inertia about its CoG is Table 8's "Total"
     Iyy (frame origin Iyy + 49.61 kg·m²), as if the origin values were entered as CoG values.
     The frame gets no own inertia; the rigid rider's is set so the assembled J_G hits the target."""
-    m, x, z, i_o = values["frame_mass_kg"], values["frame_cog_x_m"], values["frame_cog_z_m"], values["frame_iyy_origin_kgm2"]
+    m, x, z, i_o = (
+        values["frame_mass_kg"],
+        values["frame_cog_x_m"],
+        values["frame_cog_z_m"],
+        values["frame_iyy_origin_kgm2"],
+    )
     model = base.replace(frame=RigidPart(m, x, z, 0.0))
     rider = model.rider
     if not isinstance(rider, RigidPart):
@@ -140,12 +161,25 @@ def _surface_per_speed(y: np.ndarray, cols: dict[str, np.ndarray]) -> dict[str, 
     ok = np.isfinite(y)
     r2 = r2_of_prediction(y[ok], pred[ok])
     n = int(ok.sum())
-    return {"r2": r2, "adjusted_r2": 1.0 - (1.0 - r2) * (n - 1) / (n - p_total - 1), "n": n, "p": p_total, "prediction": pred}
+    return {
+        "r2": r2,
+        "adjusted_r2": 1.0 - (1.0 - r2) * (n - 1) / (n - p_total - 1),
+        "n": n,
+        "p": p_total,
+        "prediction": pred,
+    }
 
 
 def _eq13_refit(y: np.ndarray, ev: dict[str, np.ndarray], speed: np.ndarray) -> dict[str, Any]:
     f = fit_eq13_form(y, speed, ev["frame_mass_kg"], ev["iyy_kgm2"], ev["cog_z_m"], ev["cog_x_m"])
-    return {"r2": f.r2, "adjusted_r2": f.adjusted_r2, "n": f.n, "rank": f.rank, "condition": f.condition, "coefficients": [float(c) for c in f.coefficients]}
+    return {
+        "r2": f.r2,
+        "adjusted_r2": f.adjusted_r2,
+        "n": f.n,
+        "rank": f.rank,
+        "condition": f.condition,
+        "coefficients": [float(c) for c in f.coefficients],
+    }
 
 
 def sensitivities(design: Design) -> dict[str, Any]:
@@ -154,7 +188,9 @@ def sensitivities(design: Design) -> dict[str, Any]:
     spectral oracle; a run started from undeflected tires instead of static equilibrium, by one
     simulation of realisation 0 (``simulate``; the equilibrium start reproduces the engine's run)."""
     model = design.base
-    ref = next(p for p in design.plans() if all(math.isclose(p.values[k], TABLE4_REFERENCE[k], rel_tol=1e-12) for k in FACTORS))
+    ref = next(
+        p for p in design.plans() if all(math.isclose(p.values[k], TABLE4_REFERENCE[k], rel_tol=1e-12) for k in FACTORS)
+    )
     assert ref.model is not None
     model = ref.model
     info = model.info()
@@ -173,11 +209,27 @@ def sensitivities(design: Design) -> dict[str, Any]:
         out["omega_max_20pi"].append(spectral_a_w(model, road20, v, channels=["deck_az"])["deck_az"])
         out["iso_convention"].append(spectral_a_w(model, road_iso, v, channels=["deck_az"])["deck_az"])
         dur = design.length_m / check.kmh_to_ms(v)
-        grids = run_grids(speed_kmh=v, dt_s=design.dt_s, duration_s=dur, wheelbase_m=info.wheelbase_m, front_start_x_m=info.wheelbase_m)
+        grids = run_grids(
+            speed_kmh=v,
+            dt_s=design.dt_s,
+            duration_s=dur,
+            wheelbase_m=info.wheelbase_m,
+            front_start_x_m=info.wheelbase_m,
+        )
         road = design.road.to_road(seed=design.seed, realisation=0, run_grids=grids)
-        for key, init in (("equilibrium_start_r0", None), ("undeflected_start_r0", [drop_m] + [0.0] * (len(info.dof_names) - 1))):
+        for key, init in (
+            ("equilibrium_start_r0", None),
+            ("undeflected_start_r0", [drop_m] + [0.0] * (len(info.dof_names) - 1)),
+        ):
             run = simulate(
-                model, road, speed_kmh=v, duration_s=dur, dt_s=design.dt_s, output_dt_s=None, front_start_x_m=info.wheelbase_m, initial_displacement=init
+                model,
+                road,
+                speed_kmh=v,
+                duration_s=dur,
+                dt_s=design.dt_s,
+                output_dt_s=None,
+                front_start_x_m=info.wheelbase_m,
+                initial_displacement=init,
             )
             out[key].append(float(comfort(run["deck_az"], 1.0 / design.dt_s).a_w_ms2))
     return out
@@ -204,7 +256,9 @@ def run_table8(
     speed = df["speed_kmh"].to_numpy(float)
     cols = {k: df[k].to_numpy(float) for k in FACTORS} | {"speed_kmh": speed}
     ev = eq13_variables(*(cols[k] for k in FACTORS))
-    eq13 = np.asarray(eq13_seed001(speed, ev["frame_mass_kg"], ev["iyy_kgm2"], ev["cog_z_m"], ev["cog_x_m"]), dtype=float)
+    eq13 = np.asarray(
+        eq13_seed001(speed, ev["frame_mass_kg"], ev["iyy_kgm2"], ev["cog_z_m"], ev["cog_x_m"]), dtype=float
+    )
     mc = df["deck_az_a_w_ms2_mean"].to_numpy(float)
     lo = df["deck_az_a_w_ms2_ci95_lo"].to_numpy(float)
     hi = df["deck_az_a_w_ms2_ci95_hi"].to_numpy(float)
@@ -238,7 +292,12 @@ def run_table8(
     # --- fits -------------------------------------------------------------------------
     fits: dict[str, Any] = {}
     mc_fit = np.where(m_ok, mc, np.nan)
-    for name, y in (("mc", mc_fit), ("spectral", np.where(m_ok, spec_a, np.nan)), ("spectral_all", spec_a), ("spectral_b", spec_b)):
+    for name, y in (
+        ("mc", mc_fit),
+        ("spectral", np.where(m_ok, spec_a, np.nan)),
+        ("spectral_all", spec_a),
+        ("spectral_b", spec_b),
+    ):
         s = _surface(y, cols)
         sp = _surface_per_speed(y, cols)
         fits[name] = {
@@ -286,7 +345,11 @@ def run_table8(
     data["reference"] = [
         {
             "speed_kmh": v,
-            "mc": [float(mc[ref & (speed == v)][0]), float(lo[ref & (speed == v)][0]), float(hi[ref & (speed == v)][0])],
+            "mc": [
+                float(mc[ref & (speed == v)][0]),
+                float(lo[ref & (speed == v)][0]),
+                float(hi[ref & (speed == v)][0]),
+            ],
             "spectral": float(spec_a[ref & (speed == v)][0]),
             "spectral_b": float(spec_b[ref & (speed == v)][0]),
             "eq13": float(eq13[ref & (speed == v)][0]),
@@ -297,7 +360,14 @@ def run_table8(
     effects: dict[str, Any] = {}
     for k in FACTORS:
         levels = sorted(set(cols[k].tolist()))
-        e = {"levels": levels, "percent": list(TABLE8_PERCENT[k]), "mc": [], "eq13": [], "spectral": [], "spectral_b": []}
+        e = {
+            "levels": levels,
+            "percent": list(TABLE8_PERCENT[k]),
+            "mc": [],
+            "eq13": [],
+            "spectral": [],
+            "spectral_b": [],
+        }
         for v in speeds:
             row: dict[str, list[float]] = {"mc": [], "eq13": [], "spectral": [], "spectral_b": []}
             for lv in levels:
@@ -371,7 +441,8 @@ def plot_table8(data: dict[str, Any], path: Path) -> None:
         (
             axes[1],
             "our response surface [m/s²]",
-            f"ours vs our per-speed quadratic surface (adj. R² {data['fits']['mc']['surface_per_speed']['adjusted_r2']:.3f})",
+            "ours vs our per-speed quadratic surface (adj. R² "
+            f"{data['fits']['mc']['surface_per_speed']['adjusted_r2']:.3f})",
         ),
     ):
         ax.plot([0, hi], [0, hi], "k--", lw=0.8)
@@ -405,11 +476,14 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "## Seed 001 Table 8 and eq. 13: the full 3500-run design",
         "",
         f"All {data['n_points']} points of Table 8 (7 frame masses × 5 CoG z × 5 CoG x × 5 Iyy, docs/sweeps.md's",
-        f"readings: CoG x from Table 4's 0.077 m, Iyy about the origin) × {len(data['speeds_kmh'])} speeds = {data['n_rows']} runs",
+        f"readings: CoG x from Table 4's 0.077 m, Iyy about the origin) × {len(data['speeds_kmh'])} speeds = "
+        f"{data['n_rows']} runs",
         f"of 300 m, each point and speed with the same {R} road realisations (common random numbers, seed",
-        f"{data['seed']}, printed amplitude convention, N = {data['n_sines']}); {R * (data['n_rows'] - 4 * data['n_failed_points'])} simulations.",
+        f"{data['seed']}, printed amplitude convention, N = {data['n_sines']}); "
+        f"{R * (data['n_rows'] - 4 * data['n_failed_points'])} simulations.",
         (
-            f"The mean 95 % CI half-width of a point's mean is {data['mean_ci_half_width_ms2']:.3f} m/s² (Student's t, {R - 1} dof);"
+            f"The mean 95 % CI half-width of a point's mean is {data['mean_ci_half_width_ms2']:.3f} m/s² (Student's "
+            f"t, {R - 1} dof);"
             if R > 1
             else "With one realisation per point there is no confidence interval;"
         ),
@@ -433,7 +507,8 @@ def markdown(data: dict[str, Any]) -> list[str]:
         paper = "3.26" if r["speed_kmh"] == 25 else "—"
         m, lo, hi = r["mc"]
         lines.append(
-            f"| {r['speed_kmh']:g} | {paper} | {m:.3f} [{lo:.3f}, {hi:.3f}] | {r['spectral']:.3f} | {r['spectral_b']:.3f} | {r['eq13']:.3f} | {m / r['eq13']:.3f} |"
+            f"| {r['speed_kmh']:g} | {paper} | {m:.3f} [{lo:.3f}, {hi:.3f}] | {r['spectral']:.3f} | "
+            f"{r['spectral_b']:.3f} | {r['eq13']:.3f} | {m / r['eq13']:.3f} |"
         )
     lines += [
         "",
@@ -441,32 +516,39 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "",
         "| model of a_w | fitted to | adjusted R² | paper |",
         "|---|---|---|---|",
-        f"| our response surface (quadratic in the 4 factors, 1/V, 1/V², factor/V; {fits['mc']['surface']['p']} regressors) | ours, MC means | {fits['mc']['surface']['adjusted_r2']:.4f} | — |",
+        f"| our response surface (quadratic in the 4 factors, 1/V, 1/V², factor/V; {fits['mc']['surface']['p']} "
+        f"regressors) | ours, MC means | {fits['mc']['surface']['adjusted_r2']:.4f} | — |",
         f"| the same | ours, spectral | {fits['spectral']['surface']['adjusted_r2']:.4f} | — |",
         f"| the same | reading B, spectral | {fits['spectral_b']['surface']['adjusted_r2']:.4f} | — |",
-        f"| a full quadratic in the 4 factors per speed ({fits['mc']['surface_per_speed']['p']} regressors) | ours, MC means | {fits['mc']['surface_per_speed']['adjusted_r2']:.4f} | — |",
+        f"| a full quadratic in the 4 factors per speed ({fits['mc']['surface_per_speed']['p']} regressors) | ours, "
+        f"MC means | {fits['mc']['surface_per_speed']['adjusted_r2']:.4f} | — |",
         f"| the same | ours, spectral | {fits['spectral']['surface_per_speed']['adjusted_r2']:.4f} | — |",
         f"| the same | reading B, spectral | {fits['spectral_b']['surface_per_speed']['adjusted_r2']:.4f} | — |",
-        f"| eq. 13's 8 terms, coefficients refitted | ours, MC means | {fits['mc']['eq13_form']['adjusted_r2']:.4f} | 0.984 (its own data) |",
+        f"| eq. 13's 8 terms, coefficients refitted | ours, MC means | {fits['mc']['eq13_form']['adjusted_r2']:.4f} "
+        "| 0.984 (its own data) |",
         f"| the same | ours, spectral | {fits['spectral']['eq13_form']['adjusted_r2']:.4f} | 0.984 |",
         f"| the same | reading B, spectral | {fits['spectral_b']['eq13_form']['adjusted_r2']:.4f} | 0.984 |",
         f"| eq. 13 as printed (no refit): R² = 1 − SS_res/SS_tot | ours, MC means | {ev['mc']['r2_of_eq13']:.4f} | — |",
         f"| the same | ours, spectral | {ev['spectral']['r2_of_eq13']:.4f} | — |",
         f"| the same | reading B, spectral | {ev['spectral_b']['r2_of_eq13']:.4f} | — |",
         "",
-        f"Eq. 13 as printed against our MC means: RMS difference {ev['mc']['rms_difference_ms2']:.3f} m/s², correlation",
+        f"Eq. 13 as printed against our MC means: RMS difference {ev['mc']['rms_difference_ms2']:.3f} m/s², "
+        "correlation",
         f"{ev['mc']['correlation']:.4f}. Refitting eq. 13's basis to eq. 13's own values gives back its coefficients",
         f"(R² = {fits['eq13_self']['r2']:.6f}), a check of the evaluator.",
         "",
         "### Per speed, over the design (ok points)",
         "",
-        "| speed km/h | ours MC mean (min–max) | spectral mean | reading B mean | eq. 13 mean (min–max) | ours / eq. 13 | corr(ours, eq. 13) | corr(ours, spectral) |",
+        "| speed km/h | ours MC mean (min–max) | spectral mean | reading B mean | eq. 13 mean (min–max) | ours / "
+        "eq. 13 | corr(ours, eq. 13) | corr(ours, spectral) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for s in data["per_speed"]:
         lines.append(
-            f"| {s['speed_kmh']:g} | {s['mc_mean']:.3f} ({s['mc_min']:.3f}–{s['mc_max']:.3f}) | {s['spectral_mean']:.3f} | {s['spectral_b_mean']:.3f} | "
-            f"{s['eq13_mean']:.3f} ({s['eq13_min']:.3f}–{s['eq13_max']:.3f}) | {s['mc_mean'] / s['eq13_mean']:.3f} | {s['corr_mc_eq13']:.3f} | {s['corr_mc_spectral']:.3f} |"
+            f"| {s['speed_kmh']:g} | {s['mc_mean']:.3f} ({s['mc_min']:.3f}–{s['mc_max']:.3f}) | "
+            f"{s['spectral_mean']:.3f} | {s['spectral_b_mean']:.3f} | {s['eq13_mean']:.3f} "
+            f"({s['eq13_min']:.3f}–{s['eq13_max']:.3f}) | {s['mc_mean'] / s['eq13_mean']:.3f} | "
+            f"{s['corr_mc_eq13']:.3f} | {s['corr_mc_spectral']:.3f} |"
         )
     e = data["main_effects"]["frame_mass_kg"]
     lines += [
@@ -479,7 +561,11 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "|---|" + "---|---|" * len(data["speeds_kmh"]),
     ]
     for i, lv in enumerate(e["levels"]):
-        lines.append(f"| {lv:.4g} | " + " | ".join(f"{e['mc'][j][i]:.3f} | {e['eq13'][j][i]:.3f}" for j in range(len(data["speeds_kmh"]))) + " |")
+        lines.append(
+            f"| {lv:.4g} | "
+            + " | ".join(f"{e['mc'][j][i]:.3f} | {e['eq13'][j][i]:.3f}" for j in range(len(data["speeds_kmh"])))
+            + " |"
+        )
     lines += [
         "",
         "Spread of the level means (max − min) per factor, ours MC / eq. 13, m/s²:",
@@ -507,7 +593,8 @@ def markdown(data: dict[str, Any]) -> list[str]:
         "",
         "With 4 speeds, 1, 1/V, 1/V² and 1/V⁹ span every function of V on them, and Iyy^0.1 and CoG_z^0.01 vary by",
         "less than 0.2 % over the design: eq. 13's speed terms interpolate the 4 speed means exactly and their",
-        f"single coefficients are not identifiable (condition number {fits['mc']['eq13_form']['condition']:.3g} of the scaled basis).",
+        f"single coefficients are not identifiable (condition number {fits['mc']['eq13_form']['condition']:.3g} of "
+        "the scaled basis).",
         "",
         "![Table 8 parity](img/reproduction_table8.png)",
         "",
@@ -535,29 +622,38 @@ def discussion(data: dict[str, Any]) -> list[str]:
         "### Why ours and eq. 13 differ",
         "",
         f"* **The level at low speed.** Eq. 13 puts the reference at {row([r['eq13'] for r in ref])} m/s² for",
-        f"  {' / '.join(f'{v:g}' for v in sp)} km/h. Ours (printed convention, spectral, i.e. without noise): {row([r['spectral'] for r in ref])}:",
+        f"  {' / '.join(f'{v:g}' for v in sp)} km/h. Ours (printed convention, spectral, i.e. without noise): "
+        f"{row([r['spectral'] for r in ref])}:",
         "  they agree at 25 km/h (Table 9) and fall short by a factor 2–3 at 10 and 15 km/h. None of the",
         "  explanations we can test closes the gap (reference point; nothing here is used to tune):",
-        f"  * the road's upper cut-off: with ΩN = 20π instead of 6π rad/m, {row(sen['omega_max_20pi'])} (at 10 km/h the",
+        f"  * the road's upper cut-off: with ΩN = 20π instead of 6π rad/m, {row(sen['omega_max_20pi'])} (at 10 km/h "
+        "the",
         "    6π road stops at 8.3 Hz, below the 8.8 Hz pitch mode; above 10 km/h nothing changes);",
-        f"  * the ISO amplitude convention (2.5× the amplitude): {row(sen['iso_convention'])}, too high above 10 km/h (bilateral",
+        f"  * the ISO amplitude convention (2.5× the amplitude): {row(sen['iso_convention'])}, too high above 10 "
+        "km/h (bilateral",
         "    contact; the Monte Carlo with lift-off gives less at 20–25 km/h, Table 9, but still twice eq. 13);",
-        f"  * a start dropped from undeflected tires ({1000 * sen['drop_m']:.2f} mm above equilibrium) instead of static",
-        f"    equilibrium, realisation 0: {row(sen['undeflected_start_r0'])} against {row(sen['equilibrium_start_r0'])}.",
+        f"  * a start dropped from undeflected tires ({1000 * sen['drop_m']:.2f} mm above equilibrium) instead of "
+        "static",
+        f"    equilibrium, realisation 0: {row(sen['undeflected_start_r0'])} against "
+        f"{row(sen['equilibrium_start_r0'])}.",
         "  Seed 001 ran one realisation per speed and says nothing about its solver, step, start-up or",
         "  filter implementation, so the gap stays unexplained; it is a property of the paper's runs that",
         "  eq. 13 inherits, since its four speed terms interpolate the four speed means exactly.",
         "* **The effect of the frame mass.** Ours: a_w falls with the mass at 15 km/h and rises at 10 and 20 km/h",
-        f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} kg",
+        f"  (the body modes move across the road band and the Wk weighting); at 25 km/h it is lowest at {lowest:.4g} "
+        "kg",
         f"  ({lowest_spectral:.4g} kg by the noise-free spectral oracle, which has no lift-off).",
-        f"  Eq. 13's mass terms (1/m_s⁶, (V + m_s⁵)^0.5, exp(√Iyy / m_s²)) put a maximum at {highest_eq:.4g} kg and the minimum",
-        f"  at 3.48 kg at every speed (the §4.1 point 1 the paper states), with a spread of only {min(spread_eq):.2f}–{max(spread_eq):.2f} m/s².",
+        f"  Eq. 13's mass terms (1/m_s⁶, (V + m_s⁵)^0.5, exp(√Iyy / m_s²)) put a maximum at {highest_eq:.4g} kg and "
+        "the minimum",
+        "  at 3.48 kg at every speed (the §4.1 point 1 the paper states), with a spread of only "
+        f"{min(spread_eq):.2f}–{max(spread_eq):.2f} m/s².",
         "* **The form fits, the numbers do not.** Refitted to our runs, eq. 13's eight terms reach an adjusted R²",
         "  close to the paper's 98.4 %, because speed explains almost all of the variance and its four speed",
         "  terms interpolate the four speed means exactly; the mass-geometry terms carry the rest. An adjusted R²",
         "  near 98 % therefore says little about the mass-geometry effects the design guide is about; our per-speed",
         "  quadratic surface fits better still, with more terms.",
-        f"* **Impossible points.** In our reading {nb} of the {data['n_points']} frames have a negative inertia about their own",
+        f"* **Impossible points.** In our reading {nb} of the {data['n_points']} frames have a negative inertia "
+        "about their own",
         "  CoG; the paper simulated all 3500 runs, which suggests its bodies took the origin Iyy as the CoG inertia",
         "  (reading B). Reading B moves the expected a_w by a few per cent at most (spectral columns), so the",
         "  Steiner question does not explain the differences above.",

@@ -43,7 +43,9 @@ class LinearisationWarning(UserWarning):
     """A linearised (spectral) result on a model whose non-linearity matters here (wheels lift off)."""
 
 
-def spectral_lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+def spectral_lines(
+    model: ScooterModel, road: Any, speed_kmh: float
+) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """The road's line frequencies (Hz) and amplitudes at ``speed_kmh`` and the model's frequency
     response there: compute once, pass as ``lines=`` to :func:`spectral_a_w` and
     :func:`spectral_tyre_forces` (sensitivity studies need both at every point)."""
@@ -53,7 +55,13 @@ def spectral_lines(model: ScooterModel, road: Any, speed_kmh: float) -> tuple[np
 
 
 def spectral_a_w(
-    model: ScooterModel, road: Any, speed_kmh: float, *, weighting: str = "Wk", channels: Sequence[str] = SENSOR_CHANNELS, lines: Any = None
+    model: ScooterModel,
+    road: Any,
+    speed_kmh: float,
+    *,
+    weighting: str = "Wk",
+    channels: Sequence[str] = SENSOR_CHANNELS,
+    lines: Any = None,
 ) -> dict[str, float]:
     """Expected a_w per channel of the model linearised about equilibrium:
     ``E[a_w²] = Σ_i (A_i²/2) |W(f_i)|² |H(f_i)|²`` over the road's sine lines
@@ -64,11 +72,15 @@ def spectral_a_w(
     return {c: float(np.sqrt(np.sum(0.5 * amp**2 * w**2 * np.abs(H[c]) ** 2))) for c in channels}
 
 
-def spectral_tyre_forces(model: ScooterModel, road: Any, speed_kmh: float, *, lines: Any = None) -> dict[str, dict[str, float]]:
+def spectral_tyre_forces(
+    model: ScooterModel, road: Any, speed_kmh: float, *, lines: Any = None
+) -> dict[str, dict[str, float]]:
     """Per wheel: static load, the spectral std of the dynamic tyre force ``σ_F² = Σ (A_i²/2)|H_F(f_i)|²``,
     the dynamic load coefficient σ_F / F_static, and the Gaussian probability that the total
     force falls below zero, ``P = Φ(−F_static / σ_F)`` (the share of time a wheel would leave the road)."""
-    from scipy.special import ndtr  # the normal distribution function (scipy.stats.norm.cdf's own), without importing scipy.stats
+    from scipy.special import (
+        ndtr,
+    )  # the normal distribution function (scipy.stats.norm.cdf's own), without importing scipy.stats
 
     _f, amp, H = spectral_lines(model, road, speed_kmh) if lines is None else lines
     loads = model.info().static_load_n
@@ -111,9 +123,10 @@ def spectral_study(
             if why:
                 where = f" (model {p})" if len(models) > 1 else ""
                 raise ParameterError(
-                    f"invalid parameter `method` = 'spectral': the spectral path is exact only for a linear model, and this one{where} is not: "
-                    f"{'; '.join(why)}. Use method 'linearised' to get the linearised estimate explicitly (it reports how often a wheel "
-                    "would leave the road), 'mc' for the model itself, or bilateral contact and linear tyres",
+                    "invalid parameter `method` = 'spectral': the spectral path is exact only for a linear model, "
+                    f"and this one{where} is not: {'; '.join(why)}. Use method 'linearised' to get the linearised "
+                    "estimate explicitly (it reports how often a wheel would leave the road), 'mc' for the model "
+                    "itself, or bilateral contact and linear tyres",
                     "method",
                     "'spectral'",
                     "'mc', or 'linearised' for a non-linear model",
@@ -131,14 +144,31 @@ def spectral_study(
                 liftoff[w][p, j] = t["liftoff_probability"]
                 if linearised and nonlinearities(m) and t["liftoff_probability"] > LIFTOFF_WARNING_PROBABILITY:
                     warnings.warn(
-                        f"linearised result at {v:g} km/h: the {w} tyre force falls below zero {100 * t['liftoff_probability']:.2g} % of the time "
-                        f"(Gaussian estimate, σ_F = {t['sigma_n']:.0f} N against a static load of {t['static_load_n']:.0f} N): the wheel leaves "
-                        "the road, which the linearisation ignores, so its a_w is not that of the model; use method 'mc'",
+                        f"linearised result at {v:g} km/h: the {w} tyre force falls below zero "
+                        f"{100 * t['liftoff_probability']:.2g} % of the time (Gaussian estimate, σ_F = "
+                        f"{t['sigma_n']:.0f} N against a static load of {t['static_load_n']:.0f} N): the wheel "
+                        "leaves the road, which the linearisation ignores, so its a_w is not that of the model; use "
+                        "method 'mc'",
                         LinearisationWarning,
                         stacklevel=3,
                     )
     method = "linearised" if linearised else "spectral"
-    settings = {**settings, "assumptions": SPECTRAL_ASSUMPTIONS, "liftoff_warning_probability": LIFTOFF_WARNING_PROBABILITY}
+    settings = {
+        **settings,
+        "assumptions": SPECTRAL_ASSUMPTIONS,
+        "liftoff_warning_probability": LIFTOFF_WARNING_PROBABILITY,
+    }
     return MonteCarloResult(
-        method, seed, speeds, len(models), 1, chans, comfort, holding, np.ones(nan.shape, bool), [None], settings, liftoff_probability=liftoff
+        method,
+        seed,
+        speeds,
+        len(models),
+        1,
+        chans,
+        comfort,
+        holding,
+        np.ones(nan.shape, bool),
+        [None],
+        settings,
+        liftoff_probability=liftoff,
     )
