@@ -179,7 +179,15 @@ def _run_case_args(args: tuple) -> dict:
 def matrix_md(rows: list[dict]) -> str:
     """Confusion matrix of the one-effect classes (rows: the class concealed; bold: the right answer)."""
     singles = [e for e in EFFECTS if len(components(e)) == 1 and any(r["effect"] == e for r in rows)]
-    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows if r["effect"] in singles}) if d not in ("none", "unexplained")] + ["unexplained"]
+    diag = (
+        ["none"]
+        + [
+            d
+            for d in sorted({r["diagnosed"] for r in rows if r["effect"] in singles})
+            if d not in ("none", "unexplained")
+        ]
+        + ["unexplained"]
+    )
     out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
     for e in singles:
         cells = []
@@ -214,7 +222,9 @@ def pairs_md(rows: list[dict]) -> str:
         wrong = sum(bool(g - truth - {"unexplained"}) for g in got)
         empty = sum(not g or g == {"unexplained"} for g in got)
         credit = float(np.mean([jaccard(r["diagnosed"], r["truth"]) for r in rs]))
-        out.append(f"| {e} | {exact}/{len(rs)} | {one} | {wrong} | {empty} | {credit:.2f} | {', '.join(r['diagnosed'] for r in rs)} |")
+        out.append(
+            f"| {e} | {exact}/{len(rs)} | {one} | {wrong} | {empty} | {credit:.2f} | {', '.join(r['diagnosed'] for r in rs)} |"
+        )
     return "\n".join(out)
 
 
@@ -228,7 +238,9 @@ def outside_md(rows: list[dict]) -> str:
         exp = found_of(r["effect"]) or {}
         got = ", ".join(f"{f['where']} / {f['depends_on']}" for f in r.get("found", [])) or "-"
         want = f"{'|'.join(exp['where'])} / {'|'.join(exp['depends_on'])}"
-        out.append(f"| {r['case']} | {r['effect']} ({want}) | {r['diagnosed']} | {got} | {'yes' if is_right(r) else 'no'} |")
+        out.append(
+            f"| {r['case']} | {r['effect']} ({want}) | {r['diagnosed']} | {got} | {'yes' if is_right(r) else 'no'} |"
+        )
     return "\n".join(out)
 
 
@@ -243,9 +255,18 @@ def summary_md(rows: list[dict]) -> str:
             continue
         ok = [r for r in rs if is_right(r)]
         weakest = min((r["strength"] for r in ok), default=None)
-        med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
-        ws = strength_text(e) if e not in VARIES else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
-        out.append(f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
+        med = {
+            k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None]))
+            for k in ("baseline", "recalibrated", "final")
+        }
+        ws = (
+            strength_text(e)
+            if e not in VARIES
+            else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
+        )
+        out.append(
+            f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |"
+        )
     return "\n".join(out)
 
 
@@ -267,13 +288,22 @@ def cases_md(rows: list[dict]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", type=int, default=3)
-    ap.add_argument("--pair-variants", type=int, default=None, help="variants of each two-effect class (default: --variants)")
+    ap.add_argument(
+        "--pair-variants", type=int, default=None, help="variants of each two-effect class (default: --variants)"
+    )
     ap.add_argument("--jobs", type=int, default=1, help="cases diagnosed at once (each in its own process)")
     ap.add_argument("--out", help="case folder (default: a temporary one)")
     ap.add_argument("--effects", default=",".join(EFFECTS))
-    ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
+    ap.add_argument(
+        "--seed-base",
+        type=int,
+        default=0,
+        help="added to every case seed: a base > 0 gives cases no rule was chosen on",
+    )
     ap.add_argument("--write-docs", action="store_true")
-    ap.add_argument("--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running")
+    ap.add_argument(
+        "--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running"
+    )
     ap.add_argument(
         "--cases",
         help="only these cases, as effect:variant,... (each at its ladder's strength for --variants / --pair-variants); replaces --effects",
@@ -287,7 +317,9 @@ def main() -> None:
         rows = []
         t0 = time.perf_counter()
         todo = []
-        picked = [c.rsplit(":", 1) for c in a.cases.split(",")] if a.cases else [(e, None) for e in a.effects.split(",")]
+        picked = (
+            [c.rsplit(":", 1) for c in a.cases.split(",")] if a.cases else [(e, None) for e in a.effects.split(",")]
+        )
         for e, only in picked:
             if e not in EFFECTS:
                 raise SystemExit(f"unknown effect {e!r}; known: {', '.join(EFFECTS)}")
@@ -295,7 +327,9 @@ def main() -> None:
             ladder = list(enumerate(strengths(e, n)))
             if only is not None:
                 if not only.isdigit() or int(only) >= n:
-                    raise SystemExit(f"--cases {e}:{only}: the variant must be a whole number below the class's {n} variants")
+                    raise SystemExit(
+                        f"--cases {e}:{only}: the variant must be a whole number below the class's {n} variants"
+                    )
                 ladder = [ladder[int(only)]]
             todo += [(root, e, v, s, a.seed_base) for v, s in ladder]
         if a.jobs > 1:
@@ -310,14 +344,18 @@ def main() -> None:
                 rows.append(run_case(*args))
                 print(json.dumps(rows[-1]), flush=True)
         elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
-        (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
+        (root / "suite.json").write_text(
+            json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1)
+        )
     right = sum(is_right(r) for r in rows)
     pv = a.pair_variants if a.pair_variants is not None else a.variants
     head = (
         f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
         f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end)."
     )
-    text = "\n\n".join(t for t in [head, matrix_md(rows), pairs_md(rows), outside_md(rows), summary_md(rows), cases_md(rows)] if t)
+    text = "\n\n".join(
+        t for t in [head, matrix_md(rows), pairs_md(rows), outside_md(rows), summary_md(rows), cases_md(rows)] if t
+    )
     print(text)
     if a.write_docs:
         write_docs(text, rows, a.variants, a.seed_base, a.pair_variants)
@@ -327,7 +365,9 @@ BEGIN, END = "<!-- concealed-suite:begin -->", "<!-- concealed-suite:end -->"
 HELD_BEGIN, HELD_END = "<!-- concealed-heldout:begin -->", "<!-- concealed-heldout:end -->"
 
 
-def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0, pair_variants: int | None = None) -> None:
+def write_docs(
+    text: str, rows: list[dict], variants: int, seed_base: int = 0, pair_variants: int | None = None
+) -> None:
     """Replace a generated block of docs/diagnosis.md and write its rows as JSON.
 
     Seed base 0 (the suite the rules were developed on): the ``concealed-suite`` block and
@@ -335,7 +375,11 @@ def write_docs(text: str, rows: list[dict], variants: int, seed_base: int = 0, p
     docs/diagnosis_suite_heldout.json.
     """
     doc = ROOT / "docs" / "diagnosis.md"
-    begin, end, name = (BEGIN, END, "diagnosis_suite.json") if seed_base == 0 else (HELD_BEGIN, HELD_END, "diagnosis_suite_heldout.json")
+    begin, end, name = (
+        (BEGIN, END, "diagnosis_suite.json")
+        if seed_base == 0
+        else (HELD_BEGIN, HELD_END, "diagnosis_suite_heldout.json")
+    )
     body = doc.read_text()
     if begin not in body or end not in body:
         raise SystemExit(f"{doc}: markers {begin} / {end} not found")

@@ -27,18 +27,38 @@ from .truth_sim import make_case
 ROOT = Path(__file__).resolve().parents[2]
 #: name -> (concealed class, seed, strength, what the case shows, for the README and case.json)
 CASES = {
-    "m01": ("tire_liftoff", 900_501, 1.0, "a wheel leaves the ground after the block: the bilateral baseline pulls it back"),
+    "m01": (
+        "tire_liftoff",
+        900_501,
+        1.0,
+        "a wheel leaves the ground after the block: the bilateral baseline pulls it back",
+    ),
     "m02": ("tire_nonlinear_stiffness", 900_102, 1.0, "the tyres harden with deflection"),
     "m03": ("tire_enveloping", 900_103, 1.0, "the tyres' contact patch smooths the blocks"),
     "m04": ("rider_biodynamics", 900_104, 1.0, "the standing rider is a 2-DOF body, not rigid"),
-    "m05": ("hand_arm_foreaft", 900_105, 1.0, "the hands couple the handlebar to the rider, vertically and fore and aft"),
+    "m05": (
+        "hand_arm_foreaft",
+        900_105,
+        1.0,
+        "the hands couple the handlebar to the rider, vertically and fore and aft",
+    ),
     "m06": ("frame_flex", 900_106, 1.0, "the stem is compliant: the handlebar rings at tens of Hz"),
     "m07": ("sensor_lowpass", 900_107, 1.0, "the accelerometers low-pass every channel"),
     "m08": ("none", 900_108, 1.0, "parameter errors only: recalibration explains it"),
     "m09": ("frame_flex+sensor_lowpass", 900_109, 1.0, "two effects at once: a compliant stem and low-pass sensors"),
     "m10": ("rear_runout2", 900_110, 1.0, "outside the library: the rear wheel is out of round, twice per revolution"),
-    "m11": ("bar_sensor_tilt", 900_111, 1.0, "outside the library: the handlebar sensor is tilted and reads part of the fore-aft acceleration"),
-    "m12": ("frame_flex+rider_biodynamics", 900_112, 1.0, "two effects at once: a compliant stem and a 2-DOF standing rider"),
+    "m11": (
+        "bar_sensor_tilt",
+        900_111,
+        1.0,
+        "outside the library: the handlebar sensor is tilted and reads part of the fore-aft acceleration",
+    ),
+    "m12": (
+        "frame_flex+rider_biodynamics",
+        900_112,
+        1.0,
+        "two effects at once: a compliant stem and a 2-DOF standing rider",
+    ),
 }
 
 

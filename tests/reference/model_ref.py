@@ -35,7 +35,14 @@ def tire_tangent(t: dict[str, Any], d: float) -> float:
 def static_deflection(t: dict[str, Any], load: float) -> float:
     if t.get("cubic_n_per_m3", 0.0) or t.get("bump_stop_n_per_m", 0.0):
         # Hardening terms: the root of the whole static law, bracketed by the bare law's root.
-        return float(brentq(lambda d: tire_static_force(t, d) - load, 0.0, static_deflection({"law": t["law"], **_law_keys(t)}, load), xtol=1e-15))
+        return float(
+            brentq(
+                lambda d: tire_static_force(t, d) - load,
+                0.0,
+                static_deflection({"law": t["law"], **_law_keys(t)}, load),
+                xtol=1e-15,
+            )
+        )
     if t["law"] == "linear":
         return load / t["k_n_per_m"]
     a1, a2 = t["a1_n_per_m"], t["a2_n_per_m2"]
@@ -145,7 +152,9 @@ class RefModel:
         self.M = M
         self.Minv = np.linalg.inv(M)
 
-    def forces(self, q: np.ndarray, qd: np.ndarray, road: tuple[float, float, float, float], time_s: float = 0.0) -> tuple[np.ndarray, float, float]:
+    def forces(
+        self, q: np.ndarray, qd: np.ndarray, road: tuple[float, float, float, float], time_s: float = 0.0
+    ) -> tuple[np.ndarray, float, float]:
         """Generalised forces Q (deviations) and the two tire forces at ``time_s`` of the run."""
         hf, hfd, hr, hrd = road
         z, th = q[0], q[1]
@@ -171,7 +180,11 @@ class RefModel:
             xa = r["attach_x_m"]
             zA, zB, zAd, zBd = q[2], q[3], qd[2], qd[3]
             zdeck, zdeckd = z + (xa - self.xg) * th, zd + (xa - self.xg) * thd
-            FA = r["k_a_n_per_m"] * (zA - zdeck) + r["c_a_ns_per_m"] * (zAd - zdeckd) + element_extra_force(r, zA - zdeck, zAd - zdeckd)
+            FA = (
+                r["k_a_n_per_m"] * (zA - zdeck)
+                + r["c_a_ns_per_m"] * (zAd - zdeckd)
+                + element_extra_force(r, zA - zdeck, zAd - zdeckd)
+            )
             Q[0] += FA
             Q[1] += (xa - self.xg) * FA
             Q[2] -= FA
@@ -188,7 +201,11 @@ class RefModel:
             if self.hands:
                 ha = r["hand_arm"]
                 zbar, zbard = z + (self.xh - self.xg) * th, zd + (self.xh - self.xg) * thd
-                FC = ha["k_vertical_n_per_m"] * (zB - zbar) + ha["c_vertical_ns_per_m"] * (zBd - zbard) + element_extra_force(ha, zB - zbar, zBd - zbard)
+                FC = (
+                    ha["k_vertical_n_per_m"] * (zB - zbar)
+                    + ha["c_vertical_ns_per_m"] * (zBd - zbard)
+                    + element_extra_force(ha, zB - zbar, zBd - zbard)
+                )
                 Q[3] -= FC
                 Q[0] += FC
                 Q[1] += (self.xh - self.xg) * FC
@@ -203,7 +220,9 @@ class RefModel:
                     Q[4] += hs * FD
         return Q, Ff, Fr
 
-    def rhs_factory(self, road: Callable[[float], tuple[float, float]], x0: float, v: float) -> Callable[[float, np.ndarray], np.ndarray]:
+    def rhs_factory(
+        self, road: Callable[[float], tuple[float, float]], x0: float, v: float
+    ) -> Callable[[float, np.ndarray], np.ndarray]:
         n = self.n
 
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
@@ -212,7 +231,9 @@ class RefModel:
 
         return rhs
 
-    def road_inputs(self, road: Callable[[float], tuple[float, float]], x0: float, v: float, t: float) -> tuple[float, float, float, float]:
+    def road_inputs(
+        self, road: Callable[[float], tuple[float, float]], x0: float, v: float, t: float
+    ) -> tuple[float, float, float, float]:
         """(h, ḣ) front and rear at time ``t``: the road under each contact plus each wheel's runout."""
         xfront = x0 + v * t
         hf, sf = road(xfront)
@@ -246,7 +267,9 @@ def solve(
 ) -> Any:
     y0 = np.zeros(2 * ref.n) if y0 is None else y0
     rhs = ref.rhs_factory(road, x0, v)
-    return solve_ivp(rhs, (t_eval[0], t_eval[-1]), y0, method="DOP853", t_eval=t_eval, rtol=1e-10, atol=1e-12, max_step=max_step)
+    return solve_ivp(
+        rhs, (t_eval[0], t_eval[-1]), y0, method="DOP853", t_eval=t_eval, rtol=1e-10, atol=1e-12, max_step=max_step
+    )
 
 
 def block_road(start: float, length: float, height: float, chamfer: float) -> Callable[[float], tuple[float, float]]:

@@ -15,7 +15,10 @@ ROOT = TESTS.parent
 # The shared folder sits next to the main checkout (/work/shared beside /work/main); a worktree at
 # /work/wt/<name> finds it one level further up. ESCOOTER_SHARED names it explicitly.
 _CANDIDATES = [Path(os.environ["ESCOOTER_SHARED"])] if os.environ.get("ESCOOTER_SHARED") else []
-SHARED = next((p for p in _CANDIDATES + [ROOT.parent / "shared", ROOT.parent.parent / "shared"] if p.is_dir()), ROOT.parent / "shared")
+SHARED = next(
+    (p for p in _CANDIDATES + [ROOT.parent / "shared", ROOT.parent.parent / "shared"] if p.is_dir()),
+    ROOT.parent / "shared",
+)
 #: The example cases the package ships (python/escooter_rs/examples/cases, written by the project's own
 #: truth simulator): tests that read a case use them when the shared examples are absent, so that a clean
 #: clone skips nothing.

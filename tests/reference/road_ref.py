@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 
-def sum_of_sines(x_m: np.ndarray, omega: np.ndarray, amp: np.ndarray, phase: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def sum_of_sines(
+    x_m: np.ndarray, omega: np.ndarray, amp: np.ndarray, phase: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """h = Σ A sin(Ω x − φ) and dh/dx, by brute force (chunked over x)."""
     x = np.asarray(x_m, dtype=float)
     h = np.empty_like(x)

@@ -73,7 +73,10 @@ def frequency_response(
 
     springs = []  # (row, k, c)
     xf, xr = b["front_wheel"]["x_m"], b["rear_wheel"]["x_m"]
-    tyres = [(point(xf), b["tire_front"]["k_n_per_m"], b["tire_front"]["c_ns_per_m"]), (point(xr), b["tire_rear"]["k_n_per_m"], b["tire_rear"]["c_ns_per_m"])]
+    tyres = [
+        (point(xf), b["tire_front"]["k_n_per_m"], b["tire_front"]["c_ns_per_m"]),
+        (point(xr), b["tire_rear"]["k_n_per_m"], b["tire_rear"]["c_ns_per_m"]),
+    ]
     hx, hz = b["handlebar"]["x_m"], b["handlebar"]["z_m"]
     bar = point(hx)
     if flex is not None:

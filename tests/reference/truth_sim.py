@@ -64,13 +64,22 @@ def nominal_baseline(rider_mass_kg: float = 75.0) -> dict:
         "rear_wheel": {"x_m": -0.391, "z_m": -0.06, "mass_kg": 1.0, "radius_m": 0.1},
         "tire_front": {"law": "linear", "contact": "unilateral", "k_n_per_m": 1.0e5, "c_ns_per_m": 100.0},
         "tire_rear": {"law": "linear", "contact": "unilateral", "k_n_per_m": 1.0e5, "c_ns_per_m": 95.0},
-        "rider": {"mass_kg": rider_mass_kg, "cog_x_m": 0.0, "cog_z_m": 0.7181, "iyy_cog_kgm2": 13.0 * rider_mass_kg / 71.0},
+        "rider": {
+            "mass_kg": rider_mass_kg,
+            "cog_x_m": 0.0,
+            "cog_z_m": 0.7181,
+            "iyy_cog_kgm2": 13.0 * rider_mass_kg / 71.0,
+        },
         "handlebar": {"x_m": 0.45, "z_m": 1.0},
-        "sensors": {c: {"x_m": x, "z_m": z} for c, x, z in zip(CHANNELS, (0.399, -0.391, 0.0, 0.45), (0.06, -0.06, 0.0, 1.0))},
+        "sensors": {
+            c: {"x_m": x, "z_m": z} for c, x, z in zip(CHANNELS, (0.399, -0.391, 0.0, 0.45), (0.06, -0.06, 0.0, 1.0))
+        },
     }
 
 
-def block_road(x_first: float, x_obs: float, x_end: float, height: float, length: float, chamfer: float = 0.0005) -> tuple[np.ndarray, np.ndarray]:
+def block_road(
+    x_first: float, x_obs: float, x_end: float, height: float, length: float, chamfer: float = 0.0005
+) -> tuple[np.ndarray, np.ndarray]:
     x = np.arange(x_first, x_end, 0.001)
     edges = np.array([x_obs, x_obs + chamfer, x_obs + length - chamfer, x_obs + length])
     x = np.unique(np.concatenate([x, edges]))
@@ -118,7 +127,16 @@ def _body(b: dict, rider_rigid: bool):
 
 
 def simulate_truth(
-    t: Truth, x_road: np.ndarray, h_road: np.ndarray, *, front_start_x_m: float, speed_mps: float, tau_s: float, fs: float, n: int, dt: float = 5e-5
+    t: Truth,
+    x_road: np.ndarray,
+    h_road: np.ndarray,
+    *,
+    front_start_x_m: float,
+    speed_mps: float,
+    tau_s: float,
+    fs: float,
+    n: int,
+    dt: float = 5e-5,
 ) -> dict[str, np.ndarray]:
     """Integrate-and-dump recording (no noise, no bias) of one run."""
     b = t.base
@@ -146,7 +164,9 @@ def simulate_truth(
     xa = 0.0
     mr = 0.0
     if bio:
-        ma, mb, ka, kb, ca, cb = (bio[k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"))
+        ma, mb, ka, kb, ca, cb = (
+            bio[k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+        )
         mr = ma + mb
     posture = eff.get("posture_change")
     mh = flex["mass_kg"] if flex else 0.0
@@ -450,7 +470,10 @@ FOUND = {
     "front_runout1": {"where": ["front_wheel", "front_tyre"], "depends_on": ["wheel_rotation"]},
     "front_bump_stop": {"where": ["front_tyre"], "depends_on": ["deflection"]},
     "rider_knee_friction": {"where": ["rider"], "depends_on": ["deflection_rate"]},
-    "bar_sensor_tilt": {"where": ["sensor:handlebar_az"], "depends_on": ["fore_aft_acceleration", "pitch_acceleration"]},
+    "bar_sensor_tilt": {
+        "where": ["sensor:handlebar_az"],
+        "depends_on": ["fore_aft_acceleration", "pitch_acceleration"],
+    },
     "deck_sensor_offset": {"where": ["sensor:deck_az"], "depends_on": ["pitch_acceleration"]},
     "rear_tire_softening": {"where": ["rear_tyre"], "depends_on": ["time"]},
     "rear_suspension": None,
@@ -459,7 +482,13 @@ FOUND = {
 #: Cases on 5 s runs over two blocks 2.5 s apart (a change during a run shows between the blocks).
 LONG_RUNS = {"rear_tire_softening", "none_long"}
 #: Cases run on a biodynamic baseline (the hands only make sense there, FORMAT.md).
-BIODYNAMIC_BASELINE = {"hand_arm_coupling", "hand_arm_foreaft", "none_biodynamic", "posture_change", "rider_knee_friction"}
+BIODYNAMIC_BASELINE = {
+    "hand_arm_coupling",
+    "hand_arm_foreaft",
+    "none_biodynamic",
+    "posture_change",
+    "rider_knee_friction",
+}
 #: Cases sampled at 200 Hz (the integrate-and-dump is itself a strong low-pass there).
 AT_200_HZ = {"sensor_lowpass_200", "none_200"}
 
@@ -516,7 +545,14 @@ def iso8608_road(
 
 
 def make_case(
-    out: Path, effect: str, seed: int, *, strength: float = 1.0, n_runs: int = 3, compact: bool = False, description: str = "concealed-effect case"
+    out: Path,
+    effect: str,
+    seed: int,
+    *,
+    strength: float = 1.0,
+    n_runs: int = 3,
+    compact: bool = False,
+    description: str = "concealed-effect case",
 ) -> dict:
     """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
 
@@ -560,7 +596,10 @@ def make_case(
     for part in parts:
         _conceal(part, s, truth, eff, rng)
     if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+        eff["rider_biodynamics"] = {
+            k: truth["rider"][k]
+            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+        }
     bias = rng.normal(0, 0.05, 4)
     changing = "posture_change" in parts
     long_blocks = bool(LONG_RUNS & set(parts))
@@ -632,7 +671,14 @@ def make_case(
             road_rows, fmt_data, fmt_road = np.column_stack([xs, np.interp(xs, x, h)]), "%.5g", ["%.5f", "%.6g"]
         else:
             road_rows, fmt_data, fmt_road = np.column_stack([x, h]), "%.7g", "%.7f"
-        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt_data)
+        np.savetxt(
+            out / f"{rid}.csv",
+            np.column_stack(cols),
+            delimiter=",",
+            header="t_s," + ",".join(CHANNELS),
+            comments="",
+            fmt=fmt_data,
+        )
         np.savetxt(out / f"{rid}_road.csv", road_rows, delimiter=",", header="x_m,h_m", comments="", fmt=fmt_road)
         runs.append(
             {
@@ -657,13 +703,24 @@ def make_case(
             }
         )
     (out / "case.json").write_text(
-        json.dumps({"schema": "escooter-case/1", "name": out.name, "description": description, "baseline": base, "runs": runs}, indent=1)
+        json.dumps(
+            {"schema": "escooter-case/1", "name": out.name, "description": description, "baseline": base, "runs": runs},
+            indent=1,
+        )
     )
     record = answer_record(effect)
     # What was concealed (the diagnosis never reads this file; FORMAT.md readers ignore unknown files).
     (out / "truth.json").write_text(
         json.dumps(
-            {**record, "effect": effect, "strength": strength, "truth": truth, "effect_params": eff, "bias": list(bias), "runs": truth_runs},
+            {
+                **record,
+                "effect": effect,
+                "strength": strength,
+                "truth": truth,
+                "effect_params": eff,
+                "bias": list(bias),
+                "runs": truth_runs,
+            },
             indent=1,
             default=float,
         )
@@ -677,7 +734,11 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":
         f, mh = rng.uniform(22, 40), 0.45 * s
-        eff["frame_flex"] = {"mass_kg": mh, "k_n_per_m": mh * (2 * np.pi * f) ** 2, "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f}
+        eff["frame_flex"] = {
+            "mass_kg": mh,
+            "k_n_per_m": mh * (2 * np.pi * f) ** 2,
+            "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f,
+        }
     elif effect == "rider_biodynamics":
         blk = biodynamic_block(truth["rider"]["mass_kg"])
         for k in ("k_a_n_per_m", "k_b_n_per_m"):
@@ -686,7 +747,10 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
             blk[k] /= s
         eff["rider_biodynamics"] = blk
     elif effect in ("hand_arm_coupling", "hand_arm_foreaft"):
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+        eff["rider_biodynamics"] = {
+            k: truth["rider"][k]
+            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+        }
         eff["hand_arm_coupling"] = {"k_n_per_m": 8000.0 * s, "c_ns_per_m": 80.0 * s}
         if effect == "hand_arm_foreaft":
             # Seed 000 Table 3's fore-aft element too, k_D / k_C = 2.5 and c_D / c_C = 3.1 there, each
@@ -715,20 +779,33 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
         for t, load in (("tire_front", G * m_all - Fr), ("tire_rear", Fr)):
             truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
     elif effect == "rear_suspension":
-        eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
+        eff["rear_suspension"] = {
+            "wheel_mass_kg": truth["rear_wheel"]["mass_kg"],
+            "k_n_per_m": 2.5e4,
+            "c_ns_per_m": 300.0,
+        }
     elif effect == "posture_change":
         eff["posture_change"] = {"freq_after": float(rng.uniform(0.55, 0.75))}
     elif effect == "rear_runout2":
-        eff["rear_runout2"] = {"amplitude_m": float(rng.uniform(0.2e-3, 0.4e-3)) * s, "phase_rad": float(rng.uniform(0, 2 * np.pi))}
+        eff["rear_runout2"] = {
+            "amplitude_m": float(rng.uniform(0.2e-3, 0.4e-3)) * s,
+            "phase_rad": float(rng.uniform(0, 2 * np.pi)),
+        }
     elif effect == "front_runout1":
-        eff["front_runout1"] = {"amplitude_m": float(rng.uniform(0.25e-3, 0.45e-3)) * s, "phase_rad": float(rng.uniform(0, 2 * np.pi))}
+        eff["front_runout1"] = {
+            "amplitude_m": float(rng.uniform(0.25e-3, 0.45e-3)) * s,
+            "phase_rad": float(rng.uniform(0, 2 * np.pi)),
+        }
     elif effect == "front_bump_stop":
         eff["front_bump_stop"] = {
             "k_n_per_m": float(rng.uniform(1.5, 3.0)) * truth["tire_front"]["k_n_per_m"],
             "extra_gap_m": float(rng.uniform(2e-3, 4e-3)) / s,
         }
     elif effect == "rider_knee_friction":
-        eff["rider_knee_friction"] = {"friction_n": float(rng.uniform(25.0, 45.0)) * s, "v0_m_per_s": float(rng.uniform(0.01, 0.02))}
+        eff["rider_knee_friction"] = {
+            "friction_n": float(rng.uniform(25.0, 45.0)) * s,
+            "v0_m_per_s": float(rng.uniform(0.01, 0.02)),
+        }
     elif effect == "bar_sensor_tilt":
         eff["bar_sensor_tilt"] = {"angle_deg": float(rng.uniform(10.0, 20.0)) * s * float(rng.choice([-1.0, 1.0]))}
     elif effect == "deck_sensor_offset":

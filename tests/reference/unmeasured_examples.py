@@ -38,7 +38,9 @@ def main() -> None:
     for name, (effect, seed, n_u, n_m) in CASES.items():
         if a.only and name not in a.only.split(","):
             continue
-        ans = make_unmeasured_case(out / name, effect, seed, n_runs=n_u, measured_runs=n_m, duration_s=10.0, fs=200.0, fmt="%.4g")
+        ans = make_unmeasured_case(
+            out / name, effect, seed, n_runs=n_u, measured_runs=n_m, duration_s=10.0, fs=200.0, fmt="%.4g"
+        )
         # The truth stays out of the shipped case (the diagnosis never reads it; a user should not see it).
         (out / name / "truth.json").unlink()
         meta = json.loads((out / name / "case.json").read_text())

@@ -61,7 +61,15 @@ EFFECTS = [
     "deck_sensor_offset",
 ]
 MIN_STRENGTH = 0.3
-VARIES = {"tire_nonlinear_stiffness", "tire_enveloping", "rider_biodynamics", "hand_arm_coupling", "frame_flex", "sensor_lowpass", *PAIRS}
+VARIES = {
+    "tire_nonlinear_stiffness",
+    "tire_enveloping",
+    "rider_biodynamics",
+    "hand_arm_coupling",
+    "frame_flex",
+    "sensor_lowpass",
+    *PAIRS,
+}
 #: A pair's ladder stops higher: the weaker effect must stay findable next to the stronger one.
 MIN_STRENGTH_OF = {p: 0.6 for p in PAIRS}
 #: What the descriptor cannot see (spectral/identifiability.py): the honest answer is [] with the effect named as not testable.
@@ -82,7 +90,11 @@ def honest_labels(effect: str) -> set[str]:
     if len(parts) > 1:
         must = [p for p in parts if p not in NOT_IDENTIFIABLE]
         may = [p for p in parts if p in NOT_IDENTIFIABLE]
-        return {"+".join(sorted(must + list(extra))) or "none" for n in range(len(may) + 1) for extra in combinations(may, n)}
+        return {
+            "+".join(sorted(must + list(extra))) or "none"
+            for n in range(len(may) + 1)
+            for extra in combinations(may, n)
+        }
     if effect == "tire_nonlinear_stiffness":
         return {"none", "unexplained"}
     return {"none"} if effect in NOT_IDENTIFIABLE else {truth_label(effect)}
@@ -162,7 +174,11 @@ def run_case(root: Path, effect: str, variant: int, strength: float, seed_base: 
 
 def matrix_md(rows: list[dict]) -> str:
     truths = list(dict.fromkeys(r["effect"] for r in rows))
-    diag = ["none"] + [d for d in sorted({r["diagnosed"] for r in rows}) if d not in ("none", "unexplained")] + ["unexplained"]
+    diag = (
+        ["none"]
+        + [d for d in sorted({r["diagnosed"] for r in rows}) if d not in ("none", "unexplained")]
+        + ["unexplained"]
+    )
     out = ["| true \\ diagnosed | " + " | ".join(diag) + " |", "|---" * (len(diag) + 1) + "|"]
     for e in truths:
         cells = []
@@ -170,9 +186,16 @@ def matrix_md(rows: list[dict]) -> str:
         for g in diag:
             n = sum(1 for r in rows if r["effect"] == e and r["diagnosed"] == g)
             cells.append(f"**{n}**" if g in want else str(n))
-        label = {"rear_suspension": "rear_suspension (out of library)", "none_biodynamic": "none (biodynamic baseline)"}.get(e, e)
+        label = {
+            "rear_suspension": "rear_suspension (out of library)",
+            "none_biodynamic": "none (biodynamic baseline)",
+        }.get(e, e)
         if e in NOT_IDENTIFIABLE:
-            label += " (not identifiable: honest answer " + " or ".join("[]" if h == "none" else h for h in sorted(honest_labels(e))) + ")"
+            label += (
+                " (not identifiable: honest answer "
+                + " or ".join("[]" if h == "none" else h for h in sorted(honest_labels(e)))
+                + ")"
+            )
         out.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(out)
 
@@ -188,14 +211,21 @@ def summary_md(rows: list[dict]) -> str:
             continue
         ok = [r for r in rs if is_honest(r)]
         weakest = min((r["strength"] for r in ok), default=None)
-        med = {k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None])) for k in ("baseline", "recalibrated", "final")}
+        med = {
+            k: float(np.median([r["held_out_nrmse"][k] for r in rs if r["held_out_nrmse"][k] is not None]))
+            for k in ("baseline", "recalibrated", "final")
+        }
         if e in NOT_IDENTIFIABLE:
             ws = f"(not identifiable; {STRENGTH[e]})"
         elif e in VARIES:
-            ws = (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e) if '+' in e else STRENGTH[e]})"
+            ws = (
+                f"{weakest:g}" if weakest is not None else "not found"
+            ) + f" ({strength_text(e) if '+' in e else STRENGTH[e]})"
         else:
             ws = strength_text(e)
-        out.append(f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |")
+        out.append(
+            f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |"
+        )
     return "\n".join(out)
 
 
@@ -221,13 +251,21 @@ HELD_BEGIN, HELD_END = "<!-- unmeasured-heldout:begin -->", "<!-- unmeasured-hel
 
 def write_docs(text: str, rows: list[dict], variants: int, seed_base: int) -> None:
     doc = ROOT / "docs" / "diagnosis.md"
-    begin, end, name = (BEGIN, END, "diagnosis_unmeasured_suite.json") if seed_base == 0 else (HELD_BEGIN, HELD_END, "diagnosis_unmeasured_suite_heldout.json")
+    begin, end, name = (
+        (BEGIN, END, "diagnosis_unmeasured_suite.json")
+        if seed_base == 0
+        else (HELD_BEGIN, HELD_END, "diagnosis_unmeasured_suite_heldout.json")
+    )
     body = doc.read_text()
     if begin not in body or end not in body:
         raise SystemExit(f"{doc}: markers {begin} / {end} not found")
     head, rest = body.split(begin, 1)
     tail = rest.split(end, 1)[1]
-    cmd = f"python -m tests.reference.unmeasured_suite --variants {variants}" + (f" --seed-base {seed_base}" if seed_base else "") + " --write-docs"
+    cmd = (
+        f"python -m tests.reference.unmeasured_suite --variants {variants}"
+        + (f" --seed-base {seed_base}" if seed_base else "")
+        + " --write-docs"
+    )
     doc.write_text(head + f"{begin}\n<!-- generated by: {cmd} -->\n\n{text}\n\n{end}" + tail)
     (ROOT / "docs" / name).write_text(json.dumps(rows, indent=1) + "\n")
 
@@ -237,10 +275,21 @@ def main() -> None:
     ap.add_argument("--variants", type=int, default=4)
     ap.add_argument("--out", required=True, help="case folder (cases already there with the same seed are reused)")
     ap.add_argument("--effects", default=",".join(EFFECTS))
-    ap.add_argument("--seed-base", type=int, default=0, help="added to every case seed: a base > 0 gives cases no rule was chosen on")
+    ap.add_argument(
+        "--seed-base",
+        type=int,
+        default=0,
+        help="added to every case seed: a base > 0 gives cases no rule was chosen on",
+    )
     ap.add_argument("--write-docs", action="store_true")
-    ap.add_argument("--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running")
-    ap.add_argument("--generate-only", action="store_true", help="write the cases and stop (held-out seeds: generate early, diagnose once at the end)")
+    ap.add_argument(
+        "--from-json", help="render (and with --write-docs, write) a finished run's suite.json instead of running"
+    )
+    ap.add_argument(
+        "--generate-only",
+        action="store_true",
+        help="write the cases and stop (held-out seeds: generate early, diagnose once at the end)",
+    )
     a = ap.parse_args()
     root = Path(a.out)
     root.mkdir(parents=True, exist_ok=True)
@@ -262,7 +311,9 @@ def main() -> None:
                 rows.append(run_case(root, e, v, s, a.seed_base))
                 print(json.dumps(rows[-1]), flush=True)
         elapsed, load = time.perf_counter() - t0, os.getloadavg()[0]
-        (root / "suite.json").write_text(json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1))
+        (root / "suite.json").write_text(
+            json.dumps({"rows": rows, "elapsed_s": elapsed, "load_average": load}, indent=1)
+        )
     right = sum(is_honest(r) for r in rows)
     ident = [r for r in rows if r["effect"] not in NOT_IDENTIFIABLE]
     right_ident = sum(r["diagnosed"] == r["truth"] and r.get("found_ok", True) for r in ident)

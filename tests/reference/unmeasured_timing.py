@@ -35,7 +35,9 @@ def main() -> None:
     n = 30
     t = time.perf_counter()
     for i in range(n):
-        P.evaluate(dict(p0, tire_front_k=1 + 0.001 * i), sp, list(spectra))  # a new model each time: core calls included
+        P.evaluate(
+            dict(p0, tire_front_k=1 + 0.001 * i), sp, list(spectra)
+        )  # a new model each time: core calls included
     t_eval = (time.perf_counter() - t) / n
     t = time.perf_counter()
     for i in range(n):
@@ -47,13 +49,19 @@ def main() -> None:
     flex = next(e for e in LIBRARY if e.name == "frame_flex")
     Pf = Problem(case.model, [flex], bp, spectra)
     t = time.perf_counter()
-    f = fit_from_starts(Pf, [dict(rec.params, **s) for s in flex.starts], rec.speeds, list(spectra)[:-1] or list(spectra))
+    f = fit_from_starts(
+        Pf, [dict(rec.params, **s) for s in flex.starts], rec.speeds, list(spectra)[:-1] or list(spectra)
+    )
     t_flex = time.perf_counter() - t
     print(f"{case.name}, {len(case.runs)} runs; load average {os.getloadavg()[0]:.1f} on 2 cores")
     print(f"prepare (FFT, band, noise, 3 runs): {t_prep * 1e3:.0f} ms (first call imports scipy)")
-    print(f"evaluation, new model (2 core calls + modes per run): {t_eval * 1e3:.1f} ms; same model, new speeds: {t_speed * 1e3:.1f} ms")
+    print(
+        f"evaluation, new model (2 core calls + modes per run): {t_eval * 1e3:.1f} ms; same model, new speeds: {t_speed * 1e3:.1f} ms"
+    )
     print(f"recalibration from one start (all runs): {t_rec:.2f} s, {P.n_eval} run evaluations, {P.n_core} core calls")
-    print(f"frame_flex candidate ({len(Pf.params)} parameters, fit runs): {t_flex:.2f} s, {Pf.n_eval} run evaluations; flex {f.params['flex_hz']:.2f} Hz")
+    print(
+        f"frame_flex candidate ({len(Pf.params)} parameters, fit runs): {t_flex:.2f} s, {Pf.n_eval} run evaluations; flex {f.params['flex_hz']:.2f} Hz"
+    )
 
 
 if __name__ == "__main__":

@@ -51,7 +51,10 @@ from .truth_sim import (
 #: Gd(n0) < 32e-6, each further class x 4. Class A is drawn in 1e-6-16e-6, the smooth roads the shared
 #: examples ride (their levels, estimated from the recordings: 0.6e-6-1.2e-5): near the top of class A
 #: a rigid rider on undamped tyres (bounce damping ratio ~0.02) already leaves the ground.
-CLASS_DRAW = {"A": (1e-6, 16e-6), **{c: (32e-6 * 4.0 ** (i - 1), 32e-6 * 4.0**i) for i, c in enumerate("ABCDEFGH") if i}}
+CLASS_DRAW = {
+    "A": (1e-6, 16e-6),
+    **{c: (32e-6 * 4.0 ** (i - 1), 32e-6 * 4.0**i) for i, c in enumerate("ABCDEFGH") if i},
+}
 N0 = 0.1
 #: Spatial band of every road (cycles/m) and the PSD exponent; the case states both.
 BAND = (0.05, 3.0)
@@ -152,7 +155,10 @@ def _draw_composite(effect: str, rng: np.random.Generator, strength: float) -> t
     for part in parts:
         _truth_sim_conceal(part, float(strength), truth, eff, rng)
     if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+        eff["rider_biodynamics"] = {
+            k: truth["rider"][k]
+            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+        }
     return base, Truth(truth, eff)
 
 
@@ -192,7 +198,10 @@ def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[
     for part in parts:
         _conceal(part, s, truth, eff, rng)
     if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {k: truth["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")}
+        eff["rider_biodynamics"] = {
+            k: truth["rider"][k]
+            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+        }
     return base, Truth(truth, eff)
 
 
@@ -202,7 +211,12 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":
         f, mh = rng.uniform(22, 40), 0.45 * s
-        eff["frame_flex"] = {"mass_kg": mh, "k_n_per_m": mh * (2 * np.pi * f) ** 2, "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f, "f_hz": f}
+        eff["frame_flex"] = {
+            "mass_kg": mh,
+            "k_n_per_m": mh * (2 * np.pi * f) ** 2,
+            "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f,
+            "f_hz": f,
+        }
     elif effect == "rider_biodynamics":
         blk = biodynamic_block(truth["rider"]["mass_kg"])
         for k in ("k_a_n_per_m", "k_b_n_per_m"):
@@ -225,7 +239,11 @@ def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Gener
         for t, load in (("tire_front", G * m_all - fr), ("tire_rear", fr)):
             truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
     elif effect == "rear_suspension":
-        eff["rear_suspension"] = {"wheel_mass_kg": truth["rear_wheel"]["mass_kg"], "k_n_per_m": 2.5e4, "c_ns_per_m": 300.0}
+        eff["rear_suspension"] = {
+            "wheel_mass_kg": truth["rear_wheel"]["mass_kg"],
+            "k_n_per_m": 2.5e4,
+            "c_ns_per_m": 300.0,
+        }
 
 
 def make_unmeasured_case(
@@ -272,14 +290,25 @@ def make_unmeasured_case(
         rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow, dt=DT)
         extra = {}
         if liftoff:
-            glued = Truth(json.loads(json.dumps(truth.base)), {k: p for k, p in truth.effects.items() if k != "tire_liftoff"})
+            glued = Truth(
+                json.loads(json.dumps(truth.base)), {k: p for k, p in truth.effects.items() if k != "tire_liftoff"}
+            )
             glued.base["tire_front"]["contact"] = glued.base["tire_rear"]["contact"] = "bilateral"
             ref = simulate_truth(glued, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow, dt=DT)
-            extra["liftoff_nrmse"] = float(np.sqrt(np.mean([np.mean((rec[c] - ref[c]) ** 2) / np.mean(ref[c] ** 2) for c in CHANNELS])))
+            extra["liftoff_nrmse"] = float(
+                np.sqrt(np.mean([np.mean((rec[c] - ref[c]) ** 2) / np.mean(ref[c] ** 2) for c in CHANNELS]))
+            )
         noise = rng.uniform(0.02, 0.06)
         cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
         rid = f"run{i + 1}"
-        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
+        np.savetxt(
+            out / f"{rid}.csv",
+            np.column_stack(cols),
+            delimiter=",",
+            header="t_s," + ",".join(CHANNELS),
+            comments="",
+            fmt=fmt,
+        )
         runs.append(
             {
                 "id": rid,
@@ -315,15 +344,31 @@ def make_unmeasured_case(
         x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (2.0 + 0.3) + 1.0, H, Lb)
         rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=measured_fs, n=nrow_m)
         noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow_m) / measured_fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)]
+        cols = [np.arange(nrow_m) / measured_fs] + [
+            rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)
+        ]
         rid = f"run{i + 1}"
-        np.savetxt(out / f"{rid}.csv", np.column_stack(cols), delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
+        np.savetxt(
+            out / f"{rid}.csv",
+            np.column_stack(cols),
+            delimiter=",",
+            header="t_s," + ",".join(CHANNELS),
+            comments="",
+            fmt=fmt,
+        )
         d2h = np.diff(h, 2)
         keep = np.zeros(x.size, dtype=bool)
         keep[::2] = True
         keep[[0, -1]] = True
         keep[1:-1] |= np.abs(d2h) > 1e-12  # every break point of the piecewise-linear profile
-        np.savetxt(out / f"{rid}_road.csv", np.column_stack([x[keep], h[keep]]), delimiter=",", header="x_m,h_m", comments="", fmt=["%.5f", "%.6g"])
+        np.savetxt(
+            out / f"{rid}_road.csv",
+            np.column_stack([x[keep], h[keep]]),
+            delimiter=",",
+            header="x_m,h_m",
+            comments="",
+            fmt=["%.5f", "%.6g"],
+        )
         runs.append(
             {
                 "id": rid,
@@ -339,12 +384,24 @@ def make_unmeasured_case(
         truth_runs.append({"id": rid, "obstacle": obstacle, "speed_mps": v, "tau_s": tau, "noise_ms2": noise})
     (out / "case.json").write_text(
         json.dumps(
-            {"schema": "escooter-case/1", "name": out.name, "description": "concealed-effect case on roads nobody measured", "baseline": base, "runs": runs},
+            {
+                "schema": "escooter-case/1",
+                "name": out.name,
+                "description": "concealed-effect case on roads nobody measured",
+                "baseline": base,
+                "runs": runs,
+            },
             indent=1,
         )
     )
     if all(p in OWN_DRAWS for p in effect.split("+")):
-        answer = sorted({a for part in effect.split("+") for a in {"none": [], "none_biodynamic": [], "rear_suspension": ["unexplained"]}.get(part, [part])})
+        answer = sorted(
+            {
+                a
+                for part in effect.split("+")
+                for a in {"none": [], "none_biodynamic": [], "rear_suspension": ["unexplained"]}.get(part, [part])
+            }
+        )
         record: dict = {"effects": answer}
     else:
         record = answer_record(effect)

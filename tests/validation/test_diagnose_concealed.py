@@ -15,7 +15,9 @@ from reference.concealed_suite import run_case
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("effect", ["none", "rear_suspension", "tire_nonlinear_stiffness", "hand_arm_coupling", "frame_flex"])
+@pytest.mark.parametrize(
+    "effect", ["none", "rear_suspension", "tire_nonlinear_stiffness", "hand_arm_coupling", "frame_flex"]
+)
 def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
     row = run_case(tmp_path, effect, 0, 1.0)
     assert row["diagnosed"] == row["truth"], row
@@ -39,7 +41,9 @@ def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
             "hand_arm_coupling",
             3,
             0.486,
-            marks=pytest.mark.xfail(strict=True, reason="weak vertical hands: under the numerics floor (docs/diagnosis.md section 8)"),
+            marks=pytest.mark.xfail(
+                strict=True, reason="weak vertical hands: under the numerics floor (docs/diagnosis.md section 8)"
+            ),
         ),
         # ... and the control the lower floor must keep at []: parameter errors on a biodynamic baseline.
         ("none_biodynamic", 0, 1.0),

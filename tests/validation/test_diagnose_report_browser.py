@@ -20,7 +20,8 @@ from reference.truth_sim import make_case
 
 CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
 pytestmark = pytest.mark.skipif(
-    CHROMIUM is None, reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered report check needs it"
+    CHROMIUM is None,
+    reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered report check needs it",
 )
 LAPTOP = (1366, 900)
 PROBE = """<script>

@@ -47,7 +47,15 @@ def test_project_example_diagnosed(name: str, tmp_path: Path) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("effect", "variant"),
-    [("frame_flex", 0), ("rider_biodynamics", 0), ("hand_arm_coupling", 1), ("none", 0), ("rear_suspension", 0), ("tire_liftoff", 0), ("sensor_lowpass", 0)],
+    [
+        ("frame_flex", 0),
+        ("rider_biodynamics", 0),
+        ("hand_arm_coupling", 1),
+        ("none", 0),
+        ("rear_suspension", 0),
+        ("tire_liftoff", 0),
+        ("sensor_lowpass", 0),
+    ],
 )
 def test_concealed_unmeasured_case(effect: str, variant: int, tmp_path: Path) -> None:
     """Named when the descriptor can see it; [] (and listed as not testable) when it cannot; out-of-library unexplained."""
@@ -75,12 +83,25 @@ def test_mixed_case_combines_both_methods(tmp_path: Path) -> None:
     from escooter_rs.diagnosis.report import write_report
 
     case = tmp_path / "mixed"
-    make_unmeasured_case(case, "sensor_lowpass", 1000 * EFFECTS.index("sensor_lowpass") + 1, n_runs=2, measured_runs=2, duration_s=10.0, fs=200.0)
+    make_unmeasured_case(
+        case,
+        "sensor_lowpass",
+        1000 * EFFECTS.index("sensor_lowpass") + 1,
+        n_runs=2,
+        measured_runs=2,
+        duration_s=10.0,
+        fs=200.0,
+    )
     d = diagnose(case)
     j = d.to_json()
     assert normal(j["effects"]) == {"sensor_lowpass"}, j["explanation"]
-    assert j["by_method"]["time_domain"]["runs"] == ["run3", "run4"] and j["by_method"]["spectral"]["runs"] == ["run1", "run2"]
+    assert j["by_method"]["time_domain"]["runs"] == ["run3", "run4"] and j["by_method"]["spectral"]["runs"] == [
+        "run1",
+        "run2",
+    ]
     assert set(j["fit"]["final"]["nrmse"]) == {"run1", "run2", "run3", "run4"}
     paths = write_report(d, tmp_path / "out")
-    assert (tmp_path / "out" / "measured" / "report.html").exists() and (tmp_path / "out" / "unmeasured" / "report.html").exists()
+    assert (tmp_path / "out" / "measured" / "report.html").exists() and (
+        tmp_path / "out" / "unmeasured" / "report.html"
+    ).exists()
     assert paths["html"].read_text().count("data:image/png;base64") >= 2

@@ -53,7 +53,11 @@ def misplaced(tmp_path_factory) -> tuple[dict, Path]:
 def test_misplaced_sensor_is_found_at_its_sensor(misplaced) -> None:
     j, _ = misplaced
     assert j["effects"] == ["unexplained"], (j["effects"], j["explanation"])
-    hits = [f for f in j["found"] if f["where"] == "sensor:deck_az" and f["depends_on"] in ("pitch_acceleration", "fore_aft_acceleration")]
+    hits = [
+        f
+        for f in j["found"]
+        if f["where"] == "sensor:deck_az" and f["depends_on"] in ("pitch_acceleration", "fore_aft_acceleration")
+    ]
     assert hits, j["found"]
     f = hits[0]
     assert f["name"] == "misplaced_sensor"
@@ -75,13 +79,22 @@ const heads = Array.from(document.querySelectorAll('h2')).map(h => h.textContent
 document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, ok, document.querySelector('.answer').textContent, heads].join(';');
 </script>"""
     probe.write_text(html_path.read_text().replace("</body>", script + "</body>"))
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1366,900"]
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--no-first-run",
+        f"--user-data-dir={tmp_path / 'profile'}",
+        "--window-size=1366,900",
+    ]
     res = subprocess.run([CHROMIUM, *flags, "--dump-dom", probe.as_uri()], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr[-2000:]
     title = res.stdout.split("<title>", 1)[1].split("</title>", 1)[0]
     _, scroll_w, inner_w, n_img, n_ok, answer, heads = title.split(";", 6)
     assert int(scroll_w) <= int(inner_w)
-    assert int(n_img) == int(n_ok) and int(n_img) >= 8  # per run time and spectrum, the term's law, the fit with and without
+    assert (
+        int(n_img) == int(n_ok) and int(n_img) >= 8
+    )  # per run time and spectrum, the term's law, the fit with and without
     assert "misplaced_sensor" in answer and "sensor:deck_az" in answer, answer
     assert "Found outside the library (1): misplaced_sensor at sensor:deck_az" in heads, heads
 
@@ -98,7 +111,11 @@ def test_shared_outside_physics_examples(name: str, tmp_path: Path) -> None:
     answer = json.loads((EXAMPLES / "answers.json").read_text())[name]
     j = diagnose(EXAMPLES / name).to_json()
     assert j["effects"] == answer["effects"], (j["effects"], j["explanation"])
-    ok = [f for f in j["found"] if f["where"] in answer["found"]["where"] and f["depends_on"] in answer["found"]["depends_on"]]
+    ok = [
+        f
+        for f in j["found"]
+        if f["where"] in answer["found"]["where"] and f["depends_on"] in answer["found"]["depends_on"]
+    ]
     assert ok, (j["found"], answer["found"])
     assert all(np.isfinite(v) for f in ok for v in f["fit"]["held_out_nrmse"])
 
@@ -112,7 +129,9 @@ def test_a_runout_whose_wheel_angle_differs_per_run_is_found(tmp_path: Path) -> 
     truth = json.loads((case / "truth.json").read_text())["effect_params"]["front_runout1"]
     j = diagnose(case).to_json()
     assert j["effects"] == ["unexplained"], (j["effects"], j["explanation"])
-    hits = [f for f in j["found"] if f["where"] in ("front_wheel", "front_tyre") and f["depends_on"] == "wheel_rotation"]
+    hits = [
+        f for f in j["found"] if f["where"] in ("front_wheel", "front_tyre") and f["depends_on"] == "wheel_rotation"
+    ]
     assert hits, j["found"]
     assert hits[0]["parameters"]["runout1_m"] == pytest.approx(truth["amplitude_m"], rel=0.2)
     assert set(hits[0]["wheel_angle_per_run_rad"]) == {"run1", "run2", "run3"}

@@ -59,7 +59,13 @@ def test_the_wheel_installed_as_the_readme_says_runs_every_readme_command(tmp_pa
     if not maturin.exists() or shutil.which("cargo") is None:
         pytest.skip("needs maturin and cargo to build the wheel (the dev environment of scripts/dev.sh)")
     wheels = tmp_path / "wheels"
-    build = subprocess.run([str(maturin), "build", "--release", "--locked", "-q", "--out", str(wheels)], cwd=ROOT, capture_output=True, text=True, timeout=3600)
+    build = subprocess.run(
+        [str(maturin), "build", "--release", "--locked", "-q", "--out", str(wheels)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=3600,
+    )
     assert build.returncode == 0, build.stderr[-2000:]
     wheel = next(wheels.glob("escooter_rs-*.whl"))
     venv = tmp_path / "venv"
@@ -69,7 +75,11 @@ def test_the_wheel_installed_as_the_readme_says_runs_every_readme_command(tmp_pa
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH", "CARGO_HOME", "RUSTUP_HOME")}
     env["PATH"] = path
     pip = subprocess.run(
-        [str(venv / "bin" / "python"), "-m", "pip", "install", "-q", f"{wheel}{readme_install_extras()}"], env=env, capture_output=True, text=True, timeout=1800
+        [str(venv / "bin" / "python"), "-m", "pip", "install", "-q", f"{wheel}{readme_install_extras()}"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1800,
     )
     assert pip.returncode == 0, pip.stderr[-2000:]
     marker = tmp_path / "installed.mark"
@@ -79,9 +89,18 @@ def test_the_wheel_installed_as_the_readme_says_runs_every_readme_command(tmp_pa
     user.mkdir()
     failures = []
     for cmd in readme_commands():
-        r = subprocess.run(["bash", "-c", cmd], cwd=user, env=env, capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+        r = subprocess.run(
+            ["bash", "-c", cmd], cwd=user, env=env, capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S
+        )
         if r.returncode != 0 or "Traceback (most recent call last)" in r.stdout + r.stderr:
             failures.append(f"{cmd}\n  rc={r.returncode}: {(r.stderr or r.stdout).strip()[-600:]}")
     assert not failures, "README commands that fail for a new user:\n" + "\n".join(failures)
-    written = [p for p in venv.rglob("*") if p.is_file() and p.stat().st_mtime > marker.stat().st_mtime and "__pycache__" not in p.parts and p.suffix != ".pyc"]
+    written = [
+        p
+        for p in venv.rglob("*")
+        if p.is_file()
+        and p.stat().st_mtime > marker.stat().st_mtime
+        and "__pycache__" not in p.parts
+        and p.suffix != ".pyc"
+    ]
     assert not written, f"commands wrote into the virtual environment: {written[:5]}"

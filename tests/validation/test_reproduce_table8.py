@@ -40,7 +40,9 @@ def eq13_by_hand(V: np.ndarray, m: np.ndarray, I: np.ndarray, z: np.ndarray, x: 
     )
 
 
-def frame_plus_driver(m: np.ndarray, z: np.ndarray, x: np.ndarray, i_o: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def frame_plus_driver(
+    m: np.ndarray, z: np.ndarray, x: np.ndarray, i_o: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Seed 001 eqs. 2, 3 and 5 with Table 2's driver (71 kg, CoG z 0.7181 m, x 0, Iyy 13 kg·m²)."""
     z_g = (0.7181 * 71 + z * m) / (71 + m)
     x_g = (0.0 * 71 + x * m) / (71 + m)
@@ -64,7 +66,9 @@ def rows() -> dict[str, np.ndarray | list[str]]:
         pytest.skip("docs/reproduction_table8.csv not generated")
     with ROWS.open() as f:
         recs = list(csv.DictReader(f))
-    out: dict[str, np.ndarray | list[str]] = {k: np.array([float(r[k]) for r in recs]) for k in recs[0] if k != "status"}
+    out: dict[str, np.ndarray | list[str]] = {
+        k: np.array([float(r[k]) for r in recs]) for k in recs[0] if k != "status"
+    }
     out["status"] = [r["status"] for r in recs]
     return out
 
@@ -74,9 +78,16 @@ def test_eq13_at_the_table9_point_and_on_random_points() -> None:
     assert eq13_seed001(25, 6.961, 50.964, 0.6693, 0.0069) == pytest.approx(3.1941, abs=1e-4)
     rng = np.random.default_rng(7)
     V = rng.choice([10.0, 15.0, 20.0, 25.0], 200)
-    m, I, z, x = rng.uniform(3.4, 14, 200), rng.uniform(50.2, 51.7, 200), rng.uniform(0.66, 0.69, 200), rng.uniform(0.001, 0.02, 200)
+    m, I, z, x = (
+        rng.uniform(3.4, 14, 200),
+        rng.uniform(50.2, 51.7, 200),
+        rng.uniform(0.66, 0.69, 200),
+        rng.uniform(0.001, 0.02, 200),
+    )
     np.testing.assert_allclose(eq13_seed001(V, m, I, z, x), eq13_by_hand(V, m, I, z, x), rtol=1e-12)
-    np.testing.assert_allclose(eq13_terms(V, m, I, z, x) @ np.array(EQ13_COEFFICIENTS), eq13_by_hand(V, m, I, z, x), rtol=1e-12)
+    np.testing.assert_allclose(
+        eq13_terms(V, m, I, z, x) @ np.array(EQ13_COEFFICIENTS), eq13_by_hand(V, m, I, z, x), rtol=1e-12
+    )
     # The basis refitted to eq. 13's own values gives back the printed coefficients (exact data, R² = 1).
     fit = fit_eq13_form(eq13_by_hand(V, m, I, z, x), V, m, I, z, x)
     assert fit.r2 == pytest.approx(1.0, abs=1e-12)
@@ -135,14 +146,21 @@ def test_design_points_rerun_inside_their_pinned_intervals(pinned: dict, rows: d
     for p in range(design.n_points):
         v = design.point_values(p)
         others_ref = all(
-            math.isclose(v[k], reproduce_table8.TABLE4_REFERENCE[k], rel_tol=1e-12) for k in ("frame_cog_z_m", "frame_cog_x_m", "frame_iyy_origin_kgm2")
+            math.isclose(v[k], reproduce_table8.TABLE4_REFERENCE[k], rel_tol=1e-12)
+            for k in ("frame_cog_z_m", "frame_cog_x_m", "frame_iyy_origin_kgm2")
         )
         if others_ref and any(math.isclose(v["frame_mass_kg"], m, rel_tol=1e-12) for m in (3.4805, 6.961, 13.922)):
             want.append(p)
     assert len(want) == 3 and set(want) <= points
     plans = design.plans(want)
     r = monte_carlo(
-        [p.model for p in plans], design.road, speeds_kmh=design.speeds_kmh, n_realisations=R, seed=design.seed, channels=["deck_az"], progress=False
+        [p.model for p in plans],
+        design.road,
+        speeds_kmh=design.speeds_kmh,
+        n_realisations=R,
+        seed=design.seed,
+        channels=["deck_az"],
+        progress=False,
     )
     got = r.comfort["deck_az"]["a_w_ms2"].mean(axis=-1)
     idx = {(int(p), s): i for i, (p, s) in enumerate(zip(rows["point"], rows["speed_kmh"]))}

@@ -22,7 +22,8 @@ from escooter_rs.ride.synthetic import write_simulated_ride
 
 CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
 pytestmark = pytest.mark.skipif(
-    CHROMIUM is None, reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered page check needs it"
+    CHROMIUM is None,
+    reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered page check needs it",
 )
 LAPTOP = (1366, 1300)
 PROBE = """<script>
@@ -32,9 +33,23 @@ document.title = ['PROBE', document.body.getAttribute('data-drawn'), document.qu
 
 
 def _chromium(*args: str, profile: Path) -> subprocess.CompletedProcess:
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-    flags += ["--no-first-run", "--proxy-server=127.0.0.1:9", "--proxy-bypass-list=<-loopback>", f"--user-data-dir={profile}"]
-    return subprocess.run([CHROMIUM, *flags, f"--window-size={LAPTOP[0]},{LAPTOP[1]}", *args], capture_output=True, text=True, timeout=120)
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+    ]
+    flags += [
+        "--no-first-run",
+        "--proxy-server=127.0.0.1:9",
+        "--proxy-bypass-list=<-loopback>",
+        f"--user-data-dir={profile}",
+    ]
+    return subprocess.run(
+        [CHROMIUM, *flags, f"--window-size={LAPTOP[0]},{LAPTOP[1]}", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +57,9 @@ def pages(tmp_path_factory) -> dict[str, Path]:
     root = tmp_path_factory.mktemp("pages")
     # Two streets (different headings from one corner), one smooth, one rough.
     for k, (c, heading) in enumerate((("A", 30.0), ("C", 120.0))):
-        write_simulated_ride(root / "rides" / f"ride{k}", road_class=c, speeds_kmh=(6.0, 8.0), leg_m=80.0, seed=k, heading_deg=heading)
+        write_simulated_ride(
+            root / "rides" / f"ride{k}", road_class=c, speeds_kmh=(6.0, 8.0), leg_m=80.0, seed=k, heading_deg=heading
+        )
     assert main(["-q", "ride", str(root / "rides" / "ride1"), "--out", str(root / "one")]) == 0
     assert main(["-q", "rides", str(root / "rides"), "--out", str(root / "city"), "--jobs", "1"]) == 0
     return {"ride": root / "one" / "ride.html", "city": root / "city" / "city.html"}

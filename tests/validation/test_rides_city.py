@@ -28,11 +28,21 @@ def city(tmp_path_factory):
     for k in range(N_GOOD):
         heading, road = STREETS[k % 4]
         v = 5.0 + (k % 3)
-        write_simulated_ride(root / f"ride{k:02d}", road_class=road, speeds_kmh=(v, v + 1.5), leg_m=40.0, seed=1000 + k % 4, heading_deg=heading, gyro=False)
+        write_simulated_ride(
+            root / f"ride{k:02d}",
+            road_class=road,
+            speeds_kmh=(v, v + 1.5),
+            leg_m=40.0,
+            seed=1000 + k % 4,
+            heading_deg=heading,
+            gyro=False,
+        )
     broken = root / "ride99"
     broken.mkdir()
     (broken / "ride99_Acc.csv").write_text("Sensor: bmi160 Accelerometer Non-wakeup\nVendor: BOSCH\n")
-    (broken / "ride99_GNSS.csv").write_text("TimestampGNSS [ns]; UTC time [ms]; Lat [deg]; Lon [deg]; Height [m]; Speed [m/s]; Heading [deg]\n")
+    (broken / "ride99_GNSS.csv").write_text(
+        "TimestampGNSS [ns]; UTC time [ms]; Lat [deg]; Lon [deg]; Height [m]; Speed [m/s]; Heading [deg]\n"
+    )
     return root
 
 

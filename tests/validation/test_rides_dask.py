@@ -17,7 +17,9 @@ distributed = pytest.importorskip("distributed")
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50) as c:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50
+    ) as c:
         yield c
 
 
@@ -30,11 +32,27 @@ def test_rides_on_dask_equal_the_local_run(cluster, tmp_path, capsys):
     (city / "bad" / "bad_Acc.csv").write_text("")
     assert main(["rides", str(city), "--out", str(tmp_path / "local"), "--jobs", "1", "--json", "-"]) == 0
     local = json.loads(capsys.readouterr().out)
-    assert main(["rides", str(city), "--out", str(tmp_path / "dask"), "--scheduler", cluster.scheduler_address, "--json", "-"]) == 0
+    assert (
+        main(
+            [
+                "rides",
+                str(city),
+                "--out",
+                str(tmp_path / "dask"),
+                "--scheduler",
+                cluster.scheduler_address,
+                "--json",
+                "-",
+            ]
+        )
+        == 0
+    )
     on_dask = json.loads(capsys.readouterr().out)
     assert on_dask["computed"] == 4 and [f["ride"] for f in on_dask["failed"]] == ["bad"]
     assert sorted(on_dask["mapped"]) == sorted(local["mapped"])
-    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "dask" / "cells.csv"), pd.read_csv(tmp_path / "local" / "cells.csv"))
+    pd.testing.assert_frame_equal(
+        pd.read_csv(tmp_path / "dask" / "cells.csv"), pd.read_csv(tmp_path / "local" / "cells.csv")
+    )
 
 
 def test_unreachable_scheduler_is_refused_naming_it(tmp_path, capsys):

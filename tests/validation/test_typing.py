@@ -14,7 +14,14 @@ HERE = Path(__file__).resolve().parent
 def test_core_stubs_match_the_compiled_module() -> None:
     pytest.importorskip("mypy")
     r = subprocess.run(
-        [sys.executable, "-m", "mypy.stubtest", "escooter_rs._core", "--allowlist", str(HERE / "stubtest_allowlist.txt")],
+        [
+            sys.executable,
+            "-m",
+            "mypy.stubtest",
+            "escooter_rs._core",
+            "--allowlist",
+            str(HERE / "stubtest_allowlist.txt"),
+        ],
         capture_output=True,
         text=True,
         timeout=600,

@@ -185,7 +185,14 @@ def road_phased(variant: Variant, run: Run, al: Alignment) -> ScooterModel:
 
 def _sim_key(variant: Variant, run: Run, al: Alignment) -> tuple:
     # The run by identity (checked on a hit: a freed run's id may be reused) and the core job itself.
-    return (variant.model.to_json(), variant.road_phase, variant.patch_m, variant.sensor, id(run), _job(variant, run, al))
+    return (
+        variant.model.to_json(),
+        variant.road_phase,
+        variant.patch_m,
+        variant.sensor,
+        id(run),
+        _job(variant, run, al),
+    )
 
 
 def _cached(key: tuple, run: Run) -> dict[str, np.ndarray] | None:
@@ -222,11 +229,15 @@ def _simulate_uncached(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[
         kept.append(road)
         if id(road) not in roads:
             roads[id(road)] = len(road_arrays)
-            road_arrays.append((np.ascontiguousarray(road.x_m, dtype=float), np.ascontiguousarray(road.h_m, dtype=float)))
+            road_arrays.append(
+                (np.ascontiguousarray(road.x_m, dtype=float), np.ascontiguousarray(road.h_m, dtype=float))
+            )
         dt, x0, m, n = _job(variant, run, al)
         jobs.append((mi, roads[id(road)], dt, al.speed_mps, x0, run.sample_rate_hz, m, n))
     sensors = [variant.sensor for variant, _, _ in items]
-    out = _core.acquire_batch(list(models), road_arrays, jobs, sensors=sensors if any(s is not None for s in sensors) else None)
+    out = _core.acquire_batch(
+        list(models), road_arrays, jobs, sensors=sensors if any(s is not None for s in sensors) else None
+    )
     return [{c: a[i] for i, c in enumerate(SENSOR_CHANNELS)} for a in out["channels"]]
 
 
@@ -281,7 +292,9 @@ def rest_bias(run: Run, n: int = DEFAULT_RULES.rest_bias_samples) -> dict[str, f
     return {c: float(np.mean(y[:n])) for c, y in run.channels.items()}
 
 
-def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]], rules: Rules = DEFAULT_RULES) -> list[Alignment]:
+def coarse_align_many(
+    items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]], rules: Rules = DEFAULT_RULES
+) -> list[Alignment]:
     """Grid on speed, offset by cross-correlation at each speed; the lowest residual wins.
 
     Without ``around``: ``rules.coarse_speed_count`` speeds over +-``rules.coarse_speed_span`` of
@@ -294,9 +307,13 @@ def coarse_align_many(items: Sequence[tuple[Variant, Run, dict[str, float], Alig
     for _variant, run, _, around in items:
         v0 = kmh_to_ms(run.speed_kmh)
         if around is None:
-            speeds = v0 * np.linspace(1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count)
+            speeds = v0 * np.linspace(
+                1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count
+            )
         else:
-            speeds = around.speed_mps * np.linspace(1 - rules.realign_speed_span, 1 + rules.realign_speed_span, rules.realign_speed_count)
+            speeds = around.speed_mps * np.linspace(
+                1 - rules.realign_speed_span, 1 + rules.realign_speed_span, rules.realign_speed_count
+            )
             # Never further from the nominal speed than a fit may go (recalibrate.speed_bounds).
             speeds = np.clip(speeds, v0 * (1 - rules.speed_nominal_span), v0 * (1 + rules.speed_nominal_span))
         grids.append(speeds)
@@ -368,7 +385,12 @@ def onset_fraction(y: np.ndarray, fs: float, rules: Rules = DEFAULT_RULES) -> fl
     return fraction if fraction <= rules.onset_max_fraction else None
 
 
-def onset_s(y: np.ndarray, fs: float, quiet_s: float = DEFAULT_RULES.onset_quiet_s, fraction: float = DEFAULT_RULES.onset_fraction) -> float | None:
+def onset_s(
+    y: np.ndarray,
+    fs: float,
+    quiet_s: float = DEFAULT_RULES.onset_quiet_s,
+    fraction: float = DEFAULT_RULES.onset_fraction,
+) -> float | None:
     """Time of the first impact: where the channels' summed normalised magnitude first crosses ``fraction`` of its peak.
 
     ``y`` is (samples, channels) with the bias removed. Linear interpolation between samples

@@ -93,7 +93,11 @@ def _number(file: Path, d: dict[str, Any], key: str, where: str, *, positive: bo
         raise _err(file, f"missing field `{where}{key}`", column=f"{where}{key}")
     v = d[key]
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or (positive and v <= 0):
-        raise _err(file, f"field `{where}{key}` = {v!r} must be a finite number{' > 0' if positive else ''}", column=f"{where}{key}")
+        raise _err(
+            file,
+            f"field `{where}{key}` = {v!r} must be a finite number{' > 0' if positive else ''}",
+            column=f"{where}{key}",
+        )
     return float(v)
 
 
@@ -102,9 +106,15 @@ def _check_baseline(file: Path, b: Any) -> None:
         raise _err(file, "missing or invalid field `baseline` (an object)", column="baseline")
     kind = b.get("rider_model", "rigid")
     if kind not in ("rigid", "biodynamic"):
-        raise _err(file, f"field `baseline.rider_model` = {kind!r} must be 'rigid' or 'biodynamic'", column="baseline.rider_model")
+        raise _err(
+            file,
+            f"field `baseline.rider_model` = {kind!r} must be 'rigid' or 'biodynamic'",
+            column="baseline.rider_model",
+        )
     rider_keys = (
-        ("mass_kg", "cog_z_m", "iyy_cog_kgm2") if kind == "rigid" else ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+        ("mass_kg", "cog_z_m", "iyy_cog_kgm2")
+        if kind == "rigid"
+        else ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
     )
     need = {
         "frame": ("mass_kg", "cog_x_m", "cog_z_m", "iyy_cog_kgm2"),
@@ -123,10 +133,18 @@ def _check_baseline(file: Path, b: Any) -> None:
     for t in ("tire_front", "tire_rear"):
         law = b[t].get("law", "linear")
         if law != "linear":
-            raise _err(file, f"field `baseline.{t}.law` = {law!r}: the baseline tyre law must be 'linear'", column=f"baseline.{t}.law")
+            raise _err(
+                file,
+                f"field `baseline.{t}.law` = {law!r}: the baseline tyre law must be 'linear'",
+                column=f"baseline.{t}.law",
+            )
         contact = b[t].get("contact", "bilateral")
         if contact not in ("bilateral", "unilateral"):
-            raise _err(file, f"field `baseline.{t}.contact` = {contact!r} must be 'bilateral' or 'unilateral'", column=f"baseline.{t}.contact")
+            raise _err(
+                file,
+                f"field `baseline.{t}.contact` = {contact!r} must be 'bilateral' or 'unilateral'",
+                column=f"baseline.{t}.contact",
+            )
 
 
 def _road_statistics(file: Path, rm: dict[str, Any], where: str) -> RoadStatistics:
@@ -142,12 +160,24 @@ def _road_statistics(file: Path, rm: dict[str, Any], where: str) -> RoadStatisti
         )
     cls = st.get("iso8608_class")
     if not isinstance(cls, str) or len(cls) != 1 or cls.upper() not in ISO8608_CLASSES:
-        raise _err(file, f"field `{key}.iso8608_class` = {cls!r} must be one ISO 8608 class letter A-H", column=f"{key}.iso8608_class")
+        raise _err(
+            file,
+            f"field `{key}.iso8608_class` = {cls!r} must be one ISO 8608 class letter A-H",
+            column=f"{key}.iso8608_class",
+        )
     w = _number(file, st, "waviness", f"{key}.", positive=True)
     band = st.get("band_cycle_per_m")
-    ok = isinstance(band, list) and len(band) == 2 and all(not isinstance(b, bool) and isinstance(b, (int, float)) and math.isfinite(b) for b in band)
+    ok = (
+        isinstance(band, list)
+        and len(band) == 2
+        and all(not isinstance(b, bool) and isinstance(b, (int, float)) and math.isfinite(b) for b in band)
+    )
     if not ok or not 0 < band[0] < band[1]:
-        raise _err(file, f"field `{key}.band_cycle_per_m` = {band!r} must be two numbers 0 < low < high (cycles per metre)", column=f"{key}.band_cycle_per_m")
+        raise _err(
+            file,
+            f"field `{key}.band_cycle_per_m` = {band!r} must be two numbers 0 < low < high (cycles per metre)",
+            column=f"{key}.band_cycle_per_m",
+        )
     return RoadStatistics(cls.upper(), w, (float(band[0]), float(band[1])))
 
 
@@ -159,13 +189,20 @@ def read_recording(path: Path, sample_rate_hz: float) -> tuple[dict[str, np.ndar
         raise _err(path, "empty file (expected header t_s,front_hub_az,rear_hub_az,deck_az,handlebar_az)", row=1)
     header = [c.strip() for c in rows[0]]
     if not header or header[0] != "t_s":
-        raise _err(path, f"first column must be `t_s` (got {header[0] if header else 'nothing'!r})", column=header[0] if header else None, row=1)
+        raise _err(
+            path,
+            f"first column must be `t_s` (got {header[0] if header else 'nothing'!r})",
+            column=header[0] if header else None,
+            row=1,
+        )
     for c in header[1:]:
         if c not in SENSOR_CHANNELS:
             raise _err(path, f"unknown column `{c}` (channels: {', '.join(SENSOR_CHANNELS)})", column=c, row=1)
     if len(set(header)) != len(header):
         raise _err(path, "duplicate column in header", row=1)
-    warnings = [f"{path.name}: channel `{c}` absent; diagnosed with the others" for c in SENSOR_CHANNELS if c not in header]
+    warnings = [
+        f"{path.name}: channel `{c}` absent; diagnosed with the others" for c in SENSOR_CHANNELS if c not in header
+    ]
     if len(header) < 2:
         raise _err(path, "no sensor channel in the header", row=1)
     data = []
@@ -181,7 +218,12 @@ def read_recording(path: Path, sample_rate_hz: float) -> tuple[dict[str, np.ndar
             except ValueError:
                 raise _err(path, f"row {i}, column {col}: {cell!r} is not a number", column=col, row=i) from None
             if not math.isfinite(v):
-                raise _err(path, f"row {i}, column {col}: sample {cell!r} is not finite (NaN/inf samples are not allowed)", column=col, row=i)
+                raise _err(
+                    path,
+                    f"row {i}, column {col}: sample {cell!r} is not finite (NaN/inf samples are not allowed)",
+                    column=col,
+                    row=i,
+                )
             vals.append(v)
         data.append(vals)
     if len(data) < 20:
@@ -191,7 +233,12 @@ def read_recording(path: Path, sample_rate_hz: float) -> tuple[dict[str, np.ndar
     bad = np.flatnonzero(np.abs(a[:, 0] - k / sample_rate_hz) > 0.25 / sample_rate_hz)
     if bad.size:
         i = int(bad[0])
-        raise _err(path, f"row {i + 2}, column t_s: {a[i, 0]} is not k / sample_rate_hz = {k[i] / sample_rate_hz}", column="t_s", row=i + 2)
+        raise _err(
+            path,
+            f"row {i + 2}, column t_s: {a[i, 0]} is not k / sample_rate_hz = {k[i] / sample_rate_hz}",
+            column="t_s",
+            row=i + 2,
+        )
     return {c: a[:, j + 1].copy() for j, c in enumerate(header[1:])}, warnings
 
 
@@ -208,7 +255,11 @@ def load_case(case_dir: str | Path) -> Case:
     if not isinstance(meta, dict):
         raise _err(cj, "top level must be an object")
     if meta.get("schema") != SCHEMA:
-        raise _err(cj, f"field `schema` = {meta.get('schema')!r}: unknown schema version (this reader knows {SCHEMA!r})", column="schema")
+        raise _err(
+            cj,
+            f"field `schema` = {meta.get('schema')!r}: unknown schema version (this reader knows {SCHEMA!r})",
+            column="schema",
+        )
     _check_baseline(cj, meta.get("baseline"))
     model = ScooterModel.from_case_baseline(meta["baseline"])
     runs_meta = meta.get("runs")
@@ -231,7 +282,19 @@ def load_case(case_dir: str | Path) -> Case:
             stats = _road_statistics(cj, rm, where)
             channels, w = read_recording(root / rm["data"], fs)
             warnings += w
-            runs.append(Run(rm["id"], root / rm["data"], None, speed, fs, None, channels, str(rm.get("road_description", "")), stats))
+            runs.append(
+                Run(
+                    rm["id"],
+                    root / rm["data"],
+                    None,
+                    speed,
+                    fs,
+                    None,
+                    channels,
+                    str(rm.get("road_description", "")),
+                    stats,
+                )
+            )
             continue
         x0 = _number(cj, rm, "front_wheel_start_x_m", where)
         channels, w = read_recording(root / rm["data"], fs)
@@ -258,7 +321,9 @@ def load_case(case_dir: str | Path) -> Case:
                 column="x_m",
                 row=len(road.x_m) + 1,
             )
-        runs.append(Run(rm["id"], root / rm["data"], road, speed, fs, x0, channels, str(rm.get("road_description", ""))))
+        runs.append(
+            Run(rm["id"], root / rm["data"], road, speed, fs, x0, channels, str(rm.get("road_description", "")))
+        )
     ids = [r.id for r in runs]
     if len(set(ids)) != len(ids):
         raise _err(cj, "run ids must be unique", column="runs[].id")

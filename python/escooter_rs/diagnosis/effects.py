@@ -48,7 +48,9 @@ class Signature:
                 f"Signature.channels: unknown channel(s) {sorted(set(self.channels) - set(SENSOR_CHANNELS))} (known: {', '.join(SENSOR_CHANNELS)})"
             )
         if self.windows is not None and not set(self.windows) <= set(WINDOWS):
-            raise ValueError(f"Signature.windows: unknown window(s) {sorted(set(self.windows) - set(WINDOWS))} (known: {', '.join(WINDOWS)})")
+            raise ValueError(
+                f"Signature.windows: unknown window(s) {sorted(set(self.windows) - set(WINDOWS))} (known: {', '.join(WINDOWS)})"
+            )
         lo, hi = self.band_hz
         if not 0 <= lo < hi:
             raise ValueError(f"Signature.band_hz = {self.band_hz!r}: need 0 <= low < high")
@@ -94,7 +96,9 @@ class Effect:
 
     def __post_init__(self) -> None:
         if not isinstance(self.signature, Signature):
-            raise TypeError(f"effect {self.name!r}: signature must be a Signature (channels, windows, band), got {self.signature!r}")
+            raise TypeError(
+                f"effect {self.name!r}: signature must be a Signature (channels, windows, band), got {self.signature!r}"
+            )
         names = [p.name for p in self.params]
         for s in self.starts:
             if set(s) != set(names):
@@ -120,8 +124,14 @@ def _airborne(case: Case, bias: dict[str, float], rules: Rules) -> Evidence:
             if c in r.channels:
                 s = free_fall_s(r.channels[c] - bias.get(c, 0.0), r.sample_rate_hz, rules)
                 if s >= rules.free_fall_min_s:
-                    found.append(f"{r.id} {c.split('_')[0]} hub about {1000 * s:.0f} ms below {rules.free_fall_ms2:g} m/s^2")
-    return Evidence(bool(found), tuple(found), "the wheel was airborne (free fall reads -9.81 m/s^2), while the bilateral baseline's tyre pulled it back down")
+                    found.append(
+                        f"{r.id} {c.split('_')[0]} hub about {1000 * s:.0f} ms below {rules.free_fall_ms2:g} m/s^2"
+                    )
+    return Evidence(
+        bool(found),
+        tuple(found),
+        "the wheel was airborne (free fall reads -9.81 m/s^2), while the bilateral baseline's tyre pulled it back down",
+    )
 
 
 def _liftoff(m: ScooterModel, p: dict[str, float]) -> Variant:
@@ -175,7 +185,11 @@ def _biodynamic(m: ScooterModel, p: dict[str, float]) -> Variant:
     r = _table4_rider(m.rider.mass_kg)
     f, z = p["rider_freq_scale"], p["rider_zeta_scale"]
     r = dataclasses.replace(
-        r, k_a_n_per_m=r.k_a_n_per_m * f * f, k_b_n_per_m=r.k_b_n_per_m * f * f, c_a_ns_per_m=r.c_a_ns_per_m * f * z, c_b_ns_per_m=r.c_b_ns_per_m * f * z
+        r,
+        k_a_n_per_m=r.k_a_n_per_m * f * f,
+        k_b_n_per_m=r.k_b_n_per_m * f * f,
+        c_a_ns_per_m=r.c_a_ns_per_m * f * z,
+        c_b_ns_per_m=r.c_b_ns_per_m * f * z,
     )
     return Variant(m.replace(rider=r))
 
@@ -192,7 +206,9 @@ def _hand_arm(m: ScooterModel, p: dict[str, float]) -> Variant:
     light frame.
     """
     assert isinstance(m.rider, BiodynamicRider)
-    ha = HandArm(p["hand_k_n_per_m"], p["hand_c_ns_per_m"], p["hand_kx_n_per_m"], p["hand_cx_ns_per_m"], HAND_SHOULDER_M)
+    ha = HandArm(
+        p["hand_k_n_per_m"], p["hand_c_ns_per_m"], p["hand_kx_n_per_m"], p["hand_cx_ns_per_m"], HAND_SHOULDER_M
+    )
     return Variant(m.replace(rider=dataclasses.replace(m.rider, hand_arm=ha)))
 
 
@@ -245,7 +261,11 @@ def _flex_starts(runs, sims: dict, bias: dict) -> list[dict[str, float]]:
     f = residual_peak_hz(runs, sims, bias, "handlebar_az", 10.0, 90.0)
     if f is None:
         return []
-    return [{"flex_hz": min(90.0, max(10.0, f * s)), "flex_zeta": 0.03, "handlebar_mass_kg": m} for s in FLEX_START_SPREAD for m in (0.2, 0.5)]
+    return [
+        {"flex_hz": min(90.0, max(10.0, f * s)), "flex_zeta": 0.03, "handlebar_mass_kg": m}
+        for s in FLEX_START_SPREAD
+        for m in (0.2, 0.5)
+    ]
 
 
 def _quiet_sigma(e: np.ndarray, n: int = 50) -> float:
@@ -284,7 +304,10 @@ def sensor_gain_estimate(runs, sims: dict, bias: dict, lo_hz: float = 5.0) -> tu
             ps += np.bincount(idx[ok], S[ok], len(grid) - 1)
             pn += np.bincount(idx[ok], np.full(ok.sum(), N), len(grid) - 1)
         key = fs
-        acc.setdefault(key, [np.sqrt(grid[1:] * grid[:-1]), np.zeros(len(grid) - 1), np.zeros(len(grid) - 1), np.zeros(len(grid) - 1)])
+        acc.setdefault(
+            key,
+            [np.sqrt(grid[1:] * grid[:-1]), np.zeros(len(grid) - 1), np.zeros(len(grid) - 1), np.zeros(len(grid) - 1)],
+        )
         acc[key][1] += pr
         acc[key][2] += ps
         acc[key][3] += pn
@@ -371,7 +394,11 @@ LIBRARY: list[Effect] = [
     ),
     Effect(
         name="tire_nonlinear_stiffness",
-        params=[Param("hardening", 0.3, 0.0, 0.95, "", "quadratic share h of the tangent stiffness at the static deflection")],
+        params=[
+            Param(
+                "hardening", 0.3, 0.0, 0.95, "", "quadratic share h of the tangent stiffness at the static deflection"
+            )
+        ],
         starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
         applies=lambda m: True,
         extend=_quadratic,
@@ -423,7 +450,14 @@ LIBRARY: list[Effect] = [
         params=[
             Param("hand_k_n_per_m", 4000.0, 300.0, 40000.0, "N/m", "hands, vertical stiffness k_C"),
             Param("hand_c_ns_per_m", 50.0, 5.0, 600.0, "N s/m", "hands, vertical damping c_C"),
-            Param("hand_kx_n_per_m", 20.0, 20.0, 100000.0, "N/m", "hands, fore-aft stiffness k_D (relative to the deck, lever z_h)"),
+            Param(
+                "hand_kx_n_per_m",
+                20.0,
+                20.0,
+                100000.0,
+                "N/m",
+                "hands, fore-aft stiffness k_D (relative to the deck, lever z_h)",
+            ),
             Param("hand_cx_ns_per_m", 1.0, 1.0, 2000.0, "N s/m", "hands, fore-aft damping c_D"),
         ],
         starts=[
@@ -449,7 +483,9 @@ LIBRARY: list[Effect] = [
         params=[
             Param("flex_hz", 30.0, 10.0, 90.0, "Hz", "stem mode frequency (uncoupled)"),
             Param("flex_zeta", 0.03, 0.003, 0.3, "", "stem mode damping ratio"),
-            Param("handlebar_mass_kg", 0.5, 0.1, 1.0, "kg", "moving handlebar mass (not identified by these recordings)"),
+            Param(
+                "handlebar_mass_kg", 0.5, 0.1, 1.0, "kg", "moving handlebar mass (not identified by these recordings)"
+            ),
         ],
         starts=[{"flex_hz": f, "flex_zeta": 0.03, "handlebar_mass_kg": 0.5} for f in (15.0, 22.0, 30.0, 42.0, 60.0)]
         + [{"flex_hz": 90.0, "flex_zeta": 0.3, "handlebar_mass_kg": 0.1}],
@@ -465,9 +501,12 @@ LIBRARY: list[Effect] = [
         name="sensor_lowpass",
         params=[
             Param("cutoff_hz", 60.0, 5.0, 450.0, "Hz", "sensor -3 dB cut-off"),
-            Param("lowpass_zeta", 0.7, 0.3, 4.0, "", "sensor low-pass shape zeta (0.71 Butterworth, large: first order)"),
+            Param(
+                "lowpass_zeta", 0.7, 0.3, 4.0, "", "sensor low-pass shape zeta (0.71 Butterworth, large: first order)"
+            ),
         ],
-        starts=[{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)] + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}],
+        starts=[{"cutoff_hz": f, "lowpass_zeta": z} for f in (30.0, 60.0, 120.0, 240.0) for z in (0.7, 3.0)]
+        + [{"cutoff_hz": 440.0, "lowpass_zeta": 0.7}],
         applies=lambda m: True,
         extend=_lowpass,
         physics="accelerometer/DAQ low-pass on every channel",

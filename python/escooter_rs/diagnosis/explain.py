@@ -28,7 +28,9 @@ def explain(d: Diagnosis, library: dict) -> str:
             f"{top['share_of_residual']:.0%} of the case's residual energy."
         )
     if d.effects == []:
-        parts.append("No library effect improves the fit enough: the recordings are explained by parameter values alone (no missing physics).")
+        parts.append(
+            "No library effect improves the fit enough: the recordings are explained by parameter values alone (no missing physics)."
+        )
         top = max(d.candidates, key=lambda c: c.score, default=None)
         noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
         if top is not None and top.score > rules.weak_candidate_score and rec > rules.noise_ratio * noise:
@@ -40,8 +42,14 @@ def explain(d: Diagnosis, library: dict) -> str:
     elif d.effects == ["unexplained"] and d.time_local is not None and d.time_local.changed:
         parts.extend(describe_time_local(d))
     elif d.effects == ["unexplained"] and d.found:
-        lib = f" (the model also holds the library's {', '.join(d.library_in_model)}, which explains part of it)" if d.library_in_model else ""
-        parts.append(f"No effect of the library explains the whole residual{lib}; outside the library the search found, modelled and fitted:")
+        lib = (
+            f" (the model also holds the library's {', '.join(d.library_in_model)}, which explains part of it)"
+            if d.library_in_model
+            else ""
+        )
+        parts.append(
+            f"No effect of the library explains the whole residual{lib}; outside the library the search found, modelled and fitted:"
+        )
         parts.extend(describe_found(d.found))
         check = summary.residual_check(d)
         if check["verdict"] == "above":
@@ -56,7 +64,11 @@ def explain(d: Diagnosis, library: dict) -> str:
         names = " + ".join(d.effects)
         parts.append(
             f"Adding {names} brings it to {fin:.3f}"
-            + (f" (held-out run {d.validation['recalibrated_nrmse']:.3f} -> {d.validation['final_nrmse']:.3f})." if d.validation.get("held_out_runs") else ".")
+            + (
+                f" (held-out run {d.validation['recalibrated_nrmse']:.3f} -> {d.validation['final_nrmse']:.3f})."
+                if d.validation.get("held_out_runs")
+                else "."
+            )
         )
         for name in d.effects:
             e = library[name]
@@ -73,9 +85,18 @@ def explain(d: Diagnosis, library: dict) -> str:
 
 #: What kind of physics leaves a residual in each band (first match on the band's lower edge, Hz).
 _BAND_PHYSICS = [
-    (40.0, "a structural resonance above the stem mode, sensor mounting compliance, or impact harshness the point-contact tyre misses"),
-    (12.0, "a sprung element at tens of Hz: a suspension fork or swing arm (an unsprung wheel on a spring), a frame or deck mode"),
-    (4.0, "a body mode: a suspension element under the frame, rider biomechanics beyond the 2-DOF model, or a tyre far off its law"),
+    (
+        40.0,
+        "a structural resonance above the stem mode, sensor mounting compliance, or impact harshness the point-contact tyre misses",
+    ),
+    (
+        12.0,
+        "a sprung element at tens of Hz: a suspension fork or swing arm (an unsprung wheel on a spring), a frame or deck mode",
+    ),
+    (
+        4.0,
+        "a body mode: a suspension element under the frame, rider biomechanics beyond the 2-DOF model, or a tyre far off its law",
+    ),
     (0.0, "slow motion: a speed that varied along the run, rider posture changes, or a road profile unlike the file"),
 ]
 _CHANNEL_PHYSICS = {
@@ -116,7 +137,9 @@ def describe_unexplained(regions: list[dict]) -> list[str]:
 def describe_time_local(d: Diagnosis) -> list[str]:
     """The explanation of a residual local in time: which runs, where each part fits, when the change starts."""
     tl = d.time_local
-    out = ["The residual is local in time: part of a run is fitted by the model and another part is not, so something changed during the run."]
+    out = [
+        "The residual is local in time: part of a run is fitted by the model and another part is not, so something changed during the run."
+    ]
     for rid in tl.changed:
         r = tl.runs[rid]
         fits, other = (

@@ -79,11 +79,15 @@ class Family:
         if self.acts not in ("model", "measurement"):
             raise ValueError(f"family {self.name!r}: acts must be 'model' or 'measurement', got {self.acts!r}")
         if self.acts == "model" and set(self.keys) != {p.name for p in self.params}:
-            raise ValueError(f"family {self.name!r}: keys must map exactly its parameters {[p.name for p in self.params]}")
+            raise ValueError(
+                f"family {self.name!r}: keys must map exactly its parameters {[p.name for p in self.params]}"
+            )
         if self.acts == "measurement" and self.measurement not in READINGS:
             raise ValueError(f"family {self.name!r}: measurement {self.measurement!r} is not one of {sorted(READINGS)}")
         if self.screen not in ("wheel_rotation", "regression", "impacts"):
-            raise ValueError(f"family {self.name!r}: screen must be wheel_rotation, regression or impacts, got {self.screen!r}")
+            raise ValueError(
+                f"family {self.name!r}: screen must be wheel_rotation, regression or impacts, got {self.screen!r}"
+            )
         for p in self.params:
             if not all(p.lo <= s <= p.hi for s in p.starts):
                 raise ValueError(f"family {self.name!r}: starts of {p.name} outside [{p.lo}, {p.hi}]")
@@ -134,12 +138,20 @@ FAMILIES: tuple[Family, ...] = (
         ),
         acts="model",
         # The (sine, cosine) parts of each harmonic set its amplitude and phase keys (found.model_values).
-        keys={"runout1_sin_m": "runout1_m", "runout1_cos_m": "runout1_phase_rad", "runout2_sin_m": "runout2_m", "runout2_cos_m": "runout2_phase_rad"},
+        keys={
+            "runout1_sin_m": "runout1_m",
+            "runout1_cos_m": "runout1_phase_rad",
+            "runout2_sin_m": "runout2_m",
+            "runout2_cos_m": "runout2_phase_rad",
+        },
         law="h_extra(x) = a1 sin(u + phi1) + a2 sin(2u + phi2), u = x/R + delta_run, x the road abscissa of the wheel's contact, R its radius, "
         "delta_run the wheel's angle in each run (fitted per run, as its time offset is)",
         physical_name="wheel_out_of_round",
         meaning="the wheel is not round: the tyre sees an extra road height once (and twice) per revolution",
-        readings=(Reading("runout1_m", 1e3, "mm", "runout, once per revolution"), Reading("runout2_m", 1e3, "mm", "runout, twice per revolution")),
+        readings=(
+            Reading("runout1_m", 1e3, "mm", "runout, once per revolution"),
+            Reading("runout2_m", 1e3, "mm", "runout, twice per revolution"),
+        ),
         screen="wheel_rotation",
     ),
     Family(
@@ -175,21 +187,34 @@ FAMILIES: tuple[Family, ...] = (
         depends_on="deflection",
         params=(
             FamilyParam("bump_stop_n_per_m", 0.0, 2e6, "N/m", (2e5, 8e5), "stop stiffness"),
-            FamilyParam("bump_stop_gap_m", 1e-3, 3e-2, "m", (6e-3, 1.2e-2), "deflection at which the stop engages", per_tyre=False),
+            FamilyParam(
+                "bump_stop_gap_m",
+                1e-3,
+                3e-2,
+                "m",
+                (6e-3, 1.2e-2),
+                "deflection at which the stop engages",
+                per_tyre=False,
+            ),
         ),
         acts="model",
         keys={"bump_stop_n_per_m": "bump_stop_n_per_m", "bump_stop_gap_m": "bump_stop_gap_m"},
         law="F = k_s max(0, d - gap), d the tyre's deflection",
         physical_name="bump_stop",
         meaning="a one-sided stop: an extra stiffness once the tyre's deflection passes a gap (the rim or a stop)",
-        readings=(Reading("bump_stop_n_per_m", 1e-3, "kN/m", "stop stiffness"), Reading("bump_stop_gap_m", 1e3, "mm", "gap")),
+        readings=(
+            Reading("bump_stop_n_per_m", 1e-3, "kN/m", "stop stiffness"),
+            Reading("bump_stop_gap_m", 1e3, "mm", "gap"),
+        ),
         screen="impacts",
     ),
     Family(
         name="tyre_stiffness_drift",
         places=("tyres",),
         depends_on="time",
-        params=(FamilyParam("stiffness_drift_per_s", -0.1, 0.1, "1/s", (0.0,), "relative stiffness change per second"),),
+        params=(
+            FamilyParam("stiffness_drift_per_s", -0.1, 0.1, "1/s", (0.0,), "relative stiffness change per second"),
+        ),
         acts="model",
         keys={"stiffness_drift_per_s": "stiffness_drift_per_s"},
         law="k(t) = k (1 + r t), t from the run's start",
@@ -202,7 +227,11 @@ FAMILIES: tuple[Family, ...] = (
         name="sensor_pitch_offset",
         places=("sensor:*",),
         depends_on="pitch_acceleration",
-        params=(FamilyParam("offset_m", -0.5, 0.5, "m", (0.0,), "fore-aft offset of the sensor from where the baseline puts it"),),
+        params=(
+            FamilyParam(
+                "offset_m", -0.5, 0.5, "m", (0.0,), "fore-aft offset of the sensor from where the baseline puts it"
+            ),
+        ),
         acts="measurement",
         measurement="pitch_offset",
         law="a_read = a_z(x + dx) = a_z(x) + dx theta'', theta'' the frame's pitch acceleration",

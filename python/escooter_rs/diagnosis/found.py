@@ -62,7 +62,11 @@ def geometry(case: Case, channel: str) -> tuple[float, float, float]:
     model's points (hubs at the wheels, deck at the origin, handlebar at its point).
     """
     m = case.model
-    points = {"front_hub_az": (m.front_wheel.x_m, m.front_wheel.z_m), "rear_hub_az": (m.rear_wheel.x_m, m.rear_wheel.z_m), "deck_az": (0.0, 0.0)}
+    points = {
+        "front_hub_az": (m.front_wheel.x_m, m.front_wheel.z_m),
+        "rear_hub_az": (m.rear_wheel.x_m, m.rear_wheel.z_m),
+        "deck_az": (0.0, 0.0),
+    }
     points["handlebar_az"] = (m.handlebar.x_m, m.handlebar.z_m)
     sensors = case.baseline.get("sensors")
     if isinstance(sensors, dict):
@@ -111,7 +115,18 @@ def _force_term(family: Family, place: str, case: Case) -> Term:
         for t in tyres:
             for r in case.runs:
                 n = _param_name(name, f"{WHEEL_ANGLE}.{r.id}", t if len(tyres) > 1 else None)
-                params.append(Param(n, 0.0, -2 * math.pi, 2 * math.pi, "rad", f"the wheel's angle in run {r.id}", run=r.id, scale=1.0))
+                params.append(
+                    Param(
+                        n,
+                        0.0,
+                        -2 * math.pi,
+                        2 * math.pi,
+                        "rad",
+                        f"the wheel's angle in run {r.id}",
+                        run=r.id,
+                        scale=1.0,
+                    )
+                )
                 angles[t].append((r.id, n))
     grids = [[(n, s) for s in next(fp.starts for fp in family.params if fp.name == f)] for n, f, _ in keyed]
     # Per-tyre parameters start alike on both tyres (the grid over one tyre's starts, not their product).
@@ -130,7 +145,15 @@ def _force_term(family: Family, place: str, case: Case) -> Term:
             values.update(model_values(family, t, own))
         # A wheel's runout phase is referred to the road abscissa, turned by the wheel's angle in each run.
         phase = (
-            tuple((TYRE_PREFIX[t], radius[t], 0.0 if t == "front_tyre" else m.wheelbase_m, tuple((rid, p[n]) for rid, n in angles[t])) for t in tyres)
+            tuple(
+                (
+                    TYRE_PREFIX[t],
+                    radius[t],
+                    0.0 if t == "front_tyre" else m.wheelbase_m,
+                    tuple((rid, p[n]) for rid, n in angles[t]),
+                )
+                for t in tyres
+            )
             if family.depends_on == "wheel_rotation"
             else ()
         )
@@ -203,7 +226,9 @@ def wheel_positions_m(run: Run, al: Alignment, tyre: str, wheelbase_m: float) ->
     return x if tyre == "front_tyre" else x - wheelbase_m
 
 
-def screen(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], regions: list[dict]) -> tuple[float, dict[str, float]]:
+def screen(
+    term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], regions: list[dict]
+) -> tuple[float, dict[str, float]]:
     """(share of the fit runs' residual energy the term can explain before any fit, a start read off it).
 
     ``wheel_rotation``: the residual's least-squares projection, per run and channel, on the first two
@@ -244,7 +269,11 @@ def screen(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, alig
                 coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
                 explained += float(np.sum((basis @ coef) ** 2))
         return explained / total, {}
-    share = sum(g["share_of_residual"] for g in regions if g["channel"] in FORCE_CHANNELS and g["event"] in ("front impact", "rear impact", "random road"))
+    share = sum(
+        g["share_of_residual"]
+        for g in regions
+        if g["channel"] in FORCE_CHANNELS and g["event"] in ("front impact", "rear impact", "random road")
+    )
     return 0.5 * float(share), {}
 
 
@@ -252,7 +281,9 @@ def screen(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, alig
 _UNIT_RUNOUT_M = 1e-4
 
 
-def runout_start(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], reference) -> dict[str, float]:
+def runout_start(
+    term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], reference
+) -> dict[str, float]:
     """A wheel-rotation term's start read off the residual: each run's best runout, by linear least squares.
 
     ``reference`` is the model the residual is of: ``(effects, parameters)``. The response to a small
@@ -287,7 +318,11 @@ def runout_start(term: Term, case: Case, runs: list[Run], sims: dict, bias: dict
     start: dict[str, float] = {}
     by_name = {q.name: q for q in term.effect.params}
     for n in (0, 1):
-        shared = np.mean([v[n] * np.exp(-1j * (n + 1) * delta[rid]) for rid, v in z.items()]) if n != lead else np.mean([abs(v[n]) for v in z.values()])
+        shared = (
+            np.mean([v[n] * np.exp(-1j * (n + 1) * delta[rid]) for rid, v in z.items()])
+            if n != lead
+            else np.mean([abs(v[n]) for v in z.values()])
+        )
         for k, part in enumerate((complex(shared).real, complex(shared).imag)):
             q = by_name[parts[2 * n + k]]
             start[q.name] = float(np.clip(part, q.lo, q.hi))
@@ -313,7 +348,9 @@ def readings_of(term: Term, params: dict[str, float]) -> dict[str, dict[str, flo
     return out
 
 
-def si_parameters(term: Term, own: dict[str, float], sigma: dict[str, float], tyre: str | None, case: Case) -> tuple[dict[str, float], dict[str, float]]:
+def si_parameters(
+    term: Term, own: dict[str, float], sigma: dict[str, float], tyre: str | None, case: Case
+) -> tuple[dict[str, float], dict[str, float]]:
     """The law's parameters in SI units (a runout as amplitude and phase, with the wheel's radius) and their sigma."""
     fam = term.family
     if fam.depends_on == "wheel_rotation":
@@ -338,18 +375,28 @@ def term_curve(fam: Family, si: dict[str, float]) -> tuple[np.ndarray, np.ndarra
     """(x, y, x label, y label): a found term (its family, its SI parameters) against its variable, for the report's plot."""
     if fam.depends_on == "wheel_rotation":
         phi = np.linspace(0.0, 2 * math.pi, 361)
-        h = si.get("runout1_m", 0.0) * np.sin(phi + si.get("runout1_phase_rad", 0.0)) + si.get("runout2_m", 0.0) * np.sin(
-            2 * phi + si.get("runout2_phase_rad", 0.0)
-        )
+        h = si.get("runout1_m", 0.0) * np.sin(phi + si.get("runout1_phase_rad", 0.0)) + si.get(
+            "runout2_m", 0.0
+        ) * np.sin(2 * phi + si.get("runout2_phase_rad", 0.0))
         return np.degrees(phi), 1e3 * h, "wheel angle x/R (deg)", "extra road height (mm)"
     if fam.depends_on == "deflection_rate":
         v = np.linspace(-0.2, 0.2, 401)
-        return v, si.get("friction_n", 0.0) * np.tanh(v / fam.fixed.get("friction_v0_m_per_s", 0.01)), "deflection rate d' (m/s)", "force (N)"
+        return (
+            v,
+            si.get("friction_n", 0.0) * np.tanh(v / fam.fixed.get("friction_v0_m_per_s", 0.01)),
+            "deflection rate d' (m/s)",
+            "force (N)",
+        )
     if fam.depends_on == "deflection":
         d = np.linspace(0.0, 0.03, 301)
         if "cubic_n_per_m3" in si:
             return 1e3 * d, si["cubic_n_per_m3"] * d**3, "tyre deflection d (mm)", "extra force (N)"
-        return 1e3 * d, si.get("bump_stop_n_per_m", 0.0) * np.maximum(0.0, d - si.get("bump_stop_gap_m", 0.0)), "tyre deflection d (mm)", "extra force (N)"
+        return (
+            1e3 * d,
+            si.get("bump_stop_n_per_m", 0.0) * np.maximum(0.0, d - si.get("bump_stop_gap_m", 0.0)),
+            "tyre deflection d (mm)",
+            "extra force (N)",
+        )
     if fam.depends_on == "time":
         t = np.linspace(0.0, 10.0, 101)
         return t, 1 + si.get("stiffness_drift_per_s", 0.0) * t, "time from the run's start (s)", "stiffness factor"
@@ -362,7 +409,9 @@ def term_curve(fam: Family, si: dict[str, float]) -> tuple[np.ndarray, np.ndarra
     return a, k * a, "vertical acceleration (m/s^2)", "extra reading (m/s^2)"
 
 
-def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float], fit: dict[str, list[float]], case: Case) -> list[dict]:
+def found_entries(
+    term: Term, params: dict[str, float], sigma: dict[str, float], fit: dict[str, list[float]], case: Case
+) -> list[dict]:
     """FORMAT.md ``found`` entries of an accepted term: one per place it is resolved at.
 
     A force term on both tyres gives an entry for each tyre whose force parameter is at least twice its
@@ -384,7 +433,11 @@ def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float],
             continue
         reading = {
             rd.label: f"{si[rd.param] * rd.scale:.4g} {rd.unit}"
-            + (f" +- {si_sigma[rd.param] * rd.scale:.2g}" if math.isfinite(si_sigma.get(rd.param, float("nan"))) else "")
+            + (
+                f" +- {si_sigma[rd.param] * rd.scale:.2g}"
+                if math.isfinite(si_sigma.get(rd.param, float("nan")))
+                else ""
+            )
             for rd in fam.readings
             if rd.param in si
         }
@@ -393,7 +446,9 @@ def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float],
             h = geometry(case, term.channel)[2]
             dx = si.get(fam.params[0].name, 0.0)
             if h != 0 and abs(dx / h) <= 1:
-                reading["or a tilt in the pitch plane (the same reading at constant speed)"] = f"{math.degrees(math.asin(-dx / h)):.3g} deg"
+                reading["or a tilt in the pitch plane (the same reading at constant speed)"] = (
+                    f"{math.degrees(math.asin(-dx / h)):.3g} deg"
+                )
         out.append(
             {
                 "where": place,
@@ -409,7 +464,9 @@ def found_entries(term: Term, params: dict[str, float], sigma: dict[str, float],
             }
         )
         if fam.depends_on == "wheel_rotation":
-            out[-1]["wheel_angle_per_run_rad"] = {q.run: _round(params[q.name]) for q in term.effect.params if q.run is not None and q.name in params}
+            out[-1]["wheel_angle_per_run_rad"] = {
+                q.run: _round(params[q.name]) for q in term.effect.params if q.run is not None and q.name in params
+            }
     return out
 
 

@@ -43,7 +43,12 @@ def event_windows(run: Run, al: Alignment, wheelbase_m: float) -> list[tuple[str
 
 
 def locate(
-    runs: list[Run], align: dict[str, Alignment], bias: dict[str, float], sims: dict[str, dict[str, np.ndarray]], wheelbase_m: float, top: int = 6
+    runs: list[Run],
+    align: dict[str, Alignment],
+    bias: dict[str, float],
+    sims: dict[str, dict[str, np.ndarray]],
+    wheelbase_m: float,
+    top: int = 6,
 ) -> list[dict]:
     """The regions (run, channel, event window, dominant band) holding most of the case's residual energy.
 

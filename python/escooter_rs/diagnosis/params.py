@@ -89,14 +89,22 @@ def physical_value(model: ScooterModel, name: str, p: dict[str, float]) -> float
 
 def apply_baseline(model: ScooterModel, p: dict[str, float]) -> ScooterModel:
     tf = dataclasses.replace(
-        model.tire_front, k_n_per_m=model.tire_front.k_n_per_m * p["tire_front_k"], c_ns_per_m=model.tire_front.c_ns_per_m * p["tire_front_c"]
+        model.tire_front,
+        k_n_per_m=model.tire_front.k_n_per_m * p["tire_front_k"],
+        c_ns_per_m=model.tire_front.c_ns_per_m * p["tire_front_c"],
     )
-    tr = dataclasses.replace(model.tire_rear, k_n_per_m=model.tire_rear.k_n_per_m * p["tire_rear_k"], c_ns_per_m=model.tire_rear.c_ns_per_m * p["tire_rear_c"])
+    tr = dataclasses.replace(
+        model.tire_rear,
+        k_n_per_m=model.tire_rear.k_n_per_m * p["tire_rear_k"],
+        c_ns_per_m=model.tire_rear.c_ns_per_m * p["tire_rear_c"],
+    )
     r = model.rider
     frame = model.frame
     if isinstance(r, RigidPart):
         # The rider dominates pitch inertia; the frame keeps its own.
-        r = dataclasses.replace(r, mass_kg=r.mass_kg * p["rider_mass"], iyy_cog_kgm2=r.iyy_cog_kgm2 * p["rider_mass"] * p["pitch_inertia"])
+        r = dataclasses.replace(
+            r, mass_kg=r.mass_kg * p["rider_mass"], iyy_cog_kgm2=r.iyy_cog_kgm2 * p["rider_mass"] * p["pitch_inertia"]
+        )
     else:
         f = p["rider_mass"]
         kf = p.get("rider_k", 1.0)

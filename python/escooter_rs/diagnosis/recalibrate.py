@@ -72,7 +72,12 @@ def evaluate(
     return residuals(runs, sims, bias, mask)
 
 
-def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Variant, dict[str, Alignment]]], bias: dict[str, float] | None = None):
+def evaluate_many(
+    case: Case,
+    runs: Sequence[Run],
+    trials: Sequence[tuple[Variant, dict[str, Alignment]]],
+    bias: dict[str, float] | None = None,
+):
     """:func:`evaluate` for many (variant, time bases) at once: one batch of simulations."""
     sims = simulate_many([(v, r, al[r.id]) for v, al in trials for r in runs])
     out = []
@@ -82,7 +87,12 @@ def evaluate_many(case: Case, runs: Sequence[Run], trials: Sequence[tuple[Varian
     return out
 
 
-def residuals(runs: Sequence[Run], sims: dict[str, dict[str, np.ndarray]], bias: dict[str, float] | None = None, mask: dict[str, np.ndarray] | None = None):
+def residuals(
+    runs: Sequence[Run],
+    sims: dict[str, dict[str, np.ndarray]],
+    bias: dict[str, float] | None = None,
+    mask: dict[str, np.ndarray] | None = None,
+):
     """(bias, nrmse per run/channel, sims, stacked weighted residual) of simulated channels against the recordings.
 
     ``mask``: per run, the samples (boolean) the residual is restricted to (the weights and the

@@ -25,7 +25,11 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
     import matplotlib.pyplot as plt
 
     written = []
-    final_label = "final model (" + (", ".join(d.effects) if d.effects and d.effects != ["unexplained"] else "recalibrated baseline") + ")"
+    final_label = (
+        "final model ("
+        + (", ".join(d.effects) if d.effects and d.effects != ["unexplained"] else "recalibrated baseline")
+        + ")"
+    )
     for r in d.case.runs:
         chans = list(r.channels)
         fig, axes = plt.subplots(len(chans), 1, figsize=(10, 1.9 * len(chans) + 0.6), sharex=True, squeeze=False)
@@ -34,7 +38,9 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
             for reg in d.located:
                 if reg["run"] == r.id and reg["channel"] == c:
                     ax.axvspan(reg["t_start_s"], reg["t_end_s"], color="orange", alpha=0.15, lw=0)
-            ax.plot(t, d.baseline.sims[r.id][c], color="tab:red", lw=0.7, alpha=0.6, label="baseline as given", zorder=1)
+            ax.plot(
+                t, d.baseline.sims[r.id][c], color="tab:red", lw=0.7, alpha=0.6, label="baseline as given", zorder=1
+            )
             ax.plot(t, d.final.sims[r.id][c], color="tab:blue", lw=1.0, label=final_label, zorder=2)
             # The recording last, on top: it is what the models are judged against.
             ax.plot(t, r.channels[c] - d.final.bias.get(c, 0.0), color="k", lw=0.6, label="recording − bias", zorder=3)
@@ -47,7 +53,12 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         name = f"diagnosis_{r.id}_time.png"
         fig.savefig(out / name, dpi=90)
         plt.close(fig)
-        written.append((name, f"{r.id}: the recording (black, on top) against the baseline as given (red) and the final model (blue), per channel"))
+        written.append(
+            (
+                name,
+                f"{r.id}: the recording (black, on top) against the baseline as given (red) and the final model (blue), per channel",
+            )
+        )
         fig, ax = plt.subplots(figsize=(10, 3))
         for label, f, col in (("recalibrated baseline", d.recalibrated, "tab:red"), (final_label, d.final, "tab:blue")):
             e = np.sum([np.abs(np.fft.rfft(r.channels[c] - f.sims[r.id][c] - f.bias[c])) ** 2 for c in chans], axis=0)
@@ -60,7 +71,12 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         name = f"diagnosis_{r.id}_spectrum.png"
         fig.savefig(out / name, dpi=90)
         plt.close(fig)
-        written.append((name, f"{r.id}: residual power spectrum (recording − model) of the recalibrated baseline and of the final model"))
+        written.append(
+            (
+                name,
+                f"{r.id}: residual power spectrum (recording − model) of the recalibrated baseline and of the final model",
+            )
+        )
     written += _found_plots(d, out, plt)
     return written
 
@@ -83,14 +99,18 @@ def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
         name = f"diagnosis_found{i + 1}_law.png"
         fig.savefig(out / name, dpi=90)
         plt.close(fig)
-        written.append((name, f"found term {i + 1} ({f['name']} at {f['where']}): {f['law']}, at the fitted parameters"))
+        written.append(
+            (name, f"found term {i + 1} ({f['name']} at {f['where']}): {f['law']}, at the fitted parameters")
+        )
     if d.found and d.found_without:
         # The run and channel the found terms improve most.
         best = None
         for r in d.case.runs:
             for c, y in r.channels.items():
                 b = d.final.bias.get(c, 0.0)
-                gain = float(np.sum((y - d.found_without[r.id][c] - b) ** 2) - np.sum((y - d.final.sims[r.id][c] - b) ** 2)) / float(np.sum(y**2))
+                gain = float(
+                    np.sum((y - d.found_without[r.id][c] - b) ** 2) - np.sum((y - d.final.sims[r.id][c] - b) ** 2)
+                ) / float(np.sum(y**2))
                 if best is None or gain > best[0]:
                     best = (gain, r, c)
         assert best is not None
@@ -107,7 +127,10 @@ def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
         fig.savefig(out / name, dpi=90)
         plt.close(fig)
         written.append(
-            (name, f"{r.id} {c}, where the found terms matter most: the recording (black) against the final model with them (blue) and without them (red)")
+            (
+                name,
+                f"{r.id} {c}, where the found terms matter most: the recording (black) against the final model with them (blue) and without them (red)",
+            )
         )
     return written
 
@@ -121,7 +144,9 @@ def headline(d: Diagnosis, verdict: str) -> str:
     if not d.effects:
         text = "none (recalibration explains the recordings)"
     elif d.effects == ["unexplained"] and d.found:
-        terms = "; ".join(f"{f['name'] or f['family']} at {f['where']} ({f['depends_on'].replace('_', ' ')})" for f in d.found)
+        terms = "; ".join(
+            f"{f['name'] or f['family']} at {f['where']} ({f['depends_on'].replace('_', ' ')})" for f in d.found
+        )
         lib = f", with the library's {', '.join(d.library_in_model)}" if d.library_in_model else ""
         text = f"outside the library (unexplained by it{lib}): found {terms}"
     else:
@@ -151,7 +176,11 @@ def _table(rows: list[list[Any]], head: list[str], notes: list[tuple[str, str]] 
     b = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(x))}</td>" for x in r) + "</tr>" for r in rows)
     legend = ""
     if notes:
-        legend = "<dl class='cols'>" + "".join(f"<dt>{html.escape(k)}</dt><dd>{html.escape(v)}</dd>" for k, v in notes) + "</dl>"
+        legend = (
+            "<dl class='cols'>"
+            + "".join(f"<dt>{html.escape(k)}</dt><dd>{html.escape(v)}</dd>" for k, v in notes)
+            + "</dl>"
+        )
     return f"<div class='tw'><table><thead><tr>{h}</tr></thead><tbody>{b}</tbody></table></div>{legend}"
 
 
@@ -280,13 +309,19 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     rows,
                     ["run", "channel", "window", "t, s", "dominant band, Hz", "peak, Hz", "without it", "final model"],
                     [
-                        ("window", "event window of the run: approach, front impact, rear impact, free decay (obstacle runs) or the whole random road"),
+                        (
+                            "window",
+                            "event window of the run: approach, front impact, rear impact, free decay (obstacle runs) or the whole random road",
+                        ),
                         (
                             "without it",
                             "residual energy of the final model with the accepted effects removed (its factors kept), as a share of that model's whole residual",
                         ),
                         ("final model", "what the final model leaves in the same window, on the same scale"),
-                        ("dominant band, peak", "the frequency band holding most of the window's residual, and its peak"),
+                        (
+                            "dominant band, peak",
+                            "the frequency band holding most of the window's residual, and its peak",
+                        ),
                     ],
                 ),
             )
@@ -311,7 +346,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 rows,
                 ["run", "channel", "window", "t, s", "band, Hz", "peak, Hz", "share of residual", "|rec|/|model|"],
                 [
-                    ("share of residual", "this region's part of the whole case's residual energy (weighted as in the fit, so all regions add to 100 %)"),
+                    (
+                        "share of residual",
+                        "this region's part of the whole case's residual energy (weighted as in the fit, so all regions add to 100 %)",
+                    ),
                     (
                         "|rec|/|model|",
                         "recording's over the model's spectral amplitude in the window and band: > 1 the recording has energy the model lacks, < 1 the model rings where the recording does not",
@@ -373,7 +411,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                         "reference, fit runs",
                         "RMS NRMSE on the fit runs of the round's reference: the model accepted so far, refitted the same way as every candidate",
                     ),
-                    ("fit runs", "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters fitted together)"),
+                    (
+                        "fit runs",
+                        "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters fitted together)",
+                    ),
                     (
                         "without the effect",
                         "RMS NRMSE on the fit runs of the candidate's own fit with its effect taken out (the fitted factors and time bases kept): "
@@ -389,7 +430,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                         "reference, held out / held out",
                         "RMS NRMSE of the held-out run (never fitted) under the reference / the candidate, with its parameters frozen and only the run's own speed and offset fitted",
                     ),
-                    ("ΔBIC", "Schwarz criterion of the candidate minus the reference's on the fit runs; negative favours the candidate"),
+                    (
+                        "ΔBIC",
+                        "Schwarz criterion of the candidate minus the reference's on the fit runs; negative favours the candidate",
+                    ),
                     ("accepted", "the rule: " + fit["validation"]["rule"]),
                 ],
             ),
@@ -410,13 +454,21 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     rows,
                     ["held-out run", "channel", "NRMSE, recalibrated baseline", "NRMSE, final model"],
                     [
-                        ("held-out run", "the last run, never used to fit any model: its speed and time offset are fitted, nothing else"),
+                        (
+                            "held-out run",
+                            "the last run, never used to fit any model: its speed and time offset are fitted, nothing else",
+                        ),
                     ],
                 ),
             )
         )
     else:
-        out.append(("Validation on the held-out run", "<p>One run only: nothing could be held out, so no effect is accepted below the numerics level.</p>"))
+        out.append(
+            (
+                "Validation on the held-out run",
+                "<p>One run only: nothing could be held out, so no effect is accepted below the numerics level.</p>",
+            )
+        )
     rows = [
         [
             p["what"],
@@ -441,7 +493,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                         "1-sigma from the Gauss-Newton covariance; it treats the residual's samples as independent while an impact response's are correlated over ~10 samples, "
                         "so the true uncertainty is larger (about 3 x)",
                     ),
-                    ("change", "fitted against the baseline's value; 'new physics': a parameter of an accepted effect, absent from the baseline"),
+                    (
+                        "change",
+                        "fitted against the baseline's value; 'new physics': a parameter of an accepted effect, absent from the baseline",
+                    ),
                 ],
             ),
         )
@@ -464,7 +519,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 ),
             )
         )
-    rows = [[t["run"], t["role"], t["nominal_kmh"], t["fitted_kmh"], f"{t['speed_change_pct']:+.2f} %", t["tau_ms"]] for t in j["time_bases"]]
+    rows = [
+        [t["run"], t["role"], t["nominal_kmh"], t["fitted_kmh"], f"{t['speed_change_pct']:+.2f} %", t["tau_ms"]]
+        for t in j["time_bases"]
+    ]
     out.append(
         (
             "Time base of each run",
@@ -472,7 +530,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 rows,
                 ["run", "role", "nominal speed, km/h", "fitted speed, km/h", "change", "start offset τ, ms"],
                 [
-                    ("start offset τ", "FORMAT.md's time base: the front contact is at x0 + v (t + τ); both v and τ are fitted per run"),
+                    (
+                        "start offset τ",
+                        "FORMAT.md's time base: the front contact is at x0 + v (t + τ); both v and τ are fitted per run",
+                    ),
                 ],
             ),
         )
@@ -490,7 +551,16 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     j["noise_floor_nrmse"][r.id][c],
                 ]
             )
-    rows.append(["RMS", "all", fit["baseline"]["rms_nrmse"], fit["recalibrated"]["rms_nrmse"], fit["final"]["rms_nrmse"], val["noise_floor_rms_nrmse"]])
+    rows.append(
+        [
+            "RMS",
+            "all",
+            fit["baseline"]["rms_nrmse"],
+            fit["recalibrated"]["rms_nrmse"],
+            fit["final"]["rms_nrmse"],
+            val["noise_floor_rms_nrmse"],
+        ]
+    )
     out.append(
         (
             "NRMSE per run and channel",
@@ -499,7 +569,10 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 ["run", "channel", "baseline as given", "recalibrated", "final", "noise floor"],
                 [
                     ("baseline as given", "the baseline's own parameters on its coarse time base"),
-                    ("recalibrated", "the baseline with its uncertain factors (tyres, rider mass, pitch inertia) and every run's time base fitted on all runs"),
+                    (
+                        "recalibrated",
+                        "the baseline with its uncertain factors (tyres, rider mass, pitch inertia) and every run's time base fitted on all runs",
+                    ),
                     ("final", "the final model (accepted effects, or the recalibrated baseline) refitted on all runs"),
                 ],
             ),

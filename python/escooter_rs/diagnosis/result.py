@@ -88,7 +88,10 @@ class Diagnosis:
                 "params": {k: round(v, 5) for k, v in f.params.items()},
                 "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
                 "bias": {k: round(v, 5) for k, v in f.bias.items()},
-                "time_base": {r: {"speed_kmh": round(ms_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()},
+                "time_base": {
+                    r: {"speed_kmh": round(ms_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)}
+                    for r, a in f.align.items()
+                },
             }
 
         return {
@@ -97,8 +100,15 @@ class Diagnosis:
             "found": self.found,
             "library_effects_in_model": self.library_in_model,
             "located": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located],
-            "located_recalibrated": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located_recalibrated],
-            "fit": {"baseline": nr(self.baseline), "recalibrated": nr(self.recalibrated), "final": nr(self.final), "validation": self.validation},
+            "located_recalibrated": [
+                {k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located_recalibrated
+            ],
+            "fit": {
+                "baseline": nr(self.baseline),
+                "recalibrated": nr(self.recalibrated),
+                "final": nr(self.final),
+                "validation": self.validation,
+            },
             "candidates": [
                 {
                     "effect": c.effect,
@@ -120,7 +130,9 @@ class Diagnosis:
                 for c in self.candidates
             ],
             "noise_floor_nrmse": self.noise_floor,
-            "numerics_floor_nrmse": {r: {c: round(v, 5) for c, v in ch.items()} for r, ch in self.numerics_floor.items()},
+            "numerics_floor_nrmse": {
+                r: {c: round(v, 5) for c, v in ch.items()} for r, ch in self.numerics_floor.items()
+            },
             "time_local": self.time_local.to_json() if self.time_local is not None else None,
             "explanation": self.explanation,
             "warnings": self.case.warnings,

@@ -36,7 +36,9 @@ class Rules:
         "at 0.20 an out-of-library rear suspension is named sensor_lowpass (it cuts 0.74 -> 0.54); true effects remove 55-80 %",
     )
     validation_slack: float = _rule(
-        1.02, "ratio", "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse"
+        1.02,
+        "ratio",
+        "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse",
     )
     held_out_fit_gain: float = _rule(
         0.175,
@@ -44,14 +46,18 @@ class Rules:
         "the smaller fit-run gain accepted when the held-out run shows the effect strongly (held_out_val_ratio): "
         "numerics cap the fit runs' gain of weak hand-arm springs near 27 % while the unseen run improves by 40 %",
     )
-    held_out_val_ratio: float = _rule(0.65, "ratio", "held-out NRMSE (candidate / reference) at or below which held_out_fit_gain suffices")
+    held_out_val_ratio: float = _rule(
+        0.65, "ratio", "held-out NRMSE (candidate / reference) at or below which held_out_fit_gain suffices"
+    )
     bic_samples_per_dof: float = _rule(
         10.0,
         "samples",
         "samples per independent residual sample in the Schwarz criterion: an impact response's residual is correlated over ~10 samples at 500 Hz",
     )
     hopeless_cost_ratio: float = _rule(
-        10.0, "ratio", "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)"
+        10.0,
+        "ratio",
+        "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)",
     )
     # --- forward selection: further effects on top of the accepted ones ---
     max_effects: int = _rule(
@@ -68,7 +74,9 @@ class Rules:
     )
     # --- floors: when there is something to explain ---
     noise_ratio: float = _rule(
-        3.0, "ratio", "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor"
+        3.0,
+        "ratio",
+        "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor",
     )
     numerics_floor_nrmse: float = _rule(
         0.10,
@@ -82,7 +90,9 @@ class Rules:
         "below both floors candidates are still tried (on held-out evidence only) when the recalibrated residual beyond the noise "
         "(per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz sampling leaves ~0.05",
     )
-    low_residual_held_out_gain: float = _rule(0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share")
+    low_residual_held_out_gain: float = _rule(
+        0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share"
+    )
     # --- terms outside the library (families.py, found.py) ---
     found_entry_excess_nrmse: float = _rule(
         0.10,
@@ -92,10 +102,16 @@ class Rules:
         "measured numerics floor (a sensor's own error lives in one channel): below it the library's answer stands",
     )
     found_min_screen: float = _rule(
-        0.05, "fraction", "a term is fitted only if its screen (found.screen) can explain at least this share of the residual energy"
+        0.05,
+        "fraction",
+        "a term is fitted only if its screen (found.screen) can explain at least this share of the residual energy",
     )
-    found_max_candidates: int = _rule(3, "terms", "the best-screened terms fitted in a round (each costs as much as a library candidate)")
-    weak_candidate_score: float = _rule(0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this")
+    found_max_candidates: int = _rule(
+        3, "terms", "the best-screened terms fitted in a round (each costs as much as a library candidate)"
+    )
+    weak_candidate_score: float = _rule(
+        0.10, "fraction", "an answer [] mentions the best candidate when it cut the fit runs' NRMSE by more than this"
+    )
     # --- changes within a run (timelocal.py) ---
     time_local_settle_s: float = _rule(
         0.3,
@@ -115,11 +131,19 @@ class Rules:
         "one obstacle (the two impacts 0.1-0.2 s apart) cannot be split into parts excited alike",
     )
     time_local_fit_nfev: int = _rule(8, "evaluations", "evaluations of each part's own recalibration")
-    time_local_ratio: float = _rule(3.0, "ratio", "the other part, under the fitting part's parameters, must be left this many times worse (local NRMSE)")
-    time_local_min_excess: float = _rule(
-        0.2, "NRMSE", "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could not have hidden by chance"
+    time_local_ratio: float = _rule(
+        3.0,
+        "ratio",
+        "the other part, under the fitting part's parameters, must be left this many times worse (local NRMSE)",
     )
-    time_local_window_s: float = _rule(0.1, "s", "windows of the local NRMSE whose change point dates the change (a few periods of the body modes)")
+    time_local_min_excess: float = _rule(
+        0.2,
+        "NRMSE",
+        "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could not have hidden by chance",
+    )
+    time_local_window_s: float = _rule(
+        0.1, "s", "windows of the local NRMSE whose change point dates the change (a few periods of the body modes)"
+    )
     time_local_min_run_excess: float = _rule(
         0.05,
         "NRMSE",
@@ -127,7 +151,9 @@ class Rules:
     )
     # --- noise floor ---
     noise_window_samples: int = _rule(
-        50, "samples", "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)"
+        50,
+        "samples",
+        "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)",
     )
     noise_window_stride: int = _rule(10, "samples", "step between those stretches")
     # --- evidence: free fall (tire_liftoff) ---
@@ -137,12 +163,16 @@ class Rules:
         "a hub reading below this is in free fall (an airborne wheel reads -9.81 m/s^2 with gravity removed); nothing else in the library reads it",
     )
     free_fall_min_s: float = _rule(
-        0.010, "s", "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter"
+        0.010,
+        "s",
+        "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter",
     )
     # --- location ---
     located_top: int = _rule(6, "regions", "located regions reported (all of them feed the signature scores)")
     report_min_correlation: float = _rule(
-        0.7, "|rho|", "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in magnitude)"
+        0.7,
+        "|rho|",
+        "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in magnitude)",
     )
     # --- recalibration and candidate fits: evaluation budgets ---
     recal_stiffness_trials: tuple[float, ...] = _rule(
@@ -150,7 +180,9 @@ class Rules:
         "factor",
         "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation",
     )
-    refine_rounds: int = _rule(2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit")
+    refine_rounds: int = _rule(
+        2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit"
+    )
     final_refine_rounds: int = _rule(
         1,
         "rounds",
@@ -158,9 +190,15 @@ class Rules:
         "so one round before the joint fit suffices",
     )
     refine_fixed_nfev: int = _rule(
-        10, "evaluations", "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit"
+        10,
+        "evaluations",
+        "least-squares evaluations of each fixed-time-base parameter fit of the recalibration and the final refit",
     )
-    refine_joint_nfev: int = _rule(15, "evaluations", "evaluations of the joint (parameters + time bases) fit closing the recalibration and the final refit")
+    refine_joint_nfev: int = _rule(
+        15,
+        "evaluations",
+        "evaluations of the joint (parameters + time bases) fit closing the recalibration and the final refit",
+    )
     candidate_starts_fitted: int = _rule(
         1,
         "starts",
@@ -174,12 +212,18 @@ class Rules:
         "(h = 0.12 on a held-out case, which is then called unexplained)",
     )
     candidate_joint_nfev: int = _rule(
-        10, "evaluations", "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)"
+        10,
+        "evaluations",
+        "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)",
     )
-    held_out_nfev: int = _rule(6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters")
+    held_out_nfev: int = _rule(
+        6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters"
+    )
     # --- time base ---
     coarse_speed_span: float = _rule(
-        0.04, "fraction", "first coarse time base: speeds within this of nominal (FORMAT.md: the actual speed is within about 3 %)"
+        0.04,
+        "fraction",
+        "first coarse time base: speeds within this of nominal (FORMAT.md: the actual speed is within about 3 %)",
     )
     coarse_speed_count: int = _rule(13, "speeds", "grid points of the first coarse speed search")
     realign_speed_span: float = _rule(0.012, "fraction", "re-estimates search speeds within this of the current one")
@@ -191,20 +235,38 @@ class Rules:
         "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets together "
         "(without it a far-off model's front impact can lock onto the rear one: tau -0.199 s, true -0.021 s)",
     )
-    onset_quiet_s: float = _rule(0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)")
-    onset_fraction: float = _rule(0.2, "fraction", "the onset is where the channels' summed normalised magnitude first crosses this share of its peak")
+    onset_quiet_s: float = _rule(
+        0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)"
+    )
+    onset_fraction: float = _rule(
+        0.2,
+        "fraction",
+        "the onset is where the channels' summed normalised magnitude first crosses this share of its peak",
+    )
     onset_background_factor: float = _rule(
-        2.0, "x", "the onset is read at least this many times the approach's own level up the first impact (a vibration before it is not the impact)"
+        2.0,
+        "x",
+        "the onset is read at least this many times the approach's own level up the first impact (a vibration before it is not the impact)",
     )
     onset_max_fraction: float = _rule(
-        0.4, "fraction", "no onset where the impact would be read above this share of its peak (an approach louder than a fifth of the impact is not quiet)"
+        0.4,
+        "fraction",
+        "no onset where the impact would be read above this share of its peak (an approach louder than a fifth of the impact is not quiet)",
     )
-    rest_bias_samples: int = _rule(50, "samples", "first samples (at rest on flat ground) whose mean is the initial per-channel bias of the coarse alignment")
+    rest_bias_samples: int = _rule(
+        50,
+        "samples",
+        "first samples (at rest on flat ground) whose mean is the initial per-channel bias of the coarse alignment",
+    )
     fit_speed_span: float = _rule(0.06, "fraction", "a fitted speed may move this far from its coarse estimate")
     speed_nominal_span: float = _rule(
-        0.06, "fraction", "no fit or re-estimate moves a run's speed further than this from its nominal one (FORMAT.md: within about 3 %)"
+        0.06,
+        "fraction",
+        "no fit or re-estimate moves a run's speed further than this from its nominal one (FORMAT.md: within about 3 %)",
     )
-    fit_tref_half_range_s: float = _rule(0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate")
+    fit_tref_half_range_s: float = _rule(
+        0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate"
+    )
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -215,14 +277,23 @@ class Rules:
                     raise ValueError(f"Rules.{f.name} = {v!r}: must be a finite number ({f.metadata['unit']})")
                 if x < 0 and f.name not in _SIGNED:
                     raise ValueError(f"Rules.{f.name} = {v!r}: must not be negative ({f.metadata['unit']})")
-        for name in ("coarse_speed_count", "realign_speed_count", "noise_window_samples", "refine_fixed_nfev", "refine_joint_nfev"):
+        for name in (
+            "coarse_speed_count",
+            "realign_speed_count",
+            "noise_window_samples",
+            "refine_fixed_nfev",
+            "refine_joint_nfev",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"Rules.{name} = {getattr(self, name)!r}: must be at least 1")
 
     @classmethod
     def describe(cls) -> list[dict[str, Any]]:
         """Every rule with its default, unit and reason (for docs and reports)."""
-        return [{"name": f.name, "default": f.default, "unit": f.metadata["unit"], "reason": f.metadata["reason"]} for f in dataclasses.fields(cls)]
+        return [
+            {"name": f.name, "default": f.default, "unit": f.metadata["unit"], "reason": f.metadata["reason"]}
+            for f in dataclasses.fields(cls)
+        ]
 
 
 DEFAULT_RULES = Rules()

@@ -53,7 +53,10 @@ def delta_bic(cost: float, ref_cost: float, runs: list[Run], extra_params: int, 
 
 
 def noise_floor(
-    runs: list[Run], rules: Rules = DEFAULT_RULES, sims: dict[str, dict[str, np.ndarray]] | None = None, bias: dict[str, float] | None = None
+    runs: list[Run],
+    rules: Rules = DEFAULT_RULES,
+    sims: dict[str, dict[str, np.ndarray]] | None = None,
+    bias: dict[str, float] | None = None,
 ) -> dict[str, dict[str, float]]:
     """NRMSE a perfect model would still show: the noise of the quietest stretch over the channel's RMS.
 
@@ -64,7 +67,9 @@ def noise_floor(
     """
 
     def sigma(y: np.ndarray) -> float:
-        w = np.lib.stride_tricks.sliding_window_view(y, min(len(y), rules.noise_window_samples))[:: max(1, rules.noise_window_stride)]
+        w = np.lib.stride_tricks.sliding_window_view(y, min(len(y), rules.noise_window_samples))[
+            :: max(1, rules.noise_window_stride)
+        ]
         return float(np.min(np.std(w, axis=1)))
 
     out = {}
@@ -85,7 +90,9 @@ def recalibrate(case: Case, build, params: list[Param], rules: Rules = DEFAULT_R
     # coarse time bases at nominal and at each of rules.recal_stiffness_trials, all in one batch.
     trials = [p0] + [dict(p0, tire_front_k=ks, tire_rear_k=ks) for ks in rules.recal_stiffness_trials]
     variants = [build(p) for p in trials]
-    coarse = coarse_align_many([(v, r, rest_bias(r, rules.rest_bias_samples), None) for v in variants for r in case.runs], rules)
+    coarse = coarse_align_many(
+        [(v, r, rest_bias(r, rules.rest_bias_samples), None) for v in variants for r in case.runs], rules
+    )
     n = len(case.runs)
     aligns = [{r.id: coarse[i * n + j] for j, r in enumerate(case.runs)} for i in range(len(trials))]
     evals = evaluate_many(case, case.runs, list(zip(variants, aligns)))
@@ -95,7 +102,9 @@ def recalibrate(case: Case, build, params: list[Param], rules: Rules = DEFAULT_R
     return base, refine(case, build, params, trials[i_best], aligns[i_best], rules)
 
 
-def realign(case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES) -> dict[str, Alignment]:
+def realign(
+    case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES
+) -> dict[str, Alignment]:
     """Re-estimate each run's coarse time base around the current one; keep the old one where it fits better."""
     al = dict(al)
     new = coarse_align_many([(v, r, rest_bias(r, rules.rest_bias_samples), al[r.id]) for r in runs], rules)
@@ -108,11 +117,19 @@ def realign(case: Case, v: Variant, runs: list[Run], al: dict[str, Alignment], r
 
 
 def refine(
-    case: Case, build, params: list[Param], p: dict[str, float], al: dict[str, Alignment], rules: Rules = DEFAULT_RULES, rounds: int | None = None
+    case: Case,
+    build,
+    params: list[Param],
+    p: dict[str, float],
+    al: dict[str, Alignment],
+    rules: Rules = DEFAULT_RULES,
+    rounds: int | None = None,
 ) -> FitResult:
     """Alternate time-base re-estimation and parameter fits, then a joint fit (as recalibration does)."""
     for _ in range(rules.refine_rounds if rounds is None else rounds):
-        f = fit(case, case.runs, params, build, al, start=p, fit_align=False, max_nfev=rules.refine_fixed_nfev, rules=rules)
+        f = fit(
+            case, case.runs, params, build, al, start=p, fit_align=False, max_nfev=rules.refine_fixed_nfev, rules=rules
+        )
         p = f.params
         al = realign(case, build(p), case.runs, al, rules)
     return fit(case, case.runs, params, build, al, start=p, max_nfev=rules.refine_joint_nfev, rules=rules)
@@ -152,7 +169,11 @@ def _fit_candidate(
     # Start from the recalibrated (or accepted model's) factors and from the nominal ones: when the
     # baseline lacks the physics, recalibration may have bent its factors to mimic it.
     nominal = dict(start, **{q.name: q.x0 for q in base_params})
-    trials = [(dict(base, **st), from_data) for st, from_data in starts for base in ((start, nominal) if start != nominal else (start,))]
+    trials = [
+        (dict(base, **st), from_data)
+        for st, from_data in starts
+        for base in ((start, nominal) if start != nominal else (start,))
+    ]
     costs = [float(np.sum(e[3] ** 2)) for e in evaluate_many(case, fit_runs, [(build(p), align) for p, _ in trials])]
     order = [int(i) for i in np.argsort(costs)]
     if hopeless is not None and costs[order[0]] > hopeless:
@@ -181,7 +202,9 @@ def _fit_candidate(
         # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
         # base, but keep the recalibrated one where it still fits better.
         al_i = realign(case, build(trials[i][0]), realigned, align, rules)
-        f_i = fit(case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=fixed_nfev, rules=rules)
+        f_i = fit(
+            case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=fixed_nfev, rules=rules
+        )
         if best_f is None or f_i.cost < best_f.cost:
             best_f, best_al = f_i, al_i
     assert best_f is not None
@@ -201,7 +224,9 @@ def _fit_candidate(
         start_h = _scan_periodic(case, held, own_held, build, f.params, align, f.bias)
         fixed = build(f.params)
         build_h = (lambda p: build(dict(f.params, **p))) if own_held else (lambda _p: fixed)
-        hv = fit(case, held, own_held, build_h, align, start=start_h, max_nfev=rules.held_out_nfev, bias=f.bias, rules=rules)
+        hv = fit(
+            case, held, own_held, build_h, align, start=start_h, max_nfev=rules.held_out_nfev, bias=f.bias, rules=rules
+        )
         val = hv.nrmse
         f.align.update({r.id: hv.align[r.id] for r in held})
         f.params.update(hv.params)
@@ -215,7 +240,9 @@ def _fit_candidate(
 PERIODIC_SCAN_POINTS = 12
 
 
-def _scan_periodic(case: Case, runs: list[Run], params: list[Param], build, p: dict[str, float], align: dict[str, Alignment], bias) -> dict[str, float]:
+def _scan_periodic(
+    case: Case, runs: list[Run], params: list[Param], build, p: dict[str, float], align: dict[str, Alignment], bias
+) -> dict[str, float]:
     """Start of each periodic parameter of ``params`` (an angle, ``Param.scale`` > 0): the best of a grid over one period.
 
     A fit from one start can stop at the wrong one of a twice-per-revolution term's two minima, or
@@ -277,7 +304,9 @@ def _round(
         pool.sort(key=lambda e: -sig[e.name])
         # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the accepted
         # model's fit on the fit runs only (the held-out run stays unseen by the candidate).
-        extra = {e.name: e.data_starts(list(fit_runs), now.fit.sims, now.fit.bias) for e in pool if e.data_starts is not None}
+        extra = {
+            e.name: e.data_starts(list(fit_runs), now.fit.sims, now.fit.bias) for e in pool if e.data_starts is not None
+        }
     else:
         pool = [e for e, _ in terms if e.name not in taken]
         extra = {e.name: [st] for e, st in terms if st}
@@ -355,7 +384,9 @@ def _round(
     return out, fits
 
 
-def _screened_terms(case: Case, fit_runs: list[Run], ref: _Model, now: _Model, pool: dict[str, Term], regions: list[dict], rules: Rules):
+def _screened_terms(
+    case: Case, fit_runs: list[Run], ref: _Model, now: _Model, pool: dict[str, Term], regions: list[dict], rules: Rules
+):
     """The dictionary's terms worth fitting: (term, screen score, start), best first, at most ``rules.found_max_candidates``.
 
     Screened on the reference's residual on the fit runs (the held-out run stays unseen): a term
@@ -369,31 +400,52 @@ def _screened_terms(case: Case, fit_runs: list[Run], ref: _Model, now: _Model, p
         sc, st = screen(t, case, fit_runs, ref.fit.sims, ref.fit.bias, ref.fit.align, regions)
         if sc >= rules.found_min_screen:
             if t.family.depends_on == "wheel_rotation":
-                st = runout_start(t, case, fit_runs, ref.fit.sims, ref.fit.bias, ref.fit.align, (ref.effects, ref.fit.params))
+                st = runout_start(
+                    t, case, fit_runs, ref.fit.sims, ref.fit.bias, ref.fit.align, (ref.effects, ref.fit.params)
+                )
             out.append((t, sc, st))
     out.sort(key=lambda x: -x[1])
     return out[: rules.found_max_candidates]
 
 
 def channel_excess(
-    nrmse: dict[str, dict[str, float]], noise: dict[str, dict[str, float]], numerics: dict[str, dict[str, float]], runs: list[Run]
+    nrmse: dict[str, dict[str, float]],
+    noise: dict[str, dict[str, float]],
+    numerics: dict[str, dict[str, float]],
+    runs: list[Run],
 ) -> dict[str, float]:
     """Per channel, the RMS over runs of the residual beyond both measured floors, sqrt(max(0, NRMSE^2 - noise^2 - numerics^2))."""
     acc: dict[str, list[float]] = {}
     for r in runs:
         for c, v in nrmse.get(r.id, {}).items():
-            acc.setdefault(c, []).append(max(0.0, v * v - noise[r.id].get(c, 0.0) ** 2 - numerics.get(r.id, {}).get(c, 0.0) ** 2))
+            acc.setdefault(c, []).append(
+                max(0.0, v * v - noise[r.id].get(c, 0.0) ** 2 - numerics.get(r.id, {}).get(c, 0.0) ** 2)
+            )
     return {c: float(np.sqrt(np.mean(v))) for c, v in acc.items()}
 
 
 def _channel_well_above(
-    nrmse: dict[str, dict[str, float]], noise: dict[str, dict[str, float]], numerics: dict[str, dict[str, float]], runs: list[Run], rules: Rules
+    nrmse: dict[str, dict[str, float]],
+    noise: dict[str, dict[str, float]],
+    numerics: dict[str, dict[str, float]],
+    runs: list[Run],
+    rules: Rules,
 ) -> bool:
     """Whether one channel's residual beyond both measured floors is well above them: over ``rules.noise_ratio`` x their
     combined level sqrt(noise^2 + numerics^2) (RMS over runs) and over ``rules.explain_min_excess`` (the case-level rules, per channel)."""
     excess = channel_excess(nrmse, noise, numerics, runs)
     for c, e in excess.items():
-        level = float(np.sqrt(np.mean([noise[r.id].get(c, 0.0) ** 2 + numerics.get(r.id, {}).get(c, 0.0) ** 2 for r in runs if c in nrmse.get(r.id, {})])))
+        level = float(
+            np.sqrt(
+                np.mean(
+                    [
+                        noise[r.id].get(c, 0.0) ** 2 + numerics.get(r.id, {}).get(c, 0.0) ** 2
+                        for r in runs
+                        if c in nrmse.get(r.id, {})
+                    ]
+                )
+            )
+        )
         if e > max(rules.explain_min_excess, rules.noise_ratio * level):
             return True
     return False
@@ -514,7 +566,9 @@ def _accepts(c: Candidate, now: _Model, rules: Rules, held: bool, low_residual: 
     # improves strongly: evidence from a run the fit never saw weighs more (hand-arm springs of
     # 4 kN/m cut the held-out NRMSE by 40 % while numerics cap the fit runs' gain near 27 %).
     strong = c.score >= rules.accept_gain and c.validation_nrmse <= val_limit
-    held_out_evidence = held and c.score >= rules.held_out_fit_gain and c.validation_nrmse <= rules.held_out_val_ratio * now.val
+    held_out_evidence = (
+        held and c.score >= rules.held_out_fit_gain and c.validation_nrmse <= rules.held_out_val_ratio * now.val
+    )
     return (strong or held_out_evidence) and not c.delta_bic > 0
 
 
@@ -572,7 +626,11 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     # rules.explain_min_excess (noise-corrected per channel: at 200 Hz a 54 Hz sensor low-pass leaves
     # 0.065 against a noise floor of 0.030, under 3 x it but twice the noise), and accepted only on
     # held-out evidence (low_residual_held_out_gain).
-    low_residual = not residual_left and bool(held) and (recal.mean_nrmse() > noise_level or excess_nrmse(recal.nrmse, floor, runs) > rules.explain_min_excess)
+    low_residual = (
+        not residual_left
+        and bool(held)
+        and (recal.mean_nrmse() > noise_level or excess_nrmse(recal.nrmse, floor, runs) > rules.explain_min_excess)
+    )
     # Forward selection: each round refits every remaining candidate on top of the accepted model
     # (the first round on top of the refitted reference) and accepts the best by the same rule.
     now = _Model([], ref_fit, ref_val, ref_detail)
@@ -608,7 +666,17 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             # ... and, as in the first round, the reference the candidates are scored against is that model
             # refitted from the same start with the same budget as each of them (on ex02 a hardening law at
             # h = 0, i.e. nothing, still "cut" 35 % on top of the converged 2-DOF rider by fitting on).
-            f, val, detail = _fit_candidate(case, fit_runs, held, now.effects, base_params, now.fit.params, now.fit.align, rules, n_prior=len(now.effects))
+            f, val, detail = _fit_candidate(
+                case,
+                fit_runs,
+                held,
+                now.effects,
+                base_params,
+                now.fit.params,
+                now.fit.align,
+                rules,
+                n_prior=len(now.effects),
+            )
             ref = _Model(now.effects, f, val, detail)
             if excess_nrmse(ref.fit.nrmse, floor, fit_runs) <= rules.numerics_floor_nrmse:
                 # What the accepted model leaves, less the noise, is at the level numerics leave: a further
@@ -617,15 +685,32 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
                 # frame_flex leaves 0.20 on the fit runs, under 3 x its noise floor of 0.071 but with
                 # channels whose noise floor is 0.02: most of what is left is not noise.)
                 break
-        regs = regions if round_no == 1 else locate(fit_runs, ref.fit.align, ref.fit.bias, ref.fit.sims, case.model.wheelbase_m, top=10_000)
-        found, fits = _round(case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias if round_no > 1 else recal.bias, round_no)
+        regs = (
+            regions
+            if round_no == 1
+            else locate(fit_runs, ref.fit.align, ref.fit.bias, ref.fit.sims, case.model.wheelbase_m, top=10_000)
+        )
+        found, fits = _round(
+            case,
+            fit_runs,
+            held,
+            base_params,
+            now,
+            ref,
+            rules,
+            regs,
+            ref.fit.bias if round_no > 1 else recal.bias,
+            round_no,
+        )
         cands += found
         top = found[0] if found else None
         library_accepted = top is not None and _accepts(top, ref, rules, bool(held), low_residual and round_no == 1)
         if not library_accepted and round_no == 1 and top is not None:
             # No single effect passes: two library effects that share the residual may pass together
             # (the library, pairs included, is tried before the dictionary of outside-physics terms).
-            paired, best_pair = _joint_pairs(case, fit_runs, held, base_params, ref, found, fits, rules, low_residual, round_no + 1)
+            paired, best_pair = _joint_pairs(
+                case, fit_runs, held, base_params, ref, found, fits, rules, low_residual, round_no + 1
+            )
             cands += paired
             if best_pair is not None:
                 pair, f, val, detail = best_pair
@@ -637,8 +722,13 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             # channel (a sensor's own error lives in one channel; averaged over all it can sit under the
             # case's floors): the dictionary's terms, screened by where the residual lives, compete under
             # the same rule (tighter: held-out evidence).
-            excess = max(excess_nrmse(ref.fit.nrmse, floor, fit_runs), max(channel_excess(ref.fit.nrmse, floor, numerics, fit_runs).values(), default=0.0))
-            if excess > rules.found_entry_excess_nrmse or _channel_well_above(ref.fit.nrmse, floor, numerics, fit_runs, rules):
+            excess = max(
+                excess_nrmse(ref.fit.nrmse, floor, fit_runs),
+                max(channel_excess(ref.fit.nrmse, floor, numerics, fit_runs).values(), default=0.0),
+            )
+            if excess > rules.found_entry_excess_nrmse or _channel_well_above(
+                ref.fit.nrmse, floor, numerics, fit_runs, rules
+            ):
                 screened = _screened_terms(case, fit_runs, ref, now, term_pool, regs, rules)
                 log.info(
                     "round %d: no library effect accepted, residual beyond the noise %.3f; trying %s",
@@ -647,7 +737,17 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
                     [t.name for t, _, _ in screened] or "no term",
                 )
                 tf, tfits = _round(
-                    case, fit_runs, held, base_params, now, ref, rules, regs, ref.fit.bias, round_no, terms=[(t.effect, st) for t, _, st in screened]
+                    case,
+                    fit_runs,
+                    held,
+                    base_params,
+                    now,
+                    ref,
+                    rules,
+                    regs,
+                    ref.fit.bias,
+                    round_no,
+                    terms=[(t.effect, st) for t, _, st in screened],
                 )
                 for c in tf:
                     c.screen = next(sc for t, sc, _ in screened if t.name == c.effect)
@@ -667,7 +767,12 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             break
         top.accepted = True
         f, detail = fits[top.effect]
-        now = _Model(now.effects + [BY_NAME[top.effect] if top.effect in BY_NAME else term_pool[top.effect].effect], f, top.validation_nrmse, detail)
+        now = _Model(
+            now.effects + [BY_NAME[top.effect] if top.effect in BY_NAME else term_pool[top.effect].effect],
+            f,
+            top.validation_nrmse,
+            detail,
+        )
         if top.effect in term_pool:
             accepted_terms.append((term_pool[top.effect], top))
         round_no += 1
@@ -685,7 +790,9 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     if chosen:
         build = build_with(case.model, chosen)
         params = list(base_params) + [q for e in chosen for q in e.params]
-        final = refine(case, build, params, dict(now.fit.params), now.fit.align, rules, rounds=rules.final_refine_rounds)
+        final = refine(
+            case, build, params, dict(now.fit.params), now.fit.align, rules, rounds=rules.final_refine_rounds
+        )
         effects = [e.name for e in chosen]
         log.info("final refit on all runs: RMS NRMSE %.3f (%.1f s)", final.mean_nrmse(), time.perf_counter() - t2)
     else:
@@ -703,11 +810,17 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             }
             own = {q.name for q in t.effect.params}
             found += found_entries(
-                t, {k: v for k, v in final.params.items() if k in own}, {k: v for k, v in final.sigma.items() if k in own}, fit_numbers, case
+                t,
+                {k: v for k, v in final.params.items() if k in own},
+                {k: v for k, v in final.sigma.items() if k in own},
+                fit_numbers,
+                case,
             )
         # The final model without its found terms (factors and time bases kept): the report's "without".
         build_lib = build_with(case.model, [e for e in chosen if e.name in BY_NAME])
-        found_without = dict(zip([r.id for r in runs], simulate_many([(build_lib(final.params), r, final.align[r.id]) for r in runs])))
+        found_without = dict(
+            zip([r.id for r in runs], simulate_many([(build_lib(final.params), r, final.align[r.id]) for r in runs]))
+        )
     t3 = time.perf_counter()
     # A change during a run: no time-invariant effect (nor a recalibration of the whole run) explains it.
     tl = time_local_test(case, build, base_params, final, floor, rules)
@@ -734,7 +847,9 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         # final model without it (its factors kept) is furthest from the final model's fit. Not the
         # recalibrated residual's largest share: on ex01 that is the run without lift-off, off only
         # because the recalibration bent the factors to mimic the other runs' lift-off.
-        without = dict(zip([r.id for r in runs], simulate_many([(build0(final.params), r, final.align[r.id]) for r in runs])))
+        without = dict(
+            zip([r.id for r in runs], simulate_many([(build0(final.params), r, final.align[r.id]) for r in runs]))
+        )
         before = locate(runs, final.align, final.bias, without, case.model.wheelbase_m, top=10_000)
         after = locate(runs, final.align, final.bias, final.sims, case.model.wheelbase_m, top=10_000)
         located = sorted(explained(before, after), key=lambda g: -g["explained_share"])[: rules.located_top]
@@ -761,7 +876,13 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         cands,
         {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
         "",
-        {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": t3 - t2, "time_local": t4 - t3, "total": time.perf_counter() - t0},
+        {
+            "recalibrate": t1 - t0,
+            "candidates": t2 - t1,
+            "final": t3 - t2,
+            "time_local": t4 - t3,
+            "total": time.perf_counter() - t0,
+        },
         rules,
         time_local=tl,
         located_recalibrated=located_recal,

@@ -138,7 +138,13 @@ def residual_check(d: Any) -> dict[str, Any]:
             fl = floor.get(r.id, {}).get(c, 0.0)
             ex = math.sqrt(max(0.0, v * v - fl * fl))
             sq.append(ex * ex)
-            row = {"run": r.id, "channel": c, "final_nrmse": round(v, 4), "noise_floor": round(fl, 4), "excess": round(ex, 4)}
+            row = {
+                "run": r.id,
+                "channel": c,
+                "final_nrmse": round(v, 4),
+                "noise_floor": round(fl, 4),
+                "excess": round(ex, 4),
+            }
             measured = getattr(d, "numerics_floor", {}).get(r.id, {}).get(c)
             if measured is not None:
                 row["numerics_floor"] = round(measured, 4)
@@ -158,9 +164,15 @@ def residual_check(d: Any) -> dict[str, Any]:
     else:
         verdict = "above"
         worst = sorted(rows, key=lambda x: -x["excess"])[:3]
-        where = "; ".join(f"{w['run']} {w['channel']} {w['final_nrmse']:.3f} (floor {w['noise_floor']:.3f})" for w in worst)
+        where = "; ".join(
+            f"{w['run']} {w['channel']} {w['final_nrmse']:.3f} (floor {w['noise_floor']:.3f})" for w in worst
+        )
         accepted = [e for e in d.effects if e != "unexplained"]
-        lead = f"The accepted effect{'s' if len(accepted) > 1 else ''} ({', '.join(accepted)}) still leave" if accepted else "The model still leaves"
+        lead = (
+            f"The accepted effect{'s' if len(accepted) > 1 else ''} ({', '.join(accepted)}) still leave"
+            if accepted
+            else "The model still leaves"
+        )
         text = (
             f"{lead} RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f} and above the numerics level "
             f"({rules.numerics_floor_nrmse:g}): part of the mismatch is not explained. Largest: {where}."

@@ -97,7 +97,9 @@ def split_parts(run: Run, al: Alignment, wheelbase_m: float, rules: Rules) -> di
     return parts
 
 
-def _local_nrmse(run: Run, sims: dict[str, np.ndarray], bias: dict[str, float], floor: dict[str, float], sel: np.ndarray) -> float:
+def _local_nrmse(
+    run: Run, sims: dict[str, np.ndarray], bias: dict[str, float], floor: dict[str, float], sel: np.ndarray
+) -> float:
     """Noise-corrected NRMSE of the samples ``sel`` against their own signal, channels weighted as in the fit."""
     num = den = 0.0
     for c, y in run.channels.items():
@@ -109,7 +111,14 @@ def _local_nrmse(run: Run, sims: dict[str, np.ndarray], bias: dict[str, float], 
     return float(np.sqrt(num / den)) if den > 0 else 0.0
 
 
-def _change_time(run: Run, sims: dict[str, np.ndarray], bias: dict[str, float], good_before: bool, window_s: float, fitted: np.ndarray) -> float:
+def _change_time(
+    run: Run,
+    sims: dict[str, np.ndarray],
+    bias: dict[str, float],
+    good_before: bool,
+    window_s: float,
+    fitted: np.ndarray,
+) -> float:
     """Where the residual under the fitting part's parameters departs from that part's level.
 
     Local NRMSE in windows of ``window_s`` (channels weighted as in the fit; windows without signal
@@ -144,7 +153,9 @@ def _change_time(run: Run, sims: dict[str, np.ndarray], bias: dict[str, float], 
     return t_best
 
 
-def time_local_test(case: Case, build, params: list[Param], final: FitResult, floor: dict[str, dict[str, float]], rules: Rules) -> TimeLocal:
+def time_local_test(
+    case: Case, build, params: list[Param], final: FitResult, floor: dict[str, dict[str, float]], rules: Rules
+) -> TimeLocal:
     """The time-local test (module docstring) of ``final`` (params: the factors refitted per part)."""
     tl = TimeLocal([])
     names = {q.name for q in params}
@@ -185,7 +196,9 @@ def time_local_test(case: Case, build, params: list[Param], final: FitResult, fl
         other = "after" if good == "before" else "before"
         f_good, eps_good = own[good]
         eps_other = _local_nrmse(run, f_good.sims[run.id], final.bias, fl, parts[other])
-        local = eps_good <= rules.numerics_floor_nrmse and eps_other >= max(rules.time_local_ratio * eps_good, rules.time_local_min_excess)
+        local = eps_good <= rules.numerics_floor_nrmse and eps_other >= max(
+            rules.time_local_ratio * eps_good, rules.time_local_min_excess
+        )
         tl.runs[run.id] = {
             "before_s": round(float(run.t_s[parts["before"]][-1]), 3),
             "after_s": round(float(run.t_s[parts["after"]][0]), 3),
@@ -194,7 +207,12 @@ def time_local_test(case: Case, build, params: list[Param], final: FitResult, fl
             "other_part_nrmse": round(eps_other, 4),
             "other_part_own_fit_nrmse": round(own[other][1], 4),
             "time_local": bool(local),
-            "change_s": round(_change_time(run, f_good.sims[run.id], final.bias, good == "before", rules.time_local_window_s, parts[good]), 3)
+            "change_s": round(
+                _change_time(
+                    run, f_good.sims[run.id], final.bias, good == "before", rules.time_local_window_s, parts[good]
+                ),
+                3,
+            )
             if local
             else None,
             "factors": {k: {p: round(v, 4) for p, v in own[k][0].params.items() if p in names} for k in own},

@@ -13,7 +13,9 @@ from reference.paths import PACKAGED_CASES, SHARED
 from reference.truth_sim import format_mass_geometry
 
 # Every case the tests can see: the shared examples when present and the packaged ones always.
-EXAMPLES = sorted((SHARED / "recordings" / "examples").glob("ex*/case.json")) + sorted(PACKAGED_CASES.glob("*/case.json"))
+EXAMPLES = sorted((SHARED / "recordings" / "examples").glob("ex*/case.json")) + sorted(
+    PACKAGED_CASES.glob("*/case.json")
+)
 
 
 @pytest.mark.parametrize("case", EXAMPLES, ids=lambda p: p.parent.name)
@@ -22,7 +24,9 @@ def test_baseline_block_builds_the_format_model(case: Path) -> None:
     model = es.ScooterModel.from_case_baseline(b)
     info = model.info()
     m, xg, zg, J = format_mass_geometry(b, b["rider_model"] == "rigid")
-    assert (info.body_mass_kg, info.body_cog_x_m, info.body_cog_z_m, info.body_iyy_cog_kgm2) == pytest.approx((m, xg, zg, J), rel=1e-12)
+    assert (info.body_mass_kg, info.body_cog_x_m, info.body_cog_z_m, info.body_iyy_cog_kgm2) == pytest.approx(
+        (m, xg, zg, J), rel=1e-12
+    )
     assert model.tire_front.contact == b["tire_front"]["contact"]
     assert model.tire_rear.k_n_per_m == b["tire_rear"]["k_n_per_m"]
     # Static loads are determinate: they balance the weight about the whole

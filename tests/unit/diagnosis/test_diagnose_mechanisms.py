@@ -102,7 +102,9 @@ def test_physical_units_are_what_the_fit_simulates(rider: str) -> None:
     p = {q.name: 1.0 + 0.01 * (i + 1) * (-1) ** i for i, q in enumerate(baseline_params(model))}
     m = apply_baseline(model, p)
     got = {n: physical_value(model, n, p) for n in p}
-    assert math.isclose(got["tire_front_k"], m.tire_front.k_n_per_m) and math.isclose(got["tire_rear_c"], m.tire_rear.c_ns_per_m)
+    assert math.isclose(got["tire_front_k"], m.tire_front.k_n_per_m) and math.isclose(
+        got["tire_rear_c"], m.tire_rear.c_ns_per_m
+    )
     assert math.isclose(got["rider_mass"], m.rider.mass_kg)
     if rider == "rigid":
         assert math.isclose(got["pitch_inertia"], m.rider.iyy_cog_kgm2)

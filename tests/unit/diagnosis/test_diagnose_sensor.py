@@ -32,7 +32,9 @@ def _nrmse(a: dict, b: dict) -> float:
     return float(np.sqrt(np.mean([np.mean((a[c] - b[c]) ** 2) / np.mean(a[c] ** 2) for c in a])))
 
 
-@pytest.mark.parametrize(("cutoff_hz", "obstacle"), [(40.0, (0.010, 0.080)), (105.0, (0.010, 0.020)), (133.0, (0.004, 0.040))])
+@pytest.mark.parametrize(
+    ("cutoff_hz", "obstacle"), [(40.0, (0.010, 0.080)), (105.0, (0.010, 0.020)), (133.0, (0.004, 0.040))]
+)
 def test_core_sensor_matches_truth_first_order_pole(cutoff_hz: float, obstacle: tuple[float, float]) -> None:
     """Truth: a first-order pole on the acceleration before the dump. The effect at the same -3 dB
     point with zeta = 4 (nearly first-order) must be close to it, and far closer than an ideal sensor."""
@@ -40,14 +42,23 @@ def test_core_sensor_matches_truth_first_order_pole(cutoff_hz: float, obstacle: 
     x, h = block_road(10.0, 15.0, 30.0, *obstacle)
     v, tau = 5.5, 0.02
     rec = simulate_truth(
-        Truth(json.loads(json.dumps(b)), {"sensor_lowpass": {"cutoff_hz": cutoff_hz}}), x, h, front_start_x_m=12.0, speed_mps=v, tau_s=tau, fs=500.0, n=900
+        Truth(json.loads(json.dumps(b)), {"sensor_lowpass": {"cutoff_hz": cutoff_hz}}),
+        x,
+        h,
+        front_start_x_m=12.0,
+        speed_mps=v,
+        tau_s=tau,
+        fs=500.0,
+        n=900,
     )
     run = Run("r", Path("r.csv"), es.Profile(x, h), v * 3.6, 500.0, 12.0, rec)
     model = es.ScooterModel.from_case_baseline(b)
     # The recording lags by the pole's group delay 1 / wc; the effect advances by its own, so the
     # time base it is given is the one a fit without the sensor would find: tau - 1 / wc.
     al = Alignment(v, tau - 1 / (2 * math.pi * cutoff_hz))
-    with_sensor = _nrmse(rec, simulate_run(SENSOR.extend(model, {"cutoff_hz": cutoff_hz, "lowpass_zeta": 4.0}), run, al))
+    with_sensor = _nrmse(
+        rec, simulate_run(SENSOR.extend(model, {"cutoff_hz": cutoff_hz, "lowpass_zeta": 4.0}), run, al)
+    )
     ideal = _nrmse(rec, simulate_run(Variant(model), run, Alignment(v, tau)))
     ideal_shifted = _nrmse(rec, simulate_run(Variant(model), run, al))
     # Block B (10 mm x 20 mm) leaves ~0.057 between truth and core with no sensor at all (the

@@ -61,7 +61,13 @@ def test_every_rule_documented() -> None:
 
 
 @pytest.mark.parametrize(
-    ("field", "value"), [("accept_gain", -0.1), ("held_out_nfev", float("nan")), ("recal_stiffness_trials", (0.9, "x")), ("coarse_speed_count", 0)]
+    ("field", "value"),
+    [
+        ("accept_gain", -0.1),
+        ("held_out_nfev", float("nan")),
+        ("recal_stiffness_trials", (0.9, "x")),
+        ("coarse_speed_count", 0),
+    ],
 )
 def test_bad_rule_refused_by_name(field: str, value) -> None:
     with pytest.raises(ValueError, match=f"Rules.{field}"):

@@ -34,7 +34,9 @@ def test_truth_matches_core(effect: str) -> None:
         blk = biodynamic_block(75.0)
         eff = {"rider_biodynamics": blk}
         model = model.replace(rider=es.BiodynamicRider(0.0, **blk))
-    rec = simulate_truth(Truth(json.loads(json.dumps(b)), eff), x, h, front_start_x_m=12.0, speed_mps=5.0, tau_s=0.02, fs=500.0, n=900)
+    rec = simulate_truth(
+        Truth(json.loads(json.dumps(b)), eff), x, h, front_start_x_m=12.0, speed_mps=5.0, tau_s=0.02, fs=500.0, n=900
+    )
     run = Run("r", Path("r.csv"), es.Profile(x, h), 18.0, 500.0, 12.0, rec)
     sim = simulate_run(Variant(model), run, Alignment(5.0, 0.02))
     err = nrmse(rec, sim)
@@ -45,7 +47,16 @@ def test_liftoff_differs_from_bilateral() -> None:
     """The concealed lift-off is visible: a bilateral core run is far from the unilateral truth."""
     b = nominal_baseline(70.0)
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
-    rec = simulate_truth(Truth(json.loads(json.dumps(b)), {"tire_liftoff": {}}), x, h, front_start_x_m=12.0, speed_mps=6.5, tau_s=0.0, fs=500.0, n=900)
+    rec = simulate_truth(
+        Truth(json.loads(json.dumps(b)), {"tire_liftoff": {}}),
+        x,
+        h,
+        front_start_x_m=12.0,
+        speed_mps=6.5,
+        tau_s=0.0,
+        fs=500.0,
+        n=900,
+    )
     run = Run("r", Path("r.csv"), es.Profile(x, h), 23.4, 500.0, 12.0, rec)
     bil = es.ScooterModel.from_case_baseline(b).with_contact("bilateral")
     uni = es.ScooterModel.from_case_baseline(b).with_contact("unilateral")
@@ -67,7 +78,13 @@ def test_fore_aft_hand_element_matches_truth(pivot_fraction: float) -> None:
     b["rider_model"] = "biodynamic"
     b["rider"] = {"mass_kg": 75.0, "attach_x_m": 0.0, **blk}
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
-    hand = {"k_n_per_m": 3000.0, "c_ns_per_m": 60.0, "kx_n_per_m": 20000.0, "cx_ns_per_m": 300.0, "pivot_fraction": pivot_fraction}
+    hand = {
+        "k_n_per_m": 3000.0,
+        "c_ns_per_m": 60.0,
+        "kx_n_per_m": 20000.0,
+        "cx_ns_per_m": 300.0,
+        "pivot_fraction": pivot_fraction,
+    }
     rec = simulate_truth(
         Truth(json.loads(json.dumps(b)), {"rider_biodynamics": blk, "hand_arm_coupling": hand}),
         x,
@@ -86,7 +103,9 @@ def test_fore_aft_hand_element_matches_truth(pivot_fraction: float) -> None:
     rider = dataclasses.replace(model.rider, hand_arm=es.HandArm(3000.0, 60.0, 20000.0 * scale, 300.0 * scale, 1.4))
     sim = simulate_run(Variant(model.replace(rider=rider)), run, Alignment(5.0, 0.02))
     no_fore_aft = simulate_run(
-        Variant(model.replace(rider=dataclasses.replace(rider, hand_arm=es.HandArm(3000.0, 60.0, 0.0, 0.0, 1.4)))), run, Alignment(5.0, 0.02)
+        Variant(model.replace(rider=dataclasses.replace(rider, hand_arm=es.HandArm(3000.0, 60.0, 0.0, 0.0, 1.4)))),
+        run,
+        Alignment(5.0, 0.02),
     )
     err, err_without = nrmse(rec, sim), nrmse(rec, no_fore_aft)
     assert max(err.values()) < 0.03, err

@@ -31,16 +31,35 @@ from reference.truth_sim import CHANNELS, Truth, biodynamic_block, nominal_basel
 STATS = {"iso8608_class": "A", "waviness": 2.0, "band_cycle_per_m": [0.05, 3.0]}
 
 
-def write_case(root: Path, base: dict, recordings: list[tuple[np.ndarray, float, float]], stats: dict | None = None) -> Path:
+def write_case(
+    root: Path, base: dict, recordings: list[tuple[np.ndarray, float, float]], stats: dict | None = None
+) -> Path:
     """A case folder of unmeasured runs: (channels x samples array, speed km/h, fs) each."""
     root.mkdir(parents=True, exist_ok=True)
     runs = []
     for i, (y, speed_kmh, fs) in enumerate(recordings):
         rid = f"run{i + 1}"
         t = np.arange(y.shape[1]) / fs
-        np.savetxt(root / f"{rid}.csv", np.column_stack([t, *y]), delimiter=",", header="t_s," + ",".join(CHANNELS[: y.shape[0]]), comments="", fmt="%.9g")
-        runs.append({"id": rid, "data": f"{rid}.csv", "speed_kmh": speed_kmh, "sample_rate_hz": fs, "road_statistics": stats or STATS})
-    (root / "case.json").write_text(json.dumps({"schema": "escooter-case/1", "name": root.name, "baseline": base, "runs": runs}))
+        np.savetxt(
+            root / f"{rid}.csv",
+            np.column_stack([t, *y]),
+            delimiter=",",
+            header="t_s," + ",".join(CHANNELS[: y.shape[0]]),
+            comments="",
+            fmt="%.9g",
+        )
+        runs.append(
+            {
+                "id": rid,
+                "data": f"{rid}.csv",
+                "speed_kmh": speed_kmh,
+                "sample_rate_hz": fs,
+                "road_statistics": stats or STATS,
+            }
+        )
+    (root / "case.json").write_text(
+        json.dumps({"schema": "escooter-case/1", "name": root.name, "baseline": base, "runs": runs})
+    )
     return root
 
 
@@ -53,12 +72,16 @@ def iso_road(seed: int, x0: float, x1: float, gd0: float = 4e-6) -> tuple[np.nda
     return x, h * np.clip((x - x0) / 1.5, 0, 1)
 
 
-def truth_run(truth: Truth, speed_mps: float, seed: int, duration_s: float = 8.0, fs: float = 500.0, gd0: float = 4e-6) -> np.ndarray:
+def truth_run(
+    truth: Truth, speed_mps: float, seed: int, duration_s: float = 8.0, fs: float = 500.0, gd0: float = 4e-6
+) -> np.ndarray:
     """Noise-free integrate-and-dump recording of the truth simulator over an ISO road, settled 6 s (unmeasured_truth.SETTLE_S)."""
     wb = truth.base["front_wheel"]["x_m"] - truth.base["rear_wheel"]["x_m"]
     x0 = 10.0
     x, h = iso_road(seed, x0 - wb - 6.0 * speed_mps, x0 + speed_mps * (duration_s + 0.5) + 1.0, gd0)
-    rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=speed_mps, tau_s=0.0, fs=fs, n=int(duration_s * fs), dt=2e-4)
+    rec = simulate_truth(
+        truth, x, h, front_start_x_m=x0, speed_mps=speed_mps, tau_s=0.0, fs=fs, n=int(duration_s * fs), dt=2e-4
+    )
     return np.array([rec[c] for c in CHANNELS])
 
 
@@ -78,7 +101,10 @@ def test_unmeasured_run_reads(tmp_path: Path) -> None:
     [
         (lambda run: run.pop("road_statistics"), r"runs\[0\]\.road_statistics"),
         (lambda run: run["road_statistics"].update(iso8608_class="Z"), r"runs\[0\]\.road_statistics\.iso8608_class"),
-        (lambda run: run["road_statistics"].update(band_cycle_per_m=[3.0, 0.05]), r"runs\[0\]\.road_statistics\.band_cycle_per_m"),
+        (
+            lambda run: run["road_statistics"].update(band_cycle_per_m=[3.0, 0.05]),
+            r"runs\[0\]\.road_statistics\.band_cycle_per_m",
+        ),
         (lambda run: run["road_statistics"].update(waviness="two"), r"runs\[0\]\.road_statistics\.waviness"),
     ],
 )
@@ -122,7 +148,11 @@ def _models() -> dict[str, tuple[ScooterModel, dict, dict]]:
         "rigid+flex": (rigid.replace(handlebar_flex=HandlebarFlex(*flex)), b, {"flex": flex}),
         "biodynamic": (bio, bb, {"bio": bb["rider"]}),
         "biodynamic+hands": (hands(bio, 8000.0, 80.0), bb, {"bio": bb["rider"], "hands": (8000.0, 80.0)}),
-        "biodynamic+hands fore-aft": (hands(bio, 800.0, 40.0, 2000.0, 125.0), bb, {"bio": bb["rider"], "hands": (800.0, 40.0, 2000.0, 125.0)}),
+        "biodynamic+hands fore-aft": (
+            hands(bio, 800.0, 40.0, 2000.0, 125.0),
+            bb,
+            {"bio": bb["rider"], "hands": (800.0, 40.0, 2000.0, 125.0)},
+        ),
         "biodynamic+hands+flex": (
             hands(bio, 4000.0, 40.0).replace(handlebar_flex=HandlebarFlex(*flex)),
             bb,
@@ -170,11 +200,16 @@ def _linear_truth(kind: str) -> tuple[Truth, ScooterModel]:
     if kind == "biodynamic+hands":
         bb = dict(b, rider_model="biodynamic", rider={"mass_kg": 80.0, "attach_x_m": 0.0, **biodynamic_block(80.0)})
         eff = {
-            "rider_biodynamics": {k: bb["rider"][k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")},
+            "rider_biodynamics": {
+                k: bb["rider"][k]
+                for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+            },
             "hand_arm_coupling": {"k_n_per_m": 6000.0, "c_ns_per_m": 60.0},
         }
         model = ScooterModel.from_case_baseline(bb)
-        return Truth(bb, eff), model.replace(rider=dataclasses.replace(model.rider, hand_arm=HandArm(6000.0, 60.0, 0.0, 0.0, 1.4)))
+        return Truth(bb, eff), model.replace(
+            rider=dataclasses.replace(model.rider, hand_arm=HandArm(6000.0, 60.0, 0.0, 0.0, 1.4))
+        )
     from reference.truth_sim import format_mass_geometry
 
     mh, w = 0.4, 2 * np.pi * 30.0
@@ -187,11 +222,19 @@ def _linear_truth(kind: str) -> tuple[Truth, ScooterModel]:
     m = fr["mass_kg"] + mh
     x = (fr["mass_kg"] * fr["cog_x_m"] + mh * hx) / m
     z = (fr["mass_kg"] * fr["cog_z_m"] + mh * hz) / m
-    j = fr["iyy_cog_kgm2"] + fr["mass_kg"] * ((fr["cog_x_m"] - x) ** 2 + (fr["cog_z_m"] - z) ** 2) + mh * ((hx - x) ** 2 + (hz - z) ** 2)
+    j = (
+        fr["iyy_cog_kgm2"]
+        + fr["mass_kg"] * ((fr["cog_x_m"] - x) ** 2 + (fr["cog_z_m"] - z) ** 2)
+        + mh * ((hx - x) ** 2 + (hz - z) ** 2)
+    )
     _, _, zg, _ = format_mass_geometry(b, True)
     j -= mh * (hz - zg) ** 2
-    model = ScooterModel.from_case_baseline(dict(b, frame={"mass_kg": m, "cog_x_m": x, "cog_z_m": z, "iyy_cog_kgm2": j}))
-    return Truth(b, {"frame_flex": flex}), model.replace(handlebar_flex=HandlebarFlex(mh, flex["k_n_per_m"], flex["c_ns_per_m"]))
+    model = ScooterModel.from_case_baseline(
+        dict(b, frame={"mass_kg": m, "cog_x_m": x, "cog_z_m": z, "iyy_cog_kgm2": j})
+    )
+    return Truth(b, {"frame_flex": flex}), model.replace(
+        handlebar_flex=HandlebarFlex(mh, flex["k_n_per_m"], flex["c_ns_per_m"])
+    )
 
 
 @pytest.fixture(scope="module")
@@ -234,7 +277,9 @@ def test_noise_leaves_the_predicted_floor(truth_runs, tmp_path: Path) -> None:
     model, y, base = truth_runs["rigid"]
     rng = np.random.default_rng(5)
     sig = np.array([0.03, 0.05, 0.04, 0.06])
-    case = load_case(write_case(tmp_path / "noisy", base, [(y + sig[:, None] * rng.normal(size=y.shape), 5.3 * 3.6, 500.0)]))
+    case = load_case(
+        write_case(tmp_path / "noisy", base, [(y + sig[:, None] * rng.normal(size=y.shape), 5.3 * 3.6, 500.0)])
+    )
     S = prepare(case.runs[0])
     # The white-noise level is read off the band above the road's: within a few per cent.
     q = S.npad / S.n_dec  # sigma2 is kept per resampled sample
@@ -281,7 +326,9 @@ def test_fit_recovers_speed_and_stiffness(truth_runs, tmp_path: Path) -> None:
     noise = np.random.default_rng(8).normal(0, 0.03, y.shape)
     b = json.loads(json.dumps(base))
     b["tire_front"]["k_n_per_m"] /= 1.08  # the baseline's front tyre 8 % soft
-    case = load_case(write_case(tmp_path / "fit", b, [(y + noise, 5.3 * 3.6 * 1.025, 500.0)]))  # nominal speed 2.5 % high
+    case = load_case(
+        write_case(tmp_path / "fit", b, [(y + noise, 5.3 * 3.6 * 1.025, 500.0)])
+    )  # nominal speed 2.5 % high
     S = prepare(case.runs[0])
     bp = baseline_params(case.model)
     P = Problem(case.model, [], bp, {"run1": S})
@@ -308,11 +355,20 @@ def test_implied_tyre_forces_follow_newton(tmp_path: Path) -> None:
     x, h = iso_road(21, -2.0, 80.0, gd0=8e-6)
     fs, T, v = 500.0, 12.0, 5.0
     run = es.simulate(
-        model, es.Profile(x, h), speed_kmh=v * 3.6, duration_s=T + 3.0, dt_s=1e-4, output_dt_s=1 / fs, acquisition_rate_hz=fs, front_start_x_m=0.79 + 0.5
+        model,
+        es.Profile(x, h),
+        speed_kmh=v * 3.6,
+        duration_s=T + 3.0,
+        dt_s=1e-4,
+        output_dt_s=1 / fs,
+        acquisition_rate_hz=fs,
+        front_start_x_m=0.79 + 0.5,
     )
     t = run.acquired_t_s
     keep = t >= 3.0
-    y = np.array([run.acquired[c][keep] for c in CHANNELS]) + np.random.default_rng(2).normal(0, 0.02, (4, int(keep.sum())))
+    y = np.array([run.acquired[c][keep] for c in CHANNELS]) + np.random.default_rng(2).normal(
+        0, 0.02, (4, int(keep.sum()))
+    )
     case = load_case(write_case(tmp_path / "forces", b, [(y, v * 3.6, fs)]))
     S = prepare(case.runs[0])
     F = implied_tyre_forces(case.runs[0], S, Variant(model), v)

@@ -12,16 +12,51 @@ import pytest
 
 from escooter_rs.diagnosis.align import Alignment, Variant, simulate_many
 from escooter_rs.diagnosis.case import Case, Run
-from escooter_rs.diagnosis.families import BY_FAMILY, FAMILIES, READINGS, Family, FamilyParam, Reading, pitch_acceleration
-from escooter_rs.diagnosis.found import found_entries, geometry, model_values, screen, term_curve, terms, wheel_positions_m
+from escooter_rs.diagnosis.families import (
+    BY_FAMILY,
+    FAMILIES,
+    READINGS,
+    Family,
+    FamilyParam,
+    Reading,
+    pitch_acceleration,
+)
+from escooter_rs.diagnosis.found import (
+    found_entries,
+    geometry,
+    model_values,
+    screen,
+    term_curve,
+    terms,
+    wheel_positions_m,
+)
 from escooter_rs.diagnosis.params import baseline_params
 from escooter_rs.model import ScooterModel
 from escooter_rs.road import Profile
 
 X_FRONT, X_REAR = 0.399, -0.391
 #: FORMAT.md, "Physics outside the library": the values `where` and `depends_on` may take.
-FORMAT_WHERE = {"front_tyre", "rear_tyre", "front_wheel", "rear_wheel", "frame", "stem", "rider", "hands", "all_sensors"}
-FORMAT_DEPENDS = {"wheel_rotation", "deflection", "deflection_rate", "pitch_acceleration", "fore_aft_acceleration", "vertical_acceleration", "time", "other"}
+FORMAT_WHERE = {
+    "front_tyre",
+    "rear_tyre",
+    "front_wheel",
+    "rear_wheel",
+    "frame",
+    "stem",
+    "rider",
+    "hands",
+    "all_sensors",
+}
+FORMAT_DEPENDS = {
+    "wheel_rotation",
+    "deflection",
+    "deflection_rate",
+    "pitch_acceleration",
+    "fore_aft_acceleration",
+    "vertical_acceleration",
+    "time",
+    "other",
+}
 
 
 def _rigid_frame(n: int = 400, fs: float = 500.0):
@@ -29,7 +64,12 @@ def _rigid_frame(n: int = 400, fs: float = 500.0):
     t = np.arange(n) / fs
     zdd = 3.0 * np.sin(2 * np.pi * 7.0 * t)
     thdd = 20.0 * np.sin(2 * np.pi * 11.0 * t + 0.4)
-    sim = {"front_hub_az": zdd + X_FRONT * thdd, "rear_hub_az": zdd + X_REAR * thdd, "deck_az": zdd, "handlebar_az": zdd + 0.45 * thdd}
+    sim = {
+        "front_hub_az": zdd + X_FRONT * thdd,
+        "rear_hub_az": zdd + X_REAR * thdd,
+        "deck_az": zdd,
+        "handlebar_az": zdd + 0.45 * thdd,
+    }
     return t, zdd, thdd, sim
 
 
@@ -47,7 +87,11 @@ def _case(channels: dict[str, np.ndarray], fs: float = 500.0, radius_m: float | 
     )
     road = Profile(np.array([0.0, 100.0]), np.array([0.0, 0.0]))
     run = Run("run1", Path("run1.csv"), road, 18.0, fs, 5.0, channels)
-    baseline = {"front_wheel": {"radius_m": radius_m}, "rear_wheel": {"radius_m": 0.1}, "sensors": {"handlebar_az": {"x_m": 0.45, "z_m": 1.0}}}
+    baseline = {
+        "front_wheel": {"radius_m": radius_m},
+        "rear_wheel": {"radius_m": 0.1},
+        "sensors": {"handlebar_az": {"x_m": 0.45, "z_m": 1.0}},
+    }
     return Case("synthetic", Path("."), baseline, model, [run])
 
 
@@ -75,7 +119,9 @@ def test_tilt_reading_is_the_fore_aft_acceleration_part() -> None:
 
 def test_gain_reading_scales_the_channel() -> None:
     _, _, _, sim = _rigid_frame()
-    assert np.allclose(sim["deck_az"] + READINGS["gain"](sim, "deck_az", -0.07, (X_FRONT, X_REAR, 0.0)), 0.93 * sim["deck_az"])
+    assert np.allclose(
+        sim["deck_az"] + READINGS["gain"](sim, "deck_az", -0.07, (X_FRONT, X_REAR, 0.0)), 0.93 * sim["deck_az"]
+    )
 
 
 def test_measurement_terms_act_on_the_simulated_channel_only() -> None:
@@ -83,10 +129,21 @@ def test_measurement_terms_act_on_the_simulated_channel_only() -> None:
     t, _, _, _ = _rigid_frame()
     case = _case({c: np.zeros(1500) for c in ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")})
     run = case.runs[0]
-    run = Run(run.id, run.data_path, Profile(np.arange(0.0, 60.0, 0.002), 0.004 * np.sin(np.arange(0.0, 60.0, 0.002))), 18.0, 500.0, 5.0, run.channels)
+    run = Run(
+        run.id,
+        run.data_path,
+        Profile(np.arange(0.0, 60.0, 0.002), 0.004 * np.sin(np.arange(0.0, 60.0, 0.002))),
+        18.0,
+        500.0,
+        5.0,
+        run.channels,
+    )
     al = Alignment(5.0, 0.0)
     plain, read = simulate_many(
-        [(Variant(case.model), run, al), (Variant(case.model, readings=(("deck_az", "pitch_offset", 0.2, (X_FRONT, X_REAR, 0.0)),)), run, al)]
+        [
+            (Variant(case.model), run, al),
+            (Variant(case.model, readings=(("deck_az", "pitch_offset", 0.2, (X_FRONT, X_REAR, 0.0)),)), run, al),
+        ]
     )
     th = pitch_acceleration(plain, X_FRONT, X_REAR)
     assert np.allclose(read["deck_az"], plain["deck_az"] + 0.2 * th)
@@ -99,15 +156,22 @@ def test_measurement_terms_act_on_the_simulated_channel_only() -> None:
 def test_runout_parts_give_amplitude_and_phase(a1: float, phi1: float, a2: float, phi2: float) -> None:
     """The fitted (sine, cosine) parts set the core's amplitude and phase keys so that both laws agree at every angle."""
     fam = BY_FAMILY["wheel_runout"]
-    p = {"runout1_sin_m": a1 * math.cos(phi1), "runout1_cos_m": a1 * math.sin(phi1), "runout2_sin_m": a2 * math.cos(phi2), "runout2_cos_m": a2 * math.sin(phi2)}
+    p = {
+        "runout1_sin_m": a1 * math.cos(phi1),
+        "runout1_cos_m": a1 * math.sin(phi1),
+        "runout2_sin_m": a2 * math.cos(phi2),
+        "runout2_cos_m": a2 * math.sin(phi2),
+    }
     v = model_values(fam, "front_tyre", p)
     th = np.linspace(0, 2 * np.pi, 50)
     want = a1 * np.sin(th + phi1) + a2 * np.sin(2 * th + phi2)
-    got = v["tire_front.runout1_m"] * np.sin(th + v["tire_front.runout1_phase_rad"]) + v["tire_front.runout2_m"] * np.sin(
-        2 * th + v["tire_front.runout2_phase_rad"]
-    )
+    got = v["tire_front.runout1_m"] * np.sin(th + v["tire_front.runout1_phase_rad"]) + v[
+        "tire_front.runout2_m"
+    ] * np.sin(2 * th + v["tire_front.runout2_phase_rad"])
     assert np.allclose(got, want, atol=1e-15)
-    x, y, _, _ = term_curve(fam, {"runout1_m": a1, "runout1_phase_rad": phi1, "runout2_m": a2, "runout2_phase_rad": phi2})
+    x, y, _, _ = term_curve(
+        fam, {"runout1_m": a1, "runout1_phase_rad": phi1, "runout2_m": a2, "runout2_phase_rad": phi2}
+    )
     assert np.allclose(y, 1e3 * (a1 * np.sin(np.radians(x) + phi1) + a2 * np.sin(2 * np.radians(x) + phi2)))
 
 
@@ -211,7 +275,9 @@ def test_offset_entry_gives_the_equivalent_tilt() -> None:
     case = _case(sim)
     t = next(t for t in terms(case) if t.name == "sensor_pitch_offset@sensor:handlebar_az")
     dx = -math.sin(math.radians(8.0))
-    (e,) = found_entries(t, {t.effect.params[0].name: dx}, {}, {"fit_nrmse": [0.1, 0.03], "held_out_nrmse": [0.1, 0.03]}, case)
+    (e,) = found_entries(
+        t, {t.effect.params[0].name: dx}, {}, {"fit_nrmse": [0.1, 0.03], "held_out_nrmse": [0.1, 0.03]}, case
+    )
     assert e["where"] == "sensor:handlebar_az" and e["name"] == "misplaced_sensor"
     assert e["reading"]["or a tilt in the pitch plane (the same reading at constant speed)"] == "8 deg"
 
@@ -222,7 +288,9 @@ def test_runout_phase_is_referred_to_the_road_and_turned_by_the_runs_wheel_angle
 
     _, _, _, sim = _rigid_frame()
     case = _case(sim)
-    model = case.model.with_values({"tire_front.runout1_m": 3e-4, "tire_front.runout1_phase_rad": 0.4, "tire_front.runout2_phase_rad": -0.2})
+    model = case.model.with_values(
+        {"tire_front.runout1_m": 3e-4, "tire_front.runout1_phase_rad": 0.4, "tire_front.runout2_phase_rad": -0.2}
+    )
     v = Variant(model, road_phase=(("tire_front.", 0.127, 0.0, (("run1", 0.7), ("run9", -1.0))),))
     run, al = case.runs[0], Alignment(5.0, 0.02)
     x0 = _job(v, run, al)[1]
@@ -240,7 +308,10 @@ UNIT_FACTORS = {q.name: 1.0 for q in baseline_params(_case({}).model)}
 def _two_flat_runs(n: int = 1500) -> Case:
     case = _case({c: np.zeros(n) for c in ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")})
     road = Profile(np.array([0.0, 100.0]), np.array([0.0, 0.0]))
-    runs = [Run(rid, Path(f"{rid}.csv"), road, 18.0, 500.0, x0, case.runs[0].channels) for rid, x0 in (("run1", 5.0), ("run2", 11.3))]
+    runs = [
+        Run(rid, Path(f"{rid}.csv"), road, 18.0, 500.0, x0, case.runs[0].channels)
+        for rid, x0 in (("run1", 5.0), ("run2", 11.3))
+    ]
     return Case(case.name, case.path, case.baseline, case.model, runs)
 
 
@@ -281,7 +352,10 @@ def test_runout_start_reads_each_runs_wheel_angle_and_the_shared_amplitude() -> 
     recs = simulate_many([(build(truth), r, al[r.id]) for r in case.runs])
     plain = simulate_many([(Variant(case.model), r, al[r.id]) for r in case.runs])
     assert np.abs(recs[0]["front_hub_az"]).max() > 0.1
-    runs = [Run(r.id, r.data_path, r.road, r.speed_kmh, r.sample_rate_hz, r.front_wheel_start_x_m, dict(rec)) for r, rec in zip(case.runs, recs)]
+    runs = [
+        Run(r.id, r.data_path, r.road, r.speed_kmh, r.sample_rate_hz, r.front_wheel_start_x_m, dict(rec))
+        for r, rec in zip(case.runs, recs)
+    ]
     case = Case(case.name, case.path, case.baseline, case.model, runs)
     start = runout_start(t, case, runs, {r.id: s for r, s in zip(runs, plain)}, {}, al, ([], UNIT_FACTORS))
     amp = math.hypot(start["wheel_runout@front_wheel.runout1_sin_m"], start["wheel_runout@front_wheel.runout1_cos_m"])

@@ -30,7 +30,15 @@ MODEL = {
 
 def _floor(h_of_x) -> float:
     x = np.arange(0.0, 30.0, 0.0005)
-    run = Run("run1", Path("run1.csv"), Profile(x, h_of_x(x)), 18.0, 500.0, 4.0, {c: np.ones(1000) for c in ("front_hub_az", "deck_az")})
+    run = Run(
+        "run1",
+        Path("run1.csv"),
+        Profile(x, h_of_x(x)),
+        18.0,
+        500.0,
+        4.0,
+        {c: np.ones(1000) for c in ("front_hub_az", "deck_az")},
+    )
     fl = numerics_floor([run], Variant(ScooterModel.from_dict(MODEL)), {"run1": Alignment(5.0, 0.0)})
     return max(fl["run1"].values())
 

@@ -62,7 +62,11 @@ class Toy:
 
     def fit(self, effects: list, starts=None, speeds=None) -> Joint:
         names = [q.name for e in effects for q in e.params]
-        X = np.concatenate([np.column_stack([self.x[r][k] for k in names]) for r in FIT]) if names else np.zeros((2 * N, 0))
+        X = (
+            np.concatenate([np.column_stack([self.x[r][k] for k in names]) for r in FIT])
+            if names
+            else np.zeros((2 * N, 0))
+        )
         Y = np.concatenate([self.y[r] for r in FIT])
         coef = np.linalg.lstsq(X, Y, rcond=None)[0] if names else np.zeros(0)
         p = dict(zip(names, map(float, coef)))

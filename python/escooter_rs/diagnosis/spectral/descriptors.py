@@ -308,7 +308,9 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     if sel.sum() < 10:
         sel = fw >= 0.8 * fw[-1]
         nb_lo, nb_hi = float(fw[sel][0]), float(fw[-1])
-        warnings.append(f"{run.id}: no noise-only band above the road's band; noise level taken from {nb_lo:.0f}-{nb_hi:.0f} Hz")
+        warnings.append(
+            f"{run.id}: no noise-only band above the road's band; noise level taken from {nb_lo:.0f}-{nb_hi:.0f} Hz"
+        )
     # The median is robust to the odd harmonic of a non-linearity; for Welch's >= 10 segments its bias is a few per cent.
     level = np.median(Pw[:, sel], axis=1)
     # A sensor's noise is white only up to its own bandwidth (an accelerometer's internal low-pass, an

@@ -48,7 +48,12 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
     lift = next((c for c in d.candidates if c.status == EVIDENCE), None)
     for name in d.effects:
         if name == "tire_liftoff" and lift is not None:
-            ev = "; ".join(f"{r} {k} tyre {s * 1000:.0f} ms" for r, v in lift.evidence["unloaded_s"].items() for k, s in v.items() if s >= 0.005)
+            ev = "; ".join(
+                f"{r} {k} tyre {s * 1000:.0f} ms"
+                for r, v in lift.evidence["unloaded_s"].items()
+                for k, s in v.items()
+                if s >= 0.005
+            )
             parts.append(
                 f"tire_liftoff: the tyre forces the recordings imply (Newton's law on the measured accelerations through the model) fall below "
                 f"{rules.tension_share_of_load:g} x the static load: {ev} - the wheel left the road, which the bilateral baseline's tyre "
@@ -70,7 +75,15 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
                 "No effect of the library that these runs can test explains it, yet it stays well above the noise floor: some other "
                 "physics is missing, or something non-linear the linear descriptor cannot fit."
             )
-            harm = max(((float(x), S.run_id) for S in d.spectra.values() if S.harmonic_ratio is not None for x in S.harmonic_ratio), default=(0.0, ""))
+            harm = max(
+                (
+                    (float(x), S.run_id)
+                    for S in d.spectra.values()
+                    if S.harmonic_ratio is not None
+                    for x in S.harmonic_ratio
+                ),
+                default=(0.0, ""),
+            )
             if harm[0] >= HARMONIC_SIGN:
                 parts.append(
                     f"The recordings carry energy above the road's band ({harm[1]}: {harm[0]:.0f} x the noise level there), where a linear "
@@ -83,11 +96,19 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
                 )
             parts.extend(describe_unexplained(d.located[:3]))
     if not d.effects:
-        parts.append("No effect the descriptor can test improves the fit enough: the channel ratios are explained by parameter values alone.")
+        parts.append(
+            "No effect the descriptor can test improves the fit enough: the channel ratios are explained by parameter values alone."
+        )
         top = max((c for c in d.candidates if c.status == FITTED), key=lambda c: c.score, default=None)
         if top is not None and top.score > 0.1 and rec > noise * rules.floor_ratio:
-            parts.append(f"The best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} without the evidence to be named.")
+            parts.append(
+                f"The best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} without the evidence to be named."
+            )
     blind = [i for i in d.identifiability if i.status not in (FITTED, EVIDENCE)]
     if blind:
-        parts.append("Not testable on these runs (the answer cannot rule them in or out): " + "; ".join(f"{i.effect} - {i.reason}" for i in blind) + ".")
+        parts.append(
+            "Not testable on these runs (the answer cannot rule them in or out): "
+            + "; ".join(f"{i.effect} - {i.reason}" for i in blind)
+            + "."
+        )
     return " ".join(parts)

@@ -60,7 +60,14 @@ class Problem:
 
     CACHE = 8
 
-    def __init__(self, model, effects: Sequence[Effect], base_params: Sequence[Param], spectra: dict[str, RunSpectra], rules: SpectralRules = RULES):
+    def __init__(
+        self,
+        model,
+        effects: Sequence[Effect],
+        base_params: Sequence[Param],
+        spectra: dict[str, RunSpectra],
+        rules: SpectralRules = RULES,
+    ):
         self.build = build_with(model, list(effects))
         self.params = list(base_params) + [q for e in effects for q in e.params]
         self.spectra = spectra
@@ -72,7 +79,9 @@ class Problem:
     def variant(self, p: dict[str, float]) -> Variant:
         return self.build(p)
 
-    def _model(self, variant: Variant, model_json: str | None = None) -> tuple[dict[str, AxleResponses], dict[str, np.ndarray]]:
+    def _model(
+        self, variant: Variant, model_json: str | None = None
+    ) -> tuple[dict[str, AxleResponses], dict[str, np.ndarray]]:
         js = model_json or variant.model.to_json()
         key = (js, variant.sensor, variant.advance_s)
         if key not in self._cache:
@@ -89,7 +98,9 @@ class Problem:
             self._cache[key] = (axles, factors)
         return self._cache[key]
 
-    def response(self, variant: Variant, S: RunSpectra, speed: float, model_json: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def response(
+        self, variant: Variant, S: RunSpectra, speed: float, model_json: str | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(G: channels, F: tyre forces, R: the pole-replacing factor), all over ``S.f_hz``."""
         axles, factors = self._model(variant, model_json)
         G, F = axles[S.run_id].at(speed)
@@ -101,7 +112,9 @@ class Problem:
         G, _, R = self.response(variant, S, speed, model_json)
         return S.residual(G, R).ravel()
 
-    def evaluate(self, p: dict[str, float], speeds: dict[str, float], runs: Sequence[str]) -> tuple[dict[str, dict[str, float]], float]:
+    def evaluate(
+        self, p: dict[str, float], speeds: dict[str, float], runs: Sequence[str]
+    ) -> tuple[dict[str, dict[str, float]], float]:
         """(NRMSE per run and channel, cost = half the sum of squared NRMSEs)."""
         v = self.variant(p)
         js = v.model.to_json()
@@ -144,7 +157,13 @@ def _bounds(q: Param) -> tuple[float, float]:
 
 
 def fit(
-    problem: Problem, runs: Sequence[str], start: dict[str, float], speeds: dict[str, float], *, fit_params: bool = True, max_nfev: int | None = None
+    problem: Problem,
+    runs: Sequence[str],
+    start: dict[str, float],
+    speeds: dict[str, float],
+    *,
+    fit_params: bool = True,
+    max_nfev: int | None = None,
 ) -> SpectralFit:
     """Bounded least squares (scipy trf) of the parameters and the runs' speeds, from ``start``.
 
@@ -169,7 +188,8 @@ def fit(
         return p, sp
 
     u0 = np.array(
-        [math.log(max(min(start.get(q.name, q.x0), q.hi), q.lo) / q.x0) / LOG_UNIT for q in params] + [(speeds[r] / nominal[r] - 1) / SPEED_UNIT for r in runs],
+        [math.log(max(min(start.get(q.name, q.x0), q.hi), q.lo) / q.x0) / LOG_UNIT for q in params]
+        + [(speeds[r] / nominal[r] - 1) / SPEED_UNIT for r in runs],
         dtype=float,
     )
     u0 = np.clip(u0, np.array(lo) + 1e-9, np.array(hi) - 1e-9)
@@ -271,7 +291,14 @@ def levenberg_marquardt(
     return u, r, J
 
 
-def _sigma(res: np.ndarray, Jfull: np.ndarray, params: Sequence[Param], runs: Sequence[str], problem: Problem, p: dict[str, float]) -> dict[str, float]:
+def _sigma(
+    res: np.ndarray,
+    Jfull: np.ndarray,
+    params: Sequence[Param],
+    runs: Sequence[str],
+    problem: Problem,
+    p: dict[str, float],
+) -> dict[str, float]:
     """Gauss-Newton 1 sigma of the parameters, with the band-limited residual's independent samples counted.
 
     A band of width B over T kept seconds carries 2 B T independent samples per channel; the
@@ -293,14 +320,18 @@ def _sigma(res: np.ndarray, Jfull: np.ndarray, params: Sequence[Param], runs: Se
     return {q.name: float(p[q.name] * LOG_UNIT * math.sqrt(max(cov[i, i], 0.0))) for i, q in enumerate(params)}
 
 
-def best_start(problem: Problem, starts: Sequence[dict[str, float]], speeds: dict[str, float], runs: Sequence[str]) -> tuple[dict[str, float], float]:
+def best_start(
+    problem: Problem, starts: Sequence[dict[str, float]], speeds: dict[str, float], runs: Sequence[str]
+) -> tuple[dict[str, float], float]:
     """The start with the lowest cost at the given speeds."""
     costs = [problem.safe_cost(s, speeds, runs) for s in starts]
     i = int(np.argmin(costs))
     return dict(starts[i]), costs[i]
 
 
-def fit_from_starts(problem: Problem, starts: Sequence[dict[str, float]], speeds: dict[str, float], runs: Sequence[str]) -> SpectralFit:
+def fit_from_starts(
+    problem: Problem, starts: Sequence[dict[str, float]], speeds: dict[str, float], runs: Sequence[str]
+) -> SpectralFit:
     """Best start, each run's speed re-scanned for it, then the local fit of parameters and speeds."""
     p, _ = best_start(problem, starts, speeds, runs)
     sp = problem.scan_speeds(p, speeds, runs)
@@ -314,7 +345,9 @@ def fit_from_starts(problem: Problem, starts: Sequence[dict[str, float]], speeds
     return f
 
 
-def validate(problem: Problem, p: dict[str, float], speeds: dict[str, float], held: Sequence[str]) -> dict[str, dict[str, float]]:
+def validate(
+    problem: Problem, p: dict[str, float], speeds: dict[str, float], held: Sequence[str]
+) -> dict[str, dict[str, float]]:
     """Held-out runs under a frozen model: only each run's own speed (unknown for every run) is fitted."""
     out = {}
     for r in held:
@@ -323,7 +356,9 @@ def validate(problem: Problem, p: dict[str, float], speeds: dict[str, float], he
     return out
 
 
-def model_terms(variant: Variant, S: RunSpectra, speed_mps: float, rules: SpectralRules = RULES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def model_terms(
+    variant: Variant, S: RunSpectra, speed_mps: float, rules: SpectralRules = RULES
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(G, F, R) of one variant for one run, without a :class:`Problem` (one-off evaluations, tests)."""
     js = variant.model.to_json()
     info = _core.model_info(js)

@@ -97,8 +97,13 @@ def identifiability(model, effect: Effect) -> Identifiability:
     if change > RATIO_TOLERANCE:
         return Identifiability(effect.name, FITTED, "dynamics", change)
     if not changes_model:
-        return Identifiability(effect.name, NOT_IDENTIFIABLE, "acquisition" if first.sensor is not None else "input", change)
+        return Identifiability(
+            effect.name, NOT_IDENTIFIABLE, "acquisition" if first.sensor is not None else "input", change
+        )
     # The model changed but not its linearisation: a contact condition, or a law with the same tangent.
-    if (first.model.tire_front.contact, first.model.tire_rear.contact) != (base.model.tire_front.contact, base.model.tire_rear.contact):
+    if (first.model.tire_front.contact, first.model.tire_rear.contact) != (
+        base.model.tire_front.contact,
+        base.model.tire_rear.contact,
+    ):
         return Identifiability(effect.name, EVIDENCE, "liftoff", change)
     return Identifiability(effect.name, NOT_IDENTIFIABLE, "nonlinear", change)

@@ -23,7 +23,9 @@ from .nonlinear import coherence_in_band
 EVENT = "random road"
 
 
-def locate_spectral(runs: list[Run], spectra: dict[str, RunSpectra], terms: dict[str, tuple[np.ndarray, np.ndarray]], top: int = 6) -> list[dict]:
+def locate_spectral(
+    runs: list[Run], spectra: dict[str, RunSpectra], terms: dict[str, tuple[np.ndarray, np.ndarray]], top: int = 6
+) -> list[dict]:
     """Regions (run, channel, band) holding most of the case's residual energy, largest first.
 
     ``terms``: per run, the model's (G, R) over the run's frequencies (:meth:`RunSpectra.f_hz`).
@@ -56,7 +58,9 @@ def locate_spectral(runs: list[Run], spectra: dict[str, RunSpectra], terms: dict
                 band = (max(lo, S.band_hz[0]), min(hi, S.band_hz[1]))
                 k = int(np.argmax(w[i, m]))
                 d = int(np.argmax(pred[:, m].sum(axis=1)))
-                ratio = float(np.sqrt(np.sum(np.abs(S.Yk[i, m]) ** 2) / max(np.sum(np.abs(Gb[i, m] * X[m]) ** 2), 1e-300)))
+                ratio = float(
+                    np.sqrt(np.sum(np.abs(S.Yk[i, m]) ** 2) / max(np.sum(np.abs(Gb[i, m] * X[m]) ** 2), 1e-300))
+                )
                 t0, t1 = S.kept_s
                 regions.append(
                     {

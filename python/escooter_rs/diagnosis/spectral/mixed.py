@@ -70,7 +70,9 @@ class MixedDiagnosis:
         jm, ju = self.measured.to_json(), self.unmeasured.to_json()
         named_m = [e for e in jm["effects"] if e != "unexplained"]
         named_u = [e for e in ju["effects"] if e != "unexplained"]
-        self.contradicted = sorted({e for e in named_m if _contradicted(e, ju)} | {e for e in named_u if _contradicted(e, jm)})
+        self.contradicted = sorted(
+            {e for e in named_m if _contradicted(e, ju)} | {e for e in named_u if _contradicted(e, jm)}
+        )
         names = [e for e in dict.fromkeys(named_m + named_u) if e not in self.contradicted]
         if not names and ("unexplained" in jm["effects"] or "unexplained" in ju["effects"]):
             names = ["unexplained"]
@@ -83,7 +85,9 @@ class MixedDiagnosis:
         parts.append(f"Measured runs: {', '.join(jm['effects']) or '[]'}. {jm['explanation']}")
         parts.append(f"Unmeasured runs: {', '.join(ju['effects']) or '[]'}. {ju['explanation']}")
         if self.contradicted:
-            parts.append(f"Left out: {', '.join(self.contradicted)}, named by one kind of run but making the other kind's held-out run worse.")
+            parts.append(
+                f"Left out: {', '.join(self.contradicted)}, named by one kind of run but making the other kind's held-out run worse."
+            )
         self.explanation = " ".join(parts)
 
     def to_json(self) -> dict[str, Any]:
@@ -109,8 +113,19 @@ class MixedDiagnosis:
         validation = {
             "held_out_runs": held,
             "nrmse": {k: {**va["nrmse"][k], **vb["nrmse"][k]} for k in ("recalibrated", "final")},
-            "recalibrated_nrmse": round(_rms([v for ch in {**va["nrmse"]["recalibrated"], **vb["nrmse"]["recalibrated"]}.values() for v in ch.values()]), 4),
-            "final_nrmse": round(_rms([v for ch in {**va["nrmse"]["final"], **vb["nrmse"]["final"]}.values() for v in ch.values()]), 4),
+            "recalibrated_nrmse": round(
+                _rms(
+                    [
+                        v
+                        for ch in {**va["nrmse"]["recalibrated"], **vb["nrmse"]["recalibrated"]}.values()
+                        for v in ch.values()
+                    ]
+                ),
+                4,
+            ),
+            "final_nrmse": round(
+                _rms([v for ch in {**va["nrmse"]["final"], **vb["nrmse"]["final"]}.values() for v in ch.values()]), 4
+            ),
             "rule": "measured runs in the time domain, unmeasured runs on the leave-one-channel-out descriptor; the answer is the union of the "
             "effects either side names, less any the other side fitted and found to make its held-out run worse "
             f"(> {RULES.validation_slack} x its recalibrated baseline)",
@@ -121,13 +136,23 @@ class MixedDiagnosis:
         return {
             "case": self.case.name,
             "effects": self.effects,
-            "located": [dict(g, method="time domain") for g in jm["located"][:3]] + [dict(g, method="spectral") for g in ju["located"][:3]],
-            "fit": {"baseline": merged("baseline"), "recalibrated": merged("recalibrated"), "final": merged("final"), "validation": validation},
-            "candidates": [dict(c, method="time domain") for c in jm["candidates"]] + [dict(c, method="spectral") for c in ju["candidates"]],
+            "located": [dict(g, method="time domain") for g in jm["located"][:3]]
+            + [dict(g, method="spectral") for g in ju["located"][:3]],
+            "fit": {
+                "baseline": merged("baseline"),
+                "recalibrated": merged("recalibrated"),
+                "final": merged("final"),
+                "validation": validation,
+            },
+            "candidates": [dict(c, method="time domain") for c in jm["candidates"]]
+            + [dict(c, method="spectral") for c in ju["candidates"]],
             "noise_floor_nrmse": {**jm["noise_floor_nrmse"], **ju["noise_floor_nrmse"]},
             "explanation": self.explanation,
             "warnings": jm["warnings"] + ju["warnings"],
-            "timings_s": {k: round(jm["timings_s"].get(k, 0.0) + ju["timings_s"].get(k, 0.0), 2) for k in set(jm["timings_s"]) | set(ju["timings_s"])},
+            "timings_s": {
+                k: round(jm["timings_s"].get(k, 0.0) + ju["timings_s"].get(k, 0.0), 2)
+                for k in set(jm["timings_s"]) | set(ju["timings_s"])
+            },
             "method": "mixed: measured runs in the time domain, unmeasured runs on the profile-independent descriptor",
             "contradicted": self.contradicted,
             "not_identifiable": ju["not_identifiable"],

@@ -51,7 +51,9 @@ class TyreForces:
         return {k: float(np.min(f) / self.static_n[k]) for k, f in self.force_n.items()}
 
 
-def implied_tyre_forces(run: Run, S: RunSpectra, variant: Variant, speed_mps: float, rules: SpectralRules = RULES) -> TyreForces:
+def implied_tyre_forces(
+    run: Run, S: RunSpectra, variant: Variant, speed_mps: float, rules: SpectralRules = RULES
+) -> TyreForces:
     """The tyre forces the recordings imply through the (linear) model, over the run's kept window."""
     fs, n = S.fs, S.n
     y = np.array([run.channels[c] for c in S.channels]) - S.bias[:, None]
@@ -74,7 +76,10 @@ def implied_tyre_forces(run: Run, S: RunSpectra, variant: Variant, speed_mps: fl
     static = variant.model.info().static_load_n
     t = np.arange(L, n - L) / fs
     return TyreForces(
-        run.id, t, {"front": static[0] + dF[0, L : n - L], "rear": static[1] + dF[1, L : n - L]}, {"front": float(static[0]), "rear": float(static[1])}
+        run.id,
+        t,
+        {"front": static[0] + dF[0, L : n - L], "rear": static[1] + dF[1, L : n - L]},
+        {"front": float(static[0]), "rear": float(static[1])},
     )
 
 
@@ -94,11 +99,15 @@ def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules =
     return np.cumsum(out)[:n] > 0
 
 
-def coherence_in_band(run: Run, S: RunSpectra, c: str, d: str, band: tuple[float, float], rules: SpectralRules = RULES) -> float:
+def coherence_in_band(
+    run: Run, S: RunSpectra, c: str, d: str, band: tuple[float, float], rules: SpectralRules = RULES
+) -> float:
     """Mean magnitude-squared coherence of channels c and d over ``band`` (Welch, the rules' segment)."""
     from scipy import signal
 
     nper = int(min(S.n, round(rules.coherence_segment_s * S.fs)))
-    f, C = signal.coherence(run.channels[c] - run.channels[c].mean(), run.channels[d] - run.channels[d].mean(), fs=S.fs, nperseg=nper)
+    f, C = signal.coherence(
+        run.channels[c] - run.channels[c].mean(), run.channels[d] - run.channels[d].mean(), fs=S.fs, nperseg=nper
+    )
     m = (f >= band[0]) & (f < band[1])
     return float(np.mean(C[m])) if m.any() else math.nan

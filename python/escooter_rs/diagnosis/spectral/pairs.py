@@ -68,7 +68,9 @@ def fit_joint(
     return Joint(list(effects), f, rms(detail), detail)
 
 
-def passes(cand: Joint, ref: Joint, floor_fit: float, floor_held: float, delta_bic: float, rules: SpectralRules, held: bool) -> bool:
+def passes(
+    cand: Joint, ref: Joint, floor_fit: float, floor_held: float, delta_bic: float, rules: SpectralRules, held: bool
+) -> bool:
     """The acceptance rule for a further effect (or a pair) ``cand`` against ``ref``, on the noise-corrected gain.
 
     As the first effect's rule (a gain of ``accept_gain`` with the held-out run not worse, or half of
@@ -128,7 +130,11 @@ def best_pair(
             j = fit([a, b], [start], sa.fit.speeds)
             if j is None:
                 continue
-            ok = accept(j, ref, len(a.params) + len(b.params)) and accept(j, sa, len(b.params)) and accept(j, sb, len(a.params))
+            ok = (
+                accept(j, ref, len(a.params) + len(b.params))
+                and accept(j, sa, len(b.params))
+                and accept(j, sb, len(a.params))
+            )
             if ok and (best is None or j.fit.cost < best.fit.cost):
                 best = j
     return best

@@ -141,7 +141,11 @@ class SpectralDiagnosis:
             "warnings": list(self.case.warnings) + self.warnings,
             "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
             "method": self.method,
-            "not_identifiable": [{"effect": i.effect, "reason": i.reason} for i in self.identifiability if i.status not in (FITTED, EVIDENCE)],
+            "not_identifiable": [
+                {"effect": i.effect, "reason": i.reason}
+                for i in self.identifiability
+                if i.status not in (FITTED, EVIDENCE)
+            ],
             # FORMAT.md's key for physics outside the library: the dictionary's search needs the road.
             "found": [],
             "found_search": FOUND_SEARCH_NOT_RUN,
@@ -152,7 +156,9 @@ class SpectralDiagnosis:
                     "tyre_unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
                     "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2),
                     "compared": r in (self.used or [r]),
-                    "harmonic_power_ratio": {c: round(float(x), 2) for c, x in zip(self.spectra[r].channels, self.spectra[r].harmonic_ratio)},
+                    "harmonic_power_ratio": {
+                        c: round(float(x), 2) for c, x in zip(self.spectra[r].channels, self.spectra[r].harmonic_ratio)
+                    },
                 }
                 for r, t in self.tyre_forces.items()
             },
@@ -222,7 +228,9 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     terms = {r: P0.response(recal_variant, spectra[r], recal.speeds[r]) for r in ids}
     floor = {r: spectra[r].noise_floor(terms[r][0]) for r in ids}
     floor_rms = _rms(floor, used)
-    regions = locate_spectral([r for r in runs if r.id in used], spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000)
+    regions = locate_spectral(
+        [r for r in runs if r.id in used], spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000
+    )
     applicable = [e for e in LIBRARY if e.applies(case.model)]
     ident = {e.name: identifiability(case.model, e) for e in applicable}
     prior = _prior_ranks(applicable, regions, case)
@@ -253,7 +261,11 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
             )
             continue
         if idf.status != FITTED:
-            cands.append(SpectralCandidate(e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason))
+            cands.append(
+                SpectralCandidate(
+                    e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason
+                )
+            )
             continue
         Pe = Problem(case.model, [e], base_params, spectra, rules)
         try:
@@ -291,7 +303,11 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     top = fitted[0] if fitted else None
     if top is not None and (residual_left or low_residual):
         strong = top.score >= rules.accept_gain and top.validation_nrmse <= val_limit
-        held_ev = bool(held) and top.score >= 0.5 * rules.accept_gain and top.validation_nrmse <= (1 - rules.held_out_gain) * ref_val
+        held_ev = (
+            bool(held)
+            and top.score >= 0.5 * rules.accept_gain
+            and top.validation_nrmse <= (1 - rules.held_out_gain) * ref_val
+        )
         if (strong or held_ev) and not top.delta_bic > 0:
             top.accepted = True
             chosen = [by_name[top.effect]]
@@ -303,22 +319,45 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         floor_held = _rms(floor, held) if held else floor_fit
 
         def joint(effects: list[Effect], starts: list[dict[str, float]], speeds: dict[str, float]) -> Joint | None:
-            return fit_joint(case.model, effects, base_params, spectra, rules, starts, dict(recal.speeds, **speeds), fit_runs, held, _rms)
+            return fit_joint(
+                case.model,
+                effects,
+                base_params,
+                spectra,
+                rules,
+                starts,
+                dict(recal.speeds, **speeds),
+                fit_runs,
+                held,
+                _rms,
+            )
 
         def accept(cand: Joint, against: Joint, k: int) -> bool:
-            return passes(cand, against, floor_fit, floor_held, _delta_bic(cand.fit, against.fit, n_eff, k), rules, bool(held))
+            return passes(
+                cand, against, floor_fit, floor_held, _delta_bic(cand.fit, against.fit, n_eff, k), rules, bool(held)
+            )
 
         singles = {c.effect: Joint([by_name[c.effect]], fits[c.effect], c.validation_nrmse, c.detail) for c in fitted}
         extra: Joint | None = None
         if top is not None:
             if top.fit_nrmse > floor_level:
                 extra = on_top(
-                    singles[top.effect], [by_name[c.effect] for c in fitted if c.effect != top.effect], {k: v.fit for k, v in singles.items()}, joint, accept
+                    singles[top.effect],
+                    [by_name[c.effect] for c in fitted if c.effect != top.effect],
+                    {k: v.fit for k, v in singles.items()},
+                    joint,
+                    accept,
                 )
                 if extra is not None:
                     chosen = extra.effects
         else:
-            extra = best_pair([by_name[c.effect] for c in fitted if c.score > 0][:3], singles, Joint([], ref, ref_val, ref_detail), joint, accept)
+            extra = best_pair(
+                [by_name[c.effect] for c in fitted if c.score > 0][:3],
+                singles,
+                Joint([], ref, ref_val, ref_detail),
+                joint,
+                accept,
+            )
             if extra is not None:
                 chosen = extra.effects
         if len(chosen) > 1 and extra is not None:
@@ -336,7 +375,12 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         final = fit_from_starts(Pf, [start], recal.speeds, used)
         if final.mean_nrmse(used) > recal.mean_nrmse(used):
             # The refit on all runs must not end worse than the recalibrated baseline it extends.
-            final = fit_from_starts(Pf, [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})], recal.speeds, used)
+            final = fit_from_starts(
+                Pf,
+                [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})],
+                recal.speeds,
+                used,
+            )
         final = _complete(Pf, final, ids)
         final_variant = Pf.variant(final.params)
     else:
@@ -365,7 +409,11 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         S = spectra[r.id]
         G_f = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])[0]
         levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
-    warns = [w for S in spectra.values() for w in S.warnings] + mask_warnings + [lv.warning for lv in levels.values() if lv.warning]
+    warns = (
+        [w for S in spectra.values() for w in S.warnings]
+        + mask_warnings
+        + [lv.warning for lv in levels.values() if lv.warning]
+    )
     d = SpectralDiagnosis(
         case,
         effects,
@@ -382,7 +430,12 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         levels,
         spectra,
         chosen,
-        {"recalibrate": t1 - t0, "candidates": t2 - t1, "final": time.perf_counter() - t2, "total": time.perf_counter() - t0},
+        {
+            "recalibrate": t1 - t0,
+            "candidates": t2 - t1,
+            "final": time.perf_counter() - t2,
+            "total": time.perf_counter() - t0,
+        },
         warns,
         used,
     )
@@ -400,10 +453,14 @@ def _complete(P: Problem, f: SpectralFit, ids: list[str]) -> SpectralFit:
     sp = P.scan_speeds(f.params, dict(f.speeds, **{r: P.spectra[r].nominal_speed_mps for r in rest}), rest)
     nr, _ = P.evaluate(f.params, sp, rest)
     speeds, nrmse = {**f.speeds, **{r: sp[r] for r in rest}}, {**f.nrmse, **nr}
-    return SpectralFit(f.params, f.sigma, {r: speeds[r] for r in ids}, {r: nrmse[r] for r in ids}, f.cost, f.n_eval, f.fitted)
+    return SpectralFit(
+        f.params, f.sigma, {r: speeds[r] for r in ids}, {r: nrmse[r] for r in ids}, f.cost, f.n_eval, f.fitted
+    )
 
 
-def _prepare_masked(runs, case: Case, p0: dict[str, float], rules: SpectralRules) -> tuple[dict[str, RunSpectra], list[str], dict[str, bool]]:
+def _prepare_masked(
+    runs, case: Case, p0: dict[str, float], rules: SpectralRules
+) -> tuple[dict[str, RunSpectra], list[str], dict[str, bool]]:
     """Each run's spectra, with the stretches where a tyre unloads left out of the descriptor.
 
     The implied tyre forces (Newton's law on the recordings through the nominal baseline) mark where

@@ -76,7 +76,9 @@ def _plots(d: SpectralDiagnosis, out: Path) -> list[tuple[str, str]]:
         for i, (ax, c) in enumerate(zip(axes[:, 0], S.channels)):
             ax.plot(t[win], rec_t[i, win], "k", lw=0.9, label="recording (road band)")
             for label, _, _, col in models:
-                ax.plot(t[win], preds[label][i, win], color=col, lw=0.8, label=f"predicted from the other channels, {label}")
+                ax.plot(
+                    t[win], preds[label][i, win], color=col, lw=0.8, label=f"predicted from the other channels, {label}"
+                )
             ax.set_ylabel(f"{c}\nm/s²", fontsize=8)
         axes[0, 0].legend(fontsize=7, loc="upper right")
         axes[-1, 0].set_xlabel("t, s")
@@ -89,7 +91,13 @@ def _plots(d: SpectralDiagnosis, out: Path) -> list[tuple[str, str]]:
         fig, ax = plt.subplots(figsize=(9, 3))
         for label, _, _, col in models:
             E = S.loo_spectrum(terms[label][0], terms[label][2])
-            ax.semilogy(S.f_band, np.sum(np.abs(E) ** 2 / S.den[:, None], axis=0) + 1e-30, color=col, lw=0.8, label=f"residual, {label}")
+            ax.semilogy(
+                S.f_band,
+                np.sum(np.abs(E) ** 2 / S.den[:, None], axis=0) + 1e-30,
+                color=col,
+                lw=0.8,
+                label=f"residual, {label}",
+            )
         ax.set_xlabel("frequency, Hz")
         ax.set_ylabel("descriptor residual\n(all channels)")
         ax.legend(fontsize=7)
@@ -111,7 +119,14 @@ def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: 
     """The report's sections (shared with the mixed-case report)."""
     fit = j["fit"]
     nr_rows = [
-        [r, c, fit["baseline"]["nrmse"][r][c], fit["recalibrated"]["nrmse"][r][c], fit["final"]["nrmse"][r][c], j["noise_floor_nrmse"][r][c]]
+        [
+            r,
+            c,
+            fit["baseline"]["nrmse"][r][c],
+            fit["recalibrated"]["nrmse"][r][c],
+            fit["final"]["nrmse"][r][c],
+            j["noise_floor_nrmse"][r][c],
+        ]
         for r in fit["final"]["nrmse"]
         for c in fit["final"]["nrmse"][r]
     ]
@@ -142,7 +157,14 @@ def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: 
     par_rows = [[k, v, fit["final"]["sigma"].get(k, "")] for k, v in fit["final"]["params"].items()]
     ni_rows = [[x["effect"], x["reason"]] for x in j["not_identifiable"]]
     lvl_rows = [
-        [r, x["stated_class"], x["gd_n0_m3"], x["estimated_class"], "yes" if x["consistent_with_stated_class"] else "NO"] for r, x in j["road_level"].items()
+        [
+            r,
+            x["stated_class"],
+            x["gd_n0_m3"],
+            x["estimated_class"],
+            "yes" if x["consistent_with_stated_class"] else "NO",
+        ]
+        for r, x in j["road_level"].items()
     ]
     tb_rows = [[r, x["speed_kmh"]] for r, x in fit["final"]["time_base"].items()]
     imgs = "".join(

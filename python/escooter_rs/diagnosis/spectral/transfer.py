@@ -62,7 +62,9 @@ class AxleResponses:
         return H[: self.n_channels] * self.common[index], H[self.n_channels :]
 
 
-def axle_responses(variant: Variant, f_hz: np.ndarray, channels: Sequence[str], fs: float, model_json: str | None = None) -> AxleResponses:
+def axle_responses(
+    variant: Variant, f_hz: np.ndarray, channels: Sequence[str], fs: float, model_json: str | None = None
+) -> AxleResponses:
     """Front-only and rear-only responses from two core calls at delays ~0 and a quarter period of the top frequency.
 
     The frequency response is linear in the two inputs: with delays t1, t2 the core returns
@@ -84,7 +86,12 @@ def axle_responses(variant: Variant, f_hz: np.ndarray, channels: Sequence[str], 
 
 
 def responses(
-    variant: Variant, speed_mps: float, f_hz: np.ndarray, channels: Sequence[str], fs: float, model_json: str | None = None
+    variant: Variant,
+    speed_mps: float,
+    f_hz: np.ndarray,
+    channels: Sequence[str],
+    fs: float,
+    model_json: str | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(G: acquired channels x frequencies, m/s^2 per m of road; F: the two tyre force deviations, N/m), one core call."""
     H = _outputs(model_json or variant.model.to_json(), speed_mps, f_hz, list(channels) + list(TIRE_FORCES))
