@@ -52,7 +52,6 @@ PAIRS_2 = [
 #: and the parameter-errors-only control of the 5 s two-block runs.
 OUTSIDE = [
     "rear_runout2",
-    "front_runout1",
     "front_bump_stop",
     "rider_knee_friction",
     "bar_sensor_tilt",
@@ -79,6 +78,8 @@ EFFECTS = [
     *PAIRS,
     *OUTSIDE,
     *PAIRS_2,
+    # A wheel out of round whose angle at each run's start is its own.
+    "front_runout1",
 ]
 #: Effects whose strength the ladder varies, and the weakest rung of each ladder.
 MIN_STRENGTH = 0.3
