@@ -22,6 +22,12 @@ import numpy as np
 
 #: Model prefixes of the places a force term acts on.
 TYRE_PREFIX = {"front_tyre": "tire_front.", "rear_tyre": "tire_rear."}
+#: Model prefixes of the linear elements a force term may act on (docs/model.md, "Outside-physics
+#: terms"): the standing rider's legs, the hands' vertical element, the compliant stem. A place is
+#: offered only where the baseline has the element.
+ELEMENT_PREFIX = {"rider": "rider.", "hands": "rider.hand_arm.", "stem": "handlebar_flex."}
+#: Every place a force term acts on, with its model prefix.
+FORCE_PREFIX = {**TYRE_PREFIX, **ELEMENT_PREFIX}
 #: The wheel whose rotation a periodic term follows, for each place.
 WHEEL_OF = {"front_wheel": "front_tyre", "rear_wheel": "rear_tyre"}
 
@@ -165,6 +171,20 @@ FAMILIES: tuple[Family, ...] = (
         law="F = F_f tanh(d' / v0), d' the tyre's deflection rate, v0 = 0.01 m/s",
         physical_name="dry_friction",
         meaning="a force that follows the sign of the tyre's deflection rate (Coulomb-like friction in the radial deflection)",
+        readings=(Reading("friction_n", 1.0, "N", "friction force"),),
+        screen="impacts",
+    ),
+    Family(
+        name="element_dry_friction",
+        places=("rider", "hands", "stem"),
+        depends_on="deflection_rate",
+        params=(FamilyParam("friction_n", 0.0, 300.0, "N", (10.0, 40.0, 120.0), "friction force"),),
+        acts="model",
+        keys={"friction_n": "friction_n"},
+        fixed={"friction_v0_m_per_s": 0.01},
+        law="F = F_f tanh(e' / v0), e' the element's deflection rate (the rider's legs, the hands, the stem), v0 = 0.01 m/s",
+        physical_name="dry_friction",
+        meaning="a force that follows the sign of the element's deflection rate (Coulomb-like friction in a joint or a sliding fit)",
         readings=(Reading("friction_n", 1.0, "N", "friction force"),),
         screen="impacts",
     ),

@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import ScooterModel
+from ..model import BiodynamicRider, ScooterModel
 from .align import Alignment, Variant
 from .case import Case, Run
 from .effects import Effect, Signature
-from .families import FAMILIES, READINGS, TYRE_PREFIX, WHEEL_OF, Family
+from .families import ELEMENT_PREFIX, FAMILIES, FORCE_PREFIX, READINGS, TYRE_PREFIX, WHEEL_OF, Family
 from .params import Param
 
 #: The channels a force at a tyre shows in (hubs and deck; the handlebar rides on the stem).
@@ -78,7 +78,7 @@ def geometry(case: Case, channel: str) -> tuple[float, float, float]:
 
 def model_values(family: Family, tyre: str, p: dict[str, float]) -> dict[str, float]:
     """The core's keys (docs/model.md, "Outside-physics terms") a force family's parameters ``p`` set on ``tyre``."""
-    prefix = TYRE_PREFIX[tyre]
+    prefix = FORCE_PREFIX[tyre]
     if family.depends_on == "wheel_rotation":
         # a sin(x/R + phi) = a cos(phi) sin(x/R) + a sin(phi) cos(x/R): fitted as the (sine, cosine)
         # parts, which enter linearly and have no wrap-around, reported as amplitude and phase.
@@ -195,6 +195,16 @@ def _measurement_term(family: Family, channel: str, geom: tuple[float, float, fl
     return Term(family, f"sensor:{channel}", effect, (), channel)
 
 
+def has_element(model: ScooterModel, place: str) -> bool:
+    """Whether ``model`` has the linear element at ``place`` (a biodynamic rider's legs, its hands, a compliant stem)."""
+    rider = model.rider
+    if place == "rider":
+        return isinstance(rider, BiodynamicRider)
+    if place == "hands":
+        return isinstance(rider, BiodynamicRider) and rider.hand_arm is not None
+    return model.handlebar_flex is not None
+
+
 def terms(case: Case, families: tuple[Family, ...] = FAMILIES) -> list[Term]:
     """Every family at every place the case has (a runout needs the wheel's radius; a sensor term, its channel)."""
     out = []
@@ -203,6 +213,8 @@ def terms(case: Case, families: tuple[Family, ...] = FAMILIES) -> list[Term]:
             if place == "sensor:*":
                 out += [_measurement_term(fam, c, geometry(case, c)) for c in case.channels]
             elif fam.depends_on == "wheel_rotation" and wheel_radius_m(case, WHEEL_OF[place]) is None:
+                continue
+            elif place in ELEMENT_PREFIX and not has_element(case.model, place):
                 continue
             else:
                 out.append(_force_term(fam, place, case))

@@ -365,3 +365,37 @@ def test_runout_start_reads_each_runs_wheel_angle_and_the_shared_amplitude() -> 
             start["wheel_runout@front_wheel.runout1_cos_m"], start["wheel_runout@front_wheel.runout1_sin_m"]
         )
         assert math.remainder(got - angle, 2 * math.pi) == pytest.approx(0.0, abs=0.05)
+
+
+def test_element_friction_is_offered_only_at_elements_the_baseline_has() -> None:
+    """A rigid rider has no legs, hands or stem to rub: no element term; a biodynamic rider with hands
+    and a compliant stem gets one at each, setting that element's own keys in the core."""
+    from escooter_rs.model import HandlebarFlex, biodynamic_rider
+
+    _, _, _, sim = _rigid_frame()
+    rigid = _case(sim)
+    assert not [t for t in terms(rigid) if t.family.name == "element_dry_friction"]
+    rider = biodynamic_rider(74.0, hands=True)
+    assert rider.hand_arm is not None
+    model = rigid.model.replace(rider=rider, handlebar_flex=HandlebarFlex(0.3, 1.5e4, 5.0))
+    case = Case(rigid.name, rigid.path, rigid.baseline, model, rigid.runs)
+    made = {t.place: t for t in terms(case) if t.family.name == "element_dry_friction"}
+    assert set(made) == {"rider", "hands", "stem"}
+    for place, key in (
+        ("rider", "rider.friction_n"),
+        ("hands", "rider.hand_arm.friction_n"),
+        ("stem", "handlebar_flex.friction_n"),
+    ):
+        t = made[place]
+        v = t.effect.extend(model, {t.effect.params[0].name: 25.0})
+        assert v.model.get(key) == 25.0 and v.model.get(key.replace("friction_n", "friction_v0_m_per_s")) == 0.01
+        others = [
+            k
+            for _, k in (
+                ("r", "rider.friction_n"),
+                ("h", "rider.hand_arm.friction_n"),
+                ("s", "handlebar_flex.friction_n"),
+            )
+            if k != key
+        ]
+        assert all(v.model.get(k) == 0.0 for k in others)
