@@ -28,6 +28,7 @@ import numpy as np
 
 from ..case import Case
 from .pipeline import SpectralDiagnosis, run_spectral_diagnosis
+from .report import PAGE_STYLE
 from .rules import RULES
 
 
@@ -79,14 +80,16 @@ class MixedDiagnosis:
         self.effects = names
         self._jm, self._ju = jm, ju
         parts = [
-            f"This case mixes {len(self.measured.case.runs)} run(s) on measured roads, compared in the time domain, and "
-            f"{len(self.unmeasured.case.runs)} on roads nobody measured, compared on what does not depend on the profile."
+            f"This case mixes {len(self.measured.case.runs)} run(s) on measured roads, compared in the time domain, "
+            f"and {len(self.unmeasured.case.runs)} on roads nobody measured, compared on what does not depend on the "
+            "profile."
         ]
         parts.append(f"Measured runs: {', '.join(jm['effects']) or '[]'}. {jm['explanation']}")
         parts.append(f"Unmeasured runs: {', '.join(ju['effects']) or '[]'}. {ju['explanation']}")
         if self.contradicted:
             parts.append(
-                f"Left out: {', '.join(self.contradicted)}, named by one kind of run but making the other kind's held-out run worse."
+                f"Left out: {', '.join(self.contradicted)}, named by one kind of run but making the other kind's "
+                "held-out run worse."
             )
         self.explanation = " ".join(parts)
 
@@ -126,9 +129,11 @@ class MixedDiagnosis:
             "final_nrmse": round(
                 _rms([v for ch in {**va["nrmse"]["final"], **vb["nrmse"]["final"]}.values() for v in ch.values()]), 4
             ),
-            "rule": "measured runs in the time domain, unmeasured runs on the leave-one-channel-out descriptor; the answer is the union of the "
-            "effects either side names, less any the other side fitted and found to make its held-out run worse "
-            f"(> {RULES.validation_slack} x its recalibrated baseline)",
+            "rule": (
+                "measured runs in the time domain, unmeasured runs on the leave-one-channel-out descriptor; the "
+                "answer is the union of the effects either side names, less any the other side fitted and found to "
+                f"make its held-out run worse (> {RULES.validation_slack} x its recalibrated baseline)"
+            ),
             "measured": va,
             "unmeasured": vb,
             "noise_floor_rms_nrmse": round(_rms([va["noise_floor_rms_nrmse"], vb["noise_floor_rms_nrmse"]]), 4),
@@ -176,7 +181,9 @@ class MixedDiagnosis:
         j = self.to_json()
         (out / "diagnosis.json").write_text(json.dumps(j, indent=1, default=float))
         imgs = "".join(
-            f'<figure><img alt="{html.escape(p.name)}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}"><figcaption>{html.escape(sub)}/{html.escape(p.name)}</figcaption></figure>'
+            f'<figure><img alt="{html.escape(p.name)}" '
+            f'src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
+            f"<figcaption>{html.escape(sub)}/{html.escape(p.name)}</figcaption></figure>"
             for sub, paths in (("measured", pm), ("unmeasured", pu))
             for k, p in paths.items()
             if str(p).endswith(".png")
@@ -186,11 +193,14 @@ class MixedDiagnosis:
             for r, ch in j["fit"]["recalibrated"]["nrmse"].items()
             for c, v in ch.items()
         )
-        page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Diagnosis {html.escape(self.case.name)}</title>
-<style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #bbb;padding:2px 6px}}img{{max-width:100%}}</style></head><body>
-<h1>Diagnosis of case {html.escape(self.case.name)} (measured and unmeasured runs)</h1>
-<p><b>Effects:</b> {html.escape(", ".join(self.effects) or "none (recalibration only)")}</p><p>{html.escape(self.explanation)}</p>
-<p>Per kind of run: <a href="measured/report.html">measured runs (time domain)</a>, <a href="unmeasured/report.html">unmeasured runs (spectral)</a>.</p>
+        effects = html.escape(", ".join(self.effects) or "none (recalibration only)")
+        name = html.escape(self.case.name)
+        page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Diagnosis {name}</title>
+<style>{PAGE_STYLE}</style></head><body>
+<h1>Diagnosis of case {name} (measured and unmeasured runs)</h1>
+<p><b>Effects:</b> {effects}</p><p>{html.escape(self.explanation)}</p>
+<p>Per kind of run: <a href="measured/report.html">measured runs (time domain)</a>, \
+<a href="unmeasured/report.html">unmeasured runs (spectral)</a>.</p>
 <h2>NRMSE per run and channel (time-domain NRMSE for measured runs, leave-one-channel-out for unmeasured ones)</h2>
 <table><tr><th>run</th><th>channel</th><th>recalibrated</th><th>final</th></tr>{rows}</table>
 <h2>Plots</h2>{imgs}</body></html>"""

@@ -168,19 +168,40 @@ def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: 
     ]
     tb_rows = [[r, x["speed_kmh"]] for r, x in fit["final"]["time_base"].items()]
     imgs = "".join(
-        f'<figure><img alt="{html.escape(cap)}" src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}"><figcaption>{html.escape(cap)}</figcaption></figure>'
+        f'<figure><img alt="{html.escape(cap)}" '
+        f'src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}">'
+        f"<figcaption>{html.escape(cap)}</figcaption></figure>"
         for n, cap in plots
     )
+    loc_cols = ["run", "channel vs", "band, Hz", "peak, Hz", "share of residual", "recorded / predicted", "coherence"]
+    cand_cols = [
+        "effect",
+        "status",
+        "score (fit gain)",
+        "fit NRMSE",
+        "validation NRMSE",
+        "accepted",
+        "params / evidence",
+    ]
+    lvl_cols = ["run", "stated class", "Gd(n0), m³", "estimated class", "consistent"]
+    nr_cols = ["run", "channel", "baseline", "recalibrated", "final", "noise floor"]
     return f"""<p><b>Method:</b> {html.escape(j["method"])}. {html.escape(fit["descriptor"])}.</p>
-<h2>Located residual (recalibrated baseline)</h2>{_table(loc_rows, ["run", "channel vs", "band, Hz", "peak, Hz", "share of residual", "recorded / predicted", "coherence"])}
-<h2>Candidates</h2>{_table(cand_rows, ["effect", "status", "score (fit gain)", "fit NRMSE", "validation NRMSE", "accepted", "params / evidence"])}
+<h2>Located residual (recalibrated baseline)</h2>{_table(loc_rows, loc_cols)}
+<h2>Candidates</h2>{_table(cand_rows, cand_cols)}
 <p>Validation: {html.escape(json.dumps(fit["validation"]))}</p>
 <h2>Not testable on roads nobody measured</h2>{_table(ni_rows, ["effect", "why"])}
 <h2>Final parameters (1σ, Gauss–Newton)</h2>{_table(par_rows, ["parameter", "value", "σ"])}
 <h2>Speeds (from the wheelbase delay)</h2>{_table(tb_rows, ["run", "speed, km/h"])}
-<h2>Road level implied through the final model</h2>{_table(lvl_rows, ["run", "stated class", "Gd(n0), m³", "estimated class", "consistent"])}
-<h2>Leave-one-channel-out NRMSE per run and channel</h2>{_table(nr_rows, ["run", "channel", "baseline", "recalibrated", "final", "noise floor"])}
+<h2>Road level implied through the final model</h2>{_table(lvl_rows, lvl_cols)}
+<h2>Leave-one-channel-out NRMSE per run and channel</h2>{_table(nr_rows, nr_cols)}
 <h2>Plots</h2>{imgs}"""
+
+
+#: The pages' style sheet.
+PAGE_STYLE = (
+    "body{font-family:sans-serif;max-width:1000px;margin:auto}table{border-collapse:collapse;font-size:12px}"
+    "td,th{border:1px solid #bbb;padding:2px 6px}img{max-width:100%}"
+)
 
 
 def write_spectral_report(d: SpectralDiagnosis, out_dir: str | Path) -> dict[str, Path]:
@@ -194,7 +215,7 @@ def write_spectral_report(d: SpectralDiagnosis, out_dir: str | Path) -> dict[str
         plots = []
     effects = ", ".join(d.effects) if d.effects else "none (recalibration only)"
     page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Diagnosis {html.escape(d.case.name)}</title>
-<style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #bbb;padding:2px 6px}}img{{max-width:100%}}</style></head><body>
+<style>{PAGE_STYLE}</style></head><body>
 <h1>Diagnosis of case {html.escape(d.case.name)}</h1>
 <p><b>Effects:</b> {html.escape(effects)}</p><p>{html.escape(d.explanation)}</p>
 {body_html(d, j, plots, out)}
