@@ -89,7 +89,8 @@ class Variant:
     start of a pass (or was lifted, or pushed back) meets the road at an angle of its own each run,
     as unknown as the run's time offset."""
     step_divisor: int = 1
-    """The RK4 step is ``dt_for(fs) / step_divisor``: 2 is the same simulation at half the step (the numerics floor's check)."""
+    """The RK4 step is ``dt_for(fs) / step_divisor``: 2 is the same simulation at half the step (the numerics floor's
+    check)."""
 
 
 @dataclass(frozen=True)
@@ -140,7 +141,8 @@ def simulate_many(items: Sequence[tuple[Variant, Run, Alignment]]) -> list[dict[
 
 
 def _read(variant: Variant, sim: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The channels as the variant's sensors read them: each measurement term added to its channel (a new dict and arrays)."""
+    """The channels as the variant's sensors read them: each measurement term added to its channel (a new dict and
+    arrays)."""
     from .families import READINGS
 
     out = dict(sim)
@@ -164,7 +166,8 @@ def clear_simulation_cache() -> None:
 
 
 def road_phased(variant: Variant, run: Run, al: Alignment) -> ScooterModel:
-    """The variant's model for one job: each road-referred runout phase shifted by the wheel's start abscissa and its angle in the run.
+    """The variant's model for one job: each road-referred runout phase shifted by the wheel's start abscissa and its
+    angle in the run.
 
     h = a sin((x_road / R + delta) + phi) with x_road = x_start + rolled is
     a sin(rolled / R + phi + x_start / R + delta) (and n (x_start / R + delta) for the n-th harmonic),
@@ -247,7 +250,8 @@ def simulate_run(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndar
 
 
 def simulate_run_reference(variant: Variant, run: Run, al: Alignment) -> dict[str, np.ndarray]:
-    """The same through the general one-run :func:`escooter_rs.simulate` (every step, no batching): the check of the batch path.
+    """The same through the general one-run :func:`escooter_rs.simulate` (every step, no batching): the check of the
+    batch path.
 
     Ideal sensors only: the sensor dynamics exist in the batch path alone (checked in the core's tests).
     """
@@ -364,7 +368,8 @@ def coarse_align_many(
 
 
 def _magnitude(y: np.ndarray) -> np.ndarray:
-    """The channels' summed normalised magnitude of ``y`` (samples, channels), bias removed: 1 where every channel peaks."""
+    """The channels' summed normalised magnitude of ``y`` (samples, channels), bias removed: 1 where every channel
+    peaks."""
     return np.sum(np.abs(y) / (np.max(np.abs(y), axis=0) + 1e-12), axis=1)
 
 

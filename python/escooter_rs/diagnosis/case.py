@@ -154,8 +154,8 @@ def _road_statistics(file: Path, rm: dict[str, Any], where: str) -> RoadStatisti
     if not isinstance(st, dict):
         raise _err(
             file,
-            f"field `{where}road` is absent, so `{key}` must be an object "
-            "{iso8608_class, waviness, band_cycle_per_m} (a run needs a road file or the statistics of a road nobody measured)",
+            f"field `{where}road` is absent, so `{key}` must be an object {{iso8608_class, waviness, "
+            f"band_cycle_per_m}} (a run needs a road file or the statistics of a road nobody measured)",
             column=key,
         )
     cls = st.get("iso8608_class")
@@ -310,14 +310,16 @@ def load_case(case_dir: str | Path) -> Case:
         if road.x_m[0] > x_start:
             raise _err(
                 rp,
-                f"column x_m: the road starts at {road.x_m[0]:.3f} m, after the rear contact's start ({x_start:.3f} m = front_wheel_start_x_m − wheelbase − margin)",
+                f"column x_m: the road starts at {road.x_m[0]:.3f} m, after the rear contact's start ({x_start:.3f} m "
+                "= front_wheel_start_x_m − wheelbase − margin)",
                 column="x_m",
                 row=2,
             )
         if road.x_m[-1] < x_end:
             raise _err(
                 rp,
-                f"column x_m: the road ends at {road.x_m[-1]:.3f} m, before the front contact's end ({x_end:.3f} m at the run's duration + margin)",
+                f"column x_m: the road ends at {road.x_m[-1]:.3f} m, before the front contact's end ({x_end:.3f} m at "
+                "the run's duration + margin)",
                 column="x_m",
                 row=len(road.x_m) + 1,
             )

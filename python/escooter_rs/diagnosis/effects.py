@@ -45,11 +45,13 @@ class Signature:
     def __post_init__(self) -> None:
         if self.channels is not None and not set(self.channels) <= set(SENSOR_CHANNELS):
             raise ValueError(
-                f"Signature.channels: unknown channel(s) {sorted(set(self.channels) - set(SENSOR_CHANNELS))} (known: {', '.join(SENSOR_CHANNELS)})"
+                f"Signature.channels: unknown channel(s) {sorted(set(self.channels) - set(SENSOR_CHANNELS))} (known: "
+                f"{', '.join(SENSOR_CHANNELS)})"
             )
         if self.windows is not None and not set(self.windows) <= set(WINDOWS):
             raise ValueError(
-                f"Signature.windows: unknown window(s) {sorted(set(self.windows) - set(WINDOWS))} (known: {', '.join(WINDOWS)})"
+                f"Signature.windows: unknown window(s) {sorted(set(self.windows) - set(WINDOWS))} (known: "
+                f"{', '.join(WINDOWS)})"
             )
         lo, hi = self.band_hz
         if not 0 <= lo < hi:
@@ -88,9 +90,11 @@ class Effect:
     shows: str
     """How it shows in the recordings, in a phrase."""
     signature: Signature
-    """Where it should show among the located regions (required: a forgotten signature is an error, not match-everything)."""
+    """Where it should show among the located regions (required: a forgotten signature is an error, not
+    match-everything)."""
     evidence: Callable[[Case, dict[str, float], Rules], Evidence] | None
-    """Its test on the recordings themselves, (case, per-channel bias, rules) -> :class:`Evidence`; None: the signature is the only prior evidence."""
+    """Its test on the recordings themselves, (case, per-channel bias, rules) -> :class:`Evidence`; None: the signature
+    is the only prior evidence."""
     data_starts: Callable[[list, dict, dict], list[dict[str, float]]] | None = None
     """Extra starting points read off the recalibrated residual: (runs, sims, bias) -> starts."""
 
@@ -105,7 +109,8 @@ class Effect:
                 raise ValueError(f"effect {self.name!r}: start {s!r} must set exactly its parameters {names}")
 
     def signature_score(self, regions: list[dict], case: Case, bias: dict[str, float], rules: Rules) -> float:
-        """Share of the recalibrated residual where the signature says the effect should be (0-1); 1 with decisive evidence."""
+        """Share of the recalibrated residual where the signature says the effect should be (0-1); 1 with decisive
+        evidence."""
         if self.evidence is not None and self.evidence(case, bias, rules).decisive:
             return 1.0
         return float(sum(g["share_of_residual"] for g in regions if self.signature.matches(g)))
@@ -257,7 +262,8 @@ def residual_peak_hz(runs, sims: dict, bias: dict, channel: str, lo_hz: float, h
 
 
 def _flex_starts(runs, sims: dict, bias: dict) -> list[dict[str, float]]:
-    """Starts at the handlebar residual's spectral peak: a lightly damped mode's basin is too narrow for a fixed grid."""
+    """Starts at the handlebar residual's spectral peak: a lightly damped mode's basin is too narrow for a fixed
+    grid."""
     f = residual_peak_hz(runs, sims, bias, "handlebar_az", 10.0, 90.0)
     if f is None:
         return []
@@ -473,8 +479,14 @@ LIBRARY: list[Effect] = [
         ],
         applies=lambda m: isinstance(m.rider, BiodynamicRider) and m.rider.hand_arm is None,
         extend=_hand_arm,
-        physics="the hands' spring-dampers: vertical between handlebar and the rider's upper body, fore-aft resisting the handlebar's fore-aft motion (the scooter's pitch)",
-        shows="handlebar and deck residual at the rider's upper-body mode (4-12 Hz), and a better-damped pitch (hub channels in opposition)",
+        physics=(
+            "the hands' spring-dampers: vertical between handlebar and the rider's upper body, fore-aft "
+            "resisting the handlebar's fore-aft motion (the scooter's pitch)"
+        ),
+        shows=(
+            "handlebar and deck residual at the rider's upper-body mode (4-12 Hz), and a better-damped pitch (hub "
+            "channels in opposition)"
+        ),
         signature=Signature(None, None, (0.0, 40.0)),
         evidence=None,
     ),

@@ -144,8 +144,11 @@ FAMILIES: tuple[Family, ...] = (
             "runout2_sin_m": "runout2_m",
             "runout2_cos_m": "runout2_phase_rad",
         },
-        law="h_extra(x) = a1 sin(u + phi1) + a2 sin(2u + phi2), u = x/R + delta_run, x the road abscissa of the wheel's contact, R its radius, "
-        "delta_run the wheel's angle in each run (fitted per run, as its time offset is)",
+        law=(
+            "h_extra(x) = a1 sin(u + phi1) + a2 sin(2u + phi2), u = x/R + delta_run, x the road abscissa of the "
+            "wheel's contact, R its radius, delta_run the wheel's angle in each run (fitted per run, as its time "
+            "offset is)"
+        ),
         physical_name="wheel_out_of_round",
         meaning="the wheel is not round: the tyre sees an extra road height once (and twice) per revolution",
         readings=(
@@ -164,7 +167,10 @@ FAMILIES: tuple[Family, ...] = (
         fixed={"friction_v0_m_per_s": 0.01},
         law="F = F_f tanh(d' / v0), d' the tyre's deflection rate, v0 = 0.01 m/s",
         physical_name="dry_friction",
-        meaning="a force that follows the sign of the tyre's deflection rate (Coulomb-like friction in the radial deflection)",
+        meaning=(
+            "a force that follows the sign of the tyre's deflection rate (Coulomb-like friction in the radial "
+            "deflection)"
+        ),
         readings=(Reading("friction_n", 1.0, "N", "friction force"),),
         screen="impacts",
     ),
@@ -236,7 +242,9 @@ FAMILIES: tuple[Family, ...] = (
         measurement="pitch_offset",
         law="a_read = a_z(x + dx) = a_z(x) + dx theta'', theta'' the frame's pitch acceleration",
         physical_name="misplaced_sensor",
-        meaning="the sensor sits fore or aft of where the baseline says: it reads part of the frame's pitch acceleration",
+        meaning=(
+            "the sensor sits fore or aft of where the baseline says: it reads part of the frame's pitch acceleration"
+        ),
         readings=(Reading("offset_m", 1e3, "mm", "fore-aft offset"),),
         screen="regression",
     ),
@@ -247,7 +255,10 @@ FAMILIES: tuple[Family, ...] = (
         params=(FamilyParam("tilt_rad", -0.6, 0.6, "rad", (0.0,), "tilt of the sensor's axis in the pitch plane"),),
         acts="measurement",
         measurement="tilt",
-        law="a_read = cos(alpha) a_z + sin(alpha) a_x, a_x = -h theta'' the point's fore-aft acceleration (h its height)",
+        law=(
+            "a_read = cos(alpha) a_z + sin(alpha) a_x, a_x = -h theta'' the point's fore-aft acceleration (h its "
+            "height)"
+        ),
         physical_name="tilted_sensor",
         meaning="the sensor's axis is tilted: it reads part of its point's fore-aft acceleration",
         readings=(Reading("tilt_rad", 180.0 / math.pi, "deg", "tilt"),),

@@ -49,7 +49,8 @@ class Term:
 
 
 def wheel_radius_m(case: Case, tyre: str) -> float | None:
-    """The wheel's radius from the case's baseline (FORMAT.md ``front_wheel.radius_m``), None where the case has none."""
+    """The wheel's radius from the case's baseline (FORMAT.md ``front_wheel.radius_m``), None where the case has
+    none."""
     section = case.baseline.get("front_wheel" if tyre == "front_tyre" else "rear_wheel", {})
     r = section.get("radius_m") if isinstance(section, dict) else None
     return float(r) if isinstance(r, (int, float)) and r > 0 else None
@@ -372,7 +373,8 @@ def si_parameters(
 
 
 def term_curve(fam: Family, si: dict[str, float]) -> tuple[np.ndarray, np.ndarray, str, str]:
-    """(x, y, x label, y label): a found term (its family, its SI parameters) against its variable, for the report's plot."""
+    """(x, y, x label, y label): a found term (its family, its SI parameters) against its variable, for the report's
+    plot."""
     if fam.depends_on == "wheel_rotation":
         phi = np.linspace(0.0, 2 * math.pi, 361)
         h = si.get("runout1_m", 0.0) * np.sin(phi + si.get("runout1_phase_rad", 0.0)) + si.get(

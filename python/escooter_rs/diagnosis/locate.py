@@ -104,7 +104,8 @@ def locate(
 
 
 def explained(regions: list[dict], after: list[dict]) -> list[dict]:
-    """``regions`` (of a model without the accepted effects) with what the final model leaves and removes in each window.
+    """``regions`` (of a model without the accepted effects) with what the final model leaves and removes in each
+    window.
 
     ``after``: the final model's regions (same windows). Adds ``final_window_share`` (the final
     model's residual in the window, as a share of the total in ``regions``) and ``explained_share``

@@ -19,7 +19,8 @@ from .case import Case, Run
 from .params import Param
 from .rules import DEFAULT_RULES, Rules
 
-#: Encoded unit of the event-time shift (its bounds: ``Rules.fit_tref_half_range_s``; the speed's: ``Rules.fit_speed_span``).
+#: Encoded unit of the event-time shift (its bounds: ``Rules.fit_tref_half_range_s``; the speed's:
+#: ``Rules.fit_speed_span``).
 TAU_SCALE_S = 0.01
 #: Encoded units: factors as log(f) / LOG_UNIT, offsets in TAU_SCALE_S. With DIFF_STEP the finite
 #: differences move a factor by 0.5 % and an offset by 0.5 ms. The offset step must span several RK4
@@ -212,7 +213,8 @@ def fit(
         return last["res"]
 
     def jac(x):
-        """Forward differences, every column's simulations in one batch (a time-base column re-simulates only its run)."""
+        """Forward differences, every column's simulations in one batch (a time-base column re-simulates only its
+        run)."""
         f0 = fun(x)
         base_sims = last["sims"]
         assert isinstance(base_sims, dict)

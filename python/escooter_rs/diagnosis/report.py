@@ -56,7 +56,8 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         written.append(
             (
                 name,
-                f"{r.id}: the recording (black, on top) against the baseline as given (red) and the final model (blue), per channel",
+                f"{r.id}: the recording (black, on top) against the baseline as given (red) and the final model "
+                "(blue), per channel",
             )
         )
         fig, ax = plt.subplots(figsize=(10, 3))
@@ -74,7 +75,8 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         written.append(
             (
                 name,
-                f"{r.id}: residual power spectrum (recording − model) of the recalibrated baseline and of the final model",
+                f"{r.id}: residual power spectrum (recording − model) of the recalibrated baseline and of the final "
+                "model",
             )
         )
     written += _found_plots(d, out, plt)
@@ -129,7 +131,8 @@ def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
         written.append(
             (
                 name,
-                f"{r.id} {c}, where the found terms matter most: the recording (black) against the final model with them (blue) and without them (red)",
+                f"{r.id} {c}, where the found terms matter most: the recording (black) against the final model with "
+                "them (blue) and without them (red)",
             )
         )
     return written
@@ -226,15 +229,16 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
     if j["effects"] == ["unexplained"] and not j["found"]:
         tried = [c for c in d.candidates if c.effect not in _library_names()]
         where = "; ".join(
-            f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, {g['band_hz'][0]:g}-{g['band_hz'][1]:g} Hz, "
-            f"{g['share_of_residual']:.0%} of the residual energy"
+            f"{g['run']} {g['channel']}, {g['event']} {g['t_start_s']:.2f}-{g['t_end_s']:.2f} s, "
+            f"{g['band_hz'][0]:g}-{g['band_hz'][1]:g} Hz, {g['share_of_residual']:.0%} of the residual energy"
             for g in d.located[:5]
         )
         out.append(
             (
                 "Nothing found explains the residual",
-                f"<p>No library effect and no term of the dictionary ({len(tried)} tried: {html.escape(', '.join(c.effect for c in tried) or 'none passed the screen')}) "
-                f"explains what is left. It lives in: {html.escape(where)}.</p>",
+                f"<p>No library effect and no term of the dictionary ({len(tried)} tried: "
+                f"{html.escape(', '.join(c.effect for c in tried) or 'none passed the screen')}) explains what is "
+                f"left. It lives in: {html.escape(where)}.</p>",
             )
         )
     tl = j.get("time_local")
@@ -272,16 +276,19 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     [
                         (
                             "part that fits",
-                            "the part of the run (before or after its middle) that the baseline's factors, recalibrated on that part alone, fit best",
+                            "the part of the run (before or after its middle) that the baseline's factors, "
+                            "recalibrated on that part alone, fit best",
                         ),
                         ("local NRMSE", "NRMSE of the part against its own signal, the noise removed"),
                         (
                             "other part under its parameters",
-                            "the other part simulated with those parameters: much worse while the part that fits is at the numerics level means a change during the run",
+                            "the other part simulated with those parameters: much worse while the part that fits is "
+                            "at the numerics level means a change during the run",
                         ),
                         (
                             "departs at",
-                            "where the residual under the fitting part's parameters leaves that part's level (on an obstacle run, the change may be earlier: it shows at the next obstacle)",
+                            "where the residual under the fitting part's parameters leaves that part's level (on an "
+                            "obstacle run, the change may be earlier: it shows at the next obstacle)",
                         ),
                     ],
                 ),
@@ -311,11 +318,13 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     [
                         (
                             "window",
-                            "event window of the run: approach, front impact, rear impact, free decay (obstacle runs) or the whole random road",
+                            "event window of the run: approach, front impact, rear impact, free decay (obstacle "
+                            "runs) or the whole random road",
                         ),
                         (
                             "without it",
-                            "residual energy of the final model with the accepted effects removed (its factors kept), as a share of that model's whole residual",
+                            "residual energy of the final model with the accepted effects removed (its factors "
+                            "kept), as a share of that model's whole residual",
                         ),
                         ("final model", "what the final model leaves in the same window, on the same scale"),
                         (
@@ -348,11 +357,13 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 [
                     (
                         "share of residual",
-                        "this region's part of the whole case's residual energy (weighted as in the fit, so all regions add to 100 %)",
+                        "this region's part of the whole case's residual energy (weighted as in the fit, so all "
+                        "regions add to 100 %)",
                     ),
                     (
                         "|rec|/|model|",
-                        "recording's over the model's spectral amplitude in the window and band: > 1 the recording has energy the model lacks, < 1 the model rings where the recording does not",
+                        "recording's over the model's spectral amplitude in the window and band: > 1 the recording "
+                        "has energy the model lacks, < 1 the model rings where the recording does not",
                     ),
                 ],
             ),
@@ -401,38 +412,45 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 [
                     (
                         "round",
-                        "forward selection: round 1 fits every applicable effect on top of the recalibrated baseline; each later round every remaining one on top of the effects accepted so far",
+                        "forward selection: round 1 fits every applicable effect on top of the recalibrated "
+                        "baseline; each later round every remaining one on top of the effects accepted so far",
                     ),
                     (
                         "signature rank",
-                        "order by where the effect should show (channels, windows, band) in the residual, before any fit (1 = the signature points to it first)",
+                        "order by where the effect should show (channels, windows, band) in the residual, before any "
+                        "fit (1 = the signature points to it first)",
                     ),
                     (
                         "reference, fit runs",
-                        "RMS NRMSE on the fit runs of the round's reference: the model accepted so far, refitted the same way as every candidate",
+                        "RMS NRMSE on the fit runs of the round's reference: the model accepted so far, refitted the "
+                        "same way as every candidate",
                     ),
                     (
                         "fit runs",
-                        "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters fitted together)",
+                        "RMS NRMSE on the fit runs with the candidate added (baseline factors and its parameters "
+                        "fitted together)",
                     ),
                     (
                         "without the effect",
-                        "RMS NRMSE on the fit runs of the candidate's own fit with its effect taken out (the fitted factors and time bases kept): "
-                        "below the reference, part of the fall is a better fit of the factors, not the effect",
+                        "RMS NRMSE on the fit runs of the candidate's own fit with its effect taken out (the fitted "
+                        "factors and time bases kept): below the reference, part of the fall is a better fit of the "
+                        "factors, not the effect",
                     ),
                     (
                         "score",
-                        "relative fall of the fit runs' RMS NRMSE against the reference or, where lower, the fit without the effect (the effect's own part of the gain); "
-                        "'not fitted': its best starting point already costs more than "
-                        f"{d.rules.hopeless_cost_ratio:g} x the reference",
+                        "relative fall of the fit runs' RMS NRMSE against the reference or, where lower, the fit "
+                        "without the effect (the effect's own part of the gain); 'not fitted': its best starting "
+                        f"point already costs more than {d.rules.hopeless_cost_ratio:g} x the reference",
                     ),
                     (
                         "reference, held out / held out",
-                        "RMS NRMSE of the held-out run (never fitted) under the reference / the candidate, with its parameters frozen and only the run's own speed and offset fitted",
+                        "RMS NRMSE of the held-out run (never fitted) under the reference / the candidate, with its "
+                        "parameters frozen and only the run's own speed and offset fitted",
                     ),
                     (
                         "ΔBIC",
-                        "Schwarz criterion of the candidate minus the reference's on the fit runs; negative favours the candidate",
+                        "Schwarz criterion of the candidate minus the reference's on the fit runs; negative favours "
+                        "the candidate",
                     ),
                     ("accepted", "the rule: " + fit["validation"]["rule"]),
                 ],
@@ -456,7 +474,8 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     [
                         (
                             "held-out run",
-                            "the last run, never used to fit any model: its speed and time offset are fitted, nothing else",
+                            "the last run, never used to fit any model: its speed and time offset are fitted, "
+                            "nothing else",
                         ),
                     ],
                 ),
@@ -490,12 +509,14 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 [
                     (
                         "σ (optimistic)",
-                        "1-sigma from the Gauss-Newton covariance; it treats the residual's samples as independent while an impact response's are correlated over ~10 samples, "
-                        "so the true uncertainty is larger (about 3 x)",
+                        "1-sigma from the Gauss-Newton covariance; it treats the residual's samples as independent "
+                        "while an impact response's are correlated over ~10 samples, so the true uncertainty is "
+                        "larger (about 3 x)",
                     ),
                     (
                         "change",
-                        "fitted against the baseline's value; 'new physics': a parameter of an accepted effect, absent from the baseline",
+                        "fitted against the baseline's value; 'new physics': a parameter of an accepted effect, "
+                        "absent from the baseline",
                     ),
                 ],
             ),
@@ -513,7 +534,8 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     [
                         (
                             "correlation ρ",
-                            f"of the two estimates (Gauss-Newton); |ρ| near 1: the recordings constrain a combination of the two, not each (listed from |ρ| >= {d.rules.report_min_correlation:g})",
+                            "of the two estimates (Gauss-Newton); |ρ| near 1: the recordings constrain a combination "
+                            f"of the two, not each (listed from |ρ| >= {d.rules.report_min_correlation:g})",
                         ),
                     ],
                 ),
@@ -532,7 +554,8 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                 [
                     (
                         "start offset τ",
-                        "FORMAT.md's time base: the front contact is at x0 + v (t + τ); both v and τ are fitted per run",
+                        "FORMAT.md's time base: the front contact is at x0 + v (t + τ); both v and τ are fitted per "
+                        "run",
                     ),
                 ],
             ),
@@ -571,7 +594,8 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     ("baseline as given", "the baseline's own parameters on its coarse time base"),
                     (
                         "recalibrated",
-                        "the baseline with its uncertain factors (tyres, rider mass, pitch inertia) and every run's time base fitted on all runs",
+                        "the baseline with its uncertain factors (tyres, rider mass, pitch inertia) and every run's "
+                        "time base fitted on all runs",
                     ),
                     ("final", "the final model (accepted effects, or the recalibrated baseline) refitted on all runs"),
                 ],
@@ -597,24 +621,31 @@ def write_report(d: Diagnosis, out_dir: str | Path) -> dict[str, Path]:
         plots = []
     imgs = (
         "".join(
-            f'<figure><img alt="{html.escape(cap)}" src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}"><figcaption>{html.escape(cap)}</figcaption></figure>'
+            f'<figure><img alt="{html.escape(cap)}" '
+            f'src="data:image/png;base64,{base64.b64encode((out / n).read_bytes()).decode()}">'
+            f"<figcaption>{html.escape(cap)}</figcaption></figure>"
             for n, cap in plots
         )
         or "<p>No plots: matplotlib is not installed (pip install 'escooter_rs[plot]').</p>"
     )
     effects = headline(d, j["residual_check"]["verdict"])
     body = "".join(f"<section><h2>{html.escape(t)}</h2>{c}</section>" for t, c in _sections(d, j))
-    page = f"""<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
+    page = f"""<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><meta name="viewport" \
+content="width=device-width, initial-scale=1">
 <title>Diagnosis {html.escape(d.case.name)}</title>
 <style>
 body{{font-family:system-ui,sans-serif;max-width:1100px;margin:0 auto;padding:0 16px;line-height:1.4;color:#222}}
 h1{{font-size:1.5em}} h2{{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid #ddd}}
-.tw{{overflow-x:auto;max-width:100%}} table{{border-collapse:collapse;font-size:13px}} td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left;vertical-align:top}}
-th{{background:#f2f2f2}} dl.cols{{font-size:12px;color:#444;margin:4px 0 0}} dl.cols dt{{font-weight:600;display:inline}} dl.cols dt:after{{content:": "}}
+.tw{{overflow-x:auto;max-width:100%}} table{{border-collapse:collapse;font-size:13px}} \
+td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left;vertical-align:top}}
+th{{background:#f2f2f2}} dl.cols{{font-size:12px;color:#444;margin:4px 0 0}} \
+dl.cols dt{{font-weight:600;display:inline}} dl.cols dt:after{{content:": "}}
 dl.cols dd{{display:inline;margin:0}} dl.cols dd:after{{content:"";display:block}}
 img{{max-width:100%;height:auto}} figure{{margin:8px 0}} figcaption{{font-size:12px;color:#444}}
-.answer{{font-size:1.2em}} .verdict{{padding:6px 10px;border-left:4px solid #888}} .verdict.above{{border-color:#c33;background:#fdeeee}}
-.verdict.noise,.verdict.numerics{{border-color:#393;background:#eef8ee}} .defn{{font-size:13px;background:#f7f7f7;padding:6px 10px}}
+.answer{{font-size:1.2em}} .verdict{{padding:6px 10px;border-left:4px solid #888}} \
+.verdict.above{{border-color:#c33;background:#fdeeee}}
+.verdict.noise,.verdict.numerics{{border-color:#393;background:#eef8ee}} \
+.defn{{font-size:13px;background:#f7f7f7;padding:6px 10px}}
 </style></head><body>
 <h1>Diagnosis of case {html.escape(d.case.name)}</h1>
 <p class="answer"><b>Missing physics:</b> {html.escape(effects)}</p>

@@ -35,18 +35,21 @@ class Candidate:
     prior_rank: int = 0
     """Rank by the located signature, before any fit (1 = the signature points to it first)."""
     round: int = 1
-    """Forward-selection round: 1 = fitted on top of the recalibrated baseline, 2 = on top of the first accepted effect, ..."""
+    """Forward-selection round: 1 = fitted on top of the recalibrated baseline, 2 = on top of the first accepted effect,
+    ..."""
     on_top_of: list[str] = field(default_factory=list)
     """The effects accepted before this round, fitted together with this one."""
     ref_fit_nrmse: float = float("nan")
-    """Fit runs' RMS NRMSE of the round's reference (the accepted model refitted the same way), against which ``score`` is the relative fall."""
+    """Fit runs' RMS NRMSE of the round's reference (the accepted model refitted the same way), against which ``score``
+    is the relative fall."""
     ref_validation_nrmse: float = float("nan")
     """The reference's held-out RMS NRMSE."""
     without_effect_fit_nrmse: float = float("nan")
     """Fit runs' RMS NRMSE of the candidate's own fit with its effect taken out (factors and time bases
     kept): where that is below the reference, the gain is the factors' better optimum, not the effect's."""
     screen: float = float("nan")
-    """A dictionary term's screen: the share of the residual energy it could explain before any fit (NaN: a library effect)."""
+    """A dictionary term's screen: the share of the residual energy it could explain before any fit (NaN: a library
+    effect)."""
 
 
 @dataclass
@@ -67,18 +70,22 @@ class Diagnosis:
     rules: Any = None
     """The :class:`~escooter_rs.diagnosis.rules.Rules` the diagnosis ran with."""
     located_recalibrated: list[dict] = field(default_factory=list)
-    """The regions holding most of the recalibrated baseline's residual (``located`` is this when no effect is accepted; with
-    accepted effects ``located`` lists the windows where the accepted physics acts)."""
+    """The regions holding most of the recalibrated baseline's residual (``located`` is this when no effect is accepted;
+    with accepted effects ``located`` lists the windows where the accepted physics acts)."""
     time_local: Any = None
     """The :class:`~escooter_rs.diagnosis.timelocal.TimeLocal` verdict (a change during a run)."""
     found: list[dict] = field(default_factory=list)
-    """FORMAT.md's ``found`` entries: terms outside the library, found, modelled and fitted (``found.found_entries``)."""
+    """FORMAT.md's ``found`` entries: terms outside the library, found, modelled and fitted
+    (``found.found_entries``)."""
     found_without: dict[str, dict] = field(default_factory=dict)
-    """Per run, the final model's channels with the found terms taken out (its factors and time bases kept): the report's "without"."""
+    """Per run, the final model's channels with the found terms taken out (its factors and time bases kept): the
+    report's "without"."""
     numerics_floor: dict[str, dict[str, float]] = field(default_factory=dict)
-    """Per run and channel, the NRMSE the simulator's time step leaves (numerics.numerics_floor, at the recalibrated model)."""
+    """Per run and channel, the NRMSE the simulator's time step leaves (numerics.numerics_floor, at the recalibrated
+    model)."""
     library_in_model: list[str] = field(default_factory=list)
-    """Library effects accepted into the final model (with ``effects == ["unexplained"]`` they explain part of the residual)."""
+    """Library effects accepted into the final model (with ``effects == ["unexplained"]`` they explain part of the
+    residual)."""
 
     def to_json(self) -> dict[str, Any]:
         def nr(f: FitResult) -> dict:

@@ -32,13 +32,14 @@ class Rules:
     accept_gain: float = _rule(
         0.35,
         "fraction",
-        "relative fall of the fit runs' RMS NRMSE a candidate must bring against the refitted reference; "
-        "at 0.20 an out-of-library rear suspension is named sensor_lowpass (it cuts 0.74 -> 0.54); true effects remove 55-80 %",
+        "relative fall of the fit runs' RMS NRMSE a candidate must bring against the refitted reference; at 0.20 an "
+        "out-of-library rear suspension is named sensor_lowpass (it cuts 0.74 -> 0.54); true effects remove 55-80 %",
     )
     validation_slack: float = _rule(
         1.02,
         "ratio",
-        "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not make an unseen run worse",
+        "the held-out run's NRMSE under the candidate may be at most this times the reference's: an effect must not "
+        "make an unseen run worse",
     )
     held_out_fit_gain: float = _rule(
         0.175,
@@ -52,43 +53,48 @@ class Rules:
     bic_samples_per_dof: float = _rule(
         10.0,
         "samples",
-        "samples per independent residual sample in the Schwarz criterion: an impact response's residual is correlated over ~10 samples at 500 Hz",
+        "samples per independent residual sample in the Schwarz criterion: an impact response's residual is "
+        "correlated over ~10 samples at 500 Hz",
     )
     hopeless_cost_ratio: float = _rule(
         10.0,
         "ratio",
-        "a candidate whose best starting point costs more than this times the reference is reported but not fitted (it cannot reach accept_gain)",
+        "a candidate whose best starting point costs more than this times the reference is reported but not fitted "
+        "(it cannot reach accept_gain)",
     )
     # --- forward selection: further effects on top of the accepted ones ---
     max_effects: int = _rule(
         3,
         "effects",
-        "forward selection stops after this many accepted effects: each round refits every remaining candidate on top of the accepted model "
-        "and accepts the best by the same rule; two at once are in the examples, a third only where the data supports it",
+        "forward selection stops after this many accepted effects: each round refits every remaining candidate on "
+        "top of the accepted model and accepts the best by the same rule; two at once are in the examples, a third "
+        "only where the data supports it",
     )
     pair_members: int = _rule(
         3,
         "candidates",
-        "when no single candidate is accepted, the best this many are fitted in pairs (jointly, from their single fits): "
-        "two effects on the same channels (a stem mode damped by the hands) each explain too little alone",
+        "when no single candidate is accepted, the best this many are fitted in pairs (jointly, from their single "
+        "fits): two effects on the same channels (a stem mode damped by the hands) each explain too little alone",
     )
     # --- floors: when there is something to explain ---
     noise_ratio: float = _rule(
         3.0,
         "ratio",
-        "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the noise floor",
+        "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the "
+        "noise floor",
     )
     numerics_floor_nrmse: float = _rule(
         0.10,
         "NRMSE",
-        "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: 0.034-0.050); "
-        "below it a candidate needs held-out evidence and a residual left is never unexplained",
+        "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: "
+        "0.034-0.050); below it a candidate needs held-out evidence and a residual left is never unexplained",
     )
     explain_min_excess: float = _rule(
         0.03,
         "NRMSE",
-        "below both floors candidates are still tried (on held-out evidence only) when the recalibrated residual beyond the noise "
-        "(per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz sampling leaves ~0.05",
+        "below both floors candidates are still tried (on held-out evidence only) when the recalibrated residual "
+        "beyond the noise (per channel sqrt(NRMSE^2 - floor^2)) exceeds this: a weak sensor low-pass at 200 Hz "
+        "sampling leaves ~0.05",
     )
     low_residual_held_out_gain: float = _rule(
         0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share"
@@ -97,9 +103,10 @@ class Rules:
     found_entry_excess_nrmse: float = _rule(
         0.10,
         "NRMSE",
-        "the dictionary's terms are tried only when the reference of a round (no library effect accepted in it) leaves more than this beyond "
-        "the noise on the fit runs (RMS over runs and channels of sqrt(NRMSE^2 - floor^2)), or in one channel beyond the noise and the "
-        "measured numerics floor (a sensor's own error lives in one channel): below it the library's answer stands",
+        "the dictionary's terms are tried only when the reference of a round (no library effect accepted in it) "
+        "leaves more than this beyond the noise on the fit runs (RMS over runs and channels of sqrt(NRMSE^2 - "
+        "floor^2)), or in one channel beyond the noise and the measured numerics floor (a sensor's own error lives "
+        "in one channel): below it the library's answer stands",
     )
     found_min_screen: float = _rule(
         0.05,
@@ -116,13 +123,14 @@ class Rules:
     time_local_settle_s: float = _rule(
         0.3,
         "s",
-        "the part after a run's split is judged from this long after it: the transient of a state reached under the other part's parameters "
-        "(the slowest body modes decay by e^-1 in ~0.1-0.2 s)",
+        "the part after a run's split is judged from this long after it: the transient of a state reached under the "
+        "other part's parameters (the slowest body modes decay by e^-1 in ~0.1-0.2 s)",
     )
     time_local_part: float = _rule(
         0.4,
         "fraction",
-        "each part of a run's time-local test holds this share of its road excitation (|dh| under both wheels), the middle 20 % between them left out",
+        "each part of a run's time-local test holds this share of its road excitation (|dh| under both wheels), the "
+        "middle 20 % between them left out",
     )
     time_local_min_share: float = _rule(
         0.2,
@@ -139,7 +147,8 @@ class Rules:
     time_local_min_excess: float = _rule(
         0.2,
         "NRMSE",
-        "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could not have hidden by chance",
+        "... and at least this bad (twice the numerics level): a difference a recalibration of the whole run could "
+        "not have hidden by chance",
     )
     time_local_window_s: float = _rule(
         0.1, "s", "windows of the local NRMSE whose change point dates the change (a few periods of the body modes)"
@@ -147,38 +156,44 @@ class Rules:
     time_local_min_run_excess: float = _rule(
         0.05,
         "NRMSE",
-        "a run is tested only if the final model leaves it more than this (noise-corrected): a run fitted at the numerics level has nothing local to find",
+        "a run is tested only if the final model leaves it more than this (noise-corrected): a run fitted at the "
+        "numerics level has nothing local to find",
     )
     # --- noise floor ---
     noise_window_samples: int = _rule(
         50,
         "samples",
-        "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an obstacle run)",
+        "length of the stretches whose quietest standard deviation is the channel's noise (the at-rest start of an "
+        "obstacle run)",
     )
     noise_window_stride: int = _rule(10, "samples", "step between those stretches")
     # --- evidence: free fall (tire_liftoff) ---
     free_fall_ms2: float = _rule(
         -8.5,
         "m/s^2",
-        "a hub reading below this is in free fall (an airborne wheel reads -9.81 m/s^2 with gravity removed); nothing else in the library reads it",
+        "a hub reading below this is in free fall (an airborne wheel reads -9.81 m/s^2 with gravity removed); "
+        "nothing else in the library reads it",
     )
     free_fall_min_s: float = _rule(
         0.010,
         "s",
-        "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike is shorter",
+        "free fall counts as evidence once it lasts this long on a hub (5 samples at 500 Hz): a single impact spike "
+        "is shorter",
     )
     # --- location ---
     located_top: int = _rule(6, "regions", "located regions reported (all of them feed the signature scores)")
     report_min_correlation: float = _rule(
         0.7,
         "|rho|",
-        "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in magnitude)",
+        "pairs of fitted parameters reported as trading off (their Gauss-Newton correlation at least this in "
+        "magnitude)",
     )
     # --- recalibration and candidate fits: evaluation budgets ---
     recal_stiffness_trials: tuple[float, ...] = _rule(
         (0.9, 1.1, 1.2),
         "factor",
-        "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be roughly right for the cross-correlation",
+        "tyre stiffness factors tried (besides nominal) for the first coarse time bases: the hop frequency must be "
+        "roughly right for the cross-correlation",
     )
     refine_rounds: int = _rule(
         2, "rounds", "alternations of (parameter fit at fixed time bases, time-base re-estimate) before the joint fit"
@@ -186,8 +201,8 @@ class Rules:
     final_refine_rounds: int = _rule(
         1,
         "rounds",
-        "alternations of the final refit on all runs: it starts from the accepted model's fit on the fit runs (every time base already fitted), "
-        "so one round before the joint fit suffices",
+        "alternations of the final refit on all runs: it starts from the accepted model's fit on the fit runs (every "
+        "time base already fitted), so one round before the joint fit suffices",
     )
     refine_fixed_nfev: int = _rule(
         10,
@@ -202,8 +217,8 @@ class Rules:
     candidate_starts_fitted: int = _rule(
         1,
         "starts",
-        "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, the best one continued; "
-        "with the best start read off the data (Effect.data_starts) besides",
+        "distinct starting points (the cheapest by cost at the current factors) whose fixed-time-base fit is run, "
+        "the best one continued; with the best start read off the data (Effect.data_starts) besides",
     )
     candidate_fixed_nfev: int = _rule(
         12,
@@ -214,7 +229,8 @@ class Rules:
     candidate_joint_nfev: int = _rule(
         10,
         "evaluations",
-        "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are off too)",
+        "evaluations of a candidate's joint stage with the fit runs' time bases (a far-off baseline's time bases are "
+        "off too)",
     )
     held_out_nfev: int = _rule(
         6, "evaluations", "evaluations of the held-out run's own time-base fit under frozen model parameters"
@@ -232,8 +248,8 @@ class Rules:
     onset_window_s: float = _rule(
         0.012,
         "s",
-        "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets together "
-        "(without it a far-off model's front impact can lock onto the rear one: tau -0.199 s, true -0.021 s)",
+        "after a quiet approach the lag is searched only this close to the lag that puts the first-impact onsets "
+        "together (without it a far-off model's front impact can lock onto the rear one: tau -0.199 s, true -0.021 s)",
     )
     onset_quiet_s: float = _rule(
         0.1, "s", "an onset is used only after at least this much quiet approach (a random road excites from the start)"
@@ -246,12 +262,14 @@ class Rules:
     onset_background_factor: float = _rule(
         2.0,
         "x",
-        "the onset is read at least this many times the approach's own level up the first impact (a vibration before it is not the impact)",
+        "the onset is read at least this many times the approach's own level up the first impact (a vibration before "
+        "it is not the impact)",
     )
     onset_max_fraction: float = _rule(
         0.4,
         "fraction",
-        "no onset where the impact would be read above this share of its peak (an approach louder than a fifth of the impact is not quiet)",
+        "no onset where the impact would be read above this share of its peak (an approach louder than a fifth of "
+        "the impact is not quiet)",
     )
     rest_bias_samples: int = _rule(
         50,
@@ -262,7 +280,8 @@ class Rules:
     speed_nominal_span: float = _rule(
         0.06,
         "fraction",
-        "no fit or re-estimate moves a run's speed further than this from its nominal one (FORMAT.md: within about 3 %)",
+        "no fit or re-estimate moves a run's speed further than this from its nominal one (FORMAT.md: within about 3 "
+        "%)",
     )
     fit_tref_half_range_s: float = _rule(
         0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate"

@@ -243,7 +243,8 @@ PERIODIC_SCAN_POINTS = 12
 def _scan_periodic(
     case: Case, runs: list[Run], params: list[Param], build, p: dict[str, float], align: dict[str, Alignment], bias
 ) -> dict[str, float]:
-    """Start of each periodic parameter of ``params`` (an angle, ``Param.scale`` > 0): the best of a grid over one period.
+    """Start of each periodic parameter of ``params`` (an angle, ``Param.scale`` > 0): the best of a grid over one
+    period.
 
     A fit from one start can stop at the wrong one of a twice-per-revolution term's two minima, or
     crawl from the far side of the circle; the grid costs one simulation per point and parameter.
@@ -387,7 +388,8 @@ def _round(
 def _screened_terms(
     case: Case, fit_runs: list[Run], ref: _Model, now: _Model, pool: dict[str, Term], regions: list[dict], rules: Rules
 ):
-    """The dictionary's terms worth fitting: (term, screen score, start), best first, at most ``rules.found_max_candidates``.
+    """The dictionary's terms worth fitting: (term, screen score, start), best first, at most
+    ``rules.found_max_candidates``.
 
     Screened on the reference's residual on the fit runs (the held-out run stays unseen): a term
     whose screen explains under ``rules.found_min_screen`` of the residual energy is not fitted.
@@ -414,7 +416,8 @@ def channel_excess(
     numerics: dict[str, dict[str, float]],
     runs: list[Run],
 ) -> dict[str, float]:
-    """Per channel, the RMS over runs of the residual beyond both measured floors, sqrt(max(0, NRMSE^2 - noise^2 - numerics^2))."""
+    """Per channel, the RMS over runs of the residual beyond both measured floors, sqrt(max(0, NRMSE^2 - noise^2 -
+    numerics^2))."""
     acc: dict[str, list[float]] = {}
     for r in runs:
         for c, v in nrmse.get(r.id, {}).items():
@@ -432,7 +435,8 @@ def _channel_well_above(
     rules: Rules,
 ) -> bool:
     """Whether one channel's residual beyond both measured floors is well above them: over ``rules.noise_ratio`` x their
-    combined level sqrt(noise^2 + numerics^2) (RMS over runs) and over ``rules.explain_min_excess`` (the case-level rules, per channel)."""
+    combined level sqrt(noise^2 + numerics^2) (RMS over runs) and over ``rules.explain_min_excess`` (the case-level
+    rules, per channel)."""
     excess = channel_excess(nrmse, noise, numerics, runs)
     for c, e in excess.items():
         level = float(
@@ -528,7 +532,8 @@ def _joint_pairs(
             ok = ok and _accepts(c, _Model([partner], fp, single.validation_nrmse, {}), rules, bool(held), False)
             rows.append(c)
         log.info(
-            "joint pair %s: fit runs %.3f -> %.3f, held-out %.3f -> %.3f; members' scores on top of each other %.2f, %.2f; %s",
+            "joint pair %s: fit runs %.3f -> %.3f, held-out %.3f -> %.3f; members' scores on top of each other %.2f, "
+            "%.2f; %s",
             whole.effect,
             ref_rms,
             f.mean_nrmse(),
@@ -759,7 +764,8 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
             "round %d%s: best %s",
             round_no,
             f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
-            f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out {top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})"
+            f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out "
+            f"{top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})"
             if top
             else "none",
         )
@@ -860,9 +866,13 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         "nrmse": {"recalibrated": _round_nrmse(ref_detail), "final": _round_nrmse(now.val_detail)},
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(now.val, 4),
-        "rule": f"accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated "
-        f"(<= {1 - rules.low_residual_held_out_gain:g} x when the recalibrated RMS NRMSE is below {rules.numerics_floor_nrmse}), or fit-run RMS NRMSE falls "
-        f">= {rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated; further effects the same way against the accepted model",
+        "rule": (
+            f"accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} with "
+            f"held-out NRMSE <= {rules.validation_slack} x recalibrated (<= {1 - rules.low_residual_held_out_gain:g} "
+            f"x when the recalibrated RMS NRMSE is below {rules.numerics_floor_nrmse}), or fit-run RMS NRMSE falls >= "
+            f"{rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated; "
+            "further effects the same way against the accepted model"
+        ),
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     d = Diagnosis(

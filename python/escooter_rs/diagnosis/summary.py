@@ -18,10 +18,10 @@ from .params import BASELINE_FACTORS, physical, physical_value
 
 #: The definition of the figure every table uses, said once.
 NRMSE_DEFINITION = (
-    "NRMSE (normalised root-mean-square error) of a run and channel: RMS of (recording - model - the channel's bias) over the RMS of the "
-    "recording. 0 is a perfect fit; 1 is an error as large as the signal. An RMS NRMSE is the root mean square over runs and channels. "
-    "The noise floor is the NRMSE a perfect model would still show: the noise (the quietest 0.1 s of the recording or of the residual) "
-    "over the channel's RMS."
+    "NRMSE (normalised root-mean-square error) of a run and channel: RMS of (recording - model - the channel's bias) "
+    "over the RMS of the recording. 0 is a perfect fit; 1 is an error as large as the signal. An RMS NRMSE is the "
+    "root mean square over runs and channels. The noise floor is the NRMSE a perfect model would still show: the "
+    "noise (the quietest 0.1 s of the recording or of the residual) over the channel's RMS."
 )
 
 
@@ -96,7 +96,8 @@ def correlations(d: Any, min_abs: float) -> list[dict[str, Any]]:
 
 
 def time_bases(d: Any) -> list[dict[str, Any]]:
-    """Each run's fitted speed and start-time offset (FORMAT.md: x_f(t) = x_0 + v (t + tau)) beside the nominal speed."""
+    """Each run's fitted speed and start-time offset (FORMAT.md: x_f(t) = x_0 + v (t + tau)) beside the nominal
+    speed."""
     held = set(d.validation.get("held_out_runs", []))
     out = []
     for r in d.case.runs:
@@ -154,12 +155,15 @@ def residual_check(d: Any) -> dict[str, Any]:
     final_rms = fin.mean_nrmse()
     if final_rms <= rules.noise_ratio * noise and excess <= rules.explain_min_excess:
         verdict = "noise"
-        text = f"What is left (RMS NRMSE {final_rms:.3f}) is at the noise floor ({noise:.3f}): the model explains the recordings."
+        text = (
+            f"What is left (RMS NRMSE {final_rms:.3f}) is at the noise floor ({noise:.3f}): the model explains the "
+            "recordings."
+        )
     elif excess <= rules.numerics_floor_nrmse:
         verdict = "numerics"
         text = (
-            f"What is left (RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f}) is at the level the simulation's numerics "
-            f"can leave against an exact truth (up to {rules.numerics_floor_nrmse:g})."
+            f"What is left (RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f}) is at the "
+            f"level the simulation's numerics can leave against an exact truth (up to {rules.numerics_floor_nrmse:g})."
         )
     else:
         verdict = "above"
@@ -174,8 +178,9 @@ def residual_check(d: Any) -> dict[str, Any]:
             else "The model still leaves"
         )
         text = (
-            f"{lead} RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f} and above the numerics level "
-            f"({rules.numerics_floor_nrmse:g}): part of the mismatch is not explained. Largest: {where}."
+            f"{lead} RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f} and above the "
+            f"numerics level ({rules.numerics_floor_nrmse:g}): part of the mismatch is not explained. Largest: "
+            f"{where}."
         )
     return {
         "verdict": verdict,

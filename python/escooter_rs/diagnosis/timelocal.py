@@ -10,8 +10,8 @@ the longest quiet gap between them; a random road: the part before the first 40 
 excitation under the two wheels has passed and the part after the last 40 % begins, a gap that
 leaves both clean when the change is in the middle),
 recalibrate the baseline's factors on each part alone (the effects' parameters fixed; the later part
-skips ``settle_s``, the transient of a state reached under other parameters), and call the run's residual time-local when
-one part is fitted to the numerics level by its own parameters while the other part, under those
+skips ``settle_s``, the transient of a state reached under other parameters), and call the run's residual time-local
+when one part is fitted to the numerics level by its own parameters while the other part, under those
 parameters, is left ``ratio`` times worse and at least ``min_excess``. A run whose excitation is one
 obstacle (front and rear impact 0.1-0.2 s apart) cannot be split so, and is not tested: there the
 response of the two parts differs by nature. The start of the change is where the residual under the

@@ -161,7 +161,8 @@ class RunSpectra:
         return {c: float(np.sqrt(np.sum(e[i] ** 2))) for i, c in enumerate(self.channels)}
 
     def estimate_input(self, G_band: np.ndarray, exclude: int | None = None) -> np.ndarray:
-        """Weighted least-squares road input X (kept window's DFT, band bins) from the channels (all, or all but one)."""
+        """Weighted least-squares road input X (kept window's DFT, band bins) from the channels (all, or all but
+        one)."""
         w = 1.0 / self.sigma2
         gw = np.conj(G_band) * w[:, None]
         num, den = np.sum(gw * self.Yk, axis=0), np.sum((gw * G_band).real, axis=0)
@@ -242,15 +243,15 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
     lo, hi = analysed_band(run, rules)
     if hi - lo < 2.0:
         raise RecordingFormatError(
-            f"{run.data_path}: the analysed band {lo:.2f}-{hi:.2f} Hz (road band x nominal speed, within 0.4 x sample rate) "
-            "is too narrow for a spectral diagnosis",
+            f"{run.data_path}: the analysed band {lo:.2f}-{hi:.2f} Hz (road band x nominal speed, within 0.4 x sample "
+            "rate) is too narrow for a spectral diagnosis",
             file=str(run.data_path),
         )
     L = int(round(rules.trim_s * fs))
     if n - 2 * L < rules.min_kept_s * fs:
         raise RecordingFormatError(
-            f"{run.data_path}: {n / fs:.1f} s is too short for a run on a road that was not measured "
-            f"(needs {rules.min_kept_s + 2 * rules.trim_s:.0f} s: {rules.trim_s:g} s at each end feed the channel filters)",
+            f"{run.data_path}: {n / fs:.1f} s is too short for a run on a road that was not measured (needs "
+            f"{rules.min_kept_s + 2 * rules.trim_s:.0f} s: {rules.trim_s:g} s at each end feed the channel filters)",
             file=str(run.data_path),
         )
     y = np.array([run.channels[c] for c in chans])
@@ -311,7 +312,8 @@ def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None =
         warnings.append(
             f"{run.id}: no noise-only band above the road's band; noise level taken from {nb_lo:.0f}-{nb_hi:.0f} Hz"
         )
-    # The median is robust to the odd harmonic of a non-linearity; for Welch's >= 10 segments its bias is a few per cent.
+    # The median is robust to the odd harmonic of a non-linearity; for Welch's >= 10 segments its bias is a few
+    # per cent.
     level = np.median(Pw[:, sel], axis=1)
     # A sensor's noise is white only up to its own bandwidth (an accelerometer's internal low-pass, an
     # anti-alias filter): beyond it the level up to 0.45 x the sample rate is that of the roll-off, under the

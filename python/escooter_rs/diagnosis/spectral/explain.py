@@ -14,10 +14,17 @@ HARMONIC_SIGN = 5.0
 LINEAR_COHERENCE = 0.95
 
 _WHAT = {
-    "frame_flex": lambda p: f"stem mode {p.get('flex_hz', 0):.1f} Hz (its damping and mass are not identified: the mode lies above the road's band, "
-    "whose top shows only its quasi-static rise)",
-    "rider_biodynamics": lambda p: f"rider modes x {p.get('rider_freq_scale', 1):.2f} in frequency, damping ratios x {p.get('rider_zeta_scale', 1):.2f}",
-    "hand_arm_coupling": lambda p: f"hands {p.get('hand_k_n_per_m', 0) / 1000:.2f} kN/m, {p.get('hand_c_ns_per_m', 0):.0f} N s/m",
+    "frame_flex": lambda p: (
+        f"stem mode {p.get('flex_hz', 0):.1f} Hz (its damping and mass are not identified: the "
+        "mode lies above the road's band, whose top shows only its quasi-static rise)"
+    ),
+    "rider_biodynamics": lambda p: (
+        f"rider modes x {p.get('rider_freq_scale', 1):.2f} in frequency, damping ratios x "
+        f"{p.get('rider_zeta_scale', 1):.2f}"
+    ),
+    "hand_arm_coupling": lambda p: (
+        f"hands {p.get('hand_k_n_per_m', 0) / 1000:.2f} kN/m, {p.get('hand_c_ns_per_m', 0):.0f} N s/m"
+    ),
 }
 
 
@@ -26,24 +33,26 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
     rec, fin = d.recalibrated.mean_nrmse(used), d.final.mean_nrmse(used)
     noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
     parts = [
-        f"The runs are on roads nobody measured, so the recordings are compared where the profile does not matter: each channel is "
-        f"predicted from the other channels through the model's transfer-function ratios (the road's level and spectrum cancel), "
-        f"and the leave-one-channel-out NRMSE replaces the time-domain one. Baseline RMS NRMSE {d.baseline.mean_nrmse(used):.3f}; recalibrating "
-        f"tyre stiffness/damping, rider mass and pitch inertia (and each run's speed, which the wheelbase delay between the wheels reveals) "
-        f"brings it to {rec:.3f} (noise floor {noise:.3f})."
+        "The runs are on roads nobody measured, so the recordings are compared where the profile does not matter: "
+        "each channel is predicted from the other channels through the model's transfer-function ratios (the road's "
+        "level and spectrum cancel), and the leave-one-channel-out NRMSE replaces the time-domain one. Baseline RMS "
+        f"NRMSE {d.baseline.mean_nrmse(used):.3f}; recalibrating tyre stiffness/damping, rider mass and pitch inertia "
+        f"(and each run's speed, which the wheelbase delay between the wheels reveals) brings it to {rec:.3f} (noise "
+        f"floor {noise:.3f})."
     ]
     skipped = [r.id for r in d.case.runs if d.used and r.id not in d.used]
     if skipped:
         parts.append(
-            f"Not compared: {', '.join(skipped)} - a tyre unloads there so often that the linear descriptor cannot judge the run "
-            "(whatever contact the baseline assumes); it is reported but takes no part in the fits."
+            f"Not compared: {', '.join(skipped)} - a tyre unloads there so often that the linear descriptor cannot "
+            "judge the run (whatever contact the baseline assumes); it is reported but takes no part in the fits."
         )
     if d.located:
         g = d.located[0]
         coh = f", coherence {g['coherence']:.2f}" if "coherence" in g else ""
         parts.append(
-            f"The largest remaining residual is on {g['run']} {g['channel']} against {g['channel_pair'][1]}, {g['band_hz'][0]:g}-{g['band_hz'][1]:g} Hz "
-            f"(peak {g['peak_hz']:g} Hz), {g['share_of_residual']:.0%} of the case's residual energy (recorded / predicted {g['tf_ratio']:.2f}{coh})."
+            f"The largest remaining residual is on {g['run']} {g['channel']} against {g['channel_pair'][1]}, "
+            f"{g['band_hz'][0]:g}-{g['band_hz'][1]:g} Hz (peak {g['peak_hz']:g} Hz), {g['share_of_residual']:.0%} of "
+            f"the case's residual energy (recorded / predicted {g['tf_ratio']:.2f}{coh})."
         )
     lift = next((c for c in d.candidates if c.status == EVIDENCE), None)
     for name in d.effects:
@@ -55,9 +64,10 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
                 if s >= 0.005
             )
             parts.append(
-                f"tire_liftoff: the tyre forces the recordings imply (Newton's law on the measured accelerations through the model) fall below "
-                f"{rules.tension_share_of_load:g} x the static load: {ev} - the wheel left the road, which the bilateral baseline's tyre "
-                "(able to pull) never allows. A linear descriptor cannot fit this; the residual it leaves is the non-linearity."
+                "tire_liftoff: the tyre forces the recordings imply (Newton's law on the measured accelerations "
+                f"through the model) fall below {rules.tension_share_of_load:g} x the static load: {ev} - the wheel "
+                "left the road, which the bilateral baseline's tyre (able to pull) never allows. A linear descriptor "
+                "cannot fit this; the residual it leaves is the non-linearity."
             )
         elif name in _WHAT:
             c = next((c for c in d.candidates if c.effect == name), None)
@@ -72,8 +82,8 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
             )
         elif name == "unexplained":
             parts.append(
-                "No effect of the library that these runs can test explains it, yet it stays well above the noise floor: some other "
-                "physics is missing, or something non-linear the linear descriptor cannot fit."
+                "No effect of the library that these runs can test explains it, yet it stays well above the noise "
+                "floor: some other physics is missing, or something non-linear the linear descriptor cannot fit."
             )
             harm = max(
                 (
@@ -86,23 +96,27 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
             )
             if harm[0] >= HARMONIC_SIGN:
                 parts.append(
-                    f"The recordings carry energy above the road's band ({harm[1]}: {harm[0]:.0f} x the noise level there), where a linear "
-                    "response has none: harmonics, the mark of a non-linearity (a tyre that hardens or leaves the road, play, friction)."
+                    f"The recordings carry energy above the road's band ({harm[1]}: {harm[0]:.0f} x the noise level "
+                    "there), where a linear response has none: harmonics, the mark of a non-linearity (a tyre that "
+                    "hardens or leaves the road, play, friction)."
                 )
             elif d.located and d.located[0].get("coherence", 0.0) >= LINEAR_COHERENCE:
                 parts.append(
-                    f"The channels stay coherent ({d.located[0]['coherence']:.2f} in the top region) and carry no harmonics above the road's "
-                    "band: the missing physics is linear - a transfer path or element the model lacks - not a non-linearity."
+                    f"The channels stay coherent ({d.located[0]['coherence']:.2f} in the top region) and carry no "
+                    "harmonics above the road's band: the missing physics is linear - a transfer path or element the "
+                    "model lacks - not a non-linearity."
                 )
             parts.extend(describe_unexplained(d.located[:3]))
     if not d.effects:
         parts.append(
-            "No effect the descriptor can test improves the fit enough: the channel ratios are explained by parameter values alone."
+            "No effect the descriptor can test improves the fit enough: the channel ratios are explained by "
+            "parameter values alone."
         )
         top = max((c for c in d.candidates if c.status == FITTED), key=lambda c: c.score, default=None)
         if top is not None and top.score > 0.1 and rec > noise * rules.floor_ratio:
             parts.append(
-                f"The best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} without the evidence to be named."
+                f"The best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} without the "
+                "evidence to be named."
             )
     blind = [i for i in d.identifiability if i.status not in (FITTED, EVIDENCE)]
     if blind:

@@ -16,8 +16,8 @@ Decided mechanically for each case's model, from what the effect changes:
 
 The check is numerical, not a list of names: an effect whose channel ratios change by less than
 ``RATIO_TOLERANCE`` over 1-30 Hz at any of its starting points is not fitted. docs/diagnosis.md's
-identifiability table is this module's output for the reference scooter (tests/unit/diagnosis/test_diagnose_unmeasured.py
-checks that they agree).
+identifiability table is this module's output for the reference scooter
+(tests/unit/diagnosis/test_diagnose_unmeasured.py checks that they agree).
 """
 
 from __future__ import annotations

@@ -84,7 +84,8 @@ def implied_tyre_forces(
 
 
 def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules = RULES) -> np.ndarray:
-    """One flag per recorded sample: within ``unload_guard_s`` of a tyre's implied force below ``unload_share`` x static."""
+    """One flag per recorded sample: within ``unload_guard_s`` of a tyre's implied force below ``unload_share`` x
+    static."""
     low = np.zeros(n, dtype=bool)
     i0 = int(round(forces.t_s[0] * fs)) if len(forces.t_s) else 0
     for k, f in forces.force_n.items():

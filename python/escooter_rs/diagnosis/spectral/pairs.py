@@ -58,7 +58,8 @@ def fit_joint(
     held: list[str],
     rms: Callable[[dict], float],
 ) -> Joint | None:
-    """``effects`` fitted together (parameters and factors free) from ``starts``; None where the core refuses a model."""
+    """``effects`` fitted together (parameters and factors free) from ``starts``; None where the core refuses a
+    model."""
     P = Problem(model, effects, base_params, spectra, rules)
     try:
         f = fit_from_starts(P, starts, speeds, fit_runs)

@@ -132,8 +132,11 @@ class SpectralDiagnosis:
                 "recalibrated": nr(self.recalibrated),
                 "final": nr(self.final),
                 "validation": self.validation,
-                "descriptor": "leave-one-channel-out NRMSE: each channel predicted from the others through the model's transfer-function "
-                "ratios, band-limited to the road's band; independent of the road profile",
+                "descriptor": (
+                    "leave-one-channel-out NRMSE: each channel predicted from the others through the "
+                    "model's transfer-function ratios, band-limited to the road's band; independent of the road "
+                    "profile"
+                ),
             },
             "candidates": [c.to_json() for c in self.candidates],
             "noise_floor_nrmse": self.noise_floor,
@@ -255,7 +258,10 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
                     reason=idf.reason,
                     evidence={
                         "unloaded_s": ev,
-                        "threshold": f"a tyre below {rules.tension_share_of_load:g} x its static load for >= {rules.tension_min_s * 1000:.0f} ms in a run",
+                        "threshold": (
+                            f"a tyre below {rules.tension_share_of_load:g} x its static load for >= "
+                            f"{rules.tension_min_s * 1000:.0f} ms in a run"
+                        ),
                     },
                 )
             )
@@ -397,11 +403,15 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
-        "rule": f"on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} "
-        f"with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= {rules.accept_gain / 2:.1%} with held-out NRMSE "
-        f"<= {1 - rules.held_out_gain:g} x recalibrated; nothing unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise "
-        f"floor and {rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by {rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre "
-        f"forces (a tyre below {rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)",
+        "rule": (
+            "on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= "
+            f"{rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= "
+            f"{rules.accept_gain / 2:.1%} with held-out NRMSE <= {1 - rules.held_out_gain:g} x recalibrated; nothing "
+            f"unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise floor and "
+            f"{rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by "
+            f"{rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre forces (a tyre below "
+            f"{rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)"
+        ),
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
     levels = {}
@@ -446,7 +456,8 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
 
 
 def _complete(P: Problem, f: SpectralFit, ids: list[str]) -> SpectralFit:
-    """``f`` with the runs it was not fitted on added to its NRMSE and speeds (each run's speed scanned), for the report."""
+    """``f`` with the runs it was not fitted on added to its NRMSE and speeds (each run's speed scanned), for the
+    report."""
     rest = [r for r in ids if r not in f.nrmse]
     if not rest:
         return f
@@ -489,8 +500,8 @@ def _prepare_masked(
             else:
                 warns.append(
                     f"{r.id}: a tyre unloads so often ({Sm.excluded_s:.1f} s of {t1 - t0:.1f} s with a tyre below "
-                    f"{rules.unload_share:g} x its static load, +-{rules.unload_guard_s:g} s) that the linear descriptor cannot judge "
-                    "this run: it is reported but takes no part in the fits and the selection"
+                    f"{rules.unload_share:g} x its static load, +-{rules.unload_guard_s:g} s) that the linear "
+                    "descriptor cannot judge this run: it is reported but takes no part in the fits and the selection"
                 )
                 usable[r.id] = False
         spectra[r.id] = S

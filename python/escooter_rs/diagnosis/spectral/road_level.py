@@ -74,9 +74,10 @@ def road_level(run: Run, S: RunSpectra, G: np.ndarray, speed_mps: float) -> Road
         ""
         if ok
         else (
-            f"{run.id}: the road level the recordings imply through the final model, Gd(n0) = {gd0:.2e} m^3 (class {est}), "
-            f"is outside the stated class {st.iso8608_class}: the class, the channels' absolute gain or the road's spectral "
-            "shape differs from what the case says (the diagnosis compares channels with each other and does not use it)"
+            f"{run.id}: the road level the recordings imply through the final model, Gd(n0) = {gd0:.2e} m^3 (class "
+            f"{est}), is outside the stated class {st.iso8608_class}: the class, the channels' absolute gain or the "
+            "road's spectral shape differs from what the case says (the diagnosis compares channels with each other "
+            "and does not use it)"
         )
     )
     return RoadLevel(run.id, st.iso8608_class, gd0, est, ok, warn)

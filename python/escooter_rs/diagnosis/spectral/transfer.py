@@ -93,6 +93,7 @@ def responses(
     fs: float,
     model_json: str | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(G: acquired channels x frequencies, m/s^2 per m of road; F: the two tyre force deviations, N/m), one core call."""
+    """(G: acquired channels x frequencies, m/s^2 per m of road; F: the two tyre force deviations, N/m), one core
+    call."""
     H = _outputs(model_json or variant.model.to_json(), speed_mps, f_hz, list(channels) + list(TIRE_FORCES))
     return H[: len(channels)] * common_factor(variant, np.asarray(f_hz, dtype=float), fs), H[len(channels) :]
