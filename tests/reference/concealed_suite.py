@@ -6,8 +6,8 @@ Each variant of an effect is its own random case (tests/reference/truth_sim.py `
 rider mass, parameter errors, obstacles, speeds, offsets, noise, bias) at a strength from a
 geometric ladder 1 -> ``MIN_STRENGTH`` (what the strength scales: ``truth_sim.STRENGTH``).
 ``--write-docs`` replaces the generated block of ``docs/diagnosis.md`` (between the
-``concealed-suite`` markers) and writes ``docs/diagnosis_suite.json``. Not a pytest test (minutes of CPU); tests/validation/test_diagnose_concealed.py
-runs a seeded subset through :func:`run_case`.
+``concealed-suite`` markers) and writes ``docs/diagnosis_suite.json``. Not a pytest test (minutes of CPU);
+tests/validation/test_diagnose_concealed.py runs a seeded subset through :func:`run_case`.
 """
 
 from __future__ import annotations
@@ -109,7 +109,8 @@ LABELS = {
 
 
 def found_matches(expected: dict | None, found: list[dict]) -> bool:
-    """FORMAT.md's rule: one ``found`` entry with an accepted ``where`` and ``depends_on`` (True where none is asked for)."""
+    """FORMAT.md's rule: one ``found`` entry with an accepted ``where`` and ``depends_on`` (True where none is asked
+    for)."""
     if not expected:
         return True
     return any(f.get("where") in expected["where"] and f.get("depends_on") in expected["depends_on"] for f in found)
@@ -210,7 +211,8 @@ def pairs_md(rows: list[dict]) -> str:
     if not pairs:
         return ""
     out = [
-        "| two effects concealed | both (exact) | one of the two only | a wrong name | none / unexplained | mean partial credit | diagnosed |",
+        "| two effects concealed | both (exact) | one of the two only | a wrong name | none / unexplained | mean "
+        "partial credit | diagnosed |",
         "|---|---|---|---|---|---|---|",
     ]
     for e in pairs:
@@ -223,7 +225,8 @@ def pairs_md(rows: list[dict]) -> str:
         empty = sum(not g or g == {"unexplained"} for g in got)
         credit = float(np.mean([jaccard(r["diagnosed"], r["truth"]) for r in rs]))
         out.append(
-            f"| {e} | {exact}/{len(rs)} | {one} | {wrong} | {empty} | {credit:.2f} | {', '.join(r['diagnosed'] for r in rs)} |"
+            f"| {e} | {exact}/{len(rs)} | {one} | {wrong} | {empty} | {credit:.2f} | "
+            f"{', '.join(r['diagnosed'] for r in rs)} |"
         )
     return "\n".join(out)
 
@@ -246,7 +249,8 @@ def outside_md(rows: list[dict]) -> str:
 
 def summary_md(rows: list[dict]) -> str:
     out = [
-        "| true effect | right | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |",
+        "| true effect | right | weakest strength found (what it scales) | held-out RMS NRMSE baseline → "
+        "recalibrated → final (median) |",
         "|---|---|---|---|",
     ]
     for e in EFFECTS:
@@ -265,22 +269,26 @@ def summary_md(rows: list[dict]) -> str:
             else (f"{weakest:g}" if weakest is not None else "not found") + f" ({strength_text(e)})"
         )
         out.append(
-            f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |"
+            f"| {effect_label(e)} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → "
+            f"{med['final']:.3f} |"
         )
     return "\n".join(out)
 
 
 def cases_md(rows: list[dict]) -> str:
     out = [
-        "| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | s (load) |",
+        "| case | strength | runs | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | "
+        "noise floor | s (load) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         mark = "" if is_right(r) else " ✗"
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         out.append(
-            f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
-            f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} ({r.get('load_average', float('nan')):.1f}) |"
+            f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | "
+            f"{n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | {h['recalibrated']:.3f} → "
+            f"{h['final']:.3f} | {r['noise_floor']:.3f} | {r['time_s']:.0f} "
+            f"({r.get('load_average', float('nan')):.1f}) |"
         )
     return "\n".join(out)
 
@@ -306,7 +314,10 @@ def main() -> None:
     )
     ap.add_argument(
         "--cases",
-        help="only these cases, as effect:variant,... (each at its ladder's strength for --variants / --pair-variants); replaces --effects",
+        help=(
+            "only these cases, as effect:variant,... (each at its ladder's strength for --variants / "
+            "--pair-variants); replaces --effects"
+        ),
     )
     a = ap.parse_args()
     if a.from_json:
@@ -350,8 +361,9 @@ def main() -> None:
     right = sum(is_right(r) for r in rows)
     pv = a.pair_variants if a.pair_variants is not None else a.variants
     head = (
-        f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), {right} diagnosed right (exact set); "
-        f"{elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at the end)."
+        f"{len(rows)} cases ({a.variants} per one-effect class, {pv} per two-effect class, seed base {a.seed_base}), "
+        f"{right} diagnosed right (exact set); {elapsed:.0f} s on {os.cpu_count()} CPUs (load average {load:.1f} at "
+        "the end)."
     )
     text = "\n\n".join(
         t for t in [head, matrix_md(rows), pairs_md(rows), outside_md(rows), summary_md(rows), cases_md(rows)] if t

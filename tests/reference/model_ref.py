@@ -85,7 +85,8 @@ def runout(t: dict[str, Any], radius_m: float, distance_m: float, speed_m_per_s:
 
 
 def element_extra_force(e: dict[str, Any], x: float, xd: float) -> float:
-    """Friction and cubic terms of a linear element (the rider's legs, the hands' vertical element), resisting its deflection."""
+    """Friction and cubic terms of a linear element (the rider's legs, the hands' vertical element), resisting its
+    deflection."""
     f = e.get("cubic_n_per_m3", 0.0) * x**3
     if e.get("friction_n", 0.0):
         f += e["friction_n"] * np.tanh(xd / e["friction_v0_m_per_s"])

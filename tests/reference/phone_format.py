@@ -59,7 +59,8 @@ def phone_ride(
     horizontal_rms_ms2: float = 0.4,
     seed: int = 0,
 ) -> PhoneRide:
-    """A ride of ``duration_s`` s at nominally ``rate_hz`` with Gaussian step jitter of ``jitter_frac`` (RMS, fraction of a step).
+    """A ride of ``duration_s`` s at nominally ``rate_hz`` with Gaussian step jitter of ``jitter_frac`` (RMS, fraction
+    of a step).
 
     The first and last stamps are on the nominal grid, so the time column's mean rate is ``rate_hz``.
     """

@@ -412,7 +412,9 @@ STRENGTH = {
     "sensor_lowpass_200": "2nd-order Butterworth sensor at 40-50 Hz / s, sampled at 200 Hz",
     "posture_change": "(fixed: rider modes x 0.55-0.75 from 35-65 % of each 5 s random-road run on)",
     "rear_runout2": "rear wheel runout 0.2-0.4 mm x s, twice per revolution",
-    "front_runout1": "front wheel runout 0.25-0.45 mm x s, once per revolution, the wheel's angle at each run's start its own",
+    "front_runout1": (
+        "front wheel runout 0.25-0.45 mm x s, once per revolution, the wheel's angle at each run's start its own"
+    ),
     "front_bump_stop": "front tyre stop 1.5-3 x k, gap 2-4 mm / s beyond the static deflection",
     "rider_knee_friction": "dry friction 25-45 N x s in the rider's legs, v0 0.01-0.02 m/s",
     "bar_sensor_tilt": "handlebar sensor tilted 10-20 degrees x s fore and aft (as along a raked stem)",
@@ -729,7 +731,8 @@ def make_case(
 
 
 def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
-    """Add one concealed effect at strength ``s`` to the truth (``eff``; the tyres of ``truth`` for the hardening law)."""
+    """Add one concealed effect at strength ``s`` to the truth (``eff``; the tyres of ``truth`` for the hardening
+    law)."""
     if effect == "tire_liftoff":
         eff["tire_liftoff"] = {}
     elif effect == "frame_flex":

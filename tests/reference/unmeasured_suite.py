@@ -1,12 +1,13 @@
 """Concealed-effect suite on roads nobody measured: confusion matrix, per-effect summary, every case.
 
-    .venv/bin/python -m tests.reference.unmeasured_suite --variants 4 --out DIR [--seed-base B] [--effects a,b] [--write-docs]
+    .venv/bin/python -m tests.reference.unmeasured_suite --variants 4 --out DIR [--seed-base B] [--effects a,b]
+    [--write-docs]
 
 Each variant is its own random case (tests/reference/unmeasured_truth.py ``make_unmeasured_case``),
 at a strength from the geometric ladder 1 -> ``MIN_STRENGTH`` for the effects that have one. A
 case already generated in ``--out`` with the same seed and strength is reused (generation is the
-slow part: the numpy truth integrates 26 s per run) by the same generator version. Effects the descriptor cannot identify
-(``NOT_IDENTIFIABLE``) are in the suite too: the honest answer for them is ``[]`` with the
+slow part: the numpy truth integrates 26 s per run) by the same generator version. Effects the descriptor cannot
+identify (``NOT_IDENTIFIABLE``) are in the suite too: the honest answer for them is ``[]`` with the
 effect listed as not testable, and their rows are counted as such. ``--write-docs`` replaces the
 generated block of docs/diagnosis.md (``unmeasured-suite`` markers for seed base 0, the
 development seeds; ``unmeasured-heldout`` for any other base) and writes
@@ -72,7 +73,8 @@ VARIES = {
 }
 #: A pair's ladder stops higher: the weaker effect must stay findable next to the stronger one.
 MIN_STRENGTH_OF = {p: 0.6 for p in PAIRS}
-#: What the descriptor cannot see (spectral/identifiability.py): the honest answer is [] with the effect named as not testable.
+#: What the descriptor cannot see (spectral/identifiability.py): the honest answer is [] with the effect named as not
+#: testable.
 NOT_IDENTIFIABLE = {"tire_nonlinear_stiffness", "tire_enveloping", "sensor_lowpass"}
 
 
@@ -202,7 +204,8 @@ def matrix_md(rows: list[dict]) -> str:
 
 def summary_md(rows: list[dict]) -> str:
     out = [
-        "| true effect | honest answers | weakest strength found (what it scales) | held-out RMS NRMSE baseline → recalibrated → final (median) |",
+        "| true effect | honest answers | weakest strength found (what it scales) | held-out RMS NRMSE baseline → "
+        "recalibrated → final (median) |",
         "|---|---|---|---|",
     ]
     for e in EFFECTS:
@@ -224,14 +227,16 @@ def summary_md(rows: list[dict]) -> str:
         else:
             ws = strength_text(e)
         out.append(
-            f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → {med['final']:.3f} |"
+            f"| {e} | {len(ok)}/{len(rs)} | {ws} | {med['baseline']:.3f} → {med['recalibrated']:.3f} → "
+            f"{med['final']:.3f} |"
         )
     return "\n".join(out)
 
 
 def cases_md(rows: list[dict]) -> str:
     out = [
-        "| case | strength | runs: class (Gd(n0), m³) @ speed | diagnosed | RMS NRMSE baseline → recal → final | held-out (recal → final) | noise floor | top candidate (score) | s |",
+        "| case | strength | runs: class (Gd(n0), m³) @ speed | diagnosed | RMS NRMSE baseline → recal → final | "
+        "held-out (recal → final) | noise floor | top candidate (score) | s |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -239,8 +244,9 @@ def cases_md(rows: list[dict]) -> str:
         n, h = r["rms_nrmse"], r["held_out_nrmse"]
         top = f"{r['top_candidate']} ({r['top_score']:.2f})" if r["top_candidate"] else "–"
         out.append(
-            f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | {n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | "
-            f"{h['recalibrated']:.3f} → {h['final']:.3f} | {r['noise_floor']:.3f} | {top} | {r['time_s']:.1f} |"
+            f"| {r['case']} | {r['strength']:g} | {', '.join(r['runs'])} | {r['diagnosed']}{mark} | "
+            f"{n['baseline']:.3f} → {n['recalibrated']:.3f} → {n['final']:.3f} | {h['recalibrated']:.3f} → "
+            f"{h['final']:.3f} | {r['noise_floor']:.3f} | {top} | {r['time_s']:.1f} |"
         )
     return "\n".join(out)
 
@@ -320,10 +326,11 @@ def main() -> None:
     wrong_name = sum(1 for r in rows if r["diagnosed"] not in ("none", "unexplained", r["truth"]))
     diag_s = sum(r["time_s"] for r in rows)
     head = (
-        f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}): {right_ident}/{len(ident)} identifiable cases right, "
-        f"{right}/{len(rows)} honest answers in all (an effect the descriptor cannot see answered [] - or, for the hardening tyre, unexplained), {wrong_name} wrong names; "
-        f"diagnosis {diag_s:.0f} s in all ({diag_s / max(1, len(rows)):.1f} s a case), suite {elapsed:.0f} s with case generation, "
-        f"on {os.cpu_count()} CPUs (load average {load:.1f} at the end)."
+        f"{len(rows)} cases ({a.variants} per effect, seed base {a.seed_base}): {right_ident}/{len(ident)} "
+        f"identifiable cases right, {right}/{len(rows)} honest answers in all (an effect the descriptor cannot see "
+        f"answered [] - or, for the hardening tyre, unexplained), {wrong_name} wrong names; diagnosis {diag_s:.0f} s "
+        f"in all ({diag_s / max(1, len(rows)):.1f} s a case), suite {elapsed:.0f} s with case generation, on "
+        f"{os.cpu_count()} CPUs (load average {load:.1f} at the end)."
     )
     text = "\n\n".join([head, matrix_md(rows), summary_md(rows), cases_md(rows)])
     print(text)

@@ -1,4 +1,5 @@
-"""Timings of the spectral (unmeasured-road) diagnosis's pieces on a shared example (not a test: report them with the load).
+"""Timings of the spectral (unmeasured-road) diagnosis's pieces on a shared example (not a test: report them with the
+load).
 
     .venv/bin/python -m tests.reference.unmeasured_timing [CASE_DIR]
 
@@ -56,11 +57,13 @@ def main() -> None:
     print(f"{case.name}, {len(case.runs)} runs; load average {os.getloadavg()[0]:.1f} on 2 cores")
     print(f"prepare (FFT, band, noise, 3 runs): {t_prep * 1e3:.0f} ms (first call imports scipy)")
     print(
-        f"evaluation, new model (2 core calls + modes per run): {t_eval * 1e3:.1f} ms; same model, new speeds: {t_speed * 1e3:.1f} ms"
+        f"evaluation, new model (2 core calls + modes per run): {t_eval * 1e3:.1f} ms; same model, new speeds: "
+        f"{t_speed * 1e3:.1f} ms"
     )
     print(f"recalibration from one start (all runs): {t_rec:.2f} s, {P.n_eval} run evaluations, {P.n_core} core calls")
     print(
-        f"frame_flex candidate ({len(Pf.params)} parameters, fit runs): {t_flex:.2f} s, {Pf.n_eval} run evaluations; flex {f.params['flex_hz']:.2f} Hz"
+        f"frame_flex candidate ({len(Pf.params)} parameters, fit runs): {t_flex:.2f} s, {Pf.n_eval} run evaluations; "
+        f"flex {f.params['flex_hz']:.2f} Hz"
     )
 
 

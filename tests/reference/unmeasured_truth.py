@@ -16,8 +16,9 @@ are drawn as in :func:`truth_sim.make_case`; the runs differ: 20 s at 500 Hz on 
 with its own class level, a nominal speed of 14-24 km/h (actual +-3 %), and 6 s of settling on the
 same road before the recording starts (the run "starts and ends on that road", so no flat lead-in
 is recorded). Roads: class A for every effect, except lift-off cases, which need a road rough enough to
-unload a tyre (Gd(n0) from the top of class A to the middle of B, 16-24 km/h); their truth is also simulated with bilateral tyres, and
-``truth.json`` records how much lift-off changed each run (``liftoff_nrmse``: 0 = it never happened).
+unload a tyre (Gd(n0) from the top of class A to the middle of B, 16-24 km/h); their truth is also simulated with
+bilateral tyres, and ``truth.json`` records how much lift-off changed each run (``liftoff_nrmse``: 0 = it never
+happened).
 """
 
 from __future__ import annotations
@@ -128,7 +129,8 @@ OWN_DRAWS = {
 
 
 def _draw_composite(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
-    """(baseline block, truth) of a pair or an outside-physics case: the same parameter errors, each part by truth_sim._conceal."""
+    """(baseline block, truth) of a pair or an outside-physics case: the same parameter errors, each part by
+    truth_sim._conceal."""
     parts = components(effect)
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
@@ -317,7 +319,9 @@ def make_unmeasured_case(
                 "sample_rate_hz": fs,
                 "duration_s": duration_s,
                 "road_statistics": {"iso8608_class": cls, "waviness": WAVINESS, "band_cycle_per_m": list(BAND)},
-                "road_description": f"ISO 8608 class {cls} road (not measured), wavelengths {1 / BAND[1]:.2f}-{1 / BAND[0]:.0f} m",
+                "road_description": (
+                    f"ISO 8608 class {cls} road (not measured), wavelengths {1 / BAND[1]:.2f}-{1 / BAND[0]:.0f} m"
+                ),
             }
         )
         truth_runs.append(
