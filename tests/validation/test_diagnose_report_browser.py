@@ -26,9 +26,11 @@ pytestmark = pytest.mark.skipif(
 LAPTOP = (1366, 900)
 PROBE = """<script>
 const imgs = Array.from(document.images);
-const fits = imgs.filter(i => i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().right <= window.innerWidth + 1).length;
+const fits = imgs.filter(i => i.complete && i.naturalWidth > 0 && \
+i.getBoundingClientRect().right <= window.innerWidth + 1).length;
 const heads = Array.from(document.querySelectorAll('h2')).map(h => h.textContent).join('|');
-document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, fits, document.querySelectorAll('table').length, heads].join(';');
+document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, fits, \
+document.querySelectorAll('table').length, heads].join(';');
 </script>"""
 
 

@@ -58,7 +58,8 @@ def test_project_example_diagnosed(name: str, tmp_path: Path) -> None:
     ],
 )
 def test_concealed_unmeasured_case(effect: str, variant: int, tmp_path: Path) -> None:
-    """Named when the descriptor can see it; [] (and listed as not testable) when it cannot; out-of-library unexplained."""
+    """Named when the descriptor can see it; [] (and listed as not testable) when it cannot; out-of-library
+    unexplained."""
     from escooter_rs.diagnosis import diagnose
 
     case = tmp_path / f"{effect}_{variant}"

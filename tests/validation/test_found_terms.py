@@ -74,9 +74,11 @@ def test_found_term_report_renders(misplaced, tmp_path: Path) -> None:
     probe = tmp_path / "probe.html"
     script = """<script>
 const imgs = Array.from(document.images);
-const ok = imgs.filter(i => i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().right <= window.innerWidth + 1).length;
+const ok = imgs.filter(i => i.complete && i.naturalWidth > 0 && \
+i.getBoundingClientRect().right <= window.innerWidth + 1).length;
 const heads = Array.from(document.querySelectorAll('h2')).map(h => h.textContent).join('|');
-document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, ok, document.querySelector('.answer').textContent, heads].join(';');
+document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, ok, \
+document.querySelector('.answer').textContent, heads].join(';');
 </script>"""
     probe.write_text(html_path.read_text().replace("</body>", script + "</body>"))
     flags = [
@@ -121,7 +123,8 @@ def test_shared_outside_physics_examples(name: str, tmp_path: Path) -> None:
 
 
 def test_a_runout_whose_wheel_angle_differs_per_run_is_found(tmp_path: Path) -> None:
-    """The wheel's angle at each run's start is drawn per run: one phase for all runs cannot fit it, a per-run angle can."""
+    """The wheel's angle at each run's start is drawn per run: one phase for all runs cannot fit it, a per-run angle
+    can."""
     from escooter_rs.diagnosis import diagnose
 
     case = tmp_path / "case"

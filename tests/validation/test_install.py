@@ -30,7 +30,8 @@ def readme_install_extras() -> str:
 
 
 def readme_commands() -> list[str]:
-    """Every ``escooter ...`` / ``python -m escooter_rs ...`` line of the README's code blocks (continuations joined)."""
+    """Every ``escooter ...`` / ``python -m escooter_rs ...`` line of the README's code blocks (continuations
+    joined)."""
     out = []
     for block in re.findall(r"```[a-z]*\n(.*?)```", README.read_text(), re.S):
         cmd = ""

@@ -27,7 +27,8 @@ pytestmark = pytest.mark.skipif(
 )
 LAPTOP = (1366, 1300)
 PROBE = """<script>
-document.title = ['PROBE', document.body.getAttribute('data-drawn'), document.querySelectorAll('svg path, svg rect, svg circle').length,
+document.title = ['PROBE', document.body.getAttribute('data-drawn'), \
+document.querySelectorAll('svg path, svg rect, svg circle').length,
   document.documentElement.scrollWidth, window.innerWidth].join(';');
 </script>"""
 

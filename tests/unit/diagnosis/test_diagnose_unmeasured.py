@@ -75,7 +75,8 @@ def iso_road(seed: int, x0: float, x1: float, gd0: float = 4e-6) -> tuple[np.nda
 def truth_run(
     truth: Truth, speed_mps: float, seed: int, duration_s: float = 8.0, fs: float = 500.0, gd0: float = 4e-6
 ) -> np.ndarray:
-    """Noise-free integrate-and-dump recording of the truth simulator over an ISO road, settled 6 s (unmeasured_truth.SETTLE_S)."""
+    """Noise-free integrate-and-dump recording of the truth simulator over an ISO road, settled 6 s
+    (unmeasured_truth.SETTLE_S)."""
     wb = truth.base["front_wheel"]["x_m"] - truth.base["rear_wheel"]["x_m"]
     x0 = 10.0
     x, h = iso_road(seed, x0 - wb - 6.0 * speed_mps, x0 + speed_mps * (duration_s + 0.5) + 1.0, gd0)

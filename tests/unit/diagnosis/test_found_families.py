@@ -60,7 +60,8 @@ FORMAT_DEPENDS = {
 
 
 def _rigid_frame(n: int = 400, fs: float = 500.0):
-    """Vertical and pitch accelerations of a rigid frame, and the hub channels they give (a point at x reads z'' + x theta'')."""
+    """Vertical and pitch accelerations of a rigid frame, and the hub channels they give (a point at x reads z'' + x
+    theta'')."""
     t = np.arange(n) / fs
     zdd = 3.0 * np.sin(2 * np.pi * 7.0 * t)
     thdd = 20.0 * np.sin(2 * np.pi * 11.0 * t + 0.4)
@@ -110,7 +111,8 @@ def test_offset_reading_is_a_sensor_moved_fore_and_aft() -> None:
 
 
 def test_tilt_reading_is_the_fore_aft_acceleration_part() -> None:
-    """A sensor tilted by alpha at height h reads sin(alpha) a_x on top, a_x = -h theta'' for a frame point at constant speed."""
+    """A sensor tilted by alpha at height h reads sin(alpha) a_x on top, a_x = -h theta'' for a frame point at constant
+    speed."""
     _, _, thdd, sim = _rigid_frame()
     alpha, h = math.radians(12.0), 1.0
     extra = READINGS["tilt"](sim, "handlebar_az", alpha, (X_FRONT, X_REAR, h))
@@ -154,7 +156,8 @@ def test_measurement_terms_act_on_the_simulated_channel_only() -> None:
 
 @pytest.mark.parametrize(("a1", "phi1", "a2", "phi2"), [(4e-4, 1.9, 0.0, 0.0), (1e-3, -2.5, 3e-4, 0.7)])
 def test_runout_parts_give_amplitude_and_phase(a1: float, phi1: float, a2: float, phi2: float) -> None:
-    """The fitted (sine, cosine) parts set the core's amplitude and phase keys so that both laws agree at every angle."""
+    """The fitted (sine, cosine) parts set the core's amplitude and phase keys so that both laws agree at every
+    angle."""
     fam = BY_FAMILY["wheel_runout"]
     p = {
         "runout1_sin_m": a1 * math.cos(phi1),
@@ -181,7 +184,8 @@ def test_friction_sets_its_regularising_speed() -> None:
 
 
 def test_regression_screen_finds_a_misplaced_sensor() -> None:
-    """A recording whose deck sensor sits 0.15 m forward: the screen explains (nearly) all of the residual and starts at 0.15 m."""
+    """A recording whose deck sensor sits 0.15 m forward: the screen explains (nearly) all of the residual and starts at
+    0.15 m."""
     _, zdd, thdd, sim = _rigid_frame(n=1500)
     rec = dict(sim, deck_az=zdd + 0.15 * thdd + 0.01 * np.random.default_rng(1).standard_normal(1500))
     case = _case(rec)
@@ -222,7 +226,8 @@ def test_every_family_speaks_format_md() -> None:
 
 
 def test_found_entries_have_format_md_keys() -> None:
-    """A friction fitted on both tyres and resolved on one is reported at that tyre, in SI, with sigma and the fit numbers."""
+    """A friction fitted on both tyres and resolved on one is reported at that tyre, in SI, with sigma and the fit
+    numbers."""
     _, _, _, sim = _rigid_frame()
     case = _case(sim)
     t = next(t for t in terms(case) if t.name == "tyre_dry_friction@tyres")
@@ -283,7 +288,8 @@ def test_offset_entry_gives_the_equivalent_tilt() -> None:
 
 
 def test_runout_phase_is_referred_to_the_road_and_turned_by_the_runs_wheel_angle() -> None:
-    """Each core job's phase is the road-referred phase plus n (the wheel's start abscissa / R + its angle in that run)."""
+    """Each core job's phase is the road-referred phase plus n (the wheel's start abscissa / R + its angle in that
+    run)."""
     from escooter_rs.diagnosis.align import _job, road_phased
 
     _, _, _, sim = _rigid_frame()

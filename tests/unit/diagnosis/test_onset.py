@@ -16,7 +16,8 @@ T_IMPACT_S = 0.8
 
 def _recording(background: float, f_hz: float = 7.3, n: int = 1450) -> np.ndarray:
     """Two channels: a decaying 25 Hz impact response of peak ~1 starting at T_IMPACT_S, over a sine of
-    amplitude ``background`` at the start, growing to twice that by the impact (a vibration beating with a body mode)."""
+    amplitude ``background`` at the start, growing to twice that by the impact (a vibration beating with a body
+    mode)."""
     t = np.arange(n) / FS
     after = np.clip(t - T_IMPACT_S, 0.0, None)
     impact = np.where(t >= T_IMPACT_S, np.sin(2 * np.pi * 25.0 * after) * np.exp(-after / 0.08), 0.0)

@@ -111,7 +111,8 @@ def test_no_second_effect_where_there_is_none() -> None:
 
 
 def test_pair_when_no_single_effect_passes() -> None:
-    """A and B carry a large common part with opposite signs: each alone explains little; the pair explains all and each member earns its place."""
+    """A and B carry a large common part with opposite signs: each alone explains little; the pair explains all and each
+    member earns its place."""
     toy = Toy(a=0.5, b=0.5, sigma=0.02, shared=3.0)
     ref = toy.fit([])
     singles = {e.name: toy.fit([e]) for e in (A, B, C)}
@@ -124,7 +125,8 @@ def test_pair_when_no_single_effect_passes() -> None:
 
 
 def test_pair_refuses_a_passenger() -> None:
-    """Only A in the truth: the pair A + C passes as a whole (A explains the residual), but C does not earn its place."""
+    """Only A in the truth: the pair A + C passes as a whole (A explains the residual), but C does not earn its
+    place."""
     toy = Toy(a=1.0, b=0.0, sigma=0.045)
     ref = toy.fit([])
     singles = {e.name: toy.fit([e]) for e in (A, C)}
