@@ -19,6 +19,7 @@ from __future__ import annotations
 import logging
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -612,6 +613,104 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     # factors): a candidate's score must measure its physics, not a realignment the reference lacked.
     ref_fit, ref_val, ref_detail = _fit_candidate(case, fit_runs, held, [], base_params, recal.params, align, rules)
     regions = locate(runs, recal.align, recal.bias, recal.sims, case.model.wheelbase_m, top=10_000)
+    floor, floor_rms, numerics, residual_left, low_residual = _floors(case, held, build0, recal, rules)
+    # Forward selection: each round refits every remaining candidate on top of the accepted model
+    # (the first round on top of the refitted reference) and accepts the best by the same rule.
+    now = _Model([], ref_fit, ref_val, ref_detail)
+    now, cands, accepted_terms = _forward_selection(
+        case, fit_runs, held, base_params, recal, regions, floor, numerics, residual_left, low_residual, now, rules
+    )
+    chosen = now.effects
+    t2 = time.perf_counter()
+    n_rounds = len({c.round for c in cands})
+    log.info(
+        "candidates: %d fitted in %d round%s, accepted %s (%.1f s)",
+        len(cands),
+        n_rounds,
+        "" if n_rounds == 1 else "s",
+        [e.name for e in chosen] or "none",
+        t2 - t1,
+    )
+    build, final, effects = _final_refit(case, chosen, now, base_params, build0, recal, residual_left, rules, t2)
+    found: list[dict] = []
+    found_without: dict[str, dict] = {}
+    if accepted_terms:
+        # Physics outside the library was found: the answer is unexplained (FORMAT.md), with the terms.
+        effects = ["unexplained"]
+        found, found_without = _found(case, chosen, accepted_terms, final)
+    t3 = time.perf_counter()
+    # A change during a run: no time-invariant effect (nor a recalibration of the whole run) explains it.
+    tl = time_local_test(case, build, base_params, final, floor, rules)
+    t4 = time.perf_counter()
+    if tl.tested_runs:
+        log.info(
+            "time-local test: %s tested, %s (%.1f s)",
+            ", ".join(tl.tested_runs),
+            "residual local in time in " + ", ".join(tl.changed) if tl.changed else "no change within a run",
+            t4 - t3,
+        )
+    if tl.changed:
+        effects = ["unexplained"]
+    if chosen:
+        # The floor the answer is judged against, read again against the final model: a physics the
+        # recalibrated model lacked everywhere (a runout's vibration) raised the quietest residual the
+        # floor was read from, and would hide what is left.
+        again = noise_floor(runs, rules, final.sims, final.bias)
+        floor = {r: {c: min(v, again[r][c]) for c, v in ch.items()} for r, ch in floor.items()}
+        floor_rms = _rms(floor, runs)
+    located_recal = regions[: rules.located_top]
+    if chosen and (effects != ["unexplained"] or found):
+        located = _located_by_effects(case, build0, final, rules)
+    else:
+        located = located_recal
+    d = Diagnosis(
+        case,
+        effects,
+        located,
+        baseline,
+        recal,
+        final,
+        _validation(held, ref_val, ref_detail, now, floor_rms, rules),
+        cands,
+        {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
+        "",
+        {
+            "recalibrate": t1 - t0,
+            "candidates": t2 - t1,
+            "final": t3 - t2,
+            "time_local": t4 - t3,
+            "total": time.perf_counter() - t0,
+        },
+        rules,
+        time_local=tl,
+        located_recalibrated=located_recal,
+        found=found,
+        found_without=found_without,
+        numerics_floor=numerics,
+        library_in_model=[e.name for e in chosen if e.name in BY_NAME],
+    )
+    d.explanation = explain(d, BY_NAME)
+    log.info(
+        "%s: effects %s; RMS NRMSE %.3f -> %.3f -> %.3f (baseline, recalibrated, final); %.1f s in all",
+        case.name,
+        effects or "[] (recalibration only)",
+        baseline.mean_nrmse(),
+        recal.mean_nrmse(),
+        final.mean_nrmse(),
+        d.timings_s["total"],
+    )
+    return d
+
+
+def _floors(
+    case: Case, held: list[Run], build0, recal: FitResult, rules: Rules
+) -> tuple[dict[str, dict[str, float]], float, dict[str, dict[str, float]], bool, bool]:
+    """The noise and numerics floors at the recalibrated model, and whether there is a residual to explain.
+
+    Returns (noise floor, its RMS over runs and channels, numerics floor, residual above both floors,
+    residual below them but still worth trying on held-out evidence).
+    """
+    runs = case.runs
     floor = noise_floor(runs, rules, recal.sims, recal.bias)
     # The simulator's own convergence at the recalibrated model: reported per run and channel.
     numerics = numerics_floor(runs, build0(recal.params), recal.align)
@@ -636,9 +735,26 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         and bool(held)
         and (recal.mean_nrmse() > noise_level or excess_nrmse(recal.nrmse, floor, runs) > rules.explain_min_excess)
     )
-    # Forward selection: each round refits every remaining candidate on top of the accepted model
-    # (the first round on top of the refitted reference) and accepts the best by the same rule.
-    now = _Model([], ref_fit, ref_val, ref_detail)
+    return floor, floor_rms, numerics, residual_left, low_residual
+
+
+def _forward_selection(
+    case: Case,
+    fit_runs: list[Run],
+    held: list[Run],
+    base_params: list[Param],
+    recal: FitResult,
+    regions: list[dict],
+    floor: dict[str, dict[str, float]],
+    numerics: dict[str, dict[str, float]],
+    residual_left: bool,
+    low_residual: bool,
+    now: _Model,
+    rules: Rules,
+) -> tuple[_Model, list[Candidate], list[tuple[Term, Candidate]]]:
+    """Rounds of candidates on top of the accepted model ``now`` (first the refitted reference) until one
+    accepts nothing or ``rules.max_effects`` are in: (the accepted model, every candidate, the accepted
+    dictionary terms)."""
     cands: list[Candidate] = []
     term_pool = {t.name: t for t in found_terms(case)}
     accepted_terms: list[tuple[Term, Candidate]] = []
@@ -649,40 +765,7 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
                 break
             ref = now
         else:
-            # A later round starts from the accepted model fitted on until it has converged (the
-            # recalibration's budget): otherwise a candidate's gain includes the further convergence of
-            # the accepted effect's own fit (on ex02 a hand-arm element at its lower bounds "cut" 47 % on
-            # top of a 2-DOF rider whose fit had stopped short), and a round is spent on what the first
-            # effect, converged, already explains ...
-            f, val, detail = _fit_candidate(
-                case,
-                fit_runs,
-                held,
-                now.effects,
-                base_params,
-                now.fit.params,
-                now.fit.align,
-                rules,
-                n_prior=len(now.effects),
-                budget=(rules.refine_fixed_nfev, rules.refine_joint_nfev),
-            )
-            if f.cost < now.fit.cost:
-                now = _Model(now.effects, f, val, detail)
-            # ... and, as in the first round, the reference the candidates are scored against is that model
-            # refitted from the same start with the same budget as each of them (on ex02 a hardening law at
-            # h = 0, i.e. nothing, still "cut" 35 % on top of the converged 2-DOF rider by fitting on).
-            f, val, detail = _fit_candidate(
-                case,
-                fit_runs,
-                held,
-                now.effects,
-                base_params,
-                now.fit.params,
-                now.fit.align,
-                rules,
-                n_prior=len(now.effects),
-            )
-            ref = _Model(now.effects, f, val, detail)
+            now, ref = _later_round_reference(case, fit_runs, held, base_params, now, rules)
             if excess_nrmse(ref.fit.nrmse, floor, fit_runs) <= rules.numerics_floor_nrmse:
                 # What the accepted model leaves, less the noise, is at the level numerics leave: a further
                 # effect fitted into it (e.g. a hardening law on top of a right lift-off, in 2 of 3 lift-off
@@ -723,52 +806,13 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
                 round_no += 2
                 continue
         if not library_accepted and held:
-            # No library effect is accepted, yet the residual is above the floors, over the case or in one
-            # channel (a sensor's own error lives in one channel; averaged over all it can sit under the
-            # case's floors): the dictionary's terms, screened by where the residual lives, compete under
-            # the same rule (tighter: held-out evidence).
-            excess = max(
-                excess_nrmse(ref.fit.nrmse, floor, fit_runs),
-                max(channel_excess(ref.fit.nrmse, floor, numerics, fit_runs).values(), default=0.0),
+            tf, accepted = _dictionary_round(
+                case, fit_runs, held, base_params, now, ref, rules, regs, floor, numerics, term_pool, round_no
             )
-            if excess > rules.found_entry_excess_nrmse or _channel_well_above(
-                ref.fit.nrmse, floor, numerics, fit_runs, rules
-            ):
-                screened = _screened_terms(case, fit_runs, ref, now, term_pool, regs, rules)
-                log.info(
-                    "round %d: no library effect accepted, residual beyond the noise %.3f; trying %s",
-                    round_no,
-                    excess,
-                    [t.name for t, _, _ in screened] or "no term",
-                )
-                tf, tfits = _round(
-                    case,
-                    fit_runs,
-                    held,
-                    base_params,
-                    now,
-                    ref,
-                    rules,
-                    regs,
-                    ref.fit.bias,
-                    round_no,
-                    terms=[(t.effect, st) for t, _, st in screened],
-                )
-                for c in tf:
-                    c.screen = next(sc for t, sc, _ in screened if t.name == c.effect)
-                cands += tf
-                tf = [c for c in tf if _accepts(c, ref, rules, bool(held), True)]
-                if tf:
-                    top, fits = tf[0], tfits
-        log.info(
-            "round %d%s: best %s",
-            round_no,
-            f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
-            f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out "
-            f"{top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})"
-            if top
-            else "none",
-        )
+            cands += tf
+            if accepted is not None:
+                top, fits = accepted
+        _log_round(round_no, now, top)
         if top is None or not _accepts(top, ref, rules, bool(held), low_residual and round_no == 1):
             break
         top.accepted = True
@@ -782,17 +826,129 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         if top.effect in term_pool:
             accepted_terms.append((term_pool[top.effect], top))
         round_no += 1
-    chosen = now.effects
-    t2 = time.perf_counter()
-    n_rounds = len({c.round for c in cands})
-    log.info(
-        "candidates: %d fitted in %d round%s, accepted %s (%.1f s)",
-        len(cands),
-        n_rounds,
-        "" if n_rounds == 1 else "s",
-        [e.name for e in chosen] or "none",
-        t2 - t1,
+    return now, cands, accepted_terms
+
+
+def _later_round_reference(
+    case: Case, fit_runs: list[Run], held: list[Run], base_params: list[Param], now: _Model, rules: Rules
+) -> tuple[_Model, _Model]:
+    """A later round's accepted model, fitted on until converged, and the reference its candidates are scored
+    against: (accepted model, reference)."""
+    # A later round starts from the accepted model fitted on until it has converged (the
+    # recalibration's budget): otherwise a candidate's gain includes the further convergence of
+    # the accepted effect's own fit (on ex02 a hand-arm element at its lower bounds "cut" 47 % on
+    # top of a 2-DOF rider whose fit had stopped short), and a round is spent on what the first
+    # effect, converged, already explains ...
+    f, val, detail = _fit_candidate(
+        case,
+        fit_runs,
+        held,
+        now.effects,
+        base_params,
+        now.fit.params,
+        now.fit.align,
+        rules,
+        n_prior=len(now.effects),
+        budget=(rules.refine_fixed_nfev, rules.refine_joint_nfev),
     )
+    if f.cost < now.fit.cost:
+        now = _Model(now.effects, f, val, detail)
+    # ... and, as in the first round, the reference the candidates are scored against is that model
+    # refitted from the same start with the same budget as each of them (on ex02 a hardening law at
+    # h = 0, i.e. nothing, still "cut" 35 % on top of the converged 2-DOF rider by fitting on).
+    f, val, detail = _fit_candidate(
+        case,
+        fit_runs,
+        held,
+        now.effects,
+        base_params,
+        now.fit.params,
+        now.fit.align,
+        rules,
+        n_prior=len(now.effects),
+    )
+    return now, _Model(now.effects, f, val, detail)
+
+
+def _dictionary_round(
+    case: Case,
+    fit_runs: list[Run],
+    held: list[Run],
+    base_params: list[Param],
+    now: _Model,
+    ref: _Model,
+    rules: Rules,
+    regs: list[dict],
+    floor: dict[str, dict[str, float]],
+    numerics: dict[str, dict[str, float]],
+    term_pool: dict[str, Term],
+    round_no: int,
+) -> tuple[list[Candidate], tuple[Candidate, dict[str, tuple[FitResult, dict]]] | None]:
+    """The dictionary's terms as a round's candidates, when no library effect was accepted: (their candidates,
+    the best accepted one with the round's fits, or None)."""
+    # No library effect is accepted, yet the residual is above the floors, over the case or in one
+    # channel (a sensor's own error lives in one channel; averaged over all it can sit under the
+    # case's floors): the dictionary's terms, screened by where the residual lives, compete under
+    # the same rule (tighter: held-out evidence).
+    excess = max(
+        excess_nrmse(ref.fit.nrmse, floor, fit_runs),
+        max(channel_excess(ref.fit.nrmse, floor, numerics, fit_runs).values(), default=0.0),
+    )
+    if not (
+        excess > rules.found_entry_excess_nrmse or _channel_well_above(ref.fit.nrmse, floor, numerics, fit_runs, rules)
+    ):
+        return [], None
+    screened = _screened_terms(case, fit_runs, ref, now, term_pool, regs, rules)
+    log.info(
+        "round %d: no library effect accepted, residual beyond the noise %.3f; trying %s",
+        round_no,
+        excess,
+        [t.name for t, _, _ in screened] or "no term",
+    )
+    tf, tfits = _round(
+        case,
+        fit_runs,
+        held,
+        base_params,
+        now,
+        ref,
+        rules,
+        regs,
+        ref.fit.bias,
+        round_no,
+        terms=[(t.effect, st) for t, _, st in screened],
+    )
+    for c in tf:
+        c.screen = next(sc for t, sc, _ in screened if t.name == c.effect)
+    accepted = [c for c in tf if _accepts(c, ref, rules, bool(held), True)]
+    return tf, ((accepted[0], tfits) if accepted else None)
+
+
+def _log_round(round_no: int, now: _Model, top: Candidate | None) -> None:
+    log.info(
+        "round %d%s: best %s",
+        round_no,
+        f" on top of {', '.join(e.name for e in now.effects)}" if now.effects else "",
+        f"{top.effect} (fit runs {top.ref_fit_nrmse:.3f} -> {top.fit_nrmse:.3f}, held-out "
+        f"{top.ref_validation_nrmse:.3f} -> {top.validation_nrmse:.3f})"
+        if top
+        else "none",
+    )
+
+
+def _final_refit(
+    case: Case,
+    chosen: list[Effect],
+    now: _Model,
+    base_params: list[Param],
+    build0,
+    recal: FitResult,
+    residual_left: bool,
+    rules: Rules,
+    t2: float,
+) -> tuple[Callable[[dict[str, float]], Variant], FitResult, list[str]]:
+    """The chosen model refitted on all runs (the recalibrated baseline when nothing was chosen):
+    (its builder, its fit, the effects' names or the answer without them)."""
     if chosen:
         build = build_with(case.model, chosen)
         params = list(base_params) + [q for e in chosen for q in e.params]
@@ -801,67 +957,56 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         )
         effects = [e.name for e in chosen]
         log.info("final refit on all runs: RMS NRMSE %.3f (%.1f s)", final.mean_nrmse(), time.perf_counter() - t2)
-    else:
-        build, final = build0, recal
-        effects = ["unexplained"] if residual_left else []
+        return build, final, effects
+    return build0, recal, ["unexplained"] if residual_left else []
+
+
+def _found(
+    case: Case, chosen: list[Effect], accepted_terms: list[tuple[Term, Candidate]], final: FitResult
+) -> tuple[list[dict], dict[str, dict]]:
+    """FORMAT.md's ``found`` entries of the accepted dictionary terms, and the final model's simulations
+    without them (factors and time bases kept): the report's "without"."""
     found: list[dict] = []
-    found_without: dict[str, dict] = {}
-    if accepted_terms:
-        # Physics outside the library was found: the answer is unexplained (FORMAT.md), with the terms.
-        effects = ["unexplained"]
-        for t, c in accepted_terms:
-            fit_numbers = {
-                "fit_nrmse": [round(c.ref_fit_nrmse, 4), round(c.fit_nrmse, 4)],
-                "held_out_nrmse": [round(c.ref_validation_nrmse, 4), round(c.validation_nrmse, 4)],
-            }
-            own = {q.name for q in t.effect.params}
-            found += found_entries(
-                t,
-                {k: v for k, v in final.params.items() if k in own},
-                {k: v for k, v in final.sigma.items() if k in own},
-                fit_numbers,
-                case,
-            )
-        # The final model without its found terms (factors and time bases kept): the report's "without".
-        build_lib = build_with(case.model, [e for e in chosen if e.name in BY_NAME])
-        found_without = dict(
-            zip([r.id for r in runs], simulate_many([(build_lib(final.params), r, final.align[r.id]) for r in runs]))
+    for t, c in accepted_terms:
+        fit_numbers = {
+            "fit_nrmse": [round(c.ref_fit_nrmse, 4), round(c.fit_nrmse, 4)],
+            "held_out_nrmse": [round(c.ref_validation_nrmse, 4), round(c.validation_nrmse, 4)],
+        }
+        own = {q.name for q in t.effect.params}
+        found += found_entries(
+            t,
+            {k: v for k, v in final.params.items() if k in own},
+            {k: v for k, v in final.sigma.items() if k in own},
+            fit_numbers,
+            case,
         )
-    t3 = time.perf_counter()
-    # A change during a run: no time-invariant effect (nor a recalibration of the whole run) explains it.
-    tl = time_local_test(case, build, base_params, final, floor, rules)
-    t4 = time.perf_counter()
-    if tl.tested_runs:
-        log.info(
-            "time-local test: %s tested, %s (%.1f s)",
-            ", ".join(tl.tested_runs),
-            "residual local in time in " + ", ".join(tl.changed) if tl.changed else "no change within a run",
-            t4 - t3,
-        )
-    if tl.changed:
-        effects = ["unexplained"]
-    if chosen:
-        # The floor the answer is judged against, read again against the final model: a physics the
-        # recalibrated model lacked everywhere (a runout's vibration) raised the quietest residual the
-        # floor was read from, and would hide what is left.
-        again = noise_floor(runs, rules, final.sims, final.bias)
-        floor = {r: {c: min(v, again[r][c]) for c, v in ch.items()} for r, ch in floor.items()}
-        floor_rms = _rms(floor, runs)
-    located_recal = regions[: rules.located_top]
-    if chosen and (effects != ["unexplained"] or found):
-        # "Where" consistent with "why": the windows where the accepted physics acts, i.e. where the
-        # final model without it (its factors kept) is furthest from the final model's fit. Not the
-        # recalibrated residual's largest share: on ex01 that is the run without lift-off, off only
-        # because the recalibration bent the factors to mimic the other runs' lift-off.
-        without = dict(
-            zip([r.id for r in runs], simulate_many([(build0(final.params), r, final.align[r.id]) for r in runs]))
-        )
-        before = locate(runs, final.align, final.bias, without, case.model.wheelbase_m, top=10_000)
-        after = locate(runs, final.align, final.bias, final.sims, case.model.wheelbase_m, top=10_000)
-        located = sorted(explained(before, after), key=lambda g: -g["explained_share"])[: rules.located_top]
-    else:
-        located = located_recal
-    validation = {
+    # The final model without its found terms (factors and time bases kept): the report's "without".
+    runs = case.runs
+    build_lib = build_with(case.model, [e for e in chosen if e.name in BY_NAME])
+    found_without = dict(
+        zip([r.id for r in runs], simulate_many([(build_lib(final.params), r, final.align[r.id]) for r in runs]))
+    )
+    return found, found_without
+
+
+def _located_by_effects(case: Case, build0, final: FitResult, rules: Rules) -> list[dict]:
+    """The windows where the accepted physics acts, largest explained share first."""
+    # "Where" consistent with "why": the windows where the accepted physics acts, i.e. where the
+    # final model without it (its factors kept) is furthest from the final model's fit. Not the
+    # recalibrated residual's largest share: on ex01 that is the run without lift-off, off only
+    # because the recalibration bent the factors to mimic the other runs' lift-off.
+    runs = case.runs
+    without = dict(
+        zip([r.id for r in runs], simulate_many([(build0(final.params), r, final.align[r.id]) for r in runs]))
+    )
+    before = locate(runs, final.align, final.bias, without, case.model.wheelbase_m, top=10_000)
+    after = locate(runs, final.align, final.bias, final.sims, case.model.wheelbase_m, top=10_000)
+    return sorted(explained(before, after), key=lambda g: -g["explained_share"])[: rules.located_top]
+
+
+def _validation(held: list[Run], ref_val: float, ref_detail: dict, now: _Model, floor_rms: float, rules: Rules) -> dict:
+    """The diagnosis' ``validation`` block: the held-out run's NRMSE before and after, and the rule."""
+    return {
         "held_out_runs": [r.id for r in held],
         "nrmse": {"recalibrated": _round_nrmse(ref_detail), "final": _round_nrmse(now.val_detail)},
         "recalibrated_nrmse": round(ref_val, 4),
@@ -875,40 +1020,3 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         ),
         "noise_floor_rms_nrmse": round(floor_rms, 4),
     }
-    d = Diagnosis(
-        case,
-        effects,
-        located,
-        baseline,
-        recal,
-        final,
-        validation,
-        cands,
-        {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
-        "",
-        {
-            "recalibrate": t1 - t0,
-            "candidates": t2 - t1,
-            "final": t3 - t2,
-            "time_local": t4 - t3,
-            "total": time.perf_counter() - t0,
-        },
-        rules,
-        time_local=tl,
-        located_recalibrated=located_recal,
-        found=found,
-        found_without=found_without,
-        numerics_floor=numerics,
-        library_in_model=[e.name for e in chosen if e.name in BY_NAME],
-    )
-    d.explanation = explain(d, BY_NAME)
-    log.info(
-        "%s: effects %s; RMS NRMSE %.3f -> %.3f -> %.3f (baseline, recalibrated, final); %.1f s in all",
-        case.name,
-        effects or "[] (recalibration only)",
-        baseline.mean_nrmse(),
-        recal.mean_nrmse(),
-        final.mean_nrmse(),
-        d.timings_s["total"],
-    )
-    return d
