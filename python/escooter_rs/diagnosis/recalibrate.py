@@ -140,6 +140,87 @@ def speed_bounds(run: Run, speed_mps: float, rules: Rules = DEFAULT_RULES) -> tu
     return (lo, hi) if hi - lo > 1e-6 * v_nom else (lo_n, hi_n)
 
 
+def _enc(p: Param, v: float, lg: bool) -> float:
+    """A parameter's value in the fit's coordinates: log space for a factor, else scaled to its range."""
+    if lg:
+        return float(np.log(v)) / LOG_UNIT
+    return v / p.scale if p.scale > 0 else (v - p.lo) / (p.hi - p.lo)
+
+
+def _dec(p: Param, u: float, lg: bool) -> float:
+    """The inverse of :func:`_enc`."""
+    if lg:
+        return float(np.exp(u * LOG_UNIT))
+    return u * p.scale if p.scale > 0 else p.lo + u * (p.hi - p.lo)
+
+
+def _time_base_coordinates(
+    runs: Sequence[Run], align0: dict[str, Alignment], rules: Rules
+) -> tuple[list[float], list[float], list[float]]:
+    """Each run's two time-base coordinates (log speed factor, event-time shift): start, lower and upper bounds."""
+    x0: list[float] = []
+    lo: list[float] = []
+    hi: list[float] = []
+    for r in runs:
+        lo_v, hi_v = speed_bounds(r, align0[r.id].speed_mps, rules)
+        x0 += [0.0, 0.0]
+        lo += [np.log(lo_v / align0[r.id].speed_mps) / LOG_UNIT, -rules.fit_tref_half_range_s / TAU_SCALE_S]
+        hi += [np.log(hi_v / align0[r.id].speed_mps) / LOG_UNIT, rules.fit_tref_half_range_s / TAU_SCALE_S]
+    return x0, lo, hi
+
+
+def _forward_jacobian(
+    x: np.ndarray,
+    f0: np.ndarray,
+    base_sims: dict,
+    unpack: Callable,
+    build: Callable[[dict[str, float]], Variant],
+    params: Sequence[Param],
+    ng: int,
+    hi_a: np.ndarray,
+    owner_of: list,
+    runs: Sequence[Run],
+    bias: dict[str, float] | None,
+    mask: dict[str, np.ndarray] | None,
+) -> np.ndarray:
+    """Forward differences, every column's simulations in one batch (a time-base column re-simulates only its
+    run)."""
+    steps, items, owners = [], [], []
+    J = np.zeros((len(f0), len(x)))
+    for i in range(len(x)):
+        # An angle's step is absolute (the residual is periodic in it); the others' relative.
+        h = DIFF_STEP if i < ng and params[i].scale > 0 else DIFF_STEP * max(1.0, abs(float(x[i])))
+        if x[i] + h > hi_a[i]:
+            h = -h
+        xi = x.copy()
+        xi[i] += h
+        steps.append(h)
+        p, al = unpack(xi)
+        v = build(p)
+        owner = owner_of[i]
+        if owner is None:
+            owners.append(None)
+            items += [(v, r, al[r.id]) for r in runs]
+        elif owner is not _ABSENT:
+            owners.append(owner)
+            items.append((v, owner, al[owner.id]))
+        else:
+            owners.append(_ABSENT)  # a parameter of a run this fit does not see: a zero column
+    sims = simulate_many(items)
+    k = 0
+    for i, r in enumerate(owners):
+        if r is _ABSENT:
+            continue
+        if r is None:
+            col = {q.id: sims[k + j] for j, q in enumerate(runs)}
+            k += len(runs)
+        else:
+            col = dict(base_sims, **{r.id: sims[k]})
+            k += 1
+        J[:, i] = (residuals(runs, col, bias, mask)[3] - f0) / steps[i]
+    return J
+
+
 def fit(
     case: Case,
     runs: Sequence[Run],
@@ -163,35 +244,23 @@ def fit(
     names = [p.name for p in params]
     # Factors are fitted in log space (scale-free), additive parameters linearly scaled to their range.
     logp = [p.lo > 0 for p in params]
-
-    def enc(p: Param, v: float, lg: bool) -> float:
-        if lg:
-            return float(np.log(v)) / LOG_UNIT
-        return v / p.scale if p.scale > 0 else (v - p.lo) / (p.hi - p.lo)
-
-    def dec(p: Param, u: float, lg: bool) -> float:
-        if lg:
-            return float(np.exp(u * LOG_UNIT))
-        return u * p.scale if p.scale > 0 else p.lo + u * (p.hi - p.lo)
-
-    x0 = [enc(p, (start or {}).get(p.name, p.x0), lg) for p, lg in zip(params, logp)]
-    lo = [enc(p, p.lo, lg) for p, lg in zip(params, logp)]
-    hi = [enc(p, p.hi, lg) for p, lg in zip(params, logp)]
+    x0 = [_enc(p, (start or {}).get(p.name, p.x0), lg) for p, lg in zip(params, logp)]
+    lo = [_enc(p, p.lo, lg) for p, lg in zip(params, logp)]
+    hi = [_enc(p, p.hi, lg) for p, lg in zip(params, logp)]
     ng = len(x0)
     # Per run: log speed factor and the shift of the time t_ref at which the front contact passes
     # x_ref (see reference_x_m); tau = (x_ref - x_start) / v - t_ref.
     xref = {r.id: reference_x_m(r) for r in runs}
     tref0 = {r.id: (xref[r.id] - r.front_wheel_start_x_m) / align0[r.id].speed_mps - align0[r.id].tau_s for r in runs}
     if fit_align:
-        for r in runs:
-            lo_v, hi_v = speed_bounds(r, align0[r.id].speed_mps, rules)
-            x0 += [0.0, 0.0]
-            lo += [np.log(lo_v / align0[r.id].speed_mps) / LOG_UNIT, -rules.fit_tref_half_range_s / TAU_SCALE_S]
-            hi += [np.log(hi_v / align0[r.id].speed_mps) / LOG_UNIT, rules.fit_tref_half_range_s / TAU_SCALE_S]
+        x0_t, lo_t, hi_t = _time_base_coordinates(runs, align0, rules)
+        x0 += x0_t
+        lo += lo_t
+        hi += hi_t
     x0 = np.clip(np.array(x0), np.array(lo) + 1e-9, np.array(hi) - 1e-9)
 
     def unpack(x):
-        p = {n: dec(pp, x[i], lg) for i, (n, pp, lg) in enumerate(zip(names, params, logp))}
+        p = {n: _dec(pp, x[i], lg) for i, (n, pp, lg) in enumerate(zip(names, params, logp))}
         al = dict(align0)
         if fit_align:
             for j, r in enumerate(runs):
@@ -213,45 +282,11 @@ def fit(
         return last["res"]
 
     def jac(x):
-        """Forward differences, every column's simulations in one batch (a time-base column re-simulates only its
-        run)."""
         f0 = fun(x)
         base_sims = last["sims"]
         assert isinstance(base_sims, dict)
-        steps, items, owners = [], [], []
-        J = np.zeros((len(f0), len(x)))
-        for i in range(len(x)):
-            # An angle's step is absolute (the residual is periodic in it); the others' relative.
-            h = DIFF_STEP if i < ng and params[i].scale > 0 else DIFF_STEP * max(1.0, abs(float(x[i])))
-            if x[i] + h > hi_a[i]:
-                h = -h
-            xi = x.copy()
-            xi[i] += h
-            steps.append(h)
-            p, al = unpack(xi)
-            v = build(p)
-            owner = owner_of[i]
-            if owner is None:
-                owners.append(None)
-                items += [(v, r, al[r.id]) for r in runs]
-            elif owner is not _ABSENT:
-                owners.append(owner)
-                items.append((v, owner, al[owner.id]))
-            else:
-                owners.append(_ABSENT)  # a parameter of a run this fit does not see: a zero column
-        sims = simulate_many(items)
+        J = _forward_jacobian(x, f0, base_sims, unpack, build, params, ng, hi_a, owner_of, runs, bias, mask)
         count[0] += len(x)
-        k = 0
-        for i, r in enumerate(owners):
-            if r is _ABSENT:
-                continue
-            if r is None:
-                col = {q.id: sims[k + j] for j, q in enumerate(runs)}
-                k += len(runs)
-            else:
-                col = dict(base_sims, **{r.id: sims[k]})
-                k += 1
-            J[:, i] = (residuals(runs, col, bias, mask)[3] - f0) / steps[i]
         return J
 
     hi_a = np.array(hi, dtype=float)
