@@ -242,57 +242,27 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     cands: list[SpectralCandidate] = []
     fits: dict[str, SpectralFit] = {}
     for e in applicable:
-        idf = ident[e.name]
-        if idf.status == EVIDENCE:
-            ev = _liftoff_evidence(forces, rules)
-            worst = max((max(v.values()) for v in ev.values()), default=0.0)
-            cands.append(
-                SpectralCandidate(
-                    e.name,
-                    {},
-                    recal.mean_nrmse(used),
-                    math.nan,
-                    1.0 if worst >= rules.tension_min_s else 0.0,
-                    prior_rank=prior[e.name],
-                    status=EVIDENCE,
-                    reason=idf.reason,
-                    evidence={
-                        "unloaded_s": ev,
-                        "threshold": (
-                            f"a tyre below {rules.tension_share_of_load:g} x its static load for >= "
-                            f"{rules.tension_min_s * 1000:.0f} ms in a run"
-                        ),
-                    },
-                )
-            )
-            continue
-        if idf.status != FITTED:
-            cands.append(
-                SpectralCandidate(
-                    e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason
-                )
-            )
-            continue
-        Pe = Problem(case.model, [e], base_params, spectra, rules)
-        try:
-            f = fit_from_starts(Pe, _starts(e, recal.params, p0), recal.speeds, fit_runs)
-            val = validate(Pe, f.params, dict(recal.speeds, **f.speeds), held) if held else f.nrmse
-        except (EscooterError, ArithmeticError, ValueError):
-            continue
-        own = {q.name for q in e.params}
-        cands.append(
-            SpectralCandidate(
-                e.name,
-                {k: v for k, v in f.params.items() if k in own},
-                f.mean_nrmse(),
-                _rms(val),
-                1 - f.mean_nrmse() / ref.mean_nrmse(),
-                detail=val,
-                delta_bic=_delta_bic(f, ref, n_eff, len(e.params)),
-                prior_rank=prior[e.name],
-            )
+        c, f = _candidate(
+            case,
+            e,
+            ident[e.name],
+            base_params,
+            spectra,
+            rules,
+            recal,
+            p0,
+            fit_runs,
+            held,
+            ref,
+            n_eff,
+            prior,
+            forces,
+            used,
         )
-        fits[e.name] = f
+        if c is not None:
+            cands.append(c)
+        if f is not None:
+            fits[e.name] = f
     # --- selection (docs/diagnosis.md, "Roads nobody measured": the time-domain rule on the descriptor) ---
     noise_level = rules.floor_ratio * floor_rms
     floor_level = max(noise_level, rules.abs_floor_nrmse)
@@ -308,64 +278,33 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         liftoff.accepted = True
     top = fitted[0] if fitted else None
     if top is not None and (residual_left or low_residual):
-        strong = top.score >= rules.accept_gain and top.validation_nrmse <= val_limit
-        held_ev = (
-            bool(held)
-            and top.score >= 0.5 * rules.accept_gain
-            and top.validation_nrmse <= (1 - rules.held_out_gain) * ref_val
-        )
-        if (strong or held_ev) and not top.delta_bic > 0:
+        if _single_accepted(top, held, ref_val, val_limit, rules):
             top.accepted = True
             chosen = [by_name[top.effect]]
         else:
             top = None
         # A second effect is judged jointly with the first, on the residual beyond the noise
         # (spectral/pairs.py); with no single effect accepted, two may pass together.
-        floor_fit = _rms(floor, fit_runs)
-        floor_held = _rms(floor, held) if held else floor_fit
-
-        def joint(effects: list[Effect], starts: list[dict[str, float]], speeds: dict[str, float]) -> Joint | None:
-            return fit_joint(
-                case.model,
-                effects,
-                base_params,
-                spectra,
-                rules,
-                starts,
-                dict(recal.speeds, **speeds),
-                fit_runs,
-                held,
-                _rms,
-            )
-
-        def accept(cand: Joint, against: Joint, k: int) -> bool:
-            return passes(
-                cand, against, floor_fit, floor_held, _delta_bic(cand.fit, against.fit, n_eff, k), rules, bool(held)
-            )
-
-        singles = {c.effect: Joint([by_name[c.effect]], fits[c.effect], c.validation_nrmse, c.detail) for c in fitted}
-        extra: Joint | None = None
-        if top is not None:
-            if top.fit_nrmse > floor_level:
-                extra = on_top(
-                    singles[top.effect],
-                    [by_name[c.effect] for c in fitted if c.effect != top.effect],
-                    {k: v.fit for k, v in singles.items()},
-                    joint,
-                    accept,
-                )
-                if extra is not None:
-                    chosen = extra.effects
-        else:
-            extra = best_pair(
-                [by_name[c.effect] for c in fitted if c.score > 0][:3],
-                singles,
-                Joint([], ref, ref_val, ref_detail),
-                joint,
-                accept,
-            )
-            if extra is not None:
-                chosen = extra.effects
+        extra = _joint_effects(
+            case,
+            top,
+            fitted,
+            fits,
+            floor,
+            floor_level,
+            fit_runs,
+            held,
+            base_params,
+            spectra,
+            rules,
+            recal,
+            n_eff,
+            ref,
+            ref_val,
+            ref_detail,
+        )
+        if extra is not None:
+            chosen = extra.effects
         if len(chosen) > 1 and extra is not None:
             for c in fitted:
                 if c.effect in {e.name for e in chosen}:
@@ -373,52 +312,15 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
                     c.detail, c.validation_nrmse = extra.detail, extra.validation_nrmse
                     fits[c.effect] = extra.fit
     t2 = time.perf_counter()
-    if chosen:
-        Pf = Problem(case.model, chosen, base_params, spectra, rules)
-        start = dict(recal.params)
-        for e in chosen:
-            start.update({k: v for k, v in fits[e.name].params.items() if k in {q.name for q in e.params}})
-        final = fit_from_starts(Pf, [start], recal.speeds, used)
-        if final.mean_nrmse(used) > recal.mean_nrmse(used):
-            # The refit on all runs must not end worse than the recalibrated baseline it extends.
-            final = fit_from_starts(
-                Pf,
-                [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})],
-                recal.speeds,
-                used,
-            )
-        final = _complete(Pf, final, ids)
-        final_variant = Pf.variant(final.params)
-    else:
-        final = recal
-        final_variant = recal_variant
+    final, final_variant = _final_fit(case, chosen, base_params, spectra, rules, recal, recal_variant, fits, used, ids)
     effects = [e.name for e in chosen]
     if liftoff is not None:
         effects = ["tire_liftoff"] + effects
     if not effects and residual_left:
         effects = ["unexplained"]
     last = next((c for c in reversed(fitted) if c.accepted), None)
-    validation = {
-        "held_out_runs": held,
-        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
-        "recalibrated_nrmse": round(ref_val, 4),
-        "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
-        "rule": (
-            "on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= "
-            f"{rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= "
-            f"{rules.accept_gain / 2:.1%} with held-out NRMSE <= {1 - rules.held_out_gain:g} x recalibrated; nothing "
-            f"unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise floor and "
-            f"{rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by "
-            f"{rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre forces (a tyre below "
-            f"{rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)"
-        ),
-        "noise_floor_rms_nrmse": round(floor_rms, 4),
-    }
-    levels = {}
-    for r in runs:
-        S = spectra[r.id]
-        G_f = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])[0]
-        levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
+    validation = _validation(held, ref_val, ref_detail, last, floor_rms, rules)
+    levels = _road_levels(case, chosen, base_params, spectra, rules, final, final_variant)
     warns = (
         [w for S in spectra.values() for w in S.warnings]
         + mask_warnings
@@ -453,6 +355,231 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
 
     d.explanation = explain_spectral(d, by_name, rules, floor_level, residual_left)
     return d
+
+
+def _candidate(
+    case: Case,
+    e: Effect,
+    idf: Identifiability,
+    base_params: list,
+    spectra: dict[str, RunSpectra],
+    rules: SpectralRules,
+    recal: SpectralFit,
+    p0: dict[str, float],
+    fit_runs: list[str],
+    held: list[str],
+    ref: SpectralFit,
+    n_eff: float,
+    prior: dict[str, int],
+    forces: dict[str, TyreForces],
+    used: list[str],
+) -> tuple[SpectralCandidate | None, SpectralFit | None]:
+    """One library effect as a candidate: judged on the implied tyre forces, reported as not testable, or fitted
+    on the descriptor; (the candidate, its fit), either None where it has none (a fit that failed: neither)."""
+    if idf.status == EVIDENCE:
+        ev = _liftoff_evidence(forces, rules)
+        worst = max((max(v.values()) for v in ev.values()), default=0.0)
+        return (
+            SpectralCandidate(
+                e.name,
+                {},
+                recal.mean_nrmse(used),
+                math.nan,
+                1.0 if worst >= rules.tension_min_s else 0.0,
+                prior_rank=prior[e.name],
+                status=EVIDENCE,
+                reason=idf.reason,
+                evidence={
+                    "unloaded_s": ev,
+                    "threshold": (
+                        f"a tyre below {rules.tension_share_of_load:g} x its static load for >= "
+                        f"{rules.tension_min_s * 1000:.0f} ms in a run"
+                    ),
+                },
+            ),
+            None,
+        )
+    if idf.status != FITTED:
+        return (
+            SpectralCandidate(
+                e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason
+            ),
+            None,
+        )
+    Pe = Problem(case.model, [e], base_params, spectra, rules)
+    try:
+        f = fit_from_starts(Pe, _starts(e, recal.params, p0), recal.speeds, fit_runs)
+        val = validate(Pe, f.params, dict(recal.speeds, **f.speeds), held) if held else f.nrmse
+    except (EscooterError, ArithmeticError, ValueError):
+        return None, None
+    own = {q.name for q in e.params}
+    return (
+        SpectralCandidate(
+            e.name,
+            {k: v for k, v in f.params.items() if k in own},
+            f.mean_nrmse(),
+            _rms(val),
+            1 - f.mean_nrmse() / ref.mean_nrmse(),
+            detail=val,
+            delta_bic=_delta_bic(f, ref, n_eff, len(e.params)),
+            prior_rank=prior[e.name],
+        ),
+        f,
+    )
+
+
+def _single_accepted(
+    top: SpectralCandidate, held: list[str], ref_val: float, val_limit: float, rules: SpectralRules
+) -> bool:
+    """The acceptance rule for the best single candidate (docs/diagnosis.md, "Roads nobody measured")."""
+    strong = top.score >= rules.accept_gain and top.validation_nrmse <= val_limit
+    held_ev = (
+        bool(held)
+        and top.score >= 0.5 * rules.accept_gain
+        and top.validation_nrmse <= (1 - rules.held_out_gain) * ref_val
+    )
+    return (strong or held_ev) and not top.delta_bic > 0
+
+
+def _joint_effects(
+    case: Case,
+    top: SpectralCandidate | None,
+    fitted: list[SpectralCandidate],
+    fits: dict[str, SpectralFit],
+    floor: dict[str, dict[str, float]],
+    floor_level: float,
+    fit_runs: list[str],
+    held: list[str],
+    base_params: list,
+    spectra: dict[str, RunSpectra],
+    rules: SpectralRules,
+    recal: SpectralFit,
+    n_eff: float,
+    ref: SpectralFit,
+    ref_val: float,
+    ref_detail: dict[str, dict[str, float]],
+) -> Joint | None:
+    """A second effect on top of the accepted ``top``, or with none accepted a pair that passes together; None
+    when neither passes (or the accepted effect leaves nothing above the floor)."""
+    by_name = {e.name: e for e in LIBRARY}
+    floor_fit = _rms(floor, fit_runs)
+    floor_held = _rms(floor, held) if held else floor_fit
+
+    def joint(effects: list[Effect], starts: list[dict[str, float]], speeds: dict[str, float]) -> Joint | None:
+        return fit_joint(
+            case.model,
+            effects,
+            base_params,
+            spectra,
+            rules,
+            starts,
+            dict(recal.speeds, **speeds),
+            fit_runs,
+            held,
+            _rms,
+        )
+
+    def accept(cand: Joint, against: Joint, k: int) -> bool:
+        return passes(
+            cand, against, floor_fit, floor_held, _delta_bic(cand.fit, against.fit, n_eff, k), rules, bool(held)
+        )
+
+    singles = {c.effect: Joint([by_name[c.effect]], fits[c.effect], c.validation_nrmse, c.detail) for c in fitted}
+    if top is not None:
+        if top.fit_nrmse > floor_level:
+            return on_top(
+                singles[top.effect],
+                [by_name[c.effect] for c in fitted if c.effect != top.effect],
+                {k: v.fit for k, v in singles.items()},
+                joint,
+                accept,
+            )
+        return None
+    return best_pair(
+        [by_name[c.effect] for c in fitted if c.score > 0][:3],
+        singles,
+        Joint([], ref, ref_val, ref_detail),
+        joint,
+        accept,
+    )
+
+
+def _final_fit(
+    case: Case,
+    chosen: list[Effect],
+    base_params: list,
+    spectra: dict[str, RunSpectra],
+    rules: SpectralRules,
+    recal: SpectralFit,
+    recal_variant,
+    fits: dict[str, SpectralFit],
+    used: list[str],
+    ids: list[str],
+):
+    """The chosen effects refitted on all used runs from their own fits (the recalibrated baseline when none
+    was chosen): (the final fit, its variant)."""
+    if not chosen:
+        return recal, recal_variant
+    Pf = Problem(case.model, chosen, base_params, spectra, rules)
+    start = dict(recal.params)
+    for e in chosen:
+        start.update({k: v for k, v in fits[e.name].params.items() if k in {q.name for q in e.params}})
+    final = fit_from_starts(Pf, [start], recal.speeds, used)
+    if final.mean_nrmse(used) > recal.mean_nrmse(used):
+        # The refit on all runs must not end worse than the recalibrated baseline it extends.
+        final = fit_from_starts(
+            Pf,
+            [start, dict(recal.params, **{k: v for k, v in start.items() if k not in recal.params})],
+            recal.speeds,
+            used,
+        )
+    final = _complete(Pf, final, ids)
+    return final, Pf.variant(final.params)
+
+
+def _validation(
+    held: list[str],
+    ref_val: float,
+    ref_detail: dict[str, dict[str, float]],
+    last: SpectralCandidate | None,
+    floor_rms: float,
+    rules: SpectralRules,
+) -> dict:
+    """The diagnosis' ``validation`` block: the held-out run's NRMSE before and after, and the rule."""
+    return {
+        "held_out_runs": held,
+        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
+        "recalibrated_nrmse": round(ref_val, 4),
+        "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
+        "rule": (
+            "on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= "
+            f"{rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= "
+            f"{rules.accept_gain / 2:.1%} with held-out NRMSE <= {1 - rules.held_out_gain:g} x recalibrated; nothing "
+            f"unless the recalibrated RMS NRMSE exceeds {rules.floor_ratio:g} x the noise floor and "
+            f"{rules.abs_floor_nrmse:g} (between them, only with a held-out run improved by "
+            f"{rules.low_residual_held_out_gain:.0%}); tire_liftoff on the implied tyre forces (a tyre below "
+            f"{rules.tension_share_of_load:g} x static load for >= {rules.tension_min_s * 1000:.0f} ms)"
+        ),
+        "noise_floor_rms_nrmse": round(floor_rms, 4),
+    }
+
+
+def _road_levels(
+    case: Case,
+    chosen: list[Effect],
+    base_params: list,
+    spectra: dict[str, RunSpectra],
+    rules: SpectralRules,
+    final: SpectralFit,
+    final_variant,
+) -> dict[str, RoadLevel]:
+    """Each run's road level implied through the final model."""
+    levels = {}
+    for r in case.runs:
+        S = spectra[r.id]
+        G_f = Problem(case.model, chosen, base_params, spectra, rules).response(final_variant, S, final.speeds[r.id])[0]
+        levels[r.id] = road_level(r, S, G_f, final.speeds[r.id])
+    return levels
 
 
 def _complete(P: Problem, f: SpectralFit, ids: list[str]) -> SpectralFit:
