@@ -46,6 +46,7 @@ state is solved first), integrated by classical RK4 on a fixed grid aligned with
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -126,6 +127,140 @@ def _body(b: dict, rider_rigid: bool):
     return m, xg, J
 
 
+def _static_deflection(k: float, k2: float, F: float) -> float:
+    """The tyre deflection under the static load ``F`` of the law F = k d + k2 d^2."""
+    return F / k if k2 == 0 else (-k + np.sqrt(k * k + 4 * k2 * F)) / (2 * k2)
+
+
+def _tyre_force(k, c, d0, h, hd, w, wd, k2=0.0, stop_=None, unilateral=False):
+    """A tyre's force: spring (hardening with ``k2``), damper, the bump stop ``stop_`` beyond its gap, and a
+    unilateral contact's lift-off."""
+    d = d0 + h - w
+    F = k * d + k2 * d * abs(d) + c * (hd - wd)
+    if stop_ is not None and d > stop_["gap_m"]:
+        F += stop_["k_n_per_m"] * (d - stop_["gap_m"])
+    if unilateral:
+        F = max(F, 0.0) if d > 0 else 0.0
+    return F
+
+
+def _road_heights(
+    xfc: np.ndarray,
+    x_road: np.ndarray,
+    h_road: np.ndarray,
+    wb: float,
+    b: dict,
+    runout: dict | None,
+    runout_front: dict | None,
+    front_start_x_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The road height under the front and the rear contact at the front contact's abscissae ``xfc``, each
+    wheel's runout added."""
+    hf = np.interp(xfc, x_road, h_road)
+    hr = np.interp(xfc - wb, x_road, h_road)
+    if runout:
+        # Distance rolled since the grid's start; the phase is drawn, so the origin does not matter.
+        u = 2.0 * (xfc - xfc[0]) / b["rear_wheel"]["radius_m"] + runout["phase_rad"]
+        hr = hr + runout["amplitude_m"] * np.sin(u)
+    if runout_front:
+        # Once per revolution, the wheel's angle at each run's start its own: a fraction of a turn read
+        # off the run's start abscissa (drawn per run), as arbitrary as where a rider starts a pass.
+        turn = 2 * np.pi * ((front_start_x_m * 7919.0) % 1.0)
+        u = (xfc - xfc[0]) / b["front_wheel"]["radius_m"] + runout_front["phase_rad"] + turn
+        hf = hf + runout_front["amplitude_m"] * np.sin(u)
+    return hf, hr
+
+
+def _sensor_lowpass(vel: np.ndarray, lp: dict, dt: float) -> np.ndarray:
+    """The sensors' low-pass (``sensor_lowpass``: first order, or a second-order Butterworth) on the velocities
+    sampled every ``dt``."""
+    if lp.get("order", 1) == 1:
+        # First-order sensor pole on the acceleration = the same pole on the velocity (linear, zero initial state).
+        wc = 2 * np.pi * lp["cutoff_hz"]
+        alpha = 1 - np.exp(-wc * dt)
+        y = np.empty_like(vel)
+        y[0] = vel[0]
+        for i in range(1, len(vel)):
+            y[i] = y[i - 1] + alpha * (vel[i] - y[i - 1])
+        return y
+    else:
+        # Second-order Butterworth (zeta = 1/sqrt 2, -3 dB at cutoff_hz) on the velocity, by RK4 on the
+        # step grid with the input linear between steps: y'' = w^2 (u - y) - 2 zeta w y'.
+        if lp["order"] != 2:
+            raise ValueError("sensor_lowpass order must be 1 or 2")
+        w = 2 * np.pi * lp["cutoff_hz"]
+        zt = 1 / np.sqrt(2.0)
+
+        def f(yy, u):
+            return np.stack([yy[1], w * w * (u - yy[0]) - 2 * zt * w * yy[1]])
+
+        yy = np.stack([vel[0], np.zeros(4)])
+        y = np.empty_like(vel)
+        y[0] = vel[0]
+        for i in range(1, len(vel)):
+            u0, u1 = vel[i - 1], vel[i]
+            um = 0.5 * (u0 + u1)
+            k1 = f(yy, u0)
+            k2 = f(yy + 0.5 * dt * k1, um)
+            k3 = f(yy + 0.5 * dt * k2, um)
+            k4 = f(yy + dt * k3, u1)
+            yy = yy + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            y[i] = yy[0]
+        return y
+
+
+def _sensor_velocities(
+    v: np.ndarray,
+    xg: float,
+    sensor_x: tuple[float, float, float, float],
+    bar_height_over_cog: float,
+    offset: dict | None,
+    tilt: dict | None,
+    flex: dict | None,
+    susp: dict | None,
+    idx: dict[str, int],
+) -> np.ndarray:
+    """The four sensors' vertical velocities (front hub, rear hub, deck, handlebar) from the state's velocities
+    ``v``: the rigid body's at each sensor's abscissa, then each sensor's own effect."""
+    zd, thd = v[0], v[1]
+    out = [zd + (x - xg) * thd for x in sensor_x]
+    if offset:
+        out[2] += offset["dx_m"] * thd
+    if tilt:
+        # Tilted fore and aft: sin(alpha) of the handlebar's fore-aft velocity, -(z_h - z_G) theta'.
+        out[3] += np.sin(np.radians(tilt["angle_deg"])) * (-bar_height_over_cog * thd)
+    if flex:
+        out[3] = v[idx["zh"]]
+    if susp:
+        out[1] = v[idx["zw"]]
+    return np.array(out)
+
+
+def _without_rear_wheel(m: float, xg: float, J: float, mw: float, xr: float) -> tuple[float, float, float]:
+    """The rigid body's mass, centre of gravity and pitch inertia once the rear wheel's mass ``mw`` (at ``xr``)
+    is its own body (a rear suspension)."""
+    m -= mw  # the wheel leaves the rigid body
+    xg2 = (m + mw) * xg / m - mw * xr / m
+    J = J - mw * (xr - xg) ** 2 - m * (xg2 - xg) ** 2
+    return m, xg2, J
+
+
+def _rider_block(bio: dict) -> tuple[float, float, float, float, float, float]:
+    """The two-mass rider's masses, springs and dampers: (m_a, m_b, k_a, k_b, c_a, c_b)."""
+    ma, mb, ka, kb, ca, cb = (
+        bio[k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
+    )
+    return ma, mb, ka, kb, ca, cb
+
+
+def _hand_fore_aft(hand: dict | None, zg: float) -> tuple[float, float, float]:
+    """The fore-aft hand element: (its rider-side pivot's height, its stiffness, its damping), zeros without
+    hands."""
+    if not hand:
+        return 0.0, 0.0, 0.0
+    return hand.get("pivot_fraction", 0.0) * zg, hand.get("kx_n_per_m", 0.0), hand.get("cx_ns_per_m", 0.0)
+
+
 def simulate_truth(
     t: Truth,
     x_road: np.ndarray,
@@ -162,21 +297,13 @@ def simulate_truth(
     kf, cf = b["tire_front"]["k_n_per_m"], b["tire_front"]["c_ns_per_m"]
     kr, cr = b["tire_rear"]["k_n_per_m"], b["tire_rear"]["c_ns_per_m"]
     xa = 0.0
-    mr = 0.0
-    if bio:
-        ma, mb, ka, kb, ca, cb = (
-            bio[k] for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
-        )
-        mr = ma + mb
+    ma, mb, ka, kb, ca, cb = _rider_block(bio) if bio else (0.0,) * 6
+    mr = ma + mb
     posture = eff.get("posture_change")
     mh = flex["mass_kg"] if flex else 0.0
     xh = b["handlebar"]["x_m"]
     mw = susp["wheel_mass_kg"] if susp else 0.0
-    if susp:
-        m -= mw  # the wheel leaves the rigid body
-        xg2 = (m + mw) * xg / m - mw * xr / m
-        J = J - mw * (xr - xg) ** 2 - m * (xg2 - xg) ** 2
-        xg = xg2
+    m, xg, J = _without_rear_wheel(m, xg, J, mw, xr) if susp else (m, xg, J)
     # Static loads: everything's weight over the two contacts (moment balance about the front contact).
     M = m + mr + mh + mw
     mom = m * xg + mr * xa + mh * xh + mw * xr
@@ -187,37 +314,21 @@ def simulate_truth(
     k2f = kf / quad["d_ref_m"] if quad else 0.0
     k2r = kr / quad["d_ref_m"] if quad else 0.0
 
-    def static_d(k, k2, F):
-        return F / k if k2 == 0 else (-k + np.sqrt(k * k + 4 * k2 * F)) / (2 * k2)
-
-    d0f, d0r = static_d(kf, k2f, Ff0), static_d(kr, k2r, Fr0)
+    d0f, d0r = _static_deflection(kf, k2f, Ff0), _static_deflection(kr, k2r, Fr0)
     # The front stop engages a drawn distance beyond the static deflection (so it carries nothing at rest).
     stop_front = {"k_n_per_m": stop["k_n_per_m"], "gap_m": d0f + stop["extra_gap_m"]} if stop else None
     # Fore-aft hand element: the handlebar's fore-aft displacement -(z_h - z_p) theta relative to a
     # rider-side point at height z_p (between the feet, z = 0, and the body's centre of gravity).
     zg = format_mass_geometry(b, bio is None)[2]
     z_bar = b["handlebar"]["z_m"]
-    z_piv = hand.get("pivot_fraction", 0.0) * zg if hand else 0.0
-    kx = hand.get("kx_n_per_m", 0.0) if hand else 0.0
-    cx = hand.get("cx_ns_per_m", 0.0) if hand else 0.0
+    z_piv, kx, cx = _hand_fore_aft(hand, zg)
     # Time grid aligned with the samples (t = 0 is the first sample), starting with the rear contact on the first row.
     t0 = (x_road[0] + wb - front_start_x_m) / speed_mps - tau_s
     k0 = int(np.floor(t0 / dt))
     steps = int(np.ceil((n / fs + 0.001) / dt)) - k0 + 2
     th = (k0 + np.arange(2 * steps + 1) * 0.5) * dt  # half-step grid for RK4 stages
     xfc = front_start_x_m + speed_mps * (th + tau_s)
-    hf = np.interp(xfc, x_road, h_road)
-    hr = np.interp(xfc - wb, x_road, h_road)
-    if runout:
-        # Distance rolled since the grid's start; the phase is drawn, so the origin does not matter.
-        u = 2.0 * (xfc - xfc[0]) / b["rear_wheel"]["radius_m"] + runout["phase_rad"]
-        hr = hr + runout["amplitude_m"] * np.sin(u)
-    if runout_front:
-        # Once per revolution, the wheel's angle at each run's start its own: a fraction of a turn read
-        # off the run's start abscissa (drawn per run), as arbitrary as where a rider starts a pass.
-        turn = 2 * np.pi * ((front_start_x_m * 7919.0) % 1.0)
-        u = (xfc - xfc[0]) / b["front_wheel"]["radius_m"] + runout_front["phase_rad"] + turn
-        hf = hf + runout_front["amplitude_m"] * np.sin(u)
+    hf, hr = _road_heights(xfc, x_road, h_road, wb, b, runout, runout_front, front_start_x_m)
     hfd = np.gradient(hf, 0.5 * dt)
     hrd = np.gradient(hr, 0.5 * dt)
     # Rear tyre stiffness along the run (the half-step grid), 1 without softening.
@@ -230,19 +341,9 @@ def simulate_truth(
     ks_s = susp["k_n_per_m"] if susp else 0.0
     cs_s = susp["c_ns_per_m"] if susp else 0.0
 
-    def tire(k, c, d0, h, hd, w, wd, k2=0.0, stop_=None):
-        d = d0 + h - w
-        F = k * d + k2 * d * abs(d) + c * (hd - wd)
-        if stop_ is not None and d > stop_["gap_m"]:
-            F += stop_["k_n_per_m"] * (d - stop_["gap_m"])
-        if unilateral:
-            F = max(F, 0.0) if d > 0 else 0.0
-        return F
-
     # Rider mode frequencies x f_after (springs x f^2, dampers x f) from the posture change on.
-    if posture:
-        fa = posture["freq_after"]
-        late = th >= posture["t_s"]
+    fa = posture["freq_after"] if posture else 1.0
+    late = th >= posture["t_s"] if posture else None
 
     def accel(q, v, j):
         z, th_, zd, thd = q[0], q[1], v[0], v[1]
@@ -252,9 +353,9 @@ def simulate_truth(
             wr, wrd = q[idx["zw"]], v[idx["zw"]]
         else:
             wr, wrd = z + (xr - xg) * th_, zd + (xr - xg) * thd
-        Ff = tire(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f, stop_front)
+        Ff = _tyre_force(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f, stop_front, unilateral)
         # A softening rear tyre: F = k(t) d + c d' with the static deflection of t = 0 (the hub sinks).
-        Fr = tire(kr * k_scale_r[j], cr, d0r, hr[j], hrd[j], wr, wrd, k2r)
+        Fr = _tyre_force(kr * k_scale_r[j], cr, d0r, hr[j], hrd[j], wr, wrd, k2r, None, unilateral)
         Fz = Ff - m * G
         My = (xf - xg) * Ff
         a = np.zeros(nq)
@@ -311,18 +412,7 @@ def simulate_truth(
         return a
 
     def sensor_vel(q, v):
-        zd, thd = v[0], v[1]
-        out = [zd + (x - xg) * thd for x in (xf, xr, 0.0, xh)]
-        if offset:
-            out[2] += offset["dx_m"] * thd
-        if tilt:
-            # Tilted fore and aft: sin(alpha) of the handlebar's fore-aft velocity, -(z_h - z_G) theta'.
-            out[3] += np.sin(np.radians(tilt["angle_deg"])) * (-(z_bar - zg) * thd)
-        if flex:
-            out[3] = v[idx["zh"]]
-        if susp:
-            out[1] = v[idx["zw"]]
-        return np.array(out)
+        return _sensor_velocities(v, xg, (xf, xr, 0.0, xh), z_bar - zg, offset, tilt, flex, susp, idx)
 
     q = np.zeros(nq)
     v = np.zeros(nq)
@@ -341,39 +431,8 @@ def simulate_truth(
         v = v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
         vel[i + 1] = sensor_vel(q, v)
     t_grid = (k0 + np.arange(steps + 1)) * dt
-    if lp and lp.get("order", 1) == 1:
-        # First-order sensor pole on the acceleration = the same pole on the velocity (linear, zero initial state).
-        wc = 2 * np.pi * lp["cutoff_hz"]
-        alpha = 1 - np.exp(-wc * dt)
-        y = np.empty_like(vel)
-        y[0] = vel[0]
-        for i in range(1, len(vel)):
-            y[i] = y[i - 1] + alpha * (vel[i] - y[i - 1])
-        vel = y
-    elif lp:
-        # Second-order Butterworth (zeta = 1/sqrt 2, -3 dB at cutoff_hz) on the velocity, by RK4 on the
-        # step grid with the input linear between steps: y'' = w^2 (u - y) - 2 zeta w y'.
-        if lp["order"] != 2:
-            raise ValueError("sensor_lowpass order must be 1 or 2")
-        w = 2 * np.pi * lp["cutoff_hz"]
-        zt = 1 / np.sqrt(2.0)
-
-        def f(yy, u):
-            return np.stack([yy[1], w * w * (u - yy[0]) - 2 * zt * w * yy[1]])
-
-        yy = np.stack([vel[0], np.zeros(4)])
-        y = np.empty_like(vel)
-        y[0] = vel[0]
-        for i in range(1, len(vel)):
-            u0, u1 = vel[i - 1], vel[i]
-            um = 0.5 * (u0 + u1)
-            k1 = f(yy, u0)
-            k2 = f(yy + 0.5 * dt * k1, um)
-            k3 = f(yy + 0.5 * dt * k2, um)
-            k4 = f(yy + dt * k3, u1)
-            yy = yy + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            y[i] = yy[0]
-        vel = y
+    if lp:
+        vel = _sensor_lowpass(vel, lp, dt)
     tk = np.arange(n) / fs
     half = 0.5 / fs
     vp = np.column_stack([np.interp(tk + half, t_grid, vel[:, c]) for c in range(4)])
@@ -730,92 +789,144 @@ def make_case(
     return record
 
 
-def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
-    """Add one concealed effect at strength ``s`` to the truth (``eff``; the tyres of ``truth`` for the hardening
-    law)."""
-    if effect == "tire_liftoff":
-        eff["tire_liftoff"] = {}
-    elif effect == "frame_flex":
-        f, mh = rng.uniform(22, 40), 0.45 * s
-        eff["frame_flex"] = {
+def _frame_flex(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    f, mh = rng.uniform(22, 40), 0.45 * s
+    return {
+        "frame_flex": {
             "mass_kg": mh,
             "k_n_per_m": mh * (2 * np.pi * f) ** 2,
             "c_ns_per_m": 2 * 0.02 * mh * 2 * np.pi * f,
         }
-    elif effect == "rider_biodynamics":
-        blk = biodynamic_block(truth["rider"]["mass_kg"])
-        for k in ("k_a_n_per_m", "k_b_n_per_m"):
-            blk[k] /= s * s
-        for k in ("c_a_ns_per_m", "c_b_ns_per_m"):
-            blk[k] /= s
-        eff["rider_biodynamics"] = blk
-    elif effect in ("hand_arm_coupling", "hand_arm_foreaft"):
-        eff["rider_biodynamics"] = {
+    }
+
+
+def _rider_biodynamics(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    blk = biodynamic_block(truth["rider"]["mass_kg"])
+    for k in ("k_a_n_per_m", "k_b_n_per_m"):
+        blk[k] /= s * s
+    for k in ("c_a_ns_per_m", "c_b_ns_per_m"):
+        blk[k] /= s
+    return {"rider_biodynamics": blk}
+
+
+def _hand_arm_coupling(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    return {
+        "rider_biodynamics": {
             k: truth["rider"][k]
             for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
-        }
-        eff["hand_arm_coupling"] = {"k_n_per_m": 8000.0 * s, "c_ns_per_m": 80.0 * s}
-        if effect == "hand_arm_foreaft":
-            # Seed 000 Table 3's fore-aft element too, k_D / k_C = 2.5 and c_D / c_C = 3.1 there, each
-            # ratio x 0.5-2 here; the rider side of the element is a point that moves fore and aft with the
-            # deck at a random height between the deck (the feet) and the body's centre of gravity (a
-            # point fixed in the frame moving at the run's speed): where the hidden truth puts it is not known.
-            eff["hand_arm_coupling"].update(
-                kx_n_per_m=8000.0 * s * 2.5 * rng.uniform(0.5, 2.0),
-                cx_ns_per_m=80.0 * s * 3.1 * rng.uniform(0.5, 2.0),
-                pivot_fraction=float(rng.uniform(0.0, 1.0)),
-            )
-    elif effect == "tire_enveloping":
-        eff["tire_enveloping"] = {"patch_length_m": 0.06 * s}
-    elif effect == "sensor_lowpass":
-        eff["sensor_lowpass"] = {"cutoff_hz": 40.0 / s}
-    elif effect == "sensor_lowpass_200":
-        eff["sensor_lowpass"] = {"cutoff_hz": float(rng.uniform(40.0, 50.0)) / s, "order": 2}
-    elif effect == "tire_nonlinear_stiffness":
-        # The stiffness doubles over d_ref of extra deflection; the linear part is chosen so that the
-        # static tangent stiffness is the tyre's (what a bench test would have measured).
-        d_ref = 0.010 / s
-        eff["tire_nonlinear_stiffness"] = {"d_ref_m": d_ref}
-        m_all, xg_all, _ = _body(truth, True)
-        wb = truth["front_wheel"]["x_m"] - truth["rear_wheel"]["x_m"]
-        Fr = G * m_all * (truth["front_wheel"]["x_m"] - xg_all) / wb
-        for t, load in (("tire_front", G * m_all - Fr), ("tire_rear", Fr)):
-            truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
-    elif effect == "rear_suspension":
-        eff["rear_suspension"] = {
+        },
+        "hand_arm_coupling": {"k_n_per_m": 8000.0 * s, "c_ns_per_m": 80.0 * s},
+    }
+
+
+def _hand_arm_foreaft(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    out = _hand_arm_coupling(s, truth, rng)
+    # Seed 000 Table 3's fore-aft element too, k_D / k_C = 2.5 and c_D / c_C = 3.1 there, each
+    # ratio x 0.5-2 here; the rider side of the element is a point that moves fore and aft with the
+    # deck at a random height between the deck (the feet) and the body's centre of gravity (a
+    # point fixed in the frame moving at the run's speed): where the hidden truth puts it is not known.
+    out["hand_arm_coupling"].update(
+        kx_n_per_m=8000.0 * s * 2.5 * rng.uniform(0.5, 2.0),
+        cx_ns_per_m=80.0 * s * 3.1 * rng.uniform(0.5, 2.0),
+        pivot_fraction=float(rng.uniform(0.0, 1.0)),
+    )
+    return out
+
+
+def _tire_nonlinear_stiffness(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    # The stiffness doubles over d_ref of extra deflection; the linear part is chosen so that the
+    # static tangent stiffness is the tyre's (what a bench test would have measured).
+    d_ref = 0.010 / s
+    m_all, xg_all, _ = _body(truth, True)
+    wb = truth["front_wheel"]["x_m"] - truth["rear_wheel"]["x_m"]
+    Fr = G * m_all * (truth["front_wheel"]["x_m"] - xg_all) / wb
+    for t, load in (("tire_front", G * m_all - Fr), ("tire_rear", Fr)):
+        truth[t]["k_n_per_m"] = _hardening_a1(truth[t]["k_n_per_m"], d_ref, load)
+    return {"tire_nonlinear_stiffness": {"d_ref_m": d_ref}}
+
+
+def _rear_suspension(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    return {
+        "rear_suspension": {
             "wheel_mass_kg": truth["rear_wheel"]["mass_kg"],
             "k_n_per_m": 2.5e4,
             "c_ns_per_m": 300.0,
         }
-    elif effect == "posture_change":
-        eff["posture_change"] = {"freq_after": float(rng.uniform(0.55, 0.75))}
-    elif effect == "rear_runout2":
-        eff["rear_runout2"] = {
+    }
+
+
+def _rear_runout2(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    return {
+        "rear_runout2": {
             "amplitude_m": float(rng.uniform(0.2e-3, 0.4e-3)) * s,
             "phase_rad": float(rng.uniform(0, 2 * np.pi)),
         }
-    elif effect == "front_runout1":
-        eff["front_runout1"] = {
+    }
+
+
+def _front_runout1(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    return {
+        "front_runout1": {
             "amplitude_m": float(rng.uniform(0.25e-3, 0.45e-3)) * s,
             "phase_rad": float(rng.uniform(0, 2 * np.pi)),
         }
-    elif effect == "front_bump_stop":
-        eff["front_bump_stop"] = {
+    }
+
+
+def _front_bump_stop(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    return {
+        "front_bump_stop": {
             "k_n_per_m": float(rng.uniform(1.5, 3.0)) * truth["tire_front"]["k_n_per_m"],
             "extra_gap_m": float(rng.uniform(2e-3, 4e-3)) / s,
         }
-    elif effect == "rider_knee_friction":
-        eff["rider_knee_friction"] = {
+    }
+
+
+def _rider_knee_friction(s: float, truth: dict, rng: np.random.Generator) -> dict:
+    return {
+        "rider_knee_friction": {
             "friction_n": float(rng.uniform(25.0, 45.0)) * s,
             "v0_m_per_s": float(rng.uniform(0.01, 0.02)),
         }
-    elif effect == "bar_sensor_tilt":
-        eff["bar_sensor_tilt"] = {"angle_deg": float(rng.uniform(10.0, 20.0)) * s * float(rng.choice([-1.0, 1.0]))}
-    elif effect == "deck_sensor_offset":
-        eff["deck_sensor_offset"] = {"dx_m": float(rng.uniform(0.08, 0.15)) * s * float(rng.choice([-1.0, 1.0]))}
-    elif effect == "rear_tire_softening":
-        eff["rear_tire_softening"] = {"rate_per_s": -float(rng.uniform(0.04, 0.07)) * s}
-    elif effect in ("none", "none_biodynamic", "none_200", "none_long"):
-        pass
-    else:
+    }
+
+
+#: Each concealed effect's truth entries at strength ``s``: (s, truth, rng) -> entries of ``Truth.effects``
+#: (the hardening law also changes the tyres of ``truth``).
+_CONCEALED: dict[str, Callable[[float, dict, np.random.Generator], dict]] = {
+    "tire_liftoff": lambda s, truth, rng: {"tire_liftoff": {}},
+    "frame_flex": _frame_flex,
+    "rider_biodynamics": _rider_biodynamics,
+    "hand_arm_coupling": _hand_arm_coupling,
+    "hand_arm_foreaft": _hand_arm_foreaft,
+    "tire_enveloping": lambda s, truth, rng: {"tire_enveloping": {"patch_length_m": 0.06 * s}},
+    "sensor_lowpass": lambda s, truth, rng: {"sensor_lowpass": {"cutoff_hz": 40.0 / s}},
+    "sensor_lowpass_200": lambda s, truth, rng: {
+        "sensor_lowpass": {"cutoff_hz": float(rng.uniform(40.0, 50.0)) / s, "order": 2}
+    },
+    "tire_nonlinear_stiffness": _tire_nonlinear_stiffness,
+    "rear_suspension": _rear_suspension,
+    "posture_change": lambda s, truth, rng: {"posture_change": {"freq_after": float(rng.uniform(0.55, 0.75))}},
+    "rear_runout2": _rear_runout2,
+    "front_runout1": _front_runout1,
+    "front_bump_stop": _front_bump_stop,
+    "rider_knee_friction": _rider_knee_friction,
+    "bar_sensor_tilt": lambda s, truth, rng: {
+        "bar_sensor_tilt": {"angle_deg": float(rng.uniform(10.0, 20.0)) * s * float(rng.choice([-1.0, 1.0]))}
+    },
+    "deck_sensor_offset": lambda s, truth, rng: {
+        "deck_sensor_offset": {"dx_m": float(rng.uniform(0.08, 0.15)) * s * float(rng.choice([-1.0, 1.0]))}
+    },
+    "rear_tire_softening": lambda s, truth, rng: {
+        "rear_tire_softening": {"rate_per_s": -float(rng.uniform(0.04, 0.07)) * s}
+    },
+    **{none: lambda s, truth, rng: {} for none in ("none", "none_biodynamic", "none_200", "none_long")},
+}
+
+
+def _conceal(effect: str, s: float, truth: dict, eff: dict, rng: np.random.Generator) -> None:
+    """Add one concealed effect at strength ``s`` to the truth (``eff``; the tyres of ``truth`` for the hardening
+    law)."""
+    if effect not in _CONCEALED:
         raise ValueError(f"unknown concealed effect {effect!r}")
+    eff.update(_CONCEALED[effect](s, truth, rng))
