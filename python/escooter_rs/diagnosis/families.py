@@ -188,9 +188,11 @@ FAMILIES: tuple[Family, ...] = (
         acts="model",
         keys={"friction_n": "friction_n"},
         fixed={"friction_v0_m_per_s": 0.01},
-        law="F = F_f tanh(e' / v0), e' the element's deflection rate (the rider's legs, the hands, the stem), v0 = 0.01 m/s",
+        law="F = F_f tanh(e' / v0), e' the element's deflection rate (the rider's legs, the hands, the stem), "
+        "v0 = 0.01 m/s",
         physical_name="dry_friction",
-        meaning="a force that follows the sign of the element's deflection rate (Coulomb-like friction in a joint or a sliding fit)",
+        meaning="a force that follows the sign of the element's deflection rate "
+        "(Coulomb-like friction in a joint or a sliding fit)",
         readings=(Reading("friction_n", 1.0, "N", "friction force"),),
         screen="impacts",
     ),

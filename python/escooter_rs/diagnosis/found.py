@@ -197,7 +197,7 @@ def _measurement_term(family: Family, channel: str, geom: tuple[float, float, fl
 
 
 def has_element(model: ScooterModel, place: str) -> bool:
-    """Whether ``model`` has the linear element at ``place`` (a biodynamic rider's legs, its hands, a compliant stem)."""
+    """Whether ``model`` has the linear element at ``place``: a biodynamic rider's legs, its hands, a compliant stem."""
     rider = model.rider
     if place == "rider":
         return isinstance(rider, BiodynamicRider)
