@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import BiodynamicRider, ScooterModel
-from .align import Alignment, Variant
+from .align import Alignment, Variant, simulate_many
 from .case import Case, Run
-from .effects import Effect, Signature
+from .effects import Effect, Signature, build_with
 from .families import ELEMENT_PREFIX, FAMILIES, FORCE_PREFIX, READINGS, TYRE_PREFIX, WHEEL_OF, Family
 from .params import Param
 
@@ -295,7 +295,13 @@ _UNIT_RUNOUT_M = 1e-4
 
 
 def runout_start(
-    term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], reference
+    term: Term,
+    case: Case,
+    runs: list[Run],
+    sims: dict,
+    bias: dict,
+    align: dict[str, Alignment],
+    reference: tuple[list[Effect], dict[str, float]],
 ) -> dict[str, float]:
     """A wheel-rotation term's start read off the residual: each run's best runout, by linear least squares.
 
@@ -306,9 +312,6 @@ def runout_start(
     harmonic (delta_r = psi_n / n), the shared amplitude is the mean of the runs', and the other
     harmonic's shared part the mean of its runs' parts turned back by n delta_r.
     """
-    from .align import simulate_many
-    from .effects import build_with
-
     effects, p_ref = reference
     build = build_with(case.model, list(effects) + [term.effect])
     base = dict(p_ref, **{q.name: q.x0 for q in term.effect.params})
