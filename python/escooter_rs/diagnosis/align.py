@@ -296,6 +296,12 @@ def rest_bias(run: Run, n: int = DEFAULT_RULES.rest_bias_samples) -> dict[str, f
     return {c: float(np.mean(y[:n])) for c, y in run.channels.items()}
 
 
+def nominal_speed_range_mps(run: Run, rules: Rules = DEFAULT_RULES) -> tuple[float, float]:
+    """(lowest, highest) speed a fit or re-estimate may give ``run``, m/s: ``rules.speed_nominal_span`` of nominal."""
+    v_nom = kmh_to_ms(run.speed_kmh)
+    return v_nom * (1 - rules.speed_nominal_span), v_nom * (1 + rules.speed_nominal_span)
+
+
 def coarse_align_many(
     items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]], rules: Rules = DEFAULT_RULES
 ) -> list[Alignment]:
@@ -319,7 +325,7 @@ def coarse_align_many(
                 1 - rules.realign_speed_span, 1 + rules.realign_speed_span, rules.realign_speed_count
             )
             # Never further from the nominal speed than a fit may go (recalibrate.speed_bounds).
-            speeds = np.clip(speeds, v0 * (1 - rules.speed_nominal_span), v0 * (1 + rules.speed_nominal_span))
+            speeds = np.clip(speeds, *nominal_speed_range_mps(run, rules))
         grids.append(speeds)
     sims = simulate_many([(it[0], it[1], Alignment(float(v), 0.0)) for it, sp in zip(items, grids) for v in sp])
     out = []

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._validate import kmh_to_ms
-from .align import Alignment, Variant, reference_x_m, simulate_many
+from .align import Alignment, Variant, nominal_speed_range_mps, reference_x_m, simulate_many
 from .case import Case, Run
 from .params import Param
 from .rules import DEFAULT_RULES, Rules
@@ -134,10 +134,9 @@ def speed_bounds(run: Run, speed_mps: float, rules: Rules = DEFAULT_RULES) -> tu
     run fitted at 17.5 km/h for a nominal 22). Where the current speed is already outside, the nominal
     range alone bounds the fit, so the run is pulled back into it.
     """
-    v_nom = kmh_to_ms(run.speed_kmh)
-    lo_n, hi_n = v_nom * (1 - rules.speed_nominal_span), v_nom * (1 + rules.speed_nominal_span)
+    lo_n, hi_n = nominal_speed_range_mps(run, rules)
     lo, hi = max(lo_n, speed_mps * (1 - rules.fit_speed_span)), min(hi_n, speed_mps * (1 + rules.fit_speed_span))
-    return (lo, hi) if hi - lo > 1e-6 * v_nom else (lo_n, hi_n)
+    return (lo, hi) if hi - lo > 1e-6 * kmh_to_ms(run.speed_kmh) else (lo_n, hi_n)
 
 
 def _enc(p: Param, v: float, lg: bool) -> float:
