@@ -29,7 +29,7 @@ def diagnose(case_dir: str | Path, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     case = load_case(case_dir)
     if all(r.measured for r in case.runs):
         return run_diagnosis(case, rules=rules)  # keeps numpy's BLAS to one thread itself
-    from .spectral.mixed import diagnose_with_unmeasured
+    from .mixed import diagnose_with_unmeasured
 
     # The spectral fits as well (a mixed case's measured runs go through run_diagnosis, which sets the same limit).
     with single_threaded_blas():

@@ -454,7 +454,8 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
                     ),
                     ("accepted", "the rule: " + fit["validation"]["rule"]),
                 ],
-            ),
+            )
+            + _selection_note(j.get("selection", {})),
         )
     )
     val = fit["validation"]
@@ -656,3 +657,10 @@ img{{max-width:100%;height:auto}} figure{{margin:8px 0}} figcaption{{font-size:1
 <p>Warnings: {html.escape("; ".join(d.case.warnings) or "none")}</p></body></html>"""
     (out / "report.html").write_text(page)
     return {"json": out / "diagnosis.json", "html": out / "report.html", **{n: out / n for n, _ in plots}}
+
+
+def _selection_note(sel: dict) -> str:
+    """A line under the candidate table: how many rounds forward selection ran and why it stopped."""
+    if not sel:
+        return ""
+    return f"<p>Forward selection: {sel['rounds']} round(s); stopped because {html.escape(sel['stop_reason'])}.</p>"

@@ -50,6 +50,35 @@ class Candidate:
     screen: float = float("nan")
     """A dictionary term's screen: the share of the residual energy it could explain before any fit (NaN: a library
     effect)."""
+    status: str = "fitted"
+    """``fitted``; on roads nobody measured also ``evidence`` (judged on the implied tyre forces, not fitted) or why
+    the descriptor cannot test it (``not identifiable``, ...)."""
+    reason: str = ""
+    """Why a candidate is not fitted (its status)."""
+    evidence: dict = field(default_factory=dict)
+    """What an ``evidence`` candidate was judged on."""
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "effect": self.effect,
+            "score": round(self.score, 4),
+            "params": {k: round(v, 5) for k, v in self.params.items()},
+            "fit_nrmse": _num(self.fit_nrmse),
+            "validation_nrmse": _num(self.validation_nrmse),
+            "accepted": self.accepted,
+            "fitted": self.status == "fitted" and math.isfinite(self.validation_nrmse),
+            "delta_bic": _num(self.delta_bic, 1),
+            "signature_rank": self.prior_rank,
+            "status": self.status,
+            "round": self.round,
+            "on_top_of": self.on_top_of,
+            "reference_fit_nrmse": _num(self.ref_fit_nrmse),
+            "reference_validation_nrmse": _num(self.ref_validation_nrmse),
+            "without_effect_fit_nrmse": _num(self.without_effect_fit_nrmse),
+            **({"screen": round(self.screen, 4)} if math.isfinite(self.screen) else {}),
+            **({"reason": self.reason} if self.reason else {}),
+            **({"evidence": self.evidence} if self.evidence else {}),
+        }
 
 
 @dataclass
@@ -84,6 +113,8 @@ class Diagnosis:
     """Per run and channel, the NRMSE the simulator's time step leaves (numerics.numerics_floor, at the recalibrated
     model)."""
     library_in_model: list[str] = field(default_factory=list)
+    selection: dict[str, Any] = field(default_factory=dict)
+    """How forward selection went: its rounds and why it stopped (``selection.Selection.to_json``)."""
     """Library effects accepted into the final model (with ``effects == ["unexplained"]`` they explain part of the
     residual)."""
 
@@ -116,26 +147,8 @@ class Diagnosis:
                 "final": nr(self.final),
                 "validation": self.validation,
             },
-            "candidates": [
-                {
-                    "effect": c.effect,
-                    "score": round(c.score, 4),
-                    "params": {k: round(v, 5) for k, v in c.params.items()},
-                    "fit_nrmse": round(c.fit_nrmse, 4),
-                    "validation_nrmse": round(c.validation_nrmse, 4) if math.isfinite(c.validation_nrmse) else None,
-                    "accepted": c.accepted,
-                    "fitted": math.isfinite(c.validation_nrmse),
-                    "delta_bic": round(c.delta_bic, 1) if math.isfinite(c.delta_bic) else None,
-                    "signature_rank": c.prior_rank,
-                    "round": c.round,
-                    "on_top_of": c.on_top_of,
-                    "reference_fit_nrmse": _num(c.ref_fit_nrmse),
-                    "reference_validation_nrmse": _num(c.ref_validation_nrmse),
-                    "without_effect_fit_nrmse": _num(c.without_effect_fit_nrmse),
-                    **({"screen": round(c.screen, 4)} if math.isfinite(c.screen) else {}),
-                }
-                for c in self.candidates
-            ],
+            "candidates": [c.to_json() for c in self.candidates],
+            "selection": self.selection,
             "noise_floor_nrmse": self.noise_floor,
             "numerics_floor_nrmse": {
                 r: {c: round(v, 5) for c, v in ch.items()} for r, ch in self.numerics_floor.items()

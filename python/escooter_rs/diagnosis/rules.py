@@ -1,23 +1,148 @@
-"""Every threshold and tunable of the diagnosis, in one frozen, documented dataclass.
+"""Every threshold and tunable of the diagnosis, in one frozen, documented dataclass with nested sections.
 
 ``run_diagnosis(case, rules=Rules(...))`` (and ``diagnose(case_dir, rules=...)``) takes them;
 nothing in the pipeline hides a literal of its own. Each field carries its unit and the reason
 for its default in the field's metadata (``Rules.describe()`` lists them; docs/diagnosis.md
-explains the choices with the cases that led to them). Numerics that are properties of the
-simulation rather than choices of the selection (the RK4 step, the 1 mm road smoothing, the
-finite-difference encoding) stay documented constants of ``align.py`` and ``recalibrate.py``.
+explains the choices). The spectral method's (roads nobody measured) are the nested section
+``Rules().spectral`` (:class:`SpectralRules`). Numerics that are properties of the simulation rather
+than choices of the selection (the RK4 step, the 1 mm road smoothing, the finite-difference
+encoding) stay documented constants of ``align.py`` and ``recalibrate.py``.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
+from .rule_field import check_numbers, section
+from .rule_field import describe as _describe
+from .rule_field import rule as _rule
 
-def _rule(default: Any, unit: str, reason: str) -> Any:
-    return field(default=default, metadata={"unit": unit, "reason": reason})
+
+@dataclass(frozen=True)
+class SpectralRules:
+    """The spectral method's thresholds and settings: ``Rules().spectral`` (each field with its unit and reason)."""
+
+    # --- the analysed band and the descriptor -------------------------------------------------
+    f_low_hz: float = _rule(
+        1.0, "Hz", "Lower edge of the analysed band: below ~1 Hz a road's acceleration is buried in noise."
+    )
+    band_top_share: float = _rule(
+        0.97,
+        "fraction",
+        "Upper edge = this x nominal speed x the road band's top (cycles/m): the actual speed may be 3 % lower.",
+    )
+    max_band_hz: float = _rule(
+        120.0, "Hz", "Never above this (or 0.4 x the sample rate): the linear model's validity, and aliasing."
+    )
+    trim_s: float = _rule(
+        1.0,
+        "s",
+        "Time dropped at each end of a run's cross-relation residuals: the channel filters (the wheelbase "
+        "delay, poles of damping ratio >= pole_damping) and the resampling low-pass reach this far; inside, the"
+        " residual is exact.",
+    )
+    pole_damping: float = _rule(
+        0.7,
+        "damping ratio",
+        "The cross-relations' filters replace every mode lighter than this by one of this damping ratio.",
+    )
+    min_kept_s: float = _rule(4.0, "s", "A run must keep at least this much after trimming.")
+    noise_gap_hz: float = _rule(
+        2.0,
+        "Hz",
+        "The white-noise level is the median PSD from 1.3 x the band top + this, to 0.45 x the sample rate ...",
+    )
+    noise_near_factor: float = _rule(
+        2.0,
+        "ratio",
+        "... or, where larger, the median over the nearest stretch, up to this x its start: a noise white only "
+        "up to the sensor's own bandwidth keeps its in-band level there. Through a first-order 40 Hz pole the "
+        "whole stretch gave ~1/3 of the in-band noise, and a parameter-only case whose residual is that noise "
+        "came out ``unexplained``.",
+    )
+    welch_segment_s: float = _rule(2.0, "s", "Segment of the Welch estimate of the noise level.")
+    coherence_segment_s: float = _rule(
+        5.0,
+        "s",
+        "Segment of the coherence reported with each located region: a lightly damped body mode rings for ~1 / "
+        "(zeta w) ~ 1 s, and a segment not much longer than that biases the coherence low (leakage).",
+    )
+    # --- the fit ---------------------------------------------------------------------------------
+    speed_half_range: float = _rule(
+        0.06, "fraction", "Each run's actual speed within +-6 % of nominal (FORMAT: about +-3 %)."
+    )
+    speed_scan_points: int = _rule(
+        25, "count", "Coarse scan of each run's speed (the wheelbase delay) before a local fit."
+    )
+    max_iter: int = _rule(15, "count", "Levenberg-Marquardt iterations of a local fit (each one Jacobian).")
+    # --- selection (as the time-domain rule, on the profile-independent descriptor) -------------
+    accept_gain: float = _rule(
+        0.35, "fraction", "A candidate must cut the fit runs' RMS NRMSE by this share against the refitted reference."
+    )
+    validation_slack: float = _rule(
+        1.02, "ratio", "... and not make the held-out run worse than this x the reference's."
+    )
+    held_out_gain: float = _rule(
+        0.35, "fraction", "Alternative: half the fit-run gain, when the held-out run improves by this share."
+    )
+    floor_ratio: float = _rule(
+        1.5,
+        "ratio",
+        "Nothing is explained (and nothing is ``unexplained``) unless the recalibrated RMS NRMSE exceeds this x"
+        " the expected NRMSE of a perfect model (the noise floor, computed from each channel's noise level). "
+        "The parameter-only cases of the development seeds sit at 0.95-1.07 x their floor; the acceptance gain "
+        "alone already needs > 1 / (1 - accept_gain) = 1.54 x (a model cannot remove noise). 2.0 hides the "
+        "hands at 3.6 and 2.4 kN/m (1.6 x their floor, candidates cutting 44 % of the fit runs' NRMSE).",
+    )
+    abs_floor_nrmse: float = _rule(
+        0.01,
+        "NRMSE",
+        "... and this: what a right model leaves against the truth simulator (1e-4 in the exactness tests; its "
+        "RK4 step and integrate-and-dump interpolation at 200 Hz leave more), with margin.",
+    )
+    low_residual_held_out_gain: float = _rule(
+        0.10,
+        "fraction",
+        "Between the noise floor x floor_ratio and abs_floor_nrmse, a candidate must also cut the held-out "
+        "run's NRMSE by this share (as the time-domain rule; with abs_floor_nrmse below the noise floor it "
+        "rarely applies).",
+    )
+    max_effects: int = _rule(
+        2,
+        "count",
+        "At most this many fitted effects (a further one on top of the first, or a pair); lift-off is judged apart.",
+    )
+    bic_bandwidth_share: float = _rule(
+        1.0, "fraction", "Independent residual samples: 2 x bandwidth x kept time per channel, times this share."
+    )
+    # --- where the linear descriptor does not hold -------------------------------------------
+    unload_share: float = _rule(
+        0.1,
+        "fraction of static load",
+        "Stretches where a tyre's implied force falls below this x its static load are left out of the "
+        "descriptor (the contact is then not the linear one, whatever the baseline says) ...",
+    )
+    unload_guard_s: float = _rule(
+        0.3, "s", "... with this much either side: the cross-relation filters reach that far."
+    )
+    # --- lift-off evidence (a non-linearity the linear descriptor cannot fit) --------------------
+    tension_share_of_load: float = _rule(
+        0.15,
+        "fraction of static load",
+        "A reconstructed tyre force below -this x static load counts as tension (a tyre cannot pull).",
+    )
+    tension_min_s: float = _rule(
+        0.05,
+        "s",
+        "... for this long in total in one run: a bilateral baseline needs a pulling tyre, the wheel left the road.",
+    )
+
+    def __post_init__(self) -> None:
+        check_numbers(self, "Rules.spectral")
+        for name in ("speed_scan_points", "max_iter", "max_effects"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"Rules.spectral.{name} = {getattr(self, name)!r}: must be at least 1")
 
 
 #: The rules that may be negative (a threshold on a signed acceleration).
@@ -286,16 +411,13 @@ class Rules:
     fit_tref_half_range_s: float = _rule(
         0.2, "s", "a fitted event time t_ref may move this far from its coarse estimate"
     )
+    # --- the spectral method (roads nobody measured: diagnosis/spectral/) ---
+    spectral: SpectralRules = section(
+        SpectralRules, "thresholds and settings of the diagnosis on roads nobody measured (docs/diagnosis.md)"
+    )
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            vals = v if isinstance(v, tuple) else (v,)
-            for x in vals:
-                if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-                    raise ValueError(f"Rules.{f.name} = {v!r}: must be a finite number ({f.metadata['unit']})")
-                if x < 0 and f.name not in _SIGNED:
-                    raise ValueError(f"Rules.{f.name} = {v!r}: must not be negative ({f.metadata['unit']})")
+        check_numbers(self, "Rules", _SIGNED)
         for name in (
             "coarse_speed_count",
             "realign_speed_count",
@@ -308,11 +430,9 @@ class Rules:
 
     @classmethod
     def describe(cls) -> list[dict[str, Any]]:
-        """Every rule with its default, unit and reason (for docs and reports)."""
-        return [
-            {"name": f.name, "default": f.default, "unit": f.metadata["unit"], "reason": f.metadata["reason"]}
-            for f in dataclasses.fields(cls)
-        ]
+        """Every rule with its default, unit and reason (for docs and reports); ``spectral.*``: the spectral
+        method's."""
+        return _describe(cls)
 
 
 DEFAULT_RULES = Rules()

@@ -55,9 +55,17 @@ def test_no_import_cycle_inside_diagnosis() -> None:
 
 
 def test_every_rule_documented() -> None:
-    for f in dataclasses.fields(Rules):
-        assert f.metadata.get("unit") and len(f.metadata.get("reason", "")) > 20, f.name
-    assert {r["name"] for r in Rules.describe()} == {f.name for f in dataclasses.fields(Rules)}
+    from escooter_rs.diagnosis.rules import SpectralRules
+
+    for cls in (Rules, SpectralRules):
+        for f in dataclasses.fields(cls):
+            assert f.metadata.get("unit") and len(f.metadata.get("reason", "")) > 20, f.name
+    names = {r["name"] for r in Rules.describe()}
+    sections = {f.name for f in dataclasses.fields(Rules) if f.metadata["unit"] == "section"}
+    assert sections == {"spectral"}
+    assert names == {f.name for f in dataclasses.fields(Rules) if f.name not in sections} | {
+        "spectral." + f.name for f in dataclasses.fields(SpectralRules)
+    }
 
 
 @pytest.mark.parametrize(
@@ -67,11 +75,18 @@ def test_every_rule_documented() -> None:
         ("held_out_nfev", float("nan")),
         ("recal_stiffness_trials", (0.9, "x")),
         ("coarse_speed_count", 0),
+        ("spectral.accept_gain", -0.2),
+        ("spectral.max_effects", 0),
     ],
 )
 def test_bad_rule_refused_by_name(field: str, value) -> None:
+    from escooter_rs.diagnosis.rules import SpectralRules
+
     with pytest.raises(ValueError, match=f"Rules.{field}"):
-        Rules(**{field: value})
+        if field.startswith("spectral."):
+            Rules(spectral=SpectralRules(**{field.split(".", 1)[1]: value}))
+        else:
+            Rules(**{field: value})
 
 
 def test_run_diagnosis_refuses_a_non_rules() -> None:

@@ -301,9 +301,9 @@ def test_noise_white_only_to_the_sensor_bandwidth_leaves_the_predicted_floor(tru
     """
     from scipy import signal
 
+    from escooter_rs.diagnosis.rules import DEFAULT_RULES
     from escooter_rs.diagnosis.spectral.descriptors import prepare
     from escooter_rs.diagnosis.spectral.fit import model_terms
-    from escooter_rs.diagnosis.spectral.rules import RULES
 
     model, y, base = truth_runs["rigid"]
     rng = np.random.default_rng(6)
@@ -315,7 +315,7 @@ def test_noise_white_only_to_the_sensor_bandwidth_leaves_the_predicted_floor(tru
     nr, floor = S.nrmse(G, R), S.noise_floor(G)
     for c in S.channels:
         # Never above the floor by the ratio that makes a residual something to explain (nor far below it).
-        assert 0.8 * floor[c] < nr[c] < RULES.floor_ratio * floor[c], (c, nr[c], floor[c])
+        assert 0.8 * floor[c] < nr[c] < DEFAULT_RULES.spectral.floor_ratio * floor[c], (c, nr[c], floor[c])
 
 
 def test_fit_recovers_speed_and_stiffness(truth_runs, tmp_path: Path) -> None:

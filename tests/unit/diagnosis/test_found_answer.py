@@ -7,7 +7,7 @@ import math
 from types import SimpleNamespace
 
 from escooter_rs.diagnosis.report import headline
-from escooter_rs.diagnosis.select import channel_excess
+from escooter_rs.diagnosis.time_method import channel_excess
 
 RUNS = [SimpleNamespace(id="run1"), SimpleNamespace(id="run2")]
 
@@ -42,7 +42,7 @@ def test_headline_says_more_is_missing_when_the_residual_is_above_the_floors() -
 
 def test_one_channel_well_above_its_floors_opens_the_dictionary() -> None:
     from escooter_rs.diagnosis.rules import DEFAULT_RULES
-    from escooter_rs.diagnosis.select import _channel_well_above
+    from escooter_rs.diagnosis.time_method import _channel_well_above
 
     noise = {r.id: {"deck_az": 0.005, "handlebar_az": 0.005} for r in RUNS}
     numerics = {r.id: {"deck_az": 0.01, "handlebar_az": 0.01} for r in RUNS}

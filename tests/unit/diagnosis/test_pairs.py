@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 
+from escooter_rs.diagnosis.rules import DEFAULT_RULES
 from escooter_rs.diagnosis.spectral.fit import SpectralFit
 from escooter_rs.diagnosis.spectral.pairs import Joint, best_pair, excess, noise_corrected_gain, on_top, passes
-from escooter_rs.diagnosis.spectral.rules import RULES
 
 N = 4000
 FIT, HELD = ["r1", "r2"], ["r3"]
@@ -79,7 +79,7 @@ class Toy:
         n_eff = 2 * N / 10
         dbic = n_eff * np.log(cand.fit.cost / ref.fit.cost) + k * np.log(n_eff)
         floor_fit = float(np.sqrt(np.mean([self.floor[r] ** 2 for r in FIT])))
-        return passes(cand, ref, floor_fit, self.floor[HELD[0]], dbic, RULES, True)
+        return passes(cand, ref, floor_fit, self.floor[HELD[0]], dbic, DEFAULT_RULES.spectral, True)
 
 
 def test_excess_and_gain() -> None:
@@ -97,7 +97,7 @@ def test_second_effect_near_the_floor_is_found_jointly() -> None:
     both = toy.fit([A, B])
     plain_gain = 1 - both.fit.mean_nrmse() / first.fit.mean_nrmse()
     # The old scale: the fall of the NRMSE itself, which the noise caps under accept_gain: B was refused.
-    assert plain_gain < RULES.accept_gain, plain_gain
+    assert plain_gain < DEFAULT_RULES.spectral.accept_gain, plain_gain
     # On top of A, jointly and on the residual beyond the noise, B passes (and it is the true second effect).
     extra = on_top(first, [B, C], {}, toy.fit, toy.accept)
     assert extra is not None and [e.name for e in extra.effects] == ["A", "B"]

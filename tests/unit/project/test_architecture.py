@@ -96,6 +96,29 @@ def python_import_graph() -> dict[str, set[str]]:
     return graph
 
 
+def _unresolved_imports() -> list[str]:
+    """Every import of the package's own modules, function-level ones included, whose module does not exist (a
+    moved file leaves such an import behind, and a function-level one fails only when that function runs)."""
+    files = sorted(PKG.rglob("*.py"))
+    modules = {_module_name(f) for f in files} | {"escooter_rs._core"}
+    bad = []
+    for path in files:
+        name = _module_name(path)
+        here = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("escooter_rs")):
+                base = here[: len(here) - (node.level - 1)] if node.level else []
+                mod = ".".join(base + ([node.module] if node.module else []))
+                if mod not in modules:
+                    bad.append(f"{path.relative_to(PKG)}:{node.lineno}: {mod}")
+    return bad
+
+
+def test_every_import_of_the_package_resolves() -> None:
+    bad = _unresolved_imports()
+    assert not bad, "imports of modules that do not exist:\n" + "\n".join(bad)
+
+
 def test_python_package_has_no_import_cycle() -> None:
     graph = python_import_graph()
     assert len(graph) > 30, "the package was not found"

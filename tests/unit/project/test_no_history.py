@@ -3,7 +3,7 @@
 Measurements with their dates go to ``benches/history.csv`` and docs/performance.md, the reasons
 for a choice to docs/; issue numbers and branch names belong in commit messages. This test reads
 every comment and docstring of the Python, Rust and shell sources (not string data, which may hold
-dates as test input) and the reasons ``Rules.describe()`` and the spectral rules show to users, and
+dates as test input) and the reasons ``Rules.describe()`` shows to users, and
 fails on issue or branch names, dates and measured speed-ups told as a story.
 """
 
@@ -125,9 +125,8 @@ def test_the_rules_reasons_users_read_have_no_history() -> None:
     pytest.importorskip("escooter_rs._core")
     from escooter_rs.diagnosis.rules import Rules
 
+    # The spectral method's rules are a nested section of Rules: describe() lists them as spectral.*.
     reasons = [("Rules." + r["name"], 0, r["reason"]) for r in Rules.describe()]
-    spectral = ROOT / "python" / "escooter_rs" / "diagnosis" / "spectral" / "rules.py"
-    reasons += [(spectral.name, n, line) for n, line in _python_comments(spectral.read_text(encoding="utf-8"))]
     history = re.compile(
         r"\b(until|before|since|used to|was|were|got)\b.*\b(faster|slower|changed|raised|lowered)\b|\b[0-9]+ before\b",
         re.I,

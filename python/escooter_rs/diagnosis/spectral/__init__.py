@@ -6,16 +6,16 @@ transfer-function ratios, with no road at all. That leave-one-channel-out residu
 descriptor the recalibration, the candidate fits and the held-out validation use; see
 docs/diagnosis.md, "Roads nobody measured".
 
-One job per file: ``rules`` (every threshold), ``descriptors`` (a run's spectra and the
+One job per file (the thresholds: ``Rules().spectral``, diagnosis/rules.py): ``descriptors`` (a run's spectra and the
 descriptor), ``transfer`` (the core's frequency response per axle), ``fit`` (frequency-domain
 least squares), ``identifiability`` (what the descriptor can see), ``nonlinear`` (implied tyre
-forces, coherence), ``locate``, ``road_level``, ``pipeline`` (recalibrate, hypothesise, select),
-``mixed`` (cases with measured and unmeasured runs), ``explain``, ``report``.
+forces, coherence), ``locate``, ``road_level``, ``method`` (forward selection's spectral method),
+``pipeline`` (recalibrate, hypothesise, select), ``explain``, ``report``.
 """
 
 from __future__ import annotations
 
-from .pipeline import SpectralCandidate, SpectralDiagnosis, run_spectral_diagnosis
-from .rules import RULES, SpectralRules
+from ..rules import SpectralRules
+from .pipeline import SpectralDiagnosis, run_spectral_diagnosis
 
-__all__ = ["run_spectral_diagnosis", "SpectralDiagnosis", "SpectralCandidate", "SpectralRules", "RULES"]
+__all__ = ["run_spectral_diagnosis", "SpectralDiagnosis", "SpectralRules"]

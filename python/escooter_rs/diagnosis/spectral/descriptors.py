@@ -34,7 +34,7 @@ import numpy as np
 from ..._validate import kmh_to_ms
 from ...errors import RecordingFormatError
 from ..case import Run
-from .rules import RULES, SpectralRules
+from ..rules import DEFAULT_RULES, SpectralRules
 
 
 @dataclass
@@ -196,7 +196,7 @@ class RunSpectra:
         return x
 
 
-def analysed_band(run: Run, rules: SpectralRules = RULES) -> tuple[float, float]:
+def analysed_band(run: Run, rules: SpectralRules = DEFAULT_RULES.spectral) -> tuple[float, float]:
     """(low, high) Hz of a run's analysed band: the road's spatial band at the nominal speed, within the sensor's."""
     st = run.road_statistics
     assert st is not None
@@ -222,7 +222,7 @@ def mode_factor(modes: list[tuple[float, float]], f_hz: np.ndarray, z0: float) -
     return R
 
 
-def prepare(run: Run, rules: SpectralRules = RULES, exclude: np.ndarray | None = None) -> RunSpectra:
+def prepare(run: Run, rules: SpectralRules = DEFAULT_RULES.spectral, exclude: np.ndarray | None = None) -> RunSpectra:
     """Spectra, band, noise levels and kept window of one unmeasured run; errors name the run's file.
 
     ``exclude`` (one flag per recorded sample) takes stretches out of the descriptor: where a tyre

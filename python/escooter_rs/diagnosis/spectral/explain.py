@@ -5,8 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from ..explain import describe_unexplained
+from ..rules import SpectralRules
 from .identifiability import EVIDENCE, FITTED
-from .rules import SpectralRules
 
 #: Above the road's band, a power this many times the noise level is called harmonics (linear runs: 1-2).
 HARMONIC_SIGN = 5.0
@@ -112,7 +112,7 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
             "No effect the descriptor can test improves the fit enough: the channel ratios are explained by "
             "parameter values alone."
         )
-        top = max((c for c in d.candidates if c.status == FITTED), key=lambda c: c.score, default=None)
+        top = max((c for c in d.candidates if c.status == FITTED and c.round == 1), key=lambda c: c.score, default=None)
         if top is not None and top.score > 0.1 and rec > noise * rules.floor_ratio:
             parts.append(
                 f"The best candidate, {top.effect}, cut the fit runs' RMS NRMSE by {top.score:.0%} without the "

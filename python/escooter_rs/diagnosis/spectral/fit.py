@@ -22,8 +22,8 @@ from ...errors import EscooterError
 from ..align import Variant
 from ..effects import Effect, build_with
 from ..params import Param
+from ..rules import DEFAULT_RULES, SpectralRules
 from .descriptors import RunSpectra, mode_factor
-from .rules import RULES, SpectralRules
 from .transfer import AxleResponses, axle_responses
 
 #: Parameters are fitted as log(p / p0) / LOG_UNIT, speeds in per cent of nominal.
@@ -66,7 +66,7 @@ class Problem:
         effects: Sequence[Effect],
         base_params: Sequence[Param],
         spectra: dict[str, RunSpectra],
-        rules: SpectralRules = RULES,
+        rules: SpectralRules = DEFAULT_RULES.spectral,
     ):
         self.build = build_with(model, list(effects))
         self.params = list(base_params) + [q for e in effects for q in e.params]
@@ -357,7 +357,7 @@ def validate(
 
 
 def model_terms(
-    variant: Variant, S: RunSpectra, speed_mps: float, rules: SpectralRules = RULES
+    variant: Variant, S: RunSpectra, speed_mps: float, rules: SpectralRules = DEFAULT_RULES.spectral
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(G, F, R) of one variant for one run, without a :class:`Problem` (one-off evaluations, tests)."""
     js = variant.model.to_json()

@@ -24,8 +24,8 @@ import numpy as np
 
 from ..align import Variant
 from ..case import Run
+from ..rules import DEFAULT_RULES, SpectralRules
 from .descriptors import RunSpectra
-from .rules import RULES, SpectralRules
 from .transfer import responses
 
 #: Below this the accelerations carry too little of the displacement to estimate forces (a^2 ~ w^4 d^2);
@@ -52,7 +52,7 @@ class TyreForces:
 
 
 def implied_tyre_forces(
-    run: Run, S: RunSpectra, variant: Variant, speed_mps: float, rules: SpectralRules = RULES
+    run: Run, S: RunSpectra, variant: Variant, speed_mps: float, rules: SpectralRules = DEFAULT_RULES.spectral
 ) -> TyreForces:
     """The tyre forces the recordings imply through the (linear) model, over the run's kept window."""
     fs, n = S.fs, S.n
@@ -83,7 +83,7 @@ def implied_tyre_forces(
     )
 
 
-def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules = RULES) -> np.ndarray:
+def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules = DEFAULT_RULES.spectral) -> np.ndarray:
     """One flag per recorded sample: within ``unload_guard_s`` of a tyre's implied force below ``unload_share`` x
     static."""
     low = np.zeros(n, dtype=bool)
@@ -101,7 +101,7 @@ def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules =
 
 
 def coherence_in_band(
-    run: Run, S: RunSpectra, c: str, d: str, band: tuple[float, float], rules: SpectralRules = RULES
+    run: Run, S: RunSpectra, c: str, d: str, band: tuple[float, float], rules: SpectralRules = DEFAULT_RULES.spectral
 ) -> float:
     """Mean magnitude-squared coherence of channels c and d over ``band`` (Welch, the rules' segment)."""
     from scipy import signal

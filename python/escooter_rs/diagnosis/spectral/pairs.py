@@ -15,24 +15,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 from ...errors import EscooterError
 from ..effects import Effect
 from ..params import Param
+from ..rules import SpectralRules
+from ..selection import SelectedModel
 from .descriptors import RunSpectra
 from .fit import Problem, SpectralFit, fit_from_starts, validate
-from .rules import SpectralRules
 
-
-@dataclass
-class Joint:
-    """A model of several effects fitted jointly on the fit runs, with its held-out NRMSE."""
-
-    effects: list[Effect]
-    fit: SpectralFit
-    validation_nrmse: float
-    detail: dict
+Joint = SelectedModel[SpectralFit]
+"""A model of several effects fitted jointly on the fit runs, with its held-out NRMSE."""
 
 
 def excess(nrmse: float, floor: float) -> float:
@@ -87,6 +80,31 @@ def passes(
     return (strong or held_ev) and not delta_bic > 0
 
 
+def fit_on_top(
+    first: Joint,
+    e: Effect,
+    singles: dict[str, SpectralFit],
+    fit: Callable[[list[Effect], list[dict[str, float]], dict[str, float]], Joint | None],
+) -> Joint | None:
+    """``e`` fitted jointly on top of ``first``: with ``first``'s effects, from ``first``'s parameters and ``e``'s
+    own single fit's (where it has one) or its starting grid. The joint fit lets the first effect give back what
+    it had bent to mimic the second."""
+    own = [{q.name: singles[e.name].params[q.name] for q in e.params}] if e.name in singles else []
+    starts = [dict(first.fit.params, **s) for s in own + list(e.starts or [{}])]
+    return fit(first.effects + [e], starts, first.fit.speeds)
+
+
+def cheapest(joints: list[Joint | None], first: Joint, accept: Callable[[Joint, Joint, int], bool]) -> Joint | None:
+    """Of further effects fitted on top of ``first`` (each its last effect), the lowest-cost one ``accept`` takes."""
+    best: Joint | None = None
+    for j in joints:
+        if j is None or not accept(j, first, len(j.effects[-1].params)):
+            continue
+        if best is None or j.fit.cost < best.fit.cost:
+            best = j
+    return best
+
+
 def on_top(
     first: Joint,
     others: list[Effect],
@@ -94,20 +112,9 @@ def on_top(
     fit: Callable[[list[Effect], list[dict[str, float]], dict[str, float]], Joint | None],
     accept: Callable[[Joint, Joint, int], bool],
 ) -> Joint | None:
-    """The best of ``others`` fitted jointly on top of ``first`` that ``accept`` takes, or None.
-
-    Each is fitted with ``first``'s effects from ``first``'s parameters and its own single fit's
-    (where it has one) or its starting grid: the joint fit lets the first effect give back what it
-    had bent to mimic the second.
-    """
-    best: Joint | None = None
-    for e in others:
-        own = [{q.name: singles[e.name].params[q.name] for q in e.params}] if e.name in singles else []
-        starts = [dict(first.fit.params, **s) for s in own + list(e.starts or [{}])]
-        j = fit(first.effects + [e], starts, first.fit.speeds)
-        if j is not None and accept(j, first, len(e.params)) and (best is None or j.fit.cost < best.fit.cost):
-            best = j
-    return best
+    """The best of ``others`` fitted jointly on top of ``first`` (:func:`fit_on_top`) that ``accept`` takes, or
+    None."""
+    return cheapest([fit_on_top(first, e, singles, fit) for e in others], first, accept)
 
 
 def best_pair(

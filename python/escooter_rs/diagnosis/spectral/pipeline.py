@@ -10,7 +10,6 @@ recordings imply (:mod:`.nonlinear`).
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -18,18 +17,19 @@ from typing import Any
 import numpy as np
 
 from ..._validate import ms_to_kmh
-from ...errors import EscooterError
 from ..case import Case
-from ..effects import LIBRARY, Effect
+from ..effects import BY_NAME, LIBRARY, Effect
 from ..params import baseline_params
+from ..result import Candidate
+from ..rules import DEFAULT_RULES, SpectralRules
+from ..selection import SelectedModel, forward_selection
 from .descriptors import RunSpectra, prepare
 from .fit import Problem, SpectralFit, fit_from_starts, validate
 from .identifiability import EVIDENCE, FITTED, Identifiability, identifiability
 from .locate import locate_spectral
+from .method import SpectralMethod, rms
 from .nonlinear import TyreForces, implied_tyre_forces, unloading_mask
-from .pairs import Joint, best_pair, fit_joint, on_top, passes
 from .road_level import RoadLevel, road_level
-from .rules import RULES, SpectralRules
 
 METHOD = "spectral: leave-one-channel-out transmissibility residual (roads not measured)"
 
@@ -39,40 +39,6 @@ FOUND_SEARCH_NOT_RUN = (
     "not run: the dictionary of outside-physics terms is searched on measured roads only (its terms are "
     "fitted against the recorded time histories); an unexplained residual here is located by channel and band"
 )
-
-
-@dataclass
-class SpectralCandidate:
-    effect: str
-    params: dict[str, float]
-    fit_nrmse: float
-    validation_nrmse: float
-    score: float
-    accepted: bool = False
-    detail: dict = field(default_factory=dict)
-    """Held-out NRMSE per run and channel."""
-    delta_bic: float = float("nan")
-    prior_rank: int = 0
-    status: str = FITTED
-    reason: str = ""
-    evidence: dict = field(default_factory=dict)
-
-    def to_json(self) -> dict[str, Any]:
-        fitted = self.status == FITTED and math.isfinite(self.validation_nrmse)
-        return {
-            "effect": self.effect,
-            "score": round(self.score, 4),
-            "params": {k: round(v, 5) for k, v in self.params.items()},
-            "fit_nrmse": round(self.fit_nrmse, 4) if math.isfinite(self.fit_nrmse) else None,
-            "validation_nrmse": round(self.validation_nrmse, 4) if math.isfinite(self.validation_nrmse) else None,
-            "accepted": self.accepted,
-            "fitted": fitted,
-            "delta_bic": round(self.delta_bic, 1) if math.isfinite(self.delta_bic) else None,
-            "signature_rank": self.prior_rank,
-            "status": self.status,
-            **({"reason": self.reason} if self.reason else {}),
-            **({"evidence": self.evidence} if self.evidence else {}),
-        }
 
 
 @dataclass
@@ -86,7 +52,7 @@ class SpectralDiagnosis:
     recalibrated: SpectralFit
     final: SpectralFit
     validation: dict[str, Any]
-    candidates: list[SpectralCandidate]
+    candidates: list[Candidate]
     noise_floor: dict[str, dict[str, float]]
     explanation: str
     identifiability: list[Identifiability]
@@ -99,6 +65,10 @@ class SpectralDiagnosis:
     used: list[str] = field(default_factory=list)
     """Runs the descriptor can judge (the others' tyres unload too often); fits, floors and selection use these."""
     method: str = METHOD
+    rules: SpectralRules = DEFAULT_RULES.spectral
+    """The rules the diagnosis ran with."""
+    selection: dict[str, Any] = field(default_factory=dict)
+    """How forward selection went: its rounds and why it stopped (``selection.Selection.to_json``)."""
 
     def write_report(self, out_dir) -> dict:
         """diagnosis.json, report.html and the PNG plots (:mod:`.report`)."""
@@ -139,6 +109,7 @@ class SpectralDiagnosis:
                 ),
             },
             "candidates": [c.to_json() for c in self.candidates],
+            "selection": self.selection,
             "noise_floor_nrmse": self.noise_floor,
             "explanation": self.explanation,
             "warnings": list(self.case.warnings) + self.warnings,
@@ -156,7 +127,9 @@ class SpectralDiagnosis:
             "nonlinearity": {
                 r: {
                     "tyre_force_min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
-                    "tyre_unloaded_s": {k: round(v, 3) for k, v in t.unloaded_s(RULES.tension_share_of_load).items()},
+                    "tyre_unloaded_s": {
+                        k: round(v, 3) for k, v in t.unloaded_s(self.rules.tension_share_of_load).items()
+                    },
                     "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2),
                     "compared": r in (self.used or [r]),
                     "harmonic_power_ratio": {
@@ -168,38 +141,7 @@ class SpectralDiagnosis:
         }
 
 
-def _rms(d: dict[str, dict[str, float]], runs: list[str] | None = None) -> float:
-    vals = [v for r, ch in d.items() if runs is None or r in runs for v in ch.values()]
-    return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
-
-
-def _n_eff(spectra: dict[str, RunSpectra], runs: list[str], rules: SpectralRules) -> float:
-    """Independent residual samples of the fit runs: 2 x bandwidth x kept time per channel."""
-    n = 0.0
-    for r in runs:
-        S = spectra[r]
-        t0, t1 = S.kept_s
-        n += len(S.channels) * 2 * (S.band_hz[1] - S.band_hz[0]) * (t1 - t0) * rules.bic_bandwidth_share
-    return max(2.0, n)
-
-
-def _delta_bic(f: SpectralFit, ref: SpectralFit, n_eff: float, k: int) -> float:
-    return float(n_eff * math.log(max(f.cost, 1e-300) / max(ref.cost, 1e-300)) + k * math.log(n_eff))
-
-
-def _starts(effect: Effect, *bases: dict[str, float]) -> list[dict[str, float]]:
-    return [dict(b, **s) for s in (list(effect.starts) or [{}]) for b in bases]
-
-
-def _liftoff_evidence(forces: dict[str, TyreForces], rules: SpectralRules) -> dict[str, Any]:
-    """Per run: seconds each tyre's implied force spends below ``tension_share_of_load`` x its static load."""
-    out = {}
-    for r, t in forces.items():
-        out[r] = {k: round(v, 3) for k, v in t.unloaded_s(rules.tension_share_of_load).items()}
-    return out
-
-
-def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> SpectralDiagnosis:
+def run_spectral_diagnosis(case: Case, rules: SpectralRules = DEFAULT_RULES.spectral) -> SpectralDiagnosis:
     """Diagnose a case whose runs are all on roads nobody measured (FORMAT.md)."""
     t0 = time.perf_counter()
     runs = [r for r in case.runs]
@@ -226,100 +168,40 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
     # The reference: the recalibrated baseline refitted on the fit runs exactly as every candidate is.
     ref = fit_from_starts(P0, [recal.params, p0], recal.speeds, fit_runs)
     ref_detail = validate(P0, ref.params, recal.speeds, held) if held else ref.nrmse
-    ref_val = _rms(ref_detail)
+    ref_val = rms(ref_detail)
     recal_variant = P0.variant(recal.params)
     terms = {r: P0.response(recal_variant, spectra[r], recal.speeds[r]) for r in ids}
     floor = {r: spectra[r].noise_floor(terms[r][0]) for r in ids}
-    floor_rms = _rms(floor, used)
+    floor_rms = rms(floor, used)
     regions = locate_spectral(
         [r for r in runs if r.id in used], spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000
     )
     applicable = [e for e in LIBRARY if e.applies(case.model)]
     ident = {e.name: identifiability(case.model, e) for e in applicable}
-    prior = _prior_ranks(applicable, regions, case)
     forces = {r.id: implied_tyre_forces(r, spectra[r.id], recal_variant, recal.speeds[r.id], rules) for r in runs}
-    n_eff = _n_eff(spectra, fit_runs, rules)
-    cands: list[SpectralCandidate] = []
-    fits: dict[str, SpectralFit] = {}
-    for e in applicable:
-        c, f = _candidate(
-            case,
-            e,
-            ident[e.name],
-            base_params,
-            spectra,
-            rules,
-            recal,
-            p0,
-            fit_runs,
-            held,
-            ref,
-            n_eff,
-            prior,
-            forces,
-            used,
-        )
-        if c is not None:
-            cands.append(c)
-        if f is not None:
-            fits[e.name] = f
     # --- selection (docs/diagnosis.md, "Roads nobody measured": the time-domain rule on the descriptor) ---
     noise_level = rules.floor_ratio * floor_rms
     floor_level = max(noise_level, rules.abs_floor_nrmse)
     # A residual is evidence only where the linear descriptor holds: never "unexplained" from runs it cannot judge.
     residual_left = linear_ok and recal.mean_nrmse(used) > floor_level
     low_residual = linear_ok and not residual_left and bool(held) and recal.mean_nrmse(used) > noise_level
-    val_limit = (1 - rules.low_residual_held_out_gain) * ref_val if low_residual else rules.validation_slack * ref_val
-    fitted = sorted([c for c in cands if c.status == FITTED], key=lambda c: -c.score)
-    by_name = {e.name: e for e in LIBRARY}
-    chosen: list[Effect] = []
-    liftoff = next((c for c in cands if c.status == EVIDENCE and c.score >= 1.0), None)
-    if liftoff is not None:
-        liftoff.accepted = True
-    top = fitted[0] if fitted else None
-    if top is not None and (residual_left or low_residual):
-        if _single_accepted(top, held, ref_val, val_limit, rules):
-            top.accepted = True
-            chosen = [by_name[top.effect]]
-        else:
-            top = None
-        # A second effect is judged jointly with the first, on the residual beyond the noise
-        # (spectral/pairs.py); with no single effect accepted, two may pass together.
-        extra = _joint_effects(
-            case,
-            top,
-            fitted,
-            fits,
-            floor,
-            floor_level,
-            fit_runs,
-            held,
-            base_params,
-            spectra,
-            rules,
-            recal,
-            n_eff,
-            ref,
-            ref_val,
-            ref_detail,
-        )
-        if extra is not None:
-            chosen = extra.effects
-        if len(chosen) > 1 and extra is not None:
-            for c in fitted:
-                if c.effect in {e.name for e in chosen}:
-                    c.accepted = True
-                    c.detail, c.validation_nrmse = extra.detail, extra.validation_nrmse
-                    fits[c.effect] = extra.fit
+    start = SelectedModel([], ref, ref_val, ref_detail)
+    method = SpectralMethod(
+        case, base_params, spectra, rules, recal, p0, fit_runs, held, used, start, floor, floor_level,
+        residual_left, low_residual,
+    )  # fmt: skip
+    method.screen(applicable, ident, _prior_ranks(applicable, regions, case), forces)
+    liftoff = method.liftoff()
+    selection = forward_selection(method, start)
+    now, chosen = selection.model, selection.model.effects
     t2 = time.perf_counter()
-    final, final_variant = _final_fit(case, chosen, base_params, spectra, rules, recal, recal_variant, fits, used, ids)
+    final, final_variant = _final_fit(case, now, base_params, spectra, rules, recal, recal_variant, used, ids)
     effects = [e.name for e in chosen]
     if liftoff is not None:
         effects = ["tire_liftoff"] + effects
     if not effects and residual_left:
         effects = ["unexplained"]
-    last = next((c for c in reversed(fitted) if c.accepted), None)
-    validation = _validation(held, ref_val, ref_detail, last, floor_rms, rules)
+    validation = _validation(held, ref_val, ref_detail, now, floor_rms, rules)
     levels = _road_levels(case, chosen, base_params, spectra, rules, final, final_variant)
     warns = (
         [w for S in spectra.values() for w in S.warnings]
@@ -334,7 +216,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         recal,
         final,
         validation,
-        cands,
+        method.candidates + [c for c in selection.candidates if c.round > 1],
         {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
         "",
         list(ident.values()),
@@ -350,180 +232,35 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = RULES) -> Spectral
         },
         warns,
         used,
+        rules=rules,
+        selection=selection.to_json(),
     )
     from .explain import explain_spectral
 
-    d.explanation = explain_spectral(d, by_name, rules, floor_level, residual_left)
+    d.explanation = explain_spectral(d, BY_NAME, rules, floor_level, residual_left)
     return d
-
-
-def _candidate(
-    case: Case,
-    e: Effect,
-    idf: Identifiability,
-    base_params: list,
-    spectra: dict[str, RunSpectra],
-    rules: SpectralRules,
-    recal: SpectralFit,
-    p0: dict[str, float],
-    fit_runs: list[str],
-    held: list[str],
-    ref: SpectralFit,
-    n_eff: float,
-    prior: dict[str, int],
-    forces: dict[str, TyreForces],
-    used: list[str],
-) -> tuple[SpectralCandidate | None, SpectralFit | None]:
-    """One library effect as a candidate: judged on the implied tyre forces, reported as not testable, or fitted
-    on the descriptor; (the candidate, its fit), either None where it has none (a fit that failed: neither)."""
-    if idf.status == EVIDENCE:
-        ev = _liftoff_evidence(forces, rules)
-        worst = max((max(v.values()) for v in ev.values()), default=0.0)
-        return (
-            SpectralCandidate(
-                e.name,
-                {},
-                recal.mean_nrmse(used),
-                math.nan,
-                1.0 if worst >= rules.tension_min_s else 0.0,
-                prior_rank=prior[e.name],
-                status=EVIDENCE,
-                reason=idf.reason,
-                evidence={
-                    "unloaded_s": ev,
-                    "threshold": (
-                        f"a tyre below {rules.tension_share_of_load:g} x its static load for >= "
-                        f"{rules.tension_min_s * 1000:.0f} ms in a run"
-                    ),
-                },
-            ),
-            None,
-        )
-    if idf.status != FITTED:
-        return (
-            SpectralCandidate(
-                e.name, {}, math.nan, math.nan, 0.0, prior_rank=prior[e.name], status=idf.status, reason=idf.reason
-            ),
-            None,
-        )
-    Pe = Problem(case.model, [e], base_params, spectra, rules)
-    try:
-        f = fit_from_starts(Pe, _starts(e, recal.params, p0), recal.speeds, fit_runs)
-        val = validate(Pe, f.params, dict(recal.speeds, **f.speeds), held) if held else f.nrmse
-    except (EscooterError, ArithmeticError, ValueError):
-        return None, None
-    own = {q.name for q in e.params}
-    return (
-        SpectralCandidate(
-            e.name,
-            {k: v for k, v in f.params.items() if k in own},
-            f.mean_nrmse(),
-            _rms(val),
-            1 - f.mean_nrmse() / ref.mean_nrmse(),
-            detail=val,
-            delta_bic=_delta_bic(f, ref, n_eff, len(e.params)),
-            prior_rank=prior[e.name],
-        ),
-        f,
-    )
-
-
-def _single_accepted(
-    top: SpectralCandidate, held: list[str], ref_val: float, val_limit: float, rules: SpectralRules
-) -> bool:
-    """The acceptance rule for the best single candidate (docs/diagnosis.md, "Roads nobody measured")."""
-    strong = top.score >= rules.accept_gain and top.validation_nrmse <= val_limit
-    held_ev = (
-        bool(held)
-        and top.score >= 0.5 * rules.accept_gain
-        and top.validation_nrmse <= (1 - rules.held_out_gain) * ref_val
-    )
-    return (strong or held_ev) and not top.delta_bic > 0
-
-
-def _joint_effects(
-    case: Case,
-    top: SpectralCandidate | None,
-    fitted: list[SpectralCandidate],
-    fits: dict[str, SpectralFit],
-    floor: dict[str, dict[str, float]],
-    floor_level: float,
-    fit_runs: list[str],
-    held: list[str],
-    base_params: list,
-    spectra: dict[str, RunSpectra],
-    rules: SpectralRules,
-    recal: SpectralFit,
-    n_eff: float,
-    ref: SpectralFit,
-    ref_val: float,
-    ref_detail: dict[str, dict[str, float]],
-) -> Joint | None:
-    """A second effect on top of the accepted ``top``, or with none accepted a pair that passes together; None
-    when neither passes (or the accepted effect leaves nothing above the floor)."""
-    by_name = {e.name: e for e in LIBRARY}
-    floor_fit = _rms(floor, fit_runs)
-    floor_held = _rms(floor, held) if held else floor_fit
-
-    def joint(effects: list[Effect], starts: list[dict[str, float]], speeds: dict[str, float]) -> Joint | None:
-        return fit_joint(
-            case.model,
-            effects,
-            base_params,
-            spectra,
-            rules,
-            starts,
-            dict(recal.speeds, **speeds),
-            fit_runs,
-            held,
-            _rms,
-        )
-
-    def accept(cand: Joint, against: Joint, k: int) -> bool:
-        return passes(
-            cand, against, floor_fit, floor_held, _delta_bic(cand.fit, against.fit, n_eff, k), rules, bool(held)
-        )
-
-    singles = {c.effect: Joint([by_name[c.effect]], fits[c.effect], c.validation_nrmse, c.detail) for c in fitted}
-    if top is not None:
-        if top.fit_nrmse > floor_level:
-            return on_top(
-                singles[top.effect],
-                [by_name[c.effect] for c in fitted if c.effect != top.effect],
-                {k: v.fit for k, v in singles.items()},
-                joint,
-                accept,
-            )
-        return None
-    return best_pair(
-        [by_name[c.effect] for c in fitted if c.score > 0][:3],
-        singles,
-        Joint([], ref, ref_val, ref_detail),
-        joint,
-        accept,
-    )
 
 
 def _final_fit(
     case: Case,
-    chosen: list[Effect],
+    now: SelectedModel[SpectralFit],
     base_params: list,
     spectra: dict[str, RunSpectra],
     rules: SpectralRules,
     recal: SpectralFit,
     recal_variant,
-    fits: dict[str, SpectralFit],
     used: list[str],
     ids: list[str],
 ):
-    """The chosen effects refitted on all used runs from their own fits (the recalibrated baseline when none
-    was chosen): (the final fit, its variant)."""
+    """The selected effects refitted on all used runs from the selection's fit (the recalibrated baseline when
+    none was chosen): (the final fit, its variant)."""
+    chosen = now.effects
     if not chosen:
         return recal, recal_variant
     Pf = Problem(case.model, chosen, base_params, spectra, rules)
     start = dict(recal.params)
     for e in chosen:
-        start.update({k: v for k, v in fits[e.name].params.items() if k in {q.name for q in e.params}})
+        start.update({k: v for k, v in now.fit.params.items() if k in {q.name for q in e.params}})
     final = fit_from_starts(Pf, [start], recal.speeds, used)
     if final.mean_nrmse(used) > recal.mean_nrmse(used):
         # The refit on all runs must not end worse than the recalibrated baseline it extends.
@@ -541,16 +278,16 @@ def _validation(
     held: list[str],
     ref_val: float,
     ref_detail: dict[str, dict[str, float]],
-    last: SpectralCandidate | None,
+    now: SelectedModel[SpectralFit],
     floor_rms: float,
     rules: SpectralRules,
 ) -> dict:
     """The diagnosis' ``validation`` block: the held-out run's NRMSE before and after, and the rule."""
     return {
         "held_out_runs": held,
-        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(last.detail if last else ref_detail)},
+        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(now.detail)},
         "recalibrated_nrmse": round(ref_val, 4),
-        "final_nrmse": round(last.validation_nrmse if last else ref_val, 4),
+        "final_nrmse": round(now.validation_nrmse, 4),
         "rule": (
             "on the leave-one-channel-out NRMSE: accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= "
             f"{rules.accept_gain:.0%} with held-out NRMSE <= {rules.validation_slack} x recalibrated, or falls >= "

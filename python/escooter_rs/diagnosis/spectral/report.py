@@ -132,7 +132,9 @@ def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: 
     ]
     cand_rows = [
         [
+            c["round"],
             c["effect"],
+            ", ".join(c["on_top_of"]) or "–",
             c["status"],
             c["score"],
             c["fit_nrmse"],
@@ -175,7 +177,9 @@ def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: 
     )
     loc_cols = ["run", "channel vs", "band, Hz", "peak, Hz", "share of residual", "recorded / predicted", "coherence"]
     cand_cols = [
+        "round",
         "effect",
+        "on top of",
         "status",
         "score (fit gain)",
         "fit NRMSE",
@@ -188,6 +192,8 @@ def body_html(d: SpectralDiagnosis, j: dict, plots: list[tuple[str, str]], out: 
     return f"""<p><b>Method:</b> {html.escape(j["method"])}. {html.escape(fit["descriptor"])}.</p>
 <h2>Located residual (recalibrated baseline)</h2>{_table(loc_rows, loc_cols)}
 <h2>Candidates</h2>{_table(cand_rows, cand_cols)}
+<p>Selection: {html.escape(str(j["selection"].get("rounds", 0)))} round(s); stopped because
+{html.escape(j["selection"].get("stop_reason", ""))}.</p>
 <p>Validation: {html.escape(json.dumps(fit["validation"]))}</p>
 <h2>Not testable on roads nobody measured</h2>{_table(ni_rows, ["effect", "why"])}
 <h2>Final parameters (1σ, Gauss–Newton)</h2>{_table(par_rows, ["parameter", "value", "σ"])}

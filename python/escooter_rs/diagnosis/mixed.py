@@ -2,7 +2,7 @@
 
 Each kind of run is diagnosed by the method that fits it: the measured runs by the time-domain
 pipeline (diagnosis/select.py) as a case of their own, the unmeasured ones by the descriptor of
-:mod:`.pipeline`. The answers are then combined (docs/diagnosis.md, "Mixed cases"):
+:mod:`.spectral.pipeline`. The answers are then combined (docs/diagnosis.md, "Mixed cases"):
 
 * an effect either side names is in the answer, unless the other side fitted it too and it made
   that side's held-out run worse than the validation slack (it is then contradicted, and left out);
@@ -26,34 +26,35 @@ from typing import Any
 
 import numpy as np
 
-from ..case import Case
-from .pipeline import SpectralDiagnosis, run_spectral_diagnosis
-from .report import PAGE_STYLE
-from .rules import RULES
+from .case import Case
+from .rules import DEFAULT_RULES, Rules
+from .spectral.pipeline import SpectralDiagnosis, run_spectral_diagnosis
+from .spectral.report import PAGE_STYLE
 
 
-def diagnose_with_unmeasured(case: Case, rules=None):
+def diagnose_with_unmeasured(case: Case, rules: Rules = DEFAULT_RULES):
     """The diagnosis of a case with at least one unmeasured run: spectral alone, or mixed.
 
-    ``rules``: the time-domain selection's (diagnosis/rules.py) for the measured runs of a mixed case;
-    the spectral side's are :data:`.rules.RULES`.
+    ``rules``: the time-domain selection's for the measured runs of a mixed case, ``rules.spectral``
+    the spectral method's.
     """
     if not any(r.measured for r in case.runs):
-        return run_spectral_diagnosis(case)
-    from ..select import run_diagnosis
+        return run_spectral_diagnosis(case, rules.spectral)
+    from .select import run_diagnosis
 
     measured = dataclasses.replace(case, runs=[r for r in case.runs if r.measured])
     unmeasured = dataclasses.replace(case, runs=[r for r in case.runs if not r.measured], warnings=[])
-    td = run_diagnosis(measured) if rules is None else run_diagnosis(measured, rules=rules)
-    return MixedDiagnosis(case, td, run_spectral_diagnosis(unmeasured))
+    return MixedDiagnosis(
+        case, run_diagnosis(measured, rules=rules), run_spectral_diagnosis(unmeasured, rules.spectral)
+    )
 
 
-def _contradicted(effect: str, other: dict[str, Any]) -> bool:
+def _contradicted(effect: str, other: dict[str, Any], slack: float) -> bool:
     """The other side fitted ``effect`` and it made that side's held-out run worse than the slack allows."""
     ref = other["fit"]["validation"].get("recalibrated_nrmse")
     for c in other["candidates"]:
         if c["effect"] == effect and c.get("fitted") and c.get("validation_nrmse") is not None and ref is not None:
-            return c["validation_nrmse"] > RULES.validation_slack * ref
+            return c["validation_nrmse"] > slack * ref
     return False
 
 
@@ -69,10 +70,11 @@ class MixedDiagnosis:
 
     def __post_init__(self) -> None:
         jm, ju = self.measured.to_json(), self.unmeasured.to_json()
+        slack = self.unmeasured.rules.validation_slack
         named_m = [e for e in jm["effects"] if e != "unexplained"]
         named_u = [e for e in ju["effects"] if e != "unexplained"]
         self.contradicted = sorted(
-            {e for e in named_m if _contradicted(e, ju)} | {e for e in named_u if _contradicted(e, jm)}
+            {e for e in named_m if _contradicted(e, ju, slack)} | {e for e in named_u if _contradicted(e, jm, slack)}
         )
         names = [e for e in dict.fromkeys(named_m + named_u) if e not in self.contradicted]
         if not names and ("unexplained" in jm["effects"] or "unexplained" in ju["effects"]):
@@ -132,7 +134,7 @@ class MixedDiagnosis:
             "rule": (
                 "measured runs in the time domain, unmeasured runs on the leave-one-channel-out descriptor; the "
                 "answer is the union of the effects either side names, less any the other side fitted and found to "
-                f"make its held-out run worse (> {RULES.validation_slack} x its recalibrated baseline)"
+                f"make its held-out run worse (> {self.unmeasured.rules.validation_slack} x its recalibrated baseline)"
             ),
             "measured": va,
             "unmeasured": vb,
@@ -151,6 +153,7 @@ class MixedDiagnosis:
             },
             "candidates": [dict(c, method="time domain") for c in jm["candidates"]]
             + [dict(c, method="spectral") for c in ju["candidates"]],
+            "selection": {"time_domain": jm["selection"], "spectral": ju["selection"]},
             "noise_floor_nrmse": {**jm["noise_floor_nrmse"], **ju["noise_floor_nrmse"]},
             "explanation": self.explanation,
             "warnings": jm["warnings"] + ju["warnings"],
@@ -171,8 +174,8 @@ class MixedDiagnosis:
         }
 
     def write_report(self, out_dir) -> dict:
-        from ..report import write_report
-        from .report import write_spectral_report
+        from .report import write_report
+        from .spectral.report import write_spectral_report
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
