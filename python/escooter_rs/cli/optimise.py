@@ -24,8 +24,8 @@ from ..sensitivity.problem import problem_from_dict
 from ..sensitivity.report import write_optimisation
 from ..sweep.dask import connect
 from ..sweep.engine import METHODS
-from .options import add_command, add_json_argument, emit_json, say
-from .sensitivity import _load, study_from_args
+from .options import add_cluster_arguments, add_command, add_json_argument, emit_json, say
+from .sensitivity import _load, runtime_record, study_from_args
 
 log = logging.getLogger(__name__)
 
@@ -70,15 +70,11 @@ def add_parser(sub: Any) -> None:
         metavar="N",
         help="differential-evolution generations (default: the spec's [optimiser] maxiter)",
     )
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="evaluate each generation on this Dask scheduler")
-    p.add_argument(
-        "--connect-timeout-s",
-        type=float,
-        default=5.0,
-        metavar="S",
-        help="give up on an unanswering scheduler after this long, s",
+    add_cluster_arguments(
+        p,
+        scheduler_help="evaluate each generation on this Dask scheduler",
+        threads_help="threads of the Monte-Carlo engine (default all cores)",
     )
-    p.add_argument("--threads", type=int, metavar="N", help="threads of the Monte-Carlo engine (default all cores)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     add_json_argument(p, "the optimum, its re-evaluation and the Pareto front")
     p.set_defaults(func=run_optimise)
@@ -107,12 +103,7 @@ def run_optimise(args: argparse.Namespace) -> int:
         if client is not None:
             client.close()
     elapsed = time.perf_counter() - t0
-    runtime = {
-        "elapsed_s": elapsed,
-        "load_average_1min_before": load0,
-        "load_average_1min_after": _load(),
-        "cpus": os.cpu_count(),
-    }
+    runtime = runtime_record(elapsed, load0)
     doc = write_optimisation(r, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)})
     say(args, f"objective: {problem.objective.label} (method {study.method}); {r.optimiser['nfev']} designs evaluated")
     say(

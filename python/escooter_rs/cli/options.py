@@ -2,6 +2,8 @@
 
 - the model options (``--preset``, ``--model FILE``, ``--rider``, ``--rider-mass-kg``,
   ``--pressure-bar``, ``--contact``) and the one function that turns them into a model;
+- where the runs go: ``--scheduler``, ``--connect-timeout-s`` and ``--threads``, added and read
+  by one pair of functions;
 - ``--json [FILE|-]``: the results document to standard output (``--json`` or
   ``--json -``) or to a file, the same in every command; with the document on
   standard output the human-readable text goes nowhere (logs still go to stderr);
@@ -26,6 +28,8 @@ __all__ = [
     "add_command",
     "add_model_arguments",
     "model_from_args",
+    "add_cluster_arguments",
+    "cluster_from_args",
     "add_json_argument",
     "json_to_stdout",
     "emit_json",
@@ -147,6 +151,34 @@ def model_label(args: argparse.Namespace) -> str:
         if v is not None
     ]
     return (args.preset or "cano2024") + (f" ({', '.join(extra)})" if extra else "")
+
+
+# --- where the runs go ----------------------------------------------------------------------
+
+
+def add_cluster_arguments(p: argparse.ArgumentParser, *, scheduler_help: str, threads_help: str) -> None:
+    """``--scheduler``, ``--connect-timeout-s`` and ``--threads``, in this order.
+
+    The commands say in their own words what goes to the scheduler and what the threads run, so
+    those two help texts are the caller's; the timeout means the same everywhere.
+    """
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help=scheduler_help)
+    p.add_argument(
+        "--connect-timeout-s",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="give up on an unanswering scheduler after this long, s",
+    )
+    p.add_argument("--threads", type=int, metavar="N", help=threads_help)
+
+
+def cluster_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """The options of :func:`add_cluster_arguments` as the keyword arguments of the engines.
+
+    ``sensitivity_analysis`` and ``design_sweep`` take them as they are.
+    """
+    return {"scheduler": args.scheduler, "connect_timeout_s": args.connect_timeout_s, "n_threads": args.threads}
 
 
 # --- --json ------------------------------------------------------------------------------

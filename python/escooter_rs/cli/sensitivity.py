@@ -22,7 +22,7 @@ from ..sensitivity import sensitivity_analysis
 from ..sensitivity.report import write_sensitivity
 from ..sensitivity.spec import sobol_base_sample, study_from_toml
 from ..sweep.engine import METHODS
-from .options import add_command, add_json_argument, emit_json, say
+from .options import add_cluster_arguments, add_command, add_json_argument, cluster_from_args, emit_json, say
 
 log = logging.getLogger(__name__)
 
@@ -63,21 +63,10 @@ def add_parser(sub: Any) -> None:
         metavar="N",
         help="road realisations per point and speed with method mc (default: the spec's n_realisations)",
     )
-    p.add_argument(
-        "--scheduler", metavar="tcp://HOST:PORT", help="evaluate the sample's batches on this Dask scheduler"
-    )
-    p.add_argument(
-        "--connect-timeout-s",
-        type=float,
-        default=5.0,
-        metavar="S",
-        help="give up on an unanswering scheduler after this long, s",
-    )
-    p.add_argument(
-        "--threads",
-        type=int,
-        metavar="N",
-        help="threads of the Monte-Carlo engine (default all cores; results do not depend on it)",
+    add_cluster_arguments(
+        p,
+        scheduler_help="evaluate the sample's batches on this Dask scheduler",
+        threads_help="threads of the Monte-Carlo engine (default all cores; results do not depend on it)",
     )
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     add_json_argument(p, "the summary (indices with confidence intervals, notes, runtime)")
@@ -138,18 +127,10 @@ def run_sensitivity(args: argparse.Namespace) -> int:
         study,
         analysis=analysis,
         settings=settings,
-        scheduler=args.scheduler,
-        connect_timeout_s=args.connect_timeout_s,
-        n_threads=args.threads,
+        **cluster_from_args(args),
     )
     elapsed = time.perf_counter() - t0
-    runtime = {
-        "elapsed_s": elapsed,
-        "load_average_1min_before": load0,
-        "load_average_1min_after": _load(),
-        "cpus": os.cpu_count(),
-        "evaluations": result.n_evaluations,
-    }
+    runtime = {**runtime_record(elapsed, load0), "evaluations": result.n_evaluations}
     doc = write_sensitivity(
         result, args.out, plots=not args.no_plots, extra={"runtime": runtime, "spec": str(args.spec)}
     )
@@ -161,6 +142,16 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     )
     emit_json(args, doc)
     return 0
+
+
+def runtime_record(elapsed_s: float, load_before: float) -> dict[str, Any]:
+    """The run's time and the machine's load around it, for the summary (shared with ``escooter optimise``)."""
+    return {
+        "elapsed_s": elapsed_s,
+        "load_average_1min_before": load_before,
+        "load_average_1min_after": _load(),
+        "cpus": os.cpu_count(),
+    }
 
 
 def _load() -> float:

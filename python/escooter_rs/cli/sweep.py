@@ -22,7 +22,7 @@ from ..sweep.design import FACTOR_NAMES, design_from_toml
 from ..sweep.persist import _CHUNK
 from ..sweep.regression import eq13_seed001, fit_response_surface
 from ..sweep.run import design_sweep
-from .options import add_command, add_json_argument, emit_json, say
+from .options import add_cluster_arguments, add_command, add_json_argument, cluster_from_args, emit_json, say
 
 log = logging.getLogger(__name__)
 
@@ -51,16 +51,10 @@ def add_parser(sub: Any) -> None:
         action="store_true",
         help="continue the sweep in --out (chunks on disk are kept; damaged ones are recomputed)",
     )
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run the chunks on this Dask scheduler")
-    p.add_argument(
-        "--connect-timeout-s",
-        type=float,
-        default=5.0,
-        metavar="S",
-        help="give up on an unanswering scheduler after this long, s",
-    )
-    p.add_argument(
-        "--threads", type=int, metavar="N", help="threads per chunk (default all cores; results do not depend on it)"
+    add_cluster_arguments(
+        p,
+        scheduler_help="run the chunks on this Dask scheduler",
+        threads_help="threads per chunk (default all cores; results do not depend on it)",
     )
     p.add_argument(
         "--realisations",
@@ -102,10 +96,8 @@ def run_sweep(args: argparse.Namespace) -> int:
             d,
             out=args.out,
             resume=args.resume,
-            scheduler=args.scheduler,
-            n_threads=args.threads,
             max_chunks=args.max_chunks,
-            connect_timeout_s=args.connect_timeout_s,
+            **cluster_from_args(args),
         )
     except KeyboardInterrupt:
         kept = _chunks_on_disk(args.out)
