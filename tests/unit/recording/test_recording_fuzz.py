@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from escooter_rs.errors import EscooterError, RecordingFormatError
 from escooter_rs.recording import read_recording
 from escooter_rs.road import read_profile_csv
+from reference.byte_mutations import mutated
 
 FS = 200.0
 _t = np.arange(60) / FS
@@ -31,31 +32,6 @@ SEEDS = {
 }
 
 
-@st.composite
-def mutated(draw: st.DrawFn) -> tuple[str, bytes]:
-    name = draw(st.sampled_from(sorted(SEEDS)))
-    data = bytearray(SEEDS[name])
-    for _ in range(draw(st.integers(1, 6))):
-        op = draw(st.sampled_from(["flip", "insert", "delete", "truncate", "dup_line"]))
-        if not data:
-            break
-        i = draw(st.integers(0, len(data) - 1))
-        if op == "flip":
-            data[i] = draw(st.integers(0, 255))
-        elif op == "insert":
-            data[i:i] = draw(st.binary(min_size=1, max_size=4))
-        elif op == "delete":
-            del data[i : i + draw(st.integers(1, 8))]
-        elif op == "truncate":
-            del data[i:]
-        else:
-            j = data.find(b"\n", i)
-            k = data.rfind(b"\n", 0, i)
-            if j > 0:
-                data[j + 1 : j + 1] = data[k + 1 : j + 1]
-    return name, bytes(data)
-
-
 def _check_error(e: RecordingFormatError, file: str) -> None:
     assert e.file == file
     msg = str(e)
@@ -72,7 +48,7 @@ def _check_error(e: RecordingFormatError, file: str) -> None:
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(mutated())
+@given(mutated(SEEDS))
 def test_mutated_recordings_give_a_recording_or_a_clean_error(case: tuple[str, bytes]) -> None:
     name, data = case
     file = f"fuzz_{name}.csv"
@@ -97,7 +73,7 @@ def test_random_bytes_never_raise_anything_else(data: bytes) -> None:
 
 
 @settings(max_examples=150, deadline=None)
-@given(mutated())
+@given(mutated(SEEDS))
 def test_mutated_profiles_give_a_clean_error(case: tuple[str, bytes]) -> None:
     import tempfile
     from pathlib import Path

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from escooter_rs.errors import EscooterError, RecordingFormatError
 from escooter_rs.recording import read_triaxial, triaxial_comfort
+from reference.byte_mutations import mutated
 from reference.phone_format import phone_ride, write_phone_acc
 
 
@@ -36,31 +37,6 @@ def _seeds() -> dict[str, bytes]:
 SEEDS = _seeds()
 
 
-@st.composite
-def mutated(draw: st.DrawFn) -> tuple[str, bytes]:
-    name = draw(st.sampled_from(sorted(SEEDS)))
-    data = bytearray(SEEDS[name])
-    for _ in range(draw(st.integers(1, 6))):
-        op = draw(st.sampled_from(["flip", "insert", "delete", "truncate", "dup_line"]))
-        if not data:
-            break
-        i = draw(st.integers(0, len(data) - 1))
-        if op == "flip":
-            data[i] = draw(st.integers(0, 255))
-        elif op == "insert":
-            data[i:i] = draw(st.binary(min_size=1, max_size=4))
-        elif op == "delete":
-            del data[i : i + draw(st.integers(1, 8))]
-        elif op == "truncate":
-            del data[i:]
-        else:
-            j = data.find(b"\n", i)
-            k = data.rfind(b"\n", 0, i)
-            if j > 0:
-                data[j + 1 : j + 1] = data[k + 1 : j + 1]
-    return name, bytes(data)
-
-
 def _read_and_evaluate(file: str, data: bytes) -> None:
     try:
         rec = read_triaxial(file, data=data)
@@ -76,7 +52,7 @@ def _read_and_evaluate(file: str, data: bytes) -> None:
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(mutated())
+@given(mutated(SEEDS))
 def test_mutated_phone_exports_give_a_recording_or_a_clean_error(case: tuple[str, bytes]) -> None:
     name, data = case
     _read_and_evaluate(f"fuzz_{name}.csv", data)
