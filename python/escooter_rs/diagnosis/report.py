@@ -17,6 +17,14 @@ import numpy as np
 from .result import Diagnosis
 
 
+def save_figure(fig: Any, plt: Any, out: Path, name: str, caption: str) -> tuple[str, str]:
+    """Lay a report figure out, write it to ``out / name`` (90 dpi) and close it; its (file name, caption)."""
+    fig.tight_layout()
+    fig.savefig(out / name, dpi=90)
+    plt.close(fig)
+    return name, caption
+
+
 def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
     """(file name, caption) of each PNG written; needs matplotlib (the ``plot`` extra)."""
     import matplotlib
@@ -49,13 +57,12 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         axes[0, 0].legend(fontsize=7, loc="upper right", ncol=3)
         axes[-1, 0].set_xlabel("t, s")
         fig.suptitle(f"{d.case.name} {r.id}: recording on top of the models (orange: located regions)", fontsize=9)
-        fig.tight_layout()
-        name = f"diagnosis_{r.id}_time.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
         written.append(
-            (
-                name,
+            save_figure(
+                fig,
+                plt,
+                out,
+                f"diagnosis_{r.id}_time.png",
                 f"{r.id}: the recording (black, on top) against the baseline as given (red) and the final model "
                 "(blue), per channel",
             )
@@ -68,13 +75,12 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
         ax.set_xlabel("frequency, Hz")
         ax.set_ylabel("residual periodogram\n(all channels)", fontsize=8)
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        name = f"diagnosis_{r.id}_spectrum.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
         written.append(
-            (
-                name,
+            save_figure(
+                fig,
+                plt,
+                out,
+                f"diagnosis_{r.id}_spectrum.png",
                 f"{r.id}: residual power spectrum (recording − model) of the recalibrated baseline and of the final "
                 "model",
             )
@@ -97,12 +103,14 @@ def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.set_title(f"found: {f['name'] or f['family']} at {f['where']}", fontsize=9)
-        fig.tight_layout()
-        name = f"diagnosis_found{i + 1}_law.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
         written.append(
-            (name, f"found term {i + 1} ({f['name']} at {f['where']}): {f['law']}, at the fitted parameters")
+            save_figure(
+                fig,
+                plt,
+                out,
+                f"diagnosis_found{i + 1}_law.png",
+                f"found term {i + 1} ({f['name']} at {f['where']}): {f['law']}, at the fitted parameters",
+            )
         )
     if d.found and d.found_without:
         # The run and channel the found terms improve most.
@@ -124,13 +132,12 @@ def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
         ax.set_xlabel("t, s")
         ax.set_ylabel(f"{c}, m/s²", fontsize=8)
         ax.legend(fontsize=7, loc="upper right", ncol=3)
-        fig.tight_layout()
-        name = "diagnosis_found_fit.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
         written.append(
-            (
-                name,
+            save_figure(
+                fig,
+                plt,
+                out,
+                "diagnosis_found_fit.png",
                 f"{r.id} {c}, where the found terms matter most: the recording (black) against the final model with "
                 "them (blue) and without them (red)",
             )

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ..report import save_figure
 from .fit import Problem
 
 #: A :class:`.pipeline.SpectralDiagnosis` (not imported: the pipeline's ``write_report`` imports this module).
@@ -61,11 +62,15 @@ def _plots(d: SpectralDiagnosis, out: Path) -> list[tuple[str, str]]:
         axes[0, 0].legend(fontsize=7, loc="upper left")
         axes[-1, 0].set_xlabel("frequency, Hz")
         fig.suptitle(f"{d.case.name} {r.id}: transmissibility between channels (independent of the road)", fontsize=9)
-        fig.tight_layout()
-        name = f"diagnosis_{r.id}_transmissibility.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
-        written.append((name, f"{r.id}: channel-to-channel transmissibility, recording vs models"))
+        written.append(
+            save_figure(
+                fig,
+                plt,
+                out,
+                f"diagnosis_{r.id}_transmissibility.png",
+                f"{r.id}: channel-to-channel transmissibility, recording vs models",
+            )
+        )
         # Each channel against its prediction from the other channels, over 2 s in the middle of the kept window.
         fig, axes = plt.subplots(len(S.channels), 1, figsize=(9, 2.0 * len(S.channels)), sharex=True, squeeze=False)
         rec_t = S.band_time(S.Yk)
@@ -83,11 +88,15 @@ def _plots(d: SpectralDiagnosis, out: Path) -> list[tuple[str, str]]:
         axes[0, 0].legend(fontsize=7, loc="upper right")
         axes[-1, 0].set_xlabel("t, s")
         fig.suptitle(f"{d.case.name} {r.id}: each channel predicted from the others (no road needed)", fontsize=9)
-        fig.tight_layout()
-        name = f"diagnosis_{r.id}_prediction.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
-        written.append((name, f"{r.id}: channels vs their prediction from the other channels"))
+        written.append(
+            save_figure(
+                fig,
+                plt,
+                out,
+                f"diagnosis_{r.id}_prediction.png",
+                f"{r.id}: channels vs their prediction from the other channels",
+            )
+        )
         fig, ax = plt.subplots(figsize=(9, 3))
         for label, _, _, col in models:
             E = S.loo_spectrum(terms[label][0], terms[label][2])
@@ -101,11 +110,11 @@ def _plots(d: SpectralDiagnosis, out: Path) -> list[tuple[str, str]]:
         ax.set_xlabel("frequency, Hz")
         ax.set_ylabel("descriptor residual\n(all channels)")
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        name = f"diagnosis_{r.id}_spectrum.png"
-        fig.savefig(out / name, dpi=90)
-        plt.close(fig)
-        written.append((name, f"{r.id}: descriptor residual spectra before and after"))
+        written.append(
+            save_figure(
+                fig, plt, out, f"diagnosis_{r.id}_spectrum.png", f"{r.id}: descriptor residual spectra before and after"
+            )
+        )
     return written
 
 
