@@ -26,7 +26,7 @@ from .. import _validate as check
 from ..errors import ParameterError
 from ..model import ScooterModel
 from .outputs import WEIGHTED
-from .spec import Study
+from .spec import Study, settings_from_table
 
 __all__ = [
     "Target",
@@ -205,22 +205,9 @@ def _bound(d: Mapping[str, Any], key: str, where: str) -> float | None:
 
 
 def _settings(cls: Any, d: Any, where: str) -> Any:
-    if d is None:
-        return cls()
-    if not isinstance(d, Mapping):
-        raise ParameterError(f"[{where}] must be a table", where, repr(d), "a table")
-    known = {f.name for f in dataclasses.fields(cls)}
-    bad = sorted(set(d) - known)
-    if bad:
-        raise ParameterError(
-            f"unknown key(s) {bad} in [{where}] (known: {', '.join(sorted(known))})",
-            f"{where}.{bad[0]}",
-            repr(bad),
-            ", ".join(sorted(known)),
-        )
-    s = cls(**dict(d))
-    s.check(where)
-    return s
+    """The settings of table [``where``], or ``cls``'s defaults without one."""
+    s = settings_from_table(cls, d, where)
+    return cls() if s is None else s
 
 
 def problem_from_dict(rest: Mapping[str, Any], study: Study) -> Problem:

@@ -317,7 +317,8 @@ def _is_parameter_leaf(v: Mapping[str, Any]) -> bool:
     return bool(set(v) & {"low", "high", "levels", "reference", "percent"})
 
 
-def _settings(cls: Any, section: Any, where: str) -> Any:
+def settings_from_table(cls: Any, section: Any, where: str) -> Any:
+    """A settings dataclass ``cls`` from the spec's table [``where``], its keys and values checked (None: no table)."""
     if section is None:
         return None
     if not isinstance(section, Mapping):
@@ -398,8 +399,8 @@ def study_from_dict(spec: Mapping[str, Any], *, base_dir: str | Path | None = No
     s = Study(space=ParameterSpace(params), outputs=parsed, base=base, road=road, **study)
     s.validate()
     rest: dict[str, Any] = {k: spec[k] for k in SECTIONS if k in spec and k not in ("study", "road", "parameters")}
-    rest["sobol"] = _settings(SobolSettings, spec.get("sobol"), "sobol")
-    rest["morris"] = _settings(MorrisSettings, spec.get("morris"), "morris")
+    rest["sobol"] = settings_from_table(SobolSettings, spec.get("sobol"), "sobol")
+    rest["morris"] = settings_from_table(MorrisSettings, spec.get("morris"), "morris")
     return s, rest
 
 
