@@ -128,6 +128,14 @@ def write_sensitivity(
     return doc
 
 
+def _save_figure(fig: Any, plt: Any, path: Path) -> str:
+    """Lay a figure out, write it to ``path`` (110 dpi) and close it; the path, as the summary lists it."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return str(path)
+
+
 def _plot_indices(plt: Any, result: Any, out: Path) -> dict[str, str]:
     files = {}
     sobol = hasattr(result, "ST")
@@ -151,11 +159,7 @@ def _plot_indices(plt: Any, result: Any, out: Path) -> dict[str, str]:
         axes[0, 0].set_ylabel("Sobol' index (95 % CI)" if sobol else "Morris μ* (95 % CI)")
         axes[0, 0].legend(fontsize=7)
         fig.suptitle(f"{name}: {'Sobol' if sobol else 'Morris'} ({result.notes.get('method', '')})", fontsize=10)
-        fig.tight_layout()
-        path = out / f"indices_{_slug(name)}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        files[f"indices_{name}"] = str(path)
+        files[f"indices_{name}"] = _save_figure(fig, plt, out / f"indices_{_slug(name)}.png")
     return files
 
 
@@ -181,11 +185,7 @@ def _plot_response(plt: Any, result: Any, out: Path) -> dict[str, str]:
             ax.set_xlabel(pname, fontsize=7)
             ax.tick_params(labelsize=7)
         axes[0, 0].set_ylabel(f"{name} at {ev.labels[c]}", fontsize=8)
-        fig.tight_layout()
-        path = out / f"response_{_slug(name)}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        files[f"response_{name}"] = str(path)
+        files[f"response_{name}"] = _save_figure(fig, plt, out / f"response_{_slug(name)}.png")
     return files
 
 
@@ -230,11 +230,7 @@ def _plot_optimisation(plt: Any, result: Any, out: Path) -> dict[str, str]:
     axes[0, 0].set_ylabel(label, fontsize=8)
     axes[0, 0].legend(fontsize=6)
     fig.suptitle("objective along each parameter through the optimum", fontsize=9)
-    fig.tight_layout()
-    path = out / "response.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    files["response_plot"] = str(path)
+    files["response_plot"] = _save_figure(fig, plt, out / "response.png")
     if result.pareto is not None:
         f1, f2 = result.problem.pareto
         fig, ax = plt.subplots(figsize=(5, 4))
@@ -257,9 +253,5 @@ def _plot_optimisation(plt: Any, result: Any, out: Path) -> dict[str, str]:
         ax.set_xlabel(f1.label, fontsize=8)
         ax.set_ylabel(f2.label, fontsize=8)
         ax.legend(fontsize=6)
-        fig.tight_layout()
-        path = out / "pareto.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        files["pareto_plot"] = str(path)
+        files["pareto_plot"] = _save_figure(fig, plt, out / "pareto.png")
     return files
