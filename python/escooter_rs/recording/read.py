@@ -346,13 +346,7 @@ def read_recordings(
     file = table.file
     notes = list(table.layout.notes)
     unit_given = un.parse_units(units)
-    if time_unit is not None and time_unit not in tb.TIME_UNITS:
-        raise ParameterError(
-            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
-            "time_unit",
-            repr(time_unit),
-            "s | ms | us | ns",
-        )
+    tb.check_time_unit(time_unit)
     if fs_hz is not None:
         fs_hz = check.positive("fs_hz", fs_hz)
     time_j = _time_column_index(table, time_column, fs_hz)

@@ -22,10 +22,11 @@ from decimal import Decimal, InvalidOperation
 import numpy as np
 import numpy.typing as npt
 
-from ..errors import RecordingFormatError
+from ..errors import ParameterError, RecordingFormatError
 
 __all__ = [
     "TIME_UNITS",
+    "check_time_unit",
     "unit_from_header",
     "parse_time_column",
     "numeric_time_base",
@@ -36,6 +37,19 @@ __all__ = [
 
 #: Seconds per unit.
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
+
+
+def check_time_unit(time_unit: str | None) -> None:
+    """Refuse a ``time_unit`` that is not one of :data:`TIME_UNITS` (None: infer it from the column)."""
+    if time_unit is not None and time_unit not in TIME_UNITS:
+        raise ParameterError(
+            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
+            "time_unit",
+            repr(time_unit),
+            "s | ms | us | ns",
+        )
+
+
 _UNIT_ALIASES = {
     "s": "s",
     "sec": "s",

@@ -232,13 +232,7 @@ def _checked_options(
     time_unit: str | None, fs_hz: float | None, resample_hz: float | None, max_jitter_frac: float | None
 ) -> tuple[float | None, float | None]:
     """The time options checked (before any reading): ``fs_hz`` and ``resample_hz`` as floats."""
-    if time_unit is not None and time_unit not in tb.TIME_UNITS:
-        raise ParameterError(
-            f"invalid parameter `time_unit` = {time_unit!r}: must be one of s, ms, us, ns",
-            "time_unit",
-            repr(time_unit),
-            "s | ms | us | ns",
-        )
+    tb.check_time_unit(time_unit)
     if fs_hz is not None:
         fs_hz = check.positive("fs_hz", fs_hz)
     if resample_hz is not None:
