@@ -605,30 +605,21 @@ def iso8608_road(
     return x, h
 
 
-def make_case(
-    out: Path,
-    effect: str,
-    seed: int,
-    *,
-    strength: float = 1.0,
-    n_runs: int = 3,
-    compact: bool = False,
-    description: str = "concealed-effect case",
-) -> dict:
-    """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
+Conceal = Callable[[str, float, dict, dict, np.random.Generator], None]
 
-    ``effect`` is a library effect, one of :data:`SPECIAL`, or two of them joined by "+" (both
-    concealed at once, each at ``strength``). Random per case: rider 65-90 kg, tyre k (-8..+10 %)
-    and c (+-10 %), rider mass (-4..+5 %) and inertia (+-5 %), per-channel bias (sigma 0.05 m/s^2),
-    and per run: obstacle (A/B/C), nominal speed 16-24 km/h (actual +-2.5 %), tau +-40 ms, white
-    noise 0.02-0.06 m/s^2. ``posture_change`` runs are 5 s of ISO 8608 class B-C road instead.
-    ``compact``: small files for shipped examples (the road at FORMAT.md's 2 mm spacing plus the
-    obstacles' edges, from just before the rear contact's start to just past the front contact's end;
-    5 significant digits of acceleration): the same truth, simulated on the full road.
+
+def draw_scooter_truth(
+    parts: list[str], strength: float, rng: np.random.Generator, conceal: Conceal | None = None
+) -> tuple[dict, dict, dict]:
+    """(baseline block, truth block, effects) of a case: the scooter and rider both suites draw.
+
+    The rider is 65-90 kg; the truth is the baseline with its parameter errors (tyre k -8..+10 %,
+    c +-10 %; rider mass -4..+5 % and inertia +-5 %, or, for a biodynamic rider, the masses by one
+    factor and each spring and damper by that factor times +-5 %) and each part of the case concealed
+    by ``conceal`` (default :func:`_conceal`) at ``strength``, in the order of ``parts``. The draws
+    come from ``rng`` in exactly this order, so a case's seed fixes it.
     """
-    parts = components(effect)
-    rng = np.random.default_rng(seed)
-    out.mkdir(parents=True, exist_ok=True)
+    conceal = _conceal if conceal is None else conceal
     rider = float(rng.uniform(65, 90))
     base = nominal_baseline(rider)
     if "tire_liftoff" in parts:
@@ -655,12 +646,40 @@ def make_case(
     s = float(strength)
     eff: dict = {}
     for part in parts:
-        _conceal(part, s, truth, eff, rng)
+        conceal(part, s, truth, eff, rng)
     if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
         eff["rider_biodynamics"] = {
             k: truth["rider"][k]
             for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
         }
+    return base, truth, eff
+
+
+def make_case(
+    out: Path,
+    effect: str,
+    seed: int,
+    *,
+    strength: float = 1.0,
+    n_runs: int = 3,
+    compact: bool = False,
+    description: str = "concealed-effect case",
+) -> dict:
+    """Write a concealed case for ``effect`` ("none" = parameter errors only); returns its answer.
+
+    ``effect`` is a library effect, one of :data:`SPECIAL`, or two of them joined by "+" (both
+    concealed at once, each at ``strength``). Random per case: rider 65-90 kg, tyre k (-8..+10 %)
+    and c (+-10 %), rider mass (-4..+5 %) and inertia (+-5 %), per-channel bias (sigma 0.05 m/s^2),
+    and per run: obstacle (A/B/C), nominal speed 16-24 km/h (actual +-2.5 %), tau +-40 ms, white
+    noise 0.02-0.06 m/s^2. ``posture_change`` runs are 5 s of ISO 8608 class B-C road instead.
+    ``compact``: small files for shipped examples (the road at FORMAT.md's 2 mm spacing plus the
+    obstacles' edges, from just before the rear contact's start to just past the front contact's end;
+    5 significant digits of acceleration): the same truth, simulated on the full road.
+    """
+    parts = components(effect)
+    rng = np.random.default_rng(seed)
+    out.mkdir(parents=True, exist_ok=True)
+    base, truth, eff = draw_scooter_truth(parts, strength, rng)
     bias = rng.normal(0, 0.05, 4)
     changing = "posture_change" in parts
     long_blocks = bool(LONG_RUNS & set(parts))

@@ -30,7 +30,6 @@ import numpy as np
 
 from .road_ref import sum_of_sines
 from .truth_sim import (
-    BIODYNAMIC_BASELINE,
     BLOCKS,
     CHANNELS,
     G,
@@ -41,7 +40,7 @@ from .truth_sim import (
     biodynamic_block,
     block_road,
     components,
-    nominal_baseline,
+    draw_scooter_truth,
     simulate_truth,
 )
 from .truth_sim import (
@@ -113,7 +112,7 @@ def iso8608_road(
 
 #: The one-effect classes drawn below in their own order (kept, so their cases stay as they were), and
 #: pairs of them (each part in the order of the name); physics outside the library and pairs with
-#: another member are drawn by truth_sim's own concealment (:func:`_draw_composite`).
+#: another member are drawn by truth_sim's own concealment (see :func:`draw_truth`).
 OWN_DRAWS = {
     "none",
     "none_biodynamic",
@@ -128,82 +127,17 @@ OWN_DRAWS = {
 }
 
 
-def _draw_composite(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
-    """(baseline block, truth) of a pair or an outside-physics case: the same parameter errors, each part by
-    truth_sim._conceal."""
-    parts = components(effect)
-    rider = float(rng.uniform(65, 90))
-    base = nominal_baseline(rider)
-    if "tire_liftoff" in parts:
-        base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if BIODYNAMIC_BASELINE & set(parts):
-        base["rider_model"] = "biodynamic"
-        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
-    truth = json.loads(json.dumps(base))
-    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
-    for t in ("tire_front", "tire_rear"):
-        truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
-        truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
-    if base["rider_model"] == "rigid":
-        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
-        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
-    else:
-        f = rng.uniform(0.96, 1.05)
-        for k in ("m_a_kg", "m_b_kg"):
-            truth["rider"][k] *= f
-        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
-            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
-    eff: dict = {}
-    for part in parts:
-        _truth_sim_conceal(part, float(strength), truth, eff, rng)
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {
-            k: truth["rider"][k]
-            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
-        }
-    return base, Truth(truth, eff)
-
-
 def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
     """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths.
 
     ``effect`` is one effect or two joined by "+" (both concealed, each at ``strength``, drawn in the
-    order of the name; a single effect draws exactly as before).
+    order of the name). The effects of :data:`OWN_DRAWS` are concealed by this generator's own
+    :func:`_conceal`; physics outside the library, and pairs with a member this generator does not
+    draw itself, by truth_sim's.
     """
-    parts = effect.split("+")
-    if not all(p in OWN_DRAWS for p in parts):
-        # Physics outside the library, and pairs with a member this generator does not draw itself.
-        return _draw_composite(effect, rng, strength)
-    rider = float(rng.uniform(65, 90))
-    base = nominal_baseline(rider)
-    if "tire_liftoff" in parts:
-        base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if {"hand_arm_coupling", "none_biodynamic"} & set(parts):
-        base["rider_model"] = "biodynamic"
-        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
-    truth = json.loads(json.dumps(base))
-    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
-    for t in ("tire_front", "tire_rear"):
-        truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
-        truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
-    if base["rider_model"] == "rigid":
-        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
-        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
-    else:
-        f = rng.uniform(0.96, 1.05)
-        for k in ("m_a_kg", "m_b_kg"):
-            truth["rider"][k] *= f
-        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
-            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
-    s = float(strength)
-    eff: dict = {}
-    for part in parts:
-        _conceal(part, s, truth, eff, rng)
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {
-            k: truth["rider"][k]
-            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
-        }
+    parts = components(effect)
+    own = all(p in OWN_DRAWS for p in parts)
+    base, truth, eff = draw_scooter_truth(parts, strength, rng, _conceal if own else _truth_sim_conceal)
     return base, Truth(truth, eff)
 
 
