@@ -1,4 +1,4 @@
-"""Shared pytest configuration: hypothesis profiles, paths, and the test tiers.
+"""Shared pytest configuration: hypothesis profiles, paths, the test tiers and the Dask cluster fixture.
 
 Tiers are folders (docs/architecture.md, "Tests"): every test under ``tests/unit/`` gets the
 ``unit`` marker, every test under ``tests/validation/`` the ``validation`` marker (and the longer
@@ -26,6 +26,17 @@ settings.load_profile("ci" if os.environ.get("CI") else "dev")
 #: loaded machine); a unit test has pyproject's ``timeout``. A test may set its own with
 #: ``@pytest.mark.timeout(seconds)``.
 LONG_TIMEOUT_S = 3600
+
+
+@pytest.fixture(scope="module")
+def dask_cluster():
+    """A 2-worker Dask LocalCluster (processes on loopback, no dashboard), one per test module; skips without
+    the dask extra."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50
+    ) as c:
+        yield c
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:

@@ -15,15 +15,7 @@ from escooter_rs.ride.synthetic import write_simulated_ride
 distributed = pytest.importorskip("distributed")
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50
-    ) as c:
-        yield c
-
-
-def test_rides_on_dask_equal_the_local_run(cluster, tmp_path, capsys):
+def test_rides_on_dask_equal_the_local_run(dask_cluster, tmp_path, capsys):
     city = tmp_path / "rides"
     for k in range(3):
         write_simulated_ride(city / f"r{k}", road_class="B", speeds_kmh=(6.0 + k,), leg_m=40.0, seed=k, gyro=False)
@@ -40,7 +32,7 @@ def test_rides_on_dask_equal_the_local_run(cluster, tmp_path, capsys):
                 "--out",
                 str(tmp_path / "dask"),
                 "--scheduler",
-                cluster.scheduler_address,
+                dask_cluster.scheduler_address,
                 "--json",
                 "-",
             ]

@@ -37,19 +37,11 @@ def study(method: str) -> Study:
     )
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50
-    ) as c:
-        yield c
-
-
 @pytest.mark.parametrize("method", ["spectral", "mc"])
-def test_sobol_on_a_local_cluster_equals_the_local_run_bit_for_bit(cluster, method) -> None:
+def test_sobol_on_a_local_cluster_equals_the_local_run_bit_for_bit(dask_cluster, method) -> None:
     settings = SobolSettings(n_base=8, bootstrap=20, mc_bootstrap=20)
     local = es.sensitivity_analysis(study(method), settings=settings)
-    with distributed.Client(cluster, set_as_default=False) as client:
+    with distributed.Client(dask_cluster, set_as_default=False) as client:
         remote = es.sensitivity_analysis(study(method), settings=settings, client=client)
         assert len(client.scheduler_info()["workers"]) == 2
     np.testing.assert_array_equal(remote.evaluation.runs, local.evaluation.runs)
@@ -57,13 +49,13 @@ def test_sobol_on_a_local_cluster_equals_the_local_run_bit_for_bit(cluster, meth
         np.testing.assert_array_equal(getattr(remote, k), getattr(local, k))
 
 
-def test_sensitivity_through_a_scheduler_address(cluster) -> None:
+def test_sensitivity_through_a_scheduler_address(dask_cluster) -> None:
     settings = SobolSettings(n_base=8, bootstrap=20)
-    r = es.sensitivity_analysis(study("spectral"), settings=settings, scheduler=cluster.scheduler_address)
+    r = es.sensitivity_analysis(study("spectral"), settings=settings, scheduler=dask_cluster.scheduler_address)
     np.testing.assert_array_equal(r.ST, es.sensitivity_analysis(study("spectral"), settings=settings).ST)
 
 
-def test_optimisation_on_a_local_cluster_finds_the_same_optimum(cluster) -> None:
+def test_optimisation_on_a_local_cluster_finds_the_same_optimum(dask_cluster) -> None:
     from escooter_rs.sensitivity import optimise, problem_from_dict
 
     st = study("spectral")
@@ -77,7 +69,7 @@ def test_optimisation_on_a_local_cluster_finds_the_same_optimum(cluster) -> None
         st,
     )
     local = optimise(st, pr)
-    with distributed.Client(cluster, set_as_default=False) as client:
+    with distributed.Client(dask_cluster, set_as_default=False) as client:
         remote = optimise(st, pr, client=client)
     assert remote.optimum == local.optimum
     assert remote.improvement() == local.improvement()

@@ -39,18 +39,10 @@ def design() -> Design:
     )
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=50
-    ) as c:
-        yield c
-
-
-def test_local_cluster_equals_the_local_run_bit_for_bit(cluster, tmp_path) -> None:
+def test_local_cluster_equals_the_local_run_bit_for_bit(dask_cluster, tmp_path) -> None:
     d = design()
     local = design_sweep(d, progress=False)
-    with distributed.Client(cluster, set_as_default=False) as client:
+    with distributed.Client(dask_cluster, set_as_default=False) as client:
         remote = design_sweep(d, client=client, out=tmp_path / "dask.parquet", progress=False)
         # Both workers took part.
         assert len(client.scheduler_info()["workers"]) == 2
@@ -59,11 +51,11 @@ def test_local_cluster_equals_the_local_run_bit_for_bit(cluster, tmp_path) -> No
     assert set(remote.to_pandas().status) == {"ok", "failed"}
 
 
-def test_scheduler_address_and_resume_over_dask(cluster, tmp_path) -> None:
+def test_scheduler_address_and_resume_over_dask(dask_cluster, tmp_path) -> None:
     d = design()
     out = tmp_path / "r.parquet"
     design_sweep(d, out=out, max_chunks=2, progress=False)  # started locally
-    r = design_sweep(d, out=out, resume=True, scheduler=cluster.scheduler_address, progress=False)
+    r = design_sweep(d, out=out, resume=True, scheduler=dask_cluster.scheduler_address, progress=False)
     assert r.complete and r.chunks_reused == 2 and r.chunks_computed == 4
     assert_identical(r.table, design_sweep(d, progress=False).table)
 
