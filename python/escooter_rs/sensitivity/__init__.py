@@ -66,8 +66,8 @@ __all__ = [
 ANALYSES = ("sobol", "morris")
 
 
-def sensitivity_settings(analysis: str = "sobol", **settings: Any) -> SobolSettings | MorrisSettings:
-    """Settings of an analysis: ``sensitivity_settings("sobol", n_base=1024)``."""
+def _check_analysis(analysis: str) -> None:
+    """Refuse an ``analysis`` that is not one of :data:`ANALYSES`."""
     if analysis not in ANALYSES:
         raise ParameterError(
             f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}",
@@ -75,6 +75,11 @@ def sensitivity_settings(analysis: str = "sobol", **settings: Any) -> SobolSetti
             repr(analysis),
             " | ".join(ANALYSES),
         )
+
+
+def sensitivity_settings(analysis: str = "sobol", **settings: Any) -> SobolSettings | MorrisSettings:
+    """Settings of an analysis: ``sensitivity_settings("sobol", n_base=1024)``."""
+    _check_analysis(analysis)
     s = SobolSettings(**settings) if analysis == "sobol" else MorrisSettings(**settings)
     s.check(analysis)
     return s
@@ -144,13 +149,7 @@ def sensitivity_analysis(
             analysis = "morris" if isinstance(settings, MorrisSettings) else "sobol"
         else:
             analysis = "morris" if rest.get("morris") is not None and rest.get("sobol") is None else "sobol"
-    if analysis not in ANALYSES:
-        raise ParameterError(
-            f"invalid parameter `analysis` = {analysis!r}: must be one of {', '.join(ANALYSES)}",
-            "analysis",
-            repr(analysis),
-            " | ".join(ANALYSES),
-        )
+    _check_analysis(analysis)
     if settings is None:
         settings = rest.get(analysis) or (SobolSettings() if analysis == "sobol" else MorrisSettings())
     expected = SobolSettings if analysis == "sobol" else MorrisSettings
