@@ -71,18 +71,23 @@ def _impact_time(t: np.ndarray, h: np.ndarray, threshold_m: float = 1e-5) -> flo
     return float(t[np.argmax(above)]) if above.any() else math.nan
 
 
+def _pass_model(pressure_bar: float, rider_mass_kg: float, rider: str) -> Any:
+    """Seed 000's scooter at ``pressure_bar`` with its biodynamic rider (``rider`` "biodynamic") or a rigid one."""
+    return preset(
+        "seed000",
+        pressure_bar=pressure_bar,
+        rider_mass_kg=rider_mass_kg,
+        rider=None if rider == "biodynamic" else "rigid",
+    )
+
+
 def obstacle_passes(passes: Sequence[tuple[str, float, float]] = PASSES, rider_mass_kg: float = 71.0) -> dict[str, Any]:
     """Every pass with the biodynamic and the rigid rider, over the sharp block (point contact)
     and its envelope: impact times and peak |a| per sensor channel (m/s²)."""
     out: dict[str, Any] = {}
     for name, kmh, bar in passes:
         for rider in ("biodynamic", "rigid"):
-            model = preset(
-                "seed000",
-                pressure_bar=bar,
-                rider_mass_kg=rider_mass_kg,
-                rider=None if rider == "biodynamic" else "rigid",
-            )
+            model = _pass_model(bar, rider_mass_kg, rider)
             load = wheel_load_n(preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg))
             for road_kind in ("point", "enveloped"):
                 road = obstacle(name) if road_kind == "point" else enveloped_obstacle(name, bar, round(load, 3))
@@ -110,12 +115,7 @@ def traces(cases: Sequence[tuple[str, float, float]], rider_mass_kg: float = 71.
     for name, kmh, bar in cases:
         load = wheel_load_n(preset("seed000", pressure_bar=bar, rider_mass_kg=rider_mass_kg))
         for rider in ("biodynamic", "rigid"):
-            model = preset(
-                "seed000",
-                pressure_bar=bar,
-                rider_mass_kg=rider_mass_kg,
-                rider=None if rider == "biodynamic" else "rigid",
-            )
+            model = _pass_model(bar, rider_mass_kg, rider)
             run = simulate(
                 model,
                 enveloped_obstacle(name, bar, round(load, 3)),
