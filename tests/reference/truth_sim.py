@@ -605,6 +605,22 @@ def iso8608_road(
     return x, h
 
 
+def recorded_channels(
+    rec: dict, bias: np.ndarray, rng: np.random.Generator, fs: float, n: int
+) -> tuple[float, np.ndarray]:
+    """(noise sigma, table) of a recorded run: the time column, then each of :data:`CHANNELS` of ``rec`` plus
+    its bias and white noise of one sigma drawn in 0.02-0.06 m/s^2 for the run (drawn from ``rng`` in that
+    order: the sigma, then each channel's noise)."""
+    noise = rng.uniform(0.02, 0.06)
+    cols = [np.arange(n) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, n) for k, c in enumerate(CHANNELS)]
+    return noise, np.column_stack(cols)
+
+
+def write_run_csv(path: Path, table: np.ndarray, fmt: str) -> None:
+    """A run's data file as FORMAT.md has it: header ``t_s,<channels>``, comma-separated, ``fmt`` per value."""
+    np.savetxt(path, table, delimiter=",", header="t_s," + ",".join(CHANNELS), comments="", fmt=fmt)
+
+
 Conceal = Callable[[str, float, dict, dict, np.random.Generator], None]
 
 
@@ -739,8 +755,7 @@ def make_case(
             desc = f"block {obstacle}"
         nrow = int(dur * fs)
         rec = simulate_truth(Truth(truth, run_eff), x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=fs, n=nrow)
-        noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
+        noise, table = recorded_channels(rec, bias, rng, fs, nrow)
         rid = f"run{i + 1}"
         if compact:
             wb = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
@@ -751,14 +766,7 @@ def make_case(
             road_rows, fmt_data, fmt_road = np.column_stack([xs, np.interp(xs, x, h)]), "%.5g", ["%.5f", "%.6g"]
         else:
             road_rows, fmt_data, fmt_road = np.column_stack([x, h]), "%.7g", "%.7f"
-        np.savetxt(
-            out / f"{rid}.csv",
-            np.column_stack(cols),
-            delimiter=",",
-            header="t_s," + ",".join(CHANNELS),
-            comments="",
-            fmt=fmt_data,
-        )
+        write_run_csv(out / f"{rid}.csv", table, fmt_data)
         np.savetxt(out / f"{rid}_road.csv", road_rows, delimiter=",", header="x_m,h_m", comments="", fmt=fmt_road)
         runs.append(
             {

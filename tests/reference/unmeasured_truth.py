@@ -41,7 +41,9 @@ from .truth_sim import (
     block_road,
     components,
     draw_scooter_truth,
+    recorded_channels,
     simulate_truth,
+    write_run_csv,
 )
 from .truth_sim import (
     _conceal as _truth_sim_conceal,
@@ -234,17 +236,9 @@ def make_unmeasured_case(
             extra["liftoff_nrmse"] = float(
                 np.sqrt(np.mean([np.mean((rec[c] - ref[c]) ** 2) / np.mean(ref[c] ** 2) for c in CHANNELS]))
             )
-        noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
+        noise, table = recorded_channels(rec, bias, rng, fs, nrow)
         rid = f"run{i + 1}"
-        np.savetxt(
-            out / f"{rid}.csv",
-            np.column_stack(cols),
-            delimiter=",",
-            header="t_s," + ",".join(CHANNELS),
-            comments="",
-            fmt=fmt,
-        )
+        write_run_csv(out / f"{rid}.csv", table, fmt)
         runs.append(
             {
                 "id": rid,
@@ -281,19 +275,9 @@ def make_unmeasured_case(
         H, Lb = BLOCKS[obstacle]
         x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (2.0 + 0.3) + 1.0, H, Lb)
         rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=measured_fs, n=nrow_m)
-        noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow_m) / measured_fs] + [
-            rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)
-        ]
+        noise, table = recorded_channels(rec, bias, rng, measured_fs, nrow_m)
         rid = f"run{i + 1}"
-        np.savetxt(
-            out / f"{rid}.csv",
-            np.column_stack(cols),
-            delimiter=",",
-            header="t_s," + ",".join(CHANNELS),
-            comments="",
-            fmt=fmt,
-        )
+        write_run_csv(out / f"{rid}.csv", table, fmt)
         d2h = np.diff(h, 2)
         keep = np.zeros(x.size, dtype=bool)
         keep[::2] = True
