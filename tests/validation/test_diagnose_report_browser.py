@@ -9,21 +9,15 @@ sections are there. A screenshot at 1366 x 900 must show text (not a blank page)
 
 from __future__ import annotations
 
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from reference.headless_browser import LAPTOP, needs_chromium, probe_title, run_chromium
 from reference.truth_sim import make_case
 
-CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
-pytestmark = pytest.mark.skipif(
-    CHROMIUM is None,
-    reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered report check needs it",
-)
-LAPTOP = (1366, 900)
+pytestmark = needs_chromium("the browser-rendered report check")
 PROBE = """<script>
 const imgs = Array.from(document.images);
 const fits = imgs.filter(i => i.complete && i.naturalWidth > 0 && \
@@ -32,21 +26,6 @@ const heads = Array.from(document.querySelectorAll('h2')).map(h => h.textContent
 document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, fits, \
 document.querySelectorAll('table').length, heads].join(';');
 </script>"""
-
-
-def _chromium(*args: str, profile: Path) -> subprocess.CompletedProcess:
-    flags = [
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--no-first-run",
-        f"--user-data-dir={profile}",
-        f"--window-size={LAPTOP[0]},{LAPTOP[1]}",
-    ]
-    return subprocess.run([CHROMIUM, *flags, *args], capture_output=True, text=True, timeout=120)
 
 
 @pytest.fixture(scope="module")
@@ -62,12 +41,7 @@ def report(tmp_path_factory) -> Path:
 
 def test_report_reads_at_laptop_width(report: Path, tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
-    probe = tmp_path / "probe.html"
-    probe.write_text(report.read_text().replace("</body>", PROBE + "</body>"))
-    res = _chromium("--dump-dom", probe.as_uri(), profile=tmp_path / "profile1")
-    assert res.returncode == 0, res.stderr[-2000:]
-    title = res.stdout.split("<title>", 1)[1].split("</title>", 1)[0]
-    assert title.startswith("PROBE;"), title
+    title = probe_title(report, PROBE, tmp_path)
     _, scroll_w, inner_w, n_img, n_fit, n_tables, heads = title.split(";", 6)
     # No sideways scrolling at a laptop's width: wide tables scroll inside their own box.
     assert int(scroll_w) <= int(inner_w), (scroll_w, inner_w)
@@ -89,7 +63,7 @@ def test_report_screenshot_shows_text(report: Path, tmp_path: Path) -> None:
     import matplotlib.image as mpimg
 
     shot = tmp_path / "report.png"
-    res = _chromium(f"--screenshot={shot}", report.as_uri(), profile=tmp_path / "profile2")
+    res = run_chromium(f"--screenshot={shot}", report.as_uri(), profile=tmp_path / "profile2")
     assert res.returncode == 0 and shot.exists(), res.stderr[-2000:]
     img = mpimg.imread(shot)
     assert img.shape[1] == LAPTOP[0], img.shape

@@ -14,20 +14,18 @@
 from __future__ import annotations
 
 import json
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
+from reference.headless_browser import needs_chromium, probe_title
 from reference.paths import SHARED
 from reference.truth_sim import make_case
 
 pytestmark = pytest.mark.slow
 DX_M = 0.18
-CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
 
 
 @pytest.fixture(scope="module")
@@ -67,11 +65,10 @@ def test_misplaced_sensor_is_found_at_its_sensor(misplaced) -> None:
     assert set(f) >= {"where", "depends_on", "law", "parameters", "sigma", "fit", "name"}
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (Debian: apt-get install -y chromium)")
+@needs_chromium("the browser-rendered report check")
 def test_found_term_report_renders(misplaced, tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     _, html_path = misplaced
-    probe = tmp_path / "probe.html"
     script = """<script>
 const imgs = Array.from(document.images);
 const ok = imgs.filter(i => i.complete && i.naturalWidth > 0 && \
@@ -80,18 +77,7 @@ const heads = Array.from(document.querySelectorAll('h2')).map(h => h.textContent
 document.title = ['PROBE', document.documentElement.scrollWidth, window.innerWidth, imgs.length, ok, \
 document.querySelector('.answer').textContent, heads].join(';');
 </script>"""
-    probe.write_text(html_path.read_text().replace("</body>", script + "</body>"))
-    flags = [
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--no-first-run",
-        f"--user-data-dir={tmp_path / 'profile'}",
-        "--window-size=1366,900",
-    ]
-    res = subprocess.run([CHROMIUM, *flags, "--dump-dom", probe.as_uri()], capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, res.stderr[-2000:]
-    title = res.stdout.split("<title>", 1)[1].split("</title>", 1)[0]
+    title = probe_title(html_path, script, tmp_path)
     _, scroll_w, inner_w, n_img, n_ok, answer, heads = title.split(";", 6)
     assert int(scroll_w) <= int(inner_w)
     assert (

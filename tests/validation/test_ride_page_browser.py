@@ -9,8 +9,6 @@ Chromium runs with networking off: a page that needed the network would draw not
 
 from __future__ import annotations
 
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -19,38 +17,16 @@ import pytest
 from escooter_rs.cli.main import main
 from escooter_rs.ride.outputs import COLOUR_HEX
 from escooter_rs.ride.synthetic import write_simulated_ride
+from reference.headless_browser import LAPTOP, needs_chromium, probe_title, run_chromium
 
-CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
-pytestmark = pytest.mark.skipif(
-    CHROMIUM is None,
-    reason="chromium not installed (Debian: apt-get install -y chromium): the browser-rendered page check needs it",
-)
-LAPTOP = (1366, 1300)
+pytestmark = needs_chromium("the browser-rendered page check")
+#: A laptop's width, tall enough for the whole ride page.
+WINDOW = (LAPTOP[0], 1300)
 PROBE = """<script>
 document.title = ['PROBE', document.body.getAttribute('data-drawn'), \
 document.querySelectorAll('svg path, svg rect, svg circle').length,
   document.documentElement.scrollWidth, window.innerWidth].join(';');
 </script>"""
-
-
-def _chromium(*args: str, profile: Path) -> subprocess.CompletedProcess:
-    flags = [
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-    ]
-    flags += [
-        "--no-first-run",
-        "--proxy-server=127.0.0.1:9",
-        "--proxy-bypass-list=<-loopback>",
-        f"--user-data-dir={profile}",
-    ]
-    return subprocess.run(
-        [CHROMIUM, *flags, f"--window-size={LAPTOP[0]},{LAPTOP[1]}", *args], capture_output=True, text=True, timeout=120
-    )
 
 
 @pytest.fixture(scope="module")
@@ -68,12 +44,7 @@ def pages(tmp_path_factory) -> dict[str, Path]:
 
 @pytest.mark.parametrize("which", ["ride", "city"])
 def test_page_draws_its_data_offline_at_laptop_width(pages, which, tmp_path):
-    probe = tmp_path / "probe.html"
-    probe.write_text(pages[which].read_text().replace("</body>", PROBE + "</body>"))
-    res = _chromium("--dump-dom", probe.as_uri(), profile=tmp_path / "p")
-    assert res.returncode == 0, res.stderr[-2000:]
-    title = res.stdout.split("<title>", 1)[1].split("</title>", 1)[0]
-    assert title.startswith("PROBE;"), title
+    title = probe_title(pages[which], PROBE, tmp_path, window=WINDOW, offline=True)
     _, drawn, n_svg, scroll_w, inner_w = title.split(";")
     n_map, n_scatter, n_bars = (int(x) for x in drawn.split(","))
     assert n_map >= 5 and n_scatter >= 5 and n_bars >= 2, drawn
@@ -85,7 +56,9 @@ def test_ride_screenshot_shows_the_track_in_comfort_colours(pages, tmp_path):
     import matplotlib.image as mpimg
 
     shot = tmp_path / "ride.png"
-    res = _chromium(f"--screenshot={shot}", pages["ride"].as_uri(), profile=tmp_path / "p")
+    res = run_chromium(
+        f"--screenshot={shot}", pages["ride"].as_uri(), profile=tmp_path / "p", window=WINDOW, offline=True
+    )
     assert res.returncode == 0 and shot.exists(), res.stderr[-2000:]
     img = mpimg.imread(shot)[..., :3]
     assert img.shape[1] == LAPTOP[0]
