@@ -30,7 +30,6 @@ import numpy as np
 
 from .road_ref import sum_of_sines
 from .truth_sim import (
-    BIODYNAMIC_BASELINE,
     BLOCKS,
     CHANNELS,
     G,
@@ -41,8 +40,10 @@ from .truth_sim import (
     biodynamic_block,
     block_road,
     components,
-    nominal_baseline,
+    draw_scooter_truth,
+    recorded_channels,
     simulate_truth,
+    write_run_csv,
 )
 from .truth_sim import (
     _conceal as _truth_sim_conceal,
@@ -113,7 +114,7 @@ def iso8608_road(
 
 #: The one-effect classes drawn below in their own order (kept, so their cases stay as they were), and
 #: pairs of them (each part in the order of the name); physics outside the library and pairs with
-#: another member are drawn by truth_sim's own concealment (:func:`_draw_composite`).
+#: another member are drawn by truth_sim's own concealment (see :func:`draw_truth`).
 OWN_DRAWS = {
     "none",
     "none_biodynamic",
@@ -128,82 +129,17 @@ OWN_DRAWS = {
 }
 
 
-def _draw_composite(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
-    """(baseline block, truth) of a pair or an outside-physics case: the same parameter errors, each part by
-    truth_sim._conceal."""
-    parts = components(effect)
-    rider = float(rng.uniform(65, 90))
-    base = nominal_baseline(rider)
-    if "tire_liftoff" in parts:
-        base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if BIODYNAMIC_BASELINE & set(parts):
-        base["rider_model"] = "biodynamic"
-        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
-    truth = json.loads(json.dumps(base))
-    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
-    for t in ("tire_front", "tire_rear"):
-        truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
-        truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
-    if base["rider_model"] == "rigid":
-        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
-        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
-    else:
-        f = rng.uniform(0.96, 1.05)
-        for k in ("m_a_kg", "m_b_kg"):
-            truth["rider"][k] *= f
-        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
-            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
-    eff: dict = {}
-    for part in parts:
-        _truth_sim_conceal(part, float(strength), truth, eff, rng)
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {
-            k: truth["rider"][k]
-            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
-        }
-    return base, Truth(truth, eff)
-
-
 def draw_truth(effect: str, rng: np.random.Generator, strength: float) -> tuple[dict, Truth]:
     """(baseline block, truth) of a concealed case: truth_sim.make_case's parameter errors and effect strengths.
 
     ``effect`` is one effect or two joined by "+" (both concealed, each at ``strength``, drawn in the
-    order of the name; a single effect draws exactly as before).
+    order of the name). The effects of :data:`OWN_DRAWS` are concealed by this generator's own
+    :func:`_conceal`; physics outside the library, and pairs with a member this generator does not
+    draw itself, by truth_sim's.
     """
-    parts = effect.split("+")
-    if not all(p in OWN_DRAWS for p in parts):
-        # Physics outside the library, and pairs with a member this generator does not draw itself.
-        return _draw_composite(effect, rng, strength)
-    rider = float(rng.uniform(65, 90))
-    base = nominal_baseline(rider)
-    if "tire_liftoff" in parts:
-        base["tire_front"]["contact"] = base["tire_rear"]["contact"] = "bilateral"
-    if {"hand_arm_coupling", "none_biodynamic"} & set(parts):
-        base["rider_model"] = "biodynamic"
-        base["rider"] = {"mass_kg": rider, "attach_x_m": 0.0, **biodynamic_block(rider)}
-    truth = json.loads(json.dumps(base))
-    truth["tire_front"]["contact"] = truth["tire_rear"]["contact"] = "unilateral"
-    for t in ("tire_front", "tire_rear"):
-        truth[t]["k_n_per_m"] *= rng.uniform(0.92, 1.1)
-        truth[t]["c_ns_per_m"] *= rng.uniform(0.9, 1.1)
-    if base["rider_model"] == "rigid":
-        truth["rider"]["mass_kg"] *= rng.uniform(0.96, 1.05)
-        truth["rider"]["iyy_cog_kgm2"] *= rng.uniform(0.95, 1.05)
-    else:
-        f = rng.uniform(0.96, 1.05)
-        for k in ("m_a_kg", "m_b_kg"):
-            truth["rider"][k] *= f
-        for k in ("k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m"):
-            truth["rider"][k] *= f * rng.uniform(0.95, 1.05)
-    s = float(strength)
-    eff: dict = {}
-    for part in parts:
-        _conceal(part, s, truth, eff, rng)
-    if base["rider_model"] == "biodynamic" and "rider_biodynamics" not in eff:
-        eff["rider_biodynamics"] = {
-            k: truth["rider"][k]
-            for k in ("m_a_kg", "m_b_kg", "k_a_n_per_m", "k_b_n_per_m", "c_a_ns_per_m", "c_b_ns_per_m")
-        }
+    parts = components(effect)
+    own = all(p in OWN_DRAWS for p in parts)
+    base, truth, eff = draw_scooter_truth(parts, strength, rng, _conceal if own else _truth_sim_conceal)
     return base, Truth(truth, eff)
 
 
@@ -300,17 +236,9 @@ def make_unmeasured_case(
             extra["liftoff_nrmse"] = float(
                 np.sqrt(np.mean([np.mean((rec[c] - ref[c]) ** 2) / np.mean(ref[c] ** 2) for c in CHANNELS]))
             )
-        noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow) / fs] + [rec[c] + bias[k] + rng.normal(0, noise, nrow) for k, c in enumerate(CHANNELS)]
+        noise, table = recorded_channels(rec, bias, rng, fs, nrow)
         rid = f"run{i + 1}"
-        np.savetxt(
-            out / f"{rid}.csv",
-            np.column_stack(cols),
-            delimiter=",",
-            header="t_s," + ",".join(CHANNELS),
-            comments="",
-            fmt=fmt,
-        )
+        write_run_csv(out / f"{rid}.csv", table, fmt)
         runs.append(
             {
                 "id": rid,
@@ -347,19 +275,9 @@ def make_unmeasured_case(
         H, Lb = BLOCKS[obstacle]
         x, h = block_road(x0 - 3.0, x_obs, x0 + v * 1.1 * (2.0 + 0.3) + 1.0, H, Lb)
         rec = simulate_truth(truth, x, h, front_start_x_m=x0, speed_mps=v, tau_s=tau, fs=measured_fs, n=nrow_m)
-        noise = rng.uniform(0.02, 0.06)
-        cols = [np.arange(nrow_m) / measured_fs] + [
-            rec[c] + bias[k] + rng.normal(0, noise, nrow_m) for k, c in enumerate(CHANNELS)
-        ]
+        noise, table = recorded_channels(rec, bias, rng, measured_fs, nrow_m)
         rid = f"run{i + 1}"
-        np.savetxt(
-            out / f"{rid}.csv",
-            np.column_stack(cols),
-            delimiter=",",
-            header="t_s," + ",".join(CHANNELS),
-            comments="",
-            fmt=fmt,
-        )
+        write_run_csv(out / f"{rid}.csv", table, fmt)
         d2h = np.diff(h, 2)
         keep = np.zeros(x.size, dtype=bool)
         keep[::2] = True
