@@ -32,7 +32,7 @@ def simulate(
     *,
     dt_s: float,
     duration_s: float,
-    speed_m_per_s: float,
+    speed_mps: float,
     front_start_x_m: float = 0.0,
     output_every: int = 1,
     record_states: bool = False,
@@ -41,7 +41,7 @@ def simulate(
     acquisition_rate_hz: float | None = None,
     acquisition_start_step: int = 0,
     speed_profile_t_s: npt.NDArray[np.float64] | None = None,
-    speed_profile_m_per_s: npt.NDArray[np.float64] | None = None,
+    speed_profile_mps: npt.NDArray[np.float64] | None = None,
     envelope_json: str | None = None,
 ) -> dict[str, Any]: ...
 def acquire_batch(
@@ -54,7 +54,7 @@ def acquire_batch(
     sensors: list[tuple[float, float] | None] | None = None,
 ) -> dict[str, Any]: ...
 def frequency_response(
-    model_json: str, speed_m_per_s: float, frequency_hz: npt.NDArray[np.float64]
+    model_json: str, speed_mps: float, frequency_hz: npt.NDArray[np.float64]
 ) -> dict[str, tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]: ...
 def apparent_mass(rider_json: str, frequency_hz: npt.NDArray[np.float64]) -> dict[str, npt.NDArray[np.float64]]: ...
 
@@ -143,7 +143,7 @@ def monte_carlo(
     road_json: str,
     *,
     seed: int,
-    speeds_m_per_s: list[float],
+    speeds_mps: list[float],
     n_realisations: int,
     length_m: float,
     dt_s: float,

@@ -25,14 +25,14 @@ __all__ = [
     "integer",
     "one_of",
     "speeds_kmh",
-    "kmh_to_ms",
-    "ms_to_kmh",
+    "kmh_to_mps",
+    "mps_to_kmh",
 ]
 
 T = TypeVar("T")
 
 #: km/h per m/s.
-KMH_PER_MS = 3.6
+KMH_PER_MPS = 3.6
 
 
 def show(value: Any) -> str:
@@ -126,11 +126,11 @@ def speeds_kmh(name: str, value: Any) -> tuple[float, ...]:
     return out
 
 
-def kmh_to_ms(speed_kmh: float) -> float:
+def kmh_to_mps(speed_kmh: float) -> float:
     """km/h to m/s (the core works in SI)."""
-    return float(speed_kmh) / KMH_PER_MS
+    return float(speed_kmh) / KMH_PER_MPS
 
 
-def ms_to_kmh(speed_ms: float) -> float:
+def mps_to_kmh(speed_mps: float) -> float:
     """m/s to km/h."""
-    return float(speed_ms) * KMH_PER_MS
+    return float(speed_mps) * KMH_PER_MPS

@@ -48,7 +48,7 @@ TIRE_TERM_KEYS: tuple[str, ...] = (
     "runout2_m",
     "runout2_phase_rad",
     "friction_n",
-    "friction_v0_m_per_s",
+    "friction_v0_mps",
     "cubic_n_per_m3",
     "bump_stop_n_per_m",
     "bump_stop_gap_m",
@@ -56,7 +56,7 @@ TIRE_TERM_KEYS: tuple[str, ...] = (
 )
 #: Outside-physics keys of a linear element (``handlebar_flex``, ``rider.hand_arm``'s vertical element,
 #: ``rider``'s legs: the biodynamic rider's lower element).
-ELEMENT_TERM_KEYS: tuple[str, ...] = ("friction_n", "friction_v0_m_per_s", "cubic_n_per_m3")
+ELEMENT_TERM_KEYS: tuple[str, ...] = ("friction_n", "friction_v0_mps", "cubic_n_per_m3")
 
 
 def _without_zero_terms(d: dict[str, Any], keys: tuple[str, ...]) -> dict[str, Any]:
@@ -138,7 +138,7 @@ class Tire:
     runout2_m: float = 0.0
     runout2_phase_rad: float = 0.0
     friction_n: float = 0.0
-    friction_v0_m_per_s: float = 0.0
+    friction_v0_mps: float = 0.0
     cubic_n_per_m3: float = 0.0
     bump_stop_n_per_m: float = 0.0
     bump_stop_gap_m: float = 0.0
@@ -194,7 +194,7 @@ class HandArm:
     c_longitudinal_ns_per_m: float
     shoulder_height_m: float
     friction_n: float = 0.0
-    friction_v0_m_per_s: float = 0.0
+    friction_v0_mps: float = 0.0
     cubic_n_per_m3: float = 0.0
 
 
@@ -213,7 +213,7 @@ class BiodynamicRider:
     hand_arm: HandArm | None = None
     #: Outside-physics terms of the legs, the lower element (:data:`ELEMENT_TERM_KEYS`, docs/model.md; default 0).
     friction_n: float = 0.0
-    friction_v0_m_per_s: float = 0.0
+    friction_v0_mps: float = 0.0
     cubic_n_per_m3: float = 0.0
 
     @property
@@ -233,7 +233,7 @@ class HandlebarFlex:
     k_n_per_m: float
     c_ns_per_m: float
     friction_n: float = 0.0
-    friction_v0_m_per_s: float = 0.0
+    friction_v0_mps: float = 0.0
     cubic_n_per_m3: float = 0.0
 
 
@@ -526,11 +526,11 @@ class ScooterModel:
         """
         import numpy as np
 
-        speed_ms = check.kmh_to_ms(check.finite("speed_kmh", speed_kmh))
+        speed_mps = check.kmh_to_mps(check.finite("speed_kmh", speed_kmh))
         f = np.ascontiguousarray(frequency_hz, dtype=float)
         if f.ndim != 1:
             raise ParameterError("`frequency_hz` must be 1-D", "frequency_hz", f"ndim {f.ndim}", "1-D")
-        out = _core.frequency_response(self.to_json(), speed_ms, f)
+        out = _core.frequency_response(self.to_json(), speed_mps, f)
         return {k: re + 1j * im for k, (re, im) in out.items()}
 
     @property

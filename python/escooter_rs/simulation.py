@@ -72,14 +72,14 @@ class SimulationResult:
 
 
 def _check_profile_coverage(
-    road: Road, wheelbase_m: float, front_start_x_m: float, speed_ms: float, duration_s: float
+    road: Road, wheelbase_m: float, front_start_x_m: float, speed_mps: float, duration_s: float
 ) -> None:
     """A tabulated profile must lie under both wheels for the whole run: say which start and duration would do."""
     if not road.profiles:
         return
     lo = max(float(p.x_m[0]) for p in road.profiles)
     hi = min(float(p.x_m[-1]) for p in road.profiles)
-    rear0, front1 = front_start_x_m - wheelbase_m, front_start_x_m + speed_ms * duration_s
+    rear0, front1 = front_start_x_m - wheelbase_m, front_start_x_m + speed_mps * duration_s
     if rear0 < lo - 1e-12:
         raise ParameterError(
             f"invalid parameter `front_start_x_m` = {check.show(front_start_x_m)}: the profile starts at x = {lo:g} "
@@ -90,7 +90,7 @@ def _check_profile_coverage(
             f">= {lo + wheelbase_m:.4f} (profile start + wheelbase)",
         )
     if front1 > hi + 1e-12:
-        longest = (hi - front_start_x_m) / speed_ms
+        longest = (hi - front_start_x_m) / speed_mps
         raise ParameterError(
             f"invalid parameter `duration_s` = {check.show(duration_s)}: the front wheel would reach x = {front1:g} "
             f"m but the profile ends at {hi:g} m; starting at x = {front_start_x_m:g} m at this speed use duration_s "
@@ -177,7 +177,7 @@ def simulate(
                 "(t_s, speed_kmh)",
             ) from None
         profile_t = np.ascontiguousarray(t_arr, dtype=float)
-        profile_v = np.ascontiguousarray(v_arr, dtype=float) / check.KMH_PER_MS
+        profile_v = np.ascontiguousarray(v_arr, dtype=float) / check.KMH_PER_MPS
         if speed_kmh is None:
             speed_kmh = float(np.mean(np.asarray(v_arr, dtype=float))) if profile_v.size else float("nan")
     speed_kmh = check.positive("speed_kmh", speed_kmh)
@@ -210,7 +210,7 @@ def simulate(
         )
     road_ = as_road(road)
     if speed_profile is None:
-        _check_profile_coverage(road_, model.wheelbase_m, front_start_x_m, check.kmh_to_ms(speed_kmh), duration_s)
+        _check_profile_coverage(road_, model.wheelbase_m, front_start_x_m, check.kmh_to_mps(speed_kmh), duration_s)
     road_json, px, ph = road_.to_core()
     out = _core.simulate(
         model.to_json(),
@@ -219,7 +219,7 @@ def simulate(
         ph,
         dt_s=float(dt_s),
         duration_s=float(duration_s),
-        speed_m_per_s=check.kmh_to_ms(speed_kmh),
+        speed_mps=check.kmh_to_mps(speed_kmh),
         front_start_x_m=float(front_start_x_m),
         output_every=every,
         record_states=bool(record_states),
@@ -228,7 +228,7 @@ def simulate(
         acquisition_rate_hz=None if acquisition_rate_hz is None else float(acquisition_rate_hz),
         acquisition_start_step=start_step,
         speed_profile_t_s=profile_t,
-        speed_profile_m_per_s=profile_v,
+        speed_profile_mps=profile_v,
         envelope_json=None if (env := as_enveloping(envelope)) is None else env.to_json(),
     )
     holding = {k: WheelHolding(**v) for k, v in out["road_holding"].items()}

@@ -56,7 +56,7 @@ pub struct AcquireJob {
     /// RK4 step, s; `1 / (2 sample_rate_hz)` must be a whole number of steps.
     pub dt_s: f64,
     /// Constant speed, m/s.
-    pub speed_m_per_s: f64,
+    pub speed_mps: f64,
     /// Front contact abscissa at step 0, m (the run starts there at rest, in static equilibrium).
     pub front_start_x_m: f64,
     /// Acquisition rate, Hz.
@@ -99,7 +99,7 @@ impl Inputs {
         }
         for (j, (front, rear)) in self.front.iter_mut().zip(self.rear.iter_mut()).enumerate() {
             let mut pair = [*front, *rear];
-            model.add_runout(&mut pair, job.speed_m_per_s * half_step_time(j, job.dt_s), job.speed_m_per_s);
+            model.add_runout(&mut pair, job.speed_mps * half_step_time(j, job.dt_s), job.speed_mps);
             [*front, *rear] = pair;
         }
     }
@@ -154,7 +154,7 @@ fn check(model: &CompiledModel, stability: &Result<(f64, f64)>, road: &Profile, 
     if !(job.dt_s.is_finite() && job.dt_s > 0.0) {
         return Err(Error::parameter(format!("{path}.dt_s"), job.dt_s, "finite and > 0"));
     }
-    crate::error::require_positive(&format!("{path}.speed_m_per_s"), job.speed_m_per_s)?;
+    crate::error::require_positive(&format!("{path}.speed_mps"), job.speed_mps)?;
     crate::error::require_finite(&format!("{path}.front_start_x_m"), job.front_start_x_m)?;
     if job.n_samples == 0 {
         return Err(Error::parameter(format!("{path}.n_samples"), 0, ">= 1"));
@@ -172,7 +172,7 @@ fn check(model: &CompiledModel, stability: &Result<(f64, f64)>, road: &Profile, 
     let wb = model.spec.wheelbase_m();
     let (lo, hi) = (road.x_m[0], road.x_m[road.x_m.len() - 1]);
     let x_first = job.front_start_x_m - wb;
-    let x_last = job.front_start_x_m + job.speed_m_per_s * half_step_time(2 * last_edge, job.dt_s);
+    let x_last = job.front_start_x_m + job.speed_mps * half_step_time(2 * last_edge, job.dt_s);
     for x in [x_first, x_last] {
         if !(x >= lo && x <= hi) {
             return Err(Error::RoadCoverage { x_m: x, x_min_m: lo, x_max_m: hi });
@@ -396,11 +396,9 @@ fn acquire_checked(
 ) -> Result<Acquired> {
     let (h, n) = check(model, stability, road, job, path)?;
     let wb = model.spec.wheelbase_m();
-    let x = |j: usize| job.front_start_x_m + job.speed_m_per_s * half_step_time(j, job.dt_s);
-    let mut inputs = Inputs {
-        front: walk(road, (0..=2 * n).map(x), job.speed_m_per_s),
-        rear: walk(road, (0..=2 * n).map(|j| x(j) - wb), job.speed_m_per_s),
-    };
+    let x = |j: usize| job.front_start_x_m + job.speed_mps * half_step_time(j, job.dt_s);
+    let mut inputs =
+        Inputs { front: walk(road, (0..=2 * n).map(x), job.speed_mps), rear: walk(road, (0..=2 * n).map(|j| x(j) - wb), job.speed_mps) };
     inputs.add_runout(model, job);
     if allow_linear_path {
         let n_states = 2 * model.active.iter().filter(|a| **a).count();

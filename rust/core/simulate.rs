@@ -19,10 +19,10 @@ pub struct RunConfig {
     /// Duration, s (> 0).
     pub duration_s: f64,
     /// Constant forward speed, m/s (> 0).
-    pub speed_m_per_s: f64,
+    pub speed_mps: f64,
     /// Front contact abscissa at t = 0, m.
     pub front_start_x_m: f64,
-    /// Optional speed varying along the run, overriding `speed_m_per_s`
+    /// Optional speed varying along the run, overriding `speed_mps`
     /// (its start position must equal `front_start_x_m`).
     pub speed_profile: Option<SpeedProfile>,
     /// Record outputs every `output_every` steps (>= 1).
@@ -51,14 +51,14 @@ pub struct Acquisition {
 }
 
 impl RunConfig {
-    /// A run of `duration_s` at `speed_m_per_s` with step `dt_s`, front
+    /// A run of `duration_s` at `speed_mps` with step `dt_s`, front
     /// contact at x = 0 at t = 0, every step recorded.
     #[must_use]
-    pub fn new(dt_s: f64, duration_s: f64, speed_m_per_s: f64) -> Self {
+    pub fn new(dt_s: f64, duration_s: f64, speed_mps: f64) -> Self {
         Self {
             dt_s,
             duration_s,
-            speed_m_per_s,
+            speed_mps,
             front_start_x_m: 0.0,
             speed_profile: None,
             output_every: 1,
@@ -90,7 +90,7 @@ impl RunConfig {
             return Err(Error::parameter("dt_s", self.dt_s, "finite and > 0"));
         }
         crate::error::require_positive("duration_s", self.duration_s)?;
-        crate::error::require_positive("speed_m_per_s", self.speed_m_per_s)?;
+        crate::error::require_positive("speed_mps", self.speed_mps)?;
         crate::error::require_finite("front_start_x_m", self.front_start_x_m)?;
         if self.output_every == 0 {
             return Err(Error::parameter("output_every", 0, ">= 1"));
@@ -221,7 +221,7 @@ pub fn simulate_on(
     cfg: &RunConfig,
     envelope: Option<&EnvelopeSpec>,
 ) -> Result<SimulationOutput> {
-    let (dt_s, speed) = (cfg.dt_s, cfg.speed_m_per_s);
+    let (dt_s, speed) = (cfg.dt_s, cfg.speed_mps);
     let steps = (cfg.duration_s / dt_s).ceil();
     let tabulated;
     let road = if cfg.speed_profile.is_none() && dt_s > 0.0 && speed > 0.0 && steps.is_finite() && steps < 1e8 {
@@ -248,7 +248,7 @@ pub fn simulate(model: &CompiledModel, road: &dyn Road, cfg: &RunConfig) -> Resu
     let spec = RunSpec {
         dt_s: cfg.dt_s,
         n_steps,
-        speed_m_per_s: cfg.speed_m_per_s,
+        speed_mps: cfg.speed_mps,
         front_start_x_m: cfg.front_start_x_m,
         speed_profile: cfg.speed_profile.clone(),
         initial_displacement: cfg.initial_displacement,

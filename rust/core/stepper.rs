@@ -20,8 +20,8 @@ impl RunSpec {
     #[must_use]
     pub fn front_position_speed(&self, t_s: f64) -> (f64, f64) {
         match &self.speed_profile {
-            Some(p) => (p.position_m(t_s), p.speed_m_per_s(t_s)),
-            None => (self.front_start_x_m + self.speed_m_per_s * t_s, self.speed_m_per_s),
+            Some(p) => (p.position_m(t_s), p.speed_mps(t_s)),
+            None => (self.front_start_x_m + self.speed_mps * t_s, self.speed_mps),
         }
     }
 }
@@ -34,10 +34,10 @@ pub struct RunSpec {
     /// Number of steps (the run covers `n_steps · dt_s`).
     pub n_steps: usize,
     /// Constant forward speed, m/s.
-    pub speed_m_per_s: f64,
+    pub speed_mps: f64,
     /// Front contact abscissa at t = 0, m.
     pub front_start_x_m: f64,
-    /// Speed varying along the run (overrides `speed_m_per_s`; positions by exact integration).
+    /// Speed varying along the run (overrides `speed_mps`; positions by exact integration).
     pub speed_profile: Option<SpeedProfile>,
     /// Perturbation of the initial coordinates.
     pub initial_displacement: Option<DofVector>,

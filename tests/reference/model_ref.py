@@ -69,18 +69,18 @@ def tire_total_force(t: dict[str, Any], d: float, dd: float, time_s: float) -> f
     """Radial force before the contact law: drifting spring, damper, friction, cubic, stop."""
     f = tire_spring(t, d) * (1.0 + t.get("stiffness_drift_per_s", 0.0) * time_s) + t["c_ns_per_m"] * dd
     if t.get("friction_n", 0.0):
-        f += t["friction_n"] * np.tanh(dd / t["friction_v0_m_per_s"])
+        f += t["friction_n"] * np.tanh(dd / t["friction_v0_mps"])
     return f + tire_static_force(t, d) - tire_spring(t, d)
 
 
-def runout(t: dict[str, Any], radius_m: float, distance_m: float, speed_m_per_s: float) -> tuple[float, float]:
+def runout(t: dict[str, Any], radius_m: float, distance_m: float, speed_mps: float) -> tuple[float, float]:
     """Extra road height (m) and its rate (m/s) of an out-of-round wheel after rolling ``distance_m``."""
     h, hd = 0.0, 0.0
     for k in (1, 2):
         a, phase = t.get(f"runout{k}_m", 0.0), t.get(f"runout{k}_phase_rad", 0.0)
         u = k * distance_m / radius_m + phase
         h += a * np.sin(u)
-        hd += a * k * speed_m_per_s / radius_m * np.cos(u)
+        hd += a * k * speed_mps / radius_m * np.cos(u)
     return h, hd
 
 
@@ -89,7 +89,7 @@ def element_extra_force(e: dict[str, Any], x: float, xd: float) -> float:
     deflection."""
     f = e.get("cubic_n_per_m3", 0.0) * x**3
     if e.get("friction_n", 0.0):
-        f += e["friction_n"] * np.tanh(xd / e["friction_v0_m_per_s"])
+        f += e["friction_n"] * np.tanh(xd / e["friction_v0_mps"])
     return f
 
 

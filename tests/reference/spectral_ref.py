@@ -1,10 +1,10 @@
 """Independent numpy frequency response of the FORMAT.md scooter (shares no code with the Rust core).
 
 The model is written from its energies: generalised coordinates q = (z_G, theta[, z_a, z_b][, z_h]),
-each spring-damper i acting on a stretch ``r_i . q - u_i`` (u_i the road input for a tyre, 0 else),
+each spring-damper i acting on a stretch ``r_i . q - u_i`` (u_i the road input for a tire, 0 else),
 so that K = sum k_i r_i r_i^T, C = sum c_i r_i r_i^T, and the mass matrix from the kinetic energy.
-A road ``h(x) = e^{i Omega x}`` at speed v drives the front tyre with e^{i w t} and the rear one with
-e^{i w (t - wheelbase / v)}. Outputs: the four sensors' vertical accelerations and the two tyre
+A road ``h(x) = e^{i Omega x}`` at speed v drives the front tire with e^{i w t} and the rear one with
+e^{i w (t - wheelbase / v)}. Outputs: the four sensors' vertical accelerations and the two tire
 force deviations (k + i w c)(u - r . q), per metre of road.
 
 Effects: the 2-DOF rider (FORMAT.md item 2, its masses standing at ``attach_x_m``), the hands'
@@ -46,7 +46,7 @@ def frequency_response(
     hands: tuple[float, ...] | None = None,
     flex: tuple[float, float, float] | None = None,
 ) -> dict[str, np.ndarray]:
-    """Complex responses per metre of road: sensors (m/s^2) and tyre force deviations (N).
+    """Complex responses per metre of road: sensors (m/s^2) and tire force deviations (N).
 
     ``bio``: the 2-DOF rider block (m_a_kg, m_b_kg, k_a/b_n_per_m, c_a/b_ns_per_m, attach_x_m) replacing
     a rigid rider; ``hands`` = (k, c[, k_fore_aft, c_fore_aft]); ``flex`` = (mass, k, c) of the stem.
@@ -73,7 +73,7 @@ def frequency_response(
 
     springs = []  # (row, k, c)
     xf, xr = b["front_wheel"]["x_m"], b["rear_wheel"]["x_m"]
-    tyres = [
+    tires = [
         (point(xf), b["tire_front"]["k_n_per_m"], b["tire_front"]["c_ns_per_m"]),
         (point(xr), b["tire_rear"]["k_n_per_m"], b["tire_rear"]["c_ns_per_m"]),
     ]
@@ -96,18 +96,18 @@ def frequency_response(
                 fore_aft = np.zeros(n)
                 fore_aft[1] = -hz  # the handlebar's fore-aft displacement relative to the deck (z = 0)
                 springs.append((fore_aft, hands[2], hands[3]))
-    K = sum(k * np.outer(r, r) for r, k, _ in springs + tyres)
-    C = sum(c * np.outer(r, r) for r, _, c in springs + tyres)
+    K = sum(k * np.outer(r, r) for r, k, _ in springs + tires)
+    C = sum(c * np.outer(r, r) for r, _, c in springs + tires)
     sensors = {"front_hub_az": point(xf), "rear_hub_az": point(xr), "deck_az": point(0.0), "handlebar_az": bar}
     out = {k: np.zeros(len(f_hz), complex) for k in list(sensors) + ["front_tire_force_n", "rear_tire_force_n"]}
     tau = (xf - xr) / speed_mps
     for i, f in enumerate(np.asarray(f_hz, dtype=float)):
         w = 2 * np.pi * f
         u = np.array([1.0, np.exp(-1j * w * tau)])
-        rhs = sum(uu * (k + 1j * w * c) * r for uu, (r, k, c) in zip(u, tyres))
+        rhs = sum(uu * (k + 1j * w * c) * r for uu, (r, k, c) in zip(u, tires))
         q = np.linalg.solve(-w * w * M + 1j * w * C + K, rhs)
         for k, r in sensors.items():
             out[k][i] = -w * w * (r @ q)
-        for name, uu, (r, k, c) in zip(("front_tire_force_n", "rear_tire_force_n"), u, tyres):
+        for name, uu, (r, k, c) in zip(("front_tire_force_n", "rear_tire_force_n"), u, tires):
             out[name][i] = (k + 1j * w * c) * (uu - r @ q)
     return out

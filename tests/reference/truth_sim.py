@@ -132,7 +132,7 @@ def _static_deflection(k: float, k2: float, F: float) -> float:
     return F / k if k2 == 0 else (-k + np.sqrt(k * k + 4 * k2 * F)) / (2 * k2)
 
 
-def _tyre_force(k, c, d0, h, hd, w, wd, k2=0.0, stop_=None, unilateral=False):
+def _tire_force(k, c, d0, h, hd, w, wd, k2=0.0, stop_=None, unilateral=False):
     """A tyre's force: spring (hardening with ``k2``), damper, the bump stop ``stop_`` beyond its gap, and a
     unilateral contact's lift-off."""
     d = d0 + h - w
@@ -353,9 +353,9 @@ def simulate_truth(
             wr, wrd = q[idx["zw"]], v[idx["zw"]]
         else:
             wr, wrd = z + (xr - xg) * th_, zd + (xr - xg) * thd
-        Ff = _tyre_force(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f, stop_front, unilateral)
+        Ff = _tire_force(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f, stop_front, unilateral)
         # A softening rear tyre: F = k(t) d + c d' with the static deflection of t = 0 (the hub sinks).
-        Fr = _tyre_force(kr * k_scale_r[j], cr, d0r, hr[j], hrd[j], wr, wrd, k2r, None, unilateral)
+        Fr = _tire_force(kr * k_scale_r[j], cr, d0r, hr[j], hrd[j], wr, wrd, k2r, None, unilateral)
         Fz = Ff - m * G
         My = (xf - xg) * Ff
         a = np.zeros(nq)
@@ -376,7 +376,7 @@ def simulate_truth(
             sk, sc = (fa * fa, fa) if posture and late[j] else (1.0, 1.0)
             Fa = sk * ka * (wa - za) + sc * ca * (wad - zad) + mr * G  # legs push the rider up (preloaded)
             if knee:
-                Fa += knee["friction_n"] * np.tanh((wad - zad) / knee["v0_m_per_s"])
+                Fa += knee["friction_n"] * np.tanh((wad - zad) / knee["v0_mps"])
             Fb = sk * kb * (za - zb) + sc * cb * (zad - zbd) + mb * G
             a[idx["za"]] = (Fa - Fb - ma * G) / ma
             a[idx["zb"]] = (Fb - mb * G) / mb
@@ -886,7 +886,7 @@ def _rider_knee_friction(s: float, truth: dict, rng: np.random.Generator) -> dic
     return {
         "rider_knee_friction": {
             "friction_n": float(rng.uniform(25.0, 45.0)) * s,
-            "v0_m_per_s": float(rng.uniform(0.01, 0.02)),
+            "v0_mps": float(rng.uniform(0.01, 0.02)),
         }
     }
 

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import kmh_to_ms
+from .._validate import kmh_to_mps
 from ..errors import ParameterError
 from ..iso2631 import K_FACTORS, WEIGHTINGS, combined_value, comfort, comfort_classes, comfort_colour
 from ..recording import Recording, read_recordings
@@ -487,11 +487,9 @@ def _ride(res: dict[str, Any], args: argparse.Namespace) -> None:
     else:
         rec, fig = res["_recs"][0], res["channel"]
     y, running = _weighted(rec, fig, args.integration_time_s)
-    speed = None if args.speed_kmh is None else kmh_to_ms(args.speed_kmh)
+    speed = None if args.speed_kmh is None else kmh_to_mps(args.speed_kmh)
     colours = fig["_extra"]["full"] and fig["weighting"] in COMFORT_SCALE_WEIGHTINGS
-    wins = ride_windows(
-        y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_m_per_s=speed, colours=colours
-    )
+    wins = ride_windows(y, rec.fs_hz, window_s=args.window_s, window_m=args.window_m, speed_mps=speed, colours=colours)
     res["ride"] = [w.__dict__ for w in wins]
     res["_wins"] = wins
     if args.ride_csv:

@@ -186,7 +186,7 @@ def _run_case(args: argparse.Namespace) -> int:
             repr(args.run),
             "a run with a road file",
         )
-    channels = simulate_run_reference(Variant(case.model), r, Alignment(check.kmh_to_ms(r.speed_kmh), 0.0))
+    channels = simulate_run_reference(Variant(case.model), r, Alignment(check.kmh_to_mps(r.speed_kmh), 0.0))
     t = np.arange(r.n_samples) / r.sample_rate_hz
     if args.out:
         cols = ["t_s", *SENSOR_CHANNELS]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _core
-from .._validate import kmh_to_ms, ms_to_kmh
+from .._validate import kmh_to_mps, mps_to_kmh
 from ..model import ScooterModel
 from ..road import Profile
 from ..simulation import SENSOR_CHANNELS, simulate
@@ -262,7 +262,7 @@ def simulate_run_reference(variant: Variant, run: Run, al: Alignment) -> dict[st
     res = simulate(
         variant.model,
         patch_road(run, variant.patch_m),
-        speed_kmh=ms_to_kmh(al.speed_mps),
+        speed_kmh=mps_to_kmh(al.speed_mps),
         duration_s=m * dt + n / fs + 0.01,
         dt_s=dt,
         output_dt_s=None,
@@ -279,7 +279,7 @@ def reference_x_m(run: Run) -> float:
     The time base is fitted as (speed, time the front contact passes here): unlike (speed, tau),
     these two barely correlate, because a speed change then pivots about the event.
     """
-    v = kmh_to_ms(run.speed_kmh)
+    v = kmh_to_mps(run.speed_kmh)
     x = run.road.x_m
     sel = (x >= run.front_wheel_start_x_m) & (x <= run.front_wheel_start_x_m + v * run.n_samples / run.sample_rate_hz)
     xs, hs = x[sel], run.road.h_m[sel]
@@ -298,7 +298,7 @@ def rest_bias(run: Run, n: int = DEFAULT_RULES.rest_bias_samples) -> dict[str, f
 
 def nominal_speed_range_mps(run: Run, rules: Rules = DEFAULT_RULES) -> tuple[float, float]:
     """(lowest, highest) speed a fit or re-estimate may give ``run``, m/s: ``rules.speed_nominal_span`` of nominal."""
-    v_nom = kmh_to_ms(run.speed_kmh)
+    v_nom = kmh_to_mps(run.speed_kmh)
     return v_nom * (1 - rules.speed_nominal_span), v_nom * (1 + rules.speed_nominal_span)
 
 
@@ -315,7 +315,7 @@ def coarse_align_many(
     """
     grids = []
     for _variant, run, _, around in items:
-        v0 = kmh_to_ms(run.speed_kmh)
+        v0 = kmh_to_mps(run.speed_kmh)
         if around is None:
             speeds = v0 * np.linspace(
                 1 - rules.coarse_speed_span, 1 + rules.coarse_speed_span, rules.coarse_speed_count

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .._text import load_json, read_text
-from .._validate import kmh_to_ms
+from .._validate import kmh_to_mps
 from ..errors import RecordingFormatError
 from ..model import ScooterModel
 from ..road import Profile, read_profile_csv
@@ -303,7 +303,7 @@ def load_case(case_dir: str | Path) -> Case:
         # The road must cover the rear contact at the start and the front contact at the end,
         # with margin for the unknown speed (+-5 %) and offset (+-0.2 s).
         n = len(next(iter(channels.values())))
-        v = kmh_to_ms(speed)
+        v = kmh_to_mps(speed)
         x_end = x0 + 1.05 * v * (n / fs + 0.2)
         x_start = x0 - wb - 0.2 * v
         rp = root / rm["road"]

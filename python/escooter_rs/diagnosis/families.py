@@ -21,13 +21,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 #: Model prefixes of the places a force term acts on.
-TYRE_PREFIX = {"front_tyre": "tire_front.", "rear_tyre": "tire_rear."}
+TIRE_PREFIX = {"front_tyre": "tire_front.", "rear_tyre": "tire_rear."}
 #: Model prefixes of the linear elements a force term may act on (docs/model.md, "Outside-physics
 #: terms"): the standing rider's legs, the hands' vertical element, the compliant stem. A place is
 #: offered only where the baseline has the element.
 ELEMENT_PREFIX = {"rider": "rider.", "hands": "rider.hand_arm.", "stem": "handlebar_flex."}
 #: Every place a force term acts on, with its model prefix.
-FORCE_PREFIX = {**TYRE_PREFIX, **ELEMENT_PREFIX}
+FORCE_PREFIX = {**TIRE_PREFIX, **ELEMENT_PREFIX}
 #: The wheel whose rotation a periodic term follows, for each place.
 WHEEL_OF = {"front_wheel": "front_tyre", "rear_wheel": "rear_tyre"}
 
@@ -42,7 +42,7 @@ class FamilyParam:
     unit: str
     starts: tuple[float, ...]
     label: str
-    per_tyre: bool = True
+    per_tire: bool = True
     """For a term placed on both tyres: fitted once per tyre (else one value shared by both)."""
 
 
@@ -164,13 +164,13 @@ FAMILIES: tuple[Family, ...] = (
         screen="wheel_rotation",
     ),
     Family(
-        name="tyre_dry_friction",
-        places=("tyres",),
+        name="tire_dry_friction",
+        places=("tires",),
         depends_on="deflection_rate",
         params=(FamilyParam("friction_n", 0.0, 300.0, "N", (10.0, 40.0, 120.0), "friction force"),),
         acts="model",
         keys={"friction_n": "friction_n"},
-        fixed={"friction_v0_m_per_s": 0.01},
+        fixed={"friction_v0_mps": 0.01},
         law="F = F_f tanh(d' / v0), d' the tyre's deflection rate, v0 = 0.01 m/s",
         physical_name="dry_friction",
         meaning=(
@@ -187,7 +187,7 @@ FAMILIES: tuple[Family, ...] = (
         params=(FamilyParam("friction_n", 0.0, 300.0, "N", (10.0, 40.0, 120.0), "friction force"),),
         acts="model",
         keys={"friction_n": "friction_n"},
-        fixed={"friction_v0_m_per_s": 0.01},
+        fixed={"friction_v0_mps": 0.01},
         law="F = F_f tanh(e' / v0), e' the element's deflection rate (the rider's legs, the hands, the stem), "
         "v0 = 0.01 m/s",
         physical_name="dry_friction",
@@ -197,21 +197,21 @@ FAMILIES: tuple[Family, ...] = (
         screen="impacts",
     ),
     Family(
-        name="tyre_cubic_stiffness",
-        places=("tyres",),
+        name="tire_cubic_stiffness",
+        places=("tires",),
         depends_on="deflection",
         params=(FamilyParam("cubic_n_per_m3", 0.0, 2e10, "N/m^3", (3e8, 3e9), "cubic stiffness"),),
         acts="model",
         keys={"cubic_n_per_m3": "cubic_n_per_m3"},
         law="F = k3 d^3, d the tyre's deflection",
-        physical_name="hardening_tyre_cubic",
+        physical_name="hardening_tire_cubic",
         meaning="a force growing with the cube of the tyre's deflection, beyond its linear law",
         readings=(Reading("cubic_n_per_m3", 1e-9, "kN/mm^3", "cubic stiffness"),),
         screen="impacts",
     ),
     Family(
-        name="tyre_bump_stop",
-        places=("tyres",),
+        name="tire_bump_stop",
+        places=("tires",),
         depends_on="deflection",
         params=(
             FamilyParam("bump_stop_n_per_m", 0.0, 2e6, "N/m", (2e5, 8e5), "stop stiffness"),
@@ -222,7 +222,7 @@ FAMILIES: tuple[Family, ...] = (
                 "m",
                 (6e-3, 1.2e-2),
                 "deflection at which the stop engages",
-                per_tyre=False,
+                per_tire=False,
             ),
         ),
         acts="model",
@@ -237,8 +237,8 @@ FAMILIES: tuple[Family, ...] = (
         screen="impacts",
     ),
     Family(
-        name="tyre_stiffness_drift",
-        places=("tyres",),
+        name="tire_stiffness_drift",
+        places=("tires",),
         depends_on="time",
         params=(
             FamilyParam("stiffness_drift_per_s", -0.1, 0.1, "1/s", (0.0,), "relative stiffness change per second"),

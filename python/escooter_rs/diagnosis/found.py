@@ -20,10 +20,10 @@ from ..model import BiodynamicRider, ScooterModel
 from .align import Alignment, Variant, simulate_many
 from .case import Case, Run
 from .effects import Effect, Signature, build_with
-from .families import ELEMENT_PREFIX, FAMILIES, FORCE_PREFIX, READINGS, TYRE_PREFIX, WHEEL_OF, Family
+from .families import ELEMENT_PREFIX, FAMILIES, FORCE_PREFIX, READINGS, TIRE_PREFIX, WHEEL_OF, Family
 from .params import Param
 
-#: The channels a force at a tyre shows in (hubs and deck; the handlebar rides on the stem).
+#: The channels a force at a tire shows in (hubs and deck; the handlebar rides on the stem).
 FORCE_CHANNELS = ("front_hub_az", "rear_hub_az", "deck_az")
 #: Name part of a wheel's per-run angle parameter (``<term>.wheel_angle_rad.<run id>``).
 WHEEL_ANGLE = "wheel_angle_rad"
@@ -38,8 +38,8 @@ class Term:
     family: Family
     place: str
     effect: Effect
-    tyres: tuple[str, ...]
-    """The tyres (``front_tyre``, ``rear_tyre``) a force term acts on; () for a measurement term."""
+    tires: tuple[str, ...]
+    """The tires (``front_tyre``, ``rear_tyre``) a force term acts on; () for a measurement term."""
     channel: str = ""
     """The sensor channel a measurement term acts on."""
 
@@ -48,10 +48,10 @@ class Term:
         return self.effect.name
 
 
-def wheel_radius_m(case: Case, tyre: str) -> float | None:
+def wheel_radius_m(case: Case, tire: str) -> float | None:
     """The wheel's radius from the case's baseline (FORMAT.md ``front_wheel.radius_m``), None where the case has
     none."""
-    section = case.baseline.get("front_wheel" if tyre == "front_tyre" else "rear_wheel", {})
+    section = case.baseline.get("front_wheel" if tire == "front_tyre" else "rear_wheel", {})
     r = section.get("radius_m") if isinstance(section, dict) else None
     return float(r) if isinstance(r, (int, float)) and r > 0 else None
 
@@ -77,9 +77,9 @@ def geometry(case: Case, channel: str) -> tuple[float, float, float]:
     return (points["front_hub_az"][0], points["rear_hub_az"][0], points.get(channel, (0.0, 0.0))[1])
 
 
-def model_values(family: Family, tyre: str, p: dict[str, float]) -> dict[str, float]:
-    """The core's keys (docs/model.md, "Outside-physics terms") a force family's parameters ``p`` set on ``tyre``."""
-    prefix = FORCE_PREFIX[tyre]
+def model_values(family: Family, tire: str, p: dict[str, float]) -> dict[str, float]:
+    """The core's keys (docs/model.md, "Outside-physics terms") a force family's parameters ``p`` set on ``tire``."""
+    prefix = FORCE_PREFIX[tire]
     if family.depends_on == "wheel_rotation":
         # a sin(x/R + phi) = a cos(phi) sin(x/R) + a sin(phi) cos(x/R): fitted as the (sine, cosine)
         # parts, which enter linearly and have no wrap-around, reported as amplitude and phase.
@@ -94,28 +94,28 @@ def model_values(family: Family, tyre: str, p: dict[str, float]) -> dict[str, fl
     return out
 
 
-def _param_name(term_name: str, fp_name: str, tyre: str | None) -> str:
-    return f"{term_name}.{fp_name}" + (f".{tyre.split('_')[0]}" if tyre else "")
+def _param_name(term_name: str, fp_name: str, tire: str | None) -> str:
+    return f"{term_name}.{fp_name}" + (f".{tire.split('_')[0]}" if tire else "")
 
 
 def _force_term(family: Family, place: str, case: Case) -> Term:
-    tyres = ("front_tyre", "rear_tyre") if place == "tyres" else (WHEEL_OF.get(place, place),)
-    radius = {t: wheel_radius_m(case, t) or 0.1 for t in tyres}
+    tires = ("front_tyre", "rear_tyre") if place == "tires" else (WHEEL_OF.get(place, place),)
+    radius = {t: wheel_radius_m(case, t) or 0.1 for t in tires}
     name = f"{family.name}@{place}"
     params: list[Param] = []
-    keyed: list[tuple[str, str, str | None]] = []  # (fitted name, family parameter, tyre or None for shared)
+    keyed: list[tuple[str, str, str | None]] = []  # (fitted name, family parameter, tire or None for shared)
     for fp in family.params:
-        for t in tyres if (fp.per_tyre and len(tyres) > 1) else (None,):
+        for t in tires if (fp.per_tire and len(tires) > 1) else (None,):
             n = _param_name(name, fp.name, t)
             params.append(Param(n, fp.starts[0], fp.lo, fp.hi, fp.unit, fp.label))
             keyed.append((n, fp.name, t))
     # A wheel's angle where each run starts is that run's own (as its time offset is): one per run and
     # wheel, fitted on that run only; the harmonics' amplitudes and phases are the wheel's, shared.
-    angles: dict[str, list[tuple[str, str]]] = {t: [] for t in tyres}
+    angles: dict[str, list[tuple[str, str]]] = {t: [] for t in tires}
     if family.depends_on == "wheel_rotation":
-        for t in tyres:
+        for t in tires:
             for r in case.runs:
-                n = _param_name(name, f"{WHEEL_ANGLE}.{r.id}", t if len(tyres) > 1 else None)
+                n = _param_name(name, f"{WHEEL_ANGLE}.{r.id}", t if len(tires) > 1 else None)
                 params.append(
                     Param(
                         n,
@@ -130,30 +130,30 @@ def _force_term(family: Family, place: str, case: Case) -> Term:
                 )
                 angles[t].append((r.id, n))
     grids = [[(n, s) for s in next(fp.starts for fp in family.params if fp.name == f)] for n, f, _ in keyed]
-    # Per-tyre parameters start alike on both tyres (the grid over one tyre's starts, not their product).
+    # Per-tire parameters start alike on both tires (the grid over one tire's starts, not their product).
     by_family: dict[str, list[list[tuple[str, float]]]] = {}
     for (_n, f, _), g in zip(keyed, grids):
         by_family.setdefault(f, []).append(g)
     axes = [[dict(pair) for pair in zip(*gs)] for gs in by_family.values()]
     starts = [{k: v for d in combo for k, v in d.items()} for combo in itertools.product(*axes)]
-    at_rest = {n: 0.0 for t in tyres for _, n in angles[t]}
+    at_rest = {n: 0.0 for t in tires for _, n in angles[t]}
     starts = [dict(st, **at_rest) for st in starts]
 
     def extend(m: ScooterModel, p: dict[str, float]) -> Variant:
         values: dict[str, float] = {}
-        for t in tyres:
+        for t in tires:
             own = {f: p[n] for n, f, tt in keyed if tt in (t, None)}
             values.update(model_values(family, t, own))
         # A wheel's runout phase is referred to the road abscissa, turned by the wheel's angle in each run.
         phase = (
             tuple(
                 (
-                    TYRE_PREFIX[t],
+                    TIRE_PREFIX[t],
                     radius[t],
                     0.0 if t == "front_tyre" else m.wheelbase_m,
                     tuple((rid, p[n]) for rid, n in angles[t]),
                 )
-                for t in tyres
+                for t in tires
             )
             if family.depends_on == "wheel_rotation"
             else ()
@@ -171,7 +171,7 @@ def _force_term(family: Family, place: str, case: Case) -> Term:
         signature=Signature(frozenset(FORCE_CHANNELS), None, (0.0, 1e9)),
         evidence=None,
     )
-    return Term(family, place, effect, tyres)
+    return Term(family, place, effect, tires)
 
 
 def _measurement_term(family: Family, channel: str, geom: tuple[float, float, float]) -> Term:
@@ -232,11 +232,11 @@ def _weighted_residuals(runs: list[Run], sims: dict, bias: dict) -> dict[tuple[s
     return out
 
 
-def wheel_positions_m(run: Run, al: Alignment, tyre: str, wheelbase_m: float) -> np.ndarray:
+def wheel_positions_m(run: Run, al: Alignment, tire: str, wheelbase_m: float) -> np.ndarray:
     """Distance the wheel has rolled at each sample (FORMAT.md time base; the rear wheel one wheelbase behind), m."""
     t = np.arange(run.n_samples) / run.sample_rate_hz
     x = run.front_wheel_start_x_m + al.speed_mps * (t + al.tau_s)
-    return x if tyre == "front_tyre" else x - wheelbase_m
+    return x if tire == "front_tyre" else x - wheelbase_m
 
 
 def screen(
@@ -248,8 +248,8 @@ def screen(
     harmonics of the wheel's rotation (a runout drives the scooter at the wheel's revolution frequency
     and twice it); ``regression``: the channel residual's regression on the term's reading (exact for
     a measurement term: it is linear in its parameter), whose coefficient is the start; ``impacts``: the
-    located residual's share on the hub and deck channels in the impact windows (a force at a tyre acts
-    where the tyres are loaded and unloaded), halved, since it does not tell the force families apart.
+    located residual's share on the hub and deck channels in the impact windows (a force at a tire acts
+    where the tires are loaded and unloaded), halved, since it does not tell the force families apart.
     """
     e = _weighted_residuals(runs, sims, bias)
     total = sum(float(np.sum(v**2)) for v in e.values()) or 1.0
@@ -270,12 +270,12 @@ def screen(
         beta = float(np.clip(num / den, fp.lo, fp.hi))
         return num * num / den / total, {term.effect.params[0].name: beta}
     if fam.screen == "wheel_rotation":
-        tyre = term.tyres[0]
-        radius = wheel_radius_m(case, tyre)
+        tire = term.tires[0]
+        radius = wheel_radius_m(case, tire)
         assert radius is not None
         explained = 0.0
         for r in runs:
-            x = wheel_positions_m(r, align[r.id], tyre, case.model.wheelbase_m)
+            x = wheel_positions_m(r, align[r.id], tire, case.model.wheelbase_m)
             basis = np.column_stack([f(n * x / radius) for n in (1, 2) for f in (np.sin, np.cos)])
             for c in r.channels:
                 y = e[(r.id, c)]
@@ -350,22 +350,22 @@ def runout_start(
 
 
 def readings_of(term: Term, params: dict[str, float]) -> dict[str, dict[str, float]]:
-    """Per place (each tyre of a force term, or the sensor), the family's parameters in SI from the fitted ones."""
+    """Per place (each tire of a force term, or the sensor), the family's parameters in SI from the fitted ones."""
     out: dict[str, dict[str, float]] = {}
-    places = [t if term.family.depends_on != "wheel_rotation" else term.place for t in term.tyres] or [term.place]
-    for place, tyre in zip(places, term.tyres or (None,)):
+    places = [t if term.family.depends_on != "wheel_rotation" else term.place for t in term.tires] or [term.place]
+    for place, tire in zip(places, term.tires or (None,)):
         own: dict[str, float] = {}
         for q in term.effect.params:
             fam_name = q.name[len(term.name) + 1 :].split(".")[0]
             suffix = q.name.rsplit(".", 1)[-1]
-            if tyre is None or suffix == fam_name or suffix == tyre.split("_")[0]:
+            if tire is None or suffix == fam_name or suffix == tire.split("_")[0]:
                 own[fam_name] = params[q.name]
         out[place] = own
     return out
 
 
 def si_parameters(
-    term: Term, own: dict[str, float], sigma: dict[str, float], tyre: str | None, case: Case
+    term: Term, own: dict[str, float], sigma: dict[str, float], tire: str | None, case: Case
 ) -> tuple[dict[str, float], dict[str, float]]:
     """The law's parameters in SI units (a runout as amplitude and phase, with the wheel's radius) and their sigma."""
     fam = term.family
@@ -380,7 +380,7 @@ def si_parameters(
             vals[f"runout{n}_phase_rad"] = math.atan2(c, s)
             sig[f"runout{n}_m"] = math.sqrt((s * ss) ** 2 + (c * sc) ** 2) / a if a > 0 else max(ss, sc)
             sig[f"runout{n}_phase_rad"] = math.sqrt((c * ss) ** 2 + (s * sc) ** 2) / (a * a) if a > 0 else float("nan")
-        radius = wheel_radius_m(case, tyre or term.tyres[0])
+        radius = wheel_radius_m(case, tire or term.tires[0])
         if radius is not None:
             vals["R_m"] = radius
         return vals, sig
@@ -400,18 +400,18 @@ def term_curve(fam: Family, si: dict[str, float]) -> tuple[np.ndarray, np.ndarra
         v = np.linspace(-0.2, 0.2, 401)
         return (
             v,
-            si.get("friction_n", 0.0) * np.tanh(v / fam.fixed.get("friction_v0_m_per_s", 0.01)),
+            si.get("friction_n", 0.0) * np.tanh(v / fam.fixed.get("friction_v0_mps", 0.01)),
             "deflection rate d' (m/s)",
             "force (N)",
         )
     if fam.depends_on == "deflection":
         d = np.linspace(0.0, 0.03, 301)
         if "cubic_n_per_m3" in si:
-            return 1e3 * d, si["cubic_n_per_m3"] * d**3, "tyre deflection d (mm)", "extra force (N)"
+            return 1e3 * d, si["cubic_n_per_m3"] * d**3, "tire deflection d (mm)", "extra force (N)"
         return (
             1e3 * d,
             si.get("bump_stop_n_per_m", 0.0) * np.maximum(0.0, d - si.get("bump_stop_gap_m", 0.0)),
-            "tyre deflection d (mm)",
+            "tire deflection d (mm)",
             "extra force (N)",
         )
     if fam.depends_on == "time":
@@ -431,8 +431,8 @@ def found_entries(
 ) -> list[dict]:
     """FORMAT.md ``found`` entries of an accepted term: one per place it is resolved at.
 
-    A force term on both tyres gives an entry for each tyre whose force parameter is at least twice its
-    sigma (and the larger one always): a friction fitted on both tyres and found on one is reported there.
+    A force term on both tires gives an entry for each tire whose force parameter is at least twice its
+    sigma (and the larger one always): a friction fitted on both tires and found on one is reported there.
     """
     fam = term.family
     per_place = readings_of(term, params)
@@ -440,8 +440,8 @@ def found_entries(
     main = fam.params[0].name
     entries = []
     for i, (place, own) in enumerate(per_place.items()):
-        tyre = term.tyres[i] if term.tyres else None
-        si, si_sigma = si_parameters(term, own, sig_place[place], tyre, case)
+        tire = term.tires[i] if term.tires else None
+        si, si_sigma = si_parameters(term, own, sig_place[place], tire, case)
         entries.append((place, si, si_sigma, abs(own.get(main, 0.0)), sig_place[place].get(main, float("nan"))))
     biggest = max(e[3] for e in entries) if entries else 0.0
     out = []

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validate import kmh_to_ms
+from .._validate import kmh_to_mps
 from .align import Alignment, Variant, nominal_speed_range_mps, reference_x_m, simulate_many
 from .case import Case, Run
 from .params import Param
@@ -136,7 +136,7 @@ def speed_bounds(run: Run, speed_mps: float, rules: Rules = DEFAULT_RULES) -> tu
     """
     lo_n, hi_n = nominal_speed_range_mps(run, rules)
     lo, hi = max(lo_n, speed_mps * (1 - rules.fit_speed_span)), min(hi_n, speed_mps * (1 + rules.fit_speed_span))
-    return (lo, hi) if hi - lo > 1e-6 * kmh_to_ms(run.speed_kmh) else (lo_n, hi_n)
+    return (lo, hi) if hi - lo > 1e-6 * kmh_to_mps(run.speed_kmh) else (lo_n, hi_n)
 
 
 def _enc(p: Param, v: float, lg: bool) -> float:

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from .._validate import ms_to_kmh
+from .._validate import mps_to_kmh
 from . import summary
 from .case import Case
 from .recalibrate import FitResult
@@ -127,7 +127,7 @@ class Diagnosis:
                 "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
                 "bias": {k: round(v, 5) for k, v in f.bias.items()},
                 "time_base": {
-                    r: {"speed_kmh": round(ms_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)}
+                    r: {"speed_kmh": round(mps_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)}
                     for r, a in f.align.items()
                 },
             }

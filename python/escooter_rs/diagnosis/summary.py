@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import ms_to_kmh
+from .._validate import mps_to_kmh
 from .effects import BY_NAME
 from .params import BASELINE_FACTORS, physical, physical_value
 
@@ -102,7 +102,7 @@ def time_bases(d: Any) -> list[dict[str, Any]]:
     out = []
     for r in d.case.runs:
         a = d.final.align[r.id]
-        v = ms_to_kmh(a.speed_mps)
+        v = mps_to_kmh(a.speed_mps)
         out.append(
             {
                 "run": r.id,

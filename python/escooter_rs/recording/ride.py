@@ -44,7 +44,7 @@ def ride_windows(
     *,
     window_s: float | None = None,
     window_m: float | None = None,
-    speed_m_per_s: float | npt.ArrayLike | None = None,
+    speed_mps: float | npt.ArrayLike | None = None,
     colours: bool = True,
 ) -> list[RideWindow]:
     """Windows of ``window_s`` s or ``window_m`` m along a weighted record (see the module doc)."""
@@ -52,8 +52,8 @@ def ride_windows(
     n = y.size
     t = np.arange(n) / fs_hz
     x: npt.NDArray[np.float64] | None = None
-    if speed_m_per_s is not None:
-        v = np.broadcast_to(np.asarray(speed_m_per_s, dtype=float), (n,))
+    if speed_mps is not None:
+        v = np.broadcast_to(np.asarray(speed_mps, dtype=float), (n,))
         if not np.all(np.isfinite(v)) or np.any(v < 0):
             raise ParameterError(
                 "invalid parameter `speed`: must be finite and >= 0", "speed_kmh", "a negative or NaN speed", ">= 0"

@@ -30,7 +30,7 @@ _F64 = npt.NDArray[np.float64]
 class GnssTrack:
     """GNSS fixes of a ride, in time order.
 
-    ``t_s`` is on the ride's shared clock (the accelerometer file's), s; ``speed_ms`` the
+    ``t_s`` is on the ride's shared clock (the accelerometer file's), s; ``speed_mps`` the
     receiver's speed (NaN where the file has no speed column), m/s.
     """
 
@@ -38,7 +38,7 @@ class GnssTrack:
     t_s: _F64
     lat_deg: _F64
     lon_deg: _F64
-    speed_ms: _F64
+    speed_mps: _F64
     has_speed: bool
     n_dropped: int
     notes: tuple[str, ...]

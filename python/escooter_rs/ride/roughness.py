@@ -44,7 +44,7 @@ from ..errors import ParameterError
 from ..model import ScooterModel
 from ..road import Iso8608Road
 from ..simulation import SENSOR_CHANNELS
-from ..sweep.spectral import LIFTOFF_WARNING_PROBABILITY, nonlinearities, spectral_lines, spectral_tyre_forces
+from ..sweep.spectral import LIFTOFF_WARNING_PROBABILITY, nonlinearities, spectral_lines, spectral_tire_forces
 
 __all__ = [
     "ResponseCurve",
@@ -147,7 +147,7 @@ def response_curve(
         a_ref.append(float(np.sqrt(np.sum(power))))
         df_hz = d_omega * v / 3.6 / (2 * np.pi)
         b_e.append(float(np.sum(power) ** 2 / np.sum(power**2) * df_hz) if np.sum(power) > 0 else np.nan)
-        tf = spectral_tyre_forces(model, ref, v, lines=lines)
+        tf = spectral_tire_forces(model, ref, v, lines=lines)
         sig.append([tf["front"]["sigma_n"], tf["rear"]["sigma_n"]])
         loads = [tf["front"]["static_load_n"], tf["rear"]["static_load_n"]]
     return ResponseCurve(

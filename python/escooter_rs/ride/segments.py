@@ -137,7 +137,7 @@ def segment_ride(
             "segment"
         )
     t = t_shared_s[i_first:i_last]
-    s_m, v_ms, lat, lon = track.at(t)
+    s_m, v_mps, lat, lon = track.at(t)
     key = s_m if segmentation.segment_m is not None else t
     width = float(segmentation.segment_m if segmentation.segment_m is not None else segmentation.segment_s)  # type: ignore[arg-type]
     if key[-1] - key[0] <= 0:
@@ -175,7 +175,7 @@ def segment_ride(
                 "start_m": float(s_m[a]),
                 "end_m": float(s_m[b - 1]),
                 "length_m": float(s_m[b - 1] - s_m[a]),
-                "speed_kmh": float(np.mean(v_ms[a:b]) * 3.6),
+                "speed_kmh": float(np.mean(v_mps[a:b]) * 3.6),
                 "start_lat_deg": float(lat[a]),
                 "start_lon_deg": float(lon[a]),
                 "end_lat_deg": float(lat[b - 1]),

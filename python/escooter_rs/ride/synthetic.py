@@ -73,8 +73,8 @@ def write_simulated_ride(
     pieces_t, pieces_a, pieces_v = [], [], []
     x0, t0 = 0.0, 0.0
     for v in speeds_kmh:
-        leg_v_ms = float(v) / 3.6
-        leg_s = leg_m / leg_v_ms
+        leg_v_mps = float(v) / 3.6
+        leg_s = leg_m / leg_v_mps
         run = simulate(
             model,
             road,  # type: ignore[arg-type]  # an ISO 8608 road is one of simulate's roads
@@ -82,19 +82,19 @@ def write_simulated_ride(
             duration_s=settle_s + leg_s,
             dt_s=dt_s,
             output_dt_s=out_dt,
-            front_start_x_m=x0 - settle_s * leg_v_ms,
+            front_start_x_m=x0 - settle_s * leg_v_mps,
         )
         tt = np.asarray(run.t_s)
         keep = tt >= settle_s - 1e-12
         pieces_t.append(t0 + tt[keep] - settle_s)
         pieces_a.append(np.asarray(run[channel])[keep])
-        pieces_v.append(np.full(int(keep.sum()), leg_v_ms))
+        pieces_v.append(np.full(int(keep.sum()), leg_v_mps))
         x0 += leg_m
         t0 = float(pieces_t[-1][-1]) + out_dt
-    t, az, v_ms = np.concatenate(pieces_t), np.concatenate(pieces_a), np.concatenate(pieces_v)
+    t, az, v_mps = np.concatenate(pieces_t), np.concatenate(pieces_a), np.concatenate(pieces_v)
     if out_dt != step:
         grid = np.arange(0.0, t[-1], step)
-        az, v_ms, t = np.interp(grid, t, az), np.interp(grid, t, v_ms), grid
+        az, v_mps, t = np.interp(grid, t, az), np.interp(grid, t, v_mps), grid
     n = t.size
     world = np.stack([0.15 * rng.standard_normal(n), 0.15 * rng.standard_normal(n), GRAVITY_MS2 + az], axis=1)
     phone = world @ _rotation(tilt_deg, 25.0).T
@@ -113,7 +113,7 @@ def write_simulated_ride(
         )
         fh.write("".join(f"{a};{x:.4f};{y:.4f};{z:.4f};\n" for a, (x, y, z) in zip(t_ns.tolist(), phone.tolist())))
     # Track: distance is the speed's integral; the heading turns slowly (a curve of radius 400 m).
-    s = np.concatenate([[0.0], np.cumsum(0.5 * (v_ms[1:] + v_ms[:-1]) * np.diff(t))])
+    s = np.concatenate([[0.0], np.cumsum(0.5 * (v_mps[1:] + v_mps[:-1]) * np.diff(t))])
     theta = np.radians(heading_deg) + s / 400.0
     ds = np.diff(s, prepend=0.0)
     east, north = np.cumsum(ds * np.sin(theta)), np.cumsum(ds * np.cos(theta))
@@ -122,7 +122,7 @@ def write_simulated_ride(
     n_fix = np.interp(t_fix, t, north) + gnss_noise_m * rng.standard_normal(t_fix.size)
     lat = lat0_deg + np.degrees(n_fix / EARTH_RADIUS_M)
     lon = lon0_deg + np.degrees(e_fix / (EARTH_RADIUS_M * np.cos(np.radians(lat0_deg))))
-    v_fix = np.interp(t_fix, t, v_ms) + 0.03 * rng.standard_normal(t_fix.size)
+    v_fix = np.interp(t_fix, t, v_mps) + 0.03 * rng.standard_normal(t_fix.size)
     head = np.degrees(np.interp(t_fix, t, theta)) % 360
     gnss_path = folder / f"{name}_GNSS.csv"
     with open(gnss_path, "w") as fh:

@@ -43,7 +43,7 @@ class Track:
 
     t_s: _F64
     s_m: _F64
-    speed_ms: _F64
+    speed_mps: _F64
     lat_deg: _F64
     lon_deg: _F64
     distance_from: str
@@ -53,7 +53,7 @@ class Track:
         t = np.asarray(t_s, dtype=float)
         return (
             np.interp(t, self.t_s, self.s_m),
-            np.interp(t, self.t_s, self.speed_ms),
+            np.interp(t, self.t_s, self.speed_mps),
             np.interp(t, self.t_s, self.lat_deg),
             np.interp(t, self.t_s, self.lon_deg),
         )
@@ -82,7 +82,7 @@ def track_of(gnss: GnssTrack, distance_from: str = "auto") -> Track:
         )
     use_speed = gnss.has_speed and distance_from in ("auto", "speed")
     if use_speed:
-        v = np.clip(gnss.speed_ms, 0.0, None)
+        v = np.clip(gnss.speed_mps, 0.0, None)
         s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * dt)])
     else:
         s = np.concatenate([[0.0], np.cumsum(step_m)])

@@ -197,7 +197,7 @@ N0_CYCLE_PER_M = 0.1
 #: tyre k1 = kt/ms (1/s²), suspension k2 = ks/ms (1/s²), damper c = cs/ms (1/s), mass ratio mu = mu/ms.
 GOLDEN_CAR = {"k1": 653.0, "k2": 63.3, "c": 6.0, "mu": 0.15}
 #: IRI simulation speed, m/s (80 km/h) and the moving-average base of the profile, m.
-IRI_SPEED_MS = check.kmh_to_ms(80.0)
+IRI_SPEED_MPS = check.kmh_to_mps(80.0)
 IRI_BASE_M = 0.25
 #: Initialisation length: the first 11 m set the starting slope (ASTM E1926).
 IRI_INIT_M = 11.0
@@ -244,7 +244,7 @@ def iri(x_m: Any, h_m: Any) -> float:
     if k > 1:
         c = np.concatenate([[0.0], np.cumsum(h)])
         h = (c[k:] - c[:-k]) / k
-    v = IRI_SPEED_MS
+    v = IRI_SPEED_MPS
     dt = dx / v
     a, b = golden_car_matrices()
     # Exact discretisation for an input linear over each step (first-order hold):

@@ -290,7 +290,7 @@ def run_grids(
     *, speed_kmh: float, dt_s: float, duration_s: float, wheelbase_m: float, front_start_x_m: float = 0.0
 ) -> list[dict[str, float]]:
     """The two grids (front, rear) of spacing v·dt/2 a constant-speed RK4 run queries."""
-    v = check.kmh_to_ms(check.positive("speed_kmh", speed_kmh))
+    v = check.kmh_to_mps(check.positive("speed_kmh", speed_kmh))
     dt = check.positive("dt_s", dt_s)
     n_steps = max(1, math.ceil(check.positive("duration_s", duration_s) / dt - 1e-9))
     count = 2 * n_steps + 2

@@ -15,7 +15,7 @@ runs a batch of points in one call of the engine:
   realisation i is the same road everywhere, so a parameter that changes nothing changes no output
   (its Sobol indices are exactly 0), and differences between points are not road noise;
 * ``spectral`` / ``linearised``: :func:`escooter_rs.sweep.spectral.spectral_a_w` and
-  :func:`~escooter_rs.sweep.spectral.spectral_tyre_forces` (expectations; milliseconds per point).
+  :func:`~escooter_rs.sweep.spectral.spectral_tire_forces` (expectations; milliseconds per point).
   ``spectral`` refuses a non-linear model; ``linearised`` records each wheel's Gaussian lift-off
   probability at every point so that the result can say how far the linearisation is from the model.
 
@@ -47,7 +47,7 @@ from ..sweep.spectral import (
     nonlinearities,
     spectral_a_w,
     spectral_lines,
-    spectral_tyre_forces,
+    spectral_tire_forces,
 )
 from .functions import eq13, ishigami
 from .outputs import combine_over_speeds
@@ -223,7 +223,7 @@ class ModelEvaluator:
                     )
         runs = per_speed
         if s.weights is not None:
-            durations = [s.length_m / check.kmh_to_ms(v) for v in s.speeds_kmh]
+            durations = [s.length_m / check.kmh_to_mps(v) for v in s.speeds_kmh]
             agg = np.stack(
                 [
                     combine_over_speeds(o.figure, np.moveaxis(per_speed[:, :, k, :], 1, -1), s.weights, durations)
@@ -241,7 +241,7 @@ class ModelEvaluator:
         for j, v in enumerate(s.speeds_kmh):
             lines = spectral_lines(model, s.road, v)
             a_w = spectral_a_w(model, s.road, v, weighting=s.weighting, channels=self.channels, lines=lines)
-            forces = spectral_tyre_forces(model, s.road, v, lines=lines) if need_forces else None
+            forces = spectral_tire_forces(model, s.road, v, lines=lines) if need_forces else None
             for k, o in enumerate(s.outputs):
                 if o.is_holding:
                     t = forces[o.source]  # type: ignore[index]

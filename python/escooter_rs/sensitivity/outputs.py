@@ -19,7 +19,7 @@ core's figure table gives each figure (``over_speeds``, :data:`escooter_rs.sweep
 
 The spectral path gives only the table's ``spectral`` figures, a_w, DLC and, as contact-loss
 share, the Gaussian probability that the tyre force falls below zero
-(:func:`escooter_rs.sweep.spectral.spectral_tyre_forces`); the other figures need the time
+(:func:`escooter_rs.sweep.spectral.spectral_tire_forces`); the other figures need the time
 history (method ``mc``).
 """
 

@@ -224,7 +224,7 @@ class Study:
         check.non_negative("study.settle_s", self.settle_s)
         self.road.spec()
         for v in speeds:
-            steps = round(self.length_m / check.kmh_to_ms(v) / self.dt_s)
+            steps = round(self.length_m / check.kmh_to_mps(v) / self.dt_s)
             if not 1 <= steps <= 1e9:
                 raise ParameterError(
                     f"invalid parameter `study.dt_s` = {self.dt_s}: {steps} steps at {v:g} km/h (1 to 1e9 allowed)",
@@ -232,7 +232,7 @@ class Study:
                     repr(self.dt_s),
                     "1 to 1e9 steps per run",
                 )
-            if not self.settle_s < self.length_m / check.kmh_to_ms(v):
+            if not self.settle_s < self.length_m / check.kmh_to_mps(v):
                 raise ParameterError(
                     f"invalid parameter `study.settle_s` = {self.settle_s}: longer than a run at {v:g} km/h",
                     "study.settle_s",

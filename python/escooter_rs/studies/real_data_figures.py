@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import kmh_to_ms
+from .._validate import kmh_to_mps
 
 __all__ = ["write_real_data_plots", "compare_enveloping", "crg_tracks_comparison"]
 
@@ -65,7 +65,7 @@ def crg_tracks_comparison(
     for v in tracks_v_m:
         prof = read_crg_section(crg_file, float(v)).profile
         start = wb + 0.3
-        duration = (float(prof.x_m[-1]) - 0.3 - start) / kmh_to_ms(speed_kmh)
+        duration = (float(prof.x_m[-1]) - 0.3 - start) / kmh_to_mps(speed_kmh)
         rows.append(
             {
                 "v_m": float(v),
@@ -190,7 +190,7 @@ def write_real_data_plots(out_dir: str, crg_sample: str | None = None) -> list[s
     level = np.interp(t, [0, 15, 20, 35, 40, 60], [0.6, 0.6, 7.0, 7.0, 2.0, 2.0])
     a_raw = level * rng.normal(size=t.size)
     y = frequency_weighted(a_raw, fs)
-    wins = ride_windows(y, fs, window_m=10.0, speed_m_per_s=kmh_to_ms(18))
+    wins = ride_windows(y, fs, window_m=10.0, speed_mps=kmh_to_mps(18))
     path = out / "recording_ride.png"
     plot_ride(path, wins, title="a_w per 10 m window at 18 km/h (generated ride)")
     written.append(str(path))

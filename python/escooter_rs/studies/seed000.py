@@ -263,7 +263,7 @@ def markdown(passes: dict[str, Any], rh: dict[str, Any]) -> list[str]:
         p = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic point"]
         e = passes[f"{name} {kmh:g} km/h {bar:g} bar biodynamic enveloped"]
         dt = p["t_front_s"] - e["t_front_s"]
-        lead.append(f"{name} at {kmh:g} km/h {1000 * dt * check.kmh_to_ms(kmh):.0f} mm ({1000 * dt:.1f} ms)")
+        lead.append(f"{name} at {kmh:g} km/h {1000 * dt * check.kmh_to_mps(kmh):.0f} mm ({1000 * dt:.1f} ms)")
     leads = ", ".join(lead)
     lines = [
         "## Seed 000: obstacle passes, point contact and tire enveloping",

@@ -208,7 +208,7 @@ def sensitivities(design: Design) -> dict[str, Any]:
     for v in design.speeds_kmh:
         out["omega_max_20pi"].append(spectral_a_w(model, road20, v, channels=["deck_az"])["deck_az"])
         out["iso_convention"].append(spectral_a_w(model, road_iso, v, channels=["deck_az"])["deck_az"])
-        dur = design.length_m / check.kmh_to_ms(v)
+        dur = design.length_m / check.kmh_to_mps(v)
         grids = run_grids(
             speed_kmh=v,
             dt_s=design.dt_s,

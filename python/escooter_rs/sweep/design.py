@@ -294,7 +294,7 @@ class Design:
                 )
         self.road.spec()  # raises on a bad road
         for v in self.speeds_kmh:
-            duration_s = self.length_m / check.kmh_to_ms(v)
+            duration_s = self.length_m / check.kmh_to_mps(v)
             steps = round(duration_s / self.dt_s)
             if not 1 <= steps <= 1e9:
                 raise ParameterError(

@@ -154,7 +154,7 @@ def monte_carlo(
             [m.to_json() for m in models],
             road.spec_json(),
             seed=seed,
-            speeds_m_per_s=[check.kmh_to_ms(v) for v in speeds],
+            speeds_mps=[check.kmh_to_mps(v) for v in speeds],
             n_realisations=int(n_realisations),
             length_m=float(length_m),
             dt_s=float(dt_s),

@@ -17,7 +17,7 @@ from .result import COMFORT_FIGURES, HOLDING_FIGURES, WHEELS, MonteCarloResult
 
 __all__ = [
     "spectral_a_w",
-    "spectral_tyre_forces",
+    "spectral_tire_forces",
     "spectral_lines",
     "spectral_study",
     "nonlinearities",
@@ -48,9 +48,9 @@ def spectral_lines(
 ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """The road's line frequencies (Hz) and amplitudes at ``speed_kmh`` and the model's frequency
     response there: compute once, pass as ``lines=`` to :func:`spectral_a_w` and
-    :func:`spectral_tyre_forces` (sensitivity studies need both at every point)."""
+    :func:`spectral_tire_forces` (sensitivity studies need both at every point)."""
     omega, amp = road.lines()
-    f = np.asarray(omega) * check.kmh_to_ms(speed_kmh) / (2 * np.pi)
+    f = np.asarray(omega) * check.kmh_to_mps(speed_kmh) / (2 * np.pi)
     return f, np.asarray(amp), model.frequency_response(speed_kmh, f)
 
 
@@ -72,7 +72,7 @@ def spectral_a_w(
     return {c: float(np.sqrt(np.sum(0.5 * amp**2 * w**2 * np.abs(H[c]) ** 2))) for c in channels}
 
 
-def spectral_tyre_forces(
+def spectral_tire_forces(
     model: ScooterModel, road: Any, speed_kmh: float, *, lines: Any = None
 ) -> dict[str, dict[str, float]]:
     """Per wheel: static load, the spectral std of the dynamic tyre force ``σ_F² = Σ (A_i²/2)|H_F(f_i)|²``,
@@ -139,7 +139,7 @@ def spectral_study(
         for j, v in enumerate(speeds):
             for c, a in spectral_a_w(m, road, v, weighting=weighting, channels=chans).items():
                 comfort[c]["a_w_ms2"][p, j, 0] = a
-            for w, t in spectral_tyre_forces(m, road, v).items():
+            for w, t in spectral_tire_forces(m, road, v).items():
                 holding[w]["dlc"][p, j, 0] = t["dlc"]
                 liftoff[w][p, j] = t["liftoff_probability"]
                 if linearised and nonlinearities(m) and t["liftoff_probability"] > LIFTOFF_WARNING_PROBABILITY:

@@ -82,12 +82,12 @@ pub struct TireElement {
 
 impl TireElement {
     /// Tire force (N) and contact flag for road height `h_m`, its rate
-    /// `h_rate_m_per_s`, and the state, at time `t_s` of the run.
+    /// `h_rate_mps`, and the state, at time `t_s` of the run.
     #[inline]
     #[must_use]
-    pub fn force_n(&self, t_s: f64, h_m: f64, h_rate_m_per_s: f64, q: &DofVector, qd: &DofVector) -> (f64, bool) {
+    pub fn force_n(&self, t_s: f64, h_m: f64, h_rate_mps: f64, q: &DofVector, qd: &DofVector) -> (f64, bool) {
         let delta = self.static_deflection_m + h_m - self.hub_row.dot(q);
-        let delta_rate = h_rate_m_per_s - self.hub_row.dot(qd);
+        let delta_rate = h_rate_mps - self.hub_row.dot(qd);
         tire_force_with_terms_n(&self.tire, &self.tire.terms, delta, delta_rate, t_s)
     }
 }
@@ -346,12 +346,12 @@ impl CompiledModel {
         })
     }
     /// Add each out-of-round wheel's runout to the road inputs `[(h, ḣ) front, (h, ḣ) rear]`
-    /// after the wheels have rolled `distance_m` (both roll the same distance) at `speed_m_per_s`.
+    /// after the wheels have rolled `distance_m` (both roll the same distance) at `speed_mps`.
     #[inline]
-    pub fn add_runout(&self, inputs: &mut [(f64, f64); 2], distance_m: f64, speed_m_per_s: f64) {
+    pub fn add_runout(&self, inputs: &mut [(f64, f64); 2], distance_m: f64, speed_mps: f64) {
         for (w, tire) in self.tires.iter().enumerate() {
             if tire.tire.terms.has_runout() {
-                let (h, rate) = tire.tire.terms.runout_m(self.wheel_radius_m[w], distance_m, speed_m_per_s);
+                let (h, rate) = tire.tire.terms.runout_m(self.wheel_radius_m[w], distance_m, speed_mps);
                 inputs[w].0 += h;
                 inputs[w].1 += rate;
             }
@@ -413,7 +413,7 @@ impl CompiledModel {
             let friction = t.tire.terms;
             if friction.friction_n != 0.0 {
                 // Dry friction F tanh(δ'/v0) is a damper F / v0 for small motion.
-                c += t.hub_row * t.hub_row.transpose() * (friction.friction_n / friction.friction_v0_m_per_s);
+                c += t.hub_row * t.hub_row.transpose() * (friction.friction_n / friction.friction_v0_mps);
             }
         }
         for el in &self.element_terms {

@@ -10,13 +10,13 @@ use crate::model::tire::{spring_force_n, tangent_stiffness_n_per_m, tire_force_n
 /// Radial force on the wheel (N, up positive) and contact flag of `tire` with its terms, at time `t_s`.
 #[inline]
 #[must_use]
-pub fn tire_force_with_terms_n(tire: &Tire, terms: &TireTerms, delta_m: f64, delta_rate_m_per_s: f64, t_s: f64) -> (f64, bool) {
+pub fn tire_force_with_terms_n(tire: &Tire, terms: &TireTerms, delta_m: f64, delta_rate_mps: f64, t_s: f64) -> (f64, bool) {
     if !terms.has_forces() {
-        return tire_force_n(tire, delta_m, delta_rate_m_per_s);
+        return tire_force_n(tire, delta_m, delta_rate_mps);
     }
     let spring = spring_force_n(&tire.law, delta_m) * (1.0 + terms.stiffness_drift_per_s * t_s);
-    let friction = if terms.friction_n == 0.0 { 0.0 } else { terms.friction_n * (delta_rate_m_per_s / terms.friction_v0_m_per_s).tanh() };
-    let f = spring + tire.c_ns_per_m * delta_rate_m_per_s + friction + terms.static_extra_n(delta_m);
+    let friction = if terms.friction_n == 0.0 { 0.0 } else { terms.friction_n * (delta_rate_mps / terms.friction_v0_mps).tanh() };
+    let f = spring + tire.c_ns_per_m * delta_rate_mps + friction + terms.static_extra_n(delta_m);
     match tire.contact {
         Contact::Bilateral => (f, true),
         Contact::Unilateral => {
@@ -118,7 +118,7 @@ mod tests {
     fn friction_needs_a_rate_scale() {
         let terms = TireTerms { friction_n: 20.0, ..TireTerms::default() };
         let err = terms.validate("tire_front").err().map(|e| e.to_string()).unwrap_or_default();
-        assert!(err.contains("tire_front.friction_v0_m_per_s"), "{err}");
+        assert!(err.contains("tire_front.friction_v0_mps"), "{err}");
         let Ok(mut model) = cano2024(Contact::Unilateral) else { return };
         model.tire_rear.terms.bump_stop_n_per_m = -1.0;
         let err = model.validate().err().map(|e| e.to_string()).unwrap_or_default();

@@ -36,16 +36,16 @@ pub fn output_names(model: &CompiledModel) -> Vec<String> {
     n
 }
 
-/// Road-to-output frequency response at `frequency_hz` for speed `speed_m_per_s`.
-pub fn road_response(model: &CompiledModel, speed_m_per_s: f64, frequency_hz: &[f64]) -> Result<Vec<Response>> {
-    require_positive("speed_m_per_s", speed_m_per_s)?;
+/// Road-to-output frequency response at `frequency_hz` for speed `speed_mps`.
+pub fn road_response(model: &CompiledModel, speed_mps: f64, frequency_hz: &[f64]) -> Result<Vec<Response>> {
+    require_positive("speed_mps", speed_mps)?;
     let idx: Vec<usize> = (0..MAX_DOF).filter(|&i| model.active[i]).collect();
     let n = idx.len();
     let (k, c) = model.linearised_matrices();
     let sub = |m: &crate::model::DofMatrix| DMatrix::from_fn(n, n, |r, col| Complex::new(m[(idx[r], idx[col])], 0.0));
     let (m_c, k_c, c_c) = (sub(&model.mass), sub(&k), sub(&c));
     let restrict = |v: &crate::model::DofVector| DVector::from_fn(n, |r, _| Complex::new(v[idx[r]], 0.0));
-    let delays = [0.0, model.spec.wheelbase_m() / speed_m_per_s];
+    let delays = [0.0, model.spec.wheelbase_m() / speed_mps];
     let mut out = Vec::with_capacity(frequency_hz.len());
     for (i, &f) in frequency_hz.iter().enumerate() {
         if !(f.is_finite() && f > 0.0) {

@@ -8,7 +8,7 @@
 //! ```text
 //! h_extra(x) = runout1_m sin(x/R + runout1_phase_rad) + runout2_m sin(2x/R + runout2_phase_rad)
 //! F_total    = (1 + stiffness_drift_per_s t) F_spring(d) + c d'
-//!            + friction_n tanh(d' / friction_v0_m_per_s) + cubic_n_per_m3 d³
+//!            + friction_n tanh(d' / friction_v0_mps) + cubic_n_per_m3 d³
 //!            + bump_stop_n_per_m max(0, d − bump_stop_gap_m)
 //! ```
 //!
@@ -16,7 +16,7 @@
 //! others are forces in the tyre's radial deflection, inside the contact law (a
 //! unilateral tyre still cannot pull). Per linear element (the compliant stem,
 //! the hands' vertical element), with e its deflection:
-//! `F = friction_n tanh(ė / friction_v0_m_per_s) + cubic_n_per_m3 e³`.
+//! `F = friction_n tanh(ė / friction_v0_mps) + cubic_n_per_m3 e³`.
 //!
 //! With every term zero each function here returns exactly what the baseline
 //! computes (the same expression, not a sum with zeros), so results stay
@@ -51,7 +51,7 @@ pub struct TireTerms {
     pub friction_n: f64,
     /// Rate scale of the friction's tanh, m/s (> 0 when `friction_n` != 0).
     #[serde(default, skip_serializing_if = "is_zero")]
-    pub friction_v0_m_per_s: f64,
+    pub friction_v0_mps: f64,
     /// Cubic hardening coefficient, N/m³.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub cubic_n_per_m3: f64,
@@ -74,7 +74,7 @@ pub struct ElementTerms {
     pub friction_n: f64,
     /// Rate scale of the friction's tanh, m/s (> 0 when `friction_n` != 0).
     #[serde(default, skip_serializing_if = "is_zero")]
-    pub friction_v0_m_per_s: f64,
+    pub friction_v0_mps: f64,
     /// Cubic hardening coefficient, N/m³.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub cubic_n_per_m3: f64,
@@ -82,9 +82,9 @@ pub struct ElementTerms {
 
 fn validate_friction(path: &str, friction_n: f64, v0: f64) -> Result<()> {
     require_non_negative(&format!("{path}.friction_n"), friction_n)?;
-    require_non_negative(&format!("{path}.friction_v0_m_per_s"), v0)?;
+    require_non_negative(&format!("{path}.friction_v0_mps"), v0)?;
     if friction_n != 0.0 && !(v0 > 0.0) {
-        return Err(Error::parameter(format!("{path}.friction_v0_m_per_s"), v0, format!("> 0 m/s when {path}.friction_n != 0")));
+        return Err(Error::parameter(format!("{path}.friction_v0_mps"), v0, format!("> 0 m/s when {path}.friction_n != 0")));
     }
     Ok(())
 }
@@ -120,19 +120,19 @@ impl TireTerms {
         ] {
             require_finite(&format!("{path}.{key}"), v)?;
         }
-        validate_friction(path, self.friction_n, self.friction_v0_m_per_s)?;
+        validate_friction(path, self.friction_n, self.friction_v0_mps)?;
         require_non_negative(&format!("{path}.bump_stop_n_per_m"), self.bump_stop_n_per_m)?;
         require_non_negative(&format!("{path}.bump_stop_gap_m"), self.bump_stop_gap_m)
     }
 
-    /// The runout's road height (m) and its rate (m/s) after rolling `distance_m` at `speed_m_per_s`.
+    /// The runout's road height (m) and its rate (m/s) after rolling `distance_m` at `speed_mps`.
     #[inline]
     #[must_use]
-    pub fn runout_m(&self, radius_m: f64, distance_m: f64, speed_m_per_s: f64) -> (f64, f64) {
+    pub fn runout_m(&self, radius_m: f64, distance_m: f64, speed_mps: f64) -> (f64, f64) {
         let a1 = distance_m / radius_m + self.runout1_phase_rad;
         let a2 = 2.0 * distance_m / radius_m + self.runout2_phase_rad;
         let h = self.runout1_m * a1.sin() + self.runout2_m * a2.sin();
-        let rate = speed_m_per_s / radius_m * (self.runout1_m * a1.cos() + 2.0 * self.runout2_m * a2.cos());
+        let rate = speed_mps / radius_m * (self.runout1_m * a1.cos() + 2.0 * self.runout2_m * a2.cos());
         (h, rate)
     }
 
@@ -159,24 +159,24 @@ impl ElementTerms {
     /// Range checks, naming `path.key`.
     pub fn validate(&self, path: &str) -> Result<()> {
         require_finite(&format!("{path}.cubic_n_per_m3"), self.cubic_n_per_m3)?;
-        validate_friction(path, self.friction_n, self.friction_v0_m_per_s)
+        validate_friction(path, self.friction_n, self.friction_v0_mps)
     }
 
-    /// Force in the element's deflection `e_m` at rate `e_rate_m_per_s`, N (resisting positive e).
+    /// Force in the element's deflection `e_m` at rate `e_rate_mps`, N (resisting positive e).
     #[inline]
     #[must_use]
-    pub fn force_n(&self, e_m: f64, e_rate_m_per_s: f64) -> f64 {
-        let friction = if self.friction_n == 0.0 { 0.0 } else { self.friction_n * (e_rate_m_per_s / self.friction_v0_m_per_s).tanh() };
+    pub fn force_n(&self, e_m: f64, e_rate_mps: f64) -> f64 {
+        let friction = if self.friction_n == 0.0 { 0.0 } else { self.friction_n * (e_rate_mps / self.friction_v0_mps).tanh() };
         friction + self.cubic_n_per_m3 * e_m * e_m * e_m
     }
 
-    /// The friction's small-motion damping `friction_n / friction_v0_m_per_s`, N·s/m.
+    /// The friction's small-motion damping `friction_n / friction_v0_mps`, N·s/m.
     #[must_use]
     pub fn linear_damping_ns_per_m(&self) -> f64 {
         if self.friction_n == 0.0 {
             0.0
         } else {
-            self.friction_n / self.friction_v0_m_per_s
+            self.friction_n / self.friction_v0_mps
         }
     }
 }

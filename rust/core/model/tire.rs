@@ -31,7 +31,7 @@ pub fn tangent_stiffness_n_per_m(law: &TireLaw, delta_m: f64) -> f64 {
 /// The arithmetic the radial force law is written in: one value (`f64`, the
 /// general loop) or several realisations at once (the lane kernel's vectors,
 /// `crate::sweep::lane::vector`), so both paths run the one law.
-pub trait TyreArith: Copy {
+pub trait TireArith: Copy {
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
     /// `self · b`.
@@ -45,7 +45,7 @@ pub trait TyreArith: Copy {
     fn push_only(f: Self, d: Self) -> Self;
 }
 
-impl TyreArith for f64 {
+impl TireArith for f64 {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         x
@@ -75,7 +75,7 @@ impl TyreArith for f64 {
 /// A tyre's force law as coefficients: `F = a1 δ + a2 δ|δ| + c δ̇` (linear
 /// tyres: a2 = 0), unilateral or not.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TyreCoeffs {
+pub struct TireCoeffs {
     /// Linear spring coefficient, N/m.
     pub a1: f64,
     /// Quadratic spring coefficient, N/m² (0 for a linear tyre).
@@ -86,7 +86,7 @@ pub struct TyreCoeffs {
     pub unilateral: bool,
 }
 
-impl TyreCoeffs {
+impl TireCoeffs {
     /// The coefficients of `tire`.
     #[must_use]
     pub fn of(tire: &Tire) -> Self {
@@ -103,7 +103,7 @@ impl TyreCoeffs {
     /// branch on it.
     #[inline(always)]
     #[must_use]
-    pub fn force<V: TyreArith, const QUAD: bool>(&self, d: V, dd: V) -> V {
+    pub fn force<V: TireArith, const QUAD: bool>(&self, d: V, dd: V) -> V {
         let a1d = V::splat(self.a1).mul(d);
         let spring = if QUAD { V::splat(self.a2).mul(d).mul_add(d.abs(), a1d) } else { a1d };
         let f = V::splat(self.c).mul_add(dd, spring);
@@ -119,11 +119,11 @@ impl TyreCoeffs {
 /// touches the road.
 #[must_use]
 #[inline]
-pub fn tire_force_n(tire: &Tire, delta_m: f64, delta_rate_m_per_s: f64) -> (f64, bool) {
-    let coeffs = TyreCoeffs::of(tire);
+pub fn tire_force_n(tire: &Tire, delta_m: f64, delta_rate_mps: f64) -> (f64, bool) {
+    let coeffs = TireCoeffs::of(tire);
     let f = match tire.law {
-        TireLaw::Linear { .. } => coeffs.force::<f64, false>(delta_m, delta_rate_m_per_s),
-        TireLaw::Quadratic { .. } => coeffs.force::<f64, true>(delta_m, delta_rate_m_per_s),
+        TireLaw::Linear { .. } => coeffs.force::<f64, false>(delta_m, delta_rate_mps),
+        TireLaw::Quadratic { .. } => coeffs.force::<f64, true>(delta_m, delta_rate_mps),
     };
     (f, !coeffs.unilateral || delta_m > 0.0)
 }

@@ -22,7 +22,7 @@ pub struct StudySpec {
     /// Tyre enveloping of each model's roads (`None`: point contact), one per model.
     pub envelopes: Vec<Option<EnvelopeSpec>>,
     /// Speeds, m/s.
-    pub speeds_m_per_s: Vec<f64>,
+    pub speeds_mps: Vec<f64>,
     /// Road, step, weighting, channels, road holding, settling and the path
     /// linear models take ([`McSettings::linear_path`]).
     pub settings: McSettings,
@@ -110,10 +110,10 @@ pub fn run_study(spec: &StudySpec, control: StudyControl<'_>) -> Result<StudyFig
     let settings = &spec.settings;
     let models =
         spec.models.iter().enumerate().map(|(i, m)| CompiledModel::new(m).map_err(|e| in_point(e, i))).collect::<Result<Vec<_>>>()?;
-    let n_speeds = spec.speeds_m_per_s.len();
+    let n_speeds = spec.speeds_mps.len();
     let mut runners = Vec::with_capacity(models.len() * n_speeds);
     for (i, model) in models.iter().enumerate() {
-        for &v in &spec.speeds_m_per_s {
+        for &v in &spec.speeds_mps {
             let runner = PointRunner::new(model, settings, v).map_err(|e| in_point(e, i))?;
             let runner = match &spec.envelopes[i] {
                 Some(envelope) => runner.with_envelope(envelope).map_err(|e| in_point(e, i))?,

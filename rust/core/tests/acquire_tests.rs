@@ -27,7 +27,7 @@ fn job(fs: f64, n_samples: usize) -> AcquireJob {
         model: 0,
         road: 0,
         dt_s: 1e-4,
-        speed_m_per_s: 5.3,
+        speed_mps: 5.3,
         front_start_x_m: 1.0,
         sample_rate_hz: fs,
         start_step: 7000,
@@ -38,7 +38,7 @@ fn job(fs: f64, n_samples: usize) -> AcquireJob {
 
 /// `simulate`'s acquired channels for the same run.
 fn reference(model: &CompiledModel, road: &Profile, j: &AcquireJob) -> Vec<Vec<f64>> {
-    let mut cfg = RunConfig::new(j.dt_s, j.start_step as f64 * j.dt_s + j.n_samples as f64 / j.sample_rate_hz + 0.002, j.speed_m_per_s);
+    let mut cfg = RunConfig::new(j.dt_s, j.start_step as f64 * j.dt_s + j.n_samples as f64 / j.sample_rate_hz + 0.002, j.speed_mps);
     cfg.front_start_x_m = j.front_start_x_m;
     cfg.output_every = 1000;
     cfg.acquisition = Some(Acquisition { sample_rate_hz: j.sample_rate_hz, start_step: j.start_step });
@@ -102,7 +102,7 @@ fn liftoff_falls_back_to_the_general_loop() {
     let road = block_profile(0.030);
     let spec = presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"));
     let model = compiled(&spec);
-    let j = AcquireJob { speed_m_per_s: 7.0, ..job(500.0, 800) };
+    let j = AcquireJob { speed_mps: 7.0, ..job(500.0, 800) };
     let want = reference(&model, &road, &j);
     let got = acquire(&model, &road, &j, true).unwrap_or_else(|e| panic!("{e}"));
     // Free fall (gravity removed: -9.81 m/s^2) is visible on the front hub.

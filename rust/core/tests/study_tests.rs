@@ -19,7 +19,7 @@ fn spec() -> StudySpec {
     StudySpec {
         envelopes: vec![None; models.len()],
         models,
-        speeds_m_per_s: vec![3.0, 6.0],
+        speeds_mps: vec![3.0, 6.0],
         settings: McSettings {
             road,
             seed: 3,
@@ -48,7 +48,7 @@ fn study_lays_out_each_runs_figures_by_the_table() {
     assert_eq!(per_channel + per_wheel, FIGURES.len());
     for (p, m) in spec.models.iter().enumerate() {
         let model = CompiledModel::new(m).unwrap_or_else(|e| panic!("{e}"));
-        for (s, &v) in spec.speeds_m_per_s.iter().enumerate() {
+        for (s, &v) in spec.speeds_mps.iter().enumerate() {
             let runner = PointRunner::new(&model, &spec.settings, v).unwrap_or_else(|e| panic!("{e}"));
             for r in 0..5 {
                 let k = (p * 2 + s) * 5 + r;

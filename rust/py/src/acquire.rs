@@ -14,7 +14,7 @@ use crate::convert::{from_json, vec_from_array};
 use crate::enter::run_detached;
 use crate::errors::{BindingError, ParameterError};
 
-/// One job as Python passes it: (model index, road index, dt_s, speed_m_per_s,
+/// One job as Python passes it: (model index, road index, dt_s, speed_mps,
 /// front_start_x_m, sample_rate_hz, start_step, n_samples).
 type JobTuple = (usize, usize, f64, f64, f64, f64, usize, usize);
 
@@ -59,12 +59,12 @@ fn acquire_batch_py<'py>(
     let jobs: Vec<AcquireJob> = jobs
         .into_iter()
         .enumerate()
-        .map(|(i, (model, road, dt_s, speed_m_per_s, front_start_x_m, sample_rate_hz, start_step, n_samples))| AcquireJob {
+        .map(|(i, (model, road, dt_s, speed_mps, front_start_x_m, sample_rate_hz, start_step, n_samples))| AcquireJob {
             sensor: sensors.as_ref().and_then(|s| s[i]).map(|(natural_hz, zeta)| SensorLowpass { natural_hz, zeta }),
             model,
             road,
             dt_s,
-            speed_m_per_s,
+            speed_mps,
             front_start_x_m,
             sample_rate_hz,
             start_step,

@@ -121,11 +121,11 @@ fn dof_vector(name: &str, values: Option<Vec<f64>>, model: &CompiledModel) -> Py
 /// Simulate one run; returns a dict with `t_s`, `channels`, `states`,
 /// `road_holding`, `n_steps`.
 #[pyfunction(name = "simulate")]
-#[pyo3(signature = (model_json, road_json, profile_x_m, profile_h_m, *, dt_s, duration_s, speed_m_per_s,
+#[pyo3(signature = (model_json, road_json, profile_x_m, profile_h_m, *, dt_s, duration_s, speed_mps,
                     front_start_x_m = 0.0, output_every = 1, record_states = false,
                     initial_displacement = None, initial_velocity = None,
                     acquisition_rate_hz = None, acquisition_start_step = 0,
-                    speed_profile_t_s = None, speed_profile_m_per_s = None, envelope_json = None))]
+                    speed_profile_t_s = None, speed_profile_mps = None, envelope_json = None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_py<'py>(
     py: Python<'py>,
@@ -135,7 +135,7 @@ fn simulate_py<'py>(
     profile_h_m: Option<PyReadonlyArray1<'py, f64>>,
     dt_s: f64,
     duration_s: f64,
-    speed_m_per_s: f64,
+    speed_mps: f64,
     front_start_x_m: f64,
     output_every: usize,
     record_states: bool,
@@ -144,21 +144,21 @@ fn simulate_py<'py>(
     acquisition_rate_hz: Option<f64>,
     acquisition_start_step: usize,
     speed_profile_t_s: Option<PyReadonlyArray1<'py, f64>>,
-    speed_profile_m_per_s: Option<PyReadonlyArray1<'py, f64>>,
+    speed_profile_mps: Option<PyReadonlyArray1<'py, f64>>,
     envelope_json: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = compile(model_json)?;
     let road = composite_road(road_json, profile_x_m, profile_h_m)?;
-    let speed_profile = match (speed_profile_t_s, speed_profile_m_per_s) {
+    let speed_profile = match (speed_profile_t_s, speed_profile_mps) {
         (Some(t), Some(v)) => Some(
-            SpeedProfile::new(vec_from_array("speed_profile_t_s", &t)?, vec_from_array("speed_profile_m_per_s", &v)?, front_start_x_m)
+            SpeedProfile::new(vec_from_array("speed_profile_t_s", &t)?, vec_from_array("speed_profile_mps", &v)?, front_start_x_m)
                 .map_err(BindingError)?,
         ),
         (None, None) => None,
         _ => {
             return Err(ParameterError::new_err((
-                "`speed_profile_t_s` and `speed_profile_m_per_s` must be given together".to_string(),
-                "speed_profile_m_per_s".to_string(),
+                "`speed_profile_t_s` and `speed_profile_mps` must be given together".to_string(),
+                "speed_profile_mps".to_string(),
                 "missing".to_string(),
                 "both or neither".to_string(),
             )))
@@ -167,7 +167,7 @@ fn simulate_py<'py>(
     let cfg = RunConfig {
         dt_s,
         duration_s,
-        speed_m_per_s,
+        speed_mps,
         front_start_x_m,
         speed_profile,
         output_every,
@@ -226,12 +226,12 @@ fn apparent_mass_py<'py>(py: Python<'py>, rider_json: &str, frequency_hz: PyRead
 fn frequency_response_py<'py>(
     py: Python<'py>,
     model_json: &str,
-    speed_m_per_s: f64,
+    speed_mps: f64,
     frequency_hz: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = compile(model_json)?;
     let f = vec_from_array("frequency_hz", &frequency_hz)?;
-    let responses = road_response(&model, speed_m_per_s, &f).map_err(BindingError)?;
+    let responses = road_response(&model, speed_mps, &f).map_err(BindingError)?;
     let d = PyDict::new(py);
     for (j, name) in output_names(&model).into_iter().enumerate() {
         let re: Vec<f64> = responses.iter().map(|r| r.values[j].re).collect();

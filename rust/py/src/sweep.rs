@@ -70,7 +70,7 @@ fn envelopes(one: Option<&str>, per_model: Option<Vec<Option<String>>>, n_models
 /// Run R realisations × P models × S speeds; returns flat arrays in
 /// (point, speed, realisation) order plus per-task error messages.
 #[pyfunction(name = "monte_carlo")]
-#[pyo3(signature = (models_json, road_json, *, seed, speeds_m_per_s, n_realisations, length_m, dt_s,
+#[pyo3(signature = (models_json, road_json, *, seed, speeds_mps, n_realisations, length_m, dt_s,
                     weighting = "Wk", channels = None, integration_time_s = 1.0, n_threads = None,
                     chunk = 64, allow_linear_path = true, progress = None, realisation_offset = 0, settle_s = 0.0,
                     road_holding = true, envelope_json = None, envelopes_json = None))]
@@ -80,7 +80,7 @@ fn monte_carlo_py<'py>(
     models_json: Vec<String>,
     road_json: &str,
     seed: u64,
-    speeds_m_per_s: Vec<f64>,
+    speeds_mps: Vec<f64>,
     n_realisations: u64,
     length_m: f64,
     dt_s: f64,
@@ -103,7 +103,7 @@ fn monte_carlo_py<'py>(
     let spec = StudySpec {
         envelopes: envelopes(envelope_json, envelopes_json, models.len())?,
         models,
-        speeds_m_per_s,
+        speeds_mps,
         settings: McSettings {
             road: from_json::<Iso8608Spec>("road", road_json)?,
             seed,

@@ -345,10 +345,10 @@ def test_fit_recovers_speed_and_stiffness(truth_runs, tmp_path: Path) -> None:
 # ------------------------------------------------------------------------------- implied tyre forces
 
 
-def test_implied_tyre_forces_follow_newton(tmp_path: Path) -> None:
+def test_implied_tire_forces_follow_newton(tmp_path: Path) -> None:
     """The forces the accelerations imply through the model equal the core's simulated tyre forces."""
     from escooter_rs.diagnosis.spectral.descriptors import prepare
-    from escooter_rs.diagnosis.spectral.nonlinear import implied_tyre_forces
+    from escooter_rs.diagnosis.spectral.nonlinear import implied_tire_forces
 
     b = nominal_baseline(80.0)
     b["tire_front"]["contact"] = b["tire_rear"]["contact"] = "bilateral"
@@ -372,7 +372,7 @@ def test_implied_tyre_forces_follow_newton(tmp_path: Path) -> None:
     )
     case = load_case(write_case(tmp_path / "forces", b, [(y, v * 3.6, fs)]))
     S = prepare(case.runs[0])
-    F = implied_tyre_forces(case.runs[0], S, Variant(model), v)
+    F = implied_tire_forces(case.runs[0], S, Variant(model), v)
     for k, ch in (("front", "front_tire_force_n"), ("rear", "rear_tire_force_n")):
         want = np.interp(F.t_s + 3.0, run.t_s, run[ch])
         dev = want - F.static_n[k]

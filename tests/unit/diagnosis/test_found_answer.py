@@ -28,7 +28,7 @@ def _d(effects, found=(), library=()):
 
 def test_headline_names_every_found_term_and_the_library_effect_beside_them() -> None:
     found = [
-        {"name": "dry_friction", "family": "tyre_dry_friction", "where": "front_tyre", "depends_on": "deflection_rate"}
+        {"name": "dry_friction", "family": "tire_dry_friction", "where": "front_tyre", "depends_on": "deflection_rate"}
     ]
     text = headline(_d(["unexplained"], found, ["hand_arm_coupling"]), "numerics")
     assert "dry_friction at front_tyre" in text and "hand_arm_coupling" in text and "unexplained" in text

@@ -179,8 +179,8 @@ def test_runout_parts_give_amplitude_and_phase(a1: float, phi1: float, a2: float
 
 
 def test_friction_sets_its_regularising_speed() -> None:
-    v = model_values(BY_FAMILY["tyre_dry_friction"], "rear_tyre", {"friction_n": 30.0})
-    assert v == {"tire_rear.friction_n": 30.0, "tire_rear.friction_v0_m_per_s": 0.01}
+    v = model_values(BY_FAMILY["tire_dry_friction"], "rear_tyre", {"friction_n": 30.0})
+    assert v == {"tire_rear.friction_n": 30.0, "tire_rear.friction_v0_mps": 0.01}
 
 
 def test_regression_screen_finds_a_misplaced_sensor() -> None:
@@ -222,7 +222,7 @@ def test_every_family_speaks_format_md() -> None:
     for fam in FAMILIES:
         assert fam.depends_on in FORMAT_DEPENDS, fam.name
         for place in fam.places:
-            assert place in FORMAT_WHERE or place in ("tyres", "sensor:*"), (fam.name, place)
+            assert place in FORMAT_WHERE or place in ("tires", "sensor:*"), (fam.name, place)
 
 
 def test_found_entries_have_format_md_keys() -> None:
@@ -230,7 +230,7 @@ def test_found_entries_have_format_md_keys() -> None:
     numbers."""
     _, _, _, sim = _rigid_frame()
     case = _case(sim)
-    t = next(t for t in terms(case) if t.name == "tyre_dry_friction@tyres")
+    t = next(t for t in terms(case) if t.name == "tire_dry_friction@tires")
     names = [q.name for q in t.effect.params]
     params = {names[0]: 42.0, names[1]: 0.5}
     sigma = {names[0]: 3.0, names[1]: 2.0}
@@ -394,7 +394,7 @@ def test_element_friction_is_offered_only_at_elements_the_baseline_has() -> None
     ):
         t = made[place]
         v = t.effect.extend(model, {t.effect.params[0].name: 25.0})
-        assert v.model.get(key) == 25.0 and v.model.get(key.replace("friction_n", "friction_v0_m_per_s")) == 0.01
+        assert v.model.get(key) == 25.0 and v.model.get(key.replace("friction_n", "friction_v0_mps")) == 0.01
         others = [
             k
             for _, k in (

@@ -18,7 +18,7 @@ PRESETS = {
     "cano2024": lambda: es.preset("cano2024"),
     "seed000": lambda: es.preset("seed000", rider_mass_kg=75.0, pressure_bar=2.5),
 }
-V_MS = 19 / 3.6
+V_MPS = 19 / 3.6
 
 
 def test_steiner_conversion_of_seed001_table5() -> None:
@@ -68,9 +68,9 @@ def test_assembled_matrices_match_reference_forces(name: str) -> None:
 def _reference_channels(ref: RefModel, road, t_s: np.ndarray, sol) -> dict[str, np.ndarray]:
     out = {"deck_az": [], "front_hub_az": [], "rear_hub_az": []}
     for k, t in enumerate(t_s):
-        hf, sf = road(V_MS * t)
-        hr, sr = road(V_MS * t - ref.wheelbase)
-        acc = ref.accelerations(sol.y[:, k], (hf, sf * V_MS, hr, sr * V_MS))
+        hf, sf = road(V_MPS * t)
+        hr, sr = road(V_MPS * t - ref.wheelbase)
+        acc = ref.accelerations(sol.y[:, k], (hf, sf * V_MPS, hr, sr * V_MPS))
         out["deck_az"].append(acc @ ref.deck_row())
         out["front_hub_az"].append(acc @ ref.hub_row(True))
         out["rear_hub_az"].append(acc @ ref.hub_row(False))
@@ -102,7 +102,7 @@ def test_obstacle_pass_agrees_with_independent_solve_ivp(name: str, obstacle: st
     core_road, ref_road, dt, tol = OBSTACLES[obstacle]
     run = es.simulate(model, core_road, speed_kmh=19, duration_s=0.5, dt_s=dt, output_dt_s=1e-3, record_states=True)
     ref = RefModel(model.to_dict())
-    sol = solve(ref, ref_road, run.t_s, V_MS, max_step=5e-5)
+    sol = solve(ref, ref_road, run.t_s, V_MPS, max_step=5e-5)
     assert sol.status == 0
     expected = _reference_channels(ref, ref_road, run.t_s, sol)
     for ch, want in expected.items():
@@ -290,13 +290,13 @@ def test_rear_input_is_front_input_delayed_by_wheelbase() -> None:
     run = es.simulate(
         es.preset("cano2024"), es.obstacle("A"), speed_kmh=19, duration_s=1.2, dt_s=1e-4, output_dt_s=1e-4
     )
-    delay_s = 0.79 / V_MS
+    delay_s = 0.79 / V_MPS
     k = int(round(delay_s / 1e-4))
     np.testing.assert_allclose(
-        run["rear_road_h_m"][k:], run["front_road_h_m"][:-k], atol=1e-3 * 0.01 + 1e-12 + 0.01 * 1e-4 * V_MS / 0.0005
+        run["rear_road_h_m"][k:], run["front_road_h_m"][:-k], atol=1e-3 * 0.01 + 1e-12 + 0.01 * 1e-4 * V_MPS / 0.0005
     )
     t_front = run.t_s[np.argmax(run["front_road_h_m"] > 0)]
-    assert t_front == pytest.approx(es.road.OBSTACLE_DEFAULT_X_M / V_MS, abs=2e-4)
+    assert t_front == pytest.approx(es.road.OBSTACLE_DEFAULT_X_M / V_MPS, abs=2e-4)
     assert t_front == pytest.approx(0.81, abs=0.005)  # seed 000: front wheel meets the obstacle at about 0.81 s
 
 

@@ -19,7 +19,7 @@ from escooter_rs.model_file import load_model, save_model
 from reference.model_ref import RefModel, sine_bump_road, solve
 
 SPEED_KMH = 18.0
-V_MS = SPEED_KMH / 3.6
+V_MPS = SPEED_KMH / 3.6
 BUMP = es.Obstacle("sine_bump", {"start_x_m": 0.4, "length_m": 0.3, "height_m": 0.01})
 REF_BUMP = sine_bump_road(0.4, 0.3, 0.01)
 
@@ -48,9 +48,9 @@ TERMS: dict[str, tuple[object, dict[str, float], object]] = {
         _cano,
         {
             "tire_front.friction_n": 40.0,
-            "tire_front.friction_v0_m_per_s": 0.01,
+            "tire_front.friction_v0_mps": 0.01,
             "tire_rear.friction_n": 40.0,
-            "tire_rear.friction_v0_m_per_s": 0.01,
+            "tire_rear.friction_v0_mps": 0.01,
         },
         BUMP,
     ),
@@ -59,14 +59,14 @@ TERMS: dict[str, tuple[object, dict[str, float], object]] = {
     "drift_front": (_cano, {"tire_front.stiffness_drift_per_s": -0.6}, BUMP),
     "legs_friction": (
         lambda: es.preset("seed000"),
-        {"rider.friction_n": 30.0, "rider.friction_v0_m_per_s": 0.01},
+        {"rider.friction_n": 30.0, "rider.friction_v0_mps": 0.01},
         BUMP,
     ),
     "hands_friction": (
         lambda: es.preset("seed000"),
         {
             "rider.hand_arm.friction_n": 15.0,
-            "rider.hand_arm.friction_v0_m_per_s": 0.02,
+            "rider.hand_arm.friction_v0_mps": 0.02,
             "rider.hand_arm.cubic_n_per_m3": 2e7,
         },
         BUMP,
@@ -90,11 +90,11 @@ def test_each_term_agrees_with_the_independent_reference(name: str) -> None:
     ref_road = REF_BUMP if road is not None else (lambda x: (0.0, 0.0))
     # Both start at rest in static equilibrium on what the tyres see at t = 0 (a runout lifts it).
     n = ref.n
-    hf, _, hr, _ = ref.road_inputs(ref_road, 0.0, V_MS, 0.0)
+    hf, _, hr, _ = ref.road_inputs(ref_road, 0.0, V_MPS, 0.0)
     q0 = np.zeros(n)
     if hf or hr:
         q0 = root(lambda q: ref.forces(q, np.zeros(n), (hf, 0.0, hr, 0.0))[0], q0, method="lm", tol=1e-15).x
-    sol = solve(ref, ref_road, run.t_s, V_MS, y0=np.concatenate([q0, np.zeros(n)]), max_step=5e-5)
+    sol = solve(ref, ref_road, run.t_s, V_MPS, y0=np.concatenate([q0, np.zeros(n)]), max_step=5e-5)
     assert sol.status == 0
     base = es.simulate(
         _baseline_of(model), road, speed_kmh=SPEED_KMH, duration_s=0.6, dt_s=5e-5, output_dt_s=1e-3, record_states=True
@@ -154,7 +154,7 @@ def test_batch_acquisition_sees_the_terms_as_the_one_run_loop_does() -> None:
             "tire_front.runout2_m": 0.4e-3,
             "tire_front.runout2_phase_rad": 0.3,
             "tire_rear.friction_n": 25.0,
-            "tire_rear.friction_v0_m_per_s": 0.005,
+            "tire_rear.friction_v0_mps": 0.005,
         }
     )
     x = np.linspace(-2.0, 10.0, 12001)
@@ -169,7 +169,9 @@ def test_batch_acquisition_sees_the_terms_as_the_one_run_loop_does() -> None:
         return {c: run.acquired[c][:n] for c in _core.SENSOR_CHANNELS}
 
     batch = _core.acquire_batch(
-        [base.to_json(), model.to_json()], [(x, h)], [(0, 0, dt, V_MS, 0.0, fs, 0, n), (1, 0, dt, V_MS, 0.0, fs, 0, n)]
+        [base.to_json(), model.to_json()],
+        [(x, h)],
+        [(0, 0, dt, V_MPS, 0.0, fs, 0, n), (1, 0, dt, V_MPS, 0.0, fs, 0, n)],
     )
     want_base, want = one_run(base), one_run(model)
     for c, name in enumerate(_core.SENSOR_CHANNELS):
@@ -185,10 +187,10 @@ def test_batch_acquisition_sees_the_terms_as_the_one_run_loop_does() -> None:
 @pytest.mark.parametrize(
     ("values", "key"),
     [
-        ({"tire_front.friction_n": 20.0}, "tire_front.friction_v0_m_per_s"),
+        ({"tire_front.friction_n": 20.0}, "tire_front.friction_v0_mps"),
         ({"tire_rear.bump_stop_n_per_m": -1.0}, "tire_rear.bump_stop_n_per_m"),
         ({"tire_rear.bump_stop_gap_m": -1e-3}, "tire_rear.bump_stop_gap_m"),
-        ({"tire_front.friction_n": -5.0, "tire_front.friction_v0_m_per_s": 0.01}, "tire_front.friction_n"),
+        ({"tire_front.friction_n": -5.0, "tire_front.friction_v0_mps": 0.01}, "tire_front.friction_n"),
         ({"front_wheel.radius_m": 0.0}, "front_wheel.radius_m"),
     ],
 )
@@ -208,7 +210,7 @@ def test_terms_survive_a_model_file(tmp_path) -> None:  # noqa: ANN001
             "tire_front.runout1_m": 3e-4,
             "front_wheel.radius_m": 0.127,
             "rider.hand_arm.friction_n": 5.0,
-            "rider.hand_arm.friction_v0_m_per_s": 0.01,
+            "rider.hand_arm.friction_v0_mps": 0.01,
         }
     )
     for suffix in (".toml", ".json"):

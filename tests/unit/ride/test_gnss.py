@@ -32,7 +32,7 @@ def test_reads_the_loggers_layout_and_drops_fixes_without_a_position(tmp_path):
     # ns on the boot clock -> s, same clock (no epoch, no offset).
     assert g.t_s[0] == pytest.approx(687910.168744143, abs=1e-6)
     np.testing.assert_allclose(np.diff(g.t_s), [3.0, 1.0], atol=1e-6)
-    np.testing.assert_allclose(g.speed_ms, [0.18, 0.58, 1.5])
+    np.testing.assert_allclose(g.speed_mps, [0.18, 0.58, 1.5])
     assert g.has_speed
     assert any("2 of 5 GNSS fixes have no position" in n for n in g.notes)
 
@@ -41,7 +41,7 @@ def test_speed_in_kmh_is_converted(tmp_path):
     p = tmp_path / "g.csv"
     p.write_text("time [s],lat,lon,speed [km/h]\n0,40,-111,36\n1,40.0001,-111,36\n")
     g = read_gnss(p)
-    np.testing.assert_allclose(g.speed_ms, [10.0, 10.0])
+    np.testing.assert_allclose(g.speed_mps, [10.0, 10.0])
     np.testing.assert_allclose(g.t_s, [0.0, 1.0])
 
 

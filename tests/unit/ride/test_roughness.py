@@ -8,7 +8,7 @@ import pytest
 
 import escooter_rs as es
 from escooter_rs.ride.roughness import estimate_roughness, response_curve
-from escooter_rs.sweep.spectral import spectral_a_w, spectral_tyre_forces
+from escooter_rs.sweep.spectral import spectral_a_w, spectral_tire_forces
 
 SPEEDS = (4.0, 5.0, 6.0, 7.0, 8.0)
 
@@ -72,9 +72,9 @@ def test_equivalent_bandwidth_lies_between_one_line_spacing_and_the_band():
 
 
 def test_liftoff_caveat_where_the_wheels_would_leave_the_road(curve, model):
-    # Class E at 8 km/h: the linearised tyre force falls below zero often (spectral_tyre_forces says so).
+    # Class E at 8 km/h: the linearised tyre force falls below zero often (spectral_tire_forces says so).
     road = es.Iso8608Road("E")
-    p = max(t["liftoff_probability"] for t in spectral_tyre_forces(model, road, 8.0).values())
+    p = max(t["liftoff_probability"] for t in spectral_tire_forces(model, road, 8.0).values())
     assert p > 1e-3
     a = spectral_a_w(model, road, 8.0, channels=("deck_az",))["deck_az"]
     est = estimate_roughness(_segments([a, 0.05], [8.0, 5.0]), curve)

@@ -19,11 +19,11 @@ def test_edges_every_width_and_a_short_last_piece_joins_the_one_before():
     np.testing.assert_allclose(segment_edges(np.linspace(0, 115, 1151), 20.0), [0, 20, 40, 60, 80, 100, 115])
 
 
-def _straight_track(t0: float, duration_s: float, speed_ms: float) -> Track:
+def _straight_track(t0: float, duration_s: float, speed_mps: float) -> Track:
     t = t0 + np.arange(0.0, duration_s + 1e-9, 1.0)
-    s = speed_ms * (t - t0)
+    s = speed_mps * (t - t0)
     lat = 40.0 + np.degrees(s / EARTH_RADIUS_M)
-    return Track(t, s, np.full_like(t, speed_ms), lat, np.full_like(t, -111.0), "speed")
+    return Track(t, s, np.full_like(t, speed_mps), lat, np.full_like(t, -111.0), "speed")
 
 
 @pytest.fixture(scope="module")

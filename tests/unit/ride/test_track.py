@@ -35,7 +35,7 @@ def test_distance_from_the_speed_and_from_the_positions():
     assert tr.distance_from == "speed" and tr.s_m[-1] == pytest.approx(50.0, rel=1e-12)
     tp = track_of(_gnss(t, lat, np.full_like(t, -111.0), None))
     assert tp.distance_from == "positions" and tp.s_m[-1] == pytest.approx(50.0, rel=1e-9)
-    np.testing.assert_allclose(tp.speed_ms, 5.0, rtol=1e-9)
+    np.testing.assert_allclose(tp.speed_mps, 5.0, rtol=1e-9)
     # Between fixes: linear in time.
     s, v, la, lo = tr.at([2.5])
     assert s[0] == pytest.approx(12.5) and la[0] == pytest.approx((lat[2] + lat[3]) / 2)

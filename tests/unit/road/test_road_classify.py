@@ -9,7 +9,7 @@ import pytest
 
 import escooter_rs as es
 from escooter_rs.cli.main import main
-from escooter_rs.road.analysis import GOLDEN_CAR, IRI_BASE_M, IRI_SPEED_MS, classify_profile, iri
+from escooter_rs.road.analysis import GOLDEN_CAR, IRI_BASE_M, IRI_SPEED_MPS, classify_profile, iri
 
 pytest.importorskip("scipy")
 
@@ -17,7 +17,7 @@ pytest.importorskip("scipy")
 def _golden_car_relative_gain(wavelength_m: float) -> float:
     """|Z_s − Z_u| / |Y| of the Golden Car at 80 km/h, from its two equations of motion (complex arithmetic)."""
     k1, k2, c, mu = GOLDEN_CAR["k1"], GOLDEN_CAR["k2"], GOLDEN_CAR["c"], GOLDEN_CAR["mu"]
-    w = 2 * np.pi * IRI_SPEED_MS / wavelength_m
+    w = 2 * np.pi * IRI_SPEED_MPS / wavelength_m
     s = 1j * w
     # s² z_s + c s (z_s − z_u) + k2 (z_s − z_u) = 0;  mu s² z_u − c s (z_s − z_u) − k2 (z_s − z_u) + k1 (z_u − y) = 0
     m = np.array([[s**2 + c * s + k2, -(c * s + k2)], [-(c * s + k2), mu * s**2 + c * s + k2 + k1]])
@@ -31,7 +31,7 @@ def test_iri_of_a_sine_equals_the_golden_car_steady_state(wavelength_m: float) -
     x = np.arange(0, 2000.0, 0.05)
     a = 0.002
     h = a * np.sin(2 * np.pi * x / wavelength_m)
-    w = 2 * np.pi * IRI_SPEED_MS / wavelength_m
+    w = 2 * np.pi * IRI_SPEED_MPS / wavelength_m
     expect = (
         2
         / np.pi
@@ -39,7 +39,7 @@ def test_iri_of_a_sine_equals_the_golden_car_steady_state(wavelength_m: float) -
         * _golden_car_relative_gain(wavelength_m)
         * a
         * np.sinc(IRI_BASE_M / wavelength_m)
-        / IRI_SPEED_MS
+        / IRI_SPEED_MPS
         * 1000
     )
     assert iri(x, h) == pytest.approx(expect, rel=0.015)

@@ -79,7 +79,7 @@ def test_long_step_final_rise_and_flat_invariance() -> None:
     np.testing.assert_allclose(r1["deck_az"], r0["deck_az"], atol=1e-12)
 
 
-def test_simulate_feeds_each_tyre_its_own_effective_road() -> None:
+def test_simulate_feeds_each_tire_its_own_effective_road() -> None:
     road = es.Iso8608Road("C", omega_max_rad_per_m=40 * np.pi).to_road(seed=1)
     r = es.simulate(MODEL, road, speed_kmh=12, duration_s=1.0, envelope=True, output_dt_s=1e-3)
     env = enveloped_road(MODEL, road, -1.0, 4.0)

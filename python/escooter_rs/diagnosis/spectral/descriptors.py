@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..._validate import kmh_to_ms
+from ..._validate import kmh_to_mps
 from ...errors import RecordingFormatError
 from ..case import Run
 from ..rules import DEFAULT_RULES, SpectralRules
@@ -200,7 +200,7 @@ def analysed_band(run: Run, rules: SpectralRules = DEFAULT_RULES.spectral) -> tu
     """(low, high) Hz of a run's analysed band: the road's spatial band at the nominal speed, within the sensor's."""
     st = run.road_statistics
     assert st is not None
-    v = kmh_to_ms(run.speed_kmh)
+    v = kmh_to_mps(run.speed_kmh)
     top = min(rules.band_top_share * v * st.band_cycle_per_m[1], rules.max_band_hz, 0.4 * run.sample_rate_hz)
     low = max(rules.f_low_hz, 1.03 * v * st.band_cycle_per_m[0])
     return low, top
@@ -337,7 +337,7 @@ def prepare(run: Run, rules: SpectralRules = DEFAULT_RULES.spectral, exclude: np
         chans,
         fs,
         n,
-        kmh_to_ms(run.speed_kmh),
+        kmh_to_mps(run.speed_kmh),
         (lo, hi),
         npad,
         n_dec,

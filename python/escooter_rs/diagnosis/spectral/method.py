@@ -27,7 +27,7 @@ from ..selection import SelectedModel
 from .descriptors import RunSpectra
 from .fit import Problem, SpectralFit, fit_from_starts, validate
 from .identifiability import EVIDENCE, FITTED, Identifiability
-from .nonlinear import TyreForces
+from .nonlinear import TireForces
 from .pairs import best_pair, cheapest, fit_joint, fit_on_top, noise_corrected_gain, passes
 
 log = logging.getLogger(__name__)
@@ -58,7 +58,7 @@ def _starts(effect: Effect, *bases: dict[str, float]) -> list[dict[str, float]]:
     return [dict(b, **s) for s in (list(effect.starts) or [{}]) for b in bases]
 
 
-def liftoff_evidence(forces: dict[str, TyreForces], rules: SpectralRules) -> dict[str, Any]:
+def liftoff_evidence(forces: dict[str, TireForces], rules: SpectralRules) -> dict[str, Any]:
     """Per run: seconds each tyre's implied force spends below ``tension_share_of_load`` x its static load."""
     return {
         r: {k: round(v, 3) for k, v in t.unloaded_s(rules.tension_share_of_load).items()} for r, t in forces.items()
@@ -109,7 +109,7 @@ class SpectralMethod:
                 self.fits[e.name] = f
 
     def _candidate(
-        self, e: Effect, idf: Identifiability, prior_rank: int, forces: dict[str, TyreForces]
+        self, e: Effect, idf: Identifiability, prior_rank: int, forces: dict[str, TireForces]
     ) -> tuple[Candidate | None, SpectralFit | None]:
         """One library effect as a candidate: judged on the implied tyre forces, reported as not testable, or
         fitted on the descriptor; (the candidate, its fit), either None where it has none (a fit that failed:

@@ -35,7 +35,7 @@ FORCE_TAPER_HZ = 1.0
 
 
 @dataclass
-class TyreForces:
+class TireForces:
     run_id: str
     t_s: np.ndarray
     force_n: dict[str, np.ndarray]
@@ -51,9 +51,9 @@ class TyreForces:
         return {k: float(np.min(f) / self.static_n[k]) for k, f in self.force_n.items()}
 
 
-def implied_tyre_forces(
+def implied_tire_forces(
     run: Run, S: RunSpectra, variant: Variant, speed_mps: float, rules: SpectralRules = DEFAULT_RULES.spectral
-) -> TyreForces:
+) -> TireForces:
     """The tyre forces the recordings imply through the (linear) model, over the run's kept window."""
     fs, n = S.fs, S.n
     y = np.array([run.channels[c] for c in S.channels]) - S.bias[:, None]
@@ -75,7 +75,7 @@ def implied_tyre_forces(
     L = int(round(rules.trim_s * fs))
     static = variant.model.info().static_load_n
     t = np.arange(L, n - L) / fs
-    return TyreForces(
+    return TireForces(
         run.id,
         t,
         {"front": static[0] + dF[0, L : n - L], "rear": static[1] + dF[1, L : n - L]},
@@ -83,7 +83,7 @@ def implied_tyre_forces(
     )
 
 
-def unloading_mask(forces: TyreForces, n: int, fs: float, rules: SpectralRules = DEFAULT_RULES.spectral) -> np.ndarray:
+def unloading_mask(forces: TireForces, n: int, fs: float, rules: SpectralRules = DEFAULT_RULES.spectral) -> np.ndarray:
     """One flag per recorded sample: within ``unload_guard_s`` of a tyre's implied force below ``unload_share`` x
     static."""
     low = np.zeros(n, dtype=bool)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ..._validate import ms_to_kmh
+from ..._validate import mps_to_kmh
 from ..case import Case
 from ..effects import BY_NAME, LIBRARY, Effect
 from ..params import baseline_params
@@ -28,7 +28,7 @@ from .fit import Problem, SpectralFit, fit_from_starts, validate
 from .identifiability import EVIDENCE, FITTED, Identifiability, identifiability
 from .locate import locate_spectral
 from .method import SpectralMethod, rms
-from .nonlinear import TyreForces, implied_tyre_forces, unloading_mask
+from .nonlinear import TireForces, implied_tire_forces, unloading_mask
 from .road_level import RoadLevel, road_level
 
 METHOD = "spectral: leave-one-channel-out transmissibility residual (roads not measured)"
@@ -56,7 +56,7 @@ class SpectralDiagnosis:
     noise_floor: dict[str, dict[str, float]]
     explanation: str
     identifiability: list[Identifiability]
-    tyre_forces: dict[str, TyreForces]
+    tire_forces: dict[str, TireForces]
     road_levels: dict[str, RoadLevel]
     spectra: dict[str, RunSpectra] = field(repr=False, default_factory=dict)
     final_effects: list[Effect] = field(repr=False, default_factory=list)
@@ -90,7 +90,7 @@ class SpectralDiagnosis:
                 "params": {k: round(v, 5) for k, v in f.params.items()},
                 "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
                 "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
-                "time_base": {r: {"speed_kmh": round(ms_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()},
+                "time_base": {r: {"speed_kmh": round(mps_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()},
             }
 
         return {
@@ -126,8 +126,8 @@ class SpectralDiagnosis:
             "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
             "nonlinearity": {
                 r: {
-                    "tyre_force_min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
-                    "tyre_unloaded_s": {
+                    "tire_force_min_share_of_static": {k: round(v, 3) for k, v in t.min_share().items()},
+                    "tire_unloaded_s": {
                         k: round(v, 3) for k, v in t.unloaded_s(self.rules.tension_share_of_load).items()
                     },
                     "left_out_of_descriptor_s": round(self.spectra[r].excluded_s, 2),
@@ -136,7 +136,7 @@ class SpectralDiagnosis:
                         c: round(float(x), 2) for c, x in zip(self.spectra[r].channels, self.spectra[r].harmonic_ratio)
                     },
                 }
-                for r, t in self.tyre_forces.items()
+                for r, t in self.tire_forces.items()
             },
         }
 
@@ -178,7 +178,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = DEFAULT_RULES.spec
     )
     applicable = [e for e in LIBRARY if e.applies(case.model)]
     ident = {e.name: identifiability(case.model, e) for e in applicable}
-    forces = {r.id: implied_tyre_forces(r, spectra[r.id], recal_variant, recal.speeds[r.id], rules) for r in runs}
+    forces = {r.id: implied_tire_forces(r, spectra[r.id], recal_variant, recal.speeds[r.id], rules) for r in runs}
     # --- selection (docs/diagnosis.md, "Roads nobody measured": the time-domain rule on the descriptor) ---
     noise_level = rules.floor_ratio * floor_rms
     floor_level = max(noise_level, rules.abs_floor_nrmse)
@@ -349,7 +349,7 @@ def _prepare_masked(
     spectra, warns, usable = {}, [], {}
     for r in runs:
         S = prepare(r, rules)
-        forces = implied_tyre_forces(r, S, variant, S.nominal_speed_mps, rules)
+        forces = implied_tire_forces(r, S, variant, S.nominal_speed_mps, rules)
         mask = unloading_mask(forces, S.n, S.fs, rules)
         usable[r.id] = True
         if mask.any():

@@ -139,7 +139,7 @@ fn sos_phasors(sections: &[Biquad], omega: f64, x: C64) -> (Vec<[C64; 2]>, C64) 
 
 impl<const N: usize> HarmonicPlan<N> {
     /// Plan for `count` step points of runs whose front contact starts at
-    /// `front_start_x_m` and moves at `speed_m_per_s`, rear `wheelbase_m` behind;
+    /// `front_start_x_m` and moves at `speed_mps`, rear `wheelbase_m` behind;
     /// `sections` the digital weighting applied to the vertical sensors
     /// `channels` (indices into `lin.c`); tire forces too if `with_forces`.
     /// `None` when a line resonates with the map (|z| = 1 eigenvalue:
@@ -151,7 +151,7 @@ impl<const N: usize> HarmonicPlan<N> {
         sections: &[Biquad],
         channels: &[usize],
         omega_line_rad_per_m: &[f64],
-        speed_m_per_s: f64,
+        speed_mps: f64,
         dt_s: f64,
         front_start_x_m: f64,
         wheelbase_m: f64,
@@ -159,7 +159,7 @@ impl<const N: usize> HarmonicPlan<N> {
         with_forces: bool,
     ) -> Option<Self> {
         let n_lines = omega_line_rad_per_m.len();
-        let step_m = speed_m_per_s * dt_s;
+        let step_m = speed_mps * dt_s;
         let omega0 = omega_line_rad_per_m.first().map_or(0.0, |w| w * step_m);
         // The lines are uniformly spaced; the spacing from the ends (round-off
         // of one line over N − 1 gaps, not of one gap times N).
@@ -176,7 +176,7 @@ impl<const N: usize> HarmonicPlan<N> {
             let w = big_omega * step_m;
             let z = C64::from_polar(1.0, w);
             let delay = C64::from_polar(1.0, -big_omega * wheelbase_m);
-            let rate = C64::new(0.0, big_omega * speed_m_per_s);
+            let rate = C64::new(0.0, big_omega * speed_mps);
             let u = SVector::<C64, N_INPUTS>::from_column_slice(&[C64::new(1.0, 0.0), rate, delay, rate * delay]);
             let rhs = (g[0] + g[1] * C64::from_polar(1.0, 0.5 * w) + g[2] * z) * u;
             // Plan-time only: a dynamic LU (const-generic LU needs typenum bounds).
@@ -246,20 +246,20 @@ impl<const N: usize> HarmonicPlan<N> {
     /// Expected number of times a tire's steady-state force deviation falls
     /// to minus its static load (where a unilateral wheel lifts) over a run of
     /// `duration_s`, for the road's line amplitudes `amplitude_m` at
-    /// `speed_m_per_s`, by Rice's formula for a Gaussian process:
+    /// `speed_mps`, by Rice's formula for a Gaussian process:
     /// `ν = T/(2π) · σ_Ḟ/σ_F · exp(−F_s²/(2σ_F²))` with `σ_F² = Σ A_j²|g_j|²/2`,
     /// `σ_Ḟ² = Σ A_j²|g_j|² (Ω_j v)²/2` (g_j the line's force gain). The larger of
     /// the two tires; 0 without force gains. Independent of the phases, so a
     /// choice made on it is the same for every realisation.
     #[must_use]
-    pub fn expected_lift_offs(&self, amplitude_m: &[f64], speed_m_per_s: f64, duration_s: f64) -> f64 {
+    pub fn expected_lift_offs(&self, amplitude_m: &[f64], speed_mps: f64, duration_s: f64) -> f64 {
         let mut worst = 0.0_f64;
         for (gains, &load) in self.force_gain.iter().zip(&self.static_load_n) {
             let (mut var, mut var_rate) = (0.0, 0.0);
             for ((g, &a), &w) in gains.iter().zip(amplitude_m).zip(&self.omega_line_rad_per_m) {
                 let p = 0.5 * a * a * g.norm_sqr();
                 var += p;
-                var_rate += p * (w * speed_m_per_s).powi(2);
+                var_rate += p * (w * speed_mps).powi(2);
             }
             if var > 0.0 {
                 let rate = (var_rate / var).sqrt() / (2.0 * std::f64::consts::PI);

@@ -16,7 +16,7 @@
 //! ```
 //!
 //! The tyre force is the general loop's own law
-//! ([`crate::model::tire::TyreCoeffs::force`]), run on lane vectors.
+//! ([`crate::model::tire::TireCoeffs::force`]), run on lane vectors.
 //!
 //! with the same stages, the same operation order per coordinate and the same
 //! samples (sensor accelerations and tire forces at each step's first stage),
@@ -35,7 +35,7 @@ use crate::comfort::biquad::Biquad;
 use crate::comfort::{ComfortAccumulator, RunningRms};
 use crate::error::Result;
 use crate::model::assemble::CompiledModel;
-use crate::model::tire::TyreCoeffs;
+use crate::model::tire::TireCoeffs;
 use crate::road_holding::HoldingAccumulator;
 use crate::sweep::lane::reduce::{LaneComfort, LaneHolding};
 use crate::sweep::lane::stage_road::{CoarseRoad, GridPoint, RoadBlock, StageRoadPlan, StageRoadScratch, N_QUANTITIES};
@@ -67,10 +67,10 @@ const STANDING_RIDER_ZEROS: u128 = (1 << 4) | (1 << 14) | (1 << 19) | (1 << 40) 
 /// Steps per block of road nodes filled at once.
 const BLOCK_STEPS: usize = 256;
 
-/// One tire's law ([`TyreCoeffs`], the general loop's) and statics.
+/// One tire's law ([`TireCoeffs`], the general loop's) and statics.
 #[derive(Debug, Clone, Copy)]
 struct TireAtRest {
-    law: TyreCoeffs,
+    law: TireCoeffs,
     delta0: f64,
     static_load: f64,
 }
@@ -107,7 +107,7 @@ impl<const N: usize> StepModel<N> {
         let row = |v: &crate::model::DofVector| -> [f64; N] { std::array::from_fn(|i| v[active[i]]) };
         let tire = |t: usize| {
             let el = &model.tires[t];
-            TireAtRest { law: TyreCoeffs::of(&el.tire), delta0: el.static_deflection_m, static_load: el.static_load_n }
+            TireAtRest { law: TireCoeffs::of(&el.tire), delta0: el.static_deflection_m, static_load: el.static_load_n }
         };
         let stiffness: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|l| model.minv_k[(active[i], active[l])]));
         let damping: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|l| model.minv_c[(active[i], active[l])]));

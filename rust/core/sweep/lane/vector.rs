@@ -20,10 +20,10 @@
 //! realisation's figures do not depend on its lane, its group or the thread
 //! count; across CPUs with and without FMA they differ by round-off.
 //!
-//! The tyre law is written once over [`TyreArith`] (the general loop runs it on
+//! The tyre law is written once over [`TireArith`] (the general loop runs it on
 //! `f64`); the lane vectors implement it, and [`Lanes`] extends it.
 
-pub use crate::model::tire::TyreArith;
+pub use crate::model::tire::TireArith;
 
 /// How a product and a sum combine.
 pub trait MulAdd: Copy {
@@ -68,9 +68,9 @@ pub fn fused_available() -> bool {
 
 /// `L` lanes of f64 and the operations the stepped kernel's step uses. The
 /// semantics are lane-wise and exact as named (one rounding per operation,
-/// [`TyreArith::mul_add`] rounding as [`Lanes::Round`]).
-pub trait Lanes<const L: usize>: TyreArith {
-    /// How [`TyreArith::mul_add`] rounds (and the stage road with it).
+/// [`TireArith::mul_add`] rounding as [`Lanes::Round`]).
+pub trait Lanes<const L: usize>: TireArith {
+    /// How [`TireArith::mul_add`] rounds (and the stage road with it).
     type Round: MulAdd;
     /// The lanes of `a`.
     fn load(a: &[f64; L]) -> Self;
@@ -137,7 +137,7 @@ impl<M: MulAdd, const L: usize> Lanes<L> for Arr<M, L> {
     }
 }
 
-impl<M: MulAdd, const L: usize> TyreArith for Arr<M, L> {
+impl<M: MulAdd, const L: usize> TireArith for Arr<M, L> {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Self([x; L], std::marker::PhantomData)
@@ -236,7 +236,7 @@ impl Lanes<8> for Avx8 {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl TyreArith for Avx8 {
+impl TireArith for Avx8 {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         // SAFETY: AVX and FMA are present whenever an Avx8 exists (the type's contract).

@@ -40,14 +40,14 @@ const LIFT_OFFS_TO_STEP: f64 = 1.0;
 pub(super) fn build(
     model: &CompiledModel,
     settings: &McSettings,
-    speed_m_per_s: f64,
+    speed_mps: f64,
     n_steps: usize,
     weighting: &WeightingFilter,
 ) -> Result<Option<Box<dyn LinearRunner>>> {
     fn with<const N: usize>(
         model: &CompiledModel,
         settings: &McSettings,
-        speed_m_per_s: f64,
+        speed_mps: f64,
         n_steps: usize,
         weighting: &WeightingFilter,
     ) -> Result<Option<Box<dyn LinearRunner>>> {
@@ -59,7 +59,7 @@ pub(super) fn build(
                 &weighting.design().sections,
                 &settings.channels,
                 &settings.road.omegas_rad_per_m(),
-                speed_m_per_s,
+                speed_mps,
                 settings.dt_s,
                 wb,
                 wb,
@@ -73,17 +73,17 @@ pub(super) fn build(
         let lifts = lin.unilateral
             && harmonic
                 .as_ref()
-                .is_some_and(|p| p.expected_lift_offs(&settings.road.amplitudes_m(), speed_m_per_s, duration_s) > LIFT_OFFS_TO_STEP);
+                .is_some_and(|p| p.expected_lift_offs(&settings.road.amplitudes_m(), speed_mps, duration_s) > LIFT_OFFS_TO_STEP);
         Ok(Some(Box::new(LinearPaths { lin, harmonic, lifts })))
     }
     // 2 × active coordinates: rigid rider 4, biodynamic 10, with a compliant stem 12.
     match 2 * model.active.iter().filter(|&&a| a).count() {
-        2 => with::<2>(model, settings, speed_m_per_s, n_steps, weighting),
-        4 => with::<4>(model, settings, speed_m_per_s, n_steps, weighting),
-        6 => with::<6>(model, settings, speed_m_per_s, n_steps, weighting),
-        8 => with::<8>(model, settings, speed_m_per_s, n_steps, weighting),
-        10 => with::<10>(model, settings, speed_m_per_s, n_steps, weighting),
-        12 => with::<12>(model, settings, speed_m_per_s, n_steps, weighting),
+        2 => with::<2>(model, settings, speed_mps, n_steps, weighting),
+        4 => with::<4>(model, settings, speed_mps, n_steps, weighting),
+        6 => with::<6>(model, settings, speed_mps, n_steps, weighting),
+        8 => with::<8>(model, settings, speed_mps, n_steps, weighting),
+        10 => with::<10>(model, settings, speed_mps, n_steps, weighting),
+        12 => with::<12>(model, settings, speed_mps, n_steps, weighting),
         _ => Ok(None),
     }
 }
@@ -122,7 +122,7 @@ fn input(road: &RunRoad, speed: f64, k: usize) -> SVector<f64, N_INPUTS> {
 impl<const N: usize> LinearPaths<N> {
     /// The stepped linear map; `false` (figures unusable) if a wheel would lift off.
     fn run_stepped(&self, point: &PointRunner<'_>, road: &RunRoad, reducer: &mut Reducer) -> Result<bool> {
-        let (lin, n, speed) = (&self.lin, point.n_steps, point.speed_m_per_s);
+        let (lin, n, speed) = (&self.lin, point.n_steps, point.speed_mps);
         let mut u0 = input(road, speed, 0);
         // Start at rest in static equilibrium on the road under the contacts, as
         // the general loop does (same Newton solve; exact for a linear model).

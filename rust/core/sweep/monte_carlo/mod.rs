@@ -151,10 +151,10 @@ fn weighting_filter(weighting: Weighting, fs_hz: f64) -> Result<WeightingFilter>
     Ok(filter)
 }
 
-/// Number of steps of a run at `speed_m_per_s`.
-pub fn n_steps(settings: &McSettings, speed_m_per_s: f64) -> Result<usize> {
-    require_positive("speed_m_per_s", speed_m_per_s)?;
-    let steps = (settings.length_m / speed_m_per_s / settings.dt_s).round();
+/// Number of steps of a run at `speed_mps`.
+pub fn n_steps(settings: &McSettings, speed_mps: f64) -> Result<usize> {
+    require_positive("speed_mps", speed_mps)?;
+    let steps = (settings.length_m / speed_mps / settings.dt_s).round();
     if !(1.0..=1e9).contains(&steps) {
         return Err(Error::parameter("dt_s", settings.dt_s, "such that length_m / speed / dt_s is between 1 and 1e9 steps"));
     }
@@ -170,7 +170,7 @@ fn settle_steps(settings: &McSettings) -> usize {
 pub struct PointRunner<'a> {
     model: &'a CompiledModel,
     settings: &'a McSettings,
-    speed_m_per_s: f64,
+    speed_mps: f64,
     n_steps: usize,
     /// The exact paths of a linear-tire model (any state size), if allowed.
     linear: Option<Box<dyn linear::LinearRunner>>,
@@ -184,16 +184,16 @@ pub struct PointRunner<'a> {
 
 impl<'a> PointRunner<'a> {
     /// Check the step and prepare the linear path.
-    pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_m_per_s: f64) -> Result<Self> {
+    pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_mps: f64) -> Result<Self> {
         settings.validate()?;
-        let n = n_steps(settings, speed_m_per_s)?;
+        let n = n_steps(settings, speed_mps)?;
         if settings.settle_s >= n as f64 * settings.dt_s {
             return Err(Error::parameter("settle_s", settings.settle_s, format!("< the run's duration {:.3} s", n as f64 * settings.dt_s)));
         }
         let spec = RunSpec {
             dt_s: settings.dt_s,
             n_steps: n,
-            speed_m_per_s,
+            speed_mps,
             front_start_x_m: model.spec.wheelbase_m(),
             speed_profile: None,
             initial_displacement: None,
@@ -205,9 +205,9 @@ impl<'a> PointRunner<'a> {
         let (linear, stepped) = if settings.linear_path == LinearPath::Off {
             (None, None)
         } else {
-            (linear::build(model, settings, speed_m_per_s, n, &filter)?, stepped_runner(model, settings, speed_m_per_s, n, &filter))
+            (linear::build(model, settings, speed_mps, n, &filter)?, stepped_runner(model, settings, speed_mps, n, &filter))
         };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, stepped, filter, envelope: None })
+        Ok(Self { model, settings, speed_mps, n_steps: n, linear, stepped, filter, envelope: None })
     }
 
     /// A fresh reducer of one run.
@@ -226,7 +226,7 @@ impl<'a> PointRunner<'a> {
         self.stepped = None;
         if self.settings.linear_path == LinearPath::Harmonic {
             let stepped = McSettings { linear_path: LinearPath::Stepping, ..self.settings.clone() };
-            self.linear = linear::build(self.model, &stepped, self.speed_m_per_s, self.n_steps, &self.filter)?;
+            self.linear = linear::build(self.model, &stepped, self.speed_mps, self.n_steps, &self.filter)?;
         }
         Ok(self)
     }
@@ -303,7 +303,7 @@ impl<'a> PointRunner<'a> {
     /// The realisation tabulated on the two grids the RK4 stages visit.
     fn run_road(&self, real: Realisation) -> Result<RunRoad> {
         let wb = self.model.spec.wheelbase_m();
-        let dx = self.speed_m_per_s * self.settings.dt_s / 2.0;
+        let dx = self.speed_mps * self.settings.dt_s / 2.0;
         let count = 2 * self.n_steps + 1;
         let mut road = RunRoad {
             front: SampledGrid::new(&real, GridSpec { start_x_m: wb, dx_m: dx, count }),
@@ -324,7 +324,7 @@ impl<'a> PointRunner<'a> {
         let spec = RunSpec {
             dt_s: self.settings.dt_s,
             n_steps: self.n_steps,
-            speed_m_per_s: self.speed_m_per_s,
+            speed_mps: self.speed_mps,
             front_start_x_m: wb,
             speed_profile: None,
             initial_displacement: None,

@@ -32,7 +32,7 @@ struct Stepped<const N: usize> {
 pub(super) fn stepped_runner(
     model: &CompiledModel,
     settings: &McSettings,
-    speed_m_per_s: f64,
+    speed_mps: f64,
     n_steps: usize,
     filter: &WeightingFilter,
 ) -> Option<Box<dyn SteppedRunner>> {
@@ -43,10 +43,10 @@ pub(super) fn stepped_runner(
     let road = StageRoadPlan::new(
         &settings.road.omegas_rad_per_m(),
         &settings.road.amplitudes_m(),
-        speed_m_per_s * settings.dt_s / 2.0,
+        speed_mps * settings.dt_s / 2.0,
         2 * n_steps + 1,
         [wb, 0.0],
-        speed_m_per_s,
+        speed_mps,
     );
     let sections = filter.design().sections.clone();
     match model.n_active() {

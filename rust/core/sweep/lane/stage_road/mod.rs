@@ -125,7 +125,7 @@ pub struct StageRoadPlan {
     dx_m: f64,
     /// First node of the front and rear contact, m.
     start_x_m: [f64; 2],
-    speed_m_per_s: f64,
+    speed_mps: f64,
     bound: f64,
 }
 
@@ -221,10 +221,10 @@ impl<const L: usize> CoarseRoad<L> {
 impl StageRoadPlan {
     /// Plan for realisations with lines `omega_rad_per_m` (uniformly spaced) and
     /// amplitudes `amplitude_m` on `count` nodes `start_x_m[c] + k dx_m` per
-    /// contact (front, rear), rates at `speed_m_per_s`.
+    /// contact (front, rear), rates at `speed_mps`.
     #[must_use]
-    pub fn new(omega_rad_per_m: &[f64], amplitude_m: &[f64], dx_m: f64, count: usize, start_x_m: [f64; 2], speed_m_per_s: f64) -> Self {
-        Self::with_interpolation(omega_rad_per_m, amplitude_m, dx_m, count, start_x_m, speed_m_per_s, true)
+    pub fn new(omega_rad_per_m: &[f64], amplitude_m: &[f64], dx_m: f64, count: usize, start_x_m: [f64; 2], speed_mps: f64) -> Self {
+        Self::with_interpolation(omega_rad_per_m, amplitude_m, dx_m, count, start_x_m, speed_mps, true)
     }
 
     /// As [`Self::new`]; `interpolate = false` evaluates every node (reference).
@@ -235,7 +235,7 @@ impl StageRoadPlan {
         dx_m: f64,
         count: usize,
         start_x_m: [f64; 2],
-        speed_m_per_s: f64,
+        speed_mps: f64,
         interpolate: bool,
     ) -> Self {
         let lead = (start_x_m[0] - start_x_m[1]) / dx_m;
@@ -263,7 +263,7 @@ impl StageRoadPlan {
             coarse_count,
             dx_m,
             start_x_m,
-            speed_m_per_s,
+            speed_mps,
             bound,
         }
     }
@@ -440,7 +440,7 @@ impl StageRoadPlan {
             }
             self.chirp.eval_im(coef, line, chirp);
             for (point, &s) in grid.iter_mut().zip(line.iter()) {
-                point[1][lane] = s * self.speed_m_per_s;
+                point[1][lane] = s * self.speed_mps;
             }
         }
     }
