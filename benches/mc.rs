@@ -9,6 +9,7 @@ use escooter::road::chirp::ChirpPlan;
 use escooter::road::fast_eval::{GridSpec, SampledGrid};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::lane::kernel::LANES;
+use escooter::sweep::lane::stage_road::StageRoadChoices;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
 use escooter::sweep::{run_tasks, task_grid};
 use nalgebra::Complex;
@@ -63,13 +64,13 @@ fn bench_mc(c: &mut Criterion) {
     for contact in [Contact::Bilateral, Contact::Unilateral] {
         let Ok(spec) = presets::cano2024(contact) else { continue };
         let Ok(model) = CompiledModel::new(&spec) else { continue };
-        let Ok(runner) = PointRunner::new(&model, &s, v) else { continue };
+        let Ok(runner) = PointRunner::new(&model, &s, v, &StageRoadChoices::default()) else { continue };
         group.throughput(Throughput::Elements(1));
         group.bench_function(format!("realisation_300m_25kmh/{contact:?}"), |b| b.iter(|| runner.run(3)));
         if contact == Contact::Bilateral {
             // The peers' work (benches/python_peers.py): the deck's a_w only.
             let deck_only = McSettings { road_holding: false, ..s.clone() };
-            let Ok(runner) = PointRunner::new(&model, &deck_only, v) else { continue };
+            let Ok(runner) = PointRunner::new(&model, &deck_only, v, &StageRoadChoices::default()) else { continue };
             group.bench_function("realisation_300m_25kmh/Bilateral_deck_a_w_only", |b| b.iter(|| runner.run(3)));
             // A batch through the engine on all cores (rayon), as monte_carlo runs it.
             let tasks = task_grid(1, 1, 256);
@@ -115,7 +116,12 @@ fn bench_stepped(c: &mut Criterion) {
         let Ok(spec) = spec else { continue };
         let Ok(model) = CompiledModel::new(&spec) else { continue };
         let general = McSettings { linear_path: LinearPath::Off, ..s.clone() };
-        let (Ok(fast), Ok(slow)) = (PointRunner::new(&model, &s, v), PointRunner::new(&model, &general, v)) else { continue };
+        let (Ok(fast), Ok(slow)) = (
+            PointRunner::new(&model, &s, v, &StageRoadChoices::default()),
+            PointRunner::new(&model, &general, v, &StageRoadChoices::default()),
+        ) else {
+            continue;
+        };
         // One lane group (LANES realisations) against the general loop on the same runs.
         let reals: Vec<u64> = (0..LANES as u64).collect();
         group.throughput(Throughput::Elements(LANES as u64));

@@ -11,6 +11,7 @@ use crate::model::{CompiledModel, ScooterModel, SENSOR_CHANNELS};
 use crate::road::enveloped::EnvelopeSpec;
 use crate::sweep::engine::{run_task_groups, task_grid, BatchControl, Task};
 use crate::sweep::figures::{channel_figures, wheel_figures, Source};
+use crate::sweep::lane::stage_road::StageRoadChoices;
 use crate::sweep::lane::LANES;
 use crate::sweep::monte_carlo::{McSettings, PointRunner, RunFigures};
 
@@ -112,9 +113,11 @@ pub fn run_study(spec: &StudySpec, control: StudyControl<'_>) -> Result<StudyFig
         spec.models.iter().enumerate().map(|(i, m)| CompiledModel::new(m).map_err(|e| in_point(e, i))).collect::<Result<Vec<_>>>()?;
     let n_speeds = spec.speeds_mps.len();
     let mut runners = Vec::with_capacity(models.len() * n_speeds);
+    // The points with the same road lines, step and wheelbase share a stage-road plan's choice.
+    let choices = StageRoadChoices::default();
     for (i, model) in models.iter().enumerate() {
         for &v in &spec.speeds_mps {
-            let runner = PointRunner::new(model, settings, v).map_err(|e| in_point(e, i))?;
+            let runner = PointRunner::new(model, settings, v, &choices).map_err(|e| in_point(e, i))?;
             let runner = match &spec.envelopes[i] {
                 Some(envelope) => runner.with_envelope(envelope).map_err(|e| in_point(e, i))?,
                 None => runner,

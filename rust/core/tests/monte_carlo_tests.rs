@@ -2,6 +2,7 @@ use escooter::comfort::Weighting;
 use escooter::model::{presets, CompiledModel, Contact, ScooterModel, TireLaw};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::lane::kernel::Backend;
+use escooter::sweep::lane::stage_road::StageRoadChoices;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
 
 fn settings(linear_path: LinearPath) -> McSettings {
@@ -59,10 +60,10 @@ fn linear_paths_match_general_loop() {
         let model = CompiledModel::new(&spec).unwrap_or_else(|e| panic!("{e}"));
         let with = |path| McSettings { settle_s, ..settings_on(path, phi0) };
         let slow = with(LinearPath::Off);
-        let b = PointRunner::new(&model, &slow, 20.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+        let b = PointRunner::new(&model, &slow, 20.0 / 3.6, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
         for path in [LinearPath::Stepping, LinearPath::Harmonic] {
             let fast = with(path);
-            let a = PointRunner::new(&model, &fast, 20.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+            let a = PointRunner::new(&model, &fast, 20.0 / 3.6, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
             for r in 0..3 {
                 let fa = a.run(r).unwrap_or_else(|e| panic!("{e}"));
                 let fb = b.run(r).unwrap_or_else(|e| panic!("{e}"));
@@ -93,9 +94,14 @@ fn road_holding_can_be_left_out() {
         for path in [LinearPath::Off, LinearPath::Stepping, LinearPath::Harmonic] {
             let with = settings_on(path, 5e-8);
             let without = McSettings { road_holding: false, ..with.clone() };
-            let a = PointRunner::new(&model, &with, 15.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).run(4).unwrap_or_else(|e| panic!("{e}"));
-            let b =
-                PointRunner::new(&model, &without, 15.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).run(4).unwrap_or_else(|e| panic!("{e}"));
+            let a = PointRunner::new(&model, &with, 15.0 / 3.6, &StageRoadChoices::default())
+                .unwrap_or_else(|e| panic!("{e}"))
+                .run(4)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let b = PointRunner::new(&model, &without, 15.0 / 3.6, &StageRoadChoices::default())
+                .unwrap_or_else(|e| panic!("{e}"))
+                .run(4)
+                .unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(a.comfort, b.comfort, "{contact:?} {path:?}");
             assert!(a.holding.iter().all(|h| h.dynamic_load_coefficient.is_finite()));
             assert!(b.holding.iter().all(|h| h.dynamic_load_coefficient.is_nan() && h.min_force_n.is_nan()));
@@ -109,7 +115,7 @@ fn runs_are_reproducible() {
     let model =
         CompiledModel::new(&presets::cano2024(Contact::Unilateral).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"));
     let s = settings(LinearPath::Harmonic);
-    let p = PointRunner::new(&model, &s, 5.0).unwrap_or_else(|e| panic!("{e}"));
+    let p = PointRunner::new(&model, &s, 5.0, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
     let x = p.run(11).unwrap_or_else(|e| panic!("{e}"));
     let y = p.run(11).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(x, y);
@@ -137,7 +143,9 @@ fn stepped_backends_agree() {
     for (name, model, phi0) in stepped_works() {
         let s = settings_on(LinearPath::Harmonic, phi0);
         let run = |b: Backend| {
-            let p = PointRunner::new(&model, &s, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}")).with_stepped_backend(b);
+            let p = PointRunner::new(&model, &s, 25.0 / 3.6, &StageRoadChoices::default())
+                .unwrap_or_else(|e| panic!("{e}"))
+                .with_stepped_backend(b);
             p.run_batch(&(0..11).collect::<Vec<u64>>()).into_iter().map(|r| r.unwrap_or_else(|e| panic!("{e}"))).collect::<Vec<_>>()
         };
         let (best, fused, plain) = (run(Backend::Best), run(Backend::ArrayFused), run(Backend::Plain));
@@ -166,8 +174,8 @@ fn stepped_kernel_matches_general_loop_on_nonlinear_and_lifting_runs() {
                 McSettings { settle_s, ..settings_on(LinearPath::Off, phi0) },
                 McSettings { settle_s, ..settings_on(LinearPath::Harmonic, phi0) },
             );
-            let b = PointRunner::new(&model, &slow, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
-            let a = PointRunner::new(&model, &fast, 25.0 / 3.6).unwrap_or_else(|e| panic!("{e}"));
+            let b = PointRunner::new(&model, &slow, 25.0 / 3.6, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
+            let a = PointRunner::new(&model, &fast, 25.0 / 3.6, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
             let batch = a.run_batch(&[0, 1, 2, 3, 4]);
             for (r, fa) in batch.into_iter().enumerate() {
                 let fa = fa.unwrap_or_else(|e| panic!("{e}"));

@@ -5,6 +5,7 @@ use escooter::comfort::Weighting;
 use escooter::model::{presets, CompiledModel, Contact};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::figures::{channel_figures, wheel_figures, FIGURES};
+use escooter::sweep::lane::stage_road::StageRoadChoices;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
 use escooter::sweep::study::{run_study, StudyControl, StudySpec};
 
@@ -49,7 +50,7 @@ fn study_lays_out_each_runs_figures_by_the_table() {
     for (p, m) in spec.models.iter().enumerate() {
         let model = CompiledModel::new(m).unwrap_or_else(|e| panic!("{e}"));
         for (s, &v) in spec.speeds_mps.iter().enumerate() {
-            let runner = PointRunner::new(&model, &spec.settings, v).unwrap_or_else(|e| panic!("{e}"));
+            let runner = PointRunner::new(&model, &spec.settings, v, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
             for r in 0..5 {
                 let k = (p * 2 + s) * 5 + r;
                 let f = runner.run(r as u64 + 2).unwrap_or_else(|e| panic!("{e}"));

@@ -230,3 +230,48 @@ def test_rust_core_knows_nothing_of_python() -> None:
     for path in _rust_modules().values():
         text = path.read_text()
         assert "pyo3" not in text and "numpy" not in text, f"{path} mentions Python"
+
+
+# What makes state process-wide in Rust: a `static` of a lock, cell or atomic, a lazily made static
+# (`OnceLock`, `LazyLock`), a `static mut`, a thread-local.
+_PROCESS_STATE = re.compile(
+    r"\bstatic\s+mut\b|\bstatic\s+\w+\s*:[^=]*\b(Mutex|RwLock|Cell|RefCell|OnceCell|Atomic\w+)\b"
+    r"|\b(OnceLock|LazyLock|LazyCell|thread_local!)"
+)
+
+#: Core files that still keep a process-wide memo, with why; delete an entry with its memo.
+PROCESS_STATE_ALLOWED = {
+    "comfort/design.rs": "the weighting designs' memo: the comfort functions take no caller's memo yet",
+}
+
+
+def _process_state(text: str) -> list[str]:
+    lines = (re.sub(r"//.*$", "", line) for line in text.splitlines())
+    return [line.strip() for line in lines if _PROCESS_STATE.search(line)]
+
+
+def test_the_process_state_pattern_catches_what_it_is_for() -> None:
+    caught = [
+        "static CHOSEN: std::sync::Mutex<Vec<(Key, Choice)>> = std::sync::Mutex::new(Vec::new());",
+        "    static CACHE: OnceLock<Cache> = OnceLock::new();",
+        "static COUNT: AtomicUsize = AtomicUsize::new(0);",
+        "thread_local! { static SCRATCH: RefCell<Vec<f64>> = RefCell::new(Vec::new()); }",
+        "static mut SEEN: usize = 0;",
+    ]
+    assert all(_process_state(line) for line in caught)
+    clean = ["fn cache() -> &'static Cache {", "pub const INTERPOLATION_TOL: f64 = 1e-14;", "// a static memo"]
+    assert not any(_process_state(line) for line in clean)
+
+
+def test_rust_core_keeps_no_process_wide_state() -> None:
+    # A memo belongs to whoever owns the work it serves (a study owns its stage-road choices), so
+    # the core stays a set of pure functions and values.
+    found = {
+        path.relative_to(CORE).as_posix(): hits
+        for path in _rust_modules().values()
+        if (hits := _process_state(path.read_text()))
+    }
+    stale = sorted(set(PROCESS_STATE_ALLOWED) - set(found))
+    assert not stale, f"allowed process-wide state that is gone (delete the entries): {stale}"
+    bad = {p: h for p, h in found.items() if p not in PROCESS_STATE_ALLOWED}
+    assert not bad, f"process-wide state in the Rust core (let the caller own it and pass it): {bad}"

@@ -567,6 +567,7 @@ mod tests {
     use crate::comfort::{Weighting, WeightingFilter};
     use crate::model::{presets, Contact};
     use crate::road::iso8608::Iso8608Spec;
+    use crate::sweep::lane::stage_road::StageRoadChoices;
 
     /// The seed000 preset (2-DOF standing rider) has the zeros the kernel's
     /// skipping variant assumes, so its runs take that variant (whose bits
@@ -603,6 +604,7 @@ mod tests {
             2 * n_steps + 1,
             [spec.wheelbase_m(), 0.0],
             v,
+            &StageRoadChoices::default(),
         );
         assert!(plan.layout().0 > 1, "the road should be interpolated");
         let mut coarse = plan.coarse_buffer::<LANES>();

@@ -38,6 +38,7 @@ use crate::road::Road;
 use crate::road_holding::WheelHolding;
 use crate::stepper::{check_run, run, RunSpec};
 use crate::sweep::lane::kernel::{Backend, LANES};
+use crate::sweep::lane::stage_road::StageRoadChoices;
 
 /// How a run is computed. Every choice gives the same RK4 result up to
 /// round-off. `Stepping` and `Harmonic` run nonlinear models, and linear ones
@@ -133,24 +134,6 @@ impl Road for RunRoad {
     }
 }
 
-/// The weighting filter at rest for `weighting` at `fs_hz`, designed once per
-/// process: the design (a least-squares refinement) costs more than hundreds
-/// of runs, and is a pure function of its two arguments.
-fn weighting_filter(weighting: Weighting, fs_hz: f64) -> Result<WeightingFilter> {
-    type Designs = Vec<((Weighting, u64), WeightingFilter)>;
-    static DESIGNS: std::sync::OnceLock<std::sync::Mutex<Designs>> = std::sync::OnceLock::new();
-    let key = (weighting, fs_hz.to_bits());
-    let designs = DESIGNS.get_or_init(Default::default);
-    if let Some((_, f)) = designs.lock().ok().and_then(|d| d.iter().find(|(k, _)| *k == key).cloned()) {
-        return Ok(f);
-    }
-    let filter = WeightingFilter::new(weighting, fs_hz)?;
-    if let Ok(mut d) = designs.lock() {
-        d.push((key, filter.clone()));
-    }
-    Ok(filter)
-}
-
 /// Number of steps of a run at `speed_mps`.
 pub fn n_steps(settings: &McSettings, speed_mps: f64) -> Result<usize> {
     require_positive("speed_mps", speed_mps)?;
@@ -183,8 +166,10 @@ pub struct PointRunner<'a> {
 }
 
 impl<'a> PointRunner<'a> {
-    /// Check the step and prepare the linear path.
-    pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_mps: f64) -> Result<Self> {
+    /// Check the step and prepare the linear path and the stepped kernel, whose
+    /// stage-road plan looks its interpolation up in, or adds it to, `choices`
+    /// (one per study, shared by its points).
+    pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_mps: f64, choices: &StageRoadChoices) -> Result<Self> {
         settings.validate()?;
         let n = n_steps(settings, speed_mps)?;
         if settings.settle_s >= n as f64 * settings.dt_s {
@@ -201,11 +186,11 @@ impl<'a> PointRunner<'a> {
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
-        let filter = weighting_filter(settings.weighting, 1.0 / settings.dt_s)?;
+        let filter = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
         let (linear, stepped) = if settings.linear_path == LinearPath::Off {
             (None, None)
         } else {
-            (linear::build(model, settings, speed_mps, n, &filter)?, stepped_runner(model, settings, speed_mps, n, &filter))
+            (linear::build(model, settings, speed_mps, n, &filter)?, stepped_runner(model, settings, speed_mps, n, &filter, choices))
         };
         Ok(Self { model, settings, speed_mps, n_steps: n, linear, stepped, filter, envelope: None })
     }

@@ -12,7 +12,7 @@ use crate::model::equilibrium::static_state;
 use crate::model::CompiledModel;
 use crate::road::iso8608::Realisation;
 use crate::sweep::lane::kernel::{run_group, Backend, RunSetup, StepModel, LANES};
-use crate::sweep::lane::stage_road::StageRoadPlan;
+use crate::sweep::lane::stage_road::{StageRoadChoices, StageRoadPlan};
 
 /// The stepped kernel of a model, its coordinate count erased.
 pub(super) trait SteppedRunner: Send + Sync {
@@ -35,6 +35,7 @@ pub(super) fn stepped_runner(
     speed_mps: f64,
     n_steps: usize,
     filter: &WeightingFilter,
+    choices: &StageRoadChoices,
 ) -> Option<Box<dyn SteppedRunner>> {
     fn with<const N: usize>(model: &CompiledModel, road: StageRoadPlan, sections: Vec<Biquad>) -> Option<Box<dyn SteppedRunner>> {
         StepModel::<N>::new(model).map(|m| Box::new(Stepped { model: m, road, sections, backend: Backend::Best }) as Box<dyn SteppedRunner>)
@@ -47,6 +48,7 @@ pub(super) fn stepped_runner(
         2 * n_steps + 1,
         [wb, 0.0],
         speed_mps,
+        choices,
     );
     let sections = filter.design().sections.clone();
     match model.n_active() {

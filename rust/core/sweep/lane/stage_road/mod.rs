@@ -48,6 +48,7 @@
 
 // Lane loops index several arrays in step (q[i][l], qd[i][l], …): plainer than zips.
 #![allow(clippy::needless_range_loop)]
+mod choices;
 pub mod interp_filters;
 
 use nalgebra::Complex;
@@ -55,6 +56,8 @@ use nalgebra::Complex;
 use crate::road::chirp::{ChirpPlan, ChirpScratch};
 use crate::road::iso8608::Realisation;
 use crate::sweep::lane::vector::MulAdd;
+use choices::ChoiceKey;
+pub use choices::StageRoadChoices;
 use interp_filters::{lagrange, lagrange_remainder_bound, Lines};
 
 type C64 = Complex<f64>;
@@ -129,22 +132,8 @@ pub struct StageRoadPlan {
     bound: f64,
 }
 
-/// The inputs of a plan's choice, exactly (bit patterns).
-#[derive(Debug, PartialEq, Eq)]
-struct ChoiceKey {
-    omega: Vec<u64>,
-    amp: Vec<u64>,
-    dx: u64,
-    count: usize,
-    lead: u64,
-}
-
 /// A plan's choice: its interpolation and error bound (`None`: every node evaluated).
 type Choice = Option<(Interpolation, f64)>;
-
-/// Choices made so far (the latest [`CHOSEN_KEPT`]).
-static CHOSEN: std::sync::Mutex<Vec<(ChoiceKey, Choice)>> = std::sync::Mutex::new(Vec::new());
-const CHOSEN_KEPT: usize = 32;
 
 /// A filter's weights and its error on the road.
 type Filter = (Vec<f64>, f64);
@@ -221,13 +210,22 @@ impl<const L: usize> CoarseRoad<L> {
 impl StageRoadPlan {
     /// Plan for realisations with lines `omega_rad_per_m` (uniformly spaced) and
     /// amplitudes `amplitude_m` on `count` nodes `start_x_m[c] + k dx_m` per
-    /// contact (front, rear), rates at `speed_mps`.
+    /// contact (front, rear), rates at `speed_mps`; its interpolation is
+    /// looked up in, or added to, `choices` (shared by the plans of a study).
     #[must_use]
-    pub fn new(omega_rad_per_m: &[f64], amplitude_m: &[f64], dx_m: f64, count: usize, start_x_m: [f64; 2], speed_mps: f64) -> Self {
-        Self::with_interpolation(omega_rad_per_m, amplitude_m, dx_m, count, start_x_m, speed_mps, true)
+    pub fn new(
+        omega_rad_per_m: &[f64],
+        amplitude_m: &[f64],
+        dx_m: f64,
+        count: usize,
+        start_x_m: [f64; 2],
+        speed_mps: f64,
+        choices: &StageRoadChoices,
+    ) -> Self {
+        Self::with_interpolation(omega_rad_per_m, amplitude_m, dx_m, count, start_x_m, speed_mps, Some(choices))
     }
 
-    /// As [`Self::new`]; `interpolate = false` evaluates every node (reference).
+    /// As [`Self::new`]; `choices = None` evaluates every node (reference).
     #[must_use]
     pub fn with_interpolation(
         omega_rad_per_m: &[f64],
@@ -236,13 +234,15 @@ impl StageRoadPlan {
         count: usize,
         start_x_m: [f64; 2],
         speed_mps: f64,
-        interpolate: bool,
+        choices: Option<&StageRoadChoices>,
     ) -> Self {
         let lead = (start_x_m[0] - start_x_m[1]) / dx_m;
-        let interp = if interpolate && lead >= 0.0 && lead.is_finite() {
-            Self::choose_once(omega_rad_per_m, amplitude_m, dx_m, count, lead)
-        } else {
-            None
+        let interp = match choices {
+            Some(choices) if lead >= 0.0 && lead.is_finite() => choices
+                .get_or_choose(ChoiceKey::new(omega_rad_per_m, amplitude_m, dx_m, count, lead), || {
+                    Self::choose(omega_rad_per_m, amplitude_m, dx_m, count, lead)
+                }),
+            _ => None,
         };
         let (coarse_count, step, bound) = match &interp {
             Some((i, b)) => {
@@ -266,25 +266,6 @@ impl StageRoadPlan {
             speed_mps,
             bound,
         }
-    }
-
-    /// [`Self::choose`], remembered for the process by its exact inputs:
-    /// choosing designs filters (tens of ms on a road of a few hundred lines)
-    /// and studies ask again and again for the same road, speed and step.
-    fn choose_once(omega: &[f64], amp: &[f64], dx_m: f64, count: usize, lead: f64) -> Choice {
-        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
-        let key = ChoiceKey { omega: bits(omega), amp: bits(amp), dx: dx_m.to_bits(), count, lead: lead.to_bits() };
-        let lock = || CHOSEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some((_, chosen)) = lock().iter().find(|(k, _)| *k == key) {
-            return chosen.clone();
-        }
-        let chosen = Self::choose(omega, amp, dx_m, count, lead);
-        let mut kept = lock();
-        if kept.len() >= CHOSEN_KEPT {
-            kept.remove(0);
-        }
-        kept.push((key, chosen.clone()));
-        chosen
     }
 
     /// The cheapest interpolation within the tolerance, and its bound.
@@ -719,7 +700,7 @@ mod tests {
         let count = 2 * 3000 + 1;
         let start = [0.79, 0.0];
         let reals: Vec<Realisation> = (0..3).map(|i| spec.realise(3, i).unwrap_or_else(|e| panic!("{e}"))).collect();
-        let plan = StageRoadPlan::new(&reals[0].omega_rad_per_m, &reals[0].amplitude_m, dx, count, start, v);
+        let plan = StageRoadPlan::new(&reals[0].omega_rad_per_m, &reals[0].amplitude_m, dx, count, start, v, &StageRoadChoices::default());
         let (d, taps, kf) = plan.layout();
         assert!(d > 1 && !taps.is_empty() && kf > 0, "this road should be interpolated: {d} {taps:?} {kf}");
         assert!(plan.error_bound() <= INTERPOLATION_TOL);
@@ -756,6 +737,30 @@ mod tests {
         }
     }
 
+    /// Plans built alike through one caller's choices choose once, and what
+    /// they share is the choice a plan makes alone; a plan of another step
+    /// adds its own.
+    #[test]
+    fn plans_alike_share_one_choice() {
+        let mut spec = Iso8608Spec::new(2e-6);
+        spec.n_sines = 200;
+        let real = spec.realise(3, 0).unwrap_or_else(|e| panic!("{e}"));
+        let plan = |v: f64, choices: &StageRoadChoices| {
+            StageRoadPlan::new(&real.omega_rad_per_m, &real.amplitude_m, v * 1e-3 / 2.0, 2 * 3000 + 1, [0.79, 0.0], v, choices)
+        };
+        let choices = StageRoadChoices::default();
+        let shared = [plan(25.0 / 3.6, &choices), plan(25.0 / 3.6, &choices)];
+        assert_eq!(choices.len(), 1);
+        let alone = plan(25.0 / 3.6, &StageRoadChoices::default());
+        assert!(alone.layout().0 > 1, "this road should be interpolated");
+        for p in &shared {
+            assert_eq!(p.layout(), alone.layout());
+            assert_eq!(p.error_bound().to_bits(), alone.error_bound().to_bits());
+        }
+        let _ = plan(15.0 / 3.6, &choices);
+        assert_eq!(choices.len(), 2);
+    }
+
     /// A road the nodes sample too sparsely for the tolerance is evaluated at every node.
     #[test]
     fn sparse_sampling_evaluates_every_node() {
@@ -765,7 +770,8 @@ mod tests {
         let real = spec.realise(1, 0).unwrap_or_else(|e| panic!("{e}"));
         let (v, dt) = (10.0, 1e-3);
         let count = 501;
-        let plan = StageRoadPlan::new(&real.omega_rad_per_m, &real.amplitude_m, v * dt / 2.0, count, [0.5, 0.0], v);
+        let plan =
+            StageRoadPlan::new(&real.omega_rad_per_m, &real.amplitude_m, v * dt / 2.0, count, [0.5, 0.0], v, &StageRoadChoices::default());
         assert_eq!(plan.layout(), (1, Vec::new(), 0));
         let mut coarse = plan.coarse_buffer::<1>();
         plan.evaluate_lane(&real, 0, &mut coarse, &mut plan.scratch::<1>());
