@@ -22,8 +22,8 @@ impl ChoiceKey {
     }
 }
 
-/// The choices of the plans one caller builds (the latest
-/// [`StageRoadChoices::KEPT`]). Choosing designs filters (tens of ms on a
+/// The choices of the plans one caller builds (the latest 32, the oldest
+/// forgotten first). Choosing designs filters (tens of ms on a
 /// road of a few hundred lines), and every (model, speed) point of a study
 /// with the same road lines, step and wheelbase asks for the same choice, so
 /// a study owns one of these for as long as it runs
