@@ -5,6 +5,7 @@ use escooter::comfort::Weighting;
 use escooter::model::{presets, CompiledModel, Contact};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::figures::{channel_figures, wheel_figures, FIGURES};
+use escooter::sweep::lane::stage_road::StageRoadChoices;
 use escooter::sweep::monte_carlo::{LinearPath, McSettings, PointRunner};
 use escooter::sweep::study::{run_study, StudyControl, StudySpec};
 
@@ -19,7 +20,7 @@ fn spec() -> StudySpec {
     StudySpec {
         envelopes: vec![None; models.len()],
         models,
-        speeds_m_per_s: vec![3.0, 6.0],
+        speeds_mps: vec![3.0, 6.0],
         settings: McSettings {
             road,
             seed: 3,
@@ -48,8 +49,8 @@ fn study_lays_out_each_runs_figures_by_the_table() {
     assert_eq!(per_channel + per_wheel, FIGURES.len());
     for (p, m) in spec.models.iter().enumerate() {
         let model = CompiledModel::new(m).unwrap_or_else(|e| panic!("{e}"));
-        for (s, &v) in spec.speeds_m_per_s.iter().enumerate() {
-            let runner = PointRunner::new(&model, &spec.settings, v).unwrap_or_else(|e| panic!("{e}"));
+        for (s, &v) in spec.speeds_mps.iter().enumerate() {
+            let runner = PointRunner::new(&model, &spec.settings, v, &StageRoadChoices::default()).unwrap_or_else(|e| panic!("{e}"));
             for r in 0..5 {
                 let k = (p * 2 + s) * 5 + r;
                 let f = runner.run(r as u64 + 2).unwrap_or_else(|e| panic!("{e}"));

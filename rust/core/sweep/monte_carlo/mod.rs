@@ -38,6 +38,7 @@ use crate::road::Road;
 use crate::road_holding::WheelHolding;
 use crate::stepper::{check_run, run, RunSpec};
 use crate::sweep::lane::kernel::{Backend, LANES};
+use crate::sweep::lane::stage_road::StageRoadChoices;
 
 /// How a run is computed. Every choice gives the same RK4 result up to
 /// round-off. `Stepping` and `Harmonic` run nonlinear models, and linear ones
@@ -133,28 +134,10 @@ impl Road for RunRoad {
     }
 }
 
-/// The weighting filter at rest for `weighting` at `fs_hz`, designed once per
-/// process: the design (a least-squares refinement) costs more than hundreds
-/// of runs, and is a pure function of its two arguments.
-fn weighting_filter(weighting: Weighting, fs_hz: f64) -> Result<WeightingFilter> {
-    type Designs = Vec<((Weighting, u64), WeightingFilter)>;
-    static DESIGNS: std::sync::OnceLock<std::sync::Mutex<Designs>> = std::sync::OnceLock::new();
-    let key = (weighting, fs_hz.to_bits());
-    let designs = DESIGNS.get_or_init(Default::default);
-    if let Some((_, f)) = designs.lock().ok().and_then(|d| d.iter().find(|(k, _)| *k == key).cloned()) {
-        return Ok(f);
-    }
-    let filter = WeightingFilter::new(weighting, fs_hz)?;
-    if let Ok(mut d) = designs.lock() {
-        d.push((key, filter.clone()));
-    }
-    Ok(filter)
-}
-
-/// Number of steps of a run at `speed_m_per_s`.
-pub fn n_steps(settings: &McSettings, speed_m_per_s: f64) -> Result<usize> {
-    require_positive("speed_m_per_s", speed_m_per_s)?;
-    let steps = (settings.length_m / speed_m_per_s / settings.dt_s).round();
+/// Number of steps of a run at `speed_mps`.
+pub fn n_steps(settings: &McSettings, speed_mps: f64) -> Result<usize> {
+    require_positive("speed_mps", speed_mps)?;
+    let steps = (settings.length_m / speed_mps / settings.dt_s).round();
     if !(1.0..=1e9).contains(&steps) {
         return Err(Error::parameter("dt_s", settings.dt_s, "such that length_m / speed / dt_s is between 1 and 1e9 steps"));
     }
@@ -170,7 +153,7 @@ fn settle_steps(settings: &McSettings) -> usize {
 pub struct PointRunner<'a> {
     model: &'a CompiledModel,
     settings: &'a McSettings,
-    speed_m_per_s: f64,
+    speed_mps: f64,
     n_steps: usize,
     /// The exact paths of a linear-tire model (any state size), if allowed.
     linear: Option<Box<dyn linear::LinearRunner>>,
@@ -183,17 +166,19 @@ pub struct PointRunner<'a> {
 }
 
 impl<'a> PointRunner<'a> {
-    /// Check the step and prepare the linear path.
-    pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_m_per_s: f64) -> Result<Self> {
+    /// Check the step and prepare the linear path and the stepped kernel, whose
+    /// stage-road plan looks its interpolation up in, or adds it to, `choices`
+    /// (one per study, shared by its points).
+    pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_mps: f64, choices: &StageRoadChoices) -> Result<Self> {
         settings.validate()?;
-        let n = n_steps(settings, speed_m_per_s)?;
+        let n = n_steps(settings, speed_mps)?;
         if settings.settle_s >= n as f64 * settings.dt_s {
             return Err(Error::parameter("settle_s", settings.settle_s, format!("< the run's duration {:.3} s", n as f64 * settings.dt_s)));
         }
         let spec = RunSpec {
             dt_s: settings.dt_s,
             n_steps: n,
-            speed_m_per_s,
+            speed_mps,
             front_start_x_m: model.spec.wheelbase_m(),
             speed_profile: None,
             initial_displacement: None,
@@ -201,13 +186,13 @@ impl<'a> PointRunner<'a> {
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
-        let filter = weighting_filter(settings.weighting, 1.0 / settings.dt_s)?;
+        let filter = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
         let (linear, stepped) = if settings.linear_path == LinearPath::Off {
             (None, None)
         } else {
-            (linear::build(model, settings, speed_m_per_s, n, &filter)?, stepped_runner(model, settings, speed_m_per_s, n, &filter))
+            (linear::build(model, settings, speed_mps, n, &filter)?, stepped_runner(model, settings, speed_mps, n, &filter, choices))
         };
-        Ok(Self { model, settings, speed_m_per_s, n_steps: n, linear, stepped, filter, envelope: None })
+        Ok(Self { model, settings, speed_mps, n_steps: n, linear, stepped, filter, envelope: None })
     }
 
     /// A fresh reducer of one run.
@@ -226,7 +211,7 @@ impl<'a> PointRunner<'a> {
         self.stepped = None;
         if self.settings.linear_path == LinearPath::Harmonic {
             let stepped = McSettings { linear_path: LinearPath::Stepping, ..self.settings.clone() };
-            self.linear = linear::build(self.model, &stepped, self.speed_m_per_s, self.n_steps, &self.filter)?;
+            self.linear = linear::build(self.model, &stepped, self.speed_mps, self.n_steps, &self.filter)?;
         }
         Ok(self)
     }
@@ -303,7 +288,7 @@ impl<'a> PointRunner<'a> {
     /// The realisation tabulated on the two grids the RK4 stages visit.
     fn run_road(&self, real: Realisation) -> Result<RunRoad> {
         let wb = self.model.spec.wheelbase_m();
-        let dx = self.speed_m_per_s * self.settings.dt_s / 2.0;
+        let dx = self.speed_mps * self.settings.dt_s / 2.0;
         let count = 2 * self.n_steps + 1;
         let mut road = RunRoad {
             front: SampledGrid::new(&real, GridSpec { start_x_m: wb, dx_m: dx, count }),
@@ -324,7 +309,7 @@ impl<'a> PointRunner<'a> {
         let spec = RunSpec {
             dt_s: self.settings.dt_s,
             n_steps: self.n_steps,
-            speed_m_per_s: self.speed_m_per_s,
+            speed_mps: self.speed_mps,
             front_start_x_m: wb,
             speed_profile: None,
             initial_displacement: None,
