@@ -22,8 +22,8 @@ def diagnose(case_dir: str | Path, rules: Rules = DEFAULT_RULES) -> Diagnosis:
 
     ``rules``: the selection's thresholds and budgets (:class:`Rules`; the defaults are documented there).
     Runs on roads nobody measured (no road file) are diagnosed on what does not depend on the
-    profile (:mod:`.spectral`, its thresholds in ``spectral.rules``; docs/diagnosis.md "Roads nobody
-    measured"); a case mixing both kinds combines the two methods' evidence. Either result has
+    profile (:mod:`.spectral`, its thresholds the section ``rules.spectral``; docs/diagnosis.md "Roads
+    nobody measured"); a case mixing both kinds combines the two methods' evidence. Either result has
     ``.effects``, ``.to_json()`` with the same keys, and a report writer.
     """
     case = load_case(case_dir)
