@@ -24,10 +24,6 @@ def rms_nrmse(nrmse: dict[str, dict[str, float]], runs: list[Run]) -> float:
     return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
 
 
-def round_nrmse(d: dict) -> dict:
-    return {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in d.items()}
-
-
 def delta_bic(cost: float, ref_cost: float, runs: list[Run], extra_params: int, rules: Rules = DEFAULT_RULES) -> float:
     """Schwarz criterion of a candidate minus the reference's, on the fit runs (negative = candidate preferred).
 

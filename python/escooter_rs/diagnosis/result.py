@@ -20,6 +20,11 @@ def _num(v: float, digits: int = 4) -> float | None:
     return round(float(v), digits) if math.isfinite(v) else None
 
 
+def round_nrmse(d: dict[str, dict[str, float]]) -> dict[str, dict[str, float]]:
+    """Per-run, per-channel NRMSE values rounded as diagnosis.json writes them."""
+    return {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in d.items()}
+
+
 @dataclass
 class Candidate:
     effect: str

@@ -21,8 +21,8 @@ from .locate import explained, locate
 from .numerics import numerics_floor
 from .params import Param, baseline_params
 from .recalibrate import FitResult
-from .refit import fit_candidate, noise_floor, recalibrate, refine, rms_nrmse, round_nrmse
-from .result import Candidate, Diagnosis
+from .refit import fit_candidate, noise_floor, recalibrate, refine, rms_nrmse
+from .result import Candidate, Diagnosis, round_nrmse
 from .rules import DEFAULT_RULES, Rules
 from .selection import SelectedModel, forward_selection
 from .time_method import TimeDomainMethod, excess_nrmse
@@ -117,7 +117,7 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         final,
         _validation(held, ref_val, ref_detail, now, floor_rms, rules),
         cands,
-        {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
+        round_nrmse(floor),
         "",
         {
             "recalibrate": t1 - t0,

@@ -170,9 +170,6 @@ class TimeDomainMethod:
         # channels whose noise floor is 0.02: most of what is left is not noise.)
         return excess_nrmse(ref.fit.nrmse, self.floor, self.fit_runs) <= self.rules.numerics_floor_nrmse
 
-    def fit_round(self, now: Model, ref: Model, round_no: int) -> tuple[list[Candidate], dict]:
-        return self._round(now, ref, round_no)
-
     def choose(self, cands: list[Candidate], ref: Model, round_no: int, fits: dict) -> Candidate | None:
         """The round's best candidate if the rule accepts it (round 1 below the floors: on held-out evidence)."""
         top = cands[0] if cands else None
@@ -222,7 +219,7 @@ class TimeDomainMethod:
         }
         return pool, extra
 
-    def _round(
+    def fit_round(
         self, now: Model, ref: Model, round_no: int, terms: list[tuple[Effect, dict[str, float]]] | None = None
     ) -> tuple[list[Candidate], dict[str, tuple[FitResult, dict]]]:
         """Fit every remaining applicable effect on top of the accepted model ``now`` (from its parameters);
@@ -421,7 +418,7 @@ class TimeDomainMethod:
             excess,
             [t.name for t, _, _ in screened] or "no term",
         )
-        tf, tfits = self._round(now, ref, round_no, terms=[(t.effect, st) for t, _, st in screened])
+        tf, tfits = self.fit_round(now, ref, round_no, terms=[(t.effect, st) for t, _, st in screened])
         for c in tf:
             c.screen = next(sc for t, sc, _ in screened if t.name == c.effect)
         accepted = [c for c in tf if accepts(c, ref, self.rules, True, True)]

@@ -20,7 +20,7 @@ from ..._validate import mps_to_kmh
 from ..case import Case
 from ..effects import BY_NAME, LIBRARY, Effect
 from ..params import baseline_params
-from ..result import Candidate
+from ..result import Candidate, round_nrmse
 from ..rules import DEFAULT_RULES, SpectralRules
 from ..selection import SelectedModel, forward_selection
 from .descriptors import RunSpectra, prepare
@@ -217,7 +217,7 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = DEFAULT_RULES.spec
         final,
         validation,
         method.candidates + [c for c in selection.candidates if c.round > 1],
-        {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in floor.items()},
+        round_nrmse(floor),
         "",
         list(ident.values()),
         forces,
@@ -285,7 +285,7 @@ def _validation(
     """The diagnosis' ``validation`` block: the held-out run's NRMSE before and after, and the rule."""
     return {
         "held_out_runs": held,
-        "nrmse": {"recalibrated": _round(ref_detail), "final": _round(now.detail)},
+        "nrmse": {"recalibrated": round_nrmse(ref_detail), "final": round_nrmse(now.detail)},
         "recalibrated_nrmse": round(ref_val, 4),
         "final_nrmse": round(now.validation_nrmse, 4),
         "rule": (
@@ -370,10 +370,6 @@ def _prepare_masked(
                 usable[r.id] = False
         spectra[r.id] = S
     return spectra, warns, usable
-
-
-def _round(d: dict) -> dict:
-    return {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in d.items()}
 
 
 def _prior_ranks(applicable: list[Effect], regions: list[dict], case: Case) -> dict[str, int]:
