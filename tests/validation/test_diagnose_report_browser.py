@@ -30,8 +30,7 @@ document.querySelectorAll('table').length, heads].join(';');
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory) -> Path:
-    from escooter_rs.diagnosis import diagnose
-    from escooter_rs.diagnosis.report import write_report
+    from escooter_rs.diagnosis import diagnose, write_report
 
     root = tmp_path_factory.mktemp("browser")
     case = root / "case"

@@ -80,8 +80,7 @@ def test_concealed_unmeasured_case(effect: str, variant: int, tmp_path: Path) ->
 @pytest.mark.slow
 def test_mixed_case_combines_both_methods(tmp_path: Path) -> None:
     """A sensor low-pass: the measured runs see it, the unmeasured ones cannot test it; the answer keeps it."""
-    from escooter_rs.diagnosis import diagnose
-    from escooter_rs.diagnosis.report import write_report
+    from escooter_rs.diagnosis import diagnose, write_report
 
     case = tmp_path / "mixed"
     make_unmeasured_case(

@@ -30,8 +30,7 @@ DX_M = 0.18
 
 @pytest.fixture(scope="module")
 def misplaced(tmp_path_factory) -> tuple[dict, Path]:
-    from escooter_rs.diagnosis import diagnose
-    from escooter_rs.diagnosis.report import write_report
+    from escooter_rs.diagnosis import diagnose, write_report
 
     root = tmp_path_factory.mktemp("found")
     case = root / "case"

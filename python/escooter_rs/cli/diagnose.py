@@ -23,8 +23,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..diagnosis import diagnose
-    from ..diagnosis.report import write_report
+    from ..diagnosis import diagnose, write_report
 
     d = diagnose(args.case_dir)
     paths = write_report(d, args.out)

@@ -97,6 +97,10 @@ class Effect:
     is the only prior evidence."""
     data_starts: Callable[[list, dict, dict], list[dict[str, float]]] | None = None
     """Extra starting points read off the recalibrated residual: (runs, sims, bias) -> starts."""
+    reading: Callable[[dict[str, float]], str] | None = None
+    """Its fitted parameters in physical words, params -> phrase; None: each parameter's label, value and unit."""
+    descriptor_note: str = ""
+    """What the profile-independent descriptor (roads nobody measured) cannot tell of its parameters, if anything."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.signature, Signature):
@@ -107,6 +111,16 @@ class Effect:
         for s in self.starts:
             if set(s) != set(names):
                 raise ValueError(f"effect {self.name!r}: start {s!r} must set exactly its parameters {names}")
+
+    def describe(self, params: dict[str, float]) -> str:
+        """The fitted effect in a phrase (its ``reading`` of ``params``); every text about an effect comes from it."""
+        if self.reading is not None:
+            return self.reading(params)
+        return ", ".join(
+            f"{q.label or q.name} {params[q.name]:.4g}{' ' + q.unit if q.unit else ''}"
+            for q in self.params
+            if q.name in params
+        )
 
     def signature_score(self, regions: list[dict], case: Case, bias: dict[str, float], rules: Rules) -> float:
         """Share of the recalibrated residual where the signature says the effect should be (0-1); 1 with decisive
@@ -408,6 +422,7 @@ LIBRARY: list[Effect] = [
         starts=[{"hardening": h} for h in (0.0, 0.3, 0.6, 0.85)],
         applies=lambda m: True,
         extend=_quadratic,
+        reading=lambda p: f"{p.get('hardening', 0):.0%} of the tangent stiffness at the static deflection quadratic",
         physics="a hardening (quadratic) radial tyre law",
         shows="impact peaks grow faster than the obstacle height",
         signature=Signature(frozenset({*HUBS, "deck_az"}), IMPACTS, (4.0, 100.0)),
@@ -428,6 +443,7 @@ LIBRARY: list[Effect] = [
         shows="impact peaks on short obstacles are smaller and smoother than modelled",
         signature=Signature(frozenset(HUBS), IMPACTS, (12.0, 1e9)),
         evidence=None,
+        reading=lambda p: f"contact patch {p.get('patch_length_m', 0) * 1000:.1f} mm long",
     ),
     # Frequency scale 0.6-4: from a rider softer than Table 4 (upper-body mode ~3.3 Hz) up to one
     # whose modes lie above the scooter's bounce and pitch (x 4: ~22 and ~56 Hz), where a 2-DOF rider
@@ -447,6 +463,10 @@ LIBRARY: list[Effect] = [
         shows="low-frequency (2-15 Hz) residual on deck and hubs after impacts",
         signature=Signature(frozenset({"deck_az", "handlebar_az", *HUBS}), None, (0.0, 12.0)),
         evidence=None,
+        reading=lambda p: (
+            f"rider modes x {p.get('rider_freq_scale', 1):.2f} in frequency, damping ratios x "
+            f"{p.get('rider_zeta_scale', 1):.2f} (Table 4's rider scaled to the rider's mass)"
+        ),
     ),
     # The fore-aft element's bounds start at a negligible 20 N/m and 1 N s/m (against ~30 kN m/rad and
     # ~30 N m s/rad of tyre pitch stiffness and damping at a 1 m lever) so that it is log-scaled like
@@ -489,6 +509,10 @@ LIBRARY: list[Effect] = [
         ),
         signature=Signature(None, None, (0.0, 40.0)),
         evidence=None,
+        reading=lambda p: (
+            f"hands {p.get('hand_k_n_per_m', 0) / 1000:.2f} kN/m, {p.get('hand_c_ns_per_m', 0):.0f} N s/m vertically, "
+            f"{p.get('hand_kx_n_per_m', 0) / 1000:.2f} kN/m, {p.get('hand_cx_ns_per_m', 0):.0f} N s/m fore-aft"
+        ),
     ),
     Effect(
         name="frame_flex",
@@ -508,6 +532,14 @@ LIBRARY: list[Effect] = [
         signature=Signature(frozenset({"handlebar_az"}), None, (12.0, 100.0)),
         evidence=None,
         data_starts=_flex_starts,
+        reading=lambda p: (
+            f"stem mode {p.get('flex_hz', 0):.1f} Hz, damping ratio {p.get('flex_zeta', 0):.3f}, moving handlebar "
+            f"mass {p.get('handlebar_mass_kg', 0):.2f} kg"
+        ),
+        descriptor_note=(
+            "its damping and mass are not identified: the mode lies above the road's band, whose top shows only its "
+            "quasi-static rise"
+        ),
     ),
     Effect(
         name="sensor_lowpass",
@@ -526,6 +558,10 @@ LIBRARY: list[Effect] = [
         signature=Signature(None, IMPACTS, (40.0, 1e9)),
         evidence=None,
         data_starts=_lowpass_starts,
+        reading=lambda p: (
+            f"-3 dB cut-off {p.get('cutoff_hz', 0):.1f} Hz, shape zeta {p.get('lowpass_zeta', 0):.2f} (0.71: "
+            "Butterworth; large: first order)"
+        ),
     ),
 ]
 BY_NAME: dict[str, Effect] = {e.name: e for e in LIBRARY}

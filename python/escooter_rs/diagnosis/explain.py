@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from . import summary
-from .result import Diagnosis
+from .result import MeasuredRoadDiagnosis
 
 
-def explain(d: Diagnosis, library: dict) -> str:
+def explain(d: MeasuredRoadDiagnosis, library: dict) -> str:
     """The explanation of a diagnosis in plain language (``library``: effect name -> :class:`Effect`)."""
     rules = d.rules
     rec, fin = d.recalibrated.mean_nrmse(), d.final.mean_nrmse()
@@ -77,7 +77,9 @@ def explain(d: Diagnosis, library: dict) -> str:
         )
         for name in d.effects:
             e = library[name]
-            parts.append(f"{name}: {e.physics} (signature: {e.shows}).")
+            c = next((c for c in d.candidates if c.effect == name and c.accepted), None)
+            fitted = e.describe(c.params) if c is not None and c.params else ""
+            parts.append(f"{name}: {e.physics}{f', fitted: {fitted}' if fitted else ''} (signature: {e.shows}).")
             if e.evidence is not None:
                 ev = e.evidence(d.case, d.final.bias, rules)
                 if ev.findings:
@@ -143,7 +145,7 @@ def describe_unexplained(regions: list[dict]) -> list[str]:
     return out
 
 
-def describe_time_local(d: Diagnosis) -> list[str]:
+def describe_time_local(d: MeasuredRoadDiagnosis) -> list[str]:
     """The explanation of a residual local in time: which runs, where each part fits, when the change starts."""
     tl = d.time_local
     out = [

@@ -20,13 +20,13 @@ import base64
 import dataclasses
 import html
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from .case import Case
+from .nrmse import rms
+from .result import Diagnosis, MeasuredRoadDiagnosis
 from .rules import DEFAULT_RULES, Rules
 from .spectral.pipeline import SpectralDiagnosis, run_spectral_diagnosis
 from .spectral.report import PAGE_STYLE
@@ -44,7 +44,7 @@ def diagnose_with_unmeasured(case: Case, rules: Rules = DEFAULT_RULES):
 
     measured = dataclasses.replace(case, runs=[r for r in case.runs if r.measured])
     unmeasured = dataclasses.replace(case, runs=[r for r in case.runs if not r.measured], warnings=[])
-    return MixedDiagnosis(
+    return MixedDiagnosis.combine(
         case, run_diagnosis(measured, rules=rules), run_spectral_diagnosis(unmeasured, rules.spectral)
     )
 
@@ -58,52 +58,65 @@ def _contradicted(effect: str, other: dict[str, Any], slack: float) -> bool:
     return False
 
 
-def _rms(vals: list[float]) -> float:
-    return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
+@dataclass(kw_only=True)
+class MixedDiagnosis(Diagnosis):
+    """A case of measured and unmeasured runs: each side's own diagnosis, and the answer combined from both.
 
+    The shared fields hold the combined answer (``effects``, ``explanation``, both sides' candidates and
+    located regions); the fits stay each side's (``measured``, ``unmeasured``), merged in ``to_json``.
+    """
 
-@dataclass
-class MixedDiagnosis:
-    case: Case
-    measured: Any
+    measured: MeasuredRoadDiagnosis
     unmeasured: SpectralDiagnosis
+    contradicted: list[str] = field(default_factory=list)
+    """Effects one side named that made the other side's held-out run worse: left out of the answer."""
 
-    def __post_init__(self) -> None:
-        jm, ju = self.measured.to_json(), self.unmeasured.to_json()
-        slack = self.unmeasured.rules.validation_slack
+    @classmethod
+    def combine(cls, case: Case, measured: MeasuredRoadDiagnosis, unmeasured: SpectralDiagnosis) -> MixedDiagnosis:
+        jm, ju = measured.to_json(), unmeasured.to_json()
+        slack = unmeasured.rules.validation_slack
         named_m = [e for e in jm["effects"] if e != "unexplained"]
         named_u = [e for e in ju["effects"] if e != "unexplained"]
-        self.contradicted = sorted(
+        contradicted = sorted(
             {e for e in named_m if _contradicted(e, ju, slack)} | {e for e in named_u if _contradicted(e, jm, slack)}
         )
-        names = [e for e in dict.fromkeys(named_m + named_u) if e not in self.contradicted]
+        names = [e for e in dict.fromkeys(named_m + named_u) if e not in contradicted]
         if not names and ("unexplained" in jm["effects"] or "unexplained" in ju["effects"]):
             names = ["unexplained"]
-        self.effects = names
-        self._jm, self._ju = jm, ju
         parts = [
-            f"This case mixes {len(self.measured.case.runs)} run(s) on measured roads, compared in the time domain, "
-            f"and {len(self.unmeasured.case.runs)} on roads nobody measured, compared on what does not depend on the "
+            f"This case mixes {len(measured.case.runs)} run(s) on measured roads, compared in the time domain, "
+            f"and {len(unmeasured.case.runs)} on roads nobody measured, compared on what does not depend on the "
             "profile."
         ]
         parts.append(f"Measured runs: {', '.join(jm['effects']) or '[]'}. {jm['explanation']}")
         parts.append(f"Unmeasured runs: {', '.join(ju['effects']) or '[]'}. {ju['explanation']}")
-        if self.contradicted:
+        if contradicted:
             parts.append(
-                f"Left out: {', '.join(self.contradicted)}, named by one kind of run but making the other kind's "
+                f"Left out: {', '.join(contradicted)}, named by one kind of run but making the other kind's "
                 "held-out run worse."
             )
-        self.explanation = " ".join(parts)
+        return cls(
+            case=case,
+            effects=names,
+            explanation=" ".join(parts),
+            located=measured.located[:3] + unmeasured.located[:3],
+            candidates=measured.candidates + unmeasured.candidates,
+            rules=measured.rules,
+            found=measured.found,
+            measured=measured,
+            unmeasured=unmeasured,
+            contradicted=contradicted,
+        )
 
     def to_json(self) -> dict[str, Any]:
-        jm, ju = self._jm, self._ju
+        jm, ju = self.measured.to_json(), self.unmeasured.to_json()
 
         def merged(stage: str) -> dict:
             a, b = jm["fit"][stage], ju["fit"][stage]
             nr = {**a["nrmse"], **b["nrmse"]}
             return {
                 "nrmse": nr,
-                "rms_nrmse": round(_rms([v for ch in nr.values() for v in ch.values()]), 4),
+                "rms_nrmse": round(rms([v for ch in nr.values() for v in ch.values()]), 4),
                 "params": a["params"],
                 "sigma": a["sigma"],
                 "params_unmeasured": b["params"],
@@ -119,7 +132,7 @@ class MixedDiagnosis:
             "held_out_runs": held,
             "nrmse": {k: {**va["nrmse"][k], **vb["nrmse"][k]} for k in ("recalibrated", "final")},
             "recalibrated_nrmse": round(
-                _rms(
+                rms(
                     [
                         v
                         for ch in {**va["nrmse"]["recalibrated"], **vb["nrmse"]["recalibrated"]}.values()
@@ -129,7 +142,7 @@ class MixedDiagnosis:
                 4,
             ),
             "final_nrmse": round(
-                _rms([v for ch in {**va["nrmse"]["final"], **vb["nrmse"]["final"]}.values() for v in ch.values()]), 4
+                rms([v for ch in {**va["nrmse"]["final"], **vb["nrmse"]["final"]}.values() for v in ch.values()]), 4
             ),
             "rule": (
                 "measured runs in the time domain, unmeasured runs on the leave-one-channel-out descriptor; the "
@@ -138,7 +151,7 @@ class MixedDiagnosis:
             ),
             "measured": va,
             "unmeasured": vb,
-            "noise_floor_rms_nrmse": round(_rms([va["noise_floor_rms_nrmse"], vb["noise_floor_rms_nrmse"]]), 4),
+            "noise_floor_rms_nrmse": round(rms([va["noise_floor_rms_nrmse"], vb["noise_floor_rms_nrmse"]]), 4),
         }
         return {
             "case": self.case.name,
@@ -173,42 +186,44 @@ class MixedDiagnosis:
             },
         }
 
-    def write_report(self, out_dir) -> dict:
-        from .report import write_report
-        from .spectral.report import write_spectral_report
 
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        pm = write_report(self.measured, out / "measured")
-        pu = write_spectral_report(self.unmeasured, out / "unmeasured")
-        j = self.to_json()
-        (out / "diagnosis.json").write_text(json.dumps(j, indent=1, default=float))
-        imgs = "".join(
-            f'<figure><img alt="{html.escape(p.name)}" '
-            f'src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
-            f"<figcaption>{html.escape(sub)}/{html.escape(p.name)}</figcaption></figure>"
-            for sub, paths in (("measured", pm), ("unmeasured", pu))
-            for k, p in paths.items()
-            if str(p).endswith(".png")
-        )
-        rows = "".join(
-            f"<tr><td>{html.escape(r)}</td><td>{html.escape(c)}</td><td>{v}</td><td>{j['fit']['final']['nrmse'][r][c]}</td></tr>"
-            for r, ch in j["fit"]["recalibrated"]["nrmse"].items()
-            for c, v in ch.items()
-        )
-        effects = html.escape(", ".join(self.effects) or "none (recalibration only)")
-        name = html.escape(self.case.name)
-        page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Diagnosis {name}</title>
+def write_mixed_report(d: MixedDiagnosis, out_dir) -> dict:
+    """Each side's report in ``measured/`` and ``unmeasured/``, and the combined diagnosis.json and page."""
+    from .report import write_measured_report
+    from .spectral.report import write_spectral_report
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    pm = write_measured_report(d.measured, out / "measured")
+    pu = write_spectral_report(d.unmeasured, out / "unmeasured")
+    j = d.to_json()
+    (out / "diagnosis.json").write_text(json.dumps(j, indent=1, default=float))
+    imgs = "".join(
+        f'<figure><img alt="{html.escape(p.name)}" '
+        f'src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
+        f"<figcaption>{html.escape(sub)}/{html.escape(p.name)}</figcaption></figure>"
+        for sub, paths in (("measured", pm), ("unmeasured", pu))
+        for k, p in paths.items()
+        if str(p).endswith(".png")
+    )
+    rows = "".join(
+        f"<tr><td>{html.escape(r)}</td><td>{html.escape(c)}</td><td>{v}</td><td>{j['fit']['final']['nrmse'][r][c]}</td></tr>"
+        for r, ch in j["fit"]["recalibrated"]["nrmse"].items()
+        for c, v in ch.items()
+    )
+    effects = html.escape(", ".join(d.effects) or "none (recalibration only)")
+    name = html.escape(d.case.name)
+    page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Diagnosis {name}</title>
 <style>{PAGE_STYLE}</style></head><body>
 <h1>Diagnosis of case {name} (measured and unmeasured runs)</h1>
-<p><b>Effects:</b> {effects}</p><p>{html.escape(self.explanation)}</p>
+<p><b>Effects:</b> {effects}</p><p>{html.escape(d.explanation)}</p>
 <p>Per kind of run: <a href="measured/report.html">measured runs (time domain)</a>, \
 <a href="unmeasured/report.html">unmeasured runs (spectral)</a>.</p>
 <h2>NRMSE per run and channel (time-domain NRMSE for measured runs, leave-one-channel-out for unmeasured ones)</h2>
 <table><tr><th>run</th><th>channel</th><th>recalibrated</th><th>final</th></tr>{rows}</table>
 <h2>Plots</h2>{imgs}</body></html>"""
-        (out / "report.html").write_text(page)
-        return {"json": out / "diagnosis.json", "html": out / "report.html"}
+    (out / "report.html").write_text(page)
+    return {"json": out / "diagnosis.json", "html": out / "report.html"}
 
 
-__all__ = ["diagnose_with_unmeasured", "MixedDiagnosis"]
+__all__ = ["diagnose_with_unmeasured", "MixedDiagnosis", "write_mixed_report"]

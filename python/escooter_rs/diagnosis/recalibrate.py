@@ -16,6 +16,7 @@ import numpy as np
 from .._validate import kmh_to_mps
 from .align import Alignment, Variant, nominal_speed_range_mps, reference_x_m, simulate_many
 from .case import Case, Run
+from .nrmse import rms_nrmse
 from .params import Param
 from .rules import DEFAULT_RULES, Rules
 
@@ -46,8 +47,7 @@ class FitResult:
     """Correlation of the fitted parameters (Gauss-Newton), name -> name -> rho."""
 
     def mean_nrmse(self, runs: Sequence[str] | None = None) -> float:
-        vals = [v for r, ch in self.nrmse.items() if runs is None or r in runs for v in ch.values()]
-        return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
+        return rms_nrmse(self.nrmse, runs)
 
 
 def _require_scipy():

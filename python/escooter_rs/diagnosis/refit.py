@@ -13,15 +13,10 @@ import numpy as np
 from .align import Alignment, Variant, coarse_align_many, rest_bias, simulate_many
 from .case import Case, Run
 from .effects import Effect, build_with
+from .nrmse import rms_nrmse
 from .params import Param
 from .recalibrate import FitResult, evaluate_many, fit, residuals
 from .rules import DEFAULT_RULES, Rules
-
-
-def rms_nrmse(nrmse: dict[str, dict[str, float]], runs: list[Run]) -> float:
-    """RMS of the NRMSE over ``runs`` and their channels."""
-    vals = [v for r in runs for v in nrmse.get(r.id, {}).values()]
-    return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
 
 
 def delta_bic(cost: float, ref_cost: float, runs: list[Run], extra_params: int, rules: Rules = DEFAULT_RULES) -> float:
@@ -214,8 +209,7 @@ def fit_candidate(
         f.params.update(hv.params)
     else:
         val = f.nrmse
-    vals = [v for ch in val.values() for v in ch.values()]
-    return f, float(np.sqrt(np.mean(np.square(vals)))), val
+    return f, rms_nrmse(val), val
 
 
 #: Grid of a periodic parameter's starts (an angle) before a held-out run's validation fit.

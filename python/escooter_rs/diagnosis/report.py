@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .result import Diagnosis
+from .result import MeasuredRoadDiagnosis
 
 
 def save_figure(fig: Any, plt: Any, out: Path, name: str, caption: str) -> tuple[str, str]:
@@ -25,7 +25,7 @@ def save_figure(fig: Any, plt: Any, out: Path, name: str, caption: str) -> tuple
     return name, caption
 
 
-def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
+def _plots(d: MeasuredRoadDiagnosis, out: Path) -> list[tuple[str, str]]:
     """(file name, caption) of each PNG written; needs matplotlib (the ``plot`` extra)."""
     import matplotlib
 
@@ -89,7 +89,7 @@ def _plots(d: Diagnosis, out: Path) -> list[tuple[str, str]]:
     return written
 
 
-def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
+def _found_plots(d: MeasuredRoadDiagnosis, out: Path, plt) -> list[tuple[str, str]]:
     """Per found term: the term against its variable, and the fit with and without it where it matters most."""
     from .families import BY_FAMILY
     from .found import term_curve
@@ -145,7 +145,7 @@ def _found_plots(d: Diagnosis, out: Path, plt) -> list[tuple[str, str]]:
     return written
 
 
-def headline(d: Diagnosis, verdict: str) -> str:
+def headline(d: MeasuredRoadDiagnosis, verdict: str) -> str:
     """The report's answer line: the names, what was found outside the library, and a residual still above the floors.
 
     It never names less than the page shows is missing: the library effects in the model, every found
@@ -204,7 +204,7 @@ def _params_text(p: dict[str, float]) -> str:
     return "; ".join(f"{k} = {v:.4g}" for k, v in p.items()) or "–"
 
 
-def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
+def _sections(d: MeasuredRoadDiagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
     fit = j["fit"]
     out: list[tuple[str, str]] = []
     rc = j["residual_check"]
@@ -615,10 +615,8 @@ def _sections(d: Diagnosis, j: dict[str, Any]) -> list[tuple[str, str]]:
     return out
 
 
-def write_report(d: Diagnosis, out_dir: str | Path) -> dict[str, Path]:
-    if not isinstance(d, Diagnosis) and hasattr(d, "write_report"):
-        # A diagnosis of runs on roads nobody measured writes its own report (spectral/report.py).
-        return d.write_report(out_dir)
+def write_measured_report(d: MeasuredRoadDiagnosis, out_dir: str | Path) -> dict[str, Path]:
+    """diagnosis.json, report.html and the PNG plots of a diagnosis on measured roads."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     j = d.to_json()

@@ -1,7 +1,10 @@
 """The diagnosis' result types: a :class:`Candidate` per effect tried, the :class:`Diagnosis` of a case.
 
-Plain data (no pipeline code), so that the explanation and the report read them without importing
-the selection.
+Every method answers with a :class:`Diagnosis`: the fields and diagnosis.json keys all methods share
+are declared and written here once; a method's subclass adds only what is its own (the measured
+roads' :class:`MeasuredRoadDiagnosis` below, the spectral and the mixed ones beside their methods)
+through :meth:`Diagnosis.fit_json` and :meth:`Diagnosis.method_json`. Plain data (no pipeline
+code), so that the explanation and the report read them without importing the selection.
 """
 
 from __future__ import annotations
@@ -13,16 +16,14 @@ from typing import Any
 from .._validate import mps_to_kmh
 from . import summary
 from .case import Case
+from .nrmse import rms_nrmse, round_nrmse
 from .recalibrate import FitResult
+
+__all__ = ["Candidate", "Diagnosis", "MeasuredRoadDiagnosis", "fit_json", "rms_nrmse", "round_nrmse"]
 
 
 def _num(v: float, digits: int = 4) -> float | None:
     return round(float(v), digits) if math.isfinite(v) else None
-
-
-def round_nrmse(d: dict[str, dict[str, float]]) -> dict[str, dict[str, float]]:
-    """Per-run, per-channel NRMSE values rounded as diagnosis.json writes them."""
-    return {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in d.items()}
 
 
 @dataclass
@@ -86,31 +87,93 @@ class Candidate:
         }
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Diagnosis:
-    """Typed result of :func:`diagnose`; ``to_json()`` gives the diagnosis.json contract."""
+    """What :func:`~escooter_rs.diagnosis.diagnose` returns, whatever the method: ``effects`` (FORMAT.md's
+    answer), ``to_json()`` (the diagnosis.json contract); :func:`escooter_rs.diagnosis.write_report` writes its report.
+
+    The fits (``baseline``, ``recalibrated``, ``final``) are the method's own type; each method's subclass
+    says how one is written (:meth:`fit_json`) and adds its own keys (:meth:`method_json`).
+    """
 
     case: Case
     effects: list[str]
-    located: list[dict]
-    baseline: FitResult
-    recalibrated: FitResult
-    final: FitResult
-    validation: dict[str, Any]
-    candidates: list[Candidate]
-    noise_floor: dict[str, dict[str, float]]
-    explanation: str
+    explanation: str = ""
+    located: list[dict] = field(default_factory=list)
+    """Where the residual (or, with accepted effects, the accepted physics) lives, largest first."""
+    baseline: Any = None
+    recalibrated: Any = None
+    final: Any = None
+    validation: dict[str, Any] = field(default_factory=dict)
+    candidates: list[Candidate] = field(default_factory=list)
+    noise_floor: dict[str, dict[str, float]] = field(default_factory=dict)
     timings_s: dict[str, float] = field(default_factory=dict)
     rules: Any = None
-    """The :class:`~escooter_rs.diagnosis.rules.Rules` the diagnosis ran with."""
+    """The rules the diagnosis ran with."""
+    selection: dict[str, Any] = field(default_factory=dict)
+    """How forward selection went: its rounds and why it stopped (``selection.Selection.to_json``)."""
+    found: list[dict] = field(default_factory=list)
+    """FORMAT.md's ``found`` entries: terms outside the library, found, modelled and fitted
+    (``found.found_entries``)."""
+    extra_warnings: list[str] = field(default_factory=list)
+    """Warnings of the diagnosis itself, after the case's own."""
+
+    @property
+    def warnings(self) -> list[str]:
+        return list(self.case.warnings) + self.extra_warnings
+
+    def fit_json(self, f: Any) -> dict[str, Any]:
+        """One fit (baseline, recalibrated or final) as diagnosis.json writes it."""
+        raise NotImplementedError
+
+    def method_json(self) -> dict[str, Any]:
+        """The method's own diagnosis.json keys, after the shared ones."""
+        return {}
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "case": self.case.name,
+            "effects": self.effects,
+            "found": self.found,
+            "located": self.located,
+            "fit": {
+                "baseline": self.fit_json(self.baseline),
+                "recalibrated": self.fit_json(self.recalibrated),
+                "final": self.fit_json(self.final),
+                "validation": self.validation,
+            },
+            "candidates": [c.to_json() for c in self.candidates],
+            "selection": self.selection,
+            "noise_floor_nrmse": self.noise_floor,
+            "explanation": self.explanation,
+            "warnings": self.warnings,
+            "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
+            **self.method_json(),
+        }
+
+
+def fit_json(f: FitResult | Any, time_base: dict[str, dict[str, Any]], bias: dict[str, float], **extra) -> dict:
+    """A fit's diagnosis.json entry: NRMSE per run and channel, their RMS, parameters with σ, biases, time bases."""
+    return {
+        "nrmse": round_nrmse(f.nrmse),
+        "rms_nrmse": round(extra.pop("rms_nrmse", f.mean_nrmse()), 4),
+        **extra,
+        "params": {k: round(v, 5) for k, v in f.params.items()},
+        "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
+        "bias": {k: round(v, 5) for k, v in bias.items()},
+        "time_base": time_base,
+    }
+
+
+@dataclass(kw_only=True)
+class MeasuredRoadDiagnosis(Diagnosis):
+    """The diagnosis of runs on measured roads, compared in the time domain (``select.run_diagnosis``)."""
+
     located_recalibrated: list[dict] = field(default_factory=list)
     """The regions holding most of the recalibrated baseline's residual (``located`` is this when no effect is accepted;
     with accepted effects ``located`` lists the windows where the accepted physics acts)."""
     time_local: Any = None
     """The :class:`~escooter_rs.diagnosis.timelocal.TimeLocal` verdict (a change during a run)."""
-    found: list[dict] = field(default_factory=list)
-    """FORMAT.md's ``found`` entries: terms outside the library, found, modelled and fitted
-    (``found.found_entries``)."""
     found_without: dict[str, dict] = field(default_factory=dict)
     """Per run, the final model's channels with the found terms taken out (its factors and time bases kept): the
     report's "without"."""
@@ -118,50 +181,27 @@ class Diagnosis:
     """Per run and channel, the NRMSE the simulator's time step leaves (numerics.numerics_floor, at the recalibrated
     model)."""
     library_in_model: list[str] = field(default_factory=list)
-    selection: dict[str, Any] = field(default_factory=dict)
-    """How forward selection went: its rounds and why it stopped (``selection.Selection.to_json``)."""
     """Library effects accepted into the final model (with ``effects == ["unexplained"]`` they explain part of the
     residual)."""
 
-    def to_json(self) -> dict[str, Any]:
-        def nr(f: FitResult) -> dict:
-            return {
-                "nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()},
-                "rms_nrmse": round(f.mean_nrmse(), 4),
-                "params": {k: round(v, 5) for k, v in f.params.items()},
-                "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
-                "bias": {k: round(v, 5) for k, v in f.bias.items()},
-                "time_base": {
-                    r: {"speed_kmh": round(mps_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)}
-                    for r, a in f.align.items()
-                },
-            }
+    def fit_json(self, f: FitResult) -> dict[str, Any]:
+        time_base = {
+            r: {"speed_kmh": round(mps_to_kmh(a.speed_mps), 4), "tau_s": round(a.tau_s, 5)} for r, a in f.align.items()
+        }
+        return fit_json(f, time_base, f.bias)
+
+    def method_json(self) -> dict[str, Any]:
+        def energy_rounded(regions: list[dict]) -> list[dict]:
+            return [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in regions]
 
         return {
-            "case": self.case.name,
-            "effects": self.effects,
-            "found": self.found,
+            "located": energy_rounded(self.located),
+            "located_recalibrated": energy_rounded(self.located_recalibrated),
             "library_effects_in_model": self.library_in_model,
-            "located": [{k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located],
-            "located_recalibrated": [
-                {k: (round(v, 6) if k == "energy" else v) for k, v in g.items()} for g in self.located_recalibrated
-            ],
-            "fit": {
-                "baseline": nr(self.baseline),
-                "recalibrated": nr(self.recalibrated),
-                "final": nr(self.final),
-                "validation": self.validation,
-            },
-            "candidates": [c.to_json() for c in self.candidates],
-            "selection": self.selection,
-            "noise_floor_nrmse": self.noise_floor,
             "numerics_floor_nrmse": {
                 r: {c: round(v, 5) for c, v in ch.items()} for r, ch in self.numerics_floor.items()
             },
             "time_local": self.time_local.to_json() if self.time_local is not None else None,
-            "explanation": self.explanation,
-            "warnings": self.case.warnings,
-            "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
             "nrmse_definition": summary.NRMSE_DEFINITION,
             "parameters": summary.parameters(self),
             "correlations": summary.correlations(self, self.rules.report_min_correlation),

@@ -18,20 +18,21 @@ from .effects import BY_NAME, Effect, build_with
 from .explain import explain
 from .found import Term, found_entries
 from .locate import explained, locate
+from .nrmse import rms_nrmse
 from .numerics import numerics_floor
 from .params import Param, baseline_params
 from .recalibrate import FitResult
-from .refit import fit_candidate, noise_floor, recalibrate, refine, rms_nrmse
-from .result import Candidate, Diagnosis, round_nrmse
+from .refit import fit_candidate, noise_floor, recalibrate, refine
+from .result import Candidate, MeasuredRoadDiagnosis, round_nrmse
 from .rules import DEFAULT_RULES, Rules
 from .selection import SelectedModel, forward_selection
-from .time_method import TimeDomainMethod, excess_nrmse
+from .time_method import Residual, TimeDomainMethod, excess_nrmse
 from .timelocal import time_local_test
 
 log = logging.getLogger(__name__)
 
 
-def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
+def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> MeasuredRoadDiagnosis:
     """The whole pipeline on a loaded case: recalibrate, locate, fit the candidates, select, refit, explain."""
     if not isinstance(rules, Rules):
         raise TypeError(f"run_diagnosis: rules must be a diagnosis.Rules, got {type(rules).__name__}")
@@ -40,7 +41,7 @@ def run_diagnosis(case: Case, rules: Rules = DEFAULT_RULES) -> Diagnosis:
         return _run_diagnosis(case, rules)
 
 
-def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
+def _run_diagnosis(case: Case, rules: Rules) -> MeasuredRoadDiagnosis:
     t0 = time.perf_counter()
     base_params = baseline_params(case.model)
     build0 = build_with(case.model, [])
@@ -61,9 +62,10 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
     # Forward selection: each round refits every remaining candidate on top of the accepted model
     # (the first round on top of the refitted reference) and accepts the best by the same rule.
     method = TimeDomainMethod(
-        case, fit_runs, held, base_params, recal, regions, floor, numerics, residual_left, low_residual, rules
+        case, fit_runs, held, base_params, recal, floor, numerics, residual_left, low_residual, rules
     )
-    selection = forward_selection(method, SelectedModel([], ref_fit, ref_val, ref_detail))
+    start = SelectedModel([], ref_fit, ref_val, ref_detail, Residual(regions, recal.bias))
+    selection = forward_selection(method, start)
     now, cands, accepted_terms = selection.model, selection.candidates, method.accepted_terms
     chosen = now.effects
     t2 = time.perf_counter()
@@ -102,31 +104,30 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         # floor was read from, and would hide what is left.
         again = noise_floor(runs, rules, final.sims, final.bias)
         floor = {r: {c: min(v, again[r][c]) for c, v in ch.items()} for r, ch in floor.items()}
-        floor_rms = rms_nrmse(floor, runs)
+        floor_rms = rms_nrmse(floor, [r.id for r in runs])
     located_recal = regions[: rules.located_top]
     if chosen and (effects != ["unexplained"] or found):
         located = _located_by_effects(case, build0, final, rules)
     else:
         located = located_recal
-    d = Diagnosis(
-        case,
-        effects,
-        located,
-        baseline,
-        recal,
-        final,
-        _validation(held, ref_val, ref_detail, now, floor_rms, rules),
-        cands,
-        round_nrmse(floor),
-        "",
-        {
+    d = MeasuredRoadDiagnosis(
+        case=case,
+        effects=effects,
+        located=located,
+        baseline=baseline,
+        recalibrated=recal,
+        final=final,
+        validation=_validation(held, ref_val, ref_detail, now, floor_rms, rules),
+        candidates=cands,
+        noise_floor=round_nrmse(floor),
+        timings_s={
             "recalibrate": t1 - t0,
             "candidates": t2 - t1,
             "final": t3 - t2,
             "time_local": t4 - t3,
             "total": time.perf_counter() - t0,
         },
-        rules,
+        rules=rules,
         time_local=tl,
         located_recalibrated=located_recal,
         found=found,
@@ -160,7 +161,7 @@ def _floors(
     floor = noise_floor(runs, rules, recal.sims, recal.bias)
     # The simulator's own convergence at the recalibrated model: reported per run and channel.
     numerics = numerics_floor(runs, build0(recal.params), recal.align)
-    floor_rms = rms_nrmse(floor, runs)
+    floor_rms = rms_nrmse(floor, [r.id for r in runs])
     # Two floors. Below noise_ratio x the noise floor there is nothing to explain. Below
     # numerics_floor_nrmse the residual is at the level numerics (and the truth simulator's own, on the
     # concealed suite) can leave: the parameter-only controls on biodynamic baselines sit at 0.037-0.050

@@ -37,6 +37,9 @@ class SelectedModel(Generic[F]):
     fit: F
     validation_nrmse: float
     detail: dict[str, dict[str, float]]
+    residual: Any = None
+    """Where the method found this model's residual, for the candidates scored against it (the method's own
+    type; None where the method does not locate)."""
 
 
 class Stop(enum.Enum):

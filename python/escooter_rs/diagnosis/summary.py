@@ -14,6 +14,7 @@ import numpy as np
 
 from .._validate import mps_to_kmh
 from .effects import BY_NAME
+from .nrmse import rms_nrmse
 from .params import BASELINE_FACTORS, physical, physical_value
 
 #: The definition of the figure every table uses, said once.
@@ -117,8 +118,8 @@ def time_bases(d: Any) -> list[dict[str, Any]]:
 
 
 def _rms_of(table: dict[str, dict[str, float]]) -> float | None:
-    vals = [v for ch in table.values() for v in ch.values()]
-    return round(float(np.sqrt(np.mean(np.square(vals)))), 4) if vals else None
+    v = rms_nrmse(table)
+    return round(v, 4) if math.isfinite(v) else None
 
 
 def residual_check(d: Any) -> dict[str, Any]:

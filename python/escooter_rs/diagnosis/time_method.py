@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,9 +26,10 @@ from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .found import Term, runout_start, screen
 from .found import terms as found_terms
 from .locate import locate
+from .nrmse import rms_nrmse
 from .params import Param
 from .recalibrate import FitResult, evaluate
-from .refit import Hopeless, delta_bic, fit_candidate, fitted_param_count, rms_nrmse
+from .refit import Hopeless, delta_bic, fit_candidate, fitted_param_count
 from .result import Candidate
 from .rules import Rules
 from .selection import SelectedModel
@@ -107,6 +109,15 @@ def accepts(c: Candidate, now: Model, rules: Rules, held: bool, low_residual: bo
     return (strong or held_out_evidence) and not c.delta_bic > 0
 
 
+class Residual(NamedTuple):
+    """Where a reference model's residual lives: its located regions (``locate.locate``) and the channel biases
+    they were read with; the signatures and the dictionary's screens of the candidates scored against it read
+    them."""
+
+    regions: list[dict]
+    bias: dict[str, float]
+
+
 @dataclass
 class TimeDomainMethod:
     """Forward selection's :class:`~.selection.Method` on the recorded time histories of measured roads."""
@@ -116,8 +127,6 @@ class TimeDomainMethod:
     held: list[Run]
     base_params: list[Param]
     recal: FitResult
-    regions: list[dict]
-    """The recalibrated residual's located regions (round 1's signatures)."""
     floor: dict[str, dict[str, float]]
     numerics: dict[str, dict[str, float]]
     residual_left: bool
@@ -131,9 +140,8 @@ class TimeDomainMethod:
 
     def __post_init__(self) -> None:
         self.max_effects = self.rules.max_effects
+        self.fit_ids = [r.id for r in self.fit_runs]
         self.term_pool = {t.name: t for t in found_terms(self.case)}
-        self._regions_now = self.regions
-        self._bias_now = self.recal.bias
 
     # --- the rounds ---------------------------------------------------------------------------
     def has_residual(self) -> bool:
@@ -155,12 +163,8 @@ class TimeDomainMethod:
         # refitted from the same start with the same budget as each of them (on ex02 a hardening law at
         # h = 0, i.e. nothing, still "cut" 35 % on top of the converged 2-DOF rider by fitting on).
         f, val, detail = self._fit(now.effects, now.fit.params, now.fit.align, n_prior=len(now.effects))
-        ref = Model(now.effects, f, val, detail)
-        self._regions_now = locate(
-            self.fit_runs, ref.fit.align, ref.fit.bias, ref.fit.sims, self.case.model.wheelbase_m, top=10_000
-        )
-        self._bias_now = ref.fit.bias
-        return now, ref
+        regions = locate(self.fit_runs, f.align, f.bias, f.sims, self.case.model.wheelbase_m, top=10_000)
+        return now, Model(now.effects, f, val, detail, Residual(regions, f.bias))
 
     def residual_at_floor(self, ref: Model) -> bool:
         # What the accepted model leaves, less the noise, is at the level numerics leave: a further
@@ -201,14 +205,15 @@ class TimeDomainMethod:
             self.case, self.fit_runs, self.held, effects, self.base_params, start, align, self.rules, **kw
         )
 
-    def _pool(self, now: Model, terms: list[tuple[Effect, dict[str, float]]] | None):
+    def _pool(self, now: Model, ref: Model, terms: list[tuple[Effect, dict[str, float]]] | None):
         """The round's effects, in signature order, with their data-driven starts: (pool, extra starts)."""
         taken = {e.name for e in now.effects}
         if terms is not None:
             return [e for e, _ in terms if e.name not in taken], {e.name: [st] for e, st in terms if st}
         model_now = build_with(self.case.model, now.effects)(now.fit.params).model
         pool = [e for e in LIBRARY if e.name not in taken and e.applies(model_now)]
-        sig = {e.name: e.signature_score(self._regions_now, self.case, self._bias_now, self.rules) for e in pool}
+        where = ref.residual
+        sig = {e.name: e.signature_score(where.regions, self.case, where.bias, self.rules) for e in pool}
         pool.sort(key=lambda e: -sig[e.name])
         # Data-driven starts (e.g. a mode's frequency from the residual spectrum), read off the accepted
         # model's fit on the fit runs only (the held-out run stays unseen by the candidate).
@@ -230,7 +235,7 @@ class TimeDomainMethod:
         order), each with the start its screen read off the residual (``found.screen``).
         """
         build_now = build_with(self.case.model, now.effects)
-        pool, extra = self._pool(now, terms)
+        pool, extra = self._pool(now, ref, terms)
         prior = {e.name: i + 1 for i, e in enumerate(pool)}
         ref_rms = ref.fit.mean_nrmse()
         n_channels = max(1, sum(len(r.channels) for r in self.fit_runs))
@@ -267,7 +272,7 @@ class TimeDomainMethod:
             # its information criterion taken, against the better of the two.
             try:
                 _, nr_without, _, res_without = evaluate(self.case, self.fit_runs, build_now(f.params), f.align)
-                without_rms, without_cost = rms_nrmse(nr_without, self.fit_runs), float(0.5 * np.sum(res_without**2))
+                without_rms, without_cost = rms_nrmse(nr_without, self.fit_ids), float(0.5 * np.sum(res_without**2))
             except (EscooterError, ArithmeticError):
                 # The factors alone refused by the core (e.g. an RK4 step limit without the effect): no comparison.
                 without_rms = without_cost = float("inf")
@@ -344,7 +349,7 @@ class TimeDomainMethod:
         try:
             f, val, detail = self._fit(pair, start, fa.align, n_prior=2)
             _, nr0, _, res0 = evaluate(self.case, self.fit_runs, build_with(self.case.model, [])(f.params), f.align)
-            without_rms, without_cost = rms_nrmse(nr0, self.fit_runs), float(0.5 * np.sum(res0**2))
+            without_rms, without_cost = rms_nrmse(nr0, self.fit_ids), float(0.5 * np.sum(res0**2))
         except (EscooterError, ArithmeticError):
             return None
         rules, held, ref_rms = self.rules, bool(self.held), ref.fit.mean_nrmse()
@@ -437,7 +442,7 @@ class TimeDomainMethod:
         for t in self.term_pool.values():
             if t.name in taken:
                 continue
-            sc, st = screen(t, self.case, self.fit_runs, f.sims, f.bias, f.align, self._regions_now)
+            sc, st = screen(t, self.case, self.fit_runs, f.sims, f.bias, f.align, ref.residual.regions)
             if sc >= self.rules.found_min_screen:
                 if t.family.depends_on == "wheel_rotation":
                     st = runout_start(t, self.case, self.fit_runs, f.sims, f.bias, f.align, (ref.effects, f.params))

@@ -13,20 +13,6 @@ HARMONIC_SIGN = 5.0
 #: A located pair this coherent (Welch, 5 s segments) is linearly related.
 LINEAR_COHERENCE = 0.95
 
-_WHAT = {
-    "frame_flex": lambda p: (
-        f"stem mode {p.get('flex_hz', 0):.1f} Hz (its damping and mass are not identified: the "
-        "mode lies above the road's band, whose top shows only its quasi-static rise)"
-    ),
-    "rider_biodynamics": lambda p: (
-        f"rider modes x {p.get('rider_freq_scale', 1):.2f} in frequency, damping ratios x "
-        f"{p.get('rider_zeta_scale', 1):.2f}"
-    ),
-    "hand_arm_coupling": lambda p: (
-        f"hands {p.get('hand_k_n_per_m', 0) / 1000:.2f} kN/m, {p.get('hand_c_ns_per_m', 0):.0f} N s/m"
-    ),
-}
-
 
 def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: float, residual_left: bool) -> str:
     used = d.used or None
@@ -54,26 +40,27 @@ def explain_spectral(d: Any, library: dict, rules: SpectralRules, floor_level: f
             f"{g['band_hz'][0]:g}-{g['band_hz'][1]:g} Hz (peak {g['peak_hz']:g} Hz), {g['share_of_residual']:.0%} of "
             f"the case's residual energy (recorded / predicted {g['tf_ratio']:.2f}{coh})."
         )
-    lift = next((c for c in d.candidates if c.status == EVIDENCE), None)
     for name in d.effects:
-        if name == "tire_liftoff" and lift is not None:
+        c = next((c for c in d.candidates if c.effect == name), None)
+        if c is not None and c.status == EVIDENCE:
             ev = "; ".join(
                 f"{r} {k} tyre {s * 1000:.0f} ms"
-                for r, v in lift.evidence["unloaded_s"].items()
+                for r, v in c.evidence["unloaded_s"].items()
                 for k, s in v.items()
                 if s >= 0.005
             )
             parts.append(
-                "tire_liftoff: the tyre forces the recordings imply (Newton's law on the measured accelerations "
-                f"through the model) fall below {rules.tension_share_of_load:g} x the static load: {ev} - the wheel "
-                "left the road, which the bilateral baseline's tyre (able to pull) never allows. A linear descriptor "
-                "cannot fit this; the residual it leaves is the non-linearity."
+                f"{name}: the tyre forces the recordings imply (Newton's law on the measured accelerations "
+                f"through the model) fall below {rules.tension_share_of_load:g} x the static load: {ev} - "
+                f"{library[name].physics}, which the baseline never allows. A linear descriptor cannot fit this; the "
+                "residual it leaves is the non-linearity."
             )
-        elif name in _WHAT:
-            c = next((c for c in d.candidates if c.effect == name), None)
+        elif name in library:
             e = library[name]
+            fitted = e.describe(c.params if c else {})
+            note = f"; {e.descriptor_note}" if e.descriptor_note else ""
             parts.append(
-                f"Adding {name} ({e.physics}; {_WHAT[name](c.params if c else {})}) brings it to {fin:.3f}"
+                f"Adding {name} ({e.physics}; {fitted}{note}) brings it to {fin:.3f}"
                 + (
                     f"; held-out run {d.validation['recalibrated_nrmse']:.3f} -> {d.validation['final_nrmse']:.3f}."
                     if d.validation.get("held_out_runs")

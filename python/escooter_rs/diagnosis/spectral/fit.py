@@ -21,6 +21,7 @@ from ... import _core
 from ...errors import EscooterError
 from ..align import Variant
 from ..effects import Effect, build_with
+from ..nrmse import rms_nrmse
 from ..params import Param
 from ..rules import DEFAULT_RULES, SpectralRules
 from .descriptors import RunSpectra, mode_factor
@@ -45,8 +46,7 @@ class SpectralFit:
     fitted: list[str] = field(default_factory=list)
 
     def mean_nrmse(self, runs: Sequence[str] | None = None) -> float:
-        vals = [v for r, ch in self.nrmse.items() if runs is None or r in runs for v in ch.values()]
-        return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
+        return rms_nrmse(self.nrmse, runs)
 
 
 class Problem:

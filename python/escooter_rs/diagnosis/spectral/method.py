@@ -16,12 +16,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from ...errors import EscooterError
 from ..case import Case
 from ..effects import BY_NAME, Effect
-from ..result import Candidate
+from ..result import Candidate, rms_nrmse
 from ..rules import SpectralRules
 from ..selection import SelectedModel
 from .descriptors import RunSpectra
@@ -33,11 +31,6 @@ from .pairs import best_pair, cheapest, fit_joint, fit_on_top, noise_corrected_g
 log = logging.getLogger(__name__)
 
 Model = SelectedModel[SpectralFit]
-
-
-def rms(d: dict[str, dict[str, float]], runs: list[str] | None = None) -> float:
-    vals = [v for r, ch in d.items() if runs is None or r in runs for v in ch.values()]
-    return float(np.sqrt(np.mean(np.square(vals)))) if vals else float("nan")
 
 
 def n_eff(spectra: dict[str, RunSpectra], runs: list[str], rules: SpectralRules) -> float:
@@ -92,8 +85,8 @@ class SpectralMethod:
     def __post_init__(self) -> None:
         self.max_effects = self.rules.max_effects
         self.n_eff = n_eff(self.spectra, self.fit_runs, self.rules)
-        self.floor_fit = rms(self.floor, self.fit_runs)
-        self.floor_held = rms(self.floor, self.held) if self.held else self.floor_fit
+        self.floor_fit = rms_nrmse(self.floor, self.fit_runs)
+        self.floor_held = rms_nrmse(self.floor, self.held) if self.held else self.floor_fit
 
     # --- round 1: every effect on its own -------------------------------------------------------
     def screen(
@@ -147,7 +140,7 @@ class SpectralMethod:
             e.name,
             {k: v for k, v in f.params.items() if k in own},
             f.mean_nrmse(),
-            rms(val),
+            rms_nrmse(val),
             1 - f.mean_nrmse() / self.ref.fit.mean_nrmse(),
             detail=val,
             delta_bic=delta_bic(f, self.ref.fit, self.n_eff, len(e.params)),
@@ -278,7 +271,6 @@ class SpectralMethod:
             dict(self.recal.speeds, **speeds),
             self.fit_runs,
             self.held,
-            rms,
         )
 
     def _accept(self, cand: Model, against: Model, k: int) -> bool:

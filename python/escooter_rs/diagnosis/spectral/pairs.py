@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 from ...errors import EscooterError
 from ..effects import Effect
 from ..params import Param
+from ..result import rms_nrmse
 from ..rules import SpectralRules
 from ..selection import SelectedModel
 from .descriptors import RunSpectra
@@ -49,7 +50,6 @@ def fit_joint(
     speeds: dict[str, float],
     fit_runs: list[str],
     held: list[str],
-    rms: Callable[[dict], float],
 ) -> Joint | None:
     """``effects`` fitted together (parameters and factors free) from ``starts``; None where the core refuses a
     model."""
@@ -59,7 +59,7 @@ def fit_joint(
         detail = validate(P, f.params, dict(speeds, **f.speeds), held) if held else f.nrmse
     except (EscooterError, ArithmeticError, ValueError):
         return None
-    return Joint(list(effects), f, rms(detail), detail)
+    return Joint(list(effects), f, rms_nrmse(detail), detail)
 
 
 def passes(

@@ -20,14 +20,14 @@ from ..._validate import mps_to_kmh
 from ..case import Case
 from ..effects import BY_NAME, LIBRARY, Effect
 from ..params import baseline_params
-from ..result import Candidate, round_nrmse
+from ..result import Diagnosis, fit_json, rms_nrmse, round_nrmse
 from ..rules import DEFAULT_RULES, SpectralRules
 from ..selection import SelectedModel, forward_selection
 from .descriptors import RunSpectra, prepare
 from .fit import Problem, SpectralFit, fit_from_starts, validate
 from .identifiability import EVIDENCE, FITTED, Identifiability, identifiability
 from .locate import locate_spectral
-from .method import SpectralMethod, rms
+from .method import SpectralMethod
 from .nonlinear import TireForces, implied_tire_forces, unloading_mask
 from .road_level import RoadLevel, road_level
 
@@ -41,79 +41,46 @@ FOUND_SEARCH_NOT_RUN = (
 )
 
 
-@dataclass
-class SpectralDiagnosis:
-    """Typed result for a case whose runs are all unmeasured; ``to_json()`` gives the diagnosis.json contract."""
+@dataclass(kw_only=True)
+class SpectralDiagnosis(Diagnosis):
+    """The diagnosis of a case whose runs are all unmeasured: the shared :class:`~..result.Diagnosis` keys, its
+    fits on the descriptor, and what only this method has (identifiability, implied tyre forces, road levels)."""
 
-    case: Case
-    effects: list[str]
-    located: list[dict]
-    baseline: SpectralFit
-    recalibrated: SpectralFit
-    final: SpectralFit
-    validation: dict[str, Any]
-    candidates: list[Candidate]
-    noise_floor: dict[str, dict[str, float]]
-    explanation: str
-    identifiability: list[Identifiability]
-    tire_forces: dict[str, TireForces]
-    road_levels: dict[str, RoadLevel]
+    identifiability: list[Identifiability] = field(default_factory=list)
+    tire_forces: dict[str, TireForces] = field(default_factory=dict)
+    road_levels: dict[str, RoadLevel] = field(default_factory=dict)
     spectra: dict[str, RunSpectra] = field(repr=False, default_factory=dict)
     final_effects: list[Effect] = field(repr=False, default_factory=list)
-    timings_s: dict[str, float] = field(default_factory=dict)
-    warnings: list[str] = field(default_factory=list)
     used: list[str] = field(default_factory=list)
     """Runs the descriptor can judge (the others' tyres unload too often); fits, floors and selection use these."""
     method: str = METHOD
     rules: SpectralRules = DEFAULT_RULES.spectral
-    """The rules the diagnosis ran with."""
-    selection: dict[str, Any] = field(default_factory=dict)
-    """How forward selection went: its rounds and why it stopped (``selection.Selection.to_json``)."""
 
-    def write_report(self, out_dir) -> dict:
-        """diagnosis.json, report.html and the PNG plots (:mod:`.report`)."""
-        from .report import write_spectral_report
-
-        return write_spectral_report(self, out_dir)
-
-    def to_json(self) -> dict[str, Any]:
-        bias = {}
+    def fit_json(self, f: SpectralFit) -> dict[str, Any]:
+        bias: dict[str, list[float]] = {}
         for S in self.spectra.values():
             for c, b in zip(S.channels, S.bias):
                 bias.setdefault(c, []).append(float(b))
+        time_base = {r: {"speed_kmh": round(mps_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()}
+        return fit_json(
+            f,
+            time_base,
+            {c: float(np.mean(v)) for c, v in bias.items()},
+            rms_nrmse=f.mean_nrmse(self.used or None),
+            runs_compared=list(self.used or f.nrmse),
+        )
 
-        def nr(f: SpectralFit) -> dict:
-            return {
-                "nrmse": {r: {c: round(v, 4) for c, v in ch.items()} for r, ch in f.nrmse.items()},
-                "rms_nrmse": round(f.mean_nrmse(self.used or None), 4),
-                "runs_compared": list(self.used or f.nrmse),
-                "params": {k: round(v, 5) for k, v in f.params.items()},
-                "sigma": {k: round(v, 5) for k, v in f.sigma.items()},
-                "bias": {c: round(float(np.mean(v)), 5) for c, v in bias.items()},
-                "time_base": {r: {"speed_kmh": round(mps_to_kmh(v), 4), "tau_s": None} for r, v in f.speeds.items()},
-            }
+    def to_json(self) -> dict[str, Any]:
+        j = super().to_json()
+        j["fit"]["descriptor"] = (
+            "leave-one-channel-out NRMSE: each channel predicted from the others through the "
+            "model's transfer-function ratios, band-limited to the road's band; independent of the road "
+            "profile"
+        )
+        return j
 
+    def method_json(self) -> dict[str, Any]:
         return {
-            "case": self.case.name,
-            "effects": self.effects,
-            "located": self.located,
-            "fit": {
-                "baseline": nr(self.baseline),
-                "recalibrated": nr(self.recalibrated),
-                "final": nr(self.final),
-                "validation": self.validation,
-                "descriptor": (
-                    "leave-one-channel-out NRMSE: each channel predicted from the others through the "
-                    "model's transfer-function ratios, band-limited to the road's band; independent of the road "
-                    "profile"
-                ),
-            },
-            "candidates": [c.to_json() for c in self.candidates],
-            "selection": self.selection,
-            "noise_floor_nrmse": self.noise_floor,
-            "explanation": self.explanation,
-            "warnings": list(self.case.warnings) + self.warnings,
-            "timings_s": {k: round(v, 2) for k, v in self.timings_s.items()},
             "method": self.method,
             "not_identifiable": [
                 {"effect": i.effect, "reason": i.reason}
@@ -121,7 +88,6 @@ class SpectralDiagnosis:
                 if i.status not in (FITTED, EVIDENCE)
             ],
             # FORMAT.md's key for physics outside the library: the dictionary's search needs the road.
-            "found": [],
             "found_search": FOUND_SEARCH_NOT_RUN,
             "road_level": {r: lv.to_json() for r, lv in self.road_levels.items()},
             "nonlinearity": {
@@ -168,11 +134,11 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = DEFAULT_RULES.spec
     # The reference: the recalibrated baseline refitted on the fit runs exactly as every candidate is.
     ref = fit_from_starts(P0, [recal.params, p0], recal.speeds, fit_runs)
     ref_detail = validate(P0, ref.params, recal.speeds, held) if held else ref.nrmse
-    ref_val = rms(ref_detail)
+    ref_val = rms_nrmse(ref_detail)
     recal_variant = P0.variant(recal.params)
     terms = {r: P0.response(recal_variant, spectra[r], recal.speeds[r]) for r in ids}
     floor = {r: spectra[r].noise_floor(terms[r][0]) for r in ids}
-    floor_rms = rms(floor, used)
+    floor_rms = rms_nrmse(floor, used)
     regions = locate_spectral(
         [r for r in runs if r.id in used], spectra, {r: (t[0], t[2]) for r, t in terms.items()}, top=10_000
     )
@@ -209,29 +175,28 @@ def run_spectral_diagnosis(case: Case, rules: SpectralRules = DEFAULT_RULES.spec
         + [lv.warning for lv in levels.values() if lv.warning]
     )
     d = SpectralDiagnosis(
-        case,
-        effects,
-        regions[:6],
-        baseline,
-        recal,
-        final,
-        validation,
-        method.candidates + [c for c in selection.candidates if c.round > 1],
-        round_nrmse(floor),
-        "",
-        list(ident.values()),
-        forces,
-        levels,
-        spectra,
-        chosen,
-        {
+        case=case,
+        effects=effects,
+        located=regions[:6],
+        baseline=baseline,
+        recalibrated=recal,
+        final=final,
+        validation=validation,
+        candidates=method.candidates + [c for c in selection.candidates if c.round > 1],
+        noise_floor=round_nrmse(floor),
+        identifiability=list(ident.values()),
+        tire_forces=forces,
+        road_levels=levels,
+        spectra=spectra,
+        final_effects=chosen,
+        timings_s={
             "recalibrate": t1 - t0,
             "candidates": t2 - t1,
             "final": time.perf_counter() - t2,
             "total": time.perf_counter() - t0,
         },
-        warns,
-        used,
+        extra_warnings=warns,
+        used=used,
         rules=rules,
         selection=selection.to_json(),
     )

@@ -18,7 +18,7 @@ import numpy as np
 from ..report import save_figure
 from .fit import Problem
 
-#: A :class:`.pipeline.SpectralDiagnosis` (not imported: the pipeline's ``write_report`` imports this module).
+#: A :class:`.pipeline.SpectralDiagnosis` (not imported: the report is a layer above the pipeline's result).
 SpectralDiagnosis = Any
 
 
