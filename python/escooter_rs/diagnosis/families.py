@@ -78,8 +78,8 @@ class Family:
     """Measurement families: the reading (a key of :data:`READINGS`)."""
     screen: str = ""
     """How the search ranks this family before any fit: ``wheel_rotation`` (the residual's projection on the
-    wheel's harmonics), ``regression`` (the channel residual's regression on the reading), or ``impacts``
-    (the residual share on the hub and deck channels in the impact windows)."""
+    wheel's harmonics), ``regression`` (the channel residual's regression on the reading), or ``response``
+    (the residual's projection on the term's own simulated response at its starts)."""
 
     def __post_init__(self) -> None:
         if self.acts not in ("model", "measurement"):
@@ -90,9 +90,9 @@ class Family:
             )
         if self.acts == "measurement" and self.measurement not in READINGS:
             raise ValueError(f"family {self.name!r}: measurement {self.measurement!r} is not one of {sorted(READINGS)}")
-        if self.screen not in ("wheel_rotation", "regression", "impacts"):
+        if self.screen not in ("wheel_rotation", "regression", "response"):
             raise ValueError(
-                f"family {self.name!r}: screen must be wheel_rotation, regression or impacts, got {self.screen!r}"
+                f"family {self.name!r}: screen must be wheel_rotation, regression or response, got {self.screen!r}"
             )
         for p in self.params:
             if not all(p.lo <= s <= p.hi for s in p.starts):
@@ -178,7 +178,7 @@ FAMILIES: tuple[Family, ...] = (
             "deflection)"
         ),
         readings=(Reading("friction_n", 1.0, "N", "friction force"),),
-        screen="impacts",
+        screen="response",
     ),
     Family(
         name="element_dry_friction",
@@ -194,7 +194,7 @@ FAMILIES: tuple[Family, ...] = (
         meaning="a force that follows the sign of the element's deflection rate "
         "(Coulomb-like friction in a joint or a sliding fit)",
         readings=(Reading("friction_n", 1.0, "N", "friction force"),),
-        screen="impacts",
+        screen="response",
     ),
     Family(
         name="tire_cubic_stiffness",
@@ -207,7 +207,7 @@ FAMILIES: tuple[Family, ...] = (
         physical_name="hardening_tire_cubic",
         meaning="a force growing with the cube of the tyre's deflection, beyond its linear law",
         readings=(Reading("cubic_n_per_m3", 1e-9, "kN/mm^3", "cubic stiffness"),),
-        screen="impacts",
+        screen="response",
     ),
     Family(
         name="tire_bump_stop",
@@ -234,7 +234,7 @@ FAMILIES: tuple[Family, ...] = (
             Reading("bump_stop_n_per_m", 1e-3, "kN/m", "stop stiffness"),
             Reading("bump_stop_gap_m", 1e3, "mm", "gap"),
         ),
-        screen="impacts",
+        screen="response",
     ),
     Family(
         name="tire_stiffness_drift",
@@ -249,7 +249,7 @@ FAMILIES: tuple[Family, ...] = (
         physical_name="parameter_drift",
         meaning="the tyre's stiffness changes during a run (warming, pressure loss)",
         readings=(Reading("stiffness_drift_per_s", 100.0, "%/s", "stiffness change"),),
-        screen="impacts",
+        screen="response",
     ),
     Family(
         name="sensor_pitch_offset",

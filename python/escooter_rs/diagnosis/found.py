@@ -240,16 +240,22 @@ def wheel_positions_m(run: Run, al: Alignment, tire: str, wheelbase_m: float) ->
 
 
 def screen(
-    term: Term, case: Case, runs: list[Run], sims: dict, bias: dict, align: dict[str, Alignment], regions: list[dict]
+    term: Term,
+    case: Case,
+    runs: list[Run],
+    sims: dict,
+    bias: dict,
+    align: dict[str, Alignment],
+    reference: tuple[list[Effect], dict[str, float]],
 ) -> tuple[float, dict[str, float]]:
     """(share of the fit runs' residual energy the term can explain before any fit, a start read off it).
 
     ``wheel_rotation``: the residual's least-squares projection, per run and channel, on the first two
     harmonics of the wheel's rotation (a runout drives the scooter at the wheel's revolution frequency
     and twice it); ``regression``: the channel residual's regression on the term's reading (exact for
-    a measurement term: it is linear in its parameter), whose coefficient is the start; ``impacts``: the
-    located residual's share on the hub and deck channels in the impact windows (a force at a tire acts
-    where the tires are loaded and unloaded), halved, since it does not tell the force families apart.
+    a measurement term: it is linear in its parameter), whose coefficient is the start; ``response``: the
+    residual's projection on the term's own simulated response (:func:`response_screen`). ``reference`` is
+    the model the residual is of: ``(effects, parameters)``.
     """
     e = _weighted_residuals(runs, sims, bias)
     total = sum(float(np.sum(v**2)) for v in e.values()) or 1.0
@@ -282,12 +288,74 @@ def screen(
                 coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
                 explained += float(np.sum((basis @ coef) ** 2))
         return explained / total, {}
-    share = sum(
-        g["share_of_residual"]
-        for g in regions
-        if g["channel"] in FORCE_CHANNELS and g["event"] in ("front impact", "rear impact", "random road")
-    )
-    return 0.5 * float(share), {}
+    return response_screen(term, case, runs, sims, bias, align, reference)
+
+
+#: Share of a parameter's upper bound a probe takes where the term's start leaves it off (a zero start).
+_PROBE_SHARE = 0.1
+
+
+def _probes(term: Term) -> list[dict[str, float]]:
+    """The points a response screen simulates the term at: its starts, each parameter that a start leaves at
+    zero (the term off, e.g. a drift rate) moved to a tenth of its upper bound instead."""
+    out = []
+    for st in term.effect.starts:
+        probe = dict(st)
+        for q in term.effect.params:
+            if q.run is None and probe.get(q.name, q.x0) == 0.0:
+                probe[q.name] = _PROBE_SHARE * q.hi
+        if probe not in out:
+            out.append(probe)
+    return out
+
+
+def response_screen(
+    term: Term,
+    case: Case,
+    runs: list[Run],
+    sims: dict,
+    bias: dict,
+    align: dict[str, Alignment],
+    reference: tuple[list[Effect], dict[str, float]],
+) -> tuple[float, dict[str, float]]:
+    """A model term's screen: (share of the residual energy its own response can explain, the probe that does).
+
+    The term is simulated in the reference model at each probe (:func:`_probes`); g, the change of every
+    weighted channel it makes, is the shape the term's force gives the recordings, and the residual e's
+    least-squares projection on it explains (e.g)^2 / (g.g) of the residual's energy. A term whose
+    parameters cannot be negative (a friction force, a stop's stiffness) may only add its response
+    (e.g > 0), else the term would have to act the other way. Each family is judged on the response its
+    own law makes, so friction, a stop and a cubic stiffness are told apart before any fit. A single-
+    parameter term's start is its probe scaled by the projection's coefficient.
+    """
+    effects, p_ref = reference
+    build = build_with(case.model, list(effects) + [term.effect])
+    probes = _probes(term)
+    out = simulate_many([(build(dict(p_ref, **st)), r, align[r.id]) for st in probes for r in runs])
+    e = _weighted_residuals(runs, sims, bias)
+    total = sum(float(np.sum(v**2)) for v in e.values()) or 1.0
+    signed = any(q.lo < 0 for q in term.effect.params if q.run is None)
+    best: tuple[float, dict[str, float]] = (0.0, {})
+    for i, st in enumerate(probes):
+        num = den = 0.0
+        for j, r in enumerate(runs):
+            sim = out[i * len(runs) + j]
+            for c, y in r.channels.items():
+                w = 1.0 / (float(np.sqrt(np.mean(y**2))) * math.sqrt(len(y)))
+                g = (sim[c] - sims[r.id][c]) * w
+                num += float(np.dot(e[(r.id, c)], g))
+                den += float(np.dot(g, g))
+        if den <= 0 or not (signed or num > 0):
+            continue
+        share = num * num / den / total
+        if share > best[0]:
+            start = dict(st)
+            if len(term.family.params) == 1:
+                # One amplitude (on each tire alike): the projection's coefficient scales it.
+                for q in term.effect.params:
+                    start[q.name] = float(np.clip(st[q.name] * num / den, q.lo, q.hi))
+            best = (share, start)
+    return best
 
 
 #: Runout of the unit responses that :func:`runout_start` regresses on, m (small: the response stays linear).

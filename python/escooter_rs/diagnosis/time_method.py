@@ -442,7 +442,7 @@ class TimeDomainMethod:
         for t in self.term_pool.values():
             if t.name in taken:
                 continue
-            sc, st = screen(t, self.case, self.fit_runs, f.sims, f.bias, f.align, ref.residual.regions)
+            sc, st = screen(t, self.case, self.fit_runs, f.sims, f.bias, f.align, (ref.effects, f.params))
             if sc >= self.rules.found_min_screen:
                 if t.family.depends_on == "wheel_rotation":
                     st = runout_start(t, self.case, self.fit_runs, f.sims, f.bias, f.align, (ref.effects, f.params))

@@ -190,12 +190,12 @@ def test_regression_screen_finds_a_misplaced_sensor() -> None:
     rec = dict(sim, deck_az=zdd + 0.15 * thdd + 0.01 * np.random.default_rng(1).standard_normal(1500))
     case = _case(rec)
     t = next(t for t in terms(case) if t.name == "sensor_pitch_offset@sensor:deck_az")
-    share, start = screen(t, case, case.runs, {"run1": sim}, {}, {"run1": Alignment(5.0, 0.0)}, [])
+    share, start = screen(t, case, case.runs, {"run1": sim}, {}, {"run1": Alignment(5.0, 0.0)}, ([], {}))
     assert share > 0.95
     assert start[t.effect.params[0].name] == pytest.approx(0.15, abs=0.005)
     # A term at another sensor explains nothing of it.
     other = next(t for t in terms(case) if t.name == "sensor_pitch_offset@sensor:handlebar_az")
-    assert screen(other, case, case.runs, {"run1": sim}, {}, {"run1": Alignment(5.0, 0.0)}, [])[0] < 0.01
+    assert screen(other, case, case.runs, {"run1": sim}, {}, {"run1": Alignment(5.0, 0.0)}, ([], {}))[0] < 0.01
 
 
 def test_wheel_rotation_screen_finds_a_residual_periodic_in_the_wheel_angle() -> None:
@@ -207,8 +207,8 @@ def test_wheel_rotation_screen_finds_a_residual_periodic_in_the_wheel_angle() ->
     rec = {c: v + 2.0 * np.sin(x / 0.127 + 0.3) for c, v in sim.items()}
     case = _case(rec)
     by = {t.name: t for t in terms(case)}
-    front = screen(by["wheel_runout@front_wheel"], case, case.runs, {"run1": sim}, {}, al, [])[0]
-    rear = screen(by["wheel_runout@rear_wheel"], case, case.runs, {"run1": sim}, {}, al, [])[0]
+    front = screen(by["wheel_runout@front_wheel"], case, case.runs, {"run1": sim}, {}, al, ([], {}))[0]
+    rear = screen(by["wheel_runout@rear_wheel"], case, case.runs, {"run1": sim}, {}, al, ([], {}))[0]
     assert front > 0.95 and rear < 0.2
 
 
@@ -405,3 +405,41 @@ def test_element_friction_is_offered_only_at_elements_the_baseline_has() -> None
             if k != key
         ]
         assert all(v.model.get(k) == 0.0 for k in others)
+
+
+def _impact_case(extra: dict[str, float]) -> tuple[Case, dict, dict]:
+    """A run over a 12 mm block at 18 km/h recorded from the baseline with ``extra`` core keys on (the physics the
+    baseline lacks), and the baseline's own simulation of it: (case, baseline sims, alignment)."""
+    n, fs = 1500, 500.0
+    zeros = {c: np.zeros(n) for c in ("front_hub_az", "rear_hub_az", "deck_az", "handlebar_az")}
+    case = _case(zeros, fs)
+    x = np.arange(0.0, 40.0, 0.001)
+    h = np.interp(x, [8.0, 8.005, 8.095, 8.1], [0.0, 0.012, 0.012, 0.0], left=0.0, right=0.0)
+    run = Run("run1", Path("run1.csv"), Profile(x, h), 18.0, fs, 5.0, zeros)
+    al = {"run1": Alignment(5.0, 0.0)}
+    base, truth = simulate_many(
+        [(Variant(case.model), run, al["run1"]), (Variant(case.model.with_values(extra)), run, al["run1"])]
+    )
+    rng = np.random.default_rng(3)
+    rec = {c: truth[c] + 0.02 * np.std(truth[c]) * rng.standard_normal(n) for c in zeros}
+    run = Run("run1", Path("run1.csv"), Profile(x, h), 18.0, fs, 5.0, rec)
+    return Case("synthetic", Path("."), case.baseline, case.model, [run]), {"run1": base}, al
+
+
+def test_response_screen_tells_the_force_families_apart() -> None:
+    """A residual made by dry friction at the tyres is screened to that family first, well ahead of the other force
+    laws: each family is judged on the response its own law gives the recordings, not on where the residual lies
+    (which every force family at the tyres shares)."""
+    friction = {
+        f"tire_{t}.{k}": v for t in ("front", "rear") for k, v in (("friction_n", 60.0), ("friction_v0_mps", 0.01))
+    }
+    case, sims, al = _impact_case(friction)
+    p0 = {q.name: q.x0 for q in baseline_params(case.model)}
+    scores = {
+        t.name: screen(t, case, case.runs, sims, {}, al, ([], p0))[0]
+        for t in terms(case)
+        if t.family.screen == "response"
+    }
+    best = scores.pop("tire_dry_friction@tires")
+    assert best > 0.5, (best, scores)
+    assert max(scores.values()) < 0.5 * best, (best, scores)
