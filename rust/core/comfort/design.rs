@@ -30,10 +30,10 @@
 //!   and phase within 12° up to 0.45·fs at fs = 200 Hz, within 0.05 % / 0.6°
 //!   from 500 Hz up.
 //!
-//! Designs are memoised per (weighting, fs): the fit costs ~0.1 s.
-
-use std::collections::HashMap;
-use std::sync::{Mutex, OnceLock, PoisonError};
+//! The fits make a design far dearer than filtering a record, and a design is
+//! deterministic, so a caller that weights many records at one rate keeps its
+//! designs (a value, or a [`crate::comfort::DesignMemo`] it owns); this module
+//! keeps nothing between calls.
 
 use nalgebra::Complex;
 
@@ -132,32 +132,11 @@ pub fn check_fs(weighting: Weighting, fs_hz: f64) -> Result<()> {
     }
 }
 
-type Cache = Mutex<HashMap<(Weighting, u64), DigitalWeighting>>;
-
-fn cache() -> &'static Cache {
-    static CACHE: OnceLock<Cache> = OnceLock::new();
-    CACHE.get_or_init(|| Mutex::new(HashMap::new()))
-}
-
 /// Design the digital cascade of `weighting` at `fs_hz` (see the module docs).
 ///
-/// The fit takes ~0.1 s, so designs are memoised per (weighting, fs); the
-/// result is deterministic, so the cache changes nothing but the time.
+/// Each call designs afresh; keep the result, or a [`crate::comfort::DesignMemo`],
+/// to weight many records at one rate.
 pub fn design(weighting: Weighting, fs_hz: f64) -> Result<DigitalWeighting> {
-    check_fs(weighting, fs_hz)?;
-    let key = (weighting, fs_hz.to_bits());
-    // A poisoned lock only means another thread panicked mid-insert of a
-    // finished value; the map is still consistent, so keep using it.
-    if let Some(d) = cache().lock().unwrap_or_else(PoisonError::into_inner).get(&key) {
-        return Ok(d.clone());
-    }
-    let d = design_uncached(weighting, fs_hz)?;
-    cache().lock().unwrap_or_else(PoisonError::into_inner).insert(key, d.clone());
-    Ok(d)
-}
-
-/// [`design`] without the memo.
-pub fn design_uncached(weighting: Weighting, fs_hz: f64) -> Result<DigitalWeighting> {
     check_fs(weighting, fs_hz)?;
     let sections = weighting.sections();
     let gain = weighting.params().gain_k;

@@ -92,9 +92,15 @@ pub struct WeightingFilter {
 impl WeightingFilter {
     /// Design `weighting` at `fs_hz` (>= 2·f2, e.g. 200 Hz for Wk).
     pub fn new(weighting: Weighting, fs_hz: f64) -> Result<Self> {
-        let design = design(weighting, fs_hz)?;
+        Ok(Self::from_design(design(weighting, fs_hz)?))
+    }
+
+    /// A filter at rest of a design already made (kept, or from a
+    /// [`crate::comfort::DesignMemo`]): nothing is designed again.
+    #[must_use]
+    pub fn from_design(design: DigitalWeighting) -> Self {
         let sos = SosFilter::new(design.sections.clone());
-        Ok(Self { design, sos })
+        Self { design, sos }
     }
 
     /// The digital design in use.

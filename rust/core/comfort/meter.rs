@@ -2,6 +2,7 @@
 //! comfort figures out, no history kept (memory: the filter state and the
 //! 1 s running-RMS window).
 
+use crate::comfort::design::DigitalWeighting;
 use crate::comfort::filter::WeightingFilter;
 use crate::comfort::measures::{ComfortAccumulator, ComfortFigures};
 use crate::comfort::weighting::Weighting;
@@ -32,7 +33,13 @@ pub struct ComfortMeter {
 impl ComfortMeter {
     /// Meter for `weighting` at `fs_hz`, running RMS over `integration_time_s` (1 s in ISO 2631-1).
     pub fn new(weighting: Weighting, fs_hz: f64, integration_time_s: f64) -> Result<Self> {
-        Ok(Self { filter: WeightingFilter::new(weighting, fs_hz)?, acc: ComfortAccumulator::new(fs_hz, integration_time_s)?, n_seen: 0 })
+        Self::from_design(crate::comfort::design::design(weighting, fs_hz)?, integration_time_s)
+    }
+
+    /// Meter of a design already made, at its own rate: nothing is designed again.
+    pub fn from_design(design: DigitalWeighting, integration_time_s: f64) -> Result<Self> {
+        let acc = ComfortAccumulator::new(design.fs_hz, integration_time_s)?;
+        Ok(Self { filter: WeightingFilter::from_design(design), acc, n_seen: 0 })
     }
 
     /// The weighting filter (design and state).
@@ -81,17 +88,17 @@ pub fn check_finite(name: &str, a: &[f64], offset: usize) -> Result<()> {
     }
 }
 
-/// Figures of one whole record.
-pub fn evaluate(a_ms2: &[f64], weighting: Weighting, fs_hz: f64, integration_time_s: f64) -> Result<ComfortFigures> {
-    let mut m = ComfortMeter::new(weighting, fs_hz, integration_time_s)?;
+/// Figures of one whole record, weighted by `design` at its rate.
+pub fn evaluate(a_ms2: &[f64], design: &DigitalWeighting, integration_time_s: f64) -> Result<ComfortFigures> {
+    let mut m = ComfortMeter::from_design(design.clone(), integration_time_s)?;
     m.push(a_ms2)?;
     m.figures()
 }
 
-/// The frequency-weighted record (filter at rest at the first sample).
-pub fn frequency_weighted(a_ms2: &[f64], weighting: Weighting, fs_hz: f64) -> Result<Vec<f64>> {
+/// The record weighted by `design` (filter at rest at the first sample).
+pub fn frequency_weighted(a_ms2: &[f64], design: &DigitalWeighting) -> Result<Vec<f64>> {
     check_finite("a", a_ms2, 0)?;
-    let mut f = WeightingFilter::new(weighting, fs_hz)?;
+    let mut f = WeightingFilter::from_design(design.clone());
     Ok(f.process(a_ms2))
 }
 
@@ -114,17 +121,11 @@ fn check_batch(a_ms2: &[f64], n_samples: usize) -> Result<usize> {
 /// Figures of many records at once (rows of a row-major array), in parallel
 /// over rows; each row is independent, so the result does not depend on the
 /// number of threads.
-pub fn evaluate_batch(
-    a_ms2: &[f64],
-    n_samples: usize,
-    weighting: Weighting,
-    fs_hz: f64,
-    integration_time_s: f64,
-) -> Result<Vec<ComfortFigures>> {
+pub fn evaluate_batch(a_ms2: &[f64], n_samples: usize, design: &DigitalWeighting, integration_time_s: f64) -> Result<Vec<ComfortFigures>> {
     use rayon::prelude::*;
     check_batch(a_ms2, n_samples)?;
     // Validate the parameters once, before spawning work.
-    let template = ComfortMeter::new(weighting, fs_hz, integration_time_s)?;
+    let template = ComfortMeter::from_design(design.clone(), integration_time_s)?;
     a_ms2
         .par_chunks(n_samples)
         .map(|row| {
@@ -135,11 +136,11 @@ pub fn evaluate_batch(
         .collect()
 }
 
-/// Frequency-weight many records at once (rows of a row-major array).
-pub fn frequency_weighted_batch(a_ms2: &[f64], n_samples: usize, weighting: Weighting, fs_hz: f64) -> Result<Vec<f64>> {
+/// Weight many records at once by `design` (rows of a row-major array).
+pub fn frequency_weighted_batch(a_ms2: &[f64], n_samples: usize, design: &DigitalWeighting) -> Result<Vec<f64>> {
     use rayon::prelude::*;
     check_batch(a_ms2, n_samples)?;
-    let template = WeightingFilter::new(weighting, fs_hz)?;
+    let template = WeightingFilter::from_design(design.clone());
     let mut out = a_ms2.to_vec();
     out.par_chunks_mut(n_samples).for_each(|row| template.clone().process_mut(row));
     Ok(out)

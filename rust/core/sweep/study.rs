@@ -6,6 +6,7 @@
 //! batch engine ([`crate::sweep::engine`]) and stores each run's figures in
 //! place. A run that fails keeps its error in place; the study goes on.
 
+use crate::comfort::{DesignMemo, WeightingFilter};
 use crate::error::{Error, Result};
 use crate::model::{CompiledModel, ScooterModel, SENSOR_CHANNELS};
 use crate::road::enveloped::EnvelopeSpec;
@@ -41,6 +42,9 @@ pub struct StudyControl<'a> {
     pub chunk: usize,
     /// Called between chunks (progress, cancellation).
     pub batch: &'a mut dyn BatchControl,
+    /// The caller's weighting designs: the study takes its one design from here, or designs it
+    /// and keeps it here, so a caller that runs many studies at one step designs it once.
+    pub designs: &'a DesignMemo,
 }
 
 /// The figures of every run of a study, in (model, speed, realisation) order.
@@ -115,9 +119,11 @@ pub fn run_study(spec: &StudySpec, control: StudyControl<'_>) -> Result<StudyFig
     let mut runners = Vec::with_capacity(models.len() * n_speeds);
     // The points with the same road lines, step and wheelbase share a stage-road plan's choice.
     let choices = StageRoadChoices::default();
+    // Every point weights at the same rate: one design serves them all.
+    let filter = WeightingFilter::from_design(control.designs.get_or_design(settings.weighting, 1.0 / settings.dt_s)?);
     for (i, model) in models.iter().enumerate() {
         for &v in &spec.speeds_mps {
-            let runner = PointRunner::new(model, settings, v, &choices).map_err(|e| in_point(e, i))?;
+            let runner = PointRunner::with_filter(model, settings, v, &choices, &filter).map_err(|e| in_point(e, i))?;
             let runner = match &spec.envelopes[i] {
                 Some(envelope) => runner.with_envelope(envelope).map_err(|e| in_point(e, i))?,
                 None => runner,

@@ -1,11 +1,17 @@
 //! ISO 2631-1 weighting and measures, through the public core API.
 
-use escooter::comfort::{design, evaluate, frequency_weighted, ComfortMeter, Weighting, WeightingFilter, ALL_WEIGHTINGS};
+use escooter::comfort::{
+    design, evaluate, frequency_weighted, ComfortMeter, DesignMemo, DigitalWeighting, Weighting, WeightingFilter, ALL_WEIGHTINGS,
+};
 use escooter::Error;
 
 fn sine(f_hz: f64, fs_hz: f64, duration_s: f64, amplitude: f64) -> Vec<f64> {
     let n = (duration_s * fs_hz).round() as usize;
     (0..n).map(|i| amplitude * (2.0 * std::f64::consts::PI * f_hz * i as f64 / fs_hz).sin()).collect()
+}
+
+fn designed(weighting: Weighting, fs_hz: f64) -> DigitalWeighting {
+    design(weighting, fs_hz).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn rms(v: &[f64]) -> f64 {
@@ -62,7 +68,7 @@ fn sinusoid_rms_is_amplitude_times_weight_over_root_two() {
         let fs = 400.0;
         let duration = 60.0f64.max(40.0 / f);
         let a = sine(f, fs, duration, 3.0);
-        let y = frequency_weighted(&a, w, fs).unwrap_or_else(|e| panic!("{e}"));
+        let y = frequency_weighted(&a, &designed(w, fs)).unwrap_or_else(|e| panic!("{e}"));
         let tail = &y[y.len() / 2..];
         let expected = 3.0 * w.magnitude(f) / 2f64.sqrt();
         assert!((rms(tail) / expected - 1.0).abs() < 0.03, "{w} at {f} Hz: {} vs {expected}", rms(tail));
@@ -72,7 +78,7 @@ fn sinusoid_rms_is_amplitude_times_weight_over_root_two() {
 #[test]
 fn meter_chunked_equals_whole_bitwise() {
     let a: Vec<f64> = (0..20_000).map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0).collect();
-    let whole = evaluate(&a, Weighting::Wk, 1000.0, 1.0).unwrap_or_else(|e| panic!("{e}"));
+    let whole = evaluate(&a, &designed(Weighting::Wk, 1000.0), 1.0).unwrap_or_else(|e| panic!("{e}"));
     let mut m = ComfortMeter::new(Weighting::Wk, 1000.0, 1.0).unwrap_or_else(|e| panic!("{e}"));
     for c in a.chunks(313) {
         m.push(c).unwrap_or_else(|e| panic!("{e}"));
@@ -88,13 +94,38 @@ fn meter_chunked_equals_whole_bitwise() {
 fn errors_name_the_parameter() {
     let mut a = vec![0.0; 100];
     a[42] = f64::NAN;
-    match evaluate(&a, Weighting::Wk, 1000.0, 1.0) {
+    let wk = designed(Weighting::Wk, 1000.0);
+    match evaluate(&a, &wk, 1.0) {
         Err(Error::Parameter { parameter, .. }) => assert_eq!(parameter, "a[42]"),
         other => panic!("{other:?}"),
     }
-    assert!(matches!(evaluate(&[], Weighting::Wk, 1000.0, 1.0), Err(Error::Parameter { .. })));
+    assert!(matches!(evaluate(&[], &wk, 1.0), Err(Error::Parameter { .. })));
     assert!(matches!(WeightingFilter::new(Weighting::Wd, 199.0), Err(Error::Parameter { ref parameter, .. }) if parameter == "fs_hz"));
     assert!(
         matches!(ComfortMeter::new(Weighting::Wd, 200.0, -1.0), Err(Error::Parameter { ref parameter, .. }) if parameter == "integration_time_s")
     );
+}
+
+#[test]
+fn a_memo_s_design_weights_as_a_fresh_design_does() {
+    // The memo changes the time only: every output of a filter or meter made from a kept
+    // design is bit-identical to one that designs for itself.
+    let memo = DesignMemo::default();
+    let a: Vec<f64> = (0..5000).map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0).collect();
+    for (w, fs) in [(Weighting::Wk, 200.0), (Weighting::Wd, 500.0)] {
+        let kept = || memo.get_or_design(w, fs).unwrap_or_else(|e| panic!("{e}"));
+        let mut fresh = WeightingFilter::new(w, fs).unwrap_or_else(|e| panic!("{e}"));
+        let mut from_memo = WeightingFilter::from_design(kept());
+        assert_eq!(
+            fresh.process(&a).iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            from_memo.process(&a).iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
+        let mut m_fresh = ComfortMeter::new(w, fs, 1.0).unwrap_or_else(|e| panic!("{e}"));
+        let mut m_memo = ComfortMeter::from_design(kept(), 1.0).unwrap_or_else(|e| panic!("{e}"));
+        for m in [&mut m_fresh, &mut m_memo] {
+            m.push(&a).unwrap_or_else(|e| panic!("{e}"));
+        }
+        assert_eq!(m_fresh.figures().ok(), m_memo.figures().ok(), "{w} at {fs} Hz");
+    }
+    assert_eq!(memo.n_designed(), 2);
 }

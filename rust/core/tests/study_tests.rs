@@ -1,7 +1,7 @@
 //! The study front door lays every run's figures out as the figure table says,
 //! whatever the threads and chunks.
 
-use escooter::comfort::Weighting;
+use escooter::comfort::{DesignMemo, Weighting, WeightingFilter};
 use escooter::model::{presets, CompiledModel, Contact};
 use escooter::road::iso8608::Iso8608Spec;
 use escooter::sweep::figures::{channel_figures, wheel_figures, FIGURES};
@@ -43,7 +43,8 @@ fn spec() -> StudySpec {
 #[test]
 fn study_lays_out_each_runs_figures_by_the_table() {
     let spec = spec();
-    let out = run_study(&spec, StudyControl { n_threads: Some(2), chunk: 3, batch: &mut () }).unwrap_or_else(|e| panic!("{e}"));
+    let out = run_study(&spec, StudyControl { n_threads: Some(2), chunk: 3, batch: &mut (), designs: &DesignMemo::default() })
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(out.shape, [3, 2, 5]);
     let (per_channel, per_wheel) = (channel_figures().count(), wheel_figures().count());
     assert_eq!(per_channel + per_wheel, FIGURES.len());
@@ -77,7 +78,36 @@ fn study_lays_out_each_runs_figures_by_the_table() {
 fn a_bad_model_is_named_by_its_place() {
     let mut spec = spec();
     spec.models[1].tire_rear.c_ns_per_m = -1.0;
-    let e =
-        run_study(&spec, StudyControl { n_threads: Some(1), chunk: 8, batch: &mut () }).err().map(|e| e.to_string()).unwrap_or_default();
+    let e = run_study(&spec, StudyControl { n_threads: Some(1), chunk: 8, batch: &mut (), designs: &DesignMemo::default() })
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert!(e.contains("models[1].tire_rear"), "{e}");
+}
+
+/// A study designs its weighting once for all its points, in the caller's memo, and a second
+/// study at the same step takes that design without designing again.
+#[test]
+fn a_study_designs_once_in_the_callers_memo() {
+    let mut spec = spec();
+    spec.n_realisations = 1;
+    let designs = DesignMemo::default();
+    for _ in 0..2 {
+        let out = run_study(&spec, StudyControl { n_threads: Some(1), chunk: 8, batch: &mut (), designs: &designs });
+        assert!(out.is_ok_and(|o| o.errors.iter().all(Option::is_none)));
+        assert_eq!((designs.len(), designs.n_designed()), (1, 1));
+    }
+}
+
+/// A runner given a filter of another weighting or rate than its settings' refuses it.
+#[test]
+fn a_runner_refuses_a_filter_its_settings_do_not_ask_for() {
+    let spec = spec();
+    let model = CompiledModel::new(&spec.models[0]).unwrap_or_else(|e| panic!("{e}"));
+    let fs_hz = 1.0 / spec.settings.dt_s;
+    for (w, fs) in [(Weighting::Wd, fs_hz), (spec.settings.weighting, fs_hz / 2.0)] {
+        let filter = WeightingFilter::new(w, fs).unwrap_or_else(|e| panic!("{e}"));
+        let e = PointRunner::with_filter(&model, &spec.settings, 5.0, &StageRoadChoices::default(), &filter).err().map(|e| e.to_string());
+        assert!(e.as_deref().is_some_and(|e| e.contains("filter") && e.contains("dt_s")), "{e:?}");
+    }
 }

@@ -1,15 +1,28 @@
 //! ISO 2631-1 comfort bindings: thin wrappers, no signal processing here.
 
+use std::sync::LazyLock;
+
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use escooter::comfort::classes::health_zone_bounds_ms2;
-use escooter::comfort::{self as core, ComfortFigures, Weighting};
+use escooter::comfort::{self as core, ComfortFigures, DesignMemo, DigitalWeighting, Weighting};
 
 use crate::convert::vec_from_array;
 use crate::enter::run_detached;
 use crate::errors::{BindingError, ParameterError};
+
+/// The weighting designs of this process. The core keeps no memo: its caller owns one, and for
+/// Python the binding is that caller, so it keeps one for the life of the module. Python code
+/// that weights many records at one rate then designs once (a design is far dearer than
+/// filtering a record); the designs are deterministic, so keeping them changes no result.
+pub(crate) static DESIGNS: LazyLock<DesignMemo> = LazyLock::new(DesignMemo::default);
+
+/// The design of `weighting` at `fs_hz`, kept in [`DESIGNS`] (call with the GIL released).
+fn designed(weighting: Weighting, fs_hz: f64) -> escooter::Result<DigitalWeighting> {
+    DESIGNS.get_or_design(weighting, fs_hz)
+}
 
 fn parse_weighting(name: &str) -> PyResult<Weighting> {
     Ok(Weighting::parse(name).map_err(BindingError)?)
@@ -48,7 +61,7 @@ fn weighting_magnitude_py<'py>(py: Python<'py>, f_hz: PyReadonlyArray1<'py, f64>
 #[pyfunction(name = "weighting_sos")]
 fn weighting_sos_py<'py>(py: Python<'py>, weighting: &str, fs_hz: f64) -> PyResult<(Bound<'py, PyArray1<f64>>, String, f64, f64)> {
     let w = parse_weighting(weighting)?;
-    let d = run_detached(py, move || core::design(w, fs_hz))?;
+    let d = run_detached(py, move || designed(w, fs_hz))?;
     let flat: Vec<f64> = d.sos_rows().iter().flatten().copied().collect();
     Ok((flat.into_pyarray(py), d.method.name().to_string(), d.band_error, d.band_phase_error_deg))
 }
@@ -63,7 +76,7 @@ fn frequency_weighted_py<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let w = parse_weighting(weighting)?;
     let (v, n) = flat_2d("a", &a)?;
-    let out = run_detached(py, move || core::frequency_weighted_batch(&v, n, w, fs_hz))?;
+    let out = run_detached(py, move || core::frequency_weighted_batch(&v, n, &designed(w, fs_hz)?))?;
     Ok(out.into_pyarray(py))
 }
 
@@ -94,7 +107,7 @@ fn comfort_figures_py<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = parse_weighting(weighting)?;
     let (v, n) = flat_2d("a", &a)?;
-    let figs = run_detached(py, move || core::evaluate_batch(&v, n, w, fs_hz, integration_time_s))?;
+    let figs = run_detached(py, move || core::evaluate_batch(&v, n, &designed(w, fs_hz)?, integration_time_s))?;
     figures_dict(py, &figs)
 }
 
@@ -112,7 +125,7 @@ fn comfort_trace_py<'py>(
 ) -> PyResult<ArrayPair<'py>> {
     let w = parse_weighting(weighting)?;
     let v = vec_from_array("a", &a)?;
-    let (wt, rr) = run_detached(py, move || core::ComfortMeter::new(w, fs_hz, integration_time_s)?.push_traced(&v))?;
+    let (wt, rr) = run_detached(py, move || core::ComfortMeter::from_design(designed(w, fs_hz)?, integration_time_s)?.push_traced(&v))?;
     Ok((wt.into_pyarray(py), rr.into_pyarray(py)))
 }
 
@@ -156,9 +169,10 @@ struct PyComfortMeter {
 impl PyComfortMeter {
     #[new]
     #[pyo3(signature = (weighting, fs_hz, *, integration_time_s = 1.0))]
-    fn new(weighting: &str, fs_hz: f64, integration_time_s: f64) -> PyResult<Self> {
+    fn new(py: Python<'_>, weighting: &str, fs_hz: f64, integration_time_s: f64) -> PyResult<Self> {
         let w = parse_weighting(weighting)?;
-        Ok(Self { inner: core::ComfortMeter::new(w, fs_hz, integration_time_s).map_err(BindingError)? })
+        let inner = run_detached(py, move || core::ComfortMeter::from_design(designed(w, fs_hz)?, integration_time_s))?;
+        Ok(Self { inner })
     }
 
     /// Feed a chunk of raw samples (m/s²).
@@ -183,9 +197,10 @@ struct PyWeightingFilter {
 #[pymethods]
 impl PyWeightingFilter {
     #[new]
-    fn new(weighting: &str, fs_hz: f64) -> PyResult<Self> {
+    fn new(py: Python<'_>, weighting: &str, fs_hz: f64) -> PyResult<Self> {
         let w = parse_weighting(weighting)?;
-        Ok(Self { inner: core::WeightingFilter::new(w, fs_hz).map_err(BindingError)? })
+        let design = run_detached(py, move || designed(w, fs_hz))?;
+        Ok(Self { inner: core::WeightingFilter::from_design(design) })
     }
 
     /// Weight a chunk; the state carries to the next call.

@@ -18,6 +18,7 @@ use escooter::sweep::BatchControl;
 
 use escooter::model::SENSOR_CHANNELS as SENSORS;
 
+use crate::comfort::DESIGNS;
 use crate::convert::from_json;
 use crate::enter::{run_detached_with, PendingPyErr};
 use crate::errors::{BindingError, ParameterError};
@@ -121,7 +122,8 @@ fn monte_carlo_py<'py>(
     };
     let pending = PendingPyErr::default();
     let mut control = PyControl { progress, pending: &pending };
-    let figures = run_detached_with(py, &pending, || run_study(&spec, StudyControl { n_threads, chunk, batch: &mut control }))?;
+    let figures =
+        run_detached_with(py, &pending, || run_study(&spec, StudyControl { n_threads, chunk, batch: &mut control, designs: &DESIGNS }))?;
     let d = PyDict::new(py);
     d.set_item("shape", figures.shape.to_vec())?;
     d.set_item("channels", channel_names)?;

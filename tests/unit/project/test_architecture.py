@@ -239,10 +239,9 @@ _PROCESS_STATE = re.compile(
     r"|\b(OnceLock|LazyLock|LazyCell|thread_local!)"
 )
 
-#: Core files that still keep a process-wide memo, with why; delete an entry with its memo.
-PROCESS_STATE_ALLOWED = {
-    "comfort/design.rs": "the weighting designs' memo: the comfort functions take no caller's memo yet",
-}
+#: Core files allowed a process-wide memo, with why; none is (a memo is owned by its caller, as the
+#: weighting designs' `comfort::DesignMemo` is). Delete an entry with its memo.
+PROCESS_STATE_ALLOWED: dict[str, str] = {}
 
 
 def _process_state(text: str) -> list[str]:

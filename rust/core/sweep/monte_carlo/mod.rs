@@ -171,6 +171,29 @@ impl<'a> PointRunner<'a> {
     /// (one per study, shared by its points).
     pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_mps: f64, choices: &StageRoadChoices) -> Result<Self> {
         settings.validate()?;
+        let filter = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
+        Self::with_filter(model, settings, speed_mps, choices, &filter)
+    }
+
+    /// [`Self::new`] with the weighting filter (at rest) made already, of
+    /// `settings.weighting` at 1/`settings.dt_s`: a study designs it once for
+    /// all its points ([`crate::sweep::study::run_study`]).
+    pub fn with_filter(
+        model: &'a CompiledModel,
+        settings: &'a McSettings,
+        speed_mps: f64,
+        choices: &StageRoadChoices,
+        filter: &WeightingFilter,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let d = filter.design();
+        if d.weighting != settings.weighting || d.fs_hz != 1.0 / settings.dt_s {
+            return Err(Error::parameter(
+                "filter",
+                format!("{} at {} Hz", d.weighting, d.fs_hz),
+                format!("the settings' weighting {} at 1/dt_s = {} Hz", settings.weighting, 1.0 / settings.dt_s),
+            ));
+        }
         let n = n_steps(settings, speed_mps)?;
         if settings.settle_s >= n as f64 * settings.dt_s {
             return Err(Error::parameter("settle_s", settings.settle_s, format!("< the run's duration {:.3} s", n as f64 * settings.dt_s)));
@@ -186,13 +209,12 @@ impl<'a> PointRunner<'a> {
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
-        let filter = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
         let (linear, stepped) = if settings.linear_path == LinearPath::Off {
             (None, None)
         } else {
-            (linear::build(model, settings, speed_mps, n, &filter)?, stepped_runner(model, settings, speed_mps, n, &filter, choices))
+            (linear::build(model, settings, speed_mps, n, filter)?, stepped_runner(model, settings, speed_mps, n, filter, choices))
         };
-        Ok(Self { model, settings, speed_mps, n_steps: n, linear, stepped, filter, envelope: None })
+        Ok(Self { model, settings, speed_mps, n_steps: n, linear, stepped, filter: filter.clone(), envelope: None })
     }
 
     /// A fresh reducer of one run.
