@@ -6,7 +6,7 @@
 //! batch engine ([`crate::sweep::engine`]) and stores each run's figures in
 //! place. A run that fails keeps its error in place; the study goes on.
 
-use crate::comfort::{DesignMemo, WeightingFilter};
+use crate::comfort::DesignMemo;
 use crate::error::{Error, Result};
 use crate::model::{CompiledModel, ScooterModel, SENSOR_CHANNELS};
 use crate::road::enveloped::EnvelopeSpec;
@@ -120,7 +120,7 @@ pub fn run_study(spec: &StudySpec, control: StudyControl<'_>) -> Result<StudyFig
     // The points with the same road lines, step and wheelbase share a stage-road plan's choice.
     let choices = StageRoadChoices::default();
     // Every point weights at the same rate: one design serves them all.
-    let filter = WeightingFilter::from_design(control.designs.get_or_design(settings.weighting, 1.0 / settings.dt_s)?);
+    let filter = settings.weighting_filter(control.designs)?;
     for (i, model) in models.iter().enumerate() {
         for &v in &spec.speeds_mps {
             let runner = PointRunner::with_filter(model, settings, v, &choices, &filter).map_err(|e| in_point(e, i))?;

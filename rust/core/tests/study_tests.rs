@@ -111,3 +111,14 @@ fn a_runner_refuses_a_filter_its_settings_do_not_ask_for() {
         assert!(e.as_deref().is_some_and(|e| e.contains("filter") && e.contains("dt_s")), "{e:?}");
     }
 }
+
+/// A step too long for the weighting's rate is named as the study's own option, `dt_s`.
+#[test]
+fn a_step_too_long_for_the_weighting_names_dt_s() {
+    let mut spec = spec();
+    spec.settings.dt_s = 6e-3;
+    let e = run_study(&spec, StudyControl { n_threads: Some(1), chunk: 8, batch: &mut (), designs: &DesignMemo::default() }).err();
+    let e = e.map(|e| e.to_string()).unwrap_or_default();
+    // Wk's rate must be >= 200 Hz (twice its f2 = 100 Hz, ISO 2631-1 Table A.2), so dt_s <= 5 ms.
+    assert!(e.contains("`dt_s`") && e.contains("<= 5e-3 s"), "{e}");
+}

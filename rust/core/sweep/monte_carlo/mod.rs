@@ -27,7 +27,7 @@ mod stepped;
 use reduce::Reducer;
 use stepped::{stepped_runner, SteppedRunner};
 
-use crate::comfort::{ComfortFigures, Weighting, WeightingFilter};
+use crate::comfort::{ComfortFigures, DesignMemo, Weighting, WeightingFilter};
 use crate::error::{require_positive, Error, Result};
 use crate::model::CompiledModel;
 use crate::road::envelope::Tread;
@@ -101,6 +101,28 @@ impl McSettings {
         }
         Ok(())
     }
+
+    /// The weighting filter (at rest) of every run: `weighting` at the rate 1/`dt_s`, from
+    /// `designs`. A rate the weighting refuses is the step's fault, so the error names `dt_s`.
+    pub fn weighting_filter(&self, designs: &DesignMemo) -> Result<WeightingFilter> {
+        let (weighting, fs_hz) = (self.weighting, 1.0 / self.dt_s);
+        let design = designs.get_or_design(weighting, fs_hz).map_err(|e| match e {
+            Error::Parameter { parameter, allowed, .. } if parameter == "fs_hz" => {
+                let min_fs_hz = weighting.min_fs_hz();
+                let allowed = if fs_hz < min_fs_hz {
+                    format!(
+                        "<= {:e} s for {weighting}: the weighting filters at the rate 1/dt_s, which must be >= {min_fs_hz} Hz",
+                        1.0 / min_fs_hz
+                    )
+                } else {
+                    format!("a step whose rate 1/dt_s = {fs_hz} Hz suits {weighting}: {allowed}")
+                };
+                Error::parameter("dt_s", self.dt_s, allowed)
+            }
+            other => other,
+        })?;
+        Ok(WeightingFilter::from_design(design))
+    }
 }
 
 /// Figures of one run.
@@ -171,13 +193,14 @@ impl<'a> PointRunner<'a> {
     /// (one per study, shared by its points).
     pub fn new(model: &'a CompiledModel, settings: &'a McSettings, speed_mps: f64, choices: &StageRoadChoices) -> Result<Self> {
         settings.validate()?;
-        let filter = WeightingFilter::new(settings.weighting, 1.0 / settings.dt_s)?;
+        // A memo of its own: this runner's one design is all it would keep.
+        let filter = settings.weighting_filter(&DesignMemo::default())?;
         Self::with_filter(model, settings, speed_mps, choices, &filter)
     }
 
     /// [`Self::new`] with the weighting filter (at rest) made already, of
     /// `settings.weighting` at 1/`settings.dt_s`: a study designs it once for
-    /// all its points ([`crate::sweep::study::run_study`]).
+    /// all its points ([`crate::sweep::study::run_study`], [`McSettings::weighting_filter`]).
     pub fn with_filter(
         model: &'a CompiledModel,
         settings: &'a McSettings,
