@@ -323,7 +323,7 @@ def response_screen(
     The term is simulated in the reference model at each probe (:func:`_probes`); g, the change of every
     weighted channel it makes, is the shape the term's force gives the recordings, and the residual e's
     least-squares projection on it explains (e.g)^2 / (g.g) of the residual's energy. A term whose
-    parameters cannot be negative (a friction force, a stop's stiffness) may only add its response
+    parameters cannot be negative (a friction force, the stiffness of a stop) may only add its response
     (e.g > 0), else the term would have to act the other way. Each family is judged on the response its
     own law makes, so friction, a stop and a cubic stiffness are told apart before any fit. A single-
     parameter term's start is its probe scaled by the projection's coefficient.
