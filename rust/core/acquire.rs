@@ -41,6 +41,7 @@ use crate::model::equilibrium::static_state;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::model::linearise::{check_step_against, rk4_stability_limit};
 use crate::road::Profile;
+use crate::stepper::straighten_sharp_steps;
 
 /// The linear path is left for the general loop when a tire's force (or its
 /// spring part) falls below this share of its static load at a step point.
@@ -90,6 +91,15 @@ impl Inputs {
     #[inline]
     fn at(&self, j: usize) -> [(f64, f64); 2] {
         [self.front[j], self.rear[j]]
+    }
+
+    /// The inputs of step `index`'s RK4 stages (its start, middle and end), each contact's straightened where
+    /// its road is not smooth within the step, as the general loop does ([`straighten_sharp_steps`]).
+    #[inline]
+    fn stages(&self, index: usize, dt: f64) -> [[(f64, f64); 2]; 3] {
+        let mut stages = [self.at(2 * index), self.at(2 * index + 1), self.at(2 * index + 2)];
+        straighten_sharp_steps(&mut stages, dt);
+        stages
     }
 
     /// Out-of-round wheels' runout on the tabulated inputs (nothing for round wheels).
@@ -220,12 +230,6 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
     let q0 = static_state(model, [start[0].0, start[1].0])?;
     let mut y = State::zeros();
     y.fixed_rows_mut::<MAX_DOF>(0).copy_from(&q0);
-    let two_over_dt = 2.0 / dt;
-    let derivative = |t: f64, y: &State| -> State {
-        // t is i dt, i dt + dt/2 or i dt + dt: the nearest half-step node.
-        let j = (t * two_over_dt).round() as usize;
-        model.state_derivative(t, y, &inputs.at(j.min(2 * n)))
-    };
     let rows = &model.sensors.vertical;
     let velocities = |qd: &DofVector| -> [f64; 4] { std::array::from_fn(|c| rows[c].1.dot(qd)) };
     let mut sensed = Sensed::new(job, velocities(&y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned()))?;
@@ -248,11 +252,7 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
         if index == n {
             break;
         }
-        let (qdd, _) = model.accelerations(index as f64 * dt, &q, &qd, &inputs.at(2 * index));
-        let mut k1 = State::zeros();
-        k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
-        k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
-        y = rk4_step_from_k1(index as f64 * dt, &y, dt, &k1, derivative);
+        y = general_step(model, &y, index, dt, &inputs.stages(index, dt));
     }
     Ok(dump(&edges, job.sample_rate_hz, 0, n))
 }
@@ -319,17 +319,9 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
                 && lin.static_load_n[t] + parts[2 + t] + k_tire[t] * u[2 * t] > margin[t]
         })
     };
-    let u = |j: usize| {
-        let [(hf, sf), (hr, sr)] = inputs.at(j);
-        SVector::<f64, N_INPUTS>::new(hf, sf, hr, sr)
-    };
-    let two_over_dt = 2.0 / dt;
-    let derivative = |t: f64, y: &State| -> State {
-        let j = (t * two_over_dt).round() as usize;
-        model.state_derivative(t, y, &inputs.at(j.min(2 * n)))
-    };
-    let mut u0 = u(0);
-    let mut y = lin.state_at_rest(&static_state(model, [u0[0], u0[2]])?);
+    let u = |[(hf, sf), (hr, sr)]: [(f64, f64); 2]| SVector::<f64, N_INPUTS>::new(hf, sf, hr, sr);
+    let start = inputs.at(0);
+    let mut y = lin.state_at_rest(&static_state(model, [start[0].0, start[1].0])?);
     let mut parts = state_parts(&y);
     let velocities = |y: &SVector<f64, N>| -> [f64; 4] { std::array::from_fn(|c| vel_rows[c].dot(y)) };
     let mut sensed = Sensed::new(job, velocities(&y))?;
@@ -347,8 +339,8 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
         if index == n {
             break;
         }
-        let uh = u(2 * index + 1);
-        let u1 = u(2 * index + 2);
+        let stages = inputs.stages(index, dt);
+        let (u0, uh, u1) = (u(stages[0]), u(stages[1]), u(stages[2]));
         let next = lin.advance(&y, &u0, &uh, &u1);
         let linear_ok = !lin.unilateral || {
             let next_parts = state_parts(&next);
@@ -360,15 +352,7 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
             y = next;
             linear_steps += 1;
         } else {
-            let full = expand(&y, &active);
-            let t = index as f64 * dt;
-            let q: DofVector = full.fixed_rows::<MAX_DOF>(0).into_owned();
-            let qd: DofVector = full.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
-            let (qdd, _) = model.accelerations(index as f64 * dt, &q, &qd, &inputs.at(2 * index));
-            let mut k1 = State::zeros();
-            k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
-            k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
-            y = contract(&rk4_step_from_k1(t, &full, dt, &k1, derivative), &active);
+            y = contract(&general_step(model, &expand(&y, &active), index, dt, &stages), &active);
             if lin.unilateral {
                 parts = state_parts(&y);
             }
@@ -376,9 +360,23 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
         if !y.iter().all(|a| a.is_finite()) {
             return Err(Error::Integration { t_s: (index + 1) as f64 * dt, reason: "non-finite state".into() });
         }
-        u0 = u1;
     }
     Ok(Some(dump(&edges, job.sample_rate_hz, linear_steps, n)))
+}
+
+/// One general (clipping) RK4 step `index` from `y` on its stages' road inputs.
+fn general_step(model: &CompiledModel, y: &State, index: usize, dt: f64, stages: &[[(f64, f64); 2]; 3]) -> State {
+    let t = index as f64 * dt;
+    let q: DofVector = y.fixed_rows::<MAX_DOF>(0).into_owned();
+    let qd: DofVector = y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
+    let (qdd, _) = model.accelerations(t, &q, &qd, &stages[0]);
+    let mut k1 = State::zeros();
+    k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
+    k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
+    // RK4 evaluates its second and third stages at t + dt/2, its fourth at t + dt.
+    let derivative =
+        |ts: f64, y: &State| -> State { model.state_derivative(ts, y, if ts < t + 0.75 * dt { &stages[1] } else { &stages[2] }) };
+    rk4_step_from_k1(t, y, dt, &k1, derivative)
 }
 
 /// Simulate one job; `allow_linear_path` = false forces the general loop (checks).

@@ -116,8 +116,6 @@ pub fn run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec, sink: &mut dy
     if let Some(vel) = spec.initial_velocity {
         y.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&vel);
     }
-    let derivative = |t: f64, y: &State| -> State { model.state_derivative(t, y, &inputs_at(t)) };
-
     for index in 0..=spec.n_steps {
         let t = index as f64 * dt;
         let inputs = inputs_at(t);
@@ -131,11 +129,50 @@ pub fn run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec, sink: &mut dy
         if index == spec.n_steps {
             break;
         }
-        // The evaluation that produced the outputs is RK4's first stage.
+        let half = 0.5 * dt;
+        let mut stages = [inputs, inputs_at(t + half), inputs_at(t + dt)];
+        let sharp = straighten_sharp_steps(&mut stages, dt);
+        // The evaluation that produced the outputs is RK4's first stage (again, on the straightened road, where
+        // a contact's road was not smooth within the step).
+        let qdd1 = if sharp { model.accelerations(t, &q, &qd, &stages[0]).0 } else { qdd };
         let mut k1 = State::zeros();
         k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
-        k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
+        k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd1);
+        // RK4 evaluates its second and third stages at t + dt/2, its fourth at t + dt.
+        let derivative =
+            |ts: f64, y: &State| -> State { model.state_derivative(ts, y, if ts < t + 0.75 * dt { &stages[1] } else { &stages[2] }) };
         y = rk4_step_from_k1(t, &y, dt, &k1, derivative);
     }
     Ok(())
+}
+
+/// Height mismatch (m) between a step's road height change and Simpson's rule on its road rate above which the
+/// road is not smooth within the step. A smooth road leaves ~1e-15 m at the core's steps; an obstacle's edge
+/// crossed within a step leaves millimetres.
+pub const SHARP_STEP_TOL_M: f64 = 1e-6;
+
+/// Road inputs at a step's start, middle and end, with each contact whose road is not smooth within the step
+/// replaced by the straight line between the step's ends (height linear in time, rate the mean rate).
+///
+/// RK4 weighs the road's rate at its stages by 1/6, 2/3, 1/6 (Simpson's rule). An edge shorter than a step
+/// (a 0.5 mm chamfer crossed in 0.1 ms) is a pulse of rate that the stages catch or miss by where the edge
+/// falls within the step: the damper's impulse c ∫ḣ dt, and with it the response, jitters with the edge's
+/// sub-step phase, and halving the step does not make it converge. On the straight line the impulse is the
+/// exact c Δh whatever the phase; a smooth road is left as it is (bit for bit). Returns whether any contact
+/// was straightened.
+pub fn straighten_sharp_steps(stages: &mut [[(f64, f64); 2]; 3], dt: f64) -> bool {
+    let mut any = false;
+    let [start, mid, end] = stages;
+    for ((s, m), e) in start.iter_mut().zip(mid.iter_mut()).zip(end.iter_mut()) {
+        let simpson = dt / 6.0 * (s.1 + 4.0 * m.1 + e.1);
+        let rise = e.0 - s.0;
+        if (simpson - rise).abs() > SHARP_STEP_TOL_M {
+            let rate = rise / dt;
+            *s = (s.0, rate);
+            *m = (0.5 * (s.0 + e.0), rate);
+            *e = (e.0, rate);
+            any = true;
+        }
+    }
+    any
 }

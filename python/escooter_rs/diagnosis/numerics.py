@@ -3,7 +3,8 @@
 The same simulation at half the RK4 step: per run and channel, the RMS of the difference over the
 recording's RMS (the NRMSE the time step alone can leave). The integrate-and-dump samples and the
 road are the same in both, so what differs is the step's error (RK4: the full step's error is
-16/15 of the difference), including how the step samples a sharp obstacle edge.
+16/15 of the difference). The core takes a step's road as straight where it is not smooth within the
+step (an obstacle's edge), so what is left is mostly the tyres' lift-off and touch-down.
 """
 
 from __future__ import annotations

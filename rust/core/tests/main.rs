@@ -6,4 +6,5 @@ mod linear_tests;
 mod model_tests;
 mod monte_carlo_tests;
 mod road_tests;
+mod sharp_edge_tests;
 mod study_tests;
