@@ -10,7 +10,7 @@ use escooter::model::{presets, CompiledModel, Contact};
 use escooter::road::{CompositeRoad, Profile, RoadItem};
 use escooter::simulate::{simulate, Acquisition, RunConfig};
 
-const SPEED_M_PER_S: f64 = 5.3;
+const SPEED_MPS: f64 = 5.3;
 const FS_HZ: f64 = 500.0;
 const START_STEP_AT_1E4: usize = 7000;
 const N_SAMPLES: usize = 600;
@@ -34,7 +34,7 @@ fn model(contact: Contact) -> CompiledModel {
 fn channels(model: &CompiledModel, road: &Profile, dt_s: f64) -> Vec<Vec<f64>> {
     let per = (1e-4 / dt_s).round() as usize;
     let start_step = START_STEP_AT_1E4 * per;
-    let mut cfg = RunConfig::new(dt_s, start_step as f64 * dt_s + N_SAMPLES as f64 / FS_HZ + 0.002, SPEED_M_PER_S);
+    let mut cfg = RunConfig::new(dt_s, start_step as f64 * dt_s + N_SAMPLES as f64 / FS_HZ + 0.002, SPEED_MPS);
     cfg.front_start_x_m = 1.0;
     cfg.output_every = 100_000;
     cfg.acquisition = Some(Acquisition { sample_rate_hz: FS_HZ, start_step });
@@ -67,7 +67,7 @@ fn a_sharp_edge_converges_with_the_step() {
 
 /// NRMSE at the diagnosis' step against a fine one, over four placements of the block within a step's travel.
 fn worst_over_edge_phases(m: &CompiledModel) -> f64 {
-    let travel_m = SPEED_M_PER_S * 1e-4;
+    let travel_m = SPEED_MPS * 1e-4;
     [0.0, 0.25, 0.5, 0.75]
         .iter()
         .map(|f| {
@@ -98,7 +98,7 @@ fn the_acquisition_path_straightens_as_the_general_loop_does() {
         model: 0,
         road: 0,
         dt_s: 1e-4,
-        speed_m_per_s: SPEED_M_PER_S,
+        speed_mps: SPEED_MPS,
         front_start_x_m: 1.0,
         sample_rate_hz: FS_HZ,
         start_step: START_STEP_AT_1E4,
