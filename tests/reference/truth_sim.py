@@ -158,17 +158,197 @@ def _road_heights(
     wheel's runout added."""
     hf = np.interp(xfc, x_road, h_road)
     hr = np.interp(xfc - wb, x_road, h_road)
+    (rf, _), (rr, _) = _runouts(xfc, xfc[0], b, runout, runout_front, front_start_x_m)
+    return hf + rf, hr + rr
+
+
+def _runouts(
+    xfc: np.ndarray,
+    x_origin: float,
+    b: dict,
+    runout: dict | None,
+    runout_front: dict | None,
+    front_start_x_m: float,
+) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """Each wheel's runout height and its slope per metre rolled, ((front, d/dx), (rear, d/dx)), at the front
+    contact's abscissae ``xfc``, the distance rolled counted from ``x_origin``."""
+    zero = np.zeros_like(xfc)
+    front, rear = (zero, zero), (zero, zero)
     if runout:
         # Distance rolled since the grid's start; the phase is drawn, so the origin does not matter.
-        u = 2.0 * (xfc - xfc[0]) / b["rear_wheel"]["radius_m"] + runout["phase_rad"]
-        hr = hr + runout["amplitude_m"] * np.sin(u)
+        w = 2.0 / b["rear_wheel"]["radius_m"]
+        u = w * (xfc - x_origin) + runout["phase_rad"]
+        rear = (runout["amplitude_m"] * np.sin(u), runout["amplitude_m"] * w * np.cos(u))
     if runout_front:
         # Once per revolution, the wheel's angle at each run's start its own: a fraction of a turn read
         # off the run's start abscissa (drawn per run), as arbitrary as where a rider starts a pass.
         turn = 2 * np.pi * ((front_start_x_m * 7919.0) % 1.0)
-        u = (xfc - xfc[0]) / b["front_wheel"]["radius_m"] + runout_front["phase_rad"] + turn
-        hf = hf + runout_front["amplitude_m"] * np.sin(u)
-    return hf, hr
+        w = 1.0 / b["front_wheel"]["radius_m"]
+        u = w * (xfc - x_origin) + runout_front["phase_rad"] + turn
+        front = (runout_front["amplitude_m"] * np.sin(u), runout_front["amplitude_m"] * w * np.cos(u))
+    return front, rear
+
+
+def _time_factors(
+    t: np.ndarray, t_first: float, soften: dict | None, posture: dict | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """At times ``t``: the rear tyre's stiffness scale (1 without softening; softening counts from ``t_first``,
+    the grid's start) and whether the rider's posture has changed (never without a posture change)."""
+    ks = 1.0 + soften["rate_per_s"] * (t - t_first) if soften else np.ones_like(t)
+    late = t >= posture["t_s"] if posture else np.zeros(len(t), bool)
+    return ks, late
+
+
+def _sub_step_roads(
+    under: _RoadUnder, ta: float, tb: float, t_first: float, soften: dict | None, posture: dict | None
+) -> list[tuple]:
+    """The stage roads (start, middle, end) of a sub-step from ``ta`` to ``tb`` that lies on one linear piece
+    of road under each contact: (heights and rates, the rear tyre's stiffness scale, the posture) each."""
+    tt = np.array([ta, 0.5 * (ta + tb), tb])
+    factors = zip(*(f.tolist() for f in _time_factors(tt, t_first, soften, posture)))
+    return [(*r, *f) for r, f in zip(under.on_pieces(tt, 0.5 * (ta + tb)), factors)]
+
+
+def _rk4(accel, q: np.ndarray, v: np.ndarray, h: float, r1, r2, r4) -> tuple[np.ndarray, np.ndarray]:
+    """One classical RK4 step of length ``h`` of q' = v, v' = accel(q, v, road), the stage roads ``r1``
+    (start), ``r2`` (middle, both middle stages), ``r4`` (end)."""
+    a1 = accel(q, v, r1)
+    q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
+    a2 = accel(q2, v2, r2)
+    q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
+    a3 = accel(q3, v3, r2)
+    q4, v4 = q + h * v3, v + h * a3
+    a4 = accel(q4, v4, r4)
+    return q + h / 6 * (v + 2 * v2 + 2 * v3 + v4), v + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+
+
+def _march(accel, sensor_vel, nq: int, dt: float, roads: list, cuts: dict, on_pieces) -> np.ndarray:
+    """The sensors' velocities on the step grid from rest: RK4 steps of q' = v, v' = accel(q, v, road) on the
+    grid's stage ``roads`` (three per step, shared ends), a step in ``cuts`` as sub-steps between its cut
+    times on their own roads (``on_pieces``)."""
+    steps = (len(roads) - 1) // 2
+    q = np.zeros(nq)
+    v = np.zeros(nq)
+    vel = np.empty((steps + 1, 4))
+    vel[0] = sensor_vel(q, v)
+    for i in range(steps):
+        if i in cuts:
+            ts = cuts[i]
+            for ta, tb in zip(ts[:-1], ts[1:]):
+                q, v = _rk4(accel, q, v, tb - ta, *on_pieces(ta, tb))
+        else:
+            j = 2 * i
+            q, v = _rk4(accel, q, v, dt, roads[j], roads[j + 1], roads[j + 2])
+        vel[i + 1] = sensor_vel(q, v)
+    return vel
+
+
+@dataclass(frozen=True)
+class _RoadUnder:
+    """The road under the two contacts: the piecewise-linear road (``x_road``, ``h_road``), the rear contact
+    ``wb`` behind the front one, the front contact at ``x0_m + speed_mps t``, each wheel's runout (the
+    distance rolled counted from ``x_origin``; the front one's angle at the run's start read off
+    ``front_start_x_m``)."""
+
+    x_road: np.ndarray
+    h_road: np.ndarray
+    wb: float
+    speed_mps: float
+    x0_m: float
+    x_origin: float
+    b: dict
+    runout: dict | None
+    runout_front: dict | None
+
+    front_start_x_m: float
+
+    def _runouts(self, xfc: np.ndarray):
+        return _runouts(xfc, self.x_origin, self.b, self.runout, self.runout_front, self.front_start_x_m)
+
+    def exact_rates_near(
+        self, vertices: np.ndarray, xfc: np.ndarray, hfd: np.ndarray, hrd: np.ndarray, reach_m: float
+    ) -> None:
+        """Overwrite the rates ``hfd``, ``hrd`` (at the front contact's abscissae ``xfc``) within ``reach_m``
+        of one of ``vertices`` by the exact rates of the pieces they lie on (runout's included)."""
+        for contact, off, rate in ((0, 0.0, hfd), (1, self.wb, hrd)):
+            near = _near_vertices(xfc - off, vertices, reach_m)
+            runout_slope = self._runouts(xfc[near])[contact][1]
+            rate[near] = self.speed_mps * (_segment_slope(xfc[near] - off, self.x_road, self.h_road) + runout_slope)
+
+    def on_pieces(self, tt: np.ndarray, t_mid: float) -> list[tuple[float, float, float, float]]:
+        """(front height, its rate, rear height, its rate) at times ``tt``, each contact's road the linear
+        piece it is on at ``t_mid``, extended over ``tt``."""
+        xs, x_mid = self.x0_m + self.speed_mps * tt, self.x0_m + self.speed_mps * t_mid
+        (rf, rfs), (rr, rrs) = self._runouts(xs)
+        cols = []
+        for off, r, rs in ((0.0, rf, rfs), (self.wb, rr, rrs)):
+            s = _segment_slope(np.array([x_mid - off]), self.x_road, self.h_road)[0]
+            h0 = np.interp(x_mid - off, self.x_road, self.h_road)
+            cols += [h0 + s * (xs - x_mid) + r, self.speed_mps * (s + rs)]
+        return list(zip(*(c.tolist() for c in cols)))
+
+
+#: A road vertex is a sharp edge where the road's slope jumps by more than this (dimensionless, m/m): a
+#: block's chamfer corners (slope jumps of order 1-20) are, the vertices of a sampled smooth road (random
+#: roads at 1 mm: jumps below 1e-3; an enveloped road's) are not.
+SHARP_SLOPE_JUMP = 0.01
+
+
+def _sharp_vertices(x_road: np.ndarray, h_road: np.ndarray) -> np.ndarray:
+    """The abscissae of the piecewise-linear road's vertices where its slope jumps by more than
+    :data:`SHARP_SLOPE_JUMP`."""
+    slope = np.diff(h_road) / np.diff(x_road)
+    jump = np.abs(np.diff(slope))
+    return x_road[1:-1][jump > SHARP_SLOPE_JUMP]
+
+
+def _near_vertices(x: np.ndarray, vertices: np.ndarray, reach_m: float) -> np.ndarray:
+    """Whether each of ``x`` (ascending) is within ``reach_m`` of one of ``vertices``."""
+    near = np.zeros(len(x), bool)
+    lo = np.searchsorted(x, vertices - reach_m, side="left")
+    hi = np.searchsorted(x, vertices + reach_m, side="right")
+    for a, c in zip(lo, hi):
+        near[a:c] = True
+    return near
+
+
+def _corner_cuts(
+    vertices: np.ndarray,
+    offsets_m: tuple[float, ...],
+    x0_m: float,
+    speed_mps: float,
+    th: np.ndarray,
+    dt: float,
+) -> dict[int, np.ndarray]:
+    """Per step (of the half-step grid ``th``) that holds one of ``vertices`` under a contact, the step's
+    times cut at each: {step: [t0, ..., t1]}. The front contact is at ``x0_m + speed_mps t``, a contact
+    ``offsets_m`` behind it (0 for the front, the wheelbase for the rear)."""
+    t_v = np.concatenate([(vertices + off - x0_m) / speed_mps for off in offsets_m])
+    t_start, n_steps = th[0], (len(th) - 1) // 2
+    cuts: dict[int, list[float]] = {}
+    for tv in np.sort(t_v):
+        i = int(np.floor((tv - t_start) / dt))
+        # A vertex on a step's boundary (to rounding) cuts both steps it touches, so neither reads the
+        # grid's one-sided rate there.
+        for k in {i - 1, i, i + 1}:
+            if not 0 <= k < n_steps:
+                continue
+            a, c = float(th[2 * k]), float(th[2 * k + 2])
+            if a - 1e-12 <= tv <= c + 1e-12:
+                cuts.setdefault(k, [a, c])
+                if a < tv < c:
+                    cuts[k].append(float(tv))
+    return {k: np.unique(ts) for k, ts in cuts.items()}
+
+
+def _segment_slope(x: np.ndarray, x_road: np.ndarray, h_road: np.ndarray) -> np.ndarray:
+    """The slope of the road's linear piece that holds each of ``x`` (the piece to the right at a vertex;
+    0 off the road's ends, where np.interp holds the end heights)."""
+    k = np.searchsorted(x_road, x, side="right") - 1
+    inside = (k >= 0) & (k < len(x_road) - 1)
+    kk = np.clip(k, 0, len(x_road) - 2)
+    slope = (h_road[kk + 1] - h_road[kk]) / (x_road[kk + 1] - x_road[kk])
+    return np.where(inside, slope, 0.0)
 
 
 def _sensor_lowpass(vel: np.ndarray, lp: dict, dt: float) -> np.ndarray:
@@ -332,7 +512,7 @@ def simulate_truth(
     hfd = np.gradient(hf, 0.5 * dt)
     hrd = np.gradient(hr, 0.5 * dt)
     # Rear tyre stiffness along the run (the half-step grid), 1 without softening.
-    k_scale_r = 1.0 + soften["rate_per_s"] * (th - th[0]) if soften else np.ones_like(th)
+    k_scale_r, late = _time_factors(th, th[0], soften, posture)
 
     # State: z, th, (za, zb), (zh), (zw), then velocities; (y_lp per sensor) handled separately.
     names = ["z", "t"] + (["za", "zb"] if bio else []) + (["zh"] if flex else []) + (["zw"] if susp else [])
@@ -343,9 +523,11 @@ def simulate_truth(
 
     # Rider mode frequencies x f_after (springs x f^2, dampers x f) from the posture change on.
     fa = posture["freq_after"] if posture else 1.0
-    late = th >= posture["t_s"] if posture else None
 
-    def accel(q, v, j):
+    def accel(q, v, road):
+        # The road's state at the stage: heights and rates under each contact, the rear tyre's stiffness
+        # scale, whether the posture has changed.
+        hf_j, hfd_j, hr_j, hrd_j, ks_j, late_j = road
         z, th_, zd, thd = q[0], q[1], v[0], v[1]
         wf = z + (xf - xg) * th_
         wfd = zd + (xf - xg) * thd
@@ -353,9 +535,9 @@ def simulate_truth(
             wr, wrd = q[idx["zw"]], v[idx["zw"]]
         else:
             wr, wrd = z + (xr - xg) * th_, zd + (xr - xg) * thd
-        Ff = _tire_force(kf, cf, d0f, hf[j], hfd[j], wf, wfd, k2f, stop_front, unilateral)
+        Ff = _tire_force(kf, cf, d0f, hf_j, hfd_j, wf, wfd, k2f, stop_front, unilateral)
         # A softening rear tyre: F = k(t) d + c d' with the static deflection of t = 0 (the hub sinks).
-        Fr = _tire_force(kr * k_scale_r[j], cr, d0r, hr[j], hrd[j], wr, wrd, k2r, None, unilateral)
+        Fr = _tire_force(kr * ks_j, cr, d0r, hr_j, hrd_j, wr, wrd, k2r, None, unilateral)
         Fz = Ff - m * G
         My = (xf - xg) * Ff
         a = np.zeros(nq)
@@ -373,7 +555,7 @@ def simulate_truth(
             za, zb, zad, zbd = q[idx["za"]], q[idx["zb"]], v[idx["za"]], v[idx["zb"]]
             wa = z + (xa - xg) * th_
             wad = zd + (xa - xg) * thd
-            sk, sc = (fa * fa, fa) if posture and late[j] else (1.0, 1.0)
+            sk, sc = (fa * fa, fa) if late_j else (1.0, 1.0)
             Fa = sk * ka * (wa - za) + sc * ca * (wad - zad) + mr * G  # legs push the rider up (preloaded)
             if knee:
                 Fa += knee["friction_n"] * np.tanh((wad - zad) / knee["v0_mps"])
@@ -414,22 +596,25 @@ def simulate_truth(
     def sensor_vel(q, v):
         return _sensor_velocities(v, xg, (xf, xr, 0.0, xh), z_bar - zg, offset, tilt, flex, susp, idx)
 
-    q = np.zeros(nq)
-    v = np.zeros(nq)
-    vel = np.empty((steps + 1, 4))
-    vel[0] = sensor_vel(q, v)
-    for i in range(steps):
-        j = 2 * i
-        a1 = accel(q, v, j)
-        q2, v2 = q + 0.5 * dt * v, v + 0.5 * dt * a1
-        a2 = accel(q2, v2, j + 1)
-        q3, v3 = q + 0.5 * dt * v2, v + 0.5 * dt * a2
-        a3 = accel(q3, v3, j + 1)
-        q4, v4 = q + dt * v3, v + dt * a3
-        a4 = accel(q4, v4, j + 2)
-        q = q + dt / 6 * (v + 2 * v2 + 2 * v3 + v4)
-        v = v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-        vel[i + 1] = sensor_vel(q, v)
+    # Sharp edges. RK4 samples the road's rate at its stages; a chamfer corner inside a step is a jump of
+    # rate the stages catch or miss by where the corner falls, so the damper's impulse c dh would jitter
+    # with the corner's phase and halving the step would not converge. A step that holds a corner under
+    # either contact is cut at the corners into sub-steps, each on one linear piece of the road under
+    # each contact (its rate exact there), and the grid's rates next to a corner are the exact ones of
+    # the piece they lie on instead of a difference across the corner.
+    x0 = front_start_x_m + speed_mps * tau_s
+    under = _RoadUnder(x_road, h_road, wb, speed_mps, x0, xfc[0], b, runout, runout_front, front_start_x_m)
+    sharp = _sharp_vertices(x_road, h_road)
+    cuts = _corner_cuts(sharp, (0.0, wb), under.x0_m, speed_mps, th, dt)
+    under.exact_rates_near(sharp, xfc, hfd, hrd, 0.5 * speed_mps * dt)
+
+    def on_pieces(ta: float, tb: float) -> list[tuple]:
+        """The stage roads (start, middle, end) of the sub-step from ``ta`` to ``tb``."""
+        return _sub_step_roads(under, ta, tb, th[0], soften, posture)
+
+    # Per half-step grid point, the stage road (plain floats: the loop reads them one at a time).
+    roads = list(zip(hf.tolist(), hfd.tolist(), hr.tolist(), hrd.tolist(), k_scale_r.tolist(), late.tolist()))
+    vel = _march(accel, sensor_vel, nq, dt, roads, cuts, on_pieces)
     t_grid = (k0 + np.arange(steps + 1)) * dt
     if lp:
         vel = _sensor_lowpass(vel, lp, dt)

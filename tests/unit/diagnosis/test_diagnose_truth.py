@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import escooter_rs as es
-from escooter_rs.diagnosis.align import Alignment, Variant, simulate_run
+from escooter_rs.diagnosis.align import Alignment, Variant, patch_road, simulate_run
 from escooter_rs.diagnosis.case import Run
 from reference.truth_sim import Truth, biodynamic_block, block_road, nominal_baseline, simulate_truth
 
@@ -44,13 +44,22 @@ def test_truth_matches_core(effect: str) -> None:
 
 
 def test_liftoff_differs_from_bilateral() -> None:
-    """The concealed lift-off is visible: a bilateral core run is far from the unilateral truth."""
+    """The concealed lift-off is visible: a bilateral core run is far from the unilateral truth, a unilateral
+    one agrees with it.
+
+    Both simulate the same road, the one the diagnosis simulates (the recorded road under its 1 mm box,
+    ``patch_road``: on this drop the box alone moves the unilateral response by ~0.03 NRMSE, a modelling
+    choice of the diagnosis and not the contact law compared here). The core runs at a quarter of the
+    diagnosis' step: at its own step the lift-off and touch-down kinks leave ~0.03 (what the measured
+    numerics floor reports), at a quarter ~0.01 (half of it against its own answer at an eighth); the truth's
+    own step error is ~3e-5 (test_truth_converges_at_sharp_edges)."""
     b = nominal_baseline(70.0)
     x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
+    road = patch_road(Run("r", Path("r.csv"), es.Profile(x, h), 23.4, 500.0, 12.0, {}), 0.0)
     rec = simulate_truth(
         Truth(json.loads(json.dumps(b)), {"tire_liftoff": {}}),
-        x,
-        h,
+        np.asarray(road.x_m),
+        np.asarray(road.h_m),
         front_start_x_m=12.0,
         speed_mps=6.5,
         tau_s=0.0,
@@ -60,9 +69,9 @@ def test_liftoff_differs_from_bilateral() -> None:
     run = Run("r", Path("r.csv"), es.Profile(x, h), 23.4, 500.0, 12.0, rec)
     bil = es.ScooterModel.from_case_baseline(b).with_contact("bilateral")
     uni = es.ScooterModel.from_case_baseline(b).with_contact("unilateral")
-    e_bil = nrmse(rec, simulate_run(Variant(bil), run, Alignment(6.5, 0.0)))
-    e_uni = nrmse(rec, simulate_run(Variant(uni), run, Alignment(6.5, 0.0)))
-    assert max(e_uni.values()) < 0.03 and min(e_bil.values()) > 0.1, (e_uni, e_bil)
+    e_bil = nrmse(rec, simulate_run(Variant(bil, step_divisor=4), run, Alignment(6.5, 0.0)))
+    e_uni = nrmse(rec, simulate_run(Variant(uni, step_divisor=4), run, Alignment(6.5, 0.0)))
+    assert max(e_uni.values()) < 0.02 and min(e_bil.values()) > 0.1, (e_uni, e_bil)
 
 
 @pytest.mark.parametrize("pivot_fraction", [0.0, 1.0])
@@ -111,3 +120,22 @@ def test_fore_aft_hand_element_matches_truth(pivot_fraction: float) -> None:
     assert max(err.values()) < 0.03, err
     # ... and the element matters: leaving it out is far off on the pitch-sensitive channels.
     assert max(err_without.values()) > 5 * max(err.values()), (err, err_without)
+
+
+@pytest.mark.parametrize(("contact", "bound"), [("bilateral", 1e-6), ("unilateral", 3e-4)])
+def test_truth_converges_at_sharp_edges(contact: str, bound: float) -> None:
+    """The truth simulator is an oracle only where it has converged. Oracle: RK4's error falls as dt^4 on a
+    smooth input, so where each step sees the road as smooth, halving the step changes the recording by a
+    tiny fraction of its RMS. The block's 0.5 mm chamfers are crossed in ~0.08 ms, under two steps; the truth
+    cuts a step at a chamfer's corners, so each sub-step sees one linear piece of road: halving its step moves
+    the recording by ~3e-12 NRMSE (bilateral) and ~3e-5 (unilateral: its lift-off and touch-down kinks, which
+    no step sees as smooth). With the road's rate sampled point-wise at the stages instead, the same halving
+    moved it by 2.5e-3 and 4.6e-3, so both bounds fail there."""
+    b = nominal_baseline(70.0)
+    b["tire_front"]["contact"] = b["tire_rear"]["contact"] = contact
+    x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
+    kw = {"front_start_x_m": 12.0, "speed_mps": 6.5, "tau_s": 0.0123, "fs": 500.0, "n": 500}
+    coarse = simulate_truth(Truth(b), x, h, dt=5e-5, **kw)
+    fine = simulate_truth(Truth(b), x, h, dt=2.5e-5, **kw)
+    err = nrmse(fine, coarse)
+    assert max(err.values()) < bound, err

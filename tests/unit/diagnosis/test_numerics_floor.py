@@ -1,8 +1,11 @@
 """The measured numerics floor: the same simulation at half the RK4 step.
 
 Oracle: RK4's error on a smooth input falls as dt^4, so on a long-wave road halving the step changes
-the acquired channels by a tiny fraction of their RMS; on a road with a sharp step the step's sampling
-of the edge dominates and the floor is far larger (what the fixed numerics level stood for).
+the acquired channels by a tiny fraction of their RMS. A sharp step of the road is as converged: the core
+takes a step that holds the edge as straight, so the tyre damper's impulse is the exact c dh whatever the
+step (sampled at the stages instead, it jitters with the edge's phase, and the floor was over 30 x the smooth road's). A
+tyre that leaves the road is not: its force has a kink at lift-off and touch-down, where RK4's local
+error is O(dt^2) instead of O(dt^5), and the floor is orders of magnitude above the smooth road's.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ MODEL = {
 }
 
 
-def _floor(h_of_x) -> float:
+def _floor(h_of_x, contact: str = "bilateral") -> float:
     x = np.arange(0.0, 30.0, 0.0005)
     run = Run(
         "run1",
@@ -39,12 +42,16 @@ def _floor(h_of_x) -> float:
         4.0,
         {c: np.ones(1000) for c in ("front_hub_az", "deck_az")},
     )
-    fl = numerics_floor([run], Variant(ScooterModel.from_dict(MODEL)), {"run1": Alignment(5.0, 0.0)})
+    model = ScooterModel.from_dict(MODEL).with_contact(contact)
+    fl = numerics_floor([run], Variant(model), {"run1": Alignment(5.0, 0.0)})
     return max(fl["run1"].values())
 
 
-def test_smooth_road_leaves_almost_nothing_and_a_sharp_edge_much_more() -> None:
+def test_smooth_road_and_sharp_edge_leave_almost_nothing_and_a_lift_off_much_more() -> None:
     smooth = _floor(lambda x: 0.005 * np.sin(2 * np.pi * x / 2.0))
     sharp = _floor(lambda x: np.where((x > 8.0) & (x < 8.03), 0.01, 0.0))
+    # 20 mm down at 5 m/s: the wheels leave the road (a unilateral tyre cannot pull them down).
+    lift_off = _floor(lambda x: np.where((x > 8.0) & (x < 8.08), 0.02, 0.0), "unilateral")
     assert smooth < 1e-4, smooth
-    assert sharp > 30 * smooth, (smooth, sharp)
+    assert sharp < 1e-4, sharp
+    assert lift_off > 100 * max(smooth, sharp), (smooth, sharp, lift_off)

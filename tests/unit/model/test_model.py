@@ -318,16 +318,25 @@ def test_integrate_and_dump_is_the_window_mean_of_the_acceleration(fs_hz: float,
     np.testing.assert_allclose(np.diff(run.acquired_t_s), 1 / fs_hz, rtol=1e-9)
     assert run.acquired_t_s[0] == pytest.approx(start_s)
     half = int(round(0.5 / fs_hz / dt))
+    k0 = np.rint(run.acquired_t_s / dt).astype(int)
+    lo, hi = np.maximum(k0 - half, 0), k0 + half
+    # A window that holds a corner of the block (a kink of the road under either contact) is left out:
+    # the core takes such a step's road as straight (the damper's exact impulse c dh), which a trapezoid
+    # over the point-sampled acceleration, spiking with the chamfer's rate at the samples, does not see.
+    corners = np.concatenate(
+        [np.flatnonzero(np.abs(np.diff(run[f"{w}_road_h_m"], 2)) > 1e-9) + 1 for w in ("front", "rear")]
+    )
+    clean = ~np.any((corners[None, :] >= lo[:, None] - 1) & (corners[None, :] <= hi[:, None] + 1), axis=1)
+    assert 0 < (~clean).sum() <= 16, (~clean).sum()  # the block's 2 x 4 corners, each in one or two windows
     for ch in es.SENSOR_CHANNELS:
         a = run[ch]
         # Trapezoid integral of the point-sampled acceleration over each window
         # (the scooter is at rest before t = 0).
         cum = np.concatenate([[0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * dt)])
-        k0 = np.rint(run.acquired_t_s / dt).astype(int)
-        lo, hi = np.maximum(k0 - half, 0), k0 + half
         want = (cum[hi] - cum[lo]) * fs_hz
         rms = np.sqrt(np.mean(want**2))
-        assert np.abs(run.acquired[ch] - want).max() < 0.02 * rms + 0.05, ch
+        # Off the corners both are quadratures of a smooth acceleration: they agree to ~5e-4 of its RMS.
+        assert np.abs(run.acquired[ch] - want)[clean].max() < 0.002 * rms + 0.005, ch
     with pytest.raises(es.ParameterError) as e:
         es.simulate(
             es.preset("cano2024"),
