@@ -321,8 +321,8 @@ def test_integrate_and_dump_is_the_window_mean_of_the_acceleration(fs_hz: float,
     k0 = np.rint(run.acquired_t_s / dt).astype(int)
     lo, hi = np.maximum(k0 - half, 0), k0 + half
     # A window that holds a corner of the block (a kink of the road under either contact) is left out:
-    # the core takes such a step's road as straight (the damper's exact impulse c dh), which a trapezoid
-    # over the point-sampled acceleration, spiking with the chamfer's rate at the samples, does not see.
+    # the core takes such a step's road as straight (the damper's exact impulse c dh over the step), and
+    # a trapezoid over the point samples (each its own step's first stage) does not integrate that impulse.
     corners = np.concatenate(
         [np.flatnonzero(np.abs(np.diff(run[f"{w}_road_h_m"], 2)) > 1e-9) + 1 for w in ("front", "rear")]
     )
