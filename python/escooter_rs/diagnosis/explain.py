@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from . import summary
+from .numerics import numerics_level
 from .result import Diagnosis
 
 
@@ -37,9 +38,11 @@ def explain(d: Diagnosis, library: dict) -> str:
         top = max(d.candidates, key=lambda c: c.score, default=None)
         noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
         if top is not None and top.score > rules.weak_candidate_score and rec > rules.noise_ratio * noise:
+            level = numerics_level(getattr(d, "numerics_floor", {}), rules)
             parts.append(
                 f"The residual left ({rec:.3f}) is above the sensor noise ({noise:.3f}) but at the level the model's "
-                f"numerics can leave (below {rules.numerics_floor_nrmse:g}); the best candidate, {top.effect}, cut "
+                f"numerics can leave (below {level:.3g}); the best candidate, "
+                f"{top.effect}, cut "
                 f"the fit runs' RMS NRMSE by {top.score:.0%} without the held-out evidence to be named: if more runs "
                 "are available, a weak effect of that kind may be worth testing."
             )

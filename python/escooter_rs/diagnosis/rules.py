@@ -208,11 +208,27 @@ class Rules:
         "nothing is accepted (and nothing is unexplained) unless the recalibrated RMS NRMSE exceeds this times the "
         "noise floor",
     )
+    numerics_floor_ratio: float = _rule(
+        3.0,
+        "ratio",
+        "the numerics level of a case is this times its measured numerics floor (numerics.numerics_floor: RMS over "
+        "runs and channels of what halving the RK4 step changes), as noise_ratio is to the noise floor: the floor "
+        "is the time step's error at the recalibrated model, not the fit's nor the truth's",
+    )
+    numerics_level_min_nrmse: float = _rule(
+        0.06,
+        "NRMSE",
+        "the numerics level is never below this: what the model's approximations that halving the step does not "
+        "see leave against an exact point-contact truth (the diagnosis' 1 mm road box: ~0.03 on a lift-off; the "
+        "shipped cases' recordings, made with edges sampled point-wise: parameter-only controls at 0.029-0.033 "
+        "with measured floors of 0.007); below the level a candidate needs held-out evidence and a residual left "
+        "is never unexplained",
+    )
     numerics_floor_nrmse: float = _rule(
         0.10,
         "NRMSE",
-        "the level numerics and the 1 mm road smoothing can leave against an exact truth (parameter-only controls: "
-        "0.034-0.050); below it a candidate needs held-out evidence and a residual left is never unexplained",
+        "the time-local test's level (timelocal.py): a part of a run fitted by its own parameters to this (local "
+        "NRMSE, the noise removed) is explained there; the selection's level is numerics.numerics_level",
     )
     explain_min_excess: float = _rule(
         0.03,
@@ -222,7 +238,7 @@ class Rules:
         "sampling leaves ~0.05",
     )
     low_residual_held_out_gain: float = _rule(
-        0.10, "fraction", "below numerics_floor_nrmse a candidate must cut the held-out run's NRMSE by this share"
+        0.10, "fraction", "below the numerics level a candidate must cut the held-out run's NRMSE by this share"
     )
     # --- terms outside the library (families.py, found.py) ---
     found_entry_excess_nrmse: float = _rule(

@@ -18,7 +18,7 @@ from .effects import BY_NAME, Effect, build_with
 from .explain import explain
 from .found import Term, found_entries
 from .locate import explained, locate
-from .numerics import numerics_floor
+from .numerics import numerics_floor, numerics_level
 from .params import Param, baseline_params
 from .recalibrate import FitResult
 from .refit import fit_candidate, noise_floor, recalibrate, refine, rms_nrmse
@@ -115,7 +115,7 @@ def _run_diagnosis(case: Case, rules: Rules) -> Diagnosis:
         baseline,
         recal,
         final,
-        _validation(held, ref_val, ref_detail, now, floor_rms, rules),
+        _validation(held, ref_val, ref_detail, now, floor_rms, numerics_level(numerics, rules), rules),
         cands,
         round_nrmse(floor),
         "",
@@ -161,16 +161,16 @@ def _floors(
     # The simulator's own convergence at the recalibrated model: reported per run and channel.
     numerics = numerics_floor(runs, build0(recal.params), recal.align)
     floor_rms = rms_nrmse(floor, runs)
-    # Two floors. Below noise_ratio x the noise floor there is nothing to explain. Below
-    # numerics_floor_nrmse the residual is at the level numerics (and the truth simulator's own, on the
-    # concealed suite) can leave: the parameter-only controls on biodynamic baselines sit at 0.037-0.050
-    # with noise floors of 0.002-0.004. There a candidate may still be accepted, since hand-arm and
-    # sensor effects of 0.08-0.09 RMS NRMSE live there, but only with a held-out run that it improves by
-    # low_residual_held_out_gain (an effect generalises; a fit of numerics does not), and a residual
-    # left there is never called unexplained. A one-run case has no held-out run: nothing is
+    # Two floors. Below noise_ratio x the noise floor there is nothing to explain. Below the numerics
+    # level (numerics_floor_ratio x the measured numerics floor, never under numerics_level_min_nrmse, which
+    # stands for what the model's road smoothing and the recordings' own simulation leave and halving the
+    # step does not see) the residual is what the simulation can leave. There a candidate may still be
+    # accepted, since weak hand-arm and sensor effects live there, but only with a held-out run that it
+    # improves by low_residual_held_out_gain (an effect generalises; a fit of numerics does not), and a
+    # residual left there is never called unexplained. A one-run case has no held-out run: nothing is
     # accepted below the absolute floor.
     noise_level = rules.noise_ratio * floor_rms
-    floor_level = max(noise_level, rules.numerics_floor_nrmse)
+    floor_level = max(noise_level, numerics_level(numerics, rules))
     residual_left = recal.mean_nrmse() > floor_level
     # Below both floors candidates are still tried when the residual beyond the noise exceeds
     # rules.explain_min_excess (noise-corrected per channel: at 200 Hz a 54 Hz sensor low-pass leaves
@@ -253,9 +253,16 @@ def _located_by_effects(case: Case, build0, final: FitResult, rules: Rules) -> l
 
 
 def _validation(
-    held: list[Run], ref_val: float, ref_detail: dict, now: SelectedModel[FitResult], floor_rms: float, rules: Rules
+    held: list[Run],
+    ref_val: float,
+    ref_detail: dict,
+    now: SelectedModel[FitResult],
+    floor_rms: float,
+    level: float,
+    rules: Rules,
 ) -> dict:
-    """The diagnosis' ``validation`` block: the held-out run's NRMSE before and after, and the rule."""
+    """The diagnosis' ``validation`` block: the held-out run's NRMSE before and after, and the rule (``level``:
+    the case's numerics level)."""
     return {
         "held_out_runs": [r.id for r in held],
         "nrmse": {"recalibrated": round_nrmse(ref_detail), "final": round_nrmse(now.detail)},
@@ -264,7 +271,8 @@ def _validation(
         "rule": (
             f"accept if delta BIC <= 0 and either fit-run RMS NRMSE falls >= {rules.accept_gain:.0%} with "
             f"held-out NRMSE <= {rules.validation_slack} x recalibrated (<= {1 - rules.low_residual_held_out_gain:g} "
-            f"x when the recalibrated RMS NRMSE is below {rules.numerics_floor_nrmse}), or fit-run RMS NRMSE falls >= "
+            f"x when the recalibrated RMS NRMSE is below the numerics level {level:.3g}), or fit-run RMS NRMSE "
+            f"falls >= "
             f"{rules.held_out_fit_gain:.1%} with held-out NRMSE <= {rules.held_out_val_ratio:g} x recalibrated; "
             "further effects the same way against the accepted model"
         ),

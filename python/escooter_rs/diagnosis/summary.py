@@ -14,6 +14,7 @@ import numpy as np
 
 from .._validate import mps_to_kmh
 from .effects import BY_NAME
+from .numerics import numerics_level
 from .params import BASELINE_FACTORS, physical, physical_value
 
 #: The definition of the figure every table uses, said once.
@@ -153,17 +154,18 @@ def residual_check(d: Any) -> dict[str, Any]:
     excess = math.sqrt(float(np.mean(sq))) if sq else 0.0
     noise = d.validation.get("noise_floor_rms_nrmse", 0.0)
     final_rms = fin.mean_nrmse()
+    level = numerics_level(getattr(d, "numerics_floor", {}), rules)
     if final_rms <= rules.noise_ratio * noise and excess <= rules.explain_min_excess:
         verdict = "noise"
         text = (
             f"What is left (RMS NRMSE {final_rms:.3f}) is at the noise floor ({noise:.3f}): the model explains the "
             "recordings."
         )
-    elif excess <= rules.numerics_floor_nrmse:
+    elif excess <= level:
         verdict = "numerics"
         text = (
             f"What is left (RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f}) is at the "
-            f"level the simulation's numerics can leave against an exact truth (up to {rules.numerics_floor_nrmse:g})."
+            f"level the simulation's numerics can leave against an exact truth (up to {level:.3g})."
         )
     else:
         verdict = "above"
@@ -179,7 +181,7 @@ def residual_check(d: Any) -> dict[str, Any]:
         )
         text = (
             f"{lead} RMS NRMSE {final_rms:.3f}, {excess:.3f} beyond the noise floor of {noise:.3f} and above the "
-            f"numerics level ({rules.numerics_floor_nrmse:g}): part of the mismatch is not explained. Largest: "
+            f"numerics level ({level:.3g}): part of the mismatch is not explained. Largest: "
             f"{where}."
         )
     return {
@@ -187,7 +189,7 @@ def residual_check(d: Any) -> dict[str, Any]:
         "final_rms_nrmse": round(final_rms, 4),
         "noise_floor_rms_nrmse": round(noise, 4),
         "excess_rms_nrmse": round(excess, 4),
-        "numerics_level_nrmse": rules.numerics_floor_nrmse,
+        "numerics_level_nrmse": round(level, 4),
         "numerics_floor_measured_rms_nrmse": _rms_of(getattr(d, "numerics_floor", {})),
         "text": text,
         "per_channel": rows,

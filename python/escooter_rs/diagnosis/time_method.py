@@ -6,8 +6,9 @@ threshold a field of :class:`~escooter_rs.diagnosis.rules.Rules`): only if the r
 residual is above ``noise_ratio`` x the noise floor is anything accepted; then a candidate is
 accepted when, fitted on the fit runs, it cuts their RMS NRMSE by at least ``accept_gain`` relative
 to the reference refitted on the same runs, and it does not make the held-out run worse than
-``validation_slack``; below ``numerics_floor_nrmse`` (what numerics can leave) it must instead cut
-the held-out run's NRMSE by ``low_residual_held_out_gain``, and a one-run case accepts nothing.
+``validation_slack``; below the numerics level (:func:`~.numerics.numerics_level`: what numerics can
+leave) it must instead cut the held-out run's NRMSE by ``low_residual_held_out_gain``, and a one-run case
+accepts nothing.
 ``held_out_fit_gain`` suffices when the held-out run's NRMSE falls to ``held_out_val_ratio``.
 Outside the library, the dictionary's terms (:mod:`.found`) compete under the tighter rule.
 """
@@ -25,6 +26,7 @@ from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .found import Term, runout_start, screen
 from .found import terms as found_terms
 from .locate import locate
+from .numerics import numerics_level
 from .params import Param
 from .recalibrate import FitResult, evaluate
 from .refit import Hopeless, delta_bic, fit_candidate, fitted_param_count, rms_nrmse
@@ -168,7 +170,7 @@ class TimeDomainMethod:
         # cases of the first suite run) is no discovery. (Per channel and noise-corrected: ex05's
         # frame_flex leaves 0.20 on the fit runs, under 3 x its noise floor of 0.071 but with
         # channels whose noise floor is 0.02: most of what is left is not noise.)
-        return excess_nrmse(ref.fit.nrmse, self.floor, self.fit_runs) <= self.rules.numerics_floor_nrmse
+        return excess_nrmse(ref.fit.nrmse, self.floor, self.fit_runs) <= numerics_level(self.numerics, self.rules)
 
     def choose(self, cands: list[Candidate], ref: Model, round_no: int, fits: dict) -> Candidate | None:
         """The round's best candidate if the rule accepts it (round 1 below the floors: on held-out evidence)."""

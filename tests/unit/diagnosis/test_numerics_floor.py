@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from escooter_rs.diagnosis.align import Alignment, Variant
 from escooter_rs.diagnosis.case import Run
@@ -55,3 +56,15 @@ def test_smooth_road_and_sharp_edge_leave_almost_nothing_and_a_lift_off_much_mor
     assert smooth < 1e-4, smooth
     assert sharp < 1e-4, sharp
     assert lift_off > 100 * max(smooth, sharp), (smooth, sharp, lift_off)
+
+
+def test_numerics_level_is_a_multiple_of_the_measured_floor_never_under_the_bound() -> None:
+    """The level is numerics_floor_ratio x the RMS over runs and channels of the measured floor, or the lower
+    bound numerics_level_min_nrmse where that is larger (hand-computed: RMS of 0.03 and 0.04 is 0.0354)."""
+    from escooter_rs.diagnosis.numerics import numerics_level
+    from escooter_rs.diagnosis.rules import Rules
+
+    rules = Rules(numerics_floor_ratio=3.0, numerics_level_min_nrmse=0.06)
+    assert numerics_level({"run1": {"a": 0.03}, "run2": {"a": 0.04}}, rules) == pytest.approx(3 * 0.0353553, rel=1e-5)
+    assert numerics_level({"run1": {"a": 0.003, "b": 0.004}}, rules) == 0.06
+    assert numerics_level({}, rules) == 0.06
