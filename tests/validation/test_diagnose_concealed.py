@@ -34,17 +34,9 @@ def test_concealed_effect_named(effect: str, tmp_path: Path) -> None:
         # Each needs a choice of sections 4 and 5 of docs/diagnosis.md:
         ("sensor_lowpass", 3, 0.486),  # 82 Hz first-order pole: the -3 dB parametrisation, no cap
         ("rider_biodynamics", 5, 0.3),  # rider modes x 3.3: the 2-DOF rider's wide range
-        # 3.9 kN/m hands: the forward selection and residual-based floors miss them (recalibrated 0.075 under
-        # the numerics floor 0.10, and the hands not the best candidate): a known weakness, the same class is the
-        # weakest on the held-out seeds (docs/diagnosis.md section 8). Strict: it fails loudly once it is found.
-        pytest.param(
-            "hand_arm_coupling",
-            3,
-            0.486,
-            marks=pytest.mark.xfail(
-                strict=True, reason="weak vertical hands: under the numerics floor (docs/diagnosis.md section 8)"
-            ),
-        ),
+        # 3.9 kN/m hands: recalibrated 0.075, once under a fixed numerics level of 0.10 and missed; the measured
+        # level (docs/diagnosis.md, "Floors") lets the selection reach them.
+        ("hand_arm_coupling", 3, 0.486),
         # ... and the control the lower floor must keep at []: parameter errors on a biodynamic baseline.
         ("none_biodynamic", 0, 1.0),
     ],

@@ -3,7 +3,8 @@
 * A parameter-only truth case (tests/reference/truth_sim.py) whose deck sensor sits ``DX_M`` forward of
   where its baseline says: the recording of a sensor at x + dx reads z'' + (x + dx) theta'', i.e. the
   recorded deck channel plus dx times the recorded pitch acceleration (the hubs' difference over the
-  wheelbase: the truth's wheels are fixed to its frame). The oracle is that offset.
+  wheelbase: the truth's wheels are fixed to its frame). The oracles are that offset and, for the fit,
+  the same recordings with the sensor in place.
 * Its report.html rendered by headless Chromium: the found term's section, its plots, a headline that
   names it.
 * A front wheel out of round whose angle at each run's start is its own (truth_sim ``front_runout1``,
@@ -38,13 +39,15 @@ def misplaced(tmp_path_factory) -> tuple[dict, Path]:
     spec = json.loads((case / "case.json").read_text())
     base = spec["baseline"]
     wheelbase = base["front_wheel"]["x_m"] - base["rear_wheel"]["x_m"]
+    # The oracle for the fit: the same recordings with the sensor where the baseline says, diagnosed alike.
+    in_place = diagnose(case).to_json()["fit"]["validation"]["final_nrmse"]
     for f in sorted(case.glob("run?.csv")):
         d = pd.read_csv(f)
         d["deck_az"] = d["deck_az"] + DX_M * (d["front_hub_az"] - d["rear_hub_az"]) / wheelbase
         d.to_csv(f, index=False, float_format="%.6g")
     diag = diagnose(case)
     paths = write_report(diag, root / "out")
-    return json.loads(paths["json"].read_text()), paths["html"]
+    return dict(json.loads(paths["json"].read_text()), sensor_in_place_held_out_nrmse=in_place), paths["html"]
 
 
 def test_misplaced_sensor_is_found_at_its_sensor(misplaced) -> None:
@@ -59,8 +62,11 @@ def test_misplaced_sensor_is_found_at_its_sensor(misplaced) -> None:
     f = hits[0]
     assert f["name"] == "misplaced_sensor"
     assert f["parameters"]["offset_m"] == pytest.approx(DX_M, rel=0.15)
+    # With the term the held-out run is fitted as well as the same recordings with the sensor in place: the
+    # misplacement is all explained (what is left is the case's own, not the sensor's).
     without, with_ = f["fit"]["held_out_nrmse"]
-    assert with_ < 0.5 * without
+    assert with_ < without
+    assert with_ <= 1.1 * j["sensor_in_place_held_out_nrmse"], (with_, j["sensor_in_place_held_out_nrmse"])
     assert set(f) >= {"where", "depends_on", "law", "parameters", "sigma", "fit", "name"}
 
 
