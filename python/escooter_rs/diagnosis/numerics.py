@@ -16,6 +16,7 @@ import numpy as np
 
 from .align import Alignment, Variant, simulate_many
 from .case import Run
+from .nrmse import rms_nrmse
 from .rules import Rules
 
 
@@ -39,6 +40,5 @@ def numerics_floor(runs: list[Run], variant: Variant, align: dict[str, Alignment
 def numerics_level(numerics: dict[str, dict[str, float]], rules: Rules) -> float:
     """The case's numerics level, NRMSE: ``rules.numerics_floor_ratio`` x the RMS over runs and channels of the
     measured floor ``numerics`` (:func:`numerics_floor`), never below ``rules.numerics_level_min_nrmse``."""
-    vals = [v for ch in numerics.values() for v in ch.values()]
-    measured = float(np.sqrt(np.mean(np.square(vals)))) if vals else 0.0
+    measured = rms_nrmse(numerics) if any(numerics.values()) else 0.0
     return max(rules.numerics_level_min_nrmse, rules.numerics_floor_ratio * measured)
