@@ -23,6 +23,7 @@ from ..simulation import SENSOR_CHANNELS
 from .align import Variant
 from .case import Case
 from .locate import WINDOWS
+from .nrmse import residual_scale
 from .params import Param, apply_baseline
 from .rules import Rules
 
@@ -261,7 +262,7 @@ def residual_peak_hz(runs, sims: dict, bias: dict, channel: str, lo_hz: float, h
         y = r.channels.get(channel)
         if y is None or r.id not in sims:
             continue
-        e = (y - sims[r.id][channel] - bias.get(channel, 0.0)) / (np.sqrt(np.mean(y**2)) * np.sqrt(len(y)))
+        e = (y - sims[r.id][channel] - bias.get(channel, 0.0)) / residual_scale(y)
         e = (e - e.mean()) * np.hanning(len(e))
         n = 16 * len(e)
         spec = np.abs(np.fft.rfft(e, n)) ** 2

@@ -21,6 +21,7 @@ from .align import Alignment, Variant, simulate_many
 from .case import Case, Run
 from .effects import Effect, Signature, build_with
 from .families import ELEMENT_PREFIX, FAMILIES, FORCE_PREFIX, READINGS, TIRE_PREFIX, WHEEL_OF, Family
+from .nrmse import residual_scale
 from .params import Param
 
 #: The channels a force at a tire shows in (hubs and deck; the handlebar rides on the stem).
@@ -222,13 +223,18 @@ def terms(case: Case, families: tuple[Family, ...] = FAMILIES) -> list[Term]:
     return out
 
 
+def _channel_weights(run: Run) -> dict[str, float]:
+    """Each channel's weight in the fit's cost (:func:`nrmse.residual_scale`)."""
+    return {c: 1.0 / residual_scale(y) for c, y in run.channels.items()}
+
+
 def _weighted_residuals(runs: list[Run], sims: dict, bias: dict) -> dict[tuple[str, str], np.ndarray]:
     """Per (run, channel) the residual weighted as in the fit (its squares sum to the cost's share)."""
     out = {}
     for r in runs:
+        w = _channel_weights(r)
         for c, y in r.channels.items():
-            w = 1.0 / (float(np.sqrt(np.mean(y**2))) * math.sqrt(len(y)))
-            out[(r.id, c)] = (y - sims[r.id][c] - bias.get(c, 0.0)) * w
+            out[(r.id, c)] = (y - sims[r.id][c] - bias.get(c, 0.0)) * w[c]
     return out
 
 
@@ -265,7 +271,7 @@ def screen(
         for r in runs:
             if term.channel not in r.channels:
                 continue
-            w = 1.0 / (float(np.sqrt(np.mean(r.channels[term.channel] ** 2))) * math.sqrt(r.n_samples))
+            w = _channel_weights(r)[term.channel]
             geom = geometry(case, term.channel)
             g = READINGS[fam.measurement](sims[r.id], term.channel, _SCREEN_STEP, geom) / _SCREEN_STEP * w
             num += float(np.dot(e[(r.id, term.channel)], g))
@@ -335,14 +341,14 @@ def response_screen(
     e = _weighted_residuals(runs, sims, bias)
     total = sum(float(np.sum(v**2)) for v in e.values()) or 1.0
     signed = any(q.lo < 0 for q in term.effect.params if q.run is None)
+    weights = {r.id: _channel_weights(r) for r in runs}
     best: tuple[float, dict[str, float]] = (0.0, {})
     for i, st in enumerate(probes):
         num = den = 0.0
         for j, r in enumerate(runs):
             sim = out[i * len(runs) + j]
-            for c, y in r.channels.items():
-                w = 1.0 / (float(np.sqrt(np.mean(y**2))) * math.sqrt(len(y)))
-                g = (sim[c] - sims[r.id][c]) * w
+            for c in r.channels:
+                g = (sim[c] - sims[r.id][c]) * weights[r.id][c]
                 num += float(np.dot(e[(r.id, c)], g))
                 den += float(np.dot(g, g))
         if den <= 0 or not (signed or num > 0):
@@ -390,9 +396,9 @@ def runout_start(
     coef: dict[str, np.ndarray] = {}
     for j, r in enumerate(runs):
         cols = []
+        w = _channel_weights(r)
         for i in range(len(parts)):
             unit = out[i * len(runs) + j]
-            w = {c: 1.0 / (float(np.sqrt(np.mean(y**2))) * math.sqrt(len(y))) for c, y in r.channels.items()}
             cols.append(np.concatenate([(unit[c] - sims[r.id][c]) * w[c] / _UNIT_RUNOUT_M for c in r.channels]))
         y = np.concatenate([e[(r.id, c)] for c in r.channels])
         coef[r.id] = np.linalg.lstsq(np.column_stack(cols), y, rcond=None)[0]

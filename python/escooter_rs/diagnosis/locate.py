@@ -12,6 +12,7 @@ import numpy as np
 
 from .align import Alignment
 from .case import Run
+from .nrmse import residual_scale
 
 BANDS_HZ = [(0.0, 4.0), (4.0, 12.0), (12.0, 40.0), (40.0, 100.0), (100.0, 1e9)]
 #: Names of the event windows a region can lie in (an obstacle run has the first four, a random road the last).
@@ -52,14 +53,14 @@ def locate(
 ) -> list[dict]:
     """The regions (run, channel, event window, dominant band) holding most of the case's residual energy.
 
-    Residuals are weighted as in the fit (each run/channel by 1 / (RMS(rec) sqrt(n))), so the shares
+    Residuals are weighted as in the fit (:func:`nrmse.residual_scale`), so the shares
     of all regions of a case add up to 1 over windows and bands.
     """
     regions = []
     res = {}
     for r in runs:
         for c, y in r.channels.items():
-            res[(r.id, c)] = (y - sims[r.id][c] - bias[c]) / (np.sqrt(np.mean(y**2)) * np.sqrt(len(y)))
+            res[(r.id, c)] = (y - sims[r.id][c] - bias[c]) / residual_scale(y)
     total = sum(float(np.sum(e**2)) for e in res.values())
     if total <= 0:
         return []

@@ -1,11 +1,21 @@
-"""The one rule for summing NRMSEs up: the root mean square over runs and channels, and how diagnosis.json rounds
-them. A leaf module (numpy only), so that every fit type and result can use it."""
+"""The one rule for NRMSEs: how a channel's residual is scaled (the fit's weight), how NRMSEs are summed up (the
+root mean square over runs and channels), and how diagnosis.json rounds them. A leaf module (numpy only), so that
+every fit type and result can use it."""
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 
 import numpy as np
+
+
+def residual_scale(recording: np.ndarray) -> float:
+    """What a channel's residual is divided by in every fit and screen: the recording's RMS x sqrt(its samples).
+
+    The squares of the scaled residual then sum to the channel's NRMSE squared, so every channel of every run
+    counts alike in a cost, whatever its level and length.
+    """
+    return float(np.sqrt(np.mean(recording**2))) * float(np.sqrt(len(recording)))
 
 
 def rms(values: Iterable[float]) -> float:

@@ -113,8 +113,8 @@ def accepts(c: Candidate, now: Model, rules: Rules, held: bool, low_residual: bo
 
 class Residual(NamedTuple):
     """Where a reference model's residual lives: its located regions (``locate.locate``) and the channel biases
-    they were read with; the signatures and the dictionary's screens of the candidates scored against it read
-    them."""
+    they were read with. The library effects' signature scores read them; the dictionary's screens read the
+    reference fit's own simulations instead (``found.screen``)."""
 
     regions: list[dict]
     bias: dict[str, float]
