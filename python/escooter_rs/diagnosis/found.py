@@ -315,6 +315,17 @@ def _probes(term: Term) -> list[dict[str, float]]:
     return out
 
 
+#: The recalibrated factors that act at each place a force term may take: the screen judges a term on what
+#: its response adds beyond what these already do (params.BASELINE_FACTORS; rider_k with the standing rider).
+FACTORS_AT = {
+    "front_tyre": ("tire_front_k", "tire_front_c"),
+    "rear_tyre": ("tire_rear_k", "tire_rear_c"),
+    "rider": ("rider_k",),
+}
+#: Relative step of a factor's response in the screen (the response stays linear).
+_FACTOR_STEP = 0.02
+
+
 def response_screen(
     term: Term,
     case: Case,
@@ -333,24 +344,48 @@ def response_screen(
     (e.g > 0), else the term would have to act the other way. Each family is judged on the response its
     own law makes, so friction, a stop and a cubic stiffness are told apart before any fit. A single-
     parameter term's start is its probe scaled by the projection's coefficient.
+
+    Only what the response adds beyond the recalibrated factors at the term's places (:data:`FACTORS_AT`)
+    counts: g is taken orthogonal to those factors' own responses before the projection. A tyre whose
+    stiffness drifts during a run changes the run's mean stiffness as well, which the recalibration has
+    already fitted; unprojected, that common part made the drift's response look unlike its residual
+    (2 % of it where the drift explains most).
     """
     effects, p_ref = reference
     build = build_with(case.model, list(effects) + [term.effect])
     probes = _probes(term)
-    out = simulate_many([(build(dict(p_ref, **st)), r, align[r.id]) for st in probes for r in runs])
+    factors = [n for place in term.tires for n in FACTORS_AT.get(place, ()) if n in p_ref]
+    items = [(build(dict(p_ref, **st)), r, align[r.id]) for st in probes for r in runs]
+    ref_build = build_with(case.model, list(effects))
+    items += [
+        (ref_build(dict(p_ref, **{n: p_ref[n] * (1 + _FACTOR_STEP)})), r, align[r.id]) for n in factors for r in runs
+    ]
+    out = simulate_many(items)
     e = _weighted_residuals(runs, sims, bias)
     total = sum(float(np.sum(v**2)) for v in e.values()) or 1.0
-    signed = any(q.lo < 0 for q in term.effect.params if q.run is None)
     weights = {r.id: _channel_weights(r) for r in runs}
+
+    def change(k: int) -> np.ndarray:
+        """The weighted change of every fit-run channel that simulation block ``k`` makes, as one vector."""
+        return np.concatenate(
+            [
+                (out[k * len(runs) + j][c] - sims[r.id][c]) * weights[r.id][c]
+                for j, r in enumerate(runs)
+                for c in r.channels
+            ]
+        )
+
+    ev = np.concatenate([e[(r.id, c)] for r in runs for c in r.channels])
+    basis = np.column_stack([change(len(probes) + m) for m in range(len(factors))]) if factors else None
+    if basis is not None:
+        q_basis, _ = np.linalg.qr(basis)
+    signed = any(q.lo < 0 for q in term.effect.params if q.run is None)
     best: tuple[float, dict[str, float]] = (0.0, {})
     for i, st in enumerate(probes):
-        num = den = 0.0
-        for j, r in enumerate(runs):
-            sim = out[i * len(runs) + j]
-            for c in r.channels:
-                g = (sim[c] - sims[r.id][c]) * weights[r.id][c]
-                num += float(np.dot(e[(r.id, c)], g))
-                den += float(np.dot(g, g))
+        g = change(i)
+        if basis is not None:
+            g = g - q_basis @ (q_basis.T @ g)
+        num, den = float(np.dot(ev, g)), float(np.dot(g, g))
         if den <= 0 or not (signed or num > 0):
             continue
         share = num * num / den / total
@@ -500,13 +535,20 @@ def term_curve(fam: Family, si: dict[str, float]) -> tuple[np.ndarray, np.ndarra
     return a, k * a, "vertical acceleration (m/s^2)", "extra reading (m/s^2)"
 
 
+#: Share of the larger tyre's force parameter the other tyre's must reach to be reported as well.
+_SECOND_PLACE_SHARE = 0.2
+
+
 def found_entries(
     term: Term, params: dict[str, float], sigma: dict[str, float], fit: dict[str, list[float]], case: Case
 ) -> list[dict]:
     """FORMAT.md ``found`` entries of an accepted term: one per place it is resolved at.
 
     A force term on both tires gives an entry for each tire whose force parameter is at least twice its
-    sigma (and the larger one always): a friction fitted on both tires and found on one is reported there.
+    sigma and a fifth of the larger one's (and the larger one always): a friction fitted on both tires and
+    found on one is reported there. The Gauss-Newton sigma is optimistic (the residual's samples are
+    correlated), so it alone would report a tyre the fit barely moved (a drift of -0.3 %/s +- 0.008 on the
+    front beside -6.2 %/s on the rear).
     """
     fam = term.family
     per_place = readings_of(term, params)
@@ -520,7 +562,7 @@ def found_entries(
     biggest = max(e[3] for e in entries) if entries else 0.0
     out = []
     for place, si, si_sigma, size, s in entries:
-        if size < biggest and not (math.isfinite(s) and size >= 2 * s):
+        if size < biggest and not (math.isfinite(s) and size >= 2 * s and size >= _SECOND_PLACE_SHARE * biggest):
             continue
         reading = {
             rd.label: f"{si[rd.param] * rd.scale:.4g} {rd.unit}"

@@ -18,6 +18,11 @@ def residual_scale(recording: np.ndarray) -> float:
     return float(np.sqrt(np.mean(recording**2))) * float(np.sqrt(len(recording)))
 
 
+def bias_weight(recording: np.ndarray) -> float:
+    """A channel's weight in the least-squares bias over runs: 1 / residual_scale^2, from the mean square itself."""
+    return 1.0 / (float(np.mean(recording**2)) * len(recording))
+
+
 def rms(values: Iterable[float]) -> float:
     """Root mean square of ``values`` (NaN for none)."""
     vals = list(values)

@@ -16,7 +16,7 @@ import numpy as np
 from .._validate import kmh_to_mps
 from .align import Alignment, Variant, nominal_speed_range_mps, reference_x_m, simulate_many
 from .case import Case, Run
-from .nrmse import residual_scale, rms_nrmse
+from .nrmse import bias_weight, residual_scale, rms_nrmse
 from .params import Param
 from .rules import DEFAULT_RULES, Rules
 
@@ -105,7 +105,7 @@ def residuals(
         den: dict[str, float] = {}
         for r in runs:
             for c, y in recs[r.id].items():
-                w = residual_scale(y) ** -2
+                w = bias_weight(y)
                 num[c] = num.get(c, 0.0) + w * np.sum(y - sims[r.id][c])
                 den[c] = den.get(c, 0.0) + w * len(y)
         bias = {c: num[c] / den[c] for c in num}

@@ -41,13 +41,28 @@ def noise_floor(
     residual against them where that is quieter: a run on a random road is never at rest, and its
     recording's quietest stretch is road response (ex02's, and the posture-change cases': floors of
     0.2 that hid a residual of 0.5); where the model fits, its residual is the noise.
+
+    Neither stretch is noise alone where something the model lacks acts all the time (a wheel out of round
+    shakes the scooter on every metre): the quietest stretch then holds that vibration, and the floor would
+    hide the very physics the diagnosis looks for. So each stretch is also read by its second differences,
+    which white measurement noise passes with variance 6 sigma^2 while a vibration far below the sampling
+    rate hardly passes at all (a 14 Hz vibration sampled at 500 Hz reads at 1.3 % of its size); the floor is
+    the smaller reading. This assumes the noise is white up to the sampling rate (an accelerometer's own
+    noise after its anti-alias filter); a noise shaped by a low-pass far below it reads lower, which makes the
+    diagnosis search more, never accept more: every term still has to improve the held-out run.
     """
+    m = rules.noise_window_samples
+    stride = max(1, rules.noise_window_stride)
+
+    def quietest_std(y: np.ndarray) -> float:
+        w = np.lib.stride_tricks.sliding_window_view(y, min(len(y), m))[::stride]
+        return float(np.min(np.std(w, axis=1)))
 
     def sigma(y: np.ndarray) -> float:
-        w = np.lib.stride_tricks.sliding_window_view(y, min(len(y), rules.noise_window_samples))[
-            :: max(1, rules.noise_window_stride)
-        ]
-        return float(np.min(np.std(w, axis=1)))
+        s = quietest_std(y)
+        if len(y) > 2:
+            s = min(s, quietest_std(np.diff(y, 2)) / np.sqrt(6.0))
+        return s
 
     out = {}
     for r in runs:

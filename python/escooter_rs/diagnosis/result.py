@@ -63,6 +63,8 @@ class Candidate:
     """Why a candidate is not fitted (its status)."""
     evidence: dict = field(default_factory=dict)
     """What an ``evidence`` candidate was judged on."""
+    scored_on: str = ""
+    """The one channel a measurement term's ``score`` is read on ("" = every channel, as a force acts)."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -84,6 +86,7 @@ class Candidate:
             **({"screen": round(self.screen, 4)} if math.isfinite(self.screen) else {}),
             **({"reason": self.reason} if self.reason else {}),
             **({"evidence": self.evidence} if self.evidence else {}),
+            **({"scored_on": self.scored_on} if self.scored_on else {}),
         }
 
 

@@ -27,7 +27,7 @@ from .effects import BY_NAME, LIBRARY, Effect, build_with
 from .found import Term, runout_start, screen
 from .found import terms as found_terms
 from .locate import locate
-from .nrmse import rms_nrmse
+from .nrmse import rms, rms_nrmse
 from .numerics import numerics_level
 from .params import Param
 from .recalibrate import FitResult, evaluate
@@ -183,9 +183,13 @@ class TimeDomainMethod:
             return top
         return None
 
+    def _effect_of(self, name: str) -> Effect:
+        """The library effect or the dictionary term's effect of that name."""
+        return BY_NAME[name] if name in BY_NAME else self.term_pool[name].effect
+
     def extend(self, now: Model, c: Candidate, fits: dict) -> Model:
         f, detail = fits[c.effect]
-        effect = BY_NAME[c.effect] if c.effect in BY_NAME else self.term_pool[c.effect].effect
+        effect = self._effect_of(c.effect)
         if c.effect in self.term_pool:
             self.accepted_terms.append((self.term_pool[c.effect], c))
         return Model(now.effects + [effect], f, c.validation_nrmse, detail)
@@ -426,10 +430,37 @@ class TimeDomainMethod:
             [t.name for t, _, _ in screened] or "no term",
         )
         tf, tfits = self.fit_round(now, ref, round_no, terms=[(t.effect, st) for t, _, st in screened])
+        by_name = {t.name: (t, sc) for t, sc, _ in screened}
         for c in tf:
-            c.screen = next(sc for t, sc, _ in screened if t.name == c.effect)
+            t, c.screen = by_name[c.effect]
+            if t.channel and c.effect in tfits:
+                self._score_on_channel(c, t.channel, tfits[c.effect][0], now, ref)
+        tf.sort(key=lambda c: -c.score)
         accepted = [c for c in tf if accepts(c, ref, self.rules, True, True)]
         return tf, ((accepted[0], tfits) if accepted else None)
+
+    def _score_on_channel(self, c: Candidate, channel: str, f: FitResult, now: Model, ref: Model) -> None:
+        """Score a measurement term on the one channel it reads: the fall of that channel's RMS NRMSE over the fit
+        runs against the reference's, or the candidate's own fit with the term taken out where that is lower.
+
+        Over every channel the gain of a term that changes one is bounded by that channel's share of the
+        residual: a deck sensor 8 cm off its point cut the case's fit runs by 31 %, under the 35 % rule, while its
+        own channel fell by 55 %. The held-out run and the
+        information criterion stay judged on every channel."""
+        try:
+            _, nr_without, _, _ = evaluate(
+                self.case, self.fit_runs, build_with(self.case.model, now.effects)(f.params), f.align
+            )
+        except (EscooterError, ArithmeticError):
+            nr_without = {}
+
+        def on_channel(nr: dict[str, dict[str, float]]) -> float:
+            return rms(ch[channel] for rid, ch in nr.items() if rid in self.fit_ids and channel in ch)
+
+        before = min(on_channel(ref.fit.nrmse), on_channel(nr_without) if nr_without else float("inf"))
+        after = on_channel(f.nrmse)
+        if np.isfinite(before) and before > 0 and np.isfinite(after):
+            c.score, c.scored_on = 1 - after / before, channel
 
     def _screened_terms(self, ref: Model, now: Model) -> list[tuple[Term, float, dict[str, float]]]:
         """The dictionary's terms worth fitting: (term, screen score, start), best first, at most
