@@ -66,7 +66,8 @@ def _run_diagnosis(case: Case, rules: Rules) -> MeasuredRoadDiagnosis:
     )
     start = SelectedModel([], ref_fit, ref_val, ref_detail, Residual(regions, recal.bias))
     selection = forward_selection(method, start)
-    now, cands, accepted_terms = selection.model, selection.candidates, method.accepted_terms
+    now, cands = selection.model, selection.candidates
+    accepted_terms = method.accepted_terms(now, cands)
     chosen = now.effects
     t2 = time.perf_counter()
     n_rounds = len({c.round for c in cands})

@@ -13,6 +13,10 @@ module says in which order that happens and why it stops:
 4. With no library effect accepted, the method's search outside the library (the dictionary of
    terms on measured roads) competes under a tighter rule.
 5. A later round starts from the accepted model and stops when what it leaves is at the floors.
+6. Where round 1's runner-up passes the rule as well, two effects explain the same residual (a sensor's
+   low-pass and the tyre's envelope both round an impact): each is carried through the later rounds and the
+   branch that ends fitting both the fit runs and the held-out run better is kept (greedy selection kept the
+   first and lost the second effect the other branch finds).
 
 Every stop is a named :class:`Stop`, reported in the diagnosis (``selection.stop``).
 """
@@ -92,6 +96,9 @@ class Method(Protocol[F]):
     def log_round(self, round_no: int, now: SelectedModel[F], top: Candidate | None) -> None:
         """Say what the round found."""
 
+    def fit_nrmse(self, m: SelectedModel[F]) -> float:
+        """The fit runs' RMS NRMSE of a selected model (what two branches are compared on, with the held-out run)."""
+
 
 @dataclass
 class Selection(Generic[F]):
@@ -109,7 +116,18 @@ class Selection(Generic[F]):
 def forward_selection(method: Method[F], start: SelectedModel[F]) -> Selection[F]:
     """Rounds of candidates on top of ``start`` (the refitted reference) until one accepts nothing, what is left
     is at the floors, or ``method.max_effects`` effects are in."""
-    now, cands, round_no, rounds = start, [], 1, 0
+    return _rounds(method, start, [], 1, 0)
+
+
+def _branch_wins(method: Method[F], branch: SelectedModel[F], greedy: SelectedModel[F]) -> bool:
+    """Whether the runner-up's branch beats the greedy one: better on the fit runs and on the held-out run (a tie
+    keeps the greedy choice)."""
+    return method.fit_nrmse(branch) < method.fit_nrmse(greedy) and branch.validation_nrmse < greedy.validation_nrmse
+
+
+def _rounds(
+    method: Method[F], now: SelectedModel[F], cands: list[Candidate], round_no: int, rounds: int
+) -> Selection[F]:
     while True:
         if len(now.effects) >= method.max_effects:
             return Selection(now, cands, Stop.MAX_EFFECTS, rounds)
@@ -139,6 +157,29 @@ def forward_selection(method: Method[F], start: SelectedModel[F]) -> Selection[F
         method.log_round(round_no, now, chosen or (found[0] if found else None))
         if chosen is None:
             return Selection(now, cands, Stop.NONE_ACCEPTED if found else Stop.NO_CANDIDATE, rounds)
+        rival = _runner_up(method, found, chosen, ref, round_no, fits) if round_no == 1 else None
         chosen.accepted = True
+        if rival is not None:
+            greedy = _rounds(method, method.extend(now, chosen, fits), list(cands), round_no + 1, rounds)
+            chosen.accepted, rival.accepted = False, True
+            other = _rounds(method, method.extend(now, rival, fits), list(cands), round_no + 1, rounds)
+            wins = _branch_wins(method, other.model, greedy.model)
+            chosen.accepted, rival.accepted = not wins, wins
+            return other if wins else greedy
         now = method.extend(now, chosen, fits)
         round_no += 1
+
+
+def _runner_up(
+    method: Method[F],
+    found: list[Candidate],
+    chosen: Candidate,
+    ref: SelectedModel[F],
+    round_no: int,
+    fits: dict[str, Any],
+) -> Candidate | None:
+    """Round 1's best other candidate that passes the rule on its own, or None."""
+    for c in found:
+        if c is not chosen and c.effect != chosen.effect and method.choose([c], ref, round_no, fits) is c:
+            return c
+    return None

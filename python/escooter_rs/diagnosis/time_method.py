@@ -137,8 +137,6 @@ class TimeDomainMethod:
     """It is below them but worth trying on held-out evidence."""
     rules: Rules
     term_pool: dict[str, Term] = field(default_factory=dict)
-    accepted_terms: list[tuple[Term, Candidate]] = field(default_factory=list)
-    """The dictionary's terms accepted, with their candidates (FORMAT.md's ``found``)."""
 
     def __post_init__(self) -> None:
         self.max_effects = self.rules.max_effects
@@ -183,6 +181,16 @@ class TimeDomainMethod:
             return top
         return None
 
+    def accepted_terms(self, model: Model, cands: list[Candidate]) -> list[tuple[Term, Candidate]]:
+        """The dictionary's terms in the selected ``model``, each with its accepted candidate (FORMAT.md's
+        ``found``): read off the model itself, since selection may have explored more than one branch."""
+        out = []
+        for e in model.effects:
+            if e.name in self.term_pool:
+                c = next(c for c in reversed(cands) if c.accepted and c.effect == e.name)
+                out.append((self.term_pool[e.name], c))
+        return out
+
     def _effect_of(self, name: str) -> Effect:
         """The library effect or the dictionary term's effect of that name."""
         return BY_NAME[name] if name in BY_NAME else self.term_pool[name].effect
@@ -190,9 +198,10 @@ class TimeDomainMethod:
     def extend(self, now: Model, c: Candidate, fits: dict) -> Model:
         f, detail = fits[c.effect]
         effect = self._effect_of(c.effect)
-        if c.effect in self.term_pool:
-            self.accepted_terms.append((self.term_pool[c.effect], c))
         return Model(now.effects + [effect], f, c.validation_nrmse, detail)
+
+    def fit_nrmse(self, m: Model) -> float:
+        return m.fit.mean_nrmse()
 
     def log_round(self, round_no: int, now: Model, top: Candidate | None) -> None:
         log.info(

@@ -27,6 +27,10 @@ class Toy:
     """Residual energy only two effects together explain."""
     outside: dict[str, float] = field(default_factory=dict)
     """Energy explained by terms outside the library (found only by the outside search)."""
+    shared: dict[frozenset, float] = field(default_factory=dict)
+    """Residual energy any one of the effects explains (two rival explanations of the same residual)."""
+    needs: dict[str, tuple[str, float]] = field(default_factory=dict)
+    """Energy an effect explains only beside another (name -> (the other, energy))."""
     noise: float = 0.01
     max_effects: int = 3
     fitted: int = 0
@@ -36,6 +40,8 @@ class Toy:
         e = self.noise
         e += sum(v for k, v in {**self.parts, **self.outside}.items() if k not in names)
         e += sum(v for k, v in self.pair_parts.items() if not k <= names)
+        e += sum(v for k, v in self.shared.items() if not k & names)
+        e += sum(v for k, (other, v) in self.needs.items() if not {k, other} <= names)
         return e
 
     def model(self, names: list[str]) -> SelectedModel:
@@ -62,7 +68,9 @@ class Toy:
 
     def fit_round(self, now, ref, round_no):
         taken = [e.name for e in now.effects]
-        names = sorted({*self.parts, *(n for k in self.pair_parts for n in k)} - set(taken))
+        names = sorted(
+            {*self.parts, *self.needs, *(n for k in [*self.pair_parts, *self.shared] for n in k)} - set(taken)
+        )
         cands = sorted((self._cand(now, n, round_no, taken + [n]) for n in names), key=lambda c: -c.score)
         return cands, {c.effect: taken + [c.effect] for c in cands}
 
@@ -90,6 +98,9 @@ class Toy:
 
     def log_round(self, round_no, now, top):
         self.log.append((round_no, top.effect if top else None))
+
+    def fit_nrmse(self, m) -> float:
+        return m.fit
 
 
 def _names(sel) -> list[str]:
@@ -152,3 +163,21 @@ def test_the_stop_is_reported_by_name() -> None:
     toy = Toy({"a": 1.0, "b": 0.4, "c": 0.15}, max_effects=2)
     j = forward_selection(toy, toy.start()).to_json()
     assert j == {"rounds": 2, "stop": "max_effects", "stop_reason": Stop.MAX_EFFECTS.value}
+
+
+def test_a_rival_first_effect_is_carried_through_and_wins_where_it_explains_more() -> None:
+    """Two effects explain the same residual alike (a sensor's low-pass and the tyre's envelope both round an
+    impact); greedy selection takes the first and stops, while the other one lets a further effect explain the
+    rest. Both branches are carried through and the one that ends fitting better is kept."""
+    toy = Toy({}, shared={frozenset(("a_lowpass", "b_envelope")): 1.0}, needs={"c_hardening": ("b_envelope", 0.4)})
+    sel = forward_selection(toy, toy.start())
+    assert _names(sel) == ["b_envelope", "c_hardening"], _names(sel)
+    accepted = [c.effect for c in sel.candidates if c.accepted]
+    assert "a_lowpass" not in accepted and accepted[-2:] == ["b_envelope", "c_hardening"], accepted
+
+
+def test_a_rival_that_ends_no_better_leaves_the_greedy_choice() -> None:
+    toy = Toy({}, shared={frozenset(("a_lowpass", "b_envelope")): 1.0})
+    sel = forward_selection(toy, toy.start())
+    assert _names(sel) == ["a_lowpass"]
+    assert [c.effect for c in sel.candidates if c.accepted] == ["a_lowpass"]

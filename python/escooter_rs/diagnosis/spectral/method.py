@@ -230,6 +230,9 @@ class SpectralMethod:
     def search_outside(self, now: Model, ref: Model, round_no: int) -> tuple[list[Candidate], None]:
         return [], None
 
+    def fit_nrmse(self, m: Model) -> float:
+        return m.fit.mean_nrmse()
+
     def log_round(self, round_no: int, now: Model, top: Candidate | None) -> None:
         log.info(
             "round %d%s: best %s",
