@@ -35,13 +35,12 @@ use nalgebra::SVector;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::model::linearise::{check_step_against, rk4_stability_limit};
-use crate::road::Profile;
-use crate::stepper::straighten_sharp_steps;
+use crate::road::{Profile, Road};
+use crate::stepper::{rk4_step_resolving_contact, straighten_sharp_steps};
 
 /// The linear path is left for the general loop when a tire's force (or its
 /// spring part) falls below this share of its static load at a step point.
@@ -94,12 +93,13 @@ impl Inputs {
     }
 
     /// The inputs of step `index`'s RK4 stages (its start, middle and end), each contact's straightened where
-    /// its road is not smooth within the step, as the general loop does ([`straighten_sharp_steps`]).
+    /// its road is not smooth within the step, as the general loop does ([`straighten_sharp_steps`]), and
+    /// whether one was.
     #[inline]
-    fn stages(&self, index: usize, dt: f64) -> [[(f64, f64); 2]; 3] {
+    fn stages(&self, index: usize, dt: f64) -> ([[(f64, f64); 2]; 3], bool) {
         let mut stages = [self.at(2 * index), self.at(2 * index + 1), self.at(2 * index + 2)];
-        straighten_sharp_steps(&mut stages, dt);
-        stages
+        let sharp = straighten_sharp_steps(&mut stages, dt);
+        (stages, sharp)
     }
 
     /// Out-of-round wheels' runout on the tabulated inputs (nothing for round wheels).
@@ -112,6 +112,27 @@ impl Inputs {
             model.add_runout(&mut pair, job.speed_mps * half_step_time(j, job.dt_s), job.speed_mps);
             [*front, *rear] = pair;
         }
+    }
+}
+
+/// The road inputs of a job at any time (the profile looked up, runout added), for the sub-steps of a step
+/// whose tyre force is not smooth ([`rk4_step_resolving_contact`]); the tabulated [`Inputs`] serve every
+/// other step.
+struct RoadAt<'a> {
+    model: &'a CompiledModel,
+    road: &'a Profile,
+    job: &'a AcquireJob,
+}
+
+impl RoadAt<'_> {
+    fn at(&self, t: f64) -> [(f64, f64); 2] {
+        let v = self.job.speed_mps;
+        let x = self.job.front_start_x_m + v * t;
+        let (hf, sf) = self.road.height_slope(x);
+        let (hr, sr) = self.road.height_slope(x - self.model.spec.wheelbase_m());
+        let mut pair = [(hf, sf * v), (hr, sr * v)];
+        self.model.add_runout(&mut pair, v * t, v);
+        pair
     }
 }
 
@@ -224,7 +245,7 @@ impl Sensed {
 }
 
 /// The general loop (any tire law, any contact).
-fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usize, n: usize) -> Result<Acquired> {
+fn run_general(model: &CompiledModel, inputs: &Inputs, exact: &RoadAt<'_>, job: &AcquireJob, h: usize, n: usize) -> Result<Acquired> {
     let dt = job.dt_s;
     let start = inputs.at(0);
     let q0 = static_state(model, [start[0].0, start[1].0])?;
@@ -252,7 +273,7 @@ fn run_general(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usiz
         if index == n {
             break;
         }
-        y = general_step(model, &y, index, dt, &inputs.stages(index, dt));
+        y = general_step(model, &y, index, dt, inputs.stages(index, dt), exact);
     }
     Ok(dump(&edges, job.sample_rate_hz, 0, n))
 }
@@ -285,7 +306,14 @@ fn contract<const N: usize>(full: &State, active: &[usize]) -> SVector<f64, N> {
 /// spring forces exceed [`LIFTOFF_MARGIN`] × static load at the step's start and
 /// end state, each with the start, middle and end road inputs; otherwise the
 /// general step (which clips the force) is taken from the same state.
-fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &AcquireJob, h: usize, n: usize) -> Result<Option<Acquired>> {
+fn run_linear<const N: usize>(
+    model: &CompiledModel,
+    inputs: &Inputs,
+    exact: &RoadAt<'_>,
+    job: &AcquireJob,
+    h: usize,
+    n: usize,
+) -> Result<Option<Acquired>> {
     let Some(lin) = LinearStep::<N>::new(model, job.dt_s) else { return Ok(None) };
     let active: Vec<usize> = (0..MAX_DOF).filter(|&i| model.active[i]).collect();
     let nq = active.len();
@@ -339,20 +367,22 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
         if index == n {
             break;
         }
-        let stages = inputs.stages(index, dt);
+        let (stages, sharp) = inputs.stages(index, dt);
         let (u0, uh, u1) = (u(stages[0]), u(stages[1]), u(stages[2]));
         let next = lin.advance(&y, &u0, &uh, &u1);
-        let linear_ok = !lin.unilateral || {
-            let next_parts = state_parts(&next);
-            let ok = [&u0, &uh, &u1].iter().all(|u| loaded(&parts, u) && loaded(&next_parts, u));
-            parts = next_parts;
-            ok
-        };
+        // A sharp step under unilateral contact is the general step's (its sub-steps on the road itself).
+        let linear_ok = !lin.unilateral
+            || (!sharp && {
+                let next_parts = state_parts(&next);
+                let ok = [&u0, &uh, &u1].iter().all(|u| loaded(&parts, u) && loaded(&next_parts, u));
+                parts = next_parts;
+                ok
+            });
         if linear_ok {
             y = next;
             linear_steps += 1;
         } else {
-            y = contract(&general_step(model, &expand(&y, &active), index, dt, &stages), &active);
+            y = contract(&general_step(model, &expand(&y, &active), index, dt, (stages, sharp), exact), &active);
             if lin.unilateral {
                 parts = state_parts(&y);
             }
@@ -364,19 +394,22 @@ fn run_linear<const N: usize>(model: &CompiledModel, inputs: &Inputs, job: &Acqu
     Ok(Some(dump(&edges, job.sample_rate_hz, linear_steps, n)))
 }
 
-/// One general (clipping) RK4 step `index` from `y` on its stages' road inputs.
-fn general_step(model: &CompiledModel, y: &State, index: usize, dt: f64, stages: &[[(f64, f64); 2]; 3]) -> State {
+/// One general (clipping) RK4 step `index` from `y` on its stages' road inputs, a step across which a
+/// unilateral tyre starts or stops pushing cut into sub-steps as the general loop does
+/// ([`rk4_step_resolving_contact`]).
+fn general_step(
+    model: &CompiledModel,
+    y: &State,
+    index: usize,
+    dt: f64,
+    (stages, sharp): ([[(f64, f64); 2]; 3], bool),
+    exact: &RoadAt<'_>,
+) -> State {
     let t = index as f64 * dt;
     let q: DofVector = y.fixed_rows::<MAX_DOF>(0).into_owned();
     let qd: DofVector = y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
-    let (qdd, _) = model.accelerations(t, &q, &qd, &stages[0]);
-    let mut k1 = State::zeros();
-    k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
-    k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd);
-    // RK4 evaluates its second and third stages at t + dt/2, its fourth at t + dt.
-    let derivative =
-        |ts: f64, y: &State| -> State { model.state_derivative(ts, y, if ts < t + 0.75 * dt { &stages[1] } else { &stages[2] }) };
-    rk4_step_from_k1(t, y, dt, &k1, derivative)
+    let (qdd, forces) = model.accelerations(t, &q, &qd, &stages[0]);
+    rk4_step_resolving_contact(model, t, y, dt, &qdd, &forces, &stages, sharp, &|ts| exact.at(ts))
 }
 
 /// Simulate one job; `allow_linear_path` = false forces the general loop (checks).
@@ -398,21 +431,22 @@ fn acquire_checked(
     let mut inputs =
         Inputs { front: walk(road, (0..=2 * n).map(x), job.speed_mps), rear: walk(road, (0..=2 * n).map(|j| x(j) - wb), job.speed_mps) };
     inputs.add_runout(model, job);
+    let exact = RoadAt { model, road, job };
     if allow_linear_path {
         let n_states = 2 * model.active.iter().filter(|a| **a).count();
         let lin = match n_states {
-            4 => run_linear::<4>(model, &inputs, job, h, n)?,
-            6 => run_linear::<6>(model, &inputs, job, h, n)?,
-            8 => run_linear::<8>(model, &inputs, job, h, n)?,
-            10 => run_linear::<10>(model, &inputs, job, h, n)?,
-            12 => run_linear::<12>(model, &inputs, job, h, n)?,
+            4 => run_linear::<4>(model, &inputs, &exact, job, h, n)?,
+            6 => run_linear::<6>(model, &inputs, &exact, job, h, n)?,
+            8 => run_linear::<8>(model, &inputs, &exact, job, h, n)?,
+            10 => run_linear::<10>(model, &inputs, &exact, job, h, n)?,
+            12 => run_linear::<12>(model, &inputs, &exact, job, h, n)?,
             _ => None,
         };
         if let Some(out) = lin {
             return Ok(out);
         }
     }
-    run_general(model, &inputs, job, h, n)
+    run_general(model, &inputs, &exact, job, h, n)
 }
 
 /// Run every job on `threads` threads (all cores when `None`), results in job

@@ -253,6 +253,7 @@ pub fn simulate(model: &CompiledModel, road: &dyn Road, cfg: &RunConfig) -> Resu
         speed_profile: cfg.speed_profile.clone(),
         initial_displacement: cfg.initial_displacement,
         initial_velocity: cfg.initial_velocity,
+        resolve_contact_changes: true,
     };
     check_run(model, road, &spec)?;
 

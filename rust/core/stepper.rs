@@ -12,6 +12,7 @@ use crate::integrate::rk4_step_from_k1;
 use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
 use crate::model::linearise::check_step;
+use crate::model::Contact;
 use crate::road::{Road, SpeedProfile};
 
 impl RunSpec {
@@ -43,6 +44,10 @@ pub struct RunSpec {
     pub initial_displacement: Option<DofVector>,
     /// Initial generalised velocities.
     pub initial_velocity: Option<DofVector>,
+    /// Cut a step across which a unilateral tyre starts or stops pushing into
+    /// [`CONTACT_CHANGE_SUBSTEPS`] sub-steps ([`rk4_step_resolving_contact`]). The Monte-Carlo reference
+    /// loop leaves it off, as its lane kernel steps through such changes whole.
+    pub resolve_contact_changes: bool,
 }
 
 /// Everything known at one step (time `t_s`), after the first RK4 stage.
@@ -134,16 +139,103 @@ pub fn run(model: &CompiledModel, road: &dyn Road, spec: &RunSpec, sink: &mut dy
         let sharp = straighten_sharp_steps(&mut stages, dt);
         // The evaluation that produced the outputs is RK4's first stage (again, on the straightened road, where
         // a contact's road was not smooth within the step).
-        let qdd1 = if sharp { model.accelerations(t, &q, &qd, &stages[0]).0 } else { qdd };
-        let mut k1 = State::zeros();
-        k1.fixed_rows_mut::<MAX_DOF>(0).copy_from(&qd);
-        k1.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(&qdd1);
-        // RK4 evaluates its second and third stages at t + dt/2, its fourth at t + dt.
-        let derivative =
-            |ts: f64, y: &State| -> State { model.state_derivative(ts, y, if ts < t + 0.75 * dt { &stages[1] } else { &stages[2] }) };
-        y = rk4_step_from_k1(t, &y, dt, &k1, derivative);
+        let (qdd1, forces1) = if sharp { model.accelerations(t, &q, &qd, &stages[0]) } else { (qdd, forces) };
+        y = if spec.resolve_contact_changes {
+            rk4_step_resolving_contact(model, t, &y, dt, &qdd1, &forces1, &stages, sharp, &inputs_at)
+        } else {
+            rk4_stage_step(model, t, &y, dt, &qdd1, &stages)
+        };
     }
     Ok(())
+}
+
+/// Sub-steps a step is cut into where a unilateral tyre starts or stops pushing within it.
+pub const CONTACT_CHANGE_SUBSTEPS: usize = 8;
+
+/// The state derivative `[q̇; q̈]` from `q̇` and `q̈`.
+#[inline]
+fn derivative_of(qd: &DofVector, qdd: &DofVector) -> State {
+    let mut k = State::zeros();
+    k.fixed_rows_mut::<MAX_DOF>(0).copy_from(qd);
+    k.fixed_rows_mut::<MAX_DOF>(MAX_DOF).copy_from(qdd);
+    k
+}
+
+/// One RK4 step from `y` at `t` on its stage road inputs (start, middle, end), `qdd1` the q̈ of its first
+/// stage: the second and third stages read the middle inputs, the fourth the end's.
+#[must_use]
+pub fn rk4_stage_step(model: &CompiledModel, t: f64, y: &State, dt: f64, qdd1: &DofVector, stages: &[[(f64, f64); 2]; 3]) -> State {
+    let k1 = derivative_of(&y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned(), qdd1);
+    let derivative =
+        |ts: f64, y: &State| -> State { model.state_derivative(ts, y, if ts < t + 0.75 * dt { &stages[1] } else { &stages[2] }) };
+    rk4_step_from_k1(t, y, dt, &k1, derivative)
+}
+
+/// Whether each tyre pushes on the road: a unilateral tyre where its force is positive, a bilateral one always.
+#[inline]
+fn pushing(model: &CompiledModel, forces: &[(f64, bool); 2]) -> [bool; 2] {
+    std::array::from_fn(|i| model.tires[i].tire.contact != Contact::Unilateral || forces[i].0 > 0.0)
+}
+
+/// [`rk4_stage_step`] for a model with a unilateral tyre, except on a step where its force is not smooth:
+///
+/// * `sharp` (a contact's road was straightened across an edge, [`straighten_sharp_steps`]): the straight
+///   line keeps a linear element's impulse exact, but a unilateral tyre clips its force at zero, and at a
+///   drop-off the straightened rate (the edge's rise over a whole step) clips a whole step's spring force
+///   where the real edge clips only its own crossing time; or
+/// * a unilateral tyre's pushing state at one of the step's later stages differs from the first stage's
+///   (`forces1`): a lift-off or touch-down within the step, across which RK4's error is of first order in
+///   the step, not fourth.
+///
+/// Such a step is taken again as [`CONTACT_CHANGE_SUBSTEPS`] RK4 sub-steps on the road itself (`road_at`:
+/// the inputs at a time), each sub-step straightened where its own road is not smooth: only the sub-step
+/// holding the edge or the kink keeps the low-order error, at an eighth of the step. A brief lift-off that
+/// starts and ends between two stages goes unseen (it is shorter than a step).
+#[must_use]
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_step_resolving_contact(
+    model: &CompiledModel,
+    t: f64,
+    y: &State,
+    dt: f64,
+    qdd1: &DofVector,
+    forces1: &[(f64, bool); 2],
+    stages: &[[(f64, f64); 2]; 3],
+    sharp: bool,
+    road_at: &dyn Fn(f64) -> [(f64, f64); 2],
+) -> State {
+    if model.tires.iter().all(|c| c.tire.contact != Contact::Unilateral) {
+        return rk4_stage_step(model, t, y, dt, qdd1, stages);
+    }
+    if !sharp {
+        let start = pushing(model, forces1);
+        let mut changed = false;
+        let k1 = derivative_of(&y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned(), qdd1);
+        let derivative = |ts: f64, y: &State| -> State {
+            let q: DofVector = y.fixed_rows::<MAX_DOF>(0).into_owned();
+            let qd: DofVector = y.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
+            let (qdd, forces) = model.accelerations(ts, &q, &qd, if ts < t + 0.75 * dt { &stages[1] } else { &stages[2] });
+            changed |= pushing(model, &forces) != start;
+            derivative_of(&qd, &qdd)
+        };
+        let whole = rk4_step_from_k1(t, y, dt, &k1, derivative);
+        if !changed {
+            return whole;
+        }
+    }
+    let n = CONTACT_CHANGE_SUBSTEPS;
+    let h = dt / n as f64;
+    let mut ys = *y;
+    for j in 0..n {
+        let ts = t + j as f64 * h;
+        let mut sub = [road_at(ts), road_at(ts + 0.5 * h), road_at(ts + h)];
+        straighten_sharp_steps(&mut sub, h);
+        let q: DofVector = ys.fixed_rows::<MAX_DOF>(0).into_owned();
+        let qd: DofVector = ys.fixed_rows::<MAX_DOF>(MAX_DOF).into_owned();
+        let qdd = model.accelerations(ts, &q, &qd, &sub[0]).0;
+        ys = rk4_stage_step(model, ts, &ys, h, &qdd, &sub);
+    }
+    ys
 }
 
 /// Height mismatch (m) between a step's road height change and Simpson's rule on its road rate above which the

@@ -2,8 +2,8 @@
 //! within a step (the general loop and the acquisition path straighten a step's road where it is not smooth).
 //!
 //! Bilateral tyres isolate the road's sampling (the tyre force stays smooth in the state). Unilateral tyres add
-//! the clipping of the force at lift-off and touch-down, whose error at a fixed step is bounded here, not
-//! driven to zero.
+//! the clipping of the force at lift-off and touch-down, whose steps the loops cut into sub-steps
+//! (`stepper::rk4_step_resolving_contact`): the error left at a fixed step is bounded here.
 
 use escooter::acquire::{acquire, AcquireJob};
 use escooter::model::{presets, CompiledModel, Contact};
@@ -85,9 +85,11 @@ fn the_response_does_not_depend_on_the_edge_phase_within_a_step() {
 
 #[test]
 fn lift_off_over_a_sharp_edge_stays_bounded() {
-    // The wheel leaves the road at the block's drop: point-sampled edges left 0.77-0.92 here.
+    // The wheel leaves the road at the block's drop: point-sampled edges left 0.77-0.92 here, straightened
+    // whole steps 0.24 (the clipped force at the drop held for a whole step, the kinks first order), with the
+    // lift-off's and the edges' steps cut into sub-steps 0.03.
     let worst = worst_over_edge_phases(&model(Contact::Unilateral));
-    assert!(worst < 0.3, "worst NRMSE over edge phases with lift-off: {worst}");
+    assert!(worst < 0.06, "worst NRMSE over edge phases with lift-off: {worst}");
 }
 
 #[test]

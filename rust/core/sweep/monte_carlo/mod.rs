@@ -20,6 +20,8 @@
 //! a lane group. An enveloped road is no sum of sines: its runs take the
 //! stepped linear map or the general loop on the enveloped grids.
 
+#[cfg(test)]
+mod contact_change_tests;
 mod linear;
 mod reduce;
 mod stepped;
@@ -229,6 +231,7 @@ impl<'a> PointRunner<'a> {
             speed_profile: None,
             initial_displacement: None,
             initial_velocity: None,
+            resolve_contact_changes: false,
         };
         // Flat stand-in: the random road is defined everywhere.
         check_run(model, &crate::road::CompositeRoad::default(), &spec)?;
@@ -314,7 +317,7 @@ impl<'a> PointRunner<'a> {
             if self.stepped.is_some() {
                 queue.push((i, real));
             } else {
-                out[i] = Some(self.run_road(real).and_then(|road| self.run_general_on(&road)));
+                out[i] = Some(self.run_road(real).and_then(|road| self.run_general_on(&road, false)));
             }
         }
         if let Some(stepped) = &self.stepped {
@@ -347,7 +350,10 @@ impl<'a> PointRunner<'a> {
         Ok(road)
     }
 
-    fn run_general_on(&self, road: &RunRoad) -> Result<RunFigures> {
+    /// The general loop on `road`. `resolve_contact_changes` stays off for the runs (the lane kernel,
+    /// which the tests hold equal to this loop, steps through a lift-off whole); on only where a test
+    /// measures what that costs.
+    fn run_general_on(&self, road: &RunRoad, resolve_contact_changes: bool) -> Result<RunFigures> {
         let wb = self.model.spec.wheelbase_m();
         let static_load = [self.model.tires[0].static_load_n, self.model.tires[1].static_load_n];
         let mut reducer = self.reducer(static_load)?;
@@ -359,6 +365,7 @@ impl<'a> PointRunner<'a> {
             speed_profile: None,
             initial_displacement: None,
             initial_velocity: None,
+            resolve_contact_changes,
         };
         run(self.model, road, &spec, &mut reducer)?;
         reducer.finish(false)
