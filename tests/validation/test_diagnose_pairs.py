@@ -30,16 +30,9 @@ def test_stem_and_hands_named_together(tmp_path: Path) -> None:
     "pair",
     [
         "rider_biodynamics+tire_liftoff",
-        pytest.param(
-            "frame_flex+tire_liftoff",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="the wheel lifts off only in the held-out run (block A at 20 km/h; the fit runs cross "
-                "blocks C): "
-                "the stem explains the fit runs to 0.09, so no second round is entered, and a lift-off fitted on "
-                "the fit runs could not gain there anyway; the held-out run is left at 0.76",
-            ),
-        ),
+        # The wheel lifts off only in the held-out run (block A at 20 km/h; the fit runs cross blocks C); named
+        # whole since the simulated road keeps its edges where they are (the stem alone had left it at 0.76).
+        "frame_flex+tire_liftoff",
     ],
 )
 def test_a_pair_with_a_lift_off_is_named_whole(pair: str, tmp_path: Path) -> None:

@@ -28,12 +28,12 @@ from .rules import DEFAULT_RULES, Rules
 DT_S = 1e-4
 
 
-#: Box length that every simulated road is smoothed with, m. Far below any tyre physics (a patch is
-#: tens of mm); it spreads each 0.5 mm chamfer over a couple of RK4 steps, which damps the residual's
-#: jitter with the step phase of the edges. 2 mm already costs ~7 % NRMSE against an exact
-#: point-contact truth at 500 Hz; 1 mm costs ~1.4 % (tests/reference/truth_sim.py).
-SMOOTH_M = 0.001
-_GRID_M = 0.0005
+#: Largest distance between a patch-filtered road's linear pieces and its exact (quadratic) box average, m.
+_BOX_CHORD_TOL_M = 1e-7
+#: At most this many linear pieces between two breakpoints of a box average.
+_BOX_MAX_PARTS = 200
+#: Level ground added at both ends of every simulated road, m: the file starts and ends on flat ground, and
+#: a trial time base far off (tau of tenths of a second during a fit) must not leave the road.
 PAD_M = 3.0
 #: (id of the run's road, box length) -> (that road, its patch profile). The road itself is kept and
 #: checked: an id alone can be reused by a later case's road once the first is garbage-collected.
@@ -41,27 +41,76 @@ _ROADS: dict[tuple[int, float], tuple[Profile, Profile]] = {}
 
 
 def patch_road(run: Run, length_m: float) -> Profile:
-    """The run's road averaged over a sliding box of ``length_m`` (a contact-patch filter), cached."""
-    key = (id(run.road), round(max(length_m, SMOOTH_M), 5))
+    """The road the diagnosis simulates for ``run``, cached: the recorded profile itself (its own nodes, linear
+    between them) with PAD_M of level ground at both ends, or, for a contact patch of ``length_m`` > 0, that
+    profile's exact average over a sliding box of ``length_m`` (:func:`box_average`).
+
+    The recorded nodes are kept as they are: resampling the road on a grid moves each obstacle edge by up to
+    half a grid cell, a timing error of its own at every edge (0.25 mm at 4.4 m/s is 57 us, 3-4 % NRMSE on a
+    hub's ringing) that no time base can take out, because it differs from edge to edge.
+    """
+    key = (id(run.road), round(max(length_m, 0.0), 5))
     hit = _ROADS.get(key)
     if hit is None or hit[0] is not run.road:
         p = run.road
-        # Extended by PAD_M of level ground at both ends (np.interp holds the end heights): the file
-        # starts and ends on flat ground, and a trial time base far off (tau of tenths of a second
-        # during a fit) must not leave the road.
-        # The nodes over the file are those of the unpadded grid (bit for bit: the residual jitters with
-        # the nodes' sub-micrometre position against the obstacle edges).
-        n_pad = int(round(PAD_M / _GRID_M))
-        core = np.arange(p.x_m[0], p.x_m[-1], _GRID_M)
-        pad = np.arange(1, n_pad + 1) * _GRID_M
-        x = np.concatenate([p.x_m[0] - pad[::-1], core, core[-1] + pad])
-        h = np.interp(x, p.x_m, p.h_m)
-        n = max(1, int(round(key[1] / _GRID_M)))
-        c = np.concatenate([[0.0], np.cumsum(np.pad(h, (n // 2, n - 1 - n // 2), mode="edge"))])
+        x = np.concatenate([[p.x_m[0] - PAD_M], p.x_m, [p.x_m[-1] + PAD_M]])
+        h = np.concatenate([[p.h_m[0]], p.h_m, [p.h_m[-1]]])
+        if key[1] > 0:
+            x, h = box_average(x, h, key[1])
+            source = f"{p.source} (box {key[1] * 1e3:.1f} mm)"
+        else:
+            source = p.source
         if len(_ROADS) > 64:
             _ROADS.clear()
-        _ROADS[key] = (p, Profile(x, (c[n:] - c[:-n]) / n, source=f"{p.source} (box {key[1] * 1e3:.1f} mm)"))
+        _ROADS[key] = (p, Profile(x, h, source=source))
     return _ROADS[key][1]
+
+
+def box_average(x: np.ndarray, h: np.ndarray, length_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(nodes, heights) of the piecewise-linear road (``x``, ``h``) averaged over a box of ``length_m`` centred
+    on each node, exactly: (H(x + L/2) - H(x - L/2)) / L with H the road's integral (level beyond its ends).
+
+    The average is quadratic between the breakpoints ``x_i +- L/2`` (its curvature there the road's slope
+    change across the box, over L). The nodes are those breakpoints, so each edge's start and end stay where
+    they are, and each piece between them is cut in as many equal parts as keep the chord within
+    ``_BOX_CHORD_TOL_M`` of the quadratic.
+    """
+    half = 0.5 * length_m
+    dx = np.diff(x)
+    slope = np.diff(h) / dx
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (h[1:] + h[:-1]) * dx)])
+
+    def piece(u: np.ndarray) -> np.ndarray:
+        return np.clip(np.searchsorted(x, u, side="right") - 1, 0, len(x) - 2)
+
+    def integral(u: np.ndarray) -> np.ndarray:
+        i = piece(u)
+        s = u - x[i]
+        inside = cum[i] + h[i] * s + 0.5 * slope[i] * s**2
+        before = h[0] * (u - x[0])
+        after = cum[-1] + h[-1] * (u - x[-1])
+        return np.where(u < x[0], before, np.where(u > x[-1], after, inside))
+
+    def road_slope(u: np.ndarray) -> np.ndarray:
+        return np.where((u < x[0]) | (u > x[-1]), 0.0, slope[piece(u)])
+
+    breaks = np.unique(np.concatenate([x, x - half, x + half]))
+    breaks = breaks[(breaks >= x[0]) & (breaks <= x[-1])]
+    # Breakpoints closer than a nanometre (to rounding) are one.
+    breaks = breaks[np.concatenate([[True], np.diff(breaks) > 1e-9])]
+    width = np.diff(breaks)
+    mid = 0.5 * (breaks[:-1] + breaks[1:])
+    curvature = np.abs(road_slope(mid + half) - road_slope(mid - half)) / length_m
+    parts = np.minimum(
+        _BOX_MAX_PARTS, np.maximum(1, np.ceil(width * np.sqrt(curvature / (8.0 * _BOX_CHORD_TOL_M))))
+    ).astype(int)
+    # Piece i gets parts[i] - 1 inner nodes at j / parts[i] of its width, j = 1 .. parts[i] - 1.
+    inner = parts - 1
+    owner = np.repeat(np.arange(len(width)), inner)
+    j = np.arange(owner.size) - np.repeat(np.cumsum(inner) - inner, inner) + 1
+    extra = breaks[owner] + width[owner] * j / parts[owner]
+    nodes = np.sort(np.concatenate([breaks, extra]))
+    return nodes, (integral(nodes + half) - integral(nodes - half)) / length_m
 
 
 @dataclass(frozen=True)
@@ -302,16 +351,48 @@ def nominal_speed_range_mps(run: Run, rules: Rules = DEFAULT_RULES) -> tuple[flo
     return v_nom * (1 - rules.speed_nominal_span), v_nom * (1 + rules.speed_nominal_span)
 
 
+def event_span_s(run: Run, speed_mps: float, rules: Rules = DEFAULT_RULES) -> float:
+    """Time (s) at ``speed_mps`` from the first to the last separate road event the front contact meets during
+    ``run`` (0 for one event, and for a road nobody measured). An event is a cluster of height steps larger
+    than ``rules.align_event_step_m`` between nodes (an obstacle's edges); two events are separate where at
+    least ``rules.align_event_gap_s`` of travel passes between them without such a step. The rear contact
+    meets the same events one fixed delay later, so its span is the same.
+
+    A continuous rough stretch is one event: along it the misalignment a speed error makes grows step by
+    step, and its early part keeps the fit's gradient pointing at the right speed. Separate events jump
+    from aligned to periods off with nothing in between, which is what needs a finer speed grid."""
+    if run.road is None:
+        return 0.0
+    x, h = run.road.x_m, run.road.h_m
+    x0 = run.front_wheel_start_x_m
+    sel = (x >= x0) & (x <= x0 + speed_mps * run.n_samples / run.sample_rate_hz)
+    xs, hs = x[sel], h[sel]
+    steps = xs[1:][np.abs(np.diff(hs)) > rules.align_event_step_m] if len(xs) > 1 else xs[:0]
+    if len(steps) < 2:
+        return 0.0
+    starts = steps[np.concatenate([[True], np.diff(steps) >= rules.align_event_gap_s * speed_mps])]
+    return float(starts[-1] - starts[0]) / speed_mps
+
+
 def coarse_align_many(
     items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]], rules: Rules = DEFAULT_RULES
 ) -> list[Alignment]:
-    """Grid on speed, offset by cross-correlation at each speed; the lowest residual wins.
+    """Grid on speed, offset by cross-correlation at each speed; the lowest residual wins; then finer grids
+    around the winner where the run's events lie far apart.
 
     Without ``around``: ``rules.coarse_speed_count`` speeds over +-``rules.coarse_speed_span`` of
     nominal (13 over +-4 %); with it: ``rules.realign_speed_count`` over +-``rules.realign_speed_span``
     of its speed (7 over +-1.2 %).
     One simulation per speed (all items' grids in one batch): the residual is scored on the
     integer-lag shift, the winner keeps the sub-sample (parabolic) lag.
+
+    A grid step of the speed shifts an event ``T`` seconds after the first by (step) x ``T``: on one block
+    (``T`` ~ 0.1 s) a 0.7 % step is 0.7 ms, but over two blocks 2.5 s apart it is 17 ms, several periods of
+    the impact's ringing, and the fit that follows stays in whichever valley the grid point fell in (the
+    second block fitted a period off). So while (step) x (event span) exceeds ``rules.align_event_shift_s``
+    the winner's neighbourhood (+- one step) is searched again, each new step shifting the last event by at
+    most ``rules.align_refine_shift_s`` where ``2 rules.align_refine_half_count + 1`` speeds allow it (at most
+    ``rules.align_refine_levels`` times). A run over one obstacle is never refined: its grid is left as it was.
     """
     grids = []
     for _variant, run, _, around in items:
@@ -327,6 +408,39 @@ def coarse_align_many(
             # Never further from the nominal speed than a fit may go (recalibrate.speed_bounds).
             speeds = np.clip(speeds, *nominal_speed_range_mps(run, rules))
         grids.append(speeds)
+    steps = [
+        (rules.coarse_speed_span if around is None else rules.realign_speed_span)
+        * 2.0
+        / max(1, (rules.coarse_speed_count if around is None else rules.realign_speed_count) - 1)
+        for _v, _r, _b, around in items
+    ]
+    best = _best_on_grids(items, grids, rules)
+    for _level in range(rules.align_refine_levels):
+        refine: list[int] = []
+        new_grids: list[np.ndarray] = []
+        for i, (_variant, run, _, _) in enumerate(items):
+            span = event_span_s(run, best[i][1].speed_mps, rules)
+            if steps[i] * span <= rules.align_event_shift_s:
+                continue
+            half = min(rules.align_refine_half_count, max(2, math.ceil(steps[i] * span / rules.align_refine_shift_s)))
+            grid = best[i][1].speed_mps * np.linspace(1 - steps[i], 1 + steps[i], 2 * half + 1)
+            new_grids.append(np.clip(grid, *nominal_speed_range_mps(run, rules)))
+            steps[i] /= half
+            refine.append(i)
+        if not refine:
+            break
+        for i, b in zip(refine, _best_on_grids([items[i] for i in refine], new_grids, rules)):
+            if b[0] < best[i][0]:
+                best[i] = b
+    return [b[1] for b in best]
+
+
+def _best_on_grids(
+    items: Sequence[tuple[Variant, Run, dict[str, float], Alignment | None]],
+    grids: Sequence[np.ndarray],
+    rules: Rules,
+) -> list[tuple[float, Alignment]]:
+    """Each item's (mean squared residual, alignment) of the best speed of its grid (one simulation batch)."""
     sims = simulate_many([(it[0], it[1], Alignment(float(v), 0.0)) for it, sp in zip(items, grids) for v in sp])
     out = []
     k = 0
@@ -369,7 +483,7 @@ def coarse_align_many(
             if best is None or err < best[0]:
                 best = (err, Alignment(float(v), float((L + frac) / fs)))
         assert best is not None
-        out.append(best[1])
+        out.append(best)
     return out
 
 

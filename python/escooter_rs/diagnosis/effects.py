@@ -430,9 +430,9 @@ LIBRARY: list[Effect] = [
         evidence=None,
     ),
     # A patch of at least 5 mm: a scooter tyre's geometric contact patch 2 sqrt(2 R d) is ~28 mm even
-    # for R = 0.1 m at 1 mm deflection, while a box of a few mm is numerics-level smoothing (every
-    # road is already smoothed by 1 mm, and the truth simulator's discretisation differs from the
-    # core's at that scale): a fitted 2.5 mm patch on a held-out hand-arm case cut the fit runs'
+    # for R = 0.1 m at 1 mm deflection, while a box of a few mm is numerics-level smoothing (the
+    # scale of an RK4 step's travel, 0.55 mm at 20 km/h, where the truth simulator's discretisation
+    # differs from the core's): a fitted 2.5 mm patch on a held-out hand-arm case cut the fit runs'
     # NRMSE by 59 % by fitting exactly that, and was accepted as the wrong effect.
     Effect(
         name="tire_enveloping",

@@ -5,7 +5,7 @@ nothing in the pipeline hides a literal of its own. Each field carries its unit 
 for its default in the field's metadata (``Rules.describe()`` lists them; docs/diagnosis.md
 explains the choices). The spectral method's (roads nobody measured) are the nested section
 ``Rules().spectral`` (:class:`SpectralRules`). Numerics that are properties of the simulation rather
-than choices of the selection (the RK4 step, the 1 mm road smoothing, the finite-difference
+than choices of the selection (the RK4 step, the simulated road's padding, the finite-difference
 encoding) stay documented constants of ``align.py`` and ``recalibrate.py``.
 """
 
@@ -218,11 +218,10 @@ class Rules:
     numerics_level_min_nrmse: float = _rule(
         0.06,
         "NRMSE",
-        "the numerics level is never below this: what the model's approximations that halving the step does not "
-        "see leave against an exact point-contact truth (the diagnosis' 1 mm road box: ~0.03 on a lift-off; the "
-        "shipped cases' recordings, made with edges sampled point-wise: parameter-only controls at 0.029-0.033 "
-        "with measured floors of 0.007); below the level a candidate needs held-out evidence and a residual left "
-        "is never unexplained",
+        "the numerics level is never below this: what halving the step does not see (the shipped cases' "
+        "recordings, made by an older truth simulator with edges sampled point-wise: parameter-only controls at "
+        "0.029-0.033 with measured floors of 0.007; what is left of a lift-off's step error); below the level a "
+        "candidate needs held-out evidence and a residual left is never unexplained",
     )
     numerics_floor_nrmse: float = _rule(
         0.10,
@@ -385,6 +384,27 @@ class Rules:
     coarse_speed_count: int = _rule(13, "speeds", "grid points of the first coarse speed search")
     realign_speed_span: float = _rule(0.012, "fraction", "re-estimates search speeds within this of the current one")
     realign_speed_count: int = _rule(7, "speeds", "grid points of a re-estimate")
+    align_event_step_m: float = _rule(
+        0.0005, "m", "a height step between road nodes above this is part of a road event (an obstacle's edge)"
+    )
+    align_event_gap_s: float = _rule(
+        0.5,
+        "s",
+        "road events are separate where this much travel passes between them without such a step (longer than "
+        "an impact's ringing lasts)",
+    )
+    align_event_shift_s: float = _rule(
+        0.001,
+        "s",
+        "a speed grid is refined while one grid step shifts the run's last road event by more than this against its "
+        "first (two blocks 2.5 s apart: a 0.7 % step is 17 ms, and the fit then holds the second block a ringing "
+        "period off)",
+    )
+    align_refine_shift_s: float = _rule(
+        0.002, "s", "each refined grid step aims to shift the last event by at most this (within the count's limit)"
+    )
+    align_refine_half_count: int = _rule(8, "speeds", "a refined grid has at most 2 x this + 1 speeds")
+    align_refine_levels: int = _rule(3, "grids", "refined speed grids at most, one after the other")
     max_lag_s: float = _rule(0.2, "s", "largest time offset the cross-correlation searches")
     onset_window_s: float = _rule(
         0.012,
@@ -437,6 +457,7 @@ class Rules:
         for name in (
             "coarse_speed_count",
             "realign_speed_count",
+            "align_refine_half_count",
             "noise_window_samples",
             "refine_fixed_nfev",
             "refine_joint_nfev",

@@ -165,7 +165,7 @@ def _floors(
     floor_rms = rms_nrmse(floor, [r.id for r in runs])
     # Two floors. Below noise_ratio x the noise floor there is nothing to explain. Below the numerics
     # level (numerics_floor_ratio x the measured numerics floor, never under numerics_level_min_nrmse, which
-    # stands for what the model's road smoothing and the recordings' own simulation leave and halving the
+    # stands for what a lift-off's kinks and the recordings' own simulation leave and halving the
     # step does not see) the residual is what the simulation can leave. There a candidate may still be
     # accepted, since weak hand-arm and sensor effects live there, but only with a held-out run that it
     # improves by low_residual_held_out_gain (an effect generalises; a fit of numerics does not), and a

@@ -41,8 +41,8 @@ def test_core_sensor_matches_truth_first_order_pole(cutoff_hz: float, obstacle: 
     point with zeta = 4 (nearly first-order) must be close to it, and far closer than an ideal sensor.
 
     The nominal tyres are unilateral and the wheels leave the road at these drops, so the comparison is of
-    the sensors with the rest alike: both simulate the road the diagnosis simulates (its 1 mm box,
-    ``patch_road``, which alone moves a lift-off by ~0.03 NRMSE), and the core runs at a quarter of the
+    the sensors with the rest alike: both simulate the road the diagnosis simulates (``patch_road``: the
+    recorded nodes, padded), and the core runs at a quarter of the
     diagnosis' step (at its own step the lift-off kinks leave 0.01-0.03, what the measured numerics floor
     reports). So set, the effect is 0.004-0.008 from the truth."""
     b = nominal_baseline(75.0)

@@ -1,7 +1,7 @@
 """The independent truth simulator agrees with the Rust core where both model the same physics.
 
 This is what makes the concealed-effect suite meaningful: with no effect, the truth and the
-baseline differ only by numerics (and the diagnosis' 1 mm road smoothing), far below the
+baseline differ only by numerics, far below the
 residual any effect leaves.
 """
 
@@ -43,18 +43,18 @@ def test_truth_matches_core(effect: str) -> None:
     assert max(err.values()) < 0.03, err
 
 
-def test_liftoff_differs_from_bilateral() -> None:
+@pytest.mark.parametrize("edge_offset_m", [0.0, 0.00013, 0.00037])
+def test_liftoff_differs_from_bilateral(edge_offset_m: float) -> None:
     """The concealed lift-off is visible: a bilateral core run is far from the unilateral truth, a unilateral
-    one agrees with it.
+    one agrees with it, over a 10 mm drop at 6.5 m/s that lifts the wheels.
 
-    Both simulate the same road, the one the diagnosis simulates (the recorded road under its 1 mm box,
-    ``patch_road``: on this drop the box alone moves the unilateral response by ~0.03 NRMSE, a modelling
-    choice of the diagnosis and not the contact law compared here). The core runs at a quarter of the
-    diagnosis' step: at its own step the lift-off and touch-down kinks leave ~0.03 (what the measured
-    numerics floor reports), at a quarter ~0.01 (half of it against its own answer at an eighth); the truth's
-    own step error is ~3e-5 (test_truth_converges_at_sharp_edges)."""
+    Both simulate the road the diagnosis simulates (``patch_road``: the recorded nodes, padded), its edges on
+    round numbers or off them (the 0.5 mm grid the recorded nodes replaced left 0.05-0.06 here with the edges
+    off its nodes, 0.03 on them). The core runs at a quarter of the diagnosis' step, where it and the truth
+    are both converged (the truth's own step error is ~3e-5, test_truth_converges_at_sharp_edges): what is
+    left is the road each one sees."""
     b = nominal_baseline(70.0)
-    x, h = block_road(10.0, 15.0, 30.0, 0.010, 0.080)
+    x, h = block_road(10.0, 15.0 + edge_offset_m, 30.0, 0.010, 0.080)
     road = patch_road(Run("r", Path("r.csv"), es.Profile(x, h), 23.4, 500.0, 12.0, {}), 0.0)
     rec = simulate_truth(
         Truth(json.loads(json.dumps(b)), {"tire_liftoff": {}}),
@@ -71,7 +71,7 @@ def test_liftoff_differs_from_bilateral() -> None:
     uni = es.ScooterModel.from_case_baseline(b).with_contact("unilateral")
     e_bil = nrmse(rec, simulate_run(Variant(bil, step_divisor=4), run, Alignment(6.5, 0.0)))
     e_uni = nrmse(rec, simulate_run(Variant(uni, step_divisor=4), run, Alignment(6.5, 0.0)))
-    assert max(e_uni.values()) < 0.02 and min(e_bil.values()) > 0.1, (e_uni, e_bil)
+    assert max(e_uni.values()) < 0.012 and min(e_bil.values()) > 0.1, (e_uni, e_bil)
 
 
 @pytest.mark.parametrize("pivot_fraction", [0.0, 1.0])
