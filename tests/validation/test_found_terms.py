@@ -137,9 +137,13 @@ def test_a_runout_whose_wheel_angle_differs_per_run_is_found(tmp_path: Path) -> 
 #: truth's parameter reads in the found term: (class, seed, found parameter, truth parameter, scale to SI).
 #: Each is one mechanism the search had missed: a vibration on every metre read as noise (the twice-per-
 #: revolution runout), a sensor term whose gain over every channel stays under the rule (the deck sensor),
-#: and a drift whose response the recalibrated stiffness already shares (the softening tyre).
+#: a drift whose response the recalibrated stiffness already shares (the softening tyre), and a runout so
+#: large a part of the signal that the recalibrated model, which lacks it, held a run's speed at its bound,
+#: where neither the candidate's fit nor its validation brought it back (front_runout1 of the seed-3700
+#: held-out run, seen since; seed base 3900 showed the same on a fit run).
 OUTSIDE_CASES = [
     ("rear_runout2", 61_203, "runout2_m", "amplitude_m"),
+    ("front_runout1", 41_700, "runout1_m", "amplitude_m"),
     ("deck_sensor_offset", 61_417, "offset_m", "dx_m"),
     ("rear_tire_softening", 61_529, "stiffness_drift_per_s", "rate_per_s"),
 ]

@@ -190,13 +190,19 @@ def fit_candidate(
     # parameters still at their starts, a periodic term would pull its time base a period away.
     with_own = {q.run for q in params if q.run is not None}
     realigned = list(fit_runs) + [r for r in held if r.id not in with_own]
+    fit_ids = {r.id for r in fit_runs}
+    own_fit = [q for q in params if q.run in fit_ids]
     for i in dict.fromkeys(picks):
+        p_i, al_i = trials[i][0], align
+        if own_fit:
+            # The fit runs' own angles (a runout) from a grid, each with a fresh coarse time base under the
+            # candidate: the recalibrated one may be far off where the term is a large part of the signal.
+            angles, al_i = scan_periodic(case, fit_runs, own_fit, build, p_i, align, None, rules)
+            p_i = {**p_i, **angles}
         # A candidate may move the impacts' timing (e.g. a soft rider): re-estimate each run's time
         # base, but keep the recalibrated one where it still fits better.
-        al_i = realign(case, build(trials[i][0]), realigned, align, rules)
-        f_i = fit(
-            case, fit_runs, params, build, al_i, start=trials[i][0], fit_align=False, max_nfev=fixed_nfev, rules=rules
-        )
+        al_i = realign(case, build(p_i), realigned, al_i, rules)
+        f_i = fit(case, fit_runs, params, build, al_i, start=p_i, fit_align=False, max_nfev=fixed_nfev, rules=rules)
         if best_f is None or f_i.cost < best_f.cost:
             best_f, best_al = f_i, al_i
     assert best_f is not None
@@ -213,7 +219,7 @@ def fit_candidate(
         # So are the held-out run's own parameters (a wheel's angle in that run), from their best on a grid.
         held_ids = {r.id for r in held}
         own_held = [q for q in params if q.run in held_ids]
-        start_h = scan_periodic(case, held, own_held, build, f.params, align, f.bias)
+        start_h, align = scan_periodic(case, held, own_held, build, f.params, align, f.bias, rules)
         fixed = build(f.params)
         build_h = (lambda p: build(dict(f.params, **p))) if own_held else (lambda _p: fixed)
         hv = fit(
@@ -232,23 +238,48 @@ PERIODIC_SCAN_POINTS = 12
 
 
 def scan_periodic(
-    case: Case, runs: list[Run], params: list[Param], build, p: dict[str, float], align: dict[str, Alignment], bias
-) -> dict[str, float]:
-    """Start of each periodic parameter of ``params`` (an angle, ``Param.scale`` > 0): the best of a grid over one
-    period.
+    case: Case,
+    runs: list[Run],
+    params: list[Param],
+    build,
+    p: dict[str, float],
+    align: dict[str, Alignment],
+    bias,
+    rules: Rules = DEFAULT_RULES,
+) -> tuple[dict[str, float], dict[str, Alignment]]:
+    """Start of each periodic parameter of ``params`` (an angle, ``Param.scale`` > 0) and of the time base of
+    its run (of ``runs`` for a parameter of no run): the best of a grid over one period, each grid point tried
+    at the current time base and at a fresh coarse one under the model at that angle. ``bias`` None: solved
+    with each trial (a fit's start); else held (a validation).
 
     A fit from one start can stop at the wrong one of a twice-per-revolution term's two minima, or
-    crawl from the far side of the circle; the grid costs one simulation per point and parameter.
+    crawl from the far side of the circle. And the current time base is the recalibrated model's, which lacks
+    the periodic term: where that term is a large part of the signal (a wheel's runout, half of it) the
+    recalibration can hold a run's speed far off (a held-out run at its 6 % bound for a true 2 % off nominal),
+    and the validation fit's few evaluations do not bring it back. Costs two simulations and one coarse
+    alignment per grid point and parameter.
     """
     start = {q.name: p.get(q.name, q.x0) for q in params}
+    align = dict(align)
+    biases = {r.id: rest_bias(r, rules.rest_bias_samples) for r in runs}
     for q in params:
         if q.scale <= 0:
             continue
+        # A run's own parameter moves that run alone.
+        own = [r for r in runs if r.id == q.run] or runs
         grid = np.linspace(-math.pi, math.pi, PERIODIC_SCAN_POINTS, endpoint=False)
-        trials = [(build({**p, **start, q.name: float(g)}), align) for g in grid]
-        costs = [float(np.sum(r[3] ** 2)) for r in evaluate_many(case, runs, trials, bias)]
-        start[q.name] = float(grid[int(np.argmin(costs))])
-    return start
+        variants = [build({**p, **start, q.name: float(g)}) for g in grid]
+        coarse = coarse_align_many([(v, r, biases[r.id], None) for v in variants for r in own], rules)
+        n = len(own)
+        trials: list[tuple[Variant, dict[str, Alignment]]] = []
+        for i, v in enumerate(variants):
+            trials.append((v, align))
+            trials.append((v, {**align, **{r.id: coarse[i * n + j] for j, r in enumerate(own)}}))
+        costs = [float(np.sum(r[3] ** 2)) for r in evaluate_many(case, own, trials, bias)]
+        k = int(np.argmin(costs))
+        start[q.name] = float(grid[k // 2])
+        align = trials[k][1]
+    return start, align
 
 
 def fitted_param_count(e: Effect, fit_runs: list[Run]) -> int:
