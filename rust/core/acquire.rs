@@ -39,8 +39,8 @@ use crate::model::assemble::{CompiledModel, DofVector, State, MAX_DOF};
 use crate::model::equilibrium::static_state;
 use crate::model::linear_rk4::{LinearStep, N_INPUTS};
 use crate::model::linearise::{check_step_against, rk4_stability_limit};
-use crate::road::{Profile, Road};
-use crate::stepper::{rk4_step_resolving_contact, straighten_sharp_steps};
+use crate::road::Profile;
+use crate::stepper::{rk4_step_resolving_contact, road_inputs, straighten_sharp_steps};
 
 /// The linear path is left for the general loop when a tire's force (or its
 /// spring part) falls below this share of its static load at a step point.
@@ -127,10 +127,7 @@ struct RoadAt<'a> {
 impl RoadAt<'_> {
     fn at(&self, t: f64) -> [(f64, f64); 2] {
         let v = self.job.speed_mps;
-        let x = self.job.front_start_x_m + v * t;
-        let (hf, sf) = self.road.height_slope(x);
-        let (hr, sr) = self.road.height_slope(x - self.model.spec.wheelbase_m());
-        let mut pair = [(hf, sf * v), (hr, sr * v)];
+        let mut pair = road_inputs(self.road, self.job.front_start_x_m + v * t, self.model.spec.wheelbase_m(), v);
         self.model.add_runout(&mut pair, v * t, v);
         pair
     }
